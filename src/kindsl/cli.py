@@ -1,0 +1,45 @@
+"""The `kindsl` command line. Each subcommand lives in kindsl/commands/<name>.py
+and exposes `register(subparsers)`, which adds its parser and sets `func`."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from kindsl.diagnostics import KindslError, render_all
+
+# Module names under kindsl.commands; a module missing here is simply not offered.
+COMMANDS = ("check", "info", "format", "eval", "generate", "convert", "bench")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="kindsl", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"kindsl.commands.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"kindsl.commands.{name}":
+                continue
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        rc: int = args.func(args)
+    except KindslError as e:
+        fmt = getattr(args, "format", "text")
+        print(render_all(e.diagnostics, "json" if fmt == "json" else "text"), file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Subcommands of the kindsl command line, one module each."""

@@ -1,0 +1,46 @@
+"""One entry point to read any robot description: `.kindsl` or `.urdf`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from kindsl.diagnostics import Diagnostic, KindslError, SourceLoc
+from kindsl.model import Robot
+
+
+@dataclass(frozen=True)
+class LoadOptions:
+    """How strictly to read: warnings as errors, physical errors as warnings."""
+
+    strict: bool = False
+    allow_nonphysical: bool = False
+    floating_base: bool = False  # URDF: make the root a floating base
+
+
+def load_with_diagnostics(path: str | Path,
+                          options: LoadOptions = LoadOptions()
+                          ) -> tuple[Robot | None, list[Diagnostic]]:
+    """Read a model; returns it (None on errors) and every diagnostic found."""
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if not p.is_file():
+        raise KindslError.single(SourceLoc(str(path)), "file-not-found", "no such file")
+    if suffix == ".kindsl":
+        from kindsl.dsl import load_kindsl
+
+        return load_kindsl(p, options)
+    if suffix == ".urdf":
+        from kindsl.io.urdf import load_urdf
+
+        return load_urdf(p, options)
+    raise KindslError.single(SourceLoc(str(path)), "unknown-format",
+                             f"unknown model format '{suffix}': expected .kindsl or .urdf")
+
+
+def load(path: str | Path, options: LoadOptions = LoadOptions()) -> Robot:
+    """Read a model or raise KindslError with its diagnostics."""
+    robot, diags = load_with_diagnostics(path, options)
+    if robot is None:
+        raise KindslError(diags)
+    return robot
