@@ -16,6 +16,7 @@ class LoadOptions:
     strict: bool = False
     allow_nonphysical: bool = False
     floating_base: bool = False  # URDF: make the root a floating base
+    mimic: bool = False  # URDF: couple mimic joints (else independent, with a warning)
 
 
 def load_with_diagnostics(path: str | Path,

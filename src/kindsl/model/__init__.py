@@ -8,12 +8,13 @@ from kindsl.model.robot import (
     JointKind,
     Limits,
     Link,
+    Mimic,
     Param,
     Pose,
     Robot,
 )
 
 __all__ = [
-    "Expr", "Frame", "Inertia", "Joint", "JointKind", "Limits", "Link", "Param",
+    "Expr", "Frame", "Inertia", "Joint", "JointKind", "Limits", "Link", "Mimic", "Param",
     "Pose", "Robot", "Value", "evaluate",
 ]

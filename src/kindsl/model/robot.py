@@ -133,6 +133,19 @@ class Frame:
 
 
 @dataclass(frozen=True)
+class Mimic:
+    """A coupling: this joint's coordinate is multiplier * q[joint] + offset.
+
+    `joint` names an independent joint (not itself a mimic); velocities and
+    accelerations follow with the multiplier alone. See kindsl.model.coupling.
+    """
+
+    joint: str
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass(frozen=True)
 class Joint:
     """A 1-DoF joint: `placement` is the joint frame's pose in the parent link frame."""
 
@@ -143,6 +156,7 @@ class Joint:
     placement: Pose = Pose()
     limits: Limits | None = None
     loc: SourceLoc | None = field(default=None, compare=False)
+    mimic: Mimic | None = None  # None: an independent coordinate
 
 
 @dataclass(frozen=True)
