@@ -1,0 +1,129 @@
+"""A kindsl Robot as a Pinocchio model, built through Pinocchio's Python API.
+
+Pinocchio (PyPI `pin`, a dev dependency) is imported lazily. Its algorithms
+need each subtree's joints contiguous in the velocity vector, so joints are
+added depth first; `idx_q`/`idx_v` map kindsl's joint order onto Pinocchio's.
+A floating base becomes a free-flyer joint at the identity pose: its velocity
+is [linear; angular] in the base frame (kindsl: [angular; linear]), and with
+the identity pose, world and base coordinates coincide, so gravity in base
+coordinates is Pinocchio's model.gravity.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from kindsl.algorithms.prepare import resolve_params
+from kindsl.model import JointKind, Pose, Robot, evaluate
+from kindsl.model.robot import Inertia
+
+
+@dataclass
+class PinocchioModel:
+    """model: the pinocchio.Model; idx_q[i], idx_v[i]: where kindsl joint i sits in
+    Pinocchio's q and v; frame_ids: every kindsl frame name -> Pinocchio frame id."""
+
+    robot: Robot
+    model: Any
+    idx_q: tuple[int, ...]
+    idx_v: tuple[int, ...]
+    frame_ids: dict[str, int]
+
+    @property
+    def floating(self) -> bool:
+        return self.robot.floating
+
+    def set_gravity(self, gravity: Sequence[float]) -> None:
+        import pinocchio as pin
+
+        self.model.gravity = pin.Motion(np.array([*gravity, 0.0, 0.0, 0.0]))
+
+    def q(self, q: Sequence[float]) -> np.ndarray:
+        out = np.zeros(self.model.nq)
+        if self.floating:
+            out[6] = 1.0  # identity quaternion (x, y, z, w)
+        out[list(self.idx_q)] = q
+        return out
+
+    def v(self, qd: Sequence[float], base: Sequence[float] | None = None) -> np.ndarray:
+        """Pinocchio's v (or a, or tau) from kindsl joint values and a base
+        motion (or wrench) [angular; linear]."""
+        out = np.zeros(self.model.nv)
+        if self.floating:
+            b = np.zeros(6) if base is None else np.asarray(base, dtype=float)
+            out[:3], out[3:6] = b[3:], b[:3]
+        out[list(self.idx_v)] = qd
+        return out
+
+    def split(self, vec: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
+        """(base part [angular; linear] or None, joint part in kindsl order)."""
+        vec = np.asarray(vec)
+        base = np.concatenate([vec[3:6], vec[:3]]) if self.floating else None
+        return base, vec[list(self.idx_v)]
+
+    def order(self) -> list[int]:
+        """Pinocchio velocity indices in kindsl order (base [angular; linear] first)."""
+        return ([3, 4, 5, 0, 1, 2] if self.floating else []) + list(self.idx_v)
+
+    def matrix(self, m: np.ndarray) -> np.ndarray:
+        """A Pinocchio nv x nv matrix in kindsl order."""
+        o = self.order()
+        return np.asarray(m)[np.ix_(o, o)]
+
+
+def _se3(pose: Pose, env: Mapping[str, float]) -> Any:
+    import pinocchio as pin
+
+    rot = np.array([[float(evaluate(x, env)) for x in row] for row in pose.rotation])
+    return pin.SE3(rot, np.array([float(evaluate(x, env)) for x in pose.translation]))
+
+
+def _inertia(inertia: Inertia, env: Mapping[str, float]) -> Any:
+    import pinocchio as pin
+
+    m = float(evaluate(inertia.mass, env))
+    com = np.array([float(evaluate(x, env)) for x in inertia.com])
+    ic = np.array([[float(evaluate(x, env)) for x in row] for row in inertia.tensor_about_com()])
+    return pin.Inertia(m, com, ic)
+
+
+def to_pinocchio(robot: Robot, params: Mapping[str, float] | None = None) -> PinocchioModel:
+    """Build the Pinocchio model of `robot` with these runtime parameter values."""
+    import pinocchio as pin
+
+    env = resolve_params(robot, params)
+    model = pin.Model()
+    model.name = robot.name
+    joint_of: dict[str, int] = {}  # link name -> pinocchio joint id carrying it
+    base = robot.base
+    if robot.floating:
+        jid = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "root_joint")
+        model.appendBodyToJoint(jid, _inertia(base.inertia, env), pin.SE3.Identity())
+        joint_of[base.name] = jid
+    else:
+        joint_of[base.name] = 0
+
+    def add(link: str) -> None:
+        for j in robot.child_joints(link):
+            jm = pin.JointModelRZ() if j.kind is JointKind.REVOLUTE else pin.JointModelPZ()
+            if j.kind not in (JointKind.REVOLUTE, JointKind.PRISMATIC):
+                raise ValueError(f"unsupported joint kind {j.kind!r}")
+            jid = model.addJoint(joint_of[link], jm, _se3(j.placement, env), j.name)
+            model.appendBodyToJoint(jid, _inertia(robot.link(j.child).inertia, env),
+                                    pin.SE3.Identity())
+            joint_of[j.child] = jid
+            add(j.child)
+
+    add(base.name)
+    frame_ids: dict[str, int] = {}
+    for f in robot.frames():
+        fid = model.addFrame(pin.Frame(f.name, joint_of[f.link], _se3(f.pose, env),
+                                       pin.FrameType.OP_FRAME), False)
+        frame_ids[f.name] = fid
+    idx_q = tuple(model.idx_qs[model.getJointId(j.name)] for j in robot.joints)
+    idx_v = tuple(model.idx_vs[model.getJointId(j.name)] for j in robot.joints)
+    return PinocchioModel(robot, model, idx_q, idx_v, frame_ids)
