@@ -1,0 +1,39 @@
+"""Entry points of the KinDSL front end: a file or a text to a Robot and diagnostics."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from kindsl.diagnostics import Diagnostic, DiagnosticSink
+from kindsl.dsl.builder import Builder, BuildOptions
+from kindsl.dsl.parser import parse
+from kindsl.dsl.source import SourceText, read_source
+from kindsl.model import Robot
+
+if TYPE_CHECKING:
+    from kindsl.loader import LoadOptions
+
+
+def parse_kindsl(src: SourceText, options: LoadOptions | None = None
+                 ) -> tuple[Robot | None, list[Diagnostic]]:
+    """Parse and check KinDSL text; the Robot is None when there is any error."""
+    strict = bool(options and options.strict)
+    allow = bool(options and options.allow_nonphysical)
+    sink = DiagnosticSink(strict=strict)
+    tree, diags = parse(src, "kindsl.tx")
+    for d in diags:
+        sink.add(d)
+    if tree is None:
+        return None, sink.sorted()
+    robot = Builder(tree, src, sink, BuildOptions(allow_nonphysical=allow)).build()
+    return (None if sink.has_errors else robot), sink.sorted()
+
+
+def load_kindsl(path: Path, options: LoadOptions | None = None
+                ) -> tuple[Robot | None, list[Diagnostic]]:
+    """Read a .kindsl file: the Robot (None on errors) and every diagnostic, sorted."""
+    src, diags = read_source(Path(path))
+    if src is None:
+        return None, diags
+    return parse_kindsl(src, options)

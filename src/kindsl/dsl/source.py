@@ -1,0 +1,65 @@
+"""Source text with positions: offsets to line and column, and reading files safely."""
+
+from __future__ import annotations
+
+import bisect
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kindsl.diagnostics import Diagnostic, Severity, SourceLoc
+
+
+@dataclass(frozen=True)
+class SourceText:
+    """The text of one input file; `loc(offset)` gives 1-based line and column.
+
+    A column counts characters (a tab is one column), as the caret of
+    `Diagnostic.render` does.
+    """
+
+    file: str
+    text: str
+    _starts: list[int] = field(default_factory=list, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._starts.extend([0, *(m.end() for m in re.finditer("\n", self.text))])
+
+    def loc(self, offset: int) -> SourceLoc:
+        offset = max(0, min(offset, len(self.text)))
+        line = bisect.bisect_right(self._starts, offset) - 1
+        return SourceLoc(self.file, line + 1, offset - self._starts[line] + 1)
+
+    def node_loc(self, node: Any) -> SourceLoc:
+        """Where a textX object starts."""
+        return self.loc(int(getattr(node, "_tx_position", 0)))
+
+    def name_loc(self, node: Any, name: str) -> SourceLoc:
+        """Where `name` (a declared name) first appears as a word inside a textX object."""
+        start = int(getattr(node, "_tx_position", 0))
+        end = int(getattr(node, "_tx_position_end", len(self.text)))
+        m = re.compile(rf"(?<!\w){re.escape(name)}(?!\w)").search(self.text, start, end)
+        return self.loc(m.start() if m else start)
+
+
+def read_source(path: Path) -> tuple[SourceText | None, list[Diagnostic]]:
+    """Read a UTF-8 file; a file that is not text gives a located error, not an exception."""
+    file = str(path)
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        return None, [Diagnostic(SourceLoc(file), Severity.ERROR, "file-unreadable",
+                                 f"cannot read file: {e.strerror or e}")]
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        good = data[:e.start].decode("utf-8")
+        loc = SourceText(file, good).loc(len(good))
+        return None, [Diagnostic(loc, Severity.ERROR, "not-utf8",
+                                 f"the file is not UTF-8 text (byte 0x{data[e.start]:02x})")]
+    if "\x00" in text:
+        src = SourceText(file, text)
+        return None, [Diagnostic(src.loc(text.index("\x00")), Severity.ERROR, "binary-file",
+                                 "the file contains a NUL byte: not a text file")]
+    return SourceText(file, text.removeprefix("\ufeff")), []

@@ -1,0 +1,177 @@
+"""Values of a KinDSL file: numbers, PI, products, runtime parameters, constants.
+
+`m1[1]` declares the runtime parameter m1 with default 1 (any later `m1` is
+the same parameter); `<c=1.0>` declares a constant, folded to a float, and
+`<c>` refers back to it. Results are model values (`kindsl.model.expr`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from textx import get_children_of_type
+
+from kindsl.diagnostics import DiagnosticSink, did_you_mean
+from kindsl.dsl.source import SourceText
+from kindsl.model import expr
+from kindsl.model.expr import Value
+from kindsl.model.robot import Param
+
+
+class _Invalid(Exception):
+    """A value that could not be evaluated; its diagnostic is already reported."""
+
+
+class Values:
+    """Evaluates the value trees of one parsed file, reporting errors located."""
+
+    def __init__(self, tree: Any, src: SourceText, sink: DiagnosticSink) -> None:
+        self.src, self.sink = src, sink
+        self._const_decls: dict[str, Any] = {}
+        self._consts: dict[str, float] = {}
+        self._busy: set[str] = set()
+        self._params: dict[str, Param] = {}
+        self._collect(tree)
+
+    @property
+    def params(self) -> tuple[Param, ...]:
+        return tuple(self._params.values())
+
+    def defaults(self) -> dict[str, float]:
+        return {p.name: p.default for p in self._params.values()}
+
+    # -- declarations --------------------------------------------------------
+    def _collect(self, tree: Any) -> None:
+        decls = sorted(get_children_of_type("ConstDecl", tree), key=lambda n: n._tx_position)
+        for d in decls:
+            first = self._const_decls.setdefault(d.name, d)
+            if first is not d:
+                self._check_redeclared(d, first)
+        for d in decls:
+            self._const(d.name, d)
+        pdecls = sorted(get_children_of_type("ParamDecl", tree), key=lambda n: n._tx_position)
+        for d in pdecls:
+            try:
+                default = self._constant(d.default, f"the default of parameter '{d.name}'")
+            except _Invalid:
+                continue
+            old = self._params.get(d.name)
+            if old is None:
+                self._params[d.name] = Param(d.name, default, self.src.node_loc(d))
+            elif old.default != default:
+                self.sink.error(self.src.node_loc(d), "param-redeclared",
+                                f"parameter '{d.name}' declared again with another default "
+                                f"({default!r}, first {old.default!r} at {old.loc})")
+
+    def _check_redeclared(self, d: Any, first: Any) -> None:
+        try:
+            a = self._constant(first.value, "a constant")
+            b = self._constant(d.value, "a constant")
+        except _Invalid:
+            return
+        if a != b:
+            self.sink.error(self.src.node_loc(d), "const-redeclared",
+                            f"constant '{d.name}' declared again with another value "
+                            f"({b!r}, first {a!r} at {self.src.node_loc(first)})")
+
+    def _const(self, name: str, at: Any) -> float:
+        if name in self._consts:
+            return self._consts[name]
+        decl = self._const_decls.get(name)
+        if decl is None:
+            self.sink.error(self.src.node_loc(at), "unknown-constant",
+                            f"unknown constant '<{name}>'",
+                            did_you_mean(name, self._const_decls))
+            raise _Invalid
+        if name in self._busy:
+            self.sink.error(self.src.node_loc(at), "const-cycle",
+                            f"constant '{name}' is defined in terms of itself")
+            raise _Invalid
+        self._busy.add(name)
+        try:
+            value = self._constant(decl.value, f"constant '{name}'")
+        finally:
+            self._busy.discard(name)
+        self._consts[name] = value
+        return value
+
+    def _constant(self, node: Any, what: str) -> float:
+        v = self._eval(node)
+        if isinstance(v, expr.Expr):
+            self.sink.error(self.src.node_loc(node), "not-constant",
+                            f"{what} must be a number, not an expression of parameters")
+            raise _Invalid
+        return self._finite(v, node)
+
+    # -- evaluation ----------------------------------------------------------
+    def value(self, node: Any) -> Value | None:
+        """The model value of an `Expr` node, or None (error reported)."""
+        try:
+            v = self._eval(node)
+            if isinstance(v, expr.Expr):
+                self._finite(float(expr.evaluate(v, self.defaults())), node)
+            else:
+                self._finite(v, node)
+        except _Invalid:
+            return None
+        except (ZeroDivisionError, OverflowError, ValueError):
+            self.sink.error(self.src.node_loc(node), "bad-value",
+                            "the value cannot be computed with the parameters' defaults")
+            return None
+        return v
+
+    def _finite(self, v: float, node: Any) -> float:
+        if not math.isfinite(v):
+            self.sink.error(self.src.node_loc(node), "not-finite",
+                            f"the value is not a finite number ({v!r})")
+            raise _Invalid
+        return v
+
+    def _eval(self, node: Any) -> Value:
+        kind = type(node).__name__
+        if kind == "Expr":
+            acc = self._eval(node.terms[0])
+            for op, term in zip(node.ops, node.terms[1:], strict=True):
+                t = self._eval(term)
+                acc = expr.add(acc, t) if op == "+" else expr.add(acc, expr.neg(t))
+            return acc
+        if kind == "Term":
+            acc = self._eval(node.first)
+            for tail in node.rest:
+                f = self._eval(tail.factor)
+                if tail.op == "/":
+                    if not isinstance(f, expr.Expr) and f == 0.0:
+                        self.sink.error(self.src.node_loc(tail.factor), "division-by-zero",
+                                        "division by zero")
+                        raise _Invalid
+                    acc = expr.div(acc, f)
+                else:
+                    acc = expr.mul(acc, f)
+            return acc
+        if kind in ("Factor", "Bare"):
+            v = self._eval(node.atom)
+            return expr.neg(v) if getattr(node, "sign", "") == "-" else v
+        if kind == "Number":
+            return self._finite(float(node.text), node)
+        if kind == "Pi":
+            return math.pi
+        if kind == "Func":
+            a = self._eval(node.arg)
+            return expr.sin(a) if node.fn == "sin" else expr.cos(a)
+        if kind == "ConstDecl":
+            return self._const(node.name, node)
+        if kind == "ConstRef":
+            return self._const(node.name, node)
+        if kind in ("ParamDecl", "ParamRef"):
+            if node.name not in self._params:
+                if kind == "ParamRef":
+                    self.sink.error(self.src.node_loc(node), "unknown-parameter",
+                                    f"unknown parameter '{node.name}': declare it once "
+                                    f"with a default, as {node.name}[1.0]",
+                                    did_you_mean(node.name, self._params))
+                raise _Invalid
+            return expr.param(node.name)
+        if kind == "Paren":
+            return self._eval(node.expr)
+        raise AssertionError(f"unknown value node {kind}")

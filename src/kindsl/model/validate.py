@@ -1,0 +1,235 @@
+"""Semantic and physical checks of a robot description, for any front end.
+
+Each check reports located diagnostics into a DiagnosticSink and returns
+nothing: the front end decides where each thing is in its file. Physical
+checks evaluate parameters at their defaults.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from kindsl.diagnostics import Diagnostic, DiagnosticSink, Severity, SourceLoc
+from kindsl.model import expr
+from kindsl.model.robot import Inertia, Limits, Mat3
+
+# Rounding allowance of the physical checks, relative to the body's largest
+# moment: files give moments to about 6 significant digits.
+PHYSICAL_RTOL = 1e-6
+PHYSICAL_ATOL = 1e-12
+
+
+@dataclass(frozen=True)
+class Edge:
+    """`child` hangs from `parent` through `joint`; `loc` is where the file says so."""
+
+    parent: str
+    child: str
+    joint: str
+    loc: SourceLoc
+
+
+def report_physical(sink: DiagnosticSink, loc: SourceLoc, code: str, message: str,
+                    hint: str = "", *, allow_nonphysical: bool = False) -> None:
+    """A physical-consistency error, or a warning that even --strict keeps when
+    the user asked for non-physical models explicitly."""
+    if allow_nonphysical:
+        sink.items.append(Diagnostic(loc, Severity.WARNING, code,
+                                     message + " (allowed by --allow-nonphysical)", hint))
+    else:
+        sink.error(loc, code, message, hint)
+
+
+# -- tree ------------------------------------------------------------------------
+def check_tree(base: str, links: Mapping[str, SourceLoc], edges: Sequence[Edge],
+               sink: DiagnosticSink,
+               joints: Mapping[str, SourceLoc] | None = None) -> dict[str, Edge]:
+    """Check that the edges make a tree rooted at `base` that holds every link.
+
+    Reports: a joint used twice, the base as a child, a link that is the child
+    of two links, loops, links not reachable from the base, and (a warning)
+    joints that no edge uses. Returns the parent edge of every reachable link.
+    """
+    parent: dict[str, Edge] = {}
+    used: dict[str, Edge] = {}
+    for e in edges:
+        if e.joint in used:
+            sink.error(e.loc, "joint-reused",
+                       f"joint '{e.joint}' already connects '{used[e.joint].parent}' to "
+                       f"'{used[e.joint].child}' (at {used[e.joint].loc}); a joint moves "
+                       "one link")
+            continue
+        used[e.joint] = e
+        if e.child == base:
+            sink.error(e.loc, "base-is-child",
+                       f"'{base}' is the robot base: it cannot be a child of '{e.parent}'")
+            continue
+        if e.child in parent:
+            first = parent[e.child]
+            sink.error(e.loc, "two-parents",
+                       f"link '{e.child}' is already a child of '{first.parent}' (at "
+                       f"{first.loc}); a link has one parent in a tree")
+            continue
+        parent[e.child] = e
+
+    reachable = {base}
+    children: dict[str, list[str]] = {}
+    for e in parent.values():
+        children.setdefault(e.parent, []).append(e.child)
+    stack = [base]
+    while stack:
+        for c in children.get(stack.pop(), []):
+            if c not in reachable:
+                reachable.add(c)
+                stack.append(c)
+
+    in_loop: set[str] = set()
+    for name in links:
+        if name in reachable or name in in_loop:
+            continue
+        path, cur = [name], name
+        while cur in parent and parent[cur].parent not in reachable:
+            cur = parent[cur].parent
+            if cur in path:
+                cycle = path[path.index(cur):]
+                in_loop.update(cycle)
+                shown = " -> ".join(reversed([*cycle, cycle[0]]))
+                head = min(cycle, key=lambda n: (links[n].line, links[n].col))
+                sink.error(links[head], "loop",
+                           f"links {shown} form a loop: a kinematic tree has none")
+                break
+            path.append(cur)
+    for name, loc in links.items():
+        if name in reachable or name in in_loop:
+            continue
+        why = (f"its parent '{parent[name].parent}' is not reachable" if name in parent
+               else "no link lists it among its children")
+        sink.error(loc, "unreachable",
+                   f"link '{name}' is not reachable from the base '{base}': {why}")
+
+    for name, loc in (joints or {}).items():
+        if name not in used:
+            sink.warning(loc, "joint-unused",
+                         f"joint '{name}' is declared but no link uses it (ignored)")
+    return {c: e for c, e in parent.items() if c in reachable}
+
+
+def check_unique(names: Iterable[tuple[str, SourceLoc]], what: str,
+                 sink: DiagnosticSink) -> dict[str, SourceLoc]:
+    """Report every repeated name; returns the first location of each name."""
+    first: dict[str, SourceLoc] = {}
+    for name, loc in names:
+        if name in first:
+            sink.error(loc, "duplicate-name",
+                       f"duplicate {what} name '{name}' (first declared at {first[name]})")
+        else:
+            first[name] = loc
+    return first
+
+
+# -- physics -----------------------------------------------------------------------
+def _num(v: expr.Value, env: Mapping[str, float]) -> float:
+    return float(expr.evaluate(v, env))
+
+
+def _matrix(m: Mat3, env: Mapping[str, float]) -> np.ndarray:
+    return np.array([[_num(x, env) for x in row] for row in m], dtype=float)
+
+
+def physically_valid_about_com(tensor: np.ndarray, tol: float) -> bool:
+    """Positive semi-definite with principal moments that satisfy the triangle inequality."""
+    eig = np.linalg.eigvalsh((tensor + tensor.T) / 2)
+    return bool(eig[0] >= -tol and eig[0] + eig[1] >= eig[2] - tol)
+
+
+def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticSink, *,
+                  allow_nonphysical: bool = False, given_about: str = "origin",
+                  env: Mapping[str, float] | None = None) -> None:
+    """Physical consistency of one body's inertia.
+
+    Errors: a non-finite value, negative mass, a tensor about the CoM that is
+    not positive semi-definite. Warning: principal moments about the CoM that
+    violate the triangle inequality by more than rounding. `given_about` says
+    what the source gave ("origin": KinDSL, moments about the link origin;
+    "com": URDF), to explain an impossible tensor in the source's terms.
+    """
+    env = env or {}
+    try:
+        m = _num(inertia.mass, env)
+        c = np.array([_num(x, env) for x in inertia.com])
+        io = _matrix(inertia.tensor, env)
+        ic = _matrix(inertia.tensor_about_com(), env)
+    except (ZeroDivisionError, OverflowError, ValueError, KeyError):
+        sink.error(loc, "bad-value", f"the inertia of '{name}' cannot be evaluated")
+        return
+    if not (math.isfinite(m) and np.isfinite(c).all() and np.isfinite(io).all()):
+        sink.error(loc, "not-finite", f"the inertia of '{name}' has a value that is not finite")
+        return
+    if m < 0:
+        report_physical(sink, loc, "negative-mass", f"the mass of '{name}' is negative ({m!r})",
+                        allow_nonphysical=allow_nonphysical)
+        return
+    scale = max(float(np.abs(io).max()), float(np.abs(ic).max()), m * float(c @ c))
+    tol = PHYSICAL_RTOL * scale + PHYSICAL_ATOL
+    eig = np.linalg.eigvalsh((ic + ic.T) / 2)
+    if eig[0] < -tol:
+        report_physical(sink, loc, "inertia-not-psd", _not_psd_message(name, m, c, io, eig[0],
+                                                                       given_about),
+                        _not_psd_hint(io, tol, given_about),
+                        allow_nonphysical=allow_nonphysical)
+        return
+    a, b, cc = (float(x) for x in eig)
+    if a + b < cc - tol:
+        sink.warning(loc, "inertia-triangle",
+                     f"the principal moments of '{name}' about its CoM ({a:.6g}, {b:.6g}, "
+                     f"{cc:.6g}) violate the triangle inequality: {a:.6g} + {b:.6g} < {cc:.6g}",
+                     "no rigid body has these moments; check the numbers")
+
+
+def _not_psd_message(name: str, m: float, c: np.ndarray, io: np.ndarray, lowest: float,
+                     given_about: str) -> str:
+    if given_about != "origin":
+        return (f"the inertia tensor of '{name}' about its CoM is not positive semi-definite "
+                f"(principal moment {lowest:.4g} kg m^2): no body has it")
+    # Evidence in the file's own numbers: a diagonal moment below its parallel-axis term.
+    axes = ("x", "y", "z")
+    evidence = ""
+    for i in range(3):
+        others = [j for j in range(3) if j != i]
+        pa = m * sum(float(c[j]) ** 2 for j in others)
+        if io[i, i] < pa:
+            terms = " + ".join(f"{axes[j]}^2" for j in others)
+            evidence = (f": I{axes[i]} = {io[i, i]:.6g} < m ({terms}) = {pa:.4g}, the part "
+                        "that the CoM offset alone contributes")
+            break
+    return (f"the moments of inertia of '{name}' are impossible about the link origin"
+            f"{evidence} (about the CoM they leave a principal moment of {lowest:.4g} kg m^2)")
+
+
+def _not_psd_hint(io: np.ndarray, tol: float, given_about: str) -> str:
+    if given_about == "origin" and physically_valid_about_com(io, tol):
+        return ("they look like moments about the CoM (about the CoM they would be "
+                "physically valid); KinDSL wants Ix..Iyz about the link origin, or give "
+                "them in a frame at the CoM with `ref_frame = ...`")
+    return ""
+
+
+def check_limits(limits: Limits, joint: str, loc: SourceLoc, sink: DiagnosticSink,
+                 env: Mapping[str, float] | None = None) -> None:
+    """lower <= upper; velocity and effort not negative."""
+    env = env or {}
+    vals = {k: None if v is None else _num(v, env)
+            for k, v in (("lower", limits.lower), ("upper", limits.upper),
+                         ("velocity", limits.velocity), ("effort", limits.effort))}
+    lo, up = vals["lower"], vals["upper"]
+    if lo is not None and up is not None and lo > up:
+        sink.error(loc, "limits-order",
+                   f"joint '{joint}': lower limit {lo!r} is above upper limit {up!r}")
+    for key in ("velocity", "effort"):
+        v = vals[key]
+        if v is not None and v < 0:
+            sink.error(loc, "limits-negative", f"joint '{joint}': {key} limit {v!r} is negative")
