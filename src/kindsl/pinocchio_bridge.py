@@ -127,3 +127,82 @@ def to_pinocchio(robot: Robot, params: Mapping[str, float] | None = None) -> Pin
     idx_q = tuple(model.idx_qs[model.getJointId(j.name)] for j in robot.joints)
     idx_v = tuple(model.idx_vs[model.getJointId(j.name)] for j in robot.joints)
     return PinocchioModel(robot, model, idx_q, idx_v, frame_ids)
+
+
+class PinocchioReference:
+    """Pinocchio's results in kindsl's conventions (joint order, [angular; linear],
+    base first), for tests and benchmarks."""
+
+    def __init__(self, pm: PinocchioModel, gravity: Sequence[float] = (0.0, 0.0, -9.81)):
+        self.pm = pm
+        pm.set_gravity(gravity)
+        self.data = pm.model.createData()
+
+    def inverse_dynamics(self, q: Sequence[float], qd: Sequence[float], qdd: Sequence[float],
+                         base_velocity: Sequence[float] | None = None,
+                         base_acceleration: Sequence[float] | None = None
+                         ) -> tuple[np.ndarray | None, np.ndarray]:
+        """(base wrench or None, tau)."""
+        import pinocchio as pin
+
+        pm = self.pm
+        out = pin.rnea(pm.model, self.data, pm.q(q), pm.v(qd, base_velocity),
+                       pm.v(qdd, base_acceleration))
+        return pm.split(out)
+
+    def mass_matrix(self, q: Sequence[float]) -> np.ndarray:
+        import pinocchio as pin
+
+        m = pin.crba(self.pm.model, self.data, self.pm.q(q))
+        m = np.triu(m) + np.triu(m, 1).T  # Pinocchio fills the upper triangle
+        return self.pm.matrix(m)
+
+    def nonlinear(self, q: Sequence[float], qd: Sequence[float],
+                  base_velocity: Sequence[float] | None = None
+                  ) -> tuple[np.ndarray | None, np.ndarray]:
+        import pinocchio as pin
+
+        pm = self.pm
+        return pm.split(pin.nonLinearEffects(pm.model, self.data, pm.q(q),
+                                             pm.v(qd, base_velocity)))
+
+    def forward_dynamics(self, q: Sequence[float], qd: Sequence[float], tau: Sequence[float],
+                         base_velocity: Sequence[float] | None = None
+                         ) -> tuple[np.ndarray | None, np.ndarray]:
+        """(base acceleration or None, qdd), the base unactuated."""
+        import pinocchio as pin
+
+        pm = self.pm
+        return pm.split(pin.aba(pm.model, self.data, pm.q(q), pm.v(qd, base_velocity),
+                                pm.v(tau)))
+
+    def frame_pose(self, q: Sequence[float], name: str) -> np.ndarray:
+        """4x4 pose of a frame in the base (= world, the base at identity)."""
+        import pinocchio as pin
+
+        pm = self.pm
+        pin.framesForwardKinematics(pm.model, self.data, pm.q(q))
+        return np.array(self.data.oMf[pm.frame_ids[pm.robot.frame(name).name]].homogeneous)
+
+    def jacobian(self, q: Sequence[float], a: str, b: str) -> np.ndarray:
+        """A_J_B (6 x n), relative velocity of B's origin w.r.t. frame A, in A."""
+        import pinocchio as pin
+
+        pm = self.pm
+        qp = pm.q(q)
+        pin.computeJointJacobians(pm.model, self.data, qp)
+        pin.framesForwardKinematics(pm.model, self.data, qp)
+        ta, tb = self.frame_pose(q, a), self.frame_pose(q, b)
+
+        def world(name: str) -> np.ndarray:  # [linear; angular] of the frame origin, world axes
+            fid = pm.frame_ids[pm.robot.frame(name).name]
+            return np.asarray(pin.getFrameJacobian(pm.model, self.data, fid,
+                                                   pin.LOCAL_WORLD_ALIGNED))
+
+        ja, jb = world(a), world(b)
+        d = tb[:3, 3] - ta[:3, 3]
+        ang = jb[3:] - ja[3:]
+        lin = jb[:3] - ja[:3] - np.cross(ja[3:].T, d).T  # - w_A x (p_B - p_A)
+        rt = ta[:3, :3].T
+        j = np.vstack([rt @ ang, rt @ lin])
+        return j[:, list(pm.idx_v)]

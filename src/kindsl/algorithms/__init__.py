@@ -57,5 +57,10 @@ Step 2, algorithms over md + state (each returns arrays):
         -> (base_acceleration (6), qdd (n)), zero base wrench.
 
 Step 3, the numbers `kindsl eval` prints: evaluate(robot, algo, inputs, params)
-(evaluate.py); parse_state(robot, algo, inputs) validates a JSON state.
+(reference.py); parse_state(robot, algo, inputs) validates a JSON state.
 """
+
+from kindsl.algorithms.reference import evaluate
+from kindsl.algorithms.state import ALGORITHMS, State, StateError, parse_state
+
+__all__ = ["ALGORITHMS", "State", "StateError", "evaluate", "parse_state"]

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from kindsl.algorithms.ops import NUMERIC
+from kindsl.algorithms.ops import NUMERIC, Vector
 from kindsl.algorithms.prepare import ModelData
 from kindsl.model import JointKind
 from kindsl.spatial import Composite, Transform, rot_z, to_homogeneous, xlt_z
@@ -37,11 +37,11 @@ def joint_transform(md: ModelData, i: int, qi: Any, ops: Any = NUMERIC) -> Compo
     return Composite(xj, md.tree[i])
 
 
-def joint_transforms(md: ModelData, q: Sequence[Any], ops: Any = NUMERIC) -> list[Composite]:
+def joint_transforms(md: ModelData, q: Vector, ops: Any = NUMERIC) -> list[Composite]:
     return [joint_transform(md, i, q[i], ops) for i in range(md.n)]
 
 
-def link_transforms(md: ModelData, q: Sequence[Any], ops: Any = NUMERIC) -> list[Transform]:
+def link_transforms(md: ModelData, q: Vector, ops: Any = NUMERIC) -> list[Transform]:
     """link_X_base for every link (index 0: the base, identity)."""
     out = [Transform(np.eye(3), np.zeros(3))]
     for i, x in enumerate(joint_transforms(md, q, ops)):
@@ -55,13 +55,13 @@ def frame_transform(md: ModelData, links: Sequence[Transform], name: str) -> Tra
     return f.X.then(links[f.link])
 
 
-def poses(md: ModelData, q: Sequence[Any], ops: Any = NUMERIC) -> dict[str, np.ndarray]:
+def poses(md: ModelData, q: Vector, ops: Any = NUMERIC) -> dict[str, np.ndarray]:
     """Every named frame's 4x4 pose: maps that frame's coordinates to base coordinates."""
     links = link_transforms(md, q, ops)
     return {name: to_homogeneous(frame_transform(md, links, name)) for name in md.frames}
 
 
-def relative_transform(md: ModelData, q: Sequence[Any], a: str, b: str,
+def relative_transform(md: ModelData, q: Vector, a: str, b: str,
                        ops: Any = NUMERIC) -> Transform:
     """B_X_A (motion transform from A to B coordinates); its 4x4 `to_homogeneous`
     is A_T_B, which maps B coordinates to A coordinates."""
@@ -70,7 +70,7 @@ def relative_transform(md: ModelData, q: Sequence[Any], a: str, b: str,
     return xb.then(xa.inverse())
 
 
-def homogeneous(md: ModelData, q: Sequence[Any], a: str, b: str,
+def homogeneous(md: ModelData, q: Vector, a: str, b: str,
                 ops: Any = NUMERIC) -> np.ndarray:
     """A_T_B (4x4): maps coordinates in frame B to coordinates in frame A."""
     return to_homogeneous(relative_transform(md, q, a, b, ops))

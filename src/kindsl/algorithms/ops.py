@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, TypeAlias
+
+import numpy as np
 
 
 class NumericOps:
@@ -16,3 +18,7 @@ class NumericOps:
 
 
 NUMERIC = NumericOps
+
+
+# A state vector: a list, tuple or 1-D array of floats or symbolic scalars.
+Vector: TypeAlias = "Sequence[Any] | np.ndarray"

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from kindsl.algorithms.kinematics import joint_transforms, motion_subspace
-from kindsl.algorithms.ops import NUMERIC
+from kindsl.algorithms.ops import NUMERIC, Vector
 from kindsl.algorithms.prepare import ModelData
 from kindsl.spatial import Composite, array, crf, crm, solve_spd
 
@@ -21,12 +21,12 @@ DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
 Vec = np.ndarray
 
 
-def gravity_acceleration(gravity: Sequence[Any]) -> Vec:
+def gravity_acceleration(gravity: Vector) -> Vec:
     """a_g = [0; g] as a spatial acceleration."""
     return array((0.0, 0.0, 0.0, *gravity))
 
 
-def _forward_pass(md: ModelData, xup: list[Composite], qd: Sequence[Any], qdd: Sequence[Any],
+def _forward_pass(md: ModelData, xup: list[Composite], qd: Vector, qdd: Vector,
                   v0: Vec, a0: Vec, f_ext: Sequence[Vec | None] | None,
                   with_base: bool) -> tuple[list, list, list]:
     """Velocities, accelerations and the net body forces f = I a + v x* I v - f_ext
@@ -58,8 +58,8 @@ def _backward_pass(md: ModelData, xup: list[Composite], f: list[Vec],
     return tau
 
 
-def rnea(md: ModelData, q: Sequence[Any], qd: Sequence[Any], qdd: Sequence[Any],
-         gravity: Sequence[Any] = DEFAULT_GRAVITY,
+def rnea(md: ModelData, q: Vector, qd: Vector, qdd: Vector,
+         gravity: Vector = DEFAULT_GRAVITY,
          f_ext: Sequence[Vec | None] | None = None, ops: Any = NUMERIC) -> Vec:
     """Fixed base: tau (n) = M qdd + C qd + g - sum J^T f_ext.
 
@@ -72,28 +72,28 @@ def rnea(md: ModelData, q: Sequence[Any], qd: Sequence[Any], qdd: Sequence[Any],
     return array(_backward_pass(md, xup, f, to_base=False))
 
 
-def gravity_terms(md: ModelData, q: Sequence[Any], gravity: Sequence[Any] = DEFAULT_GRAVITY,
+def gravity_terms(md: ModelData, q: Vector, gravity: Vector = DEFAULT_GRAVITY,
                   ops: Any = NUMERIC) -> Vec:
     """g(q) (n): the torques that hold the robot still against gravity."""
     zero = [0.0] * md.n
     return rnea(md, q, zero, zero, gravity, ops=ops)
 
 
-def nonlinear_terms(md: ModelData, q: Sequence[Any], qd: Sequence[Any],
-                    gravity: Sequence[Any] = DEFAULT_GRAVITY, ops: Any = NUMERIC) -> Vec:
+def nonlinear_terms(md: ModelData, q: Vector, qd: Vector,
+                    gravity: Vector = DEFAULT_GRAVITY, ops: Any = NUMERIC) -> Vec:
     """C(q, qd) qd + g(q) (n)."""
     return rnea(md, q, qd, [0.0] * md.n, gravity, ops=ops)
 
 
-def coriolis_terms(md: ModelData, q: Sequence[Any], qd: Sequence[Any],
+def coriolis_terms(md: ModelData, q: Vector, qd: Vector,
                    ops: Any = NUMERIC) -> Vec:
     """C(q, qd) qd (n): Coriolis and centrifugal torques."""
     return rnea(md, q, qd, [0.0] * md.n, (0.0, 0.0, 0.0), ops=ops)
 
 
-def rnea_floating(md: ModelData, q: Sequence[Any], qd: Sequence[Any], qdd: Sequence[Any],
-                  base_velocity: Sequence[Any], base_acceleration: Sequence[Any],
-                  gravity: Sequence[Any] = DEFAULT_GRAVITY,
+def rnea_floating(md: ModelData, q: Vector, qd: Vector, qdd: Vector,
+                  base_velocity: Vector, base_acceleration: Vector,
+                  gravity: Vector = DEFAULT_GRAVITY,
                   f_ext: Sequence[Vec | None] | None = None,
                   ops: Any = NUMERIC) -> tuple[Vec, Vec]:
     """Floating base, base acceleration given: (base wrench (6), tau (n)).
@@ -108,8 +108,8 @@ def rnea_floating(md: ModelData, q: Sequence[Any], qd: Sequence[Any], qdd: Seque
     return f[0], array(tau)
 
 
-def rnea_hybrid(md: ModelData, q: Sequence[Any], qd: Sequence[Any], qdd: Sequence[Any],
-                base_velocity: Sequence[Any], gravity: Sequence[Any] = DEFAULT_GRAVITY,
+def rnea_hybrid(md: ModelData, q: Vector, qd: Vector, qdd: Vector,
+                base_velocity: Vector, gravity: Vector = DEFAULT_GRAVITY,
                 f_ext: Sequence[Vec | None] | None = None,
                 ops: Any = NUMERIC) -> tuple[Vec, Vec]:
     """Floating base, unactuated (zero base wrench), joint accelerations given:

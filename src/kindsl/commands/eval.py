@@ -1,0 +1,84 @@
+"""`kindsl eval MODEL --algo ALGO`: a JSON state on stdin, the JSON result on stdout."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+BACKENDS = ("reference", "c", "cpp")
+
+
+def register(subparsers: Any) -> None:
+    from kindsl.algorithms.state import ALGORITHMS
+
+    p = subparsers.add_parser(
+        "eval", help="evaluate dynamics on a JSON state (stdin) and print JSON",
+        description="Read a JSON state on stdin (q, qd, qdd, tau, gravity, base_velocity, "
+                    "base_acceleration, frames) and write the algorithm's result as JSON.")
+    p.add_argument("model", help=".kindsl or .urdf file")
+    p.add_argument("--algo", required=True, choices=ALGORITHMS)
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="a runtime parameter's value (repeatable)")
+    p.add_argument("--backend", choices=BACKENDS, default="reference",
+                   help="who computes the numbers (default: the NumPy reference)")
+    p.add_argument("--indent", type=int, default=None, help="pretty-print the JSON")
+    p.set_defaults(func=run)
+
+
+def _error(msg: str) -> int:
+    print(f"kindsl eval: error: {msg}", file=sys.stderr)
+    return 2
+
+
+def parse_params(items: list[str]) -> dict[str, float]:
+    """NAME=VALUE strings -> {name: float}; ValueError with a message."""
+    out: dict[str, float] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise ValueError(f"--param '{item}': expected NAME=VALUE")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"--param '{item}': '{value}' is not a number") from None
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from kindsl import load
+    from kindsl.algorithms import StateError, evaluate
+
+    try:
+        params = parse_params(args.param)
+    except ValueError as e:
+        return _error(str(e))
+    text = sys.stdin.read()
+    try:
+        inputs = json.loads(text)
+    except json.JSONDecodeError as e:
+        return _error(f"<stdin>:{e.lineno}:{e.colno}: invalid JSON: {e.msg}")
+    robot = load(args.model)  # KindslError: reported by the CLI with locations
+    try:
+        if args.backend == "reference":
+            result: dict[str, Any] | None = evaluate(robot, args.algo, inputs, params)
+        else:
+            result = _backend(robot, args.algo, inputs, params, args.backend)
+        if result is None:
+            return _error(f"backend '{args.backend}' not available")
+    except StateError as e:
+        return _error(str(e))
+    json.dump(result, sys.stdout, indent=args.indent)
+    sys.stdout.write("\n")
+    return 0
+
+
+def _backend(robot: Any, algo: str, inputs: Any, params: dict[str, float],
+             backend: str) -> dict[str, Any] | None:
+    try:
+        from kindsl.backends.runner import evaluate as backend_evaluate
+    except ImportError:
+        return None
+    result: dict[str, Any] = backend_evaluate(robot, algo, inputs, params, backend)
+    return result
