@@ -1,0 +1,509 @@
+"""URDF import: a URDF file becomes a checked Robot, with located diagnostics.
+
+How a URDF maps onto the KinDSL model (see also examples/README.md):
+- links are numbered depth first from the root, siblings in the order of
+  their joints' names: the order of urdfdom and so of Pinocchio's parser,
+  so q, qd and tau are ordered as Pinocchio orders them;
+- the root link is fixed to the world (as Pinocchio and ROS read URDF),
+  unless its only joint is `floating` or `LoadOptions.floating_base` is set:
+  then it is a floating base;
+- a moving joint's frame has its axis on z (the KinDSL convention): its
+  placement is the URDF origin composed with the smallest rotation that
+  takes z onto the URDF axis, and the child link's KinDSL frame `fr_<link>`
+  is that joint frame. Where this differs from the URDF link frame (any
+  axis but +z), the URDF link frame is kept as the user frame `urdf_<link>`;
+- a fixed joint merges its child into the parent (inertia added, rotated
+  and shifted) and the child's URDF frame becomes a user frame named after
+  the child link (so `tool0`, `imu_link`, ... stay reachable by name);
+- mimic joints are independent joints with a warning (as Pinocchio's parser
+  does by default), or couplings (`LoadOptions.mimic`, see Joint.mimic);
+- names that are not identifiers (`LFoot/FSR`) become ones (`LFoot_FSR`).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from kindsl.diagnostics import (
+    Diagnostic,
+    DiagnosticSink,
+    KindslError,
+    Severity,
+    SourceLoc,
+    did_you_mean,
+)
+from kindsl.io import rotations as rot
+from kindsl.io.rotations import Mat
+from kindsl.io.xml_tree import Element, parse_xml
+from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
+from kindsl.model.validate import check_inertia
+
+if TYPE_CHECKING:
+    from kindsl.loader import LoadOptions
+
+MOVING = {"revolute": JointKind.REVOLUTE, "continuous": JointKind.REVOLUTE,
+          "prismatic": JointKind.PRISMATIC}
+KNOWN_TYPES = {*MOVING, "fixed", "floating", "planar"}
+URDF_FRAME_PREFIX = "urdf_"
+
+
+def kindsl_name(name: str) -> str:
+    """A KinDSL identifier for a URDF name: other characters become '_'."""
+    out = re.sub(r"\W", "_", name, flags=re.ASCII)
+    return out if out and not out[0].isdigit() else f"_{out}"
+
+
+def urdf_link_frame(robot: Robot, urdf_link: str) -> str:
+    """The name of the frame that is the URDF frame of `urdf_link` in an imported robot."""
+    name = kindsl_name(urdf_link)
+    if name in robot._index:
+        shifted = URDF_FRAME_PREFIX + name
+        return shifted if robot.has_frame(shifted) else f"fr_{name}"
+    return name
+
+
+@dataclass
+class _Tf:
+    """A rigid transform (R, p): p_outer = R p_inner + p."""
+
+    r: Mat = field(default_factory=lambda: np.eye(3))
+    p: Mat = field(default_factory=lambda: np.zeros(3))
+
+    def __mul__(self, o: _Tf) -> _Tf:
+        return _Tf(rot.snap(self.r @ o.r), self.r @ o.p + self.p)
+
+    @property
+    def is_identity(self) -> bool:
+        return bool(np.array_equal(self.r, np.eye(3)) and not self.p.any())
+
+    def pose(self) -> Pose:
+        t = tuple(float(x) for x in self.p)
+        return Pose((t[0], t[1], t[2]), rot.to_xyz(self.r))
+
+
+@dataclass
+class _Body:
+    """A KinDSL link under construction: URDF links merged into it, inertia so far."""
+
+    name: str
+    urdf: str
+    mass: float = 0.0
+    first_moment: Mat = field(default_factory=lambda: np.zeros(3))  # sum m c
+    tensor: Mat = field(default_factory=lambda: np.zeros((3, 3)))  # about the origin
+    has_inertial: bool = False
+    frames: list[Frame] = field(default_factory=list)
+    loc: SourceLoc | None = None
+
+    def inertia(self) -> Inertia:
+        com = self.first_moment / self.mass if self.mass > 0.0 else np.zeros(3)
+        c = (float(com[0]), float(com[1]), float(com[2]))
+        t = tuple(tuple(float(x) for x in row) for row in self.tensor)
+        return Inertia(float(self.mass), c, t)  # type: ignore[arg-type]
+
+
+def load_urdf(path: Path, options: LoadOptions) -> tuple[Robot | None, list[Diagnostic]]:
+    """Read a URDF file: the robot (None if there were errors) and every diagnostic."""
+    file = str(path)
+    try:
+        root = parse_xml(path.read_bytes(), file)
+    except KindslError as e:
+        return None, e.diagnostics
+    except OSError as e:
+        return None, [Diagnostic(SourceLoc(file), Severity.ERROR, "file-unreadable", str(e))]
+    return parse_urdf(root, file, options)
+
+
+def parse_urdf(root: Element, file: str, options: LoadOptions
+               ) -> tuple[Robot | None, list[Diagnostic]]:
+    sink = DiagnosticSink(strict=options.strict)
+    robot = _Importer(root, file, options, sink).run()
+    return (None if sink.has_errors else robot), sink.sorted()
+
+
+class _Importer:
+    def __init__(self, root: Element, file: str, options: LoadOptions,
+                 sink: DiagnosticSink) -> None:
+        self.root, self.file, self.opt, self.sink = root, file, options, sink
+        self.bodies: dict[str, _Body] = {}  # KinDSL link name -> body
+        self.joints: list[Joint] = []
+        self.used_names: set[str] = set()  # links and the frames of merged links
+        self.used_joint_names: set[str] = set()
+
+    # -- entry ---------------------------------------------------------------
+    def run(self) -> Robot | None:
+        if self.root.tag != "robot":
+            self.sink.error(self.root.loc, "urdf-root",
+                            f"expected <robot> as the root element, found <{self.root.tag}>")
+            return None
+        links = self._unique(self.root.findall("link"), "link")
+        if not links and not self.sink.has_errors:
+            self.sink.error(self.root.loc, "urdf-no-link", "the robot has no <link>")
+            return None
+        joints = self._unique(self.root.findall("joint"), "joint")
+        parent_of: dict[str, Element] = {}
+        children: dict[str, list[Element]] = {name: [] for name in links}
+        for jname, j in joints.items():
+            jtype = j.get("type") or ""
+            if jtype not in KNOWN_TYPES:
+                self.sink.error(j.loc, "urdf-joint-type",
+                                f"joint '{jname}' has unknown type '{jtype}'",
+                                did_you_mean(jtype, KNOWN_TYPES))
+                continue
+            p, c = self._link_ref(j, "parent", links), self._link_ref(j, "child", links)
+            if p is None or c is None:
+                continue
+            if c in parent_of:
+                other = parent_of[c].get("name")
+                self.sink.error(j.loc, "urdf-closed-loop",
+                                f"link '{c}' is the child of joint '{other}' and of joint "
+                                f"'{jname}': closed loops cannot be expressed in a tree")
+                continue
+            parent_of[c] = j
+            children[p].append(j)
+        if self.sink.has_errors:
+            return None
+        roots = [name for name in links if name not in parent_of]
+        if not roots:
+            self.sink.error(self.root.loc, "urdf-no-root",
+                            "no root link: every link has a parent (the joints form a cycle)")
+            return None
+        if len(roots) > 1:
+            for name in roots[1:]:
+                self.sink.error(links[name].loc, "urdf-two-roots",
+                                f"link '{name}' is not connected to the tree rooted at "
+                                f"'{roots[0]}': a URDF must have one root link")
+            return None
+        for kids in children.values():
+            kids.sort(key=lambda j: (j.get("name") or "").encode())  # urdfdom's std::map order
+        base, floating = self._base(roots[0], links, children)
+        if base is None:
+            return None
+        self._walk(base, links, children, floating)
+        unreached = [n for n in links if n not in self._reached]
+        for n in unreached:  # only a cycle detached from the root gets here
+            self.sink.error(links[n].loc, "urdf-closed-loop",
+                            f"link '{n}' is on a cycle of joints, not reachable from the root")
+        if self.sink.has_errors:
+            return None
+        self._apply_mimic(joints)
+        self._check_masses(links, floating)
+        if self.sink.has_errors:
+            return None
+        return self._build(floating)
+
+    # -- structure -----------------------------------------------------------
+    def _unique(self, elems: list[Element], what: str) -> dict[str, Element]:
+        out: dict[str, Element] = {}
+        for e in elems:
+            name = e.get("name")
+            if not name:
+                self.sink.error(e.loc, f"urdf-{what}-name", f"<{what}> without a name")
+            elif name in out:
+                self.sink.error(e.loc, f"urdf-duplicate-{what}",
+                                f"{what} '{name}' is defined twice (first at line "
+                                f"{out[name].loc.line})")
+            else:
+                out[name] = e
+        return out
+
+    def _link_ref(self, j: Element, role: str, links: dict[str, Element]) -> str | None:
+        e = j.find(role)
+        name = e.get("link") if e is not None else None
+        where = e.loc if e is not None else j.loc
+        if not name:
+            self.sink.error(where, "urdf-joint-link",
+                            f"joint '{j.get('name')}' has no <{role} link=...>")
+            return None
+        if name not in links:
+            self.sink.error(where, "urdf-unknown-link",
+                            f"joint '{j.get('name')}': unknown {role} link '{name}'",
+                            did_you_mean(name, links))
+            return None
+        return name
+
+    def _base(self, root: str, links: dict[str, Element], children: dict[str, list[Element]]
+              ) -> tuple[str | None, bool]:
+        kids = children[root]
+        if any(j.get("type") == "floating" for j in kids):
+            if len(kids) != 1:
+                j = next(j for j in kids if j.get("type") == "floating")
+                self.sink.error(j.loc, "urdf-floating-joint",
+                                f"floating joint '{j.get('name')}' at a root link with other "
+                                "children: only a root link with one floating joint is a "
+                                "floating base")
+                return None, False
+            j = kids[0]
+            if links[root].find("inertial") is not None:
+                self.sink.warning(links[root].loc, "urdf-world-inertia",
+                                  f"root link '{root}' is fixed in the world: its inertia "
+                                  "does not act on the robot and is dropped")
+            origin = self._origin(j)
+            if not origin.is_identity:
+                self.sink.warning(j.loc, "urdf-floating-origin",
+                                  f"the origin of floating joint '{j.get('name')}' is dropped: "
+                                  "the floating base's pose is that of its link's frame")
+            self._reached = {root}
+            child = j.find("child")
+            assert child is not None
+            return child.get("link"), True
+        self._reached = set()
+        return root, self.opt.floating_base
+
+    def _new_name(self, urdf_name: str, loc: SourceLoc, pool: set[str]) -> str:
+        name = kindsl_name(urdf_name)
+        if name != urdf_name:
+            i = 2
+            while name in pool:
+                name = f"{kindsl_name(urdf_name)}_{i}"
+                i += 1
+            self.sink.warning(loc, "urdf-renamed",
+                              f"'{urdf_name}' is not a KinDSL identifier: named '{name}'")
+        pool.add(name)
+        return name
+
+    def _walk(self, base: str, links: dict[str, Element],
+              children: dict[str, list[Element]], floating: bool) -> None:
+        name = self._new_name(base, links[base].loc, self.used_names)
+        body = _Body(name, base, loc=links[base].loc)
+        self.bodies[name] = body
+        self._reached.add(base)
+        self._add_link(body, links[base], _Tf(), own=True)
+        # depth first over joints, as Pinocchio's parser: (joint, parent's body, pose of
+        # the parent's URDF frame in that body's frame)
+        stack = [(j, body, _Tf()) for j in reversed(children[base])]
+        while stack:
+            j, body, a = stack.pop()
+            child_el = j.find("child")
+            assert child_el is not None
+            child = child_el.get("link") or ""
+            self._reached.add(child)
+            jtype = j.get("type") or ""
+            origin = a * self._origin(j)
+            if jtype == "fixed":
+                self._add_link(body, links[child], origin, own=False)
+                stack.extend((k, body, origin) for k in reversed(children[child]))
+                continue
+            if jtype in ("floating", "planar"):
+                self.sink.error(j.loc, f"urdf-{jtype}-joint",
+                                f"{jtype} joint '{j.get('name')}' inside the tree: KinDSL "
+                                "joints have one degree of freedom (a floating joint is "
+                                "allowed only as the root link's single joint)")
+                continue
+            align = _Tf(rot.z_onto(self._axis(j)))
+            cname = self._new_name(child, links[child].loc, self.used_names)
+            cbody = _Body(cname, child, loc=links[child].loc)
+            self.bodies[cname] = cbody
+            inv = _Tf(align.r.T.copy())
+            self._add_link(cbody, links[child], inv, own=True)
+            jname = self._new_name(j.get("name") or "", j.loc, self.used_joint_names)
+            self.joints.append(Joint(jname, MOVING[jtype], body.name, cname,
+                                     (origin * align).pose(), self._limits(j, jtype), j.loc))
+            stack.extend((k, cbody, inv) for k in reversed(children[child]))
+
+    # -- elements ------------------------------------------------------------
+    def _floats(self, e: Element, key: str, n: int, default: tuple[float, ...]
+                ) -> tuple[float, ...]:
+        text = e.get(key)
+        if text is None:
+            return default
+        try:
+            vals = tuple(float(x) for x in text.split())
+        except ValueError:
+            vals = ()
+        if len(vals) != n or not all(math.isfinite(v) for v in vals):
+            self.sink.error(e.loc, "urdf-number",
+                            f"<{e.tag} {key}=\"{text}\">: expected {n} finite number(s)")
+            return default
+        return vals
+
+    def _origin(self, e: Element) -> _Tf:
+        o = e.find("origin")
+        if o is None:
+            return _Tf()
+        xyz = self._floats(o, "xyz", 3, (0.0, 0.0, 0.0))
+        rpy = self._floats(o, "rpy", 3, (0.0, 0.0, 0.0))
+        return _Tf(rot.from_rpy(*rpy), np.array(xyz, dtype=float))
+
+    def _axis(self, j: Element) -> Mat:
+        e = j.find("axis")
+        if e is None:
+            return np.array([1.0, 0.0, 0.0])  # the URDF default
+        a = np.array(self._floats(e, "xyz", 3, (1.0, 0.0, 0.0)), dtype=float)
+        n = float(np.linalg.norm(a))
+        if n == 0.0:
+            self.sink.error(e.loc, "urdf-axis", f"joint '{j.get('name')}' has a zero axis")
+            return np.array([0.0, 0.0, 1.0])
+        if abs(n - 1.0) > 1e-6:
+            self.sink.warning(e.loc, "urdf-axis-norm",
+                              f"joint '{j.get('name')}': axis of length {n:g} normalised")
+        return a / n if n != 1.0 else a
+
+    def _limits(self, j: Element, jtype: str) -> Limits | None:
+        e = j.find("limit")
+        if e is None:
+            if jtype != "continuous":
+                self.sink.warning(j.loc, "urdf-no-limit",
+                                  f"{jtype} joint '{j.get('name')}' has no <limit>")
+            return None
+
+        def get(key: str) -> float | None:
+            if e.get(key) is None:
+                return None
+            return self._floats(e, key, 1, (0.0,))[0]
+
+        lower, upper = (None, None) if jtype == "continuous" else (get("lower"), get("upper"))
+        return Limits(lower, upper, get("velocity"), get("effort"))
+
+    def _add_link(self, body: _Body, link: Element, a: _Tf, own: bool) -> None:
+        """Merge a URDF link (its URDF frame at pose `a` in the body) into `body`."""
+        name = link.get("name") or ""
+        if own:
+            if not a.is_identity:
+                self._frame(body, URDF_FRAME_PREFIX + kindsl_name(name), a, link.loc)
+        else:
+            self._frame(body, self._new_name(name, link.loc, self.used_names), a, link.loc)
+        inertial = link.find("inertial")
+        if inertial is None:
+            return
+        body.has_inertial = True
+        m, ic = self._inertial(inertial, name)
+        if m == 0.0 and not ic.any():
+            return
+        tf = a * self._origin(inertial)
+        c = tf.p
+        ic_k = tf.r @ ic @ tf.r.T
+        body.mass += m
+        body.first_moment = body.first_moment + m * c
+        body.tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+
+    def _frame(self, body: _Body, name: str, a: _Tf, loc: SourceLoc) -> None:
+        body.frames.append(Frame(name, body.name, a.pose(), "user", loc))
+
+    def _inertial(self, e: Element, link: str) -> tuple[float, Mat]:
+        mass_el = e.find("mass")
+        m = self._floats(mass_el, "value", 1, (0.0,))[0] if mass_el is not None else 0.0
+        if mass_el is None:
+            self.sink.warning(e.loc, "urdf-no-mass", f"link '{link}': <inertial> without <mass>")
+        ie = e.find("inertia")
+        ic = np.zeros((3, 3))
+        if ie is not None:
+            v = {k: self._floats(ie, k, 1, (0.0,))[0]
+                 for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")}
+            ic = np.array([[v["ixx"], v["ixy"], v["ixz"]],
+                           [v["ixy"], v["iyy"], v["iyz"]],
+                           [v["ixz"], v["iyz"], v["izz"]]])
+        self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link)
+        return m, ic
+
+    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> None:
+        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers."""
+        t = tuple(tuple(float(x) for x in row) for row in ic)
+        check_inertia(Inertia(m, (0.0, 0.0, 0.0), t), link, loc, self.sink,  # type: ignore[arg-type]
+                      allow_nonphysical=self.opt.allow_nonphysical, given_about="com")
+
+    # -- mimic ---------------------------------------------------------------
+    def _apply_mimic(self, urdf_joints: dict[str, Element]) -> None:
+        by_urdf = {}
+        for j in self.joints:
+            assert j.loc is not None
+            by_urdf[j.loc] = j
+        moving = {name: by_urdf[e.loc] for name, e in urdf_joints.items() if e.loc in by_urdf}
+        coupled: dict[str, tuple[str, float, float]] = {}
+        for name, e in urdf_joints.items():
+            mim = e.find("mimic")
+            if mim is None:
+                continue
+            if name not in moving:
+                if e.get("type") == "fixed":
+                    self.sink.warning(mim.loc, "urdf-mimic-fixed",
+                                      f"mimic on fixed joint '{name}' has no effect: ignored")
+                continue
+            target = mim.get("joint") or ""
+            if target not in moving:
+                self.sink.warning(mim.loc, "urdf-mimic-target",
+                                  f"joint '{name}' mimics '{target}', which is not a moving "
+                                  "joint: imported as an independent joint",
+                                  did_you_mean(target, moving))
+                continue
+            if not self.opt.mimic:
+                self.sink.warning(mim.loc, "urdf-mimic-independent",
+                                  f"joint '{name}' mimics '{target}': imported as an "
+                                  "independent joint, as Pinocchio's parser does",
+                                  "--mimic couples it (q = multiplier * q_target + offset)")
+                continue
+            mult = self._floats(mim, "multiplier", 1, (1.0,))[0]
+            off = self._floats(mim, "offset", 1, (0.0,))[0]
+            coupled[name] = (target, mult, off)
+        # resolve chains (a mimics b mimics c) onto independent joints
+        resolved: dict[str, Mimic] = {}
+        for name in coupled:
+            target, mult, off = coupled[name]
+            seen = {name}
+            while target in coupled:
+                if target in seen:
+                    self.sink.error(urdf_joints[name].loc, "urdf-mimic-cycle",
+                                    f"mimic joints form a cycle through '{name}'")
+                    break
+                seen.add(target)
+                t2, m2, o2 = coupled[target]
+                target, mult, off = t2, mult * m2, mult * o2 + off
+            resolved[moving[name].name] = Mimic(moving[target].name, mult, off)
+        if resolved:
+            self.joints = [Joint(j.name, j.kind, j.parent, j.child, j.placement, j.limits,
+                                 j.loc, resolved.get(j.name)) for j in self.joints]
+
+    # -- mass checks -----------------------------------------------------------
+    def _check_masses(self, links: dict[str, Element], floating: bool) -> None:
+        parent = {j.child: j for j in self.joints}
+        subtree_mass = {name: b.mass for name, b in self.bodies.items()}
+        subtree_rot = {name: bool(b.tensor.any()) for name, b in self.bodies.items()}
+        for j in reversed(self.joints):  # children after parents: accumulate upwards
+            subtree_mass[j.parent] += subtree_mass[j.child]
+            subtree_rot[j.parent] |= subtree_rot[j.child]
+        for name, body in self.bodies.items():
+            if name not in parent:
+                continue
+            j = parent[name]
+            if not body.has_inertial:
+                self.sink.warning(links[body.urdf].loc, "urdf-no-inertial",
+                                  f"moving link '{body.urdf}' has no <inertial>: taken as "
+                                  "massless")
+            if subtree_mass[name] == 0.0 and not subtree_rot[name]:
+                assert j.loc is not None
+                self.sink.warning(j.loc, "urdf-massless-subtree",
+                                  f"joint '{j.name}' moves only massless links: the joint-space "
+                                  "inertia matrix is singular (no forward dynamics)")
+        if floating:
+            base = next(iter(self.bodies.values()))
+            if subtree_mass[base.name] == 0.0:
+                self.sink.error(base.loc or SourceLoc(self.file), "urdf-massless-robot",
+                                "a floating-base robot without mass has no dynamics")
+
+    # -- result ----------------------------------------------------------------
+    def _build(self, floating: bool) -> Robot | None:
+        names = set(self.bodies) | {f"fr_{n}" for n in self.bodies}
+        names |= {f"fr_{j.name}" for j in self.joints}
+        bodies = list(self.bodies.values())
+        for b in bodies:
+            kept = []
+            for f in b.frames:
+                if f.name in names:
+                    assert f.loc is not None
+                    self.sink.warning(f.loc, "urdf-frame-clash",
+                                      f"frame '{f.name}' clashes with another name: dropped")
+                    continue
+                names.add(f.name)
+                kept.append(f)
+            b.frames = kept
+        parent_joint = {j.child: j.name for j in self.joints}
+        lks = [Link(b.name, i, b.inertia(), parent_joint.get(b.name), tuple(b.frames), b.loc)
+               for i, b in enumerate(bodies)]
+        name = self.root.get("name") or Path(self.file).stem
+        return Robot.build(kindsl_name(name), lks[0], lks[1:], self.joints, floating=floating,
+                           source=self.file)
