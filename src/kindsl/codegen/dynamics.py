@@ -1,0 +1,340 @@
+"""The dynamics algorithms written for tracing: 3-vector Newton-Euler, CRBA, L^T L.
+
+Same conventions and results as kindsl.algorithms (the reference, checked in
+tests), organised for few operations once traced: the constant tree rotation
+and the joint's own rotation about z are applied one after the other; the
+Newton-Euler recursion uses classical accelerations (no linear velocities
+needed for revolute joints) and the matrix U = [w']x + [w]x[w]x once per
+link; every zero is a Python 0.0 that folds away.
+
+Vectors of a link are in that link's frame; spatial vectors are [angular;
+linear]; a floating base's velocity and acceleration are in base coordinates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from kindsl.codegen import vec
+from kindsl.codegen.model import SymModel
+from kindsl.codegen.vec import EZ, M3, V3, ZERO
+from kindsl.model import JointKind
+
+REV = JointKind.REVOLUTE
+
+
+@dataclass
+class State:
+    """The symbolic inputs of one function (None where the function has none)."""
+
+    q: list[Any]
+    qd: list[Any] | None = None
+    qdd: list[Any] | None = None
+    gravity: V3 | None = None
+    base_v: list[Any] | None = None  # [w; v] of the floating base, base coordinates
+    base_a: list[Any] | None = None  # its spatial acceleration
+    fext: list[list[Any]] | None = None  # per moving link, [n; f] in link coordinates
+
+
+class Kin:
+    """Per-joint sin/cos and transforms between parent and child links."""
+
+    def __init__(self, sm: SymModel, q: list[Any]) -> None:
+        self.sm, self.q = sm, q
+        g = sm.graph
+        self.cs: list[tuple[Any, Any]] = []
+        for i, jd in enumerate(sm.joints):
+            if jd.kind is REV:
+                name = sm.robot.joints[i].name
+                with g.section(sm.link_name(i + 1), "joint sin/cos"):
+                    c, s = g.cos(q[i]), g.sin(q[i])
+                g.label(c, f"c_{name}")
+                g.label(s, f"s_{name}")
+                self.cs.append((c, s))
+            else:
+                self.cs.append((1.0, 0.0))
+
+    def to_child(self, i: int, x: V3) -> V3:
+        jd = self.sm.joints[i]
+        y = vec.mtv(jd.rot, x)
+        return vec.rzt(*self.cs[i], y) if jd.kind is REV else y
+
+    def to_parent(self, i: int, x: V3) -> V3:
+        jd = self.sm.joints[i]
+        y = vec.rz(*self.cs[i], x) if jd.kind is REV else x
+        return vec.mv(jd.rot, y)
+
+    def rot_to_parent(self, i: int) -> M3:
+        """R(parent <- child) as a matrix."""
+        jd = self.sm.joints[i]
+        if jd.kind is not REV:
+            return jd.rot
+        c, s = self.cs[i]
+        return vec.mm(jd.rot, ((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
+
+    def origin(self, i: int) -> V3:
+        """The child's origin in parent coordinates."""
+        jd = self.sm.joints[i]
+        if jd.kind is REV:
+            return jd.trans
+        return vec.add(jd.trans, vec.scale(self.q[i], (jd.rot[0][2], jd.rot[1][2], jd.rot[2][2])))
+
+
+def _u_matrix(w: V3, wd: V3) -> M3:
+    """U = [wd]x + [w]x[w]x, so that U r = wd x r + w x (w x r)."""
+    w00, w11, w22 = w[0] * w[0], w[1] * w[1], w[2] * w[2]
+    w01, w02, w12 = w[0] * w[1], w[0] * w[2], w[1] * w[2]
+    return ((-(w11 + w22), w01 - wd[2], w02 + wd[1]),
+            (w01 + wd[2], -(w00 + w22), w12 - wd[0]),
+            (w02 - wd[1], w12 + wd[0], -(w00 + w11)))
+
+
+def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
+    """Newton-Euler: (base wrench [n; f] in base coordinates, joint forces tau).
+
+    The base wrench is that of the base body plus everything it carries, for a
+    floating base moving with st.base_v, st.base_a (fixed base: at rest).
+    """
+    g = sm.graph
+    n = sm.n
+    kin = Kin(sm, st.q)
+    qd = st.qd if st.qd is not None else [0.0] * n
+    qdd = st.qdd if st.qdd is not None else [0.0] * n
+    grav = st.gravity if st.gravity is not None else ZERO
+    w: list[V3] = [ZERO] * (n + 1)
+    wd: list[V3] = [ZERO] * (n + 1)
+    ad: list[V3] = [ZERO] * (n + 1)  # classical acceleration of the origin, minus gravity
+    vl0: V3 = ZERO
+    base = sm.link_name(0)
+    with g.section(base, "forward pass"):
+        if st.base_v is not None:
+            w[0] = tuple(st.base_v[:3])
+            vl0 = tuple(st.base_v[3:])
+        if st.base_a is not None:
+            wd[0] = tuple(st.base_a[:3])
+            ad[0] = tuple(st.base_a[3:])
+        ad[0] = vec.add(ad[0], vec.cross(w[0], vl0))  # spatial to classical acceleration
+        ad[0] = vec.sub(ad[0], grav)
+    for i, jd in enumerate(sm.joints):
+        b, p = i + 1, jd.parent
+        name = sm.link_name(b)
+        with g.section(name, "forward pass"):
+            r = kin.origin(i)
+            wp = kin.to_child(i, w[p])
+            if jd.kind is REV:
+                w[b] = (wp[0], wp[1], wp[2] + qd[i])
+                wdp = kin.to_child(i, wd[p])
+                wd[b] = (wdp[0] + wp[1] * qd[i], wdp[1] - wp[0] * qd[i], wdp[2] + qdd[i])
+            else:
+                w[b] = wp
+                wd[b] = kin.to_child(i, wd[p])
+            u = _u_matrix(w[p], wd[p])
+            a = kin.to_child(i, vec.add(ad[p], vec.mv(u, r)))
+            if jd.kind is not REV:  # Coriolis 2 w x (z qd) and the joint's own acceleration
+                a = (a[0] + 2.0 * w[b][1] * qd[i], a[1] - 2.0 * w[b][0] * qd[i], a[2] + qdd[i])
+            ad[b] = a
+            for nm, x in (("w", w[b]), ("wd", wd[b]), ("a", ad[b])):
+                for k, comp in enumerate("xyz"):
+                    g.label(x[k], f"{nm}_{name}_{comp}")
+    # body forces in link frames: F = m a + U h, N = I wd + w x (I w) + h x a
+    f: list[V3] = [ZERO] * (n + 1)
+    nn: list[V3] = [ZERO] * (n + 1)
+    links = range(n + 1) if st.base_v is not None or st.base_a is not None else range(1, n + 1)
+    for b in links:
+        bd = sm.bodies[b]
+        name = sm.link_name(b)
+        with g.section(name, "body force"):
+            u = _u_matrix(w[b], wd[b])
+            f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
+            iw = vec.mv(bd.tensor, w[b])
+            nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), vec.cross(w[b], iw)),
+                            vec.cross(bd.h, ad[b]))
+            if st.fext is not None and b > 0:
+                fe = st.fext[b - 1]
+                nn[b] = vec.sub(nn[b], tuple(fe[:3]))
+                f[b] = vec.sub(f[b], tuple(fe[3:]))
+    tau: list[Any] = [0.0] * n
+    for i in reversed(range(n)):
+        b, p = i + 1, sm.joints[i].parent
+        name = sm.link_name(b)
+        with g.section(name, "backward pass"):
+            for k, comp in enumerate("xyz"):
+                g.label(f[b][k], f"f_{name}_{comp}")
+                g.label(nn[b][k], f"n_{name}_{comp}")
+            tau[i] = nn[b][2] if sm.joints[i].kind is REV else f[b][2]
+            if p == 0 and st.base_v is None and st.base_a is None:
+                continue
+            fp = kin.to_parent(i, f[b])
+            np_ = vec.add(kin.to_parent(i, nn[b]), vec.cross(kin.origin(i), fp))
+            f[p] = vec.add(f[p], fp)
+            nn[p] = vec.add(nn[p], np_)
+    return [*nn[0], *f[0]], tau
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid-body inertia in some frame: mass, first moment h = m c, tensor about the origin."""
+
+    mass: Any
+    h: V3
+    tensor: M3
+
+    def to_parent(self, kin: Kin, i: int) -> Body:
+        """The same body, expressed in the parent frame of joint i."""
+        jd = kin.sm.joints[i]
+        if jd.kind is REV:
+            c, s = kin.cs[i]
+            t = vec.rz_m(c, s, self.tensor)
+            h = vec.rz(c, s, self.h)
+        else:
+            t, h = self.tensor, self.h
+        t = vec.mm(vec.mm(jd.rot, t), vec.transpose(jd.rot))
+        h = vec.mv(jd.rot, h)
+        r = kin.origin(i)
+        m = self.mass
+        mr = vec.scale(m, r)
+        rr = vec.dot(r, r)
+        rh = vec.dot(r, h)
+        shift = tuple(tuple((m * rr + 2.0 * rh if a == c else 0.0) - mr[a] * r[c]
+                            - r[a] * h[c] - h[a] * r[c] for c in range(3)) for a in range(3))
+        tensor = vec.sym_m(tuple(tuple(t[a][c] + shift[a][c] for c in range(3))  # type: ignore[arg-type]
+                                 for a in range(3)))
+        return Body(m, vec.add(h, mr), tensor)
+
+    def __add__(self, o: Body) -> Body:
+        return Body(self.mass + o.mass, vec.add(self.h, o.h),
+                    vec.sym_m(tuple(tuple(self.tensor[a][c] + o.tensor[a][c]  # type: ignore[arg-type]
+                                          for c in range(3)) for a in range(3))))
+
+    def apply(self, w: V3, v: V3) -> tuple[V3, V3]:
+        """The spatial inertia times the motion [w; v]: ([n], [f])."""
+        return (vec.add(vec.mv(self.tensor, w), vec.cross(self.h, v)),
+                vec.sub(vec.scale(self.mass, v), vec.cross(self.h, w)))
+
+    def matrix(self) -> list[list[Any]]:
+        hx = ((0.0, -self.h[2], self.h[1]), (self.h[2], 0.0, -self.h[0]),
+              (-self.h[1], self.h[0], 0.0))
+        m = self.mass
+        top = [[*self.tensor[a], *hx[a]] for a in range(3)]
+        bot = [[-hx[a][0], -hx[a][1], -hx[a][2], *(m if a == c else 0.0 for c in range(3))]
+               for a in range(3)]
+        return top + bot
+
+
+def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
+    """Composite inertia of each link's subtree, in that link's frame (index 0: the base)."""
+    g = sm.graph
+    ic = [Body(bd.mass, bd.h, bd.tensor) for bd in sm.bodies]
+    for i in reversed(range(sm.n)):
+        b, p = i + 1, sm.joints[i].parent
+        with g.section(sm.link_name(b), "composite inertia"):
+            ic[p] = ic[p] + ic[b].to_parent(kin, i)
+    return ic
+
+
+def joint_space_inertia(sm: SymModel, q: list[Any], floating: bool) -> list[list[Any]]:
+    """CRBA: M (n x n), or (6 + n) x (6 + n) with the base first ([angular; linear])."""
+    g = sm.graph
+    n = sm.n
+    kin = Kin(sm, q)
+    ic = composite_bodies(sm, kin)
+    off = 6 if floating else 0
+    size = n + off
+    m: list[list[Any]] = [[0.0] * size for _ in range(size)]
+    for i in range(n):
+        b = i + 1
+        jd = sm.joints[i]
+        name = sm.link_name(b)
+        with g.section(name, "joint-space inertia"):
+            if jd.kind is REV:
+                fn, ff = ic[b].apply(EZ, ZERO)
+            else:
+                fn, ff = ic[b].apply(ZERO, EZ)
+            col = i + off
+            m[col][col] = fn[2] if jd.kind is REV else ff[2]
+            j, lk = i, b
+            while True:
+                p = sm.joints[j].parent
+                if p == 0 and not floating:
+                    break
+                ff2 = kin.to_parent(j, ff)
+                fn = vec.add(kin.to_parent(j, fn), vec.cross(kin.origin(j), ff2))
+                ff = ff2
+                if p == 0:
+                    for k, x in enumerate((*fn, *ff)):
+                        m[k][col] = m[col][k] = x
+                    break
+                j, lk = p - 1, p
+                pj = sm.joints[j]
+                x = fn[2] if pj.kind is REV else ff[2]
+                m[j + off][col] = m[col][j + off] = x
+            del lk
+    if floating:
+        with g.section(sm.link_name(0), "joint-space inertia"):
+            mb = ic[0].matrix()
+            for a in range(6):
+                for c in range(6):
+                    m[a][c] = mb[a][c]
+    return m
+
+
+def ltl(m: list[list[Any]], g: Any) -> list[list[Any]]:
+    """M = L^T L with L lower triangular; tree sparsity is kept by the zeros folding away."""
+    size = len(m)
+    h = [row[:] for row in m]
+    for k in reversed(range(size)):
+        with g.section("", "L^T L factorisation"):
+            d = g.sqrt(h[k][k])
+            h[k][k] = d
+            inv = 1.0 / d
+            for i in range(k):
+                h[k][i] = h[k][i] * inv
+            for i in range(k):
+                lki = h[k][i]
+                if isinstance(lki, float) and lki == 0.0:
+                    continue
+                for j in range(i + 1):
+                    h[i][j] = h[i][j] - lki * h[k][j]
+    return [[h[i][j] if j <= i else 0.0 for j in range(size)] for i in range(size)]
+
+
+def ltl_solve(lm: list[list[Any]], rhs: list[Any], g: Any) -> list[Any]:
+    """x with L^T L x = rhs."""
+    size = len(lm)
+    with g.section("", "L^T L solve"):
+        inv = [1.0 / lm[k][k] for k in range(size)]
+        z = list(rhs)
+        for k in reversed(range(size)):
+            z[k] = z[k] * inv[k]
+            for i in range(k):
+                z[i] = z[i] - lm[k][i] * z[k]
+        x = z
+        for k in range(size):
+            for j in range(k):
+                x[k] = x[k] - lm[k][j] * x[j]
+            x[k] = x[k] * inv[k]
+    return x
+
+
+def ltl_inverse(lm: list[list[Any]], g: Any) -> list[list[Any]]:
+    """M^-1 = L^-1 L^-T from the factor."""
+    size = len(lm)
+    with g.section("", "inverse from L"):
+        li: list[list[Any]] = [[0.0] * size for _ in range(size)]
+        for k in range(size):
+            inv = 1.0 / lm[k][k]
+            li[k][k] = inv
+            for j in range(k):
+                acc: Any = 0.0
+                for t in range(j, k):
+                    acc = acc + lm[k][t] * li[t][j]
+                li[k][j] = -acc * inv
+        out: list[list[Any]] = [[0.0] * size for _ in range(size)]
+        for i in range(size):
+            for j in range(i + 1):
+                acc = 0.0
+                for t in range(j + 1):
+                    acc = acc + li[i][t] * li[j][t]
+                out[i][j] = out[j][i] = acc
+    return out

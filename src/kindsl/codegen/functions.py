@@ -1,0 +1,303 @@
+"""Which functions a robot gets, each traced into the IR with its documented arguments."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from kindsl.codegen import vec
+from kindsl.codegen.dynamics import (
+    Body,
+    Kin,
+    State,
+    composite_bodies,
+    inverse_dynamics,
+    joint_space_inertia,
+    ltl,
+    ltl_inverse,
+    ltl_solve,
+)
+from kindsl.codegen.kinematics import Chains, homogeneous
+from kindsl.codegen.model import SymModel, sym_model
+from kindsl.codegen.vec import V3
+from kindsl.ir import Graph
+from kindsl.ir.function import Arg, Function, Output
+from kindsl.model import Robot
+
+
+@dataclass(frozen=True)
+class Request:
+    """A transform or Jacobian the user asked for: frames by name, A_T_B or A_J_B."""
+
+    kind: str  # "transform" or "jacobian"
+    a: str
+    b: str
+
+    @property
+    def name(self) -> str:
+        return f"{self.kind}_{self.a}_{self.b}"
+
+
+def default_requests(robot: Robot) -> list[Request]:
+    """All link frames relative to the base: transforms and Jacobians."""
+    base = f"fr_{robot.base.name}"
+    out = []
+    for kind in ("transform", "jacobian"):
+        out += [Request(kind, base, f"fr_{lk.name}") for lk in robot.links[1:]]
+    return out
+
+
+class _Builder:
+    def __init__(self, robot: Robot) -> None:
+        self.robot = robot
+        self.n = robot.dof
+        self.floating = robot.floating
+        self.nv = self.n + (6 if robot.floating else 0)
+
+    def start(self) -> tuple[Graph, SymModel]:
+        g = Graph()
+        return g, sym_model(self.robot, g)
+
+    # -- arguments --------------------------------------------------------------
+    def arg(self, g: Graph, name: str) -> tuple[Arg, list[Any]]:
+        n = self.n
+        docs = {
+            "q": (n, "joint positions (rad or m), in joint order"),
+            "qd": (n, "joint velocities (rad/s or m/s)"),
+            "qdd": (n, "joint accelerations (rad/s^2 or m/s^2)"),
+            "tau": (n, "joint forces (N m or N)"),
+            "gravity": (3, "gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}"),
+            "base_v": (6, "base spatial velocity [angular (rad/s); linear (m/s)], "
+                          "base coordinates"),
+            "base_a": (6, "base spatial acceleration [angular (rad/s^2); linear (m/s^2)], "
+                          "base coordinates"),
+        }
+        size, doc = docs[name]
+        return Arg(name, size, doc), g.inputs(name, size)
+
+    def params_arg(self) -> list[Arg]:
+        if not self.robot.params:
+            return []
+        names = ", ".join(f"{p.name} (default {p.default:g})" for p in self.robot.params)
+        return [Arg("params", len(self.robot.params), f"runtime parameters: {names}", "params")]
+
+    def function(self, name: str, brief: str, doc: str, g: Graph, args: Sequence[Arg],
+                 outputs: Sequence[Output]) -> Function:
+        fn = Function(name, brief, doc, [*args, *self.params_arg()], list(outputs), g)
+        fn.count()
+        return fn
+
+    def state(self, g: Graph, names: Sequence[str]) -> tuple[list[Arg], State]:
+        args, st = [], State(q=[])
+        for nm in names:
+            a, vals = self.arg(g, nm)
+            args.append(a)
+            if nm == "gravity":
+                st.gravity = tuple(vals)
+            else:
+                setattr(st, nm, vals)
+        return args, st
+
+    def tau_out(self, name: str, values: Sequence[Any], doc: str) -> Output:
+        return Output(name, self.nv if len(values) == self.nv else self.n, 1, tuple(values), doc)
+
+    # -- the functions ------------------------------------------------------------
+    def id_fixed(self) -> Function:
+        g, sm = self.start()
+        args, st = self.state(g, ["q", "qd", "qdd", "gravity"])
+        _, tau = inverse_dynamics(sm, st)
+        return self.function("inverse_dynamics", "Inverse dynamics (Newton-Euler)",
+                             "tau = M(q) qdd + C(q, qd) qd + g(q)", g, args,
+                             [Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
+
+    def id_floating(self) -> Function:
+        g, sm = self.start()
+        args, st = self.state(g, ["q", "qd", "qdd", "base_v", "base_a", "gravity"])
+        wrench, tau = inverse_dynamics(sm, st)
+        return self.function(
+            "inverse_dynamics", "Inverse dynamics with the base acceleration given",
+            "The wrench on the base and the joint forces that produce the given motion.",
+            g, args, [Output("base_wrench", 6, 1, tuple(wrench),
+                             "wrench on the base [torque (N m); force (N)], base coordinates, "
+                             "about the base origin"),
+                      Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
+
+    def id_floating_free(self) -> Function:
+        """The base unactuated: its acceleration follows from the joints' motion."""
+        g, sm = self.start()
+        args, st = self.state(g, ["q", "qd", "qdd", "base_v", "gravity"])
+        p0, tau0 = inverse_dynamics(sm, st)
+        kin = Kin(sm, st.q)
+        ic = composite_bodies(sm, kin)
+        m = joint_space_inertia(sm, st.q, True)
+        with g.section(sm.link_name(0), "base acceleration"):
+            a0 = solve_body(ic[0], [-x for x in p0])
+        tau = []
+        for i in range(self.n):
+            with g.section(sm.link_name(i + 1), "joint force"):
+                acc = tau0[i]
+                for k in range(6):
+                    acc = acc + m[6 + i][k] * a0[k]
+                tau.append(acc)
+        return self.function(
+            "inverse_dynamics_free_base", "Inverse dynamics of the free-floating robot",
+            "With no wrench on the base: the base acceleration that the joint accelerations "
+            "cause, and the joint forces that produce them.",
+            g, args, [Output("base_a", 6, 1, tuple(a0), "base spatial acceleration "
+                             "[angular (rad/s^2); linear (m/s^2)], base coordinates"),
+                      Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
+
+    def bias(self, kind: str) -> Function:
+        g, sm = self.start()
+        names = ["q", "gravity"] if kind == "gravity" else ["q", "qd"]
+        if kind != "gravity" and self.floating:
+            names.append("base_v")
+        args, st = self.state(g, names)
+        if self.floating and st.base_v is None:
+            st.base_a = [0.0] * 6
+        if self.floating and st.base_a is None:
+            st.base_a = [0.0] * 6
+        wrench, tau = inverse_dynamics(sm, st)
+        vals = [*wrench, *tau] if self.floating else tau
+        what = "g(q), gravity terms" if kind == "gravity" else "C(q, qd) qd, Coriolis and " \
+            "centrifugal terms"
+        base = " Base rows first: [torque; force] in base coordinates." if self.floating else ""
+        return self.function(f"{kind}_terms", what, f"The generalised forces {what}.{base}",
+                             g, args, [Output(kind[0] if kind == "gravity" else "c", self.nv, 1,
+                                              tuple(vals), "generalised forces (N m or N)")])
+
+    def inertia(self, which: str) -> Function:
+        g, sm = self.start()
+        args, st = self.state(g, ["q"])
+        m = joint_space_inertia(sm, st.q, self.floating)
+        nv = self.nv
+        base = " The base's 6 coordinates come first, [angular; linear]." if self.floating else ""
+        if which == "M":
+            out = [x for row in m for x in row]
+            return self.function("joint_space_inertia", "Joint-space inertia matrix M(q) (CRBA)",
+                                 f"Symmetric positive definite, row-major.{base}", g, args,
+                                 [Output("M", nv, nv, tuple(out), "M(q), row-major")])
+        lm = ltl(m, g)
+        if which == "L":
+            out = [x for row in lm for x in row]
+            return self.function("inertia_factor", "L^T L factor of M(q)",
+                                 "Lower-triangular L with L^T L = M, keeping the tree's "
+                                 f"sparsity; row-major.{base}", g, args,
+                                 [Output("L", nv, nv, tuple(out), "L, row-major")])
+        inv = ltl_inverse(lm, g)
+        out = [x for row in inv for x in row]
+        return self.function("inertia_inverse", "Inverse of M(q)",
+                             f"M(q)^-1 from its L^T L factor, row-major.{base}", g, args,
+                             [Output("Minv", nv, nv, tuple(out), "M(q)^-1, row-major")])
+
+    def fd(self) -> Function:
+        g, sm = self.start()
+        names = ["q", "qd", *(["base_v"] if self.floating else []), "tau", "gravity"]
+        args, st = self.state(g, names)
+        tau_in = st.__dict__.pop("tau")
+        if self.floating:
+            st.base_a = [0.0] * 6
+        wrench, h = inverse_dynamics(sm, st)
+        m = joint_space_inertia(sm, st.q, self.floating)
+        lm = ltl(m, g)
+        rhs = [tj - hj for tj, hj in zip(tau_in, h, strict=True)]
+        if self.floating:
+            rhs = [-x for x in wrench] + rhs
+        x = ltl_solve(lm, rhs, g)
+        outs = [Output("qdd", self.n, 1, tuple(x[-self.n:] if self.n else ()),
+                       "joint accelerations (rad/s^2 or m/s^2)")]
+        if self.floating:
+            outs.insert(0, Output("base_a", 6, 1, tuple(x[:6]), "base spatial acceleration "
+                                  "[angular; linear], base coordinates"))
+        return self.function("forward_dynamics", "Forward dynamics",
+                             "Accelerations from the applied joint forces: M qdd = tau - C qd - g"
+                             + (" (free-floating base, no wrench on it)." if self.floating
+                                else "."), g, args, outs)
+
+    def fk(self) -> Function:
+        g, sm = self.start()
+        args, st = self.state(g, ["q"])
+        ch = Chains(Kin(sm, st.q))
+        vals: list[Any] = []
+        names = self.robot.frame_names()
+        for nm in names:
+            vals += homogeneous(ch.frame_pose(0, nm))
+        return self.function("forward_kinematics", "Poses of every frame in the base frame",
+                             "poses[16 k .. 16 k + 15]: 4x4 row-major base_T_frame of frame k "
+                             "(the FRAME_ constants), mapping frame to base coordinates.",
+                             g, args, [Output("poses", len(names), 16, tuple(vals),
+                                              "homogeneous transforms, 16 per frame")])
+
+    def request(self, rq: Request) -> Function:
+        g, sm = self.start()
+        args, st = self.state(g, ["q"])
+        ch = Chains(Kin(sm, st.q))
+        if rq.kind == "transform":
+            vals = homogeneous(ch.transform(rq.a, rq.b))
+            return self.function(rq.name, f"{rq.a}_T_{rq.b}",
+                                 f"4x4 row-major homogeneous transform mapping {rq.b} "
+                                 f"coordinates to {rq.a} coordinates.", g, args,
+                                 [Output("T", 4, 4, tuple(vals), f"{rq.a}_T_{rq.b}")])
+        jac = ch.jacobian(rq.a, rq.b)
+        return self.function(rq.name, f"{rq.a}_J_{rq.b}",
+                             f"6 x {self.n} geometric Jacobian, rows [angular; linear] of the "
+                             f"origin of {rq.b}, expressed in {rq.a}, row-major.", g, args,
+                             [Output("J", 6, self.n, tuple(x for row in jac for x in row),
+                                     f"{rq.a}_J_{rq.b}")])
+
+
+def solve_body(body: Body, wrench: list[Any]) -> list[Any]:
+    """[wd; a] with I [wd; a] = wrench for a rigid-body inertia (about its CoM, in closed form)."""
+    m, h, t = body.mass, body.h, body.tensor
+    inv_m = 1.0 / m
+    hh = vec.dot(h, h)
+    ic = vec.sym_m(tuple(tuple(t[a][c] - ((hh if a == c else 0.0) - h[a] * h[c]) * inv_m  # type: ignore[arg-type]
+                               for c in range(3)) for a in range(3)))
+    nt: V3 = tuple(wrench[:3])
+    f: V3 = tuple(wrench[3:])
+    rhs = vec.sub(nt, vec.scale(inv_m, vec.cross(h, f)))
+    wd = _solve3(ic, rhs)
+    a = vec.scale(inv_m, vec.add(f, vec.cross(h, wd)))
+    return [*wd, *a]
+
+
+def _solve3(a: Any, b: V3) -> V3:
+    c00 = a[1][1] * a[2][2] - a[1][2] * a[2][1]
+    c01 = a[1][2] * a[2][0] - a[1][0] * a[2][2]
+    c02 = a[1][0] * a[2][1] - a[1][1] * a[2][0]
+    inv_det = 1.0 / (a[0][0] * c00 + a[0][1] * c01 + a[0][2] * c02)
+    c11 = a[0][0] * a[2][2] - a[0][2] * a[2][0]
+    c12 = a[0][1] * a[2][0] - a[0][0] * a[2][1]
+    c22 = a[0][0] * a[1][1] - a[0][1] * a[1][0]
+    adj = ((c00, c01, c02), (c01, c11, c12), (c02, c12, c22))  # symmetric a: cofactors symmetric
+    return vec.scale(inv_det, vec.mv(adj, b))
+
+
+def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
+                    progress: Callable[[str], None] | None = None) -> list[Function]:
+    """Every function of the robot's generated code, traced and counted."""
+    b = _Builder(robot)
+    steps: list[tuple[str, Callable[[], Function]]] = [("inverse_dynamics",
+                                                       b.id_floating if b.floating else b.id_fixed)]
+    if b.floating:
+        steps.append(("inverse_dynamics_free_base", b.id_floating_free))
+    steps += [("gravity_terms", lambda: b.bias("gravity")),
+              ("coriolis_terms", lambda: b.bias("coriolis")),
+              ("joint_space_inertia", lambda: b.inertia("M")),
+              ("inertia_factor", lambda: b.inertia("L")),
+              ("inertia_inverse", lambda: b.inertia("inv")),
+              ("forward_dynamics", b.fd),
+              ("forward_kinematics", b.fk)]
+    reqs = default_requests(robot) if requests is None else list(requests)
+    seen = set()
+    for rq in reqs:
+        if rq.name not in seen:
+            seen.add(rq.name)
+            steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]
+    out = []
+    for name, make in steps:
+        if progress is not None:
+            progress(name)
+        out.append(make())
+    return out

@@ -1,0 +1,96 @@
+"""Poses and Jacobians for tracing: chains walked from the nearest common ancestor link."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from kindsl.codegen import vec
+from kindsl.codegen.dynamics import REV, Kin
+from kindsl.codegen.vec import M3, V3, ZERO
+
+I3: M3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+Pose = tuple[M3, V3]  # (R(ref <- frame), origin in ref coordinates)
+
+
+class Chains:
+    """Link poses relative to an ancestor link, each built once."""
+
+    def __init__(self, kin: Kin) -> None:
+        self.kin = kin
+        self.sm = kin.sm
+        self._cache: dict[tuple[int, int], Pose] = {}
+
+    def ancestors(self, b: int) -> list[int]:
+        """b, its parent, ..., the base (0)."""
+        out = [b]
+        while out[-1] != 0:
+            out.append(self.sm.joints[out[-1] - 1].parent)
+        return out
+
+    def common(self, a: int, b: int) -> int:
+        anc = set(self.ancestors(a))
+        return next(x for x in self.ancestors(b) if x in anc)
+
+    def link_pose(self, ref: int, b: int) -> Pose:
+        """Pose of link b in link ref's frame (ref an ancestor of b)."""
+        if b == ref:
+            return (I3, ZERO)
+        key = (ref, b)
+        if key not in self._cache:
+            i = b - 1
+            rp, pp = self.link_pose(ref, self.sm.joints[i].parent)
+            g = self.sm.graph
+            with g.section(self.sm.link_name(b), f"pose in {self.sm.link_name(ref)}"):
+                jd = self.sm.joints[i]
+                rc = vec.mm(rp, jd.rot)
+                if jd.kind is REV:
+                    c, s = self.kin.cs[i]
+                    rc = vec.mm(rc, ((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
+                pc = vec.add(pp, vec.mv(rp, self.kin.origin(i)))
+            self._cache[key] = (rc, pc)
+        return self._cache[key]
+
+    def frame_pose(self, ref: int, name: str) -> Pose:
+        fd = self.sm.frame(name)
+        rl, pl = self.link_pose(ref, fd.link)
+        return vec.mm(rl, fd.rot), vec.add(pl, vec.mv(rl, fd.trans))
+
+    def transform(self, a: str, b: str) -> Pose:
+        """A_T_B: maps B coordinates to A coordinates."""
+        la, lb = self.sm.frame(a).link, self.sm.frame(b).link
+        ref = self.common(la, lb)
+        ra, pa = self.frame_pose(ref, a)
+        rb, pb = self.frame_pose(ref, b)
+        return vec.mm(vec.transpose(ra), rb), vec.mtv(ra, vec.sub(pb, pa))
+
+    def jacobian(self, a: str, b: str) -> list[list[Any]]:
+        """A_J_B (6 x n): rows [angular; linear] of frame B's origin, in A coordinates.
+
+        Frame A must be on B's link or on one of its ancestors.
+        """
+        la, lb = self.sm.frame(a).link, self.sm.frame(b).link
+        path = self.ancestors(lb)
+        if la not in path:
+            raise ValueError(f"jacobian {a}:{b}: frame {a} is not on the chain from the base "
+                             f"to {b}")
+        ra, _ = self.frame_pose(la, a)
+        _, pb = self.frame_pose(la, b)
+        n = self.sm.n
+        cols: list[list[Any]] = [[0.0] * 6 for _ in range(n)]
+        for c in path[: path.index(la)]:
+            i = c - 1
+            rc, pc = self.link_pose(la, c)
+            z = (rc[0][2], rc[1][2], rc[2][2])
+            if self.sm.joints[i].kind is REV:
+                col = (*z, *vec.cross(z, vec.sub(pb, pc)))
+            else:
+                col = (0.0, 0.0, 0.0, *z)
+            cols[i] = [*vec.mtv(ra, col[:3]), *vec.mtv(ra, col[3:])]
+        return [[cols[j][r] for j in range(n)] for r in range(6)]
+
+
+def homogeneous(p: Pose) -> list[Any]:
+    """Row-major 4x4 of a pose."""
+    r, t = p
+    return [r[0][0], r[0][1], r[0][2], t[0], r[1][0], r[1][1], r[1][2], t[1],
+            r[2][0], r[2][1], r[2][2], t[2], 0.0, 0.0, 0.0, 1.0]

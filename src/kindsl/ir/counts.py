@@ -1,0 +1,24 @@
+"""Operation counts of a function: what its straight-line code costs."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from kindsl.ir.graph import Graph, Num
+
+# How node ops are reported; negations are listed but not in the total (they
+# fold into the neighbouring addition in most hardware and in the textbook counts).
+KINDS = {"add": "add", "sub": "add", "mul": "mul", "div": "div",
+         "sin": "sincos", "cos": "sincos", "sqrt": "sqrt", "neg": "neg"}
+TOTAL_KINDS = ("mul", "add", "div", "sincos", "sqrt")
+
+
+def op_counts(g: Graph, roots: Iterable[Num]) -> dict[str, int]:
+    """Counts by kind (mul, add, div, sincos, sqrt, neg) and `total` (all but neg)."""
+    out = {k: 0 for k in (*TOTAL_KINDS, "neg")}
+    for i in g.reachable(roots):
+        kind = KINDS.get(g.op[i])
+        if kind is not None:
+            out[kind] += 1
+    out["total"] = sum(out[k] for k in TOTAL_KINDS)
+    return out

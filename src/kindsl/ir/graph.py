@@ -1,0 +1,359 @@
+"""The expression graph: symbolic scalars that fold, hash-cons and remember where they came from.
+
+A `Sym` is a handle on a node of a `Graph`; constants stay plain Python floats
+until they meet a symbol. Every operation folds what it can (constants, x*0,
+x*1, x+0, -(-x), constant reassociation, negations pushed into subtractions)
+and is looked up in a table keyed by (op, args), so an expression built twice
+exists once. Nodes are created after their arguments, so node order is a
+topological order and no traversal needs recursion.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from typing import Any, TypeAlias
+
+Num: TypeAlias = "float | Sym"
+
+_EPS = 2.220446049250313e-16
+COMMUTATIVE = frozenset(("add", "mul"))
+FUNCS = ("sin", "cos", "sqrt")
+
+
+def snap(x: float, tol: float = 8 * _EPS) -> float:
+    """Snap a constant within rounding of 0, 1 or -1 onto it (cos(PI/2) is 6e-17, not 0)."""
+    x = float(x)
+    for target in (0.0, 1.0, -1.0):
+        if abs(x - target) <= tol:
+            return target
+    return x
+
+
+class Sym:
+    """A symbolic scalar: a node index into its graph, with Python's arithmetic operators."""
+
+    __slots__ = ("g", "i")
+
+    def __init__(self, g: Graph, i: int) -> None:
+        self.g = g
+        self.i = i
+
+    def __add__(self, o: Num) -> Num:
+        return self.g.add(self, o)
+
+    def __radd__(self, o: Num) -> Num:
+        return self.g.add(o, self)
+
+    def __sub__(self, o: Num) -> Num:
+        return self.g.sub(self, o)
+
+    def __rsub__(self, o: Num) -> Num:
+        return self.g.sub(o, self)
+
+    def __mul__(self, o: Num) -> Num:
+        return self.g.mul(self, o)
+
+    def __rmul__(self, o: Num) -> Num:
+        return self.g.mul(o, self)
+
+    def __truediv__(self, o: Num) -> Num:
+        return self.g.div(self, o)
+
+    def __rtruediv__(self, o: Num) -> Num:
+        return self.g.div(o, self)
+
+    def __neg__(self) -> Num:
+        return self.g.neg(self)
+
+    def __pos__(self) -> Sym:
+        return self
+
+    def args_first(self) -> int:
+        return self.g.args[self.i][0]
+
+    def __hash__(self) -> int:
+        return self.i
+
+    def __eq__(self, o: object) -> bool:  # identity of nodes, not numeric equality
+        return isinstance(o, Sym) and o.i == self.i and o.g is self.g
+
+    def __repr__(self) -> str:
+        return f"Sym({self.g.describe(self.i)})"
+
+
+class Graph:
+    """Nodes in creation order: op, argument indices, payload and provenance tag.
+
+    ops: 'const' (payload float), 'in' (payload (array, index)), 'add', 'sub',
+    'mul', 'div', 'neg', 'sin', 'cos', 'sqrt'.
+    """
+
+    def __init__(self) -> None:
+        self.op: list[str] = []
+        self.args: list[tuple[int, ...]] = []
+        self.payload: list[Any] = []
+        self.tag: list[tuple[str, str]] = []
+        self.labels: dict[int, str] = {}
+        self._table: dict[tuple[Any, ...], int] = {}
+        self._section: tuple[str, str] = ("", "")
+        self._inputs: dict[tuple[str, int], Sym] = {}
+
+    # -- provenance -----------------------------------------------------------
+    @contextmanager
+    def section(self, link: str = "", step: str = "") -> Iterator[None]:
+        """Tag every node created inside with (link, step), for sectioned, named code."""
+        saved = self._section
+        self._section = (link, step)
+        try:
+            yield
+        finally:
+            self._section = saved
+
+    def label(self, x: Any, name: str) -> None:
+        """Suggest a variable name for x's node (the first suggestion wins)."""
+        if isinstance(x, Sym) and self.op[x.i] not in ("const", "in") and x.i not in self.labels:
+            self.labels[x.i] = name
+
+    # -- node creation ----------------------------------------------------------
+    def _node(self, op: str, args: tuple[int, ...], payload: Any = None) -> int:
+        key = (op, args, payload)
+        i = self._table.get(key)
+        if i is None:
+            i = len(self.op)
+            self.op.append(op)
+            self.args.append(args)
+            self.payload.append(payload)
+            self.tag.append(self._section)
+            self._table[key] = i
+        return i
+
+    def input(self, array: str, index: int = 0) -> Sym:
+        s = self._inputs.get((array, index))
+        if s is None:
+            s = Sym(self, self._node("in", (), (array, index)))
+            self._inputs[(array, index)] = s
+        return s
+
+    def inputs(self, array: str, size: int) -> list[Sym]:
+        return [self.input(array, k) for k in range(size)]
+
+    def _const_id(self, c: float) -> int:
+        return self._node("const", (), c)
+
+    def _id(self, x: Num) -> int:
+        if isinstance(x, Sym):
+            return x.i
+        return self._const_id(snap(x))
+
+    def _is_const(self, x: Num) -> bool:
+        return not isinstance(x, Sym)
+
+    def _sym(self, i: int) -> Num:
+        if self.op[i] == "const":
+            return float(self.payload[i])
+        return Sym(self, i)
+
+    def _op(self, x: Num) -> str:
+        return self.op[x.i] if isinstance(x, Sym) else "const"
+
+    def _arg(self, x: Any, k: int) -> Any:
+        return self._sym(self.args[x.i][k])
+
+    def _binary(self, op: str, a: Num, b: Num) -> Sym:
+        ia, ib = self._id(a), self._id(b)
+        if op in COMMUTATIVE:
+            # constants first, then by creation order: a*b and b*a are one node
+            ka = (self.op[ia] != "const", ia)
+            kb = (self.op[ib] != "const", ib)
+            if kb < ka:
+                ia, ib = ib, ia
+        return Sym(self, self._node(op, (ia, ib)))
+
+    # -- arithmetic with folding ------------------------------------------------
+    def add(self, a: Num, b: Num) -> Num:
+        if not isinstance(a, Sym) and not isinstance(b, Sym):
+            return snap(float(a) + float(b))
+        if not isinstance(a, Sym):
+            a = snap(a)
+            if a == 0.0:
+                return b
+        if not isinstance(b, Sym):
+            b = snap(b)
+            if b == 0.0:
+                return a
+        if not isinstance(a, Sym) and a < 0.0:
+            return self.sub(b, -a)
+        if not isinstance(b, Sym) and b < 0.0:
+            return self.sub(a, -b)
+        if self._op(b) == "neg":
+            return self.sub(a, self._arg(b, 0))
+        if self._op(a) == "neg":
+            return self.sub(b, self._arg(a, 0))
+        # constant reassociation: c1 + (c2 + x) -> (c1 + c2) + x
+        if not isinstance(a, Sym) or not isinstance(b, Sym):
+            c: Any = a if not isinstance(a, Sym) else b
+            x: Any = b if not isinstance(a, Sym) else a
+            if self.op[x.i] == "add" and self.op[x.args_first()] == "const":
+                return self.add(float(c) + self.payload[x.args_first()], self._arg(x, 1))
+        return self._binary("add", a, b)
+
+    def sub(self, a: Num, b: Num) -> Num:
+        if not isinstance(a, Sym) and not isinstance(b, Sym):
+            return snap(float(a) - float(b))
+        if not isinstance(b, Sym):
+            b = snap(b)
+            if b == 0.0:
+                return a
+            if b < 0.0:
+                return self.add(a, -b)
+            return self._binary("sub", a, b)
+        if not isinstance(a, Sym) and snap(a) == 0.0:
+            return self.neg(b)
+        if isinstance(a, Sym) and a.i == b.i:
+            return 0.0
+        if self._op(b) == "neg":
+            return self.add(a, self._arg(b, 0))
+        if self._op(a) == "neg":
+            return self.neg(self.add(self._arg(a, 0), b))
+        return self._binary("sub", a, b)
+
+    def mul(self, a: Num, b: Num) -> Num:
+        if not isinstance(a, Sym) and not isinstance(b, Sym):
+            return snap(float(a) * float(b))
+        if not isinstance(b, Sym):
+            a, b = b, a
+        if not isinstance(a, Sym):
+            c = snap(a)
+            assert isinstance(b, Sym)
+            if c == 0.0:
+                return 0.0
+            if c == 1.0:
+                return b
+            if c == -1.0:
+                return self.neg(b)
+            ob = self.op[b.i]
+            if ob == "neg":
+                return self.mul(-c, self._arg(b, 0))
+            if ob == "mul" and self.op[b.args_first()] == "const":
+                return self.mul(c * self.payload[b.args_first()], self._arg(b, 1))
+            return self._binary("mul", c, b)
+        if self._op(a) == "neg":
+            return self.neg(self.mul(self._arg(a, 0), b))
+        if self._op(b) == "neg":
+            return self.neg(self.mul(a, self._arg(b, 0)))
+        # pull constant factors out: (c*x)*y -> c*(x*y), so constants meet and fold
+        pairs: tuple[tuple[Any, Any], ...] = ((a, b), (b, a))
+        for u, w in pairs:
+            if self.op[u.i] == "mul" and self.op[u.args_first()] == "const":
+                return self.mul(self.payload[u.args_first()], self.mul(self._arg(u, 1), w))
+        return self._binary("mul", a, b)
+
+    def div(self, a: Num, b: Num) -> Num:
+        if not isinstance(b, Sym):
+            b = snap(b)
+            if b == 0.0:
+                raise ZeroDivisionError("division by a constant zero while tracing")
+            if not isinstance(a, Sym):
+                return snap(float(a) / b)
+            return self.mul(1.0 / b, a)
+        if not isinstance(a, Sym) and snap(a) == 0.0:
+            return 0.0
+        if self._op(a) == "neg":
+            return self.neg(self.div(self._arg(a, 0), b))
+        if self._op(b) == "neg":
+            return self.neg(self.div(a, self._arg(b, 0)))
+        return self._binary("div", a, b)
+
+    def neg(self, a: Num) -> Num:
+        if not isinstance(a, Sym):
+            return snap(-float(a))
+        op = self.op[a.i]
+        if op == "neg":
+            return self._arg(a, 0)
+        if op == "sub":
+            return self.sub(self._arg(a, 1), self._arg(a, 0))
+        if op == "mul" and self.op[a.args_first()] == "const":
+            return self.mul(-self.payload[a.args_first()], self._arg(a, 1))
+        return Sym(self, self._node("neg", (a.i,)))
+
+    def func(self, name: str, a: Num) -> Num:
+        if not isinstance(a, Sym):
+            return snap(getattr(math, name)(float(a)))
+        return Sym(self, self._node(name, (a.i,)))
+
+    def sin(self, a: Num) -> Num:
+        return self.func("sin", a)
+
+    def cos(self, a: Num) -> Num:
+        return self.func("cos", a)
+
+    def sqrt(self, a: Num) -> Num:
+        return self.func("sqrt", a)
+
+    # -- queries ----------------------------------------------------------------
+    def __len__(self) -> int:
+        return len(self.op)
+
+    def describe(self, i: int) -> str:
+        op = self.op[i]
+        if op == "const":
+            return repr(self.payload[i])
+        if op == "in":
+            a, k = self.payload[i]
+            return f"{a}[{k}]"
+        return f"{op}{self.args[i]}"
+
+    def reachable(self, roots: Iterable[Num]) -> list[int]:
+        """Indices of the nodes the roots depend on, in topological (creation) order."""
+        seen: set[int] = set()
+        stack = [r.i for r in roots if isinstance(r, Sym)]
+        while stack:
+            i = stack.pop()
+            if i in seen:
+                continue
+            seen.add(i)
+            stack.extend(a for a in self.args[i] if a not in seen)
+        return sorted(seen)
+
+    def evaluate(self, roots: Sequence[Num], inputs: Mapping[str, Sequence[float]]) -> list[float]:
+        """Evaluate roots numerically (the IR's own oracle, used by tests)."""
+        val: dict[int, float] = {}
+        for i in self.reachable(roots):
+            op, a = self.op[i], self.args[i]
+            if op == "const":
+                v = float(self.payload[i])
+            elif op == "in":
+                name, k = self.payload[i]
+                v = float(inputs[name][k])
+            elif op == "add":
+                v = val[a[0]] + val[a[1]]
+            elif op == "sub":
+                v = val[a[0]] - val[a[1]]
+            elif op == "mul":
+                v = val[a[0]] * val[a[1]]
+            elif op == "div":
+                v = val[a[0]] / val[a[1]]
+            elif op == "neg":
+                v = -val[a[0]]
+            else:
+                v = getattr(math, op)(val[a[0]])
+            val[i] = v
+        return [val[r.i] if isinstance(r, Sym) else float(r) for r in roots]
+
+
+class SymOps:
+    """The `ops` namespace that algorithms written over a generic scalar take."""
+
+    def __init__(self, g: Graph) -> None:
+        self.g = g
+
+    def sin(self, x: Num) -> Num:
+        return self.g.sin(x)
+
+    def cos(self, x: Num) -> Num:
+        return self.g.cos(x)
+
+    def sqrt(self, x: Num) -> Num:
+        return self.g.sqrt(x)
