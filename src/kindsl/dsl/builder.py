@@ -25,6 +25,7 @@ from kindsl.model.robot import (
     Limits,
     Link,
     Mat3,
+    Mimic,
     Pose,
     Robot,
     Vec3,
@@ -63,6 +64,8 @@ class _JointDecl:
     id_loc: SourceLoc | None = None
     placement: Pose | None = None
     limits: Limits | None = None
+    mimic: Mimic | None = None
+    mimic_loc: SourceLoc | None = None
 
 
 @dataclass(frozen=True)
@@ -183,6 +186,8 @@ class Builder:
                 d.placement = self._pose(it.items, f"the ref_frame of joint '{d.name}'", it)
             elif k == "LimitsBlock":
                 d.limits = self._limits(it, d.name)
+            elif k == "MimicBlock":
+                d.mimic, d.mimic_loc = self._mimic(it, d.name), self.loc(it)
         if "RefFrameBlock" not in seen:
             self.sink.error(d.loc, "missing-item",
                             f"joint '{d.name}' has no ref_frame (its placement in the parent)")
@@ -202,6 +207,49 @@ class Builder:
         limits = Limits(**got)
         check_limits(limits, joint, self.loc(node), self.sink, self.values.defaults())
         return limits
+
+    def _mimic(self, node: Any, joint: str) -> Mimic | None:
+        target: str | None = None
+        got: dict[str, float] = {}
+        ok = True
+        for it in node.items:
+            key = "joint" if type(it).__name__ == "MimicJoint" else it.key
+            if key not in ("joint", "multiplier", "offset"):
+                self._unknown_key(it, ("joint", "multiplier", "offset"),
+                                  f"the mimic of joint '{joint}'")
+                ok = False
+            elif key in got or (key == "joint" and target is not None):
+                self.sink.error(self.loc(it), "duplicate-item", f"'{key}' given twice")
+                ok = False
+            elif key == "joint":
+                target = it.joint.name
+            else:
+                v = self._value(it.value)
+                if isinstance(v, expr.Expr):
+                    self.sink.error(self.loc(it), "not-constant",
+                                    f"the mimic {key} must be a number")
+                    v = None
+                ok = ok and v is not None
+                if v is not None:
+                    got[key] = float(v)
+        if target is None:
+            self.sink.error(self.loc(node), "missing-item",
+                            f"the mimic of joint '{joint}' has no `joint = NAME`")
+            return None
+        return Mimic(target, got.get("multiplier", 1.0), got.get("offset", 0.0)) if ok else None
+
+    def _check_mimics(self, joints: Mapping[str, _JointDecl]) -> None:
+        for j in joints.values():
+            if j.mimic is None:
+                continue
+            loc = j.mimic_loc or j.loc
+            t = joints.get(j.mimic.joint)
+            if t is None:
+                self.sink.error(loc, "unknown-joint", f"joint '{j.name}' mimics unknown joint "
+                                f"'{j.mimic.joint}'", did_you_mean(j.mimic.joint, joints))
+            elif t is j or t.mimic is not None:
+                self.sink.error(loc, "mimic-chain", f"joint '{j.name}' mimics '{t.name}', "
+                                "which is not an independent joint")
 
     # -- inertia -------------------------------------------------------------
     def _inertia(self, d: _LinkDecl) -> Inertia | None:
@@ -299,6 +347,7 @@ class Builder:
                                  {n: j.loc for n, j in joints.items()})
         self._check_ids(parents, joints)
         self._check_frames(joints, parents)
+        self._check_mimics(joints)
 
         inertias: dict[str, Inertia | None] = {}
         env = self.values.defaults()
@@ -323,7 +372,7 @@ class Builder:
             j = joints[e.joint]
             assert j.placement is not None
             model_joints.append(Joint(j.name, j.kind, e.parent, child, j.placement, j.limits,
-                                      j.loc))
+                                      j.loc, j.mimic))
         base_link = next(lk for lk in links if lk.name == base)
         try:
             return Robot.build(tree.name, base_link, links, model_joints,
