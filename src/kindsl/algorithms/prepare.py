@@ -87,7 +87,7 @@ def prepare(robot: Robot, params: Mapping[str, Any] | None = None,
         m = evaluate(lk.inertia.mass, env, ops)
         c = array(evaluate(x, env, ops) for x in lk.inertia.com)
         tensor = matrix([[evaluate(x, env, ops) for x in row] for row in lk.inertia.tensor])
-        inertia.append(RigidInertia(m, m * c, tensor))
+        inertia.append(RigidInertia(m, c * m, tensor))  # array first: m may be symbolic
     frames = {f.name: FrameData(f.name, ix(f.link), _pose_transform(f.pose, env, ops))
               for f in robot.frames()}
     return ModelData(robot, robot.floating, robot.parent_indices(),

@@ -2,7 +2,8 @@
 
 Spatial vectors are NumPy arrays of length 6, [angular; linear]; 3-vectors
 and 3x3 matrices are arrays too. Entries may be floats or symbolic scalars
-(dtype=object) that overload + - * / and unary minus, so the same code
+(dtype=object) that overload + - * / and unary minus (a scalar times an
+array is written array * scalar, so NumPy drives it), so the same code
 evaluates numbers (the reference) and traces expressions (the code
 generator). Nothing here branches on, or calls NumPy's math on, a value.
 

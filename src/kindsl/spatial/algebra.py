@@ -103,8 +103,8 @@ class Transform:
         et = self.E.T
         h = et @ i.h
         rx, hx = skew(self.r), skew(h)
-        ibar = et @ i.I @ self.E - rx @ hx - hx @ rx - i.m * (rx @ rx)
-        return RigidInertia(i.m, h + i.m * self.r, ibar)
+        ibar = et @ i.I @ self.E - rx @ hx - hx @ rx - (rx @ rx) * i.m
+        return RigidInertia(i.m, h + self.r * i.m, ibar)
 
     def matrix_to_parent(self, a: Arr) -> Arr:
         # X^T A X = C X with C = X^T A; C X = (X^T C^T)^T, column by column.
@@ -181,14 +181,14 @@ class RigidInertia:
     def apply(self, v: Arr) -> Arr:
         """I v = [I w + h x v; m v - h x w]."""
         w, u = v[:3], v[3:]
-        return _join(self.I @ w + cross3(self.h, u), self.m * u - cross3(self.h, w))
+        return _join(self.I @ w + cross3(self.h, u), u * self.m - cross3(self.h, w))
 
     def to_matrix(self) -> Arr:
         """The 6x6 matrix [I, hx; hx^T, m 1]."""
         hx = skew(self.h)
         m = self.m
         top = [[*self.I[k], *hx[k]] for k in range(3)]
-        bottom = [[*(-hx[k]), *(m * np.eye(3)[k])] for k in range(3)]
+        bottom = [[*(-hx[k]), *(np.eye(3)[k] * m)] for k in range(3)]
         return matrix(top + bottom)
 
 
