@@ -1,0 +1,185 @@
+"""`kindsl eval`: JSON in, JSON out, on the example models, checked against Pinocchio;
+bad input gives a clear message and a non-zero exit code."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import kindsl
+from kindsl.cli import main
+from kindsl.pinocchio_bridge import PinocchioReference, to_pinocchio
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+UR5 = str(EXAMPLES / "ur5/ur5.kindsl")
+HYQ = str(EXAMPLES / "hyq/test_hyq.kindsl")
+FANCY = str(EXAMPLES / "fancy/fancy.kindsl")
+
+
+def run(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], args: list[str],
+        state: Any) -> tuple[int, Any, str]:
+    text = state if isinstance(state, str) else json.dumps(state)
+    monkeypatch.setattr(sys, "stdin", io.StringIO(text))
+    rc = main(["eval", *args])
+    out, err = capsys.readouterr()
+    return rc, (json.loads(out) if rc == 0 else out), err
+
+
+def close(a: Any, b: Any, rtol: float = 1e-9) -> bool:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and bool(
+        np.abs(a - b).max() <= rtol * max(1.0, float(np.abs(b).max())))
+
+
+@pytest.fixture
+def state() -> dict[str, list[float]]:
+    rng = np.random.default_rng(0)
+    q, qd, qdd, tau = rng.normal(size=(4, 6)).tolist()
+    return {"q": q, "qd": qd, "qdd": qdd, "tau": tau}
+
+
+def test_fixed_base_algorithms(monkeypatch: pytest.MonkeyPatch,
+                               capsys: pytest.CaptureFixture[str],
+                               state: dict[str, list[float]]) -> None:
+    robot = kindsl.load(UR5)
+    ref = PinocchioReference(to_pinocchio(robot))
+    q, qd, qdd, tau = (state[k] for k in ("q", "qd", "qdd", "tau"))
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "id"], state)
+    assert rc == 0
+    assert out["joints"] == [j.name for j in robot.joints]
+    assert close(out["tau"], ref.inverse_dynamics(q, qd, qdd)[1])
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "fd"], state)
+    assert close(out["qdd"], ref.forward_dynamics(q, qd, tau)[1])
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "jsim"], state)
+    assert close(out["M"], ref.mass_matrix(q))
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "nonlinear"], state)
+    assert close(out["tau"], ref.nonlinear(q, qd)[1])
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "gravity"], {"q": q})
+    assert close(out["tau"], ref.nonlinear(q, np.zeros(6))[1])
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "fk"], {"q": q})
+    assert set(out["poses"]) == set(robot.frame_names())
+    for name, t in out["poses"].items():
+        assert close(t, ref.frame_pose(q, name))
+    frames = ["fr_shoulder", "fr_wrist_3"]
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "transform"], {"q": q, "frames": frames})
+    expect = np.linalg.solve(ref.frame_pose(q, frames[0]), ref.frame_pose(q, frames[1]))
+    assert close(out["X"], expect)
+    rc, out, _ = run(monkeypatch, capsys, [UR5, "--algo", "jacobian"], {"q": q, "frames": frames})
+    assert close(out["J"], ref.jacobian(q, *frames))
+
+
+def test_gravity_input(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+                       state: dict[str, list[float]]) -> None:
+    _, default, _ = run(monkeypatch, capsys, [UR5, "--algo", "id"], state)
+    _, same, _ = run(monkeypatch, capsys, [UR5, "--algo", "id"],
+                     {**state, "gravity": [0, 0, -9.81]})
+    _, other, _ = run(monkeypatch, capsys, [UR5, "--algo", "id"],
+                      {**state, "gravity": [1.0, 2.0, 3.0]})
+    assert default["tau"] == same["tau"]
+    ref = PinocchioReference(to_pinocchio(kindsl.load(UR5)), (1.0, 2.0, 3.0))
+    assert close(other["tau"], ref.inverse_dynamics(state["q"], state["qd"], state["qdd"])[1])
+
+
+def test_floating_base(monkeypatch: pytest.MonkeyPatch,
+                       capsys: pytest.CaptureFixture[str]) -> None:
+    robot = kindsl.load(HYQ)
+    ref = PinocchioReference(to_pinocchio(robot))
+    rng = np.random.default_rng(1)
+    q, qd, qdd, tau = rng.normal(size=(4, 12))
+    bv, ba = rng.normal(size=(2, 6))
+    st = {"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "tau": tau.tolist(),
+          "base_velocity": bv.tolist(), "base_acceleration": ba.tolist()}
+    rc, out, _ = run(monkeypatch, capsys, [HYQ, "--algo", "id"], st)
+    w, t = ref.inverse_dynamics(q, qd, qdd, bv, ba)
+    assert rc == 0 and close(out["base_wrench"], w) and close(out["tau"], t)
+    rc, out, _ = run(monkeypatch, capsys, [HYQ, "--algo", "jsim"], st)
+    m = ref.mass_matrix(q)
+    assert np.asarray(out["M"]).shape == (18, 18) and close(out["M"], m)
+    rc, out, _ = run(monkeypatch, capsys, [HYQ, "--algo", "fd"], st)
+    a, acc = ref.forward_dynamics(q, qd, tau, bv)
+    assert close(out["base_acceleration"], a) and close(out["qdd"], acc)
+    rc, out, _ = run(monkeypatch, capsys, [HYQ, "--algo", "id-hybrid"], st)
+    hb, hj = ref.nonlinear(q, qd, bv)
+    a = -np.linalg.solve(m[:6, :6], m[:6, 6:] @ qdd + hb)
+    assert close(out["base_acceleration"], a)
+    assert close(out["tau"], m[6:, :6] @ a + m[6:, 6:] @ qdd + hj)
+    rc, out, _ = run(monkeypatch, capsys, [HYQ, "--algo", "nonlinear"], st)
+    assert close(out["base_wrench"], hb) and close(out["tau"], hj)
+
+
+def test_runtime_parameter(monkeypatch: pytest.MonkeyPatch,
+                           capsys: pytest.CaptureFixture[str]) -> None:
+    robot = kindsl.load(FANCY)
+    st = {"q": [0.1, 0.2, 0.3, 0.4, 0.5], "qd": [0.5] * 5, "qdd": [1.0] * 5}
+    _, default, _ = run(monkeypatch, capsys, [FANCY, "--algo", "id"], st)
+    rc, changed, _ = run(monkeypatch, capsys, [FANCY, "--algo", "id", "--param", "m1=1.2",
+                                               "--param", "ll=0.5"], st)
+    assert rc == 0 and not close(default["tau"], changed["tau"], 1e-3)
+    ref = PinocchioReference(to_pinocchio(robot, {"m1": 1.2, "ll": 0.5}))
+    assert close(changed["tau"], ref.inverse_dynamics(st["q"], st["qd"], st["qdd"])[1])
+
+
+@pytest.mark.parametrize(("args", "state", "message"), [
+    ([UR5, "--algo", "id"], "{\"q\": [1, 2", "invalid JSON"),
+    ([UR5, "--algo", "id"], "[1, 2]", "must be a JSON object"),
+    ([UR5, "--algo", "id"], {"q": [0] * 5, "qd": [0] * 6, "qdd": [0] * 6},
+     "'q' has 5 entries, expected 6"),
+    ([UR5, "--algo", "id"], {"q": [0] * 6, "qd": [0] * 6}, "'id' needs 'qdd'"),
+    ([UR5, "--algo", "id"], {"q": [0] * 6, "qd": [0] * 6, "qdd": [0, 0, "x", 0, 0, 0]},
+     "'qdd'[2] is \"x\""),
+    ([UR5, "--algo", "fk"], {"q": [0] * 6, "qdot": [0] * 6}, "unknown key 'qdot'"),
+    ([UR5, "--algo", "transform"], {"q": [0] * 6, "frames": ["fr_shoulder", "fr_wrist3"]},
+     "unknown frame 'fr_wrist3' (did you mean 'fr_wrist_3'?)"),
+    ([UR5, "--algo", "jacobian"], {"q": [0] * 6, "frames": "fr_shoulder"},
+     "'frames' must be a list of two frame names"),
+    ([UR5, "--algo", "id-hybrid"], {"q": [0] * 6, "qd": [0] * 6, "qdd": [0] * 6},
+     "needs a floating base"),
+    ([UR5, "--algo", "fk"], {"q": [0] * 6, "base_velocity": [0] * 6}, "has a fixed base"),
+    ([HYQ, "--algo", "id"], {"q": [0] * 12, "qd": [0] * 12, "qdd": [0] * 12,
+                             "base_acceleration": [0] * 3},
+     "'base_acceleration' has 3 entries, expected 6"),
+    ([FANCY, "--algo", "fk", "--param", "m2=3"], {"q": [0] * 5}, "unknown parameter 'm2'"),
+    ([FANCY, "--algo", "fk", "--param", "m1"], {"q": [0] * 5}, "expected NAME=VALUE"),
+    ([FANCY, "--algo", "fk", "--param", "m1=heavy"], {"q": [0] * 5}, "is not a number"),
+])
+def test_bad_input(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+                   args: list[str], state: Any, message: str) -> None:
+    rc, out, err = run(monkeypatch, capsys, args, state)
+    assert rc != 0
+    assert out == ""
+    assert message in err and "Traceback" not in err
+
+
+def test_bad_model_file(monkeypatch: pytest.MonkeyPatch,
+                        capsys: pytest.CaptureFixture[str]) -> None:
+    bad = str(EXAMPLES / "irb4600/testirb4600.kindsl")  # link6's impossible inertia
+    rc, out, err = run(monkeypatch, capsys, [bad, "--algo", "fk"], {"q": [0] * 6})
+    assert rc == 1 and out == "" and "testirb4600.kindsl:" in err and "link6" in err
+
+
+def test_missing_backend(monkeypatch: pytest.MonkeyPatch,
+                         capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setitem(sys.modules, "kindsl.backends.runner", None)  # import fails
+    rc, out, err = run(monkeypatch, capsys, [UR5, "--algo", "fk", "--backend", "c"],
+                       {"q": [0] * 6})
+    assert rc != 0 and out == "" and "backend 'c' not available" in err
+
+
+def test_command_line_end_to_end() -> None:
+    """The real entry point, through a pipe."""
+    proc = subprocess.run([sys.executable, "-m", "kindsl.cli", "eval", UR5, "--algo",
+                           "gravity"], input=json.dumps({"q": [0.0] * 6}),
+                          capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["joints"][0] == "shoulder_pan" and len(out["tau"]) == 6
+    proc = subprocess.run([sys.executable, "-m", "kindsl.cli", "eval", UR5, "--algo", "id"],
+                          input="not json", capture_output=True, text=True, check=False)
+    assert proc.returncode != 0 and "invalid JSON" in proc.stderr and proc.stdout == ""
