@@ -1,0 +1,100 @@
+"""The C99 backend: one header and one source file per robot, <math.h> only."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import jinja2
+
+from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
+from kindsl.ir.function import Function
+from kindsl.ir.schedule import sanitize, schedule
+
+
+@dataclass
+class CSyntax:
+    """How C spells the IR's leaves and calls."""
+
+    scalar: str
+    params: list[str]
+    params_ref: str = "p->"
+
+    @property
+    def suffix(self) -> str:
+        return "f" if self.scalar == "float" else ""
+
+    def literal(self, c: float) -> str:
+        text = repr(float(c))
+        if "e" not in text and "." not in text:
+            text += ".0"
+        return text + self.suffix
+
+    def input(self, array: str, index: int) -> str:
+        if array == "params":
+            return f"{self.params_ref}{self.params[index]}"
+        return f"{array}[{index}]"
+
+    def call(self, func: str, arg: str) -> str:
+        return f"{func}{self.suffix}({arg})"
+
+
+class CBackend:
+    name = "c"
+    templates = {
+        "{package}.h": "header.h.j2",
+        "{package}.c": "source.c.j2",
+        "CMakeLists.txt": "CMakeLists.txt.j2",
+        "{package}Config.cmake.in": "config.cmake.in.j2",
+        "example.c": "example.c.j2",
+        "selftest.c": "selftest.c.j2",
+    }
+
+    def __init__(self, options: GenerateOptions) -> None:
+        self.options = options
+        self.env: jinja2.Environment = make_env("kindsl.backends.c")
+
+    def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
+        real = f"{ctx.prefix}_real"
+        syn = CSyntax(self.options.scalar, ctx.param_names())
+        used = {fn.graph.payload[i][0] for i in fn.graph.reachable(fn.roots())
+                if fn.graph.op[i] == "in"}
+        decls, docs, voids, call = [], [], [], []
+        for a in fn.inputs:
+            if a.kind == "params":
+                decls.append(f"const {ctx.prefix}_params *p")
+                docs.append(("p", f"{a.doc} (see {ctx.prefix}_params)"))
+                call.append("&params")
+                if "params" not in used:
+                    voids.append("p")
+            else:
+                decls.append(f"const {real} {a.name}[{a.size}]")
+                docs.append((f"{a.name}[{a.size}]", a.doc))
+                call.append(a.name)
+                if a.name not in used:
+                    voids.append(a.name)
+        outs = []
+        for o in fn.outputs:
+            decls.append(f"{real} {o.name}[{o.size}]")
+            shape = f"{o.rows} x {o.cols}, " if o.cols > 1 else ""
+            docs.append((f"{o.name}[{o.size}]", f"output: {shape}{o.doc}"))
+            call.append(f"out_{fn.name}_{o.name}")
+            outs.append({"name": o.name, "size": o.size, "var": f"out_{fn.name}_{o.name}"})
+        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
+        sections = []
+        for sec in schedule(fn, syn, frozenset(reserved)):
+            lines = []
+            for st in sec.statements:
+                if st.kind == "temp":
+                    lines.append(f"const {real} {st.target} = {st.expr};")
+                else:
+                    lines.append(f"{st.target}[{st.index}] = {st.expr};")
+            sections.append({"title": sec.title, "lines": lines})
+        return {"name": f"{ctx.prefix}_{sanitize(fn.name)}", "short": fn.name,
+                "brief": fn.brief, "doc": fn.doc, "decls": decls, "docs": docs,
+                "voids": voids, "sections": sections, "counts": counts_text(fn),
+                "call": call, "outputs": outs, "inputs": [a.name for a in fn.inputs]}
+
+
+def make_backend(options: GenerateOptions) -> CBackend:
+    return CBackend(options)
