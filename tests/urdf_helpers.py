@@ -133,3 +133,24 @@ def assert_same(a: Dyn, b: Dyn, frames: bool = True) -> None:
         assert b.poses, "no frames to compare"
         for name, pose in b.poses.items():
             assert_close(a.poses[name], pose, f"pose of {name}")
+
+
+def assert_same_dynamics(a: Robot, b: Robot, seed: int = 0) -> None:
+    """Two models of one robot (joints matched by name, maybe in another order) agree
+    on ID, FD, M and every frame pose they share."""
+    assert a.floating == b.floating
+    assert sorted(j.name for j in a.joints) == sorted(j.name for j in b.joints)
+    perm = [a.joint_index(j.name) for j in b.joints]  # b's joint k is a's joint perm[k]
+    full = ([0, 1, 2, 3, 4, 5] if a.floating else []) + [6 * a.floating + p for p in perm]
+    s = state(a.dof, seed, a.floating)
+    sb = {k: (v[perm] if v.shape == (a.dof,) and k in ("q", "qd", "qdd", "tau") else v)
+          for k, v in s.items()}
+    da, db = ours(a, s), ours(b, sb)
+    assert_close(db.tau, da.tau[full], "inverse dynamics")
+    assert_close(db.m, da.m[np.ix_(full, full)], "inertia matrix")
+    assert da.qdd is not None and db.qdd is not None
+    assert_close(db.qdd, da.qdd[full], "forward dynamics")
+    shared = set(da.poses) & set(db.poses)
+    assert len(shared) >= a.dof + 1
+    for name in shared:
+        assert_close(db.poses[name], da.poses[name], f"pose of {name}")

@@ -58,32 +58,25 @@ def _clean(a: float) -> float:
 
 
 def to_xyz(r: Mat) -> tuple[float, float, float]:
-    """Angles (rx, ry, rz) with R = Rx(rx) Ry(ry) Rz(rz); rz = 0 at gimbal lock."""
-    sb = float(np.clip(r[0, 2], -1.0, 1.0))
-    cb = math.hypot(r[0, 0], r[0, 1])
-    if cb > 1e-12:
-        a = math.atan2(-r[1, 2], r[2, 2])
-        b = math.atan2(sb, cb)
-        c = math.atan2(-r[0, 1], r[0, 0])
-    else:  # ry = +-pi/2: only rx + rz (or rx - rz) is defined
-        a = math.atan2(r[2, 1], r[1, 1])
-        b = math.copysign(math.pi / 2, sb)
-        c = 0.0
+    """Angles (rx, ry, rz) with R = Rx(rx) Ry(ry) Rz(rz).
+
+    rx first, then ry and rz from Rx(-rx) R = Ry(ry) Rz(rz): the result
+    rebuilds R to rounding even near gimbal lock (ry = +-pi/2), where rx
+    alone is ill-determined (and 0 at the lock itself).
+    """
+    a = math.atan2(-r[1, 2], r[2, 2])  # atan2(0, 0) = 0 at the lock itself
+    rest = rx(-a) @ r
+    b = math.atan2(rest[0, 2], rest[2, 2])
+    c = math.atan2(rest[1, 0], rest[1, 1])
     return _clean(a), _clean(b), _clean(c)
 
 
 def to_rpy(r: Mat) -> tuple[float, float, float]:
-    """URDF (roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll); roll = 0 at gimbal lock."""
-    sp = float(np.clip(-r[2, 0], -1.0, 1.0))
-    cp = math.hypot(r[0, 0], r[1, 0])
-    if cp > 1e-12:
-        roll = math.atan2(r[2, 1], r[2, 2])
-        pitch = math.atan2(sp, cp)
-        yaw = math.atan2(r[1, 0], r[0, 0])
-    else:
-        roll = 0.0
-        pitch = math.copysign(math.pi / 2, sp)
-        yaw = math.atan2(-r[0, 1], r[1, 1])
+    """URDF (roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll); yaw first, as to_xyz."""
+    yaw = math.atan2(r[1, 0], r[0, 0])
+    rest = rz(-yaw) @ r  # = Ry(pitch) Rx(roll)
+    pitch = math.atan2(-rest[2, 0], rest[0, 0])
+    roll = math.atan2(-rest[1, 2], rest[1, 1])
     return _clean(roll), _clean(pitch), _clean(yaw)
 
 

@@ -68,6 +68,12 @@ def urdf_link_frame(robot: Robot, urdf_link: str) -> str:
     return name
 
 
+def _tidy(x: float) -> float:
+    """15 significant digits: drops the last-bit noise of the parallel-axis and frame
+    products (0.0127095089, not 0.012709508900000001) for people reading the KinDSL."""
+    return float(f"{float(x):.15g}") + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
 @dataclass
 class _Tf:
     """A rigid transform (R, p): p_outer = R p_inner + p."""
@@ -83,7 +89,7 @@ class _Tf:
         return bool(np.array_equal(self.r, np.eye(3)) and not self.p.any())
 
     def pose(self) -> Pose:
-        t = tuple(float(x) for x in self.p)
+        t = tuple(_tidy(x) for x in self.p)
         return Pose((t[0], t[1], t[2]), rot.to_xyz(self.r))
 
 
@@ -102,8 +108,8 @@ class _Body:
 
     def inertia(self) -> Inertia:
         com = self.first_moment / self.mass if self.mass > 0.0 else np.zeros(3)
-        c = (float(com[0]), float(com[1]), float(com[2]))
-        t = tuple(tuple(float(x) for x in row) for row in self.tensor)
+        c = (_tidy(com[0]), _tidy(com[1]), _tidy(com[2]))
+        t = tuple(tuple(_tidy(x) for x in row) for row in self.tensor)
         return Inertia(float(self.mass), c, t)  # type: ignore[arg-type]
 
 
@@ -290,10 +296,11 @@ class _Importer:
                 stack.extend((k, body, origin) for k in reversed(children[child]))
                 continue
             if jtype in ("floating", "planar"):
+                where = "inside the tree" if jtype == "floating" else "(3 DoF)"
                 self.sink.error(j.loc, f"urdf-{jtype}-joint",
-                                f"{jtype} joint '{j.get('name')}' inside the tree: KinDSL "
-                                "joints have one degree of freedom (a floating joint is "
-                                "allowed only as the root link's single joint)")
+                                f"{jtype} joint '{j.get('name')}' {where}: KinDSL joints have "
+                                "one degree of freedom (a floating joint is allowed only as "
+                                "the root link's single joint)")
                 continue
             align = _Tf(rot.z_onto(self._axis(j)))
             cname = self._new_name(child, links[child].loc, self.used_names)

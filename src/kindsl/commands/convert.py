@@ -1,0 +1,76 @@
+"""`kindsl convert IN -o OUT`: a model from KinDSL to URDF, or from URDF to KinDSL."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from kindsl.commands._common import load_model, print_diagnostics
+from kindsl.commands._options import add_model_options, load_options_from_args
+from kindsl.io.kindsl_printer import to_kindsl
+from kindsl.io.urdf_export import to_urdf
+from kindsl.model import Robot
+
+FORMATS = ("urdf", "kindsl")
+
+
+def register(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "convert", help="convert a model between KinDSL and URDF",
+        description="Read a .kindsl or .urdf model and write it as URDF or KinDSL. The "
+                    "output format is OUT's extension, or --to when printing to stdout. "
+                    "KinDSL output has one block per link in tree order; URDF output keeps "
+                    "every KinDSL frame as a link on a fixed joint.")
+    p.add_argument("file", metavar="IN", help=".kindsl or .urdf model")
+    p.add_argument("-o", "--output", metavar="OUT", help="output file (.urdf or .kindsl)")
+    p.add_argument("--to", choices=FORMATS, help="output format (default: OUT's extension)")
+    add_model_options(p)
+    p.set_defaults(func=run)
+
+
+def _fail(message: str) -> int:
+    print(f"kindsl convert: error: {message}", file=sys.stderr)
+    return 1
+
+
+def convert_text(robot: Robot, fmt: str) -> tuple[str, list[str]]:
+    """The text of `robot` in format `fmt` and the warnings of the conversion."""
+    if fmt == "urdf":
+        return to_urdf(robot)
+    source = f" from {robot.source}" if robot.source else ""
+    head = f"// KinDSL of robot {robot.name}, converted by kindsl{source}\n"
+    if robot.source.lower().endswith(".urdf"):
+        head += ("// URDF conventions: a link's frame fr_<link> has its joint axis on z;\n"
+                 "// frame urdf_<link> is the URDF link frame where it differs; links\n"
+                 "// fixed to their parent are merged and kept as frames of their name.\n")
+    return head + to_kindsl(robot), []
+
+
+def run(args: argparse.Namespace) -> int:
+    out = Path(args.output) if args.output else None
+    fmt = args.to or (out.suffix.lower().lstrip(".") if out is not None else "")
+    if fmt not in FORMATS:
+        return _fail("say the output format: -o OUT.urdf, -o OUT.kindsl or --to urdf|kindsl")
+    robot, diags = load_model(args.file, load_options_from_args(args))
+    print_diagnostics(diags)
+    if robot is None:
+        return 1
+    try:
+        text, warnings = convert_text(robot, fmt)
+    except ValueError as e:
+        return _fail(str(e))
+    for w in warnings:
+        print(f"{args.file}: warning: {w}", file=sys.stderr)
+    if out is None:
+        sys.stdout.write(text)
+        return 0
+    tmp = out.with_name(out.name + ".tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(out)  # never a half-written output
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        return _fail(f"cannot write {out}: {e.strerror or e}")
+    return 0

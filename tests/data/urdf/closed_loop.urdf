@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<robot name="loop">
+  <link name="base"/>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="c"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="d"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="b"/><axis xyz="0 0 1"/><limit effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="base"/><child link="c"/><axis xyz="0 0 1"/><limit effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="b"/><child link="d"/><axis xyz="0 0 1"/><limit effort="1" velocity="1"/></joint>
+  <joint name="j4" type="revolute"><parent link="c"/><child link="d"/><axis xyz="0 0 1"/><limit effort="1" velocity="1"/></joint>
+</robot>

@@ -1,0 +1,91 @@
+"""Bad URDF input: located errors (file, line, column) or explicit warnings,
+non-zero exit codes, no traceback, no half-written output."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from kindsl.cli import main
+from kindsl.io.urdf import load_urdf
+from kindsl.loader import LoadOptions
+
+DATA = Path(__file__).parent / "data" / "urdf"
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def diags(name: str, **opts: bool) -> tuple[object, list[tuple[int, int, str, str, str]]]:
+    robot, ds = load_urdf(DATA / name, LoadOptions(**opts))
+    return robot, [(d.loc.line, d.loc.col, d.severity.value, d.code, d.message) for d in ds]
+
+
+@pytest.mark.parametrize(("name", "line", "col", "code"), [
+    ("malformed.urdf", 4, 5, "xml-syntax"),
+    ("entity_bomb.urdf", 2, 17, "xml-unsafe"),
+    ("external_entity.urdf", 2, 17, "xml-unsafe"),
+    ("closed_loop.urdf", 10, 3, "urdf-closed-loop"),
+    ("planar_joint.urdf", 5, 3, "urdf-planar-joint"),
+    ("floating_inside.urdf", 7, 3, "urdf-floating-joint"),
+    ("unknown_link.urdf", 7, 5, "urdf-unknown-link"),
+    ("bad_number.urdf", 7, 5, "urdf-number"),
+])
+def test_located_error(name: str, line: int, col: int, code: str) -> None:
+    robot, ds = diags(name)
+    assert robot is None
+    errors = [d for d in ds if d[2] == "error"]
+    assert errors and errors[0][:2] == (line, col) and errors[0][3] == code, ds
+
+
+def test_unknown_link_hint() -> None:
+    _, ds = load_urdf(DATA / "unknown_link.urdf", LoadOptions())
+    assert "did you mean 'upper_arm'" in ds[0].hint
+
+
+def test_massless_links_warn() -> None:
+    robot, ds = diags("massless.urdf")
+    assert robot is not None
+    assert (4, 3, "warning", "urdf-no-inertial") == ds[0][:4] and "'hollow'" in ds[0][4]
+    assert (9, 3, "warning", "urdf-massless-subtree") == ds[1][:4] and "'j3'" in ds[1][4]
+    robot, ds = diags("massless.urdf", strict=True)
+    assert robot is None and all(d[2] == "error" for d in ds)
+
+
+def test_irb4600_broken_export_is_reported() -> None:
+    robot, ds = load_urdf(EXAMPLES / "irb4600" / "testirb4600.urdf", LoadOptions())
+    assert robot is None
+    bad = [(d.loc.line, d.code) for d in ds if d.is_error]
+    assert (8, "inertia-not-psd") in bad and len(bad) >= 5
+    robot, ds = load_urdf(EXAMPLES / "irb4600" / "testirb4600.urdf",
+                          LoadOptions(allow_nonphysical=True))
+    assert robot is not None and not any(d.is_error for d in ds)
+
+
+def test_mimic_default_is_independent_with_warning() -> None:
+    from urdf_helpers import erd
+
+    robot, ds = load_urdf(erd("panda_description/urdf/panda.urdf"), LoadOptions())
+    assert robot is not None and robot.dof == 9
+    assert all(j.mimic is None for j in robot.joints)
+    assert [d.code for d in ds] == ["urdf-mimic-independent"]
+
+
+@pytest.mark.parametrize("name", ["malformed.urdf", "entity_bomb.urdf", "closed_loop.urdf"])
+def test_cli_exit_code_and_message(name: str, tmp_path: Path,
+                                   capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out.kindsl"
+    rc = main(["convert", str(DATA / name), "-o", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 1 and f"{name}:" in err and "error:" in err and "Traceback" not in err
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_cli_check_urdf_with_errors(capsys: pytest.CaptureFixture[str]) -> None:
+    rc = main(["check", str(EXAMPLES / "irb4600" / "testirb4600.urdf")])
+    err = capsys.readouterr().err
+    assert rc == 1 and "testirb4600.urdf:8:13: error:" in err
+
+
+def test_convert_needs_a_format(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["convert", str(DATA / "axes.urdf")]) == 1
+    assert "output format" in capsys.readouterr().err
