@@ -9,7 +9,7 @@ import pytest
 from kindsl.algorithms.aba import aba, aba_floating
 from kindsl.algorithms.crba import crba
 from kindsl.algorithms.jacobian import jacobian
-from kindsl.algorithms.kinematics import homogeneous, poses
+from kindsl.algorithms.kinematics import force_transform, homogeneous, motion_transform, poses
 from kindsl.algorithms.prepare import ModelData, prepare
 from kindsl.algorithms.rnea import (
     coriolis_terms,
@@ -32,6 +32,12 @@ def assert_close(a: object, b: object, rtol: float = RTOL) -> None:
     scale = max(1.0, float(np.abs(b).max(initial=0.0)))
     err = float(np.abs(a - b).max(initial=0.0))
     assert err <= rtol * scale, f"max error {err:.3g} > {rtol:g} x {scale:.3g}"
+
+
+def _swap(x: np.ndarray) -> np.ndarray:
+    """[linear; angular] <-> [angular; linear] on both sides of a 6x6."""
+    p = [3, 4, 5, 0, 1, 2]
+    return np.asarray(x)[np.ix_(p, p)]
 
 
 def check_against_pinocchio(robot: Robot, md: ModelData, ref: PinocchioReference,
@@ -77,6 +83,9 @@ def check_against_pinocchio(robot: Robot, md: ModelData, ref: PinocchioReference
         a_, b_ = (names[k] for k in rng.choice(len(names), 2))
         expect = np.linalg.solve(ref.frame_pose(q, a_), ref.frame_pose(q, b_))
         assert_close(homogeneous(md, q, a_, b_), expect, rtol)
+        a_m_b = pin.SE3(expect)  # Pinocchio's 6x6 actions are [linear; angular]
+        assert_close(motion_transform(md, q, a_, b_), _swap(a_m_b.toActionMatrix()), rtol)
+        assert_close(force_transform(md, q, a_, b_), _swap(a_m_b.toDualActionMatrix()), rtol)
         assert_close(jacobian(md, q, a_, b_), ref.jacobian(q, a_, b_), rtol)
     assert_close(jacobian(md, q, names[0], names[-1]), ref.jacobian(q, names[0], names[-1]), rtol)
 

@@ -30,6 +30,8 @@ Step 2, algorithms over md + state (each returns arrays):
     poses(md, q, ops) -> {frame: 4x4}: maps frame coordinates to base coordinates.
     relative_transform(md, q, a, b, ops) -> Transform B_X_A;
     homogeneous(md, q, a, b, ops) -> 4x4 A_T_B (maps B coordinates to A).
+    motion_transform(md, q, a, b, ops) -> 6x6 A_X_B (motion, B coordinates to A);
+    force_transform(md, q, a, b, ops) -> 6x6 A_X*_B (force, B coordinates to A).
   jacobian.py
     jacobian(md, q, a, b, ops) -> 6 x n A_J_B: rows [angular; linear]; the
         velocity of frame B's origin relative to frame A, in A coordinates

@@ -10,7 +10,7 @@ import numpy as np
 from kindsl.algorithms.ops import NUMERIC, Vector
 from kindsl.algorithms.prepare import ModelData
 from kindsl.model import JointKind
-from kindsl.spatial import Composite, Transform, rot_z, to_homogeneous, xlt_z
+from kindsl.spatial import Composite, Transform, matrix, rot_z, to_homogeneous, xlt_z
 
 # Motion subspace of each joint kind in the child link's frame (jcalc's dispatch).
 _S = {JointKind.REVOLUTE: np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]),
@@ -74,3 +74,22 @@ def homogeneous(md: ModelData, q: Vector, a: str, b: str,
                 ops: Any = NUMERIC) -> np.ndarray:
     """A_T_B (4x4): maps coordinates in frame B to coordinates in frame A."""
     return to_homogeneous(relative_transform(md, q, a, b, ops))
+
+
+def _matrix6(md: ModelData, q: Vector, a: str, b: str, ops: Any, force: bool) -> np.ndarray:
+    x = relative_transform(md, q, a, b, ops)  # B_X_A; A_X_B is its inverse
+    apply = x.inv_force if force else x.inv_motion
+    cols = [apply(np.eye(6)[k]) for k in range(6)]
+    return matrix([[cols[k][r] for k in range(6)] for r in range(6)])
+
+
+def motion_transform(md: ModelData, q: Vector, a: str, b: str,
+                     ops: Any = NUMERIC) -> np.ndarray:
+    """A_X_B (6x6): maps a motion vector [angular; linear] in B coordinates to A."""
+    return _matrix6(md, q, a, b, ops, force=False)
+
+
+def force_transform(md: ModelData, q: Vector, a: str, b: str,
+                    ops: Any = NUMERIC) -> np.ndarray:
+    """A_X*_B (6x6): maps a force vector [torque; force] in B coordinates to A."""
+    return _matrix6(md, q, a, b, ops, force=True)
