@@ -343,8 +343,12 @@ class Builder:
         edges = self._edges(joints)
         parents: dict[str, Edge] = {}
         if base is not None:
+            # A joint named in a broken children entry is not "unused": that entry has an error.
+            named = {ch.joint.name for d in self._links.values() for ch in d.children}
+            used_or_unnamed = {n: j.loc for n, j in joints.items()
+                               if n not in named or any(e.joint == n for e in edges)}
             parents = check_tree(base, {n: d.loc for n, d in self._links.items()}, edges, sink,
-                                 {n: j.loc for n, j in joints.items()})
+                                 used_or_unnamed)
         self._check_ids(parents, joints)
         self._check_frames(joints, parents)
         self._check_mimics(joints)

@@ -47,6 +47,8 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
     for rule in e.expected_rules or []:
         text = str(getattr(rule, "to_match", rule))
         word = text.removesuffix(r"\b")
+        if text.startswith("\\/"):  # the comment rules: not worth naming
+            continue
         if text in _OPERATORS:
             operator = True
         elif text in _VALUE_STARTS or any(text.startswith(p) for p in _VALUE_PATTERNS):

@@ -94,6 +94,8 @@ def check_tree(base: str, links: Mapping[str, SourceLoc], edges: Sequence[Edge],
         path, cur = [name], name
         while cur in parent and parent[cur].parent not in reachable:
             cur = parent[cur].parent
+            if cur in in_loop:
+                break
             if cur in path:
                 cycle = path[path.index(cur):]
                 in_loop.update(cycle)
@@ -103,19 +105,34 @@ def check_tree(base: str, links: Mapping[str, SourceLoc], edges: Sequence[Edge],
                            f"links {shown} form a loop: a kinematic tree has none")
                 break
             path.append(cur)
+    # Report the root of each unreachable subtree once, not every link below it.
     for name, loc in links.items():
         if name in reachable or name in in_loop:
             continue
-        why = (f"its parent '{parent[name].parent}' is not reachable" if name in parent
+        if name in parent and parent[name].parent not in in_loop:
+            continue
+        below = _count_below(name, children, reachable | in_loop)
+        more = f" (nor the {below} link{'s' if below > 1 else ''} below it)" if below else ""
+        why = (f"its parent '{parent[name].parent}' is in a loop" if name in parent
                else "no link lists it among its children")
         sink.error(loc, "unreachable",
-                   f"link '{name}' is not reachable from the base '{base}': {why}")
+                   f"link '{name}' is not reachable from the base '{base}'{more}: {why}")
 
     for name, loc in (joints or {}).items():
         if name not in used:
             sink.warning(loc, "joint-unused",
                          f"joint '{name}' is declared but no link uses it (ignored)")
     return {c: e for c, e in parent.items() if c in reachable}
+
+
+def _count_below(link: str, children: Mapping[str, list[str]], skip: set[str]) -> int:
+    seen, stack = {link}, [link]
+    while stack:
+        for c in children.get(stack.pop(), []):
+            if c not in seen and c not in skip:
+                seen.add(c)
+                stack.append(c)
+    return len(seen) - 1
 
 
 def check_unique(names: Iterable[tuple[str, SourceLoc]], what: str,
