@@ -90,18 +90,22 @@ def check_against_pinocchio(robot: Robot, md: ModelData, ref: PinocchioReference
     assert_close(jacobian(md, q, names[0], names[-1]), ref.jacobian(q, names[0], names[-1]), rtol)
 
 
-TREES = [(10, 1, False), (10, 2, True), (23, 3, False), (31, 4, True), (45, 5, False),
-         (60, 6, True), (60, 7, False)]
+# (links, seed, floating, branching, prismatic share): chains, stars, bushy trees
+TREES = [(10, 1, False, 0.4, 0.3), (10, 2, True, 0.4, 0.3), (23, 3, False, 0.4, 0.3),
+         (31, 4, True, 0.4, 0.3), (45, 5, False, 0.4, 0.3), (60, 6, True, 0.4, 0.3),
+         (60, 7, False, 0.4, 0.3), (20, 8, False, 0.0, 0.5), (20, 9, True, 0.0, 0.0),
+         (25, 10, True, 1.0, 0.3), (25, 11, False, 1.0, 0.0), (15, 12, False, 0.6, 1.0)]
 
 
-@pytest.mark.parametrize(("n_links", "seed", "floating"), TREES)
-def test_random_tree(n_links: int, seed: int, floating: bool) -> None:
-    robot = random_tree(n_links, seed=seed, floating=floating, branching=0.4, prismatic=0.3,
-                        user_frames=4)
+@pytest.mark.parametrize(("n_links", "seed", "floating", "branching", "prismatic"), TREES)
+def test_random_tree(n_links: int, seed: int, floating: bool, branching: float,
+                     prismatic: float) -> None:
+    robot = random_tree(n_links, seed=seed, floating=floating, branching=branching,
+                        prismatic=prismatic, user_frames=4)
     rng = np.random.default_rng(seed)
     gravity = rng.normal(size=3) * 5
     md, ref = prepare(robot), PinocchioReference(to_pinocchio(robot), gravity)
-    for _ in range(2):
+    for _ in range(3):
         check_against_pinocchio(robot, md, ref, gravity, rng)
 
 
@@ -146,3 +150,26 @@ def test_external_forces(floating: bool) -> None:
         t = rnea(md, q, qd, qdd, g, f_ext)
         assert_close(aba(md, q, qd, t, g, f_ext), qdd)
     assert_close(t, t_ref)
+
+
+def test_base_pose_does_not_matter() -> None:
+    """Why the bridge may put the free flyer at the identity: with base velocity,
+    acceleration and gravity all in base coordinates, Pinocchio's answers at any
+    base pose (gravity rotated into the world) are the same."""
+    robot = random_tree(14, seed=13, floating=True, branching=0.4, prismatic=0.3)
+    rng = np.random.default_rng(13)
+    n, g_base = robot.dof, np.array([0.5, -1.0, -9.0])
+    md, pm = prepare(robot), to_pinocchio(robot)
+    q, qd, qdd = rng.normal(size=(3, n))
+    bv, ba = rng.normal(size=(2, 6))
+    pose = pin.SE3.Random()
+    pm.set_gravity(pose.rotation @ g_base)  # world coordinates
+    qp = pm.q(q)
+    qp[:7] = pin.SE3ToXYZQUAT(pose)
+    data = pm.model.createData()
+    w_ref, t_ref = pm.split(pin.rnea(pm.model, data, qp, pm.v(qd, bv), pm.v(qdd, ba)))
+    w, t = rnea_floating(md, q, qd, qdd, bv, ba, g_base)
+    assert_close(w, w_ref)
+    assert_close(t, t_ref)
+    m_ref = pin.crba(pm.model, data, qp)
+    assert_close(crba(md, q), pm.matrix(np.triu(m_ref) + np.triu(m_ref, 1).T))
