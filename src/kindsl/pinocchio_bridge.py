@@ -109,9 +109,9 @@ def to_pinocchio(robot: Robot, params: Mapping[str, float] | None = None) -> Pin
 
     def add(link: str) -> None:
         for j in robot.child_joints(link):
-            jm = pin.JointModelRZ() if j.kind is JointKind.REVOLUTE else pin.JointModelPZ()
             if j.kind not in (JointKind.REVOLUTE, JointKind.PRISMATIC):
                 raise ValueError(f"unsupported joint kind {j.kind!r}")
+            jm = pin.JointModelRZ() if j.kind is JointKind.REVOLUTE else pin.JointModelPZ()
             jid = model.addJoint(joint_of[link], jm, _se3(j.placement, env), j.name)
             model.appendBodyToJoint(jid, _inertia(robot.link(j.child).inertia, env),
                                     pin.SE3.Identity())

@@ -1,4 +1,18 @@
-"""One entry point from a robot, an algorithm name and a JSON state to JSON numbers."""
+"""One entry point from a robot, an algorithm name and a JSON state to JSON numbers.
+
+Outputs (always `joints`, the joint names in order):
+  id         tau; floating: base_wrench (6, [torque; force], base coordinates) and
+             tau, for the given base_acceleration
+  id-hybrid  floating only, base unactuated: base_acceleration (6) and tau
+  fd         qdd; floating (base unactuated): base_acceleration and qdd
+  jsim       M (rows): n x n, floating (6 + n) square with the base first
+  gravity    tau = g(q); floating: base_wrench and tau at rest
+  nonlinear  tau = C(q, qd) qd + g(q); floating: base_wrench and tau with
+             base_velocity and zero accelerations
+  fk         poses: frame -> 4x4 mapping that frame's coordinates to base coordinates
+  transform  X: 4x4 mapping B coordinates to A coordinates (frames = [A, B])
+  jacobian   J: 6 x n, rows [angular; linear], B's origin relative to A, in A
+"""
 
 from __future__ import annotations
 

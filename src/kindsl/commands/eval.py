@@ -11,12 +11,15 @@ BACKENDS = ("reference", "c", "cpp")
 
 
 def register(subparsers: Any) -> None:
+    from kindsl.algorithms import reference
     from kindsl.algorithms.state import ALGORITHMS
 
     p = subparsers.add_parser(
         "eval", help="evaluate dynamics on a JSON state (stdin) and print JSON",
         description="Read a JSON state on stdin (q, qd, qdd, tau, gravity, base_velocity, "
-                    "base_acceleration, frames) and write the algorithm's result as JSON.")
+                    "base_acceleration, frames) and write the algorithm's result as JSON.",
+        epilog=(reference.__doc__ or "").split("\n\n", 1)[-1],
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("model", help=".kindsl or .urdf file")
     p.add_argument("--algo", required=True, choices=ALGORITHMS)
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
