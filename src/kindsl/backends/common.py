@@ -145,7 +145,8 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
         name = pattern.format(package=ctx.package, prefix=ctx.prefix)
         out[name] = env.get_template(template).render(
             ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx),
-            package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options)
+            package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options,
+            ns=sanitize(robot.name))
     return out
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import jinja2
 
@@ -41,7 +41,7 @@ class CSyntax:
 
 class CBackend:
     name = "c"
-    templates = {
+    templates: ClassVar[dict[str, str]] = {
         "{package}.h": "header.h.j2",
         "{package}.c": "source.c.j2",
         "CMakeLists.txt": "CMakeLists.txt.j2",

@@ -1,0 +1,115 @@
+"""The C++17 backend: Eigen fixed-size types, templated on the scalar (AD types work)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import jinja2
+
+from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
+from kindsl.ir.function import Function, Output
+from kindsl.ir.schedule import schedule
+
+
+@dataclass
+class CppSyntax:
+    params: list[str]
+
+    def literal(self, c: float) -> str:
+        text = repr(float(c))
+        if "e" not in text and "." not in text:
+            text += ".0"
+        return f"Scalar({text})"
+
+    def input(self, array: str, index: int) -> str:
+        if array == "params":
+            return f"p.{self.params[index]}"
+        return f"{array}({index})"
+
+    def call(self, func: str, arg: str) -> str:
+        return f"{func}({arg})"
+
+
+def output_type(o: Output, nframes: int) -> str:
+    if o.name == "poses":
+        return f"std::array<Eigen::Matrix<Scalar, 4, 4>, {nframes}>"
+    return f"Eigen::Matrix<Scalar, {o.rows}, {o.cols}>"
+
+
+def store(o: Output, k: int) -> str:
+    if o.name == "poses":
+        f, e = divmod(k, 16)
+        return f"poses[{f}]({e // 4}, {e % 4})"
+    if o.cols == 1:
+        return f"{o.name}({k})"
+    r, c = divmod(k, o.cols)
+    return f"{o.name}({r}, {c})"
+
+
+class CppBackend:
+    name = "cpp"
+    templates: ClassVar[dict[str, str]] = {
+        "{package}.hpp": "header.hpp.j2",
+        "{package}_impl.hpp": "impl.hpp.j2",
+        "{package}.cpp": "source.cpp.j2",
+        "CMakeLists.txt": "CMakeLists.txt.j2",
+        "{package}Config.cmake.in": "config.cmake.in.j2",
+        "example.cpp": "example.cpp.j2",
+        "selftest.cpp": "selftest.cpp.j2",
+    }
+
+    def __init__(self, options: GenerateOptions) -> None:
+        self.options = options
+        self.env: jinja2.Environment = make_env("kindsl.backends.cpp")
+
+    def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
+        syn = CppSyntax(ctx.param_names())
+        nf = len(ctx.frame_names())
+        used = {fn.graph.payload[i][0] for i in fn.graph.reachable(fn.roots())
+                if fn.graph.op[i] == "in"}
+        decls, docs, voids, call = [], [], [], []
+        for a in fn.inputs:
+            if a.kind == "params":
+                decls.append("const Params<Scalar>& p")
+                docs.append(("p", f"{a.doc} (see Params)"))
+                call.append("params")
+                if "params" not in used:
+                    voids.append("p")
+            else:
+                decls.append(f"const Eigen::Matrix<Scalar, {a.size}, 1>& {a.name}")
+                docs.append((a.name, f"({a.size}) {a.doc}"))
+                call.append(a.name)
+                if a.name not in used:
+                    voids.append(a.name)
+        outs = []
+        for o in fn.outputs:
+            decls.append(f"{output_type(o, nf)}& {o.name}")
+            shape = f"{o.rows} x {o.cols}" if o.cols > 1 else f"{o.rows}"
+            if o.name == "poses":
+                shape = f"{nf} 4 x 4 matrices"
+            docs.append((o.name, f"output ({shape}): {o.doc.replace(', row-major', '')}"))
+            call.append(f"out_{fn.name}_{o.name}")
+            outs.append({"name": o.name, "var": f"out_{fn.name}_{o.name}",
+                         "type": output_type(o, nf).replace("Scalar", "double"),
+                         "first": f"out_{fn.name}_{o.name}" + ("[0](0, 0)" if o.name == "poses"
+                                                               else "(0)")})
+        by_name = {o.name: o for o in fn.outputs}
+        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
+        sections = []
+        for sec in schedule(fn, syn, frozenset(reserved)):
+            lines = []
+            for st in sec.statements:
+                if st.kind == "temp":
+                    lines.append(f"const Scalar {st.target} = {st.expr};")
+                else:
+                    lines.append(f"{store(by_name[st.target], st.index)} = {st.expr};")
+            sections.append({"title": sec.title, "lines": lines})
+        return {"name": fn.name, "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+                "decls": decls, "docs": docs, "voids": voids, "sections": sections,
+                "counts": counts_text(fn), "call": call, "outputs": outs,
+                "inputs": [a.name for a in fn.inputs]}
+
+
+def make_backend(options: GenerateOptions) -> CppBackend:
+    return CppBackend(options)
