@@ -87,20 +87,21 @@ def z_onto(axis: Mat) -> Mat:
     that the common cases stay free of rounding noise.
     """
     a = np.asarray(axis, dtype=float)
+    for unit, angles in (((0.0, 0.0, 1.0), (0.0, 0.0, 0.0)),
+                         ((0.0, 0.0, -1.0), (math.pi, 0.0, 0.0)),
+                         ((1.0, 0.0, 0.0), (0.0, math.pi / 2, 0.0)),
+                         ((-1.0, 0.0, 0.0), (0.0, -math.pi / 2, 0.0)),
+                         ((0.0, 1.0, 0.0), (-math.pi / 2, 0.0, 0.0)),
+                         ((0.0, -1.0, 0.0), (math.pi / 2, 0.0, 0.0))):
+        if np.array_equal(a, unit):
+            return from_xyz(*angles)
     z = np.array([0.0, 0.0, 1.0])
     c = float(a @ z)
-    if c >= 1.0 - 1e-15:
-        return np.eye(3)
-    if c <= -1.0 + 1e-15:
-        return from_xyz(math.pi, 0.0, 0.0)
-    for unit, rot in ((np.array([1.0, 0, 0]), from_xyz(0.0, math.pi / 2, 0.0)),
-                      (np.array([-1.0, 0, 0]), from_xyz(0.0, -math.pi / 2, 0.0)),
-                      (np.array([0, 1.0, 0]), from_xyz(-math.pi / 2, 0.0, 0.0)),
-                      (np.array([0, -1.0, 0]), from_xyz(math.pi / 2, 0.0, 0.0))):
-        if np.array_equal(a, unit):
-            return rot
     k = np.cross(z, a)
     s = float(np.linalg.norm(k))
+    if s == 0.0:  # along z up to rounding of the unit vector itself
+        return from_xyz(math.pi, 0.0, 0.0) if c < 0.0 else np.eye(3)
     k = k / s
     kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return snap(np.eye(3) + s * kx + (1.0 - c) * (kx @ kx))  # Rodrigues
+    one_minus_c = s * s / (1.0 + c) if c > 0.0 else 1.0 - c  # no cancellation near +z
+    return snap(np.eye(3) + s * kx + one_minus_c * (kx @ kx))  # Rodrigues
