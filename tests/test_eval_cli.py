@@ -183,3 +183,77 @@ def test_command_line_end_to_end() -> None:
     proc = subprocess.run([sys.executable, "-m", "kindsl.cli", "eval", UR5, "--algo", "id"],
                           input="not json", capture_output=True, text=True, check=False)
     assert proc.returncode != 0 and "invalid JSON" in proc.stderr and proc.stdout == ""
+
+
+def test_mimic_joints_against_pinocchio(monkeypatch: pytest.MonkeyPatch,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
+    """--mimic: q holds the independent coordinates; Pinocchio's own mimic model agrees."""
+    import pinocchio as pin
+
+    from urdf_helpers import erd
+
+    path = str(erd("panda_description/urdf/panda.urdf"))
+    model = pin.buildModelFromUrdf(path, mimic=True)
+    data = model.createData()
+    rng = np.random.default_rng(4)
+    q, qd, qdd, tau = (rng.uniform(-1, 1, model.nv) for _ in range(4))
+    st = {"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "tau": tau.tolist()}
+    rc, out, err = run(monkeypatch, capsys, [path, "--mimic", "--algo", "id"], st)
+    assert rc == 0, err
+    order = [model.idx_vs[model.getJointId(name)] for name in out["joints"]]
+    assert len(order) == model.nv
+    qp, vp, ap, tp = (np.zeros(model.nv) for _ in range(4))
+    qp[order], vp[order], ap[order], tp[order] = q, qd, qdd, tau
+    assert close(out["tau"], pin.rnea(model, data, qp, vp, ap)[order])
+    _, out, _ = run(monkeypatch, capsys, [path, "--mimic", "--algo", "jsim"], st)
+    m = pin.crba(model, data, qp)
+    m = np.triu(m) + np.triu(m, 1).T
+    assert close(out["M"], m[np.ix_(order, order)])
+    _, out, _ = run(monkeypatch, capsys, [path, "--mimic", "--algo", "fd"], st)
+    h = pin.nonLinearEffects(model, data, qp, vp)  # Pinocchio's ABA refuses mimic joints
+    assert close(out["qdd"], np.linalg.solve(m, tp - h)[order], 1e-8)
+    _, out, _ = run(monkeypatch, capsys, [path, "--mimic", "--algo", "gravity"], st)
+    assert close(out["tau"], pin.computeGeneralizedGravity(model, data, qp)[order])
+
+
+def test_mimic_floating_base_by_the_chain_rule() -> None:
+    """A floating random tree with a coupled joint: eval's coupled results equal
+    G^T (Pinocchio's uncoupled results) G, and FD, ID and id-hybrid agree."""
+    import dataclasses
+
+    from kindsl.algorithms import evaluate
+    from kindsl.model import Robot
+    from kindsl.model.coupling import coupling
+    from kindsl.model.random_tree import random_tree
+    from kindsl.model.robot import Mimic
+
+    base = random_tree(9, seed=8, floating=True, branching=0.4, prismatic=0.3)
+    joints = [dataclasses.replace(j, mimic=Mimic("joint2", -1.5, 0.2)) if j.name == "joint6"
+              else j for j in base.joints]
+    robot = Robot.build(base.name, base.base, list(base.links[1:]), joints, floating=True)
+    c = coupling(robot)
+    g6 = c.with_base()
+    ref = PinocchioReference(to_pinocchio(robot))
+    rng = np.random.default_rng(8)
+    k = len(c.independent)
+    q, qd, qdd, tau = rng.normal(size=(4, k))
+    bv, ba = rng.normal(size=(2, 6))
+    st = {"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "tau": tau.tolist(),
+          "base_velocity": bv.tolist(), "base_acceleration": ba.tolist()}
+    out = evaluate(robot, "id", st)
+    assert "joint6" not in out["joints"] and len(out["joints"]) == k
+    w, t = ref.inverse_dynamics(c.q_full(q), c.v_full(qd), c.v_full(qdd), bv, ba)
+    assert close(out["base_wrench"] + out["tau"], g6.T @ np.concatenate([w, t]))
+    m = evaluate(robot, "jsim", st)["M"]
+    assert close(m, g6.T @ ref.mass_matrix(c.q_full(q)) @ g6)
+    fd = evaluate(robot, "fd", st)
+    back = evaluate(robot, "id", {**st, "qdd": fd["qdd"], "base_acceleration":
+                                  fd["base_acceleration"]})
+    assert close(back["base_wrench"], np.zeros(6), 1e-8 * max(1.0, np.abs(w).max()))
+    assert close(back["tau"], tau, 1e-8)
+    hyb = evaluate(robot, "id-hybrid", {**st, "qdd": fd["qdd"]})
+    assert close(hyb["base_acceleration"], fd["base_acceleration"], 1e-8)
+    assert close(hyb["tau"], tau, 1e-8)
+    j = evaluate(robot, "jacobian", {**st, "frames": ["base", "link9"]})["J"]
+    jf = ref.jacobian(c.q_full(q), "base", "link9")
+    assert close(j, jf @ c.g)

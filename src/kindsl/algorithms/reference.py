@@ -12,10 +12,15 @@ Outputs (always `joints`, the joint names in order):
   fk         poses: frame -> 4x4 mapping that frame's coordinates to base coordinates
   transform  X: 4x4 mapping B coordinates to A coordinates (frames = [A, B])
   jacobian   J: 6 x n, rows [angular; linear], B's origin relative to A, in A
+
+With mimic joints (Joint.mimic), q, qd, qdd, tau and every result are those
+of the independent coordinates (kindsl.model.coupling): the algorithms run on
+the full tree and the results are mapped by the chain rule.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
@@ -27,8 +32,9 @@ from kindsl.algorithms.jacobian import jacobian
 from kindsl.algorithms.kinematics import homogeneous, poses
 from kindsl.algorithms.prepare import prepare
 from kindsl.algorithms.rnea import rnea, rnea_floating, rnea_hybrid
-from kindsl.algorithms.state import State, StateError, parse_state
+from kindsl.algorithms.state import State, StateError, coordinate_names, parse_state
 from kindsl.model import Robot
+from kindsl.model.coupling import Coupling, coupling, reduce_matrix, reduce_vector
 
 
 def _out(x: Any) -> Any:
@@ -45,7 +51,14 @@ def evaluate(robot: Robot, algo: str, inputs: Any,
         md = prepare(robot, params)
     except ValueError as e:  # unknown parameter name
         raise StateError(str(e)) from None
-    return {"joints": [j.name for j in robot.joints], **_run(robot, md, algo, st)}
+    names = coordinate_names(robot)
+    if len(names) < robot.dof:
+        try:
+            c = coupling(robot)
+        except ValueError as e:
+            raise StateError(str(e)) from None
+        return {"joints": names, **_run_coupled(robot, md, algo, st, c)}
+    return {"joints": names, **_run(robot, md, algo, st)}
 
 
 def _run(robot: Robot, md: Any, algo: str, st: State) -> dict[str, Any]:
@@ -82,4 +95,50 @@ def _run(robot: Robot, md: Any, algo: str, st: State) -> dict[str, Any]:
         return {"X": _out(homogeneous(md, st.q, a_, b_))}
     if algo == "jacobian":
         return {"J": _out(jacobian(md, st.q, a_, b_))}
+    raise StateError(f"unknown algorithm '{algo}'")
+
+
+def _run_coupled(robot: Robot, md: Any, algo: str, st: State, c: Coupling) -> dict[str, Any]:
+    """Mimic joints: full coordinates q_f = G q + offset, qd_f = G qd; generalised
+    forces G^T tau_f, inertia G^T M_f G (the base, if floating, maps to itself)."""
+    fl, g, fext = robot.floating, st.gravity, st.f_ext_list(robot)
+    q, qd, qdd = c.q_full(st.q), c.v_full(st.qd), c.v_full(st.qdd)
+    zero = np.zeros(robot.dof)
+    if algo in ("fk", "transform"):
+        return _run(robot, md, algo, dataclasses.replace(st, q=q))
+    if algo == "jacobian":
+        assert st.frames is not None
+        return {"J": _out(jacobian(md, q, *st.frames) @ c.g)}
+
+    def forces(qd_f: np.ndarray, qdd_f: np.ndarray, bv: np.ndarray, ba: np.ndarray,
+               with_ext: bool) -> np.ndarray:
+        """G^T of the full generalised forces, base wrench first when floating."""
+        fe = fext if with_ext else None
+        if fl:
+            w, tau = rnea_floating(md, q, qd_f, qdd_f, bv, ba, g, fe)
+            return reduce_vector(c, np.concatenate([w, tau]), floating=True)
+        return reduce_vector(c, rnea(md, q, qd_f, qdd_f, g, fe))
+
+    def split(x: np.ndarray, key: str, base_key: str) -> dict[str, Any]:
+        return {base_key: _out(x[:6]), key: _out(x[6:])} if fl else {key: _out(x)}
+
+    z6 = np.zeros(6)
+    if algo == "id":
+        return split(forces(qd, qdd, st.base_velocity, st.base_acceleration, True),
+                     "tau", "base_wrench")
+    if algo == "gravity":
+        return split(forces(zero, zero, z6, z6, False), "tau", "base_wrench")
+    if algo == "nonlinear":
+        return split(forces(qd, zero, st.base_velocity, z6, False), "tau", "base_wrench")
+    m = reduce_matrix(c, crba(md, q), floating=fl)
+    if algo == "jsim":
+        return {"M": _out(m)}
+    h = forces(qd, zero, st.base_velocity, z6, True)
+    if algo == "fd":
+        rhs = np.concatenate([z6, st.tau]) if fl else st.tau
+        return split(np.linalg.solve(m, rhs - h), "qdd", "base_acceleration")
+    if algo == "id-hybrid":
+        a = -np.linalg.solve(m[:6, :6], m[:6, 6:] @ st.qdd + h[:6])
+        return {"base_acceleration": _out(a), "tau": _out(m[6:, :6] @ a + m[6:, 6:] @ st.qdd
+                                                          + h[6:])}
     raise StateError(f"unknown algorithm '{algo}'")

@@ -1,6 +1,7 @@
 """The JSON state that `kindsl eval` (and every backend) reads, checked once.
 
-Keys: q, qd, qdd, tau (n each, robot.joints order); gravity (3, base
+Keys: q, qd, qdd, tau (n each, robot.joints order, mimic joints left out:
+they follow the joint they mimic); gravity (3, base
 coordinates, default (0, 0, -9.81)); base_velocity, base_acceleration (6,
 [angular; linear], base coordinates, floating base only, default zero);
 frames ([A, B], for transform and jacobian); f_ext ({link: 6-vector spatial
@@ -31,6 +32,11 @@ REQUIRED: dict[str, tuple[str, ...]] = {
 }
 KEYS = ("q", "qd", "qdd", "tau", "gravity", "base_velocity", "base_acceleration", "frames",
         "f_ext")
+
+
+def coordinate_names(robot: Robot) -> list[str]:
+    """The joints whose coordinates make up q (mimic joints follow others)."""
+    return [j.name for j in robot.joints if j.mimic is None]
 
 
 class StateError(ValueError):
@@ -96,8 +102,9 @@ def parse_state(robot: Robot, algo: str, inputs: Any) -> State:
         for k in ("base_velocity", "base_acceleration"):
             if k in inputs:
                 raise StateError(f"'{k}' given, but {robot.name} has a fixed base")
-    n = robot.dof
-    order = f"joints {', '.join(j.name for j in robot.joints)}" if n else "no joints"
+    names = coordinate_names(robot)
+    n = len(names)
+    order = f"joints {', '.join(names)}" if n else "no joints"
 
     def vec(key: str, size: int, what: str, default: Any) -> np.ndarray:
         if key in inputs:
@@ -123,9 +130,9 @@ def parse_state(robot: Robot, algo: str, inputs: Any) -> State:
         fe = inputs["f_ext"]
         if not isinstance(fe, dict):
             raise StateError("'f_ext' must be an object {link name: [6 numbers]}")
-        names = {lk.name for lk in robot.links}
-        for link, _ in fe.items():
-            if link not in names:
+        links = {lk.name for lk in robot.links}
+        for link in fe:
+            if link not in links:
                 raise StateError(f"'f_ext': unknown link '{link}'")
             f_ext[link] = _vector(fe, link, 6, f"spatial force on {link} [torque; force]")
     zeros = np.zeros(n)

@@ -13,6 +13,7 @@ BACKENDS = ("reference", "c", "cpp")
 def register(subparsers: Any) -> None:
     from kindsl.algorithms import reference
     from kindsl.algorithms.state import ALGORITHMS
+    from kindsl.commands._options import add_model_options
 
     p = subparsers.add_parser(
         "eval", help="evaluate dynamics on a JSON state (stdin) and print JSON",
@@ -21,6 +22,7 @@ def register(subparsers: Any) -> None:
         epilog=(reference.__doc__ or "").split("\n\n", 1)[-1],
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("model", help=".kindsl or .urdf file")
+    add_model_options(p)
     p.add_argument("--algo", required=True, choices=ALGORITHMS)
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="a runtime parameter's value (repeatable)")
@@ -52,6 +54,7 @@ def parse_params(items: list[str]) -> dict[str, float]:
 def run(args: argparse.Namespace) -> int:
     from kindsl import load
     from kindsl.algorithms import StateError, evaluate
+    from kindsl.commands._options import load_options_from_args
 
     try:
         params = parse_params(args.param)
@@ -62,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         inputs = json.loads(text)
     except json.JSONDecodeError as e:
         return _error(f"<stdin>:{e.lineno}:{e.colno}: invalid JSON: {e.msg}")
-    robot = load(args.model)  # KindslError: reported by the CLI with locations
+    robot = load(args.model, load_options_from_args(args))  # KindslError: the CLI reports it
     try:
         if args.backend == "reference":
             result: dict[str, Any] | None = evaluate(robot, args.algo, inputs, params)
