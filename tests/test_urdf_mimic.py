@@ -127,3 +127,30 @@ def test_mimic_offsets_and_chains(tmp_path) -> None:  # type: ignore[no-untyped-
     assert c.independent == (0,)
     # c = -3 (2 a + 0.5) + 0.25 = -6 a - 1.25
     assert np.allclose(c.q_full(np.array([0.1])), [0.1, 0.7, -1.85])
+
+
+def test_reference_evaluate_couples_talos(talos: tuple[Robot, Robot]) -> None:
+    """`kindsl eval --mimic` on talos: the reference's coupled ID, M and FD equal
+    Pinocchio's by the chain rule."""
+    import pinocchio as pin
+
+    from kindsl.algorithms import evaluate
+
+    _, robot = talos
+    c = coupling(robot)
+    rng = np.random.default_rng(8)
+    q, qd, qdd, tau = (rng.uniform(-1.0, 1.0, len(c.independent)) for _ in range(4))
+    inputs = {"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "tau": tau.tolist()}
+    model = pin.buildModelFromUrdf(str(erd(TALOS)))
+    data = model.createData()
+    qf, vf, af = c.q_full(q), c.v_full(qd), c.v_full(qdd)
+    out = evaluate(robot, "id", inputs)
+    assert out["joints"] == [robot.joints[i].name for i in c.independent]
+    assert_close(np.array(out["tau"]), c.g.T @ pin.rnea(model, data, qf, vf, af), "ID")
+    mp = pin.crba(model, data, qf)
+    mp = np.triu(mp) + np.triu(mp, 1).T
+    m = c.g.T @ mp @ c.g
+    assert_close(np.array(evaluate(robot, "jsim", inputs)["M"]), m, "M")
+    h = c.g.T @ pin.rnea(model, data, qf, vf, np.zeros(model.nv))
+    assert_close(np.array(evaluate(robot, "fd", inputs)["qdd"]), np.linalg.solve(m, tau - h),
+                 "FD")
