@@ -11,7 +11,13 @@ overload + - * / and unary minus; trigonometry and sqrt come from the `ops`
 namespace (sin, cos, sqrt; default `ops.NUMERIC`, plain math). No algorithm
 branches on a value or calls NumPy math on state; divisions only in ABA's
 D^-1, the L^T L pivots and the 6x6 base solves. Results are NumPy arrays,
-float64 or dtype=object.
+float64 or dtype=object. A product of a scalar and an array is written
+array * scalar (NumPy then calls the scalar's __rmul__ per entry); entries
+that do not depend on the state stay floats (a leaf's M_ii, say), so ops
+functions and traced scalars must accept plain floats too.
+
+Mimic joints (Joint.mimic): the algorithms treat every joint as independent;
+`evaluate` maps to the independent coordinates (kindsl.model.coupling).
 
 Step 1, constants (prepare.py):
     md = prepare(robot, params=None, ops=NUMERIC) -> ModelData
