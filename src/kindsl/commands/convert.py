@@ -10,6 +10,7 @@ from typing import Any
 from kindsl.commands._common import load_model, print_diagnostics
 from kindsl.commands._options import add_model_options, load_options_from_args
 from kindsl.io.kindsl_printer import to_kindsl
+from kindsl.io.urdf import URDF_FRAME_PREFIX
 from kindsl.io.urdf_export import to_urdf
 from kindsl.model import Robot
 
@@ -41,11 +42,34 @@ def convert_text(robot: Robot, fmt: str) -> tuple[str, list[str]]:
         return to_urdf(robot)
     source = f" from {robot.source}" if robot.source else ""
     head = f"// KinDSL of robot {robot.name}, converted by kindsl{source}\n"
+    text = to_kindsl(robot)
     if robot.source.lower().endswith(".urdf"):
         head += ("// URDF conventions: a link's frame fr_<link> has its joint axis on z;\n"
                  "// frame urdf_<link> is the URDF link frame where it differs; links\n"
                  "// fixed to their parent are merged and kept as frames of their name.\n")
-    return head + to_kindsl(robot), []
+        text = _annotate_links(robot, text)
+    return head + text, []
+
+
+def _annotate_links(robot: Robot, text: str) -> str:
+    """A comment above each link block that says which URDF links it holds."""
+    notes: dict[str, str] = {}
+    for lk in robot.links:
+        merged = [f.name for f in lk.frames
+                  if not f.name.startswith(URDF_FRAME_PREFIX) and f.loc is not None
+                  and f.loc.file == robot.source]
+        line = lk.loc.line if lk.loc is not None else 0
+        note = f"// URDF link {lk.name} (line {line})" if line else f"// URDF link {lk.name}"
+        if merged:
+            note += ", with the links fixed to it merged in: " + ", ".join(merged)
+        notes[lk.name] = note
+    out = []
+    for ln in text.splitlines(keepends=True):
+        words = ln.split()
+        if len(words) >= 2 and words[0] in ("link", "RobotBase") and words[1] in notes:
+            out.append(notes[words[1]] + "\n")
+        out.append(ln)
+    return "".join(out)
 
 
 def run(args: argparse.Namespace) -> int:
