@@ -328,3 +328,12 @@ def test_degenerate_inputs_give_diagnostics(text: str) -> None:
         assert any(d.is_error for d in diags)
     else:
         assert robot.dof == 0
+
+
+def test_a_value_where_a_name_belongs() -> None:
+    # found by the fuzz test: `ref_frame = 1.0` and `joint = 2.0` once raised AttributeError
+    text = mutate("Iyz= -0.00018", "Iyz= -0.00018 ref_frame = 1.0")
+    text = mutate("r_joint elbow {", "r_joint elbow { mimic { joint = 2.0 }", text)
+    diags = run(text)
+    assert [(d.code, at(d)) for d in diags if d.code == "bad-value"] == [
+        ("bad-value", pos(text, "ref_frame = 1.0")), ("bad-value", pos(text, "joint = 2.0"))]

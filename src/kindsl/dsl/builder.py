@@ -222,6 +222,10 @@ class Builder:
                 self.sink.error(self.loc(it), "duplicate-item", f"'{key}' given twice")
                 ok = False
             elif key == "joint":
+                if type(it).__name__ != "MimicJoint":
+                    self.sink.error(self.loc(it), "bad-value", "'joint' must name a joint")
+                    ok = False
+                    continue
                 target = it.joint.name
             else:
                 v = self._value(it.value)
@@ -272,6 +276,11 @@ class Builder:
                 ok = False
                 continue
             if key == "ref_frame":
+                if kind != "InertiaRefFrame":
+                    self.sink.error(self.loc(it), "bad-value",
+                                    "'ref_frame' must name a frame of the link")
+                    ok = False
+                    continue
                 ref = it.frame
                 continue
             is_vec = kind == "VecItem"
