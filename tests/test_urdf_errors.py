@@ -42,6 +42,16 @@ def test_unknown_link_hint() -> None:
     assert "did you mean 'upper_arm'" in ds[0].hint
 
 
+def test_joint_friction_is_said_once(tmp_path: Path) -> None:
+    text = (DATA / "axes.urdf").read_text().replace(
+        '<axis xyz="0 -1 0"/>', '<axis xyz="0 -1 0"/><dynamics damping="0.5" friction="0"/>')
+    (tmp_path / "f.urdf").write_text(text)
+    robot, ds = load_urdf(tmp_path / "f.urdf", LoadOptions())
+    assert robot is not None
+    [d] = [d for d in ds if d.code == "urdf-joint-friction"]
+    assert "'negative_y'" in d.message and d.loc.line == 36
+
+
 def test_massless_links_warn() -> None:
     robot, ds = diags("massless.urdf")
     assert robot is not None
@@ -67,7 +77,7 @@ def test_mimic_default_is_independent_with_warning() -> None:
     robot, ds = load_urdf(erd("panda_description/urdf/panda.urdf"), LoadOptions())
     assert robot is not None and robot.dof == 9
     assert all(j.mimic is None for j in robot.joints)
-    assert [d.code for d in ds] == ["urdf-mimic-independent"]
+    assert sorted(d.code for d in ds) == ["urdf-joint-friction", "urdf-mimic-independent"]
 
 
 @pytest.mark.parametrize("name", ["malformed.urdf", "entity_bomb.urdf", "closed_loop.urdf"])

@@ -198,6 +198,7 @@ class _Importer:
         if self.sink.has_errors:
             return None
         self._apply_mimic(joints)
+        self._note_friction(joints)
         self._check_masses(links, floating)
         if self.sink.has_errors:
             return None
@@ -464,6 +465,24 @@ class _Importer:
         if resolved:
             self.joints = [Joint(j.name, j.kind, j.parent, j.child, j.placement, j.limits,
                                  j.loc, resolved.get(j.name)) for j in self.joints]
+
+    def _note_friction(self, urdf_joints: dict[str, Element]) -> None:
+        """Joint damping and friction are not rigid-body dynamics: say once that they go."""
+        lossy = []
+        for name, e in urdf_joints.items():
+            d = e.find("dynamics")
+            if d is None or e.get("type") == "fixed":
+                continue
+            values = [self._floats(d, k, 1, (0.0,))[0] for k in ("damping", "friction")]
+            if any(values):
+                lossy.append((name, d))
+        if lossy:
+            name, d = lossy[0]
+            more = f" (and {len(lossy) - 1} more joints)" if len(lossy) > 1 else ""
+            self.sink.warning(d.loc, "urdf-joint-friction",
+                              f"joint '{name}'{more}: <dynamics> damping and friction are "
+                              "ignored: the model holds rigid-body dynamics only, as "
+                              "Pinocchio's algorithms")
 
     # -- mass checks -----------------------------------------------------------
     def _check_masses(self, links: dict[str, Element], floating: bool) -> None:
