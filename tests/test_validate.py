@@ -154,3 +154,13 @@ def test_limits() -> None:
     check_limits(Limits(), "z", L(14), sink)
     assert codes(sink) == [("limits-order", 12), ("limits-negative", 12),
                            ("limits-negative", 13)]
+
+
+def test_rounding_allowance_given_by_the_front_end() -> None:
+    bad = Inertia(1.0, (0.0, 0.0, 0.0), tensor(0.1, 0.1, 0.2003))
+    sink = DiagnosticSink()
+    check_inertia(bad, "l", L(15), sink)
+    assert codes(sink) == [("inertia-triangle", 15)]
+    sink = DiagnosticSink()
+    check_inertia(bad, "l", L(15), sink, rounding=5e-4)  # numbers given to 3 decimals
+    assert not sink.items

@@ -165,7 +165,7 @@ def physically_valid_about_com(tensor: np.ndarray, tol: float) -> bool:
 
 def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticSink, *,
                   allow_nonphysical: bool = False, given_about: str = "origin",
-                  env: Mapping[str, float] | None = None) -> None:
+                  env: Mapping[str, float] | None = None, rounding: float = 0.0) -> None:
     """Physical consistency of one body's inertia.
 
     Errors: a non-finite value, negative mass, a tensor about the CoM that is
@@ -173,6 +173,8 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
     violate the triangle inequality by more than rounding. `given_about` says
     what the source gave ("origin": KinDSL, moments about the link origin;
     "com": URDF), to explain an impossible tensor in the source's terms.
+    `rounding` (kg m^2) widens the tolerance by what the source's number of
+    decimals can explain.
     """
     env = env or {}
     try:
@@ -191,7 +193,7 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
                         allow_nonphysical=allow_nonphysical)
         return
     scale = max(float(np.abs(io).max()), float(np.abs(ic).max()), m * float(c @ c))
-    tol = PHYSICAL_RTOL * scale + PHYSICAL_ATOL
+    tol = PHYSICAL_RTOL * scale + PHYSICAL_ATOL + rounding
     eig = np.linalg.eigvalsh((ic + ic.T) / 2)
     if eig[0] < -tol:
         report_physical(sink, loc, "inertia-not-psd", _not_psd_message(name, m, c, io, eig[0],
