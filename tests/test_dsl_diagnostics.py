@@ -244,7 +244,7 @@ def test_missing_ref_frame_and_pose_item() -> None:
 def test_negative_mass() -> None:
     text = mutate("mass = 0.1879", "mass = -0.1879")
     d = only(run(text), "negative-mass")
-    assert at(d) == pos(text, "wrist_3 {") and d.is_error
+    assert at(d) == pos(text, "-0.1879") and d.is_error
 
 
 def test_not_finite_and_division_by_zero() -> None:
@@ -307,7 +307,7 @@ def test_all_errors_of_a_file_in_one_run() -> None:
     assert got == [
         ("unknown-joint", pos(text, "j9")),
         ("unknown-link", pos(text, "ghost")),
-        ("negative-mass", pos(text, "arm {")),
+        ("negative-mass", pos(text, "-2.0")),
         ("duplicate-id", pos(text, "id = 1", nth=1)),
         ("unknown-frame", pos(text, "fr_palm")),
         ("missing-inertia", pos(text, "arm {", nth=1)),

@@ -81,6 +81,7 @@ class Builder:
         self.tree, self.src, self.sink, self.options = tree, src, sink, options
         self.values = Values(tree, src, sink)
         self._links: dict[str, _LinkDecl] = {}
+        self._mass_locs: dict[str, SourceLoc] = {}
 
     # -- helpers -------------------------------------------------------------
     def loc(self, node: Any) -> SourceLoc:
@@ -290,6 +291,8 @@ class Builder:
                 ok = False
                 continue
             v = self._vec(it.vec) if is_vec else self._value(it.value)
+            if key == "mass":
+                self._mass_locs[d.name] = self.loc(it.value)
             got[key] = v
             ok = ok and v is not None
         for key in ("mass", "CoM", *MOMENTS):
@@ -368,7 +371,8 @@ class Builder:
             inertias[name] = inertia = self._inertia(d)
             if inertia is not None and d.inertia_node is not None:
                 check_inertia(inertia, name, self.src.name_loc(d.node, d.name), sink,
-                              allow_nonphysical=self.options.allow_nonphysical, env=env)
+                              allow_nonphysical=self.options.allow_nonphysical, env=env,
+                              mass_loc=self._mass_locs.get(name))
         if sink.has_errors or base is None:
             return None
 

@@ -165,7 +165,8 @@ def physically_valid_about_com(tensor: np.ndarray, tol: float) -> bool:
 
 def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticSink, *,
                   allow_nonphysical: bool = False, given_about: str = "origin",
-                  env: Mapping[str, float] | None = None, rounding: float = 0.0) -> None:
+                  env: Mapping[str, float] | None = None, rounding: float = 0.0,
+                  mass_loc: SourceLoc | None = None) -> None:
     """Physical consistency of one body's inertia.
 
     Errors: a non-finite value, negative mass, a tensor about the CoM that is
@@ -174,7 +175,7 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
     what the source gave ("origin": KinDSL, moments about the link origin;
     "com": URDF), to explain an impossible tensor in the source's terms.
     `rounding` (kg m^2) widens the tolerance by what the source's number of
-    decimals can explain.
+    decimals can explain. `mass_loc`, where given, locates a negative mass.
     """
     env = env or {}
     try:
@@ -189,7 +190,7 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
         sink.error(loc, "not-finite", f"the inertia of '{name}' has a value that is not finite")
         return
     if m < 0:
-        report_physical(sink, loc, "negative-mass", f"the mass of '{name}' is negative ({m!r})",
+        report_physical(sink, mass_loc or loc, "negative-mass", f"the mass of '{name}' is negative ({m!r})",
                         allow_nonphysical=allow_nonphysical)
         return
     scale = max(float(np.abs(io).max()), float(np.abs(ic).max()), m * float(c @ c))
