@@ -1,0 +1,45 @@
+# kindsl benchmark against Pinocchio. Configured and built by `kindsl bench`
+# (kindsl/bench/build.py); it can be driven by hand too:
+#   cmake -S benchmarks -B bench-out/build -DCMAKE_PREFIX_PATH=<site-packages>/cmeel.prefix \
+#         -DKB_BENCHES=<file.cmake>
+# The timing program (harness/bench_main.cpp, Pinocchio's C++) is compiled once;
+# every robot's executable links it with the objects of our generated code,
+# which the driver compiles itself (so that it can time each compile and size
+# each object) with the same -O3 -DNDEBUG.
+cmake_minimum_required(VERSION 3.16)
+project(kindsl_bench C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# The same flags for everything: the wheel's Pinocchio library is built
+# without AVX, so -march=native is never set here (the driver builds a
+# separate, reported-apart variant of our code with it).
+set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+set(Boost_NO_WARN_NEW_VERSIONS ON)  # the wheel's Boost is newer than this CMake's FindBoost
+find_package(pinocchio REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(urdfdom_headers REQUIRED)
+find_package(Boost CONFIG REQUIRED COMPONENTS serialization)
+message(STATUS "kindsl-bench: pinocchio ${pinocchio_VERSION} at ${pinocchio_DIR}")
+message(STATUS "kindsl-bench: Eigen ${Eigen3_VERSION}, Boost ${Boost_VERSION}, urdfdom_headers ${urdfdom_headers_VERSION}")
+
+add_library(kb_main OBJECT harness/bench_main.cpp harness/bench_model.cpp)
+target_include_directories(kb_main PRIVATE harness)
+target_link_libraries(kb_main PUBLIC pinocchio::pinocchio_default)
+
+# kb_add_bench(NAME OBJECT...): one timing executable from prebuilt objects.
+function(kb_add_bench name)
+  set_source_files_properties(${ARGN} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+  add_executable(${name} $<TARGET_OBJECTS:kb_main> ${ARGN})
+  target_link_libraries(${name} PRIVATE pinocchio::pinocchio_default)
+  set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
+endfunction()
+
+if(KB_BENCHES)
+  include(${KB_BENCHES})
+endif()

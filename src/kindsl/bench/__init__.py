@@ -1,0 +1,1 @@
+"""The benchmark against Pinocchio (`kindsl bench`, `make bench`): see driver.py."""

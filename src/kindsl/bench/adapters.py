@@ -1,0 +1,120 @@
+"""The adapters between the timing program's kb_api.h and one robot's generated code.
+
+An adapter's `run(i)` is a direct call of the generated function on state i's
+arguments, already in the function's own types (raw arrays for C, Eigen
+fixed-size vectors for C++, converted once in `prepare`), writing into
+adapter-owned outputs: what a user's control loop would do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import jinja2
+
+from kindsl.bench.codegen import ALGORITHMS, GeneratedRobot
+from kindsl.ir.function import Function
+
+STATE_FIELDS = ("q", "qd", "qdd", "tau", "base_v", "base_a", "gravity")
+
+
+@dataclass(frozen=True)
+class Impl:
+    """One implementation linked into a timing program."""
+
+    name: str  # as the tables show it: "c", "cpp", "cpp-native"
+    backend: str  # "c" or "cpp"
+    native: bool  # our code compiled with -march=native
+
+    @property
+    def sym(self) -> str:
+        return "kb_" + self.name.replace("-", "_")
+
+
+IMPLS = (Impl("cpp", "cpp", False), Impl("c", "c", False), Impl("cpp-native", "cpp", True))
+
+
+def harness_env(harness: Path) -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(harness)),
+                              undefined=jinja2.StrictUndefined, trim_blocks=True,
+                              lstrip_blocks=True, keep_trailing_newline=True)
+
+
+def _check_inputs(fn: Function) -> None:
+    for a in fn.inputs:
+        if a.kind != "params" and a.name not in STATE_FIELDS:
+            raise ValueError(f"{fn.name}: input '{a.name}' has no place in the benchmark states")
+
+
+def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
+                   out: Path) -> list[Path]:
+    """The adapter sources of one implementation (to compile with -I<harness> -I<header dir>)."""
+    out.mkdir(parents=True, exist_ok=True)
+    robot = gen.robot
+    header = gen.headers[impl.backend].name
+    fns = [a for a in ALGORITHMS if a in gen.functions]
+    paths: list[Path] = []
+    macro = gen.prefix.upper()
+    if impl.backend == "c":
+        for alg in fns:
+            fn = gen.functions[alg].function
+            _check_inputs(fn)
+            args, offset = [], 0
+            for a in fn.inputs:
+                args.append("&params_" if a.kind == "params" else f"s->{a.name}")
+            for o in fn.outputs:
+                args.append(f"out_ + {offset}")
+                offset += o.size
+            text = env.get_template("adapter_c_fn.c.j2").render(
+                impl=impl.name, fn=alg, call_name=f"{gen.prefix}_{fn.name}", header=header,
+                sym=impl.sym, params=bool(robot.params), prefix=gen.prefix, macro=macro,
+                size=offset, args=args)
+            paths.append(_write(out / f"{impl.sym}_{alg}.c", text))
+        text = env.get_template("adapter_c_impl.c.j2").render(
+            impl=impl.name, sym=impl.sym, fns=fns, all_fns=ALGORITHMS)
+        paths.append(_write(out / f"{impl.sym}_impl.c", text))
+        return paths
+    inputs: dict[str, int] = {}
+    for alg in fns:
+        for a in gen.functions[alg].function.inputs:
+            if a.kind != "params":
+                inputs.setdefault(a.name, a.size)
+    states_header = f"{impl.sym}_states.hpp"
+    _write(out / states_header, env.get_template("adapter_cpp_states.hpp.j2").render(
+        impl=impl.name, sym=impl.sym, inputs=list(inputs.items())))
+    nframes = len(robot.frame_names())
+    for alg in fns:
+        fn = gen.functions[alg].function
+        _check_inputs(fn)
+        args = ["params_" if a.kind == "params" else f"{a.name}[i]" for a in fn.inputs]
+        outputs = []
+        for k, o in enumerate(fn.outputs):
+            var = f"out{k}_"
+            poses = o.name == "poses"
+            outputs.append({
+                "var": var, "rows": o.rows, "cols": o.cols, "poses": poses,
+                "type": (f"std::array<Eigen::Matrix<double, 4, 4>, {nframes}>" if poses
+                         else f"Eigen::Matrix<double, {o.rows}, {o.cols}>"),
+                "first": f"{var}[0](0, 0)" if poses else f"{var}(0, 0)"})
+            args.append(var)
+        text = env.get_template("adapter_cpp_fn.cpp.j2").render(
+            impl=impl.name, fn=alg, call_name=fn.name, ns=gen.namespace, header=header,
+            states_header=states_header, sym=impl.sym, params=bool(robot.params),
+            outputs=outputs, args=args, size=sum(o.size for o in fn.outputs))
+        paths.append(_write(out / f"{impl.sym}_{alg}.cpp", text))
+    text = env.get_template("adapter_cpp_impl.cpp.j2").render(
+        impl=impl.name, sym=impl.sym, fns=fns, all_fns=ALGORITHMS,
+        states_header=states_header, inputs=list(inputs.items()))
+    paths.append(_write(out / f"{impl.sym}_impl.cpp", text))
+    return paths
+
+
+def write_impls_table(env: jinja2.Environment, impls: list[Impl], out: Path) -> Path:
+    return _write(out, env.get_template("impls.c.j2").render(syms=[i.sym for i in impls]))
+
+
+def _write(path: Path, text: str) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
+    return path

@@ -1,0 +1,262 @@
+"""`kindsl bench`: generate, compile, check against Pinocchio, time; one result per robot.
+
+The phases run for all robots before the next, so that nothing is compiling
+while anything is timed: load and generate; write states and Pinocchio's
+model; compile our code (timed); write adapters and link the timing programs
+(CMake); run them one after the other; gate and summarise.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import subprocess
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kindsl.bench.adapters import IMPLS, Impl, harness_env, write_adapters, write_impls_table
+from kindsl.bench.build import CompileJob, cmake_build, compile_all, compiler_version
+from kindsl.bench.codegen import ALGORITHMS, GeneratedRobot, generate
+from kindsl.bench.robots import REPO, BenchRobot, resolve
+from kindsl.bench.states import GRAVITY, deepest_link, random_states, write_data
+
+# Largest relative error (max-norm of the difference over max-norm of
+# Pinocchio's output, worst state) accepted before a speed is printed.
+TOLERANCE = 1e-9
+
+
+@dataclass
+class BenchOptions:
+    states: int = 1000
+    reps: int = 20
+    seed: int = 0
+    out_dir: Path = Path("bench-out")
+    harness: Path = REPO / "benchmarks"
+    impls: tuple[str, ...] = tuple(i.name for i in IMPLS)
+    algorithms: tuple[str, ...] = ALGORITHMS
+    jobs: int = 2
+    compile_timeout: float = 900.0
+    tolerance: float = TOLERANCE
+
+
+@dataclass
+class RobotRun:
+    """Everything one robot went through."""
+
+    bench: BenchRobot
+    dir: Path
+    gen: GeneratedRobot | None = None
+    gen_seconds: float = 0.0
+    jobs: dict[tuple[str, str], CompileJob] = field(default_factory=dict)  # (impl, alg)
+    raw: dict[str, Any] = field(default_factory=dict)  # executable -> its JSON
+    error: str = ""
+
+
+def _log_default(msg: str) -> None:
+    print(msg, flush=True)
+
+
+def run_bench(specs: Sequence[str], opts: BenchOptions,
+              log: Callable[[str], None] = _log_default) -> dict[str, Any]:
+    """Run the benchmark on every spec; returns the summary (see summarise)."""
+    from kindsl.pinocchio_bridge import to_pinocchio
+
+    t_start = time.perf_counter()
+    out = opts.out_dir.resolve()
+    impls = [i for i in IMPLS if i.name in opts.impls]
+    env = harness_env(opts.harness / "harness")
+    runs: list[RobotRun] = []
+    for spec in specs:
+        bench = resolve(spec)
+        runs.append(RobotRun(bench, out / "robots" / _safe(bench.label)))
+
+    for r in runs:  # generate, and the data for the timing program
+        robot = r.bench.robot
+        jac_link = deepest_link(robot)
+        t0 = time.perf_counter()
+        r.gen = generate(robot, r.dir / "gen", jac_link, opts.algorithms)
+        r.gen_seconds = time.perf_counter() - t0
+        pm = to_pinocchio(robot)
+        pm.set_gravity(tuple(float(x) for x in GRAVITY))
+        st = random_states(robot, pm, opts.states, opts.seed)
+        write_data(r.dir / "data", robot, pm, st, opts.reps, list(opts.algorithms), jac_link)
+        base = " + floating base" if robot.floating else ""
+        log(f"[bench] {r.bench.label}: {robot.dof} joints{base}, "
+            f"generated in {r.gen_seconds:.1f} s")
+
+    jobs: list[CompileJob] = []
+    for r in runs:
+        assert r.gen is not None
+        for impl in impls:
+            for alg, gf in r.gen.functions.items():
+                job = CompileJob(gf.sources[impl.backend], r.dir / "obj" / impl.name / f"{alg}.o",
+                                 impl.backend, impl.native, weight=gf.function.counts["total"])
+                r.jobs[(impl.name, alg)] = job
+                jobs.append(job)
+    log(f"[bench] compiling {len(jobs)} generated files ({opts.jobs} at a time)")
+    t0 = time.perf_counter()
+    compile_all(jobs, opts.jobs, opts.compile_timeout)
+    log(f"[bench] compiled in {time.perf_counter() - t0:.0f} s")
+
+    glue: list[CompileJob] = []
+    benches: dict[str, list[Path]] = {}
+    for r in runs:
+        assert r.gen is not None
+        for exe, group in _executables(impls):
+            objs: list[Path] = []
+            for impl in group:
+                built = [a for a in r.gen.functions if not r.jobs[(impl.name, a)].error]
+                gen = _only(r.gen, built)
+                adir = r.dir / "adapters" / impl.name
+                for src in write_adapters(env, gen, impl, adir):
+                    if src.suffix in (".c", ".cpp"):
+                        incs = (opts.harness / "harness", r.gen.headers[impl.backend].parent,
+                                adir)
+                        job = CompileJob(src, r.dir / "obj" / impl.name / f"{src.stem}.adapter.o",
+                                         impl.backend, False, incs)
+                        glue.append(job)
+                        objs.append(job.obj)
+                objs += [r.jobs[(impl.name, a)].obj for a in built]
+            table = write_impls_table(env, group, r.dir / "adapters" / f"{exe}_impls.c")
+            job = CompileJob(table, r.dir / "obj" / f"{exe}_impls.o", "c", False,
+                             (opts.harness / "harness",))
+            glue.append(job)
+            benches[f"kb_{_safe(r.bench.label)}{exe}"] = [*objs, job.obj]
+    compile_all(glue, opts.jobs, 300)
+    bad = [j for j in glue if j.error]
+    if bad:
+        raise RuntimeError(f"adapter {bad[0].source} does not compile:\n{bad[0].error}")
+    log("[bench] linking the timing programs (CMake; the first build compiles Pinocchio's side, "
+        "about a minute)")
+    t0 = time.perf_counter()
+    exes = cmake_build(opts.harness, out / "build", benches, opts.jobs)
+    log(f"[bench] CMake done in {time.perf_counter() - t0:.0f} s")
+
+    for r in runs:
+        for exe, _ in _executables(impls):
+            name = f"kb_{_safe(r.bench.label)}{exe}"
+            result = r.dir / f"result{exe}.json"
+            t0 = time.perf_counter()
+            res = subprocess.run([str(exes[name]), str(r.dir / "data"), str(result)],
+                                 capture_output=True, text=True, timeout=3600, check=False)
+            if res.returncode != 0:
+                r.error = f"{name}: {res.stderr.strip()}"
+                log(f"[bench] {r.bench.label}: FAILED {r.error}")
+                continue
+            r.raw[exe] = json.loads(result.read_text())
+            log(f"[bench] {r.bench.label}{exe}: timed in {time.perf_counter() - t0:.1f} s")
+    summary = summarise(runs, opts, impls)
+    summary["machine"]["total_seconds"] = round(time.perf_counter() - t_start, 1)
+    return summary
+
+
+def _executables(impls: list[Impl]) -> list[tuple[str, list[Impl]]]:
+    """Executable suffix -> its implementations: generic ones together, native apart."""
+    out = []
+    generic = [i for i in impls if not i.native]
+    native = [i for i in impls if i.native]
+    if generic:
+        out.append(("", generic))
+    if native:
+        out.append(("_native", native))
+    return out
+
+
+def _only(gen: GeneratedRobot, algs: list[str]) -> GeneratedRobot:
+    return GeneratedRobot(gen.robot, gen.jac_link, {a: gen.functions[a] for a in algs},
+                          gen.headers, gen.prefix, gen.namespace)
+
+
+def _safe(label: str) -> str:
+    return "".join(c if c.isalnum() or c == "_" else "_" for c in label)
+
+
+def _stats(ns: list[float]) -> dict[str, float]:
+    return {"median": statistics.median(ns), "min": min(ns), "max": max(ns)}
+
+
+def summarise(runs: list[RobotRun], opts: BenchOptions, impls: list[Impl]) -> dict[str, Any]:
+    """The JSON summary: per robot and algorithm, ns per call (median, min, max) of
+    Pinocchio and each implementation, the ratio Pinocchio / ours (only where the
+    check passed), op counts, generation and compile times, object sizes."""
+    import platform
+
+    first_raw: dict[str, Any] = next((raw for r in runs for raw in r.raw.values()), {})
+    robots = []
+    for r in runs:
+        assert r.gen is not None
+        entry: dict[str, Any] = {
+            "robot": r.bench.label, "model": r.bench.robot.name, "source": r.bench.source,
+            "dof": r.bench.robot.dof, "floating": r.bench.robot.floating,
+            "nv": r.bench.robot.dof + (6 if r.bench.robot.floating else 0),
+            "jacobian_link": r.gen.jac_link, "generation_seconds": round(r.gen_seconds, 3),
+            "error": r.error, "functions": {}}
+        for alg in opts.algorithms:
+            gf = r.gen.functions[alg]
+            fe: dict[str, Any] = {
+                "function": gf.function.name, "ops": gf.function.counts,
+                "generation_seconds": round(gf.seconds, 3), "compile_seconds": {},
+                "object_bytes": {}, "pinocchio": {}, "ours": {}, "ratio": {}, "check": {},
+            }
+            for impl in impls:
+                job = r.jobs[(impl.name, alg)]
+                if job.error:
+                    fe["check"][impl.name] = {"ok": False, "error": job.error[-500:]}
+                    continue
+                fe["compile_seconds"][impl.name] = round(job.seconds, 2)
+                fe["object_bytes"][impl.name] = job.size
+            for exe, raw in r.raw.items():
+                fn = next((f for f in raw["functions"] if f["name"] == alg), None)
+                if fn is None:
+                    continue
+                pin_ns: list[float] = []
+                for im in fn["impls"]:
+                    if im["name"] == "pinocchio":
+                        pin_ns = im["ns"]
+                        fe["pinocchio"]["native_run" if exe else "generic_run"] = _stats(pin_ns)
+                        continue
+                    ok = im["max_rel_err"] <= opts.tolerance
+                    fe["check"][im["name"]] = {
+                        "ok": ok, "max_rel_err": im["max_rel_err"],
+                        "max_abs_err": im["max_abs_err"], "worst_state": im["worst_state"]}
+                    if not ok:
+                        fe["check"][im["name"]]["worst_ours"] = im["worst_ours"][:48]
+                        fe["check"][im["name"]]["worst_ref"] = im["worst_ref"][:48]
+                        continue  # no speed for a wrong result
+                    fe["ours"][im["name"]] = _stats(im["ns"])
+                    fe["ratio"][im["name"]] = (statistics.median(pin_ns)
+                                               / statistics.median(im["ns"]))
+            entry["functions"][alg] = fe
+        robots.append(entry)
+    return {
+        "machine": {
+            "cpu": _cpu_name(), "cores": _cores(), "platform": platform.platform(),
+            "compiler": compiler_version(), "flags": "-O3 -DNDEBUG",
+            "native_flags": "-O3 -DNDEBUG -march=native (our code only)",
+            "pinocchio": first_raw.get("pinocchio_version", ""),
+            "eigen": first_raw.get("eigen_version", ""),
+            "states": opts.states, "reps": opts.reps, "tolerance": opts.tolerance,
+        },
+        "robots": robots,
+    }
+
+
+def _cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    import platform
+
+    return platform.processor()
+
+
+def _cores() -> int:
+    import os
+
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
