@@ -24,7 +24,7 @@ from kindsl.ir.function import Function
 from kindsl.ir.schedule import Section, sanitize, schedule
 from kindsl.model import Robot
 
-BACKENDS = ("c", "cpp")
+BACKENDS = ("c", "cpp", "python")
 
 
 @dataclass(frozen=True)
@@ -142,11 +142,14 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
     env = backend.env
     out: dict[str, str] = {}
     for pattern, template in backend.templates.items():
-        name = pattern.format(package=ctx.package, prefix=ctx.prefix)
-        out[name] = env.get_template(template).render(
-            ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx),
-            package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options,
-            ns=sanitize(robot.name))
+        # a "{function}" pattern renders one file per function (as `f`), e.g. Octave's .m files
+        for f in fctx if "{function}" in pattern else [None]:
+            name = pattern.format(package=ctx.package, prefix=ctx.prefix,
+                                  function=f["file"] if f else "")
+            out[name] = env.get_template(template).render(
+                ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx),
+                package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options,
+                ns=sanitize(robot.name), f=f)
     return out
 
 

@@ -1,0 +1,164 @@
+"""The Python backend: a pure-NumPy module (`--target python`) and type stubs.
+
+The same straight-line code serves one state and a batch: each function's
+body runs on Python floats (with `math`) for one state, or on NumPy arrays
+over the batch (with `numpy`), chosen by the argument `m`, so one state costs
+no array overhead and a batch costs one vector operation per IR node.
+`kindsl.compile` reuses the signatures, docstrings and stubs made here for
+its cffi extension (templates/compiled.py.j2).
+"""
+
+from __future__ import annotations
+
+import keyword
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import jinja2
+
+from kindsl.backends.common import (
+    GenerateOptions,
+    RobotContext,
+    banner_lines,
+    counts_text,
+    make_env,
+)
+from kindsl.codegen.functions import default_requests
+from kindsl.ir.function import Arg, Function, Output
+from kindsl.ir.schedule import sanitize, schedule
+from kindsl.model import Robot
+
+# Arguments with a default, keyword-only in Python: (default expression, doc suffix).
+OPTIONAL = {
+    "gravity": ("GRAVITY", "default GRAVITY = (0, 0, -9.81)"),
+    "base_v": ("ZERO6", "default zero"),
+    "base_a": ("ZERO6", "default zero"),
+    "params": ("None", "default: the model's defaults, PARAM_DEFAULTS"),
+}
+# Names the generated bodies use besides their arguments and outputs.
+_RESERVED = ("m", "np", "math", "batch", "p", "self", *keyword.kwlist, *keyword.softkwlist,
+             "GRAVITY", "ZERO6", "PARAMS", "PARAM_DEFAULTS", "JOINTS", "FRAMES", "NQ", "NV")
+
+
+@dataclass
+class PythonSyntax:
+    """How Python spells the IR's leaves: `q[3]`, and `m.sin` (math or numpy)."""
+
+    def literal(self, c: float) -> str:
+        text = repr(float(c))
+        return text if ("e" in text or "." in text or "n" in text) else text + ".0"
+
+    def input(self, array: str, index: int) -> str:
+        return f"{array}[{index}]"
+
+    def call(self, func: str, arg: str) -> str:
+        return f"m.{func}({arg})"
+
+
+def output_shape(o: Output) -> tuple[int, ...]:
+    """The NumPy shape of one state's output: poses are (frames, 4, 4)."""
+    if o.name == "poses":
+        return (o.rows, 4, 4)
+    return (o.rows,) if o.cols == 1 else (o.rows, o.cols)
+
+
+def _shape_text(shape: Sequence[int]) -> str:
+    return f"({shape[0]},)" if len(shape) == 1 else "(" + ", ".join(map(str, shape)) + ")"
+
+
+def signature(fn: Function) -> dict[str, Any]:
+    """The Python signature: required arrays positional, the rest keyword-only."""
+    required, optional, docs = [], [], []
+    for a in fn.inputs:
+        if a.name in OPTIONAL:
+            default, note = OPTIONAL[a.name]
+            optional.append(f"{a.name}=None" if a.name == "params" else f"{a.name}={default}")
+            docs.append((a.name, _arg_shape(a), f"{a.doc}; {note}"))
+        else:
+            required.append(a.name)
+            docs.append((a.name, _arg_shape(a), a.doc))
+    params = list(required) + (["*", *optional] if optional else [])
+    return {"params": params, "required": required,
+            "optional": [a.name for a in fn.inputs if a.name in OPTIONAL], "arg_docs": docs}
+
+
+def _arg_shape(a: Arg) -> str:
+    if a.kind == "params":
+        return f"({a.size},) or (N, {a.size}) or a mapping name -> value"
+    return f"({a.size},) or (N, {a.size})"
+
+
+def _lookup(fn: Function, ctx: RobotContext) -> tuple[str, str, str] | None:
+    """(kind, A, B) of a requested transform or Jacobian, for lookups by frame names."""
+    reqs = ctx.options.requests if ctx.options.requests is not None \
+        else tuple(default_requests(ctx.robot))
+    for rq in reqs:
+        if rq.name == fn.name:
+            return (rq.kind, rq.a, rq.b)
+    return None
+
+
+def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
+    """What every Python template needs of one function (no code)."""
+    outs = []
+    for o in fn.outputs:
+        shape = output_shape(o)
+        outs.append({"name": o.name, "size": o.size, "shape": shape,
+                     "shape_text": _shape_text(shape), "doc": o.doc})
+    sig = signature(fn)
+    checks = [(a.name, a.size) for a in fn.inputs if a.kind != "params"]
+    has_params = any(a.kind == "params" for a in fn.inputs)
+    ret = ("tuple[" + ", ".join("NDArray[np.float64]" for _ in outs) + "]") if len(outs) > 1 \
+        else "NDArray[np.float64]"
+    return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+            "counts": counts_text(fn), "outputs": outs, "checks": checks,
+            "has_params": has_params, "returns": ret, "lookup": _lookup(fn, ctx),
+            "inputs": [a.name for a in fn.inputs], **sig}
+
+
+class PythonBackend:
+    name = "python"
+    templates: ClassVar[dict[str, str]] = {
+        "{package}.py": "module.py.j2",
+        "{package}.pyi": "stub.pyi.j2",
+    }
+
+    def __init__(self, options: GenerateOptions) -> None:
+        self.options = options
+        self.env: jinja2.Environment = make_env("kindsl.backends.python")
+        self.env.filters["pyrepr"] = repr
+        self.env.filters["pytuple"] = lambda xs: repr(tuple(xs))
+
+    def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
+        syn = PythonSyntax()
+        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
+        sections = []
+        for sec in schedule(fn, syn, frozenset(reserved)):
+            lines = []
+            for st in sec.statements:
+                if st.kind == "temp":
+                    lines.append(f"{st.target} = {st.expr}")
+                else:
+                    lines.append(f"{st.target}[{st.index}] = {st.expr}")
+            sections.append({"title": sec.title, "lines": lines})
+        return {**function_info(fn, ctx), "sections": sections}
+
+
+def render(robot: Robot, functions: list[Function], template: str,
+           options: GenerateOptions | None = None, code: bool = True,
+           **extra: Any) -> str:
+    """One Python template over a robot's functions, outside `generate_files`
+    (kindsl.compile's wrapper module); `code=False` skips printing the bodies."""
+    options = options or GenerateOptions(model_path=robot.source)
+    backend = PythonBackend(options)
+    ctx = RobotContext(robot, options, functions)
+    fctx = [backend.function_context(fn, ctx) if code else function_info(fn, ctx)
+            for fn in functions]
+    return backend.env.get_template(template).render(
+        ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx), package=ctx.package,
+        prefix=ctx.prefix, macro=ctx.macro, opts=options, ns=sanitize(robot.name), **extra)
+
+
+def make_backend(options: GenerateOptions) -> PythonBackend:
+    return PythonBackend(options)
