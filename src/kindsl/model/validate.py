@@ -190,7 +190,8 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
         sink.error(loc, "not-finite", f"the inertia of '{name}' has a value that is not finite")
         return
     if m < 0:
-        report_physical(sink, mass_loc or loc, "negative-mass", f"the mass of '{name}' is negative ({m!r})",
+        report_physical(sink, mass_loc or loc, "negative-mass",
+                        f"the mass of '{name}' is negative ({m!r})",
                         allow_nonphysical=allow_nonphysical)
         return
     scale = max(float(np.abs(io).max()), float(np.abs(ic).max()), m * float(c @ c))
