@@ -34,7 +34,7 @@ class State:
     gravity: V3 | None = None
     base_v: list[Any] | None = None  # [w; v] of the floating base, base coordinates
     base_a: list[Any] | None = None  # its spatial acceleration
-    fext: list[list[Any]] | None = None  # per moving link, [n; f] in link coordinates
+    fext: list[list[Any]] | None = None  # per link (base first), [n; f] in link coordinates
 
 
 class Kin:
@@ -150,8 +150,8 @@ def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
             iw = vec.mv(bd.tensor, w[b])
             nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), vec.cross(w[b], iw)),
                             vec.cross(bd.h, ad[b]))
-            if st.fext is not None and b > 0:
-                fe = st.fext[b - 1]
+            if st.fext is not None:
+                fe = st.fext[b]
                 nn[b] = vec.sub(nn[b], tuple(fe[:3]))
                 f[b] = vec.sub(f[b], tuple(fe[3:]))
     tau: list[Any] = [0.0] * n

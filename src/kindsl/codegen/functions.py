@@ -72,6 +72,8 @@ class _Builder:
                           "base coordinates"),
             "base_a": (6, "base spatial acceleration [angular (rad/s^2); linear (m/s^2)], "
                           "base coordinates"),
+            "f_ext": (6 * (n + 1), "external spatial force on each link, [torque (N m); force "
+                                   "(N)] in that link's coordinates, 6 per link, base first"),
         }
         size, doc = docs[name]
         return Arg(name, size, doc), g.inputs(name, size)
@@ -95,6 +97,8 @@ class _Builder:
             args.append(a)
             if nm == "gravity":
                 st.gravity = tuple(vals)
+            elif nm == "f_ext":
+                st.fext = [vals[6 * b:6 * b + 6] for b in range(self.n + 1)]
             else:
                 setattr(st, nm, vals)
         return args, st
@@ -103,30 +107,31 @@ class _Builder:
         return Output(name, self.nv if len(values) == self.nv else self.n, 1, tuple(values), doc)
 
     # -- the functions ------------------------------------------------------------
-    def id_fixed(self) -> Function:
+    def id_fixed(self, fext: bool = False) -> Function:
         g, sm = self.start()
-        args, st = self.state(g, ["q", "qd", "qdd", "gravity"])
+        args, st = self.state(g, ["q", "qd", "qdd", "gravity", *_fx(fext)])
         _, tau = inverse_dynamics(sm, st)
-        return self.function("inverse_dynamics", "Inverse dynamics (Newton-Euler)",
-                             "tau = M(q) qdd + C(q, qd) qd + g(q)", g, args,
+        return self.function("inverse_dynamics" + _sx(fext), "Inverse dynamics (Newton-Euler)",
+                             "tau = M(q) qdd + C(q, qd) qd + g(q)"
+                             + (" - sum of J^T f_ext" if fext else ""), g, args,
                              [Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
 
-    def id_floating(self) -> Function:
+    def id_floating(self, fext: bool = False) -> Function:
         g, sm = self.start()
-        args, st = self.state(g, ["q", "qd", "qdd", "base_v", "base_a", "gravity"])
+        args, st = self.state(g, ["q", "qd", "qdd", "base_v", "base_a", "gravity", *_fx(fext)])
         wrench, tau = inverse_dynamics(sm, st)
         return self.function(
-            "inverse_dynamics", "Inverse dynamics with the base acceleration given",
+            "inverse_dynamics" + _sx(fext), "Inverse dynamics with the base acceleration given",
             "The wrench on the base and the joint forces that produce the given motion.",
             g, args, [Output("base_wrench", 6, 1, tuple(wrench),
                              "wrench on the base [torque (N m); force (N)], base coordinates, "
                              "about the base origin"),
                       Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
 
-    def id_floating_free(self) -> Function:
+    def id_floating_free(self, fext: bool = False) -> Function:
         """The base unactuated: its acceleration follows from the joints' motion."""
         g, sm = self.start()
-        args, st = self.state(g, ["q", "qd", "qdd", "base_v", "gravity"])
+        args, st = self.state(g, ["q", "qd", "qdd", "base_v", "gravity", *_fx(fext)])
         p0, tau0 = inverse_dynamics(sm, st)
         kin = Kin(sm, st.q)
         ic = composite_bodies(sm, kin)
@@ -141,7 +146,7 @@ class _Builder:
                     acc = acc + m[6 + i][k] * a0[k]
                 tau.append(acc)
         return self.function(
-            "inverse_dynamics_free_base", "Inverse dynamics of the free-floating robot",
+            "inverse_dynamics_free_base" + _sx(fext), "Inverse dynamics of the free-floating robot",
             "With no wrench on the base: the base acceleration that the joint accelerations "
             "cause, and the joint forces that produce them.",
             g, args, [Output("base_a", 6, 1, tuple(a0), "base spatial acceleration "
@@ -191,9 +196,10 @@ class _Builder:
                              f"M(q)^-1 from its L^T L factor, row-major.{base}", g, args,
                              [Output("Minv", nv, nv, tuple(out), "M(q)^-1, row-major")])
 
-    def fd(self) -> Function:
+    def fd(self, fext: bool = False) -> Function:
         g, sm = self.start()
-        names = ["q", "qd", *(["base_v"] if self.floating else []), "tau", "gravity"]
+        names = ["q", "qd", *(["base_v"] if self.floating else []), "tau", "gravity",
+                 *_fx(fext)]
         args, st = self.state(g, names)
         tau_in = st.__dict__.pop("tau")
         if self.floating:
@@ -210,7 +216,7 @@ class _Builder:
         if self.floating:
             outs.insert(0, Output("base_a", 6, 1, tuple(x[:6]), "base spatial acceleration "
                                   "[angular; linear], base coordinates"))
-        return self.function("forward_dynamics", "Forward dynamics",
+        return self.function("forward_dynamics" + _sx(fext), "Forward dynamics",
                              "Accelerations from the applied joint forces: M qdd = tau - C qd - g"
                              + (" (free-floating base, no wrench on it)." if self.floating
                                 else "."), g, args, outs)
@@ -245,6 +251,14 @@ class _Builder:
                              f"origin of {rq.b}, expressed in {rq.a}, row-major.", g, args,
                              [Output("J", 6, self.n, tuple(x for row in jac for x in row),
                                      f"{rq.a}_J_{rq.b}")])
+
+
+def _fx(fext: bool) -> list[str]:
+    return ["f_ext"] if fext else []
+
+
+def _sx(fext: bool) -> str:
+    return "_fext" if fext else ""
 
 
 def solve_body(body: Body, wrench: list[Any]) -> list[Any]:
@@ -288,7 +302,12 @@ def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
               ("inertia_factor", lambda: b.inertia("L")),
               ("inertia_inverse", lambda: b.inertia("inv")),
               ("forward_dynamics", b.fd),
-              ("forward_kinematics", b.fk)]
+              ("forward_kinematics", b.fk),
+              ("inverse_dynamics_fext",
+               lambda: (b.id_floating if b.floating else b.id_fixed)(True))]
+    if b.floating:
+        steps.append(("inverse_dynamics_free_base_fext", lambda: b.id_floating_free(True)))
+    steps.append(("forward_dynamics_fext", lambda: b.fd(True)))
     reqs = default_requests(robot) if requests is None else list(requests)
     seen = set()
     for rq in reqs:

@@ -52,6 +52,12 @@ class Function:
         self.counts = op_counts(self.graph, self.roots())
         return self.counts
 
+    def output(self, name: str) -> Output:
+        for o in self.outputs:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
     def input(self, name: str) -> Arg:
         for a in self.inputs:
             if a.name == name:

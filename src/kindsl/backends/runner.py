@@ -1,0 +1,277 @@
+"""Evaluate through generated code: generate, compile once into a cache, call via cffi.
+
+`evaluate(robot, algo, inputs, params, backend)` takes the same JSON state and
+returns the same keys as the reference (kindsl.algorithms.evaluate), so any
+result can be compared with it. C is loaded directly; C++ through a small
+extern "C" shim that maps plain arrays onto the Eigen API.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import subprocess
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.codegen.functions import Request, build_functions, default_requests
+from kindsl.ir.function import Function
+from kindsl.ir.schedule import sanitize
+from kindsl.model import Robot
+
+_LOADED: dict[str, tuple[Any, Any]] = {}
+# (id(robot), backend, requests, flags) -> (robot, ffi, lib, functions): skips re-tracing
+_BY_ROBOT: dict[tuple[Any, ...], tuple[Robot, Any, Any, dict[str, Function]]] = {}
+
+
+class CompileError(RuntimeError):
+    """The generated code did not compile (a bug of the generator): the compiler's output."""
+
+
+def cache_dir() -> Path:
+    base = os.environ.get("KINDSL_CACHE")
+    if base:
+        return Path(base)
+    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "kindsl"
+
+
+def eigen_include() -> str:
+    """Eigen's headers: $KINDSL_EIGEN_INCLUDE, the cmeel (pip) prefix, or the system's."""
+    env = os.environ.get("KINDSL_EIGEN_INCLUDE")
+    if env:
+        return env
+    for root in (Path(sys.prefix), *map(Path, sys.path)):
+        for sub in ("lib/python3.11/site-packages/cmeel.prefix/include/eigen3",
+                    "cmeel.prefix/include/eigen3"):
+            p = root / sub
+            if (p / "Eigen" / "Core").is_file():
+                return str(p)
+    return "/usr/include/eigen3"
+
+
+def _cdecl(fn: Function, prefix: str) -> str:
+    args = []
+    for a in fn.inputs:
+        args.append(f"const {prefix}_params *p" if a.kind == "params"
+                    else f"const double {a.name}[{a.size}]")
+    args += [f"double {o.name}[{o.size}]" for o in fn.outputs]
+    return f"void {prefix}_{sanitize(fn.name)}({', '.join(args)});"
+
+
+def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
+    ns = sanitize(robot.name)
+    nf = len(robot.frame_names())
+    macro = sanitize(robot.name.lower()).upper()
+    lines = [f"#define {macro}_INSTANTIATE_HERE", f'#include "{package}_impl.hpp"',
+             "#include <Eigen/Core>", 'extern "C" {']
+    for fn in fns:
+        params, pre, call, post = [], [], [], []
+        for a in fn.inputs:
+            params.append(f"const double* {a.name}")
+            if a.kind == "params":
+                pre.append(f"{ns}::Params<double> p_;")
+                pre += [f"p_.{sanitize(p.name)} = {a.name}[{k}];"
+                        for k, p in enumerate(robot.params)]
+                call.append("p_")
+            else:
+                pre.append(f"const Eigen::Matrix<double, {a.size}, 1> {a.name}_ = "
+                           f"Eigen::Map<const Eigen::Matrix<double, {a.size}, 1>>({a.name});")
+                call.append(f"{a.name}_")
+        for o in fn.outputs:
+            params.append(f"double* {o.name}")
+            if o.name == "poses":
+                pre.append(f"std::array<Eigen::Matrix<double, 4, 4>, {nf}> {o.name}_;")
+                post.append(f"for (int kk = 0; kk < {nf}; ++kk) for (int ii = 0; ii < 4; ++ii) "
+                            f"for (int jj = 0; jj < 4; ++jj) {o.name}[16 * kk + 4 * ii + jj] = "
+                            f"{o.name}_[kk](ii, jj);")
+            else:
+                pre.append(f"Eigen::Matrix<double, {o.rows}, {o.cols}> {o.name}_;")
+                post.append(f"for (int ii = 0; ii < {o.rows}; ++ii) for (int jj = 0; "
+                            f"jj < {o.cols}; ++jj) {o.name}[{o.cols} * ii + jj] = "
+                            f"{o.name}_(ii, jj);")
+            call.append(f"{o.name}_")
+        lines.append(f"void shim_{sanitize(fn.name)}({', '.join(params)}) {{")
+        lines += ["  " + x for x in pre]
+        lines.append(f"  {ns}::{fn.name}<double>({', '.join(call)});")
+        lines += ["  " + x for x in post]
+        lines.append("}")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def _shim_cdecl(fn: Function) -> str:
+    args = [f"const double* {a.name}" for a in fn.inputs] + [f"double* {o.name}"
+                                                              for o in fn.outputs]
+    return f"void shim_{sanitize(fn.name)}({', '.join(args)});"
+
+
+def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
+                    opt: str = "-O1", flags: Sequence[str] = ()
+                    ) -> tuple[Any, Any, dict[str, Function]]:
+    """(ffi, lib, functions by name) for a robot, compiled once per distinct generated code."""
+    import cffi
+
+    rkey = (id(robot), backend, tuple(requests), opt, tuple(flags))
+    hit = _BY_ROBOT.get(rkey)
+    if hit is not None and hit[0] is robot:
+        return hit[1], hit[2], hit[3]
+    fns = build_functions(robot, requests)
+    by_name = {fn.name: fn for fn in fns}
+    options = GenerateOptions(requests=tuple(requests), model_path=robot.source)
+    files = generate_files(robot, backend, options, functions=fns)
+    pkg = f"{sanitize(robot.name.lower())}_dynamics"
+    prefix = sanitize(robot.name.lower())
+    digest = hashlib.sha256()
+    for name in sorted(files):
+        digest.update(name.encode() + b"\0" + files[name].encode() + b"\0")
+    shim = _shim(fns, robot, pkg) if backend == "cpp" else ""
+    digest.update(" ".join([opt, *flags]).encode() + shim.encode())
+    key = f"{backend}-{pkg}-{digest.hexdigest()[:16]}"
+    if robot.params:
+        fields = " ".join(f"double {sanitize(p.name)};" for p in robot.params)
+        typedefs = f"typedef struct {{ {fields} }} {prefix}_params;\n"
+    else:
+        typedefs = ""
+    if backend == "c":
+        cdef = typedefs + "\n".join(_cdecl(fn, prefix) for fn in fns)
+    else:
+        cdef = "\n".join(_shim_cdecl(fn) for fn in fns)
+    if key in _LOADED:
+        ffi, lib = _LOADED[key]
+        _BY_ROBOT[rkey] = (robot, ffi, lib, by_name)
+        return ffi, lib, by_name
+    out = cache_dir() / key
+    so = out / f"lib{pkg}.so"
+    if not so.is_file():
+        tmp = out.with_name(out.name + f".tmp{os.getpid()}")
+        write_files(files, tmp)
+        if backend == "c":
+            cmd = ["gcc", "-std=c99", opt, *flags, "-shared", "-fPIC", f"{pkg}.c", "-o", so.name,
+                   "-lm"]
+        else:
+            (tmp / "shim.cpp").write_text(shim)
+            cmd = ["g++", "-std=c++17", opt, *flags, "-shared", "-fPIC", f"-I{eigen_include()}",
+                   "shim.cpp", "-o", so.name]
+        proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, check=False)
+        if proc.returncode != 0:
+            raise CompileError(f"{' '.join(cmd)} failed in {tmp}:\n{proc.stderr[-4000:]}")
+        out.parent.mkdir(parents=True, exist_ok=True)
+        with contextlib.suppress(OSError):  # another process got there first: use its copy
+            tmp.rename(out)
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)
+    lib = ffi.dlopen(str(so))
+    _LOADED[key] = (ffi, lib)
+    _BY_ROBOT[rkey] = (robot, ffi, lib, by_name)
+    return ffi, lib, by_name
+
+
+def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
+         inputs: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    """Call one compiled function on numeric inputs (by argument name); outputs by name."""
+    args: list[Any] = []
+    keep: list[Any] = []
+    for a in fn.inputs:
+        vals = [float(x) for x in inputs[a.name]]
+        if len(vals) != a.size:
+            raise ValueError(f"{fn.name}: '{a.name}' has {len(vals)} values, expected {a.size}")
+        if a.kind == "params" and backend == "c":
+            buf = ffi.new(f"{prefix}_params *")
+            for k, name in enumerate(sanitize(p) for p in inputs["__param_names__"]):
+                setattr(buf, name, vals[k])
+        else:
+            buf = ffi.new("double[]", vals)
+        keep.append(buf)
+        args.append(buf)
+    outs = {}
+    for o in fn.outputs:
+        buf = ffi.new("double[]", max(o.size, 1))
+        outs[o.name] = buf
+        args.append(buf)
+    name = f"{prefix}_{sanitize(fn.name)}" if backend == "c" else f"shim_{sanitize(fn.name)}"
+    getattr(lib, name)(*args)
+    return {k: np.array([v[i] for i in range(fn.output(k).size)]) for k, v in outs.items()}
+
+
+def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] | None = None,
+             backend: str = "c", requests: Sequence[Request] | None = None,
+             opt: str = "-O1", flags: Sequence[str] = ()) -> dict[str, Any]:
+    """Like kindsl.algorithms.evaluate, computed by the generated `backend` code.
+
+    requests: the transforms and Jacobians to generate (default: every link
+    from the base); the pair a transform or jacobian asks for is added."""
+    from kindsl.algorithms.prepare import resolve_params
+    from kindsl.algorithms.state import StateError, parse_state
+
+    st = parse_state(robot, algo, inputs)
+    try:
+        env = resolve_params(robot, params)
+    except ValueError as e:
+        raise StateError(str(e)) from None
+    reqs = list(default_requests(robot) if requests is None else requests)
+    if st.frames is not None and Request(algo, *st.frames) not in reqs:
+        reqs.append(Request(algo, st.frames[0], st.frames[1]))
+    ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags)
+    prefix = sanitize(robot.name.lower())
+    n = robot.dof
+    fext = np.zeros(6 * (n + 1))
+    for b, lk in enumerate(robot.links):
+        if lk.name in st.f_ext:
+            fext[6 * b:6 * b + 6] = st.f_ext[lk.name]
+    args = {"q": st.q, "qd": st.qd, "qdd": st.qdd, "tau": st.tau, "gravity": st.gravity,
+            "base_v": st.base_velocity, "base_a": st.base_acceleration, "f_ext": fext,
+            "params": [env[p.name] for p in robot.params],
+            "__param_names__": [p.name for p in robot.params]}
+
+    def run(name: str, **over: Any) -> dict[str, np.ndarray]:
+        return call(ffi, lib, fns[name], backend, prefix, {**args, **over})
+
+    sx = "_fext" if st.f_ext else ""
+    fl = robot.floating
+    res: dict[str, Any]
+    if algo == "id":
+        out = run("inverse_dynamics" + sx)
+        res = {"base_wrench": out["base_wrench"], "tau": out["tau"]} if fl else \
+            {"tau": out["tau"]}
+    elif algo == "id-hybrid":
+        out = run("inverse_dynamics_free_base" + sx)
+        res = {"base_acceleration": out["base_a"], "tau": out["tau"]}
+    elif algo in ("gravity", "nonlinear"):
+        total = run("gravity_terms")["g"]
+        if algo == "nonlinear":
+            total = total + run("coriolis_terms")["c"]
+        res = {"base_wrench": total[:6], "tau": total[6:]} if fl else {"tau": total}
+    elif algo == "fd":
+        out = run("forward_dynamics" + sx)
+        res = {"base_acceleration": out["base_a"], "qdd": out["qdd"]} if fl else \
+            {"qdd": out["qdd"]}
+    elif algo == "jsim":
+        nv = n + (6 if fl else 0)
+        res = {"M": run("joint_space_inertia")["M"].reshape(nv, nv)}
+    elif algo == "fk":
+        poses = run("forward_kinematics")["poses"].reshape(-1, 4, 4)
+        res = {"poses": {name: poses[k] for k, name in enumerate(robot.frame_names())}}
+    elif algo in ("transform", "jacobian"):
+        assert st.frames is not None
+        rq = Request(algo, st.frames[0], st.frames[1])
+        try:
+            out = run(rq.name)
+        except KeyError:
+            raise StateError(f"no generated {algo} for {rq.a}:{rq.b}") from None
+        res = {"X": out["T"].reshape(4, 4)} if algo == "transform" else \
+            {"J": out["J"].reshape(6, n)}
+    else:
+        raise StateError(f"unknown algorithm '{algo}'")
+    return {"joints": [j.name for j in robot.joints], **_json(res)}
+
+
+def _json(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {k: _json(v) for k, v in x.items()}
+    return np.asarray(x, dtype=float).tolist()

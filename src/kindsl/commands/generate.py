@@ -1,0 +1,151 @@
+"""`kindsl generate MODEL --target c|cpp -o DIR`: straight-line dynamics code for one robot."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from kindsl.commands._options import add_model_options, load_options_from_args
+
+
+def register(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "generate", help="generate C or C++ dynamics code for a robot",
+        description="Trace the robot's dynamics into straight-line code: inverse dynamics, "
+                    "gravity and Coriolis terms, the joint-space inertia matrix, its L^T L "
+                    "factor and inverse, forward dynamics, forward kinematics, and the "
+                    "transforms and Jacobians asked for (default: every link from the base).")
+    p.add_argument("model", help=".kindsl or .urdf file")
+    p.add_argument("--target", choices=("c", "cpp", "python", "octave"), default="c",
+                   help="language (default c): C99, C++17, pure-NumPy Python, Octave/MATLAB")
+    p.add_argument("-o", "--output", metavar="DIR", help="output folder (created)")
+    p.add_argument("--dtdsl", metavar="FILE", help="a .dtdsl file naming transforms and Jacobians")
+    p.add_argument("--transform", action="append", default=[], metavar="A:B",
+                   help="generate A_T_B (B coordinates to A); repeatable")
+    p.add_argument("--jacobian", action="append", default=[], metavar="A:B",
+                   help="generate A_J_B (frame B's origin, in A); repeatable")
+    p.add_argument("--float", action="store_true", help="C: use float instead of double")
+    p.add_argument("--stats", action="store_true",
+                   help="print each function's operation counts")
+    p.add_argument("--format", choices=("text", "json"), default="text",
+                   help="--stats output: a table or JSON {function: {kind: count}}")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    add_model_options(p)
+    p.set_defaults(func=run)
+
+
+def _error(msg: str) -> int:
+    print(f"kindsl generate: error: {msg}", file=sys.stderr)
+    return 2
+
+
+def _requests(args: argparse.Namespace, robot: Any) -> list[Any] | None:
+    from kindsl.codegen.functions import Request
+    from kindsl.diagnostics import KindslError
+
+    out: list[Request] = []
+    if args.dtdsl:
+        from kindsl.dsl import load_dtdsl
+
+        spec, diags = load_dtdsl(Path(args.dtdsl), robot)
+        if spec is None:
+            raise KindslError(diags)
+        out += [Request("transform", t.base, t.target) for t in spec.transforms]
+        out += [Request("jacobian", t.base, t.target) for t in spec.jacobians]
+    for kind, items in (("transform", args.transform), ("jacobian", args.jacobian)):
+        for item in items:
+            a, sep, b = item.partition(":")
+            if not sep or not a or not b:
+                raise ValueError(f"--{kind} '{item}': expected A:B (two frame names)")
+            for name in (a, b):
+                if not robot.has_frame(name):
+                    import difflib
+
+                    close = difflib.get_close_matches(name, robot.frame_names(), 1)
+                    hint = f" (did you mean '{close[0]}'?)" if close else ""
+                    raise ValueError(f"--{kind} '{item}': robot {robot.name} has no frame "
+                                     f"'{name}'{hint}")
+            out.append(Request(kind, a, b))
+    if not (args.dtdsl or args.transform or args.jacobian):
+        return None
+    return out
+
+
+class _Progress:
+    """One updating line on a terminal; nothing when stderr is not one."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled and sys.stderr.isatty()
+        self.count = 0
+
+    def __call__(self, step: str) -> None:
+        if self.enabled:
+            self.count += 1
+            sys.stderr.write(f"\r\033[K[{self.count}] {step}")
+            sys.stderr.flush()
+
+    def done(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\r\033[K")
+            sys.stderr.flush()
+
+
+def stats_table(functions: list[Any]) -> str:
+    from kindsl.ir.counts import TOTAL_KINDS
+
+    kinds = [*TOTAL_KINDS, "total", "neg"]
+    width = max(len(f.name) for f in functions)
+    lines = [f"{'function':<{width}}  " + " ".join(f"{k:>7}" for k in kinds)]
+    for f in functions:
+        lines.append(f"{f.name:<{width}}  " + " ".join(f"{f.counts[k]:>7}" for k in kinds))
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    from kindsl.backends.common import GenerateOptions, generate_files, write_files
+    from kindsl.codegen.functions import build_functions
+    from kindsl.diagnostics import KindslError
+    from kindsl.loader import load
+
+    if not args.output and not args.stats:
+        return _error("give an output folder (-o DIR) or --stats")
+    if args.float and args.target != "c":
+        return _error("--float is for the C target (the C++ code is templated on the scalar)")
+    robot = load(args.model, load_options_from_args(args))  # KindslError: reported by the CLI
+    if any(j.mimic is not None for j in robot.joints):
+        return _error("coupled mimic joints are not supported by the code generator yet; "
+                      "load the URDF without --mimic")
+    try:
+        requests = _requests(args, robot)
+    except ValueError as e:
+        return _error(str(e))
+    progress = _Progress(not args.quiet)
+    try:
+        functions = build_functions(robot, requests, progress)
+        files = None
+        if args.output:
+            options = GenerateOptions(scalar="float" if args.float else "double",
+                                      requests=None if requests is None else tuple(requests),
+                                      model_path=args.model)
+            files = generate_files(robot, args.target, options, progress, functions)
+    except ValueError as e:  # e.g. a Jacobian between frames on different branches
+        progress.done()
+        return _error(str(e))
+    except KindslError:
+        progress.done()
+        raise
+    progress.done()
+    if files is not None:
+        paths = write_files(files, Path(args.output))
+        if not args.stats:
+            print(f"wrote {len(paths)} files to {args.output}")
+    if args.stats:
+        if args.format == "json":
+            json.dump({f.name: f.counts for f in functions}, sys.stdout, indent=1)
+            sys.stdout.write("\n")
+        else:
+            print(stats_table(functions))
+    return 0

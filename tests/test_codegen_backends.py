@@ -1,0 +1,110 @@
+"""Generated C and C++, compiled with -Wall -Wextra -pedantic -Werror, agree with the
+reference algorithms to 1e-9 relative on random states: every function, every
+example model, random trees (fixed and floating)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from codegen_helpers import STRICT, assert_close, load_model, random_state, requests_for
+from kindsl.algorithms import evaluate as reference
+from kindsl.backends import runner
+from kindsl.codegen.functions import Request
+
+KEYS = ["ur5", "hyq", "fancy", "fancy-rcg05", "hya", "irb4600", "tree-fixed", "tree-floating"]
+BACKENDS = ["c", "cpp"]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _cache(tmp_path_factory: pytest.TempPathFactory) -> None:
+    import os
+
+    os.environ["KINDSL_CACHE"] = str(tmp_path_factory.mktemp("kindsl-cache"))
+
+
+@pytest.fixture(scope="module", params=[(k, b) for k in KEYS for b in BACKENDS],
+                ids=lambda p: f"{p[0]}-{p[1]}")
+def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
+    key, backend = request.param
+    robot = load_model(key)
+    reqs = requests_for(key, robot)
+    opt = "-O2" if backend == "c" else "-O1"
+    runner.compile_library(robot, backend, reqs, opt, STRICT)  # once per module
+    return {"key": key, "backend": backend, "robot": robot, "requests": reqs, "opt": opt}
+
+
+def _eval(c: dict[str, Any], algo: str, st: dict[str, Any],
+          params: dict[str, float] | None = None) -> dict[str, Any]:
+    return runner.evaluate(c["robot"], algo, st, params, c["backend"], c["requests"],
+                           c["opt"], STRICT)
+
+
+ALGOS = ["id", "fd", "jsim", "gravity", "nonlinear", "fk"]
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_dynamics_match_reference(compiled: dict[str, Any], seed: int) -> None:
+    robot = compiled["robot"]
+    st = random_state(robot, seed)
+    algos = ALGOS + (["id-hybrid"] if robot.floating else [])
+    for algo in algos:
+        assert_close(_eval(compiled, algo, st), reference(robot, algo, st), algo)
+
+
+def test_external_forces(compiled: dict[str, Any]) -> None:
+    robot = compiled["robot"]
+    st = random_state(robot, 7)
+    rng = np.random.default_rng(8)
+    st["f_ext"] = {lk.name: rng.uniform(-3, 3, 6).tolist() for lk in robot.links[::2]}
+    for algo in ["id", "fd"] + (["id-hybrid"] if robot.floating else []):
+        assert_close(_eval(compiled, algo, st), reference(robot, algo, st), f"{algo} f_ext")
+
+
+def test_transforms_and_jacobians(compiled: dict[str, Any]) -> None:
+    robot = compiled["robot"]
+    st = random_state(robot, 3)
+    reqs: list[Request] = compiled["requests"]
+    assert reqs
+    for rq in reqs:
+        s = {**st, "frames": [rq.a, rq.b]}
+        assert_close(_eval(compiled, rq.kind, s), reference(robot, rq.kind, s), rq.name)
+
+
+def test_factor_and_inverse(compiled: dict[str, Any]) -> None:
+    """L^T L = M and M^-1 from the compiled code (no reference command for these)."""
+    robot = compiled["robot"]
+    ffi, lib, fns = runner.compile_library(robot, compiled["backend"], compiled["requests"],
+                                           compiled["opt"], STRICT)
+    st = random_state(robot, 5)
+    nv = robot.dof + (6 if robot.floating else 0)
+    args = {"q": st["q"], "params": [p.default for p in robot.params],
+            "__param_names__": [p.name for p in robot.params]}
+    prefix = robot.name.lower()
+    from kindsl.ir.schedule import sanitize
+
+    prefix = sanitize(prefix)
+
+    def run(name: str, out: str) -> np.ndarray:
+        return runner.call(ffi, lib, fns[name], compiled["backend"], prefix, args)[out] \
+            .reshape(nv, nv)
+
+    m, lm, minv = run("joint_space_inertia", "M"), run("inertia_factor", "L"), \
+        run("inertia_inverse", "Minv")
+    assert np.allclose(np.triu(lm, 1), 0.0)
+    assert_close(lm.T @ lm, m, "L^T L")
+    assert_close(minv, np.linalg.inv(m), "M^-1", rtol=1e-8)
+
+
+def test_runtime_parameters_change_results() -> None:
+    robot = load_model("fancy")
+    st = random_state(robot, 11)
+    for backend in BACKENDS:
+        c = {"robot": robot, "backend": backend, "requests": requests_for("fancy", robot),
+             "opt": "-O2" if backend == "c" else "-O1"}
+        params = {"m1": 2.5, "ll": 0.7}
+        got = _eval(c, "id", st, params)
+        assert_close(got, reference(robot, "id", st, params), f"{backend} id with params")
+        assert not np.allclose(got["tau"], reference(robot, "id", st)["tau"])
