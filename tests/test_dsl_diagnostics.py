@@ -337,3 +337,55 @@ def test_a_value_where_a_name_belongs() -> None:
     diags = run(text)
     assert [(d.code, at(d)) for d in diags if d.code == "bad-value"] == [
         ("bad-value", pos(text, "ref_frame = 1.0")), ("bad-value", pos(text, "joint = 2.0"))]
+
+
+# -- the remaining codes, each with its position ---------------------------------------------
+FRAME = " frames {{ {n} {{ translation = (0.0, 0.0, 0.0) rotation = (0.0, 0.0, 0.0) }} }}"
+
+
+@pytest.mark.parametrize(("code", "text", "needle", "nth", "severity"), [
+    ("const-cycle", mutate("mass = 0.1879", "mass = <a=<a>>"), "<a>", 0, "error"),
+    ("const-redeclared", mutate("mass = 1.219", "mass = <k=2.0>",
+                                mutate("mass = 0.1879", "mass = <k=1.0>")), "<k=1.0>", 0,
+     "error"),
+    ("not-constant", mutate("mass = 0.1879", "mass = <c=m[1.0]>"), "m[1.0]", 0, "error"),
+    ("two-bases", add_before_joints("RobotBase extra { children {} }"), "extra {", 0, "error"),
+    ("missing-base", "Robot r { link a { id = 1 } }", "r {", 0, "error"),
+    ("frame-hides-joint-frame", mutate("link wrist_3 {\n    id = 6",
+                                       "link wrist_3 {\n    id = 6" + FRAME.format(n="fr_elbow")),
+     "fr_elbow {", 0, "warning"),
+    ("joint-id", mutate("r_joint elbow {", "r_joint elbow {\n    id = 5"), "id = 5", 1,
+     "warning"),
+    ("mimic-chain", mutate("r_joint elbow {", "r_joint elbow {\n    mimic { joint = elbow }"),
+     "mimic {", 0, "error"),
+    ("duplicate-item", mutate("id = 6", "id = 6\n    id = 6"), "id = 6", 1, "error"),
+    ("unknown-key", mutate("rotation    = (0.0, PI/2.0, 0.0)", "rotaton = (0.0, PI/2.0, 0.0)"),
+     "rotaton", 0, "error"),
+    ("too-deep", mutate("mass = 0.1879", "mass = " + "(" * 3000 + "1" + ")" * 3000),
+     "(" * 51, 0, "error"),
+])
+def test_each_code_is_located(code: str, text: str, needle: str, nth: int,
+                              severity: str) -> None:
+    diags = run(text)
+    d = only(diags, code)
+    shift = 50 if code == "too-deep" else 0
+    assert (at(d), d.severity.value) == (pos(text, needle, nth, shift), severity), d.message
+
+
+def test_nul_byte(tmp_path: Path) -> None:
+    p = tmp_path / "nul.kindsl"
+    p.write_bytes(b"Robot r {\n  \x00\n}\n")
+    _, (d,) = load_kindsl(p)
+    assert d.code == "binary-file" and at(d) == (2, 3)
+
+
+def test_dtdsl_beside_a_broken_model(tmp_path: Path) -> None:
+    from kindsl.commands.check import check_dtdsl
+
+    (tmp_path / "m.kindsl").write_text("Robot TestHyQ { oops }")
+    dt = tmp_path / "t.dtdsl"
+    dt.write_text((EXAMPLES / "hyq/test_hyq.dtdsl").read_text())
+    diags, summary = check_dtdsl(dt, None, LoadOptions())
+    assert summary == "" and [(d.code, d.loc.file, at(d)) for d in diags] == [
+        ("model-has-errors", str(dt), (1, 1)),
+        ("syntax-error", str(tmp_path / "m.kindsl"), (1, 17))]

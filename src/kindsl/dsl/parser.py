@@ -35,7 +35,7 @@ def parse(src: SourceText, grammar: str) -> tuple[Any | None, list[Diagnostic]]:
     except TextXError as e:  # semantic errors of textX itself: the grammar links nothing
         return None, [Diagnostic(src.loc(0), Severity.ERROR, "syntax-error", str(e))]
     except RecursionError:
-        return None, [Diagnostic(src.loc(0), Severity.ERROR, "too-deep",
+        return None, [Diagnostic(src.loc(_too_deep_at(src.text)), Severity.ERROR, "too-deep",
                                  "expressions are nested too deeply")]
 
 
@@ -69,6 +69,17 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
     found = _token_at(src.text, offset)
     return Diagnostic(src.loc(offset), Severity.ERROR, "syntax-error",
                       f"syntax error: expected {expected}, found {found}")
+
+
+def _too_deep_at(text: str, limit: int = 50) -> int:
+    """Where parentheses first nest deeper than `limit` (0 if they never do)."""
+    depth = 0
+    for i, ch in enumerate(text):
+        depth += ch == "("
+        depth -= ch == ")"
+        if depth > limit:
+            return i
+    return 0
 
 
 def _offset(src: SourceText, line: int, col: int) -> int:

@@ -31,6 +31,7 @@ class Values:
         self._const_decls: dict[str, Any] = {}
         self._consts: dict[str, float] = {}
         self._busy: set[str] = set()
+        self._bad: set[str] = set()
         self._params: dict[str, Param] = {}
         self._collect(tree)
 
@@ -44,12 +45,11 @@ class Values:
     # -- declarations --------------------------------------------------------
     def _collect(self, tree: Any) -> None:
         decls = sorted(get_children_of_type("ConstDecl", tree), key=lambda n: n._tx_position)
+        again = []
         for d in decls:
-            first = self._const_decls.setdefault(d.name, d)
-            if first is not d:
-                self._check_redeclared(d, first)
-        for d in decls:
-            self._const(d.name, d)
+            if self._const_decls.setdefault(d.name, d) is not d:
+                again.append(d)
+        # Parameters first: a default may use a constant, which is evaluated on demand.
         pdecls = sorted(get_children_of_type("ParamDecl", tree), key=lambda n: n._tx_position)
         for d in pdecls:
             try:
@@ -63,21 +63,28 @@ class Values:
                 self.sink.error(self.src.node_loc(d), "param-redeclared",
                                 f"parameter '{d.name}' declared again with another default "
                                 f"({default!r}, first {old.default!r} at {old.loc})")
-
-    def _check_redeclared(self, d: Any, first: Any) -> None:
-        try:
-            a = self._constant(first.value, "a constant")
-            b = self._constant(d.value, "a constant")
-        except _Invalid:
-            return
-        if a != b:
-            self.sink.error(self.src.node_loc(d), "const-redeclared",
-                            f"constant '{d.name}' declared again with another value "
-                            f"({b!r}, first {a!r} at {self.src.node_loc(first)})")
+        for name, d in self._const_decls.items():
+            try:
+                self._const(name, d)
+            except _Invalid:
+                self._bad.add(name)  # reported once, not again at every use
+        for d in again:
+            try:
+                b = self._constant(d.value, f"constant '{d.name}'")
+            except _Invalid:
+                continue
+            a = self._consts.get(d.name)
+            if a is not None and a != b:
+                self.sink.error(self.src.node_loc(d), "const-redeclared",
+                                f"constant '{d.name}' declared again with another value "
+                                f"({b!r}, first {a!r} at "
+                                f"{self.src.node_loc(self._const_decls[d.name])})")
 
     def _const(self, name: str, at: Any) -> float:
         if name in self._consts:
             return self._consts[name]
+        if name in self._bad:
+            raise _Invalid
         decl = self._const_decls.get(name)
         if decl is None:
             self.sink.error(self.src.node_loc(at), "unknown-constant",
@@ -114,6 +121,8 @@ class Values:
             else:
                 self._finite(v, node)
         except _Invalid:
+            return None
+        except KeyError:  # a parameter whose declaration was reported as wrong
             return None
         except (ZeroDivisionError, OverflowError, ValueError):
             self.sink.error(self.src.node_loc(node), "bad-value",
@@ -163,14 +172,15 @@ class Values:
             return self._const(node.name, node)
         if kind == "ConstRef":
             return self._const(node.name, node)
+        if kind == "ParamRef" and node.name not in self._params:
+            self.sink.error(self.src.node_loc(node), "unknown-parameter",
+                            f"unknown parameter '{node.name}': declare it once "
+                            f"with a default, as {node.name}[1.0]",
+                            did_you_mean(node.name, self._params))
+            raise _Invalid
         if kind in ("ParamDecl", "ParamRef"):
-            if node.name not in self._params:
-                if kind == "ParamRef":
-                    self.sink.error(self.src.node_loc(node), "unknown-parameter",
-                                    f"unknown parameter '{node.name}': declare it once "
-                                    f"with a default, as {node.name}[1.0]",
-                                    did_you_mean(node.name, self._params))
-                raise _Invalid
+            # a declaration not (yet) registered is still a parameter: inside a default
+            # or a constant that makes a "not a number" error, elsewhere it was reported
             return expr.param(node.name)
         if kind == "Paren":
             return self._eval(node.expr)
