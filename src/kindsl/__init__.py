@@ -3,4 +3,12 @@
 from kindsl.loader import LoadOptions, load
 
 __version__ = "0.1.0"
-__all__ = ["LoadOptions", "__version__", "load"]
+__all__ = ["LoadOptions", "__version__", "compile", "load"]
+
+
+def __getattr__(name: str) -> object:
+    if name == "compile":  # lazy: `import kindsl` stays fast (no cffi, no code generator)
+        from kindsl.compiled import compile
+
+        return compile
+    raise AttributeError(f"module 'kindsl' has no attribute '{name}'")

@@ -1,0 +1,240 @@
+"""`kindsl.compile(robot)`: the generated C dynamics as a Python extension, cached on disk.
+
+The C backend's code plus a small batched loop (`kb_<function>`: N states,
+one row each, an input of one state shared with stride 0) is built with cffi
+in out-of-line API mode into an extension module; a generated wrapper module
+(backends/python/templates/compiled.py.j2) checks shapes and dtypes, lays out
+NumPy arrays and calls the loop. cffi releases the GIL around every call into
+C, so a batch runs without it.
+
+Cache (default ~/.cache/kindsl, or $KINDSL_CACHE): each build lives in a folder
+named by a hash of its generated sources, the compiler and its flags, the
+Python ABI and cffi's version, so changing any of them builds anew. An index
+keyed by the model itself (its repr, the requests, the flags and a fingerprint
+of kindsl's own code) maps to that folder, so a second call, in this process
+or the next, neither traces nor compiles.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import hashlib
+import importlib.machinery
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+from collections.abc import Sequence
+from pathlib import Path
+from types import ModuleType
+
+from kindsl import __version__
+from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.backends.runner import CompileError, cache_dir
+from kindsl.codegen.functions import Request, build_functions
+from kindsl.ir.function import Function
+from kindsl.ir.schedule import sanitize
+from kindsl.model import Robot
+
+_LOADED: dict[str, ModuleType] = {}
+_GIL_CHECK = "static int kindsl_gil_held(void) { return PyGILState_Check(); }\n"
+
+
+def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request] | None = None,
+            opt: str = "-O2", flags: Sequence[str] = (), backend: str = "c",
+            cache: str | os.PathLike[str] | None = None, verbose: bool = False) -> ModuleType:
+    """The robot's generated dynamics as a module of NumPy functions.
+
+    robot: a Robot, or a .kindsl / .urdf path (loaded with kindsl.load).
+    requests: the transforms and Jacobians to generate (default: every link
+      frame from the base).
+    backend: "c" (compiled with cffi and the C compiler $CC, default gcc) or
+      "python" (the pure-NumPy module, for machines without a compiler).
+    cache: the cache folder (default $KINDSL_CACHE or ~/.cache/kindsl).
+
+    The module has one function per generated function (inverse_dynamics,
+    forward_dynamics, joint_space_inertia, forward_kinematics, transform_A_B,
+    jacobian_A_B, ...), each documented, plus `transform(a, b, q)` and
+    `jacobian(a, b, q)` by frame names and the constants NQ, NV, JOINTS,
+    FRAMES, PARAMS. A `.pyi` stub lies beside the module's file (`__file__`).
+    """
+    if not isinstance(robot, Robot):
+        from kindsl.loader import load
+
+        robot = load(Path(robot))
+    if backend not in ("c", "python"):
+        raise ValueError(f"unknown backend '{backend}' (one of: c, python)")
+    root = Path(cache) if cache is not None else cache_dir()
+    reqs = None if requests is None else tuple(requests)
+    cc = os.environ.get("CC", "gcc")
+    toolchain = _toolchain(cc) if backend == "c" else "python"
+    quick = _digest([repr(robot), repr(reqs), backend, opt, *flags, toolchain, _fingerprint()])
+    if quick in _LOADED:
+        return _LOADED[quick]
+    index = root / "index" / quick
+    build = None
+    with contextlib.suppress(OSError):
+        build = root / index.read_text().strip()
+    if build is None or not (build / "done").is_file():
+        build = _build(robot, reqs, backend, opt, flags, cc, toolchain, root, verbose)
+        index.parent.mkdir(parents=True, exist_ok=True)
+        tmp = index.with_name(f"{quick}.tmp{os.getpid()}")
+        tmp.write_text(build.name + "\n")
+        tmp.replace(index)
+    module = _import(build)
+    _LOADED[quick] = module
+    return module
+
+
+def _digest(parts: Sequence[str]) -> str:
+    h = hashlib.sha256()
+    for p in parts:
+        h.update(p.encode() + b"\0")
+    return h.hexdigest()[:20]
+
+
+@functools.lru_cache(maxsize=1)
+def _fingerprint() -> str:
+    """kindsl's own code: a change of the generator invalidates the model index."""
+    pkg = Path(__file__).resolve().parent
+    h = hashlib.sha256(__version__.encode())
+    for p in sorted(pkg.rglob("*")):
+        if p.suffix in (".py", ".j2", ".tx") and "__pycache__" not in p.parts:
+            h.update(str(p.relative_to(pkg)).encode() + b"\0" + p.read_bytes())
+    return h.hexdigest()
+
+
+@functools.lru_cache(maxsize=4)
+def _toolchain(cc: str) -> str:
+    """The compiler's identity, the Python ABI and cffi's version: part of every key."""
+    import cffi
+
+    try:
+        proc = subprocess.run([cc, "--version"], capture_output=True, text=True, check=False)
+    except OSError:
+        raise CompileError(f"no C compiler '{cc}' found: install gcc (or set $CC), or use "
+                           "kindsl.compile(robot, backend='python') for the pure-NumPy "
+                           "module") from None
+    first = (proc.stdout or proc.stderr).splitlines()[:1]
+    suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
+    return f"{cc}: {first[0] if first else '?'}; {suffix}; cffi {cffi.__version__}"
+
+
+def c_type(robot: Robot) -> str:
+    return f"{sanitize(robot.name.lower())}_params"
+
+
+def batch_declarations(fns: Sequence[Function], robot: Robot) -> list[str]:
+    """The batched loops' prototypes: every input with its row stride (0: shared), then
+    the outputs, contiguous rows."""
+    out = []
+    for fn in fns:
+        args = ["size_t count"]
+        for a in fn.inputs:
+            args += [f"const double *{a.name}", f"size_t {a.name}_stride"]
+        args += [f"double *{o.name}" for o in fn.outputs]
+        out.append(f"void kb_{sanitize(fn.name)}({', '.join(args)});")
+    return out
+
+
+def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
+    """C99 loops over the generated functions, one state per row."""
+    prefix = sanitize(robot.name.lower())
+    lines = ["/* Batched loops over the generated functions (kindsl.compile); do not edit. */",
+             "#include <stddef.h>", "", f'#include "{package}.h"', '#include "batch.h"']
+    for fn, decl in zip(fns, batch_declarations(fns, robot), strict=True):
+        lines += ["", decl[:-1], "{", "    size_t i;", "    for (i = 0; i < count; ++i) {"]
+        call = []
+        for a in fn.inputs:
+            if a.kind == "params":
+                lines.append(f"        {c_type(robot)} p;")
+                lines += [f"        p.{sanitize(p.name)} = {a.name}[i * {a.name}_stride + {k}];"
+                          for k, p in enumerate(robot.params)]
+                call.append("&p")
+            else:
+                call.append(f"{a.name} + i * {a.name}_stride")
+        call += [f"{o.name} + i * {o.size}" for o in fn.outputs]
+        lines += [f"        {prefix}_{sanitize(fn.name)}({', '.join(call)});", "    }", "}"]
+    return "\n".join(lines) + "\n"
+
+
+def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: str,
+           flags: Sequence[str], cc: str, toolchain: str, root: Path, verbose: bool) -> Path:
+    from kindsl.backends.python import render
+
+    fns = build_functions(robot, reqs)
+    options = GenerateOptions(requests=reqs, model_path=robot.source)
+    package = f"{sanitize(robot.name.lower())}_dynamics"
+    stub = render(robot, fns, "stub.pyi.j2", options, code=False)
+    if backend == "python":
+        files = {f"{package}.py": render(robot, fns, "module.py.j2", options)}
+    else:
+        c_files = generate_files(robot, "c", options, functions=fns)
+        files = {name: c_files[name] for name in (f"{package}.h", f"{package}.c")}
+        files["batch.h"] = "\n".join(batch_declarations(fns, robot)) + "\n"
+        files["batch.c"] = batch_source(fns, robot, package)
+    # the extension's name (its PyInit_ symbol) follows the C; the folder's, every file
+    ext = "_{}_{}".format(package, _digest([*(f"{k}\n{v}" for k, v in sorted(files.items())),
+                                            opt, *flags, toolchain])[:12])
+    if backend == "c":
+        files[f"{package}.py"] = render(robot, fns, "compiled.py.j2", options, code=False,
+                                        ext=ext)
+    files[f"{package}.pyi"] = stub
+    key = _digest([*(f"{k}\n{v}" for k, v in sorted(files.items())), backend, opt, *flags,
+                   toolchain])
+    out = root / f"py-{package}-{key}"
+    if (out / "done").is_file():
+        return out
+    tmp = out.with_name(f"{out.name}.tmp{os.getpid()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    write_files(files, tmp)
+    if backend == "c":
+        _compile_extension(fns, robot, tmp, ext, package, opt, flags, cc, verbose)
+    (tmp / "done").write_text(toolchain + "\n")
+    try:
+        tmp.rename(out)
+    except OSError:  # another process built it first: use its copy
+        shutil.rmtree(tmp, ignore_errors=True)
+    return out
+
+
+def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: str,
+                       package: str, opt: str, flags: Sequence[str], cc: str,
+                       verbose: bool) -> None:
+    import cffi
+
+    ffi = cffi.FFI()
+    ffi.cdef("\n".join([*batch_declarations(fns, robot), "int kindsl_gil_held(void);"]))
+    ffi.set_source(ext, '#include "batch.h"\n' + _GIL_CHECK)
+    with contextlib.redirect_stdout(None):  # cffi announces what it writes
+        ffi.emit_c_code(str(where / f"{ext}.c"))
+    so = ext + importlib.machinery.EXTENSION_SUFFIXES[0]
+    include = sysconfig.get_paths()["include"]
+    cmd = [cc, "-std=c99", opt, *flags, "-shared", "-fPIC", f"-I{include}", "-I.",
+           f"{ext}.c", f"{package}.c", "batch.c", "-o", so, "-lm"]
+    if verbose:
+        print(" ".join(cmd), file=sys.stderr)
+    proc = subprocess.run(cmd, cwd=where, capture_output=True, text=True, check=False)
+    if proc.returncode != 0:
+        raise CompileError(f"{' '.join(cmd)} failed in {where}:\n{proc.stderr[-4000:]}")
+
+
+def _import(build: Path) -> ModuleType:
+    py = next(p for p in build.glob("*.py"))
+    name = f"kindsl_compiled_{build.name.replace('-', '_')}"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, py)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[name]
+        raise
+    return module
+
