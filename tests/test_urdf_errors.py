@@ -99,3 +99,21 @@ def test_cli_check_urdf_with_errors(capsys: pytest.CaptureFixture[str]) -> None:
 def test_convert_needs_a_format(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["convert", str(DATA / "axes.urdf")]) == 1
     assert "output format" in capsys.readouterr().err
+
+
+def test_renamed_names_stay_unique(tmp_path: Path) -> None:
+    body = '<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" ' \
+           'iyz="0"/></inertial>'
+    text = f"""<robot name="r">
+  <link name="base"/>
+  <link name="a.b">{body}</link>
+  <link name="a_b">{body}</link>
+  <joint name="j.1" type="continuous"><parent link="base"/><child link="a.b"/></joint>
+  <joint name="j_1" type="continuous"><parent link="base"/><child link="a_b"/></joint>
+</robot>"""
+    (tmp_path / "r.urdf").write_text(text)
+    robot, ds = load_urdf(tmp_path / "r.urdf", LoadOptions())
+    assert robot is not None
+    assert sorted(lk.name for lk in robot.links) == ["a_b", "a_b_2", "base"]
+    assert sorted(j.name for j in robot.joints) == ["j_1", "j_1_2"]
+    assert sum(d.code == "urdf-renamed" for d in ds) == 2

@@ -152,6 +152,9 @@ class _Importer:
             self.sink.error(self.root.loc, "urdf-no-link", "the robot has no <link>")
             return None
         joints = self._unique(self.root.findall("joint"), "joint")
+        # names that need no change are reserved first, so that renamed ones avoid them
+        self.used_names = {n for n in links if kindsl_name(n) == n}
+        self.used_joint_names = {n for n in joints if kindsl_name(n) == n}
         parent_of: dict[str, Element] = {}
         children: dict[str, list[Element]] = {name: [] for name in links}
         for jname, j in joints.items():
