@@ -110,7 +110,7 @@ class _Body:
         com = self.first_moment / self.mass if self.mass > 0.0 else np.zeros(3)
         c = (_tidy(com[0]), _tidy(com[1]), _tidy(com[2]))
         t = tuple(tuple(_tidy(x) for x in row) for row in self.tensor)
-        return Inertia(float(self.mass), c, t)  # type: ignore[arg-type]
+        return Inertia(_tidy(self.mass), c, t)  # type: ignore[arg-type]
 
 
 def load_urdf(path: Path, options: LoadOptions) -> tuple[Robot | None, list[Diagnostic]]:
@@ -127,6 +127,7 @@ def load_urdf(path: Path, options: LoadOptions) -> tuple[Robot | None, list[Diag
 
 def parse_urdf(root: Element, file: str, options: LoadOptions
                ) -> tuple[Robot | None, list[Diagnostic]]:
+    """The robot of a parsed URDF document (None on errors) and every diagnostic."""
     sink = DiagnosticSink(strict=options.strict)
     robot = _Importer(root, file, options, sink).run()
     return (None if sink.has_errors else robot), sink.sorted()
@@ -140,6 +141,7 @@ class _Importer:
         self.joints: list[Joint] = []
         self.used_names: set[str] = set()  # links and the frames of merged links
         self.used_joint_names: set[str] = set()
+        self._reached: set[str] = set()  # URDF links visited from the root
 
     # -- entry ---------------------------------------------------------------
     def run(self) -> Robot | None:
