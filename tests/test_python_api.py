@@ -1,0 +1,171 @@
+"""kindsl.compile (cffi extension) and the pure-NumPy module agree with the reference
+algorithms to 1e-9 relative, for one state and for batches, on the example models and
+random trees; bad shapes and dtypes fail with a message naming the argument."""
+
+from __future__ import annotations
+
+import inspect
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+import pytest
+
+import kindsl
+from codegen_helpers import assert_close, load_model, requests_for
+from generated_reference import random_inputs, reference
+from kindsl.model import Robot
+
+KEYS = ["ur5", "hyq", "fancy", "hya", "tree-fixed", "tree-floating"]
+BACKENDS = ["c", "python"]
+
+
+@pytest.fixture(scope="session")
+def cache(tmp_path_factory: pytest.TempPathFactory) -> Any:
+    return tmp_path_factory.mktemp("kindsl-python-cache")
+
+
+@pytest.fixture(scope="module", params=[(k, b) for k in KEYS for b in BACKENDS],
+                ids=lambda p: f"{p[0]}-{p[1]}")
+def built(request: pytest.FixtureRequest, cache: Any) -> tuple[Robot, ModuleType]:
+    key, backend = request.param
+    robot = load_model(key)
+    mod = kindsl.compile(robot, requests=requests_for(key, robot), backend=backend,
+                         cache=cache, opt="-O1")
+    return robot, mod
+
+
+def frames_of(mod: ModuleType) -> dict[str, tuple[str, str]]:
+    return {name: ab for table in (mod.TRANSFORMS, mod.JACOBIANS) for ab, name in table.items()}
+
+
+def arg_names(fn: Any) -> list[str]:
+    return list(inspect.signature(fn).parameters)
+
+
+def call(fn: Any, x: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
+    """Required arguments by position, the optional ones by keyword."""
+    sig = inspect.signature(fn).parameters
+    pos = [x[n] for n, p in sig.items() if p.kind is p.POSITIONAL_OR_KEYWORD]
+    kw = {n: x[n] for n, p in sig.items() if p.kind is p.KEYWORD_ONLY}
+    out = fn(*pos, **kw)
+    return out if isinstance(out, tuple) else (out,)
+
+
+def test_every_function_one_state(built: tuple[Robot, ModuleType]) -> None:
+    robot, mod = built
+    rng = np.random.default_rng(1)
+    frames = frames_of(mod)
+    assert len(mod.FUNCTIONS) >= 10
+    for name in mod.FUNCTIONS:
+        fn = getattr(mod, name)
+        x = random_inputs(robot, arg_names(fn), rng)
+        got = call(fn, x)
+        want = reference(robot, name, x, frames)
+        assert len(got) == len(want), name
+        for k, (a, b) in enumerate(zip(got, want, strict=True)):
+            assert a.dtype == np.float64 and a.shape == np.shape(b), (name, k, a.shape)
+            assert_close(a, b, f"{name}[{k}]")
+
+
+def test_every_function_batched(built: tuple[Robot, ModuleType]) -> None:
+    """N x size arrays, with gravity (when taken) one state shared by the batch."""
+    robot, mod = built
+    rng = np.random.default_rng(2)
+    frames = frames_of(mod)
+    count = 4
+    for name in mod.FUNCTIONS:
+        fn = getattr(mod, name)
+        names = arg_names(fn)
+        x = random_inputs(robot, names, rng, (count,))
+        if "gravity" in x:
+            x["gravity"] = x["gravity"][0]
+        got = call(fn, x)
+        for i in range(count):
+            xi = {k: (v if k == "gravity" else v[i]) for k, v in x.items()}
+            want = reference(robot, name, xi, frames)
+            for k, (a, b) in enumerate(zip(got, want, strict=True)):
+                assert a.shape == (count, *np.shape(b)), (name, a.shape)
+                assert_close(a[i], b, f"{name}[{k}] state {i}")
+
+
+def test_batch_shapes(built: tuple[Robot, ModuleType]) -> None:
+    """Any leading shape, and an empty batch."""
+    robot, mod = built
+    n, nv = robot.dof, mod.NV
+    q = np.random.default_rng(3).uniform(-1, 1, (2, 3, n))
+    m = mod.joint_space_inertia(q)
+    assert m.shape == (2, 3, nv, nv)
+    assert_close(m[1, 2], mod.joint_space_inertia(q[1, 2]), "M of a 2 x 3 batch")
+    assert mod.joint_space_inertia(np.zeros((0, n))).shape == (0, nv, nv)
+    assert mod.forward_kinematics(q[0]).shape == (3, len(mod.FRAMES), 4, 4)
+    # lists and integer arrays are converted; a strided view is copied
+    assert_close(mod.joint_space_inertia(list(q[0, 0])), m[0, 0], "list input")
+    assert_close(mod.joint_space_inertia(np.zeros(n, dtype=int)),
+                 mod.joint_space_inertia(np.zeros(n)), "int input")
+    wide = np.zeros((3, 2 * n))
+    wide[:, ::2] = q[0]
+    assert_close(mod.joint_space_inertia(wide[:, ::2]), m[0], "strided input")
+
+
+def test_bad_shapes_and_dtypes(built: tuple[Robot, ModuleType]) -> None:
+    robot, mod = built
+    n = robot.dof
+    with pytest.raises(ValueError, match=rf"joint_space_inertia: argument 'q' has shape "
+                                         rf"\({n + 1},\), expected \({n},\) or \(N, {n}\)"):
+        mod.joint_space_inertia(np.zeros(n + 1))
+    with pytest.raises(ValueError, match=r"argument 'gravity' has shape \(2,\), expected \(3,\)"):
+        mod.gravity_terms(np.zeros(n), gravity=np.zeros(2))
+    with pytest.raises(ValueError, match="argument 'qd' has batch shape"):
+        mod.coriolis_terms(np.zeros((3, n)), np.zeros((4, n)))
+    with pytest.raises(TypeError, match=r"argument 'q' must hold real numbers .* complex128"):
+        mod.joint_space_inertia(np.zeros(n, dtype=complex))
+    with pytest.raises(TypeError, match="argument 'q' must hold real numbers"):
+        mod.joint_space_inertia(["a"] * n)
+
+
+def test_transform_and_jacobian_by_frame_names(built: tuple[Robot, ModuleType]) -> None:
+    robot, mod = built
+    q = np.random.default_rng(4).uniform(-1, 1, robot.dof)
+    (a, b), name = next(iter(mod.TRANSFORMS.items()))
+    assert_close(mod.transform(a, b, q), getattr(mod, name)(q), "transform by names")
+    (a, b), name = next(iter(mod.JACOBIANS.items()))
+    assert_close(mod.jacobian(a, b, q), getattr(mod, name)(q), "jacobian by names")
+    with pytest.raises(KeyError, match="no generated transform"):
+        mod.transform("nope", b, q)
+
+
+def test_docstrings(built: tuple[Robot, ModuleType]) -> None:
+    _, mod = built
+    for name in mod.FUNCTIONS:
+        doc = getattr(mod, name).__doc__
+        assert doc and "Arguments" in doc and "Returns" in doc and "operations" in doc, name
+        for arg in arg_names(getattr(mod, name)):
+            assert f"    {arg} (" in doc, (name, arg)
+
+
+def test_params_forms(cache: Any) -> None:
+    """fancy's runtime parameters: by name, as an array, per state in a batch."""
+    robot = load_model("fancy")
+    mod = kindsl.compile(robot, opt="-O1", cache=cache)
+    assert tuple(p.name for p in robot.params) == mod.PARAMS and mod.PARAMS
+    n = robot.dof
+    rng = np.random.default_rng(5)
+    q = rng.uniform(-1, 1, (3, n))
+    defaults = np.array(mod.PARAM_DEFAULTS)
+    values = defaults * (1.0 + rng.uniform(-0.2, 0.2, (3, defaults.size)))
+    by_row = mod.joint_space_inertia(q, params=values)
+    for i in range(3):
+        want = reference(robot, "joint_space_inertia", {"q": q[i], "params": values[i]}, {})[0]
+        assert_close(by_row[i], want, f"batched params, state {i}")
+    first = mod.PARAMS[0]
+    named = mod.joint_space_inertia(q[0], params={first: values[0, 0]})
+    arr = defaults.copy()
+    arr[0] = values[0, 0]
+    assert_close(named, mod.joint_space_inertia(q[0], params=arr), "params by name")
+    assert_close(mod.joint_space_inertia(q[0]), mod.joint_space_inertia(q[0], params=defaults),
+                 "default params")
+    with pytest.raises(ValueError, match="unknown parameter 'nope'"):
+        mod.joint_space_inertia(q[0], params={"nope": 1.0})
+    with pytest.raises(ValueError, match="argument 'params' has shape"):
+        mod.joint_space_inertia(q[0], params=np.zeros(defaults.size + 1))

@@ -1,0 +1,186 @@
+"""kindsl.compile's disk cache (a second call neither traces nor compiles; a changed model,
+flag or generator builds anew), the GIL released around C calls, the .pyi stubs, and
+`kindsl generate --target python`."""
+
+from __future__ import annotations
+
+import ast
+import ctypes
+import importlib.util
+import inspect
+import subprocess
+import sys
+import threading
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+import pytest
+
+import kindsl
+from codegen_helpers import EXAMPLES, STRICT, assert_close
+from generated_reference import reference
+from kindsl import compiled
+from kindsl.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+UR5 = EXAMPLES / "ur5" / "ur5.kindsl"
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("kindsl-cache")
+
+
+@pytest.fixture(scope="module")
+def ur5(cache: Path) -> ModuleType:
+    return kindsl.compile(UR5, cache=cache, opt="-O1")
+
+
+def test_second_call_neither_traces_nor_compiles(ur5: ModuleType, cache: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    def boom(*args: Any, **kwargs: Any) -> Any:
+        raise AssertionError("traced again")
+
+    assert kindsl.compile(UR5, cache=cache, opt="-O1") is ur5  # in this process
+    monkeypatch.setattr(compiled, "build_functions", boom)
+    monkeypatch.setattr(compiled, "_LOADED", {})  # as a new process would: from the index
+    again = kindsl.compile(UR5, cache=cache, opt="-O1")
+    assert Path(again.__file__).parent == Path(ur5.__file__).parent
+    q = np.linspace(-1, 1, 6)
+    assert_close(again.joint_space_inertia(q), ur5.joint_space_inertia(q), "from the index")
+
+
+def test_new_process_uses_the_cache(ur5: ModuleType, cache: Path) -> None:
+    code = ("import sys, kindsl; from kindsl import compiled\n"
+            "compiled.build_functions = None  # a trace would fail\n"
+            f"m = kindsl.compile({str(UR5)!r}, cache={str(cache)!r}, opt='-O1')\n"
+            "print(m.__file__)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert Path(out) == Path(ur5.__file__)
+
+
+def test_changed_model_builds_anew(ur5: ModuleType, cache: Path, tmp_path: Path) -> None:
+    """Edit a mass (the last link's) in a copy of ur5.kindsl: a new build, new dynamics."""
+    text = UR5.read_text()
+    copy = tmp_path / "ur5.kindsl"
+    copy.write_text(text)
+    same = kindsl.compile(copy, cache=cache, opt="-O1")
+    q = np.linspace(-1, 1, 6)
+    assert_close(same.joint_space_inertia(q), ur5.joint_space_inertia(q), "same model")
+    lines = text.splitlines()
+    k = [i for i, line in enumerate(lines) if line.strip().lower().startswith("mass")][-1]
+    key, _, value = lines[k].partition("=")
+    lines[k] = f"{key}= {float(value) * 1.5}"
+    copy.write_text("\n".join(lines) + "\n")
+    changed = kindsl.compile(copy, cache=cache, opt="-O1")
+    assert Path(changed.__file__).parent != Path(ur5.__file__).parent
+    robot = kindsl.load(copy)
+    m = changed.joint_space_inertia(q)
+    assert_close(m, reference(robot, "joint_space_inertia", {"q": q}, {})[0], "edited model")
+    assert np.max(np.abs(m - ur5.joint_space_inertia(q))) > 1e-6
+
+
+def test_flags_and_generator_are_in_the_key(ur5: ModuleType, cache: Path,
+                                            monkeypatch: pytest.MonkeyPatch) -> None:
+    other = kindsl.compile(UR5, cache=cache, opt="-O0")
+    assert Path(other.__file__).parent != Path(ur5.__file__).parent
+    monkeypatch.setattr(compiled, "_LOADED", {})
+    monkeypatch.setattr(compiled, "_fingerprint", lambda: "another kindsl")
+    traced = []
+    real = compiled.build_functions
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        traced.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(compiled, "build_functions", spy)
+    again = kindsl.compile(UR5, cache=cache, opt="-O1")
+    assert traced  # a changed generator re-generates (and finds the same sources built)
+    assert Path(again.__file__).parent == Path(ur5.__file__).parent
+
+
+def test_the_gil_is_released_in_c(ur5: ModuleType) -> None:
+    assert ctypes.pythonapi.PyGILState_Check() == 1  # held here, so the probe can tell
+    assert ur5._lib.kindsl_gil_held() == 0
+
+
+def test_threads_share_the_module(ur5: ModuleType) -> None:
+    q = np.random.default_rng(0).uniform(-1, 1, (4, 20000, 6))
+    results: dict[int, np.ndarray] = {}
+
+    def work(k: int) -> None:
+        results[k] = ur5.inverse_dynamics(q[k], q[k], q[k])
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k in range(4):
+        assert_close(results[k][123], ur5.inverse_dynamics(q[k, 123], q[k, 123], q[k, 123]),
+                     f"thread {k}")
+
+
+def test_batch_loop_is_warning_free(ur5: ModuleType, tmp_path: Path) -> None:
+    here = Path(ur5.__file__).parent
+    subprocess.run(["gcc", "-std=c99", *STRICT, "-c", str(here / "batch.c"), f"-I{here}",
+                    "-o", str(tmp_path / "batch.o")], check=True)
+
+
+def test_stub_matches_the_module(ur5: ModuleType) -> None:
+    stub = Path(ur5.__file__).with_suffix(".pyi")
+    tree = ast.parse(stub.read_text())
+    defs = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for name in ur5.FUNCTIONS:
+        node = defs[name]
+        names = [a.arg for a in node.args.args] + [a.arg for a in node.args.kwonlyargs]
+        assert names == list(inspect.signature(getattr(ur5, name)).parameters), name
+        assert ast.get_docstring(node), name
+
+
+def test_stub_type_checks_user_code(ur5: ModuleType, tmp_path: Path) -> None:
+    """mypy reads the stub: right calls pass, a missing argument is reported."""
+    here = Path(ur5.__file__).parent
+    (tmp_path / "user.py").write_text(
+        "import numpy as np\nimport ur5_dynamics as d\n\n"
+        "tau = d.inverse_dynamics(np.zeros(6), np.zeros(6), np.zeros(6), gravity=[0, 0, -9.8])\n"
+        "m: np.ndarray = d.joint_space_inertia(np.zeros(6))\n"
+        "d.forward_dynamics(np.zeros(6))\n")
+    proc = subprocess.run([sys.executable, "-m", "mypy", "--no-incremental",
+                           "--cache-dir", str(tmp_path / ".mypy"), "user.py"],
+                          cwd=tmp_path, capture_output=True, text=True,
+                          env={"MYPYPATH": str(here), "PATH": "/usr/bin:/bin"})
+    errors = [ln for ln in proc.stdout.splitlines() if ": error:" in ln]
+    assert len(errors) == 1 and "user.py:6:" in errors[0] and "Missing" in errors[0], \
+        proc.stdout
+
+
+def _import(path: Path) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(f"gen_{path.stem}", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_generate_target_python(ur5: ModuleType, tmp_path: Path,
+                                capsys: pytest.CaptureFixture[str]) -> None:
+    for out in ("a", "b"):
+        assert main(["generate", str(UR5), "--target", "python", "-o", str(tmp_path / out),
+                     "--quiet"]) == 0
+    files = sorted(p.name for p in (tmp_path / "a").iterdir())
+    assert files == ["ur5_dynamics.py", "ur5_dynamics.pyi"]
+    for name in files:  # deterministic
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+    mod = _import(tmp_path / "a" / "ur5_dynamics.py")
+    q = np.random.default_rng(1).uniform(-1, 1, (5, 6))
+    for fn in ("inverse_dynamics", "forward_dynamics"):
+        assert_close(getattr(mod, fn)(q, q, q), getattr(ur5, fn)(q, q, q), fn)
+    # standalone: the generated module needs only NumPy
+    imports = {n.names[0].name for n in ast.parse((tmp_path / "a" / "ur5_dynamics.py")
+                                                  .read_text()).body
+               if isinstance(n, ast.Import)}
+    assert imports == {"math", "numpy"}
