@@ -13,7 +13,8 @@ def test_folding_rules() -> None:
     assert x * 0.0 == 0.0 and 0.0 * x == 0.0
     assert (x * 1.0) is x or x * 1.0 == x
     assert x + 0.0 == x and 0.0 + x == x
-    assert -(-x) == x
+    minus_x = -x
+    assert -minus_x == x
     assert x - x == 0.0
     assert 2.0 * (3.0 * x) == 6.0 * x == x * 6.0
     assert (1.0 + (2.0 + x)) == 3.0 + x

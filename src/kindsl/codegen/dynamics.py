@@ -22,6 +22,7 @@ from kindsl.codegen.vec import EZ, M3, V3, ZERO
 from kindsl.model import JointKind
 
 REV = JointKind.REVOLUTE
+REGROUP = True  # regroup inertial parameters (see regrouped_bodies); False for the plain form
 
 
 @dataclass
@@ -90,6 +91,15 @@ def _u_matrix(w: V3, wd: V3) -> M3:
             (w02 - wd[1], w12 + wd[0], -(w00 + w11)))
 
 
+def _gyro(t: M3, w: V3) -> V3:
+    """w x (I w) as combinations of the products w_i w_j, which U already needs."""
+    w00, w11, w22 = w[0] * w[0], w[1] * w[1], w[2] * w[2]
+    w01, w02, w12 = w[0] * w[1], w[0] * w[2], w[1] * w[2]
+    return (t[0][2] * w01 - t[0][1] * w02 + (t[2][2] - t[1][1]) * w12 + t[1][2] * (w11 - w22),
+            t[0][1] * w12 - t[1][2] * w01 + (t[0][0] - t[2][2]) * w02 + t[0][2] * (w22 - w00),
+            t[1][2] * w02 - t[0][2] * w12 + (t[1][1] - t[0][0]) * w01 + t[0][1] * (w00 - w11))
+
+
 def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
     """Newton-Euler: (base wrench [n; f] in base coordinates, joint forces tau).
 
@@ -141,17 +151,20 @@ def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
     f: list[V3] = [ZERO] * (n + 1)
     nn: list[V3] = [ZERO] * (n + 1)
     links = range(n + 1) if st.base_v is not None or st.base_a is not None else range(1, n + 1)
+    bodies = regrouped_bodies(sm) if REGROUP else sm.bodies
     for b in links:
-        bd = sm.bodies[b]
+        bd = bodies[b]
         name = sm.link_name(b)
         with g.section(name, "body force"):
             u = _u_matrix(w[b], wd[b])
             f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
-            iw = vec.mv(bd.tensor, w[b])
-            nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), vec.cross(w[b], iw)),
+            nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
                             vec.cross(bd.h, ad[b]))
             if st.fext is not None:
                 fe = st.fext[b]
+                if sm.shift[b] != 0.0:  # moment about the shifted origin: n - (d z) x f
+                    d = sm.shift[b]
+                    fe = [fe[0] + d * fe[4], fe[1] - d * fe[3], fe[2], *fe[3:]]
                 nn[b] = vec.sub(nn[b], tuple(fe[:3]))
                 f[b] = vec.sub(f[b], tuple(fe[3:]))
     tau: list[Any] = [0.0] * n
@@ -225,7 +238,8 @@ class Body:
 def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
     """Composite inertia of each link's subtree, in that link's frame (index 0: the base)."""
     g = sm.graph
-    ic = [Body(bd.mass, bd.h, bd.tensor) for bd in sm.bodies]
+    bodies = regrouped_bodies(sm) if REGROUP else sm.bodies
+    ic = [Body(bd.mass, bd.h, bd.tensor) for bd in bodies]
     for i in reversed(range(sm.n)):
         b, p = i + 1, sm.joints[i].parent
         with g.section(sm.link_name(b), "composite inertia"):
@@ -338,3 +352,51 @@ def ltl_inverse(lm: list[list[Any]], g: Any) -> list[list[Any]]:
                     acc = acc + li[i][t] * li[j][t]
                 out[i][j] = out[j][i] = acc
     return out
+
+
+def _body_to_parent_const(body: Body, rot: M3, trans: V3) -> Body:
+    """A body given in a joint frame, expressed in the parent link (constant placement)."""
+    t = vec.mm(vec.mm(rot, body.tensor), vec.transpose(rot))
+    h = vec.mv(rot, body.h)
+    m, r = body.mass, trans
+    mr = vec.scale(m, r)
+    rr, rh = vec.dot(r, r), vec.dot(r, h)
+    tensor = vec.sym_m(tuple(tuple(t[a][c] + (m * rr + 2.0 * rh if a == c else 0.0)  # type: ignore[arg-type]
+                                   - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c]
+                                   for c in range(3)) for a in range(3)))
+    return Body(m, vec.add(h, mr), tensor)
+
+
+def regrouped_bodies(sm: SymModel) -> list[Body]:
+    """Inertial parameters regrouped onto parents, leaving the same dynamics with fewer terms.
+
+    Across a revolute joint, the part of a body that a rotation about the
+    joint axis cannot change (its mass, its first moment along the axis and an
+    axis-symmetric tensor diag(Iyy, Iyy, 0): a rod on the axis) moves as if
+    rigidly attached to the parent; across a prismatic joint, the tensor (a
+    pure rotational inertia, unchanged by translation) does. Newton-Euler is
+    linear in the parameters, so every force the parent feels and every joint
+    force stay exact (Khalil and Dombre's base inertial parameters). What
+    reaches a fixed base is dropped: nothing is computed for it.
+    """
+    bodies = [Body(bd.mass, bd.h, bd.tensor) for bd in sm.bodies]
+    g = sm.graph
+    for i in reversed(range(sm.n)):
+        b, p = i + 1, sm.joints[i].parent
+        jd = sm.joints[i]
+        bd = bodies[b]
+        with g.section(sm.link_name(b), "regrouped inertia"):
+            if jd.kind is REV:
+                a = bd.tensor[1][1]
+                moved = Body(bd.mass, (0.0, 0.0, bd.h[2]),
+                             ((a, 0.0, 0.0), (0.0, a, 0.0), (0.0, 0.0, 0.0)))
+                t = bd.tensor
+                rest = Body(0.0, (bd.h[0], bd.h[1], 0.0),
+                            ((t[0][0] - a, t[0][1], t[0][2]), (t[0][1], t[1][1] - a, t[1][2]),
+                             (t[0][2], t[1][2], t[2][2])))
+            else:
+                moved = Body(0.0, ZERO, bd.tensor)
+                rest = Body(bd.mass, bd.h, (ZERO, ZERO, ZERO))
+            bodies[b] = rest
+            bodies[p] = bodies[p] + _body_to_parent_const(moved, jd.rot, jd.trans)
+    return bodies

@@ -19,7 +19,7 @@ from kindsl.codegen.dynamics import (
     ltl_solve,
 )
 from kindsl.codegen.kinematics import Chains, homogeneous
-from kindsl.codegen.model import SymModel, sym_model
+from kindsl.codegen.model import SymModel, shifted_for_dynamics, sym_model
 from kindsl.codegen.vec import V3
 from kindsl.ir import Graph
 from kindsl.ir.function import Arg, Function, Output
@@ -55,9 +55,12 @@ class _Builder:
         self.floating = robot.floating
         self.nv = self.n + (6 if robot.floating else 0)
 
-    def start(self) -> tuple[Graph, SymModel]:
+    def start(self, shifted: bool = True) -> tuple[Graph, SymModel]:
+        """A graph and the model over it; `shifted` (joint-space outputs only) slides link
+        origins along their axes for fewer terms."""
         g = Graph()
-        return g, sym_model(self.robot, g)
+        sm = sym_model(self.robot, g)
+        return g, (shifted_for_dynamics(sm) if shifted else sm)
 
     # -- arguments --------------------------------------------------------------
     def arg(self, g: Graph, name: str) -> tuple[Arg, list[Any]]:
@@ -222,7 +225,7 @@ class _Builder:
                                 else "."), g, args, outs)
 
     def fk(self) -> Function:
-        g, sm = self.start()
+        g, sm = self.start(shifted=False)
         args, st = self.state(g, ["q"])
         ch = Chains(Kin(sm, st.q))
         vals: list[Any] = []
@@ -236,7 +239,7 @@ class _Builder:
                                               "homogeneous transforms, 16 per frame")])
 
     def request(self, rq: Request) -> Function:
-        g, sm = self.start()
+        g, sm = self.start(shifted=False)
         args, st = self.state(g, ["q"])
         ch = Chains(Kin(sm, st.q))
         if rq.kind == "transform":

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from kindsl.codegen import vec
 from kindsl.codegen.vec import M3, V3
-from kindsl.ir import Graph
+from kindsl.ir import Graph, snap
 from kindsl.model import JointKind, Pose, Robot, evaluate
 
 
@@ -48,6 +48,11 @@ class SymModel:
     joints: list[JointData]
     bodies: list[BodyData]
     frames: dict[str, FrameData]
+    shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
+
+    def __post_init__(self) -> None:
+        if not self.shift:
+            self.shift = [0.0] * (len(self.joints) + 1)
 
     @property
     def n(self) -> int:
@@ -90,3 +95,77 @@ def sym_model(robot: Robot, g: Graph) -> SymModel:
         r, t = _pose(f.pose, env, ops)
         frames[f.name] = FrameData(f.name, robot.link_index(f.link), r, t)
     return SymModel(robot, g, joints, bodies, frames)
+
+
+def _nonzero(x: Any) -> bool:
+    return not isinstance(x, float) or x != 0.0
+
+
+def _placements(sm: SymModel, d: list[float]) -> list[V3]:
+    """Joint translations when link b's origin moves by d[b] along its z axis."""
+    out = []
+    for i, jd in enumerate(sm.joints):
+        b, p = i + 1, jd.parent
+        t = list(jd.trans)
+        t[2] = t[2] - d[p]
+        for k in range(3):
+            t[k] = t[k] + d[b] * jd.rot[k][2]
+        out.append(tuple(snap(x) if isinstance(x, float) else x for x in t))
+    return out  # type: ignore[return-value]
+
+
+def _cost(ts: list[V3]) -> int:
+    return sum(_nonzero(x) for t in ts for x in t)
+
+
+def shifted_for_dynamics(sm: SymModel) -> SymModel:
+    """The same robot with each link's origin slid along its joint axis where that
+    zeroes joint offsets (the freedom Denavit-Hartenberg frames use): fewer terms in
+    every cross product with an offset. Joint-space results do not change; the base
+    never moves (its wrench and accelerations are outputs), and frames keep theirs."""
+    n = sm.n
+    d = [0.0] * (n + 1)
+    best = _cost(_placements(sm, d))
+    for _ in range(3):
+        improved = False
+        for b in range(1, n + 1):
+            cands: set[float] = set()
+            d0 = d[:]
+            d0[b] = 0.0
+            ts = _placements(sm, d0)
+            jd = sm.joints[b - 1]
+            for k in range(3):
+                tk = ts[b - 1][k]
+                rk = jd.rot[k][2]
+                if isinstance(tk, float) and isinstance(rk, float) and rk != 0.0 and tk != 0.0:
+                    cands.add(-tk / rk)
+            for i, cj in enumerate(sm.joints):
+                if cj.parent == b and isinstance(ts[i][2], float) and ts[i][2] != 0.0:
+                    cands.add(ts[i][2])
+            for c in sorted(cands):
+                trial = d0[:]
+                trial[b] = c
+                cost = _cost(_placements(sm, trial))
+                if cost < best:
+                    best, d, improved = cost, trial, True
+        if not improved:
+            break
+    if not any(d):
+        return sm
+    ts = _placements(sm, d)
+    joints = [replace(jd, trans=ts[i]) for i, jd in enumerate(sm.joints)]
+    bodies = list(sm.bodies)
+    for b in range(1, n + 1):
+        if d[b] != 0.0:
+            bd = bodies[b]
+            m, h, t, z = bd.mass, bd.h, bd.tensor, -d[b]
+            # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O
+            rh = z * h[2]
+            mr = (0.0, 0.0, m * z)
+            r = (0.0, 0.0, z)
+            rr = z * z
+            tensor = tuple(tuple(t[a][c] + (m * rr + 2.0 * rh if a == c else 0.0)
+                                 - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c]
+                                 for c in range(3)) for a in range(3))
+            bodies[b] = BodyData(m, (h[0], h[1], h[2] + m * z), tensor)  # type: ignore[arg-type]
+    return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, d)

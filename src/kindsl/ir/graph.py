@@ -20,6 +20,7 @@ Num: TypeAlias = "float | Sym"
 _EPS = 2.220446049250313e-16
 COMMUTATIVE = frozenset(("add", "mul"))
 FUNCS = ("sin", "cos", "sqrt")
+FACTOR = True  # c*x + c*y -> c*(x + y) while building
 
 
 def snap(x: float, tol: float = 8 * _EPS) -> float:
@@ -197,7 +198,20 @@ class Graph:
             x: Any = b if not isinstance(a, Sym) else a
             if self.op[x.i] == "add" and self.op[x.args_first()] == "const":
                 return self.add(float(c) + self.payload[x.args_first()], self._arg(x, 1))
+        f = self._factor(a, b)
+        if f is not None:
+            return self.mul(f[0], self.add(f[1], f[2]))
         return self._binary("add", a, b)
+
+    def _factor(self, a: Any, b: Any) -> tuple[float, Any, Any] | None:
+        """c*x and c*y with the same constant c: (c, x, y), so that c*(x + y) saves a product."""
+        if not FACTOR or not isinstance(a, Sym) or not isinstance(b, Sym) \
+                or self.op[a.i] != "mul" or self.op[b.i] != "mul":
+            return None
+        ca, cb = self.args[a.i][0], self.args[b.i][0]
+        if ca == cb and self.op[ca] == "const":
+            return float(self.payload[ca]), self._arg(a, 1), self._arg(b, 1)
+        return None
 
     def sub(self, a: Num, b: Num) -> Num:
         if not isinstance(a, Sym) and not isinstance(b, Sym):
@@ -217,6 +231,10 @@ class Graph:
             return self.add(a, self._arg(b, 0))
         if self._op(a) == "neg":
             return self.neg(self.add(self._arg(a, 0), b))
+        if isinstance(a, Sym):
+            f = self._factor(a, b)
+            if f is not None:
+                return self.mul(f[0], self.sub(f[1], f[2]))
         return self._binary("sub", a, b)
 
     def mul(self, a: Num, b: Num) -> Num:
@@ -236,6 +254,8 @@ class Graph:
             ob = self.op[b.i]
             if ob == "neg":
                 return self.mul(-c, self._arg(b, 0))
+            if c < 0.0:  # constants in products stay positive; the sign folds into a sum
+                return self.neg(self.mul(-c, b))
             if ob == "mul" and self.op[b.args_first()] == "const":
                 return self.mul(c * self.payload[b.args_first()], self._arg(b, 1))
             return self._binary("mul", c, b)
@@ -274,8 +294,6 @@ class Graph:
             return self._arg(a, 0)
         if op == "sub":
             return self.sub(self._arg(a, 1), self._arg(a, 0))
-        if op == "mul" and self.op[a.args_first()] == "const":
-            return self.mul(-self.payload[a.args_first()], self._arg(a, 1))
         return Sym(self, self._node("neg", (a.i,)))
 
     def func(self, name: str, a: Num) -> Num:

@@ -1,0 +1,153 @@
+"""The Octave / MATLAB backend: one .m function per generated function, plus a check script.
+
+Vectorised over states: each input is size x N (one state per column; a
+single column is shared by all N), every operation is element-wise (.* ./),
+so N states cost one pass of straight-line code. Outputs are size x N
+vectors, rows x cols x N matrices and 4 x 4 x frames x N poses (trailing
+singleton dimensions drop out for N = 1).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import jinja2
+
+from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
+from kindsl.ir.function import Function, Output
+from kindsl.ir.schedule import sanitize, schedule
+
+NAME_MAX = 63  # namelengthmax of Octave and MATLAB
+_KEYWORDS = """
+__FILE__ __LINE__ break case catch classdef continue do else elseif end end_try_catch
+end_unwind_protect endclassdef endenumeration endevents endfor endfunction endif endmethods
+endparfor endproperties endswitch endwhile enumeration events for function global if methods
+otherwise parfor persistent properties return switch try until unwind_protect
+unwind_protect_cleanup while
+"""
+# Octave keywords, and the functions and names the generated files call or define
+_RESERVED = frozenset(_KEYWORDS.split()) | {
+    "N", "p", "ans", "i", "j", "pi", "e", "eps", "Inf", "NaN", "zeros", "size", "error",
+    "nargin", "sin", "cos", "sqrt", "max", "isreal", "isnumeric", "ndims", "struct",
+    "isstruct", "isfield"}
+# Trailing arguments that may be left out: (Octave default, what the help says)
+DEFAULTS = {"gravity": ("[0; 0; -9.81]", "default [0; 0; -9.81]"),
+            "params": ("", "default: the model's values")}
+
+
+@dataclass
+class OctaveSyntax:
+    """How Octave spells the IR's leaves: q(4, :) (row 4 of every column), p.name."""
+
+    params: list[str]
+
+    def literal(self, c: float) -> str:
+        if c != c:
+            return "NaN"
+        if c in (float("inf"), float("-inf")):
+            return "Inf" if c > 0 else "-Inf"
+        text = repr(float(c))
+        return text if ("e" in text or "." in text) else text + ".0"
+
+    def input(self, array: str, index: int) -> str:
+        if array == "params":
+            return f"p.{self.params[index]}"
+        return f"{array}({index + 1}, :)"
+
+    def call(self, func: str, arg: str) -> str:
+        return f"{func}({arg})"
+
+
+def elementwise(expr: str) -> str:
+    """Products and quotients of rows are element-wise (the text holds no other * or /)."""
+    return expr.replace("*", ".*").replace("/", "./")
+
+
+def function_name(prefix: str, name: str) -> str:
+    full = f"{prefix}_{sanitize(name)}"
+    if len(full) <= NAME_MAX:
+        return full
+    digest = hashlib.sha256(full.encode()).hexdigest()[:8]
+    return f"{full[:NAME_MAX - 9]}_{digest}"
+
+
+def output_layout(o: Output, nframes: int) -> tuple[str, list[str]]:
+    """(allocation, the subscript of every flat index)."""
+    if o.name == "poses":
+        subs = [f"{(k % 16) // 4 + 1}, {k % 4 + 1}, {k // 16 + 1}, :" for k in range(o.size)]
+        return f"zeros(4, 4, {nframes}, N)", subs
+    if o.cols == 1:
+        return f"zeros({o.rows}, N)", [f"{k + 1}, :" for k in range(o.size)]
+    subs = [f"{k // o.cols + 1}, {k % o.cols + 1}, :" for k in range(o.size)]
+    return f"zeros({o.rows}, {o.cols}, N)", subs
+
+
+def output_shape(o: Output, nframes: int) -> str:
+    if o.name == "poses":
+        return f"4 x 4 x {nframes} x N"
+    return f"{o.rows} x N" if o.cols == 1 else f"{o.rows} x {o.cols} x N"
+
+
+class OctaveBackend:
+    name = "octave"
+    templates: ClassVar[dict[str, str]] = {
+        "{function}.m": "function.m.j2",
+        "{prefix}_model.m": "model.m.j2",
+        "{prefix}_check.m": "check.m.j2",
+    }
+
+    def __init__(self, options: GenerateOptions) -> None:
+        self.options = options
+        self.env: jinja2.Environment = make_env("kindsl.backends.octave")
+
+    def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
+        params = ctx.param_names()
+        syn = OctaveSyntax(params)
+        nframes = len(ctx.frame_names())
+        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
+        layouts = {o.name: output_layout(o, nframes) for o in fn.outputs}
+        sections = []
+        for sec in schedule(fn, syn, frozenset(reserved)):
+            lines = []
+            for st in sec.statements:
+                if st.kind == "temp":
+                    lines.append(f"{st.target} = {elementwise(st.expr)};")
+                else:
+                    sub = layouts[st.target][1][st.index]
+                    lines.append(f"{st.target}({sub}) = {elementwise(st.expr)};")
+            sections.append({"title": sec.title, "lines": lines})
+        args = [a.name if a.kind != "params" else "p" for a in fn.inputs]
+        # arguments with defaults may be left out when every later one is too
+        optional: list[dict[str, Any]] = []
+        for k in range(len(fn.inputs) - 1, -1, -1):
+            a = fn.inputs[k]
+            if a.name not in DEFAULTS:
+                break
+            optional.insert(0, {"name": args[k], "index": k + 1, "default": DEFAULTS[a.name][0]})
+        opt_names = {o["name"] for o in optional}
+        docs = []
+        for a, name in zip(fn.inputs, args, strict=True):
+            if a.kind == "params":
+                docs.append((name, f"{a.doc}, a struct with these fields (scalars or 1 x N rows)"
+                                   + ("; optional, " + DEFAULTS["params"][1]
+                                      if name in opt_names else "")))
+            else:
+                note = f"; optional, {DEFAULTS[a.name][1]}" if name in opt_names else ""
+                docs.append((f"{name} ({a.size} x 1 or {a.size} x N)", a.doc + note))
+        return {
+            "file": function_name(ctx.prefix, fn.name), "short": fn.name, "brief": fn.brief,
+            "doc": fn.doc, "counts": counts_text(fn), "args": args, "docs": docs,
+            "optional": optional,
+            "arrays": [(a.name, a.size) for a in fn.inputs if a.kind != "params"],
+            "has_params": any(a.kind == "params" for a in fn.inputs),
+            "outputs": [{"name": o.name, "alloc": layouts[o.name][0],
+                         "shape": output_shape(o, nframes), "doc": o.doc}
+                        for o in fn.outputs],
+            "sections": sections,
+        }
+
+
+def make_backend(options: GenerateOptions) -> OctaveBackend:
+    return OctaveBackend(options)
