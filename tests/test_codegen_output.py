@@ -1,0 +1,156 @@
+"""The generated files themselves: golden files for the fancy model, same input same
+bytes, real-time safety of the compiled objects, the CMake package and its ctest."""
+
+from __future__ import annotations
+
+import difflib
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from codegen_helpers import ROOT, STRICT
+from kindsl import load
+from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.backends.runner import eigen_include
+
+GOLDEN = Path(__file__).parent / "golden"
+FANCY = "examples/fancy/fancy.kindsl"
+FORBIDDEN = ("malloc", "calloc", "realloc", "free", "_Znwm", "_Znam", "_ZdlPv", "_ZdaPv",
+             "__cxa_throw", "__cxa_allocate_exception", "__cxa_begin_catch", "_Unwind_Resume",
+             "__gxx_personality_v0", "aligned_alloc", "posix_memalign", "exit", "abort",
+             "printf", "fprintf", "puts")
+
+
+def _generate(model: str, target: str, scalar: str = "double") -> dict[str, str]:
+    robot = load(ROOT / model)
+    return generate_files(robot, target, GenerateOptions(scalar=scalar, model_path=model))
+
+
+@pytest.mark.parametrize("target", ["c", "cpp"])
+def test_golden_files(target: str, request: pytest.FixtureRequest) -> None:
+    files = _generate(FANCY, target)
+    folder = GOLDEN / "fancy" / target
+    if request.config.getoption("--update"):
+        if folder.exists():
+            shutil.rmtree(folder)
+        write_files(files, folder)
+        return
+    assert folder.is_dir(), f"no golden files in {folder}: run pytest --update"
+    on_disk = sorted(p.name for p in folder.iterdir())
+    assert on_disk == sorted(files), "the set of generated files changed (pytest --update)"
+    diffs = []
+    for name, text in sorted(files.items()):
+        want = (folder / name).read_text(encoding="utf-8")
+        if want != text:
+            diffs.append("".join(difflib.unified_diff(
+                want.splitlines(keepends=True), text.splitlines(keepends=True),
+                f"golden/{name}", f"generated/{name}")))
+    assert not diffs, "generated code differs from the golden files (pytest --update " \
+                      "rewrites them):\n" + "\n".join(diffs)[:20000]
+
+
+def test_same_input_same_bytes(tmp_path: Path) -> None:
+    """Twice in this process and once in a fresh one with another hash seed."""
+    a = _generate("examples/hyq/test_hyq.kindsl", "c")
+    assert a == _generate("examples/hyq/test_hyq.kindsl", "c")
+    out = tmp_path / "again"
+    env = {**os.environ, "PYTHONHASHSEED": "12345"}
+    subprocess.run([sys.executable, "-m", "kindsl.cli", "generate",
+                    "examples/hyq/test_hyq.kindsl", "--target", "c", "-o", str(out)],
+                   cwd=ROOT, env=env, check=True, capture_output=True)
+    for name, text in a.items():
+        assert (out / name).read_text(encoding="utf-8") == text, name
+
+
+def _undefined(obj: Path) -> set[str]:
+    proc = subprocess.run(["nm", "-u", str(obj)], capture_output=True, text=True, check=True)
+    return {line.split()[-1] for line in proc.stdout.splitlines() if line.strip()}
+
+
+@pytest.mark.parametrize("target,model", [("c", "examples/hyq/test_hyq.kindsl"),
+                                          ("c", FANCY), ("cpp", FANCY),
+                                          ("cpp", "examples/ur5/ur5.kindsl")])
+def test_real_time_safe_objects(target: str, model: str, tmp_path: Path) -> None:
+    files = _generate(model, target)
+    write_files(files, tmp_path)
+    src = next(n for n in files if n.endswith(".c" if target == "c" else ".cpp")
+               and not n.startswith(("example", "selftest")))
+    if target == "c":
+        cmd = ["gcc", "-std=c99", "-O2", *STRICT, "-c", src, "-o", "lib.o"]
+    else:
+        cmd = ["g++", "-std=c++17", "-O1", *STRICT, f"-I{eigen_include()}", "-c", src,
+               "-o", "lib.o"]
+    subprocess.run(cmd, cwd=tmp_path, check=True, capture_output=True)
+    undefined = _undefined(tmp_path / "lib.o")
+    bad = {s for s in undefined if any(s == f or s.startswith(f + "@") for f in FORBIDDEN)}
+    assert not bad, f"allocation, exception or I/O symbols referenced: {sorted(bad)}"
+    if target == "c":  # only libm
+        assert undefined <= {"sin", "cos", "sqrt", "sincos"}, sorted(undefined)
+
+
+def test_float_option_compiles_and_passes_self_test(tmp_path: Path) -> None:
+    files = _generate("examples/ur5/ur5.kindsl", "c", scalar="float")
+    assert "typedef float ur5_real;" in files["ur5_dynamics.h"]
+    assert "sinf(" in files["ur5_dynamics.c"]
+    write_files(files, tmp_path)
+    subprocess.run(["gcc", "-std=c99", "-O1", *STRICT, "ur5_dynamics.c", "selftest.c", "-lm",
+                    "-o", "selftest"], cwd=tmp_path, check=True, capture_output=True)
+    proc = subprocess.run(["./selftest"], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
+@pytest.mark.parametrize("target", ["c", "cpp"])
+def test_cmake_package_builds_installs_and_self_tests(target: str, tmp_path: Path) -> None:
+    """cmake + ctest (example and self-test), install, then find_package from a user project."""
+    files = _generate(FANCY, target)
+    src, build, prefix = tmp_path / "src", tmp_path / "build", tmp_path / "prefix"
+    write_files(files, src)
+    eigen = Path(eigen_include()).parent.parent / "share" / "eigen3" / "cmake"
+    cfg = ["-DCMAKE_BUILD_TYPE=Release", f"-DCMAKE_INSTALL_PREFIX={prefix}",
+           f"-DEigen3_DIR={eigen}"]
+    run = {"check": True, "capture_output": True, "text": True}
+    subprocess.run(["cmake", "-S", str(src), "-B", str(build), *cfg], **run)  # type: ignore[call-overload]
+    subprocess.run(["cmake", "--build", str(build), "-j", "2"], **run)  # type: ignore[call-overload]
+    proc = subprocess.run(["ctest", "--test-dir", str(build), "--output-on-failure"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    subprocess.run(["cmake", "--install", str(build)], **run)  # type: ignore[call-overload]
+    user = tmp_path / "user"
+    user.mkdir()
+    lang, ext = ("C", "c") if target == "c" else ("CXX", "cpp")
+    header = "fancy_dynamics.h" if target == "c" else "fancy_dynamics.hpp"
+    body = ("int main(void) { fancy_params p = FANCY_PARAMS_DEFAULT; double q[5] = {0}, "
+            "M[25]; fancy_joint_space_inertia(q, &p, M); return M[0] > 0.0 ? 0 : 1; }"
+            if target == "c" else
+            "int main() { Eigen::Matrix<double, 5, 1> q = Eigen::Matrix<double, 5, 1>::Zero(); "
+            "Eigen::Matrix<double, 5, 5> M; Fancy::joint_space_inertia(q, Fancy::Params<double>(), "
+            "M); return M(0, 0) > 0.0 ? 0 : 1; }")
+    (user / f"main.{ext}").write_text(f'#include "{header}"\n{body}\n')
+    (user / "CMakeLists.txt").write_text(
+        f"cmake_minimum_required(VERSION 3.14)\nproject(user LANGUAGES {lang})\n"
+        "find_package(fancy_dynamics REQUIRED)\n"
+        f"add_executable(user main.{ext})\n"
+        "target_link_libraries(user PRIVATE fancy_dynamics::fancy_dynamics)\n")
+    ub = tmp_path / "user-build"
+    subprocess.run(["cmake", "-S", str(user), "-B", str(ub), f"-DCMAKE_PREFIX_PATH={prefix}",
+                    f"-DEigen3_DIR={eigen}"], **run)  # type: ignore[call-overload]
+    subprocess.run(["cmake", "--build", str(ub)], **run)  # type: ignore[call-overload]
+    subprocess.run([str(ub / "user")], check=True)
+
+
+def test_readable_output() -> None:
+    files = _generate("examples/hyq/test_hyq.kindsl", "c")
+    src = files["testhyq_dynamics.c"]
+    head = files["testhyq_dynamics.h"]
+    assert "Generated by kindsl" in src and "Do not edit" in src
+    assert "examples/hyq/test_hyq.kindsl" in head
+    assert "/* -- forward pass, link LF_upperleg */" in src
+    assert "w_LF_upperleg_x" in src  # named after the model's links
+    assert "c_LF_KFE" in src  # and joints
+    assert "operations (" in head  # op counts in each function's comment
+    assert "@param q[12] joint positions" in head
