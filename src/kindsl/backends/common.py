@@ -24,7 +24,7 @@ from kindsl.ir.function import Function
 from kindsl.ir.schedule import Section, sanitize, schedule
 from kindsl.model import Robot
 
-BACKENDS = ("c", "cpp", "python")
+BACKENDS = ("c", "cpp", "python", "octave")
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ singleton dimensions drop out for N = 1).
 from __future__ import annotations
 
 import hashlib
+import re
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -63,6 +64,15 @@ class OctaveSyntax:
 def elementwise(expr: str) -> str:
     """Products and quotients of rows are element-wise (the text holds no other * or /)."""
     return expr.replace("*", ".*").replace("/", "./")
+
+
+def strip_layout(doc: str) -> str:
+    """The C API's memory layout notes do not apply to real matrices."""
+    return re.sub(r"[,;]? ?row-major ?", " ", doc).replace(" .", ".").strip()
+
+
+def plain_doc(fn: Function, poses: str) -> str:
+    return poses if fn.name == "forward_kinematics" else strip_layout(fn.doc)
 
 
 def function_name(prefix: str, name: str) -> str:
@@ -138,12 +148,15 @@ class OctaveBackend:
                 docs.append((f"{name} ({a.size} x 1 or {a.size} x N)", a.doc + note))
         return {
             "file": function_name(ctx.prefix, fn.name), "short": fn.name, "brief": fn.brief,
-            "doc": fn.doc, "counts": counts_text(fn), "args": args, "docs": docs,
+            "doc": plain_doc(fn, "poses(:, :, k, :) maps frame k's coordinates (info.frames "
+                                 "order) to base coordinates."),
+            "counts": counts_text(fn), "args": args, "docs": docs,
             "optional": optional,
             "arrays": [(a.name, a.size) for a in fn.inputs if a.kind != "params"],
             "has_params": any(a.kind == "params" for a in fn.inputs),
             "outputs": [{"name": o.name, "alloc": layouts[o.name][0],
-                         "shape": output_shape(o, nframes), "doc": o.doc}
+                         "shape": output_shape(o, nframes),
+                         "doc": strip_layout(o.doc)}
                         for o in fn.outputs],
             "sections": sections,
         }

@@ -24,6 +24,7 @@ from kindsl.backends.common import (
     counts_text,
     make_env,
 )
+from kindsl.backends.octave import plain_doc, strip_layout  # the C layout notes to drop
 from kindsl.codegen.functions import default_requests
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import sanitize, schedule
@@ -105,13 +106,15 @@ def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
     for o in fn.outputs:
         shape = output_shape(o)
         outs.append({"name": o.name, "size": o.size, "shape": shape,
-                     "shape_text": _shape_text(shape), "doc": o.doc})
+                     "shape_text": _shape_text(shape), "doc": strip_layout(o.doc)})
     sig = signature(fn)
     checks = [(a.name, a.size) for a in fn.inputs if a.kind != "params"]
     has_params = any(a.kind == "params" for a in fn.inputs)
     ret = ("tuple[" + ", ".join("NDArray[np.float64]" for _ in outs) + "]") if len(outs) > 1 \
         else "NDArray[np.float64]"
-    return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+    doc = plain_doc(fn, "poses[..., k, :, :] maps frame k's coordinates (FRAMES order) to "
+                        "base coordinates.")
+    return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": doc,
             "counts": counts_text(fn), "outputs": outs, "checks": checks,
             "has_params": has_params, "returns": ret, "lookup": _lookup(fn, ctx),
             "inputs": [a.name for a in fn.inputs], **sig}
