@@ -1,5 +1,6 @@
-"""Mutated real files (deleted tokens, swapped names, random bytes): kindsl answers with
-diagnostics, never with an exception, and whatever model comes out prints and reads back."""
+"""Mutated real files (deleted tokens, swapped names, random bytes, pieces of syntax):
+kindsl answers with diagnostics, never with an exception, and whatever model comes out
+prints and reads back."""
 
 from __future__ import annotations
 
@@ -23,6 +24,14 @@ FILES = sorted(EXAMPLES.glob("*/*.kindsl")) + sorted(EXAMPLES.glob("*/*.dtdsl"))
 TEXTS = {p: p.read_bytes() for p in FILES}
 TOKEN = re.compile(rb"\w+|[^\w\s]")
 NAME = re.compile(rb"[A-Za-z_]\w*")
+# Pieces of the language, so that insertions reach deep into the grammar and the builder.
+SNIPPETS = [b"<c=1.0>", b"<c>", b"<c=<c>>", b"m1[1.0]", b"m1[m2[1]]", b"m1", b"PI", b"/0.0",
+            b"* 2", b"sin(", b"(", b")", b"{", b"}", b"=", b",", b"-", b"1e999", b"ref_frame = x",
+            b"ref_frame = 1", b" limits { lower = 1 upper = 0 velocity = -1 }",
+            b" mimic { joint = jA }", b" mimic { joint = 1 }", b" id = 3", b" id = 0.5",
+            b"frames { f { translation = (0,0,0) rotation = (0,0,0) } }", b"children { x via y }",
+            b"link", b"r_joint", b"p_joint", b"RobotBase", b"floating", b"via", b"->", b"<-",
+            b"base=", b"target=", b"Frames {", b"Jacobians {"]
 
 
 @st.composite
@@ -30,7 +39,7 @@ def mutated(draw: st.DrawFn) -> tuple[Path, bytes]:
     path = draw(st.sampled_from(FILES))
     data = TEXTS[path]
     for _ in range(draw(st.integers(1, 3))):
-        kind = draw(st.sampled_from(["delete", "swap", "bytes", "line", "duplicate"]))
+        kind = draw(st.sampled_from(["delete", "swap", "bytes", "snippet", "line", "duplicate"]))
         if kind == "delete":
             toks = list(TOKEN.finditer(data))
             t = toks[draw(st.integers(0, len(toks) - 1))]
@@ -42,9 +51,11 @@ def mutated(draw: st.DrawFn) -> tuple[Path, bytes]:
             a, b = names[i], names[j]
             data = (data[:a.start()] + b.group() + data[a.end():b.start()] + a.group()
                     + data[b.end():])
-        elif kind == "bytes":
+        elif kind in ("bytes", "snippet"):
             at = draw(st.integers(0, len(data)))
-            data = data[:at] + draw(st.binary(min_size=1, max_size=6)) + data[at:]
+            piece = (draw(st.binary(min_size=1, max_size=6)) if kind == "bytes"
+                     else b" " + draw(st.sampled_from(SNIPPETS)) + b" ")
+            data = data[:at] + piece + data[at:]
         else:
             lines = data.split(b"\n")
             k = draw(st.integers(0, len(lines) - 1))
