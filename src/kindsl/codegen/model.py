@@ -49,6 +49,7 @@ class SymModel:
     bodies: list[BodyData]
     frames: dict[str, FrameData]
     shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
+    dyn_bodies: list[Any] | None = None  # inertial parameters for dynamics, if not regrouped
 
     def __post_init__(self) -> None:
         if not self.shift:
@@ -118,6 +119,9 @@ def _cost(ts: list[V3]) -> int:
     return sum(_nonzero(x) for t in ts for x in t)
 
 
+_MIN_AXIS = 1e-6  # smallest axis component a slide along the axis may divide by
+
+
 def shifted_for_dynamics(sm: SymModel) -> SymModel:
     """The same robot with each link's origin slid along its joint axis where that
     zeroes joint offsets (the freedom Denavit-Hartenberg frames use): fewer terms in
@@ -137,7 +141,10 @@ def shifted_for_dynamics(sm: SymModel) -> SymModel:
             for k in range(3):
                 tk = ts[b - 1][k]
                 rk = jd.rot[k][2]
-                if isinstance(tk, float) and isinstance(rk, float) and rk != 0.0 and tk != 0.0:
+                # an axis component within rounding of 0 (1e-12 from rpy) would ask for a
+                # slide of 1e8 m, whose m d^2 terms cancel catastrophically (talos' grippers)
+                if isinstance(tk, float) and isinstance(rk, float) and abs(rk) > _MIN_AXIS \
+                        and tk != 0.0:
                     cands.add(-tk / rk)
             for i, cj in enumerate(sm.joints):
                 if cj.parent == b and isinstance(ts[i][2], float) and ts[i][2] != 0.0:
