@@ -34,12 +34,22 @@ class BenchOptions:
     reps: int = 20
     seed: int = 0
     out_dir: Path = Path("bench-out")
+    build_dir: Path | None = None  # CMake's folder (default out_dir/build), reused between runs
     harness: Path = REPO / "benchmarks"
     impls: tuple[str, ...] = tuple(i.name for i in IMPLS)
     algorithms: tuple[str, ...] = ALGORITHMS
     jobs: int = 2
-    compile_timeout: float = 900.0
+    compile_timeout: float = 300.0
+    # Straight-line code takes GCC superlinear time in the function's size
+    # (forward dynamics of a 50-joint chain, 103k operations: 91 s and 1.7 GB at
+    # -O3): functions over max_ops are not built at all, and over extras_max_ops
+    # only the headline implementation (C++, no -march=native) is.
+    max_ops: int = 200_000
+    extras_max_ops: int = 40_000
     tolerance: float = TOLERANCE
+    # Edits Pinocchio's model before it is written: tests use it to show that a
+    # wrong model fails the check (and so gets no speed).
+    pinocchio_hook: Callable[[Any], None] | None = None
 
 
 @dataclass
@@ -51,6 +61,7 @@ class RobotRun:
     gen: GeneratedRobot | None = None
     gen_seconds: float = 0.0
     jobs: dict[tuple[str, str], CompileJob] = field(default_factory=dict)  # (impl, alg)
+    skipped: dict[tuple[str, str], str] = field(default_factory=dict)  # (impl, alg) -> why
     raw: dict[str, Any] = field(default_factory=dict)  # executable -> its JSON
     error: str = ""
 
@@ -81,24 +92,46 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
         r.gen_seconds = time.perf_counter() - t0
         pm = to_pinocchio(robot)
         pm.set_gravity(tuple(float(x) for x in GRAVITY))
+        if opts.pinocchio_hook is not None:
+            opts.pinocchio_hook(pm.model)
         st = random_states(robot, pm, opts.states, opts.seed)
         write_data(r.dir / "data", robot, pm, st, opts.reps, list(opts.algorithms), jac_link)
         base = " + floating base" if robot.floating else ""
         log(f"[bench] {r.bench.label}: {robot.dof} joints{base}, "
             f"generated in {r.gen_seconds:.1f} s")
 
-    jobs: list[CompileJob] = []
+    first: list[CompileJob] = []  # the headline implementation's, then the others'
+    rest: list[tuple[RobotRun, str, str, CompileJob]] = []  # run, impl, algorithm, job
     for r in runs:
         assert r.gen is not None
-        for impl in impls:
+        for k, impl in enumerate(impls):
             for alg, gf in r.gen.functions.items():
+                ops = gf.function.counts["total"]
+                if ops > opts.max_ops:
+                    r.skipped[(impl.name, alg)] = f"{ops} ops > {opts.max_ops} (compile time)"
+                    continue
+                if k > 0 and ops > opts.extras_max_ops:
+                    r.skipped[(impl.name, alg)] = f"{ops} ops > {opts.extras_max_ops}"
+                    continue
                 job = CompileJob(gf.sources[impl.backend], r.dir / "obj" / impl.name / f"{alg}.o",
-                                 impl.backend, impl.native, weight=gf.function.counts["total"])
+                                 impl.backend, impl.native, weight=ops)
                 r.jobs[(impl.name, alg)] = job
-                jobs.append(job)
-    log(f"[bench] compiling {len(jobs)} generated files ({opts.jobs} at a time)")
+                if k == 0:
+                    first.append(job)
+                else:
+                    rest.append((r, impl.name, alg, job))
+    log(f"[bench] compiling {len(first) + len(rest)} generated files ({opts.jobs} at a time)")
     t0 = time.perf_counter()
-    compile_all(jobs, opts.jobs, opts.compile_timeout)
+    compile_all(first, opts.jobs, opts.compile_timeout)
+    again = []
+    for r, name, alg, job in rest:  # what the headline could not build, others need not try
+        head = r.jobs.get((impls[0].name, alg))
+        if head is not None and head.error:
+            r.skipped[(name, alg)] = "the headline build failed"
+            del r.jobs[(name, alg)]
+        else:
+            again.append(job)
+    compile_all(again, opts.jobs, opts.compile_timeout)
     log(f"[bench] compiled in {time.perf_counter() - t0:.0f} s")
 
     glue: list[CompileJob] = []
@@ -108,7 +141,8 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
         for exe, group in _executables(impls):
             objs: list[Path] = []
             for impl in group:
-                built = [a for a in r.gen.functions if not r.jobs[(impl.name, a)].error]
+                built = [a for a in r.gen.functions
+                         if (impl.name, a) in r.jobs and not r.jobs[(impl.name, a)].error]
                 gen = _only(r.gen, built)
                 adir = r.dir / "adapters" / impl.name
                 for src in write_adapters(env, gen, impl, adir):
@@ -132,7 +166,8 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
     log("[bench] linking the timing programs (CMake; the first build compiles Pinocchio's side, "
         "about a minute)")
     t0 = time.perf_counter()
-    exes = cmake_build(opts.harness, out / "build", benches, opts.jobs)
+    build_dir = opts.build_dir.resolve() if opts.build_dir else out / "build"
+    exes = cmake_build(opts.harness, build_dir, benches, opts.jobs)
     log(f"[bench] CMake done in {time.perf_counter() - t0:.0f} s")
 
     for r in runs:
@@ -200,8 +235,12 @@ def summarise(runs: list[RobotRun], opts: BenchOptions, impls: list[Impl]) -> di
                 "function": gf.function.name, "ops": gf.function.counts,
                 "generation_seconds": round(gf.seconds, 3), "compile_seconds": {},
                 "object_bytes": {}, "pinocchio": {}, "ours": {}, "ratio": {}, "check": {},
+                "skipped": {},
             }
             for impl in impls:
+                if (impl.name, alg) in r.skipped:
+                    fe["skipped"][impl.name] = r.skipped[(impl.name, alg)]
+                    continue
                 job = r.jobs[(impl.name, alg)]
                 if job.error:
                     fe["check"][impl.name] = {"ok": False, "error": job.error[-500:]}

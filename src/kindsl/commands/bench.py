@@ -1,0 +1,87 @@
+"""`kindsl bench MODEL...`: our generated code against Pinocchio, checked, then timed."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    from kindsl.bench.robots import DEFAULT_SPECS
+
+    p = subparsers.add_parser(
+        "bench", help="benchmark the generated code against Pinocchio",
+        description="For each robot: generate C and C++ code, build one timing program with "
+                    "Pinocchio's C++ (CMake, from the pin wheel), check that every output "
+                    "equals Pinocchio's on the same random states, then time inverse "
+                    "dynamics, the inertia matrix, forward dynamics, forward kinematics and a "
+                    "Jacobian. Prints a Markdown table.",
+        epilog="MODEL: a .kindsl/.urdf file, chain-N or tree-N (synthetic), or a name: "
+               + ", ".join(DEFAULT_SPECS[:9]) + ". Without MODEL: all of " + " ".join(
+                   DEFAULT_SPECS) + ".")
+    p.add_argument("models", nargs="*", metavar="MODEL", help="robots (default: all)")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON")
+    p.add_argument("--plot", metavar="FILE", help="write a PNG: time of 1e5 calls against DoF")
+    p.add_argument("--markdown", metavar="FILE", help="write the Markdown table to FILE")
+    p.add_argument("--results", metavar="FILE",
+                   help="write the README's benchmark section (e.g. benchmarks/RESULTS.md)")
+    p.add_argument("--quick", action="store_true",
+                   help="100 states, 5 repetitions, no -march=native build (a smoke run)")
+    p.add_argument("--states", type=int, default=None, help="random states (default 1000)")
+    p.add_argument("--reps", type=int, default=None, help="timed passes (default 20)")
+    p.add_argument("--no-native", action="store_true", help="skip the -march=native build")
+    p.add_argument("--no-c", action="store_true", help="skip the C backend")
+    p.add_argument("--compile-timeout", type=float, default=300.0, metavar="S",
+                   help="give up on a generated file that takes longer to compile (default "
+                        "300 s); its function is reported as not built")
+    p.add_argument("-j", "--jobs", type=int, default=2, help="parallel compiles (default 2)")
+    p.add_argument("--out", metavar="DIR", default="bench-out",
+                   help="work folder, kept between runs (default bench-out)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from kindsl.bench import report
+    from kindsl.bench.build import BuildError
+    from kindsl.bench.driver import BenchOptions, run_bench
+    from kindsl.bench.robots import DEFAULT_SPECS
+
+    specs = list(args.models) or list(DEFAULT_SPECS)
+    states = args.states if args.states is not None else (100 if args.quick else 1000)
+    reps = args.reps if args.reps is not None else (5 if args.quick else 20)
+    if states < 1 or reps < 1:
+        print("kindsl bench: error: --states and --reps must be at least 1", file=sys.stderr)
+        return 2
+    impls = ["cpp"]
+    if not args.no_c:
+        impls.append("c")
+    if not (args.no_native or args.quick):
+        impls.append("cpp-native")
+    opts = BenchOptions(states=states, reps=reps, out_dir=Path(args.out), impls=tuple(impls),
+                        jobs=max(1, args.jobs), compile_timeout=args.compile_timeout)
+    try:
+        summary = run_bench(specs, opts, lambda m: print(m, file=sys.stderr, flush=True))
+    except BuildError as e:
+        print(f"kindsl bench: error: {e}", file=sys.stderr)
+        return 1
+    text = report.markdown(summary)
+    print(text)
+    if args.markdown:
+        Path(args.markdown).write_text(text + "\n", encoding="utf-8")
+    if args.results:
+        cmd = "make bench" if not args.models else "kindsl bench " + " ".join(args.models)
+        Path(args.results).write_text(report.results_markdown(summary, cmd) + "\n",
+                                      encoding="utf-8")
+    if args.json:
+        report.write_json(summary, Path(args.json))
+    if args.plot:
+        report.plot(summary, Path(args.plot))
+    failed = [(r["robot"], a, i) for r in summary["robots"] for a, f in r["functions"].items()
+              for i, c in f["check"].items() if not c["ok"]]
+    failed += [(r["robot"], "run", r["error"]) for r in summary["robots"] if r["error"]]
+    for robot, alg, impl in failed:
+        print(f"kindsl bench: {robot} {alg} {impl}: does not match Pinocchio or was not built; "
+              "no speed reported", file=sys.stderr)
+    return 1 if failed else 0

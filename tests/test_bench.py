@@ -1,0 +1,99 @@
+"""The benchmark pipeline end to end on one small model, few states: the correctness
+gate (passes on the real model, refuses a speed for a wrong one) and the shapes of
+the table, the JSON and the plot. No timing thresholds."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from kindsl.bench import report
+from kindsl.bench.codegen import ALGORITHMS
+from kindsl.bench.driver import BenchOptions, run_bench
+from kindsl.cli import main
+
+MODEL = "ex-fancy"  # 5 joints r/p/r/p/r, runtime parameters: the adapters' hardest case
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    # One work folder for the module: Pinocchio's side of the program builds once.
+    return tmp_path_factory.mktemp("bench")
+
+
+def _opts(work: Path, **kw: Any) -> BenchOptions:
+    kw.setdefault("out_dir", work)
+    return BenchOptions(states=16, reps=2, build_dir=work / "build", impls=("cpp", "c"), **kw)
+
+
+@pytest.fixture(scope="module")
+def summary(work: Path) -> dict[str, Any]:
+    return run_bench([MODEL], _opts(work), log=lambda _m: None)
+
+
+def test_every_function_equals_pinocchio_and_is_timed(summary: dict[str, Any]) -> None:
+    (robot,) = summary["robots"]
+    assert robot["robot"] == MODEL and robot["dof"] == 5 and not robot["error"]
+    assert set(robot["functions"]) == set(ALGORITHMS)
+    for alg, fe in robot["functions"].items():
+        for impl in ("cpp", "c"):
+            chk = fe["check"][impl]
+            assert chk["ok"], (alg, impl, chk)
+            assert chk["max_rel_err"] <= 1e-9
+            assert fe["ours"][impl]["min"] <= fe["ours"][impl]["median"] <= fe["ours"][impl]["max"]
+            assert fe["ratio"][impl] > 0
+        assert fe["pinocchio"]["generic_run"]["median"] > 0
+        assert fe["ops"]["total"] > 0 and fe["object_bytes"]["cpp"] > 0
+        assert fe["compile_seconds"]["cpp"] > 0
+
+
+def test_wrong_model_gets_no_speed(work: Path) -> None:
+    def heavier(model: Any) -> None:  # the last link 10% heavier: dynamics change, kinematics not
+        inertia = model.inertias[model.njoints - 1]
+        inertia.mass = inertia.mass * 1.1
+        model.inertias[model.njoints - 1] = inertia
+
+    opts = _opts(work, out_dir=work / "wrong", pinocchio_hook=heavier)
+    bad = run_bench([MODEL], opts, log=lambda _m: None)
+    fns = bad["robots"][0]["functions"]
+    for alg in ("rnea", "crba", "aba"):
+        for impl in ("cpp", "c"):
+            assert not fns[alg]["check"][impl]["ok"]
+            assert fns[alg]["check"][impl]["max_rel_err"] > 1e-6
+            assert impl not in fns[alg]["ratio"] and impl not in fns[alg]["ours"]
+    for alg in ("fk", "jac"):
+        assert fns[alg]["check"]["cpp"]["ok"]
+    table = report.markdown(bad)
+    assert "WRONG" in table
+
+
+def test_table_json_and_plot(summary: dict[str, Any], tmp_path: Path) -> None:
+    table = report.markdown(summary)
+    lines = table.splitlines()
+    header = next(line for line in lines if line.startswith("| robot | DoF |"))
+    assert header.count("|") == 2 + len(ALGORITHMS) + 1
+    row = next(line for line in lines if line.startswith(f"| {MODEL} | 5 |"))
+    assert row.count("x |") == len(ALGORITHMS)  # a ratio in every cell
+    assert sum(line.startswith(f"| {MODEL} | ") for line in lines) == 1 + len(ALGORITHMS)
+    assert "-O3 -DNDEBUG" in table and "Pinocchio" in table
+
+    path = tmp_path / "r.json"
+    report.write_json(summary, path)
+    data = json.loads(path.read_text())
+    fe = data["robots"][0]["functions"]["rnea"]
+    assert set(fe) >= {"pinocchio", "ours", "ratio", "ops", "compile_seconds", "object_bytes"}
+    assert fe["ratio"]["cpp"] == pytest.approx(
+        fe["pinocchio"]["generic_run"]["median"] / fe["ours"]["cpp"]["median"])
+
+    png = tmp_path / "p.png"
+    report.plot(summary, png)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_unknown_robot_is_a_located_error(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "no-such-robot"]) == 1
+    err = capsys.readouterr().err
+    assert "no-such-robot" in err and "Traceback" not in err
