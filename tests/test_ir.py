@@ -51,6 +51,9 @@ def test_dead_code_and_counts() -> None:
     _dead = x / y - g.sqrt(y)
     c = op_counts(g, [keep])
     assert c == {"mul": 1, "add": 1, "div": 0, "sincos": 1, "sqrt": 0, "neg": 0, "total": 3}
+    # sin and cos of one angle: one sincos evaluation
+    assert op_counts(g, [g.sin(x) + g.cos(x)])["sincos"] == 1
+    assert op_counts(g, [g.sin(x) + g.cos(y)])["sincos"] == 2
     assert g.evaluate([keep], {"q": [0.5, 2.0]}) == [math.sin(0.5) * 2.0 + 2.0]
 
 

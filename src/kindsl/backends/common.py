@@ -22,7 +22,7 @@ from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import Function
 from kindsl.ir.schedule import Section, sanitize, schedule
-from kindsl.model import Robot
+from kindsl.model import Joint, Robot
 
 BACKENDS = ("c", "cpp", "python", "octave")
 
@@ -73,11 +73,22 @@ class RobotContext:
 
     @property
     def n(self) -> int:
-        return self.robot.dof
+        """The length of q, qd, qdd, tau: the joints, coupled mimic joints left out."""
+        return len(self.coordinates())
 
     @property
     def nv(self) -> int:
-        return self.robot.dof + (6 if self.robot.floating else 0)
+        return self.n + (6 if self.robot.floating else 0)
+
+    def coordinates(self) -> list[Joint]:
+        """The joints of q, in order (every joint unless mimic joints are coupled)."""
+        return [j for j in self.robot.joints if j.mimic is None]
+
+    def mimic_notes(self) -> list[str]:
+        """'joint = multiplier * target + offset' per coupled mimic joint (kindsl.codegen.mimic)."""
+        from kindsl.codegen.mimic import mimic_notes
+
+        return mimic_notes(self.robot)
 
     def param_names(self) -> list[str]:
         return [sanitize(p.name) for p in self.robot.params]
@@ -97,7 +108,7 @@ class RobotContext:
 
 def counts_text(fn: Function) -> str:
     c = fn.counts
-    kinds = ", ".join(f"{c[k]} {'sin/cos' if k == 'sincos' else k}" for k in TOTAL_KINDS)
+    kinds = ", ".join(f"{c[k]} {'sin+cos pairs' if k == 'sincos' else k}" for k in TOTAL_KINDS)
     return f"{c['total']} operations ({kinds}; and {c['neg']} negations)"
 
 

@@ -207,7 +207,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     requests: the transforms and Jacobians to generate (default: every link
     from the base); the pair a transform or jacobian asks for is added."""
     from kindsl.algorithms.prepare import resolve_params
-    from kindsl.algorithms.state import StateError, parse_state
+    from kindsl.algorithms.state import StateError, coordinate_names, parse_state
 
     st = parse_state(robot, algo, inputs)
     try:
@@ -220,6 +220,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags)
     prefix = sanitize(robot.name.lower())
     n = robot.dof
+    joints = coordinate_names(robot)  # mimic joints coupled: the independent ones only
     fext = np.zeros(6 * (n + 1))
     for b, lk in enumerate(robot.links):
         if lk.name in st.f_ext:
@@ -252,7 +253,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
         res = {"base_acceleration": out["base_a"], "qdd": out["qdd"]} if fl else \
             {"qdd": out["qdd"]}
     elif algo == "jsim":
-        nv = n + (6 if fl else 0)
+        nv = len(joints) + (6 if fl else 0)
         res = {"M": run("joint_space_inertia")["M"].reshape(nv, nv)}
     elif algo == "fk":
         poses = run("forward_kinematics")["poses"].reshape(-1, 4, 4)
@@ -265,10 +266,10 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
         except KeyError:
             raise StateError(f"no generated {algo} for {rq.a}:{rq.b}") from None
         res = {"X": out["T"].reshape(4, 4)} if algo == "transform" else \
-            {"J": out["J"].reshape(6, n)}
+            {"J": out["J"].reshape(6, len(joints))}
     else:
         raise StateError(f"unknown algorithm '{algo}'")
-    return {"joints": [j.name for j in robot.joints], **_json(res)}
+    return {"joints": joints, **_json(res)}
 
 
 def _json(x: Any) -> Any:

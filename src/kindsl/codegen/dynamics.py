@@ -22,7 +22,8 @@ from kindsl.codegen.vec import EZ, M3, V3, ZERO
 from kindsl.model import JointKind
 
 REV = JointKind.REVOLUTE
-REGROUP = True  # regroup inertial parameters (see regrouped_bodies); False for the plain form
+REGROUP = True
+JOINT_FRAME_LEAVES = True  # axisymmetric revolute leaves in their joint frame  # regroup inertial parameters (see regrouped_bodies); False for the plain form
 
 
 @dataclass
@@ -60,6 +61,13 @@ class Kin:
         jd = self.sm.joints[i]
         y = vec.mtv(jd.rot, x)
         return vec.rzt(*self.cs[i], y) if jd.kind is REV else y
+
+    def to_joint(self, i: int, x: V3) -> V3:
+        """A parent-frame vector in joint i's frame (before the joint's own motion)."""
+        return vec.mtv(self.sm.joints[i].rot, x)
+
+    def from_joint(self, i: int, x: V3) -> V3:
+        return vec.mv(self.sm.joints[i].rot, x)
 
     def to_parent(self, i: int, x: V3) -> V3:
         jd = self.sm.joints[i]
@@ -100,7 +108,24 @@ def _gyro(t: M3, w: V3) -> V3:
             t[1][2] * w02 - t[0][2] * w12 + (t[1][1] - t[0][0]) * w01 + t[0][1] * (w00 - w11))
 
 
-def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
+def _axisymmetric(bd: Any) -> bool:
+    """Inertia that a rotation about z leaves unchanged (constants only)."""
+    t = bd.tensor
+    vals = (t[0][0], t[1][1], t[0][1], t[0][2], t[1][2])
+    if not all(isinstance(x, float) for x in vals):
+        return False
+    return t[0][0] == t[1][1] and t[0][1] == t[0][2] == t[1][2] == 0.0
+
+
+def dynamic_bodies(sm: SymModel) -> list[Any]:
+    """The inertial parameters the dynamics functions use (see regrouped_bodies)."""
+    if sm.dyn_bodies is not None:
+        return sm.dyn_bodies
+    return regrouped_bodies(sm) if REGROUP else list(sm.bodies)
+
+
+def inverse_dynamics(sm: SymModel, st: State, bodies: list[Any] | None = None
+                     ) -> tuple[list[Any], list[Any]]:
     """Newton-Euler: (base wrench [n; f] in base coordinates, joint forces tau).
 
     The base wrench is that of the base body plus everything it carries, for a
@@ -116,6 +141,14 @@ def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
     wd: list[V3] = [ZERO] * (n + 1)
     ad: list[V3] = [ZERO] * (n + 1)  # classical acceleration of the origin, minus gravity
     vl0: V3 = ZERO
+    if bodies is None:
+        bodies = dynamic_bodies(sm)
+    # A revolute leaf is evaluated in its joint frame (before the joint's rotation): its
+    # velocities need no rotation and its forces reach the parent through R alone; its
+    # inertia turns instead, which costs nothing when it is symmetric about the axis.
+    parents = {jd.parent for jd in sm.joints}
+    jf = [b > 0 and b not in parents and sm.joints[b - 1].kind is REV and JOINT_FRAME_LEAVES
+          and _axisymmetric(bodies[b]) for b in range(n + 1)]
     base = sm.link_name(0)
     with g.section(base, "forward pass"):
         if st.base_v is not None:
@@ -131,16 +164,17 @@ def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
         name = sm.link_name(b)
         with g.section(name, "forward pass"):
             r = kin.origin(i)
-            wp = kin.to_child(i, w[p])
+            to_b = kin.to_joint if jf[b] else kin.to_child
+            wp = to_b(i, w[p])
             if jd.kind is REV:
                 w[b] = (wp[0], wp[1], wp[2] + qd[i])
-                wdp = kin.to_child(i, wd[p])
+                wdp = to_b(i, wd[p])
                 wd[b] = (wdp[0] + wp[1] * qd[i], wdp[1] - wp[0] * qd[i], wdp[2] + qdd[i])
             else:
                 w[b] = wp
                 wd[b] = kin.to_child(i, wd[p])
             u = _u_matrix(w[p], wd[p])
-            a = kin.to_child(i, vec.add(ad[p], vec.mv(u, r)))
+            a = to_b(i, vec.add(ad[p], vec.mv(u, r)))
             if jd.kind is not REV:  # Coriolis 2 w x (z qd) and the joint's own acceleration
                 a = (a[0] + 2.0 * w[b][1] * qd[i], a[1] - 2.0 * w[b][0] * qd[i], a[2] + qdd[i])
             ad[b] = a
@@ -151,11 +185,13 @@ def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
     f: list[V3] = [ZERO] * (n + 1)
     nn: list[V3] = [ZERO] * (n + 1)
     links = range(n + 1) if st.base_v is not None or st.base_a is not None else range(1, n + 1)
-    bodies = regrouped_bodies(sm) if REGROUP else sm.bodies
     for b in links:
         bd = bodies[b]
         name = sm.link_name(b)
         with g.section(name, "body force"):
+            if jf[b]:
+                c, s = kin.cs[b - 1]
+                bd = Body(bd.mass, vec.rz(c, s, bd.h), bd.tensor)
             u = _u_matrix(w[b], wd[b])
             f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
             nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
@@ -165,8 +201,11 @@ def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
                 if sm.shift[b] != 0.0:  # moment about the shifted origin: n - (d z) x f
                     d = sm.shift[b]
                     fe = [fe[0] + d * fe[4], fe[1] - d * fe[3], fe[2], *fe[3:]]
-                nn[b] = vec.sub(nn[b], tuple(fe[:3]))
-                f[b] = vec.sub(f[b], tuple(fe[3:]))
+                fn, ff = tuple(fe[:3]), tuple(fe[3:])
+                if jf[b]:
+                    fn, ff = vec.rz(c, s, fn), vec.rz(c, s, ff)
+                nn[b] = vec.sub(nn[b], fn)
+                f[b] = vec.sub(f[b], ff)
     tau: list[Any] = [0.0] * n
     for i in reversed(range(n)):
         b, p = i + 1, sm.joints[i].parent
@@ -178,8 +217,9 @@ def inverse_dynamics(sm: SymModel, st: State) -> tuple[list[Any], list[Any]]:
             tau[i] = nn[b][2] if sm.joints[i].kind is REV else f[b][2]
             if p == 0 and st.base_v is None and st.base_a is None:
                 continue
-            fp = kin.to_parent(i, f[b])
-            np_ = vec.add(kin.to_parent(i, nn[b]), vec.cross(kin.origin(i), fp))
+            up = kin.from_joint if jf[b] else kin.to_parent
+            fp = up(i, f[b])
+            np_ = vec.add(up(i, nn[b]), vec.cross(kin.origin(i), fp))
             f[p] = vec.add(f[p], fp)
             nn[p] = vec.add(nn[p], np_)
     return [*nn[0], *f[0]], tau
@@ -238,7 +278,7 @@ class Body:
 def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
     """Composite inertia of each link's subtree, in that link's frame (index 0: the base)."""
     g = sm.graph
-    bodies = regrouped_bodies(sm) if REGROUP else sm.bodies
+    bodies = dynamic_bodies(sm)
     ic = [Body(bd.mass, bd.h, bd.tensor) for bd in bodies]
     for i in reversed(range(sm.n)):
         b, p = i + 1, sm.joints[i].parent

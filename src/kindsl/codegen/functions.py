@@ -19,9 +19,9 @@ from kindsl.codegen.dynamics import (
     ltl_solve,
 )
 from kindsl.codegen.kinematics import Chains, homogeneous
-from kindsl.codegen.model import SymModel, shifted_for_dynamics, sym_model
+from kindsl.codegen.model import SymModel, choose_shifts, shifted_for_dynamics, sym_model
 from kindsl.codegen.vec import V3
-from kindsl.ir import Graph
+from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.model import Robot
 
@@ -54,13 +54,26 @@ class _Builder:
         self.n = robot.dof
         self.floating = robot.floating
         self.nv = self.n + (6 if robot.floating else 0)
+        self._shifts: list[float] | None = None
 
     def start(self, shifted: bool = True) -> tuple[Graph, SymModel]:
         """A graph and the model over it; `shifted` (joint-space outputs only) slides link
         origins along their axes for fewer terms."""
         g = Graph()
         sm = sym_model(self.robot, g)
-        return g, (shifted_for_dynamics(sm) if shifted else sm)
+        if not shifted:
+            return g, sm
+        if self._shifts is None:
+            self._shifts = choose_shifts(self.robot, self._id_count)
+        return g, shifted_for_dynamics(sm, self._shifts)
+
+    def _id_count(self, shifts: list[float]) -> int:
+        g = Graph()
+        sm = shifted_for_dynamics(sym_model(self.robot, g), shifts)
+        names = ["q", "qd", "qdd", *(["base_v", "base_a"] if self.floating else []), "gravity"]
+        _, st = self.state(g, names)
+        wrench, tau = inverse_dynamics(sm, st)
+        return op_counts(g, [*wrench, *tau] if self.floating else tau)["total"]
 
     # -- arguments --------------------------------------------------------------
     def arg(self, g: Graph, name: str) -> tuple[Arg, list[Any]]:
@@ -295,6 +308,10 @@ def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
                     progress: Callable[[str], None] | None = None) -> list[Function]:
     """Every function of the robot's generated code, traced and counted."""
     b = _Builder(robot)
+    if any(j.mimic is not None for j in robot.joints):  # coupled: kindsl.codegen.mimic
+        from kindsl.codegen.mimic import CoupledBuilder
+
+        b = CoupledBuilder(robot)
     steps: list[tuple[str, Callable[[], Function]]] = [("inverse_dynamics",
                                                        b.id_floating if b.floating else b.id_fixed)]
     if b.floating:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -115,25 +117,66 @@ def _placements(sm: SymModel, d: list[float]) -> list[V3]:
     return out  # type: ignore[return-value]
 
 
-def _cost(ts: list[V3]) -> int:
-    return sum(_nonzero(x) for t in ts for x in t)
+class _NoGraph:
+    """Provenance calls that do nothing, for models of plain floats."""
+
+    @contextmanager
+    def section(self, link: str = "", step: str = "") -> Iterator[None]:
+        yield
 
 
-_MIN_AXIS = 1e-6  # smallest axis component a slide along the axis may divide by
+def _shifted(sm: SymModel, d: list[float]) -> SymModel:
+    ts = _placements(sm, d)
+    joints = [replace(jd, trans=ts[i]) for i, jd in enumerate(sm.joints)]
+    bodies = list(sm.bodies)
+    for b in range(1, sm.n + 1):
+        if d[b] != 0.0:
+            bd = bodies[b]
+            m, h, t, z = bd.mass, bd.h, bd.tensor, -d[b]
+            # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O
+            rh = z * h[2]
+            mr = (0.0, 0.0, m * z)
+            r = (0.0, 0.0, z)
+            tensor = tuple(tuple(snap(t[a][c] + (m * z * z + 2.0 * rh if a == c else 0.0)
+                                      - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c])
+                                 for c in range(3)) for a in range(3))
+            bodies[b] = BodyData(m, (h[0], h[1], snap(h[2] + m * z)), tensor)  # type: ignore[arg-type]
+    return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, d)
 
 
-def shifted_for_dynamics(sm: SymModel) -> SymModel:
+def _cost(sm: SymModel, d: list[float]) -> int:
+    """Non-zero joint offsets (weight 2: a cross product term each way) and non-zero
+    inertial parameters once regrouped."""
+    from kindsl.codegen.dynamics import regrouped_bodies
+
+    shifted = _shifted(sm, d)
+    cost = 2 * sum(_nonzero(x) for jd in shifted.joints for x in jd.trans)
+    probe = SymModel(sm.robot, _NoGraph(), shifted.joints, shifted.bodies,  # type: ignore[arg-type]
+                     sm.frames, d)
+    for bd in regrouped_bodies(probe)[1:]:
+        t = bd.tensor
+        cost += sum(_nonzero(x) for x in (bd.mass, *bd.h, t[0][0], t[0][1], t[0][2], t[1][1],
+                                          t[1][2], t[2][2]))
+    return cost
+
+
+def shifted_for_dynamics(sm: SymModel, d: list[float] | None = None) -> SymModel:
     """The same robot with each link's origin slid along its joint axis where that
     zeroes joint offsets (the freedom Denavit-Hartenberg frames use): fewer terms in
     every cross product with an offset. Joint-space results do not change; the base
     never moves (its wrench and accelerations are outputs), and frames keep theirs."""
+    if d is not None:
+        return _shifted(sm, d) if any(d) else sm
     n = sm.n
+    if sm.robot.params or any(not isinstance(x, float) for jd in sm.joints
+                              for x in (*jd.trans, *(v for row in jd.rot for v in row))):
+        return sm  # offsets that depend on runtime parameters stay where they are
     d = [0.0] * (n + 1)
-    best = _cost(_placements(sm, d))
+    best = _cost(sm, d)
     for _ in range(3):
         improved = False
         for b in range(1, n + 1):
-            cands: set[float] = set()
+            cands: set[float] = {0.0}
             d0 = d[:]
             d0[b] = 0.0
             ts = _placements(sm, d0)
@@ -143,36 +186,43 @@ def shifted_for_dynamics(sm: SymModel) -> SymModel:
                 rk = jd.rot[k][2]
                 # an axis component within rounding of 0 (1e-12 from rpy) would ask for a
                 # slide of 1e8 m, whose m d^2 terms cancel catastrophically (talos' grippers)
-                if isinstance(tk, float) and isinstance(rk, float) and abs(rk) > _MIN_AXIS \
+                if isinstance(tk, float) and isinstance(rk, float) and abs(rk) > 1e-6 \
                         and tk != 0.0:
                     cands.add(-tk / rk)
             for i, cj in enumerate(sm.joints):
                 if cj.parent == b and isinstance(ts[i][2], float) and ts[i][2] != 0.0:
                     cands.add(ts[i][2])
             for c in sorted(cands):
+                if c == d[b]:
+                    continue
                 trial = d0[:]
                 trial[b] = c
-                cost = _cost(_placements(sm, trial))
+                cost = _cost(sm, trial)
                 if cost < best:
                     best, d, improved = cost, trial, True
         if not improved:
             break
     if not any(d):
         return sm
-    ts = _placements(sm, d)
-    joints = [replace(jd, trans=ts[i]) for i, jd in enumerate(sm.joints)]
-    bodies = list(sm.bodies)
-    for b in range(1, n + 1):
+    return _shifted(sm, d)
+
+
+def choose_shifts(robot: Robot, count: Any, exhaustive_up_to: int = 12) -> list[float]:
+    """Origin shifts for the dynamics: the offset heuristic above, then (for small
+    trees) each link's shift undone where that lowers `count(shifts)`, the op count
+    of inverse dynamics: count after every idea and keep what pays."""
+    from kindsl.ir import Graph
+
+    sm = shifted_for_dynamics(sym_model(robot, Graph()))
+    d = list(sm.shift)
+    if robot.dof > exhaustive_up_to or not any(d):
+        return d
+    best = count(d)
+    for b in range(1, robot.dof + 1):
         if d[b] != 0.0:
-            bd = bodies[b]
-            m, h, t, z = bd.mass, bd.h, bd.tensor, -d[b]
-            # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O
-            rh = z * h[2]
-            mr = (0.0, 0.0, m * z)
-            r = (0.0, 0.0, z)
-            rr = z * z
-            tensor = tuple(tuple(t[a][c] + (m * rr + 2.0 * rh if a == c else 0.0)
-                                 - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c]
-                                 for c in range(3)) for a in range(3))
-            bodies[b] = BodyData(m, (h[0], h[1], h[2] + m * z), tensor)  # type: ignore[arg-type]
-    return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, d)
+            trial = d[:]
+            trial[b] = 0.0
+            c = count(trial)
+            if c < best:
+                best, d = c, trial
+    return d

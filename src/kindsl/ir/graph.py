@@ -201,6 +201,9 @@ class Graph:
         f = self._factor(a, b)
         if f is not None:
             return self.mul(f[0], self.add(f[1], f[2]))
+        like = self._like_terms(a, b, 1.0)
+        if like is not None:
+            return like
         return self._binary("add", a, b)
 
     def _factor(self, a: Any, b: Any) -> tuple[float, Any, Any] | None:
@@ -212,6 +215,21 @@ class Graph:
         if ca == cb and self.op[ca] == "const":
             return float(self.payload[ca]), self._arg(a, 1), self._arg(b, 1)
         return None
+
+    def _like_terms(self, a: Any, b: Any, sign: float) -> Num | None:
+        """c1*x + c2*x -> (c1 + c2)*x (x*x counts as 1*(x*x))."""
+        if not FACTOR or not isinstance(a, Sym) or not isinstance(b, Sym):
+            return None
+        ka, xa = self._coef(a)
+        kb, xb = self._coef(b)
+        if xa == xb and (ka != 1.0 or kb != 1.0):
+            return self.mul(ka + sign * kb, self._sym(xa))
+        return None
+
+    def _coef(self, a: Sym) -> tuple[float, int]:
+        if self.op[a.i] == "mul" and self.op[a.args_first()] == "const":
+            return float(self.payload[a.args_first()]), self.args[a.i][1]
+        return 1.0, a.i
 
     def sub(self, a: Num, b: Num) -> Num:
         if not isinstance(a, Sym) and not isinstance(b, Sym):
@@ -235,6 +253,11 @@ class Graph:
             f = self._factor(a, b)
             if f is not None:
                 return self.mul(f[0], self.sub(f[1], f[2]))
+            like = self._like_terms(a, b, -1.0)
+            if like is not None:
+                return like
+            if a.i > b.i:  # one node for x - y and y - x: -(y - x)
+                return self.neg(self._binary("sub", b, a))
         return self._binary("sub", a, b)
 
     def mul(self, a: Num, b: Num) -> Num:
@@ -292,7 +315,7 @@ class Graph:
         op = self.op[a.i]
         if op == "neg":
             return self._arg(a, 0)
-        if op == "sub":
+        if op == "sub" and self.args[a.i][1] < self.args[a.i][0]:
             return self.sub(self._arg(a, 1), self._arg(a, 0))
         return Sym(self, self._node("neg", (a.i,)))
 

@@ -6,7 +6,7 @@
 
 #include "fancy_dynamics.h"
 
-/* Inverse dynamics (Newton-Euler): 204 operations (107 mul, 91 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations). */
+/* Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations). */
 void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_params *p, fancy_real tau[5])
 {
     /* -- joint sin/cos, link link1 */
@@ -19,79 +19,71 @@ void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const
     const fancy_real c_jE = cos(q[4]);
     const fancy_real s_jE = sin(q[4]);
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y = gravity[0]*s_jA - gravity[1]*c_jA;
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
-    const fancy_real t1 = qd[0]*qd[0];
-    const fancy_real t2 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t1 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] + (a_link1_y + (p->ll*qdd[0] - q[1]*t1));
+    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
     /* -- forward pass, link link3 */
-    const fancy_real t3 = qd[0]*s_jC;
+    const fancy_real t4 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t4 = qdd[0]*c_jC;
     const fancy_real t5 = qd[2]*w_link4_z;
     const fancy_real t6 = qdd[0]*s_jC + t5;
-    const fancy_real t7 = qd[2]*t3;
-    const fancy_real wd_link3_y = t7 - t4;
-    const fancy_real t8 = qdd[0] + t2;
-    const fancy_real a_link3_z = a_link2_z - t1;
-    const fancy_real a_link3_x = gravity[2]*s_jC - c_jC*t8;
+    const fancy_real t7 = qd[2]*t4;
+    const fancy_real wd_link4_z = qdd[0]*c_jC - t7;
+    const fancy_real t8 = qdd[0] + t3;
+    const fancy_real t9 = t2 - a_link2_z;
     const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t8;
     /* -- forward pass, link link4 */
-    const fancy_real wd_link4_z = t4 - t7;
-    const fancy_real t9 = qd[2]*qd[2];
-    const fancy_real t10 = t3*w_link4_z;
-    const fancy_real t11 = w_link4_z*w_link4_z + t9;
-    const fancy_real t12 = qdd[2] + t10;
-    const fancy_real t13 = t3*t3 + t9;
-    const fancy_real t14 = t7 + wd_link3_y;
-    const fancy_real t15 = t5 + t6;
-    const fancy_real a_link4_x = a_link3_x - (t11 + q[3]*(t10 - qdd[2])) + 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y = a_link3_z + (q[3]*t15 - t14) + 2.0*(qd[3]*t3);
-    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t12 + q[3]*t13));
+    const fancy_real t10 = qd[2]*qd[2];
+    const fancy_real t11 = t4*w_link4_z;
+    const fancy_real t12 = w_link4_z*w_link4_z + t10;
+    const fancy_real t13 = qdd[2] - t11;
+    const fancy_real t14 = qdd[2] + t11;
+    const fancy_real t15 = t4*t4 + t10;
+    const fancy_real t16 = t7 - wd_link4_z;
+    const fancy_real t17 = t5 + t6;
+    const fancy_real t18 = c_jC*t8 - gravity[2]*s_jC + (t12 - q[3]*t13) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t19 = t9 + (t16 - q[3]*t17) - 2.0*(qd[3]*t4);
+    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t14 + q[3]*t15));
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x = qd[2]*s_jE - c_jE*t3;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t3;
+    const fancy_real t20 = c_jE*t4 - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t4;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_x = qdd[2]*s_jE - c_jE*t6 + qd[4]*w_link5_y;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + s_jE*t6 - qd[4]*w_link5_x;
+    const fancy_real wd_link5_y = qdd[2]*c_jE + s_jE*t6 + qd[4]*t20;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
-    const fancy_real a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
+    const fancy_real a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     /* -- body force, link link5 */
-    const fancy_real t16 = w_link5_z*w_link5_z;
-    const fancy_real t17 = w_link5_x*w_link5_y;
-    const fancy_real t18 = w_link5_x*w_link5_z;
-    const fancy_real t19 = w_link5_y*w_link5_z;
-    const fancy_real t20 = w_link5_y*w_link5_y + t16;
-    const fancy_real t21 = wd_link5_z + t17;
-    const fancy_real f_link5_z = 0.5*(t18 - wd_link5_y);
-    const fancy_real n_link5_x = 0.3345799999999999*t19 - 0.5*t17 - (0.33207999999999993*wd_link5_x + 0.5*wd_link5_z);
-    const fancy_real t22 = 0.6666599999999998*t18 + 0.5*(t16 - w_link5_x*w_link5_x) + 0.5*a_link4_z;
-    const fancy_real n_link5_z = 0.3345799999999999*wd_link5_z - 0.5*wd_link5_x + (0.5*t19 + 0.33207999999999993*t17) + 0.5*a_link5_y;
+    const fancy_real t21 = t20*w_link5_y;
+    const fancy_real t22 = t20*w_link5_z;
+    const fancy_real t23 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real t24 = wd_link5_z - t21;
+    const fancy_real n_link5_x = 0.33208*(c_jE*t6 - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = 0.66666*t22 + 0.5*(t15 - a_link4_z);
+    const fancy_real n_link5_z = 0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y;
     tau[4] = n_link5_z;
     /* -- backward pass, link link5 */
-    const fancy_real f_link4_x = 2.0*a_link4_x + 1.5*(qdd[2] - t10) - 0.5*(c_jE*t20 + s_jE*t21);
-    const fancy_real f_link4_y = 2.0*a_link4_y + 1.5*t15 + 0.5*(c_jE*t21 - s_jE*t20);
-    const fancy_real f_link4_z = 2.0*a_link4_z - 1.5*t13 + f_link5_z;
+    const fancy_real t25 = 0.5*(c_jE*t23 + s_jE*t24);
+    const fancy_real t26 = 0.5*(s_jE*t23 - c_jE*t24);
+    const fancy_real t27 = 2.0*t18 - 1.5*t13 + t25;
+    const fancy_real t28 = 2.0*t19 - 1.5*t17 + t26;
+    const fancy_real f_link4_z = 2.0*a_link4_z - 1.5*t15 - 0.5*(wd_link5_y + t22);
     tau[3] = f_link4_z;
-    const fancy_real n_link4_x = c_jE*n_link5_x + s_jE*t22 - 1.5*a_link4_y;
-    const fancy_real n_link4_y = 1.5*a_link4_x + (s_jE*n_link5_x - c_jE*t22);
+    const fancy_real n_link4_x = 1.5*t19 + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_x = f_link4_x - 0.5*t11;
-    const fancy_real f_link3_y = 0.5*t12 - f_link4_z;
-    const fancy_real f_link3_z = f_link4_y - 0.5*t14;
-    const fancy_real n_link3_x = n_link4_x - q[3]*f_link4_y - (1.3345799999999997*t6 + 2.0037399999999996*t5);
-    const fancy_real n_link3_y = 0.66916*t7 - 0.5*a_link3_z - (n_link5_z + f_link4_y);
-    tau[2] = 2.0037399999999996*qdd[2] - 1.3345799999999997*t10 + 0.5*a_link3_y + (n_link4_y + (q[3]*f_link4_x - f_link4_z));
+    const fancy_real f_link3_y = 0.5*t14 - f_link4_z;
+    const fancy_real n_link3_y = 0.66916*t7 + 0.5*t9 - (n_link5_z - t28);
+    tau[2] = 2.0037399999999996*qdd[2] - 1.3345799999999997*t11 + 0.5*a_link3_y - (1.5*t18 + (t25 - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q[3]*t27));
     /* -- backward pass, link link3 */
-    const fancy_real t23 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const fancy_real f_link2_x = t23 - (2.0*t2 + 1.5*qdd[0]);
-    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*t1 + f_link3_z;
+    const fancy_real t29 = c_jC*(0.5*t12 + t27) + s_jC*f_link3_y;
+    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*t2 - (0.5*t16 + t28);
     tau[1] = f_link2_z;
+    const fancy_real t30 = 1.5*t3 + (t29 + (s_jC*(1.3345799999999997*t6 + 2.0037399999999996*t5 - (n_link4_x + q[3]*t28)) - c_jC*n_link3_y));
     /* -- backward pass, link link2 */
-    tau[0] = 2.00624*qdd[0] + 0.5*(p->m1*a_link1_y) + (1.5*t2 - (t23 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p->ll*f_link2_z - q[1]*f_link2_x));
+    tau[0] = 2.00624*qdd[0] - 0.5*(p->m1*t1) + (t30 + (p->ll*f_link2_z + q[1]*(2.0*t3 + 1.5*qdd[0] + t29)));
 }
 
-/* g(q), gravity terms: 65 operations (37 mul, 22 add, 0 div, 6 sin/cos, 0 sqrt; and 1 negations). */
+/* g(q), gravity terms: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
 void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], const fancy_params *p, fancy_real g[5])
 {
     /* -- joint sin/cos, link link1 */
@@ -105,36 +97,33 @@ void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], con
     const fancy_real s_jE = sin(q[4]);
     /* -- forward pass, link link1 */
     const fancy_real t1 = gravity[0]*c_jA + gravity[1]*s_jA;
-    const fancy_real a_link1_y = gravity[0]*s_jA - gravity[1]*c_jA;
+    const fancy_real t2 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link3 */
-    const fancy_real a_link3_x = gravity[2]*s_jC - c_jC*t1;
+    const fancy_real t3 = c_jC*t1 - gravity[2]*s_jC;
     const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t1;
-    /* -- forward pass, link link5 */
-    const fancy_real a_link5_y = c_jE*a_link1_y - s_jE*a_link3_x;
-    /* -- body force, link link2 */
-    const fancy_real f_link4_y = 2.0*a_link1_y;
     /* -- body force, link link3 */
     const fancy_real n_link5_y = 0.5*a_link3_y;
     /* -- body force, link link4 */
     const fancy_real f_link3_y = 2.0*a_link3_y;
     g[3] = -f_link3_y;
     /* -- body force, link link5 */
-    const fancy_real n_link5_z = 0.5*a_link5_y;
-    g[4] = n_link5_z;
+    const fancy_real t4 = 0.5*(c_jE*t2 - s_jE*t3);
+    g[4] = -t4;
     /* -- backward pass, link link5 */
-    const fancy_real n_link4_y = 1.5*a_link3_x + 0.5*(c_jE*a_link3_y);
+    const fancy_real n_link4_x = 1.5*t2 - 0.5*(s_jE*a_link3_y);
     /* -- backward pass, link link4 */
-    g[2] = n_link5_y + (n_link4_y + 2.0*(a_link3_y + q[3]*a_link3_x));
+    const fancy_real n_link3_x = n_link4_x + 2.0*(q[3]*t2);
+    const fancy_real n_link3_y = 0.5*t2 + (2.0*t2 + t4);
+    g[2] = n_link5_y - (1.5*t3 - 0.5*(c_jE*a_link3_y) - 2.0*(a_link3_y - q[3]*t3));
     /* -- backward pass, link link3 */
-    const fancy_real t2 = c_jC*a_link3_x - s_jC*a_link3_y;
-    const fancy_real t3 = 2.0*t2 - (s_jC*(1.5*a_link1_y + 0.5*(s_jE*a_link3_y) + 2.0*(q[3]*a_link1_y)) + c_jC*(0.5*a_link1_y + (f_link4_y + n_link5_z)));
-    const fancy_real t4 = a_link1_y + a_link1_y;
-    g[1] = 2.0*t4;
+    const fancy_real t5 = c_jC*t3 + s_jC*a_link3_y;
+    const fancy_real t6 = t2 + t2;
+    g[1] = -(2.0*t6);
     /* -- backward pass, link link2 */
-    g[0] = 0.5*(p->m1*a_link1_y) + (1.5*t1 - t3 + 2.0*(p->ll*t4 - q[1]*(t2 - t1)));
+    g[0] = -(0.5*(p->m1*t2) - (1.5*t1 + (2.0*t5 - (s_jC*n_link3_x + c_jC*n_link3_y)) - 2.0*(p->ll*t6 - q[1]*(t1 + t5))));
 }
 
-/* C(q, qd) qd, Coriolis and centrifugal terms: 162 operations (90 mul, 68 add, 0 div, 4 sin/cos, 0 sqrt; and 0 negations). */
+/* C(q, qd) qd, Coriolis and centrifugal terms: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
 void fancy_coriolis_terms(const fancy_real q[5], const fancy_real qd[5], const fancy_params *p, fancy_real c[5])
 {
     /* -- joint sin/cos, link link3 */
@@ -162,53 +151,45 @@ void fancy_coriolis_terms(const fancy_real q[5], const fancy_real qd[5], const f
     const fancy_real t11 = wd_link3_y + wd_link3_y;
     const fancy_real t12 = t5 + t5;
     const fancy_real t13 = a_link3_y + (t8 + q[3]*t10);
-    const fancy_real a_link4_x = 2.0*(qd[2]*qd[3]) - (c_jC*t3 + (t9 + q[3]*t8));
-    const fancy_real a_link4_y = q[3]*t12 - t11 - t6 + 2.0*(qd[3]*t4);
+    const fancy_real t14 = c_jC*t3 + (t9 + q[3]*t8) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t15 = t6 + (t11 - q[3]*t12) - 2.0*(qd[3]*t4);
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x = qd[2]*s_jE - c_jE*t4;
+    const fancy_real t16 = c_jE*t4 - qd[2]*s_jE;
     const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t4;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_x = qd[4]*w_link5_y - c_jE*t5;
-    const fancy_real wd_link5_y = s_jE*t5 - qd[4]*w_link5_x;
-    const fancy_real a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
-    /* -- body force, link link4 */
-    const fancy_real t14 = 2.0*t13 + 1.5*t10;
+    const fancy_real wd_link5_y = s_jE*t5 + qd[4]*t16;
+    const fancy_real a_link5_y = c_jE*(t12 - t15) + s_jE*(t8 + t14);
     /* -- body force, link link5 */
-    const fancy_real t15 = w_link5_z*w_link5_z;
-    const fancy_real t16 = w_link5_x*w_link5_y;
-    const fancy_real t17 = w_link5_x*w_link5_z;
-    const fancy_real t18 = w_link5_y*w_link5_z;
-    const fancy_real t19 = w_link5_y*w_link5_y + t15;
-    const fancy_real t20 = t16 - wd_link3_y;
-    const fancy_real f_link5_z = 0.5*(t17 - wd_link5_y);
-    const fancy_real n_link5_x = 0.5*wd_link3_y - 0.33207999999999993*wd_link5_x + (0.3345799999999999*t18 - 0.5*t16);
-    const fancy_real n_link5_y = 0.5*t13 - (0.6666599999999998*t17 + 0.5*(t15 - w_link5_x*w_link5_x));
-    const fancy_real n_link5_z = 0.5*t18 + 0.33207999999999993*t16 - (0.5*wd_link5_x + 0.3345799999999999*wd_link3_y) + 0.5*a_link5_y;
-    c[4] = n_link5_z;
+    const fancy_real t17 = t16*w_link5_y;
+    const fancy_real t18 = t16*w_link5_z;
+    const fancy_real t19 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real t20 = wd_link3_y + t17;
+    const fancy_real n_link5_x = 0.33208*(c_jE*t5 - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = 0.66666*t18 + 0.5*(t10 + t13);
+    const fancy_real t21 = 0.33458*wd_link3_y + 0.33208*t17 - 0.5*a_link5_y;
+    c[4] = -t21;
     /* -- backward pass, link link5 */
-    const fancy_real f_link4_x = 2.0*a_link4_x - 1.5*t8 - 0.5*(c_jE*t19 + s_jE*t20);
-    const fancy_real f_link4_y = 2.0*a_link4_y + 1.5*t12 + 0.5*(c_jE*t20 - s_jE*t19);
-    c[3] = f_link5_z - t14;
-    const fancy_real n_link4_x = c_jE*n_link5_x - s_jE*n_link5_y - 1.5*a_link4_y;
-    const fancy_real n_link4_y = 1.5*a_link4_x + (s_jE*n_link5_x + c_jE*n_link5_y);
+    const fancy_real t22 = 0.5*(c_jE*t19 - s_jE*t20);
+    const fancy_real t23 = 0.5*(s_jE*t19 + c_jE*t20);
+    const fancy_real t24 = 2.0*t14 + 1.5*t8 + t22;
+    const fancy_real t25 = 2.0*t15 - 1.5*t12 + t23;
+    const fancy_real t26 = 2.0*t13 + 1.5*t10 + 0.5*(wd_link5_y + t18);
+    c[3] = -t26;
+    const fancy_real n_link4_x = 1.5*t15 + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real t21 = t14 - f_link5_z;
-    const fancy_real f_link3_x = f_link4_x - 0.5*t9;
-    const fancy_real f_link3_y = 0.5*t8 + t21;
-    const fancy_real f_link3_z = f_link4_y - 0.5*t11;
-    const fancy_real n_link3_x = n_link4_x - q[3]*f_link4_y - (1.3345799999999997*t5 + 2.0037399999999996*t5);
-    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*t6 - (n_link5_z + f_link4_y);
-    c[2] = 0.5*a_link3_y - 1.3345799999999997*t8 + (n_link4_y + (t21 + q[3]*f_link4_x));
+    const fancy_real f_link3_y = 0.5*t8 + t26;
+    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*t6 + (t21 + t25);
+    c[2] = -(1.3345799999999997*t8 - 0.5*a_link3_y + (1.5*t14 + (t22 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t26 - q[3]*t24)));
     /* -- backward pass, link link3 */
-    const fancy_real t22 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const fancy_real f_link2_x = t22 - 2.0*t3;
-    const fancy_real f_link2_z = f_link3_z - (2.0*t2 + 1.5*t1);
-    c[1] = f_link2_z;
+    const fancy_real t27 = c_jC*(0.5*t9 + t24) + s_jC*f_link3_y;
+    const fancy_real t28 = 2.0*t2 + 1.5*t1 + (0.5*t11 + t25);
+    c[1] = -t28;
+    const fancy_real t29 = 1.5*t3 + (t27 + (s_jC*(3.3383199999999995*t5 - (n_link4_x + q[3]*t25)) - c_jC*n_link3_y));
     /* -- backward pass, link link2 */
-    c[0] = 1.5*t3 - (t22 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p->ll*f_link2_z - q[1]*f_link2_x);
+    c[0] = t29 - (p->ll*t28 - q[1]*(2.0*t3 + t27));
 }
 
-/* Joint-space inertia matrix M(q) (CRBA): 102 operations (51 mul, 47 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations). */
+/* Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
 void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fancy_real M[25])
 {
     /* -- joint sin/cos, link link3 */
@@ -221,50 +202,48 @@ void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fan
     const fancy_real t1 = 0.5*c_jE;
     M[9] = t1;
     M[21] = t1;
-    const fancy_real t2 = -t1;
-    const fancy_real t3 = 0.5*s_jE;
+    const fancy_real t2 = 0.5*s_jE;
+    const fancy_real t3 = -t1;
     /* -- composite inertia, link link4 */
     const fancy_real t4 = 2.0*q[3];
     const fancy_real t5 = q[3]*q[3];
     const fancy_real t6 = 1.5*q[3];
     const fancy_real t7 = t5 + 1.0 + (t1 + t6);
     const fancy_real t8 = 2.0*t7;
-    const fancy_real t9 = t4 + 1.5;
-    const fancy_real t10 = q[3]*c_jE;
-    const fancy_real t11 = t1 + (t9 + 0.5*t10);
-    const fancy_real t12 = s_jE + q[3]*s_jE;
+    const fancy_real t9 = q[3]*c_jE;
+    const fancy_real t10 = t1 + (t4 + 1.5 + 0.5*t9);
+    const fancy_real t11 = s_jE + q[3]*s_jE;
+    const fancy_real t12 = -t4 - 1.5;
     const fancy_real t13 = t1 + 2.5;
-    M[12] = t8 - 0.33207999999999993*(s_jE*s_jE) + 2.0037399999999996;
+    M[12] = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t8);
     /* -- composite inertia, link link3 */
-    const fancy_real t14 = s_jC*(t8 - 2.0 - t1 - t1 - 0.33207999999999993*(c_jE*c_jE) + 1.3345799999999997) + c_jC*t11;
-    const fancy_real t15 = s_jC*t11 + c_jC*(2.0*(t7 - t5) - t6 - t6 + 0.3345799999999999);
-    const fancy_real t16 = c_jC*t13 - s_jC*(-t4 - 1.5);
+    const fancy_real t14 = s_jC*(1.3345799999999997 - (0.33208*(c_jE*c_jE) + (t1 + (t1 - (t8 - 2.0))))) + c_jC*t10;
+    const fancy_real t15 = s_jC*t10 + c_jC*(0.33458 - (t6 + (t6 + 2.0*(t5 - t7))));
+    const fancy_real t16 = c_jC*t13 - s_jC*t12;
+    const fancy_real t17 = s_jC*t13 + c_jC*t12;
     /* -- composite inertia, link link2 */
-    const fancy_real t17 = t16 + 4.0*p->ll;
-    M[1] = t17;
-    M[5] = t17;
-    M[0] = s_jC*t14 + c_jC*t15 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t16 + q[1]*(t3 + 3.5))) + 2.00624;
-    /* -- joint-space inertia, link link3 */
-    const fancy_real t18 = c_jC*t9 - s_jC*t13;
-    const fancy_real t19 = 0.5*(c_jC*t12) - s_jC*(t3 + 0.33207999999999993*(c_jE*s_jE)) + t18 + q[1]*t18;
-    const fancy_real t20 = -t19;
-    M[2] = t20;
-    M[10] = t20;
+    const fancy_real t18 = s_jC*(0.33208*(c_jE*s_jE) + t2) - 0.5*(c_jC*t11) + t17 + q[1]*t17;
+    M[2] = t18;
+    M[10] = t18;
+    const fancy_real t19 = t16 + 4.0*p->ll;
+    M[1] = t19;
+    M[5] = t19;
+    M[0] = s_jC*t14 + c_jC*t15 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t16 + q[1]*(t2 + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t21 = t2 - 2.0;
-    M[13] = t21;
-    M[17] = t21;
-    const fancy_real t22 = c_jC*s_jE;
-    const fancy_real t23 = -(2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC));
-    M[3] = t23;
-    M[15] = t23;
+    const fancy_real t20 = t3 - 2.0;
+    M[13] = t20;
+    M[17] = t20;
+    const fancy_real t21 = c_jC*s_jE;
+    const fancy_real t22 = -(2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC));
+    M[3] = t22;
+    M[15] = t22;
     /* -- joint-space inertia, link link5 */
-    const fancy_real t24 = -(0.5*t12);
-    M[14] = t24;
-    M[22] = t24;
-    const fancy_real t25 = 0.5*t22 - (c_jC*(t2 - 0.3345799999999999) - 0.5*(s_jC*(c_jE + t10))) + 0.5*(p->ll*c_jE + q[1]*t22);
-    M[4] = t25;
-    M[20] = t25;
+    const fancy_real t23 = -(0.5*t11);
+    M[14] = t23;
+    M[22] = t23;
+    const fancy_real t24 = 0.5*t21 + (0.5*(s_jC*(c_jE + t9)) - c_jC*(t3 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t21);
+    M[4] = t24;
+    M[20] = t24;
     /* -- outputs */
     M[6] = 4.0;
     M[7] = 0.0;
@@ -274,10 +253,10 @@ void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fan
     M[18] = 2.0;
     M[19] = 0.0;
     M[23] = 0.0;
-    M[24] = 0.3345799999999999;
+    M[24] = 0.33458;
 }
 
-/* L^T L factor of M(q): 149 operations (81 mul, 59 add, 2 div, 4 sin/cos, 3 sqrt; and 4 negations). */
+/* L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations). */
 void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_real L[25])
 {
     /* -- joint sin/cos, link link3 */
@@ -287,54 +266,53 @@ void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_re
     const fancy_real c_jE = cos(q[4]);
     const fancy_real s_jE = sin(q[4]);
     /* -- composite inertia, link link5 */
-    const fancy_real t1 = 0.5*c_jE;
-    const fancy_real t2 = -t1;
+    const fancy_real t1 = c_jE*c_jE;
+    const fancy_real t2 = 0.5*c_jE;
     const fancy_real t3 = 0.5*s_jE;
-    const fancy_real t4 = c_jE*c_jE;
+    const fancy_real t4 = -t2;
     /* -- composite inertia, link link4 */
     const fancy_real t5 = 2.0*q[3];
     const fancy_real t6 = q[3]*q[3];
     const fancy_real t7 = 1.5*q[3];
-    const fancy_real t8 = t6 + 1.0 + (t1 + t7);
+    const fancy_real t8 = t6 + 1.0 + (t2 + t7);
     const fancy_real t9 = 2.0*t8;
-    const fancy_real t10 = t5 + 1.5;
-    const fancy_real t11 = q[3]*c_jE;
-    const fancy_real t12 = t1 + (t10 + 0.5*t11);
-    const fancy_real t13 = s_jE + q[3]*s_jE;
-    const fancy_real t14 = t1 + 2.5;
+    const fancy_real t10 = q[3]*c_jE;
+    const fancy_real t11 = t2 + (t5 + 1.5 + 0.5*t10);
+    const fancy_real t12 = s_jE + q[3]*s_jE;
+    const fancy_real t13 = -t5 - 1.5;
+    const fancy_real t14 = t2 + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = s_jC*(t9 - 2.0 - t1 - t1 - 0.33207999999999993*t4 + 1.3345799999999997) + c_jC*t12;
-    const fancy_real t16 = s_jC*t12 + c_jC*(2.0*(t8 - t6) - t7 - t7 + 0.3345799999999999);
-    const fancy_real t17 = c_jC*t14 - s_jC*(-t5 - 1.5);
+    const fancy_real t15 = s_jC*(1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0))))) + c_jC*t11;
+    const fancy_real t16 = s_jC*t11 + c_jC*(0.33458 - (t7 + (t7 + 2.0*(t6 - t8))));
+    const fancy_real t17 = c_jC*t14 - s_jC*t13;
+    const fancy_real t18 = s_jC*t14 + c_jC*t13;
     /* -- composite inertia, link link2 */
-    const fancy_real t18 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
-    /* -- joint-space inertia, link link3 */
-    const fancy_real t19 = c_jC*t10 - s_jC*t14;
-    const fancy_real t20 = 0.5*(c_jC*t13) - s_jC*(t3 + 0.33207999999999993*(c_jE*s_jE)) + t19 + q[1]*t19;
+    const fancy_real t19 = s_jC*(0.33208*(c_jE*s_jE) + t3) - 0.5*(c_jC*t12) + t18 + q[1]*t18;
+    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t21 = t2 - 2.0;
+    const fancy_real t21 = t4 - 2.0;
     const fancy_real t22 = c_jC*s_jE;
     const fancy_real t23 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t24 = 0.5*t22 - (c_jC*(t2 - 0.3345799999999999) - 0.5*(s_jC*(c_jE + t11))) + 0.5*(p->ll*c_jE + q[1]*t22);
+    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
     /* -- L^T L factorisation */
-    L[20] = 1.7288209295481995*t24;
-    L[21] = 0.8644104647740998*c_jE;
-    L[22] = -(0.8644104647740998*t13);
+    L[20] = 1.728820929548199*t24;
+    L[21] = 0.8644104647740996*c_jE;
+    L[22] = -(0.8644104647740996*t12);
     L[15] = -(0.7071067811865475*t23);
     L[17] = 0.7071067811865475*t21;
-    const fancy_real t25 = sqrt(t9 - 0.33207999999999993*(s_jE*s_jE) + 2.0037399999999996 - 0.7472054516109752*(t13*t13) - 0.4999999999999999*(t21*t21));
+    const fancy_real t25 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21));
     L[12] = t25;
     const fancy_real t26 = 1.0/t25;
-    const fancy_real t27 = (1.4944109032219504*(t13*t24) - t20 + 0.4999999999999999*(t21*t23))*t26;
+    const fancy_real t27 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t26;
     L[10] = t27;
-    const fancy_real t28 = c_jE*t13*t26;
-    L[11] = 0.7472054516109752*t28;
-    const fancy_real t29 = sqrt(4.0 - 0.7472054516109752*t4 - 0.5583159869171613*(t28*t28));
+    const fancy_real t28 = c_jE*t12*t26;
+    L[11] = 0.7472054516109748*t28;
+    const fancy_real t29 = sqrt(4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t28*t28));
     L[6] = t29;
-    const fancy_real t30 = (t17 + 4.0*p->ll - 1.4944109032219504*(c_jE*t24) - 0.7472054516109752*(t27*t28))*(1.0/t29);
+    const fancy_real t30 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t27*t28))*(1.0/t29);
     L[5] = t30;
-    L[0] = sqrt(t18 - 2.9888218064439007*(t24*t24) - 0.4999999999999999*(t23*t23) - t27*t27 - t30*t30);
+    L[0] = sqrt(t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t27*t27 - t30*t30);
     /* -- outputs */
     L[1] = 0.0;
     L[2] = 0.0;
@@ -349,10 +327,10 @@ void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_re
     L[18] = 1.4142135623730951;
     L[19] = 0.0;
     L[23] = 0.0;
-    L[24] = 0.5784289066082364;
+    L[24] = 0.5784289066082365;
 }
 
-/* Inverse of M(q): 242 operations (150 mul, 82 add, 3 div, 4 sin/cos, 3 sqrt; and 8 negations). */
+/* Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations). */
 void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_real Minv[25])
 {
     /* -- joint sin/cos, link link3 */
@@ -362,94 +340,93 @@ void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_r
     const fancy_real c_jE = cos(q[4]);
     const fancy_real s_jE = sin(q[4]);
     /* -- composite inertia, link link5 */
-    const fancy_real t1 = 0.5*c_jE;
-    const fancy_real t2 = -t1;
+    const fancy_real t1 = c_jE*c_jE;
+    const fancy_real t2 = 0.5*c_jE;
     const fancy_real t3 = 0.5*s_jE;
-    const fancy_real t4 = c_jE*c_jE;
+    const fancy_real t4 = -t2;
     /* -- composite inertia, link link4 */
     const fancy_real t5 = 2.0*q[3];
     const fancy_real t6 = q[3]*q[3];
     const fancy_real t7 = 1.5*q[3];
-    const fancy_real t8 = t6 + 1.0 + (t1 + t7);
+    const fancy_real t8 = t6 + 1.0 + (t2 + t7);
     const fancy_real t9 = 2.0*t8;
-    const fancy_real t10 = t5 + 1.5;
-    const fancy_real t11 = q[3]*c_jE;
-    const fancy_real t12 = t1 + (t10 + 0.5*t11);
-    const fancy_real t13 = s_jE + q[3]*s_jE;
-    const fancy_real t14 = t1 + 2.5;
+    const fancy_real t10 = q[3]*c_jE;
+    const fancy_real t11 = t2 + (t5 + 1.5 + 0.5*t10);
+    const fancy_real t12 = s_jE + q[3]*s_jE;
+    const fancy_real t13 = -t5 - 1.5;
+    const fancy_real t14 = t2 + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = s_jC*(t9 - 2.0 - t1 - t1 - 0.33207999999999993*t4 + 1.3345799999999997) + c_jC*t12;
-    const fancy_real t16 = s_jC*t12 + c_jC*(2.0*(t8 - t6) - t7 - t7 + 0.3345799999999999);
-    const fancy_real t17 = c_jC*t14 - s_jC*(-t5 - 1.5);
+    const fancy_real t15 = s_jC*(1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0))))) + c_jC*t11;
+    const fancy_real t16 = s_jC*t11 + c_jC*(0.33458 - (t7 + (t7 + 2.0*(t6 - t8))));
+    const fancy_real t17 = c_jC*t14 - s_jC*t13;
+    const fancy_real t18 = s_jC*t14 + c_jC*t13;
     /* -- composite inertia, link link2 */
-    const fancy_real t18 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
-    /* -- joint-space inertia, link link3 */
-    const fancy_real t19 = c_jC*t10 - s_jC*t14;
-    const fancy_real t20 = 0.5*(c_jC*t13) - s_jC*(t3 + 0.33207999999999993*(c_jE*s_jE)) + t19 + q[1]*t19;
+    const fancy_real t19 = s_jC*(0.33208*(c_jE*s_jE) + t3) - 0.5*(c_jC*t12) + t18 + q[1]*t18;
+    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t21 = t2 - 2.0;
+    const fancy_real t21 = t4 - 2.0;
     const fancy_real t22 = c_jC*s_jE;
     const fancy_real t23 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t24 = 0.5*t22 - (c_jC*(t2 - 0.3345799999999999) - 0.5*(s_jC*(c_jE + t11))) + 0.5*(p->ll*c_jE + q[1]*t22);
+    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
     /* -- L^T L factorisation */
-    const fancy_real t25 = sqrt(t9 - 0.33207999999999993*(s_jE*s_jE) + 2.0037399999999996 - 0.7472054516109752*(t13*t13) - 0.4999999999999999*(t21*t21));
+    const fancy_real t25 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21));
     const fancy_real t26 = 1.0/t25;
-    const fancy_real t27 = (1.4944109032219504*(t13*t24) - t20 + 0.4999999999999999*(t21*t23))*t26;
-    const fancy_real t28 = c_jE*t13*t26;
-    const fancy_real t29 = sqrt(4.0 - 0.7472054516109752*t4 - 0.5583159869171613*(t28*t28));
+    const fancy_real t27 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t26;
+    const fancy_real t28 = c_jE*t12*t26;
+    const fancy_real t29 = sqrt(4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t28*t28));
     const fancy_real t30 = 1.0/t29;
-    const fancy_real t31 = (t17 + 4.0*p->ll - 1.4944109032219504*(c_jE*t24) - 0.7472054516109752*(t27*t28))*t30;
-    const fancy_real t32 = sqrt(t18 - 2.9888218064439007*(t24*t24) - 0.4999999999999999*(t23*t23) - t27*t27 - t31*t31);
+    const fancy_real t31 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t27*t28))*t30;
+    const fancy_real t32 = sqrt(t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t27*t27 - t31*t31);
     const fancy_real t33 = 1.0/t32;
     /* -- inverse from L */
     const fancy_real t34 = t30*(t31*t33);
-    const fancy_real t35 = t26*(0.7472054516109752*(t28*t34) - t27*t33);
+    const fancy_real t35 = t26*(t27*t33 - 0.7472054516109748*(t28*t34));
     const fancy_real t36 = t26*(t28*t30);
-    const fancy_real t37 = t21*t35 - t23*t33;
+    const fancy_real t37 = t23*t33 + t21*t35;
     const fancy_real t38 = t21*t36;
     const fancy_real t39 = t21*t26;
-    const fancy_real t40 = 0.8644104647740998*(t13*t35) - (1.7288209295481995*(t24*t33) - 0.8644104647740998*(c_jE*t34));
-    const fancy_real t41 = 0.8644104647740998*(c_jE*t30) + 0.6458922117087842*(t13*t36);
-    const fancy_real t42 = t13*t26;
+    const fancy_real t40 = 1.728820929548199*(t24*t33) - 0.8644104647740996*(c_jE*t34) + 0.8644104647740996*(t12*t35);
+    const fancy_real t41 = 0.8644104647740996*(c_jE*t30) + 0.6458922117087837*(t12*t36);
+    const fancy_real t42 = t12*t26;
     Minv[0] = t33*t33;
     const fancy_real t43 = -(t33*t34);
     Minv[1] = t43;
     Minv[5] = t43;
     Minv[6] = t34*t34 + t30*t30;
-    const fancy_real t44 = t33*t35;
+    const fancy_real t44 = -(t33*t35);
     Minv[2] = t44;
     Minv[10] = t44;
-    const fancy_real t45 = -(t34*t35 + 0.7472054516109752*(t30*t36));
+    const fancy_real t45 = t34*t35 - 0.7472054516109748*(t30*t36);
     Minv[7] = t45;
     Minv[11] = t45;
-    Minv[12] = t35*t35 + 0.5583159869171613*(t36*t36) + t26*t26;
-    const fancy_real t46 = -(0.4999999999999999*(t33*t37));
+    Minv[12] = t35*t35 + 0.5583159869171609*(t36*t36) + t26*t26;
+    const fancy_real t46 = 0.4999999999999999*(t33*t37);
     Minv[3] = t46;
     Minv[15] = t46;
-    const fancy_real t47 = 0.4999999999999999*(t34*t37) + 0.3736027258054875*(t30*t38);
+    const fancy_real t47 = -(0.4999999999999999*(t34*t37) - 0.37360272580548737*(t30*t38));
     Minv[8] = t47;
     Minv[16] = t47;
-    const fancy_real t48 = -(0.4999999999999999*(t35*t37) + 0.2791579934585806*(t36*t38) + 0.4999999999999999*(t26*t39));
+    const fancy_real t48 = -(0.4999999999999999*(t35*t37) + 0.2791579934585804*(t36*t38) + 0.4999999999999999*(t26*t39));
     Minv[13] = t48;
     Minv[17] = t48;
-    Minv[18] = 0.2499999999999999*(t37*t37) + 0.13957899672929025*(t38*t38) + 0.2499999999999999*(t39*t39) + 0.4999999999999999;
-    const fancy_real t49 = 1.7288209295481995*(t33*t40);
+    Minv[18] = 0.2499999999999999*(t37*t37) + 0.13957899672929017*(t38*t38) + 0.2499999999999999*(t39*t39) + 0.4999999999999999;
+    const fancy_real t49 = -(1.728820929548199*(t33*t40));
     Minv[4] = t49;
     Minv[20] = t49;
-    const fancy_real t50 = -(1.7288209295481995*(t34*t40 + t30*t41));
+    const fancy_real t50 = 1.728820929548199*(t34*t40 - t30*t41);
     Minv[9] = t50;
     Minv[21] = t50;
-    const fancy_real t51 = 1.7288209295481995*(t35*t40) + 1.2917844234175684*(t36*t41) + 1.4944109032219504*(t26*t42);
+    const fancy_real t51 = 1.728820929548199*(t35*t40) + 1.2917844234175675*(t36*t41) + 1.4944109032219497*(t26*t42);
     Minv[14] = t51;
     Minv[22] = t51;
-    const fancy_real t52 = -(0.8644104647740996*(t37*t40) + 0.645892211708784*(t38*t41) + 0.7472054516109751*(t39*t42));
+    const fancy_real t52 = -(0.8644104647740993*(t37*t40) + 0.6458922117087836*(t38*t41) + 0.7472054516109747*(t39*t42));
     Minv[19] = t52;
     Minv[23] = t52;
-    Minv[24] = 2.9888218064439007*(t40*t40 + t41*t41) + 2.2332639476686453*(t42*t42) + 2.9888218064439007;
+    Minv[24] = 2.9888218064438994*(t40*t40 + t41*t41) + 2.2332639476686436*(t42*t42) + 2.9888218064438994;
 }
 
-/* Forward dynamics: 374 operations (207 mul, 155 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations). */
+/* Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
 void fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5])
 {
     /* -- joint sin/cos, link link1 */
@@ -462,128 +439,117 @@ void fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const
     const fancy_real c_jE = cos(q[4]);
     const fancy_real s_jE = sin(q[4]);
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y = gravity[0]*s_jA - gravity[1]*c_jA;
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
-    const fancy_real t1 = qd[0]*qd[0];
-    const fancy_real a_link2_z = a_link1_y - q[1]*t1;
-    const fancy_real t2 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t1 + 2.0*(qd[0]*qd[1]);
+    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real t3 = t1 + q[1]*t2;
+    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
     /* -- forward pass, link link3 */
-    const fancy_real t3 = qd[0]*s_jC;
+    const fancy_real t5 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t4 = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*t3;
-    const fancy_real a_link3_z = a_link2_z - t1;
-    const fancy_real a_link3_x = gravity[2]*s_jC - c_jC*t2;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t2;
+    const fancy_real t6 = qd[2]*w_link4_z;
+    const fancy_real wd_link3_y = qd[2]*t5;
+    const fancy_real t7 = t2 + t3;
+    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t4;
     /* -- forward pass, link link4 */
-    const fancy_real t5 = qd[2]*qd[2];
-    const fancy_real t6 = t3*w_link4_z;
-    const fancy_real t7 = w_link4_z*w_link4_z + t5;
-    const fancy_real t8 = t3*t3 + t5;
-    const fancy_real t9 = wd_link3_y + wd_link3_y;
-    const fancy_real t10 = t4 + t4;
-    const fancy_real t11 = a_link3_y + (t6 + q[3]*t8);
-    const fancy_real a_link4_x = a_link3_x - (t7 + q[3]*t6) + 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y = a_link3_z + (q[3]*t10 - t9) + 2.0*(qd[3]*t3);
+    const fancy_real t8 = qd[2]*qd[2];
+    const fancy_real t9 = t5*w_link4_z;
+    const fancy_real t10 = w_link4_z*w_link4_z + t8;
+    const fancy_real t11 = t5*t5 + t8;
+    const fancy_real t12 = wd_link3_y + wd_link3_y;
+    const fancy_real t13 = t6 + t6;
+    const fancy_real t14 = a_link3_y + (t9 + q[3]*t11);
+    const fancy_real t15 = c_jC*t4 - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t16 = t7 + (t12 - q[3]*t13) - 2.0*(qd[3]*t5);
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x = qd[2]*s_jE - c_jE*t3;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t3;
+    const fancy_real t17 = c_jE*t5 - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t5;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_x = qd[4]*w_link5_y - c_jE*t4;
-    const fancy_real wd_link5_y = s_jE*t4 - qd[4]*w_link5_x;
-    const fancy_real a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
-    /* -- body force, link link4 */
-    const fancy_real t12 = 2.0*t11 + 1.5*t8;
+    const fancy_real wd_link5_y = s_jE*t6 + qd[4]*t17;
+    const fancy_real a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     /* -- body force, link link5 */
-    const fancy_real t13 = w_link5_z*w_link5_z;
-    const fancy_real t14 = w_link5_x*w_link5_y;
-    const fancy_real t15 = w_link5_x*w_link5_z;
-    const fancy_real t16 = w_link5_y*w_link5_z;
-    const fancy_real t17 = w_link5_y*w_link5_y + t13;
-    const fancy_real t18 = t14 - wd_link3_y;
-    const fancy_real f_link5_z = 0.5*(t15 - wd_link5_y);
-    const fancy_real n_link5_x = 0.5*wd_link3_y - 0.33207999999999993*wd_link5_x + (0.3345799999999999*t16 - 0.5*t14);
-    const fancy_real n_link5_y = 0.5*t11 - (0.6666599999999998*t15 + 0.5*(t13 - w_link5_x*w_link5_x));
-    const fancy_real n_link5_z = 0.5*t16 + 0.33207999999999993*t14 - (0.5*wd_link5_x + 0.3345799999999999*wd_link3_y) + 0.5*a_link5_y;
+    const fancy_real t18 = t17*w_link5_y;
+    const fancy_real t19 = t17*w_link5_z;
+    const fancy_real t20 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real t21 = wd_link3_y + t18;
+    const fancy_real n_link5_x = 0.33208*(c_jE*t6 - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = 0.66666*t19 + 0.5*(t11 + t14);
+    const fancy_real t22 = 0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y;
     /* -- backward pass, link link5 */
-    const fancy_real f_link4_x = 2.0*a_link4_x - 1.5*t6 - 0.5*(c_jE*t17 + s_jE*t18);
-    const fancy_real f_link4_y = 2.0*a_link4_y + 1.5*t10 + 0.5*(c_jE*t18 - s_jE*t17);
-    const fancy_real f_link4_z = f_link5_z - t12;
-    const fancy_real n_link4_x = c_jE*n_link5_x - s_jE*n_link5_y - 1.5*a_link4_y;
-    const fancy_real n_link4_y = 1.5*a_link4_x + (s_jE*n_link5_x + c_jE*n_link5_y);
+    const fancy_real t23 = 0.5*(c_jE*t20 - s_jE*t21);
+    const fancy_real t24 = 0.5*(s_jE*t20 + c_jE*t21);
+    const fancy_real t25 = 2.0*t15 + 1.5*t9 + t23;
+    const fancy_real t26 = 2.0*t16 - 1.5*t13 + t24;
+    const fancy_real t27 = 2.0*t14 + 1.5*t11 + 0.5*(wd_link5_y + t19);
+    const fancy_real n_link4_x = 1.5*t16 + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real t19 = t12 - f_link5_z;
-    const fancy_real f_link3_x = f_link4_x - 0.5*t7;
-    const fancy_real f_link3_y = 0.5*t6 + t19;
-    const fancy_real f_link3_z = f_link4_y - 0.5*t9;
-    const fancy_real n_link3_x = n_link4_x - q[3]*f_link4_y - (1.3345799999999997*t4 + 2.0037399999999996*t4);
-    const fancy_real n_link3_y = 0.66916*wd_link3_y - 0.5*a_link3_z - (n_link5_z + f_link4_y);
-    const fancy_real n_link3_z = 0.5*a_link3_y - 1.3345799999999997*t6 + (n_link4_y + (t19 + q[3]*f_link4_x));
+    const fancy_real f_link3_y = 0.5*t9 + t27;
+    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*t7 + (t22 + t26);
     /* -- backward pass, link link3 */
-    const fancy_real t20 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const fancy_real f_link2_x = t20 - 2.0*t2;
-    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*t1 + f_link3_z;
-    /* -- backward pass, link link2 */
-    const fancy_real n_link1_z = 0.5*(p->m1*a_link1_y) + (1.5*t2 - (t20 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p->ll*f_link2_z - q[1]*f_link2_x));
+    const fancy_real t28 = c_jC*(0.5*t10 + t25) + s_jC*f_link3_y;
+    const fancy_real t29 = 2.0*t3 + 1.5*t2 + (0.5*t12 + t26);
+    const fancy_real t30 = 1.5*t4 + (t28 + (s_jC*(3.3383199999999995*t6 - (n_link4_x + q[3]*t26)) - c_jC*n_link3_y));
     /* -- composite inertia, link link5 */
-    const fancy_real t21 = 0.5*c_jE;
-    const fancy_real t22 = -t21;
-    const fancy_real t23 = 0.5*s_jE;
-    const fancy_real t24 = c_jE*c_jE;
+    const fancy_real t31 = c_jE*c_jE;
+    const fancy_real t32 = 0.5*c_jE;
+    const fancy_real t33 = 0.5*s_jE;
+    const fancy_real t34 = -t32;
     /* -- composite inertia, link link4 */
-    const fancy_real t25 = 2.0*q[3];
-    const fancy_real t26 = q[3]*q[3];
-    const fancy_real t27 = 1.5*q[3];
-    const fancy_real t28 = t26 + 1.0 + (t21 + t27);
-    const fancy_real t29 = 2.0*t28;
-    const fancy_real t30 = t25 + 1.5;
-    const fancy_real t31 = q[3]*c_jE;
-    const fancy_real t32 = t21 + (t30 + 0.5*t31);
-    const fancy_real t33 = s_jE + q[3]*s_jE;
-    const fancy_real t34 = t21 + 2.5;
+    const fancy_real t35 = 2.0*q[3];
+    const fancy_real t36 = q[3]*q[3];
+    const fancy_real t37 = 1.5*q[3];
+    const fancy_real t38 = t36 + 1.0 + (t32 + t37);
+    const fancy_real t39 = 2.0*t38;
+    const fancy_real t40 = t35 + 1.5;
+    const fancy_real t41 = q[3]*c_jE;
+    const fancy_real t42 = t32 + (t40 + 0.5*t41);
+    const fancy_real t43 = s_jE + q[3]*s_jE;
+    const fancy_real t44 = t32 + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t35 = s_jC*(t29 - 2.0 - t21 - t21 - 0.33207999999999993*t24 + 1.3345799999999997) + c_jC*t32;
-    const fancy_real t36 = s_jC*t32 + c_jC*(2.0*(t28 - t26) - t27 - t27 + 0.3345799999999999);
-    const fancy_real t37 = c_jC*t34 - s_jC*(-t25 - 1.5);
+    const fancy_real t45 = s_jC*(1.3345799999999997 - (0.33208*t31 + (t32 + (t32 - (t39 - 2.0))))) + c_jC*t42;
+    const fancy_real t46 = s_jC*t42 + c_jC*(0.33458 - (t37 + (t37 + 2.0*(t36 - t38))));
+    const fancy_real t47 = c_jC*t44 - s_jC*(-t35 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real t38 = s_jC*t35 + c_jC*t36 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t37 + q[1]*(t23 + 3.5))) + 2.00624;
+    const fancy_real t48 = s_jC*t45 + c_jC*t46 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t47 + q[1]*(t33 + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t39 = c_jC*t30 - s_jC*t34;
-    const fancy_real t40 = 0.5*(c_jC*t33) - s_jC*(t23 + 0.33207999999999993*(c_jE*s_jE)) + t39 + q[1]*t39;
+    const fancy_real t49 = s_jC*t44 - c_jC*t40;
+    const fancy_real t50 = s_jC*(0.33208*(c_jE*s_jE) + t33) - 0.5*(c_jC*t43) + t49 + q[1]*t49;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t41 = t22 - 2.0;
-    const fancy_real t42 = c_jC*s_jE;
-    const fancy_real t43 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real t51 = t34 - 2.0;
+    const fancy_real t52 = c_jC*s_jE;
+    const fancy_real t53 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t44 = 0.5*t42 - (c_jC*(t22 - 0.3345799999999999) - 0.5*(s_jC*(c_jE + t31))) + 0.5*(p->ll*c_jE + q[1]*t42);
+    const fancy_real t54 = 0.5*t52 + (0.5*(s_jC*(c_jE + t41)) - c_jC*(t34 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t52);
     /* -- L^T L factorisation */
-    const fancy_real t45 = sqrt(t29 - 0.33207999999999993*(s_jE*s_jE) + 2.0037399999999996 - 0.7472054516109752*(t33*t33) - 0.4999999999999999*(t41*t41));
-    const fancy_real t46 = 1.0/t45;
-    const fancy_real t47 = (1.4944109032219504*(t33*t44) - t40 + 0.4999999999999999*(t41*t43))*t46;
-    const fancy_real t48 = c_jE*t33*t46;
-    const fancy_real t49 = sqrt(4.0 - 0.7472054516109752*t24 - 0.5583159869171613*(t48*t48));
-    const fancy_real t50 = 1.0/t49;
-    const fancy_real t51 = (t37 + 4.0*p->ll - 1.4944109032219504*(c_jE*t44) - 0.7472054516109752*(t47*t48))*t50;
-    const fancy_real t52 = sqrt(t38 - 2.9888218064439007*(t44*t44) - 0.4999999999999999*(t43*t43) - t47*t47 - t51*t51);
-    const fancy_real t53 = 1.0/t52;
+    const fancy_real t55 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t39) - 0.7472054516109748*(t43*t43) - 0.4999999999999999*(t51*t51));
+    const fancy_real t56 = 1.0/t55;
+    const fancy_real t57 = (t50 + 1.4944109032219497*(t43*t54) + 0.4999999999999999*(t51*t53))*t56;
+    const fancy_real t58 = c_jE*t43*t56;
+    const fancy_real t59 = sqrt(4.0 - 0.7472054516109748*t31 - 0.5583159869171609*(t58*t58));
+    const fancy_real t60 = 1.0/t59;
+    const fancy_real t61 = (t47 + 4.0*p->ll - 1.4944109032219497*(c_jE*t54) - 0.7472054516109748*(t57*t58))*t60;
+    const fancy_real t62 = sqrt(t48 - 2.9888218064438994*(t54*t54) - 0.4999999999999999*(t53*t53) - t57*t57 - t61*t61);
+    const fancy_real t63 = 1.0/t62;
     /* -- outputs */
-    const fancy_real t54 = tau[3] - f_link4_z;
-    const fancy_real t55 = tau[4] - n_link5_z;
+    const fancy_real t64 = tau[0] + (0.5*(p->m1*t1) - (t30 - (p->ll*t29 - q[1]*(2.0*t4 + t28))));
+    const fancy_real t65 = tau[2] + (1.3345799999999997*t9 - 0.5*a_link3_y + (1.5*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q[3]*t25)));
+    const fancy_real t66 = tau[3] + t27;
+    const fancy_real t67 = tau[4] + t22;
     /* -- L^T L solve */
-    const fancy_real t56 = t46*(tau[2] - n_link3_z + 1.4944109032219504*(t33*t55) - 0.4999999999999999*(t41*t54));
-    const fancy_real t57 = t50*(tau[1] - f_link2_z - 1.4944109032219504*(c_jE*t55) - 0.7472054516109752*(t48*t56));
-    const fancy_real t58 = t53*(tau[0] - n_link1_z - 2.9888218064439007*(t44*t55) + 0.4999999999999999*(t43*t54) - t47*t56 - t51*t57);
-    const fancy_real t59 = t53*t58;
-    qdd[0] = t59;
-    const fancy_real t60 = t50*(t57 - t51*t59);
-    qdd[1] = t60;
-    const fancy_real t61 = t46*(t56 - t47*t59 - 0.7472054516109752*(t48*t60));
-    qdd[2] = t61;
-    qdd[3] = 0.4999999999999999*(t54 + t43*t59 - t41*t61);
-    qdd[4] = 1.7288209295481995*(1.7288209295481995*(t55 - t44*t59) - 0.8644104647740998*(c_jE*t60) + 0.8644104647740998*(t33*t61));
+    const fancy_real t68 = t56*(t65 + 1.4944109032219497*(t43*t67) - 0.4999999999999999*(t51*t66));
+    const fancy_real t69 = t60*(tau[1] + t29 - 1.4944109032219497*(c_jE*t67) - 0.7472054516109748*(t58*t68));
+    const fancy_real t70 = t63*(t64 - 2.9888218064438994*(t54*t67) + 0.4999999999999999*(t53*t66) - t57*t68 - t61*t69);
+    const fancy_real t71 = t63*t70;
+    qdd[0] = t71;
+    const fancy_real t72 = t60*(t69 - t61*t71);
+    qdd[1] = t72;
+    const fancy_real t73 = t56*(t68 - t57*t71 - 0.7472054516109748*(t58*t72));
+    qdd[2] = t73;
+    qdd[3] = 0.4999999999999999*(t66 + t53*t71 - t51*t73);
+    qdd[4] = 1.728820929548199*(1.728820929548199*(t67 - t54*t71) - 0.8644104647740996*(c_jE*t72) + 0.8644104647740996*(t43*t73));
 }
 
-/* Poses of every frame in the base frame: 48 operations (21 mul, 21 add, 0 div, 6 sin/cos, 0 sqrt; and 7 negations). */
+/* Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations). */
 void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fancy_real poses[192])
 {
     /* -- joint sin/cos, link link1 */
@@ -667,54 +633,55 @@ void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fanc
     poses[182] = t10;
     poses[53] = -t10;
     poses[57] = -c_jC;
-    const fancy_real t11 = t3 - s_jA;
-    poses[51] = t11;
-    poses[131] = t11;
-    const fancy_real t12 = c_jA + t5;
-    poses[55] = t12;
-    poses[135] = t12;
+    const fancy_real t11 = s_jA - t3;
+    const fancy_real t12 = -t11;
+    poses[51] = t12;
+    poses[131] = t12;
+    const fancy_real t13 = c_jA + t5;
+    poses[55] = t13;
+    poses[135] = t13;
     /* -- pose in base0, link link4 */
-    const fancy_real t13 = q[3]*c_jC - s_jC;
-    poses[75] = t13;
-    const fancy_real t14 = t11 + (t7 + q[3]*t8);
-    poses[67] = t14;
-    const fancy_real t15 = t12 + (t9 + q[3]*t10);
-    poses[71] = t15;
+    const fancy_real t14 = s_jC - q[3]*c_jC;
+    poses[75] = -t14;
+    const fancy_real t15 = t11 - (t7 + q[3]*t8);
+    poses[67] = -t15;
+    const fancy_real t16 = t13 + (t9 + q[3]*t10);
+    poses[71] = t16;
     /* -- pose in base0, link link5 */
-    const fancy_real t16 = c_jE*t7 - s_jA*s_jE;
-    poses[80] = t16;
-    poses[176] = t16;
-    const fancy_real t17 = -(s_jE*t7 + s_jA*c_jE);
-    poses[81] = t17;
-    poses[177] = t17;
-    const fancy_real t18 = c_jE*t9 + c_jA*s_jE;
-    poses[84] = t18;
-    poses[180] = t18;
-    const fancy_real t19 = c_jA*c_jE - s_jE*t9;
-    poses[85] = t19;
-    poses[181] = t19;
-    const fancy_real t20 = s_jC*c_jE;
-    const fancy_real t21 = -t20;
-    poses[88] = t21;
-    poses[184] = t21;
-    const fancy_real t22 = s_jC*s_jE;
-    poses[89] = t22;
-    poses[185] = t22;
-    const fancy_real t23 = t8 + t14;
-    poses[83] = t23;
-    poses[163] = t23;
-    const fancy_real t24 = t10 + t15;
-    poses[87] = t24;
-    poses[167] = t24;
-    const fancy_real t25 = c_jC + t13;
-    poses[91] = t25;
-    poses[171] = t25;
+    const fancy_real t17 = c_jE*t7 - s_jA*s_jE;
+    poses[80] = t17;
+    poses[176] = t17;
+    const fancy_real t18 = -(s_jE*t7 + s_jA*c_jE);
+    poses[81] = t18;
+    poses[177] = t18;
+    const fancy_real t19 = c_jE*t9 + c_jA*s_jE;
+    poses[84] = t19;
+    poses[180] = t19;
+    const fancy_real t20 = -(s_jE*t9 - c_jA*c_jE);
+    poses[85] = t20;
+    poses[181] = t20;
+    const fancy_real t21 = s_jC*c_jE;
+    const fancy_real t22 = -t21;
+    poses[88] = t22;
+    poses[184] = t22;
+    const fancy_real t23 = s_jC*s_jE;
+    poses[89] = t23;
+    poses[185] = t23;
+    const fancy_real t24 = t8 - t15;
+    poses[83] = t24;
+    poses[163] = t24;
+    const fancy_real t25 = t10 + t16;
+    poses[87] = t25;
+    poses[167] = t25;
+    const fancy_real t26 = c_jC - t14;
+    poses[91] = t26;
+    poses[171] = t26;
     /* -- outputs */
-    poses[147] = t7 + t11;
-    poses[151] = t9 + t12;
-    poses[179] = t16 + t23;
-    poses[183] = t18 + t24;
-    poses[187] = t25 - t20;
+    poses[147] = t7 - t11;
+    poses[151] = t9 + t13;
+    poses[179] = t17 + t24;
+    poses[183] = t19 + t25;
+    poses[187] = -(t21 - t26);
     /* -- outputs */
     poses[0] = 1.0;
     poses[1] = 0.0;
@@ -821,7 +788,7 @@ void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fanc
     poses[191] = 1.0;
 }
 
-/* Inverse dynamics (Newton-Euler): 228 operations (107 mul, 115 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations). */
+/* Inverse dynamics (Newton-Euler): 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations). */
 void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real tau[5])
 {
     /* -- joint sin/cos, link link1 */
@@ -834,79 +801,70 @@ void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
     const fancy_real c_jE = cos(q[4]);
     const fancy_real s_jE = sin(q[4]);
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y = gravity[0]*s_jA - gravity[1]*c_jA;
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
-    const fancy_real t1 = qd[0]*qd[0];
-    const fancy_real t2 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t1 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] + (a_link1_y + (p->ll*qdd[0] - q[1]*t1));
+    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
     /* -- forward pass, link link3 */
-    const fancy_real t3 = qd[0]*s_jC;
+    const fancy_real t4 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t4 = qdd[0]*c_jC;
     const fancy_real t5 = qd[2]*w_link4_z;
     const fancy_real t6 = qdd[0]*s_jC + t5;
-    const fancy_real t7 = qd[2]*t3;
-    const fancy_real wd_link3_y = t7 - t4;
-    const fancy_real t8 = qdd[0] + t2;
-    const fancy_real a_link3_z = a_link2_z - t1;
-    const fancy_real a_link3_x = gravity[2]*s_jC - c_jC*t8;
+    const fancy_real t7 = qd[2]*t4;
+    const fancy_real wd_link4_z = qdd[0]*c_jC - t7;
+    const fancy_real t8 = qdd[0] + t3;
+    const fancy_real t9 = t2 - a_link2_z;
     const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t8;
     /* -- forward pass, link link4 */
-    const fancy_real wd_link4_z = t4 - t7;
-    const fancy_real t9 = qd[2]*qd[2];
-    const fancy_real t10 = t3*w_link4_z;
-    const fancy_real t11 = w_link4_z*w_link4_z + t9;
-    const fancy_real t12 = qdd[2] + t10;
-    const fancy_real t13 = t3*t3 + t9;
-    const fancy_real t14 = t7 + wd_link3_y;
-    const fancy_real t15 = t5 + t6;
-    const fancy_real a_link4_x = a_link3_x - (t11 + q[3]*(t10 - qdd[2])) + 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y = a_link3_z + (q[3]*t15 - t14) + 2.0*(qd[3]*t3);
-    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t12 + q[3]*t13));
+    const fancy_real t10 = qd[2]*qd[2];
+    const fancy_real t11 = t4*w_link4_z;
+    const fancy_real t12 = w_link4_z*w_link4_z + t10;
+    const fancy_real t13 = qdd[2] - t11;
+    const fancy_real t14 = qdd[2] + t11;
+    const fancy_real t15 = t4*t4 + t10;
+    const fancy_real t16 = t7 - wd_link4_z;
+    const fancy_real t17 = t5 + t6;
+    const fancy_real t18 = c_jC*t8 - gravity[2]*s_jC + (t12 - q[3]*t13) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t19 = t9 + (t16 - q[3]*t17) - 2.0*(qd[3]*t4);
+    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t14 + q[3]*t15));
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x = qd[2]*s_jE - c_jE*t3;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t3;
+    const fancy_real t20 = c_jE*t4 - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t4;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_x = qdd[2]*s_jE - c_jE*t6 + qd[4]*w_link5_y;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + s_jE*t6 - qd[4]*w_link5_x;
+    const fancy_real wd_link5_y = qdd[2]*c_jE + s_jE*t6 + qd[4]*t20;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
-    const fancy_real a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
+    const fancy_real a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     /* -- body force, link link5 */
-    const fancy_real t16 = w_link5_z*w_link5_z;
-    const fancy_real t17 = w_link5_x*w_link5_y;
-    const fancy_real t18 = w_link5_x*w_link5_z;
-    const fancy_real t19 = w_link5_y*w_link5_z;
-    const fancy_real n_link5_x = 0.3345799999999999*t19 - 0.5*t17 - (0.33207999999999993*wd_link5_x + 0.5*wd_link5_z) - (f_ext[30] - f_ext[34]);
-    const fancy_real t20 = 0.6666599999999998*t18 + 0.5*(t16 - w_link5_x*w_link5_x) + 0.5*a_link4_z + (f_ext[31] + f_ext[33]);
-    const fancy_real n_link5_z = 0.3345799999999999*wd_link5_z - 0.5*wd_link5_x + (0.5*t19 + 0.33207999999999993*t17) + 0.5*a_link5_y - f_ext[32];
-    tau[4] = n_link5_z;
-    const fancy_real t21 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + t16);
-    const fancy_real f_link5_y = 0.5*(wd_link5_z + t17) - f_ext[34];
-    const fancy_real f_link5_z = 0.5*(t18 - wd_link5_y) - f_ext[35];
+    const fancy_real t21 = t20*w_link5_y;
+    const fancy_real t22 = t20*w_link5_z;
+    const fancy_real t23 = f_ext[30] - (0.33208*(c_jE*t6 - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
+    const fancy_real t24 = f_ext[31] - (0.66666*t22 + 0.5*(t15 - a_link4_z));
+    const fancy_real t25 = f_ext[32] - (0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y);
+    tau[4] = -t25;
+    const fancy_real t26 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
+    const fancy_real t27 = f_ext[34] - 0.5*(wd_link5_z - t21);
     /* -- backward pass, link link5 */
-    const fancy_real f_link4_x = 2.0*a_link4_x + 1.5*(qdd[2] - t10) - f_ext[27] - (c_jE*t21 + s_jE*f_link5_y);
-    const fancy_real f_link4_y = 2.0*a_link4_y + 1.5*t15 - f_ext[28] + (c_jE*f_link5_y - s_jE*t21);
-    const fancy_real f_link4_z = 2.0*a_link4_z - 1.5*t13 - f_ext[29] + f_link5_z;
-    tau[3] = f_link4_z;
-    const fancy_real n_link4_x = c_jE*n_link5_x + s_jE*t20 - (f_ext[24] + 1.5*a_link4_y);
-    const fancy_real n_link4_y = 1.5*a_link4_x - f_ext[25] + (s_jE*n_link5_x - c_jE*t20);
+    const fancy_real t28 = c_jE*t26 - s_jE*t27;
+    const fancy_real t29 = s_jE*t26 + c_jE*t27;
+    const fancy_real t30 = f_ext[27] + (2.0*t18 - 1.5*t13) + t28;
+    const fancy_real t31 = f_ext[28] + (2.0*t19 - 1.5*t17) + t29;
+    const fancy_real t32 = f_ext[29] - (2.0*a_link4_z - 1.5*t15) + (f_ext[35] + 0.5*(wd_link5_y + t22));
+    tau[3] = -t32;
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_x = f_link4_x - (f_ext[21] + 0.5*t11);
-    const fancy_real f_link3_y = 0.5*t12 - f_ext[22] - f_link4_z;
-    const fancy_real f_link3_z = f_link4_y - (f_ext[23] + 0.5*t14);
-    const fancy_real n_link3_x = n_link4_x - q[3]*f_link4_y - (f_ext[18] + (1.3345799999999997*t6 + 2.0037399999999996*t5));
-    const fancy_real n_link3_y = 0.66916*t7 - 0.5*a_link3_z - f_ext[19] + (f_ext[26] - n_link5_z - f_link4_y);
-    tau[2] = 2.0037399999999996*qdd[2] - 1.3345799999999997*t10 + 0.5*a_link3_y - f_ext[20] + (n_link4_y + (q[3]*f_link4_x - f_link4_z));
+    tau[2] = -(f_ext[20] - (2.0037399999999996*qdd[2] - 1.3345799999999997*t11 + 0.5*a_link3_y) + (f_ext[25] + 1.5*t18 + (t28 + (s_jE*t23 + c_jE*t24)) - (t32 - q[3]*t30)));
     /* -- backward pass, link link3 */
-    const fancy_real t22 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const fancy_real f_link2_x = t22 - (f_ext[15] + (2.0*t2 + 1.5*qdd[0]));
-    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*t1 - f_ext[17] + f_link3_z;
-    tau[1] = f_link2_z;
+    const fancy_real t33 = c_jC*(f_ext[21] + 0.5*t12 + t30) - s_jC*(f_ext[22] - 0.5*t14 - t32);
+    const fancy_real t34 = s_jC*(f_ext[18] + (1.3345799999999997*t6 + 2.0037399999999996*t5) + (f_ext[24] - 1.5*t19 - (t29 - (c_jE*t23 - s_jE*t24)) - q[3]*t31));
+    const fancy_real t35 = t33 + (t34 + c_jC*(f_ext[19] - (0.66916*t7 + 0.5*t9) - (t31 + (f_ext[26] + t25))));
+    const fancy_real t36 = f_ext[17] - (2.0*a_link2_z - 1.5*t2) + (f_ext[23] + 0.5*t16 + t31);
+    tau[1] = -t36;
     /* -- backward pass, link link2 */
-    tau[0] = 2.00624*qdd[0] + 0.5*(p->m1*a_link1_y) - f_ext[8] + (f_ext[13] + 1.5*t2 - (t22 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p->ll*f_link2_z - q[1]*f_link2_x));
+    const fancy_real t37 = f_ext[13] + 1.5*t3 + t35 - (p->ll*t36 - q[1]*(f_ext[15] + (2.0*t3 + 1.5*qdd[0]) + t33));
+    tau[0] = -(f_ext[8] - (2.00624*qdd[0] - 0.5*(p->m1*t1)) - t37);
 }
 
-/* Forward dynamics: 398 operations (207 mul, 179 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations). */
+/* Forward dynamics: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
 void fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real qdd[5])
 {
     /* -- joint sin/cos, link link1 */
@@ -919,128 +877,115 @@ void fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
     const fancy_real c_jE = cos(q[4]);
     const fancy_real s_jE = sin(q[4]);
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y = gravity[0]*s_jA - gravity[1]*c_jA;
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
-    const fancy_real t1 = qd[0]*qd[0];
-    const fancy_real a_link2_z = a_link1_y - q[1]*t1;
-    const fancy_real t2 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t1 + 2.0*(qd[0]*qd[1]);
+    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real t3 = t1 + q[1]*t2;
+    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
     /* -- forward pass, link link3 */
-    const fancy_real t3 = qd[0]*s_jC;
+    const fancy_real t5 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t4 = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*t3;
-    const fancy_real a_link3_z = a_link2_z - t1;
-    const fancy_real a_link3_x = gravity[2]*s_jC - c_jC*t2;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t2;
+    const fancy_real t6 = qd[2]*w_link4_z;
+    const fancy_real wd_link3_y = qd[2]*t5;
+    const fancy_real t7 = t2 + t3;
+    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t4;
     /* -- forward pass, link link4 */
-    const fancy_real t5 = qd[2]*qd[2];
-    const fancy_real t6 = t3*w_link4_z;
-    const fancy_real t7 = w_link4_z*w_link4_z + t5;
-    const fancy_real t8 = t3*t3 + t5;
-    const fancy_real t9 = wd_link3_y + wd_link3_y;
-    const fancy_real t10 = t4 + t4;
-    const fancy_real t11 = a_link3_y + (t6 + q[3]*t8);
-    const fancy_real a_link4_x = a_link3_x - (t7 + q[3]*t6) + 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y = a_link3_z + (q[3]*t10 - t9) + 2.0*(qd[3]*t3);
+    const fancy_real t8 = qd[2]*qd[2];
+    const fancy_real t9 = t5*w_link4_z;
+    const fancy_real t10 = w_link4_z*w_link4_z + t8;
+    const fancy_real t11 = t5*t5 + t8;
+    const fancy_real t12 = wd_link3_y + wd_link3_y;
+    const fancy_real t13 = t6 + t6;
+    const fancy_real t14 = a_link3_y + (t9 + q[3]*t11);
+    const fancy_real t15 = c_jC*t4 - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t16 = t7 + (t12 - q[3]*t13) - 2.0*(qd[3]*t5);
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x = qd[2]*s_jE - c_jE*t3;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t3;
+    const fancy_real t17 = c_jE*t5 - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t5;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_x = qd[4]*w_link5_y - c_jE*t4;
-    const fancy_real wd_link5_y = s_jE*t4 - qd[4]*w_link5_x;
-    const fancy_real a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
-    /* -- body force, link link4 */
-    const fancy_real t12 = f_ext[29] + (2.0*t11 + 1.5*t8);
+    const fancy_real wd_link5_y = s_jE*t6 + qd[4]*t17;
+    const fancy_real a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     /* -- body force, link link5 */
-    const fancy_real t13 = w_link5_z*w_link5_z;
-    const fancy_real t14 = w_link5_x*w_link5_y;
-    const fancy_real t15 = w_link5_x*w_link5_z;
-    const fancy_real t16 = w_link5_y*w_link5_z;
-    const fancy_real n_link5_x = 0.5*wd_link3_y - 0.33207999999999993*wd_link5_x + (0.3345799999999999*t16 - 0.5*t14) - (f_ext[30] - f_ext[34]);
-    const fancy_real n_link5_y = 0.5*t11 - (0.6666599999999998*t15 + 0.5*(t13 - w_link5_x*w_link5_x)) - (f_ext[31] + f_ext[33]);
-    const fancy_real n_link5_z = 0.5*t16 + 0.33207999999999993*t14 - (0.5*wd_link5_x + 0.3345799999999999*wd_link3_y) + 0.5*a_link5_y - f_ext[32];
-    const fancy_real t17 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + t13);
-    const fancy_real f_link5_y = 0.5*(t14 - wd_link3_y) - f_ext[34];
-    const fancy_real f_link5_z = 0.5*(t15 - wd_link5_y) - f_ext[35];
+    const fancy_real t18 = t17*w_link5_y;
+    const fancy_real t19 = t17*w_link5_z;
+    const fancy_real t20 = f_ext[30] - (0.33208*(c_jE*t6 - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
+    const fancy_real t21 = f_ext[31] - (0.66666*t19 + 0.5*(t11 + t14));
+    const fancy_real t22 = f_ext[32] + (0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y);
+    const fancy_real t23 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
+    const fancy_real t24 = f_ext[34] + 0.5*(wd_link3_y + t18);
     /* -- backward pass, link link5 */
-    const fancy_real f_link4_x = 2.0*a_link4_x - 1.5*t6 - f_ext[27] - (c_jE*t17 + s_jE*f_link5_y);
-    const fancy_real f_link4_y = 2.0*a_link4_y + 1.5*t10 - f_ext[28] + (c_jE*f_link5_y - s_jE*t17);
-    const fancy_real f_link4_z = f_link5_z - t12;
-    const fancy_real n_link4_x = c_jE*n_link5_x - s_jE*n_link5_y - (f_ext[24] + 1.5*a_link4_y);
-    const fancy_real n_link4_y = 1.5*a_link4_x - f_ext[25] + (s_jE*n_link5_x + c_jE*n_link5_y);
-    /* -- backward pass, link link4 */
-    const fancy_real t18 = t12 - f_link5_z;
-    const fancy_real f_link3_x = f_link4_x - (f_ext[21] + 0.5*t7);
-    const fancy_real f_link3_y = 0.5*t6 - f_ext[22] + t18;
-    const fancy_real f_link3_z = f_link4_y - (f_ext[23] + 0.5*t9);
-    const fancy_real n_link3_x = n_link4_x - q[3]*f_link4_y - (f_ext[18] + (1.3345799999999997*t4 + 2.0037399999999996*t4));
-    const fancy_real n_link3_y = 0.66916*wd_link3_y - 0.5*a_link3_z - f_ext[19] + (f_ext[26] - n_link5_z - f_link4_y);
-    const fancy_real n_link3_z = 0.5*a_link3_y - 1.3345799999999997*t6 - f_ext[20] + (n_link4_y + (t18 + q[3]*f_link4_x));
+    const fancy_real t25 = c_jE*t23 - s_jE*t24;
+    const fancy_real t26 = s_jE*t23 + c_jE*t24;
+    const fancy_real t27 = f_ext[27] + (2.0*t15 + 1.5*t9) + t25;
+    const fancy_real t28 = f_ext[28] + (2.0*t16 - 1.5*t13) + t26;
+    const fancy_real t29 = f_ext[29] + (2.0*t14 + 1.5*t11) + (f_ext[35] + 0.5*(wd_link5_y + t19));
     /* -- backward pass, link link3 */
-    const fancy_real t19 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const fancy_real f_link2_x = t19 - (f_ext[15] + 2.0*t2);
-    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*t1 - f_ext[17] + f_link3_z;
+    const fancy_real t30 = c_jC*(f_ext[21] + 0.5*t10 + t27) - s_jC*(f_ext[22] - 0.5*t9 - t29);
+    const fancy_real t31 = s_jC*(f_ext[18] + 3.3383199999999995*t6 + (f_ext[24] - 1.5*t16 - (t26 - (c_jE*t20 - s_jE*t21)) - q[3]*t28));
+    const fancy_real t32 = t30 + (t31 + c_jC*(f_ext[19] - (0.66916*wd_link3_y + 0.5*t7) - (t28 + (f_ext[26] + t22))));
+    const fancy_real t33 = f_ext[17] + (2.0*t3 + 1.5*t2) + (f_ext[23] + 0.5*t12 + t28);
     /* -- backward pass, link link2 */
-    const fancy_real n_link1_z = 0.5*(p->m1*a_link1_y) - f_ext[8] + (f_ext[13] + 1.5*t2 - (t19 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p->ll*f_link2_z - q[1]*f_link2_x));
+    const fancy_real t34 = f_ext[8] + 0.5*(p->m1*t1) - (f_ext[13] + 1.5*t4 + t32 - (p->ll*t33 - q[1]*(f_ext[15] + 2.0*t4 + t30)));
     /* -- composite inertia, link link5 */
-    const fancy_real t20 = 0.5*c_jE;
-    const fancy_real t21 = -t20;
-    const fancy_real t22 = 0.5*s_jE;
-    const fancy_real t23 = c_jE*c_jE;
+    const fancy_real t35 = c_jE*c_jE;
+    const fancy_real t36 = 0.5*c_jE;
+    const fancy_real t37 = 0.5*s_jE;
+    const fancy_real t38 = -t36;
     /* -- composite inertia, link link4 */
-    const fancy_real t24 = 2.0*q[3];
-    const fancy_real t25 = q[3]*q[3];
-    const fancy_real t26 = 1.5*q[3];
-    const fancy_real t27 = t25 + 1.0 + (t20 + t26);
-    const fancy_real t28 = 2.0*t27;
-    const fancy_real t29 = t24 + 1.5;
-    const fancy_real t30 = q[3]*c_jE;
-    const fancy_real t31 = t20 + (t29 + 0.5*t30);
-    const fancy_real t32 = s_jE + q[3]*s_jE;
-    const fancy_real t33 = t20 + 2.5;
+    const fancy_real t39 = 2.0*q[3];
+    const fancy_real t40 = q[3]*q[3];
+    const fancy_real t41 = 1.5*q[3];
+    const fancy_real t42 = t40 + 1.0 + (t36 + t41);
+    const fancy_real t43 = 2.0*t42;
+    const fancy_real t44 = t39 + 1.5;
+    const fancy_real t45 = q[3]*c_jE;
+    const fancy_real t46 = t36 + (t44 + 0.5*t45);
+    const fancy_real t47 = s_jE + q[3]*s_jE;
+    const fancy_real t48 = t36 + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t34 = s_jC*(t28 - 2.0 - t20 - t20 - 0.33207999999999993*t23 + 1.3345799999999997) + c_jC*t31;
-    const fancy_real t35 = s_jC*t31 + c_jC*(2.0*(t27 - t25) - t26 - t26 + 0.3345799999999999);
-    const fancy_real t36 = c_jC*t33 - s_jC*(-t24 - 1.5);
+    const fancy_real t49 = s_jC*(1.3345799999999997 - (0.33208*t35 + (t36 + (t36 - (t43 - 2.0))))) + c_jC*t46;
+    const fancy_real t50 = s_jC*t46 + c_jC*(0.33458 - (t41 + (t41 + 2.0*(t40 - t42))));
+    const fancy_real t51 = c_jC*t48 - s_jC*(-t39 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real t37 = s_jC*t34 + c_jC*t35 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t36 + q[1]*(t22 + 3.5))) + 2.00624;
+    const fancy_real t52 = s_jC*t49 + c_jC*t50 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t51 + q[1]*(t37 + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t38 = c_jC*t29 - s_jC*t33;
-    const fancy_real t39 = 0.5*(c_jC*t32) - s_jC*(t22 + 0.33207999999999993*(c_jE*s_jE)) + t38 + q[1]*t38;
+    const fancy_real t53 = s_jC*t48 - c_jC*t44;
+    const fancy_real t54 = s_jC*(0.33208*(c_jE*s_jE) + t37) - 0.5*(c_jC*t47) + t53 + q[1]*t53;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t40 = t21 - 2.0;
-    const fancy_real t41 = c_jC*s_jE;
-    const fancy_real t42 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real t55 = t38 - 2.0;
+    const fancy_real t56 = c_jC*s_jE;
+    const fancy_real t57 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t43 = 0.5*t41 - (c_jC*(t21 - 0.3345799999999999) - 0.5*(s_jC*(c_jE + t30))) + 0.5*(p->ll*c_jE + q[1]*t41);
+    const fancy_real t58 = 0.5*t56 + (0.5*(s_jC*(c_jE + t45)) - c_jC*(t38 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t56);
     /* -- L^T L factorisation */
-    const fancy_real t44 = sqrt(t28 - 0.33207999999999993*(s_jE*s_jE) + 2.0037399999999996 - 0.7472054516109752*(t32*t32) - 0.4999999999999999*(t40*t40));
-    const fancy_real t45 = 1.0/t44;
-    const fancy_real t46 = (1.4944109032219504*(t32*t43) - t39 + 0.4999999999999999*(t40*t42))*t45;
-    const fancy_real t47 = c_jE*t32*t45;
-    const fancy_real t48 = sqrt(4.0 - 0.7472054516109752*t23 - 0.5583159869171613*(t47*t47));
-    const fancy_real t49 = 1.0/t48;
-    const fancy_real t50 = (t36 + 4.0*p->ll - 1.4944109032219504*(c_jE*t43) - 0.7472054516109752*(t46*t47))*t49;
-    const fancy_real t51 = sqrt(t37 - 2.9888218064439007*(t43*t43) - 0.4999999999999999*(t42*t42) - t46*t46 - t50*t50);
-    const fancy_real t52 = 1.0/t51;
+    const fancy_real t59 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t43) - 0.7472054516109748*(t47*t47) - 0.4999999999999999*(t55*t55));
+    const fancy_real t60 = 1.0/t59;
+    const fancy_real t61 = (t54 + 1.4944109032219497*(t47*t58) + 0.4999999999999999*(t55*t57))*t60;
+    const fancy_real t62 = c_jE*t47*t60;
+    const fancy_real t63 = sqrt(4.0 - 0.7472054516109748*t35 - 0.5583159869171609*(t62*t62));
+    const fancy_real t64 = 1.0/t63;
+    const fancy_real t65 = (t51 + 4.0*p->ll - 1.4944109032219497*(c_jE*t58) - 0.7472054516109748*(t61*t62))*t64;
+    const fancy_real t66 = sqrt(t52 - 2.9888218064438994*(t58*t58) - 0.4999999999999999*(t57*t57) - t61*t61 - t65*t65);
+    const fancy_real t67 = 1.0/t66;
     /* -- outputs */
-    const fancy_real t53 = tau[3] - f_link4_z;
-    const fancy_real t54 = tau[4] - n_link5_z;
+    const fancy_real t68 = tau[2] + (f_ext[20] + (1.3345799999999997*t9 - 0.5*a_link3_y) + (f_ext[25] + 1.5*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q[3]*t27)));
+    const fancy_real t69 = tau[3] + t29;
+    const fancy_real t70 = tau[4] + t22;
     /* -- L^T L solve */
-    const fancy_real t55 = t45*(tau[2] - n_link3_z + 1.4944109032219504*(t32*t54) - 0.4999999999999999*(t40*t53));
-    const fancy_real t56 = t49*(tau[1] - f_link2_z - 1.4944109032219504*(c_jE*t54) - 0.7472054516109752*(t47*t55));
-    const fancy_real t57 = t52*(tau[0] - n_link1_z - 2.9888218064439007*(t43*t54) + 0.4999999999999999*(t42*t53) - t46*t55 - t50*t56);
-    const fancy_real t58 = t52*t57;
-    qdd[0] = t58;
-    const fancy_real t59 = t49*(t56 - t50*t58);
-    qdd[1] = t59;
-    const fancy_real t60 = t45*(t55 - t46*t58 - 0.7472054516109752*(t47*t59));
-    qdd[2] = t60;
-    qdd[3] = 0.4999999999999999*(t53 + t42*t58 - t40*t60);
-    qdd[4] = 1.7288209295481995*(1.7288209295481995*(t54 - t43*t58) - 0.8644104647740998*(c_jE*t59) + 0.8644104647740998*(t32*t60));
+    const fancy_real t71 = t60*(t68 + 1.4944109032219497*(t47*t70) - 0.4999999999999999*(t55*t69));
+    const fancy_real t72 = t64*(tau[1] + t33 - 1.4944109032219497*(c_jE*t70) - 0.7472054516109748*(t62*t71));
+    const fancy_real t73 = t67*(tau[0] + t34 - 2.9888218064438994*(t58*t70) + 0.4999999999999999*(t57*t69) - t61*t71 - t65*t72);
+    const fancy_real t74 = t67*t73;
+    qdd[0] = t74;
+    const fancy_real t75 = t64*(t72 - t65*t74);
+    qdd[1] = t75;
+    const fancy_real t76 = t60*(t71 - t61*t74 - 0.7472054516109748*(t62*t75));
+    qdd[2] = t76;
+    qdd[3] = 0.4999999999999999*(t69 + t57*t74 - t55*t76);
+    qdd[4] = 1.728820929548199*(1.728820929548199*(t70 - t58*t74) - 0.8644104647740996*(c_jE*t75) + 0.8644104647740996*(t47*t76));
 }
 
-/* fr_base0_T_fr_link1: 2 operations (0 mul, 0 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations). */
+/* fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
 void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
 {
     (void)p;
@@ -1067,7 +1012,7 @@ void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link2: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations). */
+/* fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
 void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
 {
     /* -- joint sin/cos, link link1 */
@@ -1094,7 +1039,7 @@ void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link3: 16 operations (8 mul, 4 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations). */
+/* fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations). */
 void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
 {
     /* -- joint sin/cos, link link1 */
@@ -1113,7 +1058,7 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params
     T[4] = s_jA*c_jC;
     T[5] = -(s_jA*s_jC);
     T[9] = -c_jC;
-    T[3] = p->ll*c_jA - q[1]*s_jA - s_jA;
+    T[3] = -(s_jA - (p->ll*c_jA - q[1]*s_jA));
     T[7] = c_jA + (p->ll*s_jA + q[1]*c_jA);
     /* -- outputs */
     T[10] = 0.0;
@@ -1124,7 +1069,7 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link4: 24 operations (11 mul, 9 add, 0 div, 4 sin/cos, 0 sqrt; and 2 negations). */
+/* fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
 void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
 {
     /* -- joint sin/cos, link link1 */
@@ -1148,8 +1093,8 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params
     const fancy_real t4 = s_jA*s_jC;
     T[6] = t4;
     /* -- pose in base0, link link4 */
-    T[11] = q[3]*c_jC - s_jC;
-    T[3] = p->ll*c_jA - q[1]*s_jA - s_jA + (t1 + q[3]*t2);
+    T[11] = -(s_jC - q[3]*c_jC);
+    T[3] = -(s_jA - (p->ll*c_jA - q[1]*s_jA) - (t1 + q[3]*t2));
     T[7] = c_jA + (p->ll*s_jA + q[1]*c_jA) + (t3 + q[3]*t4);
     /* -- outputs */
     T[9] = 0.0;
@@ -1159,7 +1104,7 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link5: 43 operations (21 mul, 16 add, 0 div, 6 sin/cos, 0 sqrt; and 2 negations). */
+/* fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations). */
 void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
 {
     /* -- joint sin/cos, link link1 */
@@ -1183,12 +1128,12 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params
     T[0] = c_jE*t1 - s_jA*s_jE;
     T[1] = -(s_jE*t1 + s_jA*c_jE);
     T[4] = c_jE*t3 + c_jA*s_jE;
-    T[5] = c_jA*c_jE - s_jE*t3;
+    T[5] = -(s_jE*t3 - c_jA*c_jE);
     T[8] = -(s_jC*c_jE);
     T[9] = s_jC*s_jE;
-    T[3] = t2 + (p->ll*c_jA - q[1]*s_jA - s_jA + (t1 + q[3]*t2));
+    T[3] = t2 - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (t1 + q[3]*t2));
     T[7] = t4 + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (t3 + q[3]*t4));
-    T[11] = c_jC + (q[3]*c_jC - s_jC);
+    T[11] = c_jC - (s_jC - q[3]*c_jC);
     /* -- outputs */
     T[12] = 0.0;
     T[13] = 0.0;
@@ -1196,7 +1141,7 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params
     T[15] = 1.0;
 }
 
-/* fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin/cos, 0 sqrt; and 0 negations). */
+/* fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations). */
 void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
 {
     (void)q;
@@ -1234,7 +1179,7 @@ void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params 
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link2: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations). */
+/* fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations). */
 void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
 {
     /* -- joint sin/cos, link link1 */
@@ -1276,7 +1221,7 @@ void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params 
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link3: 10 operations (4 mul, 4 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations). */
+/* fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations). */
 void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
 {
     /* -- joint sin/cos, link link1 */
@@ -1289,7 +1234,7 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params 
     J[2] = t1;
     J[16] = t1;
     /* -- pose in base0, link link3 */
-    J[20] = p->ll*c_jA - q[1]*s_jA - s_jA;
+    J[20] = -(s_jA - (p->ll*c_jA - q[1]*s_jA));
     /* -- outputs */
     J[15] = -(c_jA + (p->ll*s_jA + q[1]*c_jA));
     /* -- outputs */
@@ -1319,7 +1264,7 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params 
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link4: 31 operations (15 mul, 12 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations). */
+/* fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations). */
 void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
 {
     /* -- joint sin/cos, link link1 */
@@ -1340,17 +1285,17 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params 
     J[18] = t2;
     const fancy_real t3 = s_jA*s_jC;
     J[23] = t3;
-    const fancy_real t4 = p->ll*c_jA - q[1]*s_jA - s_jA;
+    const fancy_real t4 = s_jA - (p->ll*c_jA - q[1]*s_jA);
     const fancy_real t5 = c_jA + (p->ll*s_jA + q[1]*c_jA);
     /* -- pose in base0, link link4 */
-    const fancy_real t6 = q[3]*c_jC - s_jC;
-    const fancy_real t7 = t4 + (c_jA*c_jC + q[3]*t2);
-    J[20] = t7;
+    const fancy_real t6 = s_jC - q[3]*c_jC;
+    const fancy_real t7 = t4 - (c_jA*c_jC + q[3]*t2);
+    J[20] = -t7;
     const fancy_real t8 = t5 + (s_jA*c_jC + q[3]*t3);
     /* -- outputs */
-    J[17] = c_jA*t6;
-    J[22] = s_jA*t6;
-    J[27] = -(s_jA*(t8 - t5) + c_jA*(t7 - t4));
+    J[17] = -(c_jA*t6);
+    J[22] = -(s_jA*t6);
+    J[27] = s_jA*(t5 - t8) - c_jA*(t4 - t7);
     J[15] = -t8;
     /* -- outputs */
     J[0] = 0.0;
@@ -1373,7 +1318,7 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params 
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link5: 34 operations (15 mul, 15 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations). */
+/* fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations). */
 void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
 {
     /* -- joint sin/cos, link link1 */
@@ -1397,17 +1342,17 @@ void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[5], const fancy_params 
     const fancy_real t3 = s_jA*s_jC;
     J[9] = t3;
     J[23] = t3;
-    const fancy_real t4 = p->ll*c_jA - q[1]*s_jA - s_jA;
+    const fancy_real t4 = s_jA - (p->ll*c_jA - q[1]*s_jA);
     const fancy_real t5 = c_jA + (p->ll*s_jA + q[1]*c_jA);
     /* -- pose in base0, link link5 */
-    const fancy_real t6 = t2 + (t4 + (c_jA*c_jC + q[3]*t2));
+    const fancy_real t6 = t2 - (t4 - (c_jA*c_jC + q[3]*t2));
     J[20] = t6;
     const fancy_real t7 = t3 + (t5 + (s_jA*c_jC + q[3]*t3));
-    const fancy_real t8 = c_jC + (q[3]*c_jC - s_jC);
+    const fancy_real t8 = c_jC - (s_jC - q[3]*c_jC);
     /* -- outputs */
     J[17] = c_jA*t8;
     J[22] = s_jA*t8;
-    J[27] = -(s_jA*(t7 - t5) + c_jA*(t6 - t4));
+    J[27] = s_jA*(t5 - t7) - c_jA*(t4 + t6);
     J[15] = -t7;
     /* -- outputs */
     J[0] = 0.0;

@@ -68,7 +68,7 @@ typedef struct {
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param tau[5] output: joint forces (N m or N)
  *
- * Cost: 204 operations (107 mul, 91 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations).
+ * Cost: 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
  */
 void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_params *p, fancy_real tau[5]);
 
@@ -81,7 +81,7 @@ void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param g[5] output: generalised forces (N m or N)
  *
- * Cost: 65 operations (37 mul, 22 add, 0 div, 6 sin/cos, 0 sqrt; and 1 negations).
+ * Cost: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
  */
 void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], const fancy_params *p, fancy_real g[5]);
 
@@ -94,7 +94,7 @@ void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], con
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param c[5] output: generalised forces (N m or N)
  *
- * Cost: 162 operations (90 mul, 68 add, 0 div, 4 sin/cos, 0 sqrt; and 0 negations).
+ * Cost: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
  */
 void fancy_coriolis_terms(const fancy_real q[5], const fancy_real qd[5], const fancy_params *p, fancy_real c[5]);
 
@@ -106,7 +106,7 @@ void fancy_coriolis_terms(const fancy_real q[5], const fancy_real qd[5], const f
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param M[25] output: 5 x 5, M(q), row-major
  *
- * Cost: 102 operations (51 mul, 47 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations).
+ * Cost: 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
  */
 void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fancy_real M[25]);
 
@@ -118,7 +118,7 @@ void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fan
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param L[25] output: 5 x 5, L, row-major
  *
- * Cost: 149 operations (81 mul, 59 add, 2 div, 4 sin/cos, 3 sqrt; and 4 negations).
+ * Cost: 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
  */
 void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_real L[25]);
 
@@ -130,7 +130,7 @@ void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_re
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param Minv[25] output: 5 x 5, M(q)^-1, row-major
  *
- * Cost: 242 operations (150 mul, 82 add, 3 div, 4 sin/cos, 3 sqrt; and 8 negations).
+ * Cost: 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
  */
 void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_real Minv[25]);
 
@@ -145,7 +145,7 @@ void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_r
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
  *
- * Cost: 374 operations (207 mul, 155 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations).
+ * Cost: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
  */
 void fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5]);
 
@@ -157,7 +157,7 @@ void fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param poses[192] output: 12 x 16, homogeneous transforms, 16 per frame
  *
- * Cost: 48 operations (21 mul, 21 add, 0 div, 6 sin/cos, 0 sqrt; and 7 negations).
+ * Cost: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
  */
 void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fancy_real poses[192]);
 
@@ -173,7 +173,7 @@ void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fanc
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param tau[5] output: joint forces (N m or N)
  *
- * Cost: 228 operations (107 mul, 115 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations).
+ * Cost: 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations).
  */
 void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real tau[5]);
 
@@ -189,7 +189,7 @@ void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
  *
- * Cost: 398 operations (207 mul, 179 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations).
+ * Cost: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
  */
 void fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real qdd[5]);
 
@@ -201,7 +201,7 @@ void fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param T[16] output: 4 x 4, fr_base0_T_fr_link1
  *
- * Cost: 2 operations (0 mul, 0 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations).
+ * Cost: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
  */
 void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
@@ -213,7 +213,7 @@ void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param T[16] output: 4 x 4, fr_base0_T_fr_link2
  *
- * Cost: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations).
+ * Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
  */
 void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
@@ -225,7 +225,7 @@ void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param T[16] output: 4 x 4, fr_base0_T_fr_link3
  *
- * Cost: 16 operations (8 mul, 4 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations).
+ * Cost: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
  */
 void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
@@ -237,7 +237,7 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param T[16] output: 4 x 4, fr_base0_T_fr_link4
  *
- * Cost: 24 operations (11 mul, 9 add, 0 div, 4 sin/cos, 0 sqrt; and 2 negations).
+ * Cost: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
  */
 void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
@@ -249,7 +249,7 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param T[16] output: 4 x 4, fr_base0_T_fr_link5
  *
- * Cost: 43 operations (21 mul, 16 add, 0 div, 6 sin/cos, 0 sqrt; and 2 negations).
+ * Cost: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
  */
 void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
@@ -261,7 +261,7 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param J[30] output: 6 x 5, fr_base0_J_fr_link1
  *
- * Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin/cos, 0 sqrt; and 0 negations).
+ * Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
  */
 void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
@@ -273,7 +273,7 @@ void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params 
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param J[30] output: 6 x 5, fr_base0_J_fr_link2
  *
- * Cost: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations).
+ * Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
  */
 void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
@@ -285,7 +285,7 @@ void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params 
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param J[30] output: 6 x 5, fr_base0_J_fr_link3
  *
- * Cost: 10 operations (4 mul, 4 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations).
+ * Cost: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
  */
 void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
@@ -297,7 +297,7 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params 
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param J[30] output: 6 x 5, fr_base0_J_fr_link4
  *
- * Cost: 31 operations (15 mul, 12 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations).
+ * Cost: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
  */
 void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
@@ -309,7 +309,7 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params 
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param J[30] output: 6 x 5, fr_base0_J_fr_link5
  *
- * Cost: 34 operations (15 mul, 15 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations).
+ * Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
  */
 void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 

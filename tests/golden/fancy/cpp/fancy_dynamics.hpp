@@ -62,7 +62,7 @@ struct Params {
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param tau output (5): joint forces (N m or N)
-/// Cost: 204 operations (107 mul, 91 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations).
+/// Cost: 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
 void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
 
@@ -72,7 +72,7 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param g output (5): generalised forces (N m or N)
-/// Cost: 65 operations (37 mul, 22 add, 0 div, 6 sin/cos, 0 sqrt; and 1 negations).
+/// Cost: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& g);
 
@@ -82,7 +82,7 @@ void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sca
 /// @param qd (5) joint velocities (rad/s or m/s)
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param c output (5): generalised forces (N m or N)
-/// Cost: 162 operations (90 mul, 68 add, 0 div, 4 sin/cos, 0 sqrt; and 0 negations).
+/// Cost: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& c);
 
@@ -91,7 +91,7 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param M output (5 x 5): M(q)
-/// Cost: 102 operations (51 mul, 47 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations).
+/// Cost: 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& M);
 
@@ -100,7 +100,7 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param L output (5 x 5): L
-/// Cost: 149 operations (81 mul, 59 add, 2 div, 4 sin/cos, 3 sqrt; and 4 negations).
+/// Cost: 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
 template <typename Scalar>
 void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L);
 
@@ -109,7 +109,7 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param Minv output (5 x 5): M(q)^-1
-/// Cost: 242 operations (150 mul, 82 add, 3 div, 4 sin/cos, 3 sqrt; and 8 negations).
+/// Cost: 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
 template <typename Scalar>
 void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv);
 
@@ -121,7 +121,7 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
-/// Cost: 374 operations (207 mul, 155 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations).
+/// Cost: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
 void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
 
@@ -130,7 +130,7 @@ void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param poses output (12 4 x 4 matrices): homogeneous transforms, 16 per frame
-/// Cost: 48 operations (21 mul, 21 add, 0 div, 6 sin/cos, 0 sqrt; and 7 negations).
+/// Cost: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
 template <typename Scalar>
 void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, std::array<Eigen::Matrix<Scalar, 4, 4>, 12>& poses);
 
@@ -143,7 +143,7 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
 /// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param tau output (5): joint forces (N m or N)
-/// Cost: 228 operations (107 mul, 115 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations).
+/// Cost: 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
 void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
 
@@ -156,7 +156,7 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
 /// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
-/// Cost: 398 operations (207 mul, 179 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations).
+/// Cost: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
 void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
 
@@ -165,7 +165,7 @@ void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param T output (4 x 4): fr_base0_T_fr_link1
-/// Cost: 2 operations (0 mul, 0 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations).
+/// Cost: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
@@ -174,7 +174,7 @@ void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param T output (4 x 4): fr_base0_T_fr_link2
-/// Cost: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations).
+/// Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
@@ -183,7 +183,7 @@ void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param T output (4 x 4): fr_base0_T_fr_link3
-/// Cost: 16 operations (8 mul, 4 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations).
+/// Cost: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
@@ -192,7 +192,7 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param T output (4 x 4): fr_base0_T_fr_link4
-/// Cost: 24 operations (11 mul, 9 add, 0 div, 4 sin/cos, 0 sqrt; and 2 negations).
+/// Cost: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
@@ -201,7 +201,7 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param T output (4 x 4): fr_base0_T_fr_link5
-/// Cost: 43 operations (21 mul, 16 add, 0 div, 6 sin/cos, 0 sqrt; and 2 negations).
+/// Cost: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
@@ -210,7 +210,7 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): fr_base0_J_fr_link1
-/// Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin/cos, 0 sqrt; and 0 negations).
+/// Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
@@ -219,7 +219,7 @@ void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): fr_base0_J_fr_link2
-/// Cost: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations).
+/// Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
@@ -228,7 +228,7 @@ void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): fr_base0_J_fr_link3
-/// Cost: 10 operations (4 mul, 4 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations).
+/// Cost: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
@@ -237,7 +237,7 @@ void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): fr_base0_J_fr_link4
-/// Cost: 31 operations (15 mul, 12 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations).
+/// Cost: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
@@ -246,7 +246,7 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): fr_base0_J_fr_link5
-/// Cost: 34 operations (15 mul, 15 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations).
+/// Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 

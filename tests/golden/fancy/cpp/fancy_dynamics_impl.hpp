@@ -11,7 +11,7 @@
 
 namespace Fancy {
 
-// Inverse dynamics (Newton-Euler): 204 operations (107 mul, 91 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations).
+// Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
 void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau)
 {
@@ -28,79 +28,71 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar c_jE = cos(q(4));
     const Scalar s_jE = sin(q(4));
     // -- forward pass, link link1
-    const Scalar a_link1_y = gravity(0)*s_jA - gravity(1)*c_jA;
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
-    const Scalar t1 = qd(0)*qd(0);
-    const Scalar t2 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t1 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
-    const Scalar a_link2_z = qdd(1) + (a_link1_y + (p.ll*qdd(0) - q(1)*t1));
+    const Scalar t2 = qd(0)*qd(0);
+    const Scalar t3 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t2 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar a_link2_z = qdd(1) - (t1 - (p.ll*qdd(0) - q(1)*t2));
     // -- forward pass, link link3
-    const Scalar t3 = qd(0)*s_jC;
+    const Scalar t4 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar t4 = qdd(0)*c_jC;
     const Scalar t5 = qd(2)*w_link4_z;
     const Scalar t6 = qdd(0)*s_jC + t5;
-    const Scalar t7 = qd(2)*t3;
-    const Scalar wd_link3_y = t7 - t4;
-    const Scalar t8 = qdd(0) + t2;
-    const Scalar a_link3_z = a_link2_z - t1;
-    const Scalar a_link3_x = gravity(2)*s_jC - c_jC*t8;
+    const Scalar t7 = qd(2)*t4;
+    const Scalar wd_link4_z = qdd(0)*c_jC - t7;
+    const Scalar t8 = qdd(0) + t3;
+    const Scalar t9 = t2 - a_link2_z;
     const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t8;
     // -- forward pass, link link4
-    const Scalar wd_link4_z = t4 - t7;
-    const Scalar t9 = qd(2)*qd(2);
-    const Scalar t10 = t3*w_link4_z;
-    const Scalar t11 = w_link4_z*w_link4_z + t9;
-    const Scalar t12 = qdd(2) + t10;
-    const Scalar t13 = t3*t3 + t9;
-    const Scalar t14 = t7 + wd_link3_y;
-    const Scalar t15 = t5 + t6;
-    const Scalar a_link4_x = a_link3_x - (t11 + q(3)*(t10 - qdd(2))) + Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y = a_link3_z + (q(3)*t15 - t14) + Scalar(2.0)*(qd(3)*t3);
-    const Scalar a_link4_z = qdd(3) - (a_link3_y + (t12 + q(3)*t13));
+    const Scalar t10 = qd(2)*qd(2);
+    const Scalar t11 = t4*w_link4_z;
+    const Scalar t12 = w_link4_z*w_link4_z + t10;
+    const Scalar t13 = qdd(2) - t11;
+    const Scalar t14 = qdd(2) + t11;
+    const Scalar t15 = t4*t4 + t10;
+    const Scalar t16 = t7 - wd_link4_z;
+    const Scalar t17 = t5 + t6;
+    const Scalar t18 = c_jC*t8 - gravity(2)*s_jC + (t12 - q(3)*t13) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t19 = t9 + (t16 - q(3)*t17) - Scalar(2.0)*(qd(3)*t4);
+    const Scalar a_link4_z = qdd(3) - (a_link3_y + (t14 + q(3)*t15));
     // -- forward pass, link link5
-    const Scalar w_link5_x = qd(2)*s_jE - c_jE*t3;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t3;
+    const Scalar t20 = c_jE*t4 - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t4;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_x = qdd(2)*s_jE - c_jE*t6 + qd(4)*w_link5_y;
-    const Scalar wd_link5_y = qdd(2)*c_jE + s_jE*t6 - qd(4)*w_link5_x;
+    const Scalar wd_link5_y = qdd(2)*c_jE + s_jE*t6 + qd(4)*t20;
     const Scalar wd_link5_z = qdd(4) + wd_link4_z;
-    const Scalar a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
+    const Scalar a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     // -- body force, link link5
-    const Scalar t16 = w_link5_z*w_link5_z;
-    const Scalar t17 = w_link5_x*w_link5_y;
-    const Scalar t18 = w_link5_x*w_link5_z;
-    const Scalar t19 = w_link5_y*w_link5_z;
-    const Scalar t20 = w_link5_y*w_link5_y + t16;
-    const Scalar t21 = wd_link5_z + t17;
-    const Scalar f_link5_z = Scalar(0.5)*(t18 - wd_link5_y);
-    const Scalar n_link5_x = Scalar(0.3345799999999999)*t19 - Scalar(0.5)*t17 - (Scalar(0.33207999999999993)*wd_link5_x + Scalar(0.5)*wd_link5_z);
-    const Scalar t22 = Scalar(0.6666599999999998)*t18 + Scalar(0.5)*(t16 - w_link5_x*w_link5_x) + Scalar(0.5)*a_link4_z;
-    const Scalar n_link5_z = Scalar(0.3345799999999999)*wd_link5_z - Scalar(0.5)*wd_link5_x + (Scalar(0.5)*t19 + Scalar(0.33207999999999993)*t17) + Scalar(0.5)*a_link5_y;
+    const Scalar t21 = t20*w_link5_y;
+    const Scalar t22 = t20*w_link5_z;
+    const Scalar t23 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const Scalar t24 = wd_link5_z - t21;
+    const Scalar n_link5_x = Scalar(0.33208)*(c_jE*t6 - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_y = Scalar(0.66666)*t22 + Scalar(0.5)*(t15 - a_link4_z);
+    const Scalar n_link5_z = Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y;
     tau(4) = n_link5_z;
     // -- backward pass, link link5
-    const Scalar f_link4_x = Scalar(2.0)*a_link4_x + Scalar(1.5)*(qdd(2) - t10) - Scalar(0.5)*(c_jE*t20 + s_jE*t21);
-    const Scalar f_link4_y = Scalar(2.0)*a_link4_y + Scalar(1.5)*t15 + Scalar(0.5)*(c_jE*t21 - s_jE*t20);
-    const Scalar f_link4_z = Scalar(2.0)*a_link4_z - Scalar(1.5)*t13 + f_link5_z;
+    const Scalar t25 = Scalar(0.5)*(c_jE*t23 + s_jE*t24);
+    const Scalar t26 = Scalar(0.5)*(s_jE*t23 - c_jE*t24);
+    const Scalar t27 = Scalar(2.0)*t18 - Scalar(1.5)*t13 + t25;
+    const Scalar t28 = Scalar(2.0)*t19 - Scalar(1.5)*t17 + t26;
+    const Scalar f_link4_z = Scalar(2.0)*a_link4_z - Scalar(1.5)*t15 - Scalar(0.5)*(wd_link5_y + t22);
     tau(3) = f_link4_z;
-    const Scalar n_link4_x = c_jE*n_link5_x + s_jE*t22 - Scalar(1.5)*a_link4_y;
-    const Scalar n_link4_y = Scalar(1.5)*a_link4_x + (s_jE*n_link5_x - c_jE*t22);
+    const Scalar n_link4_x = Scalar(1.5)*t19 + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
     // -- backward pass, link link4
-    const Scalar f_link3_x = f_link4_x - Scalar(0.5)*t11;
-    const Scalar f_link3_y = Scalar(0.5)*t12 - f_link4_z;
-    const Scalar f_link3_z = f_link4_y - Scalar(0.5)*t14;
-    const Scalar n_link3_x = n_link4_x - q(3)*f_link4_y - (Scalar(1.3345799999999997)*t6 + Scalar(2.0037399999999996)*t5);
-    const Scalar n_link3_y = Scalar(0.66916)*t7 - Scalar(0.5)*a_link3_z - (n_link5_z + f_link4_y);
-    tau(2) = Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*t10 + Scalar(0.5)*a_link3_y + (n_link4_y + (q(3)*f_link4_x - f_link4_z));
+    const Scalar f_link3_y = Scalar(0.5)*t14 - f_link4_z;
+    const Scalar n_link3_y = Scalar(0.66916)*t7 + Scalar(0.5)*t9 - (n_link5_z - t28);
+    tau(2) = Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*t11 + Scalar(0.5)*a_link3_y - (Scalar(1.5)*t18 + (t25 - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q(3)*t27));
     // -- backward pass, link link3
-    const Scalar t23 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const Scalar f_link2_x = t23 - (Scalar(2.0)*t2 + Scalar(1.5)*qdd(0));
-    const Scalar f_link2_z = Scalar(2.0)*a_link2_z - Scalar(1.5)*t1 + f_link3_z;
+    const Scalar t29 = c_jC*(Scalar(0.5)*t12 + t27) + s_jC*f_link3_y;
+    const Scalar f_link2_z = Scalar(2.0)*a_link2_z - Scalar(1.5)*t2 - (Scalar(0.5)*t16 + t28);
     tau(1) = f_link2_z;
+    const Scalar t30 = Scalar(1.5)*t3 + (t29 + (s_jC*(Scalar(1.3345799999999997)*t6 + Scalar(2.0037399999999996)*t5 - (n_link4_x + q(3)*t28)) - c_jC*n_link3_y));
     // -- backward pass, link link2
-    tau(0) = Scalar(2.00624)*qdd(0) + Scalar(0.5)*(p.m1*a_link1_y) + (Scalar(1.5)*t2 - (t23 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p.ll*f_link2_z - q(1)*f_link2_x));
+    tau(0) = Scalar(2.00624)*qdd(0) - Scalar(0.5)*(p.m1*t1) + (t30 + (p.ll*f_link2_z + q(1)*(Scalar(2.0)*t3 + Scalar(1.5)*qdd(0) + t29)));
 }
 
-// g(q), gravity terms: 65 operations (37 mul, 22 add, 0 div, 6 sin/cos, 0 sqrt; and 1 negations).
+// g(q), gravity terms: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& g)
 {
@@ -118,36 +110,33 @@ void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sca
     const Scalar s_jE = sin(q(4));
     // -- forward pass, link link1
     const Scalar t1 = gravity(0)*c_jA + gravity(1)*s_jA;
-    const Scalar a_link1_y = gravity(0)*s_jA - gravity(1)*c_jA;
+    const Scalar t2 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link3
-    const Scalar a_link3_x = gravity(2)*s_jC - c_jC*t1;
+    const Scalar t3 = c_jC*t1 - gravity(2)*s_jC;
     const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t1;
-    // -- forward pass, link link5
-    const Scalar a_link5_y = c_jE*a_link1_y - s_jE*a_link3_x;
-    // -- body force, link link2
-    const Scalar f_link4_y = Scalar(2.0)*a_link1_y;
     // -- body force, link link3
     const Scalar n_link5_y = Scalar(0.5)*a_link3_y;
     // -- body force, link link4
     const Scalar f_link3_y = Scalar(2.0)*a_link3_y;
     g(3) = -f_link3_y;
     // -- body force, link link5
-    const Scalar n_link5_z = Scalar(0.5)*a_link5_y;
-    g(4) = n_link5_z;
+    const Scalar t4 = Scalar(0.5)*(c_jE*t2 - s_jE*t3);
+    g(4) = -t4;
     // -- backward pass, link link5
-    const Scalar n_link4_y = Scalar(1.5)*a_link3_x + Scalar(0.5)*(c_jE*a_link3_y);
+    const Scalar n_link4_x = Scalar(1.5)*t2 - Scalar(0.5)*(s_jE*a_link3_y);
     // -- backward pass, link link4
-    g(2) = n_link5_y + (n_link4_y + Scalar(2.0)*(a_link3_y + q(3)*a_link3_x));
+    const Scalar n_link3_x = n_link4_x + Scalar(2.0)*(q(3)*t2);
+    const Scalar n_link3_y = Scalar(0.5)*t2 + (Scalar(2.0)*t2 + t4);
+    g(2) = n_link5_y - (Scalar(1.5)*t3 - Scalar(0.5)*(c_jE*a_link3_y) - Scalar(2.0)*(a_link3_y - q(3)*t3));
     // -- backward pass, link link3
-    const Scalar t2 = c_jC*a_link3_x - s_jC*a_link3_y;
-    const Scalar t3 = Scalar(2.0)*t2 - (s_jC*(Scalar(1.5)*a_link1_y + Scalar(0.5)*(s_jE*a_link3_y) + Scalar(2.0)*(q(3)*a_link1_y)) + c_jC*(Scalar(0.5)*a_link1_y + (f_link4_y + n_link5_z)));
-    const Scalar t4 = a_link1_y + a_link1_y;
-    g(1) = Scalar(2.0)*t4;
+    const Scalar t5 = c_jC*t3 + s_jC*a_link3_y;
+    const Scalar t6 = t2 + t2;
+    g(1) = -(Scalar(2.0)*t6);
     // -- backward pass, link link2
-    g(0) = Scalar(0.5)*(p.m1*a_link1_y) + (Scalar(1.5)*t1 - t3 + Scalar(2.0)*(p.ll*t4 - q(1)*(t2 - t1)));
+    g(0) = -(Scalar(0.5)*(p.m1*t2) - (Scalar(1.5)*t1 + (Scalar(2.0)*t5 - (s_jC*n_link3_x + c_jC*n_link3_y)) - Scalar(2.0)*(p.ll*t6 - q(1)*(t1 + t5))));
 }
 
-// C(q, qd) qd, Coriolis and centrifugal terms: 162 operations (90 mul, 68 add, 0 div, 4 sin/cos, 0 sqrt; and 0 negations).
+// C(q, qd) qd, Coriolis and centrifugal terms: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& c)
 {
@@ -179,53 +168,45 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
     const Scalar t11 = wd_link3_y + wd_link3_y;
     const Scalar t12 = t5 + t5;
     const Scalar t13 = a_link3_y + (t8 + q(3)*t10);
-    const Scalar a_link4_x = Scalar(2.0)*(qd(2)*qd(3)) - (c_jC*t3 + (t9 + q(3)*t8));
-    const Scalar a_link4_y = q(3)*t12 - t11 - t6 + Scalar(2.0)*(qd(3)*t4);
+    const Scalar t14 = c_jC*t3 + (t9 + q(3)*t8) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t15 = t6 + (t11 - q(3)*t12) - Scalar(2.0)*(qd(3)*t4);
     // -- forward pass, link link5
-    const Scalar w_link5_x = qd(2)*s_jE - c_jE*t4;
+    const Scalar t16 = c_jE*t4 - qd(2)*s_jE;
     const Scalar w_link5_y = qd(2)*c_jE + s_jE*t4;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_x = qd(4)*w_link5_y - c_jE*t5;
-    const Scalar wd_link5_y = s_jE*t5 - qd(4)*w_link5_x;
-    const Scalar a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
-    // -- body force, link link4
-    const Scalar t14 = Scalar(2.0)*t13 + Scalar(1.5)*t10;
+    const Scalar wd_link5_y = s_jE*t5 + qd(4)*t16;
+    const Scalar a_link5_y = c_jE*(t12 - t15) + s_jE*(t8 + t14);
     // -- body force, link link5
-    const Scalar t15 = w_link5_z*w_link5_z;
-    const Scalar t16 = w_link5_x*w_link5_y;
-    const Scalar t17 = w_link5_x*w_link5_z;
-    const Scalar t18 = w_link5_y*w_link5_z;
-    const Scalar t19 = w_link5_y*w_link5_y + t15;
-    const Scalar t20 = t16 - wd_link3_y;
-    const Scalar f_link5_z = Scalar(0.5)*(t17 - wd_link5_y);
-    const Scalar n_link5_x = Scalar(0.5)*wd_link3_y - Scalar(0.33207999999999993)*wd_link5_x + (Scalar(0.3345799999999999)*t18 - Scalar(0.5)*t16);
-    const Scalar n_link5_y = Scalar(0.5)*t13 - (Scalar(0.6666599999999998)*t17 + Scalar(0.5)*(t15 - w_link5_x*w_link5_x));
-    const Scalar n_link5_z = Scalar(0.5)*t18 + Scalar(0.33207999999999993)*t16 - (Scalar(0.5)*wd_link5_x + Scalar(0.3345799999999999)*wd_link3_y) + Scalar(0.5)*a_link5_y;
-    c(4) = n_link5_z;
+    const Scalar t17 = t16*w_link5_y;
+    const Scalar t18 = t16*w_link5_z;
+    const Scalar t19 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const Scalar t20 = wd_link3_y + t17;
+    const Scalar n_link5_x = Scalar(0.33208)*(c_jE*t5 - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_y = Scalar(0.66666)*t18 + Scalar(0.5)*(t10 + t13);
+    const Scalar t21 = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t17 - Scalar(0.5)*a_link5_y;
+    c(4) = -t21;
     // -- backward pass, link link5
-    const Scalar f_link4_x = Scalar(2.0)*a_link4_x - Scalar(1.5)*t8 - Scalar(0.5)*(c_jE*t19 + s_jE*t20);
-    const Scalar f_link4_y = Scalar(2.0)*a_link4_y + Scalar(1.5)*t12 + Scalar(0.5)*(c_jE*t20 - s_jE*t19);
-    c(3) = f_link5_z - t14;
-    const Scalar n_link4_x = c_jE*n_link5_x - s_jE*n_link5_y - Scalar(1.5)*a_link4_y;
-    const Scalar n_link4_y = Scalar(1.5)*a_link4_x + (s_jE*n_link5_x + c_jE*n_link5_y);
+    const Scalar t22 = Scalar(0.5)*(c_jE*t19 - s_jE*t20);
+    const Scalar t23 = Scalar(0.5)*(s_jE*t19 + c_jE*t20);
+    const Scalar t24 = Scalar(2.0)*t14 + Scalar(1.5)*t8 + t22;
+    const Scalar t25 = Scalar(2.0)*t15 - Scalar(1.5)*t12 + t23;
+    const Scalar t26 = Scalar(2.0)*t13 + Scalar(1.5)*t10 + Scalar(0.5)*(wd_link5_y + t18);
+    c(3) = -t26;
+    const Scalar n_link4_x = Scalar(1.5)*t15 + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
     // -- backward pass, link link4
-    const Scalar t21 = t14 - f_link5_z;
-    const Scalar f_link3_x = f_link4_x - Scalar(0.5)*t9;
-    const Scalar f_link3_y = Scalar(0.5)*t8 + t21;
-    const Scalar f_link3_z = f_link4_y - Scalar(0.5)*t11;
-    const Scalar n_link3_x = n_link4_x - q(3)*f_link4_y - (Scalar(1.3345799999999997)*t5 + Scalar(2.0037399999999996)*t5);
-    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y + Scalar(0.5)*t6 - (n_link5_z + f_link4_y);
-    c(2) = Scalar(0.5)*a_link3_y - Scalar(1.3345799999999997)*t8 + (n_link4_y + (t21 + q(3)*f_link4_x));
+    const Scalar f_link3_y = Scalar(0.5)*t8 + t26;
+    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y + Scalar(0.5)*t6 + (t21 + t25);
+    c(2) = -(Scalar(1.3345799999999997)*t8 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t14 + (t22 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t26 - q(3)*t24)));
     // -- backward pass, link link3
-    const Scalar t22 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const Scalar f_link2_x = t22 - Scalar(2.0)*t3;
-    const Scalar f_link2_z = f_link3_z - (Scalar(2.0)*t2 + Scalar(1.5)*t1);
-    c(1) = f_link2_z;
+    const Scalar t27 = c_jC*(Scalar(0.5)*t9 + t24) + s_jC*f_link3_y;
+    const Scalar t28 = Scalar(2.0)*t2 + Scalar(1.5)*t1 + (Scalar(0.5)*t11 + t25);
+    c(1) = -t28;
+    const Scalar t29 = Scalar(1.5)*t3 + (t27 + (s_jC*(Scalar(3.3383199999999995)*t5 - (n_link4_x + q(3)*t25)) - c_jC*n_link3_y));
     // -- backward pass, link link2
-    c(0) = Scalar(1.5)*t3 - (t22 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p.ll*f_link2_z - q(1)*f_link2_x);
+    c(0) = t29 - (p.ll*t28 - q(1)*(Scalar(2.0)*t3 + t27));
 }
 
-// Joint-space inertia matrix M(q) (CRBA): 102 operations (51 mul, 47 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations).
+// Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& M)
 {
@@ -242,50 +223,48 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     const Scalar t1 = Scalar(0.5)*c_jE;
     M(1, 4) = t1;
     M(4, 1) = t1;
-    const Scalar t2 = -t1;
-    const Scalar t3 = Scalar(0.5)*s_jE;
+    const Scalar t2 = Scalar(0.5)*s_jE;
+    const Scalar t3 = -t1;
     // -- composite inertia, link link4
     const Scalar t4 = Scalar(2.0)*q(3);
     const Scalar t5 = q(3)*q(3);
     const Scalar t6 = Scalar(1.5)*q(3);
     const Scalar t7 = t5 + Scalar(1.0) + (t1 + t6);
     const Scalar t8 = Scalar(2.0)*t7;
-    const Scalar t9 = t4 + Scalar(1.5);
-    const Scalar t10 = q(3)*c_jE;
-    const Scalar t11 = t1 + (t9 + Scalar(0.5)*t10);
-    const Scalar t12 = s_jE + q(3)*s_jE;
+    const Scalar t9 = q(3)*c_jE;
+    const Scalar t10 = t1 + (t4 + Scalar(1.5) + Scalar(0.5)*t9);
+    const Scalar t11 = s_jE + q(3)*s_jE;
+    const Scalar t12 = -t4 - Scalar(1.5);
     const Scalar t13 = t1 + Scalar(2.5);
-    M(2, 2) = t8 - Scalar(0.33207999999999993)*(s_jE*s_jE) + Scalar(2.0037399999999996);
+    M(2, 2) = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t8);
     // -- composite inertia, link link3
-    const Scalar t14 = s_jC*(t8 - Scalar(2.0) - t1 - t1 - Scalar(0.33207999999999993)*(c_jE*c_jE) + Scalar(1.3345799999999997)) + c_jC*t11;
-    const Scalar t15 = s_jC*t11 + c_jC*(Scalar(2.0)*(t7 - t5) - t6 - t6 + Scalar(0.3345799999999999));
-    const Scalar t16 = c_jC*t13 - s_jC*(-t4 - Scalar(1.5));
+    const Scalar t14 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*(c_jE*c_jE) + (t1 + (t1 - (t8 - Scalar(2.0)))))) + c_jC*t10;
+    const Scalar t15 = s_jC*t10 + c_jC*(Scalar(0.33458) - (t6 + (t6 + Scalar(2.0)*(t5 - t7))));
+    const Scalar t16 = c_jC*t13 - s_jC*t12;
+    const Scalar t17 = s_jC*t13 + c_jC*t12;
     // -- composite inertia, link link2
-    const Scalar t17 = t16 + Scalar(4.0)*p.ll;
-    M(0, 1) = t17;
-    M(1, 0) = t17;
-    M(0, 0) = s_jC*t14 + c_jC*t15 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t16 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
-    // -- joint-space inertia, link link3
-    const Scalar t18 = c_jC*t9 - s_jC*t13;
-    const Scalar t19 = Scalar(0.5)*(c_jC*t12) - s_jC*(t3 + Scalar(0.33207999999999993)*(c_jE*s_jE)) + t18 + q(1)*t18;
-    const Scalar t20 = -t19;
-    M(0, 2) = t20;
-    M(2, 0) = t20;
+    const Scalar t18 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t2) - Scalar(0.5)*(c_jC*t11) + t17 + q(1)*t17;
+    M(0, 2) = t18;
+    M(2, 0) = t18;
+    const Scalar t19 = t16 + Scalar(4.0)*p.ll;
+    M(0, 1) = t19;
+    M(1, 0) = t19;
+    M(0, 0) = s_jC*t14 + c_jC*t15 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t16 + q(1)*(t2 + Scalar(3.5)))) + Scalar(2.00624);
     // -- joint-space inertia, link link4
-    const Scalar t21 = t2 - Scalar(2.0);
-    M(2, 3) = t21;
-    M(3, 2) = t21;
-    const Scalar t22 = c_jC*s_jE;
-    const Scalar t23 = -(Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC));
-    M(0, 3) = t23;
-    M(3, 0) = t23;
+    const Scalar t20 = t3 - Scalar(2.0);
+    M(2, 3) = t20;
+    M(3, 2) = t20;
+    const Scalar t21 = c_jC*s_jE;
+    const Scalar t22 = -(Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC));
+    M(0, 3) = t22;
+    M(3, 0) = t22;
     // -- joint-space inertia, link link5
-    const Scalar t24 = -(Scalar(0.5)*t12);
-    M(2, 4) = t24;
-    M(4, 2) = t24;
-    const Scalar t25 = Scalar(0.5)*t22 - (c_jC*(t2 - Scalar(0.3345799999999999)) - Scalar(0.5)*(s_jC*(c_jE + t10))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
-    M(0, 4) = t25;
-    M(4, 0) = t25;
+    const Scalar t23 = -(Scalar(0.5)*t11);
+    M(2, 4) = t23;
+    M(4, 2) = t23;
+    const Scalar t24 = Scalar(0.5)*t21 + (Scalar(0.5)*(s_jC*(c_jE + t9)) - c_jC*(t3 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t21);
+    M(0, 4) = t24;
+    M(4, 0) = t24;
     // -- outputs
     M(1, 1) = Scalar(4.0);
     M(1, 2) = Scalar(0.0);
@@ -295,10 +274,10 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     M(3, 3) = Scalar(2.0);
     M(3, 4) = Scalar(0.0);
     M(4, 3) = Scalar(0.0);
-    M(4, 4) = Scalar(0.3345799999999999);
+    M(4, 4) = Scalar(0.33458);
 }
 
-// L^T L factor of M(q): 149 operations (81 mul, 59 add, 2 div, 4 sin/cos, 3 sqrt; and 4 negations).
+// L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
 template <typename Scalar>
 void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L)
 {
@@ -312,54 +291,53 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     const Scalar c_jE = cos(q(4));
     const Scalar s_jE = sin(q(4));
     // -- composite inertia, link link5
-    const Scalar t1 = Scalar(0.5)*c_jE;
-    const Scalar t2 = -t1;
+    const Scalar t1 = c_jE*c_jE;
+    const Scalar t2 = Scalar(0.5)*c_jE;
     const Scalar t3 = Scalar(0.5)*s_jE;
-    const Scalar t4 = c_jE*c_jE;
+    const Scalar t4 = -t2;
     // -- composite inertia, link link4
     const Scalar t5 = Scalar(2.0)*q(3);
     const Scalar t6 = q(3)*q(3);
     const Scalar t7 = Scalar(1.5)*q(3);
-    const Scalar t8 = t6 + Scalar(1.0) + (t1 + t7);
+    const Scalar t8 = t6 + Scalar(1.0) + (t2 + t7);
     const Scalar t9 = Scalar(2.0)*t8;
-    const Scalar t10 = t5 + Scalar(1.5);
-    const Scalar t11 = q(3)*c_jE;
-    const Scalar t12 = t1 + (t10 + Scalar(0.5)*t11);
-    const Scalar t13 = s_jE + q(3)*s_jE;
-    const Scalar t14 = t1 + Scalar(2.5);
+    const Scalar t10 = q(3)*c_jE;
+    const Scalar t11 = t2 + (t5 + Scalar(1.5) + Scalar(0.5)*t10);
+    const Scalar t12 = s_jE + q(3)*s_jE;
+    const Scalar t13 = -t5 - Scalar(1.5);
+    const Scalar t14 = t2 + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar t15 = s_jC*(t9 - Scalar(2.0) - t1 - t1 - Scalar(0.33207999999999993)*t4 + Scalar(1.3345799999999997)) + c_jC*t12;
-    const Scalar t16 = s_jC*t12 + c_jC*(Scalar(2.0)*(t8 - t6) - t7 - t7 + Scalar(0.3345799999999999));
-    const Scalar t17 = c_jC*t14 - s_jC*(-t5 - Scalar(1.5));
+    const Scalar t15 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0)))))) + c_jC*t11;
+    const Scalar t16 = s_jC*t11 + c_jC*(Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))));
+    const Scalar t17 = c_jC*t14 - s_jC*t13;
+    const Scalar t18 = s_jC*t14 + c_jC*t13;
     // -- composite inertia, link link2
-    const Scalar t18 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
-    // -- joint-space inertia, link link3
-    const Scalar t19 = c_jC*t10 - s_jC*t14;
-    const Scalar t20 = Scalar(0.5)*(c_jC*t13) - s_jC*(t3 + Scalar(0.33207999999999993)*(c_jE*s_jE)) + t19 + q(1)*t19;
+    const Scalar t19 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t3) - Scalar(0.5)*(c_jC*t12) + t18 + q(1)*t18;
+    const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
     // -- joint-space inertia, link link4
-    const Scalar t21 = t2 - Scalar(2.0);
+    const Scalar t21 = t4 - Scalar(2.0);
     const Scalar t22 = c_jC*s_jE;
     const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t24 = Scalar(0.5)*t22 - (c_jC*(t2 - Scalar(0.3345799999999999)) - Scalar(0.5)*(s_jC*(c_jE + t11))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
+    const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
     // -- L^T L factorisation
-    L(4, 0) = Scalar(1.7288209295481995)*t24;
-    L(4, 1) = Scalar(0.8644104647740998)*c_jE;
-    L(4, 2) = -(Scalar(0.8644104647740998)*t13);
+    L(4, 0) = Scalar(1.728820929548199)*t24;
+    L(4, 1) = Scalar(0.8644104647740996)*c_jE;
+    L(4, 2) = -(Scalar(0.8644104647740996)*t12);
     L(3, 0) = -(Scalar(0.7071067811865475)*t23);
     L(3, 2) = Scalar(0.7071067811865475)*t21;
-    const Scalar t25 = sqrt(t9 - Scalar(0.33207999999999993)*(s_jE*s_jE) + Scalar(2.0037399999999996) - Scalar(0.7472054516109752)*(t13*t13) - Scalar(0.4999999999999999)*(t21*t21));
+    const Scalar t25 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21));
     L(2, 2) = t25;
     const Scalar t26 = Scalar(1.0)/t25;
-    const Scalar t27 = (Scalar(1.4944109032219504)*(t13*t24) - t20 + Scalar(0.4999999999999999)*(t21*t23))*t26;
+    const Scalar t27 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t26;
     L(2, 0) = t27;
-    const Scalar t28 = c_jE*t13*t26;
-    L(2, 1) = Scalar(0.7472054516109752)*t28;
-    const Scalar t29 = sqrt(Scalar(4.0) - Scalar(0.7472054516109752)*t4 - Scalar(0.5583159869171613)*(t28*t28));
+    const Scalar t28 = c_jE*t12*t26;
+    L(2, 1) = Scalar(0.7472054516109748)*t28;
+    const Scalar t29 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t28*t28));
     L(1, 1) = t29;
-    const Scalar t30 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219504)*(c_jE*t24) - Scalar(0.7472054516109752)*(t27*t28))*(Scalar(1.0)/t29);
+    const Scalar t30 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t27*t28))*(Scalar(1.0)/t29);
     L(1, 0) = t30;
-    L(0, 0) = sqrt(t18 - Scalar(2.9888218064439007)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t27*t27 - t30*t30);
+    L(0, 0) = sqrt(t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t27*t27 - t30*t30);
     // -- outputs
     L(0, 1) = Scalar(0.0);
     L(0, 2) = Scalar(0.0);
@@ -374,10 +352,10 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     L(3, 3) = Scalar(1.4142135623730951);
     L(3, 4) = Scalar(0.0);
     L(4, 3) = Scalar(0.0);
-    L(4, 4) = Scalar(0.5784289066082364);
+    L(4, 4) = Scalar(0.5784289066082365);
 }
 
-// Inverse of M(q): 242 operations (150 mul, 82 add, 3 div, 4 sin/cos, 3 sqrt; and 8 negations).
+// Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
 template <typename Scalar>
 void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv)
 {
@@ -391,94 +369,93 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
     const Scalar c_jE = cos(q(4));
     const Scalar s_jE = sin(q(4));
     // -- composite inertia, link link5
-    const Scalar t1 = Scalar(0.5)*c_jE;
-    const Scalar t2 = -t1;
+    const Scalar t1 = c_jE*c_jE;
+    const Scalar t2 = Scalar(0.5)*c_jE;
     const Scalar t3 = Scalar(0.5)*s_jE;
-    const Scalar t4 = c_jE*c_jE;
+    const Scalar t4 = -t2;
     // -- composite inertia, link link4
     const Scalar t5 = Scalar(2.0)*q(3);
     const Scalar t6 = q(3)*q(3);
     const Scalar t7 = Scalar(1.5)*q(3);
-    const Scalar t8 = t6 + Scalar(1.0) + (t1 + t7);
+    const Scalar t8 = t6 + Scalar(1.0) + (t2 + t7);
     const Scalar t9 = Scalar(2.0)*t8;
-    const Scalar t10 = t5 + Scalar(1.5);
-    const Scalar t11 = q(3)*c_jE;
-    const Scalar t12 = t1 + (t10 + Scalar(0.5)*t11);
-    const Scalar t13 = s_jE + q(3)*s_jE;
-    const Scalar t14 = t1 + Scalar(2.5);
+    const Scalar t10 = q(3)*c_jE;
+    const Scalar t11 = t2 + (t5 + Scalar(1.5) + Scalar(0.5)*t10);
+    const Scalar t12 = s_jE + q(3)*s_jE;
+    const Scalar t13 = -t5 - Scalar(1.5);
+    const Scalar t14 = t2 + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar t15 = s_jC*(t9 - Scalar(2.0) - t1 - t1 - Scalar(0.33207999999999993)*t4 + Scalar(1.3345799999999997)) + c_jC*t12;
-    const Scalar t16 = s_jC*t12 + c_jC*(Scalar(2.0)*(t8 - t6) - t7 - t7 + Scalar(0.3345799999999999));
-    const Scalar t17 = c_jC*t14 - s_jC*(-t5 - Scalar(1.5));
+    const Scalar t15 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0)))))) + c_jC*t11;
+    const Scalar t16 = s_jC*t11 + c_jC*(Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))));
+    const Scalar t17 = c_jC*t14 - s_jC*t13;
+    const Scalar t18 = s_jC*t14 + c_jC*t13;
     // -- composite inertia, link link2
-    const Scalar t18 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
-    // -- joint-space inertia, link link3
-    const Scalar t19 = c_jC*t10 - s_jC*t14;
-    const Scalar t20 = Scalar(0.5)*(c_jC*t13) - s_jC*(t3 + Scalar(0.33207999999999993)*(c_jE*s_jE)) + t19 + q(1)*t19;
+    const Scalar t19 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t3) - Scalar(0.5)*(c_jC*t12) + t18 + q(1)*t18;
+    const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
     // -- joint-space inertia, link link4
-    const Scalar t21 = t2 - Scalar(2.0);
+    const Scalar t21 = t4 - Scalar(2.0);
     const Scalar t22 = c_jC*s_jE;
     const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t24 = Scalar(0.5)*t22 - (c_jC*(t2 - Scalar(0.3345799999999999)) - Scalar(0.5)*(s_jC*(c_jE + t11))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
+    const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
     // -- L^T L factorisation
-    const Scalar t25 = sqrt(t9 - Scalar(0.33207999999999993)*(s_jE*s_jE) + Scalar(2.0037399999999996) - Scalar(0.7472054516109752)*(t13*t13) - Scalar(0.4999999999999999)*(t21*t21));
+    const Scalar t25 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21));
     const Scalar t26 = Scalar(1.0)/t25;
-    const Scalar t27 = (Scalar(1.4944109032219504)*(t13*t24) - t20 + Scalar(0.4999999999999999)*(t21*t23))*t26;
-    const Scalar t28 = c_jE*t13*t26;
-    const Scalar t29 = sqrt(Scalar(4.0) - Scalar(0.7472054516109752)*t4 - Scalar(0.5583159869171613)*(t28*t28));
+    const Scalar t27 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t26;
+    const Scalar t28 = c_jE*t12*t26;
+    const Scalar t29 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t28*t28));
     const Scalar t30 = Scalar(1.0)/t29;
-    const Scalar t31 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219504)*(c_jE*t24) - Scalar(0.7472054516109752)*(t27*t28))*t30;
-    const Scalar t32 = sqrt(t18 - Scalar(2.9888218064439007)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t27*t27 - t31*t31);
+    const Scalar t31 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t27*t28))*t30;
+    const Scalar t32 = sqrt(t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t27*t27 - t31*t31);
     const Scalar t33 = Scalar(1.0)/t32;
     // -- inverse from L
     const Scalar t34 = t30*(t31*t33);
-    const Scalar t35 = t26*(Scalar(0.7472054516109752)*(t28*t34) - t27*t33);
+    const Scalar t35 = t26*(t27*t33 - Scalar(0.7472054516109748)*(t28*t34));
     const Scalar t36 = t26*(t28*t30);
-    const Scalar t37 = t21*t35 - t23*t33;
+    const Scalar t37 = t23*t33 + t21*t35;
     const Scalar t38 = t21*t36;
     const Scalar t39 = t21*t26;
-    const Scalar t40 = Scalar(0.8644104647740998)*(t13*t35) - (Scalar(1.7288209295481995)*(t24*t33) - Scalar(0.8644104647740998)*(c_jE*t34));
-    const Scalar t41 = Scalar(0.8644104647740998)*(c_jE*t30) + Scalar(0.6458922117087842)*(t13*t36);
-    const Scalar t42 = t13*t26;
+    const Scalar t40 = Scalar(1.728820929548199)*(t24*t33) - Scalar(0.8644104647740996)*(c_jE*t34) + Scalar(0.8644104647740996)*(t12*t35);
+    const Scalar t41 = Scalar(0.8644104647740996)*(c_jE*t30) + Scalar(0.6458922117087837)*(t12*t36);
+    const Scalar t42 = t12*t26;
     Minv(0, 0) = t33*t33;
     const Scalar t43 = -(t33*t34);
     Minv(0, 1) = t43;
     Minv(1, 0) = t43;
     Minv(1, 1) = t34*t34 + t30*t30;
-    const Scalar t44 = t33*t35;
+    const Scalar t44 = -(t33*t35);
     Minv(0, 2) = t44;
     Minv(2, 0) = t44;
-    const Scalar t45 = -(t34*t35 + Scalar(0.7472054516109752)*(t30*t36));
+    const Scalar t45 = t34*t35 - Scalar(0.7472054516109748)*(t30*t36);
     Minv(1, 2) = t45;
     Minv(2, 1) = t45;
-    Minv(2, 2) = t35*t35 + Scalar(0.5583159869171613)*(t36*t36) + t26*t26;
-    const Scalar t46 = -(Scalar(0.4999999999999999)*(t33*t37));
+    Minv(2, 2) = t35*t35 + Scalar(0.5583159869171609)*(t36*t36) + t26*t26;
+    const Scalar t46 = Scalar(0.4999999999999999)*(t33*t37);
     Minv(0, 3) = t46;
     Minv(3, 0) = t46;
-    const Scalar t47 = Scalar(0.4999999999999999)*(t34*t37) + Scalar(0.3736027258054875)*(t30*t38);
+    const Scalar t47 = -(Scalar(0.4999999999999999)*(t34*t37) - Scalar(0.37360272580548737)*(t30*t38));
     Minv(1, 3) = t47;
     Minv(3, 1) = t47;
-    const Scalar t48 = -(Scalar(0.4999999999999999)*(t35*t37) + Scalar(0.2791579934585806)*(t36*t38) + Scalar(0.4999999999999999)*(t26*t39));
+    const Scalar t48 = -(Scalar(0.4999999999999999)*(t35*t37) + Scalar(0.2791579934585804)*(t36*t38) + Scalar(0.4999999999999999)*(t26*t39));
     Minv(2, 3) = t48;
     Minv(3, 2) = t48;
-    Minv(3, 3) = Scalar(0.2499999999999999)*(t37*t37) + Scalar(0.13957899672929025)*(t38*t38) + Scalar(0.2499999999999999)*(t39*t39) + Scalar(0.4999999999999999);
-    const Scalar t49 = Scalar(1.7288209295481995)*(t33*t40);
+    Minv(3, 3) = Scalar(0.2499999999999999)*(t37*t37) + Scalar(0.13957899672929017)*(t38*t38) + Scalar(0.2499999999999999)*(t39*t39) + Scalar(0.4999999999999999);
+    const Scalar t49 = -(Scalar(1.728820929548199)*(t33*t40));
     Minv(0, 4) = t49;
     Minv(4, 0) = t49;
-    const Scalar t50 = -(Scalar(1.7288209295481995)*(t34*t40 + t30*t41));
+    const Scalar t50 = Scalar(1.728820929548199)*(t34*t40 - t30*t41);
     Minv(1, 4) = t50;
     Minv(4, 1) = t50;
-    const Scalar t51 = Scalar(1.7288209295481995)*(t35*t40) + Scalar(1.2917844234175684)*(t36*t41) + Scalar(1.4944109032219504)*(t26*t42);
+    const Scalar t51 = Scalar(1.728820929548199)*(t35*t40) + Scalar(1.2917844234175675)*(t36*t41) + Scalar(1.4944109032219497)*(t26*t42);
     Minv(2, 4) = t51;
     Minv(4, 2) = t51;
-    const Scalar t52 = -(Scalar(0.8644104647740996)*(t37*t40) + Scalar(0.645892211708784)*(t38*t41) + Scalar(0.7472054516109751)*(t39*t42));
+    const Scalar t52 = -(Scalar(0.8644104647740993)*(t37*t40) + Scalar(0.6458922117087836)*(t38*t41) + Scalar(0.7472054516109747)*(t39*t42));
     Minv(3, 4) = t52;
     Minv(4, 3) = t52;
-    Minv(4, 4) = Scalar(2.9888218064439007)*(t40*t40 + t41*t41) + Scalar(2.2332639476686453)*(t42*t42) + Scalar(2.9888218064439007);
+    Minv(4, 4) = Scalar(2.9888218064438994)*(t40*t40 + t41*t41) + Scalar(2.2332639476686436)*(t42*t42) + Scalar(2.9888218064438994);
 }
 
-// Forward dynamics: 374 operations (207 mul, 155 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations).
+// Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
 void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
 {
@@ -495,128 +472,117 @@ void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar c_jE = cos(q(4));
     const Scalar s_jE = sin(q(4));
     // -- forward pass, link link1
-    const Scalar a_link1_y = gravity(0)*s_jA - gravity(1)*c_jA;
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
-    const Scalar t1 = qd(0)*qd(0);
-    const Scalar a_link2_z = a_link1_y - q(1)*t1;
-    const Scalar t2 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t1 + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar t2 = qd(0)*qd(0);
+    const Scalar t3 = t1 + q(1)*t2;
+    const Scalar t4 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t2 + Scalar(2.0)*(qd(0)*qd(1));
     // -- forward pass, link link3
-    const Scalar t3 = qd(0)*s_jC;
+    const Scalar t5 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar t4 = qd(2)*w_link4_z;
-    const Scalar wd_link3_y = qd(2)*t3;
-    const Scalar a_link3_z = a_link2_z - t1;
-    const Scalar a_link3_x = gravity(2)*s_jC - c_jC*t2;
-    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t2;
+    const Scalar t6 = qd(2)*w_link4_z;
+    const Scalar wd_link3_y = qd(2)*t5;
+    const Scalar t7 = t2 + t3;
+    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t4;
     // -- forward pass, link link4
-    const Scalar t5 = qd(2)*qd(2);
-    const Scalar t6 = t3*w_link4_z;
-    const Scalar t7 = w_link4_z*w_link4_z + t5;
-    const Scalar t8 = t3*t3 + t5;
-    const Scalar t9 = wd_link3_y + wd_link3_y;
-    const Scalar t10 = t4 + t4;
-    const Scalar t11 = a_link3_y + (t6 + q(3)*t8);
-    const Scalar a_link4_x = a_link3_x - (t7 + q(3)*t6) + Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y = a_link3_z + (q(3)*t10 - t9) + Scalar(2.0)*(qd(3)*t3);
+    const Scalar t8 = qd(2)*qd(2);
+    const Scalar t9 = t5*w_link4_z;
+    const Scalar t10 = w_link4_z*w_link4_z + t8;
+    const Scalar t11 = t5*t5 + t8;
+    const Scalar t12 = wd_link3_y + wd_link3_y;
+    const Scalar t13 = t6 + t6;
+    const Scalar t14 = a_link3_y + (t9 + q(3)*t11);
+    const Scalar t15 = c_jC*t4 - gravity(2)*s_jC + (t10 + q(3)*t9) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t16 = t7 + (t12 - q(3)*t13) - Scalar(2.0)*(qd(3)*t5);
     // -- forward pass, link link5
-    const Scalar w_link5_x = qd(2)*s_jE - c_jE*t3;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t3;
+    const Scalar t17 = c_jE*t5 - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t5;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_x = qd(4)*w_link5_y - c_jE*t4;
-    const Scalar wd_link5_y = s_jE*t4 - qd(4)*w_link5_x;
-    const Scalar a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
-    // -- body force, link link4
-    const Scalar t12 = Scalar(2.0)*t11 + Scalar(1.5)*t8;
+    const Scalar wd_link5_y = s_jE*t6 + qd(4)*t17;
+    const Scalar a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     // -- body force, link link5
-    const Scalar t13 = w_link5_z*w_link5_z;
-    const Scalar t14 = w_link5_x*w_link5_y;
-    const Scalar t15 = w_link5_x*w_link5_z;
-    const Scalar t16 = w_link5_y*w_link5_z;
-    const Scalar t17 = w_link5_y*w_link5_y + t13;
-    const Scalar t18 = t14 - wd_link3_y;
-    const Scalar f_link5_z = Scalar(0.5)*(t15 - wd_link5_y);
-    const Scalar n_link5_x = Scalar(0.5)*wd_link3_y - Scalar(0.33207999999999993)*wd_link5_x + (Scalar(0.3345799999999999)*t16 - Scalar(0.5)*t14);
-    const Scalar n_link5_y = Scalar(0.5)*t11 - (Scalar(0.6666599999999998)*t15 + Scalar(0.5)*(t13 - w_link5_x*w_link5_x));
-    const Scalar n_link5_z = Scalar(0.5)*t16 + Scalar(0.33207999999999993)*t14 - (Scalar(0.5)*wd_link5_x + Scalar(0.3345799999999999)*wd_link3_y) + Scalar(0.5)*a_link5_y;
+    const Scalar t18 = t17*w_link5_y;
+    const Scalar t19 = t17*w_link5_z;
+    const Scalar t20 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const Scalar t21 = wd_link3_y + t18;
+    const Scalar n_link5_x = Scalar(0.33208)*(c_jE*t6 - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_y = Scalar(0.66666)*t19 + Scalar(0.5)*(t11 + t14);
+    const Scalar t22 = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y;
     // -- backward pass, link link5
-    const Scalar f_link4_x = Scalar(2.0)*a_link4_x - Scalar(1.5)*t6 - Scalar(0.5)*(c_jE*t17 + s_jE*t18);
-    const Scalar f_link4_y = Scalar(2.0)*a_link4_y + Scalar(1.5)*t10 + Scalar(0.5)*(c_jE*t18 - s_jE*t17);
-    const Scalar f_link4_z = f_link5_z - t12;
-    const Scalar n_link4_x = c_jE*n_link5_x - s_jE*n_link5_y - Scalar(1.5)*a_link4_y;
-    const Scalar n_link4_y = Scalar(1.5)*a_link4_x + (s_jE*n_link5_x + c_jE*n_link5_y);
+    const Scalar t23 = Scalar(0.5)*(c_jE*t20 - s_jE*t21);
+    const Scalar t24 = Scalar(0.5)*(s_jE*t20 + c_jE*t21);
+    const Scalar t25 = Scalar(2.0)*t15 + Scalar(1.5)*t9 + t23;
+    const Scalar t26 = Scalar(2.0)*t16 - Scalar(1.5)*t13 + t24;
+    const Scalar t27 = Scalar(2.0)*t14 + Scalar(1.5)*t11 + Scalar(0.5)*(wd_link5_y + t19);
+    const Scalar n_link4_x = Scalar(1.5)*t16 + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
     // -- backward pass, link link4
-    const Scalar t19 = t12 - f_link5_z;
-    const Scalar f_link3_x = f_link4_x - Scalar(0.5)*t7;
-    const Scalar f_link3_y = Scalar(0.5)*t6 + t19;
-    const Scalar f_link3_z = f_link4_y - Scalar(0.5)*t9;
-    const Scalar n_link3_x = n_link4_x - q(3)*f_link4_y - (Scalar(1.3345799999999997)*t4 + Scalar(2.0037399999999996)*t4);
-    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y - Scalar(0.5)*a_link3_z - (n_link5_z + f_link4_y);
-    const Scalar n_link3_z = Scalar(0.5)*a_link3_y - Scalar(1.3345799999999997)*t6 + (n_link4_y + (t19 + q(3)*f_link4_x));
+    const Scalar f_link3_y = Scalar(0.5)*t9 + t27;
+    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y + Scalar(0.5)*t7 + (t22 + t26);
     // -- backward pass, link link3
-    const Scalar t20 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const Scalar f_link2_x = t20 - Scalar(2.0)*t2;
-    const Scalar f_link2_z = Scalar(2.0)*a_link2_z - Scalar(1.5)*t1 + f_link3_z;
-    // -- backward pass, link link2
-    const Scalar n_link1_z = Scalar(0.5)*(p.m1*a_link1_y) + (Scalar(1.5)*t2 - (t20 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p.ll*f_link2_z - q(1)*f_link2_x));
+    const Scalar t28 = c_jC*(Scalar(0.5)*t10 + t25) + s_jC*f_link3_y;
+    const Scalar t29 = Scalar(2.0)*t3 + Scalar(1.5)*t2 + (Scalar(0.5)*t12 + t26);
+    const Scalar t30 = Scalar(1.5)*t4 + (t28 + (s_jC*(Scalar(3.3383199999999995)*t6 - (n_link4_x + q(3)*t26)) - c_jC*n_link3_y));
     // -- composite inertia, link link5
-    const Scalar t21 = Scalar(0.5)*c_jE;
-    const Scalar t22 = -t21;
-    const Scalar t23 = Scalar(0.5)*s_jE;
-    const Scalar t24 = c_jE*c_jE;
+    const Scalar t31 = c_jE*c_jE;
+    const Scalar t32 = Scalar(0.5)*c_jE;
+    const Scalar t33 = Scalar(0.5)*s_jE;
+    const Scalar t34 = -t32;
     // -- composite inertia, link link4
-    const Scalar t25 = Scalar(2.0)*q(3);
-    const Scalar t26 = q(3)*q(3);
-    const Scalar t27 = Scalar(1.5)*q(3);
-    const Scalar t28 = t26 + Scalar(1.0) + (t21 + t27);
-    const Scalar t29 = Scalar(2.0)*t28;
-    const Scalar t30 = t25 + Scalar(1.5);
-    const Scalar t31 = q(3)*c_jE;
-    const Scalar t32 = t21 + (t30 + Scalar(0.5)*t31);
-    const Scalar t33 = s_jE + q(3)*s_jE;
-    const Scalar t34 = t21 + Scalar(2.5);
+    const Scalar t35 = Scalar(2.0)*q(3);
+    const Scalar t36 = q(3)*q(3);
+    const Scalar t37 = Scalar(1.5)*q(3);
+    const Scalar t38 = t36 + Scalar(1.0) + (t32 + t37);
+    const Scalar t39 = Scalar(2.0)*t38;
+    const Scalar t40 = t35 + Scalar(1.5);
+    const Scalar t41 = q(3)*c_jE;
+    const Scalar t42 = t32 + (t40 + Scalar(0.5)*t41);
+    const Scalar t43 = s_jE + q(3)*s_jE;
+    const Scalar t44 = t32 + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar t35 = s_jC*(t29 - Scalar(2.0) - t21 - t21 - Scalar(0.33207999999999993)*t24 + Scalar(1.3345799999999997)) + c_jC*t32;
-    const Scalar t36 = s_jC*t32 + c_jC*(Scalar(2.0)*(t28 - t26) - t27 - t27 + Scalar(0.3345799999999999));
-    const Scalar t37 = c_jC*t34 - s_jC*(-t25 - Scalar(1.5));
+    const Scalar t45 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t31 + (t32 + (t32 - (t39 - Scalar(2.0)))))) + c_jC*t42;
+    const Scalar t46 = s_jC*t42 + c_jC*(Scalar(0.33458) - (t37 + (t37 + Scalar(2.0)*(t36 - t38))));
+    const Scalar t47 = c_jC*t44 - s_jC*(-t35 - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar t38 = s_jC*t35 + c_jC*t36 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t37 + q(1)*(t23 + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar t48 = s_jC*t45 + c_jC*t46 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t47 + q(1)*(t33 + Scalar(3.5)))) + Scalar(2.00624);
     // -- joint-space inertia, link link3
-    const Scalar t39 = c_jC*t30 - s_jC*t34;
-    const Scalar t40 = Scalar(0.5)*(c_jC*t33) - s_jC*(t23 + Scalar(0.33207999999999993)*(c_jE*s_jE)) + t39 + q(1)*t39;
+    const Scalar t49 = s_jC*t44 - c_jC*t40;
+    const Scalar t50 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t33) - Scalar(0.5)*(c_jC*t43) + t49 + q(1)*t49;
     // -- joint-space inertia, link link4
-    const Scalar t41 = t22 - Scalar(2.0);
-    const Scalar t42 = c_jC*s_jE;
-    const Scalar t43 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar t51 = t34 - Scalar(2.0);
+    const Scalar t52 = c_jC*s_jE;
+    const Scalar t53 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t44 = Scalar(0.5)*t42 - (c_jC*(t22 - Scalar(0.3345799999999999)) - Scalar(0.5)*(s_jC*(c_jE + t31))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t42);
+    const Scalar t54 = Scalar(0.5)*t52 + (Scalar(0.5)*(s_jC*(c_jE + t41)) - c_jC*(t34 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t52);
     // -- L^T L factorisation
-    const Scalar t45 = sqrt(t29 - Scalar(0.33207999999999993)*(s_jE*s_jE) + Scalar(2.0037399999999996) - Scalar(0.7472054516109752)*(t33*t33) - Scalar(0.4999999999999999)*(t41*t41));
-    const Scalar t46 = Scalar(1.0)/t45;
-    const Scalar t47 = (Scalar(1.4944109032219504)*(t33*t44) - t40 + Scalar(0.4999999999999999)*(t41*t43))*t46;
-    const Scalar t48 = c_jE*t33*t46;
-    const Scalar t49 = sqrt(Scalar(4.0) - Scalar(0.7472054516109752)*t24 - Scalar(0.5583159869171613)*(t48*t48));
-    const Scalar t50 = Scalar(1.0)/t49;
-    const Scalar t51 = (t37 + Scalar(4.0)*p.ll - Scalar(1.4944109032219504)*(c_jE*t44) - Scalar(0.7472054516109752)*(t47*t48))*t50;
-    const Scalar t52 = sqrt(t38 - Scalar(2.9888218064439007)*(t44*t44) - Scalar(0.4999999999999999)*(t43*t43) - t47*t47 - t51*t51);
-    const Scalar t53 = Scalar(1.0)/t52;
+    const Scalar t55 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t39) - Scalar(0.7472054516109748)*(t43*t43) - Scalar(0.4999999999999999)*(t51*t51));
+    const Scalar t56 = Scalar(1.0)/t55;
+    const Scalar t57 = (t50 + Scalar(1.4944109032219497)*(t43*t54) + Scalar(0.4999999999999999)*(t51*t53))*t56;
+    const Scalar t58 = c_jE*t43*t56;
+    const Scalar t59 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t31 - Scalar(0.5583159869171609)*(t58*t58));
+    const Scalar t60 = Scalar(1.0)/t59;
+    const Scalar t61 = (t47 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t54) - Scalar(0.7472054516109748)*(t57*t58))*t60;
+    const Scalar t62 = sqrt(t48 - Scalar(2.9888218064438994)*(t54*t54) - Scalar(0.4999999999999999)*(t53*t53) - t57*t57 - t61*t61);
+    const Scalar t63 = Scalar(1.0)/t62;
     // -- outputs
-    const Scalar t54 = tau(3) - f_link4_z;
-    const Scalar t55 = tau(4) - n_link5_z;
+    const Scalar t64 = tau(0) + (Scalar(0.5)*(p.m1*t1) - (t30 - (p.ll*t29 - q(1)*(Scalar(2.0)*t4 + t28))));
+    const Scalar t65 = tau(2) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q(3)*t25)));
+    const Scalar t66 = tau(3) + t27;
+    const Scalar t67 = tau(4) + t22;
     // -- L^T L solve
-    const Scalar t56 = t46*(tau(2) - n_link3_z + Scalar(1.4944109032219504)*(t33*t55) - Scalar(0.4999999999999999)*(t41*t54));
-    const Scalar t57 = t50*(tau(1) - f_link2_z - Scalar(1.4944109032219504)*(c_jE*t55) - Scalar(0.7472054516109752)*(t48*t56));
-    const Scalar t58 = t53*(tau(0) - n_link1_z - Scalar(2.9888218064439007)*(t44*t55) + Scalar(0.4999999999999999)*(t43*t54) - t47*t56 - t51*t57);
-    const Scalar t59 = t53*t58;
-    qdd(0) = t59;
-    const Scalar t60 = t50*(t57 - t51*t59);
-    qdd(1) = t60;
-    const Scalar t61 = t46*(t56 - t47*t59 - Scalar(0.7472054516109752)*(t48*t60));
-    qdd(2) = t61;
-    qdd(3) = Scalar(0.4999999999999999)*(t54 + t43*t59 - t41*t61);
-    qdd(4) = Scalar(1.7288209295481995)*(Scalar(1.7288209295481995)*(t55 - t44*t59) - Scalar(0.8644104647740998)*(c_jE*t60) + Scalar(0.8644104647740998)*(t33*t61));
+    const Scalar t68 = t56*(t65 + Scalar(1.4944109032219497)*(t43*t67) - Scalar(0.4999999999999999)*(t51*t66));
+    const Scalar t69 = t60*(tau(1) + t29 - Scalar(1.4944109032219497)*(c_jE*t67) - Scalar(0.7472054516109748)*(t58*t68));
+    const Scalar t70 = t63*(t64 - Scalar(2.9888218064438994)*(t54*t67) + Scalar(0.4999999999999999)*(t53*t66) - t57*t68 - t61*t69);
+    const Scalar t71 = t63*t70;
+    qdd(0) = t71;
+    const Scalar t72 = t60*(t69 - t61*t71);
+    qdd(1) = t72;
+    const Scalar t73 = t56*(t68 - t57*t71 - Scalar(0.7472054516109748)*(t58*t72));
+    qdd(2) = t73;
+    qdd(3) = Scalar(0.4999999999999999)*(t66 + t53*t71 - t51*t73);
+    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t67 - t54*t71) - Scalar(0.8644104647740996)*(c_jE*t72) + Scalar(0.8644104647740996)*(t43*t73));
 }
 
-// Poses of every frame in the base frame: 48 operations (21 mul, 21 add, 0 div, 6 sin/cos, 0 sqrt; and 7 negations).
+// Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
 template <typename Scalar>
 void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, std::array<Eigen::Matrix<Scalar, 4, 4>, 12>& poses)
 {
@@ -704,54 +670,55 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[11](1, 2) = t10;
     poses[3](1, 1) = -t10;
     poses[3](2, 1) = -c_jC;
-    const Scalar t11 = t3 - s_jA;
-    poses[3](0, 3) = t11;
-    poses[8](0, 3) = t11;
-    const Scalar t12 = c_jA + t5;
-    poses[3](1, 3) = t12;
-    poses[8](1, 3) = t12;
+    const Scalar t11 = s_jA - t3;
+    const Scalar t12 = -t11;
+    poses[3](0, 3) = t12;
+    poses[8](0, 3) = t12;
+    const Scalar t13 = c_jA + t5;
+    poses[3](1, 3) = t13;
+    poses[8](1, 3) = t13;
     // -- pose in base0, link link4
-    const Scalar t13 = q(3)*c_jC - s_jC;
-    poses[4](2, 3) = t13;
-    const Scalar t14 = t11 + (t7 + q(3)*t8);
-    poses[4](0, 3) = t14;
-    const Scalar t15 = t12 + (t9 + q(3)*t10);
-    poses[4](1, 3) = t15;
+    const Scalar t14 = s_jC - q(3)*c_jC;
+    poses[4](2, 3) = -t14;
+    const Scalar t15 = t11 - (t7 + q(3)*t8);
+    poses[4](0, 3) = -t15;
+    const Scalar t16 = t13 + (t9 + q(3)*t10);
+    poses[4](1, 3) = t16;
     // -- pose in base0, link link5
-    const Scalar t16 = c_jE*t7 - s_jA*s_jE;
-    poses[5](0, 0) = t16;
-    poses[11](0, 0) = t16;
-    const Scalar t17 = -(s_jE*t7 + s_jA*c_jE);
-    poses[5](0, 1) = t17;
-    poses[11](0, 1) = t17;
-    const Scalar t18 = c_jE*t9 + c_jA*s_jE;
-    poses[5](1, 0) = t18;
-    poses[11](1, 0) = t18;
-    const Scalar t19 = c_jA*c_jE - s_jE*t9;
-    poses[5](1, 1) = t19;
-    poses[11](1, 1) = t19;
-    const Scalar t20 = s_jC*c_jE;
-    const Scalar t21 = -t20;
-    poses[5](2, 0) = t21;
-    poses[11](2, 0) = t21;
-    const Scalar t22 = s_jC*s_jE;
-    poses[5](2, 1) = t22;
-    poses[11](2, 1) = t22;
-    const Scalar t23 = t8 + t14;
-    poses[5](0, 3) = t23;
-    poses[10](0, 3) = t23;
-    const Scalar t24 = t10 + t15;
-    poses[5](1, 3) = t24;
-    poses[10](1, 3) = t24;
-    const Scalar t25 = c_jC + t13;
-    poses[5](2, 3) = t25;
-    poses[10](2, 3) = t25;
+    const Scalar t17 = c_jE*t7 - s_jA*s_jE;
+    poses[5](0, 0) = t17;
+    poses[11](0, 0) = t17;
+    const Scalar t18 = -(s_jE*t7 + s_jA*c_jE);
+    poses[5](0, 1) = t18;
+    poses[11](0, 1) = t18;
+    const Scalar t19 = c_jE*t9 + c_jA*s_jE;
+    poses[5](1, 0) = t19;
+    poses[11](1, 0) = t19;
+    const Scalar t20 = -(s_jE*t9 - c_jA*c_jE);
+    poses[5](1, 1) = t20;
+    poses[11](1, 1) = t20;
+    const Scalar t21 = s_jC*c_jE;
+    const Scalar t22 = -t21;
+    poses[5](2, 0) = t22;
+    poses[11](2, 0) = t22;
+    const Scalar t23 = s_jC*s_jE;
+    poses[5](2, 1) = t23;
+    poses[11](2, 1) = t23;
+    const Scalar t24 = t8 - t15;
+    poses[5](0, 3) = t24;
+    poses[10](0, 3) = t24;
+    const Scalar t25 = t10 + t16;
+    poses[5](1, 3) = t25;
+    poses[10](1, 3) = t25;
+    const Scalar t26 = c_jC - t14;
+    poses[5](2, 3) = t26;
+    poses[10](2, 3) = t26;
     // -- outputs
-    poses[9](0, 3) = t7 + t11;
-    poses[9](1, 3) = t9 + t12;
-    poses[11](0, 3) = t16 + t23;
-    poses[11](1, 3) = t18 + t24;
-    poses[11](2, 3) = t25 - t20;
+    poses[9](0, 3) = t7 - t11;
+    poses[9](1, 3) = t9 + t13;
+    poses[11](0, 3) = t17 + t24;
+    poses[11](1, 3) = t19 + t25;
+    poses[11](2, 3) = -(t21 - t26);
     // -- outputs
     poses[0](0, 0) = Scalar(1.0);
     poses[0](0, 1) = Scalar(0.0);
@@ -858,7 +825,7 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[11](3, 3) = Scalar(1.0);
 }
 
-// Inverse dynamics (Newton-Euler): 228 operations (107 mul, 115 add, 0 div, 6 sin/cos, 0 sqrt; and 0 negations).
+// Inverse dynamics (Newton-Euler): 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
 void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau)
 {
@@ -875,79 +842,70 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     const Scalar c_jE = cos(q(4));
     const Scalar s_jE = sin(q(4));
     // -- forward pass, link link1
-    const Scalar a_link1_y = gravity(0)*s_jA - gravity(1)*c_jA;
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
-    const Scalar t1 = qd(0)*qd(0);
-    const Scalar t2 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t1 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
-    const Scalar a_link2_z = qdd(1) + (a_link1_y + (p.ll*qdd(0) - q(1)*t1));
+    const Scalar t2 = qd(0)*qd(0);
+    const Scalar t3 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t2 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar a_link2_z = qdd(1) - (t1 - (p.ll*qdd(0) - q(1)*t2));
     // -- forward pass, link link3
-    const Scalar t3 = qd(0)*s_jC;
+    const Scalar t4 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar t4 = qdd(0)*c_jC;
     const Scalar t5 = qd(2)*w_link4_z;
     const Scalar t6 = qdd(0)*s_jC + t5;
-    const Scalar t7 = qd(2)*t3;
-    const Scalar wd_link3_y = t7 - t4;
-    const Scalar t8 = qdd(0) + t2;
-    const Scalar a_link3_z = a_link2_z - t1;
-    const Scalar a_link3_x = gravity(2)*s_jC - c_jC*t8;
+    const Scalar t7 = qd(2)*t4;
+    const Scalar wd_link4_z = qdd(0)*c_jC - t7;
+    const Scalar t8 = qdd(0) + t3;
+    const Scalar t9 = t2 - a_link2_z;
     const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t8;
     // -- forward pass, link link4
-    const Scalar wd_link4_z = t4 - t7;
-    const Scalar t9 = qd(2)*qd(2);
-    const Scalar t10 = t3*w_link4_z;
-    const Scalar t11 = w_link4_z*w_link4_z + t9;
-    const Scalar t12 = qdd(2) + t10;
-    const Scalar t13 = t3*t3 + t9;
-    const Scalar t14 = t7 + wd_link3_y;
-    const Scalar t15 = t5 + t6;
-    const Scalar a_link4_x = a_link3_x - (t11 + q(3)*(t10 - qdd(2))) + Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y = a_link3_z + (q(3)*t15 - t14) + Scalar(2.0)*(qd(3)*t3);
-    const Scalar a_link4_z = qdd(3) - (a_link3_y + (t12 + q(3)*t13));
+    const Scalar t10 = qd(2)*qd(2);
+    const Scalar t11 = t4*w_link4_z;
+    const Scalar t12 = w_link4_z*w_link4_z + t10;
+    const Scalar t13 = qdd(2) - t11;
+    const Scalar t14 = qdd(2) + t11;
+    const Scalar t15 = t4*t4 + t10;
+    const Scalar t16 = t7 - wd_link4_z;
+    const Scalar t17 = t5 + t6;
+    const Scalar t18 = c_jC*t8 - gravity(2)*s_jC + (t12 - q(3)*t13) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t19 = t9 + (t16 - q(3)*t17) - Scalar(2.0)*(qd(3)*t4);
+    const Scalar a_link4_z = qdd(3) - (a_link3_y + (t14 + q(3)*t15));
     // -- forward pass, link link5
-    const Scalar w_link5_x = qd(2)*s_jE - c_jE*t3;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t3;
+    const Scalar t20 = c_jE*t4 - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t4;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_x = qdd(2)*s_jE - c_jE*t6 + qd(4)*w_link5_y;
-    const Scalar wd_link5_y = qdd(2)*c_jE + s_jE*t6 - qd(4)*w_link5_x;
+    const Scalar wd_link5_y = qdd(2)*c_jE + s_jE*t6 + qd(4)*t20;
     const Scalar wd_link5_z = qdd(4) + wd_link4_z;
-    const Scalar a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
+    const Scalar a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     // -- body force, link link5
-    const Scalar t16 = w_link5_z*w_link5_z;
-    const Scalar t17 = w_link5_x*w_link5_y;
-    const Scalar t18 = w_link5_x*w_link5_z;
-    const Scalar t19 = w_link5_y*w_link5_z;
-    const Scalar n_link5_x = Scalar(0.3345799999999999)*t19 - Scalar(0.5)*t17 - (Scalar(0.33207999999999993)*wd_link5_x + Scalar(0.5)*wd_link5_z) - (f_ext(30) - f_ext(34));
-    const Scalar t20 = Scalar(0.6666599999999998)*t18 + Scalar(0.5)*(t16 - w_link5_x*w_link5_x) + Scalar(0.5)*a_link4_z + (f_ext(31) + f_ext(33));
-    const Scalar n_link5_z = Scalar(0.3345799999999999)*wd_link5_z - Scalar(0.5)*wd_link5_x + (Scalar(0.5)*t19 + Scalar(0.33207999999999993)*t17) + Scalar(0.5)*a_link5_y - f_ext(32);
-    tau(4) = n_link5_z;
-    const Scalar t21 = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + t16);
-    const Scalar f_link5_y = Scalar(0.5)*(wd_link5_z + t17) - f_ext(34);
-    const Scalar f_link5_z = Scalar(0.5)*(t18 - wd_link5_y) - f_ext(35);
+    const Scalar t21 = t20*w_link5_y;
+    const Scalar t22 = t20*w_link5_z;
+    const Scalar t23 = f_ext(30) - (Scalar(0.33208)*(c_jE*t6 - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
+    const Scalar t24 = f_ext(31) - (Scalar(0.66666)*t22 + Scalar(0.5)*(t15 - a_link4_z));
+    const Scalar t25 = f_ext(32) - (Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y);
+    tau(4) = -t25;
+    const Scalar t26 = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
+    const Scalar t27 = f_ext(34) - Scalar(0.5)*(wd_link5_z - t21);
     // -- backward pass, link link5
-    const Scalar f_link4_x = Scalar(2.0)*a_link4_x + Scalar(1.5)*(qdd(2) - t10) - f_ext(27) - (c_jE*t21 + s_jE*f_link5_y);
-    const Scalar f_link4_y = Scalar(2.0)*a_link4_y + Scalar(1.5)*t15 - f_ext(28) + (c_jE*f_link5_y - s_jE*t21);
-    const Scalar f_link4_z = Scalar(2.0)*a_link4_z - Scalar(1.5)*t13 - f_ext(29) + f_link5_z;
-    tau(3) = f_link4_z;
-    const Scalar n_link4_x = c_jE*n_link5_x + s_jE*t20 - (f_ext(24) + Scalar(1.5)*a_link4_y);
-    const Scalar n_link4_y = Scalar(1.5)*a_link4_x - f_ext(25) + (s_jE*n_link5_x - c_jE*t20);
+    const Scalar t28 = c_jE*t26 - s_jE*t27;
+    const Scalar t29 = s_jE*t26 + c_jE*t27;
+    const Scalar t30 = f_ext(27) + (Scalar(2.0)*t18 - Scalar(1.5)*t13) + t28;
+    const Scalar t31 = f_ext(28) + (Scalar(2.0)*t19 - Scalar(1.5)*t17) + t29;
+    const Scalar t32 = f_ext(29) - (Scalar(2.0)*a_link4_z - Scalar(1.5)*t15) + (f_ext(35) + Scalar(0.5)*(wd_link5_y + t22));
+    tau(3) = -t32;
     // -- backward pass, link link4
-    const Scalar f_link3_x = f_link4_x - (f_ext(21) + Scalar(0.5)*t11);
-    const Scalar f_link3_y = Scalar(0.5)*t12 - f_ext(22) - f_link4_z;
-    const Scalar f_link3_z = f_link4_y - (f_ext(23) + Scalar(0.5)*t14);
-    const Scalar n_link3_x = n_link4_x - q(3)*f_link4_y - (f_ext(18) + (Scalar(1.3345799999999997)*t6 + Scalar(2.0037399999999996)*t5));
-    const Scalar n_link3_y = Scalar(0.66916)*t7 - Scalar(0.5)*a_link3_z - f_ext(19) + (f_ext(26) - n_link5_z - f_link4_y);
-    tau(2) = Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*t10 + Scalar(0.5)*a_link3_y - f_ext(20) + (n_link4_y + (q(3)*f_link4_x - f_link4_z));
+    tau(2) = -(f_ext(20) - (Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*t11 + Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t18 + (t28 + (s_jE*t23 + c_jE*t24)) - (t32 - q(3)*t30)));
     // -- backward pass, link link3
-    const Scalar t22 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const Scalar f_link2_x = t22 - (f_ext(15) + (Scalar(2.0)*t2 + Scalar(1.5)*qdd(0)));
-    const Scalar f_link2_z = Scalar(2.0)*a_link2_z - Scalar(1.5)*t1 - f_ext(17) + f_link3_z;
-    tau(1) = f_link2_z;
+    const Scalar t33 = c_jC*(f_ext(21) + Scalar(0.5)*t12 + t30) - s_jC*(f_ext(22) - Scalar(0.5)*t14 - t32);
+    const Scalar t34 = s_jC*(f_ext(18) + (Scalar(1.3345799999999997)*t6 + Scalar(2.0037399999999996)*t5) + (f_ext(24) - Scalar(1.5)*t19 - (t29 - (c_jE*t23 - s_jE*t24)) - q(3)*t31));
+    const Scalar t35 = t33 + (t34 + c_jC*(f_ext(19) - (Scalar(0.66916)*t7 + Scalar(0.5)*t9) - (t31 + (f_ext(26) + t25))));
+    const Scalar t36 = f_ext(17) - (Scalar(2.0)*a_link2_z - Scalar(1.5)*t2) + (f_ext(23) + Scalar(0.5)*t16 + t31);
+    tau(1) = -t36;
     // -- backward pass, link link2
-    tau(0) = Scalar(2.00624)*qdd(0) + Scalar(0.5)*(p.m1*a_link1_y) - f_ext(8) + (f_ext(13) + Scalar(1.5)*t2 - (t22 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p.ll*f_link2_z - q(1)*f_link2_x));
+    const Scalar t37 = f_ext(13) + Scalar(1.5)*t3 + t35 - (p.ll*t36 - q(1)*(f_ext(15) + (Scalar(2.0)*t3 + Scalar(1.5)*qdd(0)) + t33));
+    tau(0) = -(f_ext(8) - (Scalar(2.00624)*qdd(0) - Scalar(0.5)*(p.m1*t1)) - t37);
 }
 
-// Forward dynamics: 398 operations (207 mul, 179 add, 3 div, 6 sin/cos, 3 sqrt; and 2 negations).
+// Forward dynamics: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
 void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
 {
@@ -964,128 +922,115 @@ void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     const Scalar c_jE = cos(q(4));
     const Scalar s_jE = sin(q(4));
     // -- forward pass, link link1
-    const Scalar a_link1_y = gravity(0)*s_jA - gravity(1)*c_jA;
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
-    const Scalar t1 = qd(0)*qd(0);
-    const Scalar a_link2_z = a_link1_y - q(1)*t1;
-    const Scalar t2 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t1 + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar t2 = qd(0)*qd(0);
+    const Scalar t3 = t1 + q(1)*t2;
+    const Scalar t4 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t2 + Scalar(2.0)*(qd(0)*qd(1));
     // -- forward pass, link link3
-    const Scalar t3 = qd(0)*s_jC;
+    const Scalar t5 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar t4 = qd(2)*w_link4_z;
-    const Scalar wd_link3_y = qd(2)*t3;
-    const Scalar a_link3_z = a_link2_z - t1;
-    const Scalar a_link3_x = gravity(2)*s_jC - c_jC*t2;
-    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t2;
+    const Scalar t6 = qd(2)*w_link4_z;
+    const Scalar wd_link3_y = qd(2)*t5;
+    const Scalar t7 = t2 + t3;
+    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t4;
     // -- forward pass, link link4
-    const Scalar t5 = qd(2)*qd(2);
-    const Scalar t6 = t3*w_link4_z;
-    const Scalar t7 = w_link4_z*w_link4_z + t5;
-    const Scalar t8 = t3*t3 + t5;
-    const Scalar t9 = wd_link3_y + wd_link3_y;
-    const Scalar t10 = t4 + t4;
-    const Scalar t11 = a_link3_y + (t6 + q(3)*t8);
-    const Scalar a_link4_x = a_link3_x - (t7 + q(3)*t6) + Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y = a_link3_z + (q(3)*t10 - t9) + Scalar(2.0)*(qd(3)*t3);
+    const Scalar t8 = qd(2)*qd(2);
+    const Scalar t9 = t5*w_link4_z;
+    const Scalar t10 = w_link4_z*w_link4_z + t8;
+    const Scalar t11 = t5*t5 + t8;
+    const Scalar t12 = wd_link3_y + wd_link3_y;
+    const Scalar t13 = t6 + t6;
+    const Scalar t14 = a_link3_y + (t9 + q(3)*t11);
+    const Scalar t15 = c_jC*t4 - gravity(2)*s_jC + (t10 + q(3)*t9) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t16 = t7 + (t12 - q(3)*t13) - Scalar(2.0)*(qd(3)*t5);
     // -- forward pass, link link5
-    const Scalar w_link5_x = qd(2)*s_jE - c_jE*t3;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t3;
+    const Scalar t17 = c_jE*t5 - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t5;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_x = qd(4)*w_link5_y - c_jE*t4;
-    const Scalar wd_link5_y = s_jE*t4 - qd(4)*w_link5_x;
-    const Scalar a_link5_y = c_jE*a_link4_y - s_jE*a_link4_x;
-    // -- body force, link link4
-    const Scalar t12 = f_ext(29) + (Scalar(2.0)*t11 + Scalar(1.5)*t8);
+    const Scalar wd_link5_y = s_jE*t6 + qd(4)*t17;
+    const Scalar a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     // -- body force, link link5
-    const Scalar t13 = w_link5_z*w_link5_z;
-    const Scalar t14 = w_link5_x*w_link5_y;
-    const Scalar t15 = w_link5_x*w_link5_z;
-    const Scalar t16 = w_link5_y*w_link5_z;
-    const Scalar n_link5_x = Scalar(0.5)*wd_link3_y - Scalar(0.33207999999999993)*wd_link5_x + (Scalar(0.3345799999999999)*t16 - Scalar(0.5)*t14) - (f_ext(30) - f_ext(34));
-    const Scalar n_link5_y = Scalar(0.5)*t11 - (Scalar(0.6666599999999998)*t15 + Scalar(0.5)*(t13 - w_link5_x*w_link5_x)) - (f_ext(31) + f_ext(33));
-    const Scalar n_link5_z = Scalar(0.5)*t16 + Scalar(0.33207999999999993)*t14 - (Scalar(0.5)*wd_link5_x + Scalar(0.3345799999999999)*wd_link3_y) + Scalar(0.5)*a_link5_y - f_ext(32);
-    const Scalar t17 = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + t13);
-    const Scalar f_link5_y = Scalar(0.5)*(t14 - wd_link3_y) - f_ext(34);
-    const Scalar f_link5_z = Scalar(0.5)*(t15 - wd_link5_y) - f_ext(35);
+    const Scalar t18 = t17*w_link5_y;
+    const Scalar t19 = t17*w_link5_z;
+    const Scalar t20 = f_ext(30) - (Scalar(0.33208)*(c_jE*t6 - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
+    const Scalar t21 = f_ext(31) - (Scalar(0.66666)*t19 + Scalar(0.5)*(t11 + t14));
+    const Scalar t22 = f_ext(32) + (Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y);
+    const Scalar t23 = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
+    const Scalar t24 = f_ext(34) + Scalar(0.5)*(wd_link3_y + t18);
     // -- backward pass, link link5
-    const Scalar f_link4_x = Scalar(2.0)*a_link4_x - Scalar(1.5)*t6 - f_ext(27) - (c_jE*t17 + s_jE*f_link5_y);
-    const Scalar f_link4_y = Scalar(2.0)*a_link4_y + Scalar(1.5)*t10 - f_ext(28) + (c_jE*f_link5_y - s_jE*t17);
-    const Scalar f_link4_z = f_link5_z - t12;
-    const Scalar n_link4_x = c_jE*n_link5_x - s_jE*n_link5_y - (f_ext(24) + Scalar(1.5)*a_link4_y);
-    const Scalar n_link4_y = Scalar(1.5)*a_link4_x - f_ext(25) + (s_jE*n_link5_x + c_jE*n_link5_y);
-    // -- backward pass, link link4
-    const Scalar t18 = t12 - f_link5_z;
-    const Scalar f_link3_x = f_link4_x - (f_ext(21) + Scalar(0.5)*t7);
-    const Scalar f_link3_y = Scalar(0.5)*t6 - f_ext(22) + t18;
-    const Scalar f_link3_z = f_link4_y - (f_ext(23) + Scalar(0.5)*t9);
-    const Scalar n_link3_x = n_link4_x - q(3)*f_link4_y - (f_ext(18) + (Scalar(1.3345799999999997)*t4 + Scalar(2.0037399999999996)*t4));
-    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y - Scalar(0.5)*a_link3_z - f_ext(19) + (f_ext(26) - n_link5_z - f_link4_y);
-    const Scalar n_link3_z = Scalar(0.5)*a_link3_y - Scalar(1.3345799999999997)*t6 - f_ext(20) + (n_link4_y + (t18 + q(3)*f_link4_x));
+    const Scalar t25 = c_jE*t23 - s_jE*t24;
+    const Scalar t26 = s_jE*t23 + c_jE*t24;
+    const Scalar t27 = f_ext(27) + (Scalar(2.0)*t15 + Scalar(1.5)*t9) + t25;
+    const Scalar t28 = f_ext(28) + (Scalar(2.0)*t16 - Scalar(1.5)*t13) + t26;
+    const Scalar t29 = f_ext(29) + (Scalar(2.0)*t14 + Scalar(1.5)*t11) + (f_ext(35) + Scalar(0.5)*(wd_link5_y + t19));
     // -- backward pass, link link3
-    const Scalar t19 = c_jC*f_link3_x - s_jC*f_link3_y;
-    const Scalar f_link2_x = t19 - (f_ext(15) + Scalar(2.0)*t2);
-    const Scalar f_link2_z = Scalar(2.0)*a_link2_z - Scalar(1.5)*t1 - f_ext(17) + f_link3_z;
+    const Scalar t30 = c_jC*(f_ext(21) + Scalar(0.5)*t10 + t27) - s_jC*(f_ext(22) - Scalar(0.5)*t9 - t29);
+    const Scalar t31 = s_jC*(f_ext(18) + Scalar(3.3383199999999995)*t6 + (f_ext(24) - Scalar(1.5)*t16 - (t26 - (c_jE*t20 - s_jE*t21)) - q(3)*t28));
+    const Scalar t32 = t30 + (t31 + c_jC*(f_ext(19) - (Scalar(0.66916)*wd_link3_y + Scalar(0.5)*t7) - (t28 + (f_ext(26) + t22))));
+    const Scalar t33 = f_ext(17) + (Scalar(2.0)*t3 + Scalar(1.5)*t2) + (f_ext(23) + Scalar(0.5)*t12 + t28);
     // -- backward pass, link link2
-    const Scalar n_link1_z = Scalar(0.5)*(p.m1*a_link1_y) - f_ext(8) + (f_ext(13) + Scalar(1.5)*t2 - (t19 + (s_jC*n_link3_x + c_jC*n_link3_y)) + (p.ll*f_link2_z - q(1)*f_link2_x));
+    const Scalar t34 = f_ext(8) + Scalar(0.5)*(p.m1*t1) - (f_ext(13) + Scalar(1.5)*t4 + t32 - (p.ll*t33 - q(1)*(f_ext(15) + Scalar(2.0)*t4 + t30)));
     // -- composite inertia, link link5
-    const Scalar t20 = Scalar(0.5)*c_jE;
-    const Scalar t21 = -t20;
-    const Scalar t22 = Scalar(0.5)*s_jE;
-    const Scalar t23 = c_jE*c_jE;
+    const Scalar t35 = c_jE*c_jE;
+    const Scalar t36 = Scalar(0.5)*c_jE;
+    const Scalar t37 = Scalar(0.5)*s_jE;
+    const Scalar t38 = -t36;
     // -- composite inertia, link link4
-    const Scalar t24 = Scalar(2.0)*q(3);
-    const Scalar t25 = q(3)*q(3);
-    const Scalar t26 = Scalar(1.5)*q(3);
-    const Scalar t27 = t25 + Scalar(1.0) + (t20 + t26);
-    const Scalar t28 = Scalar(2.0)*t27;
-    const Scalar t29 = t24 + Scalar(1.5);
-    const Scalar t30 = q(3)*c_jE;
-    const Scalar t31 = t20 + (t29 + Scalar(0.5)*t30);
-    const Scalar t32 = s_jE + q(3)*s_jE;
-    const Scalar t33 = t20 + Scalar(2.5);
+    const Scalar t39 = Scalar(2.0)*q(3);
+    const Scalar t40 = q(3)*q(3);
+    const Scalar t41 = Scalar(1.5)*q(3);
+    const Scalar t42 = t40 + Scalar(1.0) + (t36 + t41);
+    const Scalar t43 = Scalar(2.0)*t42;
+    const Scalar t44 = t39 + Scalar(1.5);
+    const Scalar t45 = q(3)*c_jE;
+    const Scalar t46 = t36 + (t44 + Scalar(0.5)*t45);
+    const Scalar t47 = s_jE + q(3)*s_jE;
+    const Scalar t48 = t36 + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar t34 = s_jC*(t28 - Scalar(2.0) - t20 - t20 - Scalar(0.33207999999999993)*t23 + Scalar(1.3345799999999997)) + c_jC*t31;
-    const Scalar t35 = s_jC*t31 + c_jC*(Scalar(2.0)*(t27 - t25) - t26 - t26 + Scalar(0.3345799999999999));
-    const Scalar t36 = c_jC*t33 - s_jC*(-t24 - Scalar(1.5));
+    const Scalar t49 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t35 + (t36 + (t36 - (t43 - Scalar(2.0)))))) + c_jC*t46;
+    const Scalar t50 = s_jC*t46 + c_jC*(Scalar(0.33458) - (t41 + (t41 + Scalar(2.0)*(t40 - t42))));
+    const Scalar t51 = c_jC*t48 - s_jC*(-t39 - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar t37 = s_jC*t34 + c_jC*t35 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t36 + q(1)*(t22 + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar t52 = s_jC*t49 + c_jC*t50 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t51 + q(1)*(t37 + Scalar(3.5)))) + Scalar(2.00624);
     // -- joint-space inertia, link link3
-    const Scalar t38 = c_jC*t29 - s_jC*t33;
-    const Scalar t39 = Scalar(0.5)*(c_jC*t32) - s_jC*(t22 + Scalar(0.33207999999999993)*(c_jE*s_jE)) + t38 + q(1)*t38;
+    const Scalar t53 = s_jC*t48 - c_jC*t44;
+    const Scalar t54 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t37) - Scalar(0.5)*(c_jC*t47) + t53 + q(1)*t53;
     // -- joint-space inertia, link link4
-    const Scalar t40 = t21 - Scalar(2.0);
-    const Scalar t41 = c_jC*s_jE;
-    const Scalar t42 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar t55 = t38 - Scalar(2.0);
+    const Scalar t56 = c_jC*s_jE;
+    const Scalar t57 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t43 = Scalar(0.5)*t41 - (c_jC*(t21 - Scalar(0.3345799999999999)) - Scalar(0.5)*(s_jC*(c_jE + t30))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t41);
+    const Scalar t58 = Scalar(0.5)*t56 + (Scalar(0.5)*(s_jC*(c_jE + t45)) - c_jC*(t38 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t56);
     // -- L^T L factorisation
-    const Scalar t44 = sqrt(t28 - Scalar(0.33207999999999993)*(s_jE*s_jE) + Scalar(2.0037399999999996) - Scalar(0.7472054516109752)*(t32*t32) - Scalar(0.4999999999999999)*(t40*t40));
-    const Scalar t45 = Scalar(1.0)/t44;
-    const Scalar t46 = (Scalar(1.4944109032219504)*(t32*t43) - t39 + Scalar(0.4999999999999999)*(t40*t42))*t45;
-    const Scalar t47 = c_jE*t32*t45;
-    const Scalar t48 = sqrt(Scalar(4.0) - Scalar(0.7472054516109752)*t23 - Scalar(0.5583159869171613)*(t47*t47));
-    const Scalar t49 = Scalar(1.0)/t48;
-    const Scalar t50 = (t36 + Scalar(4.0)*p.ll - Scalar(1.4944109032219504)*(c_jE*t43) - Scalar(0.7472054516109752)*(t46*t47))*t49;
-    const Scalar t51 = sqrt(t37 - Scalar(2.9888218064439007)*(t43*t43) - Scalar(0.4999999999999999)*(t42*t42) - t46*t46 - t50*t50);
-    const Scalar t52 = Scalar(1.0)/t51;
+    const Scalar t59 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t43) - Scalar(0.7472054516109748)*(t47*t47) - Scalar(0.4999999999999999)*(t55*t55));
+    const Scalar t60 = Scalar(1.0)/t59;
+    const Scalar t61 = (t54 + Scalar(1.4944109032219497)*(t47*t58) + Scalar(0.4999999999999999)*(t55*t57))*t60;
+    const Scalar t62 = c_jE*t47*t60;
+    const Scalar t63 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t35 - Scalar(0.5583159869171609)*(t62*t62));
+    const Scalar t64 = Scalar(1.0)/t63;
+    const Scalar t65 = (t51 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t58) - Scalar(0.7472054516109748)*(t61*t62))*t64;
+    const Scalar t66 = sqrt(t52 - Scalar(2.9888218064438994)*(t58*t58) - Scalar(0.4999999999999999)*(t57*t57) - t61*t61 - t65*t65);
+    const Scalar t67 = Scalar(1.0)/t66;
     // -- outputs
-    const Scalar t53 = tau(3) - f_link4_z;
-    const Scalar t54 = tau(4) - n_link5_z;
+    const Scalar t68 = tau(2) + (f_ext(20) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q(3)*t27)));
+    const Scalar t69 = tau(3) + t29;
+    const Scalar t70 = tau(4) + t22;
     // -- L^T L solve
-    const Scalar t55 = t45*(tau(2) - n_link3_z + Scalar(1.4944109032219504)*(t32*t54) - Scalar(0.4999999999999999)*(t40*t53));
-    const Scalar t56 = t49*(tau(1) - f_link2_z - Scalar(1.4944109032219504)*(c_jE*t54) - Scalar(0.7472054516109752)*(t47*t55));
-    const Scalar t57 = t52*(tau(0) - n_link1_z - Scalar(2.9888218064439007)*(t43*t54) + Scalar(0.4999999999999999)*(t42*t53) - t46*t55 - t50*t56);
-    const Scalar t58 = t52*t57;
-    qdd(0) = t58;
-    const Scalar t59 = t49*(t56 - t50*t58);
-    qdd(1) = t59;
-    const Scalar t60 = t45*(t55 - t46*t58 - Scalar(0.7472054516109752)*(t47*t59));
-    qdd(2) = t60;
-    qdd(3) = Scalar(0.4999999999999999)*(t53 + t42*t58 - t40*t60);
-    qdd(4) = Scalar(1.7288209295481995)*(Scalar(1.7288209295481995)*(t54 - t43*t58) - Scalar(0.8644104647740998)*(c_jE*t59) + Scalar(0.8644104647740998)*(t32*t60));
+    const Scalar t71 = t60*(t68 + Scalar(1.4944109032219497)*(t47*t70) - Scalar(0.4999999999999999)*(t55*t69));
+    const Scalar t72 = t64*(tau(1) + t33 - Scalar(1.4944109032219497)*(c_jE*t70) - Scalar(0.7472054516109748)*(t62*t71));
+    const Scalar t73 = t67*(tau(0) + t34 - Scalar(2.9888218064438994)*(t58*t70) + Scalar(0.4999999999999999)*(t57*t69) - t61*t71 - t65*t72);
+    const Scalar t74 = t67*t73;
+    qdd(0) = t74;
+    const Scalar t75 = t64*(t72 - t65*t74);
+    qdd(1) = t75;
+    const Scalar t76 = t60*(t71 - t61*t74 - Scalar(0.7472054516109748)*(t62*t75));
+    qdd(2) = t76;
+    qdd(3) = Scalar(0.4999999999999999)*(t69 + t57*t74 - t55*t76);
+    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t70 - t58*t74) - Scalar(0.8644104647740996)*(c_jE*t75) + Scalar(0.8644104647740996)*(t47*t76));
 }
 
-// fr_base0_T_fr_link1: 2 operations (0 mul, 0 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations).
+// fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
@@ -1116,7 +1061,7 @@ void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// fr_base0_T_fr_link2: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 1 negations).
+// fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
@@ -1147,7 +1092,7 @@ void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// fr_base0_T_fr_link3: 16 operations (8 mul, 4 add, 0 div, 4 sin/cos, 0 sqrt; and 5 negations).
+// fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
@@ -1170,7 +1115,7 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(1, 0) = s_jA*c_jC;
     T(1, 1) = -(s_jA*s_jC);
     T(2, 1) = -c_jC;
-    T(0, 3) = p.ll*c_jA - q(1)*s_jA - s_jA;
+    T(0, 3) = -(s_jA - (p.ll*c_jA - q(1)*s_jA));
     T(1, 3) = c_jA + (p.ll*s_jA + q(1)*c_jA);
     // -- outputs
     T(2, 2) = Scalar(0.0);
@@ -1181,7 +1126,7 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// fr_base0_T_fr_link4: 24 operations (11 mul, 9 add, 0 div, 4 sin/cos, 0 sqrt; and 2 negations).
+// fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
@@ -1209,8 +1154,8 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     const Scalar t4 = s_jA*s_jC;
     T(1, 2) = t4;
     // -- pose in base0, link link4
-    T(2, 3) = q(3)*c_jC - s_jC;
-    T(0, 3) = p.ll*c_jA - q(1)*s_jA - s_jA + (t1 + q(3)*t2);
+    T(2, 3) = -(s_jC - q(3)*c_jC);
+    T(0, 3) = -(s_jA - (p.ll*c_jA - q(1)*s_jA) - (t1 + q(3)*t2));
     T(1, 3) = c_jA + (p.ll*s_jA + q(1)*c_jA) + (t3 + q(3)*t4);
     // -- outputs
     T(2, 1) = Scalar(0.0);
@@ -1220,7 +1165,7 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// fr_base0_T_fr_link5: 43 operations (21 mul, 16 add, 0 div, 6 sin/cos, 0 sqrt; and 2 negations).
+// fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
@@ -1248,12 +1193,12 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(0, 0) = c_jE*t1 - s_jA*s_jE;
     T(0, 1) = -(s_jE*t1 + s_jA*c_jE);
     T(1, 0) = c_jE*t3 + c_jA*s_jE;
-    T(1, 1) = c_jA*c_jE - s_jE*t3;
+    T(1, 1) = -(s_jE*t3 - c_jA*c_jE);
     T(2, 0) = -(s_jC*c_jE);
     T(2, 1) = s_jC*s_jE;
-    T(0, 3) = t2 + (p.ll*c_jA - q(1)*s_jA - s_jA + (t1 + q(3)*t2));
+    T(0, 3) = t2 - (s_jA - (p.ll*c_jA - q(1)*s_jA) - (t1 + q(3)*t2));
     T(1, 3) = t4 + (c_jA + (p.ll*s_jA + q(1)*c_jA) + (t3 + q(3)*t4));
-    T(2, 3) = c_jC + (q(3)*c_jC - s_jC);
+    T(2, 3) = c_jC - (s_jC - q(3)*c_jC);
     // -- outputs
     T(3, 0) = Scalar(0.0);
     T(3, 1) = Scalar(0.0);
@@ -1261,7 +1206,7 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin/cos, 0 sqrt; and 0 negations).
+// fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
@@ -1303,7 +1248,7 @@ void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// fr_base0_J_fr_link2: 8 operations (4 mul, 2 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations).
+// fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
@@ -1349,7 +1294,7 @@ void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// fr_base0_J_fr_link3: 10 operations (4 mul, 4 add, 0 div, 2 sin/cos, 0 sqrt; and 2 negations).
+// fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
@@ -1366,7 +1311,7 @@ void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(0, 2) = t1;
     J(3, 1) = t1;
     // -- pose in base0, link link3
-    J(4, 0) = p.ll*c_jA - q(1)*s_jA - s_jA;
+    J(4, 0) = -(s_jA - (p.ll*c_jA - q(1)*s_jA));
     // -- outputs
     J(3, 0) = -(c_jA + (p.ll*s_jA + q(1)*c_jA));
     // -- outputs
@@ -1396,7 +1341,7 @@ void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// fr_base0_J_fr_link4: 31 operations (15 mul, 12 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations).
+// fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
@@ -1421,17 +1366,17 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(3, 3) = t2;
     const Scalar t3 = s_jA*s_jC;
     J(4, 3) = t3;
-    const Scalar t4 = p.ll*c_jA - q(1)*s_jA - s_jA;
+    const Scalar t4 = s_jA - (p.ll*c_jA - q(1)*s_jA);
     const Scalar t5 = c_jA + (p.ll*s_jA + q(1)*c_jA);
     // -- pose in base0, link link4
-    const Scalar t6 = q(3)*c_jC - s_jC;
-    const Scalar t7 = t4 + (c_jA*c_jC + q(3)*t2);
-    J(4, 0) = t7;
+    const Scalar t6 = s_jC - q(3)*c_jC;
+    const Scalar t7 = t4 - (c_jA*c_jC + q(3)*t2);
+    J(4, 0) = -t7;
     const Scalar t8 = t5 + (s_jA*c_jC + q(3)*t3);
     // -- outputs
-    J(3, 2) = c_jA*t6;
-    J(4, 2) = s_jA*t6;
-    J(5, 2) = -(s_jA*(t8 - t5) + c_jA*(t7 - t4));
+    J(3, 2) = -(c_jA*t6);
+    J(4, 2) = -(s_jA*t6);
+    J(5, 2) = s_jA*(t5 - t8) - c_jA*(t4 - t7);
     J(3, 0) = -t8;
     // -- outputs
     J(0, 0) = Scalar(0.0);
@@ -1454,7 +1399,7 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// fr_base0_J_fr_link5: 34 operations (15 mul, 15 add, 0 div, 4 sin/cos, 0 sqrt; and 3 negations).
+// fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
@@ -1482,17 +1427,17 @@ void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     const Scalar t3 = s_jA*s_jC;
     J(1, 4) = t3;
     J(4, 3) = t3;
-    const Scalar t4 = p.ll*c_jA - q(1)*s_jA - s_jA;
+    const Scalar t4 = s_jA - (p.ll*c_jA - q(1)*s_jA);
     const Scalar t5 = c_jA + (p.ll*s_jA + q(1)*c_jA);
     // -- pose in base0, link link5
-    const Scalar t6 = t2 + (t4 + (c_jA*c_jC + q(3)*t2));
+    const Scalar t6 = t2 - (t4 - (c_jA*c_jC + q(3)*t2));
     J(4, 0) = t6;
     const Scalar t7 = t3 + (t5 + (s_jA*c_jC + q(3)*t3));
-    const Scalar t8 = c_jC + (q(3)*c_jC - s_jC);
+    const Scalar t8 = c_jC - (s_jC - q(3)*c_jC);
     // -- outputs
     J(3, 2) = c_jA*t8;
     J(4, 2) = s_jA*t8;
-    J(5, 2) = -(s_jA*(t7 - t5) + c_jA*(t6 - t4));
+    J(5, 2) = s_jA*(t5 - t7) - c_jA*(t4 + t6);
     J(3, 0) = -t7;
     // -- outputs
     J(0, 0) = Scalar(0.0);
