@@ -22,8 +22,8 @@ from kindsl.codegen.vec import EZ, M3, V3, ZERO
 from kindsl.model import JointKind
 
 REV = JointKind.REVOLUTE
-REGROUP = True
-JOINT_FRAME_LEAVES = True  # axisymmetric revolute leaves in their joint frame  # regroup inertial parameters (see regrouped_bodies); False for the plain form
+REGROUP = True  # regroup inertial parameters (see regrouped_bodies); False: the plain form
+JOINT_FRAME_LEAVES = True  # axisymmetric revolute leaves in their joint frame
 
 
 @dataclass
