@@ -52,14 +52,19 @@ def test_second_call_neither_traces_nor_compiles(ur5: ModuleType, cache: Path,
     assert_close(again.joint_space_inertia(q), ur5.joint_space_inertia(q), "from the index")
 
 
-def test_new_process_uses_the_cache(ur5: ModuleType, cache: Path) -> None:
+def test_new_process_uses_the_cache(ur5: ModuleType, cache: Path,
+                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    # index this kindsl's code as it is now (it may have been edited since the fixture ran)
+    compiled._fingerprint.cache_clear()
+    monkeypatch.setattr(compiled, "_LOADED", {})
+    here = kindsl.compile(UR5, cache=cache, opt="-O1")
     code = ("import sys, kindsl; from kindsl import compiled\n"
             "compiled.build_functions = None  # a trace would fail\n"
             f"m = kindsl.compile({str(UR5)!r}, cache={str(cache)!r}, opt='-O1')\n"
             "print(m.__file__)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
-    assert Path(out) == Path(ur5.__file__)
+    assert Path(out) == Path(here.__file__)
 
 
 def test_changed_model_builds_anew(ur5: ModuleType, cache: Path, tmp_path: Path) -> None:
@@ -122,6 +127,26 @@ def test_threads_share_the_module(ur5: ModuleType) -> None:
     for k in range(4):
         assert_close(results[k][123], ur5.inverse_dynamics(q[k, 123], q[k, 123], q[k, 123]),
                      f"thread {k}")
+
+
+def test_threads_split_a_batch_into_the_same_bits(ur5: ModuleType,
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    q = np.random.default_rng(1).uniform(-1, 1, (1001, 6))
+    g = np.array([0.1, 0.2, -9.7])
+    threads = ur5.THREADS
+    try:
+        ur5.set_threads(1)
+        one = ur5.inverse_dynamics(q, q, q, gravity=g)
+        monkeypatch.setattr(ur5, "MIN_CHUNK", 100)
+        ur5.set_threads(3)
+        split = ur5.inverse_dynamics(q, q, q, gravity=g)
+        m = ur5.joint_space_inertia(q)
+    finally:
+        ur5.set_threads(threads)
+    assert np.array_equal(one, split)
+    assert np.array_equal(m[1000], ur5.joint_space_inertia(q[1000]))
+    with pytest.raises(ValueError, match="at least 1 thread"):
+        ur5.set_threads(0)
 
 
 def test_batch_loop_is_warning_free(ur5: ModuleType, tmp_path: Path) -> None:

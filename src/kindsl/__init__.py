@@ -1,6 +1,11 @@
 """kindsl: robot kinematics and dynamics described once, generated as fast code."""
 
+from typing import TYPE_CHECKING
+
 from kindsl.loader import LoadOptions, load
+
+if TYPE_CHECKING:  # for type checkers; at run time `compile` is imported on first use
+    from kindsl.compiled import compile
 
 __version__ = "0.1.0"
 __all__ = ["LoadOptions", "__version__", "compile", "load"]

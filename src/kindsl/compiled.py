@@ -168,7 +168,7 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
     fns = build_functions(robot, reqs)
     options = GenerateOptions(requests=reqs, model_path=robot.source)
     package = f"{sanitize(robot.name.lower())}_dynamics"
-    stub = render(robot, fns, "stub.pyi.j2", options, code=False)
+    stub = render(robot, fns, "stub.pyi.j2", options, code=False, compiled=backend == "c")
     if backend == "python":
         files = {f"{package}.py": render(robot, fns, "module.py.j2", options)}
     else:
