@@ -32,7 +32,8 @@ def test_stats_json_and_the_ur5_target(capsys: pytest.CaptureFixture[str]) -> No
     assert rc == 0
     stats = json.loads(out)
     assert {"inverse_dynamics", "forward_dynamics", "joint_space_inertia", "inertia_factor",
-            "inertia_inverse", "gravity_terms", "coriolis_terms", "forward_kinematics"} <= set(stats)
+            "inertia_inverse", "gravity_terms", "coriolis_terms",
+            "forward_kinematics"} <= set(stats)
     for counts in stats.values():
         assert set(counts) == {"mul", "add", "div", "sincos", "sqrt", "neg", "total"}
         assert counts["total"] == sum(counts[k] for k in ("mul", "add", "div", "sincos", "sqrt"))
