@@ -169,3 +169,22 @@ def test_params_forms(cache: Any) -> None:
         mod.joint_space_inertia(q[0], params={"nope": 1.0})
     with pytest.raises(ValueError, match="argument 'params' has shape"):
         mod.joint_space_inertia(q[0], params=np.zeros(defaults.size + 1))
+
+
+def test_coupled_mimic_joints(cache: Any) -> None:
+    """A URDF with a mimic joint, loaded coupled: functions of the independent coordinates."""
+    from kindsl.algorithms import evaluate
+    from kindsl.bench.robots import erd_robots_dir
+    from kindsl.loader import LoadOptions
+
+    path = erd_robots_dir() / "panda_description" / "urdf" / "panda.urdf"
+    robot = kindsl.load(path, LoadOptions(mimic=True))
+    mod = kindsl.compile(robot, requests=(), cache=cache, opt="-O1")
+    n = mod.NQ
+    assert n == len(evaluate(robot, "jsim", {"q": [0.0] * n})["M"])
+    rng = np.random.default_rng(9)
+    for _ in range(2):
+        q, qd, qdd = (rng.uniform(-1, 1, n) for _ in range(3))
+        st = {"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "gravity": [0, 0, -9.81]}
+        assert_close(mod.inverse_dynamics(q, qd, qdd), evaluate(robot, "id", st)["tau"], "id")
+        assert_close(mod.joint_space_inertia(q), evaluate(robot, "jsim", st)["M"], "jsim")

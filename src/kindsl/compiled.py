@@ -37,6 +37,7 @@ from kindsl.backends.runner import CompileError, cache_dir
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.function import Function
 from kindsl.ir.schedule import sanitize
+from kindsl.loader import LoadOptions
 from kindsl.model import Robot
 
 _LOADED: dict[str, ModuleType] = {}
@@ -45,7 +46,8 @@ _GIL_CHECK = "static int kindsl_gil_held(void) { return PyGILState_Check(); }\n"
 
 def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request] | None = None,
             opt: str = "-O2", flags: Sequence[str] = (), backend: str = "c",
-            cache: str | os.PathLike[str] | None = None, verbose: bool = False) -> ModuleType:
+            cache: str | os.PathLike[str] | None = None, options: LoadOptions | None = None,
+            verbose: bool = False) -> ModuleType:
     """The robot's generated dynamics as a module of NumPy functions.
 
     robot: a Robot, or a .kindsl / .urdf path (loaded with kindsl.load).
@@ -54,6 +56,7 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     backend: "c" (compiled with cffi and the C compiler $CC, default gcc) or
       "python" (the pure-NumPy module, for machines without a compiler).
     cache: the cache folder (default $KINDSL_CACHE or ~/.cache/kindsl).
+    options: how to load a model path (kindsl.LoadOptions: floating base, mimic...).
 
     The module has one function per generated function (inverse_dynamics,
     forward_dynamics, joint_space_inertia, forward_kinematics, transform_A_B,
@@ -64,7 +67,7 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     if not isinstance(robot, Robot):
         from kindsl.loader import load
 
-        robot = load(Path(robot))
+        robot = load(Path(robot), options or LoadOptions())
     if backend not in ("c", "python"):
         raise ValueError(f"unknown backend '{backend}' (one of: c, python)")
     root = Path(cache) if cache is not None else cache_dir()

@@ -145,7 +145,8 @@ class OctaveBackend:
                                       if name in opt_names else "")))
             else:
                 note = f"; optional, {DEFAULTS[a.name][1]}" if name in opt_names else ""
-                docs.append((f"{name} ({a.size} x 1 or {a.size} x N)", a.doc + note))
+                doc = a.doc.replace("e.g. {0, 0, -9.81}", "e.g. [0; 0; -9.81]")
+                docs.append((f"{name} ({a.size} x 1 or {a.size} x N)", doc + note))
         return {
             "file": function_name(ctx.prefix, fn.name), "short": fn.name, "brief": fn.brief,
             "doc": plain_doc(fn, "poses(:, :, k, :) maps frame k's coordinates (info.frames "

@@ -75,13 +75,18 @@ def signature(fn: Function) -> dict[str, Any]:
         if a.name in OPTIONAL:
             default, note = OPTIONAL[a.name]
             optional.append(f"{a.name}=None" if a.name == "params" else f"{a.name}={default}")
-            docs.append((a.name, _arg_shape(a), f"{a.doc}; {note}"))
+            docs.append((a.name, _arg_shape(a), f"{_py_doc(a.doc)}; {note}"))
         else:
             required.append(a.name)
-            docs.append((a.name, _arg_shape(a), a.doc))
+            docs.append((a.name, _arg_shape(a), _py_doc(a.doc)))
+    docs.sort(key=lambda d: d[0] in OPTIONAL)  # in the signature's order: required first
     params = list(required) + (["*", *optional] if optional else [])
     return {"params": params, "required": required,
             "optional": [a.name for a in fn.inputs if a.name in OPTIONAL], "arg_docs": docs}
+
+
+def _py_doc(doc: str) -> str:
+    return doc.replace("e.g. {0, 0, -9.81}", "e.g. (0, 0, -9.81)")
 
 
 def _arg_shape(a: Arg) -> str:
