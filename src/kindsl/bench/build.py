@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 import time
 from collections.abc import Sequence
@@ -71,15 +72,20 @@ def compile_all(jobs: Sequence[CompileJob], workers: int = 2, timeout: float = 6
     def one(job: CompileJob) -> None:
         job.obj.parent.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
+        # A session of its own, so that a timeout stops the compiler proper
+        # (cc1plus), not only the driver that started it.
+        proc = subprocess.Popen(job.command(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True, start_new_session=True)
         try:
-            res = subprocess.run(job.command(), capture_output=True, text=True,
-                                 timeout=timeout, check=False)
+            output, _ = proc.communicate(timeout=timeout)
         except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
             job.error = f"compile stopped after {timeout:.0f} s"
             return
         job.seconds = time.perf_counter() - t0
-        if res.returncode != 0:
-            job.error = (res.stderr or res.stdout)[-4000:]
+        if proc.returncode != 0:
+            job.error = output[-4000:]
             return
         job.size = text_size(job.obj)
 

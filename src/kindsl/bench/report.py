@@ -97,8 +97,53 @@ def markdown(summary: dict[str, Any]) -> str:
                 + f" | {fe['ops']['total']} | {fe['generation_seconds']:.2f} | "
                 + (f"{comp:.1f}" if comp is not None else "") + " | "
                 + (f"{size / 1024:.1f}" if size is not None else "") + " |")
-    out += ["", *machine_lines(summary), ""]
+    out += ["", *code_size_lines(summary), "", *machine_lines(summary), ""]
     return "\n".join(out)
+
+
+SIZE_BINS = ((0, 32), (32, 256), (256, 1024), (1024, 1 << 30))  # KiB: L1i 32 KiB, L2, beyond
+
+
+def code_size_lines(summary: dict[str, Any]) -> list[str]:
+    """Where code size starts to cost: ns per operation by object size, and the
+    smallest function that loses to Pinocchio against the largest that wins."""
+    rows = []
+    for r in summary["robots"]:
+        for a, fe in r["functions"].items():
+            t = fe["ours"].get(HEADLINE)
+            size = fe["object_bytes"].get(HEADLINE)
+            if t is not None and size and fe["ops"]["total"]:
+                rows.append((size, t["median"] / fe["ops"]["total"], fe["ratio"][HEADLINE],
+                             f"{r['robot']} {SHORT[a]}"))
+    if not rows:
+        return []
+    out = ["### Code size (C++ objects, -O3 -DNDEBUG)", "",
+           "| object size | functions | median ns per operation |", "|---|---:|---:|"]
+    for lo, hi in SIZE_BINS:
+        sel = sorted(x[1] for x in rows if lo * 1024 <= x[0] < hi * 1024)
+        if sel:
+            label = f"{lo}-{hi} KiB" if hi < 1 << 30 else f"over {lo} KiB"
+            out.append(f"| {label} | {len(sel)} | {sel[len(sel) // 2]:.3f} |")
+    losing = sorted((x for x in rows if x[2] < 1.0), key=lambda x: x[0])
+    winning = sorted((x for x in rows if x[2] >= 1.0), key=lambda x: x[0])
+    out.append("")
+    if winning:
+        w = winning[-1]
+        out.append(f"Largest function still faster than Pinocchio: {w[3]}, "
+                   f"{w[0] / 1024:.0f} KiB ({w[2]:.1f}x).")
+    if losing:
+        lo_ = losing[0]
+        out.append(f"Smallest function slower than Pinocchio: {lo_[3]}, "
+                   f"{lo_[0] / 1024:.0f} KiB ({lo_[2]:.2f}x).")
+    else:
+        out.append("No function is slower than Pinocchio.")
+    skipped = [f"{r['robot']} {SHORT[a]} ({fe['skipped'][HEADLINE]})"
+               for r in summary["robots"] for a, fe in r["functions"].items()
+               if HEADLINE in fe.get("skipped", {})]
+    if skipped:
+        out.append("Not built (too large to compile in the benchmark's time): "
+                   + "; ".join(skipped) + ".")
+    return out
 
 
 def plot(summary: dict[str, Any], path: Path) -> None:
