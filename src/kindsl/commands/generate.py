@@ -115,9 +115,6 @@ def run(args: argparse.Namespace) -> int:
     if args.float and args.target != "c":
         return _error("--float is for the C target (the C++ code is templated on the scalar)")
     robot = load(args.model, load_options_from_args(args))  # KindslError: reported by the CLI
-    if any(j.mimic is not None for j in robot.joints):
-        return _error("coupled mimic joints are not supported by the code generator yet; "
-                      "load the URDF without --mimic")
     try:
         requests = _requests(args, robot)
     except ValueError as e:

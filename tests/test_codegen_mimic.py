@@ -1,0 +1,207 @@
+"""Coupled mimic joints (--mimic) in the generated code: every generated function of
+panda (fixed and floating) and talos, compiled as C and C++ with -Wall -Wextra
+-pedantic -Werror, agrees with the reference evaluate() to 1e-9 relative on
+random states of the independent coordinates. The reference itself is checked
+against Pinocchio's mimic model (panda, baxter) and by the chain rule (talos) in
+test_urdf_mimic.py."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from codegen_helpers import STRICT, assert_close
+from kindsl.algorithms import evaluate as reference
+from kindsl.algorithms.state import coordinate_names
+from kindsl.backends import runner
+from kindsl.backends.common import GenerateOptions, generate_files
+from kindsl.codegen.functions import Request, build_functions, default_requests
+from kindsl.io.urdf import load_urdf
+from kindsl.ir.schedule import sanitize
+from kindsl.loader import LoadOptions
+from kindsl.model import Robot
+from urdf_helpers import erd
+
+PANDA = "panda_description/urdf/panda.urdf"
+TALOS = "talos_data/robots/talos_full_v2.urdf"  # 44 joints, 12 of them mimic (grippers)
+# key: (URDF, floating base, gcc -O level; talos' straight-line code builds 5x faster at -O0)
+MODELS = {"panda": (PANDA, False, "-O1"), "panda-floating": (PANDA, True, "-O1"),
+          "talos": (TALOS, False, "-O0")}
+_ROBOTS: dict[tuple[str, bool, bool], Robot] = {}
+
+
+def load(rel: str, floating: bool = False, mimic: bool = True) -> Robot:
+    key = (rel, floating, mimic)
+    if key not in _ROBOTS:
+        robot, diags = load_urdf(erd(rel), LoadOptions(mimic=mimic, floating_base=floating))
+        assert robot is not None, diags
+        _ROBOTS[key] = robot
+    return _ROBOTS[key]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _cache(tmp_path_factory: pytest.TempPathFactory) -> None:
+    os.environ["KINDSL_CACHE"] = str(tmp_path_factory.mktemp("kindsl-cache"))
+
+
+def random_state(robot: Robot, seed: int) -> dict[str, Any]:
+    """A state of the independent coordinates (mimic joints left out)."""
+    rng = np.random.default_rng(seed)
+    k = len(coordinate_names(robot))
+    st: dict[str, Any] = {x: rng.uniform(-1.2, 1.2, k).tolist() for x in ("q", "qd", "qdd")}
+    st["tau"] = rng.uniform(-5, 5, k).tolist()
+    st["gravity"] = [0.4, -0.3, -9.81]
+    if robot.floating:
+        st["base_velocity"] = rng.uniform(-1, 1, 6).tolist()
+        st["base_acceleration"] = rng.uniform(-1, 1, 6).tolist()
+    return st
+
+
+@pytest.fixture(scope="module", params=[(k, b) for k in MODELS for b in ("c", "cpp")],
+                ids=lambda p: f"{p[0]}-{p[1]}")
+def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
+    key, backend = request.param
+    rel, floating, opt = MODELS[key]
+    robot = load(rel, floating)
+    reqs = default_requests(robot)
+    reqs.append(Request("jacobian", reqs[0].a, robot.frame_names()[-1]))  # a joint frame
+    ffi, lib, fns = runner.compile_library(robot, backend, reqs, opt, STRICT)
+    return {"robot": robot, "backend": backend, "requests": reqs, "opt": opt, "ffi": ffi,
+            "lib": lib, "fns": fns}
+
+
+def _eval(c: dict[str, Any], algo: str, st: dict[str, Any]) -> dict[str, Any]:
+    return runner.evaluate(c["robot"], algo, st, None, c["backend"], c["requests"], c["opt"],
+                           STRICT)
+
+
+# generated function -> the reference algorithm that gives its numbers
+ALGO = {"inverse_dynamics": "id", "inverse_dynamics_free_base": "id-hybrid",
+        "gravity_terms": "gravity", "coriolis_terms": "nonlinear",
+        "joint_space_inertia": "jsim", "forward_dynamics": "fd", "forward_kinematics": "fk"}
+
+
+def test_every_function_matches_reference(compiled: dict[str, Any]) -> None:
+    robot = compiled["robot"]
+    fns = compiled["fns"]
+    k = len(coordinate_names(robot))
+    assert k < robot.dof
+    rng = np.random.default_rng(8)
+    f_ext = {lk.name: rng.uniform(-3, 3, 6).tolist() for lk in robot.links[1::3]}
+    checked = set()
+    for seed in (1, 2):
+        st = random_state(robot, seed)
+        for name, fn in fns.items():
+            for a in fn.inputs:  # the independent coordinates, as the reference's state
+                if a.name in ("q", "qd", "qdd", "tau"):
+                    assert a.size == k, f"{name}: {a.name} has {a.size} entries"
+            base = name.removesuffix("_fext")
+            s = {**st, "f_ext": f_ext} if name.endswith("_fext") else st
+            if base in ALGO:
+                algo = ALGO[base]
+                assert_close(_eval(compiled, algo, s), reference(robot, algo, s), name)
+            elif name.startswith(("transform_", "jacobian_")):
+                rq = next(r for r in compiled["requests"] if r.name == name)
+                s = {**st, "frames": [rq.a, rq.b]}
+                assert_close(_eval(compiled, rq.kind, s), reference(robot, rq.kind, s), name)
+            elif name in ("inertia_factor", "inertia_inverse"):
+                _check_factor(compiled, st)
+            else:
+                pytest.fail(f"no check for generated function {name}")
+            checked.add(name)
+    assert checked == set(fns)
+
+
+def _check_factor(c: dict[str, Any], st: dict[str, Any]) -> None:
+    """L lower triangular with L^T L = M, and M^-1 (no reference command for these)."""
+    robot = c["robot"]
+    nv = len(coordinate_names(robot)) + (6 if robot.floating else 0)
+    prefix = sanitize(robot.name.lower())
+
+    def run(name: str, out: str) -> np.ndarray:
+        res = runner.call(c["ffi"], c["lib"], c["fns"][name], c["backend"], prefix,
+                          {"q": st["q"]})
+        return res[out].reshape(nv, nv)
+
+    m, lm, minv = run("joint_space_inertia", "M"), run("inertia_factor", "L"), \
+        run("inertia_inverse", "Minv")
+    assert_close(m, reference(robot, "jsim", st)["M"], "M")
+    assert np.allclose(np.triu(lm, 1), 0.0) and np.all(np.diag(lm) > 0.0)
+    assert_close(lm.T @ lm, m, "L^T L")
+    assert_close(minv @ m, np.eye(nv), "M^-1 M", rtol=1e-8)
+
+
+def test_coupling_changes_results() -> None:
+    """The coupled inertia is G^T M G, not the independent joints' block of M."""
+    coupled, full = load(PANDA), load(PANDA, mimic=False)
+    st = random_state(coupled, 3)
+    idx = [full.joint_index(n) for n in coordinate_names(coupled)]
+    q_full = np.zeros(full.dof)
+    q_full[idx] = st["q"]
+    m_full = np.array(reference(full, "jsim", {"q": q_full.tolist()})["M"])
+    m = np.array(runner.evaluate(coupled, "jsim", st, None, "c", [], "-O1")["M"])
+    assert m.shape == (8, 8) and m_full.shape == (9, 9)
+    assert not np.allclose(m, m_full[np.ix_(idx, idx)])
+    assert_close(m, reference(coupled, "jsim", st)["M"], "M")
+
+
+def test_generated_files_document_the_coupling() -> None:
+    robot = load(PANDA)
+    options = GenerateOptions(requests=())
+    files = generate_files(robot, "c", options)
+    assert files == generate_files(robot, "c", options)  # deterministic
+    h = files["panda_dynamics.h"]
+    assert "#define PANDA_NQ 8\n" in h and "#define PANDA_NV 8\n" in h
+    assert "PANDA_JOINT_panda_finger_joint1 7\n" in h
+    assert "PANDA_JOINT_panda_finger_joint2" not in h
+    assert " *   panda_finger_joint2 = 1 * panda_finger_joint1\n" in h
+    assert "void panda_inverse_dynamics(const panda_real q[8], const panda_real qd[8], " \
+           "const panda_real qdd[8], const panda_real gravity[3], panda_real tau[8]);" in h
+    hpp = generate_files(robot, "cpp", options)["panda_dynamics.hpp"]
+    assert "constexpr int NQ = 8;" in hpp and "///   panda_finger_joint2 = 1 * " \
+        "panda_finger_joint1\n" in hpp
+    plain = generate_files(load(PANDA, mimic=False), "c", options)["panda_dynamics.h"]
+    assert "#define PANDA_NQ 9\n" in plain and "mimic" not in plain
+
+
+def test_generate_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from kindsl.cli import main
+
+    out = tmp_path / "gen"
+    assert main(["generate", str(erd(PANDA)), "--mimic", "--quiet", "-o", str(out),
+                 "--jacobian", "fr_panda_link0:fr_panda_leftfinger"]) == 0
+    h = (out / "panda_dynamics.h").read_text()
+    assert "Coupled mimic joints" in h
+    assert "jacobian_fr_panda_link0_fr_panda_leftfinger(const panda_real q[8], " \
+           "panda_real J[48])" in h
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_python_backend_coupled() -> None:
+    """The pure-NumPy module takes the independent coordinates too."""
+    import kindsl
+
+    robot = load(PANDA)
+    mod = kindsl.compile(robot, requests=[], backend="python")
+    st = random_state(robot, 4)
+    assert mod.NQ == 8 and len(mod.JOINTS) == 8
+    tau = mod.inverse_dynamics(np.array(st["q"]), np.array(st["qd"]), np.array(st["qdd"]),
+                               gravity=np.array(st["gravity"]))
+    assert_close(tau, reference(robot, "id", st)["tau"], "python id")
+
+
+@pytest.mark.parametrize("rel", [PANDA, TALOS])
+def test_output_sizes(rel: str) -> None:
+    """Every function's joint-space outputs have the size of the independent coordinates."""
+    robot = load(rel)
+    k = len(coordinate_names(robot))
+    for fn in build_functions(robot, []):
+        for o in fn.outputs:
+            if o.name in ("tau", "qdd"):
+                assert o.size == k, fn.name
+            if o.name in ("M", "L", "Minv"):
+                assert o.rows == o.cols == k, fn.name
