@@ -107,6 +107,16 @@ def test_flags_and_generator_are_in_the_key(ur5: ModuleType, cache: Path,
     assert Path(again.__file__).parent == Path(ur5.__file__).parent
 
 
+def test_no_compiler_says_what_to_do(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("CC", "no-such-cc")
+    monkeypatch.setattr(compiled, "_LOADED", {})
+    with pytest.raises(compiled.CompileError, match=r"no C compiler 'no-such-cc'.*"
+                                                   r"backend='python'"):
+        kindsl.compile(UR5, cache=cache)
+    mod = kindsl.compile(UR5, cache=cache, backend="python")  # needs no compiler
+    assert mod.joint_space_inertia(np.zeros(6)).shape == (6, 6)
+
+
 def test_the_gil_is_released_in_c(ur5: ModuleType) -> None:
     assert ctypes.pythonapi.PyGILState_Check() == 1  # held here, so the probe can tell
     assert ur5._lib.kindsl_gil_held() == 0

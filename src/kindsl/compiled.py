@@ -113,7 +113,12 @@ def _fingerprint() -> str:
 @functools.lru_cache(maxsize=4)
 def _toolchain(cc: str) -> str:
     """The compiler's identity, the Python ABI and cffi's version: part of every key."""
-    import cffi
+    try:
+        import cffi
+    except ImportError:
+        raise CompileError("cffi is not installed (pip install cffi), or use "
+                           "kindsl.compile(robot, backend='python') for the pure-NumPy "
+                           "module") from None
 
     try:
         proc = subprocess.run([cc, "--version"], capture_output=True, text=True, check=False)
