@@ -154,3 +154,55 @@ def test_readable_output() -> None:
     assert "c_LF_KFE" in src  # and joints
     assert "operations (" in head  # op counts in each function's comment
     assert "@param q[12] joint positions" in head
+
+
+def _weird_robot() -> object:
+    """Names that are C/C++ keywords or not identifiers at all."""
+    from kindsl.model import Frame, Inertia, Joint, JointKind, Link, Param, Pose, Robot
+    from kindsl.model import expr as mexpr
+
+    inertia = Inertia(1.0, (0.1, 0.0, 0.2), ((0.3, 0.0, 0.0), (0.0, 0.3, 0.0), (0.0, 0.0, 0.1)))
+    heavy = Inertia(mexpr.param("double"), (0.0, 0.1, 0.2),
+                    ((0.2, 0.0, 0.0), (0.0, 0.25, 0.0), (0.0, 0.0, 0.1)))
+    base = Link("namespace", 0)
+    links = [Link("int", 1, inertia, "for"),
+             Link("my-link.2", 2, heavy, "q",
+                  frames=(Frame("tool frame", "my-link.2", Pose((0.0, 0.0, 0.3))),)),
+             Link("3rd", 3, inertia, "tau")]
+    joints = [Joint("for", JointKind.REVOLUTE, "namespace", "int"),
+              Joint("q", JointKind.PRISMATIC, "int", "my-link.2", Pose((0.2, 0.0, 0.1))),
+              Joint("tau", JointKind.REVOLUTE, "int", "3rd",
+                    Pose((0.0, 0.3, 0.0), (1.5707963267948966, 0.0, 0.0)))]
+    return Robot.build("class", base, links, joints, params=(Param("double", 2.0),))
+
+
+@pytest.mark.parametrize("target", ["c", "cpp"])
+def test_keyword_and_illegal_names_compile(target: str, tmp_path: Path) -> None:
+    robot = _weird_robot()
+    files = generate_files(robot, target, GenerateOptions(model_path="weird"))  # type: ignore[arg-type]
+    write_files(files, tmp_path)
+    if target == "c":
+        cmd = ["gcc", "-std=c99", "-O0", *STRICT, "class__dynamics.c", "selftest.c", "-lm",
+               "-o", "selftest"]
+    else:
+        cmd = ["g++", "-std=c++17", "-O0", *STRICT, f"-I{eigen_include()}",
+               "class__dynamics.cpp", "selftest.cpp", "-o", "selftest"]
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    proc = subprocess.run(["./selftest"], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+
+
+@pytest.mark.parametrize("target", ["c", "cpp"])
+def test_keyword_names_evaluate_like_the_reference(target: str, tmp_path: Path,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    from codegen_helpers import assert_close, random_state
+    from kindsl.algorithms import evaluate as reference
+    from kindsl.backends import runner
+
+    monkeypatch.setenv("KINDSL_CACHE", str(tmp_path))
+    robot = _weird_robot()
+    st = random_state(robot, 2)  # type: ignore[arg-type]
+    for algo in ("id", "fd", "fk"):
+        got = runner.evaluate(robot, algo, st, {"double": 1.5}, target)  # type: ignore[arg-type]
+        assert_close(got, reference(robot, algo, st, {"double": 1.5}), algo)  # type: ignore[arg-type]

@@ -98,7 +98,7 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
             call.append(f"{o.name}_")
         lines.append(f"void shim_{sanitize(fn.name)}({', '.join(params)}) {{")
         lines += ["  " + x for x in pre]
-        lines.append(f"  {ns}::{fn.name}<double>({', '.join(call)});")
+        lines.append(f"  {ns}::{sanitize(fn.name)}<double>({', '.join(call)});")
         lines += ["  " + x for x in post]
         lines.append("}")
     lines.append("}")

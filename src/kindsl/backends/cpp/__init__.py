@@ -9,7 +9,7 @@ import jinja2
 
 from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
 from kindsl.ir.function import Function, Output
-from kindsl.ir.schedule import schedule
+from kindsl.ir.schedule import sanitize, schedule
 
 
 @dataclass
@@ -105,7 +105,7 @@ class CppBackend:
                 else:
                     lines.append(f"{store(by_name[st.target], st.index)} = {st.expr};")
             sections.append({"title": sec.title, "lines": lines})
-        return {"name": fn.name, "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+        return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,
                 "counts": counts_text(fn), "call": call, "outputs": outs,
                 "inputs": [a.name for a in fn.inputs]}
