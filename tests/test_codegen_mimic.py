@@ -30,7 +30,8 @@ PANDA = "panda_description/urdf/panda.urdf"
 TALOS = "talos_data/robots/talos_full_v2.urdf"  # 44 joints, 12 of them mimic (grippers)
 # key: (URDF, floating base, gcc -O level; talos' straight-line code builds 5x faster at -O0)
 MODELS = {"panda": (PANDA, False, "-O1"), "panda-floating": (PANDA, True, "-O1"),
-          "talos": (TALOS, False, "-O0")}
+          "talos": (TALOS, False, "-O0"), "talos-floating": (TALOS, True, "-O0")}
+CASES = [(k, b) for k in MODELS for b in ("c", "cpp") if k != "talos-floating" or b == "c"]
 _ROBOTS: dict[tuple[str, bool, bool], Robot] = {}
 
 
@@ -61,7 +62,7 @@ def random_state(robot: Robot, seed: int) -> dict[str, Any]:
     return st
 
 
-@pytest.fixture(scope="module", params=[(k, b) for k in MODELS for b in ("c", "cpp")],
+@pytest.fixture(scope="module", params=CASES,
                 ids=lambda p: f"{p[0]}-{p[1]}")
 def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
     key, backend = request.param
@@ -205,3 +206,13 @@ def test_output_sizes(rel: str) -> None:
                 assert o.size == k, fn.name
             if o.name in ("M", "L", "Minv"):
                 assert o.rows == o.cols == k, fn.name
+
+
+def test_talos_traced_inertia_without_mimic() -> None:
+    """Regression: a link origin slid by dividing by an axis component within rounding
+    of 0 (talos' right gripper: 5e8 m) made the traced M wrong by 80."""
+    robot = load(TALOS, mimic=False)
+    fn = next(f for f in build_functions(robot, []) if f.name == "joint_space_inertia")
+    st = random_state(robot, 6)
+    got = np.array(fn.graph.evaluate(fn.roots(), {"q": st["q"]})).reshape(44, 44)
+    assert_close(got, reference(robot, "jsim", st)["M"], "talos M")
