@@ -1,5 +1,8 @@
-"""The `kindsl` command line. Each subcommand lives in kindsl/commands/<name>.py
-and exposes `register(subparsers)`, which adds its parser and sets `func`."""
+"""The `kindsl` command line.
+
+Each subcommand lives in kindsl/commands/<name>.py and exposes
+`register(subparsers)`, which adds its parser and sets `func`.
+"""
 
 from __future__ import annotations
 
@@ -14,7 +17,9 @@ COMMANDS = ("check", "info", "format", "eval", "generate", "convert", "bench")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="kindsl", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="kindsl",
+        description="Check robot models (KinDSL or URDF) and generate fast dynamics code.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMANDS:
         try:
