@@ -206,3 +206,12 @@ def test_keyword_names_evaluate_like_the_reference(target: str, tmp_path: Path,
     for algo in ("id", "fd", "fk"):
         got = runner.evaluate(robot, algo, st, {"double": 1.5}, target)  # type: ignore[arg-type]
         assert_close(got, reference(robot, algo, st, {"double": 1.5}), algo)  # type: ignore[arg-type]
+
+
+def test_cpp_works_with_an_automatic_differentiation_scalar(tmp_path: Path) -> None:
+    write_files(_generate("examples/ur5/ur5.kindsl", "cpp"), tmp_path)
+    shutil.copy(Path(__file__).parent / "data" / "codegen" / "dual_ad.cpp", tmp_path)
+    subprocess.run(["g++", "-std=c++17", "-O1", *STRICT, f"-I{eigen_include()}", "dual_ad.cpp",
+                    "-o", "dual_ad"], cwd=tmp_path, check=True, capture_output=True)
+    proc = subprocess.run(["./dual_ad"], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout
