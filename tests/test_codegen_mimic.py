@@ -216,3 +216,25 @@ def test_talos_traced_inertia_without_mimic() -> None:
     st = random_state(robot, 6)
     got = np.array(fn.graph.evaluate(fn.roots(), {"q": st["q"]})).reshape(44, 44)
     assert_close(got, reference(robot, "jsim", st)["M"], "talos M")
+
+
+def test_check_info_format_take_the_model_options(capsys: pytest.CaptureFixture[str]) -> None:
+    """--mimic and --floating-base, as for eval, generate and convert."""
+    from kindsl.cli import main
+
+    path = str(erd(TALOS))
+    assert main(["check", path, "--mimic", "--floating-base"]) == 0
+    assert "44 joints, 45 links (12 of them coupled mimic joints)" in capsys.readouterr().out
+    assert main(["check", path]) == 0
+    assert capsys.readouterr().out.rstrip().endswith("44 joints, 45 links")
+    assert main(["info", path, "--mimic", "--floating-base"]) == 0
+    out = capsys.readouterr().out
+    assert "DoF:        32 (+6 of the floating base = 38) (12 coupled mimic joints follow " \
+           "others)" in out and "(floating)" in out
+    assert main(["info", path]) == 0
+    assert "DoF:        44\n" in capsys.readouterr().out
+    assert main(["format", path, "--mimic"]) == 0
+    text = capsys.readouterr().out
+    assert text.count("mimic {") == 12
+    assert main(["format", path]) == 0
+    assert "mimic {" not in capsys.readouterr().out

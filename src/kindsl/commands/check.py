@@ -8,9 +8,11 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from kindsl.commands._common import add_load_options, load_model, load_options
+from kindsl.commands._common import load_model
+from kindsl.commands._options import add_model_options, load_options_from_args
 from kindsl.diagnostics import Diagnostic, Severity, SourceLoc, render_all
 from kindsl.loader import LoadOptions
+from kindsl.model import Robot
 
 
 def register(subparsers: Any) -> None:
@@ -26,12 +28,12 @@ def register(subparsers: Any) -> None:
     p.add_argument("--model", metavar="MODEL",
                    help="the .kindsl a .dtdsl is checked against (default: the .kindsl of "
                         "the same robot beside it)")
-    add_load_options(p)
+    add_model_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    options = load_options(args)
+    options = load_options_from_args(args)
     every: list[Diagnostic] = []
     summaries: list[str] = []
     for file in args.files:
@@ -42,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             robot, diags = load_model(path, options)
             summary = (f"{file}: ok: robot {robot.name}, {robot.dof} joints, "
-                       f"{len(robot.links)} links") if robot is not None else ""
+                       f"{len(robot.links)} links{_coupled(robot)}") if robot is not None else ""
         every += diags
         if summary and not any(d.is_error for d in diags):
             summaries.append(summary)
@@ -54,6 +56,11 @@ def run(args: argparse.Namespace) -> int:
         for s in summaries:
             print(s)
     return 1 if any(d.is_error for d in every) else 0
+
+
+def _coupled(robot: Robot) -> str:
+    n = sum(j.mimic is not None for j in robot.joints)
+    return f" ({n} of them coupled mimic joints)" if n else ""
 
 
 def check_dtdsl(path: Path, model: Path | None, options: LoadOptions

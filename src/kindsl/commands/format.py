@@ -7,7 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from kindsl.commands._common import add_load_options, load_model, load_options, print_diagnostics
+from kindsl.commands._common import load_model, print_diagnostics
+from kindsl.commands._options import add_model_options, load_options_from_args
 from kindsl.io.kindsl_printer import to_kindsl
 
 
@@ -19,12 +20,12 @@ def register(subparsers: Any) -> None:
                     "the output back gives the same model.")
     p.add_argument("file", metavar="FILE", help=".kindsl or .urdf model")
     p.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of stdout")
-    add_load_options(p)
+    add_model_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    robot, diags = load_model(args.file, load_options(args))
+    robot, diags = load_model(args.file, load_options_from_args(args))
     print_diagnostics(diags)
     if robot is None:
         return 1

@@ -7,7 +7,8 @@ import sys
 from collections.abc import Iterator
 from typing import Any
 
-from kindsl.commands._common import add_load_options, load_model, load_options, print_diagnostics
+from kindsl.commands._common import load_model, print_diagnostics
+from kindsl.commands._options import add_model_options, load_options_from_args
 from kindsl.model import Robot, evaluate
 from kindsl.model.expr import Value, free_params
 
@@ -17,12 +18,12 @@ def register(subparsers: Any) -> None:
                               description="Print the kinematic tree of a model as indented "
                                           "text: joints and their types, DoF, masses, frames.")
     p.add_argument("file", metavar="FILE", help=".kindsl or .urdf model")
-    add_load_options(p)
+    add_model_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    robot, diags = load_model(args.file, load_options(args))
+    robot, diags = load_model(args.file, load_options_from_args(args))
     print_diagnostics(diags)
     if robot is None:
         return 1
@@ -45,7 +46,10 @@ def _lines(r: Robot) -> Iterator[str]:
     kinds = [j.kind.value for j in r.joints]
     counts = ", ".join(f"{kinds.count(k)} {k}" for k in sorted(set(kinds)))
     base = "floating" if r.floating else "fixed"
-    dof = f"{r.dof}" + (f" (+6 of the floating base = {r.dof + 6})" if r.floating else "")
+    nq = sum(j.mimic is None for j in r.joints)  # coupled mimic joints (--mimic) follow others
+    dof = f"{nq}" + (f" (+6 of the floating base = {nq + 6})" if r.floating else "")
+    if nq < r.dof:
+        dof += f" ({r.dof - nq} coupled mimic joints follow others)"
     moving = sum((lk.inertia.mass for lk in r.links[1:]), 0.0)
     yield f"robot {r.name}  ({r.source})" if r.source else f"robot {r.name}"
     yield f"  base:       {r.base.name} ({base})"
