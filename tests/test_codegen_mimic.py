@@ -32,6 +32,7 @@ TALOS = "talos_data/robots/talos_full_v2.urdf"  # 44 joints, 12 of them mimic (g
 MODELS = {"panda": (PANDA, False, "-O1"), "panda-floating": (PANDA, True, "-O1"),
           "talos": (TALOS, False, "-O0"), "talos-floating": (TALOS, True, "-O0")}
 CASES = [(k, b) for k in MODELS for b in ("c", "cpp") if k != "talos-floating" or b == "c"]
+CASES += [("tree-fixed", "c"), ("tree-floating", "c")]  # any multiplier, offsets, prismatic
 _ROBOTS: dict[tuple[str, bool, bool], Robot] = {}
 
 
@@ -42,6 +43,30 @@ def load(rel: str, floating: bool = False, mimic: bool = True) -> Robot:
         assert robot is not None, diags
         _ROBOTS[key] = robot
     return _ROBOTS[key]
+
+
+def mimic_tree(floating: bool) -> Robot:
+    """A random tree where some joints mimic earlier ones (any branch, any joint type)
+    with multipliers in +-[0.3, 2] and non-zero offsets."""
+    import dataclasses
+    import random
+
+    from kindsl.model import Mimic
+    from kindsl.model.random_tree import random_tree
+
+    tree = random_tree(12, seed=21, branching=0.5, prismatic=0.3, floating=floating,
+                       name="mimic_tree")
+    rng = random.Random(5)
+    joints, independent = [], []
+    for k, j in enumerate(tree.joints):
+        if k >= 2 and k % 3 != 0:
+            m = Mimic(rng.choice(independent), rng.choice((-1, 1)) * rng.uniform(0.3, 2.0),
+                      rng.uniform(-0.5, 0.5))
+            joints.append(dataclasses.replace(j, mimic=m))
+        else:
+            joints.append(j)
+            independent.append(j.name)
+    return Robot.build(tree.name, tree.base, list(tree.links[1:]), joints, floating=floating)
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -66,8 +91,11 @@ def random_state(robot: Robot, seed: int) -> dict[str, Any]:
                 ids=lambda p: f"{p[0]}-{p[1]}")
 def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
     key, backend = request.param
-    rel, floating, opt = MODELS[key]
-    robot = load(rel, floating)
+    if key.startswith("tree"):
+        robot, opt = mimic_tree(key == "tree-floating"), "-O1"
+    else:
+        rel, floating, opt = MODELS[key]
+        robot = load(rel, floating)
     reqs = default_requests(robot)
     reqs.append(Request("jacobian", reqs[0].a, robot.frame_names()[-1]))  # a joint frame
     ffi, lib, fns = runner.compile_library(robot, backend, reqs, opt, STRICT)
