@@ -40,12 +40,12 @@ def frames_of(mod: ModuleType) -> dict[str, tuple[str, str]]:
 
 
 def arg_names(fn: Any) -> list[str]:
-    return list(inspect.signature(fn).parameters)
+    return [k for k in inspect.signature(fn).parameters if k != "out"]
 
 
 def call(fn: Any, x: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
     """Required arguments by position, the optional ones by keyword."""
-    sig = inspect.signature(fn).parameters
+    sig = {k: v for k, v in inspect.signature(fn).parameters.items() if k != "out"}
     pos = [x[n] for n, p in sig.items() if p.kind is p.POSITIONAL_OR_KEYWORD]
     kw = {n: x[n] for n, p in sig.items() if p.kind is p.KEYWORD_ONLY}
     out = fn(*pos, **kw)
@@ -65,6 +65,7 @@ def test_every_function_one_state(built: tuple[Robot, ModuleType]) -> None:
         assert len(got) == len(want), name
         for k, (a, b) in enumerate(zip(got, want, strict=True)):
             assert a.dtype == np.float64 and a.shape == np.shape(b), (name, k, a.shape)
+            assert a.flags.c_contiguous, name
             assert_close(a, b, f"{name}[{k}]")
 
 
@@ -85,7 +86,7 @@ def test_every_function_batched(built: tuple[Robot, ModuleType]) -> None:
             xi = {k: (v if k == "gravity" else v[i]) for k, v in x.items()}
             want = reference(robot, name, xi, frames)
             for k, (a, b) in enumerate(zip(got, want, strict=True)):
-                assert a.shape == (count, *np.shape(b)), (name, a.shape)
+                assert a.shape == (count, *np.shape(b)) and a.flags.c_contiguous, name
                 assert_close(a[i], b, f"{name}[{k}] state {i}")
 
 
@@ -124,6 +125,29 @@ def test_bad_shapes_and_dtypes(built: tuple[Robot, ModuleType]) -> None:
         mod.joint_space_inertia(["a"] * n)
 
 
+def test_preallocated_outputs(built: tuple[Robot, ModuleType]) -> None:
+    robot, mod = built
+    n, nv = robot.dof, mod.NV
+    q = np.random.default_rng(6).uniform(-1, 1, (4, n))
+    m = np.full((4, nv, nv), np.nan)
+    assert mod.joint_space_inertia(q, out=m) is m
+    assert_close(m, mod.joint_space_inertia(q), "out=")
+    kw = {"base_v": np.zeros(6), "base_a": np.zeros(6)} if robot.floating else {}
+    fresh = mod.inverse_dynamics(q, q, q, **kw)
+    fresh = fresh if isinstance(fresh, tuple) else (fresh,)
+    outs = tuple(np.empty_like(a) for a in fresh)
+    got = mod.inverse_dynamics(q, q, q, out=outs if len(outs) > 1 else outs[0], **kw)
+    for a, b, c in zip(got if len(outs) > 1 else (got,), outs, fresh, strict=True):
+        assert a is b
+        assert_close(a, c, "out= tuple")
+    with pytest.raises(ValueError, match=rf"'out' must be a writeable C-contiguous float64 "
+                                         rf"array of shape \(4, {nv}, {nv}\), got shape"):
+        mod.joint_space_inertia(q, out=np.empty((4, nv, nv), dtype=np.float32))
+    store = np.zeros(4 * nv * nv)  # an input inside the output: refused
+    with pytest.raises(ValueError, match="'out' overlaps an input"):
+        mod.joint_space_inertia(store[:4 * n].reshape(4, n), out=store.reshape(4, nv, nv))
+
+
 def test_transform_and_jacobian_by_frame_names(built: tuple[Robot, ModuleType]) -> None:
     robot, mod = built
     q = np.random.default_rng(4).uniform(-1, 1, robot.dof)
@@ -141,7 +165,7 @@ def test_docstrings(built: tuple[Robot, ModuleType]) -> None:
         doc = getattr(mod, name).__doc__
         assert doc and "Arguments" in doc and "Returns" in doc and "operations" in doc, name
         for arg in arg_names(getattr(mod, name)):
-            assert f"    {arg} (" in doc, (name, arg)
+            assert f"    {arg} (" in doc or f"    {arg}: " in doc, (name, arg)
 
 
 def test_params_forms(cache: Any) -> None:

@@ -67,6 +67,12 @@ def test_new_process_uses_the_cache(ur5: ModuleType, cache: Path,
     assert Path(out) == Path(here.__file__)
 
 
+def test_each_cache_folder_has_its_own_build(ur5: ModuleType, tmp_path: Path) -> None:
+    other = kindsl.compile(UR5, cache=tmp_path, opt="-O1")
+    assert Path(other.__file__).parent.parent == tmp_path
+    assert other is not ur5 and Path(ur5.__file__).parent.name == Path(other.__file__).parent.name
+
+
 def test_changed_model_builds_anew(ur5: ModuleType, cache: Path, tmp_path: Path) -> None:
     """Edit a mass (the last link's) in a copy of ur5.kindsl: a new build, new dynamics."""
     text = UR5.read_text()

@@ -75,8 +75,9 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     cc = os.environ.get("CC", "gcc")
     toolchain = _toolchain(cc) if backend == "c" else "python"
     quick = _digest([repr(robot), repr(reqs), backend, opt, *flags, toolchain, _fingerprint()])
-    if quick in _LOADED:
-        return _LOADED[quick]
+    loaded = f"{root.resolve()}/{quick}"
+    if loaded in _LOADED:
+        return _LOADED[loaded]
     index = root / "index" / quick
     build = None
     with contextlib.suppress(OSError):
@@ -88,7 +89,7 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
         tmp.write_text(build.name + "\n")
         tmp.replace(index)
     module = _import(build)
-    _LOADED[quick] = module
+    _LOADED[loaded] = module
     return module
 
 
@@ -232,7 +233,8 @@ def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: 
 
 def _import(build: Path) -> ModuleType:
     py = next(p for p in build.glob("*.py"))
-    name = f"kindsl_compiled_{build.name.replace('-', '_')}"
+    # the same build may lie in two caches: the name follows the folder's full path
+    name = f"kindsl_compiled_{sanitize(build.name)}_{_digest([str(build.resolve())])[:8]}"
     if name in sys.modules:
         return sys.modules[name]
     spec = importlib.util.spec_from_file_location(name, py)

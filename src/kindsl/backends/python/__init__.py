@@ -38,7 +38,8 @@ OPTIONAL = {
     "params": ("None", "default: the model's defaults, PARAM_DEFAULTS"),
 }
 # Names the generated bodies use besides their arguments and outputs.
-_RESERVED = ("m", "np", "math", "batch", "p", "self", *keyword.kwlist, *keyword.softkwlist,
+_RESERVED = ("m", "np", "math", "batch", "p", "self", "fname", "names", "arrays", "result",
+             "given", "out", "dst", "src", *keyword.kwlist, *keyword.softkwlist,
              "GRAVITY", "ZERO6", "PARAMS", "PARAM_DEFAULTS", "JOINTS", "FRAMES", "NQ", "NV")
 
 
@@ -80,7 +81,11 @@ def signature(fn: Function) -> dict[str, Any]:
             required.append(a.name)
             docs.append((a.name, _arg_shape(a), _py_doc(a.doc)))
     docs.sort(key=lambda d: d[0] in OPTIONAL)  # in the signature's order: required first
-    params = list(required) + (["*", *optional] if optional else [])
+    params = [*required, "*", *optional, "out=None"]
+    many = len(fn.outputs) > 1
+    docs.append(("out", "", "optional preallocated output" + ("s, a tuple of arrays"
+                 if many else ", an array") + " of the result's shape (C-contiguous "
+                 "float64, not overlapping the inputs): filled and returned"))
     return {"params": params, "required": required,
             "optional": [a.name for a in fn.inputs if a.name in OPTIONAL], "arg_docs": docs}
 
