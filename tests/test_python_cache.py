@@ -98,6 +98,11 @@ def test_flags_and_generator_are_in_the_key(ur5: ModuleType, cache: Path,
                                             monkeypatch: pytest.MonkeyPatch) -> None:
     other = kindsl.compile(UR5, cache=cache, opt="-O0")
     assert Path(other.__file__).parent != Path(ur5.__file__).parent
+    portable = kindsl.compile(UR5, cache=cache, opt="-O1", native=False)
+    assert (Path(portable.__file__).parent != Path(ur5.__file__).parent) == \
+        compiled._native_ok("gcc")
+    q = np.linspace(-1, 1, 6)
+    assert_close(portable.inverse_dynamics(q, q, q), ur5.inverse_dynamics(q, q, q), "native")
     monkeypatch.setattr(compiled, "_LOADED", {})
     monkeypatch.setattr(compiled, "_fingerprint", lambda: "another kindsl")
     traced = []

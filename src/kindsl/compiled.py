@@ -45,7 +45,8 @@ _GIL_CHECK = "static int kindsl_gil_held(void) { return PyGILState_Check(); }\n"
 
 
 def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request] | None = None,
-            opt: str = "-O2", flags: Sequence[str] = (), backend: str = "c",
+            opt: str = "-O2", flags: Sequence[str] = (), native: bool = True,
+            backend: str = "c",
             cache: str | os.PathLike[str] | None = None, options: LoadOptions | None = None,
             verbose: bool = False) -> ModuleType:
     """The robot's generated dynamics as a module of NumPy functions.
@@ -55,6 +56,8 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
       frame from the base).
     backend: "c" (compiled with cffi and the C compiler $CC, default gcc) or
       "python" (the pure-NumPy module, for machines without a compiler).
+    native: compile for this machine's processor (-march=native, where the compiler
+      takes it); the processor is then part of the cache key.
     cache: the cache folder (default $KINDSL_CACHE or ~/.cache/kindsl).
     options: how to load a model path (kindsl.LoadOptions: floating base, mimic...).
 
@@ -74,6 +77,10 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     reqs = None if requests is None else tuple(requests)
     cc = os.environ.get("CC", "gcc")
     toolchain = _toolchain(cc) if backend == "c" else "python"
+    if backend == "c" and native and _native_ok(cc):
+        # for this machine's processor, like a JIT: the processor is part of the key
+        flags = (*flags, "-march=native")
+        toolchain += f"; {_processor()}"
     quick = _digest([repr(robot), repr(reqs), backend, opt, *flags, toolchain, _fingerprint()])
     loaded = f"{root.resolve()}/{quick}"
     if loaded in _LOADED:
@@ -130,6 +137,32 @@ def _toolchain(cc: str) -> str:
     first = (proc.stdout or proc.stderr).splitlines()[:1]
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
     return f"{cc}: {first[0] if first else '?'}; {suffix}; cffi {cffi.__version__}"
+
+
+@functools.lru_cache(maxsize=4)
+def _native_ok(cc: str) -> bool:
+    """Whether the compiler takes -march=native (some do not, on some processors)."""
+    try:
+        proc = subprocess.run([cc, "-march=native", "-x", "c", "-c", "-o", os.devnull, "-"],
+                              input="int kindsl_probe;\n", capture_output=True, text=True,
+                              check=False)
+    except OSError:
+        return False
+    return proc.returncode == 0
+
+
+@functools.lru_cache(maxsize=1)
+def _processor() -> str:
+    """This machine's processor: model and feature flags (Linux), else what platform says."""
+    import platform
+
+    text = ""
+    with contextlib.suppress(OSError):
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+        text = "\n".join(ln for ln in lines if ln.split(":")[0].strip() in
+                         ("model name", "flags", "Features", "CPU part"))
+        text = "\n".join(dict.fromkeys(text.splitlines()))  # one copy per distinct line
+    return _digest([platform.machine(), platform.processor(), text])
 
 
 def c_type(robot: Robot) -> str:

@@ -110,8 +110,16 @@ class Case:
         calls = [self.args(algo, i) for i in range(count)]
         return lambda: [fn(*a, **kw) for a, kw in calls]
 
-    def batch(self, who: str, algo: str, count: int) -> Callable[[], Any]:
-        return lambda: self.ours(who, algo, slice(0, count))
+    def batch(self, who: str, algo: str, count: int, reuse: bool = False) -> Callable[[], Any]:
+        """One call on `count` states; `reuse`: into preallocated outputs (out=), as
+        Pinocchio's loop writes into its Data."""
+        a, kw = self.args(algo, slice(0, count))
+        fn = getattr(self.mods[who], algo)
+        if reuse:
+            first = fn(*a, **kw)
+            kw["out"] = tuple(np.empty_like(x) for x in first) if isinstance(first, tuple) \
+                else np.empty_like(first)
+        return lambda: fn(*a, **kw)
 
     def check(self, algo: str, states: int = 10) -> None:
         """Ours (both modules, batched) equal Pinocchio's on the first states."""
@@ -152,7 +160,11 @@ def run(specs: Sequence[str], count: int, single: int, cache: Path | None,
                     case.mods[who].set_threads(1)
                     row.times["kindsl-1thread"] = {"1": t1,
                                                    "N": _best(case.batch(who, algo, count), 3)}
+                    row.times["kindsl-1thread-out"] = {
+                        "1": t1, "N": _best(case.batch(who, algo, count, True), 3)}
                     case.mods[who].set_threads(threads)
+                    row.times["kindsl-out"] = {
+                        "1": t1, "N": _best(case.batch(who, algo, count, True), 3)}
                 tn = _best(case.batch(who, algo, count), 3)
                 row.times[who] = {"1": t1, "N": tn}
             t1 = _best(case.pinocchio_loop(algo, n1), 3) / n1
@@ -166,21 +178,25 @@ def run(specs: Sequence[str], count: int, single: int, cache: Path | None,
 
 def markdown(rows: list[Row], count: int, threads: int) -> str:
     lines = [f"Python API. N = 1: a Python loop calling one state at a time (µs per call). "
-             f"N = {count}: one call of ours on the whole batch (1 thread, and {threads} "
-             "threads), against Pinocchio's Python loop over the states (ms in all). "
-             "Speed-up: Pinocchio's time over kindsl's (1 thread).", "",
+             f"N = {count}: one call of ours on the whole batch, returning new arrays or "
+             f"filling preallocated ones (out=), on 1 or {threads} threads, against "
+             "Pinocchio's Python loop over the states (ms for all). Speed-up: Pinocchio's "
+             "time over kindsl's (one thread; batched: out=).", "",
              "| robot | DoF | function | kindsl | NumPy | Pinocchio | speed-up "
-             f"| kindsl, 1 thread | kindsl, {threads} threads | NumPy | Pinocchio | speed-up |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|",
-             "| | | | N=1 | N=1 | N=1 | N=1 | N=all | N=all | N=all | N=all | N=all |"]
+             f"| kindsl | kindsl out= | kindsl out=, {threads} threads | NumPy | Pinocchio "
+             "| speed-up |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+             "| | | | N=1 µs | N=1 µs | N=1 µs | N=1 | all, ms | all, ms | all, ms | all, ms "
+             "| all, ms | all |"]
     for r in rows:
-        k, k1, npy = r.times["kindsl"], r.times["kindsl-1thread"], r.times["kindsl-numpy"]
-        p = r.times["pinocchio"]
+        t = r.times
+        k1, kn, ko, kt = t["kindsl"]["1"], t["kindsl-1thread"]["N"], \
+            t["kindsl-1thread-out"]["N"], t["kindsl-out"]["N"]
+        npy, p = t["kindsl-numpy"], t["pinocchio"]
         lines.append(
-            f"| {r.robot} | {r.dof} | {r.algorithm} | {k['1'] * 1e6:.2f} | "
-            f"{npy['1'] * 1e6:.1f} | {p['1'] * 1e6:.2f} | {p['1'] / k['1']:.1f}x | "
-            f"{k1['N'] * 1e3:.1f} | {k['N'] * 1e3:.1f} | {npy['N'] * 1e3:.0f} | "
-            f"{p['N'] * 1e3:.0f} | {p['N'] / k1['N']:.1f}x |")
+            f"| {r.robot} | {r.dof} | {r.algorithm} | {k1 * 1e6:.2f} | {npy['1'] * 1e6:.1f} | "
+            f"{p['1'] * 1e6:.2f} | {p['1'] / k1:.1f}x | {kn * 1e3:.1f} | {ko * 1e3:.1f} | "
+            f"{kt * 1e3:.1f} | {npy['N'] * 1e3:.0f} | {p['N'] * 1e3:.0f} | {p['N'] / ko:.1f}x |")
     return "\n".join(lines)
 
 
