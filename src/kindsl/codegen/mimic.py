@@ -229,5 +229,7 @@ class CoupledBuilder(_Builder):
                                   "[angular; linear], base coordinates"))
         return self.function("forward_dynamics" + ("_fext" if fext else ""), "Forward dynamics",
                              "Accelerations from the applied joint forces: M qdd = tau - C qd - g"
-                             + (" (free-floating base, no wrench on it)." if self.floating
-                                else "."), g, args, outs)
+                             + (" (free-floating base, no wrench on it)" if self.floating
+                                else "") + ", by the reduced M = G^T M_full G and its dense "
+                             "L^T L factor (mimic couplings break the tree's sparsity).",
+                             g, args, outs)
