@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from kindsl.codegen import vec
+from kindsl.codegen.aba import forward_dynamics_aba
 from kindsl.codegen.dynamics import (
     Body,
     Kin,
@@ -213,20 +214,34 @@ class _Builder:
                              [Output("Minv", nv, nv, tuple(out), "M(q)^-1, row-major")])
 
     def fd(self, fext: bool = False) -> Function:
+        """Forward dynamics both ways, CRBA + L^T L and ABA: the one with fewer operations."""
+        crba = self._fd(fext, aba=False)
+        aba = self._fd(fext, aba=True)
+        return aba if aba.counts["total"] < crba.counts["total"] else crba
+
+    def _fd(self, fext: bool, aba: bool) -> Function:
         g, sm = self.start()
         names = ["q", "qd", *(["base_v"] if self.floating else []), "tau", "gravity",
                  *_fx(fext)]
         args, st = self.state(g, names)
         tau_in = st.__dict__.pop("tau")
-        if self.floating:
-            st.base_a = [0.0] * 6
-        wrench, h = inverse_dynamics(sm, st)
-        m = joint_space_inertia(sm, st.q, self.floating)
-        lm = ltl(m, g)
-        rhs = [tj - hj for tj, hj in zip(tau_in, h, strict=True)]
-        if self.floating:
-            rhs = [-x for x in wrench] + rhs
-        x = ltl_solve(lm, rhs, g)
+        if aba:
+            assert st.gravity is not None and st.qd is not None
+            base_a, qdd = forward_dynamics_aba(sm, st.q, st.qd, tau_in, st.gravity, st.base_v,
+                                               st.fext)
+            x = [*base_a, *qdd]
+            how = "the articulated-body algorithm"
+        else:
+            if self.floating:
+                st.base_a = [0.0] * 6
+            wrench, h = inverse_dynamics(sm, st)
+            m = joint_space_inertia(sm, st.q, self.floating)
+            lm = ltl(m, g)
+            rhs = [tj - hj for tj, hj in zip(tau_in, h, strict=True)]
+            if self.floating:
+                rhs = [-x for x in wrench] + rhs
+            x = ltl_solve(lm, rhs, g)
+            how = "M and its L^T L factor"
         outs = [Output("qdd", self.n, 1, tuple(x[-self.n:] if self.n else ()),
                        "joint accelerations (rad/s^2 or m/s^2)")]
         if self.floating:
@@ -234,8 +249,8 @@ class _Builder:
                                   "[angular; linear], base coordinates"))
         return self.function("forward_dynamics" + _sx(fext), "Forward dynamics",
                              "Accelerations from the applied joint forces: M qdd = tau - C qd - g"
-                             + (" (free-floating base, no wrench on it)." if self.floating
-                                else "."), g, args, outs)
+                             + (" (free-floating base, no wrench on it)" if self.floating
+                                else "") + f", by {how}.", g, args, outs)
 
     def fk(self) -> Function:
         g, sm = self.start(shifted=False)

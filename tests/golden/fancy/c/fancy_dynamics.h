@@ -136,7 +136,7 @@ void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_r
 
 /**
  * Forward dynamics.
- * Accelerations from the applied joint forces: M qdd = tau - C qd - g.
+ * Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param qd[5] joint velocities (rad/s or m/s)
@@ -179,7 +179,7 @@ void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
 
 /**
  * Forward dynamics.
- * Accelerations from the applied joint forces: M qdd = tau - C qd - g.
+ * Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param qd[5] joint velocities (rad/s or m/s)

@@ -114,7 +114,7 @@ template <typename Scalar>
 void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv);
 
 /// Forward dynamics.
-/// Accelerations from the applied joint forces: M qdd = tau - C qd - g.
+/// Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param qd (5) joint velocities (rad/s or m/s)
 /// @param tau (5) joint forces (N m or N)
@@ -148,7 +148,7 @@ template <typename Scalar>
 void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
 
 /// Forward dynamics.
-/// Accelerations from the applied joint forces: M qdd = tau - C qd - g.
+/// Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param qd (5) joint velocities (rad/s or m/s)
 /// @param tau (5) joint forces (N m or N)
