@@ -38,14 +38,9 @@ COORDINATES = ("q", "qd", "qdd", "tau")  # arguments with one entry per independ
 _SECTION = "mimic coupling"
 
 
-def is_coupled(robot: Robot) -> bool:
-    """Whether the robot has coupled mimic joints (its q is shorter than its joints)."""
-    return any(j.mimic is not None for j in robot.joints)
-
-
-def coordinate_count(robot: Robot) -> int:
-    """k: the independent joint coordinates (robot.dof when nothing is coupled)."""
-    return sum(j.mimic is None for j in robot.joints)
+def _num(x: float) -> str:
+    """Short where that is exact (1, -1, 0.5), else every digit."""
+    return f"{x:g}" if float(f"{x:g}") == x else repr(x)
 
 
 def mimic_notes(robot: Robot) -> list[str]:
@@ -54,8 +49,8 @@ def mimic_notes(robot: Robot) -> list[str]:
     for j in robot.joints:
         m = j.mimic
         if m is not None:
-            off = f" {'+' if m.offset >= 0 else '-'} {abs(m.offset):g}" if m.offset else ""
-            out.append(f"{j.name} = {m.multiplier:g} * {m.joint}{off}")
+            off = f" {'+' if m.offset >= 0 else '-'} {_num(abs(m.offset))}" if m.offset else ""
+            out.append(f"{j.name} = {_num(m.multiplier)} * {m.joint}{off}")
     return out
 
 
