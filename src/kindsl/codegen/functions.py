@@ -24,7 +24,7 @@ from kindsl.codegen.model import SymModel, choose_shifts, shifted_for_dynamics, 
 from kindsl.codegen.vec import V3
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, Function, Output
-from kindsl.model import Robot
+from kindsl.model import JointKind, Robot
 
 
 @dataclass(frozen=True)
@@ -152,16 +152,19 @@ class _Builder:
         p0, tau0 = inverse_dynamics(sm, st)
         kin = Kin(sm, st.q)
         ic = composite_bodies(sm, kin)
-        m = joint_space_inertia(sm, st.q, True)
         with g.section(sm.link_name(0), "base acceleration"):
             a0 = solve_body(ic[0], [-x for x in p0])
+        # the base's acceleration seen by each link, and what its subtree needs for it
+        aw: list[V3] = [tuple(a0[:3])] + [vec.ZERO] * self.n
+        av: list[V3] = [tuple(a0[3:])] + [vec.ZERO] * self.n
         tau = []
-        for i in range(self.n):
-            with g.section(sm.link_name(i + 1), "joint force"):
-                acc = tau0[i]
-                for k in range(6):
-                    acc = acc + m[6 + i][k] * a0[k]
-                tau.append(acc)
+        for i, jd in enumerate(sm.joints):
+            b, p = i + 1, jd.parent
+            with g.section(sm.link_name(b), "joint force"):
+                aw[b] = kin.to_child(i, aw[p])
+                av[b] = kin.to_child(i, vec.sub(av[p], vec.cross(kin.origin(i), aw[p])))
+                fn, ff = ic[b].apply(aw[b], av[b])
+                tau.append(tau0[i] + (fn[2] if jd.kind is JointKind.REVOLUTE else ff[2]))
         return self.function(
             "inverse_dynamics_free_base" + _sx(fext), "Inverse dynamics of the free-floating robot",
             "With no wrench on the base: the base acceleration that the joint accelerations "
