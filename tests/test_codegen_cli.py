@@ -127,3 +127,10 @@ def test_eval_backend_through_the_cli(backend: str, monkeypatch: pytest.MonkeyPa
         rc, out, err = _run(capsys, ["eval", UR5, "--algo", algo, "--backend", backend])
         assert rc == 0, err
         assert_close(json.loads(out), reference(robot, algo, st), f"{backend} {algo}")
+
+
+def test_output_folder_that_is_a_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    rc, _, err = _run(capsys, ["generate", UR5, "-o", str(blocker / "sub")])
+    assert rc == 2 and "cannot write to" in err and "Traceback" not in err

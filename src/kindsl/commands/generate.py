@@ -136,7 +136,10 @@ def run(args: argparse.Namespace) -> int:
         raise
     progress.done()
     if files is not None:
-        paths = write_files(files, Path(args.output))
+        try:
+            paths = write_files(files, Path(args.output))
+        except OSError as e:
+            return _error(f"cannot write to {args.output}: {e.strerror or e}")
         if not args.stats:
             print(f"wrote {len(paths)} files to {args.output}")
     if args.stats:
