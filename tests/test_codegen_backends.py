@@ -31,7 +31,8 @@ def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
     key, backend = request.param
     robot = load_model(key)
     reqs = requests_for(key, robot)
-    opt = "-O2" if backend == "c" else "-O1"
+    # -O2 as users build it; C++ of the bigger trees at -O1 to keep the suite fast
+    opt = "-O2" if backend == "c" or robot.dof <= 6 else "-O1"
     runner.compile_library(robot, backend, reqs, opt, STRICT)  # once per module
     return {"key": key, "backend": backend, "robot": robot, "requests": reqs, "opt": opt}
 
