@@ -25,6 +25,8 @@ MODELS = {
     "hya": "hya/ct_HyA.kindsl",
     "irb4600": "irb4600/testirb4600.kindsl",
     "ur5-urdf": "ur5/ur5.urdf",
+    "hya-urdf": "hya/HyA.urdf",
+    "irb4600-urdf": "irb4600/testirb4600.urdf",
 }
 DTDSL = {"hyq": "hyq/test_hyq.dtdsl", "hya": "hya/ct_HyA.dtdsl",
          "irb4600": "irb4600/testirb4600.dtdsl"}

@@ -14,7 +14,8 @@ from kindsl.algorithms import evaluate as reference
 from kindsl.backends import runner
 from kindsl.codegen.functions import Request
 
-KEYS = ["ur5", "hyq", "fancy", "fancy-rcg05", "hya", "irb4600", "tree-fixed", "tree-floating"]
+KEYS = ["ur5", "hyq", "fancy", "fancy-rcg05", "hya", "irb4600", "ur5-urdf", "hya-urdf",
+        "irb4600-urdf", "tree-fixed", "tree-floating"]
 BACKENDS = ["c", "cpp"]
 
 
