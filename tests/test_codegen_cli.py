@@ -134,3 +134,13 @@ def test_output_folder_that_is_a_file(tmp_path: Path, capsys: pytest.CaptureFixt
     blocker.write_text("x")
     rc, _, err = _run(capsys, ["generate", UR5, "-o", str(blocker / "sub")])
     assert rc == 2 and "cannot write to" in err and "Traceback" not in err
+
+
+def test_eval_backend_that_cannot_build(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setenv("KINDSL_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setenv("KINDSL_EIGEN_INCLUDE", str(tmp_path / "no-eigen-here"))
+    monkeypatch.setattr(sys, "stdin", io.StringIO(json.dumps({"q": [0.0] * 6})))
+    rc, _, err = _run(capsys, ["eval", UR5, "--algo", "jsim", "--backend", "cpp"])
+    assert rc == 2
+    assert "could not build the generated code" in err and "Traceback" not in err

@@ -217,7 +217,11 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     reqs = list(default_requests(robot) if requests is None else requests)
     if st.frames is not None and Request(algo, *st.frames) not in reqs:
         reqs.append(Request(algo, st.frames[0], st.frames[1]))
-    ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags)
+    try:
+        ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags)
+    except (CompileError, OSError) as e:  # no compiler, no Eigen: a message, not a traceback
+        raise StateError(f"backend '{backend}' could not build the generated code: "
+                         f"{str(e)[:2000]}") from None
     prefix = sanitize(robot.name.lower())
     n = robot.dof
     joints = coordinate_names(robot)  # mimic joints coupled: the independent ones only
