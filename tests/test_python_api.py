@@ -30,9 +30,17 @@ def cache(tmp_path_factory: pytest.TempPathFactory) -> Any:
 def built(request: pytest.FixtureRequest, cache: Any) -> tuple[Robot, ModuleType]:
     key, backend = request.param
     robot = load_model(key)
-    mod = kindsl.compile(robot, requests=requests_for(key, robot), backend=backend,
+    mod = kindsl.compile(robot, requests=few_requests(key, robot), backend=backend,
                          cache=cache, opt="-O1")
     return robot, mod
+
+
+def few_requests(key: str, robot: Robot) -> list[Any]:
+    """A few transforms and Jacobians (the last ones asked: .dtdsl files and the trees'
+    across branches): the bindings are the same for all, and compiling all takes long."""
+    reqs = requests_for(key, robot)
+    return [r for r in reqs if r.kind == "transform"][-3:] + \
+        [r for r in reqs if r.kind == "jacobian"][-3:]
 
 
 def frames_of(mod: ModuleType) -> dict[str, tuple[str, str]]:

@@ -150,6 +150,16 @@ def test_threads_share_the_module(ur5: ModuleType) -> None:
                      f"thread {k}")
 
 
+def test_vector_lanes_give_the_bits_of_one_state(ur5: ModuleType) -> None:
+    """4 states per vector kernel call, the rest one by one: all equal the single calls."""
+    rng = np.random.default_rng(2)
+    q, qd, tau = (rng.uniform(-1, 1, (7, 6)) for _ in range(3))
+    g = np.array([0.2, -0.1, -9.8])  # shared: row stride 0
+    qdd = ur5.forward_dynamics(q, qd, tau, gravity=g)
+    for i in range(7):
+        assert np.array_equal(qdd[i], ur5.forward_dynamics(q[i], qd[i], tau[i], gravity=g)), i
+
+
 def test_threads_split_a_batch_into_the_same_bits(ur5: ModuleType,
                                                   monkeypatch: pytest.MonkeyPatch) -> None:
     q = np.random.default_rng(1).uniform(-1, 1, (1001, 6))
@@ -172,8 +182,9 @@ def test_threads_split_a_batch_into_the_same_bits(ur5: ModuleType,
 
 def test_batch_loop_is_warning_free(ur5: ModuleType, tmp_path: Path) -> None:
     here = Path(ur5.__file__).parent
-    subprocess.run(["gcc", "-std=c99", *STRICT, "-c", str(here / "batch.c"), f"-I{here}",
-                    "-o", str(tmp_path / "batch.o")], check=True)
+    for extra in ([], ["-march=native"] if compiled._native_ok("gcc") else []):
+        subprocess.run(["gcc", "-std=c99", *STRICT, *extra, "-c", str(here / "batch.c"),
+                        f"-I{here}", "-o", str(tmp_path / "batch.o")], check=True)
 
 
 def test_stub_matches_the_module(ur5: ModuleType) -> None:

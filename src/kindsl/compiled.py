@@ -42,6 +42,9 @@ from kindsl.model import Robot
 
 _LOADED: dict[str, ModuleType] = {}
 _GIL_CHECK = "static int kindsl_gil_held(void) { return PyGILState_Check(); }\n"
+# The vector kernels of the batched loops are compiled at -O1: about 15% slower than -O2
+# at a third of the compile time (those functions are long and wide).
+LANE_OPT = "-O1"
 
 
 def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request] | None = None,
@@ -183,12 +186,23 @@ def batch_declarations(fns: Sequence[Function], robot: Robot) -> list[str]:
 
 
 def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
-    """C99 loops over the generated functions, one state per row."""
+    """C loops over the generated functions, one state per row: LANES states at a time
+    through the vector kernels (backends/python/lanes.py), the rest one by one."""
+    from kindsl.backends.python.lanes import HELPERS, LANES, kernel
+
     prefix = sanitize(robot.name.lower())
     lines = ["/* Batched loops over the generated functions (kindsl.compile); do not edit. */",
-             "#include <stddef.h>", "", f'#include "{package}.h"', '#include "batch.h"']
+             "#include <math.h>", "#include <stddef.h>", "", f'#include "{package}.h"',
+             '#include "batch.h"', "", HELPERS]
     for fn, decl in zip(fns, batch_declarations(fns, robot), strict=True):
-        lines += ["", decl[:-1], "{", "    size_t i;", "    for (i = 0; i < count; ++i) {"]
+        name = sanitize(fn.name)
+        lines += ["", *kernel(fn, name)]
+        vec = [f"{a.name} + i * {a.name}_stride, {a.name}_stride" for a in fn.inputs]
+        vec += [f"{o.name} + i * {o.size}" for o in fn.outputs]
+        lines += ["", decl[:-1], "{", "    size_t i = 0;",
+                  f"    for (; i + {LANES} <= count; i += {LANES})",
+                  f"        kl_{name}({', '.join(vec)});",
+                  "    for (; i < count; ++i) {"]
         call = []
         for a in fn.inputs:
             if a.kind == "params":
@@ -199,7 +213,7 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
             else:
                 call.append(f"{a.name} + i * {a.name}_stride")
         call += [f"{o.name} + i * {o.size}" for o in fn.outputs]
-        lines += [f"        {prefix}_{sanitize(fn.name)}({', '.join(call)});", "    }", "}"]
+        lines += [f"        {prefix}_{name}({', '.join(call)});", "    }", "}"]
     return "\n".join(lines) + "\n"
 
 
@@ -220,13 +234,13 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
         files["batch.c"] = batch_source(fns, robot, package)
     # the extension's name (its PyInit_ symbol) follows the C; the folder's, every file
     ext = "_{}_{}".format(package, _digest([*(f"{k}\n{v}" for k, v in sorted(files.items())),
-                                            opt, *flags, toolchain])[:12])
+                                            opt, LANE_OPT, *flags, toolchain])[:12])
     if backend == "c":
         files[f"{package}.py"] = render(robot, fns, "compiled.py.j2", options, code=False,
                                         ext=ext)
     files[f"{package}.pyi"] = stub
-    key = _digest([*(f"{k}\n{v}" for k, v in sorted(files.items())), backend, opt, *flags,
-                   toolchain])
+    key = _digest([*(f"{k}\n{v}" for k, v in sorted(files.items())), backend, opt, LANE_OPT,
+                   *flags, toolchain])
     out = root / f"py-{package}-{key}"
     if (out / "done").is_file():
         return out
@@ -255,13 +269,28 @@ def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: 
         ffi.emit_c_code(str(where / f"{ext}.c"))
     so = ext + importlib.machinery.EXTENSION_SUFFIXES[0]
     include = sysconfig.get_paths()["include"]
-    cmd = [cc, "-std=c99", opt, *flags, "-shared", "-fPIC", f"-I{include}", "-I.",
-           f"{ext}.c", f"{package}.c", "batch.c", "-o", so, "-lm"]
-    if verbose:
-        print(" ".join(cmd), file=sys.stderr)
-    proc = subprocess.run(cmd, cwd=where, capture_output=True, text=True, check=False)
-    if proc.returncode != 0:
-        raise CompileError(f"{' '.join(cmd)} failed in {where}:\n{proc.stderr[-4000:]}")
+    base = [cc, "-std=c99", *flags, "-fPIC", "-c"]
+    jobs = [[*base, opt, f"-I{include}", "-I.", f"{ext}.c", "-o", f"{ext}.o"],
+            [*base, opt, f"{package}.c", "-o", f"{package}.o"],
+            [*base, "-O0" if opt == "-O0" else LANE_OPT, "batch.c", "-o", "batch.o"]]
+    procs = []
+    for cmd in jobs:  # in parallel: the translation units are independent
+        if verbose:
+            print(" ".join(cmd), file=sys.stderr)
+        procs.append((cmd, subprocess.Popen(cmd, cwd=where, stdout=subprocess.PIPE,
+                                            stderr=subprocess.PIPE, text=True)))
+    failed = []
+    for cmd, p in procs:
+        _, err = p.communicate()
+        if p.returncode != 0:
+            failed.append(f"{' '.join(cmd)} failed in {where}:\n{err[-4000:]}")
+    link = [cc, *flags, "-shared", f"{ext}.o", f"{package}.o", "batch.o", "-o", so, "-lm"]
+    if not failed:
+        proc = subprocess.run(link, cwd=where, capture_output=True, text=True, check=False)
+        if proc.returncode != 0:
+            failed.append(f"{' '.join(link)} failed in {where}:\n{proc.stderr[-4000:]}")
+    if failed:
+        raise CompileError("\n".join(failed))
 
 
 def _import(build: Path) -> ModuleType:

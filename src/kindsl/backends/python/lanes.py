@@ -1,0 +1,105 @@
+"""C kernels that compute LANES states at once, for kindsl.compile's batched loops.
+
+The same straight-line code as the C backend's, scheduled from the same IR,
+over GCC/Clang vector types (`kl_vec`: LANES doubles): every + - * / works
+lane by lane, so one instruction serves LANES states. The lanes are
+IEEE-exact like the scalar code (no reassociation, no contraction under
+-std=c99), so a batch gives the same bits as one state at a time; sin, cos
+and sqrt are called per lane. Inputs are gathered from LANES rows (a row
+stride of 0 shares one state), outputs scattered to contiguous rows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from kindsl.ir.function import Function
+from kindsl.ir.graph import Sym
+from kindsl.ir.schedule import KEYWORDS, schedule
+
+LANES = 4
+
+HELPERS = f"""#if defined(__GNUC__) && !defined(__clang__)
+/* vectors passed by value between these static functions: no ABI is at stake */
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+typedef double kl_vec __attribute__((vector_size({8 * LANES})));
+
+static inline kl_vec kl_sin(kl_vec x)
+{{
+    kl_vec r = {{{", ".join(f"sin(x[{j}])" for j in range(LANES))}}};
+    return r;
+}}
+
+static inline kl_vec kl_cos(kl_vec x)
+{{
+    kl_vec r = {{{", ".join(f"cos(x[{j}])" for j in range(LANES))}}};
+    return r;
+}}
+
+static inline kl_vec kl_sqrt(kl_vec x)
+{{
+    kl_vec r = {{{", ".join(f"sqrt(x[{j}])" for j in range(LANES))}}};
+    return r;
+}}
+"""
+
+
+@dataclass
+class LaneSyntax:
+    """Inputs are pre-gathered vectors `in_<array>_<k>`; functions are the kl_ helpers."""
+
+    used: set[tuple[str, int]] = field(default_factory=set)
+
+    def literal(self, c: float) -> str:
+        text = repr(float(c))
+        return text if ("e" in text or "." in text) else text + ".0"
+
+    def input(self, array: str, index: int) -> str:
+        self.used.add((array, index))
+        return f"in_{array}_{index}"
+
+    def call(self, func: str, arg: str) -> str:
+        return f"kl_{func}({arg})"
+
+
+def kernel(fn: Function, name: str) -> list[str]:
+    """static void kl_<name>(inputs with row strides..., outputs): LANES states."""
+    syn = LaneSyntax()
+    inputs = {a.name for a in fn.inputs}
+    reserved = {a.name for a in fn.inputs} | {o.name for o in fn.outputs} | set(KEYWORDS)
+    reserved |= {f"in_{a.name}_{k}" for a in fn.inputs for k in range(a.size)}
+    reserved |= {f"st_{k}" for k in range(sum(o.size for o in fn.outputs) + 1)}
+    sections = schedule(fn, syn, frozenset(reserved))
+    args = [f"const double *{a.name}, size_t {a.name}_stride" for a in fn.inputs]
+    args += [f"double *{o.name}" for o in fn.outputs]
+    lines = [f"static void kl_{name}({', '.join(args)})", "{"]
+    read = {array for array, _ in syn.used}
+    lines += [f"    (void){a.name};\n    (void){a.name}_stride;" for a in fn.inputs
+              if a.name not in read]
+    for array, k in sorted(syn.used):
+        assert array in inputs, array
+        lanes = ", ".join(f"{array}[{j} * {array}_stride + {k}]" for j in range(LANES))
+        lines.append(f"    const kl_vec in_{array}_{k} = {{{lanes}}};")
+    sizes = {o.name: o.size for o in fn.outputs}
+    n_st = 0
+    for sec in sections:
+        lines.append(f"    /* -- {sec.title} */")
+        for st in sec.statements:
+            if st.kind == "temp":
+                lines.append(f"    const kl_vec {st.target} = {st.expr};")
+                continue
+            size = sizes[st.target]
+            if not isinstance(fn.output(st.target).values[st.index], Sym):  # a constant
+                lines += [f"    {st.target}[{j * size + st.index}] = {st.expr};"
+                          for j in range(LANES)]
+                continue
+            n_st += 1
+            lines.append(f"    {{ const kl_vec st_{n_st} = {st.expr};")
+            lines += [f"      {st.target}[{j * size + st.index}] = st_{n_st}[{j}];"
+                      for j in range(LANES)]
+            lines.append("    }")
+    lines.append("}")
+    return lines
+
