@@ -34,12 +34,15 @@ class Row:
     times: dict[str, dict[str, float]] = field(default_factory=dict)  # who -> {"1", "N"} s
 
 
-def _best(fn: Callable[[], Any], reps: int) -> float:
+def _best(fn: Callable[[], Any], reps: int, clock: Callable[[], float] = time.process_time
+          ) -> float:
+    """The shortest of `reps` runs: CPU time of this process by default (robust to other
+    load on the machine; one thread), wall-clock time for the threaded runs."""
     best = float("inf")
     for _ in range(reps):
-        t = time.perf_counter()
+        t = clock()
         fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, clock() - t)
     return best
 
 
@@ -164,7 +167,8 @@ def run(specs: Sequence[str], count: int, single: int, cache: Path | None,
                         "1": t1, "N": _best(case.batch(who, algo, count, True), 3)}
                     case.mods[who].set_threads(threads)
                     row.times["kindsl-out"] = {
-                        "1": t1, "N": _best(case.batch(who, algo, count, True), 3)}
+                        "1": t1, "N": _best(case.batch(who, algo, count, True), 3,
+                                            time.perf_counter)}
                 tn = _best(case.batch(who, algo, count), 3)
                 row.times[who] = {"1": t1, "N": tn}
             t1 = _best(case.pinocchio_loop(algo, n1), 3) / n1
@@ -181,7 +185,8 @@ def markdown(rows: list[Row], count: int, threads: int) -> str:
              f"N = {count}: one call of ours on the whole batch, returning new arrays or "
              f"filling preallocated ones (out=), on 1 or {threads} threads, against "
              "Pinocchio's Python loop over the states (ms for all). Speed-up: Pinocchio's "
-             "time over kindsl's (one thread; batched: out=).", "",
+             "time over kindsl's (one thread; batched: out=). CPU time of the process, "
+             f"except the {threads}-thread column (wall clock).", "",
              "| robot | DoF | function | kindsl | NumPy | Pinocchio | speed-up "
              f"| kindsl | kindsl out= | kindsl out=, {threads} threads | NumPy | Pinocchio "
              "| speed-up |",
