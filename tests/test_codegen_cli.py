@@ -140,6 +140,10 @@ def test_eval_backend_that_cannot_build(monkeypatch: pytest.MonkeyPatch, tmp_pat
                                         capsys: pytest.CaptureFixture[str]) -> None:
     monkeypatch.setenv("KINDSL_CACHE", str(tmp_path / "cache"))
     monkeypatch.setenv("KINDSL_EIGEN_INCLUDE", str(tmp_path / "no-eigen-here"))
+    from kindsl.backends import runner
+
+    monkeypatch.setattr(runner, "_LOADED", {})  # nothing compiled in this process either
+    monkeypatch.setattr(runner, "_BY_ROBOT", {})
     monkeypatch.setattr(sys, "stdin", io.StringIO(json.dumps({"q": [0.0] * 6})))
     rc, _, err = _run(capsys, ["eval", UR5, "--algo", "jsim", "--backend", "cpp"])
     assert rc == 2
