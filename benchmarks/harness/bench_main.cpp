@@ -126,7 +126,11 @@ std::string json_list(const std::vector<double>& v) {
   std::ostringstream ss;
   ss.precision(17);
   ss << "[";
-  for (size_t i = 0; i < v.size(); ++i) ss << (i ? ", " : "") << v[i];
+  for (size_t i = 0; i < v.size(); ++i) {
+    ss << (i ? ", " : "");
+    if (std::isfinite(v[i])) ss << v[i];
+    else ss << "null";  // JSON has no NaN
+  }
   ss << "]";
   return ss.str();
 }

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import jinja2
 
@@ -49,48 +50,41 @@ def _check_inputs(fn: Function) -> None:
 
 def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
                    out: Path) -> list[Path]:
-    """The adapter sources of one implementation (to compile with -I<harness> -I<header dir>)."""
-    out.mkdir(parents=True, exist_ok=True)
+    """The adapter source of one implementation: one file, to compile with
+    -I<harness> -I<the combined header's folder>."""
     robot = gen.robot
     header = gen.headers[impl.backend].name
-    fns = [a for a in ALGORITHMS if a in gen.functions]
-    paths: list[Path] = []
-    macro = gen.prefix.upper()
+    names = [a for a in ALGORITHMS if a in gen.functions]
+    fns: list[dict[str, Any]] = []
+    common = {"impl": impl.name, "robot": robot.name, "header": header, "sym": impl.sym,
+              "params": bool(robot.params), "names": names, "all_fns": ALGORITHMS}
     if impl.backend == "c":
-        for alg in fns:
+        for alg in names:
             fn = gen.functions[alg].function
             _check_inputs(fn)
             args, offset = [], 0
             for a in fn.inputs:
                 args.append("&params_" if a.kind == "params" else f"s->{a.name}")
             for o in fn.outputs:
-                args.append(f"out_ + {offset}")
+                args.append(f"out_{alg} + {offset}")
                 offset += o.size
-            text = env.get_template("adapter_c_fn.c.j2").render(
-                impl=impl.name, fn=alg, call_name=f"{gen.prefix}_{fn.name}", header=header,
-                sym=impl.sym, params=bool(robot.params), prefix=gen.prefix, macro=macro,
-                size=offset, args=args)
-            paths.append(_write(out / f"{impl.sym}_{alg}.c", text))
-        text = env.get_template("adapter_c_impl.c.j2").render(
-            impl=impl.name, sym=impl.sym, fns=fns, all_fns=ALGORITHMS)
-        paths.append(_write(out / f"{impl.sym}_impl.c", text))
-        return paths
+            fns.append({"alg": alg, "call_name": f"{gen.prefix}_{fn.name}", "args": args,
+                        "size": offset})
+        text = env.get_template("adapter_c.c.j2").render(
+            fns=fns, prefix=gen.prefix, macro=gen.prefix.upper(), **common)
+        return [_write(out / f"{impl.sym}.c", text)]
     inputs: dict[str, int] = {}
-    for alg in fns:
-        for a in gen.functions[alg].function.inputs:
-            if a.kind != "params":
-                inputs.setdefault(a.name, a.size)
-    states_header = f"{impl.sym}_states.hpp"
-    _write(out / states_header, env.get_template("adapter_cpp_states.hpp.j2").render(
-        impl=impl.name, sym=impl.sym, inputs=list(inputs.items())))
     nframes = len(robot.frame_names())
-    for alg in fns:
+    for alg in names:
         fn = gen.functions[alg].function
         _check_inputs(fn)
+        for a in fn.inputs:
+            if a.kind != "params":
+                inputs.setdefault(a.name, a.size)
         args = ["params_" if a.kind == "params" else f"{a.name}[i]" for a in fn.inputs]
         outputs = []
         for k, o in enumerate(fn.outputs):
-            var = f"out{k}_"
+            var = f"out_{alg}{k}"
             poses = o.name == "poses"
             outputs.append({
                 "var": var, "rows": o.rows, "cols": o.cols, "poses": poses,
@@ -98,16 +92,11 @@ def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
                          else f"Eigen::Matrix<double, {o.rows}, {o.cols}>"),
                 "first": f"{var}[0](0, 0)" if poses else f"{var}(0, 0)"})
             args.append(var)
-        text = env.get_template("adapter_cpp_fn.cpp.j2").render(
-            impl=impl.name, fn=alg, call_name=fn.name, ns=gen.namespace, header=header,
-            states_header=states_header, sym=impl.sym, params=bool(robot.params),
-            outputs=outputs, args=args, size=sum(o.size for o in fn.outputs))
-        paths.append(_write(out / f"{impl.sym}_{alg}.cpp", text))
-    text = env.get_template("adapter_cpp_impl.cpp.j2").render(
-        impl=impl.name, sym=impl.sym, fns=fns, all_fns=ALGORITHMS,
-        states_header=states_header, inputs=list(inputs.items()))
-    paths.append(_write(out / f"{impl.sym}_impl.cpp", text))
-    return paths
+        fns.append({"alg": alg, "call_name": fn.name, "args": args, "outputs": outputs,
+                    "size": sum(o.size for o in fn.outputs)})
+    text = env.get_template("adapter_cpp.cpp.j2").render(
+        fns=fns, ns=gen.namespace, inputs=list(inputs.items()), **common)
+    return [_write(out / f"{impl.sym}.cpp", text)]
 
 
 def write_impls_table(env: jinja2.Environment, impls: list[Impl], out: Path) -> Path:

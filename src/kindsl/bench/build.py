@@ -7,6 +7,8 @@ timing program (CMake's Release flags in benchmarks/CMakeLists.txt), and the
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import shutil
 import signal
@@ -71,6 +73,16 @@ def compile_all(jobs: Sequence[CompileJob], workers: int = 2, timeout: float = 6
 
     def one(job: CompileJob) -> None:
         job.obj.parent.mkdir(parents=True, exist_ok=True)
+        # An object compiled before from the same text with the same command is
+        # reused, with the compile time measured then (reruns skip the big files).
+        key = hashlib.sha256("\0".join([*job.command(), job.source.read_text(
+            encoding="utf-8")]).encode()).hexdigest()
+        stamp = job.obj.with_suffix(".json")
+        if job.obj.exists() and stamp.exists():
+            old = json.loads(stamp.read_text())
+            if old.get("key") == key:
+                job.seconds, job.size = old["seconds"], old["size"]
+                return
         t0 = time.perf_counter()
         # A session of its own, so that a timeout stops the compiler proper
         # (cc1plus), not only the driver that started it.
@@ -88,6 +100,7 @@ def compile_all(jobs: Sequence[CompileJob], workers: int = 2, timeout: float = 6
             job.error = output[-4000:]
             return
         job.size = text_size(job.obj)
+        stamp.write_text(json.dumps({"key": key, "seconds": job.seconds, "size": job.size}))
 
     with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
         list(pool.map(one, sorted(jobs, key=lambda j: -j.weight)))

@@ -42,10 +42,11 @@ class BenchOptions:
     compile_timeout: float = 300.0
     # Straight-line code takes GCC superlinear time in the function's size
     # (forward dynamics of a 50-joint chain, 103k operations: 91 s and 1.7 GB at
-    # -O3): functions over max_ops are not built at all, and over extras_max_ops
+    # -O3; 175k, chain-100's inertia matrix, over 300 s on a loaded machine):
+    # functions over max_ops are not built at all, and over extras_max_ops
     # only the headline implementation (C++, no -march=native) is.
-    max_ops: int = 200_000
-    extras_max_ops: int = 40_000
+    max_ops: int = 120_000
+    extras_max_ops: int = 15_000
     tolerance: float = TOLERANCE
     # Edits Pinocchio's model before it is written: tests use it to show that a
     # wrong model fails the check (and so gets no speed).
