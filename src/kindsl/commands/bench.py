@@ -36,6 +36,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--compile-timeout", type=float, default=300.0, metavar="S",
                    help="give up on a generated file that takes longer to compile (default "
                         "300 s); its function is reported as not built")
+    p.add_argument("--max-ops", type=int, default=120_000, metavar="N",
+                   help="do not compile generated functions of more operations (default "
+                        "120000: GCC takes minutes on them); reported as not built")
     p.add_argument("-j", "--jobs", type=int, default=2, help="parallel compiles (default 2)")
     p.add_argument("--out", metavar="DIR", default="bench-out",
                    help="work folder, kept between runs (default bench-out)")
@@ -60,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
     if not (args.no_native or args.quick):
         impls.append("cpp-native")
     opts = BenchOptions(states=states, reps=reps, out_dir=Path(args.out), impls=tuple(impls),
-                        jobs=max(1, args.jobs), compile_timeout=args.compile_timeout)
+                        jobs=max(1, args.jobs), compile_timeout=args.compile_timeout,
+                        max_ops=args.max_ops)
     try:
         summary = run_bench(specs, opts, lambda m: print(m, file=sys.stderr, flush=True))
     except BuildError as e:
