@@ -107,6 +107,7 @@ def test_batch_shapes(built: tuple[Robot, ModuleType]) -> None:
     assert m.shape == (2, 3, nv, nv)
     assert_close(m[1, 2], mod.joint_space_inertia(q[1, 2]), "M of a 2 x 3 batch")
     assert mod.joint_space_inertia(np.zeros((0, n))).shape == (0, nv, nv)
+    assert mod.mass_matrix is mod.joint_space_inertia  # the name in the issue and elsewhere
     assert mod.forward_kinematics(q[0]).shape == (3, len(mod.FRAMES), 4, 4)
     # lists and integer arrays are converted; a strided view is copied
     assert_close(mod.joint_space_inertia(list(q[0, 0])), m[0, 0], "list input")
