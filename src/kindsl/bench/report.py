@@ -101,31 +101,35 @@ def markdown(summary: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
-SIZE_BINS = ((0, 32), (32, 256), (256, 1024), (1024, 1 << 30))  # KiB: L1i 32 KiB, L2, beyond
+SIZE_BINS = ((0, 32), (32, 64), (64, 96), (96, 256), (256, 1024), (1024, 1 << 30))  # KiB
 
 
 def code_size_lines(summary: dict[str, Any]) -> list[str]:
     """Where code size starts to cost: ns per operation by object size, and the
     smallest function that loses to Pinocchio against the largest that wins."""
-    rows = []
+    rows = []  # (bytes, ns per op, ratio, what, dynamics?) of every timed object
     for r in summary["robots"]:
         for a, fe in r["functions"].items():
-            t = fe["ours"].get(HEADLINE)
-            size = fe["object_bytes"].get(HEADLINE)
-            if t is not None and size and fe["ops"]["total"]:
-                rows.append((size, t["median"] / fe["ops"]["total"], fe["ratio"][HEADLINE],
-                             f"{r['robot']} {SHORT[a]}"))
+            for impl, t in fe["ours"].items():
+                size = fe["object_bytes"].get(impl)
+                if size and fe["ops"]["total"]:
+                    rows.append((size, t["median"] / fe["ops"]["total"], fe["ratio"][impl],
+                                 f"{r['robot']} {SHORT[a]} ({impl})", a in ("rnea", "crba", "aba")))
     if not rows:
         return []
-    out = ["### Code size (C++ objects, -O3 -DNDEBUG)", "",
-           "| object size | functions | median ns per operation |", "|---|---:|---:|"]
+    out = ["### Code size", "",
+           "ns per operation of the dynamics functions (ID, M, FD; every implementation) by the "
+           "size of their object's code: where straight-line code stops fitting the "
+           "instruction caches, each operation costs more.", "",
+           "| object code | functions | median ns per operation |", "|---|---:|---:|"]
     for lo, hi in SIZE_BINS:
-        sel = sorted(x[1] for x in rows if lo * 1024 <= x[0] < hi * 1024)
+        sel = sorted(x[1] for x in rows if x[4] and lo * 1024 <= x[0] < hi * 1024)
         if sel:
             label = f"{lo}-{hi} KiB" if hi < 1 << 30 else f"over {lo} KiB"
             out.append(f"| {label} | {len(sel)} | {sel[len(sel) // 2]:.3f} |")
-    losing = sorted((x for x in rows if x[2] < 1.0), key=lambda x: x[0])
-    winning = sorted((x for x in rows if x[2] >= 1.0), key=lambda x: x[0])
+    head = [x for x in rows if f"({HEADLINE})" in x[3]]
+    losing = sorted((x for x in head if x[2] < 1.0), key=lambda x: x[0])
+    winning = sorted((x for x in head if x[2] >= 1.0), key=lambda x: x[0])
     out.append("")
     if winning:
         w = winning[-1]
