@@ -113,10 +113,9 @@ def test_check_script_passes(generated: dict[str, Any]) -> None:
     assert " 0 failures" in proc.stdout
 
 
+@pytest.mark.parametrize("generated", ["ur5", "hyq"], indirect=True)  # fixed and floating
 def test_check_script_fails_on_a_broken_function(generated: dict[str, Any],
                                                  tmp_path: Path) -> None:
-    if generated["key"] not in ("ur5", "hyq"):
-        pytest.skip("one fixed and one floating model are enough")
     broken = tmp_path / "broken"
     shutil.copytree(generated["dir"], broken)
     path = broken / f"{generated['prefix']}_inverse_dynamics_free_base.m"
