@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup demo test lint bench clean
+.PHONY: setup demo test lint bench golden clean
 
 setup: $(STAMP)
 
@@ -20,7 +20,12 @@ demo: $(STAMP)
 	$(BIN)/kindsl info examples/hyq/test_hyq.kindsl
 
 test: $(STAMP)
+	bash scripts/ensure-octave.sh
 	$(BIN)/python -m pytest
+
+# Rewrite the golden files of the generated code after an intended change.
+golden: $(STAMP)
+	$(BIN)/python -m pytest tests/test_codegen_output.py -k golden --update
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests
