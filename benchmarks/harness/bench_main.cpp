@@ -8,7 +8,7 @@
 // program first checks every implementation against Pinocchio on all the
 // states (outputs mapped into our convention), then times it: one warm-up
 // pass, then R repetitions of one pass over the N states, interleaving the
-// implementations so that drift hits all alike. The JSON holds every
+// implementations chunk by chunk (N/10 states) so that drift hits all alike. The JSON holds every
 // repetition's ns per call; the driver takes medians and refuses to report a
 // speed for an implementation that failed the check.
 
@@ -262,19 +262,20 @@ int main(int argc, char** argv) {
     for (const std::string& fn : functions) {
       // A runner times one pass over the N states; the call inside the pass is
       // direct (no std::function per call), so only the function itself is timed.
-      struct Runner { std::string name; std::function<double()> pass; std::vector<double> ns; Check check; bool checked; };
-      auto timed = [N](auto&& call) {
-        return [N, call]() {
+      // A runner times states [lo, hi) and returns the nanoseconds it took.
+      struct Runner { std::string name; std::function<double(long, long)> pass; std::vector<double> ns; Check check; bool checked; };
+      auto timed = [](auto&& call) {
+        return [call](long lo, long hi) {
           double acc = 0.0;
           const auto t0 = Clock::now();
-          for (long i = 0; i < N; ++i) acc += call(i);
+          for (long i = lo; i < hi; ++i) acc += call(i);
           const auto t1 = Clock::now();
           g_sink = g_sink + acc;
-          return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(N);
+          return std::chrono::duration<double, std::nano>(t1 - t0).count();
         };
       };
       std::vector<Runner> runners;
-      std::function<double()> pin_pass;
+      std::function<double(long, long)> pin_pass;
       if (fn == "rnea") pin_pass = timed([&](long i) { pinocchio::rnea(model, data, rq[i], rv[i], ra[i]); return data.tau[0]; });
       else if (fn == "crba") pin_pass = timed([&](long i) { pinocchio::crba(model, data, rq[i]); return data.M(0, 0); });
       else if (fn == "aba") pin_pass = timed([&](long i) { pinocchio::aba(model, data, rq[i], rv[i], rtau[i]); return data.ddq[0]; });
@@ -301,9 +302,20 @@ int main(int argc, char** argv) {
         }
         runners.push_back(std::move(r));
       }
-      for (auto& r : runners) r.pass();  // warm-up
-      for (long rep = 0; rep < R; ++rep)
-        for (auto& r : runners) r.ns.push_back(r.pass());
+      for (auto& r : runners) r.pass(0, N);  // warm-up
+      // One repetition is one pass over the N states by every implementation,
+      // taken in chunks of N/10 states, the implementations alternating chunk
+      // by chunk: on a shared machine, every implementation then sees the same
+      // load, and the ratio survives it.
+      const long chunk = std::max(1L, N / 10);
+      for (long rep = 0; rep < R; ++rep) {
+        std::vector<double> total(runners.size(), 0.0);
+        for (long lo = 0; lo < N; lo += chunk)
+          for (size_t k = 0; k < runners.size(); ++k)
+            total[k] += runners[k].pass(lo, std::min(N, lo + chunk));
+        for (size_t k = 0; k < runners.size(); ++k)
+          runners[k].ns.push_back(total[k] / static_cast<double>(N));
+      }
       js << (first_fn ? "" : ",\n") << "    {\"name\": \"" << fn << "\", \"impls\": [\n";
       first_fn = false;
       for (size_t k = 0; k < runners.size(); ++k) {

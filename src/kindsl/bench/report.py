@@ -49,7 +49,8 @@ def machine_lines(summary: dict[str, Any]) -> list[str]:
         f"so `-march=native` is applied to our code only and shown apart (`cpp-native`)",
         f"- Pinocchio {m['pinocchio']} (PyPI `pin`, its compiled library), Eigen {m['eigen']}",
         f"- method: the same {m['states']} random states for every implementation, one warm-up "
-        f"pass, then {m['reps']} passes, implementations interleaved; ns per call = pass time / "
+        f"pass, then {m['reps']} passes, implementations alternating every tenth of the states; "
+        f"ns per call = pass time / "
         f"{m['states']}; table: median over passes (min-max in brackets); ratio = "
         f"Pinocchio's median / ours; a speed is shown only where our outputs equal "
         f"Pinocchio's on every state to {m['tolerance']:g} relative (max-norm)",
