@@ -210,12 +210,13 @@ def _time(fe: dict[str, Any] | None, who: str) -> float | None:
     return None if s is None else s["median"] * 1e5 * 1e-9
 
 
-def results_markdown(summary: dict[str, Any], command: str) -> str:
+def results_markdown(summary: dict[str, Any], command: str, plot_path: str = "") -> str:
     """benchmarks/RESULTS.md: the README's benchmark section."""
+    figure = [f"![time of 1e5 calls against DoF]({plot_path})", ""] if plot_path else []
     return "\n".join([
         "## Benchmark against Pinocchio", "",
-        f"Reproduce with `{command}` (see benchmarks/README.md).", "",
-        markdown(summary)])
+        f"Reproduce with `{command}` (see benchmarks/README.md for the method).", "",
+        *figure, markdown(summary)])
 
 
 __all__ = ["TITLES", "markdown", "plot", "results_markdown", "write_json"]

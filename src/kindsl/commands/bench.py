@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -76,7 +77,10 @@ def run(args: argparse.Namespace) -> int:
         Path(args.markdown).write_text(text + "\n", encoding="utf-8")
     if args.results:
         cmd = "make bench" if not args.models else "kindsl bench " + " ".join(args.models)
-        Path(args.results).write_text(report.results_markdown(summary, cmd) + "\n",
+        plot = ""
+        if args.plot:  # as the README (at the repository's root) links it
+            plot = os.path.relpath(Path(args.plot).resolve(), Path.cwd())
+        Path(args.results).write_text(report.results_markdown(summary, cmd, plot) + "\n",
                                       encoding="utf-8")
     if args.json:
         report.write_json(summary, Path(args.json))
