@@ -41,6 +41,17 @@ class CompileJob:
     size: int = 0  # bytes of code (text) in the object
     error: str = ""
 
+    def cache_key(self) -> str:
+        """The command and the text of every file it can read from the project:
+        the source's folder and the -I folders (a generated package includes its
+        own headers)."""
+        h = hashlib.sha256("\0".join(self.command()).encode())
+        for folder in (self.source.parent, *self.includes):
+            for f in sorted(folder.iterdir()):
+                if f.is_file() and f.suffix in (".c", ".cpp", ".h", ".hpp"):
+                    h.update(f.name.encode() + b"\0" + f.read_bytes())
+        return h.hexdigest()
+
     def command(self) -> list[str]:
         if self.lang == "c":
             cmd = [os.environ.get("CC", "gcc"), "-std=c99"]
@@ -75,8 +86,7 @@ def compile_all(jobs: Sequence[CompileJob], workers: int = 2, timeout: float = 6
         job.obj.parent.mkdir(parents=True, exist_ok=True)
         # An object compiled before from the same text with the same command is
         # reused, with the compile time measured then (reruns skip the big files).
-        key = hashlib.sha256("\0".join([*job.command(), job.source.read_text(
-            encoding="utf-8")]).encode()).hexdigest()
+        key = job.cache_key()
         stamp = job.obj.with_suffix(".json")
         if job.obj.exists() and stamp.exists():
             old = json.loads(stamp.read_text())
