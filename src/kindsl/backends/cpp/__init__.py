@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -9,7 +10,7 @@ import jinja2
 
 from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
 from kindsl.ir.function import Function, Output
-from kindsl.ir.schedule import sanitize, schedule
+from kindsl.ir.schedule import Section, sanitize, schedule
 
 
 @dataclass
@@ -29,6 +30,29 @@ class CppSyntax:
 
     def call(self, func: str, arg: str) -> str:
         return f"{func}({arg})"
+
+
+TRIG_NAMES = ("trig_x", "trig_s", "trig_c", "kindsl_sincos")
+_TRIG = re.compile(r"^(sin|cos)\(([A-Za-z_][A-Za-z0-9_]*(?:\(\d+\)|\.[A-Za-z0-9_]+))\)$")
+
+
+def trig_angles(sections: list[Section]) -> list[str]:
+    """The inputs (joint positions, parameters) whose sin or cos a temporary takes: one
+    kindsl_sincos call computes them all (a loop the compiler vectorises)."""
+    out: list[str] = []
+    for sec in sections:
+        for st in sec.statements:
+            m = _TRIG.match(st.expr) if st.kind == "temp" else None
+            if m and m.group(2) not in out:
+                out.append(m.group(2))
+    return out
+
+
+def trig_read(expr: str, angles: list[str]) -> str:
+    m = _TRIG.match(expr)
+    if not m or m.group(2) not in angles:
+        return expr
+    return f"trig_{m.group(1)[0]}[{angles.index(m.group(2))}]"
 
 
 def output_type(o: Output, nframes: int) -> str:
@@ -96,14 +120,24 @@ class CppBackend:
                                                                else "(0)")})
         by_name = {o.name: o for o in fn.outputs}
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
+        reserved += list(TRIG_NAMES)
+        scheduled = schedule(fn, syn, frozenset(reserved))
+        angles = trig_angles(scheduled)
         sections = []
-        for sec in schedule(fn, syn, frozenset(reserved)):
+        if angles:
+            n = len(angles)
+            sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)", "lines": [
+                f"const Scalar trig_x[{n}] = {{{', '.join(angles)}}};",
+                f"Scalar trig_s[{n}];", f"Scalar trig_c[{n}];",
+                "kindsl_sincos(trig_x, trig_s, trig_c);"]})
+        for sec in scheduled:
             lines = []
             for st in sec.statements:
+                expr = trig_read(st.expr, angles) if st.kind == "temp" else st.expr
                 if st.kind == "temp":
-                    lines.append(f"const Scalar {st.target} = {st.expr};")
+                    lines.append(f"const Scalar {st.target} = {expr};")
                 else:
-                    lines.append(f"{store(by_name[st.target], st.index)} = {st.expr};")
+                    lines.append(f"{store(by_name[st.target], st.index)} = {expr};")
             sections.append({"title": sec.title, "lines": lines})
         return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,

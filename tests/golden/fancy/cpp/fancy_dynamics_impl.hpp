@@ -6,10 +6,79 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "fancy_dynamics.hpp"
 
 namespace Fancy {
+
+// sin and cos of N angles at once: the library's, for any scalar type.
+template <typename Scalar, int N>
+inline void kindsl_sincos(const Scalar (&x)[N], Scalar (&s)[N], Scalar (&c)[N])
+{
+    using std::cos;
+    using std::sin;
+    for (int k = 0; k < N; ++k) {
+        s[k] = sin(x[k]);
+        c[k] = cos(x[k]);
+    }
+}
+
+// For double: Cody-Waite reduction by pi/2 and fdlibm's minimax kernels on
+// [-pi/4, pi/4] (errors under 1 ulp, as the library's), branch-free so that the
+// compiler vectorises the loop: a fraction of N library calls. |x| >= 1e5, NaN, or
+// -ffast-math (which would fold the rounding trick away): the library's.
+template <int N>
+inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
+{
+    bool small = true;
+    for (int k = 0; k < N; ++k)
+        small &= std::fabs(x[k]) < 1e5;
+#if defined(__FAST_MATH__)
+    small = false;
+#endif
+    if (!small) {
+        for (int k = 0; k < N; ++k) {
+            s[k] = std::sin(x[k]);
+            c[k] = std::cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < N; ++k) {
+        // n = round(x 2/pi) in the low bits of t, and as a double in fn
+        const double t = x[k] * 6.36619772367581382433e-01 + 6755399441055744.0;
+        const double fn = t - 6755399441055744.0;
+        std::uint64_t n;
+        std::memcpy(&n, &t, sizeof n);
+        // x - fn pi/2 with pi/2 in three parts (fdlibm's rem_pio2): exact products, so
+        // that angles near a multiple of pi/2 keep their small sin or cos accurate
+        const double r1 = x[k] - fn * 1.57079632673412561417e+00;
+        const double w1 = fn * 6.07710050630396597660e-11;
+        const double r2 = r1 - w1;
+        const double w2 = fn * 2.02226624879595063154e-21 - ((r1 - r2) - w1);
+        const double y = r2 - w2;
+        const double z = y * y;
+        const double s0 = y + (z * y) * (-1.66666666666666324348e-01 + z * (8.33333333332248946124e-03
+            + z * (-1.98412698298579493134e-04 + z * (2.75573137070700676789e-06
+            + z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+        const double r = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03
+            + z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07
+            + z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+        const double hz = 0.5 * z;
+        const double w = 1.0 - hz;
+        const double c0 = w + (((1.0 - w) - hz) + z * r);
+        // quadrant n mod 4: odd swaps sin and cos, then the signs (bit selects: no branches)
+        std::uint64_t sb, cb;
+        std::memcpy(&sb, &s0, sizeof sb);
+        std::memcpy(&cb, &c0, sizeof cb);
+        const std::uint64_t odd = std::uint64_t(0) - (n & 1);
+        const std::uint64_t so = ((cb & odd) | (sb & ~odd)) ^ ((n & 2) << 62);
+        const std::uint64_t co = ((sb & odd) | (cb & ~odd)) ^ (((n + 1) & 2) << 62);
+        std::memcpy(&s[k], &so, sizeof so);
+        std::memcpy(&c[k], &co, sizeof co);
+    }
+}
 
 // Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
@@ -18,15 +87,20 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
-    const Scalar s_jA = sin(q(0));
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link1
     const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
@@ -99,15 +173,20 @@ void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sca
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
-    const Scalar s_jA = sin(q(0));
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link1
     const Scalar t1 = gravity(0)*c_jA + gravity(1)*s_jA;
     const Scalar t2 = gravity(1)*c_jA - gravity(0)*s_jA;
@@ -143,12 +222,17 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(2), q(4)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[0];
+    const Scalar s_jC = trig_s[0];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[1];
+    const Scalar s_jE = trig_s[1];
     // -- forward pass, link link2
     const Scalar t1 = qd(0)*qd(0);
     const Scalar t2 = q(1)*t1;
@@ -213,12 +297,17 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(2), q(4)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[0];
+    const Scalar s_jC = trig_s[0];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[1];
+    const Scalar s_jE = trig_s[1];
     // -- composite inertia, link link5
     const Scalar t1 = Scalar(0.5)*c_jE;
     M(1, 4) = t1;
@@ -284,12 +373,17 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(2), q(4)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[0];
+    const Scalar s_jC = trig_s[0];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[1];
+    const Scalar s_jE = trig_s[1];
     // -- composite inertia, link link5
     const Scalar t1 = c_jE*c_jE;
     const Scalar t2 = Scalar(0.5)*c_jE;
@@ -362,12 +456,17 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(2), q(4)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[0];
+    const Scalar s_jC = trig_s[0];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[1];
+    const Scalar s_jE = trig_s[1];
     // -- composite inertia, link link5
     const Scalar t1 = c_jE*c_jE;
     const Scalar t2 = Scalar(0.5)*c_jE;
@@ -462,15 +561,20 @@ void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
-    const Scalar s_jA = sin(q(0));
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link1
     const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
@@ -589,8 +693,13 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     poses[1](0, 0) = c_jA;
     poses[1](1, 1) = c_jA;
     poses[2](0, 0) = c_jA;
@@ -603,22 +712,22 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[8](1, 2) = c_jA;
     poses[9](1, 1) = c_jA;
     poses[10](1, 1) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     poses[1](1, 0) = s_jA;
     poses[2](1, 0) = s_jA;
     poses[7](1, 0) = s_jA;
     poses[8](1, 0) = s_jA;
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
+    const Scalar c_jC = trig_c[1];
     poses[4](2, 2) = c_jC;
     poses[5](2, 2) = c_jC;
     poses[9](2, 2) = c_jC;
     poses[10](2, 2) = c_jC;
     poses[11](2, 2) = c_jC;
-    const Scalar s_jC = sin(q(2));
+    const Scalar s_jC = trig_s[1];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link1
     const Scalar t1 = -s_jA;
     poses[1](0, 1) = t1;
@@ -832,15 +941,20 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
-    const Scalar s_jA = sin(q(0));
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link1
     const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
@@ -912,15 +1026,20 @@ void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
-    const Scalar s_jA = sin(q(0));
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link1
     const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
     // -- forward pass, link link2
@@ -1038,11 +1157,16 @@ void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     using std::sin;
     using std::sqrt;
     (void)p;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[1] = {q(0)};
+    Scalar trig_s[1];
+    Scalar trig_c[1];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     T(0, 0) = c_jA;
     T(1, 1) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     T(1, 0) = s_jA;
     // -- pose in base0, link link1
     T(0, 1) = -s_jA;
@@ -1068,11 +1192,16 @@ void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[1] = {q(0)};
+    Scalar trig_s[1];
+    Scalar trig_c[1];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     T(0, 0) = c_jA;
     T(1, 2) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     T(1, 0) = s_jA;
     // -- pose in base0, link link1
     T(0, 2) = -s_jA;
@@ -1099,13 +1228,18 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(0), q(2)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     T(1, 2) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
-    const Scalar s_jC = sin(q(2));
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link1
     T(0, 2) = -s_jA;
     // -- pose in base0, link link3
@@ -1133,14 +1267,19 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(0), q(2)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     T(1, 1) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
+    const Scalar c_jC = trig_c[1];
     T(2, 2) = c_jC;
-    const Scalar s_jC = sin(q(2));
+    const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link1
     T(0, 1) = -s_jA;
     // -- pose in base0, link link3
@@ -1172,16 +1311,21 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
-    const Scalar s_jA = sin(q(0));
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
+    const Scalar c_jC = trig_c[1];
     T(2, 2) = c_jC;
-    const Scalar s_jC = sin(q(2));
+    const Scalar s_jC = trig_s[1];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = cos(q(4));
-    const Scalar s_jE = sin(q(4));
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link3
     const Scalar t1 = c_jA*c_jC;
     const Scalar t2 = c_jA*s_jC;
@@ -1255,10 +1399,15 @@ void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[1] = {q(0)};
+    Scalar trig_s[1];
+    Scalar trig_c[1];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     J(4, 1) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     // -- pose in base0, link link1
     J(3, 1) = -s_jA;
     // -- pose in base0, link link2
@@ -1301,11 +1450,16 @@ void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[1] = {q(0)};
+    Scalar trig_s[1];
+    Scalar trig_c[1];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     J(1, 2) = c_jA;
     J(4, 1) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     // -- pose in base0, link link1
     const Scalar t1 = -s_jA;
     J(0, 2) = t1;
@@ -1348,15 +1502,20 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(0), q(2)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     J(1, 2) = c_jA;
     J(4, 1) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
+    const Scalar c_jC = trig_c[1];
     J(5, 3) = c_jC;
-    const Scalar s_jC = sin(q(2));
+    const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link1
     const Scalar t1 = -s_jA;
     J(0, 2) = t1;
@@ -1406,16 +1565,21 @@ void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     using std::cos;
     using std::sin;
     using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[2] = {q(0), q(2)};
+    Scalar trig_s[2];
+    Scalar trig_c[2];
+    kindsl_sincos(trig_x, trig_s, trig_c);
     // -- joint sin/cos, link link1
-    const Scalar c_jA = cos(q(0));
+    const Scalar c_jA = trig_c[0];
     J(1, 2) = c_jA;
     J(4, 1) = c_jA;
-    const Scalar s_jA = sin(q(0));
+    const Scalar s_jA = trig_s[0];
     // -- joint sin/cos, link link3
-    const Scalar c_jC = cos(q(2));
+    const Scalar c_jC = trig_c[1];
     J(2, 4) = c_jC;
     J(5, 3) = c_jC;
-    const Scalar s_jC = sin(q(2));
+    const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link1
     const Scalar t1 = -s_jA;
     J(0, 2) = t1;
