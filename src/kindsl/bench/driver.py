@@ -235,7 +235,8 @@ def summarise(runs: list[RobotRun], opts: BenchOptions, impls: list[Impl]) -> di
             fe: dict[str, Any] = {
                 "function": gf.function.name, "ops": gf.function.counts,
                 "generation_seconds": round(gf.seconds, 3), "compile_seconds": {},
-                "object_bytes": {}, "pinocchio": {}, "ours": {}, "ratio": {}, "check": {},
+                "object_bytes": {}, "pinocchio": {}, "ours": {}, "ratio": {}, "ratio_of_min": {},
+                "check": {},
                 "skipped": {},
             }
             for impl in impls:
@@ -269,6 +270,7 @@ def summarise(runs: list[RobotRun], opts: BenchOptions, impls: list[Impl]) -> di
                     fe["ours"][im["name"]] = _stats(im["ns"])
                     fe["ratio"][im["name"]] = (statistics.median(pin_ns)
                                                / statistics.median(im["ns"]))
+                    fe["ratio_of_min"][im["name"]] = min(pin_ns) / min(im["ns"])
             entry["functions"][alg] = fe
         robots.append(entry)
     return {

@@ -16,9 +16,19 @@ def _ns(x: float) -> str:
     return f"{x:.0f}" if x >= 100 else f"{x:.1f}"
 
 
+def _noisy(fe: dict[str, Any], impl: str) -> bool:
+    """The ratio of medians and the ratio of minima disagree by over 25%: the
+    machine's load changed the median (the min-max spread shows by how much)."""
+    pin = fe["pinocchio"].get("native_run" if impl.endswith("native") else "generic_run")
+    ours = fe["ours"].get(impl)
+    if not pin or not ours or ours["min"] <= 0:
+        return False
+    return abs(fe["ratio"][impl] / (pin["min"] / ours["min"]) - 1.0) > 0.25
+
+
 def _ratio(fe: dict[str, Any], impl: str) -> str:
     if impl in fe["ratio"]:
-        return f"{fe['ratio'][impl]:.1f}x"
+        return f"{fe['ratio'][impl]:.1f}x" + ("*" if _noisy(fe, impl) else "")
     if impl in fe.get("skipped", {}):
         return "not built"
     chk = fe["check"].get(impl)
@@ -71,7 +81,8 @@ def markdown(summary: dict[str, Any]) -> str:
         cells = [_ratio(r["functions"][a], HEADLINE) if a in r["functions"] else ""
                  for a in algs]
         out.append(f"| {r['robot']} | {dof} | " + " | ".join(cells) + " |")
-    out += ["", "### Details", "",
+    out += ["", "\\* the ratio of the fastest passes differs by over 25%: the shared machine's "
+            "load moved a median (see the spreads below).", "", "### Details", "",
             "ns per call: median [min-max]. ops: our function's operation count "
             "(mul + add + div + sin/cos + sqrt). gen: seconds to generate it; compile: seconds "
             "to compile it; code: its object's text size (C++).", ""]
