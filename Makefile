@@ -18,6 +18,8 @@ $(STAMP): requirements.txt pyproject.toml
 demo: $(STAMP)
 	$(BIN)/kindsl check examples/hyq/test_hyq.kindsl
 	$(BIN)/kindsl info examples/hyq/test_hyq.kindsl
+	$(BIN)/kindsl generate examples/hyq/test_hyq.kindsl --target cpp -o out/demo/hyq --quiet
+	$(BIN)/kindsl bench ex-hyq --no-native --out out/demo/bench
 
 test: $(STAMP)
 	bash scripts/ensure-octave.sh
@@ -27,9 +29,15 @@ test: $(STAMP)
 golden: $(STAMP)
 	$(BIN)/python -m pytest tests/test_codegen_output.py -k golden --update
 
+# The full benchmark against Pinocchio (about 10-15 minutes on 2 cores).
+bench: $(STAMP)
+	$(BIN)/kindsl bench --json bench-out/results.json --plot benchmarks/bench.png \
+		--results benchmarks/RESULTS.md
+	$(BIN)/python -m kindsl.bench.python_bench --markdown benchmarks/PYTHON.md
+
 lint: $(STAMP)
 	$(BIN)/ruff check src tests
 	$(BIN)/mypy
 
 clean:
-	rm -rf $(VENV) build out
+	rm -rf $(VENV) build out bench-out
