@@ -333,6 +333,57 @@ def joint_space_inertia(sm: SymModel, q: list[Any], floating: bool) -> list[list
     return m
 
 
+def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool) -> list[list[Any]]:
+    """CRBA with each column's force in base coordinates: M_ij = S_i . F_j with both in
+    the base frame, a dot product per entry instead of a transform per step up the tree
+    (fewer operations for long chains; joint_space_inertia's for short ones)."""
+    g = sm.graph
+    n = sm.n
+    kin = Kin(sm, q)
+    ic = composite_bodies(sm, kin)
+    off = 6 if floating else 0
+    size = n + off
+    m: list[list[Any]] = [[0.0] * size for _ in range(size)]
+    eye: M3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    rot: list[M3] = [eye] * (n + 1)
+    pos: list[V3] = [ZERO] * (n + 1)
+    axis: list[tuple[V3, V3]] = [(ZERO, ZERO)] * (n + 1)  # S of joint b-1, base coordinates
+    for i, jd in enumerate(sm.joints):
+        b, p = i + 1, jd.parent
+        with g.section(sm.link_name(b), "base-frame pose"):
+            rot[b] = vec.mm(rot[p], kin.rot_to_parent(i))
+            pos[b] = vec.add(pos[p], vec.mv(rot[p], kin.origin(i)))
+            z: V3 = (rot[b][0][2], rot[b][1][2], rot[b][2][2])
+            axis[b] = (z, vec.cross(pos[b], z)) if jd.kind is REV else (ZERO, z)
+    for i in range(n):
+        b = i + 1
+        jd = sm.joints[i]
+        with g.section(sm.link_name(b), "joint-space inertia"):
+            fn, ff = ic[b].apply(EZ, ZERO) if jd.kind is REV else ic[b].apply(ZERO, EZ)
+            col = i + off
+            m[col][col] = fn[2] if jd.kind is REV else ff[2]
+            if jd.parent == 0 and not floating:
+                continue
+            fw = vec.mv(rot[b], ff)
+            nw = vec.add(vec.mv(rot[b], fn), vec.cross(pos[b], fw))
+            j = jd.parent - 1
+            while j >= 0:
+                sa, sl = axis[j + 1]
+                x = vec.dot(sa, nw) + vec.dot(sl, fw)
+                m[j + off][col] = m[col][j + off] = x
+                j = sm.joints[j].parent - 1
+            if floating:
+                for k, v in enumerate((*nw, *fw)):
+                    m[k][col] = m[col][k] = v
+    if floating:
+        with g.section(sm.link_name(0), "joint-space inertia"):
+            mb = ic[0].matrix()
+            for a in range(6):
+                for c in range(6):
+                    m[a][c] = mb[a][c]
+    return m
+
+
 def ltl(m: list[list[Any]], g: Any) -> list[list[Any]]:
     """M = L^T L with L lower triangular; tree sparsity is kept by the zeros folding away."""
     size = len(m)

@@ -15,6 +15,7 @@ from kindsl.codegen.dynamics import (
     composite_bodies,
     inverse_dynamics,
     joint_space_inertia,
+    joint_space_inertia_base,
     ltl,
     ltl_inverse,
     ltl_solve,
@@ -193,9 +194,16 @@ class _Builder:
                                               tuple(vals), "generalised forces (N m or N)")])
 
     def inertia(self, which: str) -> Function:
+        if which == "M":  # both CRBA forms: the one with fewer operations
+            local = self._inertia(which, joint_space_inertia)
+            in_base = self._inertia(which, joint_space_inertia_base)
+            return in_base if in_base.counts["total"] < local.counts["total"] else local
+        return self._inertia(which, joint_space_inertia)
+
+    def _inertia(self, which: str, crba: Callable[..., list[list[Any]]]) -> Function:
         g, sm = self.start()
         args, st = self.state(g, ["q"])
-        m = joint_space_inertia(sm, st.q, self.floating)
+        m = crba(sm, st.q, self.floating)
         nv = self.nv
         base = " The base's 6 coordinates come first, [angular; linear]." if self.floating else ""
         if which == "M":
