@@ -32,8 +32,7 @@ def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
     key, backend = request.param
     robot = load_model(key)
     reqs = requests_for(key, robot)
-    # -O2 as users build it; C++ of the bigger trees at -O1 to keep the suite fast
-    opt = "-O2" if backend == "c" or robot.dof <= 6 else "-O1"
+    opt = "-O2"  # as the issue asks and users build it
     runner.compile_library(robot, backend, reqs, opt, STRICT)  # once per module
     return {"key": key, "backend": backend, "robot": robot, "requests": reqs, "opt": opt}
 
@@ -105,7 +104,7 @@ def test_runtime_parameters_change_results() -> None:
     st = random_state(robot, 11)
     for backend in BACKENDS:
         c = {"robot": robot, "backend": backend, "requests": requests_for("fancy", robot),
-             "opt": "-O2" if backend == "c" else "-O1"}
+             "opt": "-O2"}
         params = {"m1": 2.5, "ll": 0.7}
         got = _eval(c, "id", st, params)
         assert_close(got, reference(robot, "id", st, params), f"{backend} id with params")
