@@ -52,6 +52,12 @@ def format_float(x: float) -> str:
     return repr(x)
 
 
+def _product(entry: Value) -> Value:
+    """KinDSL's product of inertia from a tensor entry; a zero prints as 0.0, not -0.0."""
+    p = expr.neg(entry)
+    return 0.0 if not isinstance(p, Expr) and p == 0.0 else p
+
+
 class KindslPrinter:
     """Prints one Robot; a printer keeps track of parameters already declared."""
 
@@ -162,8 +168,8 @@ class KindslPrinter:
         t = inertia.tensor
         # KinDSL's products of inertia are sums of m x y: minus the tensor's entries.
         moments = (("Ix", t[0][0]), ("Iy", t[1][1]), ("Iz", t[2][2]),
-                   ("Ixy", expr.neg(t[0][1])), ("Ixz", expr.neg(t[0][2])),
-                   ("Iyz", expr.neg(t[1][2])))
+                   ("Ixy", _product(t[0][1])), ("Ixz", _product(t[0][2])),
+                   ("Iyz", _product(t[1][2])))
         yield "inertia_properties {"
         yield f"{INDENT}mass = {self.value(inertia.mass)}"
         yield f"{INDENT}CoM = {self.vec(inertia.com)}"
