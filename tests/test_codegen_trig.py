@@ -75,3 +75,61 @@ def test_sincos_matches_the_library(tmp_path: Path) -> None:
     rest = rows[n:]
     assert np.array_equal(rest[:, 0], rest[:, 1], equal_nan=True)
     assert np.array_equal(rest[:, 2], rest[:, 3], equal_nan=True)
+
+
+C_MAIN = """#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+typedef double kl_vec __attribute__((vector_size(32)));
+{scalar}
+{vector}
+static const double x[] = {{{values}}};
+
+int main(void)
+{{
+    enum {{ N = sizeof x / sizeof x[0] }};
+    static double s[N], c[N];
+    int k, j;
+    kindsl_sincos(N, x, s, c);
+    for (k = 0; k + 4 <= N; k += 4) {{
+        kl_vec v = {{x[k], x[k + 1], x[k + 2], x[k + 3]}}, vs, vc;
+        kl_sincos(v, &vs, &vc);
+        for (j = 0; j < 4; ++j)
+            if (memcmp(&vs[j], &s[k + j], 8) || memcmp(&vc[j], &c[k + j], 8))
+                printf("lane %d differs\\n", k + j);
+    }}
+    for (k = 0; k < N; ++k)
+        printf("%.17g %.17g %.17g %.17g\\n", s[k], sin(x[k]), c[k], cos(x[k]));
+    return 0;
+}}
+"""
+
+
+def test_c_sincos_matches_the_library_and_its_lanes(tmp_path: Path) -> None:
+    """The C backend's kindsl_sincos within 1 ulp of the library's (its bits where it falls
+    back), and kindsl.compile's lane version giving the same bits."""
+    from kindsl.backends.c.sincos import scalar_helper, vector_helper
+
+    rng = np.random.default_rng(4)
+    k = np.arange(-40, 41)
+    values = np.concatenate([rng.uniform(-7, 7, 200), rng.uniform(-9e4, 9e4, 100),
+                             k * np.pi / 4, k * np.pi / 4 + 1e-9, k * np.pi / 2 - 1e-12,
+                             [0.0, -0.0, 1e-300, -5e-324, 1e5, -3e7, 1.0]])
+    values = values[: len(values) // 4 * 4]
+    src = C_MAIN.format(scalar=scalar_helper(), vector=vector_helper(4),
+                        values=", ".join(repr(float(v)) for v in values) + ", NAN, INFINITY,"
+                        " 0.5, 2.0")
+    (tmp_path / "main.c").write_text(src, encoding="utf-8")
+    exe = tmp_path / "trig"
+    subprocess.run(["gcc", "-std=c99", "-O2", *STRICT, "-Wno-psabi", str(tmp_path / "main.c"),
+                    "-o", str(exe), "-lm"], check=True, capture_output=True, text=True)
+    out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout
+    assert "differs" not in out
+    rows = np.array([[float(t) for t in line.split()] for line in out.splitlines()])
+    x = np.concatenate([values, [np.nan, np.inf, 0.5, 2.0]])
+    big = ~(np.abs(x) < 1e5)  # the library's: |x| >= 1e5, NaN, infinity
+    ours, lib = rows[~big][:, [0, 2]], rows[~big][:, [1, 3]]
+    assert np.all(np.abs(ours - lib) <= np.spacing(np.abs(lib)) + 1e-300)
+    assert np.array_equal(rows[big][:, 0], rows[big][:, 1], equal_nan=True)
+    assert np.array_equal(rows[big][:, 2], rows[big][:, 3], equal_nan=True)

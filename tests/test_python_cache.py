@@ -151,9 +151,11 @@ def test_threads_share_the_module(ur5: ModuleType) -> None:
 
 
 def test_vector_lanes_give_the_bits_of_one_state(ur5: ModuleType) -> None:
-    """4 states per vector kernel call, the rest one by one: all equal the single calls."""
+    """4 states per vector kernel call, the rest one by one: all equal the single calls,
+    sin and cos in every quadrant and where the library's take over (|q| >= 1e5)."""
     rng = np.random.default_rng(2)
-    q, qd, tau = (rng.uniform(-1, 1, (7, 6)) for _ in range(3))
+    q, qd, tau = (rng.uniform(-7, 7, (7, 6)) for _ in range(3))
+    q[1, 2], q[5, 0] = 2.5e5, -1e5
     g = np.array([0.2, -0.1, -9.8])  # shared: row stride 0
     qdd = ur5.forward_dynamics(q, qd, tau, gravity=g)
     for i in range(7):

@@ -10,6 +10,7 @@ that a failure never leaves a half-written output folder.
 from __future__ import annotations
 
 import importlib
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -104,6 +105,32 @@ class RobotContext:
                 if a.kind == "array":
                     seen.setdefault(a.name, a.size)
         return list(seen.items())
+
+
+# sin or cos of an input: q(3), p.x (C++), q[3], p->x (C)
+TRIG_NAMES = ("trig_x", "trig_s", "trig_c", "kindsl_sincos")
+_TRIG = re.compile(r"^(sin|cos)\(([A-Za-z_][A-Za-z0-9_]*(?:\(\d+\)|\[\d+\]|\.[A-Za-z0-9_]+"
+                   r"|->[A-Za-z0-9_]+))\)$")
+
+
+def trig_angles(sections: list[Section]) -> list[str]:
+    """The inputs (joint positions, parameters) whose sin or cos a temporary takes: one
+    kindsl_sincos call computes them all (a loop the compiler vectorises)."""
+    out: list[str] = []
+    for sec in sections:
+        for st in sec.statements:
+            m = _TRIG.match(st.expr) if st.kind == "temp" else None
+            if m and m.group(2) not in out:
+                out.append(m.group(2))
+    return out
+
+
+def trig_read(expr: str, angles: list[str]) -> str:
+    """The statement's expression, reading kindsl_sincos's outputs for an angle's sin or cos."""
+    m = _TRIG.match(expr)
+    if not m or m.group(2) not in angles:
+        return expr
+    return f"trig_{m.group(1)[0]}[{angles.index(m.group(2))}]"
 
 
 def counts_text(fn: Function) -> str:

@@ -7,7 +7,16 @@ from typing import Any, ClassVar
 
 import jinja2
 
-from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
+from kindsl.backends.c.sincos import scalar_helper
+from kindsl.backends.common import (
+    TRIG_NAMES,
+    GenerateOptions,
+    RobotContext,
+    counts_text,
+    make_env,
+    trig_angles,
+    trig_read,
+)
 from kindsl.ir.function import Function
 from kindsl.ir.schedule import sanitize, schedule
 
@@ -53,6 +62,7 @@ class CBackend:
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
         self.env: jinja2.Environment = make_env("kindsl.backends.c")
+        self.env.globals["sincos_helper"] = scalar_helper()
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         real = f"{ctx.prefix}_real"
@@ -81,16 +91,31 @@ class CBackend:
             call.append(f"out_{fn.name}_{o.name}")
             outs.append({"name": o.name, "size": o.size, "var": f"out_{fn.name}_{o.name}"})
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
+        reserved += list(TRIG_NAMES)
+        scheduled = schedule(fn, syn, frozenset(reserved))
+        # double: every joint's sin and cos in one inline call (backends/c/sincos.py)
+        angles = trig_angles(scheduled) if self.options.scalar == "double" else []
         sections = []
-        for sec in schedule(fn, syn, frozenset(reserved)):
+        if angles:
+            n = len(angles)
+            sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)", "lines": [
+                f"const double trig_x[{n}] = {{{', '.join(angles)}}};",
+                f"double trig_s[{n}];", f"double trig_c[{n}];",
+                f"kindsl_sincos({n}, trig_x, trig_s, trig_c);"]})
+        for sec in scheduled:
             lines = []
             for st in sec.statements:
                 if st.kind == "temp":
-                    lines.append(f"const {real} {st.target} = {st.expr};")
+                    lines.append(f"const {real} {st.target} = {trig_read(st.expr, angles)};")
                 else:
                     lines.append(f"{st.target}[{st.index}] = {st.expr};")
             sections.append({"title": sec.title, "lines": lines})
+        # the definition's pointers are restrict (outputs never overlap inputs): the
+        # compiler then keeps inputs in registers across the output stores
+        defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")
+                else d.replace("[", "[restrict ", 1) for d in decls]
         return {"name": f"{ctx.prefix}_{sanitize(fn.name)}", "short": fn.name,
+                "defs": defs, "sincos": bool(angles),
                 "brief": fn.brief, "doc": fn.doc, "decls": decls, "docs": docs,
                 "voids": voids, "sections": sections, "counts": counts_text(fn),
                 "call": call, "outputs": outs, "inputs": [a.name for a in fn.inputs]}

@@ -2,15 +2,22 @@
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import jinja2
 
-from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
+from kindsl.backends.common import (
+    TRIG_NAMES,
+    GenerateOptions,
+    RobotContext,
+    counts_text,
+    make_env,
+    trig_angles,
+    trig_read,
+)
 from kindsl.ir.function import Function, Output
-from kindsl.ir.schedule import Section, sanitize, schedule
+from kindsl.ir.schedule import sanitize, schedule
 
 
 @dataclass
@@ -30,29 +37,6 @@ class CppSyntax:
 
     def call(self, func: str, arg: str) -> str:
         return f"{func}({arg})"
-
-
-TRIG_NAMES = ("trig_x", "trig_s", "trig_c", "kindsl_sincos")
-_TRIG = re.compile(r"^(sin|cos)\(([A-Za-z_][A-Za-z0-9_]*(?:\(\d+\)|\.[A-Za-z0-9_]+))\)$")
-
-
-def trig_angles(sections: list[Section]) -> list[str]:
-    """The inputs (joint positions, parameters) whose sin or cos a temporary takes: one
-    kindsl_sincos call computes them all (a loop the compiler vectorises)."""
-    out: list[str] = []
-    for sec in sections:
-        for st in sec.statements:
-            m = _TRIG.match(st.expr) if st.kind == "temp" else None
-            if m and m.group(2) not in out:
-                out.append(m.group(2))
-    return out
-
-
-def trig_read(expr: str, angles: list[str]) -> str:
-    m = _TRIG.match(expr)
-    if not m or m.group(2) not in angles:
-        return expr
-    return f"trig_{m.group(1)[0]}[{angles.index(m.group(2))}]"
 
 
 def output_type(o: Output, nframes: int) -> str:

@@ -4,20 +4,27 @@ The same straight-line code as the C backend's, scheduled from the same IR,
 over GCC/Clang vector types (`kl_vec`: LANES doubles): every + - * / works
 lane by lane, so one instruction serves LANES states. The lanes are
 IEEE-exact like the scalar code (no reassociation, no contraction under
--std=c99), so a batch gives the same bits as one state at a time; sin, cos
-and sqrt are called per lane. Inputs are gathered from LANES rows (a row
-stride of 0 shares one state), outputs scattered to contiguous rows.
+-std=c99), so a batch gives the same bits as one state at a time: sin and
+cos of the inputs are the C backend's inline kernel over lanes
+(backends/c/sincos.py); other sin, cos and sqrt are the library's per lane.
+Inputs are gathered from LANES rows (a row stride of 0 shares one state),
+outputs scattered to contiguous rows.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
+from kindsl.backends.c.sincos import vector_helper
 from kindsl.ir.function import Function
 from kindsl.ir.graph import Sym
 from kindsl.ir.schedule import KEYWORDS, schedule
 
 LANES = 4
+# sin or cos of an input (the C backend's kindsl_sincos takes those; other angles, as
+# of a mimic joint, are the library's in both)
+_TRIG = re.compile(r"^kl_(sin|cos)\((in_[A-Za-z0-9_]+)\)$")
 
 HELPERS = f"""#if defined(__GNUC__) && !defined(__clang__)
 /* vectors passed by value between these static functions: no ABI is at stake */
@@ -38,6 +45,7 @@ static inline kl_vec kl_cos(kl_vec x)
     return r;
 }}
 
+{vector_helper(LANES)}
 static inline kl_vec kl_sqrt(kl_vec x)
 {{
     kl_vec r = {{{", ".join(f"sqrt(x[{j}])" for j in range(LANES))}}};
@@ -71,6 +79,8 @@ def kernel(fn: Function, name: str) -> list[str]:
     reserved = {a.name for a in fn.inputs} | {o.name for o in fn.outputs} | set(KEYWORDS)
     reserved |= {f"in_{a.name}_{k}" for a in fn.inputs for k in range(a.size)}
     reserved |= {f"st_{k}" for k in range(sum(o.size for o in fn.outputs) + 1)}
+    n_trig = sum(op in ("sin", "cos") for op in fn.graph.op)
+    reserved |= {f"kl_{sc}{k}" for k in range(n_trig) for sc in "sc"}
     sections = schedule(fn, syn, frozenset(reserved))
     args = [f"const double *{a.name}, size_t {a.name}_stride" for a in fn.inputs]
     args += [f"double *{o.name}" for o in fn.outputs]
@@ -84,11 +94,18 @@ def kernel(fn: Function, name: str) -> list[str]:
         lines.append(f"    const kl_vec in_{array}_{k} = {{{lanes}}};")
     sizes = {o.name: o.size for o in fn.outputs}
     n_st = 0
+    trig: dict[str, int] = {}  # angle -> k: its sin and cos are kl_s<k>, kl_c<k>
     for sec in sections:
         lines.append(f"    /* -- {sec.title} */")
         for st in sec.statements:
             if st.kind == "temp":
-                lines.append(f"    const kl_vec {st.target} = {st.expr};")
+                m = _TRIG.match(st.expr)
+                if m and m.group(2) not in trig:
+                    k = trig[m.group(2)] = len(trig)
+                    lines.append(f"    kl_vec kl_s{k}, kl_c{k};")
+                    lines.append(f"    kl_sincos({m.group(2)}, &kl_s{k}, &kl_c{k});")
+                expr = f"kl_{m.group(1)[0]}{trig[m.group(2)]}" if m else st.expr
+                lines.append(f"    const kl_vec {st.target} = {expr};")
                 continue
             size = sizes[st.target]
             if not isinstance(fn.output(st.target).values[st.index], Sym):  # a constant
