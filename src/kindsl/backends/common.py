@@ -35,6 +35,7 @@ class GenerateOptions:
     scalar: str = "double"  # "double" or "float" (C); C++ is templated on the scalar
     requests: tuple[Request, ...] | None = None  # None: every link frame from the base
     model_path: str = ""  # as given on the command line, for the banner
+    pairs: bool = True  # C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
 
 
 class Backend(Protocol):

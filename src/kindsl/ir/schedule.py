@@ -7,7 +7,9 @@ after the link and algorithm step that made them.
 
 from __future__ import annotations
 
+import heapq
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -86,10 +88,19 @@ def _uses(g: Graph, order: list[int], fn: Function) -> dict[int, int]:
     return uses
 
 
-def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset()) -> list[Section]:
-    """Statements that compute every output of fn, in sections by provenance."""
+def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
+             pairs: Mapping[int, tuple[int, bool]] | None = None) -> list[Section]:
+    """Statements that compute every output of fn, in sections by provenance.
+
+    pairs (kindsl.ir.pairs): lane-0 node -> (lane-1 node, arguments swapped); each
+    pair becomes one "pair" statement of a two-lane temporary (syn.pack builds one
+    from two scalars, syn.lane reads one back), in an order where both lanes'
+    arguments come first."""
     g = fn.graph
     order = g.reachable(fn.roots())
+    pairs = dict(pairs or {})
+    units = _unit_order(g, order, pairs) if pairs else order
+    lane = {v: (u, 1) for u, (v, _) in pairs.items()} | {u: (u, 0) for u in pairs}
     uses = _uses(g, order, fn)
     text: dict[int, str] = {}  # spelled expression (inlined) or temporary name
     prec: dict[int, int] = {}
@@ -126,18 +137,18 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset()) 
     def operand(a: int, min_prec: int) -> str:
         return f"({text[a]})" if prec[a] < min_prec else text[a]
 
-    for i in order:
+    def scalar(i: int, n: int) -> None:
         op = g.op[i]
         if op == "const":
             c = float(g.payload[i])
             text[i] = syn.literal(c)
             prec[i] = 2 if c < 0 else 9  # a negative literal behaves like a product
             depth[i] = 0
-            continue
+            return
         if op == "in":
             text[i] = syn.input(*g.payload[i])
             prec[i], depth[i] = 9, 0
-            continue
+            return
         a = g.args[i]
         if op == "add" and g.op[a[0]] == "const":
             a = (a[1], a[0])  # x + 0.5 reads better than 0.5 + x
@@ -168,15 +179,139 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset()) 
         tag = g.tag[i]
         if make_temp:
             name = fresh(g.labels.get(i, ""))
-            items.append((i, tag, Statement("temp", name, -1, expr)))
+            items.append((n, tag, Statement("temp", name, -1, expr)))
             text[i], prec[i], depth[i] = name, 9, 0
         else:
             text[i], prec[i], depth[i] = expr, p, d
         for out, k in stores.get(i, []):
-            items.append((i + 0.5, tag, Statement("store", out, k, text[i])))
+            items.append((n + 0.5, tag, Statement("store", out, k, text[i])))
+
+    def vector(a: int, b: int) -> str:
+        """Two arguments as one two-lane operand."""
+        if a in pair_text and pairs[a][0] == b:
+            return pair_text[a]
+        return syn.pack(text[a], text[b])
+
+    def pair_expr(u: int, v: int, swap: bool) -> str:
+        au, av = g.args[u], g.args[v]
+        if swap:
+            av = (av[1], av[0])
+        op = g.op[u]
+        if op == "neg":
+            return "-" + vector(au[0], av[0])
+        return f"{vector(au[0], av[0])} {_SYMBOL[op]} {vector(au[1], av[1])}"
+
+    pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
+    for n, i in enumerate(units):
+        if i in pairs:
+            v, swap = pairs[i]
+            if g.op[i] in FUNCS:  # computed lane by lane, then packed
+                for x in (i, v):
+                    scalar(x, n)
+                expr = syn.pack(text[i], text[v])
+            else:
+                expr = pair_expr(i, v, swap)
+            label = g.labels.get(i, "")
+            name = fresh(f"p_{label}" if label else "")
+            items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
+                          Statement("pair", name, -1, expr)))
+            pair_text[i] = name
+            for x in (i, v):
+                if g.op[x] in FUNCS:  # its scalar temporary and stores are made
+                    continue
+                text[x], prec[x], depth[x] = syn.lane(name, lane[x][1]), 9, 0
+                for out, k in stores.get(x, []):
+                    items.append((n + 0.5, g.tag[x], Statement("store", out, k, text[x])))
+            continue
+        scalar(i, n)
     for out, k, v in const_stores:
         spelled = text[v.i] if isinstance(v, Sym) else syn.literal(float(v))
         items.append((len(g) + 1.0, ("", "outputs"), Statement("store", out, k, spelled)))
+    return _sections(items)
+
+
+def _unit_order(g: Graph, order: list[int], pairs: dict[int, tuple[int, bool]]
+                ) -> list[int]:
+    """Nodes (a pair as its lane-0 node) in an order where every argument of both lanes
+    comes first, as near the graph's order as that allows. A pair whose lanes depend on
+    each other (through other pairs) is split first, into its scalar nodes."""
+    while True:
+        head = {u: u for u in pairs} | {v: u for u, (v, _) in pairs.items()}
+        unit_of = {i: head.get(i, i) for i in order}
+        users: dict[int, set[int]] = {}
+        deps: dict[int, set[int]] = {}
+        for i in order:
+            ui = unit_of[i]
+            for a in g.args[i]:
+                ua = unit_of[a]
+                users.setdefault(ua, set()).add(ui)  # ua == ui: a lane needs the other
+                deps.setdefault(ui, set()).add(ua)
+        cyclic = _cyclic(list(dict.fromkeys(unit_of.values())), users)
+        split = [u for u in cyclic if u in pairs]
+        if not split:
+            break
+        for u in split:
+            del pairs[u]
+    key = {u: max(u, pairs[u][0]) if u in pairs else u for u in set(unit_of.values())}
+    waiting = {u: len(deps.get(u, ())) for u in key}
+    ready = [(key[u], u) for u, n in waiting.items() if n == 0]
+    heapq.heapify(ready)
+    out: list[int] = []
+    while ready:
+        _, u = heapq.heappop(ready)
+        out.append(u)
+        for w in users.get(u, ()):
+            waiting[w] -= 1
+            if waiting[w] == 0:
+                heapq.heappush(ready, (key[w], w))
+    assert len(out) == len(key), "unit graph has a cycle"
+    return out
+
+
+def _cyclic(nodes: list[int], succ: dict[int, set[int]]) -> set[int]:
+    """The nodes on a cycle (in a strongly connected component of two or more, or with a
+    loop): Tarjan's algorithm, without recursion."""
+    index: dict[int, int] = {}
+    low: dict[int, int] = {}
+    on_stack: set[int] = set()
+    stack: list[int] = []
+    out: set[int] = set()
+    for root in nodes:
+        if root in index:
+            continue
+        work = [(root, iter(succ.get(root, ())))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, it = work[-1]
+            nxt = next(it, None)
+            if nxt is not None:
+                if nxt not in index:
+                    index[nxt] = low[nxt] = len(index)
+                    stack.append(nxt)
+                    on_stack.add(nxt)
+                    work.append((nxt, iter(succ.get(nxt, ()))))
+                elif nxt in on_stack:
+                    low[node] = min(low[node], index[nxt])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                comp = []
+                while True:
+                    x = stack.pop()
+                    on_stack.discard(x)
+                    comp.append(x)
+                    if x == node:
+                        break
+                if len(comp) > 1 or node in succ.get(node, ()):
+                    out.update(comp)
+    return out
+
+
+def _sections(items: list[tuple[float, tuple[str, str], Statement]]) -> list[Section]:
     items.sort(key=lambda t: t[0])
     sections: list[Section] = []
     cur: list[Statement] = []

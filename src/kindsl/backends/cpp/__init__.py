@@ -17,6 +17,7 @@ from kindsl.backends.common import (
     trig_read,
 )
 from kindsl.ir.function import Function, Output
+from kindsl.ir.pairs import link_pairs, pair_nodes
 from kindsl.ir.schedule import sanitize, schedule
 
 
@@ -37,6 +38,12 @@ class CppSyntax:
 
     def call(self, func: str, arg: str) -> str:
         return f"{func}({arg})"
+
+    def pack(self, a: str, b: str) -> str:
+        return f"KPair{{{a}, {b}}}"
+
+    def lane(self, name: str, k: int) -> str:
+        return f"{name}[{k}]"
 
 
 def output_type(o: Output, nframes: int) -> str:
@@ -104,8 +111,10 @@ class CppBackend:
                                                                else "(0)")})
         by_name = {o.name: o for o in fn.outputs}
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
-        reserved += list(TRIG_NAMES)
-        scheduled = schedule(fn, syn, frozenset(reserved))
+        reserved += [*TRIG_NAMES, "KPair"]
+        # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
+        pairs = pair_nodes(fn, link_pairs(ctx.robot)) if self.options.pairs else {}
+        scheduled = schedule(fn, syn, frozenset(reserved), pairs)
         angles = trig_angles(scheduled)
         sections = []
         if angles:
@@ -120,10 +129,14 @@ class CppBackend:
                 expr = trig_read(st.expr, angles) if st.kind == "temp" else st.expr
                 if st.kind == "temp":
                     lines.append(f"const Scalar {st.target} = {expr};")
+                elif st.kind == "pair":
+                    lines.append(f"const KPair {st.target} = {expr};")
                 else:
                     lines.append(f"{store(by_name[st.target], st.index)} = {expr};")
             sections.append({"title": sec.title, "lines": lines})
+        uses_pairs = any(st.kind == "pair" for sec in scheduled for st in sec.statements)
         return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+                "pairs": uses_pairs,
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,
                 "counts": counts_text(fn), "call": call, "outputs": outs,
                 "inputs": [a.name for a in fn.inputs]}

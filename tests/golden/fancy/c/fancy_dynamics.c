@@ -3,21 +3,76 @@
  * Do not edit: regenerate with `kindsl generate` instead.
  */
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "fancy_dynamics.h"
 
-/* Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations). */
-void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_params *p, fancy_real tau[5])
+/* sin and cos of n angles at once: Cody-Waite reduction by pi/2 and fdlibm's
+ * minimax kernels on [-pi/4, pi/4] (errors under 1 ulp, as the C library's),
+ * branch-free so that the compiler vectorises the loop; the C library's where
+ * |x| >= 1e5 or NaN, and under -ffast-math (which would fold the rounding). */
+static inline void kindsl_sincos(int count, const double *restrict angles,
+                                 double *restrict sines, double *restrict cosines)
 {
+    int k;
+#if !defined(__FAST_MATH__)
+    for (k = 0; k < count; ++k) {
+        const double x = angles[k];
+        const double t = x * 6.36619772367581382433e-01 + 6755399441055744.0;
+        const double fn = t - 6755399441055744.0;
+        const double r1 = x - fn * 1.57079632673412561417e+00;
+        const double w1 = fn * 6.07710050630396597660e-11;
+        const double r2 = r1 - w1;
+        const double w2 = fn * 2.02226624879595063154e-21 - ((r1 - r2) - w1);
+        const double y = r2 - w2;
+        const double z = y * y;
+        const double s0 = y + (z * y) * (-1.66666666666666324348e-01 + z * (8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 + z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+        const double r = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 + z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 + z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+        const double hz = 0.5 * z;
+        const double w = 1.0 - hz;
+        const double c0 = w + (((1.0 - w) - hz) + z * r);
+        uint64_t n, sb, cb, odd, so, co;
+        memcpy(&n, &t, sizeof n);
+        memcpy(&sb, &s0, sizeof sb);
+        memcpy(&cb, &c0, sizeof cb);
+        /* quadrant n mod 4: odd swaps sin and cos, then the signs */
+        odd = 0 - (n & 1);
+        so = ((cb & odd) | (sb & ~odd)) ^ ((n & 2) << 62);
+        co = ((sb & odd) | (cb & ~odd)) ^ (((n + 1) & 2) << 62);
+        memcpy(&sines[k], &so, sizeof so);
+        memcpy(&cosines[k], &co, sizeof co);
+    }
+    for (k = 0; k < count; ++k)
+        if (!(fabs(angles[k]) < 1e5)) {
+            sines[k] = sin(angles[k]);
+            cosines[k] = cos(angles[k]);
+        }
+#else
+    for (k = 0; k < count; ++k) {
+        sines[k] = sin(angles[k]);
+        cosines[k] = cos(angles[k]);
+    }
+#endif
+}
+
+/* Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations). */
+void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real tau[restrict 5])
+{
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link1 */
     const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
@@ -84,17 +139,22 @@ void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const
 }
 
 /* g(q), gravity terms: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], const fancy_params *p, fancy_real g[5])
+void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real g[restrict 5])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link1 */
     const fancy_real t1 = gravity[0]*c_jA + gravity[1]*s_jA;
     const fancy_real t2 = gravity[1]*c_jA - gravity[0]*s_jA;
@@ -124,14 +184,19 @@ void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], con
 }
 
 /* C(q, qd) qd, Coriolis and centrifugal terms: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_coriolis_terms(const fancy_real q[5], const fancy_real qd[5], const fancy_params *p, fancy_real c[5])
+void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_params *restrict p, fancy_real c[restrict 5])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[2], q[4]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[0];
+    const fancy_real s_jC = trig_s[0];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[1];
+    const fancy_real s_jE = trig_s[1];
     /* -- forward pass, link link2 */
     const fancy_real t1 = qd[0]*qd[0];
     const fancy_real t2 = q[1]*t1;
@@ -190,14 +255,19 @@ void fancy_coriolis_terms(const fancy_real q[5], const fancy_real qd[5], const f
 }
 
 /* Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fancy_real M[25])
+void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real M[restrict 25])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[2], q[4]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[0];
+    const fancy_real s_jC = trig_s[0];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[1];
+    const fancy_real s_jE = trig_s[1];
     /* -- composite inertia, link link5 */
     const fancy_real t1 = 0.5*c_jE;
     M[9] = t1;
@@ -257,14 +327,19 @@ void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fan
 }
 
 /* L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations). */
-void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_real L[25])
+void fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real L[restrict 25])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[2], q[4]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[0];
+    const fancy_real s_jC = trig_s[0];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[1];
+    const fancy_real s_jE = trig_s[1];
     /* -- composite inertia, link link5 */
     const fancy_real t1 = c_jE*c_jE;
     const fancy_real t2 = 0.5*c_jE;
@@ -331,14 +406,19 @@ void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_re
 }
 
 /* Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations). */
-void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_real Minv[25])
+void fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real Minv[restrict 25])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[2], q[4]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[0];
+    const fancy_real s_jC = trig_s[0];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[1];
+    const fancy_real s_jE = trig_s[1];
     /* -- composite inertia, link link5 */
     const fancy_real t1 = c_jE*c_jE;
     const fancy_real t2 = 0.5*c_jE;
@@ -427,17 +507,22 @@ void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_r
 }
 
 /* Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
-void fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5])
+void fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real qdd[restrict 5])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link1 */
     const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
@@ -550,10 +635,15 @@ void fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const
 }
 
 /* Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations). */
-void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fancy_real poses[192])
+void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real poses[restrict 192])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     poses[16] = c_jA;
     poses[21] = c_jA;
     poses[32] = c_jA;
@@ -566,22 +656,22 @@ void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fanc
     poses[134] = c_jA;
     poses[149] = c_jA;
     poses[165] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     poses[20] = s_jA;
     poses[36] = s_jA;
     poses[116] = s_jA;
     poses[132] = s_jA;
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
+    const fancy_real c_jC = trig_c[1];
     poses[74] = c_jC;
     poses[90] = c_jC;
     poses[154] = c_jC;
     poses[170] = c_jC;
     poses[186] = c_jC;
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real s_jC = trig_s[1];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link1 */
     const fancy_real t1 = -s_jA;
     poses[17] = t1;
@@ -789,17 +879,22 @@ void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fanc
 }
 
 /* Inverse dynamics (Newton-Euler): 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations). */
-void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real tau[5])
+void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real tau[restrict 5])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link1 */
     const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
@@ -865,17 +960,22 @@ void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
 }
 
 /* Forward dynamics: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
-void fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real qdd[5])
+void fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real qdd[restrict 5])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link1 */
     const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- forward pass, link link2 */
@@ -986,14 +1086,19 @@ void fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
 }
 
 /* fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
-void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
+void fancy_transform_fr_base0_fr_link1(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     (void)p;
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[1] = {q[0]};
+    double trig_s[1];
+    double trig_c[1];
+    kindsl_sincos(1, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     T[0] = c_jA;
     T[5] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     T[4] = s_jA;
     /* -- pose in base0, link link1 */
     T[1] = -s_jA;
@@ -1013,13 +1118,18 @@ void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params
 }
 
 /* fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
-void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
+void fancy_transform_fr_base0_fr_link2(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[1] = {q[0]};
+    double trig_s[1];
+    double trig_c[1];
+    kindsl_sincos(1, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     T[0] = c_jA;
     T[6] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     T[4] = s_jA;
     /* -- pose in base0, link link1 */
     T[2] = -s_jA;
@@ -1040,15 +1150,20 @@ void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params
 }
 
 /* fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations). */
-void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
+void fancy_transform_fr_base0_fr_link3(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[0], q[2]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     T[6] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link1 */
     T[2] = -s_jA;
     /* -- pose in base0, link link3 */
@@ -1070,16 +1185,21 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params
 }
 
 /* fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
+void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[0], q[2]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     T[5] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
+    const fancy_real c_jC = trig_c[1];
     T[10] = c_jC;
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link1 */
     T[1] = -s_jA;
     /* -- pose in base0, link link3 */
@@ -1105,18 +1225,23 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params
 }
 
 /* fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations). */
-void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real T[16])
+void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
+    const fancy_real c_jC = trig_c[1];
     T[10] = c_jC;
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real s_jC = trig_s[1];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = cos(q[4]);
-    const fancy_real s_jE = sin(q[4]);
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link3 */
     const fancy_real t1 = c_jA*c_jC;
     const fancy_real t2 = c_jA*s_jC;
@@ -1142,7 +1267,7 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params
 }
 
 /* fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations). */
-void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
+void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     (void)q;
     (void)p;
@@ -1180,12 +1305,17 @@ void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params 
 }
 
 /* fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations). */
-void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
+void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[1] = {q[0]};
+    double trig_s[1];
+    double trig_c[1];
+    kindsl_sincos(1, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     J[21] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     /* -- pose in base0, link link1 */
     J[16] = -s_jA;
     /* -- pose in base0, link link2 */
@@ -1222,13 +1352,18 @@ void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params 
 }
 
 /* fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations). */
-void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
+void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[1] = {q[0]};
+    double trig_s[1];
+    double trig_c[1];
+    kindsl_sincos(1, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     J[7] = c_jA;
     J[21] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     /* -- pose in base0, link link1 */
     const fancy_real t1 = -s_jA;
     J[2] = t1;
@@ -1265,17 +1400,22 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params 
 }
 
 /* fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations). */
-void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
+void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[0], q[2]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     J[7] = c_jA;
     J[21] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
+    const fancy_real c_jC = trig_c[1];
     J[28] = c_jC;
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link1 */
     const fancy_real t1 = -s_jA;
     J[2] = t1;
@@ -1319,18 +1459,23 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params 
 }
 
 /* fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations). */
-void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real J[30])
+void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[2] = {q[0], q[2]};
+    double trig_s[2];
+    double trig_c[2];
+    kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- joint sin/cos, link link1 */
-    const fancy_real c_jA = cos(q[0]);
+    const fancy_real c_jA = trig_c[0];
     J[7] = c_jA;
     J[21] = c_jA;
-    const fancy_real s_jA = sin(q[0]);
+    const fancy_real s_jA = trig_s[0];
     /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = cos(q[2]);
+    const fancy_real c_jC = trig_c[1];
     J[14] = c_jC;
     J[28] = c_jC;
-    const fancy_real s_jC = sin(q[2]);
+    const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link1 */
     const fancy_real t1 = -s_jA;
     J[2] = t1;

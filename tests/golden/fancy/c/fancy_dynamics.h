@@ -8,7 +8,7 @@
  * row-major arrays (entry (r, c) of an R x C matrix is at [r * C + c]);
  * SI units (m, kg, s, rad, N, N m).
  * Reentrant: no heap, no global state; every function only reads its inputs
- * and writes its outputs.
+ * and writes its outputs, which must not overlap the inputs.
  */
 #ifndef FANCY_DYNAMICS_H
 #define FANCY_DYNAMICS_H

@@ -1,0 +1,117 @@
+"""Mirrored limbs computed two at a time: pairs of like nodes for SSE2's packed doubles.
+
+A quadruped's legs and a humanoid's arms are subtrees of the same shape, so the
+dynamics code of one is, node for node, the code of the other with other
+constants. `link_pairs` matches such subtrees link by link; `pair_nodes`
+matches the nodes each link's code made (same operation, arguments that are
+themselves pairs, the same node, constants or inputs), so that the scheduler
+can spell both as one two-lane operation: half the instructions, the same bits.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from kindsl.ir.function import Function
+from kindsl.ir.graph import FUNCS
+from kindsl.model import Robot
+
+ARITH = ("add", "sub", "mul", "div", "neg")
+_WINDOW = 8  # how far ahead in the other link's nodes a partner is looked for
+
+
+def link_pairs(robot: Robot) -> dict[str, str]:
+    """Link -> its mirror: sibling subtrees of the same shape (joint kinds, branching),
+    paired in order and matched link by link, their own children included."""
+    joint_of = {j.child: j for j in robot.joints}
+    shapes: dict[str, str] = {}
+
+    def shape(link: str) -> str:
+        if link not in shapes:
+            kids = sorted(shape(c) for c in robot.children(link))
+            kind = joint_of[link].kind if link in joint_of else ""
+            shapes[link] = f"{kind}({','.join(kids)})"
+        return shapes[link]
+
+    for link in reversed(robot.topological_order()):
+        shape(link)
+    out: dict[str, str] = {}
+
+    def match(a: str, b: str) -> None:
+        out[a] = b
+        ka = sorted(robot.children(a), key=shape)
+        kb = sorted(robot.children(b), key=shape)
+        for x, y in zip(ka, kb, strict=True):
+            match(x, y)
+
+    for link in robot.topological_order():
+        if link in out or link in out.values():
+            continue
+        groups: dict[str, list[str]] = {}
+        for c in robot.children(link):
+            groups.setdefault(shapes[c], []).append(c)
+        for kids in groups.values():
+            for a, b in zip(kids[0::2], kids[1::2], strict=False):
+                match(a, b)
+    return out
+
+
+def pair_nodes(fn: Function, links: Mapping[str, str]) -> dict[int, tuple[int, bool]]:
+    """Lane-0 node -> (its lane-1 partner, whether the partner's two arguments are swapped).
+
+    Only arithmetic and sin/cos/sqrt nodes of paired links pair, in the same step
+    of the algorithm; a pair is taken when its arguments cost no more than they
+    save (at most one argument of two that is neither a pair, one node, two
+    constants nor two inputs)."""
+    g = fn.graph
+    order = g.reachable(fn.roots())
+    by_tag: dict[tuple[str, str], list[int]] = {}
+    for i in order:
+        if g.op[i] in ARITH or g.op[i] in FUNCS:
+            by_tag.setdefault(g.tag[i], []).append(i)
+    lane1 = {b for b in links.values()}
+    pos = dict.fromkeys(by_tag, 0)
+    partner: dict[int, int] = {}
+    out: dict[int, tuple[int, bool]] = {}
+
+    def arg_score(a: int, b: int) -> int:
+        if partner.get(a) == b and a in out:
+            return 2
+        if a == b:
+            return 1
+        oa, ob = g.op[a], g.op[b]
+        return 1 if (oa == ob == "const") or (oa == ob == "in") else 0
+
+    for u in order:
+        link, step = g.tag[u]
+        if link not in links or link in lane1 or u in partner:
+            continue
+        op = g.op[u]
+        if op not in ARITH and op not in FUNCS:
+            continue
+        cands = by_tag.get((links[link], step), [])
+        start = pos.get((links[link], step), 0)
+        need = len(g.args[u])
+        best: tuple[int, int, bool, int] | None = None
+        for k in range(start, min(start + _WINDOW, len(cands))):
+            v = cands[k]
+            if v in partner or g.op[v] != op:
+                continue
+            if op in FUNCS:
+                score, swap = (2 if arg_score(g.args[u][0], g.args[v][0]) > 0 else 0), False
+            else:
+                score, swap = sum(map(arg_score, g.args[u], g.args[v])), False
+                if op in ("add", "mul"):
+                    rev = sum(map(arg_score, g.args[u], reversed(g.args[v])))
+                    if rev > score:
+                        score, swap = rev, True
+            if score >= need and (best is None or score > best[3]):
+                best = (k, v, swap, score)
+                if score == 2 * need:
+                    break
+        if best is not None:
+            k, v, swap, _ = best
+            partner[u], partner[v] = v, u
+            out[u] = (v, swap)
+            pos[(links[link], step)] = k + 1
+    return out
