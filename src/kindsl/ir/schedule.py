@@ -11,7 +11,7 @@ import heapq
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Protocol, cast
 
 from kindsl.ir.function import Function
 from kindsl.ir.graph import FUNCS, Graph, Sym
@@ -25,6 +25,13 @@ class Syntax(Protocol):
     def literal(self, c: float) -> str: ...
     def input(self, array: str, index: int) -> str: ...
     def call(self, func: str, arg: str) -> str: ...
+
+
+class PairSyntax(Syntax, Protocol):
+    """A syntax that also spells two-lane values (for schedule's pairs)."""
+
+    def pack(self, a: str, b: str) -> str: ...
+    def lane(self, name: str, k: int) -> str: ...
 
 
 @dataclass(frozen=True)
@@ -99,6 +106,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     g = fn.graph
     order = g.reachable(fn.roots())
     pairs = dict(pairs or {})
+    psyn = cast(PairSyntax, syn)  # only used when there are pairs
     units = _unit_order(g, order, pairs) if pairs else order
     lane = {v: (u, 1) for u, (v, _) in pairs.items()} | {u: (u, 0) for u in pairs}
     uses = _uses(g, order, fn)
@@ -190,7 +198,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
         """Two arguments as one two-lane operand."""
         if a in pair_text and pairs[a][0] == b:
             return pair_text[a]
-        return syn.pack(text[a], text[b])
+        return psyn.pack(text[a], text[b])
 
     def pair_expr(u: int, v: int, swap: bool) -> str:
         au, av = g.args[u], g.args[v]
@@ -208,7 +216,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
             if g.op[i] in FUNCS:  # computed lane by lane, then packed
                 for x in (i, v):
                     scalar(x, n)
-                expr = syn.pack(text[i], text[v])
+                expr = psyn.pack(text[i], text[v])
             else:
                 expr = pair_expr(i, v, swap)
             label = g.labels.get(i, "")
@@ -219,7 +227,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
             for x in (i, v):
                 if g.op[x] in FUNCS:  # its scalar temporary and stores are made
                     continue
-                text[x], prec[x], depth[x] = syn.lane(name, lane[x][1]), 9, 0
+                text[x], prec[x], depth[x] = psyn.lane(name, lane[x][1]), 9, 0
                 for out, k in stores.get(x, []):
                     items.append((n + 0.5, g.tag[x], Statement("store", out, k, text[x])))
             continue
