@@ -11,6 +11,7 @@ can spell both as one two-lane operation: half the instructions, the same bits.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import NamedTuple
 
 from kindsl.ir.function import Function
 from kindsl.ir.graph import FUNCS
@@ -56,23 +57,33 @@ def link_pairs(robot: Robot) -> dict[str, str]:
     return out
 
 
-def pair_nodes(fn: Function, links: Mapping[str, str]) -> dict[int, tuple[int, bool]]:
-    """Lane-0 node -> (its lane-1 partner, whether the partner's two arguments are swapped).
+class Pair(NamedTuple):
+    """Lane 1 of a pair (lane 0 is the key of pair_nodes's map) and how to compute both."""
+
+    partner: int
+    operands: tuple[tuple[int, int], ...]  # (lane 0's argument, lane 1's), per operand
+    flip: bool = False  # lane 1 is the other of + and -: its second operand times -1
+
+
+def pair_nodes(fn: Function, links: Mapping[str, str]) -> dict[int, Pair]:
+    """Lane-0 node -> its Pair: like nodes of mirrored links, two at a time.
 
     Only arithmetic and sin/cos/sqrt nodes of paired links pair, in the same step
     of the algorithm; a pair is taken when its arguments cost no more than they
-    save (at most one argument of two that is neither a pair, one node, two
-    constants nor two inputs)."""
+    save (at most one operand of two that is neither a pair, one node, two
+    constants nor two inputs). A sum in one limb may be a difference in its mirror
+    (a constant of the other sign, folded): the pair then multiplies lane 1's
+    second operand by -1, which is exact."""
     g = fn.graph
     order = g.reachable(fn.roots())
     by_tag: dict[tuple[str, str], list[int]] = {}
     for i in order:
         if g.op[i] in ARITH or g.op[i] in FUNCS:
             by_tag.setdefault(g.tag[i], []).append(i)
-    lane1 = {b for b in links.values()}
+    lane1 = set(links.values())
     pos = dict.fromkeys(by_tag, 0)
     partner: dict[int, int] = {}
-    out: dict[int, tuple[int, bool]] = {}
+    out: dict[int, Pair] = {}
 
     def arg_score(a: int, b: int) -> int:
         if partner.get(a) == b and a in out:
@@ -81,6 +92,24 @@ def pair_nodes(fn: Function, links: Mapping[str, str]) -> dict[int, tuple[int, b
             return 1
         oa, ob = g.op[a], g.op[b]
         return 1 if (oa == ob == "const") or (oa == ob == "in") else 0
+
+    def options(u: int, v: int) -> list[tuple[tuple[tuple[int, int], ...], bool]]:
+        """The ways to line up u's and v's arguments: (operand pairs, flip)."""
+        ou, ov = g.op[u], g.op[v]
+        au, av = g.args[u], g.args[v]
+        if ou == ov:
+            ways = [(tuple(zip(au, av, strict=True)), False)]
+            if ou in ("add", "mul"):
+                ways.append((((au[0], av[1]), (au[1], av[0])), False))
+            return ways
+        if {ou, ov} == {"add", "sub"}:
+            # a + b with c - d (or a - b with c + d): the sum's terms in either order
+            if ou == "add":
+                return [(((au[0], av[0]), (au[1], av[1])), True),
+                        (((au[1], av[0]), (au[0], av[1])), True)]
+            return [(((au[0], av[0]), (au[1], av[1])), True),
+                    (((au[0], av[1]), (au[1], av[0])), True)]
+        return []
 
     for u in order:
         link, step = g.tag[u]
@@ -92,26 +121,23 @@ def pair_nodes(fn: Function, links: Mapping[str, str]) -> dict[int, tuple[int, b
         cands = by_tag.get((links[link], step), [])
         start = pos.get((links[link], step), 0)
         need = len(g.args[u])
-        best: tuple[int, int, bool, int] | None = None
+        best: tuple[int, int, tuple[tuple[int, int], ...], bool, int] | None = None
         for k in range(start, min(start + _WINDOW, len(cands))):
             v = cands[k]
-            if v in partner or g.op[v] != op:
+            if v in partner:
                 continue
-            if op in FUNCS:
-                score, swap = (2 if arg_score(g.args[u][0], g.args[v][0]) > 0 else 0), False
-            else:
-                score, swap = sum(map(arg_score, g.args[u], g.args[v])), False
-                if op in ("add", "mul"):
-                    rev = sum(map(arg_score, g.args[u], reversed(g.args[v])))
-                    if rev > score:
-                        score, swap = rev, True
-            if score >= need and (best is None or score > best[3]):
-                best = (k, v, swap, score)
-                if score == 2 * need:
-                    break
+            for operands, flip in options(u, v):
+                score = sum(arg_score(a, b) for a, b in operands)
+                if op in FUNCS:
+                    score = 2 if score > 0 else 0
+                score -= flip  # the -1 costs a product
+                if score >= need and (best is None or score > best[4]):
+                    best = (k, v, operands, flip, score)
+            if best is not None and best[4] == 2 * need:
+                break
         if best is not None:
-            k, v, swap, _ = best
+            k, v, operands, flip, _ = best
             partner[u], partner[v] = v, u
-            out[u] = (v, swap)
+            out[u] = Pair(v, operands, flip)
             pos[(links[link], step)] = k + 1
     return out

@@ -15,6 +15,7 @@ from typing import Protocol, cast
 
 from kindsl.ir.function import Function
 from kindsl.ir.graph import FUNCS, Graph, Sym
+from kindsl.ir.pairs import Pair
 
 MAX_INLINE_DEPTH = 6
 _PREC = {"add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3}
@@ -96,10 +97,10 @@ def _uses(g: Graph, order: list[int], fn: Function) -> dict[int, int]:
 
 
 def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
-             pairs: Mapping[int, tuple[int, bool]] | None = None) -> list[Section]:
+             pairs: Mapping[int, Pair] | None = None) -> list[Section]:
     """Statements that compute every output of fn, in sections by provenance.
 
-    pairs (kindsl.ir.pairs): lane-0 node -> (lane-1 node, arguments swapped); each
+    pairs (kindsl.ir.pairs): lane-0 node -> its Pair (lane-1 node, operands); each
     pair becomes one "pair" statement of a two-lane temporary (syn.pack builds one
     from two scalars, syn.lane reads one back), in an order where both lanes'
     arguments come first."""
@@ -108,7 +109,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     pairs = dict(pairs or {})
     psyn = cast(PairSyntax, syn)  # only used when there are pairs
     units = _unit_order(g, order, pairs) if pairs else order
-    lane = {v: (u, 1) for u, (v, _) in pairs.items()} | {u: (u, 0) for u in pairs}
+    lane = {p.partner: 1 for p in pairs.values()} | dict.fromkeys(pairs, 0)
     uses = _uses(g, order, fn)
     text: dict[int, str] = {}  # spelled expression (inlined) or temporary name
     prec: dict[int, int] = {}
@@ -196,29 +197,28 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
 
     def vector(a: int, b: int) -> str:
         """Two arguments as one two-lane operand."""
-        if a in pair_text and pairs[a][0] == b:
+        if a in pair_text and pairs[a].partner == b:
             return pair_text[a]
         return psyn.pack(text[a], text[b])
 
-    def pair_expr(u: int, v: int, swap: bool) -> str:
-        au, av = g.args[u], g.args[v]
-        if swap:
-            av = (av[1], av[0])
-        op = g.op[u]
-        if op == "neg":
-            return "-" + vector(au[0], av[0])
-        return f"{vector(au[0], av[0])} {_SYMBOL[op]} {vector(au[1], av[1])}"
+    def pair_expr(u: int, pair: Pair) -> str:
+        ops = [vector(a, b) for a, b in pair.operands]
+        if g.op[u] == "neg":
+            return "-" + ops[0]
+        if pair.flip:  # lane 1 is the other of + and -
+            ops[1] = f"{ops[1]}*{psyn.pack(syn.literal(1.0), syn.literal(-1.0))}"
+        return f"{ops[0]} {_SYMBOL[g.op[u]]} {ops[1]}"
 
     pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
     for n, i in enumerate(units):
         if i in pairs:
-            v, swap = pairs[i]
+            v = pairs[i].partner
             if g.op[i] in FUNCS:  # computed lane by lane, then packed
                 for x in (i, v):
                     scalar(x, n)
                 expr = psyn.pack(text[i], text[v])
             else:
-                expr = pair_expr(i, v, swap)
+                expr = pair_expr(i, pairs[i])
             label = g.labels.get(i, "")
             name = fresh(f"p_{label}" if label else "")
             items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
@@ -227,7 +227,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
             for x in (i, v):
                 if g.op[x] in FUNCS:  # its scalar temporary and stores are made
                     continue
-                text[x], prec[x], depth[x] = psyn.lane(name, lane[x][1]), 9, 0
+                text[x], prec[x], depth[x] = psyn.lane(name, lane[x]), 9, 0
                 for out, k in stores.get(x, []):
                     items.append((n + 0.5, g.tag[x], Statement("store", out, k, text[x])))
             continue
@@ -238,13 +238,12 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     return _sections(items)
 
 
-def _unit_order(g: Graph, order: list[int], pairs: dict[int, tuple[int, bool]]
-                ) -> list[int]:
+def _unit_order(g: Graph, order: list[int], pairs: dict[int, Pair]) -> list[int]:
     """Nodes (a pair as its lane-0 node) in an order where every argument of both lanes
     comes first, as near the graph's order as that allows. A pair whose lanes depend on
     each other (through other pairs) is split first, into its scalar nodes."""
     while True:
-        head = {u: u for u in pairs} | {v: u for u, (v, _) in pairs.items()}
+        head = {u: u for u in pairs} | {p.partner: u for u, p in pairs.items()}
         unit_of = {i: head.get(i, i) for i in order}
         users: dict[int, set[int]] = {}
         deps: dict[int, set[int]] = {}
@@ -260,7 +259,7 @@ def _unit_order(g: Graph, order: list[int], pairs: dict[int, tuple[int, bool]]
             break
         for u in split:
             del pairs[u]
-    key = {u: max(u, pairs[u][0]) if u in pairs else u for u in set(unit_of.values())}
+    key = {u: max(u, pairs[u].partner) if u in pairs else u for u in set(unit_of.values())}
     waiting = {u: len(deps.get(u, ())) for u in key}
     ready = [(key[u], u) for u, n in waiting.items() if n == 0]
     heapq.heapify(ready)
