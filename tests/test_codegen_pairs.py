@@ -1,0 +1,104 @@
+"""Mirrored limbs two at a time (kindsl.ir.pairs): which links pair, that the C++ code
+then pairs most of a legged robot's work, that it gives the very bits of the unpaired
+C code, and that pairs which would need each other first are split."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from codegen_helpers import STRICT, load_model, random_state, requests_for
+from kindsl.backends import runner
+from kindsl.backends.common import generate_files
+from kindsl.codegen.functions import build_functions
+from kindsl.ir.function import Function, Output
+from kindsl.ir.graph import Graph
+from kindsl.ir.pairs import Pair, link_pairs, pair_nodes
+from kindsl.ir.schedule import schedule
+from kindsl.loader import LoadOptions, load
+from urdf_helpers import erd
+
+
+def test_legs_and_arms_pair_with_their_mirrors() -> None:
+    hyq = load_model("hyq")
+    pairs = link_pairs(hyq)
+    legs = {lk.name for lk in hyq.links[1:]}
+    assert set(pairs) | set(pairs.values()) == legs  # 4 legs of 3 links: two pairs of legs
+    assert len(pairs) == 6
+    for a, b in pairs.items():
+        assert a[:2] != b[:2]  # another leg
+        assert a[2:] == b[2:]  # the same link of it
+    talos = load(erd("talos_data/robots/talos_reduced.urdf"), LoadOptions(floating_base=True))
+    tp = link_pairs(talos)
+    assert tp["leg_left_1_link"] == "leg_right_1_link"
+    assert tp["arm_left_7_link"] == "arm_right_7_link"
+    assert all(a.replace("left", "right") == b for a, b in tp.items())
+
+
+def test_most_of_hyq_inverse_dynamics_is_paired() -> None:
+    robot = load_model("hyq")
+    fn = next(f for f in build_functions(robot, []) if f.name == "inverse_dynamics")
+    pairs = pair_nodes(fn, link_pairs(robot))
+    g = fn.graph
+    work = [i for i in g.reachable(fn.roots()) if g.op[i] not in ("const", "in")]
+    assert 2 * len(pairs) > 0.75 * len(work)  # 80% here
+    for u, p in pairs.items():
+        assert g.op[u] == g.op[p.partner] or {g.op[u], g.op[p.partner]} == {"add", "sub"}
+        assert p.flip == (g.op[u] != g.op[p.partner])
+    files = generate_files(robot, "cpp", functions=[fn])
+    impl = next(text for name, text in files.items() if name.endswith("_impl.hpp"))
+    assert impl.count("const KPair ") > 300
+
+
+@pytest.mark.parametrize("algo", ["id", "fd", "jsim", "fk"])
+def test_paired_cpp_gives_the_bits_of_the_unpaired_c(algo: str) -> None:
+    """IEEE operations lane by lane are the scalar ones: equal, not merely close."""
+    robot = load_model("hyq")
+    reqs = requests_for("hyq", robot)
+    for seed in range(3):
+        st = random_state(robot, seed)
+        c = runner.evaluate(robot, algo, st, None, "c", reqs, "-O2", STRICT)
+        cpp = runner.evaluate(robot, algo, st, None, "cpp", reqs, "-O2", STRICT)
+        assert c.keys() == cpp.keys()
+        for k in c:
+            assert np.array_equal(np.asarray(c[k]), np.asarray(cpp[k])), (algo, k)
+
+
+class _Syntax:
+    def literal(self, c: float) -> str:
+        return repr(c)
+
+    def input(self, array: str, index: int) -> str:
+        return f"{array}[{index}]"
+
+    def call(self, func: str, arg: str) -> str:
+        return f"{func}({arg})"
+
+    def pack(self, a: str, b: str) -> str:
+        return f"P({a}, {b})"
+
+    def lane(self, name: str, k: int) -> str:
+        return f"{name}.{k}"
+
+
+def test_pairs_that_need_each_other_are_split() -> None:
+    g = Graph()
+    x, y, z = g.inputs("x", 3)
+    with g.section("a", "step"):
+        u = x * y
+    with g.section("b", "step"):
+        v = u * z  # lane 1 needs lane 0: no pair can hold both
+        w = x * z
+    with g.section("a", "step"):
+        t = y * z
+    fn = Function("f", "", "", [], [Output("out", 3, 1, (v, w, t), "")], g)
+    assert isinstance(u, type(v)) and isinstance(v, type(u))
+    bad = {u.i: Pair(v.i, ((x.i, u.i), (y.i, z.i)))}  # type: ignore[union-attr]
+    good = {t.i: Pair(w.i, ((y.i, x.i), (z.i, z.i)))}  # type: ignore[union-attr]
+    text = [st for sec in schedule(fn, _Syntax(), pairs={**bad, **good}) for st in sec.statements]
+    kinds = [st.kind for st in text]
+    assert kinds.count("pair") == 1  # t and w, as one
+    pair = next(st for st in text if st.kind == "pair")
+    assert pair.expr == "P(x[1], x[0]) * P(x[2], x[2])"
+    stores = {st.index: st.expr for st in text if st.kind == "store"}
+    assert stores[1] == f"{pair.target}.1" and stores[2] == f"{pair.target}.0"
