@@ -81,11 +81,23 @@ def test_transform_and_jacobian_options(tmp_path: Path, capsys: pytest.CaptureFi
     assert "ur5_transform_fr_base_fr_forearm(" not in h  # only what was asked for
 
 
+def test_no_pairs_writes_scalar_cpp(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """HyQ's legs pair in the C++ code, unless asked not to."""
+    for flag, pairs in (([], True), (["--no-pairs"], False)):
+        out = tmp_path / ("scalar" if flag else "paired")
+        rc, _, _ = _run(capsys, ["generate", HYQ, "--target", "cpp", *flag, "-o", str(out),
+                                 "--quiet"])
+        assert rc == 0
+        impl = (out / "testhyq_dynamics_impl.hpp").read_text()
+        assert ("const KPair " in impl) == pairs
+
+
 @pytest.mark.parametrize("args,message", [
     (["--jacobian", "fr_bse:fr_wrist_3"], "no frame 'fr_bse' (did you mean 'fr_base'?)"),
     (["--transform", "fr_base"], "expected A:B"),
     (["--jacobian", "fr_wrist_3:fr_base"], "is not on the chain"),
     (["--target", "cpp", "--float"], "--float is for the C target"),
+    (["--target", "c", "--no-pairs"], "--no-pairs is for the C++ target"),
 ])
 def test_bad_options(args: list[str], message: str, tmp_path: Path,
                      capsys: pytest.CaptureFixture[str]) -> None:
