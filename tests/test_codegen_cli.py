@@ -97,7 +97,7 @@ def test_no_pairs_writes_scalar_cpp(tmp_path: Path, capsys: pytest.CaptureFixtur
     (["--transform", "fr_base"], "expected A:B"),
     (["--jacobian", "fr_wrist_3:fr_base"], "is not on the chain"),
     (["--target", "cpp", "--float"], "--float is for the C target"),
-    (["--target", "c", "--no-pairs"], "--no-pairs is for the C++ target"),
+    (["--target", "python", "--no-pairs"], "--no-pairs is for the C and C++ targets"),
 ])
 def test_bad_options(args: list[str], message: str, tmp_path: Path,
                      capsys: pytest.CaptureFixture[str]) -> None:

@@ -1,6 +1,6 @@
-"""Mirrored limbs two at a time (kindsl.ir.pairs): which links pair, that the C++ code
-then pairs most of a legged robot's work, that it gives the very bits of the unpaired
-C code, and that pairs which would need each other first are split."""
+"""Mirrored limbs two at a time (kindsl.ir.pairs): which links pair, that the C and C++
+code then pairs most of a legged robot's work, that it gives the very bits of scalar code,
+and that pairs which would need each other first are split."""
 
 from __future__ import annotations
 
@@ -48,20 +48,26 @@ def test_most_of_hyq_inverse_dynamics_is_paired() -> None:
     files = generate_files(robot, "cpp", functions=[fn])
     impl = next(text for name, text in files.items() if name.endswith("_impl.hpp"))
     assert impl.count("const KPair ") > 300
+    c = generate_files(robot, "c", functions=[fn])
+    assert next(t for n, t in c.items() if n.endswith(".c")).count("const kindsl_pair ") > 300
 
 
 @pytest.mark.parametrize("algo", ["id", "fd", "jsim", "fk"])
-def test_paired_cpp_gives_the_bits_of_the_unpaired_c(algo: str) -> None:
-    """IEEE operations lane by lane are the scalar ones: equal, not merely close."""
+def test_pairs_give_the_bits_of_scalar_code(algo: str) -> None:
+    """IEEE operations lane by lane are the scalar ones: equal, not merely close, in C and
+    C++, with vectors and with the portable fallback (KINDSL_NO_VECTORS)."""
     robot = load_model("hyq")
     reqs = requests_for("hyq", robot)
-    for seed in range(3):
+    for seed in range(2):
         st = random_state(robot, seed)
-        c = runner.evaluate(robot, algo, st, None, "c", reqs, "-O2", STRICT)
-        cpp = runner.evaluate(robot, algo, st, None, "cpp", reqs, "-O2", STRICT)
-        assert c.keys() == cpp.keys()
-        for k in c:
-            assert np.array_equal(np.asarray(c[k]), np.asarray(cpp[k])), (algo, k)
+        scalar = runner.evaluate(robot, algo, st, None, "c", reqs, "-O2", STRICT, pairs=False)
+        for backend in ("c", "cpp"):
+            for flags in (STRICT, (*STRICT, "-DKINDSL_NO_VECTORS")):
+                got = runner.evaluate(robot, algo, st, None, backend, reqs, "-O2", flags)
+                assert got.keys() == scalar.keys()
+                for k in scalar:
+                    assert np.array_equal(np.asarray(got[k]), np.asarray(scalar[k])), \
+                        (algo, backend, flags, k)
 
 
 class _Syntax:
@@ -79,6 +85,9 @@ class _Syntax:
 
     def lane(self, name: str, k: int) -> str:
         return f"{name}.{k}"
+
+    def pair_op(self, op: str, a: str, b: str | None) -> str:
+        return f"-{a}" if b is None else f"{a} {op} {b}"
 
 
 def test_pairs_that_need_each_other_are_split() -> None:
@@ -99,6 +108,6 @@ def test_pairs_that_need_each_other_are_split() -> None:
     kinds = [st.kind for st in text]
     assert kinds.count("pair") == 1  # t and w, as one
     pair = next(st for st in text if st.kind == "pair")
-    assert pair.expr == "P(x[1], x[0]) * P(x[2], x[2])"
+    assert pair.expr == "P(x[1], x[0]) mul P(x[2], x[2])"
     stores = {st.index: st.expr for st in text if st.kind == "store"}
     assert stores[1] == f"{pair.target}.1" and stores[2] == f"{pair.target}.0"

@@ -112,18 +112,19 @@ def _shim_cdecl(fn: Function) -> str:
 
 
 def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
-                    opt: str = "-O1", flags: Sequence[str] = ()
+                    opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
                     ) -> tuple[Any, Any, dict[str, Function]]:
-    """(ffi, lib, functions by name) for a robot, compiled once per distinct generated code."""
+    """(ffi, lib, functions by name) for a robot, compiled once per distinct generated code
+    (pairs: GenerateOptions.pairs, the mirrored limbs two at a time)."""
     import cffi
 
-    rkey = (id(robot), backend, tuple(requests), opt, tuple(flags))
+    rkey = (id(robot), backend, tuple(requests), opt, tuple(flags), pairs)
     hit = _BY_ROBOT.get(rkey)
     if hit is not None and hit[0] is robot:
         return hit[1], hit[2], hit[3]
     fns = build_functions(robot, requests)
     by_name = {fn.name: fn for fn in fns}
-    options = GenerateOptions(requests=tuple(requests), model_path=robot.source)
+    options = GenerateOptions(requests=tuple(requests), model_path=robot.source, pairs=pairs)
     files = generate_files(robot, backend, options, functions=fns)
     pkg = f"{sanitize(robot.name.lower())}_dynamics"
     prefix = sanitize(robot.name.lower())
@@ -201,7 +202,8 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
 
 def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] | None = None,
              backend: str = "c", requests: Sequence[Request] | None = None,
-             opt: str = "-O1", flags: Sequence[str] = ()) -> dict[str, Any]:
+             opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
+             ) -> dict[str, Any]:
     """Like kindsl.algorithms.evaluate, computed by the generated `backend` code.
 
     requests: the transforms and Jacobians to generate (default: every link
@@ -218,7 +220,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     if st.frames is not None and Request(algo, *st.frames) not in reqs:
         reqs.append(Request(algo, st.frames[0], st.frames[1]))
     try:
-        ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags)
+        ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags, pairs)
     except (CompileError, OSError) as e:  # no compiler, no Eigen: a message, not a traceback
         raise StateError(f"backend '{backend}' could not build the generated code: "
                          f"{str(e)[:2000]}") from None

@@ -29,8 +29,8 @@ def register(subparsers: Any) -> None:
                    help="generate A_J_B (frame B's origin, in A); repeatable")
     p.add_argument("--float", action="store_true", help="C: use float instead of double")
     p.add_argument("--no-pairs", action="store_true",
-                   help="C++: scalar code only, no mirrored limbs computed two at a time "
-                        "(easier to read; the same results, bit for bit)")
+                   help="C, C++: scalar code only, no mirrored limbs computed two at a "
+                        "time (easier to read; the same results, bit for bit)")
     p.add_argument("--stats", action="store_true",
                    help="print each function's operation counts")
     p.add_argument("--format", choices=("text", "json"), default="text",
@@ -117,8 +117,8 @@ def run(args: argparse.Namespace) -> int:
         return _error("give an output folder (-o DIR) or --stats")
     if args.float and args.target != "c":
         return _error("--float is for the C target (the C++ code is templated on the scalar)")
-    if args.no_pairs and args.target != "cpp":
-        return _error("--no-pairs is for the C++ target (the others have no pairs)")
+    if args.no_pairs and args.target not in ("c", "cpp"):
+        return _error("--no-pairs is for the C and C++ targets (the others have no pairs)")
     robot = load(args.model, load_options_from_args(args))  # KindslError: reported by the CLI
     try:
         requests = _requests(args, robot)

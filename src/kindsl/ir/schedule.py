@@ -19,7 +19,7 @@ from kindsl.ir.pairs import Pair
 
 MAX_INLINE_DEPTH = 6
 _PREC = {"add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3}
-_SYMBOL = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
+SYMBOLS = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
 
 
 class Syntax(Protocol):
@@ -33,6 +33,7 @@ class PairSyntax(Syntax, Protocol):
 
     def pack(self, a: str, b: str) -> str: ...
     def lane(self, name: str, k: int) -> str: ...
+    def pair_op(self, op: str, a: str, b: str | None) -> str: ...
 
 
 @dataclass(frozen=True)
@@ -161,7 +162,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
         a = g.args[i]
         if op == "add" and g.op[a[0]] == "const":
             a = (a[1], a[0])  # x + 0.5 reads better than 0.5 + x
-        if op in _SYMBOL:
+        if op in SYMBOLS:
             p = _PREC[op]
             left = operand(a[0], p)
             # right operand of - and / (and of + and *, to keep the graph's order) needs
@@ -169,7 +170,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
             right = operand(a[1], p + 1)
             if op in ("add", "mul") and prec[a[1]] == p and g.op[a[1]] == op:
                 right = f"({text[a[1]]})"
-            sym = _SYMBOL[op]
+            sym = SYMBOLS[op]
             expr = f"{left} {sym} {right}" if p == 1 else f"{left}{sym}{right}"
         elif op == "neg":
             p = 3
@@ -204,10 +205,11 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     def pair_expr(u: int, pair: Pair) -> str:
         ops = [vector(a, b) for a, b in pair.operands]
         if g.op[u] == "neg":
-            return "-" + ops[0]
+            return psyn.pair_op("neg", ops[0], None)
         if pair.flip:  # lane 1 is the other of + and -
-            ops[1] = f"{ops[1]}*{psyn.pack(syn.literal(1.0), syn.literal(-1.0))}"
-        return f"{ops[0]} {_SYMBOL[g.op[u]]} {ops[1]}"
+            signs = psyn.pack(syn.literal(1.0), syn.literal(-1.0))
+            ops[1] = psyn.pair_op("mul", ops[1], signs)
+        return psyn.pair_op(g.op[u], ops[0], ops[1])
 
     pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
     for n, i in enumerate(units):

@@ -18,6 +18,7 @@ from kindsl.backends.common import (
     trig_read,
 )
 from kindsl.ir.function import Function
+from kindsl.ir.pairs import link_pairs, pair_nodes
 from kindsl.ir.schedule import sanitize, schedule
 
 
@@ -46,6 +47,16 @@ class CSyntax:
 
     def call(self, func: str, arg: str) -> str:
         return f"{func}{self.suffix}({arg})"
+
+    # two-lane values (kindsl.ir.pairs), through the source's KP macros
+    def pack(self, a: str, b: str) -> str:
+        return f"KP({a}, {b})"
+
+    def lane(self, name: str, k: int) -> str:
+        return f"KP_LANE({name}, {k})"
+
+    def pair_op(self, op: str, a: str, b: str | None) -> str:
+        return f"KP_NEG({a})" if b is None else f"KP_{op.upper()}({a}, {b})"
 
 
 class CBackend:
@@ -92,7 +103,10 @@ class CBackend:
             outs.append({"name": o.name, "size": o.size, "var": f"out_{fn.name}_{o.name}"})
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
         reserved += list(TRIG_NAMES)
-        scheduled = schedule(fn, syn, frozenset(reserved))
+        # double: the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
+        pairs = pair_nodes(fn, link_pairs(ctx.robot)) \
+            if self.options.pairs and self.options.scalar == "double" else {}
+        scheduled = schedule(fn, syn, frozenset(reserved), pairs)
         # double: every joint's sin and cos in one inline call (backends/c/sincos.py)
         angles = trig_angles(scheduled) if self.options.scalar == "double" else []
         sections = []
@@ -107,6 +121,8 @@ class CBackend:
             for st in sec.statements:
                 if st.kind == "temp":
                     lines.append(f"const {real} {st.target} = {trig_read(st.expr, angles)};")
+                elif st.kind == "pair":
+                    lines.append(f"const kindsl_pair {st.target} = {st.expr};")
                 else:
                     lines.append(f"{st.target}[{st.index}] = {st.expr};")
             sections.append({"title": sec.title, "lines": lines})
@@ -115,7 +131,7 @@ class CBackend:
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")
                 else d.replace("[", "[restrict ", 1) for d in decls]
         return {"name": f"{ctx.prefix}_{sanitize(fn.name)}", "short": fn.name,
-                "defs": defs, "sincos": bool(angles),
+                "defs": defs, "sincos": bool(angles), "pairs": bool(pairs),
                 "brief": fn.brief, "doc": fn.doc, "decls": decls, "docs": docs,
                 "voids": voids, "sections": sections, "counts": counts_text(fn),
                 "call": call, "outputs": outs, "inputs": [a.name for a in fn.inputs]}

@@ -18,7 +18,7 @@ from kindsl.backends.common import (
 )
 from kindsl.ir.function import Function, Output
 from kindsl.ir.pairs import link_pairs, pair_nodes
-from kindsl.ir.schedule import sanitize, schedule
+from kindsl.ir.schedule import SYMBOLS, sanitize, schedule
 
 
 @dataclass
@@ -44,6 +44,9 @@ class CppSyntax:
 
     def lane(self, name: str, k: int) -> str:
         return f"{name}[{k}]"
+
+    def pair_op(self, op: str, a: str, b: str | None) -> str:
+        return f"-{a}" if b is None else f"{a} {SYMBOLS[op]} {b}"
 
 
 def output_type(o: Output, nframes: int) -> str:
