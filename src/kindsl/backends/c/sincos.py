@@ -30,6 +30,12 @@ def _horner(coeffs: tuple[str, ...]) -> str:
     return text
 
 
+def _estrin(c: tuple[str, ...]) -> str:
+    """c0 + c1 z + ... + c5 z^5 in Estrin's form: pairs first, a shorter chain."""
+    return (f"(({c[0]} + z * {c[1]}) + z2 * ({c[2]} + z * {c[3]}) "
+            f"+ z4 * ({c[4]} + z * {c[5]}))")
+
+
 def _kernel(real: str, bits: str, indent: str, load: str, unpack: list[str],
             pack: list[str]) -> list[str]:
     """The reduction and the kernels: `x` in, bit patterns `so` and `co` out."""
@@ -43,8 +49,11 @@ def _kernel(real: str, bits: str, indent: str, load: str, unpack: list[str],
         f"const {real} w2 = fn * {_PIO2[2]} - ((r1 - r2) - w1);",
         f"const {real} y = r2 - w2;",
         f"const {real} z = y * y;",
-        f"const {real} s0 = y + (z * y) * {_horner(_SIN)};",
-        f"const {real} r = z * {_horner(_COS)};",
+        "/* the kernels' polynomials in Estrin's form (pairs first: a shorter chain) */",
+        f"const {real} z2 = z * z;",
+        f"const {real} z4 = z2 * z2;",
+        f"const {real} s0 = y + (z * y) * {_estrin(_SIN)};",
+        f"const {real} r = z * {_estrin(_COS)};",
         f"const {real} hz = 0.5 * z;",
         f"const {real} w = 1.0 - hz;",
         f"const {real} c0 = w + (((1.0 - w) - hz) + z * r);",
