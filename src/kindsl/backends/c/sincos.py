@@ -1,6 +1,6 @@
-"""C text of the inline sine and cosine of the C backend and of kindsl.compile's lanes.
+"""C text of the inline sine and cosine of the C and C++ backends and of kindsl.compile's lanes.
 
-Both spell the same IEEE operations in the same order (Cody-Waite reduction by
+All spell the same IEEE operations in the same order (Cody-Waite reduction by
 pi/2, fdlibm's minimax kernels on [-pi/4, pi/4], bit selects for the quadrant),
 one over doubles, one over GCC vector lanes, so that a batch gives the same bits
 as one state at a time. The C library is used where the reduction is not exact
@@ -38,12 +38,15 @@ def _estrin(c: tuple[str, ...]) -> str:
 
 def _kernel(real: str, bits: str, indent: str, load: str, unpack: list[str],
             pack: list[str]) -> list[str]:
-    """The reduction and the kernels: `x` in, bit patterns `so` and `co` out."""
+    """The reduction and the kernels: the angle `load` in, bit patterns `so` and `co` out."""
     body = [
-        f"const {real} x = {load};",
-        f"const {real} t = x * {_TWO_OVER_PI} + {_ROUND};",
+        f"const {real} a = {load};",
+        "/* n = round(a 2/pi): in the low bits of t, and as a double in fn */",
+        f"const {real} t = a * {_TWO_OVER_PI} + {_ROUND};",
         f"const {real} fn = t - {_ROUND};",
-        f"const {real} r1 = x - fn * {_PIO2[0]};",
+        "/* a - fn pi/2, pi/2 in three parts (fdlibm's rem_pio2): exact products, so that",
+        " * angles near a multiple of pi/2 keep their small sin or cos accurate */",
+        f"const {real} r1 = a - fn * {_PIO2[0]};",
         f"const {real} w1 = fn * {_PIO2[1]};",
         f"const {real} r2 = r1 - w1;",
         f"const {real} w2 = fn * {_PIO2[2]} - ((r1 - r2) - w1);",
@@ -101,6 +104,15 @@ def scalar_helper() -> str:
         "}",
     ]
     return "\n".join(lines) + "\n"
+
+
+def cpp_kernel() -> str:
+    """The body of the C++ backend's kindsl_sincos loop (angle x[k]): the same operations."""
+    return "\n".join(_kernel(
+        "double", "std::uint64_t", "        ", "x[k]",
+        ["std::memcpy(&n, &t, sizeof n);", "std::memcpy(&sb, &s0, sizeof sb);",
+         "std::memcpy(&cb, &c0, sizeof cb);"],
+        ["std::memcpy(&s[k], &so, sizeof so);", "std::memcpy(&c[k], &co, sizeof co);"]))
 
 
 def vector_helper(lanes: int) -> str:

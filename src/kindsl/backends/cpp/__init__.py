@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 
 import jinja2
 
+from kindsl.backends.c.sincos import cpp_kernel
 from kindsl.backends.common import (
     TRIG_NAMES,
     GenerateOptions,
@@ -80,6 +81,7 @@ class CppBackend:
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
         self.env: jinja2.Environment = make_env("kindsl.backends.cpp")
+        self.env.globals["sincos_kernel"] = cpp_kernel()
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         syn = CppSyntax(ctx.param_names())

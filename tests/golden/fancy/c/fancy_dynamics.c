@@ -18,10 +18,13 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
     int k;
 #if !defined(__FAST_MATH__)
     for (k = 0; k < count; ++k) {
-        const double x = angles[k];
-        const double t = x * 6.36619772367581382433e-01 + 6755399441055744.0;
+        const double a = angles[k];
+        /* n = round(a 2/pi): in the low bits of t, and as a double in fn */
+        const double t = a * 6.36619772367581382433e-01 + 6755399441055744.0;
         const double fn = t - 6755399441055744.0;
-        const double r1 = x - fn * 1.57079632673412561417e+00;
+        /* a - fn pi/2, pi/2 in three parts (fdlibm's rem_pio2): exact products, so that
+         * angles near a multiple of pi/2 keep their small sin or cos accurate */
+        const double r1 = a - fn * 1.57079632673412561417e+00;
         const double w1 = fn * 6.07710050630396597660e-11;
         const double r2 = r1 - w1;
         const double w2 = fn * 2.02226624879595063154e-21 - ((r1 - r2) - w1);

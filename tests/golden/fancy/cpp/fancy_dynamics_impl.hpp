@@ -28,7 +28,8 @@ inline void kindsl_sincos(const Scalar (&x)[N], Scalar (&s)[N], Scalar (&c)[N])
 // For double: Cody-Waite reduction by pi/2 and fdlibm's minimax kernels on
 // [-pi/4, pi/4] (errors under 1 ulp, as the library's), branch-free so that the
 // compiler vectorises the loop: a fraction of N library calls. |x| >= 1e5, NaN, or
-// -ffast-math (which would fold the rounding trick away): the library's.
+// -ffast-math (which would fold the rounding trick away): the library's. The loop's
+// body is the C backend's (kindsl/backends/c/sincos.py): the same operations.
 template <int N>
 inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
 {
@@ -46,38 +47,34 @@ inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
         return;
     }
     for (int k = 0; k < N; ++k) {
-        // n = round(x 2/pi) in the low bits of t, and as a double in fn
-        const double t = x[k] * 6.36619772367581382433e-01 + 6755399441055744.0;
+        const double a = x[k];
+        /* n = round(a 2/pi): in the low bits of t, and as a double in fn */
+        const double t = a * 6.36619772367581382433e-01 + 6755399441055744.0;
         const double fn = t - 6755399441055744.0;
-        std::uint64_t n;
-        std::memcpy(&n, &t, sizeof n);
-        // x - fn pi/2 with pi/2 in three parts (fdlibm's rem_pio2): exact products, so
-        // that angles near a multiple of pi/2 keep their small sin or cos accurate
-        const double r1 = x[k] - fn * 1.57079632673412561417e+00;
+        /* a - fn pi/2, pi/2 in three parts (fdlibm's rem_pio2): exact products, so that
+         * angles near a multiple of pi/2 keep their small sin or cos accurate */
+        const double r1 = a - fn * 1.57079632673412561417e+00;
         const double w1 = fn * 6.07710050630396597660e-11;
         const double r2 = r1 - w1;
         const double w2 = fn * 2.02226624879595063154e-21 - ((r1 - r2) - w1);
         const double y = r2 - w2;
         const double z = y * y;
-        // the kernels' polynomials in Estrin's form (pairs first: a shorter chain)
+        /* the kernels' polynomials in Estrin's form (pairs first: a shorter chain) */
         const double z2 = z * z;
         const double z4 = z2 * z2;
-        const double s0 = y + (z * y) * ((-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03)
-            + z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06)
-            + z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10));
-        const double r = z * ((4.16666666666666019037e-02 + z * -1.38888888888741095749e-03)
-            + z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07)
-            + z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
+        const double s0 = y + (z * y) * ((-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) + z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) + z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10));
+        const double r = z * ((4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) + z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) + z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
         const double hz = 0.5 * z;
         const double w = 1.0 - hz;
         const double c0 = w + (((1.0 - w) - hz) + z * r);
-        // quadrant n mod 4: odd swaps sin and cos, then the signs (bit selects: no branches)
-        std::uint64_t sb, cb;
+        std::uint64_t n, sb, cb, odd, so, co;
+        std::memcpy(&n, &t, sizeof n);
         std::memcpy(&sb, &s0, sizeof sb);
         std::memcpy(&cb, &c0, sizeof cb);
-        const std::uint64_t odd = std::uint64_t(0) - (n & 1);
-        const std::uint64_t so = ((cb & odd) | (sb & ~odd)) ^ ((n & 2) << 62);
-        const std::uint64_t co = ((sb & odd) | (cb & ~odd)) ^ (((n + 1) & 2) << 62);
+        /* quadrant n mod 4: odd swaps sin and cos, then the signs */
+        odd = 0 - (n & 1);
+        so = ((cb & odd) | (sb & ~odd)) ^ ((n & 2) << 62);
+        co = ((sb & odd) | (cb & ~odd)) ^ (((n + 1) & 2) << 62);
         std::memcpy(&s[k], &so, sizeof so);
         std::memcpy(&c[k], &co, sizeof co);
     }
