@@ -30,9 +30,10 @@ def _horner(coeffs: tuple[str, ...]) -> str:
     return text
 
 
-def _estrin(c: tuple[str, ...]) -> str:
+def _estrin(c: tuple[str, ...], indent: str) -> str:
     """c0 + c1 z + ... + c5 z^5 in Estrin's form: pairs first, a shorter chain."""
-    return (f"(({c[0]} + z * {c[1]}) + z2 * ({c[2]} + z * {c[3]}) "
+    more = f"\n{indent}    "
+    return (f"(({c[0]} + z * {c[1]}){more}+ z2 * ({c[2]} + z * {c[3]}){more}"
             f"+ z4 * ({c[4]} + z * {c[5]}))")
 
 
@@ -55,8 +56,8 @@ def _kernel(real: str, bits: str, indent: str, load: str, unpack: list[str],
         "/* the kernels' polynomials in Estrin's form (pairs first: a shorter chain) */",
         f"const {real} z2 = z * z;",
         f"const {real} z4 = z2 * z2;",
-        f"const {real} s0 = y + (z * y) * {_estrin(_SIN)};",
-        f"const {real} r = z * {_estrin(_COS)};",
+        f"const {real} s0 = y + (z * y) * {_estrin(_SIN, indent)};",
+        f"const {real} r = z * {_estrin(_COS, indent)};",
         f"const {real} hz = 0.5 * z;",
         f"const {real} w = 1.0 - hz;",
         f"const {real} c0 = w + (((1.0 - w) - hz) + z * r);",
