@@ -52,12 +52,26 @@ def test_most_of_hyq_inverse_dynamics_is_paired() -> None:
     assert next(t for n, t in c.items() if n.endswith(".c")).count("const kindsl_pair ") > 300
 
 
-@pytest.mark.parametrize("algo", ["id", "fd", "jsim", "fk"])
-def test_pairs_give_the_bits_of_scalar_code(algo: str) -> None:
+def test_branches_of_other_shapes_pair_while_their_joints_agree() -> None:
+    """A random tree's sibling branches differ in shape; their first links still pair."""
+    for key in ("tree-fixed", "tree-floating"):
+        robot = load_model(key)
+        pairs = link_pairs(robot)
+        assert pairs, key
+        kind = {j.child: j.kind for j in robot.joints}
+        for a, b in pairs.items():
+            assert kind[a] == kind[b]
+            assert robot.parent(a) == robot.parent(b) or pairs.get(robot.parent(a) or "") \
+                == robot.parent(b)
+
+
+@pytest.mark.parametrize("key,algo", [("hyq", a) for a in ("id", "fd", "jsim", "fk")]
+                         + [("tree-floating", "id"), ("tree-fixed", "fd")])
+def test_pairs_give_the_bits_of_scalar_code(key: str, algo: str) -> None:
     """IEEE operations lane by lane are the scalar ones: equal, not merely close, in C and
     C++, with vectors and with the portable fallback (KINDSL_NO_VECTORS)."""
-    robot = load_model("hyq")
-    reqs = requests_for("hyq", robot)
+    robot = load_model(key)
+    reqs = requests_for(key, robot)
     for seed in range(2):
         st = random_state(robot, seed)
         scalar = runner.evaluate(robot, algo, st, None, "c", reqs, "-O2", STRICT, pairs=False)

@@ -23,7 +23,9 @@ _WINDOW = 8  # how far ahead in the other link's nodes a partner is looked for
 
 def link_pairs(robot: Robot) -> dict[str, str]:
     """Link -> its mirror: sibling subtrees of the same shape (joint kinds, branching),
-    paired in order and matched link by link, their own children included."""
+    paired in order and matched link by link, their own children included; then
+    sibling branches of other shapes, from their first links for as long as their
+    joints are of one kind."""
     joint_of = {j.child: j for j in robot.joints}
     shapes: dict[str, str] = {}
 
@@ -54,6 +56,26 @@ def link_pairs(robot: Robot) -> dict[str, str]:
         for kids in groups.values():
             for a, b in zip(kids[0::2], kids[1::2], strict=False):
                 match(a, b)
+    # branches of different shapes may still start alike: walk two of them in step
+    # while their joints are of one kind (a random tree's branches)
+    taken = set(out) | set(out.values())
+    for link in robot.topological_order():
+        free = [c for c in robot.children(link) if c not in taken]
+        while len(free) >= 2:
+            a = free.pop(0)
+            mate = next((c for c in free if joint_of[c].kind == joint_of[a].kind), None)
+            if mate is None:
+                continue
+            free.remove(mate)
+            b = mate
+            while a not in taken and b not in taken and joint_of[a].kind == joint_of[b].kind:
+                out[a] = b
+                taken |= {a, b}
+                ka = [c for c in robot.children(a) if c not in taken]
+                kb = [c for c in robot.children(b) if c not in taken]
+                if not ka or not kb:
+                    break
+                a, b = ka[0], kb[0]
     return out
 
 

@@ -199,6 +199,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     def vector(a: int, b: int) -> str:
         """Two arguments as one two-lane operand."""
         if a in pair_text and pairs[a].partner == b:
+            packed_used.add(pair_text[a])
             return pair_text[a]
         return psyn.pack(text[a], text[b])
 
@@ -212,6 +213,8 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
         return psyn.pair_op(g.op[u], ops[0], ops[1])
 
     pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
+    packed_used: set[str] = set()  # pair temporaries read as pairs
+    packed_only: set[str] = set()  # pairs of sin/cos/sqrt: read as pairs or not at all
     for n, i in enumerate(units):
         if i in pairs:
             v = pairs[i].partner
@@ -226,6 +229,8 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
             items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
                           Statement("pair", name, -1, expr)))
             pair_text[i] = name
+            if g.op[i] in FUNCS:
+                packed_only.add(name)
             for x in (i, v):
                 if g.op[x] in FUNCS:  # its scalar temporary and stores are made
                     continue
@@ -237,6 +242,8 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     for out, k, v in const_stores:
         spelled = text[v.i] if isinstance(v, Sym) else syn.literal(float(v))
         items.append((len(g) + 1.0, ("", "outputs"), Statement("store", out, k, spelled)))
+    unused = packed_only - packed_used  # their lanes are read as the scalars they are
+    items = [it for it in items if it[2].kind != "pair" or it[2].target not in unused]
     return _sections(items)
 
 
