@@ -1,4 +1,4 @@
-"""The C99 backend: one header and one source file per robot, <math.h> only."""
+"""The C99 backend: one header and one source file per robot, standard C99 headers only."""
 
 from __future__ import annotations
 
