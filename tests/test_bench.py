@@ -12,7 +12,7 @@ import pytest
 
 from kindsl.bench import report
 from kindsl.bench.codegen import ALGORITHMS
-from kindsl.bench.driver import BenchOptions, run_bench
+from kindsl.bench.driver import BenchOptions, quietest, run_bench
 from kindsl.cli import main
 
 MODEL = "ex-fancy"  # 5 joints r/p/r/p/r, runtime parameters: the adapters' hardest case
@@ -31,7 +31,17 @@ def _opts(work: Path, **kw: Any) -> BenchOptions:
 
 @pytest.fixture(scope="module")
 def summary(work: Path) -> dict[str, Any]:
-    return run_bench([MODEL], _opts(work), log=lambda _m: None)
+    return run_bench([MODEL], _opts(work, rounds=2), log=lambda _m: None)
+
+
+def test_the_quietest_round_is_the_one_where_pinocchio_was_fastest() -> None:
+    def run(pin: list[float], ours: list[float]) -> dict[str, Any]:
+        return {"functions": [{"name": "rnea", "impls": [{"name": "pinocchio", "ns": pin},
+                                                        {"name": "cpp", "ns": ours}]}]}
+
+    loaded, quiet = run([900.0, 950.0, 990.0], [50.0]), run([700.0, 710.0, 2000.0], [90.0])
+    assert quietest([loaded, quiet]) is quiet  # by Pinocchio's median only
+    assert quietest([loaded]) is loaded
 
 
 def test_every_function_equals_pinocchio_and_is_timed(summary: dict[str, Any]) -> None:

@@ -32,6 +32,10 @@ TOLERANCE = 1e-9
 class BenchOptions:
     states: int = 1000
     reps: int = 20
+    # Each robot's program runs this many times, all robots once per round; the table
+    # takes each robot's round where Pinocchio was fastest (the quietest machine,
+    # judged by the reference alone): the shared machine's load moves whole robots.
+    rounds: int = 1
     seed: int = 0
     out_dir: Path = Path("bench-out")
     build_dir: Path | None = None  # CMake's folder (default out_dir/build), reused between runs
@@ -171,22 +175,40 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
     exes = cmake_build(opts.harness, build_dir, benches, opts.jobs)
     log(f"[bench] CMake done in {time.perf_counter() - t0:.0f} s")
 
-    for r in runs:
-        for exe, _ in _executables(impls):
-            name = f"kb_{_safe(r.bench.label)}{exe}"
-            result = r.dir / f"result{exe}.json"
-            t0 = time.perf_counter()
-            res = subprocess.run([str(exes[name]), str(r.dir / "data"), str(result)],
-                                 capture_output=True, text=True, timeout=3600, check=False)
-            if res.returncode != 0:
-                r.error = f"{name}: {res.stderr.strip()}"
-                log(f"[bench] {r.bench.label}: FAILED {r.error}")
-                continue
-            r.raw[exe] = json.loads(result.read_text())
-            log(f"[bench] {r.bench.label}{exe}: timed in {time.perf_counter() - t0:.1f} s")
+    timed: dict[tuple[int, str], list[dict[str, Any]]] = {}
+    for k in range(max(1, opts.rounds)):
+        for ri, r in enumerate(runs):
+            for exe, _ in _executables(impls):
+                if r.error:
+                    continue
+                name = f"kb_{_safe(r.bench.label)}{exe}"
+                result = r.dir / f"result{exe}.json"
+                t0 = time.perf_counter()
+                res = subprocess.run([str(exes[name]), str(r.dir / "data"), str(result)],
+                                     capture_output=True, text=True, timeout=3600, check=False)
+                if res.returncode != 0:
+                    r.error = f"{name}: {res.stderr.strip()}"
+                    log(f"[bench] {r.bench.label}: FAILED {r.error}")
+                    continue
+                timed.setdefault((ri, exe), []).append(json.loads(result.read_text()))
+                log(f"[bench] {r.bench.label}{exe}: round {k + 1}, timed in "
+                    f"{time.perf_counter() - t0:.1f} s")
+    for (ri, exe), raws in timed.items():
+        if not runs[ri].error:
+            runs[ri].raw[exe] = quietest(raws)
+            (runs[ri].dir / f"result{exe}.json").write_text(json.dumps(runs[ri].raw[exe]))
     summary = summarise(runs, opts, impls)
     summary["machine"]["total_seconds"] = round(time.perf_counter() - t_start, 1)
     return summary
+
+
+def quietest(raws: list[dict[str, Any]]) -> dict[str, Any]:
+    """Of one program's runs, the one where Pinocchio's medians add up to the least."""
+    def pinocchio_ns(raw: dict[str, Any]) -> float:
+        return sum(statistics.median(i["ns"]) for f in raw["functions"] for i in f["impls"]
+                   if i["name"] == "pinocchio")
+
+    return min(raws, key=pinocchio_ns)
 
 
 def _executables(impls: list[Impl]) -> list[tuple[str, list[Impl]]]:
@@ -280,7 +302,8 @@ def summarise(runs: list[RobotRun], opts: BenchOptions, impls: list[Impl]) -> di
             "native_flags": "-O3 -DNDEBUG -march=native (our code only)",
             "pinocchio": first_raw.get("pinocchio_version", ""),
             "eigen": first_raw.get("eigen_version", ""),
-            "states": opts.states, "reps": opts.reps, "tolerance": opts.tolerance,
+            "states": opts.states, "reps": opts.reps, "rounds": max(1, opts.rounds),
+            "tolerance": opts.tolerance,
         },
         "robots": robots,
     }

@@ -63,7 +63,11 @@ def machine_lines(summary: dict[str, Any]) -> list[str]:
         f"ns per call = pass time / "
         f"{m['states']}; table: median over passes (min-max in brackets); ratio = "
         f"Pinocchio's median / ours; a speed is shown only where our outputs equal "
-        f"Pinocchio's on every state to {m['tolerance']:g} relative (max-norm)",
+        f"Pinocchio's on every state to {m['tolerance']:g} relative (max-norm)"
+        + (f"; each robot's program ran {m['rounds']} times (all robots once per round) "
+           f"and the table takes its run where Pinocchio's medians add up to the least "
+           f"(the quietest machine, judged by the reference alone)"
+           if m.get("rounds", 1) > 1 else ""),
     ]
 
 

@@ -32,6 +32,10 @@ def register(subparsers: Any) -> None:
                    help="100 states, 5 repetitions, no -march=native build (a smoke run)")
     p.add_argument("--states", type=int, default=None, help="random states (default 1000)")
     p.add_argument("--reps", type=int, default=None, help="timed passes (default 20)")
+    p.add_argument("--rounds", type=int, default=None,
+                   help="runs of each robot's program, all robots once per round; the table "
+                        "takes each robot's run where Pinocchio was fastest (default 3; 1 "
+                        "with --quick)")
     p.add_argument("--no-native", action="store_true", help="skip the -march=native build")
     p.add_argument("--no-c", action="store_true", help="skip the C backend")
     p.add_argument("--compile-timeout", type=float, default=300.0, metavar="S",
@@ -55,15 +59,18 @@ def run(args: argparse.Namespace) -> int:
     specs = list(args.models) or list(DEFAULT_SPECS)
     states = args.states if args.states is not None else (100 if args.quick else 1000)
     reps = args.reps if args.reps is not None else (5 if args.quick else 20)
-    if states < 1 or reps < 1:
-        print("kindsl bench: error: --states and --reps must be at least 1", file=sys.stderr)
+    rounds = args.rounds if args.rounds is not None else (1 if args.quick else 3)
+    if states < 1 or reps < 1 or rounds < 1:
+        print("kindsl bench: error: --states, --reps and --rounds must be at least 1",
+              file=sys.stderr)
         return 2
     impls = ["cpp"]
     if not args.no_c:
         impls.append("c")
     if not (args.no_native or args.quick):
         impls.append("cpp-native")
-    opts = BenchOptions(states=states, reps=reps, out_dir=Path(args.out), impls=tuple(impls),
+    opts = BenchOptions(states=states, reps=reps, rounds=rounds, out_dir=Path(args.out),
+                        impls=tuple(impls),
                         jobs=max(1, args.jobs), compile_timeout=args.compile_timeout,
                         max_ops=args.max_ops)
     try:
