@@ -155,6 +155,14 @@ def test_preallocated_outputs(built: tuple[Robot, ModuleType]) -> None:
     store = np.zeros(4 * nv * nv)  # an input inside the output: refused
     with pytest.raises(ValueError, match="'out' overlaps an input"):
         mod.joint_space_inertia(store[:4 * n].reshape(4, n), out=store.reshape(4, nv, nv))
+    # one state: the same contract
+    one = np.full((nv, nv), np.nan)
+    assert mod.joint_space_inertia(q[1], out=one) is one
+    assert np.array_equal(one, mod.joint_space_inertia(q[1]))
+    with pytest.raises(ValueError, match=rf"array of shape \({nv}, {nv}\), got shape"):
+        mod.joint_space_inertia(q[1], out=np.empty((4, nv, nv)))
+    with pytest.raises(ValueError, match="'out' overlaps an input"):
+        mod.joint_space_inertia(store[:n], out=store[:nv * nv].reshape(nv, nv))
 
 
 def test_transform_and_jacobian_by_frame_names(built: tuple[Robot, ModuleType]) -> None:
