@@ -9,6 +9,7 @@ that a failure never leaves a half-written output folder.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import re
 from collections.abc import Callable, Sequence
@@ -22,6 +23,7 @@ from kindsl import __version__
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import Function
+from kindsl.ir.pairs import link_pairs
 from kindsl.ir.schedule import Section, sanitize, schedule
 from kindsl.model import Joint, Robot
 
@@ -35,7 +37,7 @@ class GenerateOptions:
     scalar: str = "double"  # "double" or "float" (C); C++ is templated on the scalar
     requests: tuple[Request, ...] | None = None  # None: every link frame from the base
     model_path: str = ""  # as given on the command line, for the banner
-    pairs: bool = True  # C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
+    pairs: bool = True  # C, C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
 
 
 class Backend(Protocol):
@@ -60,6 +62,11 @@ class RobotContext:
     robot: Robot
     options: GenerateOptions
     functions: list[Function] = field(default_factory=list)
+
+    @functools.cached_property
+    def link_pairs(self) -> dict[str, str]:
+        """The robot's mirrored links (kindsl.ir.pairs.link_pairs), once for every function."""
+        return link_pairs(self.robot)
 
     @property
     def prefix(self) -> str:
@@ -132,6 +139,21 @@ def trig_read(expr: str, angles: list[str]) -> str:
     if not m or m.group(2) not in angles:
         return expr
     return f"trig_{m.group(1)[0]}[{angles.index(m.group(2))}]"
+
+
+def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
+    """The statements that fill trig_s and trig_c for `angles` with one kindsl_sincos call
+    (counted: C's form, which takes the count; C++'s takes arrays)."""
+    n = len(angles)
+    count = f"{n}, " if counted else ""
+    return [f"const {real} trig_x[{n}] = {{{', '.join(angles)}}};",
+            f"{real} trig_s[{n}];", f"{real} trig_c[{n}];",
+            f"kindsl_sincos({count}trig_x, trig_s, trig_c);"]
+
+
+def has_pairs(sections: list[Section]) -> bool:
+    """Whether a scheduled function kept any pair (it then needs the pair type)."""
+    return any(st.kind == "pair" for sec in sections for st in sec.statements)
 
 
 def counts_text(fn: Function) -> str:

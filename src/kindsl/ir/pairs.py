@@ -97,11 +97,10 @@ def pair_nodes(fn: Function, links: Mapping[str, str]) -> dict[int, Pair]:
     (a constant of the other sign, folded): the pair then multiplies lane 1's
     second operand by -1, which is exact."""
     g = fn.graph
-    order = g.reachable(fn.roots())
+    pairable = [i for i in g.reachable(fn.roots()) if g.op[i] in ARITH or g.op[i] in FUNCS]
     by_tag: dict[tuple[str, str], list[int]] = {}
-    for i in order:
-        if g.op[i] in ARITH or g.op[i] in FUNCS:
-            by_tag.setdefault(g.tag[i], []).append(i)
+    for i in pairable:
+        by_tag.setdefault(g.tag[i], []).append(i)
     lane1 = set(links.values())
     pos = dict.fromkeys(by_tag, 0)
     partner: dict[int, int] = {}
@@ -133,13 +132,11 @@ def pair_nodes(fn: Function, links: Mapping[str, str]) -> dict[int, Pair]:
                     (((au[0], av[1]), (au[1], av[0])), True)]
         return []
 
-    for u in order:
+    for u in pairable:
         link, step = g.tag[u]
         if link not in links or link in lane1 or u in partner:
             continue
         op = g.op[u]
-        if op not in ARITH and op not in FUNCS:
-            continue
         cands = by_tag.get((links[link], step), [])
         start = pos.get((links[link], step), 0)
         need = len(g.args[u])

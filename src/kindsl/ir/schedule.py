@@ -38,7 +38,7 @@ class PairSyntax(Syntax, Protocol):
 
 @dataclass(frozen=True)
 class Statement:
-    kind: str  # "temp" or "store"
+    kind: str  # "temp", "pair" (a two-lane temporary) or "store"
     target: str  # temporary's name, or (output name, flat index) spelled by the backend
     index: int  # flat output index for stores
     expr: str

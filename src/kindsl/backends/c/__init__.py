@@ -13,12 +13,14 @@ from kindsl.backends.common import (
     GenerateOptions,
     RobotContext,
     counts_text,
+    has_pairs,
     make_env,
+    sincos_lines,
     trig_angles,
     trig_read,
 )
 from kindsl.ir.function import Function
-from kindsl.ir.pairs import link_pairs, pair_nodes
+from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import sanitize, schedule
 
 
@@ -104,18 +106,15 @@ class CBackend:
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
         reserved += list(TRIG_NAMES)
         # double: the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
-        pairs = pair_nodes(fn, link_pairs(ctx.robot)) \
+        pairs = pair_nodes(fn, ctx.link_pairs) \
             if self.options.pairs and self.options.scalar == "double" else {}
         scheduled = schedule(fn, syn, frozenset(reserved), pairs)
         # double: every joint's sin and cos in one inline call (backends/c/sincos.py)
         angles = trig_angles(scheduled) if self.options.scalar == "double" else []
         sections = []
         if angles:
-            n = len(angles)
-            sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)", "lines": [
-                f"const double trig_x[{n}] = {{{', '.join(angles)}}};",
-                f"double trig_s[{n}];", f"double trig_c[{n}];",
-                f"kindsl_sincos({n}, trig_x, trig_s, trig_c);"]})
+            sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
+                             "lines": sincos_lines(angles, "double", counted=True)})
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -131,7 +130,7 @@ class CBackend:
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")
                 else d.replace("[", "[restrict ", 1) for d in decls]
         return {"name": f"{ctx.prefix}_{sanitize(fn.name)}", "short": fn.name,
-                "defs": defs, "sincos": bool(angles), "pairs": bool(pairs),
+                "defs": defs, "sincos": bool(angles), "pairs": has_pairs(scheduled),
                 "brief": fn.brief, "doc": fn.doc, "decls": decls, "docs": docs,
                 "voids": voids, "sections": sections, "counts": counts_text(fn),
                 "call": call, "outputs": outs, "inputs": [a.name for a in fn.inputs]}

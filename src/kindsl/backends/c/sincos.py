@@ -23,13 +23,6 @@ _COS = ("4.16666666666666019037e-02", "-1.38888888888741095749e-03",
         "2.08757232129817482790e-09", "-1.13596475577881948265e-11")
 
 
-def _horner(coeffs: tuple[str, ...]) -> str:
-    text = coeffs[-1]
-    for c in reversed(coeffs[:-1]):
-        text = f"({c} + z * {text})"
-    return text
-
-
 def _estrin(c: tuple[str, ...], indent: str) -> str:
     """c0 + c1 z + ... + c5 z^5 in Estrin's form: pairs first, a shorter chain."""
     more = f"\n{indent}    "

@@ -13,12 +13,14 @@ from kindsl.backends.common import (
     GenerateOptions,
     RobotContext,
     counts_text,
+    has_pairs,
     make_env,
+    sincos_lines,
     trig_angles,
     trig_read,
 )
 from kindsl.ir.function import Function, Output
-from kindsl.ir.pairs import link_pairs, pair_nodes
+from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import SYMBOLS, sanitize, schedule
 
 
@@ -118,16 +120,13 @@ class CppBackend:
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
         reserved += [*TRIG_NAMES, "KPair"]
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
-        pairs = pair_nodes(fn, link_pairs(ctx.robot)) if self.options.pairs else {}
+        pairs = pair_nodes(fn, ctx.link_pairs) if self.options.pairs else {}
         scheduled = schedule(fn, syn, frozenset(reserved), pairs)
         angles = trig_angles(scheduled)
         sections = []
         if angles:
-            n = len(angles)
-            sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)", "lines": [
-                f"const Scalar trig_x[{n}] = {{{', '.join(angles)}}};",
-                f"Scalar trig_s[{n}];", f"Scalar trig_c[{n}];",
-                "kindsl_sincos(trig_x, trig_s, trig_c);"]})
+            sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
+                             "lines": sincos_lines(angles, "Scalar", counted=False)})
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -139,9 +138,8 @@ class CppBackend:
                 else:
                     lines.append(f"{store(by_name[st.target], st.index)} = {expr};")
             sections.append({"title": sec.title, "lines": lines})
-        uses_pairs = any(st.kind == "pair" for sec in scheduled for st in sec.statements)
         return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
-                "pairs": uses_pairs,
+                "pairs": has_pairs(scheduled),
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,
                 "counts": counts_text(fn), "call": call, "outputs": outs,
                 "inputs": [a.name for a in fn.inputs]}
