@@ -289,25 +289,14 @@ def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
 
 def joint_space_inertia(sm: SymModel, q: list[Any], floating: bool) -> list[list[Any]]:
     """CRBA: M (n x n), or (6 + n) x (6 + n) with the base first ([angular; linear])."""
-    g = sm.graph
-    n = sm.n
-    kin = Kin(sm, q)
-    ic = composite_bodies(sm, kin)
-    off = 6 if floating else 0
-    size = n + off
-    m: list[list[Any]] = [[0.0] * size for _ in range(size)]
+    g, n = sm.graph, sm.n
+    kin, ic, off, m = _crba_start(sm, q, floating)
     for i in range(n):
         b = i + 1
-        jd = sm.joints[i]
-        name = sm.link_name(b)
-        with g.section(name, "joint-space inertia"):
-            if jd.kind is REV:
-                fn, ff = ic[b].apply(EZ, ZERO)
-            else:
-                fn, ff = ic[b].apply(ZERO, EZ)
+        with g.section(sm.link_name(b), "joint-space inertia"):
+            fn, ff = _crba_column(sm, ic, m, i, off)
             col = i + off
-            m[col][col] = fn[2] if jd.kind is REV else ff[2]
-            j, lk = i, b
+            j = i
             while True:
                 p = sm.joints[j].parent
                 if p == 0 and not floating:
@@ -319,31 +308,50 @@ def joint_space_inertia(sm: SymModel, q: list[Any], floating: bool) -> list[list
                     for k, x in enumerate((*fn, *ff)):
                         m[k][col] = m[col][k] = x
                     break
-                j, lk = p - 1, p
+                j = p - 1
                 pj = sm.joints[j]
                 x = fn[2] if pj.kind is REV else ff[2]
                 m[j + off][col] = m[col][j + off] = x
-            del lk
     if floating:
-        with g.section(sm.link_name(0), "joint-space inertia"):
-            mb = ic[0].matrix()
-            for a in range(6):
-                for c in range(6):
-                    m[a][c] = mb[a][c]
+        _crba_base_block(sm, ic, m)
     return m
+
+
+def _crba_start(sm: SymModel, q: list[Any], floating: bool
+                ) -> tuple[Kin, list[Body], int, list[list[Any]]]:
+    """Both CRBA forms' start: kinematics, composite inertias, the base's offset in M and
+    M itself, zero."""
+    kin = Kin(sm, q)
+    ic = composite_bodies(sm, kin)
+    off = 6 if floating else 0
+    size = sm.n + off
+    return kin, ic, off, [[0.0] * size for _ in range(size)]
+
+
+def _crba_column(sm: SymModel, ic: list[Body], m: list[list[Any]], i: int, off: int
+                 ) -> tuple[Any, Any]:
+    """Joint i's composite force (moment, force) in its link's frame; M's diagonal entry."""
+    jd = sm.joints[i]
+    fn, ff = ic[i + 1].apply(EZ, ZERO) if jd.kind is REV else ic[i + 1].apply(ZERO, EZ)
+    m[i + off][i + off] = fn[2] if jd.kind is REV else ff[2]
+    return fn, ff
+
+
+def _crba_base_block(sm: SymModel, ic: list[Body], m: list[list[Any]]) -> None:
+    """A floating base's 6 x 6 block: the whole robot's composite inertia."""
+    with sm.graph.section(sm.link_name(0), "joint-space inertia"):
+        mb = ic[0].matrix()
+        for a in range(6):
+            for c in range(6):
+                m[a][c] = mb[a][c]
 
 
 def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool) -> list[list[Any]]:
     """CRBA with each column's force in base coordinates: M_ij = S_i . F_j with both in
     the base frame, a dot product per entry instead of a transform per step up the tree
     (fewer operations for long chains; joint_space_inertia's for short ones)."""
-    g = sm.graph
-    n = sm.n
-    kin = Kin(sm, q)
-    ic = composite_bodies(sm, kin)
-    off = 6 if floating else 0
-    size = n + off
-    m: list[list[Any]] = [[0.0] * size for _ in range(size)]
+    g, n = sm.graph, sm.n
+    kin, ic, off, m = _crba_start(sm, q, floating)
     eye: M3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
     rot: list[M3] = [eye] * (n + 1)
     pos: list[V3] = [ZERO] * (n + 1)
@@ -359,9 +367,8 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool) -> list
         b = i + 1
         jd = sm.joints[i]
         with g.section(sm.link_name(b), "joint-space inertia"):
-            fn, ff = ic[b].apply(EZ, ZERO) if jd.kind is REV else ic[b].apply(ZERO, EZ)
+            fn, ff = _crba_column(sm, ic, m, i, off)
             col = i + off
-            m[col][col] = fn[2] if jd.kind is REV else ff[2]
             if jd.parent == 0 and not floating:
                 continue
             fw = vec.mv(rot[b], ff)
@@ -376,11 +383,7 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool) -> list
                 for k, v in enumerate((*nw, *fw)):
                     m[k][col] = m[col][k] = v
     if floating:
-        with g.section(sm.link_name(0), "joint-space inertia"):
-            mb = ic[0].matrix()
-            for a in range(6):
-                for c in range(6):
-                    m[a][c] = mb[a][c]
+        _crba_base_block(sm, ic, m)
     return m
 
 
