@@ -93,12 +93,9 @@ def forward_dynamics_aba(sm: SymModel, q: list[Any], qd: list[Any], tau: list[An
         pn[b] = vec.add(vec.cross(w[b], hn), vec.cross(v[b], hf))
         pf[b] = vec.cross(w[b], hf)
         if fext is not None:
-            fe = fext[b]
-            if sm.shift[b] != 0.0:
-                d = sm.shift[b]
-                fe = [fe[0] + d * fe[4], fe[1] - d * fe[3], fe[2], *fe[3:]]
-            pn[b] = vec.sub(pn[b], tuple(fe[:3]))
-            pf[b] = vec.sub(pf[b], tuple(fe[3:]))
+            fn, ff = sm.local_wrench(b, fext[b])
+            pn[b] = vec.sub(pn[b], fn)
+            pf[b] = vec.sub(pf[b], ff)
 
     if floating:
         assert base_v is not None

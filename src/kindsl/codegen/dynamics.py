@@ -51,8 +51,11 @@ class Kin:
                 name = sm.robot.joints[i].name
                 with g.section(sm.link_name(i + 1), "joint sin/cos"):
                     c, s = g.cos(q[i]), g.sin(q[i])
-                g.label(c, f"c_{name}")
-                g.label(s, f"s_{name}")
+                    g.label(c, f"c_{name}")
+                    g.label(s, f"s_{name}")
+                    if jd.zoff != (1.0, 0.0):  # the angle q + offset
+                        co, so = jd.zoff
+                        c, s = c * co - s * so, s * co + c * so
                 self.cs.append((c, s))
             else:
                 self.cs.append((1.0, 0.0))
@@ -197,11 +200,7 @@ def inverse_dynamics(sm: SymModel, st: State, bodies: list[Any] | None = None
             nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
                             vec.cross(bd.h, ad[b]))
             if st.fext is not None:
-                fe = st.fext[b]
-                if sm.shift[b] != 0.0:  # moment about the shifted origin: n - (d z) x f
-                    d = sm.shift[b]
-                    fe = [fe[0] + d * fe[4], fe[1] - d * fe[3], fe[2], *fe[3:]]
-                fn, ff = tuple(fe[:3]), tuple(fe[3:])
+                fn, ff = sm.local_wrench(b, st.fext[b])
                 if jf[b]:
                     fn, ff = vec.rz(c, s, fn), vec.rz(c, s, ff)
                 nn[b] = vec.sub(nn[b], fn)

@@ -21,7 +21,7 @@ from kindsl.codegen.dynamics import (
     ltl_solve,
 )
 from kindsl.codegen.kinematics import Chains, homogeneous
-from kindsl.codegen.model import SymModel, choose_shifts, shifted_for_dynamics, sym_model
+from kindsl.codegen.model import LinkFrames, SymModel, choose_frames, reframed_for_dynamics, sym_model
 from kindsl.codegen.vec import V3
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, Function, Output
@@ -56,22 +56,22 @@ class _Builder:
         self.n = robot.dof
         self.floating = robot.floating
         self.nv = self.n + (6 if robot.floating else 0)
-        self._shifts: list[float] | None = None
+        self._frames: LinkFrames | None = None
 
     def start(self, shifted: bool = True) -> tuple[Graph, SymModel]:
-        """A graph and the model over it; `shifted` (joint-space outputs only) slides link
-        origins along their axes for fewer terms."""
+        """A graph and the model over it; `shifted` (joint-space outputs only) slides and
+        turns link frames about their axes for fewer terms."""
         g = Graph()
         sm = sym_model(self.robot, g)
         if not shifted:
             return g, sm
-        if self._shifts is None:
-            self._shifts = choose_shifts(self.robot, self._id_count)
-        return g, shifted_for_dynamics(sm, self._shifts)
+        if self._frames is None:
+            self._frames = choose_frames(self.robot, self._id_count)
+        return g, reframed_for_dynamics(sm, self._frames)
 
-    def _id_count(self, shifts: list[float]) -> int:
+    def _id_count(self, frames: LinkFrames) -> int:
         g = Graph()
-        sm = shifted_for_dynamics(sym_model(self.robot, g), shifts)
+        sm = reframed_for_dynamics(sym_model(self.robot, g), frames)
         names = ["q", "qd", "qdd", *(["base_v", "base_a"] if self.floating else []), "gravity"]
         _, st = self.state(g, names)
         wrench, tau = inverse_dynamics(sm, st)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
@@ -24,6 +25,9 @@ class JointData:
     parent: int  # parent link index (0 = base)
     rot: M3  # R(parent <- joint frame)
     trans: V3  # joint frame origin in parent coordinates
+    # cos and sin of a constant that a revolute joint's rotation adds to q: the child is
+    # at rot Rz(offset + q), which lets rot be sparse (the theta of Denavit-Hartenberg)
+    zoff: tuple[float, float] = (1.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -52,10 +56,25 @@ class SymModel:
     frames: dict[str, FrameData]
     shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
     dyn_bodies: list[Any] | None = None  # inertial parameters for dynamics, if not regrouped
+    turn: list[float] = field(default_factory=list)  # link axes turned about z (dynamics)
 
     def __post_init__(self) -> None:
         if not self.shift:
             self.shift = [0.0] * (len(self.joints) + 1)
+        if not self.turn:
+            self.turn = [0.0] * (len(self.joints) + 1)
+
+    def local_wrench(self, b: int, fe: list[Any]) -> tuple[V3, V3]:
+        """A wrench [n; f] given in link b's own frame, in the frame the dynamics use for
+        it (origin slid by shift[b], axes turned by turn[b]): (moment, force)."""
+        n, f = tuple(fe[:3]), tuple(fe[3:6])
+        d = self.shift[b]
+        if d != 0.0:  # moment about the slid origin: n - (d z) x f
+            n = (n[0] + d * f[1], n[1] - d * f[0], n[2])
+        if self.turn[b] != 0.0:
+            c, s = _cos_sin(self.turn[b])
+            n, f = vec.rzt(c, s, n), vec.rzt(c, s, f)
+        return n, f  # type: ignore[return-value]
 
     @property
     def n(self) -> int:
@@ -118,11 +137,85 @@ def sym_model(robot: Robot, g: Graph) -> SymModel:
     return SymModel(robot, g, joints, bodies, frames)
 
 
+# -- link frames for the dynamics -------------------------------------------------------
+#
+# Joint-space results (joint forces, M, joint accelerations) do not depend on where a
+# link's frame sits on its joint axis or how it is turned about it: the two freedoms
+# Denavit-Hartenberg frames use. The dynamics choose both per link for sparse joint
+# placements: fewer terms in every transform. The base never moves (its wrench and
+# accelerations are outputs in its frame), and named frames keep their links' frames.
+
+
+@dataclass(frozen=True)
+class LinkFrames:
+    """Each link's frame for the dynamics: its origin slid shift[b] along its z axis, its
+    axes turned turn[b] about it (base first; the base's are 0)."""
+
+    shift: tuple[float, ...]
+    turn: tuple[float, ...]
+
+    @staticmethod
+    def none(n: int) -> LinkFrames:
+        return LinkFrames((0.0,) * (n + 1), (0.0,) * (n + 1))
+
+    def __bool__(self) -> bool:
+        return any(self.shift) or any(self.turn)
+
+    def slid(self, shift: list[float]) -> LinkFrames:
+        return LinkFrames(tuple(shift), self.turn)
+
+
 def _nonzero(x: Any) -> bool:
     return not isinstance(x, float) or x != 0.0
 
 
-def _placements(sm: SymModel, d: list[float]) -> list[V3]:
+def _cos_sin(angle: float) -> tuple[float, float]:
+    return snap(math.cos(angle)), snap(math.sin(angle))
+
+
+def _tidy(v: tuple[float, ...]) -> tuple[float, ...]:
+    """Rounding left by a turn (1e-17 where a zero was made) set back to 0."""
+    top = max((abs(x) for x in v), default=0.0)
+    return tuple(0.0 if abs(x) <= 1e-13 * top else x for x in v)
+
+
+def _turn_rows(c: float, s: float, r: M3) -> M3:
+    """Rz(a)^T r: r's rows seen from axes turned by a about z."""
+    return ((c * r[0][0] + s * r[1][0], c * r[0][1] + s * r[1][1], c * r[0][2] + s * r[1][2]),
+            (c * r[1][0] - s * r[0][0], c * r[1][1] - s * r[0][1], c * r[1][2] - s * r[0][2]),
+            r[2])  # type: ignore[return-value]
+
+
+def _turn_cols(c: float, s: float, r: M3) -> M3:
+    """r Rz(a)."""
+    return tuple((c * row[0] + s * row[1], c * row[1] - s * row[0], row[2])  # type: ignore[return-value]
+                 for row in r)
+
+
+def _snap_rot(r: M3) -> M3:
+    return tuple(tuple(snap(x) for x in row) for row in r)  # type: ignore[return-value]
+
+
+def _absorb_z(r: M3) -> tuple[M3, tuple[float, float]]:
+    """r = r1 Rz(b) with r1's bottom-left entry zero (r1 = Rz(phi) Rx(alpha)): a revolute
+    joint adds b to its angle and applies r1, which has two zeros more than a full
+    rotation. r itself where that saves nothing."""
+    def nnz(m: M3) -> int:
+        return sum(map(_nonzero, (x for row in m for x in row)))
+
+    best, off = r, (1.0, 0.0)
+    # the bottom-left zero; or, for an axis along the parent's z (r = Rz(phi) diag(1,
+    # +-1, +-1)), r1 = diag(1, +-1, +-1)
+    for b in (math.atan2(r[2][0], r[2][1]), math.atan2(r[1][0], r[0][0]),
+              -math.atan2(r[1][0], r[0][0])):
+        c, s = _cos_sin(b)
+        r1 = _snap_rot(_turn_cols(c, -s, r))
+        if nnz(r1) < nnz(best):
+            best, off = r1, (c, s)
+    return best, off
+
+
+def _placements(sm: SymModel, d: tuple[float, ...]) -> list[V3]:
     """Joint translations when link b's origin moves by d[b] along its z axis."""
     out = []
     for i, jd in enumerate(sm.joints):
@@ -143,34 +236,58 @@ class _NoGraph:
         yield
 
 
-def _shifted(sm: SymModel, d: list[float]) -> SymModel:
-    ts = _placements(sm, d)
-    joints = [replace(jd, trans=ts[i]) for i, jd in enumerate(sm.joints)]
+def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
+    """The model with every link in the frame `fr` gives it (constants only)."""
+    ts = _placements(sm, fr.shift)
+    cs = [_cos_sin(a) for a in fr.turn]
+    joints = []
+    for i, jd in enumerate(sm.joints):
+        b, p = i + 1, jd.parent
+        (cp, sp), (cb, sb) = cs[p], cs[b]
+        t = _tidy(vec.rzt(cp, sp, ts[i]))
+        rot = _snap_rot(_turn_cols(cb, sb, _turn_rows(cp, sp, jd.rot)))
+        zoff = (1.0, 0.0)
+        if jd.kind is JointKind.REVOLUTE:
+            rot, zoff = _absorb_z(rot)
+        joints.append(replace(jd, rot=rot, trans=t, zoff=zoff))  # type: ignore[arg-type]
     bodies = list(sm.bodies)
     for b in range(1, sm.n + 1):
-        if d[b] != 0.0:
-            bd = bodies[b]
-            m, h, t, z = bd.mass, bd.h, bd.tensor, -d[b]
+        bd = bodies[b]
+        m, h, t = bd.mass, bd.h, bd.tensor
+        if fr.shift[b] != 0.0:
+            z = -fr.shift[b]
             # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O
             rh = z * h[2]
             mr = (0.0, 0.0, m * z)
             r = (0.0, 0.0, z)
-            tensor = tuple(tuple(snap(t[a][c] + (m * z * z + 2.0 * rh if a == c else 0.0)
-                                      - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c])
-                                 for c in range(3)) for a in range(3))
-            bodies[b] = BodyData(m, (h[0], h[1], snap(h[2] + m * z)), tensor)  # type: ignore[arg-type]
-    return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, d)
+            t = tuple(tuple(snap(t[a][c] + (m * z * z + 2.0 * rh if a == c else 0.0)
+                                 - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c])
+                            for c in range(3)) for a in range(3))  # type: ignore[assignment]
+            h = (h[0], h[1], snap(h[2] + m * z))
+        if fr.turn[b] != 0.0:
+            c, s = cs[b]
+            h = _tidy(vec.rzt(c, s, h))  # type: ignore[assignment]
+            flat = _tidy(tuple(x for row in vec.rz_m(c, -s, t) for x in row))
+            t = vec.sym_m((flat[0:3], flat[3:6], flat[6:9]))  # type: ignore[arg-type]
+        if (m, h, t) != (bd.mass, bd.h, bd.tensor):
+            bodies[b] = BodyData(m, h, t)
+    return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, list(fr.shift),
+                    turn=list(fr.turn))
 
 
-def _cost(sm: SymModel, d: list[float]) -> int:
-    """Non-zero joint offsets (weight 2: a cross product term each way) and non-zero
-    inertial parameters once regrouped."""
+def _cost(sm: SymModel, fr: LinkFrames) -> int:
+    """Non-zero joint offsets (weight 2: a cross product term each way), rotation entries
+    (2, or 1 for +-1: each is a term in every transform), angle offsets off the right
+    angles (2) and non-zero inertial parameters once regrouped."""
     from kindsl.codegen.dynamics import regrouped_bodies
 
-    shifted = _shifted(sm, d)
-    cost = 2 * sum(_nonzero(x) for jd in shifted.joints for x in jd.trans)
-    probe = SymModel(sm.robot, _NoGraph(), shifted.joints, shifted.bodies,  # type: ignore[arg-type]
-                     sm.frames, d)
+    moved = _reframed(sm, fr)
+    cost = 2 * sum(_nonzero(x) for jd in moved.joints for x in jd.trans)
+    for jd in moved.joints:
+        cost += sum(0 if x == 0.0 else (1 if abs(x) == 1.0 else 2) for row in jd.rot for x in row)
+        cost += 2 * (jd.zoff[0] * jd.zoff[1] != 0.0)
+    probe = SymModel(sm.robot, _NoGraph(), moved.joints, moved.bodies,  # type: ignore[arg-type]
+                     sm.frames)
     for bd in regrouped_bodies(probe)[1:]:
         t = bd.tensor
         cost += sum(_nonzero(x) for x in (bd.mass, *bd.h, t[0][0], t[0][1], t[0][2], t[1][1],
@@ -178,30 +295,32 @@ def _cost(sm: SymModel, d: list[float]) -> int:
     return cost
 
 
-def shifted_for_dynamics(sm: SymModel, d: list[float] | None = None) -> SymModel:
-    """The same robot with each link's origin slid along its joint axis where that
-    zeroes joint offsets (the freedom Denavit-Hartenberg frames use): fewer terms in
-    every cross product with an offset. Joint-space results do not change; the base
-    never moves (its wrench and accelerations are outputs), and frames keep theirs."""
-    if d is not None:
-        return _shifted(sm, d) if any(d) else sm
+def _constant(sm: SymModel) -> bool:
+    return not sm.robot.params and all(isinstance(x, float) for jd in sm.joints
+                                       for x in (*jd.trans, *(v for row in jd.rot for v in row)))
+
+
+def _search_shifts(sm: SymModel, turn: tuple[float, ...]) -> LinkFrames:
+    """Link origins slid along their axes where that zeroes joint offsets, the axes turned
+    by `turn`: coordinate descent on _cost."""
     n = sm.n
-    if sm.robot.params or any(not isinstance(x, float) for jd in sm.joints
-                              for x in (*jd.trans, *(v for row in jd.rot for v in row))):
-        return sm  # offsets that depend on runtime parameters stay where they are
+    fr = LinkFrames((0.0,) * (n + 1), turn)
     d = [0.0] * (n + 1)
-    best = _cost(sm, d)
+    best = _cost(sm, fr)
+    cs = [_cos_sin(a) for a in turn]
     for _ in range(3):
         improved = False
         for b in range(1, n + 1):
             cands: set[float] = {0.0}
             d0 = d[:]
             d0[b] = 0.0
-            ts = _placements(sm, d0)
+            ts = _placements(sm, tuple(d0))
             jd = sm.joints[b - 1]
+            # the turned parent sees the offset and the axis turned alike
+            tb = vec.rzt(*cs[jd.parent], ts[b - 1])
+            axis = vec.rzt(*cs[jd.parent], (jd.rot[0][2], jd.rot[1][2], jd.rot[2][2]))
             for k in range(3):
-                tk = ts[b - 1][k]
-                rk = jd.rot[k][2]
+                tk, rk = tb[k], axis[k]
                 # an axis component within rounding of 0 (1e-12 from rpy) would ask for a
                 # slide of 1e8 m, whose m d^2 terms cancel catastrophically (talos' grippers)
                 if isinstance(tk, float) and isinstance(rk, float) and abs(rk) > 1e-6 \
@@ -215,32 +334,76 @@ def shifted_for_dynamics(sm: SymModel, d: list[float] | None = None) -> SymModel
                     continue
                 trial = d0[:]
                 trial[b] = c
-                cost = _cost(sm, trial)
+                cost = _cost(sm, fr.slid(trial))
                 if cost < best:
                     best, d, improved = cost, trial, True
         if not improved:
             break
-    if not any(d):
+    return fr.slid(d)
+
+
+def _dh_turns(sm: SymModel) -> tuple[float, ...]:
+    """Each link turned about its axis so that its main child's axis (the child with the
+    largest subtree) has no x component: that joint's rotation is then Rx(alpha), the
+    rest of it going into the child's angle. An axis parallel to the link's turns it so
+    that the child's offset has no y component."""
+    n = sm.n
+    size = [1] * (n + 1)
+    for i in reversed(range(n)):
+        size[sm.joints[i].parent] += size[i + 1]
+    main: dict[int, int] = {}
+    for i, jd in enumerate(sm.joints):
+        p = jd.parent
+        if p > 0 and (p not in main or size[i + 1] > size[main[p] + 1]):
+            main[p] = i
+    turn = [0.0] * (n + 1)
+    for p, i in main.items():
+        jd = sm.joints[i]
+        ux, uy = jd.rot[0][2], jd.rot[1][2]
+        if math.hypot(ux, uy) > 1e-9:
+            turn[p] = math.atan2(-ux, uy)
+        elif math.hypot(jd.trans[0], jd.trans[1]) > 1e-12:
+            turn[p] = math.atan2(jd.trans[1], jd.trans[0])
+    return tuple(turn)
+
+
+def reframed_for_dynamics(sm: SymModel, fr: LinkFrames | None = None) -> SymModel:
+    """The same robot with each link's frame as `fr` gives it, or as the heuristics above
+    choose (origins slid to zero joint offsets, axes as Denavit-Hartenberg turns them) if
+    fr is None. Models whose placements depend on runtime parameters stay as they are."""
+    if not _constant(sm):
         return sm
-    return _shifted(sm, d)
+    if fr is None:
+        fr = _search_shifts(sm, (0.0,) * (sm.n + 1))
+    return _reframed(sm, fr)
 
 
-def choose_shifts(robot: Robot, count: Any, exhaustive_up_to: int = 12) -> list[float]:
-    """Origin shifts for the dynamics: the offset heuristic above, then (for small
-    trees) each link's shift undone where that lowers `count(shifts)`, the op count
-    of inverse dynamics: count after every idea and keep what pays."""
+def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12) -> LinkFrames:
+    """Link frames for the dynamics: the shift heuristic with and without the
+    Denavit-Hartenberg turns, whichever gives `count(frames)` (the op count of inverse
+    dynamics) fewer; then, for small trees, each link's shift undone where that lowers
+    the count: count after every idea and keep what pays."""
     from kindsl.ir import Graph
 
-    sm = shifted_for_dynamics(sym_model(robot, Graph()))
-    d = list(sm.shift)
-    if robot.dof > exhaustive_up_to or not any(d):
-        return d
-    best = count(d)
+    sm = sym_model(robot, Graph())
+    if not _constant(sm):
+        return LinkFrames.none(robot.dof)
+    fr = _search_shifts(sm, (0.0,) * (robot.dof + 1))
+    best = count(fr)
+    turn = _dh_turns(sm)
+    if any(turn):
+        trial = _search_shifts(sm, turn)
+        c = count(trial)
+        if c < best:
+            best, fr = c, trial
+    if robot.dof > exhaustive_up_to or not any(fr.shift):
+        return fr
+    d = list(fr.shift)
     for b in range(1, robot.dof + 1):
         if d[b] != 0.0:
-            trial = d[:]
-            trial[b] = 0.0
-            c = count(trial)
+            trial_d = d[:]
+            trial_d[b] = 0.0
+            c = count(fr.slid(trial_d))
             if c < best:
-                best, d = c, trial
-    return d
+                best, d = c, trial_d
+    return fr.slid(d)
