@@ -21,7 +21,13 @@ from kindsl.codegen.dynamics import (
     ltl_solve,
 )
 from kindsl.codegen.kinematics import Chains, homogeneous
-from kindsl.codegen.model import LinkFrames, SymModel, choose_frames, reframed_for_dynamics, sym_model
+from kindsl.codegen.model import (
+    LinkFrames,
+    SymModel,
+    choose_frames,
+    reframed_for_dynamics,
+    sym_model,
+)
 from kindsl.codegen.vec import V3
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, Function, Output

@@ -74,7 +74,7 @@ class SymModel:
         if self.turn[b] != 0.0:
             c, s = _cos_sin(self.turn[b])
             n, f = vec.rzt(c, s, n), vec.rzt(c, s, f)
-        return n, f  # type: ignore[return-value]
+        return n, f
 
     @property
     def n(self) -> int:
@@ -183,7 +183,7 @@ def _turn_rows(c: float, s: float, r: M3) -> M3:
     """Rz(a)^T r: r's rows seen from axes turned by a about z."""
     return ((c * r[0][0] + s * r[1][0], c * r[0][1] + s * r[1][1], c * r[0][2] + s * r[1][2]),
             (c * r[1][0] - s * r[0][0], c * r[1][1] - s * r[0][1], c * r[1][2] - s * r[0][2]),
-            r[2])  # type: ignore[return-value]
+            r[2])
 
 
 def _turn_cols(c: float, s: float, r: M3) -> M3:
@@ -244,16 +244,18 @@ def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
     for i, jd in enumerate(sm.joints):
         b, p = i + 1, jd.parent
         (cp, sp), (cb, sb) = cs[p], cs[b]
-        t = _tidy(vec.rzt(cp, sp, ts[i]))
+        tr = _tidy(vec.rzt(cp, sp, ts[i]))
         rot = _snap_rot(_turn_cols(cb, sb, _turn_rows(cp, sp, jd.rot)))
         zoff = (1.0, 0.0)
         if jd.kind is JointKind.REVOLUTE:
             rot, zoff = _absorb_z(rot)
-        joints.append(replace(jd, rot=rot, trans=t, zoff=zoff))  # type: ignore[arg-type]
+        joints.append(replace(jd, rot=rot, trans=tr, zoff=zoff))  # type: ignore[arg-type]
     bodies = list(sm.bodies)
     for b in range(1, sm.n + 1):
         bd = bodies[b]
-        m, h, t = bd.mass, bd.h, bd.tensor
+        m = bd.mass
+        h: V3 = bd.h
+        t: M3 = bd.tensor
         if fr.shift[b] != 0.0:
             z = -fr.shift[b]
             # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O

@@ -1,0 +1,99 @@
+"""The link frames the dynamics choose (origins slid along, axes turned about the joint
+axes) change no joint-space result and make the joint rotations sparse."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from kindsl.codegen import model
+from kindsl.codegen.aba import forward_dynamics_aba
+from kindsl.codegen.dynamics import inverse_dynamics, joint_space_inertia
+from kindsl.codegen.functions import _Builder
+from kindsl.codegen.model import (
+    LinkFrames,
+    SymModel,
+    choose_frames,
+    reframed_for_dynamics,
+    sym_model,
+)
+from kindsl.ir import Graph
+from kindsl.model import Robot
+from kindsl.model.random_tree import random_tree
+
+TREES = [(1, 0.0, False), (2, 0.4, False), (3, 0.3, True), (4, 0.0, True)]
+
+
+def _traced(robot: Robot, frames: LinkFrames | None, algo: str, seed: int) -> np.ndarray:
+    """One algorithm traced over the model in `frames` (None: the model's own frames),
+    evaluated on a random state."""
+    b = _Builder(robot)
+    g = Graph()
+    sm: SymModel = sym_model(robot, g)
+    if frames is not None:
+        sm = reframed_for_dynamics(sm, frames)
+    names = ["q", "qd", "qdd", "tau", "gravity", "f_ext"]
+    if robot.floating:
+        names += ["base_v", "base_a"]
+    _, st = b.state(g, names)
+    rng = np.random.default_rng(seed)
+    values = {nm: list(rng.uniform(-2, 2, b.arg(Graph(), nm)[0].size)) for nm in names}
+    out: list[Any]
+    if algo == "id":
+        wrench, tau = inverse_dynamics(sm, st)
+        out = [*wrench, *tau] if robot.floating else tau
+    elif algo == "m":
+        out = [x for row in joint_space_inertia(sm, st.q, robot.floating) for x in row]
+    else:
+        base_a, qdd = forward_dynamics_aba(sm, st.q, st.qd, st.tau,  # type: ignore[attr-defined]
+                                           st.gravity, st.base_v if robot.floating else None,
+                                           st.fext)
+        out = [*base_a, *qdd]
+    return np.array(g.evaluate(out, values), dtype=float)
+
+
+@pytest.mark.parametrize(("seed", "branching", "floating"), TREES)
+@pytest.mark.parametrize("algo", ["id", "m", "fd"])
+def test_chosen_frames_change_no_joint_space_result(seed: int, branching: float,
+                                                    floating: bool, algo: str) -> None:
+    robot = random_tree(8, seed=seed, branching=branching, prismatic=0.3, floating=floating,
+                        user_frames=0)
+    raw = sym_model(robot, Graph())
+    # the turns whether or not they pay for inverse dynamics (choose_frames may drop them)
+    frames = model._search_shifts(raw, model._dh_turns(raw))
+    assert any(frames.turn) and any(frames.shift), "nothing moved: the test checks nothing"
+    want = _traced(robot, None, algo, seed)
+    got = _traced(robot, frames, algo, seed)
+    scale = max(1.0, float(np.max(np.abs(want))))
+    assert np.max(np.abs(got - want)) <= 1e-10 * scale
+
+
+def _nonzeros(sm: SymModel) -> int:
+    return sum(x != 0.0 for jd in sm.joints for row in jd.rot for x in row)
+
+
+def test_turned_chain_joints_rotate_about_x_only() -> None:
+    """Turned for its child, a chain link sees the child's axis in its yz plane: the
+    joint's constant rotation is Rx(alpha), the rest of it an offset of the angle."""
+    robot = random_tree(12, seed=5, branching=0.0, prismatic=0.0, user_frames=0)
+    frames = choose_frames(robot, _Builder(robot)._id_count)
+    raw = sym_model(robot, Graph())
+    sm = reframed_for_dynamics(raw, frames)
+    rx = [i for i, jd in enumerate(sm.joints) if jd.rot[0] in ((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0))
+          and jd.rot[1][0] == jd.rot[2][0] == 0.0]
+    # every joint but the first (the base keeps its frame) has its parent turned for it
+    assert len(rx) >= robot.dof - 2, rx
+    assert _nonzeros(sm) < _nonzeros(raw)
+    assert any(jd.zoff != (1.0, 0.0) for jd in sm.joints)
+
+
+def test_turns_pay_or_are_dropped() -> None:
+    """The turns are kept only where inverse dynamics gets fewer operations."""
+    for seed in (1, 2, 3):
+        robot = random_tree(10, seed=seed, branching=0.3, user_frames=0)
+        b = _Builder(robot)
+        frames = choose_frames(robot, b._id_count)
+        unturned = LinkFrames(frames.shift, (0.0,) * (robot.dof + 1))
+        assert b._id_count(frames) <= b._id_count(unturned)
