@@ -97,3 +97,27 @@ def test_turns_pay_or_are_dropped() -> None:
         frames = choose_frames(robot, b._id_count)
         unturned = LinkFrames(frames.shift, (0.0,) * (robot.dof + 1))
         assert b._id_count(frames) <= b._id_count(unturned)
+
+
+@pytest.mark.parametrize(("seed", "branching", "floating"), TREES)
+def test_traced_aba_inverts_traced_rnea(seed: int, branching: float, floating: bool) -> None:
+    """ID(q, qd, FD(q, qd, tau)) = tau with external forces (and, floating, no wrench on
+    the base), both traced over the chosen frames: the articulated-body code is checked
+    on its own, whichever forward dynamics the generator keeps."""
+    robot = random_tree(8, seed=seed, branching=branching, prismatic=0.3, floating=floating,
+                        user_frames=0)
+    b = _Builder(robot)
+    g, sm = b.start()
+    names = ["q", "qd", "tau", "gravity", "f_ext", *(["base_v"] if floating else [])]
+    _, st = b.state(g, names)
+    tau = st.tau  # type: ignore[attr-defined]
+    base_a, qdd = forward_dynamics_aba(sm, st.q, st.qd, tau, st.gravity, st.base_v, st.fext)
+    st.qdd = qdd
+    if floating:
+        st.base_a = base_a
+    wrench, tau2 = inverse_dynamics(sm, st)
+    rng = np.random.default_rng(seed)
+    values = {nm: list(rng.uniform(-2, 2, b.arg(Graph(), nm)[0].size)) for nm in names}
+    got = np.array(g.evaluate([*tau2, *(wrench if floating else [])], values), dtype=float)
+    want = np.array([*values["tau"], *([0.0] * 6 if floating else [])])
+    assert np.max(np.abs(got - want)) <= 1e-9 * max(1.0, float(np.max(np.abs(want))))

@@ -66,6 +66,24 @@ def _apply(blk: Blocks, w: V3, v: V3) -> tuple[V3, V3]:
     return vec.add(vec.mv(a, w), vec.mv(b, v)), vec.add(vec.mtv(b, w), vec.mv(c, v))
 
 
+def _null_axis(ka: Blocks, revolute: bool) -> Blocks:
+    """The projected inertia Ia - U U^T / D with its joint-axis row and column set to the
+    exact zeros they are: (Ia - U U^T / D) S = U - U (S^T U) / D = 0, as S^T U = D.
+    Traced, they would be rounding noise (D - D D / D) that every transform to the
+    parent carries; as zeros they fold away."""
+    a, b, c = ka
+
+    def cut(m: M3) -> M3:  # row and column 2 zeroed
+        return ((m[0][0], m[0][1], 0.0), (m[1][0], m[1][1], 0.0), (0.0, 0.0, 0.0))
+
+    if revolute:  # S = angular z: A's row and column 2, B's row 2
+        a, b = cut(a), (b[0], b[1], (0.0, 0.0, 0.0))
+    else:  # S = linear z: B's column 2, C's row and column 2
+        b = ((b[0][0], b[0][1], 0.0), (b[1][0], b[1][1], 0.0), (b[2][0], b[2][1], 0.0))
+        c = cut(c)
+    return vec.sym_m(a), b, vec.sym_m(c)
+
+
 def _blocks(bd: Body) -> Blocks:
     m = bd.mass
     return bd.tensor, _skew(bd.h), ((m, 0.0, 0.0), (0.0, m, 0.0), (0.0, 0.0, m))
@@ -141,7 +159,7 @@ def forward_dynamics_aba(sm: SymModel, q: list[Any], qd: list[Any], tau: list[An
             ka = (_madd(a_, _outer(un[b], un[b], dinv[b]), -1.0),
                   _madd(b_, _outer(un[b], uf[b], dinv[b]), -1.0),
                   _madd(c_, _outer(uf[b], uf[b], dinv[b]), -1.0))
-            ka = (vec.sym_m(ka[0]), ka[1], vec.sym_m(ka[2]))
+            ka = _null_axis(ka, sm.joints[i].kind is REV)
             an, af = _apply(ka, cw[b], cv[b])
             ud = u[b] * dinv[b]
             qn = vec.add(vec.add(pn[b], an), vec.scale(ud, un[b]))
