@@ -98,6 +98,7 @@ def test_no_pairs_writes_scalar_cpp(tmp_path: Path, capsys: pytest.CaptureFixtur
     (["--jacobian", "fr_wrist_3:fr_base"], "is not on the chain"),
     (["--target", "cpp", "--float"], "--float is for the C target"),
     (["--target", "python", "--no-pairs"], "--no-pairs is for the C and C++ targets"),
+    (["--target", "octave", "--no-loops"], "--no-loops is for the C and C++ targets"),
 ])
 def test_bad_options(args: list[str], message: str, tmp_path: Path,
                      capsys: pytest.CaptureFixture[str]) -> None:

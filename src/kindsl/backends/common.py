@@ -38,6 +38,7 @@ class GenerateOptions:
     requests: tuple[Request, ...] | None = None  # None: every link frame from the base
     model_path: str = ""  # as given on the command line, for the banner
     pairs: bool = True  # C, C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
+    loops: bool = True  # C, C++: a large M's base-frame dot products as a loop (DotLoop)
 
 
 class Backend(Protocol):
@@ -149,6 +150,44 @@ def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
     return [f"const {real} trig_x[{n}] = {{{', '.join(angles)}}};",
             f"{real} trig_s[{n}];", f"{real} trig_c[{n}];",
             f"kindsl_sincos({count}trig_x, trig_s, trig_c);"]
+
+
+LOOP_TITLE = "M's entries S_b . F_a for each joint b above joint a, in a loop"
+LOOP_NAMES = ("dot_pairs", "dot_e", "dot_a", "dot_b", "dot_s", "dot_f", "dot_v")
+
+
+def loop_function(fn: Function, options: GenerateOptions) -> Function:
+    """What C and C++ schedule: fn, or with its DotLoop's entries left to the loop."""
+    return fn.looped() if fn.loop is not None and options.loops else fn
+
+
+def scratch_lines(fn: Function, real: str) -> list[str]:
+    """The loop's operand arrays (locals), declared before the code that fills them."""
+    if fn.loop is None:
+        return []
+    return [f"{real} {o.name}[{o.size}];" for o in (fn.loop.left, fn.loop.right)]
+
+
+def dot_loop_lines(fn: Function, real: str, store: Callable[[str, str], str]) -> list[str]:
+    """The loop over a DotLoop's entries; store(row, col) spells an output element."""
+    lp = fn.loop
+    if lp is None:
+        return []
+    pairs = ", ".join(f"{{{a}, {b}}}" for a, b in lp.entries)
+    s, f = lp.left.name, lp.right.name
+    terms = [f"dot_s[{k}]*dot_f[{k}]" for k in range(6)]
+    row = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
+    col = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
+    return [f"static const unsigned short dot_pairs[{len(lp.entries)}][2] = {{{pairs}}};",
+            f"for (int dot_e = 0; dot_e < {len(lp.entries)}; ++dot_e) {{",
+            "    const int dot_a = dot_pairs[dot_e][0], dot_b = dot_pairs[dot_e][1];",
+            f"    const {real} *dot_s = &{s}[6 * dot_b];",
+            f"    const {real} *dot_f = &{f}[6 * dot_a];",
+            f"    const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})"
+            f" + ({terms[3]} + {terms[4]} + {terms[5]});",
+            f"    {store(row, col)} = dot_v;",
+            f"    {store(col, row)} = dot_v;",
+            "}"]
 
 
 def has_pairs(sections: list[Section]) -> bool:

@@ -345,10 +345,35 @@ def _crba_base_block(sm: SymModel, ic: list[Body], m: list[list[Any]]) -> None:
                 m[a][c] = mb[a][c]
 
 
-def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool) -> list[list[Any]]:
+@dataclass
+class DotRows:
+    """What joint_space_inertia_base's dot products read, for a loop over them
+    (kindsl.ir.function.DotLoop): each joint's S and each column's F in base
+    coordinates, 6 values each, and the entries (column, ancestor) whose operands are
+    loop-safe: symbols, or 0 and +-1 (the constants the graph drops or folds exactly)."""
+
+    axes: list[list[Any]]
+    forces: list[list[Any]]
+    entries: list[tuple[int, int]]
+
+
+def _loop_safe(s: list[Any], f: list[Any]) -> bool:
+    """Whether a loop's ((s0 f0 + s1 f1) + s2 f2) + (...) gives the bits of the traced dot
+    product: constants only 0 or +-1 (dropped or folded exactly), no constant product
+    (which the graph would fold into other constants)."""
+    def const(x: Any) -> bool:
+        return isinstance(x, float)
+
+    return all(not const(x) or x in (0.0, 1.0, -1.0) for x in (*s, *f)) and \
+        not any(const(a) and const(b) and a * b != 0.0 for a, b in zip(s, f, strict=True))
+
+
+def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool,
+                             rows: DotRows | None = None) -> list[list[Any]]:
     """CRBA with each column's force in base coordinates: M_ij = S_i . F_j with both in
     the base frame, a dot product per entry instead of a transform per step up the tree
-    (fewer operations for long chains; joint_space_inertia's for short ones)."""
+    (fewer operations for long chains; joint_space_inertia's for short ones). `rows`,
+    if given, receives the dot products' operands."""
     g, n = sm.graph, sm.n
     kin, ic, off, m = _crba_start(sm, q, floating)
     eye: M3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
@@ -362,6 +387,8 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool) -> list
             pos[b] = vec.add(pos[p], vec.mv(rot[p], kin.origin(i)))
             z: V3 = (rot[b][0][2], rot[b][1][2], rot[b][2][2])
             axis[b] = (z, vec.cross(pos[b], z)) if jd.kind is REV else (ZERO, z)
+            if rows is not None:
+                rows.axes[i] = [*axis[b][0], *axis[b][1]]
     for i in range(n):
         b = i + 1
         jd = sm.joints[i]
@@ -372,10 +399,17 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool) -> list
                 continue
             fw = vec.mv(rot[b], ff)
             nw = vec.add(vec.mv(rot[b], fn), vec.cross(pos[b], fw))
+            if rows is not None:
+                rows.forces[i] = [*nw, *fw]
             j = jd.parent - 1
             while j >= 0:
                 sa, sl = axis[j + 1]
-                x = vec.dot(sa, nw) + vec.dot(sl, fw)
+                if rows is not None and _loop_safe([*sa, *sl], [*nw, *fw]):
+                    rows.entries.append((i, j))
+                    with g.exact():  # the loop's own sums, for the same bits
+                        x = vec.dot(sa, nw) + vec.dot(sl, fw)
+                else:
+                    x = vec.dot(sa, nw) + vec.dot(sl, fw)
                 m[j + off][col] = m[col][j + off] = x
                 j = sm.joints[j].parent - 1
             if floating:

@@ -10,6 +10,7 @@ from kindsl.codegen import vec
 from kindsl.codegen.aba import forward_dynamics_aba
 from kindsl.codegen.dynamics import (
     Body,
+    DotRows,
     Kin,
     State,
     composite_bodies,
@@ -30,9 +31,12 @@ from kindsl.codegen.model import (
 )
 from kindsl.codegen.vec import V3
 from kindsl.ir import Graph, op_counts
-from kindsl.ir.function import Arg, Function, Output
+from kindsl.ir.function import Arg, DotLoop, Function, Output
 from kindsl.model import JointKind, Robot
 
+# M's dot products in base coordinates become a loop (C, C++) from this many entries
+# on: a 25-joint chain's 300 are half of its CRBA code, which then outgrows the caches
+LOOP_MIN_ENTRIES = 100
 
 @dataclass(frozen=True)
 class Request:
@@ -206,17 +210,38 @@ class _Builder:
             return in_base if in_base.counts["total"] < local.counts["total"] else local
         return self._inertia(which, joint_space_inertia)
 
+    def _ancestor_pairs(self) -> int:
+        """M's entries between a joint and a joint above it."""
+        depth = [0] * (self.n + 1)
+        for k, j in enumerate(self.robot.joints):
+            depth[k + 1] = depth[self.robot.link_index(j.parent)] + 1
+        return sum(d - 1 for d in depth[1:])
+
     def _inertia(self, which: str, crba: Callable[..., list[list[Any]]]) -> Function:
         g, sm = self.start()
         args, st = self.state(g, ["q"])
-        m = crba(sm, st.q, self.floating)
+        rows = None
+        if which == "M" and crba is joint_space_inertia_base and \
+                self._ancestor_pairs() >= LOOP_MIN_ENTRIES:
+            rows = DotRows([[0.0] * 6] * self.n, [[0.0] * 6] * self.n, [])
+            m = crba(sm, st.q, self.floating, rows)
+        else:
+            m = crba(sm, st.q, self.floating)
         nv = self.nv
         base = " The base's 6 coordinates come first, [angular; linear]." if self.floating else ""
         if which == "M":
             out = [x for row in m for x in row]
-            return self.function("joint_space_inertia", "Joint-space inertia matrix M(q) (CRBA)",
-                                 f"Symmetric positive definite, row-major.{base}", g, args,
-                                 [Output("M", nv, nv, tuple(out), "M(q), row-major")])
+            fn = self.function("joint_space_inertia", "Joint-space inertia matrix M(q) (CRBA)",
+                               f"Symmetric positive definite, row-major.{base}", g, args,
+                               [Output("M", nv, nv, tuple(out), "M(q), row-major")])
+            if rows is not None and len(rows.entries) >= LOOP_MIN_ENTRIES:
+                fn.loop = DotLoop(
+                    "M", nv - self.n, tuple(rows.entries),
+                    Output("dot_axes", self.n, 6, tuple(x for r in rows.axes for x in r),
+                           "each joint's motion axis, base coordinates"),
+                    Output("dot_forces", self.n, 6, tuple(x for r in rows.forces for x in r),
+                           "each column's composite force, base coordinates"))
+            return fn
         lm = ltl(m, g)
         if which == "L":
             out = [x for row in lm for x in row]

@@ -31,6 +31,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--no-pairs", action="store_true",
                    help="C, C++: scalar code only, no mirrored limbs computed two at a "
                         "time (easier to read; the same results, bit for bit)")
+    p.add_argument("--no-loops", action="store_true",
+                   help="C, C++: a large M's dot products as straight-line code too, not "
+                        "a loop (the same results, bit for bit)")
     p.add_argument("--stats", action="store_true",
                    help="print each function's operation counts")
     p.add_argument("--format", choices=("text", "json"), default="text",
@@ -119,6 +122,8 @@ def run(args: argparse.Namespace) -> int:
         return _error("--float is for the C target (the C++ code is templated on the scalar)")
     if args.no_pairs and args.target not in ("c", "cpp"):
         return _error("--no-pairs is for the C and C++ targets (the others have no pairs)")
+    if args.no_loops and args.target not in ("c", "cpp"):
+        return _error("--no-loops is for the C and C++ targets (the others have no loops)")
     robot = load(args.model, load_options_from_args(args))  # KindslError: reported by the CLI
     try:
         requests = _requests(args, robot)
@@ -131,7 +136,8 @@ def run(args: argparse.Namespace) -> int:
         if args.output:
             options = GenerateOptions(scalar="float" if args.float else "double",
                                       requests=None if requests is None else tuple(requests),
-                                      model_path=args.model, pairs=not args.no_pairs)
+                                      model_path=args.model, pairs=not args.no_pairs,
+                                      loops=not args.no_loops)
             files = generate_files(robot, args.target, options, progress, functions)
     except ValueError as e:  # e.g. a Jacobian between frames on different branches
         progress.done()

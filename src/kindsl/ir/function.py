@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from kindsl.ir.counts import op_counts
 from kindsl.ir.graph import Graph, Num
@@ -33,6 +33,23 @@ class Output:
         return self.rows * self.cols
 
 
+@dataclass(frozen=True)
+class DotLoop:
+    """Entries of a symmetric output that C and C++ compute in a loop instead of as
+    straight-line code (which, past the instruction caches, runs at half speed):
+    out[a][b] = out[b][a] = left[b] . right[a] (6-vectors, the rows of two scratch
+    arrays) for each (a, b) in `entries`, a and b counted from `offset` in out's rows.
+    The output keeps those entries' straight-line values, for the backends without
+    loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5),
+    so both give the same bits."""
+
+    output: str
+    offset: int
+    entries: tuple[tuple[int, int], ...]  # (column a, row b), b an ancestor joint of a
+    left: Output  # rows of 6, one per joint (a joint's motion axis S)
+    right: Output  # rows of 6, one per joint (the column's force F)
+
+
 @dataclass
 class Function:
     """One function of the generated code, with its documentation and op counts."""
@@ -44,9 +61,25 @@ class Function:
     outputs: list[Output]
     graph: Graph
     counts: dict[str, int] = field(default_factory=dict)
+    loop: DotLoop | None = None
 
     def roots(self) -> list[Num]:
-        return [v for o in self.outputs for v in o.values]
+        return [v for o in self.outputs for v in o.values if v is not None]
+
+    def looped(self) -> Function:
+        """The function to schedule when its DotLoop runs as a loop: the loop's entries
+        left out (None), its two scratch arrays computed and stored instead."""
+        lp = self.loop
+        if lp is None:
+            return self
+        out = self.output(lp.output)
+        vals: list[Num | None] = list(out.values)
+        for a, b in lp.entries:
+            vals[(a + lp.offset) * out.cols + b + lp.offset] = None
+            vals[(b + lp.offset) * out.cols + a + lp.offset] = None
+        outputs = [replace(o, values=tuple(vals)) if o is out else o  # type: ignore[arg-type]
+                   for o in self.outputs]
+        return replace(self, outputs=[*outputs, lp.left, lp.right], loop=None)
 
     def count(self) -> dict[str, int]:
         self.counts = op_counts(self.graph, self.roots())

@@ -99,6 +99,7 @@ class Graph:
         self.labels: dict[int, str] = {}
         self._table: dict[tuple[Any, ...], int] = {}
         self._section: tuple[str, str] = ("", "")
+        self._exact = 0  # > 0: no rewriting that rounds differently (see exact)
         self._inputs: dict[tuple[str, int], Sym] = {}
 
     # -- provenance -----------------------------------------------------------
@@ -111,6 +112,17 @@ class Graph:
             yield
         finally:
             self._section = saved
+
+    @contextmanager
+    def exact(self) -> Iterator[None]:
+        """Build expressions as written, up to exact folds (x*0, x*1, x+0, signs): no
+        factoring, no moving of constants, so that code computing them another way (a
+        loop) gets the same bits."""
+        self._exact += 1
+        try:
+            yield
+        finally:
+            self._exact -= 1
 
     def label(self, x: Any, name: str) -> None:
         """Suggest a variable name for x's node (the first suggestion wins)."""
@@ -192,6 +204,8 @@ class Graph:
             return self.sub(a, self._arg(b, 0))
         if self._op(a) == "neg":
             return self.sub(b, self._arg(a, 0))
+        if self._exact:
+            return self._binary("add", a, b)
         # constant reassociation: c1 + (c2 + x) -> (c1 + c2) + x
         if not isinstance(a, Sym) or not isinstance(b, Sym):
             c: Any = a if not isinstance(a, Sym) else b
@@ -249,7 +263,7 @@ class Graph:
             return self.add(a, self._arg(b, 0))
         if self._op(a) == "neg":
             return self.neg(self.add(self._arg(a, 0), b))
-        if isinstance(a, Sym):
+        if isinstance(a, Sym) and not self._exact:
             f = self._factor(a, b)
             if f is not None:
                 return self.mul(f[0], self.sub(f[1], f[2]))
@@ -279,7 +293,7 @@ class Graph:
                 return self.mul(-c, self._arg(b, 0))
             if c < 0.0:  # constants in products stay positive; the sign folds into a sum
                 return self.neg(self.mul(-c, b))
-            if ob == "mul" and self.op[b.args_first()] == "const":
+            if ob == "mul" and self.op[b.args_first()] == "const" and not self._exact:
                 return self.mul(c * self.payload[b.args_first()], self._arg(b, 1))
             return self._binary("mul", c, b)
         if self._op(a) == "neg":
@@ -287,7 +301,7 @@ class Graph:
         if self._op(b) == "neg":
             return self.neg(self.mul(a, self._arg(b, 0)))
         # pull constant factors out: (c*x)*y -> c*(x*y), so constants meet and fold
-        pairs: tuple[tuple[Any, Any], ...] = ((a, b), (b, a))
+        pairs: tuple[tuple[Any, Any], ...] = () if self._exact else ((a, b), (b, a))
         for u, w in pairs:
             if self.op[u.i] == "mul" and self.op[u.args_first()] == "const":
                 return self.mul(self.payload[u.args_first()], self.mul(self._arg(u, 1), w))

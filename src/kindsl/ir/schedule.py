@@ -123,6 +123,8 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     const_stores: list[tuple[str, int, float | Sym]] = []
     for o in fn.outputs:
         for k, v in enumerate(o.values):
+            if v is None:  # computed elsewhere (Function.looped)
+                continue
             if isinstance(v, Sym) and g.op[v.i] not in ("in", "const"):
                 stores.setdefault(v.i, []).append((o.name, k))
             else:

@@ -9,12 +9,17 @@ import jinja2
 
 from kindsl.backends.c.sincos import scalar_helper
 from kindsl.backends.common import (
+    LOOP_NAMES,
+    LOOP_TITLE,
     TRIG_NAMES,
     GenerateOptions,
     RobotContext,
     counts_text,
+    dot_loop_lines,
     has_pairs,
+    loop_function,
     make_env,
+    scratch_lines,
     sincos_lines,
     trig_angles,
     trig_read,
@@ -103,18 +108,23 @@ class CBackend:
             docs.append((f"{o.name}[{o.size}]", f"output: {shape}{o.doc}"))
             call.append(f"out_{fn.name}_{o.name}")
             outs.append({"name": o.name, "size": o.size, "var": f"out_{fn.name}_{o.name}"})
-        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
-        reserved += list(TRIG_NAMES)
+        # a large M's dot products: a loop over two local arrays (DotLoop)
+        sfn = loop_function(fn, self.options)
+        reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
+        reserved += [*TRIG_NAMES, *LOOP_NAMES]
         # double: the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
-        pairs = pair_nodes(fn, ctx.link_pairs) \
+        pairs = pair_nodes(sfn, ctx.link_pairs) \
             if self.options.pairs and self.options.scalar == "double" else {}
-        scheduled = schedule(fn, syn, frozenset(reserved), pairs)
+        scheduled = schedule(sfn, syn, frozenset(reserved), pairs)
         # double: every joint's sin and cos in one inline call (backends/c/sincos.py)
         angles = trig_angles(scheduled) if self.options.scalar == "double" else []
         sections = []
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "double", counted=True)})
+        if sfn is not fn:
+            sections.append({"title": "the loop's operands, filled below",
+                             "lines": scratch_lines(fn, real)})
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -125,6 +135,11 @@ class CBackend:
                 else:
                     lines.append(f"{st.target}[{st.index}] = {st.expr};")
             sections.append({"title": sec.title, "lines": lines})
+        if sfn is not fn:
+            assert fn.loop is not None
+            name, nv = fn.loop.output, fn.output(fn.loop.output).cols
+            sections.append({"title": LOOP_TITLE, "lines": dot_loop_lines(
+                fn, real, lambda r, c: f"{name}[({r}) * {nv} + {c}]")})
         # the definition's pointers are restrict (outputs never overlap inputs): the
         # compiler then keeps inputs in registers across the output stores
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")

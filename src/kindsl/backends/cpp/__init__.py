@@ -9,12 +9,17 @@ import jinja2
 
 from kindsl.backends.c.sincos import cpp_kernel
 from kindsl.backends.common import (
+    LOOP_NAMES,
+    LOOP_TITLE,
     TRIG_NAMES,
     GenerateOptions,
     RobotContext,
     counts_text,
+    dot_loop_lines,
     has_pairs,
+    loop_function,
     make_env,
+    scratch_lines,
     sincos_lines,
     trig_angles,
     trig_read,
@@ -117,16 +122,21 @@ class CppBackend:
                          "first": f"out_{fn.name}_{o.name}" + ("[0](0, 0)" if o.name == "poses"
                                                                else "(0)")})
         by_name = {o.name: o for o in fn.outputs}
-        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + ["p"]
-        reserved += [*TRIG_NAMES, "KPair"]
+        # a large M's dot products: a loop over two local arrays (DotLoop)
+        sfn = loop_function(fn, self.options)
+        reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
+        reserved += [*TRIG_NAMES, *LOOP_NAMES, "KPair"]
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
-        pairs = pair_nodes(fn, ctx.link_pairs) if self.options.pairs else {}
-        scheduled = schedule(fn, syn, frozenset(reserved), pairs)
+        pairs = pair_nodes(sfn, ctx.link_pairs) if self.options.pairs else {}
+        scheduled = schedule(sfn, syn, frozenset(reserved), pairs)
         angles = trig_angles(scheduled)
         sections = []
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "Scalar", counted=False)})
+        if sfn is not fn:
+            sections.append({"title": "the loop's operands, filled below",
+                             "lines": scratch_lines(fn, "Scalar")})
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -135,9 +145,16 @@ class CppBackend:
                     lines.append(f"const Scalar {st.target} = {expr};")
                 elif st.kind == "pair":
                     lines.append(f"const KPair {st.target} = {expr};")
+                elif st.target not in by_name:  # the loop's operand arrays
+                    lines.append(f"{st.target}[{st.index}] = {expr};")
                 else:
                     lines.append(f"{store(by_name[st.target], st.index)} = {expr};")
             sections.append({"title": sec.title, "lines": lines})
+        if sfn is not fn:
+            assert fn.loop is not None
+            name = fn.loop.output
+            sections.append({"title": LOOP_TITLE, "lines": dot_loop_lines(
+                fn, "Scalar", lambda r, c: f"{name}({r}, {c})")})
         return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
                 "pairs": has_pairs(scheduled),
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,

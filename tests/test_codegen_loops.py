@@ -1,0 +1,76 @@
+"""A large M's base-frame dot products as a loop in C and C++ (DotLoop): the same M as
+the reference, the same bits as the straight-line code, and `--no-loops` to opt out."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import kindsl
+from kindsl.algorithms import evaluate as reference
+from kindsl.backends.common import GenerateOptions, generate_files
+from kindsl.backends.runner import evaluate
+from kindsl.cli import main
+from kindsl.codegen.functions import LOOP_MIN_ENTRIES, build_functions
+from kindsl.io.urdf_export import to_urdf
+from kindsl.model import Robot
+from kindsl.model.random_tree import random_tree
+
+ROBOTS = {
+    "chain": random_tree(20, seed=3, branching=0.0, prismatic=0.3, user_frames=0),
+    "floating tree": random_tree(30, seed=3, branching=0.3, prismatic=0.3, floating=True,
+                                 user_frames=0),
+}
+
+
+def _m_function(robot: Robot) -> Any:
+    return next(f for f in build_functions(robot, []) if f.name == "joint_space_inertia")
+
+
+@pytest.mark.parametrize("key", list(ROBOTS))
+def test_the_loop_is_used(key: str) -> None:
+    fn = _m_function(ROBOTS[key])
+    assert fn.loop is not None and len(fn.loop.entries) >= LOOP_MIN_ENTRIES
+    files = generate_files(ROBOTS[key], "c", GenerateOptions(requests=()))
+    source = next(text for name, text in files.items() if name.endswith("_dynamics.c"))
+    assert f"dot_e < {len(fn.loop.entries)}" in source
+
+
+@pytest.mark.parametrize("backend", ["c", "cpp"])
+@pytest.mark.parametrize("key", list(ROBOTS))
+def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
+    robot = ROBOTS[key]
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        st = {"q": rng.uniform(-3, 3, robot.dof).tolist()}
+        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[])["M"])
+        want = np.asarray(reference(robot, "jsim", st)["M"])
+        assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
+
+
+def test_the_loop_gives_the_bits_of_the_straight_line_code(tmp_path: Path) -> None:
+    """kindsl.compile's batches run the straight-line code over vector lanes, one state
+    the C function with its loop: the same bits."""
+    robot = ROBOTS["chain"]
+    dyn = kindsl.compile(robot, cache=tmp_path, opt="-O1")
+    q = np.random.default_rng(5).uniform(-3, 3, (7, robot.dof))
+    batch = dyn.mass_matrix(q)
+    for i in range(7):
+        assert np.array_equal(batch[i], dyn.mass_matrix(q[i])), i
+
+
+def test_no_loops_writes_straight_line_code(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    model = tmp_path / "chain20.urdf"
+    model.write_text(to_urdf(ROBOTS["chain"])[0])
+    for flag, looped in (([], True), (["--no-loops"], False)):
+        out = tmp_path / ("plain" if flag else "looped")
+        rc = main(["generate", str(model), "--target", "cpp", *flag, "-o", str(out),
+                   "--quiet"])
+        capsys.readouterr()
+        assert rc == 0
+        impl = next(out.glob("*_impl.hpp")).read_text()
+        assert ("for (int dot_e" in impl) == looped
