@@ -36,7 +36,7 @@ def test_the_loop_is_used(key: str) -> None:
     assert fn.loop is not None and len(fn.loop.entries) >= LOOP_MIN_ENTRIES
     files = generate_files(ROBOTS[key], "c", GenerateOptions(requests=()))
     source = next(text for name, text in files.items() if name.endswith("_dynamics.c"))
-    assert f"dot_e < {len(fn.loop.entries)}" in source
+    assert f"dot_rows[{len(fn.loop.entries)}]" in source
 
 
 @pytest.mark.parametrize("backend", ["c", "cpp"])
@@ -73,4 +73,4 @@ def test_no_loops_writes_straight_line_code(tmp_path: Path,
         capsys.readouterr()
         assert rc == 0
         impl = next(out.glob("*_impl.hpp")).read_text()
-        assert ("for (int dot_e" in impl) == looped
+        assert ("for (int dot_c" in impl) == looped

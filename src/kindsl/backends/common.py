@@ -153,7 +153,8 @@ def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
 
 
 LOOP_TITLE = "M's entries S_b . F_a for each joint b above joint a, in a loop"
-LOOP_NAMES = ("dot_pairs", "dot_e", "dot_a", "dot_b", "dot_s", "dot_f", "dot_v")
+LOOP_NAMES = ("dot_cols", "dot_starts", "dot_rows", "dot_c", "dot_e", "dot_a", "dot_b",
+              "dot_s", "dot_v", *(f"dot_f{k}" for k in range(6)))
 
 
 def loop_function(fn: Function, options: GenerateOptions) -> Function:
@@ -169,24 +170,41 @@ def scratch_lines(fn: Function, real: str) -> list[str]:
 
 
 def dot_loop_lines(fn: Function, real: str, store: Callable[[str, str], str]) -> list[str]:
-    """The loop over a DotLoop's entries; store(row, col) spells an output element."""
+    """The loop over a DotLoop's entries, column by column (the column's F read once, in
+    registers); store(row, col) spells an output element."""
     lp = fn.loop
     if lp is None:
         return []
-    pairs = ", ".join(f"{{{a}, {b}}}" for a, b in lp.entries)
+    cols: list[int] = []
+    starts: list[int] = []
+    rows: list[int] = []
+    for a, b in lp.entries:
+        if not cols or cols[-1] != a:
+            cols.append(a)
+            starts.append(len(rows))
+        rows.append(b)
+    starts.append(len(rows))
     s, f = lp.left.name, lp.right.name
-    terms = [f"dot_s[{k}]*dot_f[{k}]" for k in range(6)]
+    terms = [f"dot_s[{k}]*dot_f{k}" for k in range(6)]
     row = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
     col = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
-    return [f"static const unsigned short dot_pairs[{len(lp.entries)}][2] = {{{pairs}}};",
-            f"for (int dot_e = 0; dot_e < {len(lp.entries)}; ++dot_e) {{",
-            "    const int dot_a = dot_pairs[dot_e][0], dot_b = dot_pairs[dot_e][1];",
-            f"    const {real} *dot_s = &{s}[6 * dot_b];",
-            f"    const {real} *dot_f = &{f}[6 * dot_a];",
-            f"    const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})"
+
+    def table(name: str, values: list[int]) -> str:
+        return f"static const unsigned short {name}[{len(values)}] = " \
+            f"{{{', '.join(map(str, values))}}};"
+
+    return [table("dot_cols", cols), table("dot_starts", starts), table("dot_rows", rows),
+            f"for (int dot_c = 0; dot_c < {len(cols)}; ++dot_c) {{",
+            "    const int dot_a = dot_cols[dot_c];",
+            *(f"    const {real} dot_f{k} = {f}[6 * dot_a + {k}];" for k in range(6)),
+            "    for (int dot_e = dot_starts[dot_c]; dot_e < dot_starts[dot_c + 1]; ++dot_e) {",
+            "        const int dot_b = dot_rows[dot_e];",
+            f"        const {real} *dot_s = &{s}[6 * dot_b];",
+            f"        const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})"
             f" + ({terms[3]} + {terms[4]} + {terms[5]});",
-            f"    {store(row, col)} = dot_v;",
-            f"    {store(col, row)} = dot_v;",
+            f"        {store(row, col)} = dot_v;",
+            f"        {store(col, row)} = dot_v;",
+            "    }",
             "}"]
 
 
