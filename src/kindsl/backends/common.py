@@ -22,7 +22,7 @@ import jinja2
 from kindsl import __version__
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
-from kindsl.ir.function import Function
+from kindsl.ir.function import DotLoop, Function, Output
 from kindsl.ir.pairs import link_pairs
 from kindsl.ir.schedule import Section, sanitize, schedule
 from kindsl.model import Joint, Robot
@@ -162,19 +162,26 @@ def loop_function(fn: Function, options: GenerateOptions) -> Function:
     return fn.looped() if fn.loop is not None and options.loops else fn
 
 
-def scratch_lines(fn: Function, real: str) -> list[str]:
-    """The loop's operand arrays (locals), declared before the code that fills them."""
-    if fn.loop is None:
-        return []
-    return [f"{real} {o.name}[{o.size}];" for o in (fn.loop.left, fn.loop.right)]
-
-
-def dot_loop_lines(fn: Function, real: str, store: Callable[[str, str], str]) -> list[str]:
-    """The loop over a DotLoop's entries, column by column (the column's F read once, in
-    registers); store(row, col) spells an output element."""
+def loop_sections(fn: Function, looped: Function, real: str,
+                  store: Callable[[Output, str, str], str]
+                  ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """The sections before and after the scheduled code when `looped` (loop_function's
+    result) leaves fn's DotLoop to a loop: the loop's operand arrays (locals, declared
+    before the code that fills them) and the loop; store(output, row, col) spells an
+    element of the output. Both empty when there is no loop."""
     lp = fn.loop
-    if lp is None:
-        return []
+    if looped is fn or lp is None:
+        return [], []
+    head = {"title": "the loop's operands, filled below",
+            "lines": [f"{real} {o.name}[{o.size}];" for o in (lp.left, lp.right)]}
+    out = fn.output(lp.output)
+    lines = _dot_loop_lines(lp, real, lambda r, c: store(out, r, c))
+    return [head], [{"title": LOOP_TITLE, "lines": lines}]
+
+
+def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) -> list[str]:
+    """The loop over a DotLoop's entries, column by column (the column's F read once, in
+    registers)."""
     cols: list[int] = []
     starts: list[int] = []
     rows: list[int] = []

@@ -13,6 +13,7 @@ linear]; a floating base's velocity and acceleration are in base coordinates.
 
 from __future__ import annotations
 
+from contextlib import nullcontext
 from dataclasses import dataclass
 from typing import Any
 
@@ -404,11 +405,11 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool,
             j = jd.parent - 1
             while j >= 0:
                 sa, sl = axis[j + 1]
-                if rows is not None and _loop_safe([*sa, *sl], [*nw, *fw]):
+                looped = rows is not None and _loop_safe([*sa, *sl], [*nw, *fw])
+                if rows is not None and looped:
                     rows.entries.append((i, j))
-                    with g.exact():  # the loop's own sums, for the same bits
-                        x = vec.dot(sa, nw) + vec.dot(sl, fw)
-                else:
+                # a looped entry is traced as the loop sums it, for the same bits
+                with g.exact() if looped else nullcontext():
                     x = vec.dot(sa, nw) + vec.dot(sl, fw)
                 m[j + off][col] = m[col][j + off] = x
                 j = sm.joints[j].parent - 1

@@ -158,9 +158,6 @@ class LinkFrames:
     def none(n: int) -> LinkFrames:
         return LinkFrames((0.0,) * (n + 1), (0.0,) * (n + 1))
 
-    def __bool__(self) -> bool:
-        return any(self.shift) or any(self.turn)
-
     def slid(self, shift: list[float]) -> LinkFrames:
         return LinkFrames(tuple(shift), self.turn)
 
@@ -179,17 +176,14 @@ def _tidy(v: tuple[float, ...]) -> tuple[float, ...]:
     return tuple(0.0 if abs(x) <= 1e-13 * top else x for x in v)
 
 
-def _turn_rows(c: float, s: float, r: M3) -> M3:
-    """Rz(a)^T r: r's rows seen from axes turned by a about z."""
-    return ((c * r[0][0] + s * r[1][0], c * r[0][1] + s * r[1][1], c * r[0][2] + s * r[1][2]),
-            (c * r[1][0] - s * r[0][0], c * r[1][1] - s * r[0][1], c * r[1][2] - s * r[0][2]),
-            r[2])
-
-
 def _turn_cols(c: float, s: float, r: M3) -> M3:
-    """r Rz(a)."""
-    return tuple((c * row[0] + s * row[1], c * row[1] - s * row[0], row[2])  # type: ignore[return-value]
-                 for row in r)
+    """r Rz(a): each row's x and y turned as vec.rzt turns a vector."""
+    return tuple(vec.rzt(c, s, row) for row in r)  # type: ignore[return-value]
+
+
+def _turn_rows(c: float, s: float, r: M3) -> M3:
+    """Rz(a)^T r = (r^T Rz(a))^T: r's rows seen from axes turned by a about z."""
+    return vec.transpose(_turn_cols(c, s, vec.transpose(r)))
 
 
 def _snap_rot(r: M3) -> M3:
@@ -369,15 +363,10 @@ def _dh_turns(sm: SymModel) -> tuple[float, ...]:
     return tuple(turn)
 
 
-def reframed_for_dynamics(sm: SymModel, fr: LinkFrames | None = None) -> SymModel:
-    """The same robot with each link's frame as `fr` gives it, or as the heuristics above
-    choose (origins slid to zero joint offsets, axes as Denavit-Hartenberg turns them) if
-    fr is None. Models whose placements depend on runtime parameters stay as they are."""
-    if not _constant(sm):
-        return sm
-    if fr is None:
-        fr = _search_shifts(sm, (0.0,) * (sm.n + 1))
-    return _reframed(sm, fr)
+def reframed_for_dynamics(sm: SymModel, fr: LinkFrames) -> SymModel:
+    """The same robot with each link's frame as `fr` (from choose_frames) gives it.
+    Models whose placements depend on runtime parameters stay as they are."""
+    return _reframed(sm, fr) if _constant(sm) else sm
 
 
 def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12) -> LinkFrames:

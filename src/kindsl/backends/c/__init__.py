@@ -10,16 +10,14 @@ import jinja2
 from kindsl.backends.c.sincos import scalar_helper
 from kindsl.backends.common import (
     LOOP_NAMES,
-    LOOP_TITLE,
     TRIG_NAMES,
     GenerateOptions,
     RobotContext,
     counts_text,
-    dot_loop_lines,
     has_pairs,
     loop_function,
+    loop_sections,
     make_env,
-    scratch_lines,
     sincos_lines,
     trig_angles,
     trig_read,
@@ -122,9 +120,9 @@ class CBackend:
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "double", counted=True)})
-        if sfn is not fn:
-            sections.append({"title": "the loop's operands, filled below",
-                             "lines": scratch_lines(fn, real)})
+        head, tail = loop_sections(fn, sfn, real,
+                                   lambda o, r, c: f"{o.name}[({r}) * {o.cols} + {c}]")
+        sections += head
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -135,11 +133,7 @@ class CBackend:
                 else:
                     lines.append(f"{st.target}[{st.index}] = {st.expr};")
             sections.append({"title": sec.title, "lines": lines})
-        if sfn is not fn:
-            assert fn.loop is not None
-            name, nv = fn.loop.output, fn.output(fn.loop.output).cols
-            sections.append({"title": LOOP_TITLE, "lines": dot_loop_lines(
-                fn, real, lambda r, c: f"{name}[({r}) * {nv} + {c}]")})
+        sections += tail
         # the definition's pointers are restrict (outputs never overlap inputs): the
         # compiler then keeps inputs in registers across the output stores
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")

@@ -10,16 +10,14 @@ import jinja2
 from kindsl.backends.c.sincos import cpp_kernel
 from kindsl.backends.common import (
     LOOP_NAMES,
-    LOOP_TITLE,
     TRIG_NAMES,
     GenerateOptions,
     RobotContext,
     counts_text,
-    dot_loop_lines,
     has_pairs,
     loop_function,
+    loop_sections,
     make_env,
-    scratch_lines,
     sincos_lines,
     trig_angles,
     trig_read,
@@ -134,9 +132,8 @@ class CppBackend:
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "Scalar", counted=False)})
-        if sfn is not fn:
-            sections.append({"title": "the loop's operands, filled below",
-                             "lines": scratch_lines(fn, "Scalar")})
+        head, tail = loop_sections(fn, sfn, "Scalar", lambda o, r, c: f"{o.name}({r}, {c})")
+        sections += head
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -150,11 +147,7 @@ class CppBackend:
                 else:
                     lines.append(f"{store(by_name[st.target], st.index)} = {expr};")
             sections.append({"title": sec.title, "lines": lines})
-        if sfn is not fn:
-            assert fn.loop is not None
-            name = fn.loop.output
-            sections.append({"title": LOOP_TITLE, "lines": dot_loop_lines(
-                fn, "Scalar", lambda r, c: f"{name}({r}, {c})")})
+        sections += tail
         return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
                 "pairs": has_pairs(scheduled),
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,
