@@ -153,8 +153,8 @@ def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
 
 
 LOOP_TITLE = "M's entries S_b . F_a for each joint b above joint a, in a loop"
-LOOP_NAMES = ("dot_cols", "dot_starts", "dot_rows", "dot_c", "dot_e", "dot_a", "dot_b",
-              "dot_s", "dot_v", *(f"dot_f{k}" for k in range(6)))
+LOOP_NAMES = ("dot_cols", "dot_runs", "dot_lo", "dot_hi", "dot_c", "dot_r", "dot_a", "dot_b",
+              "dot_v", *(f"dot_f{k}" for k in range(6)))
 
 
 def loop_function(fn: Function, options: GenerateOptions) -> Function:
@@ -181,18 +181,30 @@ def loop_sections(fn: Function, looped: Function, real: str,
 
 def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) -> list[str]:
     """The loop over a DotLoop's entries, column by column (the column's F read once, in
-    registers)."""
+    registers), each column's rows as runs of consecutive joints: the innermost loop
+    reads S component by component from consecutive doubles, so the compiler
+    vectorises it."""
     cols: list[int] = []
-    starts: list[int] = []
-    rows: list[int] = []
+    runs: list[int] = []
+    lo: list[int] = []
+    hi: list[int] = []
+    by_col: dict[int, list[int]] = {}
     for a, b in lp.entries:
-        if not cols or cols[-1] != a:
-            cols.append(a)
-            starts.append(len(rows))
-        rows.append(b)
-    starts.append(len(rows))
+        by_col.setdefault(a, []).append(b)
+    for a, rows in by_col.items():
+        cols.append(a)
+        runs.append(len(lo))
+        for b in sorted(rows):
+            if lo and hi[-1] == b and len(lo) > runs[-1]:
+                hi[-1] = b + 1
+            else:
+                lo.append(b)
+                hi.append(b + 1)
+    runs.append(len(lo))
     s, f = lp.left.name, lp.right.name
-    terms = [f"dot_s[{k}]*dot_f{k}" for k in range(6)]
+    n = lp.left.cols
+    terms = [f"{s}[{k * n} + dot_b]*dot_f{k}" if k else f"{s}[dot_b]*dot_f{k}"
+             for k in range(6)]
     row = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
     col = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
 
@@ -200,17 +212,18 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
         return f"static const unsigned short {name}[{len(values)}] = " \
             f"{{{', '.join(map(str, values))}}};"
 
-    return [table("dot_cols", cols), table("dot_starts", starts), table("dot_rows", rows),
+    return [table("dot_cols", cols), table("dot_runs", runs), table("dot_lo", lo),
+            table("dot_hi", hi),
             f"for (int dot_c = 0; dot_c < {len(cols)}; ++dot_c) {{",
             "    const int dot_a = dot_cols[dot_c];",
             *(f"    const {real} dot_f{k} = {f}[6 * dot_a + {k}];" for k in range(6)),
-            "    for (int dot_e = dot_starts[dot_c]; dot_e < dot_starts[dot_c + 1]; ++dot_e) {",
-            "        const int dot_b = dot_rows[dot_e];",
-            f"        const {real} *dot_s = &{s}[6 * dot_b];",
-            f"        const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})"
-            f" + ({terms[3]} + {terms[4]} + {terms[5]});",
-            f"        {store(row, col)} = dot_v;",
-            f"        {store(col, row)} = dot_v;",
+            "    for (int dot_r = dot_runs[dot_c]; dot_r < dot_runs[dot_c + 1]; ++dot_r) {",
+            "        for (int dot_b = dot_lo[dot_r]; dot_b < dot_hi[dot_r]; ++dot_b) {",
+            f"            const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})",
+            f"                + ({terms[3]} + {terms[4]} + {terms[5]});",
+            f"            {store(row, col)} = dot_v;",
+            f"            {store(col, row)} = dot_v;",
+            "        }",
             "    }",
             "}"]
 

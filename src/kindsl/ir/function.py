@@ -37,8 +37,9 @@ class Output:
 class DotLoop:
     """Entries of a symmetric output that C and C++ compute in a loop instead of as
     straight-line code (which, past the instruction caches, runs at half speed):
-    out[a][b] = out[b][a] = left[b] . right[a] (6-vectors, the rows of two scratch
-    arrays) for each (a, b) in `entries`, a and b counted from `offset` in out's rows.
+    out[a][b] = out[b][a] = left[:, b] . right[a] (6-vectors: a column of one scratch
+    array, 6 x n, a row of the other, n x 6) for each (a, b) in `entries`, a and b
+    counted from `offset` in out's rows.
     The output keeps those entries' straight-line values, for the backends without
     loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5),
     so both give the same bits."""
@@ -46,8 +47,8 @@ class DotLoop:
     output: str
     offset: int
     entries: tuple[tuple[int, int], ...]  # (column a, row b), b an ancestor joint of a
-    left: Output  # rows of 6, one per joint (a joint's motion axis S)
-    right: Output  # rows of 6, one per joint (the column's force F)
+    left: Output  # 6 x n: column b is joint b's motion axis S
+    right: Output  # n x 6: row a is column a's force F
 
 
 @dataclass
