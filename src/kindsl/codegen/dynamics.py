@@ -45,21 +45,7 @@ class Kin:
 
     def __init__(self, sm: SymModel, q: list[Any]) -> None:
         self.sm, self.q = sm, q
-        g = sm.graph
-        self.cs: list[tuple[Any, Any]] = []
-        for i, jd in enumerate(sm.joints):
-            if jd.kind is REV:
-                name = sm.robot.joints[i].name
-                with g.section(sm.link_name(i + 1), "joint sin/cos"):
-                    c, s = g.cos(q[i]), g.sin(q[i])
-                    g.label(c, f"c_{name}")
-                    g.label(s, f"s_{name}")
-                    if jd.zoff != (1.0, 0.0):  # the angle q + offset
-                        co, so = jd.zoff
-                        c, s = c * co - s * so, s * co + c * so
-                self.cs.append((c, s))
-            else:
-                self.cs.append((1.0, 0.0))
+        self.cs = _JointTrig(sm, q)
 
     def to_child(self, i: int, x: V3) -> V3:
         jd = self.sm.joints[i]
@@ -92,6 +78,35 @@ class Kin:
         if jd.kind is REV:
             return jd.trans
         return vec.add(jd.trans, vec.scale(self.q[i], (jd.rot[0][2], jd.rot[1][2], jd.rot[2][2])))
+
+
+class _JointTrig:
+    """Joint i's (cos, sin) of its angle, made at its first use: an offset's angle addition
+    then sits beside the code that reads it, not all at the top."""
+
+    def __init__(self, sm: SymModel, q: list[Any]) -> None:
+        self.sm, self.q = sm, q
+        self._made: dict[int, tuple[Any, Any]] = {}
+
+    def __getitem__(self, i: int) -> tuple[Any, Any]:
+        if i not in self._made:
+            self._made[i] = self._make(i)
+        return self._made[i]
+
+    def _make(self, i: int) -> tuple[Any, Any]:
+        sm, jd = self.sm, self.sm.joints[i]
+        if jd.kind is not REV:
+            return (1.0, 0.0)
+        g = sm.graph
+        name = sm.robot.joints[i].name
+        with g.section(sm.link_name(i + 1), "joint sin/cos"):
+            c, s = g.cos(self.q[i]), g.sin(self.q[i])
+            g.label(c, f"c_{name}")
+            g.label(s, f"s_{name}")
+            if jd.zoff != (1.0, 0.0):  # the angle q + offset
+                co, so = jd.zoff
+                c, s = c * co - s * so, s * co + c * so
+        return (c, s)
 
 
 def _u_matrix(w: V3, wd: V3) -> M3:
@@ -153,6 +168,28 @@ def inverse_dynamics(sm: SymModel, st: State, bodies: list[Any] | None = None
     parents = {jd.parent for jd in sm.joints}
     jf = [b > 0 and b not in parents and sm.joints[b - 1].kind is REV and JOINT_FRAME_LEAVES
           and _axisymmetric(bodies[b]) for b in range(n + 1)]
+    # body forces in link frames: F = m a + U h, N = I wd + w x (I w) + h x a, each made
+    # right after its link's velocities (which then die early: fewer values live at once)
+    f: list[V3] = [ZERO] * (n + 1)
+    nn: list[V3] = [ZERO] * (n + 1)
+
+    def body_force(b: int) -> None:
+        bd = bodies[b]
+        with g.section(sm.link_name(b), "body force"):
+            if jf[b]:
+                c, s = kin.cs[b - 1]
+                bd = Body(bd.mass, vec.rz(c, s, bd.h), bd.tensor)
+            u = _u_matrix(w[b], wd[b])
+            f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
+            nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
+                            vec.cross(bd.h, ad[b]))
+            if st.fext is not None:
+                fn, ff = sm.local_wrench(b, st.fext[b])
+                if jf[b]:
+                    fn, ff = vec.rz(c, s, fn), vec.rz(c, s, ff)
+                nn[b] = vec.sub(nn[b], fn)
+                f[b] = vec.sub(f[b], ff)
+
     base = sm.link_name(0)
     with g.section(base, "forward pass"):
         if st.base_v is not None:
@@ -163,6 +200,8 @@ def inverse_dynamics(sm: SymModel, st: State, bodies: list[Any] | None = None
             ad[0] = tuple(st.base_a[3:])
         ad[0] = vec.add(ad[0], vec.cross(w[0], vl0))  # spatial to classical acceleration
         ad[0] = vec.sub(ad[0], grav)
+    if st.base_v is not None or st.base_a is not None:
+        body_force(0)
     for i, jd in enumerate(sm.joints):
         b, p = i + 1, jd.parent
         name = sm.link_name(b)
@@ -185,27 +224,7 @@ def inverse_dynamics(sm: SymModel, st: State, bodies: list[Any] | None = None
             for nm, x in (("w", w[b]), ("wd", wd[b]), ("a", ad[b])):
                 for k, comp in enumerate("xyz"):
                     g.label(x[k], f"{nm}_{name}_{comp}")
-    # body forces in link frames: F = m a + U h, N = I wd + w x (I w) + h x a
-    f: list[V3] = [ZERO] * (n + 1)
-    nn: list[V3] = [ZERO] * (n + 1)
-    links = range(n + 1) if st.base_v is not None or st.base_a is not None else range(1, n + 1)
-    for b in links:
-        bd = bodies[b]
-        name = sm.link_name(b)
-        with g.section(name, "body force"):
-            if jf[b]:
-                c, s = kin.cs[b - 1]
-                bd = Body(bd.mass, vec.rz(c, s, bd.h), bd.tensor)
-            u = _u_matrix(w[b], wd[b])
-            f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
-            nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
-                            vec.cross(bd.h, ad[b]))
-            if st.fext is not None:
-                fn, ff = sm.local_wrench(b, st.fext[b])
-                if jf[b]:
-                    fn, ff = vec.rz(c, s, fn), vec.rz(c, s, ff)
-                nn[b] = vec.sub(nn[b], fn)
-                f[b] = vec.sub(f[b], ff)
+        body_force(b)
     tau: list[Any] = [0.0] * n
     for i in reversed(range(n)):
         b, p = i + 1, sm.joints[i].parent

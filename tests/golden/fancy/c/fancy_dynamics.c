@@ -77,18 +77,16 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     /* -- joint sin/cos, link link1 */
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
+    /* -- forward pass, link link1 */
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    /* -- body force, link link1 */
+    const fancy_real t2 = qd[0]*qd[0];
+    /* -- forward pass, link link2 */
+    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[2];
-    const fancy_real s_jE = trig_s[2];
-    /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
-    /* -- forward pass, link link2 */
-    const fancy_real t2 = qd[0]*qd[0];
-    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
     /* -- forward pass, link link3 */
     const fancy_real t4 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
@@ -99,7 +97,7 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     const fancy_real t8 = qdd[0] + t3;
     const fancy_real t9 = t2 - a_link2_z;
     const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t8;
-    /* -- forward pass, link link4 */
+    /* -- body force, link link3 */
     const fancy_real t10 = qd[2]*qd[2];
     const fancy_real t11 = t4*w_link4_z;
     const fancy_real t12 = w_link4_z*w_link4_z + t10;
@@ -108,14 +106,18 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     const fancy_real t15 = t4*t4 + t10;
     const fancy_real t16 = t7 - wd_link4_z;
     const fancy_real t17 = t5 + t6;
+    /* -- forward pass, link link4 */
     const fancy_real t18 = c_jC*t8 - gravity[2]*s_jC + (t12 - q[3]*t13) - 2.0*(qd[2]*qd[3]);
     const fancy_real t19 = t9 + (t16 - q[3]*t17) - 2.0*(qd[3]*t4);
     const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t14 + q[3]*t15));
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t20 = c_jE*t4 - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t4;
+    const fancy_real t20 = t4*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + t4*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + s_jE*t6 + qd[4]*t20;
+    const fancy_real wd_link5_y = qdd[2]*c_jE + t6*s_jE + qd[4]*t20;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
     const fancy_real a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     /* -- body force, link link5 */
@@ -123,7 +125,7 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     const fancy_real t22 = t20*w_link5_z;
     const fancy_real t23 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const fancy_real t24 = wd_link5_z - t21;
-    const fancy_real n_link5_x = 0.33208*(c_jE*t6 - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_x = 0.33208*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
     const fancy_real n_link5_y = 0.66666*t22 + 0.5*(t15 - a_link4_z);
     const fancy_real n_link5_z = 0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y;
     tau[4] = n_link5_z;
@@ -159,32 +161,32 @@ void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravit
     /* -- joint sin/cos, link link1 */
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
-    /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = trig_c[1];
-    const fancy_real s_jC = trig_s[1];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[2];
-    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link1 */
     const fancy_real t1 = gravity[0]*c_jA + gravity[1]*s_jA;
     const fancy_real t2 = gravity[1]*c_jA - gravity[0]*s_jA;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real t3 = c_jC*t1 - gravity[2]*s_jC;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t1;
+    const fancy_real t3 = t1*c_jC - gravity[2]*s_jC;
+    const fancy_real a_link3_y = gravity[2]*c_jC + t1*s_jC;
     /* -- body force, link link3 */
     const fancy_real n_link5_y = 0.5*a_link3_y;
     /* -- body force, link link4 */
     const fancy_real f_link3_y = 2.0*a_link3_y;
     g[3] = -f_link3_y;
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- body force, link link5 */
-    const fancy_real t4 = 0.5*(c_jE*t2 - s_jE*t3);
+    const fancy_real t4 = 0.5*(t2*c_jE - t3*s_jE);
     g[4] = -t4;
     /* -- backward pass, link link5 */
-    const fancy_real n_link4_x = 1.5*t2 - 0.5*(s_jE*a_link3_y);
+    const fancy_real n_link4_x = 1.5*t2 - 0.5*(a_link3_y*s_jE);
     /* -- backward pass, link link4 */
     const fancy_real n_link3_x = n_link4_x + 2.0*(q[3]*t2);
     const fancy_real n_link3_y = 0.5*t2 + (2.0*t2 + t4);
-    g[2] = n_link5_y - (1.5*t3 - 0.5*(c_jE*a_link3_y) - 2.0*(a_link3_y - q[3]*t3));
+    g[2] = n_link5_y - (1.5*t3 - 0.5*(a_link3_y*c_jE) - 2.0*(a_link3_y - q[3]*t3));
     /* -- backward pass, link link3 */
     const fancy_real t5 = c_jC*t3 + s_jC*a_link3_y;
     const fancy_real t6 = t2 + t2;
@@ -201,45 +203,47 @@ void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[re
     double trig_s[2];
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
+    /* -- body force, link link1 */
+    const fancy_real t1 = qd[0]*qd[0];
+    /* -- forward pass, link link2 */
+    const fancy_real t2 = q[1]*t1;
+    const fancy_real t3 = p->ll*t1 + 2.0*(qd[0]*qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[0];
     const fancy_real s_jC = trig_s[0];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[1];
-    const fancy_real s_jE = trig_s[1];
-    /* -- forward pass, link link2 */
-    const fancy_real t1 = qd[0]*qd[0];
-    const fancy_real t2 = q[1]*t1;
-    const fancy_real t3 = p->ll*t1 + 2.0*(qd[0]*qd[1]);
     /* -- forward pass, link link3 */
     const fancy_real t4 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
     const fancy_real t5 = qd[2]*w_link4_z;
     const fancy_real wd_link3_y = qd[2]*t4;
     const fancy_real t6 = t1 + t2;
-    const fancy_real a_link3_y = s_jC*t3;
-    /* -- forward pass, link link4 */
+    const fancy_real a_link3_y = t3*s_jC;
+    /* -- body force, link link3 */
     const fancy_real t7 = qd[2]*qd[2];
     const fancy_real t8 = t4*w_link4_z;
     const fancy_real t9 = w_link4_z*w_link4_z + t7;
     const fancy_real t10 = t4*t4 + t7;
     const fancy_real t11 = wd_link3_y + wd_link3_y;
     const fancy_real t12 = t5 + t5;
+    /* -- forward pass, link link4 */
     const fancy_real t13 = a_link3_y + (t8 + q[3]*t10);
-    const fancy_real t14 = c_jC*t3 + (t9 + q[3]*t8) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t14 = t3*c_jC + (t9 + q[3]*t8) - 2.0*(qd[2]*qd[3]);
     const fancy_real t15 = t6 + (t11 - q[3]*t12) - 2.0*(qd[3]*t4);
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[1];
+    const fancy_real s_jE = trig_s[1];
     /* -- forward pass, link link5 */
-    const fancy_real t16 = c_jE*t4 - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t4;
+    const fancy_real t16 = t4*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + t4*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = s_jE*t5 + qd[4]*t16;
+    const fancy_real wd_link5_y = t5*s_jE + qd[4]*t16;
     const fancy_real a_link5_y = c_jE*(t12 - t15) + s_jE*(t8 + t14);
     /* -- body force, link link5 */
     const fancy_real t17 = t16*w_link5_y;
     const fancy_real t18 = t16*w_link5_z;
     const fancy_real t19 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const fancy_real t20 = wd_link3_y + t17;
-    const fancy_real n_link5_x = 0.33208*(c_jE*t5 - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_x = 0.33208*(t5*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
     const fancy_real n_link5_y = 0.66666*t18 + 0.5*(t10 + t13);
     const fancy_real t21 = 0.33458*wd_link3_y + 0.33208*t17 - 0.5*a_link5_y;
     c[4] = -t21;
@@ -268,16 +272,13 @@ void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[re
 void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real M[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
-    const double trig_x[2] = {q[2], q[4]};
+    const double trig_x[2] = {q[4], q[2]};
     double trig_s[2];
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
-    /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = trig_c[0];
-    const fancy_real s_jC = trig_s[0];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[1];
-    const fancy_real s_jE = trig_s[1];
+    const fancy_real c_jE = trig_c[0];
+    const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
     const fancy_real t1 = 0.5*c_jE;
     M[9] = t1;
@@ -296,13 +297,16 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     const fancy_real t12 = -t4 - 1.5;
     const fancy_real t13 = t1 + 2.5;
     M[12] = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t8);
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t14 = s_jC*(1.3345799999999997 - (0.33208*(c_jE*c_jE) + (t1 + (t1 - (t8 - 2.0))))) + c_jC*t10;
-    const fancy_real t15 = s_jC*t10 + c_jC*(0.33458 - (t6 + (t6 + 2.0*(t5 - t7))));
-    const fancy_real t16 = c_jC*t13 - s_jC*t12;
-    const fancy_real t17 = s_jC*t13 + c_jC*t12;
+    const fancy_real t14 = (1.3345799999999997 - (0.33208*(c_jE*c_jE) + (t1 + (t1 - (t8 - 2.0)))))*s_jC + t10*c_jC;
+    const fancy_real t15 = t10*s_jC + (0.33458 - (t6 + (t6 + 2.0*(t5 - t7))))*c_jC;
+    const fancy_real t16 = t13*c_jC - t12*s_jC;
+    const fancy_real t17 = t13*s_jC + t12*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t18 = s_jC*(0.33208*(c_jE*s_jE) + t2) - 0.5*(c_jC*t11) + t17 + q[1]*t17;
+    const fancy_real t18 = (0.33208*(c_jE*s_jE) + t2)*s_jC - 0.5*(t11*c_jC) + t17 + q[1]*t17;
     M[2] = t18;
     M[10] = t18;
     const fancy_real t19 = t16 + 4.0*p->ll;
@@ -313,8 +317,8 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     const fancy_real t20 = t3 - 2.0;
     M[13] = t20;
     M[17] = t20;
-    const fancy_real t21 = c_jC*s_jE;
-    const fancy_real t22 = -(2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC));
+    const fancy_real t21 = s_jE*c_jC;
+    const fancy_real t22 = -(2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC));
     M[3] = t22;
     M[15] = t22;
     /* -- joint-space inertia, link link5 */
@@ -340,16 +344,13 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
 void fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real L[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
-    const double trig_x[2] = {q[2], q[4]};
+    const double trig_x[2] = {q[4], q[2]};
     double trig_s[2];
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
-    /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = trig_c[0];
-    const fancy_real s_jC = trig_s[0];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[1];
-    const fancy_real s_jE = trig_s[1];
+    const fancy_real c_jE = trig_c[0];
+    const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
     const fancy_real t1 = c_jE*c_jE;
     const fancy_real t2 = 0.5*c_jE;
@@ -366,18 +367,21 @@ void fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *re
     const fancy_real t12 = s_jE + q[3]*s_jE;
     const fancy_real t13 = -t5 - 1.5;
     const fancy_real t14 = t2 + 2.5;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = s_jC*(1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0))))) + c_jC*t11;
-    const fancy_real t16 = s_jC*t11 + c_jC*(0.33458 - (t7 + (t7 + 2.0*(t6 - t8))));
-    const fancy_real t17 = c_jC*t14 - s_jC*t13;
-    const fancy_real t18 = s_jC*t14 + c_jC*t13;
+    const fancy_real t15 = (1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
+    const fancy_real t16 = t11*s_jC + (0.33458 - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
+    const fancy_real t17 = t14*c_jC - t13*s_jC;
+    const fancy_real t18 = t14*s_jC + t13*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t19 = s_jC*(0.33208*(c_jE*s_jE) + t3) - 0.5*(c_jC*t12) + t18 + q[1]*t18;
+    const fancy_real t19 = (0.33208*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
     const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
     const fancy_real t21 = t4 - 2.0;
-    const fancy_real t22 = c_jC*s_jE;
-    const fancy_real t23 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real t22 = s_jE*c_jC;
+    const fancy_real t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
     const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
     /* -- L^T L factorisation */
@@ -419,16 +423,13 @@ void fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *re
 void fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real Minv[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
-    const double trig_x[2] = {q[2], q[4]};
+    const double trig_x[2] = {q[4], q[2]};
     double trig_s[2];
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
-    /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = trig_c[0];
-    const fancy_real s_jC = trig_s[0];
     /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[1];
-    const fancy_real s_jE = trig_s[1];
+    const fancy_real c_jE = trig_c[0];
+    const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
     const fancy_real t1 = c_jE*c_jE;
     const fancy_real t2 = 0.5*c_jE;
@@ -445,18 +446,21 @@ void fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *r
     const fancy_real t12 = s_jE + q[3]*s_jE;
     const fancy_real t13 = -t5 - 1.5;
     const fancy_real t14 = t2 + 2.5;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = s_jC*(1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0))))) + c_jC*t11;
-    const fancy_real t16 = s_jC*t11 + c_jC*(0.33458 - (t7 + (t7 + 2.0*(t6 - t8))));
-    const fancy_real t17 = c_jC*t14 - s_jC*t13;
-    const fancy_real t18 = s_jC*t14 + c_jC*t13;
+    const fancy_real t15 = (1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
+    const fancy_real t16 = t11*s_jC + (0.33458 - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
+    const fancy_real t17 = t14*c_jC - t13*s_jC;
+    const fancy_real t18 = t14*s_jC + t13*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t19 = s_jC*(0.33208*(c_jE*s_jE) + t3) - 0.5*(c_jC*t12) + t18 + q[1]*t18;
+    const fancy_real t19 = (0.33208*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
     const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
     const fancy_real t21 = t4 - 2.0;
-    const fancy_real t22 = c_jC*s_jE;
-    const fancy_real t23 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real t22 = s_jE*c_jC;
+    const fancy_real t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
     const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
     /* -- L^T L factorisation */
@@ -527,47 +531,49 @@ void fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     /* -- joint sin/cos, link link1 */
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
+    /* -- forward pass, link link1 */
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    /* -- body force, link link1 */
+    const fancy_real t2 = qd[0]*qd[0];
+    /* -- forward pass, link link2 */
+    const fancy_real t3 = t1 + q[1]*t2;
+    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[2];
-    const fancy_real s_jE = trig_s[2];
-    /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
-    /* -- forward pass, link link2 */
-    const fancy_real t2 = qd[0]*qd[0];
-    const fancy_real t3 = t1 + q[1]*t2;
-    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
     /* -- forward pass, link link3 */
     const fancy_real t5 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
     const fancy_real t6 = qd[2]*w_link4_z;
     const fancy_real wd_link3_y = qd[2]*t5;
     const fancy_real t7 = t2 + t3;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t4;
-    /* -- forward pass, link link4 */
+    const fancy_real a_link3_y = gravity[2]*c_jC + t4*s_jC;
+    /* -- body force, link link3 */
     const fancy_real t8 = qd[2]*qd[2];
     const fancy_real t9 = t5*w_link4_z;
     const fancy_real t10 = w_link4_z*w_link4_z + t8;
     const fancy_real t11 = t5*t5 + t8;
     const fancy_real t12 = wd_link3_y + wd_link3_y;
     const fancy_real t13 = t6 + t6;
+    /* -- forward pass, link link4 */
     const fancy_real t14 = a_link3_y + (t9 + q[3]*t11);
-    const fancy_real t15 = c_jC*t4 - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t15 = t4*c_jC - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
     const fancy_real t16 = t7 + (t12 - q[3]*t13) - 2.0*(qd[3]*t5);
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t17 = c_jE*t5 - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t5;
+    const fancy_real t17 = t5*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + t5*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = s_jE*t6 + qd[4]*t17;
+    const fancy_real wd_link5_y = t6*s_jE + qd[4]*t17;
     const fancy_real a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     /* -- body force, link link5 */
     const fancy_real t18 = t17*w_link5_y;
     const fancy_real t19 = t17*w_link5_z;
     const fancy_real t20 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const fancy_real t21 = wd_link3_y + t18;
-    const fancy_real n_link5_x = 0.33208*(c_jE*t6 - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_x = 0.33208*(t6*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
     const fancy_real n_link5_y = 0.66666*t19 + 0.5*(t11 + t14);
     const fancy_real t22 = 0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y;
     /* -- backward pass, link link5 */
@@ -671,17 +677,6 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[36] = s_jA;
     poses[116] = s_jA;
     poses[132] = s_jA;
-    /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = trig_c[1];
-    poses[74] = c_jC;
-    poses[90] = c_jC;
-    poses[154] = c_jC;
-    poses[170] = c_jC;
-    poses[186] = c_jC;
-    const fancy_real s_jC = trig_s[1];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[2];
-    const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link1 */
     const fancy_real t1 = -s_jA;
     poses[17] = t1;
@@ -701,6 +696,14 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[119] = t4;
     const fancy_real t5 = t4 + q[1]*c_jA;
     poses[39] = t5;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    poses[74] = c_jC;
+    poses[90] = c_jC;
+    poses[154] = c_jC;
+    poses[170] = c_jC;
+    poses[186] = c_jC;
+    const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
     const fancy_real t6 = -s_jC;
     poses[56] = t6;
@@ -747,17 +750,20 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[67] = -t15;
     const fancy_real t16 = t13 + (t9 + q[3]*t10);
     poses[71] = t16;
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    const fancy_real t17 = c_jE*t7 - s_jA*s_jE;
+    const fancy_real t17 = t7*c_jE - s_jA*s_jE;
     poses[80] = t17;
     poses[176] = t17;
-    const fancy_real t18 = -(s_jE*t7 + s_jA*c_jE);
+    const fancy_real t18 = -(t7*s_jE + s_jA*c_jE);
     poses[81] = t18;
     poses[177] = t18;
-    const fancy_real t19 = c_jE*t9 + c_jA*s_jE;
+    const fancy_real t19 = t9*c_jE + c_jA*s_jE;
     poses[84] = t19;
     poses[180] = t19;
-    const fancy_real t20 = -(s_jE*t9 - c_jA*c_jE);
+    const fancy_real t20 = -(t9*s_jE - c_jA*c_jE);
     poses[85] = t20;
     poses[181] = t20;
     const fancy_real t21 = s_jC*c_jE;
@@ -899,18 +905,16 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     /* -- joint sin/cos, link link1 */
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
+    /* -- forward pass, link link1 */
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    /* -- body force, link link1 */
+    const fancy_real t2 = qd[0]*qd[0];
+    /* -- forward pass, link link2 */
+    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[2];
-    const fancy_real s_jE = trig_s[2];
-    /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
-    /* -- forward pass, link link2 */
-    const fancy_real t2 = qd[0]*qd[0];
-    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
     /* -- forward pass, link link3 */
     const fancy_real t4 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
@@ -921,7 +925,7 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     const fancy_real t8 = qdd[0] + t3;
     const fancy_real t9 = t2 - a_link2_z;
     const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t8;
-    /* -- forward pass, link link4 */
+    /* -- body force, link link3 */
     const fancy_real t10 = qd[2]*qd[2];
     const fancy_real t11 = t4*w_link4_z;
     const fancy_real t12 = w_link4_z*w_link4_z + t10;
@@ -930,20 +934,24 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     const fancy_real t15 = t4*t4 + t10;
     const fancy_real t16 = t7 - wd_link4_z;
     const fancy_real t17 = t5 + t6;
+    /* -- forward pass, link link4 */
     const fancy_real t18 = c_jC*t8 - gravity[2]*s_jC + (t12 - q[3]*t13) - 2.0*(qd[2]*qd[3]);
     const fancy_real t19 = t9 + (t16 - q[3]*t17) - 2.0*(qd[3]*t4);
     const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t14 + q[3]*t15));
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t20 = c_jE*t4 - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t4;
+    const fancy_real t20 = t4*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + t4*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + s_jE*t6 + qd[4]*t20;
+    const fancy_real wd_link5_y = qdd[2]*c_jE + t6*s_jE + qd[4]*t20;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
     const fancy_real a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     /* -- body force, link link5 */
     const fancy_real t21 = t20*w_link5_y;
     const fancy_real t22 = t20*w_link5_z;
-    const fancy_real t23 = f_ext[30] - (0.33208*(c_jE*t6 - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
+    const fancy_real t23 = f_ext[30] - (0.33208*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
     const fancy_real t24 = f_ext[31] - (0.66666*t22 + 0.5*(t15 - a_link4_z));
     const fancy_real t25 = f_ext[32] - (0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y);
     tau[4] = -t25;
@@ -980,45 +988,47 @@ void fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     /* -- joint sin/cos, link link1 */
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
+    /* -- forward pass, link link1 */
+    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    /* -- body force, link link1 */
+    const fancy_real t2 = qd[0]*qd[0];
+    /* -- forward pass, link link2 */
+    const fancy_real t3 = t1 + q[1]*t2;
+    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[2];
-    const fancy_real s_jE = trig_s[2];
-    /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
-    /* -- forward pass, link link2 */
-    const fancy_real t2 = qd[0]*qd[0];
-    const fancy_real t3 = t1 + q[1]*t2;
-    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
     /* -- forward pass, link link3 */
     const fancy_real t5 = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
     const fancy_real t6 = qd[2]*w_link4_z;
     const fancy_real wd_link3_y = qd[2]*t5;
     const fancy_real t7 = t2 + t3;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t4;
-    /* -- forward pass, link link4 */
+    const fancy_real a_link3_y = gravity[2]*c_jC + t4*s_jC;
+    /* -- body force, link link3 */
     const fancy_real t8 = qd[2]*qd[2];
     const fancy_real t9 = t5*w_link4_z;
     const fancy_real t10 = w_link4_z*w_link4_z + t8;
     const fancy_real t11 = t5*t5 + t8;
     const fancy_real t12 = wd_link3_y + wd_link3_y;
     const fancy_real t13 = t6 + t6;
+    /* -- forward pass, link link4 */
     const fancy_real t14 = a_link3_y + (t9 + q[3]*t11);
-    const fancy_real t15 = c_jC*t4 - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
+    const fancy_real t15 = t4*c_jC - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
     const fancy_real t16 = t7 + (t12 - q[3]*t13) - 2.0*(qd[3]*t5);
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t17 = c_jE*t5 - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + s_jE*t5;
+    const fancy_real t17 = t5*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + t5*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = s_jE*t6 + qd[4]*t17;
+    const fancy_real wd_link5_y = t6*s_jE + qd[4]*t17;
     const fancy_real a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     /* -- body force, link link5 */
     const fancy_real t18 = t17*w_link5_y;
     const fancy_real t19 = t17*w_link5_z;
-    const fancy_real t20 = f_ext[30] - (0.33208*(c_jE*t6 - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
+    const fancy_real t20 = f_ext[30] - (0.33208*(t6*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
     const fancy_real t21 = f_ext[31] - (0.66666*t19 + 0.5*(t11 + t14));
     const fancy_real t22 = f_ext[32] + (0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y);
     const fancy_real t23 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
@@ -1171,11 +1181,11 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[restrict 5], const fan
     const fancy_real c_jA = trig_c[0];
     T[6] = c_jA;
     const fancy_real s_jA = trig_s[0];
+    /* -- pose in base0, link link1 */
+    T[2] = -s_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
-    /* -- pose in base0, link link1 */
-    T[2] = -s_jA;
     /* -- pose in base0, link link3 */
     T[8] = -s_jC;
     T[0] = c_jA*c_jC;
@@ -1206,12 +1216,12 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fan
     const fancy_real c_jA = trig_c[0];
     T[5] = c_jA;
     const fancy_real s_jA = trig_s[0];
+    /* -- pose in base0, link link1 */
+    T[1] = -s_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     T[10] = c_jC;
     const fancy_real s_jC = trig_s[1];
-    /* -- pose in base0, link link1 */
-    T[1] = -s_jA;
     /* -- pose in base0, link link3 */
     T[8] = -s_jC;
     const fancy_real t1 = c_jA*c_jC;
@@ -1249,9 +1259,6 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fan
     const fancy_real c_jC = trig_c[1];
     T[10] = c_jC;
     const fancy_real s_jC = trig_s[1];
-    /* -- joint sin/cos, link link5 */
-    const fancy_real c_jE = trig_c[2];
-    const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link3 */
     const fancy_real t1 = c_jA*c_jC;
     const fancy_real t2 = c_jA*s_jC;
@@ -1259,11 +1266,14 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fan
     const fancy_real t3 = s_jA*c_jC;
     const fancy_real t4 = s_jA*s_jC;
     T[6] = t4;
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    T[0] = c_jE*t1 - s_jA*s_jE;
-    T[1] = -(s_jE*t1 + s_jA*c_jE);
-    T[4] = c_jE*t3 + c_jA*s_jE;
-    T[5] = -(s_jE*t3 - c_jA*c_jE);
+    T[0] = t1*c_jE - s_jA*s_jE;
+    T[1] = -(t1*s_jE + s_jA*c_jE);
+    T[4] = t3*c_jE + c_jA*s_jE;
+    T[5] = -(t3*s_jE - c_jA*c_jE);
     T[8] = -(s_jC*c_jE);
     T[9] = s_jC*s_jE;
     T[3] = t2 - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (t1 + q[3]*t2));
@@ -1422,14 +1432,14 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fanc
     J[7] = c_jA;
     J[21] = c_jA;
     const fancy_real s_jA = trig_s[0];
-    /* -- joint sin/cos, link link3 */
-    const fancy_real c_jC = trig_c[1];
-    J[28] = c_jC;
-    const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link1 */
     const fancy_real t1 = -s_jA;
     J[2] = t1;
     J[16] = t1;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    J[28] = c_jC;
+    const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
     const fancy_real t2 = c_jA*s_jC;
     J[18] = t2;
@@ -1481,15 +1491,15 @@ void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fanc
     J[7] = c_jA;
     J[21] = c_jA;
     const fancy_real s_jA = trig_s[0];
+    /* -- pose in base0, link link1 */
+    const fancy_real t1 = -s_jA;
+    J[2] = t1;
+    J[16] = t1;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     J[14] = c_jC;
     J[28] = c_jC;
     const fancy_real s_jC = trig_s[1];
-    /* -- pose in base0, link link1 */
-    const fancy_real t1 = -s_jA;
-    J[2] = t1;
-    J[16] = t1;
     /* -- pose in base0, link link3 */
     const fancy_real t2 = c_jA*s_jC;
     J[4] = t2;

@@ -99,18 +99,16 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     // -- joint sin/cos, link link1
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
+    // -- forward pass, link link1
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
+    // -- body force, link link1
+    const Scalar t2 = qd(0)*qd(0);
+    // -- forward pass, link link2
+    const Scalar t3 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t2 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar a_link2_z = qdd(1) - (t1 - (p.ll*qdd(0) - q(1)*t2));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[2];
-    const Scalar s_jE = trig_s[2];
-    // -- forward pass, link link1
-    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
-    // -- forward pass, link link2
-    const Scalar t2 = qd(0)*qd(0);
-    const Scalar t3 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t2 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
-    const Scalar a_link2_z = qdd(1) - (t1 - (p.ll*qdd(0) - q(1)*t2));
     // -- forward pass, link link3
     const Scalar t4 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
@@ -121,7 +119,7 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar t8 = qdd(0) + t3;
     const Scalar t9 = t2 - a_link2_z;
     const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t8;
-    // -- forward pass, link link4
+    // -- body force, link link3
     const Scalar t10 = qd(2)*qd(2);
     const Scalar t11 = t4*w_link4_z;
     const Scalar t12 = w_link4_z*w_link4_z + t10;
@@ -130,14 +128,18 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar t15 = t4*t4 + t10;
     const Scalar t16 = t7 - wd_link4_z;
     const Scalar t17 = t5 + t6;
+    // -- forward pass, link link4
     const Scalar t18 = c_jC*t8 - gravity(2)*s_jC + (t12 - q(3)*t13) - Scalar(2.0)*(qd(2)*qd(3));
     const Scalar t19 = t9 + (t16 - q(3)*t17) - Scalar(2.0)*(qd(3)*t4);
     const Scalar a_link4_z = qdd(3) - (a_link3_y + (t14 + q(3)*t15));
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar t20 = c_jE*t4 - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t4;
+    const Scalar t20 = t4*c_jE - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + t4*s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = qdd(2)*c_jE + s_jE*t6 + qd(4)*t20;
+    const Scalar wd_link5_y = qdd(2)*c_jE + t6*s_jE + qd(4)*t20;
     const Scalar wd_link5_z = qdd(4) + wd_link4_z;
     const Scalar a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     // -- body force, link link5
@@ -145,7 +147,7 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar t22 = t20*w_link5_z;
     const Scalar t23 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const Scalar t24 = wd_link5_z - t21;
-    const Scalar n_link5_x = Scalar(0.33208)*(c_jE*t6 - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_x = Scalar(0.33208)*(t6*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
     const Scalar n_link5_y = Scalar(0.66666)*t22 + Scalar(0.5)*(t15 - a_link4_z);
     const Scalar n_link5_z = Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y;
     tau(4) = n_link5_z;
@@ -185,32 +187,32 @@ void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sca
     // -- joint sin/cos, link link1
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
-    // -- joint sin/cos, link link3
-    const Scalar c_jC = trig_c[1];
-    const Scalar s_jC = trig_s[1];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[2];
-    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link1
     const Scalar t1 = gravity(0)*c_jA + gravity(1)*s_jA;
     const Scalar t2 = gravity(1)*c_jA - gravity(0)*s_jA;
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- forward pass, link link3
-    const Scalar t3 = c_jC*t1 - gravity(2)*s_jC;
-    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t1;
+    const Scalar t3 = t1*c_jC - gravity(2)*s_jC;
+    const Scalar a_link3_y = gravity(2)*c_jC + t1*s_jC;
     // -- body force, link link3
     const Scalar n_link5_y = Scalar(0.5)*a_link3_y;
     // -- body force, link link4
     const Scalar f_link3_y = Scalar(2.0)*a_link3_y;
     g(3) = -f_link3_y;
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- body force, link link5
-    const Scalar t4 = Scalar(0.5)*(c_jE*t2 - s_jE*t3);
+    const Scalar t4 = Scalar(0.5)*(t2*c_jE - t3*s_jE);
     g(4) = -t4;
     // -- backward pass, link link5
-    const Scalar n_link4_x = Scalar(1.5)*t2 - Scalar(0.5)*(s_jE*a_link3_y);
+    const Scalar n_link4_x = Scalar(1.5)*t2 - Scalar(0.5)*(a_link3_y*s_jE);
     // -- backward pass, link link4
     const Scalar n_link3_x = n_link4_x + Scalar(2.0)*(q(3)*t2);
     const Scalar n_link3_y = Scalar(0.5)*t2 + (Scalar(2.0)*t2 + t4);
-    g(2) = n_link5_y - (Scalar(1.5)*t3 - Scalar(0.5)*(c_jE*a_link3_y) - Scalar(2.0)*(a_link3_y - q(3)*t3));
+    g(2) = n_link5_y - (Scalar(1.5)*t3 - Scalar(0.5)*(a_link3_y*c_jE) - Scalar(2.0)*(a_link3_y - q(3)*t3));
     // -- backward pass, link link3
     const Scalar t5 = c_jC*t3 + s_jC*a_link3_y;
     const Scalar t6 = t2 + t2;
@@ -231,45 +233,47 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
     Scalar trig_s[2];
     Scalar trig_c[2];
     kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- body force, link link1
+    const Scalar t1 = qd(0)*qd(0);
+    // -- forward pass, link link2
+    const Scalar t2 = q(1)*t1;
+    const Scalar t3 = p.ll*t1 + Scalar(2.0)*(qd(0)*qd(1));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[0];
     const Scalar s_jC = trig_s[0];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[1];
-    const Scalar s_jE = trig_s[1];
-    // -- forward pass, link link2
-    const Scalar t1 = qd(0)*qd(0);
-    const Scalar t2 = q(1)*t1;
-    const Scalar t3 = p.ll*t1 + Scalar(2.0)*(qd(0)*qd(1));
     // -- forward pass, link link3
     const Scalar t4 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
     const Scalar t5 = qd(2)*w_link4_z;
     const Scalar wd_link3_y = qd(2)*t4;
     const Scalar t6 = t1 + t2;
-    const Scalar a_link3_y = s_jC*t3;
-    // -- forward pass, link link4
+    const Scalar a_link3_y = t3*s_jC;
+    // -- body force, link link3
     const Scalar t7 = qd(2)*qd(2);
     const Scalar t8 = t4*w_link4_z;
     const Scalar t9 = w_link4_z*w_link4_z + t7;
     const Scalar t10 = t4*t4 + t7;
     const Scalar t11 = wd_link3_y + wd_link3_y;
     const Scalar t12 = t5 + t5;
+    // -- forward pass, link link4
     const Scalar t13 = a_link3_y + (t8 + q(3)*t10);
-    const Scalar t14 = c_jC*t3 + (t9 + q(3)*t8) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t14 = t3*c_jC + (t9 + q(3)*t8) - Scalar(2.0)*(qd(2)*qd(3));
     const Scalar t15 = t6 + (t11 - q(3)*t12) - Scalar(2.0)*(qd(3)*t4);
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[1];
+    const Scalar s_jE = trig_s[1];
     // -- forward pass, link link5
-    const Scalar t16 = c_jE*t4 - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t4;
+    const Scalar t16 = t4*c_jE - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + t4*s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = s_jE*t5 + qd(4)*t16;
+    const Scalar wd_link5_y = t5*s_jE + qd(4)*t16;
     const Scalar a_link5_y = c_jE*(t12 - t15) + s_jE*(t8 + t14);
     // -- body force, link link5
     const Scalar t17 = t16*w_link5_y;
     const Scalar t18 = t16*w_link5_z;
     const Scalar t19 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const Scalar t20 = wd_link3_y + t17;
-    const Scalar n_link5_x = Scalar(0.33208)*(c_jE*t5 - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_x = Scalar(0.33208)*(t5*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
     const Scalar n_link5_y = Scalar(0.66666)*t18 + Scalar(0.5)*(t10 + t13);
     const Scalar t21 = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t17 - Scalar(0.5)*a_link5_y;
     c(4) = -t21;
@@ -302,16 +306,13 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     using std::sin;
     using std::sqrt;
     // -- joint sin/cos, all at once (kindsl_sincos)
-    const Scalar trig_x[2] = {q(2), q(4)};
+    const Scalar trig_x[2] = {q(4), q(2)};
     Scalar trig_s[2];
     Scalar trig_c[2];
     kindsl_sincos(trig_x, trig_s, trig_c);
-    // -- joint sin/cos, link link3
-    const Scalar c_jC = trig_c[0];
-    const Scalar s_jC = trig_s[0];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[1];
-    const Scalar s_jE = trig_s[1];
+    const Scalar c_jE = trig_c[0];
+    const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
     const Scalar t1 = Scalar(0.5)*c_jE;
     M(1, 4) = t1;
@@ -330,13 +331,16 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     const Scalar t12 = -t4 - Scalar(1.5);
     const Scalar t13 = t1 + Scalar(2.5);
     M(2, 2) = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t8);
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar t14 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*(c_jE*c_jE) + (t1 + (t1 - (t8 - Scalar(2.0)))))) + c_jC*t10;
-    const Scalar t15 = s_jC*t10 + c_jC*(Scalar(0.33458) - (t6 + (t6 + Scalar(2.0)*(t5 - t7))));
-    const Scalar t16 = c_jC*t13 - s_jC*t12;
-    const Scalar t17 = s_jC*t13 + c_jC*t12;
+    const Scalar t14 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*(c_jE*c_jE) + (t1 + (t1 - (t8 - Scalar(2.0))))))*s_jC + t10*c_jC;
+    const Scalar t15 = t10*s_jC + (Scalar(0.33458) - (t6 + (t6 + Scalar(2.0)*(t5 - t7))))*c_jC;
+    const Scalar t16 = t13*c_jC - t12*s_jC;
+    const Scalar t17 = t13*s_jC + t12*c_jC;
     // -- composite inertia, link link2
-    const Scalar t18 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t2) - Scalar(0.5)*(c_jC*t11) + t17 + q(1)*t17;
+    const Scalar t18 = (Scalar(0.33208)*(c_jE*s_jE) + t2)*s_jC - Scalar(0.5)*(t11*c_jC) + t17 + q(1)*t17;
     M(0, 2) = t18;
     M(2, 0) = t18;
     const Scalar t19 = t16 + Scalar(4.0)*p.ll;
@@ -347,8 +351,8 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     const Scalar t20 = t3 - Scalar(2.0);
     M(2, 3) = t20;
     M(3, 2) = t20;
-    const Scalar t21 = c_jC*s_jE;
-    const Scalar t22 = -(Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC));
+    const Scalar t21 = s_jE*c_jC;
+    const Scalar t22 = -(Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC));
     M(0, 3) = t22;
     M(3, 0) = t22;
     // -- joint-space inertia, link link5
@@ -378,16 +382,13 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     using std::sin;
     using std::sqrt;
     // -- joint sin/cos, all at once (kindsl_sincos)
-    const Scalar trig_x[2] = {q(2), q(4)};
+    const Scalar trig_x[2] = {q(4), q(2)};
     Scalar trig_s[2];
     Scalar trig_c[2];
     kindsl_sincos(trig_x, trig_s, trig_c);
-    // -- joint sin/cos, link link3
-    const Scalar c_jC = trig_c[0];
-    const Scalar s_jC = trig_s[0];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[1];
-    const Scalar s_jE = trig_s[1];
+    const Scalar c_jE = trig_c[0];
+    const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
     const Scalar t1 = c_jE*c_jE;
     const Scalar t2 = Scalar(0.5)*c_jE;
@@ -404,18 +405,21 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     const Scalar t12 = s_jE + q(3)*s_jE;
     const Scalar t13 = -t5 - Scalar(1.5);
     const Scalar t14 = t2 + Scalar(2.5);
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar t15 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0)))))) + c_jC*t11;
-    const Scalar t16 = s_jC*t11 + c_jC*(Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))));
-    const Scalar t17 = c_jC*t14 - s_jC*t13;
-    const Scalar t18 = s_jC*t14 + c_jC*t13;
+    const Scalar t15 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0))))))*s_jC + t11*c_jC;
+    const Scalar t16 = t11*s_jC + (Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))))*c_jC;
+    const Scalar t17 = t14*c_jC - t13*s_jC;
+    const Scalar t18 = t14*s_jC + t13*c_jC;
     // -- composite inertia, link link2
-    const Scalar t19 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t3) - Scalar(0.5)*(c_jC*t12) + t18 + q(1)*t18;
+    const Scalar t19 = (Scalar(0.33208)*(c_jE*s_jE) + t3)*s_jC - Scalar(0.5)*(t12*c_jC) + t18 + q(1)*t18;
     const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
     // -- joint-space inertia, link link4
     const Scalar t21 = t4 - Scalar(2.0);
-    const Scalar t22 = c_jC*s_jE;
-    const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar t22 = s_jE*c_jC;
+    const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
     const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
     // -- L^T L factorisation
@@ -461,16 +465,13 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
     using std::sin;
     using std::sqrt;
     // -- joint sin/cos, all at once (kindsl_sincos)
-    const Scalar trig_x[2] = {q(2), q(4)};
+    const Scalar trig_x[2] = {q(4), q(2)};
     Scalar trig_s[2];
     Scalar trig_c[2];
     kindsl_sincos(trig_x, trig_s, trig_c);
-    // -- joint sin/cos, link link3
-    const Scalar c_jC = trig_c[0];
-    const Scalar s_jC = trig_s[0];
     // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[1];
-    const Scalar s_jE = trig_s[1];
+    const Scalar c_jE = trig_c[0];
+    const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
     const Scalar t1 = c_jE*c_jE;
     const Scalar t2 = Scalar(0.5)*c_jE;
@@ -487,18 +488,21 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
     const Scalar t12 = s_jE + q(3)*s_jE;
     const Scalar t13 = -t5 - Scalar(1.5);
     const Scalar t14 = t2 + Scalar(2.5);
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar t15 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0)))))) + c_jC*t11;
-    const Scalar t16 = s_jC*t11 + c_jC*(Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))));
-    const Scalar t17 = c_jC*t14 - s_jC*t13;
-    const Scalar t18 = s_jC*t14 + c_jC*t13;
+    const Scalar t15 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0))))))*s_jC + t11*c_jC;
+    const Scalar t16 = t11*s_jC + (Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))))*c_jC;
+    const Scalar t17 = t14*c_jC - t13*s_jC;
+    const Scalar t18 = t14*s_jC + t13*c_jC;
     // -- composite inertia, link link2
-    const Scalar t19 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t3) - Scalar(0.5)*(c_jC*t12) + t18 + q(1)*t18;
+    const Scalar t19 = (Scalar(0.33208)*(c_jE*s_jE) + t3)*s_jC - Scalar(0.5)*(t12*c_jC) + t18 + q(1)*t18;
     const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
     // -- joint-space inertia, link link4
     const Scalar t21 = t4 - Scalar(2.0);
-    const Scalar t22 = c_jC*s_jE;
-    const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar t22 = s_jE*c_jC;
+    const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
     const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
     // -- L^T L factorisation
@@ -573,47 +577,49 @@ void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     // -- joint sin/cos, link link1
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
+    // -- forward pass, link link1
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
+    // -- body force, link link1
+    const Scalar t2 = qd(0)*qd(0);
+    // -- forward pass, link link2
+    const Scalar t3 = t1 + q(1)*t2;
+    const Scalar t4 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t2 + Scalar(2.0)*(qd(0)*qd(1));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[2];
-    const Scalar s_jE = trig_s[2];
-    // -- forward pass, link link1
-    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
-    // -- forward pass, link link2
-    const Scalar t2 = qd(0)*qd(0);
-    const Scalar t3 = t1 + q(1)*t2;
-    const Scalar t4 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t2 + Scalar(2.0)*(qd(0)*qd(1));
     // -- forward pass, link link3
     const Scalar t5 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
     const Scalar t6 = qd(2)*w_link4_z;
     const Scalar wd_link3_y = qd(2)*t5;
     const Scalar t7 = t2 + t3;
-    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t4;
-    // -- forward pass, link link4
+    const Scalar a_link3_y = gravity(2)*c_jC + t4*s_jC;
+    // -- body force, link link3
     const Scalar t8 = qd(2)*qd(2);
     const Scalar t9 = t5*w_link4_z;
     const Scalar t10 = w_link4_z*w_link4_z + t8;
     const Scalar t11 = t5*t5 + t8;
     const Scalar t12 = wd_link3_y + wd_link3_y;
     const Scalar t13 = t6 + t6;
+    // -- forward pass, link link4
     const Scalar t14 = a_link3_y + (t9 + q(3)*t11);
-    const Scalar t15 = c_jC*t4 - gravity(2)*s_jC + (t10 + q(3)*t9) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t15 = t4*c_jC - gravity(2)*s_jC + (t10 + q(3)*t9) - Scalar(2.0)*(qd(2)*qd(3));
     const Scalar t16 = t7 + (t12 - q(3)*t13) - Scalar(2.0)*(qd(3)*t5);
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar t17 = c_jE*t5 - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t5;
+    const Scalar t17 = t5*c_jE - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + t5*s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = s_jE*t6 + qd(4)*t17;
+    const Scalar wd_link5_y = t6*s_jE + qd(4)*t17;
     const Scalar a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     // -- body force, link link5
     const Scalar t18 = t17*w_link5_y;
     const Scalar t19 = t17*w_link5_z;
     const Scalar t20 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const Scalar t21 = wd_link3_y + t18;
-    const Scalar n_link5_x = Scalar(0.33208)*(c_jE*t6 - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_x = Scalar(0.33208)*(t6*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
     const Scalar n_link5_y = Scalar(0.66666)*t19 + Scalar(0.5)*(t11 + t14);
     const Scalar t22 = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y;
     // -- backward pass, link link5
@@ -721,17 +727,6 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[2](1, 0) = s_jA;
     poses[7](1, 0) = s_jA;
     poses[8](1, 0) = s_jA;
-    // -- joint sin/cos, link link3
-    const Scalar c_jC = trig_c[1];
-    poses[4](2, 2) = c_jC;
-    poses[5](2, 2) = c_jC;
-    poses[9](2, 2) = c_jC;
-    poses[10](2, 2) = c_jC;
-    poses[11](2, 2) = c_jC;
-    const Scalar s_jC = trig_s[1];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[2];
-    const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link1
     const Scalar t1 = -s_jA;
     poses[1](0, 1) = t1;
@@ -751,6 +746,14 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[7](1, 3) = t4;
     const Scalar t5 = t4 + q(1)*c_jA;
     poses[2](1, 3) = t5;
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    poses[4](2, 2) = c_jC;
+    poses[5](2, 2) = c_jC;
+    poses[9](2, 2) = c_jC;
+    poses[10](2, 2) = c_jC;
+    poses[11](2, 2) = c_jC;
+    const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
     const Scalar t6 = -s_jC;
     poses[3](2, 0) = t6;
@@ -797,17 +800,20 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[4](0, 3) = -t15;
     const Scalar t16 = t13 + (t9 + q(3)*t10);
     poses[4](1, 3) = t16;
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link5
-    const Scalar t17 = c_jE*t7 - s_jA*s_jE;
+    const Scalar t17 = t7*c_jE - s_jA*s_jE;
     poses[5](0, 0) = t17;
     poses[11](0, 0) = t17;
-    const Scalar t18 = -(s_jE*t7 + s_jA*c_jE);
+    const Scalar t18 = -(t7*s_jE + s_jA*c_jE);
     poses[5](0, 1) = t18;
     poses[11](0, 1) = t18;
-    const Scalar t19 = c_jE*t9 + c_jA*s_jE;
+    const Scalar t19 = t9*c_jE + c_jA*s_jE;
     poses[5](1, 0) = t19;
     poses[11](1, 0) = t19;
-    const Scalar t20 = -(s_jE*t9 - c_jA*c_jE);
+    const Scalar t20 = -(t9*s_jE - c_jA*c_jE);
     poses[5](1, 1) = t20;
     poses[11](1, 1) = t20;
     const Scalar t21 = s_jC*c_jE;
@@ -953,18 +959,16 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     // -- joint sin/cos, link link1
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
+    // -- forward pass, link link1
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
+    // -- body force, link link1
+    const Scalar t2 = qd(0)*qd(0);
+    // -- forward pass, link link2
+    const Scalar t3 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t2 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar a_link2_z = qdd(1) - (t1 - (p.ll*qdd(0) - q(1)*t2));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[2];
-    const Scalar s_jE = trig_s[2];
-    // -- forward pass, link link1
-    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
-    // -- forward pass, link link2
-    const Scalar t2 = qd(0)*qd(0);
-    const Scalar t3 = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*t2 + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
-    const Scalar a_link2_z = qdd(1) - (t1 - (p.ll*qdd(0) - q(1)*t2));
     // -- forward pass, link link3
     const Scalar t4 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
@@ -975,7 +979,7 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     const Scalar t8 = qdd(0) + t3;
     const Scalar t9 = t2 - a_link2_z;
     const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t8;
-    // -- forward pass, link link4
+    // -- body force, link link3
     const Scalar t10 = qd(2)*qd(2);
     const Scalar t11 = t4*w_link4_z;
     const Scalar t12 = w_link4_z*w_link4_z + t10;
@@ -984,20 +988,24 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     const Scalar t15 = t4*t4 + t10;
     const Scalar t16 = t7 - wd_link4_z;
     const Scalar t17 = t5 + t6;
+    // -- forward pass, link link4
     const Scalar t18 = c_jC*t8 - gravity(2)*s_jC + (t12 - q(3)*t13) - Scalar(2.0)*(qd(2)*qd(3));
     const Scalar t19 = t9 + (t16 - q(3)*t17) - Scalar(2.0)*(qd(3)*t4);
     const Scalar a_link4_z = qdd(3) - (a_link3_y + (t14 + q(3)*t15));
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar t20 = c_jE*t4 - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t4;
+    const Scalar t20 = t4*c_jE - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + t4*s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = qdd(2)*c_jE + s_jE*t6 + qd(4)*t20;
+    const Scalar wd_link5_y = qdd(2)*c_jE + t6*s_jE + qd(4)*t20;
     const Scalar wd_link5_z = qdd(4) + wd_link4_z;
     const Scalar a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
     // -- body force, link link5
     const Scalar t21 = t20*w_link5_y;
     const Scalar t22 = t20*w_link5_z;
-    const Scalar t23 = f_ext(30) - (Scalar(0.33208)*(c_jE*t6 - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
+    const Scalar t23 = f_ext(30) - (Scalar(0.33208)*(t6*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
     const Scalar t24 = f_ext(31) - (Scalar(0.66666)*t22 + Scalar(0.5)*(t15 - a_link4_z));
     const Scalar t25 = f_ext(32) - (Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y);
     tau(4) = -t25;
@@ -1038,45 +1046,47 @@ void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     // -- joint sin/cos, link link1
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
+    // -- forward pass, link link1
+    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
+    // -- body force, link link1
+    const Scalar t2 = qd(0)*qd(0);
+    // -- forward pass, link link2
+    const Scalar t3 = t1 + q(1)*t2;
+    const Scalar t4 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t2 + Scalar(2.0)*(qd(0)*qd(1));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[2];
-    const Scalar s_jE = trig_s[2];
-    // -- forward pass, link link1
-    const Scalar t1 = gravity(1)*c_jA - gravity(0)*s_jA;
-    // -- forward pass, link link2
-    const Scalar t2 = qd(0)*qd(0);
-    const Scalar t3 = t1 + q(1)*t2;
-    const Scalar t4 = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*t2 + Scalar(2.0)*(qd(0)*qd(1));
     // -- forward pass, link link3
     const Scalar t5 = qd(0)*s_jC;
     const Scalar w_link4_z = qd(0)*c_jC;
     const Scalar t6 = qd(2)*w_link4_z;
     const Scalar wd_link3_y = qd(2)*t5;
     const Scalar t7 = t2 + t3;
-    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*t4;
-    // -- forward pass, link link4
+    const Scalar a_link3_y = gravity(2)*c_jC + t4*s_jC;
+    // -- body force, link link3
     const Scalar t8 = qd(2)*qd(2);
     const Scalar t9 = t5*w_link4_z;
     const Scalar t10 = w_link4_z*w_link4_z + t8;
     const Scalar t11 = t5*t5 + t8;
     const Scalar t12 = wd_link3_y + wd_link3_y;
     const Scalar t13 = t6 + t6;
+    // -- forward pass, link link4
     const Scalar t14 = a_link3_y + (t9 + q(3)*t11);
-    const Scalar t15 = c_jC*t4 - gravity(2)*s_jC + (t10 + q(3)*t9) - Scalar(2.0)*(qd(2)*qd(3));
+    const Scalar t15 = t4*c_jC - gravity(2)*s_jC + (t10 + q(3)*t9) - Scalar(2.0)*(qd(2)*qd(3));
     const Scalar t16 = t7 + (t12 - q(3)*t13) - Scalar(2.0)*(qd(3)*t5);
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar t17 = c_jE*t5 - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + s_jE*t5;
+    const Scalar t17 = t5*c_jE - qd(2)*s_jE;
+    const Scalar w_link5_y = qd(2)*c_jE + t5*s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = s_jE*t6 + qd(4)*t17;
+    const Scalar wd_link5_y = t6*s_jE + qd(4)*t17;
     const Scalar a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
     // -- body force, link link5
     const Scalar t18 = t17*w_link5_y;
     const Scalar t19 = t17*w_link5_z;
-    const Scalar t20 = f_ext(30) - (Scalar(0.33208)*(c_jE*t6 - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
+    const Scalar t20 = f_ext(30) - (Scalar(0.33208)*(t6*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
     const Scalar t21 = f_ext(31) - (Scalar(0.66666)*t19 + Scalar(0.5)*(t11 + t14));
     const Scalar t22 = f_ext(32) + (Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y);
     const Scalar t23 = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
@@ -1241,11 +1251,11 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     const Scalar c_jA = trig_c[0];
     T(1, 2) = c_jA;
     const Scalar s_jA = trig_s[0];
+    // -- pose in base0, link link1
+    T(0, 2) = -s_jA;
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
-    // -- pose in base0, link link1
-    T(0, 2) = -s_jA;
     // -- pose in base0, link link3
     T(2, 0) = -s_jC;
     T(0, 0) = c_jA*c_jC;
@@ -1280,12 +1290,12 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     const Scalar c_jA = trig_c[0];
     T(1, 1) = c_jA;
     const Scalar s_jA = trig_s[0];
+    // -- pose in base0, link link1
+    T(0, 1) = -s_jA;
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     T(2, 2) = c_jC;
     const Scalar s_jC = trig_s[1];
-    // -- pose in base0, link link1
-    T(0, 1) = -s_jA;
     // -- pose in base0, link link3
     T(2, 0) = -s_jC;
     const Scalar t1 = c_jA*c_jC;
@@ -1327,9 +1337,6 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     const Scalar c_jC = trig_c[1];
     T(2, 2) = c_jC;
     const Scalar s_jC = trig_s[1];
-    // -- joint sin/cos, link link5
-    const Scalar c_jE = trig_c[2];
-    const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link3
     const Scalar t1 = c_jA*c_jC;
     const Scalar t2 = c_jA*s_jC;
@@ -1337,11 +1344,14 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     const Scalar t3 = s_jA*c_jC;
     const Scalar t4 = s_jA*s_jC;
     T(1, 2) = t4;
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link5
-    T(0, 0) = c_jE*t1 - s_jA*s_jE;
-    T(0, 1) = -(s_jE*t1 + s_jA*c_jE);
-    T(1, 0) = c_jE*t3 + c_jA*s_jE;
-    T(1, 1) = -(s_jE*t3 - c_jA*c_jE);
+    T(0, 0) = t1*c_jE - s_jA*s_jE;
+    T(0, 1) = -(t1*s_jE + s_jA*c_jE);
+    T(1, 0) = t3*c_jE + c_jA*s_jE;
+    T(1, 1) = -(t3*s_jE - c_jA*c_jE);
     T(2, 0) = -(s_jC*c_jE);
     T(2, 1) = s_jC*s_jE;
     T(0, 3) = t2 - (s_jA - (p.ll*c_jA - q(1)*s_jA) - (t1 + q(3)*t2));
@@ -1516,14 +1526,14 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(1, 2) = c_jA;
     J(4, 1) = c_jA;
     const Scalar s_jA = trig_s[0];
-    // -- joint sin/cos, link link3
-    const Scalar c_jC = trig_c[1];
-    J(5, 3) = c_jC;
-    const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link1
     const Scalar t1 = -s_jA;
     J(0, 2) = t1;
     J(3, 1) = t1;
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    J(5, 3) = c_jC;
+    const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
     const Scalar t2 = c_jA*s_jC;
     J(3, 3) = t2;
@@ -1579,15 +1589,15 @@ void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(1, 2) = c_jA;
     J(4, 1) = c_jA;
     const Scalar s_jA = trig_s[0];
+    // -- pose in base0, link link1
+    const Scalar t1 = -s_jA;
+    J(0, 2) = t1;
+    J(3, 1) = t1;
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     J(2, 4) = c_jC;
     J(5, 3) = c_jC;
     const Scalar s_jC = trig_s[1];
-    // -- pose in base0, link link1
-    const Scalar t1 = -s_jA;
-    J(0, 2) = t1;
-    J(3, 1) = t1;
     // -- pose in base0, link link3
     const Scalar t2 = c_jA*s_jC;
     J(0, 4) = t2;
