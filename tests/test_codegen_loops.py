@@ -1,5 +1,6 @@
 """A large M's base-frame dot products as a loop in C and C++ (DotLoop): the same M as
-the reference, the same bits as the straight-line code, and `--no-loops` to opt out."""
+the reference, the same bits as the straight-line code, and `--no-loops` to opt out;
+a large sparse M zero-filled before its code."""
 
 from __future__ import annotations
 
@@ -11,11 +12,17 @@ import pytest
 
 import kindsl
 from kindsl.algorithms import evaluate as reference
-from kindsl.backends.common import GenerateOptions, generate_files
+from kindsl.backends.common import (
+    ZERO_FILL_MIN,
+    ZERO_FILL_MIN_OPS,
+    GenerateOptions,
+    generate_files,
+)
 from kindsl.backends.runner import evaluate
 from kindsl.cli import main
 from kindsl.codegen.functions import LOOP_MIN_ENTRIES, build_functions
 from kindsl.io.urdf_export import to_urdf
+from kindsl.ir.schedule import zero_entries
 from kindsl.model import Robot
 from kindsl.model.random_tree import random_tree
 
@@ -74,3 +81,27 @@ def test_no_loops_writes_straight_line_code(tmp_path: Path,
         assert rc == 0
         impl = next(out.glob("*_impl.hpp")).read_text()
         assert ("for (int dot_c" in impl) == looped
+
+
+def test_a_large_sparse_m_is_zero_filled_first() -> None:
+    """A big tree's M has hundreds of constant zeros: C and C++ fill it with zeros before
+    the code (the runner's outputs start as NaN, so an entry left unwritten shows)."""
+    robot = random_tree(30, seed=5, branching=0.5, prismatic=0.2, user_frames=0)
+    fn = _m_function(robot)
+    assert fn.counts["total"] >= ZERO_FILL_MIN_OPS
+    assert zero_entries(fn, "M") >= ZERO_FILL_MIN
+    impl = next(text for name, text in
+                generate_files(robot, "cpp", GenerateOptions(requests=())).items()
+                if name.endswith("_impl.hpp"))
+    assert "M.setZero();" in impl
+    source = next(text for name, text in
+                  generate_files(robot, "c", GenerateOptions(requests=())).items()
+                  if name.endswith("_dynamics.c"))
+    assert f"zero_k < {robot.dof * robot.dof}; ++zero_k) M[zero_k] = 0.0;" in source
+    rng = np.random.default_rng(6)
+    for backend in ("c", "cpp"):
+        st = {"q": rng.uniform(-3, 3, robot.dof).tolist()}
+        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[])["M"])
+        want = np.asarray(reference(robot, "jsim", st)["M"])
+        assert np.count_nonzero(want == 0.0) >= ZERO_FILL_MIN
+        assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))

@@ -24,7 +24,7 @@ from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import DotLoop, Function, Output
 from kindsl.ir.pairs import link_pairs
-from kindsl.ir.schedule import Section, sanitize, schedule
+from kindsl.ir.schedule import Section, sanitize, schedule, zero_entries
 from kindsl.model import Joint, Robot
 
 BACKENDS = ("c", "cpp", "python", "octave")
@@ -155,6 +155,24 @@ def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
 LOOP_TITLE = "M's entries S_b . F_a for each joint b above joint a, in a loop"
 LOOP_NAMES = ("dot_cols", "dot_runs", "dot_lo", "dot_hi", "dot_c", "dot_r", "dot_a", "dot_b",
               "dot_v", *(f"dot_f{k}" for k in range(6)))
+
+
+# In a function of this many operations, an output with this many constant zeros (a
+# large tree's M) is zero-filled first, one vectorised loop, instead of a store per zero
+# in code that already outgrows the caches: talos's M 643 -> 506 ns. A small function's
+# zero stores cost less than the fill (talos's Jacobian, 284 operations: 88 -> 99 ns).
+ZERO_FILL_MIN = 64
+ZERO_FILL_MIN_OPS = 2000
+
+
+def zeroed_outputs(fn: Function) -> frozenset[str]:
+    """C and C++: the outputs of a function to fill with zeros before its code
+    (kindsl.ir.schedule: their constant zeros then get no store); not FK's poses, an
+    array of matrices."""
+    if fn.counts.get("total", 0) < ZERO_FILL_MIN_OPS:
+        return frozenset()
+    return frozenset(o.name for o in fn.outputs
+                     if o.name != "poses" and zero_entries(fn, o.name) >= ZERO_FILL_MIN)
 
 
 def loop_function(fn: Function, options: GenerateOptions) -> Function:

@@ -191,8 +191,8 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
         keep.append(buf)
         args.append(buf)
     outs = {}
-    for o in fn.outputs:
-        buf = ffi.new("double[]", max(o.size, 1))
+    for o in fn.outputs:  # NaN first: an entry the function does not write shows
+        buf = ffi.new("double[]", [float("nan")] * max(o.size, 1))
         outs[o.name] = buf
         args.append(buf)
     name = f"{prefix}_{sanitize(fn.name)}" if backend == "c" else f"shim_{sanitize(fn.name)}"

@@ -97,9 +97,23 @@ def _uses(g: Graph, order: list[int], fn: Function) -> dict[int, int]:
     return uses
 
 
+def _is_zero(g: Graph, v: float | Sym | None) -> bool:
+    if isinstance(v, Sym):
+        return g.op[v.i] == "const" and float(g.payload[v.i]) == 0.0
+    return v is not None and float(v) == 0.0
+
+
+def zero_entries(fn: Function, name: str) -> int:
+    """How many of an output's values are the constant 0."""
+    return sum(_is_zero(fn.graph, v) for v in fn.output(name).values)
+
+
 def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
-             pairs: Mapping[int, Pair] | None = None) -> list[Section]:
+             pairs: Mapping[int, Pair] | None = None,
+             zeroed: frozenset[str] = frozenset()) -> list[Section]:
     """Statements that compute every output of fn, in sections by provenance.
+
+    zeroed: outputs the caller fills with zeros first; their constant zeros get no store.
 
     pairs (kindsl.ir.pairs): lane-0 node -> its Pair (lane-1 node, operands); each
     pair becomes one "pair" statement of a two-lane temporary (syn.pack builds one
@@ -242,6 +256,8 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
             continue
         scalar(i, n)
     for out, k, v in const_stores:
+        if out in zeroed and _is_zero(g, v):
+            continue
         spelled = text[v.i] if isinstance(v, Sym) else syn.literal(float(v))
         items.append((len(g) + 1.0, ("", "outputs"), Statement("store", out, k, spelled)))
     unused = packed_only - packed_used  # their lanes are read as the scalars they are

@@ -21,6 +21,7 @@ from kindsl.backends.common import (
     sincos_lines,
     trig_angles,
     trig_read,
+    zeroed_outputs,
 )
 from kindsl.ir.function import Function
 from kindsl.ir.pairs import pair_nodes
@@ -109,14 +110,20 @@ class CBackend:
         # a large M's dot products: a loop over two local arrays (DotLoop)
         sfn = loop_function(fn, self.options)
         reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
-        reserved += [*TRIG_NAMES, *LOOP_NAMES]
+        reserved += [*TRIG_NAMES, *LOOP_NAMES, "zero_k"]
         # double: the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) \
             if self.options.pairs and self.options.scalar == "double" else {}
-        scheduled = schedule(sfn, syn, frozenset(reserved), pairs)
+        zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
+        scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed)
         # double: every joint's sin and cos in one inline call (backends/c/sincos.py)
         angles = trig_angles(scheduled) if self.options.scalar == "double" else []
         sections = []
+        if zeroed:
+            sections.append({"title": "zeros first (the code below stores the rest)",
+                             "lines": [f"for (int zero_k = 0; zero_k < {o.size}; ++zero_k) "
+                                       f"{o.name}[zero_k] = {syn.literal(0.0)};"
+                                       for o in fn.outputs if o.name in zeroed]})
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "double", counted=True)})

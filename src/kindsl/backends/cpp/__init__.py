@@ -21,6 +21,7 @@ from kindsl.backends.common import (
     sincos_lines,
     trig_angles,
     trig_read,
+    zeroed_outputs,
 )
 from kindsl.ir.function import Function, Output
 from kindsl.ir.pairs import pair_nodes
@@ -126,9 +127,14 @@ class CppBackend:
         reserved += [*TRIG_NAMES, *LOOP_NAMES, "KPair"]
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) if self.options.pairs else {}
-        scheduled = schedule(sfn, syn, frozenset(reserved), pairs)
+        zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
+        scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed)
         angles = trig_angles(scheduled)
         sections = []
+        if zeroed:
+            sections.append({"title": "zeros first (the code below stores the rest)",
+                             "lines": [f"{o.name}.setZero();"
+                                       for o in fn.outputs if o.name in zeroed]})
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "Scalar", counted=False)})
