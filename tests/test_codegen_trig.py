@@ -133,3 +133,24 @@ def test_c_sincos_matches_the_library_and_its_lanes(tmp_path: Path) -> None:
     assert np.all(np.abs(ours - lib) <= np.spacing(np.abs(lib)) + 1e-300)
     assert np.array_equal(rows[big][:, 0], rows[big][:, 1], equal_nan=True)
     assert np.array_equal(rows[big][:, 2], rows[big][:, 3], equal_nan=True)
+
+
+def test_angle_offsets_go_into_the_kernel_argument() -> None:
+    """A turned link frame adds a constant to its joint's angle (kindsl.codegen.model):
+    sin(q + offset) is one addition in kindsl_sincos's argument list, not an angle
+    addition after it (6 operations), and no sin or cos is left to the library."""
+    from kindsl.model.random_tree import random_tree
+
+    robot = random_tree(10, seed=3, branching=0.0, prismatic=0.0, user_frames=0)
+    fn = next(f for f in build_functions(robot, []) if f.name == "inverse_dynamics")
+    g = fn.graph
+    reached = g.reachable(fn.roots())
+    offset = [i for i in reached if g.op[i] in ("sin", "cos") and g.op[g.args[i][0]] != "in"]
+    assert offset, "the chain has no turned frame: pick another seed"
+    for backend, suffix, call in (("c", "_dynamics.c", " = sin("), ("cpp", "_impl.hpp", " = sin(")):
+        src = next(text for name, text in generate_files(robot, backend).items()
+                   if name.endswith(suffix))
+        body = src[src.index("inverse_dynamics("):]
+        angles = next(line for line in body.splitlines() if "trig_x[" in line)
+        assert " + " in angles or " - " in angles, angles
+        assert call not in body.split("\n}\n")[0], backend

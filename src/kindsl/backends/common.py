@@ -116,15 +116,17 @@ class RobotContext:
         return list(seen.items())
 
 
-# sin or cos of an input: q(3), p.x (C++), q[3], p->x (C)
+# sin or cos of an input, q(3), p.x (C++), q[3], p->x (C), or of an input plus a constant
+# (a joint's angle offset): q(3) + Scalar(0.5), q[3] - 0.5
 TRIG_NAMES = ("trig_x", "trig_s", "trig_c", "kindsl_sincos")
 _TRIG = re.compile(r"^(sin|cos)\(([A-Za-z_][A-Za-z0-9_]*(?:\(\d+\)|\[\d+\]|\.[A-Za-z0-9_]+"
-                   r"|->[A-Za-z0-9_]+))\)$")
+                   r"|->[A-Za-z0-9_]+)(?: [+-] (?:Scalar\(-?[0-9.e+-]+\)|-?[0-9.e+-]+f?))?)\)$")
 
 
 def trig_angles(sections: list[Section]) -> list[str]:
-    """The inputs (joint positions, parameters) whose sin or cos a temporary takes: one
-    kindsl_sincos call computes them all (a loop the compiler vectorises)."""
+    """The angles (joint positions, parameters, either plus an offset) whose sin or cos a
+    temporary takes: one kindsl_sincos call computes them all (a loop the compiler
+    vectorises)."""
     out: list[str] = []
     for sec in sections:
         for st in sec.statements:

@@ -13,6 +13,7 @@ linear]; a floating base's velocity and acceleration are in base coordinates.
 
 from __future__ import annotations
 
+import math
 from contextlib import nullcontext
 from dataclasses import dataclass
 from typing import Any
@@ -99,12 +100,15 @@ class _JointTrig:
             return (1.0, 0.0)
         g = sm.graph
         name = sm.robot.joints[i].name
+        co, so = jd.zoff
         with g.section(sm.link_name(i + 1), "joint sin/cos"):
-            c, s = g.cos(self.q[i]), g.sin(self.q[i])
+            angle = self.q[i]
+            if co * so != 0.0:  # the offset goes into the angle: one addition, which
+                angle = angle + math.atan2(so, co)  # kindsl_sincos's argument takes
+            c, s = g.cos(angle), g.sin(angle)
             g.label(c, f"c_{name}")
             g.label(s, f"s_{name}")
-            if jd.zoff != (1.0, 0.0):  # the angle q + offset
-                co, so = jd.zoff
+            if co * so == 0.0 and (co, so) != (1.0, 0.0):  # a right angle: exact, folded
                 c, s = c * co - s * so, s * co + c * so
         return (c, s)
 

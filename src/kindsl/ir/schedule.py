@@ -121,7 +121,9 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     arguments come first."""
     g = fn.graph
     order = g.reachable(fn.roots())
-    pairs = dict(pairs or {})
+    angles = _offset_angles(g, order, fn)
+    # an offset angle stays a scalar expression, for kindsl_sincos's argument list
+    pairs = {u: p for u, p in (pairs or {}).items() if u not in angles and p.partner not in angles}
     psyn = cast(PairSyntax, syn)  # only used when there are pairs
     units = _unit_order(g, order, pairs) if pairs else order
     lane = {p.partner: 1 for p in pairs.values()} | dict.fromkeys(pairs, 0)
@@ -198,7 +200,8 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
             raise ValueError(f"unknown node op {op!r}")
         d = 1 + max((depth[x] for x in a), default=0)
         is_store = i in stores
-        make_temp = (uses[i] > 1 and not (is_store and uses[i] == len(stores[i]) == 1)) \
+        make_temp = (uses[i] > 1 and not (is_store and uses[i] == len(stores[i]) == 1)
+                     and i not in angles) \
             or op in FUNCS or i in g.labels or d > MAX_INLINE_DEPTH
         if is_store and uses[i] == len(stores[i]) == 1:
             make_temp = False
@@ -263,6 +266,20 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     unused = packed_only - packed_used  # their lanes are read as the scalars they are
     items = [it for it in items if it[2].kind != "pair" or it[2].target not in unused]
     return _sections(items)
+
+
+def _offset_angles(g: Graph, order: list[int], fn: Function) -> set[int]:
+    """Input + constant nodes read only by sin and cos (a joint angle and its offset):
+    spelled inside each call, sin(q[3] + 0.5), not as a temporary, so that the backends'
+    kindsl_sincos takes them as its angles."""
+    out = {i for i in order if g.op[i] in ("add", "sub")
+           and sorted(g.op[a] for a in g.args[i]) == ["const", "in"]}
+    for i in order:
+        if g.op[i] not in ("sin", "cos"):
+            out.difference_update(g.args[i])
+    for o in fn.outputs:
+        out.difference_update(v.i for v in o.values if isinstance(v, Sym))
+    return out
 
 
 def _unit_order(g: Graph, order: list[int], pairs: dict[int, Pair]) -> list[int]:

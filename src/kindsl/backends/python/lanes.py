@@ -22,9 +22,9 @@ from kindsl.ir.graph import Sym
 from kindsl.ir.schedule import KEYWORDS, schedule
 
 LANES = 4
-# sin or cos of an input (the C backend's kindsl_sincos takes those; other angles, as
-# of a mimic joint, are the library's in both)
-_TRIG = re.compile(r"^kl_(sin|cos)\((in_[A-Za-z0-9_]+)\)$")
+# sin or cos of an input, or of an input plus a constant (the C backend's kindsl_sincos
+# takes those; other angles, as of a mimic joint, are the library's in both)
+_TRIG = re.compile(r"^kl_(sin|cos)\((in_[A-Za-z0-9_]+(?: [+-] -?[0-9.e+-]+)?)\)$")
 
 HELPERS = f"""#if defined(__GNUC__) && !defined(__clang__)
 /* vectors passed by value between these static functions: no ABI is at stake */
