@@ -172,7 +172,9 @@ def run(specs: Sequence[str], count: int, single: int, cache: Path | None,
                 tn = _best(case.batch(who, algo, count), 3)
                 row.times[who] = {"1": t1, "N": tn}
             t1 = _best(case.pinocchio_loop(algo, n1), 3) / n1
-            tn = _best(case.pinocchio_loop(algo, count), 1)
+            # best of 3 as ours: one run of a second-long loop took the load of the
+            # moment (talos's ID batch: 486 ms in one make bench, 755 ms in the next)
+            tn = _best(case.pinocchio_loop(algo, count), 3)
             row.times["pinocchio"] = {"1": t1, "N": tn}
             log(f"  {algo}: " + ", ".join(f"{w} {t['1'] * 1e6:.2f} us/call, N: {t['N']:.3f} s"
                                           for w, t in row.times.items()))
@@ -186,7 +188,8 @@ def markdown(rows: list[Row], count: int, threads: int) -> str:
              f"filling preallocated ones (out=), on 1 or {threads} threads, against "
              "Pinocchio's Python loop over the states (ms for all). Speed-up: Pinocchio's "
              "time over kindsl's (one thread; batched: out=). CPU time of the process, "
-             f"except the {threads}-thread column (wall clock).", "",
+             f"except the {threads}-thread column (wall clock); each time the best of 3 "
+             "runs.", "",
              "| robot | DoF | function | kindsl | NumPy | Pinocchio | speed-up "
              f"| kindsl | kindsl out= | kindsl out=, {threads} threads | NumPy | Pinocchio "
              "| speed-up |",
