@@ -43,7 +43,7 @@ def test_the_loop_is_used(key: str) -> None:
     assert fn.loop is not None and len(fn.loop.entries) >= LOOP_MIN_ENTRIES
     files = generate_files(ROBOTS[key], "c", GenerateOptions(requests=()))
     source = next(text for name, text in files.items() if name.endswith("_dynamics.c"))
-    assert "for (int dot_b = dot_lo[dot_r]" in source
+    assert "for (int dot_a = dot_lo[dot_r]" in source
 
 
 @pytest.mark.parametrize("backend", ["c", "cpp"])

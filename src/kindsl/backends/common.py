@@ -155,8 +155,8 @@ def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
 
 
 LOOP_TITLE = "M's entries S_b . F_a for each joint b above joint a, in a loop"
-LOOP_NAMES = ("dot_cols", "dot_runs", "dot_lo", "dot_hi", "dot_c", "dot_r", "dot_a", "dot_b",
-              "dot_v", *(f"dot_f{k}" for k in range(6)))
+LOOP_NAMES = ("dot_rows", "dot_runs", "dot_lo", "dot_hi", "dot_c", "dot_r", "dot_a", "dot_b",
+              "dot_v", *(f"dot_s{k}" for k in range(6)))
 
 
 # In a function of this many operations, an output with this many constant zeros (a
@@ -200,30 +200,30 @@ def loop_sections(fn: Function, looped: Function, real: str,
 
 
 def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) -> list[str]:
-    """The loop over a DotLoop's entries, column by column (the column's F read once, in
-    registers), each column's rows as runs of consecutive joints: the innermost loop
-    reads S component by component from consecutive doubles, so the compiler
-    vectorises it."""
-    cols: list[int] = []
+    """The loop over a DotLoop's entries, row by row (the row's S read once, in
+    registers), each row's columns as runs of consecutive joints (in depth-first order a
+    joint's subtree is one run): the innermost loop reads F component by component from
+    consecutive doubles, so the compiler vectorises it."""
+    by_row: dict[int, list[int]] = {}
+    for a, b in lp.entries:
+        by_row.setdefault(b, []).append(a)
+    rows: list[int] = []
     runs: list[int] = []
     lo: list[int] = []
     hi: list[int] = []
-    by_col: dict[int, list[int]] = {}
-    for a, b in lp.entries:
-        by_col.setdefault(a, []).append(b)
-    for a, rows in by_col.items():
-        cols.append(a)
+    for b in sorted(by_row):
+        rows.append(b)
         runs.append(len(lo))
-        for b in sorted(rows):
-            if lo and hi[-1] == b and len(lo) > runs[-1]:
-                hi[-1] = b + 1
+        for a in sorted(by_row[b]):
+            if len(lo) > runs[-1] and hi[-1] == a:
+                hi[-1] = a + 1
             else:
-                lo.append(b)
-                hi.append(b + 1)
+                lo.append(a)
+                hi.append(a + 1)
     runs.append(len(lo))
     s, f = lp.left.name, lp.right.name
-    n = lp.left.cols
-    terms = [f"{s}[{k * n} + dot_b]*dot_f{k}" if k else f"{s}[dot_b]*dot_f{k}"
+    n = lp.right.cols
+    terms = [f"dot_s{k}*{f}[{k * n} + dot_a]" if k else f"dot_s{k}*{f}[dot_a]"
              for k in range(6)]
     row = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
     col = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
@@ -232,13 +232,13 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
         return f"static const unsigned short {name}[{len(values)}] = " \
             f"{{{', '.join(map(str, values))}}};"
 
-    return [table("dot_cols", cols), table("dot_runs", runs), table("dot_lo", lo),
+    return [table("dot_rows", rows), table("dot_runs", runs), table("dot_lo", lo),
             table("dot_hi", hi),
-            f"for (int dot_c = 0; dot_c < {len(cols)}; ++dot_c) {{",
-            "    const int dot_a = dot_cols[dot_c];",
-            *(f"    const {real} dot_f{k} = {f}[6 * dot_a + {k}];" for k in range(6)),
+            f"for (int dot_c = 0; dot_c < {len(rows)}; ++dot_c) {{",
+            "    const int dot_b = dot_rows[dot_c];",
+            *(f"    const {real} dot_s{k} = {s}[6 * dot_b + {k}];" for k in range(6)),
             "    for (int dot_r = dot_runs[dot_c]; dot_r < dot_runs[dot_c + 1]; ++dot_r) {",
-            "        for (int dot_b = dot_lo[dot_r]; dot_b < dot_hi[dot_r]; ++dot_b) {",
+            "        for (int dot_a = dot_lo[dot_r]; dot_a < dot_hi[dot_r]; ++dot_a) {",
             f"            const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})",
             f"                + ({terms[3]} + {terms[4]} + {terms[5]});",
             f"            {store(row, col)} = dot_v;",

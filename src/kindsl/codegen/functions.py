@@ -237,15 +237,15 @@ class _Builder:
             if rows is not None and len(rows.entries) >= LOOP_MIN_ENTRIES:
                 fn.loop = DotLoop(
                     "M", nv - self.n, tuple(rows.entries),
-                    # component by component (S_0 of every joint, then S_1, ...): a
-                    # column's run of rows reads each component from consecutive
+                    Output("dot_axes", self.n, 6, tuple(x for r in rows.axes for x in r),
+                           "each joint's motion axis, base coordinates"),
+                    # component by component (F_0 of every column, then F_1, ...): a
+                    # row's run of columns reads each component from consecutive
                     # doubles, which the compiler vectorises
-                    Output("dot_axes", 6, self.n,
-                           tuple(r[k] for k in range(6) for r in rows.axes),
-                           "each joint's motion axis, base coordinates, one row per "
-                           "component"),
-                    Output("dot_forces", self.n, 6, tuple(x for r in rows.forces for x in r),
-                           "each column's composite force, base coordinates"))
+                    Output("dot_forces", 6, self.n,
+                           tuple(r[k] for k in range(6) for r in rows.forces),
+                           "each column's composite force, base coordinates, one row per "
+                           "component"))
             return fn
         lm = ltl(m, g)
         if which == "L":

@@ -37,8 +37,8 @@ class Output:
 class DotLoop:
     """Entries of a symmetric output that C and C++ compute in a loop instead of as
     straight-line code (which, past the instruction caches, runs at half speed):
-    out[a][b] = out[b][a] = left[:, b] . right[a] (6-vectors: a column of one scratch
-    array, 6 x n, a row of the other, n x 6) for each (a, b) in `entries`, a and b
+    out[a][b] = out[b][a] = left[b] . right[:, a] (6-vectors: a row of one scratch
+    array, n x 6, a column of the other, 6 x n) for each (a, b) in `entries`, a and b
     counted from `offset` in out's rows.
     The output keeps those entries' straight-line values, for the backends without
     loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5),
@@ -47,8 +47,8 @@ class DotLoop:
     output: str
     offset: int
     entries: tuple[tuple[int, int], ...]  # (column a, row b), b an ancestor joint of a
-    left: Output  # 6 x n: column b is joint b's motion axis S
-    right: Output  # n x 6: row a is column a's force F
+    left: Output  # n x 6: row b is joint b's motion axis S
+    right: Output  # 6 x n: column a is column a's force F
 
 
 @dataclass
