@@ -177,6 +177,16 @@ def zeroed_outputs(fn: Function) -> frozenset[str]:
                      if o.name != "poses" and zero_entries(fn, o.name) >= ZERO_FILL_MIN)
 
 
+def zero_sections(fn: Function, zeroed: frozenset[str],
+                  fill: Callable[[Output], str]) -> list[dict[str, Any]]:
+    """The section that fills zeroed_outputs' outputs with zeros before the code, one
+    `fill(output)` statement each; none when there are none."""
+    if not zeroed:
+        return []
+    return [{"title": "zeros first (the code below stores the rest)",
+             "lines": [fill(o) for o in fn.outputs if o.name in zeroed]}]
+
+
 def loop_function(fn: Function, options: GenerateOptions) -> Function:
     """What C and C++ schedule: fn, or with its DotLoop's entries left to the loop."""
     return fn.looped() if fn.loop is not None and options.loops else fn

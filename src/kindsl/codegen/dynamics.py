@@ -101,14 +101,14 @@ class _JointTrig:
         g = sm.graph
         name = sm.robot.joints[i].name
         co, so = jd.zoff
+        right_angle = co * so == 0.0  # 0, +-pi/2 or pi: an exact, folded angle addition
         with g.section(sm.link_name(i + 1), "joint sin/cos"):
-            angle = self.q[i]
-            if co * so != 0.0:  # the offset goes into the angle: one addition, which
-                angle = angle + math.atan2(so, co)  # kindsl_sincos's argument takes
+            # any other offset goes into the angle: one addition in kindsl_sincos's argument
+            angle = self.q[i] if right_angle else self.q[i] + math.atan2(so, co)
             c, s = g.cos(angle), g.sin(angle)
             g.label(c, f"c_{name}")
             g.label(s, f"s_{name}")
-            if co * so == 0.0 and (co, so) != (1.0, 0.0):  # a right angle: exact, folded
+            if right_angle:
                 c, s = c * co - s * so, s * co + c * so
         return (c, s)
 

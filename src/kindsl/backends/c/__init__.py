@@ -21,6 +21,7 @@ from kindsl.backends.common import (
     sincos_lines,
     trig_angles,
     trig_read,
+    zero_sections,
     zeroed_outputs,
 )
 from kindsl.ir.function import Function
@@ -118,12 +119,8 @@ class CBackend:
         scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed)
         # double: every joint's sin and cos in one inline call (backends/c/sincos.py)
         angles = trig_angles(scheduled) if self.options.scalar == "double" else []
-        sections = []
-        if zeroed:
-            sections.append({"title": "zeros first (the code below stores the rest)",
-                             "lines": [f"for (int zero_k = 0; zero_k < {o.size}; ++zero_k) "
-                                       f"{o.name}[zero_k] = {syn.literal(0.0)};"
-                                       for o in fn.outputs if o.name in zeroed]})
+        sections = zero_sections(fn, zeroed, lambda o: f"for (int zero_k = 0; zero_k < "
+                                 f"{o.size}; ++zero_k) {o.name}[zero_k] = {syn.literal(0.0)};")
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "double", counted=True)})

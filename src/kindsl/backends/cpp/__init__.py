@@ -21,6 +21,7 @@ from kindsl.backends.common import (
     sincos_lines,
     trig_angles,
     trig_read,
+    zero_sections,
     zeroed_outputs,
 )
 from kindsl.ir.function import Function, Output
@@ -130,11 +131,7 @@ class CppBackend:
         zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
         scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed)
         angles = trig_angles(scheduled)
-        sections = []
-        if zeroed:
-            sections.append({"title": "zeros first (the code below stores the rest)",
-                             "lines": [f"{o.name}.setZero();"
-                                       for o in fn.outputs if o.name in zeroed]})
+        sections = zero_sections(fn, zeroed, lambda o: f"{o.name}.setZero();")
         if angles:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "Scalar", counted=False)})
