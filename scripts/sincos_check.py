@@ -4,8 +4,8 @@
 
 Compiles the C backend's kindsl_sincos with gcc -O3 into a small program that
 (1) compares it with libm's sin and cos on 4e6 random angles in [-10, 10] and
-[-1e4, 1e4], in ulps, and (2) times it on 1000 states of N angles, for the
-numbers of joints of the benchmark's robots.
+[-1e4, 1e4], in ulps (the kernel promises 2), and (2) times it on 1000 states of
+N angles, for the numbers of joints of the benchmark's robots.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ int main(void)
 {
     static double x[1000], s[1000], c[1000];
     double worst = 0;
-    long beyond = 0, n = 0;
+    long beyond = 0, beyond2 = 0, n = 0;
     int r, k;
     srand(1);
     for (r = 0; r < 4000; ++r) {
@@ -62,9 +62,11 @@ int main(void)
             double us = ulps(s[k], sin(x[k])), uc = ulps(c[k], cos(x[k]));
             worst = fmax(worst, fmax(us, uc));
             beyond += us > 1 || uc > 1;
+            beyond2 += us > 2 || uc > 2;
         }
     }
-    printf("%ld of %ld angles beyond 1 ulp of libm; worst %.2f ulp\n", beyond, n, worst);
+    printf("%ld of %ld angles beyond 1 ulp of libm, %ld beyond 2; worst %.2f ulp\n", beyond, n,
+           beyond2, worst);
     TIME(6); TIME(7); TIME(12); TIME(32);
     return 0;
 }

@@ -1,6 +1,6 @@
 """The C++ backend's kindsl_sincos (inline, vectorised sin and cos for double) against the
-library's: within 1 ulp on joint angles, every quadrant and its edges, the library's own
-values where it falls back (|x| >= 1e5, NaN, infinities) and for float."""
+library's: within 2 ulp on joint angles, every quadrant and its edges, the library's own
+values where it falls back (|x| >= 5e4, NaN, infinities) and for float."""
 
 from __future__ import annotations
 
@@ -45,6 +45,13 @@ int main()
 """
 
 
+def near_zeros(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Angles a table step or so from a zero of sin or cos, where the kernel's last
+    addition cancels up to half of the table's value: its worst case (2 ulp)."""
+    k = 32 * rng.integers(-200, 200, n) + rng.choice([-1, 1], n)
+    return (k + rng.uniform(-0.5, 0.5, n)) * np.pi / 64
+
+
 def test_sincos_matches_the_library(tmp_path: Path) -> None:
     robot = load_model("ur5")
     fns = [f for f in build_functions(robot, []) if f.name == "inverse_dynamics"]
@@ -56,8 +63,8 @@ def test_sincos_matches_the_library(tmp_path: Path) -> None:
     rng = np.random.default_rng(3)
     k = np.arange(-40, 41)
     edges = np.concatenate([k * np.pi / 4, k * np.pi / 4 + 1e-9, k * np.pi / 2 - 1e-12])
-    values = np.concatenate([rng.uniform(-7, 7, 200), rng.uniform(-9e4, 9e4, 100), edges,
-                             [0.0, -0.0, 1e-300, -5e-324]])
+    values = np.concatenate([rng.uniform(-7, 7, 200), rng.uniform(-4.9e4, 4.9e4, 100), edges,
+                             near_zeros(rng, 400), [0.0, -0.0, 1e-300, -5e-324]])
     main = tmp_path / "main.cpp"
     main.write_text(MAIN.format(impl=impl, ns=sanitize(robot.name), n=len(values),
                                 values=", ".join(repr(float(v)) for v in values)),
@@ -69,8 +76,8 @@ def test_sincos_matches_the_library(tmp_path: Path) -> None:
     rows = np.array([[float(t) for t in line.split()] for line in out.splitlines()])
     n = len(values)
     ours, lib = rows[:n, [0, 2]], rows[:n, [1, 3]]
-    assert np.max(np.abs(ours - lib)) <= 2.3e-16  # 1 ulp of values in [0.5, 1]
-    assert np.all(np.abs(ours - lib) <= np.spacing(np.abs(lib)) + 1e-300)
+    assert np.max(np.abs(ours - lib)) <= 4.5e-16  # 2 ulp of values in [0.5, 1]
+    assert np.all(np.abs(ours - lib) <= 2 * np.spacing(np.abs(lib)) + 1e-300)
     # fallbacks and float: the library's bits
     rest = rows[n:]
     assert np.array_equal(rest[:, 0], rest[:, 1], equal_nan=True)
@@ -107,13 +114,14 @@ int main(void)
 
 
 def test_c_sincos_matches_the_library_and_its_lanes(tmp_path: Path) -> None:
-    """The C backend's kindsl_sincos within 1 ulp of the library's (its bits where it falls
+    """The C backend's kindsl_sincos within 2 ulp of the library's (its bits where it falls
     back), and kindsl.compile's lane version giving the same bits."""
-    from kindsl.backends.c.sincos import scalar_helper, vector_helper
+    from kindsl.backends.c.sincos import LIMIT, scalar_helper, vector_helper
 
     rng = np.random.default_rng(4)
     k = np.arange(-40, 41)
-    values = np.concatenate([rng.uniform(-7, 7, 200), rng.uniform(-9e4, 9e4, 100),
+    values = np.concatenate([rng.uniform(-7, 7, 200), rng.uniform(-4.9e4, 4.9e4, 100),
+                             near_zeros(rng, 400),
                              k * np.pi / 4, k * np.pi / 4 + 1e-9, k * np.pi / 2 - 1e-12,
                              [0.0, -0.0, 1e-300, -5e-324, 1e5, -3e7, 1.0]])
     values = values[: len(values) // 4 * 4]
@@ -128,9 +136,9 @@ def test_c_sincos_matches_the_library_and_its_lanes(tmp_path: Path) -> None:
     assert "differs" not in out
     rows = np.array([[float(t) for t in line.split()] for line in out.splitlines()])
     x = np.concatenate([values, [np.nan, np.inf, 0.5, 2.0]])
-    big = ~(np.abs(x) < 1e5)  # the library's: |x| >= 1e5, NaN, infinity
+    big = ~(np.abs(x) < float(LIMIT))  # the library's: |x| >= LIMIT, NaN, infinity
     ours, lib = rows[~big][:, [0, 2]], rows[~big][:, [1, 3]]
-    assert np.all(np.abs(ours - lib) <= np.spacing(np.abs(lib)) + 1e-300)
+    assert np.all(np.abs(ours - lib) <= 2 * np.spacing(np.abs(lib)) + 1e-300)
     assert np.array_equal(rows[big][:, 0], rows[big][:, 1], equal_nan=True)
     assert np.array_equal(rows[big][:, 2], rows[big][:, 3], equal_nan=True)
 

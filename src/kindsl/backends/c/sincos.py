@@ -1,96 +1,163 @@
 """C text of the inline sine and cosine of the C and C++ backends and of kindsl.compile's lanes.
 
-All spell the same IEEE operations in the same order (Cody-Waite reduction by
-pi/2, fdlibm's minimax kernels on [-pi/4, pi/4], bit selects for the quadrant),
-one over doubles, one over GCC vector lanes, so that a batch gives the same bits
-as one state at a time. The C library is used where the reduction is not exact
-(|x| >= 1e5, NaN) and under -ffast-math, which would fold the rounding trick.
+All spell the same IEEE operations in the same order, one over doubles, one over
+two-lane GCC vectors (SSE2's packed doubles) and one over kindsl.compile's lanes,
+so that a batch gives the same bits as one state at a time:
+- n = round(x 64/pi) by the rounding trick, and r = x - n pi/64 by Cody-Waite
+  reduction with pi/64 in three parts (fdlibm's rem_pio2 parts over 32: exact
+  products for |n| < 2^20, so |r| stays accurate near multiples of pi/64);
+- sin r and cos r - 1 by their Taylor series, short on |r| <= pi/128;
+- sin x = S + (S (cos r - 1) + C sin r), cos x = C + (C (cos r - 1) - S sin r),
+  with S, C = sin, cos (n pi/64) from a table of 128 correctly rounded values
+  (n mod 128: the whole turn, no quadrant logic).
+The reduction is the latency of every dynamics function (its first joint waits for
+it), so it is shorter than a reduction to [-pi/4, pi/4] with longer polynomials:
+about 60% of the time of fdlibm's kernels. Errors: within 2 ulp of the C
+library's (the last addition can cancel half of S near a zero of sin or cos).
+The C library is used where the reduction is not exact (|x| >= LIMIT, NaN) and
+under -ffast-math, which would fold the rounding trick.
 """
 
 from __future__ import annotations
 
-# round(x 2/pi) by adding 1.5 2^52: the integer ends up in the low bits of t
+from decimal import Decimal, localcontext
+from functools import cache
+
+LIMIT = "5e4"  # |x| < LIMIT: |n| = |x| 64/pi < 2^20, fn * _PI64[0] exact
+TABLE = 128  # table entries: n mod TABLE, steps of pi/64 over the whole turn
+# round(x 64/pi) by adding 1.5 2^52: the integer ends up in the low bits of t
 _ROUND = "6755399441055744.0"
-_TWO_OVER_PI = "6.36619772367581382433e-01"
-# pi/2 in three parts (fdlibm's rem_pio2): fn * part is exact for |fn| < 2^20
-_PIO2 = ("1.57079632673412561417e+00", "6.07710050630396597660e-11",
-         "2.02226624879595063154e-21")
-_SIN = ("-1.66666666666666324348e-01", "8.33333333332248946124e-03",
-        "-1.98412698298579493134e-04", "2.75573137070700676789e-06",
-        "-2.50507602534068634195e-08", "1.58969099521155010221e-10")
-_COS = ("4.16666666666666019037e-02", "-1.38888888888741095749e-03",
-        "2.48015872894767294178e-05", "-2.75573143513906633035e-07",
-        "2.08757232129817482790e-09", "-1.13596475577881948265e-11")
+_SIXTY_FOUR_OVER_PI = "20.371832715762604"
+# pi/64 in three parts: fdlibm's pi/2 parts (33, 33 and 53 bits) over 32, exactly
+_PI64 = ("0.049087385210441425", "1.8990939082199894e-12", "6.319582027487346e-23")
+# Taylor coefficients: sin r - r and cos r - 1 to under 1e-19 for |r| <= pi/128
+_SIN = ("-0.16666666666666666", "0.008333333333333333", "-0.0001984126984126984")
+_COS = ("-0.5", "0.041666666666666664", "-0.001388888888888889")
 
 
-def _estrin(c: tuple[str, ...], indent: str) -> str:
-    """c0 + c1 z + ... + c5 z^5 in Estrin's form: pairs first, a shorter chain."""
-    more = f"\n{indent}    "
-    return (f"(({c[0]} + z * {c[1]}){more}+ z2 * ({c[2]} + z * {c[3]}){more}"
-            f"+ z4 * ({c[4]} + z * {c[5]}))")
+@cache
+def tables() -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """sin and cos of k pi/64 for k < 128, correctly rounded (Decimal series, 60 digits)."""
+    with localcontext() as ctx:
+        ctx.prec = 60
+        pi = Decimal("3.14159265358979323846264338327950288419716939937510582097494459")
+        sines, cosines = [], []
+        for k in range(TABLE):
+            x = pi * k * 2 / TABLE
+            s, c, term, i = Decimal(0), Decimal(0), Decimal(1), 0
+            while abs(term) > Decimal(10) ** -58 or i < 4:
+                if i % 2:
+                    s += term if i % 4 == 1 else -term
+                else:
+                    c += term if i % 4 == 0 else -term
+                i += 1
+                term = term * x / i
+            # exact zeros stay zeros (the series leaves 1e-59 there)
+            sines.append(0.0 if abs(s) < Decimal(10) ** -40 else float(s))
+            cosines.append(0.0 if abs(c) < Decimal(10) ** -40 else float(c))
+    return tuple(sines), tuple(cosines)
 
 
-def _kernel(real: str, bits: str, indent: str, load: str, unpack: list[str],
-            pack: list[str]) -> list[str]:
-    """The reduction and the kernels: the angle `load` in, bit patterns `so` and `co` out."""
+def table_lines(const: str, guard: bool = False) -> list[str]:
+    """The two tables as C (or C++) definitions, `const` being e.g. "static const";
+    `guard`: once per C file (a macro), for sources with both helpers."""
+    lines = ["#ifndef KINDSL_TRIG_TABLES", "#define KINDSL_TRIG_TABLES"] if guard else []
+    for name, values in zip(("kindsl_sin_table", "kindsl_cos_table"), tables(), strict=True):
+        lines.append(f"{const} double {name}[{TABLE}] = {{")
+        for k in range(0, TABLE, 4):
+            lines.append("    " + ", ".join(repr(v) for v in values[k:k + 4]) + ",")
+        lines.append("};")
+    return [*lines, "#endif"] if guard else lines
+
+
+def _horner(c: tuple[str, ...]) -> str:
+    return f"({c[0]} + z * ({c[1]} + z * {c[2]}))"
+
+
+def _kernel(real: str, bits: str, indent: str, load: str, index: list[str],
+            gather: str, store: list[str]) -> list[str]:
+    """The reduction, the series and the table: the angle `load` in; `index` turns t's
+    bits into n (mod TABLE), `gather` spells a table read at n ({table}), `store`
+    writes so and co."""
     body = [
         f"const {real} a = {load};",
-        "/* n = round(a 2/pi): in the low bits of t, and as a double in fn */",
-        f"const {real} t = a * {_TWO_OVER_PI} + {_ROUND};",
+        "/* n = round(a 64/pi): in the low bits of t, and as a double in fn */",
+        f"const {real} t = a * {_SIXTY_FOUR_OVER_PI} + {_ROUND};",
         f"const {real} fn = t - {_ROUND};",
-        "/* a - fn pi/2, pi/2 in three parts (fdlibm's rem_pio2): exact products, so that",
-        " * angles near a multiple of pi/2 keep their small sin or cos accurate */",
-        f"const {real} r1 = a - fn * {_PIO2[0]};",
-        f"const {real} w1 = fn * {_PIO2[1]};",
+        "/* y = a - fn pi/64, pi/64 in three parts: exact products, so that angles near",
+        " * a multiple of pi/64 keep their small remainder accurate */",
+        f"const {real} r1 = a - fn * {_PI64[0]};",
+        f"const {real} w1 = fn * {_PI64[1]};",
         f"const {real} r2 = r1 - w1;",
-        f"const {real} w2 = fn * {_PIO2[2]} - ((r1 - r2) - w1);",
+        f"const {real} w2 = fn * {_PI64[2]} - ((r1 - r2) - w1);",
         f"const {real} y = r2 - w2;",
         f"const {real} z = y * y;",
-        "/* the kernels' polynomials in Estrin's form (pairs first: a shorter chain) */",
-        f"const {real} z2 = z * z;",
-        f"const {real} z4 = z2 * z2;",
-        f"const {real} s0 = y + (z * y) * {_estrin(_SIN, indent)};",
-        f"const {real} r = z * {_estrin(_COS, indent)};",
-        f"const {real} hz = 0.5 * z;",
-        f"const {real} w = 1.0 - hz;",
-        f"const {real} c0 = w + (((1.0 - w) - hz) + z * r);",
-        f"{bits} n, sb, cb, odd, so, co;",
-        *unpack,
-        "/* quadrant n mod 4: odd swaps sin and cos, then the signs */",
-        "odd = 0 - (n & 1);",
-        "so = ((cb & odd) | (sb & ~odd)) ^ ((n & 2) << 62);",
-        "co = ((sb & odd) | (cb & ~odd)) ^ (((n + 1) & 2) << 62);",
-        *pack,
+        f"const {real} sr = y + (y * z) * {_horner(_SIN)};",
+        f"const {real} cm = z * {_horner(_COS)};",
+        f"{bits} n;",
+        *index,
+        "{",
+        f"    const {real} S = {gather.format(table='kindsl_sin_table')};",
+        f"    const {real} C = {gather.format(table='kindsl_cos_table')};",
+        "    /* sin(n pi/64 + y) and cos(n pi/64 + y), the table's value added last */",
+        f"    const {real} so = S + (S * cm + C * sr);",
+        f"    const {real} co = C + (C * cm - S * sr);",
+        *("    " + line for line in store),
+        "}",
     ]
     return [indent + line for line in body]
 
 
+def _lanes(count: int, cpp: bool = False) -> str:
+    """A vector of `count` table reads, n's lanes; C++ spells it without the cast."""
+    reads = ", ".join(f"{{table}}[n[{j}]]" for j in range(count))
+    return ("{real}{{" if cpp else "({real}){{") + reads + "}}"
+
+
 def scalar_helper() -> str:
-    """static kindsl_sincos(n, x, s, c) over doubles: the loop the compiler vectorises."""
+    """static kindsl_sincos(n, x, s, c) over doubles: two angles at a time in a vector of
+    two with GCC or Clang, one at a time otherwise; the same bits."""
+    pair = _kernel("kindsl_sc2", "kindsl_sc2b", "        ", "x2",
+                   ["n = (kindsl_sc2b)t & 127;"],
+                   _lanes(2).replace("{real}", "kindsl_sc2"),
+                   ["memcpy(&sines[k], &so, sizeof so);",
+                    "memcpy(&cosines[k], &co, sizeof co);"])
+    one = _kernel("double", "uint64_t", "        ", "angles[k]",
+                  ["memcpy(&n, &t, sizeof n);", "n &= 127;"], "{table}[n]",
+                  ["sines[k] = so;", "cosines[k] = co;"])
     lines = [
-        "/* sin and cos of n angles at once: Cody-Waite reduction by pi/2 and fdlibm's",
-        " * minimax kernels on [-pi/4, pi/4] (errors under 1 ulp, as the C library's),",
-        " * branch-free so that the compiler vectorises the loop; the C library's where",
-        " * |x| >= 1e5 or NaN, and under -ffast-math (which would fold the rounding). */",
+        "/* sin and cos of n angles at once: n pi/64 from a table and the remainder's",
+        " * series (backends/c/sincos.py; within 2 ulp of the C library's), branch-free,",
+        " * two angles per instruction with GCC or Clang; the C library's where",
+        f" * |x| >= {LIMIT} or NaN, and under -ffast-math (which would fold the rounding). */",
+        *table_lines("static const", guard=True),
+        "",
         "static inline void kindsl_sincos(int count, const double *restrict angles,",
         "                                 double *restrict sines, double *restrict cosines)",
         "{",
-        "    int k;",
+        "    int k = 0;",
         "#if !defined(__FAST_MATH__)",
-        "    for (k = 0; k < count; ++k) {",
-        *_kernel("double", "uint64_t", "        ", "angles[k]",
-                 ["memcpy(&n, &t, sizeof n);", "memcpy(&sb, &s0, sizeof sb);",
-                  "memcpy(&cb, &c0, sizeof cb);"],
-                 ["memcpy(&sines[k], &so, sizeof so);",
-                  "memcpy(&cosines[k], &co, sizeof co);"]),
+        "#if defined(__GNUC__) && !defined(KINDSL_NO_VECTORS)",
+        "    typedef double kindsl_sc2 __attribute__((vector_size(16)));",
+        "    typedef uint64_t kindsl_sc2b __attribute__((vector_size(16)));",
+        "    for (; k + 2 <= count; k += 2) {",
+        "        kindsl_sc2 x2;",
+        "        memcpy(&x2, &angles[k], sizeof x2);",
+        "        {",
+        *["    " + line for line in pair],
+        "        }",
+        "    }",
+        "#endif",
+        "    for (; k < count; ++k) {",
+        *one,
         "    }",
         "    for (k = 0; k < count; ++k)",
-        "        if (!(fabs(angles[k]) < 1e5)) {",
+        f"        if (!(fabs(angles[k]) < {LIMIT})) {{",
         "            sines[k] = sin(angles[k]);",
         "            cosines[k] = cos(angles[k]);",
         "        }",
         "#else",
-        "    for (k = 0; k < count; ++k) {",
+        "    for (; k < count; ++k) {",
         "        sines[k] = sin(angles[k]);",
         "        cosines[k] = cos(angles[k]);",
         "    }",
@@ -101,12 +168,34 @@ def scalar_helper() -> str:
 
 
 def cpp_kernel() -> str:
-    """The body of the C++ backend's kindsl_sincos loop (angle x[k]): the same operations."""
-    return "\n".join(_kernel(
-        "double", "std::uint64_t", "        ", "x[k]",
-        ["std::memcpy(&n, &t, sizeof n);", "std::memcpy(&sb, &s0, sizeof sb);",
-         "std::memcpy(&cb, &c0, sizeof cb);"],
-        ["std::memcpy(&s[k], &so, sizeof so);", "std::memcpy(&c[k], &co, sizeof co);"]))
+    """The C++ backend's kindsl_sincos<N> body for double (angles x, out s and c), after
+    its check that every |x| < LIMIT: the C helper's operations."""
+    pair = _kernel("kindsl_sc2", "kindsl_sc2b", "        ", "x2",
+                   ["n = (kindsl_sc2b)t & 127;"],
+                   _lanes(2, cpp=True).replace("{real}", "kindsl_sc2"),
+                   ["std::memcpy(&s[k], &so, sizeof so);",
+                    "std::memcpy(&c[k], &co, sizeof co);"])
+    one = _kernel("double", "std::uint64_t", "        ", "x[k]",
+                  ["std::memcpy(&n, &t, sizeof n);", "n &= 127;"], "{table}[n]",
+                  ["s[k] = so;", "c[k] = co;"])
+    lines = [
+        "    int k = 0;",
+        "#if defined(__GNUC__) && !defined(KINDSL_NO_VECTORS)",
+        "    typedef double kindsl_sc2 __attribute__((vector_size(16)));",
+        "    typedef std::uint64_t kindsl_sc2b __attribute__((vector_size(16)));",
+        "    for (; k + 2 <= N; k += 2) {",
+        "        kindsl_sc2 x2;",
+        "        std::memcpy(&x2, &x[k], sizeof x2);",
+        "        {",
+        *["    " + line for line in pair],
+        "        }",
+        "    }",
+        "#endif",
+        "    for (; k < N; ++k) {",
+        *one,
+        "    }",
+    ]
+    return "\n".join(lines)
 
 
 def vector_helper(lanes: int) -> str:
@@ -114,18 +203,20 @@ def vector_helper(lanes: int) -> str:
     lines = [
         f"typedef unsigned long long kl_bits __attribute__((vector_size({8 * lanes})));",
         "",
+        *table_lines("static const", guard=True),
+        "",
         "/* kindsl_sincos's operations, lane by lane (the same bits) */",
         "static inline void kl_sincos(kl_vec angle, kl_vec *sine, kl_vec *cosine)",
         "{",
         "    int j;",
         "#if !defined(__FAST_MATH__)",
         "    {",
-        *_kernel("kl_vec", "kl_bits", "        ", "angle",
-                 ["n = (kl_bits)t;", "sb = (kl_bits)s0;", "cb = (kl_bits)c0;"],
-                 ["*sine = (kl_vec)so;", "*cosine = (kl_vec)co;"]),
+        *_kernel("kl_vec", "kl_bits", "        ", "angle", ["n = (kl_bits)t & 127;"],
+                 _lanes(lanes).replace("{real}", "kl_vec"),
+                 ["*sine = so;", "*cosine = co;"]),
         "    }",
         f"    for (j = 0; j < {lanes}; ++j)",
-        "        if (!(fabs(angle[j]) < 1e5)) {",
+        f"        if (!(fabs(angle[j]) < {LIMIT})) {{",
         "            (*sine)[j] = sin(angle[j]);",
         "            (*cosine)[j] = cos(angle[j]);",
         "        }",

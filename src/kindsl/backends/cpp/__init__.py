@@ -7,7 +7,7 @@ from typing import Any, ClassVar
 
 import jinja2
 
-from kindsl.backends.c.sincos import cpp_kernel
+from kindsl.backends.c.sincos import LIMIT, cpp_kernel, table_lines
 from kindsl.backends.common import (
     LOOP_NAMES,
     TRIG_NAMES,
@@ -89,6 +89,8 @@ class CppBackend:
         self.options = options
         self.env: jinja2.Environment = make_env("kindsl.backends.cpp")
         self.env.globals["sincos_kernel"] = cpp_kernel()
+        self.env.globals["sincos_tables"] = "\n".join(table_lines("static const"))
+        self.env.globals["sincos_limit"] = LIMIT
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         syn = CppSyntax(ctx.param_names())
