@@ -121,3 +121,40 @@ def test_traced_aba_inverts_traced_rnea(seed: int, branching: float, floating: b
     got = np.array(g.evaluate([*tau2, *(wrench if floating else [])], values), dtype=float)
     want = np.array([*values["tau"], *([0.0] * 6 if floating else [])])
     assert np.max(np.abs(got - want)) <= 1e-9 * max(1.0, float(np.max(np.abs(want))))
+
+
+def _leaf_turned(robot: Robot) -> tuple[LinkFrames, LinkFrames]:
+    """choose_frames' frames, and the same with every leaf's turn undone."""
+    builder = _Builder(robot)
+    frames = choose_frames(robot, builder._id_count, guard=builder._m_count)
+    parents = {jd.parent for jd in sym_model(robot, Graph()).joints}
+    plain = LinkFrames(frames.shift, tuple(t if link in parents else 0.0
+                                           for link, t in enumerate(frames.turn)))
+    return frames, plain
+
+
+@pytest.mark.parametrize("seed", [1, 2, 6])
+def test_leaf_turns_pay_and_change_no_result(seed: int) -> None:
+    """A leaf turned about its axis to zero one of its inertial parameters: kept only for
+    fewer operations in inverse dynamics and none more in M, and no joint-space result
+    moves."""
+    robot = random_tree(10, seed=seed, branching=0.3, user_frames=0)
+    b = _Builder(robot)
+    frames, plain = _leaf_turned(robot)
+    assert b._id_count(frames) <= b._id_count(plain)
+    assert b._m_count(frames) <= b._m_count(plain)
+    for algo in ("id", "m", "fd"):
+        want = _traced(robot, None, algo, seed)
+        got = _traced(robot, frames, algo, seed)
+        assert np.max(np.abs(got - want)) <= 1e-10 * max(1.0, float(np.max(np.abs(want))))
+
+
+def test_some_leaf_turn_pays() -> None:
+    """The leaf turns find something on random trees (else the test above checks little)."""
+    paid = 0
+    for seed in (1, 2, 6):
+        robot = random_tree(10, seed=seed, branching=0.3, user_frames=0)
+        frames, plain = _leaf_turned(robot)
+        b = _Builder(robot)
+        paid += b._id_count(frames) < b._id_count(plain)
+    assert paid >= 1

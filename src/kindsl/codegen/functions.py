@@ -76,7 +76,7 @@ class _Builder:
         if not shifted:
             return g, sm
         if self._frames is None:
-            self._frames = choose_frames(self.robot, self._id_count)
+            self._frames = choose_frames(self.robot, self._id_count, guard=self._m_count)
         return g, reframed_for_dynamics(sm, self._frames)
 
     def _id_count(self, frames: LinkFrames) -> int:
@@ -86,6 +86,17 @@ class _Builder:
         _, st = self.state(g, names)
         wrench, tau = inverse_dynamics(sm, st)
         return op_counts(g, [*wrench, *tau] if self.floating else tau)["total"]
+
+    def _m_count(self, frames: LinkFrames) -> int:
+        """M's op count in these frames, the fewer of the two CRBA forms (as inertia)."""
+        counts = []
+        for crba in (joint_space_inertia, joint_space_inertia_base):
+            g = Graph()
+            sm = reframed_for_dynamics(sym_model(self.robot, g), frames)
+            _, st = self.state(g, ["q"])
+            m = crba(sm, st.q, self.floating)
+            counts.append(op_counts(g, [x for row in m for x in row])["total"])
+        return min(counts)
 
     # -- arguments --------------------------------------------------------------
     def arg(self, g: Graph, name: str) -> tuple[Arg, list[Any]]:

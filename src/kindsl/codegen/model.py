@@ -369,11 +369,54 @@ def reframed_for_dynamics(sm: SymModel, fr: LinkFrames) -> SymModel:
     return _reframed(sm, fr) if _constant(sm) else sm
 
 
-def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12) -> LinkFrames:
+def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> list[float]:
+    """Turns of leaf b about its axis that zero one of its inertial parameters: h_x,
+    h_y, I_xz or I_yz (each a cos + b sin of the turn), or I_xy (of twice the turn)."""
+    def entries(phi: float) -> tuple[list[float], float]:
+        turn = list(fr.turn)
+        turn[b] = phi
+        bd = _reframed(sm, LinkFrames(fr.shift, tuple(turn))).bodies[b]
+        t = bd.tensor
+        return [bd.h[0], bd.h[1], t[0][2], t[1][2]], t[0][1]
+
+    p0 = fr.turn[b]
+    (e0, x0), (e1, _), (_, x1) = (entries(p0 + d) for d in (0.0, math.pi / 2, math.pi / 4))
+    cands = [p0 + math.atan2(-a, c) for a, c in zip(e0, e1, strict=True) if (a, c) != (0.0, 0.0)]
+    if (x0, x1) != (0.0, 0.0):
+        cands.append(p0 + 0.5 * math.atan2(-x0, x1))
+    return cands
+
+
+def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Any,
+                 guard: Any) -> LinkFrames:
+    """A leaf's turn about its axis moves no other link: each leaf tries the turns that
+    zero one of its inertial parameters, kept where `count` goes down and `guard` (if
+    given) does not go up."""
+    parents = {jd.parent for jd in sm.joints}
+    bound = guard(fr) if guard is not None else 0
+    for b in range(1, sm.n + 1):
+        if b in parents:
+            continue
+        for phi in _leaf_turn_candidates(sm, fr, b):
+            turn = list(fr.turn)
+            turn[b] = phi
+            trial = LinkFrames(fr.shift, tuple(turn))
+            c = count(trial)
+            if c >= best:
+                continue
+            g = guard(trial) if guard is not None else 0
+            if g <= bound:
+                best, bound, fr = c, g, trial
+    return fr
+
+
+def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
+                  guard: Any = None) -> LinkFrames:
     """Link frames for the dynamics: the shift heuristic with and without the
     Denavit-Hartenberg turns, whichever gives `count(frames)` (the op count of inverse
     dynamics) fewer; then, for small trees, each link's shift undone where that lowers
-    the count: count after every idea and keep what pays."""
+    the count, and each leaf turned where that does without raising `guard(frames)`
+    (another function's count): count after every idea and keep what pays."""
     from kindsl.ir import Graph
 
     sm = sym_model(robot, Graph())
@@ -387,7 +430,7 @@ def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12) -> LinkF
         c = count(trial)
         if c < best:
             best, fr = c, trial
-    if robot.dof > exhaustive_up_to or not any(fr.shift):
+    if robot.dof > exhaustive_up_to:
         return fr
     d = list(fr.shift)
     for b in range(1, robot.dof + 1):
@@ -397,4 +440,4 @@ def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12) -> LinkF
             c = count(fr.slid(trial_d))
             if c < best:
                 best, d = c, trial_d
-    return fr.slid(d)
+    return _turn_leaves(sm, fr.slid(d), best, count, guard)
