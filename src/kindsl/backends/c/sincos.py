@@ -10,9 +10,10 @@ so that a batch gives the same bits as one state at a time:
 - sin x = S + (S (cos r - 1) + C sin r), cos x = C + (C (cos r - 1) - S sin r),
   with S, C = sin, cos (n pi/64) from a table of 128 correctly rounded values
   (n mod 128: the whole turn, no quadrant logic).
-The reduction is the latency of every dynamics function (its first joint waits for
-it), so it is shorter than a reduction to [-pi/4, pi/4] with longer polynomials:
-about 60% of the time of fdlibm's kernels. Errors: within 2 ulp of the C
+The kernel's latency starts every dynamics function's critical path (the first
+joints wait for it), so the series are short and start before the reduction's last
+correction, which only sin's leading term reads: about 60% of the time of fdlibm's
+reduction to [-pi/4, pi/4] and its degree-13 kernels. Errors: within 2 ulp of the C
 library's (the last addition can cancel half of S near a zero of sin or cos).
 The C library is used where the reduction is not exact (|x| >= LIMIT, NaN) and
 under -ffast-math, which would fold the rounding trick.
@@ -89,10 +90,11 @@ def _kernel(real: str, bits: str, indent: str, load: str, index: list[str],
         f"const {real} r1 = a - fn * {_PI64[0]};",
         f"const {real} w1 = fn * {_PI64[1]};",
         f"const {real} r2 = r1 - w1;",
-        f"const {real} w2 = fn * {_PI64[2]} - ((r1 - r2) - w1);",
-        f"const {real} y = r2 - w2;",
-        f"const {real} z = y * y;",
-        f"const {real} sr = y + (y * z) * {_horner(_SIN)};",
+        f"const {real} y = r2 - (fn * {_PI64[2]} - ((r1 - r2) - w1));",
+        "/* the series start from r2, y less its last correction (under 1e-16 of it):",
+        " * they need not wait for y, which only sin's leading term reads */",
+        f"const {real} z = r2 * r2;",
+        f"const {real} sr = y + (r2 * z) * {_horner(_SIN)};",
         f"const {real} cm = z * {_horner(_COS)};",
         f"{bits} n;",
         *index,

@@ -105,10 +105,11 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
             const kindsl_sc2 r1 = a - fn * 0.049087385210441425;
             const kindsl_sc2 w1 = fn * 1.8990939082199894e-12;
             const kindsl_sc2 r2 = r1 - w1;
-            const kindsl_sc2 w2 = fn * 6.319582027487346e-23 - ((r1 - r2) - w1);
-            const kindsl_sc2 y = r2 - w2;
-            const kindsl_sc2 z = y * y;
-            const kindsl_sc2 sr = y + (y * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
+            const kindsl_sc2 y = r2 - (fn * 6.319582027487346e-23 - ((r1 - r2) - w1));
+            /* the series start from r2, y less its last correction (under 1e-16 of it):
+             * they need not wait for y, which only sin's leading term reads */
+            const kindsl_sc2 z = r2 * r2;
+            const kindsl_sc2 sr = y + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
             const kindsl_sc2 cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
             kindsl_sc2b n;
             n = (kindsl_sc2b)t & 127;
@@ -134,10 +135,11 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
         const double r1 = a - fn * 0.049087385210441425;
         const double w1 = fn * 1.8990939082199894e-12;
         const double r2 = r1 - w1;
-        const double w2 = fn * 6.319582027487346e-23 - ((r1 - r2) - w1);
-        const double y = r2 - w2;
-        const double z = y * y;
-        const double sr = y + (y * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
+        const double y = r2 - (fn * 6.319582027487346e-23 - ((r1 - r2) - w1));
+        /* the series start from r2, y less its last correction (under 1e-16 of it):
+         * they need not wait for y, which only sin's leading term reads */
+        const double z = r2 * r2;
+        const double sr = y + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
         const double cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
         uint64_t n;
         memcpy(&n, &t, sizeof n);
