@@ -34,7 +34,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--reps", type=int, default=None, help="timed passes (default 20)")
     p.add_argument("--rounds", type=int, default=None,
                    help="runs of each robot's program, all robots once per round; the table "
-                        "takes each robot's run where Pinocchio was fastest (default 3; 1 "
+                        "takes each robot's run where Pinocchio was fastest (default 5; 1 "
                         "with --quick)")
     p.add_argument("--no-native", action="store_true", help="skip the -march=native build")
     p.add_argument("--no-c", action="store_true", help="skip the C backend")
@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     specs = list(args.models) or list(DEFAULT_SPECS)
     states = args.states if args.states is not None else (100 if args.quick else 1000)
     reps = args.reps if args.reps is not None else (5 if args.quick else 20)
-    rounds = args.rounds if args.rounds is not None else (1 if args.quick else 3)
+    rounds = args.rounds if args.rounds is not None else (1 if args.quick else 5)
     if states < 1 or reps < 1 or rounds < 1:
         print("kindsl bench: error: --states, --reps and --rounds must be at least 1",
               file=sys.stderr)
