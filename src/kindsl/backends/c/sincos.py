@@ -116,17 +116,36 @@ def _lanes(count: int, cpp: bool = False) -> str:
     return ("{real}{{" if cpp else "({real}){{") + reads + "}}"
 
 
+def _loops(count: str, x: str, s: str, c: str, uint: str, memcpy: str, cpp: bool) -> list[str]:
+    """The C and C++ kernels' loops over `count` angles x (out s and c), after `int k = 0;`:
+    two at a time in GCC vectors, then one at a time; the same operations."""
+    pair = _kernel("kindsl_sc2", "kindsl_sc2b", "        ", "x2", ["n = (kindsl_sc2b)t & 127;"],
+                   _lanes(2, cpp).replace("{real}", "kindsl_sc2"),
+                   [f"{memcpy}(&{s}[k], &so, sizeof so);", f"{memcpy}(&{c}[k], &co, sizeof co);"])
+    one = _kernel("double", uint, "        ", f"{x}[k]",
+                  [f"{memcpy}(&n, &t, sizeof n);", "n &= 127;"], "{table}[n]",
+                  [f"{s}[k] = so;", f"{c}[k] = co;"])
+    return [
+        "#if defined(__GNUC__) && !defined(KINDSL_NO_VECTORS)",
+        "    typedef double kindsl_sc2 __attribute__((vector_size(16)));",
+        f"    typedef {uint} kindsl_sc2b __attribute__((vector_size(16)));",
+        f"    for (; k + 2 <= {count}; k += 2) {{",
+        "        kindsl_sc2 x2;",
+        f"        {memcpy}(&x2, &{x}[k], sizeof x2);",
+        "        {",
+        *["    " + line for line in pair],
+        "        }",
+        "    }",
+        "#endif",
+        f"    for (; k < {count}; ++k) {{",
+        *one,
+        "    }",
+    ]
+
+
 def scalar_helper() -> str:
     """static kindsl_sincos(n, x, s, c) over doubles: two angles at a time in a vector of
     two with GCC or Clang, one at a time otherwise; the same bits."""
-    pair = _kernel("kindsl_sc2", "kindsl_sc2b", "        ", "x2",
-                   ["n = (kindsl_sc2b)t & 127;"],
-                   _lanes(2).replace("{real}", "kindsl_sc2"),
-                   ["memcpy(&sines[k], &so, sizeof so);",
-                    "memcpy(&cosines[k], &co, sizeof co);"])
-    one = _kernel("double", "uint64_t", "        ", "angles[k]",
-                  ["memcpy(&n, &t, sizeof n);", "n &= 127;"], "{table}[n]",
-                  ["sines[k] = so;", "cosines[k] = co;"])
     lines = [
         "/* sin and cos of n angles at once: n pi/64 from a table and the remainder's",
         " * series (backends/c/sincos.py; within 2 ulp of the C library's), branch-free,",
@@ -139,20 +158,7 @@ def scalar_helper() -> str:
         "{",
         "    int k = 0;",
         "#if !defined(__FAST_MATH__)",
-        "#if defined(__GNUC__) && !defined(KINDSL_NO_VECTORS)",
-        "    typedef double kindsl_sc2 __attribute__((vector_size(16)));",
-        "    typedef uint64_t kindsl_sc2b __attribute__((vector_size(16)));",
-        "    for (; k + 2 <= count; k += 2) {",
-        "        kindsl_sc2 x2;",
-        "        memcpy(&x2, &angles[k], sizeof x2);",
-        "        {",
-        *["    " + line for line in pair],
-        "        }",
-        "    }",
-        "#endif",
-        "    for (; k < count; ++k) {",
-        *one,
-        "    }",
+        *_loops("count", "angles", "sines", "cosines", "uint64_t", "memcpy", cpp=False),
         "    for (k = 0; k < count; ++k)",
         f"        if (!(fabs(angles[k]) < {LIMIT})) {{",
         "            sines[k] = sin(angles[k]);",
@@ -172,32 +178,8 @@ def scalar_helper() -> str:
 def cpp_kernel() -> str:
     """The C++ backend's kindsl_sincos<N> body for double (angles x, out s and c), after
     its check that every |x| < LIMIT: the C helper's operations."""
-    pair = _kernel("kindsl_sc2", "kindsl_sc2b", "        ", "x2",
-                   ["n = (kindsl_sc2b)t & 127;"],
-                   _lanes(2, cpp=True).replace("{real}", "kindsl_sc2"),
-                   ["std::memcpy(&s[k], &so, sizeof so);",
-                    "std::memcpy(&c[k], &co, sizeof co);"])
-    one = _kernel("double", "std::uint64_t", "        ", "x[k]",
-                  ["std::memcpy(&n, &t, sizeof n);", "n &= 127;"], "{table}[n]",
-                  ["s[k] = so;", "c[k] = co;"])
-    lines = [
-        "    int k = 0;",
-        "#if defined(__GNUC__) && !defined(KINDSL_NO_VECTORS)",
-        "    typedef double kindsl_sc2 __attribute__((vector_size(16)));",
-        "    typedef std::uint64_t kindsl_sc2b __attribute__((vector_size(16)));",
-        "    for (; k + 2 <= N; k += 2) {",
-        "        kindsl_sc2 x2;",
-        "        std::memcpy(&x2, &x[k], sizeof x2);",
-        "        {",
-        *["    " + line for line in pair],
-        "        }",
-        "    }",
-        "#endif",
-        "    for (; k < N; ++k) {",
-        *one,
-        "    }",
-    ]
-    return "\n".join(lines)
+    return "\n".join(["    int k = 0;",
+                      *_loops("N", "x", "s", "c", "std::uint64_t", "std::memcpy", cpp=True)])
 
 
 def vector_helper(lanes: int) -> str:
