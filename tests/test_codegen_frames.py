@@ -124,9 +124,12 @@ def test_traced_aba_inverts_traced_rnea(seed: int, branching: float, floating: b
 
 
 def _leaf_turned(robot: Robot) -> tuple[LinkFrames, LinkFrames]:
-    """choose_frames' frames, and the same with every leaf's turn undone."""
+    """The frames the generator uses (choose_frames'), and the same with every leaf's
+    turn undone."""
     builder = _Builder(robot)
-    frames = choose_frames(robot, builder._id_count, guard=builder._m_count)
+    builder.start()
+    frames = builder._frames
+    assert frames is not None
     parents = {jd.parent for jd in sym_model(robot, Graph()).joints}
     plain = LinkFrames(frames.shift, tuple(t if link in parents else 0.0
                                            for link, t in enumerate(frames.turn)))

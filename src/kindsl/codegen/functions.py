@@ -79,11 +79,16 @@ class _Builder:
             self._frames = choose_frames(self.robot, self._id_count, guard=self._m_count)
         return g, reframed_for_dynamics(sm, self._frames)
 
-    def _id_count(self, frames: LinkFrames) -> int:
+    def _trial(self, frames: LinkFrames, names: list[str]) -> tuple[Graph, SymModel, State]:
+        """A fresh graph, the model in trial frames and the named inputs, for a count."""
         g = Graph()
         sm = reframed_for_dynamics(sym_model(self.robot, g), frames)
-        names = ["q", "qd", "qdd", *(["base_v", "base_a"] if self.floating else []), "gravity"]
         _, st = self.state(g, names)
+        return g, sm, st
+
+    def _id_count(self, frames: LinkFrames) -> int:
+        names = ["q", "qd", "qdd", *(["base_v", "base_a"] if self.floating else []), "gravity"]
+        g, sm, st = self._trial(frames, names)
         wrench, tau = inverse_dynamics(sm, st)
         return op_counts(g, [*wrench, *tau] if self.floating else tau)["total"]
 
@@ -91,9 +96,7 @@ class _Builder:
         """M's op count in these frames, the fewer of the two CRBA forms (as inertia)."""
         counts = []
         for crba in (joint_space_inertia, joint_space_inertia_base):
-            g = Graph()
-            sm = reframed_for_dynamics(sym_model(self.robot, g), frames)
-            _, st = self.state(g, ["q"])
+            g, sm, st = self._trial(frames, ["q"])
             m = crba(sm, st.q, self.floating)
             counts.append(op_counts(g, [x for row in m for x in row])["total"])
         return min(counts)

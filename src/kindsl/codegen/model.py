@@ -244,31 +244,34 @@ def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
         if jd.kind is JointKind.REVOLUTE:
             rot, zoff = _absorb_z(rot)
         joints.append(replace(jd, rot=rot, trans=tr, zoff=zoff))  # type: ignore[arg-type]
-    bodies = list(sm.bodies)
-    for b in range(1, sm.n + 1):
-        bd = bodies[b]
-        m = bd.mass
-        h: V3 = bd.h
-        t: M3 = bd.tensor
-        if fr.shift[b] != 0.0:
-            z = -fr.shift[b]
-            # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O
-            rh = z * h[2]
-            mr = (0.0, 0.0, m * z)
-            r = (0.0, 0.0, z)
-            t = tuple(tuple(snap(t[a][c] + (m * z * z + 2.0 * rh if a == c else 0.0)
-                                 - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c])
-                            for c in range(3)) for a in range(3))  # type: ignore[assignment]
-            h = (h[0], h[1], snap(h[2] + m * z))
-        if fr.turn[b] != 0.0:
-            c, s = cs[b]
-            h = _tidy(vec.rzt(c, s, h))  # type: ignore[assignment]
-            flat = _tidy(tuple(x for row in vec.rz_m(c, -s, t) for x in row))
-            t = vec.sym_m((flat[0:3], flat[3:6], flat[6:9]))  # type: ignore[arg-type]
-        if (m, h, t) != (bd.mass, bd.h, bd.tensor):
-            bodies[b] = BodyData(m, h, t)
+    bodies = [sm.bodies[0], *(_body_in_frame(sm.bodies[b], fr.shift[b], fr.turn[b])
+                              for b in range(1, sm.n + 1))]
     return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, list(fr.shift),
                     turn=list(fr.turn))
+
+
+def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
+    """A link's inertia with its origin slid `shift` along z and its axes turned `turn`
+    about it (bd itself where both are 0)."""
+    m = bd.mass
+    h: V3 = bd.h
+    t: M3 = bd.tensor
+    if shift != 0.0:
+        z = -shift
+        # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O
+        rh = z * h[2]
+        mr = (0.0, 0.0, m * z)
+        r = (0.0, 0.0, z)
+        t = tuple(tuple(snap(t[a][c] + (m * z * z + 2.0 * rh if a == c else 0.0)
+                             - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c])
+                        for c in range(3)) for a in range(3))  # type: ignore[assignment]
+        h = (h[0], h[1], snap(h[2] + m * z))
+    if turn != 0.0:
+        c, s = _cos_sin(turn)
+        h = _tidy(vec.rzt(c, s, h))  # type: ignore[assignment]
+        flat = _tidy(tuple(x for row in vec.rz_m(c, -s, t) for x in row))
+        t = vec.sym_m((flat[0:3], flat[3:6], flat[6:9]))  # type: ignore[arg-type]
+    return bd if (m, h, t) == (bd.mass, bd.h, bd.tensor) else BodyData(m, h, t)
 
 
 def _cost(sm: SymModel, fr: LinkFrames) -> int:
@@ -373,9 +376,7 @@ def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> list[float]:
     """Turns of leaf b about its axis that zero one of its inertial parameters: h_x,
     h_y, I_xz or I_yz (each a cos + b sin of the turn), or I_xy (of twice the turn)."""
     def entries(phi: float) -> tuple[list[float], float]:
-        turn = list(fr.turn)
-        turn[b] = phi
-        bd = _reframed(sm, LinkFrames(fr.shift, tuple(turn))).bodies[b]
+        bd = _body_in_frame(sm.bodies[b], fr.shift[b], phi)
         t = bd.tensor
         return [bd.h[0], bd.h[1], t[0][2], t[1][2]], t[0][1]
 
@@ -390,10 +391,10 @@ def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> list[float]:
 def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Any,
                  guard: Any) -> LinkFrames:
     """A leaf's turn about its axis moves no other link: each leaf tries the turns that
-    zero one of its inertial parameters, kept where `count` goes down and `guard` (if
-    given) does not go up."""
+    zero one of its inertial parameters, kept where `count` goes down and `guard` does
+    not go up."""
     parents = {jd.parent for jd in sm.joints}
-    bound = guard(fr) if guard is not None else 0
+    bound = guard(fr)
     for b in range(1, sm.n + 1):
         if b in parents:
             continue
@@ -404,14 +405,18 @@ def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Any,
             c = count(trial)
             if c >= best:
                 continue
-            g = guard(trial) if guard is not None else 0
+            g = guard(trial)
             if g <= bound:
                 best, bound, fr = c, g, trial
     return fr
 
 
+def _no_guard(fr: LinkFrames) -> int:
+    return 0
+
+
 def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
-                  guard: Any = None) -> LinkFrames:
+                  guard: Any = _no_guard) -> LinkFrames:
     """Link frames for the dynamics: the shift heuristic with and without the
     Denavit-Hartenberg turns, whichever gives `count(frames)` (the op count of inverse
     dynamics) fewer; then, for small trees, each link's shift undone where that lowers

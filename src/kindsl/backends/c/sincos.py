@@ -110,17 +110,18 @@ def _kernel(real: str, bits: str, indent: str, load: str, index: list[str],
     return [indent + line for line in body]
 
 
-def _lanes(count: int, cpp: bool = False) -> str:
-    """A vector of `count` table reads, n's lanes; C++ spells it without the cast."""
+def _lanes(real: str, count: int, cpp: bool = False) -> str:
+    """A `real` vector of `count` table reads at n's lanes ({table}: the table's name);
+    C++ spells it without the cast."""
     reads = ", ".join(f"{{table}}[n[{j}]]" for j in range(count))
-    return ("{real}{{" if cpp else "({real}){{") + reads + "}}"
+    return (f"{real}{{{{" if cpp else f"({real}){{{{") + reads + "}}"
 
 
 def _loops(count: str, x: str, s: str, c: str, uint: str, memcpy: str, cpp: bool) -> list[str]:
     """The C and C++ kernels' loops over `count` angles x (out s and c), after `int k = 0;`:
     two at a time in GCC vectors, then one at a time; the same operations."""
     pair = _kernel("kindsl_sc2", "kindsl_sc2b", "        ", "x2", ["n = (kindsl_sc2b)t & 127;"],
-                   _lanes(2, cpp).replace("{real}", "kindsl_sc2"),
+                   _lanes("kindsl_sc2", 2, cpp),
                    [f"{memcpy}(&{s}[k], &so, sizeof so);", f"{memcpy}(&{c}[k], &co, sizeof co);"])
     one = _kernel("double", uint, "        ", f"{x}[k]",
                   [f"{memcpy}(&n, &t, sizeof n);", "n &= 127;"], "{table}[n]",
@@ -196,7 +197,7 @@ def vector_helper(lanes: int) -> str:
         "#if !defined(__FAST_MATH__)",
         "    {",
         *_kernel("kl_vec", "kl_bits", "        ", "angle", ["n = (kl_bits)t & 127;"],
-                 _lanes(lanes).replace("{real}", "kl_vec"),
+                 _lanes("kl_vec", lanes),
                  ["*sine = so;", "*cosine = co;"]),
         "    }",
         f"    for (j = 0; j < {lanes}; ++j)",
