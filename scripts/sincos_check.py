@@ -5,7 +5,7 @@
 Compiles the C backend's kindsl_sincos with gcc -O3 into a small program that
 (1) compares it with libm's sin and cos on 4e6 random angles in [-10, 10] and
 [-1e4, 1e4], in ulps (the kernel promises 2), and (2) times it on 1000 states of
-N angles, for the numbers of joints of the benchmark's robots.
+N angles (the fastest of 7 passes), for the numbers of joints of the benchmark's robots.
 """
 
 from __future__ import annotations
@@ -38,14 +38,18 @@ static double now(void)
     return t.tv_sec * 1e9 + t.tv_nsec;
 }
 
+/* the fastest of 7 passes of 200 x 1000 calls (the first warms up; the machine is
+ * shared, so one pass can take the load of the moment) */
 #define TIME(N) do { \
-    static double x[1000][N], s[N], c[N]; double acc = 0, t0; int r, i; \
+    static double x[1000][N], s[N], c[N]; double acc = 0, t0, best = 1e300; int p, r, i; \
     for (i = 0; i < 1000; ++i) for (r = 0; r < N; ++r) x[i][r] = 3 * sin(0.37 * i + r); \
-    t0 = now(); \
-    for (r = 0; r < 2000; ++r) for (i = 0; i < 1000; ++i) { \
-        kindsl_sincos(N, x[i], s, c); acc += s[N - 1] + c[0]; } \
-    printf("%2d angles: %5.1f ns a call, %.2f ns an angle (%g)\n", N, \
-           (now() - t0) / 2e6, (now() - t0) / 2e6 / N, acc); } while (0)
+    for (p = 0; p < 7; ++p) { \
+        t0 = now(); \
+        for (r = 0; r < 200; ++r) for (i = 0; i < 1000; ++i) { \
+            kindsl_sincos(N, x[i], s, c); acc += s[N - 1] + c[0]; } \
+        best = fmin(best, (now() - t0) / 2e5); } \
+    printf("%2d angles: %5.1f ns a call, %.2f ns an angle (%g)\n", N, best, best / N, \
+           acc); } while (0)
 
 int main(void)
 {
