@@ -144,6 +144,25 @@ def _loops(count: str, x: str, s: str, c: str, uint: str, memcpy: str, cpp: bool
     ]
 
 
+def _fallback(k: str, count: str, x: str, s: str, c: str) -> list[str]:
+    """The library's sin and cos where the reduction is not exact, after the kernel: one
+    flag first, so that the compiler cannot turn the rare branch into a library call
+    per angle and a select (GCC 12 did for 6 angles: 26 -> 45-78 ns)."""
+    return [
+        "    {",
+        "        int big = 0;",
+        f"        for ({k} = 0; {k} < {count}; ++{k})",
+        f"            big |= !(fabs({x}) < {LIMIT});",
+        "        if (big)",
+        f"            for ({k} = 0; {k} < {count}; ++{k})",
+        f"                if (!(fabs({x}) < {LIMIT})) {{",
+        f"                    {s} = sin({x});",
+        f"                    {c} = cos({x});",
+        "                }",
+        "    }",
+    ]
+
+
 def scalar_helper() -> str:
     """static kindsl_sincos(n, x, s, c) over doubles: two angles at a time in a vector of
     two with GCC or Clang, one at a time otherwise; the same bits."""
@@ -160,11 +179,7 @@ def scalar_helper() -> str:
         "    int k = 0;",
         "#if !defined(__FAST_MATH__)",
         *_loops("count", "angles", "sines", "cosines", "uint64_t", "memcpy", cpp=False),
-        "    for (k = 0; k < count; ++k)",
-        f"        if (!(fabs(angles[k]) < {LIMIT})) {{",
-        "            sines[k] = sin(angles[k]);",
-        "            cosines[k] = cos(angles[k]);",
-        "        }",
+        *_fallback("k", "count", "angles[k]", "sines[k]", "cosines[k]"),
         "#else",
         "    for (; k < count; ++k) {",
         "        sines[k] = sin(angles[k]);",
@@ -200,11 +215,7 @@ def vector_helper(lanes: int) -> str:
                  _lanes("kl_vec", lanes),
                  ["*sine = so;", "*cosine = co;"]),
         "    }",
-        f"    for (j = 0; j < {lanes}; ++j)",
-        f"        if (!(fabs(angle[j]) < {LIMIT})) {{",
-        "            (*sine)[j] = sin(angle[j]);",
-        "            (*cosine)[j] = cos(angle[j]);",
-        "        }",
+        *_fallback("j", str(lanes), "angle[j]", "(*sine)[j]", "(*cosine)[j]"),
         "#else",
         f"    for (j = 0; j < {lanes}; ++j) {{",
         "        (*sine)[j] = sin(angle[j]);",

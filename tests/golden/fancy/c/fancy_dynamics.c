@@ -154,11 +154,17 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
             cosines[k] = co;
         }
     }
-    for (k = 0; k < count; ++k)
-        if (!(fabs(angles[k]) < 5e4)) {
-            sines[k] = sin(angles[k]);
-            cosines[k] = cos(angles[k]);
-        }
+    {
+        int big = 0;
+        for (k = 0; k < count; ++k)
+            big |= !(fabs(angles[k]) < 5e4);
+        if (big)
+            for (k = 0; k < count; ++k)
+                if (!(fabs(angles[k]) < 5e4)) {
+                    sines[k] = sin(angles[k]);
+                    cosines[k] = cos(angles[k]);
+                }
+    }
 #else
     for (; k < count; ++k) {
         sines[k] = sin(angles[k]);
