@@ -136,12 +136,12 @@ def _leaf_turned(robot: Robot) -> tuple[LinkFrames, LinkFrames]:
     return frames, plain
 
 
-@pytest.mark.parametrize("seed", [1, 2, 6])
-def test_leaf_turns_pay_and_change_no_result(seed: int) -> None:
+@pytest.mark.parametrize(("seed", "dof"), [(1, 10), (2, 10), (6, 10), (3, 20)])
+def test_leaf_turns_pay_and_change_no_result(seed: int, dof: int) -> None:
     """A leaf turned about its axis to zero one of its inertial parameters: kept only for
     fewer operations in inverse dynamics and none more in M, and no joint-space result
-    moves."""
-    robot = random_tree(10, seed=seed, branching=0.3, user_frames=0)
+    moves (20 joints: past the exhaustive search, still turned)."""
+    robot = random_tree(dof, seed=seed, branching=0.3, user_frames=0)
     b = _Builder(robot)
     frames, plain = _leaf_turned(robot)
     assert b._id_count(frames) <= b._id_count(plain)
@@ -161,3 +161,15 @@ def test_some_leaf_turn_pays() -> None:
         b = _Builder(robot)
         paid += b._id_count(frames) < b._id_count(plain)
     assert paid >= 1
+
+
+def test_leaf_turns_up_to_a_size() -> None:
+    """Past leaf_turns_up_to joints no leaf is turned (their counts would slow generation)."""
+    robot = random_tree(20, seed=3, branching=0.3, user_frames=0)
+    b = _Builder(robot)
+    turned = choose_frames(robot, b._id_count, guard=b._m_count)
+    capped = choose_frames(robot, b._id_count, guard=b._m_count, leaf_turns_up_to=19)
+    parents = {jd.parent for jd in sym_model(robot, Graph()).joints}
+    leaves = [k for k in range(1, robot.dof + 1) if k not in parents]
+    assert any(turned.turn[k] != capped.turn[k] for k in leaves)
+    assert b._id_count(turned) < b._id_count(capped)

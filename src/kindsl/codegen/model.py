@@ -416,12 +416,14 @@ def _no_guard(fr: LinkFrames) -> int:
 
 
 def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
-                  guard: Any = _no_guard) -> LinkFrames:
+                  guard: Any = _no_guard, leaf_turns_up_to: int = 50) -> LinkFrames:
     """Link frames for the dynamics: the shift heuristic with and without the
     Denavit-Hartenberg turns, whichever gives `count(frames)` (the op count of inverse
     dynamics) fewer; then, for small trees, each link's shift undone where that lowers
-    the count, and each leaf turned where that does without raising `guard(frames)`
-    (another function's count): count after every idea and keep what pays."""
+    the count; and, up to `leaf_turns_up_to` joints, each leaf turned where that does
+    without raising `guard(frames)` (another function's count): count after every idea
+    and keep what pays. The leaf turns cost a count per candidate: 1.2 s on a 25-joint
+    tree, 5 s on a 50-joint one, for 2-3% fewer operations."""
     from kindsl.ir import Graph
 
     sm = sym_model(robot, Graph())
@@ -435,14 +437,16 @@ def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
         c = count(trial)
         if c < best:
             best, fr = c, trial
-    if robot.dof > exhaustive_up_to:
+    if robot.dof <= exhaustive_up_to:
+        d = list(fr.shift)
+        for b in range(1, robot.dof + 1):
+            if d[b] != 0.0:
+                trial_d = d[:]
+                trial_d[b] = 0.0
+                c = count(fr.slid(trial_d))
+                if c < best:
+                    best, d = c, trial_d
+        fr = fr.slid(d)
+    if robot.dof > leaf_turns_up_to:
         return fr
-    d = list(fr.shift)
-    for b in range(1, robot.dof + 1):
-        if d[b] != 0.0:
-            trial_d = d[:]
-            trial_d[b] = 0.0
-            c = count(fr.slid(trial_d))
-            if c < best:
-                best, d = c, trial_d
-    return _turn_leaves(sm, fr.slid(d), best, count, guard)
+    return _turn_leaves(sm, fr, best, count, guard)
