@@ -10,7 +10,9 @@ import pytest
 from codegen_helpers import STRICT, load_model, random_state, requests_for
 from kindsl.backends import runner
 from kindsl.backends.common import generate_files
-from kindsl.codegen.functions import build_functions
+from kindsl.codegen import model
+from kindsl.codegen.functions import _Builder, build_functions
+from kindsl.codegen.model import BodyData, LinkFrames, reframed_for_dynamics, sym_model
 from kindsl.ir.function import Function, Output
 from kindsl.ir.graph import Graph
 from kindsl.ir.pairs import Pair, link_pairs, pair_nodes
@@ -125,3 +127,45 @@ def test_pairs_that_need_each_other_are_split() -> None:
     assert pair.expr == "P(x[1], x[0]) mul P(x[2], x[2])"
     stores = {st.index: st.expr for st in text if st.kind == "store"}
     assert stores[1] == f"{pair.target}.1" and stores[2] == f"{pair.target}.0"
+
+
+def _zeros(bd: BodyData) -> list[bool]:
+    h, t = bd.h, bd.tensor
+    return [v == 0.0 for v in (*h, *(x for row in t for x in row))]
+
+
+def _offset_sign(zoff: tuple[float, float]) -> float:
+    co, so = zoff
+    return float(np.sign(np.arctan2(so, co))) if co * so != 0.0 else 0.0
+
+
+@pytest.mark.parametrize("urdf", ["hyq_description/robots/hyq_no_sensors.urdf",
+                                  "talos_data/robots/talos_reduced.urdf"])
+def test_mirrored_leaves_turn_alike_and_keep_their_pairs(urdf: str) -> None:
+    """A mirrored limb's leaf is turned (kindsl.codegen.model's leaf turns) with its
+    mirror: the same inertial parameters zero, joint angle offsets of one sign, so the
+    two limbs keep one shape; turned one by one they lost more pairs than operations."""
+    robot = load(erd(urdf), LoadOptions(floating_base=True))
+    builder = _Builder(robot)
+    builder.start()
+    frames = builder._frames
+    assert frames is not None
+    raw = sym_model(robot, Graph())
+    sm = reframed_for_dynamics(raw, frames)
+    mirrored = [grp for grp in model._leaf_groups(raw) if len(grp) == 2]
+    assert mirrored
+    for x, y in mirrored:
+        assert _zeros(sm.bodies[x]) == _zeros(sm.bodies[y])
+        assert _offset_sign(sm.joints[x - 1].zoff) == _offset_sign(sm.joints[y - 1].zoff)
+    parents = {jd.parent for jd in raw.joints}
+    plain = LinkFrames(frames.shift, tuple(t if k in parents else 0.0
+                                           for k, t in enumerate(frames.turn)))
+    counts = []
+    for fr in (frames, plain):
+        b = _Builder(robot)
+        b._frames = fr
+        fn = b.id_floating()
+        counts.append((fn.counts["total"], len(pair_nodes(fn, link_pairs(robot)))))
+    (ops, pairs), (ops0, pairs0) = counts
+    assert ops < ops0, "no leaf turned: the test checks nothing"
+    assert pairs0 - pairs < ops0 - ops

@@ -372,9 +372,10 @@ def reframed_for_dynamics(sm: SymModel, fr: LinkFrames) -> SymModel:
     return _reframed(sm, fr) if _constant(sm) else sm
 
 
-def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> list[float]:
-    """Turns of leaf b about its axis that zero one of its inertial parameters: h_x,
-    h_y, I_xz or I_yz (each a cos + b sin of the turn), or I_xy (of twice the turn)."""
+def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> dict[str, float]:
+    """Turns of leaf b about its axis that zero one of its inertial parameters, by the
+    parameter: h_x, h_y, I_xz or I_yz (each a cos + b sin of the turn), or I_xy (of
+    twice the turn)."""
     def entries(phi: float) -> tuple[list[float], float]:
         bd = _body_in_frame(sm.bodies[b], fr.shift[b], phi)
         t = bd.tensor
@@ -382,33 +383,79 @@ def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> list[float]:
 
     p0 = fr.turn[b]
     (e0, x0), (e1, _), (_, x1) = (entries(p0 + d) for d in (0.0, math.pi / 2, math.pi / 4))
-    cands = [p0 + math.atan2(-a, c) for a, c in zip(e0, e1, strict=True) if (a, c) != (0.0, 0.0)]
+    cands = {k: p0 + math.atan2(-a, c)
+             for k, a, c in zip(("hx", "hy", "ixz", "iyz"), e0, e1, strict=True)
+             if (a, c) != (0.0, 0.0)}
     if (x0, x1) != (0.0, 0.0):
-        cands.append(p0 + 0.5 * math.atan2(-x0, x1))
+        cands["ixy"] = p0 + 0.5 * math.atan2(-x0, x1)
     return cands
+
+
+def _leaf_groups(sm: SymModel) -> list[tuple[int, ...]]:
+    """The leaves to turn, a mirrored limb's leaf (kindsl.ir.pairs.link_pairs) with its
+    mirror: turned alike they keep one shape, so that their code still pairs. A leaf
+    paired with a link that is not one stays as it is: its pairs save more than a
+    turn's few operations."""
+    from kindsl.ir.pairs import link_pairs
+
+    parents = {jd.parent for jd in sm.joints}
+    leaves = [b for b in range(1, sm.n + 1) if b not in parents]
+    index = {sm.link_name(b): b for b in range(1, sm.n + 1)}
+    mirror: dict[int, int] = {}
+    for a, m in link_pairs(sm.robot).items():
+        mirror[index[a]], mirror[index[m]] = index[m], index[a]
+    groups: list[tuple[int, ...]] = []
+    seen: set[int] = set()
+    for b in leaves:
+        if b in seen or (b in mirror and mirror[b] in parents):
+            continue
+        group: tuple[int, ...] = (b, mirror[b]) if b in mirror else (b,)
+        seen.update(group)
+        groups.append(group)
+    return groups
 
 
 def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Any,
                  guard: Any) -> LinkFrames:
-    """A leaf's turn about its axis moves no other link: each leaf tries the turns that
-    zero one of its inertial parameters, kept where `count` goes down and `guard` does
-    not go up."""
-    parents = {jd.parent for jd in sm.joints}
+    """A leaf's turn about its axis moves no other link: each leaf (with its mirror, as
+    one) tries the turns that zero one of its inertial parameters, kept where `count`
+    goes down and `guard` does not go up."""
     bound = guard(fr)
-    for b in range(1, sm.n + 1):
-        if b in parents:
-            continue
-        for phi in _leaf_turn_candidates(sm, fr, b):
+    for group in _leaf_groups(sm):
+        cands = [_leaf_turn_candidates(sm, fr, b) for b in group]
+        for kind in cands[0]:
+            if any(kind not in c for c in cands):
+                continue
             turn = list(fr.turn)
-            turn[b] = phi
+            for b, c in zip(group, cands, strict=True):
+                turn[b] = c[kind]
             trial = LinkFrames(fr.shift, tuple(turn))
-            c = count(trial)
-            if c >= best:
+            if len(group) == 2:
+                trial = _mirror_offset(sm, trial, *group)
+            n = count(trial)
+            if n >= best:
                 continue
             g = guard(trial)
             if g <= bound:
-                best, bound, fr = c, g, trial
+                best, bound, fr = n, g, trial
     return fr
+
+
+def _mirror_offset(sm: SymModel, fr: LinkFrames, b: int, m: int) -> LinkFrames:
+    """Leaf m, the mirror of leaf b, turned half a turn more where that gives its joint
+    angle an offset of b's sign (q + a beside q + c, not q - c): the parameter a turn
+    zeroes stays zero, and the two limbs' code keeps one shape, which pairs."""
+    def sign(f: LinkFrames, k: int) -> float:
+        co, so = _reframed(sm, f).joints[k - 1].zoff
+        return math.copysign(1.0, math.atan2(so, co)) if co * so != 0.0 else 0.0
+
+    want = sign(fr, b)
+    if sign(fr, m) == want:
+        return fr
+    turn = list(fr.turn)
+    turn[m] += math.pi
+    other = LinkFrames(fr.shift, tuple(turn))
+    return other if sign(other, m) == want else fr
 
 
 def _no_guard(fr: LinkFrames) -> int:
