@@ -2,10 +2,11 @@
 # (kindsl/bench/build.py); it can be driven by hand too:
 #   cmake -S benchmarks -B bench-out/build -DCMAKE_PREFIX_PATH=<site-packages>/cmeel.prefix \
 #         -DKB_BENCHES=<file.cmake>
-# The timing program (harness/bench_main.cpp, Pinocchio's C++) is compiled once;
-# every robot's executable links it with the objects of our generated code,
-# which the driver compiles itself (so that it can time each compile and size
-# each object) with the same -O3 -DNDEBUG.
+# The timing program (harness/bench_main.cpp; Pinocchio's algorithms in
+# harness/bench_pinocchio.cpp) is compiled once; every robot's executable links
+# it with the objects of our generated code, which the driver compiles itself
+# (so that it can time each compile and size each object) with the same
+# -O3 -DNDEBUG.
 cmake_minimum_required(VERSION 3.16)
 project(kindsl_bench C CXX)
 
@@ -14,8 +15,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-# The same flags for everything: the wheel's Pinocchio library is built
-# without AVX, so -march=native is never set here (the driver builds a
+# The same flags for everything, Pinocchio's algorithms included (compiled from
+# its headers below); -march=native is never set here (the driver builds a
 # separate, reported-apart variant of our code with it).
 set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
@@ -28,8 +29,15 @@ find_package(Boost CONFIG REQUIRED COMPONENTS serialization)
 message(STATUS "kindsl-bench: pinocchio ${pinocchio_VERSION} at ${pinocchio_DIR}")
 message(STATUS "kindsl-bench: Eigen ${Eigen3_VERSION}, Boost ${Boost_VERSION}, urdfdom_headers ${urdfdom_headers_VERSION}")
 
-add_library(kb_main OBJECT harness/bench_main.cpp harness/bench_model.cpp)
+add_library(kb_main OBJECT harness/bench_main.cpp harness/bench_model.cpp
+            harness/bench_pinocchio.cpp)
 target_include_directories(kb_main PRIVATE harness)
+# pinocchio::pinocchio_default defines PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION,
+# which makes calls use the library's precompiled algorithms, built with the
+# wheel's flags. The timed ones are instead instantiated in this one file, with
+# ours: the library's crba was up to 43% slower than the same code built here.
+set_source_files_properties(harness/bench_pinocchio.cpp PROPERTIES
+                            COMPILE_OPTIONS "-UPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION")
 target_link_libraries(kb_main PUBLIC pinocchio::pinocchio_default)
 
 # kb_add_bench(NAME OBJECT...): one timing executable from prebuilt objects.

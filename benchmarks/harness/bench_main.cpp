@@ -12,11 +12,6 @@
 // repetition's ns per call; the driver takes medians and refuses to report a
 // speed for an implementation that failed the check.
 
-#include <pinocchio/algorithm/aba.hpp>
-#include <pinocchio/algorithm/crba.hpp>
-#include <pinocchio/algorithm/frames.hpp>
-#include <pinocchio/algorithm/kinematics.hpp>
-#include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
 #include <Eigen/Core>
@@ -34,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_pinocchio.h"  // Pinocchio's algorithms, compiled with our flags
 #include "kb_api.h"
 
 extern "C" const kb_impl* const kb_impls[];  // null-terminated, from kb_impls.c
@@ -42,10 +38,6 @@ void kb_load_model(pinocchio::Model& model, const std::string& path);  // bench_
 namespace {
 
 using Vec = Eigen::VectorXd;
-// The wheel's library holds Pinocchio's algorithms instantiated for Ref
-// arguments (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION): passing Refs calls that
-// compiled code, as a user of the wheel would, instead of recompiling it here.
-using Ref = Eigen::Ref<const Eigen::VectorXd>;
 using Clock = std::chrono::steady_clock;
 
 volatile double g_sink = 0.0;  // outputs are summed here so no call is dead code
@@ -202,19 +194,19 @@ int main(int argc, char** argv) {
       const long m = nb + n;
       std::vector<double> out;
       if (fn == "rnea") {
-        pinocchio::rnea(model, data, rq[i], rv[i], ra[i]);
+        kb_pin_rnea(model, data, rq[i], rv[i], ra[i]);
         for (long k = 0; k < m; ++k) out.push_back(data.tau[omap[k]]);
       } else if (fn == "aba") {
-        pinocchio::aba(model, data, rq[i], rv[i], rtau[i]);
+        kb_pin_aba(model, data, rq[i], rv[i], rtau[i]);
         for (long k = 0; k < m; ++k) out.push_back(data.ddq[omap[k]]);
       } else if (fn == "crba") {
-        pinocchio::crba(model, data, rq[i]);
+        kb_pin_crba(model, data, rq[i]);
         Eigen::MatrixXd M = data.M.triangularView<Eigen::Upper>();
         M.triangularView<Eigen::StrictlyLower>() = M.transpose();
         for (long r = 0; r < m; ++r)
           for (long c = 0; c < m; ++c) out.push_back(M(omap[r], omap[c]));
       } else if (fn == "fk") {
-        pinocchio::framesForwardKinematics(model, data, pin_q[i]);
+        kb_pin_frames_fk(model, data, pin_q[i]);
         const pinocchio::SE3 oMb = floating ? data.oMi[1] : pinocchio::SE3::Identity();
         for (long f : fk_frames) {
           const Eigen::Matrix4d bMf = oMb.actInv(data.oMf[static_cast<size_t>(f)]).toHomogeneousMatrix();
@@ -222,10 +214,10 @@ int main(int argc, char** argv) {
             for (int c = 0; c < 4; ++c) out.push_back(bMf(r, c));
         }
       } else if (fn == "jac") {
-        pinocchio::forwardKinematics(model, data, rq[i]);
+        kb_pin_fk(model, data, rq[i]);
         const Eigen::Matrix3d Rt = base_rotation().transpose();
         J.setZero();
-        pinocchio::computeFrameJacobian(model, data, pin_q[i], fid, pinocchio::LOCAL_WORLD_ALIGNED, J);
+        kb_pin_frame_jacobian(model, data, pin_q[i], fid, J);
         // Pinocchio rows are [linear; angular] in world axes; ours [angular; linear] in base axes.
         Eigen::MatrixXd Jo(6, n);
         for (long k = 0; k < n; ++k) {
@@ -276,11 +268,11 @@ int main(int argc, char** argv) {
       };
       std::vector<Runner> runners;
       std::function<double(long, long)> pin_pass;
-      if (fn == "rnea") pin_pass = timed([&](long i) { pinocchio::rnea(model, data, rq[i], rv[i], ra[i]); return data.tau[0]; });
-      else if (fn == "crba") pin_pass = timed([&](long i) { pinocchio::crba(model, data, rq[i]); return data.M(0, 0); });
-      else if (fn == "aba") pin_pass = timed([&](long i) { pinocchio::aba(model, data, rq[i], rv[i], rtau[i]); return data.ddq[0]; });
-      else if (fn == "fk") pin_pass = timed([&](long i) { pinocchio::framesForwardKinematics(model, data, pin_q[i]); return data.oMf[model.nframes - 1].translation()[0]; });
-      else if (fn == "jac") pin_pass = timed([&](long i) { pinocchio::computeFrameJacobian(model, data, pin_q[i], fid, pinocchio::LOCAL_WORLD_ALIGNED, J); return J(0, nv - 1); });
+      if (fn == "rnea") pin_pass = timed([&](long i) { kb_pin_rnea(model, data, rq[i], rv[i], ra[i]); return data.tau[0]; });
+      else if (fn == "crba") pin_pass = timed([&](long i) { kb_pin_crba(model, data, rq[i]); return data.M(0, 0); });
+      else if (fn == "aba") pin_pass = timed([&](long i) { kb_pin_aba(model, data, rq[i], rv[i], rtau[i]); return data.ddq[0]; });
+      else if (fn == "fk") pin_pass = timed([&](long i) { kb_pin_frames_fk(model, data, pin_q[i]); return data.oMf[model.nframes - 1].translation()[0]; });
+      else if (fn == "jac") pin_pass = timed([&](long i) { kb_pin_frame_jacobian(model, data, pin_q[i], fid, J); return J(0, nv - 1); });
       else throw std::runtime_error("unknown function " + fn);
       runners.push_back({"pinocchio", pin_pass, {}, {}, false});
       for (const kb_impl* im : impls) {

@@ -55,9 +55,10 @@ def machine_lines(summary: dict[str, Any]) -> list[str]:
     return [
         f"- machine: {m['cpu']}, {m['cores']} cores ({m['platform']})",
         f"- compiler: {m['compiler']}; flags `{m['flags']}` for everything (Pinocchio's side "
-        f"of the program and our code); the wheel's Pinocchio library is built without AVX, "
-        f"so `-march=native` is applied to our code only and shown apart (`cpp-native`)",
-        f"- Pinocchio {m['pinocchio']} (PyPI `pin`, its compiled library), Eigen {m['eigen']}",
+        f"of the program and our code); `-march=native` is applied to our code only and "
+        f"shown apart (`cpp-native`), never as the headline",
+        f"- Pinocchio {m['pinocchio']} (PyPI `pin`; its algorithms compiled from the wheel's "
+        f"headers with the same flags, not its library's precompiled ones), Eigen {m['eigen']}",
         f"- method: the same {m['states']} random states for every implementation, one warm-up "
         f"pass, then {m['reps']} passes, implementations alternating every tenth of the states; "
         f"ns per call = pass time / "
