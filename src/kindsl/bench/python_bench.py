@@ -189,7 +189,10 @@ def markdown(rows: list[Row], count: int, threads: int) -> str:
              "Pinocchio's Python loop over the states (ms for all). Speed-up: Pinocchio's "
              "time over kindsl's (one thread; batched: out=). CPU time of the process, "
              f"except the {threads}-thread column (wall clock); each time the best of 3 "
-             "runs.", "",
+             "runs. Pinocchio's Python module calls the wheel's precompiled algorithms, "
+             "whose crba is 9-43% slower than the same code built with the C++ "
+             "benchmark's flags (benchmarks/README.md): the M rows flatter us by that "
+             "much.", "",
              "| robot | DoF | function | kindsl | NumPy | Pinocchio | speed-up "
              f"| kindsl | kindsl out= | kindsl out=, {threads} threads | NumPy | Pinocchio "
              "| speed-up |",
