@@ -237,17 +237,24 @@ def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
     joints = []
     for i, jd in enumerate(sm.joints):
         b, p = i + 1, jd.parent
-        (cp, sp), (cb, sb) = cs[p], cs[b]
-        tr = _tidy(vec.rzt(cp, sp, ts[i]))
-        rot = _snap_rot(_turn_cols(cb, sb, _turn_rows(cp, sp, jd.rot)))
-        zoff = (1.0, 0.0)
-        if jd.kind is JointKind.REVOLUTE:
-            rot, zoff = _absorb_z(rot)
+        tr = _tidy(vec.rzt(*cs[p], ts[i]))
+        rot, zoff = _joint_rotation(jd, cs[p], cs[b])
         joints.append(replace(jd, rot=rot, trans=tr, zoff=zoff))  # type: ignore[arg-type]
     bodies = [sm.bodies[0], *(_body_in_frame(sm.bodies[b], fr.shift[b], fr.turn[b])
                               for b in range(1, sm.n + 1))]
     return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, list(fr.shift),
                     turn=list(fr.turn))
+
+
+def _joint_rotation(jd: JointData, parent: tuple[float, float], child: tuple[float, float]
+                    ) -> tuple[M3, tuple[float, float]]:
+    """A joint's constant rotation and angle offset (zoff) with its parent's and its
+    child's axes turned by these (cos, sin)."""
+    (cp, sp), (cb, sb) = parent, child
+    rot = _snap_rot(_turn_cols(cb, sb, _turn_rows(cp, sp, jd.rot)))
+    if jd.kind is JointKind.REVOLUTE:
+        return _absorb_z(rot)
+    return rot, (1.0, 0.0)
 
 
 def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
@@ -400,10 +407,10 @@ def _leaf_groups(sm: SymModel) -> list[tuple[int, ...]]:
 
     parents = {jd.parent for jd in sm.joints}
     leaves = [b for b in range(1, sm.n + 1) if b not in parents]
-    index = {sm.link_name(b): b for b in range(1, sm.n + 1)}
+    index = sm.robot.link_index
     mirror: dict[int, int] = {}
     for a, m in link_pairs(sm.robot).items():
-        mirror[index[a]], mirror[index[m]] = index[m], index[a]
+        mirror[index(a)], mirror[index(m)] = index(m), index(a)
     groups: list[tuple[int, ...]] = []
     seen: set[int] = set()
     for b in leaves:
@@ -446,7 +453,8 @@ def _mirror_offset(sm: SymModel, fr: LinkFrames, b: int, m: int) -> LinkFrames:
     angle an offset of b's sign (q + a beside q + c, not q - c): the parameter a turn
     zeroes stays zero, and the two limbs' code keeps one shape, which pairs."""
     def sign(f: LinkFrames, k: int) -> float:
-        co, so = _reframed(sm, f).joints[k - 1].zoff
+        jd = sm.joints[k - 1]
+        _, (co, so) = _joint_rotation(jd, _cos_sin(f.turn[jd.parent]), _cos_sin(f.turn[k]))
         return math.copysign(1.0, math.atan2(so, co)) if co * so != 0.0 else 0.0
 
     want = sign(fr, b)
