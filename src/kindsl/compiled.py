@@ -7,7 +7,7 @@ in out-of-line API mode into an extension module; a generated wrapper module
 NumPy arrays and calls the loop. cffi releases the GIL around every call into
 C, so a batch runs without it.
 
-Cache (default ~/.cache/kindsl, or $KINDSL_CACHE): each build lives in a folder
+Cache (kindsl.cache: $KINDSL_CACHE, else ~/.cache/kindsl): each build lives in a folder
 named by a hash of its generated sources, the compiler and its flags, the
 Python ABI and cffi's version, so changing any of them builds anew. An index
 keyed by the model itself (its repr, the requests, the flags and a fingerprint
@@ -23,7 +23,6 @@ import hashlib
 import importlib.machinery
 import importlib.util
 import os
-import shutil
 import subprocess
 import sys
 import sysconfig
@@ -32,8 +31,10 @@ from pathlib import Path
 from types import ModuleType
 
 from kindsl import __version__
+from kindsl import cache as kcache
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
-from kindsl.backends.runner import CompileError, cache_dir
+from kindsl.backends.runner import CompileError
+from kindsl.cache import cache_dir
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.function import Function
 from kindsl.ir.schedule import sanitize
@@ -61,7 +62,11 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
       "python" (the pure-NumPy module, for machines without a compiler).
     native: compile for this machine's processor (-march=native, where the compiler
       takes it); the processor is then part of the cache key.
-    cache: the cache folder (default $KINDSL_CACHE or ~/.cache/kindsl).
+    cache: the cache folder (default $KINDSL_CACHE, $XDG_CACHE_HOME/kindsl or
+      ~/.cache/kindsl; kindsl.cache). A build whose files no longer match their
+      record (truncated, emptied) is rebuilt, never loaded. A cache that cannot be
+      written raises kindsl.cache.CacheError (an OSError) naming the folder; a build
+      that fails, CompileError.
     options: how to load a model path (kindsl.LoadOptions: floating base, mimic...).
 
     The module has one function per generated function (inverse_dynamics,
@@ -88,19 +93,33 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     loaded = f"{root.resolve()}/{quick}"
     if loaded in _LOADED:
         return _LOADED[loaded]
-    index = root / "index" / quick
-    build = None
-    with contextlib.suppress(OSError):
-        build = root / index.read_text().strip()
-    if build is None or not (build / "done").is_file():
-        build = _build(robot, reqs, backend, opt, flags, cc, toolchain, root, verbose)
-        index.parent.mkdir(parents=True, exist_ok=True)
-        tmp = index.with_name(f"{quick}.tmp{os.getpid()}")
-        tmp.write_text(build.name + "\n")
-        tmp.replace(index)
+    with kcache.using(root):
+        build = _indexed(root, quick)
+        if build is None:
+            build = _build(robot, reqs, backend, opt, flags, cc, toolchain, root, verbose)
+            _index(root, quick, build)
     module = _import(build)
     _LOADED[loaded] = module
     return module
+
+
+def _indexed(root: Path, quick: str) -> Path | None:
+    """The build the index names for this model, if it is there and sound."""
+    try:
+        name = (root / "index" / quick).read_text().strip()
+    except OSError:
+        return None
+    build = root / name
+    return build if name and kcache.verified(build) else None
+
+
+def _index(root: Path, quick: str, build: Path) -> None:
+    index = root / "index"
+    index.mkdir(parents=True, exist_ok=True)
+    kcache.sweep(index)
+    tmp = index / f"{quick}.tmp{os.getpid()}"
+    tmp.write_text(build.name + "\n")
+    tmp.replace(index / quick)
 
 
 def _digest(parts: Sequence[str]) -> str:
@@ -242,19 +261,14 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
     key = _digest([*(f"{k}\n{v}" for k, v in sorted(files.items())), backend, opt, LANE_OPT,
                    *flags, toolchain])
     out = root / f"py-{package}-{key}"
-    if (out / "done").is_file():
+    if kcache.verified(out):
         return out
-    tmp = out.with_name(f"{out.name}.tmp{os.getpid()}")
-    shutil.rmtree(tmp, ignore_errors=True)
+    kcache.discard(out)  # half there, or corrupt: never imported
+    tmp = kcache.private(out)
     write_files(files, tmp)
     if backend == "c":
         _compile_extension(fns, robot, tmp, ext, package, opt, flags, cc, verbose)
-    (tmp / "done").write_text(toolchain + "\n")
-    try:
-        tmp.rename(out)
-    except OSError:  # another process built it first: use its copy
-        shutil.rmtree(tmp, ignore_errors=True)
-    return out
+    return kcache.publish(tmp, out)
 
 
 def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: str,
@@ -277,8 +291,11 @@ def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: 
     for cmd in jobs:  # in parallel: the translation units are independent
         if verbose:
             print(" ".join(cmd), file=sys.stderr)
-        procs.append((cmd, subprocess.Popen(cmd, cwd=where, stdout=subprocess.PIPE,
-                                            stderr=subprocess.PIPE, text=True)))
+        try:
+            procs.append((cmd, subprocess.Popen(cmd, cwd=where, stdout=subprocess.PIPE,
+                                                stderr=subprocess.PIPE, text=True)))
+        except OSError as e:  # not the cache's fault: the compiler went missing
+            raise CompileError(f"cannot run {cc}: {e.strerror or e}") from None
     failed = []
     for cmd, p in procs:
         _, err = p.communicate()

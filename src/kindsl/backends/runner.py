@@ -8,7 +8,6 @@ extern "C" shim that maps plain arrays onto the Eigen API.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import os
 import subprocess
@@ -19,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from kindsl import cache
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.ir.function import Function
@@ -32,13 +32,6 @@ _BY_ROBOT: dict[tuple[Any, ...], tuple[Robot, Any, Any, dict[str, Function]]] = 
 
 class CompileError(RuntimeError):
     """The generated code did not compile (a bug of the generator): the compiler's output."""
-
-
-def cache_dir() -> Path:
-    base = os.environ.get("KINDSL_CACHE")
-    if base:
-        return Path(base)
-    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "kindsl"
 
 
 def eigen_include() -> str:
@@ -147,30 +140,40 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
         ffi, lib = _LOADED[key]
         _BY_ROBOT[rkey] = (robot, ffi, lib, by_name)
         return ffi, lib, by_name
-    out = cache_dir() / key
+    root = cache.cache_dir()
+    out = root / key
     so = out / f"lib{pkg}.so"
-    if not so.is_file():
-        tmp = out.with_name(out.name + f".tmp{os.getpid()}")
-        write_files(files, tmp)
-        if backend == "c":
-            cmd = ["gcc", "-std=c99", opt, *flags, "-shared", "-fPIC", f"{pkg}.c", "-o", so.name,
-                   "-lm"]
-        else:
-            (tmp / "shim.cpp").write_text(shim)
-            cmd = ["g++", "-std=c++17", opt, *flags, "-shared", "-fPIC", f"-I{eigen_include()}",
-                   "shim.cpp", "-o", so.name]
-        proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, check=False)
-        if proc.returncode != 0:
-            raise CompileError(f"{' '.join(cmd)} failed in {tmp}:\n{proc.stderr[-4000:]}")
-        out.parent.mkdir(parents=True, exist_ok=True)
-        with contextlib.suppress(OSError):  # another process got there first: use its copy
-            tmp.rename(out)
+    with cache.using(root):
+        if not cache.verified(out):  # never dlopen a library the record does not vouch for
+            cache.discard(out)
+            out = cache.publish(_build_library(files, backend, pkg, shim, opt, flags, out), out)
     ffi = cffi.FFI()
     ffi.cdef(cdef)
     lib = ffi.dlopen(str(so))
     _LOADED[key] = (ffi, lib)
     _BY_ROBOT[rkey] = (robot, ffi, lib, by_name)
     return ffi, lib, by_name
+
+
+def _build_library(files: dict[str, str], backend: str, pkg: str, shim: str, opt: str,
+                   flags: Sequence[str], out: Path) -> Path:
+    """Compile lib<pkg>.so in a private folder beside `out`; the folder."""
+    tmp = cache.private(out)
+    write_files(files, tmp)
+    so = f"lib{pkg}.so"
+    if backend == "c":
+        cmd = ["gcc", "-std=c99", opt, *flags, "-shared", "-fPIC", f"{pkg}.c", "-o", so, "-lm"]
+    else:
+        (tmp / "shim.cpp").write_text(shim)
+        cmd = ["g++", "-std=c++17", opt, *flags, "-shared", "-fPIC", f"-I{eigen_include()}",
+               "shim.cpp", "-o", so]
+    try:
+        proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, check=False)
+    except OSError as e:  # not the cache's fault: no compiler
+        raise CompileError(f"cannot run {cmd[0]}: {e.strerror or e}") from None
+    if proc.returncode != 0:
+        raise CompileError(f"{' '.join(cmd)} failed in {tmp}:\n{proc.stderr[-4000:]}")
+    return tmp
 
 
 def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
@@ -221,7 +224,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
         reqs.append(Request(algo, st.frames[0], st.frames[1]))
     try:
         ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags, pairs)
-    except (CompileError, OSError) as e:  # no compiler, no Eigen: a message, not a traceback
+    except (CompileError, OSError) as e:  # no compiler, no Eigen, no cache: a message
         raise StateError(f"backend '{backend}' could not build the generated code: "
                          f"{str(e)[:2000]}") from None
     prefix = sanitize(robot.name.lower())
