@@ -17,45 +17,9 @@ import kindsl
 from kindsl import cache
 from kindsl.backends import runner
 from kindsl.cli import main
+from tiny_robot import ONE_LINK
 
 ROOT = Path(__file__).resolve().parent.parent
-ONE_LINK = """Robot tiny
-{
-RobotBase base {
-    inertia_properties {
-        mass = 1.0
-        CoM = (0.0, 0.0, 0.0)
-        Ix = 0.1
-        Iy = 0.1
-        Iz = 0.1
-        Ixy = 0.0
-        Ixz = 0.0
-        Iyz = 0.0
-    }
-    children { arm via j1 }
-}
-link arm {
-    id = 1
-    inertia_properties {
-        mass = 2.0
-        CoM = (0.1, 0.0, 0.0)
-        Ix = 0.01
-        Iy = 0.02
-        Iz = 0.03
-        Ixy = 0.0
-        Ixz = 0.0
-        Iyz = 0.0
-    }
-    children {}
-}
-r_joint j1 {
-    ref_frame {
-        translation = (0.0, 0.0, 0.5)
-        rotation = (0.0, 0.0, 0.0)
-    }
-}
-}
-"""
 STATE = json.dumps({"q": [0.3], "qd": [0.1], "qdd": [0.2]})
 
 

@@ -13,6 +13,7 @@ from kindsl.io.kindsl_printer import to_kindsl
 from kindsl.io.urdf import URDF_FRAME_PREFIX
 from kindsl.io.urdf_export import to_urdf
 from kindsl.model import Robot
+from kindsl.outputs import OutputError, write_file
 
 FORMATS = ("urdf", "kindsl")
 
@@ -27,6 +28,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("file", metavar="IN", help=".kindsl or .urdf model")
     p.add_argument("-o", "--output", metavar="OUT", help="output file (.urdf or .kindsl)")
     p.add_argument("--to", choices=FORMATS, help="output format (default: OUT's extension)")
+    p.add_argument("--force", action="store_true",
+                   help="replace OUT even if kindsl did not write it (a symbolic link is "
+                        "replaced itself, never what it points to)")
     add_model_options(p)
     p.set_defaults(func=run)
 
@@ -90,11 +94,9 @@ def run(args: argparse.Namespace) -> int:
     if out is None:
         sys.stdout.write(text)
         return 0
-    tmp = out.with_name(out.name + ".tmp")
     try:
-        tmp.write_text(text, encoding="utf-8")
-        tmp.replace(out)  # never a half-written output
-    except OSError as e:
-        tmp.unlink(missing_ok=True)
-        return _fail(f"cannot write {out}: {e.strerror or e}")
+        write_file(out, text, args.force)
+    except OutputError as e:
+        print(f"kindsl convert: error: {e}", file=sys.stderr)
+        return 2
     return 0

@@ -10,6 +10,7 @@ from typing import Any
 from kindsl.commands._common import load_model, print_diagnostics
 from kindsl.commands._options import add_model_options, load_options_from_args
 from kindsl.io.kindsl_printer import to_kindsl
+from kindsl.outputs import OutputError, write_file
 
 
 def register(subparsers: Any) -> None:
@@ -19,7 +20,12 @@ def register(subparsers: Any) -> None:
                     "then the joints; inertia in the link frame about its origin. Reading "
                     "the output back gives the same model.")
     p.add_argument("file", metavar="FILE", help=".kindsl or .urdf model")
-    p.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of stdout")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="write to OUT instead of stdout; an existing OUT only with --force "
+                        "(the canonical text keeps no comments)")
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing OUT (a symbolic link is replaced itself, never "
+                        "what it points to)")
     add_model_options(p)
     p.set_defaults(func=run)
 
@@ -31,15 +37,11 @@ def run(args: argparse.Namespace) -> int:
         return 1
     text = to_kindsl(robot)
     if args.output:
-        out = Path(args.output)
-        tmp = out.with_name(out.name + ".tmp")
         try:
-            tmp.write_text(text, encoding="utf-8")
-            tmp.replace(out)  # never a half-written output
-        except OSError as e:
-            print(f"kindsl format: error: cannot write {out}: {e.strerror or e}",
-                  file=sys.stderr)
-            return 1
+            write_file(Path(args.output), text, args.force)
+        except OutputError as e:
+            print(f"kindsl format: error: {e}", file=sys.stderr)
+            return 2
     else:
         sys.stdout.write(text)
     return 0

@@ -21,7 +21,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("model", help=".kindsl or .urdf file")
     p.add_argument("--target", choices=("c", "cpp", "python", "octave"), default="c",
                    help="language (default c): C99, C++17, pure-NumPy Python, Octave/MATLAB")
-    p.add_argument("-o", "--output", metavar="DIR", help="output folder (created)")
+    p.add_argument("-o", "--output", metavar="DIR",
+                   help="output folder (created); it holds one generation: files of another "
+                        "target or robot there are refused by name, unless --force")
     p.add_argument("--dtdsl", metavar="FILE", help="a .dtdsl file naming transforms and Jacobians")
     p.add_argument("--transform", action="append", default=[], metavar="A:B",
                    help="generate A_T_B (B coordinates to A); repeatable")
@@ -38,7 +40,12 @@ def register(subparsers: Any) -> None:
                    help="print each function's operation counts")
     p.add_argument("--format", choices=("text", "json"), default="text",
                    help="--stats output: a table or JSON {function: {kind: count}}")
-    p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.add_argument("--force", action="store_true",
+                   help="replace files in DIR that kindsl did not write, and remove the code "
+                        "an earlier generation left there that this one does not write "
+                        "(never follows a symbolic link)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress display, no list of the files written")
     add_model_options(p)
     p.set_defaults(func=run)
 
@@ -110,11 +117,24 @@ def stats_table(functions: list[Any]) -> str:
     return "\n".join(lines)
 
 
+def _report(done: Any, args: argparse.Namespace) -> None:
+    """Which files were written and removed (on stderr when stdout holds the --stats)."""
+    out = sys.stderr if args.stats else sys.stdout
+    print(f"wrote {len(done.written)} files to {args.output}", file=out)
+    if not args.quiet:
+        for p in done.written:
+            print(f"  {p.name}", file=out)
+    if done.removed:
+        print(f"removed {len(done.removed)} files an earlier generation left (--force): "
+              + ", ".join(p.name for p in done.removed), file=out)
+
+
 def run(args: argparse.Namespace) -> int:
-    from kindsl.backends.common import GenerateOptions, generate_files, write_files
+    from kindsl.backends.common import GenerateOptions, generate_files
     from kindsl.codegen.functions import build_functions
     from kindsl.diagnostics import KindslError
     from kindsl.loader import load
+    from kindsl.outputs import OutputError, write_folder
 
     if not args.output and not args.stats:
         return _error("give an output folder (-o DIR) or --stats")
@@ -148,11 +168,10 @@ def run(args: argparse.Namespace) -> int:
     progress.done()
     if files is not None:
         try:
-            paths = write_files(files, Path(args.output))
-        except OSError as e:
-            return _error(f"cannot write to {args.output}: {e.strerror or e}")
-        if not args.stats:
-            print(f"wrote {len(paths)} files to {args.output}")
+            done = write_folder(files, Path(args.output), args.force)
+        except OutputError as e:
+            return _error(str(e))
+        _report(done, args)
     if args.stats:
         if args.format == "json":
             json.dump({f.name: f.counts for f in functions}, sys.stdout, indent=1)
