@@ -140,3 +140,21 @@ def test_unusable_cache_is_a_clean_error(model: Path, tmp_path: Path,
     assert main(["eval", str(model), "--algo", "id", "--backend", "c"]) == 2
     err = capsys.readouterr().err
     assert f"cannot use the kindsl cache {bad}" in err and "Traceback" not in err
+
+
+def test_junk_where_a_build_goes_is_replaced(model: Path, tmp_path: Path,
+                                             monkeypatch: pytest.MonkeyPatch,
+                                             fresh: None) -> None:
+    root = tmp_path / "cache"
+    monkeypatch.setenv("KINDSL_CACHE", str(root))
+    expected = runner.evaluate(kindsl.load(model), "id", json.loads(STATE))
+    (out,) = root.glob("c-*")
+    for p in out.iterdir():
+        p.unlink()
+    out.rmdir()
+    out.write_text("junk")  # a file where the build folder goes
+    out.with_name(f"{out.name}.tmp{os.getpid()}").write_text("junk")  # and at its private name
+    monkeypatch.setattr(runner, "_LOADED", {})
+    monkeypatch.setattr(runner, "_BY_ROBOT", {})
+    assert runner.evaluate(kindsl.load(model), "id", json.loads(STATE)) == expected
+    assert [p.name for p in root.iterdir()] == [out.name] and cache.verified(out)

@@ -57,7 +57,7 @@ def private(out: Path) -> Path:
     """This process's empty build folder for `out`, dead processes' leftovers removed."""
     sweep(out.parent)
     tmp = out.with_name(f"{out.name}.tmp{os.getpid()}")
-    shutil.rmtree(tmp, ignore_errors=True)
+    _remove(tmp)  # this process's earlier failed build, or whatever lies there
     tmp.mkdir(parents=True)
     return tmp
 
