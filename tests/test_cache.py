@@ -8,6 +8,7 @@ import json
 import os
 import subprocess
 import sys
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -153,8 +154,28 @@ def test_junk_where_a_build_goes_is_replaced(model: Path, tmp_path: Path,
         p.unlink()
     out.rmdir()
     out.write_text("junk")  # a file where the build folder goes
-    out.with_name(f"{out.name}.tmp{os.getpid()}").write_text("junk")  # and at its private name
+    private = cache.private(out)
+    private.rmdir()
+    private.write_text("junk")  # and at its private name
     monkeypatch.setattr(runner, "_LOADED", {})
     monkeypatch.setattr(runner, "_BY_ROBOT", {})
     assert runner.evaluate(kindsl.load(model), "id", json.loads(STATE)) == expected
     assert [p.name for p in root.iterdir()] == [out.name] and cache.verified(out)
+
+
+def test_threads_build_in_their_own_folders(tmp_path: Path) -> None:
+    """Two threads of one process building the same thing never share a folder."""
+    out = tmp_path / "c-tiny_dynamics-0"
+    folders: list[Path] = []
+    both = threading.Barrier(2)  # alive together, as concurrent builds are
+
+    def build() -> None:
+        folders.append(cache.private(out))
+        both.wait(timeout=30)
+
+    threads = [threading.Thread(target=build) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(set(folders)) == 2 and all(p.is_dir() for p in folders)

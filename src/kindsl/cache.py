@@ -3,7 +3,7 @@
 Where it lives: $KINDSL_CACHE, else $XDG_CACHE_HOME/kindsl (an empty or relative
 $XDG_CACHE_HOME counts as unset, as the XDG spec says), else ~/.cache/kindsl.
 
-A build is made in a private folder `<name>.tmp<pid>` beside its final place,
+A build is made in a private folder `<name>.<thread>.tmp<pid>` beside its place,
 sealed by a record of every file's size and SHA-256 written last (`done`), then
 renamed into place. A folder is used only once its record matches what lies in
 it, so a truncated or empty library is rebuilt, never loaded (loading one can
@@ -19,6 +19,7 @@ import hashlib
 import os
 import re
 import shutil
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -54,12 +55,18 @@ def using(root: Path) -> Iterator[None]:
 
 
 def private(out: Path) -> Path:
-    """This process's empty build folder for `out`, dead processes' leftovers removed."""
+    """This thread's empty build folder for `out`, dead processes' leftovers removed."""
     sweep(out.parent)
-    tmp = out.with_name(f"{out.name}.tmp{os.getpid()}")
+    tmp = own_name(out)
     _remove(tmp)  # this process's earlier failed build, or whatever lies there
     tmp.mkdir(parents=True)
     return tmp
+
+
+def own_name(path: Path) -> Path:
+    """This thread's temporary name for `path` (two threads of one process may build the
+    same thing at once); sweep knows it by the pid at its end."""
+    return path.with_name(f"{path.name}.{threading.get_ident()}.tmp{os.getpid()}")
 
 
 def sweep(folder: Path) -> None:
@@ -142,7 +149,7 @@ def discard(out: Path) -> None:
     """Remove a broken build: renamed aside first, so no process sees it half removed."""
     if not out.exists() and not out.is_symlink():
         return
-    aside = out.with_name(f"{out.name}.old.tmp{os.getpid()}")
+    aside = own_name(out.with_name(f"{out.name}.old"))
     _remove(aside)
     try:
         out.rename(aside)

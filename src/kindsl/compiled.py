@@ -117,7 +117,7 @@ def _index(root: Path, quick: str, build: Path) -> None:
     index = root / "index"
     index.mkdir(parents=True, exist_ok=True)
     kcache.sweep(index)
-    tmp = index / f"{quick}.tmp{os.getpid()}"
+    tmp = kcache.own_name(index / quick)
     tmp.write_text(build.name + "\n")
     tmp.replace(index / quick)
 
