@@ -389,3 +389,15 @@ def test_dtdsl_beside_a_broken_model(tmp_path: Path) -> None:
     assert summary == "" and [(d.code, d.loc.file, at(d)) for d in diags] == [
         ("model-has-errors", str(dt), (1, 1)),
         ("syntax-error", str(tmp_path / "m.kindsl"), (1, 17))]
+
+
+def test_joint_that_moves_no_mass_warns() -> None:
+    # A massless leaf behind a revolute joint (what converters make of a URDF fixed joint):
+    # M has a zero row; check said nothing before.
+    robot, diags = load_kindsl(DATA / "massless_leaf.kindsl")
+    assert robot is not None
+    d = only(diags, "massless-joint")
+    assert d.severity is Severity.WARNING and at(d) == (48, 9)
+    assert "joint 'j3' moves no mass" in d.message and "singular" in d.message
+    robot, diags = load_kindsl(DATA / "massless_leaf.kindsl", LoadOptions(strict=True))
+    assert robot is None and only(diags, "massless-joint").is_error

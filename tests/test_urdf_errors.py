@@ -56,7 +56,7 @@ def test_massless_links_warn() -> None:
     robot, ds = diags("massless.urdf")
     assert robot is not None
     assert ds[0][:4] == (4, 3, "warning", "urdf-no-inertial") and "'hollow'" in ds[0][4]
-    assert ds[1][:4] == (9, 3, "warning", "urdf-massless-subtree") and "'j3'" in ds[1][4]
+    assert ds[1][:4] == (9, 3, "warning", "massless-joint") and "'j3'" in ds[1][4]
     robot, ds = diags("massless.urdf", strict=True)
     assert robot is None and all(d[2] == "error" for d in ds)
 

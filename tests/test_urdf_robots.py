@@ -58,7 +58,7 @@ def test_dynamics_equal_pinocchio(rel: str, floating: bool) -> None:
     if robot.dof == 0 and not floating:
         pytest.skip("no joints: nothing moves on a fixed base")
     # A joint that moves only massless links makes M singular: no forward dynamics.
-    with_fd = not any(d.code == "urdf-massless-subtree" for d in diags)
+    with_fd = not any(d.code == "massless-joint" for d in diags)
     s = state(robot.dof, seed=len(rel), floating=floating)
     a = ours(robot, s, with_fd)
     b = theirs(pinocchio_model(path, floating), robot, s, with_fd)

@@ -10,6 +10,7 @@ from kindsl.dsl.builder import Builder, BuildOptions
 from kindsl.dsl.parser import parse
 from kindsl.dsl.source import SourceText, read_source
 from kindsl.model import Robot
+from kindsl.model.validate import check_moving_mass
 
 if TYPE_CHECKING:
     from kindsl.loader import LoadOptions
@@ -27,6 +28,8 @@ def parse_kindsl(src: SourceText, options: LoadOptions | None = None
     if tree is None:
         return None, sink.sorted()
     robot = Builder(tree, src, sink, BuildOptions(allow_nonphysical=allow)).build()
+    if robot is not None:
+        check_moving_mass(robot, sink)
     return (None if sink.has_errors else robot), sink.sorted()
 
 

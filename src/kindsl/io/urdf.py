@@ -42,7 +42,7 @@ from kindsl.io import rotations as rot
 from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
 from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
-from kindsl.model.validate import check_inertia
+from kindsl.model.validate import check_inertia, check_moving_mass
 
 if TYPE_CHECKING:
     from kindsl.loader import LoadOptions
@@ -130,6 +130,8 @@ def parse_urdf(root: Element, file: str, options: LoadOptions
     """The robot of a parsed URDF document (None on errors) and every diagnostic."""
     sink = DiagnosticSink(strict=options.strict)
     robot = _Importer(root, file, options, sink).run()
+    if robot is not None:
+        check_moving_mass(robot, sink)
     return (None if sink.has_errors else robot), sink.sorted()
 
 
@@ -492,27 +494,15 @@ class _Importer:
     # -- mass checks -----------------------------------------------------------
     def _check_masses(self, links: dict[str, Element], floating: bool) -> None:
         parent = {j.child: j for j in self.joints}
-        subtree_mass = {name: b.mass for name, b in self.bodies.items()}
-        subtree_rot = {name: bool(b.tensor.any()) for name, b in self.bodies.items()}
-        for j in reversed(self.joints):  # children after parents: accumulate upwards
-            subtree_mass[j.parent] += subtree_mass[j.child]
-            subtree_rot[j.parent] |= subtree_rot[j.child]
         for name, body in self.bodies.items():
-            if name not in parent:
-                continue
-            j = parent[name]
-            if not body.has_inertial:
+            if name in parent and not body.has_inertial:
                 self.sink.warning(links[body.urdf].loc, "urdf-no-inertial",
                                   f"moving link '{body.urdf}' has no <inertial>: taken as "
                                   "massless")
-            if subtree_mass[name] == 0.0 and not subtree_rot[name]:
-                assert j.loc is not None
-                self.sink.warning(j.loc, "urdf-massless-subtree",
-                                  f"joint '{j.name}' moves only massless links: the joint-space "
-                                  "inertia matrix is singular (no forward dynamics)")
+        # joints that move no mass: check_moving_mass, on the built robot
         if floating:
             base = next(iter(self.bodies.values()))
-            if subtree_mass[base.name] == 0.0:
+            if sum(b.mass for b in self.bodies.values()) == 0.0:
                 self.sink.error(base.loc or SourceLoc(self.file), "urdf-massless-robot",
                                 "a floating-base robot without mass has no dynamics")
 

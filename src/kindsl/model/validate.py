@@ -15,7 +15,7 @@ import numpy as np
 
 from kindsl.diagnostics import Diagnostic, DiagnosticSink, Severity, SourceLoc
 from kindsl.model import expr
-from kindsl.model.robot import Inertia, Limits, Mat3
+from kindsl.model.robot import Inertia, Joint, JointKind, Limits, Mat3, Robot
 
 # Rounding allowance of the physical checks, relative to the body's largest
 # moment: files give moments to about 6 significant digits.
@@ -254,3 +254,82 @@ def check_limits(limits: Limits, joint: str, loc: SourceLoc, sink: DiagnosticSin
         v = vals[key]
         if v is not None and v < 0:
             sink.error(loc, "limits-negative", f"joint '{joint}': {key} limit {v!r} is negative")
+
+
+# -- runtime parameters and the whole tree ---------------------------------------------
+def check_param_values(robot: Robot, params: Mapping[str, float], sink: DiagnosticSink, *,
+                       allow_nonphysical: bool = False) -> None:
+    """Values given for runtime parameters (`--param`, a Python call) get the checks that
+    the file's own values got: finite, then every inertia and limit that uses one of them,
+    evaluated with them. Names must be the model's (see prepare.resolve_params)."""
+    declared = {p.name: p for p in robot.params}
+    bad = False
+    for name, value in params.items():
+        if name in declared and not math.isfinite(value):
+            loc = declared[name].loc or SourceLoc(robot.source)
+            sink.error(loc, "not-finite", f"parameter '{name}' is given as {value!r}: "
+                       "expected a finite number")
+            bad = True
+    if bad or not params:
+        return
+    env = {**robot.param_defaults(), **params}
+    given = set(params)
+    with_what = ", ".join(f"{k} = {params[k]!r}" for k in params)
+    with_what = ("parameters " if len(params) > 1 else "parameter ") + with_what
+    inner = DiagnosticSink()
+    for lk in robot.links:
+        inertia = lk.inertia
+        if expr.free_params(inertia.mass, inertia.com, inertia.tensor) & given:
+            check_inertia(inertia, lk.name, lk.loc or SourceLoc(robot.source), inner,
+                          allow_nonphysical=allow_nonphysical, env=env)
+    for j in robot.joints:
+        lim = j.limits
+        if lim is not None and expr.free_params(lim.lower, lim.upper, lim.velocity,
+                                                lim.effort) & given:
+            check_limits(lim, j.name, j.loc or SourceLoc(robot.source), inner, env)
+    for d in inner.items:
+        sink.add(Diagnostic(d.loc, d.severity, d.code, f"{d.message}, with {with_what}",
+                            d.hint))
+
+
+def massless_joints(robot: Robot, env: Mapping[str, float] | None = None
+                    ) -> list[tuple[Joint, list[str]]]:
+    """Joints that move no mass at any q: a prismatic joint whose subtree has no mass, a
+    revolute one whose subtree has no mass and no rotational inertia. M(q) then has a
+    zero row and column. Each (joint, the joints below it), topmost joints only."""
+    env = env or robot.param_defaults()
+    n = robot.dof
+    mass = [0.0] * (n + 1)  # per link b = i + 1: its subtree's mass and |tensor|
+    spin = [0.0] * (n + 1)
+    for b, lk in enumerate(robot.links):
+        with np.errstate(all="ignore"):
+            mass[b] = abs(_num(lk.inertia.mass, env))
+            spin[b] = float(np.abs(_matrix(lk.inertia.tensor, env)).sum())
+    parents = robot.parent_indices()
+    for i in reversed(range(n)):  # children after parents: accumulate upwards
+        mass[parents[i]] += mass[i + 1]
+        spin[parents[i]] += spin[i + 1]
+    dead = [mass[i + 1] == 0.0 and (spin[i + 1] == 0.0 or robot.joints[i].kind
+                                     is JointKind.PRISMATIC) for i in range(n)]
+    out = []
+    for i, j in enumerate(robot.joints):
+        above = parents[i] - 1
+        if dead[i] and not (above >= 0 and dead[above]):
+            inside = set(robot.subtree(j.child)[1:])
+            out.append((j, [k.name for k in robot.joints if k.child in inside]))
+    return out
+
+
+def massless_message(joint: str, below: Sequence[str]) -> str:
+    more = f" (nor do the joints below it: {', '.join(below)})" if below else ""
+    return (f"joint '{joint}' moves no mass{more}: the joint-space inertia matrix M(q) is "
+            "singular, so forward dynamics and M^-1 are undefined")
+
+
+def check_moving_mass(robot: Robot, sink: DiagnosticSink,
+                      env: Mapping[str, float] | None = None) -> None:
+    """A warning at each topmost joint that moves no mass (massless_joints)."""
+    for j, below in massless_joints(robot, env):
+        sink.warning(j.loc or SourceLoc(robot.source), "massless-joint",
+                     massless_message(j.name, below),
+                     "give the links it moves a mass, or make the joint fixed")
