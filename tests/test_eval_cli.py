@@ -7,6 +7,7 @@ import io
 import json
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +16,7 @@ import pytest
 
 import kindsl
 from kindsl.cli import main
+from kindsl.loader import load_with_diagnostics
 from kindsl.pinocchio_bridge import PinocchioReference, to_pinocchio
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -257,3 +259,76 @@ def test_mimic_floating_base_by_the_chain_rule() -> None:
     j = evaluate(robot, "jacobian", {**st, "frames": ["base", "link9"]})["J"]
     jf = ref.jacobian(c.q_full(q), "base", "link9")
     assert close(j, jf @ c.g)
+
+
+MASSLESS = str(Path(__file__).resolve().parent / "data/massless_leaf.kindsl")
+FANCY_STATE = {"q": [0.1, 0.2, 0.3, 0.4, 0.5], "qd": [0.5] * 5, "qdd": [1.0] * 5,
+               "tau": [1.0] * 5}
+
+
+@pytest.mark.parametrize(("value", "where", "message"), [
+    ("nan", "fancy.kindsl:25:16:", "parameter 'm1' is given as nan: expected a finite number"),
+    ("inf", "fancy.kindsl:25:16:", "parameter 'm1' is given as inf"),
+    ("1e400", "fancy.kindsl:25:16:", "parameter 'm1' is given as inf"),
+    ("-1", "fancy.kindsl:22:6:", "the mass of 'link1' is negative (-1.0), with parameter m1"),
+])
+def test_parameter_values_are_checked_like_the_files(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], value: str,
+        where: str, message: str) -> None:
+    # before: NaN in the JSON (or a silent negative mass) with exit 0
+    rc, out, err = run(monkeypatch, capsys, [FANCY, "--algo", "id", "--param", f"m1={value}"],
+                       FANCY_STATE)
+    assert rc == 1 and out == "" and where in err and message in err, err
+    assert "Traceback" not in err
+
+
+def test_negative_mass_parameter_allowed_as_asked(monkeypatch: pytest.MonkeyPatch,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    rc, out, _ = run(monkeypatch, capsys, [FANCY, "--algo", "jsim", "--param", "m1=-1",
+                                           "--allow-nonphysical"], FANCY_STATE)
+    assert rc == 0 and np.isfinite(out["M"]).all()
+
+
+@pytest.mark.parametrize("backend", ["reference", "c"])
+def test_non_finite_result_is_an_error(monkeypatch: pytest.MonkeyPatch,
+                                       capsys: pytest.CaptureFixture[str],
+                                       backend: str) -> None:
+    # before: {"tau": [NaN, ...]} with exit 0, and numpy RuntimeWarnings on stderr
+    st = {"q": [0.0] * 6, "qd": [0.0, 0.0, 0.0, 1e308, 0.0, 0.0], "qdd": [0.0] * 6}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rc, out, err = run(monkeypatch, capsys, [UR5, "--algo", "id", "--backend", backend], st)
+    assert rc == 1 and out == "", err
+    assert "id: the result is not finite (tau[" in err
+    assert "qd[3] is 1e+308, too large" in err and "Warning" not in err
+
+
+def test_model_values_that_overflow(monkeypatch: pytest.MonkeyPatch,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    st = {"q": [0.1, 0.2, 0.3, 0.4, 0.5], "qd": [0.0] * 5, "qdd": [0.0] * 5}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rc, out, err = run(monkeypatch, capsys, [FANCY, "--algo", "jsim", "--param", "ll=1e200"],
+                           st)
+    assert rc == 1 and out == "" and "the result is not finite" in err
+    assert "parameter ll is 1e+200, too large" in err
+
+
+@pytest.mark.parametrize("backend", ["reference", "c"])
+def test_forward_dynamics_of_a_joint_that_moves_no_mass(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+        backend: str) -> None:
+    # before: {"qdd": [NaN, NaN, NaN]} with exit 0 and numpy warnings
+    st = {"q": [0.1, 0.2, 0.3], "qd": [0.0] * 3, "tau": [0.0] * 3}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rc, out, err = run(monkeypatch, capsys, [MASSLESS, "--algo", "fd", "--backend", backend],
+                           st)
+    assert rc == 1 and out == ""
+    assert "massless_leaf.kindsl:48:9: error: joint 'j3' moves no mass" in err
+    _, diags = load_with_diagnostics(MASSLESS)
+    assert next(d.message for d in diags if d.code == "massless-joint") in err  # check's words
+    rc, out, err = run(monkeypatch, capsys, [MASSLESS, "--algo", "fd", "--param", "m2=0"], st)
+    assert rc == 1 and "joint 'j2' moves no mass (nor do the joints below it: j3)" in err
+    rc, out, _ = run(monkeypatch, capsys, [MASSLESS, "--algo", "jsim"], st)
+    assert rc == 0 and out["M"][2] == [0.0, 0.0, 0.0]

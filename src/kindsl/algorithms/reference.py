@@ -28,6 +28,12 @@ import numpy as np
 
 from kindsl.algorithms.aba import aba, aba_floating
 from kindsl.algorithms.crba import crba
+from kindsl.algorithms.guards import (
+    NonFiniteResult,
+    check_fd_defined,
+    check_finite,
+    checked_params,
+)
 from kindsl.algorithms.jacobian import jacobian
 from kindsl.algorithms.kinematics import homogeneous, poses
 from kindsl.algorithms.prepare import prepare
@@ -42,23 +48,35 @@ def _out(x: Any) -> Any:
 
 
 def evaluate(robot: Robot, algo: str, inputs: Any,
-             params: Mapping[str, float] | None = None) -> dict[str, Any]:
+             params: Mapping[str, float] | None = None, *,
+             allow_nonphysical: bool = False) -> dict[str, Any]:
     """The reference result of `algo` on the JSON state `inputs` (see
     kindsl.algorithms.state for keys), as a JSON-ready dict. Raises StateError
-    (a ValueError) on bad input, with a message for the user."""
+    (a ValueError) on bad input, with a message for the user: NonFiniteResult when
+    the numbers overflow; KindslError for a parameter value that the file could not
+    hold (not finite, not physical unless `allow_nonphysical`) and for forward
+    dynamics of a model with a joint that moves no mass (kindsl.algorithms.guards)."""
     st = parse_state(robot, algo, inputs)
-    try:
-        md = prepare(robot, params)
-    except ValueError as e:  # unknown parameter name
-        raise StateError(str(e)) from None
+    env = checked_params(robot, params, allow_nonphysical=allow_nonphysical)
+    if algo == "fd":
+        check_fd_defined(robot, env)
     names = coordinate_names(robot)
-    if len(names) < robot.dof:
-        try:
-            c = coupling(robot)
-        except ValueError as e:
-            raise StateError(str(e)) from None
-        return {"joints": names, **_run_coupled(robot, md, algo, st, c)}
-    return {"joints": names, **_run(robot, md, algo, st)}
+    with np.errstate(all="ignore"):  # a non-finite result is reported below, not warned
+        md = prepare(robot, env)
+        if len(names) < robot.dof:
+            try:
+                c = coupling(robot)
+            except ValueError as e:
+                raise StateError(str(e)) from None
+            try:
+                result = _run_coupled(robot, md, algo, st, c)
+            except np.linalg.LinAlgError:
+                raise NonFiniteResult(f"{algo}: the joint-space inertia matrix is singular "
+                                      "at this state") from None
+        else:
+            result = _run(robot, md, algo, st)
+    check_finite(robot, algo, st, env, result)
+    return {"joints": names, **result}
 
 
 def _run(robot: Robot, md: Any, algo: str, st: State) -> dict[str, Any]:

@@ -202,20 +202,20 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
 
 def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] | None = None,
              backend: str = "c", requests: Sequence[Request] | None = None,
-             opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
-             ) -> dict[str, Any]:
-    """Like kindsl.algorithms.evaluate, computed by the generated `backend` code.
+             opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True, *,
+             allow_nonphysical: bool = False) -> dict[str, Any]:
+    """Like kindsl.algorithms.evaluate, computed by the generated `backend` code, with
+    the same checks of the parameters and of the result (kindsl.algorithms.guards).
 
     requests: the transforms and Jacobians to generate (default: every link
     from the base); the pair a transform or jacobian asks for is added."""
-    from kindsl.algorithms.prepare import resolve_params
+    from kindsl.algorithms.guards import check_fd_defined, check_finite, checked_params
     from kindsl.algorithms.state import StateError, coordinate_names, parse_state
 
     st = parse_state(robot, algo, inputs)
-    try:
-        env = resolve_params(robot, params)
-    except ValueError as e:
-        raise StateError(str(e)) from None
+    env = checked_params(robot, params, allow_nonphysical=allow_nonphysical)
+    if algo == "fd":
+        check_fd_defined(robot, env)
     reqs = list(default_requests(robot) if requests is None else requests)
     if st.frames is not None and Request(algo, *st.frames) not in reqs:
         reqs.append(Request(algo, st.frames[0], st.frames[1]))
@@ -275,7 +275,9 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
             {"J": out["J"].reshape(6, len(joints))}
     else:
         raise StateError(f"unknown algorithm '{algo}'")
-    return {"joints": joints, **_json(res)}
+    result = _json(res)
+    check_finite(robot, algo, st, env, result)
+    return {"joints": joints, **result}
 
 
 def _json(x: Any) -> Any:

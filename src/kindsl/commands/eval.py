@@ -54,6 +54,7 @@ def parse_params(items: list[str]) -> dict[str, float]:
 def run(args: argparse.Namespace) -> int:
     from kindsl import load
     from kindsl.algorithms import StateError, evaluate
+    from kindsl.algorithms.guards import NonFiniteResult
     from kindsl.commands._options import load_options_from_args
 
     try:
@@ -65,14 +66,20 @@ def run(args: argparse.Namespace) -> int:
         inputs = json.loads(text)
     except json.JSONDecodeError as e:
         return _error(f"<stdin>:{e.lineno}:{e.colno}: invalid JSON: {e.msg}")
-    robot = load(args.model, load_options_from_args(args))  # KindslError: the CLI reports it
+    options = load_options_from_args(args)
+    robot = load(args.model, options)  # KindslError: the CLI reports it
+    allow = options.allow_nonphysical
     try:
         if args.backend == "reference":
-            result: dict[str, Any] | None = evaluate(robot, args.algo, inputs, params)
+            result: dict[str, Any] | None = evaluate(robot, args.algo, inputs, params,
+                                                     allow_nonphysical=allow)
         else:
-            result = _backend(robot, args.algo, inputs, params, args.backend)
+            result = _backend(robot, args.algo, inputs, params, args.backend, allow)
         if result is None:
             return _error(f"backend '{args.backend}' not available")
+    except NonFiniteResult as e:  # the input's values, not its form: exit 1
+        print(f"kindsl eval: error: {e}", file=sys.stderr)
+        return 1
     except StateError as e:
         return _error(str(e))
     json.dump(result, sys.stdout, indent=args.indent)
@@ -81,10 +88,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _backend(robot: Any, algo: str, inputs: Any, params: dict[str, float],
-             backend: str) -> dict[str, Any] | None:
+             backend: str, allow_nonphysical: bool) -> dict[str, Any] | None:
     try:
         from kindsl.backends.runner import evaluate as backend_evaluate
     except ImportError:
         return None
-    result: dict[str, Any] = backend_evaluate(robot, algo, inputs, params, backend)
+    result: dict[str, Any] = backend_evaluate(robot, algo, inputs, params, backend,
+                                              allow_nonphysical=allow_nonphysical)
     return result
