@@ -35,7 +35,7 @@ from kindsl import __version__
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.backends.runner import CompileError, cache_dir
 from kindsl.codegen.functions import Request, build_functions
-from kindsl.ir.function import Function
+from kindsl.ir.function import PIVOT, Function
 from kindsl.ir.schedule import sanitize
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
@@ -181,7 +181,10 @@ def batch_declarations(fns: Sequence[Function], robot: Robot) -> list[str]:
         for a in fn.inputs:
             args += [f"const double *{a.name}", f"size_t {a.name}_stride"]
         args += [f"double *{o.name}" for o in fn.outputs]
-        out.append(f"void kb_{sanitize(fn.name)}({', '.join(args)});")
+        if fn.pivots:  # returns the first failing state's status, its index in *failed
+            out.append(f"int kb_{sanitize(fn.name)}({', '.join([*args, 'size_t *failed'])});")
+        else:
+            out.append(f"void kb_{sanitize(fn.name)}({', '.join(args)});")
     return out
 
 
@@ -193,15 +196,24 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
     prefix = sanitize(robot.name.lower())
     lines = ["/* Batched loops over the generated functions (kindsl.compile); do not edit. */",
              "#include <math.h>", "#include <stddef.h>", "", f'#include "{package}.h"',
-             '#include "batch.h"', "", HELPERS]
+             '#include "batch.h"', "", HELPERS, _KB_STATUS]
     for fn, decl in zip(fns, batch_declarations(fns, robot), strict=True):
         name = sanitize(fn.name)
-        lines += ["", *kernel(fn, name)]
+        lines += ["", *kernel(fn.with_pivots(), name)]
         vec = [f"{a.name} + i * {a.name}_stride, {a.name}_stride" for a in fn.inputs]
         vec += [f"{o.name} + i * {o.size}" for o in fn.outputs]
+        if fn.pivots:
+            lines += ["", *_status_helper(fn, name)]
+            vec.append(PIVOT)
+        lanes = [f"        kl_{name}({', '.join(vec)});"]
+        if fn.pivots:
+            k = len(fn.pivots)
+            lanes = ["    {", f"        double {PIVOT}[{LANES * k}];", *lanes,
+                     f"        for (size_t j = 0; j < {LANES}; ++j)",
+                     f"            KB_STATUS(ks_{name}({PIVOT} + j * {k}), i + j);", "    }"]
         lines += ["", decl[:-1], "{", "    size_t i = 0;",
-                  f"    for (; i + {LANES} <= count; i += {LANES})",
-                  f"        kl_{name}({', '.join(vec)});",
+                  *(["    int status = 0;"] if fn.pivots else []),
+                  f"    for (; i + {LANES} <= count; i += {LANES})", *lanes,
                   "    for (; i < count; ++i) {"]
         call = []
         for a in fn.inputs:
@@ -213,8 +225,24 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
             else:
                 call.append(f"{a.name} + i * {a.name}_stride")
         call += [f"{o.name} + i * {o.size}" for o in fn.outputs]
-        lines += [f"        {prefix}_{name}({', '.join(call)});", "    }", "}"]
+        if fn.pivots:
+            lines += [f"        KB_STATUS({prefix}_{name}({', '.join(call)}), i);", "    }",
+                      "    return status;", "}"]
+        else:
+            lines += [f"        {prefix}_{name}({', '.join(call)});", "    }", "}"]
     return "\n".join(lines) + "\n"
+
+
+# the first failing state's status and index (states run in order)
+_KB_STATUS = ("#define KB_STATUS(s, at) do { int s_ = (s); if (s_ && !status) { status = s_; "
+              "if (failed) *failed = (at); } } while (0)")
+
+
+def _status_helper(fn: Function, name: str) -> list[str]:
+    """static int ks_<name>(pivots): the status of one state of the lanes kernel's pivots,
+    as the C function computes it (backends.common.pivot_sections)."""
+    body = [f"    if (!({PIVOT}[{k}] > 0.0)) return {row};" for k, (row, _) in enumerate(fn.pivots)]
+    return [f"static int ks_{name}(const double *{PIVOT})", "{", *body, "    return 0;", "}"]
 
 
 def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: str,

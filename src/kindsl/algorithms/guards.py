@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from kindsl.algorithms.prepare import prepare, resolve_params
-from kindsl.algorithms.state import State, StateError
+from kindsl.algorithms.state import State, StateError, coordinate_names
 from kindsl.diagnostics import Diagnostic, DiagnosticSink, KindslError, Severity, SourceLoc
 from kindsl.model import Robot
 from kindsl.model.validate import check_param_values, massless_joints, massless_message
@@ -63,6 +63,23 @@ def check_fd_defined(robot: Robot, env: Mapping[str, float]) -> None:
         raise KindslError([Diagnostic(j.loc or SourceLoc(robot.source), Severity.ERROR,
                                       "massless-joint", massless_message(j.name, below))
                            for j, below in dead])
+
+
+def row_name(robot: Robot, row: int) -> str:
+    """M's 1-based row in words: a base coordinate, or the joint whose coordinate it is."""
+    off = 6 if robot.floating else 0
+    names = coordinate_names(robot)
+    if row <= off:
+        return f"base coordinate {row} of 6"
+    return f"joint '{names[row - off - 1]}'" if row - off <= len(names) else f"row {row}"
+
+
+def singular_message(robot: Robot | None, function: str, row: int) -> str:
+    """What a generated function's nonzero status means (backends.common.STATUS_DOC)."""
+    where = f" ({row_name(robot, row)})" if robot is not None else ""
+    return (f"{function}: the joint-space inertia matrix is not positive definite: pivot "
+            f"{row}{where} is not positive (a joint that moves no mass, or a q that is not "
+            "finite)")
 
 
 def _entries(x: Any, path: str) -> Iterator[tuple[str, float]]:

@@ -22,7 +22,7 @@ import jinja2
 from kindsl import __version__
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
-from kindsl.ir.function import DotLoop, Function, Output
+from kindsl.ir.function import PIVOT, DotLoop, Function, Output
 from kindsl.ir.pairs import link_pairs
 from kindsl.ir.schedule import Section, sanitize, schedule, zero_entries
 from kindsl.model import Joint, Robot
@@ -187,9 +187,36 @@ def zero_sections(fn: Function, zeroed: frozenset[str],
              "lines": [fill(o) for o in fn.outputs if o.name in zeroed]}]
 
 
+STATUS_DOC = ("0 when the factorisation's every pivot is positive; otherwise the 1-based "
+              "row of M (the base's 6 first when floating) of the first pivot that is not: "
+              "a joint that moves no mass, or a non-finite q; the outputs are then not "
+              "valid")
+
+
+def status_rows(fn: Function) -> list[int]:
+    """The status each pivot of fn gives when it fails, in check order (none: void)."""
+    return [row for row, _ in fn.pivots]
+
+
+def pivot_sections(fn: Function, real: str, positive: Callable[[str], str]
+                   ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """C and C++: before the code, the local array of fn.with_pivots(); after it, the
+    status: the row of the first pivot that is not positive (`positive(entry)` spells
+    the test), else 0. Both empty for a function without pivots."""
+    rows = status_rows(fn)
+    if not rows:
+        return [], []
+    head = {"title": "the factorisation's pivots, filled below",
+            "lines": [f"{real} {PIVOT}[{len(rows)}];"]}
+    lines = [f"if (!{positive(f'{PIVOT}[{k}]')}) return {row};" for k, row in enumerate(rows)]
+    return [head], [{"title": "status: the first pivot that is not positive", "lines":
+                     [*lines, "return 0;"]}]
+
+
 def loop_function(fn: Function, options: GenerateOptions) -> Function:
-    """What C and C++ schedule: fn, or with its DotLoop's entries left to the loop."""
-    return fn.looped() if fn.loop is not None and options.loops else fn
+    """What C and C++ schedule: fn, or with its DotLoop's entries left to the loop, and
+    its pivots as a local array (Function.with_pivots)."""
+    return (fn.looped() if fn.loop is not None and options.loops else fn).with_pivots()
 
 
 def loop_sections(fn: Function, looped: Function, real: str,
@@ -200,7 +227,7 @@ def loop_sections(fn: Function, looped: Function, real: str,
     before the code that fills them) and the loop; store(output, row, col) spells an
     element of the output. Both empty when there is no loop."""
     lp = fn.loop
-    if looped is fn or lp is None:
+    if lp is None or looped.loop is not None:  # not left to a loop
         return [], []
     head = {"title": "the loop's operands, filled below",
             "lines": [f"{real} {o.name}[{o.size}];" for o in (lp.left, lp.right)]}

@@ -61,7 +61,12 @@ def _cdecl(fn: Function, prefix: str) -> str:
         args.append(f"const {prefix}_params *p" if a.kind == "params"
                     else f"const double {a.name}[{a.size}]")
     args += [f"double {o.name}[{o.size}]" for o in fn.outputs]
-    return f"void {prefix}_{sanitize(fn.name)}({', '.join(args)});"
+    return f"{_ret(fn)} {prefix}_{sanitize(fn.name)}({', '.join(args)});"
+
+
+def _ret(fn: Function) -> str:
+    """A function that factors M returns its status (backends.common.STATUS_DOC)."""
+    return "int" if fn.pivots else "void"
 
 
 def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
@@ -96,10 +101,13 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
                             f"jj < {o.cols}; ++jj) {o.name}[{o.cols} * ii + jj] = "
                             f"{o.name}_(ii, jj);")
             call.append(f"{o.name}_")
-        lines.append(f"void shim_{sanitize(fn.name)}({', '.join(params)}) {{")
+        lines.append(f"{_ret(fn)} shim_{sanitize(fn.name)}({', '.join(params)}) {{")
         lines += ["  " + x for x in pre]
-        lines.append(f"  {ns}::{sanitize(fn.name)}<double>({', '.join(call)});")
+        status = "const int status = " if fn.pivots else ""
+        lines.append(f"  {status}{ns}::{sanitize(fn.name)}<double>({', '.join(call)});")
         lines += ["  " + x for x in post]
+        if fn.pivots:
+            lines.append("  return status;")
         lines.append("}")
     lines.append("}")
     return "\n".join(lines) + "\n"
@@ -108,7 +116,7 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
 def _shim_cdecl(fn: Function) -> str:
     args = [f"const double* {a.name}" for a in fn.inputs] + [f"double* {o.name}"
                                                               for o in fn.outputs]
-    return f"void shim_{sanitize(fn.name)}({', '.join(args)});"
+    return f"{_ret(fn)} shim_{sanitize(fn.name)}({', '.join(args)});"
 
 
 def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
@@ -174,8 +182,10 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
 
 
 def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
-         inputs: Mapping[str, Any]) -> dict[str, np.ndarray]:
-    """Call one compiled function on numeric inputs (by argument name); outputs by name."""
+         inputs: Mapping[str, Any], robot: Robot | None = None) -> dict[str, np.ndarray]:
+    """Call one compiled function on numeric inputs (by argument name); outputs by name.
+    A nonzero status (a pivot of M that is not positive) is a NonFiniteResult, naming
+    `robot`'s joint when given."""
     args: list[Any] = []
     keep: list[Any] = []
     for a in fn.inputs:
@@ -196,7 +206,11 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
         outs[o.name] = buf
         args.append(buf)
     name = f"{prefix}_{sanitize(fn.name)}" if backend == "c" else f"shim_{sanitize(fn.name)}"
-    getattr(lib, name)(*args)
+    status = getattr(lib, name)(*args)
+    if status:
+        from kindsl.algorithms.guards import NonFiniteResult, singular_message
+
+        raise NonFiniteResult(singular_message(robot, fn.name, status))
     return {k: np.array([v[i] for i in range(fn.output(k).size)]) for k, v in outs.items()}
 
 
@@ -237,7 +251,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
             "__param_names__": [p.name for p in robot.params]}
 
     def run(name: str, **over: Any) -> dict[str, np.ndarray]:
-        return call(ffi, lib, fns[name], backend, prefix, {**args, **over})
+        return call(ffi, lib, fns[name], backend, prefix, {**args, **over}, robot)
 
     sx = "_fext" if st.f_ext else ""
     fl = robot.floating

@@ -152,7 +152,7 @@ def forward_dynamics_aba(sm: SymModel, q: list[Any], qd: list[Any], tau: list[An
                 un[b] = (b_[0][2], b_[1][2], b_[2][2])
                 uf[b] = (c_[0][2], c_[1][2], c_[2][2])
                 d, s_p = c_[2][2], pf[b][2]
-            dinv[b] = 1.0 / d
+            dinv[b] = 1.0 / g.pivot(i + 1 + (6 if floating else 0), d)  # M's row
             u[b] = tau[i] - s_p
             if p == 0 and not floating:
                 continue

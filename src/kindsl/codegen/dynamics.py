@@ -445,12 +445,13 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool,
 
 
 def ltl(m: list[list[Any]], g: Any) -> list[list[Any]]:
-    """M = L^T L with L lower triangular; tree sparsity is kept by the zeros folding away."""
+    """M = L^T L with L lower triangular; tree sparsity is kept by the zeros folding away.
+    Each pivot (the diagonal before its square root) is recorded as row k + 1 (g.pivot)."""
     size = len(m)
     h = [row[:] for row in m]
     for k in reversed(range(size)):
         with g.section("", "L^T L factorisation"):
-            d = g.sqrt(h[k][k])
+            d = g.sqrt(g.pivot(k + 1, h[k][k]))
             h[k][k] = d
             inv = 1.0 / d
             for i in range(k):

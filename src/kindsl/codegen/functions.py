@@ -128,7 +128,8 @@ class _Builder:
 
     def function(self, name: str, brief: str, doc: str, g: Graph, args: Sequence[Arg],
                  outputs: Sequence[Output]) -> Function:
-        fn = Function(name, brief, doc, [*args, *self.params_arg()], list(outputs), g)
+        fn = Function(name, brief, doc, [*args, *self.params_arg()], list(outputs), g,
+                      pivots=tuple(g.pivots))
         fn.count()
         return fn
 

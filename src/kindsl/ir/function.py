@@ -7,6 +7,8 @@ from dataclasses import dataclass, field, replace
 from kindsl.ir.counts import op_counts
 from kindsl.ir.graph import Graph, Num
 
+PIVOT = "pivot"  # the local array of with_pivots
+
 
 @dataclass(frozen=True)
 class Arg:
@@ -63,6 +65,9 @@ class Function:
     graph: Graph
     counts: dict[str, int] = field(default_factory=dict)
     loop: DotLoop | None = None
+    # (1-based row of M, value) of each pivot its factorisation divides by, in the order
+    # computed: the function returns the row of the first that is not > 0 (0: none)
+    pivots: tuple[tuple[int, Num], ...] = ()
 
     def roots(self) -> list[Num]:
         return [v for o in self.outputs for v in o.values if v is not None]
@@ -81,6 +86,15 @@ class Function:
         outputs = [replace(o, values=tuple(vals)) if o is out else o  # type: ignore[arg-type]
                    for o in self.outputs]
         return replace(self, outputs=[*outputs, lp.left, lp.right], loop=None)
+
+    def with_pivots(self) -> Function:
+        """The function to schedule when the code checks its pivots: an output `pivot`
+        (one value per pivot, in check order) that the backends keep local."""
+        if not self.pivots:
+            return self
+        piv = Output(PIVOT, len(self.pivots), 1, tuple(v for _, v in self.pivots),
+                     "the factorisation's pivots")
+        return replace(self, outputs=[*self.outputs, piv], pivots=())
 
     def count(self) -> dict[str, int]:
         self.counts = op_counts(self.graph, self.roots())

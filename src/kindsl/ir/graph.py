@@ -101,6 +101,9 @@ class Graph:
         self._section: tuple[str, str] = ("", "")
         self._exact = 0  # > 0: no rewriting that rounds differently (see exact)
         self._inputs: dict[tuple[str, int], Sym] = {}
+        # (1-based row of the matrix, value) of every pivot a factorisation divides by,
+        # in the order computed: the generated code's status (see pivot)
+        self.pivots: list[tuple[int, Num]] = []
 
     # -- provenance -----------------------------------------------------------
     @contextmanager
@@ -346,6 +349,15 @@ class Graph:
 
     def sqrt(self, a: Num) -> Num:
         return self.func("sqrt", a)
+
+    def pivot(self, row: int, x: Num) -> Num:
+        """Record a pivot that must be positive (M's diagonal in L^T L, ABA's D); returns
+        what to trace with: x, or 1.0 for a constant that is not positive (a joint that
+        moves no mass), so the code exists and its status reports the row."""
+        self.pivots.append((row, x))
+        if not isinstance(x, Sym) and not float(x) > 0.0:
+            return 1.0
+        return x
 
     # -- queries ----------------------------------------------------------------
     def __len__(self) -> int:

@@ -10,6 +10,7 @@ import jinja2
 from kindsl.backends.c.sincos import scalar_helper
 from kindsl.backends.common import (
     LOOP_NAMES,
+    STATUS_DOC,
     TRIG_NAMES,
     GenerateOptions,
     RobotContext,
@@ -18,13 +19,14 @@ from kindsl.backends.common import (
     loop_function,
     loop_sections,
     make_env,
+    pivot_sections,
     sincos_lines,
     trig_angles,
     trig_read,
     zero_sections,
     zeroed_outputs,
 )
-from kindsl.ir.function import Function
+from kindsl.ir.function import PIVOT, Function
 from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import sanitize, schedule
 
@@ -111,7 +113,7 @@ class CBackend:
         # a large M's dot products: a loop over two local arrays (DotLoop)
         sfn = loop_function(fn, self.options)
         reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
-        reserved += [*TRIG_NAMES, *LOOP_NAMES, "zero_k"]
+        reserved += [*TRIG_NAMES, *LOOP_NAMES, "zero_k", PIVOT]
         # double: the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) \
             if self.options.pairs and self.options.scalar == "double" else {}
@@ -126,7 +128,9 @@ class CBackend:
                              "lines": sincos_lines(angles, "double", counted=True)})
         head, tail = loop_sections(fn, sfn, real,
                                    lambda o, r, c: f"{o.name}[({r}) * {o.cols} + {c}]")
-        sections += head
+        p_head, p_tail = pivot_sections(fn, real, lambda x: f"({x} > {syn.literal(0.0)})")
+        sections += head + p_head
+        tail += p_tail
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -143,6 +147,7 @@ class CBackend:
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")
                 else d.replace("[", "[restrict ", 1) for d in decls]
         return {"name": f"{ctx.prefix}_{sanitize(fn.name)}", "short": fn.name,
+                "ret": "int" if fn.pivots else "void", "status": STATUS_DOC if fn.pivots else "",
                 "defs": defs, "sincos": bool(angles), "pairs": has_pairs(scheduled),
                 "brief": fn.brief, "doc": fn.doc, "decls": decls, "docs": docs,
                 "voids": voids, "sections": sections, "counts": counts_text(fn),

@@ -10,6 +10,7 @@ import jinja2
 from kindsl.backends.c.sincos import LIMIT, cpp_kernel, table_lines
 from kindsl.backends.common import (
     LOOP_NAMES,
+    STATUS_DOC,
     TRIG_NAMES,
     GenerateOptions,
     RobotContext,
@@ -18,13 +19,14 @@ from kindsl.backends.common import (
     loop_function,
     loop_sections,
     make_env,
+    pivot_sections,
     sincos_lines,
     trig_angles,
     trig_read,
     zero_sections,
     zeroed_outputs,
 )
-from kindsl.ir.function import Function, Output
+from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import SYMBOLS, sanitize, schedule
 
@@ -127,7 +129,7 @@ class CppBackend:
         # a large M's dot products: a loop over two local arrays (DotLoop)
         sfn = loop_function(fn, self.options)
         reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
-        reserved += [*TRIG_NAMES, *LOOP_NAMES, "KPair"]
+        reserved += [*TRIG_NAMES, *LOOP_NAMES, "KPair", PIVOT]
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) if self.options.pairs else {}
         zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
@@ -138,7 +140,9 @@ class CppBackend:
             sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
                              "lines": sincos_lines(angles, "Scalar", counted=False)})
         head, tail = loop_sections(fn, sfn, "Scalar", lambda o, r, c: f"{o.name}({r}, {c})")
-        sections += head
+        p_head, p_tail = pivot_sections(fn, "Scalar", lambda x: f"({x} > Scalar(0))")
+        sections += head + p_head
+        tail += p_tail
         for sec in scheduled:
             lines = []
             for st in sec.statements:
@@ -154,6 +158,7 @@ class CppBackend:
             sections.append({"title": sec.title, "lines": lines})
         sections += tail
         return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+                "ret": "int" if fn.pivots else "void", "status": STATUS_DOC if fn.pivots else "",
                 "pairs": has_pairs(scheduled),
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,
                 "counts": counts_text(fn), "call": call, "outputs": outs,

@@ -16,8 +16,15 @@ from typing import Any, ClassVar
 
 import jinja2
 
-from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
-from kindsl.ir.function import Function, Output
+from kindsl.backends.common import (
+    STATUS_DOC,
+    GenerateOptions,
+    RobotContext,
+    counts_text,
+    make_env,
+    status_rows,
+)
+from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.schedule import sanitize, schedule
 
 NAME_MAX = 63  # namelengthmax of Octave and MATLAB
@@ -117,9 +124,10 @@ class OctaveBackend:
         syn = OctaveSyntax(params)
         nframes = len(ctx.frame_names())
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
-        layouts = {o.name: output_layout(o, nframes) for o in fn.outputs}
+        sfn = fn.with_pivots()  # the pivots, a local array, give the status
+        layouts = {o.name: output_layout(o, nframes) for o in sfn.outputs}
         sections = []
-        for sec in schedule(fn, syn, frozenset(reserved)):
+        for sec in schedule(sfn, syn, frozenset([*reserved, PIVOT, "status"])):
             lines = []
             for st in sec.statements:
                 if st.kind == "temp":
@@ -160,6 +168,8 @@ class OctaveBackend:
                          "doc": strip_layout(o.doc)}
                         for o in fn.outputs],
             "sections": sections,
+            "pivot_rows": status_rows(fn), "pivot_alloc": layouts.get(PIVOT, ("",))[0],
+            "status_doc": STATUS_DOC,
         }
 
 

@@ -23,10 +23,11 @@ from kindsl.backends.common import (
     banner_lines,
     counts_text,
     make_env,
+    status_rows,
 )
 from kindsl.backends.octave import plain_doc, strip_layout  # the C layout notes to drop
 from kindsl.codegen.functions import default_requests
-from kindsl.ir.function import Arg, Function, Output
+from kindsl.ir.function import PIVOT, Arg, Function, Output
 from kindsl.ir.schedule import sanitize, schedule
 from kindsl.model import Robot
 
@@ -38,7 +39,8 @@ OPTIONAL = {
     "params": ("None", "default: the model's defaults, PARAM_DEFAULTS"),
 }
 # Names the generated bodies use besides their arguments and outputs.
-_RESERVED = ("m", "np", "math", "batch", "p", "self", "fname", "names", "arrays", "result",
+_RESERVED = ("m", "np", "math", "contextlib", "batch", "p", "self", "fname", "names",
+             "arrays", "result",
              "given", "out", "dst", "src", *keyword.kwlist, *keyword.softkwlist,
              "GRAVITY", "ZERO6", "PARAMS", "PARAM_DEFAULTS", "JOINTS", "FRAMES", "NQ", "NV")
 
@@ -127,6 +129,7 @@ def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
     return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": doc,
             "counts": counts_text(fn), "outputs": outs, "checks": checks,
             "has_params": has_params, "returns": ret, "lookup": _lookup(fn, ctx),
+            "pivot_rows": status_rows(fn),
             "inputs": [a.name for a in fn.inputs], **sig}
 
 
@@ -147,7 +150,7 @@ class PythonBackend:
         syn = PythonSyntax()
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
         sections = []
-        for sec in schedule(fn, syn, frozenset(reserved)):
+        for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT])):
             lines = []
             for st in sec.statements:
                 if st.kind == "temp":

@@ -448,13 +448,15 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
 }
 
 /* L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations). */
-void fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real L[restrict 25])
+int fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real L[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[4], q[2]};
     double trig_s[2];
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
+    /* -- the factorisation's pivots, filled below */
+    fancy_real pivot[5];
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
@@ -497,18 +499,24 @@ void fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *re
     L[22] = -(0.8644104647740996*t12);
     L[15] = -(0.7071067811865475*t23);
     L[17] = 0.7071067811865475*t21;
-    const fancy_real t25 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21));
-    L[12] = t25;
-    const fancy_real t26 = 1.0/t25;
-    const fancy_real t27 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t26;
-    L[10] = t27;
-    const fancy_real t28 = c_jE*t12*t26;
-    L[11] = 0.7472054516109748*t28;
-    const fancy_real t29 = sqrt(4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t28*t28));
-    L[6] = t29;
-    const fancy_real t30 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t27*t28))*(1.0/t29);
-    L[5] = t30;
-    L[0] = sqrt(t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t27*t27 - t30*t30);
+    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21);
+    pivot[2] = t25;
+    const fancy_real t26 = sqrt(t25);
+    L[12] = t26;
+    const fancy_real t27 = 1.0/t26;
+    const fancy_real t28 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t27;
+    L[10] = t28;
+    const fancy_real t29 = c_jE*t12*t27;
+    L[11] = 0.7472054516109748*t29;
+    const fancy_real t30 = 4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t29*t29);
+    pivot[3] = t30;
+    const fancy_real t31 = sqrt(t30);
+    L[6] = t31;
+    const fancy_real t32 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t28*t29))*(1.0/t31);
+    L[5] = t32;
+    const fancy_real t33 = t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t28*t28 - t32*t32;
+    pivot[4] = t33;
+    L[0] = sqrt(t33);
     /* -- outputs */
     L[1] = 0.0;
     L[2] = 0.0;
@@ -524,16 +532,27 @@ void fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *re
     L[19] = 0.0;
     L[23] = 0.0;
     L[24] = 0.5784289066082365;
+    pivot[0] = 0.33458;
+    pivot[1] = 2.0;
+    /* -- status: the first pivot that is not positive */
+    if (!(pivot[0] > 0.0)) return 5;
+    if (!(pivot[1] > 0.0)) return 4;
+    if (!(pivot[2] > 0.0)) return 3;
+    if (!(pivot[3] > 0.0)) return 2;
+    if (!(pivot[4] > 0.0)) return 1;
+    return 0;
 }
 
 /* Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations). */
-void fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real Minv[restrict 25])
+int fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real Minv[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[4], q[2]};
     double trig_s[2];
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
+    /* -- the factorisation's pivots, filled below */
+    fancy_real pivot[5];
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
@@ -571,70 +590,88 @@ void fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *r
     /* -- joint-space inertia, link link5 */
     const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
     /* -- L^T L factorisation */
-    const fancy_real t25 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21));
-    const fancy_real t26 = 1.0/t25;
-    const fancy_real t27 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t26;
-    const fancy_real t28 = c_jE*t12*t26;
-    const fancy_real t29 = sqrt(4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t28*t28));
-    const fancy_real t30 = 1.0/t29;
-    const fancy_real t31 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t27*t28))*t30;
-    const fancy_real t32 = sqrt(t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t27*t27 - t31*t31);
-    const fancy_real t33 = 1.0/t32;
+    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21);
+    pivot[2] = t25;
+    const fancy_real t26 = sqrt(t25);
+    const fancy_real t27 = 1.0/t26;
+    const fancy_real t28 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t27;
+    const fancy_real t29 = c_jE*t12*t27;
+    const fancy_real t30 = 4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t29*t29);
+    pivot[3] = t30;
+    const fancy_real t31 = sqrt(t30);
+    const fancy_real t32 = 1.0/t31;
+    const fancy_real t33 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t28*t29))*t32;
+    const fancy_real t34 = t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t28*t28 - t33*t33;
+    pivot[4] = t34;
+    const fancy_real t35 = sqrt(t34);
+    const fancy_real t36 = 1.0/t35;
     /* -- inverse from L */
-    const fancy_real t34 = t30*(t31*t33);
-    const fancy_real t35 = t26*(t27*t33 - 0.7472054516109748*(t28*t34));
-    const fancy_real t36 = t26*(t28*t30);
-    const fancy_real t37 = t23*t33 + t21*t35;
-    const fancy_real t38 = t21*t36;
-    const fancy_real t39 = t21*t26;
-    const fancy_real t40 = 1.728820929548199*(t24*t33) - 0.8644104647740996*(c_jE*t34) + 0.8644104647740996*(t12*t35);
-    const fancy_real t41 = 0.8644104647740996*(c_jE*t30) + 0.6458922117087837*(t12*t36);
-    const fancy_real t42 = t12*t26;
-    Minv[0] = t33*t33;
-    const fancy_real t43 = -(t33*t34);
-    Minv[1] = t43;
-    Minv[5] = t43;
-    Minv[6] = t34*t34 + t30*t30;
-    const fancy_real t44 = -(t33*t35);
-    Minv[2] = t44;
-    Minv[10] = t44;
-    const fancy_real t45 = t34*t35 - 0.7472054516109748*(t30*t36);
-    Minv[7] = t45;
-    Minv[11] = t45;
-    Minv[12] = t35*t35 + 0.5583159869171609*(t36*t36) + t26*t26;
-    const fancy_real t46 = 0.4999999999999999*(t33*t37);
-    Minv[3] = t46;
-    Minv[15] = t46;
-    const fancy_real t47 = -(0.4999999999999999*(t34*t37) - 0.37360272580548737*(t30*t38));
-    Minv[8] = t47;
-    Minv[16] = t47;
-    const fancy_real t48 = -(0.4999999999999999*(t35*t37) + 0.2791579934585804*(t36*t38) + 0.4999999999999999*(t26*t39));
-    Minv[13] = t48;
-    Minv[17] = t48;
-    Minv[18] = 0.2499999999999999*(t37*t37) + 0.13957899672929017*(t38*t38) + 0.2499999999999999*(t39*t39) + 0.4999999999999999;
-    const fancy_real t49 = -(1.728820929548199*(t33*t40));
-    Minv[4] = t49;
-    Minv[20] = t49;
-    const fancy_real t50 = 1.728820929548199*(t34*t40 - t30*t41);
-    Minv[9] = t50;
-    Minv[21] = t50;
-    const fancy_real t51 = 1.728820929548199*(t35*t40) + 1.2917844234175675*(t36*t41) + 1.4944109032219497*(t26*t42);
-    Minv[14] = t51;
-    Minv[22] = t51;
-    const fancy_real t52 = -(0.8644104647740993*(t37*t40) + 0.6458922117087836*(t38*t41) + 0.7472054516109747*(t39*t42));
-    Minv[19] = t52;
-    Minv[23] = t52;
-    Minv[24] = 2.9888218064438994*(t40*t40 + t41*t41) + 2.2332639476686436*(t42*t42) + 2.9888218064438994;
+    const fancy_real t37 = t32*(t33*t36);
+    const fancy_real t38 = t27*(t28*t36 - 0.7472054516109748*(t29*t37));
+    const fancy_real t39 = t27*(t29*t32);
+    const fancy_real t40 = t23*t36 + t21*t38;
+    const fancy_real t41 = t21*t39;
+    const fancy_real t42 = t21*t27;
+    const fancy_real t43 = 1.728820929548199*(t24*t36) - 0.8644104647740996*(c_jE*t37) + 0.8644104647740996*(t12*t38);
+    const fancy_real t44 = 0.8644104647740996*(c_jE*t32) + 0.6458922117087837*(t12*t39);
+    const fancy_real t45 = t12*t27;
+    Minv[0] = t36*t36;
+    const fancy_real t46 = -(t36*t37);
+    Minv[1] = t46;
+    Minv[5] = t46;
+    Minv[6] = t37*t37 + t32*t32;
+    const fancy_real t47 = -(t36*t38);
+    Minv[2] = t47;
+    Minv[10] = t47;
+    const fancy_real t48 = t37*t38 - 0.7472054516109748*(t32*t39);
+    Minv[7] = t48;
+    Minv[11] = t48;
+    Minv[12] = t38*t38 + 0.5583159869171609*(t39*t39) + t27*t27;
+    const fancy_real t49 = 0.4999999999999999*(t36*t40);
+    Minv[3] = t49;
+    Minv[15] = t49;
+    const fancy_real t50 = -(0.4999999999999999*(t37*t40) - 0.37360272580548737*(t32*t41));
+    Minv[8] = t50;
+    Minv[16] = t50;
+    const fancy_real t51 = -(0.4999999999999999*(t38*t40) + 0.2791579934585804*(t39*t41) + 0.4999999999999999*(t27*t42));
+    Minv[13] = t51;
+    Minv[17] = t51;
+    Minv[18] = 0.2499999999999999*(t40*t40) + 0.13957899672929017*(t41*t41) + 0.2499999999999999*(t42*t42) + 0.4999999999999999;
+    const fancy_real t52 = -(1.728820929548199*(t36*t43));
+    Minv[4] = t52;
+    Minv[20] = t52;
+    const fancy_real t53 = 1.728820929548199*(t37*t43 - t32*t44);
+    Minv[9] = t53;
+    Minv[21] = t53;
+    const fancy_real t54 = 1.728820929548199*(t38*t43) + 1.2917844234175675*(t39*t44) + 1.4944109032219497*(t27*t45);
+    Minv[14] = t54;
+    Minv[22] = t54;
+    const fancy_real t55 = -(0.8644104647740993*(t40*t43) + 0.6458922117087836*(t41*t44) + 0.7472054516109747*(t42*t45));
+    Minv[19] = t55;
+    Minv[23] = t55;
+    Minv[24] = 2.9888218064438994*(t43*t43 + t44*t44) + 2.2332639476686436*(t45*t45) + 2.9888218064438994;
+    /* -- outputs */
+    pivot[0] = 0.33458;
+    pivot[1] = 2.0;
+    /* -- status: the first pivot that is not positive */
+    if (!(pivot[0] > 0.0)) return 5;
+    if (!(pivot[1] > 0.0)) return 4;
+    if (!(pivot[2] > 0.0)) return 3;
+    if (!(pivot[3] > 0.0)) return 2;
+    if (!(pivot[4] > 0.0)) return 1;
+    return 0;
 }
 
 /* Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
-void fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real qdd[restrict 5])
+int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real qdd[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
     double trig_s[3];
     double trig_c[3];
     kindsl_sincos(3, trig_x, trig_s, trig_c);
+    /* -- the factorisation's pivots, filled below */
+    fancy_real pivot[5];
     /* -- joint sin/cos, link link1 */
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
@@ -729,32 +766,48 @@ void fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     /* -- joint-space inertia, link link5 */
     const fancy_real t54 = 0.5*t52 + (0.5*(s_jC*(c_jE + t41)) - c_jC*(t34 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t52);
     /* -- L^T L factorisation */
-    const fancy_real t55 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t39) - 0.7472054516109748*(t43*t43) - 0.4999999999999999*(t51*t51));
-    const fancy_real t56 = 1.0/t55;
-    const fancy_real t57 = (t50 + 1.4944109032219497*(t43*t54) + 0.4999999999999999*(t51*t53))*t56;
-    const fancy_real t58 = c_jE*t43*t56;
-    const fancy_real t59 = sqrt(4.0 - 0.7472054516109748*t31 - 0.5583159869171609*(t58*t58));
-    const fancy_real t60 = 1.0/t59;
-    const fancy_real t61 = (t47 + 4.0*p->ll - 1.4944109032219497*(c_jE*t54) - 0.7472054516109748*(t57*t58))*t60;
-    const fancy_real t62 = sqrt(t48 - 2.9888218064438994*(t54*t54) - 0.4999999999999999*(t53*t53) - t57*t57 - t61*t61);
-    const fancy_real t63 = 1.0/t62;
+    const fancy_real t55 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t39) - 0.7472054516109748*(t43*t43) - 0.4999999999999999*(t51*t51);
+    pivot[2] = t55;
+    const fancy_real t56 = sqrt(t55);
+    const fancy_real t57 = 1.0/t56;
+    const fancy_real t58 = (t50 + 1.4944109032219497*(t43*t54) + 0.4999999999999999*(t51*t53))*t57;
+    const fancy_real t59 = c_jE*t43*t57;
+    const fancy_real t60 = 4.0 - 0.7472054516109748*t31 - 0.5583159869171609*(t59*t59);
+    pivot[3] = t60;
+    const fancy_real t61 = sqrt(t60);
+    const fancy_real t62 = 1.0/t61;
+    const fancy_real t63 = (t47 + 4.0*p->ll - 1.4944109032219497*(c_jE*t54) - 0.7472054516109748*(t58*t59))*t62;
+    const fancy_real t64 = t48 - 2.9888218064438994*(t54*t54) - 0.4999999999999999*(t53*t53) - t58*t58 - t63*t63;
+    pivot[4] = t64;
+    const fancy_real t65 = sqrt(t64);
+    const fancy_real t66 = 1.0/t65;
     /* -- outputs */
-    const fancy_real t64 = tau[0] + (0.5*(p->m1*t1) - (t30 - (p->ll*t29 - q[1]*(2.0*t4 + t28))));
-    const fancy_real t65 = tau[2] + (1.3345799999999997*t9 - 0.5*a_link3_y + (1.5*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q[3]*t25)));
-    const fancy_real t66 = tau[3] + t27;
-    const fancy_real t67 = tau[4] + t22;
+    const fancy_real t67 = tau[0] + (0.5*(p->m1*t1) - (t30 - (p->ll*t29 - q[1]*(2.0*t4 + t28))));
+    const fancy_real t68 = tau[2] + (1.3345799999999997*t9 - 0.5*a_link3_y + (1.5*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q[3]*t25)));
+    const fancy_real t69 = tau[3] + t27;
+    const fancy_real t70 = tau[4] + t22;
     /* -- L^T L solve */
-    const fancy_real t68 = t56*(t65 + 1.4944109032219497*(t43*t67) - 0.4999999999999999*(t51*t66));
-    const fancy_real t69 = t60*(tau[1] + t29 - 1.4944109032219497*(c_jE*t67) - 0.7472054516109748*(t58*t68));
-    const fancy_real t70 = t63*(t64 - 2.9888218064438994*(t54*t67) + 0.4999999999999999*(t53*t66) - t57*t68 - t61*t69);
-    const fancy_real t71 = t63*t70;
-    qdd[0] = t71;
-    const fancy_real t72 = t60*(t69 - t61*t71);
-    qdd[1] = t72;
-    const fancy_real t73 = t56*(t68 - t57*t71 - 0.7472054516109748*(t58*t72));
-    qdd[2] = t73;
-    qdd[3] = 0.4999999999999999*(t66 + t53*t71 - t51*t73);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t67 - t54*t71) - 0.8644104647740996*(c_jE*t72) + 0.8644104647740996*(t43*t73));
+    const fancy_real t71 = t57*(t68 + 1.4944109032219497*(t43*t70) - 0.4999999999999999*(t51*t69));
+    const fancy_real t72 = t62*(tau[1] + t29 - 1.4944109032219497*(c_jE*t70) - 0.7472054516109748*(t59*t71));
+    const fancy_real t73 = t66*(t67 - 2.9888218064438994*(t54*t70) + 0.4999999999999999*(t53*t69) - t58*t71 - t63*t72);
+    const fancy_real t74 = t66*t73;
+    qdd[0] = t74;
+    const fancy_real t75 = t62*(t72 - t63*t74);
+    qdd[1] = t75;
+    const fancy_real t76 = t57*(t71 - t58*t74 - 0.7472054516109748*(t59*t75));
+    qdd[2] = t76;
+    qdd[3] = 0.4999999999999999*(t69 + t53*t74 - t51*t76);
+    qdd[4] = 1.728820929548199*(1.728820929548199*(t70 - t54*t74) - 0.8644104647740996*(c_jE*t75) + 0.8644104647740996*(t43*t76));
+    /* -- outputs */
+    pivot[0] = 0.33458;
+    pivot[1] = 2.0;
+    /* -- status: the first pivot that is not positive */
+    if (!(pivot[0] > 0.0)) return 5;
+    if (!(pivot[1] > 0.0)) return 4;
+    if (!(pivot[2] > 0.0)) return 3;
+    if (!(pivot[3] > 0.0)) return 2;
+    if (!(pivot[4] > 0.0)) return 1;
+    return 0;
 }
 
 /* Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations). */
@@ -1085,13 +1138,15 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
 }
 
 /* Forward dynamics: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
-void fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real qdd[restrict 5])
+int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real qdd[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
     double trig_s[3];
     double trig_c[3];
     kindsl_sincos(3, trig_x, trig_s, trig_c);
+    /* -- the factorisation's pivots, filled below */
+    fancy_real pivot[5];
     /* -- joint sin/cos, link link1 */
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
@@ -1185,31 +1240,47 @@ void fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     /* -- joint-space inertia, link link5 */
     const fancy_real t58 = 0.5*t56 + (0.5*(s_jC*(c_jE + t45)) - c_jC*(t38 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t56);
     /* -- L^T L factorisation */
-    const fancy_real t59 = sqrt(2.0037399999999996 - (0.33208*(s_jE*s_jE) - t43) - 0.7472054516109748*(t47*t47) - 0.4999999999999999*(t55*t55));
-    const fancy_real t60 = 1.0/t59;
-    const fancy_real t61 = (t54 + 1.4944109032219497*(t47*t58) + 0.4999999999999999*(t55*t57))*t60;
-    const fancy_real t62 = c_jE*t47*t60;
-    const fancy_real t63 = sqrt(4.0 - 0.7472054516109748*t35 - 0.5583159869171609*(t62*t62));
-    const fancy_real t64 = 1.0/t63;
-    const fancy_real t65 = (t51 + 4.0*p->ll - 1.4944109032219497*(c_jE*t58) - 0.7472054516109748*(t61*t62))*t64;
-    const fancy_real t66 = sqrt(t52 - 2.9888218064438994*(t58*t58) - 0.4999999999999999*(t57*t57) - t61*t61 - t65*t65);
-    const fancy_real t67 = 1.0/t66;
+    const fancy_real t59 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t43) - 0.7472054516109748*(t47*t47) - 0.4999999999999999*(t55*t55);
+    pivot[2] = t59;
+    const fancy_real t60 = sqrt(t59);
+    const fancy_real t61 = 1.0/t60;
+    const fancy_real t62 = (t54 + 1.4944109032219497*(t47*t58) + 0.4999999999999999*(t55*t57))*t61;
+    const fancy_real t63 = c_jE*t47*t61;
+    const fancy_real t64 = 4.0 - 0.7472054516109748*t35 - 0.5583159869171609*(t63*t63);
+    pivot[3] = t64;
+    const fancy_real t65 = sqrt(t64);
+    const fancy_real t66 = 1.0/t65;
+    const fancy_real t67 = (t51 + 4.0*p->ll - 1.4944109032219497*(c_jE*t58) - 0.7472054516109748*(t62*t63))*t66;
+    const fancy_real t68 = t52 - 2.9888218064438994*(t58*t58) - 0.4999999999999999*(t57*t57) - t62*t62 - t67*t67;
+    pivot[4] = t68;
+    const fancy_real t69 = sqrt(t68);
+    const fancy_real t70 = 1.0/t69;
     /* -- outputs */
-    const fancy_real t68 = tau[2] + (f_ext[20] + (1.3345799999999997*t9 - 0.5*a_link3_y) + (f_ext[25] + 1.5*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q[3]*t27)));
-    const fancy_real t69 = tau[3] + t29;
-    const fancy_real t70 = tau[4] + t22;
+    const fancy_real t71 = tau[2] + (f_ext[20] + (1.3345799999999997*t9 - 0.5*a_link3_y) + (f_ext[25] + 1.5*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q[3]*t27)));
+    const fancy_real t72 = tau[3] + t29;
+    const fancy_real t73 = tau[4] + t22;
     /* -- L^T L solve */
-    const fancy_real t71 = t60*(t68 + 1.4944109032219497*(t47*t70) - 0.4999999999999999*(t55*t69));
-    const fancy_real t72 = t64*(tau[1] + t33 - 1.4944109032219497*(c_jE*t70) - 0.7472054516109748*(t62*t71));
-    const fancy_real t73 = t67*(tau[0] + t34 - 2.9888218064438994*(t58*t70) + 0.4999999999999999*(t57*t69) - t61*t71 - t65*t72);
-    const fancy_real t74 = t67*t73;
-    qdd[0] = t74;
-    const fancy_real t75 = t64*(t72 - t65*t74);
-    qdd[1] = t75;
-    const fancy_real t76 = t60*(t71 - t61*t74 - 0.7472054516109748*(t62*t75));
-    qdd[2] = t76;
-    qdd[3] = 0.4999999999999999*(t69 + t57*t74 - t55*t76);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t70 - t58*t74) - 0.8644104647740996*(c_jE*t75) + 0.8644104647740996*(t47*t76));
+    const fancy_real t74 = t61*(t71 + 1.4944109032219497*(t47*t73) - 0.4999999999999999*(t55*t72));
+    const fancy_real t75 = t66*(tau[1] + t33 - 1.4944109032219497*(c_jE*t73) - 0.7472054516109748*(t63*t74));
+    const fancy_real t76 = t70*(tau[0] + t34 - 2.9888218064438994*(t58*t73) + 0.4999999999999999*(t57*t72) - t62*t74 - t67*t75);
+    const fancy_real t77 = t70*t76;
+    qdd[0] = t77;
+    const fancy_real t78 = t66*(t75 - t67*t77);
+    qdd[1] = t78;
+    const fancy_real t79 = t61*(t74 - t62*t77 - 0.7472054516109748*(t63*t78));
+    qdd[2] = t79;
+    qdd[3] = 0.4999999999999999*(t72 + t57*t77 - t55*t79);
+    qdd[4] = 1.728820929548199*(1.728820929548199*(t73 - t58*t77) - 0.8644104647740996*(c_jE*t78) + 0.8644104647740996*(t47*t79));
+    /* -- outputs */
+    pivot[0] = 0.33458;
+    pivot[1] = 2.0;
+    /* -- status: the first pivot that is not positive */
+    if (!(pivot[0] > 0.0)) return 5;
+    if (!(pivot[1] > 0.0)) return 4;
+    if (!(pivot[2] > 0.0)) return 3;
+    if (!(pivot[3] > 0.0)) return 2;
+    if (!(pivot[4] > 0.0)) return 1;
+    return 0;
 }
 
 /* fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */

@@ -117,10 +117,11 @@ void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fan
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param L[25] output: 5 x 5, L, row-major
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
  *
  * Cost: 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
  */
-void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_real L[25]);
+int fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_real L[25]);
 
 /**
  * Inverse of M(q).
@@ -129,10 +130,11 @@ void fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_re
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param Minv[25] output: 5 x 5, M(q)^-1, row-major
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
  *
  * Cost: 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
  */
-void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_real Minv[25]);
+int fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_real Minv[25]);
 
 /**
  * Forward dynamics.
@@ -144,10 +146,11 @@ void fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_r
  * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
  *
  * Cost: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
  */
-void fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5]);
+int fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5]);
 
 /**
  * Poses of every frame in the base frame.
@@ -188,10 +191,11 @@ void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
  * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
  *
  * Cost: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
  */
-void fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real qdd[5]);
+int fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real qdd[5]);
 
 /**
  * fr_base0_T_fr_link1.

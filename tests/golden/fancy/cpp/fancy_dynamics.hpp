@@ -100,18 +100,20 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param L output (5 x 5): L
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
 /// Cost: 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
 template <typename Scalar>
-void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L);
+int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L);
 
 /// Inverse of M(q).
 /// M(q)^-1 from its L^T L factor, row-major.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param Minv output (5 x 5): M(q)^-1
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
 /// Cost: 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
 template <typename Scalar>
-void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv);
+int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv);
 
 /// Forward dynamics.
 /// Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
@@ -121,9 +123,10 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
 /// Cost: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
-void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
+int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
 
 /// Poses of every frame in the base frame.
 /// poses[16 k .. 16 k + 15]: 4x4 row-major base_T_frame of frame k (the FRAME_ constants), mapping frame to base coordinates.
@@ -156,9 +159,10 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
 /// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
 /// Cost: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
-void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
+int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
 
 /// fr_base0_T_fr_link1.
 /// 4x4 row-major homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
@@ -256,12 +260,12 @@ extern template void inverse_dynamics<double>(const Eigen::Matrix<double, 5, 1>&
 extern template void gravity_terms<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& g);
 extern template void coriolis_terms<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Params<double>& p, Eigen::Matrix<double, 5, 1>& c);
 extern template void joint_space_inertia<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& M);
-extern template void inertia_factor<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& L);
-extern template void inertia_inverse<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& Minv);
-extern template void forward_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
+extern template int inertia_factor<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& L);
+extern template int inertia_inverse<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& Minv);
+extern template int forward_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
 extern template void forward_kinematics<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, std::array<Eigen::Matrix<double, 4, 4>, 12>& poses);
 extern template void inverse_dynamics_fext<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity, const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
-extern template void forward_dynamics_fext<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
+extern template int forward_dynamics_fext<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
 extern template void transform_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
@@ -276,12 +280,12 @@ extern template void inverse_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q
 extern template void gravity_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
 extern template void coriolis_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
 extern template void joint_space_inertia<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& M);
-extern template void inertia_factor<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& L);
-extern template void inertia_inverse<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& Minv);
-extern template void forward_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
+extern template int inertia_factor<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& L);
+extern template int inertia_inverse<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& Minv);
+extern template int forward_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
 extern template void forward_kinematics<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, std::array<Eigen::Matrix<float, 4, 4>, 12>& poses);
 extern template void inverse_dynamics_fext<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
-extern template void forward_dynamics_fext<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
+extern template int forward_dynamics_fext<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
 extern template void transform_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);

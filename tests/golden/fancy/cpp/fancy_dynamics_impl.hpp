@@ -475,7 +475,7 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
 
 // L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
 template <typename Scalar>
-void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L)
+int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L)
 {
     using std::cos;
     using std::sin;
@@ -485,6 +485,8 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     Scalar trig_s[2];
     Scalar trig_c[2];
     kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- the factorisation's pivots, filled below
+    Scalar pivot[5];
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[0];
     const Scalar s_jE = trig_s[0];
@@ -527,18 +529,24 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     L(4, 2) = -(Scalar(0.8644104647740996)*t12);
     L(3, 0) = -(Scalar(0.7071067811865475)*t23);
     L(3, 2) = Scalar(0.7071067811865475)*t21;
-    const Scalar t25 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21));
-    L(2, 2) = t25;
-    const Scalar t26 = Scalar(1.0)/t25;
-    const Scalar t27 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t26;
-    L(2, 0) = t27;
-    const Scalar t28 = c_jE*t12*t26;
-    L(2, 1) = Scalar(0.7472054516109748)*t28;
-    const Scalar t29 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t28*t28));
-    L(1, 1) = t29;
-    const Scalar t30 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t27*t28))*(Scalar(1.0)/t29);
-    L(1, 0) = t30;
-    L(0, 0) = sqrt(t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t27*t27 - t30*t30);
+    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21);
+    pivot[2] = t25;
+    const Scalar t26 = sqrt(t25);
+    L(2, 2) = t26;
+    const Scalar t27 = Scalar(1.0)/t26;
+    const Scalar t28 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t27;
+    L(2, 0) = t28;
+    const Scalar t29 = c_jE*t12*t27;
+    L(2, 1) = Scalar(0.7472054516109748)*t29;
+    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t29*t29);
+    pivot[3] = t30;
+    const Scalar t31 = sqrt(t30);
+    L(1, 1) = t31;
+    const Scalar t32 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t28*t29))*(Scalar(1.0)/t31);
+    L(1, 0) = t32;
+    const Scalar t33 = t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t28*t28 - t32*t32;
+    pivot[4] = t33;
+    L(0, 0) = sqrt(t33);
     // -- outputs
     L(0, 1) = Scalar(0.0);
     L(0, 2) = Scalar(0.0);
@@ -554,11 +562,20 @@ void inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     L(3, 4) = Scalar(0.0);
     L(4, 3) = Scalar(0.0);
     L(4, 4) = Scalar(0.5784289066082365);
+    pivot[0] = Scalar(0.33458);
+    pivot[1] = Scalar(2.0);
+    // -- status: the first pivot that is not positive
+    if (!(pivot[0] > Scalar(0))) return 5;
+    if (!(pivot[1] > Scalar(0))) return 4;
+    if (!(pivot[2] > Scalar(0))) return 3;
+    if (!(pivot[3] > Scalar(0))) return 2;
+    if (!(pivot[4] > Scalar(0))) return 1;
+    return 0;
 }
 
 // Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
 template <typename Scalar>
-void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv)
+int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv)
 {
     using std::cos;
     using std::sin;
@@ -568,6 +585,8 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
     Scalar trig_s[2];
     Scalar trig_c[2];
     kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- the factorisation's pivots, filled below
+    Scalar pivot[5];
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[0];
     const Scalar s_jE = trig_s[0];
@@ -605,65 +624,81 @@ void inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>&
     // -- joint-space inertia, link link5
     const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
     // -- L^T L factorisation
-    const Scalar t25 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21));
-    const Scalar t26 = Scalar(1.0)/t25;
-    const Scalar t27 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t26;
-    const Scalar t28 = c_jE*t12*t26;
-    const Scalar t29 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t28*t28));
-    const Scalar t30 = Scalar(1.0)/t29;
-    const Scalar t31 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t27*t28))*t30;
-    const Scalar t32 = sqrt(t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t27*t27 - t31*t31);
-    const Scalar t33 = Scalar(1.0)/t32;
+    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21);
+    pivot[2] = t25;
+    const Scalar t26 = sqrt(t25);
+    const Scalar t27 = Scalar(1.0)/t26;
+    const Scalar t28 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t27;
+    const Scalar t29 = c_jE*t12*t27;
+    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t29*t29);
+    pivot[3] = t30;
+    const Scalar t31 = sqrt(t30);
+    const Scalar t32 = Scalar(1.0)/t31;
+    const Scalar t33 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t28*t29))*t32;
+    const Scalar t34 = t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t28*t28 - t33*t33;
+    pivot[4] = t34;
+    const Scalar t35 = sqrt(t34);
+    const Scalar t36 = Scalar(1.0)/t35;
     // -- inverse from L
-    const Scalar t34 = t30*(t31*t33);
-    const Scalar t35 = t26*(t27*t33 - Scalar(0.7472054516109748)*(t28*t34));
-    const Scalar t36 = t26*(t28*t30);
-    const Scalar t37 = t23*t33 + t21*t35;
-    const Scalar t38 = t21*t36;
-    const Scalar t39 = t21*t26;
-    const Scalar t40 = Scalar(1.728820929548199)*(t24*t33) - Scalar(0.8644104647740996)*(c_jE*t34) + Scalar(0.8644104647740996)*(t12*t35);
-    const Scalar t41 = Scalar(0.8644104647740996)*(c_jE*t30) + Scalar(0.6458922117087837)*(t12*t36);
-    const Scalar t42 = t12*t26;
-    Minv(0, 0) = t33*t33;
-    const Scalar t43 = -(t33*t34);
-    Minv(0, 1) = t43;
-    Minv(1, 0) = t43;
-    Minv(1, 1) = t34*t34 + t30*t30;
-    const Scalar t44 = -(t33*t35);
-    Minv(0, 2) = t44;
-    Minv(2, 0) = t44;
-    const Scalar t45 = t34*t35 - Scalar(0.7472054516109748)*(t30*t36);
-    Minv(1, 2) = t45;
-    Minv(2, 1) = t45;
-    Minv(2, 2) = t35*t35 + Scalar(0.5583159869171609)*(t36*t36) + t26*t26;
-    const Scalar t46 = Scalar(0.4999999999999999)*(t33*t37);
-    Minv(0, 3) = t46;
-    Minv(3, 0) = t46;
-    const Scalar t47 = -(Scalar(0.4999999999999999)*(t34*t37) - Scalar(0.37360272580548737)*(t30*t38));
-    Minv(1, 3) = t47;
-    Minv(3, 1) = t47;
-    const Scalar t48 = -(Scalar(0.4999999999999999)*(t35*t37) + Scalar(0.2791579934585804)*(t36*t38) + Scalar(0.4999999999999999)*(t26*t39));
-    Minv(2, 3) = t48;
-    Minv(3, 2) = t48;
-    Minv(3, 3) = Scalar(0.2499999999999999)*(t37*t37) + Scalar(0.13957899672929017)*(t38*t38) + Scalar(0.2499999999999999)*(t39*t39) + Scalar(0.4999999999999999);
-    const Scalar t49 = -(Scalar(1.728820929548199)*(t33*t40));
-    Minv(0, 4) = t49;
-    Minv(4, 0) = t49;
-    const Scalar t50 = Scalar(1.728820929548199)*(t34*t40 - t30*t41);
-    Minv(1, 4) = t50;
-    Minv(4, 1) = t50;
-    const Scalar t51 = Scalar(1.728820929548199)*(t35*t40) + Scalar(1.2917844234175675)*(t36*t41) + Scalar(1.4944109032219497)*(t26*t42);
-    Minv(2, 4) = t51;
-    Minv(4, 2) = t51;
-    const Scalar t52 = -(Scalar(0.8644104647740993)*(t37*t40) + Scalar(0.6458922117087836)*(t38*t41) + Scalar(0.7472054516109747)*(t39*t42));
-    Minv(3, 4) = t52;
-    Minv(4, 3) = t52;
-    Minv(4, 4) = Scalar(2.9888218064438994)*(t40*t40 + t41*t41) + Scalar(2.2332639476686436)*(t42*t42) + Scalar(2.9888218064438994);
+    const Scalar t37 = t32*(t33*t36);
+    const Scalar t38 = t27*(t28*t36 - Scalar(0.7472054516109748)*(t29*t37));
+    const Scalar t39 = t27*(t29*t32);
+    const Scalar t40 = t23*t36 + t21*t38;
+    const Scalar t41 = t21*t39;
+    const Scalar t42 = t21*t27;
+    const Scalar t43 = Scalar(1.728820929548199)*(t24*t36) - Scalar(0.8644104647740996)*(c_jE*t37) + Scalar(0.8644104647740996)*(t12*t38);
+    const Scalar t44 = Scalar(0.8644104647740996)*(c_jE*t32) + Scalar(0.6458922117087837)*(t12*t39);
+    const Scalar t45 = t12*t27;
+    Minv(0, 0) = t36*t36;
+    const Scalar t46 = -(t36*t37);
+    Minv(0, 1) = t46;
+    Minv(1, 0) = t46;
+    Minv(1, 1) = t37*t37 + t32*t32;
+    const Scalar t47 = -(t36*t38);
+    Minv(0, 2) = t47;
+    Minv(2, 0) = t47;
+    const Scalar t48 = t37*t38 - Scalar(0.7472054516109748)*(t32*t39);
+    Minv(1, 2) = t48;
+    Minv(2, 1) = t48;
+    Minv(2, 2) = t38*t38 + Scalar(0.5583159869171609)*(t39*t39) + t27*t27;
+    const Scalar t49 = Scalar(0.4999999999999999)*(t36*t40);
+    Minv(0, 3) = t49;
+    Minv(3, 0) = t49;
+    const Scalar t50 = -(Scalar(0.4999999999999999)*(t37*t40) - Scalar(0.37360272580548737)*(t32*t41));
+    Minv(1, 3) = t50;
+    Minv(3, 1) = t50;
+    const Scalar t51 = -(Scalar(0.4999999999999999)*(t38*t40) + Scalar(0.2791579934585804)*(t39*t41) + Scalar(0.4999999999999999)*(t27*t42));
+    Minv(2, 3) = t51;
+    Minv(3, 2) = t51;
+    Minv(3, 3) = Scalar(0.2499999999999999)*(t40*t40) + Scalar(0.13957899672929017)*(t41*t41) + Scalar(0.2499999999999999)*(t42*t42) + Scalar(0.4999999999999999);
+    const Scalar t52 = -(Scalar(1.728820929548199)*(t36*t43));
+    Minv(0, 4) = t52;
+    Minv(4, 0) = t52;
+    const Scalar t53 = Scalar(1.728820929548199)*(t37*t43 - t32*t44);
+    Minv(1, 4) = t53;
+    Minv(4, 1) = t53;
+    const Scalar t54 = Scalar(1.728820929548199)*(t38*t43) + Scalar(1.2917844234175675)*(t39*t44) + Scalar(1.4944109032219497)*(t27*t45);
+    Minv(2, 4) = t54;
+    Minv(4, 2) = t54;
+    const Scalar t55 = -(Scalar(0.8644104647740993)*(t40*t43) + Scalar(0.6458922117087836)*(t41*t44) + Scalar(0.7472054516109747)*(t42*t45));
+    Minv(3, 4) = t55;
+    Minv(4, 3) = t55;
+    Minv(4, 4) = Scalar(2.9888218064438994)*(t43*t43 + t44*t44) + Scalar(2.2332639476686436)*(t45*t45) + Scalar(2.9888218064438994);
+    // -- outputs
+    pivot[0] = Scalar(0.33458);
+    pivot[1] = Scalar(2.0);
+    // -- status: the first pivot that is not positive
+    if (!(pivot[0] > Scalar(0))) return 5;
+    if (!(pivot[1] > Scalar(0))) return 4;
+    if (!(pivot[2] > Scalar(0))) return 3;
+    if (!(pivot[3] > Scalar(0))) return 2;
+    if (!(pivot[4] > Scalar(0))) return 1;
+    return 0;
 }
 
 // Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
-void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
+int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
 {
     using std::cos;
     using std::sin;
@@ -673,6 +708,8 @@ void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     Scalar trig_s[3];
     Scalar trig_c[3];
     kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- the factorisation's pivots, filled below
+    Scalar pivot[5];
     // -- joint sin/cos, link link1
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
@@ -767,32 +804,48 @@ void forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     // -- joint-space inertia, link link5
     const Scalar t54 = Scalar(0.5)*t52 + (Scalar(0.5)*(s_jC*(c_jE + t41)) - c_jC*(t34 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t52);
     // -- L^T L factorisation
-    const Scalar t55 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t39) - Scalar(0.7472054516109748)*(t43*t43) - Scalar(0.4999999999999999)*(t51*t51));
-    const Scalar t56 = Scalar(1.0)/t55;
-    const Scalar t57 = (t50 + Scalar(1.4944109032219497)*(t43*t54) + Scalar(0.4999999999999999)*(t51*t53))*t56;
-    const Scalar t58 = c_jE*t43*t56;
-    const Scalar t59 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t31 - Scalar(0.5583159869171609)*(t58*t58));
-    const Scalar t60 = Scalar(1.0)/t59;
-    const Scalar t61 = (t47 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t54) - Scalar(0.7472054516109748)*(t57*t58))*t60;
-    const Scalar t62 = sqrt(t48 - Scalar(2.9888218064438994)*(t54*t54) - Scalar(0.4999999999999999)*(t53*t53) - t57*t57 - t61*t61);
-    const Scalar t63 = Scalar(1.0)/t62;
+    const Scalar t55 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t39) - Scalar(0.7472054516109748)*(t43*t43) - Scalar(0.4999999999999999)*(t51*t51);
+    pivot[2] = t55;
+    const Scalar t56 = sqrt(t55);
+    const Scalar t57 = Scalar(1.0)/t56;
+    const Scalar t58 = (t50 + Scalar(1.4944109032219497)*(t43*t54) + Scalar(0.4999999999999999)*(t51*t53))*t57;
+    const Scalar t59 = c_jE*t43*t57;
+    const Scalar t60 = Scalar(4.0) - Scalar(0.7472054516109748)*t31 - Scalar(0.5583159869171609)*(t59*t59);
+    pivot[3] = t60;
+    const Scalar t61 = sqrt(t60);
+    const Scalar t62 = Scalar(1.0)/t61;
+    const Scalar t63 = (t47 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t54) - Scalar(0.7472054516109748)*(t58*t59))*t62;
+    const Scalar t64 = t48 - Scalar(2.9888218064438994)*(t54*t54) - Scalar(0.4999999999999999)*(t53*t53) - t58*t58 - t63*t63;
+    pivot[4] = t64;
+    const Scalar t65 = sqrt(t64);
+    const Scalar t66 = Scalar(1.0)/t65;
     // -- outputs
-    const Scalar t64 = tau(0) + (Scalar(0.5)*(p.m1*t1) - (t30 - (p.ll*t29 - q(1)*(Scalar(2.0)*t4 + t28))));
-    const Scalar t65 = tau(2) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q(3)*t25)));
-    const Scalar t66 = tau(3) + t27;
-    const Scalar t67 = tau(4) + t22;
+    const Scalar t67 = tau(0) + (Scalar(0.5)*(p.m1*t1) - (t30 - (p.ll*t29 - q(1)*(Scalar(2.0)*t4 + t28))));
+    const Scalar t68 = tau(2) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q(3)*t25)));
+    const Scalar t69 = tau(3) + t27;
+    const Scalar t70 = tau(4) + t22;
     // -- L^T L solve
-    const Scalar t68 = t56*(t65 + Scalar(1.4944109032219497)*(t43*t67) - Scalar(0.4999999999999999)*(t51*t66));
-    const Scalar t69 = t60*(tau(1) + t29 - Scalar(1.4944109032219497)*(c_jE*t67) - Scalar(0.7472054516109748)*(t58*t68));
-    const Scalar t70 = t63*(t64 - Scalar(2.9888218064438994)*(t54*t67) + Scalar(0.4999999999999999)*(t53*t66) - t57*t68 - t61*t69);
-    const Scalar t71 = t63*t70;
-    qdd(0) = t71;
-    const Scalar t72 = t60*(t69 - t61*t71);
-    qdd(1) = t72;
-    const Scalar t73 = t56*(t68 - t57*t71 - Scalar(0.7472054516109748)*(t58*t72));
-    qdd(2) = t73;
-    qdd(3) = Scalar(0.4999999999999999)*(t66 + t53*t71 - t51*t73);
-    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t67 - t54*t71) - Scalar(0.8644104647740996)*(c_jE*t72) + Scalar(0.8644104647740996)*(t43*t73));
+    const Scalar t71 = t57*(t68 + Scalar(1.4944109032219497)*(t43*t70) - Scalar(0.4999999999999999)*(t51*t69));
+    const Scalar t72 = t62*(tau(1) + t29 - Scalar(1.4944109032219497)*(c_jE*t70) - Scalar(0.7472054516109748)*(t59*t71));
+    const Scalar t73 = t66*(t67 - Scalar(2.9888218064438994)*(t54*t70) + Scalar(0.4999999999999999)*(t53*t69) - t58*t71 - t63*t72);
+    const Scalar t74 = t66*t73;
+    qdd(0) = t74;
+    const Scalar t75 = t62*(t72 - t63*t74);
+    qdd(1) = t75;
+    const Scalar t76 = t57*(t71 - t58*t74 - Scalar(0.7472054516109748)*(t59*t75));
+    qdd(2) = t76;
+    qdd(3) = Scalar(0.4999999999999999)*(t69 + t53*t74 - t51*t76);
+    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t70 - t54*t74) - Scalar(0.8644104647740996)*(c_jE*t75) + Scalar(0.8644104647740996)*(t43*t76));
+    // -- outputs
+    pivot[0] = Scalar(0.33458);
+    pivot[1] = Scalar(2.0);
+    // -- status: the first pivot that is not positive
+    if (!(pivot[0] > Scalar(0))) return 5;
+    if (!(pivot[1] > Scalar(0))) return 4;
+    if (!(pivot[2] > Scalar(0))) return 3;
+    if (!(pivot[3] > Scalar(0))) return 2;
+    if (!(pivot[4] > Scalar(0))) return 1;
+    return 0;
 }
 
 // Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
@@ -1132,7 +1185,7 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
 
 // Forward dynamics: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
-void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
+int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
 {
     using std::cos;
     using std::sin;
@@ -1142,6 +1195,8 @@ void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     Scalar trig_s[3];
     Scalar trig_c[3];
     kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- the factorisation's pivots, filled below
+    Scalar pivot[5];
     // -- joint sin/cos, link link1
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
@@ -1235,31 +1290,47 @@ void forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     // -- joint-space inertia, link link5
     const Scalar t58 = Scalar(0.5)*t56 + (Scalar(0.5)*(s_jC*(c_jE + t45)) - c_jC*(t38 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t56);
     // -- L^T L factorisation
-    const Scalar t59 = sqrt(Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t43) - Scalar(0.7472054516109748)*(t47*t47) - Scalar(0.4999999999999999)*(t55*t55));
-    const Scalar t60 = Scalar(1.0)/t59;
-    const Scalar t61 = (t54 + Scalar(1.4944109032219497)*(t47*t58) + Scalar(0.4999999999999999)*(t55*t57))*t60;
-    const Scalar t62 = c_jE*t47*t60;
-    const Scalar t63 = sqrt(Scalar(4.0) - Scalar(0.7472054516109748)*t35 - Scalar(0.5583159869171609)*(t62*t62));
-    const Scalar t64 = Scalar(1.0)/t63;
-    const Scalar t65 = (t51 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t58) - Scalar(0.7472054516109748)*(t61*t62))*t64;
-    const Scalar t66 = sqrt(t52 - Scalar(2.9888218064438994)*(t58*t58) - Scalar(0.4999999999999999)*(t57*t57) - t61*t61 - t65*t65);
-    const Scalar t67 = Scalar(1.0)/t66;
+    const Scalar t59 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t43) - Scalar(0.7472054516109748)*(t47*t47) - Scalar(0.4999999999999999)*(t55*t55);
+    pivot[2] = t59;
+    const Scalar t60 = sqrt(t59);
+    const Scalar t61 = Scalar(1.0)/t60;
+    const Scalar t62 = (t54 + Scalar(1.4944109032219497)*(t47*t58) + Scalar(0.4999999999999999)*(t55*t57))*t61;
+    const Scalar t63 = c_jE*t47*t61;
+    const Scalar t64 = Scalar(4.0) - Scalar(0.7472054516109748)*t35 - Scalar(0.5583159869171609)*(t63*t63);
+    pivot[3] = t64;
+    const Scalar t65 = sqrt(t64);
+    const Scalar t66 = Scalar(1.0)/t65;
+    const Scalar t67 = (t51 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t58) - Scalar(0.7472054516109748)*(t62*t63))*t66;
+    const Scalar t68 = t52 - Scalar(2.9888218064438994)*(t58*t58) - Scalar(0.4999999999999999)*(t57*t57) - t62*t62 - t67*t67;
+    pivot[4] = t68;
+    const Scalar t69 = sqrt(t68);
+    const Scalar t70 = Scalar(1.0)/t69;
     // -- outputs
-    const Scalar t68 = tau(2) + (f_ext(20) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q(3)*t27)));
-    const Scalar t69 = tau(3) + t29;
-    const Scalar t70 = tau(4) + t22;
+    const Scalar t71 = tau(2) + (f_ext(20) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q(3)*t27)));
+    const Scalar t72 = tau(3) + t29;
+    const Scalar t73 = tau(4) + t22;
     // -- L^T L solve
-    const Scalar t71 = t60*(t68 + Scalar(1.4944109032219497)*(t47*t70) - Scalar(0.4999999999999999)*(t55*t69));
-    const Scalar t72 = t64*(tau(1) + t33 - Scalar(1.4944109032219497)*(c_jE*t70) - Scalar(0.7472054516109748)*(t62*t71));
-    const Scalar t73 = t67*(tau(0) + t34 - Scalar(2.9888218064438994)*(t58*t70) + Scalar(0.4999999999999999)*(t57*t69) - t61*t71 - t65*t72);
-    const Scalar t74 = t67*t73;
-    qdd(0) = t74;
-    const Scalar t75 = t64*(t72 - t65*t74);
-    qdd(1) = t75;
-    const Scalar t76 = t60*(t71 - t61*t74 - Scalar(0.7472054516109748)*(t62*t75));
-    qdd(2) = t76;
-    qdd(3) = Scalar(0.4999999999999999)*(t69 + t57*t74 - t55*t76);
-    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t70 - t58*t74) - Scalar(0.8644104647740996)*(c_jE*t75) + Scalar(0.8644104647740996)*(t47*t76));
+    const Scalar t74 = t61*(t71 + Scalar(1.4944109032219497)*(t47*t73) - Scalar(0.4999999999999999)*(t55*t72));
+    const Scalar t75 = t66*(tau(1) + t33 - Scalar(1.4944109032219497)*(c_jE*t73) - Scalar(0.7472054516109748)*(t63*t74));
+    const Scalar t76 = t70*(tau(0) + t34 - Scalar(2.9888218064438994)*(t58*t73) + Scalar(0.4999999999999999)*(t57*t72) - t62*t74 - t67*t75);
+    const Scalar t77 = t70*t76;
+    qdd(0) = t77;
+    const Scalar t78 = t66*(t75 - t67*t77);
+    qdd(1) = t78;
+    const Scalar t79 = t61*(t74 - t62*t77 - Scalar(0.7472054516109748)*(t63*t78));
+    qdd(2) = t79;
+    qdd(3) = Scalar(0.4999999999999999)*(t72 + t57*t77 - t55*t79);
+    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t73 - t58*t77) - Scalar(0.8644104647740996)*(c_jE*t78) + Scalar(0.8644104647740996)*(t47*t79));
+    // -- outputs
+    pivot[0] = Scalar(0.33458);
+    pivot[1] = Scalar(2.0);
+    // -- status: the first pivot that is not positive
+    if (!(pivot[0] > Scalar(0))) return 5;
+    if (!(pivot[1] > Scalar(0))) return 4;
+    if (!(pivot[2] > Scalar(0))) return 3;
+    if (!(pivot[3] > Scalar(0))) return 2;
+    if (!(pivot[4] > Scalar(0))) return 1;
+    return 0;
 }
 
 // fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
