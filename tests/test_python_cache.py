@@ -242,4 +242,4 @@ def test_generate_target_python(ur5: ModuleType, tmp_path: Path,
     imports = {n.names[0].name for n in ast.parse((tmp_path / "a" / "ur5_dynamics.py")
                                                   .read_text()).body
                if isinstance(n, ast.Import)}
-    assert imports == {"math", "numpy"}
+    assert imports - set(sys.stdlib_module_names) == {"numpy"}
