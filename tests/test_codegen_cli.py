@@ -95,7 +95,6 @@ def test_no_pairs_writes_scalar_cpp(tmp_path: Path, capsys: pytest.CaptureFixtur
 @pytest.mark.parametrize("args,message", [
     (["--jacobian", "fr_bse:fr_wrist_3"], "no frame 'fr_bse' (did you mean 'fr_base'?)"),
     (["--transform", "fr_base"], "expected A:B"),
-    (["--jacobian", "fr_wrist_3:fr_base"], "is not on the chain"),
     (["--target", "cpp", "--float"], "--float is for the C target"),
     (["--target", "python", "--no-pairs"], "--no-pairs is for the C and C++ targets"),
     (["--target", "octave", "--no-loops"], "--no-loops is for the C and C++ targets"),

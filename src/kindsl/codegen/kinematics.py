@@ -64,28 +64,29 @@ class Chains:
         return vec.mm(vec.transpose(ra), rb), vec.mtv(ra, vec.sub(pb, pa))
 
     def jacobian(self, a: str, b: str) -> list[list[Any]]:
-        """A_J_B (6 x n): rows [angular; linear] of frame B's origin, in A coordinates.
-
-        Frame A must be on B's link or on one of its ancestors.
-        """
+        """A_J_B (6 x n): rows [angular; linear] of frame B's origin relative to frame A,
+        in A coordinates (kindsl.algorithms.jacobian): a joint above B only moves B about
+        its axis, one above A only moves A (B the opposite way as seen from A), joints
+        above both give zero columns."""
         la, lb = self.sm.frame(a).link, self.sm.frame(b).link
-        path = self.ancestors(lb)
-        if la not in path:
-            raise ValueError(f"jacobian {a}:{b}: frame {a} is not on the chain from the base "
-                             f"to {b}")
-        ra, _ = self.frame_pose(la, a)
-        _, pb = self.frame_pose(la, b)
+        ref = self.common(la, lb)
+        ra, _ = self.frame_pose(ref, a)
+        _, pb = self.frame_pose(ref, b)
         n = self.sm.n
         cols: list[list[Any]] = [[0.0] * 6 for _ in range(n)]
-        for c in path[: path.index(la)]:
-            i = c - 1
-            rc, pc = self.link_pose(la, c)
-            z = (rc[0][2], rc[1][2], rc[2][2])
-            if self.sm.joints[i].kind is REV:
-                col = (*z, *vec.cross(z, vec.sub(pb, pc)))
-            else:
-                col = (0.0, 0.0, 0.0, *z)
-            cols[i] = [*vec.mtv(ra, col[:3]), *vec.mtv(ra, col[3:])]
+        for sign, link in ((1.0, lb), (-1.0, la)):  # B's chain, then A's
+            path = self.ancestors(link)
+            for c in path[: path.index(ref)]:
+                i = c - 1
+                rc, pc = self.link_pose(ref, c)
+                z = (rc[0][2], rc[1][2], rc[2][2])
+                if self.sm.joints[i].kind is REV:
+                    col = (*z, *vec.cross(z, vec.sub(pb, pc)))
+                else:
+                    col = (0.0, 0.0, 0.0, *z)
+                cols[i] = [*vec.mtv(ra, col[:3]), *vec.mtv(ra, col[3:])]
+                if sign < 0.0:  # a constant zero stays +0.0
+                    cols[i] = [x if isinstance(x, float) and x == 0.0 else -x for x in cols[i]]
         return [[cols[j][r] for j in range(n)] for r in range(6)]
 
 

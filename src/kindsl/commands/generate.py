@@ -139,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
                                       model_path=args.model, pairs=not args.no_pairs,
                                       loops=not args.no_loops)
             files = generate_files(robot, args.target, options, progress, functions)
-    except ValueError as e:  # e.g. a Jacobian between frames on different branches
+    except ValueError as e:  # a request the generator cannot make: a message
         progress.done()
         return _error(str(e))
     except KindslError:
