@@ -21,7 +21,7 @@ from kindsl.backends import runner
 from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.io.urdf import load_urdf
-from kindsl.ir.schedule import sanitize
+from kindsl.ir.names import sanitize
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
 from urdf_helpers import erd

@@ -20,7 +20,7 @@ from kindsl.backends.octave import function_name
 from kindsl.cli import main
 from kindsl.codegen.functions import build_functions
 from kindsl.ir.function import Function, Output
-from kindsl.ir.schedule import sanitize
+from kindsl.ir.names import sanitize
 
 OCTAVE = shutil.which("octave-cli")
 pytestmark = pytest.mark.skipif(
@@ -88,7 +88,7 @@ def test_every_function_matches_reference(generated: dict[str, Any]) -> None:
                 lines.append(f"{a.name} = {matrix(x[a.name])};")
                 args.append(a.name)
         outs = [f"o{j}" for j in range(len(fn.outputs))]
-        lines.append(f"[{', '.join(outs)}] = {function_name(prefix, fn.name)}"
+        lines.append(f"[{', '.join(outs)}] = {function_name(prefix, fn.ident)}"
                      f"({', '.join(args)});")
         for j in range(len(fn.outputs)):
             lines.append(f"fid = fopen('out_{k}_{j}.txt', 'w'); fprintf(fid, '%.17g\\n', "

@@ -32,11 +32,16 @@ from pathlib import Path
 from types import ModuleType
 
 from kindsl import __version__
-from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.backends.common import (
+    GenerateOptions,
+    generate_files,
+    param_identifiers,
+    write_files,
+)
 from kindsl.backends.runner import CompileError, cache_dir
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.function import Function
-from kindsl.ir.schedule import sanitize
+from kindsl.ir.names import sanitize
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
 
@@ -181,7 +186,7 @@ def batch_declarations(fns: Sequence[Function], robot: Robot) -> list[str]:
         for a in fn.inputs:
             args += [f"const double *{a.name}", f"size_t {a.name}_stride"]
         args += [f"double *{o.name}" for o in fn.outputs]
-        out.append(f"void kb_{sanitize(fn.name)}({', '.join(args)});")
+        out.append(f"void kb_{fn.ident}({', '.join(args)});")
     return out
 
 
@@ -195,7 +200,7 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
              "#include <math.h>", "#include <stddef.h>", "", f'#include "{package}.h"',
              '#include "batch.h"', "", HELPERS]
     for fn, decl in zip(fns, batch_declarations(fns, robot), strict=True):
-        name = sanitize(fn.name)
+        name = fn.ident
         lines += ["", *kernel(fn, name)]
         vec = [f"{a.name} + i * {a.name}_stride, {a.name}_stride" for a in fn.inputs]
         vec += [f"{o.name} + i * {o.size}" for o in fn.outputs]
@@ -207,8 +212,8 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
         for a in fn.inputs:
             if a.kind == "params":
                 lines.append(f"        {c_type(robot)} p;")
-                lines += [f"        p.{sanitize(p.name)} = {a.name}[i * {a.name}_stride + {k}];"
-                          for k, p in enumerate(robot.params)]
+                lines += [f"        p.{ident} = {a.name}[i * {a.name}_stride + {k}];"
+                          for k, ident in enumerate(param_identifiers(robot))]
                 call.append("&p")
             else:
                 call.append(f"{a.name} + i * {a.name}_stride")

@@ -23,9 +23,10 @@ from kindsl import __version__
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import DotLoop, Function, Output
+from kindsl.ir.names import sanitize, unique_identifiers
 from kindsl.ir.pairs import link_pairs
-from kindsl.ir.schedule import Section, sanitize, schedule, zero_entries
-from kindsl.model import Joint, Robot
+from kindsl.ir.schedule import Section, schedule, zero_entries
+from kindsl.model import Joint, Param, Robot
 
 BACKENDS = ("c", "cpp", "python", "octave")
 
@@ -101,10 +102,34 @@ class RobotContext:
         return mimic_notes(self.robot)
 
     def param_names(self) -> list[str]:
-        return [sanitize(p.name) for p in self.robot.params]
+        """The parameters' identifiers (their struct fields), in order."""
+        return param_identifiers(self.robot)
 
     def frame_names(self) -> list[str]:
         return list(self.robot.frame_names())
+
+    def params(self) -> list[tuple[Param, str]]:
+        return list(zip(self.robot.params, self.param_names(), strict=True))
+
+    def joint_identifiers(self) -> list[tuple[str, str]]:
+        """(model name, identifier) of each joint of q, in order (JOINT_ constants)."""
+        names = [j.name for j in self.coordinates()]
+        return list(zip(names, unique_identifiers(names), strict=True))
+
+    def frame_identifiers(self) -> list[tuple[str, str]]:
+        """(model name, identifier) of each frame, in FK's order (FRAME_ constants)."""
+        names = self.frame_names()
+        return list(zip(names, unique_identifiers(names), strict=True))
+
+    def renames(self) -> list[str]:
+        """What the generated code calls the model's names that it cannot spell as they
+        are (kindsl.ir.names), one line each, for the headers."""
+        fns = [(fn.name, fn.ident) for fn in self.functions]
+        lines = [f"{what} {name} -> {ident}" for what, pairs in (
+            ("joint", self.joint_identifiers()), ("frame", self.frame_identifiers()),
+            ("parameter", [(p.name, i) for p, i in self.params()]), ("function", fns))
+                 for name, ident in pairs if name != ident]
+        return lines
 
     def input_arrays(self) -> list[tuple[str, int]]:
         """Every input array some function takes, with its size (params excluded)."""
@@ -114,6 +139,11 @@ class RobotContext:
                 if a.kind == "array":
                     seen.setdefault(a.name, a.size)
         return list(seen.items())
+
+
+def param_identifiers(robot: Robot) -> list[str]:
+    """The identifiers of a robot's runtime parameters (struct fields), in order."""
+    return unique_identifiers([p.name for p in robot.params])
 
 
 # sin or cos of an input, q(3), p.x (C++), q[3], p->x (C), or of an input plus a constant

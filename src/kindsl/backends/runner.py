@@ -19,10 +19,15 @@ from typing import Any
 
 import numpy as np
 
-from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.backends.common import (
+    GenerateOptions,
+    generate_files,
+    param_identifiers,
+    write_files,
+)
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.ir.function import Function
-from kindsl.ir.schedule import sanitize
+from kindsl.ir.names import sanitize
 from kindsl.model import Robot
 
 _LOADED: dict[str, tuple[Any, Any]] = {}
@@ -61,7 +66,7 @@ def _cdecl(fn: Function, prefix: str) -> str:
         args.append(f"const {prefix}_params *p" if a.kind == "params"
                     else f"const double {a.name}[{a.size}]")
     args += [f"double {o.name}[{o.size}]" for o in fn.outputs]
-    return f"void {prefix}_{sanitize(fn.name)}({', '.join(args)});"
+    return f"void {prefix}_{fn.ident}({', '.join(args)});"
 
 
 def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
@@ -76,8 +81,8 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
             params.append(f"const double* {a.name}")
             if a.kind == "params":
                 pre.append(f"{ns}::Params<double> p_;")
-                pre += [f"p_.{sanitize(p.name)} = {a.name}[{k}];"
-                        for k, p in enumerate(robot.params)]
+                pre += [f"p_.{ident} = {a.name}[{k}];"
+                        for k, ident in enumerate(param_identifiers(robot))]
                 call.append("p_")
             else:
                 pre.append(f"const Eigen::Matrix<double, {a.size}, 1> {a.name}_ = "
@@ -96,9 +101,9 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
                             f"jj < {o.cols}; ++jj) {o.name}[{o.cols} * ii + jj] = "
                             f"{o.name}_(ii, jj);")
             call.append(f"{o.name}_")
-        lines.append(f"void shim_{sanitize(fn.name)}({', '.join(params)}) {{")
+        lines.append(f"void shim_{fn.ident}({', '.join(params)}) {{")
         lines += ["  " + x for x in pre]
-        lines.append(f"  {ns}::{sanitize(fn.name)}<double>({', '.join(call)});")
+        lines.append(f"  {ns}::{fn.ident}<double>({', '.join(call)});")
         lines += ["  " + x for x in post]
         lines.append("}")
     lines.append("}")
@@ -108,13 +113,13 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
 def _shim_cdecl(fn: Function) -> str:
     args = [f"const double* {a.name}" for a in fn.inputs] + [f"double* {o.name}"
                                                               for o in fn.outputs]
-    return f"void shim_{sanitize(fn.name)}({', '.join(args)});"
+    return f"void shim_{fn.ident}({', '.join(args)});"
 
 
 def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
                     opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
                     ) -> tuple[Any, Any, dict[str, Function]]:
-    """(ffi, lib, functions by name) for a robot, compiled once per distinct generated code
+    """(ffi, lib, functions by identifier) for a robot, compiled once per distinct generated code
     (pairs: GenerateOptions.pairs, the mirrored limbs two at a time)."""
     import cffi
 
@@ -123,7 +128,7 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
     if hit is not None and hit[0] is robot:
         return hit[1], hit[2], hit[3]
     fns = build_functions(robot, requests)
-    by_name = {fn.name: fn for fn in fns}
+    by_name = {fn.ident: fn for fn in fns}
     options = GenerateOptions(requests=tuple(requests), model_path=robot.source, pairs=pairs)
     files = generate_files(robot, backend, options, functions=fns)
     pkg = f"{sanitize(robot.name.lower())}_dynamics"
@@ -135,7 +140,7 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
     digest.update(" ".join([opt, *flags]).encode() + shim.encode())
     key = f"{backend}-{pkg}-{digest.hexdigest()[:16]}"
     if robot.params:
-        fields = " ".join(f"double {sanitize(p.name)};" for p in robot.params)
+        fields = " ".join(f"double {ident};" for ident in param_identifiers(robot))
         typedefs = f"typedef struct {{ {fields} }} {prefix}_params;\n"
     else:
         typedefs = ""
@@ -184,7 +189,7 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
             raise ValueError(f"{fn.name}: '{a.name}' has {len(vals)} values, expected {a.size}")
         if a.kind == "params" and backend == "c":
             buf = ffi.new(f"{prefix}_params *")
-            for k, name in enumerate(sanitize(p) for p in inputs["__param_names__"]):
+            for k, name in enumerate(inputs["__param_names__"]):
                 setattr(buf, name, vals[k])
         else:
             buf = ffi.new("double[]", vals)
@@ -195,7 +200,7 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
         buf = ffi.new("double[]", [float("nan")] * max(o.size, 1))
         outs[o.name] = buf
         args.append(buf)
-    name = f"{prefix}_{sanitize(fn.name)}" if backend == "c" else f"shim_{sanitize(fn.name)}"
+    name = f"{prefix}_{fn.ident}" if backend == "c" else f"shim_{fn.ident}"
     getattr(lib, name)(*args)
     return {k: np.array([v[i] for i in range(fn.output(k).size)]) for k, v in outs.items()}
 
@@ -234,7 +239,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     args = {"q": st.q, "qd": st.qd, "qdd": st.qdd, "tau": st.tau, "gravity": st.gravity,
             "base_v": st.base_velocity, "base_a": st.base_acceleration, "f_ext": fext,
             "params": [env[p.name] for p in robot.params],
-            "__param_names__": [p.name for p in robot.params]}
+            "__param_names__": param_identifiers(robot)}
 
     def run(name: str, **over: Any) -> dict[str, np.ndarray]:
         return call(ffi, lib, fns[name], backend, prefix, {**args, **over})
@@ -266,11 +271,11 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
         res = {"poses": {name: poses[k] for k, name in enumerate(robot.frame_names())}}
     elif algo in ("transform", "jacobian"):
         assert st.frames is not None
-        rq = Request(algo, st.frames[0], st.frames[1])
-        try:
-            out = run(rq.name)
-        except KeyError:
-            raise StateError(f"no generated {algo} for {rq.a}:{rq.b}") from None
+        rq = (algo, st.frames[0], st.frames[1])
+        ident = next((f.ident for f in fns.values() if f.request == rq), None)
+        if ident is None:
+            raise StateError(f"no generated {algo} for {rq[1]}:{rq[2]}")
+        out = run(ident)
         res = {"X": out["T"].reshape(4, 4)} if algo == "transform" else \
             {"J": out["J"].reshape(6, len(joints))}
     else:

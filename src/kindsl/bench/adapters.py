@@ -68,7 +68,7 @@ def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
             for o in fn.outputs:
                 args.append(f"out_{alg} + {offset}")
                 offset += o.size
-            fns.append({"alg": alg, "call_name": f"{gen.prefix}_{fn.name}", "args": args,
+            fns.append({"alg": alg, "call_name": f"{gen.prefix}_{fn.ident}", "args": args,
                         "size": offset})
         text = env.get_template("adapter_c.c.j2").render(
             fns=fns, prefix=gen.prefix, macro=gen.prefix.upper(), **common)
@@ -92,7 +92,7 @@ def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
                          else f"Eigen::Matrix<double, {o.rows}, {o.cols}>"),
                 "first": f"{var}[0](0, 0)" if poses else f"{var}(0, 0)"})
             args.append(var)
-        fns.append({"alg": alg, "call_name": fn.name, "args": args, "outputs": outputs,
+        fns.append({"alg": alg, "call_name": fn.ident, "args": args, "outputs": outputs,
                     "size": sum(o.size for o in fn.outputs)})
     text = env.get_template("adapter_cpp.cpp.j2").render(
         fns=fns, ns=gen.namespace, inputs=list(inputs.items()), **common)

@@ -15,7 +15,7 @@ from pathlib import Path
 from kindsl.backends.common import generate_files, write_files
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.function import Function
-from kindsl.ir.schedule import sanitize
+from kindsl.ir.names import sanitize
 from kindsl.model import Robot
 
 # Our short names of the benchmarked algorithms, in table order.

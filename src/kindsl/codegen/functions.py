@@ -32,6 +32,7 @@ from kindsl.codegen.model import (
 from kindsl.codegen.vec import V3
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, DotLoop, Function, Output
+from kindsl.ir.names import unique_identifiers
 from kindsl.model import JointKind, Robot
 
 # M's dot products in base coordinates become a loop (C, C++) from this many entries
@@ -333,16 +334,19 @@ class _Builder:
         ch = Chains(Kin(sm, st.q))
         if rq.kind == "transform":
             vals = homogeneous(ch.transform(rq.a, rq.b))
-            return self.function(rq.name, f"{rq.a}_T_{rq.b}",
-                                 f"4x4 row-major homogeneous transform mapping {rq.b} "
-                                 f"coordinates to {rq.a} coordinates.", g, args,
-                                 [Output("T", 4, 4, tuple(vals), f"{rq.a}_T_{rq.b}")])
-        jac = ch.jacobian(rq.a, rq.b)
-        return self.function(rq.name, f"{rq.a}_J_{rq.b}",
-                             f"6 x {self.n} geometric Jacobian, rows [angular; linear] of the "
-                             f"origin of {rq.b}, expressed in {rq.a}, row-major.", g, args,
-                             [Output("J", 6, self.n, tuple(x for row in jac for x in row),
-                                     f"{rq.a}_J_{rq.b}")])
+            fn = self.function(rq.name, f"{rq.a}_T_{rq.b}",
+                               f"4x4 row-major homogeneous transform mapping {rq.b} "
+                               f"coordinates to {rq.a} coordinates.", g, args,
+                               [Output("T", 4, 4, tuple(vals), f"{rq.a}_T_{rq.b}")])
+        else:
+            jac = ch.jacobian(rq.a, rq.b)
+            fn = self.function(rq.name, f"{rq.a}_J_{rq.b}",
+                               f"6 x {self.n} geometric Jacobian, rows [angular; linear] of "
+                               f"the origin of {rq.b}, expressed in {rq.a}, row-major.", g,
+                               args, [Output("J", 6, self.n, tuple(x for row in jac for x in row),
+                                             f"{rq.a}_J_{rq.b}")])
+        fn.request = (rq.kind, rq.a, rq.b)
+        return fn
 
 
 def _fx(fext: bool) -> list[str]:
@@ -405,14 +409,14 @@ def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
         steps.append(("inverse_dynamics_free_base_fext", lambda: b.id_floating_free(True)))
     steps.append(("forward_dynamics_fext", lambda: b.fd(True)))
     reqs = default_requests(robot) if requests is None else list(requests)
-    seen = set()
-    for rq in reqs:
-        if rq.name not in seen:
-            seen.add(rq.name)
-            steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]
+    for rq in dict.fromkeys(reqs):
+        steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]
     out = []
     for name, make in steps:
         if progress is not None:
             progress(name)
         out.append(make())
+    # frames `a_b`:`c` and `a`:`b_c` both make transform_a_b_c: identifiers made unique
+    for fn, ident in zip(out, unique_identifiers([fn.name for fn in out]), strict=True):
+        fn.ident = ident
     return out

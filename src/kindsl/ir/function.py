@@ -6,6 +6,7 @@ from dataclasses import dataclass, field, replace
 
 from kindsl.ir.counts import op_counts
 from kindsl.ir.graph import Graph, Num
+from kindsl.ir.names import sanitize
 
 
 @dataclass(frozen=True)
@@ -63,6 +64,11 @@ class Function:
     graph: Graph
     counts: dict[str, int] = field(default_factory=dict)
     loop: DotLoop | None = None
+    request: tuple[str, str, str] | None = None  # (kind, frame A, frame B) of a request
+    ident: str = ""  # in generated code: unique among the robot's (kindsl.ir.names)
+
+    def __post_init__(self) -> None:
+        self.ident = self.ident or sanitize(self.name)
 
     def roots(self) -> list[Num]:
         return [v for o in self.outputs for v in o.values if v is not None]

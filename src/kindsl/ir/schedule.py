@@ -8,13 +8,13 @@ after the link and algorithm step that made them.
 from __future__ import annotations
 
 import heapq
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Protocol, cast
 
 from kindsl.ir.function import Function
 from kindsl.ir.graph import FUNCS, Graph, Sym
+from kindsl.ir.names import sanitize
 from kindsl.ir.pairs import Pair
 
 MAX_INLINE_DEPTH = 6
@@ -55,34 +55,6 @@ class Section:
         if self.link and self.step:
             return f"{self.step}, link {self.link}"
         return self.step or self.link or "outputs"
-
-
-_KEYWORD_TEXT = """
-alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t char16_t
-char32_t class compl concept const consteval constexpr constinit const_cast continue co_await
-co_return co_yield decltype default delete do double dynamic_cast else enum explicit export
-extern false float for friend goto if inline int long mutable namespace new noexcept not not_eq
-nullptr operator or or_eq private protected public register reinterpret_cast requires restrict
-return short signed sizeof static static_assert static_cast struct switch template this
-thread_local throw true try typedef typeid typename union unsigned using virtual void volatile
-wchar_t while xor xor_eq _Bool _Complex _Imaginary _Alignas _Alignof _Atomic _Generic _Noreturn
-_Static_assert _Thread_local main errno assert NULL EOF sin cos sqrt sinf cosf sqrtf fabs std
-Eigen Scalar Matrix Vector
-"""
-KEYWORDS = frozenset(_KEYWORD_TEXT.split())
-
-
-def sanitize(name: str) -> str:
-    """A C and C++ identifier from a model name: illegal characters to '_', keywords suffixed."""
-    s = re.sub(r"[^A-Za-z0-9_]", "_", name)
-    s = re.sub(r"__+", "_", s)
-    if not s or s[0].isdigit():
-        s = "n" + s
-    if s[0] == "_":
-        s = "u" + s
-    if s in KEYWORDS:
-        s += "_"
-    return s
 
 
 def _uses(g: Graph, order: list[int], fn: Function) -> dict[int, int]:

@@ -26,7 +26,7 @@ from kindsl.backends.common import (
 )
 from kindsl.ir.function import Function
 from kindsl.ir.pairs import pair_nodes
-from kindsl.ir.schedule import sanitize, schedule
+from kindsl.ir.schedule import schedule
 
 
 @dataclass
@@ -106,8 +106,8 @@ class CBackend:
             decls.append(f"{real} {o.name}[{o.size}]")
             shape = f"{o.rows} x {o.cols}, " if o.cols > 1 else ""
             docs.append((f"{o.name}[{o.size}]", f"output: {shape}{o.doc}"))
-            call.append(f"out_{fn.name}_{o.name}")
-            outs.append({"name": o.name, "size": o.size, "var": f"out_{fn.name}_{o.name}"})
+            call.append(f"out_{fn.ident}_{o.name}")
+            outs.append({"name": o.name, "size": o.size, "var": f"out_{fn.ident}_{o.name}"})
         # a large M's dot products: a loop over two local arrays (DotLoop)
         sfn = loop_function(fn, self.options)
         reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
@@ -142,7 +142,7 @@ class CBackend:
         # compiler then keeps inputs in registers across the output stores
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")
                 else d.replace("[", "[restrict ", 1) for d in decls]
-        return {"name": f"{ctx.prefix}_{sanitize(fn.name)}", "short": fn.name,
+        return {"name": f"{ctx.prefix}_{fn.ident}", "short": fn.name,
                 "defs": defs, "sincos": bool(angles), "pairs": has_pairs(scheduled),
                 "brief": fn.brief, "doc": fn.doc, "decls": decls, "docs": docs,
                 "voids": voids, "sections": sections, "counts": counts_text(fn),

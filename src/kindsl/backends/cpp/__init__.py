@@ -26,7 +26,7 @@ from kindsl.backends.common import (
 )
 from kindsl.ir.function import Function, Output
 from kindsl.ir.pairs import pair_nodes
-from kindsl.ir.schedule import SYMBOLS, sanitize, schedule
+from kindsl.ir.schedule import SYMBOLS, schedule
 
 
 @dataclass
@@ -118,10 +118,10 @@ class CppBackend:
             if o.name == "poses":
                 shape = f"{nf} 4 x 4 matrices"
             docs.append((o.name, f"output ({shape}): {o.doc.replace(', row-major', '')}"))
-            call.append(f"out_{fn.name}_{o.name}")
-            outs.append({"name": o.name, "var": f"out_{fn.name}_{o.name}",
+            call.append(f"out_{fn.ident}_{o.name}")
+            outs.append({"name": o.name, "var": f"out_{fn.ident}_{o.name}",
                          "type": output_type(o, nf).replace("Scalar", "double"),
-                         "first": f"out_{fn.name}_{o.name}" + ("[0](0, 0)" if o.name == "poses"
+                         "first": f"out_{fn.ident}_{o.name}" + ("[0](0, 0)" if o.name == "poses"
                                                                else "(0)")})
         by_name = {o.name: o for o in fn.outputs}
         # a large M's dot products: a loop over two local arrays (DotLoop)
@@ -153,7 +153,7 @@ class CppBackend:
                     lines.append(f"{store(by_name[st.target], st.index)} = {expr};")
             sections.append({"title": sec.title, "lines": lines})
         sections += tail
-        return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+        return {"name": fn.ident, "short": fn.name, "brief": fn.brief, "doc": fn.doc,
                 "pairs": has_pairs(scheduled),
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,
                 "counts": counts_text(fn), "call": call, "outputs": outs,

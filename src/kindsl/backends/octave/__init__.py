@@ -18,7 +18,7 @@ import jinja2
 
 from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
 from kindsl.ir.function import Function, Output
-from kindsl.ir.schedule import sanitize, schedule
+from kindsl.ir.schedule import schedule
 
 NAME_MAX = 63  # namelengthmax of Octave and MATLAB
 _KEYWORDS = """
@@ -75,8 +75,9 @@ def plain_doc(fn: Function, poses: str) -> str:
     return poses if fn.name == "forward_kinematics" else strip_layout(fn.doc)
 
 
-def function_name(prefix: str, name: str) -> str:
-    full = f"{prefix}_{sanitize(name)}"
+def function_name(prefix: str, ident: str) -> str:
+    """The Octave function (and file) of a generated function, within namelengthmax."""
+    full = f"{prefix}_{ident}"
     if len(full) <= NAME_MAX:
         return full
     digest = hashlib.sha256(full.encode()).hexdigest()[:8]
@@ -148,7 +149,7 @@ class OctaveBackend:
                 doc = a.doc.replace("e.g. {0, 0, -9.81}", "e.g. [0; 0; -9.81]")
                 docs.append((f"{name} ({a.size} x 1 or {a.size} x N)", doc + note))
         return {
-            "file": function_name(ctx.prefix, fn.name), "short": fn.name, "brief": fn.brief,
+            "file": function_name(ctx.prefix, fn.ident), "short": fn.name, "brief": fn.brief,
             "doc": plain_doc(fn, "poses(:, :, k, :) maps frame k's coordinates (info.frames "
                                  "order) to base coordinates."),
             "counts": counts_text(fn), "args": args, "docs": docs,

@@ -25,9 +25,9 @@ from kindsl.backends.common import (
     make_env,
 )
 from kindsl.backends.octave import plain_doc, strip_layout  # the C layout notes to drop
-from kindsl.codegen.functions import default_requests
 from kindsl.ir.function import Arg, Function, Output
-from kindsl.ir.schedule import sanitize, schedule
+from kindsl.ir.names import sanitize
+from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
 
 # Arguments with a default, keyword-only in Python: (default expression, doc suffix).
@@ -100,16 +100,6 @@ def _arg_shape(a: Arg) -> str:
     return f"({a.size},) or (N, {a.size})"
 
 
-def _lookup(fn: Function, ctx: RobotContext) -> tuple[str, str, str] | None:
-    """(kind, A, B) of a requested transform or Jacobian, for lookups by frame names."""
-    reqs = ctx.options.requests if ctx.options.requests is not None \
-        else tuple(default_requests(ctx.robot))
-    for rq in reqs:
-        if rq.name == fn.name:
-            return (rq.kind, rq.a, rq.b)
-    return None
-
-
 def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
     """What every Python template needs of one function (no code)."""
     outs = []
@@ -124,9 +114,9 @@ def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
         else "NDArray[np.float64]"
     doc = plain_doc(fn, "poses[..., k, :, :] maps frame k's coordinates (FRAMES order) to "
                         "base coordinates.")
-    return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": doc,
+    return {"name": fn.ident, "short": fn.name, "brief": fn.brief, "doc": doc,
             "counts": counts_text(fn), "outputs": outs, "checks": checks,
-            "has_params": has_params, "returns": ret, "lookup": _lookup(fn, ctx),
+            "has_params": has_params, "returns": ret, "lookup": fn.request,
             "inputs": [a.name for a in fn.inputs], **sig}
 
 

@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 from kindsl.backends.c.sincos import vector_helper
 from kindsl.ir.function import Function
 from kindsl.ir.graph import Sym
-from kindsl.ir.schedule import KEYWORDS, schedule
+from kindsl.ir.names import KEYWORDS
+from kindsl.ir.schedule import schedule
 
 LANES = 4
 # sin or cos of an input, or of an input plus a constant (the C backend's kindsl_sincos
