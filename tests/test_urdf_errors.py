@@ -101,7 +101,7 @@ def test_convert_needs_a_format(capsys: pytest.CaptureFixture[str]) -> None:
     assert "output format" in capsys.readouterr().err
 
 
-def test_renamed_names_stay_unique(tmp_path: Path) -> None:
+def test_names_that_are_not_identifiers_are_kept(tmp_path: Path) -> None:
     body = '<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" ' \
            'iyz="0"/></inertial>'
     text = f"""<robot name="r">
@@ -114,6 +114,6 @@ def test_renamed_names_stay_unique(tmp_path: Path) -> None:
     (tmp_path / "r.urdf").write_text(text)
     robot, ds = load_urdf(tmp_path / "r.urdf", LoadOptions())
     assert robot is not None
-    assert sorted(lk.name for lk in robot.links) == ["a_b", "a_b_2", "base"]
-    assert sorted(j.name for j in robot.joints) == ["j_1", "j_1_2"]
-    assert sum(d.code == "urdf-renamed" for d in ds) == 2
+    assert sorted(lk.name for lk in robot.links) == ["a.b", "a_b", "base"]
+    assert sorted(j.name for j in robot.joints) == ["j.1", "j_1"]
+    assert not ds

@@ -109,11 +109,11 @@ def test_joint_order_is_pinocchios() -> None:
 
 def test_names_that_are_not_identifiers() -> None:
     rel = "romeo_description/urdf/romeo_laas_small.urdf"
-    robot, ds = load_urdf(erd(rel), LoadOptions(allow_nonphysical=True))
+    robot, _ = load_urdf(erd(rel), LoadOptions(allow_nonphysical=True))
     assert robot is not None
-    renamed = [d for d in ds if d.code == "urdf-renamed"]
-    assert renamed and "'LFoot/FSR/CenterFront_sensor'" in renamed[0].message
-    assert robot.has_frame(urdf_link_frame(robot, "LFoot/FSR/CenterFront_sensor"))
+    assert robot.has_frame("LFoot/FSR/CenterFront_sensor")  # the URDF's own name
+    assert urdf_link_frame(robot, "LFoot/FSR/CenterFront_sensor") == \
+        "LFoot/FSR/CenterFront_sensor"
 
 
 def test_ur5_urdf_equals_ur5_kindsl() -> None:

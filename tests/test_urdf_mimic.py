@@ -14,7 +14,7 @@ from kindsl.algorithms.aba import aba
 from kindsl.algorithms.crba import crba
 from kindsl.algorithms.prepare import prepare
 from kindsl.algorithms.rnea import rnea
-from kindsl.io.urdf import kindsl_name, load_urdf
+from kindsl.io.urdf import load_urdf
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
 from kindsl.model.coupling import coupling, reduce_matrix, reduce_vector
@@ -42,7 +42,7 @@ def test_coupled_equals_pinocchio_mimic(rel: str) -> None:
     model = pin.buildModelFromUrdf(str(erd(rel)), mimic=True)
     data = model.createData()
     assert len(c.independent) == model.nv < robot.dof
-    names = [kindsl_name(n) for n in model.names]
+    names = list(model.names)
     order = [model.idx_vs[names.index(robot.joints[i].name)] for i in c.independent]
     rng = np.random.default_rng(11)
     q, qd, qdd = (rng.uniform(-1.0, 1.0, model.nv) for _ in range(3))

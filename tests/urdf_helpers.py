@@ -14,7 +14,7 @@ from kindsl.algorithms.crba import crba
 from kindsl.algorithms.kinematics import poses
 from kindsl.algorithms.prepare import prepare
 from kindsl.algorithms.rnea import rnea, rnea_floating
-from kindsl.io.urdf import kindsl_name, urdf_link_frame
+from kindsl.io.urdf import urdf_link_frame
 from kindsl.model import Robot
 
 ERD = Path(__file__).resolve().parents[1] / (
@@ -74,7 +74,7 @@ def theirs(model: Any, robot: Robot, s: dict[str, np.ndarray], with_fd: bool = T
     import pinocchio as pin
 
     data = model.createData()
-    by_name = {kindsl_name(n): i for i, n in enumerate(model.names)}
+    by_name = {n: i for i, n in enumerate(model.names)}  # the same names
     jids = [by_name[j.name] for j in robot.joints]
     nb = 6 if robot.floating else 0
     q = np.zeros(model.nq)

@@ -66,10 +66,10 @@ def _lines(r: Robot) -> Iterator[str]:
     yield ""
     yield "tree (joint (type) -> link [id], mass; frames):"
     yield from _tree(r, r.base.name, 1, env)
-    user = [f for lk in r.links for f in lk.frames]
+    kinds = [f.kind for f in r.frames()]  # a joint's frame may be hidden by another
     yield ""
-    yield (f"frames: {len(r.frame_names())} ({len(r.links)} link, {r.dof} joint, "
-           f"{len(user)} user)")
+    yield (f"frames: {len(kinds)} ({kinds.count('link')} link, {kinds.count('joint')} joint, "
+           f"{kinds.count('user')} user)")
 
 
 def _tree(r: Robot, link: str, depth: int, env: dict[str, float]) -> Iterator[str]:

@@ -83,13 +83,23 @@ class KindslPrinter:
             if kind == "param" and _RESERVED.fullmatch(out):
                 out += "_"
         base, i = out, 2
-        while (kind, out) in self._taken:
+        while self._clash(kind, out):
             out, i = f"{base}_{i}", i + 1
         if out != name:
             self.renames[f"{kind} '{name}'"] = out
         self._taken.add((kind, out))
+        if kind == "link":  # link and user frames share one namespace
+            self._taken.add(("frame", f"fr_{out}"))
+            self._taken.add(("link frame", f"fr_{out}"))
         self._names[key] = out
         return out
+
+    def _clash(self, kind: str, out: str) -> bool:
+        """Whether a name is taken; a joint's frame fr_<joint> must not be a link's (a
+        URDF's joint and link may share a name, KinDSL's may not; a user frame may hide a
+        joint's)."""
+        return (kind, out) in self._taken or (kind == "joint"
+                                               and ("link frame", f"fr_{out}") in self._taken)
 
     # -- values --------------------------------------------------------------
     def value(self, v: Value) -> str:
@@ -131,6 +141,10 @@ class KindslPrinter:
     # -- blocks --------------------------------------------------------------
     def text(self) -> str:
         r = self.robot
+        for lk in r.links:  # links, then user frames, claim their names before joints
+            self.name("link", lk.name)
+        for f in (f for lk in r.links for f in lk.frames):
+            self.name("frame", f.name)
         body: list[str] = []
         for lk in r.links:
             body += ["", *self._link(lk)]

@@ -17,13 +17,18 @@ How a URDF maps onto the KinDSL model (see also examples/README.md):
   the child link (so `tool0`, `imu_link`, ... stay reachable by name);
 - mimic joints are independent joints with a warning (as Pinocchio's parser
   does by default), or couplings (`LoadOptions.mimic`, see Joint.mimic);
-- names that are not identifiers (`LFoot/FSR`) become ones (`LFoot_FSR`).
+- names stay the URDF's (`LFoot/FSR`, `joint_0.0`) in the model and at every API
+  (eval's JSON, kindsl.compile's JOINTS and frame names, info); generated code
+  spells them as identifiers (kindsl.ir.names), `kindsl convert` as KinDSL ones;
+  names with characters that generated code cannot quote (control characters,
+  quotes, backslashes, `/*`, `*/`) are refused;
+- a joint whose frame `fr_<joint>` would be a link's frame has no frame of its own
+  (the link's wins, with a warning).
 """
 
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -41,6 +46,7 @@ from kindsl.diagnostics import (
 from kindsl.io import rotations as rot
 from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
+from kindsl.ir.names import name_problem
 from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
 from kindsl.model.validate import check_inertia
 
@@ -53,15 +59,9 @@ KNOWN_TYPES = {*MOVING, "fixed", "floating", "planar"}
 URDF_FRAME_PREFIX = "urdf_"
 
 
-def kindsl_name(name: str) -> str:
-    """A KinDSL identifier for a URDF name: other characters become '_'."""
-    out = re.sub(r"\W", "_", name, flags=re.ASCII)
-    return out if out and not out[0].isdigit() else f"_{out}"
-
-
 def urdf_link_frame(robot: Robot, urdf_link: str) -> str:
     """The name of the frame that is the URDF frame of `urdf_link` in an imported robot."""
-    name = kindsl_name(urdf_link)
+    name = urdf_link
     if name in robot._index:
         shifted = URDF_FRAME_PREFIX + name
         return shifted if robot.has_frame(shifted) else f"fr_{name}"
@@ -139,8 +139,6 @@ class _Importer:
         self.root, self.file, self.opt, self.sink = root, file, options, sink
         self.bodies: dict[str, _Body] = {}  # KinDSL link name -> body
         self.joints: list[Joint] = []
-        self.used_names: set[str] = set()  # links and the frames of merged links
-        self.used_joint_names: set[str] = set()
         self._reached: set[str] = set()  # URDF links visited from the root
 
     # -- entry ---------------------------------------------------------------
@@ -149,14 +147,15 @@ class _Importer:
             self.sink.error(self.root.loc, "urdf-root",
                             f"expected <robot> as the root element, found <{self.root.tag}>")
             return None
+        bad = name_problem(self.root.get("name") or "")
+        if bad is not None:
+            self.sink.error(self.root.loc, "urdf-robot-name",
+                            f"robot name {self.root.get('name')!r}: {bad}")
         links = self._unique(self.root.findall("link"), "link")
         if not links and not self.sink.has_errors:
             self.sink.error(self.root.loc, "urdf-no-link", "the robot has no <link>")
             return None
         joints = self._unique(self.root.findall("joint"), "joint")
-        # names that need no change are reserved first, so that renamed ones avoid them
-        self.used_names = {n for n in links if kindsl_name(n) == n}
-        self.used_joint_names = {n for n in joints if kindsl_name(n) == n}
         parent_of: dict[str, Element] = {}
         children: dict[str, list[Element]] = {name: [] for name in links}
         for jname, j in joints.items():
@@ -216,6 +215,8 @@ class _Importer:
             name = e.get("name")
             if not name:
                 self.sink.error(e.loc, f"urdf-{what}-name", f"<{what}> without a name")
+            elif (bad := name_problem(name)) is not None:
+                self.sink.error(e.loc, f"urdf-{what}-name", f"{what} name {name!r}: {bad}")
             elif name in out:
                 self.sink.error(e.loc, f"urdf-duplicate-{what}",
                                 f"{what} '{name}' is defined twice (first at line "
@@ -267,23 +268,10 @@ class _Importer:
         self._reached = set()
         return root, self.opt.floating_base
 
-    def _new_name(self, urdf_name: str, loc: SourceLoc, pool: set[str]) -> str:
-        name = kindsl_name(urdf_name)
-        if name != urdf_name:
-            i = 2
-            while name in pool:
-                name = f"{kindsl_name(urdf_name)}_{i}"
-                i += 1
-            self.sink.warning(loc, "urdf-renamed",
-                              f"'{urdf_name}' is not a KinDSL identifier: named '{name}'")
-        pool.add(name)
-        return name
-
     def _walk(self, base: str, links: dict[str, Element],
               children: dict[str, list[Element]], floating: bool) -> None:
-        name = self._new_name(base, links[base].loc, self.used_names)
-        body = _Body(name, base, loc=links[base].loc)
-        self.bodies[name] = body
+        body = _Body(base, base, loc=links[base].loc)
+        self.bodies[base] = body
         self._reached.add(base)
         self._add_link(body, links[base], _Tf(), own=True)
         # depth first over joints, as Pinocchio's parser: (joint, parent's body, pose of
@@ -309,12 +297,12 @@ class _Importer:
                                 "the root link's single joint)")
                 continue
             align = _Tf(rot.z_onto(self._axis(j)))
-            cname = self._new_name(child, links[child].loc, self.used_names)
+            cname = child
             cbody = _Body(cname, child, loc=links[child].loc)
             self.bodies[cname] = cbody
             inv = _Tf(align.r.T.copy())
             self._add_link(cbody, links[child], inv, own=True)
-            jname = self._new_name(j.get("name") or "", j.loc, self.used_joint_names)
+            jname = j.get("name") or ""
             self.joints.append(Joint(jname, MOVING[jtype], body.name, cname,
                                      (origin * align).pose(), self._limits(j, jtype), j.loc))
             stack.extend((k, cbody, inv) for k in reversed(children[child]))
@@ -378,9 +366,9 @@ class _Importer:
         name = link.get("name") or ""
         if own:
             if not a.is_identity:
-                self._frame(body, URDF_FRAME_PREFIX + kindsl_name(name), a, link.loc)
+                self._frame(body, URDF_FRAME_PREFIX + name, a, link.loc)
         else:
-            self._frame(body, self._new_name(name, link.loc, self.used_names), a, link.loc)
+            self._frame(body, name, a, link.loc)
         inertial = link.find("inertial")
         if inertial is None:
             return
@@ -519,6 +507,11 @@ class _Importer:
     # -- result ----------------------------------------------------------------
     def _build(self, floating: bool) -> Robot | None:
         names = set(self.bodies) | {f"fr_{n}" for n in self.bodies}
+        for j in self.joints:
+            if f"fr_{j.name}" in names and j.loc is not None:
+                self.sink.warning(j.loc, "urdf-frame-clash",
+                                  f"joint '{j.name}' has the name of a link: its frame "
+                                  f"'fr_{j.name}' is the link's")
         names |= {f"fr_{j.name}" for j in self.joints}
         bodies = list(self.bodies.values())
         for b in bodies:
@@ -536,5 +529,5 @@ class _Importer:
         lks = [Link(b.name, i, b.inertia(), parent_joint.get(b.name), tuple(b.frames), b.loc)
                for i, b in enumerate(bodies)]
         name = self.root.get("name") or Path(self.file).stem
-        return Robot.build(kindsl_name(name), lks[0], lks[1:], self.joints, floating=floating,
+        return Robot.build(name, lks[0], lks[1:], self.joints, floating=floating,
                            source=self.file)

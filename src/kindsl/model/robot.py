@@ -287,12 +287,14 @@ class Robot:
     # -- frames --------------------------------------------------------------
     def frames(self) -> Iterator[Frame]:
         """Every named frame: `fr_<link>` for each link, `fr_<joint>` for each
-        joint (unless a user frame has that name), then the user frames."""
-        user = {f.name for lk in self.links for f in lk.frames}
+        joint (unless a link or user frame has that name: a URDF's joint and link
+        may share a name), then the user frames."""
+        taken = {f.name for lk in self.links for f in lk.frames}
+        taken |= {f"fr_{lk.name}" for lk in self.links}
         for lk in self.links:
             yield Frame(f"fr_{lk.name}", lk.name, Pose(), "link")
         for j in self.joints:
-            if f"fr_{j.name}" not in user:
+            if f"fr_{j.name}" not in taken:
                 yield Frame(f"fr_{j.name}", j.parent, j.placement, "joint")
         for lk in self.links:
             yield from lk.frames
