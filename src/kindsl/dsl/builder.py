@@ -33,7 +33,14 @@ from kindsl.model.robot import (
     matvec,
     transpose,
 )
-from kindsl.model.validate import Edge, check_inertia, check_limits, check_tree, check_unique
+from kindsl.model.validate import (
+    Edge,
+    check_inertia,
+    check_limits,
+    check_translation,
+    check_tree,
+    check_unique,
+)
 
 MOMENTS = ("Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz")
 INERTIA_KEYS = ("mass", "CoM", *MOMENTS, "ref_frame")
@@ -126,7 +133,9 @@ class Builder:
         t, r = got.get("translation"), got.get("rotation")
         if t is None or r is None:
             return None
-        return Pose(t, r)
+        pose = Pose(t, r)
+        check_translation(pose, where, self.loc(at), self.sink, self.values.defaults())
+        return pose
 
     # -- declarations --------------------------------------------------------
     def _link(self, node: Any, is_base: bool) -> _LinkDecl:

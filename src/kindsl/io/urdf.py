@@ -42,7 +42,11 @@ from kindsl.io import rotations as rot
 from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
 from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
-from kindsl.model.validate import check_inertia
+from kindsl.model.validate import (
+    check_inertia,
+    check_magnitudes,
+    inertia_quantities,
+)
 
 if TYPE_CHECKING:
     from kindsl.loader import LoadOptions
@@ -341,6 +345,9 @@ class _Importer:
             return _Tf()
         xyz = self._floats(o, "xyz", 3, (0.0, 0.0, 0.0))
         rpy = self._floats(o, "rpy", 3, (0.0, 0.0, 0.0))
+        owner = f"{e.tag} '{e.get('name')}'" if e.get("name") else f"this <{e.tag}>"
+        if not check_magnitudes(self.sink, o.loc, f"the origin of {owner}", [("xyz", xyz, "m")]):
+            xyz = (0.0, 0.0, 0.0)
         return _Tf(rot.from_rpy(*rpy), np.array(xyz, dtype=float))
 
     def _axis(self, j: Element) -> Mat:
@@ -391,9 +398,14 @@ class _Importer:
         tf = a * self._origin(inertial)
         c = tf.p
         ic_k = tf.r @ ic @ tf.r.T
-        body.mass += m
-        body.first_moment = body.first_moment + m * c
-        body.tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+        with np.errstate(over="ignore", invalid="ignore"):  # check_magnitudes reports it
+            tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+            first_moment = body.first_moment + m * c
+        mass = body.mass + m
+        com = first_moment / mass if mass > 0.0 else np.zeros(3)
+        if check_magnitudes(self.sink, inertial.loc, f"the inertia of '{name}'",
+                            inertia_quantities(mass, com, tensor)):
+            body.mass, body.first_moment, body.tensor = mass, first_moment, tensor
 
     def _frame(self, body: _Body, name: str, a: _Tf, loc: SourceLoc) -> None:
         body.frames.append(Frame(name, body.name, a.pose(), "user", loc))
@@ -411,14 +423,18 @@ class _Importer:
             ic = np.array([[v["ixx"], v["ixy"], v["ixz"]],
                            [v["ixy"], v["iyy"], v["iyz"]],
                            [v["ixz"], v["iyz"], v["izz"]]])
-        self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link)
+        if not self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link):
+            return 0.0, np.zeros((3, 3))  # reported; kept out of the sums
         return m, ic
 
-    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> None:
-        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers."""
+    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> bool:
+        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers;
+        False when they found an error."""
         t = tuple(tuple(float(x) for x in row) for row in ic)
+        before = len(self.sink.items)
         check_inertia(Inertia(m, (0.0, 0.0, 0.0), t), link, loc, self.sink,  # type: ignore[arg-type]
                       allow_nonphysical=self.opt.allow_nonphysical, given_about="com")
+        return not any(d.is_error for d in self.sink.items[before:])
 
     # -- mimic ---------------------------------------------------------------
     def _apply_mimic(self, urdf_joints: dict[str, Element]) -> None:

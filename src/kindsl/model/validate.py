@@ -15,12 +15,16 @@ import numpy as np
 
 from kindsl.diagnostics import Diagnostic, DiagnosticSink, Severity, SourceLoc
 from kindsl.model import expr
-from kindsl.model.robot import Inertia, Limits, Mat3
+from kindsl.model.robot import Inertia, Limits, Mat3, Pose
 
 # Rounding allowance of the physical checks, relative to the body's largest
 # moment: files give moments to about 6 significant digits.
 PHYSICAL_RTOL = 1e-6
 PHYSICAL_ATOL = 1e-12
+# The largest magnitude of a physical quantity in SI units (kg, m, kg m, kg m^2): far
+# above any robot, and low enough that the checks' and the dynamics' products of a few
+# such numbers (m |c|^2, m |p|^2 qd^2, ...) stay finite in double precision.
+LARGEST_PHYSICAL = 1e100
 
 
 @dataclass(frozen=True)
@@ -157,6 +161,42 @@ def _matrix(m: Mat3, env: Mapping[str, float]) -> np.ndarray:
     return np.array([[_num(x, env) for x in row] for row in m], dtype=float)
 
 
+def check_magnitudes(sink: DiagnosticSink, loc: SourceLoc, what: str,
+                     quantities: Iterable[tuple[str, object, str]]) -> bool:
+    """Error `too-large` for the first quantity (label, number or array, unit) that is
+    not finite or above LARGEST_PHYSICAL in magnitude; True when all are within."""
+    for label, value, unit in quantities:
+        with np.errstate(over="ignore", invalid="ignore"):
+            biggest = float(np.max(np.abs(np.asarray(value, dtype=float))))
+        if not biggest <= LARGEST_PHYSICAL:  # also NaN, from inf - inf
+            size = f"{biggest:.3g} {unit}" if math.isfinite(biggest) else "an overflow"
+            sink.error(loc, "too-large",
+                       f"{what} is too large to be physical: {label} reaches {size} "
+                       f"(at most {LARGEST_PHYSICAL:g} in SI units)")
+            return False
+    return True
+
+
+def check_translation(pose: Pose, what: str, loc: SourceLoc, sink: DiagnosticSink,
+                      env: Mapping[str, float] | None = None) -> bool:
+    """check_magnitudes on a pose's translation, evaluated with `env`."""
+    try:
+        t = [_num(x, env or {}) for x in pose.translation]
+    except (ZeroDivisionError, OverflowError, ValueError, KeyError):
+        return True  # the value's own check reports it
+    return check_magnitudes(sink, loc, what, [("the translation", t, "m")])
+
+
+def inertia_quantities(m: float, c: np.ndarray, tensor: np.ndarray, about: str = "link origin"
+                       ) -> list[tuple[str, object, str]]:
+    """What check_magnitudes bounds in one body's inertia (its products computed here):
+    `tensor` is about `about`."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        return [("the mass", m, "kg"), ("the CoM", c, "m"),
+                (f"a moment about the {about}", tensor, "kg m^2"),
+                ("m |c|^2", m * float(c @ c), "kg m^2")]
+
+
 def physically_valid_about_com(tensor: np.ndarray, tol: float) -> bool:
     """Positive semi-definite with principal moments that satisfy the triangle inequality."""
     eig = np.linalg.eigvalsh((tensor + tensor.T) / 2)
@@ -169,8 +209,9 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
                   mass_loc: SourceLoc | None = None) -> None:
     """Physical consistency of one body's inertia.
 
-    Errors: a non-finite value, negative mass, a tensor about the CoM that is
-    not positive semi-definite. Warning: principal moments about the CoM that
+    Errors: a non-finite value, negative mass, a value or product too large to be
+    physical (check_magnitudes), a tensor about the CoM that is not positive
+    semi-definite. Warning: principal moments about the CoM that
     violate the triangle inequality by more than rounding. `given_about` says
     what the source gave ("origin": KinDSL, moments about the link origin;
     "com": URDF), to explain an impossible tensor in the source's terms.
@@ -182,7 +223,6 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
         m = _num(inertia.mass, env)
         c = np.array([_num(x, env) for x in inertia.com])
         io = _matrix(inertia.tensor, env)
-        ic = _matrix(inertia.tensor_about_com(), env)
     except (ZeroDivisionError, OverflowError, ValueError, KeyError):
         sink.error(loc, "bad-value", f"the inertia of '{name}' cannot be evaluated")
         return
@@ -194,6 +234,12 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
                         f"the mass of '{name}' is negative ({m!r})",
                         allow_nonphysical=allow_nonphysical)
         return
+    about = "link origin" if given_about == "origin" else "CoM"
+    if not check_magnitudes(sink, loc, f"the inertia of '{name}'",
+                            inertia_quantities(m, c, io, about)):
+        return
+    # |c|^2 <= 3e200 and m |c|^2 <= 1e100 now: the shift to the CoM cannot overflow
+    ic = io - m * (float(c @ c) * np.eye(3) - np.outer(c, c))
     scale = max(float(np.abs(io).max()), float(np.abs(ic).max()), m * float(c @ c))
     tol = PHYSICAL_RTOL * scale + PHYSICAL_ATOL + rounding
     eig = np.linalg.eigvalsh((ic + ic.T) / 2)
