@@ -5,6 +5,7 @@ own URDF parser where it has an opinion."""
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -125,3 +126,36 @@ def test_ur5_urdf_equals_ur5_kindsl() -> None:
     da, db = ours(a, s, with_fd=False), ours(b, s, with_fd=False)
     assert_close(da.tau, db.tau, "inverse dynamics", rtol=1e-5)
     assert_close(da.m, db.m, "inertia matrix", rtol=1e-5)
+
+
+@pytest.mark.parametrize(("axis", "unit"), [
+    ("0.36e300 -0.48e300 0.8e300", "0.36 -0.48 0.8"),  # |a|^2 overflowed: turned about z
+    ("1e300 1e300 0", "1 1 0"), ("1.7e308 0 -1.7e308", "1 0 -1"),
+    ("0.36e-300 -0.48e-300 0.8e-300", "0.36 -0.48 0.8"),  # |a|^2 underflowed: "zero axis"
+    ("5e-324 0 0", "1 0 0"),
+])
+def test_huge_and_tiny_axes_are_normalised(axis: str, unit: str, tmp_path: Path) -> None:
+    text = (DATA / "axes.urdf").read_text()
+    rotation, diags = {}, {}
+    for xyz in (axis, unit):
+        path = tmp_path / "a.urdf"
+        path.write_text(text.replace('<axis xyz="0.36 -0.48 0.8"/>', f'<axis xyz="{xyz}"/>'))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no RuntimeWarning
+            robot, diags[xyz] = load_urdf(path, LoadOptions())
+        assert robot is not None, diags[xyz]
+        rotation[xyz] = np.array(robot.joint("skewed").placement.rotation, dtype=float)
+    assert np.abs(rotation[axis] - rotation[unit]).max() < 1e-15
+    [d] = [d for d in diags[axis] if d.code == "urdf-axis-norm"]
+    assert (d.loc.line, d.loc.col) == (14, 5) and "normalised" in d.message
+
+
+@pytest.mark.parametrize("axis", ["nan 0 1", "1e400 0 0", "inf 0 0", "0 0 0"])
+def test_non_finite_and_zero_axes_are_errors(axis: str, tmp_path: Path) -> None:
+    text = (DATA / "axes.urdf").read_text()
+    path = tmp_path / "a.urdf"
+    path.write_text(text.replace('<axis xyz="0.36 -0.48 0.8"/>', f'<axis xyz="{axis}"/>'))
+    robot, ds = load_urdf(path, LoadOptions())
+    assert robot is None
+    [d] = [d for d in ds if d.is_error]
+    assert d.code in ("urdf-number", "urdf-axis") and (d.loc.line, d.loc.col) == (14, 5)

@@ -355,14 +355,22 @@ class _Importer:
         if e is None:
             return np.array([1.0, 0.0, 0.0])  # the URDF default
         a = np.array(self._floats(e, "xyz", 3, (1.0, 0.0, 0.0)), dtype=float)
-        n = float(np.linalg.norm(a))
-        if n == 0.0:
+        big = float(np.abs(a).max())
+        if big == 0.0:
             self.sink.error(e.loc, "urdf-axis", f"joint '{j.get('name')}' has a zero axis")
             return np.array([0.0, 0.0, 1.0])
-        if abs(n - 1.0) > 1e-6:
+        if 1e-150 < big < 1e150:  # |a|^2 neither overflows nor underflows
+            length = float(np.linalg.norm(a))
+            unit = a if length == 1.0 else a / length
+        else:  # scaled first: |a|^2 of 1e300 overflowed (the axis became z), of 1e-300
+            # underflowed (a "zero axis")
+            n = float(np.linalg.norm(a / big))
+            length, unit = big * n, a / big / n  # the length may overflow: only shown
+        if abs(length - 1.0) > 1e-6:
+            shown = f"{length:g}" if math.isfinite(length) else f"over {big:g}"
             self.sink.warning(e.loc, "urdf-axis-norm",
-                              f"joint '{j.get('name')}': axis of length {n:g} normalised")
-        return a / n if n != 1.0 else a
+                              f"joint '{j.get('name')}': axis of length {shown} normalised")
+        return unit
 
     def _limits(self, j: Element, jtype: str) -> Limits | None:
         e = j.find("limit")
