@@ -62,8 +62,10 @@ def test_every_float_reads_back_exactly(x: float) -> None:
 
 
 def reparse_value(text: str) -> Value:
-    robot = reparse(_one_link_robot(f"mass = {text}"))
-    return robot.links[1].inertia.mass
+    # in an angle, which takes any finite float (a mass is at most LARGEST_PHYSICAL)
+    robot = reparse(_one_link_robot("mass = 1.0").replace("rotation = (0.0,",
+                                                          f"rotation = ({text},"))
+    return robot.joints[0].placement.angles[0]
 
 
 def _one_link_robot(mass_line: str) -> str:
