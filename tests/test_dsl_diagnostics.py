@@ -324,10 +324,7 @@ def test_all_errors_of_a_file_in_one_run() -> None:
 def test_degenerate_inputs_give_diagnostics(text: str) -> None:
     robot, diags = parse_kindsl(SourceText("t.kindsl", text))
     assert all(d.loc.line >= 1 for d in diags)
-    if robot is None:
-        assert any(d.is_error for d in diags)
-    else:
-        assert robot.dof == 0
+    assert robot is None and any(d.is_error for d in diags)  # a base alone: `no-joint`
 
 
 def test_a_value_where_a_name_belongs() -> None:

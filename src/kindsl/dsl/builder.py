@@ -35,6 +35,7 @@ from kindsl.model.robot import (
 )
 from kindsl.model.validate import (
     Edge,
+    check_has_joint,
     check_inertia,
     check_limits,
     check_translation,
@@ -370,6 +371,9 @@ class Builder:
                                if n not in named or any(e.joint == n for e in edges)}
             parents = check_tree(base, {n: d.loc for n, d in self._links.items()}, edges, sink,
                                  used_or_unnamed)
+            if not edges:  # a broken children entry has its own error
+                check_has_joint(0, base, self._links[base].loc, sink,
+                                floating=bool(bases[0].floating))
         self._check_ids(parents, joints)
         self._check_frames(joints, parents)
         self._check_mimics(joints)

@@ -43,6 +43,7 @@ from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
 from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
 from kindsl.model.validate import (
+    check_has_joint,
     check_inertia,
     check_magnitudes,
     inertia_quantities,
@@ -200,6 +201,12 @@ class _Importer:
         if base is None:
             return None
         self._walk(base, links, children, floating)
+        if not self.sink.has_errors:
+            fixed = any(j.get("type") == "fixed" for j in joints.values())
+            check_has_joint(len(self.joints), base, links[base].loc, self.sink,
+                            floating=floating,
+                            why=" that moves (fixed joints merge its links into one body)"
+                            if fixed else "")
         unreached = [n for n in links if n not in self._reached]
         for n in unreached:  # only a cycle detached from the root gets here
             self.sink.error(links[n].loc, "urdf-closed-loop",

@@ -209,8 +209,11 @@ class Robot:
         """Order links by id (base first) and joints like their child links.
 
         Ids must make a topological order (a parent's id below its children's),
-        which the front ends check (importers number links depth first).
+        which the front ends check (importers number links depth first), and there
+        is at least one joint (model.validate.check_has_joint).
         """
+        if not joints:
+            raise ValueError(f"robot '{name}' has no joint: nothing to generate")
         rest = sorted((lk for lk in links if lk.name != base.name), key=lambda lk: lk.id)
         ordered = [base, *rest]
         by_child = {j.child: j for j in joints}

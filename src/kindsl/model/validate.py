@@ -129,6 +129,17 @@ def check_tree(base: str, links: Mapping[str, SourceLoc], edges: Sequence[Edge],
     return {c: e for c, e in parent.items() if c in reachable}
 
 
+def check_has_joint(n_joints: int, base: str, loc: SourceLoc, sink: DiagnosticSink, *,
+                    floating: bool = False, why: str = "") -> None:
+    """Refuse a model without joints: its dynamics would be arrays of size 0, which
+    neither C nor the reference's matrices hold (a floating base alone included)."""
+    if n_joints == 0:
+        alone = " (a floating base alone is one rigid body)" if floating else ""
+        sink.error(loc, "no-joint",
+                   f"the robot has no joint{why}{alone}: a model needs at least one revolute "
+                   f"or prismatic joint moving a link from the base '{base}'")
+
+
 def _count_below(link: str, children: Mapping[str, list[str]], skip: set[str]) -> int:
     seen, stack = {link}, [link]
     while stack:
