@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from kindsl.algorithms.reference import evaluate
+from kindsl.algorithms.state import coordinate_names
 from kindsl.cli import main
 from kindsl.loader import LoadOptions, load_with_diagnostics
 from urdf_helpers import erd
@@ -24,6 +25,9 @@ URDFS = [erd("panda_description/urdf/panda.urdf"), ROOT / "tests/data/urdf/axes.
 KINDSLS = [ROOT / "examples/ur5/ur5.kindsl", ROOT / "examples/fancy/fancy.kindsl",
            ROOT / "examples/hyq/test_hyq.kindsl"]
 TEXTS = {p: p.read_text() for p in URDFS + KINDSLS}
+# panda's mimic joint, with its numbers spelled out so that they are mutated too
+TEXTS[URDFS[0]] = TEXTS[URDFS[0]].replace("<mimic joint=", '<mimic multiplier="1" offset="0" '
+                                                            "joint=")
 NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w.])")
 # A URDF number sits in an attribute value: only those are mutated there.
 ATTR_VALUE = re.compile(r'="([^"]*)"')
@@ -59,9 +63,10 @@ def _check_case(path: Path, seed: int, tmp_path: Path,
                 capsys: pytest.CaptureFixture[str]) -> None:
     target = tmp_path / path.name
     target.write_text(mutate(path, random.Random(seed)))
+    mimic = seed % 2 == 1  # URDF: panda's mimic joint coupled, its multiplier in M
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a RuntimeWarning (overflow, invalid) fails
-        rc = main(["check", str(target)])
+        rc = main(["check", *(["--mimic"] if mimic else []), str(target)])
         err = capsys.readouterr().err
         assert rc in (0, 1) and "Traceback" not in err, err
         if rc == 1:
@@ -69,9 +74,9 @@ def _check_case(path: Path, seed: int, tmp_path: Path,
             assert located and all(int(m["line"]) >= 1 and int(m["col"]) >= 1
                                    for m in located), err
             return
-        robot, _ = load_with_diagnostics(target, LoadOptions())
+        robot, _ = load_with_diagnostics(target, LoadOptions(mimic=mimic))
         assert robot is not None
-        m = evaluate(robot, "jsim", {"q": [0.0] * robot.dof})["M"]
+        m = evaluate(robot, "jsim", {"q": [0.0] * len(coordinate_names(robot))})["M"]
     assert np.isfinite(np.array(m, dtype=float)).all(), m
 
 

@@ -16,6 +16,9 @@ from kindsl.dsl.load import parse_kindsl
 from kindsl.dsl.source import SourceText
 from kindsl.io.urdf import load_urdf
 from kindsl.loader import LoadOptions
+from urdf_helpers import erd
+
+ROOT = Path(__file__).resolve().parents[1]
 
 KINDSL = """Robot r {{
 RobotBase base {{
@@ -127,3 +130,23 @@ def test_cli_check_exits_1_located(tmp_path: Path, capsys: pytest.CaptureFixture
     err = capsys.readouterr().err
     assert f"{path}:5:6: error: the inertia of 'l1' is too large to be physical" in err
     assert "Traceback" not in err
+
+
+def test_mimic_multiplier_and_offset(tmp_path: Path) -> None:
+    # panda with --mimic and a multiplier of 1e308: M held inf, exit 0, a RuntimeWarning
+    text = erd("panda_description/urdf/panda.urdf").read_text()
+    (tmp_path / "p.urdf").write_text(text.replace("<mimic joint=",
+                                                  '<mimic multiplier="1e308" joint='))
+    robot, diags = load_urdf(tmp_path / "p.urdf", LoadOptions(mimic=True))
+    assert robot is None
+    [d] = [d for d in diags if d.is_error]
+    assert d.code == "too-large" and "the multiplier reaches 1e+308 (at most" in d.message
+    assert (d.loc.line, d.loc.col) == line_col(text, "<mimic ")
+    ur5 = (ROOT / "examples/ur5/ur5.kindsl").read_text()
+    text = ur5.replace("r_joint elbow {", "r_joint elbow { mimic { joint = shoulder_lift "
+                                          "offset = -1e200 }", 1)
+    robot, diags = parse_kindsl(SourceText("t.kindsl", text), LoadOptions())
+    assert robot is None
+    [d] = [d for d in diags if d.is_error]
+    assert d.code == "too-large" and "the offset reaches 1e+200 m or rad" in d.message
+    assert (d.loc.line, d.loc.col) == line_col(text, "mimic {")

@@ -38,6 +38,7 @@ from kindsl.model.validate import (
     check_has_joint,
     check_inertia,
     check_limits,
+    check_mimic,
     check_translation,
     check_tree,
     check_unique,
@@ -251,7 +252,10 @@ class Builder:
             self.sink.error(self.loc(node), "missing-item",
                             f"the mimic of joint '{joint}' has no `joint = NAME`")
             return None
-        return Mimic(target, got.get("multiplier", 1.0), got.get("offset", 0.0)) if ok else None
+        if not ok:
+            return None
+        mimic = Mimic(target, got.get("multiplier", 1.0), got.get("offset", 0.0))
+        return mimic if check_mimic(mimic, joint, self.loc(node), self.sink) else None
 
     def _check_mimics(self, joints: Mapping[str, _JointDecl]) -> None:
         for j in joints.values():

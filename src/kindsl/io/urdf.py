@@ -46,6 +46,7 @@ from kindsl.model.validate import (
     check_has_joint,
     check_inertia,
     check_magnitudes,
+    check_mimic,
     inertia_quantities,
 )
 
@@ -497,7 +498,11 @@ class _Importer:
                 seen.add(target)
                 t2, m2, o2 = coupled[target]
                 target, mult, off = t2, mult * m2, mult * o2 + off
-            resolved[moving[name].name] = Mimic(moving[target].name, mult, off)
+            mimic = Mimic(moving[target].name, mult, off)
+            mim = urdf_joints[name].find("mimic")
+            assert mim is not None
+            if check_mimic(mimic, name, mim.loc, self.sink):  # a chain multiplies them
+                resolved[moving[name].name] = mimic
         if resolved:
             self.joints = [Joint(j.name, j.kind, j.parent, j.child, j.placement, j.limits,
                                  j.loc, resolved.get(j.name)) for j in self.joints]

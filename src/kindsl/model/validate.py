@@ -15,7 +15,7 @@ import numpy as np
 
 from kindsl.diagnostics import Diagnostic, DiagnosticSink, Severity, SourceLoc
 from kindsl.model import expr
-from kindsl.model.robot import Inertia, Limits, Mat3, Pose
+from kindsl.model.robot import Inertia, Limits, Mat3, Mimic, Pose
 
 # Rounding allowance of the physical checks, relative to the body's largest
 # moment: files give moments to about 6 significant digits.
@@ -180,7 +180,7 @@ def check_magnitudes(sink: DiagnosticSink, loc: SourceLoc, what: str,
         with np.errstate(over="ignore", invalid="ignore"):
             biggest = float(np.max(np.abs(np.asarray(value, dtype=float))))
         if not biggest <= LARGEST_PHYSICAL:  # also NaN, from inf - inf
-            size = f"{biggest:.3g} {unit}" if math.isfinite(biggest) else "an overflow"
+            size = f"{biggest:.3g} {unit}".rstrip() if math.isfinite(biggest) else "an overflow"
             sink.error(loc, "too-large",
                        f"{what} is too large to be physical: {label} reaches {size} "
                        f"(at most {LARGEST_PHYSICAL:g} in SI units)")
@@ -196,6 +196,14 @@ def check_translation(pose: Pose, what: str, loc: SourceLoc, sink: DiagnosticSin
     except (ZeroDivisionError, OverflowError, ValueError, KeyError):
         return True  # the value's own check reports it
     return check_magnitudes(sink, loc, what, [("the translation", t, "m")])
+
+
+def check_mimic(mimic: Mimic, joint: str, loc: SourceLoc, sink: DiagnosticSink) -> bool:
+    """check_magnitudes on a mimic's multiplier and offset (M is G^T M G, G holding
+    the multipliers)."""
+    return check_magnitudes(sink, loc, f"the mimic of joint '{joint}'",
+                            [("the multiplier", mimic.multiplier, ""),
+                             ("the offset", mimic.offset, "m or rad")])
 
 
 def inertia_quantities(m: float, c: np.ndarray, tensor: np.ndarray, about: str = "link origin"
