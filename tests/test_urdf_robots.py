@@ -19,6 +19,9 @@ SKIPPED = {
     "ur_description/urdf/ur3.urdf": "an empty <robot> without links or a name: "
                                     "Pinocchio refuses it too",
 }
+# One rigid body (every joint fixed): refused with `no-joint`, as every model without joints.
+NO_JOINT = ("hector_description/robots/quadrotor_base.urdf",
+            "iris_description/robots/iris_simple.urdf")
 # Real files with a body that no rigid body has (a negative principal moment
 # about the CoM): read with allow_nonphysical, after checking that the error is reported.
 NONPHYSICAL = {
@@ -42,7 +45,14 @@ def test_skipped_robot_is_refused(rel: str) -> None:
     assert robot is None and any(d.is_error for d in diags)
 
 
-@pytest.mark.parametrize("rel", [p for p in ALL if p not in SKIPPED])
+@pytest.mark.parametrize("rel", NO_JOINT)
+@pytest.mark.parametrize("floating", [False, True], ids=["fixed", "floating"])
+def test_robot_without_joints_is_refused(rel: str, floating: bool) -> None:
+    robot, diags = load_urdf(ERD / rel, LoadOptions(floating_base=floating))
+    assert robot is None and [d.code for d in diags if d.is_error] == ["no-joint"]
+
+
+@pytest.mark.parametrize("rel", [p for p in ALL if p not in SKIPPED and p not in NO_JOINT])
 @pytest.mark.parametrize("floating", [False, True], ids=["fixed", "floating"])
 def test_dynamics_equal_pinocchio(rel: str, floating: bool) -> None:
     path = ERD / rel
@@ -55,8 +65,6 @@ def test_dynamics_equal_pinocchio(rel: str, floating: bool) -> None:
                                                allow_nonphysical=rel in NONPHYSICAL))
     assert robot is not None, [str(d.loc) + " " + d.message for d in diags if d.is_error]
     assert robot.floating == floating
-    if robot.dof == 0 and not floating:
-        pytest.skip("no joints: nothing moves on a fixed base")
     # A joint that moves only massless links makes M singular: no forward dynamics.
     with_fd = not any(d.code == "urdf-massless-subtree" for d in diags)
     s = state(robot.dof, seed=len(rel), floating=floating)
