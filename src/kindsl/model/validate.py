@@ -257,8 +257,8 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
     if not check_magnitudes(sink, loc, f"the inertia of '{name}'",
                             inertia_quantities(m, c, io, about)):
         return
-    # |c|^2 <= 3e200 and m |c|^2 <= 1e100 now: the shift to the CoM cannot overflow
-    ic = io - m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+    # bounded now, so the shift to the CoM cannot overflow (nor eigvalsh fail)
+    ic = _matrix(inertia.tensor_about_com(), env)
     scale = max(float(np.abs(io).max()), float(np.abs(ic).max()), m * float(c @ c))
     tol = PHYSICAL_RTOL * scale + PHYSICAL_ATOL + rounding
     eig = np.linalg.eigvalsh((ic + ic.T) / 2)
