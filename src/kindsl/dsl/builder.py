@@ -33,7 +33,16 @@ from kindsl.model.robot import (
     matvec,
     transpose,
 )
-from kindsl.model.validate import Edge, check_inertia, check_limits, check_tree, check_unique
+from kindsl.model.validate import (
+    Edge,
+    check_has_joint,
+    check_inertia,
+    check_limits,
+    check_mimic,
+    check_translation,
+    check_tree,
+    check_unique,
+)
 
 MOMENTS = ("Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz")
 INERTIA_KEYS = ("mass", "CoM", *MOMENTS, "ref_frame")
@@ -126,7 +135,9 @@ class Builder:
         t, r = got.get("translation"), got.get("rotation")
         if t is None or r is None:
             return None
-        return Pose(t, r)
+        pose = Pose(t, r)
+        check_translation(pose, where, self.loc(at), self.sink, self.values.defaults())
+        return pose
 
     # -- declarations --------------------------------------------------------
     def _link(self, node: Any, is_base: bool) -> _LinkDecl:
@@ -241,7 +252,10 @@ class Builder:
             self.sink.error(self.loc(node), "missing-item",
                             f"the mimic of joint '{joint}' has no `joint = NAME`")
             return None
-        return Mimic(target, got.get("multiplier", 1.0), got.get("offset", 0.0)) if ok else None
+        if not ok:
+            return None
+        mimic = Mimic(target, got.get("multiplier", 1.0), got.get("offset", 0.0))
+        return mimic if check_mimic(mimic, joint, self.loc(node), self.sink) else None
 
     def _check_mimics(self, joints: Mapping[str, _JointDecl]) -> None:
         for j in joints.values():
@@ -361,6 +375,9 @@ class Builder:
                                if n not in named or any(e.joint == n for e in edges)}
             parents = check_tree(base, {n: d.loc for n, d in self._links.items()}, edges, sink,
                                  used_or_unnamed)
+            if not edges:  # a broken children entry has its own error
+                check_has_joint(0, base, self._links[base].loc, sink,
+                                floating=bool(bases[0].floating))
         self._check_ids(parents, joints)
         self._check_frames(joints, parents)
         self._check_mimics(joints)

@@ -48,7 +48,14 @@ from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
 from kindsl.ir.names import name_problem
 from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
-from kindsl.model.validate import check_inertia, check_moving_mass
+from kindsl.model.validate import (
+    check_has_joint,
+    check_inertia,
+    check_magnitudes,
+    check_mimic,
+    check_moving_mass,
+    inertia_quantities,
+)
 
 if TYPE_CHECKING:
     from kindsl.loader import LoadOptions
@@ -197,6 +204,12 @@ class _Importer:
         if base is None:
             return None
         self._walk(base, links, children, floating)
+        if not self.sink.has_errors:
+            fixed = any(j.get("type") == "fixed" for j in joints.values())
+            check_has_joint(len(self.joints), base, links[base].loc, self.sink,
+                            floating=floating,
+                            why=" that moves (fixed joints merge its links into one body)"
+                            if fixed else "")
         unreached = [n for n in links if n not in self._reached]
         for n in unreached:  # only a cycle detached from the root gets here
             self.sink.error(links[n].loc, "urdf-closed-loop",
@@ -331,6 +344,9 @@ class _Importer:
             return _Tf()
         xyz = self._floats(o, "xyz", 3, (0.0, 0.0, 0.0))
         rpy = self._floats(o, "rpy", 3, (0.0, 0.0, 0.0))
+        owner = f"{e.tag} '{e.get('name')}'" if e.get("name") else f"this <{e.tag}>"
+        if not check_magnitudes(self.sink, o.loc, f"the origin of {owner}", [("xyz", xyz, "m")]):
+            xyz = (0.0, 0.0, 0.0)
         return _Tf(rot.from_rpy(*rpy), np.array(xyz, dtype=float))
 
     def _axis(self, j: Element) -> Mat:
@@ -338,14 +354,22 @@ class _Importer:
         if e is None:
             return np.array([1.0, 0.0, 0.0])  # the URDF default
         a = np.array(self._floats(e, "xyz", 3, (1.0, 0.0, 0.0)), dtype=float)
-        n = float(np.linalg.norm(a))
-        if n == 0.0:
+        big = float(np.abs(a).max())
+        if big == 0.0:
             self.sink.error(e.loc, "urdf-axis", f"joint '{j.get('name')}' has a zero axis")
             return np.array([0.0, 0.0, 1.0])
-        if abs(n - 1.0) > 1e-6:
+        if 1e-150 < big < 1e150:  # |a|^2 neither overflows nor underflows
+            length = float(np.linalg.norm(a))
+            unit = a if length == 1.0 else a / length
+        else:  # scaled first: |a|^2 of 1e300 overflowed (the axis became z), of 1e-300
+            # underflowed (a "zero axis")
+            n = float(np.linalg.norm(a / big))
+            length, unit = big * n, a / big / n  # the length may overflow: only shown
+        if abs(length - 1.0) > 1e-6:
+            shown = f"{length:g}" if math.isfinite(length) else f"over {big:g}"
             self.sink.warning(e.loc, "urdf-axis-norm",
-                              f"joint '{j.get('name')}': axis of length {n:g} normalised")
-        return a / n if n != 1.0 else a
+                              f"joint '{j.get('name')}': axis of length {shown} normalised")
+        return unit
 
     def _limits(self, j: Element, jtype: str) -> Limits | None:
         e = j.find("limit")
@@ -381,9 +405,14 @@ class _Importer:
         tf = a * self._origin(inertial)
         c = tf.p
         ic_k = tf.r @ ic @ tf.r.T
-        body.mass += m
-        body.first_moment = body.first_moment + m * c
-        body.tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+        with np.errstate(over="ignore", invalid="ignore"):  # check_magnitudes reports it
+            tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+            first_moment = body.first_moment + m * c
+        mass = body.mass + m
+        com = first_moment / mass if mass > 0.0 else np.zeros(3)
+        if check_magnitudes(self.sink, inertial.loc, f"the inertia of '{name}'",
+                            inertia_quantities(mass, com, tensor)):
+            body.mass, body.first_moment, body.tensor = mass, first_moment, tensor
 
     def _frame(self, body: _Body, name: str, a: _Tf, loc: SourceLoc) -> None:
         body.frames.append(Frame(name, body.name, a.pose(), "user", loc))
@@ -401,14 +430,18 @@ class _Importer:
             ic = np.array([[v["ixx"], v["ixy"], v["ixz"]],
                            [v["ixy"], v["iyy"], v["iyz"]],
                            [v["ixz"], v["iyz"], v["izz"]]])
-        self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link)
+        if not self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link):
+            return 0.0, np.zeros((3, 3))  # reported; kept out of the sums
         return m, ic
 
-    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> None:
-        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers."""
+    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> bool:
+        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers;
+        False when they found an error."""
         t = tuple(tuple(float(x) for x in row) for row in ic)
+        before = len(self.sink.items)
         check_inertia(Inertia(m, (0.0, 0.0, 0.0), t), link, loc, self.sink,  # type: ignore[arg-type]
                       allow_nonphysical=self.opt.allow_nonphysical, given_about="com")
+        return not any(d.is_error for d in self.sink.items[before:])
 
     # -- mimic ---------------------------------------------------------------
     def _apply_mimic(self, urdf_joints: dict[str, Element]) -> None:
@@ -456,7 +489,11 @@ class _Importer:
                 seen.add(target)
                 t2, m2, o2 = coupled[target]
                 target, mult, off = t2, mult * m2, mult * o2 + off
-            resolved[moving[name].name] = Mimic(moving[target].name, mult, off)
+            mimic = Mimic(moving[target].name, mult, off)
+            mim = urdf_joints[name].find("mimic")
+            assert mim is not None
+            if check_mimic(mimic, name, mim.loc, self.sink):  # a chain multiplies them
+                resolved[moving[name].name] = mimic
         if resolved:
             self.joints = [Joint(j.name, j.kind, j.parent, j.child, j.placement, j.limits,
                                  j.loc, resolved.get(j.name)) for j in self.joints]
