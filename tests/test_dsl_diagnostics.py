@@ -14,6 +14,7 @@ import pytest
 from kindsl.diagnostics import Diagnostic, Severity
 from kindsl.dsl import load_kindsl
 from kindsl.dsl.load import parse_kindsl
+from kindsl.dsl.parser import MAX_NESTING
 from kindsl.dsl.source import SourceText
 from kindsl.loader import LoadOptions
 
@@ -362,13 +363,13 @@ FRAME = " frames {{ {n} {{ translation = (0.0, 0.0, 0.0) rotation = (0.0, 0.0, 0
     ("unknown-key", mutate("rotation    = (0.0, PI/2.0, 0.0)", "rotaton = (0.0, PI/2.0, 0.0)"),
      "rotaton", 0, "error"),
     ("too-deep", mutate("mass = 0.1879", "mass = " + "(" * 3000 + "1" + ")" * 3000),
-     "(" * 51, 0, "error"),
+     "(" * (MAX_NESTING + 1), 0, "error"),
 ])
 def test_each_code_is_located(code: str, text: str, needle: str, nth: int,
                               severity: str) -> None:
     diags = run(text)
     d = only(diags, code)
-    shift = 50 if code == "too-deep" else 0
+    shift = MAX_NESTING if code == "too-deep" else 0
     assert (at(d), d.severity.value) == (pos(text, needle, nth, shift), severity), d.message
 
 

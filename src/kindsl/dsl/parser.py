@@ -20,6 +20,14 @@ _VALUE_PATTERNS = ("[pP][iI]", "(sin|cos)", r"(\d+")
 _OPERATORS = {"*", "/", "+", "-"}
 _VALUE_STARTS = {"(", "<"}
 
+# textX (Arpeggio) parses nested values recursively, about 20 Python frames a level,
+# and runs out of stack near 45 levels; its time and memory grow with a value's
+# length (5000 terms: 2 s, 100000: 45 s and 1 GB). Both are bounded before parsing.
+MAX_NESTING = 32  # levels of ( [ < in a value
+MAX_VALUE_TOKENS = 20000  # tokens from an `=` to the next `=`, `{` or `}`
+_TOKEN = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/|[\w.]+|\S")
+_OPEN, _CLOSE = "([<", ")]>"
+
 
 @cache
 def _metamodel(grammar: str) -> Any:
@@ -28,14 +36,18 @@ def _metamodel(grammar: str) -> Any:
 
 def parse(src: SourceText, grammar: str) -> tuple[Any | None, list[Diagnostic]]:
     """Parse with `kindsl.tx` or `dtdsl.tx`; never raises for bad input."""
+    if grammar == "kindsl.tx":
+        too_big = _too_big(src)
+        if too_big is not None:
+            return None, [too_big]
     try:
         return _metamodel(grammar).model_from_str(src.text), []
     except TextXSyntaxError as e:
         return None, [_syntax_diagnostic(src, e)]
     except TextXError as e:  # semantic errors of textX itself: the grammar links nothing
         return None, [Diagnostic(src.loc(0), Severity.ERROR, "syntax-error", str(e))]
-    except RecursionError:
-        return None, [Diagnostic(src.loc(_too_deep_at(src.text)), Severity.ERROR, "too-deep",
+    except RecursionError:  # a caller's deep stack leaves less than MAX_NESTING needs
+        return None, [Diagnostic(src.loc(_deepest(src.text)), Severity.ERROR, "too-deep",
                                  "expressions are nested too deeply")]
 
 
@@ -71,15 +83,38 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
                       f"syntax error: expected {expected}, found {found}")
 
 
-def _too_deep_at(text: str, limit: int = 50) -> int:
-    """Where parentheses first nest deeper than `limit` (0 if they never do)."""
-    depth = 0
+def _too_big(src: SourceText) -> Diagnostic | None:
+    """The first value nested deeper than MAX_NESTING or longer than MAX_VALUE_TOKENS."""
+    depth = count = 0
+    counting = False
+    for m in _TOKEN.finditer(src.text):
+        tok = m.group()
+        if tok.startswith(("//", "/*")):
+            continue
+        depth = max(0, depth + (tok in _OPEN) - (tok in _CLOSE))
+        if depth > MAX_NESTING:
+            return Diagnostic(src.loc(m.start()), Severity.ERROR, "too-deep",
+                              f"expressions are nested too deeply (more than {MAX_NESTING} "
+                              "levels of ( [ <)")
+        if tok in "={}":
+            counting, count = tok == "=", 0
+        elif counting:
+            count += 1
+            if count > MAX_VALUE_TOKENS:
+                return Diagnostic(src.loc(m.start()), Severity.ERROR, "too-long",
+                                  f"the value is too long (more than {MAX_VALUE_TOKENS} "
+                                  "tokens)")
+    return None
+
+
+def _deepest(text: str) -> int:
+    """Where brackets first reach their deepest nesting."""
+    depth = deepest = at = 0
     for i, ch in enumerate(text):
-        depth += ch == "("
-        depth -= ch == ")"
-        if depth > limit:
-            return i
-    return 0
+        depth += (ch in _OPEN) - (ch in _CLOSE)
+        if depth > deepest:
+            deepest, at = depth, i
+    return at
 
 
 def _offset(src: SourceText, line: int, col: int) -> int:

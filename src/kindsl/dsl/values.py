@@ -18,6 +18,10 @@ from kindsl.model import expr
 from kindsl.model.expr import Value
 from kindsl.model.robot import Param
 
+# Divisions between products nest (a * b / c * d is ((a * b) / c) * d); values this
+# deep are refused, so that walks over them (printing, comparing) stay shallow.
+MAX_DEPTH = 200
+
 
 class _Invalid(Exception):
     """A value that could not be evaluated; its diagnostic is already reported."""
@@ -117,6 +121,7 @@ class Values:
         try:
             v = self._eval(node)
             if isinstance(v, expr.Expr):
+                self._shallow(v, node)
                 self._finite(float(expr.evaluate(v, self.defaults())), node)
             else:
                 self._finite(v, node)
@@ -130,6 +135,12 @@ class Values:
             return None
         return v
 
+    def _shallow(self, v: expr.Expr, node: Any) -> None:
+        if expr.depth(v) > MAX_DEPTH:
+            self.sink.error(self.src.node_loc(node), "too-deep",
+                            f"the value nests operations more than {MAX_DEPTH} deep")
+            raise _Invalid
+
     def _finite(self, v: float, node: Any) -> float:
         if not math.isfinite(v):
             self.sink.error(self.src.node_loc(node), "not-finite",
@@ -139,14 +150,14 @@ class Values:
 
     def _eval(self, node: Any) -> Value:
         kind = type(node).__name__
-        if kind == "Expr":
-            acc = self._eval(node.terms[0])
+        if kind == "Expr":  # one flat sum, however many terms
+            terms = [self._eval(node.terms[0])]
             for op, term in zip(node.ops, node.terms[1:], strict=True):
                 t = self._eval(term)
-                acc = expr.add(acc, t) if op == "+" else expr.add(acc, expr.neg(t))
-            return acc
-        if kind == "Term":
-            acc = self._eval(node.first)
+                terms.append(t if op == "+" else expr.neg(t))
+            return expr.add_all(terms)
+        if kind == "Term":  # a flat product between divisions
+            run = [self._eval(node.first)]
             for tail in node.rest:
                 f = self._eval(tail.factor)
                 if tail.op == "/":
@@ -154,10 +165,10 @@ class Values:
                         self.sink.error(self.src.node_loc(tail.factor), "division-by-zero",
                                         "division by zero")
                         raise _Invalid
-                    acc = expr.div(acc, f)
+                    run = [expr.div(expr.mul_all(run), f)]
                 else:
-                    acc = expr.mul(acc, f)
-            return acc
+                    run.append(f)
+            return expr.mul_all(run)
         if kind in ("Factor", "Bare"):
             v = self._eval(node.atom)
             return expr.neg(v) if getattr(node, "sign", "") == "-" else v

@@ -113,15 +113,14 @@ class KindslPrinter:
             return f"-{inner}" if prec < 3 else f"(-{inner})"
         if v.op in ("sin", "cos"):
             return f"{v.op}({self._expr(v.args[0], 0)})"
-        a, b = v.args
+        first, rest = v.args[0], v.args[1:]
         if v.op == "+":
-            if isinstance(b, Expr) and b.op == "neg":
-                text = f"{self._expr(a, 0)} - {self._expr(b.args[0], 1)}"
-            else:
-                text = f"{self._expr(a, 0)} + {self._expr(b, 1)}"
+            text = self._expr(first, 0) + "".join(
+                f" - {self._expr(b.args[0], 1)}" if isinstance(b, Expr) and b.op == "neg"
+                else f" + {self._expr(b, 1)}" for b in rest)
             return f"({text})" if prec >= 1 else text
         if v.op in ("*", "/"):
-            text = f"{self._expr(a, 1)} {v.op} {self._expr(b, 2)}"
+            text = self._expr(first, 1) + "".join(f" {v.op} {self._expr(b, 2)}" for b in rest)
             return f"({text})" if prec >= 2 else text
         raise ValueError(f"unknown expression op {v.op!r}")
 

@@ -5,12 +5,16 @@ are runtime parameters that stay symbolic until evaluation or code generation.
 An `Expr` folds constants as it is built, so a model without parameters holds
 floats only, and `evaluate` maps a value onto any scalar type (float, NumPy,
 or the code generator's symbols) given the parameters' values.
+
+Sums, products and quotients are n-ary and read left to right (`a + b + c` is
+one node, computed as `(a + b) + c`), so a long sum in a file makes a flat node,
+not a deep tree; walks over values use explicit stacks, never recursion.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, TypeAlias
 
@@ -19,7 +23,7 @@ Value: TypeAlias = "float | Expr"
 
 @dataclass(frozen=True)
 class Expr:
-    """A node: op is 'param', '+', '*', 'neg', '/', 'sin', 'cos'."""
+    """A node: op is 'param', '+', '*', '/' (n-ary, left to right), 'neg', 'sin', 'cos'."""
 
     op: str
     args: tuple[Value, ...] = ()
@@ -53,13 +57,7 @@ class Expr:
         return neg(self)
 
     def params(self) -> set[str]:
-        if self.op == "param":
-            return {self.name}
-        out: set[str] = set()
-        for a in self.args:
-            if isinstance(a, Expr):
-                out |= a.params()
-        return out
+        return {n.name for n in nodes(self) if n.op == "param"}
 
     def __str__(self) -> str:
         if self.op == "param":
@@ -68,7 +66,7 @@ class Expr:
             return f"-{_str(self.args[0])}"
         if self.op in ("sin", "cos"):
             return f"{self.op}({_str(self.args[0])})"
-        return f"({_str(self.args[0])} {self.op} {_str(self.args[1])})"
+        return "(" + f" {self.op} ".join(_str(a) for a in self.args) + ")"
 
 
 def _str(v: Value) -> str:
@@ -86,7 +84,20 @@ def add(a: Value, b: Value) -> Value:
         return b
     if not isinstance(b, Expr) and b == 0.0:
         return a
-    return Expr("+", (a, b))
+    return _append("+", a, b)
+
+
+def add_all(values: Iterable[Value]) -> Value:
+    """`add` folded over values left to right, in linear time: one flat sum."""
+    it = iter(values)
+    acc = next(it)
+    rest: list[Value] = []
+    for v in it:
+        if not isinstance(acc, Expr):
+            acc = add(acc, v)
+        elif isinstance(v, Expr) or v != 0.0:
+            rest.append(v)
+    return _extend("+", acc, rest)
 
 
 def mul(a: Value, b: Value) -> Value:
@@ -100,7 +111,43 @@ def mul(a: Value, b: Value) -> Value:
                 return y
             if x == -1.0:
                 return neg(y)
-    return Expr("*", (a, b))
+    return _append("*", a, b)
+
+
+def mul_all(values: Iterable[Value]) -> Value:
+    """`mul` folded over values left to right, in linear time: one flat product.
+
+    A factor -1 after the first expression negates the whole product once, at the
+    end: the same number, as rounding is symmetric about zero.
+    """
+    it = iter(values)
+    acc = next(it)
+    rest: list[Value] = []
+    negate = False
+    for v in it:
+        if not isinstance(acc, Expr):
+            acc = mul(acc, v)
+        elif isinstance(v, Expr) or v not in (0.0, 1.0, -1.0):
+            rest.append(v)
+        elif v == 0.0:
+            acc, rest, negate = 0.0, [], False
+        elif v == -1.0:
+            negate = not negate
+    out = _extend("*", acc, rest)
+    return neg(out) if negate else out
+
+
+def _append(op: str, a: Value, b: Value) -> Expr:
+    """a op b as one node: a's own arguments taken in when it is an `op` node already."""
+    return Expr(op, (*_head(op, a), b))
+
+
+def _extend(op: str, a: Value, rest: list[Value]) -> Value:
+    return Expr(op, (*_head(op, a), *rest)) if rest else a
+
+
+def _head(op: str, a: Value) -> tuple[Value, ...]:
+    return a.args if isinstance(a, Expr) and a.op == op else (a,)
 
 
 def neg(a: Value) -> Value:
@@ -116,7 +163,7 @@ def div(a: Value, b: Value) -> Value:
         return float(a) / float(b)
     if not isinstance(b, Expr) and b == 1.0:
         return a
-    return Expr("/", (a, b))
+    return _append("/", a, b)
 
 
 def sin(a: Value) -> Value:
@@ -157,24 +204,74 @@ class Ops:
     cos: Callable[[Any], Any] = staticmethod(math.cos)
 
 
+def nodes(v: Value) -> Iterator[Expr]:
+    """Every expression node of v, v first, with an explicit stack (no recursion)."""
+    todo = [v]
+    while todo:
+        n = todo.pop()
+        if isinstance(n, Expr):
+            yield n
+            todo.extend(n.args)
+
+
+def depth(v: Value) -> int:
+    """How many nodes deep v is (a float: 0)."""
+    deepest = 0
+    todo = [(v, 1)]
+    while todo:
+        n, d = todo.pop()
+        if isinstance(n, Expr):
+            deepest = max(deepest, d)
+            todo.extend((a, d + 1) for a in n.args)
+    return deepest
+
+
 def evaluate(v: Value, env: Mapping[str, Any], ops: Any = Ops) -> Any:
-    """Evaluate a model value with parameter values from `env` (any scalar type)."""
+    """Evaluate a model value with parameter values from `env` (any scalar type).
+
+    Arguments are computed left to right, depth first, as a recursive walk would,
+    so that tracing code generation sees the same operations in the same order.
+    """
     if not isinstance(v, Expr):
         return v
-    if v.op == "param":
-        return env[v.name]
-    args = [evaluate(a, env, ops) for a in v.args]
-    match v.op:
+    done: list[Any] = []
+    todo: list[tuple[Value, bool]] = [(v, False)]
+    while todo:
+        n, ready = todo.pop()
+        if not isinstance(n, Expr):
+            done.append(n)
+        elif n.op == "param":
+            done.append(env[n.name])
+        elif not ready:
+            todo.append((n, True))
+            todo.extend((a, False) for a in reversed(n.args))
+        else:
+            k = len(done) - len(n.args)
+            args = done[k:]
+            del done[k:]
+            done.append(_apply(n.op, args, ops))
+    return done[0]
+
+
+def _apply(op: str, args: list[Any], ops: Any) -> Any:
+    acc = args[0]
+    match op:
         case "+":
-            return args[0] + args[1]
+            for a in args[1:]:
+                acc = acc + a
+            return acc
         case "*":
-            return args[0] * args[1]
+            for a in args[1:]:
+                acc = acc * a
+            return acc
         case "/":
-            return args[0] / args[1]
+            for a in args[1:]:
+                acc = acc / a
+            return acc
         case "neg":
-            return -args[0]
+            return -acc
         case "sin":
-            return ops.sin(args[0])
+            return ops.sin(acc)
         case "cos":
-            return ops.cos(args[0])
-    raise ValueError(f"unknown expression op {v.op!r}")
+            return ops.cos(acc)
+    raise ValueError(f"unknown expression op {op!r}")
