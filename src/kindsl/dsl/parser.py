@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 from functools import cache
 from pathlib import Path
@@ -25,7 +26,10 @@ _VALUE_STARTS = {"(", "<"}
 # length (5000 terms: 2 s, 100000: 45 s and 1 GB). Both are bounded before parsing.
 MAX_NESTING = 32  # levels of ( [ < in a value
 MAX_VALUE_TOKENS = 20000  # tokens from an `=` to the next `=`, `{` or `}`
-_TOKEN = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/|[\w.]+|\S")
+_COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
+_BRACKET = re.compile(r"[(\[<)\]>]")
+_VALUE = re.compile(r"=[^={}]*")  # a value runs from its `=` to the next item or block
+_TOKEN = re.compile(r"[\w.]+|\S")
 _OPEN, _CLOSE = "([<", ")]>"
 
 
@@ -85,23 +89,20 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
 
 def _too_big(src: SourceText) -> Diagnostic | None:
     """The first value nested deeper than MAX_NESTING or longer than MAX_VALUE_TOKENS."""
-    depth = count = 0
-    counting = False
-    for m in _TOKEN.finditer(src.text):
-        tok = m.group()
-        if tok.startswith(("//", "/*")):
-            continue
-        depth = max(0, depth + (tok in _OPEN) - (tok in _CLOSE))
+    text = _COMMENT.sub(lambda m: " " * len(m.group()), src.text)  # offsets kept
+    depth = 0
+    for m in _BRACKET.finditer(text):
+        depth = max(0, depth + (1 if m.group() in _OPEN else -1))
         if depth > MAX_NESTING:
             return Diagnostic(src.loc(m.start()), Severity.ERROR, "too-deep",
                               f"expressions are nested too deeply (more than {MAX_NESTING} "
                               "levels of ( [ <)")
-        if tok in "={}":
-            counting, count = tok == "=", 0
-        elif counting:
-            count += 1
-            if count > MAX_VALUE_TOKENS:
-                return Diagnostic(src.loc(m.start()), Severity.ERROR, "too-long",
+    for m in _VALUE.finditer(text):
+        if m.end() - m.start() > MAX_VALUE_TOKENS:  # else too short to hold that many
+            tokens = _TOKEN.finditer(text, m.start() + 1, m.end())
+            extra = next(itertools.islice(tokens, MAX_VALUE_TOKENS, None), None)
+            if extra is not None:
+                return Diagnostic(src.loc(extra.start()), Severity.ERROR, "too-long",
                                   f"the value is too long (more than {MAX_VALUE_TOKENS} "
                                   "tokens)")
     return None
