@@ -157,6 +157,35 @@ def test_bad_input(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixtur
     assert message in err and "Traceback" not in err
 
 
+ZEROS5 = ", 0, 0, 0, 0, 0]}"
+
+
+@pytest.mark.parametrize(("state", "message"), [
+    ('{"q": [' + "1" * 400 + ZEROS5, "<stdin>:1:8: invalid JSON: the number 111111111111"
+     "...111111 (400 characters) is too large for a double"),  # was OverflowError
+    ('{"q": [' + "7" * 5000 + ZEROS5, "<stdin>:1:8: invalid JSON: the number"),  # ValueError
+    ('{"q": [-1e400' + ZEROS5, "<stdin>:1:8: invalid JSON: the number -1e400 is too large"),
+    ("[" * 100000, "<stdin>:1:65: invalid JSON: nested more than 64 deep"),  # RecursionError
+    ('{"q":\n  ' + "[" * 63 + "]" * 63 + "}", "'q' has 1 entries, expected 6"),
+    ('{"q":\n  ' + "[" * 64 + "]" * 64 + "}", "<stdin>:2:66: invalid JSON: nested more"),
+    ('{"q": ["' + "[" * 100 + '"' + ZEROS5, "'q'[0] is \"[[[["),  # brackets in a string
+    ('{"q": [0, "' + "[" * 100, "<stdin>:1:11: invalid JSON: Unterminated string"),
+])
+def test_state_json_out_of_bounds(monkeypatch: pytest.MonkeyPatch,
+                                  capsys: pytest.CaptureFixture[str], state: str,
+                                  message: str) -> None:
+    rc, out, err = run(monkeypatch, capsys, [UR5, "--algo", "fk"], state)
+    assert (rc, out) == (2, "")
+    assert err.startswith("kindsl eval: error: ") and message in err, err
+
+
+def test_state_not_utf8(monkeypatch: pytest.MonkeyPatch,
+                        capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(b'{"q": [\xff]}'), "utf-8"))
+    assert main(["eval", UR5, "--algo", "fk"]) == 2
+    assert "<stdin>: not UTF-8 text (byte 0xff)" in capsys.readouterr().err
+
+
 def test_bad_model_file(monkeypatch: pytest.MonkeyPatch,
                         capsys: pytest.CaptureFixture[str]) -> None:
     bad = str(EXAMPLES / "irb4600/testirb4600.kindsl")  # link6's impossible inertia

@@ -51,6 +51,17 @@ def parse_params(items: list[str]) -> dict[str, float]:
     return out
 
 
+def _read_state() -> Any:
+    """The JSON state on stdin; ValueError with a located message."""
+    from kindsl.io.json_input import load_json
+
+    try:
+        text = sys.stdin.read()
+    except UnicodeDecodeError as e:
+        raise ValueError(f"<stdin>: not UTF-8 text (byte 0x{e.object[e.start]:02x})") from None
+    return load_json(text, "<stdin>")
+
+
 def run(args: argparse.Namespace) -> int:
     from kindsl import load
     from kindsl.algorithms import StateError, evaluate
@@ -60,11 +71,10 @@ def run(args: argparse.Namespace) -> int:
         params = parse_params(args.param)
     except ValueError as e:
         return _error(str(e))
-    text = sys.stdin.read()
     try:
-        inputs = json.loads(text)
-    except json.JSONDecodeError as e:
-        return _error(f"<stdin>:{e.lineno}:{e.colno}: invalid JSON: {e.msg}")
+        inputs = _read_state()
+    except ValueError as e:
+        return _error(str(e))
     robot = load(args.model, load_options_from_args(args))  # KindslError: the CLI reports it
     try:
         if args.backend == "reference":
