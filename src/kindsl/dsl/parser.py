@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 from functools import cache
 from pathlib import Path
@@ -20,6 +21,17 @@ _VALUE_PATTERNS = ("[pP][iI]", "(sin|cos)", r"(\d+")
 _OPERATORS = {"*", "/", "+", "-"}
 _VALUE_STARTS = {"(", "<"}
 
+# textX (Arpeggio) parses nested values recursively, about 20 Python frames a level,
+# and runs out of stack near 45 levels; its time and memory grow with a value's
+# length (5000 terms: 2 s, 100000: 45 s and 1 GB). Both are bounded before parsing.
+MAX_NESTING = 32  # levels of ( [ < in a value
+MAX_VALUE_TOKENS = 20000  # tokens from an `=` to the next `=`, `{` or `}`
+_COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
+_BRACKET = re.compile(r"[(\[<)\]>]")
+_VALUE = re.compile(r"=[^={}]*")  # a value runs from its `=` to the next item or block
+_TOKEN = re.compile(r"[\w.]+|\S")
+_OPEN, _CLOSE = "([<", ")]>"
+
 
 @cache
 def _metamodel(grammar: str) -> Any:
@@ -28,14 +40,18 @@ def _metamodel(grammar: str) -> Any:
 
 def parse(src: SourceText, grammar: str) -> tuple[Any | None, list[Diagnostic]]:
     """Parse with `kindsl.tx` or `dtdsl.tx`; never raises for bad input."""
+    if grammar == "kindsl.tx":
+        too_big = _too_big(src)
+        if too_big is not None:
+            return None, [too_big]
     try:
         return _metamodel(grammar).model_from_str(src.text), []
     except TextXSyntaxError as e:
         return None, [_syntax_diagnostic(src, e)]
     except TextXError as e:  # semantic errors of textX itself: the grammar links nothing
         return None, [Diagnostic(src.loc(0), Severity.ERROR, "syntax-error", str(e))]
-    except RecursionError:
-        return None, [Diagnostic(src.loc(_too_deep_at(src.text)), Severity.ERROR, "too-deep",
+    except RecursionError:  # a caller's deep stack leaves less than MAX_NESTING needs
+        return None, [Diagnostic(src.loc(_deepest(src.text)), Severity.ERROR, "too-deep",
                                  "expressions are nested too deeply")]
 
 
@@ -71,15 +87,35 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
                       f"syntax error: expected {expected}, found {found}")
 
 
-def _too_deep_at(text: str, limit: int = 50) -> int:
-    """Where parentheses first nest deeper than `limit` (0 if they never do)."""
+def _too_big(src: SourceText) -> Diagnostic | None:
+    """The first value nested deeper than MAX_NESTING or longer than MAX_VALUE_TOKENS."""
+    text = _COMMENT.sub(lambda m: " " * len(m.group()), src.text)  # offsets kept
     depth = 0
+    for m in _BRACKET.finditer(text):
+        depth = max(0, depth + (1 if m.group() in _OPEN else -1))
+        if depth > MAX_NESTING:
+            return Diagnostic(src.loc(m.start()), Severity.ERROR, "too-deep",
+                              f"expressions are nested too deeply (more than {MAX_NESTING} "
+                              "levels of ( [ <)")
+    for m in _VALUE.finditer(text):
+        if m.end() - m.start() > MAX_VALUE_TOKENS:  # else too short to hold that many
+            tokens = _TOKEN.finditer(text, m.start() + 1, m.end())
+            extra = next(itertools.islice(tokens, MAX_VALUE_TOKENS, None), None)
+            if extra is not None:
+                return Diagnostic(src.loc(extra.start()), Severity.ERROR, "too-long",
+                                  f"the value is too long (more than {MAX_VALUE_TOKENS} "
+                                  "tokens)")
+    return None
+
+
+def _deepest(text: str) -> int:
+    """Where brackets first reach their deepest nesting."""
+    depth = deepest = at = 0
     for i, ch in enumerate(text):
-        depth += ch == "("
-        depth -= ch == ")"
-        if depth > limit:
-            return i
-    return 0
+        depth += (ch in _OPEN) - (ch in _CLOSE)
+        if depth > deepest:
+            deepest, at = depth, i
+    return at
 
 
 def _offset(src: SourceText, line: int, col: int) -> int:
