@@ -105,7 +105,7 @@ def test_runtime_parameters_change_results() -> None:
     for backend in BACKENDS:
         c = {"robot": robot, "backend": backend, "requests": requests_for("fancy", robot),
              "opt": "-O2"}
-        params = {"m1": 2.5, "ll": 0.7}
+        params = {"m1": 1.25, "ll": 0.7}  # a physical link1 (2.5 is not: Iy < m (x^2 + z^2))
         got = _eval(c, "id", st, params)
         assert_close(got, reference(robot, "id", st, params), f"{backend} id with params")
         assert not np.allclose(got["tau"], reference(robot, "id", st)["tau"])
