@@ -122,13 +122,24 @@ class _Writer:
         self.lines.append("  </joint>")
 
     def subtree(self, name: str) -> None:
-        lk = self.robot.link(name)
-        self.link(lk)
-        for f in lk.frames:
-            self.frame(f)
-        for j in self.robot.child_joints(name):
-            self.joint(j)
-            self.subtree(j.child)
+        """Depth first from `name`: a link, its frames, then each child joint and subtree.
+
+        An explicit stack, not recursion: a chain of thousands of links is valid."""
+        children: dict[str, list[Joint]] = {}
+        for j in self.robot.joints:
+            children.setdefault(j.parent, []).append(j)
+        stack: list[Joint | str] = [name]
+        while stack:
+            item = stack.pop()
+            if isinstance(item, Joint):
+                self.joint(item)
+                continue
+            lk = self.robot.link(item)
+            self.link(lk)
+            for f in lk.frames:
+                self.frame(f)
+            for j in reversed(children.get(item, [])):
+                stack += [j.child, j]
 
     def write(self) -> str:
         r = self.robot
