@@ -102,3 +102,31 @@ def test_hya_dtdsl_spec() -> None:
     assert len(spec.jacobians) == 14
     (w,) = [d for d in diags if d.severity.value == "warning"]
     assert "fr_HyABase__COM" in w.message and (w.loc.line, w.loc.col) == (4, 101)
+
+
+@pytest.mark.parametrize("text", ["-0.5", "+2", "1e-3", ".5", "1.", "-0.0", "3E+2", "-.25e1"])
+def test_plain_numbers_read_as_the_general_rule_reads_them(text: str) -> None:
+    # A plain number takes the grammar's one-regex path; in parentheses, the general rule.
+    fast, general = value(text), value(f"({text})")
+    assert fast == general and math.copysign(1, fast) == math.copysign(1, general)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("2.0 x", None), ("1.0 /* c */ * 2", 2.0), ("1.0 // c\n + 1", 2.0), ("2 * 3", 6.0),
+])
+def test_numbers_that_go_on_take_the_general_rule(text: str, expected: float | None) -> None:
+    if expected is None:  # `2.0 x` is the older implicit product, x a parameter
+        v = robot_with(tx=text.replace("x", "x[3.0]")).joints[0].placement.translation[0]
+        assert expr.evaluate(v, {"x": 3.0}) == 6.0
+    else:
+        assert value(text) == expected
+
+
+def test_a_signed_number_that_is_not_finite_is_located_after_its_sign() -> None:
+    text = ("Robot r { RobotBase b { children { l via j } }\n"
+            "link l { id = 1 inertia_params { mass = -1e999 } }\n"
+            "r_joint j { ref_frame { translation = (0.0, 0.0, 0.0) "
+            "rotation = (0.0, 0.0, 0.0) } }\n}")
+    _, diags = parse_kindsl(SourceText("v.kindsl", text))
+    d = [d for d in diags if d.code == "not-finite"]
+    assert [(x.loc.line, x.loc.col) for x in d] == [(2, text.split("\n")[1].index("1e999") + 1)]

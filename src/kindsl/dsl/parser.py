@@ -16,14 +16,16 @@ from kindsl.dsl.source import SourceText
 _HERE = Path(__file__).parent
 
 # Friendly names for the grammar's regular expressions in "expected ..." messages.
-_VALUE_PATTERNS = ("[pP][iI]", "(sin|cos)", r"(\d+")
+_VALUE_PATTERNS = ("[pP][iI]", "(sin|cos)", r"(\d+", r"[-+]?(\d+")
 _OPERATORS = {"*", "/", "+", "-"}
 _VALUE_STARTS = {"(", "<"}
 
 
 @cache
 def _metamodel(grammar: str) -> Any:
-    return textx.metamodel_from_file(str(_HERE / grammar), autokwd=True, memoization=True)
+    # No packrat memoization: the grammar backtracks little, and the cache made a
+    # 2000-link model's parse 1.6 times slower and 2.2 times bigger.
+    return textx.metamodel_from_file(str(_HERE / grammar), autokwd=True)
 
 
 def parse(src: SourceText, grammar: str) -> tuple[Any | None, list[Diagnostic]]:
@@ -47,7 +49,7 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
     for rule in e.expected_rules or []:
         text = str(getattr(rule, "to_match", rule))
         word = text.removesuffix(r"\b")
-        if text.startswith("\\/"):  # the comment rules: not worth naming
+        if text.startswith(("\\/", "(\\/")):  # the comment rules: not worth naming
             continue
         if text in _OPERATORS:
             operator = True

@@ -39,8 +39,16 @@ class SourceText:
         """Where `name` (a declared name) first appears as a word inside a textX object."""
         start = int(getattr(node, "_tx_position", 0))
         end = int(getattr(node, "_tx_position_end", len(self.text)))
-        m = re.compile(rf"(?<!\w){re.escape(name)}(?!\w)").search(self.text, start, end)
-        return self.loc(m.start() if m else start)
+        # str.find, not a regex per name: big models have thousands of names
+        text, at = self.text, self.text.find(name, start, end)
+        while at >= 0 and (_is_word(text, at - 1, end) or _is_word(text, at + len(name), end)):
+            at = text.find(name, at + 1, end)
+        return self.loc(at if at >= 0 else start)
+
+
+def _is_word(text: str, i: int, end: int) -> bool:
+    """Whether text[i], before `end`, is a word character (regex `\\w`)."""
+    return 0 <= i < min(end, len(text)) and (text[i].isalnum() or text[i] == "_")
 
 
 def read_source(path: Path) -> tuple[SourceText | None, list[Diagnostic]]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from textx import get_children_of_type
+from textx import get_children
 
 from kindsl.diagnostics import DiagnosticSink, did_you_mean
 from kindsl.dsl.source import SourceText
@@ -44,13 +44,19 @@ class Values:
 
     # -- declarations --------------------------------------------------------
     def _collect(self, tree: Any) -> None:
-        decls = sorted(get_children_of_type("ConstDecl", tree), key=lambda n: n._tx_position)
+        if "<" not in self.src.text and "[" not in self.src.text:
+            return  # no `<c=...>` nor `m[...]` anywhere: skip walking a big tree
+        # one walk of the tree for both kinds of declaration: big models have many nodes
+        found = get_children(lambda n: type(n).__name__ in ("ConstDecl", "ParamDecl"), tree)
+        decls = sorted((n for n in found if type(n).__name__ == "ConstDecl"),
+                       key=lambda n: n._tx_position)
         again = []
         for d in decls:
             if self._const_decls.setdefault(d.name, d) is not d:
                 again.append(d)
         # Parameters first: a default may use a constant, which is evaluated on demand.
-        pdecls = sorted(get_children_of_type("ParamDecl", tree), key=lambda n: n._tx_position)
+        pdecls = sorted((n for n in found if type(n).__name__ == "ParamDecl"),
+                        key=lambda n: n._tx_position)
         for d in pdecls:
             try:
                 default = self._constant(d.default, f"the default of parameter '{d.name}'")
@@ -130,9 +136,11 @@ class Values:
             return None
         return v
 
-    def _finite(self, v: float, node: Any) -> float:
+    def _finite(self, v: float, node: Any, skip: int = 0) -> float:
+        """`v`, or an error at `node` (`skip` characters into it) when it is not finite."""
         if not math.isfinite(v):
-            self.sink.error(self.src.node_loc(node), "not-finite",
+            at = self.src.loc(int(getattr(node, "_tx_position", 0)) + skip)
+            self.sink.error(at, "not-finite",
                             f"the value is not a finite number ({v!r})")
             raise _Invalid
         return v
@@ -140,6 +148,9 @@ class Values:
     def _eval(self, node: Any) -> Value:
         kind = type(node).__name__
         if kind == "Expr":
+            if node.num:  # the grammar's fast path: a plain signed number
+                # located like the general rule's Number: after the sign
+                return self._finite(float(node.num), node, skip=node.num[0] in "+-")
             acc = self._eval(node.terms[0])
             for op, term in zip(node.ops, node.terms[1:], strict=True):
                 t = self._eval(term)
