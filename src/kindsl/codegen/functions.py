@@ -67,12 +67,23 @@ class _Builder:
         self.floating = robot.floating
         self.nv = self.n + (6 if robot.floating else 0)
         self._frames: LinkFrames | None = None
+        self._constants: SymModel | None = None
+
+    def model(self, g: Graph) -> SymModel:
+        """sym_model over g. Without parameters it holds constants only, no node of any
+        graph: built once, not once per function (a big robot has a thousand)."""
+        if self.robot.params:
+            return sym_model(self.robot, g)
+        if self._constants is None:
+            self._constants = sym_model(self.robot, Graph())
+        c = self._constants
+        return SymModel(self.robot, g, list(c.joints), list(c.bodies), dict(c.frames))
 
     def start(self, shifted: bool = True) -> tuple[Graph, SymModel]:
         """A graph and the model over it; `shifted` (joint-space outputs only) slides and
         turns link frames about their axes for fewer terms."""
         g = Graph()
-        sm = sym_model(self.robot, g)
+        sm = self.model(g)
         if not shifted:
             return g, sm
         if self._frames is None:
@@ -82,7 +93,7 @@ class _Builder:
     def _trial(self, frames: LinkFrames, names: list[str]) -> tuple[Graph, SymModel, State]:
         """A fresh graph, the model in trial frames and the named inputs, for a count."""
         g = Graph()
-        sm = reframed_for_dynamics(sym_model(self.robot, g), frames)
+        sm = reframed_for_dynamics(self.model(g), frames)
         _, st = self.state(g, names)
         return g, sm, st
 
