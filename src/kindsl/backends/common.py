@@ -308,6 +308,8 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
             progress(f"print {fn.name}")
         fctx.append(backend.function_context(fn, ctx))
     env = backend.env
+    # big models have no L^T L factor nor inverse (codegen.functions.DENSE_MAX_COORDS)
+    dense = any(fn.name == "inertia_inverse" for fn in fns)
     out: dict[str, str] = {}
     for pattern, template in backend.templates.items():
         # a "{function}" pattern renders one file per function (as `f`), e.g. Octave's .m files
@@ -317,7 +319,7 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
             out[name] = env.get_template(template).render(
                 ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx),
                 package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options,
-                ns=sanitize(robot.name), f=f)
+                ns=sanitize(robot.name), f=f, dense=dense)
     return out
 
 

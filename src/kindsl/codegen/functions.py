@@ -38,6 +38,20 @@ from kindsl.model import JointKind, Robot
 # on: a 25-joint chain's 300 are half of its CRBA code, which then outgrows the caches
 LOOP_MIN_ENTRIES = 100
 
+# Above this many coordinates the O(n^3) straight-line functions are not generated:
+# inertia_factor and inertia_inverse (a 250-joint chain's would be 15 and 35 million
+# operations), nor forward dynamics by CRBA + L^T L (ABA is O(n)); M is traced in base
+# coordinates only (its loop form), not also link by link. Coupled (mimic) models,
+# whose forward dynamics need the dense factor, are refused above it.
+DENSE_MAX_COORDS = 100
+DENSE_FUNCTIONS = ("inertia_factor", "inertia_inverse")
+
+
+def dense_skipped(robot: Robot) -> bool:
+    """Whether the robot is too big for the O(n^3) functions (see DENSE_MAX_COORDS)."""
+    return robot.dof + (6 if robot.floating else 0) > DENSE_MAX_COORDS
+
+
 @dataclass(frozen=True)
 class Request:
     """A transform or Jacobian the user asked for: frames by name, A_T_B or A_J_B."""
@@ -51,12 +65,23 @@ class Request:
         return f"{self.kind}_{self.a}_{self.b}"
 
 
+# Above this many joints the default transforms and Jacobians are the leaves' only:
+# one per link is quadratic code (a 500-joint chain's Jacobians: 7.5 million operations).
+DEFAULT_REQUESTS_UP_TO = 100
+
+
 def default_requests(robot: Robot) -> list[Request]:
-    """All link frames relative to the base: transforms and Jacobians."""
+    """All link frames relative to the base: transforms and Jacobians; above
+    DEFAULT_REQUESTS_UP_TO joints, of the leaf links only (forward_kinematics still
+    gives every frame's pose)."""
     base = f"fr_{robot.base.name}"
+    links = robot.links[1:]
+    if robot.dof > DEFAULT_REQUESTS_UP_TO:
+        parents = {j.parent for j in robot.joints}
+        links = tuple(lk for lk in links if lk.name not in parents)
     out = []
     for kind in ("transform", "jacobian"):
-        out += [Request(kind, base, f"fr_{lk.name}") for lk in robot.links[1:]]
+        out += [Request(kind, base, f"fr_{lk.name}") for lk in links]
     return out
 
 
@@ -229,6 +254,8 @@ class _Builder:
                                               tuple(vals), "generalised forces (N m or N)")])
 
     def inertia(self, which: str) -> Function:
+        if which == "M" and dense_skipped(self.robot):  # big: the base form (a loop)
+            return self._inertia(which, joint_space_inertia_base)
         if which == "M":  # both CRBA forms: the one with fewer operations
             local = self._inertia(which, joint_space_inertia)
             in_base = self._inertia(which, joint_space_inertia_base)
@@ -287,8 +314,10 @@ class _Builder:
 
     def fd(self, fext: bool = False) -> Function:
         """Forward dynamics both ways, CRBA + L^T L and ABA: the one with fewer operations."""
-        crba = self._fd(fext, aba=False)
         aba = self._fd(fext, aba=True)
+        if dense_skipped(self.robot):
+            return aba
+        crba = self._fd(fext, aba=False)
         return aba if aba.counts["total"] < crba.counts["total"] else crba
 
     def _fd(self, fext: bool, aba: bool) -> Function:
@@ -394,10 +423,39 @@ def _solve3(a: Any, b: V3) -> V3:
 def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
                     progress: Callable[[str], None] | None = None) -> list[Function]:
     """Every function of the robot's generated code, traced and counted."""
+    out = []
+    for name, make in _steps(robot, requests):
+        if progress is not None:
+            progress(name)
+        out.append(make())
+    return out
+
+
+def count_functions(robot: Robot, requests: Sequence[Request] | None = None,
+                    progress: Callable[[str], None] | None = None) -> dict[str, dict[str, int]]:
+    """Each function's op counts, as build_functions gives them, one graph alive at a time
+    (a big model's graphs together outgrow the memory)."""
+    out = {}
+    for name, make in _steps(robot, requests):
+        if progress is not None:
+            progress(name)
+        fn = make()
+        out[fn.name] = fn.counts
+    return out
+
+
+def _steps(robot: Robot, requests: Sequence[Request] | None
+           ) -> list[tuple[str, Callable[[], Function]]]:
+    """Each function's name and how to trace it, in the order of the generated code."""
     b = _Builder(robot)
+    dense = not dense_skipped(robot)
     if any(j.mimic is not None for j in robot.joints):  # coupled: kindsl.codegen.mimic
         from kindsl.codegen.mimic import CoupledBuilder
 
+        if not dense:
+            raise ValueError(f"robot {robot.name} has mimic joints and more than "
+                             f"{DENSE_MAX_COORDS} coordinates: its forward dynamics need "
+                             "the dense L^T L factor, generated only up to that size")
         b = CoupledBuilder(robot)
     steps: list[tuple[str, Callable[[], Function]]] = [("inverse_dynamics",
                                                        b.id_floating if b.floating else b.id_fixed)]
@@ -405,10 +463,11 @@ def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
         steps.append(("inverse_dynamics_free_base", b.id_floating_free))
     steps += [("gravity_terms", lambda: b.bias("gravity")),
               ("coriolis_terms", lambda: b.bias("coriolis")),
-              ("joint_space_inertia", lambda: b.inertia("M")),
-              ("inertia_factor", lambda: b.inertia("L")),
-              ("inertia_inverse", lambda: b.inertia("inv")),
-              ("forward_dynamics", b.fd),
+              ("joint_space_inertia", lambda: b.inertia("M"))]
+    if dense:
+        steps += [("inertia_factor", lambda: b.inertia("L")),
+                  ("inertia_inverse", lambda: b.inertia("inv"))]
+    steps += [("forward_dynamics", b.fd),
               ("forward_kinematics", b.fk),
               ("inverse_dynamics_fext",
                lambda: (b.id_floating if b.floating else b.id_fixed)(True))]
@@ -421,9 +480,4 @@ def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
         if rq.name not in seen:
             seen.add(rq.name)
             steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]
-    out = []
-    for name, make in steps:
-        if progress is not None:
-            progress(name)
-        out.append(make())
-    return out
+    return steps

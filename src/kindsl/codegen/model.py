@@ -348,6 +348,11 @@ def _search_shifts(sm: SymModel, turn: tuple[float, ...]) -> LinkFrames:
     return fr.slid(d)
 
 
+def _unshifted(sm: SymModel, turn: tuple[float, ...]) -> LinkFrames:
+    """Link origins where they are, axes turned by `turn` (no search)."""
+    return LinkFrames((0.0,) * (sm.n + 1), turn)
+
+
 def _dh_turns(sm: SymModel) -> tuple[float, ...]:
     """Each link turned about its axis so that its main child's axis (the child with the
     largest subtree) has no x component: that joint's rotation is then Rx(alpha), the
@@ -470,25 +475,33 @@ def _no_guard(fr: LinkFrames) -> int:
     return 0
 
 
+# The shift search reframes the whole model for every candidate: quadratic in the joints
+# (170 s of a 250-joint chain's generation). Above this, link origins stay where they are.
+SHIFT_SEARCH_UP_TO = 100
+
+
 def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
-                  guard: Any = _no_guard, leaf_turns_up_to: int = 50) -> LinkFrames:
+                  guard: Any = _no_guard, leaf_turns_up_to: int = 50,
+                  shift_search_up_to: int = SHIFT_SEARCH_UP_TO) -> LinkFrames:
     """Link frames for the dynamics: the shift heuristic with and without the
     Denavit-Hartenberg turns, whichever gives `count(frames)` (the op count of inverse
     dynamics) fewer; then, for small trees, each link's shift undone where that lowers
     the count; and, up to `leaf_turns_up_to` joints, each leaf turned where that does
     without raising `guard(frames)` (another function's count): count after every idea
     and keep what pays. The leaf turns cost a count per candidate: 1.2 s on a 25-joint
-    tree, 5 s on a 50-joint one, for 2-3% fewer operations."""
+    tree, 5 s on a 50-joint one, for 2-3% fewer operations. Above `shift_search_up_to`
+    joints only the turns are tried, shifts all 0."""
     from kindsl.ir import Graph
 
     sm = sym_model(robot, Graph())
     if not _constant(sm):
         return LinkFrames.none(robot.dof)
-    fr = _search_shifts(sm, (0.0,) * (robot.dof + 1))
+    search = _search_shifts if robot.dof <= shift_search_up_to else _unshifted
+    fr = search(sm, (0.0,) * (robot.dof + 1))
     best = count(fr)
     turn = _dh_turns(sm)
     if any(turn):
-        trial = _search_shifts(sm, turn)
+        trial = search(sm, turn)
         c = count(trial)
         if c < best:
             best, fr = c, trial

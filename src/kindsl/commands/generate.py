@@ -99,20 +99,43 @@ class _Progress:
             sys.stderr.flush()
 
 
-def stats_table(functions: list[Any]) -> str:
+def big_model_note(robot: Any, default_requests: bool) -> str:
+    """What a big model's code leaves out (kindsl.codegen.functions' size limits), or ''."""
+    from kindsl.codegen.functions import (
+        DEFAULT_REQUESTS_UP_TO,
+        DENSE_MAX_COORDS,
+        dense_skipped,
+    )
+
+    left = []
+    if dense_skipped(robot):
+        left.append(f"above {DENSE_MAX_COORDS} coordinates inertia_factor and "
+                    "inertia_inverse are not generated (O(n^3) code) and forward dynamics "
+                    "is by the articulated-body algorithm")
+    if default_requests and robot.dof > DEFAULT_REQUESTS_UP_TO:
+        left.append(f"above {DEFAULT_REQUESTS_UP_TO} joints the default transforms and "
+                    "Jacobians are the leaf links' only (ask for others with --transform, "
+                    "--jacobian or --dtdsl)")
+    if not left:
+        return ""
+    return f"robot {robot.name} has {robot.dof} joints: " + "; ".join(left)
+
+
+def stats_table(counts: dict[str, dict[str, int]]) -> str:
+    """One row of op counts per function."""
     from kindsl.ir.counts import TOTAL_KINDS
 
     kinds = [*TOTAL_KINDS, "total", "neg"]
-    width = max(len(f.name) for f in functions)
+    width = max(len(name) for name in counts)
     lines = [f"{'function':<{width}}  " + " ".join(f"{k:>7}" for k in kinds)]
-    for f in functions:
-        lines.append(f"{f.name:<{width}}  " + " ".join(f"{f.counts[k]:>7}" for k in kinds))
+    for name, c in counts.items():
+        lines.append(f"{name:<{width}}  " + " ".join(f"{c[k]:>7}" for k in kinds))
     return "\n".join(lines)
 
 
 def run(args: argparse.Namespace) -> int:
     from kindsl.backends.common import GenerateOptions, generate_files, write_files
-    from kindsl.codegen.functions import build_functions
+    from kindsl.codegen.functions import build_functions, count_functions
     from kindsl.diagnostics import KindslError
     from kindsl.loader import load
 
@@ -129,11 +152,17 @@ def run(args: argparse.Namespace) -> int:
         requests = _requests(args, robot)
     except ValueError as e:
         return _error(str(e))
+    note = big_model_note(robot, requests is None)
+    if note:
+        print(f"kindsl generate: note: {note}", file=sys.stderr)
     progress = _Progress(not args.quiet)
     try:
-        functions = build_functions(robot, requests, progress)
         files = None
-        if args.output:
+        if not args.output:  # counts only: no graph kept
+            counts = count_functions(robot, requests, progress)
+        else:
+            functions = build_functions(robot, requests, progress)
+            counts = {f.name: f.counts for f in functions}
             options = GenerateOptions(scalar="float" if args.float else "double",
                                       requests=None if requests is None else tuple(requests),
                                       model_path=args.model, pairs=not args.no_pairs,
@@ -155,8 +184,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"wrote {len(paths)} files to {args.output}")
     if args.stats:
         if args.format == "json":
-            json.dump({f.name: f.counts for f in functions}, sys.stdout, indent=1)
+            json.dump(counts, sys.stdout, indent=1)
             sys.stdout.write("\n")
         else:
-            print(stats_table(functions))
+            print(stats_table(counts))
     return 0
