@@ -14,6 +14,7 @@ import pytest
 from kindsl.diagnostics import Diagnostic, Severity
 from kindsl.dsl import load_kindsl
 from kindsl.dsl.load import parse_kindsl
+from kindsl.dsl.parser import MAX_NESTING
 from kindsl.dsl.source import SourceText
 from kindsl.loader import LoadOptions
 
@@ -324,10 +325,7 @@ def test_all_errors_of_a_file_in_one_run() -> None:
 def test_degenerate_inputs_give_diagnostics(text: str) -> None:
     robot, diags = parse_kindsl(SourceText("t.kindsl", text))
     assert all(d.loc.line >= 1 for d in diags)
-    if robot is None:
-        assert any(d.is_error for d in diags)
-    else:
-        assert robot.dof == 0
+    assert robot is None and any(d.is_error for d in diags)  # a base alone: `no-joint`
 
 
 def test_a_value_where_a_name_belongs() -> None:
@@ -362,13 +360,13 @@ FRAME = " frames {{ {n} {{ translation = (0.0, 0.0, 0.0) rotation = (0.0, 0.0, 0
     ("unknown-key", mutate("rotation    = (0.0, PI/2.0, 0.0)", "rotaton = (0.0, PI/2.0, 0.0)"),
      "rotaton", 0, "error"),
     ("too-deep", mutate("mass = 0.1879", "mass = " + "(" * 3000 + "1" + ")" * 3000),
-     "(" * 51, 0, "error"),
+     "(" * (MAX_NESTING + 1), 0, "error"),
 ])
 def test_each_code_is_located(code: str, text: str, needle: str, nth: int,
                               severity: str) -> None:
     diags = run(text)
     d = only(diags, code)
-    shift = 50 if code == "too-deep" else 0
+    shift = MAX_NESTING if code == "too-deep" else 0
     assert (at(d), d.severity.value) == (pos(text, needle, nth, shift), severity), d.message
 
 
@@ -389,3 +387,15 @@ def test_dtdsl_beside_a_broken_model(tmp_path: Path) -> None:
     assert summary == "" and [(d.code, d.loc.file, at(d)) for d in diags] == [
         ("model-has-errors", str(dt), (1, 1)),
         ("syntax-error", str(tmp_path / "m.kindsl"), (1, 17))]
+
+
+def test_joint_that_moves_no_mass_warns() -> None:
+    # A massless leaf behind a revolute joint (what converters make of a URDF fixed joint):
+    # M has a zero row; check said nothing before.
+    robot, diags = load_kindsl(DATA / "massless_leaf.kindsl")
+    assert robot is not None
+    d = only(diags, "massless-joint")
+    assert d.severity is Severity.WARNING and at(d) == (48, 9)
+    assert "joint 'j3' moves no mass" in d.message and "singular" in d.message
+    robot, diags = load_kindsl(DATA / "massless_leaf.kindsl", LoadOptions(strict=True))
+    assert robot is None and only(diags, "massless-joint").is_error

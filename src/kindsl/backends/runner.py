@@ -8,7 +8,6 @@ extern "C" shim that maps plain arrays onto the Eigen API.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import os
 import subprocess
@@ -19,10 +18,16 @@ from typing import Any
 
 import numpy as np
 
-from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl import cache
+from kindsl.backends.common import (
+    GenerateOptions,
+    generate_files,
+    param_identifiers,
+    write_files,
+)
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.ir.function import Function
-from kindsl.ir.schedule import sanitize
+from kindsl.ir.names import sanitize
 from kindsl.model import Robot
 
 _LOADED: dict[str, tuple[Any, Any]] = {}
@@ -32,13 +37,6 @@ _BY_ROBOT: dict[tuple[Any, ...], tuple[Robot, Any, Any, dict[str, Function]]] = 
 
 class CompileError(RuntimeError):
     """The generated code did not compile (a bug of the generator): the compiler's output."""
-
-
-def cache_dir() -> Path:
-    base = os.environ.get("KINDSL_CACHE")
-    if base:
-        return Path(base)
-    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "kindsl"
 
 
 def eigen_include() -> str:
@@ -61,7 +59,12 @@ def _cdecl(fn: Function, prefix: str) -> str:
         args.append(f"const {prefix}_params *p" if a.kind == "params"
                     else f"const double {a.name}[{a.size}]")
     args += [f"double {o.name}[{o.size}]" for o in fn.outputs]
-    return f"void {prefix}_{sanitize(fn.name)}({', '.join(args)});"
+    return f"{_ret(fn)} {prefix}_{fn.ident}({', '.join(args)});"
+
+
+def _ret(fn: Function) -> str:
+    """A function that factors M returns its status (backends.common.STATUS_DOC)."""
+    return "int" if fn.pivots else "void"
 
 
 def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
@@ -76,8 +79,8 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
             params.append(f"const double* {a.name}")
             if a.kind == "params":
                 pre.append(f"{ns}::Params<double> p_;")
-                pre += [f"p_.{sanitize(p.name)} = {a.name}[{k}];"
-                        for k, p in enumerate(robot.params)]
+                pre += [f"p_.{ident} = {a.name}[{k}];"
+                        for k, ident in enumerate(param_identifiers(robot))]
                 call.append("p_")
             else:
                 pre.append(f"const Eigen::Matrix<double, {a.size}, 1> {a.name}_ = "
@@ -96,10 +99,13 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
                             f"jj < {o.cols}; ++jj) {o.name}[{o.cols} * ii + jj] = "
                             f"{o.name}_(ii, jj);")
             call.append(f"{o.name}_")
-        lines.append(f"void shim_{sanitize(fn.name)}({', '.join(params)}) {{")
+        lines.append(f"{_ret(fn)} shim_{fn.ident}({', '.join(params)}) {{")
         lines += ["  " + x for x in pre]
-        lines.append(f"  {ns}::{sanitize(fn.name)}<double>({', '.join(call)});")
+        status = "const int status = " if fn.pivots else ""
+        lines.append(f"  {status}{ns}::{fn.ident}<double>({', '.join(call)});")
         lines += ["  " + x for x in post]
+        if fn.pivots:
+            lines.append("  return status;")
         lines.append("}")
     lines.append("}")
     return "\n".join(lines) + "\n"
@@ -108,13 +114,13 @@ def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
 def _shim_cdecl(fn: Function) -> str:
     args = [f"const double* {a.name}" for a in fn.inputs] + [f"double* {o.name}"
                                                               for o in fn.outputs]
-    return f"void shim_{sanitize(fn.name)}({', '.join(args)});"
+    return f"{_ret(fn)} shim_{fn.ident}({', '.join(args)});"
 
 
 def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
                     opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
                     ) -> tuple[Any, Any, dict[str, Function]]:
-    """(ffi, lib, functions by name) for a robot, compiled once per distinct generated code
+    """(ffi, lib, functions by identifier) for a robot, compiled once per distinct generated code
     (pairs: GenerateOptions.pairs, the mirrored limbs two at a time)."""
     import cffi
 
@@ -123,7 +129,7 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
     if hit is not None and hit[0] is robot:
         return hit[1], hit[2], hit[3]
     fns = build_functions(robot, requests)
-    by_name = {fn.name: fn for fn in fns}
+    by_name = {fn.ident: fn for fn in fns}
     options = GenerateOptions(requests=tuple(requests), model_path=robot.source, pairs=pairs)
     files = generate_files(robot, backend, options, functions=fns)
     pkg = f"{sanitize(robot.name.lower())}_dynamics"
@@ -135,7 +141,7 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
     digest.update(" ".join([opt, *flags]).encode() + shim.encode())
     key = f"{backend}-{pkg}-{digest.hexdigest()[:16]}"
     if robot.params:
-        fields = " ".join(f"double {sanitize(p.name)};" for p in robot.params)
+        fields = " ".join(f"double {ident};" for ident in param_identifiers(robot))
         typedefs = f"typedef struct {{ {fields} }} {prefix}_params;\n"
     else:
         typedefs = ""
@@ -147,24 +153,13 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
         ffi, lib = _LOADED[key]
         _BY_ROBOT[rkey] = (robot, ffi, lib, by_name)
         return ffi, lib, by_name
-    out = cache_dir() / key
+    root = cache.cache_dir()
+    out = root / key
     so = out / f"lib{pkg}.so"
-    if not so.is_file():
-        tmp = out.with_name(out.name + f".tmp{os.getpid()}")
-        write_files(files, tmp)
-        if backend == "c":
-            cmd = ["gcc", "-std=c99", opt, *flags, "-shared", "-fPIC", f"{pkg}.c", "-o", so.name,
-                   "-lm"]
-        else:
-            (tmp / "shim.cpp").write_text(shim)
-            cmd = ["g++", "-std=c++17", opt, *flags, "-shared", "-fPIC", f"-I{eigen_include()}",
-                   "shim.cpp", "-o", so.name]
-        proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, check=False)
-        if proc.returncode != 0:
-            raise CompileError(f"{' '.join(cmd)} failed in {tmp}:\n{proc.stderr[-4000:]}")
-        out.parent.mkdir(parents=True, exist_ok=True)
-        with contextlib.suppress(OSError):  # another process got there first: use its copy
-            tmp.rename(out)
+    with cache.using(root):
+        if not cache.verified(out):  # never dlopen a library the record does not vouch for
+            cache.discard(out)
+            out = cache.publish(_build_library(files, backend, pkg, shim, opt, flags, out), out)
     ffi = cffi.FFI()
     ffi.cdef(cdef)
     lib = ffi.dlopen(str(so))
@@ -173,9 +168,32 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
     return ffi, lib, by_name
 
 
+def _build_library(files: dict[str, str], backend: str, pkg: str, shim: str, opt: str,
+                   flags: Sequence[str], out: Path) -> Path:
+    """Compile lib<pkg>.so in a private folder beside `out`; the folder."""
+    tmp = cache.private(out)
+    write_files(files, tmp)
+    so = f"lib{pkg}.so"
+    if backend == "c":
+        cmd = ["gcc", "-std=c99", opt, *flags, "-shared", "-fPIC", f"{pkg}.c", "-o", so, "-lm"]
+    else:
+        (tmp / "shim.cpp").write_text(shim)
+        cmd = ["g++", "-std=c++17", opt, *flags, "-shared", "-fPIC", f"-I{eigen_include()}",
+               "shim.cpp", "-o", so]
+    try:
+        proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, check=False)
+    except OSError as e:  # not the cache's fault: no compiler
+        raise CompileError(f"cannot run {cmd[0]}: {e.strerror or e}") from None
+    if proc.returncode != 0:
+        raise CompileError(f"{' '.join(cmd)} failed in {tmp}:\n{proc.stderr[-4000:]}")
+    return tmp
+
+
 def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
-         inputs: Mapping[str, Any]) -> dict[str, np.ndarray]:
-    """Call one compiled function on numeric inputs (by argument name); outputs by name."""
+         inputs: Mapping[str, Any], robot: Robot | None = None) -> dict[str, np.ndarray]:
+    """Call one compiled function on numeric inputs (by argument name); outputs by name.
+    A nonzero status (a pivot of M that is not positive) is a NonFiniteResult, naming
+    `robot`'s joint when given."""
     args: list[Any] = []
     keep: list[Any] = []
     for a in fn.inputs:
@@ -184,7 +202,7 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
             raise ValueError(f"{fn.name}: '{a.name}' has {len(vals)} values, expected {a.size}")
         if a.kind == "params" and backend == "c":
             buf = ffi.new(f"{prefix}_params *")
-            for k, name in enumerate(sanitize(p) for p in inputs["__param_names__"]):
+            for k, name in enumerate(inputs["__param_names__"]):
                 setattr(buf, name, vals[k])
         else:
             buf = ffi.new("double[]", vals)
@@ -195,33 +213,37 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
         buf = ffi.new("double[]", [float("nan")] * max(o.size, 1))
         outs[o.name] = buf
         args.append(buf)
-    name = f"{prefix}_{sanitize(fn.name)}" if backend == "c" else f"shim_{sanitize(fn.name)}"
-    getattr(lib, name)(*args)
+    name = f"{prefix}_{fn.ident}" if backend == "c" else f"shim_{fn.ident}"
+    status = getattr(lib, name)(*args)
+    if status:
+        from kindsl.algorithms.guards import NonFiniteResult, singular_message
+
+        raise NonFiniteResult(singular_message(robot, fn.name, status))
     return {k: np.array([v[i] for i in range(fn.output(k).size)]) for k, v in outs.items()}
 
 
 def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] | None = None,
              backend: str = "c", requests: Sequence[Request] | None = None,
-             opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
-             ) -> dict[str, Any]:
-    """Like kindsl.algorithms.evaluate, computed by the generated `backend` code.
+             opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True, *,
+             allow_nonphysical: bool = False) -> dict[str, Any]:
+    """Like kindsl.algorithms.evaluate, computed by the generated `backend` code, with
+    the same checks of the parameters and of the result (kindsl.algorithms.guards).
 
     requests: the transforms and Jacobians to generate (default: every link
     from the base); the pair a transform or jacobian asks for is added."""
-    from kindsl.algorithms.prepare import resolve_params
+    from kindsl.algorithms.guards import check_fd_defined, check_finite, checked_params
     from kindsl.algorithms.state import StateError, coordinate_names, parse_state
 
     st = parse_state(robot, algo, inputs)
-    try:
-        env = resolve_params(robot, params)
-    except ValueError as e:
-        raise StateError(str(e)) from None
+    env = checked_params(robot, params, allow_nonphysical=allow_nonphysical)
+    if algo == "fd":
+        check_fd_defined(robot, env)
     reqs = list(default_requests(robot) if requests is None else requests)
     if st.frames is not None and Request(algo, *st.frames) not in reqs:
         reqs.append(Request(algo, st.frames[0], st.frames[1]))
     try:
         ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags, pairs)
-    except (CompileError, OSError) as e:  # no compiler, no Eigen: a message, not a traceback
+    except (CompileError, OSError) as e:  # no compiler, no Eigen, no cache: a message
         raise StateError(f"backend '{backend}' could not build the generated code: "
                          f"{str(e)[:2000]}") from None
     prefix = sanitize(robot.name.lower())
@@ -234,10 +256,10 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     args = {"q": st.q, "qd": st.qd, "qdd": st.qdd, "tau": st.tau, "gravity": st.gravity,
             "base_v": st.base_velocity, "base_a": st.base_acceleration, "f_ext": fext,
             "params": [env[p.name] for p in robot.params],
-            "__param_names__": [p.name for p in robot.params]}
+            "__param_names__": param_identifiers(robot)}
 
     def run(name: str, **over: Any) -> dict[str, np.ndarray]:
-        return call(ffi, lib, fns[name], backend, prefix, {**args, **over})
+        return call(ffi, lib, fns[name], backend, prefix, {**args, **over}, robot)
 
     sx = "_fext" if st.f_ext else ""
     fl = robot.floating
@@ -266,16 +288,18 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
         res = {"poses": {name: poses[k] for k, name in enumerate(robot.frame_names())}}
     elif algo in ("transform", "jacobian"):
         assert st.frames is not None
-        rq = Request(algo, st.frames[0], st.frames[1])
-        try:
-            out = run(rq.name)
-        except KeyError:
-            raise StateError(f"no generated {algo} for {rq.a}:{rq.b}") from None
+        rq = (algo, st.frames[0], st.frames[1])
+        ident = next((f.ident for f in fns.values() if f.request == rq), None)
+        if ident is None:
+            raise StateError(f"no generated {algo} for {rq[1]}:{rq[2]}")
+        out = run(ident)
         res = {"X": out["T"].reshape(4, 4)} if algo == "transform" else \
             {"J": out["J"].reshape(6, len(joints))}
     else:
         raise StateError(f"unknown algorithm '{algo}'")
-    return {"joints": joints, **_json(res)}
+    result = _json(res)
+    check_finite(robot, algo, st, env, result)
+    return {"joints": joints, **result}
 
 
 def _json(x: Any) -> Any:

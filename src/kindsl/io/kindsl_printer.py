@@ -83,13 +83,23 @@ class KindslPrinter:
             if kind == "param" and _RESERVED.fullmatch(out):
                 out += "_"
         base, i = out, 2
-        while (kind, out) in self._taken:
+        while self._clash(kind, out):
             out, i = f"{base}_{i}", i + 1
         if out != name:
             self.renames[f"{kind} '{name}'"] = out
         self._taken.add((kind, out))
+        if kind == "link":  # link and user frames share one namespace
+            self._taken.add(("frame", f"fr_{out}"))
+            self._taken.add(("link frame", f"fr_{out}"))
         self._names[key] = out
         return out
+
+    def _clash(self, kind: str, out: str) -> bool:
+        """Whether a name is taken; a joint's frame fr_<joint> must not be a link's (a
+        URDF's joint and link may share a name, KinDSL's may not; a user frame may hide a
+        joint's)."""
+        return (kind, out) in self._taken or (kind == "joint"
+                                               and ("link frame", f"fr_{out}") in self._taken)
 
     # -- values --------------------------------------------------------------
     def value(self, v: Value) -> str:
@@ -113,15 +123,14 @@ class KindslPrinter:
             return f"-{inner}" if prec < 3 else f"(-{inner})"
         if v.op in ("sin", "cos"):
             return f"{v.op}({self._expr(v.args[0], 0)})"
-        a, b = v.args
+        first, rest = v.args[0], v.args[1:]
         if v.op == "+":
-            if isinstance(b, Expr) and b.op == "neg":
-                text = f"{self._expr(a, 0)} - {self._expr(b.args[0], 1)}"
-            else:
-                text = f"{self._expr(a, 0)} + {self._expr(b, 1)}"
+            text = self._expr(first, 0) + "".join(
+                f" - {self._expr(b.args[0], 1)}" if isinstance(b, Expr) and b.op == "neg"
+                else f" + {self._expr(b, 1)}" for b in rest)
             return f"({text})" if prec >= 1 else text
         if v.op in ("*", "/"):
-            text = f"{self._expr(a, 1)} {v.op} {self._expr(b, 2)}"
+            text = self._expr(first, 1) + "".join(f" {v.op} {self._expr(b, 2)}" for b in rest)
             return f"({text})" if prec >= 2 else text
         raise ValueError(f"unknown expression op {v.op!r}")
 
@@ -131,6 +140,10 @@ class KindslPrinter:
     # -- blocks --------------------------------------------------------------
     def text(self) -> str:
         r = self.robot
+        for lk in r.links:  # links, then user frames, claim their names before joints
+            self.name("link", lk.name)
+        for f in (f for lk in r.links for f in lk.frames):
+            self.name("frame", f.name)
         body: list[str] = []
         for lk in r.links:
             body += ["", *self._link(lk)]

@@ -17,13 +17,18 @@ How a URDF maps onto the KinDSL model (see also examples/README.md):
   the child link (so `tool0`, `imu_link`, ... stay reachable by name);
 - mimic joints are independent joints with a warning (as Pinocchio's parser
   does by default), or couplings (`LoadOptions.mimic`, see Joint.mimic);
-- names that are not identifiers (`LFoot/FSR`) become ones (`LFoot_FSR`).
+- names stay the URDF's (`LFoot/FSR`, `joint_0.0`) in the model and at every API
+  (eval's JSON, kindsl.compile's JOINTS and frame names, info); generated code
+  spells them as identifiers (kindsl.ir.names), `kindsl convert` as KinDSL ones;
+  names with characters that generated code cannot quote (control characters,
+  quotes, backslashes, `/*`, `*/`) are refused;
+- a joint whose frame `fr_<joint>` would be a link's frame has no frame of its own
+  (the link's wins, with a warning).
 """
 
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -41,8 +46,16 @@ from kindsl.diagnostics import (
 from kindsl.io import rotations as rot
 from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
+from kindsl.ir.names import name_problem
 from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
-from kindsl.model.validate import check_inertia
+from kindsl.model.validate import (
+    check_has_joint,
+    check_inertia,
+    check_magnitudes,
+    check_mimic,
+    check_moving_mass,
+    inertia_quantities,
+)
 
 if TYPE_CHECKING:
     from kindsl.loader import LoadOptions
@@ -53,15 +66,9 @@ KNOWN_TYPES = {*MOVING, "fixed", "floating", "planar"}
 URDF_FRAME_PREFIX = "urdf_"
 
 
-def kindsl_name(name: str) -> str:
-    """A KinDSL identifier for a URDF name: other characters become '_'."""
-    out = re.sub(r"\W", "_", name, flags=re.ASCII)
-    return out if out and not out[0].isdigit() else f"_{out}"
-
-
 def urdf_link_frame(robot: Robot, urdf_link: str) -> str:
     """The name of the frame that is the URDF frame of `urdf_link` in an imported robot."""
-    name = kindsl_name(urdf_link)
+    name = urdf_link
     if name in robot._index:
         shifted = URDF_FRAME_PREFIX + name
         return shifted if robot.has_frame(shifted) else f"fr_{name}"
@@ -130,6 +137,8 @@ def parse_urdf(root: Element, file: str, options: LoadOptions
     """The robot of a parsed URDF document (None on errors) and every diagnostic."""
     sink = DiagnosticSink(strict=options.strict)
     robot = _Importer(root, file, options, sink).run()
+    if robot is not None:
+        check_moving_mass(robot, sink)
     return (None if sink.has_errors else robot), sink.sorted()
 
 
@@ -139,8 +148,6 @@ class _Importer:
         self.root, self.file, self.opt, self.sink = root, file, options, sink
         self.bodies: dict[str, _Body] = {}  # KinDSL link name -> body
         self.joints: list[Joint] = []
-        self.used_names: set[str] = set()  # links and the frames of merged links
-        self.used_joint_names: set[str] = set()
         self._reached: set[str] = set()  # URDF links visited from the root
 
     # -- entry ---------------------------------------------------------------
@@ -149,14 +156,15 @@ class _Importer:
             self.sink.error(self.root.loc, "urdf-root",
                             f"expected <robot> as the root element, found <{self.root.tag}>")
             return None
+        bad = name_problem(self.root.get("name") or "")
+        if bad is not None:
+            self.sink.error(self.root.loc, "urdf-robot-name",
+                            f"robot name {self.root.get('name')!r}: {bad}")
         links = self._unique(self.root.findall("link"), "link")
         if not links and not self.sink.has_errors:
             self.sink.error(self.root.loc, "urdf-no-link", "the robot has no <link>")
             return None
         joints = self._unique(self.root.findall("joint"), "joint")
-        # names that need no change are reserved first, so that renamed ones avoid them
-        self.used_names = {n for n in links if kindsl_name(n) == n}
-        self.used_joint_names = {n for n in joints if kindsl_name(n) == n}
         parent_of: dict[str, Element] = {}
         children: dict[str, list[Element]] = {name: [] for name in links}
         for jname, j in joints.items():
@@ -196,6 +204,12 @@ class _Importer:
         if base is None:
             return None
         self._walk(base, links, children, floating)
+        if not self.sink.has_errors:
+            fixed = any(j.get("type") == "fixed" for j in joints.values())
+            check_has_joint(len(self.joints), base, links[base].loc, self.sink,
+                            floating=floating,
+                            why=" that moves (fixed joints merge its links into one body)"
+                            if fixed else "")
         unreached = [n for n in links if n not in self._reached]
         for n in unreached:  # only a cycle detached from the root gets here
             self.sink.error(links[n].loc, "urdf-closed-loop",
@@ -216,6 +230,8 @@ class _Importer:
             name = e.get("name")
             if not name:
                 self.sink.error(e.loc, f"urdf-{what}-name", f"<{what}> without a name")
+            elif (bad := name_problem(name)) is not None:
+                self.sink.error(e.loc, f"urdf-{what}-name", f"{what} name {name!r}: {bad}")
             elif name in out:
                 self.sink.error(e.loc, f"urdf-duplicate-{what}",
                                 f"{what} '{name}' is defined twice (first at line "
@@ -267,23 +283,10 @@ class _Importer:
         self._reached = set()
         return root, self.opt.floating_base
 
-    def _new_name(self, urdf_name: str, loc: SourceLoc, pool: set[str]) -> str:
-        name = kindsl_name(urdf_name)
-        if name != urdf_name:
-            i = 2
-            while name in pool:
-                name = f"{kindsl_name(urdf_name)}_{i}"
-                i += 1
-            self.sink.warning(loc, "urdf-renamed",
-                              f"'{urdf_name}' is not a KinDSL identifier: named '{name}'")
-        pool.add(name)
-        return name
-
     def _walk(self, base: str, links: dict[str, Element],
               children: dict[str, list[Element]], floating: bool) -> None:
-        name = self._new_name(base, links[base].loc, self.used_names)
-        body = _Body(name, base, loc=links[base].loc)
-        self.bodies[name] = body
+        body = _Body(base, base, loc=links[base].loc)
+        self.bodies[base] = body
         self._reached.add(base)
         self._add_link(body, links[base], _Tf(), own=True)
         # depth first over joints, as Pinocchio's parser: (joint, parent's body, pose of
@@ -309,12 +312,12 @@ class _Importer:
                                 "the root link's single joint)")
                 continue
             align = _Tf(rot.z_onto(self._axis(j)))
-            cname = self._new_name(child, links[child].loc, self.used_names)
+            cname = child
             cbody = _Body(cname, child, loc=links[child].loc)
             self.bodies[cname] = cbody
             inv = _Tf(align.r.T.copy())
             self._add_link(cbody, links[child], inv, own=True)
-            jname = self._new_name(j.get("name") or "", j.loc, self.used_joint_names)
+            jname = j.get("name") or ""
             self.joints.append(Joint(jname, MOVING[jtype], body.name, cname,
                                      (origin * align).pose(), self._limits(j, jtype), j.loc))
             stack.extend((k, cbody, inv) for k in reversed(children[child]))
@@ -341,6 +344,9 @@ class _Importer:
             return _Tf()
         xyz = self._floats(o, "xyz", 3, (0.0, 0.0, 0.0))
         rpy = self._floats(o, "rpy", 3, (0.0, 0.0, 0.0))
+        owner = f"{e.tag} '{e.get('name')}'" if e.get("name") else f"this <{e.tag}>"
+        if not check_magnitudes(self.sink, o.loc, f"the origin of {owner}", [("xyz", xyz, "m")]):
+            xyz = (0.0, 0.0, 0.0)
         return _Tf(rot.from_rpy(*rpy), np.array(xyz, dtype=float))
 
     def _axis(self, j: Element) -> Mat:
@@ -348,14 +354,22 @@ class _Importer:
         if e is None:
             return np.array([1.0, 0.0, 0.0])  # the URDF default
         a = np.array(self._floats(e, "xyz", 3, (1.0, 0.0, 0.0)), dtype=float)
-        n = float(np.linalg.norm(a))
-        if n == 0.0:
+        big = float(np.abs(a).max())
+        if big == 0.0:
             self.sink.error(e.loc, "urdf-axis", f"joint '{j.get('name')}' has a zero axis")
             return np.array([0.0, 0.0, 1.0])
-        if abs(n - 1.0) > 1e-6:
+        if 1e-150 < big < 1e150:  # |a|^2 neither overflows nor underflows
+            length = float(np.linalg.norm(a))
+            unit = a if length == 1.0 else a / length
+        else:  # scaled first: |a|^2 of 1e300 overflowed (the axis became z), of 1e-300
+            # underflowed (a "zero axis")
+            n = float(np.linalg.norm(a / big))
+            length, unit = big * n, a / big / n  # the length may overflow: only shown
+        if abs(length - 1.0) > 1e-6:
+            shown = f"{length:g}" if math.isfinite(length) else f"over {big:g}"
             self.sink.warning(e.loc, "urdf-axis-norm",
-                              f"joint '{j.get('name')}': axis of length {n:g} normalised")
-        return a / n if n != 1.0 else a
+                              f"joint '{j.get('name')}': axis of length {shown} normalised")
+        return unit
 
     def _limits(self, j: Element, jtype: str) -> Limits | None:
         e = j.find("limit")
@@ -378,9 +392,9 @@ class _Importer:
         name = link.get("name") or ""
         if own:
             if not a.is_identity:
-                self._frame(body, URDF_FRAME_PREFIX + kindsl_name(name), a, link.loc)
+                self._frame(body, URDF_FRAME_PREFIX + name, a, link.loc)
         else:
-            self._frame(body, self._new_name(name, link.loc, self.used_names), a, link.loc)
+            self._frame(body, name, a, link.loc)
         inertial = link.find("inertial")
         if inertial is None:
             return
@@ -391,9 +405,14 @@ class _Importer:
         tf = a * self._origin(inertial)
         c = tf.p
         ic_k = tf.r @ ic @ tf.r.T
-        body.mass += m
-        body.first_moment = body.first_moment + m * c
-        body.tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+        with np.errstate(over="ignore", invalid="ignore"):  # check_magnitudes reports it
+            tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+            first_moment = body.first_moment + m * c
+        mass = body.mass + m
+        com = first_moment / mass if mass > 0.0 else np.zeros(3)
+        if check_magnitudes(self.sink, inertial.loc, f"the inertia of '{name}'",
+                            inertia_quantities(mass, com, tensor)):
+            body.mass, body.first_moment, body.tensor = mass, first_moment, tensor
 
     def _frame(self, body: _Body, name: str, a: _Tf, loc: SourceLoc) -> None:
         body.frames.append(Frame(name, body.name, a.pose(), "user", loc))
@@ -411,14 +430,18 @@ class _Importer:
             ic = np.array([[v["ixx"], v["ixy"], v["ixz"]],
                            [v["ixy"], v["iyy"], v["iyz"]],
                            [v["ixz"], v["iyz"], v["izz"]]])
-        self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link)
+        if not self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link):
+            return 0.0, np.zeros((3, 3))  # reported; kept out of the sums
         return m, ic
 
-    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> None:
-        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers."""
+    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> bool:
+        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers;
+        False when they found an error."""
         t = tuple(tuple(float(x) for x in row) for row in ic)
+        before = len(self.sink.items)
         check_inertia(Inertia(m, (0.0, 0.0, 0.0), t), link, loc, self.sink,  # type: ignore[arg-type]
                       allow_nonphysical=self.opt.allow_nonphysical, given_about="com")
+        return not any(d.is_error for d in self.sink.items[before:])
 
     # -- mimic ---------------------------------------------------------------
     def _apply_mimic(self, urdf_joints: dict[str, Element]) -> None:
@@ -466,7 +489,11 @@ class _Importer:
                 seen.add(target)
                 t2, m2, o2 = coupled[target]
                 target, mult, off = t2, mult * m2, mult * o2 + off
-            resolved[moving[name].name] = Mimic(moving[target].name, mult, off)
+            mimic = Mimic(moving[target].name, mult, off)
+            mim = urdf_joints[name].find("mimic")
+            assert mim is not None
+            if check_mimic(mimic, name, mim.loc, self.sink):  # a chain multiplies them
+                resolved[moving[name].name] = mimic
         if resolved:
             self.joints = [Joint(j.name, j.kind, j.parent, j.child, j.placement, j.limits,
                                  j.loc, resolved.get(j.name)) for j in self.joints]
@@ -492,33 +519,26 @@ class _Importer:
     # -- mass checks -----------------------------------------------------------
     def _check_masses(self, links: dict[str, Element], floating: bool) -> None:
         parent = {j.child: j for j in self.joints}
-        subtree_mass = {name: b.mass for name, b in self.bodies.items()}
-        subtree_rot = {name: bool(b.tensor.any()) for name, b in self.bodies.items()}
-        for j in reversed(self.joints):  # children after parents: accumulate upwards
-            subtree_mass[j.parent] += subtree_mass[j.child]
-            subtree_rot[j.parent] |= subtree_rot[j.child]
         for name, body in self.bodies.items():
-            if name not in parent:
-                continue
-            j = parent[name]
-            if not body.has_inertial:
+            if name in parent and not body.has_inertial:
                 self.sink.warning(links[body.urdf].loc, "urdf-no-inertial",
                                   f"moving link '{body.urdf}' has no <inertial>: taken as "
                                   "massless")
-            if subtree_mass[name] == 0.0 and not subtree_rot[name]:
-                assert j.loc is not None
-                self.sink.warning(j.loc, "urdf-massless-subtree",
-                                  f"joint '{j.name}' moves only massless links: the joint-space "
-                                  "inertia matrix is singular (no forward dynamics)")
+        # joints that move no mass: check_moving_mass, on the built robot
         if floating:
             base = next(iter(self.bodies.values()))
-            if subtree_mass[base.name] == 0.0:
+            if sum(b.mass for b in self.bodies.values()) == 0.0:
                 self.sink.error(base.loc or SourceLoc(self.file), "urdf-massless-robot",
                                 "a floating-base robot without mass has no dynamics")
 
     # -- result ----------------------------------------------------------------
     def _build(self, floating: bool) -> Robot | None:
         names = set(self.bodies) | {f"fr_{n}" for n in self.bodies}
+        for j in self.joints:
+            if f"fr_{j.name}" in names and j.loc is not None:
+                self.sink.warning(j.loc, "urdf-frame-clash",
+                                  f"joint '{j.name}' has the name of a link: its frame "
+                                  f"'fr_{j.name}' is the link's")
         names |= {f"fr_{j.name}" for j in self.joints}
         bodies = list(self.bodies.values())
         for b in bodies:
@@ -536,5 +556,5 @@ class _Importer:
         lks = [Link(b.name, i, b.inertia(), parent_joint.get(b.name), tuple(b.frames), b.loc)
                for i, b in enumerate(bodies)]
         name = self.root.get("name") or Path(self.file).stem
-        return Robot.build(kindsl_name(name), lks[0], lks[1:], self.joints, floating=floating,
+        return Robot.build(name, lks[0], lks[1:], self.joints, floating=floating,
                            source=self.file)

@@ -209,8 +209,11 @@ class Robot:
         """Order links by id (base first) and joints like their child links.
 
         Ids must make a topological order (a parent's id below its children's),
-        which the front ends check (importers number links depth first).
+        which the front ends check (importers number links depth first), and there
+        is at least one joint (model.validate.check_has_joint).
         """
+        if not joints:
+            raise ValueError(f"robot '{name}' has no joint: nothing to generate")
         rest = sorted((lk for lk in links if lk.name != base.name), key=lambda lk: lk.id)
         ordered = [base, *rest]
         by_child = {j.child: j for j in joints}
@@ -287,12 +290,14 @@ class Robot:
     # -- frames --------------------------------------------------------------
     def frames(self) -> Iterator[Frame]:
         """Every named frame: `fr_<link>` for each link, `fr_<joint>` for each
-        joint (unless a user frame has that name), then the user frames."""
-        user = {f.name for lk in self.links for f in lk.frames}
+        joint (unless a link or user frame has that name: a URDF's joint and link
+        may share a name), then the user frames."""
+        taken = {f.name for lk in self.links for f in lk.frames}
+        taken |= {f"fr_{lk.name}" for lk in self.links}
         for lk in self.links:
             yield Frame(f"fr_{lk.name}", lk.name, Pose(), "link")
         for j in self.joints:
-            if f"fr_{j.name}" not in user:
+            if f"fr_{j.name}" not in taken:
                 yield Frame(f"fr_{j.name}", j.parent, j.placement, "joint")
         for lk in self.links:
             yield from lk.frames

@@ -15,12 +15,16 @@ import numpy as np
 
 from kindsl.diagnostics import Diagnostic, DiagnosticSink, Severity, SourceLoc
 from kindsl.model import expr
-from kindsl.model.robot import Inertia, Limits, Mat3
+from kindsl.model.robot import Inertia, Joint, JointKind, Limits, Mat3, Mimic, Pose, Robot
 
 # Rounding allowance of the physical checks, relative to the body's largest
 # moment: files give moments to about 6 significant digits.
 PHYSICAL_RTOL = 1e-6
 PHYSICAL_ATOL = 1e-12
+# The largest magnitude of a physical quantity in SI units (kg, m, kg m, kg m^2): far
+# above any robot, and low enough that the checks' and the dynamics' products of a few
+# such numbers (m |c|^2, m |p|^2 qd^2, ...) stay finite in double precision.
+LARGEST_PHYSICAL = 1e100
 
 
 @dataclass(frozen=True)
@@ -125,6 +129,17 @@ def check_tree(base: str, links: Mapping[str, SourceLoc], edges: Sequence[Edge],
     return {c: e for c, e in parent.items() if c in reachable}
 
 
+def check_has_joint(n_joints: int, base: str, loc: SourceLoc, sink: DiagnosticSink, *,
+                    floating: bool = False, why: str = "") -> None:
+    """Refuse a model without joints: its dynamics would be arrays of size 0, which
+    neither C nor the reference's matrices hold (a floating base alone included)."""
+    if n_joints == 0:
+        alone = " (a floating base alone is one rigid body)" if floating else ""
+        sink.error(loc, "no-joint",
+                   f"the robot has no joint{why}{alone}: a model needs at least one revolute "
+                   f"or prismatic joint moving a link from the base '{base}'")
+
+
 def _count_below(link: str, children: Mapping[str, list[str]], skip: set[str]) -> int:
     seen, stack = {link}, [link]
     while stack:
@@ -157,6 +172,50 @@ def _matrix(m: Mat3, env: Mapping[str, float]) -> np.ndarray:
     return np.array([[_num(x, env) for x in row] for row in m], dtype=float)
 
 
+def check_magnitudes(sink: DiagnosticSink, loc: SourceLoc, what: str,
+                     quantities: Iterable[tuple[str, object, str]]) -> bool:
+    """Error `too-large` for the first quantity (label, number or array, unit) that is
+    not finite or above LARGEST_PHYSICAL in magnitude; True when all are within."""
+    for label, value, unit in quantities:
+        with np.errstate(over="ignore", invalid="ignore"):
+            biggest = float(np.max(np.abs(np.asarray(value, dtype=float))))
+        if not biggest <= LARGEST_PHYSICAL:  # also NaN, from inf - inf
+            size = f"{biggest:.3g} {unit}".rstrip() if math.isfinite(biggest) else "an overflow"
+            sink.error(loc, "too-large",
+                       f"{what} is too large to be physical: {label} reaches {size} "
+                       f"(at most {LARGEST_PHYSICAL:g} in SI units)")
+            return False
+    return True
+
+
+def check_translation(pose: Pose, what: str, loc: SourceLoc, sink: DiagnosticSink,
+                      env: Mapping[str, float] | None = None) -> bool:
+    """check_magnitudes on a pose's translation, evaluated with `env`."""
+    try:
+        t = [_num(x, env or {}) for x in pose.translation]
+    except (ZeroDivisionError, OverflowError, ValueError, KeyError):
+        return True  # the value's own check reports it
+    return check_magnitudes(sink, loc, what, [("the translation", t, "m")])
+
+
+def check_mimic(mimic: Mimic, joint: str, loc: SourceLoc, sink: DiagnosticSink) -> bool:
+    """check_magnitudes on a mimic's multiplier and offset (M is G^T M G, G holding
+    the multipliers)."""
+    return check_magnitudes(sink, loc, f"the mimic of joint '{joint}'",
+                            [("the multiplier", mimic.multiplier, ""),
+                             ("the offset", mimic.offset, "m or rad")])
+
+
+def inertia_quantities(m: float, c: np.ndarray, tensor: np.ndarray, about: str = "link origin"
+                       ) -> list[tuple[str, object, str]]:
+    """What check_magnitudes bounds in one body's inertia (its products computed here):
+    `tensor` is about `about`."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        return [("the mass", m, "kg"), ("the CoM", c, "m"),
+                (f"a moment about the {about}", tensor, "kg m^2"),
+                ("m |c|^2", m * float(c @ c), "kg m^2")]
+
+
 def physically_valid_about_com(tensor: np.ndarray, tol: float) -> bool:
     """Positive semi-definite with principal moments that satisfy the triangle inequality."""
     eig = np.linalg.eigvalsh((tensor + tensor.T) / 2)
@@ -169,8 +228,9 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
                   mass_loc: SourceLoc | None = None) -> None:
     """Physical consistency of one body's inertia.
 
-    Errors: a non-finite value, negative mass, a tensor about the CoM that is
-    not positive semi-definite. Warning: principal moments about the CoM that
+    Errors: a non-finite value, negative mass, a value or product too large to be
+    physical (check_magnitudes), a tensor about the CoM that is not positive
+    semi-definite. Warning: principal moments about the CoM that
     violate the triangle inequality by more than rounding. `given_about` says
     what the source gave ("origin": KinDSL, moments about the link origin;
     "com": URDF), to explain an impossible tensor in the source's terms.
@@ -182,7 +242,6 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
         m = _num(inertia.mass, env)
         c = np.array([_num(x, env) for x in inertia.com])
         io = _matrix(inertia.tensor, env)
-        ic = _matrix(inertia.tensor_about_com(), env)
     except (ZeroDivisionError, OverflowError, ValueError, KeyError):
         sink.error(loc, "bad-value", f"the inertia of '{name}' cannot be evaluated")
         return
@@ -194,6 +253,12 @@ def check_inertia(inertia: Inertia, name: str, loc: SourceLoc, sink: DiagnosticS
                         f"the mass of '{name}' is negative ({m!r})",
                         allow_nonphysical=allow_nonphysical)
         return
+    about = "link origin" if given_about == "origin" else "CoM"
+    if not check_magnitudes(sink, loc, f"the inertia of '{name}'",
+                            inertia_quantities(m, c, io, about)):
+        return
+    # bounded now, so the shift to the CoM cannot overflow (nor eigvalsh fail)
+    ic = _matrix(inertia.tensor_about_com(), env)
     scale = max(float(np.abs(io).max()), float(np.abs(ic).max()), m * float(c @ c))
     tol = PHYSICAL_RTOL * scale + PHYSICAL_ATOL + rounding
     eig = np.linalg.eigvalsh((ic + ic.T) / 2)
@@ -254,3 +319,82 @@ def check_limits(limits: Limits, joint: str, loc: SourceLoc, sink: DiagnosticSin
         v = vals[key]
         if v is not None and v < 0:
             sink.error(loc, "limits-negative", f"joint '{joint}': {key} limit {v!r} is negative")
+
+
+# -- runtime parameters and the whole tree ---------------------------------------------
+def check_param_values(robot: Robot, params: Mapping[str, float], sink: DiagnosticSink, *,
+                       allow_nonphysical: bool = False) -> None:
+    """Values given for runtime parameters (`--param`, a Python call) get the checks that
+    the file's own values got: finite, then every inertia and limit that uses one of them,
+    evaluated with them. Names must be the model's (see prepare.resolve_params)."""
+    declared = {p.name: p for p in robot.params}
+    bad = False
+    for name, value in params.items():
+        if name in declared and not math.isfinite(value):
+            loc = declared[name].loc or SourceLoc(robot.source)
+            sink.error(loc, "not-finite", f"parameter '{name}' is given as {value!r}: "
+                       "expected a finite number")
+            bad = True
+    if bad or not params:
+        return
+    env = {**robot.param_defaults(), **params}
+    given = set(params)
+    with_what = ", ".join(f"{k} = {params[k]!r}" for k in params)
+    with_what = ("parameters " if len(params) > 1 else "parameter ") + with_what
+    inner = DiagnosticSink()
+    for lk in robot.links:
+        inertia = lk.inertia
+        if expr.free_params(inertia.mass, inertia.com, inertia.tensor) & given:
+            check_inertia(inertia, lk.name, lk.loc or SourceLoc(robot.source), inner,
+                          allow_nonphysical=allow_nonphysical, env=env)
+    for j in robot.joints:
+        lim = j.limits
+        if lim is not None and expr.free_params(lim.lower, lim.upper, lim.velocity,
+                                                lim.effort) & given:
+            check_limits(lim, j.name, j.loc or SourceLoc(robot.source), inner, env)
+    for d in inner.items:
+        sink.add(Diagnostic(d.loc, d.severity, d.code, f"{d.message}, with {with_what}",
+                            d.hint))
+
+
+def massless_joints(robot: Robot, env: Mapping[str, float] | None = None
+                    ) -> list[tuple[Joint, list[str]]]:
+    """Joints that move no mass at any q: a prismatic joint whose subtree has no mass, a
+    revolute one whose subtree has no mass and no rotational inertia. M(q) then has a
+    zero row and column. Each (joint, the joints below it), topmost joints only."""
+    env = env or robot.param_defaults()
+    n = robot.dof
+    mass = [0.0] * (n + 1)  # per link b = i + 1: its subtree's mass and |tensor|
+    spin = [0.0] * (n + 1)
+    for b, lk in enumerate(robot.links):
+        with np.errstate(all="ignore"):
+            mass[b] = abs(_num(lk.inertia.mass, env))
+            spin[b] = float(np.abs(_matrix(lk.inertia.tensor, env)).sum())
+    parents = robot.parent_indices()
+    for i in reversed(range(n)):  # children after parents: accumulate upwards
+        mass[parents[i]] += mass[i + 1]
+        spin[parents[i]] += spin[i + 1]
+    dead = [mass[i + 1] == 0.0 and (spin[i + 1] == 0.0 or robot.joints[i].kind
+                                     is JointKind.PRISMATIC) for i in range(n)]
+    out = []
+    for i, j in enumerate(robot.joints):
+        above = parents[i] - 1
+        if dead[i] and not (above >= 0 and dead[above]):
+            inside = set(robot.subtree(j.child)[1:])
+            out.append((j, [k.name for k in robot.joints if k.child in inside]))
+    return out
+
+
+def massless_message(joint: str, below: Sequence[str]) -> str:
+    more = f" (nor do the joints below it: {', '.join(below)})" if below else ""
+    return (f"joint '{joint}' moves no mass{more}: the joint-space inertia matrix M(q) is "
+            "singular, so forward dynamics and M^-1 are undefined")
+
+
+def check_moving_mass(robot: Robot, sink: DiagnosticSink,
+                      env: Mapping[str, float] | None = None) -> None:
+    """A warning at each topmost joint that moves no mass (massless_joints)."""
+    for j, below in massless_joints(robot, env):
+        sink.warning(j.loc or SourceLoc(robot.source), "massless-joint",
+                     massless_message(j.name, below),
+                     "give the links it moves a mass, or make the joint fixed")

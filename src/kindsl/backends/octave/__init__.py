@@ -16,9 +16,16 @@ from typing import Any, ClassVar
 
 import jinja2
 
-from kindsl.backends.common import GenerateOptions, RobotContext, counts_text, make_env
-from kindsl.ir.function import Function, Output
-from kindsl.ir.schedule import sanitize, schedule
+from kindsl.backends.common import (
+    STATUS_DOC,
+    GenerateOptions,
+    RobotContext,
+    counts_text,
+    make_env,
+    status_rows,
+)
+from kindsl.ir.function import PIVOT, Function, Output
+from kindsl.ir.schedule import schedule
 
 NAME_MAX = 63  # namelengthmax of Octave and MATLAB
 _KEYWORDS = """
@@ -75,8 +82,9 @@ def plain_doc(fn: Function, poses: str) -> str:
     return poses if fn.name == "forward_kinematics" else strip_layout(fn.doc)
 
 
-def function_name(prefix: str, name: str) -> str:
-    full = f"{prefix}_{sanitize(name)}"
+def function_name(prefix: str, ident: str) -> str:
+    """The Octave function (and file) of a generated function, within namelengthmax."""
+    full = f"{prefix}_{ident}"
     if len(full) <= NAME_MAX:
         return full
     digest = hashlib.sha256(full.encode()).hexdigest()[:8]
@@ -117,9 +125,10 @@ class OctaveBackend:
         syn = OctaveSyntax(params)
         nframes = len(ctx.frame_names())
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
-        layouts = {o.name: output_layout(o, nframes) for o in fn.outputs}
+        sfn = fn.with_pivots()  # the pivots, a local array, give the status
+        layouts = {o.name: output_layout(o, nframes) for o in sfn.outputs}
         sections = []
-        for sec in schedule(fn, syn, frozenset(reserved)):
+        for sec in schedule(sfn, syn, frozenset([*reserved, PIVOT, "status"])):
             lines = []
             for st in sec.statements:
                 if st.kind == "temp":
@@ -148,7 +157,7 @@ class OctaveBackend:
                 doc = a.doc.replace("e.g. {0, 0, -9.81}", "e.g. [0; 0; -9.81]")
                 docs.append((f"{name} ({a.size} x 1 or {a.size} x N)", doc + note))
         return {
-            "file": function_name(ctx.prefix, fn.name), "short": fn.name, "brief": fn.brief,
+            "file": function_name(ctx.prefix, fn.ident), "short": fn.name, "brief": fn.brief,
             "doc": plain_doc(fn, "poses(:, :, k, :) maps frame k's coordinates (info.frames "
                                  "order) to base coordinates."),
             "counts": counts_text(fn), "args": args, "docs": docs,
@@ -160,6 +169,8 @@ class OctaveBackend:
                          "doc": strip_layout(o.doc)}
                         for o in fn.outputs],
             "sections": sections,
+            "pivot_rows": status_rows(fn), "pivot_alloc": layouts.get(PIVOT, ("",))[0],
+            "status_doc": STATUS_DOC,
         }
 
 

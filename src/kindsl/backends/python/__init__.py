@@ -23,11 +23,12 @@ from kindsl.backends.common import (
     banner_lines,
     counts_text,
     make_env,
+    status_rows,
 )
 from kindsl.backends.octave import plain_doc, strip_layout  # the C layout notes to drop
-from kindsl.codegen.functions import default_requests
-from kindsl.ir.function import Arg, Function, Output
-from kindsl.ir.schedule import sanitize, schedule
+from kindsl.ir.function import PIVOT, Arg, Function, Output
+from kindsl.ir.names import sanitize
+from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
 
 # Arguments with a default, keyword-only in Python: (default expression, doc suffix).
@@ -38,7 +39,8 @@ OPTIONAL = {
     "params": ("None", "default: the model's defaults, PARAM_DEFAULTS"),
 }
 # Names the generated bodies use besides their arguments and outputs.
-_RESERVED = ("m", "np", "math", "batch", "p", "self", "fname", "names", "arrays", "result",
+_RESERVED = ("m", "np", "math", "contextlib", "batch", "p", "self", "fname", "names",
+             "arrays", "result",
              "given", "out", "dst", "src", *keyword.kwlist, *keyword.softkwlist,
              "GRAVITY", "ZERO6", "PARAMS", "PARAM_DEFAULTS", "JOINTS", "FRAMES", "NQ", "NV")
 
@@ -100,16 +102,6 @@ def _arg_shape(a: Arg) -> str:
     return f"({a.size},) or (N, {a.size})"
 
 
-def _lookup(fn: Function, ctx: RobotContext) -> tuple[str, str, str] | None:
-    """(kind, A, B) of a requested transform or Jacobian, for lookups by frame names."""
-    reqs = ctx.options.requests if ctx.options.requests is not None \
-        else tuple(default_requests(ctx.robot))
-    for rq in reqs:
-        if rq.name == fn.name:
-            return (rq.kind, rq.a, rq.b)
-    return None
-
-
 def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
     """What every Python template needs of one function (no code)."""
     outs = []
@@ -124,9 +116,10 @@ def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
         else "NDArray[np.float64]"
     doc = plain_doc(fn, "poses[..., k, :, :] maps frame k's coordinates (FRAMES order) to "
                         "base coordinates.")
-    return {"name": sanitize(fn.name), "short": fn.name, "brief": fn.brief, "doc": doc,
+    return {"name": fn.ident, "short": fn.name, "brief": fn.brief, "doc": doc,
             "counts": counts_text(fn), "outputs": outs, "checks": checks,
-            "has_params": has_params, "returns": ret, "lookup": _lookup(fn, ctx),
+            "has_params": has_params, "returns": ret, "lookup": fn.request,
+            "pivot_rows": status_rows(fn),
             "inputs": [a.name for a in fn.inputs], **sig}
 
 
@@ -147,7 +140,7 @@ class PythonBackend:
         syn = PythonSyntax()
         reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
         sections = []
-        for sec in schedule(fn, syn, frozenset(reserved)):
+        for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT])):
             lines = []
             for st in sec.statements:
                 if st.kind == "temp":
