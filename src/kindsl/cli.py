@@ -7,6 +7,7 @@ Each subcommand lives in kindsl/commands/<name>.py and exposes
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import sys
 
@@ -46,5 +47,13 @@ def main(argv: list[str] | None = None) -> int:
     return rc
 
 
+def run() -> None:
+    """The `kindsl` program: main, then exit without the final collection of cycles (a
+    big model's parse leaves hundreds of thousands, about 1 s for 2000 links)."""
+    rc = main()
+    gc.freeze()
+    sys.exit(rc)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -371,8 +371,9 @@ class Builder:
         if base is not None:
             # A joint named in a broken children entry is not "unused": that entry has an error.
             named = {ch.joint.name for d in self._links.values() for ch in d.children}
+            in_edges = {e.joint for e in edges}
             used_or_unnamed = {n: j.loc for n, j in joints.items()
-                               if n not in named or any(e.joint == n for e in edges)}
+                               if n not in named or n in in_edges}
             parents = check_tree(base, {n: d.loc for n, d in self._links.items()}, edges, sink,
                                  used_or_unnamed)
             if not edges:  # a broken children entry has its own error
@@ -476,6 +477,10 @@ class Builder:
         check_unique(names, "frame", self.sink)
         link_frames = {f"fr_{n}" for n in self._links}
         joint_parent = {e.joint: e.parent for e in parents.values()}
+        user_frames: dict[str, list[tuple[_LinkDecl, Any]]] = {}
+        for d in self._links.values():
+            for f in d.frames:
+                user_frames.setdefault(f.name, []).append((d, f))
         for j in joints.values():
             frame = f"fr_{j.name}"
             if frame in link_frames:
@@ -483,16 +488,15 @@ class Builder:
                                 f"joint '{j.name}' and link '{j.name}' would both have the "
                                 f"frame '{frame}'")
                 continue
-            for d in self._links.values():
-                for f in d.frames:
-                    if f.name != frame or j.name not in joint_parent or j.placement is None:
-                        continue
-                    same = (d.name == joint_parent[j.name]
-                            and _close(f.pose, j.placement, self.values.defaults()))
-                    if not same:
-                        self.sink.warning(f.loc or d.loc, "frame-hides-joint-frame",
-                                          f"user frame '{frame}' of link '{d.name}' hides the "
-                                          f"frame of joint '{j.name}', which is elsewhere")
+            if j.name not in joint_parent or j.placement is None:
+                continue
+            for d, f in user_frames.get(frame, []):
+                same = (d.name == joint_parent[j.name]
+                        and _close(f.pose, j.placement, self.values.defaults()))
+                if not same:
+                    self.sink.warning(f.loc or d.loc, "frame-hides-joint-frame",
+                                      f"user frame '{frame}' of link '{d.name}' hides the "
+                                      f"frame of joint '{j.name}', which is elsewhere")
 
 
 def _close(a: Pose, b: Pose, env: Mapping[str, float], tol: float = 1e-9) -> bool:

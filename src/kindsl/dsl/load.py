@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import gc
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -22,12 +25,13 @@ def parse_kindsl(src: SourceText, options: LoadOptions | None = None
     strict = bool(options and options.strict)
     allow = bool(options and options.allow_nonphysical)
     sink = DiagnosticSink(strict=strict)
-    tree, diags = parse(src, "kindsl.tx")
-    for d in diags:
-        sink.add(d)
-    if tree is None:
-        return None, sink.sorted()
-    robot = Builder(tree, src, sink, BuildOptions(allow_nonphysical=allow)).build()
+    with _collector_paused():
+        tree, diags = parse(src, "kindsl.tx")
+        for d in diags:
+            sink.add(d)
+        if tree is None:
+            return None, sink.sorted()
+        robot = Builder(tree, src, sink, BuildOptions(allow_nonphysical=allow)).build()
     if robot is not None:
         check_moving_mass(robot, sink)
     return (None if sink.has_errors else robot), sink.sorted()
@@ -40,3 +44,17 @@ def load_kindsl(path: Path, options: LoadOptions | None = None
     if src is None:
         return None, diags
     return parse_kindsl(src, options)
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """No cycle collection while textX builds its model: it allocates about 300 objects a
+    link, none of them garbage yet, and the collector's passes over them took a fifth of
+    a 2000-link file's check (benchmarks/scaling.py)."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
