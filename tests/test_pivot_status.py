@@ -4,6 +4,7 @@ exception in Python (one state and batches), a status output in Octave."""
 
 from __future__ import annotations
 
+import importlib.util
 import warnings
 from pathlib import Path
 from typing import Any
@@ -97,3 +98,61 @@ def test_compiled_single_state_non_finite_result(tmp_path: Path) -> None:
         mod.inverse_dynamics(q, qd, q)
     tau = mod.inverse_dynamics(np.zeros((2, 6)), np.stack([qd, qd]), q)  # batch: unchecked
     assert tau.shape == (2, 6) and not np.isfinite(tau).all()
+
+
+def test_compiled_finite_check_warns_nothing(tmp_path: Path) -> None:
+    # before: the check summed the outputs: "overflow encountered in reduce" on a finite
+    # result, "invalid value encountered in reduce" on one holding inf and -inf
+    mod: Any = kindsl.compile(UR5, native=False, cache=tmp_path)
+    z, huge = np.zeros(6), np.zeros(6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        huge[2] = 1e308
+        assert np.isfinite(mod.inverse_dynamics(z, z, huge)).all()
+        huge[:] = [0.0, 1e308, 0.0, 0.0, 0.0, 0.0]
+        with pytest.raises(mod.NonFiniteResultError, match=r"the input tau\[1\] = 1e\+308"):
+            mod.forward_dynamics(z, z, huge)
+
+
+def _numpy_module(how: str, tmp_path: Path) -> Any:
+    """The ur5's pure-NumPy module, from kindsl.compile or written by generate."""
+    if how == "compile":
+        return kindsl.compile(UR5, backend="python", cache=tmp_path)
+    files = generate_files(kindsl.load(UR5), "python", GenerateOptions())
+    (tmp_path / "ur5_dynamics.py").write_text(files["ur5_dynamics.py"])
+    spec = importlib.util.spec_from_file_location("gen_pynum_ur5", tmp_path / "ur5_dynamics.py")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("how", ["compile", "generate"])
+def test_numpy_single_state_non_finite_result(how: str, tmp_path: Path) -> None:
+    # before: q[0] = inf raised math's "ValueError: math domain error", qd[3] = 1e200 and
+    # a NaN gave NaN silently
+    mod = _numpy_module(how, tmp_path)
+    z, big, inf, nan = np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(6)
+    big[3], inf[0], nan[3] = 1e200, np.inf, np.nan
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning, one state or a batch
+        with pytest.raises(mod.NonFiniteResultError,
+                           match=r"^inverse_dynamics: the result is not finite \(tau\[0\] = "
+                                 r"nan\): the input qd\[3\] = 1e\+200 is too large") as e:
+            mod.inverse_dynamics(z, big, z)
+        assert (e.value.function, e.value.output) == ("inverse_dynamics", "tau[0] = nan")
+        for call in (lambda: mod.inverse_dynamics(inf, z, z),
+                     lambda: mod.forward_dynamics(inf, z, z),
+                     lambda: mod.forward_kinematics(inf),
+                     lambda: mod.joint_space_inertia(np.roll(inf, 1), out=np.empty((6, 6)))):
+            with pytest.raises(mod.NonFiniteResultError,
+                               match=r"the input q\[[01]\] = inf is not finite"):
+                call()
+        with pytest.raises(mod.NonFiniteResultError, match=r"the input qd\[3\] = nan is not"):
+            mod.forward_dynamics(z, nan, z)
+        with pytest.raises(mod.NonFiniteResultError, match=r"the input gravity\[2\] = inf"):
+            mod.inverse_dynamics(z, z, z, gravity=[0.0, 0.0, np.inf])
+        # a batch is not checked: NaN or inf in the bad states' rows only
+        tau = mod.inverse_dynamics(np.stack([inf, z, z]), np.stack([z, big, z]), z)
+        assert not np.isfinite(tau[0]).all() and not np.isfinite(tau[1]).all()
+        assert np.array_equal(tau[2], mod.inverse_dynamics(z, z, z))
