@@ -132,6 +132,7 @@ def test_numpy_single_state_non_finite_result(how: str, tmp_path: Path) -> None:
     # before: q[0] = inf raised math's "ValueError: math domain error", qd[3] = 1e200 and
     # a NaN gave NaN silently
     mod = _numpy_module(how, tmp_path)
+    assert "One state's result is checked" in mod.__doc__ and "A batch is not" in mod.__doc__
     z, big, inf, nan = np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(6)
     big[3], inf[0], nan[3] = 1e200, np.inf, np.nan
     with warnings.catch_warnings():

@@ -22,6 +22,7 @@ import kindsl
 from codegen_helpers import EXAMPLES, STRICT, assert_close
 from generated_reference import reference
 from kindsl import compiled
+from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -198,6 +199,23 @@ def test_stub_matches_the_module(ur5: ModuleType) -> None:
         names = [a.arg for a in node.args.args] + [a.arg for a in node.args.kwonlyargs]
         assert names == list(inspect.signature(getattr(ur5, name)).parameters), name
         assert ast.get_docstring(node), name
+
+
+def test_stub_of_a_model_with_parameters(tmp_path: Path) -> None:
+    # before: `params=None: Params = None`, a SyntaxError, and no exception classes
+    files = generate_files(kindsl.load(EXAMPLES.parent / "tests" / "data" /
+                                       "massless_leaf.kindsl"), "python", GenerateOptions())
+    (tmp_path / "massless_leaf_dynamics.py").write_text(files["massless_leaf_dynamics.py"])
+    mod: Any = _import(tmp_path / "massless_leaf_dynamics.py")
+    tree = ast.parse(files["massless_leaf_dynamics.pyi"])
+    defs = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef | ast.ClassDef)}
+    for name in mod.FUNCTIONS:
+        node = defs[name]
+        assert isinstance(node, ast.FunctionDef)
+        names = [a.arg for a in node.args.args] + [a.arg for a in node.args.kwonlyargs]
+        assert names == list(inspect.signature(getattr(mod, name)).parameters), name
+    for cls in ("SingularInertiaError", "NonFiniteResultError"):
+        assert isinstance(defs[cls], ast.ClassDef) and issubclass(getattr(mod, cls), ValueError)
 
 
 def test_stub_type_checks_user_code(ur5: ModuleType, tmp_path: Path) -> None:
