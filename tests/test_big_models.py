@@ -17,6 +17,7 @@ from kindsl.backends.common import generate_files, write_files
 from kindsl.cli import main
 from kindsl.codegen import functions
 from kindsl.codegen.model import choose_frames
+from kindsl.io.kindsl_printer import to_kindsl
 from kindsl.io.urdf import load_urdf
 from kindsl.io.urdf_export import to_urdf
 from kindsl.loader import LoadOptions, load
@@ -103,3 +104,62 @@ def test_generate_shows_its_progress_on_a_terminal_only(monkeypatch: pytest.Monk
     capsys.readouterr()
     assert main(["generate", str(UR5), "--stats", "--transform", "fr_base:fr_wrist_3"]) == 0
     assert "inverse_dynamics" not in capsys.readouterr().err  # not a terminal: no display
+
+
+# Run under a recursion limit below the chain's length: a pass that recurses once per link
+# (or per level of a graph as deep as the chain) fails with a RecursionError.
+_LOW_LIMIT = """
+import importlib, json, pkgutil, sys
+from dataclasses import replace
+import kindsl
+from kindsl.cli import main
+from kindsl.ir.pairs import link_pairs
+from kindsl.model import Robot
+from kindsl.model.random_tree import random_tree
+from kindsl.pinocchio_bridge import to_pinocchio
+steps, n, limit = json.loads(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
+chain = random_tree(n, seed=1, branching=0.0, user_frames=0)
+twin = {lk.name: "twin" + lk.name[4:] for lk in chain.links[1:]}  # link7 -> twin7
+links = [replace(lk, name=twin[lk.name], id=lk.id + n, parent_joint="t" + lk.parent_joint)
+         for lk in chain.links[1:]]
+joints = [replace(j, name="t" + j.name, parent=twin.get(j.parent, j.parent),
+                  child=twin[j.child]) for j in chain.joints]
+twins = Robot.build("twins", chain.base, [*chain.links[1:], *links], [*chain.joints, *joints])
+# imports nest deeply: all of kindsl's first (the commands import theirs when they run)
+for m in pkgutil.walk_packages(kindsl.__path__, "kindsl."):
+    if not m.name.startswith("kindsl.bench"):
+        importlib.import_module(m.name)
+sys.setrecursionlimit(limit)
+for argv, stdin in steps:
+    sys.stdin = open(stdin) if stdin else sys.stdin
+    print("@exit", main(argv), flush=True)
+pairs = link_pairs(twins)  # the two chains, link by link
+print("pairs", sum(pairs.get(f"link{k}") == f"twin{k}" for k in range(1, n + 1)))
+print("pinocchio joints", to_pinocchio(twins).model.njoints)
+"""
+
+
+def test_passes_over_a_chain_deeper_than_the_recursion_limit_are_loops(tmp_path: Path) -> None:
+    n, limit = 150, 100
+    chain = random_tree(n, seed=1, branching=0.0, user_frames=0)
+    model, urdf = tmp_path / "chain.kindsl", tmp_path / "chain.urdf"
+    model.write_text(to_kindsl(chain))
+    urdf.write_text(to_urdf(chain)[0])
+    state = tmp_path / "state.json"
+    state.write_text(json.dumps({"q": [0.1] * n, "qd": [0.2] * n, "qdd": [0.3] * n,
+                                 "frames": ["fr_base", f"fr_link{n}"]}))
+    far = f"fr_base:fr_link{n}"
+    steps = [(["check", str(model)], None), (["info", str(model)], None),
+             (["format", str(model)], None),
+             (["convert", str(model), "-o", str(tmp_path / "out.urdf")], None),
+             (["convert", str(urdf), "-o", str(tmp_path / "out.kindsl")], None),
+             *[(["eval", str(model), "--algo", algo], str(state))
+               for algo in ("fk", "id", "transform", "jacobian")],
+             (["generate", str(model), "--stats", "--quiet", "--transform", far,
+               "--jacobian", far], None)]
+    proc = subprocess.run([sys.executable, "-c", _LOW_LIMIT, json.dumps(steps), str(n),
+                           str(limit)], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
+    exits = [line for line in proc.stdout.splitlines() if line.startswith("@exit")]
+    assert exits == ["@exit 0"] * len(steps), proc.stdout[-3000:]
+    assert f"pairs {n}\n" in proc.stdout and f"pinocchio joints {2 * n + 1}\n" in proc.stdout

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from kindsl.algorithms.prepare import resolve_params
-from kindsl.model import JointKind, Pose, Robot, evaluate
+from kindsl.model import Joint, JointKind, Pose, Robot, evaluate
 from kindsl.model.robot import Inertia
 
 
@@ -107,18 +107,21 @@ def to_pinocchio(robot: Robot, params: Mapping[str, float] | None = None) -> Pin
     else:
         joint_of[base.name] = 0
 
-    def add(link: str) -> None:
-        for j in robot.child_joints(link):
-            if j.kind not in (JointKind.REVOLUTE, JointKind.PRISMATIC):
-                raise ValueError(f"unsupported joint kind {j.kind!r}")
-            jm = pin.JointModelRZ() if j.kind is JointKind.REVOLUTE else pin.JointModelPZ()
-            jid = model.addJoint(joint_of[link], jm, _se3(j.placement, env), j.name)
-            model.appendBodyToJoint(jid, _inertia(robot.link(j.child).inertia, env),
-                                    pin.SE3.Identity())
-            joint_of[j.child] = jid
-            add(j.child)
-
-    add(base.name)
+    below: dict[str, list[Joint]] = {}
+    for j in robot.joints:
+        below.setdefault(j.parent, []).append(j)
+    # depth first, a subtree before its next sibling: a stack, since a chain is deep
+    stack = list(reversed(below.get(base.name, [])))
+    while stack:
+        j = stack.pop()
+        if j.kind not in (JointKind.REVOLUTE, JointKind.PRISMATIC):
+            raise ValueError(f"unsupported joint kind {j.kind!r}")
+        jm = pin.JointModelRZ() if j.kind is JointKind.REVOLUTE else pin.JointModelPZ()
+        jid = model.addJoint(joint_of[j.parent], jm, _se3(j.placement, env), j.name)
+        model.appendBodyToJoint(jid, _inertia(robot.link(j.child).inertia, env),
+                                pin.SE3.Identity())
+        joint_of[j.child] = jid
+        stack.extend(reversed(below.get(j.child, [])))
     frame_ids: dict[str, int] = {}
     for f in robot.frames():
         fid = model.addFrame(pin.Frame(f.name, joint_of[f.link], _se3(f.pose, env),

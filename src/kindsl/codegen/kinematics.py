@@ -33,13 +33,15 @@ class Chains:
 
     def link_pose(self, ref: int, b: int) -> Pose:
         """Pose of link b in link ref's frame (ref an ancestor of b)."""
-        if b == ref:
-            return (I3, ZERO)
-        key = (ref, b)
-        if key not in self._cache:
+        # the links below the nearest known pose, made top down: a loop, as deep as the chain
+        path: list[int] = []
+        while b != ref and (ref, b) not in self._cache:
+            path.append(b)
+            b = self.sm.joints[b - 1].parent
+        rp, pp = self._cache.get((ref, b), (I3, ZERO))
+        g = self.sm.graph
+        for b in reversed(path):
             i = b - 1
-            rp, pp = self.link_pose(ref, self.sm.joints[i].parent)
-            g = self.sm.graph
             with g.section(self.sm.link_name(b), f"pose in {self.sm.link_name(ref)}"):
                 jd = self.sm.joints[i]
                 rc = vec.mm(rp, jd.rot)
@@ -47,8 +49,8 @@ class Chains:
                     c, s = self.kin.cs[i]
                     rc = vec.mm(rc, ((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
                 pc = vec.add(pp, vec.mv(rp, self.kin.origin(i)))
-            self._cache[key] = (rc, pc)
-        return self._cache[key]
+            rp, pp = self._cache[(ref, b)] = rc, pc
+        return rp, pp
 
     def frame_pose(self, ref: int, name: str) -> Pose:
         fd = self.sm.frame(name)

@@ -65,14 +65,26 @@ def _lines(r: Robot) -> Iterator[str]:
         yield "  (* : value at the parameters' defaults)"
     yield ""
     yield "tree (joint (type) -> link [id], mass; frames):"
-    yield from _tree(r, r.base.name, 1, env)
+    yield from _tree(r, env)
     kinds = [f.kind for f in r.frames()]  # a joint's frame may be hidden by another
     yield ""
     yield (f"frames: {len(kinds)} ({kinds.count('link')} link, {kinds.count('joint')} joint, "
            f"{kinds.count('user')} user)")
 
 
-def _tree(r: Robot, link: str, depth: int, env: dict[str, float]) -> Iterator[str]:
+def _tree(r: Robot, env: dict[str, float]) -> Iterator[str]:
+    """Every link from the base, depth first (a stack: a chain is as deep as it is long)."""
+    children: dict[str, list[str]] = {}
+    for j in r.joints:
+        children.setdefault(j.parent, []).append(j.child)
+    stack = [(r.base.name, 1)]
+    while stack:
+        link, depth = stack.pop()
+        yield from _link_lines(r, link, depth, env)
+        stack.extend((c, depth + 1) for c in reversed(children.get(link, [])))
+
+
+def _link_lines(r: Robot, link: str, depth: int, env: dict[str, float]) -> Iterator[str]:
     lk = r.link(link)
     pad = "  " * depth
     mass = "virtual" if lk.is_virtual else f"m = {_num(lk.inertia.mass, env)} kg"
@@ -93,5 +105,3 @@ def _tree(r: Robot, link: str, depth: int, env: dict[str, float]) -> Iterator[st
             yield f"{pad}    mimics {m.joint}: q = {m.multiplier:g} q_{m.joint} + {m.offset:g}"
     if lk.frames:
         yield f"{pad}    frames: {', '.join(f.name for f in lk.frames)}"
-    for child in r.children(link):
-        yield from _tree(r, child, depth + 1, env)

@@ -28,24 +28,22 @@ def link_pairs(robot: Robot) -> dict[str, str]:
     joints are of one kind."""
     joint_of = {j.child: j for j in robot.joints}
     shapes: dict[str, str] = {}
-
-    def shape(link: str) -> str:
-        if link not in shapes:
-            kids = sorted(shape(c) for c in robot.children(link))
-            kind = joint_of[link].kind if link in joint_of else ""
-            shapes[link] = f"{kind}({','.join(kids)})"
-        return shapes[link]
-
-    for link in reversed(robot.topological_order()):
-        shape(link)
+    for link in reversed(robot.topological_order()):  # children first: a loop, no recursion
+        kids = sorted(shapes[c] for c in robot.children(link))
+        kind = joint_of[link].kind if link in joint_of else ""
+        shapes[link] = f"{kind}({','.join(kids)})"
+    shape = shapes.__getitem__
     out: dict[str, str] = {}
 
     def match(a: str, b: str) -> None:
-        out[a] = b
-        ka = sorted(robot.children(a), key=shape)
-        kb = sorted(robot.children(b), key=shape)
-        for x, y in zip(ka, kb, strict=True):
-            match(x, y)
+        """a -> b, then their children in step, depth first (a stack: chains are deep)."""
+        stack = [(a, b)]
+        while stack:
+            a, b = stack.pop()
+            out[a] = b
+            ka = sorted(robot.children(a), key=shape)
+            kb = sorted(robot.children(b), key=shape)
+            stack.extend(reversed(list(zip(ka, kb, strict=True))))
 
     for link in robot.topological_order():
         if link in out or link in out.values():
