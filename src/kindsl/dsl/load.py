@@ -48,13 +48,15 @@ def load_kindsl(path: Path, options: LoadOptions | None = None
 
 @contextmanager
 def _collector_paused() -> Iterator[None]:
-    """No cycle collection while textX builds its model: it allocates about 300 objects a
-    link, none of them garbage yet, and the collector's passes over them took a fifth of
-    a 2000-link file's check (benchmarks/scaling.py)."""
-    was = gc.isenabled()
-    gc.disable()
+    """No passes over the old generations while textX builds its model: it allocates
+    about 300 objects a link, none of them garbage yet, and the collector walked them
+    again and again (a fifth of a 2000-link file's check, benchmarks/scaling.py). The
+    young generation is still collected: the parser's failed alternatives leave cycles
+    (exceptions and their frames) that must go at once, or a long value's parse slows
+    tenfold."""
+    was = gc.get_threshold()
+    gc.set_threshold(was[0], 1000, 1000)
     try:
         yield
     finally:
-        if was:
-            gc.enable()
+        gc.set_threshold(*was)

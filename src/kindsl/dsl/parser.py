@@ -46,8 +46,9 @@ def parse(src: SourceText, grammar: str) -> tuple[Any | None, list[Diagnostic]]:
         too_big = _too_big(src)
         if too_big is not None:
             return None, [too_big]
+    text = _blank_comments(src.text) if grammar == "kindsl.tx" else src.text
     try:
-        return _metamodel(grammar).model_from_str(src.text), []
+        return _metamodel(grammar).model_from_str(text), []
     except TextXSyntaxError as e:
         return None, [_syntax_diagnostic(src, e)]
     except TextXError as e:  # semantic errors of textX itself: the grammar links nothing
@@ -55,6 +56,12 @@ def parse(src: SourceText, grammar: str) -> tuple[Any | None, list[Diagnostic]]:
     except RecursionError:  # a caller's deep stack leaves less than MAX_NESTING needs
         return None, [Diagnostic(src.loc(_deepest(src.text)), Severity.ERROR, "too-deep",
                                  "expressions are nested too deeply")]
+
+
+def _blank_comments(text: str) -> str:
+    """The text with each comment's characters made spaces, its line breaks kept: every
+    offset, line and column stays where it was."""
+    return _COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)
 
 
 def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
