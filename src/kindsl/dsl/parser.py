@@ -42,11 +42,12 @@ def _metamodel(grammar: str) -> Any:
 
 def parse(src: SourceText, grammar: str) -> tuple[Any | None, list[Diagnostic]]:
     """Parse with `kindsl.tx` or `dtdsl.tx`; never raises for bad input."""
+    text = src.text
     if grammar == "kindsl.tx":
-        too_big = _too_big(src)
+        text = _blank_comments(text)
+        too_big = _too_big(src, text)
         if too_big is not None:
             return None, [too_big]
-    text = _blank_comments(src.text) if grammar == "kindsl.tx" else src.text
     try:
         return _metamodel(grammar).model_from_str(text), []
     except TextXSyntaxError as e:
@@ -96,9 +97,9 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
                       f"syntax error: expected {expected}, found {found}")
 
 
-def _too_big(src: SourceText) -> Diagnostic | None:
-    """The first value nested deeper than MAX_NESTING or longer than MAX_VALUE_TOKENS."""
-    text = _COMMENT.sub(lambda m: " " * len(m.group()), src.text)  # offsets kept
+def _too_big(src: SourceText, text: str) -> Diagnostic | None:
+    """The first value of `text` (src's, comments blanked) nested deeper than MAX_NESTING
+    or longer than MAX_VALUE_TOKENS."""
     depth = 0
     for m in _BRACKET.finditer(text):
         depth = max(0, depth + (1 if m.group() in _OPEN else -1))
