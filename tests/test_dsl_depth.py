@@ -97,6 +97,19 @@ def test_a_value_too_long_to_parse_is_a_located_error() -> None:
     assert error_of(text) == ("too-long", *_at(text, "x", 0, 2 * MAX_VALUE_TOKENS))
 
 
+@pytest.mark.parametrize("inner", ["<k=0.25>", "d[<k=0.25>]", "(<k=0.25>)"])
+def test_named_constants_do_not_cut_a_long_value_short(inner: str) -> None:
+    # Each `<k=0.25>` holds an `=`; the length is counted over the whole value all the
+    # same, or this one (6 tokens a term) reaches textX and takes a minute to parse.
+    text = model(" + ".join(["x", inner] * 20000))
+    code, line, _ = error_of(text)
+    assert (code, line) == ("too-long", 4)
+
+
+def test_an_unclosed_bracket_does_not_hide_a_long_value() -> None:
+    assert error_of(model("(" + " + ".join(["x"] * 30000)))[0] == "too-long"
+
+
 def test_divisions_between_products_nest_up_to_a_limit() -> None:
     ok = " * x / x" * (MAX_DEPTH // 2 - 1)
     assert expr.depth(ix_of(model("x" + ok))) == MAX_DEPTH - 1

@@ -27,8 +27,7 @@ _VALUE_STARTS = {"(", "<"}
 MAX_NESTING = 32  # levels of ( [ < in a value
 MAX_VALUE_TOKENS = 20000  # tokens from an `=` to the next `=`, `{` or `}`
 _COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
-_BRACKET = re.compile(r"[(\[<)\]>]")
-_VALUE = re.compile(r"=[^={}]*")  # a value runs from its `=` to the next item or block
+_DELIMITER = re.compile(r"[(\[<)\]>={}]")
 _TOKEN = re.compile(r"[\w.]+|\S")
 _OPEN, _CLOSE = "([<", ")]>"
 
@@ -99,23 +98,37 @@ def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
 
 def _too_big(src: SourceText, text: str) -> Diagnostic | None:
     """The first value of `text` (src's, comments blanked) nested deeper than MAX_NESTING
-    or longer than MAX_VALUE_TOKENS."""
-    depth = 0
-    for m in _BRACKET.finditer(text):
-        depth = max(0, depth + (1 if m.group() in _OPEN else -1))
-        if depth > MAX_NESTING:
-            return Diagnostic(src.loc(m.start()), Severity.ERROR, "too-deep",
-                              f"expressions are nested too deeply (more than {MAX_NESTING} "
-                              "levels of ( [ <)")
-    for m in _VALUE.finditer(text):
-        if m.end() - m.start() > MAX_VALUE_TOKENS:  # else too short to hold that many
-            tokens = _TOKEN.finditer(text, m.start() + 1, m.end())
-            extra = next(itertools.islice(tokens, MAX_VALUE_TOKENS, None), None)
-            if extra is not None:
-                return Diagnostic(src.loc(extra.start()), Severity.ERROR, "too-long",
-                                  f"the value is too long (more than {MAX_VALUE_TOKENS} "
-                                  "tokens)")
-    return None
+    or longer than MAX_VALUE_TOKENS. A value runs from an `=` to the next `{` or `}`, or
+    to the next `=` outside its brackets: the `=` of a named constant (`<k=0.25>`) inside
+    it does not end it."""
+    depth = inner = 0  # brackets open in the file, and in the current value
+    start = -1
+    for m in _DELIMITER.finditer(text):
+        ch = m.group()
+        if ch in _OPEN or ch in _CLOSE:
+            step = 1 if ch in _OPEN else -1
+            depth, inner = max(0, depth + step), max(0, inner + step)
+            if depth > MAX_NESTING:
+                return Diagnostic(src.loc(m.start()), Severity.ERROR, "too-deep",
+                                  f"expressions are nested too deeply (more than "
+                                  f"{MAX_NESTING} levels of ( [ <)")
+        elif ch != "=" or inner == 0:
+            too_long = _too_long(src, text, start, m.start())
+            if too_long is not None:
+                return too_long
+            start, inner = (m.end() if ch == "=" else -1), 0
+    return _too_long(src, text, start, len(text))
+
+
+def _too_long(src: SourceText, text: str, start: int, end: int) -> Diagnostic | None:
+    if start < 0 or end - start <= MAX_VALUE_TOKENS:  # none, or too short to hold that many
+        return None
+    tokens = _TOKEN.finditer(text, start, end)
+    extra = next(itertools.islice(tokens, MAX_VALUE_TOKENS, None), None)
+    if extra is None:
+        return None
+    return Diagnostic(src.loc(extra.start()), Severity.ERROR, "too-long",
+                      f"the value is too long (more than {MAX_VALUE_TOKENS} tokens)")
 
 
 def _deepest(text: str) -> int:
