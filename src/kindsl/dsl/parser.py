@@ -9,17 +9,22 @@ from pathlib import Path
 from typing import Any
 
 import textx
+from arpeggio import EndOfFile, Not, StrMatch
 from textx.exceptions import TextXError, TextXSyntaxError
 
-from kindsl.diagnostics import Diagnostic, Severity
+from kindsl.diagnostics import Diagnostic, Severity, did_you_mean
 from kindsl.dsl.source import SourceText
 
 _HERE = Path(__file__).parent
 
-# Friendly names for the grammar's regular expressions in "expected ..." messages.
-_VALUE_PATTERNS = ("[pP][iI]", "(sin|cos)", r"(\d+", r"[-+]?(\d+")
+# What "expected ..." messages say for the grammar's rules (see _label).
+_A_VALUE, _AN_OPERATOR = "a value", "an operator"
+_LAST = {_A_VALUE: 1, _AN_OPERATOR: 2}  # named after the rules' own tokens
 _OPERATORS = {"*", "/", "+", "-"}
 _VALUE_STARTS = {"(", "<"}
+_KEYWORD = re.compile(r"[^\W\d]\w*")
+_LAST_WORD = re.compile(r"([^\W\d]\w*)\s*$")
+_OTHER_OPENER = {"{": "'='", "=": "'{'"}  # `NAME {` opens a block, `NAME =` an item
 
 # textX (Arpeggio) parses nested values recursively, about 20 Python frames a level,
 # and runs out of stack near 45 levels; its time and memory grow with a value's
@@ -66,35 +71,54 @@ def _blank_comments(text: str) -> str:
 
 
 def _syntax_diagnostic(src: SourceText, e: TextXSyntaxError) -> Diagnostic:
-    line, col = int(e.line or 1), int(e.col or 1)
-    offset = _offset(src, line, col)
-    labels: list[str] = []
-    value = operator = False
-    for rule in e.expected_rules or []:
-        text = str(getattr(rule, "to_match", rule))
-        word = text.removesuffix(r"\b")
-        if text.startswith(("\\/", "(\\/")):  # the comment rules: not worth naming
-            continue
-        if text in _OPERATORS:
-            operator = True
-        elif text in _VALUE_STARTS or any(text.startswith(p) for p in _VALUE_PATTERNS):
-            value = True
-        elif getattr(rule, "rule_name", "") == "ID":
-            labels.append("a name")
-        elif re.fullmatch(r"\w+", word) or not text.startswith(("[", "(", "\\")):
-            labels.append(f"'{word}'")
-        else:
-            labels.append(getattr(rule, "rule_name", "") or text)
-    if value:
-        labels.append("a value")
-    if operator:
-        labels.append("an operator")
-    labels = list(dict.fromkeys(labels))
+    offset = _offset(src, int(e.line or 1), int(e.col or 1))
+    # where a lookahead failed, Arpeggio's position can sit before the blanks ahead
+    while offset < len(src.text) and src.text[offset].isspace():
+        offset += 1
+    labels = list(dict.fromkeys(filter(None, map(_label, e.expected_rules or []))))
+    keywords = [x.strip("'") for x in labels if _KEYWORD.fullmatch(x.strip("'"))]
+    labels.sort(key=lambda x: _LAST.get(x, 0))
     expected = (", ".join(labels[:-1]) + " or " + labels[-1]) if len(labels) > 1 else (
         labels[0] if labels else "something else")
-    found = _token_at(src.text, offset)
     return Diagnostic(src.loc(offset), Severity.ERROR, "syntax-error",
-                      f"syntax error: expected {expected}, found {found}")
+                      f"syntax error: expected {expected}, found "
+                      f"{_token_at(src.text, offset)}", _hint(src.text, offset, labels, keywords))
+
+
+def _hint(text: str, offset: int, labels: list[str], keywords: list[str]) -> str:
+    """A misspelt keyword's 'did you mean', or where a block's `}` seems missing: a
+    `NAME {` where `NAME =` (or the block's end) was due, or the other way round."""
+    word = _KEYWORD.match(text, offset)
+    if word:
+        return did_you_mean(word.group(), keywords)
+    found = text[offset:offset + 1]
+    before = _LAST_WORD.search(text[max(0, offset - 200):offset])
+    if before and found in _OTHER_OPENER and f"'{found}'" not in labels and (
+            _OTHER_OPENER[found] in labels or "'}'" in labels):
+        return f"is a '}}' missing before '{before.group(1)}'?"
+    return ""
+
+
+def _label(rule: Any) -> str | None:
+    """What a grammar rule that failed to match stands for, in KinDSL words; None for
+    the comment rules, not worth naming."""
+    if isinstance(rule, Not):  # the grammar's only lookaheads guard the start of a value
+        return _A_VALUE
+    if isinstance(rule, EndOfFile):
+        return "the end of the file"
+    if isinstance(rule, StrMatch):
+        if rule.to_match in _OPERATORS:
+            return _AN_OPERATOR
+        return _A_VALUE if rule.to_match in _VALUE_STARTS else f"'{rule.to_match}'"
+    if getattr(rule, "rule_name", "") == "ID":
+        return "a name"
+    text = str(getattr(rule, "to_match", ""))
+    word = text.removesuffix(r"\b")
+    if _KEYWORD.fullmatch(word):  # textX matches each keyword with a regex
+        return f"'{word}'"
+    if text.startswith(("\\/", "(\\/")):  # .dtdsl's comment rules
+        return None
+    return _A_VALUE  # the other regexes are numbers, PI and sin/cos
 
 
 def _too_big(src: SourceText, text: str) -> Diagnostic | None:
