@@ -309,6 +309,8 @@ def test_parameter_values_are_checked_like_the_files(
                        FANCY_STATE)
     assert rc == 1 and out == "" and where in err and message in err, err
     assert "Traceback" not in err
+    # only the negative mass is lifted by an option, and says which
+    assert ("note: with --allow-nonphysical, the error above" in err) == (value == "-1")
 
 
 def test_negative_mass_parameter_allowed_as_asked(monkeypatch: pytest.MonkeyPatch,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import json
 from collections.abc import Iterable, Sequence
@@ -35,6 +36,8 @@ class Diagnostic:
 
     `code` is a stable kebab-case identifier (for editors and tests), `message`
     the human sentence, `hint` an optional follow-up such as "did you mean".
+    `lifted_by`, on an error, is the LoadOptions setting that would make it a
+    warning ("allow_nonphysical=True"): the front end names it once (option_notes).
     """
 
     loc: SourceLoc
@@ -42,6 +45,7 @@ class Diagnostic:
     code: str
     message: str
     hint: str = ""
+    lifted_by: str = ""
 
     @property
     def is_error(self) -> bool:
@@ -69,6 +73,7 @@ class Diagnostic:
             "code": self.code,
             "message": self.message,
             **({"hint": self.hint} if self.hint else {}),
+            **({"lifted_by": cli_setting(self.lifted_by)} if self.lifted_by else {}),
         }
 
 
@@ -80,9 +85,7 @@ class DiagnosticSink:
     items: list[Diagnostic] = field(default_factory=list)
 
     def add(self, diag: Diagnostic) -> None:
-        if self.strict and diag.severity is Severity.WARNING:
-            diag = Diagnostic(diag.loc, Severity.ERROR, diag.code, diag.message, diag.hint)
-        self.items.append(diag)
+        self.items.append(strict_error(diag) if self.strict else diag)
 
     def error(self, loc: SourceLoc, code: str, message: str, hint: str = "") -> None:
         self.add(Diagnostic(loc, Severity.ERROR, code, message, hint))
@@ -98,13 +101,21 @@ class DiagnosticSink:
         return sorted(self.items, key=lambda d: (d.loc.file, d.loc.line, d.loc.col))
 
 
+def strict_error(diag: Diagnostic) -> Diagnostic:
+    """A warning made an error by `strict` (one that strict=False leaves a warning)."""
+    if diag.severity is not Severity.WARNING:
+        return diag
+    return dataclasses.replace(diag, severity=Severity.ERROR, lifted_by="strict=False")
+
+
 class KindslError(Exception):
     """A user error: carries diagnostics; the CLI prints them and exits non-zero."""
 
     def __init__(self, diagnostics: Iterable[Diagnostic]) -> None:
         self.diagnostics = list(diagnostics)
-        super().__init__("\n".join(f"{d.loc}: {d.severity.value}: {d.message}"
-                                   for d in self.diagnostics))
+        super().__init__("\n".join([*(f"{d.loc}: {d.severity.value}: {d.message}"
+                                      for d in self.diagnostics),
+                                    *option_notes(self.diagnostics, cli=False)]))
 
     @classmethod
     def single(cls, loc: SourceLoc, code: str, message: str, hint: str = "") -> KindslError:
@@ -117,8 +128,32 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str:
     return f"did you mean '{close[0]}'?" if close else ""
 
 
+def cli_setting(setting: str) -> str:
+    """A LoadOptions setting in the command line's words: "allow_nonphysical=True" is
+    "with --allow-nonphysical", "strict=False" "without --strict"."""
+    name, _, value = setting.partition("=")
+    return ("with --" if value == "True" else "without --") + name.replace("_", "-")
+
+
+def option_notes(diags: Sequence[Diagnostic], *, cli: bool) -> list[str]:
+    """One note per setting that would make some of these errors warnings, naming it as
+    the command line's option (`cli`) or as the Python keyword."""
+    counts: dict[str, int] = {}
+    for d in diags:
+        if d.is_error and d.lifted_by:
+            counts[d.lifted_by] = counts.get(d.lifted_by, 0) + 1
+    notes = []
+    for setting, n in counts.items():
+        how = cli_setting(setting) if cli else f"with {setting} (kindsl.LoadOptions)"
+        these = "the error above would be a warning" if n == 1 else (
+            f"the {n} errors above would be warnings")
+        notes.append(f"note: {how}, {these}")
+    return notes
+
+
 def render_all(diags: Iterable[Diagnostic], fmt: str = "text") -> str:
-    """Render diagnostics as text (with source excerpts) or as a JSON array."""
+    """Render diagnostics as text (with source excerpts) or as a JSON array; the text
+    ends with option_notes, in the command line's words."""
     diags = list(diags)
     if fmt == "json":
         return json.dumps([d.to_json() for d in diags], indent=2)
@@ -132,4 +167,4 @@ def render_all(diags: Iterable[Diagnostic], fmt: str = "text") -> str:
             except OSError:
                 cache[d.loc.file] = None
         parts.append(d.render(cache[d.loc.file]))
-    return "\n".join(parts)
+    return "\n".join([*parts, *option_notes(diags, cli=True)])

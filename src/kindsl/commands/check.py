@@ -10,7 +10,7 @@ from typing import Any
 
 from kindsl.commands._common import load_model
 from kindsl.commands._options import add_model_options, load_options_from_args
-from kindsl.diagnostics import Diagnostic, Severity, SourceLoc, render_all
+from kindsl.diagnostics import Diagnostic, Severity, SourceLoc, render_all, strict_error
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
 
@@ -90,8 +90,7 @@ def check_dtdsl(path: Path, model: Path | None, options: LoadOptions
                            "against it"), *errors], ""
     spec, diags = load_dtdsl(path, robot)
     if options.strict:
-        diags = [Diagnostic(d.loc, Severity.ERROR, d.code, d.message, d.hint)
-                 if d.severity is Severity.WARNING else d for d in diags]
+        diags = [strict_error(d) for d in diags]
     ok = spec is not None and not any(d.is_error for d in diags)
     summary = (f"{path}: ok: {len(spec.transforms)} transforms, {len(spec.jacobians)} "
                f"Jacobians of robot {robot.name} ({model})") if ok and spec else ""

@@ -7,6 +7,7 @@ checks evaluate parameters at their defaults.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -45,7 +46,8 @@ def report_physical(sink: DiagnosticSink, loc: SourceLoc, code: str, message: st
         sink.items.append(Diagnostic(loc, Severity.WARNING, code,
                                      message + " (allowed by --allow-nonphysical)", hint))
     else:
-        sink.error(loc, code, message, hint)
+        sink.add(Diagnostic(loc, Severity.ERROR, code, message, hint,
+                            lifted_by="allow_nonphysical=True"))
 
 
 # -- tree ------------------------------------------------------------------------
@@ -353,8 +355,7 @@ def check_param_values(robot: Robot, params: Mapping[str, float], sink: Diagnost
                                                 lim.effort) & given:
             check_limits(lim, j.name, j.loc or SourceLoc(robot.source), inner, env)
     for d in inner.items:
-        sink.add(Diagnostic(d.loc, d.severity, d.code, f"{d.message}, with {with_what}",
-                            d.hint))
+        sink.add(dataclasses.replace(d, message=f"{d.message}, with {with_what}"))
 
 
 def massless_joints(robot: Robot, env: Mapping[str, float] | None = None
