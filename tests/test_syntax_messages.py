@@ -172,3 +172,19 @@ def test_check_prints_the_suggestion(tmp_path: Path, capsys: pytest.CaptureFixtu
     line, col = at(path.read_text(), "chldren")
     assert err.startswith(f"{path}:{line}:{col}: error: syntax error: expected 'id', ")
     assert "  note: did you mean 'children'?" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("path", ["examples/fancy/fancy.kindsl", "examples/hyq/test_hyq.dtdsl"])
+def test_each_token_deleted_in_kindsl_words(path: str) -> None:
+    # every `}` `{` `=` `,` `)` of a real file deleted in turn: each syntax error says
+    # what was due in the grammar's tokens (fancy.kindsl has parameters and constants)
+    text = (ROOT / path).read_text()
+    seen = 0
+    for m in re.finditer(r"[{}=,)]", text):
+        src = SourceText(Path(path).name, text[:m.start()] + text[m.end():])
+        diags = (parse_kindsl(src) if path.endswith(".kindsl") else parse_dtdsl(src, None))[1]
+        for d in diags:
+            if d.code == "syntax-error":
+                assert_in_kindsl_words(d)
+                seen += 1
+    assert seen > 100
