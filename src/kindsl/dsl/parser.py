@@ -19,7 +19,7 @@ _HERE = Path(__file__).parent
 
 # What "expected ..." messages say for the grammar's rules (see _label).
 _A_VALUE, _AN_OPERATOR = "a value", "an operator"
-_LAST = {_A_VALUE: 1, _AN_OPERATOR: 2}  # named after the rules' own tokens
+_LAST = {_A_VALUE: 1, _AN_OPERATOR: 2}  # listed after the tokens and names, in this order
 _OPERATORS = {"*", "/", "+", "-"}
 _VALUE_STARTS = {"(", "<"}
 _KEYWORD = re.compile(r"[^\W\d]\w*")
