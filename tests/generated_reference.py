@@ -1,5 +1,6 @@
 """The reference (kindsl.algorithms) value of every generated function, for the Python and
-Octave tests: random inputs by argument name, and the outputs the reference algorithms give."""
+Octave tests: random inputs by argument name (in full, as Python and JSON spell them:
+base_velocity), and the outputs the reference algorithms give."""
 
 from __future__ import annotations
 
@@ -16,9 +17,9 @@ from kindsl.algorithms.prepare import prepare
 from kindsl.algorithms.rnea import coriolis_terms, gravity_terms, rnea, rnea_floating, rnea_hybrid
 from kindsl.model import Robot
 
-SIZES = {"gravity": 3, "base_v": 6, "base_a": 6}
-SCALE = {"q": 1.5, "qd": 1.5, "qdd": 1.5, "tau": 5.0, "base_v": 1.0, "base_a": 1.0,
-         "f_ext": 3.0}
+SIZES = {"gravity": 3, "base_velocity": 6, "base_acceleration": 6}
+SCALE = {"q": 1.5, "qd": 1.5, "qdd": 1.5, "tau": 5.0, "base_velocity": 1.0,
+         "base_acceleration": 1.0, "f_ext": 3.0}
 
 
 def random_inputs(robot: Robot, names: list[str], rng: np.random.Generator,
@@ -54,17 +55,18 @@ def reference(robot: Robot, fname: str, x: Mapping[str, Any],
     z6, zn = np.zeros(6), np.zeros(n)
     if base == "inverse_dynamics":
         if fl:
-            return rnea_floating(md, q, x["qd"], x["qdd"], x["base_v"], x["base_a"], g, fext)
+            return rnea_floating(md, q, x["qd"], x["qdd"], x["base_velocity"],
+                                 x["base_acceleration"], g, fext)
         return (rnea(md, q, x["qd"], x["qdd"], g, fext),)
     if base == "inverse_dynamics_free_base":
-        return rnea_hybrid(md, q, x["qd"], x["qdd"], x["base_v"], g, fext)
+        return rnea_hybrid(md, q, x["qd"], x["qdd"], x["base_velocity"], g, fext)
     if base == "gravity_terms":
         if fl:
             return (np.concatenate(rnea_floating(md, q, zn, zn, z6, z6, g)),)
         return (gravity_terms(md, q, g),)
     if base == "coriolis_terms":
         if fl:
-            return (np.concatenate(rnea_floating(md, q, x["qd"], zn, x["base_v"], z6,
+            return (np.concatenate(rnea_floating(md, q, x["qd"], zn, x["base_velocity"], z6,
                                                  (0.0, 0.0, 0.0))),)
         return (coriolis_terms(md, q, x["qd"]),)
     if base in ("joint_space_inertia", "inertia_factor", "inertia_inverse"):
@@ -76,7 +78,7 @@ def reference(robot: Robot, fname: str, x: Mapping[str, Any],
         return (np.linalg.inv(m),)
     if base == "forward_dynamics":
         if fl:
-            return aba_floating(md, q, x["qd"], x["tau"], x["base_v"], g, fext)
+            return aba_floating(md, q, x["qd"], x["tau"], x["base_velocity"], g, fext)
         return (aba(md, q, x["qd"], x["tau"], g, fext),)
     if base == "forward_kinematics":
         p = poses(md, q)

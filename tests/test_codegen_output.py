@@ -154,6 +154,8 @@ def test_readable_output() -> None:
     assert "c_LF_KFE" in src  # and joints
     assert "operations (" in head  # op counts in each function's comment
     assert "@param q[12] joint positions" in head
+    # C keeps the short names; the header maps them to JSON's and Python's
+    assert "base_v = base_velocity, base_a = base_acceleration." in head
 
 
 def _weird_robot() -> object:

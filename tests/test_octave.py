@@ -19,7 +19,7 @@ from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.backends.octave import function_name
 from kindsl.cli import main
 from kindsl.codegen.functions import build_functions
-from kindsl.ir.function import Function, Output
+from kindsl.ir.function import Function, Output, full_name
 from kindsl.ir.names import sanitize
 
 OCTAVE = shutil.which("octave-cli")
@@ -73,7 +73,7 @@ def test_every_function_matches_reference(generated: dict[str, Any]) -> None:
     nframes = len(robot.frame_names())
     lines, inputs = [], []
     for k, fn in enumerate(fns):
-        x = random_inputs(robot, [a.name for a in fn.inputs], rng, (COUNT,))
+        x = random_inputs(robot, [full_name(a.name) for a in fn.inputs], rng, (COUNT,))
         if "gravity" in x:
             x["gravity"] = x["gravity"][0]  # one column shared by the batch
         inputs.append(x)
@@ -85,7 +85,7 @@ def test_every_function_matches_reference(generated: dict[str, Any]) -> None:
                 lines.append(f"p = struct({fields});")
                 args.append("p")
             else:
-                lines.append(f"{a.name} = {matrix(x[a.name])};")
+                lines.append(f"{a.name} = {matrix(x[full_name(a.name)])};")
                 args.append(a.name)
         outs = [f"o{j}" for j in range(len(fn.outputs))]
         lines.append(f"[{', '.join(outs)}] = {function_name(prefix, fn.ident)}"

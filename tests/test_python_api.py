@@ -14,6 +14,7 @@ import pytest
 import kindsl
 from codegen_helpers import assert_close, load_model, requests_for
 from generated_reference import random_inputs, reference
+from kindsl.algorithms.state import KEYS as JSON_KEYS
 from kindsl.model import Robot
 
 KEYS = ["ur5", "hyq", "fancy", "hya", "tree-fixed", "tree-floating"]
@@ -75,6 +76,19 @@ def test_every_function_one_state(built: tuple[Robot, ModuleType]) -> None:
             assert a.dtype == np.float64 and a.shape == np.shape(b), (name, k, a.shape)
             assert a.flags.c_contiguous, name
             assert_close(a, b, f"{name}[{k}]")
+
+
+def test_argument_names_are_the_json_keys(built: tuple[Robot, ModuleType]) -> None:
+    """One name per input in `kindsl eval`'s JSON and in Python (base_velocity, not
+    base_v), in the signatures and the docstrings alike."""
+    robot, mod = built
+    for name in mod.FUNCTIONS:
+        fn = getattr(mod, name)
+        assert set(arg_names(fn)) - {"params"} <= set(JSON_KEYS), name
+        assert "base_v " not in (fn.__doc__ or "") and "base_a " not in (fn.__doc__ or "")
+    if robot.floating:
+        assert "base_velocity" in arg_names(mod.forward_dynamics)
+        assert "base_acceleration" in arg_names(mod.inverse_dynamics)
 
 
 def test_every_function_batched(built: tuple[Robot, ModuleType]) -> None:
@@ -141,7 +155,7 @@ def test_preallocated_outputs(built: tuple[Robot, ModuleType]) -> None:
     m = np.full((4, nv, nv), np.nan)
     assert mod.joint_space_inertia(q, out=m) is m
     assert_close(m, mod.joint_space_inertia(q), "out=")
-    kw = {"base_v": np.zeros(6), "base_a": np.zeros(6)} if robot.floating else {}
+    kw = {"base_velocity": np.zeros(6), "base_acceleration": np.zeros(6)} if robot.floating else {}
     fresh = mod.inverse_dynamics(q, q, q, **kw)
     fresh = fresh if isinstance(fresh, tuple) else (fresh,)
     outs = tuple(np.empty_like(a) for a in fresh)

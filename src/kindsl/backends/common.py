@@ -22,7 +22,7 @@ import jinja2
 from kindsl import __version__
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
-from kindsl.ir.function import PIVOT, DotLoop, Function, Output
+from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
 from kindsl.ir.names import sanitize, unique_identifiers
 from kindsl.ir.pairs import link_pairs
 from kindsl.ir.schedule import Section, schedule, zero_entries
@@ -130,6 +130,13 @@ class RobotContext:
             ("parameter", [(p.name, i) for p, i in self.params()]), ("function", fns))
                  for name, ident in pairs if name != ident]
         return lines
+
+    def short_names(self) -> list[str]:
+        """`short = full name` of each argument or output these functions spell short
+        (kindsl.ir.function.FULL_NAMES), for the C and C++ headers."""
+        used = {a.name for fn in self.functions for a in fn.inputs} | {
+            o.name for fn in self.functions for o in fn.outputs}
+        return [f"{k} = {v}" for k, v in FULL_NAMES.items() if k in used]
 
     def input_arrays(self) -> list[tuple[str, int]]:
         """Every input array some function takes, with its size (params excluded)."""

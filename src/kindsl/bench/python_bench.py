@@ -96,10 +96,10 @@ class Case:
             return [s.q[rows]], kw
         kw["gravity"] = s.gravity[rows]
         if fl:
-            kw["base_v"] = s.base_v[rows]
+            kw["base_velocity"] = s.base_v[rows]
         if algo == "inverse_dynamics":
             if fl:
-                kw["base_a"] = s.base_a[rows]
+                kw["base_acceleration"] = s.base_a[rows]
             return [s.q[rows], s.qd[rows], s.qdd[rows]], kw
         return [s.q[rows], s.qd[rows], s.tau[rows]], kw
 

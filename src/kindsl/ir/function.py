@@ -9,6 +9,14 @@ from kindsl.ir.graph import Graph, Num
 from kindsl.ir.names import sanitize
 
 PIVOT = "pivot"  # the local array of with_pivots
+# The generated code's short argument names that kindsl eval's JSON and the Python
+# modules spell in full (C, C++ and Octave keep the short ones, mapped in their docs).
+FULL_NAMES = {"base_v": "base_velocity", "base_a": "base_acceleration"}
+
+
+def full_name(name: str) -> str:
+    """The JSON and Python name of an argument or output of the generated code."""
+    return FULL_NAMES.get(name, name)
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ from kindsl.backends.common import (
     status_rows,
 )
 from kindsl.backends.octave import plain_doc, strip_layout  # the C layout notes to drop
-from kindsl.ir.function import PIVOT, Arg, Function, Output
+from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.names import sanitize
 from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
@@ -34,8 +34,8 @@ from kindsl.model import Robot
 # Arguments with a default, keyword-only in Python: (default expression, doc suffix).
 OPTIONAL = {
     "gravity": ("GRAVITY", "default GRAVITY = (0, 0, -9.81)"),
-    "base_v": ("ZERO6", "default zero"),
-    "base_a": ("ZERO6", "default zero"),
+    "base_velocity": ("ZERO6", "default zero"),
+    "base_acceleration": ("ZERO6", "default zero"),
     "params": ("None", "default: the model's defaults, PARAM_DEFAULTS"),
 }
 # Names the generated bodies use besides their arguments and outputs.
@@ -54,7 +54,7 @@ class PythonSyntax:
         return text if ("e" in text or "." in text or "n" in text) else text + ".0"
 
     def input(self, array: str, index: int) -> str:
-        return f"{array}[{index}]"
+        return f"{full_name(array)}[{index}]"
 
     def call(self, func: str, arg: str) -> str:
         return f"m.{func}({arg})"
@@ -72,16 +72,18 @@ def _shape_text(shape: Sequence[int]) -> str:
 
 
 def signature(fn: Function) -> dict[str, Any]:
-    """The Python signature: required arrays positional, the rest keyword-only."""
+    """The Python signature: required arrays positional, the rest keyword-only; names in
+    full, as kindsl eval's JSON spells them."""
     required, optional, docs = [], [], []
     for a in fn.inputs:
-        if a.name in OPTIONAL:
-            default, note = OPTIONAL[a.name]
-            optional.append(f"{a.name}=None" if a.name == "params" else f"{a.name}={default}")
-            docs.append((a.name, _arg_shape(a), f"{_py_doc(a.doc)}; {note}"))
+        name = full_name(a.name)
+        if name in OPTIONAL:
+            default, note = OPTIONAL[name]
+            optional.append(f"{name}=None" if name == "params" else f"{name}={default}")
+            docs.append((name, _arg_shape(a), f"{_py_doc(a.doc)}; {note}"))
         else:
-            required.append(a.name)
-            docs.append((a.name, _arg_shape(a), _py_doc(a.doc)))
+            required.append(name)
+            docs.append((name, _arg_shape(a), _py_doc(a.doc)))
     docs.sort(key=lambda d: d[0] in OPTIONAL)  # in the signature's order: required first
     params = [*required, "*", *optional, "out=None"]
     many = len(fn.outputs) > 1
@@ -89,7 +91,8 @@ def signature(fn: Function) -> dict[str, Any]:
                  if many else ", an array") + " of the result's shape (C-contiguous "
                  "float64, not overlapping the inputs): filled and returned"))
     return {"params": params, "required": required,
-            "optional": [a.name for a in fn.inputs if a.name in OPTIONAL], "arg_docs": docs}
+            "optional": [n for n in (full_name(a.name) for a in fn.inputs) if n in OPTIONAL],
+            "arg_docs": docs}
 
 
 def _py_doc(doc: str) -> str:
@@ -107,10 +110,10 @@ def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
     outs = []
     for o in fn.outputs:
         shape = output_shape(o)
-        outs.append({"name": o.name, "size": o.size, "shape": shape,
+        outs.append({"name": full_name(o.name), "size": o.size, "shape": shape,
                      "shape_text": _shape_text(shape), "doc": strip_layout(o.doc)})
     sig = signature(fn)
-    checks = [(a.name, a.size) for a in fn.inputs if a.kind != "params"]
+    checks = [(full_name(a.name), a.size) for a in fn.inputs if a.kind != "params"]
     has_params = any(a.kind == "params" for a in fn.inputs)
     ret = ("tuple[" + ", ".join("NDArray[np.float64]" for _ in outs) + "]") if len(outs) > 1 \
         else "NDArray[np.float64]"
@@ -120,7 +123,7 @@ def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
             "counts": counts_text(fn), "outputs": outs, "checks": checks,
             "has_params": has_params, "returns": ret, "lookup": fn.request,
             "pivot_rows": status_rows(fn),
-            "inputs": [a.name for a in fn.inputs], **sig}
+            "inputs": [full_name(a.name) for a in fn.inputs], **sig}
 
 
 class PythonBackend:
@@ -138,7 +141,8 @@ class PythonBackend:
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         syn = PythonSyntax()
-        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
+        names = [a.name for a in fn.inputs] + [o.name for o in fn.outputs]
+        reserved = [*names, *map(full_name, names), *_RESERVED]
         sections = []
         for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT])):
             lines = []
@@ -146,7 +150,7 @@ class PythonBackend:
                 if st.kind == "temp":
                     lines.append(f"{st.target} = {st.expr}")
                 else:
-                    lines.append(f"{st.target}[{st.index}] = {st.expr}")
+                    lines.append(f"{full_name(st.target)}[{st.index}] = {st.expr}")
             sections.append({"title": sec.title, "lines": lines})
         return {**function_info(fn, ctx), "sections": sections}
 
