@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import shutil
 from pathlib import Path
@@ -93,6 +94,30 @@ def test_usage_and_missing_files(tmp_path: Path, capsys: pytest.CaptureFixture[s
     junk.write_bytes(b"\x00\xff garbage")
     assert main(["format", str(junk)]) == 1
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_a_directory_is_named_as_such(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """Every command that reads a model or a .dtdsl says a directory is one, and what
+    file it expected, not "no such file"."""
+    d = tmp_path / "models.kindsl"
+    d.mkdir()
+    ur5 = str(EXAMPLES / "ur5" / "ur5.kindsl")
+    out = str(tmp_path / "out")
+    monkeypatch.setattr("sys.stdin", io.StringIO('{"q": [0, 0, 0, 0, 0, 0]}'))
+    model = "is a directory, not a file: expected a model file (.kindsl or .urdf)"
+    dtdsl = "is a directory, not a file: expected a .dtdsl file"
+    for argv, said in [(["check", str(d)], model), (["info", str(d)], model),
+                       (["format", str(d)], model), (["generate", str(d), "-o", out], model),
+                       (["convert", str(d), "-o", out + ".urdf"], model),
+                       (["eval", str(d), "--algo", "fk"], model), (["bench", str(d)], model),
+                       (["check", str(EXAMPLES / "hyq" / "test_hyq.dtdsl"), "--model", str(d)],
+                        model),
+                       (["check", str(tmp_path)], model),
+                       (["generate", ur5, "--dtdsl", str(d), "-o", out], dtdsl)]:
+        assert main(argv) == 1, argv
+        err = capsys.readouterr().err
+        assert said in err and "no such file" not in err, (argv, err)
 
 
 def test_info(capsys: pytest.CaptureFixture[str]) -> None:

@@ -7,6 +7,7 @@ import json
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field
 from enum import StrEnum
+from pathlib import Path
 
 
 class Severity(StrEnum):
@@ -115,6 +116,18 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str:
     """A 'did you mean' hint for a misspelled name, or '' when nothing is close."""
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
     return f"did you mean '{close[0]}'?" if close else ""
+
+
+def not_a_file(path: Path, expected: str) -> Diagnostic | None:
+    """The error for a path that names no regular file (none, or a directory), or None;
+    `expected` says what should be there ("a .dtdsl file")."""
+    if path.is_file():
+        return None
+    if path.is_dir():
+        return Diagnostic(SourceLoc(str(path)), Severity.ERROR, "is-directory",
+                          f"is a directory, not a file: expected {expected}",
+                          "name the files in it")
+    return Diagnostic(SourceLoc(str(path)), Severity.ERROR, "file-not-found", "no such file")
 
 
 def render_all(diags: Iterable[Diagnostic], fmt: str = "text") -> str:

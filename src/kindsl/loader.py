@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from kindsl.diagnostics import Diagnostic, KindslError, SourceLoc
+from kindsl.diagnostics import Diagnostic, KindslError, SourceLoc, not_a_file
 from kindsl.model import Robot
 
 
@@ -25,8 +25,9 @@ def load_with_diagnostics(path: str | Path,
     """Read a model; returns it (None on errors) and every diagnostic found."""
     p = Path(path)
     suffix = p.suffix.lower()
-    if not p.is_file():
-        raise KindslError.single(SourceLoc(str(path)), "file-not-found", "no such file")
+    problem = not_a_file(p, "a model file (.kindsl or .urdf)")
+    if problem is not None:
+        raise KindslError([problem])
     if suffix == ".kindsl":
         from kindsl.dsl import load_kindsl
 

@@ -85,7 +85,8 @@ def resolve(spec: str) -> BenchRobot:
         path = Path(where)
         if not path.is_absolute() and not path.exists() and (REPO / path).exists():
             path = REPO / path
-    if spec not in ROBOTS and path.suffix.lower() not in (".kindsl", ".urdf"):
+    if spec not in ROBOTS and path.suffix.lower() not in (".kindsl", ".urdf") \
+            and not path.is_dir():  # a directory: load says so
         raise KindslError.single(SourceLoc(spec), "bench-spec",
                                  f"unknown robot '{spec}': give a .kindsl or .urdf file, "
                                  f"chain-N, tree-N or one of {', '.join(ROBOTS)}")

@@ -39,7 +39,7 @@ class DtdslSpec:
 
 def load_dtdsl(path: Path, robot: Robot | None) -> tuple[DtdslSpec | None, list[Diagnostic]]:
     """Read a .dtdsl; with a robot, check its name and every frame named."""
-    src, diags = read_source(Path(path))
+    src, diags = read_source(Path(path), "a .dtdsl file")
     if src is None:
         return None, diags
     return parse_dtdsl(src, robot)

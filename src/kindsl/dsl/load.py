@@ -40,7 +40,7 @@ def parse_kindsl(src: SourceText, options: LoadOptions | None = None
 def load_kindsl(path: Path, options: LoadOptions | None = None
                 ) -> tuple[Robot | None, list[Diagnostic]]:
     """Read a .kindsl file: the Robot (None on errors) and every diagnostic, sorted."""
-    src, diags = read_source(Path(path))
+    src, diags = read_source(Path(path), "a .kindsl file")
     if src is None:
         return None, diags
     return parse_kindsl(src, options)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from kindsl.diagnostics import Diagnostic, Severity, SourceLoc
+from kindsl.diagnostics import Diagnostic, Severity, SourceLoc, not_a_file
 
 
 @dataclass(frozen=True)
@@ -51,9 +51,13 @@ def _is_word(text: str, i: int, end: int) -> bool:
     return 0 <= i < min(end, len(text)) and (text[i].isalnum() or text[i] == "_")
 
 
-def read_source(path: Path) -> tuple[SourceText | None, list[Diagnostic]]:
+def read_source(path: Path, expected: str = "a text file"
+                ) -> tuple[SourceText | None, list[Diagnostic]]:
     """Read a UTF-8 file; a file that is not text gives a located error, not an exception."""
     file = str(path)
+    problem = not_a_file(path, expected)
+    if problem is not None:
+        return None, [problem]
     try:
         data = path.read_bytes()
     except OSError as e:
