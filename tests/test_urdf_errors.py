@@ -29,6 +29,7 @@ def diags(name: str, **opts: bool) -> tuple[object, list[tuple[int, int, str, st
     ("floating_inside.urdf", 7, 3, "urdf-floating-joint"),
     ("unknown_link.urdf", 7, 5, "urdf-unknown-link"),
     ("bad_number.urdf", 7, 5, "urdf-number"),
+    ("negative_mass.urdf", 6, 7, "negative-mass"),  # at <mass>, not at <inertia>
 ])
 def test_located_error(name: str, line: int, col: int, code: str) -> None:
     robot, ds = diags(name)

@@ -430,17 +430,20 @@ class _Importer:
             ic = np.array([[v["ixx"], v["ixy"], v["ixz"]],
                            [v["ixy"], v["iyy"], v["iyz"]],
                            [v["ixz"], v["iyz"], v["izz"]]])
-        if not self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link):
+        if not self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link,
+                                    mass_el.loc if mass_el is not None else None):
             return 0.0, np.zeros((3, 3))  # reported; kept out of the sums
         return m, ic
 
-    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> bool:
-        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers;
-        False when they found an error."""
+    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str,
+                        mass_loc: SourceLoc | None) -> bool:
+        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers (a
+        negative mass located at its <mass>); False when they found an error."""
         t = tuple(tuple(float(x) for x in row) for row in ic)
         before = len(self.sink.items)
         check_inertia(Inertia(m, (0.0, 0.0, 0.0), t), link, loc, self.sink,  # type: ignore[arg-type]
-                      allow_nonphysical=self.opt.allow_nonphysical, given_about="com")
+                      allow_nonphysical=self.opt.allow_nonphysical, given_about="com",
+                      mass_loc=mass_loc)
         return not any(d.is_error for d in self.sink.items[before:])
 
     # -- mimic ---------------------------------------------------------------
