@@ -38,6 +38,12 @@ def pos(text: str, needle: str, nth: int = 0, shift: int = 0) -> tuple[int, int]
     return line, at - (text.rfind("\n", 0, at) + 1) + 1
 
 
+def inertia_block(text: str, link: str) -> tuple[int, int]:
+    """(line, column) of the inertia_params/inertia_properties block of `link`."""
+    start = text.index(f"link {link} {{")
+    return pos(text, "inertia_", nth=text.count("inertia_", 0, start))
+
+
 def mutate(old: str, new: str, text: str = UR5) -> str:
     assert text.count(old) >= 1, old
     return text.replace(old, new, 1)
@@ -260,7 +266,7 @@ def test_not_finite_and_division_by_zero() -> None:
 def test_not_psd_is_an_error_and_can_be_allowed() -> None:
     text = mutate("Ix = 0.00032", "Ix = -0.00032")
     d = only(run(text), "inertia-not-psd")
-    assert at(d) == pos(text, "wrist_3 {") and d.is_error
+    assert at(d) == inertia_block(text, "wrist_3") and d.is_error  # not the link's line
     d = only(run(text, allow_nonphysical=True), "inertia-not-psd")
     assert d.severity is Severity.WARNING and "allow-nonphysical" in d.message
     # an explicit --allow-nonphysical survives --strict
@@ -273,7 +279,7 @@ def test_irb4600_link6_real_case() -> None:
     text = path.read_text()
     robot, diags = load_kindsl(path)
     d = only(diags, "inertia-not-psd")
-    assert robot is None and at(d) == pos(text, "link6 {")
+    assert robot is None and at(d) == inertia_block(text, "link6")
     assert "impossible about the link origin" in d.message and "Ix = 0.014" in d.message
     assert "they look like moments about the CoM" in d.hint
 
@@ -284,7 +290,7 @@ def test_triangle_inequality_warning_and_strict() -> None:
     robot, diags = load_kindsl(path)
     d = only(diags, "inertia-triangle")
     assert robot is not None and d.severity is Severity.WARNING
-    assert at(d) == pos(text, "Wrist_FE {")
+    assert at(d) == inertia_block(text, "Wrist_FE")
     robot, diags = load_kindsl(path, LoadOptions(strict=True))
     assert robot is None and only(diags, "inertia-triangle").is_error
 

@@ -299,7 +299,7 @@ FANCY_STATE = {"q": [0.1, 0.2, 0.3, 0.4, 0.5], "qd": [0.5] * 5, "qdd": [1.0] * 5
     ("nan", "fancy.kindsl:25:16:", "parameter 'm1' is given as nan: expected a finite number"),
     ("inf", "fancy.kindsl:25:16:", "parameter 'm1' is given as inf"),
     ("1e400", "fancy.kindsl:25:16:", "parameter 'm1' is given as inf"),
-    ("-1", "fancy.kindsl:22:6:", "the mass of 'link1' is negative (-1.0), with parameter m1"),
+    ("-1", "fancy.kindsl:24:5:", "the mass of 'link1' is negative (-1.0), with parameter m1"),
 ])
 def test_parameter_values_are_checked_like_the_files(
         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], value: str,

@@ -388,7 +388,7 @@ class Builder:
         for name, d in self._links.items():
             inertias[name] = inertia = self._inertia(d)
             if inertia is not None and d.inertia_node is not None:
-                check_inertia(inertia, name, self.src.name_loc(d.node, d.name), sink,
+                check_inertia(inertia, name, self.loc(d.inertia_node), sink,
                               allow_nonphysical=self.options.allow_nonphysical, env=env,
                               mass_loc=self._mass_locs.get(name))
         if sink.has_errors or base is None:
@@ -401,7 +401,8 @@ class Builder:
             inertia = inertias[name]
             assert inertia is not None and d.id is not None
             pj = parents[name].joint if name in parents else None
-            links.append(Link(name, d.id, inertia, pj, tuple(d.frames), d.loc))
+            links.append(Link(name, d.id, inertia, pj, tuple(d.frames), d.loc,
+                              self.loc(d.inertia_node) if d.inertia_node is not None else None))
         model_joints = []
         for child, e in parents.items():
             j = joints[e.joint]

@@ -169,6 +169,7 @@ class Link:
     parent_joint: str | None = None
     frames: tuple[Frame, ...] = ()  # user frames attached to this link
     loc: SourceLoc | None = field(default=None, compare=False)
+    inertia_loc: SourceLoc | None = field(default=None, compare=False)  # its inertia block
 
     @property
     def is_virtual(self) -> bool:

@@ -345,8 +345,9 @@ def check_param_values(robot: Robot, params: Mapping[str, float], sink: Diagnost
     for lk in robot.links:
         inertia = lk.inertia
         if expr.free_params(inertia.mass, inertia.com, inertia.tensor) & given:
-            check_inertia(inertia, lk.name, lk.loc or SourceLoc(robot.source), inner,
-                          allow_nonphysical=allow_nonphysical, env=env)
+            loc = lk.inertia_loc or lk.loc or SourceLoc(robot.source)
+            check_inertia(inertia, lk.name, loc, inner, allow_nonphysical=allow_nonphysical,
+                          env=env)
     for j in robot.joints:
         lim = j.limits
         if lim is not None and expr.free_params(lim.lower, lim.upper, lim.velocity,
