@@ -81,6 +81,21 @@ def test_mimic_default_is_independent_with_warning() -> None:
     assert sorted(d.code for d in ds) == ["urdf-joint-friction", "urdf-mimic-independent"]
 
 
+def test_many_alike_warnings_are_one_each() -> None:
+    """romeo: 22 independent mimic joints and 8 joints that move no mass gave a warning
+    (4 lines) each; one warning per kind now, at the first, counting and naming the rest."""
+    from urdf_helpers import erd
+
+    robot, ds = load_urdf(erd("romeo_description/urdf/romeo.urdf"), LoadOptions())
+    assert robot is not None
+    assert sorted(d.code for d in ds) == ["massless-joint", "urdf-mimic-independent"], ds
+    mimic, massless = sorted(ds, key=lambda d: d.code, reverse=True)
+    assert "'LFinger12' mimics 'LHand' (and 21 more mimic joints: LFinger13, " in mimic.message
+    assert mimic.loc.line == 1465 and "them" in mimic.hint
+    assert massless.loc.line == 1443 and "'LHand' moves no mass" in massless.message
+    assert "(and 7 more such joints: " in massless.message and "RHand" in massless.message
+
+
 @pytest.mark.parametrize("name", ["malformed.urdf", "entity_bomb.urdf", "closed_loop.urdf"])
 def test_cli_exit_code_and_message(name: str, tmp_path: Path,
                                    capsys: pytest.CaptureFixture[str]) -> None:

@@ -118,6 +118,15 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str:
     return f"did you mean '{close[0]}'?" if close else ""
 
 
+def and_more(names: Sequence[str], what: str = "joints", shown: int = 8) -> str:
+    """' (and 3 more joints: b, c, d)' after the first of many items alike, or '' for
+    none: one warning for them all (damping, mimic, massless), not one line each."""
+    if not names:
+        return ""
+    listed = ", ".join(names[:shown]) + (", ..." if len(names) > shown else "")
+    return f" (and {len(names)} more {what}: {listed})"
+
+
 def not_a_file(path: Path, expected: str) -> Diagnostic | None:
     """The error for a path that names no regular file (none, or a directory), or None;
     `expected` says what should be there ("a .dtdsl file")."""

@@ -15,9 +15,9 @@ import numpy as np
 
 from kindsl.algorithms.prepare import prepare, resolve_params
 from kindsl.algorithms.state import State, StateError, coordinate_names
-from kindsl.diagnostics import Diagnostic, DiagnosticSink, KindslError, Severity, SourceLoc
+from kindsl.diagnostics import DiagnosticSink, KindslError, Severity
 from kindsl.model import Robot
-from kindsl.model.validate import check_param_values, massless_joints, massless_message
+from kindsl.model.validate import check_param_values, massless_diagnostic, massless_joints
 
 # The state entries each algorithm reads (q always).
 USES: dict[str, tuple[str, ...]] = {
@@ -60,9 +60,7 @@ def check_fd_defined(robot: Robot, env: Mapping[str, float]) -> None:
     coupled |= {j.mimic.joint for j in robot.joints if j.mimic is not None}
     dead = [(j, below) for j, below in massless_joints(robot, env) if j.name not in coupled]
     if dead:
-        raise KindslError([Diagnostic(j.loc or SourceLoc(robot.source), Severity.ERROR,
-                                      "massless-joint", massless_message(j.name, below))
-                           for j, below in dead])
+        raise KindslError([massless_diagnostic(robot, dead, Severity.ERROR)])
 
 
 def row_name(robot: Robot, row: int) -> str:

@@ -41,6 +41,7 @@ from kindsl.diagnostics import (
     KindslError,
     Severity,
     SourceLoc,
+    and_more,
     did_you_mean,
 )
 from kindsl.io import rotations as rot
@@ -454,6 +455,7 @@ class _Importer:
             by_urdf[j.loc] = j
         moving = {name: by_urdf[e.loc] for name, e in urdf_joints.items() if e.loc in by_urdf}
         coupled: dict[str, tuple[str, float, float]] = {}
+        independent: list[tuple[str, str, Element]] = []  # (joint, target, <mimic>)
         for name, e in urdf_joints.items():
             mim = e.find("mimic")
             if mim is None:
@@ -471,14 +473,20 @@ class _Importer:
                                   did_you_mean(target, moving))
                 continue
             if not self.opt.mimic:
-                self.sink.warning(mim.loc, "urdf-mimic-independent",
-                                  f"joint '{name}' mimics '{target}': imported as an "
-                                  "independent joint, as Pinocchio's parser does",
-                                  "--mimic couples it (q = multiplier * q_target + offset)")
+                independent.append((name, target, mim))
                 continue
             mult = self._floats(mim, "multiplier", 1, (1.0,))[0]
             off = self._floats(mim, "offset", 1, (0.0,))[0]
             coupled[name] = (target, mult, off)
+        if independent:
+            name, target, mim = independent[0]
+            more = and_more([n for n, _, _ in independent[1:]], "mimic joints")
+            them = "independent joints" if more else "an independent joint"
+            self.sink.warning(mim.loc, "urdf-mimic-independent",
+                              f"joint '{name}' mimics '{target}'{more}: imported as {them}, "
+                              "as Pinocchio's parser does",
+                              f"--mimic couples {'them' if more else 'it'} "
+                              "(q = multiplier * q_target + offset)")
         # resolve chains (a mimics b mimics c) onto independent joints
         resolved: dict[str, Mimic] = {}
         for name in coupled:
@@ -513,7 +521,7 @@ class _Importer:
                 lossy.append((name, d))
         if lossy:
             name, d = lossy[0]
-            more = f" (and {len(lossy) - 1} more joints)" if len(lossy) > 1 else ""
+            more = and_more([n for n, _ in lossy[1:]])
             self.sink.warning(d.loc, "urdf-joint-friction",
                               f"joint '{name}'{more}: <dynamics> damping and friction are "
                               "ignored: the model holds rigid-body dynamics only, as "

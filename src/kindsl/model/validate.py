@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kindsl.diagnostics import Diagnostic, DiagnosticSink, Severity, SourceLoc
+from kindsl.diagnostics import Diagnostic, DiagnosticSink, Severity, SourceLoc, and_more
 from kindsl.model import expr
 from kindsl.model.robot import Inertia, Joint, JointKind, Limits, Mat3, Mimic, Pose, Robot
 
@@ -386,16 +386,28 @@ def massless_joints(robot: Robot, env: Mapping[str, float] | None = None
     return out
 
 
-def massless_message(joint: str, below: Sequence[str]) -> str:
+def massless_message(joint: str, below: Sequence[str], others: Sequence[str] = ()) -> str:
     more = f" (nor do the joints below it: {', '.join(below)})" if below else ""
-    return (f"joint '{joint}' moves no mass{more}: the joint-space inertia matrix M(q) is "
-            "singular, so forward dynamics and M^-1 are undefined")
+    return (f"joint '{joint}' moves no mass{more}{and_more(others, 'such joints')}: the "
+            "joint-space inertia matrix M(q) is singular, so forward dynamics and M^-1 are "
+            "undefined")
+
+
+def massless_diagnostic(robot: Robot, found: Sequence[tuple[Joint, Sequence[str]]],
+                        severity: Severity) -> Diagnostic:
+    """One diagnostic for every joint of `found` (massless_joints), at the first in the
+    file."""
+    found = sorted(found, key=lambda f: (f[0].loc.line, f[0].loc.col) if f[0].loc else (0, 0))
+    (j, below), others = found[0], [k.name for k, _ in found[1:]]
+    return Diagnostic(j.loc or SourceLoc(robot.source), severity, "massless-joint",
+                      massless_message(j.name, below, others),
+                      "give the links they move a mass, or make them fixed" if others else
+                      "give the links it moves a mass, or make the joint fixed")
 
 
 def check_moving_mass(robot: Robot, sink: DiagnosticSink,
                       env: Mapping[str, float] | None = None) -> None:
-    """A warning at each topmost joint that moves no mass (massless_joints)."""
-    for j, below in massless_joints(robot, env):
-        sink.warning(j.loc or SourceLoc(robot.source), "massless-joint",
-                     massless_message(j.name, below),
-                     "give the links it moves a mass, or make the joint fixed")
+    """One warning for the topmost joints that move no mass (massless_joints)."""
+    found = massless_joints(robot, env)
+    if found:
+        sink.add(massless_diagnostic(robot, found, Severity.WARNING))
