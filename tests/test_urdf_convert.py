@@ -60,6 +60,8 @@ def test_urdf_kindsl_urdf(rel: str, tmp_path: Path) -> None:
     b = kindsl.load(tmp_path / "b.urdf", opts)
     assert_same_dynamics(a, k)
     assert_same_dynamics(a, b)
+    # the frames in the same order, so the same FRAME_ indices, after the round trip
+    assert a.frame_names() == k.frame_names() == b.frame_names()
     # Pinocchio reads the exported URDF as the robot it read from the original
     s = state(b.dof, 2, False)
     with_fd = "romeo" not in rel  # romeo's hands are massless: M is singular

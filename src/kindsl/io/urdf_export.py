@@ -2,7 +2,9 @@
 
 Every KinDSL link becomes a URDF link with the same frame (the joint axis is
 z, so every joint's axis is `0 0 1`); user frames become massless links on
-fixed joints, named after the frame; a floating base becomes a `floating`
+fixed joints, named after the frame (`<frame>_fixed`, with a position prefix
+where needed to keep a link's frames in order for readers that sort them by
+joint name); a floating base becomes a `floating`
 joint from a massless `world` link (Pinocchio reads it as a free flyer, and
 kindsl's importer as a floating base). Runtime parameters are frozen at their
 defaults, with a warning each. Numbers are written with repr(), which reads
@@ -79,8 +81,18 @@ class _Writer:
             "    </inertial>",
         ]
 
-    def frame(self, f: Frame) -> None:
-        jname = self.unique(f"{f.name}_fixed", self.joint_names)
+    def frame_joints(self, lk: Link) -> list[str]:
+        """The names of the fixed joints of lk's frames. Readers visit a link's child
+        joints by name (urdfdom's map, Pinocchio, kindsl), and so order its frames: when
+        the plain `<frame>_fixed` would sort otherwise, a position prefix (`0_`, `1_`)
+        keeps the frames' order, and with it the FRAME_ indices, through a round trip."""
+        names = [f"{f.name}_fixed" for f in lk.frames]
+        if [n.encode() for n in names] != sorted(n.encode() for n in names):
+            width = len(str(len(names) - 1))
+            names = [f"{k:0{width}d}_{n}" for k, n in enumerate(names)]
+        return [self.unique(n, self.joint_names) for n in names]
+
+    def frame(self, f: Frame, jname: str) -> None:
         self.lines += [
             f"  <link name={quoteattr(f.name)}/>",
             f'  <joint name={quoteattr(jname)} type="fixed">',
@@ -136,8 +148,8 @@ class _Writer:
                 continue
             lk = self.robot.link(item)
             self.link(lk)
-            for f in lk.frames:
-                self.frame(f)
+            for f, jname in zip(lk.frames, self.frame_joints(lk), strict=True):
+                self.frame(f, jname)
             for j in reversed(children.get(item, [])):
                 stack += [j.child, j]
 
