@@ -94,6 +94,9 @@ def test_many_alike_warnings_are_one_each() -> None:
     assert mimic.loc.line == 1465 and "them" in mimic.hint
     assert massless.loc.line == 1443 and "'LHand' moves no mass" in massless.message
     assert "(and 7 more such joints: " in massless.message and "RHand" in massless.message
+    robot, ds = load_urdf(erd("talos_data/robots/talos_reduced.urdf"), LoadOptions())
+    [fixed] = [d for d in ds if d.code == "urdf-mimic-fixed"]  # 12 before
+    assert "(and 11 more fixed joints: " in fixed.message
 
 
 @pytest.mark.parametrize("name", ["malformed.urdf", "entity_bomb.urdf", "closed_loop.urdf"])

@@ -456,14 +456,14 @@ class _Importer:
         moving = {name: by_urdf[e.loc] for name, e in urdf_joints.items() if e.loc in by_urdf}
         coupled: dict[str, tuple[str, float, float]] = {}
         independent: list[tuple[str, str, Element]] = []  # (joint, target, <mimic>)
+        on_fixed: list[tuple[str, Element]] = []
         for name, e in urdf_joints.items():
             mim = e.find("mimic")
             if mim is None:
                 continue
             if name not in moving:
                 if e.get("type") == "fixed":
-                    self.sink.warning(mim.loc, "urdf-mimic-fixed",
-                                      f"mimic on fixed joint '{name}' has no effect: ignored")
+                    on_fixed.append((name, mim))
                 continue
             target = mim.get("joint") or ""
             if target not in moving:
@@ -478,15 +478,7 @@ class _Importer:
             mult = self._floats(mim, "multiplier", 1, (1.0,))[0]
             off = self._floats(mim, "offset", 1, (0.0,))[0]
             coupled[name] = (target, mult, off)
-        if independent:
-            name, target, mim = independent[0]
-            more = and_more([n for n, _, _ in independent[1:]], "mimic joints")
-            them = "independent joints" if more else "an independent joint"
-            self.sink.warning(mim.loc, "urdf-mimic-independent",
-                              f"joint '{name}' mimics '{target}'{more}: imported as {them}, "
-                              "as Pinocchio's parser does",
-                              f"--mimic couples {'them' if more else 'it'} "
-                              "(q = multiplier * q_target + offset)")
+        self._warn_uncoupled(on_fixed, independent)
         # resolve chains (a mimics b mimics c) onto independent joints
         resolved: dict[str, Mimic] = {}
         for name in coupled:
@@ -508,6 +500,24 @@ class _Importer:
         if resolved:
             self.joints = [Joint(j.name, j.kind, j.parent, j.child, j.placement, j.limits,
                                  j.loc, resolved.get(j.name)) for j in self.joints]
+
+    def _warn_uncoupled(self, on_fixed: list[tuple[str, Element]],
+                        independent: list[tuple[str, str, Element]]) -> None:
+        """One warning for the mimics on fixed joints, one for those left independent."""
+        if on_fixed:
+            name, mim = on_fixed[0]
+            more = and_more([n for n, _ in on_fixed[1:]], "fixed joints")
+            self.sink.warning(mim.loc, "urdf-mimic-fixed",
+                              f"mimic on fixed joint '{name}'{more} has no effect: ignored")
+        if independent:
+            name, target, mim = independent[0]
+            more = and_more([n for n, _, _ in independent[1:]], "mimic joints")
+            them = "independent joints" if more else "an independent joint"
+            self.sink.warning(mim.loc, "urdf-mimic-independent",
+                              f"joint '{name}' mimics '{target}'{more}: imported as {them}, "
+                              "as Pinocchio's parser does",
+                              f"--mimic couples {'them' if more else 'it'} "
+                              "(q = multiplier * q_target + offset)")
 
     def _note_friction(self, urdf_joints: dict[str, Element]) -> None:
         """Joint damping and friction are not rigid-body dynamics: say once that they go."""
