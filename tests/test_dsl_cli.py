@@ -33,8 +33,9 @@ def test_check_text_output(capsys: pytest.CaptureFixture[str]) -> None:
     path = EXAMPLES / "irb4600/testirb4600.kindsl"
     assert main(["check", str(path)]) == 1
     err = capsys.readouterr().err.splitlines()
-    assert err[0].startswith(f"{path}:122:6: error: the moments of inertia of 'link6'")
-    assert err[1] == "  link link6 {" and err[2] == "       ^"
+    # at link6's inertia_params block (tab-indented), not at `link link6 {`
+    assert err[0].startswith(f"{path}:124:2: error: the moments of inertia of 'link6'")
+    assert err[1] == "   inertia_params {" and err[2] == "   ^"
     assert err[3].startswith("  note: they look like moments about the CoM")
 
 
@@ -44,7 +45,7 @@ def test_check_json(capsys: pytest.CaptureFixture[str]) -> None:
     items = json.loads(capsys.readouterr().out)
     assert {"file", "line", "column", "severity", "code", "message"} <= set(items[0])
     assert [(i["code"], i["severity"], i["line"], i["column"]) for i in items[:2]] == [
-        ("inertia-not-psd", "error", 122, 6), ("unknown-frame-listed", "warning", 4, 101)]
+        ("inertia-not-psd", "error", 124, 2), ("unknown-frame-listed", "warning", 4, 101)]
 
 
 def test_allow_nonphysical_and_strict(capsys: pytest.CaptureFixture[str]) -> None:
