@@ -56,7 +56,7 @@ def test_irb4600_link6_is_the_real_error() -> None:
     assert robot is None
     errors = [d for d in diags if d.is_error]
     assert len(errors) == 1
-    assert (errors[0].loc.line, errors[0].loc.col) == (122, 6)
+    assert (errors[0].loc.line, errors[0].loc.col) == (124, 2)  # its inertia_params block
     assert "link6" in errors[0].message and "impossible about the link origin" in errors[0].message
     assert "look like moments about the CoM" in errors[0].hint
     robot, diags = load_kindsl(EXAMPLES / "irb4600/testirb4600.kindsl",
