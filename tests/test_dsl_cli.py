@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import shutil
 from pathlib import Path
@@ -32,8 +33,9 @@ def test_check_text_output(capsys: pytest.CaptureFixture[str]) -> None:
     path = EXAMPLES / "irb4600/testirb4600.kindsl"
     assert main(["check", str(path)]) == 1
     err = capsys.readouterr().err.splitlines()
-    assert err[0].startswith(f"{path}:122:6: error: the moments of inertia of 'link6'")
-    assert err[1] == "  link link6 {" and err[2] == "       ^"
+    # at link6's inertia_params block (tab-indented), not at `link link6 {`
+    assert err[0].startswith(f"{path}:124:2: error: the moments of inertia of 'link6'")
+    assert err[1] == "   inertia_params {" and err[2] == "   ^"
     assert err[3].startswith("  note: they look like moments about the CoM")
 
 
@@ -43,7 +45,7 @@ def test_check_json(capsys: pytest.CaptureFixture[str]) -> None:
     items = json.loads(capsys.readouterr().out)
     assert {"file", "line", "column", "severity", "code", "message"} <= set(items[0])
     assert [(i["code"], i["severity"], i["line"], i["column"]) for i in items[:2]] == [
-        ("inertia-not-psd", "error", 122, 6), ("unknown-frame-listed", "warning", 4, 101)]
+        ("inertia-not-psd", "error", 124, 2), ("unknown-frame-listed", "warning", 4, 101)]
 
 
 def test_allow_nonphysical_and_strict(capsys: pytest.CaptureFixture[str]) -> None:
@@ -93,6 +95,30 @@ def test_usage_and_missing_files(tmp_path: Path, capsys: pytest.CaptureFixture[s
     junk.write_bytes(b"\x00\xff garbage")
     assert main(["format", str(junk)]) == 1
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_a_directory_is_named_as_such(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """Every command that reads a model or a .dtdsl says a directory is one, and what
+    file it expected, not "no such file"."""
+    d = tmp_path / "models.kindsl"
+    d.mkdir()
+    ur5 = str(EXAMPLES / "ur5" / "ur5.kindsl")
+    out = str(tmp_path / "out")
+    monkeypatch.setattr("sys.stdin", io.StringIO('{"q": [0, 0, 0, 0, 0, 0]}'))
+    model = "is a directory, not a file: expected a model file (.kindsl or .urdf)"
+    dtdsl = "is a directory, not a file: expected a .dtdsl file"
+    for argv, said in [(["check", str(d)], model), (["info", str(d)], model),
+                       (["format", str(d)], model), (["generate", str(d), "-o", out], model),
+                       (["convert", str(d), "-o", out + ".urdf"], model),
+                       (["eval", str(d), "--algo", "fk"], model), (["bench", str(d)], model),
+                       (["check", str(EXAMPLES / "hyq" / "test_hyq.dtdsl"), "--model", str(d)],
+                        model),
+                       (["check", str(tmp_path)], model),
+                       (["generate", ur5, "--dtdsl", str(d), "-o", out], dtdsl)]:
+        assert main(argv) == 1, argv
+        err = capsys.readouterr().err
+        assert said in err and "no such file" not in err, (argv, err)
 
 
 def test_info(capsys: pytest.CaptureFixture[str]) -> None:

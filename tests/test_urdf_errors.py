@@ -29,6 +29,7 @@ def diags(name: str, **opts: bool) -> tuple[object, list[tuple[int, int, str, st
     ("floating_inside.urdf", 7, 3, "urdf-floating-joint"),
     ("unknown_link.urdf", 7, 5, "urdf-unknown-link"),
     ("bad_number.urdf", 7, 5, "urdf-number"),
+    ("negative_mass.urdf", 6, 7, "negative-mass"),  # at <mass>, not at <inertia>
 ])
 def test_located_error(name: str, line: int, col: int, code: str) -> None:
     robot, ds = diags(name)
@@ -78,6 +79,24 @@ def test_mimic_default_is_independent_with_warning() -> None:
     assert robot is not None and robot.dof == 9
     assert all(j.mimic is None for j in robot.joints)
     assert sorted(d.code for d in ds) == ["urdf-joint-friction", "urdf-mimic-independent"]
+
+
+def test_many_alike_warnings_are_one_each() -> None:
+    """romeo: 22 independent mimic joints and 8 joints that move no mass gave a warning
+    (4 lines) each; one warning per kind now, at the first, counting and naming the rest."""
+    from urdf_helpers import erd
+
+    robot, ds = load_urdf(erd("romeo_description/urdf/romeo.urdf"), LoadOptions())
+    assert robot is not None
+    assert sorted(d.code for d in ds) == ["massless-joint", "urdf-mimic-independent"], ds
+    mimic, massless = sorted(ds, key=lambda d: d.code, reverse=True)
+    assert "'LFinger12' mimics 'LHand' (and 21 more mimic joints: LFinger13, " in mimic.message
+    assert mimic.loc.line == 1465 and "them" in mimic.hint
+    assert massless.loc.line == 1443 and "'LHand' moves no mass" in massless.message
+    assert "(and 7 more such joints: " in massless.message and "RHand" in massless.message
+    robot, ds = load_urdf(erd("talos_data/robots/talos_reduced.urdf"), LoadOptions())
+    [fixed] = [d for d in ds if d.code == "urdf-mimic-fixed"]  # 12 before
+    assert "(and 11 more fixed joints: " in fixed.message
 
 
 @pytest.mark.parametrize("name", ["malformed.urdf", "entity_bomb.urdf", "closed_loop.urdf"])

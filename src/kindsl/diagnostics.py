@@ -8,6 +8,7 @@ import json
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field
 from enum import StrEnum
+from pathlib import Path
 
 
 class Severity(StrEnum):
@@ -149,6 +150,27 @@ def option_notes(diags: Sequence[Diagnostic], *, cli: bool) -> list[str]:
             f"the {n} errors above would be warnings")
         notes.append(f"note: {how}, {these}")
     return notes
+
+
+def and_more(names: Sequence[str], what: str = "joints", shown: int = 8) -> str:
+    """' (and 3 more joints: b, c, d)' after the first of many items alike, or '' for
+    none: one warning for them all (damping, mimic, massless), not one line each."""
+    if not names:
+        return ""
+    listed = ", ".join(names[:shown]) + (", ..." if len(names) > shown else "")
+    return f" (and {len(names)} more {what}: {listed})"
+
+
+def not_a_file(path: Path, expected: str) -> Diagnostic | None:
+    """The error for a path that names no regular file (none, or a directory), or None;
+    `expected` says what should be there ("a .dtdsl file")."""
+    if path.is_file():
+        return None
+    if path.is_dir():
+        return Diagnostic(SourceLoc(str(path)), Severity.ERROR, "is-directory",
+                          f"is a directory, not a file: expected {expected}",
+                          "name the files in it")
+    return Diagnostic(SourceLoc(str(path)), Severity.ERROR, "file-not-found", "no such file")
 
 
 def render_all(diags: Iterable[Diagnostic], fmt: str = "text") -> str:

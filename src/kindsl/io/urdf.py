@@ -41,6 +41,7 @@ from kindsl.diagnostics import (
     KindslError,
     Severity,
     SourceLoc,
+    and_more,
     did_you_mean,
 )
 from kindsl.io import rotations as rot
@@ -430,17 +431,20 @@ class _Importer:
             ic = np.array([[v["ixx"], v["ixy"], v["ixz"]],
                            [v["ixy"], v["iyy"], v["iyz"]],
                            [v["ixz"], v["iyz"], v["izz"]]])
-        if not self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link):
+        if not self._check_physical(m, ic, ie.loc if ie is not None else e.loc, link,
+                                    mass_el.loc if mass_el is not None else None):
             return 0.0, np.zeros((3, 3))  # reported; kept out of the sums
         return m, ic
 
-    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str) -> bool:
-        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers;
-        False when they found an error."""
+    def _check_physical(self, m: float, ic: Mat, loc: SourceLoc, link: str,
+                        mass_loc: SourceLoc | None) -> bool:
+        """The checks of KinDSL input (kindsl.model.validate), on the URDF's numbers (a
+        negative mass located at its <mass>); False when they found an error."""
         t = tuple(tuple(float(x) for x in row) for row in ic)
         before = len(self.sink.items)
         check_inertia(Inertia(m, (0.0, 0.0, 0.0), t), link, loc, self.sink,  # type: ignore[arg-type]
-                      allow_nonphysical=self.opt.allow_nonphysical, given_about="com")
+                      allow_nonphysical=self.opt.allow_nonphysical, given_about="com",
+                      mass_loc=mass_loc)
         return not any(d.is_error for d in self.sink.items[before:])
 
     # -- mimic ---------------------------------------------------------------
@@ -451,14 +455,15 @@ class _Importer:
             by_urdf[j.loc] = j
         moving = {name: by_urdf[e.loc] for name, e in urdf_joints.items() if e.loc in by_urdf}
         coupled: dict[str, tuple[str, float, float]] = {}
+        independent: list[tuple[str, str, Element]] = []  # (joint, target, <mimic>)
+        on_fixed: list[tuple[str, Element]] = []
         for name, e in urdf_joints.items():
             mim = e.find("mimic")
             if mim is None:
                 continue
             if name not in moving:
                 if e.get("type") == "fixed":
-                    self.sink.warning(mim.loc, "urdf-mimic-fixed",
-                                      f"mimic on fixed joint '{name}' has no effect: ignored")
+                    on_fixed.append((name, mim))
                 continue
             target = mim.get("joint") or ""
             if target not in moving:
@@ -468,14 +473,12 @@ class _Importer:
                                   did_you_mean(target, moving))
                 continue
             if not self.opt.mimic:
-                self.sink.warning(mim.loc, "urdf-mimic-independent",
-                                  f"joint '{name}' mimics '{target}': imported as an "
-                                  "independent joint, as Pinocchio's parser does",
-                                  "--mimic couples it (q = multiplier * q_target + offset)")
+                independent.append((name, target, mim))
                 continue
             mult = self._floats(mim, "multiplier", 1, (1.0,))[0]
             off = self._floats(mim, "offset", 1, (0.0,))[0]
             coupled[name] = (target, mult, off)
+        self._warn_uncoupled(on_fixed, independent)
         # resolve chains (a mimics b mimics c) onto independent joints
         resolved: dict[str, Mimic] = {}
         for name in coupled:
@@ -498,6 +501,24 @@ class _Importer:
             self.joints = [Joint(j.name, j.kind, j.parent, j.child, j.placement, j.limits,
                                  j.loc, resolved.get(j.name)) for j in self.joints]
 
+    def _warn_uncoupled(self, on_fixed: list[tuple[str, Element]],
+                        independent: list[tuple[str, str, Element]]) -> None:
+        """One warning for the mimics on fixed joints, one for those left independent."""
+        if on_fixed:
+            name, mim = on_fixed[0]
+            more = and_more([n for n, _ in on_fixed[1:]], "fixed joints")
+            self.sink.warning(mim.loc, "urdf-mimic-fixed",
+                              f"mimic on fixed joint '{name}'{more} has no effect: ignored")
+        if independent:
+            name, target, mim = independent[0]
+            more = and_more([n for n, _, _ in independent[1:]], "mimic joints")
+            them = "independent joints" if more else "an independent joint"
+            self.sink.warning(mim.loc, "urdf-mimic-independent",
+                              f"joint '{name}' mimics '{target}'{more}: imported as {them}, "
+                              "as Pinocchio's parser does",
+                              f"--mimic couples {'them' if more else 'it'} "
+                              "(q = multiplier * q_target + offset)")
+
     def _note_friction(self, urdf_joints: dict[str, Element]) -> None:
         """Joint damping and friction are not rigid-body dynamics: say once that they go."""
         lossy = []
@@ -510,7 +531,7 @@ class _Importer:
                 lossy.append((name, d))
         if lossy:
             name, d = lossy[0]
-            more = f" (and {len(lossy) - 1} more joints)" if len(lossy) > 1 else ""
+            more = and_more([n for n, _ in lossy[1:]])
             self.sink.warning(d.loc, "urdf-joint-friction",
                               f"joint '{name}'{more}: <dynamics> damping and friction are "
                               "ignored: the model holds rigid-body dynamics only, as "
