@@ -15,7 +15,7 @@ import pytest
 from codegen_helpers import ROOT, STRICT
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
-from kindsl.backends.runner import eigen_include
+from kindsl.backends.eigen import eigen_cmake_dir, eigen_include
 
 GOLDEN = Path(__file__).parent / "golden"
 FANCY = "examples/fancy/fancy.kindsl"
@@ -25,14 +25,23 @@ FORBIDDEN = ("malloc", "calloc", "realloc", "free", "_Znwm", "_Znam", "_ZdlPv", 
              "printf", "fprintf", "puts")
 
 
-def _generate(model: str, target: str, scalar: str = "double") -> dict[str, str]:
+# no system prefix or registry (CMake >= 3.23): an Eigen of the system, if any, stays unseen
+NO_SYSTEM_EIGEN = ["-DCMAKE_IGNORE_PREFIX_PATH=/usr;/usr/local",
+                   "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF"]
+# the golden files' Eigen hint: not this machine's Eigen (the files are the same everywhere)
+GOLDEN_EIGEN = "/usr/share/eigen3/cmake"
+
+
+def _generate(model: str, target: str, scalar: str = "double",
+              eigen_hint: str | None = None) -> dict[str, str]:
     robot = load(ROOT / model)
-    return generate_files(robot, target, GenerateOptions(scalar=scalar, model_path=model))
+    return generate_files(robot, target, GenerateOptions(scalar=scalar, model_path=model,
+                                                         eigen_hint=eigen_hint))
 
 
 @pytest.mark.parametrize("target", ["c", "cpp"])
 def test_golden_files(target: str, request: pytest.FixtureRequest) -> None:
-    files = _generate(FANCY, target)
+    files = _generate(FANCY, target, eigen_hint=GOLDEN_EIGEN)
     folder = GOLDEN / "fancy" / target
     if request.config.getoption("--update"):
         if folder.exists():
@@ -106,13 +115,13 @@ def test_float_option_compiles_and_passes_self_test(tmp_path: Path) -> None:
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
 @pytest.mark.parametrize("target", ["c", "cpp"])
 def test_cmake_package_builds_installs_and_self_tests(target: str, tmp_path: Path) -> None:
-    """cmake + ctest (example and self-test), install, then find_package from a user project."""
+    """cmake + ctest (example and self-test), install, then find_package from a user project;
+    no Eigen variable given, the Eigen kindsl compiles against being only in .venv (pip's
+    cmeel-eigen): the package and its config find it by the hint recorded at generation."""
     files = _generate(FANCY, target)
     src, build, prefix = tmp_path / "src", tmp_path / "build", tmp_path / "prefix"
     write_files(files, src)
-    eigen = Path(eigen_include()).parent.parent / "share" / "eigen3" / "cmake"
-    cfg = ["-DCMAKE_BUILD_TYPE=Release", f"-DCMAKE_INSTALL_PREFIX={prefix}",
-           f"-DEigen3_DIR={eigen}"]
+    cfg = ["-DCMAKE_BUILD_TYPE=Release", f"-DCMAKE_INSTALL_PREFIX={prefix}", *NO_SYSTEM_EIGEN]
     run = {"check": True, "capture_output": True, "text": True}
     subprocess.run(["cmake", "-S", str(src), "-B", str(build), *cfg], **run)  # type: ignore[call-overload]
     subprocess.run(["cmake", "--build", str(build), "-j", "2"], **run)  # type: ignore[call-overload]
@@ -138,9 +147,28 @@ def test_cmake_package_builds_installs_and_self_tests(target: str, tmp_path: Pat
         "target_link_libraries(user PRIVATE fancy_dynamics::fancy_dynamics)\n")
     ub = tmp_path / "user-build"
     subprocess.run(["cmake", "-S", str(user), "-B", str(ub), f"-DCMAKE_PREFIX_PATH={prefix}",
-                    f"-DEigen3_DIR={eigen}"], **run)  # type: ignore[call-overload]
+                    *NO_SYSTEM_EIGEN], **run)  # type: ignore[call-overload]
     subprocess.run(["cmake", "--build", str(ub)], **run)  # type: ignore[call-overload]
     subprocess.run([str(ub / "user")], check=True)
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
+def test_cmake_package_takes_eigen_from_prefix_path(tmp_path: Path) -> None:
+    """No hint recorded, or a stale one: the README's -DCMAKE_PREFIX_PATH finds Eigen."""
+    eigen_dir = Path(eigen_cmake_dir())
+    prefix = eigen_dir.parent.parent.parent  # PREFIX/share/eigen3/cmake
+    run = {"capture_output": True, "text": True}
+    for hint in ("", str(tmp_path / "gone")):
+        src = tmp_path / f"src{len(hint)}"
+        write_files(_generate(FANCY, "cpp", eigen_hint=hint), src)
+        args = ["cmake", "-S", str(src), "-B", str(src / "build"), *NO_SYSTEM_EIGEN]
+        bare = subprocess.run(args, **run)  # type: ignore[call-overload]
+        assert bare.returncode != 0 and "Eigen3" in bare.stderr, bare.stdout + bare.stderr
+        proc = subprocess.run([*args, f"-DCMAKE_PREFIX_PATH={prefix}"],
+                              **run)  # type: ignore[call-overload]
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+        cache_text = (src / "build" / "CMakeCache.txt").read_text()
+        assert f"Eigen3_DIR:PATH={eigen_dir}" in cache_text
 
 
 def test_readable_output() -> None:

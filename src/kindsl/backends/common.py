@@ -40,6 +40,9 @@ class GenerateOptions:
     model_path: str = ""  # as given on the command line, for the banner
     pairs: bool = True  # C, C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
     loops: bool = True  # C, C++: a large M's base-frame dot products as a loop (DotLoop)
+    # C++: Eigen3Config.cmake's folder, a hint in the CMake files; None: the Eigen kindsl
+    # compiles against (backends/eigen.py), "": none
+    eigen_hint: str | None = None
 
 
 class Backend(Protocol):

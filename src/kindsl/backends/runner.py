@@ -9,9 +9,7 @@ extern "C" shim that maps plain arrays onto the Eigen API.
 from __future__ import annotations
 
 import hashlib
-import os
 import subprocess
-import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -25,6 +23,7 @@ from kindsl.backends.common import (
     param_identifiers,
     write_files,
 )
+from kindsl.backends.eigen import eigen_include
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.ir.function import Function
 from kindsl.ir.names import sanitize
@@ -37,20 +36,6 @@ _BY_ROBOT: dict[tuple[Any, ...], tuple[Robot, Any, Any, dict[str, Function]]] = 
 
 class CompileError(RuntimeError):
     """The generated code did not compile (a bug of the generator): the compiler's output."""
-
-
-def eigen_include() -> str:
-    """Eigen's headers: $KINDSL_EIGEN_INCLUDE, the cmeel (pip) prefix, or the system's."""
-    env = os.environ.get("KINDSL_EIGEN_INCLUDE")
-    if env:
-        return env
-    for root in (Path(sys.prefix), *map(Path, sys.path)):
-        for sub in ("lib/python3.11/site-packages/cmeel.prefix/include/eigen3",
-                    "cmeel.prefix/include/eigen3"):
-            p = root / sub
-            if (p / "Eigen" / "Core").is_file():
-                return str(p)
-    return "/usr/include/eigen3"
 
 
 def _cdecl(fn: Function, prefix: str) -> str:

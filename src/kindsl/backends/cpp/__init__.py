@@ -26,6 +26,7 @@ from kindsl.backends.common import (
     zero_sections,
     zeroed_outputs,
 )
+from kindsl.backends.eigen import cmake_quoted, eigen_cmake_dir
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import SYMBOLS, schedule
@@ -93,6 +94,8 @@ class CppBackend:
         self.env.globals["sincos_kernel"] = cpp_kernel()
         self.env.globals["sincos_tables"] = "\n".join(table_lines("static const"))
         self.env.globals["sincos_limit"] = LIMIT
+        hint = eigen_cmake_dir() if options.eigen_hint is None else options.eigen_hint
+        self.env.globals["eigen_hint"] = cmake_quoted(hint) if hint else ""
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         syn = CppSyntax(ctx.param_names())

@@ -13,7 +13,9 @@ set_target_properties(fancy_dynamics PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQ
                       POSITION_INDEPENDENT_CODE ON)
 target_include_directories(fancy_dynamics PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen: -DEigen3_DIR=<folder of Eigen3Config.cmake> or -DCMAKE_PREFIX_PATH=<its prefix>
+# if given, else the Eigen kindsl compiled against when it generated this (HINTS)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE HINTS "/usr/share/eigen3/cmake")
 target_link_libraries(fancy_dynamics PUBLIC Eigen3::Eigen)
 
 include(GNUInstallDirs)
