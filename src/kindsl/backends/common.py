@@ -323,6 +323,17 @@ def has_pairs(sections: list[Section]) -> bool:
     return any(st.kind == "pair" for sec in sections for st in sec.statements)
 
 
+def strip_layout(doc: str) -> str:
+    """A doc without the C API's memory layout notes (row-major arrays), for the targets
+    whose matrices are real matrices (C++'s Eigen, NumPy, Octave)."""
+    return re.sub(r"[,;]? ?row-major ?", " ", doc).replace(" .", ".").strip()
+
+
+def plain_doc(fn: Function, poses: str) -> str:
+    """`fn`'s doc for those targets; `poses`: how the target indexes the frames' poses."""
+    return poses if fn.name == "forward_kinematics" else strip_layout(fn.doc)
+
+
 def counts_text(fn: Function) -> str:
     c = fn.counts
     kinds = ", ".join(f"{c[k]} {'sin+cos pairs' if k == 'sincos' else k}" for k in TOTAL_KINDS)

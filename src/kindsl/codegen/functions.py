@@ -165,6 +165,8 @@ class _Builder:
 
     def function(self, name: str, brief: str, doc: str, g: Graph, args: Sequence[Arg],
                  outputs: Sequence[Output]) -> Function:
+        if any(a.name == "f_ext" for a in args):  # its title apart from the plain function's
+            brief += " with external forces"
         fn = Function(name, brief, doc, [*args, *self.params_arg()], list(outputs), g,
                       pivots=tuple(g.pivots))
         fn.count()
@@ -248,10 +250,13 @@ class _Builder:
             st.base_a = [0.0] * 6
         wrench, tau = inverse_dynamics(sm, st)
         vals = [*wrench, *tau] if self.floating else tau
-        what = "g(q), gravity terms" if kind == "gravity" else "C(q, qd) qd, Coriolis and " \
-            "centrifugal terms"
-        base = " Base rows first: [torque; force] in base coordinates." if self.floating else ""
-        return self.function(f"{kind}_terms", what, f"The generalised forces {what}.{base}",
+        what, doc = ("Gravity terms g(q)", "The generalised forces that hold the robot still "
+                     "against gravity: tau for qd = qdd = 0") if kind == "gravity" else (
+            "Coriolis and centrifugal terms C(q, qd) qd", "The generalised forces of the "
+            "velocities alone: tau for qdd = 0, without gravity")
+        base = (", the base not accelerating. Base rows first: [torque; force] in base "
+                "coordinates." if self.floating else ".")
+        return self.function(f"{kind}_terms", what, doc + base,
                              g, args, [Output(kind[0] if kind == "gravity" else "c", self.nv, 1,
                                               tuple(vals), "generalised forces (N m or N)")])
 
@@ -367,7 +372,7 @@ class _Builder:
                              "poses[16 k .. 16 k + 15]: 4x4 row-major base_T_frame of frame k "
                              "(the FRAME_ constants), mapping frame to base coordinates.",
                              g, args, [Output("poses", len(names), 16, tuple(vals),
-                                              "homogeneous transforms, 16 per frame")])
+                                              "homogeneous transforms, one per frame")])
 
     def request(self, rq: Request) -> Function:
         g, sm = self.start(shifted=False)
@@ -375,17 +380,17 @@ class _Builder:
         ch = Chains(Kin(sm, st.q))
         if rq.kind == "transform":
             vals = homogeneous(ch.transform(rq.a, rq.b))
-            fn = self.function(rq.name, f"{rq.a}_T_{rq.b}",
+            fn = self.function(rq.name, f"Transform {rq.a}_T_{rq.b}",
                                f"4x4 row-major homogeneous transform mapping {rq.b} "
                                f"coordinates to {rq.a} coordinates.", g, args,
-                               [Output("T", 4, 4, tuple(vals), f"{rq.a}_T_{rq.b}")])
+                               [Output("T", 4, 4, tuple(vals), "homogeneous transform")])
         else:
             jac = ch.jacobian(rq.a, rq.b)
-            fn = self.function(rq.name, f"{rq.a}_J_{rq.b}",
+            fn = self.function(rq.name, f"Jacobian {rq.a}_J_{rq.b}",
                                f"6 x {self.n} geometric Jacobian, rows [angular; linear] of "
                                f"the origin of {rq.b}, expressed in {rq.a}, row-major.", g,
                                args, [Output("J", 6, self.n, tuple(x for row in jac for x in row),
-                                             f"{rq.a}_J_{rq.b}")])
+                                             "geometric Jacobian")])
         fn.request = (rq.kind, rq.a, rq.b)
         return fn
 

@@ -20,7 +20,9 @@ from kindsl.backends.common import (
     loop_sections,
     make_env,
     pivot_sections,
+    plain_doc,
     sincos_lines,
+    strip_layout,
     trig_angles,
     trig_read,
     zero_sections,
@@ -30,6 +32,10 @@ from kindsl.backends.eigen import cmake_quoted, eigen_cmake_dir
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import SYMBOLS, schedule
+
+# Eigen matrices are indexed (r, c) whatever their storage: no C layout in the docs
+POSES_DOC = ("poses[k]: base_T_frame of frame k (the FRAME_ constants), mapping frame k's "
+             "coordinates to base coordinates.")
 
 
 @dataclass
@@ -122,7 +128,7 @@ class CppBackend:
             shape = f"{o.rows} x {o.cols}" if o.cols > 1 else f"{o.rows}"
             if o.name == "poses":
                 shape = f"{nf} 4 x 4 matrices"
-            docs.append((o.name, f"output ({shape}): {o.doc.replace(', row-major', '')}"))
+            docs.append((o.name, f"output ({shape}): {strip_layout(o.doc)}"))
             call.append(f"out_{fn.ident}_{o.name}")
             outs.append({"name": o.name, "var": f"out_{fn.ident}_{o.name}",
                          "type": output_type(o, nf).replace("Scalar", "double"),
@@ -160,7 +166,8 @@ class CppBackend:
                     lines.append(f"{store(by_name[st.target], st.index)} = {expr};")
             sections.append({"title": sec.title, "lines": lines})
         sections += tail
-        return {"name": fn.ident, "short": fn.name, "brief": fn.brief, "doc": fn.doc,
+        return {"name": fn.ident, "short": fn.name, "brief": fn.brief,
+                "doc": plain_doc(fn, POSES_DOC),
                 "ret": "int" if fn.pivots else "void", "status": STATUS_DOC if fn.pivots else "",
                 "pairs": has_pairs(scheduled),
                 "decls": decls, "docs": docs, "voids": voids, "sections": sections,

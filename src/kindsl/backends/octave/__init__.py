@@ -10,7 +10,6 @@ singleton dimensions drop out for N = 1).
 from __future__ import annotations
 
 import hashlib
-import re
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -22,7 +21,9 @@ from kindsl.backends.common import (
     RobotContext,
     counts_text,
     make_env,
+    plain_doc,
     status_rows,
+    strip_layout,
 )
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.schedule import schedule
@@ -71,15 +72,6 @@ class OctaveSyntax:
 def elementwise(expr: str) -> str:
     """Products and quotients of rows are element-wise (the text holds no other * or /)."""
     return expr.replace("*", ".*").replace("/", "./")
-
-
-def strip_layout(doc: str) -> str:
-    """The C API's memory layout notes do not apply to real matrices."""
-    return re.sub(r"[,;]? ?row-major ?", " ", doc).replace(" .", ".").strip()
-
-
-def plain_doc(fn: Function, poses: str) -> str:
-    return poses if fn.name == "forward_kinematics" else strip_layout(fn.doc)
 
 
 def function_name(prefix: str, ident: str) -> str:

@@ -23,9 +23,10 @@ from kindsl.backends.common import (
     banner_lines,
     counts_text,
     make_env,
+    plain_doc,
     status_rows,
+    strip_layout,
 )
-from kindsl.backends.octave import plain_doc, strip_layout  # the C layout notes to drop
 from kindsl.ir.function import PIVOT, Arg, Function, Output
 from kindsl.ir.names import sanitize
 from kindsl.ir.schedule import schedule

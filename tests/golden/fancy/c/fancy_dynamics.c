@@ -257,7 +257,7 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     tau[0] = 2.00624*qdd[0] - 0.5*(p->m1*t1) + (t30 + (p->ll*f_link2_z + q[1]*(2.0*t3 + 1.5*qdd[0] + t29)));
 }
 
-/* g(q), gravity terms: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
+/* Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
 void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real g[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -302,7 +302,7 @@ void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravit
     g[0] = -(0.5*(p->m1*t2) - (1.5*t1 + (2.0*t5 - (s_jC*n_link3_x + c_jC*n_link3_y)) - 2.0*(p->ll*t6 - q[1]*(t1 + t5))));
 }
 
-/* C(q, qd) qd, Coriolis and centrifugal terms: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
+/* Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
 void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_params *restrict p, fancy_real c[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1054,7 +1054,7 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[191] = 1.0;
 }
 
-/* Inverse dynamics (Newton-Euler): 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations). */
+/* Inverse dynamics (Newton-Euler) with external forces: 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations). */
 void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real tau[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1137,7 +1137,7 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     tau[0] = -(f_ext[8] - (2.00624*qdd[0] - 0.5*(p->m1*t1)) - t37);
 }
 
-/* Forward dynamics: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
+/* Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
 int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real qdd[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1283,7 +1283,7 @@ int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real
     return 0;
 }
 
-/* fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
+/* Transform fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
 void fancy_transform_fr_base0_fr_link1(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     (void)p;
@@ -1315,7 +1315,7 @@ void fancy_transform_fr_base0_fr_link1(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
+/* Transform fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
 void fancy_transform_fr_base0_fr_link2(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1347,7 +1347,7 @@ void fancy_transform_fr_base0_fr_link2(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations). */
+/* Transform fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations). */
 void fancy_transform_fr_base0_fr_link3(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1382,7 +1382,7 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
+/* Transform fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
 void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1422,7 +1422,7 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations). */
+/* Transform fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations). */
 void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1464,7 +1464,7 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations). */
+/* Jacobian fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations). */
 void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     (void)q;
@@ -1502,7 +1502,7 @@ void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations). */
+/* Jacobian fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations). */
 void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1549,7 +1549,7 @@ void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations). */
+/* Jacobian fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations). */
 void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1597,7 +1597,7 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations). */
+/* Jacobian fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations). */
 void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1656,7 +1656,7 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations). */
+/* Jacobian fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations). */
 void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */

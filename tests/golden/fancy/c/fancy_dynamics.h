@@ -73,8 +73,8 @@ typedef struct {
 void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_params *p, fancy_real tau[5]);
 
 /**
- * g(q), gravity terms.
- * The generalised forces g(q), gravity terms.
+ * Gravity terms g(q).
+ * The generalised forces that hold the robot still against gravity: tau for qd = qdd = 0.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
@@ -86,8 +86,8 @@ void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const
 void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], const fancy_params *p, fancy_real g[5]);
 
 /**
- * C(q, qd) qd, Coriolis and centrifugal terms.
- * The generalised forces C(q, qd) qd, Coriolis and centrifugal terms.
+ * Coriolis and centrifugal terms C(q, qd) qd.
+ * The generalised forces of the velocities alone: tau for qdd = 0, without gravity.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param qd[5] joint velocities (rad/s or m/s)
@@ -158,14 +158,14 @@ int fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const 
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param poses[192] output: 12 x 16, homogeneous transforms, 16 per frame
+ * @param poses[192] output: 12 x 16, homogeneous transforms, one per frame
  *
  * Cost: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
  */
 void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fancy_real poses[192]);
 
 /**
- * Inverse dynamics (Newton-Euler).
+ * Inverse dynamics (Newton-Euler) with external forces.
  * tau = M(q) qdd + C(q, qd) qd + g(q) - sum of J^T f_ext
  *
  * @param q[5] joint positions (rad or m), in joint order
@@ -181,7 +181,7 @@ void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fanc
 void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real tau[5]);
 
 /**
- * Forward dynamics.
+ * Forward dynamics with external forces.
  * Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
  *
  * @param q[5] joint positions (rad or m), in joint order
@@ -198,120 +198,120 @@ void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
 int fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real qdd[5]);
 
 /**
- * fr_base0_T_fr_link1.
+ * Transform fr_base0_T_fr_link1.
  * 4x4 row-major homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param T[16] output: 4 x 4, fr_base0_T_fr_link1
+ * @param T[16] output: 4 x 4, homogeneous transform
  *
  * Cost: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
  */
 void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
- * fr_base0_T_fr_link2.
+ * Transform fr_base0_T_fr_link2.
  * 4x4 row-major homogeneous transform mapping fr_link2 coordinates to fr_base0 coordinates.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param T[16] output: 4 x 4, fr_base0_T_fr_link2
+ * @param T[16] output: 4 x 4, homogeneous transform
  *
  * Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
  */
 void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
- * fr_base0_T_fr_link3.
+ * Transform fr_base0_T_fr_link3.
  * 4x4 row-major homogeneous transform mapping fr_link3 coordinates to fr_base0 coordinates.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param T[16] output: 4 x 4, fr_base0_T_fr_link3
+ * @param T[16] output: 4 x 4, homogeneous transform
  *
  * Cost: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
  */
 void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
- * fr_base0_T_fr_link4.
+ * Transform fr_base0_T_fr_link4.
  * 4x4 row-major homogeneous transform mapping fr_link4 coordinates to fr_base0 coordinates.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param T[16] output: 4 x 4, fr_base0_T_fr_link4
+ * @param T[16] output: 4 x 4, homogeneous transform
  *
  * Cost: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
  */
 void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
- * fr_base0_T_fr_link5.
+ * Transform fr_base0_T_fr_link5.
  * 4x4 row-major homogeneous transform mapping fr_link5 coordinates to fr_base0 coordinates.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param T[16] output: 4 x 4, fr_base0_T_fr_link5
+ * @param T[16] output: 4 x 4, homogeneous transform
  *
  * Cost: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
  */
 void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
- * fr_base0_J_fr_link1.
+ * Jacobian fr_base0_J_fr_link1.
  * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param J[30] output: 6 x 5, fr_base0_J_fr_link1
+ * @param J[30] output: 6 x 5, geometric Jacobian
  *
  * Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
  */
 void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
- * fr_base0_J_fr_link2.
+ * Jacobian fr_base0_J_fr_link2.
  * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link2, expressed in fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param J[30] output: 6 x 5, fr_base0_J_fr_link2
+ * @param J[30] output: 6 x 5, geometric Jacobian
  *
  * Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
  */
 void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
- * fr_base0_J_fr_link3.
+ * Jacobian fr_base0_J_fr_link3.
  * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link3, expressed in fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param J[30] output: 6 x 5, fr_base0_J_fr_link3
+ * @param J[30] output: 6 x 5, geometric Jacobian
  *
  * Cost: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
  */
 void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
- * fr_base0_J_fr_link4.
+ * Jacobian fr_base0_J_fr_link4.
  * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link4, expressed in fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param J[30] output: 6 x 5, fr_base0_J_fr_link4
+ * @param J[30] output: 6 x 5, geometric Jacobian
  *
  * Cost: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
  */
 void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
- * fr_base0_J_fr_link5.
+ * Jacobian fr_base0_J_fr_link5.
  * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link5, expressed in fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
- * @param J[30] output: 6 x 5, fr_base0_J_fr_link5
+ * @param J[30] output: 6 x 5, geometric Jacobian
  *
  * Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
  */

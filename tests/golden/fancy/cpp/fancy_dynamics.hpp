@@ -66,8 +66,8 @@ struct Params {
 template <typename Scalar>
 void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
 
-/// g(q), gravity terms.
-/// The generalised forces g(q), gravity terms.
+/// Gravity terms g(q).
+/// The generalised forces that hold the robot still against gravity: tau for qd = qdd = 0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
@@ -76,8 +76,8 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
 template <typename Scalar>
 void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& g);
 
-/// C(q, qd) qd, Coriolis and centrifugal terms.
-/// The generalised forces C(q, qd) qd, Coriolis and centrifugal terms.
+/// Coriolis and centrifugal terms C(q, qd) qd.
+/// The generalised forces of the velocities alone: tau for qdd = 0, without gravity.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param qd (5) joint velocities (rad/s or m/s)
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
@@ -87,7 +87,7 @@ template <typename Scalar>
 void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& c);
 
 /// Joint-space inertia matrix M(q) (CRBA).
-/// Symmetric positive definite, row-major.
+/// Symmetric positive definite.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param M output (5 x 5): M(q)
@@ -96,7 +96,7 @@ template <typename Scalar>
 void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& M);
 
 /// L^T L factor of M(q).
-/// Lower-triangular L with L^T L = M, keeping the tree's sparsity; row-major.
+/// Lower-triangular L with L^T L = M, keeping the tree's sparsity.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param L output (5 x 5): L
@@ -106,7 +106,7 @@ template <typename Scalar>
 int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L);
 
 /// Inverse of M(q).
-/// M(q)^-1 from its L^T L factor, row-major.
+/// M(q)^-1 from its L^T L factor.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param Minv output (5 x 5): M(q)^-1
@@ -129,15 +129,15 @@ template <typename Scalar>
 int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
 
 /// Poses of every frame in the base frame.
-/// poses[16 k .. 16 k + 15]: 4x4 row-major base_T_frame of frame k (the FRAME_ constants), mapping frame to base coordinates.
+/// poses[k]: base_T_frame of frame k (the FRAME_ constants), mapping frame k's coordinates to base coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param poses output (12 4 x 4 matrices): homogeneous transforms, 16 per frame
+/// @param poses output (12 4 x 4 matrices): homogeneous transforms, one per frame
 /// Cost: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
 template <typename Scalar>
 void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, std::array<Eigen::Matrix<Scalar, 4, 4>, 12>& poses);
 
-/// Inverse dynamics (Newton-Euler).
+/// Inverse dynamics (Newton-Euler) with external forces.
 /// tau = M(q) qdd + C(q, qd) qd + g(q) - sum of J^T f_ext
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param qd (5) joint velocities (rad/s or m/s)
@@ -150,7 +150,7 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
 template <typename Scalar>
 void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
 
-/// Forward dynamics.
+/// Forward dynamics with external forces.
 /// Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param qd (5) joint velocities (rad/s or m/s)
@@ -164,92 +164,92 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
 template <typename Scalar>
 int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
 
-/// fr_base0_T_fr_link1.
-/// 4x4 row-major homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
+/// Transform fr_base0_T_fr_link1.
+/// 4x4 homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param T output (4 x 4): fr_base0_T_fr_link1
+/// @param T output (4 x 4): homogeneous transform
 /// Cost: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
-/// fr_base0_T_fr_link2.
-/// 4x4 row-major homogeneous transform mapping fr_link2 coordinates to fr_base0 coordinates.
+/// Transform fr_base0_T_fr_link2.
+/// 4x4 homogeneous transform mapping fr_link2 coordinates to fr_base0 coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param T output (4 x 4): fr_base0_T_fr_link2
+/// @param T output (4 x 4): homogeneous transform
 /// Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
-/// fr_base0_T_fr_link3.
-/// 4x4 row-major homogeneous transform mapping fr_link3 coordinates to fr_base0 coordinates.
+/// Transform fr_base0_T_fr_link3.
+/// 4x4 homogeneous transform mapping fr_link3 coordinates to fr_base0 coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param T output (4 x 4): fr_base0_T_fr_link3
+/// @param T output (4 x 4): homogeneous transform
 /// Cost: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
-/// fr_base0_T_fr_link4.
-/// 4x4 row-major homogeneous transform mapping fr_link4 coordinates to fr_base0 coordinates.
+/// Transform fr_base0_T_fr_link4.
+/// 4x4 homogeneous transform mapping fr_link4 coordinates to fr_base0 coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param T output (4 x 4): fr_base0_T_fr_link4
+/// @param T output (4 x 4): homogeneous transform
 /// Cost: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
-/// fr_base0_T_fr_link5.
-/// 4x4 row-major homogeneous transform mapping fr_link5 coordinates to fr_base0 coordinates.
+/// Transform fr_base0_T_fr_link5.
+/// 4x4 homogeneous transform mapping fr_link5 coordinates to fr_base0 coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param T output (4 x 4): fr_base0_T_fr_link5
+/// @param T output (4 x 4): homogeneous transform
 /// Cost: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
 void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
-/// fr_base0_J_fr_link1.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0, row-major.
+/// Jacobian fr_base0_J_fr_link1.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param J output (6 x 5): fr_base0_J_fr_link1
+/// @param J output (6 x 5): geometric Jacobian
 /// Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
-/// fr_base0_J_fr_link2.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link2, expressed in fr_base0, row-major.
+/// Jacobian fr_base0_J_fr_link2.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link2, expressed in fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param J output (6 x 5): fr_base0_J_fr_link2
+/// @param J output (6 x 5): geometric Jacobian
 /// Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
-/// fr_base0_J_fr_link3.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link3, expressed in fr_base0, row-major.
+/// Jacobian fr_base0_J_fr_link3.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link3, expressed in fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param J output (6 x 5): fr_base0_J_fr_link3
+/// @param J output (6 x 5): geometric Jacobian
 /// Cost: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
-/// fr_base0_J_fr_link4.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link4, expressed in fr_base0, row-major.
+/// Jacobian fr_base0_J_fr_link4.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link4, expressed in fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param J output (6 x 5): fr_base0_J_fr_link4
+/// @param J output (6 x 5): geometric Jacobian
 /// Cost: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
-/// fr_base0_J_fr_link5.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link5, expressed in fr_base0, row-major.
+/// Jacobian fr_base0_J_fr_link5.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link5, expressed in fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param J output (6 x 5): fr_base0_J_fr_link5
+/// @param J output (6 x 5): geometric Jacobian
 /// Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
