@@ -40,6 +40,9 @@ class GenerateOptions:
     model_path: str = ""  # as given on the command line, for the banner
     pairs: bool = True  # C, C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
     loops: bool = True  # C, C++: a large M's base-frame dot products as a loop (DotLoop)
+    # C++: Eigen3Config.cmake's folder, a hint in the CMake files; None: the Eigen kindsl
+    # compiles against (backends/eigen.py), "": none
+    eigen_hint: str | None = None
 
 
 class Backend(Protocol):
@@ -325,6 +328,17 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
 def has_pairs(sections: list[Section]) -> bool:
     """Whether a scheduled function kept any pair (it then needs the pair type)."""
     return any(st.kind == "pair" for sec in sections for st in sec.statements)
+
+
+def strip_layout(doc: str) -> str:
+    """A doc without the C API's memory layout notes (row-major arrays), for the targets
+    whose matrices are real matrices (C++'s Eigen, NumPy, Octave)."""
+    return re.sub(r"[,;]? ?row-major ?", " ", doc).replace(" .", ".").strip()
+
+
+def plain_doc(fn: Function, poses: str) -> str:
+    """`fn`'s doc for those targets; `poses`: how the target indexes the frames' poses."""
+    return poses if fn.name == "forward_kinematics" else strip_layout(fn.doc)
 
 
 def counts_text(fn: Function) -> str:
