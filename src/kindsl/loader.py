@@ -1,4 +1,4 @@
-"""One entry point to read any robot description: `.kindsl` or `.urdf`."""
+"""One entry point to read any robot description: `.kindsl`, `.urdf` or `.xacro`."""
 
 from __future__ import annotations
 
@@ -17,6 +17,10 @@ class LoadOptions:
     allow_nonphysical: bool = False
     floating_base: bool = False  # URDF: make the root a floating base
     mimic: bool = False  # URDF: couple mimic joints (else independent, with a warning)
+    # xacro: the (name, value) of `<xacro:arg>`s, and the folders where `$(find pkg)`
+    # looks before ROS_PACKAGE_PATH's (kindsl.io.packages)
+    xacro_args: tuple[tuple[str, str], ...] = ()
+    package_path: tuple[str, ...] = ()
 
 
 def load_with_diagnostics(path: str | Path,
@@ -35,8 +39,13 @@ def load_with_diagnostics(path: str | Path,
         from kindsl.io.urdf import load_urdf
 
         return load_urdf(p, options)
+    if suffix == ".xacro":
+        from kindsl.io.xacro_input import load_xacro
+
+        return load_xacro(p, options)
     raise KindslError.single(SourceLoc(str(path)), "unknown-format",
-                             f"unknown model format '{suffix}': expected .kindsl or .urdf")
+                             f"unknown model format '{suffix}': expected .kindsl, .urdf "
+                             "or .xacro")
 
 
 def load(path: str | Path, options: LoadOptions = LoadOptions()) -> Robot:

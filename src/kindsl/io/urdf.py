@@ -132,11 +132,12 @@ def load_urdf(path: Path, options: LoadOptions) -> tuple[Robot | None, list[Diag
     return parse_urdf(root, file, options)
 
 
-def parse_urdf(root: Element, file: str, options: LoadOptions
+def parse_urdf(root: Element, file: str, options: LoadOptions, source: str = ""
                ) -> tuple[Robot | None, list[Diagnostic]]:
-    """The robot of a parsed URDF document (None on errors) and every diagnostic."""
+    """The robot of a parsed URDF document (None on errors) and every diagnostic;
+    `source`, the robot's (default `file`), names the file a xacro one came from."""
     sink = DiagnosticSink(strict=options.strict)
-    robot = _Importer(root, file, options, sink).run()
+    robot = _Importer(root, file, options, sink, source or file).run()
     if robot is not None:
         check_moving_mass(robot, sink)
     return (None if sink.has_errors else robot), sink.sorted()
@@ -144,8 +145,9 @@ def parse_urdf(root: Element, file: str, options: LoadOptions
 
 class _Importer:
     def __init__(self, root: Element, file: str, options: LoadOptions,
-                 sink: DiagnosticSink) -> None:
+                 sink: DiagnosticSink, source: str) -> None:
         self.root, self.file, self.opt, self.sink = root, file, options, sink
+        self.source = source
         self.bodies: dict[str, _Body] = {}  # KinDSL link name -> body
         self.joints: list[Joint] = []
         self._reached: set[str] = set()  # URDF links visited from the root
@@ -555,6 +557,6 @@ class _Importer:
         parent_joint = {j.child: j.name for j in self.joints}
         lks = [Link(b.name, i, b.inertia(), parent_joint.get(b.name), tuple(b.frames), b.loc)
                for i, b in enumerate(bodies)]
-        name = self.root.get("name") or Path(self.file).stem
+        name = self.root.get("name") or Path(self.source).stem
         return Robot.build(name, lks[0], lks[1:], self.joints, floating=floating,
-                           source=self.file)
+                           source=self.source)
