@@ -1,7 +1,7 @@
 """Compiling: our generated code (timed and sized, object by object), then CMake for the rest.
 
 Every object is compiled with the same -O3 -DNDEBUG as Pinocchio's side of the
-timing program (CMake's Release flags in benchmarks/CMakeLists.txt), and the
+timing program (CMake's Release flags in bench/cmake/CMakeLists.txt), and the
 "-native" objects also with -march=native.
 """
 
@@ -128,7 +128,7 @@ def _run(cmd: list[str], what: str, timeout: float = 1800.0) -> str:
 
 def cmake_build(harness_root: Path, build_dir: Path, benches: dict[str, list[Path]],
                 workers: int = 2) -> dict[str, Path]:
-    """Configure benchmarks/ (once; kept between runs) and link one executable per entry."""
+    """Configure the CMake project (once; kept between runs) and link one executable per entry."""
     if shutil.which("cmake") is None:
         raise BuildError("cmake not found (the benchmark builds its timing program with CMake)")
     build_dir.mkdir(parents=True, exist_ok=True)

@@ -20,7 +20,7 @@ from typing import Any
 from kindsl.bench.adapters import IMPLS, Impl, harness_env, write_adapters, write_impls_table
 from kindsl.bench.build import CompileJob, cmake_build, compile_all, compiler_version
 from kindsl.bench.codegen import ALGORITHMS, GeneratedRobot, generate
-from kindsl.bench.robots import REPO, BenchRobot, resolve
+from kindsl.bench.robots import HARNESS, BenchRobot, resolve
 from kindsl.bench.states import GRAVITY, deepest_link, random_states, write_data
 
 # Largest relative error (max-norm of the difference over max-norm of
@@ -39,7 +39,7 @@ class BenchOptions:
     seed: int = 0
     out_dir: Path = Path("bench-out")
     build_dir: Path | None = None  # CMake's folder (default out_dir/build), reused between runs
-    harness: Path = REPO / "benchmarks"
+    harness: Path = HARNESS
     impls: tuple[str, ...] = tuple(i.name for i in IMPLS)
     algorithms: tuple[str, ...] = ALGORITHMS
     jobs: int = 2

@@ -223,6 +223,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--markdown", metavar="FILE", help="write the table to FILE")
     ap.add_argument("--json", metavar="FILE", help="write the times (seconds) as JSON")
     args = ap.parse_args(argv)
+    from kindsl.bench.extras import missing_extra
+
+    problem = missing_extra()
+    if problem:
+        print(f"python_bench: error: {problem}", file=sys.stderr)
+        return 2
     if args.states < 10 or args.single < 1:
         print("python_bench: error: --states must be at least 10, --single at least 1",
               file=sys.stderr)

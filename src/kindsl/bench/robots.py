@@ -20,7 +20,11 @@ from kindsl.diagnostics import KindslError, SourceLoc
 from kindsl.loader import LoadOptions, load
 from kindsl.model import Robot
 
-REPO = Path(__file__).resolve().parents[3]
+# The benchmark's package data, so that an installed kindsl runs it from any folder:
+# the CMake project and C++ harness, and the models of examples/ (bench/examples is
+# a link to the repository's examples/, copied into the wheel).
+PACKAGE_DIR = Path(__file__).resolve().parent
+HARNESS = PACKAGE_DIR / "cmake"
 
 
 def cmeel_prefix() -> Path:
@@ -83,8 +87,9 @@ def resolve(spec: str) -> BenchRobot:
         path = erd_robots_dir() / where[4:]
     else:
         path = Path(where)
-        if not path.is_absolute() and not path.exists() and (REPO / path).exists():
-            path = REPO / path
+        if spec in ROBOTS or (not path.is_absolute() and not path.exists()
+                              and (PACKAGE_DIR / path).exists()):
+            path = PACKAGE_DIR / path
     if spec not in ROBOTS and path.suffix.lower() not in (".kindsl", ".urdf"):
         raise KindslError.single(SourceLoc(spec), "bench-spec",
                                  f"unknown robot '{spec}': give a .kindsl or .urdf file, "

@@ -51,6 +51,12 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from kindsl.bench.extras import NEEDED, missing_extra
+
+    problem = missing_extra((*NEEDED, "matplotlib") if args.plot else NEEDED)
+    if problem:
+        print(f"kindsl bench: error: {problem}", file=sys.stderr)
+        return 2
     from kindsl.bench import report
     from kindsl.bench.build import BuildError
     from kindsl.bench.driver import BenchOptions, run_bench

@@ -1,6 +1,6 @@
 # kindsl benchmark against Pinocchio. Configured and built by `kindsl bench`
 # (kindsl/bench/build.py); it can be driven by hand too:
-#   cmake -S benchmarks -B bench-out/build -DCMAKE_PREFIX_PATH=<site-packages>/cmeel.prefix \
+#   cmake -S src/kindsl/bench/cmake -B bench-out/build -DCMAKE_PREFIX_PATH=<site-packages>/cmeel.prefix \
 #         -DKB_BENCHES=<file.cmake>
 # The timing program (harness/bench_main.cpp; Pinocchio's algorithms in
 # harness/bench_pinocchio.cpp) is compiled once; every robot's executable links
