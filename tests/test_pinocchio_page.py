@@ -59,8 +59,10 @@ def test_page_conversion_with_continuous_joints() -> None:
     q_pin[7:] = np.ravel([(np.cos(a), np.sin(a)) for a in rng.uniform(-3, 3, dyn.NQ)])
     v_pin, a_pin = rng.normal(size=(2, model.nv))
     s = layout.state(q_pin, v_pin, a_pin)
-    wrench, tau = dyn.inverse_dynamics(s["q"], s["qd"], s["qdd"], base_v=s["base_velocity"],
-                                       base_a=s["base_acceleration"], gravity=s["gravity"])
+    wrench, tau = dyn.inverse_dynamics(s["q"], s["qd"], s["qdd"],
+                                       base_velocity=s["base_velocity"],
+                                       base_acceleration=s["base_acceleration"],
+                                       gravity=s["gravity"])
     want = pin.rnea(model, data, q_pin, v_pin, a_pin)
     np.testing.assert_allclose(layout.vector(wrench, tau), want, rtol=1e-9, atol=1e-9)
     pin.computeJointJacobians(model, data, q_pin)
