@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from kindsl.diagnostics import did_you_mean
 from kindsl.model import Robot
 
 ALGORITHMS = ("id", "fd", "jsim", "gravity", "nonlinear", "fk", "transform", "jacobian",
@@ -119,11 +120,8 @@ def parse_state(robot: Robot, algo: str, inputs: Any) -> State:
             raise StateError("'frames' must be a list of two frame names [A, B]")
         for name in fr:
             if not robot.has_frame(name):
-                import difflib
-
-                close = difflib.get_close_matches(name, robot.frame_names(), 1)
-                hint = f" (did you mean '{close[0]}'?)" if close else ""
-                raise StateError(f"unknown frame '{name}'{hint}")
+                hint = did_you_mean(name, robot.frame_names())
+                raise StateError(f"unknown frame '{name}'" + (f" ({hint})" if hint else ""))
         frames = (fr[0], fr[1])
     f_ext: dict[str, np.ndarray] = {}
     if "f_ext" in inputs and algo in ("id", "id-hybrid", "fd"):
