@@ -57,7 +57,8 @@ def test_above_the_limits_the_cubic_functions_and_per_link_requests_are_left_out
         "jacobian_fr_base_fr_wrist_3", "transform_fr_base_fr_wrist_3"]
     assert "note: robot ur5 has 6 joints: above 5 coordinates inertia_factor and " \
            "inertia_inverse are not generated" in err
-    assert "above 5 joints the default transforms and Jacobians are the leaf links' only" in err
+    assert "above 5 joints the default transforms and Jacobians are the leaf links' and " \
+           "leaf frames' only" in err
 
 
 def test_code_without_the_cubic_functions_compiles_strictly_and_self_tests(

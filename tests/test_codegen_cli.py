@@ -73,12 +73,17 @@ def test_generate_writes_files(tmp_path: Path, capsys: pytest.CaptureFixture[str
 
 
 def test_transform_and_jacobian_options(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    rc, _, _ = _run(capsys, ["generate", UR5, "--transform", "fr_wrist_3:fr_base",
-                             "--jacobian", "fr_base:fr_wrist_3", "-o", str(tmp_path / "o")])
-    assert rc == 0
-    h = (tmp_path / "o" / "ur5_dynamics.h").read_text()
-    assert "ur5_transform_fr_wrist_3_fr_base(" in h and "ur5_jacobian_fr_base_fr_wrist_3(" in h
-    assert "ur5_transform_fr_base_fr_forearm(" not in h  # only what was asked for
+    """Asked-for pairs come on top of the defaults; --only-requested drops the defaults."""
+    for only in (False, True):
+        out = tmp_path / str(only)
+        rc, _, _ = _run(capsys, ["generate", UR5, "--transform", "fr_wrist_3:fr_base",
+                                 "--jacobian", "fr_base:fr_wrist_3", "-o", str(out),
+                                 *(["--only-requested"] if only else [])])
+        assert rc == 0
+        h = (out / "ur5_dynamics.h").read_text()
+        assert "ur5_transform_fr_wrist_3_fr_base(" in h
+        assert "ur5_jacobian_fr_base_fr_wrist_3(" in h
+        assert ("ur5_transform_fr_base_fr_forearm(" in h) != only  # a default
 
 
 def test_no_pairs_writes_scalar_cpp(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -215,7 +215,7 @@ def test_python_backend_coupled() -> None:
     import kindsl
 
     robot = load(PANDA)
-    mod = kindsl.compile(robot, requests=[], backend="python")
+    mod = kindsl.compile(robot, defaults=False, backend="python")
     st = random_state(robot, 4)
     assert mod.NQ == 8 and len(mod.JOINTS) == 8
     tau = mod.inverse_dynamics(np.array(st["q"]), np.array(st["qd"]), np.array(st["qdd"]),

@@ -58,7 +58,8 @@ def test_eval_backends_take_every_request(model: str, backend: str) -> None:
 def test_compiled_modules_take_every_request(model: str, backend: str, tmp_path: Path) -> None:
     robot = kindsl.load(EXAMPLES / model)
     reqs = _requests(PAIRS[model])
-    mod = kindsl.compile(robot, requests=reqs, backend=backend, cache=tmp_path, opt="-O0")
+    mod = kindsl.compile(robot, requests=reqs, defaults=False, backend=backend, cache=tmp_path,
+                         opt="-O0")
     q = np.array(_state(robot)["q"])
     for rq in reqs:
         got = getattr(mod, rq.kind)(rq.a, rq.b, q)

@@ -41,7 +41,7 @@ def _calls(mod: Any, fn: Any, args: dict[str, np.ndarray]) -> list[str]:
                                    "examples/fancy/fancy.kindsl"])
 def test_numpy_module_on_hostile_states(model: str, tmp_path: Path) -> None:
     robot = kindsl.load(ROOT / model)
-    mod: Any = kindsl.compile(robot, requests=(), backend="python", cache=tmp_path)
+    mod: Any = kindsl.compile(robot, defaults=False, backend="python", cache=tmp_path)
     rng = np.random.default_rng(20240515)
     wrong: list[str] = []
     with warnings.catch_warnings():

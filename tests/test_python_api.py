@@ -30,7 +30,7 @@ def cache(tmp_path_factory: pytest.TempPathFactory) -> Any:
 def built(request: pytest.FixtureRequest, cache: Any) -> tuple[Robot, ModuleType]:
     key, backend = request.param
     robot = load_model(key)
-    mod = kindsl.compile(robot, requests=few_requests(key, robot), backend=backend,
+    mod = kindsl.compile(robot, requests=few_requests(key, robot), defaults=False, backend=backend,
                          cache=cache, opt="-O1")
     return robot, mod
 
@@ -220,7 +220,7 @@ def test_coupled_mimic_joints(cache: Any) -> None:
 
     path = erd_robots_dir() / "panda_description" / "urdf" / "panda.urdf"
     robot = kindsl.load(path, LoadOptions(mimic=True))
-    mod = kindsl.compile(robot, requests=(), cache=cache, opt="-O1")
+    mod = kindsl.compile(robot, defaults=False, cache=cache, opt="-O1")
     n = mod.NQ
     assert n == len(evaluate(robot, "jsim", {"q": [0.0] * n})["M"])
     rng = np.random.default_rng(9)

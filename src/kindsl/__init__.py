@@ -4,11 +4,12 @@ from typing import TYPE_CHECKING
 
 from kindsl.loader import LoadOptions, load
 
-if TYPE_CHECKING:  # for type checkers; at run time `compile` is imported on first use
+if TYPE_CHECKING:  # for type checkers; at run time these are imported on first use
+    from kindsl.codegen.functions import Request
     from kindsl.compiled import compile
 
 __version__ = "0.1.0"
-__all__ = ["LoadOptions", "__version__", "compile", "load"]
+__all__ = ["LoadOptions", "Request", "__version__", "compile", "load"]
 
 
 def __getattr__(name: str) -> object:
@@ -16,4 +17,8 @@ def __getattr__(name: str) -> object:
         from kindsl.compiled import compile
 
         return compile
+    if name == "Request":  # a transform or Jacobian for kindsl.compile(requests=...)
+        from kindsl.codegen.functions import Request
+
+        return Request
     raise AttributeError(f"module 'kindsl' has no attribute '{name}'")

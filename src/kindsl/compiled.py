@@ -40,7 +40,7 @@ from kindsl.backends.common import (
 )
 from kindsl.backends.runner import CompileError
 from kindsl.cache import cache_dir
-from kindsl.codegen.functions import Request, build_functions
+from kindsl.codegen.functions import Request, build_functions, with_defaults
 from kindsl.ir.function import PIVOT, Function
 from kindsl.ir.names import sanitize
 from kindsl.loader import LoadOptions
@@ -54,15 +54,18 @@ LANE_OPT = "-O1"
 
 
 def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request] | None = None,
-            opt: str = "-O2", flags: Sequence[str] = (), native: bool = True,
+            defaults: bool = True, opt: str = "-O2", flags: Sequence[str] = (), native: bool = True,
             backend: str = "c",
             cache: str | os.PathLike[str] | None = None, options: LoadOptions | None = None,
             verbose: bool = False) -> ModuleType:
     """The robot's generated dynamics as a module of NumPy functions.
 
     robot: a Robot, or a .kindsl / .urdf path (loaded with kindsl.load).
-    requests: the transforms and Jacobians to generate (default: every link
-      frame from the base).
+    requests: transforms and Jacobians to generate besides the defaults, as
+      kindsl.Request("transform" or "jacobian", A, B) (frames by name: A_T_B, A_J_B).
+    defaults: whether to generate the default ones too: of every link frame and of
+      every leaf frame (a URDF tool or foot: no link below it) relative to the base
+      (kindsl.codegen.functions.default_requests); False: `requests` only.
     backend: "c" (compiled with cffi and the C compiler $CC, default gcc) or
       "python" (the pure-NumPy module, for machines without a compiler).
     native: compile for this machine's processor (-march=native, where the compiler
@@ -87,7 +90,7 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     if backend not in ("c", "python"):
         raise ValueError(f"unknown backend '{backend}' (one of: c, python)")
     root = Path(cache) if cache is not None else cache_dir()
-    reqs = None if requests is None else tuple(requests)
+    reqs = with_defaults(robot, requests, defaults)  # ValueError: an unknown frame
     cc = os.environ.get("CC", "gcc")
     toolchain = _toolchain(cc) if backend == "c" else "python"
     if backend == "c" and native and _native_ok(cc):

@@ -36,7 +36,7 @@ class GenerateOptions:
     """Choices that change the generated code (everything else comes from the model)."""
 
     scalar: str = "double"  # "double" or "float" (C); C++ is templated on the scalar
-    requests: tuple[Request, ...] | None = None  # None: every link frame from the base
+    requests: tuple[Request, ...] | None = None  # None: default_requests (links, leaf frames)
     model_path: str = ""  # as given on the command line, for the banner
     pairs: bool = True  # C, C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
     loops: bool = True  # C, C++: a large M's base-frame dot products as a loop (DotLoop)

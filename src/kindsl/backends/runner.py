@@ -229,8 +229,9 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     """Like kindsl.algorithms.evaluate, computed by the generated `backend` code, with
     the same checks of the parameters and of the result (kindsl.algorithms.guards).
 
-    requests: the transforms and Jacobians to generate (default: every link
-    from the base); the pair a transform or jacobian asks for is added."""
+    requests: the transforms and Jacobians to generate (default: default_requests,
+    of every link and leaf frame from the base); the pair a transform or jacobian asks
+    for is added."""
     from kindsl.algorithms.guards import check_fd_defined, check_finite, checked_params
     from kindsl.algorithms.state import StateError, coordinate_names, parse_state
 

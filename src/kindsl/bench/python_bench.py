@@ -64,8 +64,8 @@ class Case:
         self.data = self.pm.model.createData()
         self.st = random_states(self.robot, self.pm, count, seed=0)
         self.mods: dict[str, ModuleType] = {
-            "kindsl": kindsl.compile(self.robot, requests=(), cache=cache),
-            "kindsl-numpy": kindsl.compile(self.robot, requests=(), backend="python",
+            "kindsl": kindsl.compile(self.robot, defaults=False, cache=cache),
+            "kindsl-numpy": kindsl.compile(self.robot, defaults=False, backend="python",
                                            cache=cache)}
 
         self.pm.set_gravity((0.0, 0.0, -9.81))  # world; ours get it in base coordinates

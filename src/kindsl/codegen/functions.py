@@ -53,13 +53,24 @@ def dense_skipped(robot: Robot) -> bool:
     return robot.dof + (6 if robot.floating else 0) > DENSE_MAX_COORDS
 
 
+REQUEST_KINDS = ("transform", "jacobian")
+
+
 @dataclass(frozen=True)
 class Request:
-    """A transform or Jacobian the user asked for: frames by name, A_T_B or A_J_B."""
+    """A transform or Jacobian to generate, frames by name: `Request("transform", A, B)` is
+    A_T_B (B coordinates to A), `Request("jacobian", A, B)` A_J_B (B's origin, in A).
+    Exported as kindsl.Request: kindsl.compile(robot, requests=[...]) adds them to the
+    defaults (default_requests)."""
 
     kind: str  # "transform" or "jacobian"
     a: str
     b: str
+
+    def __post_init__(self) -> None:
+        if self.kind not in REQUEST_KINDS:
+            raise ValueError(f"Request kind '{self.kind}': expected one of "
+                             f"{', '.join(REQUEST_KINDS)}")
 
     @property
     def name(self) -> str:
@@ -72,18 +83,44 @@ DEFAULT_REQUESTS_UP_TO = 100
 
 
 def default_requests(robot: Robot) -> list[Request]:
-    """All link frames relative to the base: transforms and Jacobians; above
-    DEFAULT_REQUESTS_UP_TO joints, of the leaf links only (forward_kinematics still
-    gives every frame's pose)."""
+    """Transforms and Jacobians relative to the base of every link frame (above
+    DEFAULT_REQUESTS_UP_TO joints, of the leaf links only: forward_kinematics still gives
+    every frame's pose), then of every leaf user frame (Frame.leaf: tools, feet)."""
     base = f"fr_{robot.base.name}"
     links = robot.links[1:]
     if robot.dof > DEFAULT_REQUESTS_UP_TO:
         parents = {j.parent for j in robot.joints}
         links = tuple(lk for lk in links if lk.name not in parents)
+    names = [f"fr_{lk.name}" for lk in links]
+    names += [f.name for lk in robot.links for f in lk.frames if f.leaf]
     out = []
-    for kind in ("transform", "jacobian"):
-        out += [Request(kind, base, f"fr_{lk.name}") for lk in links]
+    for kind in REQUEST_KINDS:
+        out += [Request(kind, base, name) for name in dict.fromkeys(names)]
     return out
+
+
+def check_requests(robot: Robot, requests: Sequence[Request]) -> None:
+    """ValueError naming a request's frame that the robot does not have (did you mean)."""
+    import difflib
+
+    for rq in requests:
+        for name in (rq.a, rq.b):
+            if not robot.has_frame(name):
+                close = difflib.get_close_matches(name, robot.frame_names(), 1)
+                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                raise ValueError(f"{rq.kind} {rq.a}:{rq.b}: robot {robot.name} has no frame "
+                                 f"'{name}'{hint}")
+
+
+def with_defaults(robot: Robot, requests: Sequence[Request] | None, defaults: bool
+                  ) -> tuple[Request, ...] | None:
+    """What to generate: the defaults (None, as build_functions reads it) and then the
+    requests, or the requests alone; every frame checked (check_requests)."""
+    extra = tuple(requests or ())
+    check_requests(robot, extra)
+    if defaults and not extra:
+        return None
+    return tuple(dict.fromkeys([*(default_requests(robot) if defaults else ()), *extra]))
 
 
 class _Builder:

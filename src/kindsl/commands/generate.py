@@ -17,7 +17,8 @@ def register(subparsers: Any) -> None:
         description="Trace the robot's dynamics into straight-line code: inverse dynamics, "
                     "gravity and Coriolis terms, the joint-space inertia matrix, its L^T L "
                     "factor and inverse, forward dynamics, forward kinematics, and the "
-                    "transforms and Jacobians asked for (default: every link from the base).")
+                    "transforms and Jacobians relative to the base of every link and of every "
+                    "leaf frame (a tool, a foot: no link below it), and those asked for.")
     p.add_argument("model", help=".kindsl or .urdf file")
     p.add_argument("--target", choices=("c", "cpp", "python", "octave"), default="c",
                    help="language (default c): C99, C++17, pure-NumPy Python, Octave/MATLAB")
@@ -29,6 +30,9 @@ def register(subparsers: Any) -> None:
                    help="generate A_T_B (B coordinates to A); repeatable")
     p.add_argument("--jacobian", action="append", default=[], metavar="A:B",
                    help="generate A_J_B (frame B's origin, in A); repeatable")
+    p.add_argument("--only-requested", action="store_true",
+                   help="only the transforms and Jacobians that --dtdsl, --transform and "
+                        "--jacobian ask for, not the defaults")
     p.add_argument("--float", action="store_true", help="C: use float instead of double")
     p.add_argument("--no-pairs", action="store_true",
                    help="C, C++: scalar code only, no mirrored limbs computed two at a "
@@ -55,8 +59,10 @@ def _error(msg: str) -> int:
     return 2
 
 
-def _requests(args: argparse.Namespace, robot: Any) -> list[Any] | None:
-    from kindsl.codegen.functions import Request
+def _requests(args: argparse.Namespace, robot: Any) -> tuple[Any, ...] | None:
+    """The defaults (unless --only-requested), then --dtdsl's, --transform's and
+    --jacobian's pairs."""
+    from kindsl.codegen.functions import Request, with_defaults
     from kindsl.diagnostics import KindslError
 
     out: list[Request] = []
@@ -73,18 +79,8 @@ def _requests(args: argparse.Namespace, robot: Any) -> list[Any] | None:
             a, sep, b = item.partition(":")
             if not sep or not a or not b:
                 raise ValueError(f"--{kind} '{item}': expected A:B (two frame names)")
-            for name in (a, b):
-                if not robot.has_frame(name):
-                    import difflib
-
-                    close = difflib.get_close_matches(name, robot.frame_names(), 1)
-                    hint = f" (did you mean '{close[0]}'?)" if close else ""
-                    raise ValueError(f"--{kind} '{item}': robot {robot.name} has no frame "
-                                     f"'{name}'{hint}")
             out.append(Request(kind, a, b))
-    if not (args.dtdsl or args.transform or args.jacobian):
-        return None
-    return out
+    return with_defaults(robot, out, not args.only_requested)
 
 
 class _Progress:
@@ -121,8 +117,8 @@ def big_model_note(robot: Any, default_requests: bool) -> str:
                     "is by the articulated-body algorithm")
     if default_requests and robot.dof > DEFAULT_REQUESTS_UP_TO:
         left.append(f"above {DEFAULT_REQUESTS_UP_TO} joints the default transforms and "
-                    "Jacobians are the leaf links' only (ask for others with --transform, "
-                    "--jacobian or --dtdsl)")
+                    "Jacobians are the leaf links' and leaf frames' only (ask for others "
+                    "with --transform, --jacobian or --dtdsl)")
     if not left:
         return ""
     return f"robot {robot.name} has {robot.dof} joints: " + "; ".join(left)
@@ -172,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
         requests = _requests(args, robot)
     except ValueError as e:
         return _error(str(e))
-    note = big_model_note(robot, requests is None)
+    note = big_model_note(robot, not args.only_requested)
     if note:
         print(f"kindsl generate: note: {note}", file=sys.stderr)
     progress = _Progress(not args.quiet)
@@ -184,7 +180,7 @@ def run(args: argparse.Namespace) -> int:
             functions = build_functions(robot, requests, progress)
             counts = {f.name: f.counts for f in functions}
             options = GenerateOptions(scalar="float" if args.float else "double",
-                                      requests=None if requests is None else tuple(requests),
+                                      requests=requests,
                                       model_path=args.model, pairs=not args.no_pairs,
                                       loops=not args.no_loops)
             files = generate_files(robot, args.target, options, progress, functions)

@@ -130,6 +130,9 @@ class Frame:
     pose: Pose = Pose()
     kind: str = "user"  # "link", "joint" or "user"
     loc: SourceLoc | None = field(default=None, compare=False)
+    # no link hangs below it (a URDF fixed link with children is no leaf): a leaf user
+    # frame gets a transform and Jacobian by default (kindsl.codegen.functions)
+    leaf: bool = True
 
 
 @dataclass(frozen=True)

@@ -100,6 +100,11 @@ int main(void)
         printf("transform_fr_base0_fr_link5: T[0] = %g\n", (double)out_transform_fr_base0_fr_link5_T[0]);
     }
     {
+        fancy_real out_transform_fr_base0_ee_T[16];
+        fancy_transform_fr_base0_ee(q, &params, out_transform_fr_base0_ee_T);
+        printf("transform_fr_base0_ee: T[0] = %g\n", (double)out_transform_fr_base0_ee_T[0]);
+    }
+    {
         fancy_real out_jacobian_fr_base0_fr_link1_J[30];
         fancy_jacobian_fr_base0_fr_link1(q, &params, out_jacobian_fr_base0_fr_link1_J);
         printf("jacobian_fr_base0_fr_link1: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link1_J[0]);
@@ -123,6 +128,11 @@ int main(void)
         fancy_real out_jacobian_fr_base0_fr_link5_J[30];
         fancy_jacobian_fr_base0_fr_link5(q, &params, out_jacobian_fr_base0_fr_link5_J);
         printf("jacobian_fr_base0_fr_link5: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link5_J[0]);
+    }
+    {
+        fancy_real out_jacobian_fr_base0_ee_J[30];
+        fancy_jacobian_fr_base0_ee(q, &params, out_jacobian_fr_base0_ee_J);
+        printf("jacobian_fr_base0_ee: J[0] = %g\n", (double)out_jacobian_fr_base0_ee_J[0]);
     }
     return 0;
 }

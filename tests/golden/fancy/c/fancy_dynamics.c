@@ -1464,6 +1464,52 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
+/* fr_base0_T_ee: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
+void fancy_transform_fr_base0_ee(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
+{
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
+    /* -- joint sin/cos, link link1 */
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    T[10] = c_jC;
+    const fancy_real s_jC = trig_s[1];
+    /* -- pose in base0, link link3 */
+    const fancy_real t1 = c_jA*c_jC;
+    const fancy_real t2 = c_jA*s_jC;
+    T[2] = t2;
+    const fancy_real t3 = s_jA*c_jC;
+    const fancy_real t4 = s_jA*s_jC;
+    T[6] = t4;
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
+    /* -- pose in base0, link link5 */
+    const fancy_real t5 = t1*c_jE - s_jA*s_jE;
+    T[0] = t5;
+    T[1] = -(t1*s_jE + s_jA*c_jE);
+    const fancy_real t6 = t3*c_jE + c_jA*s_jE;
+    T[4] = t6;
+    T[5] = -(t3*s_jE - c_jA*c_jE);
+    const fancy_real t7 = s_jC*c_jE;
+    T[8] = -t7;
+    T[9] = s_jC*s_jE;
+    /* -- outputs */
+    T[3] = t5 + (t2 - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (t1 + q[3]*t2)));
+    T[7] = t6 + (t4 + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (t3 + q[3]*t4)));
+    T[11] = -(t7 - (c_jC - (s_jC - q[3]*c_jC)));
+    /* -- outputs */
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+
 /* fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations). */
 void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
@@ -1713,4 +1759,74 @@ void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fanc
     J[25] = 0.0;
     J[26] = 0.0;
     J[29] = 0.0;
+}
+
+/* fr_base0_J_ee: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations). */
+void fancy_jacobian_fr_base0_ee(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
+{
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
+    /* -- joint sin/cos, link link1 */
+    const fancy_real c_jA = trig_c[0];
+    J[7] = c_jA;
+    J[21] = c_jA;
+    const fancy_real s_jA = trig_s[0];
+    /* -- pose in base0, link link1 */
+    const fancy_real t1 = -s_jA;
+    J[2] = t1;
+    J[16] = t1;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    J[14] = c_jC;
+    J[28] = c_jC;
+    const fancy_real s_jC = trig_s[1];
+    /* -- pose in base0, link link3 */
+    const fancy_real t2 = c_jA*c_jC;
+    const fancy_real t3 = c_jA*s_jC;
+    J[4] = t3;
+    J[18] = t3;
+    const fancy_real t4 = s_jA*c_jC;
+    const fancy_real t5 = s_jA*s_jC;
+    J[9] = t5;
+    J[23] = t5;
+    const fancy_real t6 = s_jA - (p->ll*c_jA - q[1]*s_jA);
+    const fancy_real t7 = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
+    /* -- pose in base0, link link5 */
+    const fancy_real t8 = t3 - (t6 - (t2 + q[3]*t3));
+    const fancy_real t9 = t5 + (t7 + (t4 + q[3]*t5));
+    const fancy_real t10 = c_jC - (s_jC - q[3]*c_jC);
+    /* -- outputs */
+    const fancy_real t11 = t2*c_jE - s_jA*s_jE + t8;
+    J[20] = t11;
+    const fancy_real t12 = t4*c_jE + c_jA*s_jE + t9;
+    const fancy_real t13 = s_jC*c_jE - t10;
+    const fancy_real t14 = t8 - t11;
+    const fancy_real t15 = t9 - t12;
+    const fancy_real t16 = t10 + t13;
+    J[19] = -(t5*t16 - c_jC*t15);
+    J[24] = -(c_jC*t14 - t3*t16);
+    J[29] = -(t3*t15 - t5*t14);
+    J[17] = -(c_jA*t13);
+    J[22] = -(s_jA*t13);
+    J[27] = s_jA*(t7 - t12) - c_jA*(t6 + t11);
+    J[15] = -t12;
+    /* -- outputs */
+    J[0] = 0.0;
+    J[1] = 0.0;
+    J[3] = 0.0;
+    J[5] = 0.0;
+    J[6] = 0.0;
+    J[8] = 0.0;
+    J[10] = 1.0;
+    J[11] = 0.0;
+    J[12] = 0.0;
+    J[13] = 0.0;
+    J[25] = 0.0;
+    J[26] = 0.0;
 }

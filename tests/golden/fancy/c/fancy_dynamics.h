@@ -258,6 +258,18 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params
 void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
+ * fr_base0_T_ee.
+ * 4x4 row-major homogeneous transform mapping ee coordinates to fr_base0 coordinates.
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param T[16] output: 4 x 4, fr_base0_T_ee
+ *
+ * Cost: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
+ */
+void fancy_transform_fr_base0_ee(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
+
+/**
  * fr_base0_J_fr_link1.
  * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0, row-major.
  *
@@ -316,6 +328,18 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params 
  * Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
  */
 void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
+
+/**
+ * fr_base0_J_ee.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of ee, expressed in fr_base0, row-major.
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param J[30] output: 6 x 5, fr_base0_J_ee
+ *
+ * Cost: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations).
+ */
+void fancy_jacobian_fr_base0_ee(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 #ifdef __cplusplus
 }

@@ -97,6 +97,11 @@ int main()
         std::printf("transform_fr_base0_fr_link5: T first entry = %g\n", out_transform_fr_base0_fr_link5_T(0));
     }
     {
+        Eigen::Matrix<double, 4, 4> out_transform_fr_base0_ee_T;
+        Fancy::transform_fr_base0_ee(q, params, out_transform_fr_base0_ee_T);
+        std::printf("transform_fr_base0_ee: T first entry = %g\n", out_transform_fr_base0_ee_T(0));
+    }
+    {
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_fr_link1_J;
         Fancy::jacobian_fr_base0_fr_link1(q, params, out_jacobian_fr_base0_fr_link1_J);
         std::printf("jacobian_fr_base0_fr_link1: J first entry = %g\n", out_jacobian_fr_base0_fr_link1_J(0));
@@ -120,6 +125,11 @@ int main()
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_fr_link5_J;
         Fancy::jacobian_fr_base0_fr_link5(q, params, out_jacobian_fr_base0_fr_link5_J);
         std::printf("jacobian_fr_base0_fr_link5: J first entry = %g\n", out_jacobian_fr_base0_fr_link5_J(0));
+    }
+    {
+        Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_ee_J;
+        Fancy::jacobian_fr_base0_ee(q, params, out_jacobian_fr_base0_ee_J);
+        std::printf("jacobian_fr_base0_ee: J first entry = %g\n", out_jacobian_fr_base0_ee_J(0));
     }
     return 0;
 }

@@ -19,11 +19,13 @@ template void transform_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5,
 template void transform_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 template void transform_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 template void transform_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+template void transform_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 template void jacobian_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 template void jacobian_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 template void jacobian_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 template void jacobian_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 template void jacobian_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+template void jacobian_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 template void inverse_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
 template void gravity_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
 template void coriolis_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
@@ -39,10 +41,12 @@ template void transform_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1
 template void transform_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 template void transform_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 template void transform_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+template void transform_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 template void jacobian_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 template void jacobian_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 template void jacobian_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 template void jacobian_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 template void jacobian_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+template void jacobian_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 
 }  // namespace Fancy

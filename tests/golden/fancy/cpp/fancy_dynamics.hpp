@@ -209,6 +209,15 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 template <typename Scalar>
 void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
+/// fr_base0_T_ee.
+/// 4x4 row-major homogeneous transform mapping ee coordinates to fr_base0 coordinates.
+/// @param q (5) joint positions (rad or m), in joint order
+/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
+/// @param T output (4 x 4): fr_base0_T_ee
+/// Cost: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
+template <typename Scalar>
+void transform_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+
 /// fr_base0_J_fr_link1.
 /// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0, row-major.
 /// @param q (5) joint positions (rad or m), in joint order
@@ -254,6 +263,15 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
 template <typename Scalar>
 void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
+/// fr_base0_J_ee.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of ee, expressed in fr_base0, row-major.
+/// @param q (5) joint positions (rad or m), in joint order
+/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
+/// @param J output (6 x 5): fr_base0_J_ee
+/// Cost: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations).
+template <typename Scalar>
+void jacobian_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+
 // Compiled into the library (define FANCY_INSTANTIATE_HERE to instantiate in your own code).
 #ifndef FANCY_INSTANTIATE_HERE
 extern template void inverse_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
@@ -271,11 +289,13 @@ extern template void transform_fr_base0_fr_link2<double>(const Eigen::Matrix<dou
 extern template void transform_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void transform_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void jacobian_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void jacobian_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void inverse_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
 extern template void gravity_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
 extern template void coriolis_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
@@ -291,11 +311,13 @@ extern template void transform_fr_base0_fr_link2<float>(const Eigen::Matrix<floa
 extern template void transform_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void transform_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void jacobian_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void jacobian_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 #endif
 
 }  // namespace Fancy

@@ -1534,6 +1534,56 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
+// fr_base0_T_ee: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
+template <typename Scalar>
+void transform_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
+{
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- joint sin/cos, link link1
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    T(2, 2) = c_jC;
+    const Scalar s_jC = trig_s[1];
+    // -- pose in base0, link link3
+    const Scalar t1 = c_jA*c_jC;
+    const Scalar t2 = c_jA*s_jC;
+    T(0, 2) = t2;
+    const Scalar t3 = s_jA*c_jC;
+    const Scalar t4 = s_jA*s_jC;
+    T(1, 2) = t4;
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
+    // -- pose in base0, link link5
+    const Scalar t5 = t1*c_jE - s_jA*s_jE;
+    T(0, 0) = t5;
+    T(0, 1) = -(t1*s_jE + s_jA*c_jE);
+    const Scalar t6 = t3*c_jE + c_jA*s_jE;
+    T(1, 0) = t6;
+    T(1, 1) = -(t3*s_jE - c_jA*c_jE);
+    const Scalar t7 = s_jC*c_jE;
+    T(2, 0) = -t7;
+    T(2, 1) = s_jC*s_jE;
+    // -- outputs
+    T(0, 3) = t5 + (t2 - (s_jA - (p.ll*c_jA - q(1)*s_jA) - (t1 + q(3)*t2)));
+    T(1, 3) = t6 + (t4 + (c_jA + (p.ll*s_jA + q(1)*c_jA) + (t3 + q(3)*t4)));
+    T(2, 3) = -(t7 - (c_jC - (s_jC - q(3)*c_jC)));
+    // -- outputs
+    T(3, 0) = Scalar(0.0);
+    T(3, 1) = Scalar(0.0);
+    T(3, 2) = Scalar(0.0);
+    T(3, 3) = Scalar(1.0);
+}
+
 // fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
 void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
@@ -1803,6 +1853,80 @@ void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 0) = Scalar(0.0);
     J(5, 1) = Scalar(0.0);
     J(5, 4) = Scalar(0.0);
+}
+
+// fr_base0_J_ee: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations).
+template <typename Scalar>
+void jacobian_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
+{
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- joint sin/cos, link link1
+    const Scalar c_jA = trig_c[0];
+    J(1, 2) = c_jA;
+    J(4, 1) = c_jA;
+    const Scalar s_jA = trig_s[0];
+    // -- pose in base0, link link1
+    const Scalar t1 = -s_jA;
+    J(0, 2) = t1;
+    J(3, 1) = t1;
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    J(2, 4) = c_jC;
+    J(5, 3) = c_jC;
+    const Scalar s_jC = trig_s[1];
+    // -- pose in base0, link link3
+    const Scalar t2 = c_jA*c_jC;
+    const Scalar t3 = c_jA*s_jC;
+    J(0, 4) = t3;
+    J(3, 3) = t3;
+    const Scalar t4 = s_jA*c_jC;
+    const Scalar t5 = s_jA*s_jC;
+    J(1, 4) = t5;
+    J(4, 3) = t5;
+    const Scalar t6 = s_jA - (p.ll*c_jA - q(1)*s_jA);
+    const Scalar t7 = c_jA + (p.ll*s_jA + q(1)*c_jA);
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
+    // -- pose in base0, link link5
+    const Scalar t8 = t3 - (t6 - (t2 + q(3)*t3));
+    const Scalar t9 = t5 + (t7 + (t4 + q(3)*t5));
+    const Scalar t10 = c_jC - (s_jC - q(3)*c_jC);
+    // -- outputs
+    const Scalar t11 = t2*c_jE - s_jA*s_jE + t8;
+    J(4, 0) = t11;
+    const Scalar t12 = t4*c_jE + c_jA*s_jE + t9;
+    const Scalar t13 = s_jC*c_jE - t10;
+    const Scalar t14 = t8 - t11;
+    const Scalar t15 = t9 - t12;
+    const Scalar t16 = t10 + t13;
+    J(3, 4) = -(t5*t16 - c_jC*t15);
+    J(4, 4) = -(c_jC*t14 - t3*t16);
+    J(5, 4) = -(t3*t15 - t5*t14);
+    J(3, 2) = -(c_jA*t13);
+    J(4, 2) = -(s_jA*t13);
+    J(5, 2) = s_jA*(t7 - t12) - c_jA*(t6 + t11);
+    J(3, 0) = -t12;
+    // -- outputs
+    J(0, 0) = Scalar(0.0);
+    J(0, 1) = Scalar(0.0);
+    J(0, 3) = Scalar(0.0);
+    J(1, 0) = Scalar(0.0);
+    J(1, 1) = Scalar(0.0);
+    J(1, 3) = Scalar(0.0);
+    J(2, 0) = Scalar(1.0);
+    J(2, 1) = Scalar(0.0);
+    J(2, 2) = Scalar(0.0);
+    J(2, 3) = Scalar(0.0);
+    J(5, 0) = Scalar(0.0);
+    J(5, 1) = Scalar(0.0);
 }
 
 }  // namespace Fancy
