@@ -21,6 +21,7 @@ from kindsl.cli import main
 from kindsl.codegen.functions import build_functions
 from kindsl.ir.function import Function, Output
 from kindsl.ir.names import sanitize
+from kindsl.loader import load as kindsl_load
 
 OCTAVE = shutil.which("octave-cli")
 pytestmark = pytest.mark.skipif(
@@ -167,3 +168,21 @@ def test_generate_target_octave(tmp_path: Path) -> None:
                                   "disp(fieldnames(info.params)'); help fancy_inverse_dynamics")
     assert proc.returncode == 0, proc.stderr
     assert "Inverse dynamics" in proc.stdout and "Cost per state" in proc.stdout
+
+
+def test_model_info_holds_the_joint_limits(tmp_path: Path) -> None:
+    from test_joint_limits import EXPECTED, LIMITS_URDF
+
+    write_files(generate_files(kindsl_load(LIMITS_URDF), "octave", GenerateOptions(requests=())),
+                tmp_path)
+    script = ("info = limits_model(); l = info.limits;\n"
+              + "".join(f"printf('%d %.17g\\n', [double(l.has_{k})'; l.{k}']);\n"
+                        for k in EXPECTED))
+    proc = octave(tmp_path, script)
+    assert proc.returncode == 0, proc.stderr
+    rows = [line.split() for line in proc.stdout.splitlines()]
+    n = len(EXPECTED["q_lower"])
+    for k, (name, want) in enumerate(EXPECTED.items()):
+        absent = "-Inf" if name == "q_lower" else "Inf"
+        assert [r[1] if r[0] == "0" else float(r[1]) for r in rows[k * n:(k + 1) * n]] == \
+            [absent if w is None else w for w in want], name

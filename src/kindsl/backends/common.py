@@ -27,8 +27,11 @@ from kindsl.ir.names import sanitize, unique_identifiers
 from kindsl.ir.pairs import link_pairs
 from kindsl.ir.schedule import Section, schedule, zero_entries
 from kindsl.model import Joint, Param, Robot
+from kindsl.model.expr import evaluate
 
 BACKENDS = ("c", "cpp", "python", "octave")
+# The joint limits' names in every target: position (rad or m), velocity, effort (RobotContext)
+LIMIT_NAMES = ("q_lower", "q_upper", "velocity", "effort")
 
 
 @dataclass(frozen=True)
@@ -120,6 +123,17 @@ class RobotContext:
         """(model name, identifier) of each frame, in FK's order (FRAME_ constants)."""
         names = self.frame_names()
         return list(zip(names, unique_identifiers(names), strict=True))
+
+    def limits(self) -> list[tuple[str, list[float | None]]]:
+        """(name, a value per joint of q, None where the model gives none) of each joint
+        limit (LIMIT_NAMES), parameters at their defaults: the generated constants."""
+        env = self.robot.param_defaults()
+        out = []
+        for name, attr in zip(LIMIT_NAMES, ("lower", "upper", "velocity", "effort"), strict=True):
+            values = (None if j.limits is None else getattr(j.limits, attr)
+                      for j in self.coordinates())
+            out.append((name, [None if v is None else float(evaluate(v, env)) for v in values]))
+        return out
 
     def renames(self) -> list[str]:
         """What the generated code calls the model's names that it cannot spell as they

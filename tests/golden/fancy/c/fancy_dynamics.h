@@ -48,6 +48,21 @@ typedef double fancy_real;
 #define FANCY_FRAME_fr_jE 10
 #define FANCY_FRAME_ee 11
 
+
+/* Joint limits in the order of q, as the model gives them (parameters at their
+ * defaults): LIMIT_Q_LOWER and LIMIT_Q_UPPER in rad or m, LIMIT_VELOCITY in
+ * rad/s or m/s, LIMIT_EFFORT in N m or N. A limit the model does not give (a
+ * continuous joint's position limits, a URDF joint without <limit>) is 0 here,
+ * and 0 in its HAS_LIMIT_ flag (1 where given). */
+static const fancy_real FANCY_LIMIT_Q_LOWER[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const fancy_real FANCY_LIMIT_Q_UPPER[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const fancy_real FANCY_LIMIT_VELOCITY[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const fancy_real FANCY_LIMIT_EFFORT[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const int FANCY_HAS_LIMIT_Q_LOWER[FANCY_NQ] = {0, 0, 0, 0, 0};
+static const int FANCY_HAS_LIMIT_Q_UPPER[FANCY_NQ] = {0, 0, 0, 0, 0};
+static const int FANCY_HAS_LIMIT_VELOCITY[FANCY_NQ] = {0, 0, 0, 0, 0};
+static const int FANCY_HAS_LIMIT_EFFORT[FANCY_NQ] = {0, 0, 0, 0, 0};
+
 /* Runtime parameters of the model (initialise with FANCY_PARAMS_DEFAULT). */
 typedef struct {
     fancy_real m1; /* default 1.0 */

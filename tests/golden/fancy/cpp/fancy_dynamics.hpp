@@ -47,6 +47,21 @@ enum Frame : int {
     FRAME_ee = 11,
 };
 
+
+/// Joint limits in the order of q, as the model gives them (parameters at their
+/// defaults): LIMIT_Q_LOWER and LIMIT_Q_UPPER in rad or m, LIMIT_VELOCITY in
+/// rad/s or m/s, LIMIT_EFFORT in N m or N. A limit the model does not give (a
+/// continuous joint's position limits, a URDF joint without <limit>) is 0 here,
+/// and false in its HAS_LIMIT_ flag.
+inline constexpr std::array<double, NQ> LIMIT_Q_LOWER = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<double, NQ> LIMIT_Q_UPPER = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<double, NQ> LIMIT_VELOCITY = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<double, NQ> LIMIT_EFFORT = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_Q_LOWER = {{false, false, false, false, false}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_Q_UPPER = {{false, false, false, false, false}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_VELOCITY = {{false, false, false, false, false}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_EFFORT = {{false, false, false, false, false}};
+
 /// Runtime parameters of the model, with its defaults.
 template <typename Scalar>
 struct Params {
