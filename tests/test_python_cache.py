@@ -261,3 +261,19 @@ def test_generate_target_python(ur5: ModuleType, tmp_path: Path,
                                                   .read_text()).body
                if isinstance(n, ast.Import)}
     assert imports - set(sys.stdlib_module_names) == {"numpy"}
+
+
+def test_batch_loops_split_into_units_give_the_same_bits(tmp_path: Path,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    """A big model's batched loops are several translation units, compiled in parallel."""
+    robot = kindsl.load(EXAMPLES / "ur5" / "ur5.kindsl")
+    one = kindsl.compile(robot, defaults=False, cache=tmp_path / "one", opt="-O0")
+    monkeypatch.setattr(compiled, "BATCH_UNIT_OPS", 500)
+    split = kindsl.compile(robot, defaults=False, cache=tmp_path / "split", opt="-O0")
+    assert not (Path(one.__file__).parent / "batch_1.c").exists()
+    units = sorted(p.name for p in Path(split.__file__).parent.glob("batch*.c"))
+    assert len(units) > 2 and units[:2] == ["batch.c", "batch_1.c"]
+    q = np.random.default_rng(3).uniform(-1.0, 1.0, (9, robot.dof))
+    for name in ("inverse_dynamics", "joint_space_inertia", "forward_kinematics"):
+        args = (q, q, q) if name == "inverse_dynamics" else (q,)
+        assert np.array_equal(getattr(one, name)(*args), getattr(split, name)(*args)), name

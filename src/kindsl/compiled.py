@@ -1,7 +1,8 @@
 """`kindsl.compile(robot)`: the generated C dynamics as a Python extension, cached on disk.
 
 The C backend's code plus a small batched loop (`kb_<function>`: N states,
-one row each, an input of one state shared with stride 0) is built with cffi
+one row each, an input of one state shared with stride 0; a big model's in
+several translation units, compiled in parallel) is built with cffi
 in out-of-line API mode into an extension module; a generated wrapper module
 (backends/python/templates/compiled.py.j2) checks shapes and dtypes, lays out
 NumPy arrays and calls the loop. cffi releases the GIL around every call into
@@ -51,6 +52,10 @@ _GIL_CHECK = "static int kindsl_gil_held(void) { return PyGILState_Check(); }\n"
 # The vector kernels of the batched loops are compiled at -O1: about 15% slower than -O2
 # at a third of the compile time (those functions are long and wide).
 LANE_OPT = "-O1"
+# They are most of a big model's compile time (talos: 53 of 87 CPU seconds), so they
+# are split into translation units of about this many operations, compiled in parallel
+# (a small model's are one, batch.c).
+BATCH_UNIT_OPS = 30000
 
 
 def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request] | None = None,
@@ -260,6 +265,24 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def batch_units(fns: Sequence[Function]) -> list[list[Function]]:
+    """The functions in about total / BATCH_UNIT_OPS groups of like op counts (the
+    largest first, each into the lightest group), each group in fns' order."""
+    ops = [fn.counts["total"] for fn in fns]
+    count = max(1, min(len(fns), -(-sum(ops) // BATCH_UNIT_OPS)))
+    load = [0] * count
+    group = [0] * len(fns)
+    for i in sorted(range(len(fns)), key=lambda i: -ops[i]):
+        group[i] = load.index(min(load))
+        load[group[i]] += ops[i]
+    return [[fn for fn, g in zip(fns, group, strict=True) if g == k] for k in range(count)]
+
+
+def batch_file(k: int) -> str:
+    """The k-th translation unit of the batched loops."""
+    return "batch.c" if k == 0 else f"batch_{k}.c"
+
+
 # the first failing state's status and index (states run in order)
 _KB_STATUS = ("#define KB_STATUS(s, at) do { int s_ = (s); if (s_ && !status) { status = s_; "
               "if (failed) *failed = (at); } } while (0)")
@@ -286,7 +309,8 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
         c_files = generate_files(robot, "c", options, functions=fns)
         files = {name: c_files[name] for name in (f"{package}.h", f"{package}.c")}
         files["batch.h"] = "\n".join(batch_declarations(fns, robot)) + "\n"
-        files["batch.c"] = batch_source(fns, robot, package)
+        for k, unit in enumerate(batch_units(fns)):
+            files[batch_file(k)] = batch_source(unit, robot, package)
     # the extension's name (its PyInit_ symbol) follows the C; the folder's, every file
     ext = "_{}_{}".format(package, _digest([*(f"{k}\n{v}" for k, v in sorted(files.items())),
                                             opt, LANE_OPT, *flags, toolchain])[:12])
@@ -303,13 +327,14 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
     tmp = kcache.private(out)
     write_files(files, tmp)
     if backend == "c":
-        _compile_extension(fns, robot, tmp, ext, package, opt, flags, cc, verbose)
+        batches = [name for name in files if name.startswith("batch") and name.endswith(".c")]
+        _compile_extension(fns, robot, tmp, ext, package, batches, opt, flags, cc, verbose)
     return kcache.publish(tmp, out)
 
 
 def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: str,
-                       package: str, opt: str, flags: Sequence[str], cc: str,
-                       verbose: bool) -> None:
+                       package: str, batches: Sequence[str], opt: str, flags: Sequence[str],
+                       cc: str, verbose: bool) -> None:
     import cffi
 
     ffi = cffi.FFI()
@@ -322,7 +347,8 @@ def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: 
     base = [cc, "-std=c99", *flags, "-fPIC", "-c"]
     jobs = [[*base, opt, f"-I{include}", "-I.", f"{ext}.c", "-o", f"{ext}.o"],
             [*base, opt, f"{package}.c", "-o", f"{package}.o"],
-            [*base, "-O0" if opt == "-O0" else LANE_OPT, "batch.c", "-o", "batch.o"]]
+            *([*base, "-O0" if opt == "-O0" else LANE_OPT, unit, "-o", unit[:-2] + ".o"]
+              for unit in batches)]
     procs = []
     for cmd in jobs:  # in parallel: the translation units are independent
         if verbose:
@@ -337,7 +363,8 @@ def _compile_extension(fns: Sequence[Function], robot: Robot, where: Path, ext: 
         _, err = p.communicate()
         if p.returncode != 0:
             failed.append(f"{' '.join(cmd)} failed in {where}:\n{err[-4000:]}")
-    link = [cc, *flags, "-shared", f"{ext}.o", f"{package}.o", "batch.o", "-o", so, "-lm"]
+    link = [cc, *flags, "-shared", f"{ext}.o", f"{package}.o",
+            *(unit[:-2] + ".o" for unit in batches), "-o", so, "-lm"]
     if not failed:
         proc = subprocess.run(link, cwd=where, capture_output=True, text=True, check=False)
         if proc.returncode != 0:
