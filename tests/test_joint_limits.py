@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import kindsl
-from codegen_helpers import STRICT
+from codegen_helpers import EXAMPLES, STRICT
 from kindsl.backends.common import LIMIT_NAMES, GenerateOptions, generate_files, write_files
 from kindsl.backends.runner import eigen_include
 
@@ -66,13 +66,14 @@ def _printed(text: str) -> dict[str, list[float | None]]:
     return {name: values[k * n:(k + 1) * n] for k, name in enumerate(LIMIT_NAMES)}
 
 
-@pytest.mark.parametrize("target,main,compiler", [
-    ("c", C_MAIN, ["gcc", "-std=c99"]),
-    ("cpp", CPP_MAIN, ["g++", "-std=c++17", f"-I{eigen_include()}"])])
-def test_c_and_cpp_limits_equal_the_urdf(target: str, main: str, compiler: list[str],
-                                         tmp_path: Path) -> None:
+@pytest.mark.parametrize("target,scalar,main,compiler", [
+    ("c", "double", C_MAIN, ["gcc", "-std=c99"]),
+    ("c", "float", C_MAIN, ["gcc", "-std=c99"]),
+    ("cpp", "double", CPP_MAIN, ["g++", "-std=c++17", f"-I{eigen_include()}"])])
+def test_c_and_cpp_limits_equal_the_urdf(target: str, scalar: str, main: str,
+                                         compiler: list[str], tmp_path: Path) -> None:
     robot = kindsl.load(LIMITS_URDF)
-    files = generate_files(robot, target, GenerateOptions(requests=()))
+    files = generate_files(robot, target, GenerateOptions(requests=(), scalar=scalar))
     header = files["limits_dynamics.h" if target == "c" else "limits_dynamics.hpp"]
     assert not re.search(r"\b(inf|INFINITY|HUGE_VALF?)\b|numeric_limits", header)
     write_files(files, tmp_path)
@@ -86,7 +87,12 @@ def test_c_and_cpp_limits_equal_the_urdf(target: str, main: str, compiler: list[
     subprocess.run([*compiler, "-O0", *STRICT, src, "-o", "main"], cwd=tmp_path, check=True,
                    capture_output=True)
     out = subprocess.run(["./main"], cwd=tmp_path, check=True, capture_output=True, text=True)
-    assert _printed(out.stdout) == EXPECTED
+    got = _printed(out.stdout)
+    if scalar == "float":  # the values as floats
+        assert got == {k: [None if w is None else float(np.float32(w)) for w in want]
+                       for k, want in EXPECTED.items()}
+    else:
+        assert got == EXPECTED
 
 
 @pytest.mark.parametrize("backend", ["c", "python"])
@@ -103,3 +109,22 @@ def test_python_modules_limits_equal_the_urdf(backend: str, tmp_path: Path) -> N
             got[0] = 1.0  # read-only
     lower, upper = dyn.limits.q_lower, dyn.limits.q_upper
     assert np.clip(np.full(dyn.NQ, 9.0), lower, upper).tolist() == [2.25, 9.0, 0.3, 9.0]
+
+
+def test_kindsl_limits_with_a_parameter_take_its_default(tmp_path: Path) -> None:
+    text = (EXAMPLES / "fancy" / "fancy.kindsl").read_text()
+    head = "r_joint jA {\n"
+    assert head in text
+    model = tmp_path / "fancy.kindsl"
+    model.write_text(text.replace(
+        head, head + "    limits { lower = -PI/2.0 upper = 2.0*m1 velocity = 1.5 }\n", 1))
+    robot = kindsl.load(model)
+    dyn = kindsl.compile(robot, defaults=False, backend="python", cache=tmp_path)
+    m1 = dict(zip(dyn.PARAMS, dyn.PARAM_DEFAULTS, strict=True))["m1"]
+    first = dyn.JOINTS.index("jA")
+    assert dyn.limits.q_lower[first] == -math.pi / 2.0
+    assert dyn.limits.q_upper[first] == 2.0 * m1
+    assert dyn.limits.velocity[first] == 1.5 and not dyn.limits.has_effort[first]
+    assert not dyn.limits.has_q_lower[first + 1:].any()  # the other joints give none
+    header = generate_files(robot, "c", GenerateOptions(requests=(), scalar="float"))
+    assert f"FANCY_LIMIT_Q_UPPER[FANCY_NQ] = {{{2.0 * m1!r}, " in header["fancy_dynamics.h"]

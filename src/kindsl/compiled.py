@@ -85,8 +85,10 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     The module has one function per generated function (inverse_dynamics,
     forward_dynamics, joint_space_inertia, forward_kinematics, transform_A_B,
     jacobian_A_B, ...), each documented, plus `transform(a, b, q)` and
-    `jacobian(a, b, q)` by frame names and the constants NQ, NV, JOINTS,
-    FRAMES, PARAMS. A `.pyi` stub lies beside the module's file (`__file__`).
+    `jacobian(a, b, q)` by frame names (UnknownPairError, a KeyError, for a pair
+    not generated), the constants NQ, NV, JOINTS, FRAMES, PARAMS and `limits`, the
+    joint limits (JointLimits). A `.pyi` stub lies beside the module's file
+    (`__file__`).
     """
     if not isinstance(robot, Robot):
         from kindsl.loader import load
