@@ -48,6 +48,21 @@ typedef double fancy_real;
 #define FANCY_FRAME_fr_jE 10
 #define FANCY_FRAME_ee 11
 
+
+/* Joint limits in the order of q, as the model gives them (parameters at their
+ * defaults): LIMIT_Q_LOWER and LIMIT_Q_UPPER in rad or m, LIMIT_VELOCITY in
+ * rad/s or m/s, LIMIT_EFFORT in N m or N. A limit the model does not give (a
+ * continuous joint's position limits, a URDF joint without <limit>) is 0 here,
+ * and 0 in its HAS_LIMIT_ flag (1 where given). */
+static const fancy_real FANCY_LIMIT_Q_LOWER[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const fancy_real FANCY_LIMIT_Q_UPPER[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const fancy_real FANCY_LIMIT_VELOCITY[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const fancy_real FANCY_LIMIT_EFFORT[FANCY_NQ] = {0.0, 0.0, 0.0, 0.0, 0.0};
+static const int FANCY_HAS_LIMIT_Q_LOWER[FANCY_NQ] = {0, 0, 0, 0, 0};
+static const int FANCY_HAS_LIMIT_Q_UPPER[FANCY_NQ] = {0, 0, 0, 0, 0};
+static const int FANCY_HAS_LIMIT_VELOCITY[FANCY_NQ] = {0, 0, 0, 0, 0};
+static const int FANCY_HAS_LIMIT_EFFORT[FANCY_NQ] = {0, 0, 0, 0, 0};
+
 /* Runtime parameters of the model (initialise with FANCY_PARAMS_DEFAULT). */
 typedef struct {
     fancy_real m1; /* default 1.0 */
@@ -258,6 +273,18 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params
 void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
+ * Transform fr_base0_T_ee.
+ * 4x4 row-major homogeneous transform mapping ee coordinates to fr_base0 coordinates.
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param T[16] output: 4 x 4, homogeneous transform
+ *
+ * Cost: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
+ */
+void fancy_transform_fr_base0_ee(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
+
+/**
  * Jacobian fr_base0_J_fr_link1.
  * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0, row-major.
  *
@@ -316,6 +343,18 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params 
  * Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
  */
 void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
+
+/**
+ * Jacobian fr_base0_J_ee.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of ee, expressed in fr_base0, row-major.
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param J[30] output: 6 x 5, geometric Jacobian
+ *
+ * Cost: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations).
+ */
+void fancy_jacobian_fr_base0_ee(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 #ifdef __cplusplus
 }

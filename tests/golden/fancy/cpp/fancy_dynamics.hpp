@@ -47,6 +47,21 @@ enum Frame : int {
     FRAME_ee = 11,
 };
 
+
+/// Joint limits in the order of q, as the model gives them (parameters at their
+/// defaults): LIMIT_Q_LOWER and LIMIT_Q_UPPER in rad or m, LIMIT_VELOCITY in
+/// rad/s or m/s, LIMIT_EFFORT in N m or N. A limit the model does not give (a
+/// continuous joint's position limits, a URDF joint without <limit>) is 0 here,
+/// and false in its HAS_LIMIT_ flag.
+inline constexpr std::array<double, NQ> LIMIT_Q_LOWER = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<double, NQ> LIMIT_Q_UPPER = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<double, NQ> LIMIT_VELOCITY = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<double, NQ> LIMIT_EFFORT = {{0.0, 0.0, 0.0, 0.0, 0.0}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_Q_LOWER = {{false, false, false, false, false}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_Q_UPPER = {{false, false, false, false, false}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_VELOCITY = {{false, false, false, false, false}};
+inline constexpr std::array<bool, NQ> HAS_LIMIT_EFFORT = {{false, false, false, false, false}};
+
 /// Runtime parameters of the model, with its defaults.
 template <typename Scalar>
 struct Params {
@@ -209,6 +224,15 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 template <typename Scalar>
 void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
+/// Transform fr_base0_T_ee.
+/// 4x4 homogeneous transform mapping ee coordinates to fr_base0 coordinates.
+/// @param q (5) joint positions (rad or m), in joint order
+/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
+/// @param T output (4 x 4): homogeneous transform
+/// Cost: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
+template <typename Scalar>
+void transform_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+
 /// Jacobian fr_base0_J_fr_link1.
 /// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
@@ -254,6 +278,15 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
 template <typename Scalar>
 void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
+/// Jacobian fr_base0_J_ee.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of ee, expressed in fr_base0.
+/// @param q (5) joint positions (rad or m), in joint order
+/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
+/// @param J output (6 x 5): geometric Jacobian
+/// Cost: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations).
+template <typename Scalar>
+void jacobian_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+
 // Compiled into the library (define FANCY_INSTANTIATE_HERE to instantiate in your own code).
 #ifndef FANCY_INSTANTIATE_HERE
 extern template void inverse_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
@@ -271,11 +304,13 @@ extern template void transform_fr_base0_fr_link2<double>(const Eigen::Matrix<dou
 extern template void transform_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void transform_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void jacobian_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void jacobian_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
 extern template void inverse_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
 extern template void gravity_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
 extern template void coriolis_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
@@ -291,11 +326,13 @@ extern template void transform_fr_base0_fr_link2<float>(const Eigen::Matrix<floa
 extern template void transform_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void transform_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void jacobian_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 extern template void jacobian_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void jacobian_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 #endif
 
 }  // namespace Fancy
