@@ -30,6 +30,7 @@ from kindsl.codegen.model import (
     sym_model,
 )
 from kindsl.codegen.vec import V3
+from kindsl.diagnostics import did_you_mean
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, DotLoop, Function, Output
 from kindsl.ir.names import unique_identifiers
@@ -101,13 +102,11 @@ def default_requests(robot: Robot) -> list[Request]:
 
 def check_requests(robot: Robot, requests: Sequence[Request]) -> None:
     """ValueError naming a request's frame that the robot does not have (did you mean)."""
-    import difflib
-
     for rq in requests:
         for name in (rq.a, rq.b):
             if not robot.has_frame(name):
-                close = difflib.get_close_matches(name, robot.frame_names(), 1)
-                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                hint = did_you_mean(name, robot.frame_names())
+                hint = f" ({hint})" if hint else ""
                 raise ValueError(f"{rq.kind} {rq.a}:{rq.b}: robot {robot.name} has no frame "
                                  f"'{name}'{hint}")
 
