@@ -16,7 +16,7 @@ from codegen_helpers import STRICT
 from kindsl.backends.common import generate_files, write_files
 from kindsl.cli import main
 from kindsl.codegen import functions
-from kindsl.codegen.model import choose_frames
+from kindsl.codegen.frames import choose_frames
 from kindsl.io.kindsl_printer import to_kindsl
 from kindsl.io.urdf import load_urdf
 from kindsl.io.urdf_export import to_urdf

@@ -8,17 +8,12 @@ from typing import Any
 import numpy as np
 import pytest
 
-from kindsl.codegen import model
+from kindsl.codegen import frames as frames_mod
 from kindsl.codegen.aba import forward_dynamics_aba
 from kindsl.codegen.dynamics import inverse_dynamics, joint_space_inertia
+from kindsl.codegen.frames import LinkFrames, choose_frames, reframed_for_dynamics
 from kindsl.codegen.functions import _Builder
-from kindsl.codegen.model import (
-    LinkFrames,
-    SymModel,
-    choose_frames,
-    reframed_for_dynamics,
-    sym_model,
-)
+from kindsl.codegen.symbolic import SymModel, sym_model
 from kindsl.ir import Graph
 from kindsl.model import Robot
 from kindsl.model.random_tree import random_tree
@@ -62,7 +57,7 @@ def test_chosen_frames_change_no_joint_space_result(seed: int, branching: float,
                         user_frames=0)
     raw = sym_model(robot, Graph())
     # the turns whether or not they pay for inverse dynamics (choose_frames may drop them)
-    frames = model._search_shifts(raw, model._dh_turns(raw))
+    frames = frames_mod._search_shifts(raw, frames_mod._dh_turns(raw))
     assert any(frames.turn) and any(frames.shift), "nothing moved: the test checks nothing"
     want = _traced(robot, None, algo, seed)
     got = _traced(robot, frames, algo, seed)

@@ -10,9 +10,11 @@ import pytest
 from codegen_helpers import STRICT, load_model, random_state, requests_for
 from kindsl.backends import runner
 from kindsl.backends.common import generate_files
-from kindsl.codegen import model
+from kindsl.codegen import frames as frames_mod
+from kindsl.codegen.frames import LinkFrames, reframed_for_dynamics
 from kindsl.codegen.functions import _Builder, build_functions
-from kindsl.codegen.model import BodyData, LinkFrames, reframed_for_dynamics, sym_model
+from kindsl.codegen.inertia import Body
+from kindsl.codegen.symbolic import sym_model
 from kindsl.ir.function import Function, Output
 from kindsl.ir.graph import Graph
 from kindsl.ir.pairs import Pair, link_pairs, pair_nodes
@@ -129,7 +131,7 @@ def test_pairs_that_need_each_other_are_split() -> None:
     assert stores[1] == f"{pair.target}.1" and stores[2] == f"{pair.target}.0"
 
 
-def _zeros(bd: BodyData) -> list[bool]:
+def _zeros(bd: Body) -> list[bool]:
     h, t = bd.h, bd.tensor
     return [v == 0.0 for v in (*h, *(x for row in t for x in row))]
 
@@ -142,7 +144,7 @@ def _offset_sign(zoff: tuple[float, float]) -> float:
 @pytest.mark.parametrize("urdf", ["hyq_description/robots/hyq_no_sensors.urdf",
                                   "talos_data/robots/talos_reduced.urdf"])
 def test_mirrored_leaves_turn_alike_and_keep_their_pairs(urdf: str) -> None:
-    """A mirrored limb's leaf is turned (kindsl.codegen.model's leaf turns) with its
+    """A mirrored limb's leaf is turned (kindsl.codegen.frames leaf turns) with its
     mirror: the same inertial parameters zero, joint angle offsets of one sign, so the
     two limbs keep one shape; turned one by one they lost more pairs than operations."""
     robot = load(erd(urdf), LoadOptions(floating_base=True))
@@ -152,7 +154,7 @@ def test_mirrored_leaves_turn_alike_and_keep_their_pairs(urdf: str) -> None:
     assert frames is not None
     raw = sym_model(robot, Graph())
     sm = reframed_for_dynamics(raw, frames)
-    mirrored = [grp for grp in model._leaf_groups(raw) if len(grp) == 2]
+    mirrored = [grp for grp in frames_mod._leaf_groups(raw) if len(grp) == 2]
     assert mirrored
     for x, y in mirrored:
         assert _zeros(sm.bodies[x]) == _zeros(sm.bodies[y])

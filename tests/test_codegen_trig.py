@@ -144,7 +144,7 @@ def test_c_sincos_matches_the_library_and_its_lanes(tmp_path: Path) -> None:
 
 
 def test_angle_offsets_go_into_the_kernel_argument() -> None:
-    """A turned link frame adds a constant to its joint's angle (kindsl.codegen.model):
+    """A turned link frame adds a constant to its joint's angle (kindsl.codegen.frames):
     sin(q + offset) is one addition in kindsl_sincos's argument list, not an angle
     addition after it (6 operations), and no sin or cos is left to the library."""
     from kindsl.model.random_tree import random_tree

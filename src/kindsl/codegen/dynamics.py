@@ -13,17 +13,19 @@ linear]; a floating base's velocity and acceleration are in base coordinates.
 
 from __future__ import annotations
 
-import math
 from contextlib import nullcontext
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 from kindsl.codegen import vec
-from kindsl.codegen.model import SymModel
-from kindsl.codegen.vec import EZ, M3, V3, ZERO
-from kindsl.model import JointKind
+from kindsl.codegen.inertia import Body
+from kindsl.codegen.kinematics import Kin
+from kindsl.codegen.symbolic import JointData, SymModel
+from kindsl.codegen.vec import M3, V3, ZERO
+from kindsl.ir import Graph
+from kindsl.ir.graph import Num
 
-REV = JointKind.REVOLUTE
 REGROUP = True  # regroup inertial parameters (see regrouped_bodies); False: the plain form
 JOINT_FRAME_LEAVES = True  # axisymmetric revolute leaves in their joint frame
 
@@ -32,85 +34,14 @@ JOINT_FRAME_LEAVES = True  # axisymmetric revolute leaves in their joint frame
 class State:
     """The symbolic inputs of one function (None where the function has none)."""
 
-    q: list[Any]
-    qd: list[Any] | None = None
-    qdd: list[Any] | None = None
+    q: list[Num]
+    qd: list[Num] | None = None
+    qdd: list[Num] | None = None
+    tau: list[Num] | None = None  # joint forces: an input of forward dynamics only
     gravity: V3 | None = None
-    base_v: list[Any] | None = None  # [w; v] of the floating base, base coordinates
-    base_a: list[Any] | None = None  # its spatial acceleration
-    fext: list[list[Any]] | None = None  # per link (base first), [n; f] in link coordinates
-
-
-class Kin:
-    """Per-joint sin/cos and transforms between parent and child links."""
-
-    def __init__(self, sm: SymModel, q: list[Any]) -> None:
-        self.sm, self.q = sm, q
-        self.cs = _JointTrig(sm, q)
-
-    def to_child(self, i: int, x: V3) -> V3:
-        jd = self.sm.joints[i]
-        y = vec.mtv(jd.rot, x)
-        return vec.rzt(*self.cs[i], y) if jd.kind is REV else y
-
-    def to_joint(self, i: int, x: V3) -> V3:
-        """A parent-frame vector in joint i's frame (before the joint's own motion)."""
-        return vec.mtv(self.sm.joints[i].rot, x)
-
-    def from_joint(self, i: int, x: V3) -> V3:
-        return vec.mv(self.sm.joints[i].rot, x)
-
-    def to_parent(self, i: int, x: V3) -> V3:
-        jd = self.sm.joints[i]
-        y = vec.rz(*self.cs[i], x) if jd.kind is REV else x
-        return vec.mv(jd.rot, y)
-
-    def rot_to_parent(self, i: int) -> M3:
-        """R(parent <- child) as a matrix."""
-        jd = self.sm.joints[i]
-        if jd.kind is not REV:
-            return jd.rot
-        c, s = self.cs[i]
-        return vec.mm(jd.rot, ((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
-
-    def origin(self, i: int) -> V3:
-        """The child's origin in parent coordinates."""
-        jd = self.sm.joints[i]
-        if jd.kind is REV:
-            return jd.trans
-        return vec.add(jd.trans, vec.scale(self.q[i], (jd.rot[0][2], jd.rot[1][2], jd.rot[2][2])))
-
-
-class _JointTrig:
-    """Joint i's (cos, sin) of its angle, made at its first use: an offset's angle addition
-    then sits beside the code that reads it, not all at the top."""
-
-    def __init__(self, sm: SymModel, q: list[Any]) -> None:
-        self.sm, self.q = sm, q
-        self._made: dict[int, tuple[Any, Any]] = {}
-
-    def __getitem__(self, i: int) -> tuple[Any, Any]:
-        if i not in self._made:
-            self._made[i] = self._make(i)
-        return self._made[i]
-
-    def _make(self, i: int) -> tuple[Any, Any]:
-        sm, jd = self.sm, self.sm.joints[i]
-        if jd.kind is not REV:
-            return (1.0, 0.0)
-        g = sm.graph
-        name = sm.robot.joints[i].name
-        co, so = jd.zoff
-        right_angle = co * so == 0.0  # 0, +-pi/2 or pi: an exact, folded angle addition
-        with g.section(sm.link_name(i + 1), "joint sin/cos"):
-            # any other offset goes into the angle: one addition in kindsl_sincos's argument
-            angle = self.q[i] if right_angle else self.q[i] + math.atan2(so, co)
-            c, s = g.cos(angle), g.sin(angle)
-            g.label(c, f"c_{name}")
-            g.label(s, f"s_{name}")
-            if right_angle:
-                c, s = c * co - s * so, s * co + c * so
-        return (c, s)
+    base_v: list[Num] | None = None  # [w; v] of the floating base, base coordinates
+    base_a: list[Num] | None = None  # its spatial acceleration
+    fext: list[list[Num]] | None = None  # per link (base first), [n; f] in link coordinates
 
 
 def _u_matrix(w: V3, wd: V3) -> M3:
@@ -131,7 +62,7 @@ def _gyro(t: M3, w: V3) -> V3:
             t[1][2] * w02 - t[0][2] * w12 + (t[1][1] - t[0][0]) * w01 + t[0][1] * (w00 - w11))
 
 
-def _axisymmetric(bd: Any) -> bool:
+def _axisymmetric(bd: Body) -> bool:
     """Inertia that a rotation about z leaves unchanged (constants only)."""
     t = bd.tensor
     vals = (t[0][0], t[1][1], t[0][1], t[0][2], t[1][2])
@@ -140,177 +71,169 @@ def _axisymmetric(bd: Any) -> bool:
     return t[0][0] == t[1][1] and t[0][1] == t[0][2] == t[1][2] == 0.0
 
 
-def dynamic_bodies(sm: SymModel) -> list[Any]:
+def dynamic_bodies(sm: SymModel) -> list[Body]:
     """The inertial parameters the dynamics functions use (see regrouped_bodies)."""
     if sm.dyn_bodies is not None:
         return sm.dyn_bodies
     return regrouped_bodies(sm) if REGROUP else list(sm.bodies)
 
 
-def inverse_dynamics(sm: SymModel, st: State, bodies: list[Any] | None = None
-                     ) -> tuple[list[Any], list[Any]]:
+def inverse_dynamics(sm: SymModel, st: State, bodies: list[Body] | None = None
+                     ) -> tuple[list[Num], list[Num]]:
     """Newton-Euler: (base wrench [n; f] in base coordinates, joint forces tau).
 
     The base wrench is that of the base body plus everything it carries, for a
     floating base moving with st.base_v, st.base_a (fixed base: at rest).
     """
-    g = sm.graph
-    n = sm.n
-    kin = Kin(sm, st.q)
-    qd = st.qd if st.qd is not None else [0.0] * n
-    qdd = st.qdd if st.qdd is not None else [0.0] * n
-    grav = st.gravity if st.gravity is not None else ZERO
-    w: list[V3] = [ZERO] * (n + 1)
-    wd: list[V3] = [ZERO] * (n + 1)
-    ad: list[V3] = [ZERO] * (n + 1)  # classical acceleration of the origin, minus gravity
-    vl0: V3 = ZERO
-    if bodies is None:
-        bodies = dynamic_bodies(sm)
-    # A revolute leaf is evaluated in its joint frame (before the joint's rotation): its
-    # velocities need no rotation and its forces reach the parent through R alone; its
-    # inertia turns instead, which costs nothing when it is symmetric about the axis.
-    parents = {jd.parent for jd in sm.joints}
-    jf = [b > 0 and b not in parents and sm.joints[b - 1].kind is REV and JOINT_FRAME_LEAVES
-          and _axisymmetric(bodies[b]) for b in range(n + 1)]
-    # body forces in link frames: F = m a + U h, N = I wd + w x (I w) + h x a, each made
-    # right after its link's velocities (which then die early: fewer values live at once)
-    f: list[V3] = [ZERO] * (n + 1)
-    nn: list[V3] = [ZERO] * (n + 1)
-
-    def body_force(b: int) -> None:
-        bd = bodies[b]
-        with g.section(sm.link_name(b), "body force"):
-            if jf[b]:
-                c, s = kin.cs[b - 1]
-                bd = Body(bd.mass, vec.rz(c, s, bd.h), bd.tensor)
-            u = _u_matrix(w[b], wd[b])
-            f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
-            nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
-                            vec.cross(bd.h, ad[b]))
-            if st.fext is not None:
-                fn, ff = sm.local_wrench(b, st.fext[b])
-                if jf[b]:
-                    fn, ff = vec.rz(c, s, fn), vec.rz(c, s, ff)
-                nn[b] = vec.sub(nn[b], fn)
-                f[b] = vec.sub(f[b], ff)
-
-    base = sm.link_name(0)
-    with g.section(base, "forward pass"):
-        if st.base_v is not None:
-            w[0] = tuple(st.base_v[:3])
-            vl0 = tuple(st.base_v[3:])
-        if st.base_a is not None:
-            wd[0] = tuple(st.base_a[:3])
-            ad[0] = tuple(st.base_a[3:])
-        ad[0] = vec.add(ad[0], vec.cross(w[0], vl0))  # spatial to classical acceleration
-        ad[0] = vec.sub(ad[0], grav)
-    if st.base_v is not None or st.base_a is not None:
-        body_force(0)
+    ne = _NewtonEuler(sm, st, dynamic_bodies(sm) if bodies is None else bodies)
+    ne.base()
     for i, jd in enumerate(sm.joints):
+        ne.forward(i, jd)
+    tau = ne.backward()
+    return [*ne.nn[0], *ne.f[0]], tau
+
+
+class _NewtonEuler:
+    """One trace of inverse_dynamics: the per-link values its passes share (index 0: the
+    base). Vectors of a link are in its frame."""
+
+    def __init__(self, sm: SymModel, st: State, bodies: list[Body]) -> None:
+        n = sm.n
+        self.sm, self.st, self.g, self.bodies = sm, st, sm.graph, bodies
+        self.kin = Kin(sm, st.q)
+        self.qd = st.qd if st.qd is not None else [0.0] * n
+        self.qdd = st.qdd if st.qdd is not None else [0.0] * n
+        self.w: list[V3] = [ZERO] * (n + 1)
+        self.wd: list[V3] = [ZERO] * (n + 1)
+        self.ad: list[V3] = [ZERO] * (n + 1)  # classical acceleration of the origin, minus g
+        # body forces in link frames: F = m a + U h, N = I wd + w x (I w) + h x a, each made
+        # right after its link's velocities (which then die early: fewer values live at once)
+        self.f: list[V3] = [ZERO] * (n + 1)
+        self.nn: list[V3] = [ZERO] * (n + 1)
+        # A rotating leaf is evaluated in its joint frame (before the joint's rotation): its
+        # velocities need no rotation and its forces reach the parent through R alone; its
+        # inertia turns instead, which costs nothing when it is symmetric about the axis.
+        parents = {jd.parent for jd in sm.joints}
+        self.jf = [b > 0 and b not in parents and sm.joints[b - 1].model.rotates
+                   and JOINT_FRAME_LEAVES and _axisymmetric(bodies[b]) for b in range(n + 1)]
+
+    def body_force(self, b: int) -> None:
+        bd, w, wd, ad, st = self.bodies[b], self.w, self.wd, self.ad, self.st
+        with self.g.section(self.sm.link_name(b), "body force"):
+            if self.jf[b]:  # in the joint frame: the body turned back by the joint
+                jm, cs = self.sm.joints[b - 1].model, self.kin.cs[b - 1]
+                bd = Body(bd.mass, jm.to_joint(cs, bd.h), bd.tensor)
+            u = _u_matrix(w[b], wd[b])
+            self.f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
+            self.nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
+                                 vec.cross(bd.h, ad[b]))
+            if st.fext is not None:
+                fn, ff = self.sm.local_wrench(b, st.fext[b])
+                if self.jf[b]:
+                    fn, ff = jm.to_joint(cs, fn), jm.to_joint(cs, ff)
+                self.nn[b] = vec.sub(self.nn[b], fn)
+                self.f[b] = vec.sub(self.f[b], ff)
+
+    def base(self) -> None:
+        st, vl0 = self.st, ZERO
+        grav = st.gravity if st.gravity is not None else ZERO
+        with self.g.section(self.sm.link_name(0), "forward pass"):
+            if st.base_v is not None:
+                self.w[0], vl0 = _split(st.base_v)
+            if st.base_a is not None:
+                self.wd[0], self.ad[0] = _split(st.base_a)
+            self.ad[0] = vec.add(self.ad[0], vec.cross(self.w[0], vl0))  # spatial to classical
+            self.ad[0] = vec.sub(self.ad[0], grav)
+        if st.base_v is not None or st.base_a is not None:
+            self.body_force(0)
+
+    def forward(self, i: int, jd: JointData) -> None:
         b, p = i + 1, jd.parent
-        name = sm.link_name(b)
+        name = self.sm.link_name(b)
+        kin, w, wd, ad, g = self.kin, self.w, self.wd, self.ad, self.g
         with g.section(name, "forward pass"):
             r = kin.origin(i)
-            to_b = kin.to_joint if jf[b] else kin.to_child
+            to_b = kin.to_joint if self.jf[b] else kin.to_child
             wp = to_b(i, w[p])
-            if jd.kind is REV:
-                w[b] = (wp[0], wp[1], wp[2] + qd[i])
-                wdp = to_b(i, wd[p])
-                wd[b] = (wdp[0] + wp[1] * qd[i], wdp[1] - wp[0] * qd[i], wdp[2] + qdd[i])
-            else:
-                w[b] = wp
-                wd[b] = kin.to_child(i, wd[p])
+            w[b], wd[b] = jd.model.rnea_rates(wp, partial(to_b, i, wd[p]), self.qd[i],
+                                              self.qdd[i])
             u = _u_matrix(w[p], wd[p])
             a = to_b(i, vec.add(ad[p], vec.mv(u, r)))
-            if jd.kind is not REV:  # Coriolis 2 w x (z qd) and the joint's own acceleration
-                a = (a[0] + 2.0 * w[b][1] * qd[i], a[1] - 2.0 * w[b][0] * qd[i], a[2] + qdd[i])
-            ad[b] = a
+            ad[b] = jd.model.rnea_accel(a, w[b], self.qd[i], self.qdd[i])
             for nm, x in (("w", w[b]), ("wd", wd[b]), ("a", ad[b])):
                 for k, comp in enumerate("xyz"):
                     g.label(x[k], f"{nm}_{name}_{comp}")
-        body_force(b)
-    tau: list[Any] = [0.0] * n
-    for i in reversed(range(n)):
-        b, p = i + 1, sm.joints[i].parent
-        name = sm.link_name(b)
-        with g.section(name, "backward pass"):
-            for k, comp in enumerate("xyz"):
-                g.label(f[b][k], f"f_{name}_{comp}")
-                g.label(nn[b][k], f"n_{name}_{comp}")
-            tau[i] = nn[b][2] if sm.joints[i].kind is REV else f[b][2]
-            if p == 0 and st.base_v is None and st.base_a is None:
-                continue
-            up = kin.from_joint if jf[b] else kin.to_parent
-            fp = up(i, f[b])
-            np_ = vec.add(up(i, nn[b]), vec.cross(kin.origin(i), fp))
-            f[p] = vec.add(f[p], fp)
-            nn[p] = vec.add(nn[p], np_)
-    return [*nn[0], *f[0]], tau
+        self.body_force(b)
+
+    def backward(self) -> list[Num]:
+        sm, kin, f, nn, st = self.sm, self.kin, self.f, self.nn, self.st
+        tau: list[Num] = [0.0] * sm.n
+        for i in reversed(range(sm.n)):
+            b, p = i + 1, sm.joints[i].parent
+            name = sm.link_name(b)
+            with self.g.section(name, "backward pass"):
+                for k, comp in enumerate("xyz"):
+                    self.g.label(f[b][k], f"f_{name}_{comp}")
+                    self.g.label(nn[b][k], f"n_{name}_{comp}")
+                tau[i] = sm.joints[i].model.project(nn[b], f[b])
+                if p == 0 and st.base_v is None and st.base_a is None:
+                    continue
+                up = kin.from_joint if self.jf[b] else kin.to_parent
+                fp = up(i, f[b])
+                np_ = vec.add(up(i, nn[b]), vec.cross(kin.origin(i), fp))
+                f[p] = vec.add(f[p], fp)
+                nn[p] = vec.add(nn[p], np_)
+        return tau
 
 
-@dataclass(frozen=True)
-class Body:
-    """A rigid-body inertia in some frame: mass, first moment h = m c, tensor about the origin."""
+def _split(x: list[Num]) -> tuple[V3, V3]:
+    """A spatial 6-vector's (angular, linear) parts."""
+    return (x[0], x[1], x[2]), (x[3], x[4], x[5])
 
-    mass: Any
-    h: V3
-    tensor: M3
 
-    def to_parent(self, kin: Kin, i: int) -> Body:
-        """The same body, expressed in the parent frame of joint i."""
-        jd = kin.sm.joints[i]
-        if jd.kind is REV:
-            c, s = kin.cs[i]
-            t = vec.rz_m(c, s, self.tensor)
-            h = vec.rz(c, s, self.h)
-        else:
-            t, h = self.tensor, self.h
-        t = vec.mm(vec.mm(jd.rot, t), vec.transpose(jd.rot))
-        h = vec.mv(jd.rot, h)
-        r = kin.origin(i)
-        m = self.mass
-        mr = vec.scale(m, r)
-        rr = vec.dot(r, r)
-        rh = vec.dot(r, h)
-        shift = tuple(tuple((m * rr + 2.0 * rh if a == c else 0.0) - mr[a] * r[c]
-                            - r[a] * h[c] - h[a] * r[c] for c in range(3)) for a in range(3))
-        tensor = vec.sym_m(tuple(tuple(t[a][c] + shift[a][c] for c in range(3))  # type: ignore[arg-type]
-                                 for a in range(3)))
-        return Body(m, vec.add(h, mr), tensor)
+def free_base_dynamics(sm: SymModel, st: State) -> tuple[list[Num], list[Num]]:
+    """Inverse dynamics with no wrench on a floating base: (the base acceleration the
+    joints' motion causes, the joint forces)."""
+    g = sm.graph
+    p0, tau0 = inverse_dynamics(sm, st)
+    kin = Kin(sm, st.q)
+    ic = composite_bodies(sm, kin)
+    with g.section(sm.link_name(0), "base acceleration"):
+        a0 = ic[0].solve([-x for x in p0])
+    # the base's acceleration seen by each link, and what its subtree needs for it
+    w0, v0 = _split(a0)
+    aw: list[V3] = [w0] + [ZERO] * sm.n
+    av: list[V3] = [v0] + [ZERO] * sm.n
+    tau = []
+    for i, jd in enumerate(sm.joints):
+        b, p = i + 1, jd.parent
+        with g.section(sm.link_name(b), "joint force"):
+            aw[b] = kin.to_child(i, aw[p])
+            av[b] = kin.to_child(i, vec.sub(av[p], vec.cross(kin.origin(i), aw[p])))
+            fn, ff = ic[b].apply(aw[b], av[b])
+            tau.append(tau0[i] + jd.model.project(fn, ff))
+    return a0, tau
 
-    def __add__(self, o: Body) -> Body:
-        return Body(self.mass + o.mass, vec.add(self.h, o.h),
-                    vec.sym_m(tuple(tuple(self.tensor[a][c] + o.tensor[a][c]  # type: ignore[arg-type]
-                                          for c in range(3)) for a in range(3))))
 
-    def apply(self, w: V3, v: V3) -> tuple[V3, V3]:
-        """The spatial inertia times the motion [w; v]: ([n], [f])."""
-        return (vec.add(vec.mv(self.tensor, w), vec.cross(self.h, v)),
-                vec.sub(vec.scale(self.mass, v), vec.cross(self.h, w)))
-
-    def matrix(self) -> list[list[Any]]:
-        hx = ((0.0, -self.h[2], self.h[1]), (self.h[2], 0.0, -self.h[0]),
-              (-self.h[1], self.h[0], 0.0))
-        m = self.mass
-        top = [[*self.tensor[a], *hx[a]] for a in range(3)]
-        bot = [[-hx[a][0], -hx[a][1], -hx[a][2], *(m if a == c else 0.0 for c in range(3))]
-               for a in range(3)]
-        return top + bot
+def crba_rhs(tau: list[Num], h: list[Num], wrench: list[Num] | None) -> list[Num]:
+    """M x = rhs for forward dynamics: tau - h, a floating base's -wrench first."""
+    rhs = [tj - hj for tj, hj in zip(tau, h, strict=True)]
+    return rhs if wrench is None else [-x for x in wrench] + rhs
 
 
 def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
     """Composite inertia of each link's subtree, in that link's frame (index 0: the base)."""
     g = sm.graph
     bodies = dynamic_bodies(sm)
-    ic = [Body(bd.mass, bd.h, bd.tensor) for bd in bodies]
+    ic = list(bodies)
     for i in reversed(range(sm.n)):
         b, p = i + 1, sm.joints[i].parent
         with g.section(sm.link_name(b), "composite inertia"):
-            ic[p] = ic[p] + ic[b].to_parent(kin, i)
+            ic[p] = ic[p] + kin.body_to_parent(i, ic[b])
     return ic
 
 
-def joint_space_inertia(sm: SymModel, q: list[Any], floating: bool) -> list[list[Any]]:
+def joint_space_inertia(sm: SymModel, q: list[Num], floating: bool) -> list[list[Num]]:
     """CRBA: M (n x n), or (6 + n) x (6 + n) with the base first ([angular; linear])."""
     g, n = sm.graph, sm.n
     kin, ic, off, m = _crba_start(sm, q, floating)
@@ -332,16 +255,14 @@ def joint_space_inertia(sm: SymModel, q: list[Any], floating: bool) -> list[list
                         m[k][col] = m[col][k] = x
                     break
                 j = p - 1
-                pj = sm.joints[j]
-                x = fn[2] if pj.kind is REV else ff[2]
-                m[j + off][col] = m[col][j + off] = x
+                m[j + off][col] = m[col][j + off] = sm.joints[j].model.project(fn, ff)
     if floating:
         _crba_base_block(sm, ic, m)
     return m
 
 
-def _crba_start(sm: SymModel, q: list[Any], floating: bool
-                ) -> tuple[Kin, list[Body], int, list[list[Any]]]:
+def _crba_start(sm: SymModel, q: list[Num], floating: bool
+                ) -> tuple[Kin, list[Body], int, list[list[Num]]]:
     """Both CRBA forms' start: kinematics, composite inertias, the base's offset in M and
     M itself, zero."""
     kin = Kin(sm, q)
@@ -351,16 +272,16 @@ def _crba_start(sm: SymModel, q: list[Any], floating: bool
     return kin, ic, off, [[0.0] * size for _ in range(size)]
 
 
-def _crba_column(sm: SymModel, ic: list[Body], m: list[list[Any]], i: int, off: int
+def _crba_column(sm: SymModel, ic: list[Body], m: list[list[Num]], i: int, off: int
                  ) -> tuple[Any, Any]:
     """Joint i's composite force (moment, force) in its link's frame; M's diagonal entry."""
-    jd = sm.joints[i]
-    fn, ff = ic[i + 1].apply(EZ, ZERO) if jd.kind is REV else ic[i + 1].apply(ZERO, EZ)
-    m[i + off][i + off] = fn[2] if jd.kind is REV else ff[2]
+    jm = sm.joints[i].model
+    fn, ff = ic[i + 1].apply(*jm.axis)
+    m[i + off][i + off] = jm.project(fn, ff)
     return fn, ff
 
 
-def _crba_base_block(sm: SymModel, ic: list[Body], m: list[list[Any]]) -> None:
+def _crba_base_block(sm: SymModel, ic: list[Body], m: list[list[Num]]) -> None:
     """A floating base's 6 x 6 block: the whole robot's composite inertia."""
     with sm.graph.section(sm.link_name(0), "joint-space inertia"):
         mb = ic[0].matrix()
@@ -376,12 +297,12 @@ class DotRows:
     coordinates, 6 values each, and the entries (column, ancestor) whose operands are
     loop-safe: symbols, or 0 and +-1 (the constants the graph drops or folds exactly)."""
 
-    axes: list[list[Any]]
-    forces: list[list[Any]]
+    axes: list[list[Num]]
+    forces: list[list[Num]]
     entries: list[tuple[int, int]]
 
 
-def _loop_safe(s: list[Any], f: list[Any]) -> bool:
+def _loop_safe(s: list[Num], f: list[Num]) -> bool:
     """Whether a loop's ((s0 f0 + s1 f1) + s2 f2) + (...) gives the bits of the traced dot
     product: constants only 0 or +-1 (dropped or folded exactly), no constant product
     (which the graph would fold into other constants)."""
@@ -392,8 +313,8 @@ def _loop_safe(s: list[Any], f: list[Any]) -> bool:
         not any(const(a) and const(b) and a * b != 0.0 for a, b in zip(s, f, strict=True))
 
 
-def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool,
-                             rows: DotRows | None = None) -> list[list[Any]]:
+def joint_space_inertia_base(sm: SymModel, q: list[Num], floating: bool,
+                             rows: DotRows | None = None) -> list[list[Num]]:
     """CRBA with each column's force in base coordinates: M_ij = S_i . F_j with both in
     the base frame, a dot product per entry instead of a transform per step up the tree
     (fewer operations for long chains; joint_space_inertia's for short ones). `rows`,
@@ -410,7 +331,7 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool,
             rot[b] = vec.mm(rot[p], kin.rot_to_parent(i))
             pos[b] = vec.add(pos[p], vec.mv(rot[p], kin.origin(i)))
             z: V3 = (rot[b][0][2], rot[b][1][2], rot[b][2][2])
-            axis[b] = (z, vec.cross(pos[b], z)) if jd.kind is REV else (ZERO, z)
+            axis[b] = jd.model.base_axis(z, pos[b])
             if rows is not None:
                 rows.axes[i] = [*axis[b][0], *axis[b][1]]
     for i in range(n):
@@ -444,7 +365,7 @@ def joint_space_inertia_base(sm: SymModel, q: list[Any], floating: bool,
     return m
 
 
-def ltl(m: list[list[Any]], g: Any) -> list[list[Any]]:
+def ltl(m: list[list[Num]], g: Graph) -> list[list[Num]]:
     """M = L^T L with L lower triangular; tree sparsity is kept by the zeros folding away.
     Each pivot (the diagonal before its square root) is recorded as row k + 1 (g.pivot)."""
     size = len(m)
@@ -465,7 +386,7 @@ def ltl(m: list[list[Any]], g: Any) -> list[list[Any]]:
     return [[h[i][j] if j <= i else 0.0 for j in range(size)] for i in range(size)]
 
 
-def ltl_solve(lm: list[list[Any]], rhs: list[Any], g: Any) -> list[Any]:
+def ltl_solve(lm: list[list[Num]], rhs: list[Num], g: Graph) -> list[Num]:
     """x with L^T L x = rhs."""
     size = len(lm)
     with g.section("", "L^T L solve"):
@@ -483,11 +404,11 @@ def ltl_solve(lm: list[list[Any]], rhs: list[Any], g: Any) -> list[Any]:
     return x
 
 
-def ltl_inverse(lm: list[list[Any]], g: Any) -> list[list[Any]]:
+def ltl_inverse(lm: list[list[Num]], g: Graph) -> list[list[Num]]:
     """M^-1 = L^-1 L^-T from the factor."""
     size = len(lm)
     with g.section("", "inverse from L"):
-        li: list[list[Any]] = [[0.0] * size for _ in range(size)]
+        li: list[list[Num]] = [[0.0] * size for _ in range(size)]
         for k in range(size):
             inv = 1.0 / lm[k][k]
             li[k][k] = inv
@@ -496,7 +417,7 @@ def ltl_inverse(lm: list[list[Any]], g: Any) -> list[list[Any]]:
                 for t in range(j, k):
                     acc = acc + lm[k][t] * li[t][j]
                 li[k][j] = -acc * inv
-        out: list[list[Any]] = [[0.0] * size for _ in range(size)]
+        out: list[list[Num]] = [[0.0] * size for _ in range(size)]
         for i in range(size):
             for j in range(i + 1):
                 acc = 0.0
@@ -506,49 +427,25 @@ def ltl_inverse(lm: list[list[Any]], g: Any) -> list[list[Any]]:
     return out
 
 
-def _body_to_parent_const(body: Body, rot: M3, trans: V3) -> Body:
-    """A body given in a joint frame, expressed in the parent link (constant placement)."""
-    t = vec.mm(vec.mm(rot, body.tensor), vec.transpose(rot))
-    h = vec.mv(rot, body.h)
-    m, r = body.mass, trans
-    mr = vec.scale(m, r)
-    rr, rh = vec.dot(r, r), vec.dot(r, h)
-    tensor = vec.sym_m(tuple(tuple(t[a][c] + (m * rr + 2.0 * rh if a == c else 0.0)  # type: ignore[arg-type]
-                                   - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c]
-                                   for c in range(3)) for a in range(3)))
-    return Body(m, vec.add(h, mr), tensor)
-
-
 def regrouped_bodies(sm: SymModel) -> list[Body]:
     """Inertial parameters regrouped onto parents, leaving the same dynamics with fewer terms.
 
-    Across a revolute joint, the part of a body that a rotation about the
-    joint axis cannot change (its mass, its first moment along the axis and an
-    axis-symmetric tensor diag(Iyy, Iyy, 0): a rod on the axis) moves as if
-    rigidly attached to the parent; across a prismatic joint, the tensor (a
-    pure rotational inertia, unchanged by translation) does. Newton-Euler is
+    The part of a body that its joint's motion cannot change (JointModel.regroup:
+    across a revolute joint its mass, its first moment along the axis and an
+    axis-symmetric tensor; across a prismatic one its tensor) moves as if
+    rigidly attached to the parent. Newton-Euler is
     linear in the parameters, so every force the parent feels and every joint
     force stay exact (Khalil and Dombre's base inertial parameters). What
     reaches a fixed base is dropped: nothing is computed for it.
     """
-    bodies = [Body(bd.mass, bd.h, bd.tensor) for bd in sm.bodies]
+    bodies = list(sm.bodies)
     g = sm.graph
     for i in reversed(range(sm.n)):
         b, p = i + 1, sm.joints[i].parent
         jd = sm.joints[i]
         bd = bodies[b]
         with g.section(sm.link_name(b), "regrouped inertia"):
-            if jd.kind is REV:
-                a = bd.tensor[1][1]
-                moved = Body(bd.mass, (0.0, 0.0, bd.h[2]),
-                             ((a, 0.0, 0.0), (0.0, a, 0.0), (0.0, 0.0, 0.0)))
-                t = bd.tensor
-                rest = Body(0.0, (bd.h[0], bd.h[1], 0.0),
-                            ((t[0][0] - a, t[0][1], t[0][2]), (t[0][1], t[1][1] - a, t[1][2]),
-                             (t[0][2], t[1][2], t[2][2])))
-            else:
-                moved = Body(0.0, ZERO, bd.tensor)
-                rest = Body(bd.mass, bd.h, (ZERO, ZERO, ZERO))
+            moved, rest = jd.model.regroup(bd)
             bodies[b] = rest
-            bodies[p] = bodies[p] + _body_to_parent_const(moved, jd.rot, jd.trans)
+            bodies[p] = bodies[p] + moved.placed(jd.rot, jd.trans)
     return bodies

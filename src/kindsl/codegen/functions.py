@@ -6,35 +6,30 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from kindsl.codegen import vec
 from kindsl.codegen.aba import forward_dynamics_aba
+from kindsl.codegen.coupling import Direct, Out, Space
 from kindsl.codegen.dynamics import (
-    Body,
     DotRows,
-    Kin,
     State,
-    composite_bodies,
+    free_base_dynamics,
     inverse_dynamics,
     joint_space_inertia,
     joint_space_inertia_base,
     ltl,
     ltl_inverse,
-    ltl_solve,
 )
-from kindsl.codegen.kinematics import Chains, homogeneous
-from kindsl.codegen.model import (
-    LinkFrames,
-    SymModel,
-    choose_frames,
-    reframed_for_dynamics,
-    sym_model,
-)
-from kindsl.codegen.vec import V3
+from kindsl.codegen.frames import LinkFrames, choose_frames, reframed_for_dynamics
+from kindsl.codegen.kinematics import Chains, Kin, homogeneous
+from kindsl.codegen.mimic import MimicCoupling
+from kindsl.codegen.symbolic import SymModel, sym_model
 from kindsl.diagnostics import did_you_mean
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, DotLoop, Function, Output
 from kindsl.ir.names import unique_identifiers
-from kindsl.model import JointKind, Robot
+from kindsl.model import Robot
+
+JOINT, COORD, REDUCED = Space.JOINT, Space.COORD, Space.REDUCED
+COORDINATES = ("q", "qd", "qdd", "tau")  # arguments with one entry per coordinate
 
 # M's dot products in base coordinates become a loop (C, C++) from this many entries
 # on: a 25-joint chain's 300 are half of its CRBA code, which then outgrows the caches
@@ -122,9 +117,25 @@ def with_defaults(robot: Robot, requests: Sequence[Request] | None, defaults: bo
     return tuple(dict.fromkeys([*(default_requests(robot) if defaults else ()), *extra]))
 
 
+def coupling_for(robot: Robot) -> Direct:
+    """The coordinates of the robot's functions: the independent ones where joints mimic
+    others (ValueError above DENSE_MAX_COORDS: its forward dynamics need the dense
+    factor), else the joints."""
+    if not any(j.mimic is not None for j in robot.joints):
+        return Direct(robot)
+    if dense_skipped(robot):
+        raise ValueError(f"robot {robot.name} has mimic joints and more than "
+                         f"{DENSE_MAX_COORDS} coordinates: its forward dynamics need "
+                         "the dense L^T L factor, generated only up to that size")
+    return MimicCoupling(robot)
+
+
 class _Builder:
-    def __init__(self, robot: Robot) -> None:
+    """Traces each function of the robot over the coordinates its coupling gives."""
+
+    def __init__(self, robot: Robot, coupling: Direct | None = None) -> None:
         self.robot = robot
+        self.coupling = coupling if coupling is not None else Direct(robot)
         self.n = robot.dof
         self.floating = robot.floating
         self.nv = self.n + (6 if robot.floating else 0)
@@ -191,6 +202,8 @@ class _Builder:
                                    "(N)] in that link's coordinates, 6 per link, base first"),
         }
         size, doc = docs[name]
+        if name in COORDINATES:
+            size, doc = self.coupling.k, self.coupling.coordinate_doc(doc)
         return Arg(name, size, doc), g.inputs(name, size)
 
     def params_arg(self) -> list[Arg]:
@@ -200,29 +213,35 @@ class _Builder:
         return [Arg("params", len(self.robot.params), f"runtime parameters: {names}", "params")]
 
     def function(self, name: str, brief: str, doc: str, g: Graph, args: Sequence[Arg],
-                 outputs: Sequence[Output]) -> Function:
+                 outputs: Sequence[Out]) -> Function:
+        outs = [self.coupling.reduce(g, name, o) for o in outputs]
         if any(a.name == "f_ext" for a in args):  # its title apart from the plain function's
             brief += " with external forces"
-        fn = Function(name, brief, doc, [*args, *self.params_arg()], list(outputs), g,
+        fn = Function(name, brief, doc, [*args, *self.params_arg()], outs, g,
                       pivots=tuple(g.pivots))
         fn.count()
         return fn
 
     def state(self, g: Graph, names: Sequence[str]) -> tuple[list[Arg], State]:
-        args, st = [], State(q=[])
+        """The arguments and their values; q, qd and qdd expanded to the tree's joints
+        (tau stays over the function's coordinates: forward dynamics reads it so)."""
+        args: list[Arg] = []
+        vals: dict[str, list[Any]] = {}
         for nm in names:
-            a, vals = self.arg(g, nm)
+            a, vals[nm] = self.arg(g, nm)
             args.append(a)
-            if nm == "gravity":
-                st.gravity = tuple(vals)
-            elif nm == "f_ext":
-                st.fext = [vals[6 * b:6 * b + 6] for b in range(self.n + 1)]
-            else:
-                setattr(st, nm, vals)
+        grav, fext = vals.get("gravity"), vals.get("f_ext")
+        st = State(q=vals.get("q", []), qd=vals.get("qd"), qdd=vals.get("qdd"),
+                   tau=vals.get("tau"), base_v=vals.get("base_v"), base_a=vals.get("base_a"),
+                   gravity=None if grav is None else (grav[0], grav[1], grav[2]),
+                   fext=None if fext is None else [fext[6 * b:6 * b + 6]
+                                                   for b in range(self.n + 1)])
+        st.q = self.coupling.expand(g, st.q, True)
+        if st.qd is not None:
+            st.qd = self.coupling.expand(g, st.qd, False)
+        if st.qdd is not None:
+            st.qdd = self.coupling.expand(g, st.qdd, False)
         return args, st
-
-    def tau_out(self, name: str, values: Sequence[Any], doc: str) -> Output:
-        return Output(name, self.nv if len(values) == self.nv else self.n, 1, tuple(values), doc)
 
     # -- the functions ------------------------------------------------------------
     def id_fixed(self, fext: bool = False) -> Function:
@@ -232,7 +251,8 @@ class _Builder:
         return self.function("inverse_dynamics" + _sx(fext), "Inverse dynamics (Newton-Euler)",
                              "tau = M(q) qdd + C(q, qd) qd + g(q)"
                              + (" - sum of J^T f_ext" if fext else ""), g, args,
-                             [Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
+                             [Out(Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)"),
+                                  JOINT)])
 
     def id_floating(self, fext: bool = False) -> Function:
         g, sm = self.start()
@@ -241,38 +261,25 @@ class _Builder:
         return self.function(
             "inverse_dynamics" + _sx(fext), "Inverse dynamics with the base acceleration given",
             "The wrench on the base and the joint forces that produce the given motion.",
-            g, args, [Output("base_wrench", 6, 1, tuple(wrench),
-                             "wrench on the base [torque (N m); force (N)], base coordinates, "
-                             "about the base origin"),
-                      Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
+            g, args, [Out(Output("base_wrench", 6, 1, tuple(wrench),
+                                 "wrench on the base [torque (N m); force (N)], base "
+                                 "coordinates, about the base origin")),
+                      Out(Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)"),
+                          JOINT)])
 
     def id_floating_free(self, fext: bool = False) -> Function:
         """The base unactuated: its acceleration follows from the joints' motion."""
         g, sm = self.start()
         args, st = self.state(g, ["q", "qd", "qdd", "base_v", "gravity", *_fx(fext)])
-        p0, tau0 = inverse_dynamics(sm, st)
-        kin = Kin(sm, st.q)
-        ic = composite_bodies(sm, kin)
-        with g.section(sm.link_name(0), "base acceleration"):
-            a0 = solve_body(ic[0], [-x for x in p0])
-        # the base's acceleration seen by each link, and what its subtree needs for it
-        aw: list[V3] = [tuple(a0[:3])] + [vec.ZERO] * self.n
-        av: list[V3] = [tuple(a0[3:])] + [vec.ZERO] * self.n
-        tau = []
-        for i, jd in enumerate(sm.joints):
-            b, p = i + 1, jd.parent
-            with g.section(sm.link_name(b), "joint force"):
-                aw[b] = kin.to_child(i, aw[p])
-                av[b] = kin.to_child(i, vec.sub(av[p], vec.cross(kin.origin(i), aw[p])))
-                fn, ff = ic[b].apply(aw[b], av[b])
-                tau.append(tau0[i] + (fn[2] if jd.kind is JointKind.REVOLUTE else ff[2]))
+        a0, tau = free_base_dynamics(sm, st)
         return self.function(
             "inverse_dynamics_free_base" + _sx(fext), "Inverse dynamics of the free-floating robot",
             "With no wrench on the base: the base acceleration that the joint accelerations "
             "cause, and the joint forces that produce them.",
-            g, args, [Output("base_a", 6, 1, tuple(a0), "base spatial acceleration "
-                             "[angular (rad/s^2); linear (m/s^2)], base coordinates"),
-                      Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)")])
+            g, args, [Out(Output("base_a", 6, 1, tuple(a0), "base spatial acceleration "
+                                 "[angular (rad/s^2); linear (m/s^2)], base coordinates")),
+                      Out(Output("tau", self.n, 1, tuple(tau), "joint forces (N m or N)"),
+                          JOINT)])
 
     def bias(self, kind: str) -> Function:
         g, sm = self.start()
@@ -293,8 +300,9 @@ class _Builder:
         base = (", the base not accelerating. Base rows first: [torque; force] in base "
                 "coordinates." if self.floating else ".")
         return self.function(f"{kind}_terms", what, doc + base,
-                             g, args, [Output(kind[0] if kind == "gravity" else "c", self.nv, 1,
-                                              tuple(vals), "generalised forces (N m or N)")])
+                             g, args, [Out(Output(kind[0] if kind == "gravity" else "c",
+                                                  self.nv, 1, tuple(vals),
+                                                  "generalised forces (N m or N)"), COORD)])
 
     def inertia(self, which: str) -> Function:
         if which == "M" and dense_skipped(self.robot):  # big: the base form (a loop)
@@ -328,7 +336,8 @@ class _Builder:
             out = [x for row in m for x in row]
             fn = self.function("joint_space_inertia", "Joint-space inertia matrix M(q) (CRBA)",
                                f"Symmetric positive definite, row-major.{base}", g, args,
-                               [Output("M", nv, nv, tuple(out), "M(q), row-major")])
+                               [Out(Output("M", nv, nv, tuple(out), "M(q), row-major"),
+                                    COORD, COORD)])
             if rows is not None and len(rows.entries) >= LOOP_MIN_ENTRIES:
                 fn.loop = DotLoop(
                     "M", nv - self.n, tuple(rows.entries),
@@ -342,21 +351,27 @@ class _Builder:
                            "each column's composite force, base coordinates, one row per "
                            "component"))
             return fn
-        lm = ltl(m, g)
+        c = self.coupling
+        lm = ltl(c.reduce_matrix(g, m), g)
         if which == "L":
             out = [x for row in lm for x in row]
             return self.function("inertia_factor", "L^T L factor of M(q)",
-                                 "Lower-triangular L with L^T L = M, keeping the tree's "
-                                 f"sparsity; row-major.{base}", g, args,
-                                 [Output("L", nv, nv, tuple(out), "L, row-major")])
+                                 f"Lower-triangular L with L^T L = M, {c.factor_doc}; "
+                                 f"row-major.{base}", g, args,
+                                 [Out(Output("L", c.kv, c.kv, tuple(out), "L, row-major"),
+                                      REDUCED, REDUCED)])
         inv = ltl_inverse(lm, g)
         out = [x for row in inv for x in row]
         return self.function("inertia_inverse", "Inverse of M(q)",
-                             f"M(q)^-1 from its L^T L factor, row-major.{base}", g, args,
-                             [Output("Minv", nv, nv, tuple(out), "M(q)^-1, row-major")])
+                             f"M(q)^-1 from its {c.factor_word}L^T L factor, row-major.{base}",
+                             g, args, [Out(Output("Minv", c.kv, c.kv, tuple(out),
+                                                  "M(q)^-1, row-major"), REDUCED, REDUCED)])
 
     def fd(self, fext: bool = False) -> Function:
-        """Forward dynamics both ways, CRBA + L^T L and ABA: the one with fewer operations."""
+        """Forward dynamics both ways, CRBA + L^T L and ABA: the one with fewer operations
+        (by the reduced M alone where the coupling breaks the tree)."""
+        if not self.coupling.keeps_tree:
+            return self._fd(fext, aba=False)
         aba = self._fd(fext, aba=True)
         if dense_skipped(self.robot):
             return aba
@@ -368,10 +383,9 @@ class _Builder:
         names = ["q", "qd", *(["base_v"] if self.floating else []), "tau", "gravity",
                  *_fx(fext)]
         args, st = self.state(g, names)
-        tau_in = st.__dict__.pop("tau")
+        assert st.tau is not None and st.gravity is not None and st.qd is not None
         if aba:
-            assert st.gravity is not None and st.qd is not None
-            base_a, qdd = forward_dynamics_aba(sm, st.q, st.qd, tau_in, st.gravity, st.base_v,
+            base_a, qdd = forward_dynamics_aba(sm, st.q, st.qd, st.tau, st.gravity, st.base_v,
                                                st.fext)
             x = [*base_a, *qdd]
             how = "the articulated-body algorithm"
@@ -380,17 +394,14 @@ class _Builder:
                 st.base_a = [0.0] * 6
             wrench, h = inverse_dynamics(sm, st)
             m = joint_space_inertia(sm, st.q, self.floating)
-            lm = ltl(m, g)
-            rhs = [tj - hj for tj, hj in zip(tau_in, h, strict=True)]
-            if self.floating:
-                rhs = [-x for x in wrench] + rhs
-            x = ltl_solve(lm, rhs, g)
-            how = "M and its L^T L factor"
-        outs = [Output("qdd", self.n, 1, tuple(x[-self.n:] if self.n else ()),
-                       "joint accelerations (rad/s^2 or m/s^2)")]
+            x = self.coupling.solve(g, m, h, st.tau, wrench if self.floating else None)
+            how = self.coupling.fd_how
+        k = self.coupling.k
+        outs = [Out(Output("qdd", k, 1, tuple(x[-k:] if k else ()),
+                           "joint accelerations (rad/s^2 or m/s^2)"), REDUCED)]
         if self.floating:
-            outs.insert(0, Output("base_a", 6, 1, tuple(x[:6]), "base spatial acceleration "
-                                  "[angular; linear], base coordinates"))
+            outs.insert(0, Out(Output("base_a", 6, 1, tuple(x[:6]), "base spatial "
+                                      "acceleration [angular; linear], base coordinates")))
         return self.function("forward_dynamics" + _sx(fext), "Forward dynamics",
                              "Accelerations from the applied joint forces: M qdd = tau - C qd - g"
                              + (" (free-floating base, no wrench on it)" if self.floating
@@ -407,8 +418,8 @@ class _Builder:
         return self.function("forward_kinematics", "Poses of every frame in the base frame",
                              "poses[16 k .. 16 k + 15]: 4x4 row-major base_T_frame of frame k "
                              "(the FRAME_ constants), mapping frame to base coordinates.",
-                             g, args, [Output("poses", len(names), 16, tuple(vals),
-                                              "homogeneous transforms, one per frame")])
+                             g, args, [Out(Output("poses", len(names), 16, tuple(vals),
+                                                  "homogeneous transforms, one per frame"))])
 
     def request(self, rq: Request) -> Function:
         g, sm = self.start(shifted=False)
@@ -419,14 +430,15 @@ class _Builder:
             fn = self.function(rq.name, f"Transform {rq.a}_T_{rq.b}",
                                f"4x4 row-major homogeneous transform mapping {rq.b} "
                                f"coordinates to {rq.a} coordinates.", g, args,
-                               [Output("T", 4, 4, tuple(vals), "homogeneous transform")])
+                               [Out(Output("T", 4, 4, tuple(vals), "homogeneous transform"))])
         else:
             jac = ch.jacobian(rq.a, rq.b)
             fn = self.function(rq.name, f"Jacobian {rq.a}_J_{rq.b}",
-                               f"6 x {self.n} geometric Jacobian, rows [angular; linear] of "
-                               f"the origin of {rq.b}, expressed in {rq.a}, row-major.", g,
-                               args, [Output("J", 6, self.n, tuple(x for row in jac for x in row),
-                                             "geometric Jacobian")])
+                               f"6 x {self.coupling.k} geometric Jacobian, rows [angular; "
+                               f"linear] of the origin of {rq.b}, expressed in {rq.a}, "
+                               "row-major.", g, args,
+                               [Out(Output("J", 6, self.n, tuple(x for row in jac for x in row),
+                                           "geometric Jacobian"), cols=JOINT)])
         fn.request = (rq.kind, rq.a, rq.b)
         return fn
 
@@ -437,33 +449,6 @@ def _fx(fext: bool) -> list[str]:
 
 def _sx(fext: bool) -> str:
     return "_fext" if fext else ""
-
-
-def solve_body(body: Body, wrench: list[Any]) -> list[Any]:
-    """[wd; a] with I [wd; a] = wrench for a rigid-body inertia (about its CoM, in closed form)."""
-    m, h, t = body.mass, body.h, body.tensor
-    inv_m = 1.0 / m
-    hh = vec.dot(h, h)
-    ic = vec.sym_m(tuple(tuple(t[a][c] - ((hh if a == c else 0.0) - h[a] * h[c]) * inv_m  # type: ignore[arg-type]
-                               for c in range(3)) for a in range(3)))
-    nt: V3 = tuple(wrench[:3])
-    f: V3 = tuple(wrench[3:])
-    rhs = vec.sub(nt, vec.scale(inv_m, vec.cross(h, f)))
-    wd = _solve3(ic, rhs)
-    a = vec.scale(inv_m, vec.add(f, vec.cross(h, wd)))
-    return [*wd, *a]
-
-
-def _solve3(a: Any, b: V3) -> V3:
-    c00 = a[1][1] * a[2][2] - a[1][2] * a[2][1]
-    c01 = a[1][2] * a[2][0] - a[1][0] * a[2][2]
-    c02 = a[1][0] * a[2][1] - a[1][1] * a[2][0]
-    inv_det = 1.0 / (a[0][0] * c00 + a[0][1] * c01 + a[0][2] * c02)
-    c11 = a[0][0] * a[2][2] - a[0][2] * a[2][0]
-    c12 = a[0][1] * a[2][0] - a[0][0] * a[2][1]
-    c22 = a[0][0] * a[1][1] - a[0][1] * a[1][0]
-    adj = ((c00, c01, c02), (c01, c11, c12), (c02, c12, c22))  # symmetric a: cofactors symmetric
-    return vec.scale(inv_det, vec.mv(adj, b))
 
 
 def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
@@ -496,16 +481,8 @@ def count_functions(robot: Robot, requests: Sequence[Request] | None = None,
 def _steps(robot: Robot, requests: Sequence[Request] | None
            ) -> list[tuple[str, Callable[[], Function]]]:
     """Each function's name and how to trace it, in the order of the generated code."""
-    b = _Builder(robot)
+    b = _Builder(robot, coupling_for(robot))
     dense = not dense_skipped(robot)
-    if any(j.mimic is not None for j in robot.joints):  # coupled: kindsl.codegen.mimic
-        from kindsl.codegen.mimic import CoupledBuilder
-
-        if not dense:
-            raise ValueError(f"robot {robot.name} has mimic joints and more than "
-                             f"{DENSE_MAX_COORDS} coordinates: its forward dynamics need "
-                             "the dense L^T L factor, generated only up to that size")
-        b = CoupledBuilder(robot)
     steps: list[tuple[str, Callable[[], Function]]] = [("inverse_dynamics",
                                                        b.id_floating if b.floating else b.id_fixed)]
     if b.floating:

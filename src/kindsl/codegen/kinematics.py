@@ -1,15 +1,82 @@
-"""Poses and Jacobians for tracing: chains walked from the nearest common ancestor link."""
+"""Kinematics for tracing: each joint's transform between parent and child (Kin), and
+poses and Jacobians along chains walked from the nearest common ancestor link."""
 
 from __future__ import annotations
 
-from typing import Any
-
 from kindsl.codegen import vec
-from kindsl.codegen.dynamics import REV, Kin
+from kindsl.codegen.inertia import Body
+from kindsl.codegen.joints import CosSin
+from kindsl.codegen.symbolic import SymModel
 from kindsl.codegen.vec import M3, V3, ZERO
+from kindsl.ir.graph import Num
 
 I3: M3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 Pose = tuple[M3, V3]  # (R(ref <- frame), origin in ref coordinates)
+
+
+class Kin:
+    """Per-joint sin/cos and transforms between parent and child links."""
+
+    def __init__(self, sm: SymModel, q: list[Num]) -> None:
+        self.sm, self.q = sm, q
+        self.cs = _JointTrig(sm, q)
+
+    def to_child(self, i: int, x: V3) -> V3:
+        jd = self.sm.joints[i]
+        y = vec.mtv(jd.rot, x)
+        return jd.model.to_child(self.cs[i], y)
+
+    def to_joint(self, i: int, x: V3) -> V3:
+        """A parent-frame vector in joint i's frame (before the joint's own motion)."""
+        return vec.mtv(self.sm.joints[i].rot, x)
+
+    def from_joint(self, i: int, x: V3) -> V3:
+        return vec.mv(self.sm.joints[i].rot, x)
+
+    def to_parent(self, i: int, x: V3) -> V3:
+        jd = self.sm.joints[i]
+        return vec.mv(jd.rot, jd.model.to_joint(self.cs[i], x))
+
+    def rot_to_parent(self, i: int) -> M3:
+        """R(parent <- child) as a matrix."""
+        jd = self.sm.joints[i]
+        return jd.model.rotation(jd.rot, self.cs[i])
+
+    def origin(self, i: int) -> V3:
+        """The child's origin in parent coordinates."""
+        jd = self.sm.joints[i]
+        return jd.model.origin(jd.rot, jd.trans, self.q[i])
+
+    def body_to_parent(self, i: int, body: Body) -> Body:
+        """A body given in joint i's child frame, expressed in its parent's frame."""
+        jd = self.sm.joints[i]
+        cs = self.cs[i]
+        t = jd.model.to_joint_matrix(cs, body.tensor)
+        h = jd.model.to_joint(cs, body.h)
+        return Body(body.mass, h, t).rotated(jd.rot).translated(self.origin(i))
+
+    def matrix_to_parent(self, i: int, m: M3, sym: bool) -> M3:
+        """Q m Q^T with Q = R(parent <- child); `sym`: m symmetric, built from one triangle."""
+        jd = self.sm.joints[i]
+        m = jd.model.to_joint_matrix(self.cs[i], m)
+        out = vec.mm(vec.mm(jd.rot, m), vec.transpose(jd.rot))
+        return vec.sym_m(out) if sym else out
+
+
+class _JointTrig:
+    """Joint i's (cos, sin) of its angle, made at its first use: an offset's angle addition
+    then sits beside the code that reads it, not all at the top."""
+
+    def __init__(self, sm: SymModel, q: list[Num]) -> None:
+        self.sm, self.q = sm, q
+        self._made: dict[int, CosSin] = {}
+
+    def __getitem__(self, i: int) -> CosSin:
+        if i not in self._made:
+            sm, jd = self.sm, self.sm.joints[i]
+            self._made[i] = jd.model.cos_sin(sm.graph, self.q[i], jd.zoff, sm.link_name(i + 1),
+                                             sm.robot.joints[i].name)
+        return self._made[i]
 
 
 class Chains:
@@ -44,10 +111,7 @@ class Chains:
             i = b - 1
             with g.section(self.sm.link_name(b), f"pose in {self.sm.link_name(ref)}"):
                 jd = self.sm.joints[i]
-                rc = vec.mm(rp, jd.rot)
-                if jd.kind is REV:
-                    c, s = self.kin.cs[i]
-                    rc = vec.mm(rc, ((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
+                rc = jd.model.rotation(vec.mm(rp, jd.rot), self.kin.cs[i])
                 pc = vec.add(pp, vec.mv(rp, self.kin.origin(i)))
             rp, pp = self._cache[(ref, b)] = rc, pc
         return rp, pp
@@ -65,7 +129,7 @@ class Chains:
         rb, pb = self.frame_pose(ref, b)
         return vec.mm(vec.transpose(ra), rb), vec.mtv(ra, vec.sub(pb, pa))
 
-    def jacobian(self, a: str, b: str) -> list[list[Any]]:
+    def jacobian(self, a: str, b: str) -> list[list[Num]]:
         """A_J_B (6 x n): rows [angular; linear] of frame B's origin relative to frame A,
         in A coordinates (kindsl.algorithms.jacobian): a joint above B only moves B about
         its axis, one above A only moves A (B the opposite way as seen from A), joints
@@ -75,24 +139,21 @@ class Chains:
         ra, _ = self.frame_pose(ref, a)
         _, pb = self.frame_pose(ref, b)
         n = self.sm.n
-        cols: list[list[Any]] = [[0.0] * 6 for _ in range(n)]
+        cols: list[list[Num]] = [[0.0] * 6 for _ in range(n)]
         for sign, link in ((1.0, lb), (-1.0, la)):  # B's chain, then A's
             path = self.ancestors(link)
             for c in path[: path.index(ref)]:
                 i = c - 1
                 rc, pc = self.link_pose(ref, c)
                 z = (rc[0][2], rc[1][2], rc[2][2])
-                if self.sm.joints[i].kind is REV:
-                    col = (*z, *vec.cross(z, vec.sub(pb, pc)))
-                else:
-                    col = (0.0, 0.0, 0.0, *z)
-                cols[i] = [*vec.mtv(ra, col[:3]), *vec.mtv(ra, col[3:])]
+                ang, lin = self.sm.joints[i].model.jacobian_column(z, pb, pc)
+                cols[i] = [*vec.mtv(ra, ang), *vec.mtv(ra, lin)]
                 if sign < 0.0:  # a constant zero stays +0.0
                     cols[i] = [x if isinstance(x, float) and x == 0.0 else -x for x in cols[i]]
         return [[cols[j][r] for j in range(n)] for r in range(6)]
 
 
-def homogeneous(p: Pose) -> list[Any]:
+def homogeneous(p: Pose) -> list[Num]:
     """Row-major 4x4 of a pose."""
     r, t = p
     return [r[0][0], r[0][1], r[0][2], t[0], r[1][0], r[1][1], r[1][2], t[1],

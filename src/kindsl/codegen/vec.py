@@ -80,3 +80,28 @@ def rz_m(c: Any, s: Any, m: M3) -> M3:
 def sym_m(m: M3) -> M3:
     """The symmetric matrix from m's upper triangle (so each entry is built once)."""
     return ((m[0][0], m[0][1], m[0][2]), (m[0][1], m[1][1], m[1][2]), (m[0][2], m[1][2], m[2][2]))
+
+
+def madd(a: M3, b: M3) -> M3:
+    return ((a[0][0] + b[0][0], a[0][1] + b[0][1], a[0][2] + b[0][2]),
+            (a[1][0] + b[1][0], a[1][1] + b[1][1], a[1][2] + b[1][2]),
+            (a[2][0] + b[2][0], a[2][1] + b[2][1], a[2][2] + b[2][2]))
+
+
+def msub(a: M3, b: M3) -> M3:
+    return ((a[0][0] - b[0][0], a[0][1] - b[0][1], a[0][2] - b[0][2]),
+            (a[1][0] - b[1][0], a[1][1] - b[1][1], a[1][2] - b[1][2]),
+            (a[2][0] - b[2][0], a[2][1] - b[2][1], a[2][2] - b[2][2]))
+
+
+def skew(r: V3) -> M3:
+    """[r]x, so that skew(r) v = r x v."""
+    return ((0.0, -r[2], r[1]), (r[2], 0.0, -r[0]), (-r[1], r[0], 0.0))
+
+
+def outer(a: V3, b: V3, s: Any) -> M3:
+    """(s a) b^T."""
+    sa = scale(s, a)
+    return ((sa[0] * b[0], sa[0] * b[1], sa[0] * b[2]),
+            (sa[1] * b[0], sa[1] * b[1], sa[1] * b[2]),
+            (sa[2] * b[0], sa[2] * b[1], sa[2] * b[2]))

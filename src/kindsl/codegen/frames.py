@@ -1,149 +1,30 @@
-"""A robot's constant data over the IR: model values folded, runtime parameters as inputs."""
+"""Link frames for the dynamics, chosen per link for sparse joint placements.
+
+Joint-space results (joint forces, M, joint accelerations) do not depend on where a
+link's frame sits on its joint axis or how it is turned about it: the two freedoms
+Denavit-Hartenberg frames use. The dynamics choose both per link for sparse joint
+placements: fewer terms in every transform. The base never moves (its wrench and
+accelerations are outputs in its frame), and named frames keep their links' frames.
+"""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field, replace
-from typing import Any
+from dataclasses import dataclass, replace
 
 from kindsl.codegen import vec
+from kindsl.codegen.dynamics import regrouped_bodies
+from kindsl.codegen.inertia import Body
+from kindsl.codegen.symbolic import JointData, SymModel, sym_model
+from kindsl.codegen.turns import cos_sin, nonzero, snap_rot, turn_cols, turn_rows
 from kindsl.codegen.vec import M3, V3
 from kindsl.ir import Graph, snap
-from kindsl.model import JointKind, Pose, Robot, evaluate
+from kindsl.ir.pairs import link_pairs
+from kindsl.model import Robot
 
-
-class _Ops:
-    def __init__(self, g: Graph) -> None:
-        self.sin, self.cos, self.sqrt = g.sin, g.cos, g.sqrt
-
-
-@dataclass(frozen=True)
-class JointData:
-    kind: JointKind
-    parent: int  # parent link index (0 = base)
-    rot: M3  # R(parent <- joint frame)
-    trans: V3  # joint frame origin in parent coordinates
-    # cos and sin of a constant that a revolute joint's rotation adds to q: the child is
-    # at rot Rz(offset + q), which lets rot be sparse (the theta of Denavit-Hartenberg)
-    zoff: tuple[float, float] = (1.0, 0.0)
-
-
-@dataclass(frozen=True)
-class BodyData:
-    """Inertia about the link origin, link axes: mass, first moment h = m c, tensor."""
-
-    mass: Any
-    h: V3
-    tensor: M3
-
-
-@dataclass(frozen=True)
-class FrameData:
-    name: str
-    link: int
-    rot: M3  # R(link <- frame)
-    trans: V3
-
-
-@dataclass
-class SymModel:
-    robot: Robot
-    graph: Graph
-    joints: list[JointData]
-    bodies: list[BodyData]
-    frames: dict[str, FrameData]
-    shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
-    dyn_bodies: list[Any] | None = None  # inertial parameters for dynamics, if not regrouped
-    turn: list[float] = field(default_factory=list)  # link axes turned about z (dynamics)
-
-    def __post_init__(self) -> None:
-        if not self.shift:
-            self.shift = [0.0] * (len(self.joints) + 1)
-        if not self.turn:
-            self.turn = [0.0] * (len(self.joints) + 1)
-
-    def local_wrench(self, b: int, fe: list[Any]) -> tuple[V3, V3]:
-        """A wrench [n; f] given in link b's own frame, in the frame the dynamics use for
-        it (origin slid by shift[b], axes turned by turn[b]): (moment, force)."""
-        n, f = tuple(fe[:3]), tuple(fe[3:6])
-        d = self.shift[b]
-        if d != 0.0:  # moment about the slid origin: n - (d z) x f
-            n = (n[0] + d * f[1], n[1] - d * f[0], n[2])
-        if self.turn[b] != 0.0:
-            c, s = _cos_sin(self.turn[b])
-            n, f = vec.rzt(c, s, n), vec.rzt(c, s, f)
-        return n, f
-
-    @property
-    def n(self) -> int:
-        return len(self.joints)
-
-    def link_name(self, b: int) -> str:
-        return self.robot.links[b].name
-
-    def frame(self, name: str) -> FrameData:
-        if name not in self.frames:
-            name = self.robot.frame(name).name  # KeyError if unknown
-        return self.frames[name]
-
-
-# A constant rotation this close to a signed permutation is taken as one: URDF
-# exporters write pi/2 to 11 digits (hyq: 4.9e-12 off), and the terms those
-# near-zero entries add cost operations for a change of 1e-11 in the results.
-ROT_SNAP_TOL = 1e-10
-
-
-def snap_rotation(r: M3) -> M3:
-    """r itself, or the signed permutation matrix within ROT_SNAP_TOL of it."""
-    if not all(isinstance(x, float) for row in r for x in row):
-        return r
-    out = tuple(tuple(0.0 if abs(x) <= ROT_SNAP_TOL else (1.0 if abs(x - 1.0) <= ROT_SNAP_TOL
-                      else (-1.0 if abs(x + 1.0) <= ROT_SNAP_TOL else x)) for x in row)
-                for row in r)
-    perm = all(sorted(abs(x) for x in row) == [0.0, 0.0, 1.0] for row in out) and \
-        all(sum(abs(out[a][c]) for a in range(3)) == 1.0 for c in range(3))
-    return out if perm else r  # type: ignore[return-value]
-
-
-def _pose(pose: Pose, env: dict[str, Any], ops: Any) -> tuple[M3, V3]:
-    rot = pose.rotation
-    r = tuple(tuple(evaluate(x, env, ops) for x in row) for row in rot)
-    t = tuple(evaluate(x, env, ops) for x in pose.translation)
-    return snap_rotation(r), t  # type: ignore[arg-type]
-
-
-def sym_model(robot: Robot, g: Graph) -> SymModel:
-    """Model values as IR scalars: constants fold, parameters are inputs `params[k]`."""
-    ops = _Ops(g)
-    env: dict[str, Any] = {p.name: g.input("params", k) for k, p in enumerate(robot.params)}
-    joints = []
-    for j in robot.joints:
-        with g.section(j.child, "model"):
-            r, t = _pose(j.placement, env, ops)
-            joints.append(JointData(j.kind, robot.link_index(j.parent), r, t))
-    bodies = []
-    for lk in robot.links:
-        with g.section(lk.name, "model"):
-            m = evaluate(lk.inertia.mass, env, ops)
-            c = tuple(evaluate(x, env, ops) for x in lk.inertia.com)
-            tensor = tuple(tuple(evaluate(x, env, ops) for x in row) for row in lk.inertia.tensor)
-            bodies.append(BodyData(m, vec.scale(m, c), vec.sym_m(tensor)))  # type: ignore[arg-type]
-    frames = {}
-    for f in robot.frames():
-        r, t = _pose(f.pose, env, ops)
-        frames[f.name] = FrameData(f.name, robot.link_index(f.link), r, t)
-    return SymModel(robot, g, joints, bodies, frames)
-
-
-# -- link frames for the dynamics -------------------------------------------------------
-#
-# Joint-space results (joint forces, M, joint accelerations) do not depend on where a
-# link's frame sits on its joint axis or how it is turned about it: the two freedoms
-# Denavit-Hartenberg frames use. The dynamics choose both per link for sparse joint
-# placements: fewer terms in every transform. The base never moves (its wrench and
-# accelerations are outputs in its frame), and named frames keep their links' frames.
+Counter = Callable[["LinkFrames"], int]  # an op count of a function traced in these frames
 
 
 @dataclass(frozen=True)
@@ -162,51 +43,10 @@ class LinkFrames:
         return LinkFrames(tuple(shift), self.turn)
 
 
-def _nonzero(x: Any) -> bool:
-    return not isinstance(x, float) or x != 0.0
-
-
-def _cos_sin(angle: float) -> tuple[float, float]:
-    return snap(math.cos(angle)), snap(math.sin(angle))
-
-
 def _tidy(v: tuple[float, ...]) -> tuple[float, ...]:
     """Rounding left by a turn (1e-17 where a zero was made) set back to 0."""
     top = max((abs(x) for x in v), default=0.0)
     return tuple(0.0 if abs(x) <= 1e-13 * top else x for x in v)
-
-
-def _turn_cols(c: float, s: float, r: M3) -> M3:
-    """r Rz(a): each row's x and y turned as vec.rzt turns a vector."""
-    return tuple(vec.rzt(c, s, row) for row in r)  # type: ignore[return-value]
-
-
-def _turn_rows(c: float, s: float, r: M3) -> M3:
-    """Rz(a)^T r = (r^T Rz(a))^T: r's rows seen from axes turned by a about z."""
-    return vec.transpose(_turn_cols(c, s, vec.transpose(r)))
-
-
-def _snap_rot(r: M3) -> M3:
-    return tuple(tuple(snap(x) for x in row) for row in r)  # type: ignore[return-value]
-
-
-def _absorb_z(r: M3) -> tuple[M3, tuple[float, float]]:
-    """r = r1 Rz(b) with r1's bottom-left entry zero (r1 = Rz(phi) Rx(alpha)): a revolute
-    joint adds b to its angle and applies r1, which has two zeros more than a full
-    rotation. r itself where that saves nothing."""
-    def nnz(m: M3) -> int:
-        return sum(map(_nonzero, (x for row in m for x in row)))
-
-    best, off = r, (1.0, 0.0)
-    # the bottom-left zero; or, for an axis along the parent's z (r = Rz(phi) diag(1,
-    # +-1, +-1)), r1 = diag(1, +-1, +-1)
-    for b in (math.atan2(r[2][0], r[2][1]), math.atan2(r[1][0], r[0][0]),
-              -math.atan2(r[1][0], r[0][0])):
-        c, s = _cos_sin(b)
-        r1 = _snap_rot(_turn_cols(c, -s, r))
-        if nnz(r1) < nnz(best):
-            best, off = r1, (c, s)
-    return best, off
 
 
 def _placements(sm: SymModel, d: tuple[float, ...]) -> list[V3]:
@@ -233,7 +73,7 @@ class _NoGraph:
 def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
     """The model with every link in the frame `fr` gives it (constants only)."""
     ts = _placements(sm, fr.shift)
-    cs = [_cos_sin(a) for a in fr.turn]
+    cs = [cos_sin(a) for a in fr.turn]
     joints = []
     for i, jd in enumerate(sm.joints):
         b, p = i + 1, jd.parent
@@ -251,13 +91,11 @@ def _joint_rotation(jd: JointData, parent: tuple[float, float], child: tuple[flo
     """A joint's constant rotation and angle offset (zoff) with its parent's and its
     child's axes turned by these (cos, sin)."""
     (cp, sp), (cb, sb) = parent, child
-    rot = _snap_rot(_turn_cols(cb, sb, _turn_rows(cp, sp, jd.rot)))
-    if jd.kind is JointKind.REVOLUTE:
-        return _absorb_z(rot)
-    return rot, (1.0, 0.0)
+    rot = snap_rot(turn_cols(cb, sb, turn_rows(cp, sp, jd.rot)))
+    return jd.model.split_rotation(rot)
 
 
-def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
+def _body_in_frame(bd: Body, shift: float, turn: float) -> Body:
     """A link's inertia with its origin slid `shift` along z and its axes turned `turn`
     about it (bd itself where both are 0)."""
     m = bd.mass
@@ -274,21 +112,19 @@ def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
                         for c in range(3)) for a in range(3))  # type: ignore[assignment]
         h = (h[0], h[1], snap(h[2] + m * z))
     if turn != 0.0:
-        c, s = _cos_sin(turn)
+        c, s = cos_sin(turn)
         h = _tidy(vec.rzt(c, s, h))  # type: ignore[assignment]
         flat = _tidy(tuple(x for row in vec.rz_m(c, -s, t) for x in row))
         t = vec.sym_m((flat[0:3], flat[3:6], flat[6:9]))  # type: ignore[arg-type]
-    return bd if (m, h, t) == (bd.mass, bd.h, bd.tensor) else BodyData(m, h, t)
+    return bd if (m, h, t) == (bd.mass, bd.h, bd.tensor) else Body(m, h, t)
 
 
 def _cost(sm: SymModel, fr: LinkFrames) -> int:
     """Non-zero joint offsets (weight 2: a cross product term each way), rotation entries
     (2, or 1 for +-1: each is a term in every transform), angle offsets off the right
     angles (2) and non-zero inertial parameters once regrouped."""
-    from kindsl.codegen.dynamics import regrouped_bodies
-
     moved = _reframed(sm, fr)
-    cost = 2 * sum(_nonzero(x) for jd in moved.joints for x in jd.trans)
+    cost = 2 * sum(nonzero(x) for jd in moved.joints for x in jd.trans)
     for jd in moved.joints:
         cost += sum(0 if x == 0.0 else (1 if abs(x) == 1.0 else 2) for row in jd.rot for x in row)
         cost += 2 * (jd.zoff[0] * jd.zoff[1] != 0.0)
@@ -296,7 +132,7 @@ def _cost(sm: SymModel, fr: LinkFrames) -> int:
                      sm.frames)
     for bd in regrouped_bodies(probe)[1:]:
         t = bd.tensor
-        cost += sum(_nonzero(x) for x in (bd.mass, *bd.h, t[0][0], t[0][1], t[0][2], t[1][1],
+        cost += sum(nonzero(x) for x in (bd.mass, *bd.h, t[0][0], t[0][1], t[0][2], t[1][1],
                                           t[1][2], t[2][2]))
     return cost
 
@@ -313,7 +149,7 @@ def _search_shifts(sm: SymModel, turn: tuple[float, ...]) -> LinkFrames:
     fr = LinkFrames((0.0,) * (n + 1), turn)
     d = [0.0] * (n + 1)
     best = _cost(sm, fr)
-    cs = [_cos_sin(a) for a in turn]
+    cs = [cos_sin(a) for a in turn]
     for _ in range(3):
         improved = False
         for b in range(1, n + 1):
@@ -408,8 +244,6 @@ def _leaf_groups(sm: SymModel) -> list[tuple[int, ...]]:
     mirror: turned alike they keep one shape, so that their code still pairs. A leaf
     paired with a link that is not one stays as it is: its pairs save more than a
     turn's few operations."""
-    from kindsl.ir.pairs import link_pairs
-
     parents = {jd.parent for jd in sm.joints}
     leaves = [b for b in range(1, sm.n + 1) if b not in parents]
     index = sm.robot.link_index
@@ -427,8 +261,8 @@ def _leaf_groups(sm: SymModel) -> list[tuple[int, ...]]:
     return groups
 
 
-def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Any,
-                 guard: Any) -> LinkFrames:
+def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Counter,
+                 guard: Counter) -> LinkFrames:
     """A leaf's turn about its axis moves no other link: each leaf (with its mirror, as
     one) tries the turns that zero one of its inertial parameters, kept where `count`
     goes down and `guard` does not go up."""
@@ -459,7 +293,7 @@ def _mirror_offset(sm: SymModel, fr: LinkFrames, b: int, m: int) -> LinkFrames:
     zeroes stays zero, and the two limbs' code keeps one shape, which pairs."""
     def sign(f: LinkFrames, k: int) -> float:
         jd = sm.joints[k - 1]
-        _, (co, so) = _joint_rotation(jd, _cos_sin(f.turn[jd.parent]), _cos_sin(f.turn[k]))
+        _, (co, so) = _joint_rotation(jd, cos_sin(f.turn[jd.parent]), cos_sin(f.turn[k]))
         return math.copysign(1.0, math.atan2(so, co)) if co * so != 0.0 else 0.0
 
     want = sign(fr, b)
@@ -480,8 +314,8 @@ def _no_guard(fr: LinkFrames) -> int:
 SHIFT_SEARCH_UP_TO = 100
 
 
-def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
-                  guard: Any = _no_guard, leaf_turns_up_to: int = 50,
+def choose_frames(robot: Robot, count: Counter, exhaustive_up_to: int = 12,
+                  guard: Counter = _no_guard, leaf_turns_up_to: int = 50,
                   shift_search_up_to: int = SHIFT_SEARCH_UP_TO) -> LinkFrames:
     """Link frames for the dynamics: the shift heuristic with and without the
     Denavit-Hartenberg turns, whichever gives `count(frames)` (the op count of inverse
@@ -491,8 +325,6 @@ def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
     and keep what pays. The leaf turns cost a count per candidate: 1.2 s on a 25-joint
     tree, 5 s on a 50-joint one, for 2-3% fewer operations. Above `shift_search_up_to`
     joints only the turns are tried, shifts all 0."""
-    from kindsl.ir import Graph
-
     sm = sym_model(robot, Graph())
     if not _constant(sm):
         return LinkFrames.none(robot.dof)
