@@ -26,6 +26,22 @@ def test_folding_rules() -> None:
     assert snap(1.0 + 1e-16) == 1.0 and snap(0.3) == 0.3
 
 
+def test_constants_of_a_sum_meet() -> None:
+    g = Graph()
+    x, y = g.input("q", 0), g.input("q", 1)
+    c = 0.41 * g.cos(x)
+    assert 0.2755 - c - 0.2755 == -c  # the Jacobian line of issue 16, item 24
+    assert (0.5 + y) - 0.25 == 0.25 + y
+    assert (y - 0.5) - 0.25 == y - 0.75
+    assert 1.0 - (0.25 - y) == 0.75 + y
+    assert 1.0 - (0.25 + y) == 0.75 - y
+    assert (0.3 - y) + 0.2 == (0.3 + 0.2) - y  # one constant, added at generation
+    assert 0.1 + (y - 0.3) == y - (0.3 - 0.1)
+    with g.exact():  # as written: two constants stay two
+        kept = (y - 0.5) - 0.25
+    assert g.op[kept.i] == "sub" and g.op[kept.args_first()] == "sub"
+
+
 def test_hash_consing_and_commutativity() -> None:
     g = Graph()
     x, y = g.input("q", 0), g.input("q", 1)

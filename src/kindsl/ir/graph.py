@@ -2,7 +2,7 @@
 
 A `Sym` is a handle on a node of a `Graph`; constants stay plain Python floats
 until they meet a symbol. Every operation folds what it can (constants, x*0,
-x*1, x+0, -(-x), constant reassociation, negations pushed into subtractions)
+x*1, x+0, -(-x), constants of a sum added into one, negations pushed into subtractions)
 and is looked up in a table keyed by (op, args), so an expression built twice
 exists once. Nodes are created after their arguments, so node order is a
 topological order and no traversal needs recursion.
@@ -209,12 +209,12 @@ class Graph:
             return self.sub(b, self._arg(a, 0))
         if self._exact:
             return self._binary("add", a, b)
-        # constant reassociation: c1 + (c2 + x) -> (c1 + c2) + x
         if not isinstance(a, Sym) or not isinstance(b, Sym):
             c: Any = a if not isinstance(a, Sym) else b
             x: Any = b if not isinstance(a, Sym) else a
-            if self.op[x.i] == "add" and self.op[x.args_first()] == "const":
-                return self.add(float(c) + self.payload[x.args_first()], self._arg(x, 1))
+            folded = self._meet_constant(float(c), x, 1.0)
+            if folded is not None:
+                return folded
         f = self._factor(a, b)
         if f is not None:
             return self.mul(f[0], self.add(f[1], f[2]))
@@ -222,6 +222,29 @@ class Graph:
         if like is not None:
             return like
         return self._binary("add", a, b)
+
+    def _const_term(self, x: Sym) -> tuple[float, Any, float] | None:
+        """x as k + s*y (a sum with a constant term k, s = +-1): (k, y, s), else None."""
+        op, args = self.op[x.i], self.args[x.i]
+        if op not in ("add", "sub"):
+            return None
+        if self.op[args[0]] == "const":  # c + y (constants sort first) or c - y
+            return float(self.payload[args[0]]), self._sym(args[1]), 1.0 if op == "add" else -1.0
+        if op == "sub" and self.op[args[1]] == "const":  # y - c
+            return -float(self.payload[args[1]]), self._sym(args[0]), 1.0
+        return None
+
+    def _meet_constant(self, c: float, x: Sym, sign: float) -> Num | None:
+        """c + sign*x where x = k + s*y: (c + sign*k) + sign*s*y, the two constants added
+        at generation (one rounding, as c + k at run time), or None where x has no
+        constant term."""
+        if self._exact:
+            return None
+        t = self._const_term(x)
+        if t is None:
+            return None
+        k, y, s = t
+        return self.add(c + sign * k, y) if sign * s > 0 else self.sub(c + sign * k, y)
 
     def _factor(self, a: Any, b: Any) -> tuple[float, Any, Any] | None:
         """c*x and c*y with the same constant c: (c, x, y), so that c*(x + y) saves a product."""
@@ -257,9 +280,14 @@ class Graph:
                 return a
             if b < 0.0:
                 return self.add(a, -b)
-            return self._binary("sub", a, b)
-        if not isinstance(a, Sym) and snap(a) == 0.0:
-            return self.neg(b)
+            folded = self._meet_constant(-b, a, 1.0)
+            return self._binary("sub", a, b) if folded is None else folded
+        if not isinstance(a, Sym):
+            if snap(a) == 0.0:
+                return self.neg(b)
+            folded = self._meet_constant(float(a), b, -1.0)
+            if folded is not None:
+                return folded
         if isinstance(a, Sym) and a.i == b.i:
             return 0.0
         if self._op(b) == "neg":
