@@ -280,6 +280,7 @@ class Graph:
                 return a
             if b < 0.0:
                 return self.add(a, -b)
+            assert isinstance(a, Sym)  # two constants returned above
             folded = self._meet_constant(-b, a, 1.0)
             return self._binary("sub", a, b) if folded is None else folded
         if not isinstance(a, Sym):
