@@ -26,6 +26,7 @@ import os
 import subprocess
 import sys
 import sysconfig
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
@@ -45,6 +46,7 @@ from kindsl.ir.function import PIVOT, Function
 from kindsl.ir.names import sanitize
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
+from kindsl.progress import Progress
 
 _LOADED: dict[str, ModuleType] = {}
 _GIL_CHECK = "static int kindsl_gil_held(void) { return PyGILState_Check(); }\n"
@@ -271,16 +273,36 @@ def _status_helper(fn: Function, name: str) -> list[str]:
 
 def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: str,
            flags: Sequence[str], cc: str, toolchain: str, root: Path, verbose: bool) -> Path:
+    """Trace, print and compile, showing the steps on a terminal (a floating-base robot's
+    first build takes tens of seconds; later calls load it from the cache)."""
+    progress = Progress()
+    progress.note(f"kindsl.compile: building {robot.name}'s dynamics, once: the module is "
+                  f"cached in {root}")
+    t0 = time.perf_counter()
+    try:
+        out = _build_steps(robot, reqs, backend, opt, flags, cc, toolchain, root, verbose,
+                           progress)
+    except BaseException:
+        progress.done()
+        raise
+    progress.note(f"kindsl.compile: {robot.name} built in {time.perf_counter() - t0:.0f} s "
+                  f"({out})")
+    return out
+
+
+def _build_steps(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: str,
+                 flags: Sequence[str], cc: str, toolchain: str, root: Path, verbose: bool,
+                 progress: Progress) -> Path:
     from kindsl.backends.python import render
 
-    fns = build_functions(robot, reqs)
+    fns = build_functions(robot, reqs, progress)
     options = GenerateOptions(requests=reqs, model_path=robot.source)
     package = f"{sanitize(robot.name.lower())}_dynamics"
     stub = render(robot, fns, "stub.pyi.j2", options, code=False, compiled=backend == "c")
     if backend == "python":
         files = {f"{package}.py": render(robot, fns, "module.py.j2", options)}
     else:
-        c_files = generate_files(robot, "c", options, functions=fns)
+        c_files = generate_files(robot, "c", options, progress, functions=fns)
         files = {name: c_files[name] for name in (f"{package}.h", f"{package}.c")}
         files["batch.h"] = "\n".join(batch_declarations(fns, robot)) + "\n"
         files["batch.c"] = batch_source(fns, robot, package)
@@ -300,6 +322,7 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
     tmp = kcache.private(out)
     write_files(files, tmp)
     if backend == "c":
+        progress(f"compiling with {cc} {opt}")
         _compile_extension(fns, robot, tmp, ext, package, opt, flags, cc, verbose)
     return kcache.publish(tmp, out)
 

@@ -87,25 +87,6 @@ def _requests(args: argparse.Namespace, robot: Any) -> list[Any] | None:
     return out
 
 
-class _Progress:
-    """One updating line on a terminal; nothing when stderr is not one."""
-
-    def __init__(self, enabled: bool) -> None:
-        self.enabled = enabled and sys.stderr.isatty()
-        self.count = 0
-
-    def __call__(self, step: str) -> None:
-        if self.enabled:
-            self.count += 1
-            sys.stderr.write(f"\r\033[K[{self.count}] {step}")
-            sys.stderr.flush()
-
-    def done(self) -> None:
-        if self.enabled:
-            sys.stderr.write("\r\033[K")
-            sys.stderr.flush()
-
-
 def big_model_note(robot: Any, default_requests: bool) -> str:
     """What a big model's code leaves out (kindsl.codegen.functions' size limits), or ''."""
     from kindsl.codegen.functions import (
@@ -158,6 +139,7 @@ def run(args: argparse.Namespace) -> int:
     from kindsl.diagnostics import KindslError
     from kindsl.loader import load
     from kindsl.outputs import OutputError, write_folder
+    from kindsl.progress import Progress
 
     if not args.output and not args.stats:
         return _error("give an output folder (-o DIR) or --stats")
@@ -175,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
     note = big_model_note(robot, requests is None)
     if note:
         print(f"kindsl generate: note: {note}", file=sys.stderr)
-    progress = _Progress(not args.quiet)
+    progress = Progress(not args.quiet)
     try:
         files = None
         if not args.output:  # counts only: no graph kept
