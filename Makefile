@@ -15,11 +15,15 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
+# The demo times a fixed subset, three functions of one robot (not all that `make bench`
+# times): Pinocchio's side is compiled from its headers, tens of seconds per function.
+DEMO_FUNCTIONS := rnea,crba,aba
+
 demo: $(STAMP)
 	$(BIN)/kindsl check examples/hyq/test_hyq.kindsl
 	$(BIN)/kindsl info examples/hyq/test_hyq.kindsl
 	$(BIN)/kindsl generate examples/hyq/test_hyq.kindsl --target cpp -o out/demo/hyq --quiet
-	$(BIN)/kindsl bench ex-hyq --no-native --out out/demo/bench
+	$(BIN)/kindsl bench ex-hyq --no-native --functions $(DEMO_FUNCTIONS) --out out/demo/bench
 
 test: $(STAMP)
 	bash scripts/ensure-octave.sh

@@ -3,10 +3,11 @@
 #   cmake -S benchmarks -B bench-out/build -DCMAKE_PREFIX_PATH=<site-packages>/cmeel.prefix \
 #         -DKB_BENCHES=<file.cmake>
 # The timing program (harness/bench_main.cpp; Pinocchio's algorithms in
-# harness/bench_pinocchio.cpp) is compiled once; every robot's executable links
-# it with the objects of our generated code, which the driver compiles itself
-# (so that it can time each compile and size each object) with the same
-# -O3 -DNDEBUG.
+# harness/pin_<function>.cpp, one file per timed function) is compiled once; every
+# robot's executable links it with the objects of our generated code, which the
+# driver compiles itself (so that it can time each compile and size each object)
+# with the same -O3 -DNDEBUG. KB_FUNCTIONS (a list; default all) picks Pinocchio's
+# files: each is tens of seconds of compiling, so a run timing fewer builds fewer.
 cmake_minimum_required(VERSION 3.16)
 project(kindsl_bench C CXX)
 
@@ -29,14 +30,27 @@ find_package(Boost CONFIG REQUIRED COMPONENTS serialization)
 message(STATUS "kindsl-bench: pinocchio ${pinocchio_VERSION} at ${pinocchio_DIR}")
 message(STATUS "kindsl-bench: Eigen ${Eigen3_VERSION}, Boost ${Boost_VERSION}, urdfdom_headers ${urdfdom_headers_VERSION}")
 
-add_library(kb_main OBJECT harness/bench_main.cpp harness/bench_model.cpp
-            harness/bench_pinocchio.cpp)
+set(KB_FUNCTIONS "rnea;crba;aba;fk;jac" CACHE STRING "Pinocchio's timed functions to build")
+foreach(fn IN LISTS KB_FUNCTIONS)
+  if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/harness/pin_${fn}.cpp")
+    message(FATAL_ERROR "KB_FUNCTIONS: no harness/pin_${fn}.cpp")
+  endif()
+endforeach()
+# The longest compiles first (aba's ~60 s of CPU, crba's ~45, ..., the main file's ~15),
+# so that two jobs end together.
+set(kb_pin_sources "")
+foreach(fn aba crba jac rnea fk)
+  if(fn IN_LIST KB_FUNCTIONS)
+    list(APPEND kb_pin_sources harness/pin_${fn}.cpp)
+  endif()
+endforeach()
+add_library(kb_main OBJECT ${kb_pin_sources} harness/bench_model.cpp harness/bench_main.cpp)
 target_include_directories(kb_main PRIVATE harness)
 # pinocchio::pinocchio_default defines PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION,
 # which makes calls use the library's precompiled algorithms, built with the
-# wheel's flags. The timed ones are instead instantiated in this one file, with
+# wheel's flags. The timed ones are instead instantiated in the pin_ files, with
 # ours: the library's crba was up to 43% slower than the same code built here.
-set_source_files_properties(harness/bench_pinocchio.cpp PROPERTIES
+set_source_files_properties(${kb_pin_sources} PROPERTIES
                             COMPILE_OPTIONS "-UPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION")
 target_link_libraries(kb_main PUBLIC pinocchio::pinocchio_default)
 

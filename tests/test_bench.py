@@ -107,3 +107,21 @@ def test_cli_unknown_robot_is_a_located_error(capsys: pytest.CaptureFixture[str]
     assert main(["bench", "no-such-robot"]) == 1
     err = capsys.readouterr().err
     assert "no-such-robot" in err and "Traceback" not in err
+
+
+def test_a_subset_of_functions_builds_only_its_part_of_pinocchio(
+        work: Path, summary: dict[str, Any]) -> None:
+    # after the full run in the same folders: nothing compiles again, the programs relink
+    sub = run_bench([MODEL], _opts(work, algorithms=("rnea", "crba")), log=lambda _m: None)
+    (robot,) = sub["robots"]
+    assert list(robot["functions"]) == ["rnea", "crba"] and not robot["error"]
+    assert all(fe["check"]["cpp"]["ok"] for fe in robot["functions"].values())
+    link = (work / "build" / "CMakeFiles" / "kb_ex_fancy.dir" / "link.txt").read_text()
+    assert "pin_rnea.cpp.o" in link and "pin_crba.cpp.o" in link
+    assert "pin_aba.cpp.o" not in link and "pin_jac.cpp.o" not in link
+
+
+def test_cli_unknown_function_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", MODEL, "--functions", "rnea,mass"]) == 2
+    err = capsys.readouterr().err
+    assert "--functions 'rnea,mass'" in err and "rnea, crba, aba, fk, jac" in err

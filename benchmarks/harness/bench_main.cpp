@@ -35,7 +35,19 @@
 extern "C" const kb_impl* const kb_impls[];  // null-terminated, from kb_impls.c
 void kb_load_model(pinocchio::Model& model, const std::string& path);  // bench_model.cpp
 
+kb_pin_algorithms kb_pin;  // filled by the pin_<function>.cpp files linked in
+
 namespace {
+
+// Whether the program has Pinocchio's side of fn (a pin_<fn>.cpp, CMake's KB_FUNCTIONS).
+bool pin_built(const std::string& fn) {
+  if (fn == "rnea") return kb_pin.rnea != nullptr;
+  if (fn == "crba") return kb_pin.crba != nullptr;
+  if (fn == "aba") return kb_pin.aba != nullptr;
+  if (fn == "fk") return kb_pin.frames_fk != nullptr;
+  if (fn == "jac") return kb_pin.fk != nullptr && kb_pin.frame_jacobian != nullptr;
+  throw std::runtime_error("unknown function " + fn);
+}
 
 using Vec = Eigen::VectorXd;
 using Clock = std::chrono::steady_clock;
@@ -153,6 +165,9 @@ int main(int argc, char** argv) {
     const std::vector<long> fk_frames = meta.integers("fk_frames");  // Pinocchio frame ids
     const long jac_frame = meta.integer("jac_frame");
     std::vector<std::string> functions = meta.get("functions");
+    for (const std::string& fn : functions)
+      if (!pin_built(fn))
+        throw std::runtime_error("Pinocchio's " + fn + " is not in this build (KB_FUNCTIONS)");
     if (static_cast<long>(omap.size()) != nb + n) throw std::runtime_error("omap size");
 
     pinocchio::Model model;
@@ -194,19 +209,19 @@ int main(int argc, char** argv) {
       const long m = nb + n;
       std::vector<double> out;
       if (fn == "rnea") {
-        kb_pin_rnea(model, data, rq[i], rv[i], ra[i]);
+        kb_pin.rnea(model, data, rq[i], rv[i], ra[i]);
         for (long k = 0; k < m; ++k) out.push_back(data.tau[omap[k]]);
       } else if (fn == "aba") {
-        kb_pin_aba(model, data, rq[i], rv[i], rtau[i]);
+        kb_pin.aba(model, data, rq[i], rv[i], rtau[i]);
         for (long k = 0; k < m; ++k) out.push_back(data.ddq[omap[k]]);
       } else if (fn == "crba") {
-        kb_pin_crba(model, data, rq[i]);
+        kb_pin.crba(model, data, rq[i]);
         Eigen::MatrixXd M = data.M.triangularView<Eigen::Upper>();
         M.triangularView<Eigen::StrictlyLower>() = M.transpose();
         for (long r = 0; r < m; ++r)
           for (long c = 0; c < m; ++c) out.push_back(M(omap[r], omap[c]));
       } else if (fn == "fk") {
-        kb_pin_frames_fk(model, data, pin_q[i]);
+        kb_pin.frames_fk(model, data, pin_q[i]);
         const pinocchio::SE3 oMb = floating ? data.oMi[1] : pinocchio::SE3::Identity();
         for (long f : fk_frames) {
           const Eigen::Matrix4d bMf = oMb.actInv(data.oMf[static_cast<size_t>(f)]).toHomogeneousMatrix();
@@ -214,10 +229,10 @@ int main(int argc, char** argv) {
             for (int c = 0; c < 4; ++c) out.push_back(bMf(r, c));
         }
       } else if (fn == "jac") {
-        kb_pin_fk(model, data, rq[i]);
+        kb_pin.fk(model, data, rq[i]);
         const Eigen::Matrix3d Rt = base_rotation().transpose();
         J.setZero();
-        kb_pin_frame_jacobian(model, data, pin_q[i], fid, J);
+        kb_pin.frame_jacobian(model, data, pin_q[i], fid, J);
         // Pinocchio rows are [linear; angular] in world axes; ours [angular; linear] in base axes.
         Eigen::MatrixXd Jo(6, n);
         for (long k = 0; k < n; ++k) {
@@ -268,11 +283,11 @@ int main(int argc, char** argv) {
       };
       std::vector<Runner> runners;
       std::function<double(long, long)> pin_pass;
-      if (fn == "rnea") pin_pass = timed([&](long i) { kb_pin_rnea(model, data, rq[i], rv[i], ra[i]); return data.tau[0]; });
-      else if (fn == "crba") pin_pass = timed([&](long i) { kb_pin_crba(model, data, rq[i]); return data.M(0, 0); });
-      else if (fn == "aba") pin_pass = timed([&](long i) { kb_pin_aba(model, data, rq[i], rv[i], rtau[i]); return data.ddq[0]; });
-      else if (fn == "fk") pin_pass = timed([&](long i) { kb_pin_frames_fk(model, data, pin_q[i]); return data.oMf[model.nframes - 1].translation()[0]; });
-      else if (fn == "jac") pin_pass = timed([&](long i) { kb_pin_frame_jacobian(model, data, pin_q[i], fid, J); return J(0, nv - 1); });
+      if (fn == "rnea") pin_pass = timed([&](long i) { kb_pin.rnea(model, data, rq[i], rv[i], ra[i]); return data.tau[0]; });
+      else if (fn == "crba") pin_pass = timed([&](long i) { kb_pin.crba(model, data, rq[i]); return data.M(0, 0); });
+      else if (fn == "aba") pin_pass = timed([&](long i) { kb_pin.aba(model, data, rq[i], rv[i], rtau[i]); return data.ddq[0]; });
+      else if (fn == "fk") pin_pass = timed([&](long i) { kb_pin.frames_fk(model, data, pin_q[i]); return data.oMf[model.nframes - 1].translation()[0]; });
+      else if (fn == "jac") pin_pass = timed([&](long i) { kb_pin.frame_jacobian(model, data, pin_q[i], fid, J); return J(0, nv - 1); });
       else throw std::runtime_error("unknown function " + fn);
       runners.push_back({"pinocchio", pin_pass, {}, {}, false});
       for (const kb_impl* im : impls) {

@@ -1,8 +1,11 @@
-// Pinocchio's timed algorithms behind plain functions (bench_pinocchio.cpp).
+// Pinocchio's timed algorithms behind plain function pointers, one translation unit each
+// (pin_<function>.cpp, compiled from the wheel's headers with the benchmark's own flags;
+// see pin_algorithm.h).
 //
-// That file compiles them from the wheel's headers with the benchmark's own
-// flags, so that both sides of the comparison are compiled alike; the calls
-// cross object files, as ours do.
+// Only the files of the functions a run times are compiled (CMake's KB_FUNCTIONS): each
+// is tens of seconds of compiling. A linked file fills its entries when the program
+// starts; a null entry is a function this build left out. The calls go through a
+// pointer, as ours do (kb_api.h).
 #pragma once
 
 #include <pinocchio/multibody/data.hpp>
@@ -11,15 +14,19 @@
 #include <Eigen/Core>
 
 using Ref = Eigen::Ref<const Eigen::VectorXd>;
+using PinModel = pinocchio::Model;
+using PinData = pinocchio::Data;
 
-void kb_pin_rnea(const pinocchio::Model& model, pinocchio::Data& data, const Ref& q, const Ref& v,
-                 const Ref& a);
-void kb_pin_crba(const pinocchio::Model& model, pinocchio::Data& data, const Ref& q);
-void kb_pin_aba(const pinocchio::Model& model, pinocchio::Data& data, const Ref& q, const Ref& v,
-                const Ref& tau);
-void kb_pin_frames_fk(const pinocchio::Model& model, pinocchio::Data& data,
-                      const Eigen::VectorXd& q);
-void kb_pin_fk(const pinocchio::Model& model, pinocchio::Data& data, const Ref& q);
-void kb_pin_frame_jacobian(const pinocchio::Model& model, pinocchio::Data& data,
-                           const Eigen::VectorXd& q, pinocchio::FrameIndex frame,
-                           pinocchio::Data::Matrix6x& J);
+struct kb_pin_algorithms {
+  void (*rnea)(const PinModel&, PinData&, const Ref& q, const Ref& v, const Ref& a);
+  void (*crba)(const PinModel&, PinData&, const Ref& q);
+  void (*aba)(const PinModel&, PinData&, const Ref& q, const Ref& v, const Ref& tau);
+  void (*frames_fk)(const PinModel&, PinData&, const Eigen::VectorXd& q);
+  // jac: the joint placements (for the base rotation), then the frame's Jacobian
+  void (*fk)(const PinModel&, PinData&, const Ref& q);
+  void (*frame_jacobian)(const PinModel&, PinData&, const Eigen::VectorXd& q,
+                         pinocchio::FrameIndex frame, PinData::Matrix6x& J);
+};
+
+// Zero-initialised before any file's start-up code runs (bench_main.cpp defines it).
+extern kb_pin_algorithms kb_pin;

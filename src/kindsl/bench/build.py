@@ -127,8 +127,9 @@ def _run(cmd: list[str], what: str, timeout: float = 1800.0) -> str:
 
 
 def cmake_build(harness_root: Path, build_dir: Path, benches: dict[str, list[Path]],
-                workers: int = 2) -> dict[str, Path]:
-    """Configure benchmarks/ (once; kept between runs) and link one executable per entry."""
+                functions: Sequence[str], workers: int = 2) -> dict[str, Path]:
+    """Configure benchmarks/ (once; kept between runs) and link one executable per entry,
+    with Pinocchio's side of `functions` only (its files take the longest to compile)."""
     if shutil.which("cmake") is None:
         raise BuildError("cmake not found (the benchmark builds its timing program with CMake)")
     build_dir.mkdir(parents=True, exist_ok=True)
@@ -140,6 +141,7 @@ def cmake_build(harness_root: Path, build_dir: Path, benches: dict[str, list[Pat
         spec.write_text(text)
     _run(["cmake", "-S", str(harness_root), "-B", str(build_dir),
           f"-DCMAKE_PREFIX_PATH={cmeel_prefix()}", f"-DKB_BENCHES={spec}",
+          f"-DKB_FUNCTIONS={';'.join(functions)}",
           "-DCMAKE_BUILD_TYPE=Release"], "cmake configure", 600)
     _run(["cmake", "--build", str(build_dir), "-j", str(workers)], "cmake build")
     return {name: build_dir / name for name in benches}

@@ -168,11 +168,11 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
     bad = [j for j in glue if j.error]
     if bad:
         raise RuntimeError(f"adapter {bad[0].source} does not compile:\n{bad[0].error}")
-    log("[bench] linking the timing programs (CMake; the first build compiles Pinocchio's side, "
-        "about a minute)")
+    log("[bench] linking the timing programs (CMake; a first build compiles Pinocchio's side of "
+        f"{', '.join(opts.algorithms)}: up to a minute each, {opts.jobs} at a time)")
     t0 = time.perf_counter()
     build_dir = opts.build_dir.resolve() if opts.build_dir else out / "build"
-    exes = cmake_build(opts.harness, build_dir, benches, opts.jobs)
+    exes = cmake_build(opts.harness, build_dir, benches, opts.algorithms, opts.jobs)
     log(f"[bench] CMake done in {time.perf_counter() - t0:.0f} s")
 
     timed: dict[tuple[int, str], list[dict[str, Any]]] = {}

@@ -36,6 +36,9 @@ def register(subparsers: Any) -> None:
                    help="runs of each robot's program, all robots once per round; the table "
                         "takes each robot's run where Pinocchio was fastest (default 5; 1 "
                         "with --quick)")
+    p.add_argument("--functions", metavar="LIST",
+                   help="time only these, comma-separated, of rnea, crba, aba, fk, jac "
+                        "(default all); Pinocchio's side is compiled for these only")
     p.add_argument("--no-native", action="store_true", help="skip the -march=native build")
     p.add_argument("--no-c", action="store_true", help="skip the C backend")
     p.add_argument("--compile-timeout", type=float, default=300.0, metavar="S",
@@ -53,6 +56,7 @@ def register(subparsers: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from kindsl.bench import report
     from kindsl.bench.build import BuildError
+    from kindsl.bench.codegen import ALGORITHMS
     from kindsl.bench.driver import BenchOptions, run_bench
     from kindsl.bench.robots import DEFAULT_SPECS
 
@@ -64,13 +68,18 @@ def run(args: argparse.Namespace) -> int:
         print("kindsl bench: error: --states, --reps and --rounds must be at least 1",
               file=sys.stderr)
         return 2
+    algorithms = _functions(args.functions)
+    if algorithms is None:
+        print(f"kindsl bench: error: --functions '{args.functions}': give a comma-separated "
+              f"list of {', '.join(ALGORITHMS)}", file=sys.stderr)
+        return 2
     impls = ["cpp"]
     if not args.no_c:
         impls.append("c")
     if not (args.no_native or args.quick):
         impls.append("cpp-native")
     opts = BenchOptions(states=states, reps=reps, rounds=rounds, out_dir=Path(args.out),
-                        impls=tuple(impls),
+                        impls=tuple(impls), algorithms=algorithms,
                         jobs=max(1, args.jobs), compile_timeout=args.compile_timeout,
                         max_ops=args.max_ops)
     try:
@@ -100,3 +109,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"kindsl bench: {robot} {alg} {impl}: does not match Pinocchio or was not built; "
               "no speed reported", file=sys.stderr)
     return 1 if failed else 0
+
+
+def _functions(text: str | None) -> tuple[str, ...] | None:
+    """--functions' names in table order (all without it), or None where one is unknown."""
+    from kindsl.bench.codegen import ALGORITHMS
+
+    if text is None:
+        return ALGORITHMS
+    names = {n.strip() for n in text.split(",")}
+    if not names <= set(ALGORITHMS):
+        return None
+    return tuple(a for a in ALGORITHMS if a in names)
