@@ -1,5 +1,6 @@
-"""The algorithms run unchanged on non-float scalars (what the code generator traces):
-no float conversion, no NumPy math, no branch on a value."""
+"""The reference algorithms run unchanged on non-float scalars through their `ops`
+namespace (dual numbers will, for derivatives): no float conversion, no NumPy math, no
+branch on a value."""
 
 from __future__ import annotations
 

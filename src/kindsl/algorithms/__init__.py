@@ -1,4 +1,11 @@
-"""Reference dynamics algorithms, written once over a generic scalar.
+"""The reference dynamics: the textbook oracle that kindsl eval and the tests use.
+
+Every algorithm has two implementations, on purpose: this one, short and in the
+notation of Featherstone's RBDA (6D spatial algebra, kindsl.spatial), and the
+production one in kindsl.codegen, formulated for few operations once traced
+into the IR (3-vector Newton-Euler, regrouped inertias, slid link frames). The
+tests compare the two, and both against Pinocchio; the code generator never
+runs this package.
 
 Conventions: spatial vectors [angular; linear]; link b's quantities in link b
 coordinates; link 0 is the base, link b = i + 1 is moved by joint i
@@ -6,15 +13,16 @@ coordinates; link 0 is the base, link b = i + 1 is moved by joint i
 base's velocity and acceleration are spatial vectors in base coordinates;
 `gravity` is a 3-vector in base coordinates (default (0, 0, -9.81)).
 
-Scalars: state arguments are sequences of floats or of symbolic scalars that
+Scalars: state arguments are sequences of floats or of other scalars that
 overload + - * / and unary minus; trigonometry and sqrt come from the `ops`
-namespace (sin, cos, sqrt; default `ops.NUMERIC`, plain math). No algorithm
+namespace (sin, cos, sqrt; default `ops.NUMERIC`, plain math), so that dual
+numbers can run through the same code as an oracle for derivatives. No algorithm
 branches on a value or calls NumPy math on state; divisions only in ABA's
 D^-1, the L^T L pivots and the 6x6 base solves. Results are NumPy arrays,
 float64 or dtype=object. A product of a scalar and an array is written
 array * scalar (NumPy then calls the scalar's __rmul__ per entry); entries
 that do not depend on the state stay floats (a leaf's M_ii, say), so ops
-functions and traced scalars must accept plain floats too.
+functions and other scalars must accept plain floats too.
 
 Mimic joints (Joint.mimic): the algorithms treat every joint as independent;
 `evaluate` maps to the independent coordinates (kindsl.model.coupling).
@@ -22,7 +30,7 @@ Mimic joints (Joint.mimic): the algorithms treat every joint as independent;
 Step 1, constants (prepare.py):
     md = prepare(robot, params=None, ops=NUMERIC) -> ModelData
         params: runtime parameter values by name (defaults from the model;
-        floats, or symbols when tracing). ModelData: parents (n, link index
+        floats, or other scalars). ModelData: parents (n, link index
         of each joint's parent), kinds (n), tree (n Transform: jointframe_X_parent
         as (E, r)), inertia (n + 1 RigidInertia, in link coordinates),
         frames (name -> FrameData(link, frame_X_link)).

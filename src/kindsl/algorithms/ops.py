@@ -1,24 +1,21 @@
-"""The scalar functions the algorithms call on state: a namespace, swapped when tracing."""
+"""The scalar functions the algorithms call on state (sin, cos, sqrt): a namespace.
+
+NUMERIC is plain math (kindsl.model.expr.Ops). Another namespace with the same
+three functions runs the algorithms on other scalars: the test of
+tests/test_algorithms_generic.py does, and dual numbers through it will be the
+oracle for derivatives.
+"""
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any, TypeAlias
 
 import numpy as np
 
+from kindsl.model.expr import Ops as NUMERIC
 
-class NumericOps:
-    """Plain floating-point evaluation (the reference)."""
+__all__ = ["NUMERIC", "Vector"]
 
-    sin: Callable[[Any], Any] = staticmethod(math.sin)
-    cos: Callable[[Any], Any] = staticmethod(math.cos)
-    sqrt: Callable[[Any], Any] = staticmethod(math.sqrt)
-
-
-NUMERIC = NumericOps
-
-
-# A state vector: a list, tuple or 1-D array of floats or symbolic scalars.
+# A state vector: a list, tuple or 1-D array of floats or of other scalars.
 Vector: TypeAlias = "Sequence[Any] | np.ndarray"

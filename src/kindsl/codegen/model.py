@@ -14,11 +14,6 @@ from kindsl.ir import Graph, snap
 from kindsl.model import JointKind, Pose, Robot, evaluate
 
 
-class _Ops:
-    def __init__(self, g: Graph) -> None:
-        self.sin, self.cos, self.sqrt = g.sin, g.cos, g.sqrt
-
-
 @dataclass(frozen=True)
 class JointData:
     kind: JointKind
@@ -116,7 +111,7 @@ def _pose(pose: Pose, env: dict[str, Any], ops: Any) -> tuple[M3, V3]:
 
 def sym_model(robot: Robot, g: Graph) -> SymModel:
     """Model values as IR scalars: constants fold, parameters are inputs `params[k]`."""
-    ops = _Ops(g)
+    ops = g  # the graph's sin and cos: a parameter's expression traces into the IR
     env: dict[str, Any] = {p.name: g.input("params", k) for k, p in enumerate(robot.params)}
     joints = []
     for j in robot.joints:

@@ -409,18 +409,3 @@ class Graph:
             val[i] = v
         return [val[r.i] if isinstance(r, Sym) else float(r) for r in roots]
 
-
-class SymOps:
-    """The `ops` namespace that algorithms written over a generic scalar take."""
-
-    def __init__(self, g: Graph) -> None:
-        self.g = g
-
-    def sin(self, x: Num) -> Num:
-        return self.g.sin(x)
-
-    def cos(self, x: Num) -> Num:
-        return self.g.cos(x)
-
-    def sqrt(self, x: Num) -> Num:
-        return self.g.sqrt(x)

@@ -198,10 +198,13 @@ def free_params(*values: Any) -> set[str]:
 
 
 class Ops:
-    """The scalar functions an evaluation needs; the default is plain `math`."""
+    """Plain `math`: the scalar functions that evaluate() and the reference algorithms
+    (kindsl.algorithms.ops) call; any object with these methods stands in for another
+    scalar (the IR's Graph, dual numbers)."""
 
     sin: Callable[[Any], Any] = staticmethod(math.sin)
     cos: Callable[[Any], Any] = staticmethod(math.cos)
+    sqrt: Callable[[Any], Any] = staticmethod(math.sqrt)
 
 
 def nodes(v: Value) -> Iterator[Expr]:

@@ -1,0 +1,28 @@
+"""One home per idea: each of these is defined once in src/kindsl (read from the source)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parent.parent / "src" / "kindsl"
+
+
+def _definitions() -> list[tuple[str, str]]:
+    """(module path, name) of every class and function defined anywhere in src/kindsl."""
+    out = []
+    for path in sorted(SRC.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.ClassDef | ast.FunctionDef):
+                out.append((str(path.relative_to(SRC)), node.name))
+    return out
+
+
+def _where(pred: object) -> list[str]:
+    return [f"{mod}:{name}" for mod, name in _definitions() if pred(name)]  # type: ignore[operator]
+
+
+def test_one_plain_math_namespace() -> None:
+    """The scalar functions (sin, cos, sqrt) for floats: model.expr.Ops; the IR's Graph
+    has its own as methods, so the generator needs no namespace of its own."""
+    assert _where(lambda n: n.endswith("Ops")) == ["model/expr.py:Ops"]
