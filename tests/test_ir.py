@@ -2,10 +2,11 @@
 
 import math
 
-from kindsl.ir import Graph, op_counts, snap
+from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.names import sanitize
 from kindsl.ir.schedule import schedule
+from kindsl.rounding import snap
 
 
 def test_folding_rules() -> None:

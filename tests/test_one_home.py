@@ -26,3 +26,10 @@ def test_one_plain_math_namespace() -> None:
     """The scalar functions (sin, cos, sqrt) for floats: model.expr.Ops; the IR's Graph
     has its own as methods, so the generator needs no namespace of its own."""
     assert _where(lambda n: n.endswith("Ops")) == ["model/expr.py:Ops"]
+
+
+def test_one_snap() -> None:
+    """Model values, IR constants, URDF rotations and constant rotations in codegen snap
+    onto 0 and +-1 by kindsl.rounding alone (there were three snaps, at 4 and 8 ulp)."""
+    assert _where(lambda n: n.startswith("snap") or n.endswith("_snap")) == [
+        "rounding.py:snap", "rounding.py:snap_matrix", "rounding.py:snap_rotation"]

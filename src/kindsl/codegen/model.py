@@ -10,8 +10,9 @@ from typing import Any
 
 from kindsl.codegen import vec
 from kindsl.codegen.vec import M3, V3
-from kindsl.ir import Graph, snap
+from kindsl.ir import Graph
 from kindsl.model import JointKind, Pose, Robot, evaluate
+from kindsl.rounding import snap, snap_rotation
 
 
 @dataclass(frozen=True)
@@ -82,24 +83,6 @@ class SymModel:
         if name not in self.frames:
             name = self.robot.frame(name).name  # KeyError if unknown
         return self.frames[name]
-
-
-# A constant rotation this close to a signed permutation is taken as one: URDF
-# exporters write pi/2 to 11 digits (hyq: 4.9e-12 off), and the terms those
-# near-zero entries add cost operations for a change of 1e-11 in the results.
-ROT_SNAP_TOL = 1e-10
-
-
-def snap_rotation(r: M3) -> M3:
-    """r itself, or the signed permutation matrix within ROT_SNAP_TOL of it."""
-    if not all(isinstance(x, float) for row in r for x in row):
-        return r
-    out = tuple(tuple(0.0 if abs(x) <= ROT_SNAP_TOL else (1.0 if abs(x - 1.0) <= ROT_SNAP_TOL
-                      else (-1.0 if abs(x + 1.0) <= ROT_SNAP_TOL else x)) for x in row)
-                for row in r)
-    perm = all(sorted(abs(x) for x in row) == [0.0, 0.0, 1.0] for row in out) and \
-        all(sum(abs(out[a][c]) for a in range(3)) == 1.0 for c in range(3))
-    return out if perm else r  # type: ignore[return-value]
 
 
 def _pose(pose: Pose, env: dict[str, Any], ops: Any) -> tuple[M3, V3]:

@@ -12,16 +12,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from kindsl.rounding import snap_matrix
+
 Mat = NDArray[np.float64]
-
-_EPS = 8 * np.finfo(float).eps
-
-
-def snap(m: Mat) -> Mat:
-    out = m.copy()
-    for target in (0.0, 1.0, -1.0):
-        out[np.abs(out - target) <= _EPS] = target
-    return out
 
 
 def rx(a: float) -> Mat:
@@ -41,12 +34,12 @@ def rz(a: float) -> Mat:
 
 def from_rpy(roll: float, pitch: float, yaw: float) -> Mat:
     """URDF's rpy: fixed-axis X, then Y, then Z."""
-    return snap(rz(yaw) @ ry(pitch) @ rx(roll))
+    return snap_matrix(rz(yaw) @ ry(pitch) @ rx(roll))
 
 
 def from_xyz(a: float, b: float, c: float) -> Mat:
     """KinDSL's rotation: intrinsic X, Y', Z''."""
-    return snap(rx(a) @ ry(b) @ rz(c))
+    return snap_matrix(rx(a) @ ry(b) @ rz(c))
 
 
 def _clean(a: float) -> float:
@@ -104,4 +97,4 @@ def z_onto(axis: Mat) -> Mat:
     k = k / s
     kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
     one_minus_c = s * s / (1.0 + c) if c > 0.0 else 1.0 - c  # no cancellation near +z
-    return snap(np.eye(3) + s * kx + one_minus_c * (kx @ kx))  # Rodrigues
+    return snap_matrix(np.eye(3) + s * kx + one_minus_c * (kx @ kx))  # Rodrigues

@@ -57,6 +57,7 @@ from kindsl.model.validate import (
     check_moving_mass,
     inertia_quantities,
 )
+from kindsl.rounding import snap_matrix
 
 if TYPE_CHECKING:
     from kindsl.loader import LoadOptions
@@ -90,7 +91,7 @@ class _Tf:
     p: Mat = field(default_factory=lambda: np.zeros(3))
 
     def __mul__(self, o: _Tf) -> _Tf:
-        return _Tf(rot.snap(self.r @ o.r), self.r @ o.p + self.p)
+        return _Tf(snap_matrix(self.r @ o.r), self.r @ o.p + self.p)
 
     @property
     def is_identity(self) -> bool:

@@ -15,21 +15,13 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from typing import Any, TypeAlias
 
+from kindsl.rounding import snap
+
 Num: TypeAlias = "float | Sym"
 
-_EPS = 2.220446049250313e-16
 COMMUTATIVE = frozenset(("add", "mul"))
 FUNCS = ("sin", "cos", "sqrt")
 FACTOR = True  # c*x + c*y -> c*(x + y) while building
-
-
-def snap(x: float, tol: float = 8 * _EPS) -> float:
-    """Snap a constant within rounding of 0, 1 or -1 onto it (cos(PI/2) is 6e-17, not 0)."""
-    x = float(x)
-    for target in (0.0, 1.0, -1.0):
-        if abs(x - target) <= tol:
-            return target
-    return x
 
 
 class Sym:

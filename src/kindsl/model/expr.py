@@ -18,6 +18,8 @@ from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, TypeAlias
 
+from kindsl.rounding import snap
+
 Value: TypeAlias = "float | Expr"
 
 
@@ -172,14 +174,6 @@ def sin(a: Value) -> Value:
 
 def cos(a: Value) -> Value:
     return snap(math.cos(a)) if not isinstance(a, Expr) else Expr("cos", (a,))
-
-
-def snap(x: float, tol: float = 4 * 2.220446049250313e-16) -> float:
-    """Snap a float within rounding of 0, 1 or -1 onto it (cos(PI/2) is 6e-17, not 0)."""
-    for target in (0.0, 1.0, -1.0):
-        if abs(x - target) <= tol:
-            return target
-    return x
 
 
 def is_const(v: Value) -> bool:

@@ -21,6 +21,7 @@ from enum import StrEnum
 from kindsl.diagnostics import SourceLoc
 from kindsl.model import expr
 from kindsl.model.expr import Value
+from kindsl.rounding import snap
 
 Vec3 = tuple[Value, Value, Value]
 Mat3 = tuple[Vec3, Vec3, Vec3]
@@ -80,7 +81,7 @@ class Pose:
     def rotation(self) -> Mat3:
         rx, ry, rz = self.angles
         r = matmul(matmul(rot_x(rx), rot_y(ry)), rot_z(rz))
-        return tuple(tuple(expr.snap(x) if expr.is_const(x) else x for x in row)  # type: ignore[arg-type]
+        return tuple(tuple(snap(x) if expr.is_const(x) else x for x in row)  # type: ignore[arg-type]
                      for row in r)  # type: ignore[return-value]
 
     @property
