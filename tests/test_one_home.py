@@ -33,3 +33,8 @@ def test_one_snap() -> None:
     onto 0 and +-1 by kindsl.rounding alone (there were three snaps, at 4 and 8 ulp)."""
     assert _where(lambda n: n.startswith("snap") or n.endswith("_snap")) == [
         "rounding.py:snap", "rounding.py:snap_matrix", "rounding.py:snap_rotation"]
+
+
+def test_one_frame_data() -> None:
+    """A resolved frame (link index and pose) is one type for the reference and codegen."""
+    assert _where(lambda n: n == "FrameData") == ["model/robot.py:FrameData"]

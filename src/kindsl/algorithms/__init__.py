@@ -33,7 +33,7 @@ Step 1, constants (prepare.py):
         floats, or other scalars). ModelData: parents (n, link index
         of each joint's parent), kinds (n), tree (n Transform: jointframe_X_parent
         as (E, r)), inertia (n + 1 RigidInertia, in link coordinates),
-        frames (name -> FrameData(link, frame_X_link)).
+        frames (name -> FrameData: link, pose = frame_X_link; kindsl.model).
 
 Step 2, algorithms over md + state (each returns arrays):
   kinematics.py

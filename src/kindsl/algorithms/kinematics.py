@@ -52,7 +52,7 @@ def link_transforms(md: ModelData, q: Vector, ops: Any = NUMERIC) -> list[Transf
 def frame_transform(md: ModelData, links: Sequence[Transform], name: str) -> Transform:
     """frame_X_base of a named frame, given link_transforms."""
     f = md.frame(name)
-    return f.X.then(links[f.link])
+    return f.pose.then(links[f.link])
 
 
 def poses(md: ModelData, q: Vector, ops: Any = NUMERIC) -> dict[str, np.ndarray]:

@@ -14,17 +14,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from kindsl.algorithms.ops import NUMERIC
-from kindsl.model import JointKind, Pose, Robot, evaluate
+from kindsl.model import FrameData, JointKind, Pose, Robot, evaluate, find_frame
 from kindsl.spatial import RigidInertia, Transform, array, matrix
-
-
-@dataclass(frozen=True)
-class FrameData:
-    """A named frame: the link that carries it and frame_X_link."""
-
-    name: str
-    link: int
-    X: Transform
 
 
 @dataclass(frozen=True)
@@ -45,17 +36,15 @@ class ModelData:
     kinds: tuple[JointKind, ...]
     tree: tuple[Transform, ...]
     inertia: tuple[RigidInertia, ...]
-    frames: dict[str, FrameData]
+    frames: dict[str, FrameData[Transform]]  # pose: frame_X_link
 
     @property
     def n(self) -> int:
         return len(self.kinds)
 
-    def frame(self, name: str) -> FrameData:
+    def frame(self, name: str) -> FrameData[Transform]:
         """A frame by name (a bare link name means that link's frame)."""
-        if name in self.frames:
-            return self.frames[name]
-        return self.frames[self.robot.frame(name).name]  # KeyError if unknown
+        return find_frame(self.frames, self.robot, name)
 
 
 def resolve_params(robot: Robot, params: Mapping[str, Any] | None) -> dict[str, Any]:

@@ -55,7 +55,8 @@ class Chains:
     def frame_pose(self, ref: int, name: str) -> Pose:
         fd = self.sm.frame(name)
         rl, pl = self.link_pose(ref, fd.link)
-        return vec.mm(rl, fd.rot), vec.add(pl, vec.mv(rl, fd.trans))
+        rot, trans = fd.pose
+        return vec.mm(rl, rot), vec.add(pl, vec.mv(rl, trans))
 
     def transform(self, a: str, b: str) -> Pose:
         """A_T_B: maps B coordinates to A coordinates."""

@@ -11,7 +11,7 @@ from typing import Any
 from kindsl.codegen import vec
 from kindsl.codegen.vec import M3, V3
 from kindsl.ir import Graph
-from kindsl.model import JointKind, Pose, Robot, evaluate
+from kindsl.model import FrameData, JointKind, Pose, Robot, evaluate, find_frame
 from kindsl.rounding import snap, snap_rotation
 
 
@@ -35,21 +35,13 @@ class BodyData:
     tensor: M3
 
 
-@dataclass(frozen=True)
-class FrameData:
-    name: str
-    link: int
-    rot: M3  # R(link <- frame)
-    trans: V3
-
-
 @dataclass
 class SymModel:
     robot: Robot
     graph: Graph
     joints: list[JointData]
     bodies: list[BodyData]
-    frames: dict[str, FrameData]
+    frames: dict[str, FrameData[tuple[M3, V3]]]  # pose: (R link<-frame, translation)
     shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
     dyn_bodies: list[Any] | None = None  # inertial parameters for dynamics, if not regrouped
     turn: list[float] = field(default_factory=list)  # link axes turned about z (dynamics)
@@ -79,17 +71,15 @@ class SymModel:
     def link_name(self, b: int) -> str:
         return self.robot.links[b].name
 
-    def frame(self, name: str) -> FrameData:
-        if name not in self.frames:
-            name = self.robot.frame(name).name  # KeyError if unknown
-        return self.frames[name]
+    def frame(self, name: str) -> FrameData[tuple[M3, V3]]:
+        return find_frame(self.frames, self.robot, name)
 
 
 def _pose(pose: Pose, env: dict[str, Any], ops: Any) -> tuple[M3, V3]:
     rot = pose.rotation
     r = tuple(tuple(evaluate(x, env, ops) for x in row) for row in rot)
     t = tuple(evaluate(x, env, ops) for x in pose.translation)
-    return snap_rotation(r), t  # type: ignore[arg-type]
+    return snap_rotation(r), t  # type: ignore[return-value]
 
 
 def sym_model(robot: Robot, g: Graph) -> SymModel:
@@ -110,8 +100,7 @@ def sym_model(robot: Robot, g: Graph) -> SymModel:
             bodies.append(BodyData(m, vec.scale(m, c), vec.sym_m(tensor)))  # type: ignore[arg-type]
     frames = {}
     for f in robot.frames():
-        r, t = _pose(f.pose, env, ops)
-        frames[f.name] = FrameData(f.name, robot.link_index(f.link), r, t)
+        frames[f.name] = FrameData(f.name, robot.link_index(f.link), _pose(f.pose, env, ops))
     return SymModel(robot, g, joints, bodies, frames)
 
 

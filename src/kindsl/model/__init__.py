@@ -3,6 +3,7 @@
 from kindsl.model.expr import Expr, Value, evaluate
 from kindsl.model.robot import (
     Frame,
+    FrameData,
     Inertia,
     Joint,
     JointKind,
@@ -12,9 +13,10 @@ from kindsl.model.robot import (
     Param,
     Pose,
     Robot,
+    find_frame,
 )
 
 __all__ = [
-    "Expr", "Frame", "Inertia", "Joint", "JointKind", "Limits", "Link", "Mimic", "Param",
-    "Pose", "Robot", "Value", "evaluate",
+    "Expr", "Frame", "FrameData", "Inertia", "Joint", "JointKind", "Limits", "Link", "Mimic",
+    "Param", "Pose", "Robot", "Value", "evaluate", "find_frame",
 ]

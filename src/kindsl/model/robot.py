@@ -14,9 +14,10 @@ Conventions (those of RobCoGen's KinDSL, see examples/README.md):
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Generic, TypeVar
 
 from kindsl.diagnostics import SourceLoc
 from kindsl.model import expr
@@ -131,6 +132,28 @@ class Frame:
     pose: Pose = Pose()
     kind: str = "user"  # "link", "joint" or "user"
     loc: SourceLoc | None = field(default=None, compare=False)
+
+
+P = TypeVar("P")
+
+
+@dataclass(frozen=True)
+class FrameData(Generic[P]):
+    """A named frame with its values resolved: the index of the link that carries it and
+    its pose there, in the consumer's form (the reference: a spatial Transform
+    frame_X_link; codegen: (R link<-frame, translation) over the IR)."""
+
+    name: str
+    link: int
+    pose: P
+
+
+def find_frame(frames: Mapping[str, FrameData[P]], robot: Robot, name: str) -> FrameData[P]:
+    """A frame of `frames` by name; a bare link name means that link's frame (KeyError
+    if unknown)."""
+    if name in frames:
+        return frames[name]
+    return frames[robot.frame(name).name]
 
 
 @dataclass(frozen=True)
