@@ -12,7 +12,8 @@ from kindsl.backends import runner
 from kindsl.backends.common import generate_files
 from kindsl.codegen import model
 from kindsl.codegen.functions import _Builder, build_functions
-from kindsl.codegen.model import BodyData, LinkFrames, reframed_for_dynamics, sym_model
+from kindsl.codegen.inertia import Body
+from kindsl.codegen.model import LinkFrames, reframed_for_dynamics, sym_model
 from kindsl.ir.function import Function, Output
 from kindsl.ir.graph import Graph
 from kindsl.ir.pairs import Pair, link_pairs, pair_nodes
@@ -129,7 +130,7 @@ def test_pairs_that_need_each_other_are_split() -> None:
     assert stores[1] == f"{pair.target}.1" and stores[2] == f"{pair.target}.0"
 
 
-def _zeros(bd: BodyData) -> list[bool]:
+def _zeros(bd: Body) -> list[bool]:
     h, t = bd.h, bd.tensor
     return [v == 0.0 for v in (*h, *(x for row in t for x in row))]
 

@@ -38,3 +38,10 @@ def test_one_snap() -> None:
 def test_one_frame_data() -> None:
     """A resolved frame (link index and pose) is one type for the reference and codegen."""
     assert _where(lambda n: n == "FrameData") == ["model/robot.py:FrameData"]
+
+
+def test_one_inertia_type_in_codegen() -> None:
+    """codegen's rigid-body inertia is one type (BodyData and Body were two); the
+    reference's is kindsl.spatial.RigidInertia, on purpose (NumPy, RBDA notation)."""
+    assert _where(lambda n: n in ("Body", "BodyData", "RigidInertia")) == [
+        "codegen/inertia.py:Body", "spatial/algebra.py:RigidInertia"]

@@ -11,7 +11,8 @@ from __future__ import annotations
 from typing import Any
 
 from kindsl.codegen import vec
-from kindsl.codegen.dynamics import REV, Body, Kin, dynamic_bodies, ltl, ltl_solve
+from kindsl.codegen.dynamics import REV, Kin, dynamic_bodies, ltl, ltl_solve
+from kindsl.codegen.inertia import Body
 from kindsl.codegen.model import SymModel
 from kindsl.codegen.vec import M3, V3, ZERO
 

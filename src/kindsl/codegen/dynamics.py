@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from kindsl.codegen import vec
+from kindsl.codegen.inertia import Body, shifted
 from kindsl.codegen.model import SymModel
 from kindsl.codegen.vec import EZ, M3, V3, ZERO
 from kindsl.model import JointKind
@@ -248,54 +249,18 @@ def inverse_dynamics(sm: SymModel, st: State, bodies: list[Any] | None = None
     return [*nn[0], *f[0]], tau
 
 
-@dataclass(frozen=True)
-class Body:
-    """A rigid-body inertia in some frame: mass, first moment h = m c, tensor about the origin."""
-
-    mass: Any
-    h: V3
-    tensor: M3
-
-    def to_parent(self, kin: Kin, i: int) -> Body:
-        """The same body, expressed in the parent frame of joint i."""
-        jd = kin.sm.joints[i]
-        if jd.kind is REV:
-            c, s = kin.cs[i]
-            t = vec.rz_m(c, s, self.tensor)
-            h = vec.rz(c, s, self.h)
-        else:
-            t, h = self.tensor, self.h
-        t = vec.mm(vec.mm(jd.rot, t), vec.transpose(jd.rot))
-        h = vec.mv(jd.rot, h)
-        r = kin.origin(i)
-        m = self.mass
-        mr = vec.scale(m, r)
-        rr = vec.dot(r, r)
-        rh = vec.dot(r, h)
-        shift = tuple(tuple((m * rr + 2.0 * rh if a == c else 0.0) - mr[a] * r[c]
-                            - r[a] * h[c] - h[a] * r[c] for c in range(3)) for a in range(3))
-        tensor = vec.sym_m(tuple(tuple(t[a][c] + shift[a][c] for c in range(3))  # type: ignore[arg-type]
-                                 for a in range(3)))
-        return Body(m, vec.add(h, mr), tensor)
-
-    def __add__(self, o: Body) -> Body:
-        return Body(self.mass + o.mass, vec.add(self.h, o.h),
-                    vec.sym_m(tuple(tuple(self.tensor[a][c] + o.tensor[a][c]  # type: ignore[arg-type]
-                                          for c in range(3)) for a in range(3))))
-
-    def apply(self, w: V3, v: V3) -> tuple[V3, V3]:
-        """The spatial inertia times the motion [w; v]: ([n], [f])."""
-        return (vec.add(vec.mv(self.tensor, w), vec.cross(self.h, v)),
-                vec.sub(vec.scale(self.mass, v), vec.cross(self.h, w)))
-
-    def matrix(self) -> list[list[Any]]:
-        hx = ((0.0, -self.h[2], self.h[1]), (self.h[2], 0.0, -self.h[0]),
-              (-self.h[1], self.h[0], 0.0))
-        m = self.mass
-        top = [[*self.tensor[a], *hx[a]] for a in range(3)]
-        bot = [[-hx[a][0], -hx[a][1], -hx[a][2], *(m if a == c else 0.0 for c in range(3))]
-               for a in range(3)]
-        return top + bot
+def body_to_parent(body: Body, kin: Kin, i: int) -> Body:
+    """The same body, expressed in the parent frame of joint i."""
+    jd = kin.sm.joints[i]
+    if jd.kind is REV:
+        c, s = kin.cs[i]
+        t = vec.rz_m(c, s, body.tensor)
+        h = vec.rz(c, s, body.h)
+    else:
+        t, h = body.tensor, body.h
+    t = vec.mm(vec.mm(jd.rot, t), vec.transpose(jd.rot))
+    h = vec.mv(jd.rot, h)
+    return shifted(body.mass, h, t, kin.origin(i), grouped=True)
 
 
 def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
@@ -306,7 +271,7 @@ def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
     for i in reversed(range(sm.n)):
         b, p = i + 1, sm.joints[i].parent
         with g.section(sm.link_name(b), "composite inertia"):
-            ic[p] = ic[p] + ic[b].to_parent(kin, i)
+            ic[p] = ic[p] + body_to_parent(ic[b], kin, i)
     return ic
 
 
@@ -510,13 +475,7 @@ def _body_to_parent_const(body: Body, rot: M3, trans: V3) -> Body:
     """A body given in a joint frame, expressed in the parent link (constant placement)."""
     t = vec.mm(vec.mm(rot, body.tensor), vec.transpose(rot))
     h = vec.mv(rot, body.h)
-    m, r = body.mass, trans
-    mr = vec.scale(m, r)
-    rr, rh = vec.dot(r, r), vec.dot(r, h)
-    tensor = vec.sym_m(tuple(tuple(t[a][c] + (m * rr + 2.0 * rh if a == c else 0.0)  # type: ignore[arg-type]
-                                   - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c]
-                                   for c in range(3)) for a in range(3)))
-    return Body(m, vec.add(h, mr), tensor)
+    return shifted(body.mass, h, t, trans, grouped=False)
 
 
 def regrouped_bodies(sm: SymModel) -> list[Body]:

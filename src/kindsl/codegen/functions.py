@@ -9,7 +9,6 @@ from typing import Any
 from kindsl.codegen import vec
 from kindsl.codegen.aba import forward_dynamics_aba
 from kindsl.codegen.dynamics import (
-    Body,
     DotRows,
     Kin,
     State,
@@ -21,6 +20,7 @@ from kindsl.codegen.dynamics import (
     ltl_inverse,
     ltl_solve,
 )
+from kindsl.codegen.inertia import Body
 from kindsl.codegen.kinematics import Chains, homogeneous
 from kindsl.codegen.model import (
     LinkFrames,

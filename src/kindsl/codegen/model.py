@@ -9,6 +9,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from kindsl.codegen import vec
+from kindsl.codegen.inertia import Body
 from kindsl.codegen.vec import M3, V3
 from kindsl.ir import Graph
 from kindsl.model import FrameData, JointKind, Pose, Robot, evaluate, find_frame
@@ -26,21 +27,12 @@ class JointData:
     zoff: tuple[float, float] = (1.0, 0.0)
 
 
-@dataclass(frozen=True)
-class BodyData:
-    """Inertia about the link origin, link axes: mass, first moment h = m c, tensor."""
-
-    mass: Any
-    h: V3
-    tensor: M3
-
-
 @dataclass
 class SymModel:
     robot: Robot
     graph: Graph
     joints: list[JointData]
-    bodies: list[BodyData]
+    bodies: list[Body]  # about the link origin, in link axes
     frames: dict[str, FrameData[tuple[M3, V3]]]  # pose: (R link<-frame, translation)
     shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
     dyn_bodies: list[Any] | None = None  # inertial parameters for dynamics, if not regrouped
@@ -97,7 +89,7 @@ def sym_model(robot: Robot, g: Graph) -> SymModel:
             m = evaluate(lk.inertia.mass, env, ops)
             c = tuple(evaluate(x, env, ops) for x in lk.inertia.com)
             tensor = tuple(tuple(evaluate(x, env, ops) for x in row) for row in lk.inertia.tensor)
-            bodies.append(BodyData(m, vec.scale(m, c), vec.sym_m(tensor)))  # type: ignore[arg-type]
+            bodies.append(Body(m, vec.scale(m, c), vec.sym_m(tensor)))  # type: ignore[arg-type]
     frames = {}
     for f in robot.frames():
         frames[f.name] = FrameData(f.name, robot.link_index(f.link), _pose(f.pose, env, ops))
@@ -224,9 +216,13 @@ def _joint_rotation(jd: JointData, parent: tuple[float, float], child: tuple[flo
     return rot, (1.0, 0.0)
 
 
-def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
+def _body_in_frame(bd: Body, shift: float, turn: float) -> Body:
     """A link's inertia with its origin slid `shift` along z and its axes turned `turn`
-    about it (bd itself where both are 0)."""
+    about it (bd itself where both are 0).
+
+    The slide is codegen.inertia.shifted for r = (0, 0, -shift), written out: its
+    (m z) z, not m (z z), and its snapped entries set the bits of the constants that
+    the generated code prints."""
     m = bd.mass
     h: V3 = bd.h
     t: M3 = bd.tensor
@@ -245,7 +241,7 @@ def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
         h = _tidy(vec.rzt(c, s, h))  # type: ignore[assignment]
         flat = _tidy(tuple(x for row in vec.rz_m(c, -s, t) for x in row))
         t = vec.sym_m((flat[0:3], flat[3:6], flat[6:9]))  # type: ignore[arg-type]
-    return bd if (m, h, t) == (bd.mass, bd.h, bd.tensor) else BodyData(m, h, t)
+    return bd if (m, h, t) == (bd.mass, bd.h, bd.tensor) else Body(m, h, t)
 
 
 def _cost(sm: SymModel, fr: LinkFrames) -> int:

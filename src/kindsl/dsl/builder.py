@@ -31,6 +31,7 @@ from kindsl.model.robot import (
     Vec3,
     matmul,
     matvec,
+    parallel_axis,
     transpose,
 )
 from kindsl.model.validate import (
@@ -523,9 +524,6 @@ def _express_in_link(m: Value, c_f: Vec3, i_f: Mat3, pose: Pose) -> Inertia:
     rc = matvec(r, c_f)
     c_l: Vec3 = (rc[0] + pose.translation[0], rc[1] + pose.translation[1],
                  rc[2] + pose.translation[2])
-    cc = sum((x * x for x in c_l), 0.0)
-    tensor = tuple(
-        tuple(ic_l[i][j] + m * ((cc if i == j else 0.0) - c_l[i] * c_l[j]) for j in range(3))
-        for i in range(3)
-    )
+    pa = parallel_axis(m, c_l)
+    tensor = tuple(tuple(ic_l[i][j] + pa[i][j] for j in range(3)) for i in range(3))
     return Inertia(m, c_l, tensor)  # type: ignore[arg-type]

@@ -48,7 +48,18 @@ from kindsl.io import rotations as rot
 from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
 from kindsl.ir.names import name_problem
-from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
+from kindsl.model import (
+    Frame,
+    Inertia,
+    Joint,
+    JointKind,
+    Limits,
+    Link,
+    Mimic,
+    Pose,
+    Robot,
+    parallel_axis,
+)
 from kindsl.model.validate import (
     check_has_joint,
     check_inertia,
@@ -410,7 +421,7 @@ class _Importer:
         c = tf.p
         ic_k = tf.r @ ic @ tf.r.T
         with np.errstate(over="ignore", invalid="ignore"):  # check_magnitudes reports it
-            tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+            tensor = body.tensor + ic_k + np.array(parallel_axis(m, tuple(c)))
             first_moment = body.first_moment + m * c
         mass = body.mass + m
         com = first_moment / mass if mass > 0.0 else np.zeros(3)

@@ -14,9 +14,10 @@ from kindsl.model.robot import (
     Pose,
     Robot,
     find_frame,
+    parallel_axis,
 )
 
 __all__ = [
     "Expr", "Frame", "FrameData", "Inertia", "Joint", "JointKind", "Limits", "Link", "Mimic",
-    "Param", "Pose", "Robot", "Value", "evaluate", "find_frame",
+    "Param", "Pose", "Robot", "Value", "evaluate", "find_frame", "parallel_axis",
 ]

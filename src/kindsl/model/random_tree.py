@@ -12,7 +12,16 @@ from __future__ import annotations
 import math
 import random
 
-from kindsl.model.robot import Frame, Inertia, Joint, JointKind, Link, Pose, Robot
+from kindsl.model.robot import (
+    Frame,
+    Inertia,
+    Joint,
+    JointKind,
+    Link,
+    Pose,
+    Robot,
+    parallel_axis,
+)
 
 _ANGLES = (0.0, 0.0, math.pi / 2, -math.pi / 2, math.pi)
 
@@ -37,9 +46,8 @@ def random_inertia(rng: random.Random) -> Inertia:
     r = [[float(x) for x in row] for row in rot]  # type: ignore[arg-type]  # angles are floats
     ic = [[sum((r[i][k] * principal[k] * r[j][k] for k in range(3)), 0.0)
            for j in range(3)] for i in range(3)]
-    cc = sum(c * c for c in com)
-    tensor = tuple(tuple(ic[i][j] + m * ((cc if i == j else 0.0) - com[i] * com[j])
-                         for j in range(3)) for i in range(3))
+    pa = parallel_axis(m, com)  # type: ignore[arg-type]  # three floats
+    tensor = tuple(tuple(ic[i][j] + pa[i][j] for j in range(3)) for i in range(3))
     return Inertia(m, com, tensor)  # type: ignore[arg-type]
 
 

@@ -104,13 +104,17 @@ class Inertia:
 
     def tensor_about_com(self) -> Mat3:
         """I_c = I_o - m (|c|^2 1 - c c^T), the tensor about the CoM in link axes."""
-        m, c = self.mass, self.com
-        cc = sum((x * x for x in c), 0.0)
-        return tuple(  # type: ignore[return-value]
-            tuple(self.tensor[i][j] - m * ((cc if i == j else 0.0) - c[i] * c[j])
-                  for j in range(3))
-            for i in range(3)
-        )
+        pa = parallel_axis(self.mass, self.com)
+        return tuple(tuple(self.tensor[i][j] - pa[i][j] for j in range(3))  # type: ignore[return-value]
+                     for i in range(3))
+
+
+def parallel_axis(m: Value, c: Vec3) -> Mat3:
+    """m (|c|^2 1 - c c^T): the tensor about the origin minus the tensor about the CoM c
+    (the parallel-axis theorem), for floats or model expressions."""
+    cc = sum((x * x for x in c), 0.0)
+    return tuple(tuple(m * ((cc if i == j else 0.0) - c[i] * c[j]) for j in range(3))  # type: ignore[return-value]
+                 for i in range(3))
 
 
 @dataclass(frozen=True)
