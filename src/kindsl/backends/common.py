@@ -201,8 +201,8 @@ LOOP_NAMES = ("dot_rows", "dot_runs", "dot_lo", "dot_hi", "dot_c", "dot_r", "dot
 
 # In a function of this many operations, an output with this many constant zeros (a
 # large tree's M) is zero-filled first, one vectorised loop, instead of a store per zero
-# in code that already outgrows the caches: talos's M 643 -> 506 ns. A small function's
-# zero stores cost less than the fill (talos's Jacobian, 284 operations: 88 -> 99 ns).
+# in code that already outgrows the caches. A small function's zero stores cost less
+# than the fill: the compiler merges them (benchmarks/HISTORY.md has the measurements).
 ZERO_FILL_MIN = 64
 ZERO_FILL_MIN_OPS = 2000
 

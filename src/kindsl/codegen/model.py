@@ -410,9 +410,9 @@ def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Any,
             n = count(trial)
             if n >= best:
                 continue
-            g = guard(trial)
-            if g <= bound:
-                best, bound, fr = n, g, trial
+            guarded = guard(trial)
+            if guarded <= bound:
+                best, bound, fr = n, guarded, trial
     return fr
 
 
@@ -451,9 +451,9 @@ def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
     dynamics) fewer; then, for small trees, each link's shift undone where that lowers
     the count; and, up to `leaf_turns_up_to` joints, each leaf turned where that does
     without raising `guard(frames)` (another function's count): count after every idea
-    and keep what pays. The leaf turns cost a count per candidate: 1.2 s on a 25-joint
-    tree, 5 s on a 50-joint one, for 2-3% fewer operations. Above `shift_search_up_to`
-    joints only the turns are tried, shifts all 0."""
+    and keep what pays. The leaf turns cost a count per candidate, a few per cent fewer
+    operations for seconds of generation on a large tree, hence their bound. Above
+    `shift_search_up_to` joints only the turns are tried, shifts all 0."""
     from kindsl.ir import Graph
 
     sm = sym_model(robot, Graph())

@@ -147,7 +147,7 @@ def _loops(count: str, x: str, s: str, c: str, uint: str, memcpy: str, cpp: bool
 def _fallback(k: str, count: str, x: str, s: str, c: str) -> list[str]:
     """The library's sin and cos where the reduction is not exact, after the kernel: one
     flag first, so that the compiler cannot turn the rare branch into a library call
-    per angle and a select (GCC 12 did for 6 angles: 26 -> 45-78 ns)."""
+    per angle and a select (GCC 12 did; benchmarks/HISTORY.md)."""
     return [
         "    {",
         "        int big = 0;",
