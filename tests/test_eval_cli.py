@@ -287,7 +287,7 @@ def test_mimic_floating_base_by_the_chain_rule() -> None:
     assert close(hyb["tau"], tau, 1e-8)
     j = evaluate(robot, "jacobian", {**st, "frames": ["base", "link9"]})["J"]
     jf = ref.jacobian(c.q_full(q), "base", "link9")
-    assert close(j, jf @ c.g)
+    assert close(j, jf @ c.matrix)
 
 
 MASSLESS = str(Path(__file__).resolve().parent / "data/massless_leaf.kindsl")

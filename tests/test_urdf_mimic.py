@@ -71,9 +71,9 @@ def test_talos_coupling(talos: tuple[Robot, Robot]) -> None:
     m = mimics["gripper_left_fingertip_1_joint"]
     assert m is not None and (m.joint, m.multiplier, m.offset) == ("gripper_left_joint", -1.0, 0.0)
     c = coupling(robot)
-    assert c.g.shape == (44, 32)
+    assert c.matrix.shape == (44, 32)
     j = robot.joint_index("gripper_left_fingertip_1_joint")
-    assert c.g[j, c.independent.index(robot.joint_index("gripper_left_joint"))] == -1.0
+    assert c.matrix[j, c.independent.index(robot.joint_index("gripper_left_joint"))] == -1.0
 
 
 def test_talos_coupled_equals_pinocchio_by_chain_rule(talos: tuple[Robot, Robot]) -> None:
@@ -89,11 +89,11 @@ def test_talos_coupled_equals_pinocchio_by_chain_rule(talos: tuple[Robot, Robot]
     data = model.createData()
     # Pinocchio's q order is ours (checked in test_urdf_import)
     qf, vf, af = c.q_full(q), c.v_full(qd), c.v_full(qdd)
-    g = c.g
-    assert_close(tau, g.T @ pin.rnea(model, data, qf, vf, af), "inverse dynamics")
+    mat = c.matrix
+    assert_close(tau, mat.T @ pin.rnea(model, data, qf, vf, af), "inverse dynamics")
     mp = pin.crba(model, data, qf)
     mp = np.triu(mp) + np.triu(mp, 1).T
-    assert_close(m, g.T @ mp @ g, "inertia matrix")
+    assert_close(m, mat.T @ mp @ mat, "inertia matrix")
     # forward dynamics of the coupled model: M qdd = tau - G^T h(q, qd)
     md = prepare(full)
     h = reduce_vector(c, rnea(md, qf, vf, np.zeros(robot.dof)))
@@ -146,11 +146,11 @@ def test_reference_evaluate_couples_talos(talos: tuple[Robot, Robot]) -> None:
     qf, vf, af = c.q_full(q), c.v_full(qd), c.v_full(qdd)
     out = evaluate(robot, "id", inputs)
     assert out["joints"] == [robot.joints[i].name for i in c.independent]
-    assert_close(np.array(out["tau"]), c.g.T @ pin.rnea(model, data, qf, vf, af), "ID")
+    assert_close(np.array(out["tau"]), c.matrix.T @ pin.rnea(model, data, qf, vf, af), "ID")
     mp = pin.crba(model, data, qf)
     mp = np.triu(mp) + np.triu(mp, 1).T
-    m = c.g.T @ mp @ c.g
+    m = c.matrix.T @ mp @ c.matrix
     assert_close(np.array(evaluate(robot, "jsim", inputs)["M"]), m, "M")
-    h = c.g.T @ pin.rnea(model, data, qf, vf, np.zeros(model.nv))
+    h = c.matrix.T @ pin.rnea(model, data, qf, vf, np.zeros(model.nv))
     assert_close(np.array(evaluate(robot, "fd", inputs)["qdd"]), np.linalg.solve(m, tau - h),
                  "FD")

@@ -80,29 +80,29 @@ def evaluate(robot: Robot, algo: str, inputs: Any,
 
 
 def _run(robot: Robot, md: Any, algo: str, st: State) -> dict[str, Any]:
-    g, fl, fext = st.gravity, robot.floating, st.f_ext_list(robot)
+    gravity, fl, fext = st.gravity, robot.floating, st.f_ext_list(robot)
     zero = np.zeros(robot.dof)
     if algo == "id":
         if fl:
             w, tau = rnea_floating(md, st.q, st.qd, st.qdd, st.base_velocity,
-                                   st.base_acceleration, g, fext)
+                                   st.base_acceleration, gravity, fext)
             return {"base_wrench": _out(w), "tau": _out(tau)}
-        return {"tau": _out(rnea(md, st.q, st.qd, st.qdd, g, fext))}
+        return {"tau": _out(rnea(md, st.q, st.qd, st.qdd, gravity, fext))}
     if algo == "id-hybrid":
-        a, tau = rnea_hybrid(md, st.q, st.qd, st.qdd, st.base_velocity, g, fext)
+        a, tau = rnea_hybrid(md, st.q, st.qd, st.qdd, st.base_velocity, gravity, fext)
         return {"base_acceleration": _out(a), "tau": _out(tau)}
     if algo in ("gravity", "nonlinear"):
         qd = st.qd if algo == "nonlinear" else zero
         if fl:
             bv = st.base_velocity if algo == "nonlinear" else np.zeros(6)
-            w, tau = rnea_floating(md, st.q, qd, zero, bv, np.zeros(6), g)
+            w, tau = rnea_floating(md, st.q, qd, zero, bv, np.zeros(6), gravity)
             return {"base_wrench": _out(w), "tau": _out(tau)}
-        return {"tau": _out(rnea(md, st.q, qd, zero, g))}
+        return {"tau": _out(rnea(md, st.q, qd, zero, gravity))}
     if algo == "fd":
         if fl:
-            a, qdd = aba_floating(md, st.q, st.qd, st.tau, st.base_velocity, g, fext)
+            a, qdd = aba_floating(md, st.q, st.qd, st.tau, st.base_velocity, gravity, fext)
             return {"base_acceleration": _out(a), "qdd": _out(qdd)}
-        return {"qdd": _out(aba(md, st.q, st.qd, st.tau, g, fext))}
+        return {"qdd": _out(aba(md, st.q, st.qd, st.tau, gravity, fext))}
     if algo == "jsim":
         return {"M": _out(crba(md, st.q))}
     if algo == "fk":
@@ -119,23 +119,23 @@ def _run(robot: Robot, md: Any, algo: str, st: State) -> dict[str, Any]:
 def _run_coupled(robot: Robot, md: Any, algo: str, st: State, c: Coupling) -> dict[str, Any]:
     """Mimic joints: full coordinates q_f = G q + offset, qd_f = G qd; generalised
     forces G^T tau_f, inertia G^T M_f G (the base, if floating, maps to itself)."""
-    fl, g, fext = robot.floating, st.gravity, st.f_ext_list(robot)
+    fl, gravity, fext = robot.floating, st.gravity, st.f_ext_list(robot)
     q, qd, qdd = c.q_full(st.q), c.v_full(st.qd), c.v_full(st.qdd)
     zero = np.zeros(robot.dof)
     if algo in ("fk", "transform"):
         return _run(robot, md, algo, dataclasses.replace(st, q=q))
     if algo == "jacobian":
         assert st.frames is not None
-        return {"J": _out(jacobian(md, q, *st.frames) @ c.g)}
+        return {"J": _out(jacobian(md, q, *st.frames) @ c.matrix)}
 
     def forces(qd_f: np.ndarray, qdd_f: np.ndarray, bv: np.ndarray, ba: np.ndarray,
                with_ext: bool) -> np.ndarray:
         """G^T of the full generalised forces, base wrench first when floating."""
         fe = fext if with_ext else None
         if fl:
-            w, tau = rnea_floating(md, q, qd_f, qdd_f, bv, ba, g, fe)
+            w, tau = rnea_floating(md, q, qd_f, qdd_f, bv, ba, gravity, fe)
             return reduce_vector(c, np.concatenate([w, tau]), floating=True)
-        return reduce_vector(c, rnea(md, q, qd_f, qdd_f, g, fe))
+        return reduce_vector(c, rnea(md, q, qd_f, qdd_f, gravity, fe))
 
     def split(x: np.ndarray, key: str, base_key: str) -> dict[str, Any]:
         return {base_key: _out(x[:6]), key: _out(x[6:])} if fl else {key: _out(x)}

@@ -70,19 +70,19 @@ class CoupledBuilder(_Builder):
         self.kv = self.k + (6 if self.floating else 0)
         off = 6 if self.floating else 0
         # G with the base block (identity), nv x kv: each row's and each column's nonzeros
-        self.g_rows: list[list[tuple[int, float]]] = [[(r, 1.0)] for r in range(off)]
+        self.coupling_rows: list[list[tuple[int, float]]] = [[(r, 1.0)] for r in range(off)]
         for i in range(self.n):
-            self.g_rows.append([(c + off, float(self.coupling.g[i, c]))
-                                for c in range(self.k) if self.coupling.g[i, c] != 0.0])
+            self.coupling_rows.append([(c + off, float(self.coupling.matrix[i, c]))
+                                for c in range(self.k) if self.coupling.matrix[i, c] != 0.0])
         self.g_cols: list[list[tuple[int, float]]] = [[] for _ in range(self.kv)]
-        for r, entries in enumerate(self.g_rows):
+        for r, entries in enumerate(self.coupling_rows):
             for c, w in entries:
                 self.g_cols[c].append((r, w))
 
     def _joint_rows(self) -> list[list[tuple[int, float]]]:
         """G without the base block (n x k)."""
         off = self.kv - self.k
-        return [[(c - off, w) for c, w in row] for row in self.g_rows[off:]]
+        return [[(c - off, w) for c, w in row] for row in self.coupling_rows[off:]]
 
     # -- inputs: independent coordinates, expanded to the full tree -------------------
     def arg(self, g: Graph, name: str) -> tuple[Arg, list[Any]]:
@@ -121,7 +121,7 @@ class CoupledBuilder(_Builder):
     def reduce_vector(self, g: Graph, v: Sequence[Any]) -> list[Any]:
         """G^T v for v over the full coordinates (a floating base's 6 first if len is nv)."""
         joints = len(v) == self.n
-        rows = self._joint_rows() if joints else self.g_rows
+        rows = self._joint_rows() if joints else self.coupling_rows
         out: list[Any] = [0.0] * (self.k if joints else self.kv)
         with g.section("", _SECTION):
             for r, entries in enumerate(rows):

@@ -20,25 +20,25 @@ from kindsl.model.robot import Robot
 
 @dataclass(frozen=True)
 class Coupling:
-    """independent: full joint index of each independent coordinate (k); g: n x k;
+    """independent: full joint index of each independent coordinate (k); matrix: G, n x k;
     offset: n. Joint coordinates only (no floating base)."""
 
     independent: tuple[int, ...]
-    g: np.ndarray
+    matrix: np.ndarray
     offset: np.ndarray
 
     def q_full(self, q: np.ndarray) -> np.ndarray:
-        return self.g @ np.asarray(q, dtype=float) + self.offset
+        return self.matrix @ np.asarray(q, dtype=float) + self.offset
 
     def v_full(self, v: np.ndarray) -> np.ndarray:
-        return self.g @ np.asarray(v, dtype=float)
+        return self.matrix @ np.asarray(v, dtype=float)
 
     def with_base(self) -> np.ndarray:
         """G of the floating-base coordinates (6 + n) x (6 + k), base block identity."""
-        n, k = self.g.shape
+        n, k = self.matrix.shape
         out = np.zeros((6 + n, 6 + k))
         out[:6, :6] = np.eye(6)
-        out[6:, 6:] = self.g
+        out[6:, 6:] = self.matrix
         return out
 
 
@@ -46,27 +46,27 @@ def coupling(robot: Robot) -> Coupling:
     """The coupling of a robot's mimic joints (the identity when it has none)."""
     indep = tuple(i for i, j in enumerate(robot.joints) if j.mimic is None)
     col = {i: c for c, i in enumerate(indep)}
-    g = np.zeros((robot.dof, len(indep)))
+    mat = np.zeros((robot.dof, len(indep)))
     offset = np.zeros(robot.dof)
     for i, j in enumerate(robot.joints):
         if j.mimic is None:
-            g[i, col[i]] = 1.0
+            mat[i, col[i]] = 1.0
         else:
             target = robot.joint_index(j.mimic.joint)
             if robot.joints[target].mimic is not None:
                 raise ValueError(f"joint '{j.name}' mimics '{j.mimic.joint}', itself a mimic")
-            g[i, col[target]] = j.mimic.multiplier
+            mat[i, col[target]] = j.mimic.multiplier
             offset[i] = j.mimic.offset
-    return Coupling(indep, g, offset)
+    return Coupling(indep, mat, offset)
 
 
 def reduce_vector(c: Coupling, tau_full: np.ndarray, floating: bool = False) -> np.ndarray:
     """G^T tau: generalised forces of the full coordinates onto the independent ones."""
-    g = c.with_base() if floating else c.g
-    return g.T @ np.asarray(tau_full, dtype=float)
+    mat = c.with_base() if floating else c.matrix
+    return mat.T @ np.asarray(tau_full, dtype=float)
 
 
 def reduce_matrix(c: Coupling, m_full: np.ndarray, floating: bool = False) -> np.ndarray:
     """G^T M G: the inertia matrix of the independent coordinates."""
-    g = c.with_base() if floating else c.g
-    return g.T @ np.asarray(m_full, dtype=float) @ g
+    mat = c.with_base() if floating else c.matrix
+    return mat.T @ np.asarray(m_full, dtype=float) @ mat
