@@ -9,14 +9,11 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from kindsl.codegen import vec
+from kindsl.codegen.inertia import Body
 from kindsl.codegen.vec import M3, V3
-from kindsl.ir import Graph, snap
-from kindsl.model import JointKind, Pose, Robot, evaluate
-
-
-class _Ops:
-    def __init__(self, g: Graph) -> None:
-        self.sin, self.cos, self.sqrt = g.sin, g.cos, g.sqrt
+from kindsl.ir import Graph
+from kindsl.model import FrameData, JointKind, Pose, Robot, evaluate, find_frame
+from kindsl.rounding import snap, snap_rotation
 
 
 @dataclass(frozen=True)
@@ -30,30 +27,13 @@ class JointData:
     zoff: tuple[float, float] = (1.0, 0.0)
 
 
-@dataclass(frozen=True)
-class BodyData:
-    """Inertia about the link origin, link axes: mass, first moment h = m c, tensor."""
-
-    mass: Any
-    h: V3
-    tensor: M3
-
-
-@dataclass(frozen=True)
-class FrameData:
-    name: str
-    link: int
-    rot: M3  # R(link <- frame)
-    trans: V3
-
-
 @dataclass
 class SymModel:
     robot: Robot
     graph: Graph
     joints: list[JointData]
-    bodies: list[BodyData]
-    frames: dict[str, FrameData]
+    bodies: list[Body]  # about the link origin, in link axes
+    frames: dict[str, FrameData[tuple[M3, V3]]]  # pose: (R link<-frame, translation)
     shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
     dyn_bodies: list[Any] | None = None  # inertial parameters for dynamics, if not regrouped
     turn: list[float] = field(default_factory=list)  # link axes turned about z (dynamics)
@@ -83,40 +63,20 @@ class SymModel:
     def link_name(self, b: int) -> str:
         return self.robot.links[b].name
 
-    def frame(self, name: str) -> FrameData:
-        if name not in self.frames:
-            name = self.robot.frame(name).name  # KeyError if unknown
-        return self.frames[name]
-
-
-# A constant rotation this close to a signed permutation is taken as one: URDF
-# exporters write pi/2 to 11 digits (hyq: 4.9e-12 off), and the terms those
-# near-zero entries add cost operations for a change of 1e-11 in the results.
-ROT_SNAP_TOL = 1e-10
-
-
-def snap_rotation(r: M3) -> M3:
-    """r itself, or the signed permutation matrix within ROT_SNAP_TOL of it."""
-    if not all(isinstance(x, float) for row in r for x in row):
-        return r
-    out = tuple(tuple(0.0 if abs(x) <= ROT_SNAP_TOL else (1.0 if abs(x - 1.0) <= ROT_SNAP_TOL
-                      else (-1.0 if abs(x + 1.0) <= ROT_SNAP_TOL else x)) for x in row)
-                for row in r)
-    perm = all(sorted(abs(x) for x in row) == [0.0, 0.0, 1.0] for row in out) and \
-        all(sum(abs(out[a][c]) for a in range(3)) == 1.0 for c in range(3))
-    return out if perm else r  # type: ignore[return-value]
+    def frame(self, name: str) -> FrameData[tuple[M3, V3]]:
+        return find_frame(self.frames, self.robot, name)
 
 
 def _pose(pose: Pose, env: dict[str, Any], ops: Any) -> tuple[M3, V3]:
     rot = pose.rotation
     r = tuple(tuple(evaluate(x, env, ops) for x in row) for row in rot)
     t = tuple(evaluate(x, env, ops) for x in pose.translation)
-    return snap_rotation(r), t  # type: ignore[arg-type]
+    return snap_rotation(r), t  # type: ignore[return-value]
 
 
 def sym_model(robot: Robot, g: Graph) -> SymModel:
     """Model values as IR scalars: constants fold, parameters are inputs `params[k]`."""
-    ops = _Ops(g)
+    ops = g  # the graph's sin and cos: a parameter's expression traces into the IR
     env: dict[str, Any] = {p.name: g.input("params", k) for k, p in enumerate(robot.params)}
     joints = []
     for j in robot.joints:
@@ -129,11 +89,10 @@ def sym_model(robot: Robot, g: Graph) -> SymModel:
             m = evaluate(lk.inertia.mass, env, ops)
             c = tuple(evaluate(x, env, ops) for x in lk.inertia.com)
             tensor = tuple(tuple(evaluate(x, env, ops) for x in row) for row in lk.inertia.tensor)
-            bodies.append(BodyData(m, vec.scale(m, c), vec.sym_m(tensor)))  # type: ignore[arg-type]
+            bodies.append(Body(m, vec.scale(m, c), vec.sym_m(tensor)))  # type: ignore[arg-type]
     frames = {}
     for f in robot.frames():
-        r, t = _pose(f.pose, env, ops)
-        frames[f.name] = FrameData(f.name, robot.link_index(f.link), r, t)
+        frames[f.name] = FrameData(f.name, robot.link_index(f.link), _pose(f.pose, env, ops))
     return SymModel(robot, g, joints, bodies, frames)
 
 
@@ -257,9 +216,13 @@ def _joint_rotation(jd: JointData, parent: tuple[float, float], child: tuple[flo
     return rot, (1.0, 0.0)
 
 
-def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
+def _body_in_frame(bd: Body, shift: float, turn: float) -> Body:
     """A link's inertia with its origin slid `shift` along z and its axes turned `turn`
-    about it (bd itself where both are 0)."""
+    about it (bd itself where both are 0).
+
+    The slide is codegen.inertia.shifted for r = (0, 0, -shift), written out: its
+    (m z) z, not m (z z), and its snapped entries set the bits of the constants that
+    the generated code prints."""
     m = bd.mass
     h: V3 = bd.h
     t: M3 = bd.tensor
@@ -278,7 +241,7 @@ def _body_in_frame(bd: BodyData, shift: float, turn: float) -> BodyData:
         h = _tidy(vec.rzt(c, s, h))  # type: ignore[assignment]
         flat = _tidy(tuple(x for row in vec.rz_m(c, -s, t) for x in row))
         t = vec.sym_m((flat[0:3], flat[3:6], flat[6:9]))  # type: ignore[arg-type]
-    return bd if (m, h, t) == (bd.mass, bd.h, bd.tensor) else BodyData(m, h, t)
+    return bd if (m, h, t) == (bd.mass, bd.h, bd.tensor) else Body(m, h, t)
 
 
 def _cost(sm: SymModel, fr: LinkFrames) -> int:
@@ -447,9 +410,9 @@ def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Any,
             n = count(trial)
             if n >= best:
                 continue
-            g = guard(trial)
-            if g <= bound:
-                best, bound, fr = n, g, trial
+            guarded = guard(trial)
+            if guarded <= bound:
+                best, bound, fr = n, guarded, trial
     return fr
 
 
@@ -488,9 +451,9 @@ def choose_frames(robot: Robot, count: Any, exhaustive_up_to: int = 12,
     dynamics) fewer; then, for small trees, each link's shift undone where that lowers
     the count; and, up to `leaf_turns_up_to` joints, each leaf turned where that does
     without raising `guard(frames)` (another function's count): count after every idea
-    and keep what pays. The leaf turns cost a count per candidate: 1.2 s on a 25-joint
-    tree, 5 s on a 50-joint one, for 2-3% fewer operations. Above `shift_search_up_to`
-    joints only the turns are tried, shifts all 0."""
+    and keep what pays. The leaf turns cost a count per candidate, a few per cent fewer
+    operations for seconds of generation on a large tree, hence their bound. Above
+    `shift_search_up_to` joints only the turns are tried, shifts all 0."""
     from kindsl.ir import Graph
 
     sm = sym_model(robot, Graph())

@@ -14,13 +14,15 @@ Conventions (those of RobCoGen's KinDSL, see examples/README.md):
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Generic, TypeVar
 
 from kindsl.diagnostics import SourceLoc
 from kindsl.model import expr
 from kindsl.model.expr import Value
+from kindsl.rounding import snap
 
 Vec3 = tuple[Value, Value, Value]
 Mat3 = tuple[Vec3, Vec3, Vec3]
@@ -80,7 +82,7 @@ class Pose:
     def rotation(self) -> Mat3:
         rx, ry, rz = self.angles
         r = matmul(matmul(rot_x(rx), rot_y(ry)), rot_z(rz))
-        return tuple(tuple(expr.snap(x) if expr.is_const(x) else x for x in row)  # type: ignore[arg-type]
+        return tuple(tuple(snap(x) if expr.is_const(x) else x for x in row)  # type: ignore[arg-type]
                      for row in r)  # type: ignore[return-value]
 
     @property
@@ -102,13 +104,17 @@ class Inertia:
 
     def tensor_about_com(self) -> Mat3:
         """I_c = I_o - m (|c|^2 1 - c c^T), the tensor about the CoM in link axes."""
-        m, c = self.mass, self.com
-        cc = sum((x * x for x in c), 0.0)
-        return tuple(  # type: ignore[return-value]
-            tuple(self.tensor[i][j] - m * ((cc if i == j else 0.0) - c[i] * c[j])
-                  for j in range(3))
-            for i in range(3)
-        )
+        pa = parallel_axis(self.mass, self.com)
+        return tuple(tuple(self.tensor[i][j] - pa[i][j] for j in range(3))  # type: ignore[return-value]
+                     for i in range(3))
+
+
+def parallel_axis(m: Value, c: Vec3) -> Mat3:
+    """m (|c|^2 1 - c c^T): the tensor about the origin minus the tensor about the CoM c
+    (the parallel-axis theorem), for floats or model expressions."""
+    cc = sum((x * x for x in c), 0.0)
+    return tuple(tuple(m * ((cc if i == j else 0.0) - c[i] * c[j]) for j in range(3))  # type: ignore[return-value]
+                 for i in range(3))
 
 
 @dataclass(frozen=True)
@@ -133,6 +139,28 @@ class Frame:
     # no link hangs below it (a URDF fixed link with children is no leaf): a leaf user
     # frame gets a transform and Jacobian by default (kindsl.codegen.functions)
     leaf: bool = True
+
+
+P = TypeVar("P")
+
+
+@dataclass(frozen=True)
+class FrameData(Generic[P]):
+    """A named frame with its values resolved: the index of the link that carries it and
+    its pose there, in the consumer's form (the reference: a spatial Transform
+    frame_X_link; codegen: (R link<-frame, translation) over the IR)."""
+
+    name: str
+    link: int
+    pose: P
+
+
+def find_frame(frames: Mapping[str, FrameData[P]], robot: Robot, name: str) -> FrameData[P]:
+    """A frame of `frames` by name; a bare link name means that link's frame (KeyError
+    if unknown)."""
+    if name in frames:
+        return frames[name]
+    return frames[robot.frame(name).name]
 
 
 @dataclass(frozen=True)
