@@ -18,11 +18,12 @@ from kindsl.codegen import vec
 from kindsl.codegen.dynamics import regrouped_bodies
 from kindsl.codegen.inertia import Body
 from kindsl.codegen.symbolic import JointData, SymModel, sym_model
-from kindsl.codegen.turns import cos_sin, nonzero, snap_rot, turn_cols, turn_rows
+from kindsl.codegen.turns import cos_sin, nonzero, reframed_rotation
 from kindsl.codegen.vec import M3, V3
-from kindsl.ir import Graph, snap
+from kindsl.ir import Graph
 from kindsl.ir.pairs import link_pairs
 from kindsl.model import Robot
+from kindsl.rounding import snap
 
 Counter = Callable[["LinkFrames"], int]  # an op count of a function traced in these frames
 
@@ -90,14 +91,17 @@ def _joint_rotation(jd: JointData, parent: tuple[float, float], child: tuple[flo
                     ) -> tuple[M3, tuple[float, float]]:
     """A joint's constant rotation and angle offset (zoff) with its parent's and its
     child's axes turned by these (cos, sin)."""
-    (cp, sp), (cb, sb) = parent, child
-    rot = snap_rot(turn_cols(cb, sb, turn_rows(cp, sp, jd.rot)))
+    rot = reframed_rotation(jd.rot, parent, child)
     return jd.model.split_rotation(rot)
 
 
 def _body_in_frame(bd: Body, shift: float, turn: float) -> Body:
     """A link's inertia with its origin slid `shift` along z and its axes turned `turn`
-    about it (bd itself where both are 0)."""
+    about it (bd itself where both are 0).
+
+    The slide is codegen.inertia.shifted for r = (0, 0, -shift), written out: its
+    (m z) z, not m (z z), and its snapped entries set the bits of the constants that
+    the generated code prints."""
     m = bd.mass
     h: V3 = bd.h
     t: M3 = bd.tensor
@@ -281,9 +285,9 @@ def _turn_leaves(sm: SymModel, fr: LinkFrames, best: int, count: Counter,
             n = count(trial)
             if n >= best:
                 continue
-            g = guard(trial)
-            if g <= bound:
-                best, bound, fr = n, g, trial
+            guarded = guard(trial)
+            if guarded <= bound:
+                best, bound, fr = n, guarded, trial
     return fr
 
 
@@ -322,9 +326,9 @@ def choose_frames(robot: Robot, count: Counter, exhaustive_up_to: int = 12,
     dynamics) fewer; then, for small trees, each link's shift undone where that lowers
     the count; and, up to `leaf_turns_up_to` joints, each leaf turned where that does
     without raising `guard(frames)` (another function's count): count after every idea
-    and keep what pays. The leaf turns cost a count per candidate: 1.2 s on a 25-joint
-    tree, 5 s on a 50-joint one, for 2-3% fewer operations. Above `shift_search_up_to`
-    joints only the turns are tried, shifts all 0."""
+    and keep what pays. The leaf turns cost a count per candidate, a few per cent fewer
+    operations for seconds of generation on a large tree, hence their bound. Above
+    `shift_search_up_to` joints only the turns are tried, shifts all 0."""
     sm = sym_model(robot, Graph())
     if not _constant(sm):
         return LinkFrames.none(robot.dof)

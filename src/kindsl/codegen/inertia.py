@@ -1,5 +1,11 @@
-"""Rigid-body inertias over any scalar: mass, first moment h = m c and the tensor about
-the frame's origin, moved between frames, added, applied to motions and solved."""
+"""A rigid body's inertia over the IR (codegen's form): mass, first moment h = m c and
+the tensor about the frame's origin, moved between frames (the shift of its origin:
+`shifted`), added, applied to motions and solved.
+
+The reference's spatial inertia is kindsl.spatial.RigidInertia (NumPy arrays,
+RBDA's notation); this one holds IR scalars in tuples, so that every zero is a
+Python 0.0 that folds away.
+"""
 
 from __future__ import annotations
 
@@ -27,27 +33,15 @@ class Body:
 
     def translated(self, r: V3) -> Body:
         """The same body about an origin moved by -r (the parallel-axis theorem): r is the
-        body's origin in the new frame."""
-        m, h, t = self.mass, self.h, self.tensor
-        mr = vec.scale(m, r)
-        rr = vec.dot(r, r)
-        rh = vec.dot(r, h)
-        shift = tuple(tuple((m * rr + 2.0 * rh if a == c else 0.0) - mr[a] * r[c]
-                            - r[a] * h[c] - h[a] * r[c] for c in range(3)) for a in range(3))
-        tensor = vec.sym_m(vec.madd(t, shift))  # type: ignore[arg-type]
-        return Body(m, vec.add(h, mr), tensor)
+        body's origin in the new frame; the shift added as one term (`shifted`, grouped)."""
+        return shifted(self.mass, self.h, self.tensor, r, grouped=True)
 
     def placed(self, rot: M3, trans: V3) -> Body:
         """The body in a parent frame that places its own by a constant (rot, trans): the
-        parallel-axis sum in one expression per entry (the form the regrouping traces)."""
+        parallel-axis sum term by term (`shifted`, not grouped: the form the regrouping
+        traces)."""
         b = self.rotated(rot)
-        m, h, t, r = b.mass, b.h, b.tensor, trans
-        mr = vec.scale(m, r)
-        rr, rh = vec.dot(r, r), vec.dot(r, h)
-        tensor = vec.sym_m(tuple(tuple(t[a][c] + (m * rr + 2.0 * rh if a == c else 0.0)  # type: ignore[arg-type]
-                                       - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c]
-                                       for c in range(3)) for a in range(3)))
-        return Body(m, vec.add(h, mr), tensor)
+        return shifted(b.mass, b.h, b.tensor, trans, grouped=False)
 
     def __add__(self, o: Body) -> Body:
         return Body(self.mass + o.mass, vec.add(self.h, o.h),
@@ -96,3 +90,26 @@ def _solve3(a: M3, b: V3) -> V3:
     c22 = a[0][0] * a[1][1] - a[0][1] * a[1][0]
     adj = ((c00, c01, c02), (c01, c11, c12), (c02, c12, c22))  # symmetric a: cofactors symmetric
     return vec.scale(inv_det, vec.mv(adj, b))
+
+
+def shifted(m: Any, h: V3, t: M3, r: V3, *, grouped: bool) -> Body:
+    """The body (m, h, t) about the origin O, expressed about O' with r = O - O' (the
+    parallel-axis theorem with a first moment): h + m r and
+    t + (m r.r + 2 r.h) 1 - m r r^T - r h^T - h r^T.
+
+    `grouped` adds the shift to t as one term, t + (...), as the composite inertia of
+    CRBA does; else term by term. The two orders give different bits (and IR nodes),
+    and the generated code is fixed by them.
+    """
+    mr = vec.scale(m, r)
+    rr, rh = vec.dot(r, r), vec.dot(r, h)
+    if grouped:
+        shift = tuple(tuple((m * rr + 2.0 * rh if a == c else 0.0) - mr[a] * r[c]
+                            - r[a] * h[c] - h[a] * r[c] for c in range(3)) for a in range(3))
+        tensor = vec.sym_m(tuple(tuple(t[a][c] + shift[a][c] for c in range(3))  # type: ignore[arg-type]
+                                 for a in range(3)))
+    else:
+        tensor = vec.sym_m(tuple(tuple(t[a][c] + (m * rr + 2.0 * rh if a == c else 0.0)  # type: ignore[arg-type]
+                                       - mr[a] * r[c] - r[a] * h[c] - h[a] * r[c]
+                                       for c in range(3)) for a in range(3)))
+    return Body(m, vec.add(h, mr), tensor)

@@ -12,12 +12,8 @@ from kindsl.codegen.joints import JointModel, joint_model
 from kindsl.codegen.turns import cos_sin
 from kindsl.codegen.vec import M3, V3
 from kindsl.ir import Graph
-from kindsl.model import JointKind, Pose, Robot, evaluate
-
-
-class _Ops:
-    def __init__(self, g: Graph) -> None:
-        self.sin, self.cos, self.sqrt = g.sin, g.cos, g.sqrt
+from kindsl.model import FrameData, JointKind, Pose, Robot, evaluate, find_frame
+from kindsl.rounding import snap_rotation
 
 
 @dataclass(frozen=True)
@@ -35,21 +31,13 @@ class JointData:
         object.__setattr__(self, "model", joint_model(self.kind))
 
 
-@dataclass(frozen=True)
-class FrameData:
-    name: str
-    link: int
-    rot: M3  # R(link <- frame)
-    trans: V3
-
-
 @dataclass
 class SymModel:
     robot: Robot
     graph: Graph
     joints: list[JointData]
     bodies: list[Body]  # inertia about the link origin, link axes
-    frames: dict[str, FrameData]
+    frames: dict[str, FrameData[tuple[M3, V3]]]  # pose: (R link<-frame, translation)
     shift: list[float] = field(default_factory=list)  # link origins moved along z (dynamics)
     dyn_bodies: list[Body] | None = None  # inertial parameters for dynamics, if not regrouped
     turn: list[float] = field(default_factory=list)  # link axes turned about z (dynamics)
@@ -79,40 +67,20 @@ class SymModel:
     def link_name(self, b: int) -> str:
         return self.robot.links[b].name
 
-    def frame(self, name: str) -> FrameData:
-        if name not in self.frames:
-            name = self.robot.frame(name).name  # KeyError if unknown
-        return self.frames[name]
-
-
-# A constant rotation this close to a signed permutation is taken as one: URDF
-# exporters write pi/2 to 11 digits (hyq: 4.9e-12 off), and the terms those
-# near-zero entries add cost operations for a change of 1e-11 in the results.
-ROT_SNAP_TOL = 1e-10
-
-
-def snap_rotation(r: M3) -> M3:
-    """r itself, or the signed permutation matrix within ROT_SNAP_TOL of it."""
-    if not all(isinstance(x, float) for row in r for x in row):
-        return r
-    out = tuple(tuple(0.0 if abs(x) <= ROT_SNAP_TOL else (1.0 if abs(x - 1.0) <= ROT_SNAP_TOL
-                      else (-1.0 if abs(x + 1.0) <= ROT_SNAP_TOL else x)) for x in row)
-                for row in r)
-    perm = all(sorted(abs(x) for x in row) == [0.0, 0.0, 1.0] for row in out) and \
-        all(sum(abs(out[a][c]) for a in range(3)) == 1.0 for c in range(3))
-    return out if perm else r  # type: ignore[return-value]
+    def frame(self, name: str) -> FrameData[tuple[M3, V3]]:
+        return find_frame(self.frames, self.robot, name)
 
 
 def _pose(pose: Pose, env: dict[str, Any], ops: Any) -> tuple[M3, V3]:
     rot = pose.rotation
     r = tuple(tuple(evaluate(x, env, ops) for x in row) for row in rot)
     t = tuple(evaluate(x, env, ops) for x in pose.translation)
-    return snap_rotation(r), t  # type: ignore[arg-type]
+    return snap_rotation(r), t  # type: ignore[return-value]
 
 
 def sym_model(robot: Robot, g: Graph) -> SymModel:
     """Model values as IR scalars: constants fold, parameters are inputs `params[k]`."""
-    ops = _Ops(g)
+    ops = g  # the graph's sin and cos: a parameter's expression traces into the IR
     env: dict[str, Any] = {p.name: g.input("params", k) for k, p in enumerate(robot.params)}
     joints = []
     for j in robot.joints:
@@ -128,6 +96,5 @@ def sym_model(robot: Robot, g: Graph) -> SymModel:
             bodies.append(Body(m, vec.scale(m, c), vec.sym_m(tensor)))  # type: ignore[arg-type]
     frames = {}
     for f in robot.frames():
-        r, t = _pose(f.pose, env, ops)
-        frames[f.name] = FrameData(f.name, robot.link_index(f.link), r, t)
+        frames[f.name] = FrameData(f.name, robot.link_index(f.link), _pose(f.pose, env, ops))
     return SymModel(robot, g, joints, bodies, frames)

@@ -9,7 +9,7 @@ from typing import Any
 
 from kindsl.codegen import vec
 from kindsl.codegen.vec import M3
-from kindsl.ir import snap
+from kindsl.rounding import snap
 
 
 def nonzero(x: Any) -> bool:
@@ -30,10 +30,18 @@ def turn_rows(c: float, s: float, r: M3) -> M3:
     return vec.transpose(turn_cols(c, s, vec.transpose(r)))
 
 
-def snap_rot(r: M3) -> M3:
+def _snap_rot(r: M3) -> M3:
+    """r with each entry snapped (kindsl.rounding.snap)."""
     return ((snap(r[0][0]), snap(r[0][1]), snap(r[0][2])),
             (snap(r[1][0]), snap(r[1][1]), snap(r[1][2])),
             (snap(r[2][0]), snap(r[2][1]), snap(r[2][2])))
+
+
+def reframed_rotation(r: M3, parent: tuple[float, float], child: tuple[float, float]) -> M3:
+    """Rz(a)^T r Rz(b), snapped: a constant joint rotation r with its parent's axes turned
+    by a and its child's by b, given as their (cos, sin)."""
+    (cp, sp), (cb, sb) = parent, child
+    return _snap_rot(turn_cols(cb, sb, turn_rows(cp, sp, r)))
 
 
 def absorb_z(r: M3) -> tuple[M3, tuple[float, float]]:
@@ -49,7 +57,7 @@ def absorb_z(r: M3) -> tuple[M3, tuple[float, float]]:
     for b in (math.atan2(r[2][0], r[2][1]), math.atan2(r[1][0], r[0][0]),
               -math.atan2(r[1][0], r[0][0])):
         c, s = cos_sin(b)
-        r1 = snap_rot(turn_cols(c, -s, r))
+        r1 = _snap_rot(turn_cols(c, -s, r))
         if nnz(r1) < nnz(best):
             best, off = r1, (c, s)
     return best, off

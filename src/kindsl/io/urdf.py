@@ -50,7 +50,18 @@ from kindsl.io import rotations as rot
 from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
 from kindsl.ir.names import name_problem
-from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
+from kindsl.model import (
+    Frame,
+    Inertia,
+    Joint,
+    JointKind,
+    Limits,
+    Link,
+    Mimic,
+    Pose,
+    Robot,
+    parallel_axis,
+)
 from kindsl.model.validate import (
     check_has_joint,
     check_inertia,
@@ -59,6 +70,7 @@ from kindsl.model.validate import (
     check_moving_mass,
     inertia_quantities,
 )
+from kindsl.rounding import snap_matrix
 
 if TYPE_CHECKING:
     from kindsl.loader import LoadOptions
@@ -92,7 +104,7 @@ class _Tf:
     p: Mat = field(default_factory=lambda: np.zeros(3))
 
     def __mul__(self, o: _Tf) -> _Tf:
-        return _Tf(rot.snap(self.r @ o.r), self.r @ o.p + self.p)
+        return _Tf(snap_matrix(self.r @ o.r), self.r @ o.p + self.p)
 
     @property
     def is_identity(self) -> bool:
@@ -413,7 +425,7 @@ class _Importer:
         c = tf.p
         ic_k = tf.r @ ic @ tf.r.T
         with np.errstate(over="ignore", invalid="ignore"):  # check_magnitudes reports it
-            tensor = body.tensor + ic_k + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+            tensor = body.tensor + ic_k + np.array(parallel_axis(m, tuple(c)))
             first_moment = body.first_moment + m * c
         mass = body.mass + m
         com = first_moment / mass if mass > 0.0 else np.zeros(3)

@@ -1,0 +1,47 @@
+"""One home per idea: each of these is defined once in src/kindsl (read from the source)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parent.parent / "src" / "kindsl"
+
+
+def _definitions() -> list[tuple[str, str]]:
+    """(module path, name) of every class and function defined anywhere in src/kindsl."""
+    out = []
+    for path in sorted(SRC.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.ClassDef | ast.FunctionDef):
+                out.append((str(path.relative_to(SRC)), node.name))
+    return out
+
+
+def _where(pred: object) -> list[str]:
+    return [f"{mod}:{name}" for mod, name in _definitions() if pred(name)]  # type: ignore[operator]
+
+
+def test_one_plain_math_namespace() -> None:
+    """The scalar functions (sin, cos, sqrt) for floats: model.expr.Ops; the IR's Graph
+    has its own as methods, so the generator needs no namespace of its own."""
+    assert _where(lambda n: n.endswith("Ops")) == ["model/expr.py:Ops"]
+
+
+def test_one_snap() -> None:
+    """Model values, IR constants, URDF rotations and constant rotations in codegen snap
+    onto 0 and +-1 by kindsl.rounding alone (there were three snaps, at 4 and 8 ulp)."""
+    assert _where(lambda n: n.startswith("snap") or n.endswith("_snap")) == [
+        "rounding.py:snap", "rounding.py:snap_matrix", "rounding.py:snap_rotation"]
+
+
+def test_one_frame_data() -> None:
+    """A resolved frame (link index and pose) is one type for the reference and codegen."""
+    assert _where(lambda n: n == "FrameData") == ["model/robot.py:FrameData"]
+
+
+def test_one_inertia_type_in_codegen() -> None:
+    """codegen's rigid-body inertia is one type (BodyData and Body were two); the
+    reference's is kindsl.spatial.RigidInertia, on purpose (NumPy, RBDA notation)."""
+    assert _where(lambda n: n in ("Body", "BodyData", "RigidInertia")) == [
+        "codegen/inertia.py:Body", "spatial/algebra.py:RigidInertia"]
