@@ -71,16 +71,19 @@ def line_col(text: str, needle: str) -> tuple[int, int]:
     return text.count("\n", 0, at) + 1, at - text.rfind("\n", 0, at)
 
 
+BLOCK = "inertia_properties {"  # an inertia error is located at its block
+
+
 # 1e154: |c|^2 m = 1e308 made eigvalsh raise LinAlgError; from 1e155 on, |c|^2 overflowed
 # to inf, so did the tolerance, and the impossible inertia passed.
 @pytest.mark.parametrize(("values", "what", "needle"), [
-    ({"c": "1e154"}, "the CoM reaches 1e+154 m", "l1 {"),
-    ({"c": "1e155"}, "the CoM reaches 1e+155 m", "l1 {"),
-    ({"c": "1e300"}, "the CoM reaches 1e+300 m", "l1 {"),
-    ({"c": "1e60", "m": "1e60", "i": "1e200"}, "reaches 1e+200 kg m^2", "l1 {"),
-    ({"c": "1e60", "m": "1e60", "i": "1"}, "m |c|^2 reaches 1e+180 kg m^2", "l1 {"),
-    ({"m": "1e300"}, "the mass reaches 1e+300 kg", "l1 {"),
-    ({"m": "m1[1e200]"}, "the mass reaches 1e+200 kg", "l1 {"),
+    ({"c": "1e154"}, "the CoM reaches 1e+154 m", BLOCK),
+    ({"c": "1e155"}, "the CoM reaches 1e+155 m", BLOCK),
+    ({"c": "1e300"}, "the CoM reaches 1e+300 m", BLOCK),
+    ({"c": "1e60", "m": "1e60", "i": "1e200"}, "reaches 1e+200 kg m^2", BLOCK),
+    ({"c": "1e60", "m": "1e60", "i": "1"}, "m |c|^2 reaches 1e+180 kg m^2", BLOCK),
+    ({"m": "1e300"}, "the mass reaches 1e+300 kg", BLOCK),
+    ({"m": "m1[1e200]"}, "the mass reaches 1e+200 kg", BLOCK),
     ({"t": "1e200"}, "the translation reaches 1e+200 m", "ref_frame {"),
     ({"f": "1e101"}, "the translation reaches 1e+101 m", "tip {"),
 ])
@@ -128,7 +131,7 @@ def test_cli_check_exits_1_located(tmp_path: Path, capsys: pytest.CaptureFixture
     path.write_text(KINDSL.format(**{**GOOD, "c": "1e154"}))
     assert main(["check", str(path)]) == 1
     err = capsys.readouterr().err
-    assert f"{path}:5:6: error: the inertia of 'l1' is too large to be physical" in err
+    assert f"{path}:7:5: error: the inertia of 'l1' is too large to be physical" in err
     assert "Traceback" not in err
 
 
