@@ -15,9 +15,9 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
-# The demo times a fixed subset, three functions of one robot (not all that `make bench`
+# The demo times a fixed subset, two functions of one robot (not all that `make bench`
 # times): Pinocchio's side is compiled from its headers, tens of seconds per function.
-DEMO_FUNCTIONS := rnea,crba,aba
+DEMO_FUNCTIONS := rnea,crba
 
 demo: $(STAMP)
 	$(BIN)/kindsl check examples/hyq/test_hyq.kindsl
