@@ -2,13 +2,13 @@
 
 from typing import TYPE_CHECKING
 
+from kindsl._version import __version__
 from kindsl.loader import LoadOptions, load
 
 if TYPE_CHECKING:  # for type checkers; at run time these are imported on first use
     from kindsl.codegen.functions import Request
     from kindsl.compiled import compile
 
-__version__ = "0.1.0"
 __all__ = ["LoadOptions", "Request", "__version__", "compile", "load"]
 
 

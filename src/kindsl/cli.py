@@ -12,7 +12,7 @@ import importlib
 import os
 import sys
 
-from kindsl import __version__
+from kindsl._version import __version__
 from kindsl.diagnostics import KindslError, render_all
 
 # Module names under kindsl.commands; a module missing here is simply not offered.

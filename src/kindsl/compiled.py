@@ -31,8 +31,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
-from kindsl import __version__
 from kindsl import cache as kcache
+from kindsl._version import __version__
 from kindsl.backends.common import (
     GenerateOptions,
     generate_files,

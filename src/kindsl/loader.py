@@ -2,25 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 from kindsl.diagnostics import Diagnostic, KindslError, SourceLoc, not_a_file
 from kindsl.model import Robot
+from kindsl.options import LoadOptions
 
-
-@dataclass(frozen=True)
-class LoadOptions:
-    """How strictly to read: warnings as errors, physical errors as warnings."""
-
-    strict: bool = False
-    allow_nonphysical: bool = False
-    floating_base: bool = False  # URDF: make the root a floating base
-    mimic: bool = False  # URDF: couple mimic joints (else independent, with a warning)
-    # xacro: the (name, value) of `<xacro:arg>`s, and the folders where `$(find pkg)`
-    # looks before ROS_PACKAGE_PATH's (kindsl.io.packages)
-    xacro_args: tuple[tuple[str, str], ...] = ()
-    package_path: tuple[str, ...] = ()
+__all__ = ["LoadOptions", "load", "load_with_diagnostics"]
 
 
 def load_with_diagnostics(path: str | Path,

@@ -19,7 +19,7 @@ from typing import Any, Protocol
 
 import jinja2
 
-from kindsl import __version__
+from kindsl._version import __version__
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output

@@ -63,10 +63,10 @@ def _read_state() -> Any:
 
 
 def run(args: argparse.Namespace) -> int:
-    from kindsl import load
     from kindsl.algorithms import StateError, evaluate
     from kindsl.algorithms.guards import NonFiniteResult
     from kindsl.commands._options import load_options_from_args
+    from kindsl.loader import load
 
     try:
         params = parse_params(args.param)

@@ -16,7 +16,7 @@ from kindsl.model import Robot
 from kindsl.model.validate import check_moving_mass
 
 if TYPE_CHECKING:
-    from kindsl.loader import LoadOptions
+    from kindsl.options import LoadOptions
 
 
 def parse_kindsl(src: SourceText, options: LoadOptions | None = None

@@ -61,7 +61,7 @@ from kindsl.model.validate import (
 )
 
 if TYPE_CHECKING:
-    from kindsl.loader import LoadOptions
+    from kindsl.options import LoadOptions
 
 MOVING = {"revolute": JointKind.REVOLUTE, "continuous": JointKind.REVOLUTE,
           "prismatic": JointKind.PRISMATIC}

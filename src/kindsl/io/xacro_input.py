@@ -28,7 +28,7 @@ from kindsl.io.xml_tree import parse_xml
 from kindsl.model import Robot
 
 if TYPE_CHECKING:
-    from kindsl.loader import LoadOptions
+    from kindsl.options import LoadOptions
 
 _ARG = re.compile(r"^([A-Za-z_][\w.-]*):=(.*)$", re.DOTALL)
 
