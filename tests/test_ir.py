@@ -80,7 +80,7 @@ def test_schedule_straight_line() -> None:
                    [Output("o", 2, 1, (shared + 1.0, shared - 2.0 * x), "")], g)
     secs = schedule(out, _Syn())
     lines = [(st.kind, st.target, st.expr) for sec in secs for st in sec.statements]
-    assert ("temp", "s_j1", "sin(q[0])") in lines
+    assert ("trig", "s_j1", "sin(q[0])") in lines  # a temporary: sin of an angle
     assert ("store", "o", "t1 + 1.0") in lines
     assert ("store", "o", "t1 - 2.0*q[0]") in lines
     assert secs[0].link == "l1"

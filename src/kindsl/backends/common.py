@@ -25,7 +25,7 @@ from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
 from kindsl.ir.names import sanitize, unique_identifiers
 from kindsl.ir.pairs import link_pairs
-from kindsl.ir.schedule import Section, schedule, zero_entries
+from kindsl.ir.schedule import Section, Statement, schedule, zero_entries
 from kindsl.model import Joint, Param, Robot
 from kindsl.model.expr import evaluate
 
@@ -170,32 +170,23 @@ def param_identifiers(robot: Robot) -> list[str]:
     return unique_identifiers([p.name for p in robot.params])
 
 
-# sin or cos of an input, q(3), p.x (C++), q[3], p->x (C), or of an input plus a constant
-# (a joint's angle offset): q(3) + Scalar(0.5), q[3] - 0.5
 TRIG_NAMES = ("trig_x", "trig_s", "trig_c", "kindsl_sincos")
-_TRIG = re.compile(r"^(sin|cos)\(([A-Za-z_][A-Za-z0-9_]*(?:\(\d+\)|\[\d+\]|\.[A-Za-z0-9_]+"
-                   r"|->[A-Za-z0-9_]+)(?: [+-] (?:Scalar\(-?[0-9.e+-]+\)|-?[0-9.e+-]+f?))?)\)$")
 
 
 def trig_angles(sections: list[Section]) -> list[str]:
-    """The angles (joint positions, parameters, either plus an offset) whose sin or cos a
-    temporary takes: one kindsl_sincos call computes them all (a loop the compiler
-    vectorises)."""
-    out: list[str] = []
-    for sec in sections:
-        for st in sec.statements:
-            m = _TRIG.match(st.expr) if st.kind == "temp" else None
-            if m and m.group(2) not in out:
-                out.append(m.group(2))
-    return out
+    """The angles (joint positions, parameters, either plus an offset) of the schedule's
+    trig statements: one kindsl_sincos call computes all their sines and cosines (a
+    loop the compiler vectorises)."""
+    return list(dict.fromkeys(st.angle for sec in sections for st in sec.statements
+                              if st.kind == "trig"))
 
 
-def trig_read(expr: str, angles: list[str]) -> str:
-    """The statement's expression, reading kindsl_sincos's outputs for an angle's sin or cos."""
-    m = _TRIG.match(expr)
-    if not m or m.group(2) not in angles:
-        return expr
-    return f"trig_{m.group(1)[0]}[{angles.index(m.group(2))}]"
+def trig_read(st: Statement, angles: list[str]) -> str:
+    """A temporary's expression, reading kindsl_sincos's outputs for an angle's sin or
+    cos."""
+    if st.kind != "trig" or st.angle not in angles:
+        return st.expr
+    return f"trig_{st.func[0]}[{angles.index(st.angle)}]"
 
 
 def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:

@@ -38,10 +38,19 @@ class PairSyntax(Syntax, Protocol):
 
 @dataclass(frozen=True)
 class Statement:
-    kind: str  # "temp", "pair" (a two-lane temporary) or "store"
+    # "temp", "trig" (a temporary: sin or cos of an angle), "pair" (a two-lane
+    # temporary) or "store"
+    kind: str
     target: str  # temporary's name, or (output name, flat index) spelled by the backend
     index: int  # flat output index for stores
     expr: str
+    func: str = ""  # trig: "sin" or "cos"
+    angle: str = ""  # trig: the spelled angle (expr is func of it, syn.call's spelling)
+
+    @property
+    def temporary(self) -> bool:
+        """A named scalar temporary (temp or trig)."""
+        return self.kind in ("temp", "trig")
 
 
 @dataclass(frozen=True)
@@ -90,154 +99,199 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     pairs (kindsl.ir.pairs): lane-0 node -> its Pair (lane-1 node, operands); each
     pair becomes one "pair" statement of a two-lane temporary (syn.pack builds one
     from two scalars, syn.lane reads one back), in an order where both lanes'
-    arguments come first."""
-    g = fn.graph
-    order = g.reachable(fn.roots())
-    angles = _offset_angles(g, order, fn)
-    # an offset angle stays a scalar expression, for kindsl_sincos's argument list
-    pairs = {u: p for u, p in (pairs or {}).items() if u not in angles and p.partner not in angles}
-    psyn = cast(PairSyntax, syn)  # only used when there are pairs
-    units = _unit_order(g, order, pairs) if pairs else order
-    lane = {p.partner: 1 for p in pairs.values()} | dict.fromkeys(pairs, 0)
-    uses = _uses(g, order, fn)
-    text: dict[int, str] = {}  # spelled expression (inlined) or temporary name
-    prec: dict[int, int] = {}
-    depth: dict[int, int] = {}
-    names: set[str] = set(reserved)
-    counter = 0
-    items: list[tuple[float, tuple[str, str], Statement]] = []
+    arguments come first.
 
-    stores: dict[int, list[tuple[str, int]]] = {}
-    const_stores: list[tuple[str, int, float | Sym]] = []
-    for o in fn.outputs:
-        for k, v in enumerate(o.values):
-            if v is None:  # computed elsewhere (Function.looped)
-                continue
-            if isinstance(v, Sym) and g.op[v.i] not in ("in", "const"):
-                stores.setdefault(v.i, []).append((o.name, k))
+    The sin or cos of an angle (an input, or an input plus a constant: a joint's
+    position and its offset) is a "trig" statement that names the function and the
+    angle, so that a backend can compute every angle's sin and cos at once."""
+    return _Scheduler(fn, syn, reserved, pairs or {}, zeroed).run()
+
+
+class _Scheduler:
+    """One function's scheduling: the spelled text of every node so far, the names
+    taken, and the statements made, each with its sort key and section tag."""
+
+    def __init__(self, fn: Function, syn: Syntax, reserved: frozenset[str],
+                 pairs: Mapping[int, Pair], zeroed: frozenset[str]) -> None:
+        self.fn, self.g, self.syn, self.zeroed = fn, fn.graph, syn, zeroed
+        self.order = self.g.reachable(fn.roots())
+        self.angles = _offset_angles(self.g, self.order, fn)
+        # an offset angle stays a scalar expression, for kindsl_sincos's argument list
+        self.pairs = {u: p for u, p in pairs.items()
+                      if u not in self.angles and p.partner not in self.angles}
+        self.psyn = cast(PairSyntax, syn)  # only used when there are pairs
+        self.lane = {p.partner: 1 for p in self.pairs.values()} | dict.fromkeys(self.pairs, 0)
+        self.uses = _uses(self.g, self.order, fn)
+        self.text: dict[int, str] = {}  # spelled expression (inlined) or temporary name
+        self.prec: dict[int, int] = {}
+        self.depth: dict[int, int] = {}
+        self.names: set[str] = set(reserved)
+        self.counter = 0
+        self.items: list[tuple[float, tuple[str, str], Statement]] = []
+        self.pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
+        self.packed_used: set[str] = set()  # pair temporaries read as pairs
+        self.packed_only: set[str] = set()  # pairs of sin/cos/sqrt: read as pairs or not
+        self.stores: dict[int, list[tuple[str, int]]] = {}
+        self.const_stores: list[tuple[str, int, float | Sym]] = []
+        for o in fn.outputs:
+            for k, v in enumerate(o.values):
+                if v is None:  # computed elsewhere (Function.looped)
+                    continue
+                if isinstance(v, Sym) and self.g.op[v.i] not in ("in", "const"):
+                    self.stores.setdefault(v.i, []).append((o.name, k))
+                else:
+                    self.const_stores.append((o.name, k, v))
+
+    def run(self) -> list[Section]:
+        g = self.g
+        units = _unit_order(g, self.order, self.pairs) if self.pairs else self.order
+        for n, i in enumerate(units):
+            if i in self.pairs:
+                self.pair(i, n)
             else:
-                const_stores.append((o.name, k, v))
+                self.scalar(i, n)
+        for out, k, v in self.const_stores:
+            if out in self.zeroed and _is_zero(g, v):
+                continue
+            spelled = self.text[v.i] if isinstance(v, Sym) else self.syn.literal(float(v))
+            st = Statement("store", out, k, spelled)
+            self.items.append((len(g) + 1.0, ("", "outputs"), st))
+        unused = self.packed_only - self.packed_used  # their lanes are read as the scalars
+        return _sections([it for it in self.items
+                          if it[2].kind != "pair" or it[2].target not in unused])
 
-    def fresh(base: str) -> str:
-        nonlocal counter
+    def fresh(self, base: str) -> str:
         if base:
             base = sanitize(base)
             name, k = base, 2
-            while name in names:
+            while name in self.names:
                 name, k = f"{base}_{k}", k + 1
         else:
             while True:
-                counter += 1
-                name = f"t{counter}"
-                if name not in names:
+                self.counter += 1
+                name = f"t{self.counter}"
+                if name not in self.names:
                     break
-        names.add(name)
+        self.names.add(name)
         return name
 
-    def operand(a: int, min_prec: int) -> str:
-        return f"({text[a]})" if prec[a] < min_prec else text[a]
+    def operand(self, a: int, min_prec: int) -> str:
+        return f"({self.text[a]})" if self.prec[a] < min_prec else self.text[a]
 
-    def scalar(i: int, n: int) -> None:
-        op = g.op[i]
-        if op == "const":
-            c = float(g.payload[i])
-            text[i] = syn.literal(c)
-            prec[i] = 2 if c < 0 else 9  # a negative literal behaves like a product
-            depth[i] = 0
-            return
-        if op == "in":
-            text[i] = syn.input(*g.payload[i])
-            prec[i], depth[i] = 9, 0
-            return
+    def spell(self, i: int) -> tuple[str, int]:
+        """Node i's expression over its arguments' text, and its precedence."""
+        g, op = self.g, self.g.op[i]
         a = g.args[i]
         if op == "add" and g.op[a[0]] == "const":
             a = (a[1], a[0])  # x + 0.5 reads better than 0.5 + x
         if op in SYMBOLS:
             p = _PREC[op]
-            left = operand(a[0], p)
+            left = self.operand(a[0], p)
             # right operand of - and / (and of + and *, to keep the graph's order) needs
             # parentheses at the same level
-            right = operand(a[1], p + 1)
-            if op in ("add", "mul") and prec[a[1]] == p and g.op[a[1]] == op:
-                right = f"({text[a[1]]})"
+            right = self.operand(a[1], p + 1)
+            if op in ("add", "mul") and self.prec[a[1]] == p and g.op[a[1]] == op:
+                right = f"({self.text[a[1]]})"
             sym = SYMBOLS[op]
-            expr = f"{left} {sym} {right}" if p == 1 else f"{left}{sym}{right}"
-        elif op == "neg":
-            p = 3
-            expr = "-" + operand(a[0], 4)
-        elif op in FUNCS:
-            p = 9
-            expr = syn.call(op, text[a[0]])
+            return (f"{left} {sym} {right}" if p == 1 else f"{left}{sym}{right}"), p
+        if op == "neg":
+            return "-" + self.operand(a[0], 4), 3
+        if op in FUNCS:
+            return self.syn.call(op, self.text[a[0]]), 9
+        raise ValueError(f"unknown node op {op!r}")
+
+    def angle(self, i: int) -> str:
+        """The spelled angle when node i is the sin or cos of an input or of an offset
+        angle spelled in place, input first (q[3] + 0.5); else ''."""
+        g = self.g
+        if g.op[i] not in ("sin", "cos"):
+            return ""
+        x = g.args[i][0]
+        if g.op[x] == "in":
+            return self.text[x]
+        offset = x in self.angles and x not in g.labels \
+            and (g.op[x] == "add" or g.op[g.args[x][0]] == "in")
+        return self.text[x] if offset else ""
+
+    def leaf(self, i: int) -> bool:
+        """Spell a constant or an input in place; whether node i was one."""
+        op = self.g.op[i]
+        if op == "const":
+            c = float(self.g.payload[i])
+            self.text[i] = self.syn.literal(c)
+            self.prec[i] = 2 if c < 0 else 9  # a negative literal behaves like a product
+        elif op == "in":
+            self.text[i] = self.syn.input(*self.g.payload[i])
+            self.prec[i] = 9
         else:
-            raise ValueError(f"unknown node op {op!r}")
-        d = 1 + max((depth[x] for x in a), default=0)
-        is_store = i in stores
-        make_temp = (uses[i] > 1 and not (is_store and uses[i] == len(stores[i]) == 1)
-                     and i not in angles) \
-            or op in FUNCS or i in g.labels or d > MAX_INLINE_DEPTH
-        if is_store and uses[i] == len(stores[i]) == 1:
+            return False
+        self.depth[i] = 0
+        return True
+
+    def scalar(self, i: int, n: int) -> None:
+        if self.leaf(i):
+            return
+        g = self.g
+        expr, p = self.spell(i)
+        d = 1 + max((self.depth[x] for x in g.args[i]), default=0)
+        stores = self.stores.get(i, [])
+        only_stored = self.uses[i] == len(stores) == 1
+        make_temp = (self.uses[i] > 1 and not only_stored and i not in self.angles) \
+            or g.op[i] in FUNCS or i in g.labels or d > MAX_INLINE_DEPTH
+        if stores and only_stored:
             make_temp = False
         tag = g.tag[i]
         if make_temp:
-            name = fresh(g.labels.get(i, ""))
-            items.append((n, tag, Statement("temp", name, -1, expr)))
-            text[i], prec[i], depth[i] = name, 9, 0
+            name = self.fresh(g.labels.get(i, ""))
+            angle = self.angle(i)
+            st = Statement("trig", name, -1, expr, g.op[i], angle) if angle \
+                else Statement("temp", name, -1, expr)
+            self.items.append((n, tag, st))
+            self.text[i], self.prec[i], self.depth[i] = name, 9, 0
         else:
-            text[i], prec[i], depth[i] = expr, p, d
-        for out, k in stores.get(i, []):
-            items.append((n + 0.5, tag, Statement("store", out, k, text[i])))
+            self.text[i], self.prec[i], self.depth[i] = expr, p, d
+        for out, k in stores:
+            self.items.append((n + 0.5, tag, Statement("store", out, k, self.text[i])))
 
-    def vector(a: int, b: int) -> str:
+    def vector(self, a: int, b: int) -> str:
         """Two arguments as one two-lane operand."""
-        if a in pair_text and pairs[a].partner == b:
-            packed_used.add(pair_text[a])
-            return pair_text[a]
-        return psyn.pack(text[a], text[b])
+        if a in self.pair_text and self.pairs[a].partner == b:
+            self.packed_used.add(self.pair_text[a])
+            return self.pair_text[a]
+        return self.psyn.pack(self.text[a], self.text[b])
 
-    def pair_expr(u: int, pair: Pair) -> str:
-        ops = [vector(a, b) for a, b in pair.operands]
-        if g.op[u] == "neg":
-            return psyn.pair_op("neg", ops[0], None)
+    def pair_expr(self, u: int, pair: Pair) -> str:
+        ops = [self.vector(a, b) for a, b in pair.operands]
+        if self.g.op[u] == "neg":
+            return self.psyn.pair_op("neg", ops[0], None)
         if pair.flip:  # lane 1 is the other of + and -
-            signs = psyn.pack(syn.literal(1.0), syn.literal(-1.0))
-            ops[1] = psyn.pair_op("mul", ops[1], signs)
-        return psyn.pair_op(g.op[u], ops[0], ops[1])
+            signs = self.psyn.pack(self.syn.literal(1.0), self.syn.literal(-1.0))
+            ops[1] = self.psyn.pair_op("mul", ops[1], signs)
+        return self.psyn.pair_op(self.g.op[u], ops[0], ops[1])
 
-    pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
-    packed_used: set[str] = set()  # pair temporaries read as pairs
-    packed_only: set[str] = set()  # pairs of sin/cos/sqrt: read as pairs or not at all
-    for n, i in enumerate(units):
-        if i in pairs:
-            v = pairs[i].partner
-            if g.op[i] in FUNCS:  # computed lane by lane, then packed
-                for x in (i, v):
-                    scalar(x, n)
-                expr = psyn.pack(text[i], text[v])
-            else:
-                expr = pair_expr(i, pairs[i])
-            label = g.labels.get(i, "")
-            name = fresh(f"p_{label}" if label else "")
-            items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
-                          Statement("pair", name, -1, expr)))
-            pair_text[i] = name
-            if g.op[i] in FUNCS:
-                packed_only.add(name)
+    def pair(self, i: int, n: int) -> None:
+        """The pair statement of lane-0 node i and its partner; the lanes' stores."""
+        g = self.g
+        v = self.pairs[i].partner
+        if g.op[i] in FUNCS:  # computed lane by lane, then packed
             for x in (i, v):
-                if g.op[x] in FUNCS:  # its scalar temporary and stores are made
-                    continue
-                text[x], prec[x], depth[x] = psyn.lane(name, lane[x]), 9, 0
-                for out, k in stores.get(x, []):
-                    items.append((n + 0.5, g.tag[x], Statement("store", out, k, text[x])))
-            continue
-        scalar(i, n)
-    for out, k, v in const_stores:
-        if out in zeroed and _is_zero(g, v):
-            continue
-        spelled = text[v.i] if isinstance(v, Sym) else syn.literal(float(v))
-        items.append((len(g) + 1.0, ("", "outputs"), Statement("store", out, k, spelled)))
-    unused = packed_only - packed_used  # their lanes are read as the scalars they are
-    items = [it for it in items if it[2].kind != "pair" or it[2].target not in unused]
-    return _sections(items)
+                self.scalar(x, n)
+            expr = self.psyn.pack(self.text[i], self.text[v])
+        else:
+            expr = self.pair_expr(i, self.pairs[i])
+        label = g.labels.get(i, "")
+        name = self.fresh(f"p_{label}" if label else "")
+        self.items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
+                           Statement("pair", name, -1, expr)))
+        self.pair_text[i] = name
+        if g.op[i] in FUNCS:
+            self.packed_only.add(name)
+        for x in (i, v):
+            if g.op[x] in FUNCS:  # its scalar temporary and stores are made
+                continue
+            self.text[x], self.prec[x], self.depth[x] = self.psyn.lane(name, self.lane[x]), 9, 0
+            for out, k in self.stores.get(x, []):
+                self.items.append((n + 0.5, g.tag[x], Statement("store", out, k, self.text[x])))
 
 
 def _offset_angles(g: Graph, order: list[int], fn: Function) -> set[int]:

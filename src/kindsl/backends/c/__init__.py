@@ -134,8 +134,8 @@ class CBackend:
         for sec in scheduled:
             lines = []
             for st in sec.statements:
-                if st.kind == "temp":
-                    lines.append(f"const {real} {st.target} = {trig_read(st.expr, angles)};")
+                if st.temporary:
+                    lines.append(f"const {real} {st.target} = {trig_read(st, angles)};")
                 elif st.kind == "pair":
                     lines.append(f"const kindsl_pair {st.target} = {st.expr};")
                 else:

@@ -155,8 +155,8 @@ class CppBackend:
         for sec in scheduled:
             lines = []
             for st in sec.statements:
-                expr = trig_read(st.expr, angles) if st.kind == "temp" else st.expr
-                if st.kind == "temp":
+                expr = trig_read(st, angles)
+                if st.temporary:
                     lines.append(f"const Scalar {st.target} = {expr};")
                 elif st.kind == "pair":
                     lines.append(f"const KPair {st.target} = {expr};")

@@ -123,7 +123,7 @@ class OctaveBackend:
         for sec in schedule(sfn, syn, frozenset([*reserved, PIVOT, "status"])):
             lines = []
             for st in sec.statements:
-                if st.kind == "temp":
+                if st.temporary:
                     lines.append(f"{st.target} = {elementwise(st.expr)};")
                 else:
                     sub = layouts[st.target][1][st.index]

@@ -148,7 +148,7 @@ class PythonBackend:
         for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT])):
             lines = []
             for st in sec.statements:
-                if st.kind == "temp":
+                if st.temporary:
                     lines.append(f"{st.target} = {st.expr}")
                 else:
                     lines.append(f"{full_name(st.target)}[{st.index}] = {st.expr}")

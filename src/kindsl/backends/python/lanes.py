@@ -13,7 +13,6 @@ outputs scattered to contiguous rows.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 
 from kindsl.backends.c.sincos import vector_helper
@@ -23,9 +22,6 @@ from kindsl.ir.names import KEYWORDS
 from kindsl.ir.schedule import schedule
 
 LANES = 4
-# sin or cos of an input, or of an input plus a constant (the C backend's kindsl_sincos
-# takes those; other angles, as of a mimic joint, are the library's in both)
-_TRIG = re.compile(r"^kl_(sin|cos)\((in_[A-Za-z0-9_]+(?: [+-] -?[0-9.e+-]+)?)\)$")
 
 HELPERS = f"""#if defined(__GNUC__) && !defined(__clang__)
 /* vectors passed by value between these static functions: no ABI is at stake */
@@ -99,13 +95,12 @@ def kernel(fn: Function, name: str) -> list[str]:
     for sec in sections:
         lines.append(f"    /* -- {sec.title} */")
         for st in sec.statements:
-            if st.kind == "temp":
-                m = _TRIG.match(st.expr)
-                if m and m.group(2) not in trig:
-                    k = trig[m.group(2)] = len(trig)
-                    lines.append(f"    kl_vec kl_s{k}, kl_c{k};")
-                    lines.append(f"    kl_sincos({m.group(2)}, &kl_s{k}, &kl_c{k});")
-                expr = f"kl_{m.group(1)[0]}{trig[m.group(2)]}" if m else st.expr
+            if st.kind == "trig" and st.angle not in trig:
+                k = trig[st.angle] = len(trig)
+                lines.append(f"    kl_vec kl_s{k}, kl_c{k};")
+                lines.append(f"    kl_sincos({st.angle}, &kl_s{k}, &kl_c{k});")
+            if st.temporary:
+                expr = f"kl_{st.func[0]}{trig[st.angle]}" if st.kind == "trig" else st.expr
                 lines.append(f"    const kl_vec {st.target} = {expr};")
                 continue
             size = sizes[st.target]
