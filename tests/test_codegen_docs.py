@@ -10,6 +10,7 @@ import pytest
 from codegen_helpers import ROOT
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files
+from kindsl.backends.config import config_for
 from kindsl.codegen.functions import build_functions
 
 # C's memory layout: wrong for Eigen matrices, NumPy arrays and Octave arrays
@@ -22,7 +23,8 @@ def generated(request: pytest.FixtureRequest) -> dict[str, dict[str, str]]:
     """target -> its files, of one floating-base and one fixed-base model."""
     robot = load(ROOT / request.param)
     fns = build_functions(robot, None)
-    return {t: generate_files(robot, t, GenerateOptions(eigen_hint=""), functions=fns)
+    cpp = GenerateOptions(config=config_for("cpp", eigen_hint=""))
+    return {t: generate_files(robot, t, cpp if t == "cpp" else GenerateOptions(), functions=fns)
             for t in ("c", "cpp", "python", "octave")}
 
 

@@ -15,6 +15,7 @@ import pytest
 from codegen_helpers import ROOT, STRICT
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.backends.config import config_for
 from kindsl.backends.eigen import eigen_cmake_dir, eigen_include
 
 GOLDEN = Path(__file__).parent / "golden"
@@ -35,8 +36,9 @@ GOLDEN_EIGEN = "/usr/share/eigen3/cmake"
 def _generate(model: str, target: str, scalar: str = "double",
               eigen_hint: str | None = None) -> dict[str, str]:
     robot = load(ROOT / model)
-    return generate_files(robot, target, GenerateOptions(scalar=scalar, model_path=model,
-                                                         eigen_hint=eigen_hint))
+    config = config_for("c", scalar=scalar) if target == "c" else \
+        config_for("cpp", eigen_hint=eigen_hint) if target == "cpp" else None
+    return generate_files(robot, target, GenerateOptions(model_path=model, config=config))
 
 
 @pytest.mark.parametrize("target", ["c", "cpp"])

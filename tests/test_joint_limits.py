@@ -15,6 +15,7 @@ import pytest
 import kindsl
 from codegen_helpers import EXAMPLES, STRICT
 from kindsl.backends.common import LIMIT_NAMES, GenerateOptions, generate_files, write_files
+from kindsl.backends.config import config_for
 from kindsl.backends.runner import eigen_include
 
 LIMITS_URDF = Path(__file__).parent / "data" / "urdf" / "limits.urdf"
@@ -73,7 +74,8 @@ def _printed(text: str) -> dict[str, list[float | None]]:
 def test_c_and_cpp_limits_equal_the_urdf(target: str, scalar: str, main: str,
                                          compiler: list[str], tmp_path: Path) -> None:
     robot = kindsl.load(LIMITS_URDF)
-    files = generate_files(robot, target, GenerateOptions(requests=(), scalar=scalar))
+    config = config_for(target, scalar=scalar) if target == "c" else None
+    files = generate_files(robot, target, GenerateOptions(requests=(), config=config))
     header = files["limits_dynamics.h" if target == "c" else "limits_dynamics.hpp"]
     assert not re.search(r"\b(inf|INFINITY|HUGE_VALF?)\b|numeric_limits", header)
     write_files(files, tmp_path)
@@ -126,5 +128,6 @@ def test_kindsl_limits_with_a_parameter_take_its_default(tmp_path: Path) -> None
     assert dyn.limits.q_upper[first] == 2.0 * m1
     assert dyn.limits.velocity[first] == 1.5 and not dyn.limits.has_effort[first]
     assert not dyn.limits.has_q_lower[first + 1:].any()  # the other joints give none
-    header = generate_files(robot, "c", GenerateOptions(requests=(), scalar="float"))
+    header = generate_files(robot, "c", GenerateOptions(requests=(),
+                                                        config=config_for("c", scalar="float")))
     assert f"FANCY_LIMIT_Q_UPPER[FANCY_NQ] = {{{2.0 * m1!r}, " in header["fancy_dynamics.h"]

@@ -16,7 +16,8 @@ import pytest
 import kindsl
 from codegen_helpers import STRICT, assert_close
 from kindsl.algorithms import evaluate
-from kindsl.backends.common import BACKENDS, GenerateOptions, RobotContext, generate_files
+from kindsl.backends.common import GenerateOptions, RobotContext, generate_files
+from kindsl.backends.config import BACKENDS
 from kindsl.backends.runner import evaluate as backend_evaluate
 from kindsl.cli import main
 from kindsl.codegen.functions import build_functions

@@ -12,7 +12,7 @@ from __future__ import annotations
 import functools
 import importlib
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -20,16 +20,16 @@ from typing import Any, Protocol
 import jinja2
 
 from kindsl._version import __version__
+from kindsl.backends.config import BackendConfig, config_class
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
 from kindsl.ir.names import sanitize, unique_identifiers
 from kindsl.ir.pairs import link_pairs
-from kindsl.ir.schedule import Section, Statement, schedule, zero_entries
+from kindsl.ir.schedule import Section, Statement, zero_entries
 from kindsl.model import Joint, Param, Robot
 from kindsl.model.expr import evaluate
 
-BACKENDS = ("c", "cpp", "python", "octave")
 # The joint limits' names in every target: position (rad or m), velocity, effort (RobotContext)
 LIMIT_NAMES = ("q_lower", "q_upper", "velocity", "effort")
 
@@ -38,29 +38,26 @@ LIMIT_NAMES = ("q_lower", "q_upper", "velocity", "effort")
 class GenerateOptions:
     """Choices that change the generated code (everything else comes from the model)."""
 
-    scalar: str = "double"  # "double" or "float" (C); C++ is templated on the scalar
     requests: tuple[Request, ...] | None = None  # None: default_requests (links, leaf frames)
     model_path: str = ""  # as given on the command line, for the banner
-    pairs: bool = True  # C, C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
-    loops: bool = True  # C, C++: a large M's base-frame dot products as a loop (DotLoop)
-    # C++: Eigen3Config.cmake's folder, a hint in the CMake files; None: the Eigen kindsl
-    # compiles against (backends/eigen.py), "": none
-    eigen_hint: str | None = None
+    # the backend's own options (its Config, kindsl.backends.config); None: its defaults
+    config: BackendConfig | None = None
 
 
 class Backend(Protocol):
     name: str
     templates: dict[str, str]  # output file name pattern -> template name
+    config: BackendConfig
+    env: jinja2.Environment
 
-    def syntax(self, fn: Function, ctx: RobotContext) -> Any: ...
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]: ...
 
 
-def get_backend(name: str, options: GenerateOptions) -> Any:
-    if name not in BACKENDS:
-        raise ValueError(f"unknown backend '{name}' (one of: {', '.join(BACKENDS)})")
+def get_backend(name: str, options: GenerateOptions) -> Backend:
+    config_class(name)  # ConfigError (a ValueError) for an unknown backend
     module = importlib.import_module(f"kindsl.backends.{name}")
-    return module.make_backend(options)
+    backend: Backend = module.make_backend(options)
+    return backend
 
 
 @dataclass
@@ -258,10 +255,10 @@ def pivot_sections(fn: Function, real: str, positive: Callable[[str], str]
                      [*lines, "return 0;"]}]
 
 
-def loop_function(fn: Function, options: GenerateOptions) -> Function:
-    """What C and C++ schedule: fn, or with its DotLoop's entries left to the loop, and
-    its pivots as a local array (Function.with_pivots)."""
-    return (fn.looped() if fn.loop is not None and options.loops else fn).with_pivots()
+def loop_function(fn: Function, loops: bool) -> Function:
+    """What C and C++ schedule: fn, or (loops) with its DotLoop's entries left to the
+    loop, and its pivots as a local array (Function.with_pivots)."""
+    return (fn.looped() if fn.loop is not None and loops else fn).with_pivots()
 
 
 def loop_sections(fn: Function, looped: Function, real: str,
@@ -373,10 +370,6 @@ def make_env(package: str) -> jinja2.Environment:
     return env
 
 
-def function_sections(fn: Function, syn: Any, reserved: Sequence[str]) -> list[Section]:
-    return schedule(fn, syn, frozenset(reserved))
-
-
 def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = GenerateOptions(),
                    progress: Callable[[str], None] | None = None,
                    functions: list[Function] | None = None) -> dict[str, str]:
@@ -402,7 +395,7 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
             out[name] = env.get_template(template).render(
                 ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx),
                 package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options,
-                ns=sanitize(robot.name), f=f, dense=dense)
+                config=backend.config, ns=sanitize(robot.name), f=f, dense=dense)
     return out
 
 

@@ -23,6 +23,7 @@ from kindsl.backends.common import (
     param_identifiers,
     write_files,
 )
+from kindsl.backends.config import config_for
 from kindsl.backends.eigen import eigen_include
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.ir.function import Function
@@ -106,7 +107,7 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
                     opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
                     ) -> tuple[Any, Any, dict[str, Function]]:
     """(ffi, lib, functions by identifier) for a robot, compiled once per distinct generated code
-    (pairs: GenerateOptions.pairs, the mirrored limbs two at a time)."""
+    (pairs: the C and C++ Config's, the mirrored limbs two at a time)."""
     import cffi
 
     rkey = (id(robot), backend, tuple(requests), opt, tuple(flags), pairs)
@@ -115,7 +116,8 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
         return hit[1], hit[2], hit[3]
     fns = build_functions(robot, requests)
     by_name = {fn.ident: fn for fn in fns}
-    options = GenerateOptions(requests=tuple(requests), model_path=robot.source, pairs=pairs)
+    options = GenerateOptions(requests=tuple(requests), model_path=robot.source,
+                              config=config_for(backend, pairs=pairs))
     files = generate_files(robot, backend, options, functions=fns)
     pkg = f"{sanitize(robot.name.lower())}_dynamics"
     prefix = sanitize(robot.name.lower())

@@ -148,8 +148,17 @@ def _report(done: Any, args: argparse.Namespace) -> None:
               + ", ".join(p.name for p in done.removed), file=out)
 
 
+def _settings(args: argparse.Namespace) -> dict[str, Any]:
+    """The backend options the flags set (kindsl.backends.config: each backend's Config)."""
+    flags = {"scalar": "float" if args.float else None,
+             "pairs": False if args.no_pairs else None,
+             "loops": False if args.no_loops else None}
+    return {k: v for k, v in flags.items() if v is not None}
+
+
 def run(args: argparse.Namespace) -> int:
     from kindsl.backends.common import GenerateOptions, generate_files
+    from kindsl.backends.config import ConfigError, config_for
     from kindsl.codegen.functions import build_functions, count_functions
     from kindsl.diagnostics import KindslError
     from kindsl.loader import load
@@ -157,12 +166,10 @@ def run(args: argparse.Namespace) -> int:
 
     if not args.output and not args.stats:
         return _error("give an output folder (-o DIR) or --stats")
-    if args.float and args.target != "c":
-        return _error("--float is for the C target (the C++ code is templated on the scalar)")
-    if args.no_pairs and args.target not in ("c", "cpp"):
-        return _error("--no-pairs is for the C and C++ targets (the others have no pairs)")
-    if args.no_loops and args.target not in ("c", "cpp"):
-        return _error("--no-loops is for the C and C++ targets (the others have no loops)")
+    try:  # the backend's Config refuses the options it does not have
+        config = config_for(args.target, **_settings(args))
+    except ConfigError as e:
+        return _error(str(e))
     robot = load(args.model, load_options_from_args(args))  # KindslError: reported by the CLI
     try:
         requests = _requests(args, robot)
@@ -179,10 +186,8 @@ def run(args: argparse.Namespace) -> int:
         else:
             functions = build_functions(robot, requests, progress)
             counts = {f.name: f.counts for f in functions}
-            options = GenerateOptions(scalar="float" if args.float else "double",
-                                      requests=requests,
-                                      model_path=args.model, pairs=not args.no_pairs,
-                                      loops=not args.no_loops)
+            options = GenerateOptions(requests=requests, model_path=args.model,
+                                      config=config)
             files = generate_files(robot, args.target, options, progress, functions)
     except ValueError as e:  # a request the generator cannot make: a message
         progress.done()

@@ -2,33 +2,30 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import jinja2
 
 from kindsl.backends.c.sincos import scalar_helper
-from kindsl.backends.common import (
-    LOOP_NAMES,
-    STATUS_DOC,
-    TRIG_NAMES,
-    GenerateOptions,
-    RobotContext,
-    counts_text,
-    has_pairs,
-    loop_function,
-    loop_sections,
-    make_env,
-    pivot_sections,
-    sincos_lines,
-    trig_angles,
-    trig_read,
-    zero_sections,
-    zeroed_outputs,
-)
-from kindsl.ir.function import PIVOT, Function
-from kindsl.ir.pairs import pair_nodes
-from kindsl.ir.schedule import schedule
+from kindsl.backends.cfamily import CFamilyBackend
+from kindsl.backends.common import GenerateOptions, RobotContext, make_env
+from kindsl.backends.config import CFamilyConfig, ConfigError, own_config
+from kindsl.ir.function import Arg, Function, Output
+from kindsl.ir.schedule import Statement
+
+
+@dataclass(frozen=True)
+class Config(CFamilyConfig):
+    """The C backend's options."""
+
+    # the scalar type: "double" or "float"
+    scalar: str = field(default="double", metadata={
+        "flag": "--float", "others": "the C++ code is templated on the scalar"})
+
+    def __post_init__(self) -> None:
+        if self.scalar not in ("double", "float"):
+            raise ConfigError(f"the C scalar is double or float, not '{self.scalar}'")
 
 
 @dataclass
@@ -68,7 +65,7 @@ class CSyntax:
         return f"KP_NEG({a})" if b is None else f"KP_{op.upper()}({a}, {b})"
 
 
-class CBackend:
+class CBackend(CFamilyBackend):
     name = "c"
     templates: ClassVar[dict[str, str]] = {
         "{package}.h": "header.h.j2",
@@ -78,80 +75,64 @@ class CBackend:
         "example.c": "example.c.j2",
         "selftest.c": "selftest.c.j2",
     }
+    pair_type = "kindsl_pair"
+    sincos_counted = True
+    sincos_real = "double"  # C's kindsl_sincos is for double only (fast_trig)
+    local_names = ("zero_k",)
 
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
+        self.config: Config = own_config(options.config, Config, self.name)
         self.env: jinja2.Environment = make_env("kindsl.backends.c")
         self.env.globals["sincos_helper"] = scalar_helper()
 
-    def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
-        real = f"{ctx.prefix}_real"
-        syn = CSyntax(self.options.scalar, ctx.param_names())
-        used = {fn.graph.payload[i][0] for i in fn.graph.reachable(fn.roots())
-                if fn.graph.op[i] == "in"}
-        decls, docs, voids, call = [], [], [], []
-        for a in fn.inputs:
-            if a.kind == "params":
-                decls.append(f"const {ctx.prefix}_params *p")
-                docs.append(("p", f"{a.doc} (see {ctx.prefix}_params)"))
-                call.append("&params")
-                if "params" not in used:
-                    voids.append("p")
-            else:
-                decls.append(f"const {real} {a.name}[{a.size}]")
-                docs.append((f"{a.name}[{a.size}]", a.doc))
-                call.append(a.name)
-                if a.name not in used:
-                    voids.append(a.name)
-        outs = []
-        for o in fn.outputs:
-            decls.append(f"{real} {o.name}[{o.size}]")
-            shape = f"{o.rows} x {o.cols}, " if o.cols > 1 else ""
-            docs.append((f"{o.name}[{o.size}]", f"output: {shape}{o.doc}"))
-            call.append(f"out_{fn.ident}_{o.name}")
-            outs.append({"name": o.name, "size": o.size, "var": f"out_{fn.ident}_{o.name}"})
-        # a large M's dot products: a loop over two local arrays (DotLoop)
-        sfn = loop_function(fn, self.options)
-        reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
-        reserved += [*TRIG_NAMES, *LOOP_NAMES, "zero_k", PIVOT]
-        # double: the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
-        pairs = pair_nodes(sfn, ctx.link_pairs) \
-            if self.options.pairs and self.options.scalar == "double" else {}
-        zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
-        scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed)
-        # double: every joint's sin and cos in one inline call (backends/c/sincos.py)
-        angles = trig_angles(scheduled) if self.options.scalar == "double" else []
-        sections = zero_sections(fn, zeroed, lambda o: f"for (int zero_k = 0; zero_k < "
-                                 f"{o.size}; ++zero_k) {o.name}[zero_k] = {syn.literal(0.0)};")
-        if angles:
-            sections.append({"title": "joint sin/cos, all at once (kindsl_sincos)",
-                             "lines": sincos_lines(angles, "double", counted=True)})
-        head, tail = loop_sections(fn, sfn, real,
-                                   lambda o, r, c: f"{o.name}[({r}) * {o.cols} + {c}]")
-        p_head, p_tail = pivot_sections(fn, real, lambda x: f"({x} > {syn.literal(0.0)})")
-        sections += head + p_head
-        tail += p_tail
-        for sec in scheduled:
-            lines = []
-            for st in sec.statements:
-                if st.temporary:
-                    lines.append(f"const {real} {st.target} = {trig_read(st, angles)};")
-                elif st.kind == "pair":
-                    lines.append(f"const kindsl_pair {st.target} = {st.expr};")
-                else:
-                    lines.append(f"{st.target}[{st.index}] = {st.expr};")
-            sections.append({"title": sec.title, "lines": lines})
-        sections += tail
+    def syntax(self, ctx: RobotContext) -> CSyntax:
+        return CSyntax(self.config.scalar, ctx.param_names())
+
+    def real(self, ctx: RobotContext) -> str:
+        return f"{ctx.prefix}_real"
+
+    def input_decl(self, a: Arg, ctx: RobotContext) -> tuple[str, tuple[str, str], str]:
+        if a.kind == "params":
+            return (f"const {ctx.prefix}_params *p", ("p", f"{a.doc} (see {ctx.prefix}_params)"),
+                    "&params")
+        return (f"const {self.real(ctx)} {a.name}[{a.size}]", (f"{a.name}[{a.size}]", a.doc),
+                a.name)
+
+    def output_decl(self, fn: Function, o: Output, ctx: RobotContext
+                    ) -> tuple[str, tuple[str, str], dict[str, Any]]:
+        shape = f"{o.rows} x {o.cols}, " if o.cols > 1 else ""
+        var = f"out_{fn.ident}_{o.name}"
+        return (f"{self.real(ctx)} {o.name}[{o.size}]",
+                (f"{o.name}[{o.size}]", f"output: {shape}{o.doc}"),
+                {"name": o.name, "size": o.size, "var": var})
+
+    # double only: float keeps the library's sinf and cosf, and no SSE2 pairs
+    def fast_trig(self) -> bool:
+        return self.config.scalar == "double"
+
+    def fast_pairs(self) -> bool:
+        return self.config.pairs and self.config.scalar == "double"
+
+    def zero_fill(self, o: Output, syn: CSyntax) -> str:
+        return f"for (int zero_k = 0; zero_k < {o.size}; ++zero_k) " \
+            f"{o.name}[zero_k] = {syn.literal(0.0)};"
+
+    def element(self, o: Output, row: str, col: str) -> str:
+        return f"{o.name}[({row}) * {o.cols} + {col}]"
+
+    def positive(self, x: str, syn: CSyntax) -> str:
+        return f"({x} > {syn.literal(0.0)})"
+
+    def store(self, fn: Function, st: Statement) -> str:
+        return f"{st.target}[{st.index}]"
+
+    def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, Any]:
         # the definition's pointers are restrict (outputs never overlap inputs): the
         # compiler then keeps inputs in registers across the output stores
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")
                 else d.replace("[", "[restrict ", 1) for d in decls]
-        return {"name": f"{ctx.prefix}_{fn.ident}", "short": fn.name,
-                "ret": "int" if fn.pivots else "void", "status": STATUS_DOC if fn.pivots else "",
-                "defs": defs, "sincos": bool(angles), "pairs": has_pairs(scheduled),
-                "brief": fn.brief, "doc": fn.doc, "decls": decls, "docs": docs,
-                "voids": voids, "sections": sections, "counts": counts_text(fn),
-                "call": call, "outputs": outs, "inputs": [a.name for a in fn.inputs]}
+        return {"name": f"{ctx.prefix}_{fn.ident}", "doc": fn.doc, "defs": defs}
 
 
 def make_backend(options: GenerateOptions) -> CBackend:

@@ -25,6 +25,7 @@ from kindsl.backends.common import (
     status_rows,
     strip_layout,
 )
+from kindsl.backends.config import BackendConfig, own_config
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.schedule import schedule
 
@@ -100,6 +101,11 @@ def output_shape(o: Output, nframes: int) -> str:
     return f"{o.rows} x N" if o.cols == 1 else f"{o.rows} x {o.cols} x N"
 
 
+@dataclass(frozen=True)
+class Config(BackendConfig):
+    """The Octave backend's options: none yet."""
+
+
 class OctaveBackend:
     name = "octave"
     templates: ClassVar[dict[str, str]] = {
@@ -110,6 +116,7 @@ class OctaveBackend:
 
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
+        self.config: Config = own_config(options.config, Config, self.name)
         self.env: jinja2.Environment = make_env("kindsl.backends.octave")
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:

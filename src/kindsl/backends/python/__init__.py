@@ -27,6 +27,7 @@ from kindsl.backends.common import (
     status_rows,
     strip_layout,
 )
+from kindsl.backends.config import BackendConfig, own_config
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.names import sanitize
 from kindsl.ir.schedule import schedule
@@ -127,6 +128,11 @@ def function_info(fn: Function, ctx: RobotContext) -> dict[str, Any]:
             "inputs": [full_name(a.name) for a in fn.inputs], **sig}
 
 
+@dataclass(frozen=True)
+class Config(BackendConfig):
+    """The Python backend's options: none yet."""
+
+
 class PythonBackend:
     name = "python"
     templates: ClassVar[dict[str, str]] = {
@@ -136,6 +142,7 @@ class PythonBackend:
 
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
+        self.config: Config = own_config(options.config, Config, self.name)
         self.env: jinja2.Environment = make_env("kindsl.backends.python")
         self.env.filters["pyrepr"] = repr
         self.env.filters["pytuple"] = lambda xs: repr(tuple(xs))
