@@ -15,6 +15,7 @@ from kindsl.backends.common import (
     LOOP_NAMES,
     STATUS_DOC,
     TRIG_NAMES,
+    PrintedSection,
     RobotContext,
     counts_text,
     has_pairs,
@@ -30,7 +31,7 @@ from kindsl.backends.common import (
 from kindsl.backends.config import CFamilyConfig
 from kindsl.ir.function import PIVOT, Arg, Function, Output
 from kindsl.ir.pairs import pair_nodes
-from kindsl.ir.schedule import Section, Statement, schedule
+from kindsl.ir.schedule import PairSyntax, Section, Statement, schedule
 
 
 class CFamilyBackend:
@@ -43,7 +44,7 @@ class CFamilyBackend:
     local_names: tuple[str, ...] = ()  # names the printed code declares besides these
 
     # -- hooks ---------------------------------------------------------------------
-    def syntax(self, ctx: RobotContext) -> Any:
+    def syntax(self, ctx: RobotContext) -> PairSyntax:
         raise NotImplementedError
 
     def real(self, ctx: RobotContext) -> str:
@@ -54,9 +55,10 @@ class CFamilyBackend:
         """(declaration, (name, doc), the example's argument) of an input."""
         raise NotImplementedError
 
-    def output_decl(self, fn: Function, o: Output, ctx: RobotContext
-                    ) -> tuple[str, tuple[str, str], dict[str, Any]]:
-        """(declaration, (name, doc), the example's output variable) of an output."""
+    def output_decl(self, o: Output, var: str, ctx: RobotContext
+                    ) -> tuple[str, tuple[str, str], dict[str, str | int]]:
+        """(declaration, (name, doc), what the example needs besides the output's name
+        and its variable `var`) of an output."""
         raise NotImplementedError
 
     def fast_trig(self) -> bool:
@@ -67,14 +69,14 @@ class CFamilyBackend:
         """Whether mirrored limbs are computed two at a time."""
         raise NotImplementedError
 
-    def zero_fill(self, o: Output, syn: Any) -> str:
+    def zero_fill(self, o: Output, syn: PairSyntax) -> str:
         raise NotImplementedError
 
     def element(self, o: Output, row: str, col: str) -> str:
         """An element of a matrix output, by expressions of its row and column."""
         raise NotImplementedError
 
-    def positive(self, x: str, syn: Any) -> str:
+    def positive(self, x: str, syn: PairSyntax) -> str:
         """The test that a pivot is positive."""
         raise NotImplementedError
 
@@ -82,7 +84,7 @@ class CFamilyBackend:
         """The left-hand side of a store statement."""
         raise NotImplementedError
 
-    def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, Any]:
+    def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, object]:
         """The language's own entries of the context: at least name and doc."""
         raise NotImplementedError
 
@@ -100,11 +102,12 @@ class CFamilyBackend:
             if ("params" if a.kind == "params" else a.name) not in used:
                 voids.append("p" if a.kind == "params" else a.name)
         for o in fn.outputs:
-            decl, doc, out = self.output_decl(fn, o, ctx)
+            var = f"out_{fn.ident}_{o.name}"  # the example's and selftest's variable
+            decl, doc, more = self.output_decl(o, var, ctx)
             decls.append(decl)
             docs.append(doc)
-            call.append(out["var"])
-            outs.append(out)
+            call.append(var)
+            outs.append({"name": o.name, "var": var, **more})
         scheduled, sections, angles = self.sections(fn, ctx, syn)
         return {"short": fn.name, "brief": fn.brief, "ret": "int" if fn.pivots else "void",
                 "status": STATUS_DOC if fn.pivots else "", "sincos": bool(angles),
@@ -113,8 +116,8 @@ class CFamilyBackend:
                 "call": call, "outputs": outs, "inputs": [a.name for a in fn.inputs],
                 **self.extra(fn, ctx, decls)}
 
-    def sections(self, fn: Function, ctx: RobotContext, syn: Any
-                 ) -> tuple[list[Section], list[dict[str, Any]], list[str]]:
+    def sections(self, fn: Function, ctx: RobotContext, syn: PairSyntax
+                 ) -> tuple[list[Section], list[PrintedSection], list[str]]:
         """The schedule, the printed sections around and of it, and the angles."""
         real = self.real(ctx)
         # a large M's dot products: a loop over two local arrays (DotLoop)
@@ -136,7 +139,7 @@ class CFamilyBackend:
         p_head, p_tail = pivot_sections(fn, real, lambda x: self.positive(x, syn))
         sections += head + p_head
         for sec in scheduled:
-            lines = []
+            lines: list[str] = []
             for st in sec.statements:
                 if st.temporary:
                     lines.append(f"const {real} {st.target} = {trig_read(st, angles)};")

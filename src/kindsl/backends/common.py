@@ -15,7 +15,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, Protocol, TypedDict
 
 import jinja2
 
@@ -32,6 +32,13 @@ from kindsl.model.expr import evaluate
 
 # The joint limits' names in every target: position (rad or m), velocity, effort (RobotContext)
 LIMIT_NAMES = ("q_lower", "q_upper", "velocity", "effort")
+
+
+class PrintedSection(TypedDict):
+    """A printed section of a C or C++ function body: a comment, then its lines."""
+
+    title: str
+    lines: list[str]
 
 
 @dataclass(frozen=True)
@@ -220,7 +227,7 @@ def zeroed_outputs(fn: Function) -> frozenset[str]:
 
 
 def zero_sections(fn: Function, zeroed: frozenset[str],
-                  fill: Callable[[Output], str]) -> list[dict[str, Any]]:
+                  fill: Callable[[Output], str]) -> list[PrintedSection]:
     """The section that fills zeroed_outputs' outputs with zeros before the code, one
     `fill(output)` statement each; none when there are none."""
     if not zeroed:
@@ -241,15 +248,15 @@ def status_rows(fn: Function) -> list[int]:
 
 
 def pivot_sections(fn: Function, real: str, positive: Callable[[str], str]
-                   ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+                   ) -> tuple[list[PrintedSection], list[PrintedSection]]:
     """C and C++: before the code, the local array of fn.with_pivots(); after it, the
     status: the row of the first pivot that is not positive (`positive(entry)` spells
     the test), else 0. Both empty for a function without pivots."""
     rows = status_rows(fn)
     if not rows:
         return [], []
-    head = {"title": "the factorisation's pivots, filled below",
-            "lines": [f"{real} {PIVOT}[{len(rows)}];"]}
+    head: PrintedSection = {"title": "the factorisation's pivots, filled below",
+                            "lines": [f"{real} {PIVOT}[{len(rows)}];"]}
     lines = [f"if (!{positive(f'{PIVOT}[{k}]')}) return {row};" for k, row in enumerate(rows)]
     return [head], [{"title": "status: the first pivot that is not positive", "lines":
                      [*lines, "return 0;"]}]
@@ -263,7 +270,7 @@ def loop_function(fn: Function, loops: bool) -> Function:
 
 def loop_sections(fn: Function, looped: Function, real: str,
                   store: Callable[[Output, str, str], str]
-                  ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+                  ) -> tuple[list[PrintedSection], list[PrintedSection]]:
     """The sections before and after the scheduled code when `looped` (loop_function's
     result) leaves fn's DotLoop to a loop: the loop's operand arrays (locals, declared
     before the code that fills them) and the loop; store(output, row, col) spells an
@@ -271,8 +278,8 @@ def loop_sections(fn: Function, looped: Function, real: str,
     lp = fn.loop
     if lp is None or looped.loop is not None:  # not left to a loop
         return [], []
-    head = {"title": "the loop's operands, filled below",
-            "lines": [f"{real} {o.name}[{o.size}];" for o in (lp.left, lp.right)]}
+    head: PrintedSection = {"title": "the loop's operands, filled below", "lines": [
+        f"{real} {o.name}[{o.size}];" for o in (lp.left, lp.right)]}
     out = fn.output(lp.output)
     lines = _dot_loop_lines(lp, real, lambda r, c: store(out, r, c))
     return [head], [{"title": LOOP_TITLE, "lines": lines}]

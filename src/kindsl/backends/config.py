@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import importlib
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TypeVar
 
 BACKENDS = ("c", "cpp", "python", "octave")
 _TITLES = {"c": "C", "cpp": "C++", "python": "Python", "octave": "Octave"}
@@ -46,7 +46,7 @@ def config_class(backend: str) -> type[BackendConfig]:
     return cls
 
 
-def config_for(backend: str, **settings: Any) -> BackendConfig:
+def config_for(backend: str, **settings: object) -> BackendConfig:
     """The backend's Config with these settings; ConfigError for one it does not have,
     naming the flag and the backends that have it."""
     cls = config_class(backend)
@@ -72,8 +72,10 @@ def _not_here(name: str) -> str:
     return f"{meta.get('flag', name)} is for the {which}{why}"
 
 
-def own_config(options_config: BackendConfig | None, cls: type[BackendConfig],
-               backend: str) -> Any:
+Config = TypeVar("Config", bound=BackendConfig)
+
+
+def own_config(options_config: BackendConfig | None, cls: type[Config], backend: str) -> Config:
     """A backend's config: the one given (of its own class), else its defaults."""
     if options_config is None:
         return cls()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import jinja2
 
@@ -12,7 +12,7 @@ from kindsl.backends.cfamily import CFamilyBackend
 from kindsl.backends.common import GenerateOptions, RobotContext, make_env
 from kindsl.backends.config import CFamilyConfig, ConfigError, own_config
 from kindsl.ir.function import Arg, Function, Output
-from kindsl.ir.schedule import Statement
+from kindsl.ir.schedule import PairSyntax, Statement
 
 
 @dataclass(frozen=True)
@@ -99,13 +99,11 @@ class CBackend(CFamilyBackend):
         return (f"const {self.real(ctx)} {a.name}[{a.size}]", (f"{a.name}[{a.size}]", a.doc),
                 a.name)
 
-    def output_decl(self, fn: Function, o: Output, ctx: RobotContext
-                    ) -> tuple[str, tuple[str, str], dict[str, Any]]:
+    def output_decl(self, o: Output, var: str, ctx: RobotContext
+                    ) -> tuple[str, tuple[str, str], dict[str, str | int]]:
         shape = f"{o.rows} x {o.cols}, " if o.cols > 1 else ""
-        var = f"out_{fn.ident}_{o.name}"
         return (f"{self.real(ctx)} {o.name}[{o.size}]",
-                (f"{o.name}[{o.size}]", f"output: {shape}{o.doc}"),
-                {"name": o.name, "size": o.size, "var": var})
+                (f"{o.name}[{o.size}]", f"output: {shape}{o.doc}"), {"size": o.size})
 
     # double only: float keeps the library's sinf and cosf, and no SSE2 pairs
     def fast_trig(self) -> bool:
@@ -114,20 +112,20 @@ class CBackend(CFamilyBackend):
     def fast_pairs(self) -> bool:
         return self.config.pairs and self.config.scalar == "double"
 
-    def zero_fill(self, o: Output, syn: CSyntax) -> str:
+    def zero_fill(self, o: Output, syn: PairSyntax) -> str:
         return f"for (int zero_k = 0; zero_k < {o.size}; ++zero_k) " \
             f"{o.name}[zero_k] = {syn.literal(0.0)};"
 
     def element(self, o: Output, row: str, col: str) -> str:
         return f"{o.name}[({row}) * {o.cols} + {col}]"
 
-    def positive(self, x: str, syn: CSyntax) -> str:
+    def positive(self, x: str, syn: PairSyntax) -> str:
         return f"({x} > {syn.literal(0.0)})"
 
     def store(self, fn: Function, st: Statement) -> str:
         return f"{st.target}[{st.index}]"
 
-    def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, Any]:
+    def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, object]:
         # the definition's pointers are restrict (outputs never overlap inputs): the
         # compiler then keeps inputs in registers across the output stores
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import jinja2
 
@@ -13,7 +13,7 @@ from kindsl.backends.common import GenerateOptions, RobotContext, make_env, plai
 from kindsl.backends.config import CFamilyConfig, own_config
 from kindsl.backends.eigen import cmake_quoted, eigen_cmake_dir
 from kindsl.ir.function import Arg, Function, Output
-from kindsl.ir.schedule import SYMBOLS, Statement
+from kindsl.ir.schedule import SYMBOLS, PairSyntax, Statement
 
 
 @dataclass(frozen=True)
@@ -110,18 +110,16 @@ class CppBackend(CFamilyBackend):
         return (f"const Eigen::Matrix<Scalar, {a.size}, 1>& {a.name}",
                 (a.name, f"({a.size}) {a.doc}"), a.name)
 
-    def output_decl(self, fn: Function, o: Output, ctx: RobotContext
-                    ) -> tuple[str, tuple[str, str], dict[str, Any]]:
+    def output_decl(self, o: Output, var: str, ctx: RobotContext
+                    ) -> tuple[str, tuple[str, str], dict[str, str | int]]:
         nf = len(ctx.frame_names())
         shape = f"{o.rows} x {o.cols}" if o.cols > 1 else f"{o.rows}"
         if o.name == "poses":
             shape = f"{nf} 4 x 4 matrices"
-        var = f"out_{fn.ident}_{o.name}"
         first = var + ("[0](0, 0)" if o.name == "poses" else "(0)")
         return (f"{output_type(o, nf)}& {o.name}",
                 (o.name, f"output ({shape}): {strip_layout(o.doc)}"),
-                {"name": o.name, "var": var, "first": first,
-                 "type": output_type(o, nf).replace("Scalar", "double")})
+                {"first": first, "type": output_type(o, nf).replace("Scalar", "double")})
 
     # templated on the scalar: kindsl_sincos and KPair are plain code but for double
     def fast_trig(self) -> bool:
@@ -130,13 +128,13 @@ class CppBackend(CFamilyBackend):
     def fast_pairs(self) -> bool:
         return self.config.pairs
 
-    def zero_fill(self, o: Output, syn: CppSyntax) -> str:
+    def zero_fill(self, o: Output, syn: PairSyntax) -> str:
         return f"{o.name}.setZero();"
 
     def element(self, o: Output, row: str, col: str) -> str:
         return f"{o.name}({row}, {col})"
 
-    def positive(self, x: str, syn: CppSyntax) -> str:
+    def positive(self, x: str, syn: PairSyntax) -> str:
         return f"({x} > Scalar(0))"
 
     def store(self, fn: Function, st: Statement) -> str:
@@ -145,7 +143,7 @@ class CppBackend(CFamilyBackend):
             return f"{st.target}[{st.index}]"
         return store(by_name[st.target], st.index)
 
-    def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, Any]:
+    def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, object]:
         return {"name": fn.ident, "doc": plain_doc(fn, POSES_DOC)}
 
 
