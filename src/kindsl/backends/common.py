@@ -307,31 +307,11 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
                 lo.append(a)
                 hi.append(a + 1)
     runs.append(len(lo))
-    s, f = lp.left.name, lp.right.name
-    n = lp.right.cols
-    terms = [f"dot_s{k}*{f}[{k * n} + dot_a]" if k else f"dot_s{k}*{f}[dot_a]"
-             for k in range(6)]
     row = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
     col = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
-
-    def table(name: str, values: list[int]) -> str:
-        return f"static const unsigned short {name}[{len(values)}] = " \
-            f"{{{', '.join(map(str, values))}}};"
-
-    return [table("dot_rows", rows), table("dot_runs", runs), table("dot_lo", lo),
-            table("dot_hi", hi),
-            f"for (int dot_c = 0; dot_c < {len(rows)}; ++dot_c) {{",
-            "    const int dot_b = dot_rows[dot_c];",
-            *(f"    const {real} dot_s{k} = {s}[6 * dot_b + {k}];" for k in range(6)),
-            "    for (int dot_r = dot_runs[dot_c]; dot_r < dot_runs[dot_c + 1]; ++dot_r) {",
-            "        for (int dot_a = dot_lo[dot_r]; dot_a < dot_hi[dot_r]; ++dot_a) {",
-            f"            const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})",
-            f"                + ({terms[3]} + {terms[4]} + {terms[5]});",
-            f"            {store(row, col)} = dot_v;",
-            f"            {store(col, row)} = dot_v;",
-            "        }",
-            "    }",
-            "}"]
+    return render_snippet("dot_loop.c.j2", rows=rows, runs=runs, lo=lo, hi=hi, real=real,
+                          s=lp.left.name, f=lp.right.name, n=lp.right.cols,
+                          store_rc=store(row, col), store_cr=store(col, row)).splitlines()
 
 
 def has_pairs(sections: list[Section]) -> bool:
@@ -375,6 +355,16 @@ def make_env(package: str) -> jinja2.Environment:
     env.filters["sanitize"] = sanitize
     env.filters["literal"] = literal
     return env
+
+
+@functools.cache
+def _snippets() -> jinja2.Environment:
+    return make_env("kindsl.backends")
+
+
+def render_snippet(template: str, **values: object) -> str:
+    """C text that backends and kindsl.compile share (backends/templates/)."""
+    return _snippets().get_template(template).render(**values)
 
 
 def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = GenerateOptions(),
