@@ -37,6 +37,7 @@ from kindsl.backends.common import (
     GenerateOptions,
     generate_files,
     param_identifiers,
+    render_snippet,
     write_files,
 )
 from kindsl.backends.runner import CompileError
@@ -224,47 +225,31 @@ def batch_declarations(fns: Sequence[Function], robot: Robot) -> list[str]:
 
 def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
     """C loops over the generated functions, one state per row: LANES states at a time
-    through the vector kernels (backends/python/lanes.py), the rest one by one."""
-    from kindsl.backends.python.lanes import HELPERS, LANES, kernel
+    through the vector kernels (backends/python/lanes.py), the rest one by one
+    (backends/templates/batch.c.j2)."""
+    from kindsl.backends.c.sincos import vector_helper
+    from kindsl.backends.python.lanes import LANES, kernel
 
-    prefix = sanitize(robot.name.lower())
-    lines = ["/* Batched loops over the generated functions (kindsl.compile); do not edit. */",
-             "#include <math.h>", "#include <stddef.h>", "", f'#include "{package}.h"',
-             '#include "batch.h"', "", HELPERS, _KB_STATUS]
+    out = []
     for fn, decl in zip(fns, batch_declarations(fns, robot), strict=True):
-        name = fn.ident
-        lines += ["", *kernel(fn.with_pivots(), name)]
-        vec = [f"{a.name} + i * {a.name}_stride, {a.name}_stride" for a in fn.inputs]
-        vec += [f"{o.name} + i * {o.size}" for o in fn.outputs]
-        if fn.pivots:
-            lines += ["", *_status_helper(fn, name)]
-            vec.append(PIVOT)
-        lanes = [f"        kl_{name}({', '.join(vec)});"]
-        if fn.pivots:
-            k = len(fn.pivots)
-            lanes = ["    {", f"        double {PIVOT}[{LANES * k}];", *lanes,
-                     f"        for (size_t j = 0; j < {LANES}; ++j)",
-                     f"            KB_STATUS(ks_{name}({PIVOT} + j * {k}), i + j);", "    }"]
-        lines += ["", decl[:-1], "{", "    size_t i = 0;",
-                  *(["    int status = 0;"] if fn.pivots else []),
-                  f"    for (; i + {LANES} <= count; i += {LANES})", *lanes,
-                  "    for (; i < count; ++i) {"]
-        call = []
+        params, call = [], []
         for a in fn.inputs:
             if a.kind == "params":
-                lines.append(f"        {c_type(robot)} p;")
-                lines += [f"        p.{ident} = {a.name}[i * {a.name}_stride + {k}];"
-                          for k, ident in enumerate(param_identifiers(robot))]
+                params.append(f"{c_type(robot)} p;")
+                params += [f"p.{ident} = {a.name}[i * {a.name}_stride + {k}];"
+                           for k, ident in enumerate(param_identifiers(robot))]
                 call.append("&p")
             else:
                 call.append(f"{a.name} + i * {a.name}_stride")
         call += [f"{o.name} + i * {o.size}" for o in fn.outputs]
-        if fn.pivots:
-            lines += [f"        KB_STATUS({prefix}_{name}({', '.join(call)}), i);", "    }",
-                      "    return status;", "}"]
-        else:
-            lines += [f"        {prefix}_{name}({', '.join(call)});", "    }", "}"]
-    return "\n".join(lines) + "\n"
+        lanes = [f"{a.name} + i * {a.name}_stride, {a.name}_stride" for a in fn.inputs]
+        lanes += [f"{o.name} + i * {o.size}" for o in fn.outputs]
+        out.append({"name": fn.ident, "decl": decl[:-1], "rows": [r for r, _ in fn.pivots],
+                    "kernel": "\n".join(kernel(fn.with_pivots(), fn.ident)),
+                    "lanes": lanes, "params": params, "call": call})
+    return render_snippet("batch.c.j2", package=package, prefix=sanitize(robot.name.lower()),
+                          lanes=LANES, sincos=vector_helper(LANES), pivot=PIVOT,
+                          functions=out)
 
 
 def batch_units(fns: Sequence[Function]) -> list[list[Function]]:
@@ -283,18 +268,6 @@ def batch_units(fns: Sequence[Function]) -> list[list[Function]]:
 def batch_file(k: int) -> str:
     """The k-th translation unit of the batched loops."""
     return "batch.c" if k == 0 else f"batch_{k}.c"
-
-
-# the first failing state's status and index (states run in order)
-_KB_STATUS = ("#define KB_STATUS(s, at) do { int s_ = (s); if (s_ && !status) { status = s_; "
-              "if (failed) *failed = (at); } } while (0)")
-
-
-def _status_helper(fn: Function, name: str) -> list[str]:
-    """static int ks_<name>(pivots): the status of one state of the lanes kernel's pivots,
-    as the C function computes it (backends.common.pivot_sections)."""
-    body = [f"    if (!({PIVOT}[{k}] > 0.0)) return {row};" for k, (row, _) in enumerate(fn.pivots)]
-    return [f"static int ks_{name}(const double *{PIVOT})", "{", *body, "    return 0;", "}"]
 
 
 def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: str,

@@ -15,40 +15,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from kindsl.backends.c.sincos import vector_helper
 from kindsl.ir.function import Function
 from kindsl.ir.graph import Sym
 from kindsl.ir.names import KEYWORDS
 from kindsl.ir.schedule import schedule
 
-LANES = 4
-
-HELPERS = f"""#if defined(__GNUC__) && !defined(__clang__)
-/* vectors passed by value between these static functions: no ABI is at stake */
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
-
-typedef double kl_vec __attribute__((vector_size({8 * LANES})));
-
-static inline kl_vec kl_sin(kl_vec x)
-{{
-    kl_vec r = {{{", ".join(f"sin(x[{j}])" for j in range(LANES))}}};
-    return r;
-}}
-
-static inline kl_vec kl_cos(kl_vec x)
-{{
-    kl_vec r = {{{", ".join(f"cos(x[{j}])" for j in range(LANES))}}};
-    return r;
-}}
-
-{vector_helper(LANES)}
-static inline kl_vec kl_sqrt(kl_vec x)
-{{
-    kl_vec r = {{{", ".join(f"sqrt(x[{j}])" for j in range(LANES))}}};
-    return r;
-}}
-"""
+LANES = 4  # states per kernel call; kl_vec and its helpers: backends/templates/batch.c.j2
 
 
 @dataclass
