@@ -21,6 +21,7 @@ from kindsl.backends.common import (
     GenerateOptions,
     generate_files,
     param_identifiers,
+    render_snippet,
     write_files,
 )
 from kindsl.backends.config import config_for
@@ -54,47 +55,18 @@ def _ret(fn: Function) -> str:
 
 
 def _shim(fns: Sequence[Function], robot: Robot, package: str) -> str:
-    ns = sanitize(robot.name)
-    nf = len(robot.frame_names())
-    macro = sanitize(robot.name.lower()).upper()
-    lines = [f"#define {macro}_INSTANTIATE_HERE", f'#include "{package}_impl.hpp"',
-             "#include <Eigen/Core>", 'extern "C" {']
-    for fn in fns:
-        params, pre, call, post = [], [], [], []
-        for a in fn.inputs:
-            params.append(f"const double* {a.name}")
-            if a.kind == "params":
-                pre.append(f"{ns}::Params<double> p_;")
-                pre += [f"p_.{ident} = {a.name}[{k}];"
-                        for k, ident in enumerate(param_identifiers(robot))]
-                call.append("p_")
-            else:
-                pre.append(f"const Eigen::Matrix<double, {a.size}, 1> {a.name}_ = "
-                           f"Eigen::Map<const Eigen::Matrix<double, {a.size}, 1>>({a.name});")
-                call.append(f"{a.name}_")
-        for o in fn.outputs:
-            params.append(f"double* {o.name}")
-            if o.name == "poses":
-                pre.append(f"std::array<Eigen::Matrix<double, 4, 4>, {nf}> {o.name}_;")
-                post.append(f"for (int kk = 0; kk < {nf}; ++kk) for (int ii = 0; ii < 4; ++ii) "
-                            f"for (int jj = 0; jj < 4; ++jj) {o.name}[16 * kk + 4 * ii + jj] = "
-                            f"{o.name}_[kk](ii, jj);")
-            else:
-                pre.append(f"Eigen::Matrix<double, {o.rows}, {o.cols}> {o.name}_;")
-                post.append(f"for (int ii = 0; ii < {o.rows}; ++ii) for (int jj = 0; "
-                            f"jj < {o.cols}; ++jj) {o.name}[{o.cols} * ii + jj] = "
-                            f"{o.name}_(ii, jj);")
-            call.append(f"{o.name}_")
-        lines.append(f"{_ret(fn)} shim_{fn.ident}({', '.join(params)}) {{")
-        lines += ["  " + x for x in pre]
-        status = "const int status = " if fn.pivots else ""
-        lines.append(f"  {status}{ns}::{fn.ident}<double>({', '.join(call)});")
-        lines += ["  " + x for x in post]
-        if fn.pivots:
-            lines.append("  return status;")
-        lines.append("}")
-    lines.append("}")
-    return "\n".join(lines) + "\n"
+    """C functions over flat arrays around the C++ templates (backends/templates/shim.cpp.j2)."""
+    functions = [{"name": fn.ident, "ret": _ret(fn), "status": bool(fn.pivots),
+                  "inputs": [{"name": a.name, "size": a.size, "params": a.kind == "params"}
+                             for a in fn.inputs],
+                  "outputs": fn.outputs,
+                  "params": [f"const double* {a.name}" for a in fn.inputs]
+                  + [f"double* {o.name}" for o in fn.outputs],
+                  "call": ["p_" if a.kind == "params" else f"{a.name}_" for a in fn.inputs]
+                  + [f"{o.name}_" for o in fn.outputs]} for fn in fns]
+    return render_snippet("shim.cpp.j2", functions=functions, ns=sanitize(robot.name),
+                          macro=sanitize(robot.name.lower()).upper(), package=package,
+                          nframes=len(robot.frame_names()), params=param_identifiers(robot))
 
 
 def _shim_cdecl(fn: Function) -> str:
