@@ -114,7 +114,7 @@ import importlib, json, pkgutil, sys
 from dataclasses import replace
 import kindsl
 from kindsl.cli import main
-from kindsl.ir.pairs import link_pairs
+from kindsl.model.mirror import link_pairs
 from kindsl.model import Robot
 from kindsl.model.random_tree import random_tree
 from kindsl.pinocchio_bridge import to_pinocchio

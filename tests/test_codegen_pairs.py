@@ -15,9 +15,10 @@ from kindsl.codegen.functions import _Builder, build_functions
 from kindsl.codegen.model import BodyData, LinkFrames, reframed_for_dynamics, sym_model
 from kindsl.ir.function import Function, Output
 from kindsl.ir.graph import Graph
-from kindsl.ir.pairs import Pair, link_pairs, pair_nodes
+from kindsl.ir.pairs import Pair, pair_nodes
 from kindsl.ir.schedule import schedule
 from kindsl.loader import LoadOptions, load
+from kindsl.model.mirror import link_pairs
 from urdf_helpers import erd
 
 

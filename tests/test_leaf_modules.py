@@ -1,4 +1,5 @@
-"""The leaf modules that break two import cycles: the version and LoadOptions.
+"""Layers: the leaf modules that break two import cycles (the version, LoadOptions),
+and an IR that imports neither the model nor the backends.
 
 kindsl/__init__.py imports kindsl.loader, which imports the readers; a module inside
 the package that took a name from `kindsl` itself (the version) or a reader that took
@@ -51,3 +52,11 @@ def test_one_home_each() -> None:
     assert "version" in project["project"]["dynamic"]
     assert project["tool"]["setuptools"]["dynamic"]["version"] == {
         "attr": "kindsl._version.__version__"}
+
+
+def test_the_ir_knows_no_model_and_no_backend() -> None:
+    """kindsl.ir takes what it needs of a robot as plain data (link_pairs' names)."""
+    found = [f"{path.relative_to(SRC)}: from {module} import {name}"
+             for path in (SRC / "ir").rglob("*.py") for module, name in _imports(path)
+             if module.startswith(("kindsl.model", "kindsl.backends", "kindsl.codegen"))]
+    assert found == []

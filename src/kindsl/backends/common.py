@@ -25,10 +25,10 @@ from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
 from kindsl.ir.names import sanitize, unique_identifiers
-from kindsl.ir.pairs import link_pairs
 from kindsl.ir.schedule import Section, Statement, zero_entries
 from kindsl.model import Joint, Param, Robot
 from kindsl.model.expr import evaluate
+from kindsl.model.mirror import link_pairs
 
 # The joint limits' names in every target: position (rad or m), velocity, effort (RobotContext)
 LIMIT_NAMES = ("q_lower", "q_upper", "velocity", "effort")
@@ -77,7 +77,7 @@ class RobotContext:
 
     @functools.cached_property
     def link_pairs(self) -> dict[str, str]:
-        """The robot's mirrored links (kindsl.ir.pairs.link_pairs), once for every function."""
+        """The robot's mirrored links (kindsl.model.mirror.link_pairs), once for every function."""
         return link_pairs(self.robot)
 
     @property

@@ -404,11 +404,11 @@ def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> dict[str, flo
 
 
 def _leaf_groups(sm: SymModel) -> list[tuple[int, ...]]:
-    """The leaves to turn, a mirrored limb's leaf (kindsl.ir.pairs.link_pairs) with its
+    """The leaves to turn, a mirrored limb's leaf (kindsl.model.mirror.link_pairs) with its
     mirror: turned alike they keep one shape, so that their code still pairs. A leaf
     paired with a link that is not one stays as it is: its pairs save more than a
     turn's few operations."""
-    from kindsl.ir.pairs import link_pairs
+    from kindsl.model.mirror import link_pairs
 
     parents = {jd.parent for jd in sm.joints}
     leaves = [b for b in range(1, sm.n + 1) if b not in parents]
