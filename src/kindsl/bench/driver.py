@@ -78,33 +78,53 @@ def _log_default(msg: str) -> None:
 def run_bench(specs: Sequence[str], opts: BenchOptions,
               log: Callable[[str], None] = _log_default) -> dict[str, Any]:
     """Run the benchmark on every spec; returns the summary (see summarise)."""
-    from kindsl.pinocchio_bridge import to_pinocchio
-
     t_start = time.perf_counter()
     out = opts.out_dir.resolve()
     impls = [i for i in IMPLS if i.name in opts.impls]
-    env = harness_env(opts.harness / "harness")
     runs: list[RobotRun] = []
     for spec in specs:
         bench = resolve(spec)
         runs.append(RobotRun(bench, out / "robots" / _safe(bench.label)))
+    for r in runs:
+        _generate_run(r, opts, log)
+    _compile_functions(runs, impls, opts, log)
+    benches = _compile_glue(runs, impls, opts)
+    log("[bench] linking the timing programs (CMake; the first build compiles Pinocchio's side, "
+        "about a minute)")
+    t0 = time.perf_counter()
+    build_dir = opts.build_dir.resolve() if opts.build_dir else out / "build"
+    exes = cmake_build(opts.harness, build_dir, benches, opts.jobs)
+    log(f"[bench] CMake done in {time.perf_counter() - t0:.0f} s")
+    _time_runs(runs, impls, exes, opts, log)
+    summary = summarise(runs, opts, impls)
+    summary["machine"]["total_seconds"] = round(time.perf_counter() - t_start, 1)
+    return summary
 
-    for r in runs:  # generate, and the data for the timing program
-        robot = r.bench.robot
-        jac_link = deepest_link(robot)
-        t0 = time.perf_counter()
-        r.gen = generate(robot, r.dir / "gen", jac_link, opts.algorithms)
-        r.gen_seconds = time.perf_counter() - t0
-        pm = to_pinocchio(robot)
-        pm.set_gravity(tuple(float(x) for x in GRAVITY))
-        if opts.pinocchio_hook is not None:
-            opts.pinocchio_hook(pm.model)
-        st = random_states(robot, pm, opts.states, opts.seed)
-        write_data(r.dir / "data", robot, pm, st, opts.reps, list(opts.algorithms), jac_link)
-        base = " + floating base" if robot.floating else ""
-        log(f"[bench] {r.bench.label}: {robot.dof} joints{base}, "
-            f"generated in {r.gen_seconds:.1f} s")
 
+def _generate_run(r: RobotRun, opts: BenchOptions, log: Callable[[str], None]) -> None:
+    """One robot's generated code, and the data for the timing program."""
+    from kindsl.pinocchio_bridge import to_pinocchio
+
+    robot = r.bench.robot
+    jac_link = deepest_link(robot)
+    t0 = time.perf_counter()
+    r.gen = generate(robot, r.dir / "gen", jac_link, opts.algorithms)
+    r.gen_seconds = time.perf_counter() - t0
+    pm = to_pinocchio(robot)
+    pm.set_gravity(tuple(float(x) for x in GRAVITY))
+    if opts.pinocchio_hook is not None:
+        opts.pinocchio_hook(pm.model)
+    st = random_states(robot, pm, opts.states, opts.seed)
+    write_data(r.dir / "data", robot, pm, st, opts.reps, list(opts.algorithms), jac_link)
+    base = " + floating base" if robot.floating else ""
+    log(f"[bench] {r.bench.label}: {robot.dof} joints{base}, "
+        f"generated in {r.gen_seconds:.1f} s")
+
+
+def _compile_functions(runs: list[RobotRun], impls: list[Impl], opts: BenchOptions,
+                       log: Callable[[str], None]) -> None:
+    """Every generated function of every implementation, the headline's first; those
+    over the op limits are skipped, with the reason."""
     first: list[CompileJob] = []  # the headline implementation's, then the others'
     rest: list[tuple[RobotRun, str, str, CompileJob]] = []  # run, impl, algorithm, job
     for r in runs:
@@ -139,6 +159,11 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
     compile_all(again, opts.jobs, opts.compile_timeout)
     log(f"[bench] compiled in {time.perf_counter() - t0:.0f} s")
 
+
+def _compile_glue(runs: list[RobotRun], impls: list[Impl], opts: BenchOptions
+                  ) -> dict[str, list[Path]]:
+    """The adapters and implementation tables; timing program name -> its objects."""
+    env = harness_env(opts.harness / "harness")
     glue: list[CompileJob] = []
     benches: dict[str, list[Path]] = {}
     for r in runs:
@@ -168,13 +193,12 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
     bad = [j for j in glue if j.error]
     if bad:
         raise RuntimeError(f"adapter {bad[0].source} does not compile:\n{bad[0].error}")
-    log("[bench] linking the timing programs (CMake; the first build compiles Pinocchio's side, "
-        "about a minute)")
-    t0 = time.perf_counter()
-    build_dir = opts.build_dir.resolve() if opts.build_dir else out / "build"
-    exes = cmake_build(opts.harness, build_dir, benches, opts.jobs)
-    log(f"[bench] CMake done in {time.perf_counter() - t0:.0f} s")
+    return benches
 
+
+def _time_runs(runs: list[RobotRun], impls: list[Impl], exes: dict[str, Path],
+               opts: BenchOptions, log: Callable[[str], None]) -> None:
+    """Run every timing program opts.rounds times; keep each one's quietest round."""
     timed: dict[tuple[int, str], list[dict[str, Any]]] = {}
     for k in range(max(1, opts.rounds)):
         for ri, r in enumerate(runs):
@@ -197,9 +221,6 @@ def run_bench(specs: Sequence[str], opts: BenchOptions,
         if not runs[ri].error:
             runs[ri].raw[exe] = quietest(raws)
             (runs[ri].dir / f"result{exe}.json").write_text(json.dumps(runs[ri].raw[exe]))
-    summary = summarise(runs, opts, impls)
-    summary["machine"]["total_seconds"] = round(time.perf_counter() - t_start, 1)
-    return summary
 
 
 def quietest(raws: list[dict[str, Any]]) -> dict[str, Any]:
