@@ -84,7 +84,7 @@ def test_factor_and_inverse(compiled: dict[str, Any]) -> None:
     args = {"q": st["q"], "params": [p.default for p in robot.params],
             "__param_names__": [p.name for p in robot.params]}
     prefix = robot.name.lower()
-    from kindsl.ir.names import sanitize
+    from kindsl.names import sanitize
 
     prefix = sanitize(prefix)
 

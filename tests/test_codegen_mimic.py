@@ -21,9 +21,9 @@ from kindsl.backends import runner
 from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.io.urdf import load_urdf
-from kindsl.ir.names import sanitize
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
+from kindsl.names import sanitize
 from urdf_helpers import erd
 
 PANDA = "panda_description/urdf/panda.urdf"

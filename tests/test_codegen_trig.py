@@ -13,7 +13,7 @@ from codegen_helpers import STRICT, load_model
 from kindsl.backends.common import generate_files
 from kindsl.backends.runner import eigen_include
 from kindsl.codegen.functions import build_functions
-from kindsl.ir.names import sanitize
+from kindsl.names import sanitize
 
 MAIN = """#include <cmath>
 #include <cstdio>

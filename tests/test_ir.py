@@ -4,8 +4,8 @@ import math
 
 from kindsl.ir import Graph, op_counts, snap
 from kindsl.ir.function import Arg, Function, Output
-from kindsl.ir.names import sanitize
 from kindsl.ir.schedule import schedule
+from kindsl.names import sanitize
 
 
 def test_folding_rules() -> None:

@@ -54,9 +54,14 @@ def test_one_home_each() -> None:
         "attr": "kindsl._version.__version__"}
 
 
-def test_the_ir_knows_no_model_and_no_backend() -> None:
-    """kindsl.ir takes what it needs of a robot as plain data (link_pairs' names)."""
+def test_the_ir_knows_no_model_no_backend_and_no_keywords() -> None:
+    """kindsl.ir takes what it needs of a robot as plain data (link_pairs' names), and
+    the targets' keywords from the backends as reserved names (kindsl.names)."""
     found = [f"{path.relative_to(SRC)}: from {module} import {name}"
              for path in (SRC / "ir").rglob("*.py") for module, name in _imports(path)
-             if module.startswith(("kindsl.model", "kindsl.backends", "kindsl.codegen"))]
+             if module.startswith(("kindsl.model", "kindsl.backends", "kindsl.codegen",
+                                   "kindsl.names"))]
     assert found == []
+    for path in (SRC / "ir").rglob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        assert "constexpr" not in text and "endfunction" not in text, path

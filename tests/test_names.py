@@ -19,7 +19,7 @@ from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.backends.runner import evaluate as backend_evaluate
 from kindsl.cli import main
 from kindsl.codegen.functions import build_functions, default_requests
-from kindsl.ir.names import sanitize, unique_identifiers
+from kindsl.names import sanitize, unique_identifiers
 
 INERTIAL = ('<inertial><mass value="1"/><origin xyz="0.1 0.05 0.02"/><inertia ixx="0.1" '
             'iyy="0.2" izz="0.15" ixy="0" ixz="0" iyz="0"/></inertial>')

@@ -20,8 +20,8 @@ from kindsl.backends.octave import function_name
 from kindsl.cli import main
 from kindsl.codegen.functions import build_functions
 from kindsl.ir.function import Function, Output, full_name
-from kindsl.ir.names import sanitize
 from kindsl.loader import load as kindsl_load
+from kindsl.names import sanitize
 
 OCTAVE = shutil.which("octave-cli")
 pytestmark = pytest.mark.skipif(

@@ -44,9 +44,9 @@ from kindsl.backends.runner import CompileError
 from kindsl.cache import cache_dir
 from kindsl.codegen.functions import Request, build_functions, with_defaults
 from kindsl.ir.function import PIVOT, Function
-from kindsl.ir.names import sanitize
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
+from kindsl.names import sanitize
 
 _LOADED: dict[str, ModuleType] = {}
 _GIL_CHECK = "static int kindsl_gil_held(void) { return PyGILState_Check(); }\n"

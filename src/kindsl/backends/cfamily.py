@@ -32,6 +32,7 @@ from kindsl.backends.config import CFamilyConfig
 from kindsl.ir.function import PIVOT, Arg, Function, Output
 from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import PairSyntax, Section, Statement, schedule
+from kindsl.names import KEYWORDS
 
 
 class CFamilyBackend:
@@ -123,7 +124,7 @@ class CFamilyBackend:
         # a large M's dot products: a loop over two local arrays (DotLoop)
         sfn = loop_function(fn, self.config.loops)
         reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
-        reserved += [*TRIG_NAMES, *LOOP_NAMES, *self.local_names, PIVOT]
+        reserved += [*TRIG_NAMES, *LOOP_NAMES, *self.local_names, PIVOT, *KEYWORDS]
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) if self.fast_pairs() else {}
         zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays

@@ -24,11 +24,11 @@ from kindsl.backends.config import BackendConfig, config_class
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
-from kindsl.ir.names import sanitize, unique_identifiers
 from kindsl.ir.schedule import Section, Statement, zero_entries
 from kindsl.model import Joint, Param, Robot
 from kindsl.model.expr import evaluate
 from kindsl.model.mirror import link_pairs
+from kindsl.names import sanitize, unique_identifiers
 
 # The joint limits' names in every target: position (rad or m), velocity, effort (RobotContext)
 LIMIT_NAMES = ("q_lower", "q_upper", "velocity", "effort")
@@ -144,7 +144,7 @@ class RobotContext:
 
     def renames(self) -> list[str]:
         """What the generated code calls the model's names that it cannot spell as they
-        are (kindsl.ir.names), one line each, for the headers."""
+        are (kindsl.names), one line each, for the headers."""
         fns = [(fn.name, fn.ident) for fn in self.functions]
         lines = [f"{what} {name} -> {ident}" for what, pairs in (
             ("joint", self.joint_identifiers()), ("frame", self.frame_identifiers()),

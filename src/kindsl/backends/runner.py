@@ -28,8 +28,8 @@ from kindsl.backends.config import config_for
 from kindsl.backends.eigen import eigen_include
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.ir.function import Function
-from kindsl.ir.names import sanitize
 from kindsl.model import Robot
+from kindsl.names import sanitize
 
 _LOADED: dict[str, tuple[Any, Any]] = {}
 # (id(robot), backend, requests, flags) -> (robot, ffi, lib, functions): skips re-tracing

@@ -15,8 +15,8 @@ from pathlib import Path
 from kindsl.backends.common import generate_files, write_files
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.function import Function
-from kindsl.ir.names import sanitize
 from kindsl.model import Robot
+from kindsl.names import sanitize
 
 # Our short names of the benchmarked algorithms, in table order.
 ALGORITHMS = ("rnea", "crba", "aba", "fk", "jac")

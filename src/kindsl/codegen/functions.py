@@ -33,8 +33,8 @@ from kindsl.codegen.vec import V3
 from kindsl.diagnostics import did_you_mean
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, DotLoop, Function, Output
-from kindsl.ir.names import unique_identifiers
 from kindsl.model import JointKind, Robot
+from kindsl.names import unique_identifiers
 
 # M's dot products in base coordinates become a loop (C, C++) from this many entries
 # on: a 25-joint chain's 300 are half of its CRBA code, which then outgrows the caches

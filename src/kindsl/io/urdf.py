@@ -21,7 +21,7 @@ How a URDF maps onto the KinDSL model (see also examples/README.md):
   does by default), or couplings (`LoadOptions.mimic`, see Joint.mimic);
 - names stay the URDF's (`LFoot/FSR`, `joint_0.0`) in the model and at every API
   (eval's JSON, kindsl.compile's JOINTS and frame names, info); generated code
-  spells them as identifiers (kindsl.ir.names), `kindsl convert` as KinDSL ones;
+  spells them as identifiers (kindsl.names), `kindsl convert` as KinDSL ones;
   names with characters that generated code cannot quote (control characters,
   quotes, backslashes, `/*`, `*/`) are refused;
 - a joint whose frame `fr_<joint>` would be a link's frame has no frame of its own
@@ -49,7 +49,6 @@ from kindsl.diagnostics import (
 from kindsl.io import rotations as rot
 from kindsl.io.rotations import Mat
 from kindsl.io.xml_tree import Element, parse_xml
-from kindsl.ir.names import name_problem
 from kindsl.model import Frame, Inertia, Joint, JointKind, Limits, Link, Mimic, Pose, Robot
 from kindsl.model.validate import (
     check_has_joint,
@@ -59,6 +58,7 @@ from kindsl.model.validate import (
     check_moving_mass,
     inertia_quantities,
 )
+from kindsl.names import name_problem
 
 if TYPE_CHECKING:
     from kindsl.options import LoadOptions

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field, replace
 
 from kindsl.ir.counts import op_counts
 from kindsl.ir.graph import Graph, Num
-from kindsl.ir.names import sanitize
+from kindsl.ir.names import identifier
 
 PIVOT = "pivot"  # the local array of with_pivots
 # The generated code's short argument names that kindsl eval's JSON and the Python
@@ -78,10 +78,10 @@ class Function:
     # computed: the function returns the row of the first that is not > 0 (0: none)
     pivots: tuple[tuple[int, Num], ...] = ()
     request: tuple[str, str, str] | None = None  # (kind, frame A, frame B) of a request
-    ident: str = ""  # in generated code: unique among the robot's (kindsl.ir.names)
+    ident: str = ""  # in generated code: unique among the robot's (kindsl.names)
 
     def __post_init__(self) -> None:
-        self.ident = self.ident or sanitize(self.name)
+        self.ident = self.ident or identifier(self.name)
 
     def roots(self) -> list[Num]:
         return [v for o in self.outputs for v in o.values if v is not None]

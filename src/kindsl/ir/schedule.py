@@ -14,7 +14,7 @@ from typing import Protocol, cast
 
 from kindsl.ir.function import Function
 from kindsl.ir.graph import FUNCS, Graph, Sym
-from kindsl.ir.names import sanitize
+from kindsl.ir.names import identifier
 from kindsl.ir.pairs import Pair
 
 MAX_INLINE_DEPTH = 6
@@ -162,7 +162,7 @@ class _Scheduler:
 
     def fresh(self, base: str) -> str:
         if base:
-            base = sanitize(base)
+            base = identifier(base)
             name, k = base, 2
             while name in self.names:
                 name, k = f"{base}_{k}", k + 1

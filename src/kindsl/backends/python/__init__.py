@@ -29,9 +29,9 @@ from kindsl.backends.common import (
 )
 from kindsl.backends.config import BackendConfig, own_config
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
-from kindsl.ir.names import sanitize
 from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
+from kindsl.names import sanitize
 
 # Arguments with a default, keyword-only in Python: (default expression, doc suffix).
 OPTIONAL = {

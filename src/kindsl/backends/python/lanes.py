@@ -17,8 +17,8 @@ from dataclasses import dataclass, field
 
 from kindsl.ir.function import Function
 from kindsl.ir.graph import Sym
-from kindsl.ir.names import KEYWORDS
 from kindsl.ir.schedule import schedule
+from kindsl.names import KEYWORDS
 
 LANES = 4  # states per kernel call; kl_vec and its helpers: backends/templates/batch.c.j2
 
