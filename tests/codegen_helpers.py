@@ -17,6 +17,19 @@ ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
 STRICT = ("-Wall", "-Wextra", "-pedantic", "-Werror")
 
+class PlainSyntax:
+    """A schedule's spelling for tests: repr literals, array[index] inputs, f(x) calls."""
+
+    def literal(self, c: float) -> str:
+        return repr(c)
+
+    def input(self, array: str, index: int) -> str:
+        return f"{array}[{index}]"
+
+    def call(self, func: str, arg: str) -> str:
+        return f"{func}({arg})"
+
+
 MODELS = {
     "ur5": "ur5/ur5.kindsl",
     "hyq": "hyq/test_hyq.kindsl",

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from codegen_helpers import STRICT, load_model, random_state, requests_for
+from codegen_helpers import STRICT, PlainSyntax, load_model, random_state, requests_for
 from kindsl.backends import runner
 from kindsl.backends.common import generate_files
 from kindsl.codegen import model
@@ -87,16 +87,7 @@ def test_pairs_give_the_bits_of_scalar_code(key: str, algo: str) -> None:
                         (algo, backend, flags, k)
 
 
-class _Syntax:
-    def literal(self, c: float) -> str:
-        return repr(c)
-
-    def input(self, array: str, index: int) -> str:
-        return f"{array}[{index}]"
-
-    def call(self, func: str, arg: str) -> str:
-        return f"{func}({arg})"
-
+class _Syntax(PlainSyntax):
     def pack(self, a: str, b: str) -> str:
         return f"P({a}, {b})"
 

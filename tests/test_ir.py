@@ -2,6 +2,7 @@
 
 import math
 
+from codegen_helpers import PlainSyntax
 from kindsl.ir import Graph, op_counts, snap
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import schedule
@@ -58,17 +59,6 @@ def test_dead_code_and_counts() -> None:
     assert g.evaluate([keep], {"q": [0.5, 2.0]}) == [math.sin(0.5) * 2.0 + 2.0]
 
 
-class _Syn:
-    def literal(self, c: float) -> str:
-        return repr(c)
-
-    def input(self, array: str, index: int) -> str:
-        return f"{array}[{index}]"
-
-    def call(self, func: str, arg: str) -> str:
-        return f"{func}({arg})"
-
-
 def test_schedule_straight_line() -> None:
     g = Graph()
     x, y = g.input("q", 0), g.input("q", 1)
@@ -78,7 +68,7 @@ def test_schedule_straight_line() -> None:
         shared = s * y
     out = Function("f", "", "", [Arg("q", 2, "")],
                    [Output("o", 2, 1, (shared + 1.0, shared - 2.0 * x), "")], g)
-    secs = schedule(out, _Syn())
+    secs = schedule(out, PlainSyntax())
     lines = [(st.kind, st.target, st.expr) for sec in secs for st in sec.statements]
     assert ("trig", "s_j1", "sin(q[0])") in lines  # a temporary: sin of an angle
     assert ("store", "o", "t1 + 1.0") in lines

@@ -3,20 +3,10 @@ backends compute at once."""
 
 from __future__ import annotations
 
+from codegen_helpers import PlainSyntax
 from kindsl.ir import Graph
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import schedule
-
-
-class _Syn:
-    def literal(self, c: float) -> str:
-        return repr(c)
-
-    def input(self, array: str, index: int) -> str:
-        return f"{array}[{index}]"
-
-    def call(self, func: str, arg: str) -> str:
-        return f"{func}({arg})"
 
 
 def _statements(values: list) -> dict[str, tuple[str, str, str]]:
@@ -24,7 +14,7 @@ def _statements(values: list) -> dict[str, tuple[str, str, str]]:
     g = values[0].g
     fn = Function("f", "", "", [Arg("q", 3, "")], [Output("o", len(values), 1,
                                                          tuple(values), "")], g)
-    return {st.expr: (st.kind, st.func, st.angle) for sec in schedule(fn, _Syn())
+    return {st.expr: (st.kind, st.func, st.angle) for sec in schedule(fn, PlainSyntax())
             for st in sec.statements if st.temporary}
 
 
