@@ -12,7 +12,8 @@ import sys
 
 from kindsl.bench.robots import resolve
 from kindsl.codegen.functions import build_functions
-from kindsl.ir.pairs import link_pairs, pair_nodes
+from kindsl.ir.pairs import pair_nodes
+from kindsl.model.mirror import link_pairs
 
 FUNCTIONS = ("inverse_dynamics", "joint_space_inertia", "forward_dynamics")
 
