@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from codegen_helpers import STRICT, load_model, random_state, requests_for
+from codegen_helpers import STRICT, PlainSyntax, load_model, random_state, requests_for
 from kindsl.backends import runner
 from kindsl.backends.common import generate_files
 from kindsl.codegen import frames as frames_mod
@@ -17,9 +17,10 @@ from kindsl.codegen.inertia import Body
 from kindsl.codegen.symbolic import sym_model
 from kindsl.ir.function import Function, Output
 from kindsl.ir.graph import Graph
-from kindsl.ir.pairs import Pair, link_pairs, pair_nodes
+from kindsl.ir.pairs import Pair, pair_nodes
 from kindsl.ir.schedule import schedule
 from kindsl.loader import LoadOptions, load
+from kindsl.model.mirror import link_pairs
 from urdf_helpers import erd
 
 
@@ -88,16 +89,7 @@ def test_pairs_give_the_bits_of_scalar_code(key: str, algo: str) -> None:
                         (algo, backend, flags, k)
 
 
-class _Syntax:
-    def literal(self, c: float) -> str:
-        return repr(c)
-
-    def input(self, array: str, index: int) -> str:
-        return f"{array}[{index}]"
-
-    def call(self, func: str, arg: str) -> str:
-        return f"{func}({arg})"
-
+class _Syntax(PlainSyntax):
     def pack(self, a: str, b: str) -> str:
         return f"P({a}, {b})"
 

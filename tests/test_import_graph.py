@@ -17,19 +17,6 @@ from pathlib import Path
 SRC = Path(__file__).resolve().parents[1] / "src"
 ROOT = "kindsl"
 
-# TEMPORARY: the edges of the cycles another change of issue 17 removes (h-back17),
-# left out of the graph until it lands; that change empties this set. backends/common.py
-# and compiled.py read kindsl.__version__ (kindsl's __init__ imports compiled, which
-# imports the backends); the readers read LoadOptions from the top-level loader, which
-# imports them.
-PENDING_H_BACK17: set[tuple[str, str]] = {
-    ("kindsl.backends.common", "kindsl"),
-    ("kindsl.compiled", "kindsl"),
-    ("kindsl.dsl.load", "kindsl.loader"),
-    ("kindsl.io.urdf", "kindsl.loader"),
-    ("kindsl.io.xacro_input", "kindsl.loader"),
-}
-
 
 def _modules() -> dict[str, Path]:
     out = {}
@@ -94,7 +81,7 @@ def _edges(mod: str) -> set[str]:
             if src in MODULES:
                 out |= {_defining(src, a.name) for a in node.names}
     out.discard(mod)
-    return {b for b in out if (mod, b) not in PENDING_H_BACK17}
+    return out
 
 
 def import_graph() -> dict[str, set[str]]:

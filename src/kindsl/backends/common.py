@@ -12,55 +12,59 @@ from __future__ import annotations
 import functools
 import importlib
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, Protocol, TypedDict
 
 import jinja2
 
-from kindsl import __version__
+from kindsl._version import __version__
+from kindsl.backends.config import BackendConfig, config_class
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
-from kindsl.ir.names import sanitize, unique_identifiers
-from kindsl.ir.pairs import link_pairs
-from kindsl.ir.schedule import Section, schedule, zero_entries
+from kindsl.ir.schedule import Section, Statement, zero_entries
 from kindsl.model import Joint, Param, Robot
 from kindsl.model.expr import evaluate
+from kindsl.model.mirror import link_pairs
+from kindsl.names import sanitize, unique_identifiers
 
-BACKENDS = ("c", "cpp", "python", "octave")
 # The joint limits' names in every target: position (rad or m), velocity, effort (RobotContext)
 LIMIT_NAMES = ("q_lower", "q_upper", "velocity", "effort")
+
+
+class PrintedSection(TypedDict):
+    """A printed section of a C or C++ function body: a comment, then its lines."""
+
+    title: str
+    lines: list[str]
 
 
 @dataclass(frozen=True)
 class GenerateOptions:
     """Choices that change the generated code (everything else comes from the model)."""
 
-    scalar: str = "double"  # "double" or "float" (C); C++ is templated on the scalar
     requests: tuple[Request, ...] | None = None  # None: default_requests (links, leaf frames)
     model_path: str = ""  # as given on the command line, for the banner
-    pairs: bool = True  # C, C++: mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
-    loops: bool = True  # C, C++: a large M's base-frame dot products as a loop (DotLoop)
-    # C++: Eigen3Config.cmake's folder, a hint in the CMake files; None: the Eigen kindsl
-    # compiles against (backends/eigen.py), "": none
-    eigen_hint: str | None = None
+    # the backend's own options (its Config, kindsl.backends.config); None: its defaults
+    config: BackendConfig | None = None
 
 
 class Backend(Protocol):
     name: str
     templates: dict[str, str]  # output file name pattern -> template name
+    config: BackendConfig
+    env: jinja2.Environment
 
-    def syntax(self, fn: Function, ctx: RobotContext) -> Any: ...
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]: ...
 
 
-def get_backend(name: str, options: GenerateOptions) -> Any:
-    if name not in BACKENDS:
-        raise ValueError(f"unknown backend '{name}' (one of: {', '.join(BACKENDS)})")
+def get_backend(name: str, options: GenerateOptions) -> Backend:
+    config_class(name)  # ConfigError (a ValueError) for an unknown backend
     module = importlib.import_module(f"kindsl.backends.{name}")
-    return module.make_backend(options)
+    backend: Backend = module.make_backend(options)
+    return backend
 
 
 @dataclass
@@ -73,7 +77,7 @@ class RobotContext:
 
     @functools.cached_property
     def link_pairs(self) -> dict[str, str]:
-        """The robot's mirrored links (kindsl.ir.pairs.link_pairs), once for every function."""
+        """The robot's mirrored links (kindsl.model.mirror.link_pairs), once for every function."""
         return link_pairs(self.robot)
 
     @property
@@ -140,7 +144,7 @@ class RobotContext:
 
     def renames(self) -> list[str]:
         """What the generated code calls the model's names that it cannot spell as they
-        are (kindsl.ir.names), one line each, for the headers."""
+        are (kindsl.names), one line each, for the headers."""
         fns = [(fn.name, fn.ident) for fn in self.functions]
         lines = [f"{what} {name} -> {ident}" for what, pairs in (
             ("joint", self.joint_identifiers()), ("frame", self.frame_identifiers()),
@@ -170,32 +174,23 @@ def param_identifiers(robot: Robot) -> list[str]:
     return unique_identifiers([p.name for p in robot.params])
 
 
-# sin or cos of an input, q(3), p.x (C++), q[3], p->x (C), or of an input plus a constant
-# (a joint's angle offset): q(3) + Scalar(0.5), q[3] - 0.5
 TRIG_NAMES = ("trig_x", "trig_s", "trig_c", "kindsl_sincos")
-_TRIG = re.compile(r"^(sin|cos)\(([A-Za-z_][A-Za-z0-9_]*(?:\(\d+\)|\[\d+\]|\.[A-Za-z0-9_]+"
-                   r"|->[A-Za-z0-9_]+)(?: [+-] (?:Scalar\(-?[0-9.e+-]+\)|-?[0-9.e+-]+f?))?)\)$")
 
 
 def trig_angles(sections: list[Section]) -> list[str]:
-    """The angles (joint positions, parameters, either plus an offset) whose sin or cos a
-    temporary takes: one kindsl_sincos call computes them all (a loop the compiler
-    vectorises)."""
-    out: list[str] = []
-    for sec in sections:
-        for st in sec.statements:
-            m = _TRIG.match(st.expr) if st.kind == "temp" else None
-            if m and m.group(2) not in out:
-                out.append(m.group(2))
-    return out
+    """The angles (joint positions, parameters, either plus an offset) of the schedule's
+    trig statements: one kindsl_sincos call computes all their sines and cosines (a
+    loop the compiler vectorises)."""
+    return list(dict.fromkeys(st.angle for sec in sections for st in sec.statements
+                              if st.kind == "trig"))
 
 
-def trig_read(expr: str, angles: list[str]) -> str:
-    """The statement's expression, reading kindsl_sincos's outputs for an angle's sin or cos."""
-    m = _TRIG.match(expr)
-    if not m or m.group(2) not in angles:
-        return expr
-    return f"trig_{m.group(1)[0]}[{angles.index(m.group(2))}]"
+def trig_read(st: Statement, angles: list[str]) -> str:
+    """A temporary's expression, reading kindsl_sincos's outputs for an angle's sin or
+    cos."""
+    if st.kind != "trig" or st.angle not in angles:
+        return st.expr
+    return f"trig_{st.func[0]}[{angles.index(st.angle)}]"
 
 
 def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
@@ -232,7 +227,7 @@ def zeroed_outputs(fn: Function) -> frozenset[str]:
 
 
 def zero_sections(fn: Function, zeroed: frozenset[str],
-                  fill: Callable[[Output], str]) -> list[dict[str, Any]]:
+                  fill: Callable[[Output], str]) -> list[PrintedSection]:
     """The section that fills zeroed_outputs' outputs with zeros before the code, one
     `fill(output)` statement each; none when there are none."""
     if not zeroed:
@@ -253,29 +248,29 @@ def status_rows(fn: Function) -> list[int]:
 
 
 def pivot_sections(fn: Function, real: str, positive: Callable[[str], str]
-                   ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+                   ) -> tuple[list[PrintedSection], list[PrintedSection]]:
     """C and C++: before the code, the local array of fn.with_pivots(); after it, the
     status: the row of the first pivot that is not positive (`positive(entry)` spells
     the test), else 0. Both empty for a function without pivots."""
     rows = status_rows(fn)
     if not rows:
         return [], []
-    head = {"title": "the factorisation's pivots, filled below",
-            "lines": [f"{real} {PIVOT}[{len(rows)}];"]}
+    head: PrintedSection = {"title": "the factorisation's pivots, filled below",
+                            "lines": [f"{real} {PIVOT}[{len(rows)}];"]}
     lines = [f"if (!{positive(f'{PIVOT}[{k}]')}) return {row};" for k, row in enumerate(rows)]
     return [head], [{"title": "status: the first pivot that is not positive", "lines":
                      [*lines, "return 0;"]}]
 
 
-def loop_function(fn: Function, options: GenerateOptions) -> Function:
-    """What C and C++ schedule: fn, or with its DotLoop's entries left to the loop, and
-    its pivots as a local array (Function.with_pivots)."""
-    return (fn.looped() if fn.loop is not None and options.loops else fn).with_pivots()
+def loop_function(fn: Function, loops: bool) -> Function:
+    """What C and C++ schedule: fn, or (loops) with its DotLoop's entries left to the
+    loop, and its pivots as a local array (Function.with_pivots)."""
+    return (fn.looped() if fn.loop is not None and loops else fn).with_pivots()
 
 
 def loop_sections(fn: Function, looped: Function, real: str,
                   store: Callable[[Output, str, str], str]
-                  ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+                  ) -> tuple[list[PrintedSection], list[PrintedSection]]:
     """The sections before and after the scheduled code when `looped` (loop_function's
     result) leaves fn's DotLoop to a loop: the loop's operand arrays (locals, declared
     before the code that fills them) and the loop; store(output, row, col) spells an
@@ -283,8 +278,8 @@ def loop_sections(fn: Function, looped: Function, real: str,
     lp = fn.loop
     if lp is None or looped.loop is not None:  # not left to a loop
         return [], []
-    head = {"title": "the loop's operands, filled below",
-            "lines": [f"{real} {o.name}[{o.size}];" for o in (lp.left, lp.right)]}
+    head: PrintedSection = {"title": "the loop's operands, filled below", "lines": [
+        f"{real} {o.name}[{o.size}];" for o in (lp.left, lp.right)]}
     out = fn.output(lp.output)
     lines = _dot_loop_lines(lp, real, lambda r, c: store(out, r, c))
     return [head], [{"title": LOOP_TITLE, "lines": lines}]
@@ -312,31 +307,11 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
                 lo.append(a)
                 hi.append(a + 1)
     runs.append(len(lo))
-    s, f = lp.left.name, lp.right.name
-    n = lp.right.cols
-    terms = [f"dot_s{k}*{f}[{k * n} + dot_a]" if k else f"dot_s{k}*{f}[dot_a]"
-             for k in range(6)]
     row = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
     col = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
-
-    def table(name: str, values: list[int]) -> str:
-        return f"static const unsigned short {name}[{len(values)}] = " \
-            f"{{{', '.join(map(str, values))}}};"
-
-    return [table("dot_rows", rows), table("dot_runs", runs), table("dot_lo", lo),
-            table("dot_hi", hi),
-            f"for (int dot_c = 0; dot_c < {len(rows)}; ++dot_c) {{",
-            "    const int dot_b = dot_rows[dot_c];",
-            *(f"    const {real} dot_s{k} = {s}[6 * dot_b + {k}];" for k in range(6)),
-            "    for (int dot_r = dot_runs[dot_c]; dot_r < dot_runs[dot_c + 1]; ++dot_r) {",
-            "        for (int dot_a = dot_lo[dot_r]; dot_a < dot_hi[dot_r]; ++dot_a) {",
-            f"            const {real} dot_v = ({terms[0]} + {terms[1]} + {terms[2]})",
-            f"                + ({terms[3]} + {terms[4]} + {terms[5]});",
-            f"            {store(row, col)} = dot_v;",
-            f"            {store(col, row)} = dot_v;",
-            "        }",
-            "    }",
-            "}"]
+    return render_snippet("dot_loop.c.j2", rows=rows, runs=runs, lo=lo, hi=hi, real=real,
+                          s=lp.left.name, f=lp.right.name, n=lp.right.cols,
+                          store_rc=store(row, col), store_cr=store(col, row)).splitlines()
 
 
 def has_pairs(sections: list[Section]) -> bool:
@@ -382,8 +357,14 @@ def make_env(package: str) -> jinja2.Environment:
     return env
 
 
-def function_sections(fn: Function, syn: Any, reserved: Sequence[str]) -> list[Section]:
-    return schedule(fn, syn, frozenset(reserved))
+@functools.cache
+def _snippets() -> jinja2.Environment:
+    return make_env("kindsl.backends")
+
+
+def render_snippet(template: str, **values: object) -> str:
+    """C text that backends and kindsl.compile share (backends/templates/)."""
+    return _snippets().get_template(template).render(**values)
 
 
 def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = GenerateOptions(),
@@ -411,7 +392,7 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
             out[name] = env.get_template(template).render(
                 ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx),
                 package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options,
-                ns=sanitize(robot.name), f=f, dense=dense)
+                config=backend.config, ns=sanitize(robot.name), f=f, dense=dense)
     return out
 
 

@@ -21,8 +21,8 @@ from kindsl.codegen.symbolic import JointData, SymModel, sym_model
 from kindsl.codegen.turns import cos_sin, nonzero, reframed_rotation
 from kindsl.codegen.vec import M3, V3
 from kindsl.ir import Graph
-from kindsl.ir.pairs import link_pairs
 from kindsl.model import Robot
+from kindsl.model.mirror import link_pairs
 from kindsl.rounding import snap
 
 Counter = Callable[["LinkFrames"], int]  # an op count of a function traced in these frames
@@ -244,7 +244,7 @@ def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> dict[str, flo
 
 
 def _leaf_groups(sm: SymModel) -> list[tuple[int, ...]]:
-    """The leaves to turn, a mirrored limb's leaf (kindsl.ir.pairs.link_pairs) with its
+    """The leaves to turn, a mirrored limb's leaf (kindsl.model.mirror.link_pairs) with its
     mirror: turned alike they keep one shape, so that their code still pairs. A leaf
     paired with a link that is not one stays as it is: its pairs save more than a
     turn's few operations."""

@@ -25,8 +25,8 @@ from kindsl.codegen.symbolic import SymModel, sym_model
 from kindsl.diagnostics import did_you_mean
 from kindsl.ir import Graph, op_counts
 from kindsl.ir.function import Arg, DotLoop, Function, Output
-from kindsl.ir.names import unique_identifiers
 from kindsl.model import Robot
+from kindsl.names import unique_identifiers
 
 JOINT, COORD, REDUCED = Space.JOINT, Space.COORD, Space.REDUCED
 COORDINATES = ("q", "qd", "qdd", "tau")  # arguments with one entry per coordinate
