@@ -71,6 +71,15 @@ Step 2, algorithms over md + state (each returns arrays):
     aba(md, q, qd, tau, gravity, f_ext=None, ops) -> qdd (n), fixed base.
     aba_floating(md, q, qd, tau, base_velocity, gravity, f_ext=None, ops)
         -> (base_acceleration (6), qdd (n)), zero base wrench.
+  derivatives.py (dual numbers, dual.py, through rnea and aba: the oracle)
+    rnea_derivatives(md, q, qd, qdd, gravity, f_ext, base_velocity,
+        base_acceleration) -> IDDerivatives: tau, dtau_dq, dtau_dqd, M,
+        dtau_dgravity (floating: base wrench rows first, base velocity columns
+        first; the layout and Pinocchio's free-flyer columns: the module docstring).
+    aba_derivatives(md, q, qd, tau, gravity, f_ext, base_velocity)
+        -> FDDerivatives: qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, dqdd_dgravity.
+    coupled_rnea_derivatives, coupled_aba_derivatives(md, coupling, ...): the
+        same over the independent coordinates of mimic joints.
 
 Step 3, the numbers `kindsl eval` prints: evaluate(robot, algo, inputs, params)
 (reference.py); parse_state(robot, algo, inputs) validates a JSON state.

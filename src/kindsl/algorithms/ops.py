@@ -2,8 +2,8 @@
 
 NUMERIC is plain math (kindsl.model.expr.Ops). Another namespace with the same
 three functions runs the algorithms on other scalars: the test of
-tests/test_algorithms_generic.py does, and dual numbers through it will be the
-oracle for derivatives.
+tests/test_algorithms_generic.py does, and dual numbers (dual.DualMath) through it
+are the oracle for derivatives (derivatives.py).
 """
 
 from __future__ import annotations
