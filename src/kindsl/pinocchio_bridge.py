@@ -42,10 +42,16 @@ class PinocchioModel:
 
         self.model.gravity = pin.Motion(np.array([*gravity, 0.0, 0.0, 0.0]))
 
-    def q(self, q: Sequence[float]) -> np.ndarray:
+    def q(self, q: Sequence[float], base_pose: Any = None) -> np.ndarray:
+        """Pinocchio's q: the joints', and a floating base at base_pose (a pinocchio.SE3;
+        default the identity, where world and base coordinates coincide)."""
         out = np.zeros(self.model.nq)
         if self.floating:
             out[6] = 1.0  # identity quaternion (x, y, z, w)
+            if base_pose is not None:
+                import pinocchio as pin
+
+                out[:7] = pin.SE3ToXYZQUAT(base_pose)
         out[list(self.idx_q)] = q
         return out
 
@@ -64,6 +70,23 @@ class PinocchioModel:
         vec = np.asarray(vec)
         base = np.concatenate([vec[3:6], vec[:3]]) if self.floating else None
         return base, vec[list(self.idx_v)]
+
+    def forces(self, f_ext: Sequence[Sequence[float] | None]) -> Any:
+        """Pinocchio's external forces (one per joint, in its frame, [linear; angular])
+        from kindsl's (per link, base first: None or [torque; force] in link coordinates);
+        a fixed base's goes to the universe, where it acts on nothing, as in kindsl."""
+        import pinocchio as pin
+
+        model = self.model
+        out = pin.StdVec_Force()
+        out.extend(pin.Force.Zero() for _ in range(model.njoints))
+        for k, f in enumerate(f_ext):
+            if f is None:
+                continue
+            jid = (1 if self.floating else 0) if k == 0 else \
+                model.getJointId(self.robot.joints[k - 1].name)
+            out[jid] = pin.Force(np.concatenate([f[3:], f[:3]]))
+        return out
 
     def order(self) -> list[int]:
         """Pinocchio velocity indices in kindsl order (base [angular; linear] first)."""
@@ -178,6 +201,43 @@ class PinocchioReference:
         pm = self.pm
         return pm.split(pin.aba(pm.model, self.data, pm.q(q), pm.v(qd, base_velocity),
                                 pm.v(tau)))
+
+    def rnea_derivatives(self, q: Sequence[float], qd: Sequence[float], qdd: Sequence[float],
+                         base_velocity: Sequence[float] | None = None,
+                         base_acceleration: Sequence[float] | None = None,
+                         f_ext: Sequence[Sequence[float] | None] | None = None,
+                         base_pose: Any = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """computeRNEADerivatives' (dtau_dq, dtau_dv, M) in kindsl order (rows and columns:
+        the base [angular; linear], then the joints); dtau_dq's base columns are the
+        base pose's local tangent (see kindsl.algorithms.derivatives for the mapping)."""
+        import pinocchio as pin
+
+        return self._derivatives(pin.computeRNEADerivatives, q, qd, qdd, base_velocity,
+                                 base_acceleration, f_ext, base_pose)
+
+    def aba_derivatives(self, q: Sequence[float], qd: Sequence[float], tau: Sequence[float],
+                        base_velocity: Sequence[float] | None = None,
+                        f_ext: Sequence[Sequence[float] | None] | None = None,
+                        base_pose: Any = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """computeABADerivatives' (ddq_dq, ddq_dv, Minv) in kindsl order, the base
+        unactuated (as rnea_derivatives)."""
+        import pinocchio as pin
+
+        return self._derivatives(pin.computeABADerivatives, q, qd, tau, base_velocity, None,
+                                 f_ext, base_pose)
+
+    def _derivatives(self, algorithm: Any, q: Sequence[float], qd: Sequence[float],
+                     x: Sequence[float], base_velocity: Sequence[float] | None,
+                     base_x: Sequence[float] | None,
+                     f_ext: Sequence[Sequence[float] | None] | None,
+                     base_pose: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        pm = self.pm
+        args = [pm.model, self.data, pm.q(q, base_pose), pm.v(qd, base_velocity),
+                pm.v(x, base_x)]
+        if f_ext is not None:
+            args.append(pm.forces(f_ext))
+        dq, dv, third = (pm.matrix(m) for m in algorithm(*args))
+        return dq, dv, third
 
     def frame_pose(self, q: Sequence[float], name: str) -> np.ndarray:
         """4x4 pose of a frame in the base (= world, the base at identity)."""
