@@ -125,13 +125,7 @@ def test_external_forces(floating: bool) -> None:
     q, qd, qdd = rng.normal(size=(3, n))
     f_ext = [None if (k == 0 and not floating) else rng.normal(size=6)
              for k in range(n + 1)]
-    # Pinocchio: one force per joint, in the joint's (= the link's) frame, [linear; angular]
-    fext = [pin.Force.Zero() for _ in range(pm.model.njoints)]
-    for k, f in enumerate(f_ext):
-        if f is None:
-            continue
-        jid = 1 if k == 0 else pm.model.getJointId(robot.joints[k - 1].name)
-        fext[jid] = pin.Force(np.concatenate([f[3:], f[:3]]))
+    fext = pm.forces(f_ext)  # one per joint, in its (= the link's) frame, [linear; angular]
     bv, ba = rng.normal(size=(2, 6))
     out = pin.rnea(pm.model, ref.data, pm.q(q), pm.v(qd, bv if floating else None),
                    pm.v(qdd, ba if floating else None), fext)
