@@ -1,7 +1,7 @@
 """The derivative oracle against central finite differences of kindsl's own ID and FD
 (random trees: fixed, floating, prismatic joints, external forces, mimic-coupled), and
 the identities dtau_dqdd == M, M dqdd_dtau == I (its joint columns), dqdd_dx ==
--M^-1 dtau_dx at qdd = FD."""
+-M^-1 dtau_dx at qdd = FD, and a floating base's dtau_dgravity == -M[:, 3:6]."""
 
 from __future__ import annotations
 
@@ -94,6 +94,8 @@ def check_identities(md: ModelData, q: np.ndarray, d: IDDerivatives, fd: FDDeriv
     m = d.M
     assert_close(m, crba(md, q), "dtau_dqdd == M")
     assert_close(m @ fd.dqdd_dtau, np.eye(nb + md.n)[:, nb:], "M dqdd_dtau == I")
+    if md.floating:  # gravity is the base's fictitious acceleration -g: free from M
+        assert_close(d.dtau_dgravity, -m[:, 3:6], "dtau_dgravity == -M[:, 3:6]")
     minv = np.linalg.inv(at_fd.M)
     for name, got, dtau in (("dq", fd.dqdd_dq, at_fd.dtau_dq), ("dqd", fd.dqdd_dqd,
                                                                  at_fd.dtau_dqd),
