@@ -112,7 +112,10 @@ def test_cli_unknown_robot_is_a_located_error(capsys: pytest.CaptureFixture[str]
 def test_a_subset_of_functions_builds_only_its_part_of_pinocchio(
         work: Path, summary: dict[str, Any]) -> None:
     # after the full run in the same folders: nothing compiles again, the programs relink
+    objects = {o: o.stat().st_mtime_ns for o in (work / "build").rglob("*.o")}
+    assert any("pin_aba" in o.name for o in objects)
     sub = run_bench([MODEL], _opts(work, algorithms=("rnea", "crba")), log=lambda _m: None)
+    assert {o: o.stat().st_mtime_ns for o in objects} == objects  # none compiled again
     (robot,) = sub["robots"]
     assert list(robot["functions"]) == ["rnea", "crba"] and not robot["error"]
     assert all(fe["check"]["cpp"]["ok"] for fe in robot["functions"].values())

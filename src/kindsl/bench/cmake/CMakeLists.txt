@@ -36,28 +36,34 @@ foreach(fn IN LISTS KB_FUNCTIONS)
     message(FATAL_ERROR "KB_FUNCTIONS: no harness/pin_${fn}.cpp")
   endif()
 endforeach()
-# The longest compiles first (aba's ~60 s of CPU, crba's ~45, ..., the main file's ~15),
-# so that two jobs end together.
-set(kb_pin_sources "")
-foreach(fn aba crba jac rnea fk)
-  if(fn IN_LIST KB_FUNCTIONS)
-    list(APPEND kb_pin_sources harness/pin_${fn}.cpp)
-  endif()
-endforeach()
-add_library(kb_main OBJECT ${kb_pin_sources} harness/bench_model.cpp harness/bench_main.cpp)
-target_include_directories(kb_main PRIVATE harness)
 # pinocchio::pinocchio_default defines PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION,
 # which makes calls use the library's precompiled algorithms, built with the
 # wheel's flags. The timed ones are instead instantiated in the pin_ files, with
 # ours: the library's crba was up to 43% slower than the same code built here.
-set_source_files_properties(${kb_pin_sources} PROPERTIES
-                            COMPILE_OPTIONS "-UPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION")
+# Each pin_ file is a target of its own: per-source options of one shared target
+# live in that target's flags file, on which all its objects depend, so a run
+# with other KB_FUNCTIONS would compile every kept file again.
+# The longest compiles first (aba's ~60 s of CPU, crba's ~45, ..., the main file's ~15),
+# so that two jobs end together.
+set(kb_pin_objects "")
+foreach(fn aba crba jac rnea fk)
+  if(NOT fn IN_LIST KB_FUNCTIONS)
+    continue()
+  endif()
+  add_library(kb_pin_${fn} OBJECT harness/pin_${fn}.cpp)
+  target_include_directories(kb_pin_${fn} PRIVATE harness)
+  target_compile_options(kb_pin_${fn} PRIVATE "-UPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION")
+  target_link_libraries(kb_pin_${fn} PUBLIC pinocchio::pinocchio_default)
+  list(APPEND kb_pin_objects $<TARGET_OBJECTS:kb_pin_${fn}>)
+endforeach()
+add_library(kb_main OBJECT harness/bench_model.cpp harness/bench_main.cpp)
+target_include_directories(kb_main PRIVATE harness)
 target_link_libraries(kb_main PUBLIC pinocchio::pinocchio_default)
 
 # kb_add_bench(NAME OBJECT...): one timing executable from prebuilt objects.
 function(kb_add_bench name)
   set_source_files_properties(${ARGN} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
-  add_executable(${name} $<TARGET_OBJECTS:kb_main> ${ARGN})
+  add_executable(${name} $<TARGET_OBJECTS:kb_main> ${kb_pin_objects} ${ARGN})
   target_link_libraries(${name} PRIVATE pinocchio::pinocchio_default)
   set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
 endfunction()
