@@ -1,6 +1,6 @@
 """The C that backends and kindsl.compile share comes from templates
-(backends/templates/), not from Python strings: the M loop, the batched loops and
-the C++ shim."""
+(backends/templates/), not from Python strings: the M loop, the batched loops, the
+C++ shim and the inline sine and cosine."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import inspect
 
 from kindsl import compiled
 from kindsl.backends import common, runner
+from kindsl.backends.c import sincos
 from kindsl.backends.common import _dot_loop_lines
 from kindsl.backends.python import lanes
 from kindsl.ir.function import DotLoop, Output
@@ -16,9 +17,10 @@ from kindsl.ir.function import DotLoop, Output
 def test_the_python_holds_none_of_their_text() -> None:
     for module, text in ((common, "for (int dot_c"), (compiled, "KB_STATUS"),
                          (compiled, "size_t i = 0;"), (lanes, "kl_sqrt(kl_vec"),
-                         (runner, 'extern "C" {'), (runner, "Eigen::Map")):
+                         (runner, 'extern "C" {'), (runner, "Eigen::Map"),
+                         (sincos, "kindsl_sc2 x2;"), (sincos, "int big = 0;")):
         assert text not in inspect.getsource(module), (module.__name__, text)
-    for name in ("dot_loop.c.j2", "batch.c.j2", "shim.cpp.j2"):
+    for name in ("dot_loop.c.j2", "batch.c.j2", "shim.cpp.j2", "sincos.c.j2"):
         assert common._snippets().get_template(name) is not None
 
 

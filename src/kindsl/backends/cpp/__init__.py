@@ -7,7 +7,7 @@ from typing import ClassVar
 
 import jinja2
 
-from kindsl.backends.c.sincos import LIMIT, cpp_kernel, table_lines
+from kindsl.backends.c.sincos import LIMIT, cpp_kernel, table_text
 from kindsl.backends.cfamily import CFamilyBackend
 from kindsl.backends.common import GenerateOptions, RobotContext, make_env, plain_doc, strip_layout
 from kindsl.backends.config import CFamilyConfig, own_config
@@ -93,7 +93,7 @@ class CppBackend(CFamilyBackend):
         self.config: Config = own_config(options.config, Config, self.name)
         self.env: jinja2.Environment = make_env("kindsl.backends.cpp")
         self.env.globals["sincos_kernel"] = cpp_kernel()
-        self.env.globals["sincos_tables"] = "\n".join(table_lines("static const"))
+        self.env.globals["sincos_tables"] = table_text()
         self.env.globals["sincos_limit"] = LIMIT
         hint = eigen_cmake_dir() if self.config.eigen_hint is None else self.config.eigen_hint
         self.env.globals["eigen_hint"] = cmake_quoted(hint) if hint else ""
