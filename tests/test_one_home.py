@@ -45,3 +45,17 @@ def test_one_inertia_type_in_codegen() -> None:
     reference's is kindsl.spatial.RigidInertia, on purpose (NumPy, RBDA notation)."""
     assert _where(lambda n: n in ("Body", "BodyData", "RigidInertia")) == [
         "codegen/inertia.py:Body", "spatial/algebra.py:RigidInertia"]
+
+
+def test_one_home_for_keywords() -> None:
+    """The targets' keywords are listed in kindsl/names.py alone (the Octave backend kept
+    its own list, the Python backend read the keyword module itself)."""
+    from kindsl import names
+    from kindsl.backends import octave, python
+    homes = [str(p.relative_to(SRC)) for p in sorted(SRC.rglob("*.py"))
+             if "unwind_protect_cleanup" in p.read_text() or "keyword.kwlist" in p.read_text()]
+    assert homes == ["names.py"]
+    assert names.OCTAVE_KEYWORDS.issubset(octave._RESERVED)
+    assert names.PYTHON_KEYWORDS.issubset(python._RESERVED)
+    assert (names.C_KEYWORDS | names.OCTAVE_KEYWORDS | names.PYTHON_KEYWORDS).issubset(
+        names.KEYWORDS)

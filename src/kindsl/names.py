@@ -1,8 +1,10 @@
 """Identifiers of generated code from model names: the one place that makes them.
 
-The targets' keywords live here, not in kindsl.ir: the IR spells a temporary's
-label with the character rules only (kindsl.ir.names.identifier) and leaves the
-rest to the names each backend reserves (its keywords among them).
+The targets' keywords live here, each target's (C_KEYWORDS, OCTAVE_KEYWORDS,
+PYTHON_KEYWORDS) and their union (KEYWORDS), not in kindsl.ir nor in the backends:
+the IR spells a temporary's label with the character rules only
+(kindsl.ir.names.identifier) and leaves the rest to the names each backend reserves
+(keywords from here, its own helpers' names beside its code).
 
 A model keeps its own names (a URDF's `joint_0.0`, `lïnk`); only identifiers inside
 generated code are sanitised. `sanitize` spells one name as an identifier of every
@@ -24,7 +26,8 @@ from collections.abc import Iterable, Sequence
 
 from kindsl.ir.names import identifier
 
-_KEYWORD_TEXT = """
+# Each target's keywords (C's and C++'s as one: the C++ backend shares C's code)
+_C_TEXT = """
 alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t char16_t
 char32_t class compl concept const consteval constexpr constinit const_cast continue co_await
 co_return co_yield decltype default delete do double dynamic_cast else enum explicit export
@@ -33,17 +36,26 @@ nullptr operator or or_eq private protected public register reinterpret_cast req
 return short signed sizeof static static_assert static_cast struct switch template this
 thread_local throw true try typedef typeid typename union unsigned using virtual void volatile
 wchar_t while xor xor_eq _Bool _Complex _Imaginary _Alignas _Alignof _Atomic _Generic _Noreturn
-_Static_assert _Thread_local main errno assert NULL EOF sin cos sqrt sinf cosf sqrtf fabs std
-Eigen Scalar Matrix Vector
-classdef elseif end end_try_catch end_unwind_protect endclassdef endenumeration endevents
-endfor endfunction endif endmethods endparfor endproperties endswitch endwhile enumeration
-events function global methods otherwise parfor persistent properties until unwind_protect
-unwind_protect_cleanup
+_Static_assert _Thread_local
 """
-# C, C++ and Octave keywords, the library names the generated code calls, Python's
-# keywords, and the names of the generated modules' own helpers
-KEYWORDS = frozenset(_KEYWORD_TEXT.split()) | frozenset(keyword.kwlist) | frozenset(
-    keyword.softkwlist) | {"transform", "jacobian", "np", "math"}
+C_KEYWORDS = frozenset(_C_TEXT.split())
+_OCTAVE_TEXT = """
+__FILE__ __LINE__ break case catch classdef continue do else elseif end end_try_catch
+end_unwind_protect endclassdef endenumeration endevents endfor endfunction endif endmethods
+endparfor endproperties endswitch endwhile enumeration events for function global if methods
+otherwise parfor persistent properties return switch try until unwind_protect
+unwind_protect_cleanup while
+"""
+OCTAVE_KEYWORDS = frozenset(_OCTAVE_TEXT.split())
+PYTHON_KEYWORDS = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist)
+# the library names the generated code calls, and the generated modules' own helpers
+_LIBRARY_TEXT = """
+main errno assert NULL EOF sin cos sqrt sinf cosf sqrtf fabs std Eigen Scalar Matrix Vector
+transform jacobian np math
+"""
+_LIBRARY_NAMES = frozenset(_LIBRARY_TEXT.split())
+# what sanitize suffixes: a model name spelt alike in every target
+KEYWORDS = C_KEYWORDS | OCTAVE_KEYWORDS | PYTHON_KEYWORDS | _LIBRARY_NAMES
 
 
 def sanitize(name: str) -> str:

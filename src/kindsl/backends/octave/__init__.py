@@ -28,17 +28,11 @@ from kindsl.backends.common import (
 from kindsl.backends.config import BackendConfig, own_config
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.schedule import schedule
+from kindsl.names import OCTAVE_KEYWORDS
 
 NAME_MAX = 63  # namelengthmax of Octave and MATLAB
-_KEYWORDS = """
-__FILE__ __LINE__ break case catch classdef continue do else elseif end end_try_catch
-end_unwind_protect endclassdef endenumeration endevents endfor endfunction endif endmethods
-endparfor endproperties endswitch endwhile enumeration events for function global if methods
-otherwise parfor persistent properties return switch try until unwind_protect
-unwind_protect_cleanup while
-"""
-# Octave keywords, and the functions and names the generated files call or define
-_RESERVED = frozenset(_KEYWORDS.split()) | {
+# Octave's keywords, and the functions and names the generated files call or define
+_RESERVED = OCTAVE_KEYWORDS | {
     "N", "p", "ans", "i", "j", "pi", "e", "eps", "Inf", "NaN", "zeros", "size", "error",
     "nargin", "sin", "cos", "sqrt", "max", "isreal", "isnumeric", "ndims", "struct",
     "isstruct", "isfield"}

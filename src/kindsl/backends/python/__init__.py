@@ -10,7 +10,6 @@ its cffi extension (templates/compiled.py.j2).
 
 from __future__ import annotations
 
-import keyword
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -31,7 +30,7 @@ from kindsl.backends.config import BackendConfig, own_config
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
-from kindsl.names import sanitize
+from kindsl.names import PYTHON_KEYWORDS, sanitize
 
 # Arguments with a default, keyword-only in Python: (default expression, doc suffix).
 OPTIONAL = {
@@ -43,7 +42,7 @@ OPTIONAL = {
 # Names the generated bodies use besides their arguments and outputs.
 _RESERVED = ("m", "np", "math", "contextlib", "batch", "p", "self", "fname", "names",
              "arrays", "result",
-             "given", "out", "dst", "src", *keyword.kwlist, *keyword.softkwlist,
+             "given", "out", "dst", "src", *PYTHON_KEYWORDS,
              "GRAVITY", "ZERO6", "PARAMS", "PARAM_DEFAULTS", "JOINTS", "FRAMES", "NQ", "NV")
 
 
