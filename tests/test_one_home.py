@@ -59,3 +59,16 @@ def test_one_home_for_keywords() -> None:
     assert names.PYTHON_KEYWORDS.issubset(python._RESERVED)
     assert (names.C_KEYWORDS | names.OCTAVE_KEYWORDS | names.PYTHON_KEYWORDS).issubset(
         names.KEYWORDS)
+
+
+def test_g_names_a_graph_in_codegen() -> None:
+    """`g` is an expression graph in codegen, never gravity nor a coupling matrix (mimic's
+    columns of G were `g_cols`)."""
+    for path in sorted((SRC / "codegen").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.Attribute | ast.Name):
+                name = node.attr if isinstance(node, ast.Attribute) else node.id
+                assert not name.startswith("g_"), (path.name, node.lineno, name)
+            if isinstance(node, ast.arg) and node.arg == "g":
+                assert ast.unparse(node.annotation or ast.Constant(None)) == "Graph", (
+                    path.name, node.lineno)

@@ -264,7 +264,7 @@ def batch_units(fns: Sequence[Function]) -> list[list[Function]]:
     for i in sorted(range(len(fns)), key=lambda i: -ops[i]):
         group[i] = load.index(min(load))
         load[group[i]] += ops[i]
-    return [[fn for fn, g in zip(fns, group, strict=True) if g == k] for k in range(count)]
+    return [[fn for fn, u in zip(fns, group, strict=True) if u == k] for k in range(count)]
 
 
 def batch_file(k: int) -> str:

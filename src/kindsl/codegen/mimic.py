@@ -71,10 +71,10 @@ class MimicCoupling(Direct):
         for i in range(self.n):
             self.coupling_rows.append([(c + off, float(self.coupling.matrix[i, c]))
                                 for c in range(self.k) if self.coupling.matrix[i, c] != 0.0])
-        self.g_cols: list[list[tuple[int, float]]] = [[] for _ in range(self.kv)]
+        self.coupling_cols: list[list[tuple[int, float]]] = [[] for _ in range(self.kv)]
         for r, entries in enumerate(self.coupling_rows):
             for c, w in entries:
-                self.g_cols[c].append((r, w))
+                self.coupling_cols[c].append((r, w))
 
     def _joint_rows(self) -> list[list[tuple[int, float]]]:
         """G without the base block (n x k)."""
@@ -119,8 +119,8 @@ class MimicCoupling(Direct):
             for a in range(kv):
                 for b in range(a, kv):
                     acc: Any = 0.0
-                    for r, wa in self.g_cols[a]:
-                        for c, wb in self.g_cols[b]:
+                    for r, wa in self.coupling_cols[a]:
+                        for c, wb in self.coupling_cols[b]:
                             acc = acc + wa * wb * m[r][c]
                     out[a][b] = out[b][a] = acc
         return out
