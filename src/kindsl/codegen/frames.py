@@ -19,7 +19,7 @@ from kindsl.codegen.dynamics import regrouped_bodies
 from kindsl.codegen.inertia import Body
 from kindsl.codegen.symbolic import JointData, SymModel, sym_model
 from kindsl.codegen.turns import cos_sin, nonzero, reframed_rotation
-from kindsl.codegen.vec import M3, V3
+from kindsl.codegen.vec import Mat, Vec
 from kindsl.ir import Graph
 from kindsl.model import Robot
 from kindsl.model.mirror import link_pairs
@@ -50,17 +50,17 @@ def _tidy(v: tuple[float, ...]) -> tuple[float, ...]:
     return tuple(0.0 if abs(x) <= 1e-13 * top else x for x in v)
 
 
-def _placements(sm: SymModel, d: tuple[float, ...]) -> list[V3]:
+def _placements(sm: SymModel, d: tuple[float, ...]) -> list[Vec[float]]:
     """Joint translations when link b's origin moves by d[b] along its z axis."""
     out = []
     for i, jd in enumerate(sm.joints):
         b, p = i + 1, jd.parent
-        t = list(jd.trans)
+        t, rot = list(vec.floats(jd.trans)), vec.floats_m(jd.rot)
         t[2] = t[2] - d[p]
         for k in range(3):
-            t[k] = t[k] + d[b] * jd.rot[k][2]
-        out.append(tuple(snap(x) if isinstance(x, float) else x for x in t))
-    return out  # type: ignore[return-value]
+            t[k] = t[k] + d[b] * rot[k][2]
+        out.append((snap(t[0]), snap(t[1]), snap(t[2])))
+    return out
 
 
 class _NoGraph:
@@ -88,10 +88,10 @@ def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
 
 
 def _joint_rotation(jd: JointData, parent: tuple[float, float], child: tuple[float, float]
-                    ) -> tuple[M3, tuple[float, float]]:
+                    ) -> tuple[Mat[float], tuple[float, float]]:
     """A joint's constant rotation and angle offset (zoff) with its parent's and its
     child's axes turned by these (cos, sin)."""
-    rot = reframed_rotation(jd.rot, parent, child)
+    rot = reframed_rotation(vec.floats_m(jd.rot), parent, child)
     return jd.model.split_rotation(rot)
 
 
@@ -103,8 +103,7 @@ def _body_in_frame(bd: Body, shift: float, turn: float) -> Body:
     (m z) z, not m (z z), and its snapped entries set the bits of the constants that
     the generated code prints."""
     m = bd.mass
-    h: V3 = bd.h
-    t: M3 = bd.tensor
+    h, t = vec.floats(bd.h), vec.floats_m(bd.tensor)
     if shift != 0.0:
         z = -shift
         # tensor about the new origin O' = O + d e_z: r = -d e_z from O' to O
@@ -130,7 +129,8 @@ def _cost(sm: SymModel, fr: LinkFrames) -> int:
     moved = _reframed(sm, fr)
     cost = 2 * sum(nonzero(x) for jd in moved.joints for x in jd.trans)
     for jd in moved.joints:
-        cost += sum(0 if x == 0.0 else (1 if abs(x) == 1.0 else 2) for row in jd.rot for x in row)
+        cost += sum(0 if x == 0.0 else (1 if abs(x) == 1.0 else 2)
+                    for row in vec.floats_m(jd.rot) for x in row)
         cost += 2 * (jd.zoff[0] * jd.zoff[1] != 0.0)
     probe = SymModel(sm.robot, _NoGraph(), moved.joints, moved.bodies,  # type: ignore[arg-type]
                      sm.frames)
@@ -210,11 +210,12 @@ def _dh_turns(sm: SymModel) -> tuple[float, ...]:
     turn = [0.0] * (n + 1)
     for p, i in main.items():
         jd = sm.joints[i]
-        ux, uy = jd.rot[0][2], jd.rot[1][2]
+        (_, _, ux), (_, _, uy), _ = vec.floats_m(jd.rot)
+        tx, ty, _ = vec.floats(jd.trans)
         if math.hypot(ux, uy) > 1e-9:
             turn[p] = math.atan2(-ux, uy)
-        elif math.hypot(jd.trans[0], jd.trans[1]) > 1e-12:
-            turn[p] = math.atan2(jd.trans[1], jd.trans[0])
+        elif math.hypot(tx, ty) > 1e-12:
+            turn[p] = math.atan2(ty, tx)
     return tuple(turn)
 
 
@@ -230,8 +231,8 @@ def _leaf_turn_candidates(sm: SymModel, fr: LinkFrames, b: int) -> dict[str, flo
     twice the turn)."""
     def entries(phi: float) -> tuple[list[float], float]:
         bd = _body_in_frame(sm.bodies[b], fr.shift[b], phi)
-        t = bd.tensor
-        return [bd.h[0], bd.h[1], t[0][2], t[1][2]], t[0][1]
+        h, t = vec.floats(bd.h), vec.floats_m(bd.tensor)
+        return [h[0], h[1], t[0][2], t[1][2]], t[0][1]
 
     p0 = fr.turn[b]
     (e0, x0), (e1, _), (_, x1) = (entries(p0 + d) for d in (0.0, math.pi / 2, math.pi / 4))

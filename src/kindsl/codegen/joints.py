@@ -20,7 +20,7 @@ from collections.abc import Callable
 from kindsl.codegen import vec
 from kindsl.codegen.inertia import Blocks, Body
 from kindsl.codegen.turns import absorb_z
-from kindsl.codegen.vec import EZ, M3, V3, ZERO
+from kindsl.codegen.vec import EZ, M3, V3, ZERO, Mat
 from kindsl.ir import Graph
 from kindsl.ir.graph import Num
 from kindsl.model import JointKind
@@ -50,7 +50,7 @@ class JointModel(ABC):
         link's section, labelled by the joint's name); (1, 0) for a kind without one."""
 
     @abstractmethod
-    def split_rotation(self, rot: M3) -> tuple[M3, tuple[float, float]]:
+    def split_rotation(self, rot: Mat[float]) -> tuple[Mat[float], tuple[float, float]]:
         """The joint's constant rotation and the constant angle offset it hands to q."""
 
     @abstractmethod
@@ -129,7 +129,7 @@ class Prismatic(JointModel):
                 name: str) -> CosSin:
         return (1.0, 0.0)
 
-    def split_rotation(self, rot: M3) -> tuple[M3, tuple[float, float]]:
+    def split_rotation(self, rot: Mat[float]) -> tuple[Mat[float], tuple[float, float]]:
         return rot, (1.0, 0.0)
 
     def to_child(self, cs: CosSin, v: V3) -> V3:
@@ -203,7 +203,7 @@ class Revolute(JointModel):
                 c, s = c * co - s * so, s * co + c * so
         return (c, s)
 
-    def split_rotation(self, rot: M3) -> tuple[M3, tuple[float, float]]:
+    def split_rotation(self, rot: Mat[float]) -> tuple[Mat[float], tuple[float, float]]:
         return absorb_z(rot)
 
     def to_child(self, cs: CosSin, v: V3) -> V3:
