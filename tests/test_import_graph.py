@@ -14,6 +14,8 @@ import ast
 from functools import cache
 from pathlib import Path
 
+from kindsl.scc import strongly_connected
+
 SRC = Path(__file__).resolve().parents[1] / "src"
 ROOT = "kindsl"
 
@@ -90,37 +92,9 @@ def import_graph() -> dict[str, set[str]]:
 
 def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     """One cycle through each strongly connected component of more than one module."""
-    index: dict[str, int] = {}
-    low: dict[str, int] = {}
-    stack: list[str] = []
-    on: set[str] = set()
-    out: list[list[str]] = []
-
-    def visit(v: str) -> None:  # Tarjan's algorithm
-        index[v] = low[v] = len(index)
-        stack.append(v)
-        on.add(v)
-        for w in sorted(graph[v]):
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on.discard(w)
-                comp.append(w)
-                if w == v:
-                    break
-            if len(comp) > 1:
-                out.append(_cycle_in(graph, set(comp)))
-
-    for v in sorted(graph):
-        if v not in index:
-            visit(v)
-    return out
+    ordered = {v: sorted(ws) for v, ws in graph.items()}
+    return [_cycle_in(graph, set(comp)) for comp in strongly_connected(sorted(graph), ordered)
+            if len(comp) > 1]
 
 
 def _cycle_in(graph: dict[str, set[str]], comp: set[str]) -> list[str]:

@@ -16,6 +16,7 @@ from kindsl.ir.function import Function
 from kindsl.ir.graph import FUNCS, Graph, Sym
 from kindsl.ir.names import identifier
 from kindsl.ir.pairs import Pair
+from kindsl.scc import strongly_connected
 
 MAX_INLINE_DEPTH = 6
 _PREC = {"add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3}
@@ -346,46 +347,10 @@ def _unit_order(g: Graph, order: list[int], pairs: dict[int, Pair]) -> list[int]
 
 
 def _cyclic(nodes: list[int], succ: dict[int, set[int]]) -> set[int]:
-    """The nodes on a cycle (in a strongly connected component of two or more, or with a
-    loop): Tarjan's algorithm, without recursion."""
-    index: dict[int, int] = {}
-    low: dict[int, int] = {}
-    on_stack: set[int] = set()
-    stack: list[int] = []
-    out: set[int] = set()
-    for root in nodes:
-        if root in index:
-            continue
-        work = [(root, iter(succ.get(root, ())))]
-        index[root] = low[root] = len(index)
-        stack.append(root)
-        on_stack.add(root)
-        while work:
-            node, it = work[-1]
-            nxt = next(it, None)
-            if nxt is not None:
-                if nxt not in index:
-                    index[nxt] = low[nxt] = len(index)
-                    stack.append(nxt)
-                    on_stack.add(nxt)
-                    work.append((nxt, iter(succ.get(nxt, ()))))
-                elif nxt in on_stack:
-                    low[node] = min(low[node], index[nxt])
-                continue
-            work.pop()
-            if work:
-                low[work[-1][0]] = min(low[work[-1][0]], low[node])
-            if low[node] == index[node]:
-                comp = []
-                while True:
-                    x = stack.pop()
-                    on_stack.discard(x)
-                    comp.append(x)
-                    if x == node:
-                        break
-                if len(comp) > 1 or node in succ.get(node, ()):
-                    out.update(comp)
-    return out
+    """The nodes on a cycle: in a strongly connected component of two or more, or with
+    a loop."""
+    return {x for comp in strongly_connected(nodes, succ)
+            if len(comp) > 1 or comp[0] in succ.get(comp[0], ()) for x in comp}
 
 
 def _sections(items: list[tuple[float, tuple[str, str], Statement]]) -> list[Section]:
