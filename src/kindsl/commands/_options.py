@@ -1,6 +1,7 @@
 """Model-loading options for every command that reads a model (check, info, eval,
-generate, bench, convert): `add_model_options(parser)` adds the flags and
-`load_options_from_args(args)` turns them into LoadOptions.
+generate, bench, convert): `add_model_options(parser)` adds the flags,
+`load_options_from_args(args)` turns them into LoadOptions and `load_reported(args)`
+loads args.file with them.
 
 They extend _common.add_load_options (--strict, --allow-nonphysical,
 --floating-base) with --mimic, which couples URDF mimic joints, and the xacro
@@ -12,9 +13,10 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from kindsl.commands._common import add_load_options, load_options
+from kindsl.commands._common import add_load_options, load_model, load_options, print_diagnostics
 from kindsl.io.packages import ROS_PACKAGE_PATH
 from kindsl.loader import LoadOptions
+from kindsl.model import Robot
 
 
 def add_model_options(p: argparse.ArgumentParser) -> None:
@@ -42,3 +44,11 @@ def load_options_from_args(args: argparse.Namespace) -> LoadOptions:
     return dataclasses.replace(load_options(args), mimic=bool(getattr(args, "mimic", False)),
                                xacro_args=tuple(getattr(args, "xacro_arg", ())),
                                package_path=tuple(getattr(args, "package_path", ())))
+
+
+def load_reported(args: argparse.Namespace) -> Robot | None:
+    """The model args.file names, loaded with the flags' options, its diagnostics printed
+    (stderr); None where it has errors (the command then exits 1)."""
+    robot, diags = load_model(args.file, load_options_from_args(args))
+    print_diagnostics(diags)
+    return robot

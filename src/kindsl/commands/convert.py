@@ -7,8 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from kindsl.commands._common import load_model, print_diagnostics
-from kindsl.commands._options import add_model_options, load_options_from_args
+from kindsl.commands._options import add_model_options, load_reported
 from kindsl.io.kindsl_printer import to_kindsl
 from kindsl.io.urdf import URDF_FRAME_PREFIX
 from kindsl.io.urdf_export import to_urdf
@@ -81,8 +80,7 @@ def run(args: argparse.Namespace) -> int:
     fmt = args.to or (out.suffix.lower().lstrip(".") if out is not None else "")
     if fmt not in FORMATS:
         return _fail("say the output format: -o OUT.urdf, -o OUT.kindsl or --to urdf|kindsl")
-    robot, diags = load_model(args.file, load_options_from_args(args))
-    print_diagnostics(diags)
+    robot = load_reported(args)
     if robot is None:
         return 1
     try:

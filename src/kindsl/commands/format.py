@@ -7,8 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from kindsl.commands._common import load_model, print_diagnostics
-from kindsl.commands._options import add_model_options, load_options_from_args
+from kindsl.commands._options import add_model_options, load_reported
 from kindsl.io.kindsl_printer import to_kindsl
 from kindsl.outputs import OutputError, write_file
 
@@ -31,8 +30,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    robot, diags = load_model(args.file, load_options_from_args(args))
-    print_diagnostics(diags)
+    robot = load_reported(args)
     if robot is None:
         return 1
     text = to_kindsl(robot)

@@ -7,8 +7,7 @@ import sys
 from collections.abc import Iterator
 from typing import Any
 
-from kindsl.commands._common import load_model, print_diagnostics
-from kindsl.commands._options import add_model_options, load_options_from_args
+from kindsl.commands._options import add_model_options, load_reported
 from kindsl.model import Robot, evaluate
 from kindsl.model.expr import Value, free_params
 
@@ -23,8 +22,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    robot, diags = load_model(args.file, load_options_from_args(args))
-    print_diagnostics(diags)
+    robot = load_reported(args)
     if robot is None:
         return 1
     sys.stdout.write(describe(robot))
