@@ -9,7 +9,7 @@ import pytest
 
 from kindsl.backends import c, cpp, octave, python
 from kindsl.backends.cfamily import CFamilyBackend
-from kindsl.backends.common import GenerateOptions, get_backend
+from kindsl.backends.common import GenerateOptions, TemplateBackend, get_backend
 from kindsl.backends.config import BACKENDS, ConfigError, config_class, config_for
 
 
@@ -52,3 +52,15 @@ def test_c_and_cpp_share_one_function_context_builder() -> None:
     for backend in (c.CBackend, cpp.CppBackend):
         assert issubclass(backend, CFamilyBackend)
         assert "function_context" not in vars(backend)
+
+
+@pytest.mark.parametrize("name", BACKENDS)
+def test_every_backend_starts_alike(name: str) -> None:
+    """Each backend's options and templates come from TemplateBackend (each wrote the
+    same constructor)."""
+    backend = get_backend(name, GenerateOptions())
+    assert isinstance(backend, TemplateBackend)
+    assert type(backend.config) is config_class(name)
+    assert getattr(backend.env.loader, "package_name", None) == f"kindsl.backends.{name}"
+    with pytest.raises(ConfigError, match="is not the"):
+        get_backend(name, GenerateOptions(config=config_for("c" if name != "c" else "cpp")))

@@ -17,6 +17,7 @@ from kindsl.backends.common import (
     TRIG_NAMES,
     PrintedSection,
     RobotContext,
+    TemplateBackend,
     counts_text,
     has_pairs,
     loop_function,
@@ -35,7 +36,7 @@ from kindsl.ir.schedule import PairSyntax, Section, Statement, schedule
 from kindsl.names import KEYWORDS
 
 
-class CFamilyBackend:
+class CFamilyBackend(TemplateBackend):
     """function_context for C and C++; the hooks below are each language's."""
 
     config: CFamilyConfig

@@ -20,7 +20,7 @@ from typing import Any, Protocol, TypedDict
 import jinja2
 
 from kindsl._version import __version__
-from kindsl.backends.config import BackendConfig, config_class
+from kindsl.backends.config import BackendConfig, config_class, own_config
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
@@ -58,6 +58,19 @@ class Backend(Protocol):
     env: jinja2.Environment
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]: ...
+
+
+class TemplateBackend:
+    """A backend's start: its options (its module's Config, checked by own_config) and
+    the environment of its templates (kindsl/backends/<name>/templates/)."""
+
+    name: str
+
+    def __init__(self, options: GenerateOptions) -> None:
+        self.options = options
+        self.config: BackendConfig = own_config(options.config, config_class(self.name),
+                                                self.name)
+        self.env: jinja2.Environment = make_env(f"kindsl.backends.{self.name}")
 
 
 def get_backend(name: str, options: GenerateOptions) -> Backend:

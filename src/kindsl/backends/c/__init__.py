@@ -5,12 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-import jinja2
-
 from kindsl.backends.c.sincos import scalar_helper
 from kindsl.backends.cfamily import CFamilyBackend
-from kindsl.backends.common import GenerateOptions, RobotContext, make_env
-from kindsl.backends.config import CFamilyConfig, ConfigError, own_config
+from kindsl.backends.common import GenerateOptions, RobotContext
+from kindsl.backends.config import CFamilyConfig, ConfigError
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import PairSyntax, Statement
 
@@ -80,10 +78,10 @@ class CBackend(CFamilyBackend):
     sincos_real = "double"  # C's kindsl_sincos is for double only (fast_trig)
     local_names = ("zero_k",)
 
+    config: Config
+
     def __init__(self, options: GenerateOptions) -> None:
-        self.options = options
-        self.config: Config = own_config(options.config, Config, self.name)
-        self.env: jinja2.Environment = make_env("kindsl.backends.c")
+        super().__init__(options)
         self.env.globals["sincos_helper"] = scalar_helper()
 
     def syntax(self, ctx: RobotContext) -> CSyntax:

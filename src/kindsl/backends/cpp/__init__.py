@@ -5,12 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-import jinja2
-
 from kindsl.backends.c.sincos import LIMIT, cpp_kernel, table_text
 from kindsl.backends.cfamily import CFamilyBackend
-from kindsl.backends.common import GenerateOptions, RobotContext, make_env, plain_doc, strip_layout
-from kindsl.backends.config import CFamilyConfig, own_config
+from kindsl.backends.common import GenerateOptions, RobotContext, plain_doc, strip_layout
+from kindsl.backends.config import CFamilyConfig
 from kindsl.backends.eigen import cmake_quoted, eigen_cmake_dir
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import SYMBOLS, PairSyntax, Statement
@@ -88,10 +86,10 @@ class CppBackend(CFamilyBackend):
     pair_type = "KPair"
     local_names = ("KPair",)
 
+    config: Config
+
     def __init__(self, options: GenerateOptions) -> None:
-        self.options = options
-        self.config: Config = own_config(options.config, Config, self.name)
-        self.env: jinja2.Environment = make_env("kindsl.backends.cpp")
+        super().__init__(options)
         self.env.globals["sincos_kernel"] = cpp_kernel()
         self.env.globals["sincos_tables"] = table_text()
         self.env.globals["sincos_limit"] = LIMIT

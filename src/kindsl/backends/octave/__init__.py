@@ -13,19 +13,17 @@ import hashlib
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-import jinja2
-
 from kindsl.backends.common import (
     STATUS_DOC,
     GenerateOptions,
     RobotContext,
+    TemplateBackend,
     counts_text,
-    make_env,
     plain_doc,
     status_rows,
     strip_layout,
 )
-from kindsl.backends.config import BackendConfig, own_config
+from kindsl.backends.config import BackendConfig
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.schedule import schedule
 from kindsl.names import OCTAVE_KEYWORDS
@@ -100,18 +98,13 @@ class Config(BackendConfig):
     """The Octave backend's options: none yet."""
 
 
-class OctaveBackend:
+class OctaveBackend(TemplateBackend):
     name = "octave"
     templates: ClassVar[dict[str, str]] = {
         "{function}.m": "function.m.j2",
         "{prefix}_model.m": "model.m.j2",
         "{prefix}_check.m": "check.m.j2",
     }
-
-    def __init__(self, options: GenerateOptions) -> None:
-        self.options = options
-        self.config: Config = own_config(options.config, Config, self.name)
-        self.env: jinja2.Environment = make_env("kindsl.backends.octave")
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         params = ctx.param_names()

@@ -14,19 +14,17 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-import jinja2
-
 from kindsl.backends.common import (
     GenerateOptions,
     RobotContext,
+    TemplateBackend,
     banner_lines,
     counts_text,
-    make_env,
     plain_doc,
     status_rows,
     strip_layout,
 )
-from kindsl.backends.config import BackendConfig, own_config
+from kindsl.backends.config import BackendConfig
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
@@ -132,7 +130,7 @@ class Config(BackendConfig):
     """The Python backend's options: none yet."""
 
 
-class PythonBackend:
+class PythonBackend(TemplateBackend):
     name = "python"
     templates: ClassVar[dict[str, str]] = {
         "{package}.py": "module.py.j2",
@@ -140,9 +138,7 @@ class PythonBackend:
     }
 
     def __init__(self, options: GenerateOptions) -> None:
-        self.options = options
-        self.config: Config = own_config(options.config, Config, self.name)
-        self.env: jinja2.Environment = make_env("kindsl.backends.python")
+        super().__init__(options)
         self.env.filters["pyrepr"] = repr
         self.env.filters["pytuple"] = lambda xs: repr(tuple(xs))
 
