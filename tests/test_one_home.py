@@ -72,3 +72,10 @@ def test_g_names_a_graph_in_codegen() -> None:
             if isinstance(node, ast.arg) and node.arg == "g":
                 assert ast.unparse(node.annotation or ast.Constant(None)) == "Graph", (
                     path.name, node.lineno)
+
+
+def test_one_declaration_type_in_the_builder() -> None:
+    """A link's and a joint's block in dsl/builder.py are one _Decl (node, name, place, id)
+    with their own fields added; they repeated those five."""
+    from kindsl.dsl import builder
+    assert [c.__mro__[1] for c in (builder._LinkDecl, builder._JointDecl)] == [builder._Decl] * 2

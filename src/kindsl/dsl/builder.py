@@ -52,26 +52,27 @@ POSE_KEYS = ("translation", "rotation")
 
 
 @dataclass
-class _LinkDecl:
+class _Decl:
+    """A link's or a joint's block: its node, name and place, and its id if it has one."""
+
     node: Any
     name: str
     loc: SourceLoc
-    is_base: bool
     id: int | None = None
     id_loc: SourceLoc | None = None
+
+
+@dataclass(kw_only=True)
+class _LinkDecl(_Decl):
+    is_base: bool
     inertia_node: Any = None
     children: list[Any] = field(default_factory=list)
     frames: list[Frame] = field(default_factory=list)
 
 
-@dataclass
-class _JointDecl:
-    node: Any
-    name: str
+@dataclass(kw_only=True)
+class _JointDecl(_Decl):
     kind: JointKind
-    loc: SourceLoc
-    id: int | None = None
-    id_loc: SourceLoc | None = None
     placement: Pose | None = None
     limits: Limits | None = None
     mimic: Mimic | None = None
@@ -142,7 +143,7 @@ class Builder:
 
     # -- declarations --------------------------------------------------------
     def _link(self, node: Any, is_base: bool) -> _LinkDecl:
-        d = _LinkDecl(node, node.name, self.src.name_loc(node, node.name), is_base)
+        d = _LinkDecl(node, node.name, self.src.name_loc(node, node.name), is_base=is_base)
         what = "the robot base" if is_base else f"link '{d.name}'"
         seen: dict[str, Any] = {}
         for it in node.items:
@@ -183,7 +184,7 @@ class Builder:
 
     def _joint(self, node: Any) -> _JointDecl:
         kind = JointKind.REVOLUTE if node.kind == "r_joint" else JointKind.PRISMATIC
-        d = _JointDecl(node, node.name, kind, self.src.name_loc(node, node.name))
+        d = _JointDecl(node, node.name, self.src.name_loc(node, node.name), kind=kind)
         seen: dict[str, Any] = {}
         for it in node.items:
             k = type(it).__name__
