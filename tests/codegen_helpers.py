@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 import kindsl
+from kindsl.algorithms.state import coordinate_names
 from kindsl.codegen.functions import Request, default_requests
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
@@ -74,10 +75,12 @@ def requests_for(key: str, robot: Robot) -> list[Request]:
     return out
 
 
-def random_state(robot: Robot, seed: int) -> dict[str, Any]:
+def random_state(robot: Robot, seed: int, span: float = 1.5) -> dict[str, Any]:
+    """A state of the independent coordinates (mimic joints left out), q, qd and qdd in
+    (-span, span)."""
     rng = np.random.default_rng(seed)
-    n = robot.dof
-    st: dict[str, Any] = {k: rng.uniform(-1.5, 1.5, n).tolist() for k in ("q", "qd", "qdd")}
+    n = len(coordinate_names(robot))
+    st: dict[str, Any] = {k: rng.uniform(-span, span, n).tolist() for k in ("q", "qd", "qdd")}
     st["tau"] = rng.uniform(-5, 5, n).tolist()
     st["gravity"] = [0.4, -0.3, -9.81]
     if robot.floating:

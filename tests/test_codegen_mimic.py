@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from codegen_helpers import STRICT, assert_close
+from codegen_helpers import STRICT, assert_close, random_state
 from kindsl.algorithms import evaluate as reference
 from kindsl.algorithms.state import coordinate_names
 from kindsl.backends import runner
@@ -74,19 +74,6 @@ def _cache(tmp_path_factory: pytest.TempPathFactory) -> None:
     os.environ["KINDSL_CACHE"] = str(tmp_path_factory.mktemp("kindsl-cache"))
 
 
-def random_state(robot: Robot, seed: int) -> dict[str, Any]:
-    """A state of the independent coordinates (mimic joints left out)."""
-    rng = np.random.default_rng(seed)
-    k = len(coordinate_names(robot))
-    st: dict[str, Any] = {x: rng.uniform(-1.2, 1.2, k).tolist() for x in ("q", "qd", "qdd")}
-    st["tau"] = rng.uniform(-5, 5, k).tolist()
-    st["gravity"] = [0.4, -0.3, -9.81]
-    if robot.floating:
-        st["base_velocity"] = rng.uniform(-1, 1, 6).tolist()
-        st["base_acceleration"] = rng.uniform(-1, 1, 6).tolist()
-    return st
-
-
 @pytest.fixture(scope="module", params=CASES,
                 ids=lambda p: f"{p[0]}-{p[1]}")
 def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
@@ -123,7 +110,7 @@ def test_every_function_matches_reference(compiled: dict[str, Any]) -> None:
     f_ext = {lk.name: rng.uniform(-3, 3, 6).tolist() for lk in robot.links[1::3]}
     checked = set()
     for seed in (1, 2):
-        st = random_state(robot, seed)
+        st = random_state(robot, seed, span=1.2)
         for name, fn in fns.items():
             for a in fn.inputs:  # the independent coordinates, as the reference's state
                 if a.name in ("q", "qd", "qdd", "tau"):
@@ -167,7 +154,7 @@ def _check_factor(c: dict[str, Any], st: dict[str, Any]) -> None:
 def test_coupling_changes_results() -> None:
     """The coupled inertia is G^T M G, not the independent joints' block of M."""
     coupled, full = load(PANDA), load(PANDA, mimic=False)
-    st = random_state(coupled, 3)
+    st = random_state(coupled, 3, span=1.2)
     idx = [full.joint_index(n) for n in coordinate_names(coupled)]
     q_full = np.zeros(full.dof)
     q_full[idx] = st["q"]
@@ -216,7 +203,7 @@ def test_python_backend_coupled() -> None:
 
     robot = load(PANDA)
     mod = kindsl.compile(robot, defaults=False, backend="python")
-    st = random_state(robot, 4)
+    st = random_state(robot, 4, span=1.2)
     assert mod.NQ == 8 and len(mod.JOINTS) == 8
     tau = mod.inverse_dynamics(np.array(st["q"]), np.array(st["qd"]), np.array(st["qdd"]),
                                gravity=np.array(st["gravity"]))
@@ -241,7 +228,7 @@ def test_talos_traced_inertia_without_mimic() -> None:
     of 0 (talos' right gripper: 5e8 m) made the traced M wrong by 80."""
     robot = load(TALOS, mimic=False)
     fn = next(f for f in build_functions(robot, []) if f.name == "joint_space_inertia")
-    st = random_state(robot, 6)
+    st = random_state(robot, 6, span=1.2)
     got = np.array(fn.graph.evaluate(fn.roots(), {"q": st["q"]})).reshape(44, 44)
     assert_close(got, reference(robot, "jsim", st)["M"], "talos M")
 

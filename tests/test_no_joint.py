@@ -14,10 +14,9 @@ import kindsl
 from kindsl.cli import main
 from kindsl.diagnostics import KindslError
 from kindsl.model import Inertia, Link, Robot
+from urdf_helpers import UNIT_INERTIAL as BODY
 
 INERTIA = "mass = 1.0 CoM = (0.0, 0.0, 0.0) Ix = 1 Iy = 1 Iz = 1 Ixy = 0 Ixz = 0 Iyz = 0"
-BODY = ('<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" '
-        'iyz="0"/></inertial>')
 MODELS = {
     "fixed.kindsl": f"Robot z {{\nRobotBase base {{\n inertia_properties {{ {INERTIA} }}\n"
                     " children { }\n}\n}\n",

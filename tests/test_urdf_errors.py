@@ -10,6 +10,7 @@ import pytest
 from kindsl.cli import main
 from kindsl.io.urdf import load_urdf
 from kindsl.loader import LoadOptions
+from urdf_helpers import UNIT_INERTIAL
 
 DATA = Path(__file__).parent / "data" / "urdf"
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -121,8 +122,7 @@ def test_convert_needs_a_format(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_names_that_are_not_identifiers_are_kept(tmp_path: Path) -> None:
-    body = '<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" ' \
-           'iyz="0"/></inertial>'
+    body = UNIT_INERTIAL
     text = f"""<robot name="r">
   <link name="base"/>
   <link name="a.b">{body}</link>

@@ -18,7 +18,7 @@ from kindsl.io.urdf import load_urdf
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
 from kindsl.model.coupling import coupling, reduce_matrix, reduce_vector
-from urdf_helpers import assert_close, erd
+from urdf_helpers import UNIT_INERTIAL, assert_close, erd
 
 TALOS = "talos_data/robots/talos_full_v2.urdf"
 
@@ -106,8 +106,7 @@ def test_talos_coupled_equals_pinocchio_by_chain_rule(talos: tuple[Robot, Robot]
 
 
 def test_mimic_offsets_and_chains(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    body = '<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" ' \
-           'iyz="0"/></inertial>'
+    body = UNIT_INERTIAL
     text = f"""<robot name="m">
   <link name="b"/>
   <link name="l1">{body}</link>

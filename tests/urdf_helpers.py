@@ -21,6 +21,11 @@ ERD = Path(__file__).resolve().parents[1] / (
     ".venv/lib/python3.11/site-packages/cmeel.prefix/share/example-robot-data/robots")
 
 
+# a link's <inertial> of unit mass and moments, for the tests' small hand-written URDFs
+UNIT_INERTIAL = ('<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" '
+                 'ixz="0" iyz="0"/></inertial>')
+
+
 def erd(rel: str) -> Path:
     return ERD / rel
 
