@@ -45,3 +45,37 @@ def test_one_inertia_type_in_codegen() -> None:
     reference's is kindsl.spatial.RigidInertia, on purpose (NumPy, RBDA notation)."""
     assert _where(lambda n: n in ("Body", "BodyData", "RigidInertia")) == [
         "codegen/inertia.py:Body", "spatial/algebra.py:RigidInertia"]
+
+
+def test_one_home_for_keywords() -> None:
+    """The targets' keywords are listed in kindsl/names.py alone (the Octave backend kept
+    its own list, the Python backend read the keyword module itself)."""
+    from kindsl import names
+    from kindsl.backends import octave, python
+    homes = [str(p.relative_to(SRC)) for p in sorted(SRC.rglob("*.py"))
+             if "unwind_protect_cleanup" in p.read_text() or "keyword.kwlist" in p.read_text()]
+    assert homes == ["names.py"]
+    assert names.OCTAVE_KEYWORDS.issubset(octave._RESERVED)
+    assert names.PYTHON_KEYWORDS.issubset(python._RESERVED)
+    assert (names.C_KEYWORDS | names.OCTAVE_KEYWORDS | names.PYTHON_KEYWORDS).issubset(
+        names.KEYWORDS)
+
+
+def test_g_names_a_graph_in_codegen() -> None:
+    """`g` is an expression graph in codegen, never gravity nor a coupling matrix (mimic's
+    columns of G were `g_cols`)."""
+    for path in sorted((SRC / "codegen").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.Attribute | ast.Name):
+                name = node.attr if isinstance(node, ast.Attribute) else node.id
+                assert not name.startswith("g_"), (path.name, node.lineno, name)
+            if isinstance(node, ast.arg) and node.arg == "g":
+                assert ast.unparse(node.annotation or ast.Constant(None)) == "Graph", (
+                    path.name, node.lineno)
+
+
+def test_one_declaration_type_in_the_builder() -> None:
+    """A link's and a joint's block in dsl/builder.py are one _Decl (node, name, place, id)
+    with their own fields added; they repeated those five."""
+    from kindsl.dsl import builder
+    assert [c.__mro__[1] for c in (builder._LinkDecl, builder._JointDecl)] == [builder._Decl] * 2

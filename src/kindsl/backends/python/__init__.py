@@ -10,28 +10,25 @@ its cffi extension (templates/compiled.py.j2).
 
 from __future__ import annotations
 
-import keyword
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-import jinja2
-
 from kindsl.backends.common import (
     GenerateOptions,
     RobotContext,
+    TemplateBackend,
     banner_lines,
     counts_text,
-    make_env,
     plain_doc,
     status_rows,
     strip_layout,
 )
-from kindsl.backends.config import BackendConfig, own_config
+from kindsl.backends.config import BackendConfig
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
-from kindsl.names import sanitize
+from kindsl.names import PYTHON_KEYWORDS, sanitize
 
 # Arguments with a default, keyword-only in Python: (default expression, doc suffix).
 OPTIONAL = {
@@ -43,7 +40,7 @@ OPTIONAL = {
 # Names the generated bodies use besides their arguments and outputs.
 _RESERVED = ("m", "np", "math", "contextlib", "batch", "p", "self", "fname", "names",
              "arrays", "result",
-             "given", "out", "dst", "src", *keyword.kwlist, *keyword.softkwlist,
+             "given", "out", "dst", "src", *PYTHON_KEYWORDS,
              "GRAVITY", "ZERO6", "PARAMS", "PARAM_DEFAULTS", "JOINTS", "FRAMES", "NQ", "NV")
 
 
@@ -133,7 +130,7 @@ class Config(BackendConfig):
     """The Python backend's options: none yet."""
 
 
-class PythonBackend:
+class PythonBackend(TemplateBackend):
     name = "python"
     templates: ClassVar[dict[str, str]] = {
         "{package}.py": "module.py.j2",
@@ -141,9 +138,7 @@ class PythonBackend:
     }
 
     def __init__(self, options: GenerateOptions) -> None:
-        self.options = options
-        self.config: Config = own_config(options.config, Config, self.name)
-        self.env: jinja2.Environment = make_env("kindsl.backends.python")
+        super().__init__(options)
         self.env.filters["pyrepr"] = repr
         self.env.filters["pytuple"] = lambda xs: repr(tuple(xs))
 
