@@ -27,12 +27,13 @@ R = TypeVar("R", bound=Sequence[Sequence[Any]])
 
 
 def snap(x: float, tol: float = SNAP_TOL) -> float:
-    """x, or the one of 0, 1, -1 within tol of it."""
-    x = float(x)
+    """x, or the one of 0, 1, -1 within tol of it: a float, x itself where x is one (so
+    that a kindsl.ir.origins.Const keeps its origin; NumPy's floats become floats)."""
+    v = float(x)
     for target in (0.0, 1.0, -1.0):
-        if abs(x - target) <= tol:
+        if abs(v - target) <= tol:
             return target
-    return x
+    return x if isinstance(x, float) and not isinstance(x, np.floating) else v
 
 
 def snap_matrix(m: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -21,6 +21,7 @@ from kindsl.codegen.symbolic import JointData, SymModel, sym_model
 from kindsl.codegen.turns import cos_sin, nonzero, reframed_rotation
 from kindsl.codegen.vec import M3, V3
 from kindsl.ir import Graph
+from kindsl.ir.origins import model_value
 from kindsl.model import Robot
 from kindsl.model.mirror import link_pairs
 from kindsl.rounding import snap
@@ -71,8 +72,24 @@ class _NoGraph:
         yield
 
 
+def _named(sm: SymModel, fr: LinkFrames) -> LinkFrames:
+    """The frames' slides and turns as model values (kindsl.ir.origins), d_<link> and
+    th_<link>, for a model whose constants know their origins: what the constants they
+    fold into were folded from."""
+    if not sm.origins:
+        return fr
+    names = [sm.link_name(b) for b in range(sm.n + 1)]
+    why = "of the dynamics' frame of link"
+    return LinkFrames(
+        tuple(model_value(d, f"d_{nm}", f"slide along z {why} {nm}", nm)
+              for d, nm in zip(fr.shift, names, strict=True)),
+        tuple(model_value(a, f"th_{nm}", f"turn about z {why} {nm}", nm)
+              for a, nm in zip(fr.turn, names, strict=True)))
+
+
 def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
     """The model with every link in the frame `fr` gives it (constants only)."""
+    fr = _named(sm, fr)
     ts = _placements(sm, fr.shift)
     cs = [cos_sin(a) for a in fr.turn]
     joints = []
@@ -84,7 +101,7 @@ def _reframed(sm: SymModel, fr: LinkFrames) -> SymModel:
     bodies = [sm.bodies[0], *(_body_in_frame(sm.bodies[b], fr.shift[b], fr.turn[b])
                               for b in range(1, sm.n + 1))]
     return SymModel(sm.robot, sm.graph, joints, bodies, sm.frames, list(fr.shift),
-                    turn=list(fr.turn))
+                    turn=list(fr.turn), origins=sm.origins)
 
 
 def _joint_rotation(jd: JointData, parent: tuple[float, float], child: tuple[float, float]
@@ -329,7 +346,7 @@ def choose_frames(robot: Robot, count: Counter, exhaustive_up_to: int = 12,
     and keep what pays. The leaf turns cost a count per candidate, a few per cent fewer
     operations for seconds of generation on a large tree, hence their bound. Above
     `shift_search_up_to` joints only the turns are tried, shifts all 0."""
-    sm = sym_model(robot, Graph())
+    sm = sym_model(robot, Graph(), origins=False)  # a search: the frames, not the code
     if not _constant(sm):
         return LinkFrames.none(robot.dof)
     search = _search_shifts if robot.dof <= shift_search_up_to else _unshifted

@@ -140,16 +140,17 @@ class _Builder:
         self.floating = robot.floating
         self.nv = self.n + (6 if robot.floating else 0)
         self._frames: LinkFrames | None = None
-        self._constants: SymModel | None = None
+        self._constants: dict[bool, SymModel] = {}
 
-    def model(self, g: Graph) -> SymModel:
-        """sym_model over g. Without parameters it holds constants only, no node of any
-        graph: built once, not once per function (a big robot has a thousand)."""
+    def model(self, g: Graph, origins: bool = True) -> SymModel:
+        """sym_model over g, its constants with their origins (kindsl.ir.origins) unless
+        only counted. Without parameters it holds constants only, no node of any graph:
+        built once, not once per function (a big robot has a thousand)."""
         if self.robot.params:
-            return sym_model(self.robot, g)
-        if self._constants is None:
-            self._constants = sym_model(self.robot, Graph())
-        c = self._constants
+            return sym_model(self.robot, g, origins)
+        c = self._constants.get(origins)
+        if c is None:
+            c = self._constants[origins] = sym_model(self.robot, Graph(), origins)
         return SymModel(self.robot, g, list(c.joints), list(c.bodies), dict(c.frames))
 
     def start(self, shifted: bool = True) -> tuple[Graph, SymModel]:
@@ -166,7 +167,7 @@ class _Builder:
     def _trial(self, frames: LinkFrames, names: list[str]) -> tuple[Graph, SymModel, State]:
         """A fresh graph, the model in trial frames and the named inputs, for a count."""
         g = Graph()
-        sm = reframed_for_dynamics(self.model(g), frames)
+        sm = reframed_for_dynamics(self.model(g, origins=False), frames)
         _, st = self.state(g, names)
         return g, sm, st
 

@@ -23,6 +23,7 @@ from kindsl.codegen.turns import absorb_z
 from kindsl.codegen.vec import EZ, M3, V3, ZERO
 from kindsl.ir import Graph
 from kindsl.ir.graph import Num
+from kindsl.ir.origins import model_value
 from kindsl.model import JointKind
 
 CosSin = tuple[Num, Num]
@@ -195,7 +196,9 @@ class Revolute(JointModel):
         right_angle = co * so == 0.0  # 0, +-pi/2 or pi: an exact, folded angle addition
         with g.section(link, "joint sin/cos"):
             # any other offset goes into the angle: one addition in kindsl_sincos's argument
-            angle = q if right_angle else q + math.atan2(so, co)
+            angle = q if right_angle else q + model_value(
+                math.atan2(so, co), f"q0_{name}",
+                f"angle offset of joint {name} (its frame's turn about z)", link)
             c, s = g.cos(angle), g.sin(angle)
             g.label(c, f"c_{name}")
             g.label(s, f"s_{name}")

@@ -9,6 +9,7 @@ from typing import Any
 
 from kindsl.codegen import vec
 from kindsl.codegen.vec import M3
+from kindsl.ir.origins import apply
 from kindsl.rounding import snap
 
 
@@ -17,7 +18,8 @@ def nonzero(x: Any) -> bool:
 
 
 def cos_sin(angle: float) -> tuple[float, float]:
-    return snap(math.cos(angle)), snap(math.sin(angle))
+    """The snapped cos and sin of a constant angle (of its origin, where it has one)."""
+    return snap(apply("cos", math.cos, angle)), snap(apply("sin", math.sin, angle))
 
 
 def turn_cols(c: float, s: float, r: M3) -> M3:

@@ -1,11 +1,13 @@
 """The expression graph: symbolic scalars that fold, hash-cons and remember where they came from.
 
-A `Sym` is a handle on a node of a `Graph`; constants stay plain Python floats
-until they meet a symbol. Every operation folds what it can (constants, x*0,
-x*1, x+0, -(-x), constants of a sum added into one, negations pushed into subtractions)
-and is looked up in a table keyed by (op, args), so an expression built twice
-exists once. Nodes are created after their arguments, so node order is a
-topological order and no traversal needs recursion.
+A `Sym` is a handle on a node of a `Graph`; constants stay Python floats until
+they meet a symbol (a model value is a `kindsl.ir.origins.Const`: what it folds
+into and its constant node keep its origin, which names it in the printed code).
+Every operation folds what it can (constants, x*0, x*1, x+0, -(-x), constants of a
+sum added into one, negations pushed into subtractions) and is looked up in a table
+keyed by (op, args), so an expression built twice exists once. Nodes are created
+after their arguments, so node order is a topological order and no traversal needs
+recursion.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from typing import Any, TypeAlias
 
+from kindsl.ir.origins import Const, Origin, apply
 from kindsl.rounding import snap
 
 Num: TypeAlias = "float | Sym"
@@ -22,6 +25,11 @@ Num: TypeAlias = "float | Sym"
 COMMUTATIVE = frozenset(("add", "mul"))
 FUNCS = ("sin", "cos", "sqrt")
 FACTOR = True  # c*x + c*y -> c*(x + y) while building
+
+
+def _num(x: Num) -> float:
+    """A constant as a float, keeping a Const's origin (an int becomes a float)."""
+    return x if isinstance(x, float) else float(x)  # type: ignore[arg-type]
 
 
 class Sym:
@@ -89,6 +97,9 @@ class Graph:
         self.payload: list[Any] = []
         self.tag: list[tuple[str, str]] = []
         self.labels: dict[int, str] = {}
+        # a constant node's origin: the model values it was folded from (the first
+        # origin its value comes with: one node per value, as the table is keyed)
+        self.origins: dict[int, Origin] = {}
         self._table: dict[tuple[Any, ...], int] = {}
         self._section: tuple[str, str] = ("", "")
         self._exact = 0  # > 0: no rewriting that rounds differently (see exact)
@@ -148,7 +159,16 @@ class Graph:
         return [self.input(array, k) for k in range(size)]
 
     def _const_id(self, c: float) -> int:
-        return self._node("const", (), c)
+        i = self._node("const", (), float(c))
+        if isinstance(c, Const):
+            self.origins.setdefault(i, c.origin)
+        return i
+
+    def constant(self, i: int) -> float:
+        """A constant node's value, with its origin where it has one (a Const)."""
+        o = self.origins.get(i)
+        v = float(self.payload[i])
+        return v if o is None else Const(v, o)
 
     def _id(self, x: Num) -> int:
         if isinstance(x, Sym):
@@ -160,7 +180,7 @@ class Graph:
 
     def _sym(self, i: int) -> Num:
         if self.op[i] == "const":
-            return float(self.payload[i])
+            return self.constant(i)
         return Sym(self, i)
 
     def _op(self, x: Num) -> str:
@@ -182,7 +202,7 @@ class Graph:
     # -- arithmetic with folding ------------------------------------------------
     def add(self, a: Num, b: Num) -> Num:
         if not isinstance(a, Sym) and not isinstance(b, Sym):
-            return snap(float(a) + float(b))
+            return snap(_num(a) + _num(b))
         if not isinstance(a, Sym):
             a = snap(a)
             if a == 0.0:
@@ -204,7 +224,7 @@ class Graph:
         if not isinstance(a, Sym) or not isinstance(b, Sym):
             c: Any = a if not isinstance(a, Sym) else b
             x: Any = b if not isinstance(a, Sym) else a
-            folded = self._meet_constant(float(c), x, 1.0)
+            folded = self._meet_constant(_num(c), x, 1.0)
             if folded is not None:
                 return folded
         f = self._factor(a, b)
@@ -221,9 +241,9 @@ class Graph:
         if op not in ("add", "sub"):
             return None
         if self.op[args[0]] == "const":  # c + y (constants sort first) or c - y
-            return float(self.payload[args[0]]), self._sym(args[1]), 1.0 if op == "add" else -1.0
+            return self.constant(args[0]), self._sym(args[1]), 1.0 if op == "add" else -1.0
         if op == "sub" and self.op[args[1]] == "const":  # y - c
-            return -float(self.payload[args[1]]), self._sym(args[0]), 1.0
+            return -self.constant(args[1]), self._sym(args[0]), 1.0
         return None
 
     def _meet_constant(self, c: float, x: Sym, sign: float) -> Num | None:
@@ -245,7 +265,7 @@ class Graph:
             return None
         ca, cb = self.args[a.i][0], self.args[b.i][0]
         if ca == cb and self.op[ca] == "const":
-            return float(self.payload[ca]), self._arg(a, 1), self._arg(b, 1)
+            return self.constant(ca), self._arg(a, 1), self._arg(b, 1)
         return None
 
     def _like_terms(self, a: Any, b: Any, sign: float) -> Num | None:
@@ -254,18 +274,22 @@ class Graph:
             return None
         ka, xa = self._coef(a)
         kb, xb = self._coef(b)
-        if xa == xb and (ka != 1.0 or kb != 1.0):
-            return self.mul(ka + sign * kb, self._sym(xa))
+        if xa == xb and (ka >= 0 or kb >= 0):  # a constant factor is never 1 (folded)
+            return self.mul(self._factor_of(ka) + sign * self._factor_of(kb), self._sym(xa))
         return None
 
-    def _coef(self, a: Sym) -> tuple[float, int]:
+    def _coef(self, a: Sym) -> tuple[int, int]:
+        """a as c*x: (c's node, or -1 for c = 1, x's node)."""
         if self.op[a.i] == "mul" and self.op[a.args_first()] == "const":
-            return float(self.payload[a.args_first()]), self.args[a.i][1]
-        return 1.0, a.i
+            return a.args_first(), self.args[a.i][1]
+        return -1, a.i
+
+    def _factor_of(self, k: int) -> float:
+        return 1.0 if k < 0 else self.constant(k)
 
     def sub(self, a: Num, b: Num) -> Num:
         if not isinstance(a, Sym) and not isinstance(b, Sym):
-            return snap(float(a) - float(b))
+            return snap(_num(a) - _num(b))
         if not isinstance(b, Sym):
             b = snap(b)
             if b == 0.0:
@@ -278,7 +302,7 @@ class Graph:
         if not isinstance(a, Sym):
             if snap(a) == 0.0:
                 return self.neg(b)
-            folded = self._meet_constant(float(a), b, -1.0)
+            folded = self._meet_constant(_num(a), b, -1.0)
             if folded is not None:
                 return folded
         if isinstance(a, Sym) and a.i == b.i:
@@ -300,7 +324,7 @@ class Graph:
 
     def mul(self, a: Num, b: Num) -> Num:
         if not isinstance(a, Sym) and not isinstance(b, Sym):
-            return snap(float(a) * float(b))
+            return snap(_num(a) * _num(b))
         if not isinstance(b, Sym):
             a, b = b, a
         if not isinstance(a, Sym):
@@ -318,7 +342,7 @@ class Graph:
             if c < 0.0:  # constants in products stay positive; the sign folds into a sum
                 return self.neg(self.mul(-c, b))
             if ob == "mul" and self.op[b.args_first()] == "const" and not self._exact:
-                return self.mul(c * self.payload[b.args_first()], self._arg(b, 1))
+                return self.mul(c * self.constant(b.args_first()), self._arg(b, 1))
             return self._binary("mul", c, b)
         if self._op(a) == "neg":
             return self.neg(self.mul(self._arg(a, 0), b))
@@ -328,7 +352,7 @@ class Graph:
         pairs: tuple[tuple[Any, Any], ...] = () if self._exact else ((a, b), (b, a))
         for u, w in pairs:
             if self.op[u.i] == "mul" and self.op[u.args_first()] == "const":
-                return self.mul(self.payload[u.args_first()], self.mul(self._arg(u, 1), w))
+                return self.mul(self.constant(u.args_first()), self.mul(self._arg(u, 1), w))
         return self._binary("mul", a, b)
 
     def div(self, a: Num, b: Num) -> Num:
@@ -337,7 +361,7 @@ class Graph:
             if b == 0.0:
                 raise ZeroDivisionError("division by a constant zero while tracing")
             if not isinstance(a, Sym):
-                return snap(float(a) / b)
+                return snap(_num(a) / b)
             return self.mul(1.0 / b, a)
         if not isinstance(a, Sym) and snap(a) == 0.0:
             return 0.0
@@ -349,7 +373,7 @@ class Graph:
 
     def neg(self, a: Num) -> Num:
         if not isinstance(a, Sym):
-            return snap(-float(a))
+            return snap(-_num(a))
         op = self.op[a.i]
         if op == "neg":
             return self._arg(a, 0)
@@ -359,7 +383,7 @@ class Graph:
 
     def func(self, name: str, a: Num) -> Num:
         if not isinstance(a, Sym):
-            return snap(getattr(math, name)(float(a)))
+            return snap(apply(name, getattr(math, name), _num(a)))
         return Sym(self, self._node(name, (a.i,)))
 
     def sin(self, a: Num) -> Num:
