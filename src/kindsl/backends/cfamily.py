@@ -17,6 +17,7 @@ from kindsl.backends.common import (
     TRIG_NAMES,
     PrintedSection,
     RobotContext,
+    constant_lines,
     counts_text,
     has_pairs,
     loop_function,
@@ -29,6 +30,7 @@ from kindsl.backends.common import (
     zeroed_outputs,
 )
 from kindsl.backends.config import CFamilyConfig
+from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.function import PIVOT, Arg, Function, Output
 from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import PairSyntax, Section, Statement, schedule
@@ -39,6 +41,7 @@ class CFamilyBackend:
     """function_context for C and C++; the hooks below are each language's."""
 
     config: CFamilyConfig
+    constants: ConstantTable  # the source file's named constants, filled as it is printed
     pair_type = ""  # the two-lane temporary's type
     sincos_counted = False  # kindsl_sincos takes the count (C) or arrays (C++)
     sincos_real = ""  # the type of kindsl_sincos's arrays when not real()'s
@@ -89,6 +92,17 @@ class CFamilyBackend:
         """The language's own entries of the context: at least name and doc."""
         raise NotImplementedError
 
+    def constant_decl(self, named: Named, ctx: RobotContext) -> str:
+        """The declaration of a named constant, at file (or namespace) scope."""
+        raise NotImplementedError
+
+    def comment(self, lines: list[str]) -> list[str]:
+        """Lines of text as a comment."""
+        raise NotImplementedError
+
+    def constant_lines(self, ctx: RobotContext) -> list[str]:
+        return constant_lines(self.constants, lambda n: self.constant_decl(n, ctx), self.comment)
+
     # -- the builder ---------------------------------------------------------------
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         syn = self.syntax(ctx)
@@ -128,7 +142,7 @@ class CFamilyBackend:
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) if self.fast_pairs() else {}
         zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
-        scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed)
+        scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed, self.constants)
         # every joint's sin and cos in one inline call (backends/c/sincos.py)
         angles = trig_angles(scheduled) if self.fast_trig() else []
         sections = zero_sections(fn, zeroed, lambda o: self.zero_fill(o, syn))

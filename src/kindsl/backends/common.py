@@ -12,6 +12,7 @@ from __future__ import annotations
 import functools
 import importlib
 import re
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +23,7 @@ import jinja2
 from kindsl._version import __version__
 from kindsl.backends.config import BackendConfig, config_class
 from kindsl.codegen.functions import Request, build_functions
+from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
 from kindsl.ir.schedule import Section, Statement, zero_entries
@@ -58,6 +60,11 @@ class Backend(Protocol):
     env: jinja2.Environment
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]: ...
+
+    def constant_lines(self, ctx: RobotContext) -> list[str]:
+        """The file's named constants (kindsl.ir.constants), once its functions are
+        printed: the lines the templates print before the functions."""
+        ...
 
 
 def get_backend(name: str, options: GenerateOptions) -> Backend:
@@ -342,6 +349,38 @@ def banner_lines(ctx: RobotContext) -> list[str]:
             "Do not edit: regenerate with `kindsl generate` instead."]
 
 
+CONSTANTS_NOTE = (
+    "The model's constants, each once, named after where it comes from: m_L is link L's "
+    "mass, c_L_x its centre of mass, I_L_xx its inertia about its origin, tr_L_x and "
+    "rot_L_xy the origin and rotation of its joint frame in its parent (tr_F_x, rot_F_xy: "
+    "frame F's in its link); a constant folded from several gives their expression.")
+CONSTANT_LINE_MAX = 100
+
+
+def constant_lines(table: ConstantTable, declare: Callable[[Named], str],
+                   comment: Callable[[list[str]], list[str]]) -> list[str]:
+    """The declarations of a table's constants, in first-use order, under a note on
+    their names: each with its origin as a comment (`comment` spells one of these
+    lines), on its line where both fit in CONSTANT_LINE_MAX characters, else on the
+    lines above. None without constants."""
+    if not table.entries:
+        return []
+    width = CONSTANT_LINE_MAX - 8
+    lines = comment(textwrap.wrap(CONSTANTS_NOTE, width))
+    for named in table.entries:
+        decl, note = declare(named), comment([named.comment])
+        if len(decl) + 2 + len(note[0]) <= CONSTANT_LINE_MAX:
+            lines.append(f"{decl}  {note[0]}")
+        else:
+            lines += [*comment(textwrap.wrap(named.comment, width)), decl]
+    return lines
+
+
+def line_comment(mark: str) -> Callable[[list[str]], list[str]]:
+    """Comment lines of a language whose comments run to the end of the line."""
+    return lambda lines: [f"{mark} {t}" for t in lines]
+
+
 def literal(c: float) -> str:
     text = repr(float(c))
     return text if ("e" in text or "." in text) else text + ".0"
@@ -380,6 +419,7 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
         if progress is not None:
             progress(f"print {fn.name}")
         fctx.append(backend.function_context(fn, ctx))
+    constants = backend.constant_lines(ctx)
     env = backend.env
     # big models have no L^T L factor nor inverse (codegen.functions.DENSE_MAX_COORDS)
     dense = any(fn.name == "inertia_inverse" for fn in fns)
@@ -392,7 +432,8 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
             out[name] = env.get_template(template).render(
                 ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx),
                 package=ctx.package, prefix=ctx.prefix, macro=ctx.macro, opts=options,
-                config=backend.config, ns=sanitize(robot.name), f=f, dense=dense)
+                config=backend.config, ns=sanitize(robot.name), f=f, dense=dense,
+                constants=constants)
     return out
 
 

@@ -12,9 +12,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Protocol, cast
 
+from kindsl.ir.constants import ConstantTable
 from kindsl.ir.function import Function
 from kindsl.ir.graph import FUNCS, Graph, Sym
 from kindsl.ir.names import identifier
+from kindsl.ir.origins import Origin, origin_of
 from kindsl.ir.pairs import Pair
 
 MAX_INLINE_DEPTH = 6
@@ -91,10 +93,14 @@ def zero_entries(fn: Function, name: str) -> int:
 
 def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
              pairs: Mapping[int, Pair] | None = None,
-             zeroed: frozenset[str] = frozenset()) -> list[Section]:
+             zeroed: frozenset[str] = frozenset(),
+             constants: ConstantTable | None = None) -> list[Section]:
     """Statements that compute every output of fn, in sections by provenance.
 
     zeroed: outputs the caller fills with zeros first; their constant zeros get no store.
+
+    constants: the file's named constants (kindsl.ir.constants), which spells each
+    constant of a model origin by its name; without, every constant is a literal.
 
     pairs (kindsl.ir.pairs): lane-0 node -> its Pair (lane-1 node, operands); each
     pair becomes one "pair" statement of a two-lane temporary (syn.pack builds one
@@ -104,7 +110,7 @@ def schedule(fn: Function, syn: Syntax, reserved: frozenset[str] = frozenset(),
     The sin or cos of an angle (an input, or an input plus a constant: a joint's
     position and its offset) is a "trig" statement that names the function and the
     angle, so that a backend can compute every angle's sin and cos at once."""
-    return _Scheduler(fn, syn, reserved, pairs or {}, zeroed).run()
+    return _Scheduler(fn, syn, reserved, pairs or {}, zeroed, constants).run()
 
 
 class _Scheduler:
@@ -112,8 +118,10 @@ class _Scheduler:
     taken, and the statements made, each with its sort key and section tag."""
 
     def __init__(self, fn: Function, syn: Syntax, reserved: frozenset[str],
-                 pairs: Mapping[int, Pair], zeroed: frozenset[str]) -> None:
+                 pairs: Mapping[int, Pair], zeroed: frozenset[str],
+                 constants: ConstantTable | None) -> None:
         self.fn, self.g, self.syn, self.zeroed = fn, fn.graph, syn, zeroed
+        self.constants = constants
         self.order = self.g.reachable(fn.roots())
         self.angles = _offset_angles(self.g, self.order, fn)
         # an offset angle stays a scalar expression, for kindsl_sincos's argument list
@@ -153,7 +161,8 @@ class _Scheduler:
         for out, k, v in self.const_stores:
             if out in self.zeroed and _is_zero(g, v):
                 continue
-            spelled = self.text[v.i] if isinstance(v, Sym) else self.syn.literal(float(v))
+            spelled = self.text[v.i] if isinstance(v, Sym) \
+                else self.constant(float(v), origin_of(v))
             st = Statement("store", out, k, spelled)
             self.items.append((len(g) + 1.0, ("", "outputs"), st))
         unused = self.packed_only - self.packed_used  # their lanes are read as the scalars
@@ -174,6 +183,11 @@ class _Scheduler:
                     break
         self.names.add(name)
         return name
+
+    def constant(self, c: float, origin: Origin | None) -> str:
+        """A constant's text: its name in the file's table, else a literal."""
+        named = None if self.constants is None else self.constants.spell(c, origin)
+        return self.syn.literal(c) if named is None else named
 
     def operand(self, a: int, min_prec: int) -> str:
         return f"({self.text[a]})" if self.prec[a] < min_prec else self.text[a]
@@ -218,7 +232,7 @@ class _Scheduler:
         op = self.g.op[i]
         if op == "const":
             c = float(self.g.payload[i])
-            self.text[i] = self.syn.literal(c)
+            self.text[i] = self.constant(c, self.g.origins.get(i))
             self.prec[i] = 2 if c < 0 else 9  # a negative literal behaves like a product
         elif op == "in":
             self.text[i] = self.syn.input(*self.g.payload[i])

@@ -11,6 +11,7 @@ from kindsl.backends.c.sincos import scalar_helper
 from kindsl.backends.cfamily import CFamilyBackend
 from kindsl.backends.common import GenerateOptions, RobotContext, make_env
 from kindsl.backends.config import CFamilyConfig, ConfigError, own_config
+from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import PairSyntax, Statement
 
@@ -83,6 +84,7 @@ class CBackend(CFamilyBackend):
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
         self.config: Config = own_config(options.config, Config, self.name)
+        self.constants = ConstantTable()
         self.env: jinja2.Environment = make_env("kindsl.backends.c")
         self.env.globals["sincos_helper"] = scalar_helper()
 
@@ -131,6 +133,19 @@ class CBackend(CFamilyBackend):
         defs = [d.replace(" *p", " *restrict p") if d.endswith(" *p")
                 else d.replace("[", "[restrict ", 1) for d in decls]
         return {"name": f"{ctx.prefix}_{fn.ident}", "doc": fn.doc, "defs": defs}
+
+
+    def constant_decl(self, named: Named, ctx: RobotContext) -> str:
+        # a static const is no constant expression in C, but read in expressions the
+        # compiler folds it as it folds a literal
+        literal = self.syntax(ctx).literal(named.value)
+        return f"static const {self.real(ctx)} {named.name} = {literal};"
+
+    def comment(self, lines: list[str]) -> list[str]:
+        body = [t.replace("*/", "* /") for t in lines]
+        if len(body) == 1:
+            return [f"/* {body[0]} */"]
+        return [f"/* {body[0]}", *(f" * {t}" for t in body[1:-1]), f" * {body[-1]} */"]
 
 
 def make_backend(options: GenerateOptions) -> CBackend:

@@ -9,9 +9,18 @@ import jinja2
 
 from kindsl.backends.c.sincos import LIMIT, cpp_kernel, table_lines
 from kindsl.backends.cfamily import CFamilyBackend
-from kindsl.backends.common import GenerateOptions, RobotContext, make_env, plain_doc, strip_layout
+from kindsl.backends.common import (
+    GenerateOptions,
+    RobotContext,
+    line_comment,
+    literal,
+    make_env,
+    plain_doc,
+    strip_layout,
+)
 from kindsl.backends.config import CFamilyConfig, own_config
 from kindsl.backends.eigen import cmake_quoted, eigen_cmake_dir
+from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import SYMBOLS, PairSyntax, Statement
 
@@ -91,6 +100,8 @@ class CppBackend(CFamilyBackend):
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
         self.config: Config = own_config(options.config, Config, self.name)
+        # read as the scalar type, as the literals they replace: Scalar(k_m_link)
+        self.constants = ConstantTable(use=lambda name: f"Scalar({name})")
         self.env: jinja2.Environment = make_env("kindsl.backends.cpp")
         self.env.globals["sincos_kernel"] = cpp_kernel()
         self.env.globals["sincos_tables"] = "\n".join(table_lines("static const"))
@@ -145,6 +156,14 @@ class CppBackend(CFamilyBackend):
 
     def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, object]:
         return {"name": fn.ident, "doc": plain_doc(fn, POSES_DOC)}
+
+
+    def constant_decl(self, named: Named, ctx: RobotContext) -> str:
+        # inline: one object in every translation unit that includes the templates
+        return f"inline constexpr double {named.name} = {literal(named.value)};"
+
+    def comment(self, lines: list[str]) -> list[str]:
+        return line_comment("//")(lines)
 
 
 def make_backend(options: GenerateOptions) -> CppBackend:

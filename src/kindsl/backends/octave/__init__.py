@@ -19,13 +19,16 @@ from kindsl.backends.common import (
     STATUS_DOC,
     GenerateOptions,
     RobotContext,
+    constant_lines,
     counts_text,
+    line_comment,
     make_env,
     plain_doc,
     status_rows,
     strip_layout,
 )
 from kindsl.backends.config import BackendConfig, own_config
+from kindsl.ir.constants import ConstantTable
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.schedule import schedule
 
@@ -127,7 +130,9 @@ class OctaveBackend:
         sfn = fn.with_pivots()  # the pivots, a local array, give the status
         layouts = {o.name: output_layout(o, nframes) for o in sfn.outputs}
         sections = []
-        for sec in schedule(sfn, syn, frozenset([*reserved, PIVOT, "status"])):
+        table = ConstantTable()  # a function file's own: Octave has no file-scope constants
+        for sec in schedule(sfn, syn, frozenset([*reserved, PIVOT, "status"]),
+                            constants=table):
             lines = []
             for st in sec.statements:
                 if st.temporary:
@@ -168,9 +173,15 @@ class OctaveBackend:
                          "doc": strip_layout(o.doc)}
                         for o in fn.outputs],
             "sections": sections,
+            "constants": constant_lines(table, lambda n: f"{n.name} = {syn.literal(n.value)};",
+                                        line_comment("%")),
             "pivot_rows": status_rows(fn), "pivot_alloc": layouts.get(PIVOT, ("",))[0],
             "status_doc": STATUS_DOC,
         }
+
+
+    def constant_lines(self, ctx: RobotContext) -> list[str]:
+        return []  # each function file declares its own (function_context)
 
 
 def make_backend(options: GenerateOptions) -> OctaveBackend:

@@ -21,13 +21,16 @@ from kindsl.backends.common import (
     GenerateOptions,
     RobotContext,
     banner_lines,
+    constant_lines,
     counts_text,
+    line_comment,
     make_env,
     plain_doc,
     status_rows,
     strip_layout,
 )
 from kindsl.backends.config import BackendConfig, own_config
+from kindsl.ir.constants import ConstantTable
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
@@ -143,6 +146,7 @@ class PythonBackend:
     def __init__(self, options: GenerateOptions) -> None:
         self.options = options
         self.config: Config = own_config(options.config, Config, self.name)
+        self.constants = ConstantTable()  # the module's, filled as its functions are printed
         self.env: jinja2.Environment = make_env("kindsl.backends.python")
         self.env.filters["pyrepr"] = repr
         self.env.filters["pytuple"] = lambda xs: repr(tuple(xs))
@@ -152,7 +156,8 @@ class PythonBackend:
         names = [a.name for a in fn.inputs] + [o.name for o in fn.outputs]
         reserved = [*names, *map(full_name, names), *_RESERVED]
         sections = []
-        for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT])):
+        for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT]),
+                            constants=self.constants):
             lines = []
             for st in sec.statements:
                 if st.temporary:
@@ -161,6 +166,11 @@ class PythonBackend:
                     lines.append(f"{full_name(st.target)}[{st.index}] = {st.expr}")
             sections.append({"title": sec.title, "lines": lines})
         return {**function_info(fn, ctx), "sections": sections}
+
+    def constant_lines(self, ctx: RobotContext) -> list[str]:
+        syn = PythonSyntax()
+        return constant_lines(self.constants, lambda n: f"{n.name} = {syn.literal(n.value)}",
+                              line_comment("#"))
 
 
 def render(robot: Robot, functions: list[Function], template: str,
@@ -175,7 +185,8 @@ def render(robot: Robot, functions: list[Function], template: str,
             for fn in functions]
     return backend.env.get_template(template).render(
         ctx=ctx, robot=robot, functions=fctx, banner=banner_lines(ctx), package=ctx.package,
-        prefix=ctx.prefix, macro=ctx.macro, opts=options, ns=sanitize(robot.name), **extra)
+        prefix=ctx.prefix, macro=ctx.macro, opts=options, ns=sanitize(robot.name),
+        constants=backend.constant_lines(ctx), **extra)
 
 
 def make_backend(options: GenerateOptions) -> PythonBackend:

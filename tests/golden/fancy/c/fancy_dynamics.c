@@ -173,6 +173,61 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
 #endif
 }
 
+/* The model's constants, each once, named after where it comes from: m_L is link L's mass,
+ * c_L_x its centre of mass, I_L_xx its inertia about its origin, tr_L_x and rot_L_xy the
+ * origin and rotation of its joint frame in its parent (tr_F_x, rot_F_xy: frame F's in its
+ * link); a constant folded from several gives their expression. */
+/* folded from I_link1_zz, I_link2_yy, I_link3_yy and 3 more */
+static const fancy_real k_I_link1_zz_etc = 2.00624;
+/* folded from I_link3_xx, I_link4_xx, I_link5_yy and 4 more */
+static const fancy_real k_I_link3_xx_etc = 1.3345799999999997;
+/* I_link3_zz + I_link4_yy + I_link5_yy + m_link5 * tr_link5_z * tr_link5_z */
+static const fancy_real k_I_link3_zz_etc = 2.0037399999999996;
+/* folded from I_link3_xx, I_link4_xx, I_link5_yy and 6 more */
+static const fancy_real k_I_link3_xx_etc_2 = 0.66916;
+static const fancy_real k_neg_I_link5_xx_I_yy = 0.33208;  /* -(I_link5_xx - I_link5_yy) */
+static const fancy_real k_I_link5_zz = 0.33458;  /* zz of link link5's inertia about its origin */
+/* -(I_link5_xx - I_link5_yy - I_link5_zz) */
+static const fancy_real k_neg_I_link5_xx_I_yy_I_zz = 0.66666;
+/* folded from I_link3_xx, I_link4_xx, I_link5_yy and 6 more */
+static const fancy_real k_I_link3_xx_etc_3 = 3.3383199999999995;
+static const fancy_real k_inv_sqrt_I_link5_zz = 1.728820929548199;  /* 1 / sqrt(I_link5_zz) */
+/* 1 / sqrt(I_link5_zz) * c_link1_x */
+static const fancy_real k_inv_sqrt_I_link5_zz_c_link1_x = 0.8644104647740996;
+/* 1 / sqrt(I_link5_zz) * (1 / sqrt(I_link5_zz)) */
+static const fancy_real k_I_link5_zz_etc = 2.9888218064438994;
+/* 1 / sqrt(I_link5_zz) * c_link1_x * (1 / sqrt(I_link5_zz)) */
+static const fancy_real k_I_link5_zz_etc_2 = 1.4944109032219497;
+/* 1 / sqrt(I_link5_zz) * c_link1_x * 1 / sqrt(I_link5_zz) * c_link1_x */
+static const fancy_real k_I_link5_zz_etc_3 = 0.7472054516109748;
+/* 1 / sqrt(m_link4 + m_link5) */
+static const fancy_real k_inv_sqrt_m_link4_m_link5 = 0.7071067811865475;
+/* 1 / sqrt(m_link4 + m_link5) * (1 / sqrt(m_link4 + m_link5)) */
+static const fancy_real k_m_link4_etc = 0.4999999999999999;
+/* folded from I_link5_zz, c_link1_x */
+static const fancy_real k_I_link5_zz_etc_4 = 0.5583159869171609;
+static const fancy_real k_sqrt_m_link4_m_link5 = 1.4142135623730951;  /* sqrt(m_link4 + m_link5) */
+static const fancy_real k_sqrt_I_link5_zz = 0.5784289066082365;  /* sqrt(I_link5_zz) */
+/* folded from m_link4, m_link5, I_link5_zz and 1 more */
+static const fancy_real k_m_link4_etc_2 = 0.37360272580548737;
+/* folded from I_link5_zz, c_link1_x */
+static const fancy_real k_I_link5_zz_etc_5 = 0.6458922117087837;
+/* folded from m_link4, m_link5, I_link5_zz and 1 more */
+static const fancy_real k_m_link4_etc_3 = 0.2791579934585804;
+static const fancy_real k_m_link4_etc_4 = 0.2499999999999999;  /* folded from m_link4, m_link5 */
+/* folded from m_link4, m_link5, I_link5_zz and 1 more */
+static const fancy_real k_m_link4_etc_5 = 0.13957899672929017;
+/* folded from I_link5_zz, c_link1_x */
+static const fancy_real k_I_link5_zz_etc_6 = 1.2917844234175675;
+/* folded from I_link5_zz, m_link4, m_link5 */
+static const fancy_real k_I_link5_zz_etc_7 = 0.8644104647740993;
+/* folded from I_link5_zz, m_link4, m_link5 and 1 more */
+static const fancy_real k_I_link5_zz_etc_8 = 0.6458922117087836;
+/* folded from I_link5_zz, c_link1_x, m_link4 and 1 more */
+static const fancy_real k_I_link5_zz_etc_9 = 0.7472054516109747;
+/* folded from I_link5_zz, c_link1_x */
+static const fancy_real k_I_link5_zz_etc_10 = 2.2332639476686436;
+
 /* Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations). */
 void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real tau[restrict 5])
 {
@@ -232,9 +287,9 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     const fancy_real t22 = t20*w_link5_z;
     const fancy_real t23 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const fancy_real t24 = wd_link5_z - t21;
-    const fancy_real n_link5_x = 0.33208*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*t22 + 0.5*(t15 - a_link4_z);
-    const fancy_real n_link5_z = 0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y;
+    const fancy_real n_link5_x = k_neg_I_link5_xx_I_yy*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + k_I_link5_zz*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = k_neg_I_link5_xx_I_yy_I_zz*t22 + 0.5*(t15 - a_link4_z);
+    const fancy_real n_link5_z = k_I_link5_zz*wd_link5_z - k_neg_I_link5_xx_I_yy*t21 + 0.5*a_link5_y;
     tau[4] = n_link5_z;
     /* -- backward pass, link link5 */
     const fancy_real t25 = 0.5*(c_jE*t23 + s_jE*t24);
@@ -246,15 +301,15 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     const fancy_real n_link4_x = 1.5*t19 + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
     const fancy_real f_link3_y = 0.5*t14 - f_link4_z;
-    const fancy_real n_link3_y = 0.66916*t7 + 0.5*t9 - (n_link5_z - t28);
-    tau[2] = 2.0037399999999996*qdd[2] - 1.3345799999999997*t11 + 0.5*a_link3_y - (1.5*t18 + (t25 - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q[3]*t27));
+    const fancy_real n_link3_y = k_I_link3_xx_etc_2*t7 + 0.5*t9 - (n_link5_z - t28);
+    tau[2] = k_I_link3_zz_etc*qdd[2] - k_I_link3_xx_etc*t11 + 0.5*a_link3_y - (1.5*t18 + (t25 - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q[3]*t27));
     /* -- backward pass, link link3 */
     const fancy_real t29 = c_jC*(0.5*t12 + t27) + s_jC*f_link3_y;
     const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*t2 - (0.5*t16 + t28);
     tau[1] = f_link2_z;
-    const fancy_real t30 = 1.5*t3 + (t29 + (s_jC*(1.3345799999999997*t6 + 2.0037399999999996*t5 - (n_link4_x + q[3]*t28)) - c_jC*n_link3_y));
+    const fancy_real t30 = 1.5*t3 + (t29 + (s_jC*(k_I_link3_xx_etc*t6 + k_I_link3_zz_etc*t5 - (n_link4_x + q[3]*t28)) - c_jC*n_link3_y));
     /* -- backward pass, link link2 */
-    tau[0] = 2.00624*qdd[0] - 0.5*(p->m1*t1) + (t30 + (p->ll*f_link2_z + q[1]*(2.0*t3 + 1.5*qdd[0] + t29)));
+    tau[0] = k_I_link1_zz_etc*qdd[0] - 0.5*(p->m1*t1) + (t30 + (p->ll*f_link2_z + q[1]*(2.0*t3 + 1.5*qdd[0] + t29)));
 }
 
 /* Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
@@ -350,9 +405,9 @@ void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[re
     const fancy_real t18 = t16*w_link5_z;
     const fancy_real t19 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const fancy_real t20 = wd_link3_y + t17;
-    const fancy_real n_link5_x = 0.33208*(t5*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*t18 + 0.5*(t10 + t13);
-    const fancy_real t21 = 0.33458*wd_link3_y + 0.33208*t17 - 0.5*a_link5_y;
+    const fancy_real n_link5_x = k_neg_I_link5_xx_I_yy*(t5*c_jE - qd[4]*w_link5_y) + k_I_link5_zz*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = k_neg_I_link5_xx_I_yy_I_zz*t18 + 0.5*(t10 + t13);
+    const fancy_real t21 = k_I_link5_zz*wd_link3_y + k_neg_I_link5_xx_I_yy*t17 - 0.5*a_link5_y;
     c[4] = -t21;
     /* -- backward pass, link link5 */
     const fancy_real t22 = 0.5*(c_jE*t19 - s_jE*t20);
@@ -364,13 +419,13 @@ void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[re
     const fancy_real n_link4_x = 1.5*t15 + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
     const fancy_real f_link3_y = 0.5*t8 + t26;
-    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*t6 + (t21 + t25);
-    c[2] = -(1.3345799999999997*t8 - 0.5*a_link3_y + (1.5*t14 + (t22 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t26 - q[3]*t24)));
+    const fancy_real n_link3_y = k_I_link3_xx_etc_2*wd_link3_y + 0.5*t6 + (t21 + t25);
+    c[2] = -(k_I_link3_xx_etc*t8 - 0.5*a_link3_y + (1.5*t14 + (t22 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t26 - q[3]*t24)));
     /* -- backward pass, link link3 */
     const fancy_real t27 = c_jC*(0.5*t9 + t24) + s_jC*f_link3_y;
     const fancy_real t28 = 2.0*t2 + 1.5*t1 + (0.5*t11 + t25);
     c[1] = -t28;
-    const fancy_real t29 = 1.5*t3 + (t27 + (s_jC*(3.3383199999999995*t5 - (n_link4_x + q[3]*t25)) - c_jC*n_link3_y));
+    const fancy_real t29 = 1.5*t3 + (t27 + (s_jC*(k_I_link3_xx_etc_3*t5 - (n_link4_x + q[3]*t25)) - c_jC*n_link3_y));
     /* -- backward pass, link link2 */
     c[0] = t29 - (p->ll*t28 - q[1]*(2.0*t3 + t27));
 }
@@ -403,23 +458,23 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     const fancy_real t11 = s_jE + q[3]*s_jE;
     const fancy_real t12 = -t4 - 1.5;
     const fancy_real t13 = t1 + 2.5;
-    M[12] = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t8);
+    M[12] = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy*(s_jE*s_jE) - t8);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t14 = (1.3345799999999997 - (0.33208*(c_jE*c_jE) + (t1 + (t1 - (t8 - 2.0)))))*s_jC + t10*c_jC;
-    const fancy_real t15 = t10*s_jC + (0.33458 - (t6 + (t6 + 2.0*(t5 - t7))))*c_jC;
+    const fancy_real t14 = (k_I_link3_xx_etc - (k_neg_I_link5_xx_I_yy*(c_jE*c_jE) + (t1 + (t1 - (t8 - 2.0)))))*s_jC + t10*c_jC;
+    const fancy_real t15 = t10*s_jC + (k_I_link5_zz - (t6 + (t6 + 2.0*(t5 - t7))))*c_jC;
     const fancy_real t16 = t13*c_jC - t12*s_jC;
     const fancy_real t17 = t13*s_jC + t12*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t18 = (0.33208*(c_jE*s_jE) + t2)*s_jC - 0.5*(t11*c_jC) + t17 + q[1]*t17;
+    const fancy_real t18 = (k_neg_I_link5_xx_I_yy*(c_jE*s_jE) + t2)*s_jC - 0.5*(t11*c_jC) + t17 + q[1]*t17;
     M[2] = t18;
     M[10] = t18;
     const fancy_real t19 = t16 + 4.0*p->ll;
     M[1] = t19;
     M[5] = t19;
-    M[0] = s_jC*t14 + c_jC*t15 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t16 + q[1]*(t2 + 3.5))) + 2.00624;
+    M[0] = s_jC*t14 + c_jC*t15 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t16 + q[1]*(t2 + 3.5))) + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
     const fancy_real t20 = t3 - 2.0;
     M[13] = t20;
@@ -432,7 +487,7 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     const fancy_real t23 = -(0.5*t11);
     M[14] = t23;
     M[22] = t23;
-    const fancy_real t24 = 0.5*t21 + (0.5*(s_jC*(c_jE + t9)) - c_jC*(t3 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t21);
+    const fancy_real t24 = 0.5*t21 + (0.5*(s_jC*(c_jE + t9)) - c_jC*(t3 - k_I_link5_zz)) + 0.5*(p->ll*c_jE + q[1]*t21);
     M[4] = t24;
     M[20] = t24;
     /* -- outputs */
@@ -444,7 +499,7 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     M[18] = 2.0;
     M[19] = 0.0;
     M[23] = 0.0;
-    M[24] = 0.33458;
+    M[24] = k_I_link5_zz;
 }
 
 /* L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations). */
@@ -480,41 +535,41 @@ int fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *res
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = (1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
-    const fancy_real t16 = t11*s_jC + (0.33458 - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
+    const fancy_real t15 = (k_I_link3_xx_etc - (k_neg_I_link5_xx_I_yy*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
+    const fancy_real t16 = t11*s_jC + (k_I_link5_zz - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
     const fancy_real t17 = t14*c_jC - t13*s_jC;
     const fancy_real t18 = t14*s_jC + t13*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t19 = (0.33208*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
-    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
+    const fancy_real t19 = (k_neg_I_link5_xx_I_yy*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
+    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
     const fancy_real t21 = t4 - 2.0;
     const fancy_real t22 = s_jE*c_jC;
     const fancy_real t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
+    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - k_I_link5_zz)) + 0.5*(p->ll*c_jE + q[1]*t22);
     /* -- L^T L factorisation */
-    L[20] = 1.728820929548199*t24;
-    L[21] = 0.8644104647740996*c_jE;
-    L[22] = -(0.8644104647740996*t12);
-    L[15] = -(0.7071067811865475*t23);
-    L[17] = 0.7071067811865475*t21;
-    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21);
+    L[20] = k_inv_sqrt_I_link5_zz*t24;
+    L[21] = k_inv_sqrt_I_link5_zz_c_link1_x*c_jE;
+    L[22] = -(k_inv_sqrt_I_link5_zz_c_link1_x*t12);
+    L[15] = -(k_inv_sqrt_m_link4_m_link5*t23);
+    L[17] = k_inv_sqrt_m_link4_m_link5*t21;
+    const fancy_real t25 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy*(s_jE*s_jE) - t9) - k_I_link5_zz_etc_3*(t12*t12) - k_m_link4_etc*(t21*t21);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
     L[12] = t26;
     const fancy_real t27 = 1.0/t26;
-    const fancy_real t28 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t27;
+    const fancy_real t28 = (t19 + k_I_link5_zz_etc_2*(t12*t24) + k_m_link4_etc*(t21*t23))*t27;
     L[10] = t28;
     const fancy_real t29 = c_jE*t12*t27;
-    L[11] = 0.7472054516109748*t29;
-    const fancy_real t30 = 4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t29*t29);
+    L[11] = k_I_link5_zz_etc_3*t29;
+    const fancy_real t30 = 4.0 - k_I_link5_zz_etc_3*t1 - k_I_link5_zz_etc_4*(t29*t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
     L[6] = t31;
-    const fancy_real t32 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t28*t29))*(1.0/t31);
+    const fancy_real t32 = (t17 + 4.0*p->ll - k_I_link5_zz_etc_2*(c_jE*t24) - k_I_link5_zz_etc_3*(t28*t29))*(1.0/t31);
     L[5] = t32;
-    const fancy_real t33 = t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t28*t28 - t32*t32;
+    const fancy_real t33 = t20 - k_I_link5_zz_etc*(t24*t24) - k_m_link4_etc*(t23*t23) - t28*t28 - t32*t32;
     pivot[4] = t33;
     L[0] = sqrt(t33);
     /* -- outputs */
@@ -528,11 +583,11 @@ int fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *res
     L[13] = 0.0;
     L[14] = 0.0;
     L[16] = 0.0;
-    L[18] = 1.4142135623730951;
+    L[18] = k_sqrt_m_link4_m_link5;
     L[19] = 0.0;
     L[23] = 0.0;
-    L[24] = 0.5784289066082365;
-    pivot[0] = 0.33458;
+    L[24] = k_sqrt_I_link5_zz;
+    pivot[0] = k_I_link5_zz;
     pivot[1] = 2.0;
     /* -- status: the first pivot that is not positive */
     if (!(pivot[0] > 0.0)) return 5;
@@ -576,44 +631,44 @@ int fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *re
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = (1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
-    const fancy_real t16 = t11*s_jC + (0.33458 - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
+    const fancy_real t15 = (k_I_link3_xx_etc - (k_neg_I_link5_xx_I_yy*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
+    const fancy_real t16 = t11*s_jC + (k_I_link5_zz - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
     const fancy_real t17 = t14*c_jC - t13*s_jC;
     const fancy_real t18 = t14*s_jC + t13*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t19 = (0.33208*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
-    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
+    const fancy_real t19 = (k_neg_I_link5_xx_I_yy*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
+    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
     const fancy_real t21 = t4 - 2.0;
     const fancy_real t22 = s_jE*c_jC;
     const fancy_real t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
+    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - k_I_link5_zz)) + 0.5*(p->ll*c_jE + q[1]*t22);
     /* -- L^T L factorisation */
-    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21);
+    const fancy_real t25 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy*(s_jE*s_jE) - t9) - k_I_link5_zz_etc_3*(t12*t12) - k_m_link4_etc*(t21*t21);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
     const fancy_real t27 = 1.0/t26;
-    const fancy_real t28 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t27;
+    const fancy_real t28 = (t19 + k_I_link5_zz_etc_2*(t12*t24) + k_m_link4_etc*(t21*t23))*t27;
     const fancy_real t29 = c_jE*t12*t27;
-    const fancy_real t30 = 4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t29*t29);
+    const fancy_real t30 = 4.0 - k_I_link5_zz_etc_3*t1 - k_I_link5_zz_etc_4*(t29*t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
     const fancy_real t32 = 1.0/t31;
-    const fancy_real t33 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t28*t29))*t32;
-    const fancy_real t34 = t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t28*t28 - t33*t33;
+    const fancy_real t33 = (t17 + 4.0*p->ll - k_I_link5_zz_etc_2*(c_jE*t24) - k_I_link5_zz_etc_3*(t28*t29))*t32;
+    const fancy_real t34 = t20 - k_I_link5_zz_etc*(t24*t24) - k_m_link4_etc*(t23*t23) - t28*t28 - t33*t33;
     pivot[4] = t34;
     const fancy_real t35 = sqrt(t34);
     const fancy_real t36 = 1.0/t35;
     /* -- inverse from L */
     const fancy_real t37 = t32*(t33*t36);
-    const fancy_real t38 = t27*(t28*t36 - 0.7472054516109748*(t29*t37));
+    const fancy_real t38 = t27*(t28*t36 - k_I_link5_zz_etc_3*(t29*t37));
     const fancy_real t39 = t27*(t29*t32);
     const fancy_real t40 = t23*t36 + t21*t38;
     const fancy_real t41 = t21*t39;
     const fancy_real t42 = t21*t27;
-    const fancy_real t43 = 1.728820929548199*(t24*t36) - 0.8644104647740996*(c_jE*t37) + 0.8644104647740996*(t12*t38);
-    const fancy_real t44 = 0.8644104647740996*(c_jE*t32) + 0.6458922117087837*(t12*t39);
+    const fancy_real t43 = k_inv_sqrt_I_link5_zz*(t24*t36) - k_inv_sqrt_I_link5_zz_c_link1_x*(c_jE*t37) + k_inv_sqrt_I_link5_zz_c_link1_x*(t12*t38);
+    const fancy_real t44 = k_inv_sqrt_I_link5_zz_c_link1_x*(c_jE*t32) + k_I_link5_zz_etc_5*(t12*t39);
     const fancy_real t45 = t12*t27;
     Minv[0] = t36*t36;
     const fancy_real t46 = -(t36*t37);
@@ -623,35 +678,35 @@ int fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *re
     const fancy_real t47 = -(t36*t38);
     Minv[2] = t47;
     Minv[10] = t47;
-    const fancy_real t48 = t37*t38 - 0.7472054516109748*(t32*t39);
+    const fancy_real t48 = t37*t38 - k_I_link5_zz_etc_3*(t32*t39);
     Minv[7] = t48;
     Minv[11] = t48;
-    Minv[12] = t38*t38 + 0.5583159869171609*(t39*t39) + t27*t27;
-    const fancy_real t49 = 0.4999999999999999*(t36*t40);
+    Minv[12] = t38*t38 + k_I_link5_zz_etc_4*(t39*t39) + t27*t27;
+    const fancy_real t49 = k_m_link4_etc*(t36*t40);
     Minv[3] = t49;
     Minv[15] = t49;
-    const fancy_real t50 = -(0.4999999999999999*(t37*t40) - 0.37360272580548737*(t32*t41));
+    const fancy_real t50 = -(k_m_link4_etc*(t37*t40) - k_m_link4_etc_2*(t32*t41));
     Minv[8] = t50;
     Minv[16] = t50;
-    const fancy_real t51 = -(0.4999999999999999*(t38*t40) + 0.2791579934585804*(t39*t41) + 0.4999999999999999*(t27*t42));
+    const fancy_real t51 = -(k_m_link4_etc*(t38*t40) + k_m_link4_etc_3*(t39*t41) + k_m_link4_etc*(t27*t42));
     Minv[13] = t51;
     Minv[17] = t51;
-    Minv[18] = 0.2499999999999999*(t40*t40) + 0.13957899672929017*(t41*t41) + 0.2499999999999999*(t42*t42) + 0.4999999999999999;
-    const fancy_real t52 = -(1.728820929548199*(t36*t43));
+    Minv[18] = k_m_link4_etc_4*(t40*t40) + k_m_link4_etc_5*(t41*t41) + k_m_link4_etc_4*(t42*t42) + k_m_link4_etc;
+    const fancy_real t52 = -(k_inv_sqrt_I_link5_zz*(t36*t43));
     Minv[4] = t52;
     Minv[20] = t52;
-    const fancy_real t53 = 1.728820929548199*(t37*t43 - t32*t44);
+    const fancy_real t53 = k_inv_sqrt_I_link5_zz*(t37*t43 - t32*t44);
     Minv[9] = t53;
     Minv[21] = t53;
-    const fancy_real t54 = 1.728820929548199*(t38*t43) + 1.2917844234175675*(t39*t44) + 1.4944109032219497*(t27*t45);
+    const fancy_real t54 = k_inv_sqrt_I_link5_zz*(t38*t43) + k_I_link5_zz_etc_6*(t39*t44) + k_I_link5_zz_etc_2*(t27*t45);
     Minv[14] = t54;
     Minv[22] = t54;
-    const fancy_real t55 = -(0.8644104647740993*(t40*t43) + 0.6458922117087836*(t41*t44) + 0.7472054516109747*(t42*t45));
+    const fancy_real t55 = -(k_I_link5_zz_etc_7*(t40*t43) + k_I_link5_zz_etc_8*(t41*t44) + k_I_link5_zz_etc_9*(t42*t45));
     Minv[19] = t55;
     Minv[23] = t55;
-    Minv[24] = 2.9888218064438994*(t43*t43 + t44*t44) + 2.2332639476686436*(t45*t45) + 2.9888218064438994;
+    Minv[24] = k_I_link5_zz_etc*(t43*t43 + t44*t44) + k_I_link5_zz_etc_10*(t45*t45) + k_I_link5_zz_etc;
     /* -- outputs */
-    pivot[0] = 0.33458;
+    pivot[0] = k_I_link5_zz;
     pivot[1] = 2.0;
     /* -- status: the first pivot that is not positive */
     if (!(pivot[0] > 0.0)) return 5;
@@ -717,9 +772,9 @@ int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[r
     const fancy_real t19 = t17*w_link5_z;
     const fancy_real t20 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const fancy_real t21 = wd_link3_y + t18;
-    const fancy_real n_link5_x = 0.33208*(t6*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*t19 + 0.5*(t11 + t14);
-    const fancy_real t22 = 0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y;
+    const fancy_real n_link5_x = k_neg_I_link5_xx_I_yy*(t6*c_jE - qd[4]*w_link5_y) + k_I_link5_zz*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = k_neg_I_link5_xx_I_yy_I_zz*t19 + 0.5*(t11 + t14);
+    const fancy_real t22 = k_I_link5_zz*wd_link3_y + k_neg_I_link5_xx_I_yy*t18 - 0.5*a_link5_y;
     /* -- backward pass, link link5 */
     const fancy_real t23 = 0.5*(c_jE*t20 - s_jE*t21);
     const fancy_real t24 = 0.5*(s_jE*t20 + c_jE*t21);
@@ -729,11 +784,11 @@ int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[r
     const fancy_real n_link4_x = 1.5*t16 + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
     const fancy_real f_link3_y = 0.5*t9 + t27;
-    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*t7 + (t22 + t26);
+    const fancy_real n_link3_y = k_I_link3_xx_etc_2*wd_link3_y + 0.5*t7 + (t22 + t26);
     /* -- backward pass, link link3 */
     const fancy_real t28 = c_jC*(0.5*t10 + t25) + s_jC*f_link3_y;
     const fancy_real t29 = 2.0*t3 + 1.5*t2 + (0.5*t12 + t26);
-    const fancy_real t30 = 1.5*t4 + (t28 + (s_jC*(3.3383199999999995*t6 - (n_link4_x + q[3]*t26)) - c_jC*n_link3_y));
+    const fancy_real t30 = 1.5*t4 + (t28 + (s_jC*(k_I_link3_xx_etc_3*t6 - (n_link4_x + q[3]*t26)) - c_jC*n_link3_y));
     /* -- composite inertia, link link5 */
     const fancy_real t31 = c_jE*c_jE;
     const fancy_real t32 = 0.5*c_jE;
@@ -751,55 +806,55 @@ int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[r
     const fancy_real t43 = s_jE + q[3]*s_jE;
     const fancy_real t44 = t32 + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t45 = s_jC*(1.3345799999999997 - (0.33208*t31 + (t32 + (t32 - (t39 - 2.0))))) + c_jC*t42;
-    const fancy_real t46 = s_jC*t42 + c_jC*(0.33458 - (t37 + (t37 + 2.0*(t36 - t38))));
+    const fancy_real t45 = s_jC*(k_I_link3_xx_etc - (k_neg_I_link5_xx_I_yy*t31 + (t32 + (t32 - (t39 - 2.0))))) + c_jC*t42;
+    const fancy_real t46 = s_jC*t42 + c_jC*(k_I_link5_zz - (t37 + (t37 + 2.0*(t36 - t38))));
     const fancy_real t47 = c_jC*t44 - s_jC*(-t35 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real t48 = s_jC*t45 + c_jC*t46 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t47 + q[1]*(t33 + 3.5))) + 2.00624;
+    const fancy_real t48 = s_jC*t45 + c_jC*t46 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t47 + q[1]*(t33 + 3.5))) + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link3 */
     const fancy_real t49 = s_jC*t44 - c_jC*t40;
-    const fancy_real t50 = s_jC*(0.33208*(c_jE*s_jE) + t33) - 0.5*(c_jC*t43) + t49 + q[1]*t49;
+    const fancy_real t50 = s_jC*(k_neg_I_link5_xx_I_yy*(c_jE*s_jE) + t33) - 0.5*(c_jC*t43) + t49 + q[1]*t49;
     /* -- joint-space inertia, link link4 */
     const fancy_real t51 = t34 - 2.0;
     const fancy_real t52 = c_jC*s_jE;
     const fancy_real t53 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t54 = 0.5*t52 + (0.5*(s_jC*(c_jE + t41)) - c_jC*(t34 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t52);
+    const fancy_real t54 = 0.5*t52 + (0.5*(s_jC*(c_jE + t41)) - c_jC*(t34 - k_I_link5_zz)) + 0.5*(p->ll*c_jE + q[1]*t52);
     /* -- L^T L factorisation */
-    const fancy_real t55 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t39) - 0.7472054516109748*(t43*t43) - 0.4999999999999999*(t51*t51);
+    const fancy_real t55 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy*(s_jE*s_jE) - t39) - k_I_link5_zz_etc_3*(t43*t43) - k_m_link4_etc*(t51*t51);
     pivot[2] = t55;
     const fancy_real t56 = sqrt(t55);
     const fancy_real t57 = 1.0/t56;
-    const fancy_real t58 = (t50 + 1.4944109032219497*(t43*t54) + 0.4999999999999999*(t51*t53))*t57;
+    const fancy_real t58 = (t50 + k_I_link5_zz_etc_2*(t43*t54) + k_m_link4_etc*(t51*t53))*t57;
     const fancy_real t59 = c_jE*t43*t57;
-    const fancy_real t60 = 4.0 - 0.7472054516109748*t31 - 0.5583159869171609*(t59*t59);
+    const fancy_real t60 = 4.0 - k_I_link5_zz_etc_3*t31 - k_I_link5_zz_etc_4*(t59*t59);
     pivot[3] = t60;
     const fancy_real t61 = sqrt(t60);
     const fancy_real t62 = 1.0/t61;
-    const fancy_real t63 = (t47 + 4.0*p->ll - 1.4944109032219497*(c_jE*t54) - 0.7472054516109748*(t58*t59))*t62;
-    const fancy_real t64 = t48 - 2.9888218064438994*(t54*t54) - 0.4999999999999999*(t53*t53) - t58*t58 - t63*t63;
+    const fancy_real t63 = (t47 + 4.0*p->ll - k_I_link5_zz_etc_2*(c_jE*t54) - k_I_link5_zz_etc_3*(t58*t59))*t62;
+    const fancy_real t64 = t48 - k_I_link5_zz_etc*(t54*t54) - k_m_link4_etc*(t53*t53) - t58*t58 - t63*t63;
     pivot[4] = t64;
     const fancy_real t65 = sqrt(t64);
     const fancy_real t66 = 1.0/t65;
     /* -- outputs */
     const fancy_real t67 = tau[0] + (0.5*(p->m1*t1) - (t30 - (p->ll*t29 - q[1]*(2.0*t4 + t28))));
-    const fancy_real t68 = tau[2] + (1.3345799999999997*t9 - 0.5*a_link3_y + (1.5*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q[3]*t25)));
+    const fancy_real t68 = tau[2] + (k_I_link3_xx_etc*t9 - 0.5*a_link3_y + (1.5*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q[3]*t25)));
     const fancy_real t69 = tau[3] + t27;
     const fancy_real t70 = tau[4] + t22;
     /* -- L^T L solve */
-    const fancy_real t71 = t57*(t68 + 1.4944109032219497*(t43*t70) - 0.4999999999999999*(t51*t69));
-    const fancy_real t72 = t62*(tau[1] + t29 - 1.4944109032219497*(c_jE*t70) - 0.7472054516109748*(t59*t71));
-    const fancy_real t73 = t66*(t67 - 2.9888218064438994*(t54*t70) + 0.4999999999999999*(t53*t69) - t58*t71 - t63*t72);
+    const fancy_real t71 = t57*(t68 + k_I_link5_zz_etc_2*(t43*t70) - k_m_link4_etc*(t51*t69));
+    const fancy_real t72 = t62*(tau[1] + t29 - k_I_link5_zz_etc_2*(c_jE*t70) - k_I_link5_zz_etc_3*(t59*t71));
+    const fancy_real t73 = t66*(t67 - k_I_link5_zz_etc*(t54*t70) + k_m_link4_etc*(t53*t69) - t58*t71 - t63*t72);
     const fancy_real t74 = t66*t73;
     qdd[0] = t74;
     const fancy_real t75 = t62*(t72 - t63*t74);
     qdd[1] = t75;
-    const fancy_real t76 = t57*(t71 - t58*t74 - 0.7472054516109748*(t59*t75));
+    const fancy_real t76 = t57*(t71 - t58*t74 - k_I_link5_zz_etc_3*(t59*t75));
     qdd[2] = t76;
-    qdd[3] = 0.4999999999999999*(t69 + t53*t74 - t51*t76);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t70 - t54*t74) - 0.8644104647740996*(c_jE*t75) + 0.8644104647740996*(t43*t76));
+    qdd[3] = k_m_link4_etc*(t69 + t53*t74 - t51*t76);
+    qdd[4] = k_inv_sqrt_I_link5_zz*(k_inv_sqrt_I_link5_zz*(t70 - t54*t74) - k_inv_sqrt_I_link5_zz_c_link1_x*(c_jE*t75) + k_inv_sqrt_I_link5_zz_c_link1_x*(t43*t76));
     /* -- outputs */
-    pivot[0] = 0.33458;
+    pivot[0] = k_I_link5_zz;
     pivot[1] = 2.0;
     /* -- status: the first pivot that is not positive */
     if (!(pivot[0] > 0.0)) return 5;
@@ -1111,9 +1166,9 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     /* -- body force, link link5 */
     const fancy_real t21 = t20*w_link5_y;
     const fancy_real t22 = t20*w_link5_z;
-    const fancy_real t23 = f_ext[30] - (0.33208*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
-    const fancy_real t24 = f_ext[31] - (0.66666*t22 + 0.5*(t15 - a_link4_z));
-    const fancy_real t25 = f_ext[32] - (0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y);
+    const fancy_real t23 = f_ext[30] - (k_neg_I_link5_xx_I_yy*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + k_I_link5_zz*(w_link5_y*w_link5_z));
+    const fancy_real t24 = f_ext[31] - (k_neg_I_link5_xx_I_yy_I_zz*t22 + 0.5*(t15 - a_link4_z));
+    const fancy_real t25 = f_ext[32] - (k_I_link5_zz*wd_link5_z - k_neg_I_link5_xx_I_yy*t21 + 0.5*a_link5_y);
     tau[4] = -t25;
     const fancy_real t26 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
     const fancy_real t27 = f_ext[34] - 0.5*(wd_link5_z - t21);
@@ -1125,16 +1180,16 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     const fancy_real t32 = f_ext[29] - (2.0*a_link4_z - 1.5*t15) + (f_ext[35] + 0.5*(wd_link5_y + t22));
     tau[3] = -t32;
     /* -- backward pass, link link4 */
-    tau[2] = -(f_ext[20] - (2.0037399999999996*qdd[2] - 1.3345799999999997*t11 + 0.5*a_link3_y) + (f_ext[25] + 1.5*t18 + (t28 + (s_jE*t23 + c_jE*t24)) - (t32 - q[3]*t30)));
+    tau[2] = -(f_ext[20] - (k_I_link3_zz_etc*qdd[2] - k_I_link3_xx_etc*t11 + 0.5*a_link3_y) + (f_ext[25] + 1.5*t18 + (t28 + (s_jE*t23 + c_jE*t24)) - (t32 - q[3]*t30)));
     /* -- backward pass, link link3 */
     const fancy_real t33 = c_jC*(f_ext[21] + 0.5*t12 + t30) - s_jC*(f_ext[22] - 0.5*t14 - t32);
-    const fancy_real t34 = s_jC*(f_ext[18] + (1.3345799999999997*t6 + 2.0037399999999996*t5) + (f_ext[24] - 1.5*t19 - (t29 - (c_jE*t23 - s_jE*t24)) - q[3]*t31));
-    const fancy_real t35 = t33 + (t34 + c_jC*(f_ext[19] - (0.66916*t7 + 0.5*t9) - (t31 + (f_ext[26] + t25))));
+    const fancy_real t34 = s_jC*(f_ext[18] + (k_I_link3_xx_etc*t6 + k_I_link3_zz_etc*t5) + (f_ext[24] - 1.5*t19 - (t29 - (c_jE*t23 - s_jE*t24)) - q[3]*t31));
+    const fancy_real t35 = t33 + (t34 + c_jC*(f_ext[19] - (k_I_link3_xx_etc_2*t7 + 0.5*t9) - (t31 + (f_ext[26] + t25))));
     const fancy_real t36 = f_ext[17] - (2.0*a_link2_z - 1.5*t2) + (f_ext[23] + 0.5*t16 + t31);
     tau[1] = -t36;
     /* -- backward pass, link link2 */
     const fancy_real t37 = f_ext[13] + 1.5*t3 + t35 - (p->ll*t36 - q[1]*(f_ext[15] + (2.0*t3 + 1.5*qdd[0]) + t33));
-    tau[0] = -(f_ext[8] - (2.00624*qdd[0] - 0.5*(p->m1*t1)) - t37);
+    tau[0] = -(f_ext[8] - (k_I_link1_zz_etc*qdd[0] - 0.5*(p->m1*t1)) - t37);
 }
 
 /* Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
@@ -1190,9 +1245,9 @@ int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real
     /* -- body force, link link5 */
     const fancy_real t18 = t17*w_link5_y;
     const fancy_real t19 = t17*w_link5_z;
-    const fancy_real t20 = f_ext[30] - (0.33208*(t6*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
-    const fancy_real t21 = f_ext[31] - (0.66666*t19 + 0.5*(t11 + t14));
-    const fancy_real t22 = f_ext[32] + (0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y);
+    const fancy_real t20 = f_ext[30] - (k_neg_I_link5_xx_I_yy*(t6*c_jE - qd[4]*w_link5_y) + k_I_link5_zz*(w_link5_y*w_link5_z));
+    const fancy_real t21 = f_ext[31] - (k_neg_I_link5_xx_I_yy_I_zz*t19 + 0.5*(t11 + t14));
+    const fancy_real t22 = f_ext[32] + (k_I_link5_zz*wd_link3_y + k_neg_I_link5_xx_I_yy*t18 - 0.5*a_link5_y);
     const fancy_real t23 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
     const fancy_real t24 = f_ext[34] + 0.5*(wd_link3_y + t18);
     /* -- backward pass, link link5 */
@@ -1203,8 +1258,8 @@ int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real
     const fancy_real t29 = f_ext[29] + (2.0*t14 + 1.5*t11) + (f_ext[35] + 0.5*(wd_link5_y + t19));
     /* -- backward pass, link link3 */
     const fancy_real t30 = c_jC*(f_ext[21] + 0.5*t10 + t27) - s_jC*(f_ext[22] - 0.5*t9 - t29);
-    const fancy_real t31 = s_jC*(f_ext[18] + 3.3383199999999995*t6 + (f_ext[24] - 1.5*t16 - (t26 - (c_jE*t20 - s_jE*t21)) - q[3]*t28));
-    const fancy_real t32 = t30 + (t31 + c_jC*(f_ext[19] - (0.66916*wd_link3_y + 0.5*t7) - (t28 + (f_ext[26] + t22))));
+    const fancy_real t31 = s_jC*(f_ext[18] + k_I_link3_xx_etc_3*t6 + (f_ext[24] - 1.5*t16 - (t26 - (c_jE*t20 - s_jE*t21)) - q[3]*t28));
+    const fancy_real t32 = t30 + (t31 + c_jC*(f_ext[19] - (k_I_link3_xx_etc_2*wd_link3_y + 0.5*t7) - (t28 + (f_ext[26] + t22))));
     const fancy_real t33 = f_ext[17] + (2.0*t3 + 1.5*t2) + (f_ext[23] + 0.5*t12 + t28);
     /* -- backward pass, link link2 */
     const fancy_real t34 = f_ext[8] + 0.5*(p->m1*t1) - (f_ext[13] + 1.5*t4 + t32 - (p->ll*t33 - q[1]*(f_ext[15] + 2.0*t4 + t30)));
@@ -1225,54 +1280,54 @@ int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real
     const fancy_real t47 = s_jE + q[3]*s_jE;
     const fancy_real t48 = t36 + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t49 = s_jC*(1.3345799999999997 - (0.33208*t35 + (t36 + (t36 - (t43 - 2.0))))) + c_jC*t46;
-    const fancy_real t50 = s_jC*t46 + c_jC*(0.33458 - (t41 + (t41 + 2.0*(t40 - t42))));
+    const fancy_real t49 = s_jC*(k_I_link3_xx_etc - (k_neg_I_link5_xx_I_yy*t35 + (t36 + (t36 - (t43 - 2.0))))) + c_jC*t46;
+    const fancy_real t50 = s_jC*t46 + c_jC*(k_I_link5_zz - (t41 + (t41 + 2.0*(t40 - t42))));
     const fancy_real t51 = c_jC*t48 - s_jC*(-t39 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real t52 = s_jC*t49 + c_jC*t50 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t51 + q[1]*(t37 + 3.5))) + 2.00624;
+    const fancy_real t52 = s_jC*t49 + c_jC*t50 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t51 + q[1]*(t37 + 3.5))) + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link3 */
     const fancy_real t53 = s_jC*t48 - c_jC*t44;
-    const fancy_real t54 = s_jC*(0.33208*(c_jE*s_jE) + t37) - 0.5*(c_jC*t47) + t53 + q[1]*t53;
+    const fancy_real t54 = s_jC*(k_neg_I_link5_xx_I_yy*(c_jE*s_jE) + t37) - 0.5*(c_jC*t47) + t53 + q[1]*t53;
     /* -- joint-space inertia, link link4 */
     const fancy_real t55 = t38 - 2.0;
     const fancy_real t56 = c_jC*s_jE;
     const fancy_real t57 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t58 = 0.5*t56 + (0.5*(s_jC*(c_jE + t45)) - c_jC*(t38 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t56);
+    const fancy_real t58 = 0.5*t56 + (0.5*(s_jC*(c_jE + t45)) - c_jC*(t38 - k_I_link5_zz)) + 0.5*(p->ll*c_jE + q[1]*t56);
     /* -- L^T L factorisation */
-    const fancy_real t59 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t43) - 0.7472054516109748*(t47*t47) - 0.4999999999999999*(t55*t55);
+    const fancy_real t59 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy*(s_jE*s_jE) - t43) - k_I_link5_zz_etc_3*(t47*t47) - k_m_link4_etc*(t55*t55);
     pivot[2] = t59;
     const fancy_real t60 = sqrt(t59);
     const fancy_real t61 = 1.0/t60;
-    const fancy_real t62 = (t54 + 1.4944109032219497*(t47*t58) + 0.4999999999999999*(t55*t57))*t61;
+    const fancy_real t62 = (t54 + k_I_link5_zz_etc_2*(t47*t58) + k_m_link4_etc*(t55*t57))*t61;
     const fancy_real t63 = c_jE*t47*t61;
-    const fancy_real t64 = 4.0 - 0.7472054516109748*t35 - 0.5583159869171609*(t63*t63);
+    const fancy_real t64 = 4.0 - k_I_link5_zz_etc_3*t35 - k_I_link5_zz_etc_4*(t63*t63);
     pivot[3] = t64;
     const fancy_real t65 = sqrt(t64);
     const fancy_real t66 = 1.0/t65;
-    const fancy_real t67 = (t51 + 4.0*p->ll - 1.4944109032219497*(c_jE*t58) - 0.7472054516109748*(t62*t63))*t66;
-    const fancy_real t68 = t52 - 2.9888218064438994*(t58*t58) - 0.4999999999999999*(t57*t57) - t62*t62 - t67*t67;
+    const fancy_real t67 = (t51 + 4.0*p->ll - k_I_link5_zz_etc_2*(c_jE*t58) - k_I_link5_zz_etc_3*(t62*t63))*t66;
+    const fancy_real t68 = t52 - k_I_link5_zz_etc*(t58*t58) - k_m_link4_etc*(t57*t57) - t62*t62 - t67*t67;
     pivot[4] = t68;
     const fancy_real t69 = sqrt(t68);
     const fancy_real t70 = 1.0/t69;
     /* -- outputs */
-    const fancy_real t71 = tau[2] + (f_ext[20] + (1.3345799999999997*t9 - 0.5*a_link3_y) + (f_ext[25] + 1.5*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q[3]*t27)));
+    const fancy_real t71 = tau[2] + (f_ext[20] + (k_I_link3_xx_etc*t9 - 0.5*a_link3_y) + (f_ext[25] + 1.5*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q[3]*t27)));
     const fancy_real t72 = tau[3] + t29;
     const fancy_real t73 = tau[4] + t22;
     /* -- L^T L solve */
-    const fancy_real t74 = t61*(t71 + 1.4944109032219497*(t47*t73) - 0.4999999999999999*(t55*t72));
-    const fancy_real t75 = t66*(tau[1] + t33 - 1.4944109032219497*(c_jE*t73) - 0.7472054516109748*(t63*t74));
-    const fancy_real t76 = t70*(tau[0] + t34 - 2.9888218064438994*(t58*t73) + 0.4999999999999999*(t57*t72) - t62*t74 - t67*t75);
+    const fancy_real t74 = t61*(t71 + k_I_link5_zz_etc_2*(t47*t73) - k_m_link4_etc*(t55*t72));
+    const fancy_real t75 = t66*(tau[1] + t33 - k_I_link5_zz_etc_2*(c_jE*t73) - k_I_link5_zz_etc_3*(t63*t74));
+    const fancy_real t76 = t70*(tau[0] + t34 - k_I_link5_zz_etc*(t58*t73) + k_m_link4_etc*(t57*t72) - t62*t74 - t67*t75);
     const fancy_real t77 = t70*t76;
     qdd[0] = t77;
     const fancy_real t78 = t66*(t75 - t67*t77);
     qdd[1] = t78;
-    const fancy_real t79 = t61*(t74 - t62*t77 - 0.7472054516109748*(t63*t78));
+    const fancy_real t79 = t61*(t74 - t62*t77 - k_I_link5_zz_etc_3*(t63*t78));
     qdd[2] = t79;
-    qdd[3] = 0.4999999999999999*(t72 + t57*t77 - t55*t79);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t73 - t58*t77) - 0.8644104647740996*(c_jE*t78) + 0.8644104647740996*(t47*t79));
+    qdd[3] = k_m_link4_etc*(t72 + t57*t77 - t55*t79);
+    qdd[4] = k_inv_sqrt_I_link5_zz*(k_inv_sqrt_I_link5_zz*(t73 - t58*t77) - k_inv_sqrt_I_link5_zz_c_link1_x*(c_jE*t78) + k_inv_sqrt_I_link5_zz_c_link1_x*(t47*t79));
     /* -- outputs */
-    pivot[0] = 0.33458;
+    pivot[0] = k_I_link5_zz;
     pivot[1] = 2.0;
     /* -- status: the first pivot that is not positive */
     if (!(pivot[0] > 0.0)) return 5;

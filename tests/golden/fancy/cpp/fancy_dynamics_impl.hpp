@@ -183,6 +183,61 @@ inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
     }
 }
 
+// The model's constants, each once, named after where it comes from: m_L is link L's mass,
+// c_L_x its centre of mass, I_L_xx its inertia about its origin, tr_L_x and rot_L_xy the
+// origin and rotation of its joint frame in its parent (tr_F_x, rot_F_xy: frame F's in its
+// link); a constant folded from several gives their expression.
+// folded from I_link1_zz, I_link2_yy, I_link3_yy and 3 more
+inline constexpr double k_I_link1_zz_etc = 2.00624;
+// folded from I_link3_xx, I_link4_xx, I_link5_yy and 4 more
+inline constexpr double k_I_link3_xx_etc = 1.3345799999999997;
+// I_link3_zz + I_link4_yy + I_link5_yy + m_link5 * tr_link5_z * tr_link5_z
+inline constexpr double k_I_link3_zz_etc = 2.0037399999999996;
+// folded from I_link3_xx, I_link4_xx, I_link5_yy and 6 more
+inline constexpr double k_I_link3_xx_etc_2 = 0.66916;
+inline constexpr double k_neg_I_link5_xx_I_yy = 0.33208;  // -(I_link5_xx - I_link5_yy)
+inline constexpr double k_I_link5_zz = 0.33458;  // zz of link link5's inertia about its origin
+// -(I_link5_xx - I_link5_yy - I_link5_zz)
+inline constexpr double k_neg_I_link5_xx_I_yy_I_zz = 0.66666;
+// folded from I_link3_xx, I_link4_xx, I_link5_yy and 6 more
+inline constexpr double k_I_link3_xx_etc_3 = 3.3383199999999995;
+inline constexpr double k_inv_sqrt_I_link5_zz = 1.728820929548199;  // 1 / sqrt(I_link5_zz)
+// 1 / sqrt(I_link5_zz) * c_link1_x
+inline constexpr double k_inv_sqrt_I_link5_zz_c_link1_x = 0.8644104647740996;
+// 1 / sqrt(I_link5_zz) * (1 / sqrt(I_link5_zz))
+inline constexpr double k_I_link5_zz_etc = 2.9888218064438994;
+// 1 / sqrt(I_link5_zz) * c_link1_x * (1 / sqrt(I_link5_zz))
+inline constexpr double k_I_link5_zz_etc_2 = 1.4944109032219497;
+// 1 / sqrt(I_link5_zz) * c_link1_x * 1 / sqrt(I_link5_zz) * c_link1_x
+inline constexpr double k_I_link5_zz_etc_3 = 0.7472054516109748;
+// 1 / sqrt(m_link4 + m_link5)
+inline constexpr double k_inv_sqrt_m_link4_m_link5 = 0.7071067811865475;
+// 1 / sqrt(m_link4 + m_link5) * (1 / sqrt(m_link4 + m_link5))
+inline constexpr double k_m_link4_etc = 0.4999999999999999;
+// folded from I_link5_zz, c_link1_x
+inline constexpr double k_I_link5_zz_etc_4 = 0.5583159869171609;
+inline constexpr double k_sqrt_m_link4_m_link5 = 1.4142135623730951;  // sqrt(m_link4 + m_link5)
+inline constexpr double k_sqrt_I_link5_zz = 0.5784289066082365;  // sqrt(I_link5_zz)
+// folded from m_link4, m_link5, I_link5_zz and 1 more
+inline constexpr double k_m_link4_etc_2 = 0.37360272580548737;
+// folded from I_link5_zz, c_link1_x
+inline constexpr double k_I_link5_zz_etc_5 = 0.6458922117087837;
+// folded from m_link4, m_link5, I_link5_zz and 1 more
+inline constexpr double k_m_link4_etc_3 = 0.2791579934585804;
+inline constexpr double k_m_link4_etc_4 = 0.2499999999999999;  // folded from m_link4, m_link5
+// folded from m_link4, m_link5, I_link5_zz and 1 more
+inline constexpr double k_m_link4_etc_5 = 0.13957899672929017;
+// folded from I_link5_zz, c_link1_x
+inline constexpr double k_I_link5_zz_etc_6 = 1.2917844234175675;
+// folded from I_link5_zz, m_link4, m_link5
+inline constexpr double k_I_link5_zz_etc_7 = 0.8644104647740993;
+// folded from I_link5_zz, m_link4, m_link5 and 1 more
+inline constexpr double k_I_link5_zz_etc_8 = 0.6458922117087836;
+// folded from I_link5_zz, c_link1_x, m_link4 and 1 more
+inline constexpr double k_I_link5_zz_etc_9 = 0.7472054516109747;
+// folded from I_link5_zz, c_link1_x
+inline constexpr double k_I_link5_zz_etc_10 = 2.2332639476686436;
+
 // Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
 void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau)
@@ -246,9 +301,9 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar t22 = t20*w_link5_z;
     const Scalar t23 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const Scalar t24 = wd_link5_z - t21;
-    const Scalar n_link5_x = Scalar(0.33208)*(t6*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
-    const Scalar n_link5_y = Scalar(0.66666)*t22 + Scalar(0.5)*(t15 - a_link4_z);
-    const Scalar n_link5_z = Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y;
+    const Scalar n_link5_x = Scalar(k_neg_I_link5_xx_I_yy)*(t6*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(k_I_link5_zz)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_y = Scalar(k_neg_I_link5_xx_I_yy_I_zz)*t22 + Scalar(0.5)*(t15 - a_link4_z);
+    const Scalar n_link5_z = Scalar(k_I_link5_zz)*wd_link5_z - Scalar(k_neg_I_link5_xx_I_yy)*t21 + Scalar(0.5)*a_link5_y;
     tau(4) = n_link5_z;
     // -- backward pass, link link5
     const Scalar t25 = Scalar(0.5)*(c_jE*t23 + s_jE*t24);
@@ -260,15 +315,15 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar n_link4_x = Scalar(1.5)*t19 + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
     // -- backward pass, link link4
     const Scalar f_link3_y = Scalar(0.5)*t14 - f_link4_z;
-    const Scalar n_link3_y = Scalar(0.66916)*t7 + Scalar(0.5)*t9 - (n_link5_z - t28);
-    tau(2) = Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*t11 + Scalar(0.5)*a_link3_y - (Scalar(1.5)*t18 + (t25 - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q(3)*t27));
+    const Scalar n_link3_y = Scalar(k_I_link3_xx_etc_2)*t7 + Scalar(0.5)*t9 - (n_link5_z - t28);
+    tau(2) = Scalar(k_I_link3_zz_etc)*qdd(2) - Scalar(k_I_link3_xx_etc)*t11 + Scalar(0.5)*a_link3_y - (Scalar(1.5)*t18 + (t25 - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q(3)*t27));
     // -- backward pass, link link3
     const Scalar t29 = c_jC*(Scalar(0.5)*t12 + t27) + s_jC*f_link3_y;
     const Scalar f_link2_z = Scalar(2.0)*a_link2_z - Scalar(1.5)*t2 - (Scalar(0.5)*t16 + t28);
     tau(1) = f_link2_z;
-    const Scalar t30 = Scalar(1.5)*t3 + (t29 + (s_jC*(Scalar(1.3345799999999997)*t6 + Scalar(2.0037399999999996)*t5 - (n_link4_x + q(3)*t28)) - c_jC*n_link3_y));
+    const Scalar t30 = Scalar(1.5)*t3 + (t29 + (s_jC*(Scalar(k_I_link3_xx_etc)*t6 + Scalar(k_I_link3_zz_etc)*t5 - (n_link4_x + q(3)*t28)) - c_jC*n_link3_y));
     // -- backward pass, link link2
-    tau(0) = Scalar(2.00624)*qdd(0) - Scalar(0.5)*(p.m1*t1) + (t30 + (p.ll*f_link2_z + q(1)*(Scalar(2.0)*t3 + Scalar(1.5)*qdd(0) + t29)));
+    tau(0) = Scalar(k_I_link1_zz_etc)*qdd(0) - Scalar(0.5)*(p.m1*t1) + (t30 + (p.ll*f_link2_z + q(1)*(Scalar(2.0)*t3 + Scalar(1.5)*qdd(0) + t29)));
 }
 
 // Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
@@ -372,9 +427,9 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
     const Scalar t18 = t16*w_link5_z;
     const Scalar t19 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const Scalar t20 = wd_link3_y + t17;
-    const Scalar n_link5_x = Scalar(0.33208)*(t5*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
-    const Scalar n_link5_y = Scalar(0.66666)*t18 + Scalar(0.5)*(t10 + t13);
-    const Scalar t21 = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t17 - Scalar(0.5)*a_link5_y;
+    const Scalar n_link5_x = Scalar(k_neg_I_link5_xx_I_yy)*(t5*c_jE - qd(4)*w_link5_y) + Scalar(k_I_link5_zz)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_y = Scalar(k_neg_I_link5_xx_I_yy_I_zz)*t18 + Scalar(0.5)*(t10 + t13);
+    const Scalar t21 = Scalar(k_I_link5_zz)*wd_link3_y + Scalar(k_neg_I_link5_xx_I_yy)*t17 - Scalar(0.5)*a_link5_y;
     c(4) = -t21;
     // -- backward pass, link link5
     const Scalar t22 = Scalar(0.5)*(c_jE*t19 - s_jE*t20);
@@ -386,13 +441,13 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
     const Scalar n_link4_x = Scalar(1.5)*t15 + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
     // -- backward pass, link link4
     const Scalar f_link3_y = Scalar(0.5)*t8 + t26;
-    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y + Scalar(0.5)*t6 + (t21 + t25);
-    c(2) = -(Scalar(1.3345799999999997)*t8 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t14 + (t22 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t26 - q(3)*t24)));
+    const Scalar n_link3_y = Scalar(k_I_link3_xx_etc_2)*wd_link3_y + Scalar(0.5)*t6 + (t21 + t25);
+    c(2) = -(Scalar(k_I_link3_xx_etc)*t8 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t14 + (t22 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t26 - q(3)*t24)));
     // -- backward pass, link link3
     const Scalar t27 = c_jC*(Scalar(0.5)*t9 + t24) + s_jC*f_link3_y;
     const Scalar t28 = Scalar(2.0)*t2 + Scalar(1.5)*t1 + (Scalar(0.5)*t11 + t25);
     c(1) = -t28;
-    const Scalar t29 = Scalar(1.5)*t3 + (t27 + (s_jC*(Scalar(3.3383199999999995)*t5 - (n_link4_x + q(3)*t25)) - c_jC*n_link3_y));
+    const Scalar t29 = Scalar(1.5)*t3 + (t27 + (s_jC*(Scalar(k_I_link3_xx_etc_3)*t5 - (n_link4_x + q(3)*t25)) - c_jC*n_link3_y));
     // -- backward pass, link link2
     c(0) = t29 - (p.ll*t28 - q(1)*(Scalar(2.0)*t3 + t27));
 }
@@ -429,23 +484,23 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     const Scalar t11 = s_jE + q(3)*s_jE;
     const Scalar t12 = -t4 - Scalar(1.5);
     const Scalar t13 = t1 + Scalar(2.5);
-    M(2, 2) = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t8);
+    M(2, 2) = Scalar(k_I_link3_zz_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*(s_jE*s_jE) - t8);
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar t14 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*(c_jE*c_jE) + (t1 + (t1 - (t8 - Scalar(2.0))))))*s_jC + t10*c_jC;
-    const Scalar t15 = t10*s_jC + (Scalar(0.33458) - (t6 + (t6 + Scalar(2.0)*(t5 - t7))))*c_jC;
+    const Scalar t14 = (Scalar(k_I_link3_xx_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*(c_jE*c_jE) + (t1 + (t1 - (t8 - Scalar(2.0))))))*s_jC + t10*c_jC;
+    const Scalar t15 = t10*s_jC + (Scalar(k_I_link5_zz) - (t6 + (t6 + Scalar(2.0)*(t5 - t7))))*c_jC;
     const Scalar t16 = t13*c_jC - t12*s_jC;
     const Scalar t17 = t13*s_jC + t12*c_jC;
     // -- composite inertia, link link2
-    const Scalar t18 = (Scalar(0.33208)*(c_jE*s_jE) + t2)*s_jC - Scalar(0.5)*(t11*c_jC) + t17 + q(1)*t17;
+    const Scalar t18 = (Scalar(k_neg_I_link5_xx_I_yy)*(c_jE*s_jE) + t2)*s_jC - Scalar(0.5)*(t11*c_jC) + t17 + q(1)*t17;
     M(0, 2) = t18;
     M(2, 0) = t18;
     const Scalar t19 = t16 + Scalar(4.0)*p.ll;
     M(0, 1) = t19;
     M(1, 0) = t19;
-    M(0, 0) = s_jC*t14 + c_jC*t15 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t16 + q(1)*(t2 + Scalar(3.5)))) + Scalar(2.00624);
+    M(0, 0) = s_jC*t14 + c_jC*t15 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t16 + q(1)*(t2 + Scalar(3.5)))) + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
     const Scalar t20 = t3 - Scalar(2.0);
     M(2, 3) = t20;
@@ -458,7 +513,7 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     const Scalar t23 = -(Scalar(0.5)*t11);
     M(2, 4) = t23;
     M(4, 2) = t23;
-    const Scalar t24 = Scalar(0.5)*t21 + (Scalar(0.5)*(s_jC*(c_jE + t9)) - c_jC*(t3 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t21);
+    const Scalar t24 = Scalar(0.5)*t21 + (Scalar(0.5)*(s_jC*(c_jE + t9)) - c_jC*(t3 - Scalar(k_I_link5_zz))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t21);
     M(0, 4) = t24;
     M(4, 0) = t24;
     // -- outputs
@@ -470,7 +525,7 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     M(3, 3) = Scalar(2.0);
     M(3, 4) = Scalar(0.0);
     M(4, 3) = Scalar(0.0);
-    M(4, 4) = Scalar(0.33458);
+    M(4, 4) = Scalar(k_I_link5_zz);
 }
 
 // L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
@@ -510,41 +565,41 @@ int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar t15 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0))))))*s_jC + t11*c_jC;
-    const Scalar t16 = t11*s_jC + (Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))))*c_jC;
+    const Scalar t15 = (Scalar(k_I_link3_xx_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*t1 + (t2 + (t2 - (t9 - Scalar(2.0))))))*s_jC + t11*c_jC;
+    const Scalar t16 = t11*s_jC + (Scalar(k_I_link5_zz) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))))*c_jC;
     const Scalar t17 = t14*c_jC - t13*s_jC;
     const Scalar t18 = t14*s_jC + t13*c_jC;
     // -- composite inertia, link link2
-    const Scalar t19 = (Scalar(0.33208)*(c_jE*s_jE) + t3)*s_jC - Scalar(0.5)*(t12*c_jC) + t18 + q(1)*t18;
-    const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar t19 = (Scalar(k_neg_I_link5_xx_I_yy)*(c_jE*s_jE) + t3)*s_jC - Scalar(0.5)*(t12*c_jC) + t18 + q(1)*t18;
+    const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
     const Scalar t21 = t4 - Scalar(2.0);
     const Scalar t22 = s_jE*c_jC;
     const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
+    const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(k_I_link5_zz))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
     // -- L^T L factorisation
-    L(4, 0) = Scalar(1.728820929548199)*t24;
-    L(4, 1) = Scalar(0.8644104647740996)*c_jE;
-    L(4, 2) = -(Scalar(0.8644104647740996)*t12);
-    L(3, 0) = -(Scalar(0.7071067811865475)*t23);
-    L(3, 2) = Scalar(0.7071067811865475)*t21;
-    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21);
+    L(4, 0) = Scalar(k_inv_sqrt_I_link5_zz)*t24;
+    L(4, 1) = Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*c_jE;
+    L(4, 2) = -(Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*t12);
+    L(3, 0) = -(Scalar(k_inv_sqrt_m_link4_m_link5)*t23);
+    L(3, 2) = Scalar(k_inv_sqrt_m_link4_m_link5)*t21;
+    const Scalar t25 = Scalar(k_I_link3_zz_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*(s_jE*s_jE) - t9) - Scalar(k_I_link5_zz_etc_3)*(t12*t12) - Scalar(k_m_link4_etc)*(t21*t21);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
     L(2, 2) = t26;
     const Scalar t27 = Scalar(1.0)/t26;
-    const Scalar t28 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t27;
+    const Scalar t28 = (t19 + Scalar(k_I_link5_zz_etc_2)*(t12*t24) + Scalar(k_m_link4_etc)*(t21*t23))*t27;
     L(2, 0) = t28;
     const Scalar t29 = c_jE*t12*t27;
-    L(2, 1) = Scalar(0.7472054516109748)*t29;
-    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t29*t29);
+    L(2, 1) = Scalar(k_I_link5_zz_etc_3)*t29;
+    const Scalar t30 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3)*t1 - Scalar(k_I_link5_zz_etc_4)*(t29*t29);
     pivot[3] = t30;
     const Scalar t31 = sqrt(t30);
     L(1, 1) = t31;
-    const Scalar t32 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t28*t29))*(Scalar(1.0)/t31);
+    const Scalar t32 = (t17 + Scalar(4.0)*p.ll - Scalar(k_I_link5_zz_etc_2)*(c_jE*t24) - Scalar(k_I_link5_zz_etc_3)*(t28*t29))*(Scalar(1.0)/t31);
     L(1, 0) = t32;
-    const Scalar t33 = t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t28*t28 - t32*t32;
+    const Scalar t33 = t20 - Scalar(k_I_link5_zz_etc)*(t24*t24) - Scalar(k_m_link4_etc)*(t23*t23) - t28*t28 - t32*t32;
     pivot[4] = t33;
     L(0, 0) = sqrt(t33);
     // -- outputs
@@ -558,11 +613,11 @@ int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p
     L(2, 3) = Scalar(0.0);
     L(2, 4) = Scalar(0.0);
     L(3, 1) = Scalar(0.0);
-    L(3, 3) = Scalar(1.4142135623730951);
+    L(3, 3) = Scalar(k_sqrt_m_link4_m_link5);
     L(3, 4) = Scalar(0.0);
     L(4, 3) = Scalar(0.0);
-    L(4, 4) = Scalar(0.5784289066082365);
-    pivot[0] = Scalar(0.33458);
+    L(4, 4) = Scalar(k_sqrt_I_link5_zz);
+    pivot[0] = Scalar(k_I_link5_zz);
     pivot[1] = Scalar(2.0);
     // -- status: the first pivot that is not positive
     if (!(pivot[0] > Scalar(0))) return 5;
@@ -610,44 +665,44 @@ int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar t15 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*t1 + (t2 + (t2 - (t9 - Scalar(2.0))))))*s_jC + t11*c_jC;
-    const Scalar t16 = t11*s_jC + (Scalar(0.33458) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))))*c_jC;
+    const Scalar t15 = (Scalar(k_I_link3_xx_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*t1 + (t2 + (t2 - (t9 - Scalar(2.0))))))*s_jC + t11*c_jC;
+    const Scalar t16 = t11*s_jC + (Scalar(k_I_link5_zz) - (t7 + (t7 + Scalar(2.0)*(t6 - t8))))*c_jC;
     const Scalar t17 = t14*c_jC - t13*s_jC;
     const Scalar t18 = t14*s_jC + t13*c_jC;
     // -- composite inertia, link link2
-    const Scalar t19 = (Scalar(0.33208)*(c_jE*s_jE) + t3)*s_jC - Scalar(0.5)*(t12*c_jC) + t18 + q(1)*t18;
-    const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar t19 = (Scalar(k_neg_I_link5_xx_I_yy)*(c_jE*s_jE) + t3)*s_jC - Scalar(0.5)*(t12*c_jC) + t18 + q(1)*t18;
+    const Scalar t20 = s_jC*t15 + c_jC*t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t17 + q(1)*(t3 + Scalar(3.5)))) + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
     const Scalar t21 = t4 - Scalar(2.0);
     const Scalar t22 = s_jE*c_jC;
     const Scalar t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
+    const Scalar t24 = Scalar(0.5)*t22 + (Scalar(0.5)*(s_jC*(c_jE + t10)) - c_jC*(t4 - Scalar(k_I_link5_zz))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t22);
     // -- L^T L factorisation
-    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t9) - Scalar(0.7472054516109748)*(t12*t12) - Scalar(0.4999999999999999)*(t21*t21);
+    const Scalar t25 = Scalar(k_I_link3_zz_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*(s_jE*s_jE) - t9) - Scalar(k_I_link5_zz_etc_3)*(t12*t12) - Scalar(k_m_link4_etc)*(t21*t21);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
     const Scalar t27 = Scalar(1.0)/t26;
-    const Scalar t28 = (t19 + Scalar(1.4944109032219497)*(t12*t24) + Scalar(0.4999999999999999)*(t21*t23))*t27;
+    const Scalar t28 = (t19 + Scalar(k_I_link5_zz_etc_2)*(t12*t24) + Scalar(k_m_link4_etc)*(t21*t23))*t27;
     const Scalar t29 = c_jE*t12*t27;
-    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748)*t1 - Scalar(0.5583159869171609)*(t29*t29);
+    const Scalar t30 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3)*t1 - Scalar(k_I_link5_zz_etc_4)*(t29*t29);
     pivot[3] = t30;
     const Scalar t31 = sqrt(t30);
     const Scalar t32 = Scalar(1.0)/t31;
-    const Scalar t33 = (t17 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t24) - Scalar(0.7472054516109748)*(t28*t29))*t32;
-    const Scalar t34 = t20 - Scalar(2.9888218064438994)*(t24*t24) - Scalar(0.4999999999999999)*(t23*t23) - t28*t28 - t33*t33;
+    const Scalar t33 = (t17 + Scalar(4.0)*p.ll - Scalar(k_I_link5_zz_etc_2)*(c_jE*t24) - Scalar(k_I_link5_zz_etc_3)*(t28*t29))*t32;
+    const Scalar t34 = t20 - Scalar(k_I_link5_zz_etc)*(t24*t24) - Scalar(k_m_link4_etc)*(t23*t23) - t28*t28 - t33*t33;
     pivot[4] = t34;
     const Scalar t35 = sqrt(t34);
     const Scalar t36 = Scalar(1.0)/t35;
     // -- inverse from L
     const Scalar t37 = t32*(t33*t36);
-    const Scalar t38 = t27*(t28*t36 - Scalar(0.7472054516109748)*(t29*t37));
+    const Scalar t38 = t27*(t28*t36 - Scalar(k_I_link5_zz_etc_3)*(t29*t37));
     const Scalar t39 = t27*(t29*t32);
     const Scalar t40 = t23*t36 + t21*t38;
     const Scalar t41 = t21*t39;
     const Scalar t42 = t21*t27;
-    const Scalar t43 = Scalar(1.728820929548199)*(t24*t36) - Scalar(0.8644104647740996)*(c_jE*t37) + Scalar(0.8644104647740996)*(t12*t38);
-    const Scalar t44 = Scalar(0.8644104647740996)*(c_jE*t32) + Scalar(0.6458922117087837)*(t12*t39);
+    const Scalar t43 = Scalar(k_inv_sqrt_I_link5_zz)*(t24*t36) - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*(c_jE*t37) + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*(t12*t38);
+    const Scalar t44 = Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*(c_jE*t32) + Scalar(k_I_link5_zz_etc_5)*(t12*t39);
     const Scalar t45 = t12*t27;
     Minv(0, 0) = t36*t36;
     const Scalar t46 = -(t36*t37);
@@ -657,35 +712,35 @@ int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     const Scalar t47 = -(t36*t38);
     Minv(0, 2) = t47;
     Minv(2, 0) = t47;
-    const Scalar t48 = t37*t38 - Scalar(0.7472054516109748)*(t32*t39);
+    const Scalar t48 = t37*t38 - Scalar(k_I_link5_zz_etc_3)*(t32*t39);
     Minv(1, 2) = t48;
     Minv(2, 1) = t48;
-    Minv(2, 2) = t38*t38 + Scalar(0.5583159869171609)*(t39*t39) + t27*t27;
-    const Scalar t49 = Scalar(0.4999999999999999)*(t36*t40);
+    Minv(2, 2) = t38*t38 + Scalar(k_I_link5_zz_etc_4)*(t39*t39) + t27*t27;
+    const Scalar t49 = Scalar(k_m_link4_etc)*(t36*t40);
     Minv(0, 3) = t49;
     Minv(3, 0) = t49;
-    const Scalar t50 = -(Scalar(0.4999999999999999)*(t37*t40) - Scalar(0.37360272580548737)*(t32*t41));
+    const Scalar t50 = -(Scalar(k_m_link4_etc)*(t37*t40) - Scalar(k_m_link4_etc_2)*(t32*t41));
     Minv(1, 3) = t50;
     Minv(3, 1) = t50;
-    const Scalar t51 = -(Scalar(0.4999999999999999)*(t38*t40) + Scalar(0.2791579934585804)*(t39*t41) + Scalar(0.4999999999999999)*(t27*t42));
+    const Scalar t51 = -(Scalar(k_m_link4_etc)*(t38*t40) + Scalar(k_m_link4_etc_3)*(t39*t41) + Scalar(k_m_link4_etc)*(t27*t42));
     Minv(2, 3) = t51;
     Minv(3, 2) = t51;
-    Minv(3, 3) = Scalar(0.2499999999999999)*(t40*t40) + Scalar(0.13957899672929017)*(t41*t41) + Scalar(0.2499999999999999)*(t42*t42) + Scalar(0.4999999999999999);
-    const Scalar t52 = -(Scalar(1.728820929548199)*(t36*t43));
+    Minv(3, 3) = Scalar(k_m_link4_etc_4)*(t40*t40) + Scalar(k_m_link4_etc_5)*(t41*t41) + Scalar(k_m_link4_etc_4)*(t42*t42) + Scalar(k_m_link4_etc);
+    const Scalar t52 = -(Scalar(k_inv_sqrt_I_link5_zz)*(t36*t43));
     Minv(0, 4) = t52;
     Minv(4, 0) = t52;
-    const Scalar t53 = Scalar(1.728820929548199)*(t37*t43 - t32*t44);
+    const Scalar t53 = Scalar(k_inv_sqrt_I_link5_zz)*(t37*t43 - t32*t44);
     Minv(1, 4) = t53;
     Minv(4, 1) = t53;
-    const Scalar t54 = Scalar(1.728820929548199)*(t38*t43) + Scalar(1.2917844234175675)*(t39*t44) + Scalar(1.4944109032219497)*(t27*t45);
+    const Scalar t54 = Scalar(k_inv_sqrt_I_link5_zz)*(t38*t43) + Scalar(k_I_link5_zz_etc_6)*(t39*t44) + Scalar(k_I_link5_zz_etc_2)*(t27*t45);
     Minv(2, 4) = t54;
     Minv(4, 2) = t54;
-    const Scalar t55 = -(Scalar(0.8644104647740993)*(t40*t43) + Scalar(0.6458922117087836)*(t41*t44) + Scalar(0.7472054516109747)*(t42*t45));
+    const Scalar t55 = -(Scalar(k_I_link5_zz_etc_7)*(t40*t43) + Scalar(k_I_link5_zz_etc_8)*(t41*t44) + Scalar(k_I_link5_zz_etc_9)*(t42*t45));
     Minv(3, 4) = t55;
     Minv(4, 3) = t55;
-    Minv(4, 4) = Scalar(2.9888218064438994)*(t43*t43 + t44*t44) + Scalar(2.2332639476686436)*(t45*t45) + Scalar(2.9888218064438994);
+    Minv(4, 4) = Scalar(k_I_link5_zz_etc)*(t43*t43 + t44*t44) + Scalar(k_I_link5_zz_etc_10)*(t45*t45) + Scalar(k_I_link5_zz_etc);
     // -- outputs
-    pivot[0] = Scalar(0.33458);
+    pivot[0] = Scalar(k_I_link5_zz);
     pivot[1] = Scalar(2.0);
     // -- status: the first pivot that is not positive
     if (!(pivot[0] > Scalar(0))) return 5;
@@ -755,9 +810,9 @@ int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<S
     const Scalar t19 = t17*w_link5_z;
     const Scalar t20 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
     const Scalar t21 = wd_link3_y + t18;
-    const Scalar n_link5_x = Scalar(0.33208)*(t6*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
-    const Scalar n_link5_y = Scalar(0.66666)*t19 + Scalar(0.5)*(t11 + t14);
-    const Scalar t22 = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y;
+    const Scalar n_link5_x = Scalar(k_neg_I_link5_xx_I_yy)*(t6*c_jE - qd(4)*w_link5_y) + Scalar(k_I_link5_zz)*(w_link5_y*w_link5_z);
+    const Scalar n_link5_y = Scalar(k_neg_I_link5_xx_I_yy_I_zz)*t19 + Scalar(0.5)*(t11 + t14);
+    const Scalar t22 = Scalar(k_I_link5_zz)*wd_link3_y + Scalar(k_neg_I_link5_xx_I_yy)*t18 - Scalar(0.5)*a_link5_y;
     // -- backward pass, link link5
     const Scalar t23 = Scalar(0.5)*(c_jE*t20 - s_jE*t21);
     const Scalar t24 = Scalar(0.5)*(s_jE*t20 + c_jE*t21);
@@ -767,11 +822,11 @@ int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<S
     const Scalar n_link4_x = Scalar(1.5)*t16 + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
     // -- backward pass, link link4
     const Scalar f_link3_y = Scalar(0.5)*t9 + t27;
-    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y + Scalar(0.5)*t7 + (t22 + t26);
+    const Scalar n_link3_y = Scalar(k_I_link3_xx_etc_2)*wd_link3_y + Scalar(0.5)*t7 + (t22 + t26);
     // -- backward pass, link link3
     const Scalar t28 = c_jC*(Scalar(0.5)*t10 + t25) + s_jC*f_link3_y;
     const Scalar t29 = Scalar(2.0)*t3 + Scalar(1.5)*t2 + (Scalar(0.5)*t12 + t26);
-    const Scalar t30 = Scalar(1.5)*t4 + (t28 + (s_jC*(Scalar(3.3383199999999995)*t6 - (n_link4_x + q(3)*t26)) - c_jC*n_link3_y));
+    const Scalar t30 = Scalar(1.5)*t4 + (t28 + (s_jC*(Scalar(k_I_link3_xx_etc_3)*t6 - (n_link4_x + q(3)*t26)) - c_jC*n_link3_y));
     // -- composite inertia, link link5
     const Scalar t31 = c_jE*c_jE;
     const Scalar t32 = Scalar(0.5)*c_jE;
@@ -789,55 +844,55 @@ int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<S
     const Scalar t43 = s_jE + q(3)*s_jE;
     const Scalar t44 = t32 + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar t45 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t31 + (t32 + (t32 - (t39 - Scalar(2.0)))))) + c_jC*t42;
-    const Scalar t46 = s_jC*t42 + c_jC*(Scalar(0.33458) - (t37 + (t37 + Scalar(2.0)*(t36 - t38))));
+    const Scalar t45 = s_jC*(Scalar(k_I_link3_xx_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*t31 + (t32 + (t32 - (t39 - Scalar(2.0)))))) + c_jC*t42;
+    const Scalar t46 = s_jC*t42 + c_jC*(Scalar(k_I_link5_zz) - (t37 + (t37 + Scalar(2.0)*(t36 - t38))));
     const Scalar t47 = c_jC*t44 - s_jC*(-t35 - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar t48 = s_jC*t45 + c_jC*t46 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t47 + q(1)*(t33 + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar t48 = s_jC*t45 + c_jC*t46 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t47 + q(1)*(t33 + Scalar(3.5)))) + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link3
     const Scalar t49 = s_jC*t44 - c_jC*t40;
-    const Scalar t50 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t33) - Scalar(0.5)*(c_jC*t43) + t49 + q(1)*t49;
+    const Scalar t50 = s_jC*(Scalar(k_neg_I_link5_xx_I_yy)*(c_jE*s_jE) + t33) - Scalar(0.5)*(c_jC*t43) + t49 + q(1)*t49;
     // -- joint-space inertia, link link4
     const Scalar t51 = t34 - Scalar(2.0);
     const Scalar t52 = c_jC*s_jE;
     const Scalar t53 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t54 = Scalar(0.5)*t52 + (Scalar(0.5)*(s_jC*(c_jE + t41)) - c_jC*(t34 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t52);
+    const Scalar t54 = Scalar(0.5)*t52 + (Scalar(0.5)*(s_jC*(c_jE + t41)) - c_jC*(t34 - Scalar(k_I_link5_zz))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t52);
     // -- L^T L factorisation
-    const Scalar t55 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t39) - Scalar(0.7472054516109748)*(t43*t43) - Scalar(0.4999999999999999)*(t51*t51);
+    const Scalar t55 = Scalar(k_I_link3_zz_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*(s_jE*s_jE) - t39) - Scalar(k_I_link5_zz_etc_3)*(t43*t43) - Scalar(k_m_link4_etc)*(t51*t51);
     pivot[2] = t55;
     const Scalar t56 = sqrt(t55);
     const Scalar t57 = Scalar(1.0)/t56;
-    const Scalar t58 = (t50 + Scalar(1.4944109032219497)*(t43*t54) + Scalar(0.4999999999999999)*(t51*t53))*t57;
+    const Scalar t58 = (t50 + Scalar(k_I_link5_zz_etc_2)*(t43*t54) + Scalar(k_m_link4_etc)*(t51*t53))*t57;
     const Scalar t59 = c_jE*t43*t57;
-    const Scalar t60 = Scalar(4.0) - Scalar(0.7472054516109748)*t31 - Scalar(0.5583159869171609)*(t59*t59);
+    const Scalar t60 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3)*t31 - Scalar(k_I_link5_zz_etc_4)*(t59*t59);
     pivot[3] = t60;
     const Scalar t61 = sqrt(t60);
     const Scalar t62 = Scalar(1.0)/t61;
-    const Scalar t63 = (t47 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t54) - Scalar(0.7472054516109748)*(t58*t59))*t62;
-    const Scalar t64 = t48 - Scalar(2.9888218064438994)*(t54*t54) - Scalar(0.4999999999999999)*(t53*t53) - t58*t58 - t63*t63;
+    const Scalar t63 = (t47 + Scalar(4.0)*p.ll - Scalar(k_I_link5_zz_etc_2)*(c_jE*t54) - Scalar(k_I_link5_zz_etc_3)*(t58*t59))*t62;
+    const Scalar t64 = t48 - Scalar(k_I_link5_zz_etc)*(t54*t54) - Scalar(k_m_link4_etc)*(t53*t53) - t58*t58 - t63*t63;
     pivot[4] = t64;
     const Scalar t65 = sqrt(t64);
     const Scalar t66 = Scalar(1.0)/t65;
     // -- outputs
     const Scalar t67 = tau(0) + (Scalar(0.5)*(p.m1*t1) - (t30 - (p.ll*t29 - q(1)*(Scalar(2.0)*t4 + t28))));
-    const Scalar t68 = tau(2) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q(3)*t25)));
+    const Scalar t68 = tau(2) + (Scalar(k_I_link3_xx_etc)*t9 - Scalar(0.5)*a_link3_y + (Scalar(1.5)*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q(3)*t25)));
     const Scalar t69 = tau(3) + t27;
     const Scalar t70 = tau(4) + t22;
     // -- L^T L solve
-    const Scalar t71 = t57*(t68 + Scalar(1.4944109032219497)*(t43*t70) - Scalar(0.4999999999999999)*(t51*t69));
-    const Scalar t72 = t62*(tau(1) + t29 - Scalar(1.4944109032219497)*(c_jE*t70) - Scalar(0.7472054516109748)*(t59*t71));
-    const Scalar t73 = t66*(t67 - Scalar(2.9888218064438994)*(t54*t70) + Scalar(0.4999999999999999)*(t53*t69) - t58*t71 - t63*t72);
+    const Scalar t71 = t57*(t68 + Scalar(k_I_link5_zz_etc_2)*(t43*t70) - Scalar(k_m_link4_etc)*(t51*t69));
+    const Scalar t72 = t62*(tau(1) + t29 - Scalar(k_I_link5_zz_etc_2)*(c_jE*t70) - Scalar(k_I_link5_zz_etc_3)*(t59*t71));
+    const Scalar t73 = t66*(t67 - Scalar(k_I_link5_zz_etc)*(t54*t70) + Scalar(k_m_link4_etc)*(t53*t69) - t58*t71 - t63*t72);
     const Scalar t74 = t66*t73;
     qdd(0) = t74;
     const Scalar t75 = t62*(t72 - t63*t74);
     qdd(1) = t75;
-    const Scalar t76 = t57*(t71 - t58*t74 - Scalar(0.7472054516109748)*(t59*t75));
+    const Scalar t76 = t57*(t71 - t58*t74 - Scalar(k_I_link5_zz_etc_3)*(t59*t75));
     qdd(2) = t76;
-    qdd(3) = Scalar(0.4999999999999999)*(t69 + t53*t74 - t51*t76);
-    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t70 - t54*t74) - Scalar(0.8644104647740996)*(c_jE*t75) + Scalar(0.8644104647740996)*(t43*t76));
+    qdd(3) = Scalar(k_m_link4_etc)*(t69 + t53*t74 - t51*t76);
+    qdd(4) = Scalar(k_inv_sqrt_I_link5_zz)*(Scalar(k_inv_sqrt_I_link5_zz)*(t70 - t54*t74) - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*(c_jE*t75) + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*(t43*t76));
     // -- outputs
-    pivot[0] = Scalar(0.33458);
+    pivot[0] = Scalar(k_I_link5_zz);
     pivot[1] = Scalar(2.0);
     // -- status: the first pivot that is not positive
     if (!(pivot[0] > Scalar(0))) return 5;
@@ -1157,9 +1212,9 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     // -- body force, link link5
     const Scalar t21 = t20*w_link5_y;
     const Scalar t22 = t20*w_link5_z;
-    const Scalar t23 = f_ext(30) - (Scalar(0.33208)*(t6*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
-    const Scalar t24 = f_ext(31) - (Scalar(0.66666)*t22 + Scalar(0.5)*(t15 - a_link4_z));
-    const Scalar t25 = f_ext(32) - (Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y);
+    const Scalar t23 = f_ext(30) - (Scalar(k_neg_I_link5_xx_I_yy)*(t6*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(k_I_link5_zz)*(w_link5_y*w_link5_z));
+    const Scalar t24 = f_ext(31) - (Scalar(k_neg_I_link5_xx_I_yy_I_zz)*t22 + Scalar(0.5)*(t15 - a_link4_z));
+    const Scalar t25 = f_ext(32) - (Scalar(k_I_link5_zz)*wd_link5_z - Scalar(k_neg_I_link5_xx_I_yy)*t21 + Scalar(0.5)*a_link5_y);
     tau(4) = -t25;
     const Scalar t26 = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
     const Scalar t27 = f_ext(34) - Scalar(0.5)*(wd_link5_z - t21);
@@ -1171,16 +1226,16 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     const Scalar t32 = f_ext(29) - (Scalar(2.0)*a_link4_z - Scalar(1.5)*t15) + (f_ext(35) + Scalar(0.5)*(wd_link5_y + t22));
     tau(3) = -t32;
     // -- backward pass, link link4
-    tau(2) = -(f_ext(20) - (Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*t11 + Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t18 + (t28 + (s_jE*t23 + c_jE*t24)) - (t32 - q(3)*t30)));
+    tau(2) = -(f_ext(20) - (Scalar(k_I_link3_zz_etc)*qdd(2) - Scalar(k_I_link3_xx_etc)*t11 + Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t18 + (t28 + (s_jE*t23 + c_jE*t24)) - (t32 - q(3)*t30)));
     // -- backward pass, link link3
     const Scalar t33 = c_jC*(f_ext(21) + Scalar(0.5)*t12 + t30) - s_jC*(f_ext(22) - Scalar(0.5)*t14 - t32);
-    const Scalar t34 = s_jC*(f_ext(18) + (Scalar(1.3345799999999997)*t6 + Scalar(2.0037399999999996)*t5) + (f_ext(24) - Scalar(1.5)*t19 - (t29 - (c_jE*t23 - s_jE*t24)) - q(3)*t31));
-    const Scalar t35 = t33 + (t34 + c_jC*(f_ext(19) - (Scalar(0.66916)*t7 + Scalar(0.5)*t9) - (t31 + (f_ext(26) + t25))));
+    const Scalar t34 = s_jC*(f_ext(18) + (Scalar(k_I_link3_xx_etc)*t6 + Scalar(k_I_link3_zz_etc)*t5) + (f_ext(24) - Scalar(1.5)*t19 - (t29 - (c_jE*t23 - s_jE*t24)) - q(3)*t31));
+    const Scalar t35 = t33 + (t34 + c_jC*(f_ext(19) - (Scalar(k_I_link3_xx_etc_2)*t7 + Scalar(0.5)*t9) - (t31 + (f_ext(26) + t25))));
     const Scalar t36 = f_ext(17) - (Scalar(2.0)*a_link2_z - Scalar(1.5)*t2) + (f_ext(23) + Scalar(0.5)*t16 + t31);
     tau(1) = -t36;
     // -- backward pass, link link2
     const Scalar t37 = f_ext(13) + Scalar(1.5)*t3 + t35 - (p.ll*t36 - q(1)*(f_ext(15) + (Scalar(2.0)*t3 + Scalar(1.5)*qdd(0)) + t33));
-    tau(0) = -(f_ext(8) - (Scalar(2.00624)*qdd(0) - Scalar(0.5)*(p.m1*t1)) - t37);
+    tau(0) = -(f_ext(8) - (Scalar(k_I_link1_zz_etc)*qdd(0) - Scalar(0.5)*(p.m1*t1)) - t37);
 }
 
 // Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
@@ -1240,9 +1295,9 @@ int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Mat
     // -- body force, link link5
     const Scalar t18 = t17*w_link5_y;
     const Scalar t19 = t17*w_link5_z;
-    const Scalar t20 = f_ext(30) - (Scalar(0.33208)*(t6*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
-    const Scalar t21 = f_ext(31) - (Scalar(0.66666)*t19 + Scalar(0.5)*(t11 + t14));
-    const Scalar t22 = f_ext(32) + (Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y);
+    const Scalar t20 = f_ext(30) - (Scalar(k_neg_I_link5_xx_I_yy)*(t6*c_jE - qd(4)*w_link5_y) + Scalar(k_I_link5_zz)*(w_link5_y*w_link5_z));
+    const Scalar t21 = f_ext(31) - (Scalar(k_neg_I_link5_xx_I_yy_I_zz)*t19 + Scalar(0.5)*(t11 + t14));
+    const Scalar t22 = f_ext(32) + (Scalar(k_I_link5_zz)*wd_link3_y + Scalar(k_neg_I_link5_xx_I_yy)*t18 - Scalar(0.5)*a_link5_y);
     const Scalar t23 = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
     const Scalar t24 = f_ext(34) + Scalar(0.5)*(wd_link3_y + t18);
     // -- backward pass, link link5
@@ -1253,8 +1308,8 @@ int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Mat
     const Scalar t29 = f_ext(29) + (Scalar(2.0)*t14 + Scalar(1.5)*t11) + (f_ext(35) + Scalar(0.5)*(wd_link5_y + t19));
     // -- backward pass, link link3
     const Scalar t30 = c_jC*(f_ext(21) + Scalar(0.5)*t10 + t27) - s_jC*(f_ext(22) - Scalar(0.5)*t9 - t29);
-    const Scalar t31 = s_jC*(f_ext(18) + Scalar(3.3383199999999995)*t6 + (f_ext(24) - Scalar(1.5)*t16 - (t26 - (c_jE*t20 - s_jE*t21)) - q(3)*t28));
-    const Scalar t32 = t30 + (t31 + c_jC*(f_ext(19) - (Scalar(0.66916)*wd_link3_y + Scalar(0.5)*t7) - (t28 + (f_ext(26) + t22))));
+    const Scalar t31 = s_jC*(f_ext(18) + Scalar(k_I_link3_xx_etc_3)*t6 + (f_ext(24) - Scalar(1.5)*t16 - (t26 - (c_jE*t20 - s_jE*t21)) - q(3)*t28));
+    const Scalar t32 = t30 + (t31 + c_jC*(f_ext(19) - (Scalar(k_I_link3_xx_etc_2)*wd_link3_y + Scalar(0.5)*t7) - (t28 + (f_ext(26) + t22))));
     const Scalar t33 = f_ext(17) + (Scalar(2.0)*t3 + Scalar(1.5)*t2) + (f_ext(23) + Scalar(0.5)*t12 + t28);
     // -- backward pass, link link2
     const Scalar t34 = f_ext(8) + Scalar(0.5)*(p.m1*t1) - (f_ext(13) + Scalar(1.5)*t4 + t32 - (p.ll*t33 - q(1)*(f_ext(15) + Scalar(2.0)*t4 + t30)));
@@ -1275,54 +1330,54 @@ int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Mat
     const Scalar t47 = s_jE + q(3)*s_jE;
     const Scalar t48 = t36 + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar t49 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*t35 + (t36 + (t36 - (t43 - Scalar(2.0)))))) + c_jC*t46;
-    const Scalar t50 = s_jC*t46 + c_jC*(Scalar(0.33458) - (t41 + (t41 + Scalar(2.0)*(t40 - t42))));
+    const Scalar t49 = s_jC*(Scalar(k_I_link3_xx_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*t35 + (t36 + (t36 - (t43 - Scalar(2.0)))))) + c_jC*t46;
+    const Scalar t50 = s_jC*t46 + c_jC*(Scalar(k_I_link5_zz) - (t41 + (t41 + Scalar(2.0)*(t40 - t42))));
     const Scalar t51 = c_jC*t48 - s_jC*(-t39 - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar t52 = s_jC*t49 + c_jC*t50 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t51 + q(1)*(t37 + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar t52 = s_jC*t49 + c_jC*t50 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*t51 + q(1)*(t37 + Scalar(3.5)))) + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link3
     const Scalar t53 = s_jC*t48 - c_jC*t44;
-    const Scalar t54 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + t37) - Scalar(0.5)*(c_jC*t47) + t53 + q(1)*t53;
+    const Scalar t54 = s_jC*(Scalar(k_neg_I_link5_xx_I_yy)*(c_jE*s_jE) + t37) - Scalar(0.5)*(c_jC*t47) + t53 + q(1)*t53;
     // -- joint-space inertia, link link4
     const Scalar t55 = t38 - Scalar(2.0);
     const Scalar t56 = c_jC*s_jE;
     const Scalar t57 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
     // -- joint-space inertia, link link5
-    const Scalar t58 = Scalar(0.5)*t56 + (Scalar(0.5)*(s_jC*(c_jE + t45)) - c_jC*(t38 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t56);
+    const Scalar t58 = Scalar(0.5)*t56 + (Scalar(0.5)*(s_jC*(c_jE + t45)) - c_jC*(t38 - Scalar(k_I_link5_zz))) + Scalar(0.5)*(p.ll*c_jE + q(1)*t56);
     // -- L^T L factorisation
-    const Scalar t59 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - t43) - Scalar(0.7472054516109748)*(t47*t47) - Scalar(0.4999999999999999)*(t55*t55);
+    const Scalar t59 = Scalar(k_I_link3_zz_etc) - (Scalar(k_neg_I_link5_xx_I_yy)*(s_jE*s_jE) - t43) - Scalar(k_I_link5_zz_etc_3)*(t47*t47) - Scalar(k_m_link4_etc)*(t55*t55);
     pivot[2] = t59;
     const Scalar t60 = sqrt(t59);
     const Scalar t61 = Scalar(1.0)/t60;
-    const Scalar t62 = (t54 + Scalar(1.4944109032219497)*(t47*t58) + Scalar(0.4999999999999999)*(t55*t57))*t61;
+    const Scalar t62 = (t54 + Scalar(k_I_link5_zz_etc_2)*(t47*t58) + Scalar(k_m_link4_etc)*(t55*t57))*t61;
     const Scalar t63 = c_jE*t47*t61;
-    const Scalar t64 = Scalar(4.0) - Scalar(0.7472054516109748)*t35 - Scalar(0.5583159869171609)*(t63*t63);
+    const Scalar t64 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3)*t35 - Scalar(k_I_link5_zz_etc_4)*(t63*t63);
     pivot[3] = t64;
     const Scalar t65 = sqrt(t64);
     const Scalar t66 = Scalar(1.0)/t65;
-    const Scalar t67 = (t51 + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*t58) - Scalar(0.7472054516109748)*(t62*t63))*t66;
-    const Scalar t68 = t52 - Scalar(2.9888218064438994)*(t58*t58) - Scalar(0.4999999999999999)*(t57*t57) - t62*t62 - t67*t67;
+    const Scalar t67 = (t51 + Scalar(4.0)*p.ll - Scalar(k_I_link5_zz_etc_2)*(c_jE*t58) - Scalar(k_I_link5_zz_etc_3)*(t62*t63))*t66;
+    const Scalar t68 = t52 - Scalar(k_I_link5_zz_etc)*(t58*t58) - Scalar(k_m_link4_etc)*(t57*t57) - t62*t62 - t67*t67;
     pivot[4] = t68;
     const Scalar t69 = sqrt(t68);
     const Scalar t70 = Scalar(1.0)/t69;
     // -- outputs
-    const Scalar t71 = tau(2) + (f_ext(20) + (Scalar(1.3345799999999997)*t9 - Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q(3)*t27)));
+    const Scalar t71 = tau(2) + (f_ext(20) + (Scalar(k_I_link3_xx_etc)*t9 - Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q(3)*t27)));
     const Scalar t72 = tau(3) + t29;
     const Scalar t73 = tau(4) + t22;
     // -- L^T L solve
-    const Scalar t74 = t61*(t71 + Scalar(1.4944109032219497)*(t47*t73) - Scalar(0.4999999999999999)*(t55*t72));
-    const Scalar t75 = t66*(tau(1) + t33 - Scalar(1.4944109032219497)*(c_jE*t73) - Scalar(0.7472054516109748)*(t63*t74));
-    const Scalar t76 = t70*(tau(0) + t34 - Scalar(2.9888218064438994)*(t58*t73) + Scalar(0.4999999999999999)*(t57*t72) - t62*t74 - t67*t75);
+    const Scalar t74 = t61*(t71 + Scalar(k_I_link5_zz_etc_2)*(t47*t73) - Scalar(k_m_link4_etc)*(t55*t72));
+    const Scalar t75 = t66*(tau(1) + t33 - Scalar(k_I_link5_zz_etc_2)*(c_jE*t73) - Scalar(k_I_link5_zz_etc_3)*(t63*t74));
+    const Scalar t76 = t70*(tau(0) + t34 - Scalar(k_I_link5_zz_etc)*(t58*t73) + Scalar(k_m_link4_etc)*(t57*t72) - t62*t74 - t67*t75);
     const Scalar t77 = t70*t76;
     qdd(0) = t77;
     const Scalar t78 = t66*(t75 - t67*t77);
     qdd(1) = t78;
-    const Scalar t79 = t61*(t74 - t62*t77 - Scalar(0.7472054516109748)*(t63*t78));
+    const Scalar t79 = t61*(t74 - t62*t77 - Scalar(k_I_link5_zz_etc_3)*(t63*t78));
     qdd(2) = t79;
-    qdd(3) = Scalar(0.4999999999999999)*(t72 + t57*t77 - t55*t79);
-    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t73 - t58*t77) - Scalar(0.8644104647740996)*(c_jE*t78) + Scalar(0.8644104647740996)*(t47*t79));
+    qdd(3) = Scalar(k_m_link4_etc)*(t72 + t57*t77 - t55*t79);
+    qdd(4) = Scalar(k_inv_sqrt_I_link5_zz)*(Scalar(k_inv_sqrt_I_link5_zz)*(t73 - t58*t77) - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*(c_jE*t78) + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x)*(t47*t79));
     // -- outputs
-    pivot[0] = Scalar(0.33458);
+    pivot[0] = Scalar(k_I_link5_zz);
     pivot[1] = Scalar(2.0);
     // -- status: the first pivot that is not positive
     if (!(pivot[0] > Scalar(0))) return 5;
