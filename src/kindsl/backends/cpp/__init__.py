@@ -7,9 +7,17 @@ from typing import ClassVar
 
 from kindsl.backends.c.sincos import LIMIT, cpp_kernel, table_text
 from kindsl.backends.cfamily import CFamilyBackend
-from kindsl.backends.common import GenerateOptions, RobotContext, plain_doc, strip_layout
+from kindsl.backends.common import (
+    GenerateOptions,
+    RobotContext,
+    line_comment,
+    literal,
+    plain_doc,
+    strip_layout,
+)
 from kindsl.backends.config import CFamilyConfig
 from kindsl.backends.eigen import cmake_quoted, eigen_cmake_dir
+from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import SYMBOLS, PairSyntax, Statement
 
@@ -90,6 +98,8 @@ class CppBackend(CFamilyBackend):
 
     def __init__(self, options: GenerateOptions) -> None:
         super().__init__(options)
+        # read as the scalar type, as the literals they replace: Scalar(k_m_link)
+        self.constants = ConstantTable(use=lambda name: f"Scalar({name})")
         self.env.globals["sincos_kernel"] = cpp_kernel()
         self.env.globals["sincos_tables"] = table_text()
         self.env.globals["sincos_limit"] = LIMIT
@@ -143,6 +153,14 @@ class CppBackend(CFamilyBackend):
 
     def extra(self, fn: Function, ctx: RobotContext, decls: list[str]) -> dict[str, object]:
         return {"name": fn.ident, "doc": plain_doc(fn, POSES_DOC)}
+
+
+    def constant_decl(self, named: Named, ctx: RobotContext) -> str:
+        # inline: one object in every translation unit that includes the templates
+        return f"inline constexpr double {named.name} = {literal(named.value)};"
+
+    def comment(self, lines: list[str]) -> list[str]:
+        return line_comment("//")(lines)
 
 
 def make_backend(options: GenerateOptions) -> CppBackend:
