@@ -53,6 +53,31 @@ def _u_matrix(w: V3, wd: V3) -> M3:
             (w02 - wd[1], w12 + wd[0], -(w00 + w11)))
 
 
+def _hint_vector(g: Graph, prefix: str, v: V3, suffix: str = "") -> None:
+    """Hint a 3-vector's components prefix_x, prefix_y, prefix_z (see Graph.hint)."""
+    for k, comp in enumerate("xyz"):
+        g.hint(v[k], f"{prefix}_{comp}{suffix}")
+
+
+def _hint_u(g: Graph, link: str, w: V3, u: M3) -> None:
+    """Hint U's entries and the products w_i w_j that U and w x (I w) share: the child's
+    forward pass and the backward pass read them too."""
+    for r in range(3):
+        for c in range(3):
+            g.hint(u[r][c], f"U_{link}_{'xyz'[r]}{'xyz'[c]}")
+            if c >= r:
+                g.hint(w[r] * w[c], f"ww_{link}_{'xyz'[r]}{'xyz'[c]}")
+
+
+def _hint_body(g: Graph, prefix: str, bd: Body) -> None:
+    """Hint an inertia's mass prefix_m, first moment prefix_h_x and tensor prefix_xy."""
+    g.hint(bd.mass, f"{prefix}_m")
+    _hint_vector(g, f"{prefix}_h", bd.h)
+    for r in range(3):
+        for c in range(r, 3):
+            g.hint(bd.tensor[r][c], f"{prefix}_{'xyz'[r]}{'xyz'[c]}")
+
+
 def _gyro(t: M3, w: V3) -> V3:
     """w x (I w) as combinations of the products w_i w_j, which U already needs."""
     w00, w11, w22 = w[0] * w[0], w[1] * w[1], w[2] * w[2]
@@ -124,9 +149,13 @@ class _NewtonEuler:
                 jm, cs = self.sm.joints[b - 1].model, self.kin.cs[b - 1]
                 bd = Body(bd.mass, jm.to_joint(cs, bd.h), bd.tensor)
             u = _u_matrix(w[b], wd[b])
+            link = self.sm.link_name(b)
+            _hint_u(self.g, link, w[b], u)
             self.f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
             self.nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
                                  vec.cross(bd.h, ad[b]))
+            _hint_vector(self.g, f"f_{link}", self.f[b], "_body")
+            _hint_vector(self.g, f"n_{link}", self.nn[b], "_body")
             if st.fext is not None:
                 fn, ff = self.sm.local_wrench(b, st.fext[b])
                 if self.jf[b]:
@@ -158,7 +187,9 @@ class _NewtonEuler:
             w[b], wd[b] = jd.model.rnea_rates(wp, partial(to_b, i, wd[p]), self.qd[i],
                                               self.qdd[i])
             u = _u_matrix(w[p], wd[p])
-            a = to_b(i, vec.add(ad[p], vec.mv(u, r)))
+            at_origin = vec.add(ad[p], vec.mv(u, r))  # the parent's frame
+            _hint_vector(g, f"a_{name}", at_origin, f"_{self.sm.link_name(p)}")
+            a = to_b(i, at_origin)
             ad[b] = jd.model.rnea_accel(a, w[b], self.qd[i], self.qdd[i])
             for nm, x in (("w", w[b]), ("wd", wd[b]), ("a", ad[b])):
                 for k, comp in enumerate("xyz"):
@@ -181,6 +212,9 @@ class _NewtonEuler:
                 up = kin.from_joint if self.jf[b] else kin.to_parent
                 fp = up(i, f[b])
                 np_ = vec.add(up(i, nn[b]), vec.cross(kin.origin(i), fp))
+                parent = sm.link_name(p)  # the child's wrench in its parent's frame
+                _hint_vector(self.g, f"f_{name}", fp, f"_{parent}")
+                _hint_vector(self.g, f"n_{name}", np_, f"_{parent}")
                 f[p] = vec.add(f[p], fp)
                 nn[p] = vec.add(nn[p], np_)
         return tau
@@ -230,6 +264,7 @@ def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
         b, p = i + 1, sm.joints[i].parent
         with g.section(sm.link_name(b), "composite inertia"):
             ic[p] = ic[p] + kin.body_to_parent(i, ic[b])
+            _hint_body(g, f"Ic_{sm.link_name(p)}", ic[p])
     return ic
 
 

@@ -8,7 +8,7 @@ from kindsl.codegen.inertia import Body
 from kindsl.codegen.joints import CosSin
 from kindsl.codegen.symbolic import SymModel
 from kindsl.codegen.vec import M3, V3, ZERO
-from kindsl.ir.graph import Num
+from kindsl.ir.graph import Graph, Num
 
 I3: M3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 Pose = tuple[M3, V3]  # (R(ref <- frame), origin in ref coordinates)
@@ -113,6 +113,8 @@ class Chains:
                 jd = self.sm.joints[i]
                 rc = jd.model.rotation(vec.mm(rp, jd.rot), self.kin.cs[i])
                 pc = vec.add(pp, vec.mv(rp, self.kin.origin(i)))
+                _hint_pose(g, self.sm.link_name(b), self.sm.link_name(ref) if ref else "",
+                           (rc, pc))
             rp, pp = self._cache[(ref, b)] = rc, pc
         return rp, pp
 
@@ -152,6 +154,16 @@ class Chains:
                 if sign < 0.0:  # a constant zero stays +0.0
                     cols[i] = [x if isinstance(x, float) and x == 0.0 else -x for x in cols[i]]
         return [[cols[j][r] for j in range(n)] for r in range(6)]
+
+
+def _hint_pose(g: Graph, link: str, ref: str, pose: Pose) -> None:
+    """Hint a link's pose entries R_link_xy and r_link_x (R_link_ref_xy relative to
+    another link than the base): the sections below it read them."""
+    tail = f"{link}_{ref}" if ref else link
+    for r in range(3):
+        g.hint(pose[1][r], f"r_{tail}_{'xyz'[r]}")
+        for c in range(3):
+            g.hint(pose[0][r][c], f"R_{tail}_{'xyz'[r]}{'xyz'[c]}")
 
 
 def homogeneous(p: Pose) -> list[Num]:

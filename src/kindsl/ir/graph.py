@@ -89,6 +89,7 @@ class Graph:
         self.payload: list[Any] = []
         self.tag: list[tuple[str, str]] = []
         self.labels: dict[int, str] = {}
+        self.hints: dict[int, str] = {}  # names for nodes that are temporaries anyway
         self._table: dict[tuple[Any, ...], int] = {}
         self._section: tuple[str, str] = ("", "")
         self._exact = 0  # > 0: no rewriting that rounds differently (see exact)
@@ -120,9 +121,24 @@ class Graph:
             self._exact -= 1
 
     def label(self, x: Any, name: str) -> None:
-        """Suggest a variable name for x's node (the first suggestion wins)."""
+        """Suggest a variable name for x's node (the first suggestion wins); it becomes a
+        temporary. A negation's operand is hinted `name_neg`: the negation itself folds
+        into its readers, so the operand is the value the code holds."""
         if isinstance(x, Sym) and self.op[x.i] not in ("const", "in") and x.i not in self.labels:
             self.labels[x.i] = name
+            if self.op[x.i] == "neg":
+                self.hint(x, name)
+
+    def hint(self, x: Any, name: str) -> None:
+        """A name for x's node should the scheduler make it a temporary for other reasons
+        (the first hint wins); unlike label, it does not make one. A negation's operand is
+        hinted `name_neg`."""
+        if not isinstance(x, Sym) or self.op[x.i] in ("const", "in"):
+            return
+        if self.op[x.i] == "neg":
+            self.hint(self._sym(self.args[x.i][0]), f"{name}_neg")
+        else:
+            self.hints.setdefault(x.i, name)
 
     # -- node creation ----------------------------------------------------------
     def _node(self, op: str, args: tuple[int, ...], payload: Any = None) -> int:

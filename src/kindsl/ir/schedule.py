@@ -8,8 +8,9 @@ after the link and algorithm step that made them.
 from __future__ import annotations
 
 import heapq
+import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Protocol, cast
 
 from kindsl.ir.function import Function
@@ -127,6 +128,7 @@ class _Scheduler:
         self.depth: dict[int, int] = {}
         self.names: set[str] = set(reserved)
         self.counter = 0
+        self.anon: dict[str, int] = {}  # anonymous temporary (tN) -> its node
         self.items: list[tuple[float, tuple[str, str], Statement]] = []
         self.pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
         self.packed_used: set[str] = set()  # pair temporaries read as pairs
@@ -157,8 +159,34 @@ class _Scheduler:
             st = Statement("store", out, k, spelled)
             self.items.append((len(g) + 1.0, ("", "outputs"), st))
         unused = self.packed_only - self.packed_used  # their lanes are read as the scalars
-        return _sections([it for it in self.items
-                          if it[2].kind != "pair" or it[2].target not in unused])
+        sections = _sections([it for it in self.items
+                              if it[2].kind != "pair" or it[2].target not in unused])
+        return self.name_crossing(sections)
+
+    def name_crossing(self, sections: list[Section]) -> list[Section]:
+        """Name every anonymous temporary that a section other than its own reads: short
+        names stay where a reader sees their use."""
+        rename: dict[str, str] = {}
+        pairs = set(self.pair_text.values())
+        for name in sorted(_crossing(sections, self.anon), key=self.anon.__getitem__):
+            rename[name] = self.fresh(self.crossing_name(self.anon[name], name, name in pairs))
+        if not rename:
+            return sections
+        def sub(text: str) -> str:
+            return _TEMP.sub(lambda m: rename.get(m.group(), m.group()), text)
+        return [replace(sec, statements=tuple(
+                    replace(st, target=sub(st.target), expr=sub(st.expr))
+                    for st in sec.statements)) for sec in sections]
+
+    def crossing_name(self, i: int, name: str, pair: bool) -> str:
+        """The name of node i's temporary (pair: a two-lane one) that other sections read:
+        the graph's hint, else its step's initials, its link and its number."""
+        hint = self.g.hints.get(i, "")
+        if hint:
+            return f"p_{hint}" if pair else hint
+        link, step = self.g.tag[i]
+        words = [w[0] for w in re.findall(r"[A-Za-z]+", step)]
+        return "_".join(x for x in ("p" if pair else "", "".join(words), link, name) if x)
 
     def fresh(self, base: str) -> str:
         if base:
@@ -243,6 +271,8 @@ class _Scheduler:
         tag = g.tag[i]
         if make_temp:
             name = self.fresh(g.labels.get(i, ""))
+            if i not in g.labels:
+                self.anon[name] = i
             angle = self.angle(i)
             st = Statement("trig", name, -1, expr, g.op[i], angle) if angle \
                 else Statement("temp", name, -1, expr)
@@ -281,6 +311,8 @@ class _Scheduler:
             expr = self.pair_expr(i, self.pairs[i])
         label = g.labels.get(i, "")
         name = self.fresh(f"p_{label}" if label else "")
+        if not label:
+            self.anon[name] = i
         self.items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
                            Statement("pair", name, -1, expr)))
         self.pair_text[i] = name
@@ -386,6 +418,17 @@ def _cyclic(nodes: list[int], succ: dict[int, set[int]]) -> set[int]:
                 if len(comp) > 1 or node in succ.get(node, ()):
                     out.update(comp)
     return out
+
+
+_TEMP = re.compile(r"\bt\d+\b")
+
+
+def _crossing(sections: list[Section], anon: Mapping[str, int]) -> set[str]:
+    """The anonymous temporaries read in a section other than the one that defines them."""
+    home = {st.target: k for k, sec in enumerate(sections) for st in sec.statements
+            if st.kind != "store" and st.target in anon}
+    return {name for k, sec in enumerate(sections) for st in sec.statements
+            for name in _TEMP.findall(st.expr) if home.get(name, k) != k}
 
 
 def _sections(items: list[tuple[float, tuple[str, str], Statement]]) -> list[Section]:
