@@ -1,7 +1,10 @@
-"""Generated C and C++ a person can read: names across sections, short lines (issue 18)."""
+"""Generated C and C++ a person can read: names across sections, short lines, sections
+that keep a link's lines together, clang-format's style (issue 18)."""
 
 from __future__ import annotations
 
+import re
+from collections import Counter
 from functools import cache
 
 import pytest
@@ -45,3 +48,16 @@ def test_counter_sees_reads_across_sections_and_functions() -> None:
             "    // -- c\n    const double t1 = 2;\n    z = t1 + t2;\n}\n")
     assert outside_reads(text) == 2  # t1 twice in b; g's t2 is not f's
     assert long_lines("x" * 121 + "\n" + "y" * 120) == 1
+
+
+def _function(code: str, name: str) -> str:
+    return code[code.index(f"void {name}("):].split("\n}\n", 1)[0]
+
+
+def test_paired_sections_keep_both_limbs_lines_together() -> None:
+    body = _function(_code("hyq", "c"), "testhyq_inverse_dynamics")
+    titles = re.findall(r"/\* -- (.*) \*/", body)
+    assert "forward pass, link LF_upperleg | RF_upperleg" in titles
+    # one section per link and step, but where a step waits on the next joint's sin/cos
+    assert max(Counter(titles).values()) <= 2 and len(titles) < 40  # was 135, 4 runs
+    assert not any(t.endswith("link RF_upperleg") for t in titles)  # within the pair's

@@ -62,11 +62,12 @@ def _hint_vector(g: Graph, prefix: str, v: V3, suffix: str = "") -> None:
 def _hint_u(g: Graph, link: str, w: V3, u: M3) -> None:
     """Hint U's entries and the products w_i w_j that U and w x (I w) share: the child's
     forward pass and the backward pass read them too."""
+    for r in range(3):  # the products first: an entry that is one is named as one
+        for c in range(r, 3):
+            g.hint(w[r] * w[c], f"ww_{link}_{'xyz'[r]}{'xyz'[c]}")
     for r in range(3):
         for c in range(3):
             g.hint(u[r][c], f"U_{link}_{'xyz'[r]}{'xyz'[c]}")
-            if c >= r:
-                g.hint(w[r] * w[c], f"ww_{link}_{'xyz'[r]}{'xyz'[c]}")
 
 
 def _hint_body(g: Graph, prefix: str, bd: Body) -> None:

@@ -121,6 +121,7 @@ class _Scheduler:
         self.pairs = {u: p for u, p in pairs.items()
                       if u not in self.angles and p.partner not in self.angles}
         self.psyn = cast(PairSyntax, syn)  # only used when there are pairs
+        self.tags = _pair_tags(self.g, self.pairs)
         self.lane = {p.partner: 1 for p in self.pairs.values()} | dict.fromkeys(self.pairs, 0)
         self.uses = _uses(self.g, self.order, fn)
         self.text: dict[int, str] = {}  # spelled expression (inlined) or temporary name
@@ -187,6 +188,10 @@ class _Scheduler:
         link, step = self.g.tag[i]
         words = [w[0] for w in re.findall(r"[A-Za-z]+", step)]
         return "_".join(x for x in ("p" if pair else "", "".join(words), link, name) if x)
+
+    def tag_of(self, i: int) -> tuple[str, str]:
+        """Node i's section: its (link, step), or its pair of links' in a paired step."""
+        return self.tags.get(self.g.tag[i], self.g.tag[i])
 
     def fresh(self, base: str) -> str:
         if base:
@@ -268,7 +273,7 @@ class _Scheduler:
             or g.op[i] in FUNCS or i in g.labels or d > MAX_INLINE_DEPTH
         if stores and only_stored:
             make_temp = False
-        tag = g.tag[i]
+        tag = self.tag_of(i)
         if make_temp:
             name = self.fresh(g.labels.get(i, ""))
             if i not in g.labels:
@@ -313,8 +318,7 @@ class _Scheduler:
         name = self.fresh(f"p_{label}" if label else "")
         if not label:
             self.anon[name] = i
-        self.items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
-                           Statement("pair", name, -1, expr)))
+        self.items.append((n, self.tag_of(i), Statement("pair", name, -1, expr)))
         self.pair_text[i] = name
         if g.op[i] in FUNCS:
             self.packed_only.add(name)
@@ -323,7 +327,19 @@ class _Scheduler:
                 continue
             self.text[x], self.prec[x], self.depth[x] = self.psyn.lane(name, self.lane[x]), 9, 0
             for out, k in self.stores.get(x, []):
-                self.items.append((n + 0.5, g.tag[x], Statement("store", out, k, self.text[x])))
+                self.items.append((n + 0.5, self.tag_of(x),
+                                   Statement("store", out, k, self.text[x])))
+
+
+def _pair_tags(g: Graph, pairs: Mapping[int, Pair]) -> dict[tuple[str, str], tuple[str, str]]:
+    """(link, step) -> ("link | mirror", step) for both links of each paired step: one
+    section holds both limbs' lines, the pairs' and the rest."""
+    out: dict[tuple[str, str], tuple[str, str]] = {}
+    for u, p in pairs.items():
+        a, b = g.tag[u], g.tag[p.partner]
+        if a not in out and a[1] == b[1]:
+            out[a] = out[b] = (f"{a[0]} | {b[0]}", a[1])
+    return out
 
 
 def _offset_angles(g: Graph, order: list[int], fn: Function) -> set[int]:
@@ -421,6 +437,7 @@ def _cyclic(nodes: list[int], succ: dict[int, set[int]]) -> set[int]:
 
 
 _TEMP = re.compile(r"\bt\d+\b")
+_WORD = re.compile(r"\b[A-Za-z_]\w*\b")
 
 
 def _crossing(sections: list[Section], anon: Mapping[str, int]) -> set[str]:
@@ -432,18 +449,21 @@ def _crossing(sections: list[Section], anon: Mapping[str, int]) -> set[str]:
 
 
 def _sections(items: list[tuple[float, tuple[str, str], Statement]]) -> list[Section]:
+    """Statements in sections: each joins the last section of its tag when what it reads
+    is defined by then (so that one step of one link reads as one block), else opens one."""
     items.sort(key=lambda t: t[0])
-    sections: list[Section] = []
-    cur: list[Statement] = []
-    cur_tag: tuple[str, str] | None = None
+    blocks: list[tuple[tuple[str, str], list[Statement]]] = []
+    last: dict[tuple[str, str], int] = {}  # tag -> its last block
+    home: dict[str, int] = {}  # temporary -> the block that defines it
     for _, tag, st in items:
-        if tag != cur_tag and cur:
-            assert cur_tag is not None
-            sections.append(Section(cur_tag[0], cur_tag[1], tuple(cur)))
-            cur = []
-        cur_tag = tag
-        cur.append(st)
-    if cur:
-        assert cur_tag is not None
-        sections.append(Section(cur_tag[0], cur_tag[1], tuple(cur)))
-    return sections
+        k = last.get(tag)
+        if k is not None and k != len(blocks) - 1 and any(
+                home.get(w, -1) > k for w in _WORD.findall(st.expr)):
+            k = None
+        if k is None:
+            blocks.append((tag, []))
+            k = last[tag] = len(blocks) - 1
+        blocks[k][1].append(st)
+        if st.kind != "store":
+            home[st.target] = k
+    return [Section(tag[0], tag[1], tuple(sts)) for tag, sts in blocks]

@@ -185,76 +185,76 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- body force, link link1 */
-    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0]*qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
+    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*ww_link1_zz + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (a_link1_y_neg - (p->ll*qdd[0] - q[1]*ww_link1_zz));
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real t4 = qd[0]*s_jC;
+    const fancy_real w_link3_x_neg = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t5 = qd[2]*w_link4_z;
-    const fancy_real t6 = qdd[0]*s_jC + t5;
-    const fancy_real t7 = qd[2]*t4;
-    const fancy_real wd_link4_z = qdd[0]*c_jC - t7;
-    const fancy_real t8 = qdd[0] + t3;
-    const fancy_real t9 = t2 - a_link2_z;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t8;
+    const fancy_real ww_link3_yz_neg = qd[2]*w_link4_z;
+    const fancy_real wd_link3_x_neg = qdd[0]*s_jC + ww_link3_yz_neg;
+    const fancy_real ww_link3_xz_neg = qd[2]*w_link3_x_neg;
+    const fancy_real wd_link4_z = qdd[0]*c_jC - ww_link3_xz_neg;
+    const fancy_real a_link3_x_link2_neg = qdd[0] + a_link2_x_neg;
+    const fancy_real a_link3_z_link2_neg = ww_link1_zz - a_link2_z;
+    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*a_link3_x_link2_neg;
     /* -- body force, link link3 */
     const fancy_real t10 = qd[2]*qd[2];
-    const fancy_real t11 = t4*w_link4_z;
-    const fancy_real t12 = w_link4_z*w_link4_z + t10;
-    const fancy_real t13 = qdd[2] - t11;
-    const fancy_real t14 = qdd[2] + t11;
-    const fancy_real t15 = t4*t4 + t10;
-    const fancy_real t16 = t7 - wd_link4_z;
-    const fancy_real t17 = t5 + t6;
+    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t10;
+    const fancy_real U_link3_xy_neg = qdd[2] - ww_link3_xy;
+    const fancy_real U_link3_yx = qdd[2] + ww_link3_xy;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t10;
+    const fancy_real U_link3_zx_neg = ww_link3_xz_neg - wd_link4_z;
+    const fancy_real U_link3_zy_neg = ww_link3_yz_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real t18 = c_jC*t8 - gravity[2]*s_jC + (t12 - q[3]*t13) - 2.0*(qd[2]*qd[3]);
-    const fancy_real t19 = t9 + (t16 - q[3]*t17) - 2.0*(qd[3]*t4);
-    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t14 + q[3]*t15));
+    const fancy_real a_link4_x_neg = c_jC*a_link3_x_link2_neg - gravity[2]*s_jC + (U_link3_xx_neg - q[3]*U_link3_xy_neg) - 2.0*(qd[2]*qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
+    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (U_link3_yx + q[3]*U_link3_yy_neg));
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t20 = t4*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + t4*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + t6*s_jE + qd[4]*t20;
+    const fancy_real wd_link5_y = qdd[2]*c_jE + wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
-    const fancy_real a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
+    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) - s_jE*(U_link3_xy_neg - a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t21 = t20*w_link5_y;
-    const fancy_real t22 = t20*w_link5_z;
-    const fancy_real t23 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
-    const fancy_real t24 = wd_link5_z - t21;
-    const fancy_real n_link5_x = 0.33208*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*t22 + 0.5*(t15 - a_link4_z);
+    const fancy_real t21 = w_link5_x_neg*w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
+    const fancy_real U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real U_link5_yx = wd_link5_z - t21;
+    const fancy_real n_link5_x = 0.33208*(wd_link3_x_neg*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = 0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg - a_link4_z);
     const fancy_real n_link5_z = 0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y;
     tau[4] = n_link5_z;
     /* -- backward pass, link link5 */
-    const fancy_real t25 = 0.5*(c_jE*t23 + s_jE*t24);
-    const fancy_real t26 = 0.5*(s_jE*t23 - c_jE*t24);
-    const fancy_real t27 = 2.0*t18 - 1.5*t13 + t25;
-    const fancy_real t28 = 2.0*t19 - 1.5*t17 + t26;
-    const fancy_real f_link4_z = 2.0*a_link4_z - 1.5*t15 - 0.5*(wd_link5_y + t22);
+    const fancy_real f_link5_x_link4_neg = 0.5*(c_jE*U_link5_xx_neg + s_jE*U_link5_yx);
+    const fancy_real t26 = 0.5*(s_jE*U_link5_xx_neg - c_jE*U_link5_yx);
+    const fancy_real f_link4_x_neg = 2.0*a_link4_x_neg - 1.5*U_link3_xy_neg + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = 2.0*a_link4_y_neg - 1.5*U_link3_zy_neg + t26;
+    const fancy_real f_link4_z = 2.0*a_link4_z - 1.5*U_link3_yy_neg - 0.5*(wd_link5_y + ww_link5_xz_neg);
     tau[3] = f_link4_z;
-    const fancy_real n_link4_x = 1.5*t19 + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const fancy_real n_link4_x = 1.5*a_link4_y_neg + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_y = 0.5*t14 - f_link4_z;
-    const fancy_real n_link3_y = 0.66916*t7 + 0.5*t9 - (n_link5_z - t28);
-    tau[2] = 2.0037399999999996*qdd[2] - 1.3345799999999997*t11 + 0.5*a_link3_y - (1.5*t18 + (t25 - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q[3]*t27));
+    const fancy_real f_link3_y = 0.5*U_link3_yx - f_link4_z;
+    const fancy_real n_link3_y = 0.66916*ww_link3_xz_neg + 0.5*a_link3_z_link2_neg - (n_link5_z - f_link4_y_neg);
+    tau[2] = 2.0037399999999996*qdd[2] - 1.3345799999999997*ww_link3_xy + 0.5*a_link3_y - (1.5*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q[3]*f_link4_x_neg));
     /* -- backward pass, link link3 */
-    const fancy_real t29 = c_jC*(0.5*t12 + t27) + s_jC*f_link3_y;
-    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*t2 - (0.5*t16 + t28);
+    const fancy_real f_link3_x_link2_neg = c_jC*(0.5*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
+    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*ww_link1_zz - (0.5*U_link3_zx_neg + f_link4_y_neg);
     tau[1] = f_link2_z;
-    const fancy_real t30 = 1.5*t3 + (t29 + (s_jC*(1.3345799999999997*t6 + 2.0037399999999996*t5 - (n_link4_x + q[3]*t28)) - c_jC*n_link3_y));
+    const fancy_real n_link2_y_neg = 1.5*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(1.3345799999999997*wd_link3_x_neg + 2.0037399999999996*ww_link3_yz_neg - (n_link4_x + q[3]*f_link4_y_neg)) - c_jC*n_link3_y));
     /* -- backward pass, link link2 */
-    tau[0] = 2.00624*qdd[0] - 0.5*(p->m1*t1) + (t30 + (p->ll*f_link2_z + q[1]*(2.0*t3 + 1.5*qdd[0] + t29)));
+    tau[0] = 2.00624*qdd[0] - 0.5*(p->m1*a_link1_y_neg) + (n_link2_y_neg + (p->ll*f_link2_z + q[1]*(2.0*a_link2_x_neg + 1.5*qdd[0] + f_link3_x_link2_neg)));
 }
 
 /* Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
@@ -269,14 +269,14 @@ void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravit
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[0]*c_jA + gravity[1]*s_jA;
-    const fancy_real t2 = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_x_neg = gravity[0]*c_jA + gravity[1]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real t3 = t1*c_jC - gravity[2]*s_jC;
-    const fancy_real a_link3_y = gravity[2]*c_jC + t1*s_jC;
+    const fancy_real a_link3_x_neg = a_link1_x_neg*c_jC - gravity[2]*s_jC;
+    const fancy_real a_link3_y = gravity[2]*c_jC + a_link1_x_neg*s_jC;
     /* -- body force, link link3 */
     const fancy_real n_link5_y = 0.5*a_link3_y;
     /* -- body force, link link4 */
@@ -286,20 +286,20 @@ void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravit
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- body force, link link5 */
-    const fancy_real t4 = 0.5*(t2*c_jE - t3*s_jE);
-    g[4] = -t4;
+    const fancy_real n_link5_z_body_neg = 0.5*(a_link1_y_neg*c_jE - a_link3_x_neg*s_jE);
+    g[4] = -n_link5_z_body_neg;
     /* -- backward pass, link link5 */
-    const fancy_real n_link4_x = 1.5*t2 - 0.5*(a_link3_y*s_jE);
+    const fancy_real n_link4_x = 1.5*a_link1_y_neg - 0.5*(a_link3_y*s_jE);
     /* -- backward pass, link link4 */
-    const fancy_real n_link3_x = n_link4_x + 2.0*(q[3]*t2);
-    const fancy_real n_link3_y = 0.5*t2 + (2.0*t2 + t4);
-    g[2] = n_link5_y - (1.5*t3 - 0.5*(a_link3_y*c_jE) - 2.0*(a_link3_y - q[3]*t3));
+    const fancy_real n_link3_x = n_link4_x + 2.0*(q[3]*a_link1_y_neg);
+    const fancy_real n_link3_y = 0.5*a_link1_y_neg + (2.0*a_link1_y_neg + n_link5_z_body_neg);
+    g[2] = n_link5_y - (1.5*a_link3_x_neg - 0.5*(a_link3_y*c_jE) - 2.0*(a_link3_y - q[3]*a_link3_x_neg));
     /* -- backward pass, link link3 */
-    const fancy_real t5 = c_jC*t3 + s_jC*a_link3_y;
-    const fancy_real t6 = t2 + t2;
-    g[1] = -(2.0*t6);
+    const fancy_real bp_link3_t5 = c_jC*a_link3_x_neg + s_jC*a_link3_y;
+    const fancy_real bp_link3_t6 = a_link1_y_neg + a_link1_y_neg;
+    g[1] = -(2.0*bp_link3_t6);
     /* -- backward pass, link link2 */
-    g[0] = -(0.5*(p->m1*t2) - (1.5*t1 + (2.0*t5 - (s_jC*n_link3_x + c_jC*n_link3_y)) - 2.0*(p->ll*t6 - q[1]*(t1 + t5))));
+    g[0] = -(0.5*(p->m1*a_link1_y_neg) - (1.5*a_link1_x_neg + (2.0*bp_link3_t5 - (s_jC*n_link3_x + c_jC*n_link3_y)) - 2.0*(p->ll*bp_link3_t6 - q[1]*(a_link1_x_neg + bp_link3_t5))));
 }
 
 /* Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
@@ -311,68 +311,68 @@ void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[re
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- body force, link link1 */
-    const fancy_real t1 = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0]*qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real t2 = q[1]*t1;
-    const fancy_real t3 = p->ll*t1 + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_y_link1_neg = q[1]*ww_link1_zz;
+    const fancy_real a_link2_x_neg = p->ll*ww_link1_zz + 2.0*(qd[0]*qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[0];
     const fancy_real s_jC = trig_s[0];
     /* -- forward pass, link link3 */
-    const fancy_real t4 = qd[0]*s_jC;
+    const fancy_real w_link3_x_neg = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t5 = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*t4;
-    const fancy_real t6 = t1 + t2;
-    const fancy_real a_link3_y = t3*s_jC;
+    const fancy_real wd_link3_x_neg = qd[2]*w_link4_z;
+    const fancy_real wd_link3_y = qd[2]*w_link3_x_neg;
+    const fancy_real a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
+    const fancy_real a_link3_y = a_link2_x_neg*s_jC;
     /* -- body force, link link3 */
     const fancy_real t7 = qd[2]*qd[2];
-    const fancy_real t8 = t4*w_link4_z;
-    const fancy_real t9 = w_link4_z*w_link4_z + t7;
-    const fancy_real t10 = t4*t4 + t7;
-    const fancy_real t11 = wd_link3_y + wd_link3_y;
-    const fancy_real t12 = t5 + t5;
+    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t7;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t7;
+    const fancy_real U_link3_zx_neg = wd_link3_y + wd_link3_y;
+    const fancy_real U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real t13 = a_link3_y + (t8 + q[3]*t10);
-    const fancy_real t14 = t3*c_jC + (t9 + q[3]*t8) - 2.0*(qd[2]*qd[3]);
-    const fancy_real t15 = t6 + (t11 - q[3]*t12) - 2.0*(qd[3]*t4);
+    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3]*U_link3_yy_neg);
+    const fancy_real a_link4_x_neg = a_link2_x_neg*c_jC + (U_link3_xx_neg + q[3]*ww_link3_xy) - 2.0*(qd[2]*qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[1];
     const fancy_real s_jE = trig_s[1];
     /* -- forward pass, link link5 */
-    const fancy_real t16 = t4*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + t4*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = t5*s_jE + qd[4]*t16;
-    const fancy_real a_link5_y = c_jE*(t12 - t15) + s_jE*(t8 + t14);
+    const fancy_real wd_link5_y = wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
+    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t17 = t16*w_link5_y;
-    const fancy_real t18 = t16*w_link5_z;
-    const fancy_real t19 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
-    const fancy_real t20 = wd_link3_y + t17;
-    const fancy_real n_link5_x = 0.33208*(t5*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*t18 + 0.5*(t10 + t13);
-    const fancy_real t21 = 0.33458*wd_link3_y + 0.33208*t17 - 0.5*a_link5_y;
-    c[4] = -t21;
+    const fancy_real t17 = w_link5_x_neg*w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
+    const fancy_real U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real U_link5_yx_neg = wd_link3_y + t17;
+    const fancy_real n_link5_x = 0.33208*(wd_link3_x_neg*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = 0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg + a_link4_y_link3);
+    const fancy_real n_link5_z_body_neg = 0.33458*wd_link3_y + 0.33208*t17 - 0.5*a_link5_y;
+    c[4] = -n_link5_z_body_neg;
     /* -- backward pass, link link5 */
-    const fancy_real t22 = 0.5*(c_jE*t19 - s_jE*t20);
-    const fancy_real t23 = 0.5*(s_jE*t19 + c_jE*t20);
-    const fancy_real t24 = 2.0*t14 + 1.5*t8 + t22;
-    const fancy_real t25 = 2.0*t15 - 1.5*t12 + t23;
-    const fancy_real t26 = 2.0*t13 + 1.5*t10 + 0.5*(wd_link5_y + t18);
-    c[3] = -t26;
-    const fancy_real n_link4_x = 1.5*t15 + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const fancy_real f_link5_x_link4_neg = 0.5*(c_jE*U_link5_xx_neg - s_jE*U_link5_yx_neg);
+    const fancy_real t23 = 0.5*(s_jE*U_link5_xx_neg + c_jE*U_link5_yx_neg);
+    const fancy_real f_link4_x_neg = 2.0*a_link4_x_neg + 1.5*ww_link3_xy + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = 2.0*a_link4_y_neg - 1.5*U_link3_zy_neg + t23;
+    const fancy_real f_link4_z_neg = 2.0*a_link4_y_link3 + 1.5*U_link3_yy_neg + 0.5*(wd_link5_y + ww_link5_xz_neg);
+    c[3] = -f_link4_z_neg;
+    const fancy_real n_link4_x = 1.5*a_link4_y_neg + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_y = 0.5*t8 + t26;
-    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*t6 + (t21 + t25);
-    c[2] = -(1.3345799999999997*t8 - 0.5*a_link3_y + (1.5*t14 + (t22 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t26 - q[3]*t24)));
+    const fancy_real f_link3_y = 0.5*ww_link3_xy + f_link4_z_neg;
+    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*a_link3_z_link2_neg + (n_link5_z_body_neg + f_link4_y_neg);
+    c[2] = -(1.3345799999999997*ww_link3_xy - 0.5*a_link3_y + (1.5*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
     /* -- backward pass, link link3 */
-    const fancy_real t27 = c_jC*(0.5*t9 + t24) + s_jC*f_link3_y;
-    const fancy_real t28 = 2.0*t2 + 1.5*t1 + (0.5*t11 + t25);
-    c[1] = -t28;
-    const fancy_real t29 = 1.5*t3 + (t27 + (s_jC*(3.3383199999999995*t5 - (n_link4_x + q[3]*t25)) - c_jC*n_link3_y));
+    const fancy_real f_link3_x_link2_neg = c_jC*(0.5*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
+    const fancy_real f_link2_z_neg = 2.0*a_link2_y_link1_neg + 1.5*ww_link1_zz + (0.5*U_link3_zx_neg + f_link4_y_neg);
+    c[1] = -f_link2_z_neg;
+    const fancy_real n_link2_y_neg = 1.5*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(3.3383199999999995*wd_link3_x_neg - (n_link4_x + q[3]*f_link4_y_neg)) - c_jC*n_link3_y));
     /* -- backward pass, link link2 */
-    c[0] = t29 - (p->ll*t28 - q[1]*(2.0*t3 + t27));
+    c[0] = n_link2_y_neg - (p->ll*f_link2_z_neg - q[1]*(2.0*a_link2_x_neg + f_link3_x_link2_neg));
 }
 
 /* Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
@@ -387,52 +387,52 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real t1 = 0.5*c_jE;
-    M[9] = t1;
-    M[21] = t1;
-    const fancy_real t2 = 0.5*s_jE;
-    const fancy_real t3 = -t1;
+    const fancy_real Ic_link4_h_x = 0.5*c_jE;
+    M[9] = Ic_link4_h_x;
+    M[21] = Ic_link4_h_x;
+    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t3 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
     const fancy_real t4 = 2.0*q[3];
-    const fancy_real t5 = q[3]*q[3];
-    const fancy_real t6 = 1.5*q[3];
-    const fancy_real t7 = t5 + 1.0 + (t1 + t6);
-    const fancy_real t8 = 2.0*t7;
-    const fancy_real t9 = q[3]*c_jE;
-    const fancy_real t10 = t1 + (t4 + 1.5 + 0.5*t9);
-    const fancy_real t11 = s_jE + q[3]*s_jE;
-    const fancy_real t12 = -t4 - 1.5;
-    const fancy_real t13 = t1 + 2.5;
-    M[12] = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t8);
+    const fancy_real ci_link4_t5 = q[3]*q[3];
+    const fancy_real ci_link4_t6 = 1.5*q[3];
+    const fancy_real ci_link4_t7 = ci_link4_t5 + 1.0 + (Ic_link4_h_x + ci_link4_t6);
+    const fancy_real ci_link4_t8 = 2.0*ci_link4_t7;
+    const fancy_real ci_link4_t9 = q[3]*c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t4 + 1.5 + 0.5*ci_link4_t9);
+    const fancy_real ci_link4_t11 = s_jE + q[3]*s_jE;
+    const fancy_real Ic_link3_h_y = -t4 - 1.5;
+    const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
+    M[12] = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t8);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t14 = (1.3345799999999997 - (0.33208*(c_jE*c_jE) + (t1 + (t1 - (t8 - 2.0)))))*s_jC + t10*c_jC;
-    const fancy_real t15 = t10*s_jC + (0.33458 - (t6 + (t6 + 2.0*(t5 - t7))))*c_jC;
-    const fancy_real t16 = t13*c_jC - t12*s_jC;
-    const fancy_real t17 = t13*s_jC + t12*c_jC;
+    const fancy_real ci_link3_t14 = (1.3345799999999997 - (0.33208*(c_jE*c_jE) + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t8 - 2.0)))))*s_jC + Ic_link3_xy*c_jC;
+    const fancy_real ci_link3_t15 = Ic_link3_xy*s_jC + (0.33458 - (ci_link4_t6 + (ci_link4_t6 + 2.0*(ci_link4_t5 - ci_link4_t7))))*c_jC;
+    const fancy_real Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
+    const fancy_real Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t18 = (0.33208*(c_jE*s_jE) + t2)*s_jC - 0.5*(t11*c_jC) + t17 + q[1]*t17;
+    const fancy_real t18 = (0.33208*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - 0.5*(ci_link4_t11*c_jC) + Ic_link2_h_y + q[1]*Ic_link2_h_y;
     M[2] = t18;
     M[10] = t18;
-    const fancy_real t19 = t16 + 4.0*p->ll;
+    const fancy_real t19 = Ic_link2_h_x + 4.0*p->ll;
     M[1] = t19;
     M[5] = t19;
-    M[0] = s_jC*t14 + c_jC*t15 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t16 + q[1]*(t2 + 3.5))) + 2.00624;
+    M[0] = s_jC*ci_link3_t14 + c_jC*ci_link3_t15 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t20 = t3 - 2.0;
+    const fancy_real t20 = ci_link5_t3 - 2.0;
     M[13] = t20;
     M[17] = t20;
-    const fancy_real t21 = s_jE*c_jC;
+    const fancy_real jsi_link4_t21 = s_jE*c_jC;
     const fancy_real t22 = -(2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC));
     M[3] = t22;
     M[15] = t22;
     /* -- joint-space inertia, link link5 */
-    const fancy_real t23 = -(0.5*t11);
+    const fancy_real t23 = -(0.5*ci_link4_t11);
     M[14] = t23;
     M[22] = t23;
-    const fancy_real t24 = 0.5*t21 + (0.5*(s_jC*(c_jE + t9)) - c_jC*(t3 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t21);
+    const fancy_real t24 = 0.5*jsi_link4_t21 + (0.5*(s_jC*(c_jE + ci_link4_t9)) - c_jC*(ci_link5_t3 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t21);
     M[4] = t24;
     M[20] = t24;
     /* -- outputs */
@@ -461,60 +461,60 @@ int fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *res
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real t1 = c_jE*c_jE;
-    const fancy_real t2 = 0.5*c_jE;
-    const fancy_real t3 = 0.5*s_jE;
-    const fancy_real t4 = -t2;
+    const fancy_real ci_link5_t1 = c_jE*c_jE;
+    const fancy_real Ic_link4_h_x = 0.5*c_jE;
+    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t4 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
     const fancy_real t5 = 2.0*q[3];
-    const fancy_real t6 = q[3]*q[3];
-    const fancy_real t7 = 1.5*q[3];
-    const fancy_real t8 = t6 + 1.0 + (t2 + t7);
-    const fancy_real t9 = 2.0*t8;
-    const fancy_real t10 = q[3]*c_jE;
-    const fancy_real t11 = t2 + (t5 + 1.5 + 0.5*t10);
-    const fancy_real t12 = s_jE + q[3]*s_jE;
-    const fancy_real t13 = -t5 - 1.5;
-    const fancy_real t14 = t2 + 2.5;
+    const fancy_real ci_link4_t6 = q[3]*q[3];
+    const fancy_real ci_link4_t7 = 1.5*q[3];
+    const fancy_real ci_link4_t8 = ci_link4_t6 + 1.0 + (Ic_link4_h_x + ci_link4_t7);
+    const fancy_real ci_link4_t9 = 2.0*ci_link4_t8;
+    const fancy_real ci_link4_t10 = q[3]*c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5*ci_link4_t10);
+    const fancy_real ci_link4_t12 = s_jE + q[3]*s_jE;
+    const fancy_real Ic_link3_h_y = -t5 - 1.5;
+    const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = (1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
-    const fancy_real t16 = t11*s_jC + (0.33458 - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
-    const fancy_real t17 = t14*c_jC - t13*s_jC;
-    const fancy_real t18 = t14*s_jC + t13*c_jC;
+    const fancy_real ci_link3_t15 = (1.3345799999999997 - (0.33208*ci_link5_t1 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))*s_jC + Ic_link3_xy*c_jC;
+    const fancy_real ci_link3_t16 = Ic_link3_xy*s_jC + (0.33458 - (ci_link4_t7 + (ci_link4_t7 + 2.0*(ci_link4_t6 - ci_link4_t8))))*c_jC;
+    const fancy_real Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
+    const fancy_real Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t19 = (0.33208*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
-    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_yz = (0.33208*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - 0.5*(ci_link4_t12*c_jC) + Ic_link2_h_y + q[1]*Ic_link2_h_y;
+    const fancy_real Ic_link1_zz = s_jC*ci_link3_t15 + c_jC*ci_link3_t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t21 = t4 - 2.0;
-    const fancy_real t22 = s_jE*c_jC;
-    const fancy_real t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t21 = ci_link5_t4 - 2.0;
+    const fancy_real jsi_link4_t22 = s_jE*c_jC;
+    const fancy_real jsi_link4_t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
+    const fancy_real jsi_link5_t24 = 0.5*jsi_link4_t22 + (0.5*(s_jC*(c_jE + ci_link4_t10)) - c_jC*(ci_link5_t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t22);
     /* -- L^T L factorisation */
-    L[20] = 1.728820929548199*t24;
+    L[20] = 1.728820929548199*jsi_link5_t24;
     L[21] = 0.8644104647740996*c_jE;
-    L[22] = -(0.8644104647740996*t12);
-    L[15] = -(0.7071067811865475*t23);
-    L[17] = 0.7071067811865475*t21;
-    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21);
+    L[22] = -(0.8644104647740996*ci_link4_t12);
+    L[15] = -(0.7071067811865475*jsi_link4_t23);
+    L[17] = 0.7071067811865475*jsi_link4_t21;
+    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t9) - 0.7472054516109748*(ci_link4_t12*ci_link4_t12) - 0.4999999999999999*(jsi_link4_t21*jsi_link4_t21);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
     L[12] = t26;
     const fancy_real t27 = 1.0/t26;
-    const fancy_real t28 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t27;
+    const fancy_real t28 = (Ic_link1_yz + 1.4944109032219497*(ci_link4_t12*jsi_link5_t24) + 0.4999999999999999*(jsi_link4_t21*jsi_link4_t23))*t27;
     L[10] = t28;
-    const fancy_real t29 = c_jE*t12*t27;
+    const fancy_real t29 = c_jE*ci_link4_t12*t27;
     L[11] = 0.7472054516109748*t29;
-    const fancy_real t30 = 4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t29*t29);
+    const fancy_real t30 = 4.0 - 0.7472054516109748*ci_link5_t1 - 0.5583159869171609*(t29*t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
     L[6] = t31;
-    const fancy_real t32 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t28*t29))*(1.0/t31);
+    const fancy_real t32 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t24) - 0.7472054516109748*(t28*t29))*(1.0/t31);
     L[5] = t32;
-    const fancy_real t33 = t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t28*t28 - t32*t32;
+    const fancy_real t33 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t24*jsi_link5_t24) - 0.4999999999999999*(jsi_link4_t23*jsi_link4_t23) - t28*t28 - t32*t32;
     pivot[4] = t33;
     L[0] = sqrt(t33);
     /* -- outputs */
@@ -557,93 +557,93 @@ int fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *re
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real t1 = c_jE*c_jE;
-    const fancy_real t2 = 0.5*c_jE;
-    const fancy_real t3 = 0.5*s_jE;
-    const fancy_real t4 = -t2;
+    const fancy_real ci_link5_t1 = c_jE*c_jE;
+    const fancy_real Ic_link4_h_x = 0.5*c_jE;
+    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t4 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
     const fancy_real t5 = 2.0*q[3];
-    const fancy_real t6 = q[3]*q[3];
-    const fancy_real t7 = 1.5*q[3];
-    const fancy_real t8 = t6 + 1.0 + (t2 + t7);
-    const fancy_real t9 = 2.0*t8;
-    const fancy_real t10 = q[3]*c_jE;
-    const fancy_real t11 = t2 + (t5 + 1.5 + 0.5*t10);
-    const fancy_real t12 = s_jE + q[3]*s_jE;
-    const fancy_real t13 = -t5 - 1.5;
-    const fancy_real t14 = t2 + 2.5;
+    const fancy_real ci_link4_t6 = q[3]*q[3];
+    const fancy_real ci_link4_t7 = 1.5*q[3];
+    const fancy_real ci_link4_t8 = ci_link4_t6 + 1.0 + (Ic_link4_h_x + ci_link4_t7);
+    const fancy_real ci_link4_t9 = 2.0*ci_link4_t8;
+    const fancy_real ci_link4_t10 = q[3]*c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5*ci_link4_t10);
+    const fancy_real ci_link4_t12 = s_jE + q[3]*s_jE;
+    const fancy_real Ic_link3_h_y = -t5 - 1.5;
+    const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real t15 = (1.3345799999999997 - (0.33208*t1 + (t2 + (t2 - (t9 - 2.0)))))*s_jC + t11*c_jC;
-    const fancy_real t16 = t11*s_jC + (0.33458 - (t7 + (t7 + 2.0*(t6 - t8))))*c_jC;
-    const fancy_real t17 = t14*c_jC - t13*s_jC;
-    const fancy_real t18 = t14*s_jC + t13*c_jC;
+    const fancy_real ci_link3_t15 = (1.3345799999999997 - (0.33208*ci_link5_t1 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))*s_jC + Ic_link3_xy*c_jC;
+    const fancy_real ci_link3_t16 = Ic_link3_xy*s_jC + (0.33458 - (ci_link4_t7 + (ci_link4_t7 + 2.0*(ci_link4_t6 - ci_link4_t8))))*c_jC;
+    const fancy_real Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
+    const fancy_real Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t19 = (0.33208*(c_jE*s_jE) + t3)*s_jC - 0.5*(t12*c_jC) + t18 + q[1]*t18;
-    const fancy_real t20 = s_jC*t15 + c_jC*t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t17 + q[1]*(t3 + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_yz = (0.33208*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - 0.5*(ci_link4_t12*c_jC) + Ic_link2_h_y + q[1]*Ic_link2_h_y;
+    const fancy_real Ic_link1_zz = s_jC*ci_link3_t15 + c_jC*ci_link3_t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t21 = t4 - 2.0;
-    const fancy_real t22 = s_jE*c_jC;
-    const fancy_real t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t21 = ci_link5_t4 - 2.0;
+    const fancy_real jsi_link4_t22 = s_jE*c_jC;
+    const fancy_real jsi_link4_t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t24 = 0.5*t22 + (0.5*(s_jC*(c_jE + t10)) - c_jC*(t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t22);
+    const fancy_real jsi_link5_t24 = 0.5*jsi_link4_t22 + (0.5*(s_jC*(c_jE + ci_link4_t10)) - c_jC*(ci_link5_t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t22);
     /* -- L^T L factorisation */
-    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t9) - 0.7472054516109748*(t12*t12) - 0.4999999999999999*(t21*t21);
+    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t9) - 0.7472054516109748*(ci_link4_t12*ci_link4_t12) - 0.4999999999999999*(jsi_link4_t21*jsi_link4_t21);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
-    const fancy_real t27 = 1.0/t26;
-    const fancy_real t28 = (t19 + 1.4944109032219497*(t12*t24) + 0.4999999999999999*(t21*t23))*t27;
-    const fancy_real t29 = c_jE*t12*t27;
-    const fancy_real t30 = 4.0 - 0.7472054516109748*t1 - 0.5583159869171609*(t29*t29);
+    const fancy_real LTLf_t27 = 1.0/t26;
+    const fancy_real LTLf_t28 = (Ic_link1_yz + 1.4944109032219497*(ci_link4_t12*jsi_link5_t24) + 0.4999999999999999*(jsi_link4_t21*jsi_link4_t23))*LTLf_t27;
+    const fancy_real LTLf_t29 = c_jE*ci_link4_t12*LTLf_t27;
+    const fancy_real t30 = 4.0 - 0.7472054516109748*ci_link5_t1 - 0.5583159869171609*(LTLf_t29*LTLf_t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
-    const fancy_real t32 = 1.0/t31;
-    const fancy_real t33 = (t17 + 4.0*p->ll - 1.4944109032219497*(c_jE*t24) - 0.7472054516109748*(t28*t29))*t32;
-    const fancy_real t34 = t20 - 2.9888218064438994*(t24*t24) - 0.4999999999999999*(t23*t23) - t28*t28 - t33*t33;
+    const fancy_real LTLf_t32 = 1.0/t31;
+    const fancy_real LTLf_t33 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t24) - 0.7472054516109748*(LTLf_t28*LTLf_t29))*LTLf_t32;
+    const fancy_real t34 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t24*jsi_link5_t24) - 0.4999999999999999*(jsi_link4_t23*jsi_link4_t23) - LTLf_t28*LTLf_t28 - LTLf_t33*LTLf_t33;
     pivot[4] = t34;
     const fancy_real t35 = sqrt(t34);
-    const fancy_real t36 = 1.0/t35;
+    const fancy_real LTLf_t36 = 1.0/t35;
     /* -- inverse from L */
-    const fancy_real t37 = t32*(t33*t36);
-    const fancy_real t38 = t27*(t28*t36 - 0.7472054516109748*(t29*t37));
-    const fancy_real t39 = t27*(t29*t32);
-    const fancy_real t40 = t23*t36 + t21*t38;
-    const fancy_real t41 = t21*t39;
-    const fancy_real t42 = t21*t27;
-    const fancy_real t43 = 1.728820929548199*(t24*t36) - 0.8644104647740996*(c_jE*t37) + 0.8644104647740996*(t12*t38);
-    const fancy_real t44 = 0.8644104647740996*(c_jE*t32) + 0.6458922117087837*(t12*t39);
-    const fancy_real t45 = t12*t27;
-    Minv[0] = t36*t36;
-    const fancy_real t46 = -(t36*t37);
+    const fancy_real t37 = LTLf_t32*(LTLf_t33*LTLf_t36);
+    const fancy_real t38 = LTLf_t27*(LTLf_t28*LTLf_t36 - 0.7472054516109748*(LTLf_t29*t37));
+    const fancy_real t39 = LTLf_t27*(LTLf_t29*LTLf_t32);
+    const fancy_real t40 = jsi_link4_t23*LTLf_t36 + jsi_link4_t21*t38;
+    const fancy_real t41 = jsi_link4_t21*t39;
+    const fancy_real t42 = jsi_link4_t21*LTLf_t27;
+    const fancy_real t43 = 1.728820929548199*(jsi_link5_t24*LTLf_t36) - 0.8644104647740996*(c_jE*t37) + 0.8644104647740996*(ci_link4_t12*t38);
+    const fancy_real t44 = 0.8644104647740996*(c_jE*LTLf_t32) + 0.6458922117087837*(ci_link4_t12*t39);
+    const fancy_real t45 = ci_link4_t12*LTLf_t27;
+    Minv[0] = LTLf_t36*LTLf_t36;
+    const fancy_real t46 = -(LTLf_t36*t37);
     Minv[1] = t46;
     Minv[5] = t46;
-    Minv[6] = t37*t37 + t32*t32;
-    const fancy_real t47 = -(t36*t38);
+    Minv[6] = t37*t37 + LTLf_t32*LTLf_t32;
+    const fancy_real t47 = -(LTLf_t36*t38);
     Minv[2] = t47;
     Minv[10] = t47;
-    const fancy_real t48 = t37*t38 - 0.7472054516109748*(t32*t39);
+    const fancy_real t48 = t37*t38 - 0.7472054516109748*(LTLf_t32*t39);
     Minv[7] = t48;
     Minv[11] = t48;
-    Minv[12] = t38*t38 + 0.5583159869171609*(t39*t39) + t27*t27;
-    const fancy_real t49 = 0.4999999999999999*(t36*t40);
+    Minv[12] = t38*t38 + 0.5583159869171609*(t39*t39) + LTLf_t27*LTLf_t27;
+    const fancy_real t49 = 0.4999999999999999*(LTLf_t36*t40);
     Minv[3] = t49;
     Minv[15] = t49;
-    const fancy_real t50 = -(0.4999999999999999*(t37*t40) - 0.37360272580548737*(t32*t41));
+    const fancy_real t50 = -(0.4999999999999999*(t37*t40) - 0.37360272580548737*(LTLf_t32*t41));
     Minv[8] = t50;
     Minv[16] = t50;
-    const fancy_real t51 = -(0.4999999999999999*(t38*t40) + 0.2791579934585804*(t39*t41) + 0.4999999999999999*(t27*t42));
+    const fancy_real t51 = -(0.4999999999999999*(t38*t40) + 0.2791579934585804*(t39*t41) + 0.4999999999999999*(LTLf_t27*t42));
     Minv[13] = t51;
     Minv[17] = t51;
     Minv[18] = 0.2499999999999999*(t40*t40) + 0.13957899672929017*(t41*t41) + 0.2499999999999999*(t42*t42) + 0.4999999999999999;
-    const fancy_real t52 = -(1.728820929548199*(t36*t43));
+    const fancy_real t52 = -(1.728820929548199*(LTLf_t36*t43));
     Minv[4] = t52;
     Minv[20] = t52;
-    const fancy_real t53 = 1.728820929548199*(t37*t43 - t32*t44);
+    const fancy_real t53 = 1.728820929548199*(t37*t43 - LTLf_t32*t44);
     Minv[9] = t53;
     Minv[21] = t53;
-    const fancy_real t54 = 1.728820929548199*(t38*t43) + 1.2917844234175675*(t39*t44) + 1.4944109032219497*(t27*t45);
+    const fancy_real t54 = 1.728820929548199*(t38*t43) + 1.2917844234175675*(t39*t44) + 1.4944109032219497*(LTLf_t27*t45);
     Minv[14] = t54;
     Minv[22] = t54;
     const fancy_real t55 = -(0.8644104647740993*(t40*t43) + 0.6458922117087836*(t41*t44) + 0.7472054516109747*(t42*t45));
@@ -676,128 +676,128 @@ int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[r
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- body force, link link1 */
-    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0]*qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real t3 = t1 + q[1]*t2;
-    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_y_link1_neg = a_link1_y_neg + q[1]*ww_link1_zz;
+    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*ww_link1_zz + 2.0*(qd[0]*qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real t5 = qd[0]*s_jC;
+    const fancy_real w_link3_x_neg = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t6 = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*t5;
-    const fancy_real t7 = t2 + t3;
-    const fancy_real a_link3_y = gravity[2]*c_jC + t4*s_jC;
+    const fancy_real wd_link3_x_neg = qd[2]*w_link4_z;
+    const fancy_real wd_link3_y = qd[2]*w_link3_x_neg;
+    const fancy_real a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
+    const fancy_real a_link3_y = gravity[2]*c_jC + a_link2_x_neg*s_jC;
     /* -- body force, link link3 */
     const fancy_real t8 = qd[2]*qd[2];
-    const fancy_real t9 = t5*w_link4_z;
-    const fancy_real t10 = w_link4_z*w_link4_z + t8;
-    const fancy_real t11 = t5*t5 + t8;
-    const fancy_real t12 = wd_link3_y + wd_link3_y;
-    const fancy_real t13 = t6 + t6;
+    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t8;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t8;
+    const fancy_real U_link3_zx_neg = wd_link3_y + wd_link3_y;
+    const fancy_real U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real t14 = a_link3_y + (t9 + q[3]*t11);
-    const fancy_real t15 = t4*c_jC - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
-    const fancy_real t16 = t7 + (t12 - q[3]*t13) - 2.0*(qd[3]*t5);
+    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3]*U_link3_yy_neg);
+    const fancy_real a_link4_x_neg = a_link2_x_neg*c_jC - gravity[2]*s_jC + (U_link3_xx_neg + q[3]*ww_link3_xy) - 2.0*(qd[2]*qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t17 = t5*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + t5*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = t6*s_jE + qd[4]*t17;
-    const fancy_real a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
+    const fancy_real wd_link5_y = wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
+    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t18 = t17*w_link5_y;
-    const fancy_real t19 = t17*w_link5_z;
-    const fancy_real t20 = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
-    const fancy_real t21 = wd_link3_y + t18;
-    const fancy_real n_link5_x = 0.33208*(t6*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*t19 + 0.5*(t11 + t14);
-    const fancy_real t22 = 0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y;
+    const fancy_real t18 = w_link5_x_neg*w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
+    const fancy_real U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real U_link5_yx_neg = wd_link3_y + t18;
+    const fancy_real n_link5_x = 0.33208*(wd_link3_x_neg*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
+    const fancy_real n_link5_y = 0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg + a_link4_y_link3);
+    const fancy_real n_link5_z_body_neg = 0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y;
     /* -- backward pass, link link5 */
-    const fancy_real t23 = 0.5*(c_jE*t20 - s_jE*t21);
-    const fancy_real t24 = 0.5*(s_jE*t20 + c_jE*t21);
-    const fancy_real t25 = 2.0*t15 + 1.5*t9 + t23;
-    const fancy_real t26 = 2.0*t16 - 1.5*t13 + t24;
-    const fancy_real t27 = 2.0*t14 + 1.5*t11 + 0.5*(wd_link5_y + t19);
-    const fancy_real n_link4_x = 1.5*t16 + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const fancy_real f_link5_x_link4_neg = 0.5*(c_jE*U_link5_xx_neg - s_jE*U_link5_yx_neg);
+    const fancy_real t24 = 0.5*(s_jE*U_link5_xx_neg + c_jE*U_link5_yx_neg);
+    const fancy_real f_link4_x_neg = 2.0*a_link4_x_neg + 1.5*ww_link3_xy + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = 2.0*a_link4_y_neg - 1.5*U_link3_zy_neg + t24;
+    const fancy_real f_link4_z_neg = 2.0*a_link4_y_link3 + 1.5*U_link3_yy_neg + 0.5*(wd_link5_y + ww_link5_xz_neg);
+    const fancy_real n_link4_x = 1.5*a_link4_y_neg + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_y = 0.5*t9 + t27;
-    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*t7 + (t22 + t26);
+    const fancy_real f_link3_y = 0.5*ww_link3_xy + f_link4_z_neg;
+    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*a_link3_z_link2_neg + (n_link5_z_body_neg + f_link4_y_neg);
     /* -- backward pass, link link3 */
-    const fancy_real t28 = c_jC*(0.5*t10 + t25) + s_jC*f_link3_y;
-    const fancy_real t29 = 2.0*t3 + 1.5*t2 + (0.5*t12 + t26);
-    const fancy_real t30 = 1.5*t4 + (t28 + (s_jC*(3.3383199999999995*t6 - (n_link4_x + q[3]*t26)) - c_jC*n_link3_y));
+    const fancy_real f_link3_x_link2_neg = c_jC*(0.5*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
+    const fancy_real f_link2_z_neg = 2.0*a_link2_y_link1_neg + 1.5*ww_link1_zz + (0.5*U_link3_zx_neg + f_link4_y_neg);
+    const fancy_real n_link2_y_neg = 1.5*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(3.3383199999999995*wd_link3_x_neg - (n_link4_x + q[3]*f_link4_y_neg)) - c_jC*n_link3_y));
     /* -- composite inertia, link link5 */
-    const fancy_real t31 = c_jE*c_jE;
-    const fancy_real t32 = 0.5*c_jE;
-    const fancy_real t33 = 0.5*s_jE;
-    const fancy_real t34 = -t32;
+    const fancy_real ci_link5_t31 = c_jE*c_jE;
+    const fancy_real Ic_link4_h_x = 0.5*c_jE;
+    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t34 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real t35 = 2.0*q[3];
-    const fancy_real t36 = q[3]*q[3];
-    const fancy_real t37 = 1.5*q[3];
-    const fancy_real t38 = t36 + 1.0 + (t32 + t37);
-    const fancy_real t39 = 2.0*t38;
-    const fancy_real t40 = t35 + 1.5;
-    const fancy_real t41 = q[3]*c_jE;
-    const fancy_real t42 = t32 + (t40 + 0.5*t41);
-    const fancy_real t43 = s_jE + q[3]*s_jE;
-    const fancy_real t44 = t32 + 2.5;
+    const fancy_real ci_link4_t35 = 2.0*q[3];
+    const fancy_real ci_link4_t36 = q[3]*q[3];
+    const fancy_real ci_link4_t37 = 1.5*q[3];
+    const fancy_real ci_link4_t38 = ci_link4_t36 + 1.0 + (Ic_link4_h_x + ci_link4_t37);
+    const fancy_real ci_link4_t39 = 2.0*ci_link4_t38;
+    const fancy_real ci_link4_t40 = ci_link4_t35 + 1.5;
+    const fancy_real ci_link4_t41 = q[3]*c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t40 + 0.5*ci_link4_t41);
+    const fancy_real ci_link4_t43 = s_jE + q[3]*s_jE;
+    const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t45 = s_jC*(1.3345799999999997 - (0.33208*t31 + (t32 + (t32 - (t39 - 2.0))))) + c_jC*t42;
-    const fancy_real t46 = s_jC*t42 + c_jC*(0.33458 - (t37 + (t37 + 2.0*(t36 - t38))));
-    const fancy_real t47 = c_jC*t44 - s_jC*(-t35 - 1.5);
+    const fancy_real ci_link3_t45 = s_jC*(1.3345799999999997 - (0.33208*ci_link5_t31 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t39 - 2.0))))) + c_jC*Ic_link3_xy;
+    const fancy_real ci_link3_t46 = s_jC*Ic_link3_xy + c_jC*(0.33458 - (ci_link4_t37 + (ci_link4_t37 + 2.0*(ci_link4_t36 - ci_link4_t38))));
+    const fancy_real Ic_link2_h_x = c_jC*Ic_link3_h_x - s_jC*(-ci_link4_t35 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real t48 = s_jC*t45 + c_jC*t46 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t47 + q[1]*(t33 + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_zz = s_jC*ci_link3_t45 + c_jC*ci_link3_t46 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t49 = s_jC*t44 - c_jC*t40;
-    const fancy_real t50 = s_jC*(0.33208*(c_jE*s_jE) + t33) - 0.5*(c_jC*t43) + t49 + q[1]*t49;
+    const fancy_real t49 = s_jC*Ic_link3_h_x - c_jC*ci_link4_t40;
+    const fancy_real jsi_link3_t50 = s_jC*(0.33208*(c_jE*s_jE) + Ic_link4_h_y) - 0.5*(c_jC*ci_link4_t43) + t49 + q[1]*t49;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t51 = t34 - 2.0;
-    const fancy_real t52 = c_jC*s_jE;
-    const fancy_real t53 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t51 = ci_link5_t34 - 2.0;
+    const fancy_real jsi_link4_t52 = c_jC*s_jE;
+    const fancy_real jsi_link4_t53 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t54 = 0.5*t52 + (0.5*(s_jC*(c_jE + t41)) - c_jC*(t34 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t52);
+    const fancy_real jsi_link5_t54 = 0.5*jsi_link4_t52 + (0.5*(s_jC*(c_jE + ci_link4_t41)) - c_jC*(ci_link5_t34 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t52);
     /* -- L^T L factorisation */
-    const fancy_real t55 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t39) - 0.7472054516109748*(t43*t43) - 0.4999999999999999*(t51*t51);
+    const fancy_real t55 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t39) - 0.7472054516109748*(ci_link4_t43*ci_link4_t43) - 0.4999999999999999*(jsi_link4_t51*jsi_link4_t51);
     pivot[2] = t55;
     const fancy_real t56 = sqrt(t55);
-    const fancy_real t57 = 1.0/t56;
-    const fancy_real t58 = (t50 + 1.4944109032219497*(t43*t54) + 0.4999999999999999*(t51*t53))*t57;
-    const fancy_real t59 = c_jE*t43*t57;
-    const fancy_real t60 = 4.0 - 0.7472054516109748*t31 - 0.5583159869171609*(t59*t59);
+    const fancy_real LTLf_t57 = 1.0/t56;
+    const fancy_real LTLf_t58 = (jsi_link3_t50 + 1.4944109032219497*(ci_link4_t43*jsi_link5_t54) + 0.4999999999999999*(jsi_link4_t51*jsi_link4_t53))*LTLf_t57;
+    const fancy_real LTLf_t59 = c_jE*ci_link4_t43*LTLf_t57;
+    const fancy_real t60 = 4.0 - 0.7472054516109748*ci_link5_t31 - 0.5583159869171609*(LTLf_t59*LTLf_t59);
     pivot[3] = t60;
     const fancy_real t61 = sqrt(t60);
-    const fancy_real t62 = 1.0/t61;
-    const fancy_real t63 = (t47 + 4.0*p->ll - 1.4944109032219497*(c_jE*t54) - 0.7472054516109748*(t58*t59))*t62;
-    const fancy_real t64 = t48 - 2.9888218064438994*(t54*t54) - 0.4999999999999999*(t53*t53) - t58*t58 - t63*t63;
+    const fancy_real LTLf_t62 = 1.0/t61;
+    const fancy_real LTLf_t63 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t54) - 0.7472054516109748*(LTLf_t58*LTLf_t59))*LTLf_t62;
+    const fancy_real t64 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t54*jsi_link5_t54) - 0.4999999999999999*(jsi_link4_t53*jsi_link4_t53) - LTLf_t58*LTLf_t58 - LTLf_t63*LTLf_t63;
     pivot[4] = t64;
     const fancy_real t65 = sqrt(t64);
-    const fancy_real t66 = 1.0/t65;
+    const fancy_real LTLf_t66 = 1.0/t65;
     /* -- outputs */
-    const fancy_real t67 = tau[0] + (0.5*(p->m1*t1) - (t30 - (p->ll*t29 - q[1]*(2.0*t4 + t28))));
-    const fancy_real t68 = tau[2] + (1.3345799999999997*t9 - 0.5*a_link3_y + (1.5*t15 + (t23 - (s_jE*n_link5_x + c_jE*n_link5_y)) - (t27 - q[3]*t25)));
-    const fancy_real t69 = tau[3] + t27;
-    const fancy_real t70 = tau[4] + t22;
+    const fancy_real t67_2 = tau[0] + (0.5*(p->m1*a_link1_y_neg) - (n_link2_y_neg - (p->ll*f_link2_z_neg - q[1]*(2.0*a_link2_x_neg + f_link3_x_link2_neg))));
+    const fancy_real t68_2 = tau[2] + (1.3345799999999997*ww_link3_xy - 0.5*a_link3_y + (1.5*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
+    const fancy_real t69_2 = tau[3] + f_link4_z_neg;
+    const fancy_real t70_2 = tau[4] + n_link5_z_body_neg;
     /* -- L^T L solve */
-    const fancy_real t71 = t57*(t68 + 1.4944109032219497*(t43*t70) - 0.4999999999999999*(t51*t69));
-    const fancy_real t72 = t62*(tau[1] + t29 - 1.4944109032219497*(c_jE*t70) - 0.7472054516109748*(t59*t71));
-    const fancy_real t73 = t66*(t67 - 2.9888218064438994*(t54*t70) + 0.4999999999999999*(t53*t69) - t58*t71 - t63*t72);
-    const fancy_real t74 = t66*t73;
+    const fancy_real t71 = LTLf_t57*(t68_2 + 1.4944109032219497*(ci_link4_t43*t70_2) - 0.4999999999999999*(jsi_link4_t51*t69_2));
+    const fancy_real t72 = LTLf_t62*(tau[1] + f_link2_z_neg - 1.4944109032219497*(c_jE*t70_2) - 0.7472054516109748*(LTLf_t59*t71));
+    const fancy_real t73 = LTLf_t66*(t67_2 - 2.9888218064438994*(jsi_link5_t54*t70_2) + 0.4999999999999999*(jsi_link4_t53*t69_2) - LTLf_t58*t71 - LTLf_t63*t72);
+    const fancy_real t74 = LTLf_t66*t73;
     qdd[0] = t74;
-    const fancy_real t75 = t62*(t72 - t63*t74);
+    const fancy_real t75 = LTLf_t62*(t72 - LTLf_t63*t74);
     qdd[1] = t75;
-    const fancy_real t76 = t57*(t71 - t58*t74 - 0.7472054516109748*(t59*t75));
+    const fancy_real t76 = LTLf_t57*(t71 - LTLf_t58*t74 - 0.7472054516109748*(LTLf_t59*t75));
     qdd[2] = t76;
-    qdd[3] = 0.4999999999999999*(t69 + t53*t74 - t51*t76);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t70 - t54*t74) - 0.8644104647740996*(c_jE*t75) + 0.8644104647740996*(t43*t76));
+    qdd[3] = 0.4999999999999999*(t69_2 + jsi_link4_t53*t74 - jsi_link4_t51*t76);
+    qdd[4] = 1.728820929548199*(1.728820929548199*(t70_2 - jsi_link5_t54*t74) - 0.8644104647740996*(c_jE*t75) + 0.8644104647740996*(ci_link4_t43*t76));
     /* -- outputs */
     pivot[0] = 0.33458;
     pivot[1] = 2.0;
@@ -850,12 +850,12 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     /* -- pose in base0, link link2 */
     const fancy_real t2 = p->ll*c_jA;
     poses[115] = t2;
-    const fancy_real t3 = t2 - q[1]*s_jA;
-    poses[35] = t3;
+    const fancy_real r_link2_x = t2 - q[1]*s_jA;
+    poses[35] = r_link2_x;
     const fancy_real t4 = p->ll*s_jA;
     poses[119] = t4;
-    const fancy_real t5 = t4 + q[1]*c_jA;
-    poses[39] = t5;
+    const fancy_real r_link2_y = t4 + q[1]*c_jA;
+    poses[39] = r_link2_y;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     poses[74] = c_jC;
@@ -871,83 +871,83 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[152] = t6;
     poses[155] = t6;
     poses[168] = t6;
-    const fancy_real t7 = c_jA*c_jC;
-    poses[48] = t7;
-    poses[64] = t7;
-    poses[144] = t7;
-    poses[160] = t7;
-    const fancy_real t8 = c_jA*s_jC;
-    poses[66] = t8;
-    poses[82] = t8;
-    poses[146] = t8;
-    poses[162] = t8;
-    poses[178] = t8;
-    poses[49] = -t8;
-    const fancy_real t9 = s_jA*c_jC;
-    poses[52] = t9;
-    poses[68] = t9;
-    poses[148] = t9;
-    poses[164] = t9;
-    const fancy_real t10 = s_jA*s_jC;
-    poses[70] = t10;
-    poses[86] = t10;
-    poses[150] = t10;
-    poses[166] = t10;
-    poses[182] = t10;
-    poses[53] = -t10;
+    const fancy_real R_link3_xx = c_jA*c_jC;
+    poses[48] = R_link3_xx;
+    poses[64] = R_link3_xx;
+    poses[144] = R_link3_xx;
+    poses[160] = R_link3_xx;
+    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    poses[66] = R_link3_xy_neg;
+    poses[82] = R_link3_xy_neg;
+    poses[146] = R_link3_xy_neg;
+    poses[162] = R_link3_xy_neg;
+    poses[178] = R_link3_xy_neg;
+    poses[49] = -R_link3_xy_neg;
+    const fancy_real R_link3_yx = s_jA*c_jC;
+    poses[52] = R_link3_yx;
+    poses[68] = R_link3_yx;
+    poses[148] = R_link3_yx;
+    poses[164] = R_link3_yx;
+    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    poses[70] = R_link3_yy_neg;
+    poses[86] = R_link3_yy_neg;
+    poses[150] = R_link3_yy_neg;
+    poses[166] = R_link3_yy_neg;
+    poses[182] = R_link3_yy_neg;
+    poses[53] = -R_link3_yy_neg;
     poses[57] = -c_jC;
-    const fancy_real t11 = s_jA - t3;
-    const fancy_real t12 = -t11;
+    const fancy_real r_link3_x_neg = s_jA - r_link2_x;
+    const fancy_real t12 = -r_link3_x_neg;
     poses[51] = t12;
     poses[131] = t12;
-    const fancy_real t13 = c_jA + t5;
-    poses[55] = t13;
-    poses[135] = t13;
+    const fancy_real r_link3_y = c_jA + r_link2_y;
+    poses[55] = r_link3_y;
+    poses[135] = r_link3_y;
     /* -- pose in base0, link link4 */
-    const fancy_real t14 = s_jC - q[3]*c_jC;
-    poses[75] = -t14;
-    const fancy_real t15 = t11 - (t7 + q[3]*t8);
-    poses[67] = -t15;
-    const fancy_real t16 = t13 + (t9 + q[3]*t10);
-    poses[71] = t16;
+    const fancy_real r_link4_z_neg = s_jC - q[3]*c_jC;
+    poses[75] = -r_link4_z_neg;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_xx + q[3]*R_link3_xy_neg);
+    poses[67] = -r_link4_x_neg;
+    const fancy_real r_link4_y = r_link3_y + (R_link3_yx + q[3]*R_link3_yy_neg);
+    poses[71] = r_link4_y;
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    const fancy_real t17 = t7*c_jE - s_jA*s_jE;
-    poses[80] = t17;
-    poses[176] = t17;
-    const fancy_real t18 = -(t7*s_jE + s_jA*c_jE);
+    const fancy_real R_link5_xx = R_link3_xx*c_jE - s_jA*s_jE;
+    poses[80] = R_link5_xx;
+    poses[176] = R_link5_xx;
+    const fancy_real t18 = -(R_link3_xx*s_jE + s_jA*c_jE);
     poses[81] = t18;
     poses[177] = t18;
-    const fancy_real t19 = t9*c_jE + c_jA*s_jE;
-    poses[84] = t19;
-    poses[180] = t19;
-    const fancy_real t20 = -(t9*s_jE - c_jA*c_jE);
+    const fancy_real R_link5_yx = R_link3_yx*c_jE + c_jA*s_jE;
+    poses[84] = R_link5_yx;
+    poses[180] = R_link5_yx;
+    const fancy_real t20 = -(R_link3_yx*s_jE - c_jA*c_jE);
     poses[85] = t20;
     poses[181] = t20;
-    const fancy_real t21 = s_jC*c_jE;
-    const fancy_real t22 = -t21;
+    const fancy_real R_link5_zx_neg = s_jC*c_jE;
+    const fancy_real t22 = -R_link5_zx_neg;
     poses[88] = t22;
     poses[184] = t22;
     const fancy_real t23 = s_jC*s_jE;
     poses[89] = t23;
     poses[185] = t23;
-    const fancy_real t24 = t8 - t15;
-    poses[83] = t24;
-    poses[163] = t24;
-    const fancy_real t25 = t10 + t16;
-    poses[87] = t25;
-    poses[167] = t25;
-    const fancy_real t26 = c_jC - t14;
-    poses[91] = t26;
-    poses[171] = t26;
+    const fancy_real r_link5_x = R_link3_xy_neg - r_link4_x_neg;
+    poses[83] = r_link5_x;
+    poses[163] = r_link5_x;
+    const fancy_real r_link5_y = R_link3_yy_neg + r_link4_y;
+    poses[87] = r_link5_y;
+    poses[167] = r_link5_y;
+    const fancy_real r_link5_z = c_jC - r_link4_z_neg;
+    poses[91] = r_link5_z;
+    poses[171] = r_link5_z;
     /* -- outputs */
-    poses[147] = t7 - t11;
-    poses[151] = t9 + t13;
-    poses[179] = t17 + t24;
-    poses[183] = t19 + t25;
-    poses[187] = -(t21 - t26);
+    poses[147] = R_link3_xx - r_link3_x_neg;
+    poses[151] = R_link3_yx + r_link3_y;
+    poses[179] = R_link5_xx + r_link5_x;
+    poses[183] = R_link5_yx + r_link5_y;
+    poses[187] = -(R_link5_zx_neg - r_link5_z);
     /* -- outputs */
     poses[0] = 1.0;
     poses[1] = 0.0;
@@ -1066,75 +1066,75 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- body force, link link1 */
-    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0]*qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real t3 = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*t2 + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] - (t1 - (p->ll*qdd[0] - q[1]*t2));
+    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*ww_link1_zz + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (a_link1_y_neg - (p->ll*qdd[0] - q[1]*ww_link1_zz));
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real t4 = qd[0]*s_jC;
+    const fancy_real w_link3_x_neg = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t5 = qd[2]*w_link4_z;
-    const fancy_real t6 = qdd[0]*s_jC + t5;
-    const fancy_real t7 = qd[2]*t4;
-    const fancy_real wd_link4_z = qdd[0]*c_jC - t7;
-    const fancy_real t8 = qdd[0] + t3;
-    const fancy_real t9 = t2 - a_link2_z;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*t8;
+    const fancy_real ww_link3_yz_neg = qd[2]*w_link4_z;
+    const fancy_real wd_link3_x_neg = qdd[0]*s_jC + ww_link3_yz_neg;
+    const fancy_real ww_link3_xz_neg = qd[2]*w_link3_x_neg;
+    const fancy_real wd_link4_z = qdd[0]*c_jC - ww_link3_xz_neg;
+    const fancy_real a_link3_x_link2_neg = qdd[0] + a_link2_x_neg;
+    const fancy_real a_link3_z_link2_neg = ww_link1_zz - a_link2_z;
+    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*a_link3_x_link2_neg;
     /* -- body force, link link3 */
     const fancy_real t10 = qd[2]*qd[2];
-    const fancy_real t11 = t4*w_link4_z;
-    const fancy_real t12 = w_link4_z*w_link4_z + t10;
-    const fancy_real t13 = qdd[2] - t11;
-    const fancy_real t14 = qdd[2] + t11;
-    const fancy_real t15 = t4*t4 + t10;
-    const fancy_real t16 = t7 - wd_link4_z;
-    const fancy_real t17 = t5 + t6;
+    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t10;
+    const fancy_real U_link3_xy_neg = qdd[2] - ww_link3_xy;
+    const fancy_real U_link3_yx = qdd[2] + ww_link3_xy;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t10;
+    const fancy_real U_link3_zx_neg = ww_link3_xz_neg - wd_link4_z;
+    const fancy_real U_link3_zy_neg = ww_link3_yz_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real t18 = c_jC*t8 - gravity[2]*s_jC + (t12 - q[3]*t13) - 2.0*(qd[2]*qd[3]);
-    const fancy_real t19 = t9 + (t16 - q[3]*t17) - 2.0*(qd[3]*t4);
-    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (t14 + q[3]*t15));
+    const fancy_real a_link4_x_neg = c_jC*a_link3_x_link2_neg - gravity[2]*s_jC + (U_link3_xx_neg - q[3]*U_link3_xy_neg) - 2.0*(qd[2]*qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
+    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (U_link3_yx + q[3]*U_link3_yy_neg));
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t20 = t4*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + t4*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + t6*s_jE + qd[4]*t20;
+    const fancy_real wd_link5_y = qdd[2]*c_jE + wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
-    const fancy_real a_link5_y = c_jE*(t17 - t19) - s_jE*(t13 - t18);
+    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) - s_jE*(U_link3_xy_neg - a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t21 = t20*w_link5_y;
-    const fancy_real t22 = t20*w_link5_z;
-    const fancy_real t23 = f_ext[30] - (0.33208*(t6*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
-    const fancy_real t24 = f_ext[31] - (0.66666*t22 + 0.5*(t15 - a_link4_z));
-    const fancy_real t25 = f_ext[32] - (0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y);
-    tau[4] = -t25;
-    const fancy_real t26 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
-    const fancy_real t27 = f_ext[34] - 0.5*(wd_link5_z - t21);
+    const fancy_real t21 = w_link5_x_neg*w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
+    const fancy_real n_link5_x_neg = f_ext[30] - (0.33208*(wd_link3_x_neg*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
+    const fancy_real n_link5_y_neg = f_ext[31] - (0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg - a_link4_z));
+    const fancy_real n_link5_z_neg = f_ext[32] - (0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y);
+    tau[4] = -n_link5_z_neg;
+    const fancy_real f_link5_x_neg = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
+    const fancy_real f_link5_y_neg = f_ext[34] - 0.5*(wd_link5_z - t21);
     /* -- backward pass, link link5 */
-    const fancy_real t28 = c_jE*t26 - s_jE*t27;
-    const fancy_real t29 = s_jE*t26 + c_jE*t27;
-    const fancy_real t30 = f_ext[27] + (2.0*t18 - 1.5*t13) + t28;
-    const fancy_real t31 = f_ext[28] + (2.0*t19 - 1.5*t17) + t29;
-    const fancy_real t32 = f_ext[29] - (2.0*a_link4_z - 1.5*t15) + (f_ext[35] + 0.5*(wd_link5_y + t22));
-    tau[3] = -t32;
+    const fancy_real f_link5_x_link4_neg = c_jE*f_link5_x_neg - s_jE*f_link5_y_neg;
+    const fancy_real f_link5_y_link4_neg = s_jE*f_link5_x_neg + c_jE*f_link5_y_neg;
+    const fancy_real f_link4_x_neg = f_ext[27] + (2.0*a_link4_x_neg - 1.5*U_link3_xy_neg) + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = f_ext[28] + (2.0*a_link4_y_neg - 1.5*U_link3_zy_neg) + f_link5_y_link4_neg;
+    const fancy_real f_link4_z_neg = f_ext[29] - (2.0*a_link4_z - 1.5*U_link3_yy_neg) + (f_ext[35] + 0.5*(wd_link5_y + ww_link5_xz_neg));
+    tau[3] = -f_link4_z_neg;
     /* -- backward pass, link link4 */
-    tau[2] = -(f_ext[20] - (2.0037399999999996*qdd[2] - 1.3345799999999997*t11 + 0.5*a_link3_y) + (f_ext[25] + 1.5*t18 + (t28 + (s_jE*t23 + c_jE*t24)) - (t32 - q[3]*t30)));
+    tau[2] = -(f_ext[20] - (2.0037399999999996*qdd[2] - 1.3345799999999997*ww_link3_xy + 0.5*a_link3_y) + (f_ext[25] + 1.5*a_link4_x_neg + (f_link5_x_link4_neg + (s_jE*n_link5_x_neg + c_jE*n_link5_y_neg)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
     /* -- backward pass, link link3 */
-    const fancy_real t33 = c_jC*(f_ext[21] + 0.5*t12 + t30) - s_jC*(f_ext[22] - 0.5*t14 - t32);
-    const fancy_real t34 = s_jC*(f_ext[18] + (1.3345799999999997*t6 + 2.0037399999999996*t5) + (f_ext[24] - 1.5*t19 - (t29 - (c_jE*t23 - s_jE*t24)) - q[3]*t31));
-    const fancy_real t35 = t33 + (t34 + c_jC*(f_ext[19] - (0.66916*t7 + 0.5*t9) - (t31 + (f_ext[26] + t25))));
-    const fancy_real t36 = f_ext[17] - (2.0*a_link2_z - 1.5*t2) + (f_ext[23] + 0.5*t16 + t31);
-    tau[1] = -t36;
+    const fancy_real f_link3_x_link2_neg = c_jC*(f_ext[21] + 0.5*U_link3_xx_neg + f_link4_x_neg) - s_jC*(f_ext[22] - 0.5*U_link3_yx - f_link4_z_neg);
+    const fancy_real t34 = s_jC*(f_ext[18] + (1.3345799999999997*wd_link3_x_neg + 2.0037399999999996*ww_link3_yz_neg) + (f_ext[24] - 1.5*a_link4_y_neg - (f_link5_y_link4_neg - (c_jE*n_link5_x_neg - s_jE*n_link5_y_neg)) - q[3]*f_link4_y_neg));
+    const fancy_real n_link3_y_link2_neg = f_link3_x_link2_neg + (t34 + c_jC*(f_ext[19] - (0.66916*ww_link3_xz_neg + 0.5*a_link3_z_link2_neg) - (f_link4_y_neg + (f_ext[26] + n_link5_z_neg))));
+    const fancy_real f_link2_z_neg = f_ext[17] - (2.0*a_link2_z - 1.5*ww_link1_zz) + (f_ext[23] + 0.5*U_link3_zx_neg + f_link4_y_neg);
+    tau[1] = -f_link2_z_neg;
     /* -- backward pass, link link2 */
-    const fancy_real t37 = f_ext[13] + 1.5*t3 + t35 - (p->ll*t36 - q[1]*(f_ext[15] + (2.0*t3 + 1.5*qdd[0]) + t33));
-    tau[0] = -(f_ext[8] - (2.00624*qdd[0] - 0.5*(p->m1*t1)) - t37);
+    const fancy_real t37 = f_ext[13] + 1.5*a_link2_x_neg + n_link3_y_link2_neg - (p->ll*f_link2_z_neg - q[1]*(f_ext[15] + (2.0*a_link2_x_neg + 1.5*qdd[0]) + f_link3_x_link2_neg));
+    tau[0] = -(f_ext[8] - (2.00624*qdd[0] - 0.5*(p->m1*a_link1_y_neg)) - t37);
 }
 
 /* Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
@@ -1151,126 +1151,126 @@ int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real t1 = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
     /* -- body force, link link1 */
-    const fancy_real t2 = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0]*qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real t3 = t1 + q[1]*t2;
-    const fancy_real t4 = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*t2 + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_y_link1_neg = a_link1_y_neg + q[1]*ww_link1_zz;
+    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*ww_link1_zz + 2.0*(qd[0]*qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real t5 = qd[0]*s_jC;
+    const fancy_real w_link3_x_neg = qd[0]*s_jC;
     const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real t6 = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*t5;
-    const fancy_real t7 = t2 + t3;
-    const fancy_real a_link3_y = gravity[2]*c_jC + t4*s_jC;
+    const fancy_real wd_link3_x_neg = qd[2]*w_link4_z;
+    const fancy_real wd_link3_y = qd[2]*w_link3_x_neg;
+    const fancy_real a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
+    const fancy_real a_link3_y = gravity[2]*c_jC + a_link2_x_neg*s_jC;
     /* -- body force, link link3 */
     const fancy_real t8 = qd[2]*qd[2];
-    const fancy_real t9 = t5*w_link4_z;
-    const fancy_real t10 = w_link4_z*w_link4_z + t8;
-    const fancy_real t11 = t5*t5 + t8;
-    const fancy_real t12 = wd_link3_y + wd_link3_y;
-    const fancy_real t13 = t6 + t6;
+    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t8;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t8;
+    const fancy_real U_link3_zx_neg = wd_link3_y + wd_link3_y;
+    const fancy_real U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real t14 = a_link3_y + (t9 + q[3]*t11);
-    const fancy_real t15 = t4*c_jC - gravity[2]*s_jC + (t10 + q[3]*t9) - 2.0*(qd[2]*qd[3]);
-    const fancy_real t16 = t7 + (t12 - q[3]*t13) - 2.0*(qd[3]*t5);
+    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3]*U_link3_yy_neg);
+    const fancy_real a_link4_x_neg = a_link2_x_neg*c_jC - gravity[2]*s_jC + (U_link3_xx_neg + q[3]*ww_link3_xy) - 2.0*(qd[2]*qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real t17 = t5*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + t5*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
+    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = t6*s_jE + qd[4]*t17;
-    const fancy_real a_link5_y = c_jE*(t13 - t16) + s_jE*(t9 + t15);
+    const fancy_real wd_link5_y = wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
+    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t18 = t17*w_link5_y;
-    const fancy_real t19 = t17*w_link5_z;
-    const fancy_real t20 = f_ext[30] - (0.33208*(t6*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
-    const fancy_real t21 = f_ext[31] - (0.66666*t19 + 0.5*(t11 + t14));
-    const fancy_real t22 = f_ext[32] + (0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y);
-    const fancy_real t23 = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
-    const fancy_real t24 = f_ext[34] + 0.5*(wd_link3_y + t18);
+    const fancy_real t18 = w_link5_x_neg*w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
+    const fancy_real n_link5_x_neg = f_ext[30] - (0.33208*(wd_link3_x_neg*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
+    const fancy_real n_link5_y_neg = f_ext[31] - (0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg + a_link4_y_link3));
+    const fancy_real n_link5_z_neg = f_ext[32] + (0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y);
+    const fancy_real f_link5_x_neg = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
+    const fancy_real f_link5_y_neg = f_ext[34] + 0.5*(wd_link3_y + t18);
     /* -- backward pass, link link5 */
-    const fancy_real t25 = c_jE*t23 - s_jE*t24;
-    const fancy_real t26 = s_jE*t23 + c_jE*t24;
-    const fancy_real t27 = f_ext[27] + (2.0*t15 + 1.5*t9) + t25;
-    const fancy_real t28 = f_ext[28] + (2.0*t16 - 1.5*t13) + t26;
-    const fancy_real t29 = f_ext[29] + (2.0*t14 + 1.5*t11) + (f_ext[35] + 0.5*(wd_link5_y + t19));
+    const fancy_real f_link5_x_link4_neg = c_jE*f_link5_x_neg - s_jE*f_link5_y_neg;
+    const fancy_real f_link5_y_link4_neg = s_jE*f_link5_x_neg + c_jE*f_link5_y_neg;
+    const fancy_real f_link4_x_neg = f_ext[27] + (2.0*a_link4_x_neg + 1.5*ww_link3_xy) + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = f_ext[28] + (2.0*a_link4_y_neg - 1.5*U_link3_zy_neg) + f_link5_y_link4_neg;
+    const fancy_real f_link4_z_neg = f_ext[29] + (2.0*a_link4_y_link3 + 1.5*U_link3_yy_neg) + (f_ext[35] + 0.5*(wd_link5_y + ww_link5_xz_neg));
     /* -- backward pass, link link3 */
-    const fancy_real t30 = c_jC*(f_ext[21] + 0.5*t10 + t27) - s_jC*(f_ext[22] - 0.5*t9 - t29);
-    const fancy_real t31 = s_jC*(f_ext[18] + 3.3383199999999995*t6 + (f_ext[24] - 1.5*t16 - (t26 - (c_jE*t20 - s_jE*t21)) - q[3]*t28));
-    const fancy_real t32 = t30 + (t31 + c_jC*(f_ext[19] - (0.66916*wd_link3_y + 0.5*t7) - (t28 + (f_ext[26] + t22))));
-    const fancy_real t33 = f_ext[17] + (2.0*t3 + 1.5*t2) + (f_ext[23] + 0.5*t12 + t28);
+    const fancy_real f_link3_x_link2_neg = c_jC*(f_ext[21] + 0.5*U_link3_xx_neg + f_link4_x_neg) - s_jC*(f_ext[22] - 0.5*ww_link3_xy - f_link4_z_neg);
+    const fancy_real t31 = s_jC*(f_ext[18] + 3.3383199999999995*wd_link3_x_neg + (f_ext[24] - 1.5*a_link4_y_neg - (f_link5_y_link4_neg - (c_jE*n_link5_x_neg - s_jE*n_link5_y_neg)) - q[3]*f_link4_y_neg));
+    const fancy_real n_link3_y_link2_neg = f_link3_x_link2_neg + (t31 + c_jC*(f_ext[19] - (0.66916*wd_link3_y + 0.5*a_link3_z_link2_neg) - (f_link4_y_neg + (f_ext[26] + n_link5_z_neg))));
+    const fancy_real f_link2_z_neg = f_ext[17] + (2.0*a_link2_y_link1_neg + 1.5*ww_link1_zz) + (f_ext[23] + 0.5*U_link3_zx_neg + f_link4_y_neg);
     /* -- backward pass, link link2 */
-    const fancy_real t34 = f_ext[8] + 0.5*(p->m1*t1) - (f_ext[13] + 1.5*t4 + t32 - (p->ll*t33 - q[1]*(f_ext[15] + 2.0*t4 + t30)));
+    const fancy_real n_link1_z_neg = f_ext[8] + 0.5*(p->m1*a_link1_y_neg) - (f_ext[13] + 1.5*a_link2_x_neg + n_link3_y_link2_neg - (p->ll*f_link2_z_neg - q[1]*(f_ext[15] + 2.0*a_link2_x_neg + f_link3_x_link2_neg)));
     /* -- composite inertia, link link5 */
-    const fancy_real t35 = c_jE*c_jE;
-    const fancy_real t36 = 0.5*c_jE;
-    const fancy_real t37 = 0.5*s_jE;
-    const fancy_real t38 = -t36;
+    const fancy_real ci_link5_t35 = c_jE*c_jE;
+    const fancy_real Ic_link4_h_x = 0.5*c_jE;
+    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t38 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real t39 = 2.0*q[3];
-    const fancy_real t40 = q[3]*q[3];
-    const fancy_real t41 = 1.5*q[3];
-    const fancy_real t42 = t40 + 1.0 + (t36 + t41);
-    const fancy_real t43 = 2.0*t42;
-    const fancy_real t44 = t39 + 1.5;
-    const fancy_real t45 = q[3]*c_jE;
-    const fancy_real t46 = t36 + (t44 + 0.5*t45);
-    const fancy_real t47 = s_jE + q[3]*s_jE;
-    const fancy_real t48 = t36 + 2.5;
+    const fancy_real ci_link4_t39 = 2.0*q[3];
+    const fancy_real ci_link4_t40 = q[3]*q[3];
+    const fancy_real ci_link4_t41 = 1.5*q[3];
+    const fancy_real ci_link4_t42 = ci_link4_t40 + 1.0 + (Ic_link4_h_x + ci_link4_t41);
+    const fancy_real ci_link4_t43 = 2.0*ci_link4_t42;
+    const fancy_real ci_link4_t44 = ci_link4_t39 + 1.5;
+    const fancy_real ci_link4_t45 = q[3]*c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t44 + 0.5*ci_link4_t45);
+    const fancy_real ci_link4_t47 = s_jE + q[3]*s_jE;
+    const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real t49 = s_jC*(1.3345799999999997 - (0.33208*t35 + (t36 + (t36 - (t43 - 2.0))))) + c_jC*t46;
-    const fancy_real t50 = s_jC*t46 + c_jC*(0.33458 - (t41 + (t41 + 2.0*(t40 - t42))));
-    const fancy_real t51 = c_jC*t48 - s_jC*(-t39 - 1.5);
+    const fancy_real ci_link3_t49 = s_jC*(1.3345799999999997 - (0.33208*ci_link5_t35 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t43 - 2.0))))) + c_jC*Ic_link3_xy;
+    const fancy_real ci_link3_t50 = s_jC*Ic_link3_xy + c_jC*(0.33458 - (ci_link4_t41 + (ci_link4_t41 + 2.0*(ci_link4_t40 - ci_link4_t42))));
+    const fancy_real Ic_link2_h_x = c_jC*Ic_link3_h_x - s_jC*(-ci_link4_t39 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real t52 = s_jC*t49 + c_jC*t50 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*t51 + q[1]*(t37 + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_zz = s_jC*ci_link3_t49 + c_jC*ci_link3_t50 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t53 = s_jC*t48 - c_jC*t44;
-    const fancy_real t54 = s_jC*(0.33208*(c_jE*s_jE) + t37) - 0.5*(c_jC*t47) + t53 + q[1]*t53;
+    const fancy_real t53 = s_jC*Ic_link3_h_x - c_jC*ci_link4_t44;
+    const fancy_real jsi_link3_t54 = s_jC*(0.33208*(c_jE*s_jE) + Ic_link4_h_y) - 0.5*(c_jC*ci_link4_t47) + t53 + q[1]*t53;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t55 = t38 - 2.0;
-    const fancy_real t56 = c_jC*s_jE;
-    const fancy_real t57 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t55 = ci_link5_t38 - 2.0;
+    const fancy_real jsi_link4_t56 = c_jC*s_jE;
+    const fancy_real jsi_link4_t57 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real t58 = 0.5*t56 + (0.5*(s_jC*(c_jE + t45)) - c_jC*(t38 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*t56);
+    const fancy_real jsi_link5_t58 = 0.5*jsi_link4_t56 + (0.5*(s_jC*(c_jE + ci_link4_t45)) - c_jC*(ci_link5_t38 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t56);
     /* -- L^T L factorisation */
-    const fancy_real t59 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - t43) - 0.7472054516109748*(t47*t47) - 0.4999999999999999*(t55*t55);
+    const fancy_real t59 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t43) - 0.7472054516109748*(ci_link4_t47*ci_link4_t47) - 0.4999999999999999*(jsi_link4_t55*jsi_link4_t55);
     pivot[2] = t59;
     const fancy_real t60 = sqrt(t59);
-    const fancy_real t61 = 1.0/t60;
-    const fancy_real t62 = (t54 + 1.4944109032219497*(t47*t58) + 0.4999999999999999*(t55*t57))*t61;
-    const fancy_real t63 = c_jE*t47*t61;
-    const fancy_real t64 = 4.0 - 0.7472054516109748*t35 - 0.5583159869171609*(t63*t63);
+    const fancy_real LTLf_t61 = 1.0/t60;
+    const fancy_real LTLf_t62 = (jsi_link3_t54 + 1.4944109032219497*(ci_link4_t47*jsi_link5_t58) + 0.4999999999999999*(jsi_link4_t55*jsi_link4_t57))*LTLf_t61;
+    const fancy_real LTLf_t63 = c_jE*ci_link4_t47*LTLf_t61;
+    const fancy_real t64 = 4.0 - 0.7472054516109748*ci_link5_t35 - 0.5583159869171609*(LTLf_t63*LTLf_t63);
     pivot[3] = t64;
     const fancy_real t65 = sqrt(t64);
-    const fancy_real t66 = 1.0/t65;
-    const fancy_real t67 = (t51 + 4.0*p->ll - 1.4944109032219497*(c_jE*t58) - 0.7472054516109748*(t62*t63))*t66;
-    const fancy_real t68 = t52 - 2.9888218064438994*(t58*t58) - 0.4999999999999999*(t57*t57) - t62*t62 - t67*t67;
+    const fancy_real LTLf_t66 = 1.0/t65;
+    const fancy_real LTLf_t67 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t58) - 0.7472054516109748*(LTLf_t62*LTLf_t63))*LTLf_t66;
+    const fancy_real t68 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t58*jsi_link5_t58) - 0.4999999999999999*(jsi_link4_t57*jsi_link4_t57) - LTLf_t62*LTLf_t62 - LTLf_t67*LTLf_t67;
     pivot[4] = t68;
     const fancy_real t69 = sqrt(t68);
-    const fancy_real t70 = 1.0/t69;
+    const fancy_real LTLf_t70 = 1.0/t69;
     /* -- outputs */
-    const fancy_real t71 = tau[2] + (f_ext[20] + (1.3345799999999997*t9 - 0.5*a_link3_y) + (f_ext[25] + 1.5*t15 + (t25 + (s_jE*t20 + c_jE*t21)) - (t29 - q[3]*t27)));
-    const fancy_real t72 = tau[3] + t29;
-    const fancy_real t73 = tau[4] + t22;
+    const fancy_real t71_2 = tau[2] + (f_ext[20] + (1.3345799999999997*ww_link3_xy - 0.5*a_link3_y) + (f_ext[25] + 1.5*a_link4_x_neg + (f_link5_x_link4_neg + (s_jE*n_link5_x_neg + c_jE*n_link5_y_neg)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
+    const fancy_real t72_2 = tau[3] + f_link4_z_neg;
+    const fancy_real t73_2 = tau[4] + n_link5_z_neg;
     /* -- L^T L solve */
-    const fancy_real t74 = t61*(t71 + 1.4944109032219497*(t47*t73) - 0.4999999999999999*(t55*t72));
-    const fancy_real t75 = t66*(tau[1] + t33 - 1.4944109032219497*(c_jE*t73) - 0.7472054516109748*(t63*t74));
-    const fancy_real t76 = t70*(tau[0] + t34 - 2.9888218064438994*(t58*t73) + 0.4999999999999999*(t57*t72) - t62*t74 - t67*t75);
-    const fancy_real t77 = t70*t76;
+    const fancy_real t74 = LTLf_t61*(t71_2 + 1.4944109032219497*(ci_link4_t47*t73_2) - 0.4999999999999999*(jsi_link4_t55*t72_2));
+    const fancy_real t75 = LTLf_t66*(tau[1] + f_link2_z_neg - 1.4944109032219497*(c_jE*t73_2) - 0.7472054516109748*(LTLf_t63*t74));
+    const fancy_real t76 = LTLf_t70*(tau[0] + n_link1_z_neg - 2.9888218064438994*(jsi_link5_t58*t73_2) + 0.4999999999999999*(jsi_link4_t57*t72_2) - LTLf_t62*t74 - LTLf_t67*t75);
+    const fancy_real t77 = LTLf_t70*t76;
     qdd[0] = t77;
-    const fancy_real t78 = t66*(t75 - t67*t77);
+    const fancy_real t78 = LTLf_t66*(t75 - LTLf_t67*t77);
     qdd[1] = t78;
-    const fancy_real t79 = t61*(t74 - t62*t77 - 0.7472054516109748*(t63*t78));
+    const fancy_real t79 = LTLf_t61*(t74 - LTLf_t62*t77 - 0.7472054516109748*(LTLf_t63*t78));
     qdd[2] = t79;
-    qdd[3] = 0.4999999999999999*(t72 + t57*t77 - t55*t79);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t73 - t58*t77) - 0.8644104647740996*(c_jE*t78) + 0.8644104647740996*(t47*t79));
+    qdd[3] = 0.4999999999999999*(t72_2 + jsi_link4_t57*t77 - jsi_link4_t55*t79);
+    qdd[4] = 1.728820929548199*(1.728820929548199*(t73_2 - jsi_link5_t58*t77) - 0.8644104647740996*(c_jE*t78) + 0.8644104647740996*(ci_link4_t47*t79));
     /* -- outputs */
     pivot[0] = 0.33458;
     pivot[1] = 2.0;
@@ -1402,18 +1402,18 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fan
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
     T[8] = -s_jC;
-    const fancy_real t1 = c_jA*c_jC;
-    T[0] = t1;
-    const fancy_real t2 = c_jA*s_jC;
-    T[2] = t2;
-    const fancy_real t3 = s_jA*c_jC;
-    T[4] = t3;
-    const fancy_real t4 = s_jA*s_jC;
-    T[6] = t4;
+    const fancy_real R_link3_xx = c_jA*c_jC;
+    T[0] = R_link3_xx;
+    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    T[2] = R_link3_xy_neg;
+    const fancy_real R_link3_yx = s_jA*c_jC;
+    T[4] = R_link3_yx;
+    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    T[6] = R_link3_yy_neg;
     /* -- pose in base0, link link4 */
     T[11] = -(s_jC - q[3]*c_jC);
-    T[3] = -(s_jA - (p->ll*c_jA - q[1]*s_jA) - (t1 + q[3]*t2));
-    T[7] = c_jA + (p->ll*s_jA + q[1]*c_jA) + (t3 + q[3]*t4);
+    T[3] = -(s_jA - (p->ll*c_jA - q[1]*s_jA) - (R_link3_xx + q[3]*R_link3_xy_neg));
+    T[7] = c_jA + (p->ll*s_jA + q[1]*c_jA) + (R_link3_yx + q[3]*R_link3_yy_neg);
     /* -- outputs */
     T[9] = 0.0;
     T[12] = 0.0;
@@ -1438,24 +1438,24 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fan
     T[10] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real t1 = c_jA*c_jC;
-    const fancy_real t2 = c_jA*s_jC;
-    T[2] = t2;
-    const fancy_real t3 = s_jA*c_jC;
-    const fancy_real t4 = s_jA*s_jC;
-    T[6] = t4;
+    const fancy_real R_link3_xx = c_jA*c_jC;
+    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    T[2] = R_link3_xy_neg;
+    const fancy_real R_link3_yx = s_jA*c_jC;
+    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    T[6] = R_link3_yy_neg;
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    T[0] = t1*c_jE - s_jA*s_jE;
-    T[1] = -(t1*s_jE + s_jA*c_jE);
-    T[4] = t3*c_jE + c_jA*s_jE;
-    T[5] = -(t3*s_jE - c_jA*c_jE);
+    T[0] = R_link3_xx*c_jE - s_jA*s_jE;
+    T[1] = -(R_link3_xx*s_jE + s_jA*c_jE);
+    T[4] = R_link3_yx*c_jE + c_jA*s_jE;
+    T[5] = -(R_link3_yx*s_jE - c_jA*c_jE);
     T[8] = -(s_jC*c_jE);
     T[9] = s_jC*s_jE;
-    T[3] = t2 - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (t1 + q[3]*t2));
-    T[7] = t4 + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (t3 + q[3]*t4));
+    T[3] = R_link3_xy_neg - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (R_link3_xx + q[3]*R_link3_xy_neg));
+    T[7] = R_link3_yy_neg + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (R_link3_yx + q[3]*R_link3_yy_neg));
     T[11] = c_jC - (s_jC - q[3]*c_jC);
     /* -- outputs */
     T[12] = 0.0;
@@ -1480,29 +1480,29 @@ void fancy_transform_fr_base0_ee(const fancy_real q[restrict 5], const fancy_par
     T[10] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real t1 = c_jA*c_jC;
-    const fancy_real t2 = c_jA*s_jC;
-    T[2] = t2;
-    const fancy_real t3 = s_jA*c_jC;
-    const fancy_real t4 = s_jA*s_jC;
-    T[6] = t4;
+    const fancy_real R_link3_xx = c_jA*c_jC;
+    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    T[2] = R_link3_xy_neg;
+    const fancy_real R_link3_yx = s_jA*c_jC;
+    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    T[6] = R_link3_yy_neg;
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    const fancy_real t5 = t1*c_jE - s_jA*s_jE;
-    T[0] = t5;
-    T[1] = -(t1*s_jE + s_jA*c_jE);
-    const fancy_real t6 = t3*c_jE + c_jA*s_jE;
-    T[4] = t6;
-    T[5] = -(t3*s_jE - c_jA*c_jE);
-    const fancy_real t7 = s_jC*c_jE;
-    T[8] = -t7;
+    const fancy_real R_link5_xx = R_link3_xx*c_jE - s_jA*s_jE;
+    T[0] = R_link5_xx;
+    T[1] = -(R_link3_xx*s_jE + s_jA*c_jE);
+    const fancy_real R_link5_yx = R_link3_yx*c_jE + c_jA*s_jE;
+    T[4] = R_link5_yx;
+    T[5] = -(R_link3_yx*s_jE - c_jA*c_jE);
+    const fancy_real R_link5_zx_neg = s_jC*c_jE;
+    T[8] = -R_link5_zx_neg;
     T[9] = s_jC*s_jE;
     /* -- outputs */
-    T[3] = t5 + (t2 - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (t1 + q[3]*t2)));
-    T[7] = t6 + (t4 + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (t3 + q[3]*t4)));
-    T[11] = -(t7 - (c_jC - (s_jC - q[3]*c_jC)));
+    T[3] = R_link5_xx + (R_link3_xy_neg - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (R_link3_xx + q[3]*R_link3_xy_neg)));
+    T[7] = R_link5_yx + (R_link3_yy_neg + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (R_link3_yx + q[3]*R_link3_yy_neg)));
+    T[11] = -(R_link5_zx_neg - (c_jC - (s_jC - q[3]*c_jC)));
     /* -- outputs */
     T[12] = 0.0;
     T[13] = 0.0;
@@ -1665,22 +1665,22 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fanc
     J[28] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real t2 = c_jA*s_jC;
-    J[18] = t2;
-    const fancy_real t3 = s_jA*s_jC;
-    J[23] = t3;
-    const fancy_real t4 = s_jA - (p->ll*c_jA - q[1]*s_jA);
-    const fancy_real t5 = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    J[18] = R_link3_xy_neg;
+    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    J[23] = R_link3_yy_neg;
+    const fancy_real r_link3_x_neg = s_jA - (p->ll*c_jA - q[1]*s_jA);
+    const fancy_real r_link3_y = c_jA + (p->ll*s_jA + q[1]*c_jA);
     /* -- pose in base0, link link4 */
-    const fancy_real t6 = s_jC - q[3]*c_jC;
-    const fancy_real t7 = t4 - (c_jA*c_jC + q[3]*t2);
-    J[20] = -t7;
-    const fancy_real t8 = t5 + (s_jA*c_jC + q[3]*t3);
+    const fancy_real r_link4_z_neg = s_jC - q[3]*c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (c_jA*c_jC + q[3]*R_link3_xy_neg);
+    J[20] = -r_link4_x_neg;
+    const fancy_real r_link4_y = r_link3_y + (s_jA*c_jC + q[3]*R_link3_yy_neg);
     /* -- outputs */
-    J[17] = -(c_jA*t6);
-    J[22] = -(s_jA*t6);
-    J[27] = s_jA*(t5 - t8) - c_jA*(t4 - t7);
-    J[15] = -t8;
+    J[17] = -(c_jA*r_link4_z_neg);
+    J[22] = -(s_jA*r_link4_z_neg);
+    J[27] = s_jA*(r_link3_y - r_link4_y) - c_jA*(r_link3_x_neg - r_link4_x_neg);
+    J[15] = -r_link4_y;
     /* -- outputs */
     J[0] = 0.0;
     J[1] = 0.0;
@@ -1725,24 +1725,24 @@ void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fanc
     J[28] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real t2 = c_jA*s_jC;
-    J[4] = t2;
-    J[18] = t2;
-    const fancy_real t3 = s_jA*s_jC;
-    J[9] = t3;
-    J[23] = t3;
-    const fancy_real t4 = s_jA - (p->ll*c_jA - q[1]*s_jA);
-    const fancy_real t5 = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    J[4] = R_link3_xy_neg;
+    J[18] = R_link3_xy_neg;
+    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    J[9] = R_link3_yy_neg;
+    J[23] = R_link3_yy_neg;
+    const fancy_real r_link3_x_neg = s_jA - (p->ll*c_jA - q[1]*s_jA);
+    const fancy_real r_link3_y = c_jA + (p->ll*s_jA + q[1]*c_jA);
     /* -- pose in base0, link link5 */
-    const fancy_real t6 = t2 - (t4 - (c_jA*c_jC + q[3]*t2));
-    J[20] = t6;
-    const fancy_real t7 = t3 + (t5 + (s_jA*c_jC + q[3]*t3));
-    const fancy_real t8 = c_jC - (s_jC - q[3]*c_jC);
+    const fancy_real r_link5_x = R_link3_xy_neg - (r_link3_x_neg - (c_jA*c_jC + q[3]*R_link3_xy_neg));
+    J[20] = r_link5_x;
+    const fancy_real r_link5_y = R_link3_yy_neg + (r_link3_y + (s_jA*c_jC + q[3]*R_link3_yy_neg));
+    const fancy_real r_link5_z = c_jC - (s_jC - q[3]*c_jC);
     /* -- outputs */
-    J[17] = c_jA*t8;
-    J[22] = s_jA*t8;
-    J[27] = s_jA*(t5 - t7) - c_jA*(t4 + t6);
-    J[15] = -t7;
+    J[17] = c_jA*r_link5_z;
+    J[22] = s_jA*r_link5_z;
+    J[27] = s_jA*(r_link3_y - r_link5_y) - c_jA*(r_link3_x_neg + r_link5_x);
+    J[15] = -r_link5_y;
     /* -- outputs */
     J[0] = 0.0;
     J[1] = 0.0;
@@ -1784,37 +1784,37 @@ void fancy_jacobian_fr_base0_ee(const fancy_real q[restrict 5], const fancy_para
     J[28] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real t2 = c_jA*c_jC;
-    const fancy_real t3 = c_jA*s_jC;
-    J[4] = t3;
-    J[18] = t3;
-    const fancy_real t4 = s_jA*c_jC;
-    const fancy_real t5 = s_jA*s_jC;
-    J[9] = t5;
-    J[23] = t5;
-    const fancy_real t6 = s_jA - (p->ll*c_jA - q[1]*s_jA);
-    const fancy_real t7 = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    const fancy_real R_link3_xx = c_jA*c_jC;
+    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    J[4] = R_link3_xy_neg;
+    J[18] = R_link3_xy_neg;
+    const fancy_real R_link3_yx = s_jA*c_jC;
+    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    J[9] = R_link3_yy_neg;
+    J[23] = R_link3_yy_neg;
+    const fancy_real r_link3_x_neg = s_jA - (p->ll*c_jA - q[1]*s_jA);
+    const fancy_real r_link3_y = c_jA + (p->ll*s_jA + q[1]*c_jA);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    const fancy_real t8 = t3 - (t6 - (t2 + q[3]*t3));
-    const fancy_real t9 = t5 + (t7 + (t4 + q[3]*t5));
-    const fancy_real t10 = c_jC - (s_jC - q[3]*c_jC);
+    const fancy_real r_link5_x = R_link3_xy_neg - (r_link3_x_neg - (R_link3_xx + q[3]*R_link3_xy_neg));
+    const fancy_real r_link5_y = R_link3_yy_neg + (r_link3_y + (R_link3_yx + q[3]*R_link3_yy_neg));
+    const fancy_real r_link5_z = c_jC - (s_jC - q[3]*c_jC);
     /* -- outputs */
-    const fancy_real t11 = t2*c_jE - s_jA*s_jE + t8;
+    const fancy_real t11 = R_link3_xx*c_jE - s_jA*s_jE + r_link5_x;
     J[20] = t11;
-    const fancy_real t12 = t4*c_jE + c_jA*s_jE + t9;
-    const fancy_real t13 = s_jC*c_jE - t10;
-    const fancy_real t14 = t8 - t11;
-    const fancy_real t15 = t9 - t12;
-    const fancy_real t16 = t10 + t13;
-    J[19] = -(t5*t16 - c_jC*t15);
-    J[24] = -(c_jC*t14 - t3*t16);
-    J[29] = -(t3*t15 - t5*t14);
+    const fancy_real t12 = R_link3_yx*c_jE + c_jA*s_jE + r_link5_y;
+    const fancy_real t13 = s_jC*c_jE - r_link5_z;
+    const fancy_real t14 = r_link5_x - t11;
+    const fancy_real t15 = r_link5_y - t12;
+    const fancy_real t16 = r_link5_z + t13;
+    J[19] = -(R_link3_yy_neg*t16 - c_jC*t15);
+    J[24] = -(c_jC*t14 - R_link3_xy_neg*t16);
+    J[29] = -(R_link3_xy_neg*t15 - R_link3_yy_neg*t14);
     J[17] = -(c_jA*t13);
     J[22] = -(s_jA*t13);
-    J[27] = s_jA*(t7 - t12) - c_jA*(t6 + t11);
+    J[27] = s_jA*(r_link3_y - t12) - c_jA*(r_link3_x_neg + t11);
     J[15] = -t12;
     /* -- outputs */
     J[0] = 0.0;
