@@ -27,6 +27,7 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	bash scripts/ensure-octave.sh
+	bash scripts/ensure-clang-format.sh
 	$(BIN)/python -m pytest
 
 # Rewrite the golden files of the generated code after an intended change.

@@ -3,16 +3,23 @@ that keep a link's lines together, clang-format's style (issue 18)."""
 
 from __future__ import annotations
 
+import os
 import re
+import shutil
+import subprocess
 from collections import Counter
 from functools import cache
+from pathlib import Path
 
 import pytest
 
 from codegen_helpers import ROOT
 from codegen_readability import long_lines, outside_reads
 from kindsl import load
-from kindsl.backends.common import GenerateOptions, generate_files
+from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.backends.layout import LIMIT, signature, wrap
+
+CLANG_FORMAT = shutil.which("clang-format")
 
 MODELS = {"ur5": "examples/ur5/ur5.kindsl", "hyq": "examples/hyq/test_hyq.kindsl"}
 CODE = {"c": "_dynamics.c", "cpp": "_dynamics_impl.hpp"}  # where the functions' bodies are
@@ -38,8 +45,8 @@ def test_no_anonymous_temporary_read_outside_its_section(model: str, target: str
 def test_values_that_cross_sections_are_named_after_link_and_quantity() -> None:
     code = _code("ur5", "c")
     # the upper arm's angular velocity, y component (negated: its readers fold the sign)
-    assert "const ur5_real w_upperarm_y_neg = qd[0]*s_shoulder_lift;" in code
-    assert "ww_forearm_xz = w_forearm_x*w_forearm_z;" in code  # U's and w x Iw's products
+    assert "const ur5_real w_upperarm_y_neg = qd[0] * s_shoulder_lift;" in code
+    assert "ww_forearm_xz = w_forearm_x * w_forearm_z;" in code  # U's and w x Iw's products
 
 
 def test_counter_sees_reads_across_sections_and_functions() -> None:
@@ -48,6 +55,17 @@ def test_counter_sees_reads_across_sections_and_functions() -> None:
             "    // -- c\n    const double t1 = 2;\n    z = t1 + t2;\n}\n")
     assert outside_reads(text) == 2  # t1 twice in b; g's t2 is not f's
     assert long_lines("x" * 121 + "\n" + "y" * 120) == 1
+
+
+@pytest.mark.parametrize("target", ["c", "cpp"])
+@pytest.mark.parametrize("model", ["ur5", "hyq"])
+def test_no_generated_line_over_120_columns(model: str, target: str) -> None:
+    over = {name: long_lines(text) for name, text in _files(model, target).items()
+            if name.endswith((".c", ".h", ".cpp", ".hpp"))}
+    assert not any(over.values()), over
+    # under 100 but for kindsl_sincos's series (z * (...)), which are under 110
+    wide = [line for line in _code(model, target).splitlines() if len(line) > LIMIT]
+    assert all(len(line) <= 110 and "z * (" in line for line in wide), wide
 
 
 def _function(code: str, name: str) -> str:
@@ -61,3 +79,34 @@ def test_paired_sections_keep_both_limbs_lines_together() -> None:
     # one section per link and step, but where a step waits on the next joint's sin/cos
     assert max(Counter(titles).values()) <= 2 and len(titles) < 40  # was 135, 4 runs
     assert not any(t.endswith("link RF_upperleg") for t in titles)  # within the pair's
+
+
+def test_wrap_breaks_before_the_outermost_operators() -> None:
+    terms = [f"coefficient_{k} * value_{k}" for k in range(8)]
+    text = wrap("const double x = ", " + ".join(terms) + " - (a + b)")
+    lines = text.split("\n")
+    assert len(lines) > 1 and all(len("    " + line) <= LIMIT for line in lines)
+    assert all(line.startswith("        + ") or line.startswith("        - ")
+               for line in lines[1:])
+    assert " ".join(x.strip() for x in lines) == "const double x = " + " + ".join(terms) \
+        + " - (a + b);"
+    params = [f"const double arg_{k}[6]" for k in range(8)]
+    sig = signature("void a_function", params, ";")
+    assert sig.startswith("void a_function(\n    const double arg_0[6],")
+    assert sig.endswith("const double arg_7[6]);")
+
+
+@pytest.mark.skipif(CLANG_FORMAT is None and not os.environ.get("CI"),
+                    reason="clang-format is not installed (scripts/ensure-clang-format.sh)")
+@pytest.mark.parametrize("target", ["c", "cpp"])
+@pytest.mark.parametrize("model", ["ur5", "hyq", "fancy"])
+def test_generated_files_need_no_change_by_clang_format(model: str, target: str,
+                                                        tmp_path: Path) -> None:
+    """Every C and C++ file in the committed .clang-format's style."""
+    assert CLANG_FORMAT is not None, "CI needs clang-format (scripts/ensure-clang-format.sh)"
+    files = _files(model, target) if model in MODELS else generate_files(
+        load(ROOT / "examples/fancy/fancy.kindsl"), target, GenerateOptions())
+    paths = [p for p in write_files(files, tmp_path) if p.suffix in (".c", ".h", ".cpp", ".hpp")]
+    run = subprocess.run([CLANG_FORMAT, f"--style=file:{ROOT / '.clang-format'}", "--dry-run",
+                          "-Werror", *map(str, paths)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[:4000]

@@ -159,6 +159,6 @@ def test_angle_offsets_go_into_the_kernel_argument() -> None:
         src = next(text for name, text in generate_files(robot, backend).items()
                    if name.endswith(suffix))
         body = src[src.index("inverse_dynamics("):]
-        angles = next(line for line in body.splitlines() if "trig_x[" in line)
+        angles = body[body.index("trig_x["):].split(";")[0]  # the statement, maybe wrapped
         assert " + " in angles or " - " in angles, angles
         assert call not in body.split("\n}\n")[0], backend

@@ -29,6 +29,7 @@ from kindsl.backends.common import (
     zeroed_outputs,
 )
 from kindsl.backends.config import CFamilyConfig
+from kindsl.backends.layout import wrap
 from kindsl.ir.function import PIVOT, Arg, Function, Output
 from kindsl.ir.pairs import pair_nodes
 from kindsl.ir.schedule import PairSyntax, Section, Statement, schedule
@@ -143,10 +144,10 @@ class CFamilyBackend:
             lines: list[str] = []
             for st in sec.statements:
                 if st.temporary:
-                    lines.append(f"const {real} {st.target} = {trig_read(st, angles)};")
+                    lines.append(wrap(f"const {real} {st.target} = ", trig_read(st, angles)))
                 elif st.kind == "pair":
-                    lines.append(f"const {self.pair_type} {st.target} = {st.expr};")
+                    lines.append(wrap(f"const {self.pair_type} {st.target} = ", st.expr))
                 else:
-                    lines.append(f"{self.store(fn, st)} = {st.expr};")
+                    lines.append(wrap(f"{self.store(fn, st)} = ", st.expr))
             sections.append({"title": sec.title, "lines": lines})
         return scheduled, sections + tail + p_tail, angles

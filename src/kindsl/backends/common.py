@@ -21,6 +21,7 @@ import jinja2
 
 from kindsl._version import __version__
 from kindsl.backends.config import BackendConfig, config_class
+from kindsl.backends.layout import reflow, signature, wrap
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
@@ -198,7 +199,7 @@ def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
     (counted: C's form, which takes the count; C++'s takes arrays)."""
     n = len(angles)
     count = f"{n}, " if counted else ""
-    return [f"const {real} trig_x[{n}] = {{{', '.join(angles)}}};",
+    return [wrap(f"const {real} trig_x[{n}] = ", f"{{{', '.join(angles)}}}"),
             f"{real} trig_s[{n}];", f"{real} trig_c[{n}];",
             f"kindsl_sincos({count}trig_x, trig_s, trig_c);"]
 
@@ -354,6 +355,9 @@ def make_env(package: str) -> jinja2.Environment:
         keep_trailing_newline=True, autoescape=False)
     env.filters["sanitize"] = sanitize
     env.filters["literal"] = literal
+    env.filters["signature"] = signature
+    env.filters["reflow"] = reflow
+    env.globals["wrap"] = wrap
     return env
 
 

@@ -226,7 +226,7 @@ class _Scheduler:
             if op in ("add", "mul") and self.prec[a[1]] == p and g.op[a[1]] == op:
                 right = f"({self.text[a[1]]})"
             sym = SYMBOLS[op]
-            return (f"{left} {sym} {right}" if p == 1 else f"{left}{sym}{right}"), p
+            return f"{left} {sym} {right}", p
         if op == "neg":
             return "-" + self.operand(a[0], 4), 3
         if op in FUNCS:

@@ -67,7 +67,7 @@ def table_lines(const: str, guard: bool = False) -> list[str]:
         lines.append(f"{const} double {name}[{TABLE}] = {{")
         for k in range(0, TABLE, 4):
             lines.append("    " + ", ".join(repr(v) for v in values[k:k + 4]) + ",")
-        lines.append("};")
+        lines[-1] = lines[-1][:-1] + "};"  # no trailing comma: clang-format keeps the rows
     return [*lines, "#endif"] if guard else lines
 
 
@@ -94,7 +94,8 @@ def _kernel(real: str, bits: str, indent: str, load: str, index: list[str],
         "/* the series start from r2, y less its last correction (under 1e-16 of it):",
         " * they need not wait for y, which only sin's leading term reads */",
         f"const {real} z = r2 * r2;",
-        f"const {real} sr = y + (r2 * z) * {_horner(_SIN)};",
+        f"const {real} sr = y",
+        f"    + (r2 * z) * {_horner(_SIN)};",
         f"const {real} cm = z * {_horner(_COS)};",
         f"{bits} n;",
         *index,
@@ -174,7 +175,7 @@ def scalar_helper() -> str:
         *table_lines("static const", guard=True),
         "",
         "static inline void kindsl_sincos(int count, const double *restrict angles,",
-        "                                 double *restrict sines, double *restrict cosines)",
+        "    double *restrict sines, double *restrict cosines)",
         "{",
         "    int k = 0;",
         "#if !defined(__FAST_MATH__)",

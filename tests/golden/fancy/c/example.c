@@ -21,7 +21,9 @@ int main(void)
     for (k = 0; k < 5; ++k) q[k] = (fancy_real)(0.1 * (k + 1));
     for (k = 0; k < 5; ++k) qd[k] = (fancy_real)(0.1 * (k + 1));
     for (k = 0; k < 5; ++k) qdd[k] = (fancy_real)(0.1 * (k + 1));
-    gravity[0] = 0.0; gravity[1] = 0.0; gravity[2] = -9.81;
+    gravity[0] = 0.0;
+    gravity[1] = 0.0;
+    gravity[2] = -9.81;
     for (k = 0; k < 5; ++k) tau[k] = (fancy_real)(0.1 * (k + 1));
     for (k = 0; k < 36; ++k) f_ext[k] = (fancy_real)(0.1 * (k + 1));
     {
@@ -66,38 +68,50 @@ int main(void)
     }
     {
         fancy_real out_inverse_dynamics_fext_tau[5];
-        fancy_inverse_dynamics_fext(q, qd, qdd, gravity, f_ext, &params, out_inverse_dynamics_fext_tau);
+        fancy_inverse_dynamics_fext(
+            q, qd, qdd, gravity, f_ext, &params, out_inverse_dynamics_fext_tau);
         printf("inverse_dynamics_fext: tau[0] = %g\n", (double)out_inverse_dynamics_fext_tau[0]);
     }
     {
         fancy_real out_forward_dynamics_fext_qdd[5];
-        fancy_forward_dynamics_fext(q, qd, tau, gravity, f_ext, &params, out_forward_dynamics_fext_qdd);
+        fancy_forward_dynamics_fext(
+            q, qd, tau, gravity, f_ext, &params, out_forward_dynamics_fext_qdd);
         printf("forward_dynamics_fext: qdd[0] = %g\n", (double)out_forward_dynamics_fext_qdd[0]);
     }
     {
         fancy_real out_transform_fr_base0_fr_link1_T[16];
         fancy_transform_fr_base0_fr_link1(q, &params, out_transform_fr_base0_fr_link1_T);
-        printf("transform_fr_base0_fr_link1: T[0] = %g\n", (double)out_transform_fr_base0_fr_link1_T[0]);
+        printf(
+            "transform_fr_base0_fr_link1: T[0] = %g\n",
+            (double)out_transform_fr_base0_fr_link1_T[0]);
     }
     {
         fancy_real out_transform_fr_base0_fr_link2_T[16];
         fancy_transform_fr_base0_fr_link2(q, &params, out_transform_fr_base0_fr_link2_T);
-        printf("transform_fr_base0_fr_link2: T[0] = %g\n", (double)out_transform_fr_base0_fr_link2_T[0]);
+        printf(
+            "transform_fr_base0_fr_link2: T[0] = %g\n",
+            (double)out_transform_fr_base0_fr_link2_T[0]);
     }
     {
         fancy_real out_transform_fr_base0_fr_link3_T[16];
         fancy_transform_fr_base0_fr_link3(q, &params, out_transform_fr_base0_fr_link3_T);
-        printf("transform_fr_base0_fr_link3: T[0] = %g\n", (double)out_transform_fr_base0_fr_link3_T[0]);
+        printf(
+            "transform_fr_base0_fr_link3: T[0] = %g\n",
+            (double)out_transform_fr_base0_fr_link3_T[0]);
     }
     {
         fancy_real out_transform_fr_base0_fr_link4_T[16];
         fancy_transform_fr_base0_fr_link4(q, &params, out_transform_fr_base0_fr_link4_T);
-        printf("transform_fr_base0_fr_link4: T[0] = %g\n", (double)out_transform_fr_base0_fr_link4_T[0]);
+        printf(
+            "transform_fr_base0_fr_link4: T[0] = %g\n",
+            (double)out_transform_fr_base0_fr_link4_T[0]);
     }
     {
         fancy_real out_transform_fr_base0_fr_link5_T[16];
         fancy_transform_fr_base0_fr_link5(q, &params, out_transform_fr_base0_fr_link5_T);
-        printf("transform_fr_base0_fr_link5: T[0] = %g\n", (double)out_transform_fr_base0_fr_link5_T[0]);
+        printf(
+            "transform_fr_base0_fr_link5: T[0] = %g\n",
+            (double)out_transform_fr_base0_fr_link5_T[0]);
     }
     {
         fancy_real out_transform_fr_base0_ee_T[16];
@@ -107,27 +121,32 @@ int main(void)
     {
         fancy_real out_jacobian_fr_base0_fr_link1_J[30];
         fancy_jacobian_fr_base0_fr_link1(q, &params, out_jacobian_fr_base0_fr_link1_J);
-        printf("jacobian_fr_base0_fr_link1: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link1_J[0]);
+        printf(
+            "jacobian_fr_base0_fr_link1: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link1_J[0]);
     }
     {
         fancy_real out_jacobian_fr_base0_fr_link2_J[30];
         fancy_jacobian_fr_base0_fr_link2(q, &params, out_jacobian_fr_base0_fr_link2_J);
-        printf("jacobian_fr_base0_fr_link2: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link2_J[0]);
+        printf(
+            "jacobian_fr_base0_fr_link2: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link2_J[0]);
     }
     {
         fancy_real out_jacobian_fr_base0_fr_link3_J[30];
         fancy_jacobian_fr_base0_fr_link3(q, &params, out_jacobian_fr_base0_fr_link3_J);
-        printf("jacobian_fr_base0_fr_link3: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link3_J[0]);
+        printf(
+            "jacobian_fr_base0_fr_link3: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link3_J[0]);
     }
     {
         fancy_real out_jacobian_fr_base0_fr_link4_J[30];
         fancy_jacobian_fr_base0_fr_link4(q, &params, out_jacobian_fr_base0_fr_link4_J);
-        printf("jacobian_fr_base0_fr_link4: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link4_J[0]);
+        printf(
+            "jacobian_fr_base0_fr_link4: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link4_J[0]);
     }
     {
         fancy_real out_jacobian_fr_base0_fr_link5_J[30];
         fancy_jacobian_fr_base0_fr_link5(q, &params, out_jacobian_fr_base0_fr_link5_J);
-        printf("jacobian_fr_base0_fr_link5: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link5_J[0]);
+        printf(
+            "jacobian_fr_base0_fr_link5: J[0] = %g\n", (double)out_jacobian_fr_base0_fr_link5_J[0]);
     }
     {
         fancy_real out_jacobian_fr_base0_ee_J[30];

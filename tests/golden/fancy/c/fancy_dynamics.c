@@ -46,8 +46,7 @@ static const double kindsl_sin_table[128] = {
     -0.7071067811865476, -0.6715589548470184, -0.6343932841636455, -0.5956993044924334,
     -0.5555702330196022, -0.5141027441932218, -0.47139673682599764, -0.4275550934302821,
     -0.3826834323650898, -0.33688985339222005, -0.2902846772544624, -0.2429801799032639,
-    -0.19509032201612828, -0.14673047445536175, -0.0980171403295606, -0.049067674327418015,
-};
+    -0.19509032201612828, -0.14673047445536175, -0.0980171403295606, -0.049067674327418015};
 static const double kindsl_cos_table[128] = {
     1.0, 0.9987954562051724, 0.9951847266721969, 0.989176509964781,
     0.9807852804032304, 0.970031253194544, 0.9569403357322088, 0.9415440651830208,
@@ -80,12 +79,11 @@ static const double kindsl_cos_table[128] = {
     0.7071067811865476, 0.7409511253549591, 0.773010453362737, 0.8032075314806449,
     0.8314696123025452, 0.8577286100002721, 0.881921264348355, 0.9039892931234433,
     0.9238795325112867, 0.9415440651830208, 0.9569403357322088, 0.970031253194544,
-    0.9807852804032304, 0.989176509964781, 0.9951847266721969, 0.9987954562051724,
-};
+    0.9807852804032304, 0.989176509964781, 0.9951847266721969, 0.9987954562051724};
 #endif
 
 static inline void kindsl_sincos(int count, const double *restrict angles,
-                                 double *restrict sines, double *restrict cosines)
+    double *restrict sines, double *restrict cosines)
 {
     int k = 0;
 #if !defined(__FAST_MATH__)
@@ -109,7 +107,8 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
             /* the series start from r2, y less its last correction (under 1e-16 of it):
              * they need not wait for y, which only sin's leading term reads */
             const kindsl_sc2 z = r2 * r2;
-            const kindsl_sc2 sr = y + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
+            const kindsl_sc2 sr = y
+                + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
             const kindsl_sc2 cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
             kindsl_sc2b n;
             n = (kindsl_sc2b)t & 127;
@@ -139,7 +138,8 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
         /* the series start from r2, y less its last correction (under 1e-16 of it):
          * they need not wait for y, which only sin's leading term reads */
         const double z = r2 * r2;
-        const double sr = y + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
+        const double sr = y
+            + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
         const double cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
         uint64_t n;
         memcpy(&n, &t, sizeof n);
@@ -173,8 +173,12 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
 #endif
 }
 
-/* Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations). */
-void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real tau[restrict 5])
+/* Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt;
+ *   and 0 negations). */
+void fancy_inverse_dynamics(
+    const fancy_real q[restrict 5], const fancy_real qd[restrict 5],
+    const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3],
+    const fancy_params *restrict p, fancy_real tau[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -185,80 +189,105 @@ void fancy_inverse_dynamics(const fancy_real q[restrict 5], const fancy_real qd[
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1] * c_jA - gravity[0] * s_jA;
     /* -- body force, link link1 */
-    const fancy_real ww_link1_zz = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0] * qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*ww_link1_zz + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] - (a_link1_y_neg - (p->ll*qdd[0] - q[1]*ww_link1_zz));
+    const fancy_real a_link2_x_neg = gravity[0] * c_jA + gravity[1] * s_jA
+        + (p->ll * ww_link1_zz + q[1] * qdd[0]) + 2.0 * (qd[0] * qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (a_link1_y_neg - (p->ll * qdd[0] - q[1] * ww_link1_zz));
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real w_link3_x_neg = qd[0]*s_jC;
-    const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real ww_link3_yz_neg = qd[2]*w_link4_z;
-    const fancy_real wd_link3_x_neg = qdd[0]*s_jC + ww_link3_yz_neg;
-    const fancy_real ww_link3_xz_neg = qd[2]*w_link3_x_neg;
-    const fancy_real wd_link4_z = qdd[0]*c_jC - ww_link3_xz_neg;
+    const fancy_real w_link3_x_neg = qd[0] * s_jC;
+    const fancy_real w_link4_z = qd[0] * c_jC;
+    const fancy_real ww_link3_yz_neg = qd[2] * w_link4_z;
+    const fancy_real wd_link3_x_neg = qdd[0] * s_jC + ww_link3_yz_neg;
+    const fancy_real ww_link3_xz_neg = qd[2] * w_link3_x_neg;
+    const fancy_real wd_link4_z = qdd[0] * c_jC - ww_link3_xz_neg;
     const fancy_real a_link3_x_link2_neg = qdd[0] + a_link2_x_neg;
     const fancy_real a_link3_z_link2_neg = ww_link1_zz - a_link2_z;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*a_link3_x_link2_neg;
+    const fancy_real a_link3_y = gravity[2] * c_jC + s_jC * a_link3_x_link2_neg;
     /* -- body force, link link3 */
-    const fancy_real t10 = qd[2]*qd[2];
-    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t10;
+    const fancy_real t10 = qd[2] * qd[2];
+    const fancy_real ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z * w_link4_z + t10;
     const fancy_real U_link3_xy_neg = qdd[2] - ww_link3_xy;
     const fancy_real U_link3_yx = qdd[2] + ww_link3_xy;
-    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t10;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t10;
     const fancy_real U_link3_zx_neg = ww_link3_xz_neg - wd_link4_z;
     const fancy_real U_link3_zy_neg = ww_link3_yz_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real a_link4_x_neg = c_jC*a_link3_x_link2_neg - gravity[2]*s_jC + (U_link3_xx_neg - q[3]*U_link3_xy_neg) - 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
-    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (U_link3_yx + q[3]*U_link3_yy_neg));
+    const fancy_real a_link4_x_neg = c_jC * a_link3_x_link2_neg - gravity[2] * s_jC
+        + (U_link3_xx_neg - q[3] * U_link3_xy_neg) - 2.0 * (qd[2] * qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3] * U_link3_zy_neg)
+        - 2.0 * (qd[3] * w_link3_x_neg);
+    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (U_link3_yx + q[3] * U_link3_yy_neg));
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg * c_jE - qd[2] * s_jE;
+    const fancy_real w_link5_y = qd[2] * c_jE + w_link3_x_neg * s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
+    const fancy_real wd_link5_y = qdd[2] * c_jE + wd_link3_x_neg * s_jE + qd[4] * w_link5_x_neg;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
-    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) - s_jE*(U_link3_xy_neg - a_link4_x_neg);
+    const fancy_real a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        - s_jE * (U_link3_xy_neg - a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t21 = w_link5_x_neg*w_link5_y;
-    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const fancy_real U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real t21 = w_link5_x_neg * w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const fancy_real U_link5_xx_neg = w_link5_y * w_link5_y + w_link5_z * w_link5_z;
     const fancy_real U_link5_yx = wd_link5_z - t21;
-    const fancy_real n_link5_x = 0.33208*(wd_link3_x_neg*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg - a_link4_z);
-    const fancy_real n_link5_z = 0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y;
+    const fancy_real n_link5_x = 0.33208
+            * (wd_link3_x_neg * c_jE - qdd[2] * s_jE - qd[4] * w_link5_y)
+        + 0.33458 * (w_link5_y * w_link5_z);
+    const fancy_real n_link5_y = 0.66666 * ww_link5_xz_neg + 0.5 * (U_link3_yy_neg - a_link4_z);
+    const fancy_real n_link5_z = 0.33458 * wd_link5_z - 0.33208 * t21 + 0.5 * a_link5_y;
     tau[4] = n_link5_z;
     /* -- backward pass, link link5 */
-    const fancy_real f_link5_x_link4_neg = 0.5*(c_jE*U_link5_xx_neg + s_jE*U_link5_yx);
-    const fancy_real t26 = 0.5*(s_jE*U_link5_xx_neg - c_jE*U_link5_yx);
-    const fancy_real f_link4_x_neg = 2.0*a_link4_x_neg - 1.5*U_link3_xy_neg + f_link5_x_link4_neg;
-    const fancy_real f_link4_y_neg = 2.0*a_link4_y_neg - 1.5*U_link3_zy_neg + t26;
-    const fancy_real f_link4_z = 2.0*a_link4_z - 1.5*U_link3_yy_neg - 0.5*(wd_link5_y + ww_link5_xz_neg);
+    const fancy_real f_link5_x_link4_neg = 0.5 * (c_jE * U_link5_xx_neg + s_jE * U_link5_yx);
+    const fancy_real t26 = 0.5 * (s_jE * U_link5_xx_neg - c_jE * U_link5_yx);
+    const fancy_real f_link4_x_neg = 2.0 * a_link4_x_neg - 1.5 * U_link3_xy_neg
+        + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = 2.0 * a_link4_y_neg - 1.5 * U_link3_zy_neg + t26;
+    const fancy_real f_link4_z = 2.0 * a_link4_z - 1.5 * U_link3_yy_neg
+        - 0.5 * (wd_link5_y + ww_link5_xz_neg);
     tau[3] = f_link4_z;
-    const fancy_real n_link4_x = 1.5*a_link4_y_neg + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const fancy_real n_link4_x = 1.5 * a_link4_y_neg
+        + (t26 + (c_jE * n_link5_x - s_jE * n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_y = 0.5*U_link3_yx - f_link4_z;
-    const fancy_real n_link3_y = 0.66916*ww_link3_xz_neg + 0.5*a_link3_z_link2_neg - (n_link5_z - f_link4_y_neg);
-    tau[2] = 2.0037399999999996*qdd[2] - 1.3345799999999997*ww_link3_xy + 0.5*a_link3_y - (1.5*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q[3]*f_link4_x_neg));
+    const fancy_real f_link3_y = 0.5 * U_link3_yx - f_link4_z;
+    const fancy_real n_link3_y = 0.66916 * ww_link3_xz_neg + 0.5 * a_link3_z_link2_neg
+        - (n_link5_z - f_link4_y_neg);
+    tau[2] = 2.0037399999999996 * qdd[2] - 1.3345799999999997 * ww_link3_xy + 0.5 * a_link3_y
+        - (1.5 * a_link4_x_neg + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
+            + (f_link4_z + q[3] * f_link4_x_neg));
     /* -- backward pass, link link3 */
-    const fancy_real f_link3_x_link2_neg = c_jC*(0.5*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
-    const fancy_real f_link2_z = 2.0*a_link2_z - 1.5*ww_link1_zz - (0.5*U_link3_zx_neg + f_link4_y_neg);
+    const fancy_real f_link3_x_link2_neg = c_jC * (0.5 * U_link3_xx_neg + f_link4_x_neg)
+        + s_jC * f_link3_y;
+    const fancy_real f_link2_z = 2.0 * a_link2_z - 1.5 * ww_link1_zz
+        - (0.5 * U_link3_zx_neg + f_link4_y_neg);
     tau[1] = f_link2_z;
-    const fancy_real n_link2_y_neg = 1.5*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(1.3345799999999997*wd_link3_x_neg + 2.0037399999999996*ww_link3_yz_neg - (n_link4_x + q[3]*f_link4_y_neg)) - c_jC*n_link3_y));
+    const fancy_real n_link2_y_neg = 1.5 * a_link2_x_neg
+        + (f_link3_x_link2_neg
+            + (s_jC
+                    * (1.3345799999999997 * wd_link3_x_neg + 2.0037399999999996 * ww_link3_yz_neg
+                        - (n_link4_x + q[3] * f_link4_y_neg))
+                - c_jC * n_link3_y));
     /* -- backward pass, link link2 */
-    tau[0] = 2.00624*qdd[0] - 0.5*(p->m1*a_link1_y_neg) + (n_link2_y_neg + (p->ll*f_link2_z + q[1]*(2.0*a_link2_x_neg + 1.5*qdd[0] + f_link3_x_link2_neg)));
+    tau[0] = 2.00624 * qdd[0] - 0.5 * (p->m1 * a_link1_y_neg)
+        + (n_link2_y_neg
+            + (p->ll * f_link2_z
+                + q[1] * (2.0 * a_link2_x_neg + 1.5 * qdd[0] + f_link3_x_link2_neg)));
 }
 
-/* Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real g[restrict 5])
+/* Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4
+ *   negations). */
+void fancy_gravity_terms(
+    const fancy_real q[restrict 5], const fancy_real gravity[restrict 3],
+    const fancy_params *restrict p, fancy_real g[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -269,41 +298,48 @@ void fancy_gravity_terms(const fancy_real q[restrict 5], const fancy_real gravit
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_x_neg = gravity[0]*c_jA + gravity[1]*s_jA;
-    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_x_neg = gravity[0] * c_jA + gravity[1] * s_jA;
+    const fancy_real a_link1_y_neg = gravity[1] * c_jA - gravity[0] * s_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real a_link3_x_neg = a_link1_x_neg*c_jC - gravity[2]*s_jC;
-    const fancy_real a_link3_y = gravity[2]*c_jC + a_link1_x_neg*s_jC;
+    const fancy_real a_link3_x_neg = a_link1_x_neg * c_jC - gravity[2] * s_jC;
+    const fancy_real a_link3_y = gravity[2] * c_jC + a_link1_x_neg * s_jC;
     /* -- body force, link link3 */
-    const fancy_real n_link5_y = 0.5*a_link3_y;
+    const fancy_real n_link5_y = 0.5 * a_link3_y;
     /* -- body force, link link4 */
-    const fancy_real f_link3_y = 2.0*a_link3_y;
+    const fancy_real f_link3_y = 2.0 * a_link3_y;
     g[3] = -f_link3_y;
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- body force, link link5 */
-    const fancy_real n_link5_z_body_neg = 0.5*(a_link1_y_neg*c_jE - a_link3_x_neg*s_jE);
+    const fancy_real n_link5_z_body_neg = 0.5 * (a_link1_y_neg * c_jE - a_link3_x_neg * s_jE);
     g[4] = -n_link5_z_body_neg;
     /* -- backward pass, link link5 */
-    const fancy_real n_link4_x = 1.5*a_link1_y_neg - 0.5*(a_link3_y*s_jE);
+    const fancy_real n_link4_x = 1.5 * a_link1_y_neg - 0.5 * (a_link3_y * s_jE);
     /* -- backward pass, link link4 */
-    const fancy_real n_link3_x = n_link4_x + 2.0*(q[3]*a_link1_y_neg);
-    const fancy_real n_link3_y = 0.5*a_link1_y_neg + (2.0*a_link1_y_neg + n_link5_z_body_neg);
-    g[2] = n_link5_y - (1.5*a_link3_x_neg - 0.5*(a_link3_y*c_jE) - 2.0*(a_link3_y - q[3]*a_link3_x_neg));
+    const fancy_real n_link3_x = n_link4_x + 2.0 * (q[3] * a_link1_y_neg);
+    const fancy_real n_link3_y = 0.5 * a_link1_y_neg + (2.0 * a_link1_y_neg + n_link5_z_body_neg);
+    g[2] = n_link5_y
+        - (1.5 * a_link3_x_neg - 0.5 * (a_link3_y * c_jE)
+            - 2.0 * (a_link3_y - q[3] * a_link3_x_neg));
     /* -- backward pass, link link3 */
-    const fancy_real bp_link3_t5 = c_jC*a_link3_x_neg + s_jC*a_link3_y;
+    const fancy_real bp_link3_t5 = c_jC * a_link3_x_neg + s_jC * a_link3_y;
     const fancy_real bp_link3_t6 = a_link1_y_neg + a_link1_y_neg;
-    g[1] = -(2.0*bp_link3_t6);
+    g[1] = -(2.0 * bp_link3_t6);
     /* -- backward pass, link link2 */
-    g[0] = -(0.5*(p->m1*a_link1_y_neg) - (1.5*a_link1_x_neg + (2.0*bp_link3_t5 - (s_jC*n_link3_x + c_jC*n_link3_y)) - 2.0*(p->ll*bp_link3_t6 - q[1]*(a_link1_x_neg + bp_link3_t5))));
+    g[0] = -(0.5 * (p->m1 * a_link1_y_neg)
+        - (1.5 * a_link1_x_neg + (2.0 * bp_link3_t5 - (s_jC * n_link3_x + c_jC * n_link3_y))
+            - 2.0 * (p->ll * bp_link3_t6 - q[1] * (a_link1_x_neg + bp_link3_t5))));
 }
 
-/* Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_params *restrict p, fancy_real c[restrict 5])
+/* Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos
+ *   pairs, 0 sqrt; and 4 negations). */
+void fancy_coriolis_terms(
+    const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_params *restrict p,
+    fancy_real c[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[2], q[4]};
@@ -311,72 +347,90 @@ void fancy_coriolis_terms(const fancy_real q[restrict 5], const fancy_real qd[re
     double trig_c[2];
     kindsl_sincos(2, trig_x, trig_s, trig_c);
     /* -- body force, link link1 */
-    const fancy_real ww_link1_zz = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0] * qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real a_link2_y_link1_neg = q[1]*ww_link1_zz;
-    const fancy_real a_link2_x_neg = p->ll*ww_link1_zz + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_y_link1_neg = q[1] * ww_link1_zz;
+    const fancy_real a_link2_x_neg = p->ll * ww_link1_zz + 2.0 * (qd[0] * qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[0];
     const fancy_real s_jC = trig_s[0];
     /* -- forward pass, link link3 */
-    const fancy_real w_link3_x_neg = qd[0]*s_jC;
-    const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real wd_link3_x_neg = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*w_link3_x_neg;
+    const fancy_real w_link3_x_neg = qd[0] * s_jC;
+    const fancy_real w_link4_z = qd[0] * c_jC;
+    const fancy_real wd_link3_x_neg = qd[2] * w_link4_z;
+    const fancy_real wd_link3_y = qd[2] * w_link3_x_neg;
     const fancy_real a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
-    const fancy_real a_link3_y = a_link2_x_neg*s_jC;
+    const fancy_real a_link3_y = a_link2_x_neg * s_jC;
     /* -- body force, link link3 */
-    const fancy_real t7 = qd[2]*qd[2];
-    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t7;
-    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t7;
+    const fancy_real t7 = qd[2] * qd[2];
+    const fancy_real ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z * w_link4_z + t7;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t7;
     const fancy_real U_link3_zx_neg = wd_link3_y + wd_link3_y;
     const fancy_real U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3]*U_link3_yy_neg);
-    const fancy_real a_link4_x_neg = a_link2_x_neg*c_jC + (U_link3_xx_neg + q[3]*ww_link3_xy) - 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
+    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3] * U_link3_yy_neg);
+    const fancy_real a_link4_x_neg = a_link2_x_neg * c_jC + (U_link3_xx_neg + q[3] * ww_link3_xy)
+        - 2.0 * (qd[2] * qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3] * U_link3_zy_neg)
+        - 2.0 * (qd[3] * w_link3_x_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[1];
     const fancy_real s_jE = trig_s[1];
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg * c_jE - qd[2] * s_jE;
+    const fancy_real w_link5_y = qd[2] * c_jE + w_link3_x_neg * s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
-    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
+    const fancy_real wd_link5_y = wd_link3_x_neg * s_jE + qd[4] * w_link5_x_neg;
+    const fancy_real a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        + s_jE * (ww_link3_xy + a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t17 = w_link5_x_neg*w_link5_y;
-    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const fancy_real U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real t17 = w_link5_x_neg * w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const fancy_real U_link5_xx_neg = w_link5_y * w_link5_y + w_link5_z * w_link5_z;
     const fancy_real U_link5_yx_neg = wd_link3_y + t17;
-    const fancy_real n_link5_x = 0.33208*(wd_link3_x_neg*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg + a_link4_y_link3);
-    const fancy_real n_link5_z_body_neg = 0.33458*wd_link3_y + 0.33208*t17 - 0.5*a_link5_y;
+    const fancy_real n_link5_x = 0.33208 * (wd_link3_x_neg * c_jE - qd[4] * w_link5_y)
+        + 0.33458 * (w_link5_y * w_link5_z);
+    const fancy_real n_link5_y = 0.66666 * ww_link5_xz_neg
+        + 0.5 * (U_link3_yy_neg + a_link4_y_link3);
+    const fancy_real n_link5_z_body_neg = 0.33458 * wd_link3_y + 0.33208 * t17 - 0.5 * a_link5_y;
     c[4] = -n_link5_z_body_neg;
     /* -- backward pass, link link5 */
-    const fancy_real f_link5_x_link4_neg = 0.5*(c_jE*U_link5_xx_neg - s_jE*U_link5_yx_neg);
-    const fancy_real t23 = 0.5*(s_jE*U_link5_xx_neg + c_jE*U_link5_yx_neg);
-    const fancy_real f_link4_x_neg = 2.0*a_link4_x_neg + 1.5*ww_link3_xy + f_link5_x_link4_neg;
-    const fancy_real f_link4_y_neg = 2.0*a_link4_y_neg - 1.5*U_link3_zy_neg + t23;
-    const fancy_real f_link4_z_neg = 2.0*a_link4_y_link3 + 1.5*U_link3_yy_neg + 0.5*(wd_link5_y + ww_link5_xz_neg);
+    const fancy_real f_link5_x_link4_neg = 0.5 * (c_jE * U_link5_xx_neg - s_jE * U_link5_yx_neg);
+    const fancy_real t23 = 0.5 * (s_jE * U_link5_xx_neg + c_jE * U_link5_yx_neg);
+    const fancy_real f_link4_x_neg = 2.0 * a_link4_x_neg + 1.5 * ww_link3_xy + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = 2.0 * a_link4_y_neg - 1.5 * U_link3_zy_neg + t23;
+    const fancy_real f_link4_z_neg = 2.0 * a_link4_y_link3 + 1.5 * U_link3_yy_neg
+        + 0.5 * (wd_link5_y + ww_link5_xz_neg);
     c[3] = -f_link4_z_neg;
-    const fancy_real n_link4_x = 1.5*a_link4_y_neg + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const fancy_real n_link4_x = 1.5 * a_link4_y_neg
+        + (t23 + (c_jE * n_link5_x - s_jE * n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_y = 0.5*ww_link3_xy + f_link4_z_neg;
-    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*a_link3_z_link2_neg + (n_link5_z_body_neg + f_link4_y_neg);
-    c[2] = -(1.3345799999999997*ww_link3_xy - 0.5*a_link3_y + (1.5*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
+    const fancy_real f_link3_y = 0.5 * ww_link3_xy + f_link4_z_neg;
+    const fancy_real n_link3_y = 0.66916 * wd_link3_y + 0.5 * a_link3_z_link2_neg
+        + (n_link5_z_body_neg + f_link4_y_neg);
+    c[2] = -(1.3345799999999997 * ww_link3_xy - 0.5 * a_link3_y
+        + (1.5 * a_link4_x_neg + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
+            - (f_link4_z_neg - q[3] * f_link4_x_neg)));
     /* -- backward pass, link link3 */
-    const fancy_real f_link3_x_link2_neg = c_jC*(0.5*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
-    const fancy_real f_link2_z_neg = 2.0*a_link2_y_link1_neg + 1.5*ww_link1_zz + (0.5*U_link3_zx_neg + f_link4_y_neg);
+    const fancy_real f_link3_x_link2_neg = c_jC * (0.5 * U_link3_xx_neg + f_link4_x_neg)
+        + s_jC * f_link3_y;
+    const fancy_real f_link2_z_neg = 2.0 * a_link2_y_link1_neg + 1.5 * ww_link1_zz
+        + (0.5 * U_link3_zx_neg + f_link4_y_neg);
     c[1] = -f_link2_z_neg;
-    const fancy_real n_link2_y_neg = 1.5*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(3.3383199999999995*wd_link3_x_neg - (n_link4_x + q[3]*f_link4_y_neg)) - c_jC*n_link3_y));
+    const fancy_real n_link2_y_neg = 1.5 * a_link2_x_neg
+        + (f_link3_x_link2_neg
+            + (s_jC * (3.3383199999999995 * wd_link3_x_neg - (n_link4_x + q[3] * f_link4_y_neg))
+                - c_jC * n_link3_y));
     /* -- backward pass, link link2 */
-    c[0] = n_link2_y_neg - (p->ll*f_link2_z_neg - q[1]*(2.0*a_link2_x_neg + f_link3_x_link2_neg));
+    c[0] = n_link2_y_neg
+        - (p->ll * f_link2_z_neg - q[1] * (2.0 * a_link2_x_neg + f_link3_x_link2_neg));
 }
 
-/* Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real M[restrict 25])
+/* Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0
+ *   sqrt; and 4 negations). */
+void fancy_joint_space_inertia(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real M[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[4], q[2]};
@@ -387,52 +441,64 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real Ic_link4_h_x = 0.5*c_jE;
+    const fancy_real Ic_link4_h_x = 0.5 * c_jE;
     M[9] = Ic_link4_h_x;
     M[21] = Ic_link4_h_x;
-    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real Ic_link4_h_y = 0.5 * s_jE;
     const fancy_real ci_link5_t3 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real t4 = 2.0*q[3];
-    const fancy_real ci_link4_t5 = q[3]*q[3];
-    const fancy_real ci_link4_t6 = 1.5*q[3];
+    const fancy_real t4 = 2.0 * q[3];
+    const fancy_real ci_link4_t5 = q[3] * q[3];
+    const fancy_real ci_link4_t6 = 1.5 * q[3];
     const fancy_real ci_link4_t7 = ci_link4_t5 + 1.0 + (Ic_link4_h_x + ci_link4_t6);
-    const fancy_real ci_link4_t8 = 2.0*ci_link4_t7;
-    const fancy_real ci_link4_t9 = q[3]*c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t4 + 1.5 + 0.5*ci_link4_t9);
-    const fancy_real ci_link4_t11 = s_jE + q[3]*s_jE;
+    const fancy_real ci_link4_t8 = 2.0 * ci_link4_t7;
+    const fancy_real ci_link4_t9 = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t4 + 1.5 + 0.5 * ci_link4_t9);
+    const fancy_real ci_link4_t11 = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_y = -t4 - 1.5;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
-    M[12] = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t8);
+    M[12] = 2.0037399999999996 - (0.33208 * (s_jE * s_jE) - ci_link4_t8);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t14 = (1.3345799999999997 - (0.33208*(c_jE*c_jE) + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t8 - 2.0)))))*s_jC + Ic_link3_xy*c_jC;
-    const fancy_real ci_link3_t15 = Ic_link3_xy*s_jC + (0.33458 - (ci_link4_t6 + (ci_link4_t6 + 2.0*(ci_link4_t5 - ci_link4_t7))))*c_jC;
-    const fancy_real Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
-    const fancy_real Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
+    const fancy_real ci_link3_t14 = (1.3345799999999997
+                                        - (0.33208 * (c_jE * c_jE)
+                                            + (Ic_link4_h_x
+                                                + (Ic_link4_h_x - (ci_link4_t8 - 2.0)))))
+            * s_jC
+        + Ic_link3_xy * c_jC;
+    const fancy_real ci_link3_t15 = Ic_link3_xy * s_jC
+        + (0.33458 - (ci_link4_t6 + (ci_link4_t6 + 2.0 * (ci_link4_t5 - ci_link4_t7)))) * c_jC;
+    const fancy_real Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
+    const fancy_real Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real t18 = (0.33208*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - 0.5*(ci_link4_t11*c_jC) + Ic_link2_h_y + q[1]*Ic_link2_h_y;
+    const fancy_real t18 = (0.33208 * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
+        - 0.5 * (ci_link4_t11 * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
     M[2] = t18;
     M[10] = t18;
-    const fancy_real t19 = Ic_link2_h_x + 4.0*p->ll;
+    const fancy_real t19 = Ic_link2_h_x + 4.0 * p->ll;
     M[1] = t19;
     M[5] = t19;
-    M[0] = s_jC*ci_link3_t14 + c_jC*ci_link3_t15 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
+    M[0] = s_jC * ci_link3_t14 + c_jC * ci_link3_t15 + (s_jE + 2.0)
+        + (4.0 * (p->ll * p->ll + q[1] * q[1])
+            + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
+        + 2.00624;
     /* -- joint-space inertia, link link4 */
     const fancy_real t20 = ci_link5_t3 - 2.0;
     M[13] = t20;
     M[17] = t20;
-    const fancy_real jsi_link4_t21 = s_jE*c_jC;
-    const fancy_real t22 = -(2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC));
+    const fancy_real jsi_link4_t21 = s_jE * c_jC;
+    const fancy_real t22 = -(2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC));
     M[3] = t22;
     M[15] = t22;
     /* -- joint-space inertia, link link5 */
-    const fancy_real t23 = -(0.5*ci_link4_t11);
+    const fancy_real t23 = -(0.5 * ci_link4_t11);
     M[14] = t23;
     M[22] = t23;
-    const fancy_real t24 = 0.5*jsi_link4_t21 + (0.5*(s_jC*(c_jE + ci_link4_t9)) - c_jC*(ci_link5_t3 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t21);
+    const fancy_real t24 = 0.5 * jsi_link4_t21
+        + (0.5 * (s_jC * (c_jE + ci_link4_t9)) - c_jC * (ci_link5_t3 - 0.33458))
+        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t21);
     M[4] = t24;
     M[20] = t24;
     /* -- outputs */
@@ -447,8 +513,10 @@ void fancy_joint_space_inertia(const fancy_real q[restrict 5], const fancy_param
     M[24] = 0.33458;
 }
 
-/* L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations). */
-int fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real L[restrict 25])
+/* L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4
+ *   negations). */
+int fancy_inertia_factor(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real L[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[4], q[2]};
@@ -461,60 +529,80 @@ int fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *res
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t1 = c_jE*c_jE;
-    const fancy_real Ic_link4_h_x = 0.5*c_jE;
-    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t1 = c_jE * c_jE;
+    const fancy_real Ic_link4_h_x = 0.5 * c_jE;
+    const fancy_real Ic_link4_h_y = 0.5 * s_jE;
     const fancy_real ci_link5_t4 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real t5 = 2.0*q[3];
-    const fancy_real ci_link4_t6 = q[3]*q[3];
-    const fancy_real ci_link4_t7 = 1.5*q[3];
+    const fancy_real t5 = 2.0 * q[3];
+    const fancy_real ci_link4_t6 = q[3] * q[3];
+    const fancy_real ci_link4_t7 = 1.5 * q[3];
     const fancy_real ci_link4_t8 = ci_link4_t6 + 1.0 + (Ic_link4_h_x + ci_link4_t7);
-    const fancy_real ci_link4_t9 = 2.0*ci_link4_t8;
-    const fancy_real ci_link4_t10 = q[3]*c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5*ci_link4_t10);
-    const fancy_real ci_link4_t12 = s_jE + q[3]*s_jE;
+    const fancy_real ci_link4_t9 = 2.0 * ci_link4_t8;
+    const fancy_real ci_link4_t10 = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5 * ci_link4_t10);
+    const fancy_real ci_link4_t12 = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_y = -t5 - 1.5;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t15 = (1.3345799999999997 - (0.33208*ci_link5_t1 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))*s_jC + Ic_link3_xy*c_jC;
-    const fancy_real ci_link3_t16 = Ic_link3_xy*s_jC + (0.33458 - (ci_link4_t7 + (ci_link4_t7 + 2.0*(ci_link4_t6 - ci_link4_t8))))*c_jC;
-    const fancy_real Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
-    const fancy_real Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
+    const fancy_real ci_link3_t15 = (1.3345799999999997
+                                        - (0.33208 * ci_link5_t1
+                                            + (Ic_link4_h_x
+                                                + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))
+            * s_jC
+        + Ic_link3_xy * c_jC;
+    const fancy_real ci_link3_t16 = Ic_link3_xy * s_jC
+        + (0.33458 - (ci_link4_t7 + (ci_link4_t7 + 2.0 * (ci_link4_t6 - ci_link4_t8)))) * c_jC;
+    const fancy_real Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
+    const fancy_real Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real Ic_link1_yz = (0.33208*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - 0.5*(ci_link4_t12*c_jC) + Ic_link2_h_y + q[1]*Ic_link2_h_y;
-    const fancy_real Ic_link1_zz = s_jC*ci_link3_t15 + c_jC*ci_link3_t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_yz = (0.33208 * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
+        - 0.5 * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
+    const fancy_real Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + 2.0)
+        + (4.0 * (p->ll * p->ll + q[1] * q[1])
+            + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
+        + 2.00624;
     /* -- joint-space inertia, link link4 */
     const fancy_real jsi_link4_t21 = ci_link5_t4 - 2.0;
-    const fancy_real jsi_link4_t22 = s_jE*c_jC;
-    const fancy_real jsi_link4_t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t22 = s_jE * c_jC;
+    const fancy_real jsi_link4_t23 = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t24 = 0.5*jsi_link4_t22 + (0.5*(s_jC*(c_jE + ci_link4_t10)) - c_jC*(ci_link5_t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t22);
+    const fancy_real jsi_link5_t24 = 0.5 * jsi_link4_t22
+        + (0.5 * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - 0.33458))
+        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t22);
     /* -- L^T L factorisation */
-    L[20] = 1.728820929548199*jsi_link5_t24;
-    L[21] = 0.8644104647740996*c_jE;
-    L[22] = -(0.8644104647740996*ci_link4_t12);
-    L[15] = -(0.7071067811865475*jsi_link4_t23);
-    L[17] = 0.7071067811865475*jsi_link4_t21;
-    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t9) - 0.7472054516109748*(ci_link4_t12*ci_link4_t12) - 0.4999999999999999*(jsi_link4_t21*jsi_link4_t21);
+    L[20] = 1.728820929548199 * jsi_link5_t24;
+    L[21] = 0.8644104647740996 * c_jE;
+    L[22] = -(0.8644104647740996 * ci_link4_t12);
+    L[15] = -(0.7071067811865475 * jsi_link4_t23);
+    L[17] = 0.7071067811865475 * jsi_link4_t21;
+    const fancy_real t25 = 2.0037399999999996 - (0.33208 * (s_jE * s_jE) - ci_link4_t9)
+        - 0.7472054516109748 * (ci_link4_t12 * ci_link4_t12)
+        - 0.4999999999999999 * (jsi_link4_t21 * jsi_link4_t21);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
     L[12] = t26;
-    const fancy_real t27 = 1.0/t26;
-    const fancy_real t28 = (Ic_link1_yz + 1.4944109032219497*(ci_link4_t12*jsi_link5_t24) + 0.4999999999999999*(jsi_link4_t21*jsi_link4_t23))*t27;
+    const fancy_real t27 = 1.0 / t26;
+    const fancy_real t28 = (Ic_link1_yz + 1.4944109032219497 * (ci_link4_t12 * jsi_link5_t24)
+                               + 0.4999999999999999 * (jsi_link4_t21 * jsi_link4_t23))
+        * t27;
     L[10] = t28;
-    const fancy_real t29 = c_jE*ci_link4_t12*t27;
-    L[11] = 0.7472054516109748*t29;
-    const fancy_real t30 = 4.0 - 0.7472054516109748*ci_link5_t1 - 0.5583159869171609*(t29*t29);
+    const fancy_real t29 = c_jE * ci_link4_t12 * t27;
+    L[11] = 0.7472054516109748 * t29;
+    const fancy_real t30 = 4.0 - 0.7472054516109748 * ci_link5_t1
+        - 0.5583159869171609 * (t29 * t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
     L[6] = t31;
-    const fancy_real t32 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t24) - 0.7472054516109748*(t28*t29))*(1.0/t31);
+    const fancy_real t32 = (Ic_link2_h_x + 4.0 * p->ll - 1.4944109032219497 * (c_jE * jsi_link5_t24)
+                               - 0.7472054516109748 * (t28 * t29))
+        * (1.0 / t31);
     L[5] = t32;
-    const fancy_real t33 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t24*jsi_link5_t24) - 0.4999999999999999*(jsi_link4_t23*jsi_link4_t23) - t28*t28 - t32*t32;
+    const fancy_real t33 = Ic_link1_zz - 2.9888218064438994 * (jsi_link5_t24 * jsi_link5_t24)
+        - 0.4999999999999999 * (jsi_link4_t23 * jsi_link4_t23) - t28 * t28 - t32 * t32;
     pivot[4] = t33;
     L[0] = sqrt(t33);
     /* -- outputs */
@@ -543,8 +631,10 @@ int fancy_inertia_factor(const fancy_real q[restrict 5], const fancy_params *res
     return 0;
 }
 
-/* Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations). */
-int fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real Minv[restrict 25])
+/* Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8
+ *   negations). */
+int fancy_inertia_inverse(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real Minv[restrict 25])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[4], q[2]};
@@ -557,99 +647,129 @@ int fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *re
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t1 = c_jE*c_jE;
-    const fancy_real Ic_link4_h_x = 0.5*c_jE;
-    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t1 = c_jE * c_jE;
+    const fancy_real Ic_link4_h_x = 0.5 * c_jE;
+    const fancy_real Ic_link4_h_y = 0.5 * s_jE;
     const fancy_real ci_link5_t4 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real t5 = 2.0*q[3];
-    const fancy_real ci_link4_t6 = q[3]*q[3];
-    const fancy_real ci_link4_t7 = 1.5*q[3];
+    const fancy_real t5 = 2.0 * q[3];
+    const fancy_real ci_link4_t6 = q[3] * q[3];
+    const fancy_real ci_link4_t7 = 1.5 * q[3];
     const fancy_real ci_link4_t8 = ci_link4_t6 + 1.0 + (Ic_link4_h_x + ci_link4_t7);
-    const fancy_real ci_link4_t9 = 2.0*ci_link4_t8;
-    const fancy_real ci_link4_t10 = q[3]*c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5*ci_link4_t10);
-    const fancy_real ci_link4_t12 = s_jE + q[3]*s_jE;
+    const fancy_real ci_link4_t9 = 2.0 * ci_link4_t8;
+    const fancy_real ci_link4_t10 = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5 * ci_link4_t10);
+    const fancy_real ci_link4_t12 = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_y = -t5 - 1.5;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t15 = (1.3345799999999997 - (0.33208*ci_link5_t1 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))*s_jC + Ic_link3_xy*c_jC;
-    const fancy_real ci_link3_t16 = Ic_link3_xy*s_jC + (0.33458 - (ci_link4_t7 + (ci_link4_t7 + 2.0*(ci_link4_t6 - ci_link4_t8))))*c_jC;
-    const fancy_real Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
-    const fancy_real Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
+    const fancy_real ci_link3_t15 = (1.3345799999999997
+                                        - (0.33208 * ci_link5_t1
+                                            + (Ic_link4_h_x
+                                                + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))
+            * s_jC
+        + Ic_link3_xy * c_jC;
+    const fancy_real ci_link3_t16 = Ic_link3_xy * s_jC
+        + (0.33458 - (ci_link4_t7 + (ci_link4_t7 + 2.0 * (ci_link4_t6 - ci_link4_t8)))) * c_jC;
+    const fancy_real Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
+    const fancy_real Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     /* -- composite inertia, link link2 */
-    const fancy_real Ic_link1_yz = (0.33208*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - 0.5*(ci_link4_t12*c_jC) + Ic_link2_h_y + q[1]*Ic_link2_h_y;
-    const fancy_real Ic_link1_zz = s_jC*ci_link3_t15 + c_jC*ci_link3_t16 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_yz = (0.33208 * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
+        - 0.5 * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
+    const fancy_real Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + 2.0)
+        + (4.0 * (p->ll * p->ll + q[1] * q[1])
+            + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
+        + 2.00624;
     /* -- joint-space inertia, link link4 */
     const fancy_real jsi_link4_t21 = ci_link5_t4 - 2.0;
-    const fancy_real jsi_link4_t22 = s_jE*c_jC;
-    const fancy_real jsi_link4_t23 = 2.0*s_jC + 0.5*(s_jE*s_jC) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t22 = s_jE * c_jC;
+    const fancy_real jsi_link4_t23 = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t24 = 0.5*jsi_link4_t22 + (0.5*(s_jC*(c_jE + ci_link4_t10)) - c_jC*(ci_link5_t4 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t22);
+    const fancy_real jsi_link5_t24 = 0.5 * jsi_link4_t22
+        + (0.5 * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - 0.33458))
+        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t22);
     /* -- L^T L factorisation */
-    const fancy_real t25 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t9) - 0.7472054516109748*(ci_link4_t12*ci_link4_t12) - 0.4999999999999999*(jsi_link4_t21*jsi_link4_t21);
+    const fancy_real t25 = 2.0037399999999996 - (0.33208 * (s_jE * s_jE) - ci_link4_t9)
+        - 0.7472054516109748 * (ci_link4_t12 * ci_link4_t12)
+        - 0.4999999999999999 * (jsi_link4_t21 * jsi_link4_t21);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
-    const fancy_real LTLf_t27 = 1.0/t26;
-    const fancy_real LTLf_t28 = (Ic_link1_yz + 1.4944109032219497*(ci_link4_t12*jsi_link5_t24) + 0.4999999999999999*(jsi_link4_t21*jsi_link4_t23))*LTLf_t27;
-    const fancy_real LTLf_t29 = c_jE*ci_link4_t12*LTLf_t27;
-    const fancy_real t30 = 4.0 - 0.7472054516109748*ci_link5_t1 - 0.5583159869171609*(LTLf_t29*LTLf_t29);
+    const fancy_real LTLf_t27 = 1.0 / t26;
+    const fancy_real LTLf_t28 = (Ic_link1_yz + 1.4944109032219497 * (ci_link4_t12 * jsi_link5_t24)
+                                    + 0.4999999999999999 * (jsi_link4_t21 * jsi_link4_t23))
+        * LTLf_t27;
+    const fancy_real LTLf_t29 = c_jE * ci_link4_t12 * LTLf_t27;
+    const fancy_real t30 = 4.0 - 0.7472054516109748 * ci_link5_t1
+        - 0.5583159869171609 * (LTLf_t29 * LTLf_t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
-    const fancy_real LTLf_t32 = 1.0/t31;
-    const fancy_real LTLf_t33 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t24) - 0.7472054516109748*(LTLf_t28*LTLf_t29))*LTLf_t32;
-    const fancy_real t34 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t24*jsi_link5_t24) - 0.4999999999999999*(jsi_link4_t23*jsi_link4_t23) - LTLf_t28*LTLf_t28 - LTLf_t33*LTLf_t33;
+    const fancy_real LTLf_t32 = 1.0 / t31;
+    const fancy_real LTLf_t33 = (Ic_link2_h_x + 4.0 * p->ll
+                                    - 1.4944109032219497 * (c_jE * jsi_link5_t24)
+                                    - 0.7472054516109748 * (LTLf_t28 * LTLf_t29))
+        * LTLf_t32;
+    const fancy_real t34 = Ic_link1_zz - 2.9888218064438994 * (jsi_link5_t24 * jsi_link5_t24)
+        - 0.4999999999999999 * (jsi_link4_t23 * jsi_link4_t23) - LTLf_t28 * LTLf_t28
+        - LTLf_t33 * LTLf_t33;
     pivot[4] = t34;
     const fancy_real t35 = sqrt(t34);
-    const fancy_real LTLf_t36 = 1.0/t35;
+    const fancy_real LTLf_t36 = 1.0 / t35;
     /* -- inverse from L */
-    const fancy_real t37 = LTLf_t32*(LTLf_t33*LTLf_t36);
-    const fancy_real t38 = LTLf_t27*(LTLf_t28*LTLf_t36 - 0.7472054516109748*(LTLf_t29*t37));
-    const fancy_real t39 = LTLf_t27*(LTLf_t29*LTLf_t32);
-    const fancy_real t40 = jsi_link4_t23*LTLf_t36 + jsi_link4_t21*t38;
-    const fancy_real t41 = jsi_link4_t21*t39;
-    const fancy_real t42 = jsi_link4_t21*LTLf_t27;
-    const fancy_real t43 = 1.728820929548199*(jsi_link5_t24*LTLf_t36) - 0.8644104647740996*(c_jE*t37) + 0.8644104647740996*(ci_link4_t12*t38);
-    const fancy_real t44 = 0.8644104647740996*(c_jE*LTLf_t32) + 0.6458922117087837*(ci_link4_t12*t39);
-    const fancy_real t45 = ci_link4_t12*LTLf_t27;
-    Minv[0] = LTLf_t36*LTLf_t36;
-    const fancy_real t46 = -(LTLf_t36*t37);
+    const fancy_real t37 = LTLf_t32 * (LTLf_t33 * LTLf_t36);
+    const fancy_real t38 = LTLf_t27 * (LTLf_t28 * LTLf_t36 - 0.7472054516109748 * (LTLf_t29 * t37));
+    const fancy_real t39 = LTLf_t27 * (LTLf_t29 * LTLf_t32);
+    const fancy_real t40 = jsi_link4_t23 * LTLf_t36 + jsi_link4_t21 * t38;
+    const fancy_real t41 = jsi_link4_t21 * t39;
+    const fancy_real t42 = jsi_link4_t21 * LTLf_t27;
+    const fancy_real t43 = 1.728820929548199 * (jsi_link5_t24 * LTLf_t36)
+        - 0.8644104647740996 * (c_jE * t37) + 0.8644104647740996 * (ci_link4_t12 * t38);
+    const fancy_real t44 = 0.8644104647740996 * (c_jE * LTLf_t32)
+        + 0.6458922117087837 * (ci_link4_t12 * t39);
+    const fancy_real t45 = ci_link4_t12 * LTLf_t27;
+    Minv[0] = LTLf_t36 * LTLf_t36;
+    const fancy_real t46 = -(LTLf_t36 * t37);
     Minv[1] = t46;
     Minv[5] = t46;
-    Minv[6] = t37*t37 + LTLf_t32*LTLf_t32;
-    const fancy_real t47 = -(LTLf_t36*t38);
+    Minv[6] = t37 * t37 + LTLf_t32 * LTLf_t32;
+    const fancy_real t47 = -(LTLf_t36 * t38);
     Minv[2] = t47;
     Minv[10] = t47;
-    const fancy_real t48 = t37*t38 - 0.7472054516109748*(LTLf_t32*t39);
+    const fancy_real t48 = t37 * t38 - 0.7472054516109748 * (LTLf_t32 * t39);
     Minv[7] = t48;
     Minv[11] = t48;
-    Minv[12] = t38*t38 + 0.5583159869171609*(t39*t39) + LTLf_t27*LTLf_t27;
-    const fancy_real t49 = 0.4999999999999999*(LTLf_t36*t40);
+    Minv[12] = t38 * t38 + 0.5583159869171609 * (t39 * t39) + LTLf_t27 * LTLf_t27;
+    const fancy_real t49 = 0.4999999999999999 * (LTLf_t36 * t40);
     Minv[3] = t49;
     Minv[15] = t49;
-    const fancy_real t50 = -(0.4999999999999999*(t37*t40) - 0.37360272580548737*(LTLf_t32*t41));
+    const fancy_real t50 = -(0.4999999999999999 * (t37 * t40)
+        - 0.37360272580548737 * (LTLf_t32 * t41));
     Minv[8] = t50;
     Minv[16] = t50;
-    const fancy_real t51 = -(0.4999999999999999*(t38*t40) + 0.2791579934585804*(t39*t41) + 0.4999999999999999*(LTLf_t27*t42));
+    const fancy_real t51 = -(0.4999999999999999 * (t38 * t40) + 0.2791579934585804 * (t39 * t41)
+        + 0.4999999999999999 * (LTLf_t27 * t42));
     Minv[13] = t51;
     Minv[17] = t51;
-    Minv[18] = 0.2499999999999999*(t40*t40) + 0.13957899672929017*(t41*t41) + 0.2499999999999999*(t42*t42) + 0.4999999999999999;
-    const fancy_real t52 = -(1.728820929548199*(LTLf_t36*t43));
+    Minv[18] = 0.2499999999999999 * (t40 * t40) + 0.13957899672929017 * (t41 * t41)
+        + 0.2499999999999999 * (t42 * t42) + 0.4999999999999999;
+    const fancy_real t52 = -(1.728820929548199 * (LTLf_t36 * t43));
     Minv[4] = t52;
     Minv[20] = t52;
-    const fancy_real t53 = 1.728820929548199*(t37*t43 - LTLf_t32*t44);
+    const fancy_real t53 = 1.728820929548199 * (t37 * t43 - LTLf_t32 * t44);
     Minv[9] = t53;
     Minv[21] = t53;
-    const fancy_real t54 = 1.728820929548199*(t38*t43) + 1.2917844234175675*(t39*t44) + 1.4944109032219497*(LTLf_t27*t45);
+    const fancy_real t54 = 1.728820929548199 * (t38 * t43) + 1.2917844234175675 * (t39 * t44)
+        + 1.4944109032219497 * (LTLf_t27 * t45);
     Minv[14] = t54;
     Minv[22] = t54;
-    const fancy_real t55 = -(0.8644104647740993*(t40*t43) + 0.6458922117087836*(t41*t44) + 0.7472054516109747*(t42*t45));
+    const fancy_real t55 = -(0.8644104647740993 * (t40 * t43) + 0.6458922117087836 * (t41 * t44)
+        + 0.7472054516109747 * (t42 * t45));
     Minv[19] = t55;
     Minv[23] = t55;
-    Minv[24] = 2.9888218064438994*(t43*t43 + t44*t44) + 2.2332639476686436*(t45*t45) + 2.9888218064438994;
+    Minv[24] = 2.9888218064438994 * (t43 * t43 + t44 * t44) + 2.2332639476686436 * (t45 * t45)
+        + 2.9888218064438994;
     /* -- outputs */
     pivot[0] = 0.33458;
     pivot[1] = 2.0;
@@ -662,8 +782,12 @@ int fancy_inertia_inverse(const fancy_real q[restrict 5], const fancy_params *re
     return 0;
 }
 
-/* Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
-int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_params *restrict p, fancy_real qdd[restrict 5])
+/* Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2
+ *   negations). */
+int fancy_forward_dynamics(
+    const fancy_real q[restrict 5], const fancy_real qd[restrict 5],
+    const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3],
+    const fancy_params *restrict p, fancy_real qdd[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -676,128 +800,177 @@ int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[r
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1] * c_jA - gravity[0] * s_jA;
     /* -- body force, link link1 */
-    const fancy_real ww_link1_zz = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0] * qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real a_link2_y_link1_neg = a_link1_y_neg + q[1]*ww_link1_zz;
-    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*ww_link1_zz + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_y_link1_neg = a_link1_y_neg + q[1] * ww_link1_zz;
+    const fancy_real a_link2_x_neg = gravity[0] * c_jA + gravity[1] * s_jA + p->ll * ww_link1_zz
+        + 2.0 * (qd[0] * qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real w_link3_x_neg = qd[0]*s_jC;
-    const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real wd_link3_x_neg = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*w_link3_x_neg;
+    const fancy_real w_link3_x_neg = qd[0] * s_jC;
+    const fancy_real w_link4_z = qd[0] * c_jC;
+    const fancy_real wd_link3_x_neg = qd[2] * w_link4_z;
+    const fancy_real wd_link3_y = qd[2] * w_link3_x_neg;
     const fancy_real a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
-    const fancy_real a_link3_y = gravity[2]*c_jC + a_link2_x_neg*s_jC;
+    const fancy_real a_link3_y = gravity[2] * c_jC + a_link2_x_neg * s_jC;
     /* -- body force, link link3 */
-    const fancy_real t8 = qd[2]*qd[2];
-    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t8;
-    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t8;
+    const fancy_real t8 = qd[2] * qd[2];
+    const fancy_real ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z * w_link4_z + t8;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t8;
     const fancy_real U_link3_zx_neg = wd_link3_y + wd_link3_y;
     const fancy_real U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3]*U_link3_yy_neg);
-    const fancy_real a_link4_x_neg = a_link2_x_neg*c_jC - gravity[2]*s_jC + (U_link3_xx_neg + q[3]*ww_link3_xy) - 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
+    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3] * U_link3_yy_neg);
+    const fancy_real a_link4_x_neg = a_link2_x_neg * c_jC - gravity[2] * s_jC
+        + (U_link3_xx_neg + q[3] * ww_link3_xy) - 2.0 * (qd[2] * qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3] * U_link3_zy_neg)
+        - 2.0 * (qd[3] * w_link3_x_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg * c_jE - qd[2] * s_jE;
+    const fancy_real w_link5_y = qd[2] * c_jE + w_link3_x_neg * s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
-    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
+    const fancy_real wd_link5_y = wd_link3_x_neg * s_jE + qd[4] * w_link5_x_neg;
+    const fancy_real a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        + s_jE * (ww_link3_xy + a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t18 = w_link5_x_neg*w_link5_y;
-    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const fancy_real U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const fancy_real t18 = w_link5_x_neg * w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const fancy_real U_link5_xx_neg = w_link5_y * w_link5_y + w_link5_z * w_link5_z;
     const fancy_real U_link5_yx_neg = wd_link3_y + t18;
-    const fancy_real n_link5_x = 0.33208*(wd_link3_x_neg*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z);
-    const fancy_real n_link5_y = 0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg + a_link4_y_link3);
-    const fancy_real n_link5_z_body_neg = 0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y;
+    const fancy_real n_link5_x = 0.33208 * (wd_link3_x_neg * c_jE - qd[4] * w_link5_y)
+        + 0.33458 * (w_link5_y * w_link5_z);
+    const fancy_real n_link5_y = 0.66666 * ww_link5_xz_neg
+        + 0.5 * (U_link3_yy_neg + a_link4_y_link3);
+    const fancy_real n_link5_z_body_neg = 0.33458 * wd_link3_y + 0.33208 * t18 - 0.5 * a_link5_y;
     /* -- backward pass, link link5 */
-    const fancy_real f_link5_x_link4_neg = 0.5*(c_jE*U_link5_xx_neg - s_jE*U_link5_yx_neg);
-    const fancy_real t24 = 0.5*(s_jE*U_link5_xx_neg + c_jE*U_link5_yx_neg);
-    const fancy_real f_link4_x_neg = 2.0*a_link4_x_neg + 1.5*ww_link3_xy + f_link5_x_link4_neg;
-    const fancy_real f_link4_y_neg = 2.0*a_link4_y_neg - 1.5*U_link3_zy_neg + t24;
-    const fancy_real f_link4_z_neg = 2.0*a_link4_y_link3 + 1.5*U_link3_yy_neg + 0.5*(wd_link5_y + ww_link5_xz_neg);
-    const fancy_real n_link4_x = 1.5*a_link4_y_neg + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const fancy_real f_link5_x_link4_neg = 0.5 * (c_jE * U_link5_xx_neg - s_jE * U_link5_yx_neg);
+    const fancy_real t24 = 0.5 * (s_jE * U_link5_xx_neg + c_jE * U_link5_yx_neg);
+    const fancy_real f_link4_x_neg = 2.0 * a_link4_x_neg + 1.5 * ww_link3_xy + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = 2.0 * a_link4_y_neg - 1.5 * U_link3_zy_neg + t24;
+    const fancy_real f_link4_z_neg = 2.0 * a_link4_y_link3 + 1.5 * U_link3_yy_neg
+        + 0.5 * (wd_link5_y + ww_link5_xz_neg);
+    const fancy_real n_link4_x = 1.5 * a_link4_y_neg
+        + (t24 + (c_jE * n_link5_x - s_jE * n_link5_y));
     /* -- backward pass, link link4 */
-    const fancy_real f_link3_y = 0.5*ww_link3_xy + f_link4_z_neg;
-    const fancy_real n_link3_y = 0.66916*wd_link3_y + 0.5*a_link3_z_link2_neg + (n_link5_z_body_neg + f_link4_y_neg);
+    const fancy_real f_link3_y = 0.5 * ww_link3_xy + f_link4_z_neg;
+    const fancy_real n_link3_y = 0.66916 * wd_link3_y + 0.5 * a_link3_z_link2_neg
+        + (n_link5_z_body_neg + f_link4_y_neg);
     /* -- backward pass, link link3 */
-    const fancy_real f_link3_x_link2_neg = c_jC*(0.5*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
-    const fancy_real f_link2_z_neg = 2.0*a_link2_y_link1_neg + 1.5*ww_link1_zz + (0.5*U_link3_zx_neg + f_link4_y_neg);
-    const fancy_real n_link2_y_neg = 1.5*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(3.3383199999999995*wd_link3_x_neg - (n_link4_x + q[3]*f_link4_y_neg)) - c_jC*n_link3_y));
+    const fancy_real f_link3_x_link2_neg = c_jC * (0.5 * U_link3_xx_neg + f_link4_x_neg)
+        + s_jC * f_link3_y;
+    const fancy_real f_link2_z_neg = 2.0 * a_link2_y_link1_neg + 1.5 * ww_link1_zz
+        + (0.5 * U_link3_zx_neg + f_link4_y_neg);
+    const fancy_real n_link2_y_neg = 1.5 * a_link2_x_neg
+        + (f_link3_x_link2_neg
+            + (s_jC * (3.3383199999999995 * wd_link3_x_neg - (n_link4_x + q[3] * f_link4_y_neg))
+                - c_jC * n_link3_y));
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t31 = c_jE*c_jE;
-    const fancy_real Ic_link4_h_x = 0.5*c_jE;
-    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t31 = c_jE * c_jE;
+    const fancy_real Ic_link4_h_x = 0.5 * c_jE;
+    const fancy_real Ic_link4_h_y = 0.5 * s_jE;
     const fancy_real ci_link5_t34 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real ci_link4_t35 = 2.0*q[3];
-    const fancy_real ci_link4_t36 = q[3]*q[3];
-    const fancy_real ci_link4_t37 = 1.5*q[3];
+    const fancy_real ci_link4_t35 = 2.0 * q[3];
+    const fancy_real ci_link4_t36 = q[3] * q[3];
+    const fancy_real ci_link4_t37 = 1.5 * q[3];
     const fancy_real ci_link4_t38 = ci_link4_t36 + 1.0 + (Ic_link4_h_x + ci_link4_t37);
-    const fancy_real ci_link4_t39 = 2.0*ci_link4_t38;
+    const fancy_real ci_link4_t39 = 2.0 * ci_link4_t38;
     const fancy_real ci_link4_t40 = ci_link4_t35 + 1.5;
-    const fancy_real ci_link4_t41 = q[3]*c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t40 + 0.5*ci_link4_t41);
-    const fancy_real ci_link4_t43 = s_jE + q[3]*s_jE;
+    const fancy_real ci_link4_t41 = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t40 + 0.5 * ci_link4_t41);
+    const fancy_real ci_link4_t43 = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t45 = s_jC*(1.3345799999999997 - (0.33208*ci_link5_t31 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t39 - 2.0))))) + c_jC*Ic_link3_xy;
-    const fancy_real ci_link3_t46 = s_jC*Ic_link3_xy + c_jC*(0.33458 - (ci_link4_t37 + (ci_link4_t37 + 2.0*(ci_link4_t36 - ci_link4_t38))));
-    const fancy_real Ic_link2_h_x = c_jC*Ic_link3_h_x - s_jC*(-ci_link4_t35 - 1.5);
+    const fancy_real ci_link3_t45 = s_jC
+            * (1.3345799999999997
+                - (0.33208 * ci_link5_t31 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t39 - 2.0)))))
+        + c_jC * Ic_link3_xy;
+    const fancy_real ci_link3_t46 = s_jC * Ic_link3_xy
+        + c_jC * (0.33458 - (ci_link4_t37 + (ci_link4_t37 + 2.0 * (ci_link4_t36 - ci_link4_t38))));
+    const fancy_real Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t35 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real Ic_link1_zz = s_jC*ci_link3_t45 + c_jC*ci_link3_t46 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_zz = s_jC * ci_link3_t45 + c_jC * ci_link3_t46 + (s_jE + 2.0)
+        + (4.0 * (p->ll * p->ll + q[1] * q[1])
+            + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
+        + 2.00624;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t49 = s_jC*Ic_link3_h_x - c_jC*ci_link4_t40;
-    const fancy_real jsi_link3_t50 = s_jC*(0.33208*(c_jE*s_jE) + Ic_link4_h_y) - 0.5*(c_jC*ci_link4_t43) + t49 + q[1]*t49;
+    const fancy_real t49 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t40;
+    const fancy_real jsi_link3_t50 = s_jC * (0.33208 * (c_jE * s_jE) + Ic_link4_h_y)
+        - 0.5 * (c_jC * ci_link4_t43) + t49 + q[1] * t49;
     /* -- joint-space inertia, link link4 */
     const fancy_real jsi_link4_t51 = ci_link5_t34 - 2.0;
-    const fancy_real jsi_link4_t52 = c_jC*s_jE;
-    const fancy_real jsi_link4_t53 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t52 = c_jC * s_jE;
+    const fancy_real jsi_link4_t53 = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t54 = 0.5*jsi_link4_t52 + (0.5*(s_jC*(c_jE + ci_link4_t41)) - c_jC*(ci_link5_t34 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t52);
+    const fancy_real jsi_link5_t54 = 0.5 * jsi_link4_t52
+        + (0.5 * (s_jC * (c_jE + ci_link4_t41)) - c_jC * (ci_link5_t34 - 0.33458))
+        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t52);
     /* -- L^T L factorisation */
-    const fancy_real t55 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t39) - 0.7472054516109748*(ci_link4_t43*ci_link4_t43) - 0.4999999999999999*(jsi_link4_t51*jsi_link4_t51);
+    const fancy_real t55 = 2.0037399999999996 - (0.33208 * (s_jE * s_jE) - ci_link4_t39)
+        - 0.7472054516109748 * (ci_link4_t43 * ci_link4_t43)
+        - 0.4999999999999999 * (jsi_link4_t51 * jsi_link4_t51);
     pivot[2] = t55;
     const fancy_real t56 = sqrt(t55);
-    const fancy_real LTLf_t57 = 1.0/t56;
-    const fancy_real LTLf_t58 = (jsi_link3_t50 + 1.4944109032219497*(ci_link4_t43*jsi_link5_t54) + 0.4999999999999999*(jsi_link4_t51*jsi_link4_t53))*LTLf_t57;
-    const fancy_real LTLf_t59 = c_jE*ci_link4_t43*LTLf_t57;
-    const fancy_real t60 = 4.0 - 0.7472054516109748*ci_link5_t31 - 0.5583159869171609*(LTLf_t59*LTLf_t59);
+    const fancy_real LTLf_t57 = 1.0 / t56;
+    const fancy_real LTLf_t58 = (jsi_link3_t50 + 1.4944109032219497 * (ci_link4_t43 * jsi_link5_t54)
+                                    + 0.4999999999999999 * (jsi_link4_t51 * jsi_link4_t53))
+        * LTLf_t57;
+    const fancy_real LTLf_t59 = c_jE * ci_link4_t43 * LTLf_t57;
+    const fancy_real t60 = 4.0 - 0.7472054516109748 * ci_link5_t31
+        - 0.5583159869171609 * (LTLf_t59 * LTLf_t59);
     pivot[3] = t60;
     const fancy_real t61 = sqrt(t60);
-    const fancy_real LTLf_t62 = 1.0/t61;
-    const fancy_real LTLf_t63 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t54) - 0.7472054516109748*(LTLf_t58*LTLf_t59))*LTLf_t62;
-    const fancy_real t64 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t54*jsi_link5_t54) - 0.4999999999999999*(jsi_link4_t53*jsi_link4_t53) - LTLf_t58*LTLf_t58 - LTLf_t63*LTLf_t63;
+    const fancy_real LTLf_t62 = 1.0 / t61;
+    const fancy_real LTLf_t63 = (Ic_link2_h_x + 4.0 * p->ll
+                                    - 1.4944109032219497 * (c_jE * jsi_link5_t54)
+                                    - 0.7472054516109748 * (LTLf_t58 * LTLf_t59))
+        * LTLf_t62;
+    const fancy_real t64 = Ic_link1_zz - 2.9888218064438994 * (jsi_link5_t54 * jsi_link5_t54)
+        - 0.4999999999999999 * (jsi_link4_t53 * jsi_link4_t53) - LTLf_t58 * LTLf_t58
+        - LTLf_t63 * LTLf_t63;
     pivot[4] = t64;
     const fancy_real t65 = sqrt(t64);
-    const fancy_real LTLf_t66 = 1.0/t65;
+    const fancy_real LTLf_t66 = 1.0 / t65;
     /* -- outputs */
-    const fancy_real t67_2 = tau[0] + (0.5*(p->m1*a_link1_y_neg) - (n_link2_y_neg - (p->ll*f_link2_z_neg - q[1]*(2.0*a_link2_x_neg + f_link3_x_link2_neg))));
-    const fancy_real t68_2 = tau[2] + (1.3345799999999997*ww_link3_xy - 0.5*a_link3_y + (1.5*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
+    const fancy_real t67_2 = tau[0]
+        + (0.5 * (p->m1 * a_link1_y_neg)
+            - (n_link2_y_neg
+                - (p->ll * f_link2_z_neg - q[1] * (2.0 * a_link2_x_neg + f_link3_x_link2_neg))));
+    const fancy_real t68_2 = tau[2]
+        + (1.3345799999999997 * ww_link3_xy - 0.5 * a_link3_y
+            + (1.5 * a_link4_x_neg + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
+                - (f_link4_z_neg - q[3] * f_link4_x_neg)));
     const fancy_real t69_2 = tau[3] + f_link4_z_neg;
     const fancy_real t70_2 = tau[4] + n_link5_z_body_neg;
     /* -- L^T L solve */
-    const fancy_real t71 = LTLf_t57*(t68_2 + 1.4944109032219497*(ci_link4_t43*t70_2) - 0.4999999999999999*(jsi_link4_t51*t69_2));
-    const fancy_real t72 = LTLf_t62*(tau[1] + f_link2_z_neg - 1.4944109032219497*(c_jE*t70_2) - 0.7472054516109748*(LTLf_t59*t71));
-    const fancy_real t73 = LTLf_t66*(t67_2 - 2.9888218064438994*(jsi_link5_t54*t70_2) + 0.4999999999999999*(jsi_link4_t53*t69_2) - LTLf_t58*t71 - LTLf_t63*t72);
-    const fancy_real t74 = LTLf_t66*t73;
+    const fancy_real t71 = LTLf_t57
+        * (t68_2 + 1.4944109032219497 * (ci_link4_t43 * t70_2)
+            - 0.4999999999999999 * (jsi_link4_t51 * t69_2));
+    const fancy_real t72 = LTLf_t62
+        * (tau[1] + f_link2_z_neg - 1.4944109032219497 * (c_jE * t70_2)
+            - 0.7472054516109748 * (LTLf_t59 * t71));
+    const fancy_real t73 = LTLf_t66
+        * (t67_2 - 2.9888218064438994 * (jsi_link5_t54 * t70_2)
+            + 0.4999999999999999 * (jsi_link4_t53 * t69_2) - LTLf_t58 * t71 - LTLf_t63 * t72);
+    const fancy_real t74 = LTLf_t66 * t73;
     qdd[0] = t74;
-    const fancy_real t75 = LTLf_t62*(t72 - LTLf_t63*t74);
+    const fancy_real t75 = LTLf_t62 * (t72 - LTLf_t63 * t74);
     qdd[1] = t75;
-    const fancy_real t76 = LTLf_t57*(t71 - LTLf_t58*t74 - 0.7472054516109748*(LTLf_t59*t75));
+    const fancy_real t76 = LTLf_t57
+        * (t71 - LTLf_t58 * t74 - 0.7472054516109748 * (LTLf_t59 * t75));
     qdd[2] = t76;
-    qdd[3] = 0.4999999999999999*(t69_2 + jsi_link4_t53*t74 - jsi_link4_t51*t76);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t70_2 - jsi_link5_t54*t74) - 0.8644104647740996*(c_jE*t75) + 0.8644104647740996*(ci_link4_t43*t76));
+    qdd[3] = 0.4999999999999999 * (t69_2 + jsi_link4_t53 * t74 - jsi_link4_t51 * t76);
+    qdd[4] = 1.728820929548199
+        * (1.728820929548199 * (t70_2 - jsi_link5_t54 * t74) - 0.8644104647740996 * (c_jE * t75)
+            + 0.8644104647740996 * (ci_link4_t43 * t76));
     /* -- outputs */
     pivot[0] = 0.33458;
     pivot[1] = 2.0;
@@ -810,8 +983,10 @@ int fancy_forward_dynamics(const fancy_real q[restrict 5], const fancy_real qd[r
     return 0;
 }
 
-/* Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations). */
-void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real poses[restrict 192])
+/* Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0
+ *   sqrt; and 12 negations). */
+void fancy_forward_kinematics(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real poses[restrict 192])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -848,13 +1023,13 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[145] = t1;
     poses[161] = t1;
     /* -- pose in base0, link link2 */
-    const fancy_real t2 = p->ll*c_jA;
+    const fancy_real t2 = p->ll * c_jA;
     poses[115] = t2;
-    const fancy_real r_link2_x = t2 - q[1]*s_jA;
+    const fancy_real r_link2_x = t2 - q[1] * s_jA;
     poses[35] = r_link2_x;
-    const fancy_real t4 = p->ll*s_jA;
+    const fancy_real t4 = p->ll * s_jA;
     poses[119] = t4;
-    const fancy_real r_link2_y = t4 + q[1]*c_jA;
+    const fancy_real r_link2_y = t4 + q[1] * c_jA;
     poses[39] = r_link2_y;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
@@ -871,24 +1046,24 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[152] = t6;
     poses[155] = t6;
     poses[168] = t6;
-    const fancy_real R_link3_xx = c_jA*c_jC;
+    const fancy_real R_link3_xx = c_jA * c_jC;
     poses[48] = R_link3_xx;
     poses[64] = R_link3_xx;
     poses[144] = R_link3_xx;
     poses[160] = R_link3_xx;
-    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    const fancy_real R_link3_xy_neg = c_jA * s_jC;
     poses[66] = R_link3_xy_neg;
     poses[82] = R_link3_xy_neg;
     poses[146] = R_link3_xy_neg;
     poses[162] = R_link3_xy_neg;
     poses[178] = R_link3_xy_neg;
     poses[49] = -R_link3_xy_neg;
-    const fancy_real R_link3_yx = s_jA*c_jC;
+    const fancy_real R_link3_yx = s_jA * c_jC;
     poses[52] = R_link3_yx;
     poses[68] = R_link3_yx;
     poses[148] = R_link3_yx;
     poses[164] = R_link3_yx;
-    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    const fancy_real R_link3_yy_neg = s_jA * s_jC;
     poses[70] = R_link3_yy_neg;
     poses[86] = R_link3_yy_neg;
     poses[150] = R_link3_yy_neg;
@@ -904,33 +1079,33 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[55] = r_link3_y;
     poses[135] = r_link3_y;
     /* -- pose in base0, link link4 */
-    const fancy_real r_link4_z_neg = s_jC - q[3]*c_jC;
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
     poses[75] = -r_link4_z_neg;
-    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_xx + q[3]*R_link3_xy_neg);
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_xx + q[3] * R_link3_xy_neg);
     poses[67] = -r_link4_x_neg;
-    const fancy_real r_link4_y = r_link3_y + (R_link3_yx + q[3]*R_link3_yy_neg);
+    const fancy_real r_link4_y = r_link3_y + (R_link3_yx + q[3] * R_link3_yy_neg);
     poses[71] = r_link4_y;
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    const fancy_real R_link5_xx = R_link3_xx*c_jE - s_jA*s_jE;
+    const fancy_real R_link5_xx = R_link3_xx * c_jE - s_jA * s_jE;
     poses[80] = R_link5_xx;
     poses[176] = R_link5_xx;
-    const fancy_real t18 = -(R_link3_xx*s_jE + s_jA*c_jE);
+    const fancy_real t18 = -(R_link3_xx * s_jE + s_jA * c_jE);
     poses[81] = t18;
     poses[177] = t18;
-    const fancy_real R_link5_yx = R_link3_yx*c_jE + c_jA*s_jE;
+    const fancy_real R_link5_yx = R_link3_yx * c_jE + c_jA * s_jE;
     poses[84] = R_link5_yx;
     poses[180] = R_link5_yx;
-    const fancy_real t20 = -(R_link3_yx*s_jE - c_jA*c_jE);
+    const fancy_real t20 = -(R_link3_yx * s_jE - c_jA * c_jE);
     poses[85] = t20;
     poses[181] = t20;
-    const fancy_real R_link5_zx_neg = s_jC*c_jE;
+    const fancy_real R_link5_zx_neg = s_jC * c_jE;
     const fancy_real t22 = -R_link5_zx_neg;
     poses[88] = t22;
     poses[184] = t22;
-    const fancy_real t23 = s_jC*s_jE;
+    const fancy_real t23 = s_jC * s_jE;
     poses[89] = t23;
     poses[185] = t23;
     const fancy_real r_link5_x = R_link3_xy_neg - r_link4_x_neg;
@@ -1054,8 +1229,12 @@ void fancy_forward_kinematics(const fancy_real q[restrict 5], const fancy_params
     poses[191] = 1.0;
 }
 
-/* Inverse dynamics (Newton-Euler) with external forces: 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations). */
-void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real tau[restrict 5])
+/* Inverse dynamics (Newton-Euler) with external forces: 214 operations (101 mul, 110 add, 0 div, 3
+ *   sin+cos pairs, 0 sqrt; and 5 negations). */
+void fancy_inverse_dynamics_fext(
+    const fancy_real q[restrict 5], const fancy_real qd[restrict 5],
+    const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3],
+    const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real tau[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -1066,79 +1245,111 @@ void fancy_inverse_dynamics_fext(const fancy_real q[restrict 5], const fancy_rea
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1] * c_jA - gravity[0] * s_jA;
     /* -- body force, link link1 */
-    const fancy_real ww_link1_zz = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0] * qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + (p->ll*ww_link1_zz + q[1]*qdd[0]) + 2.0*(qd[0]*qd[1]);
-    const fancy_real a_link2_z = qdd[1] - (a_link1_y_neg - (p->ll*qdd[0] - q[1]*ww_link1_zz));
+    const fancy_real a_link2_x_neg = gravity[0] * c_jA + gravity[1] * s_jA
+        + (p->ll * ww_link1_zz + q[1] * qdd[0]) + 2.0 * (qd[0] * qd[1]);
+    const fancy_real a_link2_z = qdd[1] - (a_link1_y_neg - (p->ll * qdd[0] - q[1] * ww_link1_zz));
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real w_link3_x_neg = qd[0]*s_jC;
-    const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real ww_link3_yz_neg = qd[2]*w_link4_z;
-    const fancy_real wd_link3_x_neg = qdd[0]*s_jC + ww_link3_yz_neg;
-    const fancy_real ww_link3_xz_neg = qd[2]*w_link3_x_neg;
-    const fancy_real wd_link4_z = qdd[0]*c_jC - ww_link3_xz_neg;
+    const fancy_real w_link3_x_neg = qd[0] * s_jC;
+    const fancy_real w_link4_z = qd[0] * c_jC;
+    const fancy_real ww_link3_yz_neg = qd[2] * w_link4_z;
+    const fancy_real wd_link3_x_neg = qdd[0] * s_jC + ww_link3_yz_neg;
+    const fancy_real ww_link3_xz_neg = qd[2] * w_link3_x_neg;
+    const fancy_real wd_link4_z = qdd[0] * c_jC - ww_link3_xz_neg;
     const fancy_real a_link3_x_link2_neg = qdd[0] + a_link2_x_neg;
     const fancy_real a_link3_z_link2_neg = ww_link1_zz - a_link2_z;
-    const fancy_real a_link3_y = gravity[2]*c_jC + s_jC*a_link3_x_link2_neg;
+    const fancy_real a_link3_y = gravity[2] * c_jC + s_jC * a_link3_x_link2_neg;
     /* -- body force, link link3 */
-    const fancy_real t10 = qd[2]*qd[2];
-    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t10;
+    const fancy_real t10 = qd[2] * qd[2];
+    const fancy_real ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z * w_link4_z + t10;
     const fancy_real U_link3_xy_neg = qdd[2] - ww_link3_xy;
     const fancy_real U_link3_yx = qdd[2] + ww_link3_xy;
-    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t10;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t10;
     const fancy_real U_link3_zx_neg = ww_link3_xz_neg - wd_link4_z;
     const fancy_real U_link3_zy_neg = ww_link3_yz_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real a_link4_x_neg = c_jC*a_link3_x_link2_neg - gravity[2]*s_jC + (U_link3_xx_neg - q[3]*U_link3_xy_neg) - 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
-    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (U_link3_yx + q[3]*U_link3_yy_neg));
+    const fancy_real a_link4_x_neg = c_jC * a_link3_x_link2_neg - gravity[2] * s_jC
+        + (U_link3_xx_neg - q[3] * U_link3_xy_neg) - 2.0 * (qd[2] * qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3] * U_link3_zy_neg)
+        - 2.0 * (qd[3] * w_link3_x_neg);
+    const fancy_real a_link4_z = qdd[3] - (a_link3_y + (U_link3_yx + q[3] * U_link3_yy_neg));
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg * c_jE - qd[2] * s_jE;
+    const fancy_real w_link5_y = qd[2] * c_jE + w_link3_x_neg * s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = qdd[2]*c_jE + wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
+    const fancy_real wd_link5_y = qdd[2] * c_jE + wd_link3_x_neg * s_jE + qd[4] * w_link5_x_neg;
     const fancy_real wd_link5_z = qdd[4] + wd_link4_z;
-    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) - s_jE*(U_link3_xy_neg - a_link4_x_neg);
+    const fancy_real a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        - s_jE * (U_link3_xy_neg - a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t21 = w_link5_x_neg*w_link5_y;
-    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const fancy_real n_link5_x_neg = f_ext[30] - (0.33208*(wd_link3_x_neg*c_jE - qdd[2]*s_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
-    const fancy_real n_link5_y_neg = f_ext[31] - (0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg - a_link4_z));
-    const fancy_real n_link5_z_neg = f_ext[32] - (0.33458*wd_link5_z - 0.33208*t21 + 0.5*a_link5_y);
+    const fancy_real t21 = w_link5_x_neg * w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const fancy_real n_link5_x_neg = f_ext[30]
+        - (0.33208 * (wd_link3_x_neg * c_jE - qdd[2] * s_jE - qd[4] * w_link5_y)
+            + 0.33458 * (w_link5_y * w_link5_z));
+    const fancy_real n_link5_y_neg = f_ext[31]
+        - (0.66666 * ww_link5_xz_neg + 0.5 * (U_link3_yy_neg - a_link4_z));
+    const fancy_real n_link5_z_neg = f_ext[32]
+        - (0.33458 * wd_link5_z - 0.33208 * t21 + 0.5 * a_link5_y);
     tau[4] = -n_link5_z_neg;
-    const fancy_real f_link5_x_neg = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
-    const fancy_real f_link5_y_neg = f_ext[34] - 0.5*(wd_link5_z - t21);
+    const fancy_real f_link5_x_neg = f_ext[33]
+        + 0.5 * (w_link5_y * w_link5_y + w_link5_z * w_link5_z);
+    const fancy_real f_link5_y_neg = f_ext[34] - 0.5 * (wd_link5_z - t21);
     /* -- backward pass, link link5 */
-    const fancy_real f_link5_x_link4_neg = c_jE*f_link5_x_neg - s_jE*f_link5_y_neg;
-    const fancy_real f_link5_y_link4_neg = s_jE*f_link5_x_neg + c_jE*f_link5_y_neg;
-    const fancy_real f_link4_x_neg = f_ext[27] + (2.0*a_link4_x_neg - 1.5*U_link3_xy_neg) + f_link5_x_link4_neg;
-    const fancy_real f_link4_y_neg = f_ext[28] + (2.0*a_link4_y_neg - 1.5*U_link3_zy_neg) + f_link5_y_link4_neg;
-    const fancy_real f_link4_z_neg = f_ext[29] - (2.0*a_link4_z - 1.5*U_link3_yy_neg) + (f_ext[35] + 0.5*(wd_link5_y + ww_link5_xz_neg));
+    const fancy_real f_link5_x_link4_neg = c_jE * f_link5_x_neg - s_jE * f_link5_y_neg;
+    const fancy_real f_link5_y_link4_neg = s_jE * f_link5_x_neg + c_jE * f_link5_y_neg;
+    const fancy_real f_link4_x_neg = f_ext[27] + (2.0 * a_link4_x_neg - 1.5 * U_link3_xy_neg)
+        + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = f_ext[28] + (2.0 * a_link4_y_neg - 1.5 * U_link3_zy_neg)
+        + f_link5_y_link4_neg;
+    const fancy_real f_link4_z_neg = f_ext[29] - (2.0 * a_link4_z - 1.5 * U_link3_yy_neg)
+        + (f_ext[35] + 0.5 * (wd_link5_y + ww_link5_xz_neg));
     tau[3] = -f_link4_z_neg;
     /* -- backward pass, link link4 */
-    tau[2] = -(f_ext[20] - (2.0037399999999996*qdd[2] - 1.3345799999999997*ww_link3_xy + 0.5*a_link3_y) + (f_ext[25] + 1.5*a_link4_x_neg + (f_link5_x_link4_neg + (s_jE*n_link5_x_neg + c_jE*n_link5_y_neg)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
+    tau[2] = -(f_ext[20]
+        - (2.0037399999999996 * qdd[2] - 1.3345799999999997 * ww_link3_xy + 0.5 * a_link3_y)
+        + (f_ext[25] + 1.5 * a_link4_x_neg
+            + (f_link5_x_link4_neg + (s_jE * n_link5_x_neg + c_jE * n_link5_y_neg))
+            - (f_link4_z_neg - q[3] * f_link4_x_neg)));
     /* -- backward pass, link link3 */
-    const fancy_real f_link3_x_link2_neg = c_jC*(f_ext[21] + 0.5*U_link3_xx_neg + f_link4_x_neg) - s_jC*(f_ext[22] - 0.5*U_link3_yx - f_link4_z_neg);
-    const fancy_real t34 = s_jC*(f_ext[18] + (1.3345799999999997*wd_link3_x_neg + 2.0037399999999996*ww_link3_yz_neg) + (f_ext[24] - 1.5*a_link4_y_neg - (f_link5_y_link4_neg - (c_jE*n_link5_x_neg - s_jE*n_link5_y_neg)) - q[3]*f_link4_y_neg));
-    const fancy_real n_link3_y_link2_neg = f_link3_x_link2_neg + (t34 + c_jC*(f_ext[19] - (0.66916*ww_link3_xz_neg + 0.5*a_link3_z_link2_neg) - (f_link4_y_neg + (f_ext[26] + n_link5_z_neg))));
-    const fancy_real f_link2_z_neg = f_ext[17] - (2.0*a_link2_z - 1.5*ww_link1_zz) + (f_ext[23] + 0.5*U_link3_zx_neg + f_link4_y_neg);
+    const fancy_real f_link3_x_link2_neg = c_jC * (f_ext[21] + 0.5 * U_link3_xx_neg + f_link4_x_neg)
+        - s_jC * (f_ext[22] - 0.5 * U_link3_yx - f_link4_z_neg);
+    const fancy_real t34 = s_jC
+        * (f_ext[18] + (1.3345799999999997 * wd_link3_x_neg + 2.0037399999999996 * ww_link3_yz_neg)
+            + (f_ext[24] - 1.5 * a_link4_y_neg
+                - (f_link5_y_link4_neg - (c_jE * n_link5_x_neg - s_jE * n_link5_y_neg))
+                - q[3] * f_link4_y_neg));
+    const fancy_real n_link3_y_link2_neg = f_link3_x_link2_neg
+        + (t34
+            + c_jC
+                * (f_ext[19] - (0.66916 * ww_link3_xz_neg + 0.5 * a_link3_z_link2_neg)
+                    - (f_link4_y_neg + (f_ext[26] + n_link5_z_neg))));
+    const fancy_real f_link2_z_neg = f_ext[17] - (2.0 * a_link2_z - 1.5 * ww_link1_zz)
+        + (f_ext[23] + 0.5 * U_link3_zx_neg + f_link4_y_neg);
     tau[1] = -f_link2_z_neg;
     /* -- backward pass, link link2 */
-    const fancy_real t37 = f_ext[13] + 1.5*a_link2_x_neg + n_link3_y_link2_neg - (p->ll*f_link2_z_neg - q[1]*(f_ext[15] + (2.0*a_link2_x_neg + 1.5*qdd[0]) + f_link3_x_link2_neg));
-    tau[0] = -(f_ext[8] - (2.00624*qdd[0] - 0.5*(p->m1*a_link1_y_neg)) - t37);
+    const fancy_real t37 = f_ext[13] + 1.5 * a_link2_x_neg + n_link3_y_link2_neg
+        - (p->ll * f_link2_z_neg
+            - q[1] * (f_ext[15] + (2.0 * a_link2_x_neg + 1.5 * qdd[0]) + f_link3_x_link2_neg));
+    tau[0] = -(f_ext[8] - (2.00624 * qdd[0] - 0.5 * (p->m1 * a_link1_y_neg)) - t37);
 }
 
-/* Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations). */
-int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real qd[restrict 5], const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3], const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real qdd[restrict 5])
+/* Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs,
+ *   3 sqrt; and 2 negations). */
+int fancy_forward_dynamics_fext(
+    const fancy_real q[restrict 5], const fancy_real qd[restrict 5],
+    const fancy_real tau[restrict 5], const fancy_real gravity[restrict 3],
+    const fancy_real f_ext[restrict 36], const fancy_params *restrict p, fancy_real qdd[restrict 5])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -1151,126 +1362,184 @@ int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- forward pass, link link1 */
-    const fancy_real a_link1_y_neg = gravity[1]*c_jA - gravity[0]*s_jA;
+    const fancy_real a_link1_y_neg = gravity[1] * c_jA - gravity[0] * s_jA;
     /* -- body force, link link1 */
-    const fancy_real ww_link1_zz = qd[0]*qd[0];
+    const fancy_real ww_link1_zz = qd[0] * qd[0];
     /* -- forward pass, link link2 */
-    const fancy_real a_link2_y_link1_neg = a_link1_y_neg + q[1]*ww_link1_zz;
-    const fancy_real a_link2_x_neg = gravity[0]*c_jA + gravity[1]*s_jA + p->ll*ww_link1_zz + 2.0*(qd[0]*qd[1]);
+    const fancy_real a_link2_y_link1_neg = a_link1_y_neg + q[1] * ww_link1_zz;
+    const fancy_real a_link2_x_neg = gravity[0] * c_jA + gravity[1] * s_jA + p->ll * ww_link1_zz
+        + 2.0 * (qd[0] * qd[1]);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- forward pass, link link3 */
-    const fancy_real w_link3_x_neg = qd[0]*s_jC;
-    const fancy_real w_link4_z = qd[0]*c_jC;
-    const fancy_real wd_link3_x_neg = qd[2]*w_link4_z;
-    const fancy_real wd_link3_y = qd[2]*w_link3_x_neg;
+    const fancy_real w_link3_x_neg = qd[0] * s_jC;
+    const fancy_real w_link4_z = qd[0] * c_jC;
+    const fancy_real wd_link3_x_neg = qd[2] * w_link4_z;
+    const fancy_real wd_link3_y = qd[2] * w_link3_x_neg;
     const fancy_real a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
-    const fancy_real a_link3_y = gravity[2]*c_jC + a_link2_x_neg*s_jC;
+    const fancy_real a_link3_y = gravity[2] * c_jC + a_link2_x_neg * s_jC;
     /* -- body force, link link3 */
-    const fancy_real t8 = qd[2]*qd[2];
-    const fancy_real ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const fancy_real U_link3_xx_neg = w_link4_z*w_link4_z + t8;
-    const fancy_real U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t8;
+    const fancy_real t8 = qd[2] * qd[2];
+    const fancy_real ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const fancy_real U_link3_xx_neg = w_link4_z * w_link4_z + t8;
+    const fancy_real U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t8;
     const fancy_real U_link3_zx_neg = wd_link3_y + wd_link3_y;
     const fancy_real U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     /* -- forward pass, link link4 */
-    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3]*U_link3_yy_neg);
-    const fancy_real a_link4_x_neg = a_link2_x_neg*c_jC - gravity[2]*s_jC + (U_link3_xx_neg + q[3]*ww_link3_xy) - 2.0*(qd[2]*qd[3]);
-    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3]*U_link3_zy_neg) - 2.0*(qd[3]*w_link3_x_neg);
+    const fancy_real a_link4_y_link3 = a_link3_y + (ww_link3_xy + q[3] * U_link3_yy_neg);
+    const fancy_real a_link4_x_neg = a_link2_x_neg * c_jC - gravity[2] * s_jC
+        + (U_link3_xx_neg + q[3] * ww_link3_xy) - 2.0 * (qd[2] * qd[3]);
+    const fancy_real a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q[3] * U_link3_zy_neg)
+        - 2.0 * (qd[3] * w_link3_x_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- forward pass, link link5 */
-    const fancy_real w_link5_x_neg = w_link3_x_neg*c_jE - qd[2]*s_jE;
-    const fancy_real w_link5_y = qd[2]*c_jE + w_link3_x_neg*s_jE;
+    const fancy_real w_link5_x_neg = w_link3_x_neg * c_jE - qd[2] * s_jE;
+    const fancy_real w_link5_y = qd[2] * c_jE + w_link3_x_neg * s_jE;
     const fancy_real w_link5_z = qd[4] + w_link4_z;
-    const fancy_real wd_link5_y = wd_link3_x_neg*s_jE + qd[4]*w_link5_x_neg;
-    const fancy_real a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
+    const fancy_real wd_link5_y = wd_link3_x_neg * s_jE + qd[4] * w_link5_x_neg;
+    const fancy_real a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        + s_jE * (ww_link3_xy + a_link4_x_neg);
     /* -- body force, link link5 */
-    const fancy_real t18 = w_link5_x_neg*w_link5_y;
-    const fancy_real ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const fancy_real n_link5_x_neg = f_ext[30] - (0.33208*(wd_link3_x_neg*c_jE - qd[4]*w_link5_y) + 0.33458*(w_link5_y*w_link5_z));
-    const fancy_real n_link5_y_neg = f_ext[31] - (0.66666*ww_link5_xz_neg + 0.5*(U_link3_yy_neg + a_link4_y_link3));
-    const fancy_real n_link5_z_neg = f_ext[32] + (0.33458*wd_link3_y + 0.33208*t18 - 0.5*a_link5_y);
-    const fancy_real f_link5_x_neg = f_ext[33] + 0.5*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
-    const fancy_real f_link5_y_neg = f_ext[34] + 0.5*(wd_link3_y + t18);
+    const fancy_real t18 = w_link5_x_neg * w_link5_y;
+    const fancy_real ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const fancy_real n_link5_x_neg = f_ext[30]
+        - (0.33208 * (wd_link3_x_neg * c_jE - qd[4] * w_link5_y)
+            + 0.33458 * (w_link5_y * w_link5_z));
+    const fancy_real n_link5_y_neg = f_ext[31]
+        - (0.66666 * ww_link5_xz_neg + 0.5 * (U_link3_yy_neg + a_link4_y_link3));
+    const fancy_real n_link5_z_neg = f_ext[32]
+        + (0.33458 * wd_link3_y + 0.33208 * t18 - 0.5 * a_link5_y);
+    const fancy_real f_link5_x_neg = f_ext[33]
+        + 0.5 * (w_link5_y * w_link5_y + w_link5_z * w_link5_z);
+    const fancy_real f_link5_y_neg = f_ext[34] + 0.5 * (wd_link3_y + t18);
     /* -- backward pass, link link5 */
-    const fancy_real f_link5_x_link4_neg = c_jE*f_link5_x_neg - s_jE*f_link5_y_neg;
-    const fancy_real f_link5_y_link4_neg = s_jE*f_link5_x_neg + c_jE*f_link5_y_neg;
-    const fancy_real f_link4_x_neg = f_ext[27] + (2.0*a_link4_x_neg + 1.5*ww_link3_xy) + f_link5_x_link4_neg;
-    const fancy_real f_link4_y_neg = f_ext[28] + (2.0*a_link4_y_neg - 1.5*U_link3_zy_neg) + f_link5_y_link4_neg;
-    const fancy_real f_link4_z_neg = f_ext[29] + (2.0*a_link4_y_link3 + 1.5*U_link3_yy_neg) + (f_ext[35] + 0.5*(wd_link5_y + ww_link5_xz_neg));
+    const fancy_real f_link5_x_link4_neg = c_jE * f_link5_x_neg - s_jE * f_link5_y_neg;
+    const fancy_real f_link5_y_link4_neg = s_jE * f_link5_x_neg + c_jE * f_link5_y_neg;
+    const fancy_real f_link4_x_neg = f_ext[27] + (2.0 * a_link4_x_neg + 1.5 * ww_link3_xy)
+        + f_link5_x_link4_neg;
+    const fancy_real f_link4_y_neg = f_ext[28] + (2.0 * a_link4_y_neg - 1.5 * U_link3_zy_neg)
+        + f_link5_y_link4_neg;
+    const fancy_real f_link4_z_neg = f_ext[29] + (2.0 * a_link4_y_link3 + 1.5 * U_link3_yy_neg)
+        + (f_ext[35] + 0.5 * (wd_link5_y + ww_link5_xz_neg));
     /* -- backward pass, link link3 */
-    const fancy_real f_link3_x_link2_neg = c_jC*(f_ext[21] + 0.5*U_link3_xx_neg + f_link4_x_neg) - s_jC*(f_ext[22] - 0.5*ww_link3_xy - f_link4_z_neg);
-    const fancy_real t31 = s_jC*(f_ext[18] + 3.3383199999999995*wd_link3_x_neg + (f_ext[24] - 1.5*a_link4_y_neg - (f_link5_y_link4_neg - (c_jE*n_link5_x_neg - s_jE*n_link5_y_neg)) - q[3]*f_link4_y_neg));
-    const fancy_real n_link3_y_link2_neg = f_link3_x_link2_neg + (t31 + c_jC*(f_ext[19] - (0.66916*wd_link3_y + 0.5*a_link3_z_link2_neg) - (f_link4_y_neg + (f_ext[26] + n_link5_z_neg))));
-    const fancy_real f_link2_z_neg = f_ext[17] + (2.0*a_link2_y_link1_neg + 1.5*ww_link1_zz) + (f_ext[23] + 0.5*U_link3_zx_neg + f_link4_y_neg);
+    const fancy_real f_link3_x_link2_neg = c_jC * (f_ext[21] + 0.5 * U_link3_xx_neg + f_link4_x_neg)
+        - s_jC * (f_ext[22] - 0.5 * ww_link3_xy - f_link4_z_neg);
+    const fancy_real t31 = s_jC
+        * (f_ext[18] + 3.3383199999999995 * wd_link3_x_neg
+            + (f_ext[24] - 1.5 * a_link4_y_neg
+                - (f_link5_y_link4_neg - (c_jE * n_link5_x_neg - s_jE * n_link5_y_neg))
+                - q[3] * f_link4_y_neg));
+    const fancy_real n_link3_y_link2_neg = f_link3_x_link2_neg
+        + (t31
+            + c_jC
+                * (f_ext[19] - (0.66916 * wd_link3_y + 0.5 * a_link3_z_link2_neg)
+                    - (f_link4_y_neg + (f_ext[26] + n_link5_z_neg))));
+    const fancy_real f_link2_z_neg = f_ext[17] + (2.0 * a_link2_y_link1_neg + 1.5 * ww_link1_zz)
+        + (f_ext[23] + 0.5 * U_link3_zx_neg + f_link4_y_neg);
     /* -- backward pass, link link2 */
-    const fancy_real n_link1_z_neg = f_ext[8] + 0.5*(p->m1*a_link1_y_neg) - (f_ext[13] + 1.5*a_link2_x_neg + n_link3_y_link2_neg - (p->ll*f_link2_z_neg - q[1]*(f_ext[15] + 2.0*a_link2_x_neg + f_link3_x_link2_neg)));
+    const fancy_real n_link1_z_neg = f_ext[8] + 0.5 * (p->m1 * a_link1_y_neg)
+        - (f_ext[13] + 1.5 * a_link2_x_neg + n_link3_y_link2_neg
+            - (p->ll * f_link2_z_neg
+                - q[1] * (f_ext[15] + 2.0 * a_link2_x_neg + f_link3_x_link2_neg)));
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t35 = c_jE*c_jE;
-    const fancy_real Ic_link4_h_x = 0.5*c_jE;
-    const fancy_real Ic_link4_h_y = 0.5*s_jE;
+    const fancy_real ci_link5_t35 = c_jE * c_jE;
+    const fancy_real Ic_link4_h_x = 0.5 * c_jE;
+    const fancy_real Ic_link4_h_y = 0.5 * s_jE;
     const fancy_real ci_link5_t38 = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real ci_link4_t39 = 2.0*q[3];
-    const fancy_real ci_link4_t40 = q[3]*q[3];
-    const fancy_real ci_link4_t41 = 1.5*q[3];
+    const fancy_real ci_link4_t39 = 2.0 * q[3];
+    const fancy_real ci_link4_t40 = q[3] * q[3];
+    const fancy_real ci_link4_t41 = 1.5 * q[3];
     const fancy_real ci_link4_t42 = ci_link4_t40 + 1.0 + (Ic_link4_h_x + ci_link4_t41);
-    const fancy_real ci_link4_t43 = 2.0*ci_link4_t42;
+    const fancy_real ci_link4_t43 = 2.0 * ci_link4_t42;
     const fancy_real ci_link4_t44 = ci_link4_t39 + 1.5;
-    const fancy_real ci_link4_t45 = q[3]*c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t44 + 0.5*ci_link4_t45);
-    const fancy_real ci_link4_t47 = s_jE + q[3]*s_jE;
+    const fancy_real ci_link4_t45 = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t44 + 0.5 * ci_link4_t45);
+    const fancy_real ci_link4_t47 = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t49 = s_jC*(1.3345799999999997 - (0.33208*ci_link5_t35 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t43 - 2.0))))) + c_jC*Ic_link3_xy;
-    const fancy_real ci_link3_t50 = s_jC*Ic_link3_xy + c_jC*(0.33458 - (ci_link4_t41 + (ci_link4_t41 + 2.0*(ci_link4_t40 - ci_link4_t42))));
-    const fancy_real Ic_link2_h_x = c_jC*Ic_link3_h_x - s_jC*(-ci_link4_t39 - 1.5);
+    const fancy_real ci_link3_t49 = s_jC
+            * (1.3345799999999997
+                - (0.33208 * ci_link5_t35 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t43 - 2.0)))))
+        + c_jC * Ic_link3_xy;
+    const fancy_real ci_link3_t50 = s_jC * Ic_link3_xy
+        + c_jC * (0.33458 - (ci_link4_t41 + (ci_link4_t41 + 2.0 * (ci_link4_t40 - ci_link4_t42))));
+    const fancy_real Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t39 - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real Ic_link1_zz = s_jC*ci_link3_t49 + c_jC*ci_link3_t50 + (s_jE + 2.0) + (4.0*(p->ll*p->ll + q[1]*q[1]) + 2.0*(p->ll*Ic_link2_h_x + q[1]*(Ic_link4_h_y + 3.5))) + 2.00624;
+    const fancy_real Ic_link1_zz = s_jC * ci_link3_t49 + c_jC * ci_link3_t50 + (s_jE + 2.0)
+        + (4.0 * (p->ll * p->ll + q[1] * q[1])
+            + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
+        + 2.00624;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t53 = s_jC*Ic_link3_h_x - c_jC*ci_link4_t44;
-    const fancy_real jsi_link3_t54 = s_jC*(0.33208*(c_jE*s_jE) + Ic_link4_h_y) - 0.5*(c_jC*ci_link4_t47) + t53 + q[1]*t53;
+    const fancy_real t53 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t44;
+    const fancy_real jsi_link3_t54 = s_jC * (0.33208 * (c_jE * s_jE) + Ic_link4_h_y)
+        - 0.5 * (c_jC * ci_link4_t47) + t53 + q[1] * t53;
     /* -- joint-space inertia, link link4 */
     const fancy_real jsi_link4_t55 = ci_link5_t38 - 2.0;
-    const fancy_real jsi_link4_t56 = c_jC*s_jE;
-    const fancy_real jsi_link4_t57 = 2.0*s_jC + 0.5*(s_jC*s_jE) + 2.0*(q[1]*s_jC);
+    const fancy_real jsi_link4_t56 = c_jC * s_jE;
+    const fancy_real jsi_link4_t57 = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t58 = 0.5*jsi_link4_t56 + (0.5*(s_jC*(c_jE + ci_link4_t45)) - c_jC*(ci_link5_t38 - 0.33458)) + 0.5*(p->ll*c_jE + q[1]*jsi_link4_t56);
+    const fancy_real jsi_link5_t58 = 0.5 * jsi_link4_t56
+        + (0.5 * (s_jC * (c_jE + ci_link4_t45)) - c_jC * (ci_link5_t38 - 0.33458))
+        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t56);
     /* -- L^T L factorisation */
-    const fancy_real t59 = 2.0037399999999996 - (0.33208*(s_jE*s_jE) - ci_link4_t43) - 0.7472054516109748*(ci_link4_t47*ci_link4_t47) - 0.4999999999999999*(jsi_link4_t55*jsi_link4_t55);
+    const fancy_real t59 = 2.0037399999999996 - (0.33208 * (s_jE * s_jE) - ci_link4_t43)
+        - 0.7472054516109748 * (ci_link4_t47 * ci_link4_t47)
+        - 0.4999999999999999 * (jsi_link4_t55 * jsi_link4_t55);
     pivot[2] = t59;
     const fancy_real t60 = sqrt(t59);
-    const fancy_real LTLf_t61 = 1.0/t60;
-    const fancy_real LTLf_t62 = (jsi_link3_t54 + 1.4944109032219497*(ci_link4_t47*jsi_link5_t58) + 0.4999999999999999*(jsi_link4_t55*jsi_link4_t57))*LTLf_t61;
-    const fancy_real LTLf_t63 = c_jE*ci_link4_t47*LTLf_t61;
-    const fancy_real t64 = 4.0 - 0.7472054516109748*ci_link5_t35 - 0.5583159869171609*(LTLf_t63*LTLf_t63);
+    const fancy_real LTLf_t61 = 1.0 / t60;
+    const fancy_real LTLf_t62 = (jsi_link3_t54 + 1.4944109032219497 * (ci_link4_t47 * jsi_link5_t58)
+                                    + 0.4999999999999999 * (jsi_link4_t55 * jsi_link4_t57))
+        * LTLf_t61;
+    const fancy_real LTLf_t63 = c_jE * ci_link4_t47 * LTLf_t61;
+    const fancy_real t64 = 4.0 - 0.7472054516109748 * ci_link5_t35
+        - 0.5583159869171609 * (LTLf_t63 * LTLf_t63);
     pivot[3] = t64;
     const fancy_real t65 = sqrt(t64);
-    const fancy_real LTLf_t66 = 1.0/t65;
-    const fancy_real LTLf_t67 = (Ic_link2_h_x + 4.0*p->ll - 1.4944109032219497*(c_jE*jsi_link5_t58) - 0.7472054516109748*(LTLf_t62*LTLf_t63))*LTLf_t66;
-    const fancy_real t68 = Ic_link1_zz - 2.9888218064438994*(jsi_link5_t58*jsi_link5_t58) - 0.4999999999999999*(jsi_link4_t57*jsi_link4_t57) - LTLf_t62*LTLf_t62 - LTLf_t67*LTLf_t67;
+    const fancy_real LTLf_t66 = 1.0 / t65;
+    const fancy_real LTLf_t67 = (Ic_link2_h_x + 4.0 * p->ll
+                                    - 1.4944109032219497 * (c_jE * jsi_link5_t58)
+                                    - 0.7472054516109748 * (LTLf_t62 * LTLf_t63))
+        * LTLf_t66;
+    const fancy_real t68 = Ic_link1_zz - 2.9888218064438994 * (jsi_link5_t58 * jsi_link5_t58)
+        - 0.4999999999999999 * (jsi_link4_t57 * jsi_link4_t57) - LTLf_t62 * LTLf_t62
+        - LTLf_t67 * LTLf_t67;
     pivot[4] = t68;
     const fancy_real t69 = sqrt(t68);
-    const fancy_real LTLf_t70 = 1.0/t69;
+    const fancy_real LTLf_t70 = 1.0 / t69;
     /* -- outputs */
-    const fancy_real t71_2 = tau[2] + (f_ext[20] + (1.3345799999999997*ww_link3_xy - 0.5*a_link3_y) + (f_ext[25] + 1.5*a_link4_x_neg + (f_link5_x_link4_neg + (s_jE*n_link5_x_neg + c_jE*n_link5_y_neg)) - (f_link4_z_neg - q[3]*f_link4_x_neg)));
+    const fancy_real t71_2 = tau[2]
+        + (f_ext[20] + (1.3345799999999997 * ww_link3_xy - 0.5 * a_link3_y)
+            + (f_ext[25] + 1.5 * a_link4_x_neg
+                + (f_link5_x_link4_neg + (s_jE * n_link5_x_neg + c_jE * n_link5_y_neg))
+                - (f_link4_z_neg - q[3] * f_link4_x_neg)));
     const fancy_real t72_2 = tau[3] + f_link4_z_neg;
     const fancy_real t73_2 = tau[4] + n_link5_z_neg;
     /* -- L^T L solve */
-    const fancy_real t74 = LTLf_t61*(t71_2 + 1.4944109032219497*(ci_link4_t47*t73_2) - 0.4999999999999999*(jsi_link4_t55*t72_2));
-    const fancy_real t75 = LTLf_t66*(tau[1] + f_link2_z_neg - 1.4944109032219497*(c_jE*t73_2) - 0.7472054516109748*(LTLf_t63*t74));
-    const fancy_real t76 = LTLf_t70*(tau[0] + n_link1_z_neg - 2.9888218064438994*(jsi_link5_t58*t73_2) + 0.4999999999999999*(jsi_link4_t57*t72_2) - LTLf_t62*t74 - LTLf_t67*t75);
-    const fancy_real t77 = LTLf_t70*t76;
+    const fancy_real t74 = LTLf_t61
+        * (t71_2 + 1.4944109032219497 * (ci_link4_t47 * t73_2)
+            - 0.4999999999999999 * (jsi_link4_t55 * t72_2));
+    const fancy_real t75 = LTLf_t66
+        * (tau[1] + f_link2_z_neg - 1.4944109032219497 * (c_jE * t73_2)
+            - 0.7472054516109748 * (LTLf_t63 * t74));
+    const fancy_real t76 = LTLf_t70
+        * (tau[0] + n_link1_z_neg - 2.9888218064438994 * (jsi_link5_t58 * t73_2)
+            + 0.4999999999999999 * (jsi_link4_t57 * t72_2) - LTLf_t62 * t74 - LTLf_t67 * t75);
+    const fancy_real t77 = LTLf_t70 * t76;
     qdd[0] = t77;
-    const fancy_real t78 = LTLf_t66*(t75 - LTLf_t67*t77);
+    const fancy_real t78 = LTLf_t66 * (t75 - LTLf_t67 * t77);
     qdd[1] = t78;
-    const fancy_real t79 = LTLf_t61*(t74 - LTLf_t62*t77 - 0.7472054516109748*(LTLf_t63*t78));
+    const fancy_real t79 = LTLf_t61
+        * (t74 - LTLf_t62 * t77 - 0.7472054516109748 * (LTLf_t63 * t78));
     qdd[2] = t79;
-    qdd[3] = 0.4999999999999999*(t72_2 + jsi_link4_t57*t77 - jsi_link4_t55*t79);
-    qdd[4] = 1.728820929548199*(1.728820929548199*(t73_2 - jsi_link5_t58*t77) - 0.8644104647740996*(c_jE*t78) + 0.8644104647740996*(ci_link4_t47*t79));
+    qdd[3] = 0.4999999999999999 * (t72_2 + jsi_link4_t57 * t77 - jsi_link4_t55 * t79);
+    qdd[4] = 1.728820929548199
+        * (1.728820929548199 * (t73_2 - jsi_link5_t58 * t77) - 0.8644104647740996 * (c_jE * t78)
+            + 0.8644104647740996 * (ci_link4_t47 * t79));
     /* -- outputs */
     pivot[0] = 0.33458;
     pivot[1] = 2.0;
@@ -1283,8 +1552,10 @@ int fancy_forward_dynamics_fext(const fancy_real q[restrict 5], const fancy_real
     return 0;
 }
 
-/* Transform fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
-void fancy_transform_fr_base0_fr_link1(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
+/* Transform fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1
+ *   negations). */
+void fancy_transform_fr_base0_fr_link1(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     (void)p;
     /* -- joint sin/cos, all at once (kindsl_sincos) */
@@ -1315,8 +1586,10 @@ void fancy_transform_fr_base0_fr_link1(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* Transform fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations). */
-void fancy_transform_fr_base0_fr_link2(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
+/* Transform fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1
+ *   negations). */
+void fancy_transform_fr_base0_fr_link2(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[1] = {q[0]};
@@ -1332,8 +1605,8 @@ void fancy_transform_fr_base0_fr_link2(const fancy_real q[restrict 5], const fan
     /* -- pose in base0, link link1 */
     T[2] = -s_jA;
     /* -- pose in base0, link link2 */
-    T[3] = p->ll*c_jA - q[1]*s_jA;
-    T[7] = p->ll*s_jA + q[1]*c_jA;
+    T[3] = p->ll * c_jA - q[1] * s_jA;
+    T[7] = p->ll * s_jA + q[1] * c_jA;
     /* -- outputs */
     T[1] = 0.0;
     T[5] = 0.0;
@@ -1347,8 +1620,10 @@ void fancy_transform_fr_base0_fr_link2(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* Transform fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations). */
-void fancy_transform_fr_base0_fr_link3(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
+/* Transform fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6
+ *   negations). */
+void fancy_transform_fr_base0_fr_link3(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[0], q[2]};
@@ -1366,13 +1641,13 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[restrict 5], const fan
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
     T[8] = -s_jC;
-    T[0] = c_jA*c_jC;
-    T[1] = -(c_jA*s_jC);
-    T[4] = s_jA*c_jC;
-    T[5] = -(s_jA*s_jC);
+    T[0] = c_jA * c_jC;
+    T[1] = -(c_jA * s_jC);
+    T[4] = s_jA * c_jC;
+    T[5] = -(s_jA * s_jC);
     T[9] = -c_jC;
-    T[3] = -(s_jA - (p->ll*c_jA - q[1]*s_jA));
-    T[7] = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    T[3] = -(s_jA - (p->ll * c_jA - q[1] * s_jA));
+    T[7] = c_jA + (p->ll * s_jA + q[1] * c_jA);
     /* -- outputs */
     T[10] = 0.0;
     T[11] = 0.0;
@@ -1382,8 +1657,10 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* Transform fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
+/* Transform fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and
+ *   4 negations). */
+void fancy_transform_fr_base0_fr_link4(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[0], q[2]};
@@ -1402,18 +1679,18 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fan
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
     T[8] = -s_jC;
-    const fancy_real R_link3_xx = c_jA*c_jC;
+    const fancy_real R_link3_xx = c_jA * c_jC;
     T[0] = R_link3_xx;
-    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    const fancy_real R_link3_xy_neg = c_jA * s_jC;
     T[2] = R_link3_xy_neg;
-    const fancy_real R_link3_yx = s_jA*c_jC;
+    const fancy_real R_link3_yx = s_jA * c_jC;
     T[4] = R_link3_yx;
-    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    const fancy_real R_link3_yy_neg = s_jA * s_jC;
     T[6] = R_link3_yy_neg;
     /* -- pose in base0, link link4 */
-    T[11] = -(s_jC - q[3]*c_jC);
-    T[3] = -(s_jA - (p->ll*c_jA - q[1]*s_jA) - (R_link3_xx + q[3]*R_link3_xy_neg));
-    T[7] = c_jA + (p->ll*s_jA + q[1]*c_jA) + (R_link3_yx + q[3]*R_link3_yy_neg);
+    T[11] = -(s_jC - q[3] * c_jC);
+    T[3] = -(s_jA - (p->ll * c_jA - q[1] * s_jA) - (R_link3_xx + q[3] * R_link3_xy_neg));
+    T[7] = c_jA + (p->ll * s_jA + q[1] * c_jA) + (R_link3_yx + q[3] * R_link3_yy_neg);
     /* -- outputs */
     T[9] = 0.0;
     T[12] = 0.0;
@@ -1422,8 +1699,10 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* Transform fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations). */
-void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
+/* Transform fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and
+ *   3 negations). */
+void fancy_transform_fr_base0_fr_link5(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -1438,25 +1717,27 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fan
     T[10] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real R_link3_xx = c_jA*c_jC;
-    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    const fancy_real R_link3_xx = c_jA * c_jC;
+    const fancy_real R_link3_xy_neg = c_jA * s_jC;
     T[2] = R_link3_xy_neg;
-    const fancy_real R_link3_yx = s_jA*c_jC;
-    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    const fancy_real R_link3_yx = s_jA * c_jC;
+    const fancy_real R_link3_yy_neg = s_jA * s_jC;
     T[6] = R_link3_yy_neg;
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    T[0] = R_link3_xx*c_jE - s_jA*s_jE;
-    T[1] = -(R_link3_xx*s_jE + s_jA*c_jE);
-    T[4] = R_link3_yx*c_jE + c_jA*s_jE;
-    T[5] = -(R_link3_yx*s_jE - c_jA*c_jE);
-    T[8] = -(s_jC*c_jE);
-    T[9] = s_jC*s_jE;
-    T[3] = R_link3_xy_neg - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (R_link3_xx + q[3]*R_link3_xy_neg));
-    T[7] = R_link3_yy_neg + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (R_link3_yx + q[3]*R_link3_yy_neg));
-    T[11] = c_jC - (s_jC - q[3]*c_jC);
+    T[0] = R_link3_xx * c_jE - s_jA * s_jE;
+    T[1] = -(R_link3_xx * s_jE + s_jA * c_jE);
+    T[4] = R_link3_yx * c_jE + c_jA * s_jE;
+    T[5] = -(R_link3_yx * s_jE - c_jA * c_jE);
+    T[8] = -(s_jC * c_jE);
+    T[9] = s_jC * s_jE;
+    T[3] = R_link3_xy_neg
+        - (s_jA - (p->ll * c_jA - q[1] * s_jA) - (R_link3_xx + q[3] * R_link3_xy_neg));
+    T[7] = R_link3_yy_neg
+        + (c_jA + (p->ll * s_jA + q[1] * c_jA) + (R_link3_yx + q[3] * R_link3_yy_neg));
+    T[11] = c_jC - (s_jC - q[3] * c_jC);
     /* -- outputs */
     T[12] = 0.0;
     T[13] = 0.0;
@@ -1464,8 +1745,10 @@ void fancy_transform_fr_base0_fr_link5(const fancy_real q[restrict 5], const fan
     T[15] = 1.0;
 }
 
-/* Transform fr_base0_T_ee: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations). */
-void fancy_transform_fr_base0_ee(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
+/* Transform fr_base0_T_ee: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4
+ *   negations). */
+void fancy_transform_fr_base0_ee(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real T[restrict 16])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -1480,29 +1763,33 @@ void fancy_transform_fr_base0_ee(const fancy_real q[restrict 5], const fancy_par
     T[10] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real R_link3_xx = c_jA*c_jC;
-    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    const fancy_real R_link3_xx = c_jA * c_jC;
+    const fancy_real R_link3_xy_neg = c_jA * s_jC;
     T[2] = R_link3_xy_neg;
-    const fancy_real R_link3_yx = s_jA*c_jC;
-    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    const fancy_real R_link3_yx = s_jA * c_jC;
+    const fancy_real R_link3_yy_neg = s_jA * s_jC;
     T[6] = R_link3_yy_neg;
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    const fancy_real R_link5_xx = R_link3_xx*c_jE - s_jA*s_jE;
+    const fancy_real R_link5_xx = R_link3_xx * c_jE - s_jA * s_jE;
     T[0] = R_link5_xx;
-    T[1] = -(R_link3_xx*s_jE + s_jA*c_jE);
-    const fancy_real R_link5_yx = R_link3_yx*c_jE + c_jA*s_jE;
+    T[1] = -(R_link3_xx * s_jE + s_jA * c_jE);
+    const fancy_real R_link5_yx = R_link3_yx * c_jE + c_jA * s_jE;
     T[4] = R_link5_yx;
-    T[5] = -(R_link3_yx*s_jE - c_jA*c_jE);
-    const fancy_real R_link5_zx_neg = s_jC*c_jE;
+    T[5] = -(R_link3_yx * s_jE - c_jA * c_jE);
+    const fancy_real R_link5_zx_neg = s_jC * c_jE;
     T[8] = -R_link5_zx_neg;
-    T[9] = s_jC*s_jE;
+    T[9] = s_jC * s_jE;
     /* -- outputs */
-    T[3] = R_link5_xx + (R_link3_xy_neg - (s_jA - (p->ll*c_jA - q[1]*s_jA) - (R_link3_xx + q[3]*R_link3_xy_neg)));
-    T[7] = R_link5_yx + (R_link3_yy_neg + (c_jA + (p->ll*s_jA + q[1]*c_jA) + (R_link3_yx + q[3]*R_link3_yy_neg)));
-    T[11] = -(R_link5_zx_neg - (c_jC - (s_jC - q[3]*c_jC)));
+    T[3] = R_link5_xx
+        + (R_link3_xy_neg
+            - (s_jA - (p->ll * c_jA - q[1] * s_jA) - (R_link3_xx + q[3] * R_link3_xy_neg)));
+    T[7] = R_link5_yx
+        + (R_link3_yy_neg
+            + (c_jA + (p->ll * s_jA + q[1] * c_jA) + (R_link3_yx + q[3] * R_link3_yy_neg)));
+    T[11] = -(R_link5_zx_neg - (c_jC - (s_jC - q[3] * c_jC)));
     /* -- outputs */
     T[12] = 0.0;
     T[13] = 0.0;
@@ -1510,8 +1797,10 @@ void fancy_transform_fr_base0_ee(const fancy_real q[restrict 5], const fancy_par
     T[15] = 1.0;
 }
 
-/* Jacobian fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations). */
-void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
+/* Jacobian fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0
+ *   negations). */
+void fancy_jacobian_fr_base0_fr_link1(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     (void)q;
     (void)p;
@@ -1548,8 +1837,10 @@ void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* Jacobian fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations). */
-void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
+/* Jacobian fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2
+ *   negations). */
+void fancy_jacobian_fr_base0_fr_link2(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[1] = {q[0]};
@@ -1563,9 +1854,9 @@ void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[restrict 5], const fanc
     /* -- pose in base0, link link1 */
     J[16] = -s_jA;
     /* -- pose in base0, link link2 */
-    J[20] = p->ll*c_jA - q[1]*s_jA;
+    J[20] = p->ll * c_jA - q[1] * s_jA;
     /* -- outputs */
-    J[15] = -(p->ll*s_jA + q[1]*c_jA);
+    J[15] = -(p->ll * s_jA + q[1] * c_jA);
     /* -- outputs */
     J[0] = 0.0;
     J[1] = 0.0;
@@ -1595,8 +1886,10 @@ void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* Jacobian fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations). */
-void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
+/* Jacobian fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3
+ *   negations). */
+void fancy_jacobian_fr_base0_fr_link3(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[1] = {q[0]};
@@ -1613,9 +1906,9 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[restrict 5], const fanc
     J[2] = t1;
     J[16] = t1;
     /* -- pose in base0, link link3 */
-    J[20] = -(s_jA - (p->ll*c_jA - q[1]*s_jA));
+    J[20] = -(s_jA - (p->ll * c_jA - q[1] * s_jA));
     /* -- outputs */
-    J[15] = -(c_jA + (p->ll*s_jA + q[1]*c_jA));
+    J[15] = -(c_jA + (p->ll * s_jA + q[1] * c_jA));
     /* -- outputs */
     J[0] = 0.0;
     J[1] = 0.0;
@@ -1643,8 +1936,10 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* Jacobian fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations). */
-void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
+/* Jacobian fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and
+ *   5 negations). */
+void fancy_jacobian_fr_base0_fr_link4(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[0], q[2]};
@@ -1665,21 +1960,21 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fanc
     J[28] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    const fancy_real R_link3_xy_neg = c_jA * s_jC;
     J[18] = R_link3_xy_neg;
-    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    const fancy_real R_link3_yy_neg = s_jA * s_jC;
     J[23] = R_link3_yy_neg;
-    const fancy_real r_link3_x_neg = s_jA - (p->ll*c_jA - q[1]*s_jA);
-    const fancy_real r_link3_y = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    const fancy_real r_link3_x_neg = s_jA - (p->ll * c_jA - q[1] * s_jA);
+    const fancy_real r_link3_y = c_jA + (p->ll * s_jA + q[1] * c_jA);
     /* -- pose in base0, link link4 */
-    const fancy_real r_link4_z_neg = s_jC - q[3]*c_jC;
-    const fancy_real r_link4_x_neg = r_link3_x_neg - (c_jA*c_jC + q[3]*R_link3_xy_neg);
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (c_jA * c_jC + q[3] * R_link3_xy_neg);
     J[20] = -r_link4_x_neg;
-    const fancy_real r_link4_y = r_link3_y + (s_jA*c_jC + q[3]*R_link3_yy_neg);
+    const fancy_real r_link4_y = r_link3_y + (s_jA * c_jC + q[3] * R_link3_yy_neg);
     /* -- outputs */
-    J[17] = -(c_jA*r_link4_z_neg);
-    J[22] = -(s_jA*r_link4_z_neg);
-    J[27] = s_jA*(r_link3_y - r_link4_y) - c_jA*(r_link3_x_neg - r_link4_x_neg);
+    J[17] = -(c_jA * r_link4_z_neg);
+    J[22] = -(s_jA * r_link4_z_neg);
+    J[27] = s_jA * (r_link3_y - r_link4_y) - c_jA * (r_link3_x_neg - r_link4_x_neg);
     J[15] = -r_link4_y;
     /* -- outputs */
     J[0] = 0.0;
@@ -1702,8 +1997,10 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* Jacobian fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations). */
-void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
+/* Jacobian fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and
+ *   2 negations). */
+void fancy_jacobian_fr_base0_fr_link5(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[2] = {q[0], q[2]};
@@ -1725,23 +2022,25 @@ void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fanc
     J[28] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    const fancy_real R_link3_xy_neg = c_jA * s_jC;
     J[4] = R_link3_xy_neg;
     J[18] = R_link3_xy_neg;
-    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    const fancy_real R_link3_yy_neg = s_jA * s_jC;
     J[9] = R_link3_yy_neg;
     J[23] = R_link3_yy_neg;
-    const fancy_real r_link3_x_neg = s_jA - (p->ll*c_jA - q[1]*s_jA);
-    const fancy_real r_link3_y = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    const fancy_real r_link3_x_neg = s_jA - (p->ll * c_jA - q[1] * s_jA);
+    const fancy_real r_link3_y = c_jA + (p->ll * s_jA + q[1] * c_jA);
     /* -- pose in base0, link link5 */
-    const fancy_real r_link5_x = R_link3_xy_neg - (r_link3_x_neg - (c_jA*c_jC + q[3]*R_link3_xy_neg));
+    const fancy_real r_link5_x = R_link3_xy_neg
+        - (r_link3_x_neg - (c_jA * c_jC + q[3] * R_link3_xy_neg));
     J[20] = r_link5_x;
-    const fancy_real r_link5_y = R_link3_yy_neg + (r_link3_y + (s_jA*c_jC + q[3]*R_link3_yy_neg));
-    const fancy_real r_link5_z = c_jC - (s_jC - q[3]*c_jC);
+    const fancy_real r_link5_y = R_link3_yy_neg
+        + (r_link3_y + (s_jA * c_jC + q[3] * R_link3_yy_neg));
+    const fancy_real r_link5_z = c_jC - (s_jC - q[3] * c_jC);
     /* -- outputs */
-    J[17] = c_jA*r_link5_z;
-    J[22] = s_jA*r_link5_z;
-    J[27] = s_jA*(r_link3_y - r_link5_y) - c_jA*(r_link3_x_neg + r_link5_x);
+    J[17] = c_jA * r_link5_z;
+    J[22] = s_jA * r_link5_z;
+    J[27] = s_jA * (r_link3_y - r_link5_y) - c_jA * (r_link3_x_neg + r_link5_x);
     J[15] = -r_link5_y;
     /* -- outputs */
     J[0] = 0.0;
@@ -1761,8 +2060,10 @@ void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[restrict 5], const fanc
     J[29] = 0.0;
 }
 
-/* Jacobian fr_base0_J_ee: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations). */
-void fancy_jacobian_fr_base0_ee(const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
+/* Jacobian fr_base0_J_ee: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7
+ *   negations). */
+void fancy_jacobian_fr_base0_ee(
+    const fancy_real q[restrict 5], const fancy_params *restrict p, fancy_real J[restrict 30])
 {
     /* -- joint sin/cos, all at once (kindsl_sincos) */
     const double trig_x[3] = {q[0], q[2], q[4]};
@@ -1784,37 +2085,39 @@ void fancy_jacobian_fr_base0_ee(const fancy_real q[restrict 5], const fancy_para
     J[28] = c_jC;
     const fancy_real s_jC = trig_s[1];
     /* -- pose in base0, link link3 */
-    const fancy_real R_link3_xx = c_jA*c_jC;
-    const fancy_real R_link3_xy_neg = c_jA*s_jC;
+    const fancy_real R_link3_xx = c_jA * c_jC;
+    const fancy_real R_link3_xy_neg = c_jA * s_jC;
     J[4] = R_link3_xy_neg;
     J[18] = R_link3_xy_neg;
-    const fancy_real R_link3_yx = s_jA*c_jC;
-    const fancy_real R_link3_yy_neg = s_jA*s_jC;
+    const fancy_real R_link3_yx = s_jA * c_jC;
+    const fancy_real R_link3_yy_neg = s_jA * s_jC;
     J[9] = R_link3_yy_neg;
     J[23] = R_link3_yy_neg;
-    const fancy_real r_link3_x_neg = s_jA - (p->ll*c_jA - q[1]*s_jA);
-    const fancy_real r_link3_y = c_jA + (p->ll*s_jA + q[1]*c_jA);
+    const fancy_real r_link3_x_neg = s_jA - (p->ll * c_jA - q[1] * s_jA);
+    const fancy_real r_link3_y = c_jA + (p->ll * s_jA + q[1] * c_jA);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- pose in base0, link link5 */
-    const fancy_real r_link5_x = R_link3_xy_neg - (r_link3_x_neg - (R_link3_xx + q[3]*R_link3_xy_neg));
-    const fancy_real r_link5_y = R_link3_yy_neg + (r_link3_y + (R_link3_yx + q[3]*R_link3_yy_neg));
-    const fancy_real r_link5_z = c_jC - (s_jC - q[3]*c_jC);
+    const fancy_real r_link5_x = R_link3_xy_neg
+        - (r_link3_x_neg - (R_link3_xx + q[3] * R_link3_xy_neg));
+    const fancy_real r_link5_y = R_link3_yy_neg
+        + (r_link3_y + (R_link3_yx + q[3] * R_link3_yy_neg));
+    const fancy_real r_link5_z = c_jC - (s_jC - q[3] * c_jC);
     /* -- outputs */
-    const fancy_real t11 = R_link3_xx*c_jE - s_jA*s_jE + r_link5_x;
+    const fancy_real t11 = R_link3_xx * c_jE - s_jA * s_jE + r_link5_x;
     J[20] = t11;
-    const fancy_real t12 = R_link3_yx*c_jE + c_jA*s_jE + r_link5_y;
-    const fancy_real t13 = s_jC*c_jE - r_link5_z;
+    const fancy_real t12 = R_link3_yx * c_jE + c_jA * s_jE + r_link5_y;
+    const fancy_real t13 = s_jC * c_jE - r_link5_z;
     const fancy_real t14 = r_link5_x - t11;
     const fancy_real t15 = r_link5_y - t12;
     const fancy_real t16 = r_link5_z + t13;
-    J[19] = -(R_link3_yy_neg*t16 - c_jC*t15);
-    J[24] = -(c_jC*t14 - R_link3_xy_neg*t16);
-    J[29] = -(R_link3_xy_neg*t15 - R_link3_yy_neg*t14);
-    J[17] = -(c_jA*t13);
-    J[22] = -(s_jA*t13);
-    J[27] = s_jA*(r_link3_y - t12) - c_jA*(r_link3_x_neg + t11);
+    J[19] = -(R_link3_yy_neg * t16 - c_jC * t15);
+    J[24] = -(c_jC * t14 - R_link3_xy_neg * t16);
+    J[29] = -(R_link3_xy_neg * t15 - R_link3_yy_neg * t14);
+    J[17] = -(c_jA * t13);
+    J[22] = -(s_jA * t13);
+    J[27] = s_jA * (r_link3_y - t12) - c_jA * (r_link3_x_neg + t11);
     J[15] = -t12;
     /* -- outputs */
     J[0] = 0.0;

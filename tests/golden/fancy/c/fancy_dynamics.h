@@ -48,7 +48,6 @@ typedef double fancy_real;
 #define FANCY_FRAME_fr_jE 10
 #define FANCY_FRAME_ee 11
 
-
 /* Joint limits in the order of q, as the model gives them (parameters at their
  * defaults): LIMIT_Q_LOWER and LIMIT_Q_UPPER in rad or m, LIMIT_VELOCITY in
  * rad/s or m/s, LIMIT_EFFORT in N m or N. A limit the model does not give (a
@@ -70,7 +69,10 @@ typedef struct {
 } fancy_params;
 
 /* The model's default parameter values, as an initialiser. */
-#define FANCY_PARAMS_DEFAULT { 1.0, 1.0 }
+#define FANCY_PARAMS_DEFAULT \
+    { \
+        1.0, 1.0 \
+    }
 
 /**
  * Inverse dynamics (Newton-Euler).
@@ -85,7 +87,9 @@ typedef struct {
  *
  * Cost: 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
  */
-void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_params *p, fancy_real tau[5]);
+void fancy_inverse_dynamics(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5],
+    const fancy_real gravity[3], const fancy_params *p, fancy_real tau[5]);
 
 /**
  * Gravity terms g(q).
@@ -98,7 +102,8 @@ void fancy_inverse_dynamics(const fancy_real q[5], const fancy_real qd[5], const
  *
  * Cost: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
  */
-void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], const fancy_params *p, fancy_real g[5]);
+void fancy_gravity_terms(
+    const fancy_real q[5], const fancy_real gravity[3], const fancy_params *p, fancy_real g[5]);
 
 /**
  * Coriolis and centrifugal terms C(q, qd) qd.
@@ -111,7 +116,8 @@ void fancy_gravity_terms(const fancy_real q[5], const fancy_real gravity[3], con
  *
  * Cost: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
  */
-void fancy_coriolis_terms(const fancy_real q[5], const fancy_real qd[5], const fancy_params *p, fancy_real c[5]);
+void fancy_coriolis_terms(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_params *p, fancy_real c[5]);
 
 /**
  * Joint-space inertia matrix M(q) (CRBA).
@@ -132,7 +138,9 @@ void fancy_joint_space_inertia(const fancy_real q[5], const fancy_params *p, fan
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param L[25] output: 5 x 5, L, row-major
- * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+ *   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+ *   non-finite q; the outputs are then not valid.
  *
  * Cost: 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
  */
@@ -145,7 +153,9 @@ int fancy_inertia_factor(const fancy_real q[5], const fancy_params *p, fancy_rea
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param Minv[25] output: 5 x 5, M(q)^-1, row-major
- * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+ *   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+ *   non-finite q; the outputs are then not valid.
  *
  * Cost: 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
  */
@@ -161,15 +171,20 @@ int fancy_inertia_inverse(const fancy_real q[5], const fancy_params *p, fancy_re
  * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
- * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+ *   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+ *   non-finite q; the outputs are then not valid.
  *
  * Cost: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
  */
-int fancy_forward_dynamics(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5]);
+int fancy_forward_dynamics(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5],
+    const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5]);
 
 /**
  * Poses of every frame in the base frame.
- * poses[16 k .. 16 k + 15]: 4x4 row-major base_T_frame of frame k (the FRAME_ constants), mapping frame to base coordinates.
+ * poses[16 k .. 16 k + 15]: 4x4 row-major base_T_frame of frame k (the FRAME_ constants), mapping
+ *   frame to base coordinates.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
@@ -187,13 +202,17 @@ void fancy_forward_kinematics(const fancy_real q[5], const fancy_params *p, fanc
  * @param qd[5] joint velocities (rad/s or m/s)
  * @param qdd[5] joint accelerations (rad/s^2 or m/s^2)
  * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
- * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
+ * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's
+ *   coordinates, 6 per link, base first
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param tau[5] output: joint forces (N m or N)
  *
  * Cost: 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations).
  */
-void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real tau[5]);
+void fancy_inverse_dynamics_fext(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5],
+    const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p,
+    fancy_real tau[5]);
 
 /**
  * Forward dynamics with external forces.
@@ -203,14 +222,20 @@ void fancy_inverse_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], 
  * @param qd[5] joint velocities (rad/s or m/s)
  * @param tau[5] joint forces (N m or N)
  * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
- * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
+ * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's
+ *   coordinates, 6 per link, base first
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
  * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
- * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+ *   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+ *   non-finite q; the outputs are then not valid.
  *
  * Cost: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
  */
-int fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5], const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p, fancy_real qdd[5]);
+int fancy_forward_dynamics_fext(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5],
+    const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p,
+    fancy_real qdd[5]);
 
 /**
  * Transform fr_base0_T_fr_link1.
@@ -222,7 +247,8 @@ int fancy_forward_dynamics_fext(const fancy_real q[5], const fancy_real qd[5], c
  *
  * Cost: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
  */
-void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
+void fancy_transform_fr_base0_fr_link1(
+    const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
  * Transform fr_base0_T_fr_link2.
@@ -234,7 +260,8 @@ void fancy_transform_fr_base0_fr_link1(const fancy_real q[5], const fancy_params
  *
  * Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
  */
-void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
+void fancy_transform_fr_base0_fr_link2(
+    const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
  * Transform fr_base0_T_fr_link3.
@@ -246,7 +273,8 @@ void fancy_transform_fr_base0_fr_link2(const fancy_real q[5], const fancy_params
  *
  * Cost: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
  */
-void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
+void fancy_transform_fr_base0_fr_link3(
+    const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
  * Transform fr_base0_T_fr_link4.
@@ -258,7 +286,8 @@ void fancy_transform_fr_base0_fr_link3(const fancy_real q[5], const fancy_params
  *
  * Cost: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
  */
-void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
+void fancy_transform_fr_base0_fr_link4(
+    const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
  * Transform fr_base0_T_fr_link5.
@@ -270,7 +299,8 @@ void fancy_transform_fr_base0_fr_link4(const fancy_real q[5], const fancy_params
  *
  * Cost: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
  */
-void fancy_transform_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
+void fancy_transform_fr_base0_fr_link5(
+    const fancy_real q[5], const fancy_params *p, fancy_real T[16]);
 
 /**
  * Transform fr_base0_T_ee.
@@ -286,7 +316,8 @@ void fancy_transform_fr_base0_ee(const fancy_real q[5], const fancy_params *p, f
 
 /**
  * Jacobian fr_base0_J_fr_link1.
- * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0, row-major.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in
+ *   fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
@@ -294,11 +325,13 @@ void fancy_transform_fr_base0_ee(const fancy_real q[5], const fancy_params *p, f
  *
  * Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
  */
-void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
+void fancy_jacobian_fr_base0_fr_link1(
+    const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
  * Jacobian fr_base0_J_fr_link2.
- * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link2, expressed in fr_base0, row-major.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link2, expressed in
+ *   fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
@@ -306,11 +339,13 @@ void fancy_jacobian_fr_base0_fr_link1(const fancy_real q[5], const fancy_params 
  *
  * Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
  */
-void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
+void fancy_jacobian_fr_base0_fr_link2(
+    const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
  * Jacobian fr_base0_J_fr_link3.
- * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link3, expressed in fr_base0, row-major.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link3, expressed in
+ *   fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
@@ -318,11 +353,13 @@ void fancy_jacobian_fr_base0_fr_link2(const fancy_real q[5], const fancy_params 
  *
  * Cost: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
  */
-void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
+void fancy_jacobian_fr_base0_fr_link3(
+    const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
  * Jacobian fr_base0_J_fr_link4.
- * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link4, expressed in fr_base0, row-major.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link4, expressed in
+ *   fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
@@ -330,11 +367,13 @@ void fancy_jacobian_fr_base0_fr_link3(const fancy_real q[5], const fancy_params 
  *
  * Cost: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
  */
-void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
+void fancy_jacobian_fr_base0_fr_link4(
+    const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
  * Jacobian fr_base0_J_fr_link5.
- * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link5, expressed in fr_base0, row-major.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link5, expressed in
+ *   fr_base0, row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
@@ -342,11 +381,13 @@ void fancy_jacobian_fr_base0_fr_link4(const fancy_real q[5], const fancy_params 
  *
  * Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
  */
-void fancy_jacobian_fr_base0_fr_link5(const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
+void fancy_jacobian_fr_base0_fr_link5(
+    const fancy_real q[5], const fancy_params *p, fancy_real J[30]);
 
 /**
  * Jacobian fr_base0_J_ee.
- * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of ee, expressed in fr_base0, row-major.
+ * 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of ee, expressed in fr_base0,
+ *   row-major.
  *
  * @param q[5] joint positions (rad or m), in joint order
  * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)

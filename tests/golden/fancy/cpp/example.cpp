@@ -59,42 +59,57 @@ int main()
     {
         std::array<Eigen::Matrix<double, 4, 4>, 12> out_forward_kinematics_poses;
         Fancy::forward_kinematics(q, params, out_forward_kinematics_poses);
-        std::printf("forward_kinematics: poses first entry = %g\n", out_forward_kinematics_poses[0](0, 0));
+        std::printf(
+            "forward_kinematics: poses first entry = %g\n", out_forward_kinematics_poses[0](0, 0));
     }
     {
         Eigen::Matrix<double, 5, 1> out_inverse_dynamics_fext_tau;
-        Fancy::inverse_dynamics_fext(q, qd, qdd, gravity, f_ext, params, out_inverse_dynamics_fext_tau);
-        std::printf("inverse_dynamics_fext: tau first entry = %g\n", out_inverse_dynamics_fext_tau(0));
+        Fancy::inverse_dynamics_fext(
+            q, qd, qdd, gravity, f_ext, params, out_inverse_dynamics_fext_tau);
+        std::printf(
+            "inverse_dynamics_fext: tau first entry = %g\n", out_inverse_dynamics_fext_tau(0));
     }
     {
         Eigen::Matrix<double, 5, 1> out_forward_dynamics_fext_qdd;
-        Fancy::forward_dynamics_fext(q, qd, tau, gravity, f_ext, params, out_forward_dynamics_fext_qdd);
-        std::printf("forward_dynamics_fext: qdd first entry = %g\n", out_forward_dynamics_fext_qdd(0));
+        Fancy::forward_dynamics_fext(
+            q, qd, tau, gravity, f_ext, params, out_forward_dynamics_fext_qdd);
+        std::printf(
+            "forward_dynamics_fext: qdd first entry = %g\n", out_forward_dynamics_fext_qdd(0));
     }
     {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_fr_link1_T;
         Fancy::transform_fr_base0_fr_link1(q, params, out_transform_fr_base0_fr_link1_T);
-        std::printf("transform_fr_base0_fr_link1: T first entry = %g\n", out_transform_fr_base0_fr_link1_T(0));
+        std::printf(
+            "transform_fr_base0_fr_link1: T first entry = %g\n",
+            out_transform_fr_base0_fr_link1_T(0));
     }
     {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_fr_link2_T;
         Fancy::transform_fr_base0_fr_link2(q, params, out_transform_fr_base0_fr_link2_T);
-        std::printf("transform_fr_base0_fr_link2: T first entry = %g\n", out_transform_fr_base0_fr_link2_T(0));
+        std::printf(
+            "transform_fr_base0_fr_link2: T first entry = %g\n",
+            out_transform_fr_base0_fr_link2_T(0));
     }
     {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_fr_link3_T;
         Fancy::transform_fr_base0_fr_link3(q, params, out_transform_fr_base0_fr_link3_T);
-        std::printf("transform_fr_base0_fr_link3: T first entry = %g\n", out_transform_fr_base0_fr_link3_T(0));
+        std::printf(
+            "transform_fr_base0_fr_link3: T first entry = %g\n",
+            out_transform_fr_base0_fr_link3_T(0));
     }
     {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_fr_link4_T;
         Fancy::transform_fr_base0_fr_link4(q, params, out_transform_fr_base0_fr_link4_T);
-        std::printf("transform_fr_base0_fr_link4: T first entry = %g\n", out_transform_fr_base0_fr_link4_T(0));
+        std::printf(
+            "transform_fr_base0_fr_link4: T first entry = %g\n",
+            out_transform_fr_base0_fr_link4_T(0));
     }
     {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_fr_link5_T;
         Fancy::transform_fr_base0_fr_link5(q, params, out_transform_fr_base0_fr_link5_T);
-        std::printf("transform_fr_base0_fr_link5: T first entry = %g\n", out_transform_fr_base0_fr_link5_T(0));
+        std::printf(
+            "transform_fr_base0_fr_link5: T first entry = %g\n",
+            out_transform_fr_base0_fr_link5_T(0));
     }
     {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_ee_T;
@@ -104,27 +119,37 @@ int main()
     {
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_fr_link1_J;
         Fancy::jacobian_fr_base0_fr_link1(q, params, out_jacobian_fr_base0_fr_link1_J);
-        std::printf("jacobian_fr_base0_fr_link1: J first entry = %g\n", out_jacobian_fr_base0_fr_link1_J(0));
+        std::printf(
+            "jacobian_fr_base0_fr_link1: J first entry = %g\n",
+            out_jacobian_fr_base0_fr_link1_J(0));
     }
     {
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_fr_link2_J;
         Fancy::jacobian_fr_base0_fr_link2(q, params, out_jacobian_fr_base0_fr_link2_J);
-        std::printf("jacobian_fr_base0_fr_link2: J first entry = %g\n", out_jacobian_fr_base0_fr_link2_J(0));
+        std::printf(
+            "jacobian_fr_base0_fr_link2: J first entry = %g\n",
+            out_jacobian_fr_base0_fr_link2_J(0));
     }
     {
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_fr_link3_J;
         Fancy::jacobian_fr_base0_fr_link3(q, params, out_jacobian_fr_base0_fr_link3_J);
-        std::printf("jacobian_fr_base0_fr_link3: J first entry = %g\n", out_jacobian_fr_base0_fr_link3_J(0));
+        std::printf(
+            "jacobian_fr_base0_fr_link3: J first entry = %g\n",
+            out_jacobian_fr_base0_fr_link3_J(0));
     }
     {
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_fr_link4_J;
         Fancy::jacobian_fr_base0_fr_link4(q, params, out_jacobian_fr_base0_fr_link4_J);
-        std::printf("jacobian_fr_base0_fr_link4: J first entry = %g\n", out_jacobian_fr_base0_fr_link4_J(0));
+        std::printf(
+            "jacobian_fr_base0_fr_link4: J first entry = %g\n",
+            out_jacobian_fr_base0_fr_link4_J(0));
     }
     {
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_fr_link5_J;
         Fancy::jacobian_fr_base0_fr_link5(q, params, out_jacobian_fr_base0_fr_link5_J);
-        std::printf("jacobian_fr_base0_fr_link5: J first entry = %g\n", out_jacobian_fr_base0_fr_link5_J(0));
+        std::printf(
+            "jacobian_fr_base0_fr_link5: J first entry = %g\n",
+            out_jacobian_fr_base0_fr_link5_J(0));
     }
     {
         Eigen::Matrix<double, 6, 5> out_jacobian_fr_base0_ee_J;

@@ -4,49 +4,120 @@
 
 namespace Fancy {
 
-template void inverse_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
-template void gravity_terms<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& g);
-template void coriolis_terms<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Params<double>& p, Eigen::Matrix<double, 5, 1>& c);
-template void joint_space_inertia<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& M);
-template int inertia_factor<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& L);
-template int inertia_inverse<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& Minv);
-template int forward_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
-template void forward_kinematics<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, std::array<Eigen::Matrix<double, 4, 4>, 12>& poses);
-template void inverse_dynamics_fext<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity, const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
-template int forward_dynamics_fext<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
-template void transform_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-template void transform_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-template void transform_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-template void transform_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-template void transform_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-template void transform_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-template void jacobian_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-template void jacobian_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-template void jacobian_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-template void jacobian_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-template void jacobian_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-template void jacobian_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-template void inverse_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
-template void gravity_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
-template void coriolis_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
-template void joint_space_inertia<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& M);
-template int inertia_factor<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& L);
-template int inertia_inverse<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& Minv);
-template int forward_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
-template void forward_kinematics<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, std::array<Eigen::Matrix<float, 4, 4>, 12>& poses);
-template void inverse_dynamics_fext<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
-template int forward_dynamics_fext<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
-template void transform_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-template void transform_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-template void transform_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-template void transform_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-template void transform_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-template void transform_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-template void jacobian_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-template void jacobian_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-template void jacobian_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-template void jacobian_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-template void jacobian_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-template void jacobian_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+template void inverse_dynamics<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
+template void gravity_terms<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& g);
+template void coriolis_terms<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& c);
+template void joint_space_inertia<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& M);
+template int inertia_factor<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& L);
+template int inertia_inverse<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p,
+    Eigen::Matrix<double, 5, 5>& Minv);
+template int forward_dynamics<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
+template void forward_kinematics<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p,
+    std::array<Eigen::Matrix<double, 4, 4>, 12>& poses);
+template void inverse_dynamics_fext<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
+    Eigen::Matrix<double, 5, 1>& tau);
+template int forward_dynamics_fext<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
+    Eigen::Matrix<double, 5, 1>& qdd);
+template void transform_fr_base0_fr_link1<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+template void transform_fr_base0_fr_link2<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+template void transform_fr_base0_fr_link3<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+template void transform_fr_base0_fr_link4<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+template void transform_fr_base0_fr_link5<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+template void transform_fr_base0_ee<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+template void jacobian_fr_base0_fr_link1<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+template void jacobian_fr_base0_fr_link2<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+template void jacobian_fr_base0_fr_link3<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+template void jacobian_fr_base0_fr_link4<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+template void jacobian_fr_base0_fr_link5<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+template void jacobian_fr_base0_ee<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+template void inverse_dynamics<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
+template void gravity_terms<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
+template void coriolis_terms<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
+template void joint_space_inertia<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& M);
+template int inertia_factor<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& L);
+template int inertia_inverse<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& Minv);
+template int forward_dynamics<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
+template void forward_kinematics<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p,
+    std::array<Eigen::Matrix<float, 4, 4>, 12>& poses);
+template void inverse_dynamics_fext<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
+    Eigen::Matrix<float, 5, 1>& tau);
+template int forward_dynamics_fext<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
+    Eigen::Matrix<float, 5, 1>& qdd);
+template void transform_fr_base0_fr_link1<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+template void transform_fr_base0_fr_link2<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+template void transform_fr_base0_fr_link3<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+template void transform_fr_base0_fr_link4<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+template void transform_fr_base0_fr_link5<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+template void transform_fr_base0_ee<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+template void jacobian_fr_base0_fr_link1<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+template void jacobian_fr_base0_fr_link2<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+template void jacobian_fr_base0_fr_link3<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+template void jacobian_fr_base0_fr_link4<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+template void jacobian_fr_base0_fr_link5<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+template void jacobian_fr_base0_ee<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 
 }  // namespace Fancy

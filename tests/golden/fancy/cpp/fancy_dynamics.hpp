@@ -47,7 +47,6 @@ enum Frame : int {
     FRAME_ee = 11,
 };
 
-
 /// Joint limits in the order of q, as the model gives them (parameters at their
 /// defaults): LIMIT_Q_LOWER and LIMIT_Q_UPPER in rad or m, LIMIT_VELOCITY in
 /// rad/s or m/s, LIMIT_EFFORT in N m or N. A limit the model does not give (a
@@ -79,7 +78,10 @@ struct Params {
 /// @param tau output (5): joint forces (N m or N)
 /// Cost: 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
-void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
+void inverse_dynamics(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
 
 /// Gravity terms g(q).
 /// The generalised forces that hold the robot still against gravity: tau for qd = qdd = 0.
@@ -89,7 +91,9 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
 /// @param g output (5): generalised forces (N m or N)
 /// Cost: 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
-void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& g);
+void gravity_terms(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& g);
 
 /// Coriolis and centrifugal terms C(q, qd) qd.
 /// The generalised forces of the velocities alone: tau for qdd = 0, without gravity.
@@ -99,7 +103,9 @@ void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sca
 /// @param c output (5): generalised forces (N m or N)
 /// Cost: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
-void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& c);
+void coriolis_terms(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& c);
 
 /// Joint-space inertia matrix M(q) (CRBA).
 /// Symmetric positive definite.
@@ -108,27 +114,35 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
 /// @param M output (5 x 5): M(q)
 /// Cost: 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
-void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& M);
+void joint_space_inertia(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& M);
 
 /// L^T L factor of M(q).
 /// Lower-triangular L with L^T L = M, keeping the tree's sparsity.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param L output (5 x 5): L
-/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+///   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+///   non-finite q; the outputs are then not valid.
 /// Cost: 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
 template <typename Scalar>
-int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L);
+int inertia_factor(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L);
 
 /// Inverse of M(q).
 /// M(q)^-1 from its L^T L factor.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param Minv output (5 x 5): M(q)^-1
-/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+///   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+///   non-finite q; the outputs are then not valid.
 /// Cost: 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
 template <typename Scalar>
-int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv);
+int inertia_inverse(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 5>& Minv);
 
 /// Forward dynamics.
 /// Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
@@ -138,19 +152,27 @@ int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
-/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+///   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+///   non-finite q; the outputs are then not valid.
 /// Cost: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
-int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
+int forward_dynamics(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
 
 /// Poses of every frame in the base frame.
-/// poses[k]: base_T_frame of frame k (the FRAME_ constants), mapping frame k's coordinates to base coordinates.
+/// poses[k]: base_T_frame of frame k (the FRAME_ constants), mapping frame k's coordinates to base
+///   coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param poses output (12 4 x 4 matrices): homogeneous transforms, one per frame
 /// Cost: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
 template <typename Scalar>
-void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, std::array<Eigen::Matrix<Scalar, 4, 4>, 12>& poses);
+void forward_kinematics(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p,
+    std::array<Eigen::Matrix<Scalar, 4, 4>, 12>& poses);
 
 /// Inverse dynamics (Newton-Euler) with external forces.
 /// tau = M(q) qdd + C(q, qd) qd + g(q) - sum of J^T f_ext
@@ -158,12 +180,17 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
 /// @param qd (5) joint velocities (rad/s or m/s)
 /// @param qdd (5) joint accelerations (rad/s^2 or m/s^2)
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
-/// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
+/// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's
+///   coordinates, 6 per link, base first
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param tau output (5): joint forces (N m or N)
 /// Cost: 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
-void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau);
+void inverse_dynamics_fext(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 1>& tau);
 
 /// Forward dynamics with external forces.
 /// Accelerations from the applied joint forces: M qdd = tau - C qd - g, by M and its L^T L factor.
@@ -171,13 +198,20 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
 /// @param qd (5) joint velocities (rad/s or m/s)
 /// @param tau (5) joint forces (N m or N)
 /// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
-/// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's coordinates, 6 per link, base first
+/// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's
+///   coordinates, 6 per link, base first
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
-/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a non-finite q; the outputs are then not valid.
+/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+///   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+///   non-finite q; the outputs are then not valid.
 /// Cost: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
 template <typename Scalar>
-int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd);
+int forward_dynamics_fext(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 1>& qdd);
 
 /// Transform fr_base0_T_fr_link1.
 /// 4x4 homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
@@ -186,7 +220,8 @@ int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Mat
 /// @param T output (4 x 4): homogeneous transform
 /// Cost: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+void transform_fr_base0_fr_link1(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
 /// Transform fr_base0_T_fr_link2.
 /// 4x4 homogeneous transform mapping fr_link2 coordinates to fr_base0 coordinates.
@@ -195,7 +230,8 @@ void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param T output (4 x 4): homogeneous transform
 /// Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+void transform_fr_base0_fr_link2(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
 /// Transform fr_base0_T_fr_link3.
 /// 4x4 homogeneous transform mapping fr_link3 coordinates to fr_base0 coordinates.
@@ -204,7 +240,8 @@ void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param T output (4 x 4): homogeneous transform
 /// Cost: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+void transform_fr_base0_fr_link3(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
 /// Transform fr_base0_T_fr_link4.
 /// 4x4 homogeneous transform mapping fr_link4 coordinates to fr_base0 coordinates.
@@ -213,7 +250,8 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param T output (4 x 4): homogeneous transform
 /// Cost: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+void transform_fr_base0_fr_link4(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
 /// Transform fr_base0_T_fr_link5.
 /// 4x4 homogeneous transform mapping fr_link5 coordinates to fr_base0 coordinates.
@@ -222,7 +260,8 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param T output (4 x 4): homogeneous transform
 /// Cost: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+void transform_fr_base0_fr_link5(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
 /// Transform fr_base0_T_ee.
 /// 4x4 homogeneous transform mapping ee coordinates to fr_base0 coordinates.
@@ -231,52 +270,63 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
 /// @param T output (4 x 4): homogeneous transform
 /// Cost: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
-void transform_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
+void transform_fr_base0_ee(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T);
 
 /// Jacobian fr_base0_J_fr_link1.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in fr_base0.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link1, expressed in
+///   fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): geometric Jacobian
 /// Cost: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+void jacobian_fr_base0_fr_link1(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
 /// Jacobian fr_base0_J_fr_link2.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link2, expressed in fr_base0.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link2, expressed in
+///   fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): geometric Jacobian
 /// Cost: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+void jacobian_fr_base0_fr_link2(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
 /// Jacobian fr_base0_J_fr_link3.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link3, expressed in fr_base0.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link3, expressed in
+///   fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): geometric Jacobian
 /// Cost: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+void jacobian_fr_base0_fr_link3(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
 /// Jacobian fr_base0_J_fr_link4.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link4, expressed in fr_base0.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link4, expressed in
+///   fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): geometric Jacobian
 /// Cost: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+void jacobian_fr_base0_fr_link4(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
 /// Jacobian fr_base0_J_fr_link5.
-/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link5, expressed in fr_base0.
+/// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of fr_link5, expressed in
+///   fr_base0.
 /// @param q (5) joint positions (rad or m), in joint order
 /// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
 /// @param J output (6 x 5): geometric Jacobian
 /// Cost: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+void jacobian_fr_base0_fr_link5(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
 /// Jacobian fr_base0_J_ee.
 /// 6 x 5 geometric Jacobian, rows [angular; linear] of the origin of ee, expressed in fr_base0.
@@ -285,54 +335,126 @@ void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
 /// @param J output (6 x 5): geometric Jacobian
 /// Cost: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations).
 template <typename Scalar>
-void jacobian_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
+void jacobian_fr_base0_ee(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J);
 
 // Compiled into the library (define FANCY_INSTANTIATE_HERE to instantiate in your own code).
 #ifndef FANCY_INSTANTIATE_HERE
-extern template void inverse_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
-extern template void gravity_terms<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& g);
-extern template void coriolis_terms<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Params<double>& p, Eigen::Matrix<double, 5, 1>& c);
-extern template void joint_space_inertia<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& M);
-extern template int inertia_factor<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& L);
-extern template int inertia_inverse<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& Minv);
-extern template int forward_dynamics<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
-extern template void forward_kinematics<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, std::array<Eigen::Matrix<double, 4, 4>, 12>& poses);
-extern template void inverse_dynamics_fext<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity, const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
-extern template int forward_dynamics_fext<double>(const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd, const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity, const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
-extern template void transform_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-extern template void transform_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-extern template void transform_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-extern template void transform_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-extern template void transform_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-extern template void transform_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
-extern template void jacobian_fr_base0_fr_link1<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link2<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link3<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link4<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link5<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-extern template void jacobian_fr_base0_ee<double>(const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
-extern template void inverse_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
-extern template void gravity_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
-extern template void coriolis_terms<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
-extern template void joint_space_inertia<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& M);
-extern template int inertia_factor<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& L);
-extern template int inertia_inverse<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& Minv);
-extern template int forward_dynamics<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
-extern template void forward_kinematics<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, std::array<Eigen::Matrix<float, 4, 4>, 12>& poses);
-extern template void inverse_dynamics_fext<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity, const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
-extern template int forward_dynamics_fext<float>(const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd, const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity, const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
-extern template void transform_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-extern template void transform_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-extern template void transform_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-extern template void transform_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-extern template void transform_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-extern template void transform_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
-extern template void jacobian_fr_base0_fr_link1<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link2<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link3<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link4<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-extern template void jacobian_fr_base0_fr_link5<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
-extern template void jacobian_fr_base0_ee<float>(const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void inverse_dynamics<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& tau);
+extern template void gravity_terms<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& g);
+extern template void coriolis_terms<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& c);
+extern template void joint_space_inertia<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& M);
+extern template int inertia_factor<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 5, 5>& L);
+extern template int inertia_inverse<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p,
+    Eigen::Matrix<double, 5, 5>& Minv);
+extern template int forward_dynamics<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd);
+extern template void forward_kinematics<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p,
+    std::array<Eigen::Matrix<double, 4, 4>, 12>& poses);
+extern template void inverse_dynamics_fext<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
+    Eigen::Matrix<double, 5, 1>& tau);
+extern template int forward_dynamics_fext<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
+    Eigen::Matrix<double, 5, 1>& qdd);
+extern template void transform_fr_base0_fr_link1<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void transform_fr_base0_fr_link2<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void transform_fr_base0_fr_link3<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void transform_fr_base0_fr_link4<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void transform_fr_base0_fr_link5<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void transform_fr_base0_ee<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
+extern template void jacobian_fr_base0_fr_link1<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link2<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link3<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link4<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link5<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void jacobian_fr_base0_ee<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 6, 5>& J);
+extern template void inverse_dynamics<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& tau);
+extern template void gravity_terms<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& g);
+extern template void coriolis_terms<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& c);
+extern template void joint_space_inertia<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& M);
+extern template int inertia_factor<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& L);
+extern template int inertia_inverse<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 5, 5>& Minv);
+extern template int forward_dynamics<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd);
+extern template void forward_kinematics<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p,
+    std::array<Eigen::Matrix<float, 4, 4>, 12>& poses);
+extern template void inverse_dynamics_fext<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
+    Eigen::Matrix<float, 5, 1>& tau);
+extern template int forward_dynamics_fext<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
+    Eigen::Matrix<float, 5, 1>& qdd);
+extern template void transform_fr_base0_fr_link1<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void transform_fr_base0_fr_link2<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void transform_fr_base0_fr_link3<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void transform_fr_base0_fr_link4<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void transform_fr_base0_fr_link5<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void transform_fr_base0_ee<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
+extern template void jacobian_fr_base0_fr_link1<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link2<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link3<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link4<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void jacobian_fr_base0_fr_link5<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
+extern template void jacobian_fr_base0_ee<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 6, 5>& J);
 #endif
 
 }  // namespace Fancy

@@ -62,8 +62,7 @@ static const double kindsl_sin_table[128] = {
     -0.7071067811865476, -0.6715589548470184, -0.6343932841636455, -0.5956993044924334,
     -0.5555702330196022, -0.5141027441932218, -0.47139673682599764, -0.4275550934302821,
     -0.3826834323650898, -0.33688985339222005, -0.2902846772544624, -0.2429801799032639,
-    -0.19509032201612828, -0.14673047445536175, -0.0980171403295606, -0.049067674327418015,
-};
+    -0.19509032201612828, -0.14673047445536175, -0.0980171403295606, -0.049067674327418015};
 static const double kindsl_cos_table[128] = {
     1.0, 0.9987954562051724, 0.9951847266721969, 0.989176509964781,
     0.9807852804032304, 0.970031253194544, 0.9569403357322088, 0.9415440651830208,
@@ -96,8 +95,7 @@ static const double kindsl_cos_table[128] = {
     0.7071067811865476, 0.7409511253549591, 0.773010453362737, 0.8032075314806449,
     0.8314696123025452, 0.8577286100002721, 0.881921264348355, 0.9039892931234433,
     0.9238795325112867, 0.9415440651830208, 0.9569403357322088, 0.970031253194544,
-    0.9807852804032304, 0.989176509964781, 0.9951847266721969, 0.9987954562051724,
-};
+    0.9807852804032304, 0.989176509964781, 0.9951847266721969, 0.9987954562051724};
 
 template <int N>
 inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
@@ -136,7 +134,8 @@ inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
             /* the series start from r2, y less its last correction (under 1e-16 of it):
              * they need not wait for y, which only sin's leading term reads */
             const kindsl_sc2 z = r2 * r2;
-            const kindsl_sc2 sr = y + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
+            const kindsl_sc2 sr = y
+                + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
             const kindsl_sc2 cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
             kindsl_sc2b n;
             n = (kindsl_sc2b)t & 127;
@@ -166,7 +165,8 @@ inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
         /* the series start from r2, y less its last correction (under 1e-16 of it):
          * they need not wait for y, which only sin's leading term reads */
         const double z = r2 * r2;
-        const double sr = y + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
+        const double sr = y
+            + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
         const double cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
         std::uint64_t n;
         std::memcpy(&n, &t, sizeof n);
@@ -183,9 +183,13 @@ inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
     }
 }
 
-// Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 0 negations).
+// Inverse dynamics (Newton-Euler): 192 operations (101 mul, 88 add, 0 div, 3 sin+cos pairs, 0 sqrt;
+//   and 0 negations).
 template <typename Scalar>
-void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau)
+void inverse_dynamics(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau)
 {
     using std::cos;
     using std::sin;
@@ -199,81 +203,112 @@ void inverse_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
     // -- forward pass, link link1
-    const Scalar a_link1_y_neg = gravity(1)*c_jA - gravity(0)*s_jA;
+    const Scalar a_link1_y_neg = gravity(1) * c_jA - gravity(0) * s_jA;
     // -- body force, link link1
-    const Scalar ww_link1_zz = qd(0)*qd(0);
+    const Scalar ww_link1_zz = qd(0) * qd(0);
     // -- forward pass, link link2
-    const Scalar a_link2_x_neg = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*ww_link1_zz + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
-    const Scalar a_link2_z = qdd(1) - (a_link1_y_neg - (p.ll*qdd(0) - q(1)*ww_link1_zz));
+    const Scalar a_link2_x_neg = gravity(0) * c_jA + gravity(1) * s_jA
+        + (p.ll * ww_link1_zz + q(1) * qdd(0)) + Scalar(2.0) * (qd(0) * qd(1));
+    const Scalar a_link2_z = qdd(1) - (a_link1_y_neg - (p.ll * qdd(0) - q(1) * ww_link1_zz));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- forward pass, link link3
-    const Scalar w_link3_x_neg = qd(0)*s_jC;
-    const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar ww_link3_yz_neg = qd(2)*w_link4_z;
-    const Scalar wd_link3_x_neg = qdd(0)*s_jC + ww_link3_yz_neg;
-    const Scalar ww_link3_xz_neg = qd(2)*w_link3_x_neg;
-    const Scalar wd_link4_z = qdd(0)*c_jC - ww_link3_xz_neg;
+    const Scalar w_link3_x_neg = qd(0) * s_jC;
+    const Scalar w_link4_z = qd(0) * c_jC;
+    const Scalar ww_link3_yz_neg = qd(2) * w_link4_z;
+    const Scalar wd_link3_x_neg = qdd(0) * s_jC + ww_link3_yz_neg;
+    const Scalar ww_link3_xz_neg = qd(2) * w_link3_x_neg;
+    const Scalar wd_link4_z = qdd(0) * c_jC - ww_link3_xz_neg;
     const Scalar a_link3_x_link2_neg = qdd(0) + a_link2_x_neg;
     const Scalar a_link3_z_link2_neg = ww_link1_zz - a_link2_z;
-    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*a_link3_x_link2_neg;
+    const Scalar a_link3_y = gravity(2) * c_jC + s_jC * a_link3_x_link2_neg;
     // -- body force, link link3
-    const Scalar t10 = qd(2)*qd(2);
-    const Scalar ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const Scalar U_link3_xx_neg = w_link4_z*w_link4_z + t10;
+    const Scalar t10 = qd(2) * qd(2);
+    const Scalar ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const Scalar U_link3_xx_neg = w_link4_z * w_link4_z + t10;
     const Scalar U_link3_xy_neg = qdd(2) - ww_link3_xy;
     const Scalar U_link3_yx = qdd(2) + ww_link3_xy;
-    const Scalar U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t10;
+    const Scalar U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t10;
     const Scalar U_link3_zx_neg = ww_link3_xz_neg - wd_link4_z;
     const Scalar U_link3_zy_neg = ww_link3_yz_neg + wd_link3_x_neg;
     // -- forward pass, link link4
-    const Scalar a_link4_x_neg = c_jC*a_link3_x_link2_neg - gravity(2)*s_jC + (U_link3_xx_neg - q(3)*U_link3_xy_neg) - Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3)*U_link3_zy_neg) - Scalar(2.0)*(qd(3)*w_link3_x_neg);
-    const Scalar a_link4_z = qdd(3) - (a_link3_y + (U_link3_yx + q(3)*U_link3_yy_neg));
+    const Scalar a_link4_x_neg = c_jC * a_link3_x_link2_neg - gravity(2) * s_jC
+        + (U_link3_xx_neg - q(3) * U_link3_xy_neg) - Scalar(2.0) * (qd(2) * qd(3));
+    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3) * U_link3_zy_neg)
+        - Scalar(2.0) * (qd(3) * w_link3_x_neg);
+    const Scalar a_link4_z = qdd(3) - (a_link3_y + (U_link3_yx + q(3) * U_link3_yy_neg));
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar w_link5_x_neg = w_link3_x_neg*c_jE - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + w_link3_x_neg*s_jE;
+    const Scalar w_link5_x_neg = w_link3_x_neg * c_jE - qd(2) * s_jE;
+    const Scalar w_link5_y = qd(2) * c_jE + w_link3_x_neg * s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = qdd(2)*c_jE + wd_link3_x_neg*s_jE + qd(4)*w_link5_x_neg;
+    const Scalar wd_link5_y = qdd(2) * c_jE + wd_link3_x_neg * s_jE + qd(4) * w_link5_x_neg;
     const Scalar wd_link5_z = qdd(4) + wd_link4_z;
-    const Scalar a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) - s_jE*(U_link3_xy_neg - a_link4_x_neg);
+    const Scalar a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        - s_jE * (U_link3_xy_neg - a_link4_x_neg);
     // -- body force, link link5
-    const Scalar t21 = w_link5_x_neg*w_link5_y;
-    const Scalar ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const Scalar U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const Scalar t21 = w_link5_x_neg * w_link5_y;
+    const Scalar ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const Scalar U_link5_xx_neg = w_link5_y * w_link5_y + w_link5_z * w_link5_z;
     const Scalar U_link5_yx = wd_link5_z - t21;
-    const Scalar n_link5_x = Scalar(0.33208)*(wd_link3_x_neg*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
-    const Scalar n_link5_y = Scalar(0.66666)*ww_link5_xz_neg + Scalar(0.5)*(U_link3_yy_neg - a_link4_z);
-    const Scalar n_link5_z = Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y;
+    const Scalar n_link5_x = Scalar(0.33208)
+            * (wd_link3_x_neg * c_jE - qdd(2) * s_jE - qd(4) * w_link5_y)
+        + Scalar(0.33458) * (w_link5_y * w_link5_z);
+    const Scalar n_link5_y = Scalar(0.66666) * ww_link5_xz_neg
+        + Scalar(0.5) * (U_link3_yy_neg - a_link4_z);
+    const Scalar n_link5_z = Scalar(0.33458) * wd_link5_z - Scalar(0.33208) * t21
+        + Scalar(0.5) * a_link5_y;
     tau(4) = n_link5_z;
     // -- backward pass, link link5
-    const Scalar f_link5_x_link4_neg = Scalar(0.5)*(c_jE*U_link5_xx_neg + s_jE*U_link5_yx);
-    const Scalar t26 = Scalar(0.5)*(s_jE*U_link5_xx_neg - c_jE*U_link5_yx);
-    const Scalar f_link4_x_neg = Scalar(2.0)*a_link4_x_neg - Scalar(1.5)*U_link3_xy_neg + f_link5_x_link4_neg;
-    const Scalar f_link4_y_neg = Scalar(2.0)*a_link4_y_neg - Scalar(1.5)*U_link3_zy_neg + t26;
-    const Scalar f_link4_z = Scalar(2.0)*a_link4_z - Scalar(1.5)*U_link3_yy_neg - Scalar(0.5)*(wd_link5_y + ww_link5_xz_neg);
+    const Scalar f_link5_x_link4_neg = Scalar(0.5) * (c_jE * U_link5_xx_neg + s_jE * U_link5_yx);
+    const Scalar t26 = Scalar(0.5) * (s_jE * U_link5_xx_neg - c_jE * U_link5_yx);
+    const Scalar f_link4_x_neg = Scalar(2.0) * a_link4_x_neg - Scalar(1.5) * U_link3_xy_neg
+        + f_link5_x_link4_neg;
+    const Scalar f_link4_y_neg = Scalar(2.0) * a_link4_y_neg - Scalar(1.5) * U_link3_zy_neg + t26;
+    const Scalar f_link4_z = Scalar(2.0) * a_link4_z - Scalar(1.5) * U_link3_yy_neg
+        - Scalar(0.5) * (wd_link5_y + ww_link5_xz_neg);
     tau(3) = f_link4_z;
-    const Scalar n_link4_x = Scalar(1.5)*a_link4_y_neg + (t26 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const Scalar n_link4_x = Scalar(1.5) * a_link4_y_neg
+        + (t26 + (c_jE * n_link5_x - s_jE * n_link5_y));
     // -- backward pass, link link4
-    const Scalar f_link3_y = Scalar(0.5)*U_link3_yx - f_link4_z;
-    const Scalar n_link3_y = Scalar(0.66916)*ww_link3_xz_neg + Scalar(0.5)*a_link3_z_link2_neg - (n_link5_z - f_link4_y_neg);
-    tau(2) = Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*ww_link3_xy + Scalar(0.5)*a_link3_y - (Scalar(1.5)*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) + (f_link4_z + q(3)*f_link4_x_neg));
+    const Scalar f_link3_y = Scalar(0.5) * U_link3_yx - f_link4_z;
+    const Scalar n_link3_y = Scalar(0.66916) * ww_link3_xz_neg + Scalar(0.5) * a_link3_z_link2_neg
+        - (n_link5_z - f_link4_y_neg);
+    tau(2) = Scalar(2.0037399999999996) * qdd(2) - Scalar(1.3345799999999997) * ww_link3_xy
+        + Scalar(0.5) * a_link3_y
+        - (Scalar(1.5) * a_link4_x_neg
+            + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
+            + (f_link4_z + q(3) * f_link4_x_neg));
     // -- backward pass, link link3
-    const Scalar f_link3_x_link2_neg = c_jC*(Scalar(0.5)*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
-    const Scalar f_link2_z = Scalar(2.0)*a_link2_z - Scalar(1.5)*ww_link1_zz - (Scalar(0.5)*U_link3_zx_neg + f_link4_y_neg);
+    const Scalar f_link3_x_link2_neg = c_jC * (Scalar(0.5) * U_link3_xx_neg + f_link4_x_neg)
+        + s_jC * f_link3_y;
+    const Scalar f_link2_z = Scalar(2.0) * a_link2_z - Scalar(1.5) * ww_link1_zz
+        - (Scalar(0.5) * U_link3_zx_neg + f_link4_y_neg);
     tau(1) = f_link2_z;
-    const Scalar n_link2_y_neg = Scalar(1.5)*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(Scalar(1.3345799999999997)*wd_link3_x_neg + Scalar(2.0037399999999996)*ww_link3_yz_neg - (n_link4_x + q(3)*f_link4_y_neg)) - c_jC*n_link3_y));
+    const Scalar n_link2_y_neg = Scalar(1.5) * a_link2_x_neg
+        + (f_link3_x_link2_neg
+            + (s_jC
+                    * (Scalar(1.3345799999999997) * wd_link3_x_neg
+                        + Scalar(2.0037399999999996) * ww_link3_yz_neg
+                        - (n_link4_x + q(3) * f_link4_y_neg))
+                - c_jC * n_link3_y));
     // -- backward pass, link link2
-    tau(0) = Scalar(2.00624)*qdd(0) - Scalar(0.5)*(p.m1*a_link1_y_neg) + (n_link2_y_neg + (p.ll*f_link2_z + q(1)*(Scalar(2.0)*a_link2_x_neg + Scalar(1.5)*qdd(0) + f_link3_x_link2_neg)));
+    tau(0) = Scalar(2.00624) * qdd(0) - Scalar(0.5) * (p.m1 * a_link1_y_neg)
+        + (n_link2_y_neg
+            + (p.ll * f_link2_z
+                + q(1)
+                    * (Scalar(2.0) * a_link2_x_neg + Scalar(1.5) * qdd(0) + f_link3_x_link2_neg)));
 }
 
-// Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
+// Gravity terms g(q): 62 operations (37 mul, 22 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4
+//   negations).
 template <typename Scalar>
-void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& g)
+void gravity_terms(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& g)
 {
     using std::cos;
     using std::sin;
@@ -287,42 +322,51 @@ void gravity_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sca
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
     // -- forward pass, link link1
-    const Scalar a_link1_x_neg = gravity(0)*c_jA + gravity(1)*s_jA;
-    const Scalar a_link1_y_neg = gravity(1)*c_jA - gravity(0)*s_jA;
+    const Scalar a_link1_x_neg = gravity(0) * c_jA + gravity(1) * s_jA;
+    const Scalar a_link1_y_neg = gravity(1) * c_jA - gravity(0) * s_jA;
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- forward pass, link link3
-    const Scalar a_link3_x_neg = a_link1_x_neg*c_jC - gravity(2)*s_jC;
-    const Scalar a_link3_y = gravity(2)*c_jC + a_link1_x_neg*s_jC;
+    const Scalar a_link3_x_neg = a_link1_x_neg * c_jC - gravity(2) * s_jC;
+    const Scalar a_link3_y = gravity(2) * c_jC + a_link1_x_neg * s_jC;
     // -- body force, link link3
-    const Scalar n_link5_y = Scalar(0.5)*a_link3_y;
+    const Scalar n_link5_y = Scalar(0.5) * a_link3_y;
     // -- body force, link link4
-    const Scalar f_link3_y = Scalar(2.0)*a_link3_y;
+    const Scalar f_link3_y = Scalar(2.0) * a_link3_y;
     g(3) = -f_link3_y;
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- body force, link link5
-    const Scalar n_link5_z_body_neg = Scalar(0.5)*(a_link1_y_neg*c_jE - a_link3_x_neg*s_jE);
+    const Scalar n_link5_z_body_neg = Scalar(0.5) * (a_link1_y_neg * c_jE - a_link3_x_neg * s_jE);
     g(4) = -n_link5_z_body_neg;
     // -- backward pass, link link5
-    const Scalar n_link4_x = Scalar(1.5)*a_link1_y_neg - Scalar(0.5)*(a_link3_y*s_jE);
+    const Scalar n_link4_x = Scalar(1.5) * a_link1_y_neg - Scalar(0.5) * (a_link3_y * s_jE);
     // -- backward pass, link link4
-    const Scalar n_link3_x = n_link4_x + Scalar(2.0)*(q(3)*a_link1_y_neg);
-    const Scalar n_link3_y = Scalar(0.5)*a_link1_y_neg + (Scalar(2.0)*a_link1_y_neg + n_link5_z_body_neg);
-    g(2) = n_link5_y - (Scalar(1.5)*a_link3_x_neg - Scalar(0.5)*(a_link3_y*c_jE) - Scalar(2.0)*(a_link3_y - q(3)*a_link3_x_neg));
+    const Scalar n_link3_x = n_link4_x + Scalar(2.0) * (q(3) * a_link1_y_neg);
+    const Scalar n_link3_y = Scalar(0.5) * a_link1_y_neg
+        + (Scalar(2.0) * a_link1_y_neg + n_link5_z_body_neg);
+    g(2) = n_link5_y
+        - (Scalar(1.5) * a_link3_x_neg - Scalar(0.5) * (a_link3_y * c_jE)
+            - Scalar(2.0) * (a_link3_y - q(3) * a_link3_x_neg));
     // -- backward pass, link link3
-    const Scalar bp_link3_t5 = c_jC*a_link3_x_neg + s_jC*a_link3_y;
+    const Scalar bp_link3_t5 = c_jC * a_link3_x_neg + s_jC * a_link3_y;
     const Scalar bp_link3_t6 = a_link1_y_neg + a_link1_y_neg;
-    g(1) = -(Scalar(2.0)*bp_link3_t6);
+    g(1) = -(Scalar(2.0) * bp_link3_t6);
     // -- backward pass, link link2
-    g(0) = -(Scalar(0.5)*(p.m1*a_link1_y_neg) - (Scalar(1.5)*a_link1_x_neg + (Scalar(2.0)*bp_link3_t5 - (s_jC*n_link3_x + c_jC*n_link3_y)) - Scalar(2.0)*(p.ll*bp_link3_t6 - q(1)*(a_link1_x_neg + bp_link3_t5))));
+    g(0) = -(Scalar(0.5) * (p.m1 * a_link1_y_neg)
+        - (Scalar(1.5) * a_link1_x_neg
+            + (Scalar(2.0) * bp_link3_t5 - (s_jC * n_link3_x + c_jC * n_link3_y))
+            - Scalar(2.0) * (p.ll * bp_link3_t6 - q(1) * (a_link1_x_neg + bp_link3_t5))));
 }
 
-// Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
+// Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos
+//   pairs, 0 sqrt; and 4 negations).
 template <typename Scalar>
-void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& c)
+void coriolis_terms(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& c)
 {
     using std::cos;
     using std::sin;
@@ -333,73 +377,97 @@ void coriolis_terms(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Sc
     Scalar trig_c[2];
     kindsl_sincos(trig_x, trig_s, trig_c);
     // -- body force, link link1
-    const Scalar ww_link1_zz = qd(0)*qd(0);
+    const Scalar ww_link1_zz = qd(0) * qd(0);
     // -- forward pass, link link2
-    const Scalar a_link2_y_link1_neg = q(1)*ww_link1_zz;
-    const Scalar a_link2_x_neg = p.ll*ww_link1_zz + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar a_link2_y_link1_neg = q(1) * ww_link1_zz;
+    const Scalar a_link2_x_neg = p.ll * ww_link1_zz + Scalar(2.0) * (qd(0) * qd(1));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[0];
     const Scalar s_jC = trig_s[0];
     // -- forward pass, link link3
-    const Scalar w_link3_x_neg = qd(0)*s_jC;
-    const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar wd_link3_x_neg = qd(2)*w_link4_z;
-    const Scalar wd_link3_y = qd(2)*w_link3_x_neg;
+    const Scalar w_link3_x_neg = qd(0) * s_jC;
+    const Scalar w_link4_z = qd(0) * c_jC;
+    const Scalar wd_link3_x_neg = qd(2) * w_link4_z;
+    const Scalar wd_link3_y = qd(2) * w_link3_x_neg;
     const Scalar a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
-    const Scalar a_link3_y = a_link2_x_neg*s_jC;
+    const Scalar a_link3_y = a_link2_x_neg * s_jC;
     // -- body force, link link3
-    const Scalar t7 = qd(2)*qd(2);
-    const Scalar ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const Scalar U_link3_xx_neg = w_link4_z*w_link4_z + t7;
-    const Scalar U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t7;
+    const Scalar t7 = qd(2) * qd(2);
+    const Scalar ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const Scalar U_link3_xx_neg = w_link4_z * w_link4_z + t7;
+    const Scalar U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t7;
     const Scalar U_link3_zx_neg = wd_link3_y + wd_link3_y;
     const Scalar U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     // -- forward pass, link link4
-    const Scalar a_link4_y_link3 = a_link3_y + (ww_link3_xy + q(3)*U_link3_yy_neg);
-    const Scalar a_link4_x_neg = a_link2_x_neg*c_jC + (U_link3_xx_neg + q(3)*ww_link3_xy) - Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3)*U_link3_zy_neg) - Scalar(2.0)*(qd(3)*w_link3_x_neg);
+    const Scalar a_link4_y_link3 = a_link3_y + (ww_link3_xy + q(3) * U_link3_yy_neg);
+    const Scalar a_link4_x_neg = a_link2_x_neg * c_jC + (U_link3_xx_neg + q(3) * ww_link3_xy)
+        - Scalar(2.0) * (qd(2) * qd(3));
+    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3) * U_link3_zy_neg)
+        - Scalar(2.0) * (qd(3) * w_link3_x_neg);
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[1];
     const Scalar s_jE = trig_s[1];
     // -- forward pass, link link5
-    const Scalar w_link5_x_neg = w_link3_x_neg*c_jE - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + w_link3_x_neg*s_jE;
+    const Scalar w_link5_x_neg = w_link3_x_neg * c_jE - qd(2) * s_jE;
+    const Scalar w_link5_y = qd(2) * c_jE + w_link3_x_neg * s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = wd_link3_x_neg*s_jE + qd(4)*w_link5_x_neg;
-    const Scalar a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
+    const Scalar wd_link5_y = wd_link3_x_neg * s_jE + qd(4) * w_link5_x_neg;
+    const Scalar a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        + s_jE * (ww_link3_xy + a_link4_x_neg);
     // -- body force, link link5
-    const Scalar t17 = w_link5_x_neg*w_link5_y;
-    const Scalar ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const Scalar U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const Scalar t17 = w_link5_x_neg * w_link5_y;
+    const Scalar ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const Scalar U_link5_xx_neg = w_link5_y * w_link5_y + w_link5_z * w_link5_z;
     const Scalar U_link5_yx_neg = wd_link3_y + t17;
-    const Scalar n_link5_x = Scalar(0.33208)*(wd_link3_x_neg*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
-    const Scalar n_link5_y = Scalar(0.66666)*ww_link5_xz_neg + Scalar(0.5)*(U_link3_yy_neg + a_link4_y_link3);
-    const Scalar n_link5_z_body_neg = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t17 - Scalar(0.5)*a_link5_y;
+    const Scalar n_link5_x = Scalar(0.33208) * (wd_link3_x_neg * c_jE - qd(4) * w_link5_y)
+        + Scalar(0.33458) * (w_link5_y * w_link5_z);
+    const Scalar n_link5_y = Scalar(0.66666) * ww_link5_xz_neg
+        + Scalar(0.5) * (U_link3_yy_neg + a_link4_y_link3);
+    const Scalar n_link5_z_body_neg = Scalar(0.33458) * wd_link3_y + Scalar(0.33208) * t17
+        - Scalar(0.5) * a_link5_y;
     c(4) = -n_link5_z_body_neg;
     // -- backward pass, link link5
-    const Scalar f_link5_x_link4_neg = Scalar(0.5)*(c_jE*U_link5_xx_neg - s_jE*U_link5_yx_neg);
-    const Scalar t23 = Scalar(0.5)*(s_jE*U_link5_xx_neg + c_jE*U_link5_yx_neg);
-    const Scalar f_link4_x_neg = Scalar(2.0)*a_link4_x_neg + Scalar(1.5)*ww_link3_xy + f_link5_x_link4_neg;
-    const Scalar f_link4_y_neg = Scalar(2.0)*a_link4_y_neg - Scalar(1.5)*U_link3_zy_neg + t23;
-    const Scalar f_link4_z_neg = Scalar(2.0)*a_link4_y_link3 + Scalar(1.5)*U_link3_yy_neg + Scalar(0.5)*(wd_link5_y + ww_link5_xz_neg);
+    const Scalar f_link5_x_link4_neg = Scalar(0.5)
+        * (c_jE * U_link5_xx_neg - s_jE * U_link5_yx_neg);
+    const Scalar t23 = Scalar(0.5) * (s_jE * U_link5_xx_neg + c_jE * U_link5_yx_neg);
+    const Scalar f_link4_x_neg = Scalar(2.0) * a_link4_x_neg + Scalar(1.5) * ww_link3_xy
+        + f_link5_x_link4_neg;
+    const Scalar f_link4_y_neg = Scalar(2.0) * a_link4_y_neg - Scalar(1.5) * U_link3_zy_neg + t23;
+    const Scalar f_link4_z_neg = Scalar(2.0) * a_link4_y_link3 + Scalar(1.5) * U_link3_yy_neg
+        + Scalar(0.5) * (wd_link5_y + ww_link5_xz_neg);
     c(3) = -f_link4_z_neg;
-    const Scalar n_link4_x = Scalar(1.5)*a_link4_y_neg + (t23 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const Scalar n_link4_x = Scalar(1.5) * a_link4_y_neg
+        + (t23 + (c_jE * n_link5_x - s_jE * n_link5_y));
     // -- backward pass, link link4
-    const Scalar f_link3_y = Scalar(0.5)*ww_link3_xy + f_link4_z_neg;
-    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y + Scalar(0.5)*a_link3_z_link2_neg + (n_link5_z_body_neg + f_link4_y_neg);
-    c(2) = -(Scalar(1.3345799999999997)*ww_link3_xy - Scalar(0.5)*a_link3_y + (Scalar(1.5)*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) - (f_link4_z_neg - q(3)*f_link4_x_neg)));
+    const Scalar f_link3_y = Scalar(0.5) * ww_link3_xy + f_link4_z_neg;
+    const Scalar n_link3_y = Scalar(0.66916) * wd_link3_y + Scalar(0.5) * a_link3_z_link2_neg
+        + (n_link5_z_body_neg + f_link4_y_neg);
+    c(2) = -(Scalar(1.3345799999999997) * ww_link3_xy - Scalar(0.5) * a_link3_y
+        + (Scalar(1.5) * a_link4_x_neg
+            + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
+            - (f_link4_z_neg - q(3) * f_link4_x_neg)));
     // -- backward pass, link link3
-    const Scalar f_link3_x_link2_neg = c_jC*(Scalar(0.5)*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
-    const Scalar f_link2_z_neg = Scalar(2.0)*a_link2_y_link1_neg + Scalar(1.5)*ww_link1_zz + (Scalar(0.5)*U_link3_zx_neg + f_link4_y_neg);
+    const Scalar f_link3_x_link2_neg = c_jC * (Scalar(0.5) * U_link3_xx_neg + f_link4_x_neg)
+        + s_jC * f_link3_y;
+    const Scalar f_link2_z_neg = Scalar(2.0) * a_link2_y_link1_neg + Scalar(1.5) * ww_link1_zz
+        + (Scalar(0.5) * U_link3_zx_neg + f_link4_y_neg);
     c(1) = -f_link2_z_neg;
-    const Scalar n_link2_y_neg = Scalar(1.5)*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(Scalar(3.3383199999999995)*wd_link3_x_neg - (n_link4_x + q(3)*f_link4_y_neg)) - c_jC*n_link3_y));
+    const Scalar n_link2_y_neg = Scalar(1.5) * a_link2_x_neg
+        + (f_link3_x_link2_neg
+            + (s_jC
+                    * (Scalar(3.3383199999999995) * wd_link3_x_neg
+                        - (n_link4_x + q(3) * f_link4_y_neg))
+                - c_jC * n_link3_y));
     // -- backward pass, link link2
-    c(0) = n_link2_y_neg - (p.ll*f_link2_z_neg - q(1)*(Scalar(2.0)*a_link2_x_neg + f_link3_x_link2_neg));
+    c(0) = n_link2_y_neg
+        - (p.ll * f_link2_z_neg - q(1) * (Scalar(2.0) * a_link2_x_neg + f_link3_x_link2_neg));
 }
 
-// Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
+// Joint-space inertia matrix M(q) (CRBA): 100 operations (51 mul, 47 add, 0 div, 2 sin+cos pairs, 0
+//   sqrt; and 4 negations).
 template <typename Scalar>
-void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& M)
+void joint_space_inertia(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& M)
 {
     using std::cos;
     using std::sin;
@@ -413,52 +481,67 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     const Scalar c_jE = trig_c[0];
     const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
-    const Scalar Ic_link4_h_x = Scalar(0.5)*c_jE;
+    const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
     M(1, 4) = Ic_link4_h_x;
     M(4, 1) = Ic_link4_h_x;
-    const Scalar Ic_link4_h_y = Scalar(0.5)*s_jE;
+    const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
     const Scalar ci_link5_t3 = -Ic_link4_h_x;
     // -- composite inertia, link link4
-    const Scalar t4 = Scalar(2.0)*q(3);
-    const Scalar ci_link4_t5 = q(3)*q(3);
-    const Scalar ci_link4_t6 = Scalar(1.5)*q(3);
+    const Scalar t4 = Scalar(2.0) * q(3);
+    const Scalar ci_link4_t5 = q(3) * q(3);
+    const Scalar ci_link4_t6 = Scalar(1.5) * q(3);
     const Scalar ci_link4_t7 = ci_link4_t5 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t6);
-    const Scalar ci_link4_t8 = Scalar(2.0)*ci_link4_t7;
-    const Scalar ci_link4_t9 = q(3)*c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (t4 + Scalar(1.5) + Scalar(0.5)*ci_link4_t9);
-    const Scalar ci_link4_t11 = s_jE + q(3)*s_jE;
+    const Scalar ci_link4_t8 = Scalar(2.0) * ci_link4_t7;
+    const Scalar ci_link4_t9 = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (t4 + Scalar(1.5) + Scalar(0.5) * ci_link4_t9);
+    const Scalar ci_link4_t11 = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_y = -t4 - Scalar(1.5);
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
-    M(2, 2) = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - ci_link4_t8);
+    M(2, 2) = Scalar(2.0037399999999996) - (Scalar(0.33208) * (s_jE * s_jE) - ci_link4_t8);
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar ci_link3_t14 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*(c_jE*c_jE) + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t8 - Scalar(2.0))))))*s_jC + Ic_link3_xy*c_jC;
-    const Scalar ci_link3_t15 = Ic_link3_xy*s_jC + (Scalar(0.33458) - (ci_link4_t6 + (ci_link4_t6 + Scalar(2.0)*(ci_link4_t5 - ci_link4_t7))))*c_jC;
-    const Scalar Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
-    const Scalar Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
+    const Scalar ci_link3_t14 = (Scalar(1.3345799999999997)
+                                    - (Scalar(0.33208) * (c_jE * c_jE)
+                                        + (Ic_link4_h_x
+                                            + (Ic_link4_h_x - (ci_link4_t8 - Scalar(2.0))))))
+            * s_jC
+        + Ic_link3_xy * c_jC;
+    const Scalar ci_link3_t15 = Ic_link3_xy * s_jC
+        + (Scalar(0.33458)
+              - (ci_link4_t6 + (ci_link4_t6 + Scalar(2.0) * (ci_link4_t5 - ci_link4_t7))))
+            * c_jC;
+    const Scalar Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
+    const Scalar Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     // -- composite inertia, link link2
-    const Scalar t18 = (Scalar(0.33208)*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - Scalar(0.5)*(ci_link4_t11*c_jC) + Ic_link2_h_y + q(1)*Ic_link2_h_y;
+    const Scalar t18 = (Scalar(0.33208) * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
+        - Scalar(0.5) * (ci_link4_t11 * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
     M(0, 2) = t18;
     M(2, 0) = t18;
-    const Scalar t19 = Ic_link2_h_x + Scalar(4.0)*p.ll;
+    const Scalar t19 = Ic_link2_h_x + Scalar(4.0) * p.ll;
     M(0, 1) = t19;
     M(1, 0) = t19;
-    M(0, 0) = s_jC*ci_link3_t14 + c_jC*ci_link3_t15 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*Ic_link2_h_x + q(1)*(Ic_link4_h_y + Scalar(3.5)))) + Scalar(2.00624);
+    M(0, 0) = s_jC * ci_link3_t14 + c_jC * ci_link3_t15 + (s_jE + Scalar(2.0))
+        + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
+            + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
+        + Scalar(2.00624);
     // -- joint-space inertia, link link4
     const Scalar t20 = ci_link5_t3 - Scalar(2.0);
     M(2, 3) = t20;
     M(3, 2) = t20;
-    const Scalar jsi_link4_t21 = s_jE*c_jC;
-    const Scalar t22 = -(Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC));
+    const Scalar jsi_link4_t21 = s_jE * c_jC;
+    const Scalar t22 = -(Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
+        + Scalar(2.0) * (q(1) * s_jC));
     M(0, 3) = t22;
     M(3, 0) = t22;
     // -- joint-space inertia, link link5
-    const Scalar t23 = -(Scalar(0.5)*ci_link4_t11);
+    const Scalar t23 = -(Scalar(0.5) * ci_link4_t11);
     M(2, 4) = t23;
     M(4, 2) = t23;
-    const Scalar t24 = Scalar(0.5)*jsi_link4_t21 + (Scalar(0.5)*(s_jC*(c_jE + ci_link4_t9)) - c_jC*(ci_link5_t3 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*jsi_link4_t21);
+    const Scalar t24 = Scalar(0.5) * jsi_link4_t21
+        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t9)) - c_jC * (ci_link5_t3 - Scalar(0.33458)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t21);
     M(0, 4) = t24;
     M(4, 0) = t24;
     // -- outputs
@@ -473,9 +556,11 @@ void joint_space_inertia(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scal
     M(4, 4) = Scalar(0.33458);
 }
 
-// L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4 negations).
+// L^T L factor of M(q): 147 operations (81 mul, 59 add, 2 div, 2 sin+cos pairs, 3 sqrt; and 4
+//   negations).
 template <typename Scalar>
-int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L)
+int inertia_factor(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& L)
 {
     using std::cos;
     using std::sin;
@@ -491,60 +576,84 @@ int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p
     const Scalar c_jE = trig_c[0];
     const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
-    const Scalar ci_link5_t1 = c_jE*c_jE;
-    const Scalar Ic_link4_h_x = Scalar(0.5)*c_jE;
-    const Scalar Ic_link4_h_y = Scalar(0.5)*s_jE;
+    const Scalar ci_link5_t1 = c_jE * c_jE;
+    const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
+    const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
     const Scalar ci_link5_t4 = -Ic_link4_h_x;
     // -- composite inertia, link link4
-    const Scalar t5 = Scalar(2.0)*q(3);
-    const Scalar ci_link4_t6 = q(3)*q(3);
-    const Scalar ci_link4_t7 = Scalar(1.5)*q(3);
+    const Scalar t5 = Scalar(2.0) * q(3);
+    const Scalar ci_link4_t6 = q(3) * q(3);
+    const Scalar ci_link4_t7 = Scalar(1.5) * q(3);
     const Scalar ci_link4_t8 = ci_link4_t6 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t7);
-    const Scalar ci_link4_t9 = Scalar(2.0)*ci_link4_t8;
-    const Scalar ci_link4_t10 = q(3)*c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5)*ci_link4_t10);
-    const Scalar ci_link4_t12 = s_jE + q(3)*s_jE;
+    const Scalar ci_link4_t9 = Scalar(2.0) * ci_link4_t8;
+    const Scalar ci_link4_t10 = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5) * ci_link4_t10);
+    const Scalar ci_link4_t12 = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_y = -t5 - Scalar(1.5);
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar ci_link3_t15 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*ci_link5_t1 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t9 - Scalar(2.0))))))*s_jC + Ic_link3_xy*c_jC;
-    const Scalar ci_link3_t16 = Ic_link3_xy*s_jC + (Scalar(0.33458) - (ci_link4_t7 + (ci_link4_t7 + Scalar(2.0)*(ci_link4_t6 - ci_link4_t8))))*c_jC;
-    const Scalar Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
-    const Scalar Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
+    const Scalar ci_link3_t15 = (Scalar(1.3345799999999997)
+                                    - (Scalar(0.33208) * ci_link5_t1
+                                        + (Ic_link4_h_x
+                                            + (Ic_link4_h_x - (ci_link4_t9 - Scalar(2.0))))))
+            * s_jC
+        + Ic_link3_xy * c_jC;
+    const Scalar ci_link3_t16 = Ic_link3_xy * s_jC
+        + (Scalar(0.33458)
+              - (ci_link4_t7 + (ci_link4_t7 + Scalar(2.0) * (ci_link4_t6 - ci_link4_t8))))
+            * c_jC;
+    const Scalar Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
+    const Scalar Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     // -- composite inertia, link link2
-    const Scalar Ic_link1_yz = (Scalar(0.33208)*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - Scalar(0.5)*(ci_link4_t12*c_jC) + Ic_link2_h_y + q(1)*Ic_link2_h_y;
-    const Scalar Ic_link1_zz = s_jC*ci_link3_t15 + c_jC*ci_link3_t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*Ic_link2_h_x + q(1)*(Ic_link4_h_y + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar Ic_link1_yz = (Scalar(0.33208) * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
+        - Scalar(0.5) * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
+    const Scalar Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + Scalar(2.0))
+        + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
+            + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
+        + Scalar(2.00624);
     // -- joint-space inertia, link link4
     const Scalar jsi_link4_t21 = ci_link5_t4 - Scalar(2.0);
-    const Scalar jsi_link4_t22 = s_jE*c_jC;
-    const Scalar jsi_link4_t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar jsi_link4_t22 = s_jE * c_jC;
+    const Scalar jsi_link4_t23 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
+        + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t24 = Scalar(0.5)*jsi_link4_t22 + (Scalar(0.5)*(s_jC*(c_jE + ci_link4_t10)) - c_jC*(ci_link5_t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*jsi_link4_t22);
+    const Scalar jsi_link5_t24 = Scalar(0.5) * jsi_link4_t22
+        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - Scalar(0.33458)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t22);
     // -- L^T L factorisation
-    L(4, 0) = Scalar(1.728820929548199)*jsi_link5_t24;
-    L(4, 1) = Scalar(0.8644104647740996)*c_jE;
-    L(4, 2) = -(Scalar(0.8644104647740996)*ci_link4_t12);
-    L(3, 0) = -(Scalar(0.7071067811865475)*jsi_link4_t23);
-    L(3, 2) = Scalar(0.7071067811865475)*jsi_link4_t21;
-    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - ci_link4_t9) - Scalar(0.7472054516109748)*(ci_link4_t12*ci_link4_t12) - Scalar(0.4999999999999999)*(jsi_link4_t21*jsi_link4_t21);
+    L(4, 0) = Scalar(1.728820929548199) * jsi_link5_t24;
+    L(4, 1) = Scalar(0.8644104647740996) * c_jE;
+    L(4, 2) = -(Scalar(0.8644104647740996) * ci_link4_t12);
+    L(3, 0) = -(Scalar(0.7071067811865475) * jsi_link4_t23);
+    L(3, 2) = Scalar(0.7071067811865475) * jsi_link4_t21;
+    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208) * (s_jE * s_jE) - ci_link4_t9)
+        - Scalar(0.7472054516109748) * (ci_link4_t12 * ci_link4_t12)
+        - Scalar(0.4999999999999999) * (jsi_link4_t21 * jsi_link4_t21);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
     L(2, 2) = t26;
-    const Scalar t27 = Scalar(1.0)/t26;
-    const Scalar t28 = (Ic_link1_yz + Scalar(1.4944109032219497)*(ci_link4_t12*jsi_link5_t24) + Scalar(0.4999999999999999)*(jsi_link4_t21*jsi_link4_t23))*t27;
+    const Scalar t27 = Scalar(1.0) / t26;
+    const Scalar t28 = (Ic_link1_yz + Scalar(1.4944109032219497) * (ci_link4_t12 * jsi_link5_t24)
+                           + Scalar(0.4999999999999999) * (jsi_link4_t21 * jsi_link4_t23))
+        * t27;
     L(2, 0) = t28;
-    const Scalar t29 = c_jE*ci_link4_t12*t27;
-    L(2, 1) = Scalar(0.7472054516109748)*t29;
-    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748)*ci_link5_t1 - Scalar(0.5583159869171609)*(t29*t29);
+    const Scalar t29 = c_jE * ci_link4_t12 * t27;
+    L(2, 1) = Scalar(0.7472054516109748) * t29;
+    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748) * ci_link5_t1
+        - Scalar(0.5583159869171609) * (t29 * t29);
     pivot[3] = t30;
     const Scalar t31 = sqrt(t30);
     L(1, 1) = t31;
-    const Scalar t32 = (Ic_link2_h_x + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*jsi_link5_t24) - Scalar(0.7472054516109748)*(t28*t29))*(Scalar(1.0)/t31);
+    const Scalar t32 = (Ic_link2_h_x + Scalar(4.0) * p.ll
+                           - Scalar(1.4944109032219497) * (c_jE * jsi_link5_t24)
+                           - Scalar(0.7472054516109748) * (t28 * t29))
+        * (Scalar(1.0) / t31);
     L(1, 0) = t32;
-    const Scalar t33 = Ic_link1_zz - Scalar(2.9888218064438994)*(jsi_link5_t24*jsi_link5_t24) - Scalar(0.4999999999999999)*(jsi_link4_t23*jsi_link4_t23) - t28*t28 - t32*t32;
+    const Scalar t33 = Ic_link1_zz - Scalar(2.9888218064438994) * (jsi_link5_t24 * jsi_link5_t24)
+        - Scalar(0.4999999999999999) * (jsi_link4_t23 * jsi_link4_t23) - t28 * t28 - t32 * t32;
     pivot[4] = t33;
     L(0, 0) = sqrt(t33);
     // -- outputs
@@ -573,9 +682,12 @@ int inertia_factor(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p
     return 0;
 }
 
-// Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8 negations).
+// Inverse of M(q): 240 operations (150 mul, 82 add, 3 div, 2 sin+cos pairs, 3 sqrt; and 8
+//   negations).
 template <typename Scalar>
-int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& Minv)
+int inertia_inverse(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 5>& Minv)
 {
     using std::cos;
     using std::sin;
@@ -591,99 +703,136 @@ int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     const Scalar c_jE = trig_c[0];
     const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
-    const Scalar ci_link5_t1 = c_jE*c_jE;
-    const Scalar Ic_link4_h_x = Scalar(0.5)*c_jE;
-    const Scalar Ic_link4_h_y = Scalar(0.5)*s_jE;
+    const Scalar ci_link5_t1 = c_jE * c_jE;
+    const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
+    const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
     const Scalar ci_link5_t4 = -Ic_link4_h_x;
     // -- composite inertia, link link4
-    const Scalar t5 = Scalar(2.0)*q(3);
-    const Scalar ci_link4_t6 = q(3)*q(3);
-    const Scalar ci_link4_t7 = Scalar(1.5)*q(3);
+    const Scalar t5 = Scalar(2.0) * q(3);
+    const Scalar ci_link4_t6 = q(3) * q(3);
+    const Scalar ci_link4_t7 = Scalar(1.5) * q(3);
     const Scalar ci_link4_t8 = ci_link4_t6 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t7);
-    const Scalar ci_link4_t9 = Scalar(2.0)*ci_link4_t8;
-    const Scalar ci_link4_t10 = q(3)*c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5)*ci_link4_t10);
-    const Scalar ci_link4_t12 = s_jE + q(3)*s_jE;
+    const Scalar ci_link4_t9 = Scalar(2.0) * ci_link4_t8;
+    const Scalar ci_link4_t10 = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5) * ci_link4_t10);
+    const Scalar ci_link4_t12 = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_y = -t5 - Scalar(1.5);
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar ci_link3_t15 = (Scalar(1.3345799999999997) - (Scalar(0.33208)*ci_link5_t1 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t9 - Scalar(2.0))))))*s_jC + Ic_link3_xy*c_jC;
-    const Scalar ci_link3_t16 = Ic_link3_xy*s_jC + (Scalar(0.33458) - (ci_link4_t7 + (ci_link4_t7 + Scalar(2.0)*(ci_link4_t6 - ci_link4_t8))))*c_jC;
-    const Scalar Ic_link2_h_x = Ic_link3_h_x*c_jC - Ic_link3_h_y*s_jC;
-    const Scalar Ic_link2_h_y = Ic_link3_h_x*s_jC + Ic_link3_h_y*c_jC;
+    const Scalar ci_link3_t15 = (Scalar(1.3345799999999997)
+                                    - (Scalar(0.33208) * ci_link5_t1
+                                        + (Ic_link4_h_x
+                                            + (Ic_link4_h_x - (ci_link4_t9 - Scalar(2.0))))))
+            * s_jC
+        + Ic_link3_xy * c_jC;
+    const Scalar ci_link3_t16 = Ic_link3_xy * s_jC
+        + (Scalar(0.33458)
+              - (ci_link4_t7 + (ci_link4_t7 + Scalar(2.0) * (ci_link4_t6 - ci_link4_t8))))
+            * c_jC;
+    const Scalar Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
+    const Scalar Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     // -- composite inertia, link link2
-    const Scalar Ic_link1_yz = (Scalar(0.33208)*(c_jE*s_jE) + Ic_link4_h_y)*s_jC - Scalar(0.5)*(ci_link4_t12*c_jC) + Ic_link2_h_y + q(1)*Ic_link2_h_y;
-    const Scalar Ic_link1_zz = s_jC*ci_link3_t15 + c_jC*ci_link3_t16 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*Ic_link2_h_x + q(1)*(Ic_link4_h_y + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar Ic_link1_yz = (Scalar(0.33208) * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
+        - Scalar(0.5) * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
+    const Scalar Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + Scalar(2.0))
+        + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
+            + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
+        + Scalar(2.00624);
     // -- joint-space inertia, link link4
     const Scalar jsi_link4_t21 = ci_link5_t4 - Scalar(2.0);
-    const Scalar jsi_link4_t22 = s_jE*c_jC;
-    const Scalar jsi_link4_t23 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jE*s_jC) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar jsi_link4_t22 = s_jE * c_jC;
+    const Scalar jsi_link4_t23 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
+        + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t24 = Scalar(0.5)*jsi_link4_t22 + (Scalar(0.5)*(s_jC*(c_jE + ci_link4_t10)) - c_jC*(ci_link5_t4 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*jsi_link4_t22);
+    const Scalar jsi_link5_t24 = Scalar(0.5) * jsi_link4_t22
+        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - Scalar(0.33458)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t22);
     // -- L^T L factorisation
-    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - ci_link4_t9) - Scalar(0.7472054516109748)*(ci_link4_t12*ci_link4_t12) - Scalar(0.4999999999999999)*(jsi_link4_t21*jsi_link4_t21);
+    const Scalar t25 = Scalar(2.0037399999999996) - (Scalar(0.33208) * (s_jE * s_jE) - ci_link4_t9)
+        - Scalar(0.7472054516109748) * (ci_link4_t12 * ci_link4_t12)
+        - Scalar(0.4999999999999999) * (jsi_link4_t21 * jsi_link4_t21);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
-    const Scalar LTLf_t27 = Scalar(1.0)/t26;
-    const Scalar LTLf_t28 = (Ic_link1_yz + Scalar(1.4944109032219497)*(ci_link4_t12*jsi_link5_t24) + Scalar(0.4999999999999999)*(jsi_link4_t21*jsi_link4_t23))*LTLf_t27;
-    const Scalar LTLf_t29 = c_jE*ci_link4_t12*LTLf_t27;
-    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748)*ci_link5_t1 - Scalar(0.5583159869171609)*(LTLf_t29*LTLf_t29);
+    const Scalar LTLf_t27 = Scalar(1.0) / t26;
+    const Scalar LTLf_t28 = (Ic_link1_yz
+                                + Scalar(1.4944109032219497) * (ci_link4_t12 * jsi_link5_t24)
+                                + Scalar(0.4999999999999999) * (jsi_link4_t21 * jsi_link4_t23))
+        * LTLf_t27;
+    const Scalar LTLf_t29 = c_jE * ci_link4_t12 * LTLf_t27;
+    const Scalar t30 = Scalar(4.0) - Scalar(0.7472054516109748) * ci_link5_t1
+        - Scalar(0.5583159869171609) * (LTLf_t29 * LTLf_t29);
     pivot[3] = t30;
     const Scalar t31 = sqrt(t30);
-    const Scalar LTLf_t32 = Scalar(1.0)/t31;
-    const Scalar LTLf_t33 = (Ic_link2_h_x + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*jsi_link5_t24) - Scalar(0.7472054516109748)*(LTLf_t28*LTLf_t29))*LTLf_t32;
-    const Scalar t34 = Ic_link1_zz - Scalar(2.9888218064438994)*(jsi_link5_t24*jsi_link5_t24) - Scalar(0.4999999999999999)*(jsi_link4_t23*jsi_link4_t23) - LTLf_t28*LTLf_t28 - LTLf_t33*LTLf_t33;
+    const Scalar LTLf_t32 = Scalar(1.0) / t31;
+    const Scalar LTLf_t33 = (Ic_link2_h_x + Scalar(4.0) * p.ll
+                                - Scalar(1.4944109032219497) * (c_jE * jsi_link5_t24)
+                                - Scalar(0.7472054516109748) * (LTLf_t28 * LTLf_t29))
+        * LTLf_t32;
+    const Scalar t34 = Ic_link1_zz - Scalar(2.9888218064438994) * (jsi_link5_t24 * jsi_link5_t24)
+        - Scalar(0.4999999999999999) * (jsi_link4_t23 * jsi_link4_t23) - LTLf_t28 * LTLf_t28
+        - LTLf_t33 * LTLf_t33;
     pivot[4] = t34;
     const Scalar t35 = sqrt(t34);
-    const Scalar LTLf_t36 = Scalar(1.0)/t35;
+    const Scalar LTLf_t36 = Scalar(1.0) / t35;
     // -- inverse from L
-    const Scalar t37 = LTLf_t32*(LTLf_t33*LTLf_t36);
-    const Scalar t38 = LTLf_t27*(LTLf_t28*LTLf_t36 - Scalar(0.7472054516109748)*(LTLf_t29*t37));
-    const Scalar t39 = LTLf_t27*(LTLf_t29*LTLf_t32);
-    const Scalar t40 = jsi_link4_t23*LTLf_t36 + jsi_link4_t21*t38;
-    const Scalar t41 = jsi_link4_t21*t39;
-    const Scalar t42 = jsi_link4_t21*LTLf_t27;
-    const Scalar t43 = Scalar(1.728820929548199)*(jsi_link5_t24*LTLf_t36) - Scalar(0.8644104647740996)*(c_jE*t37) + Scalar(0.8644104647740996)*(ci_link4_t12*t38);
-    const Scalar t44 = Scalar(0.8644104647740996)*(c_jE*LTLf_t32) + Scalar(0.6458922117087837)*(ci_link4_t12*t39);
-    const Scalar t45 = ci_link4_t12*LTLf_t27;
-    Minv(0, 0) = LTLf_t36*LTLf_t36;
-    const Scalar t46 = -(LTLf_t36*t37);
+    const Scalar t37 = LTLf_t32 * (LTLf_t33 * LTLf_t36);
+    const Scalar t38 = LTLf_t27
+        * (LTLf_t28 * LTLf_t36 - Scalar(0.7472054516109748) * (LTLf_t29 * t37));
+    const Scalar t39 = LTLf_t27 * (LTLf_t29 * LTLf_t32);
+    const Scalar t40 = jsi_link4_t23 * LTLf_t36 + jsi_link4_t21 * t38;
+    const Scalar t41 = jsi_link4_t21 * t39;
+    const Scalar t42 = jsi_link4_t21 * LTLf_t27;
+    const Scalar t43 = Scalar(1.728820929548199) * (jsi_link5_t24 * LTLf_t36)
+        - Scalar(0.8644104647740996) * (c_jE * t37)
+        + Scalar(0.8644104647740996) * (ci_link4_t12 * t38);
+    const Scalar t44 = Scalar(0.8644104647740996) * (c_jE * LTLf_t32)
+        + Scalar(0.6458922117087837) * (ci_link4_t12 * t39);
+    const Scalar t45 = ci_link4_t12 * LTLf_t27;
+    Minv(0, 0) = LTLf_t36 * LTLf_t36;
+    const Scalar t46 = -(LTLf_t36 * t37);
     Minv(0, 1) = t46;
     Minv(1, 0) = t46;
-    Minv(1, 1) = t37*t37 + LTLf_t32*LTLf_t32;
-    const Scalar t47 = -(LTLf_t36*t38);
+    Minv(1, 1) = t37 * t37 + LTLf_t32 * LTLf_t32;
+    const Scalar t47 = -(LTLf_t36 * t38);
     Minv(0, 2) = t47;
     Minv(2, 0) = t47;
-    const Scalar t48 = t37*t38 - Scalar(0.7472054516109748)*(LTLf_t32*t39);
+    const Scalar t48 = t37 * t38 - Scalar(0.7472054516109748) * (LTLf_t32 * t39);
     Minv(1, 2) = t48;
     Minv(2, 1) = t48;
-    Minv(2, 2) = t38*t38 + Scalar(0.5583159869171609)*(t39*t39) + LTLf_t27*LTLf_t27;
-    const Scalar t49 = Scalar(0.4999999999999999)*(LTLf_t36*t40);
+    Minv(2, 2) = t38 * t38 + Scalar(0.5583159869171609) * (t39 * t39) + LTLf_t27 * LTLf_t27;
+    const Scalar t49 = Scalar(0.4999999999999999) * (LTLf_t36 * t40);
     Minv(0, 3) = t49;
     Minv(3, 0) = t49;
-    const Scalar t50 = -(Scalar(0.4999999999999999)*(t37*t40) - Scalar(0.37360272580548737)*(LTLf_t32*t41));
+    const Scalar t50 = -(Scalar(0.4999999999999999) * (t37 * t40)
+        - Scalar(0.37360272580548737) * (LTLf_t32 * t41));
     Minv(1, 3) = t50;
     Minv(3, 1) = t50;
-    const Scalar t51 = -(Scalar(0.4999999999999999)*(t38*t40) + Scalar(0.2791579934585804)*(t39*t41) + Scalar(0.4999999999999999)*(LTLf_t27*t42));
+    const Scalar t51 = -(Scalar(0.4999999999999999) * (t38 * t40)
+        + Scalar(0.2791579934585804) * (t39 * t41) + Scalar(0.4999999999999999) * (LTLf_t27 * t42));
     Minv(2, 3) = t51;
     Minv(3, 2) = t51;
-    Minv(3, 3) = Scalar(0.2499999999999999)*(t40*t40) + Scalar(0.13957899672929017)*(t41*t41) + Scalar(0.2499999999999999)*(t42*t42) + Scalar(0.4999999999999999);
-    const Scalar t52 = -(Scalar(1.728820929548199)*(LTLf_t36*t43));
+    Minv(3, 3) = Scalar(0.2499999999999999) * (t40 * t40)
+        + Scalar(0.13957899672929017) * (t41 * t41) + Scalar(0.2499999999999999) * (t42 * t42)
+        + Scalar(0.4999999999999999);
+    const Scalar t52 = -(Scalar(1.728820929548199) * (LTLf_t36 * t43));
     Minv(0, 4) = t52;
     Minv(4, 0) = t52;
-    const Scalar t53 = Scalar(1.728820929548199)*(t37*t43 - LTLf_t32*t44);
+    const Scalar t53 = Scalar(1.728820929548199) * (t37 * t43 - LTLf_t32 * t44);
     Minv(1, 4) = t53;
     Minv(4, 1) = t53;
-    const Scalar t54 = Scalar(1.728820929548199)*(t38*t43) + Scalar(1.2917844234175675)*(t39*t44) + Scalar(1.4944109032219497)*(LTLf_t27*t45);
+    const Scalar t54 = Scalar(1.728820929548199) * (t38 * t43)
+        + Scalar(1.2917844234175675) * (t39 * t44) + Scalar(1.4944109032219497) * (LTLf_t27 * t45);
     Minv(2, 4) = t54;
     Minv(4, 2) = t54;
-    const Scalar t55 = -(Scalar(0.8644104647740993)*(t40*t43) + Scalar(0.6458922117087836)*(t41*t44) + Scalar(0.7472054516109747)*(t42*t45));
+    const Scalar t55 = -(Scalar(0.8644104647740993) * (t40 * t43)
+        + Scalar(0.6458922117087836) * (t41 * t44) + Scalar(0.7472054516109747) * (t42 * t45));
     Minv(3, 4) = t55;
     Minv(4, 3) = t55;
-    Minv(4, 4) = Scalar(2.9888218064438994)*(t43*t43 + t44*t44) + Scalar(2.2332639476686436)*(t45*t45) + Scalar(2.9888218064438994);
+    Minv(4, 4) = Scalar(2.9888218064438994) * (t43 * t43 + t44 * t44)
+        + Scalar(2.2332639476686436) * (t45 * t45) + Scalar(2.9888218064438994);
     // -- outputs
     pivot[0] = Scalar(0.33458);
     pivot[1] = Scalar(2.0);
@@ -696,9 +845,13 @@ int inertia_inverse(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& 
     return 0;
 }
 
-// Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
+// Forward dynamics: 361 operations (200 mul, 152 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2
+//   negations).
 template <typename Scalar>
-int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
+int forward_dynamics(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
 {
     using std::cos;
     using std::sin;
@@ -714,128 +867,191 @@ int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<S
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
     // -- forward pass, link link1
-    const Scalar a_link1_y_neg = gravity(1)*c_jA - gravity(0)*s_jA;
+    const Scalar a_link1_y_neg = gravity(1) * c_jA - gravity(0) * s_jA;
     // -- body force, link link1
-    const Scalar ww_link1_zz = qd(0)*qd(0);
+    const Scalar ww_link1_zz = qd(0) * qd(0);
     // -- forward pass, link link2
-    const Scalar a_link2_y_link1_neg = a_link1_y_neg + q(1)*ww_link1_zz;
-    const Scalar a_link2_x_neg = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*ww_link1_zz + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar a_link2_y_link1_neg = a_link1_y_neg + q(1) * ww_link1_zz;
+    const Scalar a_link2_x_neg = gravity(0) * c_jA + gravity(1) * s_jA + p.ll * ww_link1_zz
+        + Scalar(2.0) * (qd(0) * qd(1));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- forward pass, link link3
-    const Scalar w_link3_x_neg = qd(0)*s_jC;
-    const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar wd_link3_x_neg = qd(2)*w_link4_z;
-    const Scalar wd_link3_y = qd(2)*w_link3_x_neg;
+    const Scalar w_link3_x_neg = qd(0) * s_jC;
+    const Scalar w_link4_z = qd(0) * c_jC;
+    const Scalar wd_link3_x_neg = qd(2) * w_link4_z;
+    const Scalar wd_link3_y = qd(2) * w_link3_x_neg;
     const Scalar a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
-    const Scalar a_link3_y = gravity(2)*c_jC + a_link2_x_neg*s_jC;
+    const Scalar a_link3_y = gravity(2) * c_jC + a_link2_x_neg * s_jC;
     // -- body force, link link3
-    const Scalar t8 = qd(2)*qd(2);
-    const Scalar ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const Scalar U_link3_xx_neg = w_link4_z*w_link4_z + t8;
-    const Scalar U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t8;
+    const Scalar t8 = qd(2) * qd(2);
+    const Scalar ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const Scalar U_link3_xx_neg = w_link4_z * w_link4_z + t8;
+    const Scalar U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t8;
     const Scalar U_link3_zx_neg = wd_link3_y + wd_link3_y;
     const Scalar U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     // -- forward pass, link link4
-    const Scalar a_link4_y_link3 = a_link3_y + (ww_link3_xy + q(3)*U_link3_yy_neg);
-    const Scalar a_link4_x_neg = a_link2_x_neg*c_jC - gravity(2)*s_jC + (U_link3_xx_neg + q(3)*ww_link3_xy) - Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3)*U_link3_zy_neg) - Scalar(2.0)*(qd(3)*w_link3_x_neg);
+    const Scalar a_link4_y_link3 = a_link3_y + (ww_link3_xy + q(3) * U_link3_yy_neg);
+    const Scalar a_link4_x_neg = a_link2_x_neg * c_jC - gravity(2) * s_jC
+        + (U_link3_xx_neg + q(3) * ww_link3_xy) - Scalar(2.0) * (qd(2) * qd(3));
+    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3) * U_link3_zy_neg)
+        - Scalar(2.0) * (qd(3) * w_link3_x_neg);
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar w_link5_x_neg = w_link3_x_neg*c_jE - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + w_link3_x_neg*s_jE;
+    const Scalar w_link5_x_neg = w_link3_x_neg * c_jE - qd(2) * s_jE;
+    const Scalar w_link5_y = qd(2) * c_jE + w_link3_x_neg * s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = wd_link3_x_neg*s_jE + qd(4)*w_link5_x_neg;
-    const Scalar a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
+    const Scalar wd_link5_y = wd_link3_x_neg * s_jE + qd(4) * w_link5_x_neg;
+    const Scalar a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        + s_jE * (ww_link3_xy + a_link4_x_neg);
     // -- body force, link link5
-    const Scalar t18 = w_link5_x_neg*w_link5_y;
-    const Scalar ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const Scalar U_link5_xx_neg = w_link5_y*w_link5_y + w_link5_z*w_link5_z;
+    const Scalar t18 = w_link5_x_neg * w_link5_y;
+    const Scalar ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const Scalar U_link5_xx_neg = w_link5_y * w_link5_y + w_link5_z * w_link5_z;
     const Scalar U_link5_yx_neg = wd_link3_y + t18;
-    const Scalar n_link5_x = Scalar(0.33208)*(wd_link3_x_neg*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z);
-    const Scalar n_link5_y = Scalar(0.66666)*ww_link5_xz_neg + Scalar(0.5)*(U_link3_yy_neg + a_link4_y_link3);
-    const Scalar n_link5_z_body_neg = Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y;
+    const Scalar n_link5_x = Scalar(0.33208) * (wd_link3_x_neg * c_jE - qd(4) * w_link5_y)
+        + Scalar(0.33458) * (w_link5_y * w_link5_z);
+    const Scalar n_link5_y = Scalar(0.66666) * ww_link5_xz_neg
+        + Scalar(0.5) * (U_link3_yy_neg + a_link4_y_link3);
+    const Scalar n_link5_z_body_neg = Scalar(0.33458) * wd_link3_y + Scalar(0.33208) * t18
+        - Scalar(0.5) * a_link5_y;
     // -- backward pass, link link5
-    const Scalar f_link5_x_link4_neg = Scalar(0.5)*(c_jE*U_link5_xx_neg - s_jE*U_link5_yx_neg);
-    const Scalar t24 = Scalar(0.5)*(s_jE*U_link5_xx_neg + c_jE*U_link5_yx_neg);
-    const Scalar f_link4_x_neg = Scalar(2.0)*a_link4_x_neg + Scalar(1.5)*ww_link3_xy + f_link5_x_link4_neg;
-    const Scalar f_link4_y_neg = Scalar(2.0)*a_link4_y_neg - Scalar(1.5)*U_link3_zy_neg + t24;
-    const Scalar f_link4_z_neg = Scalar(2.0)*a_link4_y_link3 + Scalar(1.5)*U_link3_yy_neg + Scalar(0.5)*(wd_link5_y + ww_link5_xz_neg);
-    const Scalar n_link4_x = Scalar(1.5)*a_link4_y_neg + (t24 + (c_jE*n_link5_x - s_jE*n_link5_y));
+    const Scalar f_link5_x_link4_neg = Scalar(0.5)
+        * (c_jE * U_link5_xx_neg - s_jE * U_link5_yx_neg);
+    const Scalar t24 = Scalar(0.5) * (s_jE * U_link5_xx_neg + c_jE * U_link5_yx_neg);
+    const Scalar f_link4_x_neg = Scalar(2.0) * a_link4_x_neg + Scalar(1.5) * ww_link3_xy
+        + f_link5_x_link4_neg;
+    const Scalar f_link4_y_neg = Scalar(2.0) * a_link4_y_neg - Scalar(1.5) * U_link3_zy_neg + t24;
+    const Scalar f_link4_z_neg = Scalar(2.0) * a_link4_y_link3 + Scalar(1.5) * U_link3_yy_neg
+        + Scalar(0.5) * (wd_link5_y + ww_link5_xz_neg);
+    const Scalar n_link4_x = Scalar(1.5) * a_link4_y_neg
+        + (t24 + (c_jE * n_link5_x - s_jE * n_link5_y));
     // -- backward pass, link link4
-    const Scalar f_link3_y = Scalar(0.5)*ww_link3_xy + f_link4_z_neg;
-    const Scalar n_link3_y = Scalar(0.66916)*wd_link3_y + Scalar(0.5)*a_link3_z_link2_neg + (n_link5_z_body_neg + f_link4_y_neg);
+    const Scalar f_link3_y = Scalar(0.5) * ww_link3_xy + f_link4_z_neg;
+    const Scalar n_link3_y = Scalar(0.66916) * wd_link3_y + Scalar(0.5) * a_link3_z_link2_neg
+        + (n_link5_z_body_neg + f_link4_y_neg);
     // -- backward pass, link link3
-    const Scalar f_link3_x_link2_neg = c_jC*(Scalar(0.5)*U_link3_xx_neg + f_link4_x_neg) + s_jC*f_link3_y;
-    const Scalar f_link2_z_neg = Scalar(2.0)*a_link2_y_link1_neg + Scalar(1.5)*ww_link1_zz + (Scalar(0.5)*U_link3_zx_neg + f_link4_y_neg);
-    const Scalar n_link2_y_neg = Scalar(1.5)*a_link2_x_neg + (f_link3_x_link2_neg + (s_jC*(Scalar(3.3383199999999995)*wd_link3_x_neg - (n_link4_x + q(3)*f_link4_y_neg)) - c_jC*n_link3_y));
+    const Scalar f_link3_x_link2_neg = c_jC * (Scalar(0.5) * U_link3_xx_neg + f_link4_x_neg)
+        + s_jC * f_link3_y;
+    const Scalar f_link2_z_neg = Scalar(2.0) * a_link2_y_link1_neg + Scalar(1.5) * ww_link1_zz
+        + (Scalar(0.5) * U_link3_zx_neg + f_link4_y_neg);
+    const Scalar n_link2_y_neg = Scalar(1.5) * a_link2_x_neg
+        + (f_link3_x_link2_neg
+            + (s_jC
+                    * (Scalar(3.3383199999999995) * wd_link3_x_neg
+                        - (n_link4_x + q(3) * f_link4_y_neg))
+                - c_jC * n_link3_y));
     // -- composite inertia, link link5
-    const Scalar ci_link5_t31 = c_jE*c_jE;
-    const Scalar Ic_link4_h_x = Scalar(0.5)*c_jE;
-    const Scalar Ic_link4_h_y = Scalar(0.5)*s_jE;
+    const Scalar ci_link5_t31 = c_jE * c_jE;
+    const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
+    const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
     const Scalar ci_link5_t34 = -Ic_link4_h_x;
     // -- composite inertia, link link4
-    const Scalar ci_link4_t35 = Scalar(2.0)*q(3);
-    const Scalar ci_link4_t36 = q(3)*q(3);
-    const Scalar ci_link4_t37 = Scalar(1.5)*q(3);
+    const Scalar ci_link4_t35 = Scalar(2.0) * q(3);
+    const Scalar ci_link4_t36 = q(3) * q(3);
+    const Scalar ci_link4_t37 = Scalar(1.5) * q(3);
     const Scalar ci_link4_t38 = ci_link4_t36 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t37);
-    const Scalar ci_link4_t39 = Scalar(2.0)*ci_link4_t38;
+    const Scalar ci_link4_t39 = Scalar(2.0) * ci_link4_t38;
     const Scalar ci_link4_t40 = ci_link4_t35 + Scalar(1.5);
-    const Scalar ci_link4_t41 = q(3)*c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (ci_link4_t40 + Scalar(0.5)*ci_link4_t41);
-    const Scalar ci_link4_t43 = s_jE + q(3)*s_jE;
+    const Scalar ci_link4_t41 = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (ci_link4_t40 + Scalar(0.5) * ci_link4_t41);
+    const Scalar ci_link4_t43 = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar ci_link3_t45 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*ci_link5_t31 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t39 - Scalar(2.0)))))) + c_jC*Ic_link3_xy;
-    const Scalar ci_link3_t46 = s_jC*Ic_link3_xy + c_jC*(Scalar(0.33458) - (ci_link4_t37 + (ci_link4_t37 + Scalar(2.0)*(ci_link4_t36 - ci_link4_t38))));
-    const Scalar Ic_link2_h_x = c_jC*Ic_link3_h_x - s_jC*(-ci_link4_t35 - Scalar(1.5));
+    const Scalar ci_link3_t45 = s_jC
+            * (Scalar(1.3345799999999997)
+                - (Scalar(0.33208) * ci_link5_t31
+                    + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t39 - Scalar(2.0))))))
+        + c_jC * Ic_link3_xy;
+    const Scalar ci_link3_t46 = s_jC * Ic_link3_xy
+        + c_jC
+            * (Scalar(0.33458)
+                - (ci_link4_t37 + (ci_link4_t37 + Scalar(2.0) * (ci_link4_t36 - ci_link4_t38))));
+    const Scalar Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t35 - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar Ic_link1_zz = s_jC*ci_link3_t45 + c_jC*ci_link3_t46 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*Ic_link2_h_x + q(1)*(Ic_link4_h_y + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar Ic_link1_zz = s_jC * ci_link3_t45 + c_jC * ci_link3_t46 + (s_jE + Scalar(2.0))
+        + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
+            + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
+        + Scalar(2.00624);
     // -- joint-space inertia, link link3
-    const Scalar t49 = s_jC*Ic_link3_h_x - c_jC*ci_link4_t40;
-    const Scalar jsi_link3_t50 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + Ic_link4_h_y) - Scalar(0.5)*(c_jC*ci_link4_t43) + t49 + q(1)*t49;
+    const Scalar t49 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t40;
+    const Scalar jsi_link3_t50 = s_jC * (Scalar(0.33208) * (c_jE * s_jE) + Ic_link4_h_y)
+        - Scalar(0.5) * (c_jC * ci_link4_t43) + t49 + q(1) * t49;
     // -- joint-space inertia, link link4
     const Scalar jsi_link4_t51 = ci_link5_t34 - Scalar(2.0);
-    const Scalar jsi_link4_t52 = c_jC*s_jE;
-    const Scalar jsi_link4_t53 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar jsi_link4_t52 = c_jC * s_jE;
+    const Scalar jsi_link4_t53 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
+        + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t54 = Scalar(0.5)*jsi_link4_t52 + (Scalar(0.5)*(s_jC*(c_jE + ci_link4_t41)) - c_jC*(ci_link5_t34 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*jsi_link4_t52);
+    const Scalar jsi_link5_t54 = Scalar(0.5) * jsi_link4_t52
+        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t41)) - c_jC * (ci_link5_t34 - Scalar(0.33458)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t52);
     // -- L^T L factorisation
-    const Scalar t55 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - ci_link4_t39) - Scalar(0.7472054516109748)*(ci_link4_t43*ci_link4_t43) - Scalar(0.4999999999999999)*(jsi_link4_t51*jsi_link4_t51);
+    const Scalar t55 = Scalar(2.0037399999999996) - (Scalar(0.33208) * (s_jE * s_jE) - ci_link4_t39)
+        - Scalar(0.7472054516109748) * (ci_link4_t43 * ci_link4_t43)
+        - Scalar(0.4999999999999999) * (jsi_link4_t51 * jsi_link4_t51);
     pivot[2] = t55;
     const Scalar t56 = sqrt(t55);
-    const Scalar LTLf_t57 = Scalar(1.0)/t56;
-    const Scalar LTLf_t58 = (jsi_link3_t50 + Scalar(1.4944109032219497)*(ci_link4_t43*jsi_link5_t54) + Scalar(0.4999999999999999)*(jsi_link4_t51*jsi_link4_t53))*LTLf_t57;
-    const Scalar LTLf_t59 = c_jE*ci_link4_t43*LTLf_t57;
-    const Scalar t60 = Scalar(4.0) - Scalar(0.7472054516109748)*ci_link5_t31 - Scalar(0.5583159869171609)*(LTLf_t59*LTLf_t59);
+    const Scalar LTLf_t57 = Scalar(1.0) / t56;
+    const Scalar LTLf_t58 = (jsi_link3_t50
+                                + Scalar(1.4944109032219497) * (ci_link4_t43 * jsi_link5_t54)
+                                + Scalar(0.4999999999999999) * (jsi_link4_t51 * jsi_link4_t53))
+        * LTLf_t57;
+    const Scalar LTLf_t59 = c_jE * ci_link4_t43 * LTLf_t57;
+    const Scalar t60 = Scalar(4.0) - Scalar(0.7472054516109748) * ci_link5_t31
+        - Scalar(0.5583159869171609) * (LTLf_t59 * LTLf_t59);
     pivot[3] = t60;
     const Scalar t61 = sqrt(t60);
-    const Scalar LTLf_t62 = Scalar(1.0)/t61;
-    const Scalar LTLf_t63 = (Ic_link2_h_x + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*jsi_link5_t54) - Scalar(0.7472054516109748)*(LTLf_t58*LTLf_t59))*LTLf_t62;
-    const Scalar t64 = Ic_link1_zz - Scalar(2.9888218064438994)*(jsi_link5_t54*jsi_link5_t54) - Scalar(0.4999999999999999)*(jsi_link4_t53*jsi_link4_t53) - LTLf_t58*LTLf_t58 - LTLf_t63*LTLf_t63;
+    const Scalar LTLf_t62 = Scalar(1.0) / t61;
+    const Scalar LTLf_t63 = (Ic_link2_h_x + Scalar(4.0) * p.ll
+                                - Scalar(1.4944109032219497) * (c_jE * jsi_link5_t54)
+                                - Scalar(0.7472054516109748) * (LTLf_t58 * LTLf_t59))
+        * LTLf_t62;
+    const Scalar t64 = Ic_link1_zz - Scalar(2.9888218064438994) * (jsi_link5_t54 * jsi_link5_t54)
+        - Scalar(0.4999999999999999) * (jsi_link4_t53 * jsi_link4_t53) - LTLf_t58 * LTLf_t58
+        - LTLf_t63 * LTLf_t63;
     pivot[4] = t64;
     const Scalar t65 = sqrt(t64);
-    const Scalar LTLf_t66 = Scalar(1.0)/t65;
+    const Scalar LTLf_t66 = Scalar(1.0) / t65;
     // -- outputs
-    const Scalar t67_2 = tau(0) + (Scalar(0.5)*(p.m1*a_link1_y_neg) - (n_link2_y_neg - (p.ll*f_link2_z_neg - q(1)*(Scalar(2.0)*a_link2_x_neg + f_link3_x_link2_neg))));
-    const Scalar t68_2 = tau(2) + (Scalar(1.3345799999999997)*ww_link3_xy - Scalar(0.5)*a_link3_y + (Scalar(1.5)*a_link4_x_neg + (f_link5_x_link4_neg - (s_jE*n_link5_x + c_jE*n_link5_y)) - (f_link4_z_neg - q(3)*f_link4_x_neg)));
+    const Scalar t67_2 = tau(0)
+        + (Scalar(0.5) * (p.m1 * a_link1_y_neg)
+            - (n_link2_y_neg
+                - (p.ll * f_link2_z_neg
+                    - q(1) * (Scalar(2.0) * a_link2_x_neg + f_link3_x_link2_neg))));
+    const Scalar t68_2 = tau(2)
+        + (Scalar(1.3345799999999997) * ww_link3_xy - Scalar(0.5) * a_link3_y
+            + (Scalar(1.5) * a_link4_x_neg
+                + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
+                - (f_link4_z_neg - q(3) * f_link4_x_neg)));
     const Scalar t69_2 = tau(3) + f_link4_z_neg;
     const Scalar t70_2 = tau(4) + n_link5_z_body_neg;
     // -- L^T L solve
-    const Scalar t71 = LTLf_t57*(t68_2 + Scalar(1.4944109032219497)*(ci_link4_t43*t70_2) - Scalar(0.4999999999999999)*(jsi_link4_t51*t69_2));
-    const Scalar t72 = LTLf_t62*(tau(1) + f_link2_z_neg - Scalar(1.4944109032219497)*(c_jE*t70_2) - Scalar(0.7472054516109748)*(LTLf_t59*t71));
-    const Scalar t73 = LTLf_t66*(t67_2 - Scalar(2.9888218064438994)*(jsi_link5_t54*t70_2) + Scalar(0.4999999999999999)*(jsi_link4_t53*t69_2) - LTLf_t58*t71 - LTLf_t63*t72);
-    const Scalar t74 = LTLf_t66*t73;
+    const Scalar t71 = LTLf_t57
+        * (t68_2 + Scalar(1.4944109032219497) * (ci_link4_t43 * t70_2)
+            - Scalar(0.4999999999999999) * (jsi_link4_t51 * t69_2));
+    const Scalar t72 = LTLf_t62
+        * (tau(1) + f_link2_z_neg - Scalar(1.4944109032219497) * (c_jE * t70_2)
+            - Scalar(0.7472054516109748) * (LTLf_t59 * t71));
+    const Scalar t73 = LTLf_t66
+        * (t67_2 - Scalar(2.9888218064438994) * (jsi_link5_t54 * t70_2)
+            + Scalar(0.4999999999999999) * (jsi_link4_t53 * t69_2) - LTLf_t58 * t71
+            - LTLf_t63 * t72);
+    const Scalar t74 = LTLf_t66 * t73;
     qdd(0) = t74;
-    const Scalar t75 = LTLf_t62*(t72 - LTLf_t63*t74);
+    const Scalar t75 = LTLf_t62 * (t72 - LTLf_t63 * t74);
     qdd(1) = t75;
-    const Scalar t76 = LTLf_t57*(t71 - LTLf_t58*t74 - Scalar(0.7472054516109748)*(LTLf_t59*t75));
+    const Scalar t76 = LTLf_t57
+        * (t71 - LTLf_t58 * t74 - Scalar(0.7472054516109748) * (LTLf_t59 * t75));
     qdd(2) = t76;
-    qdd(3) = Scalar(0.4999999999999999)*(t69_2 + jsi_link4_t53*t74 - jsi_link4_t51*t76);
-    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t70_2 - jsi_link5_t54*t74) - Scalar(0.8644104647740996)*(c_jE*t75) + Scalar(0.8644104647740996)*(ci_link4_t43*t76));
+    qdd(3) = Scalar(0.4999999999999999) * (t69_2 + jsi_link4_t53 * t74 - jsi_link4_t51 * t76);
+    qdd(4) = Scalar(1.728820929548199)
+        * (Scalar(1.728820929548199) * (t70_2 - jsi_link5_t54 * t74)
+            - Scalar(0.8644104647740996) * (c_jE * t75)
+            + Scalar(0.8644104647740996) * (ci_link4_t43 * t76));
     // -- outputs
     pivot[0] = Scalar(0.33458);
     pivot[1] = Scalar(2.0);
@@ -848,9 +1064,12 @@ int forward_dynamics(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<S
     return 0;
 }
 
-// Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 12 negations).
+// Poses of every frame in the base frame: 45 operations (21 mul, 21 add, 0 div, 3 sin+cos pairs, 0
+//   sqrt; and 12 negations).
 template <typename Scalar>
-void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, std::array<Eigen::Matrix<Scalar, 4, 4>, 12>& poses)
+void forward_kinematics(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p,
+    std::array<Eigen::Matrix<Scalar, 4, 4>, 12>& poses)
 {
     using std::cos;
     using std::sin;
@@ -890,13 +1109,13 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[9](0, 1) = t1;
     poses[10](0, 1) = t1;
     // -- pose in base0, link link2
-    const Scalar t2 = p.ll*c_jA;
+    const Scalar t2 = p.ll * c_jA;
     poses[7](0, 3) = t2;
-    const Scalar r_link2_x = t2 - q(1)*s_jA;
+    const Scalar r_link2_x = t2 - q(1) * s_jA;
     poses[2](0, 3) = r_link2_x;
-    const Scalar t4 = p.ll*s_jA;
+    const Scalar t4 = p.ll * s_jA;
     poses[7](1, 3) = t4;
-    const Scalar r_link2_y = t4 + q(1)*c_jA;
+    const Scalar r_link2_y = t4 + q(1) * c_jA;
     poses[2](1, 3) = r_link2_y;
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
@@ -913,24 +1132,24 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[9](2, 0) = t6;
     poses[9](2, 3) = t6;
     poses[10](2, 0) = t6;
-    const Scalar R_link3_xx = c_jA*c_jC;
+    const Scalar R_link3_xx = c_jA * c_jC;
     poses[3](0, 0) = R_link3_xx;
     poses[4](0, 0) = R_link3_xx;
     poses[9](0, 0) = R_link3_xx;
     poses[10](0, 0) = R_link3_xx;
-    const Scalar R_link3_xy_neg = c_jA*s_jC;
+    const Scalar R_link3_xy_neg = c_jA * s_jC;
     poses[4](0, 2) = R_link3_xy_neg;
     poses[5](0, 2) = R_link3_xy_neg;
     poses[9](0, 2) = R_link3_xy_neg;
     poses[10](0, 2) = R_link3_xy_neg;
     poses[11](0, 2) = R_link3_xy_neg;
     poses[3](0, 1) = -R_link3_xy_neg;
-    const Scalar R_link3_yx = s_jA*c_jC;
+    const Scalar R_link3_yx = s_jA * c_jC;
     poses[3](1, 0) = R_link3_yx;
     poses[4](1, 0) = R_link3_yx;
     poses[9](1, 0) = R_link3_yx;
     poses[10](1, 0) = R_link3_yx;
-    const Scalar R_link3_yy_neg = s_jA*s_jC;
+    const Scalar R_link3_yy_neg = s_jA * s_jC;
     poses[4](1, 2) = R_link3_yy_neg;
     poses[5](1, 2) = R_link3_yy_neg;
     poses[9](1, 2) = R_link3_yy_neg;
@@ -946,33 +1165,33 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[3](1, 3) = r_link3_y;
     poses[8](1, 3) = r_link3_y;
     // -- pose in base0, link link4
-    const Scalar r_link4_z_neg = s_jC - q(3)*c_jC;
+    const Scalar r_link4_z_neg = s_jC - q(3) * c_jC;
     poses[4](2, 3) = -r_link4_z_neg;
-    const Scalar r_link4_x_neg = r_link3_x_neg - (R_link3_xx + q(3)*R_link3_xy_neg);
+    const Scalar r_link4_x_neg = r_link3_x_neg - (R_link3_xx + q(3) * R_link3_xy_neg);
     poses[4](0, 3) = -r_link4_x_neg;
-    const Scalar r_link4_y = r_link3_y + (R_link3_yx + q(3)*R_link3_yy_neg);
+    const Scalar r_link4_y = r_link3_y + (R_link3_yx + q(3) * R_link3_yy_neg);
     poses[4](1, 3) = r_link4_y;
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link5
-    const Scalar R_link5_xx = R_link3_xx*c_jE - s_jA*s_jE;
+    const Scalar R_link5_xx = R_link3_xx * c_jE - s_jA * s_jE;
     poses[5](0, 0) = R_link5_xx;
     poses[11](0, 0) = R_link5_xx;
-    const Scalar t18 = -(R_link3_xx*s_jE + s_jA*c_jE);
+    const Scalar t18 = -(R_link3_xx * s_jE + s_jA * c_jE);
     poses[5](0, 1) = t18;
     poses[11](0, 1) = t18;
-    const Scalar R_link5_yx = R_link3_yx*c_jE + c_jA*s_jE;
+    const Scalar R_link5_yx = R_link3_yx * c_jE + c_jA * s_jE;
     poses[5](1, 0) = R_link5_yx;
     poses[11](1, 0) = R_link5_yx;
-    const Scalar t20 = -(R_link3_yx*s_jE - c_jA*c_jE);
+    const Scalar t20 = -(R_link3_yx * s_jE - c_jA * c_jE);
     poses[5](1, 1) = t20;
     poses[11](1, 1) = t20;
-    const Scalar R_link5_zx_neg = s_jC*c_jE;
+    const Scalar R_link5_zx_neg = s_jC * c_jE;
     const Scalar t22 = -R_link5_zx_neg;
     poses[5](2, 0) = t22;
     poses[11](2, 0) = t22;
-    const Scalar t23 = s_jC*s_jE;
+    const Scalar t23 = s_jC * s_jE;
     poses[5](2, 1) = t23;
     poses[11](2, 1) = t23;
     const Scalar r_link5_x = R_link3_xy_neg - r_link4_x_neg;
@@ -1096,9 +1315,14 @@ void forward_kinematics(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scala
     poses[11](3, 3) = Scalar(1.0);
 }
 
-// Inverse dynamics (Newton-Euler) with external forces: 214 operations (101 mul, 110 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 5 negations).
+// Inverse dynamics (Newton-Euler) with external forces: 214 operations (101 mul, 110 add, 0 div, 3
+//   sin+cos pairs, 0 sqrt; and 5 negations).
 template <typename Scalar>
-void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& tau)
+void inverse_dynamics_fext(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 1>& tau)
 {
     using std::cos;
     using std::sin;
@@ -1112,80 +1336,121 @@ void inverse_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Ma
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
     // -- forward pass, link link1
-    const Scalar a_link1_y_neg = gravity(1)*c_jA - gravity(0)*s_jA;
+    const Scalar a_link1_y_neg = gravity(1) * c_jA - gravity(0) * s_jA;
     // -- body force, link link1
-    const Scalar ww_link1_zz = qd(0)*qd(0);
+    const Scalar ww_link1_zz = qd(0) * qd(0);
     // -- forward pass, link link2
-    const Scalar a_link2_x_neg = gravity(0)*c_jA + gravity(1)*s_jA + (p.ll*ww_link1_zz + q(1)*qdd(0)) + Scalar(2.0)*(qd(0)*qd(1));
-    const Scalar a_link2_z = qdd(1) - (a_link1_y_neg - (p.ll*qdd(0) - q(1)*ww_link1_zz));
+    const Scalar a_link2_x_neg = gravity(0) * c_jA + gravity(1) * s_jA
+        + (p.ll * ww_link1_zz + q(1) * qdd(0)) + Scalar(2.0) * (qd(0) * qd(1));
+    const Scalar a_link2_z = qdd(1) - (a_link1_y_neg - (p.ll * qdd(0) - q(1) * ww_link1_zz));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- forward pass, link link3
-    const Scalar w_link3_x_neg = qd(0)*s_jC;
-    const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar ww_link3_yz_neg = qd(2)*w_link4_z;
-    const Scalar wd_link3_x_neg = qdd(0)*s_jC + ww_link3_yz_neg;
-    const Scalar ww_link3_xz_neg = qd(2)*w_link3_x_neg;
-    const Scalar wd_link4_z = qdd(0)*c_jC - ww_link3_xz_neg;
+    const Scalar w_link3_x_neg = qd(0) * s_jC;
+    const Scalar w_link4_z = qd(0) * c_jC;
+    const Scalar ww_link3_yz_neg = qd(2) * w_link4_z;
+    const Scalar wd_link3_x_neg = qdd(0) * s_jC + ww_link3_yz_neg;
+    const Scalar ww_link3_xz_neg = qd(2) * w_link3_x_neg;
+    const Scalar wd_link4_z = qdd(0) * c_jC - ww_link3_xz_neg;
     const Scalar a_link3_x_link2_neg = qdd(0) + a_link2_x_neg;
     const Scalar a_link3_z_link2_neg = ww_link1_zz - a_link2_z;
-    const Scalar a_link3_y = gravity(2)*c_jC + s_jC*a_link3_x_link2_neg;
+    const Scalar a_link3_y = gravity(2) * c_jC + s_jC * a_link3_x_link2_neg;
     // -- body force, link link3
-    const Scalar t10 = qd(2)*qd(2);
-    const Scalar ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const Scalar U_link3_xx_neg = w_link4_z*w_link4_z + t10;
+    const Scalar t10 = qd(2) * qd(2);
+    const Scalar ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const Scalar U_link3_xx_neg = w_link4_z * w_link4_z + t10;
     const Scalar U_link3_xy_neg = qdd(2) - ww_link3_xy;
     const Scalar U_link3_yx = qdd(2) + ww_link3_xy;
-    const Scalar U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t10;
+    const Scalar U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t10;
     const Scalar U_link3_zx_neg = ww_link3_xz_neg - wd_link4_z;
     const Scalar U_link3_zy_neg = ww_link3_yz_neg + wd_link3_x_neg;
     // -- forward pass, link link4
-    const Scalar a_link4_x_neg = c_jC*a_link3_x_link2_neg - gravity(2)*s_jC + (U_link3_xx_neg - q(3)*U_link3_xy_neg) - Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3)*U_link3_zy_neg) - Scalar(2.0)*(qd(3)*w_link3_x_neg);
-    const Scalar a_link4_z = qdd(3) - (a_link3_y + (U_link3_yx + q(3)*U_link3_yy_neg));
+    const Scalar a_link4_x_neg = c_jC * a_link3_x_link2_neg - gravity(2) * s_jC
+        + (U_link3_xx_neg - q(3) * U_link3_xy_neg) - Scalar(2.0) * (qd(2) * qd(3));
+    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3) * U_link3_zy_neg)
+        - Scalar(2.0) * (qd(3) * w_link3_x_neg);
+    const Scalar a_link4_z = qdd(3) - (a_link3_y + (U_link3_yx + q(3) * U_link3_yy_neg));
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar w_link5_x_neg = w_link3_x_neg*c_jE - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + w_link3_x_neg*s_jE;
+    const Scalar w_link5_x_neg = w_link3_x_neg * c_jE - qd(2) * s_jE;
+    const Scalar w_link5_y = qd(2) * c_jE + w_link3_x_neg * s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = qdd(2)*c_jE + wd_link3_x_neg*s_jE + qd(4)*w_link5_x_neg;
+    const Scalar wd_link5_y = qdd(2) * c_jE + wd_link3_x_neg * s_jE + qd(4) * w_link5_x_neg;
     const Scalar wd_link5_z = qdd(4) + wd_link4_z;
-    const Scalar a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) - s_jE*(U_link3_xy_neg - a_link4_x_neg);
+    const Scalar a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        - s_jE * (U_link3_xy_neg - a_link4_x_neg);
     // -- body force, link link5
-    const Scalar t21 = w_link5_x_neg*w_link5_y;
-    const Scalar ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const Scalar n_link5_x_neg = f_ext(30) - (Scalar(0.33208)*(wd_link3_x_neg*c_jE - qdd(2)*s_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
-    const Scalar n_link5_y_neg = f_ext(31) - (Scalar(0.66666)*ww_link5_xz_neg + Scalar(0.5)*(U_link3_yy_neg - a_link4_z));
-    const Scalar n_link5_z_neg = f_ext(32) - (Scalar(0.33458)*wd_link5_z - Scalar(0.33208)*t21 + Scalar(0.5)*a_link5_y);
+    const Scalar t21 = w_link5_x_neg * w_link5_y;
+    const Scalar ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const Scalar n_link5_x_neg = f_ext(30)
+        - (Scalar(0.33208) * (wd_link3_x_neg * c_jE - qdd(2) * s_jE - qd(4) * w_link5_y)
+            + Scalar(0.33458) * (w_link5_y * w_link5_z));
+    const Scalar n_link5_y_neg = f_ext(31)
+        - (Scalar(0.66666) * ww_link5_xz_neg + Scalar(0.5) * (U_link3_yy_neg - a_link4_z));
+    const Scalar n_link5_z_neg = f_ext(32)
+        - (Scalar(0.33458) * wd_link5_z - Scalar(0.33208) * t21 + Scalar(0.5) * a_link5_y);
     tau(4) = -n_link5_z_neg;
-    const Scalar f_link5_x_neg = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
-    const Scalar f_link5_y_neg = f_ext(34) - Scalar(0.5)*(wd_link5_z - t21);
+    const Scalar f_link5_x_neg = f_ext(33)
+        + Scalar(0.5) * (w_link5_y * w_link5_y + w_link5_z * w_link5_z);
+    const Scalar f_link5_y_neg = f_ext(34) - Scalar(0.5) * (wd_link5_z - t21);
     // -- backward pass, link link5
-    const Scalar f_link5_x_link4_neg = c_jE*f_link5_x_neg - s_jE*f_link5_y_neg;
-    const Scalar f_link5_y_link4_neg = s_jE*f_link5_x_neg + c_jE*f_link5_y_neg;
-    const Scalar f_link4_x_neg = f_ext(27) + (Scalar(2.0)*a_link4_x_neg - Scalar(1.5)*U_link3_xy_neg) + f_link5_x_link4_neg;
-    const Scalar f_link4_y_neg = f_ext(28) + (Scalar(2.0)*a_link4_y_neg - Scalar(1.5)*U_link3_zy_neg) + f_link5_y_link4_neg;
-    const Scalar f_link4_z_neg = f_ext(29) - (Scalar(2.0)*a_link4_z - Scalar(1.5)*U_link3_yy_neg) + (f_ext(35) + Scalar(0.5)*(wd_link5_y + ww_link5_xz_neg));
+    const Scalar f_link5_x_link4_neg = c_jE * f_link5_x_neg - s_jE * f_link5_y_neg;
+    const Scalar f_link5_y_link4_neg = s_jE * f_link5_x_neg + c_jE * f_link5_y_neg;
+    const Scalar f_link4_x_neg = f_ext(27)
+        + (Scalar(2.0) * a_link4_x_neg - Scalar(1.5) * U_link3_xy_neg) + f_link5_x_link4_neg;
+    const Scalar f_link4_y_neg = f_ext(28)
+        + (Scalar(2.0) * a_link4_y_neg - Scalar(1.5) * U_link3_zy_neg) + f_link5_y_link4_neg;
+    const Scalar f_link4_z_neg = f_ext(29)
+        - (Scalar(2.0) * a_link4_z - Scalar(1.5) * U_link3_yy_neg)
+        + (f_ext(35) + Scalar(0.5) * (wd_link5_y + ww_link5_xz_neg));
     tau(3) = -f_link4_z_neg;
     // -- backward pass, link link4
-    tau(2) = -(f_ext(20) - (Scalar(2.0037399999999996)*qdd(2) - Scalar(1.3345799999999997)*ww_link3_xy + Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*a_link4_x_neg + (f_link5_x_link4_neg + (s_jE*n_link5_x_neg + c_jE*n_link5_y_neg)) - (f_link4_z_neg - q(3)*f_link4_x_neg)));
+    tau(2) = -(f_ext(20)
+        - (Scalar(2.0037399999999996) * qdd(2) - Scalar(1.3345799999999997) * ww_link3_xy
+            + Scalar(0.5) * a_link3_y)
+        + (f_ext(25) + Scalar(1.5) * a_link4_x_neg
+            + (f_link5_x_link4_neg + (s_jE * n_link5_x_neg + c_jE * n_link5_y_neg))
+            - (f_link4_z_neg - q(3) * f_link4_x_neg)));
     // -- backward pass, link link3
-    const Scalar f_link3_x_link2_neg = c_jC*(f_ext(21) + Scalar(0.5)*U_link3_xx_neg + f_link4_x_neg) - s_jC*(f_ext(22) - Scalar(0.5)*U_link3_yx - f_link4_z_neg);
-    const Scalar t34 = s_jC*(f_ext(18) + (Scalar(1.3345799999999997)*wd_link3_x_neg + Scalar(2.0037399999999996)*ww_link3_yz_neg) + (f_ext(24) - Scalar(1.5)*a_link4_y_neg - (f_link5_y_link4_neg - (c_jE*n_link5_x_neg - s_jE*n_link5_y_neg)) - q(3)*f_link4_y_neg));
-    const Scalar n_link3_y_link2_neg = f_link3_x_link2_neg + (t34 + c_jC*(f_ext(19) - (Scalar(0.66916)*ww_link3_xz_neg + Scalar(0.5)*a_link3_z_link2_neg) - (f_link4_y_neg + (f_ext(26) + n_link5_z_neg))));
-    const Scalar f_link2_z_neg = f_ext(17) - (Scalar(2.0)*a_link2_z - Scalar(1.5)*ww_link1_zz) + (f_ext(23) + Scalar(0.5)*U_link3_zx_neg + f_link4_y_neg);
+    const Scalar f_link3_x_link2_neg = c_jC
+            * (f_ext(21) + Scalar(0.5) * U_link3_xx_neg + f_link4_x_neg)
+        - s_jC * (f_ext(22) - Scalar(0.5) * U_link3_yx - f_link4_z_neg);
+    const Scalar t34 = s_jC
+        * (f_ext(18)
+            + (Scalar(1.3345799999999997) * wd_link3_x_neg
+                + Scalar(2.0037399999999996) * ww_link3_yz_neg)
+            + (f_ext(24) - Scalar(1.5) * a_link4_y_neg
+                - (f_link5_y_link4_neg - (c_jE * n_link5_x_neg - s_jE * n_link5_y_neg))
+                - q(3) * f_link4_y_neg));
+    const Scalar n_link3_y_link2_neg = f_link3_x_link2_neg
+        + (t34
+            + c_jC
+                * (f_ext(19)
+                    - (Scalar(0.66916) * ww_link3_xz_neg + Scalar(0.5) * a_link3_z_link2_neg)
+                    - (f_link4_y_neg + (f_ext(26) + n_link5_z_neg))));
+    const Scalar f_link2_z_neg = f_ext(17) - (Scalar(2.0) * a_link2_z - Scalar(1.5) * ww_link1_zz)
+        + (f_ext(23) + Scalar(0.5) * U_link3_zx_neg + f_link4_y_neg);
     tau(1) = -f_link2_z_neg;
     // -- backward pass, link link2
-    const Scalar t37 = f_ext(13) + Scalar(1.5)*a_link2_x_neg + n_link3_y_link2_neg - (p.ll*f_link2_z_neg - q(1)*(f_ext(15) + (Scalar(2.0)*a_link2_x_neg + Scalar(1.5)*qdd(0)) + f_link3_x_link2_neg));
-    tau(0) = -(f_ext(8) - (Scalar(2.00624)*qdd(0) - Scalar(0.5)*(p.m1*a_link1_y_neg)) - t37);
+    const Scalar t37 = f_ext(13) + Scalar(1.5) * a_link2_x_neg + n_link3_y_link2_neg
+        - (p.ll * f_link2_z_neg
+            - q(1)
+                * (f_ext(15) + (Scalar(2.0) * a_link2_x_neg + Scalar(1.5) * qdd(0))
+                    + f_link3_x_link2_neg));
+    tau(0) = -(f_ext(8) - (Scalar(2.00624) * qdd(0) - Scalar(0.5) * (p.m1 * a_link1_y_neg)) - t37);
 }
 
-// Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs, 3 sqrt; and 2 negations).
+// Forward dynamics with external forces: 383 operations (200 mul, 174 add, 3 div, 3 sin+cos pairs,
+//   3 sqrt; and 2 negations).
 template <typename Scalar>
-int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd, const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity, const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd)
+int forward_dynamics_fext(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 1>& qdd)
 {
     using std::cos;
     using std::sin;
@@ -1201,126 +1466,194 @@ int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Mat
     const Scalar c_jA = trig_c[0];
     const Scalar s_jA = trig_s[0];
     // -- forward pass, link link1
-    const Scalar a_link1_y_neg = gravity(1)*c_jA - gravity(0)*s_jA;
+    const Scalar a_link1_y_neg = gravity(1) * c_jA - gravity(0) * s_jA;
     // -- body force, link link1
-    const Scalar ww_link1_zz = qd(0)*qd(0);
+    const Scalar ww_link1_zz = qd(0) * qd(0);
     // -- forward pass, link link2
-    const Scalar a_link2_y_link1_neg = a_link1_y_neg + q(1)*ww_link1_zz;
-    const Scalar a_link2_x_neg = gravity(0)*c_jA + gravity(1)*s_jA + p.ll*ww_link1_zz + Scalar(2.0)*(qd(0)*qd(1));
+    const Scalar a_link2_y_link1_neg = a_link1_y_neg + q(1) * ww_link1_zz;
+    const Scalar a_link2_x_neg = gravity(0) * c_jA + gravity(1) * s_jA + p.ll * ww_link1_zz
+        + Scalar(2.0) * (qd(0) * qd(1));
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- forward pass, link link3
-    const Scalar w_link3_x_neg = qd(0)*s_jC;
-    const Scalar w_link4_z = qd(0)*c_jC;
-    const Scalar wd_link3_x_neg = qd(2)*w_link4_z;
-    const Scalar wd_link3_y = qd(2)*w_link3_x_neg;
+    const Scalar w_link3_x_neg = qd(0) * s_jC;
+    const Scalar w_link4_z = qd(0) * c_jC;
+    const Scalar wd_link3_x_neg = qd(2) * w_link4_z;
+    const Scalar wd_link3_y = qd(2) * w_link3_x_neg;
     const Scalar a_link3_z_link2_neg = ww_link1_zz + a_link2_y_link1_neg;
-    const Scalar a_link3_y = gravity(2)*c_jC + a_link2_x_neg*s_jC;
+    const Scalar a_link3_y = gravity(2) * c_jC + a_link2_x_neg * s_jC;
     // -- body force, link link3
-    const Scalar t8 = qd(2)*qd(2);
-    const Scalar ww_link3_xy = w_link3_x_neg*w_link4_z;
-    const Scalar U_link3_xx_neg = w_link4_z*w_link4_z + t8;
-    const Scalar U_link3_yy_neg = w_link3_x_neg*w_link3_x_neg + t8;
+    const Scalar t8 = qd(2) * qd(2);
+    const Scalar ww_link3_xy = w_link3_x_neg * w_link4_z;
+    const Scalar U_link3_xx_neg = w_link4_z * w_link4_z + t8;
+    const Scalar U_link3_yy_neg = w_link3_x_neg * w_link3_x_neg + t8;
     const Scalar U_link3_zx_neg = wd_link3_y + wd_link3_y;
     const Scalar U_link3_zy_neg = wd_link3_x_neg + wd_link3_x_neg;
     // -- forward pass, link link4
-    const Scalar a_link4_y_link3 = a_link3_y + (ww_link3_xy + q(3)*U_link3_yy_neg);
-    const Scalar a_link4_x_neg = a_link2_x_neg*c_jC - gravity(2)*s_jC + (U_link3_xx_neg + q(3)*ww_link3_xy) - Scalar(2.0)*(qd(2)*qd(3));
-    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3)*U_link3_zy_neg) - Scalar(2.0)*(qd(3)*w_link3_x_neg);
+    const Scalar a_link4_y_link3 = a_link3_y + (ww_link3_xy + q(3) * U_link3_yy_neg);
+    const Scalar a_link4_x_neg = a_link2_x_neg * c_jC - gravity(2) * s_jC
+        + (U_link3_xx_neg + q(3) * ww_link3_xy) - Scalar(2.0) * (qd(2) * qd(3));
+    const Scalar a_link4_y_neg = a_link3_z_link2_neg + (U_link3_zx_neg - q(3) * U_link3_zy_neg)
+        - Scalar(2.0) * (qd(3) * w_link3_x_neg);
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- forward pass, link link5
-    const Scalar w_link5_x_neg = w_link3_x_neg*c_jE - qd(2)*s_jE;
-    const Scalar w_link5_y = qd(2)*c_jE + w_link3_x_neg*s_jE;
+    const Scalar w_link5_x_neg = w_link3_x_neg * c_jE - qd(2) * s_jE;
+    const Scalar w_link5_y = qd(2) * c_jE + w_link3_x_neg * s_jE;
     const Scalar w_link5_z = qd(4) + w_link4_z;
-    const Scalar wd_link5_y = wd_link3_x_neg*s_jE + qd(4)*w_link5_x_neg;
-    const Scalar a_link5_y = c_jE*(U_link3_zy_neg - a_link4_y_neg) + s_jE*(ww_link3_xy + a_link4_x_neg);
+    const Scalar wd_link5_y = wd_link3_x_neg * s_jE + qd(4) * w_link5_x_neg;
+    const Scalar a_link5_y = c_jE * (U_link3_zy_neg - a_link4_y_neg)
+        + s_jE * (ww_link3_xy + a_link4_x_neg);
     // -- body force, link link5
-    const Scalar t18 = w_link5_x_neg*w_link5_y;
-    const Scalar ww_link5_xz_neg = w_link5_x_neg*w_link5_z;
-    const Scalar n_link5_x_neg = f_ext(30) - (Scalar(0.33208)*(wd_link3_x_neg*c_jE - qd(4)*w_link5_y) + Scalar(0.33458)*(w_link5_y*w_link5_z));
-    const Scalar n_link5_y_neg = f_ext(31) - (Scalar(0.66666)*ww_link5_xz_neg + Scalar(0.5)*(U_link3_yy_neg + a_link4_y_link3));
-    const Scalar n_link5_z_neg = f_ext(32) + (Scalar(0.33458)*wd_link3_y + Scalar(0.33208)*t18 - Scalar(0.5)*a_link5_y);
-    const Scalar f_link5_x_neg = f_ext(33) + Scalar(0.5)*(w_link5_y*w_link5_y + w_link5_z*w_link5_z);
-    const Scalar f_link5_y_neg = f_ext(34) + Scalar(0.5)*(wd_link3_y + t18);
+    const Scalar t18 = w_link5_x_neg * w_link5_y;
+    const Scalar ww_link5_xz_neg = w_link5_x_neg * w_link5_z;
+    const Scalar n_link5_x_neg = f_ext(30)
+        - (Scalar(0.33208) * (wd_link3_x_neg * c_jE - qd(4) * w_link5_y)
+            + Scalar(0.33458) * (w_link5_y * w_link5_z));
+    const Scalar n_link5_y_neg = f_ext(31)
+        - (Scalar(0.66666) * ww_link5_xz_neg + Scalar(0.5) * (U_link3_yy_neg + a_link4_y_link3));
+    const Scalar n_link5_z_neg = f_ext(32)
+        + (Scalar(0.33458) * wd_link3_y + Scalar(0.33208) * t18 - Scalar(0.5) * a_link5_y);
+    const Scalar f_link5_x_neg = f_ext(33)
+        + Scalar(0.5) * (w_link5_y * w_link5_y + w_link5_z * w_link5_z);
+    const Scalar f_link5_y_neg = f_ext(34) + Scalar(0.5) * (wd_link3_y + t18);
     // -- backward pass, link link5
-    const Scalar f_link5_x_link4_neg = c_jE*f_link5_x_neg - s_jE*f_link5_y_neg;
-    const Scalar f_link5_y_link4_neg = s_jE*f_link5_x_neg + c_jE*f_link5_y_neg;
-    const Scalar f_link4_x_neg = f_ext(27) + (Scalar(2.0)*a_link4_x_neg + Scalar(1.5)*ww_link3_xy) + f_link5_x_link4_neg;
-    const Scalar f_link4_y_neg = f_ext(28) + (Scalar(2.0)*a_link4_y_neg - Scalar(1.5)*U_link3_zy_neg) + f_link5_y_link4_neg;
-    const Scalar f_link4_z_neg = f_ext(29) + (Scalar(2.0)*a_link4_y_link3 + Scalar(1.5)*U_link3_yy_neg) + (f_ext(35) + Scalar(0.5)*(wd_link5_y + ww_link5_xz_neg));
+    const Scalar f_link5_x_link4_neg = c_jE * f_link5_x_neg - s_jE * f_link5_y_neg;
+    const Scalar f_link5_y_link4_neg = s_jE * f_link5_x_neg + c_jE * f_link5_y_neg;
+    const Scalar f_link4_x_neg = f_ext(27)
+        + (Scalar(2.0) * a_link4_x_neg + Scalar(1.5) * ww_link3_xy) + f_link5_x_link4_neg;
+    const Scalar f_link4_y_neg = f_ext(28)
+        + (Scalar(2.0) * a_link4_y_neg - Scalar(1.5) * U_link3_zy_neg) + f_link5_y_link4_neg;
+    const Scalar f_link4_z_neg = f_ext(29)
+        + (Scalar(2.0) * a_link4_y_link3 + Scalar(1.5) * U_link3_yy_neg)
+        + (f_ext(35) + Scalar(0.5) * (wd_link5_y + ww_link5_xz_neg));
     // -- backward pass, link link3
-    const Scalar f_link3_x_link2_neg = c_jC*(f_ext(21) + Scalar(0.5)*U_link3_xx_neg + f_link4_x_neg) - s_jC*(f_ext(22) - Scalar(0.5)*ww_link3_xy - f_link4_z_neg);
-    const Scalar t31 = s_jC*(f_ext(18) + Scalar(3.3383199999999995)*wd_link3_x_neg + (f_ext(24) - Scalar(1.5)*a_link4_y_neg - (f_link5_y_link4_neg - (c_jE*n_link5_x_neg - s_jE*n_link5_y_neg)) - q(3)*f_link4_y_neg));
-    const Scalar n_link3_y_link2_neg = f_link3_x_link2_neg + (t31 + c_jC*(f_ext(19) - (Scalar(0.66916)*wd_link3_y + Scalar(0.5)*a_link3_z_link2_neg) - (f_link4_y_neg + (f_ext(26) + n_link5_z_neg))));
-    const Scalar f_link2_z_neg = f_ext(17) + (Scalar(2.0)*a_link2_y_link1_neg + Scalar(1.5)*ww_link1_zz) + (f_ext(23) + Scalar(0.5)*U_link3_zx_neg + f_link4_y_neg);
+    const Scalar f_link3_x_link2_neg = c_jC
+            * (f_ext(21) + Scalar(0.5) * U_link3_xx_neg + f_link4_x_neg)
+        - s_jC * (f_ext(22) - Scalar(0.5) * ww_link3_xy - f_link4_z_neg);
+    const Scalar t31 = s_jC
+        * (f_ext(18) + Scalar(3.3383199999999995) * wd_link3_x_neg
+            + (f_ext(24) - Scalar(1.5) * a_link4_y_neg
+                - (f_link5_y_link4_neg - (c_jE * n_link5_x_neg - s_jE * n_link5_y_neg))
+                - q(3) * f_link4_y_neg));
+    const Scalar n_link3_y_link2_neg = f_link3_x_link2_neg
+        + (t31
+            + c_jC
+                * (f_ext(19) - (Scalar(0.66916) * wd_link3_y + Scalar(0.5) * a_link3_z_link2_neg)
+                    - (f_link4_y_neg + (f_ext(26) + n_link5_z_neg))));
+    const Scalar f_link2_z_neg = f_ext(17)
+        + (Scalar(2.0) * a_link2_y_link1_neg + Scalar(1.5) * ww_link1_zz)
+        + (f_ext(23) + Scalar(0.5) * U_link3_zx_neg + f_link4_y_neg);
     // -- backward pass, link link2
-    const Scalar n_link1_z_neg = f_ext(8) + Scalar(0.5)*(p.m1*a_link1_y_neg) - (f_ext(13) + Scalar(1.5)*a_link2_x_neg + n_link3_y_link2_neg - (p.ll*f_link2_z_neg - q(1)*(f_ext(15) + Scalar(2.0)*a_link2_x_neg + f_link3_x_link2_neg)));
+    const Scalar n_link1_z_neg = f_ext(8) + Scalar(0.5) * (p.m1 * a_link1_y_neg)
+        - (f_ext(13) + Scalar(1.5) * a_link2_x_neg + n_link3_y_link2_neg
+            - (p.ll * f_link2_z_neg
+                - q(1) * (f_ext(15) + Scalar(2.0) * a_link2_x_neg + f_link3_x_link2_neg)));
     // -- composite inertia, link link5
-    const Scalar ci_link5_t35 = c_jE*c_jE;
-    const Scalar Ic_link4_h_x = Scalar(0.5)*c_jE;
-    const Scalar Ic_link4_h_y = Scalar(0.5)*s_jE;
+    const Scalar ci_link5_t35 = c_jE * c_jE;
+    const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
+    const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
     const Scalar ci_link5_t38 = -Ic_link4_h_x;
     // -- composite inertia, link link4
-    const Scalar ci_link4_t39 = Scalar(2.0)*q(3);
-    const Scalar ci_link4_t40 = q(3)*q(3);
-    const Scalar ci_link4_t41 = Scalar(1.5)*q(3);
+    const Scalar ci_link4_t39 = Scalar(2.0) * q(3);
+    const Scalar ci_link4_t40 = q(3) * q(3);
+    const Scalar ci_link4_t41 = Scalar(1.5) * q(3);
     const Scalar ci_link4_t42 = ci_link4_t40 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t41);
-    const Scalar ci_link4_t43 = Scalar(2.0)*ci_link4_t42;
+    const Scalar ci_link4_t43 = Scalar(2.0) * ci_link4_t42;
     const Scalar ci_link4_t44 = ci_link4_t39 + Scalar(1.5);
-    const Scalar ci_link4_t45 = q(3)*c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (ci_link4_t44 + Scalar(0.5)*ci_link4_t45);
-    const Scalar ci_link4_t47 = s_jE + q(3)*s_jE;
+    const Scalar ci_link4_t45 = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (ci_link4_t44 + Scalar(0.5) * ci_link4_t45);
+    const Scalar ci_link4_t47 = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar ci_link3_t49 = s_jC*(Scalar(1.3345799999999997) - (Scalar(0.33208)*ci_link5_t35 + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t43 - Scalar(2.0)))))) + c_jC*Ic_link3_xy;
-    const Scalar ci_link3_t50 = s_jC*Ic_link3_xy + c_jC*(Scalar(0.33458) - (ci_link4_t41 + (ci_link4_t41 + Scalar(2.0)*(ci_link4_t40 - ci_link4_t42))));
-    const Scalar Ic_link2_h_x = c_jC*Ic_link3_h_x - s_jC*(-ci_link4_t39 - Scalar(1.5));
+    const Scalar ci_link3_t49 = s_jC
+            * (Scalar(1.3345799999999997)
+                - (Scalar(0.33208) * ci_link5_t35
+                    + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t43 - Scalar(2.0))))))
+        + c_jC * Ic_link3_xy;
+    const Scalar ci_link3_t50 = s_jC * Ic_link3_xy
+        + c_jC
+            * (Scalar(0.33458)
+                - (ci_link4_t41 + (ci_link4_t41 + Scalar(2.0) * (ci_link4_t40 - ci_link4_t42))));
+    const Scalar Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t39 - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar Ic_link1_zz = s_jC*ci_link3_t49 + c_jC*ci_link3_t50 + (s_jE + Scalar(2.0)) + (Scalar(4.0)*(p.ll*p.ll + q(1)*q(1)) + Scalar(2.0)*(p.ll*Ic_link2_h_x + q(1)*(Ic_link4_h_y + Scalar(3.5)))) + Scalar(2.00624);
+    const Scalar Ic_link1_zz = s_jC * ci_link3_t49 + c_jC * ci_link3_t50 + (s_jE + Scalar(2.0))
+        + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
+            + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
+        + Scalar(2.00624);
     // -- joint-space inertia, link link3
-    const Scalar t53 = s_jC*Ic_link3_h_x - c_jC*ci_link4_t44;
-    const Scalar jsi_link3_t54 = s_jC*(Scalar(0.33208)*(c_jE*s_jE) + Ic_link4_h_y) - Scalar(0.5)*(c_jC*ci_link4_t47) + t53 + q(1)*t53;
+    const Scalar t53 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t44;
+    const Scalar jsi_link3_t54 = s_jC * (Scalar(0.33208) * (c_jE * s_jE) + Ic_link4_h_y)
+        - Scalar(0.5) * (c_jC * ci_link4_t47) + t53 + q(1) * t53;
     // -- joint-space inertia, link link4
     const Scalar jsi_link4_t55 = ci_link5_t38 - Scalar(2.0);
-    const Scalar jsi_link4_t56 = c_jC*s_jE;
-    const Scalar jsi_link4_t57 = Scalar(2.0)*s_jC + Scalar(0.5)*(s_jC*s_jE) + Scalar(2.0)*(q(1)*s_jC);
+    const Scalar jsi_link4_t56 = c_jC * s_jE;
+    const Scalar jsi_link4_t57 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
+        + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t58 = Scalar(0.5)*jsi_link4_t56 + (Scalar(0.5)*(s_jC*(c_jE + ci_link4_t45)) - c_jC*(ci_link5_t38 - Scalar(0.33458))) + Scalar(0.5)*(p.ll*c_jE + q(1)*jsi_link4_t56);
+    const Scalar jsi_link5_t58 = Scalar(0.5) * jsi_link4_t56
+        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t45)) - c_jC * (ci_link5_t38 - Scalar(0.33458)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t56);
     // -- L^T L factorisation
-    const Scalar t59 = Scalar(2.0037399999999996) - (Scalar(0.33208)*(s_jE*s_jE) - ci_link4_t43) - Scalar(0.7472054516109748)*(ci_link4_t47*ci_link4_t47) - Scalar(0.4999999999999999)*(jsi_link4_t55*jsi_link4_t55);
+    const Scalar t59 = Scalar(2.0037399999999996) - (Scalar(0.33208) * (s_jE * s_jE) - ci_link4_t43)
+        - Scalar(0.7472054516109748) * (ci_link4_t47 * ci_link4_t47)
+        - Scalar(0.4999999999999999) * (jsi_link4_t55 * jsi_link4_t55);
     pivot[2] = t59;
     const Scalar t60 = sqrt(t59);
-    const Scalar LTLf_t61 = Scalar(1.0)/t60;
-    const Scalar LTLf_t62 = (jsi_link3_t54 + Scalar(1.4944109032219497)*(ci_link4_t47*jsi_link5_t58) + Scalar(0.4999999999999999)*(jsi_link4_t55*jsi_link4_t57))*LTLf_t61;
-    const Scalar LTLf_t63 = c_jE*ci_link4_t47*LTLf_t61;
-    const Scalar t64 = Scalar(4.0) - Scalar(0.7472054516109748)*ci_link5_t35 - Scalar(0.5583159869171609)*(LTLf_t63*LTLf_t63);
+    const Scalar LTLf_t61 = Scalar(1.0) / t60;
+    const Scalar LTLf_t62 = (jsi_link3_t54
+                                + Scalar(1.4944109032219497) * (ci_link4_t47 * jsi_link5_t58)
+                                + Scalar(0.4999999999999999) * (jsi_link4_t55 * jsi_link4_t57))
+        * LTLf_t61;
+    const Scalar LTLf_t63 = c_jE * ci_link4_t47 * LTLf_t61;
+    const Scalar t64 = Scalar(4.0) - Scalar(0.7472054516109748) * ci_link5_t35
+        - Scalar(0.5583159869171609) * (LTLf_t63 * LTLf_t63);
     pivot[3] = t64;
     const Scalar t65 = sqrt(t64);
-    const Scalar LTLf_t66 = Scalar(1.0)/t65;
-    const Scalar LTLf_t67 = (Ic_link2_h_x + Scalar(4.0)*p.ll - Scalar(1.4944109032219497)*(c_jE*jsi_link5_t58) - Scalar(0.7472054516109748)*(LTLf_t62*LTLf_t63))*LTLf_t66;
-    const Scalar t68 = Ic_link1_zz - Scalar(2.9888218064438994)*(jsi_link5_t58*jsi_link5_t58) - Scalar(0.4999999999999999)*(jsi_link4_t57*jsi_link4_t57) - LTLf_t62*LTLf_t62 - LTLf_t67*LTLf_t67;
+    const Scalar LTLf_t66 = Scalar(1.0) / t65;
+    const Scalar LTLf_t67 = (Ic_link2_h_x + Scalar(4.0) * p.ll
+                                - Scalar(1.4944109032219497) * (c_jE * jsi_link5_t58)
+                                - Scalar(0.7472054516109748) * (LTLf_t62 * LTLf_t63))
+        * LTLf_t66;
+    const Scalar t68 = Ic_link1_zz - Scalar(2.9888218064438994) * (jsi_link5_t58 * jsi_link5_t58)
+        - Scalar(0.4999999999999999) * (jsi_link4_t57 * jsi_link4_t57) - LTLf_t62 * LTLf_t62
+        - LTLf_t67 * LTLf_t67;
     pivot[4] = t68;
     const Scalar t69 = sqrt(t68);
-    const Scalar LTLf_t70 = Scalar(1.0)/t69;
+    const Scalar LTLf_t70 = Scalar(1.0) / t69;
     // -- outputs
-    const Scalar t71_2 = tau(2) + (f_ext(20) + (Scalar(1.3345799999999997)*ww_link3_xy - Scalar(0.5)*a_link3_y) + (f_ext(25) + Scalar(1.5)*a_link4_x_neg + (f_link5_x_link4_neg + (s_jE*n_link5_x_neg + c_jE*n_link5_y_neg)) - (f_link4_z_neg - q(3)*f_link4_x_neg)));
+    const Scalar t71_2 = tau(2)
+        + (f_ext(20) + (Scalar(1.3345799999999997) * ww_link3_xy - Scalar(0.5) * a_link3_y)
+            + (f_ext(25) + Scalar(1.5) * a_link4_x_neg
+                + (f_link5_x_link4_neg + (s_jE * n_link5_x_neg + c_jE * n_link5_y_neg))
+                - (f_link4_z_neg - q(3) * f_link4_x_neg)));
     const Scalar t72_2 = tau(3) + f_link4_z_neg;
     const Scalar t73_2 = tau(4) + n_link5_z_neg;
     // -- L^T L solve
-    const Scalar t74 = LTLf_t61*(t71_2 + Scalar(1.4944109032219497)*(ci_link4_t47*t73_2) - Scalar(0.4999999999999999)*(jsi_link4_t55*t72_2));
-    const Scalar t75 = LTLf_t66*(tau(1) + f_link2_z_neg - Scalar(1.4944109032219497)*(c_jE*t73_2) - Scalar(0.7472054516109748)*(LTLf_t63*t74));
-    const Scalar t76 = LTLf_t70*(tau(0) + n_link1_z_neg - Scalar(2.9888218064438994)*(jsi_link5_t58*t73_2) + Scalar(0.4999999999999999)*(jsi_link4_t57*t72_2) - LTLf_t62*t74 - LTLf_t67*t75);
-    const Scalar t77 = LTLf_t70*t76;
+    const Scalar t74 = LTLf_t61
+        * (t71_2 + Scalar(1.4944109032219497) * (ci_link4_t47 * t73_2)
+            - Scalar(0.4999999999999999) * (jsi_link4_t55 * t72_2));
+    const Scalar t75 = LTLf_t66
+        * (tau(1) + f_link2_z_neg - Scalar(1.4944109032219497) * (c_jE * t73_2)
+            - Scalar(0.7472054516109748) * (LTLf_t63 * t74));
+    const Scalar t76 = LTLf_t70
+        * (tau(0) + n_link1_z_neg - Scalar(2.9888218064438994) * (jsi_link5_t58 * t73_2)
+            + Scalar(0.4999999999999999) * (jsi_link4_t57 * t72_2) - LTLf_t62 * t74
+            - LTLf_t67 * t75);
+    const Scalar t77 = LTLf_t70 * t76;
     qdd(0) = t77;
-    const Scalar t78 = LTLf_t66*(t75 - LTLf_t67*t77);
+    const Scalar t78 = LTLf_t66 * (t75 - LTLf_t67 * t77);
     qdd(1) = t78;
-    const Scalar t79 = LTLf_t61*(t74 - LTLf_t62*t77 - Scalar(0.7472054516109748)*(LTLf_t63*t78));
+    const Scalar t79 = LTLf_t61
+        * (t74 - LTLf_t62 * t77 - Scalar(0.7472054516109748) * (LTLf_t63 * t78));
     qdd(2) = t79;
-    qdd(3) = Scalar(0.4999999999999999)*(t72_2 + jsi_link4_t57*t77 - jsi_link4_t55*t79);
-    qdd(4) = Scalar(1.728820929548199)*(Scalar(1.728820929548199)*(t73_2 - jsi_link5_t58*t77) - Scalar(0.8644104647740996)*(c_jE*t78) + Scalar(0.8644104647740996)*(ci_link4_t47*t79));
+    qdd(3) = Scalar(0.4999999999999999) * (t72_2 + jsi_link4_t57 * t77 - jsi_link4_t55 * t79);
+    qdd(4) = Scalar(1.728820929548199)
+        * (Scalar(1.728820929548199) * (t73_2 - jsi_link5_t58 * t77)
+            - Scalar(0.8644104647740996) * (c_jE * t78)
+            + Scalar(0.8644104647740996) * (ci_link4_t47 * t79));
     // -- outputs
     pivot[0] = Scalar(0.33458);
     pivot[1] = Scalar(2.0);
@@ -1333,9 +1666,11 @@ int forward_dynamics_fext(const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Mat
     return 0;
 }
 
-// Transform fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
+// Transform fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1
+//   negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
+void transform_fr_base0_fr_link1(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
     using std::cos;
     using std::sin;
@@ -1369,9 +1704,11 @@ void transform_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// Transform fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1 negations).
+// Transform fr_base0_T_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1
+//   negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
+void transform_fr_base0_fr_link2(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
     using std::cos;
     using std::sin;
@@ -1390,8 +1727,8 @@ void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     // -- pose in base0, link link1
     T(0, 2) = -s_jA;
     // -- pose in base0, link link2
-    T(0, 3) = p.ll*c_jA - q(1)*s_jA;
-    T(1, 3) = p.ll*s_jA + q(1)*c_jA;
+    T(0, 3) = p.ll * c_jA - q(1) * s_jA;
+    T(1, 3) = p.ll * s_jA + q(1) * c_jA;
     // -- outputs
     T(0, 1) = Scalar(0.0);
     T(1, 1) = Scalar(0.0);
@@ -1405,9 +1742,11 @@ void transform_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// Transform fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6 negations).
+// Transform fr_base0_T_fr_link3: 14 operations (8 mul, 4 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 6
+//   negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
+void transform_fr_base0_fr_link3(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
     using std::cos;
     using std::sin;
@@ -1428,13 +1767,13 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
     T(2, 0) = -s_jC;
-    T(0, 0) = c_jA*c_jC;
-    T(0, 1) = -(c_jA*s_jC);
-    T(1, 0) = s_jA*c_jC;
-    T(1, 1) = -(s_jA*s_jC);
+    T(0, 0) = c_jA * c_jC;
+    T(0, 1) = -(c_jA * s_jC);
+    T(1, 0) = s_jA * c_jC;
+    T(1, 1) = -(s_jA * s_jC);
     T(2, 1) = -c_jC;
-    T(0, 3) = -(s_jA - (p.ll*c_jA - q(1)*s_jA));
-    T(1, 3) = c_jA + (p.ll*s_jA + q(1)*c_jA);
+    T(0, 3) = -(s_jA - (p.ll * c_jA - q(1) * s_jA));
+    T(1, 3) = c_jA + (p.ll * s_jA + q(1) * c_jA);
     // -- outputs
     T(2, 2) = Scalar(0.0);
     T(2, 3) = Scalar(0.0);
@@ -1444,9 +1783,11 @@ void transform_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// Transform fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 4 negations).
+// Transform fr_base0_T_fr_link4: 22 operations (11 mul, 9 add, 0 div, 2 sin+cos pairs, 0 sqrt; and
+//   4 negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
+void transform_fr_base0_fr_link4(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
     using std::cos;
     using std::sin;
@@ -1468,18 +1809,18 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
     T(2, 0) = -s_jC;
-    const Scalar R_link3_xx = c_jA*c_jC;
+    const Scalar R_link3_xx = c_jA * c_jC;
     T(0, 0) = R_link3_xx;
-    const Scalar R_link3_xy_neg = c_jA*s_jC;
+    const Scalar R_link3_xy_neg = c_jA * s_jC;
     T(0, 2) = R_link3_xy_neg;
-    const Scalar R_link3_yx = s_jA*c_jC;
+    const Scalar R_link3_yx = s_jA * c_jC;
     T(1, 0) = R_link3_yx;
-    const Scalar R_link3_yy_neg = s_jA*s_jC;
+    const Scalar R_link3_yy_neg = s_jA * s_jC;
     T(1, 2) = R_link3_yy_neg;
     // -- pose in base0, link link4
-    T(2, 3) = -(s_jC - q(3)*c_jC);
-    T(0, 3) = -(s_jA - (p.ll*c_jA - q(1)*s_jA) - (R_link3_xx + q(3)*R_link3_xy_neg));
-    T(1, 3) = c_jA + (p.ll*s_jA + q(1)*c_jA) + (R_link3_yx + q(3)*R_link3_yy_neg);
+    T(2, 3) = -(s_jC - q(3) * c_jC);
+    T(0, 3) = -(s_jA - (p.ll * c_jA - q(1) * s_jA) - (R_link3_xx + q(3) * R_link3_xy_neg));
+    T(1, 3) = c_jA + (p.ll * s_jA + q(1) * c_jA) + (R_link3_yx + q(3) * R_link3_yy_neg);
     // -- outputs
     T(2, 1) = Scalar(0.0);
     T(3, 0) = Scalar(0.0);
@@ -1488,9 +1829,11 @@ void transform_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// Transform fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 3 negations).
+// Transform fr_base0_T_fr_link5: 40 operations (21 mul, 16 add, 0 div, 3 sin+cos pairs, 0 sqrt; and
+//   3 negations).
 template <typename Scalar>
-void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
+void transform_fr_base0_fr_link5(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
     using std::cos;
     using std::sin;
@@ -1508,25 +1851,27 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(2, 2) = c_jC;
     const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
-    const Scalar R_link3_xx = c_jA*c_jC;
-    const Scalar R_link3_xy_neg = c_jA*s_jC;
+    const Scalar R_link3_xx = c_jA * c_jC;
+    const Scalar R_link3_xy_neg = c_jA * s_jC;
     T(0, 2) = R_link3_xy_neg;
-    const Scalar R_link3_yx = s_jA*c_jC;
-    const Scalar R_link3_yy_neg = s_jA*s_jC;
+    const Scalar R_link3_yx = s_jA * c_jC;
+    const Scalar R_link3_yy_neg = s_jA * s_jC;
     T(1, 2) = R_link3_yy_neg;
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link5
-    T(0, 0) = R_link3_xx*c_jE - s_jA*s_jE;
-    T(0, 1) = -(R_link3_xx*s_jE + s_jA*c_jE);
-    T(1, 0) = R_link3_yx*c_jE + c_jA*s_jE;
-    T(1, 1) = -(R_link3_yx*s_jE - c_jA*c_jE);
-    T(2, 0) = -(s_jC*c_jE);
-    T(2, 1) = s_jC*s_jE;
-    T(0, 3) = R_link3_xy_neg - (s_jA - (p.ll*c_jA - q(1)*s_jA) - (R_link3_xx + q(3)*R_link3_xy_neg));
-    T(1, 3) = R_link3_yy_neg + (c_jA + (p.ll*s_jA + q(1)*c_jA) + (R_link3_yx + q(3)*R_link3_yy_neg));
-    T(2, 3) = c_jC - (s_jC - q(3)*c_jC);
+    T(0, 0) = R_link3_xx * c_jE - s_jA * s_jE;
+    T(0, 1) = -(R_link3_xx * s_jE + s_jA * c_jE);
+    T(1, 0) = R_link3_yx * c_jE + c_jA * s_jE;
+    T(1, 1) = -(R_link3_yx * s_jE - c_jA * c_jE);
+    T(2, 0) = -(s_jC * c_jE);
+    T(2, 1) = s_jC * s_jE;
+    T(0, 3) = R_link3_xy_neg
+        - (s_jA - (p.ll * c_jA - q(1) * s_jA) - (R_link3_xx + q(3) * R_link3_xy_neg));
+    T(1, 3) = R_link3_yy_neg
+        + (c_jA + (p.ll * s_jA + q(1) * c_jA) + (R_link3_yx + q(3) * R_link3_yy_neg));
+    T(2, 3) = c_jC - (s_jC - q(3) * c_jC);
     // -- outputs
     T(3, 0) = Scalar(0.0);
     T(3, 1) = Scalar(0.0);
@@ -1534,9 +1879,11 @@ void transform_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Par
     T(3, 3) = Scalar(1.0);
 }
 
-// Transform fr_base0_T_ee: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4 negations).
+// Transform fr_base0_T_ee: 43 operations (21 mul, 19 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 4
+//   negations).
 template <typename Scalar>
-void transform_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
+void transform_fr_base0_ee(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 4, 4>& T)
 {
     using std::cos;
     using std::sin;
@@ -1554,29 +1901,33 @@ void transform_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Sc
     T(2, 2) = c_jC;
     const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
-    const Scalar R_link3_xx = c_jA*c_jC;
-    const Scalar R_link3_xy_neg = c_jA*s_jC;
+    const Scalar R_link3_xx = c_jA * c_jC;
+    const Scalar R_link3_xy_neg = c_jA * s_jC;
     T(0, 2) = R_link3_xy_neg;
-    const Scalar R_link3_yx = s_jA*c_jC;
-    const Scalar R_link3_yy_neg = s_jA*s_jC;
+    const Scalar R_link3_yx = s_jA * c_jC;
+    const Scalar R_link3_yy_neg = s_jA * s_jC;
     T(1, 2) = R_link3_yy_neg;
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link5
-    const Scalar R_link5_xx = R_link3_xx*c_jE - s_jA*s_jE;
+    const Scalar R_link5_xx = R_link3_xx * c_jE - s_jA * s_jE;
     T(0, 0) = R_link5_xx;
-    T(0, 1) = -(R_link3_xx*s_jE + s_jA*c_jE);
-    const Scalar R_link5_yx = R_link3_yx*c_jE + c_jA*s_jE;
+    T(0, 1) = -(R_link3_xx * s_jE + s_jA * c_jE);
+    const Scalar R_link5_yx = R_link3_yx * c_jE + c_jA * s_jE;
     T(1, 0) = R_link5_yx;
-    T(1, 1) = -(R_link3_yx*s_jE - c_jA*c_jE);
-    const Scalar R_link5_zx_neg = s_jC*c_jE;
+    T(1, 1) = -(R_link3_yx * s_jE - c_jA * c_jE);
+    const Scalar R_link5_zx_neg = s_jC * c_jE;
     T(2, 0) = -R_link5_zx_neg;
-    T(2, 1) = s_jC*s_jE;
+    T(2, 1) = s_jC * s_jE;
     // -- outputs
-    T(0, 3) = R_link5_xx + (R_link3_xy_neg - (s_jA - (p.ll*c_jA - q(1)*s_jA) - (R_link3_xx + q(3)*R_link3_xy_neg)));
-    T(1, 3) = R_link5_yx + (R_link3_yy_neg + (c_jA + (p.ll*s_jA + q(1)*c_jA) + (R_link3_yx + q(3)*R_link3_yy_neg)));
-    T(2, 3) = -(R_link5_zx_neg - (c_jC - (s_jC - q(3)*c_jC)));
+    T(0, 3) = R_link5_xx
+        + (R_link3_xy_neg
+            - (s_jA - (p.ll * c_jA - q(1) * s_jA) - (R_link3_xx + q(3) * R_link3_xy_neg)));
+    T(1, 3) = R_link5_yx
+        + (R_link3_yy_neg
+            + (c_jA + (p.ll * s_jA + q(1) * c_jA) + (R_link3_yx + q(3) * R_link3_yy_neg)));
+    T(2, 3) = -(R_link5_zx_neg - (c_jC - (s_jC - q(3) * c_jC)));
     // -- outputs
     T(3, 0) = Scalar(0.0);
     T(3, 1) = Scalar(0.0);
@@ -1584,9 +1935,11 @@ void transform_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Sc
     T(3, 3) = Scalar(1.0);
 }
 
-// Jacobian fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0 negations).
+// Jacobian fr_base0_J_fr_link1: 0 operations (0 mul, 0 add, 0 div, 0 sin+cos pairs, 0 sqrt; and 0
+//   negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
+void jacobian_fr_base0_fr_link1(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
     using std::cos;
     using std::sin;
@@ -1626,9 +1979,11 @@ void jacobian_fr_base0_fr_link1(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// Jacobian fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2 negations).
+// Jacobian fr_base0_J_fr_link2: 7 operations (4 mul, 2 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 2
+//   negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
+void jacobian_fr_base0_fr_link2(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
     using std::cos;
     using std::sin;
@@ -1645,9 +2000,9 @@ void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     // -- pose in base0, link link1
     J(3, 1) = -s_jA;
     // -- pose in base0, link link2
-    J(4, 0) = p.ll*c_jA - q(1)*s_jA;
+    J(4, 0) = p.ll * c_jA - q(1) * s_jA;
     // -- outputs
-    J(3, 0) = -(p.ll*s_jA + q(1)*c_jA);
+    J(3, 0) = -(p.ll * s_jA + q(1) * c_jA);
     // -- outputs
     J(0, 0) = Scalar(0.0);
     J(0, 1) = Scalar(0.0);
@@ -1677,9 +2032,11 @@ void jacobian_fr_base0_fr_link2(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// Jacobian fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3 negations).
+// Jacobian fr_base0_J_fr_link3: 9 operations (4 mul, 4 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 3
+//   negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
+void jacobian_fr_base0_fr_link3(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
     using std::cos;
     using std::sin;
@@ -1699,9 +2056,9 @@ void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(0, 2) = t1;
     J(3, 1) = t1;
     // -- pose in base0, link link3
-    J(4, 0) = -(s_jA - (p.ll*c_jA - q(1)*s_jA));
+    J(4, 0) = -(s_jA - (p.ll * c_jA - q(1) * s_jA));
     // -- outputs
-    J(3, 0) = -(c_jA + (p.ll*s_jA + q(1)*c_jA));
+    J(3, 0) = -(c_jA + (p.ll * s_jA + q(1) * c_jA));
     // -- outputs
     J(0, 0) = Scalar(0.0);
     J(0, 1) = Scalar(0.0);
@@ -1729,9 +2086,11 @@ void jacobian_fr_base0_fr_link3(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// Jacobian fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 5 negations).
+// Jacobian fr_base0_J_fr_link4: 29 operations (15 mul, 12 add, 0 div, 2 sin+cos pairs, 0 sqrt; and
+//   5 negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
+void jacobian_fr_base0_fr_link4(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
     using std::cos;
     using std::sin;
@@ -1755,21 +2114,21 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 3) = c_jC;
     const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
-    const Scalar R_link3_xy_neg = c_jA*s_jC;
+    const Scalar R_link3_xy_neg = c_jA * s_jC;
     J(3, 3) = R_link3_xy_neg;
-    const Scalar R_link3_yy_neg = s_jA*s_jC;
+    const Scalar R_link3_yy_neg = s_jA * s_jC;
     J(4, 3) = R_link3_yy_neg;
-    const Scalar r_link3_x_neg = s_jA - (p.ll*c_jA - q(1)*s_jA);
-    const Scalar r_link3_y = c_jA + (p.ll*s_jA + q(1)*c_jA);
+    const Scalar r_link3_x_neg = s_jA - (p.ll * c_jA - q(1) * s_jA);
+    const Scalar r_link3_y = c_jA + (p.ll * s_jA + q(1) * c_jA);
     // -- pose in base0, link link4
-    const Scalar r_link4_z_neg = s_jC - q(3)*c_jC;
-    const Scalar r_link4_x_neg = r_link3_x_neg - (c_jA*c_jC + q(3)*R_link3_xy_neg);
+    const Scalar r_link4_z_neg = s_jC - q(3) * c_jC;
+    const Scalar r_link4_x_neg = r_link3_x_neg - (c_jA * c_jC + q(3) * R_link3_xy_neg);
     J(4, 0) = -r_link4_x_neg;
-    const Scalar r_link4_y = r_link3_y + (s_jA*c_jC + q(3)*R_link3_yy_neg);
+    const Scalar r_link4_y = r_link3_y + (s_jA * c_jC + q(3) * R_link3_yy_neg);
     // -- outputs
-    J(3, 2) = -(c_jA*r_link4_z_neg);
-    J(4, 2) = -(s_jA*r_link4_z_neg);
-    J(5, 2) = s_jA*(r_link3_y - r_link4_y) - c_jA*(r_link3_x_neg - r_link4_x_neg);
+    J(3, 2) = -(c_jA * r_link4_z_neg);
+    J(4, 2) = -(s_jA * r_link4_z_neg);
+    J(5, 2) = s_jA * (r_link3_y - r_link4_y) - c_jA * (r_link3_x_neg - r_link4_x_neg);
     J(3, 0) = -r_link4_y;
     // -- outputs
     J(0, 0) = Scalar(0.0);
@@ -1792,9 +2151,11 @@ void jacobian_fr_base0_fr_link4(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// Jacobian fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and 2 negations).
+// Jacobian fr_base0_J_fr_link5: 32 operations (15 mul, 15 add, 0 div, 2 sin+cos pairs, 0 sqrt; and
+//   2 negations).
 template <typename Scalar>
-void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
+void jacobian_fr_base0_fr_link5(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
     using std::cos;
     using std::sin;
@@ -1819,23 +2180,24 @@ void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 3) = c_jC;
     const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
-    const Scalar R_link3_xy_neg = c_jA*s_jC;
+    const Scalar R_link3_xy_neg = c_jA * s_jC;
     J(0, 4) = R_link3_xy_neg;
     J(3, 3) = R_link3_xy_neg;
-    const Scalar R_link3_yy_neg = s_jA*s_jC;
+    const Scalar R_link3_yy_neg = s_jA * s_jC;
     J(1, 4) = R_link3_yy_neg;
     J(4, 3) = R_link3_yy_neg;
-    const Scalar r_link3_x_neg = s_jA - (p.ll*c_jA - q(1)*s_jA);
-    const Scalar r_link3_y = c_jA + (p.ll*s_jA + q(1)*c_jA);
+    const Scalar r_link3_x_neg = s_jA - (p.ll * c_jA - q(1) * s_jA);
+    const Scalar r_link3_y = c_jA + (p.ll * s_jA + q(1) * c_jA);
     // -- pose in base0, link link5
-    const Scalar r_link5_x = R_link3_xy_neg - (r_link3_x_neg - (c_jA*c_jC + q(3)*R_link3_xy_neg));
+    const Scalar r_link5_x = R_link3_xy_neg
+        - (r_link3_x_neg - (c_jA * c_jC + q(3) * R_link3_xy_neg));
     J(4, 0) = r_link5_x;
-    const Scalar r_link5_y = R_link3_yy_neg + (r_link3_y + (s_jA*c_jC + q(3)*R_link3_yy_neg));
-    const Scalar r_link5_z = c_jC - (s_jC - q(3)*c_jC);
+    const Scalar r_link5_y = R_link3_yy_neg + (r_link3_y + (s_jA * c_jC + q(3) * R_link3_yy_neg));
+    const Scalar r_link5_z = c_jC - (s_jC - q(3) * c_jC);
     // -- outputs
-    J(3, 2) = c_jA*r_link5_z;
-    J(4, 2) = s_jA*r_link5_z;
-    J(5, 2) = s_jA*(r_link3_y - r_link5_y) - c_jA*(r_link3_x_neg + r_link5_x);
+    J(3, 2) = c_jA * r_link5_z;
+    J(4, 2) = s_jA * r_link5_z;
+    J(5, 2) = s_jA * (r_link3_y - r_link5_y) - c_jA * (r_link3_x_neg + r_link5_x);
     J(3, 0) = -r_link5_y;
     // -- outputs
     J(0, 0) = Scalar(0.0);
@@ -1855,9 +2217,11 @@ void jacobian_fr_base0_fr_link5(const Eigen::Matrix<Scalar, 5, 1>& q, const Para
     J(5, 4) = Scalar(0.0);
 }
 
-// Jacobian fr_base0_J_ee: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7 negations).
+// Jacobian fr_base0_J_ee: 55 operations (26 mul, 26 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 7
+//   negations).
 template <typename Scalar>
-void jacobian_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
+void jacobian_fr_base0_ee(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Scalar>& p, Eigen::Matrix<Scalar, 6, 5>& J)
 {
     using std::cos;
     using std::sin;
@@ -1882,37 +2246,38 @@ void jacobian_fr_base0_ee(const Eigen::Matrix<Scalar, 5, 1>& q, const Params<Sca
     J(5, 3) = c_jC;
     const Scalar s_jC = trig_s[1];
     // -- pose in base0, link link3
-    const Scalar R_link3_xx = c_jA*c_jC;
-    const Scalar R_link3_xy_neg = c_jA*s_jC;
+    const Scalar R_link3_xx = c_jA * c_jC;
+    const Scalar R_link3_xy_neg = c_jA * s_jC;
     J(0, 4) = R_link3_xy_neg;
     J(3, 3) = R_link3_xy_neg;
-    const Scalar R_link3_yx = s_jA*c_jC;
-    const Scalar R_link3_yy_neg = s_jA*s_jC;
+    const Scalar R_link3_yx = s_jA * c_jC;
+    const Scalar R_link3_yy_neg = s_jA * s_jC;
     J(1, 4) = R_link3_yy_neg;
     J(4, 3) = R_link3_yy_neg;
-    const Scalar r_link3_x_neg = s_jA - (p.ll*c_jA - q(1)*s_jA);
-    const Scalar r_link3_y = c_jA + (p.ll*s_jA + q(1)*c_jA);
+    const Scalar r_link3_x_neg = s_jA - (p.ll * c_jA - q(1) * s_jA);
+    const Scalar r_link3_y = c_jA + (p.ll * s_jA + q(1) * c_jA);
     // -- joint sin/cos, link link5
     const Scalar c_jE = trig_c[2];
     const Scalar s_jE = trig_s[2];
     // -- pose in base0, link link5
-    const Scalar r_link5_x = R_link3_xy_neg - (r_link3_x_neg - (R_link3_xx + q(3)*R_link3_xy_neg));
-    const Scalar r_link5_y = R_link3_yy_neg + (r_link3_y + (R_link3_yx + q(3)*R_link3_yy_neg));
-    const Scalar r_link5_z = c_jC - (s_jC - q(3)*c_jC);
+    const Scalar r_link5_x = R_link3_xy_neg
+        - (r_link3_x_neg - (R_link3_xx + q(3) * R_link3_xy_neg));
+    const Scalar r_link5_y = R_link3_yy_neg + (r_link3_y + (R_link3_yx + q(3) * R_link3_yy_neg));
+    const Scalar r_link5_z = c_jC - (s_jC - q(3) * c_jC);
     // -- outputs
-    const Scalar t11 = R_link3_xx*c_jE - s_jA*s_jE + r_link5_x;
+    const Scalar t11 = R_link3_xx * c_jE - s_jA * s_jE + r_link5_x;
     J(4, 0) = t11;
-    const Scalar t12 = R_link3_yx*c_jE + c_jA*s_jE + r_link5_y;
-    const Scalar t13 = s_jC*c_jE - r_link5_z;
+    const Scalar t12 = R_link3_yx * c_jE + c_jA * s_jE + r_link5_y;
+    const Scalar t13 = s_jC * c_jE - r_link5_z;
     const Scalar t14 = r_link5_x - t11;
     const Scalar t15 = r_link5_y - t12;
     const Scalar t16 = r_link5_z + t13;
-    J(3, 4) = -(R_link3_yy_neg*t16 - c_jC*t15);
-    J(4, 4) = -(c_jC*t14 - R_link3_xy_neg*t16);
-    J(5, 4) = -(R_link3_xy_neg*t15 - R_link3_yy_neg*t14);
-    J(3, 2) = -(c_jA*t13);
-    J(4, 2) = -(s_jA*t13);
-    J(5, 2) = s_jA*(r_link3_y - t12) - c_jA*(r_link3_x_neg + t11);
+    J(3, 4) = -(R_link3_yy_neg * t16 - c_jC * t15);
+    J(4, 4) = -(c_jC * t14 - R_link3_xy_neg * t16);
+    J(5, 4) = -(R_link3_xy_neg * t15 - R_link3_yy_neg * t14);
+    J(3, 2) = -(c_jA * t13);
+    J(4, 2) = -(s_jA * t13);
+    J(5, 2) = s_jA * (r_link3_y - t12) - c_jA * (r_link3_x_neg + t11);
     J(3, 0) = -t12;
     // -- outputs
     J(0, 0) = Scalar(0.0);

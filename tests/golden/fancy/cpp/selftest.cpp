@@ -20,7 +20,7 @@ double uniform()
     return 2.0 * static_cast<double>(rng_state) / 2147483648.0 - 1.0;
 }
 
-void check(const char* what, double got, double want)
+void check(const char *what, double got, double want)
 {
     ++checks;
     if (std::fabs(got - want) > 1e-8 * (1.0 + std::fabs(want))) {
