@@ -188,8 +188,9 @@ def test_generated_files_document_the_coupling() -> None:
     assert "PANDA_JOINT_panda_finger_joint1 7\n" in h
     assert "PANDA_JOINT_panda_finger_joint2" not in h
     assert " *   panda_finger_joint2 = 1 * panda_finger_joint1\n" in h
+    flat = " ".join(h.split()).replace("( ", "(")  # signatures are wrapped
     assert "void panda_inverse_dynamics(const panda_real q[8], const panda_real qd[8], " \
-           "const panda_real qdd[8], const panda_real gravity[3], panda_real tau[8]);" in h
+           "const panda_real qdd[8], const panda_real gravity[3], panda_real tau[8]);" in flat
     hpp = generate_files(robot, "cpp", options)["panda_dynamics.hpp"]
     assert "constexpr int NQ = 8;" in hpp and "///   panda_finger_joint2 = 1 * " \
         "panda_finger_joint1\n" in hpp

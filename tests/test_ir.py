@@ -88,8 +88,10 @@ def test_schedule_straight_line() -> None:
     secs = schedule(out, PlainSyntax())
     lines = [(st.kind, st.target, st.expr) for sec in secs for st in sec.statements]
     assert ("trig", "s_j1", "sin(q[0])") in lines  # a temporary: sin of an angle
-    assert ("store", "o", "t1 + 1.0") in lines
-    assert ("store", "o", "t1 - 2.0*q[0]") in lines
+    # read outside its section (the outputs): named after its step's initials and link
+    assert ("temp", "p_l1_t1", "q[1] * s_j1") in lines
+    assert ("store", "o", "p_l1_t1 + 1.0") in lines
+    assert ("store", "o", "p_l1_t1 - 2.0 * q[0]") in lines
     assert secs[0].link == "l1"
 
 
