@@ -110,3 +110,23 @@ def test_generated_files_need_no_change_by_clang_format(model: str, target: str,
     run = subprocess.run([CLANG_FORMAT, f"--style=file:{ROOT / '.clang-format'}", "--dry-run",
                           "-Werror", *map(str, paths)], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[:4000]
+
+
+@pytest.mark.parametrize("target", ["python", "octave"])
+def test_python_and_octave_statements_are_wrapped_too(target: str) -> None:
+    """The statements (not the docs): broken inside parentheses (Python) or with '...'
+    (Octave) under 100 columns but where one term is longer; Python still parses."""
+    files = generate_files(load(ROOT / MODELS["ur5"]), target, GenerateOptions())
+    indent = " " * 12 if target == "python" else "  "
+    code = [line for name, text in files.items()  # the functions' files, not the model's
+            if name.endswith((".py", ".m")) and not name.endswith(("_model.m", "_check.m"))
+            for line in text.splitlines()
+            if line.startswith(indent) and "error(" not in line
+            and not line.lstrip().startswith(("%", "#"))]
+    assert not [line for line in code if len(line) > 120]
+    broken = " ..." if target == "octave" else " = ("
+    assert any(broken in line for line in code)
+    if target == "python":
+        import ast
+
+        ast.parse(files["ur5_dynamics.py"])

@@ -215,3 +215,17 @@ def reflow(text: str, first: str, prefix: str | None = None, end: str = "") -> s
     if end and len(out[-1]) + len(end) > LIMIT:
         out.append(prefix.rstrip())
     return "\n".join(out) + end
+
+
+def wrap_python(head: str, expr: str, indent: str) -> str:
+    """A Python statement head + expr at indent, broken like wrap inside parentheses
+    around expr (where Python's lines continue) when it is longer than LIMIT."""
+    if len(indent) + len(head) + len(expr) <= LIMIT:
+        return head + expr
+    return wrap(head, f"({expr})", "", indent)
+
+
+def wrap_octave(head: str, expr: str, indent: str) -> str:
+    """An Octave statement head + expr + ';' at indent, broken like wrap, each broken
+    line continued by '...'."""
+    return " ...\n".join(wrap(head, expr, ";", indent).split("\n"))

@@ -26,6 +26,7 @@ from kindsl.backends.common import (
     strip_layout,
 )
 from kindsl.backends.config import BackendConfig, own_config
+from kindsl.backends.layout import wrap_octave
 from kindsl.ir.function import PIVOT, Function, Output
 from kindsl.ir.schedule import schedule
 
@@ -130,11 +131,10 @@ class OctaveBackend:
         for sec in schedule(sfn, syn, frozenset([*reserved, PIVOT, "status"])):
             lines = []
             for st in sec.statements:
-                if st.temporary:
-                    lines.append(f"{st.target} = {elementwise(st.expr)};")
-                else:
-                    sub = layouts[st.target][1][st.index]
-                    lines.append(f"{st.target}({sub}) = {elementwise(st.expr)};")
+                head = f"{st.target} = " if st.temporary \
+                    else f"{st.target}({layouts[st.target][1][st.index]}) = "
+                # wrapped first: layout breaks at ' * ', which elementwise makes ' .* '
+                lines.append(elementwise(wrap_octave(head, st.expr, "  ")))
             sections.append({"title": sec.title, "lines": lines})
         args = [a.name if a.kind != "params" else "p" for a in fn.inputs]
         # arguments with defaults may be left out when every later one is too

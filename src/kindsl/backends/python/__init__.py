@@ -28,6 +28,7 @@ from kindsl.backends.common import (
     strip_layout,
 )
 from kindsl.backends.config import BackendConfig, own_config
+from kindsl.backends.layout import wrap_python
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.schedule import schedule
 from kindsl.model import Robot
@@ -155,12 +156,14 @@ class PythonBackend:
         for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT])):
             lines = []
             for st in sec.statements:
-                if st.temporary:
-                    lines.append(f"{st.target} = {st.expr}")
-                else:
-                    lines.append(f"{full_name(st.target)}[{st.index}] = {st.expr}")
+                head = f"{st.target} = " if st.temporary \
+                    else f"{full_name(st.target)}[{st.index}] = "
+                lines.append(wrap_python(head, st.expr, _BODY))
             sections.append({"title": sec.title, "lines": lines})
         return {**function_info(fn, ctx), "sections": sections}
+
+
+_BODY = " " * 12  # the statements' indent in module.py.j2
 
 
 def render(robot: Robot, functions: list[Function], template: str,
