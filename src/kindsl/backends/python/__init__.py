@@ -27,6 +27,7 @@ from kindsl.backends.common import (
     strip_layout,
 )
 from kindsl.backends.config import BackendConfig
+from kindsl.backends.layout import wrap_python
 from kindsl.ir.constants import ConstantTable
 from kindsl.ir.function import PIVOT, Arg, Function, Output, full_name
 from kindsl.ir.schedule import schedule
@@ -155,10 +156,9 @@ class PythonBackend(TemplateBackend):
                             constants=self.constants):
             lines = []
             for st in sec.statements:
-                if st.temporary:
-                    lines.append(f"{st.target} = {st.expr}")
-                else:
-                    lines.append(f"{full_name(st.target)}[{st.index}] = {st.expr}")
+                head = f"{st.target} = " if st.temporary \
+                    else f"{full_name(st.target)}[{st.index}] = "
+                lines.append(wrap_python(head, st.expr, _BODY))
             sections.append({"title": sec.title, "lines": lines})
         return {**function_info(fn, ctx), "sections": sections}
 
@@ -166,6 +166,9 @@ class PythonBackend(TemplateBackend):
         syn = PythonSyntax()
         return constant_lines(self.constants, lambda n: f"{n.name} = {syn.literal(n.value)}",
                               line_comment("#"))
+
+
+_BODY = " " * 12  # the statements' indent in module.py.j2
 
 
 def render(robot: Robot, functions: list[Function], template: str,
