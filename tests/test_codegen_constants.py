@@ -65,8 +65,9 @@ def test_the_graph_folds_constants_with_their_origins_and_the_code_names_them() 
     fn = Function("f", "", "", [Arg("q", 2, "")], [Output("o", 5, 1, outs, "")], g)
     table = ConstantTable()
     exprs = _schedule(fn, table)
-    assert exprs == ["k_m_wrist_3*q[0]", "k_c_wrist_3_y_m*q[0]", "-(k_c_wrist_3_y_m*q[1])",
-                     "2.0*q[0] + 0.5*q[1]", "k_m_wrist_3*q[1]"]
+    assert exprs == ["k_m_wrist_3 * q[0]", "k_c_wrist_3_y_m * q[0]",
+                     "-(k_c_wrist_3_y_m * q[1])", "2.0 * q[0] + 0.5 * q[1]",
+                     "k_m_wrist_3 * q[1]"]
     assert table.entries == [Named("k_m_wrist_3", 0.1879, "mass of link wrist_3"),
                              Named("k_c_wrist_3_y_m", 0.1879 * 0.00116,
                                    "c_wrist_3_y * m_wrist_3")]
@@ -75,7 +76,7 @@ def test_the_graph_folds_constants_with_their_origins_and_the_code_names_them() 
     z = g2.input("q", 0)
     fn2 = Function("g", "", "", [Arg("q", 1, "")],
                    [Output("o", 2, 1, (0.1879 * z, (0.1 + 0.2) * z), "")], g2)
-    assert _schedule(fn2, table) == ["k_m_wrist_3*q[0]", "k_1*q[0]"]
+    assert _schedule(fn2, table) == ["k_m_wrist_3 * q[0]", "k_1 * q[0]"]
     assert table.entries[-1] == Named("k_1", 0.1 + 0.2, "folded at generation")
 
 
@@ -125,16 +126,16 @@ def test_each_constant_declared_once_and_read(model: str, target: str) -> None:
 def test_ur5_constants_in_every_target() -> None:
     line = "k_m_wrist_3_c_y = 0.00021796400000000002"
     c = _source(_generated("ur5", "c"), "c")
-    assert f"static const ur5_real {line};  /* m_wrist_3 * c_wrist_3_y */" in c
-    assert "f_wrist_3_x = k_m_wrist_3_c_y*" in c
+    assert f"/* m_wrist_3 * c_wrist_3_y */\nstatic const ur5_real {line};\n" in c
+    assert "f_wrist_3_x = k_m_wrist_3_c_y * " in c
     cpp = _source(_generated("ur5", "cpp"), "cpp")
-    assert f"inline constexpr double {line};  // m_wrist_3 * c_wrist_3_y" in cpp
-    assert "f_wrist_3_x = Scalar(k_m_wrist_3_c_y)*" in cpp
+    assert f"// m_wrist_3 * c_wrist_3_y\ninline constexpr double {line};\n" in cpp
+    assert "f_wrist_3_x = Scalar(k_m_wrist_3_c_y) * " in cpp
     c_float = _source(_generated("ur5", "c", "float"), "c")
     assert f"static const ur5_real {line}f;" in c_float  # the literal it replaces
     py = _generated("ur5", "python")["ur5_dynamics.py"]
-    assert f"\n{line}  # m_wrist_3 * c_wrist_3_y\n" in py
+    assert f"\n# m_wrist_3 * c_wrist_3_y\n{line}\n" in py
     assert py.count("0.00021796400000000002") == 1
     octave = _generated("ur5", "octave")["ur5_inverse_dynamics.m"]
-    assert f"  {line};  % m_wrist_3 * c_wrist_3_y\n" in octave
+    assert f"  % m_wrist_3 * c_wrist_3_y\n  {line};\n" in octave
     assert octave.count("0.00021796400000000002") == 1

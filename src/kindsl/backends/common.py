@@ -374,19 +374,15 @@ CONSTANT_LINE_MAX = 100
 def constant_lines(table: ConstantTable, declare: Callable[[Named], str],
                    comment: Callable[[list[str]], list[str]]) -> list[str]:
     """The declarations of a table's constants, in first-use order, under a note on
-    their names: each with its origin as a comment (`comment` spells one of these
-    lines), on its line where both fit in CONSTANT_LINE_MAX characters, else on the
-    lines above. None without constants."""
+    their names: each under its origin as a comment (`comment` spells one of these
+    lines; above, not beside: clang-format would align comments beside). None without
+    constants."""
     if not table.entries:
         return []
     width = CONSTANT_LINE_MAX - 8
     lines = comment(textwrap.wrap(CONSTANTS_NOTE, width))
     for named in table.entries:
-        decl, note = declare(named), comment([named.comment])
-        if len(decl) + 2 + len(note[0]) <= CONSTANT_LINE_MAX:
-            lines.append(f"{decl}  {note[0]}")
-        else:
-            lines += [*comment(textwrap.wrap(named.comment, width)), decl]
+        lines += [*comment(textwrap.wrap(named.comment, width)), declare(named)]
     return lines
 
 

@@ -195,13 +195,16 @@ inline constexpr double k_I_link3_xx_etc = 1.3345799999999997;
 inline constexpr double k_I_link3_zz_etc = 2.0037399999999996;
 // folded from I_link3_xx, I_link4_xx, I_link5_yy and 6 more
 inline constexpr double k_I_link3_xx_etc_2 = 0.66916;
-inline constexpr double k_neg_I_link5_xx_I_yy = 0.33208;  // -(I_link5_xx - I_link5_yy)
-inline constexpr double k_I_link5_zz = 0.33458;  // zz of link link5's inertia about its origin
+// -(I_link5_xx - I_link5_yy)
+inline constexpr double k_neg_I_link5_xx_I_yy = 0.33208;
+// zz of link link5's inertia about its origin
+inline constexpr double k_I_link5_zz = 0.33458;
 // -(I_link5_xx - I_link5_yy - I_link5_zz)
 inline constexpr double k_neg_I_link5_xx_I_yy_I_zz = 0.66666;
 // folded from I_link3_xx, I_link4_xx, I_link5_yy and 6 more
 inline constexpr double k_I_link3_xx_etc_3 = 3.3383199999999995;
-inline constexpr double k_inv_sqrt_I_link5_zz = 1.728820929548199;  // 1 / sqrt(I_link5_zz)
+// 1 / sqrt(I_link5_zz)
+inline constexpr double k_inv_sqrt_I_link5_zz = 1.728820929548199;
 // 1 / sqrt(I_link5_zz) * c_link1_x
 inline constexpr double k_inv_sqrt_I_link5_zz_c_link1_x = 0.8644104647740996;
 // 1 / sqrt(I_link5_zz) * (1 / sqrt(I_link5_zz))
@@ -216,15 +219,18 @@ inline constexpr double k_inv_sqrt_m_link4_m_link5 = 0.7071067811865475;
 inline constexpr double k_m_link4_etc = 0.4999999999999999;
 // folded from I_link5_zz, c_link1_x
 inline constexpr double k_I_link5_zz_etc_4 = 0.5583159869171609;
-inline constexpr double k_sqrt_m_link4_m_link5 = 1.4142135623730951;  // sqrt(m_link4 + m_link5)
-inline constexpr double k_sqrt_I_link5_zz = 0.5784289066082365;  // sqrt(I_link5_zz)
+// sqrt(m_link4 + m_link5)
+inline constexpr double k_sqrt_m_link4_m_link5 = 1.4142135623730951;
+// sqrt(I_link5_zz)
+inline constexpr double k_sqrt_I_link5_zz = 0.5784289066082365;
 // folded from m_link4, m_link5, I_link5_zz and 1 more
 inline constexpr double k_m_link4_etc_2 = 0.37360272580548737;
 // folded from I_link5_zz, c_link1_x
 inline constexpr double k_I_link5_zz_etc_5 = 0.6458922117087837;
 // folded from m_link4, m_link5, I_link5_zz and 1 more
 inline constexpr double k_m_link4_etc_3 = 0.2791579934585804;
-inline constexpr double k_m_link4_etc_4 = 0.2499999999999999;  // folded from m_link4, m_link5
+// folded from m_link4, m_link5
+inline constexpr double k_m_link4_etc_4 = 0.2499999999999999;
 // folded from m_link4, m_link5, I_link5_zz and 1 more
 inline constexpr double k_m_link4_etc_5 = 0.13957899672929017;
 // folded from I_link5_zz, c_link1_x
