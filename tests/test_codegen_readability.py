@@ -17,6 +17,7 @@ from codegen_helpers import ROOT
 from codegen_readability import long_lines, outside_reads
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
+from kindsl.backends.config import config_for
 from kindsl.backends.layout import LIMIT, signature, wrap
 
 CLANG_FORMAT = shutil.which("clang-format")
@@ -130,3 +131,17 @@ def test_python_and_octave_statements_are_wrapped_too(target: str) -> None:
         import ast
 
         ast.parse(files["ur5_dynamics.py"])
+
+
+def test_the_backends_readme_quotes_what_hyq_gets() -> None:
+    """The style's example in src/kindsl/backends/README.md is today's output."""
+    readme = (ROOT / "src/kindsl/backends/README.md").read_text()
+    start = readme.index("hyq's inverse dynamics, C with `--no-pairs`")
+    block = readme[readme.index("```c\n", start) + 5:readme.index("```\n", start + 60)]
+    constants, section = block.split("\n\n")
+    files = generate_files(load(ROOT / MODELS["hyq"]), "c", GenerateOptions(
+        model_path=MODELS["hyq"], config=config_for("c", pairs=False)))
+    code = files["testhyq_dynamics.c"]
+    assert constants in code
+    body = code[code.index("void testhyq_inverse_dynamics("):]
+    assert section in body[:body.index("\n}\n")]
