@@ -48,6 +48,36 @@ def _check_inputs(fn: Function) -> None:
             raise ValueError(f"{fn.name}: input '{a.name}' has no place in the benchmark states")
 
 
+def c_call(fn: Function, prefix: str, out: str) -> dict[str, Any]:
+    """One generated C function's call: inputs from the state `s` (or the adapter's
+    `params_`), outputs one after another into the array `out`, of `size` values."""
+    args, offset = [], 0
+    for a in fn.inputs:
+        args.append("&params_" if a.kind == "params" else f"s->{a.name}")
+    for o in fn.outputs:
+        args.append(f"{out} + {offset}")
+        offset += o.size
+    return {"call_name": f"{prefix}_{fn.ident}", "args": args, "size": offset}
+
+
+def cpp_call(fn: Function, out: str, nframes: int) -> dict[str, Any]:
+    """One generated C++ function's call on state i: inputs from the per-state vectors
+    named after them (or `params_`), each output into a variable `<out><k>` of its type."""
+    args = ["params_" if a.kind == "params" else f"{a.name}[i]" for a in fn.inputs]
+    outputs = []
+    for k, o in enumerate(fn.outputs):
+        var = f"{out}{k}"
+        poses = o.name == "poses"
+        outputs.append({
+            "var": var, "rows": o.rows, "cols": o.cols, "poses": poses,
+            "type": (f"std::array<Eigen::Matrix<double, 4, 4>, {nframes}>" if poses
+                     else f"Eigen::Matrix<double, {o.rows}, {o.cols}>"),
+            "first": f"{var}[0](0, 0)" if poses else f"{var}(0, 0)"})
+        args.append(var)
+    return {"call_name": fn.ident, "args": args, "outputs": outputs,
+            "size": sum(o.size for o in fn.outputs)}
+
+
 def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
                    out: Path) -> list[Path]:
     """The adapter source of one implementation: one file, to compile with
@@ -62,14 +92,7 @@ def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
         for alg in names:
             fn = gen.functions[alg].function
             _check_inputs(fn)
-            args, offset = [], 0
-            for a in fn.inputs:
-                args.append("&params_" if a.kind == "params" else f"s->{a.name}")
-            for o in fn.outputs:
-                args.append(f"out_{alg} + {offset}")
-                offset += o.size
-            fns.append({"alg": alg, "call_name": f"{gen.prefix}_{fn.ident}", "args": args,
-                        "size": offset})
+            fns.append({"alg": alg, **c_call(fn, gen.prefix, f"out_{alg}")})
         text = env.get_template("adapter_c.c.j2").render(
             fns=fns, prefix=gen.prefix, macro=gen.prefix.upper(), **common)
         return [_write(out / f"{impl.sym}.c", text)]
@@ -81,19 +104,7 @@ def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
         for a in fn.inputs:
             if a.kind != "params":
                 inputs.setdefault(a.name, a.size)
-        args = ["params_" if a.kind == "params" else f"{a.name}[i]" for a in fn.inputs]
-        outputs = []
-        for k, o in enumerate(fn.outputs):
-            var = f"out_{alg}{k}"
-            poses = o.name == "poses"
-            outputs.append({
-                "var": var, "rows": o.rows, "cols": o.cols, "poses": poses,
-                "type": (f"std::array<Eigen::Matrix<double, 4, 4>, {nframes}>" if poses
-                         else f"Eigen::Matrix<double, {o.rows}, {o.cols}>"),
-                "first": f"{var}[0](0, 0)" if poses else f"{var}(0, 0)"})
-            args.append(var)
-        fns.append({"alg": alg, "call_name": fn.ident, "args": args, "outputs": outputs,
-                    "size": sum(o.size for o in fn.outputs)})
+        fns.append({"alg": alg, **cpp_call(fn, f"out_{alg}", nframes)})
     text = env.get_template("adapter_cpp.cpp.j2").render(
         fns=fns, ns=gen.namespace, inputs=list(inputs.items()), **common)
     return [_write(out / f"{impl.sym}.cpp", text)]

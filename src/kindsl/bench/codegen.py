@@ -77,8 +77,7 @@ def generate(robot: Robot, out: Path, jac_link: str,
                 # (and compiles, and times the compile of) the double one only.
                 text = src.read_text(encoding="utf-8")
                 src = d / f"{src.stem}_double.cpp"
-                src.write_text("".join(line for line in text.splitlines(keepends=True)
-                                       if "<float>" not in line), encoding="utf-8")
+                src.write_text(double_only(text), encoding="utf-8")
             gf.sources[backend] = src
         chosen[alg] = gf
     headers = {}
@@ -89,6 +88,11 @@ def generate(robot: Robot, out: Path, jac_link: str,
         headers[backend] = d / next(k for k in files if _is_header(k) and "_impl" not in k)
     prefix = sanitize(robot.name.lower())
     return GeneratedRobot(robot, jac_link, chosen, headers, prefix, sanitize(robot.name))
+
+
+def double_only(cpp: str) -> str:
+    """A generated C++ library source without its float instantiations."""
+    return "".join(line for line in cpp.splitlines(keepends=True) if "<float>" not in line)
 
 
 def _is_header(name: str) -> bool:

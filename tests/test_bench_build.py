@@ -1,0 +1,29 @@
+"""The benchmark's compile jobs: -D definitions reach the compiler and its cache key
+(benchmarks/paired_speed.py renames the old code's exported names with them)."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+from kindsl.bench.build import CompileJob, compile_all
+from kindsl.bench.codegen import double_only
+
+
+def test_a_definition_renames_the_exported_function(tmp_path: Path) -> None:
+    src = tmp_path / "lib.c"
+    src.write_text("double ur5_f(double x) { return 2 * x; }\n")
+    job = CompileJob(src, tmp_path / "lib.o", "c", defines=("ur5_f=old_ur5_f",))
+    plain = CompileJob(src, tmp_path / "plain.o", "c")
+    assert "-Dur5_f=old_ur5_f" in job.command()
+    assert job.cache_key() != CompileJob(src, tmp_path / "lib.o", "c").cache_key()
+    compile_all([job, plain])
+    assert not job.error and not plain.error
+    syms = subprocess.run(["nm", "--defined-only", str(job.obj)], capture_output=True,
+                          text=True, check=True).stdout.split()
+    assert "old_ur5_f" in syms and "ur5_f" not in syms
+
+
+def test_double_only_drops_the_float_instantiations() -> None:
+    text = "template void f<double>(double);\ntemplate void f<float>(float);\n"
+    assert double_only(text) == "template void f<double>(double);\n"
