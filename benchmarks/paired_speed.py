@@ -14,7 +14,10 @@ merge silently). The program first runs both on every state and compares their
 outputs (bit for bit, and the largest relative difference), then times each
 function: a warm-up pass of each, then --passes passes of each over the same
 states, old and new alternating pass by pass (ABAB...); ns per call = pass time
-/ states; it prints the median of each and new/old. Robots are the specs of
+/ states; it prints the median of each and new/old. The program is linked twice
+(LAYOUTS) and a function's ratio is the geometric mean of both programs'. With
+the same code on both sides (--old HEAD) and 200 passes, ur5's 22 C functions
+came within 0.96-1.02 on a loaded machine; with 30 passes, up to 1.08. Robots are the specs of
 `kindsl bench` (kindsl.bench.robots: model files and example-robot-data names).
 """
 
@@ -44,7 +47,12 @@ from kindsl.pinocchio_bridge import to_pinocchio
 
 ROOT = Path(__file__).resolve().parent.parent
 FIELDS = (*STATE_FIELDS, "f_ext")
-SIDES = ("old", "new")
+# The objects' link order of each program (old library, old adapter, new library, new
+# adapter, main). Where a function lies in the program moves its time by itself: the
+# same code on both sides (--old HEAD) gave ur5's C forward_dynamics new/old 1.13-1.20
+# in three runs with the old side linked first and 0.97-1.02 with the new side first.
+# Each function's ratio is therefore the geometric mean of both programs' ratios.
+LAYOUTS = {"old-first": (0, 1, 2, 3, 4), "new-first": (2, 3, 0, 1, 4)}
 
 API = """/* paired_speed.py: the interface between the timing program and one side's code. */
 #ifndef PP_API_H
@@ -418,8 +426,9 @@ def check_apart(old: Path, new: Path) -> None:
 
 
 def build(target: str, br: BenchRobot, fns: list[Function], sides: list[Side], sizes:
-          dict[str, int], states: int, native: bool, work: Path) -> Path:
-    """Compile both libraries, their adapters and the timing program; link it."""
+          dict[str, int], states: int, native: bool, work: Path) -> list[Path]:
+    """Compile both libraries, their adapters and the timing program; link it twice, the
+    old side's objects first and the new side's first (see LAYOUTS)."""
     lang = "c" if target == "c" else "cpp"
     objs, libs = [], []
     jobs = []
@@ -445,10 +454,14 @@ def build(target: str, br: BenchRobot, fns: list[Function], sides: list[Side], s
             raise SystemExit(f"{job.source}: {job.error}")
         objs.append(job.obj)
     check_apart(*libs)
-    exe = work / "paired"
     linker = os.environ.get("CC", "gcc") if target == "c" else os.environ.get("CXX", "g++")
-    subprocess.run([linker, *map(str, objs), "-lm", "-o", str(exe)], check=True)
-    return exe
+    exes = []
+    for layout, order in LAYOUTS.items():
+        exe = work / f"paired_{layout}"
+        subprocess.run([linker, *(str(objs[k]) for k in order), "-lm", "-o", str(exe)],
+                       check=True)
+        exes.append(exe)
+    return exes
 
 
 @dataclass
@@ -458,7 +471,8 @@ class Row:
     function: str
     old_ns: float
     new_ns: float
-    ratio: float
+    ratio: float  # the geometric mean of the layouts' new/old
+    ratios: tuple[float, ...]  # each layout's (LAYOUTS)
     same: int  # states whose outputs are equal bit for bit
     rel: float  # the largest relative difference of the others
 
@@ -469,30 +483,35 @@ def run_one(spec: str, target: str, args: argparse.Namespace) -> list[Row]:
     sides = [Side("old", old_sources(args.old, args.work), work / "old"),
              Side("new", ROOT / "src", work / "new")]
     fns = build_functions(br.robot)
-    if args.only:
-        fns = [f for f in fns if f.ident in args.only]
     sides[0].defines = side_names(target, br, fns)
     for side in sides:
         generate(side, br, target, work)
     sizes = write_states(br, fns, args.states, args.seed, work / "states")
-    exe = build(target, br, fns, sides, sizes, args.states, args.native, work)
-    out = subprocess.run([str(exe), str(work / "states"), str(args.passes)],
-                         capture_output=True, text=True, check=True).stdout
+    exes = build(target, br, fns, sides, sizes, args.states, args.native, work)
+    runs = [subprocess.run([str(exe), str(work / "states"), str(args.passes), *args.only],
+                           capture_output=True, text=True, check=True).stdout.splitlines()
+            for exe in exes]
     rows = []
-    for line in out.splitlines():
-        name, o, n, r, same, rel = line.split()
-        rows.append(Row(br.label, target, name, float(o), float(n), float(r), int(same),
-                        float(rel)))
+    for lines in zip(*runs, strict=True):
+        fields = [line.split() for line in lines]
+        old = float(np.mean([float(f[1]) for f in fields]))
+        new = float(np.mean([float(f[2]) for f in fields]))
+        ratios = tuple(float(f[3]) for f in fields)
+        rows.append(Row(br.label, target, fields[0][0], old, new,
+                        float(np.prod(ratios) ** (1 / len(ratios))), ratios,
+                        min(int(f[4]) for f in fields), max(float(f[5]) for f in fields)))
     return rows
 
 
 def table(rows: list[Row], states: int) -> str:
-    lines = ["| robot | target | function | old ns | new ns | new/old | outputs |",
-             "|---|---|---|---:|---:|---:|---|"]
+    lines = ["| robot | target | function | old ns | new ns | new/old | "
+             + " | ".join(LAYOUTS) + " | outputs |",
+             "|---|---|---|---:|---:|---:|" + "---:|" * len(LAYOUTS) + "---|"]
     for r in rows:
         same = "identical" if r.same == states else f"{r.same}/{states} identical, rel {r.rel:.1e}"
         lines.append(f"| {r.robot} | {r.target} | {r.function} | {r.old_ns:.1f} | "
-                     f"{r.new_ns:.1f} | {r.ratio:.3f} | {same} |")
+                     f"{r.new_ns:.1f} | {r.ratio:.3f} | "
+                     + " | ".join(f"{x:.3f}" for x in r.ratios) + f" | {same} |")
     return "\n".join(lines)
 
 
@@ -501,7 +520,7 @@ def main() -> None:
     ap.add_argument("robots", nargs="+", help="kindsl bench specs: ur5, hyq, FILE.kindsl, ...")
     ap.add_argument("--target", nargs="+", choices=("c", "cpp"), default=["c", "cpp"])
     ap.add_argument("--old", default="f16b655", help="the commit of the old code")
-    ap.add_argument("--passes", type=int, default=30, help="timed passes of each side")
+    ap.add_argument("--passes", type=int, default=200, help="timed passes of each side")
     ap.add_argument("--states", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--native", action="store_true", help="compile both with -march=native")
@@ -515,7 +534,8 @@ def main() -> None:
             for r in got:
                 flag = "  <- over 3%" if r.ratio > 1.03 else ""
                 print(f"{r.robot} {r.target} {r.function}: old {r.old_ns:.1f} ns, new "
-                      f"{r.new_ns:.1f} ns, new/old {r.ratio:.3f}{flag}", flush=True)
+                      f"{r.new_ns:.1f} ns, new/old {r.ratio:.3f} "
+                      f"({', '.join(f'{x:.3f}' for x in r.ratios)}){flag}", flush=True)
             rows += got
     print(table(rows, args.states))
     worse = [r for r in rows if r.ratio > 1.03]
