@@ -8,8 +8,9 @@ after the link and algorithm step that made them.
 from __future__ import annotations
 
 import heapq
+import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Protocol, cast
 
 from kindsl.ir.constants import ConstantTable
@@ -129,6 +130,7 @@ class _Scheduler:
         self.pairs = {u: p for u, p in pairs.items()
                       if u not in self.angles and p.partner not in self.angles}
         self.psyn = cast(PairSyntax, syn)  # only used when there are pairs
+        self.tags = _pair_tags(self.g, self.pairs)
         self.lane = {p.partner: 1 for p in self.pairs.values()} | dict.fromkeys(self.pairs, 0)
         self.uses = _uses(self.g, self.order, fn)
         self.text: dict[int, str] = {}  # spelled expression (inlined) or temporary name
@@ -136,6 +138,7 @@ class _Scheduler:
         self.depth: dict[int, int] = {}
         self.names: set[str] = set(reserved)
         self.counter = 0
+        self.anon: dict[str, int] = {}  # anonymous temporary (tN) -> its node
         self.items: list[tuple[float, tuple[str, str], Statement]] = []
         self.pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
         self.packed_used: set[str] = set()  # pair temporaries read as pairs
@@ -167,8 +170,38 @@ class _Scheduler:
             st = Statement("store", out, k, spelled)
             self.items.append((len(g) + 1.0, ("", "outputs"), st))
         unused = self.packed_only - self.packed_used  # their lanes are read as the scalars
-        return _sections([it for it in self.items
-                          if it[2].kind != "pair" or it[2].target not in unused])
+        sections = _sections([it for it in self.items
+                              if it[2].kind != "pair" or it[2].target not in unused])
+        return self.name_crossing(sections)
+
+    def name_crossing(self, sections: list[Section]) -> list[Section]:
+        """Name every anonymous temporary that a section other than its own reads: short
+        names stay where a reader sees their use."""
+        rename: dict[str, str] = {}
+        pairs = set(self.pair_text.values())
+        for name in sorted(_crossing(sections, self.anon), key=self.anon.__getitem__):
+            rename[name] = self.fresh(self.crossing_name(self.anon[name], name, name in pairs))
+        if not rename:
+            return sections
+        def sub(text: str) -> str:
+            return _TEMP.sub(lambda m: rename.get(m.group(), m.group()), text)
+        return [replace(sec, statements=tuple(
+                    replace(st, target=sub(st.target), expr=sub(st.expr))
+                    for st in sec.statements)) for sec in sections]
+
+    def crossing_name(self, i: int, name: str, pair: bool) -> str:
+        """The name of node i's temporary (pair: a two-lane one) that other sections read:
+        the graph's hint, else its step's initials, its link and its number."""
+        hint = self.g.hints.get(i, "")
+        if hint:
+            return f"p_{hint}" if pair else hint
+        link, step = self.g.tag[i]
+        words = [w[0] for w in re.findall(r"[A-Za-z]+", step)]
+        return "_".join(x for x in ("p" if pair else "", "".join(words), link, name) if x)
+
+    def tag_of(self, i: int) -> tuple[str, str]:
+        """Node i's section: its (link, step), or its pair of links' in a paired step."""
+        return self.tags.get(self.g.tag[i], self.g.tag[i])
 
     def fresh(self, base: str) -> str:
         if base:
@@ -208,7 +241,7 @@ class _Scheduler:
             if op in ("add", "mul") and self.prec[a[1]] == p and g.op[a[1]] == op:
                 right = f"({self.text[a[1]]})"
             sym = SYMBOLS[op]
-            return (f"{left} {sym} {right}" if p == 1 else f"{left}{sym}{right}"), p
+            return f"{left} {sym} {right}", p
         if op == "neg":
             return "-" + self.operand(a[0], 4), 3
         if op in FUNCS:
@@ -255,9 +288,11 @@ class _Scheduler:
             or g.op[i] in FUNCS or i in g.labels or d > MAX_INLINE_DEPTH
         if stores and only_stored:
             make_temp = False
-        tag = g.tag[i]
+        tag = self.tag_of(i)
         if make_temp:
             name = self.fresh(g.labels.get(i, ""))
+            if i not in g.labels:
+                self.anon[name] = i
             angle = self.angle(i)
             st = Statement("trig", name, -1, expr, g.op[i], angle) if angle \
                 else Statement("temp", name, -1, expr)
@@ -296,8 +331,9 @@ class _Scheduler:
             expr = self.pair_expr(i, self.pairs[i])
         label = g.labels.get(i, "")
         name = self.fresh(f"p_{label}" if label else "")
-        self.items.append((n, (f"{g.tag[i][0]} | {g.tag[v][0]}", g.tag[i][1]),
-                           Statement("pair", name, -1, expr)))
+        if not label:
+            self.anon[name] = i
+        self.items.append((n, self.tag_of(i), Statement("pair", name, -1, expr)))
         self.pair_text[i] = name
         if g.op[i] in FUNCS:
             self.packed_only.add(name)
@@ -306,7 +342,19 @@ class _Scheduler:
                 continue
             self.text[x], self.prec[x], self.depth[x] = self.psyn.lane(name, self.lane[x]), 9, 0
             for out, k in self.stores.get(x, []):
-                self.items.append((n + 0.5, g.tag[x], Statement("store", out, k, self.text[x])))
+                self.items.append((n + 0.5, self.tag_of(x),
+                                   Statement("store", out, k, self.text[x])))
+
+
+def _pair_tags(g: Graph, pairs: Mapping[int, Pair]) -> dict[tuple[str, str], tuple[str, str]]:
+    """(link, step) -> ("link | mirror", step) for both links of each paired step: one
+    section holds both limbs' lines, the pairs' and the rest."""
+    out: dict[tuple[str, str], tuple[str, str]] = {}
+    for u, p in pairs.items():
+        a, b = g.tag[u], g.tag[p.partner]
+        if a not in out and a[1] == b[1]:
+            out[a] = out[b] = (f"{a[0]} | {b[0]}", a[1])
+    return out
 
 
 def _offset_angles(g: Graph, order: list[int], fn: Function) -> set[int]:
@@ -367,19 +415,34 @@ def _cyclic(nodes: list[int], succ: dict[int, set[int]]) -> set[int]:
             if len(comp) > 1 or comp[0] in succ.get(comp[0], ()) for x in comp}
 
 
+_TEMP = re.compile(r"\bt\d+\b")
+_WORD = re.compile(r"\b[A-Za-z_]\w*\b")
+
+
+def _crossing(sections: list[Section], anon: Mapping[str, int]) -> set[str]:
+    """The anonymous temporaries read in a section other than the one that defines them."""
+    home = {st.target: k for k, sec in enumerate(sections) for st in sec.statements
+            if st.kind != "store" and st.target in anon}
+    return {name for k, sec in enumerate(sections) for st in sec.statements
+            for name in _TEMP.findall(st.expr) if home.get(name, k) != k}
+
+
 def _sections(items: list[tuple[float, tuple[str, str], Statement]]) -> list[Section]:
+    """Statements in sections: each joins the last section of its tag when what it reads
+    is defined by then (so that one step of one link reads as one block), else opens one."""
     items.sort(key=lambda t: t[0])
-    sections: list[Section] = []
-    cur: list[Statement] = []
-    cur_tag: tuple[str, str] | None = None
+    blocks: list[tuple[tuple[str, str], list[Statement]]] = []
+    last: dict[tuple[str, str], int] = {}  # tag -> its last block
+    home: dict[str, int] = {}  # temporary -> the block that defines it
     for _, tag, st in items:
-        if tag != cur_tag and cur:
-            assert cur_tag is not None
-            sections.append(Section(cur_tag[0], cur_tag[1], tuple(cur)))
-            cur = []
-        cur_tag = tag
-        cur.append(st)
-    if cur:
-        assert cur_tag is not None
-        sections.append(Section(cur_tag[0], cur_tag[1], tuple(cur)))
-    return sections
+        k = last.get(tag)
+        if k is not None and k != len(blocks) - 1 and any(
+                home.get(w, -1) > k for w in _WORD.findall(st.expr)):
+            k = None
+        if k is None:
+            blocks.append((tag, []))
+            k = last[tag] = len(blocks) - 1
+        blocks[k][1].append(st)
+        if st.kind != "store":
+            home[st.target] = k
+    return [Section(tag[0], tag[1], tuple(sts)) for tag, sts in blocks]
