@@ -27,3 +27,11 @@ def test_a_definition_renames_the_exported_function(tmp_path: Path) -> None:
 def test_double_only_drops_the_float_instantiations() -> None:
     text = "template void f<double>(double);\ntemplate void f<float>(float);\n"
     assert double_only(text) == "template void f<double>(double);\n"
+
+
+def test_double_only_drops_a_wrapped_float_instantiation_whole() -> None:
+    text = ("template void f<double>(\n    const double& q,\n    double& tau);\n"
+            "template void f<float>(\n    const float& q,\n    float& tau);\n"
+            "}  // namespace ur5\n")
+    assert double_only(text) == ("template void f<double>(\n    const double& q,\n"
+                                 "    double& tau);\n}  // namespace ur5\n")

@@ -91,8 +91,16 @@ def generate(robot: Robot, out: Path, jac_link: str,
 
 
 def double_only(cpp: str) -> str:
-    """A generated C++ library source without its float instantiations."""
-    return "".join(line for line in cpp.splitlines(keepends=True) if "<float>" not in line)
+    """A generated C++ library source without its float instantiations (statements that
+    may be wrapped over several lines, up to the one that ends with `;`)."""
+    kept, dropping = [], False
+    for line in cpp.splitlines(keepends=True):
+        dropping = dropping or "<float>" in line
+        if not dropping:
+            kept.append(line)
+        elif line.rstrip().endswith(";"):
+            dropping = False
+    return "".join(kept)
 
 
 def _is_header(name: str) -> bool:
