@@ -453,7 +453,9 @@ def build(target: str, br: BenchRobot, fns: list[Function], sides: list[Side], s
         if job.error:
             raise SystemExit(f"{job.source}: {job.error}")
         objs.append(job.obj)
-    check_apart(*libs)
+    check_apart(libs[0], libs[1])
+    (work / "differing.txt").write_text("".join(f"{n}\n" for n in sorted(
+        differing(libs[0], libs[1], fns))), encoding="utf-8")
     linker = os.environ.get("CC", "gcc") if target == "c" else os.environ.get("CXX", "g++")
     exes = []
     for layout, order in LAYOUTS.items():
@@ -462,6 +464,41 @@ def build(target: str, br: BenchRobot, fns: list[Function], sides: list[Side], s
                        check=True)
         exes.append(exe)
     return exes
+
+
+def machine_code(obj: Path) -> dict[str, list[str]]:
+    """Each generated function's instructions (objdump), by its identifier, with the
+    addresses and the old side's renames taken out: what placement cannot change."""
+    out = subprocess.run(["objdump", "-d", "--no-show-raw-insn", "-C", str(obj)],
+                         capture_output=True, text=True, check=True).stdout
+    code: dict[str, list[str]] = {}
+    body: list[str] | None = None
+    for line in out.splitlines():
+        head = re.match(r"^[0-9a-f]+ <(.*)>:$", line)
+        if head:
+            name = re.search(r"(\w+)<double>\(", head.group(1)) or re.search(
+                r"^(?:old_)?[a-z0-9_]+?_(\w+)$", head.group(1))
+            body = code.setdefault(name.group(1) if name else head.group(1), [])
+        elif body is not None and "\t" in line:
+            ins = re.sub(r"[0-9a-f]+ <[^>]*>", "@", line.split("\t", 1)[1])
+            body.append(re.sub(r"old_|_old::", "", ins).strip())
+    return code
+
+
+def differing(old: Path, new: Path, fns: list[Function]) -> set[str]:
+    """The functions whose machine code differs between the two libraries."""
+    a, b = machine_code(old), machine_code(new)
+    names = {f.ident for f in fns}
+    found = {n for n in names if any(k.endswith(n) for k in b)}
+    if found != names:
+        raise SystemExit(f"no machine code found for {sorted(names - found)[:5]}")
+    return {n for n in names if _code_of(a, n) != _code_of(b, n)}
+
+
+def _code_of(code: dict[str, list[str]], ident: str) -> list[str]:
+    # C symbols are <prefix>_<ident>: the longest key that ends in _<ident> or is it
+    keys = [k for k in code if k == ident or k.endswith("_" + ident)]
+    return code[min(keys, key=len)] if keys else []
 
 
 @dataclass
@@ -475,6 +512,7 @@ class Row:
     ratios: tuple[float, ...]  # each layout's (LAYOUTS)
     same: int  # states whose outputs are equal bit for bit
     rel: float  # the largest relative difference of the others
+    same_code: bool  # old and new compile to the same instructions
 
 
 def run_one(spec: str, target: str, args: argparse.Namespace) -> list[Row]:
@@ -491,6 +529,7 @@ def run_one(spec: str, target: str, args: argparse.Namespace) -> list[Row]:
     runs = [subprocess.run([str(exe), str(work / "states"), str(args.passes), *args.only],
                            capture_output=True, text=True, check=True).stdout.splitlines()
             for exe in exes]
+    changed = set((work / "differing.txt").read_text(encoding="utf-8").split())
     rows = []
     for lines in zip(*runs, strict=True):
         fields = [line.split() for line in lines]
@@ -499,19 +538,42 @@ def run_one(spec: str, target: str, args: argparse.Namespace) -> list[Row]:
         ratios = tuple(float(f[3]) for f in fields)
         rows.append(Row(br.label, target, fields[0][0], old, new,
                         float(np.prod(ratios) ** (1 / len(ratios))), ratios,
-                        min(int(f[4]) for f in fields), max(float(f[5]) for f in fields)))
+                        min(int(f[4]) for f in fields), max(float(f[5]) for f in fields),
+                        fields[0][0] not in changed))
     return rows
 
 
 def table(rows: list[Row], states: int) -> str:
     lines = ["| robot | target | function | old ns | new ns | new/old | "
-             + " | ".join(LAYOUTS) + " | outputs |",
-             "|---|---|---|---:|---:|---:|" + "---:|" * len(LAYOUTS) + "---|"]
+             + " | ".join(LAYOUTS) + " | outputs | machine code |",
+             "|---|---|---|---:|---:|---:|" + "---:|" * len(LAYOUTS) + "---|---|"]
     for r in rows:
         same = "identical" if r.same == states else f"{r.same}/{states} identical, rel {r.rel:.1e}"
         lines.append(f"| {r.robot} | {r.target} | {r.function} | {r.old_ns:.1f} | "
                      f"{r.new_ns:.1f} | {r.ratio:.3f} | "
-                     + " | ".join(f"{x:.3f}" for x in r.ratios) + f" | {same} |")
+                     + " | ".join(f"{x:.3f}" for x in r.ratios) + f" | {same} | "
+                     + ("same" if r.same_code else "differs") + " |")
+    return "\n".join(lines)
+
+
+def summary(rows: list[Row], states: int) -> str:
+    """Per robot and target: how many functions, their new/old (least, median, most),
+    those over 3%, and whether every output was the same bit for bit."""
+    lines = ["| robot | target | functions | code differs | new/old min | median | max | "
+             "over 1.03 (* = same code) | outputs |",
+             "|---|---|---:|---:|---:|---:|---:|---|---|"]
+    groups: dict[tuple[str, str], list[Row]] = {}
+    for r in rows:
+        groups.setdefault((r.robot, r.target), []).append(r)
+    for (robot, target), rs in groups.items():
+        ratios = [r.ratio for r in rs]
+        over = ", ".join(f"{r.function} {r.ratio:.3f}{'*' if r.same_code else ''}"
+                         for r in rs if r.ratio > 1.03) or "none"
+        same = all(r.same == states for r in rs)
+        lines.append(f"| {robot} | {target} | {len(rs)} | "
+                     f"{sum(not r.same_code for r in rs)} | {min(ratios):.3f} | "
+                     f"{float(np.median(ratios)):.3f} | {max(ratios):.3f} | {over} | "
+                     f"{'bit-identical' if same else 'differ'} |")
     return "\n".join(lines)
 
 
@@ -538,6 +600,7 @@ def main() -> None:
                       f"({', '.join(f'{x:.3f}' for x in r.ratios)}){flag}", flush=True)
             rows += got
     print(table(rows, args.states))
+    print(summary(rows, args.states))
     worse = [r for r in rows if r.ratio > 1.03]
     print(f"{len(rows)} functions; {len(worse)} over 3% slower at the median"
           + (": " + ", ".join(f"{r.robot}/{r.target}/{r.function}" for r in worse) if worse
