@@ -52,6 +52,9 @@ FIELDS = (*STATE_FIELDS, "f_ext")
 # same code on both sides (--old HEAD) gave ur5's C forward_dynamics new/old 1.13-1.20
 # in three runs with the old side linked first and 0.97-1.02 with the new side first.
 # Each function's ratio is therefore the geometric mean of both programs' ratios.
+# --align: code alignment fixed on both sides, which takes out most of that effect
+# (same code, ex-hyq's C inverse_dynamics_fext: 1.33 and 0.77 unaligned, 0.95-1.06 aligned)
+ALIGN = ("-falign-functions=64", "-falign-loops=64")
 LAYOUTS = {"old-first": (0, 1, 2, 3, 4), "new-first": (2, 3, 0, 1, 4)}
 
 API = """/* paired_speed.py: the interface between the timing program and one side's code. */
@@ -426,7 +429,8 @@ def check_apart(old: Path, new: Path) -> None:
 
 
 def build(target: str, br: BenchRobot, fns: list[Function], sides: list[Side], sizes:
-          dict[str, int], states: int, native: bool, work: Path) -> list[Path]:
+          dict[str, int], states: int, native: bool, work: Path,
+          flags: tuple[str, ...] = ()) -> list[Path]:
     """Compile both libraries, their adapters and the timing program; link it twice, the
     old side's objects first and the new side's first (see LAYOUTS)."""
     lang = "c" if target == "c" else "cpp"
@@ -438,7 +442,7 @@ def build(target: str, br: BenchRobot, fns: list[Function], sides: list[Side], s
         asrc = work / f"adapter_{side.name}.{lang}"
         asrc.write_text(text, encoding="utf-8")
         lib = CompileJob(src, work / "obj" / f"{side.name}.o", lang, native,
-                         (side.out,), 1, defines=side.defines)
+                         (side.out,), 1, defines=side.defines, flags=flags)
         glue = CompileJob(asrc, work / "obj" / f"adapter_{side.name}.o", lang, False,
                           (side.out, work), 0, defines=(*side.defines, f"PP_SIDE=pp_{side.name}"))
         jobs += [lib, glue]
@@ -525,7 +529,8 @@ def run_one(spec: str, target: str, args: argparse.Namespace) -> list[Row]:
     for side in sides:
         generate(side, br, target, work)
     sizes = write_states(br, fns, args.states, args.seed, work / "states")
-    exes = build(target, br, fns, sides, sizes, args.states, args.native, work)
+    exes = build(target, br, fns, sides, sizes, args.states, args.native, work,
+                 ALIGN if args.align else ())
     runs = [subprocess.run([str(exe), str(work / "states"), str(args.passes), *args.only],
                            capture_output=True, text=True, check=True).stdout.splitlines()
             for exe in exes]
@@ -586,6 +591,8 @@ def main() -> None:
     ap.add_argument("--states", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--native", action="store_true", help="compile both with -march=native")
+    ap.add_argument("--align", action="store_true",
+                    help="both libraries with " + " ".join(ALIGN) + " (a control for placement)")
     ap.add_argument("--only", nargs="+", default=[], help="these functions only (a rerun)")
     ap.add_argument("--work", type=Path, default=Path("/tmp/paired_speed"))
     args = ap.parse_args()

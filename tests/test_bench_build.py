@@ -16,6 +16,8 @@ def test_a_definition_renames_the_exported_function(tmp_path: Path) -> None:
     job = CompileJob(src, tmp_path / "lib.o", "c", defines=("ur5_f=old_ur5_f",))
     plain = CompileJob(src, tmp_path / "plain.o", "c")
     assert "-Dur5_f=old_ur5_f" in job.command()
+    aligned = CompileJob(src, tmp_path / "lib.o", "c", flags=("-falign-functions=64",))
+    assert aligned.command().index("-falign-functions=64") < aligned.command().index("-c")
     assert job.cache_key() != CompileJob(src, tmp_path / "lib.o", "c").cache_key()
     compile_all([job, plain])
     assert not job.error and not plain.error

@@ -41,6 +41,7 @@ class CompileJob:
     size: int = 0  # bytes of code (text) in the object
     error: str = ""
     defines: tuple[str, ...] = ()  # -D NAME=VALUE
+    flags: tuple[str, ...] = ()  # more compiler options, after FLAGS
 
     def cache_key(self) -> str:
         """The command and the text of every file it can read from the project:
@@ -60,7 +61,7 @@ class CompileJob:
             cmd = [os.environ.get("CXX", "g++"), "-std=c++17",
                    "-isystem", str(cmeel_prefix() / "include" / "eigen3")]
         cmd += [*FLAGS, *(NATIVE if self.native else ())]
-        cmd += [f"-D{d}" for d in self.defines]
+        cmd += [*self.flags, *(f"-D{d}" for d in self.defines)]
         for inc in self.includes:
             cmd += ["-I", str(inc)]
         return [*cmd, "-c", str(self.source), "-o", str(self.obj)]
