@@ -61,3 +61,13 @@ def long_lines(text: str, limit: int = 120) -> int:
 def longest_line(text: str) -> int:
     """The length of the longest line."""
     return max((len(line) for line in text.splitlines()), default=0)
+
+
+# the scheduler's fallback for a crossing temporary with no hint: its step's initials, its
+# link and its number (`ci_LF_upperleg_t12`, `p_bf_LF_hipassembly_t266` for a pair)
+_FALLBACK = re.compile(r"\b[A-Za-z]\w*_t\d+\b")
+
+
+def fallback_names(text: str) -> int:
+    """The distinct fallback names of crossing temporaries (not named after a quantity)."""
+    return len(set(_FALLBACK.findall(_COMMENTS.sub(" ", text))))

@@ -14,11 +14,12 @@ from pathlib import Path
 import pytest
 
 from codegen_helpers import ROOT
-from codegen_readability import long_lines, outside_reads
+from codegen_readability import fallback_names, long_lines, outside_reads
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.backends.config import config_for
 from kindsl.backends.layout import LIMIT, signature, wrap
+from kindsl.codegen.functions import _Builder
 
 CLANG_FORMAT = shutil.which("clang-format")
 
@@ -145,3 +146,55 @@ def test_the_backends_readme_quotes_what_hyq_gets() -> None:
     assert constants in code
     body = code[code.index("void testhyq_inverse_dynamics("):]
     assert section in body[:body.index("\n}\n")]
+
+
+@cache
+def _aba_code(model: str, target: str) -> str:
+    """The model's forward dynamics by the ABA (its CRBA has fewer operations on both)."""
+    real = _Builder.fd
+    _Builder.fd = lambda self, fext=False: self._fd(fext, aba=True)  # type: ignore[method-assign]
+    try:
+        files = generate_files(load(ROOT / MODELS[model]), target,
+                               GenerateOptions(model_path=MODELS[model]))
+    finally:
+        _Builder.fd = real  # type: ignore[method-assign]
+    code = next(text for name, text in files.items() if name.endswith(CODE[target]))
+    body = code[code.index("forward_dynamics("):]
+    return body[:body.index("\n}\n")]
+
+
+@pytest.mark.parametrize("target", ["c", "cpp"])
+@pytest.mark.parametrize(("model", "most"), [("ur5", 71), ("hyq", 170)])
+def test_the_aba_names_its_per_link_quantities(model: str, target: str, most: int) -> None:
+    """The ABA's articulated inertias (IAww_: angular block, IAwv_: coupling, IAvv_:
+    linear), bias forces pAn_/pAf_ (moment, force), U = IA S (UAn_/UAf_), D, 1/D, u and
+    accelerations carry their link's name across sections. What keeps a fallback name
+    (was ur5 188, hyq 385) are parts of a quantity with no name of its own: products of
+    velocity components in the bias force, the sin/cos products of an inertia turned to
+    its parent, partial sums of an inertia being added to its parent's."""
+    code = _aba_code(model, target)
+    assert fallback_names(code) <= most
+    names = {"ur5": ["IAww_wrist_2_zz", "IAwv_wrist_2_zx", "IAvv_forearm_xy", "pAn_wrist_3_x",
+                     "hn_wrist_2_x", "Dinv_wrist_2", "u_wrist_2", "wd_wrist_1_z"],
+             "hyq": ["IAww_LF_upperleg_zz", "IAwv_LF_upperleg_zx", "pAf_LF_upperleg_y",
+                     "pAn_LF_upperleg_z", "Dinv_LF_upperleg", "u_LF_upperleg",
+                     "a_LF_upperleg_y"]}[model]
+    for name in names:  # p_: a pair's two lanes; _neg: the value its readers negate
+        assert re.search(rf"\b(p_)?{name}(_neg)?\b", code), name
+
+
+@pytest.mark.parametrize("model", ["ur5", "hyq"])
+def test_the_factor_and_m_are_named_by_row_and_column(model: str) -> None:
+    """L's entries L_r_c, its inverse diagonal Linv_r and M's entries M_r_c (1-based, as
+    the pivots' rows), which the solve and the inverse read in sections of their own."""
+    code = _code(model, "c")
+    assert fallback_names(code) <= {"ur5": 95, "hyq": 324}[model]  # was 150, 649
+    fd = code[code.index("forward_dynamics("):]
+    fd = fd[:fd.index("\n}\n")]
+    assert re.search(r"\bLinv_3\b", fd) and re.search(r"\bL_3_2\b", fd)
+    assert re.search(r"\b(p_)?M_\d+_\d+\b", fd)
+
+
+def test_fallback_names_counts_distinct_names_outside_comments() -> None:
+    text = "/* ci_a_t1 */\n x = ci_a_t1 + p_bf_b_t22 + ci_a_t1 + t3 + w_a_x;\n"
+    assert fallback_names(text) == 2

@@ -11,12 +11,12 @@ from __future__ import annotations
 from typing import Any
 
 from kindsl.codegen import vec
-from kindsl.codegen.dynamics import dynamic_bodies, ltl, ltl_solve
+from kindsl.codegen.dynamics import dynamic_bodies, hint_vector, ltl, ltl_solve
 from kindsl.codegen.inertia import Blocks
 from kindsl.codegen.kinematics import Kin
 from kindsl.codegen.symbolic import SymModel
 from kindsl.codegen.vec import V3, ZERO
-from kindsl.ir.graph import Num
+from kindsl.ir.graph import Graph, Num
 
 
 def _to_parent(kin: Kin, i: int, blk: Blocks) -> Blocks:
@@ -29,6 +29,17 @@ def _to_parent(kin: Kin, i: int, blk: Blocks) -> Blocks:
     a_p = vec.msub(vec.msub(a, brx), vec.transpose(brx))  # - B rx + rx B^T = -(B rx + ..)
     a_p = vec.msub(a_p, vec.mm(rxc, rx))
     return vec.sym_m(a_p), vec.madd(b, rxc), vec.sym_m(c)
+
+
+def _hint_blocks(g: Graph, link: str, blk: Blocks) -> None:
+    """Hint an articulated inertia's blocks after what they couple: IAww_<link>_xy
+    (angular, symmetric: its upper triangle), IAwv_<link>_xy (angular-linear),
+    IAvv_<link>_xy (linear, symmetric)."""
+    for name, m, sym in (("IAww", blk[0], True), ("IAwv", blk[1], False),
+                         ("IAvv", blk[2], True)):
+        for r in range(3):
+            for c in range(r if sym else 0, 3):
+                g.hint(m[r][c], f"{name}_{link}_{'xyz'[r]}{'xyz'[c]}")
 
 
 def _apply(blk: Blocks, w: V3, v: V3) -> tuple[V3, V3]:
@@ -51,6 +62,17 @@ def forward_dynamics_aba(sm: SymModel, q: list[Num], qd: list[Num], tau: list[Nu
         aba.articulated(i, tau[i])
     base_a = aba.base_acceleration(gravity)
     return base_a, [aba.acceleration(i) for i in range(sm.n)]
+
+
+def _hint_projection(g: Graph, link: str, ua: tuple[V3, V3], d: Num, dinv: Num,
+                     u: Num) -> None:
+    """Hint U = IA S (UAn_<link>_x: its moment, UAf_: its force), D = S^T U, 1 / D and
+    u = tau - S^T pA: the acceleration pass reads them."""
+    hint_vector(g, f"UAn_{link}", ua[0])
+    hint_vector(g, f"UAf_{link}", ua[1])
+    g.hint(d, f"D_{link}")
+    g.hint(dinv, f"Dinv_{link}")
+    g.hint(u, f"u_{link}")
 
 
 class _Aba:
@@ -79,12 +101,17 @@ class _Aba:
     def bias(self, b: int) -> None:
         w, v = self.w[b], self.v[b]
         hn, hf = _apply(self.ia[b], w, v)
+        link = self.sm.link_name(b)
+        hint_vector(self.g, f"hn_{link}", hn)  # the momentum's angular part, its linear
+        hint_vector(self.g, f"hf_{link}", hf)
         self.pn[b] = vec.add(vec.cross(w, hn), vec.cross(v, hf))
         self.pf[b] = vec.cross(w, hf)
         if self.fext is not None:
             fn, ff = self.sm.local_wrench(b, self.fext[b])
             self.pn[b] = vec.sub(self.pn[b], fn)
             self.pf[b] = vec.sub(self.pf[b], ff)
+        hint_vector(self.g, f"pAn_{link}", self.pn[b])  # the bias force's moment, its force
+        hint_vector(self.g, f"pAf_{link}", self.pf[b])
 
     def velocities(self, i: int, qd: Any) -> None:
         jd, kin, w, v = self.sm.joints[i], self.kin, self.w, self.v
@@ -94,17 +121,23 @@ class _Aba:
             wb = kin.to_child(i, w[p])
             vb = kin.to_child(i, vec.sub(v[p], vec.cross(r, w[p])))
             w[b], v[b], self.cw[b], self.cv[b] = jd.model.aba_rates(wb, vb, qd)
+            link = self.sm.link_name(b)
+            for name, x in (("w", w[b]), ("v", v[b]), ("cw", self.cw[b]), ("cv", self.cv[b])):
+                hint_vector(self.g, f"{name}_{link}", x)
             self.bias(b)
 
     def articulated(self, i: int, tau: Any) -> None:
         jd, kin, g = self.sm.joints[i], self.kin, self.g
         b, p = i + 1, jd.parent
         un, uf, pn, pf, ia = self.un, self.uf, self.pn, self.pf, self.ia
-        with g.section(self.sm.link_name(b), "articulated inertia"):
+        link = self.sm.link_name(b)
+        with g.section(link, "articulated inertia"):
             a_, b_, c_ = ia[b]
+            _hint_blocks(g, link, ia[b])  # complete: every child has added its part
             un[b], uf[b], d, s_p = jd.model.aba_project(ia[b], pn[b], pf[b])
             self.dinv[b] = dinv = 1.0 / g.pivot(i + 1 + (6 if self.floating else 0), d)  # M's row
             self.u[b] = tau - s_p
+            _hint_projection(g, link, (un[b], uf[b]), d, dinv, self.u[b])
             if p == 0 and not self.floating:
                 return
             ka = (vec.msub(a_, vec.outer(un[b], un[b], dinv)),
@@ -131,6 +164,7 @@ class _Aba:
             return []
         with g.section(self.sm.link_name(0), "base acceleration"):
             a_, b_, c_ = self.ia[0]
+            _hint_blocks(g, self.sm.link_name(0), self.ia[0])
             mat = [[*a_[r], *b_[r]] for r in range(3)] + \
                 [[b_[0][r], b_[1][r], b_[2][r], *c_[r]] for r in range(3)]
             sol = ltl_solve(ltl(mat, g), [-x for x in (*self.pn[0], *self.pf[0])], g)
@@ -147,4 +181,6 @@ class _Aba:
             a_v = vec.add(kin.to_child(i, vec.sub(av[p], vec.cross(r, aw[p]))), self.cv[b])
             qdd = (self.u[b] - vec.dot(self.un[b], a_w) - vec.dot(self.uf[b], a_v)) * self.dinv[b]
             aw[b], av[b] = jd.model.add_rate(a_w, a_v, qdd)
+            hint_vector(self.g, f"wd_{self.sm.link_name(b)}", aw[b])  # as inverse dynamics'
+            hint_vector(self.g, f"a_{self.sm.link_name(b)}", av[b])
         return qdd

@@ -53,7 +53,7 @@ def _u_matrix(w: V3, wd: V3) -> M3:
             (w02 - wd[1], w12 + wd[0], -(w00 + w11)))
 
 
-def _hint_vector(g: Graph, prefix: str, v: V3, suffix: str = "") -> None:
+def hint_vector(g: Graph, prefix: str, v: V3, suffix: str = "") -> None:
     """Hint a 3-vector's components prefix_x, prefix_y, prefix_z (see Graph.hint)."""
     for k, comp in enumerate("xyz"):
         g.hint(v[k], f"{prefix}_{comp}{suffix}")
@@ -73,7 +73,7 @@ def _hint_u(g: Graph, link: str, w: V3, u: M3) -> None:
 def _hint_body(g: Graph, prefix: str, bd: Body) -> None:
     """Hint an inertia's mass prefix_m, first moment prefix_h_x and tensor prefix_xy."""
     g.hint(bd.mass, f"{prefix}_m")
-    _hint_vector(g, f"{prefix}_h", bd.h)
+    hint_vector(g, f"{prefix}_h", bd.h)
     for r in range(3):
         for c in range(r, 3):
             g.hint(bd.tensor[r][c], f"{prefix}_{'xyz'[r]}{'xyz'[c]}")
@@ -155,8 +155,8 @@ class _NewtonEuler:
             self.f[b] = vec.add(vec.scale(bd.mass, ad[b]), vec.mv(u, bd.h))
             self.nn[b] = vec.add(vec.add(vec.mv(bd.tensor, wd[b]), _gyro(bd.tensor, w[b])),
                                  vec.cross(bd.h, ad[b]))
-            _hint_vector(self.g, f"f_{link}", self.f[b], "_body")
-            _hint_vector(self.g, f"n_{link}", self.nn[b], "_body")
+            hint_vector(self.g, f"f_{link}", self.f[b], "_body")
+            hint_vector(self.g, f"n_{link}", self.nn[b], "_body")
             if st.fext is not None:
                 fn, ff = self.sm.local_wrench(b, st.fext[b])
                 if self.jf[b]:
@@ -189,7 +189,7 @@ class _NewtonEuler:
                                               self.qdd[i])
             u = _u_matrix(w[p], wd[p])
             at_origin = vec.add(ad[p], vec.mv(u, r))  # the parent's frame
-            _hint_vector(g, f"a_{name}", at_origin, f"_{self.sm.link_name(p)}")
+            hint_vector(g, f"a_{name}", at_origin, f"_{self.sm.link_name(p)}")
             a = to_b(i, at_origin)
             ad[b] = jd.model.rnea_accel(a, w[b], self.qd[i], self.qdd[i])
             for nm, x in (("w", w[b]), ("wd", wd[b]), ("a", ad[b])):
@@ -214,8 +214,8 @@ class _NewtonEuler:
                 fp = up(i, f[b])
                 np_ = vec.add(up(i, nn[b]), vec.cross(kin.origin(i), fp))
                 parent = sm.link_name(p)  # the child's wrench in its parent's frame
-                _hint_vector(self.g, f"f_{name}", fp, f"_{parent}")
-                _hint_vector(self.g, f"n_{name}", np_, f"_{parent}")
+                hint_vector(self.g, f"f_{name}", fp, f"_{parent}")
+                hint_vector(self.g, f"n_{name}", np_, f"_{parent}")
                 f[p] = vec.add(f[p], fp)
                 nn[p] = vec.add(nn[p], np_)
         return tau
@@ -288,10 +288,10 @@ def joint_space_inertia(sm: SymModel, q: list[Num], floating: bool) -> list[list
                 ff = ff2
                 if p == 0:
                     for k, x in enumerate((*fn, *ff)):
-                        m[k][col] = m[col][k] = x
+                        _set_m(g, m, k, col, x)
                     break
                 j = p - 1
-                m[j + off][col] = m[col][j + off] = sm.joints[j].model.project(fn, ff)
+                _set_m(g, m, j + off, col, sm.joints[j].model.project(fn, ff))
     if floating:
         _crba_base_block(sm, ic, m)
     return m
@@ -313,8 +313,14 @@ def _crba_column(sm: SymModel, ic: list[Body], m: list[list[Num]], i: int, off: 
     """Joint i's composite force (moment, force) in its link's frame; M's diagonal entry."""
     jm = sm.joints[i].model
     fn, ff = ic[i + 1].apply(*jm.axis)
-    m[i + off][i + off] = jm.project(fn, ff)
+    _set_m(sm.graph, m, i + off, i + off, jm.project(fn, ff))
     return fn, ff
+
+
+def _set_m(g: Graph, m: list[list[Num]], r: int, c: int, x: Num) -> None:
+    """M's entries (r, c) and (c, r), hinted M_r_c (1-based, lower triangle, as L's)."""
+    m[r][c] = m[c][r] = x
+    g.hint(x, f"M_{max(r, c) + 1}_{min(r, c) + 1}")
 
 
 def _crba_base_block(sm: SymModel, ic: list[Body], m: list[list[Num]]) -> None:
@@ -324,6 +330,7 @@ def _crba_base_block(sm: SymModel, ic: list[Body], m: list[list[Num]]) -> None:
         for a in range(6):
             for c in range(6):
                 m[a][c] = mb[a][c]
+                sm.graph.hint(m[a][c], f"M_{max(a, c) + 1}_{min(a, c) + 1}")
 
 
 @dataclass
@@ -391,11 +398,11 @@ def joint_space_inertia_base(sm: SymModel, q: list[Num], floating: bool,
                 # a looped entry is traced as the loop sums it, for the same bits
                 with g.exact() if looped else nullcontext():
                     x = vec.dot(sa, nw) + vec.dot(sl, fw)
-                m[j + off][col] = m[col][j + off] = x
+                _set_m(g, m, j + off, col, x)
                 j = sm.joints[j].parent - 1
             if floating:
                 for k, v in enumerate((*nw, *fw)):
-                    m[k][col] = m[col][k] = v
+                    _set_m(g, m, k, col, v)
     if floating:
         _crba_base_block(sm, ic, m)
     return m
@@ -411,6 +418,7 @@ def ltl(m: list[list[Num]], g: Graph) -> list[list[Num]]:
             d = g.sqrt(g.pivot(k + 1, h[k][k]))
             h[k][k] = d
             inv = 1.0 / d
+            g.hint(inv, f"Linv_{k + 1}")  # the solve and the inverse read it too
             for i in range(k):
                 h[k][i] = h[k][i] * inv
             for i in range(k):
@@ -419,7 +427,16 @@ def ltl(m: list[list[Num]], g: Graph) -> list[list[Num]]:
                     continue
                 for j in range(i + 1):
                     h[i][j] = h[i][j] - lki * h[k][j]
+    _hint_factor(g, h)
     return [[h[i][j] if j <= i else 0.0 for j in range(size)] for i in range(size)]
+
+
+def _hint_factor(g: Graph, h: list[list[Num]]) -> None:
+    """Hint L's entries L_r_c (1-based, as the pivots' rows are): the solve and the
+    inverse read them in sections of their own."""
+    for i, row in enumerate(h):
+        for j in range(i + 1):
+            g.hint(row[j], f"L_{i + 1}_{j + 1}")
 
 
 def ltl_solve(lm: list[list[Num]], rhs: list[Num], g: Graph) -> list[Num]:
