@@ -630,28 +630,27 @@ int fancy_inertia_factor(
             + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
-    const fancy_real jsi_link4_t21 = ci_link5_t4 - 2.0;
+    const fancy_real M_4_3 = ci_link5_t4 - 2.0;
     const fancy_real jsi_link4_t22 = s_jE * c_jC;
-    const fancy_real jsi_link4_t23 = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
+    const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t24 = 0.5 * jsi_link4_t22
+    const fancy_real M_5_1 = 0.5 * jsi_link4_t22
         + (0.5 * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - k_I_link5_zz))
         + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t22);
     /* -- L^T L factorisation */
-    L[20] = k_inv_sqrt_I_link5_zz * jsi_link5_t24;
+    L[20] = k_inv_sqrt_I_link5_zz * M_5_1;
     L[21] = k_inv_sqrt_I_link5_zz_c_link1_x * c_jE;
     L[22] = -(k_inv_sqrt_I_link5_zz_c_link1_x * ci_link4_t12);
-    L[15] = -(k_inv_sqrt_m_link4_m_link5 * jsi_link4_t23);
-    L[17] = k_inv_sqrt_m_link4_m_link5 * jsi_link4_t21;
+    L[15] = -(k_inv_sqrt_m_link4_m_link5 * M_4_1_neg);
+    L[17] = k_inv_sqrt_m_link4_m_link5 * M_4_3;
     const fancy_real t25 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t9)
-        - k_I_link5_zz_etc_3 * (ci_link4_t12 * ci_link4_t12)
-        - k_m_link4_etc * (jsi_link4_t21 * jsi_link4_t21);
+        - k_I_link5_zz_etc_3 * (ci_link4_t12 * ci_link4_t12) - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
     L[12] = t26;
     const fancy_real t27 = 1.0 / t26;
-    const fancy_real t28 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (ci_link4_t12 * jsi_link5_t24)
-                               + k_m_link4_etc * (jsi_link4_t21 * jsi_link4_t23))
+    const fancy_real t28 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (ci_link4_t12 * M_5_1)
+                               + k_m_link4_etc * (M_4_3 * M_4_1_neg))
         * t27;
     L[10] = t28;
     const fancy_real t29 = c_jE * ci_link4_t12 * t27;
@@ -661,12 +660,12 @@ int fancy_inertia_factor(
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
     L[6] = t31;
-    const fancy_real t32 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * jsi_link5_t24)
+    const fancy_real t32 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * M_5_1)
                                - k_I_link5_zz_etc_3 * (t28 * t29))
         * (1.0 / t31);
     L[5] = t32;
-    const fancy_real t33 = Ic_link1_zz - k_I_link5_zz_etc * (jsi_link5_t24 * jsi_link5_t24)
-        - k_m_link4_etc * (jsi_link4_t23 * jsi_link4_t23) - t28 * t28 - t32 * t32;
+    const fancy_real t33 = Ic_link1_zz - k_I_link5_zz_etc * (M_5_1 * M_5_1)
+        - k_m_link4_etc * (M_4_1_neg * M_4_1_neg) - t28 * t28 - t32 * t32;
     pivot[4] = t33;
     L[0] = sqrt(t33);
     /* -- outputs */
@@ -748,84 +747,81 @@ int fancy_inertia_inverse(
             + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
-    const fancy_real jsi_link4_t21 = ci_link5_t4 - 2.0;
+    const fancy_real M_4_3 = ci_link5_t4 - 2.0;
     const fancy_real jsi_link4_t22 = s_jE * c_jC;
-    const fancy_real jsi_link4_t23 = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
+    const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t24 = 0.5 * jsi_link4_t22
+    const fancy_real M_5_1 = 0.5 * jsi_link4_t22
         + (0.5 * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - k_I_link5_zz))
         + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t22);
     /* -- L^T L factorisation */
     const fancy_real t25 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t9)
-        - k_I_link5_zz_etc_3 * (ci_link4_t12 * ci_link4_t12)
-        - k_m_link4_etc * (jsi_link4_t21 * jsi_link4_t21);
+        - k_I_link5_zz_etc_3 * (ci_link4_t12 * ci_link4_t12) - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
-    const fancy_real LTLf_t27 = 1.0 / t26;
-    const fancy_real LTLf_t28 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (ci_link4_t12 * jsi_link5_t24)
-                                    + k_m_link4_etc * (jsi_link4_t21 * jsi_link4_t23))
-        * LTLf_t27;
-    const fancy_real LTLf_t29 = c_jE * ci_link4_t12 * LTLf_t27;
+    const fancy_real Linv_3 = 1.0 / t26;
+    const fancy_real L_3_1 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (ci_link4_t12 * M_5_1)
+                                 + k_m_link4_etc * (M_4_3 * M_4_1_neg))
+        * Linv_3;
+    const fancy_real LTLf_t29 = c_jE * ci_link4_t12 * Linv_3;
     const fancy_real t30 = 4.0 - k_I_link5_zz_etc_3 * ci_link5_t1
         - k_I_link5_zz_etc_4 * (LTLf_t29 * LTLf_t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
-    const fancy_real LTLf_t32 = 1.0 / t31;
-    const fancy_real LTLf_t33 = (Ic_link2_h_x + 4.0 * p->ll
-                                    - k_I_link5_zz_etc_2 * (c_jE * jsi_link5_t24)
-                                    - k_I_link5_zz_etc_3 * (LTLf_t28 * LTLf_t29))
-        * LTLf_t32;
-    const fancy_real t34 = Ic_link1_zz - k_I_link5_zz_etc * (jsi_link5_t24 * jsi_link5_t24)
-        - k_m_link4_etc * (jsi_link4_t23 * jsi_link4_t23) - LTLf_t28 * LTLf_t28
-        - LTLf_t33 * LTLf_t33;
+    const fancy_real Linv_2 = 1.0 / t31;
+    const fancy_real L_2_1 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * M_5_1)
+                                 - k_I_link5_zz_etc_3 * (L_3_1 * LTLf_t29))
+        * Linv_2;
+    const fancy_real t34 = Ic_link1_zz - k_I_link5_zz_etc * (M_5_1 * M_5_1)
+        - k_m_link4_etc * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
     pivot[4] = t34;
     const fancy_real t35 = sqrt(t34);
-    const fancy_real LTLf_t36 = 1.0 / t35;
+    const fancy_real Linv_1 = 1.0 / t35;
     /* -- inverse from L */
-    const fancy_real t37 = LTLf_t32 * (LTLf_t33 * LTLf_t36);
-    const fancy_real t38 = LTLf_t27 * (LTLf_t28 * LTLf_t36 - k_I_link5_zz_etc_3 * (LTLf_t29 * t37));
-    const fancy_real t39 = LTLf_t27 * (LTLf_t29 * LTLf_t32);
-    const fancy_real t40 = jsi_link4_t23 * LTLf_t36 + jsi_link4_t21 * t38;
-    const fancy_real t41 = jsi_link4_t21 * t39;
-    const fancy_real t42 = jsi_link4_t21 * LTLf_t27;
-    const fancy_real t43 = k_inv_sqrt_I_link5_zz * (jsi_link5_t24 * LTLf_t36)
+    const fancy_real t37 = Linv_2 * (L_2_1 * Linv_1);
+    const fancy_real t38 = Linv_3 * (L_3_1 * Linv_1 - k_I_link5_zz_etc_3 * (LTLf_t29 * t37));
+    const fancy_real t39 = Linv_3 * (LTLf_t29 * Linv_2);
+    const fancy_real t40 = M_4_1_neg * Linv_1 + M_4_3 * t38;
+    const fancy_real t41 = M_4_3 * t39;
+    const fancy_real t42 = M_4_3 * Linv_3;
+    const fancy_real t43 = k_inv_sqrt_I_link5_zz * (M_5_1 * Linv_1)
         - k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * t37)
         + k_inv_sqrt_I_link5_zz_c_link1_x * (ci_link4_t12 * t38);
-    const fancy_real t44 = k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * LTLf_t32)
+    const fancy_real t44 = k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * Linv_2)
         + k_I_link5_zz_etc_5 * (ci_link4_t12 * t39);
-    const fancy_real t45 = ci_link4_t12 * LTLf_t27;
-    Minv[0] = LTLf_t36 * LTLf_t36;
-    const fancy_real t46 = -(LTLf_t36 * t37);
+    const fancy_real t45 = ci_link4_t12 * Linv_3;
+    Minv[0] = Linv_1 * Linv_1;
+    const fancy_real t46 = -(Linv_1 * t37);
     Minv[1] = t46;
     Minv[5] = t46;
-    Minv[6] = t37 * t37 + LTLf_t32 * LTLf_t32;
-    const fancy_real t47 = -(LTLf_t36 * t38);
+    Minv[6] = t37 * t37 + Linv_2 * Linv_2;
+    const fancy_real t47 = -(Linv_1 * t38);
     Minv[2] = t47;
     Minv[10] = t47;
-    const fancy_real t48 = t37 * t38 - k_I_link5_zz_etc_3 * (LTLf_t32 * t39);
+    const fancy_real t48 = t37 * t38 - k_I_link5_zz_etc_3 * (Linv_2 * t39);
     Minv[7] = t48;
     Minv[11] = t48;
-    Minv[12] = t38 * t38 + k_I_link5_zz_etc_4 * (t39 * t39) + LTLf_t27 * LTLf_t27;
-    const fancy_real t49 = k_m_link4_etc * (LTLf_t36 * t40);
+    Minv[12] = t38 * t38 + k_I_link5_zz_etc_4 * (t39 * t39) + Linv_3 * Linv_3;
+    const fancy_real t49 = k_m_link4_etc * (Linv_1 * t40);
     Minv[3] = t49;
     Minv[15] = t49;
-    const fancy_real t50 = -(k_m_link4_etc * (t37 * t40) - k_m_link4_etc_2 * (LTLf_t32 * t41));
+    const fancy_real t50 = -(k_m_link4_etc * (t37 * t40) - k_m_link4_etc_2 * (Linv_2 * t41));
     Minv[8] = t50;
     Minv[16] = t50;
     const fancy_real t51 = -(k_m_link4_etc * (t38 * t40) + k_m_link4_etc_3 * (t39 * t41)
-        + k_m_link4_etc * (LTLf_t27 * t42));
+        + k_m_link4_etc * (Linv_3 * t42));
     Minv[13] = t51;
     Minv[17] = t51;
     Minv[18] = k_m_link4_etc_4 * (t40 * t40) + k_m_link4_etc_5 * (t41 * t41)
         + k_m_link4_etc_4 * (t42 * t42) + k_m_link4_etc;
-    const fancy_real t52 = -(k_inv_sqrt_I_link5_zz * (LTLf_t36 * t43));
+    const fancy_real t52 = -(k_inv_sqrt_I_link5_zz * (Linv_1 * t43));
     Minv[4] = t52;
     Minv[20] = t52;
-    const fancy_real t53 = k_inv_sqrt_I_link5_zz * (t37 * t43 - LTLf_t32 * t44);
+    const fancy_real t53 = k_inv_sqrt_I_link5_zz * (t37 * t43 - Linv_2 * t44);
     Minv[9] = t53;
     Minv[21] = t53;
     const fancy_real t54 = k_inv_sqrt_I_link5_zz * (t38 * t43) + k_I_link5_zz_etc_6 * (t39 * t44)
-        + k_I_link5_zz_etc_2 * (LTLf_t27 * t45);
+        + k_I_link5_zz_etc_2 * (Linv_3 * t45);
     Minv[14] = t54;
     Minv[22] = t54;
     const fancy_real t55 = -(k_I_link5_zz_etc_7 * (t40 * t43) + k_I_link5_zz_etc_8 * (t41 * t44)
@@ -971,42 +967,39 @@ int fancy_forward_dynamics(
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link3 */
     const fancy_real t49 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t40;
-    const fancy_real jsi_link3_t50 = s_jC * (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y)
+    const fancy_real M_3_1 = s_jC * (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y)
         - 0.5 * (c_jC * ci_link4_t43) + t49 + q[1] * t49;
     /* -- joint-space inertia, link link4 */
-    const fancy_real jsi_link4_t51 = ci_link5_t34 - 2.0;
+    const fancy_real M_4_3 = ci_link5_t34 - 2.0;
     const fancy_real jsi_link4_t52 = c_jC * s_jE;
-    const fancy_real jsi_link4_t53 = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
+    const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t54 = 0.5 * jsi_link4_t52
+    const fancy_real M_5_1 = 0.5 * jsi_link4_t52
         + (0.5 * (s_jC * (c_jE + ci_link4_t41)) - c_jC * (ci_link5_t34 - k_I_link5_zz))
         + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t52);
     /* -- L^T L factorisation */
     const fancy_real t55 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t39)
-        - k_I_link5_zz_etc_3 * (ci_link4_t43 * ci_link4_t43)
-        - k_m_link4_etc * (jsi_link4_t51 * jsi_link4_t51);
+        - k_I_link5_zz_etc_3 * (ci_link4_t43 * ci_link4_t43) - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t55;
     const fancy_real t56 = sqrt(t55);
-    const fancy_real LTLf_t57 = 1.0 / t56;
-    const fancy_real LTLf_t58 = (jsi_link3_t50 + k_I_link5_zz_etc_2 * (ci_link4_t43 * jsi_link5_t54)
-                                    + k_m_link4_etc * (jsi_link4_t51 * jsi_link4_t53))
-        * LTLf_t57;
-    const fancy_real LTLf_t59 = c_jE * ci_link4_t43 * LTLf_t57;
+    const fancy_real Linv_3 = 1.0 / t56;
+    const fancy_real L_3_1 = (M_3_1 + k_I_link5_zz_etc_2 * (ci_link4_t43 * M_5_1)
+                                 + k_m_link4_etc * (M_4_3 * M_4_1_neg))
+        * Linv_3;
+    const fancy_real LTLf_t59 = c_jE * ci_link4_t43 * Linv_3;
     const fancy_real t60 = 4.0 - k_I_link5_zz_etc_3 * ci_link5_t31
         - k_I_link5_zz_etc_4 * (LTLf_t59 * LTLf_t59);
     pivot[3] = t60;
     const fancy_real t61 = sqrt(t60);
-    const fancy_real LTLf_t62 = 1.0 / t61;
-    const fancy_real LTLf_t63 = (Ic_link2_h_x + 4.0 * p->ll
-                                    - k_I_link5_zz_etc_2 * (c_jE * jsi_link5_t54)
-                                    - k_I_link5_zz_etc_3 * (LTLf_t58 * LTLf_t59))
-        * LTLf_t62;
-    const fancy_real t64 = Ic_link1_zz - k_I_link5_zz_etc * (jsi_link5_t54 * jsi_link5_t54)
-        - k_m_link4_etc * (jsi_link4_t53 * jsi_link4_t53) - LTLf_t58 * LTLf_t58
-        - LTLf_t63 * LTLf_t63;
+    const fancy_real Linv_2 = 1.0 / t61;
+    const fancy_real L_2_1 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * M_5_1)
+                                 - k_I_link5_zz_etc_3 * (L_3_1 * LTLf_t59))
+        * Linv_2;
+    const fancy_real t64 = Ic_link1_zz - k_I_link5_zz_etc * (M_5_1 * M_5_1)
+        - k_m_link4_etc * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
     pivot[4] = t64;
     const fancy_real t65 = sqrt(t64);
-    const fancy_real LTLf_t66 = 1.0 / t65;
+    const fancy_real Linv_1 = 1.0 / t65;
     /* -- outputs */
     const fancy_real t67_2 = tau[0]
         + (0.5 * (p->m1 * a_link1_y_neg)
@@ -1019,25 +1012,23 @@ int fancy_forward_dynamics(
     const fancy_real t69_2 = tau[3] + f_link4_z_neg;
     const fancy_real t70_2 = tau[4] + n_link5_z_body_neg;
     /* -- L^T L solve */
-    const fancy_real t71 = LTLf_t57
-        * (t68_2 + k_I_link5_zz_etc_2 * (ci_link4_t43 * t70_2)
-            - k_m_link4_etc * (jsi_link4_t51 * t69_2));
-    const fancy_real t72 = LTLf_t62
+    const fancy_real t71 = Linv_3
+        * (t68_2 + k_I_link5_zz_etc_2 * (ci_link4_t43 * t70_2) - k_m_link4_etc * (M_4_3 * t69_2));
+    const fancy_real t72 = Linv_2
         * (tau[1] + f_link2_z_neg - k_I_link5_zz_etc_2 * (c_jE * t70_2)
             - k_I_link5_zz_etc_3 * (LTLf_t59 * t71));
-    const fancy_real t73 = LTLf_t66
-        * (t67_2 - k_I_link5_zz_etc * (jsi_link5_t54 * t70_2)
-            + k_m_link4_etc * (jsi_link4_t53 * t69_2) - LTLf_t58 * t71 - LTLf_t63 * t72);
-    const fancy_real t74 = LTLf_t66 * t73;
+    const fancy_real t73 = Linv_1
+        * (t67_2 - k_I_link5_zz_etc * (M_5_1 * t70_2) + k_m_link4_etc * (M_4_1_neg * t69_2)
+            - L_3_1 * t71 - L_2_1 * t72);
+    const fancy_real t74 = Linv_1 * t73;
     qdd[0] = t74;
-    const fancy_real t75 = LTLf_t62 * (t72 - LTLf_t63 * t74);
+    const fancy_real t75 = Linv_2 * (t72 - L_2_1 * t74);
     qdd[1] = t75;
-    const fancy_real t76 = LTLf_t57
-        * (t71 - LTLf_t58 * t74 - k_I_link5_zz_etc_3 * (LTLf_t59 * t75));
+    const fancy_real t76 = Linv_3 * (t71 - L_3_1 * t74 - k_I_link5_zz_etc_3 * (LTLf_t59 * t75));
     qdd[2] = t76;
-    qdd[3] = k_m_link4_etc * (t69_2 + jsi_link4_t53 * t74 - jsi_link4_t51 * t76);
+    qdd[3] = k_m_link4_etc * (t69_2 + M_4_1_neg * t74 - M_4_3 * t76);
     qdd[4] = k_inv_sqrt_I_link5_zz
-        * (k_inv_sqrt_I_link5_zz * (t70_2 - jsi_link5_t54 * t74)
+        * (k_inv_sqrt_I_link5_zz * (t70_2 - M_5_1 * t74)
             - k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * t75)
             + k_inv_sqrt_I_link5_zz_c_link1_x * (ci_link4_t43 * t76));
     /* -- outputs */
@@ -1547,42 +1538,39 @@ int fancy_forward_dynamics_fext(
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link3 */
     const fancy_real t53 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t44;
-    const fancy_real jsi_link3_t54 = s_jC * (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y)
+    const fancy_real M_3_1 = s_jC * (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y)
         - 0.5 * (c_jC * ci_link4_t47) + t53 + q[1] * t53;
     /* -- joint-space inertia, link link4 */
-    const fancy_real jsi_link4_t55 = ci_link5_t38 - 2.0;
+    const fancy_real M_4_3 = ci_link5_t38 - 2.0;
     const fancy_real jsi_link4_t56 = c_jC * s_jE;
-    const fancy_real jsi_link4_t57 = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
+    const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real jsi_link5_t58 = 0.5 * jsi_link4_t56
+    const fancy_real M_5_1 = 0.5 * jsi_link4_t56
         + (0.5 * (s_jC * (c_jE + ci_link4_t45)) - c_jC * (ci_link5_t38 - k_I_link5_zz))
         + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t56);
     /* -- L^T L factorisation */
     const fancy_real t59 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t43)
-        - k_I_link5_zz_etc_3 * (ci_link4_t47 * ci_link4_t47)
-        - k_m_link4_etc * (jsi_link4_t55 * jsi_link4_t55);
+        - k_I_link5_zz_etc_3 * (ci_link4_t47 * ci_link4_t47) - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t59;
     const fancy_real t60 = sqrt(t59);
-    const fancy_real LTLf_t61 = 1.0 / t60;
-    const fancy_real LTLf_t62 = (jsi_link3_t54 + k_I_link5_zz_etc_2 * (ci_link4_t47 * jsi_link5_t58)
-                                    + k_m_link4_etc * (jsi_link4_t55 * jsi_link4_t57))
-        * LTLf_t61;
-    const fancy_real LTLf_t63 = c_jE * ci_link4_t47 * LTLf_t61;
+    const fancy_real Linv_3 = 1.0 / t60;
+    const fancy_real L_3_1 = (M_3_1 + k_I_link5_zz_etc_2 * (ci_link4_t47 * M_5_1)
+                                 + k_m_link4_etc * (M_4_3 * M_4_1_neg))
+        * Linv_3;
+    const fancy_real LTLf_t63 = c_jE * ci_link4_t47 * Linv_3;
     const fancy_real t64 = 4.0 - k_I_link5_zz_etc_3 * ci_link5_t35
         - k_I_link5_zz_etc_4 * (LTLf_t63 * LTLf_t63);
     pivot[3] = t64;
     const fancy_real t65 = sqrt(t64);
-    const fancy_real LTLf_t66 = 1.0 / t65;
-    const fancy_real LTLf_t67 = (Ic_link2_h_x + 4.0 * p->ll
-                                    - k_I_link5_zz_etc_2 * (c_jE * jsi_link5_t58)
-                                    - k_I_link5_zz_etc_3 * (LTLf_t62 * LTLf_t63))
-        * LTLf_t66;
-    const fancy_real t68 = Ic_link1_zz - k_I_link5_zz_etc * (jsi_link5_t58 * jsi_link5_t58)
-        - k_m_link4_etc * (jsi_link4_t57 * jsi_link4_t57) - LTLf_t62 * LTLf_t62
-        - LTLf_t67 * LTLf_t67;
+    const fancy_real Linv_2 = 1.0 / t65;
+    const fancy_real L_2_1 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * M_5_1)
+                                 - k_I_link5_zz_etc_3 * (L_3_1 * LTLf_t63))
+        * Linv_2;
+    const fancy_real t68 = Ic_link1_zz - k_I_link5_zz_etc * (M_5_1 * M_5_1)
+        - k_m_link4_etc * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
     pivot[4] = t68;
     const fancy_real t69 = sqrt(t68);
-    const fancy_real LTLf_t70 = 1.0 / t69;
+    const fancy_real Linv_1 = 1.0 / t69;
     /* -- outputs */
     const fancy_real t71_2 = tau[2]
         + (f_ext[20] + (k_I_link3_xx_etc * ww_link3_xy - 0.5 * a_link3_y)
@@ -1592,25 +1580,23 @@ int fancy_forward_dynamics_fext(
     const fancy_real t72_2 = tau[3] + f_link4_z_neg;
     const fancy_real t73_2 = tau[4] + n_link5_z_neg;
     /* -- L^T L solve */
-    const fancy_real t74 = LTLf_t61
-        * (t71_2 + k_I_link5_zz_etc_2 * (ci_link4_t47 * t73_2)
-            - k_m_link4_etc * (jsi_link4_t55 * t72_2));
-    const fancy_real t75 = LTLf_t66
+    const fancy_real t74 = Linv_3
+        * (t71_2 + k_I_link5_zz_etc_2 * (ci_link4_t47 * t73_2) - k_m_link4_etc * (M_4_3 * t72_2));
+    const fancy_real t75 = Linv_2
         * (tau[1] + f_link2_z_neg - k_I_link5_zz_etc_2 * (c_jE * t73_2)
             - k_I_link5_zz_etc_3 * (LTLf_t63 * t74));
-    const fancy_real t76 = LTLf_t70
-        * (tau[0] + n_link1_z_neg - k_I_link5_zz_etc * (jsi_link5_t58 * t73_2)
-            + k_m_link4_etc * (jsi_link4_t57 * t72_2) - LTLf_t62 * t74 - LTLf_t67 * t75);
-    const fancy_real t77 = LTLf_t70 * t76;
+    const fancy_real t76 = Linv_1
+        * (tau[0] + n_link1_z_neg - k_I_link5_zz_etc * (M_5_1 * t73_2)
+            + k_m_link4_etc * (M_4_1_neg * t72_2) - L_3_1 * t74 - L_2_1 * t75);
+    const fancy_real t77 = Linv_1 * t76;
     qdd[0] = t77;
-    const fancy_real t78 = LTLf_t66 * (t75 - LTLf_t67 * t77);
+    const fancy_real t78 = Linv_2 * (t75 - L_2_1 * t77);
     qdd[1] = t78;
-    const fancy_real t79 = LTLf_t61
-        * (t74 - LTLf_t62 * t77 - k_I_link5_zz_etc_3 * (LTLf_t63 * t78));
+    const fancy_real t79 = Linv_3 * (t74 - L_3_1 * t77 - k_I_link5_zz_etc_3 * (LTLf_t63 * t78));
     qdd[2] = t79;
-    qdd[3] = k_m_link4_etc * (t72_2 + jsi_link4_t57 * t77 - jsi_link4_t55 * t79);
+    qdd[3] = k_m_link4_etc * (t72_2 + M_4_1_neg * t77 - M_4_3 * t79);
     qdd[4] = k_inv_sqrt_I_link5_zz
-        * (k_inv_sqrt_I_link5_zz * (t73_2 - jsi_link5_t58 * t77)
+        * (k_inv_sqrt_I_link5_zz * (t73_2 - M_5_1 * t77)
             - k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * t78)
             + k_inv_sqrt_I_link5_zz_c_link1_x * (ci_link4_t47 * t79));
     /* -- outputs */

@@ -679,31 +679,31 @@ int inertia_factor(
             + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
-    const Scalar jsi_link4_t21 = ci_link5_t4 - Scalar(2.0);
+    const Scalar M_4_3 = ci_link5_t4 - Scalar(2.0);
     const Scalar jsi_link4_t22 = s_jE * c_jC;
-    const Scalar jsi_link4_t23 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
+    const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t24 = Scalar(0.5) * jsi_link4_t22
+    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t22
         + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t10))
             - c_jC * (ci_link5_t4 - Scalar(k_I_link5_zz)))
         + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t22);
     // -- L^T L factorisation
-    L(4, 0) = Scalar(k_inv_sqrt_I_link5_zz) * jsi_link5_t24;
+    L(4, 0) = Scalar(k_inv_sqrt_I_link5_zz) * M_5_1;
     L(4, 1) = Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * c_jE;
     L(4, 2) = -(Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * ci_link4_t12);
-    L(3, 0) = -(Scalar(k_inv_sqrt_m_link4_m_link5) * jsi_link4_t23);
-    L(3, 2) = Scalar(k_inv_sqrt_m_link4_m_link5) * jsi_link4_t21;
+    L(3, 0) = -(Scalar(k_inv_sqrt_m_link4_m_link5) * M_4_1_neg);
+    L(3, 2) = Scalar(k_inv_sqrt_m_link4_m_link5) * M_4_3;
     const Scalar t25 = Scalar(k_I_link3_zz_etc)
         - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t9)
         - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t12 * ci_link4_t12)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t21 * jsi_link4_t21);
+        - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
     L(2, 2) = t26;
     const Scalar t27 = Scalar(1.0) / t26;
-    const Scalar t28 = (Ic_link1_yz + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t12 * jsi_link5_t24)
-                           + Scalar(k_m_link4_etc) * (jsi_link4_t21 * jsi_link4_t23))
+    const Scalar t28 = (Ic_link1_yz + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t12 * M_5_1)
+                           + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
         * t27;
     L(2, 0) = t28;
     const Scalar t29 = c_jE * ci_link4_t12 * t27;
@@ -714,12 +714,12 @@ int inertia_factor(
     const Scalar t31 = sqrt(t30);
     L(1, 1) = t31;
     const Scalar t32 = (Ic_link2_h_x + Scalar(4.0) * p.ll
-                           - Scalar(k_I_link5_zz_etc_2) * (c_jE * jsi_link5_t24)
+                           - Scalar(k_I_link5_zz_etc_2) * (c_jE * M_5_1)
                            - Scalar(k_I_link5_zz_etc_3) * (t28 * t29))
         * (Scalar(1.0) / t31);
     L(1, 0) = t32;
-    const Scalar t33 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (jsi_link5_t24 * jsi_link5_t24)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t23 * jsi_link4_t23) - t28 * t28 - t32 * t32;
+    const Scalar t33 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (M_5_1 * M_5_1)
+        - Scalar(k_m_link4_etc) * (M_4_1_neg * M_4_1_neg) - t28 * t28 - t32 * t32;
     pivot[4] = t33;
     L(0, 0) = sqrt(t33);
     // -- outputs
@@ -808,12 +808,12 @@ int inertia_inverse(
             + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
-    const Scalar jsi_link4_t21 = ci_link5_t4 - Scalar(2.0);
+    const Scalar M_4_3 = ci_link5_t4 - Scalar(2.0);
     const Scalar jsi_link4_t22 = s_jE * c_jC;
-    const Scalar jsi_link4_t23 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
+    const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t24 = Scalar(0.5) * jsi_link4_t22
+    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t22
         + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t10))
             - c_jC * (ci_link5_t4 - Scalar(k_I_link5_zz)))
         + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t22);
@@ -821,77 +821,74 @@ int inertia_inverse(
     const Scalar t25 = Scalar(k_I_link3_zz_etc)
         - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t9)
         - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t12 * ci_link4_t12)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t21 * jsi_link4_t21);
+        - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
-    const Scalar LTLf_t27 = Scalar(1.0) / t26;
-    const Scalar LTLf_t28 = (Ic_link1_yz
-                                + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t12 * jsi_link5_t24)
-                                + Scalar(k_m_link4_etc) * (jsi_link4_t21 * jsi_link4_t23))
-        * LTLf_t27;
-    const Scalar LTLf_t29 = c_jE * ci_link4_t12 * LTLf_t27;
+    const Scalar Linv_3 = Scalar(1.0) / t26;
+    const Scalar L_3_1 = (Ic_link1_yz + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t12 * M_5_1)
+                             + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
+        * Linv_3;
+    const Scalar LTLf_t29 = c_jE * ci_link4_t12 * Linv_3;
     const Scalar t30 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * ci_link5_t1
         - Scalar(k_I_link5_zz_etc_4) * (LTLf_t29 * LTLf_t29);
     pivot[3] = t30;
     const Scalar t31 = sqrt(t30);
-    const Scalar LTLf_t32 = Scalar(1.0) / t31;
-    const Scalar LTLf_t33 = (Ic_link2_h_x + Scalar(4.0) * p.ll
-                                - Scalar(k_I_link5_zz_etc_2) * (c_jE * jsi_link5_t24)
-                                - Scalar(k_I_link5_zz_etc_3) * (LTLf_t28 * LTLf_t29))
-        * LTLf_t32;
-    const Scalar t34 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (jsi_link5_t24 * jsi_link5_t24)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t23 * jsi_link4_t23) - LTLf_t28 * LTLf_t28
-        - LTLf_t33 * LTLf_t33;
+    const Scalar Linv_2 = Scalar(1.0) / t31;
+    const Scalar L_2_1 = (Ic_link2_h_x + Scalar(4.0) * p.ll
+                             - Scalar(k_I_link5_zz_etc_2) * (c_jE * M_5_1)
+                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * LTLf_t29))
+        * Linv_2;
+    const Scalar t34 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (M_5_1 * M_5_1)
+        - Scalar(k_m_link4_etc) * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
     pivot[4] = t34;
     const Scalar t35 = sqrt(t34);
-    const Scalar LTLf_t36 = Scalar(1.0) / t35;
+    const Scalar Linv_1 = Scalar(1.0) / t35;
     // -- inverse from L
-    const Scalar t37 = LTLf_t32 * (LTLf_t33 * LTLf_t36);
-    const Scalar t38 = LTLf_t27
-        * (LTLf_t28 * LTLf_t36 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t29 * t37));
-    const Scalar t39 = LTLf_t27 * (LTLf_t29 * LTLf_t32);
-    const Scalar t40 = jsi_link4_t23 * LTLf_t36 + jsi_link4_t21 * t38;
-    const Scalar t41 = jsi_link4_t21 * t39;
-    const Scalar t42 = jsi_link4_t21 * LTLf_t27;
-    const Scalar t43 = Scalar(k_inv_sqrt_I_link5_zz) * (jsi_link5_t24 * LTLf_t36)
+    const Scalar t37 = Linv_2 * (L_2_1 * Linv_1);
+    const Scalar t38 = Linv_3 * (L_3_1 * Linv_1 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t29 * t37));
+    const Scalar t39 = Linv_3 * (LTLf_t29 * Linv_2);
+    const Scalar t40 = M_4_1_neg * Linv_1 + M_4_3 * t38;
+    const Scalar t41 = M_4_3 * t39;
+    const Scalar t42 = M_4_3 * Linv_3;
+    const Scalar t43 = Scalar(k_inv_sqrt_I_link5_zz) * (M_5_1 * Linv_1)
         - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * t37)
         + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (ci_link4_t12 * t38);
-    const Scalar t44 = Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * LTLf_t32)
+    const Scalar t44 = Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * Linv_2)
         + Scalar(k_I_link5_zz_etc_5) * (ci_link4_t12 * t39);
-    const Scalar t45 = ci_link4_t12 * LTLf_t27;
-    Minv(0, 0) = LTLf_t36 * LTLf_t36;
-    const Scalar t46 = -(LTLf_t36 * t37);
+    const Scalar t45 = ci_link4_t12 * Linv_3;
+    Minv(0, 0) = Linv_1 * Linv_1;
+    const Scalar t46 = -(Linv_1 * t37);
     Minv(0, 1) = t46;
     Minv(1, 0) = t46;
-    Minv(1, 1) = t37 * t37 + LTLf_t32 * LTLf_t32;
-    const Scalar t47 = -(LTLf_t36 * t38);
+    Minv(1, 1) = t37 * t37 + Linv_2 * Linv_2;
+    const Scalar t47 = -(Linv_1 * t38);
     Minv(0, 2) = t47;
     Minv(2, 0) = t47;
-    const Scalar t48 = t37 * t38 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t32 * t39);
+    const Scalar t48 = t37 * t38 - Scalar(k_I_link5_zz_etc_3) * (Linv_2 * t39);
     Minv(1, 2) = t48;
     Minv(2, 1) = t48;
-    Minv(2, 2) = t38 * t38 + Scalar(k_I_link5_zz_etc_4) * (t39 * t39) + LTLf_t27 * LTLf_t27;
-    const Scalar t49 = Scalar(k_m_link4_etc) * (LTLf_t36 * t40);
+    Minv(2, 2) = t38 * t38 + Scalar(k_I_link5_zz_etc_4) * (t39 * t39) + Linv_3 * Linv_3;
+    const Scalar t49 = Scalar(k_m_link4_etc) * (Linv_1 * t40);
     Minv(0, 3) = t49;
     Minv(3, 0) = t49;
     const Scalar t50 = -(Scalar(k_m_link4_etc) * (t37 * t40)
-        - Scalar(k_m_link4_etc_2) * (LTLf_t32 * t41));
+        - Scalar(k_m_link4_etc_2) * (Linv_2 * t41));
     Minv(1, 3) = t50;
     Minv(3, 1) = t50;
     const Scalar t51 = -(Scalar(k_m_link4_etc) * (t38 * t40) + Scalar(k_m_link4_etc_3) * (t39 * t41)
-        + Scalar(k_m_link4_etc) * (LTLf_t27 * t42));
+        + Scalar(k_m_link4_etc) * (Linv_3 * t42));
     Minv(2, 3) = t51;
     Minv(3, 2) = t51;
     Minv(3, 3) = Scalar(k_m_link4_etc_4) * (t40 * t40) + Scalar(k_m_link4_etc_5) * (t41 * t41)
         + Scalar(k_m_link4_etc_4) * (t42 * t42) + Scalar(k_m_link4_etc);
-    const Scalar t52 = -(Scalar(k_inv_sqrt_I_link5_zz) * (LTLf_t36 * t43));
+    const Scalar t52 = -(Scalar(k_inv_sqrt_I_link5_zz) * (Linv_1 * t43));
     Minv(0, 4) = t52;
     Minv(4, 0) = t52;
-    const Scalar t53 = Scalar(k_inv_sqrt_I_link5_zz) * (t37 * t43 - LTLf_t32 * t44);
+    const Scalar t53 = Scalar(k_inv_sqrt_I_link5_zz) * (t37 * t43 - Linv_2 * t44);
     Minv(1, 4) = t53;
     Minv(4, 1) = t53;
     const Scalar t54 = Scalar(k_inv_sqrt_I_link5_zz) * (t38 * t43)
-        + Scalar(k_I_link5_zz_etc_6) * (t39 * t44) + Scalar(k_I_link5_zz_etc_2) * (LTLf_t27 * t45);
+        + Scalar(k_I_link5_zz_etc_6) * (t39 * t44) + Scalar(k_I_link5_zz_etc_2) * (Linv_3 * t45);
     Minv(2, 4) = t54;
     Minv(4, 2) = t54;
     const Scalar t55 = -(Scalar(k_I_link5_zz_etc_7) * (t40 * t43)
@@ -1046,16 +1043,15 @@ int forward_dynamics(
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link3
     const Scalar t49 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t40;
-    const Scalar jsi_link3_t50 = s_jC
-            * (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y)
+    const Scalar M_3_1 = s_jC * (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y)
         - Scalar(0.5) * (c_jC * ci_link4_t43) + t49 + q(1) * t49;
     // -- joint-space inertia, link link4
-    const Scalar jsi_link4_t51 = ci_link5_t34 - Scalar(2.0);
+    const Scalar M_4_3 = ci_link5_t34 - Scalar(2.0);
     const Scalar jsi_link4_t52 = c_jC * s_jE;
-    const Scalar jsi_link4_t53 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
+    const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t54 = Scalar(0.5) * jsi_link4_t52
+    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t52
         + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t41))
             - c_jC * (ci_link5_t34 - Scalar(k_I_link5_zz)))
         + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t52);
@@ -1063,30 +1059,28 @@ int forward_dynamics(
     const Scalar t55 = Scalar(k_I_link3_zz_etc)
         - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t39)
         - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t43 * ci_link4_t43)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t51 * jsi_link4_t51);
+        - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t55;
     const Scalar t56 = sqrt(t55);
-    const Scalar LTLf_t57 = Scalar(1.0) / t56;
-    const Scalar LTLf_t58 = (jsi_link3_t50
-                                + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t43 * jsi_link5_t54)
-                                + Scalar(k_m_link4_etc) * (jsi_link4_t51 * jsi_link4_t53))
-        * LTLf_t57;
-    const Scalar LTLf_t59 = c_jE * ci_link4_t43 * LTLf_t57;
+    const Scalar Linv_3 = Scalar(1.0) / t56;
+    const Scalar L_3_1 = (M_3_1 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t43 * M_5_1)
+                             + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
+        * Linv_3;
+    const Scalar LTLf_t59 = c_jE * ci_link4_t43 * Linv_3;
     const Scalar t60 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * ci_link5_t31
         - Scalar(k_I_link5_zz_etc_4) * (LTLf_t59 * LTLf_t59);
     pivot[3] = t60;
     const Scalar t61 = sqrt(t60);
-    const Scalar LTLf_t62 = Scalar(1.0) / t61;
-    const Scalar LTLf_t63 = (Ic_link2_h_x + Scalar(4.0) * p.ll
-                                - Scalar(k_I_link5_zz_etc_2) * (c_jE * jsi_link5_t54)
-                                - Scalar(k_I_link5_zz_etc_3) * (LTLf_t58 * LTLf_t59))
-        * LTLf_t62;
-    const Scalar t64 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (jsi_link5_t54 * jsi_link5_t54)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t53 * jsi_link4_t53) - LTLf_t58 * LTLf_t58
-        - LTLf_t63 * LTLf_t63;
+    const Scalar Linv_2 = Scalar(1.0) / t61;
+    const Scalar L_2_1 = (Ic_link2_h_x + Scalar(4.0) * p.ll
+                             - Scalar(k_I_link5_zz_etc_2) * (c_jE * M_5_1)
+                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * LTLf_t59))
+        * Linv_2;
+    const Scalar t64 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (M_5_1 * M_5_1)
+        - Scalar(k_m_link4_etc) * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
     pivot[4] = t64;
     const Scalar t65 = sqrt(t64);
-    const Scalar LTLf_t66 = Scalar(1.0) / t65;
+    const Scalar Linv_1 = Scalar(1.0) / t65;
     // -- outputs
     const Scalar t67_2 = tau(0)
         + (Scalar(0.5) * (p.m1 * a_link1_y_neg)
@@ -1101,25 +1095,24 @@ int forward_dynamics(
     const Scalar t69_2 = tau(3) + f_link4_z_neg;
     const Scalar t70_2 = tau(4) + n_link5_z_body_neg;
     // -- L^T L solve
-    const Scalar t71 = LTLf_t57
+    const Scalar t71 = Linv_3
         * (t68_2 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t43 * t70_2)
-            - Scalar(k_m_link4_etc) * (jsi_link4_t51 * t69_2));
-    const Scalar t72 = LTLf_t62
+            - Scalar(k_m_link4_etc) * (M_4_3 * t69_2));
+    const Scalar t72 = Linv_2
         * (tau(1) + f_link2_z_neg - Scalar(k_I_link5_zz_etc_2) * (c_jE * t70_2)
             - Scalar(k_I_link5_zz_etc_3) * (LTLf_t59 * t71));
-    const Scalar t73 = LTLf_t66
-        * (t67_2 - Scalar(k_I_link5_zz_etc) * (jsi_link5_t54 * t70_2)
-            + Scalar(k_m_link4_etc) * (jsi_link4_t53 * t69_2) - LTLf_t58 * t71 - LTLf_t63 * t72);
-    const Scalar t74 = LTLf_t66 * t73;
+    const Scalar t73 = Linv_1
+        * (t67_2 - Scalar(k_I_link5_zz_etc) * (M_5_1 * t70_2)
+            + Scalar(k_m_link4_etc) * (M_4_1_neg * t69_2) - L_3_1 * t71 - L_2_1 * t72);
+    const Scalar t74 = Linv_1 * t73;
     qdd(0) = t74;
-    const Scalar t75 = LTLf_t62 * (t72 - LTLf_t63 * t74);
+    const Scalar t75 = Linv_2 * (t72 - L_2_1 * t74);
     qdd(1) = t75;
-    const Scalar t76 = LTLf_t57
-        * (t71 - LTLf_t58 * t74 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t59 * t75));
+    const Scalar t76 = Linv_3 * (t71 - L_3_1 * t74 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t59 * t75));
     qdd(2) = t76;
-    qdd(3) = Scalar(k_m_link4_etc) * (t69_2 + jsi_link4_t53 * t74 - jsi_link4_t51 * t76);
+    qdd(3) = Scalar(k_m_link4_etc) * (t69_2 + M_4_1_neg * t74 - M_4_3 * t76);
     qdd(4) = Scalar(k_inv_sqrt_I_link5_zz)
-        * (Scalar(k_inv_sqrt_I_link5_zz) * (t70_2 - jsi_link5_t54 * t74)
+        * (Scalar(k_inv_sqrt_I_link5_zz) * (t70_2 - M_5_1 * t74)
             - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * t75)
             + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (ci_link4_t43 * t76));
     // -- outputs
@@ -1663,16 +1656,15 @@ int forward_dynamics_fext(
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link3
     const Scalar t53 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t44;
-    const Scalar jsi_link3_t54 = s_jC
-            * (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y)
+    const Scalar M_3_1 = s_jC * (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y)
         - Scalar(0.5) * (c_jC * ci_link4_t47) + t53 + q(1) * t53;
     // -- joint-space inertia, link link4
-    const Scalar jsi_link4_t55 = ci_link5_t38 - Scalar(2.0);
+    const Scalar M_4_3 = ci_link5_t38 - Scalar(2.0);
     const Scalar jsi_link4_t56 = c_jC * s_jE;
-    const Scalar jsi_link4_t57 = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
+    const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar jsi_link5_t58 = Scalar(0.5) * jsi_link4_t56
+    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t56
         + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t45))
             - c_jC * (ci_link5_t38 - Scalar(k_I_link5_zz)))
         + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t56);
@@ -1680,30 +1672,28 @@ int forward_dynamics_fext(
     const Scalar t59 = Scalar(k_I_link3_zz_etc)
         - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t43)
         - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t47 * ci_link4_t47)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t55 * jsi_link4_t55);
+        - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t59;
     const Scalar t60 = sqrt(t59);
-    const Scalar LTLf_t61 = Scalar(1.0) / t60;
-    const Scalar LTLf_t62 = (jsi_link3_t54
-                                + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t47 * jsi_link5_t58)
-                                + Scalar(k_m_link4_etc) * (jsi_link4_t55 * jsi_link4_t57))
-        * LTLf_t61;
-    const Scalar LTLf_t63 = c_jE * ci_link4_t47 * LTLf_t61;
+    const Scalar Linv_3 = Scalar(1.0) / t60;
+    const Scalar L_3_1 = (M_3_1 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t47 * M_5_1)
+                             + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
+        * Linv_3;
+    const Scalar LTLf_t63 = c_jE * ci_link4_t47 * Linv_3;
     const Scalar t64 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * ci_link5_t35
         - Scalar(k_I_link5_zz_etc_4) * (LTLf_t63 * LTLf_t63);
     pivot[3] = t64;
     const Scalar t65 = sqrt(t64);
-    const Scalar LTLf_t66 = Scalar(1.0) / t65;
-    const Scalar LTLf_t67 = (Ic_link2_h_x + Scalar(4.0) * p.ll
-                                - Scalar(k_I_link5_zz_etc_2) * (c_jE * jsi_link5_t58)
-                                - Scalar(k_I_link5_zz_etc_3) * (LTLf_t62 * LTLf_t63))
-        * LTLf_t66;
-    const Scalar t68 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (jsi_link5_t58 * jsi_link5_t58)
-        - Scalar(k_m_link4_etc) * (jsi_link4_t57 * jsi_link4_t57) - LTLf_t62 * LTLf_t62
-        - LTLf_t67 * LTLf_t67;
+    const Scalar Linv_2 = Scalar(1.0) / t65;
+    const Scalar L_2_1 = (Ic_link2_h_x + Scalar(4.0) * p.ll
+                             - Scalar(k_I_link5_zz_etc_2) * (c_jE * M_5_1)
+                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * LTLf_t63))
+        * Linv_2;
+    const Scalar t68 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (M_5_1 * M_5_1)
+        - Scalar(k_m_link4_etc) * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
     pivot[4] = t68;
     const Scalar t69 = sqrt(t68);
-    const Scalar LTLf_t70 = Scalar(1.0) / t69;
+    const Scalar Linv_1 = Scalar(1.0) / t69;
     // -- outputs
     const Scalar t71_2 = tau(2)
         + (f_ext(20) + (Scalar(k_I_link3_xx_etc) * ww_link3_xy - Scalar(0.5) * a_link3_y)
@@ -1713,25 +1703,24 @@ int forward_dynamics_fext(
     const Scalar t72_2 = tau(3) + f_link4_z_neg;
     const Scalar t73_2 = tau(4) + n_link5_z_neg;
     // -- L^T L solve
-    const Scalar t74 = LTLf_t61
+    const Scalar t74 = Linv_3
         * (t71_2 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t47 * t73_2)
-            - Scalar(k_m_link4_etc) * (jsi_link4_t55 * t72_2));
-    const Scalar t75 = LTLf_t66
+            - Scalar(k_m_link4_etc) * (M_4_3 * t72_2));
+    const Scalar t75 = Linv_2
         * (tau(1) + f_link2_z_neg - Scalar(k_I_link5_zz_etc_2) * (c_jE * t73_2)
             - Scalar(k_I_link5_zz_etc_3) * (LTLf_t63 * t74));
-    const Scalar t76 = LTLf_t70
-        * (tau(0) + n_link1_z_neg - Scalar(k_I_link5_zz_etc) * (jsi_link5_t58 * t73_2)
-            + Scalar(k_m_link4_etc) * (jsi_link4_t57 * t72_2) - LTLf_t62 * t74 - LTLf_t67 * t75);
-    const Scalar t77 = LTLf_t70 * t76;
+    const Scalar t76 = Linv_1
+        * (tau(0) + n_link1_z_neg - Scalar(k_I_link5_zz_etc) * (M_5_1 * t73_2)
+            + Scalar(k_m_link4_etc) * (M_4_1_neg * t72_2) - L_3_1 * t74 - L_2_1 * t75);
+    const Scalar t77 = Linv_1 * t76;
     qdd(0) = t77;
-    const Scalar t78 = LTLf_t66 * (t75 - LTLf_t67 * t77);
+    const Scalar t78 = Linv_2 * (t75 - L_2_1 * t77);
     qdd(1) = t78;
-    const Scalar t79 = LTLf_t61
-        * (t74 - LTLf_t62 * t77 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t63 * t78));
+    const Scalar t79 = Linv_3 * (t74 - L_3_1 * t77 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t63 * t78));
     qdd(2) = t79;
-    qdd(3) = Scalar(k_m_link4_etc) * (t72_2 + jsi_link4_t57 * t77 - jsi_link4_t55 * t79);
+    qdd(3) = Scalar(k_m_link4_etc) * (t72_2 + M_4_1_neg * t77 - M_4_3 * t79);
     qdd(4) = Scalar(k_inv_sqrt_I_link5_zz)
-        * (Scalar(k_inv_sqrt_I_link5_zz) * (t73_2 - jsi_link5_t58 * t77)
+        * (Scalar(k_inv_sqrt_I_link5_zz) * (t73_2 - M_5_1 * t77)
             - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * t78)
             + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (ci_link4_t47 * t79));
     // -- outputs
