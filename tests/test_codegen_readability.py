@@ -164,7 +164,7 @@ def _aba_code(model: str, target: str) -> str:
 
 
 @pytest.mark.parametrize("target", ["c", "cpp"])
-@pytest.mark.parametrize(("model", "most"), [("ur5", 71), ("hyq", 170)])
+@pytest.mark.parametrize(("model", "most"), [("ur5", 70), ("hyq", 135)])
 def test_the_aba_names_its_per_link_quantities(model: str, target: str, most: int) -> None:
     """The ABA's articulated inertias (IAww_: angular block, IAwv_: coupling, IAvv_:
     linear), bias forces pAn_/pAf_ (moment, force), U = IA S (UAn_/UAf_), D, 1/D, u and
@@ -188,7 +188,7 @@ def test_the_factor_and_m_are_named_by_row_and_column(model: str) -> None:
     """L's entries L_r_c, its inverse diagonal Linv_r and M's entries M_r_c (1-based, as
     the pivots' rows), which the solve and the inverse read in sections of their own."""
     code = _code(model, "c")
-    assert fallback_names(code) <= {"ur5": 95, "hyq": 324}[model]  # was 150, 649
+    assert fallback_names(code) <= {"ur5": 80, "hyq": 237}[model]  # was 150, 649
     fd = code[code.index("forward_dynamics("):]
     fd = fd[:fd.index("\n}\n")]
     assert re.search(r"\bLinv_3\b", fd) and re.search(r"\bL_3_2\b", fd)

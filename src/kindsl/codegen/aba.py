@@ -16,7 +16,7 @@ from kindsl.codegen.inertia import Blocks
 from kindsl.codegen.kinematics import Kin
 from kindsl.codegen.symbolic import SymModel
 from kindsl.codegen.vec import V3, ZERO
-from kindsl.ir.graph import Graph, Num
+from kindsl.ir.graph import Graph, Num, Sym
 
 
 def _to_parent(kin: Kin, i: int, blk: Blocks) -> Blocks:
@@ -31,15 +31,19 @@ def _to_parent(kin: Kin, i: int, blk: Blocks) -> Blocks:
     return vec.sym_m(a_p), vec.madd(b, rxc), vec.sym_m(c)
 
 
-def _hint_blocks(g: Graph, link: str, blk: Blocks) -> None:
+def _hint_blocks(g: Graph, link: str, blk: Blocks, prefix: str = "IA",
+                 unless: Blocks | None = None) -> None:
     """Hint an articulated inertia's blocks after what they couple: IAww_<link>_xy
     (angular, symmetric: its upper triangle), IAwv_<link>_xy (angular-linear),
-    IAvv_<link>_xy (linear, symmetric)."""
-    for name, m, sym in (("IAww", blk[0], True), ("IAwv", blk[1], False),
-                         ("IAvv", blk[2], True)):
+    IAvv_<link>_xy (linear, symmetric); not the entries that are `unless`'s too."""
+    for k, (name, sym) in enumerate(((f"{prefix}ww", True), (f"{prefix}wv", False),
+                                     (f"{prefix}vv", True))):
         for r in range(3):
             for c in range(r if sym else 0, 3):
-                g.hint(m[r][c], f"{name}_{link}_{'xyz'[r]}{'xyz'[c]}")
+                x = blk[k][r][c]
+                y = None if unless is None else unless[k][r][c]
+                if not (isinstance(x, Sym) and isinstance(y, Sym) and x.i == y.i):
+                    g.hint(x, f"{name}_{link}_{'xyz'[r]}{'xyz'[c]}")
 
 
 def _apply(blk: Blocks, w: V3, v: V3) -> tuple[V3, V3]:
@@ -151,6 +155,8 @@ class _Aba:
             tp = _to_parent(kin, i, ka)
             ia[p] = (vec.sym_m(vec.madd(ia[p][0], tp[0])), vec.madd(ia[p][1], tp[1]),
                      vec.sym_m(vec.madd(ia[p][2], tp[2])))
+            # the part it adds to its parent's, where that is not the parent's whole IA
+            _hint_blocks(g, link, tp, "IAp", unless=ia[p])
             fp = kin.to_parent(i, qf)
             pf[p] = vec.add(pf[p], fp)
             pn[p] = vec.add(pn[p], vec.add(kin.to_parent(i, qn), vec.cross(kin.origin(i), fp)))

@@ -264,8 +264,10 @@ def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
     for i in reversed(range(sm.n)):
         b, p = i + 1, sm.joints[i].parent
         with g.section(sm.link_name(b), "composite inertia"):
-            ic[p] = ic[p] + kin.body_to_parent(i, ic[b])
+            moved = kin.body_to_parent(i, ic[b])
+            ic[p] = ic[p] + moved
             _hint_body(g, f"Ic_{sm.link_name(p)}", ic[p])
+            _hint_body(g, f"Icp_{sm.link_name(b)}", moved)  # its part, where not the whole
     return ic
 
 
