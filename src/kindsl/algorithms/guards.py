@@ -27,7 +27,12 @@ USES: dict[str, tuple[str, ...]] = {
     "jsim": ("q",), "gravity": ("q", "gravity"),
     "nonlinear": ("q", "qd", "gravity", "base_velocity"),
     "fk": ("q",), "transform": ("q",), "jacobian": ("q",),
+    "id-derivatives": ("q", "qd", "qdd", "gravity", "base_velocity", "base_acceleration",
+                       "f_ext"),
+    "fd-derivatives": ("q", "qd", "tau", "gravity", "base_velocity", "f_ext"),
 }
+# The algorithms that solve with M: forward dynamics needs every joint to move mass.
+FORWARD = ("fd", "fd-derivatives")
 # Above this, a value's square overflows double precision (sqrt of DBL_MAX is 1.3e154):
 # the likely cause of a non-finite result.
 HUGE = 1e150
@@ -100,14 +105,18 @@ def check_finite(robot: Robot, algo: str, st: State, env: Mapping[str, float],
                None)
     if bad is None:
         return
+    raise NonFiniteResult(f"{algo}: the result is not finite ({bad[0]} = {bad[1]!r}): "
+                          f"{non_finite_cause(robot, algo, st, env)}")
+
+
+def non_finite_cause(robot: Robot, algo: str, st: State, env: Mapping[str, float]) -> str:
+    """Why a computation from finite inputs overflowed: a value too large, or a singular M."""
     what, value = _largest(robot, algo, st, env)
     if abs(value) > HUGE:
-        cause = f"{what} is {value:.6g}, too large: the computation overflows double precision"
-    elif algo in ("fd", "id-hybrid"):
-        cause = "the joint-space inertia matrix is singular at this state"
-    else:
-        cause = f"the computation overflows (the largest value in play is {what} = {value:.6g})"
-    raise NonFiniteResult(f"{algo}: the result is not finite ({bad[0]} = {bad[1]!r}): {cause}")
+        return f"{what} is {value:.6g}, too large: the computation overflows double precision"
+    if algo in (*FORWARD, "id-hybrid"):
+        return "the joint-space inertia matrix is singular at this state"
+    return f"the computation overflows (the largest value in play is {what} = {value:.6g})"
 
 
 def _largest(robot: Robot, algo: str, st: State, env: Mapping[str, float]

@@ -12,6 +12,13 @@ Outputs (always `joints`, the joint names in order):
   fk         poses: frame -> 4x4 mapping that frame's coordinates to base coordinates
   transform  X: 4x4 mapping B coordinates to A coordinates (frames = [A, B])
   jacobian   J: 6 x n, rows [angular; linear], B's origin relative to A, in A
+  id-derivatives  dtau_dq, dtau_dqd, M (= dtau_dqdd); floating: also dtau_dgravity
+             (6 + n) x 3; rows [base wrench; tau], columns: q, [base velocity; qd],
+             [base acceleration; qdd], gravity (kindsl.algorithms.derivatives)
+  fd-derivatives  qdd (floating: base_acceleration and qdd, as fd), dqdd_dq,
+             dqdd_dqd, dqdd_dtau (= M^-1's joint-torque columns); rows [base
+             acceleration; qdd], columns as id-derivatives'
+Matrices are lists of rows.
 
 With mimic joints (Joint.mimic), q, qd, qdd, tau and every result are those
 of the independent coordinates (kindsl.model.coupling): the algorithms run on
@@ -28,11 +35,21 @@ import numpy as np
 
 from kindsl.algorithms.aba import aba, aba_floating
 from kindsl.algorithms.crba import crba
+from kindsl.algorithms.derivatives import (
+    FDDerivatives,
+    IDDerivatives,
+    aba_derivatives,
+    coupled_aba_derivatives,
+    coupled_rnea_derivatives,
+    rnea_derivatives,
+)
 from kindsl.algorithms.guards import (
+    FORWARD,
     NonFiniteResult,
     check_fd_defined,
     check_finite,
     checked_params,
+    non_finite_cause,
 )
 from kindsl.algorithms.jacobian import jacobian
 from kindsl.algorithms.kinematics import homogeneous, poses
@@ -58,30 +75,68 @@ def evaluate(robot: Robot, algo: str, inputs: Any,
     dynamics of a model with a joint that moves no mass (kindsl.algorithms.guards)."""
     st = parse_state(robot, algo, inputs)
     env = checked_params(robot, params, allow_nonphysical=allow_nonphysical)
-    if algo == "fd":
+    if algo in FORWARD:
         check_fd_defined(robot, env)
     names = coordinate_names(robot)
     with np.errstate(all="ignore"):  # a non-finite result is reported below, not warned
         md = prepare(robot, env)
-        if len(names) < robot.dof:
-            try:
-                c = coupling(robot)
-            except ValueError as e:
-                raise StateError(str(e)) from None
-            try:
-                result = _run_coupled(robot, md, algo, st, c)
-            except np.linalg.LinAlgError:
-                raise NonFiniteResult(f"{algo}: the joint-space inertia matrix is singular "
-                                      "at this state") from None
-        else:
-            result = _run(robot, md, algo, st)
+        try:
+            if len(names) < robot.dof:
+                result = _run_coupled(robot, md, algo, st, _coupling(robot))
+            else:
+                result = _run(robot, md, algo, st)
+        except np.linalg.LinAlgError:
+            raise NonFiniteResult(f"{algo}: the joint-space inertia matrix is singular "
+                                  "at this state") from None
+        except StateError:
+            raise
+        except (ArithmeticError, ValueError) as e:
+            # math's functions and Python floats (the duals') raise where NumPy's would
+            # give inf or NaN: sin of an overflowed mimic coordinate, a zero pivot
+            raise NonFiniteResult(f"{algo}: the result is not finite ({e}): "
+                                  f"{non_finite_cause(robot, algo, st, env)}") from None
     check_finite(robot, algo, st, env, result)
     return {"joints": names, **result}
+
+
+def _coupling(robot: Robot) -> Coupling:
+    try:
+        return coupling(robot)
+    except ValueError as e:
+        raise StateError(str(e)) from None
+
+
+def _derivatives(md: Any, algo: str, st: State, fext: Any, c: Coupling | None
+                 ) -> dict[str, Any]:
+    """id-derivatives or fd-derivatives by the dual-number oracle (over the independent
+    coordinates of `c`, where given)."""
+    args = (st.q, st.qd, st.qdd if algo == "id-derivatives" else st.tau, st.gravity, fext,
+            st.base_velocity)
+    if algo == "id-derivatives":
+        d = (rnea_derivatives(md, *args, st.base_acceleration) if c is None
+             else coupled_rnea_derivatives(md, c, *args, st.base_acceleration))
+        return _id_derivatives_json(d, md.floating)
+    f = aba_derivatives(md, *args) if c is None else coupled_aba_derivatives(md, c, *args)
+    return _fd_derivatives_json(f, md.floating)
+
+
+def _id_derivatives_json(d: IDDerivatives, floating: bool) -> dict[str, Any]:
+    out = {"dtau_dq": _out(d.dtau_dq), "dtau_dqd": _out(d.dtau_dqd), "M": _out(d.M)}
+    return {**out, "dtau_dgravity": _out(d.dtau_dgravity)} if floating else out
+
+
+def _fd_derivatives_json(d: FDDerivatives, floating: bool) -> dict[str, Any]:
+    acc = {"base_acceleration": _out(d.qdd[:6]), "qdd": _out(d.qdd[6:])} if floating \
+        else {"qdd": _out(d.qdd)}
+    return {**acc, "dqdd_dq": _out(d.dqdd_dq), "dqdd_dqd": _out(d.dqdd_dqd),
+            "dqdd_dtau": _out(d.dqdd_dtau)}
 
 
 def _run(robot: Robot, md: Any, algo: str, st: State) -> dict[str, Any]:
     gravity, fl, fext = st.gravity, robot.floating, st.f_ext_list(robot)
     zero = np.zeros(robot.dof)
+    if algo in ("id-derivatives", "fd-derivatives"):
+        return _derivatives(md, algo, st, fext, None)
     if algo == "id":
         if fl:
             w, tau = rnea_floating(md, st.q, st.qd, st.qdd, st.base_velocity,
@@ -122,6 +177,8 @@ def _run_coupled(robot: Robot, md: Any, algo: str, st: State, c: Coupling) -> di
     fl, gravity, fext = robot.floating, st.gravity, st.f_ext_list(robot)
     q, qd, qdd = c.q_full(st.q), c.v_full(st.qd), c.v_full(st.qdd)
     zero = np.zeros(robot.dof)
+    if algo in ("id-derivatives", "fd-derivatives"):
+        return _derivatives(md, algo, st, fext, c)
     if algo in ("fk", "transform"):
         return _run(robot, md, algo, dataclasses.replace(st, q=q))
     if algo == "jacobian":

@@ -5,7 +5,8 @@ they follow the joint they mimic); gravity (3, base
 coordinates, default (0, 0, -9.81)); base_velocity, base_acceleration (6,
 [angular; linear], base coordinates, floating base only, default zero);
 frames ([A, B], for transform and jacobian); f_ext ({link: 6-vector spatial
-force [torque; force] in that link's coordinates}, for id, id-hybrid, fd).
+force [torque; force] in that link's coordinates}, for WITH_F_EXT: id, id-hybrid,
+fd and their derivatives, held constant in link coordinates).
 A key that an algorithm does not use is ignored; an unknown key is an error.
 """
 
@@ -22,14 +23,16 @@ from kindsl.diagnostics import did_you_mean
 from kindsl.model import Robot
 
 ALGORITHMS = ("id", "fd", "jsim", "gravity", "nonlinear", "fk", "transform", "jacobian",
-              "id-hybrid")
+              "id-hybrid", "id-derivatives", "fd-derivatives")
 FLOATING_ONLY = ("id-hybrid",)
+WITH_F_EXT = ("id", "id-hybrid", "fd", "id-derivatives", "fd-derivatives")
 
 # What each algorithm needs (beyond q, which all need); others default to zero.
 REQUIRED: dict[str, tuple[str, ...]] = {
     "id": ("q", "qd", "qdd"), "id-hybrid": ("q", "qd", "qdd"), "fd": ("q", "qd", "tau"),
     "jsim": ("q",), "gravity": ("q",), "nonlinear": ("q", "qd"), "fk": ("q",),
     "transform": ("q", "frames"), "jacobian": ("q", "frames"),
+    "id-derivatives": ("q", "qd", "qdd"), "fd-derivatives": ("q", "qd", "tau"),
 }
 KEYS = ("q", "qd", "qdd", "tau", "gravity", "base_velocity", "base_acceleration", "frames",
         "f_ext")
@@ -124,7 +127,7 @@ def parse_state(robot: Robot, algo: str, inputs: Any) -> State:
                 raise StateError(f"unknown frame '{name}'" + (f" ({hint})" if hint else ""))
         frames = (fr[0], fr[1])
     f_ext: dict[str, np.ndarray] = {}
-    if "f_ext" in inputs and algo in ("id", "id-hybrid", "fd"):
+    if "f_ext" in inputs and algo in WITH_F_EXT:
         fe = inputs["f_ext"]
         if not isinstance(fe, dict):
             raise StateError("'f_ext' must be an object {link name: [6 numbers]}")
