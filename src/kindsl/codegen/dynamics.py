@@ -358,14 +358,11 @@ def _loop_safe(s: list[Num], f: list[Num]) -> bool:
         not any(const(a) and const(b) and a * b != 0.0 for a, b in zip(s, f, strict=True))
 
 
-def joint_space_inertia_base(sm: SymModel, q: list[Num], floating: bool,
-                             rows: DotRows | None = None) -> list[list[Num]]:
-    """CRBA with each column's force in base coordinates: M_ij = S_i . F_j with both in
-    the base frame, a dot product per entry instead of a transform per step up the tree
-    (fewer operations for long chains; joint_space_inertia's for short ones). `rows`,
-    if given, receives the dot products' operands."""
+def base_frame_axes(sm: SymModel, kin: Kin
+                    ) -> tuple[list[M3], list[V3], list[tuple[V3, V3]]]:
+    """Each link's rotation and origin in base coordinates, and its joint's motion axis
+    S there ((angular, linear) about the base origin), per link (index 0: the base)."""
     g, n = sm.graph, sm.n
-    kin, ic, off, m = _crba_start(sm, q, floating)
     eye: M3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
     rot: list[M3] = [eye] * (n + 1)
     pos: list[V3] = [ZERO] * (n + 1)
@@ -377,8 +374,20 @@ def joint_space_inertia_base(sm: SymModel, q: list[Num], floating: bool,
             pos[b] = vec.add(pos[p], vec.mv(rot[p], kin.origin(i)))
             z: V3 = (rot[b][0][2], rot[b][1][2], rot[b][2][2])
             axis[b] = jd.model.base_axis(z, pos[b])
-            if rows is not None:
-                rows.axes[i] = [*axis[b][0], *axis[b][1]]
+    return rot, pos, axis
+
+
+def joint_space_inertia_base(sm: SymModel, q: list[Num], floating: bool,
+                             rows: DotRows | None = None) -> list[list[Num]]:
+    """CRBA with each column's force in base coordinates: M_ij = S_i . F_j with both in
+    the base frame, a dot product per entry instead of a transform per step up the tree
+    (fewer operations for long chains; joint_space_inertia's for short ones). `rows`,
+    if given, receives the dot products' operands."""
+    g, n = sm.graph, sm.n
+    kin, ic, off, m = _crba_start(sm, q, floating)
+    rot, pos, axis = base_frame_axes(sm, kin)
+    if rows is not None:
+        rows.axes[:] = [[*axis[b][0], *axis[b][1]] for b in range(1, n + 1)]
     for i in range(n):
         b = i + 1
         jd = sm.joints[i]
