@@ -11,11 +11,13 @@ import numpy as np
 
 from kindsl.algorithms.aba import aba, aba_floating
 from kindsl.algorithms.crba import crba, expanded_parents, ltl
+from kindsl.algorithms.derivatives import coupled_rnea_derivatives, rnea_derivatives
 from kindsl.algorithms.jacobian import jacobian
 from kindsl.algorithms.kinematics import homogeneous, poses
 from kindsl.algorithms.prepare import prepare
 from kindsl.algorithms.rnea import coriolis_terms, gravity_terms, rnea, rnea_floating, rnea_hybrid
 from kindsl.model import Robot
+from kindsl.model.coupling import coupling
 
 SIZES = {"gravity": 3, "base_velocity": 6, "base_acceleration": 6}
 SCALE = {"q": 1.5, "qd": 1.5, "qdd": 1.5, "tau": 5.0, "base_velocity": 1.0,
@@ -53,6 +55,8 @@ def reference(robot: Robot, fname: str, x: Mapping[str, Any],
         fext = [np.asarray(x["f_ext"][6 * b:6 * b + 6]) for b in range(n + 1)]
     base = fname.removesuffix("_fext")
     z6, zn = np.zeros(6), np.zeros(n)
+    if base == "inverse_dynamics_derivatives":
+        return id_derivatives_reference(robot, x, fext)
     if base == "inverse_dynamics":
         if fl:
             return rnea_floating(md, q, x["qd"], x["qdd"], x["base_velocity"],
@@ -87,3 +91,19 @@ def reference(robot: Robot, fname: str, x: Mapping[str, Any],
     if fname.startswith("transform_"):
         return (homogeneous(md, q, a, b),)
     return (jacobian(md, q, a, b),)
+
+
+def id_derivatives_reference(robot: Robot, x: Mapping[str, Any],
+                             fext: list[np.ndarray] | None) -> tuple[np.ndarray, ...]:
+    """inverse_dynamics_derivatives' outputs by the dual-number oracle: dtau_dq,
+    dtau_dqd, M (and a floating base's dtau_dgravity), over the independent coordinates
+    where joints mimic others; fext per link of the full tree, base first."""
+    md = prepare(robot, None if "params" not in x else
+                 {p.name: float(v) for p, v in zip(robot.params, x["params"], strict=True)})
+    args = (x["q"], x["qd"], x["qdd"], x["gravity"], fext, x.get("base_velocity"),
+            x.get("base_acceleration"))
+    if any(j.mimic is not None for j in robot.joints):
+        d = coupled_rnea_derivatives(md, coupling(robot), *args)
+    else:
+        d = rnea_derivatives(md, *args)
+    return (d.dtau_dq, d.dtau_dqd, d.M, *([d.dtau_dgravity] if robot.floating else []))

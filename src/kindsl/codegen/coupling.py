@@ -34,6 +34,9 @@ class Out:
     output: Output
     rows: Space = Space.FRAME
     cols: Space = Space.FRAME
+    # a matrix reduced on each side by its space, G_rows^T A G_cols, no symmetry assumed
+    # (a derivative's); else a vector, a symmetric M or a Jacobian, as its spaces say
+    general: bool = False
 
 
 class Direct:

@@ -8,6 +8,7 @@ from typing import Any
 
 from kindsl.codegen.aba import forward_dynamics_aba
 from kindsl.codegen.coupling import Direct, Out, Space
+from kindsl.codegen.derivatives import id_derivatives
 from kindsl.codegen.dynamics import (
     DotRows,
     State,
@@ -408,6 +409,42 @@ class _Builder:
                              + (" (free-floating base, no wrench on it)" if self.floating
                                 else "") + f", by {how}.", g, args, outs)
 
+    def id_derivatives(self, fext: bool = False) -> Function:
+        """dtau_dq, dtau_dqd, M (and a floating base's dtau_dgravity), one pass."""
+        g, sm = self.start()
+        fl = self.floating
+        args, st = self.state(g, ["q", "qd", "qdd", *(["base_v", "base_a"] if fl else []),
+                                  "gravity", *_fx(fext)])
+        d = id_derivatives(sm, st)
+        nv, n = self.nv, self.n
+        rows = ("rows [base wrench [torque; force] (6); joint forces]" if fl
+                else "rows the joint forces")
+        vel = "[base velocity [angular; linear] (6); qd]" if fl else "qd"
+        unit = "(N m or N per rad or m)"
+        outs = [Out(Output("dtau_dq", nv, n, tuple(d.dtau_dq),
+                           f"d tau / d q {unit}: {rows}, one column per joint position, "
+                           "row-major"), COORD, JOINT, general=True),
+                Out(Output("dtau_dqd", nv, nv, tuple(d.dtau_dqd),
+                           f"d tau / d {vel} (N m s or N s per rad or m): {rows}, columns "
+                           f"{vel}, row-major"), COORD, COORD, general=True),
+                Out(Output("M", nv, nv, tuple(d.M), "M(q) = d tau / d qdd, as "
+                           "joint_space_inertia's, row-major"), COORD, COORD)]
+        if fl:
+            outs.append(Out(Output("dtau_dgravity", nv, 3, tuple(d.dtau_dgravity),
+                                   f"d tau / d gravity (kg m or kg): {rows}, columns x, y, "
+                                   "z of gravity in base coordinates; -M[:, 3:6], row-major"),
+                            COORD, general=True))
+        return self.function(
+            "inverse_dynamics_derivatives" + _sx(fext), "Partial derivatives of inverse dynamics",
+            "The Jacobians of inverse_dynamics" + (" with f_ext (held fixed in link "
+                                                   "coordinates)" if fext else "")
+            + " at (q, qd, qdd): dtau_dq, dtau_dqd and M = dtau_dqdd from one pass (the "
+            "recursive analytical derivatives of Carpentier and Mansard, in base "
+            "coordinates)." + (" Base rows and columns first, [angular; linear]; the base "
+                               "pose is not in q (a free-flyer's orientation columns are "
+                               "dtau_dgravity @ skew(g))." if fl else ""),
+            g, args, outs)
+
     def fk(self) -> Function:
         g, sm = self.start(shifted=False)
         args, st = self.state(g, ["q"])
@@ -501,6 +538,9 @@ def _steps(robot: Robot, requests: Sequence[Request] | None
     if b.floating:
         steps.append(("inverse_dynamics_free_base_fext", lambda: b.id_floating_free(True)))
     steps.append(("forward_dynamics_fext", lambda: b.fd(True)))
+    if dense:  # O(n^2) outputs, straight-line: as the dense functions
+        steps += [("inverse_dynamics_derivatives", b.id_derivatives),
+                  ("inverse_dynamics_derivatives_fext", lambda: b.id_derivatives(True))]
     reqs = default_requests(robot) if requests is None else list(requests)
     for rq in dict.fromkeys(reqs):
         steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]

@@ -137,12 +137,43 @@ class MimicCoupling(Direct):
                 out.append(acc)
         return out
 
+    def _space_rows(self, space: Space) -> list[list[tuple[int, float]]] | None:
+        """G's rows for the entries of a space (with the base block for COORD); None for
+        the spaces that are not reduced."""
+        if space is Space.COORD:
+            return self.coupling_rows
+        return self._joint_rows() if space is Space.JOINT else None
+
+    def reduce_general(self, g: Graph, out: Output, rows: Space, cols: Space) -> Output:
+        """G_rows^T A G_cols for a matrix A over the full coordinates (no symmetry)."""
+        a = [list(out.values[r * out.cols:(r + 1) * out.cols]) for r in range(out.rows)]
+        with g.section("", _SECTION):
+            for side, space in ((0, rows), (1, cols)):
+                gm = self._space_rows(space)
+                if gm is None:
+                    continue
+                k = self.kv if space is Space.COORD else self.k
+                lines = a if side == 1 else [list(col) for col in zip(*a, strict=True)]
+                red = []
+                for line in lines:  # G^T applied to each row (or column) of A
+                    acc: list[Num] = [0.0] * k
+                    for r, entries in enumerate(gm):
+                        for c, w in entries:
+                            acc[c] = acc[c] + w * line[r]
+                    red.append(acc)
+                a = red if side == 1 else [list(col) for col in zip(*red, strict=True)]
+        ncols = len(a[0]) if a else 0
+        return Output(out.name, len(a), ncols, tuple(x for r in a for x in r), out.doc)
+
     def reduce(self, g: Graph, fn_name: str, o: Out) -> Output:
-        """By the chain rule, as the output's spaces say: G^T v, G^T M G, J G."""
+        """By the chain rule, as the output's spaces say: G^T v, G^T M G, J G; a general
+        matrix G^T A G by each side's space."""
         out, spaces = o.output, (o.rows, o.cols)
         plain = (Space.FRAME, Space.REDUCED)
         if o.rows in plain and o.cols in plain:
             return out  # frames and base quantities, or already over the independent ones
+        if o.general:
+            return self.reduce_general(g, out, o.rows, o.cols)
         if spaces in ((Space.JOINT, Space.FRAME), (Space.COORD, Space.FRAME)):
             v = self.reduce_vector(g, out.values)
             return Output(out.name, len(v), 1, tuple(v), out.doc)
