@@ -11,7 +11,12 @@ import numpy as np
 
 from kindsl.algorithms.aba import aba, aba_floating
 from kindsl.algorithms.crba import crba, expanded_parents, ltl
-from kindsl.algorithms.derivatives import coupled_rnea_derivatives, rnea_derivatives
+from kindsl.algorithms.derivatives import (
+    aba_derivatives,
+    coupled_aba_derivatives,
+    coupled_rnea_derivatives,
+    rnea_derivatives,
+)
 from kindsl.algorithms.jacobian import jacobian
 from kindsl.algorithms.kinematics import homogeneous, poses
 from kindsl.algorithms.prepare import prepare
@@ -57,6 +62,8 @@ def reference(robot: Robot, fname: str, x: Mapping[str, Any],
     z6, zn = np.zeros(6), np.zeros(n)
     if base == "inverse_dynamics_derivatives":
         return id_derivatives_reference(robot, x, fext)
+    if base == "forward_dynamics_derivatives":
+        return fd_derivatives_reference(robot, x, fext)
     if base == "inverse_dynamics":
         if fl:
             return rnea_floating(md, q, x["qd"], x["qdd"], x["base_velocity"],
@@ -107,3 +114,19 @@ def id_derivatives_reference(robot: Robot, x: Mapping[str, Any],
     else:
         d = rnea_derivatives(md, *args)
     return (d.dtau_dq, d.dtau_dqd, d.M, *([d.dtau_dgravity] if robot.floating else []))
+
+
+def fd_derivatives_reference(robot: Robot, x: Mapping[str, Any],
+                             fext: list[np.ndarray] | None) -> tuple[np.ndarray, ...]:
+    """forward_dynamics_derivatives' outputs by the dual-number oracle: (a floating
+    base's acceleration,) qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, over the independent
+    coordinates where joints mimic others; fext per link of the full tree, base first."""
+    md = prepare(robot, None if "params" not in x else
+                 {p.name: float(v) for p, v in zip(robot.params, x["params"], strict=True)})
+    args = (x["q"], x["qd"], x["tau"], x["gravity"], fext, x.get("base_velocity"))
+    if any(j.mimic is not None for j in robot.joints):
+        d = coupled_aba_derivatives(md, coupling(robot), *args)
+    else:
+        d = aba_derivatives(md, *args)
+    acc = (d.qdd[:6], d.qdd[6:]) if robot.floating else (d.qdd,)
+    return (*acc, d.dqdd_dq, d.dqdd_dqd, d.dqdd_dtau)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from codegen_helpers import STRICT, assert_close, random_state
-from generated_reference import id_derivatives_reference
+from generated_reference import fd_derivatives_reference, id_derivatives_reference
 from kindsl.algorithms import evaluate as reference
 from kindsl.algorithms.state import coordinate_names
 from kindsl.backends import runner
@@ -127,17 +127,22 @@ def test_every_function_matches_reference(compiled: dict[str, Any]) -> None:
                 assert_close(_eval(compiled, rq.kind, s), reference(robot, rq.kind, s), name)
             elif name in ("inertia_factor", "inertia_inverse"):
                 _check_factor(compiled, st)
-            elif base == "inverse_dynamics_derivatives":
-                _check_id_derivatives(compiled, fn, s)
+            elif base in DERIVATIVES:
+                _check_derivatives(compiled, fn, s)
             else:
                 pytest.fail(f"no check for generated function {name}")
             checked.add(name)
     assert checked == set(fns)
 
 
-def _check_id_derivatives(c: dict[str, Any], fn: Any, st: dict[str, Any]) -> None:
+# derivative function -> the oracle's outputs over the independent coordinates
+DERIVATIVES = {"inverse_dynamics_derivatives": id_derivatives_reference,
+               "forward_dynamics_derivatives": fd_derivatives_reference}
+
+
+def _check_derivatives(c: dict[str, Any], fn: Any, st: dict[str, Any]) -> None:
     """The generated derivatives over the independent coordinates, by the oracle's chain
-    rule (coupled_rnea_derivatives)."""
+    rule (coupled_rnea_derivatives, coupled_aba_derivatives)."""
     robot = c["robot"]
     fext = [np.asarray(st["f_ext"].get(lk.name, np.zeros(6)), dtype=float)
             for lk in robot.links] if "f_ext" in st else None
@@ -146,9 +151,9 @@ def _check_id_derivatives(c: dict[str, Any], fn: Any, st: dict[str, Any]) -> Non
             "f_ext": None if fext is None else np.concatenate(fext), **x}
     got = runner.call(c["ffi"], c["lib"], fn, c["backend"], sanitize(robot.name.lower()),
                       args, robot)
-    want = id_derivatives_reference(robot, x, fext)
+    want = DERIVATIVES[fn.name.removesuffix("_fext")](robot, x, fext)
     for o, w in zip(fn.outputs, want, strict=True):
-        assert_close(got[o.name].reshape(o.rows, o.cols), w, f"{fn.name}.{o.name}")
+        assert_close(got[o.name].reshape(np.shape(w)), w, f"{fn.name}.{o.name}")
 
 
 def _check_factor(c: dict[str, Any], st: dict[str, Any]) -> None:

@@ -246,8 +246,11 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
         call += [f"{o.name} + i * {o.size}" for o in fn.outputs]
         lanes = [f"{a.name} + i * {a.name}_stride, {a.name}_stride" for a in fn.inputs]
         lanes += [f"{o.name} + i * {o.size}" for o in fn.outputs]
+        # a function with a product loop (ProductLoop) runs one state at a time: its
+        # straight-line part alone would fit the lanes
+        lanes_kernel = [] if fn.product is not None else kernel(fn.with_pivots(), fn.ident)
         out.append({"name": fn.ident, "decl": decl[:-1], "rows": [r for r, _ in fn.pivots],
-                    "kernel": "\n".join(kernel(fn.with_pivots(), fn.ident)),
+                    "kernel": "\n".join(lanes_kernel),
                     "lanes": lanes, "params": params, "call": call})
     return render_snippet("batch.c.j2", package=package, prefix=sanitize(robot.name.lower()),
                           lanes=LANES, sincos=vector_helper(LANES), pivot=PIVOT,

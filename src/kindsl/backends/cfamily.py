@@ -13,6 +13,7 @@ from typing import Any
 
 from kindsl.backends.common import (
     LOOP_NAMES,
+    PRODUCT_NAMES,
     STATUS_DOC,
     TRIG_NAMES,
     PrintedSection,
@@ -24,6 +25,7 @@ from kindsl.backends.common import (
     loop_function,
     loop_sections,
     pivot_sections,
+    product_sections,
     sincos_lines,
     trig_angles,
     trig_read,
@@ -137,10 +139,11 @@ class CFamilyBackend(TemplateBackend):
                  ) -> tuple[list[Section], list[PrintedSection], list[str]]:
         """The schedule, the printed sections around and of it, and the angles."""
         real = self.real(ctx)
-        # a large M's dot products: a loop over two local arrays (DotLoop)
+        # a large M's dot products and a product -A @ B: loops over local arrays
         sfn = loop_function(fn, self.config.loops)
         reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
-        reserved += [*TRIG_NAMES, *LOOP_NAMES, *self.local_names, PIVOT, *KEYWORDS]
+        reserved += [*TRIG_NAMES, *LOOP_NAMES, *PRODUCT_NAMES, *self.local_names, PIVOT,
+                     *KEYWORDS]
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) if self.fast_pairs() else {}
         zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
@@ -153,8 +156,9 @@ class CFamilyBackend(TemplateBackend):
                              "lines": sincos_lines(angles, self.sincos_real or real,
                                                           self.sincos_counted)})
         head, tail = loop_sections(fn, sfn, real, self.element)
+        x_head, x_tail = product_sections(fn, real, syn.literal(0.0), self.element)
         p_head, p_tail = pivot_sections(fn, real, lambda x: self.positive(x, syn))
-        sections += head + p_head
+        sections += head + x_head + p_head
         for sec in scheduled:
             lines: list[str] = []
             for st in sec.statements:
@@ -165,4 +169,4 @@ class CFamilyBackend(TemplateBackend):
                 else:
                     lines.append(wrap(f"{self.store(fn, st)} = ", st.expr))
             sections.append({"title": sec.title, "lines": lines})
-        return scheduled, sections + tail + p_tail, angles
+        return scheduled, sections + tail + x_tail + p_tail, angles

@@ -26,7 +26,7 @@ from kindsl.backends.layout import reflow, signature, wrap
 from kindsl.codegen.functions import Request, build_functions
 from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.counts import TOTAL_KINDS
-from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output
+from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output, ProductLoop
 from kindsl.ir.schedule import Section, Statement, zero_entries
 from kindsl.model import Joint, Param, Robot
 from kindsl.model.expr import evaluate
@@ -285,8 +285,10 @@ def pivot_sections(fn: Function, real: str, positive: Callable[[str], str]
 
 def loop_function(fn: Function, loops: bool) -> Function:
     """What C and C++ schedule: fn, or (loops) with its DotLoop's entries left to the
-    loop, and its pivots as a local array (Function.with_pivots)."""
-    return (fn.looped() if fn.loop is not None and loops else fn).with_pivots()
+    loop, its pivots as a local array (Function.with_pivots) and its ProductLoop's
+    operands (the loop's form: A's nonzeros)."""
+    looped = fn.looped() if fn.loop is not None and loops else fn
+    return looped.with_pivots().with_product(packed=True)
 
 
 def loop_sections(fn: Function, looped: Function, real: str,
@@ -333,6 +335,49 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
     return render_snippet("dot_loop.c.j2", rows=rows, runs=runs, lo=lo, hi=hi, real=real,
                           s=lp.left.name, f=lp.right.name, n=lp.right.cols,
                           store_rc=store(row, col), store_cr=store(col, row)).splitlines()
+
+
+PRODUCT_NAMES = ("prod_start", "prod_k", "prod_r", "prod_c", "prod_p", "prod_x", "prod_row",
+                 "prod_acc")
+
+
+def product_sections(fn: Function, real: str, zero: str,
+                     store: Callable[[Output, str, str], str]
+                     ) -> tuple[list[PrintedSection], list[PrintedSection]]:
+    """C and C++: the sections before and after the scheduled code of fn's ProductLoop:
+    its operands (locals: A's nonzeros, B) and the loop; store(output, row, col) spells
+    an element of an output, `zero` the scalar 0. Both empty without a product."""
+    pr = fn.product
+    if pr is None:
+        return [], []
+    a = pr.packed()
+    head: PrintedSection = {"title": "the product's operands, filled below", "lines": [
+        f"{real} {o.name}[{o.size}];" for o in (a, pr.right)]}
+    lines = _product_lines(pr, real, zero, lambda name, r, c: store(fn.output(name), r, c))
+    return [head], [{"title": product_title(pr, "in a loop"), "lines": lines}]
+
+
+def product_title(pr: ProductLoop, how: str) -> str:
+    """The section title of a ProductLoop's outputs, computed `how`."""
+    names = ", ".join(name for name, _ in pr.outputs)
+    return f"{names} = -{pr.left.name} {pr.right.name}, {how}"
+
+
+def _product_lines(pr: ProductLoop, real: str, zero: str,
+                   store: Callable[[str, str, str], str]) -> list[str]:
+    """The loop over A's nonzeros, row by row (product_loop.c.j2); store(output name,
+    row, col) spells an element of an output."""
+    start, k = [0], []
+    for r, c in pr.nonzeros():
+        while len(start) <= r:
+            start.append(len(k))
+        k.append(c)
+    start += [len(k)] * (pr.left.rows + 1 - len(start))
+    outs = [{"cols": cols, "lo": lo, "store": store(name, "prod_r", "prod_c")}
+            for name, lo, cols in pr.spans()]
+    return render_snippet("product_loop.c.j2", start=start, k=k, rows=pr.left.rows,
+                          cols=pr.right.cols, real=real, zero=zero, a=pr.left.name,
+                          b=pr.right.name, outs=outs).splitlines()
 
 
 def has_pairs(sections: list[Section]) -> bool:

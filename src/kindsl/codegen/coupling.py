@@ -67,9 +67,19 @@ class Direct:
         """The output over the function's coordinates."""
         return o.output
 
+    def factor(self, g: Graph, m: list[list[Num]]) -> list[list[Num]]:
+        """The L^T L factor of M over the function's coordinates, M over the tree's."""
+        return ltl(self.reduce_matrix(g, m), g)
+
+    def rhs(self, g: Graph, h: list[Num], tau: list[Num], wrench: list[Num] | None
+            ) -> list[Num]:
+        """The right-hand side of forward dynamics over the function's coordinates,
+        tau - h (a floating base's -wrench first), h over the tree."""
+        return crba_rhs(tau, h, wrench)
+
     def solve(self, g: Graph, m: list[list[Num]], h: list[Num], tau: list[Num],
               wrench: list[Num] | None) -> list[Num]:
         """Forward dynamics by M: x with M x = tau - h (a floating base's -wrench first),
         M and h over the tree, tau over the function's coordinates."""
-        lm = ltl(m, g)
-        return ltl_solve(lm, crba_rhs(tau, h, wrench), g)
+        lm = self.factor(g, m)
+        return ltl_solve(lm, self.rhs(g, h, tau, wrench), g)

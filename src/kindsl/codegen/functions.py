@@ -19,13 +19,14 @@ from kindsl.codegen.dynamics import (
     ltl,
     ltl_inverse,
 )
+from kindsl.codegen.fd_derivatives import traced_fd_derivatives
 from kindsl.codegen.frames import LinkFrames, choose_frames, reframed_for_dynamics
 from kindsl.codegen.kinematics import Chains, Kin, homogeneous
 from kindsl.codegen.mimic import MimicCoupling
 from kindsl.codegen.symbolic import SymModel, sym_model
 from kindsl.diagnostics import did_you_mean
-from kindsl.ir import Graph, op_counts
-from kindsl.ir.function import Arg, DotLoop, Function, Output
+from kindsl.ir import Graph, Num, op_counts
+from kindsl.ir.function import Arg, DotLoop, Function, Output, ProductLoop
 from kindsl.model import Robot
 from kindsl.names import unique_identifiers
 
@@ -215,12 +216,12 @@ class _Builder:
         return [Arg("params", len(self.robot.params), f"runtime parameters: {names}", "params")]
 
     def function(self, name: str, brief: str, doc: str, g: Graph, args: Sequence[Arg],
-                 outputs: Sequence[Out]) -> Function:
+                 outputs: Sequence[Out], product: ProductLoop | None = None) -> Function:
         outs = [self.coupling.reduce(g, name, o) for o in outputs]
         if any(a.name == "f_ext" for a in args):  # its title apart from the plain function's
             brief += " with external forces"
         fn = Function(name, brief, doc, [*args, *self.params_arg()], outs, g,
-                      pivots=tuple(g.pivots))
+                      product=product, pivots=tuple(g.pivots))
         fn.count()
         return fn
 
@@ -445,6 +446,48 @@ class _Builder:
                                "dtau_dgravity @ skew(g))." if fl else ""),
             g, args, outs)
 
+    def fd_derivatives(self, fext: bool = False) -> Function:
+        """qdd, dqdd_dq, dqdd_dqd and dqdd_dtau (kindsl.codegen.fd_derivatives); the
+        first two of the derivatives -M^-1 [dtau_dq dtau_dqd], a ProductLoop."""
+        g, sm = self.start()
+        fl = self.floating
+        args, st = self.state(g, ["q", "qd", *(["base_v"] if fl else []), "tau", "gravity",
+                                  *_fx(fext)])
+        t = traced_fd_derivatives(sm, st, self.coupling)
+        k, kv = self.coupling.k, self.coupling.kv
+        nb = kv - k
+        rows = ("rows [base acceleration [angular; linear] (6); qdd]" if fl else "rows qdd")
+        vel = "[base velocity [angular; linear] (6); qd]" if fl else "qd"
+        none: tuple[Num, ...] = (None,) * (kv * (k + kv))  # type: ignore[assignment]
+        outs = [Output("qdd", k, 1, tuple(t.acc[nb:]), "joint accelerations (rad/s^2 or "
+                       "m/s^2)"),
+                Output("dqdd_dq", kv, k, none[:kv * k], f"d qdd / d q: {rows}, one column "
+                       "per joint position, row-major"),
+                Output("dqdd_dqd", kv, kv, none[:kv * kv], f"d qdd / d {vel}: {rows}, "
+                       f"columns {vel}, row-major"),
+                Output("dqdd_dtau", kv, k, tuple(t.minv[r * kv + nb + c] for r in range(kv)
+                                                  for c in range(k)),
+                       f"d qdd / d tau = M^-1's joint-torque columns: {rows}, row-major")]
+        if fl:
+            outs.insert(0, Output("base_a", 6, 1, tuple(t.acc[:6]), "base spatial "
+                                  "acceleration [angular; linear], base coordinates"))
+        product = ProductLoop(
+            (("dqdd_dq", k), ("dqdd_dqd", kv)),
+            Output("prod_minv", kv, kv, tuple(t.minv), "M^-1, row-major"),
+            Output("prod_dtau", kv, k + kv, tuple(t.dtau), "[dtau_dq dtau_dqd] at qdd = FD, "
+                   "row-major"))
+        return self.function(
+            "forward_dynamics_derivatives" + _sx(fext), "Partial derivatives of forward dynamics",
+            "The Jacobians of forward_dynamics" + (" with f_ext (held fixed in link "
+                                                   "coordinates)" if fext else "")
+            + " at (q, qd, tau), and qdd itself: -M^-1 times the ID derivatives at qdd = FD, "
+            "M^-1 from the L^T L factor (GRiD's composition)." + (
+                " Base rows and columns first, [angular; linear]; the base pose is not in q "
+                "and the base is unactuated. A free-flyer's orientation columns (Pinocchio's "
+                "ddq_dq) are skew(g) in the base's linear-acceleration rows, zero elsewhere."
+                if fl else ""),
+            g, args, [Out(o, REDUCED, REDUCED) for o in outs], product)
+
     def fk(self) -> Function:
         g, sm = self.start(shifted=False)
         args, st = self.state(g, ["q"])
@@ -538,9 +581,11 @@ def _steps(robot: Robot, requests: Sequence[Request] | None
     if b.floating:
         steps.append(("inverse_dynamics_free_base_fext", lambda: b.id_floating_free(True)))
     steps.append(("forward_dynamics_fext", lambda: b.fd(True)))
-    if dense:  # O(n^2) outputs, straight-line: as the dense functions
+    if dense:  # O(n^2) outputs (and M^-1), straight-line: as the dense functions
         steps += [("inverse_dynamics_derivatives", b.id_derivatives),
-                  ("inverse_dynamics_derivatives_fext", lambda: b.id_derivatives(True))]
+                  ("inverse_dynamics_derivatives_fext", lambda: b.id_derivatives(True)),
+                  ("forward_dynamics_derivatives", b.fd_derivatives),
+                  ("forward_dynamics_derivatives_fext", lambda: b.fd_derivatives(True))]
     reqs = default_requests(robot) if requests is None else list(requests)
     for rq in dict.fromkeys(reqs):
         steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]

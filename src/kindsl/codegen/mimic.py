@@ -190,8 +190,12 @@ class MimicCoupling(Direct):
         raise ValueError(f"{fn_name}: no mimic-joint reduction for output '{out.name}' "
                          f"({o.rows.value} x {o.cols.value}); load the URDF without --mimic")
 
+    def rhs(self, g: Graph, h: list[Num], tau: list[Num], wrench: list[Num] | None
+            ) -> list[Num]:
+        return crba_rhs(tau, self.reduce_vector(g, h), wrench)
+
     def solve(self, g: Graph, m: list[list[Num]], h: list[Num], tau: list[Num],
               wrench: list[Num] | None) -> list[Num]:
-        mr = self.reduce_matrix(g, m)
-        rhs = crba_rhs(tau, self.reduce_vector(g, h), wrench)
+        mr = self.reduce_matrix(g, m)  # before the right-hand side: the code's order
+        rhs = self.rhs(g, h, tau, wrench)
         return ltl_solve(ltl(mr, g), rhs, g)

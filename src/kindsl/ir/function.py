@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from kindsl.ir.counts import op_counts
-from kindsl.ir.graph import Graph, Num
+from kindsl.ir.graph import Graph, Num, Sym
 from kindsl.ir.names import identifier
 
 PIVOT = "pivot"  # the local array of with_pivots
@@ -62,6 +62,47 @@ class DotLoop:
     right: Output  # 6 x n: column a is column a's force F
 
 
+@dataclass(frozen=True)
+class ProductLoop:
+    """Outputs that are -A @ B, A square: every backend computes them from two scratch
+    arrays of straight-line values, C and C++ in a loop over A's nonzeros (each adds a
+    multiple of a row of B to a row of the result, a run of consecutive doubles that
+    the compiler vectorises), NumPy and Octave by their matrix product. The outputs
+    hold no straight-line values (None): the product is 2 kv^2 cols operations, a
+    humanoid's 200k, past the instruction cache and any file size that reads.
+    B's columns are split among the outputs in order, each with A's rows."""
+
+    outputs: tuple[tuple[str, int], ...]  # (name, columns) of each, in B's column order
+    left: Output  # A, row-major; its constant zeros are skipped (a fixed base's branches)
+    right: Output  # B, A's rows x the outputs' columns together, row-major
+
+    def spans(self) -> list[tuple[str, int, int]]:
+        """(output, its first column in B, its columns) of each output."""
+        out, lo = [], 0
+        for name, cols in self.outputs:
+            out.append((name, lo, cols))
+            lo += cols
+        return out
+
+    def nonzeros(self) -> list[tuple[int, int]]:
+        """(row, column) of A's entries that are not the constant 0, row by row."""
+        n = self.left.cols
+        return [divmod(k, n) for k, v in enumerate(self.left.values)
+                if isinstance(v, Sym) or float(v) != 0.0]
+
+    def packed(self) -> Output:
+        """A's nonzeros in the order of nonzeros(): the loop's operand."""
+        vals = self.left.values
+        return Output(self.left.name, len(self.nonzeros()), 1,
+                      tuple(vals[r * self.left.cols + c] for r, c in self.nonzeros()),
+                      self.left.doc + ", its nonzeros row by row")
+
+    def counts(self) -> dict[str, int]:
+        """The loop's operations: a multiply and an add per nonzero of A and column of B."""
+        k = len(self.nonzeros()) * self.right.cols
+        return {"mul": k, "add": k}
+
+
 @dataclass
 class Function:
     """One function of the generated code, with its documentation and op counts."""
@@ -74,6 +115,7 @@ class Function:
     graph: Graph
     counts: dict[str, int] = field(default_factory=dict)
     loop: DotLoop | None = None
+    product: ProductLoop | None = None
     # (1-based row of M, value) of each pivot its factorisation divides by, in the order
     # computed: the function returns the row of the first that is not > 0 (0: none)
     pivots: tuple[tuple[int, Num], ...] = ()
@@ -84,7 +126,21 @@ class Function:
         self.ident = self.ident or identifier(self.name)
 
     def roots(self) -> list[Num]:
-        return [v for o in self.outputs for v in o.values if v is not None]
+        """Every value the function computes: its outputs' and its product's operands'."""
+        outs = self.outputs if self.product is None else [
+            *self.outputs, self.product.left, self.product.right]
+        return [v for o in outs for v in o.values if v is not None]
+
+    def with_product(self, packed: bool) -> Function:
+        """The function to schedule when its ProductLoop's outputs are left to the
+        product: its two operands computed and stored instead (packed: A's nonzeros
+        only, the loop's form), as flat arrays."""
+        pr = self.product
+        if pr is None:
+            return self
+        left = pr.packed() if packed else pr.left
+        flat = [Output(o.name, o.size, 1, o.values, o.doc) for o in (left, pr.right)]
+        return replace(self, outputs=[*self.outputs, *flat], product=None)
 
     def looped(self) -> Function:
         """The function to schedule when its DotLoop runs as a loop: the loop's entries
@@ -112,6 +168,10 @@ class Function:
 
     def count(self) -> dict[str, int]:
         self.counts = op_counts(self.graph, self.roots())
+        if self.product is not None:
+            for kind, k in self.product.counts().items():
+                self.counts[kind] += k
+                self.counts["total"] += k
         return self.counts
 
     def output(self, name: str) -> Output:

@@ -22,6 +22,7 @@ from kindsl.backends.common import (
     counts_text,
     line_comment,
     plain_doc,
+    product_title,
     status_rows,
     strip_layout,
 )
@@ -37,7 +38,7 @@ NAME_MAX = 63  # namelengthmax of Octave and MATLAB
 _RESERVED = OCTAVE_KEYWORDS | {
     "N", "p", "ans", "i", "j", "pi", "e", "eps", "Inf", "NaN", "zeros", "size", "error",
     "nargin", "sin", "cos", "sqrt", "max", "isreal", "isnumeric", "ndims", "struct",
-    "isstruct", "isfield"}
+    "isstruct", "isfield", "reshape", "prod_k", "prod_x"}
 # Trailing arguments that may be left out: (Octave default, what the help says)
 DEFAULTS = {"gravity": ("[0; 0; -9.81]", "default [0; 0; -9.81]"),
             "params": ("", "default: the model's values")}
@@ -91,6 +92,22 @@ def output_layout(o: Output, nframes: int) -> tuple[str, list[str]]:
     return f"zeros({o.rows}, {o.cols}, N)", subs
 
 
+def _product_section(fn: Function) -> dict[str, Any]:
+    """A ProductLoop's outputs by Octave's matrix product, state by state (its operands
+    are flat, row-major: reshaped and transposed)."""
+    pr = fn.product
+    assert pr is not None
+    rows, cols = pr.left.rows, pr.right.cols
+    lines = ["for prod_k = 1:N",
+             f"  prod_x = -reshape({pr.left.name}(:, prod_k), {rows}, {rows}).' * "
+             f"reshape({pr.right.name}(:, prod_k), {cols}, {rows}).';"]
+    for name, lo, width in pr.spans():
+        part = f"{lo + 1}:{lo + width}" if width > 1 else f"{lo + 1}"
+        lines.append(f"  {name}({':, :' if width > 1 else ':'}, prod_k) = prod_x(:, {part});")
+    return {"title": product_title(pr, "by Octave's *, state by state"),
+            "lines": [*lines, "end"]}
+
+
 def output_shape(o: Output, nframes: int) -> str:
     if o.name == "poses":
         return f"4 x 4 x {nframes} x N"
@@ -114,8 +131,9 @@ class OctaveBackend(TemplateBackend):
         params = ctx.param_names()
         syn = OctaveSyntax(params)
         nframes = len(ctx.frame_names())
-        reserved = [a.name for a in fn.inputs] + [o.name for o in fn.outputs] + list(_RESERVED)
-        sfn = fn.with_pivots()  # the pivots, a local array, give the status
+        # the pivots, a local array, give the status; a product's operands are locals
+        sfn = fn.with_pivots().with_product(packed=False)
+        reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + list(_RESERVED)
         layouts = {o.name: output_layout(o, nframes) for o in sfn.outputs}
         sections = []
         table = ConstantTable()  # a function file's own: Octave has no file-scope constants
@@ -128,6 +146,8 @@ class OctaveBackend(TemplateBackend):
                 # wrapped first: layout breaks at ' * ', which elementwise makes ' .* '
                 lines.append(elementwise(wrap_octave(head, st.expr, "  ")))
             sections.append({"title": sec.title, "lines": lines})
+        if fn.product is not None:
+            sections.append(_product_section(fn))
         args = [a.name if a.kind != "params" else "p" for a in fn.inputs]
         # arguments with defaults may be left out when every later one is too
         optional: list[dict[str, Any]] = []
@@ -162,6 +182,8 @@ class OctaveBackend(TemplateBackend):
             "sections": sections,
             "constants": constant_lines(table, lambda n: f"{n.name} = {syn.literal(n.value)};",
                                         line_comment("%")),
+            "scratch": [(o.name, layouts[o.name][0]) for o in sfn.outputs[len(fn.outputs):]
+                        if o.name != PIVOT],
             "pivot_rows": status_rows(fn), "pivot_alloc": layouts.get(PIVOT, ("",))[0],
             "status_doc": STATUS_DOC,
         }

@@ -23,6 +23,7 @@ from kindsl.backends.common import (
     counts_text,
     line_comment,
     plain_doc,
+    product_title,
     status_rows,
     strip_layout,
 )
@@ -149,10 +150,11 @@ class PythonBackend(TemplateBackend):
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         syn = PythonSyntax()
-        names = [a.name for a in fn.inputs] + [o.name for o in fn.outputs]
+        sfn = fn.with_pivots().with_product(packed=False)  # the product by NumPy's @
+        names = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs]
         reserved = [*names, *map(full_name, names), *_RESERVED]
         sections = []
-        for sec in schedule(fn.with_pivots(), syn, frozenset([*reserved, PIVOT]),
+        for sec in schedule(sfn, syn, frozenset([*reserved, PIVOT]),
                             constants=self.constants):
             lines = []
             for st in sec.statements:
@@ -160,7 +162,14 @@ class PythonBackend(TemplateBackend):
                     else f"{full_name(st.target)}[{st.index}] = "
                 lines.append(wrap_python(head, st.expr, _BODY))
             sections.append({"title": sec.title, "lines": lines})
-        return {**function_info(fn, ctx), "sections": sections}
+        pr = fn.product
+        if pr is not None:
+            outs = ", ".join(full_name(name) for name, _ in pr.outputs)
+            sections.append({"title": product_title(pr, "by NumPy's @"),
+                             "lines": [f"_product(m, batch, {pr.left.name}, {pr.right.name}, "
+                                       f"{pr.left.rows}, ({outs},))"]})
+        scratch = [(o.name, o.size) for o in sfn.outputs[len(fn.outputs):] if o.name != PIVOT]
+        return {**function_info(fn, ctx), "sections": sections, "scratch": scratch}
 
     def constant_lines(self, ctx: RobotContext) -> list[str]:
         syn = PythonSyntax()
