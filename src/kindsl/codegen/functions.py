@@ -8,6 +8,7 @@ from typing import Any
 
 from kindsl.codegen.aba import forward_dynamics_aba
 from kindsl.codegen.coupling import Direct, Out, Space
+from kindsl.codegen.derivatives import id_derivatives
 from kindsl.codegen.dynamics import (
     DotRows,
     State,
@@ -18,13 +19,14 @@ from kindsl.codegen.dynamics import (
     ltl,
     ltl_inverse,
 )
+from kindsl.codegen.fd_derivatives import traced_fd_derivatives
 from kindsl.codegen.frames import LinkFrames, choose_frames, reframed_for_dynamics
 from kindsl.codegen.kinematics import Chains, Kin, homogeneous
 from kindsl.codegen.mimic import MimicCoupling
 from kindsl.codegen.symbolic import SymModel, sym_model
 from kindsl.diagnostics import did_you_mean
-from kindsl.ir import Graph, op_counts
-from kindsl.ir.function import Arg, DotLoop, Function, Output
+from kindsl.ir import Graph, Num, op_counts
+from kindsl.ir.function import Arg, DotLoop, Function, Output, ProductLoop
 from kindsl.model import Robot
 from kindsl.names import unique_identifiers
 
@@ -214,12 +216,12 @@ class _Builder:
         return [Arg("params", len(self.robot.params), f"runtime parameters: {names}", "params")]
 
     def function(self, name: str, brief: str, doc: str, g: Graph, args: Sequence[Arg],
-                 outputs: Sequence[Out]) -> Function:
+                 outputs: Sequence[Out], product: ProductLoop | None = None) -> Function:
         outs = [self.coupling.reduce(g, name, o) for o in outputs]
         if any(a.name == "f_ext" for a in args):  # its title apart from the plain function's
             brief += " with external forces"
         fn = Function(name, brief, doc, [*args, *self.params_arg()], outs, g,
-                      pivots=tuple(g.pivots))
+                      product=product, pivots=tuple(g.pivots))
         fn.count()
         return fn
 
@@ -408,6 +410,84 @@ class _Builder:
                              + (" (free-floating base, no wrench on it)" if self.floating
                                 else "") + f", by {how}.", g, args, outs)
 
+    def id_derivatives(self, fext: bool = False) -> Function:
+        """dtau_dq, dtau_dqd, M (and a floating base's dtau_dgravity), one pass."""
+        g, sm = self.start()
+        fl = self.floating
+        args, st = self.state(g, ["q", "qd", "qdd", *(["base_v", "base_a"] if fl else []),
+                                  "gravity", *_fx(fext)])
+        d = id_derivatives(sm, st)
+        nv, n = self.nv, self.n
+        rows = ("rows [base wrench [torque; force] (6); joint forces]" if fl
+                else "rows the joint forces")
+        vel = "[base velocity [angular; linear] (6); qd]" if fl else "qd"
+        unit = "(N m or N per rad or m)"
+        outs = [Out(Output("dtau_dq", nv, n, tuple(d.dtau_dq),
+                           f"d tau / d q {unit}: {rows}, one column per joint position, "
+                           "row-major"), COORD, JOINT, general=True),
+                Out(Output("dtau_dqd", nv, nv, tuple(d.dtau_dqd),
+                           f"d tau / d {vel} (N m s or N s per rad or m): {rows}, columns "
+                           f"{vel}, row-major"), COORD, COORD, general=True),
+                Out(Output("M", nv, nv, tuple(d.M), "M(q) = d tau / d qdd, as "
+                           "joint_space_inertia's, row-major"), COORD, COORD)]
+        if fl:
+            outs.append(Out(Output("dtau_dgravity", nv, 3, tuple(d.dtau_dgravity),
+                                   f"d tau / d gravity (kg m or kg): {rows}, columns x, y, "
+                                   "z of gravity in base coordinates; -M[:, 3:6], row-major"),
+                            COORD, general=True))
+        return self.function(
+            "inverse_dynamics_derivatives" + _sx(fext), "Partial derivatives of inverse dynamics",
+            "The Jacobians of inverse_dynamics" + (" with f_ext (held fixed in link "
+                                                   "coordinates)" if fext else "")
+            + " at (q, qd, qdd): dtau_dq, dtau_dqd and M = dtau_dqdd from one pass (the "
+            "recursive analytical derivatives of Carpentier and Mansard, in base "
+            "coordinates)." + (" Base rows and columns first, [angular; linear]; the base "
+                               "pose is not in q (a free-flyer's orientation columns are "
+                               "dtau_dgravity @ skew(g))." if fl else ""),
+            g, args, outs)
+
+    def fd_derivatives(self, fext: bool = False) -> Function:
+        """qdd, dqdd_dq, dqdd_dqd and dqdd_dtau (kindsl.codegen.fd_derivatives); the
+        first two of the derivatives -M^-1 [dtau_dq dtau_dqd], a ProductLoop."""
+        g, sm = self.start()
+        fl = self.floating
+        args, st = self.state(g, ["q", "qd", *(["base_v"] if fl else []), "tau", "gravity",
+                                  *_fx(fext)])
+        t = traced_fd_derivatives(sm, st, self.coupling)
+        k, kv = self.coupling.k, self.coupling.kv
+        nb = kv - k
+        rows = ("rows [base acceleration [angular; linear] (6); qdd]" if fl else "rows qdd")
+        vel = "[base velocity [angular; linear] (6); qd]" if fl else "qd"
+        none: tuple[Num, ...] = (None,) * (kv * (k + kv))  # type: ignore[assignment]
+        outs = [Output("qdd", k, 1, tuple(t.acc[nb:]), "joint accelerations (rad/s^2 or "
+                       "m/s^2)"),
+                Output("dqdd_dq", kv, k, none[:kv * k], f"d qdd / d q: {rows}, one column "
+                       "per joint position, row-major"),
+                Output("dqdd_dqd", kv, kv, none[:kv * kv], f"d qdd / d {vel}: {rows}, "
+                       f"columns {vel}, row-major"),
+                Output("dqdd_dtau", kv, k, tuple(t.minv[r * kv + nb + c] for r in range(kv)
+                                                  for c in range(k)),
+                       f"d qdd / d tau = M^-1's joint-torque columns: {rows}, row-major")]
+        if fl:
+            outs.insert(0, Output("base_a", 6, 1, tuple(t.acc[:6]), "base spatial "
+                                  "acceleration [angular; linear], base coordinates"))
+        product = ProductLoop(
+            (("dqdd_dq", k), ("dqdd_dqd", kv)),
+            Output("prod_minv", kv, kv, tuple(t.minv), "M^-1, row-major"),
+            Output("prod_dtau", kv, k + kv, tuple(t.dtau), "[dtau_dq dtau_dqd] at qdd = FD, "
+                   "row-major"))
+        return self.function(
+            "forward_dynamics_derivatives" + _sx(fext), "Partial derivatives of forward dynamics",
+            "The Jacobians of forward_dynamics" + (" with f_ext (held fixed in link "
+                                                   "coordinates)" if fext else "")
+            + " at (q, qd, tau), and qdd itself: -M^-1 times the ID derivatives at qdd = FD, "
+            "M^-1 from the L^T L factor (GRiD's composition)." + (
+                " Base rows and columns first, [angular; linear]; the base pose is not in q "
+                "and the base is unactuated. A free-flyer's orientation columns (Pinocchio's "
+                "ddq_dq) are skew(g) in the base's linear-acceleration rows, zero elsewhere."
+                if fl else ""),
+            g, args, [Out(o, REDUCED, REDUCED) for o in outs], product)
+
     def fk(self) -> Function:
         g, sm = self.start(shifted=False)
         args, st = self.state(g, ["q"])
@@ -501,6 +581,11 @@ def _steps(robot: Robot, requests: Sequence[Request] | None
     if b.floating:
         steps.append(("inverse_dynamics_free_base_fext", lambda: b.id_floating_free(True)))
     steps.append(("forward_dynamics_fext", lambda: b.fd(True)))
+    if dense:  # O(n^2) outputs (and M^-1), straight-line: as the dense functions
+        steps += [("inverse_dynamics_derivatives", b.id_derivatives),
+                  ("inverse_dynamics_derivatives_fext", lambda: b.id_derivatives(True)),
+                  ("forward_dynamics_derivatives", b.fd_derivatives),
+                  ("forward_dynamics_derivatives_fext", lambda: b.fd_derivatives(True))]
     reqs = default_requests(robot) if requests is None else list(requests)
     for rq in dict.fromkeys(reqs):
         steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]
