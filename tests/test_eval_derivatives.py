@@ -167,3 +167,33 @@ def test_a_coordinate_that_overflows_into_sin_is_a_clean_error() -> None:
     for algo in ("id", "id-derivatives", "fd-derivatives"):
         with pytest.raises(NonFiniteResult, match=f"{algo}: the result is not finite"):
             evaluate(robot, algo, st)
+
+
+@pytest.mark.parametrize(("path", "backend"), [(UR5, "cpp"), (HYQ, "c")],
+                         ids=["ur5-cpp", "hyq-c"])
+def test_generated_code_agrees_with_the_reference(path: str, backend: str,
+                                                   tmp_path: Path,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    """inverse_dynamics_derivatives[_fext] and forward_dynamics_derivatives[_fext] through
+    eval's backends: the reference's keys, shapes and numbers (to 1e-9). One backend per
+    robot (a library each, 7-30 s to compile on 2 loaded cores: hyq's C++ is the 30)."""
+    from kindsl.backends.runner import evaluate as backend_evaluate
+
+    monkeypatch.setenv("KINDSL_CACHE", str(tmp_path / "cache"))
+    robot = kindsl.load(path)
+    rng = np.random.default_rng(22)
+    n = robot.dof
+    q, qd, qdd, tau = rng.uniform(-1, 1, size=(4, n))
+    st: dict[str, Any] = {"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(),
+                          "tau": tau.tolist(), "gravity": [0.3, -0.2, -9.81]}
+    if robot.floating:
+        st |= {"base_velocity": rng.uniform(-1, 1, 6).tolist(),
+               "base_acceleration": rng.uniform(-1, 1, 6).tolist()}
+    with_force = {**st, "f_ext": forces(robot, 2, rng.normal(size=6))[0]}
+    for state in (st, with_force):
+        for algo in ("id-derivatives", "fd-derivatives"):
+            want = evaluate(robot, algo, state)
+            got = backend_evaluate(robot, algo, state, backend=backend, requests=[])
+            assert list(got) == list(want) and got["joints"] == want["joints"], algo
+            for key in list(want)[1:]:
+                assert_close(np.array(got[key]), np.array(want[key]), f"{algo} {key}")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import subprocess
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +34,13 @@ from kindsl.names import sanitize
 _LOADED: dict[str, tuple[Any, Any]] = {}
 # (id(robot), backend, requests, flags) -> (robot, ffi, lib, functions): skips re-tracing
 _BY_ROBOT: dict[tuple[Any, ...], tuple[Robot, Any, Any, dict[str, Function]]] = {}
+
+
+# eval's derivative algorithms: the generated function, whose outputs are the JSON keys
+# (vectors flat, matrices as rows), base_a spelt as the reference spells it.
+DERIVATIVES = {"id-derivatives": "inverse_dynamics_derivatives",
+               "fd-derivatives": "forward_dynamics_derivatives"}
+KEYS = {"base_a": "base_acceleration"}
 
 
 class CompileError(RuntimeError):
@@ -191,12 +198,12 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     requests: the transforms and Jacobians to generate (default: default_requests,
     of every link and leaf frame from the base); the pair a transform or jacobian asks
     for is added."""
-    from kindsl.algorithms.guards import check_fd_defined, check_finite, checked_params
+    from kindsl.algorithms.guards import FORWARD, check_fd_defined, check_finite, checked_params
     from kindsl.algorithms.state import StateError, coordinate_names, parse_state
 
     st = parse_state(robot, algo, inputs)
     env = checked_params(robot, params, allow_nonphysical=allow_nonphysical)
-    if algo == "fd":
+    if algo in FORWARD:
         check_fd_defined(robot, env)
     reqs = list(default_requests(robot) if requests is None else requests)
     if st.frames is not None and Request(algo, *st.frames) not in reqs:
@@ -221,6 +228,18 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     def run(name: str, **over: Any) -> dict[str, np.ndarray]:
         return call(ffi, lib, fns[name], backend, prefix, {**args, **over}, robot)
 
+    result = _json(_results(robot, algo, st, fns, run))
+    check_finite(robot, algo, st, env, result)
+    return {"joints": joints, **result}
+
+
+def _results(robot: Robot, algo: str, st: Any, fns: Mapping[str, Function],
+             run: Callable[[str], dict[str, np.ndarray]]) -> dict[str, Any]:
+    """The reference's keys (kindsl.algorithms.reference) from the generated functions;
+    run(name) calls one on the state."""
+    from kindsl.algorithms.state import StateError, coordinate_names
+
+    joints = coordinate_names(robot)
     sx = "_fext" if st.f_ext else ""
     fl = robot.floating
     res: dict[str, Any]
@@ -240,6 +259,11 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
         out = run("forward_dynamics" + sx)
         res = {"base_acceleration": out["base_a"], "qdd": out["qdd"]} if fl else \
             {"qdd": out["qdd"]}
+    elif algo in DERIVATIVES:
+        name = DERIVATIVES[algo] + sx
+        out = run(name)
+        res = {KEYS.get(o.name, o.name): out[o.name] if o.cols == 1
+               else out[o.name].reshape(o.rows, o.cols) for o in fns[name].outputs}
     elif algo == "jsim":
         nv = len(joints) + (6 if fl else 0)
         res = {"M": run("joint_space_inertia")["M"].reshape(nv, nv)}
@@ -257,9 +281,7 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
             {"J": out["J"].reshape(6, len(joints))}
     else:
         raise StateError(f"unknown algorithm '{algo}'")
-    result = _json(res)
-    check_finite(robot, algo, st, env, result)
-    return {"joints": joints, **result}
+    return res
 
 
 def _json(x: Any) -> Any:
