@@ -16,6 +16,11 @@ from kindsl.bench.driver import BenchOptions, quietest, run_bench
 from kindsl.cli import main
 
 MODEL = "ex-fancy"  # 5 joints r/p/r/p/r, runtime parameters: the adapters' hardest case
+# What the tests time: all but aba_derivatives, whose Pinocchio side (pin_aba_derivatives.cpp)
+# takes 131 s of CPU to compile (aba's 64, rnea's 45; 2026-12-18), a minute more of the
+# suite; its mapping is checked where the benchmark runs it, and kindsl's FD derivatives
+# against Pinocchio's by tests/test_derivatives_pinocchio.py and test_eval_derivatives.py.
+TESTED = tuple(a for a in ALGORITHMS if a != "aba_derivatives")
 
 
 @pytest.fixture(scope="module")
@@ -26,6 +31,7 @@ def work(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def _opts(work: Path, **kw: Any) -> BenchOptions:
     kw.setdefault("out_dir", work)
+    kw.setdefault("algorithms", TESTED)
     return BenchOptions(states=16, reps=2, build_dir=work / "build", impls=("cpp", "c"), **kw)
 
 
@@ -47,7 +53,7 @@ def test_the_quietest_round_is_the_one_where_pinocchio_was_fastest() -> None:
 def test_every_function_equals_pinocchio_and_is_timed(summary: dict[str, Any]) -> None:
     (robot,) = summary["robots"]
     assert robot["robot"] == MODEL and robot["dof"] == 5 and not robot["error"]
-    assert set(robot["functions"]) == set(ALGORITHMS)
+    assert set(robot["functions"]) == set(TESTED)
     for alg, fe in robot["functions"].items():
         for impl in ("cpp", "c"):
             chk = fe["check"][impl]
@@ -69,7 +75,7 @@ def test_wrong_model_gets_no_speed(work: Path) -> None:
     opts = _opts(work, out_dir=work / "wrong", pinocchio_hook=heavier)
     bad = run_bench([MODEL], opts, log=lambda _m: None)
     fns = bad["robots"][0]["functions"]
-    for alg in ("rnea", "crba", "aba"):
+    for alg in ("rnea", "crba", "aba", "rnea_derivatives"):
         for impl in ("cpp", "c"):
             assert not fns[alg]["check"][impl]["ok"]
             assert fns[alg]["check"][impl]["max_rel_err"] > 1e-6
@@ -84,10 +90,10 @@ def test_table_json_and_plot(summary: dict[str, Any], tmp_path: Path) -> None:
     table = report.markdown(summary)
     lines = table.splitlines()
     header = next(line for line in lines if line.startswith("| robot | DoF |"))
-    assert header.count("|") == 2 + len(ALGORITHMS) + 1
+    assert header.count("|") == 2 + len(TESTED) + 1
     row = next(line for line in lines if line.startswith(f"| {MODEL} | 5 |"))
-    assert row.count("x |") == len(ALGORITHMS)  # a ratio in every cell
-    assert sum(line.startswith(f"| {MODEL} | ") for line in lines) == 1 + len(ALGORITHMS)
+    assert row.count("x |") == len(TESTED)  # a ratio in every cell
+    assert sum(line.startswith(f"| {MODEL} | ") for line in lines) == 1 + len(TESTED)
     assert "-O3 -DNDEBUG" in table and "Pinocchio" in table
 
     path = tmp_path / "r.json"
@@ -122,9 +128,33 @@ def test_a_subset_of_functions_builds_only_its_part_of_pinocchio(
     link = (work / "build" / "CMakeFiles" / "kb_ex_fancy.dir" / "link.txt").read_text()
     assert "pin_rnea.cpp.o" in link and "pin_crba.cpp.o" in link
     assert "pin_aba.cpp.o" not in link and "pin_jac.cpp.o" not in link
+    assert "pin_rnea_derivatives.cpp.o" not in link
 
 
 def test_cli_unknown_function_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["bench", MODEL, "--functions", "rnea,mass"]) == 2
     err = capsys.readouterr().err
     assert "--functions 'rnea,mass'" in err and "rnea, crba, aba, fk, jac" in err
+
+
+def test_floating_base_derivatives_equal_pinocchio(
+        work: Path, summary: dict[str, Any], tmp_path: Path) -> None:
+    """The floating base's mapping of the ID derivatives (Pinocchio's base-rotation columns
+    against ours' dtau_dgravity @ skew(g)) on a small random tree, after the full run
+    (Pinocchio's side built: the program relinks); a table of derivatives alone has no
+    empty table of ns per operation."""
+    from kindsl.io.kindsl_printer import to_kindsl
+    from kindsl.model.random_tree import random_tree
+
+    model = tmp_path / "floater.kindsl"
+    model.write_text(to_kindsl(random_tree(4, seed=3, floating=True, prismatic=0.3,
+                                           user_frames=0, name="floater")))
+    algs = ("rnea_derivatives",)
+    res = run_bench([str(model)], _opts(work, out_dir=work / "floating", algorithms=algs),
+                    log=lambda _m: None)
+    (robot,) = res["robots"]
+    assert robot["floating"] and not robot["error"] and list(robot["functions"]) == list(algs)
+    for alg, fe in robot["functions"].items():
+        for impl in ("cpp", "c"):
+            assert fe["check"][impl]["ok"], (alg, impl, fe["check"][impl])
+    assert "| object code |" not in report.markdown(res)

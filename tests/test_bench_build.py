@@ -1,11 +1,17 @@
 """The benchmark's compile jobs: -D definitions reach the compiler and its cache key
-(benchmarks/paired_speed.py renames the old code's exported names with them)."""
+(benchmarks/paired_speed.py renames the old code's exported names with them); the
+derivative layouts its check reads."""
 
 from __future__ import annotations
 
 import subprocess
 from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
 
+import pytest
+
+from kindsl.bench.adapters import check_layout
 from kindsl.bench.build import CompileJob, compile_all
 from kindsl.bench.codegen import double_only
 
@@ -37,3 +43,19 @@ def test_double_only_drops_a_wrapped_float_instantiation_whole() -> None:
             "}  // namespace ur5\n")
     assert double_only(text) == ("template void f<double>(\n    const double& q,\n"
                                  "    double& tau);\n}  // namespace ur5\n")
+
+
+def test_a_derivative_layout_the_check_does_not_read_is_refused() -> None:
+    """bench_main.cpp maps Pinocchio's derivatives onto a fixed order of our outputs: a
+    function with others (reordered, renamed) stops the run with both lists."""
+    def fn(*names: str) -> Any:
+        return SimpleNamespace(name="inverse_dynamics_derivatives",
+                               outputs=[SimpleNamespace(name=n) for n in names])
+
+    check_layout("rnea_derivatives", fn("dtau_dq", "dtau_dqd", "M"), floating=False)
+    check_layout("rnea_derivatives", fn("dtau_dq", "dtau_dqd", "M", "dtau_dgravity"), True)
+    check_layout("rnea", fn("tau"), floating=False)  # not a derivative: no layout
+    with pytest.raises(ValueError, match="outputs M, dtau_dq, dtau_dqd; the benchmark's"):
+        check_layout("rnea_derivatives", fn("M", "dtau_dq", "dtau_dqd"), floating=False)
+    with pytest.raises(ValueError, match="reads base_a, qdd"):
+        check_layout("aba_derivatives", fn("qdd", "dqdd_dq", "dqdd_dqd", "dqdd_dtau"), True)

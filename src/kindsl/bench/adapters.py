@@ -18,6 +18,11 @@ from kindsl.bench.codegen import ALGORITHMS, GeneratedRobot
 from kindsl.ir.function import Function
 
 STATE_FIELDS = ("q", "qd", "qdd", "tau", "base_v", "base_a", "gravity")
+# The outputs, in order, that bench_main.cpp maps Pinocchio's derivatives onto (kb_api.h),
+# by (algorithm, floating base).
+_ID, _FD = ("dtau_dq", "dtau_dqd", "M"), ("qdd", "dqdd_dq", "dqdd_dqd", "dqdd_dtau")
+LAYOUTS = {("rnea_derivatives", False): _ID, ("rnea_derivatives", True): (*_ID, "dtau_dgravity"),
+           ("aba_derivatives", False): _FD, ("aba_derivatives", True): ("base_a", *_FD)}
 
 
 @dataclass(frozen=True)
@@ -46,6 +51,16 @@ def _check_inputs(fn: Function) -> None:
     for a in fn.inputs:
         if a.kind != "params" and a.name not in STATE_FIELDS:
             raise ValueError(f"{fn.name}: input '{a.name}' has no place in the benchmark states")
+
+
+def check_layout(alg: str, fn: Function, floating: bool) -> None:
+    """ValueError where a derivative function's outputs are not those the timing program's
+    check reads (LAYOUTS): a change of the generated layout must change the check too."""
+    want = LAYOUTS.get((alg, floating))
+    got = tuple(o.name for o in fn.outputs)
+    if want is not None and got != want:
+        raise ValueError(f"{fn.name}: outputs {', '.join(got)}; the benchmark's check "
+                         f"(bench_main.cpp) reads {', '.join(want)}")
 
 
 def c_call(fn: Function, prefix: str, out: str) -> dict[str, Any]:
@@ -92,6 +107,7 @@ def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
         for alg in names:
             fn = gen.functions[alg].function
             _check_inputs(fn)
+            check_layout(alg, fn, robot.floating)
             fns.append({"alg": alg, **c_call(fn, gen.prefix, f"out_{alg}")})
         text = env.get_template("adapter_c.c.j2").render(
             fns=fns, prefix=gen.prefix, macro=gen.prefix.upper(), **common)
@@ -101,6 +117,7 @@ def write_adapters(env: jinja2.Environment, gen: GeneratedRobot, impl: Impl,
     for alg in names:
         fn = gen.functions[alg].function
         _check_inputs(fn)
+        check_layout(alg, fn, robot.floating)
         for a in fn.inputs:
             if a.kind != "params":
                 inputs.setdefault(a.name, a.size)

@@ -18,12 +18,17 @@ from kindsl.ir.function import Function
 from kindsl.model import Robot
 from kindsl.names import sanitize
 
-# Our short names of the benchmarked algorithms, in table order.
-ALGORITHMS = ("rnea", "crba", "aba", "fk", "jac")
+# Our short names of the benchmarked algorithms (Pinocchio's, whose side is
+# harness/pin_<name>.cpp), in table order.
+ALGORITHMS = ("rnea", "crba", "aba", "fk", "jac", "rnea_derivatives", "aba_derivatives")
 TITLES = {"rnea": "inverse dynamics (RNEA)", "crba": "joint-space inertia (CRBA)",
-          "aba": "forward dynamics (ABA)", "fk": "forward kinematics", "jac": "Jacobian"}
+          "aba": "forward dynamics (ABA)", "fk": "forward kinematics", "jac": "Jacobian",
+          "rnea_derivatives": "derivatives of inverse dynamics",
+          "aba_derivatives": "derivatives of forward dynamics"}
 GENERATED = {"rnea": "inverse_dynamics", "crba": "joint_space_inertia",
-             "aba": "forward_dynamics", "fk": "forward_kinematics"}
+             "aba": "forward_dynamics", "fk": "forward_kinematics",
+             "rnea_derivatives": "inverse_dynamics_derivatives",
+             "aba_derivatives": "forward_dynamics_derivatives"}
 BACKENDS = ("c", "cpp")
 
 

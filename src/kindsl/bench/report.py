@@ -9,7 +9,8 @@ from typing import Any
 from kindsl.bench.codegen import ALGORITHMS, TITLES
 
 HEADLINE = "cpp"  # the C++ backend at -O3 -DNDEBUG: the one the targets are about
-SHORT = {"rnea": "ID (RNEA)", "crba": "M (CRBA)", "aba": "FD (ABA)", "fk": "FK", "jac": "Jacobian"}
+SHORT = {"rnea": "ID (RNEA)", "crba": "M (CRBA)", "aba": "FD (ABA)", "fk": "FK", "jac": "Jacobian",
+         "rnea_derivatives": "ID derivatives", "aba_derivatives": "FD derivatives"}
 
 
 def _ns(x: float) -> str:
@@ -134,20 +135,24 @@ def code_size_lines(summary: dict[str, Any]) -> list[str]:
                                  f"{r['robot']} {SHORT[a]} ({impl})", a in ("rnea", "crba", "aba")))
     if not rows:
         return []
-    out = ["### Code size", "",
-           "ns per operation of the dynamics functions (ID, M, FD; every implementation) by the "
-           "size of their object's code: where straight-line code stops fitting the "
-           "instruction caches, each operation costs more.", "",
-           "| object code | functions | median ns per operation |", "|---|---:|---:|"]
+    bins = []
     for lo, hi in SIZE_BINS:
         sel = sorted(x[1] for x in rows if x[4] and lo * 1024 <= x[0] < hi * 1024)
         if sel:
             label = f"{lo}-{hi} KiB" if hi < 1 << 30 else f"over {lo} KiB"
-            out.append(f"| {label} | {len(sel)} | {sel[len(sel) // 2]:.3f} |")
+            bins.append(f"| {label} | {len(sel)} | {sel[len(sel) // 2]:.3f} |")
+    out = ["### Code size", ""]
+    if bins:  # none where a run times other functions only (--functions)
+        out += ["ns per operation of the dynamics functions (ID, M, FD; every implementation) "
+                "by the size of their object's code: where straight-line code stops fitting "
+                "the instruction caches, each operation costs more.", "",
+                "| object code | functions | median ns per operation |", "|---|---:|---:|",
+                *bins]
     head = [x for x in rows if f"({HEADLINE})" in x[3]]
     losing = sorted((x for x in head if x[2] < 1.0), key=lambda x: x[0])
     winning = sorted((x for x in head if x[2] >= 1.0), key=lambda x: x[0])
-    out.append("")
+    if bins:
+        out.append("")
     if winning:
         w = winning[-1]
         out.append(f"Largest function still faster than Pinocchio: {w[3]}, "
@@ -178,7 +183,7 @@ def plot(summary: dict[str, Any], path: Path) -> None:
     robots = summary["robots"]
     families = [("chain", "chains"), ("tree", "trees")]
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
-    colors = dict(zip(ALGORITHMS, ("C0", "C1", "C2", "C3", "C4"), strict=True))
+    colors = {alg: f"C{k}" for k, alg in enumerate(ALGORITHMS)}
     for ax, (prefix, title) in zip(axes, families, strict=True):
         family = sorted((r for r in robots if r["robot"].startswith(prefix + "-")),
                         key=lambda r: r["nv"])

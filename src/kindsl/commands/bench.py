@@ -10,6 +10,7 @@ from typing import Any
 
 
 def register(subparsers: Any) -> None:
+    from kindsl.bench.codegen import ALGORITHMS
     from kindsl.bench.robots import DEFAULT_SPECS
 
     p = subparsers.add_parser(
@@ -17,8 +18,9 @@ def register(subparsers: Any) -> None:
         description="For each robot: generate C and C++ code, build one timing program with "
                     "Pinocchio's C++ (CMake, from the pin wheel), check that every output "
                     "equals Pinocchio's on the same random states, then time inverse "
-                    "dynamics, the inertia matrix, forward dynamics, forward kinematics and a "
-                    "Jacobian. Prints a Markdown table.",
+                    "dynamics, the inertia matrix, forward dynamics, forward kinematics, a "
+                    "Jacobian and the derivatives of inverse and forward dynamics. Prints a "
+                    "Markdown table.",
         epilog="MODEL: a .kindsl/.urdf file, chain-N or tree-N (synthetic), or a name: "
                + ", ".join(DEFAULT_SPECS[:9]) + ". Without MODEL: all of " + " ".join(
                    DEFAULT_SPECS) + ".")
@@ -37,7 +39,7 @@ def register(subparsers: Any) -> None:
                         "takes each robot's run where Pinocchio was fastest (default 5; 1 "
                         "with --quick)")
     p.add_argument("--functions", metavar="LIST",
-                   help="time only these, comma-separated, of rnea, crba, aba, fk, jac "
+                   help=f"time only these, comma-separated, of {', '.join(ALGORITHMS)} "
                         "(default all); Pinocchio's side is compiled for these only")
     p.add_argument("--no-native", action="store_true", help="skip the -march=native build")
     p.add_argument("--no-c", action="store_true", help="skip the C backend")

@@ -30,7 +30,7 @@ find_package(Boost CONFIG REQUIRED COMPONENTS serialization)
 message(STATUS "kindsl-bench: pinocchio ${pinocchio_VERSION} at ${pinocchio_DIR}")
 message(STATUS "kindsl-bench: Eigen ${Eigen3_VERSION}, Boost ${Boost_VERSION}, urdfdom_headers ${urdfdom_headers_VERSION}")
 
-set(KB_FUNCTIONS "rnea;crba;aba;fk;jac" CACHE STRING "Pinocchio's timed functions to build")
+set(KB_FUNCTIONS "rnea;crba;aba;fk;jac;rnea_derivatives;aba_derivatives" CACHE STRING "Pinocchio's timed functions to build")
 foreach(fn IN LISTS KB_FUNCTIONS)
   if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/harness/pin_${fn}.cpp")
     message(FATAL_ERROR "KB_FUNCTIONS: no harness/pin_${fn}.cpp")
@@ -43,10 +43,10 @@ endforeach()
 # Each pin_ file is a target of its own: per-source options of one shared target
 # live in that target's flags file, on which all its objects depend, so a run
 # with other KB_FUNCTIONS would compile every kept file again.
-# The longest compiles first (aba's ~60 s of CPU, crba's ~45, ..., the main file's ~15),
-# so that two jobs end together.
+# The longest compiles first (aba_derivatives' ~130 s of CPU, aba's and rnea_derivatives'
+# ~60, crba's ~45, ..., the main file's ~15), so that two jobs end together.
 set(kb_pin_objects "")
-foreach(fn aba crba jac rnea fk)
+foreach(fn aba_derivatives aba rnea_derivatives crba jac rnea fk)
   if(NOT fn IN_LIST KB_FUNCTIONS)
     continue()
   endif()

@@ -46,6 +46,8 @@ bool pin_built(const std::string& fn) {
   if (fn == "aba") return kb_pin.aba != nullptr;
   if (fn == "fk") return kb_pin.frames_fk != nullptr;
   if (fn == "jac") return kb_pin.fk != nullptr && kb_pin.frame_jacobian != nullptr;
+  if (fn == "rnea_derivatives") return kb_pin.rnea_derivatives != nullptr;
+  if (fn == "aba_derivatives") return kb_pin.aba_derivatives != nullptr;
   throw std::runtime_error("unknown function " + fn);
 }
 
@@ -99,6 +101,24 @@ std::vector<Vec> split(const std::vector<double>& flat, long n, long width) {
   std::vector<Vec> out(static_cast<size_t>(n));
   for (long i = 0; i < n; ++i) out[i] = Eigen::Map<const Vec>(flat.data() + i * width, width);
   return out;
+}
+
+// The full symmetric matrix of one whose upper triangle Pinocchio fills (crba, M of
+// computeRNEADerivatives).
+Eigen::MatrixXd symmetric(const Eigen::MatrixXd& upper) {
+  Eigen::MatrixXd M = upper.triangularView<Eigen::Upper>();
+  M.triangularView<Eigen::StrictlyLower>() = M.transpose();
+  return M;
+}
+
+// dtau_dgravity (m x 3, row-major, at `x`) times skew(g), in place: a floating base's
+// orientation columns of Pinocchio's dtau_dq (kindsl.algorithms.derivatives).
+void times_skew(double* x, long m, const double* g) {
+  const double S[3][3] = {{0.0, -g[2], g[1]}, {g[2], 0.0, -g[0]}, {-g[1], g[0], 0.0}};
+  for (long r = 0; r < m; ++r) {
+    const double d[3] = {x[3 * r], x[3 * r + 1], x[3 * r + 2]};
+    for (int k = 0; k < 3; ++k) x[3 * r + k] = d[0] * S[0][k] + d[1] * S[1][k] + d[2] * S[2][k];
+  }
 }
 
 struct Check {
@@ -201,6 +221,13 @@ int main(int argc, char** argv) {
     pinocchio::Data::Matrix6x J = pinocchio::Data::Matrix6x::Zero(6, nv);
     const pinocchio::FrameIndex fid = static_cast<pinocchio::FrameIndex>(jac_frame);
 
+    // Rows of a Pinocchio matrix in our order, its columns of our tangent indices
+    // [c0, c0 + cols) (omap: ours -> Pinocchio's; our first three of a floating base are
+    // Pinocchio's base rotation).
+    auto append = [&](std::vector<double>& out, const Eigen::MatrixXd& A, long c0, long cols) {
+      for (long r = 0; r < nb + n; ++r)
+        for (long c = c0; c < c0 + cols; ++c) out.push_back(A(omap[r], omap[c]));
+    };
     // Pinocchio's outputs, mapped into our convention (for the check only).
     auto base_rotation = [&]() -> Eigen::Matrix3d {
       return floating ? data.oMi[1].rotation() : Eigen::Matrix3d::Identity();
@@ -216,10 +243,22 @@ int main(int argc, char** argv) {
         for (long k = 0; k < m; ++k) out.push_back(data.ddq[omap[k]]);
       } else if (fn == "crba") {
         kb_pin.crba(model, data, rq[i]);
-        Eigen::MatrixXd M = data.M.triangularView<Eigen::Upper>();
-        M.triangularView<Eigen::StrictlyLower>() = M.transpose();
-        for (long r = 0; r < m; ++r)
-          for (long c = 0; c < m; ++c) out.push_back(M(omap[r], omap[c]));
+        append(out, symmetric(data.M), 0, m);
+      } else if (fn == "rnea_derivatives") {
+        // The base pose's columns of dtau_dq: translation zero (uniform gravity), rotation
+        // compared with ours' dtau_dgravity @ skew(g) (ours_mapped).
+        kb_pin.rnea_derivatives(model, data, rq[i], rv[i], ra[i]);
+        append(out, data.dtau_dq, nb, n);
+        append(out, data.dtau_dv, 0, m);
+        append(out, symmetric(data.M), 0, m);
+        if (floating) append(out, data.dtau_dq, 0, 3);
+      } else if (fn == "aba_derivatives") {
+        // The base pose's columns of ddq_dq are not compared: [0; skew(g); 0], constant.
+        kb_pin.aba_derivatives(model, data, rq[i], rv[i], rtau[i]);
+        for (long k = 0; k < m; ++k) out.push_back(data.ddq[omap[k]]);
+        append(out, data.ddq_dq, nb, n);
+        append(out, data.ddq_dv, 0, m);
+        append(out, data.Minv, nb, n);
       } else if (fn == "fk") {
         kb_pin.frames_fk(model, data, pin_q[i]);
         const pinocchio::SE3 oMb = floating ? data.oMi[1] : pinocchio::SE3::Identity();
@@ -246,6 +285,12 @@ int main(int argc, char** argv) {
       }
       return out;
     };
+    // Ours, as the check compares it with pin_mapped (in place).
+    auto ours_mapped = [&](const std::string& fn, long i, std::vector<double>& got) {
+      const long m = nb + n;
+      if (fn == "rnea_derivatives" && floating)
+        times_skew(got.data() + m * n + 2 * m * m, m, og.data() + i * 3);
+    };
 
     std::vector<const kb_impl*> impls;
     for (const kb_impl* const* p = kb_impls; *p; ++p) impls.push_back(*p);
@@ -256,6 +301,8 @@ int main(int argc, char** argv) {
       if (fn == "aba") return im->aba;
       if (fn == "fk") return im->fk;
       if (fn == "jac") return im->jac;
+      if (fn == "rnea_derivatives") return im->rnea_derivatives;
+      if (fn == "aba_derivatives") return im->aba_derivatives;
       return nullptr;
     };
 
@@ -288,6 +335,8 @@ int main(int argc, char** argv) {
       else if (fn == "aba") pin_pass = timed([&](long i) { kb_pin.aba(model, data, rq[i], rv[i], rtau[i]); return data.ddq[0]; });
       else if (fn == "fk") pin_pass = timed([&](long i) { kb_pin.frames_fk(model, data, pin_q[i]); return data.oMf[model.nframes - 1].translation()[0]; });
       else if (fn == "jac") pin_pass = timed([&](long i) { kb_pin.frame_jacobian(model, data, pin_q[i], fid, J); return J(0, nv - 1); });
+      else if (fn == "rnea_derivatives") pin_pass = timed([&](long i) { kb_pin.rnea_derivatives(model, data, rq[i], rv[i], ra[i]); return data.dtau_dq(0, nv - 1); });
+      else if (fn == "aba_derivatives") pin_pass = timed([&](long i) { kb_pin.aba_derivatives(model, data, rq[i], rv[i], rtau[i]); return data.ddq_dq(0, nv - 1); });
       else throw std::runtime_error("unknown function " + fn);
       runners.push_back({"pinocchio", pin_pass, {}, {}, false});
       for (const kb_impl* im : impls) {
@@ -305,6 +354,7 @@ int main(int argc, char** argv) {
           std::fill(got.begin(), got.end(), NAN);
           run(i);
           e->read(got.data());
+          ours_mapped(fn, i, got);
           compare(r.check, i, got.data(), ref);
         }
         runners.push_back(std::move(r));

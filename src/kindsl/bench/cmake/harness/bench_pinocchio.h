@@ -26,6 +26,11 @@ struct kb_pin_algorithms {
   void (*fk)(const PinModel&, PinData&, const Ref& q);
   void (*frame_jacobian)(const PinModel&, PinData&, const Eigen::VectorXd& q,
                          pinocchio::FrameIndex frame, PinData::Matrix6x& J);
+  // the analytical derivatives: computeRNEADerivatives, computeABADerivatives (into data)
+  void (*rnea_derivatives)(const PinModel&, PinData&, const Ref& q, const Ref& v,
+                           const Ref& a);
+  void (*aba_derivatives)(const PinModel&, PinData&, const Ref& q, const Ref& v,
+                          const Ref& tau);
 };
 
 // Zero-initialised before any file's start-up code runs (bench_main.cpp defines it).

@@ -13,6 +13,11 @@
  *   aba:  floating [base acceleration (6); qdd (n)], fixed: qdd (n)
  *   fk:   per frame (the generated frame order), base_T_frame 4 x 4
  *   jac:  6 x n, rows [angular; linear], of the Jacobian link, base coordinates
+ *   rnea_derivatives: dtau_dq (m x n), dtau_dqd (m x m), M (m x m), floating also
+ *         dtau_dgravity (m x 3); m = (6+)n, rows [base wrench; tau], velocity columns
+ *         [base velocity; qd] (kindsl.algorithms.derivatives)
+ *   aba_derivatives: [base acceleration; qdd] (m), dqdd_dq (m x n), dqdd_dqd (m x m),
+ *         dqdd_dtau (m x n)
  *
  * Conventions (ours, Featherstone): spatial vectors [angular; linear]; a
  * floating base's velocity and acceleration in base coordinates; gravity in
@@ -50,6 +55,8 @@ typedef struct kb_impl {
     const kb_fn_entry* aba;
     const kb_fn_entry* fk;
     const kb_fn_entry* jac;
+    const kb_fn_entry* rnea_derivatives;
+    const kb_fn_entry* aba_derivatives;
 } kb_impl;
 
 #ifdef __cplusplus
