@@ -22,7 +22,18 @@ from typing import Any
 
 import numpy as np
 
-ALGORITHMS = ("inverse_dynamics", "joint_space_inertia", "forward_dynamics")
+ALGORITHMS = ("inverse_dynamics", "joint_space_inertia", "forward_dynamics",
+              "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+# Pinocchio's function for each, and the state it reads after q and v (None: q only).
+PINOCCHIO = {"inverse_dynamics": ("rnea", "pin_a"), "joint_space_inertia": ("crba", None),
+             "forward_dynamics": ("aba", "pin_tau"),
+             "inverse_dynamics_derivatives": ("computeRNEADerivatives", "pin_a"),
+             "forward_dynamics_derivatives": ("computeABADerivatives", "pin_tau")}
+# The derivatives compared with the three matrices Pinocchio returns (in kindsl order):
+# (our output's index, whether with the joint columns only: of a q derivative, without
+# the base pose's, and of Minv, without the unactuated base's).
+COMPARED = {"inverse_dynamics_derivatives": ((0, True), (1, False), (2, False)),
+            "forward_dynamics_derivatives": ((-3, True), (-2, False), (-1, True))}
 DEFAULT_ROBOTS = ("hyq", "talos")
 
 
@@ -73,20 +84,18 @@ class Case:
     def pinocchio_loop(self, algo: str, count: int) -> Callable[[], Any]:
         """Pinocchio's Python loop over the first `count` states (arguments made beforehand,
         as for ours)."""
-        pin, m, d, s = self.pin, self.pm.model, self.data, self.st
-        calls: list[tuple[Any, ...]]
-        if algo == "inverse_dynamics":
-            fn, calls = pin.rnea, [(m, d, s.pin_q[i], s.pin_v[i], s.pin_a[i])
-                                   for i in range(count)]
-        elif algo == "joint_space_inertia":
-            fn, calls = pin.crba, [(m, d, s.pin_q[i]) for i in range(count)]
-        else:
-            fn, calls = pin.aba, [(m, d, s.pin_q[i], s.pin_v[i], s.pin_tau[i])
-                                  for i in range(count)]
+        m, d, s = self.pm.model, self.data, self.st
+        name, third = PINOCCHIO[algo]
+        fn = getattr(self.pin, name)
+        x = None if third is None else getattr(s, third)
+        calls = [(m, d, s.pin_q[i]) if x is None else (m, d, s.pin_q[i], s.pin_v[i], x[i])
+                 for i in range(count)]
         return lambda: [fn(*c) for c in calls]
 
     def pinocchio(self, algo: str, i: int) -> Any:
-        return self.pinocchio_loop(algo, i + 1)()[i].copy()
+        """Pinocchio's result on state i, copied out of its Data (a tuple: each)."""
+        out = self.pinocchio_loop(algo, i + 1)()[i]
+        return tuple(x.copy() for x in out) if isinstance(out, tuple) else out.copy()
 
     def args(self, algo: str, rows: slice | int) -> tuple[list[Any], dict[str, Any]]:
         """Our arguments for the states `rows` (an index: one state)."""
@@ -97,7 +106,7 @@ class Case:
         kw["gravity"] = s.gravity[rows]
         if fl:
             kw["base_velocity"] = s.base_v[rows]
-        if algo == "inverse_dynamics":
+        if algo.startswith("inverse_dynamics"):
             if fl:
                 kw["base_acceleration"] = s.base_a[rows]
             return [s.q[rows], s.qd[rows], s.qdd[rows]], kw
@@ -131,18 +140,24 @@ class Case:
             got = self.ours(who, algo, slice(0, states))
             for i in range(states):
                 want = self.pinocchio(algo, i)
-                if algo == "joint_space_inertia":
-                    w = np.triu(want) + np.triu(want, 1).T
-                    mine = self.pm.matrix(w)
-                    g = got[i]
-                else:
-                    base, joints = self.pm.split(want)
-                    mine = np.concatenate([base, joints]) if fl and base is not None else joints
-                    g = np.concatenate([got[0][i], got[1][i]]) if fl else got[i]
-                err = float(np.max(np.abs(g - mine))) / max(1.0, float(np.max(np.abs(mine))))
-                if err > 1e-8:
-                    raise AssertionError(f"{self.label} {algo} ({who}) differs from Pinocchio "
-                                         f"on state {i}: relative error {err:.3g}")
+                for g, mine in self._pairs(algo, got, i, want, fl):
+                    err = float(np.max(np.abs(g - mine))) / max(1.0, float(np.max(np.abs(mine))))
+                    if err > 1e-8:
+                        raise AssertionError(f"{self.label} {algo} ({who}) differs from "
+                                             f"Pinocchio on state {i}: relative error {err:.3g}")
+
+    def _pairs(self, algo: str, got: Any, i: int, want: Any, fl: bool
+               ) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(ours on state i, Pinocchio's in our layout) for each output compared."""
+        if algo in COMPARED:
+            nb = 6 if fl else 0
+            return [(got[k][i], self.pm.matrix(w)[:, nb if joints_only else 0:])
+                    for (k, joints_only), w in zip(COMPARED[algo], want, strict=True)]
+        if algo == "joint_space_inertia":
+            return [(got[i], self.pm.matrix(np.triu(want) + np.triu(want, 1).T))]
+        base, joints = self.pm.split(want)
+        mine = np.concatenate([base, joints]) if fl and base is not None else joints
+        return [(np.concatenate([got[0][i], got[1][i]]) if fl else got[i], mine)]
 
 
 def run(specs: Sequence[str], count: int, single: int, cache: Path | None,
