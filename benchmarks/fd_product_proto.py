@@ -110,7 +110,8 @@ SOLVE = r"""
       for (int c = 0; c < C; ++c) z[C * k + c] -= x * z[C * j + c];
     }
     const double d = prod_d[k];
-    for (int c = 0; c < C; ++c) out[C * k + c] = -(z[C * k + c] * d);
+    for (int c = 0; c < C; ++c) z[C * k + c] *= d;
+    for (int c = 0; c < C; ++c) out[C * k + c] = -z[C * k + c];
   }
 """
 
@@ -129,7 +130,7 @@ def _table(m: np.ndarray, lower: bool) -> tuple[list[int], list[int], list[float
 
 
 def _join(xs: list[float] | list[int]) -> str:
-    return ", ".join(repr(x) for x in xs)
+    return ", ".join(str(x) if isinstance(x, int) else repr(float(x)) for x in xs)
 
 
 def run(spec: str, how: str, tmp: Path) -> tuple[float, float, float, int]:

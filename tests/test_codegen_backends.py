@@ -10,9 +10,11 @@ import numpy as np
 import pytest
 
 from codegen_helpers import STRICT, assert_close, load_model, random_state, requests_for
+from generated_reference import fd_derivatives_reference
 from kindsl.algorithms import evaluate as reference
 from kindsl.backends import runner
 from kindsl.codegen.functions import Request
+from kindsl.names import sanitize
 
 KEYS = ["ur5", "hyq", "fancy", "fancy-rcg05", "hya", "irb4600", "ur5-urdf", "hya-urdf",
         "irb4600-urdf", "tree-fixed", "tree-floating"]
@@ -83,10 +85,7 @@ def test_factor_and_inverse(compiled: dict[str, Any]) -> None:
     nv = robot.dof + (6 if robot.floating else 0)
     args = {"q": st["q"], "params": [p.default for p in robot.params],
             "__param_names__": [p.name for p in robot.params]}
-    prefix = robot.name.lower()
-    from kindsl.names import sanitize
-
-    prefix = sanitize(prefix)
+    prefix = sanitize(robot.name.lower())
 
     def run(name: str, out: str) -> np.ndarray:
         return runner.call(ffi, lib, fns[name], compiled["backend"], prefix, args)[out] \
@@ -109,3 +108,37 @@ def test_runtime_parameters_change_results() -> None:
         got = _eval(c, "id", st, params)
         assert_close(got, reference(robot, "id", st, params), f"{backend} id with params")
         assert not np.allclose(got["tau"], reference(robot, "id", st)["tau"])
+
+
+def test_fd_derivatives_match_the_oracle(compiled: dict[str, Any]) -> None:
+    """forward_dynamics_derivatives[_fext] (GRiD's composition, its solves a loop): the
+    dual-number oracle's outputs to 1e-9 relative to each matrix's largest entry (the
+    random trees have prismatic joints); M dqdd_dtau is the identity's joint columns, and
+    qdd (a floating base's acceleration too) forward_dynamics'."""
+    robot = compiled["robot"]
+    ffi, lib, fns = runner.compile_library(robot, compiled["backend"], compiled["requests"],
+                                           compiled["opt"], STRICT)
+    st = random_state(robot, 9, span=1.2)
+    x = {k: np.asarray(v, dtype=float) for k, v in st.items()}
+    x["params"] = np.array([p.default for p in robot.params])
+    rng = np.random.default_rng(9)
+    fext = [rng.uniform(-3, 3, 6) for _ in robot.links]
+    args = {**x, "base_v": x.get("base_velocity"), "f_ext": np.concatenate(fext),
+            "__param_names__": [sanitize(p.name) for p in robot.params]}
+
+    def run(name: str) -> dict[str, np.ndarray]:
+        fn = fns[name]
+        out = runner.call(ffi, lib, fn, compiled["backend"], sanitize(robot.name.lower()),
+                          args, robot)
+        return {o.name: out[o.name].reshape(o.rows, o.cols) if o.cols > 1 else out[o.name]
+                for o in fn.outputs}
+
+    for suffix, forces in (("", None), ("_fext", fext)):
+        got = run("forward_dynamics_derivatives" + suffix)
+        want = fd_derivatives_reference(robot, x, forces)
+        for (key, a), b in zip(got.items(), want, strict=True):
+            assert_close(a, b, f"forward_dynamics_derivatives{suffix}.{key}")
+    m = run("joint_space_inertia")["M"]
+    assert_close(m @ got["dqdd_dtau"], np.eye(len(m))[:, len(m) - robot.dof:], "M dqdd_dtau")
+    for key, v in run("forward_dynamics_fext").items():
+        assert_close(got[key], v, f"{key} = forward_dynamics'")

@@ -26,6 +26,7 @@ from kindsl.backends.common import (
     loop_sections,
     pivot_sections,
     product_sections,
+    product_zeroed,
     sincos_lines,
     trig_angles,
     trig_read,
@@ -139,14 +140,15 @@ class CFamilyBackend(TemplateBackend):
                  ) -> tuple[list[Section], list[PrintedSection], list[str]]:
         """The schedule, the printed sections around and of it, and the angles."""
         real = self.real(ctx)
-        # a large M's dot products and a product -A @ B: loops over local arrays
+        # a large M's dot products, the FD derivatives' solves: loops over local arrays
         sfn = loop_function(fn, self.config.loops)
         reserved = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs] + ["p"]
         reserved += [*TRIG_NAMES, *LOOP_NAMES, *PRODUCT_NAMES, *self.local_names, PIVOT,
                      *KEYWORDS]
         # the mirrored limbs' like nodes, two at a time (kindsl.ir.pairs)
         pairs = pair_nodes(sfn, ctx.link_pairs) if self.fast_pairs() else {}
-        zeroed = zeroed_outputs(fn)  # not the loop's scratch arrays
+        # not the loop's scratch arrays; B of a product (filled in product_sections)
+        zeroed = zeroed_outputs(fn) | product_zeroed(fn)
         scheduled = schedule(sfn, syn, frozenset(reserved), pairs, zeroed, self.constants)
         # every joint's sin and cos in one inline call (backends/c/sincos.py)
         angles = trig_angles(scheduled) if self.fast_trig() else []

@@ -337,47 +337,61 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
                           store_rc=store(row, col), store_cr=store(col, row)).splitlines()
 
 
-PRODUCT_NAMES = ("prod_start", "prod_k", "prod_r", "prod_c", "prod_p", "prod_x", "prod_row",
-                 "prod_acc")
+PRODUCT_NAMES = ("prod_start", "prod_k", "prod_r", "prod_c", "prod_p", "prod_x", "prod_y",
+                 "prod_z", "prod_d")
 
 
 def product_sections(fn: Function, real: str, zero: str,
                      store: Callable[[Output, str, str], str]
                      ) -> tuple[list[PrintedSection], list[PrintedSection]]:
     """C and C++: the sections before and after the scheduled code of fn's ProductLoop:
-    its operands (locals: A's nonzeros, B) and the loop; store(output, row, col) spells
-    an element of an output, `zero` the scalar 0. Both empty without a product."""
+    its operands (locals: L's nonzeros, the inverses, B, which is zero-filled first
+    when product_zeroed says so) and the solves; store(output, row, col) spells an
+    element of an output, `zero` the scalar 0. Both empty without a product."""
     pr = fn.product
     if pr is None:
         return [], []
-    a = pr.packed()
-    head: PrintedSection = {"title": "the product's operands, filled below", "lines": [
-        f"{real} {o.name}[{o.size}];" for o in (a, pr.right)]}
-    lines = _product_lines(pr, real, zero, lambda name, r, c: store(fn.output(name), r, c))
-    return [head], [{"title": product_title(pr, "in a loop"), "lines": lines}]
+    lines = [f"{real} {o.name}[{o.size}];" for o in pr.operands(packed=True)]
+    b = pr.right
+    if product_zeroed(fn):
+        lines.append(f"for (int prod_c = 0; prod_c < {b.size}; ++prod_c) {b.name}[prod_c] = "
+                     f"{zero};")
+    head: PrintedSection = {"title": "the solves' operands, filled below", "lines": lines}
+    loop = _product_lines(pr, real, lambda name, r, c: store(fn.output(name), r, c))
+    return [head], [{"title": product_title(pr, "in a loop"), "lines": loop}]
+
+
+def product_zeroed(fn: Function) -> frozenset[str]:
+    """The ProductLoop operand that C and C++ fill with zeros first (its zeros then get
+    no store): B when it has ZERO_FILL_MIN of them (the identity's columns, the tree's
+    zeros)."""
+    pr = fn.product
+    if pr is None or zero_entries(fn.with_product(True), pr.right.name) < ZERO_FILL_MIN:
+        return frozenset()
+    return frozenset([pr.right.name])
 
 
 def product_title(pr: ProductLoop, how: str) -> str:
     """The section title of a ProductLoop's outputs, computed `how`."""
     names = ", ".join(name for name, _ in pr.outputs)
-    return f"{names} = -{pr.left.name} {pr.right.name}, {how}"
+    return f"{names} = -({pr.factor.name}^T {pr.factor.name})^-1 {pr.right.name}, {how}"
 
 
-def _product_lines(pr: ProductLoop, real: str, zero: str,
-                   store: Callable[[str, str, str], str]) -> list[str]:
-    """The loop over A's nonzeros, row by row (product_loop.c.j2); store(output name,
-    row, col) spells an element of an output."""
+def _product_lines(pr: ProductLoop, real: str, store: Callable[[str, str, str], str]
+                   ) -> list[str]:
+    """The two solves over L's nonzeros, row by row (product_loop.c.j2); store(output
+    name, row, col) spells an element of an output."""
     start, k = [0], []
     for r, c in pr.nonzeros():
         while len(start) <= r:
             start.append(len(k))
         k.append(c)
-    start += [len(k)] * (pr.left.rows + 1 - len(start))
+    start += [len(k)] * (pr.factor.rows + 1 - len(start))
     outs = [{"cols": cols, "lo": lo, "store": store(name, "prod_r", "prod_c")}
             for name, lo, cols in pr.spans()]
-    return render_snippet("product_loop.c.j2", start=start, k=k, rows=pr.left.rows,
-                          cols=pr.right.cols, real=real, zero=zero, a=pr.left.name,
-                          b=pr.right.name, outs=outs).splitlines()
+    return render_snippet("product_loop.c.j2", start=start, k=k or [0], rows=pr.factor.rows,
+                          cols=pr.right.cols, real=real, l=pr.factor.name,
+                          d=pr.inverses.name, b=pr.right.name, outs=outs).splitlines()
 
 
 def has_pairs(sections: list[Section]) -> bool:

@@ -33,8 +33,8 @@ class CFamilyConfig(BackendConfig):
     # mirrored limbs two at a time (SSE2 pairs; kindsl.ir.pairs)
     pairs: bool = field(default=True, metadata={"flag": "--no-pairs",
                                                 "others": "the others have no pairs"})
-    # a large M's base-frame dot products as a loop (DotLoop); a product -A @ B
-    # (ProductLoop, the FD derivatives') is a loop either way: it has no straight-line form
+    # a large M's base-frame dot products as a loop (DotLoop); the FD derivatives' solves
+    # (ProductLoop) are a loop either way: they have no straight-line form
     loops: bool = field(default=True, metadata={"flag": "--no-loops",
                                                 "others": "the others have no loops"})
 

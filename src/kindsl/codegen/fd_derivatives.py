@@ -8,13 +8,14 @@ qdd = FD(q, qd, tau), with ID(q, qd, qdd) = M qdd + h:
 by the same identities). Traced here:
   1. M from the ID derivatives' own pass (kindsl.codegen.derivatives; its entries do not
      depend on qdd, so the second pass below shares their nodes), its L^T L factor;
-  2. qdd by the factor: h = ID(q, qd, 0), then the solve (the factor serves M^-1 too,
-     which ABA would not give);
+  2. qdd by the factor: h = ID(q, qd, 0), then the solve (the factor serves the
+     derivatives too, which ABA would not give);
   3. the ID derivatives at that qdd (and base acceleration), over the function's
-     coordinates (mimic joints: G^T ... G by the coupling);
-  4. M^-1 from the factor.
-The product -M^-1 [dtau_dq dtau_dqd], O(kv^2 (n + kv)), is the caller's ProductLoop
-(kindsl.ir.function): a loop in C and C++, a matrix product in NumPy and Octave.
+     coordinates (mimic joints: G^T ... G by the coupling).
+The rest, -M^-1 [dtau_dq dtau_dqd -E] (E: the identity's joint columns, so that the
+last block is dqdd_dtau, with no straight-line M^-1), is the caller's ProductLoop
+(kindsl.ir.function): two triangular solves with the factor, O(nnz(L) (2n + kv)),
+looped in every target.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from dataclasses import dataclass, replace
 
 from kindsl.codegen.coupling import Direct, Out, Space
 from kindsl.codegen.derivatives import id_derivatives
-from kindsl.codegen.dynamics import State, inverse_dynamics, ltl_inverse, ltl_solve
+from kindsl.codegen.dynamics import State, inverse_dynamics, ltl_solve
 from kindsl.codegen.symbolic import SymModel
 from kindsl.ir.function import Output
 from kindsl.ir.graph import Num
@@ -35,12 +36,13 @@ class TracedFD:
     coordinates (kv: a floating base's 6, then the k joint coordinates)."""
 
     acc: list[Num]  # [base acceleration (6, floating); qdd (k)]
-    minv: list[Num]  # M^-1, kv x kv, row-major
-    dtau: list[Num]  # [dtau_dq dtau_dqd] at qdd = FD, kv x (k + kv), row-major
+    factor: list[Num]  # L with L^T L = M, kv x kv, row-major
+    inverses: list[Num]  # 1 / L_kk
+    rhs: list[Num]  # [dtau_dq dtau_dqd -E] at qdd = FD, kv x (2k + kv), row-major
 
 
 def traced_fd_derivatives(sm: SymModel, st: State, c: Direct) -> TracedFD:
-    """Steps 1-4 of the module's doc: st holds q, qd, tau, gravity, a floating base's
+    """Steps 1-3 of the module's doc: st holds q, qd, tau, gravity, a floating base's
     base_v and f_ext (st.q, st.qd over the tree, expanded; tau over the coordinates)."""
     assert st.qd is not None and st.tau is not None
     g, fl = sm.graph, st.base_v is not None
@@ -60,8 +62,9 @@ def traced_fd_derivatives(sm: SymModel, st: State, c: Direct) -> TracedFD:
     dv = c.reduce(g, "forward_dynamics_derivatives",
                   Out(Output("dtau_dqd", nv, nv, tuple(d.dtau_dqd), ""), Space.COORD,
                       Space.COORD, general=True))
-    kv = c.kv
-    dtau = [x for r in range(kv) for x in (*dq.values[r * dq.cols:(r + 1) * dq.cols],
-                                           *dv.values[r * kv:(r + 1) * kv])]
-    minv = [x for row in ltl_inverse(lm, g) for x in row]
-    return TracedFD(acc, minv, dtau)
+    kv, k = c.kv, c.k
+    rhs = [x for r in range(kv) for x in (*dq.values[r * k:(r + 1) * k],
+                                          *dv.values[r * kv:(r + 1) * kv],
+                                          *(-1.0 if r == kv - k + j else 0.0 for j in range(k)))]
+    return TracedFD(acc, [x for row in lm for x in row], [1.0 / lm[r][r] for r in range(kv)],
+                    rhs)

@@ -448,7 +448,7 @@ class _Builder:
 
     def fd_derivatives(self, fext: bool = False) -> Function:
         """qdd, dqdd_dq, dqdd_dqd and dqdd_dtau (kindsl.codegen.fd_derivatives); the
-        first two of the derivatives -M^-1 [dtau_dq dtau_dqd], a ProductLoop."""
+        derivatives -M^-1 [dtau_dq dtau_dqd -E] by the factor's solves, a ProductLoop."""
         g, sm = self.start()
         fl = self.floating
         args, st = self.state(g, ["q", "qd", *(["base_v"] if fl else []), "tau", "gravity",
@@ -458,30 +458,30 @@ class _Builder:
         nb = kv - k
         rows = ("rows [base acceleration [angular; linear] (6); qdd]" if fl else "rows qdd")
         vel = "[base velocity [angular; linear] (6); qd]" if fl else "qd"
-        none: tuple[Num, ...] = (None,) * (kv * (k + kv))  # type: ignore[assignment]
+        none: tuple[Num, ...] = (None,) * (kv * kv)  # type: ignore[assignment]
         outs = [Output("qdd", k, 1, tuple(t.acc[nb:]), "joint accelerations (rad/s^2 or "
                        "m/s^2)"),
                 Output("dqdd_dq", kv, k, none[:kv * k], f"d qdd / d q: {rows}, one column "
                        "per joint position, row-major"),
-                Output("dqdd_dqd", kv, kv, none[:kv * kv], f"d qdd / d {vel}: {rows}, "
-                       f"columns {vel}, row-major"),
-                Output("dqdd_dtau", kv, k, tuple(t.minv[r * kv + nb + c] for r in range(kv)
-                                                  for c in range(k)),
-                       f"d qdd / d tau = M^-1's joint-torque columns: {rows}, row-major")]
+                Output("dqdd_dqd", kv, kv, none, f"d qdd / d {vel}: {rows}, columns {vel}, "
+                       "row-major"),
+                Output("dqdd_dtau", kv, k, none[:kv * k], f"d qdd / d tau = M^-1's "
+                       f"joint-torque columns: {rows}, row-major")]
         if fl:
             outs.insert(0, Output("base_a", 6, 1, tuple(t.acc[:6]), "base spatial "
                                   "acceleration [angular; linear], base coordinates"))
         product = ProductLoop(
-            (("dqdd_dq", k), ("dqdd_dqd", kv)),
-            Output("prod_minv", kv, kv, tuple(t.minv), "M^-1, row-major"),
-            Output("prod_dtau", kv, k + kv, tuple(t.dtau), "[dtau_dq dtau_dqd] at qdd = FD, "
-                   "row-major"))
+            (("dqdd_dq", k), ("dqdd_dqd", kv), ("dqdd_dtau", k)),
+            Output("prod_l", kv, kv, tuple(t.factor), "L, L^T L = M, row-major"),
+            Output("prod_linv", kv, 1, tuple(t.inverses), "1 / L's diagonal"),
+            Output("prod_b", kv, 2 * k + kv, tuple(t.rhs), "[dtau_dq dtau_dqd -E] at qdd = FD "
+                   "(E: the identity's joint columns), row-major"))
         return self.function(
             "forward_dynamics_derivatives" + _sx(fext), "Partial derivatives of forward dynamics",
             "The Jacobians of forward_dynamics" + (" with f_ext (held fixed in link "
                                                    "coordinates)" if fext else "")
             + " at (q, qd, tau), and qdd itself: -M^-1 times the ID derivatives at qdd = FD, "
-            "M^-1 from the L^T L factor (GRiD's composition)." + (
+            "by two triangular solves with the L^T L factor (GRiD's composition)." + (
                 " Base rows and columns first, [angular; linear]; the base pose is not in q "
                 "and the base is unactuated. A free-flyer's orientation columns (Pinocchio's "
                 "ddq_dq) are skew(g) in the base's linear-acceleration rows, zero elsewhere."

@@ -64,17 +64,21 @@ class DotLoop:
 
 @dataclass(frozen=True)
 class ProductLoop:
-    """Outputs that are -A @ B, A square: every backend computes them from two scratch
-    arrays of straight-line values, C and C++ in a loop over A's nonzeros (each adds a
-    multiple of a row of B to a row of the result, a run of consecutive doubles that
-    the compiler vectorises), NumPy and Octave by their matrix product. The outputs
-    hold no straight-line values (None): the product is 2 kv^2 cols operations, a
-    humanoid's 200k, past the instruction cache and any file size that reads.
-    B's columns are split among the outputs in order, each with A's rows."""
+    """Outputs that are -A^-1 B, A = L^T L given by its factor: every backend computes
+    them from scratch arrays of straight-line values (L, the inverses of its diagonal,
+    B) by two triangular solves, L^T Z = B from the last row up, then L X = Z. C and
+    C++ run them in place over B's rows, each nonzero of L below its diagonal
+    subtracting a multiple of one row from another (a run of consecutive doubles that
+    the compiler vectorises) and skipping L's zeros (the tree's); NumPy and Octave do
+    the same a row at a time, over all the columns (and states) at once. The outputs
+    hold no straight-line values (None): the solves are O(nnz(L) cols) operations, a
+    humanoid's 150k, past the instruction cache and any file size that reads.
+    B's columns are split among the outputs in order, each with L's rows."""
 
     outputs: tuple[tuple[str, int], ...]  # (name, columns) of each, in B's column order
-    left: Output  # A, row-major; its constant zeros are skipped (a fixed base's branches)
-    right: Output  # B, A's rows x the outputs' columns together, row-major
+    factor: Output  # L, lower triangular, row-major
+    inverses: Output  # 1 / L_kk of each row k
+    right: Output  # B, L's rows x the outputs' columns together, row-major
 
     def spans(self) -> list[tuple[str, int, int]]:
         """(output, its first column in B, its columns) of each output."""
@@ -85,22 +89,31 @@ class ProductLoop:
         return out
 
     def nonzeros(self) -> list[tuple[int, int]]:
-        """(row, column) of A's entries that are not the constant 0, row by row."""
-        n = self.left.cols
-        return [divmod(k, n) for k, v in enumerate(self.left.values)
-                if isinstance(v, Sym) or float(v) != 0.0]
+        """(row, column) of L's entries below the diagonal that are not the constant 0,
+        row by row."""
+        n = self.factor.cols
+        return [(r, c) for r in range(n) for c in range(r)
+                if isinstance(v := self.factor.values[r * n + c], Sym) or float(v) != 0.0]
 
     def packed(self) -> Output:
-        """A's nonzeros in the order of nonzeros(): the loop's operand."""
-        vals = self.left.values
-        return Output(self.left.name, len(self.nonzeros()), 1,
-                      tuple(vals[r * self.left.cols + c] for r, c in self.nonzeros()),
-                      self.left.doc + ", its nonzeros row by row")
+        """The values of nonzeros(), in order: the loop's operand."""
+        vals, n = self.factor.values, self.factor.cols
+        return Output(self.factor.name, len(self.nonzeros()), 1,
+                      tuple(vals[r * n + c] for r, c in self.nonzeros()),
+                      self.factor.doc + ", its nonzeros below the diagonal row by row")
+
+    def operands(self, packed: bool) -> list[Output]:
+        """The scratch arrays, flat: L (packed: its nonzeros below the diagonal, the
+        loop's form), the inverses, B."""
+        lo = self.packed() if packed else self.factor
+        return [Output(o.name, o.size, 1, o.values, o.doc)
+                for o in (lo, self.inverses, self.right)]
 
     def counts(self) -> dict[str, int]:
-        """The loop's operations: a multiply and an add per nonzero of A and column of B."""
-        k = len(self.nonzeros()) * self.right.cols
-        return {"mul": k, "add": k}
+        """The solves' operations: per nonzero of L below the diagonal and column of B, a
+        multiply and an add in each solve; per row and column, a multiply in each."""
+        k, n = len(self.nonzeros()) * self.right.cols, self.right.size
+        return {"mul": 2 * k + 2 * n, "add": 2 * k}
 
 
 @dataclass
@@ -128,19 +141,16 @@ class Function:
     def roots(self) -> list[Num]:
         """Every value the function computes: its outputs' and its product's operands'."""
         outs = self.outputs if self.product is None else [
-            *self.outputs, self.product.left, self.product.right]
+            *self.outputs, *self.product.operands(packed=False)]
         return [v for o in outs for v in o.values if v is not None]
 
     def with_product(self, packed: bool) -> Function:
         """The function to schedule when its ProductLoop's outputs are left to the
-        product: its two operands computed and stored instead (packed: A's nonzeros
-        only, the loop's form), as flat arrays."""
+        solves: its operands computed and stored instead (ProductLoop.operands)."""
         pr = self.product
         if pr is None:
             return self
-        left = pr.packed() if packed else pr.left
-        flat = [Output(o.name, o.size, 1, o.values, o.doc) for o in (left, pr.right)]
-        return replace(self, outputs=[*self.outputs, *flat], product=None)
+        return replace(self, outputs=[*self.outputs, *pr.operands(packed)], product=None)
 
     def looped(self) -> Function:
         """The function to schedule when its DotLoop runs as a loop: the loop's entries

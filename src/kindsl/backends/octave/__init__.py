@@ -38,7 +38,7 @@ NAME_MAX = 63  # namelengthmax of Octave and MATLAB
 _RESERVED = OCTAVE_KEYWORDS | {
     "N", "p", "ans", "i", "j", "pi", "e", "eps", "Inf", "NaN", "zeros", "size", "error",
     "nargin", "sin", "cos", "sqrt", "max", "isreal", "isnumeric", "ndims", "struct",
-    "isstruct", "isfield", "reshape", "prod_k", "prod_x"}
+    "isstruct", "isfield", "reshape", "permute", "sum", "prod_k", "prod_f", "prod_z"}
 # Trailing arguments that may be left out: (Octave default, what the help says)
 DEFAULTS = {"gravity": ("[0; 0; -9.81]", "default [0; 0; -9.81]"),
             "params": ("", "default: the model's values")}
@@ -93,19 +93,29 @@ def output_layout(o: Output, nframes: int) -> tuple[str, list[str]]:
 
 
 def _product_section(fn: Function) -> dict[str, Any]:
-    """A ProductLoop's outputs by Octave's matrix product, state by state (its operands
-    are flat, row-major: reshaped and transposed)."""
+    """A ProductLoop's outputs by its two triangular solves, a row at a time over every
+    column and state (its operands are flat and row-major: reshaped, rows x cols x N)."""
     pr = fn.product
     assert pr is not None
-    rows, cols = pr.left.rows, pr.right.cols
-    lines = ["for prod_k = 1:N",
-             f"  prod_x = -reshape({pr.left.name}(:, prod_k), {rows}, {rows}).' * "
-             f"reshape({pr.right.name}(:, prod_k), {cols}, {rows}).';"]
+    rows, cols = pr.factor.rows, pr.right.cols
+    fac, d, b = pr.factor.name, pr.inverses.name, pr.right.name
+    lines = [f"prod_f = permute(reshape({fac}, {rows}, {rows}, N), [2, 1, 3]);",
+             f"prod_z = permute(reshape({b}, {cols}, {rows}, N), [2, 1, 3]);",
+             f"for prod_k = {rows}:-1:1",
+             f"  prod_z(prod_k, :, :) = prod_z(prod_k, :, :) .* reshape({d}(prod_k, :), 1, 1, N);",
+             "  prod_z(1:prod_k - 1, :, :) = prod_z(1:prod_k - 1, :, :) - permute(prod_f("
+             "prod_k, 1:prod_k - 1, :), [2, 1, 3]) .* prod_z(prod_k, :, :);",
+             "end",
+             f"for prod_k = 1:{rows}",
+             "  prod_z(prod_k, :, :) = prod_z(prod_k, :, :) - sum(permute(prod_f(prod_k, "
+             "1:prod_k - 1, :), [2, 1, 3]) .* prod_z(1:prod_k - 1, :, :), 1);",
+             f"  prod_z(prod_k, :, :) = prod_z(prod_k, :, :) .* reshape({d}(prod_k, :), 1, 1, N);",
+             "end"]
     for name, lo, width in pr.spans():
-        part = f"{lo + 1}:{lo + width}" if width > 1 else f"{lo + 1}"
-        lines.append(f"  {name}({':, :' if width > 1 else ':'}, prod_k) = prod_x(:, {part});")
-    return {"title": product_title(pr, "by Octave's *, state by state"),
-            "lines": [*lines, "end"]}
+        part = f"-prod_z(:, {lo + 1}:{lo + width}, :)"
+        lines.append(f"{name} = {part};" if width > 1 else
+                     f"{name} = reshape({part}, {rows}, N);")
+    return {"title": product_title(pr, "a row at a time"), "lines": lines}
 
 
 def output_shape(o: Output, nframes: int) -> str:

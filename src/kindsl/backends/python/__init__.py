@@ -150,7 +150,7 @@ class PythonBackend(TemplateBackend):
 
     def function_context(self, fn: Function, ctx: RobotContext) -> dict[str, Any]:
         syn = PythonSyntax()
-        sfn = fn.with_pivots().with_product(packed=False)  # the product by NumPy's @
+        sfn = fn.with_pivots().with_product(packed=False)  # the solves' operands
         names = [a.name for a in fn.inputs] + [o.name for o in sfn.outputs]
         reserved = [*names, *map(full_name, names), *_RESERVED]
         sections = []
@@ -165,9 +165,9 @@ class PythonBackend(TemplateBackend):
         pr = fn.product
         if pr is not None:
             outs = ", ".join(full_name(name) for name, _ in pr.outputs)
-            sections.append({"title": product_title(pr, "by NumPy's @"),
-                             "lines": [f"_product(m, batch, {pr.left.name}, {pr.right.name}, "
-                                       f"{pr.left.rows}, ({outs},))"]})
+            sections.append({"title": product_title(pr, "a row at a time"),
+                             "lines": [f"_solve(m, {pr.factor.name}, {pr.inverses.name}, "
+                                       f"{pr.right.name}, ({outs},))"]})
         scratch = [(o.name, o.size) for o in sfn.outputs[len(fn.outputs):] if o.name != PIVOT]
         return {**function_info(fn, ctx), "sections": sections, "scratch": scratch}
 
