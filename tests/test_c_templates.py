@@ -1,6 +1,6 @@
 """The C that backends and kindsl.compile share comes from templates
-(backends/templates/), not from Python strings: the M loop, the batched loops, the
-C++ shim and the inline sine and cosine."""
+(backends/templates/), not from Python strings: the M loop, the FD derivatives' solves,
+the batched loops, the C++ shim and the inline sine and cosine."""
 
 from __future__ import annotations
 
@@ -15,12 +15,14 @@ from kindsl.ir.function import DotLoop, Output
 
 
 def test_the_python_holds_none_of_their_text() -> None:
-    for module, text in ((common, "for (int dot_c"), (compiled, "KB_STATUS"),
+    for module, text in ((common, "for (int dot_c"), (common, "for (int prod_r"),
+                         (compiled, "KB_STATUS"),
                          (compiled, "size_t i = 0;"), (lanes, "kl_sqrt(kl_vec"),
                          (runner, 'extern "C" {'), (runner, "Eigen::Map"),
                          (sincos, "kindsl_sc2 x2;"), (sincos, "int big = 0;")):
         assert text not in inspect.getsource(module), (module.__name__, text)
-    for name in ("dot_loop.c.j2", "batch.c.j2", "shim.cpp.j2", "sincos.c.j2"):
+    for name in ("dot_loop.c.j2", "product_loop.c.j2", "batch.c.j2", "shim.cpp.j2",
+                 "sincos.c.j2"):
         assert common._snippets().get_template(name) is not None
 
 

@@ -238,6 +238,110 @@ int fancy_forward_dynamics_fext(
     fancy_real qdd[5]);
 
 /**
+ * Partial derivatives of inverse dynamics.
+ * The Jacobians of inverse_dynamics at (q, qd, qdd): dtau_dq, dtau_dqd and M = dtau_dqdd from one
+ *   pass (the recursive analytical derivatives of Carpentier and Mansard, in base coordinates).
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param qd[5] joint velocities (rad/s or m/s)
+ * @param qdd[5] joint accelerations (rad/s^2 or m/s^2)
+ * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param dtau_dq[25] output: 5 x 5, d tau / d q (N m or N per rad or m): rows the joint forces, one
+ *   column per joint position, row-major
+ * @param dtau_dqd[25] output: 5 x 5, d tau / d qd (N m s or N s per rad or m): rows the joint
+ *   forces, columns qd, row-major
+ * @param M[25] output: 5 x 5, M(q) = d tau / d qdd, as joint_space_inertia's, row-major
+ *
+ * Cost: 1693 operations (945 mul, 745 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
+ */
+void fancy_inverse_dynamics_derivatives(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5],
+    const fancy_real gravity[3], const fancy_params *p, fancy_real dtau_dq[25],
+    fancy_real dtau_dqd[25], fancy_real M[25]);
+
+/**
+ * Partial derivatives of inverse dynamics with external forces.
+ * The Jacobians of inverse_dynamics with f_ext (held fixed in link coordinates) at (q, qd, qdd):
+ *   dtau_dq, dtau_dqd and M = dtau_dqdd from one pass (the recursive analytical derivatives of
+ *   Carpentier and Mansard, in base coordinates).
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param qd[5] joint velocities (rad/s or m/s)
+ * @param qdd[5] joint accelerations (rad/s^2 or m/s^2)
+ * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+ * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's
+ *   coordinates, 6 per link, base first
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param dtau_dq[25] output: 5 x 5, d tau / d q (N m or N per rad or m): rows the joint forces, one
+ *   column per joint position, row-major
+ * @param dtau_dqd[25] output: 5 x 5, d tau / d qd (N m s or N s per rad or m): rows the joint
+ *   forces, columns qd, row-major
+ * @param M[25] output: 5 x 5, M(q) = d tau / d qdd, as joint_space_inertia's, row-major
+ *
+ * Cost: 1818 operations (1006 mul, 809 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
+ */
+void fancy_inverse_dynamics_derivatives_fext(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5],
+    const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p,
+    fancy_real dtau_dq[25], fancy_real dtau_dqd[25], fancy_real M[25]);
+
+/**
+ * Partial derivatives of forward dynamics.
+ * The Jacobians of forward_dynamics at (q, qd, tau), and qdd itself: -M^-1 times the ID derivatives
+ *   at qdd = FD, by two triangular solves with the L^T L factor (GRiD's composition).
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param qd[5] joint velocities (rad/s or m/s)
+ * @param tau[5] joint forces (N m or N)
+ * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
+ * @param dqdd_dq[25] output: 5 x 5, d qdd / d q: rows qdd, one column per joint position, row-major
+ * @param dqdd_dqd[25] output: 5 x 5, d qdd / d qd: rows qdd, columns qd, row-major
+ * @param dqdd_dtau[25] output: 5 x 5, d qdd / d tau = M^-1's joint-torque columns: rows qdd,
+ *   row-major
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+ *   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+ *   non-finite q; the outputs are then not valid.
+ *
+ * Cost: 2729 operations (1555 mul, 1161 add, 5 div, 3 sin+cos pairs, 5 sqrt; and 26 negations).
+ */
+int fancy_forward_dynamics_derivatives(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5],
+    const fancy_real gravity[3], const fancy_params *p, fancy_real qdd[5], fancy_real dqdd_dq[25],
+    fancy_real dqdd_dqd[25], fancy_real dqdd_dtau[25]);
+
+/**
+ * Partial derivatives of forward dynamics with external forces.
+ * The Jacobians of forward_dynamics with f_ext (held fixed in link coordinates) at (q, qd, tau),
+ *   and qdd itself: -M^-1 times the ID derivatives at qdd = FD, by two triangular solves with the
+ *   L^T L factor (GRiD's composition).
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param qd[5] joint velocities (rad/s or m/s)
+ * @param tau[5] joint forces (N m or N)
+ * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+ * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's
+ *   coordinates, 6 per link, base first
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param qdd[5] output: joint accelerations (rad/s^2 or m/s^2)
+ * @param dqdd_dq[25] output: 5 x 5, d qdd / d q: rows qdd, one column per joint position, row-major
+ * @param dqdd_dqd[25] output: 5 x 5, d qdd / d qd: rows qdd, columns qd, row-major
+ * @param dqdd_dtau[25] output: 5 x 5, d qdd / d tau = M^-1's joint-torque columns: rows qdd,
+ *   row-major
+ * @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
+ *   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
+ *   non-finite q; the outputs are then not valid.
+ *
+ * Cost: 2876 operations (1616 mul, 1247 add, 5 div, 3 sin+cos pairs, 5 sqrt; and 29 negations).
+ */
+int fancy_forward_dynamics_derivatives_fext(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real tau[5],
+    const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p,
+    fancy_real qdd[5], fancy_real dqdd_dq[25], fancy_real dqdd_dqd[25], fancy_real dqdd_dtau[25]);
+
+/**
  * Transform fr_base0_T_fr_link1.
  * 4x4 row-major homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
  *

@@ -77,6 +77,86 @@ int main()
             "forward_dynamics_fext: qdd first entry = %g\n", out_forward_dynamics_fext_qdd(0));
     }
     {
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_dtau_dq;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_dtau_dqd;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_M;
+        Fancy::inverse_dynamics_derivatives(
+            q, qd, qdd, gravity, params, out_inverse_dynamics_derivatives_dtau_dq,
+            out_inverse_dynamics_derivatives_dtau_dqd, out_inverse_dynamics_derivatives_M);
+        std::printf(
+            "inverse_dynamics_derivatives: dtau_dq first entry = %g\n",
+            out_inverse_dynamics_derivatives_dtau_dq(0));
+        std::printf(
+            "inverse_dynamics_derivatives: dtau_dqd first entry = %g\n",
+            out_inverse_dynamics_derivatives_dtau_dqd(0));
+        std::printf(
+            "inverse_dynamics_derivatives: M first entry = %g\n",
+            out_inverse_dynamics_derivatives_M(0));
+    }
+    {
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_fext_dtau_dq;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_fext_dtau_dqd;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_fext_M;
+        Fancy::inverse_dynamics_derivatives_fext(
+            q, qd, qdd, gravity, f_ext, params, out_inverse_dynamics_derivatives_fext_dtau_dq,
+            out_inverse_dynamics_derivatives_fext_dtau_dqd,
+            out_inverse_dynamics_derivatives_fext_M);
+        std::printf(
+            "inverse_dynamics_derivatives_fext: dtau_dq first entry = %g\n",
+            out_inverse_dynamics_derivatives_fext_dtau_dq(0));
+        std::printf(
+            "inverse_dynamics_derivatives_fext: dtau_dqd first entry = %g\n",
+            out_inverse_dynamics_derivatives_fext_dtau_dqd(0));
+        std::printf(
+            "inverse_dynamics_derivatives_fext: M first entry = %g\n",
+            out_inverse_dynamics_derivatives_fext_M(0));
+    }
+    {
+        Eigen::Matrix<double, 5, 1> out_forward_dynamics_derivatives_qdd;
+        Eigen::Matrix<double, 5, 5> out_forward_dynamics_derivatives_dqdd_dq;
+        Eigen::Matrix<double, 5, 5> out_forward_dynamics_derivatives_dqdd_dqd;
+        Eigen::Matrix<double, 5, 5> out_forward_dynamics_derivatives_dqdd_dtau;
+        Fancy::forward_dynamics_derivatives(
+            q, qd, tau, gravity, params, out_forward_dynamics_derivatives_qdd,
+            out_forward_dynamics_derivatives_dqdd_dq, out_forward_dynamics_derivatives_dqdd_dqd,
+            out_forward_dynamics_derivatives_dqdd_dtau);
+        std::printf(
+            "forward_dynamics_derivatives: qdd first entry = %g\n",
+            out_forward_dynamics_derivatives_qdd(0));
+        std::printf(
+            "forward_dynamics_derivatives: dqdd_dq first entry = %g\n",
+            out_forward_dynamics_derivatives_dqdd_dq(0));
+        std::printf(
+            "forward_dynamics_derivatives: dqdd_dqd first entry = %g\n",
+            out_forward_dynamics_derivatives_dqdd_dqd(0));
+        std::printf(
+            "forward_dynamics_derivatives: dqdd_dtau first entry = %g\n",
+            out_forward_dynamics_derivatives_dqdd_dtau(0));
+    }
+    {
+        Eigen::Matrix<double, 5, 1> out_forward_dynamics_derivatives_fext_qdd;
+        Eigen::Matrix<double, 5, 5> out_forward_dynamics_derivatives_fext_dqdd_dq;
+        Eigen::Matrix<double, 5, 5> out_forward_dynamics_derivatives_fext_dqdd_dqd;
+        Eigen::Matrix<double, 5, 5> out_forward_dynamics_derivatives_fext_dqdd_dtau;
+        Fancy::forward_dynamics_derivatives_fext(
+            q, qd, tau, gravity, f_ext, params, out_forward_dynamics_derivatives_fext_qdd,
+            out_forward_dynamics_derivatives_fext_dqdd_dq,
+            out_forward_dynamics_derivatives_fext_dqdd_dqd,
+            out_forward_dynamics_derivatives_fext_dqdd_dtau);
+        std::printf(
+            "forward_dynamics_derivatives_fext: qdd first entry = %g\n",
+            out_forward_dynamics_derivatives_fext_qdd(0));
+        std::printf(
+            "forward_dynamics_derivatives_fext: dqdd_dq first entry = %g\n",
+            out_forward_dynamics_derivatives_fext_dqdd_dq(0));
+        std::printf(
+            "forward_dynamics_derivatives_fext: dqdd_dqd first entry = %g\n",
+            out_forward_dynamics_derivatives_fext_dqdd_dqd(0));
+        std::printf(
+            "forward_dynamics_derivatives_fext: dqdd_dtau first entry = %g\n",
+            out_forward_dynamics_derivatives_fext_dqdd_dtau(0));
+    }
+    {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_fr_link1_T;
         Fancy::transform_fr_base0_fr_link1(q, params, out_transform_fr_base0_fr_link1_T);
         std::printf(
