@@ -29,10 +29,16 @@ def test_the_solves_skip_the_zeros_of_l() -> None:
     assert pr.packed().values == (x[2], x[3])
     assert pr.counts() == {"mul": 2 * 6 + 2 * 9, "add": 2 * 6}
     lines = _product_lines(pr, "double", lambda o, r, c: f"{o}[{r}][{c}]")
-    assert lines[:2] == ["static const unsigned short prod_start[4] = {0, 0, 0, 2};",
-                         "static const unsigned short prod_k[2] = {0, 1};"]
+    assert lines[:5] == ["static const unsigned short prod_start[4] = {0, 0, 0, 2};",
+                         "static const unsigned short prod_k[2] = {0, 1};",
+                         "static const unsigned short prod_tstart[4] = {0, 1, 2, 2};",
+                         "static const unsigned short prod_tk[2] = {2, 2};",
+                         "static const unsigned short prod_tp[2] = {0, 1};"]
     text = "\n".join(lines)
-    assert "double *prod_y = prod_b + 3 * prod_k[prod_p];" in text
+    assert "const double prod_x = prod_l[prod_tp[prod_p]];" in text  # L^T Z = B
+    assert "const double prod_x = prod_l[prod_p];" in text  # L X = Z
+    assert "const double *prod_y = prod_b + 3 * prod_k[prod_p];" in text
+    assert "prod_a2 -= prod_x * prod_y[2];" in text and "prod_a3" not in text
     assert "x[prod_r][prod_c] = -prod_z[prod_c];" in text
     assert "y[prod_r][prod_c] = -prod_z[1 + prod_c];" in text
 

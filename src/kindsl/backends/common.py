@@ -337,8 +337,9 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
                           store_rc=store(row, col), store_cr=store(col, row)).splitlines()
 
 
-PRODUCT_NAMES = ("prod_start", "prod_k", "prod_r", "prod_c", "prod_p", "prod_x", "prod_y",
-                 "prod_z", "prod_d")
+PRODUCT_NAMES = ("prod_start", "prod_k", "prod_tstart", "prod_tk", "prod_tp", "prod_r",
+                 "prod_c", "prod_p", "prod_x", "prod_y", "prod_z", "prod_d",
+                 *(f"prod_a{j}" for j in range(8)))
 
 
 def product_sections(fn: Function, real: str, zero: str,
@@ -379,19 +380,28 @@ def product_title(pr: ProductLoop, how: str) -> str:
 
 def _product_lines(pr: ProductLoop, real: str, store: Callable[[str, str, str], str]
                    ) -> list[str]:
-    """The two solves over L's nonzeros, row by row (product_loop.c.j2); store(output
-    name, row, col) spells an element of an output."""
-    start, k = [0], []
-    for r, c in pr.nonzeros():
-        while len(start) <= r:
-            start.append(len(k))
-        k.append(c)
-    start += [len(k)] * (pr.factor.rows + 1 - len(start))
+    """The two solves over L's nonzeros (product_loop.c.j2): tables of each row's
+    nonzeros below the diagonal (L X = Z) and of each column's (L^T Z = B: their rows
+    and their indices in the packed values); store(output name, row, col) spells an
+    element of an output."""
+    rows, nz = pr.factor.rows, pr.nonzeros()
+    by_row: list[list[tuple[int, int]]] = [[] for _ in range(rows)]  # (column, its index)
+    by_col: list[list[tuple[int, int]]] = [[] for _ in range(rows)]  # (row, its index)
+    for p, (r, c) in enumerate(nz):
+        by_row[r].append((c, p))
+        by_col[c].append((r, p))
+    start, tstart = [0], [0]
+    for r in range(rows):
+        start.append(start[-1] + len(by_row[r]))
+        tstart.append(tstart[-1] + len(by_col[r]))
     outs = [{"cols": cols, "lo": lo, "store": store(name, "prod_r", "prod_c")}
             for name, lo, cols in pr.spans()]
-    return render_snippet("product_loop.c.j2", start=start, k=k or [0], rows=pr.factor.rows,
-                          cols=pr.right.cols, real=real, l=pr.factor.name,
-                          d=pr.inverses.name, b=pr.right.name, outs=outs).splitlines()
+    return render_snippet(
+        "product_loop.c.j2", start=start, k=[c for r in by_row for c, _ in r] or [0],
+        tstart=tstart, tk=[k for c in by_col for k, _ in c] or [0],
+        tp=[p for c in by_col for _, p in c] or [0], rows=rows, cols=pr.right.cols,
+        real=real, l=pr.factor.name, d=pr.inverses.name, b=pr.right.name,
+        outs=outs).splitlines()
 
 
 def has_pairs(sections: list[Section]) -> bool:

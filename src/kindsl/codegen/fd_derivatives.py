@@ -46,7 +46,7 @@ def traced_fd_derivatives(sm: SymModel, st: State, c: Direct) -> TracedFD:
     base_v and f_ext (st.q, st.qd over the tree, expanded; tau over the coordinates)."""
     assert st.qd is not None and st.tau is not None
     g, fl = sm.graph, st.base_v is not None
-    zero6 = [0.0] * 6 if fl else None
+    zero6: list[Num] | None = [0.0] * 6 if fl else None
     m = id_derivatives(sm, replace(st, qdd=None, base_a=zero6)).M
     nv = len(st.qd) + (6 if fl else 0)
     lm = c.factor(g, [list(m[r * nv:(r + 1) * nv]) for r in range(nv)])

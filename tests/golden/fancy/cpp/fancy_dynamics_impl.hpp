@@ -4022,29 +4022,131 @@ int forward_dynamics_derivatives(
     // -- dqdd_dq, dqdd_dqd, dqdd_dtau = -(prod_l^T prod_l)^-1 prod_b, in a loop
     static const unsigned short prod_start[6] = {0, 0, 1, 3, 6, 10};
     static const unsigned short prod_k[10] = {0, 0, 1, 0, 1, 2, 0, 1, 2, 3};
+    static const unsigned short prod_tstart[6] = {0, 4, 7, 9, 10, 10};
+    static const unsigned short prod_tk[10] = {1, 2, 3, 4, 2, 3, 4, 3, 4, 4};
+    static const unsigned short prod_tp[10] = {0, 1, 3, 6, 2, 4, 7, 5, 8, 9};
     for (int prod_r = 4; prod_r >= 0; --prod_r) {
         Scalar *prod_z = prod_b + 15 * prod_r;
         const Scalar prod_d = prod_linv[prod_r];
-        for (int prod_c = 0; prod_c < 15; ++prod_c) prod_z[prod_c] *= prod_d;
-        for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
-            const Scalar prod_x = prod_l[prod_p];
-            Scalar *prod_y = prod_b + 15 * prod_k[prod_p];
-            for (int prod_c = 0; prod_c < 15; ++prod_c) {
-                prod_y[prod_c] -= prod_x * prod_z[prod_c];
+        for (int prod_c = 0; prod_c < 8; prod_c += 8) {
+            Scalar prod_a0 = prod_z[prod_c];
+            Scalar prod_a1 = prod_z[prod_c + 1];
+            Scalar prod_a2 = prod_z[prod_c + 2];
+            Scalar prod_a3 = prod_z[prod_c + 3];
+            Scalar prod_a4 = prod_z[prod_c + 4];
+            Scalar prod_a5 = prod_z[prod_c + 5];
+            Scalar prod_a6 = prod_z[prod_c + 6];
+            Scalar prod_a7 = prod_z[prod_c + 7];
+            for (int prod_p = prod_tstart[prod_r]; prod_p < prod_tstart[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_tp[prod_p]];
+                const Scalar *prod_y = prod_b + 15 * prod_tk[prod_p] + prod_c;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+                prod_a7 -= prod_x * prod_y[7];
             }
+            prod_z[prod_c] = prod_a0 * prod_d;
+            prod_z[prod_c + 1] = prod_a1 * prod_d;
+            prod_z[prod_c + 2] = prod_a2 * prod_d;
+            prod_z[prod_c + 3] = prod_a3 * prod_d;
+            prod_z[prod_c + 4] = prod_a4 * prod_d;
+            prod_z[prod_c + 5] = prod_a5 * prod_d;
+            prod_z[prod_c + 6] = prod_a6 * prod_d;
+            prod_z[prod_c + 7] = prod_a7 * prod_d;
+        }
+        {
+            Scalar prod_a0 = prod_z[8];
+            Scalar prod_a1 = prod_z[9];
+            Scalar prod_a2 = prod_z[10];
+            Scalar prod_a3 = prod_z[11];
+            Scalar prod_a4 = prod_z[12];
+            Scalar prod_a5 = prod_z[13];
+            Scalar prod_a6 = prod_z[14];
+            for (int prod_p = prod_tstart[prod_r]; prod_p < prod_tstart[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_tp[prod_p]];
+                const Scalar *prod_y = prod_b + 15 * prod_tk[prod_p] + 8;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+            }
+            prod_z[8] = prod_a0 * prod_d;
+            prod_z[9] = prod_a1 * prod_d;
+            prod_z[10] = prod_a2 * prod_d;
+            prod_z[11] = prod_a3 * prod_d;
+            prod_z[12] = prod_a4 * prod_d;
+            prod_z[13] = prod_a5 * prod_d;
+            prod_z[14] = prod_a6 * prod_d;
         }
     }
     for (int prod_r = 0; prod_r < 5; ++prod_r) {
         Scalar *prod_z = prod_b + 15 * prod_r;
-        for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
-            const Scalar prod_x = prod_l[prod_p];
-            const Scalar *prod_y = prod_b + 15 * prod_k[prod_p];
-            for (int prod_c = 0; prod_c < 15; ++prod_c) {
-                prod_z[prod_c] -= prod_x * prod_y[prod_c];
-            }
-        }
         const Scalar prod_d = prod_linv[prod_r];
-        for (int prod_c = 0; prod_c < 15; ++prod_c) prod_z[prod_c] *= prod_d;
+        for (int prod_c = 0; prod_c < 8; prod_c += 8) {
+            Scalar prod_a0 = prod_z[prod_c];
+            Scalar prod_a1 = prod_z[prod_c + 1];
+            Scalar prod_a2 = prod_z[prod_c + 2];
+            Scalar prod_a3 = prod_z[prod_c + 3];
+            Scalar prod_a4 = prod_z[prod_c + 4];
+            Scalar prod_a5 = prod_z[prod_c + 5];
+            Scalar prod_a6 = prod_z[prod_c + 6];
+            Scalar prod_a7 = prod_z[prod_c + 7];
+            for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_p];
+                const Scalar *prod_y = prod_b + 15 * prod_k[prod_p] + prod_c;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+                prod_a7 -= prod_x * prod_y[7];
+            }
+            prod_z[prod_c] = prod_a0 * prod_d;
+            prod_z[prod_c + 1] = prod_a1 * prod_d;
+            prod_z[prod_c + 2] = prod_a2 * prod_d;
+            prod_z[prod_c + 3] = prod_a3 * prod_d;
+            prod_z[prod_c + 4] = prod_a4 * prod_d;
+            prod_z[prod_c + 5] = prod_a5 * prod_d;
+            prod_z[prod_c + 6] = prod_a6 * prod_d;
+            prod_z[prod_c + 7] = prod_a7 * prod_d;
+        }
+        {
+            Scalar prod_a0 = prod_z[8];
+            Scalar prod_a1 = prod_z[9];
+            Scalar prod_a2 = prod_z[10];
+            Scalar prod_a3 = prod_z[11];
+            Scalar prod_a4 = prod_z[12];
+            Scalar prod_a5 = prod_z[13];
+            Scalar prod_a6 = prod_z[14];
+            for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_p];
+                const Scalar *prod_y = prod_b + 15 * prod_k[prod_p] + 8;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+            }
+            prod_z[8] = prod_a0 * prod_d;
+            prod_z[9] = prod_a1 * prod_d;
+            prod_z[10] = prod_a2 * prod_d;
+            prod_z[11] = prod_a3 * prod_d;
+            prod_z[12] = prod_a4 * prod_d;
+            prod_z[13] = prod_a5 * prod_d;
+            prod_z[14] = prod_a6 * prod_d;
+        }
+    
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
             dqdd_dq(prod_r, prod_c) = -prod_z[prod_c];
         }
@@ -4997,29 +5099,131 @@ int forward_dynamics_derivatives_fext(
     // -- dqdd_dq, dqdd_dqd, dqdd_dtau = -(prod_l^T prod_l)^-1 prod_b, in a loop
     static const unsigned short prod_start[6] = {0, 0, 1, 3, 6, 10};
     static const unsigned short prod_k[10] = {0, 0, 1, 0, 1, 2, 0, 1, 2, 3};
+    static const unsigned short prod_tstart[6] = {0, 4, 7, 9, 10, 10};
+    static const unsigned short prod_tk[10] = {1, 2, 3, 4, 2, 3, 4, 3, 4, 4};
+    static const unsigned short prod_tp[10] = {0, 1, 3, 6, 2, 4, 7, 5, 8, 9};
     for (int prod_r = 4; prod_r >= 0; --prod_r) {
         Scalar *prod_z = prod_b + 15 * prod_r;
         const Scalar prod_d = prod_linv[prod_r];
-        for (int prod_c = 0; prod_c < 15; ++prod_c) prod_z[prod_c] *= prod_d;
-        for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
-            const Scalar prod_x = prod_l[prod_p];
-            Scalar *prod_y = prod_b + 15 * prod_k[prod_p];
-            for (int prod_c = 0; prod_c < 15; ++prod_c) {
-                prod_y[prod_c] -= prod_x * prod_z[prod_c];
+        for (int prod_c = 0; prod_c < 8; prod_c += 8) {
+            Scalar prod_a0 = prod_z[prod_c];
+            Scalar prod_a1 = prod_z[prod_c + 1];
+            Scalar prod_a2 = prod_z[prod_c + 2];
+            Scalar prod_a3 = prod_z[prod_c + 3];
+            Scalar prod_a4 = prod_z[prod_c + 4];
+            Scalar prod_a5 = prod_z[prod_c + 5];
+            Scalar prod_a6 = prod_z[prod_c + 6];
+            Scalar prod_a7 = prod_z[prod_c + 7];
+            for (int prod_p = prod_tstart[prod_r]; prod_p < prod_tstart[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_tp[prod_p]];
+                const Scalar *prod_y = prod_b + 15 * prod_tk[prod_p] + prod_c;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+                prod_a7 -= prod_x * prod_y[7];
             }
+            prod_z[prod_c] = prod_a0 * prod_d;
+            prod_z[prod_c + 1] = prod_a1 * prod_d;
+            prod_z[prod_c + 2] = prod_a2 * prod_d;
+            prod_z[prod_c + 3] = prod_a3 * prod_d;
+            prod_z[prod_c + 4] = prod_a4 * prod_d;
+            prod_z[prod_c + 5] = prod_a5 * prod_d;
+            prod_z[prod_c + 6] = prod_a6 * prod_d;
+            prod_z[prod_c + 7] = prod_a7 * prod_d;
+        }
+        {
+            Scalar prod_a0 = prod_z[8];
+            Scalar prod_a1 = prod_z[9];
+            Scalar prod_a2 = prod_z[10];
+            Scalar prod_a3 = prod_z[11];
+            Scalar prod_a4 = prod_z[12];
+            Scalar prod_a5 = prod_z[13];
+            Scalar prod_a6 = prod_z[14];
+            for (int prod_p = prod_tstart[prod_r]; prod_p < prod_tstart[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_tp[prod_p]];
+                const Scalar *prod_y = prod_b + 15 * prod_tk[prod_p] + 8;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+            }
+            prod_z[8] = prod_a0 * prod_d;
+            prod_z[9] = prod_a1 * prod_d;
+            prod_z[10] = prod_a2 * prod_d;
+            prod_z[11] = prod_a3 * prod_d;
+            prod_z[12] = prod_a4 * prod_d;
+            prod_z[13] = prod_a5 * prod_d;
+            prod_z[14] = prod_a6 * prod_d;
         }
     }
     for (int prod_r = 0; prod_r < 5; ++prod_r) {
         Scalar *prod_z = prod_b + 15 * prod_r;
-        for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
-            const Scalar prod_x = prod_l[prod_p];
-            const Scalar *prod_y = prod_b + 15 * prod_k[prod_p];
-            for (int prod_c = 0; prod_c < 15; ++prod_c) {
-                prod_z[prod_c] -= prod_x * prod_y[prod_c];
-            }
-        }
         const Scalar prod_d = prod_linv[prod_r];
-        for (int prod_c = 0; prod_c < 15; ++prod_c) prod_z[prod_c] *= prod_d;
+        for (int prod_c = 0; prod_c < 8; prod_c += 8) {
+            Scalar prod_a0 = prod_z[prod_c];
+            Scalar prod_a1 = prod_z[prod_c + 1];
+            Scalar prod_a2 = prod_z[prod_c + 2];
+            Scalar prod_a3 = prod_z[prod_c + 3];
+            Scalar prod_a4 = prod_z[prod_c + 4];
+            Scalar prod_a5 = prod_z[prod_c + 5];
+            Scalar prod_a6 = prod_z[prod_c + 6];
+            Scalar prod_a7 = prod_z[prod_c + 7];
+            for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_p];
+                const Scalar *prod_y = prod_b + 15 * prod_k[prod_p] + prod_c;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+                prod_a7 -= prod_x * prod_y[7];
+            }
+            prod_z[prod_c] = prod_a0 * prod_d;
+            prod_z[prod_c + 1] = prod_a1 * prod_d;
+            prod_z[prod_c + 2] = prod_a2 * prod_d;
+            prod_z[prod_c + 3] = prod_a3 * prod_d;
+            prod_z[prod_c + 4] = prod_a4 * prod_d;
+            prod_z[prod_c + 5] = prod_a5 * prod_d;
+            prod_z[prod_c + 6] = prod_a6 * prod_d;
+            prod_z[prod_c + 7] = prod_a7 * prod_d;
+        }
+        {
+            Scalar prod_a0 = prod_z[8];
+            Scalar prod_a1 = prod_z[9];
+            Scalar prod_a2 = prod_z[10];
+            Scalar prod_a3 = prod_z[11];
+            Scalar prod_a4 = prod_z[12];
+            Scalar prod_a5 = prod_z[13];
+            Scalar prod_a6 = prod_z[14];
+            for (int prod_p = prod_start[prod_r]; prod_p < prod_start[prod_r + 1]; ++prod_p) {
+                const Scalar prod_x = prod_l[prod_p];
+                const Scalar *prod_y = prod_b + 15 * prod_k[prod_p] + 8;
+                prod_a0 -= prod_x * prod_y[0];
+                prod_a1 -= prod_x * prod_y[1];
+                prod_a2 -= prod_x * prod_y[2];
+                prod_a3 -= prod_x * prod_y[3];
+                prod_a4 -= prod_x * prod_y[4];
+                prod_a5 -= prod_x * prod_y[5];
+                prod_a6 -= prod_x * prod_y[6];
+            }
+            prod_z[8] = prod_a0 * prod_d;
+            prod_z[9] = prod_a1 * prod_d;
+            prod_z[10] = prod_a2 * prod_d;
+            prod_z[11] = prod_a3 * prod_d;
+            prod_z[12] = prod_a4 * prod_d;
+            prod_z[13] = prod_a5 * prod_d;
+            prod_z[14] = prod_a6 * prod_d;
+        }
+    
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
             dqdd_dq(prod_r, prod_c) = -prod_z[prod_c];
         }
