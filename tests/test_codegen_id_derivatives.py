@@ -1,10 +1,11 @@
 """inverse_dynamics_derivatives[_fext] (kindsl.codegen.derivatives) against the
 dual-number oracle (kindsl.algorithms.derivatives) to 1e-9 relative to each matrix's
-largest entry: traced, and as generated C and C++ (-Wall -Wextra -pedantic -Werror), on
-ur5, the floating hyq, a random tree with prismatic joints and a mimic-coupled tree
-(over its independent coordinates); its M is joint_space_inertia's. The NumPy module,
-kindsl.compile and Octave check it with every function (test_python_api, test_octave),
-the coupled talos and panda in test_codegen_mimic."""
+largest entry: traced (ur5, the floating hyq, a floating tree with prismatic joints, a
+fixed and a floating mimic-coupled tree, over its independent coordinates) and as
+generated C and C++ (-Wall -Wextra -pedantic -Werror); its M is joint_space_inertia's.
+The NumPy module, kindsl.compile and Octave check it with every function
+(test_python_api, test_octave), the coupled talos and panda in test_codegen_mimic, the
+loops of a long chain in test_codegen_loops."""
 
 from __future__ import annotations
 
@@ -13,15 +14,19 @@ from typing import Any
 import numpy as np
 import pytest
 
-from codegen_helpers import STRICT, load_model
+from codegen_helpers import STRICT, load_model, requests_for
 from generated_reference import id_derivatives_reference, random_inputs
 from kindsl.backends import runner
+from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.codegen.functions import (
     DENSE_MAX_COORDS,
+    LOOP_MIN_ENTRIES,
+    Request,
     _Builder,
     _steps,
     build_functions,
     coupling_for,
+    default_requests,
 )
 from kindsl.ir.function import Function, full_name
 from kindsl.model import Robot
@@ -98,11 +103,30 @@ def test_m_is_joint_space_inertia(key: str) -> None:
     assert_close(np.array(got), np.array(want), "M", 1e-12)
 
 
-@pytest.mark.parametrize("backend", ["c", "cpp"])
-@pytest.mark.parametrize("key", ["ur5", "prismatic-tree", "mimic-floating"])
+# The builds of test_codegen_backends (ur5, tree-floating: -O2) and test_codegen_mimic
+# (the mimic tree: -O1, one Jacobian more), the same generated code: in one pytest
+# process the library is compiled once (runner's cache of loaded libraries).
+BUILDS = {"ur5": ("-O2", "requests_for"), "tree-floating": ("-O2", "requests_for"),
+          "mimic-floating": ("-O1", "mimic")}
+
+
+def build(key: str, backend: str) -> tuple[Robot, Any, Any, dict[str, Function]]:
+    robot = mimic_tree(True) if key == "mimic-floating" else load_model(key)
+    opt, how = BUILDS[key]
+    if how == "mimic":
+        reqs = default_requests(robot)
+        reqs.append(Request("jacobian", reqs[0].a, robot.frame_names()[-1]))
+    else:
+        reqs = requests_for(key, robot)
+    return (robot, *runner.compile_library(robot, backend, reqs, opt, STRICT))
+
+
+@pytest.mark.parametrize(("key", "backend"), [("ur5", "c"), ("ur5", "cpp"),
+                                              ("tree-floating", "c"), ("tree-floating", "cpp"),
+                                              ("mimic-floating", "c")])
 def test_generated_code_matches_the_oracle(key: str, backend: str) -> None:
-    robot = robot_for(key)
-    ffi, lib, fns = runner.compile_library(robot, backend, [], "-O1", STRICT)
+    """Fixed and floating, prismatic joints (tree-floating), mimic-coupled."""
+    robot, ffi, lib, fns = build(key, backend)
     for name in NAMES:
         fn = fns[name]
         x = inputs(robot, fn, 4)
@@ -127,3 +151,19 @@ def test_not_generated_above_the_dense_size() -> None:
     big = [name for name, _ in _steps(random_tree(DENSE_MAX_COORDS + 1, seed=1), [])]
     assert set(NAMES) <= set(small)
     assert not set(NAMES) & set(big)
+
+
+def test_a_long_chain_has_its_pair_terms_in_loops() -> None:
+    """100 or more pairs: the pair terms of every kind in DotLoops (C, C++); their values
+    and bits: test_codegen_loops."""
+    robot = random_tree(14, seed=3, branching=0.0, prismatic=0.3, user_frames=0)
+    fn = _Builder(robot, coupling_for(robot)).id_derivatives()
+    assert [lp.title.split("'")[0] for lp in fn.loops] == \
+        ["dtau_dq", "dtau_dqd", "M", "dtau_dq", "dtau_dqd"]
+    assert sum(len(lp.entries) for lp in fn.loops) >= 3 * LOOP_MIN_ENTRIES
+    files = generate_files(robot, "c", GenerateOptions(requests=()), functions=[fn])
+    source = next(text for name, text in files.items() if name.endswith("_dynamics.c"))
+    assert "dtau_dqd's entries of joint a's column, each joint b above a" in source
+    assert source.count("for (int dot_a = dot_lo[dot_r]") == 5
+    short = random_tree(6, seed=3, branching=0.0)  # 21 pairs: straight-line code
+    assert not _Builder(short, coupling_for(short)).id_derivatives().loops

@@ -1,6 +1,7 @@
-"""A large M's base-frame dot products as a loop in C and C++ (DotLoop): the same M as
-the reference, the same bits as the straight-line code, and `--no-loops` to opt out;
-a large sparse M zero-filled before its code."""
+"""A large M's base-frame dot products as a loop in C and C++ (DotLoop), and the pair
+terms of the ID derivatives as five: the same M and derivatives as the reference, the
+same bits as the straight-line code, and `--no-loops` to opt out; a large sparse M
+zero-filled before its code."""
 
 from __future__ import annotations
 
@@ -12,6 +13,9 @@ import pytest
 
 import kindsl
 from kindsl.algorithms import evaluate as reference
+from kindsl.algorithms.derivatives import rnea_derivatives
+from kindsl.algorithms.prepare import prepare
+from kindsl.backends import runner
 from kindsl.backends.common import (
     ZERO_FILL_MIN,
     ZERO_FILL_MIN_OPS,
@@ -25,6 +29,7 @@ from kindsl.io.urdf_export import to_urdf
 from kindsl.ir.schedule import zero_entries
 from kindsl.model import Robot
 from kindsl.model.random_tree import random_tree
+from kindsl.names import sanitize
 
 ROBOTS = {
     "chain": random_tree(20, seed=3, branching=0.0, prismatic=0.3, user_frames=0),
@@ -40,7 +45,7 @@ def _m_function(robot: Robot) -> Any:
 @pytest.mark.parametrize("key", list(ROBOTS))
 def test_the_loop_is_used(key: str) -> None:
     fn = _m_function(ROBOTS[key])
-    assert fn.loop is not None and len(fn.loop.entries) >= LOOP_MIN_ENTRIES
+    assert len(fn.loops) == 1 and len(fn.loops[0].entries) >= LOOP_MIN_ENTRIES
     files = generate_files(ROBOTS[key], "c", GenerateOptions(requests=()))
     source = next(text for name, text in files.items() if name.endswith("_dynamics.c"))
     assert "for (int dot_a = dot_lo[dot_r]" in source
@@ -58,15 +63,40 @@ def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
         assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
 
 
+@pytest.mark.parametrize("backend", ["c", "cpp"])
+@pytest.mark.parametrize("key", list(ROBOTS))
+def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
+    """inverse_dynamics_derivatives' pair terms in five loops (the library of the test
+    above: no other build)."""
+    robot = ROBOTS[key]
+    ffi, lib, fns = runner.compile_library(robot, backend, [])
+    fn = fns["inverse_dynamics_derivatives"]
+    assert len(fn.loops) == 5
+    rng = np.random.default_rng(7)
+    x = {a.name: rng.uniform(-1.5, 1.5, a.size) for a in fn.inputs}
+    x["gravity"] = np.array([0.4, -0.3, -9.81])
+    got = runner.call(ffi, lib, fn, backend, sanitize(robot.name.lower()), x)
+    args = (x["q"], x["qd"], x["qdd"], x["gravity"], None, x.get("base_v"), x.get("base_a"))
+    want = rnea_derivatives(prepare(robot), *args)
+    for o in fn.outputs:
+        ref = getattr(want, o.name)
+        err = np.max(np.abs(got[o.name].reshape(ref.shape) - ref))
+        assert err <= 1e-9 * np.max(np.abs(ref)), o.name
+
+
 def test_the_loop_gives_the_bits_of_the_straight_line_code(tmp_path: Path) -> None:
     """kindsl.compile's batches run the straight-line code over vector lanes, one state
-    the C function with its loop: the same bits."""
+    the C function with its loops: the same bits (M's, and the derivatives')."""
     robot = ROBOTS["chain"]
     dyn = kindsl.compile(robot, cache=tmp_path, opt="-O1")
-    q = np.random.default_rng(5).uniform(-3, 3, (7, robot.dof))
+    q, qd, qdd = np.random.default_rng(5).uniform(-3, 3, (3, 7, robot.dof))
     batch = dyn.mass_matrix(q)
+    derivatives = dyn.inverse_dynamics_derivatives(q, qd, qdd)
     for i in range(7):
         assert np.array_equal(batch[i], dyn.mass_matrix(q[i])), i
+        one = dyn.inverse_dynamics_derivatives(q[i], qd[i], qdd[i])
+        for a, b in zip(derivatives, one, strict=True):
+            assert np.array_equal(a[i], b), i
 
 
 def test_no_loops_writes_straight_line_code(tmp_path: Path,

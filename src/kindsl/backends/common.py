@@ -224,9 +224,8 @@ def sincos_lines(angles: list[str], real: str, counted: bool) -> list[str]:
             f"kindsl_sincos({count}trig_x, trig_s, trig_c);"]
 
 
-LOOP_TITLE = "M's entries S_b . F_a for each joint b above joint a, in a loop"
 LOOP_NAMES = ("dot_rows", "dot_runs", "dot_lo", "dot_hi", "dot_c", "dot_r", "dot_a", "dot_b",
-              "dot_v", *(f"dot_s{k}" for k in range(6)))
+              "dot_v", *(f"dot_s{k}" for k in range(9)))
 
 
 # In a function of this many operations, an output with this many constant zeros (a
@@ -284,26 +283,32 @@ def pivot_sections(fn: Function, real: str, positive: Callable[[str], str]
 
 
 def loop_function(fn: Function, loops: bool) -> Function:
-    """What C and C++ schedule: fn, or (loops) with its DotLoop's entries left to the
-    loop, and its pivots as a local array (Function.with_pivots)."""
-    return (fn.looped() if fn.loop is not None and loops else fn).with_pivots()
+    """What C and C++ schedule: fn, or (loops) with its DotLoops' entries left to the
+    loops, and its pivots as a local array (Function.with_pivots)."""
+    return (fn.looped() if fn.loops and loops else fn).with_pivots()
 
 
 def loop_sections(fn: Function, looped: Function, real: str,
                   store: Callable[[Output, str, str], str]
                   ) -> tuple[list[PrintedSection], list[PrintedSection]]:
     """The sections before and after the scheduled code when `looped` (loop_function's
-    result) leaves fn's DotLoop to a loop: the loop's operand arrays (locals, declared
-    before the code that fills them) and the loop; store(output, row, col) spells an
-    element of the output. Both empty when there is no loop."""
-    lp = fn.loop
-    if lp is None or looped.loop is not None:  # not left to a loop
+    result) leaves fn's DotLoops to loops: the loops' operand arrays (locals, declared
+    before the code that fills them, each once) and the loops, one section each (after
+    the first, in a block of its own: each has its tables); store(output, row, col)
+    spells an element of the output. Both empty when there is no loop."""
+    if not fn.loops or looped.loops:  # not left to loops
         return [], []
+    arrays = {o.name: o for lp in fn.loops for o in (lp.left, lp.right)}
     head: PrintedSection = {"title": "the loop's operands, filled below", "lines": [
-        f"{real} {o.name}[{o.size}];" for o in (lp.left, lp.right)]}
-    out = fn.output(lp.output)
-    lines = _dot_loop_lines(lp, real, lambda r, c: store(out, r, c))
-    return [head], [{"title": LOOP_TITLE, "lines": lines}]
+        f"{real} {o.name}[{o.size}];" for o in arrays.values()]}
+    tail: list[PrintedSection] = []
+    for k, lp in enumerate(fn.loops):
+        out = fn.output(lp.output)
+        lines = _dot_loop_lines(lp, real, functools.partial(store, out))
+        if k:
+            lines = ["{", *(f"    {x}" if x else x for x in lines), "}"]
+        tail.append({"title": lp.title, "lines": lines})
+    return [head], tail
 
 
 def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) -> list[str]:
@@ -328,11 +333,19 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
                 lo.append(a)
                 hi.append(a + 1)
     runs.append(len(lo))
-    row = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
-    col = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
+    co = lp.offset if lp.col_offset is None else lp.col_offset
+    a_at = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
+    b_at = f"dot_b + {co}" if co else "dot_b"
+    if lp.transposed:
+        a_at = f"dot_a + {co}" if co else "dot_a"
+        b_at = f"dot_b + {lp.offset}" if lp.offset else "dot_b"
+        cell, mirror = store(b_at, a_at), store(a_at, b_at)
+    else:
+        cell, mirror = store(a_at, b_at), store(b_at, a_at)
     return render_snippet("dot_loop.c.j2", rows=rows, runs=runs, lo=lo, hi=hi, real=real,
                           s=lp.left.name, f=lp.right.name, n=lp.right.cols,
-                          store_rc=store(row, col), store_cr=store(col, row)).splitlines()
+                          width=lp.left.cols, store_rc=cell,
+                          store_cr=mirror if lp.symmetric else "").splitlines()
 
 
 def has_pairs(sections: list[Section]) -> bool:

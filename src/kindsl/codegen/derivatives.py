@@ -24,15 +24,24 @@ dtau_dgravity = -M[:, 3:6].
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 
 from kindsl.codegen import vec
-from kindsl.codegen.dynamics import State, base_frame_axes, dynamic_bodies
+from kindsl.codegen.dynamics import (
+    State,
+    base_frame_axes,
+    dynamic_bodies,
+    hint_body,
+    hint_vector,
+    loop_safe,
+)
 from kindsl.codegen.inertia import Body
 from kindsl.codegen.kinematics import Kin
 from kindsl.codegen.symbolic import SymModel
 from kindsl.codegen.vec import M3, V3, ZERO
-from kindsl.ir.graph import Num
+from kindsl.ir.graph import Graph, Num
 
 Motion = tuple[V3, V3]  # (angular, linear): a spatial motion or force, base coordinates
 NOTHING: Motion = (ZERO, ZERO)
@@ -48,17 +57,26 @@ def crf(v: Motion, f: Motion) -> Motion:
     return vec.add(vec.cross(v[0], f[0]), vec.cross(v[1], f[1])), vec.cross(v[0], f[1])
 
 
+def hint_motion(g: Graph, name: str, link: str, m: Motion, parts: str = "wv") -> None:
+    """Hint a spatial vector's components name<w>_<link>_x ... (parts: the letters of
+    its angular and linear halves, "wv" for a motion, "nf" for a force)."""
+    hint_vector(g, f"{name}{parts[0]}_{link}", m[0])
+    hint_vector(g, f"{name}{parts[1]}_{link}", m[1])
+
+
+def hint_sym(g: Graph, name: str, m: M3) -> None:
+    """Hint a symmetric 3x3's upper triangle name_xy."""
+    for r in range(3):
+        for c in range(r, 3):
+            g.hint(m[r][c], f"{name}_{'xyz'[r]}{'xyz'[c]}")
+
+
 def add(a: Motion, b: Motion) -> Motion:
     return vec.add(a[0], b[0]), vec.add(a[1], b[1])
 
 
 def scaled(s: Num, a: Motion) -> Motion:
     return vec.scale(s, a[0]), vec.scale(s, a[1])
-
-
-def dot6(a: Motion, b: Motion) -> Num:
-    """a . b as the pair terms sum it: (angular) + (linear), each in order."""
-    return vec.dot(a[0], b[0]) + vec.dot(a[1], b[1])
 
 
 @dataclass
@@ -88,11 +106,14 @@ class IdDerivatives:
       dtau_dq: (nb + n) x n, columns the joint positions;
       dtau_dqd: (nb + n) x (nb + n), columns [base velocity [angular; linear]; qd];
       M: (nb + n) x (nb + n) = dtau_dqdd, columns [base acceleration; qdd] (crba's M);
-      dtau_dgravity: (nb + n) x 3 = -M[:, nb - 3:nb] for a floating base (gravity in base
-        coordinates); for a fixed base, the same from the joints' composite forces.
+      dtau_dgravity: (nb + n) x 3, columns gravity's x, y, z in base coordinates: for a
+        floating base -M[:, 3:6]; for a fixed one the same rows of the joints, -(IC_i
+        S_i)'s linear part.
     The joints are the traced tree's (mimic joints included: the function builder's
     coupling reduces them). `pairs` lists (joint i, joint j) for j = i and each
-    ancestor joint j of i, in the order traced; `operands` their vectors."""
+    ancestor joint j of i, in the order traced; `operands` their vectors; `looped`, when
+    traced for loops, the pairs of each kind of pair term (LOOP_KINDS) whose operands
+    are loop-safe, traced as a loop sums them (dynamics.loop_safe)."""
 
     n: int
     nb: int
@@ -102,6 +123,34 @@ class IdDerivatives:
     dtau_dgravity: list[Num]
     pairs: list[tuple[int, int]]
     operands: PairOperands
+    looped: dict[str, list[tuple[int, int]]] | None = None
+
+
+# The pair terms by kind: (output, whether it is joint i's row (else ancestor j's),
+# joint j's operand, joint i's operand) as 6- or 9-vectors, the operand of the ancestor
+# first (a loop holds it in registers while it runs over the descendants).
+Operand = Callable[[PairOperands, int], list[Num]]
+LOOP_KINDS: dict[str, tuple[str, bool, Operand, Operand]] = {
+    "dq": ("dtau_dq", True, lambda o, j: [*o.pdd[j][0], *o.pdd[j][1], *o.pd[j][0]],
+           lambda o, i: [*o.u[i][0], *o.u[i][1], *o.w[i]]),
+    "dqd": ("dtau_dqd", True, lambda o, j: [*o.pd2[j][0], *o.pd2[j][1], *o.s[j][0]],
+            lambda o, i: [*o.u[i][0], *o.u[i][1], *o.w[i]]),
+    "M": ("M", True, lambda o, j: [*o.s[j][0], *o.s[j][1]],
+          lambda o, i: [*o.u[i][0], *o.u[i][1]]),
+    "dq_up": ("dtau_dq", False, lambda o, j: [*o.s[j][0], *o.s[j][1]],
+              lambda o, i: [*o.x[i][0], *o.x[i][1]]),
+    "dqd_up": ("dtau_dqd", False, lambda o, j: [*o.s[j][0], *o.s[j][1]],
+               lambda o, i: [*o.y[i][0], *o.y[i][1]]),
+}
+
+
+def _dot(a: list[Num], b: list[Num]) -> Num:
+    """The pair terms' sum order: 3 at a time, ((0 + 1) + 2), the groups left to right
+    (u . pdd + w . pd for 9: (u_ang . pdd_ang + u_lin . pdd_lin) + w . pd_ang)."""
+    acc: Num = vec.dot((a[0], a[1], a[2]), (b[0], b[1], b[2]))
+    for k in range(3, len(a), 3):
+        acc = acc + vec.dot((a[k], a[k + 1], a[k + 2]), (b[k], b[k + 1], b[k + 2]))
+    return acc
 
 
 class _Pass:
@@ -155,10 +204,28 @@ class _Pass:
             sym = vec.sym_m(tuple(tuple(  # type: ignore[arg-type]
                 wt[r][c] + wt[c][r] - (vl[r] * bd.h[c] + bd.h[r] * vl[c])
                 + (2.0 * vc if r == c else 0.0) for c in range(3)) for r in range(3)))
+            self._hint_link(b, bd, h, f, sym)
             self.body.append(bd)
             self.sym.append(sym)
             self.mom.append(h)
             self.force.append(f)
+
+    def _hint_link(self, b: int, bd: Body, h: Motion, f: Motion, sym: M3) -> None:
+        """Names of link b's values that later sections read (base coordinates)."""
+        g, link = self.g, self.sm.link_name(b)
+        if b > 0:
+            hint_motion(g, "S", link, self.s[b])
+            hint_motion(g, "Psid", link, self.pd[b])
+            hint_motion(g, "Psidd", link, self.pdd[b])
+            for r in range(3):
+                hint_vector(g, f"R_{link}_{'xyz'[r]}", self.rot[b][r])
+            hint_vector(g, f"r_{link}", self.pos[b])
+        hint_motion(g, "V", link, self.v[b])
+        hint_motion(g, "A", link, self.a[b])
+        hint_body(g, f"Ib_{link}", bd)
+        hint_motion(g, "H", link, h, "nf")
+        hint_motion(g, "F", link, f, "nf")
+        hint_sym(g, f"B_{link}", sym)
 
     def _wrench(self, b: int) -> Motion:
         """The external wrench on link b in base coordinates, about the base origin."""
@@ -178,18 +245,27 @@ class _Pass:
                 self.sym[p] = vec.sym_m(vec.madd(self.sym[p], self.sym[b]))
                 self.mom[p] = add(self.mom[p], self.mom[b])
                 self.force[p] = add(self.force[p], self.force[b])
+                parent = self.sm.link_name(p)
+                hint_body(self.g, f"IC_{parent}", self.body[p])
+                hint_sym(self.g, f"BC_{parent}", self.sym[p])
+                hint_motion(self.g, "HC", parent, self.mom[p], "nf")
+                hint_motion(self.g, "FC", parent, self.force[p], "nf")
 
     def bc(self, b: int, m: Motion) -> Motion:
         """BC_b m: [[sym - [h_ang]x, 0], [-2 [h_lin]x, 0]] m (m's angular part only)."""
-        hn, hf = self.mom[b]
+        hn = self.mom[b][0]
         ang = vec.sub(vec.mv(self.sym[b], m[0]), vec.cross(hn, m[0]))
-        return ang, vec.scale(-2.0, vec.cross(hf, m[0]))
+        return ang, vec.cross(m[0], self.hf2(b))
 
     def bct(self, b: int, s: Motion) -> V3:
         """BC_b^T s: its angular part (the linear one is zero)."""
-        hn, hf = self.mom[b]
+        hn = self.mom[b][0]
         return vec.add(vec.add(vec.mv(self.sym[b], s[0]), vec.cross(hn, s[0])),
-                       vec.scale(2.0, vec.cross(hf, s[1])))
+                       vec.cross(self.hf2(b), s[1]))
+
+    def hf2(self, b: int) -> V3:
+        """2 h_lin of b's subtree (made once: the graph shares it)."""
+        return vec.scale(2.0, self.mom[b][1])
 
     def operands(self, b: int, ops: PairOperands) -> None:
         """Joint b - 1's vectors of the pair terms."""
@@ -205,17 +281,23 @@ class _Pass:
             ops.w.append(self.bct(b, s))
             ops.x.append(add(add(ic.apply(*self.pdd[b]), self.bc(b, pd)), sf))
             ops.y.append(add(ic.apply(*pd2), self.bc(b, s)))
+            link = self.sm.link_name(b)
+            hint_motion(self.g, "Psid2", link, pd2)
+            hint_motion(self.g, "u", link, ops.u[-1], "nf")
+            hint_vector(self.g, f"wS_{link}", ops.w[-1])
+            hint_motion(self.g, "X", link, ops.x[-1], "nf")
+            hint_motion(self.g, "Y", link, ops.y[-1], "nf")
 
 
-def _motion(x: list[Num]) -> Motion:
+def _motion(x: Sequence[Num]) -> Motion:
     return (x[0], x[1], x[2]), (x[3], x[4], x[5])
 
 
-def id_derivatives(sm: SymModel, st: State) -> IdDerivatives:
+def id_derivatives(sm: SymModel, st: State, loops: bool = False) -> IdDerivatives:
     """dtau_dq, dtau_dqd, M and dtau_dgravity (IdDerivatives) traced into sm's graph at
     st's q, qd, qdd (any of them IR nodes: forward dynamics passes its qdd), gravity,
     base velocity and acceleration (both given: a floating base; neither: a fixed one)
-    and f_ext (st.fext, or none)."""
+    and f_ext (st.fext, or none); `loops`: the pair terms traced for loops (`looped`)."""
     n, nb = sm.n, 6 if st.base_v is not None else 0
     ps = _Pass(sm, st)
     for b in range(n + 1):
@@ -225,7 +307,8 @@ def id_derivatives(sm: SymModel, st: State) -> IdDerivatives:
     for b in range(1, n + 1):
         ps.operands(b, ops)
     d = IdDerivatives(n, nb, [0.0] * ((nb + n) * n), [0.0] * (nb + n) ** 2,
-                      [0.0] * (nb + n) ** 2, [0.0] * ((nb + n) * 3), [], ops)
+                      [0.0] * (nb + n) ** 2, [0.0] * ((nb + n) * 3), [], ops,
+                      {k: [] for k in LOOP_KINDS} if loops else None)
     for i in range(n):
         _pair_terms(sm, d, i)
     if nb:
@@ -236,20 +319,30 @@ def id_derivatives(sm: SymModel, st: State) -> IdDerivatives:
 
 def _pair_terms(sm: SymModel, d: IdDerivatives, i: int) -> None:
     """Joint i's row and column entries with each joint j from i up to the root."""
-    g, ops, nb, n = sm.graph, d.operands, d.nb, d.n
+    g, nb, n = sm.graph, d.nb, d.n
     nv = nb + n
-    u, w = ops.u[i], ops.w[i]
+    sizes = {"dtau_dq": n, "dtau_dqd": nv, "M": nv}
+    targets = {"dtau_dq": d.dtau_dq, "dtau_dqd": d.dtau_dqd, "M": d.M}
+    offsets = {"dtau_dq": 0, "dtau_dqd": nb, "M": nb}
     j = i
     with g.section(sm.link_name(i + 1), "derivatives: pair terms"):
         while j >= 0:
             d.pairs.append((i, j))
-            r, c = nb + i, nb + j
-            d.dtau_dq[r * n + j] = dot6(u, ops.pdd[j]) + vec.dot(w, ops.pd[j][0])
-            d.dtau_dqd[r * nv + c] = dot6(u, ops.pd2[j]) + vec.dot(w, ops.s[j][0])
-            d.M[r * nv + c] = d.M[c * nv + r] = dot6(u, ops.s[j])
-            if j != i:
-                d.dtau_dq[c * n + i] = dot6(ops.s[j], ops.x[i])
-                d.dtau_dqd[c * nv + r] = dot6(ops.s[j], ops.y[i])
+            for kind, (out, row_i, left, right) in LOOP_KINDS.items():
+                if not row_i and j == i:
+                    continue
+                lv, rv = left(d.operands, j), right(d.operands, i)
+                entries = None if d.looped is None else d.looped[kind]
+                looped = entries is not None and loop_safe(lv, rv)
+                if entries is not None and looped:
+                    entries.append((i, j))
+                with g.exact() if looped else nullcontext():
+                    x = _dot(rv, lv)
+                r, c = (i, j) if row_i else (j, i)
+                r, c = nb + r, offsets[out] + c
+                targets[out][r * sizes[out] + c] = x
+                if out == "M":
+                    targets[out][c * nv + r] = x
             j = sm.joints[j].parent - 1
 
 
@@ -271,11 +364,10 @@ def _base_terms(ps: _Pass, d: IdDerivatives) -> None:
                 d.dtau_dqd[(6 + i) * nv + m] = row[m]
         mb = ps.body[0].matrix()
         for c in range(6):
-            e = [0.0] * 6
-            e[c] = 1.0
-            col = add(ps.bc(0, _motion(e)), ps.body[0].apply(*crm(v0, _motion(e))))
-            for r, x in enumerate((*col[0], *col[1])):
-                d.dtau_dqd[r * nv + c] = x
+            e = _motion([1.0 if k == c else 0.0 for k in range(6)])
+            col = add(ps.bc(0, e), ps.body[0].apply(*crm(v0, e)))
+            for r, v in enumerate((*col[0], *col[1])):
+                d.dtau_dqd[r * nv + c] = v
             for r in range(6):
                 d.M[r * nv + c] = mb[r][c]
 

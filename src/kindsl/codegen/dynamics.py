@@ -70,7 +70,7 @@ def _hint_u(g: Graph, link: str, w: V3, u: M3) -> None:
             g.hint(u[r][c], f"U_{link}_{'xyz'[r]}{'xyz'[c]}")
 
 
-def _hint_body(g: Graph, prefix: str, bd: Body) -> None:
+def hint_body(g: Graph, prefix: str, bd: Body) -> None:
     """Hint an inertia's mass prefix_m, first moment prefix_h_x and tensor prefix_xy."""
     g.hint(bd.mass, f"{prefix}_m")
     hint_vector(g, f"{prefix}_h", bd.h)
@@ -266,8 +266,8 @@ def composite_bodies(sm: SymModel, kin: Kin) -> list[Body]:
         with g.section(sm.link_name(b), "composite inertia"):
             moved = kin.body_to_parent(i, ic[b])
             ic[p] = ic[p] + moved
-            _hint_body(g, f"Ic_{sm.link_name(p)}", ic[p])
-            _hint_body(g, f"Icp_{sm.link_name(b)}", moved)  # its part, where not the whole
+            hint_body(g, f"Ic_{sm.link_name(p)}", ic[p])
+            hint_body(g, f"Icp_{sm.link_name(b)}", moved)  # its part, where not the whole
     return ic
 
 
@@ -347,7 +347,7 @@ class DotRows:
     entries: list[tuple[int, int]]
 
 
-def _loop_safe(s: list[Num], f: list[Num]) -> bool:
+def loop_safe(s: list[Num], f: list[Num]) -> bool:
     """Whether a loop's ((s0 f0 + s1 f1) + s2 f2) + (...) gives the bits of the traced dot
     product: constants only 0 or +-1 (dropped or folded exactly), no constant product
     (which the graph would fold into other constants)."""
@@ -403,7 +403,7 @@ def joint_space_inertia_base(sm: SymModel, q: list[Num], floating: bool,
             j = jd.parent - 1
             while j >= 0:
                 sa, sl = axis[j + 1]
-                looped = rows is not None and _loop_safe([*sa, *sl], [*nw, *fw])
+                looped = rows is not None and loop_safe([*sa, *sl], [*nw, *fw])
                 if rows is not None and looped:
                     rows.entries.append((i, j))
                 # a looped entry is traced as the loop sums it, for the same bits

@@ -8,7 +8,7 @@ from typing import Any
 
 from kindsl.codegen.aba import forward_dynamics_aba
 from kindsl.codegen.coupling import Direct, Out, Space
-from kindsl.codegen.derivatives import id_derivatives
+from kindsl.codegen.derivatives import LOOP_KINDS, IdDerivatives, id_derivatives
 from kindsl.codegen.dynamics import (
     DotRows,
     State,
@@ -341,7 +341,7 @@ class _Builder:
                                [Out(Output("M", nv, nv, tuple(out), "M(q), row-major"),
                                     COORD, COORD)])
             if rows is not None and len(rows.entries) >= LOOP_MIN_ENTRIES:
-                fn.loop = DotLoop(
+                fn.loops = (DotLoop(
                     "M", nv - self.n, tuple(rows.entries),
                     Output("dot_axes", self.n, 6, tuple(x for r in rows.axes for x in r),
                            "each joint's motion axis, base coordinates"),
@@ -351,7 +351,7 @@ class _Builder:
                     Output("dot_forces", 6, self.n,
                            tuple(r[k] for k in range(6) for r in rows.forces),
                            "each column's composite force, base coordinates, one row per "
-                           "component"))
+                           "component")),)
             return fn
         c = self.coupling
         lm = ltl(c.reduce_matrix(g, m), g)
@@ -415,7 +415,10 @@ class _Builder:
         fl = self.floating
         args, st = self.state(g, ["q", "qd", "qdd", *(["base_v", "base_a"] if fl else []),
                                   "gravity", *_fx(fext)])
-        d = id_derivatives(sm, st)
+        # a loop over the pairs where there are many; not over a coupling's reduced outputs
+        loops = self.coupling.keeps_tree and \
+            self._ancestor_pairs() + self.n >= LOOP_MIN_ENTRIES
+        d = id_derivatives(sm, st, loops)
         nv, n = self.nv, self.n
         rows = ("rows [base wrench [torque; force] (6); joint forces]" if fl
                 else "rows the joint forces")
@@ -434,7 +437,7 @@ class _Builder:
                                    f"d tau / d gravity (kg m or kg): {rows}, columns x, y, "
                                    "z of gravity in base coordinates; -M[:, 3:6], row-major"),
                             COORD, general=True))
-        return self.function(
+        fn = self.function(
             "inverse_dynamics_derivatives" + _sx(fext), "Partial derivatives of inverse dynamics",
             "The Jacobians of inverse_dynamics" + (" with f_ext (held fixed in link "
                                                    "coordinates)" if fext else "")
@@ -444,6 +447,9 @@ class _Builder:
                                "pose is not in q (a free-flyer's orientation columns are "
                                "dtau_dgravity @ skew(g))." if fl else ""),
             g, args, outs)
+        if d.looped is not None:
+            fn.loops = _derivative_loops(d)
+        return fn
 
     def fk(self) -> Function:
         g, sm = self.start(shifted=False)
@@ -479,6 +485,46 @@ class _Builder:
                                            "geometric Jacobian"), cols=JOINT)])
         fn.request = (rq.kind, rq.a, rq.b)
         return fn
+
+
+# the derivatives' loop operands: (array, what it holds), by LOOP_KINDS' operand
+_OPERANDS = {"dq": (("dot_pdd", "each joint's [Psi_dd; Psi_d angular]"),
+                    ("dot_uw", "each joint's [IC S; BC^T S angular], one row per component")),
+             "dqd": (("dot_pd2", "each joint's [2 Psi_d; S angular]"),
+                     ("dot_uw", "")),
+             "M": (("dot_axes", "each joint's motion axis S"), ("dot_uw", "")),
+             "dq_up": (("dot_axes", ""), ("dot_x", "each joint's X, one row per component")),
+             "dqd_up": (("dot_axes", ""), ("dot_y", "each joint's Y, one row per component"))}
+_TITLES = {"dq": "dtau_dq's entries of joint a's row, each joint b above or at a",
+           "dqd": "dtau_dqd's entries of joint a's row, each joint b above or at a",
+           "M": "M's entries of joint a's row, each joint b above or at a",
+           "dq_up": "dtau_dq's entries of joint a's column, each joint b above a",
+           "dqd_up": "dtau_dqd's entries of joint a's column, each joint b above a"}
+
+
+def _derivative_loops(d: IdDerivatives) -> tuple[DotLoop, ...]:
+    """The derivatives' pair terms as DotLoops (each kind with its loop-safe pairs): the
+    ancestor's operands n x w, row by row; the descendant's w x n, component by
+    component (consecutive columns: the compiler vectorises the loop)."""
+    assert d.looped is not None
+    arrays: dict[str, Output] = {}
+    out = []
+    for kind, (name, row_i, left, right) in LOOP_KINDS.items():
+        if not d.looped[kind]:
+            continue
+        (ln, ldoc), (rn, rdoc) = _OPERANDS[kind]
+        lv = [left(d.operands, j) for j in range(d.n)]
+        rv = [right(d.operands, i) for i in range(d.n)]
+        if ln not in arrays:
+            arrays[ln] = Output(ln, d.n, len(lv[0]), tuple(x for r in lv for x in r), ldoc)
+        if rn not in arrays:
+            arrays[rn] = Output(rn, len(rv[0]), d.n, tuple(r[k] for k in range(len(rv[0]))
+                                                           for r in rv), rdoc)
+        col = 0 if name == "dtau_dq" else d.nb
+        out.append(DotLoop(name, d.nb, tuple(d.looped[kind]), arrays[ln], arrays[rn],
+                           symmetric=name == "M", transposed=not row_i, col_offset=col,
+                           title=_TITLES[kind]))
+    return tuple(out)
 
 
 def _fx(fext: bool) -> list[str]:

@@ -46,20 +46,31 @@ class Output:
 
 @dataclass(frozen=True)
 class DotLoop:
-    """Entries of a symmetric output that C and C++ compute in a loop instead of as
-    straight-line code (which, past the instruction caches, runs at half speed):
-    out[a][b] = out[b][a] = left[b] . right[:, a] (6-vectors: a row of one scratch
-    array, n x 6, a column of the other, 6 x n) for each (a, b) in `entries`, a and b
-    counted from `offset` in out's rows.
+    """Entries of an output that C and C++ compute in a loop instead of as straight-line
+    code (which, past the instruction caches, runs at half speed): for each (a, b) in
+    `entries`, left[b] . right[:, a] (w-vectors, w = left.cols: a row of one scratch
+    array, n x w, the first w rows of a column of the other), stored as out[a][b]
+    (`transposed`: out[b][a]) and, `symmetric`, out[b][a] too; a counted from `offset`
+    in out's rows, b from `col_offset` (default: `offset`) in its columns (the other way
+    round when transposed).
     The output keeps those entries' straight-line values, for the backends without
-    loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5),
-    so both give the same bits."""
+    loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5) (and
+    + ((6 + 7) + 8) for w = 9), so both give the same bits."""
 
     output: str
     offset: int
     entries: tuple[tuple[int, int], ...]  # (column a, row b), b an ancestor joint of a
-    left: Output  # n x 6: row b is joint b's motion axis S
-    right: Output  # 6 x n: column a is column a's force F
+    left: Output  # n x w: row b is joint b's motion axis S (M's)
+    right: Output  # >= w x n: column a is column a's force F (M's)
+    symmetric: bool = True
+    transposed: bool = False
+    col_offset: int | None = None
+    title: str = "M's entries S_b . F_a for each joint b above joint a, in a loop"
+
+    def cell(self, a: int, b: int) -> tuple[int, int]:
+        """The (row, column) of out that entry (a, b) stores (its mirror: reversed)."""
+        co = self.offset if self.col_offset is None else self.col_offset
+        return (b + self.offset, a + co) if self.transposed else (a + self.offset, b + co)
 
 
 @dataclass
@@ -73,7 +84,7 @@ class Function:
     outputs: list[Output]
     graph: Graph
     counts: dict[str, int] = field(default_factory=dict)
-    loop: DotLoop | None = None
+    loops: tuple[DotLoop, ...] = ()
     # (1-based row of M, value) of each pivot its factorisation divides by, in the order
     # computed: the function returns the row of the first that is not > 0 (0: none)
     pivots: tuple[tuple[int, Num], ...] = ()
@@ -87,19 +98,25 @@ class Function:
         return [v for o in self.outputs for v in o.values if v is not None]
 
     def looped(self) -> Function:
-        """The function to schedule when its DotLoop runs as a loop: the loop's entries
-        left out (None), its two scratch arrays computed and stored instead."""
-        lp = self.loop
-        if lp is None:
+        """The function to schedule when its DotLoops run as loops: the loops' entries
+        left out (None), their scratch arrays (each once) computed and stored instead."""
+        if not self.loops:
             return self
-        out = self.output(lp.output)
-        vals: list[Num | None] = list(out.values)
-        for a, b in lp.entries:
-            vals[(a + lp.offset) * out.cols + b + lp.offset] = None
-            vals[(b + lp.offset) * out.cols + a + lp.offset] = None
-        outputs = [replace(o, values=tuple(vals)) if o is out else o  # type: ignore[arg-type]
-                   for o in self.outputs]
-        return replace(self, outputs=[*outputs, lp.left, lp.right], loop=None)
+        vals: dict[str, list[Num | None]] = {}
+        scratch: dict[str, Output] = {}
+        for lp in self.loops:
+            out = self.output(lp.output)
+            v = vals.setdefault(out.name, list(out.values))
+            for a, b in lp.entries:
+                r, c = lp.cell(a, b)
+                v[r * out.cols + c] = None
+                if lp.symmetric:
+                    v[c * out.cols + r] = None
+            for o in (lp.left, lp.right):
+                scratch.setdefault(o.name, o)
+        outputs = [replace(o, values=tuple(vals[o.name]))  # type: ignore[arg-type]
+                   if o.name in vals else o for o in self.outputs]
+        return replace(self, outputs=[*outputs, *scratch.values()], loops=())
 
     def with_pivots(self) -> Function:
         """The function to schedule when the code checks its pivots: an output `pivot`
