@@ -1628,652 +1628,668 @@ void fancy_inverse_dynamics_derivatives(
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- base-frame pose, link link2 */
-    const fancy_real bfp_link2_t1 = p->ll * c_jA - q[1] * s_jA;
-    const fancy_real bfp_link2_t2 = p->ll * s_jA + q[1] * c_jA;
+    const fancy_real r_link2_x = p->ll * c_jA - q[1] * s_jA;
+    const fancy_real r_link2_y = p->ll * s_jA + q[1] * c_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- base-frame pose, link link3 */
-    const fancy_real bfp_link3_t3 = c_jA * c_jC;
-    const fancy_real bfp_link3_t4 = c_jA * s_jC;
-    const fancy_real bfp_link3_t5 = s_jA * c_jC;
-    const fancy_real bfp_link3_t6 = s_jA * s_jC;
-    const fancy_real bfp_link3_t7 = s_jA - bfp_link2_t1;
-    const fancy_real bfp_link3_t8 = c_jA + bfp_link2_t2;
-    const fancy_real bfp_link3_t9 = c_jA * bfp_link3_t7 - s_jA * bfp_link3_t8;
+    const fancy_real R_link3_x_x = c_jA * c_jC;
+    const fancy_real R_link3_x_y_neg = c_jA * s_jC;
+    const fancy_real R_link3_y_x = s_jA * c_jC;
+    const fancy_real R_link3_y_y_neg = s_jA * s_jC;
+    const fancy_real r_link3_x_neg = s_jA - r_link2_x;
+    const fancy_real r_link3_y = c_jA + r_link2_y;
+    const fancy_real Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
     /* -- base-frame pose, link link4 */
-    const fancy_real bfp_link4_t10 = s_jC - q[3] * c_jC;
-    const fancy_real bfp_link4_t11 = bfp_link3_t7 - (bfp_link3_t3 + q[3] * bfp_link3_t4);
-    const fancy_real bfp_link4_t12 = bfp_link3_t8 + (bfp_link3_t5 + q[3] * bfp_link3_t6);
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q[3] * R_link3_x_y_neg);
+    const fancy_real r_link4_y = r_link3_y + (R_link3_y_x + q[3] * R_link3_y_y_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- base-frame pose, link link5 */
-    const fancy_real bfp_link5_t13 = bfp_link3_t3 * c_jE - s_jA * s_jE;
-    const fancy_real bfp_link5_t14 = bfp_link3_t5 * c_jE + c_jA * s_jE;
-    const fancy_real bfp_link5_t15 = s_jC * c_jE;
-    const fancy_real bfp_link5_t16 = bfp_link3_t4 - bfp_link4_t11;
-    const fancy_real bfp_link5_t17 = bfp_link3_t6 + bfp_link4_t12;
-    const fancy_real bfp_link5_t18 = c_jC - bfp_link4_t10;
-    const fancy_real bfp_link5_t19 = c_jC * bfp_link5_t17 - bfp_link3_t6 * bfp_link5_t18;
-    const fancy_real bfp_link5_t20 = bfp_link3_t4 * bfp_link5_t18 - c_jC * bfp_link5_t16;
-    const fancy_real bfp_link5_t21 = bfp_link3_t6 * bfp_link5_t16 - bfp_link3_t4 * bfp_link5_t17;
+    const fancy_real R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const fancy_real R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const fancy_real R_link5_z_x_neg = s_jC * c_jE;
+    const fancy_real r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const fancy_real r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const fancy_real r_link5_z = c_jC - r_link4_z_neg;
+    const fancy_real Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const fancy_real Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const fancy_real Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
     /* -- derivatives: forward pass, link link1 */
     const fancy_real dfp_link1_t22 = c_jA * c_jA;
     const fancy_real dfp_link1_t23 = s_jA * s_jA;
     /* -- derivatives: forward pass, link link2 */
-    const fancy_real dfp_link2_t24 = qd[0] * c_jA;
-    const fancy_real dfp_link2_t25 = qd[0] * s_jA;
-    const fancy_real dfp_link2_t26 = qdd[0] * c_jA - qd[0] * dfp_link2_t25;
-    const fancy_real dfp_link2_t27 = qdd[0] * s_jA + qd[0] * dfp_link2_t24;
-    const fancy_real dfp_link2_t28 = qd[1] * s_jA;
-    const fancy_real dfp_link2_t29 = qd[1] * c_jA;
-    const fancy_real dfp_link2_t30 = gravity[0] + qdd[1] * s_jA + qd[1] * dfp_link2_t24;
-    const fancy_real dfp_link2_t31 = gravity[1] - qdd[1] * c_jA + qd[1] * dfp_link2_t25;
-    const fancy_real dfp_link2_t32 = 1.5 * s_jA - 2.0 * bfp_link2_t1;
-    const fancy_real dfp_link2_t33 = 1.5 * c_jA + 2.0 * bfp_link2_t2;
-    const fancy_real dfp_link2_t34 = 2.0 * dfp_link2_t28 + qd[0] * dfp_link2_t33;
-    const fancy_real dfp_link2_t35 = 2.0 * dfp_link2_t29 - qd[0] * dfp_link2_t32;
+    const fancy_real Psidv_link2_x_neg = qd[0] * c_jA;
+    const fancy_real Psidv_link2_y_neg = qd[0] * s_jA;
+    const fancy_real Psiddv_link2_x_neg = qdd[0] * c_jA - qd[0] * Psidv_link2_y_neg;
+    const fancy_real Psiddv_link2_y_neg = qdd[0] * s_jA + qd[0] * Psidv_link2_x_neg;
+    const fancy_real Vv_link2_x_neg = qd[1] * s_jA;
+    const fancy_real Vv_link2_y = qd[1] * c_jA;
+    const fancy_real Av_link2_x_neg = gravity[0] + qdd[1] * s_jA + qd[1] * Psidv_link2_x_neg;
+    const fancy_real Av_link2_y_neg = gravity[1] - qdd[1] * c_jA + qd[1] * Psidv_link2_y_neg;
+    const fancy_real Ib_link2_h_x_neg = 1.5 * s_jA - 2.0 * r_link2_x;
+    const fancy_real Ib_link2_h_y = 1.5 * c_jA + 2.0 * r_link2_y;
+    const fancy_real Hf_link2_x_neg = 2.0 * Vv_link2_x_neg + qd[0] * Ib_link2_h_y;
+    const fancy_real Hf_link2_y = 2.0 * Vv_link2_y - qd[0] * Ib_link2_h_x_neg;
     /* -- derivatives: forward pass, link link3 */
-    const fancy_real dfp_link3_t36 = c_jA * dfp_link2_t28 - s_jA * dfp_link2_t29;
-    const fancy_real dfp_link3_t37 = gravity[2] * c_jA;
-    const fancy_real dfp_link3_t38 = gravity[2] * s_jA;
-    const fancy_real dfp_link3_t39 = c_jA * dfp_link2_t30 + s_jA * dfp_link2_t31
-        - (dfp_link2_t25 * dfp_link2_t28 + dfp_link2_t24 * dfp_link2_t29);
-    const fancy_real dfp_link3_t40 = qd[2] * s_jA;
-    const fancy_real dfp_link3_t41 = qd[2] * c_jA;
-    const fancy_real dfp_link3_t42 = qd[2] * bfp_link3_t9;
-    const fancy_real dfp_link3_t43 = qdd[2] * s_jA + qd[2] * dfp_link2_t24;
-    const fancy_real dfp_link3_t44 = qdd[2] * c_jA - qd[2] * dfp_link2_t25;
-    const fancy_real dfp_link3_t45 = gravity[2] + qdd[2] * bfp_link3_t9 + qd[2] * dfp_link3_t36;
-    const fancy_real t46 = bfp_link3_t3 * bfp_link3_t7;
+    const fancy_real Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const fancy_real Psiddv_link3_x = gravity[2] * c_jA;
+    const fancy_real Psiddv_link3_y = gravity[2] * s_jA;
+    const fancy_real Psiddv_link3_z_neg = c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg
+        - (Psidv_link2_y_neg * Vv_link2_x_neg + Psidv_link2_x_neg * Vv_link2_y);
+    const fancy_real Vw_link3_x_neg = qd[2] * s_jA;
+    const fancy_real Vw_link3_y = qd[2] * c_jA;
+    const fancy_real Vv_link3_z_neg = qd[2] * Sv_link3_z_neg;
+    const fancy_real Aw_link3_x_neg = qdd[2] * s_jA + qd[2] * Psidv_link2_x_neg;
+    const fancy_real Aw_link3_y = qdd[2] * c_jA - qd[2] * Psidv_link2_y_neg;
+    const fancy_real Av_link3_z_neg = gravity[2] + qdd[2] * Sv_link3_z_neg
+        + qd[2] * Psidv_link3_z_neg;
+    const fancy_real t46 = R_link3_x_x * r_link3_x_neg;
     const fancy_real t47 = 0.5 * t46;
-    const fancy_real t48 = bfp_link3_t5 * bfp_link3_t8;
+    const fancy_real t48 = R_link3_y_x * r_link3_y;
     const fancy_real t49 = 0.5 * t48;
     const fancy_real t50 = t46 - t48;
-    const fancy_real dfp_link3_t51 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t3)
+    const fancy_real Ib_link3_xx = k_I_link3_xx_etc * (R_link3_x_x * R_link3_x_x)
         + k_I_link3_zz_etc * dfp_link1_t23 + (t47 + (t47 - t50));
-    const fancy_real dfp_link3_t52 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t5)
+    const fancy_real Ib_link3_xy = k_I_link3_xx_etc * (R_link3_x_x * R_link3_y_x)
         - k_I_link3_zz_etc * (c_jA * s_jA)
-        + 0.5 * (bfp_link3_t5 * bfp_link3_t7 - bfp_link3_t3 * bfp_link3_t8);
-    const fancy_real dfp_link3_t53 = k_I_link3_xx_etc * (s_jC * bfp_link3_t3)
-        + 0.5 * (s_jC * bfp_link3_t7);
-    const fancy_real dfp_link3_t54 = k_I_link3_xx_etc * (bfp_link3_t5 * bfp_link3_t5)
+        + 0.5 * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const fancy_real Ib_link3_xz_neg = k_I_link3_xx_etc * (s_jC * R_link3_x_x)
+        + 0.5 * (s_jC * r_link3_x_neg);
+    const fancy_real Ib_link3_yy = k_I_link3_xx_etc * (R_link3_y_x * R_link3_y_x)
         + k_I_link3_zz_etc * dfp_link1_t22 - (t49 + (t49 + t50));
-    const fancy_real dfp_link3_t55 = k_I_link3_xx_etc * (s_jC * bfp_link3_t5)
-        - 0.5 * (s_jC * bfp_link3_t8);
-    const fancy_real dfp_link3_t56 = k_I_link3_xx_etc * (s_jC * s_jC) - t50;
-    const fancy_real dfp_link3_t57 = dfp_link3_t41 * dfp_link3_t52;
-    const fancy_real dfp_link3_t58 = qd[0] * dfp_link3_t53;
-    const fancy_real dfp_link3_t59 = dfp_link3_t40 * dfp_link3_t52;
-    const fancy_real dfp_link3_t60 = qd[0] * dfp_link3_t55;
-    const fancy_real dfp_link3_t61 = dfp_link3_t40 * dfp_link3_t53;
-    const fancy_real dfp_link3_t62 = dfp_link3_t41 * dfp_link3_t55;
-    const fancy_real dfp_link3_t63 = bfp_link3_t5 * dfp_link3_t42;
-    const fancy_real dfp_link3_t64 = s_jC * dfp_link2_t29;
-    const fancy_real dfp_link3_t65 = s_jC * dfp_link2_t28;
-    const fancy_real dfp_link3_t66 = bfp_link3_t3 * dfp_link3_t42;
-    const fancy_real dfp_link3_t67 = bfp_link3_t3 * dfp_link2_t29;
-    const fancy_real dfp_link3_t68 = bfp_link3_t5 * dfp_link2_t28;
-    const fancy_real dfp_link3_t69 = dfp_link3_t40 * dfp_link3_t51 - dfp_link3_t57 + dfp_link3_t58
+    const fancy_real Ib_link3_yz_neg = k_I_link3_xx_etc * (s_jC * R_link3_y_x)
+        - 0.5 * (s_jC * r_link3_y);
+    const fancy_real Ib_link3_zz = k_I_link3_xx_etc * (s_jC * s_jC) - t50;
+    const fancy_real dfp_link3_t57 = Vw_link3_y * Ib_link3_xy;
+    const fancy_real dfp_link3_t58 = qd[0] * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t59 = Vw_link3_x_neg * Ib_link3_xy;
+    const fancy_real dfp_link3_t60 = qd[0] * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t61 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t62 = Vw_link3_y * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t63 = R_link3_y_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t64 = s_jC * Vv_link2_y;
+    const fancy_real dfp_link3_t65 = s_jC * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t66 = R_link3_x_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t67 = R_link3_x_x * Vv_link2_y;
+    const fancy_real dfp_link3_t68 = R_link3_y_x * Vv_link2_x_neg;
+    const fancy_real Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t57 + dfp_link3_t58
         + 0.5 * (dfp_link3_t63 - dfp_link3_t64);
-    const fancy_real dfp_link3_t70 = dfp_link3_t59 - dfp_link3_t41 * dfp_link3_t54 + dfp_link3_t60
+    const fancy_real Hn_link3_y_neg = dfp_link3_t59 - Vw_link3_y * Ib_link3_yy + dfp_link3_t60
         - 0.5 * (dfp_link3_t65 + dfp_link3_t66);
-    const fancy_real dfp_link3_t71 = dfp_link3_t61 - dfp_link3_t62 + qd[0] * dfp_link3_t56
+    const fancy_real Hn_link3_z = dfp_link3_t61 - dfp_link3_t62 + qd[0] * Ib_link3_zz
         + 0.5 * (dfp_link3_t67 + dfp_link3_t68);
-    const fancy_real dfp_link3_t72 = qd[0] * bfp_link3_t5 + s_jC * dfp_link3_t41;
-    const fancy_real dfp_link3_t73 = s_jC * dfp_link3_t40 - qd[0] * bfp_link3_t3;
-    const fancy_real dfp_link3_t74 = bfp_link3_t3 * dfp_link3_t41 + bfp_link3_t5 * dfp_link3_t40;
-    const fancy_real t75 = qd[0] * dfp_link3_t52;
-    const fancy_real t76 = dfp_link3_t41 * dfp_link3_t53;
+    const fancy_real dfp_link3_t72 = qd[0] * R_link3_y_x + s_jC * Vw_link3_y;
+    const fancy_real dfp_link3_t73 = s_jC * Vw_link3_x_neg - qd[0] * R_link3_x_x;
+    const fancy_real dfp_link3_t74 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
+    const fancy_real t75 = qd[0] * Ib_link3_xy;
+    const fancy_real t76 = Vw_link3_y * Ib_link3_xz_neg;
     const fancy_real dfp_link3_t77 = t75 + t76;
-    const fancy_real t78 = dfp_link3_t40 * dfp_link3_t55;
+    const fancy_real t78 = Vw_link3_x_neg * Ib_link3_yz_neg;
     const fancy_real dfp_link3_t79 = t75 - t78;
     const fancy_real dfp_link3_t80 = t76 + t78;
-    const fancy_real dfp_link3_t81 = bfp_link3_t3 * dfp_link2_t28;
-    const fancy_real dfp_link3_t82 = bfp_link3_t5 * dfp_link2_t29;
-    const fancy_real dfp_link3_t83 = s_jC * dfp_link3_t42;
+    const fancy_real dfp_link3_t81 = R_link3_x_x * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t82 = R_link3_y_x * Vv_link2_y;
+    const fancy_real dfp_link3_t83 = s_jC * Vv_link3_z_neg;
     const fancy_real dfp_link3_t84 = dfp_link3_t81 - dfp_link3_t82 - dfp_link3_t83;
     /* -- derivatives: forward pass, link link4 */
-    const fancy_real dfp_link4_t85 = c_jC * dfp_link3_t41 - qd[0] * bfp_link3_t6;
-    const fancy_real dfp_link4_t86 = qd[0] * bfp_link3_t4 + c_jC * dfp_link3_t40;
-    const fancy_real dfp_link4_t87 = bfp_link3_t6 * dfp_link3_t40 + bfp_link3_t4 * dfp_link3_t41;
-    const fancy_real dfp_link4_t88 = c_jC * dfp_link3_t44 - qdd[0] * bfp_link3_t6
-        - (dfp_link3_t41 * dfp_link4_t87 + qd[0] * dfp_link4_t86);
-    const fancy_real dfp_link4_t89 = qdd[0] * bfp_link3_t4 + c_jC * dfp_link3_t43
-        + (qd[0] * dfp_link4_t85 - dfp_link3_t40 * dfp_link4_t87);
-    const fancy_real dfp_link4_t90 = bfp_link3_t6 * dfp_link3_t43 + bfp_link3_t4 * dfp_link3_t44
-        + (dfp_link3_t40 * dfp_link4_t86 + dfp_link3_t41 * dfp_link4_t85);
-    const fancy_real dfp_link4_t91 = dfp_link2_t28 - qd[3] * bfp_link3_t4;
-    const fancy_real dfp_link4_t92 = dfp_link2_t29 + qd[3] * bfp_link3_t6;
-    const fancy_real dfp_link4_t93 = dfp_link3_t42 - qd[3] * c_jC;
-    const fancy_real dfp_link4_t94 = dfp_link2_t30 - qdd[3] * bfp_link3_t4 - qd[3] * dfp_link4_t85;
-    const fancy_real dfp_link4_t95 = dfp_link2_t31 - qdd[3] * bfp_link3_t6 - qd[3] * dfp_link4_t86;
-    const fancy_real dfp_link4_t96 = dfp_link3_t45 - qdd[3] * c_jC + qd[3] * dfp_link4_t87;
-    const fancy_real t97 = bfp_link4_t11 * bfp_link4_t11;
-    const fancy_real t98 = bfp_link4_t12 * bfp_link4_t12;
-    const fancy_real t99 = bfp_link4_t10 * bfp_link4_t10;
-    const fancy_real t100 = bfp_link3_t4 * bfp_link4_t11;
+    const fancy_real Psidv_link4_x = c_jC * Vw_link3_y - qd[0] * R_link3_y_y_neg;
+    const fancy_real Psidv_link4_y = qd[0] * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const fancy_real Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const fancy_real Psiddv_link4_x = c_jC * Aw_link3_y - qdd[0] * R_link3_y_y_neg
+        - (Vw_link3_y * Psidv_link4_z_neg + qd[0] * Psidv_link4_y);
+    const fancy_real Psiddv_link4_y = qdd[0] * R_link3_x_y_neg + c_jC * Aw_link3_x_neg
+        + (qd[0] * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg);
+    const fancy_real Psiddv_link4_z_neg = R_link3_y_y_neg * Aw_link3_x_neg
+        + R_link3_x_y_neg * Aw_link3_y
+        + (Vw_link3_x_neg * Psidv_link4_y + Vw_link3_y * Psidv_link4_x);
+    const fancy_real Vv_link4_x_neg = Vv_link2_x_neg - qd[3] * R_link3_x_y_neg;
+    const fancy_real Vv_link4_y = Vv_link2_y + qd[3] * R_link3_y_y_neg;
+    const fancy_real Vv_link4_z_neg = Vv_link3_z_neg - qd[3] * c_jC;
+    const fancy_real Av_link4_x_neg = Av_link2_x_neg - qdd[3] * R_link3_x_y_neg
+        - qd[3] * Psidv_link4_x;
+    const fancy_real Av_link4_y_neg = Av_link2_y_neg - qdd[3] * R_link3_y_y_neg
+        - qd[3] * Psidv_link4_y;
+    const fancy_real Av_link4_z_neg = Av_link3_z_neg - qdd[3] * c_jC + qd[3] * Psidv_link4_z_neg;
+    const fancy_real t97 = r_link4_x_neg * r_link4_x_neg;
+    const fancy_real t98 = r_link4_y * r_link4_y;
+    const fancy_real t99 = r_link4_z_neg * r_link4_z_neg;
+    const fancy_real t100 = R_link3_x_y_neg * r_link4_x_neg;
     const fancy_real t101 = 1.5 * t100;
-    const fancy_real t102 = bfp_link3_t6 * bfp_link4_t12;
+    const fancy_real t102 = R_link3_y_y_neg * r_link4_y;
     const fancy_real t103 = 1.5 * t102;
-    const fancy_real t104 = c_jC * bfp_link4_t10;
+    const fancy_real t104 = c_jC * r_link4_z_neg;
     const fancy_real t105 = 1.5 * t104;
     const fancy_real t106 = 2.0 * (t97 + t98 + t99) - 3.0 * (t100 - t102 + t104);
-    const fancy_real dfp_link4_t107 = t101 + (t101 + (t106 - 2.0 * t97));
-    const fancy_real dfp_link4_t108 = 2.0 * (bfp_link4_t11 * bfp_link4_t12)
-        + 1.5 * (bfp_link3_t6 * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t12);
-    const fancy_real dfp_link4_t109 = 2.0 * (bfp_link4_t10 * bfp_link4_t11)
-        - 1.5 * (c_jC * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t10);
-    const fancy_real dfp_link4_t110 = t103 + (t103 - (t106 - 2.0 * t98));
-    const fancy_real dfp_link4_t111 = 2.0 * (bfp_link4_t10 * bfp_link4_t12)
-        - 1.5 * (c_jC * bfp_link4_t12) + 1.5 * (bfp_link3_t6 * bfp_link4_t10);
-    const fancy_real dfp_link4_t112 = t105 + (t105 + (t106 - 2.0 * t99));
-    const fancy_real dfp_link4_t113 = 1.5 * bfp_link3_t4 - 2.0 * bfp_link4_t11;
-    const fancy_real dfp_link4_t114 = 1.5 * bfp_link3_t6 + 2.0 * bfp_link4_t12;
-    const fancy_real dfp_link4_t115 = 1.5 * c_jC - 2.0 * bfp_link4_t10;
-    const fancy_real dfp_link4_t116 = dfp_link3_t41 * dfp_link4_t108;
-    const fancy_real dfp_link4_t117 = qd[0] * dfp_link4_t109;
-    const fancy_real dfp_link4_t118 = dfp_link3_t40 * dfp_link4_t108;
-    const fancy_real dfp_link4_t119 = qd[0] * dfp_link4_t111;
-    const fancy_real dfp_link4_t120 = dfp_link3_t40 * dfp_link4_t109;
-    const fancy_real dfp_link4_t121 = dfp_link3_t41 * dfp_link4_t111;
-    const fancy_real dfp_link4_t122 = dfp_link4_t93 * dfp_link4_t114;
-    const fancy_real dfp_link4_t123 = dfp_link4_t92 * dfp_link4_t115;
-    const fancy_real dfp_link4_t124 = dfp_link4_t91 * dfp_link4_t115;
-    const fancy_real dfp_link4_t125 = dfp_link4_t93 * dfp_link4_t113;
-    const fancy_real dfp_link4_t126 = dfp_link4_t92 * dfp_link4_t113;
-    const fancy_real dfp_link4_t127 = dfp_link4_t91 * dfp_link4_t114;
-    const fancy_real dfp_link4_t128 = dfp_link3_t40 * dfp_link4_t107 - dfp_link4_t116
-        + dfp_link4_t117 + (dfp_link4_t122 + dfp_link4_t123);
-    const fancy_real dfp_link4_t129 = dfp_link4_t118 + dfp_link3_t41 * dfp_link4_t110
-        - dfp_link4_t119 + (dfp_link4_t124 - dfp_link4_t125);
-    const fancy_real dfp_link4_t130 = dfp_link4_t120 + dfp_link4_t121 + qd[0] * dfp_link4_t112
+    const fancy_real Ib_link4_xx = t101 + (t101 + (t106 - 2.0 * t97));
+    const fancy_real Ib_link4_xy = 2.0 * (r_link4_x_neg * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_y);
+    const fancy_real Ib_link4_xz_neg = 2.0 * (r_link4_z_neg * r_link4_x_neg)
+        - 1.5 * (c_jC * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_yy_neg = t103 + (t103 - (t106 - 2.0 * t98));
+    const fancy_real Ib_link4_yz = 2.0 * (r_link4_z_neg * r_link4_y) - 1.5 * (c_jC * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_zz = t105 + (t105 + (t106 - 2.0 * t99));
+    const fancy_real Ib_link4_h_x = 1.5 * R_link3_x_y_neg - 2.0 * r_link4_x_neg;
+    const fancy_real Ib_link4_h_y = 1.5 * R_link3_y_y_neg + 2.0 * r_link4_y;
+    const fancy_real Ib_link4_h_z = 1.5 * c_jC - 2.0 * r_link4_z_neg;
+    const fancy_real dfp_link4_t116 = Vw_link3_y * Ib_link4_xy;
+    const fancy_real dfp_link4_t117 = qd[0] * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t118 = Vw_link3_x_neg * Ib_link4_xy;
+    const fancy_real dfp_link4_t119 = qd[0] * Ib_link4_yz;
+    const fancy_real dfp_link4_t120 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t121 = Vw_link3_y * Ib_link4_yz;
+    const fancy_real dfp_link4_t122 = Vv_link4_z_neg * Ib_link4_h_y;
+    const fancy_real dfp_link4_t123 = Vv_link4_y * Ib_link4_h_z;
+    const fancy_real dfp_link4_t124 = Vv_link4_x_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t125 = Vv_link4_z_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t126 = Vv_link4_y * Ib_link4_h_x;
+    const fancy_real dfp_link4_t127 = Vv_link4_x_neg * Ib_link4_h_y;
+    const fancy_real Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t116 + dfp_link4_t117
+        + (dfp_link4_t122 + dfp_link4_t123);
+    const fancy_real Hn_link4_y_neg = dfp_link4_t118 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t119
+        + (dfp_link4_t124 - dfp_link4_t125);
+    const fancy_real Hn_link4_z = dfp_link4_t120 + dfp_link4_t121 + qd[0] * Ib_link4_zz
         + (dfp_link4_t126 + dfp_link4_t127);
-    const fancy_real dfp_link4_t131 = 2.0 * dfp_link4_t91
-        + (qd[0] * dfp_link4_t114 - dfp_link3_t41 * dfp_link4_t115);
-    const fancy_real dfp_link4_t132 = 2.0 * dfp_link4_t92
-        + (dfp_link3_t40 * dfp_link4_t115 + qd[0] * dfp_link4_t113);
-    const fancy_real dfp_link4_t133 = 2.0 * dfp_link4_t93
-        + (dfp_link3_t41 * dfp_link4_t113 + dfp_link3_t40 * dfp_link4_t114);
-    const fancy_real t134 = qd[0] * dfp_link4_t108;
-    const fancy_real t135 = dfp_link3_t41 * dfp_link4_t109;
+    const fancy_real Hf_link4_x_neg = 2.0 * Vv_link4_x_neg
+        + (qd[0] * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const fancy_real Hf_link4_y = 2.0 * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd[0] * Ib_link4_h_x);
+    const fancy_real Hf_link4_z_neg = 2.0 * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const fancy_real t134 = qd[0] * Ib_link4_xy;
+    const fancy_real t135 = Vw_link3_y * Ib_link4_xz_neg;
     const fancy_real dfp_link4_t136 = t134 + t135;
-    const fancy_real t137 = dfp_link3_t40 * dfp_link4_t111;
+    const fancy_real t137 = Vw_link3_x_neg * Ib_link4_yz;
     const fancy_real dfp_link4_t138 = t134 + t137;
     const fancy_real dfp_link4_t139 = t135 - t137;
-    const fancy_real dfp_link4_t140 = dfp_link4_t91 * dfp_link4_t113;
-    const fancy_real dfp_link4_t141 = dfp_link4_t92 * dfp_link4_t114;
-    const fancy_real dfp_link4_t142 = dfp_link4_t93 * dfp_link4_t115;
+    const fancy_real dfp_link4_t140 = Vv_link4_x_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t141 = Vv_link4_y * Ib_link4_h_y;
+    const fancy_real dfp_link4_t142 = Vv_link4_z_neg * Ib_link4_h_z;
     const fancy_real dfp_link4_t143 = 2.0 * (dfp_link4_t140 - dfp_link4_t141 + dfp_link4_t142);
     /* -- derivatives: forward pass, link link5 */
-    const fancy_real dfp_link5_t144 = bfp_link5_t21 * dfp_link3_t41 - qd[0] * bfp_link5_t20
-        + (c_jC * dfp_link4_t92 + bfp_link3_t6 * dfp_link4_t93);
-    const fancy_real dfp_link5_t145 = qd[0] * bfp_link5_t19 + bfp_link5_t21 * dfp_link3_t40
-        - (bfp_link3_t4 * dfp_link4_t93 - c_jC * dfp_link4_t91);
-    const fancy_real dfp_link5_t146 = bfp_link5_t20 * dfp_link3_t40 + bfp_link5_t19 * dfp_link3_t41
-        + (bfp_link3_t6 * dfp_link4_t91 + bfp_link3_t4 * dfp_link4_t92);
-    const fancy_real dfp_link5_t147 = bfp_link5_t21 * dfp_link3_t44 - qdd[0] * bfp_link5_t20
-        - (c_jC * dfp_link4_t95 - bfp_link3_t6 * dfp_link4_t96)
-        - (dfp_link3_t41 * dfp_link5_t146 + qd[0] * dfp_link5_t145
-            + (dfp_link4_t87 * dfp_link4_t92 - dfp_link4_t86 * dfp_link4_t93));
-    const fancy_real dfp_link5_t148 = qdd[0] * bfp_link5_t19 + bfp_link5_t21 * dfp_link3_t43
-        - (bfp_link3_t4 * dfp_link4_t96 - c_jC * dfp_link4_t94)
-        + (qd[0] * dfp_link5_t144 - dfp_link3_t40 * dfp_link5_t146
-            - (dfp_link4_t85 * dfp_link4_t93 + dfp_link4_t87 * dfp_link4_t91));
-    const fancy_real dfp_link5_t149 = bfp_link5_t20 * dfp_link3_t43 + bfp_link5_t19 * dfp_link3_t44
-        + (bfp_link3_t6 * dfp_link4_t94 - bfp_link3_t4 * dfp_link4_t95)
-        + (dfp_link3_t40 * dfp_link5_t145 + dfp_link3_t41 * dfp_link5_t144
-            + (dfp_link4_t86 * dfp_link4_t91 + dfp_link4_t85 * dfp_link4_t92));
-    const fancy_real t150 = dfp_link3_t40 - qd[4] * bfp_link3_t4;
-    const fancy_real t151 = dfp_link3_t41 + qd[4] * bfp_link3_t6;
+    const fancy_real Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd[0] * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const fancy_real Psidv_link5_y = qd[0] * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const fancy_real Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const fancy_real Psiddv_link5_x = Sv_link5_z * Aw_link3_y - qdd[0] * Sv_link5_y
+        - (c_jC * Av_link4_y_neg - R_link3_y_y_neg * Av_link4_z_neg)
+        - (Vw_link3_y * Psidv_link5_z_neg + qd[0] * Psidv_link5_y
+            + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg));
+    const fancy_real Psiddv_link5_y = qdd[0] * Sv_link5_x + Sv_link5_z * Aw_link3_x_neg
+        - (R_link3_x_y_neg * Av_link4_z_neg - c_jC * Av_link4_x_neg)
+        + (qd[0] * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+            - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg));
+    const fancy_real Psiddv_link5_z_neg = Sv_link5_y * Aw_link3_x_neg + Sv_link5_x * Aw_link3_y
+        + (R_link3_y_y_neg * Av_link4_x_neg - R_link3_x_y_neg * Av_link4_y_neg)
+        + (Vw_link3_x_neg * Psidv_link5_y + Vw_link3_y * Psidv_link5_x
+            + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y));
+    const fancy_real t150 = Vw_link3_x_neg - qd[4] * R_link3_x_y_neg;
+    const fancy_real t151 = Vw_link3_y + qd[4] * R_link3_y_y_neg;
     const fancy_real t152 = qd[0] + qd[4] * c_jC;
-    const fancy_real t153 = dfp_link4_t91 - qd[4] * bfp_link5_t19;
-    const fancy_real t154 = dfp_link4_t92 + qd[4] * bfp_link5_t20;
-    const fancy_real t155 = dfp_link4_t93 - qd[4] * bfp_link5_t21;
-    const fancy_real t156 = dfp_link3_t43 - qdd[4] * bfp_link3_t4 - qd[4] * dfp_link4_t85;
-    const fancy_real t157 = dfp_link3_t44 + qdd[4] * bfp_link3_t6 + qd[4] * dfp_link4_t86;
-    const fancy_real t158 = qdd[0] + qdd[4] * c_jC - qd[4] * dfp_link4_t87;
-    const fancy_real t159 = dfp_link4_t94 - qdd[4] * bfp_link5_t19 - qd[4] * dfp_link5_t144;
-    const fancy_real t160 = dfp_link4_t95 - qdd[4] * bfp_link5_t20 - qd[4] * dfp_link5_t145;
-    const fancy_real t161 = dfp_link4_t96 - qdd[4] * bfp_link5_t21 + qd[4] * dfp_link5_t146;
-    const fancy_real dfp_link5_t162 = bfp_link3_t4 * bfp_link3_t4;
-    const fancy_real dfp_link5_t163 = bfp_link3_t6 * bfp_link3_t6;
+    const fancy_real t153 = Vv_link4_x_neg - qd[4] * Sv_link5_x;
+    const fancy_real t154 = Vv_link4_y + qd[4] * Sv_link5_y;
+    const fancy_real t155 = Vv_link4_z_neg - qd[4] * Sv_link5_z;
+    const fancy_real t156 = Aw_link3_x_neg - qdd[4] * R_link3_x_y_neg - qd[4] * Psidv_link4_x;
+    const fancy_real t157 = Aw_link3_y + qdd[4] * R_link3_y_y_neg + qd[4] * Psidv_link4_y;
+    const fancy_real t158 = qdd[0] + qdd[4] * c_jC - qd[4] * Psidv_link4_z_neg;
+    const fancy_real t159 = Av_link4_x_neg - qdd[4] * Sv_link5_x - qd[4] * Psidv_link5_x;
+    const fancy_real t160 = Av_link4_y_neg - qdd[4] * Sv_link5_y - qd[4] * Psidv_link5_y;
+    const fancy_real t161 = Av_link4_z_neg - qdd[4] * Sv_link5_z + qd[4] * Psidv_link5_z_neg;
+    const fancy_real dfp_link5_t162 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const fancy_real dfp_link5_t163 = R_link3_y_y_neg * R_link3_y_y_neg;
     const fancy_real dfp_link5_t164 = c_jC * c_jC;
-    const fancy_real t165 = bfp_link5_t13 * bfp_link5_t16;
+    const fancy_real t165 = R_link5_x_x * r_link5_x;
     const fancy_real t166 = 0.5 * t165;
-    const fancy_real t167 = bfp_link5_t14 * bfp_link5_t17;
+    const fancy_real t167 = R_link5_y_x * r_link5_y;
     const fancy_real t168 = 0.5 * t167;
-    const fancy_real t169 = bfp_link5_t15 * bfp_link5_t18;
+    const fancy_real t169 = R_link5_z_x_neg * r_link5_z;
     const fancy_real t170 = 0.5 * t169;
     const fancy_real t171 = t165 + t167 - t169;
-    const fancy_real dfp_link5_t172 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t13)
+    const fancy_real Ib_link5_xx_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_x_x)
         - k_I_link5_zz * dfp_link5_t162 + (t166 + (t166 - t171));
-    const fancy_real dfp_link5_t173 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t14)
-        - k_I_link5_zz * (bfp_link3_t4 * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t14 * bfp_link5_t16 + bfp_link5_t13 * bfp_link5_t17);
-    const fancy_real dfp_link5_t174 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t15)
-        + k_I_link5_zz * (c_jC * bfp_link3_t4)
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t16 - bfp_link5_t13 * bfp_link5_t18);
-    const fancy_real dfp_link5_t175 = k_neg_I_link5_xx_I_yy * (bfp_link5_t14 * bfp_link5_t14)
+    const fancy_real Ib_link5_xy_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_y_x)
+        - k_I_link5_zz * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + 0.5 * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const fancy_real Ib_link5_xz = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_x_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const fancy_real Ib_link5_yy_neg = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_y_x)
         - k_I_link5_zz * dfp_link5_t163 + (t168 + (t168 - t171));
-    const fancy_real dfp_link5_t176 = k_neg_I_link5_xx_I_yy * (bfp_link5_t14 * bfp_link5_t15)
-        + k_I_link5_zz * (c_jC * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t17 - bfp_link5_t14 * bfp_link5_t18);
-    const fancy_real dfp_link5_t177 = k_neg_I_link5_xx_I_yy * (bfp_link5_t15 * bfp_link5_t15)
+    const fancy_real Ib_link5_yz = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_y_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const fancy_real Ib_link5_zz_neg = k_neg_I_link5_xx_I_yy * (R_link5_z_x_neg * R_link5_z_x_neg)
         - k_I_link5_zz * dfp_link5_t164 - (t170 + (t170 + t171));
-    const fancy_real t178 = t151 * dfp_link5_t173;
-    const fancy_real t179 = t152 * dfp_link5_t174;
-    const fancy_real t180 = t150 * dfp_link5_t173;
-    const fancy_real t181 = t152 * dfp_link5_t176;
-    const fancy_real t182 = t150 * dfp_link5_t174;
-    const fancy_real t183 = t151 * dfp_link5_t176;
-    const fancy_real t184 = bfp_link5_t14 * t155;
-    const fancy_real t185 = bfp_link5_t15 * t154;
-    const fancy_real t186 = bfp_link5_t15 * t153;
-    const fancy_real t187 = bfp_link5_t13 * t155;
-    const fancy_real t188 = bfp_link5_t13 * t154;
-    const fancy_real t189 = bfp_link5_t14 * t153;
-    const fancy_real dfp_link5_t190 = t150 * dfp_link5_t172 - t178 + t179 - 0.5 * (t184 - t185);
-    const fancy_real dfp_link5_t191 = t180 - t151 * dfp_link5_t175 + t181 + 0.5 * (t186 + t187);
-    const fancy_real dfp_link5_t192 = t182 - t183 + t152 * dfp_link5_t177 - 0.5 * (t188 + t189);
-    const fancy_real dfp_link5_t193 = bfp_link5_t14 * t152 + bfp_link5_t15 * t151;
-    const fancy_real dfp_link5_t194 = bfp_link5_t15 * t150 - bfp_link5_t13 * t152;
-    const fancy_real dfp_link5_t195 = bfp_link5_t13 * t151 + bfp_link5_t14 * t150;
-    const fancy_real dfp_link5_t196 = t156 * dfp_link5_t172 - t157 * dfp_link5_t173
-        + t158 * dfp_link5_t174 - 0.5 * (bfp_link5_t14 * t161 + bfp_link5_t15 * t160)
-        - (t151 * dfp_link5_t192 + t152 * dfp_link5_t191
+    const fancy_real t178 = t151 * Ib_link5_xy_neg;
+    const fancy_real t179 = t152 * Ib_link5_xz;
+    const fancy_real t180 = t150 * Ib_link5_xy_neg;
+    const fancy_real t181 = t152 * Ib_link5_yz;
+    const fancy_real t182 = t150 * Ib_link5_xz;
+    const fancy_real t183 = t151 * Ib_link5_yz;
+    const fancy_real t184 = R_link5_y_x * t155;
+    const fancy_real t185 = R_link5_z_x_neg * t154;
+    const fancy_real t186 = R_link5_z_x_neg * t153;
+    const fancy_real t187 = R_link5_x_x * t155;
+    const fancy_real t188 = R_link5_x_x * t154;
+    const fancy_real t189 = R_link5_y_x * t153;
+    const fancy_real Hn_link5_x = t150 * Ib_link5_xx_neg - t178 + t179 - 0.5 * (t184 - t185);
+    const fancy_real Hn_link5_y = t180 - t151 * Ib_link5_yy_neg + t181 + 0.5 * (t186 + t187);
+    const fancy_real Hn_link5_z_neg = t182 - t183 + t152 * Ib_link5_zz_neg - 0.5 * (t188 + t189);
+    const fancy_real dfp_link5_t193 = R_link5_y_x * t152 + R_link5_z_x_neg * t151;
+    const fancy_real dfp_link5_t194 = R_link5_z_x_neg * t150 - R_link5_x_x * t152;
+    const fancy_real dfp_link5_t195 = R_link5_x_x * t151 + R_link5_y_x * t150;
+    const fancy_real Fn_link5_x = t156 * Ib_link5_xx_neg - t157 * Ib_link5_xy_neg
+        + t158 * Ib_link5_xz - 0.5 * (R_link5_y_x * t161 + R_link5_z_x_neg * t160)
+        - (t151 * Hn_link5_z_neg + t152 * Hn_link5_y
             + 0.5 * (t154 * dfp_link5_t195 + t155 * dfp_link5_t194));
-    const fancy_real dfp_link5_t197 = t156 * dfp_link5_t173 - t157 * dfp_link5_t175
-        + t158 * dfp_link5_t176 + 0.5 * (bfp_link5_t15 * t159 + bfp_link5_t13 * t161)
-        + (t152 * dfp_link5_t190 - t150 * dfp_link5_t192
+    const fancy_real Fn_link5_y = t156 * Ib_link5_xy_neg - t157 * Ib_link5_yy_neg
+        + t158 * Ib_link5_yz + 0.5 * (R_link5_z_x_neg * t159 + R_link5_x_x * t161)
+        + (t152 * Hn_link5_x - t150 * Hn_link5_z_neg
             + 0.5 * (t155 * dfp_link5_t193 - t153 * dfp_link5_t195));
-    const fancy_real dfp_link5_t198 = t156 * dfp_link5_t174 - t157 * dfp_link5_t176
-        + t158 * dfp_link5_t177 + 0.5 * (bfp_link5_t13 * t160 - bfp_link5_t14 * t159)
-        + (t150 * dfp_link5_t191 + t151 * dfp_link5_t190
+    const fancy_real Fn_link5_z_neg = t156 * Ib_link5_xz - t157 * Ib_link5_yz
+        + t158 * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * t160 - R_link5_y_x * t159)
+        + (t150 * Hn_link5_y + t151 * Hn_link5_x
             - 0.5 * (t153 * dfp_link5_t194 + t154 * dfp_link5_t193));
-    const fancy_real dfp_link5_t199 = bfp_link5_t14 * t158 + bfp_link5_t15 * t157
+    const fancy_real dfp_link5_t199 = R_link5_y_x * t158 + R_link5_z_x_neg * t157
         + (t151 * dfp_link5_t195 - t152 * dfp_link5_t194);
-    const fancy_real dfp_link5_t200 = bfp_link5_t15 * t156 - bfp_link5_t13 * t158
+    const fancy_real dfp_link5_t200 = R_link5_z_x_neg * t156 - R_link5_x_x * t158
         + (t152 * dfp_link5_t193 + t150 * dfp_link5_t195);
-    const fancy_real dfp_link5_t201 = bfp_link5_t13 * t157 + bfp_link5_t14 * t156
+    const fancy_real dfp_link5_t201 = R_link5_x_x * t157 + R_link5_y_x * t156
         - (t150 * dfp_link5_t194 + t151 * dfp_link5_t193);
-    const fancy_real t202 = t152 * dfp_link5_t173;
-    const fancy_real t203 = t151 * dfp_link5_t174;
+    const fancy_real t202 = t152 * Ib_link5_xy_neg;
+    const fancy_real t203 = t151 * Ib_link5_xz;
     const fancy_real t204 = t202 + t203;
-    const fancy_real t205 = t150 * dfp_link5_t176;
+    const fancy_real t205 = t150 * Ib_link5_yz;
     const fancy_real t206 = t202 - t205;
     const fancy_real t207 = t203 + t205;
-    const fancy_real t208 = bfp_link5_t13 * t153;
-    const fancy_real t209 = bfp_link5_t14 * t154;
-    const fancy_real t210 = bfp_link5_t15 * t155;
+    const fancy_real t208 = R_link5_x_x * t153;
+    const fancy_real t209 = R_link5_y_x * t154;
+    const fancy_real t210 = R_link5_z_x_neg * t155;
     const fancy_real t211 = t208 - t209 - t210;
-    const fancy_real dfp_link5_t212 = t211 - (t204 + t204 + 0.5 * (t208 + t208));
-    const fancy_real dfp_link5_t213 = t183 + t152 * dfp_link5_t175 + (t182 - t152 * dfp_link5_t172)
+    const fancy_real B_link5_xx_neg = t211 - (t204 + t204 + 0.5 * (t208 + t208));
+    const fancy_real B_link5_xy = t183 + t152 * Ib_link5_yy_neg + (t182 - t152 * Ib_link5_xx_neg)
         - 0.5 * (t188 - t189);
-    const fancy_real dfp_link5_t214 = t181 + t151 * dfp_link5_t177 - (t180 + t151 * dfp_link5_t172)
-        + 0.5 * (t186 - t187);
-    const fancy_real dfp_link5_t215 = t211 + (t206 + t206 + 0.5 * (t209 + t209));
-    const fancy_real dfp_link5_t216 = t179 - t150 * dfp_link5_t177 + (t178 + t150 * dfp_link5_t175)
+    const fancy_real B_link5_xz_neg = t181 + t151 * Ib_link5_zz_neg
+        - (t180 + t151 * Ib_link5_xx_neg) + 0.5 * (t186 - t187);
+    const fancy_real B_link5_yy_neg = t211 + (t206 + t206 + 0.5 * (t209 + t209));
+    const fancy_real B_link5_yz = t179 - t150 * Ib_link5_zz_neg + (t178 + t150 * Ib_link5_yy_neg)
         + 0.5 * (t184 + t185);
-    const fancy_real dfp_link5_t217 = t211 + (t207 + t207 + 0.5 * (t210 + t210));
+    const fancy_real B_link5_zz_neg = t211 + (t207 + t207 + 0.5 * (t210 + t210));
     /* -- derivatives: composites, link link5 */
-    const fancy_real dc_link5_t218 = dfp_link4_t113 + 0.5 * bfp_link5_t13;
-    const fancy_real dc_link5_t219 = dfp_link4_t114 + 0.5 * bfp_link5_t14;
-    const fancy_real dc_link5_t220 = dfp_link4_t115 - 0.5 * bfp_link5_t15;
-    const fancy_real dc_link5_t221 = dfp_link4_t131 + 0.5 * dfp_link5_t193;
-    const fancy_real dc_link5_t222 = dfp_link4_t132 - 0.5 * dfp_link5_t194;
-    const fancy_real dc_link5_t223 = dfp_link4_t133 + 0.5 * dfp_link5_t195;
-    const fancy_real dc_link5_t224 = 2.0 * dfp_link4_t94
-        + (qdd[0] * dfp_link4_t114 - dfp_link3_t44 * dfp_link4_t115)
-        + (dfp_link3_t41 * dfp_link4_t133 + qd[0] * dfp_link4_t132) + 0.5 * dfp_link5_t199;
-    const fancy_real dc_link5_t225 = 2.0 * dfp_link4_t95
-        - (dfp_link3_t43 * dfp_link4_t115 + qdd[0] * dfp_link4_t113)
-        + (qd[0] * dfp_link4_t131 + dfp_link3_t40 * dfp_link4_t133) + 0.5 * dfp_link5_t200;
-    const fancy_real dc_link5_t226 = 2.0 * dfp_link4_t96
-        + (dfp_link3_t44 * dfp_link4_t113 + dfp_link3_t43 * dfp_link4_t114)
-        + (dfp_link3_t40 * dfp_link4_t132 - dfp_link3_t41 * dfp_link4_t131) + 0.5 * dfp_link5_t201;
+    const fancy_real IC_link4_h_x = Ib_link4_h_x + 0.5 * R_link5_x_x;
+    const fancy_real IC_link4_h_y = Ib_link4_h_y + 0.5 * R_link5_y_x;
+    const fancy_real IC_link4_h_z = Ib_link4_h_z - 0.5 * R_link5_z_x_neg;
+    const fancy_real HCf_link4_x_neg = Hf_link4_x_neg + 0.5 * dfp_link5_t193;
+    const fancy_real HCf_link4_y = Hf_link4_y - 0.5 * dfp_link5_t194;
+    const fancy_real HCf_link4_z_neg = Hf_link4_z_neg + 0.5 * dfp_link5_t195;
+    const fancy_real FCf_link4_x_neg = 2.0 * Av_link4_x_neg
+        + (qdd[0] * Ib_link4_h_y - Aw_link3_y * Ib_link4_h_z)
+        + (Vw_link3_y * Hf_link4_z_neg + qd[0] * Hf_link4_y) + 0.5 * dfp_link5_t199;
+    const fancy_real FCf_link4_y_neg = 2.0 * Av_link4_y_neg
+        - (Aw_link3_x_neg * Ib_link4_h_z + qdd[0] * Ib_link4_h_x)
+        + (qd[0] * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg) + 0.5 * dfp_link5_t200;
+    const fancy_real FCf_link4_z_neg = 2.0 * Av_link4_z_neg
+        + (Aw_link3_y * Ib_link4_h_x + Aw_link3_x_neg * Ib_link4_h_y)
+        + (Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg) + 0.5 * dfp_link5_t201;
     /* -- derivatives: composites, link link4 */
-    const fancy_real dc_link4_t227 = 0.5 * bfp_link3_t3 + dc_link5_t218;
-    const fancy_real dc_link4_t228 = 0.5 * bfp_link3_t5 + dc_link5_t219;
-    const fancy_real dc_link4_t229 = 0.5 * s_jC - dc_link5_t220;
-    const fancy_real dc_link4_t230 = dfp_link3_t52 + (dfp_link4_t108 - dfp_link5_t173);
-    const fancy_real dc_link4_t231 = dfp_link3_t53 + (dfp_link4_t109 - dfp_link5_t174);
-    const fancy_real dc_link4_t232 = dfp_link3_t55 - (dfp_link4_t111 + dfp_link5_t176);
-    const fancy_real dc_link4_t233 = dfp_link3_t62 + qd[0] * dfp_link3_t54
-        + (dfp_link3_t61 - qd[0] * dfp_link3_t51) + 0.5 * (dfp_link3_t67 - dfp_link3_t68)
-        - (dfp_link4_t121 + qd[0] * dfp_link4_t110 - (dfp_link4_t120 - qd[0] * dfp_link4_t107)
-            - (dfp_link4_t126 - dfp_link4_t127) + dfp_link5_t213);
-    const fancy_real dc_link4_t234 = dfp_link3_t60 + dfp_link3_t41 * dfp_link3_t56
-        - (dfp_link3_t59 + dfp_link3_t41 * dfp_link3_t51) - 0.5 * (dfp_link3_t65 - dfp_link3_t66)
-        - (dfp_link4_t119 - dfp_link3_t41 * dfp_link4_t112
-            + (dfp_link4_t118 + dfp_link3_t41 * dfp_link4_t107) - (dfp_link4_t124 + dfp_link4_t125)
-            + dfp_link5_t214);
-    const fancy_real dc_link4_t235 = dfp_link3_t58 - dfp_link3_t40 * dfp_link3_t56
-        + (dfp_link3_t57 + dfp_link3_t40 * dfp_link3_t54) - 0.5 * (dfp_link3_t63 + dfp_link3_t64)
-        + (dfp_link4_t117 - dfp_link3_t40 * dfp_link4_t112
-            + (dfp_link4_t116 - dfp_link3_t40 * dfp_link4_t110) - (dfp_link4_t122 - dfp_link4_t123)
-            - dfp_link5_t216);
-    const fancy_real dc_link4_t236 = dfp_link3_t69 + (dfp_link4_t128 - dfp_link5_t190);
-    const fancy_real dc_link4_t237 = dfp_link3_t70 + (dfp_link4_t129 - dfp_link5_t191);
-    const fancy_real dc_link4_t238 = dfp_link3_t71 + (dfp_link4_t130 - dfp_link5_t192);
-    const fancy_real dc_link4_t239 = 0.5 * dfp_link3_t72 + dc_link5_t221;
-    const fancy_real dc_link4_t240 = 0.5 * dfp_link3_t73 - dc_link5_t222;
-    const fancy_real dc_link4_t241 = 0.5 * dfp_link3_t74 + dc_link5_t223;
-    const fancy_real dc_link4_t242 = dfp_link3_t43 * dfp_link3_t51 - dfp_link3_t44 * dfp_link3_t52
-        + qdd[0] * dfp_link3_t53 + 0.5 * (bfp_link3_t5 * dfp_link3_t45 + s_jC * dfp_link2_t31)
-        - (dfp_link3_t41 * dfp_link3_t71 + qd[0] * dfp_link3_t70
-            - 0.5 * (dfp_link2_t29 * dfp_link3_t74 + dfp_link3_t42 * dfp_link3_t73))
-        + (dfp_link3_t43 * dfp_link4_t107 - dfp_link3_t44 * dfp_link4_t108 + qdd[0] * dfp_link4_t109
-            + (dfp_link4_t96 * dfp_link4_t114 - dfp_link4_t95 * dfp_link4_t115)
-            - (dfp_link3_t41 * dfp_link4_t130 + qd[0] * dfp_link4_t129
-                - (dfp_link4_t92 * dfp_link4_t133 - dfp_link4_t93 * dfp_link4_t132))
-            - dfp_link5_t196);
-    const fancy_real dc_link4_t243 = dfp_link3_t43 * dfp_link3_t52 - dfp_link3_t44 * dfp_link3_t54
-        + qdd[0] * dfp_link3_t55 - 0.5 * (s_jC * dfp_link2_t30 + bfp_link3_t3 * dfp_link3_t45)
-        + (qd[0] * dfp_link3_t69 - dfp_link3_t40 * dfp_link3_t71
-            - 0.5 * (dfp_link3_t42 * dfp_link3_t72 - dfp_link2_t28 * dfp_link3_t74))
-        + (dfp_link3_t43 * dfp_link4_t108 + dfp_link3_t44 * dfp_link4_t110 - qdd[0] * dfp_link4_t111
-            + (dfp_link4_t94 * dfp_link4_t115 - dfp_link4_t96 * dfp_link4_t113)
-            + (qd[0] * dfp_link4_t128 - dfp_link3_t40 * dfp_link4_t130
-                - (dfp_link4_t93 * dfp_link4_t131 - dfp_link4_t91 * dfp_link4_t133))
-            - dfp_link5_t197);
-    const fancy_real dc_link4_t244 = 0.5
-            * (bfp_link3_t3 * dfp_link3_t44 + bfp_link3_t5 * dfp_link3_t43
-                - (dfp_link3_t40 * dfp_link3_t73 + dfp_link3_t41 * dfp_link3_t72))
-        + dc_link5_t226;
+    const fancy_real IC_link3_h_x = 0.5 * R_link3_x_x + IC_link4_h_x;
+    const fancy_real IC_link3_h_y = 0.5 * R_link3_y_x + IC_link4_h_y;
+    const fancy_real IC_link3_h_z_neg = 0.5 * s_jC - IC_link4_h_z;
+    const fancy_real IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const fancy_real IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const fancy_real IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const fancy_real BC_link3_xy_neg = dfp_link3_t62 + qd[0] * Ib_link3_yy
+        + (dfp_link3_t61 - qd[0] * Ib_link3_xx) + 0.5 * (dfp_link3_t67 - dfp_link3_t68)
+        - (dfp_link4_t121 + qd[0] * Ib_link4_yy_neg - (dfp_link4_t120 - qd[0] * Ib_link4_xx)
+            - (dfp_link4_t126 - dfp_link4_t127) + B_link5_xy);
+    const fancy_real BC_link3_xz = dfp_link3_t60 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t59 + Vw_link3_y * Ib_link3_xx) - 0.5 * (dfp_link3_t65 - dfp_link3_t66)
+        - (dfp_link4_t119 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t118 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t124 + dfp_link4_t125) + B_link5_xz_neg);
+    const fancy_real BC_link3_yz_neg = dfp_link3_t58 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t57 + Vw_link3_x_neg * Ib_link3_yy) - 0.5 * (dfp_link3_t63 + dfp_link3_t64)
+        + (dfp_link4_t117 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t116 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t122 - dfp_link4_t123) - B_link5_yz);
+    const fancy_real HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const fancy_real HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const fancy_real HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const fancy_real HCf_link3_x_neg = 0.5 * dfp_link3_t72 + HCf_link4_x_neg;
+    const fancy_real HCf_link3_y_neg = 0.5 * dfp_link3_t73 - HCf_link4_y;
+    const fancy_real HCf_link3_z_neg = 0.5 * dfp_link3_t74 + HCf_link4_z_neg;
+    const fancy_real FCn_link3_x_neg = Aw_link3_x_neg * Ib_link3_xx - Aw_link3_y * Ib_link3_xy
+        + qdd[0] * Ib_link3_xz_neg + 0.5 * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg)
+        - (Vw_link3_y * Hn_link3_z + qd[0] * Hn_link3_y_neg
+            - 0.5 * (Vv_link2_y * dfp_link3_t74 + Vv_link3_z_neg * dfp_link3_t73))
+        + (Aw_link3_x_neg * Ib_link4_xx - Aw_link3_y * Ib_link4_xy + qdd[0] * Ib_link4_xz_neg
+            + (Av_link4_z_neg * Ib_link4_h_y - Av_link4_y_neg * Ib_link4_h_z)
+            - (Vw_link3_y * Hn_link4_z + qd[0] * Hn_link4_y_neg
+                - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y))
+            - Fn_link5_x);
+    const fancy_real FCn_link3_y_neg = Aw_link3_x_neg * Ib_link3_xy - Aw_link3_y * Ib_link3_yy
+        + qdd[0] * Ib_link3_yz_neg - 0.5 * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg)
+        + (qd[0] * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+            - 0.5 * (Vv_link3_z_neg * dfp_link3_t72 - Vv_link2_x_neg * dfp_link3_t74))
+        + (Aw_link3_x_neg * Ib_link4_xy + Aw_link3_y * Ib_link4_yy_neg - qdd[0] * Ib_link4_yz
+            + (Av_link4_x_neg * Ib_link4_h_z - Av_link4_z_neg * Ib_link4_h_x)
+            + (qd[0] * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+                - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg))
+            - Fn_link5_y);
+    const fancy_real FCf_link3_z_neg = 0.5
+            * (R_link3_x_x * Aw_link3_y + R_link3_y_x * Aw_link3_x_neg
+                - (Vw_link3_x_neg * dfp_link3_t73 + Vw_link3_y * dfp_link3_t72))
+        + FCf_link4_z_neg;
     /* -- derivatives: composites, link link3 */
-    const fancy_real dc_link3_t245 = dfp_link2_t32 - dc_link4_t227;
-    const fancy_real dc_link3_t246 = dfp_link2_t33 + dc_link4_t228;
-    dtau_dqd[0] = 2.0 * (dfp_link2_t28 * dfp_link2_t32 + dfp_link2_t29 * dfp_link2_t33)
+    const fancy_real IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const fancy_real IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    dtau_dqd[0] = 2.0 * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
         - (dfp_link3_t84 - (dfp_link3_t80 + dfp_link3_t80 - 0.5 * (dfp_link3_t83 + dfp_link3_t83))
             + (dfp_link4_t143
                 - (dfp_link4_t139 + dfp_link4_t139 + (dfp_link4_t142 + dfp_link4_t142))
-                + dfp_link5_t217));
+                + B_link5_zz_neg));
     /* -- derivatives: composites, link link2 */
-    M[0] = 2.0 * (bfp_link2_t1 * bfp_link2_t1 + bfp_link2_t2 * bfp_link2_t2)
-        - 3.0 * (s_jA * bfp_link2_t1 - c_jA * bfp_link2_t2)
-        + (dfp_link3_t56 + (dfp_link4_t112 - dfp_link5_t177)) + k_I_link1_zz_etc;
+    M[0] = 2.0 * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - 3.0 * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + k_I_link1_zz_etc;
     /* -- derivatives: joint terms, link link1 */
-    dtau_dq[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - dc_link3_t245)
-        + gravity[1] * (0.5 * (p->m1 * s_jA) + dc_link3_t246);
+    dtau_dq[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity[1] * (0.5 * (p->m1 * s_jA) + IC_link2_h_y);
     /* -- derivatives: joint terms, link link2 */
     const fancy_real t247 = s_jA
-        * (2.0 * dfp_link2_t31 + qdd[0] * dfp_link2_t32 + qd[0] * dfp_link2_t34
+        * (2.0 * Av_link2_y_neg + qdd[0] * Ib_link2_h_x_neg + qd[0] * Hf_link2_x_neg
             + (0.5
-                    * (s_jC * dfp_link3_t43 - qdd[0] * bfp_link3_t3
-                        + (qd[0] * dfp_link3_t72 + dfp_link3_t40 * dfp_link3_t74))
-                + dc_link5_t225));
+                    * (s_jC * Aw_link3_x_neg - qdd[0] * R_link3_x_x
+                        + (qd[0] * dfp_link3_t72 + Vw_link3_x_neg * dfp_link3_t74))
+                + FCf_link4_y_neg));
     const fancy_real t248 = c_jA
-        * (2.0 * dfp_link2_t30 + qdd[0] * dfp_link2_t33 + qd[0] * dfp_link2_t35
+        * (2.0 * Av_link2_x_neg + qdd[0] * Ib_link2_h_y + qd[0] * Hf_link2_y
             + (0.5
-                    * (qdd[0] * bfp_link3_t5 + s_jC * dfp_link3_t44
-                        + (dfp_link3_t41 * dfp_link3_t74 - qd[0] * dfp_link3_t73))
-                + dc_link5_t224));
-    const fancy_real djt_link2_t249 = c_jA * dc_link4_t229;
-    const fancy_real djt_link2_t250 = s_jA * dc_link4_t229;
-    const fancy_real t251 = -(c_jA * dc_link3_t245 - s_jA * dc_link3_t246);
+                    * (qdd[0] * R_link3_y_x + s_jC * Aw_link3_y
+                        + (Vw_link3_y * dfp_link3_t74 - qd[0] * dfp_link3_t73))
+                + FCf_link4_x_neg));
+    const fancy_real un_link2_x = c_jA * IC_link3_h_z_neg;
+    const fancy_real un_link2_y = s_jA * IC_link3_h_z_neg;
+    const fancy_real t251 = -(c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y);
     M[1] = t251;
     M[5] = t251;
     dtau_dqd[5] = -(2.0
-        * (c_jA * (dfp_link2_t34 + dc_link4_t239) - s_jA * (dfp_link2_t35 - dc_link4_t240)));
-    dtau_dq[1] = t247 + t248 + (dfp_link2_t27 * dc_link3_t245 + dfp_link2_t26 * dc_link3_t246);
-    dtau_dqd[1] = 2.0 * (dfp_link2_t25 * dc_link3_t245 + dfp_link2_t24 * dc_link3_t246);
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    dtau_dq[1] = t247 + t248
+        + (Psiddv_link2_y_neg * IC_link2_h_x_neg + Psiddv_link2_x_neg * IC_link2_h_y);
+    dtau_dqd[1] = 2.0 * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
     /* -- derivatives: joint terms, link link3 */
-    const fancy_real t252 = s_jA * dc_link4_t231 - c_jA * dc_link4_t232;
+    const fancy_real t252 = s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg;
     M[2] = t252;
     M[10] = t252;
-    const fancy_real djt_link3_t253 = s_jA * (dfp_link3_t51 + (dfp_link4_t107 - dfp_link5_t172))
-        - c_jA * dc_link4_t230 + bfp_link3_t9 * dc_link4_t228;
-    const fancy_real djt_link3_t254 = s_jA * dc_link4_t230
-        - c_jA * (dfp_link3_t54 - (dfp_link4_t110 + dfp_link5_t175)) - bfp_link3_t9 * dc_link4_t227;
-    const fancy_real djt_link3_t255 = 2.0 * bfp_link3_t9
-        + (c_jA * dc_link4_t227 + s_jA * dc_link4_t228);
+    const fancy_real un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const fancy_real un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const fancy_real uf_link3_z_neg = 2.0 * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
     const fancy_real t256 = s_jA
             * (dfp_link3_t84
                 + (dfp_link3_t77 + dfp_link3_t77 - 0.5 * (dfp_link3_t81 + dfp_link3_t81))
                 + (dfp_link4_t136 + dfp_link4_t136 - (dfp_link4_t140 + dfp_link4_t140)
-                    + dfp_link4_t143 + dfp_link5_t212))
-        - c_jA * dc_link4_t233;
-    const fancy_real t257 = s_jA * dc_link4_t233
+                    + dfp_link4_t143 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const fancy_real t257 = s_jA * BC_link3_xy_neg
         - c_jA
             * (dfp_link3_t84
                 - (dfp_link3_t79 + dfp_link3_t79 - 0.5 * (dfp_link3_t82 + dfp_link3_t82))
                 + (dfp_link4_t143
                     - (dfp_link4_t138 + dfp_link4_t138 - (dfp_link4_t141 + dfp_link4_t141))
-                    + dfp_link5_t215));
-    const fancy_real t258 = s_jA * dc_link4_t234 + c_jA * dc_link4_t235;
-    const fancy_real t259 = c_jA * dc_link4_t236 + s_jA * dc_link4_t237;
+                    + B_link5_yy_neg));
+    const fancy_real t258 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const fancy_real t259 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
     dtau_dqd[10] = -(t258 + t259);
-    const fancy_real djt_link3_t260 = t256 - c_jA * dc_link4_t238
-        + 2.0 * (bfp_link3_t9 * dc_link4_t240);
-    const fancy_real djt_link3_t261 = t257 - s_jA * dc_link4_t238
-        - 2.0 * (bfp_link3_t9 * dc_link4_t239);
-    dtau_dq[2] = s_jA * dc_link4_t243 + c_jA * dc_link4_t242
-        + (dfp_link2_t26 * dc_link4_t231 + dfp_link2_t27 * dc_link4_t232
-            + (dfp_link3_t38 * dc_link4_t227 - dfp_link3_t37 * dc_link4_t228)
-            - (dfp_link2_t24 * dc_link4_t234 - dfp_link2_t25 * dc_link4_t235
-                + (dfp_link2_t25 * dc_link4_t236 - dfp_link2_t24 * dc_link4_t237)));
-    dtau_dqd[2] = 2.0 * (dfp_link2_t24 * dc_link4_t231 + dfp_link2_t25 * dc_link4_t232)
+    const fancy_real wS_link3_x = t256 - c_jA * HCn_link3_z
+        + 2.0 * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const fancy_real wS_link3_y = t257 - s_jA * HCn_link3_z
+        - 2.0 * (Sv_link3_z_neg * HCf_link3_x_neg);
+    dtau_dq[2] = s_jA * FCn_link3_y_neg + c_jA * FCn_link3_x_neg
+        + (Psiddv_link2_x_neg * IC_link3_xz_neg + Psiddv_link2_y_neg * IC_link3_yz_neg
+            + (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y)
+            - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+                + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)));
+    dtau_dqd[2] = 2.0 * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
         - (t258 - t259);
     /* -- derivatives: joint terms, link link4 */
-    const fancy_real djt_link4_t262 = c_jC * dc_link5_t219 - bfp_link3_t6 * dc_link5_t220;
-    const fancy_real djt_link4_t263 = bfp_link3_t4 * dc_link5_t220 - c_jC * dc_link5_t218;
-    const fancy_real t264 = bfp_link3_t6 * dc_link5_t218 - bfp_link3_t4 * dc_link5_t219;
+    const fancy_real un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const fancy_real un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const fancy_real t264 = R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y;
     M[3] = t264;
     M[15] = t264;
-    const fancy_real djt_link4_t265 = c_jC * dc_link5_t222 + bfp_link3_t6 * dc_link5_t223;
-    const fancy_real djt_link4_t266 = bfp_link3_t4 * dc_link5_t223 - c_jC * dc_link5_t221;
-    dtau_dqd[15] = -(2.0 * (bfp_link3_t6 * dc_link5_t221 + bfp_link3_t4 * dc_link5_t222));
-    dtau_dq[3] = -(bfp_link3_t4 * dc_link5_t225 - bfp_link3_t6 * dc_link5_t224
-        - (dfp_link4_t89 * dc_link5_t218 - dfp_link4_t88 * dc_link5_t219));
-    dtau_dqd[3] = 2.0 * (dfp_link4_t86 * dc_link5_t218 - dfp_link4_t85 * dc_link5_t219);
+    const fancy_real djt_link4_t265 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const fancy_real djt_link4_t266 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    dtau_dqd[15] = -(2.0 * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    dtau_dq[3] = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (Psiddv_link4_y * IC_link4_h_x - Psiddv_link4_x * IC_link4_h_y));
+    dtau_dqd[3] = 2.0 * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
     /* -- derivatives: joint terms, link link5 */
-    const fancy_real djt_link5_t267 = bfp_link3_t4 * dfp_link5_t172 + bfp_link3_t6 * dfp_link5_t173
-        - c_jC * dfp_link5_t174
-        - 0.5 * (bfp_link5_t14 * bfp_link5_t21 + bfp_link5_t15 * bfp_link5_t20);
-    const fancy_real djt_link5_t268 = bfp_link3_t4 * dfp_link5_t173 + bfp_link3_t6 * dfp_link5_t175
-        - c_jC * dfp_link5_t176
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t19 + bfp_link5_t13 * bfp_link5_t21);
-    const fancy_real djt_link5_t269 = bfp_link3_t4 * dfp_link5_t174 + bfp_link3_t6 * dfp_link5_t176
-        - c_jC * dfp_link5_t177
-        + 0.5 * (bfp_link5_t13 * bfp_link5_t20 - bfp_link5_t14 * bfp_link5_t19);
-    M[4] = djt_link5_t269;
-    M[20] = djt_link5_t269;
-    const fancy_real djt_link5_t270 = c_jC * bfp_link5_t14 + bfp_link3_t6 * bfp_link5_t15;
-    const fancy_real djt_link5_t271 = bfp_link3_t4 * bfp_link5_t15 + c_jC * bfp_link5_t13;
-    const fancy_real djt_link5_t272 = bfp_link3_t6 * bfp_link5_t13 - bfp_link3_t4 * bfp_link5_t14;
-    const fancy_real djt_link5_t273 = bfp_link3_t4 * dfp_link5_t212 - bfp_link3_t6 * dfp_link5_t213
-        + c_jC * dfp_link5_t214;
-    const fancy_real djt_link5_t274 = bfp_link3_t4 * dfp_link5_t213 - bfp_link3_t6 * dfp_link5_t215
-        + c_jC * dfp_link5_t216;
-    const fancy_real t275 = bfp_link3_t4 * dfp_link5_t214 - bfp_link3_t6 * dfp_link5_t216
-        + c_jC * dfp_link5_t217;
-    const fancy_real djt_link5_t276 = c_jC * dfp_link5_t191 + bfp_link3_t6 * dfp_link5_t192;
-    const fancy_real djt_link5_t277 = bfp_link3_t4 * dfp_link5_t192 + c_jC * dfp_link5_t190;
-    const fancy_real t278 = bfp_link3_t6 * dfp_link5_t190 - bfp_link3_t4 * dfp_link5_t191;
-    const fancy_real djt_link5_t279 = djt_link5_t273 - djt_link5_t276
-        + (bfp_link5_t21 * dfp_link5_t194 - bfp_link5_t20 * dfp_link5_t195);
-    const fancy_real djt_link5_t280 = djt_link5_t274 - djt_link5_t277
-        - (bfp_link5_t19 * dfp_link5_t195 - bfp_link5_t21 * dfp_link5_t193);
-    const fancy_real djt_link5_t281 = t275 - t278
-        + (bfp_link5_t20 * dfp_link5_t193 - bfp_link5_t19 * dfp_link5_t194);
-    dtau_dqd[20] = -djt_link5_t281;
-    dtau_dq[4] = bfp_link3_t4 * dfp_link5_t197 - bfp_link3_t6 * dfp_link5_t196
-        - 0.5 * (bfp_link5_t19 * dfp_link5_t200 - bfp_link5_t20 * dfp_link5_t199)
-        + (dfp_link4_t88 * dfp_link5_t174 + dfp_link4_t89 * dfp_link5_t176
-            + dfp_link4_t90 * dfp_link5_t177
-            + 0.5 * (bfp_link5_t13 * dfp_link5_t148 - bfp_link5_t14 * dfp_link5_t147)
-            - (dfp_link4_t85 * dfp_link5_t214 - dfp_link4_t86 * dfp_link5_t216
-                - dfp_link4_t87 * dfp_link5_t217
-                + (dfp_link4_t86 * dfp_link5_t190 - dfp_link4_t85 * dfp_link5_t191)));
-    const fancy_real djt_link5_t282 = 0.5 * (bfp_link3_t6 * dfp_link5_t201 - c_jC * dfp_link5_t200)
-        - (0.5 * (bfp_link5_t14 * dfp_link4_t90 - bfp_link5_t15 * dfp_link4_t89)
-            - (dfp_link4_t87 * dfp_link5_t194 + dfp_link4_t86 * dfp_link5_t195));
-    const fancy_real djt_link5_t283 = 0.5 * (c_jC * dfp_link5_t199 - bfp_link3_t4 * dfp_link5_t201)
-        - (0.5 * (bfp_link5_t15 * dfp_link4_t88 - bfp_link5_t13 * dfp_link4_t90)
-            + (dfp_link4_t85 * dfp_link5_t195 + dfp_link4_t87 * dfp_link5_t193));
-    const fancy_real djt_link5_t284 = 0.5
-            * (bfp_link3_t4 * dfp_link5_t200 - bfp_link3_t6 * dfp_link5_t199)
-        + (0.5 * (bfp_link5_t13 * dfp_link4_t89 - bfp_link5_t14 * dfp_link4_t88)
-            - (dfp_link4_t86 * dfp_link5_t193 - dfp_link4_t85 * dfp_link5_t194));
+    const fancy_real un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - 0.5 * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const fancy_real un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + 0.5 * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const fancy_real un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    M[4] = un_link5_z;
+    M[20] = un_link5_z;
+    const fancy_real djt_link5_t270 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const fancy_real djt_link5_t271 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const fancy_real djt_link5_t272 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const fancy_real djt_link5_t273 = R_link3_x_y_neg * B_link5_xx_neg
+        - R_link3_y_y_neg * B_link5_xy + c_jC * B_link5_xz_neg;
+    const fancy_real djt_link5_t274 = R_link3_x_y_neg * B_link5_xy
+        - R_link3_y_y_neg * B_link5_yy_neg + c_jC * B_link5_yz;
+    const fancy_real t275 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const fancy_real djt_link5_t276 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const fancy_real djt_link5_t277 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const fancy_real t278 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const fancy_real wS_link5_x_neg = djt_link5_t273 - djt_link5_t276
+        + (Sv_link5_z * dfp_link5_t194 - Sv_link5_y * dfp_link5_t195);
+    const fancy_real wS_link5_y = djt_link5_t274 - djt_link5_t277
+        - (Sv_link5_x * dfp_link5_t195 - Sv_link5_z * dfp_link5_t193);
+    const fancy_real wS_link5_z_neg = t275 - t278
+        + (Sv_link5_y * dfp_link5_t193 - Sv_link5_x * dfp_link5_t194);
+    dtau_dqd[20] = -wS_link5_z_neg;
+    dtau_dq[4] = R_link3_x_y_neg * Fn_link5_y - R_link3_y_y_neg * Fn_link5_x
+        - 0.5 * (Sv_link5_x * dfp_link5_t200 - Sv_link5_y * dfp_link5_t199)
+        + (Psiddv_link4_x * Ib_link5_xz + Psiddv_link4_y * Ib_link5_yz
+            + Psiddv_link4_z_neg * Ib_link5_zz_neg
+            + 0.5 * (R_link5_x_x * Psiddv_link5_y - R_link5_y_x * Psiddv_link5_x)
+            - (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+                - Psidv_link4_z_neg * B_link5_zz_neg
+                + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)));
+    const fancy_real Xf_link5_x_neg = 0.5
+            * (R_link3_y_y_neg * dfp_link5_t201 - c_jC * dfp_link5_t200)
+        - (0.5 * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y)
+            - (Psidv_link4_y * dfp_link5_t195 + Psidv_link4_z_neg * dfp_link5_t194));
+    const fancy_real Xf_link5_y_neg = 0.5
+            * (c_jC * dfp_link5_t199 - R_link3_x_y_neg * dfp_link5_t201)
+        - (0.5 * (R_link5_z_x_neg * Psiddv_link4_x - R_link5_x_x * Psiddv_link4_z_neg)
+            + (Psidv_link4_z_neg * dfp_link5_t193 + Psidv_link4_x * dfp_link5_t195));
+    const fancy_real Xf_link5_z_neg = 0.5
+            * (R_link3_x_y_neg * dfp_link5_t200 - R_link3_y_y_neg * dfp_link5_t199)
+        + (0.5 * (R_link5_x_x * Psiddv_link4_y - R_link5_y_x * Psiddv_link4_x)
+            + (Psidv_link4_x * dfp_link5_t194 - Psidv_link4_y * dfp_link5_t193));
     dtau_dqd[4] = 2.0
-            * (dfp_link4_t85 * dfp_link5_t174 + dfp_link4_t86 * dfp_link5_t176
-                + dfp_link4_t87 * dfp_link5_t177)
-        + (bfp_link5_t13 * dfp_link5_t145 - bfp_link5_t14 * dfp_link5_t144) - (t275 + t278);
-    const fancy_real djt_link5_t285 = bfp_link5_t14 * dfp_link4_t87 - bfp_link5_t15 * dfp_link4_t86
-        + (c_jC * dfp_link5_t194 - bfp_link3_t6 * dfp_link5_t195);
-    const fancy_real djt_link5_t286 = bfp_link5_t15 * dfp_link4_t85 - bfp_link5_t13 * dfp_link4_t87
-        + (bfp_link3_t4 * dfp_link5_t195 - c_jC * dfp_link5_t193);
-    const fancy_real djt_link5_t287 = bfp_link5_t13 * dfp_link4_t86 - bfp_link5_t14 * dfp_link4_t85
-        - (bfp_link3_t6 * dfp_link5_t193 - bfp_link3_t4 * dfp_link5_t194);
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t275 + t278);
+    const fancy_real Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t195 - c_jC * dfp_link5_t194);
+    const fancy_real Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t193 - R_link3_x_y_neg * dfp_link5_t195);
+    const fancy_real Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t194 - R_link3_y_y_neg * dfp_link5_t193);
     /* -- derivatives: pair terms, link link2 */
-    dtau_dq[6] = 4.0 * (s_jA * dfp_link2_t26 - c_jA * dfp_link2_t27);
-    dtau_dqd[6] = 8.0 * (s_jA * dfp_link2_t24 - c_jA * dfp_link2_t25);
+    dtau_dq[6] = 4.0 * (s_jA * Psiddv_link2_x_neg - c_jA * Psiddv_link2_y_neg);
+    dtau_dqd[6] = 8.0 * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
     M[6] = 4.0 * (dfp_link1_t22 + dfp_link1_t23);
     dtau_dq[5] = 4.0 * (gravity[1] * s_jA + gravity[0] * c_jA);
     /* -- derivatives: pair terms, link link3 */
-    dtau_dq[12] = dfp_link2_t26 * djt_link3_t253 + dfp_link2_t27 * djt_link3_t254
-        - (dfp_link3_t37 * djt_link2_t249 + dfp_link3_t38 * djt_link2_t250
-            - dfp_link3_t39 * djt_link3_t255)
-        - (dfp_link2_t24 * djt_link3_t260 + dfp_link2_t25 * djt_link3_t261);
+    dtau_dq[12] = Psiddv_link2_x_neg * un_link3_x_neg + Psiddv_link2_y_neg * un_link3_y_neg
+        - (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+            - Psiddv_link3_z_neg * uf_link3_z_neg)
+        - (Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y);
     dtau_dqd[12] = 2.0
-            * (dfp_link2_t24 * djt_link3_t253 + dfp_link2_t25 * djt_link3_t254
-                + dfp_link3_t36 * djt_link3_t255)
-        - (s_jA * djt_link3_t260 - c_jA * djt_link3_t261);
-    M[12] = s_jA * djt_link3_t253 - c_jA * djt_link3_t254 + bfp_link3_t9 * djt_link3_t255;
-    dtau_dq[11] = dfp_link2_t26 * djt_link2_t249 + dfp_link2_t27 * djt_link2_t250;
-    dtau_dqd[11] = 2.0 * (dfp_link2_t24 * djt_link2_t249 + dfp_link2_t25 * djt_link2_t250);
-    const fancy_real t288 = s_jA * djt_link2_t249 - c_jA * djt_link2_t250;
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    M[12] = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg + Sv_link3_z_neg * uf_link3_z_neg;
+    dtau_dq[11] = Psiddv_link2_x_neg * un_link2_x + Psiddv_link2_y_neg * un_link2_y;
+    dtau_dqd[11] = 2.0 * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
+    const fancy_real t288 = s_jA * un_link2_x - c_jA * un_link2_y;
     M[7] = t288;
     M[11] = t288;
     dtau_dq[7] = s_jA
-            * (c_jA * dc_link4_t244
-                - (dfp_link2_t27 * dc_link4_t229 + 2.0 * dfp_link3_t37
-                    + 2.0 * (dfp_link2_t25 * dc_link4_t241)))
+            * (c_jA * FCf_link3_z_neg
+                - (Psiddv_link2_y_neg * IC_link3_h_z_neg + 2.0 * Psiddv_link3_x
+                    + 2.0 * (Psidv_link2_y_neg * HCf_link3_z_neg)))
         - c_jA
-            * (s_jA * dc_link4_t244
-                + (dfp_link2_t26 * dc_link4_t229 - 2.0 * dfp_link3_t38
-                    + 2.0 * (dfp_link2_t24 * dc_link4_t241)));
+            * (s_jA * FCf_link3_z_neg
+                + (Psiddv_link2_x_neg * IC_link3_h_z_neg - 2.0 * Psiddv_link3_y
+                    + 2.0 * (Psidv_link2_x_neg * HCf_link3_z_neg)));
     dtau_dqd[7] = 2.0
-        * (s_jA * (c_jA * dc_link4_t241 - dfp_link2_t25 * dc_link4_t229)
-            - c_jA * (s_jA * dc_link4_t241 + dfp_link2_t24 * dc_link4_t229));
-    dtau_dq[10] = gravity[1] * djt_link2_t249 - gravity[0] * djt_link2_t250;
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    dtau_dq[10] = gravity[1] * un_link2_x - gravity[0] * un_link2_y;
     /* -- derivatives: pair terms, link link4 */
     dtau_dq[18] = 2.0
-        * (bfp_link3_t4 * dfp_link4_t88 + bfp_link3_t6 * dfp_link4_t89 - c_jC * dfp_link4_t90);
+        * (R_link3_x_y_neg * Psiddv_link4_x + R_link3_y_y_neg * Psiddv_link4_y
+            - c_jC * Psiddv_link4_z_neg);
     dtau_dqd[18] = 4.0
-        * (bfp_link3_t4 * dfp_link4_t85 + bfp_link3_t6 * dfp_link4_t86 - c_jC * dfp_link4_t87);
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
     M[18] = 2.0 * (dfp_link5_t164 + (dfp_link5_t162 + dfp_link5_t163));
-    dtau_dq[17] = -(dfp_link2_t26 * djt_link4_t262 + dfp_link2_t27 * djt_link4_t263
-        - 2.0 * (bfp_link3_t4 * dfp_link3_t37 + bfp_link3_t6 * dfp_link3_t38 - c_jC * dfp_link3_t39)
-        + 2.0 * (dfp_link2_t24 * djt_link4_t265 - dfp_link2_t25 * djt_link4_t266));
-    dtau_dqd[17] = -(2.0 * (dfp_link2_t24 * djt_link4_t262 + dfp_link2_t25 * djt_link4_t263)
-        + 4.0 * (c_jC * dfp_link3_t36) + 2.0 * (s_jA * djt_link4_t265 + c_jA * djt_link4_t266));
-    const fancy_real t289 = -(s_jA * djt_link4_t262 - c_jA * djt_link4_t263
-        + 2.0 * (c_jC * bfp_link3_t9));
+    dtau_dq[17] = -(Psiddv_link2_x_neg * un_link4_x + Psiddv_link2_y_neg * un_link4_y
+        - 2.0
+            * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                - c_jC * Psiddv_link3_z_neg)
+        + 2.0 * (Psidv_link2_x_neg * djt_link4_t265 - Psidv_link2_y_neg * djt_link4_t266));
+    dtau_dqd[17] = -(2.0 * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + 4.0 * (c_jC * Psidv_link3_z_neg) + 2.0 * (s_jA * djt_link4_t265 + c_jA * djt_link4_t266));
+    const fancy_real t289 = -(s_jA * un_link4_x - c_jA * un_link4_y
+        + 2.0 * (c_jC * Sv_link3_z_neg));
     M[13] = t289;
     M[17] = t289;
     dtau_dq[13] = s_jA
-            * (bfp_link3_t6 * dc_link5_t226 - c_jC * dc_link5_t225
-                + (dfp_link4_t90 * dc_link5_t219 + dfp_link4_t89 * dc_link5_t220))
+            * (R_link3_y_y_neg * FCf_link4_z_neg - c_jC * FCf_link4_y_neg
+                + (Psiddv_link4_z_neg * IC_link4_h_y + Psiddv_link4_y * IC_link4_h_z))
         - c_jA
-            * (c_jC * dc_link5_t224 - bfp_link3_t4 * dc_link5_t226
-                - (dfp_link4_t88 * dc_link5_t220 + dfp_link4_t90 * dc_link5_t218))
-        + 2.0 * (bfp_link3_t9 * dfp_link4_t90);
+            * (c_jC * FCf_link4_x_neg - R_link3_x_y_neg * FCf_link4_z_neg
+                - (Psiddv_link4_x * IC_link4_h_z + Psiddv_link4_z_neg * IC_link4_h_x))
+        + 2.0 * (Sv_link3_z_neg * Psiddv_link4_z_neg);
     dtau_dqd[13] = 2.0
-            * (s_jA * (dfp_link4_t87 * dc_link5_t219 + dfp_link4_t86 * dc_link5_t220)
-                + c_jA * (dfp_link4_t85 * dc_link5_t220 + dfp_link4_t87 * dc_link5_t218))
-        + 4.0 * (bfp_link3_t9 * dfp_link4_t87);
-    dtau_dq[16] = -(2.0 * (bfp_link3_t4 * dfp_link2_t26 + bfp_link3_t6 * dfp_link2_t27));
-    dtau_dqd[16] = -(4.0 * (bfp_link3_t4 * dfp_link2_t24 + bfp_link3_t6 * dfp_link2_t25));
-    const fancy_real t290 = -(2.0 * (s_jA * bfp_link3_t4 - c_jA * bfp_link3_t6));
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + 4.0 * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    dtau_dq[16] = -(2.0
+        * (R_link3_x_y_neg * Psiddv_link2_x_neg + R_link3_y_y_neg * Psiddv_link2_y_neg));
+    dtau_dqd[16] = -(4.0
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    const fancy_real t290 = -(2.0 * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg));
     M[8] = t290;
     M[16] = t290;
-    dtau_dq[8] = -(2.0 * (s_jA * dfp_link4_t88 - c_jA * dfp_link4_t89));
-    dtau_dqd[8] = -(4.0 * (s_jA * dfp_link4_t85 - c_jA * dfp_link4_t86));
-    dtau_dq[15] = -(2.0 * (gravity[1] * bfp_link3_t4 - gravity[0] * bfp_link3_t6));
+    dtau_dq[8] = -(2.0 * (s_jA * Psiddv_link4_x - c_jA * Psiddv_link4_y));
+    dtau_dqd[8] = -(4.0 * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    dtau_dq[15] = -(2.0 * (gravity[1] * R_link3_x_y_neg - gravity[0] * R_link3_y_y_neg));
     /* -- derivatives: pair terms, link link5 */
-    dtau_dq[24] = -(dfp_link4_t88 * djt_link5_t267 + dfp_link4_t89 * djt_link5_t268
-        + dfp_link4_t90 * djt_link5_t269
+    dtau_dq[24] = -(Psiddv_link4_x * un_link5_x_neg + Psiddv_link4_y * un_link5_y_neg
+        + Psiddv_link4_z_neg * un_link5_z
         + 0.5
-            * (dfp_link5_t147 * djt_link5_t270 - dfp_link5_t148 * djt_link5_t271
-                - dfp_link5_t149 * djt_link5_t272)
-        + (dfp_link4_t85 * djt_link5_t279 - dfp_link4_t86 * djt_link5_t280
-            - dfp_link4_t87 * djt_link5_t281));
+            * (Psiddv_link5_x * djt_link5_t270 - Psiddv_link5_y * djt_link5_t271
+                - Psiddv_link5_z_neg * djt_link5_t272)
+        + (Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+            - Psidv_link4_z_neg * wS_link5_z_neg));
     dtau_dqd[24] = -(2.0
-            * (dfp_link4_t85 * djt_link5_t267 + dfp_link4_t86 * djt_link5_t268
-                + dfp_link4_t87 * djt_link5_t269)
-        + (dfp_link5_t144 * djt_link5_t270 - dfp_link5_t145 * djt_link5_t271
-            - dfp_link5_t146 * djt_link5_t272)
-        + (bfp_link3_t4 * djt_link5_t279 - bfp_link3_t6 * djt_link5_t280 + c_jC * djt_link5_t281));
-    M[24] = -(bfp_link3_t4 * djt_link5_t267 + bfp_link3_t6 * djt_link5_t268 - c_jC * djt_link5_t269
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t270 - Psidv_link5_y * djt_link5_t271
+            - Psidv_link5_z_neg * djt_link5_t272)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    M[24] = -(R_link3_x_y_neg * un_link5_x_neg + R_link3_y_y_neg * un_link5_y_neg
+        - c_jC * un_link5_z
         + 0.5
-            * (bfp_link5_t19 * djt_link5_t270 - bfp_link5_t20 * djt_link5_t271
-                + bfp_link5_t21 * djt_link5_t272));
+            * (Sv_link5_x * djt_link5_t270 - Sv_link5_y * djt_link5_t271
+                + Sv_link5_z * djt_link5_t272));
     dtau_dq[23] = -(0.5
-        * (dfp_link4_t88 * djt_link5_t270 - dfp_link4_t89 * djt_link5_t271
-            - dfp_link4_t90 * djt_link5_t272));
-    dtau_dqd[23] = -(dfp_link4_t85 * djt_link5_t270 - dfp_link4_t86 * djt_link5_t271
-        - dfp_link4_t87 * djt_link5_t272);
+        * (Psiddv_link4_x * djt_link5_t270 - Psiddv_link4_y * djt_link5_t271
+            - Psiddv_link4_z_neg * djt_link5_t272));
+    dtau_dqd[23] = -(Psidv_link4_x * djt_link5_t270 - Psidv_link4_y * djt_link5_t271
+        - Psidv_link4_z_neg * djt_link5_t272);
     const fancy_real t291 = -(0.5
-        * (bfp_link3_t4 * djt_link5_t270 - bfp_link3_t6 * djt_link5_t271 + c_jC * djt_link5_t272));
+        * (R_link3_x_y_neg * djt_link5_t270 - R_link3_y_y_neg * djt_link5_t271
+            + c_jC * djt_link5_t272));
     M[19] = t291;
     M[23] = t291;
-    dtau_dq[19] = -(bfp_link3_t4 * djt_link5_t282 + bfp_link3_t6 * djt_link5_t283
-        + c_jC * djt_link5_t284);
-    dtau_dqd[19] = bfp_link3_t4 * djt_link5_t285 + bfp_link3_t6 * djt_link5_t286
-        - c_jC * djt_link5_t287;
-    dtau_dq[22] = dfp_link2_t26 * djt_link5_t267 + dfp_link2_t27 * djt_link5_t268
+    dtau_dq[19] = -(R_link3_x_y_neg * Xf_link5_x_neg + R_link3_y_y_neg * Xf_link5_y_neg
+        + c_jC * Xf_link5_z_neg);
+    dtau_dqd[19] = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    dtau_dq[22] = Psiddv_link2_x_neg * un_link5_x_neg + Psiddv_link2_y_neg * un_link5_y_neg
         - 0.5
-            * (dfp_link3_t37 * djt_link5_t270 - dfp_link3_t38 * djt_link5_t271
-                - dfp_link3_t39 * djt_link5_t272)
-        + (dfp_link2_t24 * djt_link5_t279 - dfp_link2_t25 * djt_link5_t280);
-    dtau_dqd[22] = 2.0 * (dfp_link2_t24 * djt_link5_t267 + dfp_link2_t25 * djt_link5_t268)
-        + dfp_link3_t36 * djt_link5_t272 + (s_jA * djt_link5_t279 + c_jA * djt_link5_t280);
-    const fancy_real t292 = s_jA * djt_link5_t267 - c_jA * djt_link5_t268
-        + 0.5 * (bfp_link3_t9 * djt_link5_t272);
+            * (Psiddv_link3_x * djt_link5_t270 - Psiddv_link3_y * djt_link5_t271
+                - Psiddv_link3_z_neg * djt_link5_t272)
+        + (Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y);
+    dtau_dqd[22] = 2.0 * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t272 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
+    const fancy_real t292 = s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+        + 0.5 * (Sv_link3_z_neg * djt_link5_t272);
     M[14] = t292;
     M[22] = t292;
     const fancy_real t293 = s_jA
-        * (bfp_link3_t6 * dfp_link5_t198 + c_jC * dfp_link5_t197
-            + 0.5 * (bfp_link5_t20 * dfp_link5_t201 - bfp_link5_t21 * dfp_link5_t200)
-            + (dfp_link4_t88 * dfp_link5_t172 + dfp_link4_t89 * dfp_link5_t173
-                + dfp_link4_t90 * dfp_link5_t174
-                + 0.5 * (bfp_link5_t14 * dfp_link5_t149 - bfp_link5_t15 * dfp_link5_t148)
-                + (dfp_link4_t85 * dfp_link5_t212 - dfp_link4_t86 * dfp_link5_t213
-                    - dfp_link4_t87 * dfp_link5_t214
-                    - (dfp_link4_t87 * dfp_link5_t191 - dfp_link4_t86 * dfp_link5_t192))));
+        * (R_link3_y_y_neg * Fn_link5_z_neg + c_jC * Fn_link5_y
+            + 0.5 * (Sv_link5_y * dfp_link5_t201 - Sv_link5_z * dfp_link5_t200)
+            + (Psiddv_link4_x * Ib_link5_xx_neg + Psiddv_link4_y * Ib_link5_xy_neg
+                + Psiddv_link4_z_neg * Ib_link5_xz
+                + 0.5 * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y)
+                + (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                    - Psidv_link4_z_neg * B_link5_xz_neg
+                    - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg))));
     const fancy_real t294 = c_jA
-        * (c_jC * dfp_link5_t196 + bfp_link3_t4 * dfp_link5_t198
-            - 0.5 * (bfp_link5_t21 * dfp_link5_t199 - bfp_link5_t19 * dfp_link5_t201)
-            - (dfp_link4_t88 * dfp_link5_t173 + dfp_link4_t89 * dfp_link5_t175
-                + dfp_link4_t90 * dfp_link5_t176
-                + 0.5 * (bfp_link5_t15 * dfp_link5_t147 - bfp_link5_t13 * dfp_link5_t149)
-                - (dfp_link4_t85 * dfp_link5_t213 - dfp_link4_t86 * dfp_link5_t215
-                    - dfp_link4_t87 * dfp_link5_t216
-                    + (dfp_link4_t85 * dfp_link5_t192 - dfp_link4_t87 * dfp_link5_t190))));
-    dtau_dq[14] = t293 + t294 + bfp_link3_t9 * djt_link5_t284;
+        * (c_jC * Fn_link5_x + R_link3_x_y_neg * Fn_link5_z_neg
+            - 0.5 * (Sv_link5_z * dfp_link5_t199 - Sv_link5_x * dfp_link5_t201)
+            - (Psiddv_link4_x * Ib_link5_xy_neg + Psiddv_link4_y * Ib_link5_yy_neg
+                + Psiddv_link4_z_neg * Ib_link5_yz
+                + 0.5 * (R_link5_z_x_neg * Psiddv_link5_x - R_link5_x_x * Psiddv_link5_z_neg)
+                - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                    - Psidv_link4_z_neg * B_link5_yz
+                    + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x))));
+    dtau_dq[14] = t293 + t294 + Sv_link3_z_neg * Xf_link5_z_neg;
     const fancy_real t295 = s_jA
         * (2.0
-                * (dfp_link4_t85 * dfp_link5_t172 + dfp_link4_t86 * dfp_link5_t173
-                    + dfp_link4_t87 * dfp_link5_t174)
-            + (bfp_link5_t14 * dfp_link5_t146 - bfp_link5_t15 * dfp_link5_t145)
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
             + (djt_link5_t273 + djt_link5_t276));
     const fancy_real t296 = c_jA
         * (2.0
-                * (dfp_link4_t85 * dfp_link5_t173 + dfp_link4_t86 * dfp_link5_t175
-                    + dfp_link4_t87 * dfp_link5_t176)
-            + (bfp_link5_t15 * dfp_link5_t144 - bfp_link5_t13 * dfp_link5_t146)
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
             - (djt_link5_t274 + djt_link5_t277));
-    dtau_dqd[14] = t295 - t296 + bfp_link3_t9 * djt_link5_t287;
-    dtau_dq[21] = 0.5 * (dfp_link2_t26 * djt_link5_t270 - dfp_link2_t27 * djt_link5_t271);
-    dtau_dqd[21] = dfp_link2_t24 * djt_link5_t270 - dfp_link2_t25 * djt_link5_t271;
+    dtau_dqd[14] = t295 - t296 + Sv_link3_z_neg * Yf_link5_z_neg;
+    dtau_dq[21] = 0.5 * (Psiddv_link2_x_neg * djt_link5_t270 - Psiddv_link2_y_neg * djt_link5_t271);
+    dtau_dqd[21] = Psidv_link2_x_neg * djt_link5_t270 - Psidv_link2_y_neg * djt_link5_t271;
     const fancy_real t297 = 0.5 * (s_jA * djt_link5_t270 + c_jA * djt_link5_t271);
     M[9] = t297;
     M[21] = t297;
-    dtau_dq[9] = s_jA * djt_link5_t282 - c_jA * djt_link5_t283;
-    dtau_dqd[9] = -(s_jA * djt_link5_t285 - c_jA * djt_link5_t286);
+    dtau_dq[9] = s_jA * Xf_link5_x_neg - c_jA * Xf_link5_y_neg;
+    dtau_dqd[9] = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
     dtau_dq[20] = 0.5 * (gravity[1] * djt_link5_t270 + gravity[0] * djt_link5_t271);
 }
 
@@ -2294,696 +2310,707 @@ void fancy_inverse_dynamics_derivatives_fext(
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- base-frame pose, link link2 */
-    const fancy_real bfp_link2_t1 = p->ll * c_jA - q[1] * s_jA;
-    const fancy_real bfp_link2_t2 = p->ll * s_jA + q[1] * c_jA;
+    const fancy_real r_link2_x = p->ll * c_jA - q[1] * s_jA;
+    const fancy_real r_link2_y = p->ll * s_jA + q[1] * c_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- base-frame pose, link link3 */
-    const fancy_real bfp_link3_t3 = c_jA * c_jC;
-    const fancy_real bfp_link3_t4 = c_jA * s_jC;
-    const fancy_real bfp_link3_t5 = s_jA * c_jC;
-    const fancy_real bfp_link3_t6 = s_jA * s_jC;
-    const fancy_real bfp_link3_t7 = s_jA - bfp_link2_t1;
-    const fancy_real bfp_link3_t8 = c_jA + bfp_link2_t2;
-    const fancy_real bfp_link3_t9 = c_jA * bfp_link3_t7 - s_jA * bfp_link3_t8;
+    const fancy_real R_link3_x_x = c_jA * c_jC;
+    const fancy_real R_link3_x_y_neg = c_jA * s_jC;
+    const fancy_real R_link3_y_x = s_jA * c_jC;
+    const fancy_real R_link3_y_y_neg = s_jA * s_jC;
+    const fancy_real r_link3_x_neg = s_jA - r_link2_x;
+    const fancy_real r_link3_y = c_jA + r_link2_y;
+    const fancy_real Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
     /* -- base-frame pose, link link4 */
-    const fancy_real bfp_link4_t10 = s_jC - q[3] * c_jC;
-    const fancy_real bfp_link4_t11 = bfp_link3_t7 - (bfp_link3_t3 + q[3] * bfp_link3_t4);
-    const fancy_real bfp_link4_t12 = bfp_link3_t8 + (bfp_link3_t5 + q[3] * bfp_link3_t6);
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q[3] * R_link3_x_y_neg);
+    const fancy_real r_link4_y = r_link3_y + (R_link3_y_x + q[3] * R_link3_y_y_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- base-frame pose, link link5 */
-    const fancy_real bfp_link5_t13 = bfp_link3_t3 * c_jE - s_jA * s_jE;
-    const fancy_real bfp_link5_t14 = bfp_link3_t3 * s_jE + s_jA * c_jE;
-    const fancy_real bfp_link5_t15 = bfp_link3_t5 * c_jE + c_jA * s_jE;
-    const fancy_real bfp_link5_t16 = bfp_link3_t5 * s_jE - c_jA * c_jE;
-    const fancy_real bfp_link5_t17 = s_jC * c_jE;
-    const fancy_real bfp_link5_t18 = s_jC * s_jE;
-    const fancy_real bfp_link5_t19 = bfp_link3_t4 - bfp_link4_t11;
-    const fancy_real bfp_link5_t20 = bfp_link3_t6 + bfp_link4_t12;
-    const fancy_real bfp_link5_t21 = c_jC - bfp_link4_t10;
-    const fancy_real bfp_link5_t22 = c_jC * bfp_link5_t20 - bfp_link3_t6 * bfp_link5_t21;
-    const fancy_real bfp_link5_t23 = bfp_link3_t4 * bfp_link5_t21 - c_jC * bfp_link5_t19;
-    const fancy_real bfp_link5_t24 = bfp_link3_t6 * bfp_link5_t19 - bfp_link3_t4 * bfp_link5_t20;
+    const fancy_real R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const fancy_real R_link5_x_y_neg = R_link3_x_x * s_jE + s_jA * c_jE;
+    const fancy_real R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const fancy_real R_link5_y_y_neg = R_link3_y_x * s_jE - c_jA * c_jE;
+    const fancy_real R_link5_z_x_neg = s_jC * c_jE;
+    const fancy_real R_link5_z_y = s_jC * s_jE;
+    const fancy_real r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const fancy_real r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const fancy_real r_link5_z = c_jC - r_link4_z_neg;
+    const fancy_real Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const fancy_real Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const fancy_real Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
     /* -- derivatives: forward pass, link link1 */
     const fancy_real dfp_link1_t25 = c_jA * c_jA;
     const fancy_real dfp_link1_t26 = s_jA * s_jA;
     /* -- derivatives: forward pass, link link2 */
-    const fancy_real dfp_link2_t27 = qd[0] * c_jA;
-    const fancy_real dfp_link2_t28 = qd[0] * s_jA;
-    const fancy_real dfp_link2_t29 = qdd[0] * c_jA - qd[0] * dfp_link2_t28;
-    const fancy_real dfp_link2_t30 = qdd[0] * s_jA + qd[0] * dfp_link2_t27;
-    const fancy_real dfp_link2_t31 = qd[1] * s_jA;
-    const fancy_real dfp_link2_t32 = qd[1] * c_jA;
-    const fancy_real dfp_link2_t33 = gravity[0] + qdd[1] * s_jA + qd[1] * dfp_link2_t27;
-    const fancy_real dfp_link2_t34 = gravity[1] - qdd[1] * c_jA + qd[1] * dfp_link2_t28;
-    const fancy_real dfp_link2_t35 = 1.5 * s_jA - 2.0 * bfp_link2_t1;
-    const fancy_real dfp_link2_t36 = 1.5 * c_jA + 2.0 * bfp_link2_t2;
-    const fancy_real dfp_link2_t37 = 2.0 * dfp_link2_t31 + qd[0] * dfp_link2_t36;
-    const fancy_real dfp_link2_t38 = 2.0 * dfp_link2_t32 - qd[0] * dfp_link2_t35;
+    const fancy_real Psidv_link2_x_neg = qd[0] * c_jA;
+    const fancy_real Psidv_link2_y_neg = qd[0] * s_jA;
+    const fancy_real Psiddv_link2_x_neg = qdd[0] * c_jA - qd[0] * Psidv_link2_y_neg;
+    const fancy_real Psiddv_link2_y_neg = qdd[0] * s_jA + qd[0] * Psidv_link2_x_neg;
+    const fancy_real Vv_link2_x_neg = qd[1] * s_jA;
+    const fancy_real Vv_link2_y = qd[1] * c_jA;
+    const fancy_real Av_link2_x_neg = gravity[0] + qdd[1] * s_jA + qd[1] * Psidv_link2_x_neg;
+    const fancy_real Av_link2_y_neg = gravity[1] - qdd[1] * c_jA + qd[1] * Psidv_link2_y_neg;
+    const fancy_real Ib_link2_h_x_neg = 1.5 * s_jA - 2.0 * r_link2_x;
+    const fancy_real Ib_link2_h_y = 1.5 * c_jA + 2.0 * r_link2_y;
+    const fancy_real Hf_link2_x_neg = 2.0 * Vv_link2_x_neg + qd[0] * Ib_link2_h_y;
+    const fancy_real Hf_link2_y = 2.0 * Vv_link2_y - qd[0] * Ib_link2_h_x_neg;
     /* -- derivatives: forward pass, link link3 */
-    const fancy_real dfp_link3_t39 = c_jA * dfp_link2_t31 - s_jA * dfp_link2_t32;
-    const fancy_real dfp_link3_t40 = gravity[2] * c_jA;
-    const fancy_real dfp_link3_t41 = gravity[2] * s_jA;
-    const fancy_real dfp_link3_t42 = c_jA * dfp_link2_t33 + s_jA * dfp_link2_t34
-        - (dfp_link2_t28 * dfp_link2_t31 + dfp_link2_t27 * dfp_link2_t32);
-    const fancy_real dfp_link3_t43 = qd[2] * s_jA;
-    const fancy_real dfp_link3_t44 = qd[2] * c_jA;
-    const fancy_real dfp_link3_t45 = qd[2] * bfp_link3_t9;
-    const fancy_real dfp_link3_t46 = qdd[2] * s_jA + qd[2] * dfp_link2_t27;
-    const fancy_real dfp_link3_t47 = qdd[2] * c_jA - qd[2] * dfp_link2_t28;
-    const fancy_real dfp_link3_t48 = gravity[2] + qdd[2] * bfp_link3_t9 + qd[2] * dfp_link3_t39;
-    const fancy_real t49 = bfp_link3_t3 * bfp_link3_t7;
+    const fancy_real Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const fancy_real Psiddv_link3_x = gravity[2] * c_jA;
+    const fancy_real Psiddv_link3_y = gravity[2] * s_jA;
+    const fancy_real Psiddv_link3_z_neg = c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg
+        - (Psidv_link2_y_neg * Vv_link2_x_neg + Psidv_link2_x_neg * Vv_link2_y);
+    const fancy_real Vw_link3_x_neg = qd[2] * s_jA;
+    const fancy_real Vw_link3_y = qd[2] * c_jA;
+    const fancy_real Vv_link3_z_neg = qd[2] * Sv_link3_z_neg;
+    const fancy_real Aw_link3_x_neg = qdd[2] * s_jA + qd[2] * Psidv_link2_x_neg;
+    const fancy_real Aw_link3_y = qdd[2] * c_jA - qd[2] * Psidv_link2_y_neg;
+    const fancy_real Av_link3_z_neg = gravity[2] + qdd[2] * Sv_link3_z_neg
+        + qd[2] * Psidv_link3_z_neg;
+    const fancy_real t49 = R_link3_x_x * r_link3_x_neg;
     const fancy_real t50 = 0.5 * t49;
-    const fancy_real t51 = bfp_link3_t5 * bfp_link3_t8;
+    const fancy_real t51 = R_link3_y_x * r_link3_y;
     const fancy_real t52 = 0.5 * t51;
     const fancy_real t53 = t49 - t51;
-    const fancy_real dfp_link3_t54 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t3)
+    const fancy_real Ib_link3_xx = k_I_link3_xx_etc * (R_link3_x_x * R_link3_x_x)
         + k_I_link3_zz_etc * dfp_link1_t26 + (t50 + (t50 - t53));
-    const fancy_real dfp_link3_t55 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t5)
+    const fancy_real Ib_link3_xy = k_I_link3_xx_etc * (R_link3_x_x * R_link3_y_x)
         - k_I_link3_zz_etc * (c_jA * s_jA)
-        + 0.5 * (bfp_link3_t5 * bfp_link3_t7 - bfp_link3_t3 * bfp_link3_t8);
-    const fancy_real dfp_link3_t56 = k_I_link3_xx_etc * (s_jC * bfp_link3_t3)
-        + 0.5 * (s_jC * bfp_link3_t7);
-    const fancy_real dfp_link3_t57 = k_I_link3_xx_etc * (bfp_link3_t5 * bfp_link3_t5)
+        + 0.5 * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const fancy_real Ib_link3_xz_neg = k_I_link3_xx_etc * (s_jC * R_link3_x_x)
+        + 0.5 * (s_jC * r_link3_x_neg);
+    const fancy_real Ib_link3_yy = k_I_link3_xx_etc * (R_link3_y_x * R_link3_y_x)
         + k_I_link3_zz_etc * dfp_link1_t25 - (t52 + (t52 + t53));
-    const fancy_real dfp_link3_t58 = k_I_link3_xx_etc * (s_jC * bfp_link3_t5)
-        - 0.5 * (s_jC * bfp_link3_t8);
-    const fancy_real dfp_link3_t59 = k_I_link3_xx_etc * (s_jC * s_jC) - t53;
-    const fancy_real dfp_link3_t60 = dfp_link3_t44 * dfp_link3_t55;
-    const fancy_real dfp_link3_t61 = qd[0] * dfp_link3_t56;
-    const fancy_real dfp_link3_t62 = dfp_link3_t43 * dfp_link3_t55;
-    const fancy_real dfp_link3_t63 = qd[0] * dfp_link3_t58;
-    const fancy_real dfp_link3_t64 = dfp_link3_t43 * dfp_link3_t56;
-    const fancy_real dfp_link3_t65 = dfp_link3_t44 * dfp_link3_t58;
-    const fancy_real dfp_link3_t66 = bfp_link3_t5 * dfp_link3_t45;
-    const fancy_real dfp_link3_t67 = s_jC * dfp_link2_t32;
-    const fancy_real dfp_link3_t68 = s_jC * dfp_link2_t31;
-    const fancy_real dfp_link3_t69 = bfp_link3_t3 * dfp_link3_t45;
-    const fancy_real dfp_link3_t70 = bfp_link3_t3 * dfp_link2_t32;
-    const fancy_real dfp_link3_t71 = bfp_link3_t5 * dfp_link2_t31;
-    const fancy_real dfp_link3_t72 = dfp_link3_t43 * dfp_link3_t54 - dfp_link3_t60 + dfp_link3_t61
+    const fancy_real Ib_link3_yz_neg = k_I_link3_xx_etc * (s_jC * R_link3_y_x)
+        - 0.5 * (s_jC * r_link3_y);
+    const fancy_real Ib_link3_zz = k_I_link3_xx_etc * (s_jC * s_jC) - t53;
+    const fancy_real dfp_link3_t60 = Vw_link3_y * Ib_link3_xy;
+    const fancy_real dfp_link3_t61 = qd[0] * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t62 = Vw_link3_x_neg * Ib_link3_xy;
+    const fancy_real dfp_link3_t63 = qd[0] * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t64 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t65 = Vw_link3_y * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t66 = R_link3_y_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t67 = s_jC * Vv_link2_y;
+    const fancy_real dfp_link3_t68 = s_jC * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t69 = R_link3_x_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t70 = R_link3_x_x * Vv_link2_y;
+    const fancy_real dfp_link3_t71 = R_link3_y_x * Vv_link2_x_neg;
+    const fancy_real Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t60 + dfp_link3_t61
         + 0.5 * (dfp_link3_t66 - dfp_link3_t67);
-    const fancy_real dfp_link3_t73 = dfp_link3_t62 - dfp_link3_t44 * dfp_link3_t57 + dfp_link3_t63
+    const fancy_real Hn_link3_y_neg = dfp_link3_t62 - Vw_link3_y * Ib_link3_yy + dfp_link3_t63
         - 0.5 * (dfp_link3_t68 + dfp_link3_t69);
-    const fancy_real dfp_link3_t74 = dfp_link3_t64 - dfp_link3_t65 + qd[0] * dfp_link3_t59
+    const fancy_real Hn_link3_z = dfp_link3_t64 - dfp_link3_t65 + qd[0] * Ib_link3_zz
         + 0.5 * (dfp_link3_t70 + dfp_link3_t71);
-    const fancy_real dfp_link3_t75 = qd[0] * bfp_link3_t5 + s_jC * dfp_link3_t44;
-    const fancy_real dfp_link3_t76 = s_jC * dfp_link3_t43 - qd[0] * bfp_link3_t3;
-    const fancy_real dfp_link3_t77 = bfp_link3_t3 * dfp_link3_t44 + bfp_link3_t5 * dfp_link3_t43;
+    const fancy_real dfp_link3_t75 = qd[0] * R_link3_y_x + s_jC * Vw_link3_y;
+    const fancy_real dfp_link3_t76 = s_jC * Vw_link3_x_neg - qd[0] * R_link3_x_x;
+    const fancy_real dfp_link3_t77 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
     const fancy_real dfp_link3_t78 = f_ext[21] * s_jC + f_ext[22] * c_jC;
-    const fancy_real t79 = qd[0] * dfp_link3_t55;
-    const fancy_real t80 = dfp_link3_t44 * dfp_link3_t56;
+    const fancy_real t79 = qd[0] * Ib_link3_xy;
+    const fancy_real t80 = Vw_link3_y * Ib_link3_xz_neg;
     const fancy_real dfp_link3_t81 = t79 + t80;
-    const fancy_real t82 = dfp_link3_t43 * dfp_link3_t58;
+    const fancy_real t82 = Vw_link3_x_neg * Ib_link3_yz_neg;
     const fancy_real dfp_link3_t83 = t79 - t82;
     const fancy_real dfp_link3_t84 = t80 + t82;
-    const fancy_real dfp_link3_t85 = bfp_link3_t3 * dfp_link2_t31;
-    const fancy_real dfp_link3_t86 = bfp_link3_t5 * dfp_link2_t32;
-    const fancy_real dfp_link3_t87 = s_jC * dfp_link3_t45;
+    const fancy_real dfp_link3_t85 = R_link3_x_x * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t86 = R_link3_y_x * Vv_link2_y;
+    const fancy_real dfp_link3_t87 = s_jC * Vv_link3_z_neg;
     const fancy_real dfp_link3_t88 = dfp_link3_t85 - dfp_link3_t86 - dfp_link3_t87;
     /* -- derivatives: forward pass, link link4 */
-    const fancy_real dfp_link4_t89 = c_jC * dfp_link3_t44 - qd[0] * bfp_link3_t6;
-    const fancy_real dfp_link4_t90 = qd[0] * bfp_link3_t4 + c_jC * dfp_link3_t43;
-    const fancy_real dfp_link4_t91 = bfp_link3_t6 * dfp_link3_t43 + bfp_link3_t4 * dfp_link3_t44;
-    const fancy_real dfp_link4_t92 = c_jC * dfp_link3_t47 - qdd[0] * bfp_link3_t6
-        - (dfp_link3_t44 * dfp_link4_t91 + qd[0] * dfp_link4_t90);
-    const fancy_real dfp_link4_t93 = qdd[0] * bfp_link3_t4 + c_jC * dfp_link3_t46
-        + (qd[0] * dfp_link4_t89 - dfp_link3_t43 * dfp_link4_t91);
-    const fancy_real dfp_link4_t94 = bfp_link3_t6 * dfp_link3_t46 + bfp_link3_t4 * dfp_link3_t47
-        + (dfp_link3_t43 * dfp_link4_t90 + dfp_link3_t44 * dfp_link4_t89);
-    const fancy_real dfp_link4_t95 = dfp_link2_t31 - qd[3] * bfp_link3_t4;
-    const fancy_real dfp_link4_t96 = dfp_link2_t32 + qd[3] * bfp_link3_t6;
-    const fancy_real dfp_link4_t97 = dfp_link3_t45 - qd[3] * c_jC;
-    const fancy_real dfp_link4_t98 = dfp_link2_t33 - qdd[3] * bfp_link3_t4 - qd[3] * dfp_link4_t89;
-    const fancy_real dfp_link4_t99 = dfp_link2_t34 - qdd[3] * bfp_link3_t6 - qd[3] * dfp_link4_t90;
-    const fancy_real dfp_link4_t100 = dfp_link3_t48 - qdd[3] * c_jC + qd[3] * dfp_link4_t91;
-    const fancy_real t101 = bfp_link4_t11 * bfp_link4_t11;
-    const fancy_real t102 = bfp_link4_t12 * bfp_link4_t12;
-    const fancy_real t103 = bfp_link4_t10 * bfp_link4_t10;
-    const fancy_real t104 = bfp_link3_t4 * bfp_link4_t11;
+    const fancy_real Psidv_link4_x = c_jC * Vw_link3_y - qd[0] * R_link3_y_y_neg;
+    const fancy_real Psidv_link4_y = qd[0] * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const fancy_real Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const fancy_real Psiddv_link4_x = c_jC * Aw_link3_y - qdd[0] * R_link3_y_y_neg
+        - (Vw_link3_y * Psidv_link4_z_neg + qd[0] * Psidv_link4_y);
+    const fancy_real Psiddv_link4_y = qdd[0] * R_link3_x_y_neg + c_jC * Aw_link3_x_neg
+        + (qd[0] * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg);
+    const fancy_real Psiddv_link4_z_neg = R_link3_y_y_neg * Aw_link3_x_neg
+        + R_link3_x_y_neg * Aw_link3_y
+        + (Vw_link3_x_neg * Psidv_link4_y + Vw_link3_y * Psidv_link4_x);
+    const fancy_real Vv_link4_x_neg = Vv_link2_x_neg - qd[3] * R_link3_x_y_neg;
+    const fancy_real Vv_link4_y = Vv_link2_y + qd[3] * R_link3_y_y_neg;
+    const fancy_real Vv_link4_z_neg = Vv_link3_z_neg - qd[3] * c_jC;
+    const fancy_real Av_link4_x_neg = Av_link2_x_neg - qdd[3] * R_link3_x_y_neg
+        - qd[3] * Psidv_link4_x;
+    const fancy_real Av_link4_y_neg = Av_link2_y_neg - qdd[3] * R_link3_y_y_neg
+        - qd[3] * Psidv_link4_y;
+    const fancy_real Av_link4_z_neg = Av_link3_z_neg - qdd[3] * c_jC + qd[3] * Psidv_link4_z_neg;
+    const fancy_real t101 = r_link4_x_neg * r_link4_x_neg;
+    const fancy_real t102 = r_link4_y * r_link4_y;
+    const fancy_real t103 = r_link4_z_neg * r_link4_z_neg;
+    const fancy_real t104 = R_link3_x_y_neg * r_link4_x_neg;
     const fancy_real t105 = 1.5 * t104;
-    const fancy_real t106 = bfp_link3_t6 * bfp_link4_t12;
+    const fancy_real t106 = R_link3_y_y_neg * r_link4_y;
     const fancy_real t107 = 1.5 * t106;
-    const fancy_real t108 = c_jC * bfp_link4_t10;
+    const fancy_real t108 = c_jC * r_link4_z_neg;
     const fancy_real t109 = 1.5 * t108;
     const fancy_real t110 = 2.0 * (t101 + t102 + t103) - 3.0 * (t104 - t106 + t108);
-    const fancy_real dfp_link4_t111 = t105 + (t105 + (t110 - 2.0 * t101));
-    const fancy_real dfp_link4_t112 = 2.0 * (bfp_link4_t11 * bfp_link4_t12)
-        + 1.5 * (bfp_link3_t6 * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t12);
-    const fancy_real dfp_link4_t113 = 2.0 * (bfp_link4_t10 * bfp_link4_t11)
-        - 1.5 * (c_jC * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t10);
-    const fancy_real dfp_link4_t114 = t107 + (t107 - (t110 - 2.0 * t102));
-    const fancy_real dfp_link4_t115 = 2.0 * (bfp_link4_t10 * bfp_link4_t12)
-        - 1.5 * (c_jC * bfp_link4_t12) + 1.5 * (bfp_link3_t6 * bfp_link4_t10);
-    const fancy_real dfp_link4_t116 = t109 + (t109 + (t110 - 2.0 * t103));
-    const fancy_real dfp_link4_t117 = 1.5 * bfp_link3_t4 - 2.0 * bfp_link4_t11;
-    const fancy_real dfp_link4_t118 = 1.5 * bfp_link3_t6 + 2.0 * bfp_link4_t12;
-    const fancy_real dfp_link4_t119 = 1.5 * c_jC - 2.0 * bfp_link4_t10;
-    const fancy_real dfp_link4_t120 = dfp_link3_t44 * dfp_link4_t112;
-    const fancy_real dfp_link4_t121 = qd[0] * dfp_link4_t113;
-    const fancy_real dfp_link4_t122 = dfp_link3_t43 * dfp_link4_t112;
-    const fancy_real dfp_link4_t123 = qd[0] * dfp_link4_t115;
-    const fancy_real dfp_link4_t124 = dfp_link3_t43 * dfp_link4_t113;
-    const fancy_real dfp_link4_t125 = dfp_link3_t44 * dfp_link4_t115;
-    const fancy_real dfp_link4_t126 = dfp_link4_t97 * dfp_link4_t118;
-    const fancy_real dfp_link4_t127 = dfp_link4_t96 * dfp_link4_t119;
-    const fancy_real dfp_link4_t128 = dfp_link4_t95 * dfp_link4_t119;
-    const fancy_real dfp_link4_t129 = dfp_link4_t97 * dfp_link4_t117;
-    const fancy_real dfp_link4_t130 = dfp_link4_t96 * dfp_link4_t117;
-    const fancy_real dfp_link4_t131 = dfp_link4_t95 * dfp_link4_t118;
-    const fancy_real dfp_link4_t132 = dfp_link3_t43 * dfp_link4_t111 - dfp_link4_t120
-        + dfp_link4_t121 + (dfp_link4_t126 + dfp_link4_t127);
-    const fancy_real dfp_link4_t133 = dfp_link4_t122 + dfp_link3_t44 * dfp_link4_t114
-        - dfp_link4_t123 + (dfp_link4_t128 - dfp_link4_t129);
-    const fancy_real dfp_link4_t134 = dfp_link4_t124 + dfp_link4_t125 + qd[0] * dfp_link4_t116
+    const fancy_real Ib_link4_xx = t105 + (t105 + (t110 - 2.0 * t101));
+    const fancy_real Ib_link4_xy = 2.0 * (r_link4_x_neg * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_y);
+    const fancy_real Ib_link4_xz_neg = 2.0 * (r_link4_z_neg * r_link4_x_neg)
+        - 1.5 * (c_jC * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_yy_neg = t107 + (t107 - (t110 - 2.0 * t102));
+    const fancy_real Ib_link4_yz = 2.0 * (r_link4_z_neg * r_link4_y) - 1.5 * (c_jC * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_zz = t109 + (t109 + (t110 - 2.0 * t103));
+    const fancy_real Ib_link4_h_x = 1.5 * R_link3_x_y_neg - 2.0 * r_link4_x_neg;
+    const fancy_real Ib_link4_h_y = 1.5 * R_link3_y_y_neg + 2.0 * r_link4_y;
+    const fancy_real Ib_link4_h_z = 1.5 * c_jC - 2.0 * r_link4_z_neg;
+    const fancy_real dfp_link4_t120 = Vw_link3_y * Ib_link4_xy;
+    const fancy_real dfp_link4_t121 = qd[0] * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t122 = Vw_link3_x_neg * Ib_link4_xy;
+    const fancy_real dfp_link4_t123 = qd[0] * Ib_link4_yz;
+    const fancy_real dfp_link4_t124 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t125 = Vw_link3_y * Ib_link4_yz;
+    const fancy_real dfp_link4_t126 = Vv_link4_z_neg * Ib_link4_h_y;
+    const fancy_real dfp_link4_t127 = Vv_link4_y * Ib_link4_h_z;
+    const fancy_real dfp_link4_t128 = Vv_link4_x_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t129 = Vv_link4_z_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t130 = Vv_link4_y * Ib_link4_h_x;
+    const fancy_real dfp_link4_t131 = Vv_link4_x_neg * Ib_link4_h_y;
+    const fancy_real Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t120 + dfp_link4_t121
+        + (dfp_link4_t126 + dfp_link4_t127);
+    const fancy_real Hn_link4_y_neg = dfp_link4_t122 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t123
+        + (dfp_link4_t128 - dfp_link4_t129);
+    const fancy_real Hn_link4_z = dfp_link4_t124 + dfp_link4_t125 + qd[0] * Ib_link4_zz
         + (dfp_link4_t130 + dfp_link4_t131);
-    const fancy_real dfp_link4_t135 = 2.0 * dfp_link4_t95
-        + (qd[0] * dfp_link4_t118 - dfp_link3_t44 * dfp_link4_t119);
-    const fancy_real dfp_link4_t136 = 2.0 * dfp_link4_t96
-        + (dfp_link3_t43 * dfp_link4_t119 + qd[0] * dfp_link4_t117);
-    const fancy_real dfp_link4_t137 = 2.0 * dfp_link4_t97
-        + (dfp_link3_t44 * dfp_link4_t117 + dfp_link3_t43 * dfp_link4_t118);
-    const fancy_real dfp_link4_t138 = f_ext[27] * bfp_link3_t3 - f_ext[28] * s_jA
-        + f_ext[29] * bfp_link3_t4;
-    const fancy_real dfp_link4_t139 = f_ext[27] * bfp_link3_t5 + f_ext[28] * c_jA
-        + f_ext[29] * bfp_link3_t6;
+    const fancy_real Hf_link4_x_neg = 2.0 * Vv_link4_x_neg
+        + (qd[0] * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const fancy_real Hf_link4_y = 2.0 * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd[0] * Ib_link4_h_x);
+    const fancy_real Hf_link4_z_neg = 2.0 * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const fancy_real dfp_link4_t138 = f_ext[27] * R_link3_x_x - f_ext[28] * s_jA
+        + f_ext[29] * R_link3_x_y_neg;
+    const fancy_real dfp_link4_t139 = f_ext[27] * R_link3_y_x + f_ext[28] * c_jA
+        + f_ext[29] * R_link3_y_y_neg;
     const fancy_real dfp_link4_t140 = f_ext[27] * s_jC - f_ext[29] * c_jC;
-    const fancy_real t141 = qd[0] * dfp_link4_t112;
-    const fancy_real t142 = dfp_link3_t44 * dfp_link4_t113;
+    const fancy_real t141 = qd[0] * Ib_link4_xy;
+    const fancy_real t142 = Vw_link3_y * Ib_link4_xz_neg;
     const fancy_real dfp_link4_t143 = t141 + t142;
-    const fancy_real t144 = dfp_link3_t43 * dfp_link4_t115;
+    const fancy_real t144 = Vw_link3_x_neg * Ib_link4_yz;
     const fancy_real dfp_link4_t145 = t141 + t144;
     const fancy_real dfp_link4_t146 = t142 - t144;
-    const fancy_real dfp_link4_t147 = dfp_link4_t95 * dfp_link4_t117;
-    const fancy_real dfp_link4_t148 = dfp_link4_t96 * dfp_link4_t118;
-    const fancy_real dfp_link4_t149 = dfp_link4_t97 * dfp_link4_t119;
+    const fancy_real dfp_link4_t147 = Vv_link4_x_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t148 = Vv_link4_y * Ib_link4_h_y;
+    const fancy_real dfp_link4_t149 = Vv_link4_z_neg * Ib_link4_h_z;
     const fancy_real dfp_link4_t150 = 2.0 * (dfp_link4_t147 - dfp_link4_t148 + dfp_link4_t149);
     /* -- derivatives: forward pass, link link5 */
-    const fancy_real dfp_link5_t151 = bfp_link5_t24 * dfp_link3_t44 - qd[0] * bfp_link5_t23
-        + (c_jC * dfp_link4_t96 + bfp_link3_t6 * dfp_link4_t97);
-    const fancy_real dfp_link5_t152 = qd[0] * bfp_link5_t22 + bfp_link5_t24 * dfp_link3_t43
-        - (bfp_link3_t4 * dfp_link4_t97 - c_jC * dfp_link4_t95);
-    const fancy_real dfp_link5_t153 = bfp_link5_t23 * dfp_link3_t43 + bfp_link5_t22 * dfp_link3_t44
-        + (bfp_link3_t6 * dfp_link4_t95 + bfp_link3_t4 * dfp_link4_t96);
-    const fancy_real dfp_link5_t154 = bfp_link5_t24 * dfp_link3_t47 - qdd[0] * bfp_link5_t23
-        - (c_jC * dfp_link4_t99 - bfp_link3_t6 * dfp_link4_t100)
-        - (dfp_link3_t44 * dfp_link5_t153 + qd[0] * dfp_link5_t152
-            + (dfp_link4_t91 * dfp_link4_t96 - dfp_link4_t90 * dfp_link4_t97));
-    const fancy_real dfp_link5_t155 = qdd[0] * bfp_link5_t22 + bfp_link5_t24 * dfp_link3_t46
-        - (bfp_link3_t4 * dfp_link4_t100 - c_jC * dfp_link4_t98)
-        + (qd[0] * dfp_link5_t151 - dfp_link3_t43 * dfp_link5_t153
-            - (dfp_link4_t89 * dfp_link4_t97 + dfp_link4_t91 * dfp_link4_t95));
-    const fancy_real dfp_link5_t156 = bfp_link5_t23 * dfp_link3_t46 + bfp_link5_t22 * dfp_link3_t47
-        + (bfp_link3_t6 * dfp_link4_t98 - bfp_link3_t4 * dfp_link4_t99)
-        + (dfp_link3_t43 * dfp_link5_t152 + dfp_link3_t44 * dfp_link5_t151
-            + (dfp_link4_t90 * dfp_link4_t95 + dfp_link4_t89 * dfp_link4_t96));
-    const fancy_real t157 = dfp_link3_t43 - qd[4] * bfp_link3_t4;
-    const fancy_real t158 = dfp_link3_t44 + qd[4] * bfp_link3_t6;
+    const fancy_real Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd[0] * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const fancy_real Psidv_link5_y = qd[0] * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const fancy_real Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const fancy_real Psiddv_link5_x = Sv_link5_z * Aw_link3_y - qdd[0] * Sv_link5_y
+        - (c_jC * Av_link4_y_neg - R_link3_y_y_neg * Av_link4_z_neg)
+        - (Vw_link3_y * Psidv_link5_z_neg + qd[0] * Psidv_link5_y
+            + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg));
+    const fancy_real Psiddv_link5_y = qdd[0] * Sv_link5_x + Sv_link5_z * Aw_link3_x_neg
+        - (R_link3_x_y_neg * Av_link4_z_neg - c_jC * Av_link4_x_neg)
+        + (qd[0] * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+            - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg));
+    const fancy_real Psiddv_link5_z_neg = Sv_link5_y * Aw_link3_x_neg + Sv_link5_x * Aw_link3_y
+        + (R_link3_y_y_neg * Av_link4_x_neg - R_link3_x_y_neg * Av_link4_y_neg)
+        + (Vw_link3_x_neg * Psidv_link5_y + Vw_link3_y * Psidv_link5_x
+            + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y));
+    const fancy_real t157 = Vw_link3_x_neg - qd[4] * R_link3_x_y_neg;
+    const fancy_real t158 = Vw_link3_y + qd[4] * R_link3_y_y_neg;
     const fancy_real t159 = qd[0] + qd[4] * c_jC;
-    const fancy_real t160 = dfp_link4_t95 - qd[4] * bfp_link5_t22;
-    const fancy_real t161 = dfp_link4_t96 + qd[4] * bfp_link5_t23;
-    const fancy_real t162 = dfp_link4_t97 - qd[4] * bfp_link5_t24;
-    const fancy_real t163 = dfp_link3_t46 - qdd[4] * bfp_link3_t4 - qd[4] * dfp_link4_t89;
-    const fancy_real t164 = dfp_link3_t47 + qdd[4] * bfp_link3_t6 + qd[4] * dfp_link4_t90;
-    const fancy_real t165 = qdd[0] + qdd[4] * c_jC - qd[4] * dfp_link4_t91;
-    const fancy_real t166 = dfp_link4_t98 - qdd[4] * bfp_link5_t22 - qd[4] * dfp_link5_t151;
-    const fancy_real t167 = dfp_link4_t99 - qdd[4] * bfp_link5_t23 - qd[4] * dfp_link5_t152;
-    const fancy_real t168 = dfp_link4_t100 - qdd[4] * bfp_link5_t24 + qd[4] * dfp_link5_t153;
-    const fancy_real dfp_link5_t169 = bfp_link3_t4 * bfp_link3_t4;
-    const fancy_real dfp_link5_t170 = bfp_link3_t6 * bfp_link3_t6;
+    const fancy_real t160 = Vv_link4_x_neg - qd[4] * Sv_link5_x;
+    const fancy_real t161 = Vv_link4_y + qd[4] * Sv_link5_y;
+    const fancy_real t162 = Vv_link4_z_neg - qd[4] * Sv_link5_z;
+    const fancy_real t163 = Aw_link3_x_neg - qdd[4] * R_link3_x_y_neg - qd[4] * Psidv_link4_x;
+    const fancy_real t164 = Aw_link3_y + qdd[4] * R_link3_y_y_neg + qd[4] * Psidv_link4_y;
+    const fancy_real t165 = qdd[0] + qdd[4] * c_jC - qd[4] * Psidv_link4_z_neg;
+    const fancy_real t166 = Av_link4_x_neg - qdd[4] * Sv_link5_x - qd[4] * Psidv_link5_x;
+    const fancy_real t167 = Av_link4_y_neg - qdd[4] * Sv_link5_y - qd[4] * Psidv_link5_y;
+    const fancy_real t168 = Av_link4_z_neg - qdd[4] * Sv_link5_z + qd[4] * Psidv_link5_z_neg;
+    const fancy_real dfp_link5_t169 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const fancy_real dfp_link5_t170 = R_link3_y_y_neg * R_link3_y_y_neg;
     const fancy_real dfp_link5_t171 = c_jC * c_jC;
-    const fancy_real t172 = bfp_link5_t13 * bfp_link5_t19;
+    const fancy_real t172 = R_link5_x_x * r_link5_x;
     const fancy_real t173 = 0.5 * t172;
-    const fancy_real t174 = bfp_link5_t15 * bfp_link5_t20;
+    const fancy_real t174 = R_link5_y_x * r_link5_y;
     const fancy_real t175 = 0.5 * t174;
-    const fancy_real t176 = bfp_link5_t17 * bfp_link5_t21;
+    const fancy_real t176 = R_link5_z_x_neg * r_link5_z;
     const fancy_real t177 = 0.5 * t176;
     const fancy_real t178 = t172 + t174 - t176;
-    const fancy_real dfp_link5_t179 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t13)
+    const fancy_real Ib_link5_xx_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_x_x)
         - k_I_link5_zz * dfp_link5_t169 + (t173 + (t173 - t178));
-    const fancy_real dfp_link5_t180 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t15)
-        - k_I_link5_zz * (bfp_link3_t4 * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t19 + bfp_link5_t13 * bfp_link5_t20);
-    const fancy_real dfp_link5_t181 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t17)
-        + k_I_link5_zz * (c_jC * bfp_link3_t4)
-        + 0.5 * (bfp_link5_t17 * bfp_link5_t19 - bfp_link5_t13 * bfp_link5_t21);
-    const fancy_real dfp_link5_t182 = k_neg_I_link5_xx_I_yy * (bfp_link5_t15 * bfp_link5_t15)
+    const fancy_real Ib_link5_xy_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_y_x)
+        - k_I_link5_zz * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + 0.5 * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const fancy_real Ib_link5_xz = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_x_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const fancy_real Ib_link5_yy_neg = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_y_x)
         - k_I_link5_zz * dfp_link5_t170 + (t175 + (t175 - t178));
-    const fancy_real dfp_link5_t183 = k_neg_I_link5_xx_I_yy * (bfp_link5_t15 * bfp_link5_t17)
-        + k_I_link5_zz * (c_jC * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t17 * bfp_link5_t20 - bfp_link5_t15 * bfp_link5_t21);
-    const fancy_real dfp_link5_t184 = k_neg_I_link5_xx_I_yy * (bfp_link5_t17 * bfp_link5_t17)
+    const fancy_real Ib_link5_yz = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_y_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const fancy_real Ib_link5_zz_neg = k_neg_I_link5_xx_I_yy * (R_link5_z_x_neg * R_link5_z_x_neg)
         - k_I_link5_zz * dfp_link5_t171 - (t177 + (t177 + t178));
-    const fancy_real t185 = t158 * dfp_link5_t180;
-    const fancy_real t186 = t159 * dfp_link5_t181;
-    const fancy_real t187 = t157 * dfp_link5_t180;
-    const fancy_real t188 = t159 * dfp_link5_t183;
-    const fancy_real t189 = t157 * dfp_link5_t181;
-    const fancy_real t190 = t158 * dfp_link5_t183;
-    const fancy_real t191 = bfp_link5_t15 * t162;
-    const fancy_real t192 = bfp_link5_t17 * t161;
-    const fancy_real t193 = bfp_link5_t17 * t160;
-    const fancy_real t194 = bfp_link5_t13 * t162;
-    const fancy_real t195 = bfp_link5_t13 * t161;
-    const fancy_real t196 = bfp_link5_t15 * t160;
-    const fancy_real dfp_link5_t197 = t157 * dfp_link5_t179 - t185 + t186 - 0.5 * (t191 - t192);
-    const fancy_real dfp_link5_t198 = t187 - t158 * dfp_link5_t182 + t188 + 0.5 * (t193 + t194);
-    const fancy_real dfp_link5_t199 = t189 - t190 + t159 * dfp_link5_t184 - 0.5 * (t195 + t196);
-    const fancy_real dfp_link5_t200 = bfp_link5_t15 * t159 + bfp_link5_t17 * t158;
-    const fancy_real dfp_link5_t201 = bfp_link5_t17 * t157 - bfp_link5_t13 * t159;
-    const fancy_real dfp_link5_t202 = bfp_link5_t13 * t158 + bfp_link5_t15 * t157;
-    const fancy_real t203 = f_ext[33] * bfp_link5_t13 - f_ext[34] * bfp_link5_t14
-        + f_ext[35] * bfp_link3_t4;
-    const fancy_real t204 = f_ext[33] * bfp_link5_t15 - f_ext[34] * bfp_link5_t16
-        + f_ext[35] * bfp_link3_t6;
-    const fancy_real t205 = f_ext[33] * bfp_link5_t17 - f_ext[34] * bfp_link5_t18
+    const fancy_real t185 = t158 * Ib_link5_xy_neg;
+    const fancy_real t186 = t159 * Ib_link5_xz;
+    const fancy_real t187 = t157 * Ib_link5_xy_neg;
+    const fancy_real t188 = t159 * Ib_link5_yz;
+    const fancy_real t189 = t157 * Ib_link5_xz;
+    const fancy_real t190 = t158 * Ib_link5_yz;
+    const fancy_real t191 = R_link5_y_x * t162;
+    const fancy_real t192 = R_link5_z_x_neg * t161;
+    const fancy_real t193 = R_link5_z_x_neg * t160;
+    const fancy_real t194 = R_link5_x_x * t162;
+    const fancy_real t195 = R_link5_x_x * t161;
+    const fancy_real t196 = R_link5_y_x * t160;
+    const fancy_real Hn_link5_x = t157 * Ib_link5_xx_neg - t185 + t186 - 0.5 * (t191 - t192);
+    const fancy_real Hn_link5_y = t187 - t158 * Ib_link5_yy_neg + t188 + 0.5 * (t193 + t194);
+    const fancy_real Hn_link5_z_neg = t189 - t190 + t159 * Ib_link5_zz_neg - 0.5 * (t195 + t196);
+    const fancy_real dfp_link5_t200 = R_link5_y_x * t159 + R_link5_z_x_neg * t158;
+    const fancy_real dfp_link5_t201 = R_link5_z_x_neg * t157 - R_link5_x_x * t159;
+    const fancy_real dfp_link5_t202 = R_link5_x_x * t158 + R_link5_y_x * t157;
+    const fancy_real t203 = f_ext[33] * R_link5_x_x - f_ext[34] * R_link5_x_y_neg
+        + f_ext[35] * R_link3_x_y_neg;
+    const fancy_real t204 = f_ext[33] * R_link5_y_x - f_ext[34] * R_link5_y_y_neg
+        + f_ext[35] * R_link3_y_y_neg;
+    const fancy_real t205 = f_ext[33] * R_link5_z_x_neg - f_ext[34] * R_link5_z_y
         - f_ext[35] * c_jC;
-    const fancy_real dfp_link5_t206 = t163 * dfp_link5_t179 - t164 * dfp_link5_t180
-        + t165 * dfp_link5_t181 - 0.5 * (bfp_link5_t15 * t168 + bfp_link5_t17 * t167)
-        - (t158 * dfp_link5_t199 + t159 * dfp_link5_t198
+    const fancy_real Fn_link5_x = t163 * Ib_link5_xx_neg - t164 * Ib_link5_xy_neg
+        + t165 * Ib_link5_xz - 0.5 * (R_link5_y_x * t168 + R_link5_z_x_neg * t167)
+        - (t158 * Hn_link5_z_neg + t159 * Hn_link5_y
             + 0.5 * (t161 * dfp_link5_t202 + t162 * dfp_link5_t201))
-        - (f_ext[30] * bfp_link5_t13 - f_ext[31] * bfp_link5_t14 + f_ext[32] * bfp_link3_t4
-            - (bfp_link5_t20 * t205 + bfp_link5_t21 * t204));
-    const fancy_real dfp_link5_t207 = t163 * dfp_link5_t180 - t164 * dfp_link5_t182
-        + t165 * dfp_link5_t183 + 0.5 * (bfp_link5_t17 * t166 + bfp_link5_t13 * t168)
-        + (t159 * dfp_link5_t197 - t157 * dfp_link5_t199
+        - (f_ext[30] * R_link5_x_x - f_ext[31] * R_link5_x_y_neg + f_ext[32] * R_link3_x_y_neg
+            - (r_link5_y * t205 + r_link5_z * t204));
+    const fancy_real Fn_link5_y = t163 * Ib_link5_xy_neg - t164 * Ib_link5_yy_neg
+        + t165 * Ib_link5_yz + 0.5 * (R_link5_z_x_neg * t166 + R_link5_x_x * t168)
+        + (t159 * Hn_link5_x - t157 * Hn_link5_z_neg
             + 0.5 * (t162 * dfp_link5_t200 - t160 * dfp_link5_t202))
-        - (f_ext[30] * bfp_link5_t15 - f_ext[31] * bfp_link5_t16 + f_ext[32] * bfp_link3_t6
-            + (bfp_link5_t21 * t203 + bfp_link5_t19 * t205));
-    const fancy_real dfp_link5_t208 = t163 * dfp_link5_t181 - t164 * dfp_link5_t183
-        + t165 * dfp_link5_t184 + 0.5 * (bfp_link5_t13 * t167 - bfp_link5_t15 * t166)
-        + (t157 * dfp_link5_t198 + t158 * dfp_link5_t197
+        - (f_ext[30] * R_link5_y_x - f_ext[31] * R_link5_y_y_neg + f_ext[32] * R_link3_y_y_neg
+            + (r_link5_z * t203 + r_link5_x * t205));
+    const fancy_real Fn_link5_z_neg = t163 * Ib_link5_xz - t164 * Ib_link5_yz
+        + t165 * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * t167 - R_link5_y_x * t166)
+        + (t157 * Hn_link5_y + t158 * Hn_link5_x
             - 0.5 * (t160 * dfp_link5_t201 + t161 * dfp_link5_t200))
-        - (f_ext[30] * bfp_link5_t17 - f_ext[31] * bfp_link5_t18 - f_ext[32] * c_jC
-            - (bfp_link5_t19 * t204 - bfp_link5_t20 * t203));
-    const fancy_real dfp_link5_t209 = 0.5
-            * (bfp_link5_t15 * t165 + bfp_link5_t17 * t164
+        - (f_ext[30] * R_link5_z_x_neg - f_ext[31] * R_link5_z_y - f_ext[32] * c_jC
+            - (r_link5_x * t204 - r_link5_y * t203));
+    const fancy_real Ff_link5_x_neg = 0.5
+            * (R_link5_y_x * t165 + R_link5_z_x_neg * t164
                 + (t158 * dfp_link5_t202 - t159 * dfp_link5_t201))
         + t203;
-    const fancy_real dfp_link5_t210 = 0.5
-            * (bfp_link5_t17 * t163 - bfp_link5_t13 * t165
+    const fancy_real Ff_link5_y_neg = 0.5
+            * (R_link5_z_x_neg * t163 - R_link5_x_x * t165
                 + (t159 * dfp_link5_t200 + t157 * dfp_link5_t202))
         + t204;
-    const fancy_real dfp_link5_t211 = 0.5
-            * (bfp_link5_t13 * t164 + bfp_link5_t15 * t163
+    const fancy_real Ff_link5_z_neg = 0.5
+            * (R_link5_x_x * t164 + R_link5_y_x * t163
                 - (t157 * dfp_link5_t201 + t158 * dfp_link5_t200))
         - t205;
-    const fancy_real t212 = t159 * dfp_link5_t180;
-    const fancy_real t213 = t158 * dfp_link5_t181;
+    const fancy_real t212 = t159 * Ib_link5_xy_neg;
+    const fancy_real t213 = t158 * Ib_link5_xz;
     const fancy_real t214 = t212 + t213;
-    const fancy_real t215 = t157 * dfp_link5_t183;
+    const fancy_real t215 = t157 * Ib_link5_yz;
     const fancy_real t216 = t212 - t215;
     const fancy_real t217 = t213 + t215;
-    const fancy_real t218 = bfp_link5_t13 * t160;
-    const fancy_real t219 = bfp_link5_t15 * t161;
-    const fancy_real t220 = bfp_link5_t17 * t162;
+    const fancy_real t218 = R_link5_x_x * t160;
+    const fancy_real t219 = R_link5_y_x * t161;
+    const fancy_real t220 = R_link5_z_x_neg * t162;
     const fancy_real t221 = t218 - t219 - t220;
-    const fancy_real dfp_link5_t222 = t221 - (t214 + t214 + 0.5 * (t218 + t218));
-    const fancy_real dfp_link5_t223 = t190 + t159 * dfp_link5_t182 + (t189 - t159 * dfp_link5_t179)
+    const fancy_real B_link5_xx_neg = t221 - (t214 + t214 + 0.5 * (t218 + t218));
+    const fancy_real B_link5_xy = t190 + t159 * Ib_link5_yy_neg + (t189 - t159 * Ib_link5_xx_neg)
         - 0.5 * (t195 - t196);
-    const fancy_real dfp_link5_t224 = t188 + t158 * dfp_link5_t184 - (t187 + t158 * dfp_link5_t179)
-        + 0.5 * (t193 - t194);
-    const fancy_real dfp_link5_t225 = t221 + (t216 + t216 + 0.5 * (t219 + t219));
-    const fancy_real dfp_link5_t226 = t186 - t157 * dfp_link5_t184 + (t185 + t157 * dfp_link5_t182)
+    const fancy_real B_link5_xz_neg = t188 + t158 * Ib_link5_zz_neg
+        - (t187 + t158 * Ib_link5_xx_neg) + 0.5 * (t193 - t194);
+    const fancy_real B_link5_yy_neg = t221 + (t216 + t216 + 0.5 * (t219 + t219));
+    const fancy_real B_link5_yz = t186 - t157 * Ib_link5_zz_neg + (t185 + t157 * Ib_link5_yy_neg)
         + 0.5 * (t191 + t192);
-    const fancy_real dfp_link5_t227 = t221 + (t217 + t217 + 0.5 * (t220 + t220));
+    const fancy_real B_link5_zz_neg = t221 + (t217 + t217 + 0.5 * (t220 + t220));
     /* -- derivatives: composites, link link5 */
-    const fancy_real dc_link5_t228 = dfp_link4_t117 + 0.5 * bfp_link5_t13;
-    const fancy_real dc_link5_t229 = dfp_link4_t118 + 0.5 * bfp_link5_t15;
-    const fancy_real dc_link5_t230 = dfp_link4_t119 - 0.5 * bfp_link5_t17;
-    const fancy_real dc_link5_t231 = dfp_link4_t135 + 0.5 * dfp_link5_t200;
-    const fancy_real dc_link5_t232 = dfp_link4_t136 - 0.5 * dfp_link5_t201;
-    const fancy_real dc_link5_t233 = dfp_link4_t137 + 0.5 * dfp_link5_t202;
-    const fancy_real dc_link5_t234 = dfp_link3_t46 * dfp_link4_t111 - dfp_link3_t47 * dfp_link4_t112
-        + qdd[0] * dfp_link4_t113
-        + (dfp_link4_t100 * dfp_link4_t118 - dfp_link4_t99 * dfp_link4_t119)
-        - (dfp_link3_t44 * dfp_link4_t134 + qd[0] * dfp_link4_t133
-            - (dfp_link4_t96 * dfp_link4_t137 - dfp_link4_t97 * dfp_link4_t136))
-        + (f_ext[24] * bfp_link3_t3 - f_ext[25] * s_jA + f_ext[26] * bfp_link3_t4
-            - (bfp_link4_t12 * dfp_link4_t140 - bfp_link4_t10 * dfp_link4_t139))
-        - dfp_link5_t206;
-    const fancy_real dc_link5_t235 = dfp_link3_t46 * dfp_link4_t112 + dfp_link3_t47 * dfp_link4_t114
-        - qdd[0] * dfp_link4_t115
-        + (dfp_link4_t98 * dfp_link4_t119 - dfp_link4_t100 * dfp_link4_t117)
-        + (qd[0] * dfp_link4_t132 - dfp_link3_t43 * dfp_link4_t134
-            - (dfp_link4_t97 * dfp_link4_t135 - dfp_link4_t95 * dfp_link4_t137))
-        + (f_ext[24] * bfp_link3_t5 + f_ext[25] * c_jA + f_ext[26] * bfp_link3_t6
-            - (bfp_link4_t10 * dfp_link4_t138 + bfp_link4_t11 * dfp_link4_t140))
-        - dfp_link5_t207;
-    const fancy_real dc_link5_t236 = 2.0 * dfp_link4_t98
-        + (qdd[0] * dfp_link4_t118 - dfp_link3_t47 * dfp_link4_t119)
-        + (dfp_link3_t44 * dfp_link4_t137 + qd[0] * dfp_link4_t136) + dfp_link4_t138
-        + dfp_link5_t209;
-    const fancy_real dc_link5_t237 = 2.0 * dfp_link4_t99
-        - (dfp_link3_t46 * dfp_link4_t119 + qdd[0] * dfp_link4_t117)
-        + (qd[0] * dfp_link4_t135 + dfp_link3_t43 * dfp_link4_t137) + dfp_link4_t139
-        + dfp_link5_t210;
-    const fancy_real dc_link5_t238 = 2.0 * dfp_link4_t100
-        + (dfp_link3_t47 * dfp_link4_t117 + dfp_link3_t46 * dfp_link4_t118)
-        + (dfp_link3_t43 * dfp_link4_t136 - dfp_link3_t44 * dfp_link4_t135) - dfp_link4_t140
-        + dfp_link5_t211;
+    const fancy_real IC_link4_h_x = Ib_link4_h_x + 0.5 * R_link5_x_x;
+    const fancy_real IC_link4_h_y = Ib_link4_h_y + 0.5 * R_link5_y_x;
+    const fancy_real IC_link4_h_z = Ib_link4_h_z - 0.5 * R_link5_z_x_neg;
+    const fancy_real HCf_link4_x_neg = Hf_link4_x_neg + 0.5 * dfp_link5_t200;
+    const fancy_real HCf_link4_y = Hf_link4_y - 0.5 * dfp_link5_t201;
+    const fancy_real HCf_link4_z_neg = Hf_link4_z_neg + 0.5 * dfp_link5_t202;
+    const fancy_real FCn_link4_x_neg = Aw_link3_x_neg * Ib_link4_xx - Aw_link3_y * Ib_link4_xy
+        + qdd[0] * Ib_link4_xz_neg + (Av_link4_z_neg * Ib_link4_h_y - Av_link4_y_neg * Ib_link4_h_z)
+        - (Vw_link3_y * Hn_link4_z + qd[0] * Hn_link4_y_neg
+            - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y))
+        + (f_ext[24] * R_link3_x_x - f_ext[25] * s_jA + f_ext[26] * R_link3_x_y_neg
+            - (r_link4_y * dfp_link4_t140 - r_link4_z_neg * dfp_link4_t139))
+        - Fn_link5_x;
+    const fancy_real FCn_link4_y_neg = Aw_link3_x_neg * Ib_link4_xy + Aw_link3_y * Ib_link4_yy_neg
+        - qdd[0] * Ib_link4_yz + (Av_link4_x_neg * Ib_link4_h_z - Av_link4_z_neg * Ib_link4_h_x)
+        + (qd[0] * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+            - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg))
+        + (f_ext[24] * R_link3_y_x + f_ext[25] * c_jA + f_ext[26] * R_link3_y_y_neg
+            - (r_link4_z_neg * dfp_link4_t138 + r_link4_x_neg * dfp_link4_t140))
+        - Fn_link5_y;
+    const fancy_real FCf_link4_x_neg = 2.0 * Av_link4_x_neg
+        + (qdd[0] * Ib_link4_h_y - Aw_link3_y * Ib_link4_h_z)
+        + (Vw_link3_y * Hf_link4_z_neg + qd[0] * Hf_link4_y) + dfp_link4_t138 + Ff_link5_x_neg;
+    const fancy_real FCf_link4_y_neg = 2.0 * Av_link4_y_neg
+        - (Aw_link3_x_neg * Ib_link4_h_z + qdd[0] * Ib_link4_h_x)
+        + (qd[0] * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg) + dfp_link4_t139
+        + Ff_link5_y_neg;
+    const fancy_real FCf_link4_z_neg = 2.0 * Av_link4_z_neg
+        + (Aw_link3_y * Ib_link4_h_x + Aw_link3_x_neg * Ib_link4_h_y)
+        + (Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg) - dfp_link4_t140
+        + Ff_link5_z_neg;
     /* -- derivatives: composites, link link4 */
-    const fancy_real dc_link4_t239 = 0.5 * bfp_link3_t3 + dc_link5_t228;
-    const fancy_real dc_link4_t240 = 0.5 * bfp_link3_t5 + dc_link5_t229;
-    const fancy_real dc_link4_t241 = 0.5 * s_jC - dc_link5_t230;
-    const fancy_real dc_link4_t242 = dfp_link3_t55 + (dfp_link4_t112 - dfp_link5_t180);
-    const fancy_real dc_link4_t243 = dfp_link3_t56 + (dfp_link4_t113 - dfp_link5_t181);
-    const fancy_real dc_link4_t244 = dfp_link3_t58 - (dfp_link4_t115 + dfp_link5_t183);
-    const fancy_real dc_link4_t245 = dfp_link3_t65 + qd[0] * dfp_link3_t57
-        + (dfp_link3_t64 - qd[0] * dfp_link3_t54) + 0.5 * (dfp_link3_t70 - dfp_link3_t71)
-        - (dfp_link4_t125 + qd[0] * dfp_link4_t114 - (dfp_link4_t124 - qd[0] * dfp_link4_t111)
-            - (dfp_link4_t130 - dfp_link4_t131) + dfp_link5_t223);
-    const fancy_real dc_link4_t246 = dfp_link3_t63 + dfp_link3_t44 * dfp_link3_t59
-        - (dfp_link3_t62 + dfp_link3_t44 * dfp_link3_t54) - 0.5 * (dfp_link3_t68 - dfp_link3_t69)
-        - (dfp_link4_t123 - dfp_link3_t44 * dfp_link4_t116
-            + (dfp_link4_t122 + dfp_link3_t44 * dfp_link4_t111) - (dfp_link4_t128 + dfp_link4_t129)
-            + dfp_link5_t224);
-    const fancy_real dc_link4_t247 = dfp_link3_t61 - dfp_link3_t43 * dfp_link3_t59
-        + (dfp_link3_t60 + dfp_link3_t43 * dfp_link3_t57) - 0.5 * (dfp_link3_t66 + dfp_link3_t67)
-        + (dfp_link4_t121 - dfp_link3_t43 * dfp_link4_t116
-            + (dfp_link4_t120 - dfp_link3_t43 * dfp_link4_t114) - (dfp_link4_t126 - dfp_link4_t127)
-            - dfp_link5_t226);
-    const fancy_real dc_link4_t248 = dfp_link3_t72 + (dfp_link4_t132 - dfp_link5_t197);
-    const fancy_real dc_link4_t249 = dfp_link3_t73 + (dfp_link4_t133 - dfp_link5_t198);
-    const fancy_real dc_link4_t250 = dfp_link3_t74 + (dfp_link4_t134 - dfp_link5_t199);
-    const fancy_real dc_link4_t251 = 0.5 * dfp_link3_t75 + dc_link5_t231;
-    const fancy_real dc_link4_t252 = 0.5 * dfp_link3_t76 - dc_link5_t232;
-    const fancy_real dc_link4_t253 = 0.5 * dfp_link3_t77 + dc_link5_t233;
-    const fancy_real dc_link4_t254 = dfp_link3_t46 * dfp_link3_t54 - dfp_link3_t47 * dfp_link3_t55
-        + qdd[0] * dfp_link3_t56 + 0.5 * (bfp_link3_t5 * dfp_link3_t48 + s_jC * dfp_link2_t34)
-        - (dfp_link3_t44 * dfp_link3_t74 + qd[0] * dfp_link3_t73
-            - 0.5 * (dfp_link2_t32 * dfp_link3_t77 + dfp_link3_t45 * dfp_link3_t76))
-        + (f_ext[18] * bfp_link3_t3 - f_ext[19] * bfp_link3_t4 - f_ext[20] * s_jA
-            - bfp_link3_t8 * dfp_link3_t78)
-        + dc_link5_t234;
-    const fancy_real dc_link4_t255 = dfp_link3_t46 * dfp_link3_t55 - dfp_link3_t47 * dfp_link3_t57
-        + qdd[0] * dfp_link3_t58 - 0.5 * (s_jC * dfp_link2_t33 + bfp_link3_t3 * dfp_link3_t48)
-        + (qd[0] * dfp_link3_t72 - dfp_link3_t43 * dfp_link3_t74
-            - 0.5 * (dfp_link3_t45 * dfp_link3_t75 - dfp_link2_t31 * dfp_link3_t77))
-        + (f_ext[18] * bfp_link3_t5 - f_ext[19] * bfp_link3_t6 + f_ext[20] * c_jA
-            - bfp_link3_t7 * dfp_link3_t78)
-        + dc_link5_t235;
-    const fancy_real dc_link4_t256 = 0.5
-            * (bfp_link3_t3 * dfp_link3_t47 + bfp_link3_t5 * dfp_link3_t46
-                - (dfp_link3_t43 * dfp_link3_t76 + dfp_link3_t44 * dfp_link3_t75))
-        - dfp_link3_t78 + dc_link5_t238;
+    const fancy_real IC_link3_h_x = 0.5 * R_link3_x_x + IC_link4_h_x;
+    const fancy_real IC_link3_h_y = 0.5 * R_link3_y_x + IC_link4_h_y;
+    const fancy_real IC_link3_h_z_neg = 0.5 * s_jC - IC_link4_h_z;
+    const fancy_real IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const fancy_real IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const fancy_real IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const fancy_real BC_link3_xy_neg = dfp_link3_t65 + qd[0] * Ib_link3_yy
+        + (dfp_link3_t64 - qd[0] * Ib_link3_xx) + 0.5 * (dfp_link3_t70 - dfp_link3_t71)
+        - (dfp_link4_t125 + qd[0] * Ib_link4_yy_neg - (dfp_link4_t124 - qd[0] * Ib_link4_xx)
+            - (dfp_link4_t130 - dfp_link4_t131) + B_link5_xy);
+    const fancy_real BC_link3_xz = dfp_link3_t63 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t62 + Vw_link3_y * Ib_link3_xx) - 0.5 * (dfp_link3_t68 - dfp_link3_t69)
+        - (dfp_link4_t123 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t122 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t128 + dfp_link4_t129) + B_link5_xz_neg);
+    const fancy_real BC_link3_yz_neg = dfp_link3_t61 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t60 + Vw_link3_x_neg * Ib_link3_yy) - 0.5 * (dfp_link3_t66 + dfp_link3_t67)
+        + (dfp_link4_t121 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t120 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t126 - dfp_link4_t127) - B_link5_yz);
+    const fancy_real HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const fancy_real HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const fancy_real HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const fancy_real HCf_link3_x_neg = 0.5 * dfp_link3_t75 + HCf_link4_x_neg;
+    const fancy_real HCf_link3_y_neg = 0.5 * dfp_link3_t76 - HCf_link4_y;
+    const fancy_real HCf_link3_z_neg = 0.5 * dfp_link3_t77 + HCf_link4_z_neg;
+    const fancy_real FCn_link3_x_neg = Aw_link3_x_neg * Ib_link3_xx - Aw_link3_y * Ib_link3_xy
+        + qdd[0] * Ib_link3_xz_neg + 0.5 * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg)
+        - (Vw_link3_y * Hn_link3_z + qd[0] * Hn_link3_y_neg
+            - 0.5 * (Vv_link2_y * dfp_link3_t77 + Vv_link3_z_neg * dfp_link3_t76))
+        + (f_ext[18] * R_link3_x_x - f_ext[19] * R_link3_x_y_neg - f_ext[20] * s_jA
+            - r_link3_y * dfp_link3_t78)
+        + FCn_link4_x_neg;
+    const fancy_real FCn_link3_y_neg = Aw_link3_x_neg * Ib_link3_xy - Aw_link3_y * Ib_link3_yy
+        + qdd[0] * Ib_link3_yz_neg - 0.5 * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg)
+        + (qd[0] * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+            - 0.5 * (Vv_link3_z_neg * dfp_link3_t75 - Vv_link2_x_neg * dfp_link3_t77))
+        + (f_ext[18] * R_link3_y_x - f_ext[19] * R_link3_y_y_neg + f_ext[20] * c_jA
+            - r_link3_x_neg * dfp_link3_t78)
+        + FCn_link4_y_neg;
+    const fancy_real FCf_link3_z_neg = 0.5
+            * (R_link3_x_x * Aw_link3_y + R_link3_y_x * Aw_link3_x_neg
+                - (Vw_link3_x_neg * dfp_link3_t76 + Vw_link3_y * dfp_link3_t75))
+        - dfp_link3_t78 + FCf_link4_z_neg;
     /* -- derivatives: composites, link link3 */
-    const fancy_real dc_link3_t257 = dfp_link2_t35 - dc_link4_t239;
-    const fancy_real dc_link3_t258 = dfp_link2_t36 + dc_link4_t240;
-    dtau_dqd[0] = 2.0 * (dfp_link2_t31 * dfp_link2_t35 + dfp_link2_t32 * dfp_link2_t36)
+    const fancy_real IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const fancy_real IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    dtau_dqd[0] = 2.0 * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
         - (dfp_link3_t88 - (dfp_link3_t84 + dfp_link3_t84 - 0.5 * (dfp_link3_t87 + dfp_link3_t87))
             + (dfp_link4_t150
                 - (dfp_link4_t146 + dfp_link4_t146 + (dfp_link4_t149 + dfp_link4_t149))
-                + dfp_link5_t227));
-    const fancy_real dc_link3_t259 = 2.0 * dfp_link2_t33 + qdd[0] * dfp_link2_t36
-        + qd[0] * dfp_link2_t38 + (f_ext[15] * c_jA - f_ext[17] * s_jA)
+                + B_link5_zz_neg));
+    const fancy_real FCf_link2_x_neg = 2.0 * Av_link2_x_neg + qdd[0] * Ib_link2_h_y
+        + qd[0] * Hf_link2_y + (f_ext[15] * c_jA - f_ext[17] * s_jA)
         + (0.5
-                * (qdd[0] * bfp_link3_t5 + s_jC * dfp_link3_t47
-                    + (dfp_link3_t44 * dfp_link3_t77 - qd[0] * dfp_link3_t76))
-            + (f_ext[21] * bfp_link3_t3 - f_ext[22] * bfp_link3_t4 - f_ext[23] * s_jA)
-            + dc_link5_t236);
-    const fancy_real dc_link3_t260 = 2.0 * dfp_link2_t34 + qdd[0] * dfp_link2_t35
-        + qd[0] * dfp_link2_t37 + (f_ext[15] * s_jA + f_ext[17] * c_jA)
+                * (qdd[0] * R_link3_y_x + s_jC * Aw_link3_y
+                    + (Vw_link3_y * dfp_link3_t77 - qd[0] * dfp_link3_t76))
+            + (f_ext[21] * R_link3_x_x - f_ext[22] * R_link3_x_y_neg - f_ext[23] * s_jA)
+            + FCf_link4_x_neg);
+    const fancy_real FCf_link2_y_neg = 2.0 * Av_link2_y_neg + qdd[0] * Ib_link2_h_x_neg
+        + qd[0] * Hf_link2_x_neg + (f_ext[15] * s_jA + f_ext[17] * c_jA)
         + (0.5
-                * (s_jC * dfp_link3_t46 - qdd[0] * bfp_link3_t3
-                    + (qd[0] * dfp_link3_t75 + dfp_link3_t43 * dfp_link3_t77))
-            + (f_ext[21] * bfp_link3_t5 - f_ext[22] * bfp_link3_t6 + f_ext[23] * c_jA)
-            + dc_link5_t237);
+                * (s_jC * Aw_link3_x_neg - qdd[0] * R_link3_x_x
+                    + (qd[0] * dfp_link3_t75 + Vw_link3_x_neg * dfp_link3_t77))
+            + (f_ext[21] * R_link3_y_x - f_ext[22] * R_link3_y_y_neg + f_ext[23] * c_jA)
+            + FCf_link4_y_neg);
     /* -- derivatives: composites, link link2 */
-    M[0] = 2.0 * (bfp_link2_t1 * bfp_link2_t1 + bfp_link2_t2 * bfp_link2_t2)
-        - 3.0 * (s_jA * bfp_link2_t1 - c_jA * bfp_link2_t2)
-        + (dfp_link3_t59 + (dfp_link4_t116 - dfp_link5_t184)) + k_I_link1_zz_etc;
+    M[0] = 2.0 * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - 3.0 * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + k_I_link1_zz_etc;
     /* -- derivatives: joint terms, link link1 */
-    dtau_dq[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - dc_link3_t257)
-        + gravity[1] * (0.5 * (p->m1 * s_jA) + dc_link3_t258);
+    dtau_dq[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity[1] * (0.5 * (p->m1 * s_jA) + IC_link2_h_y);
     /* -- derivatives: joint terms, link link2 */
-    const fancy_real djt_link2_t261 = c_jA * dc_link4_t241;
-    const fancy_real djt_link2_t262 = s_jA * dc_link4_t241;
-    const fancy_real t263 = -(c_jA * dc_link3_t257 - s_jA * dc_link3_t258);
+    const fancy_real un_link2_x = c_jA * IC_link3_h_z_neg;
+    const fancy_real un_link2_y = s_jA * IC_link3_h_z_neg;
+    const fancy_real t263 = -(c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y);
     M[1] = t263;
     M[5] = t263;
     dtau_dqd[5] = -(2.0
-        * (c_jA * (dfp_link2_t37 + dc_link4_t251) - s_jA * (dfp_link2_t38 - dc_link4_t252)));
-    dtau_dq[1] = s_jA * dc_link3_t260 + c_jA * dc_link3_t259
-        + (dfp_link2_t30 * dc_link3_t257 + dfp_link2_t29 * dc_link3_t258);
-    dtau_dqd[1] = 2.0 * (dfp_link2_t28 * dc_link3_t257 + dfp_link2_t27 * dc_link3_t258);
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    dtau_dq[1] = s_jA * FCf_link2_y_neg + c_jA * FCf_link2_x_neg
+        + (Psiddv_link2_y_neg * IC_link2_h_x_neg + Psiddv_link2_x_neg * IC_link2_h_y);
+    dtau_dqd[1] = 2.0 * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
     /* -- derivatives: joint terms, link link3 */
-    const fancy_real t264 = s_jA * dc_link4_t243 - c_jA * dc_link4_t244;
+    const fancy_real t264 = s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg;
     M[2] = t264;
     M[10] = t264;
-    const fancy_real djt_link3_t265 = s_jA * (dfp_link3_t54 + (dfp_link4_t111 - dfp_link5_t179))
-        - c_jA * dc_link4_t242 + bfp_link3_t9 * dc_link4_t240;
-    const fancy_real djt_link3_t266 = s_jA * dc_link4_t242
-        - c_jA * (dfp_link3_t57 - (dfp_link4_t114 + dfp_link5_t182)) - bfp_link3_t9 * dc_link4_t239;
-    const fancy_real djt_link3_t267 = 2.0 * bfp_link3_t9
-        + (c_jA * dc_link4_t239 + s_jA * dc_link4_t240);
+    const fancy_real un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const fancy_real un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const fancy_real uf_link3_z_neg = 2.0 * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
     const fancy_real t268 = s_jA
             * (dfp_link3_t88
                 + (dfp_link3_t81 + dfp_link3_t81 - 0.5 * (dfp_link3_t85 + dfp_link3_t85))
                 + (dfp_link4_t143 + dfp_link4_t143 - (dfp_link4_t147 + dfp_link4_t147)
-                    + dfp_link4_t150 + dfp_link5_t222))
-        - c_jA * dc_link4_t245;
-    const fancy_real t269 = s_jA * dc_link4_t245
+                    + dfp_link4_t150 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const fancy_real t269 = s_jA * BC_link3_xy_neg
         - c_jA
             * (dfp_link3_t88
                 - (dfp_link3_t83 + dfp_link3_t83 - 0.5 * (dfp_link3_t86 + dfp_link3_t86))
                 + (dfp_link4_t150
                     - (dfp_link4_t145 + dfp_link4_t145 - (dfp_link4_t148 + dfp_link4_t148))
-                    + dfp_link5_t225));
-    const fancy_real t270 = s_jA * dc_link4_t246 + c_jA * dc_link4_t247;
-    const fancy_real t271 = c_jA * dc_link4_t248 + s_jA * dc_link4_t249;
+                    + B_link5_yy_neg));
+    const fancy_real t270 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const fancy_real t271 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
     dtau_dqd[10] = -(t270 + t271);
-    const fancy_real djt_link3_t272 = t268 - c_jA * dc_link4_t250
-        + 2.0 * (bfp_link3_t9 * dc_link4_t252);
-    const fancy_real djt_link3_t273 = t269 - s_jA * dc_link4_t250
-        - 2.0 * (bfp_link3_t9 * dc_link4_t251);
-    dtau_dq[2] = s_jA * dc_link4_t255 + c_jA * dc_link4_t254
-        + (dfp_link2_t29 * dc_link4_t243 + dfp_link2_t30 * dc_link4_t244
-            + (dfp_link3_t41 * dc_link4_t239 - dfp_link3_t40 * dc_link4_t240)
-            - (dfp_link2_t27 * dc_link4_t246 - dfp_link2_t28 * dc_link4_t247
-                + (dfp_link2_t28 * dc_link4_t248 - dfp_link2_t27 * dc_link4_t249)));
-    dtau_dqd[2] = 2.0 * (dfp_link2_t27 * dc_link4_t243 + dfp_link2_t28 * dc_link4_t244)
+    const fancy_real wS_link3_x = t268 - c_jA * HCn_link3_z
+        + 2.0 * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const fancy_real wS_link3_y = t269 - s_jA * HCn_link3_z
+        - 2.0 * (Sv_link3_z_neg * HCf_link3_x_neg);
+    dtau_dq[2] = s_jA * FCn_link3_y_neg + c_jA * FCn_link3_x_neg
+        + (Psiddv_link2_x_neg * IC_link3_xz_neg + Psiddv_link2_y_neg * IC_link3_yz_neg
+            + (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y)
+            - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+                + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)));
+    dtau_dqd[2] = 2.0 * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
         - (t270 - t271);
     /* -- derivatives: joint terms, link link4 */
-    const fancy_real djt_link4_t274 = c_jC * dc_link5_t229 - bfp_link3_t6 * dc_link5_t230;
-    const fancy_real djt_link4_t275 = bfp_link3_t4 * dc_link5_t230 - c_jC * dc_link5_t228;
-    const fancy_real t276 = bfp_link3_t6 * dc_link5_t228 - bfp_link3_t4 * dc_link5_t229;
+    const fancy_real un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const fancy_real un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const fancy_real t276 = R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y;
     M[3] = t276;
     M[15] = t276;
-    const fancy_real djt_link4_t277 = c_jC * dc_link5_t232 + bfp_link3_t6 * dc_link5_t233;
-    const fancy_real djt_link4_t278 = bfp_link3_t4 * dc_link5_t233 - c_jC * dc_link5_t231;
-    dtau_dqd[15] = -(2.0 * (bfp_link3_t6 * dc_link5_t231 + bfp_link3_t4 * dc_link5_t232));
-    dtau_dq[3] = -(bfp_link3_t4 * dc_link5_t237 - bfp_link3_t6 * dc_link5_t236
-        - (dfp_link4_t93 * dc_link5_t228 - dfp_link4_t92 * dc_link5_t229));
-    dtau_dqd[3] = 2.0 * (dfp_link4_t90 * dc_link5_t228 - dfp_link4_t89 * dc_link5_t229);
+    const fancy_real djt_link4_t277 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const fancy_real djt_link4_t278 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    dtau_dqd[15] = -(2.0 * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    dtau_dq[3] = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (Psiddv_link4_y * IC_link4_h_x - Psiddv_link4_x * IC_link4_h_y));
+    dtau_dqd[3] = 2.0 * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
     /* -- derivatives: joint terms, link link5 */
-    const fancy_real djt_link5_t279 = bfp_link3_t4 * dfp_link5_t179 + bfp_link3_t6 * dfp_link5_t180
-        - c_jC * dfp_link5_t181
-        - 0.5 * (bfp_link5_t15 * bfp_link5_t24 + bfp_link5_t17 * bfp_link5_t23);
-    const fancy_real djt_link5_t280 = bfp_link3_t4 * dfp_link5_t180 + bfp_link3_t6 * dfp_link5_t182
-        - c_jC * dfp_link5_t183
-        + 0.5 * (bfp_link5_t17 * bfp_link5_t22 + bfp_link5_t13 * bfp_link5_t24);
-    const fancy_real djt_link5_t281 = bfp_link3_t4 * dfp_link5_t181 + bfp_link3_t6 * dfp_link5_t183
-        - c_jC * dfp_link5_t184
-        + 0.5 * (bfp_link5_t13 * bfp_link5_t23 - bfp_link5_t15 * bfp_link5_t22);
-    M[4] = djt_link5_t281;
-    M[20] = djt_link5_t281;
-    const fancy_real djt_link5_t282 = c_jC * bfp_link5_t15 + bfp_link3_t6 * bfp_link5_t17;
-    const fancy_real djt_link5_t283 = bfp_link3_t4 * bfp_link5_t17 + c_jC * bfp_link5_t13;
-    const fancy_real djt_link5_t284 = bfp_link3_t6 * bfp_link5_t13 - bfp_link3_t4 * bfp_link5_t15;
-    const fancy_real djt_link5_t285 = bfp_link3_t4 * dfp_link5_t222 - bfp_link3_t6 * dfp_link5_t223
-        + c_jC * dfp_link5_t224;
-    const fancy_real djt_link5_t286 = bfp_link3_t4 * dfp_link5_t223 - bfp_link3_t6 * dfp_link5_t225
-        + c_jC * dfp_link5_t226;
-    const fancy_real t287 = bfp_link3_t4 * dfp_link5_t224 - bfp_link3_t6 * dfp_link5_t226
-        + c_jC * dfp_link5_t227;
-    const fancy_real djt_link5_t288 = c_jC * dfp_link5_t198 + bfp_link3_t6 * dfp_link5_t199;
-    const fancy_real djt_link5_t289 = bfp_link3_t4 * dfp_link5_t199 + c_jC * dfp_link5_t197;
-    const fancy_real t290 = bfp_link3_t6 * dfp_link5_t197 - bfp_link3_t4 * dfp_link5_t198;
-    const fancy_real djt_link5_t291 = djt_link5_t285 - djt_link5_t288
-        + (bfp_link5_t24 * dfp_link5_t201 - bfp_link5_t23 * dfp_link5_t202);
-    const fancy_real djt_link5_t292 = djt_link5_t286 - djt_link5_t289
-        - (bfp_link5_t22 * dfp_link5_t202 - bfp_link5_t24 * dfp_link5_t200);
-    const fancy_real djt_link5_t293 = t287 - t290
-        + (bfp_link5_t23 * dfp_link5_t200 - bfp_link5_t22 * dfp_link5_t201);
-    dtau_dqd[20] = -djt_link5_t293;
-    dtau_dq[4] = bfp_link3_t4 * dfp_link5_t207 - bfp_link3_t6 * dfp_link5_t206
-        - (bfp_link5_t22 * dfp_link5_t210 - bfp_link5_t23 * dfp_link5_t209)
-        + (dfp_link4_t92 * dfp_link5_t181 + dfp_link4_t93 * dfp_link5_t183
-            + dfp_link4_t94 * dfp_link5_t184
-            + 0.5 * (bfp_link5_t13 * dfp_link5_t155 - bfp_link5_t15 * dfp_link5_t154)
-            - (dfp_link4_t89 * dfp_link5_t224 - dfp_link4_t90 * dfp_link5_t226
-                - dfp_link4_t91 * dfp_link5_t227
-                + (dfp_link4_t90 * dfp_link5_t197 - dfp_link4_t89 * dfp_link5_t198)));
-    const fancy_real djt_link5_t294 = bfp_link3_t6 * dfp_link5_t211 - c_jC * dfp_link5_t210
-        - (0.5 * (bfp_link5_t15 * dfp_link4_t94 - bfp_link5_t17 * dfp_link4_t93)
-            - (dfp_link4_t91 * dfp_link5_t201 + dfp_link4_t90 * dfp_link5_t202));
-    const fancy_real djt_link5_t295 = c_jC * dfp_link5_t209 - bfp_link3_t4 * dfp_link5_t211
-        - (0.5 * (bfp_link5_t17 * dfp_link4_t92 - bfp_link5_t13 * dfp_link4_t94)
-            + (dfp_link4_t89 * dfp_link5_t202 + dfp_link4_t91 * dfp_link5_t200));
-    const fancy_real djt_link5_t296 = bfp_link3_t4 * dfp_link5_t210 - bfp_link3_t6 * dfp_link5_t209
-        + (0.5 * (bfp_link5_t13 * dfp_link4_t93 - bfp_link5_t15 * dfp_link4_t92)
-            - (dfp_link4_t90 * dfp_link5_t200 - dfp_link4_t89 * dfp_link5_t201));
+    const fancy_real un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - 0.5 * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const fancy_real un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + 0.5 * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const fancy_real un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    M[4] = un_link5_z;
+    M[20] = un_link5_z;
+    const fancy_real djt_link5_t282 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const fancy_real djt_link5_t283 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const fancy_real djt_link5_t284 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const fancy_real djt_link5_t285 = R_link3_x_y_neg * B_link5_xx_neg
+        - R_link3_y_y_neg * B_link5_xy + c_jC * B_link5_xz_neg;
+    const fancy_real djt_link5_t286 = R_link3_x_y_neg * B_link5_xy
+        - R_link3_y_y_neg * B_link5_yy_neg + c_jC * B_link5_yz;
+    const fancy_real t287 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const fancy_real djt_link5_t288 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const fancy_real djt_link5_t289 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const fancy_real t290 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const fancy_real wS_link5_x_neg = djt_link5_t285 - djt_link5_t288
+        + (Sv_link5_z * dfp_link5_t201 - Sv_link5_y * dfp_link5_t202);
+    const fancy_real wS_link5_y = djt_link5_t286 - djt_link5_t289
+        - (Sv_link5_x * dfp_link5_t202 - Sv_link5_z * dfp_link5_t200);
+    const fancy_real wS_link5_z_neg = t287 - t290
+        + (Sv_link5_y * dfp_link5_t200 - Sv_link5_x * dfp_link5_t201);
+    dtau_dqd[20] = -wS_link5_z_neg;
+    dtau_dq[4] = R_link3_x_y_neg * Fn_link5_y - R_link3_y_y_neg * Fn_link5_x
+        - (Sv_link5_x * Ff_link5_y_neg - Sv_link5_y * Ff_link5_x_neg)
+        + (Psiddv_link4_x * Ib_link5_xz + Psiddv_link4_y * Ib_link5_yz
+            + Psiddv_link4_z_neg * Ib_link5_zz_neg
+            + 0.5 * (R_link5_x_x * Psiddv_link5_y - R_link5_y_x * Psiddv_link5_x)
+            - (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+                - Psidv_link4_z_neg * B_link5_zz_neg
+                + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)));
+    const fancy_real Xf_link5_x_neg = R_link3_y_y_neg * Ff_link5_z_neg - c_jC * Ff_link5_y_neg
+        - (0.5 * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y)
+            - (Psidv_link4_y * dfp_link5_t202 + Psidv_link4_z_neg * dfp_link5_t201));
+    const fancy_real Xf_link5_y_neg = c_jC * Ff_link5_x_neg - R_link3_x_y_neg * Ff_link5_z_neg
+        - (0.5 * (R_link5_z_x_neg * Psiddv_link4_x - R_link5_x_x * Psiddv_link4_z_neg)
+            + (Psidv_link4_z_neg * dfp_link5_t200 + Psidv_link4_x * dfp_link5_t202));
+    const fancy_real Xf_link5_z_neg = R_link3_x_y_neg * Ff_link5_y_neg
+        - R_link3_y_y_neg * Ff_link5_x_neg
+        + (0.5 * (R_link5_x_x * Psiddv_link4_y - R_link5_y_x * Psiddv_link4_x)
+            + (Psidv_link4_x * dfp_link5_t201 - Psidv_link4_y * dfp_link5_t200));
     dtau_dqd[4] = 2.0
-            * (dfp_link4_t89 * dfp_link5_t181 + dfp_link4_t90 * dfp_link5_t183
-                + dfp_link4_t91 * dfp_link5_t184)
-        + (bfp_link5_t13 * dfp_link5_t152 - bfp_link5_t15 * dfp_link5_t151) - (t287 + t290);
-    const fancy_real djt_link5_t297 = bfp_link5_t15 * dfp_link4_t91 - bfp_link5_t17 * dfp_link4_t90
-        + (c_jC * dfp_link5_t201 - bfp_link3_t6 * dfp_link5_t202);
-    const fancy_real djt_link5_t298 = bfp_link5_t17 * dfp_link4_t89 - bfp_link5_t13 * dfp_link4_t91
-        + (bfp_link3_t4 * dfp_link5_t202 - c_jC * dfp_link5_t200);
-    const fancy_real djt_link5_t299 = bfp_link5_t13 * dfp_link4_t90 - bfp_link5_t15 * dfp_link4_t89
-        - (bfp_link3_t6 * dfp_link5_t200 - bfp_link3_t4 * dfp_link5_t201);
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t287 + t290);
+    const fancy_real Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t202 - c_jC * dfp_link5_t201);
+    const fancy_real Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t200 - R_link3_x_y_neg * dfp_link5_t202);
+    const fancy_real Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t201 - R_link3_y_y_neg * dfp_link5_t200);
     /* -- derivatives: pair terms, link link2 */
-    dtau_dq[6] = 4.0 * (s_jA * dfp_link2_t29 - c_jA * dfp_link2_t30);
-    dtau_dqd[6] = 8.0 * (s_jA * dfp_link2_t27 - c_jA * dfp_link2_t28);
+    dtau_dq[6] = 4.0 * (s_jA * Psiddv_link2_x_neg - c_jA * Psiddv_link2_y_neg);
+    dtau_dqd[6] = 8.0 * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
     M[6] = 4.0 * (dfp_link1_t25 + dfp_link1_t26);
     dtau_dq[5] = 4.0 * (gravity[1] * s_jA + gravity[0] * c_jA);
     /* -- derivatives: pair terms, link link3 */
-    dtau_dq[12] = dfp_link2_t29 * djt_link3_t265 + dfp_link2_t30 * djt_link3_t266
-        - (dfp_link3_t40 * djt_link2_t261 + dfp_link3_t41 * djt_link2_t262
-            - dfp_link3_t42 * djt_link3_t267)
-        - (dfp_link2_t27 * djt_link3_t272 + dfp_link2_t28 * djt_link3_t273);
+    dtau_dq[12] = Psiddv_link2_x_neg * un_link3_x_neg + Psiddv_link2_y_neg * un_link3_y_neg
+        - (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+            - Psiddv_link3_z_neg * uf_link3_z_neg)
+        - (Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y);
     dtau_dqd[12] = 2.0
-            * (dfp_link2_t27 * djt_link3_t265 + dfp_link2_t28 * djt_link3_t266
-                + dfp_link3_t39 * djt_link3_t267)
-        - (s_jA * djt_link3_t272 - c_jA * djt_link3_t273);
-    M[12] = s_jA * djt_link3_t265 - c_jA * djt_link3_t266 + bfp_link3_t9 * djt_link3_t267;
-    dtau_dq[11] = dfp_link2_t29 * djt_link2_t261 + dfp_link2_t30 * djt_link2_t262;
-    dtau_dqd[11] = 2.0 * (dfp_link2_t27 * djt_link2_t261 + dfp_link2_t28 * djt_link2_t262);
-    const fancy_real t300 = s_jA * djt_link2_t261 - c_jA * djt_link2_t262;
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    M[12] = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg + Sv_link3_z_neg * uf_link3_z_neg;
+    dtau_dq[11] = Psiddv_link2_x_neg * un_link2_x + Psiddv_link2_y_neg * un_link2_y;
+    dtau_dqd[11] = 2.0 * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
+    const fancy_real t300 = s_jA * un_link2_x - c_jA * un_link2_y;
     M[7] = t300;
     M[11] = t300;
     dtau_dq[7] = s_jA
-            * (c_jA * dc_link4_t256
-                - (dfp_link2_t30 * dc_link4_t241 + 2.0 * dfp_link3_t40
-                    + 2.0 * (dfp_link2_t28 * dc_link4_t253)))
+            * (c_jA * FCf_link3_z_neg
+                - (Psiddv_link2_y_neg * IC_link3_h_z_neg + 2.0 * Psiddv_link3_x
+                    + 2.0 * (Psidv_link2_y_neg * HCf_link3_z_neg)))
         - c_jA
-            * (s_jA * dc_link4_t256
-                + (dfp_link2_t29 * dc_link4_t241 - 2.0 * dfp_link3_t41
-                    + 2.0 * (dfp_link2_t27 * dc_link4_t253)));
+            * (s_jA * FCf_link3_z_neg
+                + (Psiddv_link2_x_neg * IC_link3_h_z_neg - 2.0 * Psiddv_link3_y
+                    + 2.0 * (Psidv_link2_x_neg * HCf_link3_z_neg)));
     dtau_dqd[7] = 2.0
-        * (s_jA * (c_jA * dc_link4_t253 - dfp_link2_t28 * dc_link4_t241)
-            - c_jA * (s_jA * dc_link4_t253 + dfp_link2_t27 * dc_link4_t241));
-    dtau_dq[10] = gravity[1] * djt_link2_t261 - gravity[0] * djt_link2_t262;
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    dtau_dq[10] = gravity[1] * un_link2_x - gravity[0] * un_link2_y;
     /* -- derivatives: pair terms, link link4 */
     dtau_dq[18] = 2.0
-        * (bfp_link3_t4 * dfp_link4_t92 + bfp_link3_t6 * dfp_link4_t93 - c_jC * dfp_link4_t94);
+        * (R_link3_x_y_neg * Psiddv_link4_x + R_link3_y_y_neg * Psiddv_link4_y
+            - c_jC * Psiddv_link4_z_neg);
     dtau_dqd[18] = 4.0
-        * (bfp_link3_t4 * dfp_link4_t89 + bfp_link3_t6 * dfp_link4_t90 - c_jC * dfp_link4_t91);
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
     M[18] = 2.0 * (dfp_link5_t171 + (dfp_link5_t169 + dfp_link5_t170));
-    dtau_dq[17] = -(dfp_link2_t29 * djt_link4_t274 + dfp_link2_t30 * djt_link4_t275
-        - 2.0 * (bfp_link3_t4 * dfp_link3_t40 + bfp_link3_t6 * dfp_link3_t41 - c_jC * dfp_link3_t42)
-        + 2.0 * (dfp_link2_t27 * djt_link4_t277 - dfp_link2_t28 * djt_link4_t278));
-    dtau_dqd[17] = -(2.0 * (dfp_link2_t27 * djt_link4_t274 + dfp_link2_t28 * djt_link4_t275)
-        + 4.0 * (c_jC * dfp_link3_t39) + 2.0 * (s_jA * djt_link4_t277 + c_jA * djt_link4_t278));
-    const fancy_real t301 = -(s_jA * djt_link4_t274 - c_jA * djt_link4_t275
-        + 2.0 * (c_jC * bfp_link3_t9));
+    dtau_dq[17] = -(Psiddv_link2_x_neg * un_link4_x + Psiddv_link2_y_neg * un_link4_y
+        - 2.0
+            * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                - c_jC * Psiddv_link3_z_neg)
+        + 2.0 * (Psidv_link2_x_neg * djt_link4_t277 - Psidv_link2_y_neg * djt_link4_t278));
+    dtau_dqd[17] = -(2.0 * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + 4.0 * (c_jC * Psidv_link3_z_neg) + 2.0 * (s_jA * djt_link4_t277 + c_jA * djt_link4_t278));
+    const fancy_real t301 = -(s_jA * un_link4_x - c_jA * un_link4_y
+        + 2.0 * (c_jC * Sv_link3_z_neg));
     M[13] = t301;
     M[17] = t301;
     dtau_dq[13] = s_jA
-            * (bfp_link3_t6 * dc_link5_t238 - c_jC * dc_link5_t237
-                + (dfp_link4_t94 * dc_link5_t229 + dfp_link4_t93 * dc_link5_t230))
+            * (R_link3_y_y_neg * FCf_link4_z_neg - c_jC * FCf_link4_y_neg
+                + (Psiddv_link4_z_neg * IC_link4_h_y + Psiddv_link4_y * IC_link4_h_z))
         - c_jA
-            * (c_jC * dc_link5_t236 - bfp_link3_t4 * dc_link5_t238
-                - (dfp_link4_t92 * dc_link5_t230 + dfp_link4_t94 * dc_link5_t228))
-        + 2.0 * (bfp_link3_t9 * dfp_link4_t94);
+            * (c_jC * FCf_link4_x_neg - R_link3_x_y_neg * FCf_link4_z_neg
+                - (Psiddv_link4_x * IC_link4_h_z + Psiddv_link4_z_neg * IC_link4_h_x))
+        + 2.0 * (Sv_link3_z_neg * Psiddv_link4_z_neg);
     dtau_dqd[13] = 2.0
-            * (s_jA * (dfp_link4_t91 * dc_link5_t229 + dfp_link4_t90 * dc_link5_t230)
-                + c_jA * (dfp_link4_t89 * dc_link5_t230 + dfp_link4_t91 * dc_link5_t228))
-        + 4.0 * (bfp_link3_t9 * dfp_link4_t91);
-    dtau_dq[16] = -(2.0 * (bfp_link3_t4 * dfp_link2_t29 + bfp_link3_t6 * dfp_link2_t30));
-    dtau_dqd[16] = -(4.0 * (bfp_link3_t4 * dfp_link2_t27 + bfp_link3_t6 * dfp_link2_t28));
-    const fancy_real t302 = -(2.0 * (s_jA * bfp_link3_t4 - c_jA * bfp_link3_t6));
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + 4.0 * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    dtau_dq[16] = -(2.0
+        * (R_link3_x_y_neg * Psiddv_link2_x_neg + R_link3_y_y_neg * Psiddv_link2_y_neg));
+    dtau_dqd[16] = -(4.0
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    const fancy_real t302 = -(2.0 * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg));
     M[8] = t302;
     M[16] = t302;
-    dtau_dq[8] = -(2.0 * (s_jA * dfp_link4_t92 - c_jA * dfp_link4_t93));
-    dtau_dqd[8] = -(4.0 * (s_jA * dfp_link4_t89 - c_jA * dfp_link4_t90));
-    dtau_dq[15] = -(2.0 * (gravity[1] * bfp_link3_t4 - gravity[0] * bfp_link3_t6));
+    dtau_dq[8] = -(2.0 * (s_jA * Psiddv_link4_x - c_jA * Psiddv_link4_y));
+    dtau_dqd[8] = -(4.0 * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    dtau_dq[15] = -(2.0 * (gravity[1] * R_link3_x_y_neg - gravity[0] * R_link3_y_y_neg));
     /* -- derivatives: pair terms, link link5 */
-    dtau_dq[24] = -(dfp_link4_t92 * djt_link5_t279 + dfp_link4_t93 * djt_link5_t280
-        + dfp_link4_t94 * djt_link5_t281
+    dtau_dq[24] = -(Psiddv_link4_x * un_link5_x_neg + Psiddv_link4_y * un_link5_y_neg
+        + Psiddv_link4_z_neg * un_link5_z
         + 0.5
-            * (dfp_link5_t154 * djt_link5_t282 - dfp_link5_t155 * djt_link5_t283
-                - dfp_link5_t156 * djt_link5_t284)
-        + (dfp_link4_t89 * djt_link5_t291 - dfp_link4_t90 * djt_link5_t292
-            - dfp_link4_t91 * djt_link5_t293));
+            * (Psiddv_link5_x * djt_link5_t282 - Psiddv_link5_y * djt_link5_t283
+                - Psiddv_link5_z_neg * djt_link5_t284)
+        + (Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+            - Psidv_link4_z_neg * wS_link5_z_neg));
     dtau_dqd[24] = -(2.0
-            * (dfp_link4_t89 * djt_link5_t279 + dfp_link4_t90 * djt_link5_t280
-                + dfp_link4_t91 * djt_link5_t281)
-        + (dfp_link5_t151 * djt_link5_t282 - dfp_link5_t152 * djt_link5_t283
-            - dfp_link5_t153 * djt_link5_t284)
-        + (bfp_link3_t4 * djt_link5_t291 - bfp_link3_t6 * djt_link5_t292 + c_jC * djt_link5_t293));
-    M[24] = -(bfp_link3_t4 * djt_link5_t279 + bfp_link3_t6 * djt_link5_t280 - c_jC * djt_link5_t281
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t282 - Psidv_link5_y * djt_link5_t283
+            - Psidv_link5_z_neg * djt_link5_t284)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    M[24] = -(R_link3_x_y_neg * un_link5_x_neg + R_link3_y_y_neg * un_link5_y_neg
+        - c_jC * un_link5_z
         + 0.5
-            * (bfp_link5_t22 * djt_link5_t282 - bfp_link5_t23 * djt_link5_t283
-                + bfp_link5_t24 * djt_link5_t284));
+            * (Sv_link5_x * djt_link5_t282 - Sv_link5_y * djt_link5_t283
+                + Sv_link5_z * djt_link5_t284));
     dtau_dq[23] = -(0.5
-        * (dfp_link4_t92 * djt_link5_t282 - dfp_link4_t93 * djt_link5_t283
-            - dfp_link4_t94 * djt_link5_t284));
-    dtau_dqd[23] = -(dfp_link4_t89 * djt_link5_t282 - dfp_link4_t90 * djt_link5_t283
-        - dfp_link4_t91 * djt_link5_t284);
+        * (Psiddv_link4_x * djt_link5_t282 - Psiddv_link4_y * djt_link5_t283
+            - Psiddv_link4_z_neg * djt_link5_t284));
+    dtau_dqd[23] = -(Psidv_link4_x * djt_link5_t282 - Psidv_link4_y * djt_link5_t283
+        - Psidv_link4_z_neg * djt_link5_t284);
     const fancy_real t303 = -(0.5
-        * (bfp_link3_t4 * djt_link5_t282 - bfp_link3_t6 * djt_link5_t283 + c_jC * djt_link5_t284));
+        * (R_link3_x_y_neg * djt_link5_t282 - R_link3_y_y_neg * djt_link5_t283
+            + c_jC * djt_link5_t284));
     M[19] = t303;
     M[23] = t303;
-    dtau_dq[19] = -(bfp_link3_t4 * djt_link5_t294 + bfp_link3_t6 * djt_link5_t295
-        + c_jC * djt_link5_t296);
-    dtau_dqd[19] = bfp_link3_t4 * djt_link5_t297 + bfp_link3_t6 * djt_link5_t298
-        - c_jC * djt_link5_t299;
-    dtau_dq[22] = dfp_link2_t29 * djt_link5_t279 + dfp_link2_t30 * djt_link5_t280
+    dtau_dq[19] = -(R_link3_x_y_neg * Xf_link5_x_neg + R_link3_y_y_neg * Xf_link5_y_neg
+        + c_jC * Xf_link5_z_neg);
+    dtau_dqd[19] = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    dtau_dq[22] = Psiddv_link2_x_neg * un_link5_x_neg + Psiddv_link2_y_neg * un_link5_y_neg
         - 0.5
-            * (dfp_link3_t40 * djt_link5_t282 - dfp_link3_t41 * djt_link5_t283
-                - dfp_link3_t42 * djt_link5_t284)
-        + (dfp_link2_t27 * djt_link5_t291 - dfp_link2_t28 * djt_link5_t292);
-    dtau_dqd[22] = 2.0 * (dfp_link2_t27 * djt_link5_t279 + dfp_link2_t28 * djt_link5_t280)
-        + dfp_link3_t39 * djt_link5_t284 + (s_jA * djt_link5_t291 + c_jA * djt_link5_t292);
-    const fancy_real t304 = s_jA * djt_link5_t279 - c_jA * djt_link5_t280
-        + 0.5 * (bfp_link3_t9 * djt_link5_t284);
+            * (Psiddv_link3_x * djt_link5_t282 - Psiddv_link3_y * djt_link5_t283
+                - Psiddv_link3_z_neg * djt_link5_t284)
+        + (Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y);
+    dtau_dqd[22] = 2.0 * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t284 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
+    const fancy_real t304 = s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+        + 0.5 * (Sv_link3_z_neg * djt_link5_t284);
     M[14] = t304;
     M[22] = t304;
     const fancy_real t305 = s_jA
-        * (bfp_link3_t6 * dfp_link5_t208 + c_jC * dfp_link5_t207
-            + (bfp_link5_t23 * dfp_link5_t211 - bfp_link5_t24 * dfp_link5_t210)
-            + (dfp_link4_t92 * dfp_link5_t179 + dfp_link4_t93 * dfp_link5_t180
-                + dfp_link4_t94 * dfp_link5_t181
-                + 0.5 * (bfp_link5_t15 * dfp_link5_t156 - bfp_link5_t17 * dfp_link5_t155)
-                + (dfp_link4_t89 * dfp_link5_t222 - dfp_link4_t90 * dfp_link5_t223
-                    - dfp_link4_t91 * dfp_link5_t224
-                    - (dfp_link4_t91 * dfp_link5_t198 - dfp_link4_t90 * dfp_link5_t199))));
+        * (R_link3_y_y_neg * Fn_link5_z_neg + c_jC * Fn_link5_y
+            + (Sv_link5_y * Ff_link5_z_neg - Sv_link5_z * Ff_link5_y_neg)
+            + (Psiddv_link4_x * Ib_link5_xx_neg + Psiddv_link4_y * Ib_link5_xy_neg
+                + Psiddv_link4_z_neg * Ib_link5_xz
+                + 0.5 * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y)
+                + (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                    - Psidv_link4_z_neg * B_link5_xz_neg
+                    - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg))));
     const fancy_real t306 = c_jA
-        * (c_jC * dfp_link5_t206 + bfp_link3_t4 * dfp_link5_t208
-            - (bfp_link5_t24 * dfp_link5_t209 - bfp_link5_t22 * dfp_link5_t211)
-            - (dfp_link4_t92 * dfp_link5_t180 + dfp_link4_t93 * dfp_link5_t182
-                + dfp_link4_t94 * dfp_link5_t183
-                + 0.5 * (bfp_link5_t17 * dfp_link5_t154 - bfp_link5_t13 * dfp_link5_t156)
-                - (dfp_link4_t89 * dfp_link5_t223 - dfp_link4_t90 * dfp_link5_t225
-                    - dfp_link4_t91 * dfp_link5_t226
-                    + (dfp_link4_t89 * dfp_link5_t199 - dfp_link4_t91 * dfp_link5_t197))));
-    dtau_dq[14] = t305 + t306 + bfp_link3_t9 * djt_link5_t296;
+        * (c_jC * Fn_link5_x + R_link3_x_y_neg * Fn_link5_z_neg
+            - (Sv_link5_z * Ff_link5_x_neg - Sv_link5_x * Ff_link5_z_neg)
+            - (Psiddv_link4_x * Ib_link5_xy_neg + Psiddv_link4_y * Ib_link5_yy_neg
+                + Psiddv_link4_z_neg * Ib_link5_yz
+                + 0.5 * (R_link5_z_x_neg * Psiddv_link5_x - R_link5_x_x * Psiddv_link5_z_neg)
+                - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                    - Psidv_link4_z_neg * B_link5_yz
+                    + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x))));
+    dtau_dq[14] = t305 + t306 + Sv_link3_z_neg * Xf_link5_z_neg;
     const fancy_real t307 = s_jA
         * (2.0
-                * (dfp_link4_t89 * dfp_link5_t179 + dfp_link4_t90 * dfp_link5_t180
-                    + dfp_link4_t91 * dfp_link5_t181)
-            + (bfp_link5_t15 * dfp_link5_t153 - bfp_link5_t17 * dfp_link5_t152)
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
             + (djt_link5_t285 + djt_link5_t288));
     const fancy_real t308 = c_jA
         * (2.0
-                * (dfp_link4_t89 * dfp_link5_t180 + dfp_link4_t90 * dfp_link5_t182
-                    + dfp_link4_t91 * dfp_link5_t183)
-            + (bfp_link5_t17 * dfp_link5_t151 - bfp_link5_t13 * dfp_link5_t153)
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
             - (djt_link5_t286 + djt_link5_t289));
-    dtau_dqd[14] = t307 - t308 + bfp_link3_t9 * djt_link5_t299;
-    dtau_dq[21] = 0.5 * (dfp_link2_t29 * djt_link5_t282 - dfp_link2_t30 * djt_link5_t283);
-    dtau_dqd[21] = dfp_link2_t27 * djt_link5_t282 - dfp_link2_t28 * djt_link5_t283;
+    dtau_dqd[14] = t307 - t308 + Sv_link3_z_neg * Yf_link5_z_neg;
+    dtau_dq[21] = 0.5 * (Psiddv_link2_x_neg * djt_link5_t282 - Psiddv_link2_y_neg * djt_link5_t283);
+    dtau_dqd[21] = Psidv_link2_x_neg * djt_link5_t282 - Psidv_link2_y_neg * djt_link5_t283;
     const fancy_real t309 = 0.5 * (s_jA * djt_link5_t282 + c_jA * djt_link5_t283);
     M[9] = t309;
     M[21] = t309;
-    dtau_dq[9] = s_jA * djt_link5_t294 - c_jA * djt_link5_t295;
-    dtau_dqd[9] = -(s_jA * djt_link5_t297 - c_jA * djt_link5_t298);
+    dtau_dq[9] = s_jA * Xf_link5_x_neg - c_jA * Xf_link5_y_neg;
+    dtau_dqd[9] = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
     dtau_dq[20] = 0.5 * (gravity[1] * djt_link5_t282 + gravity[0] * djt_link5_t283);
 }
 
@@ -3010,483 +3037,482 @@ int fancy_forward_dynamics_derivatives(
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- base-frame pose, link link2 */
-    const fancy_real bfp_link2_t1 = p->ll * c_jA - q[1] * s_jA;
-    const fancy_real bfp_link2_t2 = p->ll * s_jA + q[1] * c_jA;
+    const fancy_real r_link2_x = p->ll * c_jA - q[1] * s_jA;
+    const fancy_real r_link2_y = p->ll * s_jA + q[1] * c_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- base-frame pose, link link3 */
-    const fancy_real bfp_link3_t3 = c_jA * c_jC;
-    const fancy_real bfp_link3_t4 = c_jA * s_jC;
-    const fancy_real bfp_link3_t5 = s_jA * c_jC;
-    const fancy_real bfp_link3_t6 = s_jA * s_jC;
-    const fancy_real bfp_link3_t7 = s_jA - bfp_link2_t1;
-    const fancy_real bfp_link3_t8 = c_jA + bfp_link2_t2;
-    const fancy_real bfp_link3_t9 = c_jA * bfp_link3_t7 - s_jA * bfp_link3_t8;
+    const fancy_real R_link3_x_x = c_jA * c_jC;
+    const fancy_real R_link3_x_y_neg = c_jA * s_jC;
+    const fancy_real R_link3_y_x = s_jA * c_jC;
+    const fancy_real R_link3_y_y_neg = s_jA * s_jC;
+    const fancy_real r_link3_x_neg = s_jA - r_link2_x;
+    const fancy_real r_link3_y = c_jA + r_link2_y;
+    const fancy_real Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
     /* -- base-frame pose, link link4 */
-    const fancy_real bfp_link4_t10 = s_jC - q[3] * c_jC;
-    const fancy_real bfp_link4_t11 = bfp_link3_t7 - (bfp_link3_t3 + q[3] * bfp_link3_t4);
-    const fancy_real bfp_link4_t12 = bfp_link3_t8 + (bfp_link3_t5 + q[3] * bfp_link3_t6);
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q[3] * R_link3_x_y_neg);
+    const fancy_real r_link4_y = r_link3_y + (R_link3_y_x + q[3] * R_link3_y_y_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- base-frame pose, link link5 */
-    const fancy_real bfp_link5_t13 = bfp_link3_t3 * c_jE - s_jA * s_jE;
-    const fancy_real bfp_link5_t14 = bfp_link3_t5 * c_jE + c_jA * s_jE;
-    const fancy_real bfp_link5_t15 = s_jC * c_jE;
-    const fancy_real bfp_link5_t16 = bfp_link3_t4 - bfp_link4_t11;
-    const fancy_real bfp_link5_t17 = bfp_link3_t6 + bfp_link4_t12;
-    const fancy_real bfp_link5_t18 = c_jC - bfp_link4_t10;
-    const fancy_real bfp_link5_t19 = c_jC * bfp_link5_t17 - bfp_link3_t6 * bfp_link5_t18;
-    const fancy_real bfp_link5_t20 = bfp_link3_t4 * bfp_link5_t18 - c_jC * bfp_link5_t16;
-    const fancy_real bfp_link5_t21 = bfp_link3_t6 * bfp_link5_t16 - bfp_link3_t4 * bfp_link5_t17;
+    const fancy_real R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const fancy_real R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const fancy_real R_link5_z_x_neg = s_jC * c_jE;
+    const fancy_real r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const fancy_real r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const fancy_real r_link5_z = c_jC - r_link4_z_neg;
+    const fancy_real Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const fancy_real Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const fancy_real Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
     /* -- derivatives: forward pass, link link1 */
     const fancy_real dfp_link1_t22 = c_jA * c_jA;
     const fancy_real dfp_link1_t23 = s_jA * s_jA;
     /* -- derivatives: forward pass, link link2 */
-    const fancy_real dfp_link2_t24 = qd[0] * c_jA;
-    const fancy_real dfp_link2_t25 = qd[0] * s_jA;
-    const fancy_real dfp_link2_t26 = qd[1] * s_jA;
-    const fancy_real dfp_link2_t27 = qd[1] * c_jA;
-    const fancy_real dfp_link2_t28 = 1.5 * s_jA - 2.0 * bfp_link2_t1;
-    const fancy_real dfp_link2_t29 = 1.5 * c_jA + 2.0 * bfp_link2_t2;
-    const fancy_real dfp_link2_t30 = 2.0 * dfp_link2_t26 + qd[0] * dfp_link2_t29;
-    const fancy_real dfp_link2_t31 = 2.0 * dfp_link2_t27 - qd[0] * dfp_link2_t28;
+    const fancy_real Psidv_link2_x_neg = qd[0] * c_jA;
+    const fancy_real Psidv_link2_y_neg = qd[0] * s_jA;
+    const fancy_real Vv_link2_x_neg = qd[1] * s_jA;
+    const fancy_real Vv_link2_y = qd[1] * c_jA;
+    const fancy_real Ib_link2_h_x_neg = 1.5 * s_jA - 2.0 * r_link2_x;
+    const fancy_real Ib_link2_h_y = 1.5 * c_jA + 2.0 * r_link2_y;
+    const fancy_real Hf_link2_x_neg = 2.0 * Vv_link2_x_neg + qd[0] * Ib_link2_h_y;
+    const fancy_real Hf_link2_y = 2.0 * Vv_link2_y - qd[0] * Ib_link2_h_x_neg;
     /* -- derivatives: forward pass, link link3 */
-    const fancy_real dfp_link3_t32 = c_jA * dfp_link2_t26 - s_jA * dfp_link2_t27;
-    const fancy_real dfp_link3_t33 = gravity[2] * c_jA;
-    const fancy_real dfp_link3_t34 = gravity[2] * s_jA;
-    const fancy_real dfp_link3_t35 = qd[2] * s_jA;
-    const fancy_real dfp_link3_t36 = qd[2] * c_jA;
-    const fancy_real dfp_link3_t37 = qd[2] * bfp_link3_t9;
-    const fancy_real t38 = bfp_link3_t3 * bfp_link3_t7;
+    const fancy_real Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const fancy_real Psiddv_link3_x = gravity[2] * c_jA;
+    const fancy_real Psiddv_link3_y = gravity[2] * s_jA;
+    const fancy_real Vw_link3_x_neg = qd[2] * s_jA;
+    const fancy_real Vw_link3_y = qd[2] * c_jA;
+    const fancy_real Vv_link3_z_neg = qd[2] * Sv_link3_z_neg;
+    const fancy_real t38 = R_link3_x_x * r_link3_x_neg;
     const fancy_real t39 = 0.5 * t38;
-    const fancy_real t40 = bfp_link3_t5 * bfp_link3_t8;
+    const fancy_real t40 = R_link3_y_x * r_link3_y;
     const fancy_real t41 = 0.5 * t40;
     const fancy_real t42 = t38 - t40;
-    const fancy_real dfp_link3_t43 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t3)
+    const fancy_real Ib_link3_xx = k_I_link3_xx_etc * (R_link3_x_x * R_link3_x_x)
         + k_I_link3_zz_etc * dfp_link1_t23 + (t39 + (t39 - t42));
-    const fancy_real dfp_link3_t44 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t5)
+    const fancy_real Ib_link3_xy = k_I_link3_xx_etc * (R_link3_x_x * R_link3_y_x)
         - k_I_link3_zz_etc * (c_jA * s_jA)
-        + 0.5 * (bfp_link3_t5 * bfp_link3_t7 - bfp_link3_t3 * bfp_link3_t8);
-    const fancy_real dfp_link3_t45 = k_I_link3_xx_etc * (s_jC * bfp_link3_t3)
-        + 0.5 * (s_jC * bfp_link3_t7);
-    const fancy_real dfp_link3_t46 = k_I_link3_xx_etc * (bfp_link3_t5 * bfp_link3_t5)
+        + 0.5 * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const fancy_real Ib_link3_xz_neg = k_I_link3_xx_etc * (s_jC * R_link3_x_x)
+        + 0.5 * (s_jC * r_link3_x_neg);
+    const fancy_real Ib_link3_yy = k_I_link3_xx_etc * (R_link3_y_x * R_link3_y_x)
         + k_I_link3_zz_etc * dfp_link1_t22 - (t41 + (t41 + t42));
-    const fancy_real dfp_link3_t47 = k_I_link3_xx_etc * (s_jC * bfp_link3_t5)
-        - 0.5 * (s_jC * bfp_link3_t8);
-    const fancy_real dfp_link3_t48 = k_I_link3_xx_etc * (s_jC * s_jC) - t42;
-    const fancy_real dfp_link3_t49 = dfp_link3_t36 * dfp_link3_t44;
-    const fancy_real dfp_link3_t50 = qd[0] * dfp_link3_t45;
-    const fancy_real dfp_link3_t51 = dfp_link3_t35 * dfp_link3_t44;
-    const fancy_real dfp_link3_t52 = qd[0] * dfp_link3_t47;
-    const fancy_real dfp_link3_t53 = dfp_link3_t35 * dfp_link3_t45;
-    const fancy_real dfp_link3_t54 = dfp_link3_t36 * dfp_link3_t47;
-    const fancy_real dfp_link3_t55 = bfp_link3_t5 * dfp_link3_t37;
-    const fancy_real dfp_link3_t56 = s_jC * dfp_link2_t27;
-    const fancy_real dfp_link3_t57 = s_jC * dfp_link2_t26;
-    const fancy_real dfp_link3_t58 = bfp_link3_t3 * dfp_link3_t37;
-    const fancy_real dfp_link3_t59 = bfp_link3_t3 * dfp_link2_t27;
-    const fancy_real dfp_link3_t60 = bfp_link3_t5 * dfp_link2_t26;
-    const fancy_real dfp_link3_t61 = dfp_link3_t35 * dfp_link3_t43 - dfp_link3_t49 + dfp_link3_t50
+    const fancy_real Ib_link3_yz_neg = k_I_link3_xx_etc * (s_jC * R_link3_y_x)
+        - 0.5 * (s_jC * r_link3_y);
+    const fancy_real Ib_link3_zz = k_I_link3_xx_etc * (s_jC * s_jC) - t42;
+    const fancy_real dfp_link3_t49 = Vw_link3_y * Ib_link3_xy;
+    const fancy_real dfp_link3_t50 = qd[0] * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t51 = Vw_link3_x_neg * Ib_link3_xy;
+    const fancy_real dfp_link3_t52 = qd[0] * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t53 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t54 = Vw_link3_y * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t55 = R_link3_y_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t56 = s_jC * Vv_link2_y;
+    const fancy_real dfp_link3_t57 = s_jC * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t58 = R_link3_x_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t59 = R_link3_x_x * Vv_link2_y;
+    const fancy_real dfp_link3_t60 = R_link3_y_x * Vv_link2_x_neg;
+    const fancy_real Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t49 + dfp_link3_t50
         + 0.5 * (dfp_link3_t55 - dfp_link3_t56);
-    const fancy_real dfp_link3_t62 = dfp_link3_t51 - dfp_link3_t36 * dfp_link3_t46 + dfp_link3_t52
+    const fancy_real Hn_link3_y_neg = dfp_link3_t51 - Vw_link3_y * Ib_link3_yy + dfp_link3_t52
         - 0.5 * (dfp_link3_t57 + dfp_link3_t58);
-    const fancy_real dfp_link3_t63 = dfp_link3_t53 - dfp_link3_t54 + qd[0] * dfp_link3_t48
+    const fancy_real Hn_link3_z = dfp_link3_t53 - dfp_link3_t54 + qd[0] * Ib_link3_zz
         + 0.5 * (dfp_link3_t59 + dfp_link3_t60);
-    const fancy_real dfp_link3_t64 = qd[0] * bfp_link3_t5 + s_jC * dfp_link3_t36;
-    const fancy_real dfp_link3_t65 = s_jC * dfp_link3_t35 - qd[0] * bfp_link3_t3;
-    const fancy_real dfp_link3_t66 = bfp_link3_t3 * dfp_link3_t36 + bfp_link3_t5 * dfp_link3_t35;
-    const fancy_real t67 = qd[0] * dfp_link3_t44;
-    const fancy_real t68 = dfp_link3_t36 * dfp_link3_t45;
+    const fancy_real dfp_link3_t64 = qd[0] * R_link3_y_x + s_jC * Vw_link3_y;
+    const fancy_real dfp_link3_t65 = s_jC * Vw_link3_x_neg - qd[0] * R_link3_x_x;
+    const fancy_real dfp_link3_t66 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
+    const fancy_real t67 = qd[0] * Ib_link3_xy;
+    const fancy_real t68 = Vw_link3_y * Ib_link3_xz_neg;
     const fancy_real dfp_link3_t69 = t67 + t68;
-    const fancy_real t70 = dfp_link3_t35 * dfp_link3_t47;
+    const fancy_real t70 = Vw_link3_x_neg * Ib_link3_yz_neg;
     const fancy_real dfp_link3_t71 = t67 - t70;
     const fancy_real dfp_link3_t72 = t68 + t70;
-    const fancy_real dfp_link3_t73 = bfp_link3_t3 * dfp_link2_t26;
-    const fancy_real dfp_link3_t74 = bfp_link3_t5 * dfp_link2_t27;
-    const fancy_real dfp_link3_t75 = s_jC * dfp_link3_t37;
+    const fancy_real dfp_link3_t73 = R_link3_x_x * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t74 = R_link3_y_x * Vv_link2_y;
+    const fancy_real dfp_link3_t75 = s_jC * Vv_link3_z_neg;
     const fancy_real dfp_link3_t76 = dfp_link3_t73 - dfp_link3_t74 - dfp_link3_t75;
     /* -- derivatives: forward pass, link link4 */
-    const fancy_real dfp_link4_t77 = c_jC * dfp_link3_t36 - qd[0] * bfp_link3_t6;
-    const fancy_real dfp_link4_t78 = qd[0] * bfp_link3_t4 + c_jC * dfp_link3_t35;
-    const fancy_real dfp_link4_t79 = bfp_link3_t6 * dfp_link3_t35 + bfp_link3_t4 * dfp_link3_t36;
-    const fancy_real dfp_link4_t80 = dfp_link2_t26 - qd[3] * bfp_link3_t4;
-    const fancy_real dfp_link4_t81 = dfp_link2_t27 + qd[3] * bfp_link3_t6;
-    const fancy_real dfp_link4_t82 = dfp_link3_t37 - qd[3] * c_jC;
-    const fancy_real t83 = bfp_link4_t11 * bfp_link4_t11;
-    const fancy_real t84 = bfp_link4_t12 * bfp_link4_t12;
-    const fancy_real t85 = bfp_link4_t10 * bfp_link4_t10;
-    const fancy_real t86 = bfp_link3_t4 * bfp_link4_t11;
+    const fancy_real Psidv_link4_x = c_jC * Vw_link3_y - qd[0] * R_link3_y_y_neg;
+    const fancy_real Psidv_link4_y = qd[0] * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const fancy_real Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const fancy_real Vv_link4_x_neg = Vv_link2_x_neg - qd[3] * R_link3_x_y_neg;
+    const fancy_real Vv_link4_y = Vv_link2_y + qd[3] * R_link3_y_y_neg;
+    const fancy_real Vv_link4_z_neg = Vv_link3_z_neg - qd[3] * c_jC;
+    const fancy_real t83 = r_link4_x_neg * r_link4_x_neg;
+    const fancy_real t84 = r_link4_y * r_link4_y;
+    const fancy_real t85 = r_link4_z_neg * r_link4_z_neg;
+    const fancy_real t86 = R_link3_x_y_neg * r_link4_x_neg;
     const fancy_real t87 = 1.5 * t86;
-    const fancy_real t88 = bfp_link3_t6 * bfp_link4_t12;
+    const fancy_real t88 = R_link3_y_y_neg * r_link4_y;
     const fancy_real t89 = 1.5 * t88;
-    const fancy_real t90 = c_jC * bfp_link4_t10;
+    const fancy_real t90 = c_jC * r_link4_z_neg;
     const fancy_real t91 = 1.5 * t90;
     const fancy_real t92 = 2.0 * (t83 + t84 + t85) - 3.0 * (t86 - t88 + t90);
-    const fancy_real dfp_link4_t93 = t87 + (t87 + (t92 - 2.0 * t83));
-    const fancy_real dfp_link4_t94 = 2.0 * (bfp_link4_t11 * bfp_link4_t12)
-        + 1.5 * (bfp_link3_t6 * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t12);
-    const fancy_real dfp_link4_t95 = 2.0 * (bfp_link4_t10 * bfp_link4_t11)
-        - 1.5 * (c_jC * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t10);
-    const fancy_real dfp_link4_t96 = t89 + (t89 - (t92 - 2.0 * t84));
-    const fancy_real dfp_link4_t97 = 2.0 * (bfp_link4_t10 * bfp_link4_t12)
-        - 1.5 * (c_jC * bfp_link4_t12) + 1.5 * (bfp_link3_t6 * bfp_link4_t10);
-    const fancy_real dfp_link4_t98 = t91 + (t91 + (t92 - 2.0 * t85));
-    const fancy_real dfp_link4_t99 = 1.5 * bfp_link3_t4 - 2.0 * bfp_link4_t11;
-    const fancy_real dfp_link4_t100 = 1.5 * bfp_link3_t6 + 2.0 * bfp_link4_t12;
-    const fancy_real dfp_link4_t101 = 1.5 * c_jC - 2.0 * bfp_link4_t10;
-    const fancy_real dfp_link4_t102 = dfp_link3_t36 * dfp_link4_t94;
-    const fancy_real dfp_link4_t103 = qd[0] * dfp_link4_t95;
-    const fancy_real dfp_link4_t104 = dfp_link3_t35 * dfp_link4_t94;
-    const fancy_real dfp_link4_t105 = qd[0] * dfp_link4_t97;
-    const fancy_real dfp_link4_t106 = dfp_link3_t35 * dfp_link4_t95;
-    const fancy_real dfp_link4_t107 = dfp_link3_t36 * dfp_link4_t97;
-    const fancy_real dfp_link4_t108 = dfp_link4_t82 * dfp_link4_t100;
-    const fancy_real dfp_link4_t109 = dfp_link4_t81 * dfp_link4_t101;
-    const fancy_real dfp_link4_t110 = dfp_link4_t80 * dfp_link4_t101;
-    const fancy_real dfp_link4_t111 = dfp_link4_t82 * dfp_link4_t99;
-    const fancy_real dfp_link4_t112 = dfp_link4_t81 * dfp_link4_t99;
-    const fancy_real dfp_link4_t113 = dfp_link4_t80 * dfp_link4_t100;
-    const fancy_real dfp_link4_t114 = dfp_link3_t35 * dfp_link4_t93 - dfp_link4_t102
-        + dfp_link4_t103 + (dfp_link4_t108 + dfp_link4_t109);
-    const fancy_real dfp_link4_t115 = dfp_link4_t104 + dfp_link3_t36 * dfp_link4_t96
-        - dfp_link4_t105 + (dfp_link4_t110 - dfp_link4_t111);
-    const fancy_real dfp_link4_t116 = dfp_link4_t106 + dfp_link4_t107 + qd[0] * dfp_link4_t98
+    const fancy_real Ib_link4_xx = t87 + (t87 + (t92 - 2.0 * t83));
+    const fancy_real Ib_link4_xy = 2.0 * (r_link4_x_neg * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_y);
+    const fancy_real Ib_link4_xz_neg = 2.0 * (r_link4_z_neg * r_link4_x_neg)
+        - 1.5 * (c_jC * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_yy_neg = t89 + (t89 - (t92 - 2.0 * t84));
+    const fancy_real Ib_link4_yz = 2.0 * (r_link4_z_neg * r_link4_y) - 1.5 * (c_jC * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_zz = t91 + (t91 + (t92 - 2.0 * t85));
+    const fancy_real Ib_link4_h_x = 1.5 * R_link3_x_y_neg - 2.0 * r_link4_x_neg;
+    const fancy_real Ib_link4_h_y = 1.5 * R_link3_y_y_neg + 2.0 * r_link4_y;
+    const fancy_real Ib_link4_h_z = 1.5 * c_jC - 2.0 * r_link4_z_neg;
+    const fancy_real dfp_link4_t102 = Vw_link3_y * Ib_link4_xy;
+    const fancy_real dfp_link4_t103 = qd[0] * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t104 = Vw_link3_x_neg * Ib_link4_xy;
+    const fancy_real dfp_link4_t105 = qd[0] * Ib_link4_yz;
+    const fancy_real dfp_link4_t106 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t107 = Vw_link3_y * Ib_link4_yz;
+    const fancy_real dfp_link4_t108 = Vv_link4_z_neg * Ib_link4_h_y;
+    const fancy_real dfp_link4_t109 = Vv_link4_y * Ib_link4_h_z;
+    const fancy_real dfp_link4_t110 = Vv_link4_x_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t111 = Vv_link4_z_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t112 = Vv_link4_y * Ib_link4_h_x;
+    const fancy_real dfp_link4_t113 = Vv_link4_x_neg * Ib_link4_h_y;
+    const fancy_real Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t102 + dfp_link4_t103
+        + (dfp_link4_t108 + dfp_link4_t109);
+    const fancy_real Hn_link4_y_neg = dfp_link4_t104 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t105
+        + (dfp_link4_t110 - dfp_link4_t111);
+    const fancy_real Hn_link4_z = dfp_link4_t106 + dfp_link4_t107 + qd[0] * Ib_link4_zz
         + (dfp_link4_t112 + dfp_link4_t113);
-    const fancy_real dfp_link4_t117 = 2.0 * dfp_link4_t80
-        + (qd[0] * dfp_link4_t100 - dfp_link3_t36 * dfp_link4_t101);
-    const fancy_real dfp_link4_t118 = 2.0 * dfp_link4_t81
-        + (dfp_link3_t35 * dfp_link4_t101 + qd[0] * dfp_link4_t99);
-    const fancy_real dfp_link4_t119 = 2.0 * dfp_link4_t82
-        + (dfp_link3_t36 * dfp_link4_t99 + dfp_link3_t35 * dfp_link4_t100);
-    const fancy_real t120 = qd[0] * dfp_link4_t94;
-    const fancy_real t121 = dfp_link3_t36 * dfp_link4_t95;
+    const fancy_real Hf_link4_x_neg = 2.0 * Vv_link4_x_neg
+        + (qd[0] * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const fancy_real Hf_link4_y = 2.0 * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd[0] * Ib_link4_h_x);
+    const fancy_real Hf_link4_z_neg = 2.0 * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const fancy_real t120 = qd[0] * Ib_link4_xy;
+    const fancy_real t121 = Vw_link3_y * Ib_link4_xz_neg;
     const fancy_real dfp_link4_t122 = t120 + t121;
-    const fancy_real t123 = dfp_link3_t35 * dfp_link4_t97;
+    const fancy_real t123 = Vw_link3_x_neg * Ib_link4_yz;
     const fancy_real dfp_link4_t124 = t120 + t123;
     const fancy_real dfp_link4_t125 = t121 - t123;
-    const fancy_real dfp_link4_t126 = dfp_link4_t80 * dfp_link4_t99;
-    const fancy_real dfp_link4_t127 = dfp_link4_t81 * dfp_link4_t100;
-    const fancy_real dfp_link4_t128 = dfp_link4_t82 * dfp_link4_t101;
+    const fancy_real dfp_link4_t126 = Vv_link4_x_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t127 = Vv_link4_y * Ib_link4_h_y;
+    const fancy_real dfp_link4_t128 = Vv_link4_z_neg * Ib_link4_h_z;
     const fancy_real dfp_link4_t129 = 2.0 * (dfp_link4_t126 - dfp_link4_t127 + dfp_link4_t128);
     /* -- derivatives: forward pass, link link5 */
-    const fancy_real dfp_link5_t130 = bfp_link5_t21 * dfp_link3_t36 - qd[0] * bfp_link5_t20
-        + (c_jC * dfp_link4_t81 + bfp_link3_t6 * dfp_link4_t82);
-    const fancy_real dfp_link5_t131 = qd[0] * bfp_link5_t19 + bfp_link5_t21 * dfp_link3_t35
-        - (bfp_link3_t4 * dfp_link4_t82 - c_jC * dfp_link4_t80);
-    const fancy_real dfp_link5_t132 = bfp_link5_t20 * dfp_link3_t35 + bfp_link5_t19 * dfp_link3_t36
-        + (bfp_link3_t6 * dfp_link4_t80 + bfp_link3_t4 * dfp_link4_t81);
-    const fancy_real dfp_link5_t133 = dfp_link3_t35 - qd[4] * bfp_link3_t4;
-    const fancy_real dfp_link5_t134 = dfp_link3_t36 + qd[4] * bfp_link3_t6;
-    const fancy_real dfp_link5_t135 = qd[0] + qd[4] * c_jC;
-    const fancy_real dfp_link5_t136 = dfp_link4_t80 - qd[4] * bfp_link5_t19;
-    const fancy_real dfp_link5_t137 = dfp_link4_t81 + qd[4] * bfp_link5_t20;
-    const fancy_real dfp_link5_t138 = dfp_link4_t82 - qd[4] * bfp_link5_t21;
-    const fancy_real dfp_link5_t139 = bfp_link3_t4 * bfp_link3_t4;
-    const fancy_real dfp_link5_t140 = bfp_link3_t6 * bfp_link3_t6;
+    const fancy_real Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd[0] * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const fancy_real Psidv_link5_y = qd[0] * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const fancy_real Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const fancy_real Vw_link5_x_neg = Vw_link3_x_neg - qd[4] * R_link3_x_y_neg;
+    const fancy_real Vw_link5_y = Vw_link3_y + qd[4] * R_link3_y_y_neg;
+    const fancy_real Vw_link5_z = qd[0] + qd[4] * c_jC;
+    const fancy_real Vv_link5_x_neg = Vv_link4_x_neg - qd[4] * Sv_link5_x;
+    const fancy_real Vv_link5_y = Vv_link4_y + qd[4] * Sv_link5_y;
+    const fancy_real Vv_link5_z_neg = Vv_link4_z_neg - qd[4] * Sv_link5_z;
+    const fancy_real dfp_link5_t139 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const fancy_real dfp_link5_t140 = R_link3_y_y_neg * R_link3_y_y_neg;
     const fancy_real dfp_link5_t141 = c_jC * c_jC;
-    const fancy_real t142 = bfp_link5_t13 * bfp_link5_t16;
+    const fancy_real t142 = R_link5_x_x * r_link5_x;
     const fancy_real t143 = 0.5 * t142;
-    const fancy_real t144 = bfp_link5_t14 * bfp_link5_t17;
+    const fancy_real t144 = R_link5_y_x * r_link5_y;
     const fancy_real t145 = 0.5 * t144;
-    const fancy_real t146 = bfp_link5_t15 * bfp_link5_t18;
+    const fancy_real t146 = R_link5_z_x_neg * r_link5_z;
     const fancy_real t147 = 0.5 * t146;
     const fancy_real t148 = t142 + t144 - t146;
-    const fancy_real dfp_link5_t149 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t13)
+    const fancy_real Ib_link5_xx_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_x_x)
         - k_I_link5_zz * dfp_link5_t139 + (t143 + (t143 - t148));
-    const fancy_real dfp_link5_t150 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t14)
-        - k_I_link5_zz * (bfp_link3_t4 * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t14 * bfp_link5_t16 + bfp_link5_t13 * bfp_link5_t17);
-    const fancy_real dfp_link5_t151 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t15)
-        + k_I_link5_zz * (c_jC * bfp_link3_t4)
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t16 - bfp_link5_t13 * bfp_link5_t18);
-    const fancy_real dfp_link5_t152 = k_neg_I_link5_xx_I_yy * (bfp_link5_t14 * bfp_link5_t14)
+    const fancy_real Ib_link5_xy_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_y_x)
+        - k_I_link5_zz * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + 0.5 * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const fancy_real Ib_link5_xz = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_x_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const fancy_real Ib_link5_yy_neg = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_y_x)
         - k_I_link5_zz * dfp_link5_t140 + (t145 + (t145 - t148));
-    const fancy_real dfp_link5_t153 = k_neg_I_link5_xx_I_yy * (bfp_link5_t14 * bfp_link5_t15)
-        + k_I_link5_zz * (c_jC * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t17 - bfp_link5_t14 * bfp_link5_t18);
-    const fancy_real dfp_link5_t154 = k_neg_I_link5_xx_I_yy * (bfp_link5_t15 * bfp_link5_t15)
+    const fancy_real Ib_link5_yz = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_y_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const fancy_real Ib_link5_zz_neg = k_neg_I_link5_xx_I_yy * (R_link5_z_x_neg * R_link5_z_x_neg)
         - k_I_link5_zz * dfp_link5_t141 - (t147 + (t147 + t148));
-    const fancy_real t155 = dfp_link5_t134 * dfp_link5_t150;
-    const fancy_real t156 = dfp_link5_t135 * dfp_link5_t151;
-    const fancy_real t157 = dfp_link5_t133 * dfp_link5_t150;
-    const fancy_real t158 = dfp_link5_t135 * dfp_link5_t153;
-    const fancy_real t159 = dfp_link5_t133 * dfp_link5_t151;
-    const fancy_real t160 = dfp_link5_t134 * dfp_link5_t153;
-    const fancy_real t161 = bfp_link5_t14 * dfp_link5_t138;
-    const fancy_real t162 = bfp_link5_t15 * dfp_link5_t137;
-    const fancy_real t163 = bfp_link5_t15 * dfp_link5_t136;
-    const fancy_real t164 = bfp_link5_t13 * dfp_link5_t138;
-    const fancy_real t165 = bfp_link5_t13 * dfp_link5_t137;
-    const fancy_real t166 = bfp_link5_t14 * dfp_link5_t136;
-    const fancy_real dfp_link5_t167 = dfp_link5_t133 * dfp_link5_t149 - t155 + t156
+    const fancy_real t155 = Vw_link5_y * Ib_link5_xy_neg;
+    const fancy_real t156 = Vw_link5_z * Ib_link5_xz;
+    const fancy_real t157 = Vw_link5_x_neg * Ib_link5_xy_neg;
+    const fancy_real t158 = Vw_link5_z * Ib_link5_yz;
+    const fancy_real t159 = Vw_link5_x_neg * Ib_link5_xz;
+    const fancy_real t160 = Vw_link5_y * Ib_link5_yz;
+    const fancy_real t161 = R_link5_y_x * Vv_link5_z_neg;
+    const fancy_real t162 = R_link5_z_x_neg * Vv_link5_y;
+    const fancy_real t163 = R_link5_z_x_neg * Vv_link5_x_neg;
+    const fancy_real t164 = R_link5_x_x * Vv_link5_z_neg;
+    const fancy_real t165 = R_link5_x_x * Vv_link5_y;
+    const fancy_real t166 = R_link5_y_x * Vv_link5_x_neg;
+    const fancy_real Hn_link5_x = Vw_link5_x_neg * Ib_link5_xx_neg - t155 + t156
         - 0.5 * (t161 - t162);
-    const fancy_real dfp_link5_t168 = t157 - dfp_link5_t134 * dfp_link5_t152 + t158
-        + 0.5 * (t163 + t164);
-    const fancy_real dfp_link5_t169 = t159 - t160 + dfp_link5_t135 * dfp_link5_t154
+    const fancy_real Hn_link5_y = t157 - Vw_link5_y * Ib_link5_yy_neg + t158 + 0.5 * (t163 + t164);
+    const fancy_real Hn_link5_z_neg = t159 - t160 + Vw_link5_z * Ib_link5_zz_neg
         - 0.5 * (t165 + t166);
-    const fancy_real dfp_link5_t170 = bfp_link5_t14 * dfp_link5_t135
-        + bfp_link5_t15 * dfp_link5_t134;
-    const fancy_real dfp_link5_t171 = bfp_link5_t15 * dfp_link5_t133
-        - bfp_link5_t13 * dfp_link5_t135;
-    const fancy_real dfp_link5_t172 = bfp_link5_t13 * dfp_link5_t134
-        + bfp_link5_t14 * dfp_link5_t133;
-    const fancy_real t173 = dfp_link5_t135 * dfp_link5_t150;
-    const fancy_real t174 = dfp_link5_t134 * dfp_link5_t151;
+    const fancy_real dfp_link5_t170 = R_link5_y_x * Vw_link5_z + R_link5_z_x_neg * Vw_link5_y;
+    const fancy_real dfp_link5_t171 = R_link5_z_x_neg * Vw_link5_x_neg - R_link5_x_x * Vw_link5_z;
+    const fancy_real dfp_link5_t172 = R_link5_x_x * Vw_link5_y + R_link5_y_x * Vw_link5_x_neg;
+    const fancy_real t173 = Vw_link5_z * Ib_link5_xy_neg;
+    const fancy_real t174 = Vw_link5_y * Ib_link5_xz;
     const fancy_real t175 = t173 + t174;
-    const fancy_real t176 = dfp_link5_t133 * dfp_link5_t153;
+    const fancy_real t176 = Vw_link5_x_neg * Ib_link5_yz;
     const fancy_real t177 = t173 - t176;
     const fancy_real t178 = t174 + t176;
-    const fancy_real t179 = bfp_link5_t13 * dfp_link5_t136;
-    const fancy_real t180 = bfp_link5_t14 * dfp_link5_t137;
-    const fancy_real t181 = bfp_link5_t15 * dfp_link5_t138;
+    const fancy_real t179 = R_link5_x_x * Vv_link5_x_neg;
+    const fancy_real t180 = R_link5_y_x * Vv_link5_y;
+    const fancy_real t181 = R_link5_z_x_neg * Vv_link5_z_neg;
     const fancy_real t182 = t179 - t180 - t181;
-    const fancy_real dfp_link5_t183 = t182 - (t175 + t175 + 0.5 * (t179 + t179));
-    const fancy_real dfp_link5_t184 = t160 + dfp_link5_t135 * dfp_link5_t152
-        + (t159 - dfp_link5_t135 * dfp_link5_t149) - 0.5 * (t165 - t166);
-    const fancy_real dfp_link5_t185 = t158 + dfp_link5_t134 * dfp_link5_t154
-        - (t157 + dfp_link5_t134 * dfp_link5_t149) + 0.5 * (t163 - t164);
-    const fancy_real dfp_link5_t186 = t182 + (t177 + t177 + 0.5 * (t180 + t180));
-    const fancy_real dfp_link5_t187 = t156 - dfp_link5_t133 * dfp_link5_t154
-        + (t155 + dfp_link5_t133 * dfp_link5_t152) + 0.5 * (t161 + t162);
-    const fancy_real dfp_link5_t188 = t182 + (t178 + t178 + 0.5 * (t181 + t181));
+    const fancy_real B_link5_xx_neg = t182 - (t175 + t175 + 0.5 * (t179 + t179));
+    const fancy_real B_link5_xy = t160 + Vw_link5_z * Ib_link5_yy_neg
+        + (t159 - Vw_link5_z * Ib_link5_xx_neg) - 0.5 * (t165 - t166);
+    const fancy_real B_link5_xz_neg = t158 + Vw_link5_y * Ib_link5_zz_neg
+        - (t157 + Vw_link5_y * Ib_link5_xx_neg) + 0.5 * (t163 - t164);
+    const fancy_real B_link5_yy_neg = t182 + (t177 + t177 + 0.5 * (t180 + t180));
+    const fancy_real B_link5_yz = t156 - Vw_link5_x_neg * Ib_link5_zz_neg
+        + (t155 + Vw_link5_x_neg * Ib_link5_yy_neg) + 0.5 * (t161 + t162);
+    const fancy_real B_link5_zz_neg = t182 + (t178 + t178 + 0.5 * (t181 + t181));
     /* -- derivatives: composites, link link5 */
-    const fancy_real dc_link5_t189 = dfp_link4_t99 + 0.5 * bfp_link5_t13;
-    const fancy_real dc_link5_t190 = dfp_link4_t100 + 0.5 * bfp_link5_t14;
-    const fancy_real dc_link5_t191 = dfp_link4_t101 - 0.5 * bfp_link5_t15;
-    const fancy_real dc_link5_t192 = dfp_link4_t117 + 0.5 * dfp_link5_t170;
-    const fancy_real dc_link5_t193 = dfp_link4_t118 - 0.5 * dfp_link5_t171;
-    const fancy_real dc_link5_t194 = dfp_link4_t119 + 0.5 * dfp_link5_t172;
+    const fancy_real IC_link4_h_x = Ib_link4_h_x + 0.5 * R_link5_x_x;
+    const fancy_real IC_link4_h_y = Ib_link4_h_y + 0.5 * R_link5_y_x;
+    const fancy_real IC_link4_h_z = Ib_link4_h_z - 0.5 * R_link5_z_x_neg;
+    const fancy_real HCf_link4_x_neg = Hf_link4_x_neg + 0.5 * dfp_link5_t170;
+    const fancy_real HCf_link4_y = Hf_link4_y - 0.5 * dfp_link5_t171;
+    const fancy_real HCf_link4_z_neg = Hf_link4_z_neg + 0.5 * dfp_link5_t172;
     /* -- derivatives: composites, link link4 */
-    const fancy_real dc_link4_t195 = 0.5 * bfp_link3_t3 + dc_link5_t189;
-    const fancy_real dc_link4_t196 = 0.5 * bfp_link3_t5 + dc_link5_t190;
-    const fancy_real dc_link4_t197 = 0.5 * s_jC - dc_link5_t191;
-    const fancy_real dc_link4_t198 = dfp_link3_t44 + (dfp_link4_t94 - dfp_link5_t150);
-    const fancy_real dc_link4_t199 = dfp_link3_t45 + (dfp_link4_t95 - dfp_link5_t151);
-    const fancy_real dc_link4_t200 = dfp_link3_t47 - (dfp_link4_t97 + dfp_link5_t153);
-    const fancy_real dc_link4_t201 = dfp_link3_t54 + qd[0] * dfp_link3_t46
-        + (dfp_link3_t53 - qd[0] * dfp_link3_t43) + 0.5 * (dfp_link3_t59 - dfp_link3_t60)
-        - (dfp_link4_t107 + qd[0] * dfp_link4_t96 - (dfp_link4_t106 - qd[0] * dfp_link4_t93)
-            - (dfp_link4_t112 - dfp_link4_t113) + dfp_link5_t184);
-    const fancy_real dc_link4_t202 = dfp_link3_t52 + dfp_link3_t36 * dfp_link3_t48
-        - (dfp_link3_t51 + dfp_link3_t36 * dfp_link3_t43) - 0.5 * (dfp_link3_t57 - dfp_link3_t58)
-        - (dfp_link4_t105 - dfp_link3_t36 * dfp_link4_t98
-            + (dfp_link4_t104 + dfp_link3_t36 * dfp_link4_t93) - (dfp_link4_t110 + dfp_link4_t111)
-            + dfp_link5_t185);
-    const fancy_real dc_link4_t203 = dfp_link3_t50 - dfp_link3_t35 * dfp_link3_t48
-        + (dfp_link3_t49 + dfp_link3_t35 * dfp_link3_t46) - 0.5 * (dfp_link3_t55 + dfp_link3_t56)
-        + (dfp_link4_t103 - dfp_link3_t35 * dfp_link4_t98
-            + (dfp_link4_t102 - dfp_link3_t35 * dfp_link4_t96) - (dfp_link4_t108 - dfp_link4_t109)
-            - dfp_link5_t187);
-    const fancy_real dc_link4_t204 = dfp_link3_t61 + (dfp_link4_t114 - dfp_link5_t167);
-    const fancy_real dc_link4_t205 = dfp_link3_t62 + (dfp_link4_t115 - dfp_link5_t168);
-    const fancy_real dc_link4_t206 = dfp_link3_t63 + (dfp_link4_t116 - dfp_link5_t169);
-    const fancy_real dc_link4_t207 = 0.5 * dfp_link3_t64 + dc_link5_t192;
-    const fancy_real dc_link4_t208 = 0.5 * dfp_link3_t65 - dc_link5_t193;
-    const fancy_real dc_link4_t209 = 0.5 * dfp_link3_t66 + dc_link5_t194;
+    const fancy_real IC_link3_h_x = 0.5 * R_link3_x_x + IC_link4_h_x;
+    const fancy_real IC_link3_h_y = 0.5 * R_link3_y_x + IC_link4_h_y;
+    const fancy_real IC_link3_h_z_neg = 0.5 * s_jC - IC_link4_h_z;
+    const fancy_real IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const fancy_real IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const fancy_real IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const fancy_real BC_link3_xy_neg = dfp_link3_t54 + qd[0] * Ib_link3_yy
+        + (dfp_link3_t53 - qd[0] * Ib_link3_xx) + 0.5 * (dfp_link3_t59 - dfp_link3_t60)
+        - (dfp_link4_t107 + qd[0] * Ib_link4_yy_neg - (dfp_link4_t106 - qd[0] * Ib_link4_xx)
+            - (dfp_link4_t112 - dfp_link4_t113) + B_link5_xy);
+    const fancy_real BC_link3_xz = dfp_link3_t52 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t51 + Vw_link3_y * Ib_link3_xx) - 0.5 * (dfp_link3_t57 - dfp_link3_t58)
+        - (dfp_link4_t105 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t104 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t110 + dfp_link4_t111) + B_link5_xz_neg);
+    const fancy_real BC_link3_yz_neg = dfp_link3_t50 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t49 + Vw_link3_x_neg * Ib_link3_yy) - 0.5 * (dfp_link3_t55 + dfp_link3_t56)
+        + (dfp_link4_t103 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t102 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t108 - dfp_link4_t109) - B_link5_yz);
+    const fancy_real HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const fancy_real HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const fancy_real HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const fancy_real HCf_link3_x_neg = 0.5 * dfp_link3_t64 + HCf_link4_x_neg;
+    const fancy_real HCf_link3_y_neg = 0.5 * dfp_link3_t65 - HCf_link4_y;
+    const fancy_real HCf_link3_z_neg = 0.5 * dfp_link3_t66 + HCf_link4_z_neg;
     /* -- derivatives: composites, link link3 */
-    const fancy_real dc_link3_t210 = dfp_link2_t28 - dc_link4_t195;
-    const fancy_real dc_link3_t211 = dfp_link2_t29 + dc_link4_t196;
-    prod_b[5] = 2.0 * (dfp_link2_t26 * dfp_link2_t28 + dfp_link2_t27 * dfp_link2_t29)
+    const fancy_real IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const fancy_real IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    prod_b[5] = 2.0 * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
         - (dfp_link3_t76 - (dfp_link3_t72 + dfp_link3_t72 - 0.5 * (dfp_link3_t75 + dfp_link3_t75))
             + (dfp_link4_t129
                 - (dfp_link4_t125 + dfp_link4_t125 + (dfp_link4_t128 + dfp_link4_t128))
-                + dfp_link5_t188));
+                + B_link5_zz_neg));
     /* -- derivatives: joint terms, link link1 */
-    prod_b[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - dc_link3_t210)
-        + gravity[1] * (0.5 * (p->m1 * s_jA) + dc_link3_t211);
+    prod_b[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity[1] * (0.5 * (p->m1 * s_jA) + IC_link2_h_y);
     /* -- derivatives: joint terms, link link2 */
-    const fancy_real djt_link2_t212 = c_jA * dc_link4_t197;
-    const fancy_real djt_link2_t213 = s_jA * dc_link4_t197;
+    const fancy_real un_link2_x = c_jA * IC_link3_h_z_neg;
+    const fancy_real un_link2_y = s_jA * IC_link3_h_z_neg;
     prod_b[20] = -(2.0
-        * (c_jA * (dfp_link2_t30 + dc_link4_t207) - s_jA * (dfp_link2_t31 - dc_link4_t208)));
-    prod_b[6] = 2.0 * (dfp_link2_t25 * dc_link3_t210 + dfp_link2_t24 * dc_link3_t211);
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    prod_b[6] = 2.0 * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
     /* -- derivatives: joint terms, link link3 */
-    const fancy_real djt_link3_t214 = s_jA * (dfp_link3_t43 + (dfp_link4_t93 - dfp_link5_t149))
-        - c_jA * dc_link4_t198 + bfp_link3_t9 * dc_link4_t196;
-    const fancy_real djt_link3_t215 = s_jA * dc_link4_t198
-        - c_jA * (dfp_link3_t46 - (dfp_link4_t96 + dfp_link5_t152)) - bfp_link3_t9 * dc_link4_t195;
-    const fancy_real djt_link3_t216 = 2.0 * bfp_link3_t9
-        + (c_jA * dc_link4_t195 + s_jA * dc_link4_t196);
+    const fancy_real un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const fancy_real un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const fancy_real uf_link3_z_neg = 2.0 * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
     const fancy_real t217 = s_jA
             * (dfp_link3_t76
                 + (dfp_link3_t69 + dfp_link3_t69 - 0.5 * (dfp_link3_t73 + dfp_link3_t73))
                 + (dfp_link4_t122 + dfp_link4_t122 - (dfp_link4_t126 + dfp_link4_t126)
-                    + dfp_link4_t129 + dfp_link5_t183))
-        - c_jA * dc_link4_t201;
-    const fancy_real t218 = s_jA * dc_link4_t201
+                    + dfp_link4_t129 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const fancy_real t218 = s_jA * BC_link3_xy_neg
         - c_jA
             * (dfp_link3_t76
                 - (dfp_link3_t71 + dfp_link3_t71 - 0.5 * (dfp_link3_t74 + dfp_link3_t74))
                 + (dfp_link4_t129
                     - (dfp_link4_t124 + dfp_link4_t124 - (dfp_link4_t127 + dfp_link4_t127))
-                    + dfp_link5_t186));
-    const fancy_real t219 = s_jA * dc_link4_t202 + c_jA * dc_link4_t203;
-    const fancy_real t220 = c_jA * dc_link4_t204 + s_jA * dc_link4_t205;
+                    + B_link5_yy_neg));
+    const fancy_real t219 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const fancy_real t220 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
     prod_b[35] = -(t219 + t220);
-    const fancy_real djt_link3_t221 = t217 - c_jA * dc_link4_t206
-        + 2.0 * (bfp_link3_t9 * dc_link4_t208);
-    const fancy_real djt_link3_t222 = t218 - s_jA * dc_link4_t206
-        - 2.0 * (bfp_link3_t9 * dc_link4_t207);
-    prod_b[7] = 2.0 * (dfp_link2_t24 * dc_link4_t199 + dfp_link2_t25 * dc_link4_t200)
+    const fancy_real wS_link3_x = t217 - c_jA * HCn_link3_z
+        + 2.0 * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const fancy_real wS_link3_y = t218 - s_jA * HCn_link3_z
+        - 2.0 * (Sv_link3_z_neg * HCf_link3_x_neg);
+    prod_b[7] = 2.0 * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
         - (t219 - t220);
     /* -- derivatives: joint terms, link link4 */
-    const fancy_real djt_link4_t223 = c_jC * dc_link5_t190 - bfp_link3_t6 * dc_link5_t191;
-    const fancy_real djt_link4_t224 = bfp_link3_t4 * dc_link5_t191 - c_jC * dc_link5_t189;
-    const fancy_real djt_link4_t225 = c_jC * dc_link5_t193 + bfp_link3_t6 * dc_link5_t194;
-    const fancy_real djt_link4_t226 = bfp_link3_t4 * dc_link5_t194 - c_jC * dc_link5_t192;
-    prod_b[50] = -(2.0 * (bfp_link3_t6 * dc_link5_t192 + bfp_link3_t4 * dc_link5_t193));
-    prod_b[8] = 2.0 * (dfp_link4_t78 * dc_link5_t189 - dfp_link4_t77 * dc_link5_t190);
+    const fancy_real un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const fancy_real un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const fancy_real djt_link4_t225 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const fancy_real djt_link4_t226 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    prod_b[50] = -(2.0 * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    prod_b[8] = 2.0 * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
     /* -- derivatives: joint terms, link link5 */
-    const fancy_real djt_link5_t227 = bfp_link3_t4 * dfp_link5_t149 + bfp_link3_t6 * dfp_link5_t150
-        - c_jC * dfp_link5_t151
-        - 0.5 * (bfp_link5_t14 * bfp_link5_t21 + bfp_link5_t15 * bfp_link5_t20);
-    const fancy_real djt_link5_t228 = bfp_link3_t4 * dfp_link5_t150 + bfp_link3_t6 * dfp_link5_t152
-        - c_jC * dfp_link5_t153
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t19 + bfp_link5_t13 * bfp_link5_t21);
-    const fancy_real djt_link5_t229 = bfp_link3_t4 * dfp_link5_t151 + bfp_link3_t6 * dfp_link5_t153
-        - c_jC * dfp_link5_t154
-        + 0.5 * (bfp_link5_t13 * bfp_link5_t20 - bfp_link5_t14 * bfp_link5_t19);
-    const fancy_real djt_link5_t230 = c_jC * bfp_link5_t14 + bfp_link3_t6 * bfp_link5_t15;
-    const fancy_real djt_link5_t231 = bfp_link3_t4 * bfp_link5_t15 + c_jC * bfp_link5_t13;
-    const fancy_real djt_link5_t232 = bfp_link3_t6 * bfp_link5_t13 - bfp_link3_t4 * bfp_link5_t14;
-    const fancy_real djt_link5_t233 = bfp_link3_t4 * dfp_link5_t183 - bfp_link3_t6 * dfp_link5_t184
-        + c_jC * dfp_link5_t185;
-    const fancy_real djt_link5_t234 = bfp_link3_t4 * dfp_link5_t184 - bfp_link3_t6 * dfp_link5_t186
-        + c_jC * dfp_link5_t187;
-    const fancy_real t235 = bfp_link3_t4 * dfp_link5_t185 - bfp_link3_t6 * dfp_link5_t187
-        + c_jC * dfp_link5_t188;
-    const fancy_real djt_link5_t236 = c_jC * dfp_link5_t168 + bfp_link3_t6 * dfp_link5_t169;
-    const fancy_real djt_link5_t237 = bfp_link3_t4 * dfp_link5_t169 + c_jC * dfp_link5_t167;
-    const fancy_real t238 = bfp_link3_t6 * dfp_link5_t167 - bfp_link3_t4 * dfp_link5_t168;
-    const fancy_real djt_link5_t239 = djt_link5_t233 - djt_link5_t236
-        + (bfp_link5_t21 * dfp_link5_t171 - bfp_link5_t20 * dfp_link5_t172);
-    const fancy_real djt_link5_t240 = djt_link5_t234 - djt_link5_t237
-        - (bfp_link5_t19 * dfp_link5_t172 - bfp_link5_t21 * dfp_link5_t170);
-    const fancy_real djt_link5_t241 = t235 - t238
-        + (bfp_link5_t20 * dfp_link5_t170 - bfp_link5_t19 * dfp_link5_t171);
-    prod_b[65] = -djt_link5_t241;
+    const fancy_real un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - 0.5 * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const fancy_real un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + 0.5 * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const fancy_real un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    const fancy_real djt_link5_t230 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const fancy_real djt_link5_t231 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const fancy_real djt_link5_t232 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const fancy_real djt_link5_t233 = R_link3_x_y_neg * B_link5_xx_neg
+        - R_link3_y_y_neg * B_link5_xy + c_jC * B_link5_xz_neg;
+    const fancy_real djt_link5_t234 = R_link3_x_y_neg * B_link5_xy
+        - R_link3_y_y_neg * B_link5_yy_neg + c_jC * B_link5_yz;
+    const fancy_real t235 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const fancy_real djt_link5_t236 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const fancy_real djt_link5_t237 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const fancy_real t238 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const fancy_real wS_link5_x_neg = djt_link5_t233 - djt_link5_t236
+        + (Sv_link5_z * dfp_link5_t171 - Sv_link5_y * dfp_link5_t172);
+    const fancy_real wS_link5_y = djt_link5_t234 - djt_link5_t237
+        - (Sv_link5_x * dfp_link5_t172 - Sv_link5_z * dfp_link5_t170);
+    const fancy_real wS_link5_z_neg = t235 - t238
+        + (Sv_link5_y * dfp_link5_t170 - Sv_link5_x * dfp_link5_t171);
+    prod_b[65] = -wS_link5_z_neg;
     prod_b[9] = 2.0
-            * (dfp_link4_t77 * dfp_link5_t151 + dfp_link4_t78 * dfp_link5_t153
-                + dfp_link4_t79 * dfp_link5_t154)
-        + (bfp_link5_t13 * dfp_link5_t131 - bfp_link5_t14 * dfp_link5_t130) - (t235 + t238);
-    const fancy_real djt_link5_t242 = bfp_link5_t14 * dfp_link4_t79 - bfp_link5_t15 * dfp_link4_t78
-        + (c_jC * dfp_link5_t171 - bfp_link3_t6 * dfp_link5_t172);
-    const fancy_real djt_link5_t243 = bfp_link5_t15 * dfp_link4_t77 - bfp_link5_t13 * dfp_link4_t79
-        + (bfp_link3_t4 * dfp_link5_t172 - c_jC * dfp_link5_t170);
-    const fancy_real djt_link5_t244 = bfp_link5_t13 * dfp_link4_t78 - bfp_link5_t14 * dfp_link4_t77
-        - (bfp_link3_t6 * dfp_link5_t170 - bfp_link3_t4 * dfp_link5_t171);
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t235 + t238);
+    const fancy_real Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t172 - c_jC * dfp_link5_t171);
+    const fancy_real Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t170 - R_link3_x_y_neg * dfp_link5_t172);
+    const fancy_real Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t171 - R_link3_y_y_neg * dfp_link5_t170);
     /* -- derivatives: pair terms, link link2 */
-    prod_b[21] = 8.0 * (s_jA * dfp_link2_t24 - c_jA * dfp_link2_t25);
+    prod_b[21] = 8.0 * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
     const fancy_real a_link1_x_neg = gravity[1] * s_jA + gravity[0] * c_jA;
     prod_b[15] = 4.0 * a_link1_x_neg;
     /* -- derivatives: pair terms, link link3 */
     prod_b[37] = 2.0
-            * (dfp_link2_t24 * djt_link3_t214 + dfp_link2_t25 * djt_link3_t215
-                + dfp_link3_t32 * djt_link3_t216)
-        - (s_jA * djt_link3_t221 - c_jA * djt_link3_t222);
-    prod_b[36] = 2.0 * (dfp_link2_t24 * djt_link2_t212 + dfp_link2_t25 * djt_link2_t213);
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    prod_b[36] = 2.0 * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
     prod_b[22] = 2.0
-        * (s_jA * (c_jA * dc_link4_t209 - dfp_link2_t25 * dc_link4_t197)
-            - c_jA * (s_jA * dc_link4_t209 + dfp_link2_t24 * dc_link4_t197));
-    prod_b[30] = gravity[1] * djt_link2_t212 - gravity[0] * djt_link2_t213;
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    prod_b[30] = gravity[1] * un_link2_x - gravity[0] * un_link2_y;
     /* -- derivatives: pair terms, link link4 */
     prod_b[53] = 4.0
-        * (bfp_link3_t4 * dfp_link4_t77 + bfp_link3_t6 * dfp_link4_t78 - c_jC * dfp_link4_t79);
-    prod_b[52] = -(2.0 * (dfp_link2_t24 * djt_link4_t223 + dfp_link2_t25 * djt_link4_t224)
-        + 4.0 * (c_jC * dfp_link3_t32) + 2.0 * (s_jA * djt_link4_t225 + c_jA * djt_link4_t226));
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
+    prod_b[52] = -(2.0 * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + 4.0 * (c_jC * Psidv_link3_z_neg) + 2.0 * (s_jA * djt_link4_t225 + c_jA * djt_link4_t226));
     prod_b[38] = 2.0
-            * (s_jA * (dfp_link4_t79 * dc_link5_t190 + dfp_link4_t78 * dc_link5_t191)
-                + c_jA * (dfp_link4_t77 * dc_link5_t191 + dfp_link4_t79 * dc_link5_t189))
-        + 4.0 * (bfp_link3_t9 * dfp_link4_t79);
-    prod_b[51] = -(4.0 * (bfp_link3_t4 * dfp_link2_t24 + bfp_link3_t6 * dfp_link2_t25));
-    prod_b[23] = -(4.0 * (s_jA * dfp_link4_t77 - c_jA * dfp_link4_t78));
-    prod_b[45] = -(2.0 * (gravity[1] * bfp_link3_t4 - gravity[0] * bfp_link3_t6));
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + 4.0 * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    prod_b[51] = -(4.0
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    prod_b[23] = -(4.0 * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    prod_b[45] = -(2.0 * (gravity[1] * R_link3_x_y_neg - gravity[0] * R_link3_y_y_neg));
     /* -- derivatives: pair terms, link link5 */
     prod_b[69] = -(2.0
-            * (dfp_link4_t77 * djt_link5_t227 + dfp_link4_t78 * djt_link5_t228
-                + dfp_link4_t79 * djt_link5_t229)
-        + (dfp_link5_t130 * djt_link5_t230 - dfp_link5_t131 * djt_link5_t231
-            - dfp_link5_t132 * djt_link5_t232)
-        + (bfp_link3_t4 * djt_link5_t239 - bfp_link3_t6 * djt_link5_t240 + c_jC * djt_link5_t241));
-    const fancy_real dpt_link5_t246 = -(bfp_link3_t4 * djt_link5_t227
-        + bfp_link3_t6 * djt_link5_t228 - c_jC * djt_link5_t229
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t230 - Psidv_link5_y * djt_link5_t231
+            - Psidv_link5_z_neg * djt_link5_t232)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    const fancy_real dpt_link5_t246 = -(R_link3_x_y_neg * un_link5_x_neg
+        + R_link3_y_y_neg * un_link5_y_neg - c_jC * un_link5_z
         + 0.5
-            * (bfp_link5_t19 * djt_link5_t230 - bfp_link5_t20 * djt_link5_t231
-                + bfp_link5_t21 * djt_link5_t232));
+            * (Sv_link5_x * djt_link5_t230 - Sv_link5_y * djt_link5_t231
+                + Sv_link5_z * djt_link5_t232));
     pivot[0] = dpt_link5_t246;
-    prod_b[68] = -(dfp_link4_t77 * djt_link5_t230 - dfp_link4_t78 * djt_link5_t231
-        - dfp_link4_t79 * djt_link5_t232);
-    prod_b[54] = bfp_link3_t4 * djt_link5_t242 + bfp_link3_t6 * djt_link5_t243
-        - c_jC * djt_link5_t244;
-    prod_b[67] = 2.0 * (dfp_link2_t24 * djt_link5_t227 + dfp_link2_t25 * djt_link5_t228)
-        + dfp_link3_t32 * djt_link5_t232 + (s_jA * djt_link5_t239 + c_jA * djt_link5_t240);
+    prod_b[68] = -(Psidv_link4_x * djt_link5_t230 - Psidv_link4_y * djt_link5_t231
+        - Psidv_link4_z_neg * djt_link5_t232);
+    prod_b[54] = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    prod_b[67] = 2.0 * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t232 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
     const fancy_real t247 = s_jA
         * (2.0
-                * (dfp_link4_t77 * dfp_link5_t149 + dfp_link4_t78 * dfp_link5_t150
-                    + dfp_link4_t79 * dfp_link5_t151)
-            + (bfp_link5_t14 * dfp_link5_t132 - bfp_link5_t15 * dfp_link5_t131)
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
             + (djt_link5_t233 + djt_link5_t236));
     const fancy_real t248 = c_jA
         * (2.0
-                * (dfp_link4_t77 * dfp_link5_t150 + dfp_link4_t78 * dfp_link5_t152
-                    + dfp_link4_t79 * dfp_link5_t153)
-            + (bfp_link5_t15 * dfp_link5_t130 - bfp_link5_t13 * dfp_link5_t132)
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
             - (djt_link5_t234 + djt_link5_t237));
-    prod_b[39] = t247 - t248 + bfp_link3_t9 * djt_link5_t244;
-    prod_b[66] = dfp_link2_t24 * djt_link5_t230 - dfp_link2_t25 * djt_link5_t231;
-    prod_b[24] = -(s_jA * djt_link5_t242 - c_jA * djt_link5_t243);
+    prod_b[39] = t247 - t248 + Sv_link3_z_neg * Yf_link5_z_neg;
+    prod_b[66] = Psidv_link2_x_neg * djt_link5_t230 - Psidv_link2_y_neg * djt_link5_t231;
+    prod_b[24] = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
     prod_b[60] = 0.5 * (gravity[1] * djt_link5_t230 + gravity[0] * djt_link5_t231);
     /* -- L^T L factorisation */
     const fancy_real t249 = sqrt(dpt_link5_t246);
     const fancy_real Linv_5 = 1.0 / t249;
     prod_linv[4] = Linv_5;
-    const fancy_real L_5_1 = djt_link5_t229 * Linv_5;
+    const fancy_real L_5_1 = un_link5_z * Linv_5;
     prod_l[6] = L_5_1;
     const fancy_real LTLf_t252 = (s_jA * djt_link5_t230 + c_jA * djt_link5_t231) * Linv_5;
     prod_l[7] = 0.5 * LTLf_t252;
-    const fancy_real L_5_3 = (s_jA * djt_link5_t227 - c_jA * djt_link5_t228
-                                 + 0.5 * (bfp_link3_t9 * djt_link5_t232))
+    const fancy_real L_5_3 = (s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+                                 + 0.5 * (Sv_link3_z_neg * djt_link5_t232))
         * Linv_5;
     prod_l[8] = L_5_3;
-    const fancy_real LTLf_t254 = (bfp_link3_t4 * djt_link5_t230 - bfp_link3_t6 * djt_link5_t231
-                                     + c_jC * djt_link5_t232)
+    const fancy_real LTLf_t254 = (R_link3_x_y_neg * djt_link5_t230
+                                     - R_link3_y_y_neg * djt_link5_t231 + c_jC * djt_link5_t232)
         * Linv_5;
     prod_l[9] = -(0.5 * LTLf_t254);
-    const fancy_real t255 = 2.0 * (bfp_link2_t1 * bfp_link2_t1 + bfp_link2_t2 * bfp_link2_t2)
-        - 3.0 * (s_jA * bfp_link2_t1 - c_jA * bfp_link2_t2)
-        + (dfp_link3_t48 + (dfp_link4_t98 - dfp_link5_t154)) + k_I_link1_zz_etc - L_5_1 * L_5_1;
+    const fancy_real t255 = 2.0 * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - 3.0 * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + k_I_link1_zz_etc - L_5_1 * L_5_1;
     const fancy_real t256 = 2.0 * (dfp_link5_t141 + (dfp_link5_t139 + dfp_link5_t140))
         - 0.25 * (LTLf_t254 * LTLf_t254);
     pivot[1] = t256;
     const fancy_real t257 = sqrt(t256);
     const fancy_real Linv_4 = 1.0 / t257;
     prod_linv[3] = Linv_4;
-    const fancy_real L_4_1 = (bfp_link3_t6 * dc_link5_t189 - bfp_link3_t4 * dc_link5_t190
+    const fancy_real L_4_1 = (R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y
                                  + 0.5 * (L_5_1 * LTLf_t254))
         * Linv_4;
     prod_l[3] = L_4_1;
-    const fancy_real L_4_2_neg = (2.0 * (s_jA * bfp_link3_t4 - c_jA * bfp_link3_t6)
+    const fancy_real L_4_2_neg = (2.0 * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg)
                                      - 0.25 * (LTLf_t252 * LTLf_t254))
         * Linv_4;
     prod_l[4] = -L_4_2_neg;
-    const fancy_real L_4_3_neg = (s_jA * djt_link4_t223 - c_jA * djt_link4_t224
-                                     + 2.0 * (c_jC * bfp_link3_t9) - 0.5 * (L_5_3 * LTLf_t254))
+    const fancy_real L_4_3_neg = (s_jA * un_link4_x - c_jA * un_link4_y
+                                     + 2.0 * (c_jC * Sv_link3_z_neg) - 0.5 * (L_5_3 * LTLf_t254))
         * Linv_4;
     prod_l[5] = -L_4_3_neg;
-    const fancy_real t262 = s_jA * djt_link3_t214 - c_jA * djt_link3_t215
-        + bfp_link3_t9 * djt_link3_t216 - L_5_3 * L_5_3 - L_4_3_neg * L_4_3_neg;
+    const fancy_real t262 = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg
+        + Sv_link3_z_neg * uf_link3_z_neg - L_5_3 * L_5_3 - L_4_3_neg * L_4_3_neg;
     pivot[2] = t262;
     const fancy_real t263 = sqrt(t262);
     const fancy_real Linv_3 = 1.0 / t263;
     prod_linv[2] = Linv_3;
-    const fancy_real L_3_1 = (s_jA * dc_link4_t199 - c_jA * dc_link4_t200 - L_5_1 * L_5_3
+    const fancy_real L_3_1 = (s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg - L_5_1 * L_5_3
                                  + L_4_1 * L_4_3_neg)
         * Linv_3;
     prod_l[1] = L_3_1;
-    const fancy_real L_3_2 = (s_jA * djt_link2_t212 - c_jA * djt_link2_t213
-                                 - 0.5 * (LTLf_t252 * L_5_3) - L_4_2_neg * L_4_3_neg)
+    const fancy_real L_3_2 = (s_jA * un_link2_x - c_jA * un_link2_y - 0.5 * (LTLf_t252 * L_5_3)
+                                 - L_4_2_neg * L_4_3_neg)
         * Linv_3;
     prod_l[2] = L_3_2;
     const fancy_real t267 = 4.0 * (dfp_link1_t22 + dfp_link1_t23) - 0.25 * (LTLf_t252 * LTLf_t252)
@@ -3495,7 +3521,7 @@ int fancy_forward_dynamics_derivatives(
     const fancy_real t268 = sqrt(t267);
     const fancy_real Linv_2 = 1.0 / t268;
     prod_linv[1] = Linv_2;
-    const fancy_real L_2_1_neg = (c_jA * dc_link3_t210 - s_jA * dc_link3_t211
+    const fancy_real L_2_1_neg = (c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y
                                      + 0.5 * (L_5_1 * LTLf_t252) - L_4_1 * L_4_2_neg
                                      + L_3_1 * L_3_2)
         * Linv_2;
@@ -3587,237 +3613,240 @@ int fancy_forward_dynamics_derivatives(
     const fancy_real t308 = Linv_3 * (t305_2 - L_5_3 * t306 + L_4_3_neg * t307);
     const fancy_real t309 = Linv_2
         * (tau[1] + f_link2_z_neg - 0.5 * (LTLf_t252 * t306) + L_4_2_neg * t307 - L_3_2 * t308);
-    const fancy_real LTLs_t310 = Linv_1
+    const fancy_real Aw_link1_z = Linv_1
         * (Linv_1 * (t304_2 - L_5_1 * t306 - L_4_1 * t307 - L_3_1 * t308 + L_2_1_neg * t309));
-    qdd[0] = LTLs_t310;
-    const fancy_real LTLs_t311 = Linv_2 * (t309 + L_2_1_neg * LTLs_t310);
+    qdd[0] = Aw_link1_z;
+    const fancy_real LTLs_t311 = Linv_2 * (t309 + L_2_1_neg * Aw_link1_z);
     qdd[1] = LTLs_t311;
-    const fancy_real LTLs_t312 = Linv_3 * (t308 - L_3_1 * LTLs_t310 - L_3_2 * LTLs_t311);
+    const fancy_real LTLs_t312 = Linv_3 * (t308 - L_3_1 * Aw_link1_z - L_3_2 * LTLs_t311);
     qdd[2] = LTLs_t312;
     const fancy_real LTLs_t313 = Linv_4
-        * (t307 - L_4_1 * LTLs_t310 + L_4_2_neg * LTLs_t311 + L_4_3_neg * LTLs_t312);
+        * (t307 - L_4_1 * Aw_link1_z + L_4_2_neg * LTLs_t311 + L_4_3_neg * LTLs_t312);
     qdd[3] = LTLs_t313;
     const fancy_real LTLs_t314 = Linv_5
-        * (t306 - L_5_1 * LTLs_t310 - 0.5 * (LTLf_t252 * LTLs_t311) - L_5_3 * LTLs_t312
+        * (t306 - L_5_1 * Aw_link1_z - 0.5 * (LTLf_t252 * LTLs_t311) - L_5_3 * LTLs_t312
             + 0.5 * (LTLf_t254 * LTLs_t313));
     qdd[4] = LTLs_t314;
     /* -- derivatives: forward pass, link link2 */
-    const fancy_real dfp_link2_t315 = qd[0] * dfp_link2_t25 - c_jA * LTLs_t310;
-    const fancy_real dfp_link2_t316 = qd[0] * dfp_link2_t24 + s_jA * LTLs_t310;
-    const fancy_real dfp_link2_t317 = qd[1] * dfp_link2_t24 + (gravity[0] + s_jA * LTLs_t311);
-    const fancy_real dfp_link2_t318 = qd[1] * dfp_link2_t25 + (gravity[1] - c_jA * LTLs_t311);
+    const fancy_real Psiddv_link2_x = qd[0] * Psidv_link2_y_neg - c_jA * Aw_link1_z;
+    const fancy_real Psiddv_link2_y_neg = qd[0] * Psidv_link2_x_neg + s_jA * Aw_link1_z;
+    const fancy_real Av_link2_x_neg = qd[1] * Psidv_link2_x_neg + (gravity[0] + s_jA * LTLs_t311);
+    const fancy_real Av_link2_y_neg = qd[1] * Psidv_link2_y_neg + (gravity[1] - c_jA * LTLs_t311);
     /* -- derivatives: forward pass, link link3 */
-    const fancy_real dfp_link3_t319 = dfp_link2_t25 * dfp_link2_t26 + dfp_link2_t24 * dfp_link2_t27
-        - (c_jA * dfp_link2_t317 + s_jA * dfp_link2_t318);
-    const fancy_real dfp_link3_t320 = qd[2] * dfp_link2_t24 + s_jA * LTLs_t312;
-    const fancy_real dfp_link3_t321 = qd[2] * dfp_link2_t25 - c_jA * LTLs_t312;
-    const fancy_real dfp_link3_t322 = qd[2] * dfp_link3_t32
-        + (gravity[2] + bfp_link3_t9 * LTLs_t312);
+    const fancy_real Psiddv_link3_z = Psidv_link2_y_neg * Vv_link2_x_neg
+        + Psidv_link2_x_neg * Vv_link2_y - (c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg);
+    const fancy_real Aw_link3_x_neg = qd[2] * Psidv_link2_x_neg + s_jA * LTLs_t312;
+    const fancy_real Aw_link3_y_neg = qd[2] * Psidv_link2_y_neg - c_jA * LTLs_t312;
+    const fancy_real Av_link3_z_neg = qd[2] * Psidv_link3_z_neg
+        + (gravity[2] + Sv_link3_z_neg * LTLs_t312);
     /* -- derivatives: forward pass, link link4 */
-    const fancy_real dfp_link4_t323 = dfp_link3_t36 * dfp_link4_t79 + qd[0] * dfp_link4_t78
-        + (c_jC * dfp_link3_t321 + bfp_link3_t6 * LTLs_t310);
-    const fancy_real dfp_link4_t324 = qd[0] * dfp_link4_t77 - dfp_link3_t35 * dfp_link4_t79
-        + (bfp_link3_t4 * LTLs_t310 + c_jC * dfp_link3_t320);
-    const fancy_real dfp_link4_t325 = dfp_link3_t35 * dfp_link4_t78 + dfp_link3_t36 * dfp_link4_t77
-        + (bfp_link3_t6 * dfp_link3_t320 - bfp_link3_t4 * dfp_link3_t321);
-    const fancy_real dfp_link4_t326 = qd[3] * dfp_link4_t77
-        - (dfp_link2_t317 - bfp_link3_t4 * LTLs_t313);
-    const fancy_real dfp_link4_t327 = qd[3] * dfp_link4_t78
-        - (dfp_link2_t318 - bfp_link3_t6 * LTLs_t313);
-    const fancy_real dfp_link4_t328 = qd[3] * dfp_link4_t79 + (dfp_link3_t322 - c_jC * LTLs_t313);
+    const fancy_real Psiddv_link4_x_neg = Vw_link3_y * Psidv_link4_z_neg + qd[0] * Psidv_link4_y
+        + (c_jC * Aw_link3_y_neg + R_link3_y_y_neg * Aw_link1_z);
+    const fancy_real Psiddv_link4_y = qd[0] * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg
+        + (R_link3_x_y_neg * Aw_link1_z + c_jC * Aw_link3_x_neg);
+    const fancy_real Psiddv_link4_z_neg = Vw_link3_x_neg * Psidv_link4_y
+        + Vw_link3_y * Psidv_link4_x
+        + (R_link3_y_y_neg * Aw_link3_x_neg - R_link3_x_y_neg * Aw_link3_y_neg);
+    const fancy_real Av_link4_x = qd[3] * Psidv_link4_x
+        - (Av_link2_x_neg - R_link3_x_y_neg * LTLs_t313);
+    const fancy_real Av_link4_y = qd[3] * Psidv_link4_y
+        - (Av_link2_y_neg - R_link3_y_y_neg * LTLs_t313);
+    const fancy_real Av_link4_z_neg = qd[3] * Psidv_link4_z_neg
+        + (Av_link3_z_neg - c_jC * LTLs_t313);
     /* -- derivatives: forward pass, link link5 */
-    const fancy_real dfp_link5_t329 = dfp_link3_t36 * dfp_link5_t132 + qd[0] * dfp_link5_t131
-        + (dfp_link4_t79 * dfp_link4_t81 - dfp_link4_t78 * dfp_link4_t82)
-        + (bfp_link5_t21 * dfp_link3_t321 + bfp_link5_t20 * LTLs_t310
-            - (c_jC * dfp_link4_t327 + bfp_link3_t6 * dfp_link4_t328));
-    const fancy_real dfp_link5_t330 = qd[0] * dfp_link5_t130 - dfp_link3_t35 * dfp_link5_t132
-        - (dfp_link4_t77 * dfp_link4_t82 + dfp_link4_t79 * dfp_link4_t80)
-        + (bfp_link5_t19 * LTLs_t310 + bfp_link5_t21 * dfp_link3_t320
-            - (bfp_link3_t4 * dfp_link4_t328 + c_jC * dfp_link4_t326));
-    const fancy_real dfp_link5_t331 = dfp_link3_t35 * dfp_link5_t131
-        + dfp_link3_t36 * dfp_link5_t130
-        + (dfp_link4_t78 * dfp_link4_t80 + dfp_link4_t77 * dfp_link4_t81)
-        + (bfp_link5_t20 * dfp_link3_t320 - bfp_link5_t19 * dfp_link3_t321
-            - (bfp_link3_t6 * dfp_link4_t326 - bfp_link3_t4 * dfp_link4_t327));
-    const fancy_real t332 = qd[4] * dfp_link4_t77 - (dfp_link3_t320 - bfp_link3_t4 * LTLs_t314);
-    const fancy_real t333 = qd[4] * dfp_link4_t78 - (dfp_link3_t321 - bfp_link3_t6 * LTLs_t314);
-    const fancy_real t334 = qd[4] * dfp_link4_t79 - (LTLs_t310 + c_jC * LTLs_t314);
-    const fancy_real t335 = qd[4] * dfp_link5_t130 + (dfp_link4_t326 + bfp_link5_t19 * LTLs_t314);
-    const fancy_real t336 = qd[4] * dfp_link5_t131 + (dfp_link4_t327 + bfp_link5_t20 * LTLs_t314);
-    const fancy_real t337 = qd[4] * dfp_link5_t132 + (dfp_link4_t328 - bfp_link5_t21 * LTLs_t314);
-    const fancy_real dfp_link5_t338 = dfp_link5_t134 * dfp_link5_t169
-        + dfp_link5_t135 * dfp_link5_t168
-        + 0.5 * (dfp_link5_t137 * dfp_link5_t172 + dfp_link5_t138 * dfp_link5_t171)
-        + (dfp_link5_t149 * t332 + dfp_link5_t150 * t333 + dfp_link5_t151 * t334
-            + 0.5 * (bfp_link5_t14 * t337 - bfp_link5_t15 * t336));
-    const fancy_real dfp_link5_t339 = dfp_link5_t135 * dfp_link5_t167
-        - dfp_link5_t133 * dfp_link5_t169
-        + 0.5 * (dfp_link5_t138 * dfp_link5_t170 - dfp_link5_t136 * dfp_link5_t172)
-        - (dfp_link5_t150 * t332 + dfp_link5_t152 * t333 + dfp_link5_t153 * t334
-            + 0.5 * (bfp_link5_t15 * t335 - bfp_link5_t13 * t337));
-    const fancy_real dfp_link5_t340 = dfp_link5_t133 * dfp_link5_t168
-        + dfp_link5_t134 * dfp_link5_t167
-        - 0.5 * (dfp_link5_t136 * dfp_link5_t171 + dfp_link5_t137 * dfp_link5_t170)
-        - (dfp_link5_t151 * t332 + dfp_link5_t153 * t333 + dfp_link5_t154 * t334
-            + 0.5 * (bfp_link5_t13 * t336 - bfp_link5_t14 * t335));
-    const fancy_real dfp_link5_t341 = dfp_link5_t134 * dfp_link5_t172
-        - dfp_link5_t135 * dfp_link5_t171 - (bfp_link5_t14 * t334 - bfp_link5_t15 * t333);
-    const fancy_real dfp_link5_t342 = dfp_link5_t135 * dfp_link5_t170
-        + dfp_link5_t133 * dfp_link5_t172 - (bfp_link5_t15 * t332 - bfp_link5_t13 * t334);
-    const fancy_real dfp_link5_t343 = dfp_link5_t133 * dfp_link5_t171
-        + dfp_link5_t134 * dfp_link5_t170 - (bfp_link5_t13 * t333 - bfp_link5_t14 * t332);
+    const fancy_real Psiddv_link5_x_neg = Vw_link3_y * Psidv_link5_z_neg + qd[0] * Psidv_link5_y
+        + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg)
+        + (Sv_link5_z * Aw_link3_y_neg + Sv_link5_y * Aw_link1_z
+            - (c_jC * Av_link4_y + R_link3_y_y_neg * Av_link4_z_neg));
+    const fancy_real Psiddv_link5_y = qd[0] * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+        - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg)
+        + (Sv_link5_x * Aw_link1_z + Sv_link5_z * Aw_link3_x_neg
+            - (R_link3_x_y_neg * Av_link4_z_neg + c_jC * Av_link4_x));
+    const fancy_real Psiddv_link5_z_neg = Vw_link3_x_neg * Psidv_link5_y
+        + Vw_link3_y * Psidv_link5_x + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y)
+        + (Sv_link5_y * Aw_link3_x_neg - Sv_link5_x * Aw_link3_y_neg
+            - (R_link3_y_y_neg * Av_link4_x - R_link3_x_y_neg * Av_link4_y));
+    const fancy_real t332 = qd[4] * Psidv_link4_x - (Aw_link3_x_neg - R_link3_x_y_neg * LTLs_t314);
+    const fancy_real t333 = qd[4] * Psidv_link4_y - (Aw_link3_y_neg - R_link3_y_y_neg * LTLs_t314);
+    const fancy_real t334 = qd[4] * Psidv_link4_z_neg - (Aw_link1_z + c_jC * LTLs_t314);
+    const fancy_real t335 = qd[4] * Psidv_link5_x + (Av_link4_x + Sv_link5_x * LTLs_t314);
+    const fancy_real t336 = qd[4] * Psidv_link5_y + (Av_link4_y + Sv_link5_y * LTLs_t314);
+    const fancy_real t337 = qd[4] * Psidv_link5_z_neg + (Av_link4_z_neg - Sv_link5_z * LTLs_t314);
+    const fancy_real Fn_link5_x_neg = Vw_link5_y * Hn_link5_z_neg + Vw_link5_z * Hn_link5_y
+        + 0.5 * (Vv_link5_y * dfp_link5_t172 + Vv_link5_z_neg * dfp_link5_t171)
+        + (Ib_link5_xx_neg * t332 + Ib_link5_xy_neg * t333 + Ib_link5_xz * t334
+            + 0.5 * (R_link5_y_x * t337 - R_link5_z_x_neg * t336));
+    const fancy_real Fn_link5_y = Vw_link5_z * Hn_link5_x - Vw_link5_x_neg * Hn_link5_z_neg
+        + 0.5 * (Vv_link5_z_neg * dfp_link5_t170 - Vv_link5_x_neg * dfp_link5_t172)
+        - (Ib_link5_xy_neg * t332 + Ib_link5_yy_neg * t333 + Ib_link5_yz * t334
+            + 0.5 * (R_link5_z_x_neg * t335 - R_link5_x_x * t337));
+    const fancy_real Fn_link5_z_neg = Vw_link5_x_neg * Hn_link5_y + Vw_link5_y * Hn_link5_x
+        - 0.5 * (Vv_link5_x_neg * dfp_link5_t171 + Vv_link5_y * dfp_link5_t170)
+        - (Ib_link5_xz * t332 + Ib_link5_yz * t333 + Ib_link5_zz_neg * t334
+            + 0.5 * (R_link5_x_x * t336 - R_link5_y_x * t335));
+    const fancy_real dfp_link5_t341 = Vw_link5_y * dfp_link5_t172 - Vw_link5_z * dfp_link5_t171
+        - (R_link5_y_x * t334 - R_link5_z_x_neg * t333);
+    const fancy_real dfp_link5_t342 = Vw_link5_z * dfp_link5_t170 + Vw_link5_x_neg * dfp_link5_t172
+        - (R_link5_z_x_neg * t332 - R_link5_x_x * t334);
+    const fancy_real dfp_link5_t343 = Vw_link5_x_neg * dfp_link5_t171 + Vw_link5_y * dfp_link5_t170
+        - (R_link5_x_x * t333 - R_link5_y_x * t332);
     /* -- derivatives: composites, link link5 */
-    const fancy_real dc_link5_t344 = dfp_link3_t36 * dfp_link4_t119 + qd[0] * dfp_link4_t118
-        - (2.0 * dfp_link4_t326 - (dfp_link4_t100 * LTLs_t310 + dfp_link4_t101 * dfp_link3_t321))
+    const fancy_real FCf_link4_x_neg = Vw_link3_y * Hf_link4_z_neg + qd[0] * Hf_link4_y
+        - (2.0 * Av_link4_x - (Ib_link4_h_y * Aw_link1_z + Ib_link4_h_z * Aw_link3_y_neg))
         + 0.5 * dfp_link5_t341;
-    const fancy_real dc_link5_t345 = qd[0] * dfp_link4_t117 + dfp_link3_t35 * dfp_link4_t119
-        - (2.0 * dfp_link4_t327 + (dfp_link4_t101 * dfp_link3_t320 + dfp_link4_t99 * LTLs_t310))
+    const fancy_real FCf_link4_y_neg = qd[0] * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg
+        - (2.0 * Av_link4_y + (Ib_link4_h_z * Aw_link3_x_neg + Ib_link4_h_x * Aw_link1_z))
         + 0.5 * dfp_link5_t342;
-    const fancy_real dc_link5_t346 = dfp_link3_t35 * dfp_link4_t118 - dfp_link3_t36 * dfp_link4_t117
-        + (2.0 * dfp_link4_t328
-            - (dfp_link4_t99 * dfp_link3_t321 - dfp_link4_t100 * dfp_link3_t320))
+    const fancy_real FCf_link4_z_neg = Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg
+        + (2.0 * Av_link4_z_neg - (Ib_link4_h_x * Aw_link3_y_neg - Ib_link4_h_y * Aw_link3_x_neg))
         - 0.5 * dfp_link5_t343;
     /* -- derivatives: composites, link link4 */
-    const fancy_real dc_link4_t347 = dfp_link3_t36 * dfp_link3_t63 + qd[0] * dfp_link3_t62
-        - 0.5 * (dfp_link2_t27 * dfp_link3_t66 + dfp_link3_t37 * dfp_link3_t65)
-        - (dfp_link3_t43 * dfp_link3_t320 + dfp_link3_t44 * dfp_link3_t321
-            + dfp_link3_t45 * LTLs_t310
-            + 0.5 * (bfp_link3_t5 * dfp_link3_t322 + s_jC * dfp_link2_t318))
-        + (dfp_link3_t36 * dfp_link4_t116 + qd[0] * dfp_link4_t115
-            - (dfp_link4_t81 * dfp_link4_t119 - dfp_link4_t82 * dfp_link4_t118)
-            - (dfp_link4_t93 * dfp_link3_t320 + dfp_link4_t94 * dfp_link3_t321
-                + dfp_link4_t95 * LTLs_t310
-                + (dfp_link4_t100 * dfp_link4_t328 + dfp_link4_t101 * dfp_link4_t327))
-            - dfp_link5_t338);
-    const fancy_real dc_link4_t348 = qd[0] * dfp_link3_t61 - dfp_link3_t35 * dfp_link3_t63
-        - 0.5 * (dfp_link3_t37 * dfp_link3_t64 - dfp_link2_t26 * dfp_link3_t66)
-        + (dfp_link3_t44 * dfp_link3_t320 + dfp_link3_t46 * dfp_link3_t321
-            + dfp_link3_t47 * LTLs_t310
-            - 0.5 * (s_jC * dfp_link2_t317 + bfp_link3_t3 * dfp_link3_t322))
-        + (qd[0] * dfp_link4_t114 - dfp_link3_t35 * dfp_link4_t116
-            - (dfp_link4_t82 * dfp_link4_t117 - dfp_link4_t80 * dfp_link4_t119)
-            + (dfp_link4_t94 * dfp_link3_t320 - dfp_link4_t96 * dfp_link3_t321
-                - dfp_link4_t97 * LTLs_t310
-                - (dfp_link4_t101 * dfp_link4_t326 + dfp_link4_t99 * dfp_link4_t328))
-            - dfp_link5_t339);
-    const fancy_real dc_link4_t349 = 0.5
-            * (dfp_link3_t35 * dfp_link3_t65 + dfp_link3_t36 * dfp_link3_t64
-                + (bfp_link3_t3 * dfp_link3_t321 - bfp_link3_t5 * dfp_link3_t320))
-        - dc_link5_t346;
+    const fancy_real FCn_link3_x = Vw_link3_y * Hn_link3_z + qd[0] * Hn_link3_y_neg
+        - 0.5 * (Vv_link2_y * dfp_link3_t66 + Vv_link3_z_neg * dfp_link3_t65)
+        - (Ib_link3_xx * Aw_link3_x_neg + Ib_link3_xy * Aw_link3_y_neg
+            + Ib_link3_xz_neg * Aw_link1_z
+            + 0.5 * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg))
+        + (Vw_link3_y * Hn_link4_z + qd[0] * Hn_link4_y_neg
+            - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y)
+            - (Ib_link4_xx * Aw_link3_x_neg + Ib_link4_xy * Aw_link3_y_neg
+                + Ib_link4_xz_neg * Aw_link1_z
+                + (Ib_link4_h_y * Av_link4_z_neg + Ib_link4_h_z * Av_link4_y))
+            - Fn_link5_x_neg);
+    const fancy_real FCn_link3_y_neg = qd[0] * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+        - 0.5 * (Vv_link3_z_neg * dfp_link3_t64 - Vv_link2_x_neg * dfp_link3_t66)
+        + (Ib_link3_xy * Aw_link3_x_neg + Ib_link3_yy * Aw_link3_y_neg
+            + Ib_link3_yz_neg * Aw_link1_z
+            - 0.5 * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg))
+        + (qd[0] * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+            - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg)
+            + (Ib_link4_xy * Aw_link3_x_neg - Ib_link4_yy_neg * Aw_link3_y_neg
+                - Ib_link4_yz * Aw_link1_z
+                - (Ib_link4_h_z * Av_link4_x + Ib_link4_h_x * Av_link4_z_neg))
+            - Fn_link5_y);
+    const fancy_real FCf_link3_z = 0.5
+            * (Vw_link3_x_neg * dfp_link3_t65 + Vw_link3_y * dfp_link3_t64
+                + (R_link3_x_x * Aw_link3_y_neg - R_link3_y_x * Aw_link3_x_neg))
+        - FCf_link4_z_neg;
     /* -- derivatives: joint terms, link link2 */
     const fancy_real t350 = s_jA
-        * (qd[0] * dfp_link2_t30 + (2.0 * dfp_link2_t318 + dfp_link2_t28 * LTLs_t310)
+        * (qd[0] * Hf_link2_x_neg + (2.0 * Av_link2_y_neg + Ib_link2_h_x_neg * Aw_link1_z)
             + (0.5
-                    * (qd[0] * dfp_link3_t64 + dfp_link3_t35 * dfp_link3_t66
-                        + (s_jC * dfp_link3_t320 - bfp_link3_t3 * LTLs_t310))
-                + dc_link5_t345));
+                    * (qd[0] * dfp_link3_t64 + Vw_link3_x_neg * dfp_link3_t66
+                        + (s_jC * Aw_link3_x_neg - R_link3_x_x * Aw_link1_z))
+                + FCf_link4_y_neg));
     const fancy_real t351 = c_jA
-        * (qd[0] * dfp_link2_t31 + (2.0 * dfp_link2_t317 + dfp_link2_t29 * LTLs_t310)
+        * (qd[0] * Hf_link2_y + (2.0 * Av_link2_x_neg + Ib_link2_h_y * Aw_link1_z)
             + (0.5
-                    * (dfp_link3_t36 * dfp_link3_t66 - qd[0] * dfp_link3_t65
-                        + (bfp_link3_t5 * LTLs_t310 - s_jC * dfp_link3_t321))
-                + dc_link5_t344));
-    prod_b[1] = t350 + t351 + (dc_link3_t210 * dfp_link2_t316 - dc_link3_t211 * dfp_link2_t315);
+                    * (Vw_link3_y * dfp_link3_t66 - qd[0] * dfp_link3_t65
+                        + (R_link3_y_x * Aw_link1_z - s_jC * Aw_link3_y_neg))
+                + FCf_link4_x_neg));
+    prod_b[1] = t350 + t351
+        + (IC_link2_h_x_neg * Psiddv_link2_y_neg - IC_link2_h_y * Psiddv_link2_x);
     /* -- derivatives: joint terms, link link3 */
-    prod_b[2] = s_jA * dc_link4_t348 - c_jA * dc_link4_t347
-        - (dfp_link2_t24 * dc_link4_t202 - dfp_link2_t25 * dc_link4_t203
-            + (dfp_link2_t25 * dc_link4_t204 - dfp_link2_t24 * dc_link4_t205)
-            - (dfp_link3_t34 * dc_link4_t195 - dfp_link3_t33 * dc_link4_t196
-                - (dc_link4_t199 * dfp_link2_t315 - dc_link4_t200 * dfp_link2_t316)));
+    prod_b[2] = s_jA * FCn_link3_y_neg - c_jA * FCn_link3_x
+        - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+            + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)
+            - (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y
+                - (IC_link3_xz_neg * Psiddv_link2_x - IC_link3_yz_neg * Psiddv_link2_y_neg)));
     /* -- derivatives: joint terms, link link4 */
-    prod_b[3] = -(bfp_link3_t4 * dc_link5_t345 - bfp_link3_t6 * dc_link5_t344
-        - (dc_link5_t189 * dfp_link4_t324 + dc_link5_t190 * dfp_link4_t323));
+    prod_b[3] = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (IC_link4_h_x * Psiddv_link4_y + IC_link4_h_y * Psiddv_link4_x_neg));
     /* -- derivatives: joint terms, link link5 */
-    prod_b[4] = bfp_link3_t4 * dfp_link5_t339 + bfp_link3_t6 * dfp_link5_t338
-        - 0.5 * (bfp_link5_t19 * dfp_link5_t342 - bfp_link5_t20 * dfp_link5_t341)
-        - (dfp_link4_t77 * dfp_link5_t185 - dfp_link4_t78 * dfp_link5_t187
-            - dfp_link4_t79 * dfp_link5_t188
-            + (dfp_link4_t78 * dfp_link5_t167 - dfp_link4_t77 * dfp_link5_t168)
-            + (dfp_link5_t151 * dfp_link4_t323 - dfp_link5_t153 * dfp_link4_t324
-                - dfp_link5_t154 * dfp_link4_t325
-                - 0.5 * (bfp_link5_t13 * dfp_link5_t330 + bfp_link5_t14 * dfp_link5_t329)));
-    const fancy_real djt_link5_t352 = 0.5 * (bfp_link3_t6 * dfp_link5_t343 + c_jC * dfp_link5_t342)
-        - (dfp_link4_t79 * dfp_link5_t171 + dfp_link4_t78 * dfp_link5_t172
-            - 0.5 * (bfp_link5_t14 * dfp_link4_t325 - bfp_link5_t15 * dfp_link4_t324));
-    const fancy_real djt_link5_t353 = 0.5 * (c_jC * dfp_link5_t341 + bfp_link3_t4 * dfp_link5_t343)
-        - (dfp_link4_t77 * dfp_link5_t172 + dfp_link4_t79 * dfp_link5_t170
-            - 0.5 * (bfp_link5_t15 * dfp_link4_t323 + bfp_link5_t13 * dfp_link4_t325));
-    const fancy_real djt_link5_t354 = 0.5
-            * (bfp_link3_t4 * dfp_link5_t342 - bfp_link3_t6 * dfp_link5_t341)
-        - (dfp_link4_t78 * dfp_link5_t170 - dfp_link4_t77 * dfp_link5_t171
-            - 0.5 * (bfp_link5_t13 * dfp_link4_t324 + bfp_link5_t14 * dfp_link4_t323));
+    prod_b[4] = R_link3_x_y_neg * Fn_link5_y + R_link3_y_y_neg * Fn_link5_x_neg
+        - 0.5 * (Sv_link5_x * dfp_link5_t342 - Sv_link5_y * dfp_link5_t341)
+        - (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+            - Psidv_link4_z_neg * B_link5_zz_neg
+            + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)
+            + (Ib_link5_xz * Psiddv_link4_x_neg - Ib_link5_yz * Psiddv_link4_y
+                - Ib_link5_zz_neg * Psiddv_link4_z_neg
+                - 0.5 * (R_link5_x_x * Psiddv_link5_y + R_link5_y_x * Psiddv_link5_x_neg)));
+    const fancy_real Xf_link5_x = 0.5 * (R_link3_y_y_neg * dfp_link5_t343 + c_jC * dfp_link5_t342)
+        - (Psidv_link4_y * dfp_link5_t172 + Psidv_link4_z_neg * dfp_link5_t171
+            - 0.5 * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y));
+    const fancy_real Xf_link5_y_neg = 0.5
+            * (c_jC * dfp_link5_t341 + R_link3_x_y_neg * dfp_link5_t343)
+        - (Psidv_link4_z_neg * dfp_link5_t170 + Psidv_link4_x * dfp_link5_t172
+            - 0.5 * (R_link5_z_x_neg * Psiddv_link4_x_neg + R_link5_x_x * Psiddv_link4_z_neg));
+    const fancy_real Xf_link5_z_neg = 0.5
+            * (R_link3_x_y_neg * dfp_link5_t342 - R_link3_y_y_neg * dfp_link5_t341)
+        + (Psidv_link4_x * dfp_link5_t171 - Psidv_link4_y * dfp_link5_t170
+            + 0.5 * (R_link5_x_x * Psiddv_link4_y + R_link5_y_x * Psiddv_link4_x_neg));
     /* -- derivatives: pair terms, link link2 */
-    prod_b[16] = -(4.0 * (s_jA * dfp_link2_t315 + c_jA * dfp_link2_t316));
+    prod_b[16] = -(4.0 * (s_jA * Psiddv_link2_x + c_jA * Psiddv_link2_y_neg));
     /* -- derivatives: pair terms, link link3 */
-    prod_b[32] = -(dfp_link2_t24 * djt_link3_t221 + dfp_link2_t25 * djt_link3_t222
-        + (djt_link3_t214 * dfp_link2_t315 - djt_link3_t215 * dfp_link2_t316
-            + (dfp_link3_t33 * djt_link2_t212 + dfp_link3_t34 * djt_link2_t213
-                + djt_link3_t216 * dfp_link3_t319)));
-    prod_b[31] = -(djt_link2_t212 * dfp_link2_t315 - djt_link2_t213 * dfp_link2_t316);
+    prod_b[32] = -(Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y
+        + (un_link3_x_neg * Psiddv_link2_x - un_link3_y_neg * Psiddv_link2_y_neg
+            + (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+                + uf_link3_z_neg * Psiddv_link3_z)));
+    prod_b[31] = -(un_link2_x * Psiddv_link2_x - un_link2_y * Psiddv_link2_y_neg);
     prod_b[17] = -(s_jA
-            * (c_jA * dc_link4_t349
-                + (2.0 * (dfp_link2_t25 * dc_link4_t209)
-                    + (2.0 * dfp_link3_t33 + dc_link4_t197 * dfp_link2_t316)))
+            * (c_jA * FCf_link3_z
+                + (2.0 * (Psidv_link2_y_neg * HCf_link3_z_neg)
+                    + (2.0 * Psiddv_link3_x + IC_link3_h_z_neg * Psiddv_link2_y_neg)))
         - c_jA
-            * (s_jA * dc_link4_t349
-                - (2.0 * (dfp_link2_t24 * dc_link4_t209)
-                    - (2.0 * dfp_link3_t34 + dc_link4_t197 * dfp_link2_t315))));
+            * (s_jA * FCf_link3_z
+                - (2.0 * (Psidv_link2_x_neg * HCf_link3_z_neg)
+                    - (2.0 * Psiddv_link3_y + IC_link3_h_z_neg * Psiddv_link2_x))));
     /* -- derivatives: pair terms, link link4 */
     prod_b[48] = -(2.0
-        * (bfp_link3_t4 * dfp_link4_t323 - bfp_link3_t6 * dfp_link4_t324 + c_jC * dfp_link4_t325));
-    prod_b[47] = -(2.0 * (dfp_link2_t24 * djt_link4_t225 - dfp_link2_t25 * djt_link4_t226)
-        - (djt_link4_t223 * dfp_link2_t315 - djt_link4_t224 * dfp_link2_t316
+        * (R_link3_x_y_neg * Psiddv_link4_x_neg - R_link3_y_y_neg * Psiddv_link4_y
+            + c_jC * Psiddv_link4_z_neg));
+    prod_b[47] = -(2.0 * (Psidv_link2_x_neg * djt_link4_t225 - Psidv_link2_y_neg * djt_link4_t226)
+        - (un_link4_x * Psiddv_link2_x - un_link4_y * Psiddv_link2_y_neg
             + 2.0
-                * (bfp_link3_t4 * dfp_link3_t33 + bfp_link3_t6 * dfp_link3_t34
-                    + c_jC * dfp_link3_t319)));
+                * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                    + c_jC * Psiddv_link3_z)));
     prod_b[33] = s_jA
-            * (bfp_link3_t6 * dc_link5_t346 - c_jC * dc_link5_t345
-                + (dc_link5_t190 * dfp_link4_t325 + dc_link5_t191 * dfp_link4_t324))
+            * (R_link3_y_y_neg * FCf_link4_z_neg - c_jC * FCf_link4_y_neg
+                + (IC_link4_h_y * Psiddv_link4_z_neg + IC_link4_h_z * Psiddv_link4_y))
         - c_jA
-            * (c_jC * dc_link5_t344 - bfp_link3_t4 * dc_link5_t346
-                + (dc_link5_t191 * dfp_link4_t323 - dc_link5_t189 * dfp_link4_t325))
-        + 2.0 * (bfp_link3_t9 * dfp_link4_t325);
-    prod_b[46] = 2.0 * (bfp_link3_t4 * dfp_link2_t315 - bfp_link3_t6 * dfp_link2_t316);
-    prod_b[18] = 2.0 * (s_jA * dfp_link4_t323 + c_jA * dfp_link4_t324);
+            * (c_jC * FCf_link4_x_neg - R_link3_x_y_neg * FCf_link4_z_neg
+                + (IC_link4_h_z * Psiddv_link4_x_neg - IC_link4_h_x * Psiddv_link4_z_neg))
+        + 2.0 * (Sv_link3_z_neg * Psiddv_link4_z_neg);
+    prod_b[46] = 2.0 * (R_link3_x_y_neg * Psiddv_link2_x - R_link3_y_y_neg * Psiddv_link2_y_neg);
+    prod_b[18] = 2.0 * (s_jA * Psiddv_link4_x_neg + c_jA * Psiddv_link4_y);
     /* -- derivatives: pair terms, link link5 */
-    prod_b[64] = -(dfp_link4_t77 * djt_link5_t239 - dfp_link4_t78 * djt_link5_t240
-        - dfp_link4_t79 * djt_link5_t241
-        - (djt_link5_t227 * dfp_link4_t323 - djt_link5_t228 * dfp_link4_t324
-            - djt_link5_t229 * dfp_link4_t325
+    prod_b[64] = -(Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+        - Psidv_link4_z_neg * wS_link5_z_neg
+        - (un_link5_x_neg * Psiddv_link4_x_neg - un_link5_y_neg * Psiddv_link4_y
+            - un_link5_z * Psiddv_link4_z_neg
             + 0.5
-                * (djt_link5_t230 * dfp_link5_t329 + djt_link5_t231 * dfp_link5_t330
-                    + djt_link5_t232 * dfp_link5_t331)));
+                * (djt_link5_t230 * Psiddv_link5_x_neg + djt_link5_t231 * Psiddv_link5_y
+                    + djt_link5_t232 * Psiddv_link5_z_neg)));
     prod_b[63] = 0.5
-        * (djt_link5_t230 * dfp_link4_t323 + djt_link5_t231 * dfp_link4_t324
-            + djt_link5_t232 * dfp_link4_t325);
-    prod_b[49] = bfp_link3_t4 * djt_link5_t352 - bfp_link3_t6 * djt_link5_t353
-        - c_jC * djt_link5_t354;
-    prod_b[62] = dfp_link2_t24 * djt_link5_t239 - dfp_link2_t25 * djt_link5_t240
-        - (djt_link5_t227 * dfp_link2_t315 - djt_link5_t228 * dfp_link2_t316
+        * (djt_link5_t230 * Psiddv_link4_x_neg + djt_link5_t231 * Psiddv_link4_y
+            + djt_link5_t232 * Psiddv_link4_z_neg);
+    prod_b[49] = R_link3_x_y_neg * Xf_link5_x - R_link3_y_y_neg * Xf_link5_y_neg
+        - c_jC * Xf_link5_z_neg;
+    prod_b[62] = Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y
+        - (un_link5_x_neg * Psiddv_link2_x - un_link5_y_neg * Psiddv_link2_y_neg
             + 0.5
-                * (dfp_link3_t33 * djt_link5_t230 - dfp_link3_t34 * djt_link5_t231
-                    + djt_link5_t232 * dfp_link3_t319));
+                * (Psiddv_link3_x * djt_link5_t230 - Psiddv_link3_y * djt_link5_t231
+                    + djt_link5_t232 * Psiddv_link3_z));
     const fancy_real t355 = s_jA
-        * (bfp_link3_t6 * dfp_link5_t340 + c_jC * dfp_link5_t339
-            - 0.5 * (bfp_link5_t20 * dfp_link5_t343 + bfp_link5_t21 * dfp_link5_t342)
-            + (dfp_link4_t77 * dfp_link5_t183 - dfp_link4_t78 * dfp_link5_t184
-                - dfp_link4_t79 * dfp_link5_t185
-                - (dfp_link4_t79 * dfp_link5_t168 - dfp_link4_t78 * dfp_link5_t169)
-                - (dfp_link5_t149 * dfp_link4_t323 - dfp_link5_t150 * dfp_link4_t324
-                    - dfp_link5_t151 * dfp_link4_t325
-                    - 0.5 * (bfp_link5_t14 * dfp_link5_t331 - bfp_link5_t15 * dfp_link5_t330))));
+        * (R_link3_y_y_neg * Fn_link5_z_neg + c_jC * Fn_link5_y
+            - 0.5 * (Sv_link5_y * dfp_link5_t343 + Sv_link5_z * dfp_link5_t342)
+            + (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                - Psidv_link4_z_neg * B_link5_xz_neg
+                - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg)
+                - (Ib_link5_xx_neg * Psiddv_link4_x_neg - Ib_link5_xy_neg * Psiddv_link4_y
+                    - Ib_link5_xz * Psiddv_link4_z_neg
+                    - 0.5
+                        * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y))));
     const fancy_real t356 = c_jA
-        * (c_jC * dfp_link5_t338 - bfp_link3_t4 * dfp_link5_t340
-            + 0.5 * (bfp_link5_t21 * dfp_link5_t341 + bfp_link5_t19 * dfp_link5_t343)
-            - (dfp_link4_t77 * dfp_link5_t184 - dfp_link4_t78 * dfp_link5_t186
-                - dfp_link4_t79 * dfp_link5_t187
-                + (dfp_link4_t77 * dfp_link5_t169 - dfp_link4_t79 * dfp_link5_t167)
-                + (dfp_link5_t150 * dfp_link4_t323 - dfp_link5_t152 * dfp_link4_t324
-                    - dfp_link5_t153 * dfp_link4_t325
-                    + 0.5 * (bfp_link5_t15 * dfp_link5_t329 + bfp_link5_t13 * dfp_link5_t331))));
-    prod_b[34] = t355 - t356 + bfp_link3_t9 * djt_link5_t354;
-    prod_b[61] = -(0.5 * (djt_link5_t230 * dfp_link2_t315 + djt_link5_t231 * dfp_link2_t316));
-    prod_b[19] = -(s_jA * djt_link5_t352 + c_jA * djt_link5_t353);
+        * (c_jC * Fn_link5_x_neg - R_link3_x_y_neg * Fn_link5_z_neg
+            + 0.5 * (Sv_link5_z * dfp_link5_t341 + Sv_link5_x * dfp_link5_t343)
+            - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                - Psidv_link4_z_neg * B_link5_yz
+                + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x)
+                + (Ib_link5_xy_neg * Psiddv_link4_x_neg - Ib_link5_yy_neg * Psiddv_link4_y
+                    - Ib_link5_yz * Psiddv_link4_z_neg
+                    + 0.5
+                        * (R_link5_z_x_neg * Psiddv_link5_x_neg
+                            + R_link5_x_x * Psiddv_link5_z_neg))));
+    prod_b[34] = t355 - t356 + Sv_link3_z_neg * Xf_link5_z_neg;
+    prod_b[61] = -(0.5 * (djt_link5_t230 * Psiddv_link2_x + djt_link5_t231 * Psiddv_link2_y_neg));
+    prod_b[19] = -(s_jA * Xf_link5_x + c_jA * Xf_link5_y_neg);
     /* -- outputs */
     prod_b[10] = -1.0;
     prod_b[11] = 0.0;
@@ -4015,498 +4044,497 @@ int fancy_forward_dynamics_derivatives_fext(
     const fancy_real c_jA = trig_c[0];
     const fancy_real s_jA = trig_s[0];
     /* -- base-frame pose, link link2 */
-    const fancy_real bfp_link2_t1 = p->ll * c_jA - q[1] * s_jA;
-    const fancy_real bfp_link2_t2 = p->ll * s_jA + q[1] * c_jA;
+    const fancy_real r_link2_x = p->ll * c_jA - q[1] * s_jA;
+    const fancy_real r_link2_y = p->ll * s_jA + q[1] * c_jA;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- base-frame pose, link link3 */
-    const fancy_real bfp_link3_t3 = c_jA * c_jC;
-    const fancy_real bfp_link3_t4 = c_jA * s_jC;
-    const fancy_real bfp_link3_t5 = s_jA * c_jC;
-    const fancy_real bfp_link3_t6 = s_jA * s_jC;
-    const fancy_real bfp_link3_t7 = s_jA - bfp_link2_t1;
-    const fancy_real bfp_link3_t8 = c_jA + bfp_link2_t2;
-    const fancy_real bfp_link3_t9 = c_jA * bfp_link3_t7 - s_jA * bfp_link3_t8;
+    const fancy_real R_link3_x_x = c_jA * c_jC;
+    const fancy_real R_link3_x_y_neg = c_jA * s_jC;
+    const fancy_real R_link3_y_x = s_jA * c_jC;
+    const fancy_real R_link3_y_y_neg = s_jA * s_jC;
+    const fancy_real r_link3_x_neg = s_jA - r_link2_x;
+    const fancy_real r_link3_y = c_jA + r_link2_y;
+    const fancy_real Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
     /* -- base-frame pose, link link4 */
-    const fancy_real bfp_link4_t10 = s_jC - q[3] * c_jC;
-    const fancy_real bfp_link4_t11 = bfp_link3_t7 - (bfp_link3_t3 + q[3] * bfp_link3_t4);
-    const fancy_real bfp_link4_t12 = bfp_link3_t8 + (bfp_link3_t5 + q[3] * bfp_link3_t6);
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q[3] * R_link3_x_y_neg);
+    const fancy_real r_link4_y = r_link3_y + (R_link3_y_x + q[3] * R_link3_y_y_neg);
     /* -- joint sin/cos, link link5 */
     const fancy_real c_jE = trig_c[2];
     const fancy_real s_jE = trig_s[2];
     /* -- base-frame pose, link link5 */
-    const fancy_real bfp_link5_t13 = bfp_link3_t3 * c_jE - s_jA * s_jE;
-    const fancy_real bfp_link5_t14 = bfp_link3_t3 * s_jE + s_jA * c_jE;
-    const fancy_real bfp_link5_t15 = bfp_link3_t5 * c_jE + c_jA * s_jE;
-    const fancy_real bfp_link5_t16 = bfp_link3_t5 * s_jE - c_jA * c_jE;
-    const fancy_real bfp_link5_t17 = s_jC * c_jE;
-    const fancy_real bfp_link5_t18 = s_jC * s_jE;
-    const fancy_real bfp_link5_t19 = bfp_link3_t4 - bfp_link4_t11;
-    const fancy_real bfp_link5_t20 = bfp_link3_t6 + bfp_link4_t12;
-    const fancy_real bfp_link5_t21 = c_jC - bfp_link4_t10;
-    const fancy_real bfp_link5_t22 = c_jC * bfp_link5_t20 - bfp_link3_t6 * bfp_link5_t21;
-    const fancy_real bfp_link5_t23 = bfp_link3_t4 * bfp_link5_t21 - c_jC * bfp_link5_t19;
-    const fancy_real bfp_link5_t24 = bfp_link3_t6 * bfp_link5_t19 - bfp_link3_t4 * bfp_link5_t20;
+    const fancy_real R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const fancy_real R_link5_x_y_neg = R_link3_x_x * s_jE + s_jA * c_jE;
+    const fancy_real R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const fancy_real R_link5_y_y_neg = R_link3_y_x * s_jE - c_jA * c_jE;
+    const fancy_real R_link5_z_x_neg = s_jC * c_jE;
+    const fancy_real R_link5_z_y = s_jC * s_jE;
+    const fancy_real r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const fancy_real r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const fancy_real r_link5_z = c_jC - r_link4_z_neg;
+    const fancy_real Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const fancy_real Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const fancy_real Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
     /* -- derivatives: forward pass, link link1 */
     const fancy_real dfp_link1_t25 = c_jA * c_jA;
     const fancy_real dfp_link1_t26 = s_jA * s_jA;
     /* -- derivatives: forward pass, link link2 */
-    const fancy_real dfp_link2_t27 = qd[0] * c_jA;
-    const fancy_real dfp_link2_t28 = qd[0] * s_jA;
-    const fancy_real dfp_link2_t29 = qd[1] * s_jA;
-    const fancy_real dfp_link2_t30 = qd[1] * c_jA;
-    const fancy_real dfp_link2_t31 = 1.5 * s_jA - 2.0 * bfp_link2_t1;
-    const fancy_real dfp_link2_t32 = 1.5 * c_jA + 2.0 * bfp_link2_t2;
-    const fancy_real dfp_link2_t33 = 2.0 * dfp_link2_t29 + qd[0] * dfp_link2_t32;
-    const fancy_real dfp_link2_t34 = 2.0 * dfp_link2_t30 - qd[0] * dfp_link2_t31;
+    const fancy_real Psidv_link2_x_neg = qd[0] * c_jA;
+    const fancy_real Psidv_link2_y_neg = qd[0] * s_jA;
+    const fancy_real Vv_link2_x_neg = qd[1] * s_jA;
+    const fancy_real Vv_link2_y = qd[1] * c_jA;
+    const fancy_real Ib_link2_h_x_neg = 1.5 * s_jA - 2.0 * r_link2_x;
+    const fancy_real Ib_link2_h_y = 1.5 * c_jA + 2.0 * r_link2_y;
+    const fancy_real Hf_link2_x_neg = 2.0 * Vv_link2_x_neg + qd[0] * Ib_link2_h_y;
+    const fancy_real Hf_link2_y = 2.0 * Vv_link2_y - qd[0] * Ib_link2_h_x_neg;
     /* -- derivatives: forward pass, link link3 */
-    const fancy_real dfp_link3_t35 = c_jA * dfp_link2_t29 - s_jA * dfp_link2_t30;
-    const fancy_real dfp_link3_t36 = gravity[2] * c_jA;
-    const fancy_real dfp_link3_t37 = gravity[2] * s_jA;
-    const fancy_real dfp_link3_t38 = qd[2] * s_jA;
-    const fancy_real dfp_link3_t39 = qd[2] * c_jA;
-    const fancy_real dfp_link3_t40 = qd[2] * bfp_link3_t9;
-    const fancy_real t41 = bfp_link3_t3 * bfp_link3_t7;
+    const fancy_real Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const fancy_real Psiddv_link3_x = gravity[2] * c_jA;
+    const fancy_real Psiddv_link3_y = gravity[2] * s_jA;
+    const fancy_real Vw_link3_x_neg = qd[2] * s_jA;
+    const fancy_real Vw_link3_y = qd[2] * c_jA;
+    const fancy_real Vv_link3_z_neg = qd[2] * Sv_link3_z_neg;
+    const fancy_real t41 = R_link3_x_x * r_link3_x_neg;
     const fancy_real t42 = 0.5 * t41;
-    const fancy_real t43 = bfp_link3_t5 * bfp_link3_t8;
+    const fancy_real t43 = R_link3_y_x * r_link3_y;
     const fancy_real t44 = 0.5 * t43;
     const fancy_real t45 = t41 - t43;
-    const fancy_real dfp_link3_t46 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t3)
+    const fancy_real Ib_link3_xx = k_I_link3_xx_etc * (R_link3_x_x * R_link3_x_x)
         + k_I_link3_zz_etc * dfp_link1_t26 + (t42 + (t42 - t45));
-    const fancy_real dfp_link3_t47 = k_I_link3_xx_etc * (bfp_link3_t3 * bfp_link3_t5)
+    const fancy_real Ib_link3_xy = k_I_link3_xx_etc * (R_link3_x_x * R_link3_y_x)
         - k_I_link3_zz_etc * (c_jA * s_jA)
-        + 0.5 * (bfp_link3_t5 * bfp_link3_t7 - bfp_link3_t3 * bfp_link3_t8);
-    const fancy_real dfp_link3_t48 = k_I_link3_xx_etc * (s_jC * bfp_link3_t3)
-        + 0.5 * (s_jC * bfp_link3_t7);
-    const fancy_real dfp_link3_t49 = k_I_link3_xx_etc * (bfp_link3_t5 * bfp_link3_t5)
+        + 0.5 * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const fancy_real Ib_link3_xz_neg = k_I_link3_xx_etc * (s_jC * R_link3_x_x)
+        + 0.5 * (s_jC * r_link3_x_neg);
+    const fancy_real Ib_link3_yy = k_I_link3_xx_etc * (R_link3_y_x * R_link3_y_x)
         + k_I_link3_zz_etc * dfp_link1_t25 - (t44 + (t44 + t45));
-    const fancy_real dfp_link3_t50 = k_I_link3_xx_etc * (s_jC * bfp_link3_t5)
-        - 0.5 * (s_jC * bfp_link3_t8);
-    const fancy_real dfp_link3_t51 = k_I_link3_xx_etc * (s_jC * s_jC) - t45;
-    const fancy_real dfp_link3_t52 = dfp_link3_t39 * dfp_link3_t47;
-    const fancy_real dfp_link3_t53 = qd[0] * dfp_link3_t48;
-    const fancy_real dfp_link3_t54 = dfp_link3_t38 * dfp_link3_t47;
-    const fancy_real dfp_link3_t55 = qd[0] * dfp_link3_t50;
-    const fancy_real dfp_link3_t56 = dfp_link3_t38 * dfp_link3_t48;
-    const fancy_real dfp_link3_t57 = dfp_link3_t39 * dfp_link3_t50;
-    const fancy_real dfp_link3_t58 = bfp_link3_t5 * dfp_link3_t40;
-    const fancy_real dfp_link3_t59 = s_jC * dfp_link2_t30;
-    const fancy_real dfp_link3_t60 = s_jC * dfp_link2_t29;
-    const fancy_real dfp_link3_t61 = bfp_link3_t3 * dfp_link3_t40;
-    const fancy_real dfp_link3_t62 = bfp_link3_t3 * dfp_link2_t30;
-    const fancy_real dfp_link3_t63 = bfp_link3_t5 * dfp_link2_t29;
-    const fancy_real dfp_link3_t64 = dfp_link3_t38 * dfp_link3_t46 - dfp_link3_t52 + dfp_link3_t53
+    const fancy_real Ib_link3_yz_neg = k_I_link3_xx_etc * (s_jC * R_link3_y_x)
+        - 0.5 * (s_jC * r_link3_y);
+    const fancy_real Ib_link3_zz = k_I_link3_xx_etc * (s_jC * s_jC) - t45;
+    const fancy_real dfp_link3_t52 = Vw_link3_y * Ib_link3_xy;
+    const fancy_real dfp_link3_t53 = qd[0] * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t54 = Vw_link3_x_neg * Ib_link3_xy;
+    const fancy_real dfp_link3_t55 = qd[0] * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t56 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t57 = Vw_link3_y * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t58 = R_link3_y_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t59 = s_jC * Vv_link2_y;
+    const fancy_real dfp_link3_t60 = s_jC * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t61 = R_link3_x_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t62 = R_link3_x_x * Vv_link2_y;
+    const fancy_real dfp_link3_t63 = R_link3_y_x * Vv_link2_x_neg;
+    const fancy_real Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t52 + dfp_link3_t53
         + 0.5 * (dfp_link3_t58 - dfp_link3_t59);
-    const fancy_real dfp_link3_t65 = dfp_link3_t54 - dfp_link3_t39 * dfp_link3_t49 + dfp_link3_t55
+    const fancy_real Hn_link3_y_neg = dfp_link3_t54 - Vw_link3_y * Ib_link3_yy + dfp_link3_t55
         - 0.5 * (dfp_link3_t60 + dfp_link3_t61);
-    const fancy_real dfp_link3_t66 = dfp_link3_t56 - dfp_link3_t57 + qd[0] * dfp_link3_t51
+    const fancy_real Hn_link3_z = dfp_link3_t56 - dfp_link3_t57 + qd[0] * Ib_link3_zz
         + 0.5 * (dfp_link3_t62 + dfp_link3_t63);
-    const fancy_real dfp_link3_t67 = qd[0] * bfp_link3_t5 + s_jC * dfp_link3_t39;
-    const fancy_real dfp_link3_t68 = s_jC * dfp_link3_t38 - qd[0] * bfp_link3_t3;
-    const fancy_real dfp_link3_t69 = bfp_link3_t3 * dfp_link3_t39 + bfp_link3_t5 * dfp_link3_t38;
+    const fancy_real dfp_link3_t67 = qd[0] * R_link3_y_x + s_jC * Vw_link3_y;
+    const fancy_real dfp_link3_t68 = s_jC * Vw_link3_x_neg - qd[0] * R_link3_x_x;
+    const fancy_real dfp_link3_t69 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
     const fancy_real dfp_link3_t70 = f_ext[21] * s_jC + f_ext[22] * c_jC;
-    const fancy_real t71 = qd[0] * dfp_link3_t47;
-    const fancy_real t72 = dfp_link3_t39 * dfp_link3_t48;
+    const fancy_real t71 = qd[0] * Ib_link3_xy;
+    const fancy_real t72 = Vw_link3_y * Ib_link3_xz_neg;
     const fancy_real dfp_link3_t73 = t71 + t72;
-    const fancy_real t74 = dfp_link3_t38 * dfp_link3_t50;
+    const fancy_real t74 = Vw_link3_x_neg * Ib_link3_yz_neg;
     const fancy_real dfp_link3_t75 = t71 - t74;
     const fancy_real dfp_link3_t76 = t72 + t74;
-    const fancy_real dfp_link3_t77 = bfp_link3_t3 * dfp_link2_t29;
-    const fancy_real dfp_link3_t78 = bfp_link3_t5 * dfp_link2_t30;
-    const fancy_real dfp_link3_t79 = s_jC * dfp_link3_t40;
+    const fancy_real dfp_link3_t77 = R_link3_x_x * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t78 = R_link3_y_x * Vv_link2_y;
+    const fancy_real dfp_link3_t79 = s_jC * Vv_link3_z_neg;
     const fancy_real dfp_link3_t80 = dfp_link3_t77 - dfp_link3_t78 - dfp_link3_t79;
     /* -- derivatives: forward pass, link link4 */
-    const fancy_real dfp_link4_t81 = c_jC * dfp_link3_t39 - qd[0] * bfp_link3_t6;
-    const fancy_real dfp_link4_t82 = qd[0] * bfp_link3_t4 + c_jC * dfp_link3_t38;
-    const fancy_real dfp_link4_t83 = bfp_link3_t6 * dfp_link3_t38 + bfp_link3_t4 * dfp_link3_t39;
-    const fancy_real dfp_link4_t84 = dfp_link2_t29 - qd[3] * bfp_link3_t4;
-    const fancy_real dfp_link4_t85 = dfp_link2_t30 + qd[3] * bfp_link3_t6;
-    const fancy_real dfp_link4_t86 = dfp_link3_t40 - qd[3] * c_jC;
-    const fancy_real t87 = bfp_link4_t11 * bfp_link4_t11;
-    const fancy_real t88 = bfp_link4_t12 * bfp_link4_t12;
-    const fancy_real t89 = bfp_link4_t10 * bfp_link4_t10;
-    const fancy_real t90 = bfp_link3_t4 * bfp_link4_t11;
+    const fancy_real Psidv_link4_x = c_jC * Vw_link3_y - qd[0] * R_link3_y_y_neg;
+    const fancy_real Psidv_link4_y = qd[0] * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const fancy_real Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const fancy_real Vv_link4_x_neg = Vv_link2_x_neg - qd[3] * R_link3_x_y_neg;
+    const fancy_real Vv_link4_y = Vv_link2_y + qd[3] * R_link3_y_y_neg;
+    const fancy_real Vv_link4_z_neg = Vv_link3_z_neg - qd[3] * c_jC;
+    const fancy_real t87 = r_link4_x_neg * r_link4_x_neg;
+    const fancy_real t88 = r_link4_y * r_link4_y;
+    const fancy_real t89 = r_link4_z_neg * r_link4_z_neg;
+    const fancy_real t90 = R_link3_x_y_neg * r_link4_x_neg;
     const fancy_real t91 = 1.5 * t90;
-    const fancy_real t92 = bfp_link3_t6 * bfp_link4_t12;
+    const fancy_real t92 = R_link3_y_y_neg * r_link4_y;
     const fancy_real t93 = 1.5 * t92;
-    const fancy_real t94 = c_jC * bfp_link4_t10;
+    const fancy_real t94 = c_jC * r_link4_z_neg;
     const fancy_real t95 = 1.5 * t94;
     const fancy_real t96 = 2.0 * (t87 + t88 + t89) - 3.0 * (t90 - t92 + t94);
-    const fancy_real dfp_link4_t97 = t91 + (t91 + (t96 - 2.0 * t87));
-    const fancy_real dfp_link4_t98 = 2.0 * (bfp_link4_t11 * bfp_link4_t12)
-        + 1.5 * (bfp_link3_t6 * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t12);
-    const fancy_real dfp_link4_t99 = 2.0 * (bfp_link4_t10 * bfp_link4_t11)
-        - 1.5 * (c_jC * bfp_link4_t11) - 1.5 * (bfp_link3_t4 * bfp_link4_t10);
-    const fancy_real dfp_link4_t100 = t93 + (t93 - (t96 - 2.0 * t88));
-    const fancy_real dfp_link4_t101 = 2.0 * (bfp_link4_t10 * bfp_link4_t12)
-        - 1.5 * (c_jC * bfp_link4_t12) + 1.5 * (bfp_link3_t6 * bfp_link4_t10);
-    const fancy_real dfp_link4_t102 = t95 + (t95 + (t96 - 2.0 * t89));
-    const fancy_real dfp_link4_t103 = 1.5 * bfp_link3_t4 - 2.0 * bfp_link4_t11;
-    const fancy_real dfp_link4_t104 = 1.5 * bfp_link3_t6 + 2.0 * bfp_link4_t12;
-    const fancy_real dfp_link4_t105 = 1.5 * c_jC - 2.0 * bfp_link4_t10;
-    const fancy_real dfp_link4_t106 = dfp_link3_t39 * dfp_link4_t98;
-    const fancy_real dfp_link4_t107 = qd[0] * dfp_link4_t99;
-    const fancy_real dfp_link4_t108 = dfp_link3_t38 * dfp_link4_t98;
-    const fancy_real dfp_link4_t109 = qd[0] * dfp_link4_t101;
-    const fancy_real dfp_link4_t110 = dfp_link3_t38 * dfp_link4_t99;
-    const fancy_real dfp_link4_t111 = dfp_link3_t39 * dfp_link4_t101;
-    const fancy_real dfp_link4_t112 = dfp_link4_t86 * dfp_link4_t104;
-    const fancy_real dfp_link4_t113 = dfp_link4_t85 * dfp_link4_t105;
-    const fancy_real dfp_link4_t114 = dfp_link4_t84 * dfp_link4_t105;
-    const fancy_real dfp_link4_t115 = dfp_link4_t86 * dfp_link4_t103;
-    const fancy_real dfp_link4_t116 = dfp_link4_t85 * dfp_link4_t103;
-    const fancy_real dfp_link4_t117 = dfp_link4_t84 * dfp_link4_t104;
-    const fancy_real dfp_link4_t118 = dfp_link3_t38 * dfp_link4_t97 - dfp_link4_t106
-        + dfp_link4_t107 + (dfp_link4_t112 + dfp_link4_t113);
-    const fancy_real dfp_link4_t119 = dfp_link4_t108 + dfp_link3_t39 * dfp_link4_t100
-        - dfp_link4_t109 + (dfp_link4_t114 - dfp_link4_t115);
-    const fancy_real dfp_link4_t120 = dfp_link4_t110 + dfp_link4_t111 + qd[0] * dfp_link4_t102
+    const fancy_real Ib_link4_xx = t91 + (t91 + (t96 - 2.0 * t87));
+    const fancy_real Ib_link4_xy = 2.0 * (r_link4_x_neg * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_y);
+    const fancy_real Ib_link4_xz_neg = 2.0 * (r_link4_z_neg * r_link4_x_neg)
+        - 1.5 * (c_jC * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_yy_neg = t93 + (t93 - (t96 - 2.0 * t88));
+    const fancy_real Ib_link4_yz = 2.0 * (r_link4_z_neg * r_link4_y) - 1.5 * (c_jC * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_zz = t95 + (t95 + (t96 - 2.0 * t89));
+    const fancy_real Ib_link4_h_x = 1.5 * R_link3_x_y_neg - 2.0 * r_link4_x_neg;
+    const fancy_real Ib_link4_h_y = 1.5 * R_link3_y_y_neg + 2.0 * r_link4_y;
+    const fancy_real Ib_link4_h_z = 1.5 * c_jC - 2.0 * r_link4_z_neg;
+    const fancy_real dfp_link4_t106 = Vw_link3_y * Ib_link4_xy;
+    const fancy_real dfp_link4_t107 = qd[0] * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t108 = Vw_link3_x_neg * Ib_link4_xy;
+    const fancy_real dfp_link4_t109 = qd[0] * Ib_link4_yz;
+    const fancy_real dfp_link4_t110 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t111 = Vw_link3_y * Ib_link4_yz;
+    const fancy_real dfp_link4_t112 = Vv_link4_z_neg * Ib_link4_h_y;
+    const fancy_real dfp_link4_t113 = Vv_link4_y * Ib_link4_h_z;
+    const fancy_real dfp_link4_t114 = Vv_link4_x_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t115 = Vv_link4_z_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t116 = Vv_link4_y * Ib_link4_h_x;
+    const fancy_real dfp_link4_t117 = Vv_link4_x_neg * Ib_link4_h_y;
+    const fancy_real Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t106 + dfp_link4_t107
+        + (dfp_link4_t112 + dfp_link4_t113);
+    const fancy_real Hn_link4_y_neg = dfp_link4_t108 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t109
+        + (dfp_link4_t114 - dfp_link4_t115);
+    const fancy_real Hn_link4_z = dfp_link4_t110 + dfp_link4_t111 + qd[0] * Ib_link4_zz
         + (dfp_link4_t116 + dfp_link4_t117);
-    const fancy_real dfp_link4_t121 = 2.0 * dfp_link4_t84
-        + (qd[0] * dfp_link4_t104 - dfp_link3_t39 * dfp_link4_t105);
-    const fancy_real dfp_link4_t122 = 2.0 * dfp_link4_t85
-        + (dfp_link3_t38 * dfp_link4_t105 + qd[0] * dfp_link4_t103);
-    const fancy_real dfp_link4_t123 = 2.0 * dfp_link4_t86
-        + (dfp_link3_t39 * dfp_link4_t103 + dfp_link3_t38 * dfp_link4_t104);
-    const fancy_real dfp_link4_t124 = f_ext[27] * bfp_link3_t3 - f_ext[28] * s_jA
-        + f_ext[29] * bfp_link3_t4;
-    const fancy_real dfp_link4_t125 = f_ext[27] * bfp_link3_t5 + f_ext[28] * c_jA
-        + f_ext[29] * bfp_link3_t6;
+    const fancy_real Hf_link4_x_neg = 2.0 * Vv_link4_x_neg
+        + (qd[0] * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const fancy_real Hf_link4_y = 2.0 * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd[0] * Ib_link4_h_x);
+    const fancy_real Hf_link4_z_neg = 2.0 * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const fancy_real dfp_link4_t124 = f_ext[27] * R_link3_x_x - f_ext[28] * s_jA
+        + f_ext[29] * R_link3_x_y_neg;
+    const fancy_real dfp_link4_t125 = f_ext[27] * R_link3_y_x + f_ext[28] * c_jA
+        + f_ext[29] * R_link3_y_y_neg;
     const fancy_real dfp_link4_t126 = f_ext[27] * s_jC - f_ext[29] * c_jC;
-    const fancy_real t127 = qd[0] * dfp_link4_t98;
-    const fancy_real t128 = dfp_link3_t39 * dfp_link4_t99;
+    const fancy_real t127 = qd[0] * Ib_link4_xy;
+    const fancy_real t128 = Vw_link3_y * Ib_link4_xz_neg;
     const fancy_real dfp_link4_t129 = t127 + t128;
-    const fancy_real t130 = dfp_link3_t38 * dfp_link4_t101;
+    const fancy_real t130 = Vw_link3_x_neg * Ib_link4_yz;
     const fancy_real dfp_link4_t131 = t127 + t130;
     const fancy_real dfp_link4_t132 = t128 - t130;
-    const fancy_real dfp_link4_t133 = dfp_link4_t84 * dfp_link4_t103;
-    const fancy_real dfp_link4_t134 = dfp_link4_t85 * dfp_link4_t104;
-    const fancy_real dfp_link4_t135 = dfp_link4_t86 * dfp_link4_t105;
+    const fancy_real dfp_link4_t133 = Vv_link4_x_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t134 = Vv_link4_y * Ib_link4_h_y;
+    const fancy_real dfp_link4_t135 = Vv_link4_z_neg * Ib_link4_h_z;
     const fancy_real dfp_link4_t136 = 2.0 * (dfp_link4_t133 - dfp_link4_t134 + dfp_link4_t135);
     /* -- derivatives: forward pass, link link5 */
-    const fancy_real dfp_link5_t137 = bfp_link5_t24 * dfp_link3_t39 - qd[0] * bfp_link5_t23
-        + (c_jC * dfp_link4_t85 + bfp_link3_t6 * dfp_link4_t86);
-    const fancy_real dfp_link5_t138 = qd[0] * bfp_link5_t22 + bfp_link5_t24 * dfp_link3_t38
-        - (bfp_link3_t4 * dfp_link4_t86 - c_jC * dfp_link4_t84);
-    const fancy_real dfp_link5_t139 = bfp_link5_t23 * dfp_link3_t38 + bfp_link5_t22 * dfp_link3_t39
-        + (bfp_link3_t6 * dfp_link4_t84 + bfp_link3_t4 * dfp_link4_t85);
-    const fancy_real dfp_link5_t140 = dfp_link3_t38 - qd[4] * bfp_link3_t4;
-    const fancy_real dfp_link5_t141 = dfp_link3_t39 + qd[4] * bfp_link3_t6;
-    const fancy_real dfp_link5_t142 = qd[0] + qd[4] * c_jC;
-    const fancy_real dfp_link5_t143 = dfp_link4_t84 - qd[4] * bfp_link5_t22;
-    const fancy_real dfp_link5_t144 = dfp_link4_t85 + qd[4] * bfp_link5_t23;
-    const fancy_real dfp_link5_t145 = dfp_link4_t86 - qd[4] * bfp_link5_t24;
-    const fancy_real dfp_link5_t146 = bfp_link3_t4 * bfp_link3_t4;
-    const fancy_real dfp_link5_t147 = bfp_link3_t6 * bfp_link3_t6;
+    const fancy_real Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd[0] * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const fancy_real Psidv_link5_y = qd[0] * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const fancy_real Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const fancy_real Vw_link5_x_neg = Vw_link3_x_neg - qd[4] * R_link3_x_y_neg;
+    const fancy_real Vw_link5_y = Vw_link3_y + qd[4] * R_link3_y_y_neg;
+    const fancy_real Vw_link5_z = qd[0] + qd[4] * c_jC;
+    const fancy_real Vv_link5_x_neg = Vv_link4_x_neg - qd[4] * Sv_link5_x;
+    const fancy_real Vv_link5_y = Vv_link4_y + qd[4] * Sv_link5_y;
+    const fancy_real Vv_link5_z_neg = Vv_link4_z_neg - qd[4] * Sv_link5_z;
+    const fancy_real dfp_link5_t146 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const fancy_real dfp_link5_t147 = R_link3_y_y_neg * R_link3_y_y_neg;
     const fancy_real dfp_link5_t148 = c_jC * c_jC;
-    const fancy_real t149 = bfp_link5_t13 * bfp_link5_t19;
+    const fancy_real t149 = R_link5_x_x * r_link5_x;
     const fancy_real t150 = 0.5 * t149;
-    const fancy_real t151 = bfp_link5_t15 * bfp_link5_t20;
+    const fancy_real t151 = R_link5_y_x * r_link5_y;
     const fancy_real t152 = 0.5 * t151;
-    const fancy_real t153 = bfp_link5_t17 * bfp_link5_t21;
+    const fancy_real t153 = R_link5_z_x_neg * r_link5_z;
     const fancy_real t154 = 0.5 * t153;
     const fancy_real t155 = t149 + t151 - t153;
-    const fancy_real dfp_link5_t156 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t13)
+    const fancy_real Ib_link5_xx_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_x_x)
         - k_I_link5_zz * dfp_link5_t146 + (t150 + (t150 - t155));
-    const fancy_real dfp_link5_t157 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t15)
-        - k_I_link5_zz * (bfp_link3_t4 * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t15 * bfp_link5_t19 + bfp_link5_t13 * bfp_link5_t20);
-    const fancy_real dfp_link5_t158 = k_neg_I_link5_xx_I_yy * (bfp_link5_t13 * bfp_link5_t17)
-        + k_I_link5_zz * (c_jC * bfp_link3_t4)
-        + 0.5 * (bfp_link5_t17 * bfp_link5_t19 - bfp_link5_t13 * bfp_link5_t21);
-    const fancy_real dfp_link5_t159 = k_neg_I_link5_xx_I_yy * (bfp_link5_t15 * bfp_link5_t15)
+    const fancy_real Ib_link5_xy_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_y_x)
+        - k_I_link5_zz * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + 0.5 * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const fancy_real Ib_link5_xz = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_x_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const fancy_real Ib_link5_yy_neg = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_y_x)
         - k_I_link5_zz * dfp_link5_t147 + (t152 + (t152 - t155));
-    const fancy_real dfp_link5_t160 = k_neg_I_link5_xx_I_yy * (bfp_link5_t15 * bfp_link5_t17)
-        + k_I_link5_zz * (c_jC * bfp_link3_t6)
-        + 0.5 * (bfp_link5_t17 * bfp_link5_t20 - bfp_link5_t15 * bfp_link5_t21);
-    const fancy_real dfp_link5_t161 = k_neg_I_link5_xx_I_yy * (bfp_link5_t17 * bfp_link5_t17)
+    const fancy_real Ib_link5_yz = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_y_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const fancy_real Ib_link5_zz_neg = k_neg_I_link5_xx_I_yy * (R_link5_z_x_neg * R_link5_z_x_neg)
         - k_I_link5_zz * dfp_link5_t148 - (t154 + (t154 + t155));
-    const fancy_real t162 = dfp_link5_t141 * dfp_link5_t157;
-    const fancy_real t163 = dfp_link5_t142 * dfp_link5_t158;
-    const fancy_real t164 = dfp_link5_t140 * dfp_link5_t157;
-    const fancy_real t165 = dfp_link5_t142 * dfp_link5_t160;
-    const fancy_real t166 = dfp_link5_t140 * dfp_link5_t158;
-    const fancy_real t167 = dfp_link5_t141 * dfp_link5_t160;
-    const fancy_real t168 = bfp_link5_t15 * dfp_link5_t145;
-    const fancy_real t169 = bfp_link5_t17 * dfp_link5_t144;
-    const fancy_real t170 = bfp_link5_t17 * dfp_link5_t143;
-    const fancy_real t171 = bfp_link5_t13 * dfp_link5_t145;
-    const fancy_real t172 = bfp_link5_t13 * dfp_link5_t144;
-    const fancy_real t173 = bfp_link5_t15 * dfp_link5_t143;
-    const fancy_real dfp_link5_t174 = dfp_link5_t140 * dfp_link5_t156 - t162 + t163
+    const fancy_real t162 = Vw_link5_y * Ib_link5_xy_neg;
+    const fancy_real t163 = Vw_link5_z * Ib_link5_xz;
+    const fancy_real t164 = Vw_link5_x_neg * Ib_link5_xy_neg;
+    const fancy_real t165 = Vw_link5_z * Ib_link5_yz;
+    const fancy_real t166 = Vw_link5_x_neg * Ib_link5_xz;
+    const fancy_real t167 = Vw_link5_y * Ib_link5_yz;
+    const fancy_real t168 = R_link5_y_x * Vv_link5_z_neg;
+    const fancy_real t169 = R_link5_z_x_neg * Vv_link5_y;
+    const fancy_real t170 = R_link5_z_x_neg * Vv_link5_x_neg;
+    const fancy_real t171 = R_link5_x_x * Vv_link5_z_neg;
+    const fancy_real t172 = R_link5_x_x * Vv_link5_y;
+    const fancy_real t173 = R_link5_y_x * Vv_link5_x_neg;
+    const fancy_real Hn_link5_x = Vw_link5_x_neg * Ib_link5_xx_neg - t162 + t163
         - 0.5 * (t168 - t169);
-    const fancy_real dfp_link5_t175 = t164 - dfp_link5_t141 * dfp_link5_t159 + t165
-        + 0.5 * (t170 + t171);
-    const fancy_real dfp_link5_t176 = t166 - t167 + dfp_link5_t142 * dfp_link5_t161
+    const fancy_real Hn_link5_y = t164 - Vw_link5_y * Ib_link5_yy_neg + t165 + 0.5 * (t170 + t171);
+    const fancy_real Hn_link5_z_neg = t166 - t167 + Vw_link5_z * Ib_link5_zz_neg
         - 0.5 * (t172 + t173);
-    const fancy_real dfp_link5_t177 = bfp_link5_t15 * dfp_link5_t142
-        + bfp_link5_t17 * dfp_link5_t141;
-    const fancy_real dfp_link5_t178 = bfp_link5_t17 * dfp_link5_t140
-        - bfp_link5_t13 * dfp_link5_t142;
-    const fancy_real dfp_link5_t179 = bfp_link5_t13 * dfp_link5_t141
-        + bfp_link5_t15 * dfp_link5_t140;
-    const fancy_real dfp_link5_t180 = f_ext[33] * bfp_link5_t13 - f_ext[34] * bfp_link5_t14
-        + f_ext[35] * bfp_link3_t4;
-    const fancy_real dfp_link5_t181 = f_ext[33] * bfp_link5_t15 - f_ext[34] * bfp_link5_t16
-        + f_ext[35] * bfp_link3_t6;
-    const fancy_real dfp_link5_t182 = f_ext[33] * bfp_link5_t17 - f_ext[34] * bfp_link5_t18
+    const fancy_real dfp_link5_t177 = R_link5_y_x * Vw_link5_z + R_link5_z_x_neg * Vw_link5_y;
+    const fancy_real dfp_link5_t178 = R_link5_z_x_neg * Vw_link5_x_neg - R_link5_x_x * Vw_link5_z;
+    const fancy_real dfp_link5_t179 = R_link5_x_x * Vw_link5_y + R_link5_y_x * Vw_link5_x_neg;
+    const fancy_real dfp_link5_t180 = f_ext[33] * R_link5_x_x - f_ext[34] * R_link5_x_y_neg
+        + f_ext[35] * R_link3_x_y_neg;
+    const fancy_real dfp_link5_t181 = f_ext[33] * R_link5_y_x - f_ext[34] * R_link5_y_y_neg
+        + f_ext[35] * R_link3_y_y_neg;
+    const fancy_real dfp_link5_t182 = f_ext[33] * R_link5_z_x_neg - f_ext[34] * R_link5_z_y
         - f_ext[35] * c_jC;
-    const fancy_real t183 = dfp_link5_t142 * dfp_link5_t157;
-    const fancy_real t184 = dfp_link5_t141 * dfp_link5_t158;
+    const fancy_real t183 = Vw_link5_z * Ib_link5_xy_neg;
+    const fancy_real t184 = Vw_link5_y * Ib_link5_xz;
     const fancy_real t185 = t183 + t184;
-    const fancy_real t186 = dfp_link5_t140 * dfp_link5_t160;
+    const fancy_real t186 = Vw_link5_x_neg * Ib_link5_yz;
     const fancy_real t187 = t183 - t186;
     const fancy_real t188 = t184 + t186;
-    const fancy_real t189 = bfp_link5_t13 * dfp_link5_t143;
-    const fancy_real t190 = bfp_link5_t15 * dfp_link5_t144;
-    const fancy_real t191 = bfp_link5_t17 * dfp_link5_t145;
+    const fancy_real t189 = R_link5_x_x * Vv_link5_x_neg;
+    const fancy_real t190 = R_link5_y_x * Vv_link5_y;
+    const fancy_real t191 = R_link5_z_x_neg * Vv_link5_z_neg;
     const fancy_real t192 = t189 - t190 - t191;
-    const fancy_real dfp_link5_t193 = t192 - (t185 + t185 + 0.5 * (t189 + t189));
-    const fancy_real dfp_link5_t194 = t167 + dfp_link5_t142 * dfp_link5_t159
-        + (t166 - dfp_link5_t142 * dfp_link5_t156) - 0.5 * (t172 - t173);
-    const fancy_real dfp_link5_t195 = t165 + dfp_link5_t141 * dfp_link5_t161
-        - (t164 + dfp_link5_t141 * dfp_link5_t156) + 0.5 * (t170 - t171);
-    const fancy_real dfp_link5_t196 = t192 + (t187 + t187 + 0.5 * (t190 + t190));
-    const fancy_real dfp_link5_t197 = t163 - dfp_link5_t140 * dfp_link5_t161
-        + (t162 + dfp_link5_t140 * dfp_link5_t159) + 0.5 * (t168 + t169);
-    const fancy_real dfp_link5_t198 = t192 + (t188 + t188 + 0.5 * (t191 + t191));
+    const fancy_real B_link5_xx_neg = t192 - (t185 + t185 + 0.5 * (t189 + t189));
+    const fancy_real B_link5_xy = t167 + Vw_link5_z * Ib_link5_yy_neg
+        + (t166 - Vw_link5_z * Ib_link5_xx_neg) - 0.5 * (t172 - t173);
+    const fancy_real B_link5_xz_neg = t165 + Vw_link5_y * Ib_link5_zz_neg
+        - (t164 + Vw_link5_y * Ib_link5_xx_neg) + 0.5 * (t170 - t171);
+    const fancy_real B_link5_yy_neg = t192 + (t187 + t187 + 0.5 * (t190 + t190));
+    const fancy_real B_link5_yz = t163 - Vw_link5_x_neg * Ib_link5_zz_neg
+        + (t162 + Vw_link5_x_neg * Ib_link5_yy_neg) + 0.5 * (t168 + t169);
+    const fancy_real B_link5_zz_neg = t192 + (t188 + t188 + 0.5 * (t191 + t191));
     /* -- derivatives: composites, link link5 */
-    const fancy_real dc_link5_t199 = dfp_link4_t103 + 0.5 * bfp_link5_t13;
-    const fancy_real dc_link5_t200 = dfp_link4_t104 + 0.5 * bfp_link5_t15;
-    const fancy_real dc_link5_t201 = dfp_link4_t105 - 0.5 * bfp_link5_t17;
-    const fancy_real dc_link5_t202 = dfp_link4_t121 + 0.5 * dfp_link5_t177;
-    const fancy_real dc_link5_t203 = dfp_link4_t122 - 0.5 * dfp_link5_t178;
-    const fancy_real dc_link5_t204 = dfp_link4_t123 + 0.5 * dfp_link5_t179;
+    const fancy_real IC_link4_h_x = Ib_link4_h_x + 0.5 * R_link5_x_x;
+    const fancy_real IC_link4_h_y = Ib_link4_h_y + 0.5 * R_link5_y_x;
+    const fancy_real IC_link4_h_z = Ib_link4_h_z - 0.5 * R_link5_z_x_neg;
+    const fancy_real HCf_link4_x_neg = Hf_link4_x_neg + 0.5 * dfp_link5_t177;
+    const fancy_real HCf_link4_y = Hf_link4_y - 0.5 * dfp_link5_t178;
+    const fancy_real HCf_link4_z_neg = Hf_link4_z_neg + 0.5 * dfp_link5_t179;
     /* -- derivatives: composites, link link4 */
-    const fancy_real dc_link4_t205 = 0.5 * bfp_link3_t3 + dc_link5_t199;
-    const fancy_real dc_link4_t206 = 0.5 * bfp_link3_t5 + dc_link5_t200;
-    const fancy_real dc_link4_t207 = 0.5 * s_jC - dc_link5_t201;
-    const fancy_real dc_link4_t208 = dfp_link3_t47 + (dfp_link4_t98 - dfp_link5_t157);
-    const fancy_real dc_link4_t209 = dfp_link3_t48 + (dfp_link4_t99 - dfp_link5_t158);
-    const fancy_real dc_link4_t210 = dfp_link3_t50 - (dfp_link4_t101 + dfp_link5_t160);
-    const fancy_real dc_link4_t211 = dfp_link3_t57 + qd[0] * dfp_link3_t49
-        + (dfp_link3_t56 - qd[0] * dfp_link3_t46) + 0.5 * (dfp_link3_t62 - dfp_link3_t63)
-        - (dfp_link4_t111 + qd[0] * dfp_link4_t100 - (dfp_link4_t110 - qd[0] * dfp_link4_t97)
-            - (dfp_link4_t116 - dfp_link4_t117) + dfp_link5_t194);
-    const fancy_real dc_link4_t212 = dfp_link3_t55 + dfp_link3_t39 * dfp_link3_t51
-        - (dfp_link3_t54 + dfp_link3_t39 * dfp_link3_t46) - 0.5 * (dfp_link3_t60 - dfp_link3_t61)
-        - (dfp_link4_t109 - dfp_link3_t39 * dfp_link4_t102
-            + (dfp_link4_t108 + dfp_link3_t39 * dfp_link4_t97) - (dfp_link4_t114 + dfp_link4_t115)
-            + dfp_link5_t195);
-    const fancy_real dc_link4_t213 = dfp_link3_t53 - dfp_link3_t38 * dfp_link3_t51
-        + (dfp_link3_t52 + dfp_link3_t38 * dfp_link3_t49) - 0.5 * (dfp_link3_t58 + dfp_link3_t59)
-        + (dfp_link4_t107 - dfp_link3_t38 * dfp_link4_t102
-            + (dfp_link4_t106 - dfp_link3_t38 * dfp_link4_t100) - (dfp_link4_t112 - dfp_link4_t113)
-            - dfp_link5_t197);
-    const fancy_real dc_link4_t214 = dfp_link3_t64 + (dfp_link4_t118 - dfp_link5_t174);
-    const fancy_real dc_link4_t215 = dfp_link3_t65 + (dfp_link4_t119 - dfp_link5_t175);
-    const fancy_real dc_link4_t216 = dfp_link3_t66 + (dfp_link4_t120 - dfp_link5_t176);
-    const fancy_real dc_link4_t217 = 0.5 * dfp_link3_t67 + dc_link5_t202;
-    const fancy_real dc_link4_t218 = 0.5 * dfp_link3_t68 - dc_link5_t203;
-    const fancy_real dc_link4_t219 = 0.5 * dfp_link3_t69 + dc_link5_t204;
+    const fancy_real IC_link3_h_x = 0.5 * R_link3_x_x + IC_link4_h_x;
+    const fancy_real IC_link3_h_y = 0.5 * R_link3_y_x + IC_link4_h_y;
+    const fancy_real IC_link3_h_z_neg = 0.5 * s_jC - IC_link4_h_z;
+    const fancy_real IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const fancy_real IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const fancy_real IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const fancy_real BC_link3_xy_neg = dfp_link3_t57 + qd[0] * Ib_link3_yy
+        + (dfp_link3_t56 - qd[0] * Ib_link3_xx) + 0.5 * (dfp_link3_t62 - dfp_link3_t63)
+        - (dfp_link4_t111 + qd[0] * Ib_link4_yy_neg - (dfp_link4_t110 - qd[0] * Ib_link4_xx)
+            - (dfp_link4_t116 - dfp_link4_t117) + B_link5_xy);
+    const fancy_real BC_link3_xz = dfp_link3_t55 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t54 + Vw_link3_y * Ib_link3_xx) - 0.5 * (dfp_link3_t60 - dfp_link3_t61)
+        - (dfp_link4_t109 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t108 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t114 + dfp_link4_t115) + B_link5_xz_neg);
+    const fancy_real BC_link3_yz_neg = dfp_link3_t53 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t52 + Vw_link3_x_neg * Ib_link3_yy) - 0.5 * (dfp_link3_t58 + dfp_link3_t59)
+        + (dfp_link4_t107 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t106 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t112 - dfp_link4_t113) - B_link5_yz);
+    const fancy_real HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const fancy_real HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const fancy_real HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const fancy_real HCf_link3_x_neg = 0.5 * dfp_link3_t67 + HCf_link4_x_neg;
+    const fancy_real HCf_link3_y_neg = 0.5 * dfp_link3_t68 - HCf_link4_y;
+    const fancy_real HCf_link3_z_neg = 0.5 * dfp_link3_t69 + HCf_link4_z_neg;
     /* -- derivatives: composites, link link3 */
-    const fancy_real dc_link3_t220 = dfp_link2_t31 - dc_link4_t205;
-    const fancy_real dc_link3_t221 = dfp_link2_t32 + dc_link4_t206;
-    prod_b[5] = 2.0 * (dfp_link2_t29 * dfp_link2_t31 + dfp_link2_t30 * dfp_link2_t32)
+    const fancy_real IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const fancy_real IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    prod_b[5] = 2.0 * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
         - (dfp_link3_t80 - (dfp_link3_t76 + dfp_link3_t76 - 0.5 * (dfp_link3_t79 + dfp_link3_t79))
             + (dfp_link4_t136
                 - (dfp_link4_t132 + dfp_link4_t132 + (dfp_link4_t135 + dfp_link4_t135))
-                + dfp_link5_t198));
+                + B_link5_zz_neg));
     /* -- derivatives: joint terms, link link1 */
-    prod_b[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - dc_link3_t220)
-        + gravity[1] * (0.5 * (p->m1 * s_jA) + dc_link3_t221);
+    prod_b[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity[1] * (0.5 * (p->m1 * s_jA) + IC_link2_h_y);
     /* -- derivatives: joint terms, link link2 */
-    const fancy_real djt_link2_t222 = c_jA * dc_link4_t207;
-    const fancy_real djt_link2_t223 = s_jA * dc_link4_t207;
+    const fancy_real un_link2_x = c_jA * IC_link3_h_z_neg;
+    const fancy_real un_link2_y = s_jA * IC_link3_h_z_neg;
     prod_b[20] = -(2.0
-        * (c_jA * (dfp_link2_t33 + dc_link4_t217) - s_jA * (dfp_link2_t34 - dc_link4_t218)));
-    prod_b[6] = 2.0 * (dfp_link2_t28 * dc_link3_t220 + dfp_link2_t27 * dc_link3_t221);
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    prod_b[6] = 2.0 * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
     /* -- derivatives: joint terms, link link3 */
-    const fancy_real djt_link3_t224 = s_jA * (dfp_link3_t46 + (dfp_link4_t97 - dfp_link5_t156))
-        - c_jA * dc_link4_t208 + bfp_link3_t9 * dc_link4_t206;
-    const fancy_real djt_link3_t225 = s_jA * dc_link4_t208
-        - c_jA * (dfp_link3_t49 - (dfp_link4_t100 + dfp_link5_t159)) - bfp_link3_t9 * dc_link4_t205;
-    const fancy_real djt_link3_t226 = 2.0 * bfp_link3_t9
-        + (c_jA * dc_link4_t205 + s_jA * dc_link4_t206);
+    const fancy_real un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const fancy_real un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const fancy_real uf_link3_z_neg = 2.0 * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
     const fancy_real t227 = s_jA
             * (dfp_link3_t80
                 + (dfp_link3_t73 + dfp_link3_t73 - 0.5 * (dfp_link3_t77 + dfp_link3_t77))
                 + (dfp_link4_t129 + dfp_link4_t129 - (dfp_link4_t133 + dfp_link4_t133)
-                    + dfp_link4_t136 + dfp_link5_t193))
-        - c_jA * dc_link4_t211;
-    const fancy_real t228 = s_jA * dc_link4_t211
+                    + dfp_link4_t136 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const fancy_real t228 = s_jA * BC_link3_xy_neg
         - c_jA
             * (dfp_link3_t80
                 - (dfp_link3_t75 + dfp_link3_t75 - 0.5 * (dfp_link3_t78 + dfp_link3_t78))
                 + (dfp_link4_t136
                     - (dfp_link4_t131 + dfp_link4_t131 - (dfp_link4_t134 + dfp_link4_t134))
-                    + dfp_link5_t196));
-    const fancy_real t229 = s_jA * dc_link4_t212 + c_jA * dc_link4_t213;
-    const fancy_real t230 = c_jA * dc_link4_t214 + s_jA * dc_link4_t215;
+                    + B_link5_yy_neg));
+    const fancy_real t229 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const fancy_real t230 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
     prod_b[35] = -(t229 + t230);
-    const fancy_real djt_link3_t231 = t227 - c_jA * dc_link4_t216
-        + 2.0 * (bfp_link3_t9 * dc_link4_t218);
-    const fancy_real djt_link3_t232 = t228 - s_jA * dc_link4_t216
-        - 2.0 * (bfp_link3_t9 * dc_link4_t217);
-    prod_b[7] = 2.0 * (dfp_link2_t27 * dc_link4_t209 + dfp_link2_t28 * dc_link4_t210)
+    const fancy_real wS_link3_x = t227 - c_jA * HCn_link3_z
+        + 2.0 * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const fancy_real wS_link3_y = t228 - s_jA * HCn_link3_z
+        - 2.0 * (Sv_link3_z_neg * HCf_link3_x_neg);
+    prod_b[7] = 2.0 * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
         - (t229 - t230);
     /* -- derivatives: joint terms, link link4 */
-    const fancy_real djt_link4_t233 = c_jC * dc_link5_t200 - bfp_link3_t6 * dc_link5_t201;
-    const fancy_real djt_link4_t234 = bfp_link3_t4 * dc_link5_t201 - c_jC * dc_link5_t199;
-    const fancy_real djt_link4_t235 = c_jC * dc_link5_t203 + bfp_link3_t6 * dc_link5_t204;
-    const fancy_real djt_link4_t236 = bfp_link3_t4 * dc_link5_t204 - c_jC * dc_link5_t202;
-    prod_b[50] = -(2.0 * (bfp_link3_t6 * dc_link5_t202 + bfp_link3_t4 * dc_link5_t203));
-    prod_b[8] = 2.0 * (dfp_link4_t82 * dc_link5_t199 - dfp_link4_t81 * dc_link5_t200);
+    const fancy_real un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const fancy_real un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const fancy_real djt_link4_t235 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const fancy_real djt_link4_t236 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    prod_b[50] = -(2.0 * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    prod_b[8] = 2.0 * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
     /* -- derivatives: joint terms, link link5 */
-    const fancy_real djt_link5_t237 = bfp_link3_t4 * dfp_link5_t156 + bfp_link3_t6 * dfp_link5_t157
-        - c_jC * dfp_link5_t158
-        - 0.5 * (bfp_link5_t15 * bfp_link5_t24 + bfp_link5_t17 * bfp_link5_t23);
-    const fancy_real djt_link5_t238 = bfp_link3_t4 * dfp_link5_t157 + bfp_link3_t6 * dfp_link5_t159
-        - c_jC * dfp_link5_t160
-        + 0.5 * (bfp_link5_t17 * bfp_link5_t22 + bfp_link5_t13 * bfp_link5_t24);
-    const fancy_real djt_link5_t239 = bfp_link3_t4 * dfp_link5_t158 + bfp_link3_t6 * dfp_link5_t160
-        - c_jC * dfp_link5_t161
-        + 0.5 * (bfp_link5_t13 * bfp_link5_t23 - bfp_link5_t15 * bfp_link5_t22);
-    const fancy_real djt_link5_t240 = c_jC * bfp_link5_t15 + bfp_link3_t6 * bfp_link5_t17;
-    const fancy_real djt_link5_t241 = bfp_link3_t4 * bfp_link5_t17 + c_jC * bfp_link5_t13;
-    const fancy_real djt_link5_t242 = bfp_link3_t6 * bfp_link5_t13 - bfp_link3_t4 * bfp_link5_t15;
-    const fancy_real djt_link5_t243 = bfp_link3_t4 * dfp_link5_t193 - bfp_link3_t6 * dfp_link5_t194
-        + c_jC * dfp_link5_t195;
-    const fancy_real djt_link5_t244 = bfp_link3_t4 * dfp_link5_t194 - bfp_link3_t6 * dfp_link5_t196
-        + c_jC * dfp_link5_t197;
-    const fancy_real t245 = bfp_link3_t4 * dfp_link5_t195 - bfp_link3_t6 * dfp_link5_t197
-        + c_jC * dfp_link5_t198;
-    const fancy_real djt_link5_t246 = c_jC * dfp_link5_t175 + bfp_link3_t6 * dfp_link5_t176;
-    const fancy_real djt_link5_t247 = bfp_link3_t4 * dfp_link5_t176 + c_jC * dfp_link5_t174;
-    const fancy_real t248 = bfp_link3_t6 * dfp_link5_t174 - bfp_link3_t4 * dfp_link5_t175;
-    const fancy_real djt_link5_t249 = djt_link5_t243 - djt_link5_t246
-        + (bfp_link5_t24 * dfp_link5_t178 - bfp_link5_t23 * dfp_link5_t179);
-    const fancy_real djt_link5_t250 = djt_link5_t244 - djt_link5_t247
-        - (bfp_link5_t22 * dfp_link5_t179 - bfp_link5_t24 * dfp_link5_t177);
-    const fancy_real djt_link5_t251 = t245 - t248
-        + (bfp_link5_t23 * dfp_link5_t177 - bfp_link5_t22 * dfp_link5_t178);
-    prod_b[65] = -djt_link5_t251;
+    const fancy_real un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - 0.5 * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const fancy_real un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + 0.5 * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const fancy_real un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    const fancy_real djt_link5_t240 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const fancy_real djt_link5_t241 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const fancy_real djt_link5_t242 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const fancy_real djt_link5_t243 = R_link3_x_y_neg * B_link5_xx_neg
+        - R_link3_y_y_neg * B_link5_xy + c_jC * B_link5_xz_neg;
+    const fancy_real djt_link5_t244 = R_link3_x_y_neg * B_link5_xy
+        - R_link3_y_y_neg * B_link5_yy_neg + c_jC * B_link5_yz;
+    const fancy_real t245 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const fancy_real djt_link5_t246 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const fancy_real djt_link5_t247 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const fancy_real t248 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const fancy_real wS_link5_x_neg = djt_link5_t243 - djt_link5_t246
+        + (Sv_link5_z * dfp_link5_t178 - Sv_link5_y * dfp_link5_t179);
+    const fancy_real wS_link5_y = djt_link5_t244 - djt_link5_t247
+        - (Sv_link5_x * dfp_link5_t179 - Sv_link5_z * dfp_link5_t177);
+    const fancy_real wS_link5_z_neg = t245 - t248
+        + (Sv_link5_y * dfp_link5_t177 - Sv_link5_x * dfp_link5_t178);
+    prod_b[65] = -wS_link5_z_neg;
     prod_b[9] = 2.0
-            * (dfp_link4_t81 * dfp_link5_t158 + dfp_link4_t82 * dfp_link5_t160
-                + dfp_link4_t83 * dfp_link5_t161)
-        + (bfp_link5_t13 * dfp_link5_t138 - bfp_link5_t15 * dfp_link5_t137) - (t245 + t248);
-    const fancy_real djt_link5_t252 = bfp_link5_t15 * dfp_link4_t83 - bfp_link5_t17 * dfp_link4_t82
-        + (c_jC * dfp_link5_t178 - bfp_link3_t6 * dfp_link5_t179);
-    const fancy_real djt_link5_t253 = bfp_link5_t17 * dfp_link4_t81 - bfp_link5_t13 * dfp_link4_t83
-        + (bfp_link3_t4 * dfp_link5_t179 - c_jC * dfp_link5_t177);
-    const fancy_real djt_link5_t254 = bfp_link5_t13 * dfp_link4_t82 - bfp_link5_t15 * dfp_link4_t81
-        - (bfp_link3_t6 * dfp_link5_t177 - bfp_link3_t4 * dfp_link5_t178);
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t245 + t248);
+    const fancy_real Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t179 - c_jC * dfp_link5_t178);
+    const fancy_real Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t177 - R_link3_x_y_neg * dfp_link5_t179);
+    const fancy_real Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t178 - R_link3_y_y_neg * dfp_link5_t177);
     /* -- derivatives: pair terms, link link2 */
-    prod_b[21] = 8.0 * (s_jA * dfp_link2_t27 - c_jA * dfp_link2_t28);
+    prod_b[21] = 8.0 * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
     const fancy_real a_link1_x_neg = gravity[1] * s_jA + gravity[0] * c_jA;
     prod_b[15] = 4.0 * a_link1_x_neg;
     /* -- derivatives: pair terms, link link3 */
     prod_b[37] = 2.0
-            * (dfp_link2_t27 * djt_link3_t224 + dfp_link2_t28 * djt_link3_t225
-                + dfp_link3_t35 * djt_link3_t226)
-        - (s_jA * djt_link3_t231 - c_jA * djt_link3_t232);
-    prod_b[36] = 2.0 * (dfp_link2_t27 * djt_link2_t222 + dfp_link2_t28 * djt_link2_t223);
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    prod_b[36] = 2.0 * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
     prod_b[22] = 2.0
-        * (s_jA * (c_jA * dc_link4_t219 - dfp_link2_t28 * dc_link4_t207)
-            - c_jA * (s_jA * dc_link4_t219 + dfp_link2_t27 * dc_link4_t207));
-    prod_b[30] = gravity[1] * djt_link2_t222 - gravity[0] * djt_link2_t223;
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    prod_b[30] = gravity[1] * un_link2_x - gravity[0] * un_link2_y;
     /* -- derivatives: pair terms, link link4 */
     prod_b[53] = 4.0
-        * (bfp_link3_t4 * dfp_link4_t81 + bfp_link3_t6 * dfp_link4_t82 - c_jC * dfp_link4_t83);
-    prod_b[52] = -(2.0 * (dfp_link2_t27 * djt_link4_t233 + dfp_link2_t28 * djt_link4_t234)
-        + 4.0 * (c_jC * dfp_link3_t35) + 2.0 * (s_jA * djt_link4_t235 + c_jA * djt_link4_t236));
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
+    prod_b[52] = -(2.0 * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + 4.0 * (c_jC * Psidv_link3_z_neg) + 2.0 * (s_jA * djt_link4_t235 + c_jA * djt_link4_t236));
     prod_b[38] = 2.0
-            * (s_jA * (dfp_link4_t83 * dc_link5_t200 + dfp_link4_t82 * dc_link5_t201)
-                + c_jA * (dfp_link4_t81 * dc_link5_t201 + dfp_link4_t83 * dc_link5_t199))
-        + 4.0 * (bfp_link3_t9 * dfp_link4_t83);
-    prod_b[51] = -(4.0 * (bfp_link3_t4 * dfp_link2_t27 + bfp_link3_t6 * dfp_link2_t28));
-    prod_b[23] = -(4.0 * (s_jA * dfp_link4_t81 - c_jA * dfp_link4_t82));
-    prod_b[45] = -(2.0 * (gravity[1] * bfp_link3_t4 - gravity[0] * bfp_link3_t6));
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + 4.0 * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    prod_b[51] = -(4.0
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    prod_b[23] = -(4.0 * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    prod_b[45] = -(2.0 * (gravity[1] * R_link3_x_y_neg - gravity[0] * R_link3_y_y_neg));
     /* -- derivatives: pair terms, link link5 */
     prod_b[69] = -(2.0
-            * (dfp_link4_t81 * djt_link5_t237 + dfp_link4_t82 * djt_link5_t238
-                + dfp_link4_t83 * djt_link5_t239)
-        + (dfp_link5_t137 * djt_link5_t240 - dfp_link5_t138 * djt_link5_t241
-            - dfp_link5_t139 * djt_link5_t242)
-        + (bfp_link3_t4 * djt_link5_t249 - bfp_link3_t6 * djt_link5_t250 + c_jC * djt_link5_t251));
-    const fancy_real dpt_link5_t256 = -(bfp_link3_t4 * djt_link5_t237
-        + bfp_link3_t6 * djt_link5_t238 - c_jC * djt_link5_t239
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t240 - Psidv_link5_y * djt_link5_t241
+            - Psidv_link5_z_neg * djt_link5_t242)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    const fancy_real dpt_link5_t256 = -(R_link3_x_y_neg * un_link5_x_neg
+        + R_link3_y_y_neg * un_link5_y_neg - c_jC * un_link5_z
         + 0.5
-            * (bfp_link5_t22 * djt_link5_t240 - bfp_link5_t23 * djt_link5_t241
-                + bfp_link5_t24 * djt_link5_t242));
+            * (Sv_link5_x * djt_link5_t240 - Sv_link5_y * djt_link5_t241
+                + Sv_link5_z * djt_link5_t242));
     pivot[0] = dpt_link5_t256;
-    prod_b[68] = -(dfp_link4_t81 * djt_link5_t240 - dfp_link4_t82 * djt_link5_t241
-        - dfp_link4_t83 * djt_link5_t242);
-    prod_b[54] = bfp_link3_t4 * djt_link5_t252 + bfp_link3_t6 * djt_link5_t253
-        - c_jC * djt_link5_t254;
-    prod_b[67] = 2.0 * (dfp_link2_t27 * djt_link5_t237 + dfp_link2_t28 * djt_link5_t238)
-        + dfp_link3_t35 * djt_link5_t242 + (s_jA * djt_link5_t249 + c_jA * djt_link5_t250);
+    prod_b[68] = -(Psidv_link4_x * djt_link5_t240 - Psidv_link4_y * djt_link5_t241
+        - Psidv_link4_z_neg * djt_link5_t242);
+    prod_b[54] = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    prod_b[67] = 2.0 * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t242 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
     const fancy_real t257 = s_jA
         * (2.0
-                * (dfp_link4_t81 * dfp_link5_t156 + dfp_link4_t82 * dfp_link5_t157
-                    + dfp_link4_t83 * dfp_link5_t158)
-            + (bfp_link5_t15 * dfp_link5_t139 - bfp_link5_t17 * dfp_link5_t138)
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
             + (djt_link5_t243 + djt_link5_t246));
     const fancy_real t258 = c_jA
         * (2.0
-                * (dfp_link4_t81 * dfp_link5_t157 + dfp_link4_t82 * dfp_link5_t159
-                    + dfp_link4_t83 * dfp_link5_t160)
-            + (bfp_link5_t17 * dfp_link5_t137 - bfp_link5_t13 * dfp_link5_t139)
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
             - (djt_link5_t244 + djt_link5_t247));
-    prod_b[39] = t257 - t258 + bfp_link3_t9 * djt_link5_t254;
-    prod_b[66] = dfp_link2_t27 * djt_link5_t240 - dfp_link2_t28 * djt_link5_t241;
-    prod_b[24] = -(s_jA * djt_link5_t252 - c_jA * djt_link5_t253);
+    prod_b[39] = t257 - t258 + Sv_link3_z_neg * Yf_link5_z_neg;
+    prod_b[66] = Psidv_link2_x_neg * djt_link5_t240 - Psidv_link2_y_neg * djt_link5_t241;
+    prod_b[24] = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
     prod_b[60] = 0.5 * (gravity[1] * djt_link5_t240 + gravity[0] * djt_link5_t241);
     /* -- L^T L factorisation */
     const fancy_real t259 = sqrt(dpt_link5_t256);
     const fancy_real Linv_5 = 1.0 / t259;
     prod_linv[4] = Linv_5;
-    const fancy_real L_5_1 = djt_link5_t239 * Linv_5;
+    const fancy_real L_5_1 = un_link5_z * Linv_5;
     prod_l[6] = L_5_1;
     const fancy_real LTLf_t262 = (s_jA * djt_link5_t240 + c_jA * djt_link5_t241) * Linv_5;
     prod_l[7] = 0.5 * LTLf_t262;
-    const fancy_real L_5_3 = (s_jA * djt_link5_t237 - c_jA * djt_link5_t238
-                                 + 0.5 * (bfp_link3_t9 * djt_link5_t242))
+    const fancy_real L_5_3 = (s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+                                 + 0.5 * (Sv_link3_z_neg * djt_link5_t242))
         * Linv_5;
     prod_l[8] = L_5_3;
-    const fancy_real LTLf_t264 = (bfp_link3_t4 * djt_link5_t240 - bfp_link3_t6 * djt_link5_t241
-                                     + c_jC * djt_link5_t242)
+    const fancy_real LTLf_t264 = (R_link3_x_y_neg * djt_link5_t240
+                                     - R_link3_y_y_neg * djt_link5_t241 + c_jC * djt_link5_t242)
         * Linv_5;
     prod_l[9] = -(0.5 * LTLf_t264);
-    const fancy_real t265 = 2.0 * (bfp_link2_t1 * bfp_link2_t1 + bfp_link2_t2 * bfp_link2_t2)
-        - 3.0 * (s_jA * bfp_link2_t1 - c_jA * bfp_link2_t2)
-        + (dfp_link3_t51 + (dfp_link4_t102 - dfp_link5_t161)) + k_I_link1_zz_etc - L_5_1 * L_5_1;
+    const fancy_real t265 = 2.0 * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - 3.0 * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + k_I_link1_zz_etc - L_5_1 * L_5_1;
     const fancy_real t266 = 2.0 * (dfp_link5_t148 + (dfp_link5_t146 + dfp_link5_t147))
         - 0.25 * (LTLf_t264 * LTLf_t264);
     pivot[1] = t266;
     const fancy_real t267 = sqrt(t266);
     const fancy_real Linv_4 = 1.0 / t267;
     prod_linv[3] = Linv_4;
-    const fancy_real L_4_1 = (bfp_link3_t6 * dc_link5_t199 - bfp_link3_t4 * dc_link5_t200
+    const fancy_real L_4_1 = (R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y
                                  + 0.5 * (L_5_1 * LTLf_t264))
         * Linv_4;
     prod_l[3] = L_4_1;
-    const fancy_real L_4_2_neg = (2.0 * (s_jA * bfp_link3_t4 - c_jA * bfp_link3_t6)
+    const fancy_real L_4_2_neg = (2.0 * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg)
                                      - 0.25 * (LTLf_t262 * LTLf_t264))
         * Linv_4;
     prod_l[4] = -L_4_2_neg;
-    const fancy_real L_4_3_neg = (s_jA * djt_link4_t233 - c_jA * djt_link4_t234
-                                     + 2.0 * (c_jC * bfp_link3_t9) - 0.5 * (L_5_3 * LTLf_t264))
+    const fancy_real L_4_3_neg = (s_jA * un_link4_x - c_jA * un_link4_y
+                                     + 2.0 * (c_jC * Sv_link3_z_neg) - 0.5 * (L_5_3 * LTLf_t264))
         * Linv_4;
     prod_l[5] = -L_4_3_neg;
-    const fancy_real t272 = s_jA * djt_link3_t224 - c_jA * djt_link3_t225
-        + bfp_link3_t9 * djt_link3_t226 - L_5_3 * L_5_3 - L_4_3_neg * L_4_3_neg;
+    const fancy_real t272 = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg
+        + Sv_link3_z_neg * uf_link3_z_neg - L_5_3 * L_5_3 - L_4_3_neg * L_4_3_neg;
     pivot[2] = t272;
     const fancy_real t273 = sqrt(t272);
     const fancy_real Linv_3 = 1.0 / t273;
     prod_linv[2] = Linv_3;
-    const fancy_real L_3_1 = (s_jA * dc_link4_t209 - c_jA * dc_link4_t210 - L_5_1 * L_5_3
+    const fancy_real L_3_1 = (s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg - L_5_1 * L_5_3
                                  + L_4_1 * L_4_3_neg)
         * Linv_3;
     prod_l[1] = L_3_1;
-    const fancy_real L_3_2 = (s_jA * djt_link2_t222 - c_jA * djt_link2_t223
-                                 - 0.5 * (LTLf_t262 * L_5_3) - L_4_2_neg * L_4_3_neg)
+    const fancy_real L_3_2 = (s_jA * un_link2_x - c_jA * un_link2_y - 0.5 * (LTLf_t262 * L_5_3)
+                                 - L_4_2_neg * L_4_3_neg)
         * Linv_3;
     prod_l[2] = L_3_2;
     const fancy_real t277 = 4.0 * (dfp_link1_t25 + dfp_link1_t26) - 0.25 * (LTLf_t262 * LTLf_t262)
@@ -4515,7 +4543,7 @@ int fancy_forward_dynamics_derivatives_fext(
     const fancy_real t278 = sqrt(t277);
     const fancy_real Linv_2 = 1.0 / t278;
     prod_linv[1] = Linv_2;
-    const fancy_real L_2_1_neg = (c_jA * dc_link3_t220 - s_jA * dc_link3_t221
+    const fancy_real L_2_1_neg = (c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y
                                      + 0.5 * (L_5_1 * LTLf_t262) - L_4_1 * L_4_2_neg
                                      + L_3_1 * L_3_2)
         * Linv_2;
@@ -4613,271 +4641,273 @@ int fancy_forward_dynamics_derivatives_fext(
     const fancy_real t321 = Linv_3 * (t318_2 - L_5_3 * t319 + L_4_3_neg * t320);
     const fancy_real t322 = Linv_2
         * (tau[1] + f_link2_z_neg - 0.5 * (LTLf_t262 * t319) + L_4_2_neg * t320 - L_3_2 * t321);
-    const fancy_real LTLs_t323 = Linv_1
+    const fancy_real Aw_link1_z = Linv_1
         * (Linv_1
             * (tau[0] + n_link1_z_neg - L_5_1 * t319 - L_4_1 * t320 - L_3_1 * t321
                 + L_2_1_neg * t322));
-    qdd[0] = LTLs_t323;
-    const fancy_real LTLs_t324 = Linv_2 * (t322 + L_2_1_neg * LTLs_t323);
+    qdd[0] = Aw_link1_z;
+    const fancy_real LTLs_t324 = Linv_2 * (t322 + L_2_1_neg * Aw_link1_z);
     qdd[1] = LTLs_t324;
-    const fancy_real LTLs_t325 = Linv_3 * (t321 - L_3_1 * LTLs_t323 - L_3_2 * LTLs_t324);
+    const fancy_real LTLs_t325 = Linv_3 * (t321 - L_3_1 * Aw_link1_z - L_3_2 * LTLs_t324);
     qdd[2] = LTLs_t325;
     const fancy_real LTLs_t326 = Linv_4
-        * (t320 - L_4_1 * LTLs_t323 + L_4_2_neg * LTLs_t324 + L_4_3_neg * LTLs_t325);
+        * (t320 - L_4_1 * Aw_link1_z + L_4_2_neg * LTLs_t324 + L_4_3_neg * LTLs_t325);
     qdd[3] = LTLs_t326;
     const fancy_real LTLs_t327 = Linv_5
-        * (t319 - L_5_1 * LTLs_t323 - 0.5 * (LTLf_t262 * LTLs_t324) - L_5_3 * LTLs_t325
+        * (t319 - L_5_1 * Aw_link1_z - 0.5 * (LTLf_t262 * LTLs_t324) - L_5_3 * LTLs_t325
             + 0.5 * (LTLf_t264 * LTLs_t326));
     qdd[4] = LTLs_t327;
     /* -- derivatives: forward pass, link link2 */
-    const fancy_real dfp_link2_t328 = qd[0] * dfp_link2_t28 - c_jA * LTLs_t323;
-    const fancy_real dfp_link2_t329 = qd[0] * dfp_link2_t27 + s_jA * LTLs_t323;
-    const fancy_real dfp_link2_t330 = qd[1] * dfp_link2_t27 + (gravity[0] + s_jA * LTLs_t324);
-    const fancy_real dfp_link2_t331 = qd[1] * dfp_link2_t28 + (gravity[1] - c_jA * LTLs_t324);
+    const fancy_real Psiddv_link2_x = qd[0] * Psidv_link2_y_neg - c_jA * Aw_link1_z;
+    const fancy_real Psiddv_link2_y_neg = qd[0] * Psidv_link2_x_neg + s_jA * Aw_link1_z;
+    const fancy_real Av_link2_x_neg = qd[1] * Psidv_link2_x_neg + (gravity[0] + s_jA * LTLs_t324);
+    const fancy_real Av_link2_y_neg = qd[1] * Psidv_link2_y_neg + (gravity[1] - c_jA * LTLs_t324);
     /* -- derivatives: forward pass, link link3 */
-    const fancy_real dfp_link3_t332 = dfp_link2_t28 * dfp_link2_t29 + dfp_link2_t27 * dfp_link2_t30
-        - (c_jA * dfp_link2_t330 + s_jA * dfp_link2_t331);
-    const fancy_real dfp_link3_t333 = qd[2] * dfp_link2_t27 + s_jA * LTLs_t325;
-    const fancy_real dfp_link3_t334 = qd[2] * dfp_link2_t28 - c_jA * LTLs_t325;
-    const fancy_real dfp_link3_t335 = qd[2] * dfp_link3_t35
-        + (gravity[2] + bfp_link3_t9 * LTLs_t325);
+    const fancy_real Psiddv_link3_z = Psidv_link2_y_neg * Vv_link2_x_neg
+        + Psidv_link2_x_neg * Vv_link2_y - (c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg);
+    const fancy_real Aw_link3_x_neg = qd[2] * Psidv_link2_x_neg + s_jA * LTLs_t325;
+    const fancy_real Aw_link3_y_neg = qd[2] * Psidv_link2_y_neg - c_jA * LTLs_t325;
+    const fancy_real Av_link3_z_neg = qd[2] * Psidv_link3_z_neg
+        + (gravity[2] + Sv_link3_z_neg * LTLs_t325);
     /* -- derivatives: forward pass, link link4 */
-    const fancy_real dfp_link4_t336 = dfp_link3_t39 * dfp_link4_t83 + qd[0] * dfp_link4_t82
-        + (c_jC * dfp_link3_t334 + bfp_link3_t6 * LTLs_t323);
-    const fancy_real dfp_link4_t337 = qd[0] * dfp_link4_t81 - dfp_link3_t38 * dfp_link4_t83
-        + (bfp_link3_t4 * LTLs_t323 + c_jC * dfp_link3_t333);
-    const fancy_real dfp_link4_t338 = dfp_link3_t38 * dfp_link4_t82 + dfp_link3_t39 * dfp_link4_t81
-        + (bfp_link3_t6 * dfp_link3_t333 - bfp_link3_t4 * dfp_link3_t334);
-    const fancy_real dfp_link4_t339 = qd[3] * dfp_link4_t81
-        - (dfp_link2_t330 - bfp_link3_t4 * LTLs_t326);
-    const fancy_real dfp_link4_t340 = qd[3] * dfp_link4_t82
-        - (dfp_link2_t331 - bfp_link3_t6 * LTLs_t326);
-    const fancy_real dfp_link4_t341 = qd[3] * dfp_link4_t83 + (dfp_link3_t335 - c_jC * LTLs_t326);
+    const fancy_real Psiddv_link4_x_neg = Vw_link3_y * Psidv_link4_z_neg + qd[0] * Psidv_link4_y
+        + (c_jC * Aw_link3_y_neg + R_link3_y_y_neg * Aw_link1_z);
+    const fancy_real Psiddv_link4_y = qd[0] * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg
+        + (R_link3_x_y_neg * Aw_link1_z + c_jC * Aw_link3_x_neg);
+    const fancy_real Psiddv_link4_z_neg = Vw_link3_x_neg * Psidv_link4_y
+        + Vw_link3_y * Psidv_link4_x
+        + (R_link3_y_y_neg * Aw_link3_x_neg - R_link3_x_y_neg * Aw_link3_y_neg);
+    const fancy_real Av_link4_x = qd[3] * Psidv_link4_x
+        - (Av_link2_x_neg - R_link3_x_y_neg * LTLs_t326);
+    const fancy_real Av_link4_y = qd[3] * Psidv_link4_y
+        - (Av_link2_y_neg - R_link3_y_y_neg * LTLs_t326);
+    const fancy_real Av_link4_z_neg = qd[3] * Psidv_link4_z_neg
+        + (Av_link3_z_neg - c_jC * LTLs_t326);
     /* -- derivatives: forward pass, link link5 */
-    const fancy_real dfp_link5_t342 = dfp_link3_t39 * dfp_link5_t139 + qd[0] * dfp_link5_t138
-        + (dfp_link4_t83 * dfp_link4_t85 - dfp_link4_t82 * dfp_link4_t86)
-        + (bfp_link5_t24 * dfp_link3_t334 + bfp_link5_t23 * LTLs_t323
-            - (c_jC * dfp_link4_t340 + bfp_link3_t6 * dfp_link4_t341));
-    const fancy_real dfp_link5_t343 = qd[0] * dfp_link5_t137 - dfp_link3_t38 * dfp_link5_t139
-        - (dfp_link4_t81 * dfp_link4_t86 + dfp_link4_t83 * dfp_link4_t84)
-        + (bfp_link5_t22 * LTLs_t323 + bfp_link5_t24 * dfp_link3_t333
-            - (bfp_link3_t4 * dfp_link4_t341 + c_jC * dfp_link4_t339));
-    const fancy_real dfp_link5_t344 = dfp_link3_t38 * dfp_link5_t138
-        + dfp_link3_t39 * dfp_link5_t137
-        + (dfp_link4_t82 * dfp_link4_t84 + dfp_link4_t81 * dfp_link4_t85)
-        + (bfp_link5_t23 * dfp_link3_t333 - bfp_link5_t22 * dfp_link3_t334
-            - (bfp_link3_t6 * dfp_link4_t339 - bfp_link3_t4 * dfp_link4_t340));
-    const fancy_real t345 = qd[4] * dfp_link4_t81 - (dfp_link3_t333 - bfp_link3_t4 * LTLs_t327);
-    const fancy_real t346 = qd[4] * dfp_link4_t82 - (dfp_link3_t334 - bfp_link3_t6 * LTLs_t327);
-    const fancy_real t347 = qd[4] * dfp_link4_t83 - (LTLs_t323 + c_jC * LTLs_t327);
-    const fancy_real t348 = qd[4] * dfp_link5_t137 + (dfp_link4_t339 + bfp_link5_t22 * LTLs_t327);
-    const fancy_real t349 = qd[4] * dfp_link5_t138 + (dfp_link4_t340 + bfp_link5_t23 * LTLs_t327);
-    const fancy_real t350 = qd[4] * dfp_link5_t139 + (dfp_link4_t341 - bfp_link5_t24 * LTLs_t327);
-    const fancy_real dfp_link5_t351 = f_ext[30] * bfp_link5_t13 - f_ext[31] * bfp_link5_t14
-        + f_ext[32] * bfp_link3_t4
-        - (bfp_link5_t20 * dfp_link5_t182 + bfp_link5_t21 * dfp_link5_t181)
-        + (dfp_link5_t141 * dfp_link5_t176 + dfp_link5_t142 * dfp_link5_t175
-            + 0.5 * (dfp_link5_t144 * dfp_link5_t179 + dfp_link5_t145 * dfp_link5_t178)
-            + (dfp_link5_t156 * t345 + dfp_link5_t157 * t346 + dfp_link5_t158 * t347
-                + 0.5 * (bfp_link5_t15 * t350 - bfp_link5_t17 * t349)));
-    const fancy_real dfp_link5_t352 = f_ext[30] * bfp_link5_t15 - f_ext[31] * bfp_link5_t16
-        + f_ext[32] * bfp_link3_t6
-        + (bfp_link5_t21 * dfp_link5_t180 + bfp_link5_t19 * dfp_link5_t182)
-        - (dfp_link5_t142 * dfp_link5_t174 - dfp_link5_t140 * dfp_link5_t176
-            + 0.5 * (dfp_link5_t145 * dfp_link5_t177 - dfp_link5_t143 * dfp_link5_t179)
-            - (dfp_link5_t157 * t345 + dfp_link5_t159 * t346 + dfp_link5_t160 * t347
-                + 0.5 * (bfp_link5_t17 * t348 - bfp_link5_t13 * t350)));
-    const fancy_real dfp_link5_t353 = f_ext[30] * bfp_link5_t17 - f_ext[31] * bfp_link5_t18
-        - f_ext[32] * c_jC - (bfp_link5_t19 * dfp_link5_t181 - bfp_link5_t20 * dfp_link5_t180)
-        - (dfp_link5_t140 * dfp_link5_t175 + dfp_link5_t141 * dfp_link5_t174
-            - 0.5 * (dfp_link5_t143 * dfp_link5_t178 + dfp_link5_t144 * dfp_link5_t177)
-            - (dfp_link5_t158 * t345 + dfp_link5_t160 * t346 + dfp_link5_t161 * t347
-                + 0.5 * (bfp_link5_t13 * t349 - bfp_link5_t15 * t348)));
-    const fancy_real dfp_link5_t354 = dfp_link5_t180
+    const fancy_real Psiddv_link5_x_neg = Vw_link3_y * Psidv_link5_z_neg + qd[0] * Psidv_link5_y
+        + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg)
+        + (Sv_link5_z * Aw_link3_y_neg + Sv_link5_y * Aw_link1_z
+            - (c_jC * Av_link4_y + R_link3_y_y_neg * Av_link4_z_neg));
+    const fancy_real Psiddv_link5_y = qd[0] * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+        - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg)
+        + (Sv_link5_x * Aw_link1_z + Sv_link5_z * Aw_link3_x_neg
+            - (R_link3_x_y_neg * Av_link4_z_neg + c_jC * Av_link4_x));
+    const fancy_real Psiddv_link5_z_neg = Vw_link3_x_neg * Psidv_link5_y
+        + Vw_link3_y * Psidv_link5_x + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y)
+        + (Sv_link5_y * Aw_link3_x_neg - Sv_link5_x * Aw_link3_y_neg
+            - (R_link3_y_y_neg * Av_link4_x - R_link3_x_y_neg * Av_link4_y));
+    const fancy_real t345 = qd[4] * Psidv_link4_x - (Aw_link3_x_neg - R_link3_x_y_neg * LTLs_t327);
+    const fancy_real t346 = qd[4] * Psidv_link4_y - (Aw_link3_y_neg - R_link3_y_y_neg * LTLs_t327);
+    const fancy_real t347 = qd[4] * Psidv_link4_z_neg - (Aw_link1_z + c_jC * LTLs_t327);
+    const fancy_real t348 = qd[4] * Psidv_link5_x + (Av_link4_x + Sv_link5_x * LTLs_t327);
+    const fancy_real t349 = qd[4] * Psidv_link5_y + (Av_link4_y + Sv_link5_y * LTLs_t327);
+    const fancy_real t350 = qd[4] * Psidv_link5_z_neg + (Av_link4_z_neg - Sv_link5_z * LTLs_t327);
+    const fancy_real Fn_link5_x_neg = f_ext[30] * R_link5_x_x - f_ext[31] * R_link5_x_y_neg
+        + f_ext[32] * R_link3_x_y_neg - (r_link5_y * dfp_link5_t182 + r_link5_z * dfp_link5_t181)
+        + (Vw_link5_y * Hn_link5_z_neg + Vw_link5_z * Hn_link5_y
+            + 0.5 * (Vv_link5_y * dfp_link5_t179 + Vv_link5_z_neg * dfp_link5_t178)
+            + (Ib_link5_xx_neg * t345 + Ib_link5_xy_neg * t346 + Ib_link5_xz * t347
+                + 0.5 * (R_link5_y_x * t350 - R_link5_z_x_neg * t349)));
+    const fancy_real Fn_link5_y_neg = f_ext[30] * R_link5_y_x - f_ext[31] * R_link5_y_y_neg
+        + f_ext[32] * R_link3_y_y_neg + (r_link5_z * dfp_link5_t180 + r_link5_x * dfp_link5_t182)
+        - (Vw_link5_z * Hn_link5_x - Vw_link5_x_neg * Hn_link5_z_neg
+            + 0.5 * (Vv_link5_z_neg * dfp_link5_t177 - Vv_link5_x_neg * dfp_link5_t179)
+            - (Ib_link5_xy_neg * t345 + Ib_link5_yy_neg * t346 + Ib_link5_yz * t347
+                + 0.5 * (R_link5_z_x_neg * t348 - R_link5_x_x * t350)));
+    const fancy_real Fn_link5_z = f_ext[30] * R_link5_z_x_neg - f_ext[31] * R_link5_z_y
+        - f_ext[32] * c_jC - (r_link5_x * dfp_link5_t181 - r_link5_y * dfp_link5_t180)
+        - (Vw_link5_x_neg * Hn_link5_y + Vw_link5_y * Hn_link5_x
+            - 0.5 * (Vv_link5_x_neg * dfp_link5_t178 + Vv_link5_y * dfp_link5_t177)
+            - (Ib_link5_xz * t345 + Ib_link5_yz * t346 + Ib_link5_zz_neg * t347
+                + 0.5 * (R_link5_x_x * t349 - R_link5_y_x * t348)));
+    const fancy_real Ff_link5_x_neg = dfp_link5_t180
         + 0.5
-            * (dfp_link5_t141 * dfp_link5_t179 - dfp_link5_t142 * dfp_link5_t178
-                - (bfp_link5_t15 * t347 - bfp_link5_t17 * t346));
-    const fancy_real dfp_link5_t355 = dfp_link5_t181
+            * (Vw_link5_y * dfp_link5_t179 - Vw_link5_z * dfp_link5_t178
+                - (R_link5_y_x * t347 - R_link5_z_x_neg * t346));
+    const fancy_real Ff_link5_y_neg = dfp_link5_t181
         + 0.5
-            * (dfp_link5_t142 * dfp_link5_t177 + dfp_link5_t140 * dfp_link5_t179
-                - (bfp_link5_t17 * t345 - bfp_link5_t13 * t347));
-    const fancy_real dfp_link5_t356 = dfp_link5_t182
+            * (Vw_link5_z * dfp_link5_t177 + Vw_link5_x_neg * dfp_link5_t179
+                - (R_link5_z_x_neg * t345 - R_link5_x_x * t347));
+    const fancy_real Ff_link5_z = dfp_link5_t182
         + 0.5
-            * (dfp_link5_t140 * dfp_link5_t178 + dfp_link5_t141 * dfp_link5_t177
-                - (bfp_link5_t13 * t346 - bfp_link5_t15 * t345));
+            * (Vw_link5_x_neg * dfp_link5_t178 + Vw_link5_y * dfp_link5_t177
+                - (R_link5_x_x * t346 - R_link5_y_x * t345));
     /* -- derivatives: composites, link link5 */
-    const fancy_real dc_link5_t357 = f_ext[24] * bfp_link3_t3 - f_ext[25] * s_jA
-        + f_ext[26] * bfp_link3_t4
-        - (bfp_link4_t12 * dfp_link4_t126 - bfp_link4_t10 * dfp_link4_t125)
-        - (dfp_link3_t39 * dfp_link4_t120 + qd[0] * dfp_link4_t119
-            - (dfp_link4_t85 * dfp_link4_t123 - dfp_link4_t86 * dfp_link4_t122)
-            - (dfp_link4_t97 * dfp_link3_t333 + dfp_link4_t98 * dfp_link3_t334
-                + dfp_link4_t99 * LTLs_t323
-                + (dfp_link4_t104 * dfp_link4_t341 + dfp_link4_t105 * dfp_link4_t340)))
-        + dfp_link5_t351;
-    const fancy_real dc_link5_t358 = f_ext[24] * bfp_link3_t5 + f_ext[25] * c_jA
-        + f_ext[26] * bfp_link3_t6
-        - (bfp_link4_t10 * dfp_link4_t124 + bfp_link4_t11 * dfp_link4_t126)
-        + (qd[0] * dfp_link4_t118 - dfp_link3_t38 * dfp_link4_t120
-            - (dfp_link4_t86 * dfp_link4_t121 - dfp_link4_t84 * dfp_link4_t123)
-            + (dfp_link4_t98 * dfp_link3_t333 - dfp_link4_t100 * dfp_link3_t334
-                - dfp_link4_t101 * LTLs_t323
-                - (dfp_link4_t105 * dfp_link4_t339 + dfp_link4_t103 * dfp_link4_t341)))
-        + dfp_link5_t352;
-    const fancy_real dc_link5_t359 = dfp_link4_t124
-        + (dfp_link3_t39 * dfp_link4_t123 + qd[0] * dfp_link4_t122
-            - (2.0 * dfp_link4_t339
-                - (dfp_link4_t104 * LTLs_t323 + dfp_link4_t105 * dfp_link3_t334)))
-        + dfp_link5_t354;
-    const fancy_real dc_link5_t360 = dfp_link4_t125
-        + (qd[0] * dfp_link4_t121 + dfp_link3_t38 * dfp_link4_t123
-            - (2.0 * dfp_link4_t340
-                + (dfp_link4_t105 * dfp_link3_t333 + dfp_link4_t103 * LTLs_t323)))
-        + dfp_link5_t355;
-    const fancy_real dc_link5_t361 = dfp_link4_t126
-        - (dfp_link3_t38 * dfp_link4_t122 - dfp_link3_t39 * dfp_link4_t121
-            + (2.0 * dfp_link4_t341
-                - (dfp_link4_t103 * dfp_link3_t334 - dfp_link4_t104 * dfp_link3_t333)))
-        + dfp_link5_t356;
+    const fancy_real FCn_link4_x_neg = f_ext[24] * R_link3_x_x - f_ext[25] * s_jA
+        + f_ext[26] * R_link3_x_y_neg
+        - (r_link4_y * dfp_link4_t126 - r_link4_z_neg * dfp_link4_t125)
+        - (Vw_link3_y * Hn_link4_z + qd[0] * Hn_link4_y_neg
+            - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y)
+            - (Ib_link4_xx * Aw_link3_x_neg + Ib_link4_xy * Aw_link3_y_neg
+                + Ib_link4_xz_neg * Aw_link1_z
+                + (Ib_link4_h_y * Av_link4_z_neg + Ib_link4_h_z * Av_link4_y)))
+        + Fn_link5_x_neg;
+    const fancy_real FCn_link4_y_neg = f_ext[24] * R_link3_y_x + f_ext[25] * c_jA
+        + f_ext[26] * R_link3_y_y_neg
+        - (r_link4_z_neg * dfp_link4_t124 + r_link4_x_neg * dfp_link4_t126)
+        + (qd[0] * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+            - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg)
+            + (Ib_link4_xy * Aw_link3_x_neg - Ib_link4_yy_neg * Aw_link3_y_neg
+                - Ib_link4_yz * Aw_link1_z
+                - (Ib_link4_h_z * Av_link4_x + Ib_link4_h_x * Av_link4_z_neg)))
+        + Fn_link5_y_neg;
+    const fancy_real FCf_link4_x_neg = dfp_link4_t124
+        + (Vw_link3_y * Hf_link4_z_neg + qd[0] * Hf_link4_y
+            - (2.0 * Av_link4_x - (Ib_link4_h_y * Aw_link1_z + Ib_link4_h_z * Aw_link3_y_neg)))
+        + Ff_link5_x_neg;
+    const fancy_real FCf_link4_y_neg = dfp_link4_t125
+        + (qd[0] * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg
+            - (2.0 * Av_link4_y + (Ib_link4_h_z * Aw_link3_x_neg + Ib_link4_h_x * Aw_link1_z)))
+        + Ff_link5_y_neg;
+    const fancy_real FCf_link4_z = dfp_link4_t126
+        - (Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg
+            + (2.0 * Av_link4_z_neg
+                - (Ib_link4_h_x * Aw_link3_y_neg - Ib_link4_h_y * Aw_link3_x_neg)))
+        + Ff_link5_z;
     /* -- derivatives: composites, link link4 */
-    const fancy_real dc_link4_t362 = f_ext[18] * bfp_link3_t3 - f_ext[19] * bfp_link3_t4
-        - f_ext[20] * s_jA - bfp_link3_t8 * dfp_link3_t70
-        - (dfp_link3_t39 * dfp_link3_t66 + qd[0] * dfp_link3_t65
-            - 0.5 * (dfp_link2_t30 * dfp_link3_t69 + dfp_link3_t40 * dfp_link3_t68)
-            - (dfp_link3_t46 * dfp_link3_t333 + dfp_link3_t47 * dfp_link3_t334
-                + dfp_link3_t48 * LTLs_t323
-                + 0.5 * (bfp_link3_t5 * dfp_link3_t335 + s_jC * dfp_link2_t331)))
-        + dc_link5_t357;
-    const fancy_real dc_link4_t363 = f_ext[18] * bfp_link3_t5 - f_ext[19] * bfp_link3_t6
-        + f_ext[20] * c_jA - bfp_link3_t7 * dfp_link3_t70
-        + (qd[0] * dfp_link3_t64 - dfp_link3_t38 * dfp_link3_t66
-            - 0.5 * (dfp_link3_t40 * dfp_link3_t67 - dfp_link2_t29 * dfp_link3_t69)
-            + (dfp_link3_t47 * dfp_link3_t333 + dfp_link3_t49 * dfp_link3_t334
-                + dfp_link3_t50 * LTLs_t323
-                - 0.5 * (s_jC * dfp_link2_t330 + bfp_link3_t3 * dfp_link3_t335)))
-        + dc_link5_t358;
-    const fancy_real dc_link4_t364 = dfp_link3_t70
+    const fancy_real FCn_link3_x_neg = f_ext[18] * R_link3_x_x - f_ext[19] * R_link3_x_y_neg
+        - f_ext[20] * s_jA - r_link3_y * dfp_link3_t70
+        - (Vw_link3_y * Hn_link3_z + qd[0] * Hn_link3_y_neg
+            - 0.5 * (Vv_link2_y * dfp_link3_t69 + Vv_link3_z_neg * dfp_link3_t68)
+            - (Ib_link3_xx * Aw_link3_x_neg + Ib_link3_xy * Aw_link3_y_neg
+                + Ib_link3_xz_neg * Aw_link1_z
+                + 0.5 * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg)))
+        + FCn_link4_x_neg;
+    const fancy_real FCn_link3_y_neg = f_ext[18] * R_link3_y_x - f_ext[19] * R_link3_y_y_neg
+        + f_ext[20] * c_jA - r_link3_x_neg * dfp_link3_t70
+        + (qd[0] * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+            - 0.5 * (Vv_link3_z_neg * dfp_link3_t67 - Vv_link2_x_neg * dfp_link3_t69)
+            + (Ib_link3_xy * Aw_link3_x_neg + Ib_link3_yy * Aw_link3_y_neg
+                + Ib_link3_yz_neg * Aw_link1_z
+                - 0.5 * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg)))
+        + FCn_link4_y_neg;
+    const fancy_real FCf_link3_z = dfp_link3_t70
         + 0.5
-            * (dfp_link3_t38 * dfp_link3_t68 + dfp_link3_t39 * dfp_link3_t67
-                + (bfp_link3_t3 * dfp_link3_t334 - bfp_link3_t5 * dfp_link3_t333))
-        + dc_link5_t361;
+            * (Vw_link3_x_neg * dfp_link3_t68 + Vw_link3_y * dfp_link3_t67
+                + (R_link3_x_x * Aw_link3_y_neg - R_link3_y_x * Aw_link3_x_neg))
+        + FCf_link4_z;
     /* -- derivatives: composites, link link3 */
-    const fancy_real dc_link3_t365 = f_ext[15] * c_jA - f_ext[17] * s_jA
-        + (qd[0] * dfp_link2_t34 + (2.0 * dfp_link2_t330 + dfp_link2_t32 * LTLs_t323))
-        + (f_ext[21] * bfp_link3_t3 - f_ext[22] * bfp_link3_t4 - f_ext[23] * s_jA
+    const fancy_real FCf_link2_x_neg = f_ext[15] * c_jA - f_ext[17] * s_jA
+        + (qd[0] * Hf_link2_y + (2.0 * Av_link2_x_neg + Ib_link2_h_y * Aw_link1_z))
+        + (f_ext[21] * R_link3_x_x - f_ext[22] * R_link3_x_y_neg - f_ext[23] * s_jA
             + 0.5
-                * (dfp_link3_t39 * dfp_link3_t69 - qd[0] * dfp_link3_t68
-                    + (bfp_link3_t5 * LTLs_t323 - s_jC * dfp_link3_t334))
-            + dc_link5_t359);
-    const fancy_real dc_link3_t366 = f_ext[15] * s_jA + f_ext[17] * c_jA
-        + (qd[0] * dfp_link2_t33 + (2.0 * dfp_link2_t331 + dfp_link2_t31 * LTLs_t323))
-        + (f_ext[21] * bfp_link3_t5 - f_ext[22] * bfp_link3_t6 + f_ext[23] * c_jA
+                * (Vw_link3_y * dfp_link3_t69 - qd[0] * dfp_link3_t68
+                    + (R_link3_y_x * Aw_link1_z - s_jC * Aw_link3_y_neg))
+            + FCf_link4_x_neg);
+    const fancy_real FCf_link2_y_neg = f_ext[15] * s_jA + f_ext[17] * c_jA
+        + (qd[0] * Hf_link2_x_neg + (2.0 * Av_link2_y_neg + Ib_link2_h_x_neg * Aw_link1_z))
+        + (f_ext[21] * R_link3_y_x - f_ext[22] * R_link3_y_y_neg + f_ext[23] * c_jA
             + 0.5
-                * (qd[0] * dfp_link3_t67 + dfp_link3_t38 * dfp_link3_t69
-                    + (s_jC * dfp_link3_t333 - bfp_link3_t3 * LTLs_t323))
-            + dc_link5_t360);
+                * (qd[0] * dfp_link3_t67 + Vw_link3_x_neg * dfp_link3_t69
+                    + (s_jC * Aw_link3_x_neg - R_link3_x_x * Aw_link1_z))
+            + FCf_link4_y_neg);
     /* -- derivatives: joint terms, link link2 */
-    prod_b[1] = s_jA * dc_link3_t366 + c_jA * dc_link3_t365
-        + (dc_link3_t220 * dfp_link2_t329 - dc_link3_t221 * dfp_link2_t328);
+    prod_b[1] = s_jA * FCf_link2_y_neg + c_jA * FCf_link2_x_neg
+        + (IC_link2_h_x_neg * Psiddv_link2_y_neg - IC_link2_h_y * Psiddv_link2_x);
     /* -- derivatives: joint terms, link link3 */
-    prod_b[2] = s_jA * dc_link4_t363 + c_jA * dc_link4_t362
-        - (dfp_link2_t27 * dc_link4_t212 - dfp_link2_t28 * dc_link4_t213
-            + (dfp_link2_t28 * dc_link4_t214 - dfp_link2_t27 * dc_link4_t215)
-            - (dfp_link3_t37 * dc_link4_t205 - dfp_link3_t36 * dc_link4_t206
-                - (dc_link4_t209 * dfp_link2_t328 - dc_link4_t210 * dfp_link2_t329)));
+    prod_b[2] = s_jA * FCn_link3_y_neg + c_jA * FCn_link3_x_neg
+        - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+            + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)
+            - (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y
+                - (IC_link3_xz_neg * Psiddv_link2_x - IC_link3_yz_neg * Psiddv_link2_y_neg)));
     /* -- derivatives: joint terms, link link4 */
-    prod_b[3] = -(bfp_link3_t4 * dc_link5_t360 - bfp_link3_t6 * dc_link5_t359
-        - (dc_link5_t199 * dfp_link4_t337 + dc_link5_t200 * dfp_link4_t336));
+    prod_b[3] = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (IC_link4_h_x * Psiddv_link4_y + IC_link4_h_y * Psiddv_link4_x_neg));
     /* -- derivatives: joint terms, link link5 */
-    prod_b[4] = -(bfp_link3_t4 * dfp_link5_t352 - bfp_link3_t6 * dfp_link5_t351
-        + (bfp_link5_t22 * dfp_link5_t355 - bfp_link5_t23 * dfp_link5_t354)
-        + (dfp_link4_t81 * dfp_link5_t195 - dfp_link4_t82 * dfp_link5_t197
-            - dfp_link4_t83 * dfp_link5_t198
-            + (dfp_link4_t82 * dfp_link5_t174 - dfp_link4_t81 * dfp_link5_t175)
-            + (dfp_link5_t158 * dfp_link4_t336 - dfp_link5_t160 * dfp_link4_t337
-                - dfp_link5_t161 * dfp_link4_t338
-                - 0.5 * (bfp_link5_t13 * dfp_link5_t343 + bfp_link5_t15 * dfp_link5_t342))));
-    const fancy_real djt_link5_t367 = bfp_link3_t6 * dfp_link5_t356 + c_jC * dfp_link5_t355
-        - (dfp_link4_t83 * dfp_link5_t178 + dfp_link4_t82 * dfp_link5_t179
-            - 0.5 * (bfp_link5_t15 * dfp_link4_t338 - bfp_link5_t17 * dfp_link4_t337));
-    const fancy_real djt_link5_t368 = c_jC * dfp_link5_t354 + bfp_link3_t4 * dfp_link5_t356
-        - (dfp_link4_t81 * dfp_link5_t179 + dfp_link4_t83 * dfp_link5_t177
-            - 0.5 * (bfp_link5_t17 * dfp_link4_t336 + bfp_link5_t13 * dfp_link4_t338));
-    const fancy_real djt_link5_t369 = bfp_link3_t4 * dfp_link5_t355 - bfp_link3_t6 * dfp_link5_t354
-        - (dfp_link4_t82 * dfp_link5_t177 - dfp_link4_t81 * dfp_link5_t178
-            - 0.5 * (bfp_link5_t13 * dfp_link4_t337 + bfp_link5_t15 * dfp_link4_t336));
+    prod_b[4] = -(R_link3_x_y_neg * Fn_link5_y_neg - R_link3_y_y_neg * Fn_link5_x_neg
+        + (Sv_link5_x * Ff_link5_y_neg - Sv_link5_y * Ff_link5_x_neg)
+        + (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+            - Psidv_link4_z_neg * B_link5_zz_neg
+            + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)
+            + (Ib_link5_xz * Psiddv_link4_x_neg - Ib_link5_yz * Psiddv_link4_y
+                - Ib_link5_zz_neg * Psiddv_link4_z_neg
+                - 0.5 * (R_link5_x_x * Psiddv_link5_y + R_link5_y_x * Psiddv_link5_x_neg))));
+    const fancy_real Xf_link5_x = R_link3_y_y_neg * Ff_link5_z + c_jC * Ff_link5_y_neg
+        - (Psidv_link4_y * dfp_link5_t179 + Psidv_link4_z_neg * dfp_link5_t178
+            - 0.5 * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y));
+    const fancy_real Xf_link5_y_neg = c_jC * Ff_link5_x_neg + R_link3_x_y_neg * Ff_link5_z
+        - (Psidv_link4_z_neg * dfp_link5_t177 + Psidv_link4_x * dfp_link5_t179
+            - 0.5 * (R_link5_z_x_neg * Psiddv_link4_x_neg + R_link5_x_x * Psiddv_link4_z_neg));
+    const fancy_real Xf_link5_z_neg = R_link3_x_y_neg * Ff_link5_y_neg
+        - R_link3_y_y_neg * Ff_link5_x_neg
+        + (Psidv_link4_x * dfp_link5_t178 - Psidv_link4_y * dfp_link5_t177
+            + 0.5 * (R_link5_x_x * Psiddv_link4_y + R_link5_y_x * Psiddv_link4_x_neg));
     /* -- derivatives: pair terms, link link2 */
-    prod_b[16] = -(4.0 * (s_jA * dfp_link2_t328 + c_jA * dfp_link2_t329));
+    prod_b[16] = -(4.0 * (s_jA * Psiddv_link2_x + c_jA * Psiddv_link2_y_neg));
     /* -- derivatives: pair terms, link link3 */
-    prod_b[32] = -(dfp_link2_t27 * djt_link3_t231 + dfp_link2_t28 * djt_link3_t232
-        + (djt_link3_t224 * dfp_link2_t328 - djt_link3_t225 * dfp_link2_t329
-            + (dfp_link3_t36 * djt_link2_t222 + dfp_link3_t37 * djt_link2_t223
-                + djt_link3_t226 * dfp_link3_t332)));
-    prod_b[31] = -(djt_link2_t222 * dfp_link2_t328 - djt_link2_t223 * dfp_link2_t329);
+    prod_b[32] = -(Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y
+        + (un_link3_x_neg * Psiddv_link2_x - un_link3_y_neg * Psiddv_link2_y_neg
+            + (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+                + uf_link3_z_neg * Psiddv_link3_z)));
+    prod_b[31] = -(un_link2_x * Psiddv_link2_x - un_link2_y * Psiddv_link2_y_neg);
     prod_b[17] = -(s_jA
-            * (c_jA * dc_link4_t364
-                + (2.0 * (dfp_link2_t28 * dc_link4_t219)
-                    + (2.0 * dfp_link3_t36 + dc_link4_t207 * dfp_link2_t329)))
+            * (c_jA * FCf_link3_z
+                + (2.0 * (Psidv_link2_y_neg * HCf_link3_z_neg)
+                    + (2.0 * Psiddv_link3_x + IC_link3_h_z_neg * Psiddv_link2_y_neg)))
         - c_jA
-            * (s_jA * dc_link4_t364
-                - (2.0 * (dfp_link2_t27 * dc_link4_t219)
-                    - (2.0 * dfp_link3_t37 + dc_link4_t207 * dfp_link2_t328))));
+            * (s_jA * FCf_link3_z
+                - (2.0 * (Psidv_link2_x_neg * HCf_link3_z_neg)
+                    - (2.0 * Psiddv_link3_y + IC_link3_h_z_neg * Psiddv_link2_x))));
     /* -- derivatives: pair terms, link link4 */
     prod_b[48] = -(2.0
-        * (bfp_link3_t4 * dfp_link4_t336 - bfp_link3_t6 * dfp_link4_t337 + c_jC * dfp_link4_t338));
-    prod_b[47] = -(2.0 * (dfp_link2_t27 * djt_link4_t235 - dfp_link2_t28 * djt_link4_t236)
-        - (djt_link4_t233 * dfp_link2_t328 - djt_link4_t234 * dfp_link2_t329
+        * (R_link3_x_y_neg * Psiddv_link4_x_neg - R_link3_y_y_neg * Psiddv_link4_y
+            + c_jC * Psiddv_link4_z_neg));
+    prod_b[47] = -(2.0 * (Psidv_link2_x_neg * djt_link4_t235 - Psidv_link2_y_neg * djt_link4_t236)
+        - (un_link4_x * Psiddv_link2_x - un_link4_y * Psiddv_link2_y_neg
             + 2.0
-                * (bfp_link3_t4 * dfp_link3_t36 + bfp_link3_t6 * dfp_link3_t37
-                    + c_jC * dfp_link3_t332)));
+                * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                    + c_jC * Psiddv_link3_z)));
     prod_b[33] = -(s_jA
-            * (bfp_link3_t6 * dc_link5_t361 + c_jC * dc_link5_t360
-                - (dc_link5_t200 * dfp_link4_t338 + dc_link5_t201 * dfp_link4_t337))
+            * (R_link3_y_y_neg * FCf_link4_z + c_jC * FCf_link4_y_neg
+                - (IC_link4_h_y * Psiddv_link4_z_neg + IC_link4_h_z * Psiddv_link4_y))
         + c_jA
-            * (c_jC * dc_link5_t359 + bfp_link3_t4 * dc_link5_t361
-                + (dc_link5_t201 * dfp_link4_t336 - dc_link5_t199 * dfp_link4_t338))
-        - 2.0 * (bfp_link3_t9 * dfp_link4_t338));
-    prod_b[46] = 2.0 * (bfp_link3_t4 * dfp_link2_t328 - bfp_link3_t6 * dfp_link2_t329);
-    prod_b[18] = 2.0 * (s_jA * dfp_link4_t336 + c_jA * dfp_link4_t337);
+            * (c_jC * FCf_link4_x_neg + R_link3_x_y_neg * FCf_link4_z
+                + (IC_link4_h_z * Psiddv_link4_x_neg - IC_link4_h_x * Psiddv_link4_z_neg))
+        - 2.0 * (Sv_link3_z_neg * Psiddv_link4_z_neg));
+    prod_b[46] = 2.0 * (R_link3_x_y_neg * Psiddv_link2_x - R_link3_y_y_neg * Psiddv_link2_y_neg);
+    prod_b[18] = 2.0 * (s_jA * Psiddv_link4_x_neg + c_jA * Psiddv_link4_y);
     /* -- derivatives: pair terms, link link5 */
-    prod_b[64] = -(dfp_link4_t81 * djt_link5_t249 - dfp_link4_t82 * djt_link5_t250
-        - dfp_link4_t83 * djt_link5_t251
-        - (djt_link5_t237 * dfp_link4_t336 - djt_link5_t238 * dfp_link4_t337
-            - djt_link5_t239 * dfp_link4_t338
+    prod_b[64] = -(Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+        - Psidv_link4_z_neg * wS_link5_z_neg
+        - (un_link5_x_neg * Psiddv_link4_x_neg - un_link5_y_neg * Psiddv_link4_y
+            - un_link5_z * Psiddv_link4_z_neg
             + 0.5
-                * (djt_link5_t240 * dfp_link5_t342 + djt_link5_t241 * dfp_link5_t343
-                    + djt_link5_t242 * dfp_link5_t344)));
+                * (djt_link5_t240 * Psiddv_link5_x_neg + djt_link5_t241 * Psiddv_link5_y
+                    + djt_link5_t242 * Psiddv_link5_z_neg)));
     prod_b[63] = 0.5
-        * (djt_link5_t240 * dfp_link4_t336 + djt_link5_t241 * dfp_link4_t337
-            + djt_link5_t242 * dfp_link4_t338);
-    prod_b[49] = bfp_link3_t4 * djt_link5_t367 - bfp_link3_t6 * djt_link5_t368
-        - c_jC * djt_link5_t369;
-    prod_b[62] = dfp_link2_t27 * djt_link5_t249 - dfp_link2_t28 * djt_link5_t250
-        - (djt_link5_t237 * dfp_link2_t328 - djt_link5_t238 * dfp_link2_t329
+        * (djt_link5_t240 * Psiddv_link4_x_neg + djt_link5_t241 * Psiddv_link4_y
+            + djt_link5_t242 * Psiddv_link4_z_neg);
+    prod_b[49] = R_link3_x_y_neg * Xf_link5_x - R_link3_y_y_neg * Xf_link5_y_neg
+        - c_jC * Xf_link5_z_neg;
+    prod_b[62] = Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y
+        - (un_link5_x_neg * Psiddv_link2_x - un_link5_y_neg * Psiddv_link2_y_neg
             + 0.5
-                * (dfp_link3_t36 * djt_link5_t240 - dfp_link3_t37 * djt_link5_t241
-                    + djt_link5_t242 * dfp_link3_t332));
+                * (Psiddv_link3_x * djt_link5_t240 - Psiddv_link3_y * djt_link5_t241
+                    + djt_link5_t242 * Psiddv_link3_z));
     const fancy_real t370 = s_jA
-        * (bfp_link3_t6 * dfp_link5_t353 + c_jC * dfp_link5_t352
-            + (bfp_link5_t23 * dfp_link5_t356 + bfp_link5_t24 * dfp_link5_t355)
-            - (dfp_link4_t81 * dfp_link5_t193 - dfp_link4_t82 * dfp_link5_t194
-                - dfp_link4_t83 * dfp_link5_t195
-                - (dfp_link4_t83 * dfp_link5_t175 - dfp_link4_t82 * dfp_link5_t176)
-                - (dfp_link5_t156 * dfp_link4_t336 - dfp_link5_t157 * dfp_link4_t337
-                    - dfp_link5_t158 * dfp_link4_t338
-                    - 0.5 * (bfp_link5_t15 * dfp_link5_t344 - bfp_link5_t17 * dfp_link5_t343))));
+        * (R_link3_y_y_neg * Fn_link5_z + c_jC * Fn_link5_y_neg
+            + (Sv_link5_y * Ff_link5_z + Sv_link5_z * Ff_link5_y_neg)
+            - (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                - Psidv_link4_z_neg * B_link5_xz_neg
+                - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg)
+                - (Ib_link5_xx_neg * Psiddv_link4_x_neg - Ib_link5_xy_neg * Psiddv_link4_y
+                    - Ib_link5_xz * Psiddv_link4_z_neg
+                    - 0.5
+                        * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y))));
     const fancy_real t371 = c_jA
-        * (c_jC * dfp_link5_t351 + bfp_link3_t4 * dfp_link5_t353
-            + (bfp_link5_t24 * dfp_link5_t354 + bfp_link5_t22 * dfp_link5_t356)
-            - (dfp_link4_t81 * dfp_link5_t194 - dfp_link4_t82 * dfp_link5_t196
-                - dfp_link4_t83 * dfp_link5_t197
-                + (dfp_link4_t81 * dfp_link5_t176 - dfp_link4_t83 * dfp_link5_t174)
-                + (dfp_link5_t157 * dfp_link4_t336 - dfp_link5_t159 * dfp_link4_t337
-                    - dfp_link5_t160 * dfp_link4_t338
-                    + 0.5 * (bfp_link5_t17 * dfp_link5_t342 + bfp_link5_t13 * dfp_link5_t344))));
-    prod_b[34] = -(t370 + t371 - bfp_link3_t9 * djt_link5_t369);
-    prod_b[61] = -(0.5 * (djt_link5_t240 * dfp_link2_t328 + djt_link5_t241 * dfp_link2_t329));
-    prod_b[19] = -(s_jA * djt_link5_t367 + c_jA * djt_link5_t368);
+        * (c_jC * Fn_link5_x_neg + R_link3_x_y_neg * Fn_link5_z
+            + (Sv_link5_z * Ff_link5_x_neg + Sv_link5_x * Ff_link5_z)
+            - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                - Psidv_link4_z_neg * B_link5_yz
+                + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x)
+                + (Ib_link5_xy_neg * Psiddv_link4_x_neg - Ib_link5_yy_neg * Psiddv_link4_y
+                    - Ib_link5_yz * Psiddv_link4_z_neg
+                    + 0.5
+                        * (R_link5_z_x_neg * Psiddv_link5_x_neg
+                            + R_link5_x_x * Psiddv_link5_z_neg))));
+    prod_b[34] = -(t370 + t371 - Sv_link3_z_neg * Xf_link5_z_neg);
+    prod_b[61] = -(0.5 * (djt_link5_t240 * Psiddv_link2_x + djt_link5_t241 * Psiddv_link2_y_neg));
+    prod_b[19] = -(s_jA * Xf_link5_x + c_jA * Xf_link5_y_neg);
     /* -- outputs */
     prod_b[10] = -1.0;
     prod_b[11] = 0.0;
