@@ -28,7 +28,7 @@ def test_the_python_holds_none_of_their_text() -> None:
 
 def test_the_loop_over_two_rows() -> None:
     """Entries (a, b) of rows 0 and 2, columns as runs: row 2's 0, 1 and 3."""
-    s = Output("dot_s", 18, 1, (0.0,) * 18, "")
+    s = Output("dot_s", 3, 6, (0.0,) * 18, "")  # rows of 6: the dots' width
     f = Output("dot_f", 6, 4, (0.0,) * 24, "")
     lp = DotLoop("M", 6, ((0, 0), (0, 2), (1, 2), (3, 2)), s, f)
     lines = _dot_loop_lines(lp, "double", lambda r, c: f"M[({r}) * 10 + {c}]")
