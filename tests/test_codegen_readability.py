@@ -183,16 +183,42 @@ def test_the_aba_names_its_per_link_quantities(model: str, target: str, most: in
         assert re.search(rf"\b(p_)?{name}(_neg)?\b", code), name
 
 
+def _derivatives_apart(code: str) -> tuple[str, str]:
+    """(the C code without the ID derivatives' functions, those functions)."""
+    rest, apart = code, ""
+    while "_inverse_dynamics_derivatives" in rest:
+        k = rest.index("_inverse_dynamics_derivatives")
+        start = rest.rindex("\nvoid ", 0, k) + 1
+        end = rest.index("\n}\n", k) + 3
+        rest, apart = rest[:start] + rest[end:], apart + rest[start:end]
+    return rest, apart
+
+
 @pytest.mark.parametrize("model", ["ur5", "hyq"])
 def test_the_factor_and_m_are_named_by_row_and_column(model: str) -> None:
     """L's entries L_r_c, its inverse diagonal Linv_r and M's entries M_r_c (1-based, as
     the pivots' rows), which the solve and the inverse read in sections of their own."""
-    code = _code(model, "c")
+    code, _ = _derivatives_apart(_code(model, "c"))  # those have a budget of their own
     assert fallback_names(code) <= {"ur5": 80, "hyq": 237}[model]  # was 150, 649
     fd = code[code.index("forward_dynamics("):]
     fd = fd[:fd.index("\n}\n")]
     assert re.search(r"\bLinv_3\b", fd) and re.search(r"\bL_3_2\b", fd)
     assert re.search(r"\b(p_)?M_\d+_\d+\b", fd)
+
+
+@pytest.mark.parametrize("model", ["ur5", "hyq"])
+def test_the_id_derivatives_name_their_per_link_quantities(model: str) -> None:
+    """Both derivative functions: S, Psi_d, Psi_dd, the base-frame pose, velocities,
+    accelerations, the bodies' inertias, momenta, forces and BC blocks, their composites
+    and the pair terms' vectors u, BC^T S, X, Y carry their link's name (hints in
+    codegen/derivatives.py). What keeps a fallback name (was ur5 734, hyq 1206 for the
+    two) are products and partial sums that several of those share."""
+    _, code = _derivatives_apart(_code(model, "c"))
+    assert code.count("_inverse_dynamics_derivatives") == 2
+    assert fallback_names(code) <= {"ur5": 240, "hyq": 320}[model]
+    link = {"ur5": "forearm", "hyq": "LF_upperleg"}[model]
+    for name in ("Sv", "Psidw", "Psiddv", "R", "Vw", "Ib", "Hf", "un", "wS", "IC", "BC"):
+        assert re.search(rf"\b(p_)?{name}_{link}_\w+\b", code), name
 
 
 def test_fallback_names_counts_distinct_names_outside_comments() -> None:

@@ -79,6 +79,41 @@ int main(void)
         printf("forward_dynamics_fext: qdd[0] = %g\n", (double)out_forward_dynamics_fext_qdd[0]);
     }
     {
+        fancy_real out_inverse_dynamics_derivatives_dtau_dq[25];
+        fancy_real out_inverse_dynamics_derivatives_dtau_dqd[25];
+        fancy_real out_inverse_dynamics_derivatives_M[25];
+        fancy_inverse_dynamics_derivatives(
+            q, qd, qdd, gravity, &params, out_inverse_dynamics_derivatives_dtau_dq,
+            out_inverse_dynamics_derivatives_dtau_dqd, out_inverse_dynamics_derivatives_M);
+        printf(
+            "inverse_dynamics_derivatives: dtau_dq[0] = %g\n",
+            (double)out_inverse_dynamics_derivatives_dtau_dq[0]);
+        printf(
+            "inverse_dynamics_derivatives: dtau_dqd[0] = %g\n",
+            (double)out_inverse_dynamics_derivatives_dtau_dqd[0]);
+        printf(
+            "inverse_dynamics_derivatives: M[0] = %g\n",
+            (double)out_inverse_dynamics_derivatives_M[0]);
+    }
+    {
+        fancy_real out_inverse_dynamics_derivatives_fext_dtau_dq[25];
+        fancy_real out_inverse_dynamics_derivatives_fext_dtau_dqd[25];
+        fancy_real out_inverse_dynamics_derivatives_fext_M[25];
+        fancy_inverse_dynamics_derivatives_fext(
+            q, qd, qdd, gravity, f_ext, &params, out_inverse_dynamics_derivatives_fext_dtau_dq,
+            out_inverse_dynamics_derivatives_fext_dtau_dqd,
+            out_inverse_dynamics_derivatives_fext_M);
+        printf(
+            "inverse_dynamics_derivatives_fext: dtau_dq[0] = %g\n",
+            (double)out_inverse_dynamics_derivatives_fext_dtau_dq[0]);
+        printf(
+            "inverse_dynamics_derivatives_fext: dtau_dqd[0] = %g\n",
+            (double)out_inverse_dynamics_derivatives_fext_dtau_dqd[0]);
+        printf(
+            "inverse_dynamics_derivatives_fext: M[0] = %g\n",
+            (double)out_inverse_dynamics_derivatives_fext_M[0]);
+    }
+    {
         fancy_real out_transform_fr_base0_fr_link1_T[16];
         fancy_transform_fr_base0_fr_link1(q, &params, out_transform_fr_base0_fr_link1_T);
         printf(

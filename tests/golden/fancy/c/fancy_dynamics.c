@@ -1611,6 +1611,1409 @@ int fancy_forward_dynamics_fext(
     return 0;
 }
 
+/* Partial derivatives of inverse dynamics: 1693 operations (945 mul, 745 add, 0 div, 3 sin+cos
+ *   pairs, 0 sqrt; and 23 negations). */
+void fancy_inverse_dynamics_derivatives(
+    const fancy_real q[restrict 5], const fancy_real qd[restrict 5],
+    const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3],
+    const fancy_params *restrict p, fancy_real dtau_dq[restrict 25],
+    fancy_real dtau_dqd[restrict 25], fancy_real M[restrict 25])
+{
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
+    /* -- joint sin/cos, link link1 */
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
+    /* -- base-frame pose, link link2 */
+    const fancy_real r_link2_x = p->ll * c_jA - q[1] * s_jA;
+    const fancy_real r_link2_y = p->ll * s_jA + q[1] * c_jA;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
+    /* -- base-frame pose, link link3 */
+    const fancy_real R_link3_x_x = c_jA * c_jC;
+    const fancy_real R_link3_x_y_neg = c_jA * s_jC;
+    const fancy_real R_link3_y_x = s_jA * c_jC;
+    const fancy_real R_link3_y_y_neg = s_jA * s_jC;
+    const fancy_real r_link3_x_neg = s_jA - r_link2_x;
+    const fancy_real r_link3_y = c_jA + r_link2_y;
+    const fancy_real Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
+    /* -- base-frame pose, link link4 */
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q[3] * R_link3_x_y_neg);
+    const fancy_real r_link4_y = r_link3_y + (R_link3_y_x + q[3] * R_link3_y_y_neg);
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
+    /* -- base-frame pose, link link5 */
+    const fancy_real R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const fancy_real R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const fancy_real R_link5_z_x_neg = s_jC * c_jE;
+    const fancy_real r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const fancy_real r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const fancy_real r_link5_z = c_jC - r_link4_z_neg;
+    const fancy_real Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const fancy_real Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const fancy_real Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
+    /* -- derivatives: forward pass, link link1 */
+    const fancy_real dfp_link1_t22 = c_jA * c_jA;
+    const fancy_real dfp_link1_t23 = s_jA * s_jA;
+    /* -- derivatives: forward pass, link link2 */
+    const fancy_real Psidv_link2_x_neg = qd[0] * c_jA;
+    const fancy_real Psidv_link2_y_neg = qd[0] * s_jA;
+    const fancy_real Psiddv_link2_x_neg = qdd[0] * c_jA - qd[0] * Psidv_link2_y_neg;
+    const fancy_real Psiddv_link2_y_neg = qdd[0] * s_jA + qd[0] * Psidv_link2_x_neg;
+    const fancy_real Vv_link2_x_neg = qd[1] * s_jA;
+    const fancy_real Vv_link2_y = qd[1] * c_jA;
+    const fancy_real Av_link2_x_neg = gravity[0] + qdd[1] * s_jA + qd[1] * Psidv_link2_x_neg;
+    const fancy_real Av_link2_y_neg = gravity[1] - qdd[1] * c_jA + qd[1] * Psidv_link2_y_neg;
+    const fancy_real Ib_link2_h_x_neg = 1.5 * s_jA - 2.0 * r_link2_x;
+    const fancy_real Ib_link2_h_y = 1.5 * c_jA + 2.0 * r_link2_y;
+    const fancy_real Hf_link2_x_neg = 2.0 * Vv_link2_x_neg + qd[0] * Ib_link2_h_y;
+    const fancy_real Hf_link2_y = 2.0 * Vv_link2_y - qd[0] * Ib_link2_h_x_neg;
+    /* -- derivatives: forward pass, link link3 */
+    const fancy_real Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const fancy_real Psiddv_link3_x = gravity[2] * c_jA;
+    const fancy_real Psiddv_link3_y = gravity[2] * s_jA;
+    const fancy_real Psiddv_link3_z_neg = c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg
+        - (Psidv_link2_y_neg * Vv_link2_x_neg + Psidv_link2_x_neg * Vv_link2_y);
+    const fancy_real Vw_link3_x_neg = qd[2] * s_jA;
+    const fancy_real Vw_link3_y = qd[2] * c_jA;
+    const fancy_real Vv_link3_z_neg = qd[2] * Sv_link3_z_neg;
+    const fancy_real Aw_link3_x_neg = qdd[2] * s_jA + qd[2] * Psidv_link2_x_neg;
+    const fancy_real Aw_link3_y = qdd[2] * c_jA - qd[2] * Psidv_link2_y_neg;
+    const fancy_real Av_link3_z_neg = gravity[2] + qdd[2] * Sv_link3_z_neg
+        + qd[2] * Psidv_link3_z_neg;
+    const fancy_real t46 = R_link3_x_x * r_link3_x_neg;
+    const fancy_real t47 = 0.5 * t46;
+    const fancy_real t48 = R_link3_y_x * r_link3_y;
+    const fancy_real t49 = 0.5 * t48;
+    const fancy_real t50 = t46 - t48;
+    const fancy_real Ib_link3_xx = k_I_link3_xx_etc * (R_link3_x_x * R_link3_x_x)
+        + k_I_link3_zz_etc * dfp_link1_t23 + (t47 + (t47 - t50));
+    const fancy_real Ib_link3_xy = k_I_link3_xx_etc * (R_link3_x_x * R_link3_y_x)
+        - k_I_link3_zz_etc * (c_jA * s_jA)
+        + 0.5 * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const fancy_real Ib_link3_xz_neg = k_I_link3_xx_etc * (s_jC * R_link3_x_x)
+        + 0.5 * (s_jC * r_link3_x_neg);
+    const fancy_real Ib_link3_yy = k_I_link3_xx_etc * (R_link3_y_x * R_link3_y_x)
+        + k_I_link3_zz_etc * dfp_link1_t22 - (t49 + (t49 + t50));
+    const fancy_real Ib_link3_yz_neg = k_I_link3_xx_etc * (s_jC * R_link3_y_x)
+        - 0.5 * (s_jC * r_link3_y);
+    const fancy_real Ib_link3_zz = k_I_link3_xx_etc * (s_jC * s_jC) - t50;
+    const fancy_real dfp_link3_t57 = Vw_link3_y * Ib_link3_xy;
+    const fancy_real dfp_link3_t58 = qd[0] * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t59 = Vw_link3_x_neg * Ib_link3_xy;
+    const fancy_real dfp_link3_t60 = qd[0] * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t61 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t62 = Vw_link3_y * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t63 = R_link3_y_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t64 = s_jC * Vv_link2_y;
+    const fancy_real dfp_link3_t65 = s_jC * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t66 = R_link3_x_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t67 = R_link3_x_x * Vv_link2_y;
+    const fancy_real dfp_link3_t68 = R_link3_y_x * Vv_link2_x_neg;
+    const fancy_real Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t57 + dfp_link3_t58
+        + 0.5 * (dfp_link3_t63 - dfp_link3_t64);
+    const fancy_real Hn_link3_y_neg = dfp_link3_t59 - Vw_link3_y * Ib_link3_yy + dfp_link3_t60
+        - 0.5 * (dfp_link3_t65 + dfp_link3_t66);
+    const fancy_real Hn_link3_z = dfp_link3_t61 - dfp_link3_t62 + qd[0] * Ib_link3_zz
+        + 0.5 * (dfp_link3_t67 + dfp_link3_t68);
+    const fancy_real dfp_link3_t72 = qd[0] * R_link3_y_x + s_jC * Vw_link3_y;
+    const fancy_real dfp_link3_t73 = s_jC * Vw_link3_x_neg - qd[0] * R_link3_x_x;
+    const fancy_real dfp_link3_t74 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
+    const fancy_real t75 = qd[0] * Ib_link3_xy;
+    const fancy_real t76 = Vw_link3_y * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t77 = t75 + t76;
+    const fancy_real t78 = Vw_link3_x_neg * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t79 = t75 - t78;
+    const fancy_real dfp_link3_t80 = t76 + t78;
+    const fancy_real dfp_link3_t81 = R_link3_x_x * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t82 = R_link3_y_x * Vv_link2_y;
+    const fancy_real dfp_link3_t83 = s_jC * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t84 = dfp_link3_t81 - dfp_link3_t82 - dfp_link3_t83;
+    /* -- derivatives: forward pass, link link4 */
+    const fancy_real Psidv_link4_x = c_jC * Vw_link3_y - qd[0] * R_link3_y_y_neg;
+    const fancy_real Psidv_link4_y = qd[0] * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const fancy_real Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const fancy_real Psiddv_link4_x = c_jC * Aw_link3_y - qdd[0] * R_link3_y_y_neg
+        - (Vw_link3_y * Psidv_link4_z_neg + qd[0] * Psidv_link4_y);
+    const fancy_real Psiddv_link4_y = qdd[0] * R_link3_x_y_neg + c_jC * Aw_link3_x_neg
+        + (qd[0] * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg);
+    const fancy_real Psiddv_link4_z_neg = R_link3_y_y_neg * Aw_link3_x_neg
+        + R_link3_x_y_neg * Aw_link3_y
+        + (Vw_link3_x_neg * Psidv_link4_y + Vw_link3_y * Psidv_link4_x);
+    const fancy_real Vv_link4_x_neg = Vv_link2_x_neg - qd[3] * R_link3_x_y_neg;
+    const fancy_real Vv_link4_y = Vv_link2_y + qd[3] * R_link3_y_y_neg;
+    const fancy_real Vv_link4_z_neg = Vv_link3_z_neg - qd[3] * c_jC;
+    const fancy_real Av_link4_x_neg = Av_link2_x_neg - qdd[3] * R_link3_x_y_neg
+        - qd[3] * Psidv_link4_x;
+    const fancy_real Av_link4_y_neg = Av_link2_y_neg - qdd[3] * R_link3_y_y_neg
+        - qd[3] * Psidv_link4_y;
+    const fancy_real Av_link4_z_neg = Av_link3_z_neg - qdd[3] * c_jC + qd[3] * Psidv_link4_z_neg;
+    const fancy_real t97 = r_link4_x_neg * r_link4_x_neg;
+    const fancy_real t98 = r_link4_y * r_link4_y;
+    const fancy_real t99 = r_link4_z_neg * r_link4_z_neg;
+    const fancy_real t100 = R_link3_x_y_neg * r_link4_x_neg;
+    const fancy_real t101 = 1.5 * t100;
+    const fancy_real t102 = R_link3_y_y_neg * r_link4_y;
+    const fancy_real t103 = 1.5 * t102;
+    const fancy_real t104 = c_jC * r_link4_z_neg;
+    const fancy_real t105 = 1.5 * t104;
+    const fancy_real t106 = 2.0 * (t97 + t98 + t99) - 3.0 * (t100 - t102 + t104);
+    const fancy_real Ib_link4_xx = t101 + (t101 + (t106 - 2.0 * t97));
+    const fancy_real Ib_link4_xy = 2.0 * (r_link4_x_neg * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_y);
+    const fancy_real Ib_link4_xz_neg = 2.0 * (r_link4_z_neg * r_link4_x_neg)
+        - 1.5 * (c_jC * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_yy_neg = t103 + (t103 - (t106 - 2.0 * t98));
+    const fancy_real Ib_link4_yz = 2.0 * (r_link4_z_neg * r_link4_y) - 1.5 * (c_jC * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_zz = t105 + (t105 + (t106 - 2.0 * t99));
+    const fancy_real Ib_link4_h_x = 1.5 * R_link3_x_y_neg - 2.0 * r_link4_x_neg;
+    const fancy_real Ib_link4_h_y = 1.5 * R_link3_y_y_neg + 2.0 * r_link4_y;
+    const fancy_real Ib_link4_h_z = 1.5 * c_jC - 2.0 * r_link4_z_neg;
+    const fancy_real dfp_link4_t116 = Vw_link3_y * Ib_link4_xy;
+    const fancy_real dfp_link4_t117 = qd[0] * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t118 = Vw_link3_x_neg * Ib_link4_xy;
+    const fancy_real dfp_link4_t119 = qd[0] * Ib_link4_yz;
+    const fancy_real dfp_link4_t120 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t121 = Vw_link3_y * Ib_link4_yz;
+    const fancy_real dfp_link4_t122 = Vv_link4_z_neg * Ib_link4_h_y;
+    const fancy_real dfp_link4_t123 = Vv_link4_y * Ib_link4_h_z;
+    const fancy_real dfp_link4_t124 = Vv_link4_x_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t125 = Vv_link4_z_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t126 = Vv_link4_y * Ib_link4_h_x;
+    const fancy_real dfp_link4_t127 = Vv_link4_x_neg * Ib_link4_h_y;
+    const fancy_real Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t116 + dfp_link4_t117
+        + (dfp_link4_t122 + dfp_link4_t123);
+    const fancy_real Hn_link4_y_neg = dfp_link4_t118 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t119
+        + (dfp_link4_t124 - dfp_link4_t125);
+    const fancy_real Hn_link4_z = dfp_link4_t120 + dfp_link4_t121 + qd[0] * Ib_link4_zz
+        + (dfp_link4_t126 + dfp_link4_t127);
+    const fancy_real Hf_link4_x_neg = 2.0 * Vv_link4_x_neg
+        + (qd[0] * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const fancy_real Hf_link4_y = 2.0 * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd[0] * Ib_link4_h_x);
+    const fancy_real Hf_link4_z_neg = 2.0 * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const fancy_real t134 = qd[0] * Ib_link4_xy;
+    const fancy_real t135 = Vw_link3_y * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t136 = t134 + t135;
+    const fancy_real t137 = Vw_link3_x_neg * Ib_link4_yz;
+    const fancy_real dfp_link4_t138 = t134 + t137;
+    const fancy_real dfp_link4_t139 = t135 - t137;
+    const fancy_real dfp_link4_t140 = Vv_link4_x_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t141 = Vv_link4_y * Ib_link4_h_y;
+    const fancy_real dfp_link4_t142 = Vv_link4_z_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t143 = 2.0 * (dfp_link4_t140 - dfp_link4_t141 + dfp_link4_t142);
+    /* -- derivatives: forward pass, link link5 */
+    const fancy_real Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd[0] * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const fancy_real Psidv_link5_y = qd[0] * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const fancy_real Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const fancy_real Psiddv_link5_x = Sv_link5_z * Aw_link3_y - qdd[0] * Sv_link5_y
+        - (c_jC * Av_link4_y_neg - R_link3_y_y_neg * Av_link4_z_neg)
+        - (Vw_link3_y * Psidv_link5_z_neg + qd[0] * Psidv_link5_y
+            + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg));
+    const fancy_real Psiddv_link5_y = qdd[0] * Sv_link5_x + Sv_link5_z * Aw_link3_x_neg
+        - (R_link3_x_y_neg * Av_link4_z_neg - c_jC * Av_link4_x_neg)
+        + (qd[0] * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+            - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg));
+    const fancy_real Psiddv_link5_z_neg = Sv_link5_y * Aw_link3_x_neg + Sv_link5_x * Aw_link3_y
+        + (R_link3_y_y_neg * Av_link4_x_neg - R_link3_x_y_neg * Av_link4_y_neg)
+        + (Vw_link3_x_neg * Psidv_link5_y + Vw_link3_y * Psidv_link5_x
+            + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y));
+    const fancy_real t150 = Vw_link3_x_neg - qd[4] * R_link3_x_y_neg;
+    const fancy_real t151 = Vw_link3_y + qd[4] * R_link3_y_y_neg;
+    const fancy_real t152 = qd[0] + qd[4] * c_jC;
+    const fancy_real t153 = Vv_link4_x_neg - qd[4] * Sv_link5_x;
+    const fancy_real t154 = Vv_link4_y + qd[4] * Sv_link5_y;
+    const fancy_real t155 = Vv_link4_z_neg - qd[4] * Sv_link5_z;
+    const fancy_real t156 = Aw_link3_x_neg - qdd[4] * R_link3_x_y_neg - qd[4] * Psidv_link4_x;
+    const fancy_real t157 = Aw_link3_y + qdd[4] * R_link3_y_y_neg + qd[4] * Psidv_link4_y;
+    const fancy_real t158 = qdd[0] + qdd[4] * c_jC - qd[4] * Psidv_link4_z_neg;
+    const fancy_real t159 = Av_link4_x_neg - qdd[4] * Sv_link5_x - qd[4] * Psidv_link5_x;
+    const fancy_real t160 = Av_link4_y_neg - qdd[4] * Sv_link5_y - qd[4] * Psidv_link5_y;
+    const fancy_real t161 = Av_link4_z_neg - qdd[4] * Sv_link5_z + qd[4] * Psidv_link5_z_neg;
+    const fancy_real dfp_link5_t162 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const fancy_real dfp_link5_t163 = R_link3_y_y_neg * R_link3_y_y_neg;
+    const fancy_real dfp_link5_t164 = c_jC * c_jC;
+    const fancy_real t165 = R_link5_x_x * r_link5_x;
+    const fancy_real t166 = 0.5 * t165;
+    const fancy_real t167 = R_link5_y_x * r_link5_y;
+    const fancy_real t168 = 0.5 * t167;
+    const fancy_real t169 = R_link5_z_x_neg * r_link5_z;
+    const fancy_real t170 = 0.5 * t169;
+    const fancy_real t171 = t165 + t167 - t169;
+    const fancy_real Ib_link5_xx_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_x_x)
+        - k_I_link5_zz * dfp_link5_t162 + (t166 + (t166 - t171));
+    const fancy_real Ib_link5_xy_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_y_x)
+        - k_I_link5_zz * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + 0.5 * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const fancy_real Ib_link5_xz = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_x_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const fancy_real Ib_link5_yy_neg = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_y_x)
+        - k_I_link5_zz * dfp_link5_t163 + (t168 + (t168 - t171));
+    const fancy_real Ib_link5_yz = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_y_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const fancy_real Ib_link5_zz_neg = k_neg_I_link5_xx_I_yy * (R_link5_z_x_neg * R_link5_z_x_neg)
+        - k_I_link5_zz * dfp_link5_t164 - (t170 + (t170 + t171));
+    const fancy_real t178 = t151 * Ib_link5_xy_neg;
+    const fancy_real t179 = t152 * Ib_link5_xz;
+    const fancy_real t180 = t150 * Ib_link5_xy_neg;
+    const fancy_real t181 = t152 * Ib_link5_yz;
+    const fancy_real t182 = t150 * Ib_link5_xz;
+    const fancy_real t183 = t151 * Ib_link5_yz;
+    const fancy_real t184 = R_link5_y_x * t155;
+    const fancy_real t185 = R_link5_z_x_neg * t154;
+    const fancy_real t186 = R_link5_z_x_neg * t153;
+    const fancy_real t187 = R_link5_x_x * t155;
+    const fancy_real t188 = R_link5_x_x * t154;
+    const fancy_real t189 = R_link5_y_x * t153;
+    const fancy_real Hn_link5_x = t150 * Ib_link5_xx_neg - t178 + t179 - 0.5 * (t184 - t185);
+    const fancy_real Hn_link5_y = t180 - t151 * Ib_link5_yy_neg + t181 + 0.5 * (t186 + t187);
+    const fancy_real Hn_link5_z_neg = t182 - t183 + t152 * Ib_link5_zz_neg - 0.5 * (t188 + t189);
+    const fancy_real dfp_link5_t193 = R_link5_y_x * t152 + R_link5_z_x_neg * t151;
+    const fancy_real dfp_link5_t194 = R_link5_z_x_neg * t150 - R_link5_x_x * t152;
+    const fancy_real dfp_link5_t195 = R_link5_x_x * t151 + R_link5_y_x * t150;
+    const fancy_real Fn_link5_x = t156 * Ib_link5_xx_neg - t157 * Ib_link5_xy_neg
+        + t158 * Ib_link5_xz - 0.5 * (R_link5_y_x * t161 + R_link5_z_x_neg * t160)
+        - (t151 * Hn_link5_z_neg + t152 * Hn_link5_y
+            + 0.5 * (t154 * dfp_link5_t195 + t155 * dfp_link5_t194));
+    const fancy_real Fn_link5_y = t156 * Ib_link5_xy_neg - t157 * Ib_link5_yy_neg
+        + t158 * Ib_link5_yz + 0.5 * (R_link5_z_x_neg * t159 + R_link5_x_x * t161)
+        + (t152 * Hn_link5_x - t150 * Hn_link5_z_neg
+            + 0.5 * (t155 * dfp_link5_t193 - t153 * dfp_link5_t195));
+    const fancy_real Fn_link5_z_neg = t156 * Ib_link5_xz - t157 * Ib_link5_yz
+        + t158 * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * t160 - R_link5_y_x * t159)
+        + (t150 * Hn_link5_y + t151 * Hn_link5_x
+            - 0.5 * (t153 * dfp_link5_t194 + t154 * dfp_link5_t193));
+    const fancy_real dfp_link5_t199 = R_link5_y_x * t158 + R_link5_z_x_neg * t157
+        + (t151 * dfp_link5_t195 - t152 * dfp_link5_t194);
+    const fancy_real dfp_link5_t200 = R_link5_z_x_neg * t156 - R_link5_x_x * t158
+        + (t152 * dfp_link5_t193 + t150 * dfp_link5_t195);
+    const fancy_real dfp_link5_t201 = R_link5_x_x * t157 + R_link5_y_x * t156
+        - (t150 * dfp_link5_t194 + t151 * dfp_link5_t193);
+    const fancy_real t202 = t152 * Ib_link5_xy_neg;
+    const fancy_real t203 = t151 * Ib_link5_xz;
+    const fancy_real t204 = t202 + t203;
+    const fancy_real t205 = t150 * Ib_link5_yz;
+    const fancy_real t206 = t202 - t205;
+    const fancy_real t207 = t203 + t205;
+    const fancy_real t208 = R_link5_x_x * t153;
+    const fancy_real t209 = R_link5_y_x * t154;
+    const fancy_real t210 = R_link5_z_x_neg * t155;
+    const fancy_real t211 = t208 - t209 - t210;
+    const fancy_real B_link5_xx_neg = t211 - (t204 + t204 + 0.5 * (t208 + t208));
+    const fancy_real B_link5_xy = t183 + t152 * Ib_link5_yy_neg + (t182 - t152 * Ib_link5_xx_neg)
+        - 0.5 * (t188 - t189);
+    const fancy_real B_link5_xz_neg = t181 + t151 * Ib_link5_zz_neg
+        - (t180 + t151 * Ib_link5_xx_neg) + 0.5 * (t186 - t187);
+    const fancy_real B_link5_yy_neg = t211 + (t206 + t206 + 0.5 * (t209 + t209));
+    const fancy_real B_link5_yz = t179 - t150 * Ib_link5_zz_neg + (t178 + t150 * Ib_link5_yy_neg)
+        + 0.5 * (t184 + t185);
+    const fancy_real B_link5_zz_neg = t211 + (t207 + t207 + 0.5 * (t210 + t210));
+    /* -- derivatives: composites, link link5 */
+    const fancy_real IC_link4_h_x = Ib_link4_h_x + 0.5 * R_link5_x_x;
+    const fancy_real IC_link4_h_y = Ib_link4_h_y + 0.5 * R_link5_y_x;
+    const fancy_real IC_link4_h_z = Ib_link4_h_z - 0.5 * R_link5_z_x_neg;
+    const fancy_real HCf_link4_x_neg = Hf_link4_x_neg + 0.5 * dfp_link5_t193;
+    const fancy_real HCf_link4_y = Hf_link4_y - 0.5 * dfp_link5_t194;
+    const fancy_real HCf_link4_z_neg = Hf_link4_z_neg + 0.5 * dfp_link5_t195;
+    const fancy_real FCf_link4_x_neg = 2.0 * Av_link4_x_neg
+        + (qdd[0] * Ib_link4_h_y - Aw_link3_y * Ib_link4_h_z)
+        + (Vw_link3_y * Hf_link4_z_neg + qd[0] * Hf_link4_y) + 0.5 * dfp_link5_t199;
+    const fancy_real FCf_link4_y_neg = 2.0 * Av_link4_y_neg
+        - (Aw_link3_x_neg * Ib_link4_h_z + qdd[0] * Ib_link4_h_x)
+        + (qd[0] * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg) + 0.5 * dfp_link5_t200;
+    const fancy_real FCf_link4_z_neg = 2.0 * Av_link4_z_neg
+        + (Aw_link3_y * Ib_link4_h_x + Aw_link3_x_neg * Ib_link4_h_y)
+        + (Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg) + 0.5 * dfp_link5_t201;
+    /* -- derivatives: composites, link link4 */
+    const fancy_real IC_link3_h_x = 0.5 * R_link3_x_x + IC_link4_h_x;
+    const fancy_real IC_link3_h_y = 0.5 * R_link3_y_x + IC_link4_h_y;
+    const fancy_real IC_link3_h_z_neg = 0.5 * s_jC - IC_link4_h_z;
+    const fancy_real IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const fancy_real IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const fancy_real IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const fancy_real BC_link3_xy_neg = dfp_link3_t62 + qd[0] * Ib_link3_yy
+        + (dfp_link3_t61 - qd[0] * Ib_link3_xx) + 0.5 * (dfp_link3_t67 - dfp_link3_t68)
+        - (dfp_link4_t121 + qd[0] * Ib_link4_yy_neg - (dfp_link4_t120 - qd[0] * Ib_link4_xx)
+            - (dfp_link4_t126 - dfp_link4_t127) + B_link5_xy);
+    const fancy_real BC_link3_xz = dfp_link3_t60 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t59 + Vw_link3_y * Ib_link3_xx) - 0.5 * (dfp_link3_t65 - dfp_link3_t66)
+        - (dfp_link4_t119 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t118 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t124 + dfp_link4_t125) + B_link5_xz_neg);
+    const fancy_real BC_link3_yz_neg = dfp_link3_t58 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t57 + Vw_link3_x_neg * Ib_link3_yy) - 0.5 * (dfp_link3_t63 + dfp_link3_t64)
+        + (dfp_link4_t117 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t116 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t122 - dfp_link4_t123) - B_link5_yz);
+    const fancy_real HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const fancy_real HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const fancy_real HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const fancy_real HCf_link3_x_neg = 0.5 * dfp_link3_t72 + HCf_link4_x_neg;
+    const fancy_real HCf_link3_y_neg = 0.5 * dfp_link3_t73 - HCf_link4_y;
+    const fancy_real HCf_link3_z_neg = 0.5 * dfp_link3_t74 + HCf_link4_z_neg;
+    const fancy_real FCn_link3_x_neg = Aw_link3_x_neg * Ib_link3_xx - Aw_link3_y * Ib_link3_xy
+        + qdd[0] * Ib_link3_xz_neg + 0.5 * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg)
+        - (Vw_link3_y * Hn_link3_z + qd[0] * Hn_link3_y_neg
+            - 0.5 * (Vv_link2_y * dfp_link3_t74 + Vv_link3_z_neg * dfp_link3_t73))
+        + (Aw_link3_x_neg * Ib_link4_xx - Aw_link3_y * Ib_link4_xy + qdd[0] * Ib_link4_xz_neg
+            + (Av_link4_z_neg * Ib_link4_h_y - Av_link4_y_neg * Ib_link4_h_z)
+            - (Vw_link3_y * Hn_link4_z + qd[0] * Hn_link4_y_neg
+                - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y))
+            - Fn_link5_x);
+    const fancy_real FCn_link3_y_neg = Aw_link3_x_neg * Ib_link3_xy - Aw_link3_y * Ib_link3_yy
+        + qdd[0] * Ib_link3_yz_neg - 0.5 * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg)
+        + (qd[0] * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+            - 0.5 * (Vv_link3_z_neg * dfp_link3_t72 - Vv_link2_x_neg * dfp_link3_t74))
+        + (Aw_link3_x_neg * Ib_link4_xy + Aw_link3_y * Ib_link4_yy_neg - qdd[0] * Ib_link4_yz
+            + (Av_link4_x_neg * Ib_link4_h_z - Av_link4_z_neg * Ib_link4_h_x)
+            + (qd[0] * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+                - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg))
+            - Fn_link5_y);
+    const fancy_real FCf_link3_z_neg = 0.5
+            * (R_link3_x_x * Aw_link3_y + R_link3_y_x * Aw_link3_x_neg
+                - (Vw_link3_x_neg * dfp_link3_t73 + Vw_link3_y * dfp_link3_t72))
+        + FCf_link4_z_neg;
+    /* -- derivatives: composites, link link3 */
+    const fancy_real IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const fancy_real IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    dtau_dqd[0] = 2.0 * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
+        - (dfp_link3_t84 - (dfp_link3_t80 + dfp_link3_t80 - 0.5 * (dfp_link3_t83 + dfp_link3_t83))
+            + (dfp_link4_t143
+                - (dfp_link4_t139 + dfp_link4_t139 + (dfp_link4_t142 + dfp_link4_t142))
+                + B_link5_zz_neg));
+    /* -- derivatives: composites, link link2 */
+    M[0] = 2.0 * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - 3.0 * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + k_I_link1_zz_etc;
+    /* -- derivatives: joint terms, link link1 */
+    dtau_dq[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity[1] * (0.5 * (p->m1 * s_jA) + IC_link2_h_y);
+    /* -- derivatives: joint terms, link link2 */
+    const fancy_real t247 = s_jA
+        * (2.0 * Av_link2_y_neg + qdd[0] * Ib_link2_h_x_neg + qd[0] * Hf_link2_x_neg
+            + (0.5
+                    * (s_jC * Aw_link3_x_neg - qdd[0] * R_link3_x_x
+                        + (qd[0] * dfp_link3_t72 + Vw_link3_x_neg * dfp_link3_t74))
+                + FCf_link4_y_neg));
+    const fancy_real t248 = c_jA
+        * (2.0 * Av_link2_x_neg + qdd[0] * Ib_link2_h_y + qd[0] * Hf_link2_y
+            + (0.5
+                    * (qdd[0] * R_link3_y_x + s_jC * Aw_link3_y
+                        + (Vw_link3_y * dfp_link3_t74 - qd[0] * dfp_link3_t73))
+                + FCf_link4_x_neg));
+    const fancy_real un_link2_x = c_jA * IC_link3_h_z_neg;
+    const fancy_real un_link2_y = s_jA * IC_link3_h_z_neg;
+    const fancy_real t251 = -(c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y);
+    M[1] = t251;
+    M[5] = t251;
+    dtau_dqd[5] = -(2.0
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    dtau_dq[1] = t247 + t248
+        + (Psiddv_link2_y_neg * IC_link2_h_x_neg + Psiddv_link2_x_neg * IC_link2_h_y);
+    dtau_dqd[1] = 2.0 * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
+    /* -- derivatives: joint terms, link link3 */
+    const fancy_real t252 = s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg;
+    M[2] = t252;
+    M[10] = t252;
+    const fancy_real un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const fancy_real un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const fancy_real uf_link3_z_neg = 2.0 * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
+    const fancy_real t256 = s_jA
+            * (dfp_link3_t84
+                + (dfp_link3_t77 + dfp_link3_t77 - 0.5 * (dfp_link3_t81 + dfp_link3_t81))
+                + (dfp_link4_t136 + dfp_link4_t136 - (dfp_link4_t140 + dfp_link4_t140)
+                    + dfp_link4_t143 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const fancy_real t257 = s_jA * BC_link3_xy_neg
+        - c_jA
+            * (dfp_link3_t84
+                - (dfp_link3_t79 + dfp_link3_t79 - 0.5 * (dfp_link3_t82 + dfp_link3_t82))
+                + (dfp_link4_t143
+                    - (dfp_link4_t138 + dfp_link4_t138 - (dfp_link4_t141 + dfp_link4_t141))
+                    + B_link5_yy_neg));
+    const fancy_real t258 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const fancy_real t259 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
+    dtau_dqd[10] = -(t258 + t259);
+    const fancy_real wS_link3_x = t256 - c_jA * HCn_link3_z
+        + 2.0 * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const fancy_real wS_link3_y = t257 - s_jA * HCn_link3_z
+        - 2.0 * (Sv_link3_z_neg * HCf_link3_x_neg);
+    dtau_dq[2] = s_jA * FCn_link3_y_neg + c_jA * FCn_link3_x_neg
+        + (Psiddv_link2_x_neg * IC_link3_xz_neg + Psiddv_link2_y_neg * IC_link3_yz_neg
+            + (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y)
+            - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+                + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)));
+    dtau_dqd[2] = 2.0 * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
+        - (t258 - t259);
+    /* -- derivatives: joint terms, link link4 */
+    const fancy_real un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const fancy_real un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const fancy_real t264 = R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y;
+    M[3] = t264;
+    M[15] = t264;
+    const fancy_real djt_link4_t265 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const fancy_real djt_link4_t266 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    dtau_dqd[15] = -(2.0 * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    dtau_dq[3] = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (Psiddv_link4_y * IC_link4_h_x - Psiddv_link4_x * IC_link4_h_y));
+    dtau_dqd[3] = 2.0 * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
+    /* -- derivatives: joint terms, link link5 */
+    const fancy_real un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - 0.5 * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const fancy_real un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + 0.5 * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const fancy_real un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    M[4] = un_link5_z;
+    M[20] = un_link5_z;
+    const fancy_real djt_link5_t270 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const fancy_real djt_link5_t271 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const fancy_real djt_link5_t272 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const fancy_real djt_link5_t273 = R_link3_x_y_neg * B_link5_xx_neg
+        - R_link3_y_y_neg * B_link5_xy + c_jC * B_link5_xz_neg;
+    const fancy_real djt_link5_t274 = R_link3_x_y_neg * B_link5_xy
+        - R_link3_y_y_neg * B_link5_yy_neg + c_jC * B_link5_yz;
+    const fancy_real t275 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const fancy_real djt_link5_t276 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const fancy_real djt_link5_t277 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const fancy_real t278 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const fancy_real wS_link5_x_neg = djt_link5_t273 - djt_link5_t276
+        + (Sv_link5_z * dfp_link5_t194 - Sv_link5_y * dfp_link5_t195);
+    const fancy_real wS_link5_y = djt_link5_t274 - djt_link5_t277
+        - (Sv_link5_x * dfp_link5_t195 - Sv_link5_z * dfp_link5_t193);
+    const fancy_real wS_link5_z_neg = t275 - t278
+        + (Sv_link5_y * dfp_link5_t193 - Sv_link5_x * dfp_link5_t194);
+    dtau_dqd[20] = -wS_link5_z_neg;
+    dtau_dq[4] = R_link3_x_y_neg * Fn_link5_y - R_link3_y_y_neg * Fn_link5_x
+        - 0.5 * (Sv_link5_x * dfp_link5_t200 - Sv_link5_y * dfp_link5_t199)
+        + (Psiddv_link4_x * Ib_link5_xz + Psiddv_link4_y * Ib_link5_yz
+            + Psiddv_link4_z_neg * Ib_link5_zz_neg
+            + 0.5 * (R_link5_x_x * Psiddv_link5_y - R_link5_y_x * Psiddv_link5_x)
+            - (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+                - Psidv_link4_z_neg * B_link5_zz_neg
+                + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)));
+    const fancy_real Xf_link5_x_neg = 0.5
+            * (R_link3_y_y_neg * dfp_link5_t201 - c_jC * dfp_link5_t200)
+        - (0.5 * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y)
+            - (Psidv_link4_y * dfp_link5_t195 + Psidv_link4_z_neg * dfp_link5_t194));
+    const fancy_real Xf_link5_y_neg = 0.5
+            * (c_jC * dfp_link5_t199 - R_link3_x_y_neg * dfp_link5_t201)
+        - (0.5 * (R_link5_z_x_neg * Psiddv_link4_x - R_link5_x_x * Psiddv_link4_z_neg)
+            + (Psidv_link4_z_neg * dfp_link5_t193 + Psidv_link4_x * dfp_link5_t195));
+    const fancy_real Xf_link5_z_neg = 0.5
+            * (R_link3_x_y_neg * dfp_link5_t200 - R_link3_y_y_neg * dfp_link5_t199)
+        + (0.5 * (R_link5_x_x * Psiddv_link4_y - R_link5_y_x * Psiddv_link4_x)
+            + (Psidv_link4_x * dfp_link5_t194 - Psidv_link4_y * dfp_link5_t193));
+    dtau_dqd[4] = 2.0
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t275 + t278);
+    const fancy_real Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t195 - c_jC * dfp_link5_t194);
+    const fancy_real Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t193 - R_link3_x_y_neg * dfp_link5_t195);
+    const fancy_real Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t194 - R_link3_y_y_neg * dfp_link5_t193);
+    /* -- derivatives: pair terms, link link2 */
+    dtau_dq[6] = 4.0 * (s_jA * Psiddv_link2_x_neg - c_jA * Psiddv_link2_y_neg);
+    dtau_dqd[6] = 8.0 * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
+    M[6] = 4.0 * (dfp_link1_t22 + dfp_link1_t23);
+    dtau_dq[5] = 4.0 * (gravity[1] * s_jA + gravity[0] * c_jA);
+    /* -- derivatives: pair terms, link link3 */
+    dtau_dq[12] = Psiddv_link2_x_neg * un_link3_x_neg + Psiddv_link2_y_neg * un_link3_y_neg
+        - (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+            - Psiddv_link3_z_neg * uf_link3_z_neg)
+        - (Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y);
+    dtau_dqd[12] = 2.0
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    M[12] = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg + Sv_link3_z_neg * uf_link3_z_neg;
+    dtau_dq[11] = Psiddv_link2_x_neg * un_link2_x + Psiddv_link2_y_neg * un_link2_y;
+    dtau_dqd[11] = 2.0 * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
+    const fancy_real t288 = s_jA * un_link2_x - c_jA * un_link2_y;
+    M[7] = t288;
+    M[11] = t288;
+    dtau_dq[7] = s_jA
+            * (c_jA * FCf_link3_z_neg
+                - (Psiddv_link2_y_neg * IC_link3_h_z_neg + 2.0 * Psiddv_link3_x
+                    + 2.0 * (Psidv_link2_y_neg * HCf_link3_z_neg)))
+        - c_jA
+            * (s_jA * FCf_link3_z_neg
+                + (Psiddv_link2_x_neg * IC_link3_h_z_neg - 2.0 * Psiddv_link3_y
+                    + 2.0 * (Psidv_link2_x_neg * HCf_link3_z_neg)));
+    dtau_dqd[7] = 2.0
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    dtau_dq[10] = gravity[1] * un_link2_x - gravity[0] * un_link2_y;
+    /* -- derivatives: pair terms, link link4 */
+    dtau_dq[18] = 2.0
+        * (R_link3_x_y_neg * Psiddv_link4_x + R_link3_y_y_neg * Psiddv_link4_y
+            - c_jC * Psiddv_link4_z_neg);
+    dtau_dqd[18] = 4.0
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
+    M[18] = 2.0 * (dfp_link5_t164 + (dfp_link5_t162 + dfp_link5_t163));
+    dtau_dq[17] = -(Psiddv_link2_x_neg * un_link4_x + Psiddv_link2_y_neg * un_link4_y
+        - 2.0
+            * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                - c_jC * Psiddv_link3_z_neg)
+        + 2.0 * (Psidv_link2_x_neg * djt_link4_t265 - Psidv_link2_y_neg * djt_link4_t266));
+    dtau_dqd[17] = -(2.0 * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + 4.0 * (c_jC * Psidv_link3_z_neg) + 2.0 * (s_jA * djt_link4_t265 + c_jA * djt_link4_t266));
+    const fancy_real t289 = -(s_jA * un_link4_x - c_jA * un_link4_y
+        + 2.0 * (c_jC * Sv_link3_z_neg));
+    M[13] = t289;
+    M[17] = t289;
+    dtau_dq[13] = s_jA
+            * (R_link3_y_y_neg * FCf_link4_z_neg - c_jC * FCf_link4_y_neg
+                + (Psiddv_link4_z_neg * IC_link4_h_y + Psiddv_link4_y * IC_link4_h_z))
+        - c_jA
+            * (c_jC * FCf_link4_x_neg - R_link3_x_y_neg * FCf_link4_z_neg
+                - (Psiddv_link4_x * IC_link4_h_z + Psiddv_link4_z_neg * IC_link4_h_x))
+        + 2.0 * (Sv_link3_z_neg * Psiddv_link4_z_neg);
+    dtau_dqd[13] = 2.0
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + 4.0 * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    dtau_dq[16] = -(2.0
+        * (R_link3_x_y_neg * Psiddv_link2_x_neg + R_link3_y_y_neg * Psiddv_link2_y_neg));
+    dtau_dqd[16] = -(4.0
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    const fancy_real t290 = -(2.0 * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg));
+    M[8] = t290;
+    M[16] = t290;
+    dtau_dq[8] = -(2.0 * (s_jA * Psiddv_link4_x - c_jA * Psiddv_link4_y));
+    dtau_dqd[8] = -(4.0 * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    dtau_dq[15] = -(2.0 * (gravity[1] * R_link3_x_y_neg - gravity[0] * R_link3_y_y_neg));
+    /* -- derivatives: pair terms, link link5 */
+    dtau_dq[24] = -(Psiddv_link4_x * un_link5_x_neg + Psiddv_link4_y * un_link5_y_neg
+        + Psiddv_link4_z_neg * un_link5_z
+        + 0.5
+            * (Psiddv_link5_x * djt_link5_t270 - Psiddv_link5_y * djt_link5_t271
+                - Psiddv_link5_z_neg * djt_link5_t272)
+        + (Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+            - Psidv_link4_z_neg * wS_link5_z_neg));
+    dtau_dqd[24] = -(2.0
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t270 - Psidv_link5_y * djt_link5_t271
+            - Psidv_link5_z_neg * djt_link5_t272)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    M[24] = -(R_link3_x_y_neg * un_link5_x_neg + R_link3_y_y_neg * un_link5_y_neg
+        - c_jC * un_link5_z
+        + 0.5
+            * (Sv_link5_x * djt_link5_t270 - Sv_link5_y * djt_link5_t271
+                + Sv_link5_z * djt_link5_t272));
+    dtau_dq[23] = -(0.5
+        * (Psiddv_link4_x * djt_link5_t270 - Psiddv_link4_y * djt_link5_t271
+            - Psiddv_link4_z_neg * djt_link5_t272));
+    dtau_dqd[23] = -(Psidv_link4_x * djt_link5_t270 - Psidv_link4_y * djt_link5_t271
+        - Psidv_link4_z_neg * djt_link5_t272);
+    const fancy_real t291 = -(0.5
+        * (R_link3_x_y_neg * djt_link5_t270 - R_link3_y_y_neg * djt_link5_t271
+            + c_jC * djt_link5_t272));
+    M[19] = t291;
+    M[23] = t291;
+    dtau_dq[19] = -(R_link3_x_y_neg * Xf_link5_x_neg + R_link3_y_y_neg * Xf_link5_y_neg
+        + c_jC * Xf_link5_z_neg);
+    dtau_dqd[19] = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    dtau_dq[22] = Psiddv_link2_x_neg * un_link5_x_neg + Psiddv_link2_y_neg * un_link5_y_neg
+        - 0.5
+            * (Psiddv_link3_x * djt_link5_t270 - Psiddv_link3_y * djt_link5_t271
+                - Psiddv_link3_z_neg * djt_link5_t272)
+        + (Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y);
+    dtau_dqd[22] = 2.0 * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t272 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
+    const fancy_real t292 = s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+        + 0.5 * (Sv_link3_z_neg * djt_link5_t272);
+    M[14] = t292;
+    M[22] = t292;
+    const fancy_real t293 = s_jA
+        * (R_link3_y_y_neg * Fn_link5_z_neg + c_jC * Fn_link5_y
+            + 0.5 * (Sv_link5_y * dfp_link5_t201 - Sv_link5_z * dfp_link5_t200)
+            + (Psiddv_link4_x * Ib_link5_xx_neg + Psiddv_link4_y * Ib_link5_xy_neg
+                + Psiddv_link4_z_neg * Ib_link5_xz
+                + 0.5 * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y)
+                + (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                    - Psidv_link4_z_neg * B_link5_xz_neg
+                    - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg))));
+    const fancy_real t294 = c_jA
+        * (c_jC * Fn_link5_x + R_link3_x_y_neg * Fn_link5_z_neg
+            - 0.5 * (Sv_link5_z * dfp_link5_t199 - Sv_link5_x * dfp_link5_t201)
+            - (Psiddv_link4_x * Ib_link5_xy_neg + Psiddv_link4_y * Ib_link5_yy_neg
+                + Psiddv_link4_z_neg * Ib_link5_yz
+                + 0.5 * (R_link5_z_x_neg * Psiddv_link5_x - R_link5_x_x * Psiddv_link5_z_neg)
+                - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                    - Psidv_link4_z_neg * B_link5_yz
+                    + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x))));
+    dtau_dq[14] = t293 + t294 + Sv_link3_z_neg * Xf_link5_z_neg;
+    const fancy_real t295 = s_jA
+        * (2.0
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
+            + (djt_link5_t273 + djt_link5_t276));
+    const fancy_real t296 = c_jA
+        * (2.0
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
+            - (djt_link5_t274 + djt_link5_t277));
+    dtau_dqd[14] = t295 - t296 + Sv_link3_z_neg * Yf_link5_z_neg;
+    dtau_dq[21] = 0.5 * (Psiddv_link2_x_neg * djt_link5_t270 - Psiddv_link2_y_neg * djt_link5_t271);
+    dtau_dqd[21] = Psidv_link2_x_neg * djt_link5_t270 - Psidv_link2_y_neg * djt_link5_t271;
+    const fancy_real t297 = 0.5 * (s_jA * djt_link5_t270 + c_jA * djt_link5_t271);
+    M[9] = t297;
+    M[21] = t297;
+    dtau_dq[9] = s_jA * Xf_link5_x_neg - c_jA * Xf_link5_y_neg;
+    dtau_dqd[9] = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
+    dtau_dq[20] = 0.5 * (gravity[1] * djt_link5_t270 + gravity[0] * djt_link5_t271);
+}
+
+/* Partial derivatives of inverse dynamics with external forces: 1818 operations (1006 mul, 809 add,
+ *   0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations). */
+void fancy_inverse_dynamics_derivatives_fext(
+    const fancy_real q[restrict 5], const fancy_real qd[restrict 5],
+    const fancy_real qdd[restrict 5], const fancy_real gravity[restrict 3],
+    const fancy_real f_ext[restrict 36], const fancy_params *restrict p,
+    fancy_real dtau_dq[restrict 25], fancy_real dtau_dqd[restrict 25], fancy_real M[restrict 25])
+{
+    /* -- joint sin/cos, all at once (kindsl_sincos) */
+    const double trig_x[3] = {q[0], q[2], q[4]};
+    double trig_s[3];
+    double trig_c[3];
+    kindsl_sincos(3, trig_x, trig_s, trig_c);
+    /* -- joint sin/cos, link link1 */
+    const fancy_real c_jA = trig_c[0];
+    const fancy_real s_jA = trig_s[0];
+    /* -- base-frame pose, link link2 */
+    const fancy_real r_link2_x = p->ll * c_jA - q[1] * s_jA;
+    const fancy_real r_link2_y = p->ll * s_jA + q[1] * c_jA;
+    /* -- joint sin/cos, link link3 */
+    const fancy_real c_jC = trig_c[1];
+    const fancy_real s_jC = trig_s[1];
+    /* -- base-frame pose, link link3 */
+    const fancy_real R_link3_x_x = c_jA * c_jC;
+    const fancy_real R_link3_x_y_neg = c_jA * s_jC;
+    const fancy_real R_link3_y_x = s_jA * c_jC;
+    const fancy_real R_link3_y_y_neg = s_jA * s_jC;
+    const fancy_real r_link3_x_neg = s_jA - r_link2_x;
+    const fancy_real r_link3_y = c_jA + r_link2_y;
+    const fancy_real Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
+    /* -- base-frame pose, link link4 */
+    const fancy_real r_link4_z_neg = s_jC - q[3] * c_jC;
+    const fancy_real r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q[3] * R_link3_x_y_neg);
+    const fancy_real r_link4_y = r_link3_y + (R_link3_y_x + q[3] * R_link3_y_y_neg);
+    /* -- joint sin/cos, link link5 */
+    const fancy_real c_jE = trig_c[2];
+    const fancy_real s_jE = trig_s[2];
+    /* -- base-frame pose, link link5 */
+    const fancy_real R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const fancy_real R_link5_x_y_neg = R_link3_x_x * s_jE + s_jA * c_jE;
+    const fancy_real R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const fancy_real R_link5_y_y_neg = R_link3_y_x * s_jE - c_jA * c_jE;
+    const fancy_real R_link5_z_x_neg = s_jC * c_jE;
+    const fancy_real R_link5_z_y = s_jC * s_jE;
+    const fancy_real r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const fancy_real r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const fancy_real r_link5_z = c_jC - r_link4_z_neg;
+    const fancy_real Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const fancy_real Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const fancy_real Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
+    /* -- derivatives: forward pass, link link1 */
+    const fancy_real dfp_link1_t25 = c_jA * c_jA;
+    const fancy_real dfp_link1_t26 = s_jA * s_jA;
+    /* -- derivatives: forward pass, link link2 */
+    const fancy_real Psidv_link2_x_neg = qd[0] * c_jA;
+    const fancy_real Psidv_link2_y_neg = qd[0] * s_jA;
+    const fancy_real Psiddv_link2_x_neg = qdd[0] * c_jA - qd[0] * Psidv_link2_y_neg;
+    const fancy_real Psiddv_link2_y_neg = qdd[0] * s_jA + qd[0] * Psidv_link2_x_neg;
+    const fancy_real Vv_link2_x_neg = qd[1] * s_jA;
+    const fancy_real Vv_link2_y = qd[1] * c_jA;
+    const fancy_real Av_link2_x_neg = gravity[0] + qdd[1] * s_jA + qd[1] * Psidv_link2_x_neg;
+    const fancy_real Av_link2_y_neg = gravity[1] - qdd[1] * c_jA + qd[1] * Psidv_link2_y_neg;
+    const fancy_real Ib_link2_h_x_neg = 1.5 * s_jA - 2.0 * r_link2_x;
+    const fancy_real Ib_link2_h_y = 1.5 * c_jA + 2.0 * r_link2_y;
+    const fancy_real Hf_link2_x_neg = 2.0 * Vv_link2_x_neg + qd[0] * Ib_link2_h_y;
+    const fancy_real Hf_link2_y = 2.0 * Vv_link2_y - qd[0] * Ib_link2_h_x_neg;
+    /* -- derivatives: forward pass, link link3 */
+    const fancy_real Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const fancy_real Psiddv_link3_x = gravity[2] * c_jA;
+    const fancy_real Psiddv_link3_y = gravity[2] * s_jA;
+    const fancy_real Psiddv_link3_z_neg = c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg
+        - (Psidv_link2_y_neg * Vv_link2_x_neg + Psidv_link2_x_neg * Vv_link2_y);
+    const fancy_real Vw_link3_x_neg = qd[2] * s_jA;
+    const fancy_real Vw_link3_y = qd[2] * c_jA;
+    const fancy_real Vv_link3_z_neg = qd[2] * Sv_link3_z_neg;
+    const fancy_real Aw_link3_x_neg = qdd[2] * s_jA + qd[2] * Psidv_link2_x_neg;
+    const fancy_real Aw_link3_y = qdd[2] * c_jA - qd[2] * Psidv_link2_y_neg;
+    const fancy_real Av_link3_z_neg = gravity[2] + qdd[2] * Sv_link3_z_neg
+        + qd[2] * Psidv_link3_z_neg;
+    const fancy_real t49 = R_link3_x_x * r_link3_x_neg;
+    const fancy_real t50 = 0.5 * t49;
+    const fancy_real t51 = R_link3_y_x * r_link3_y;
+    const fancy_real t52 = 0.5 * t51;
+    const fancy_real t53 = t49 - t51;
+    const fancy_real Ib_link3_xx = k_I_link3_xx_etc * (R_link3_x_x * R_link3_x_x)
+        + k_I_link3_zz_etc * dfp_link1_t26 + (t50 + (t50 - t53));
+    const fancy_real Ib_link3_xy = k_I_link3_xx_etc * (R_link3_x_x * R_link3_y_x)
+        - k_I_link3_zz_etc * (c_jA * s_jA)
+        + 0.5 * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const fancy_real Ib_link3_xz_neg = k_I_link3_xx_etc * (s_jC * R_link3_x_x)
+        + 0.5 * (s_jC * r_link3_x_neg);
+    const fancy_real Ib_link3_yy = k_I_link3_xx_etc * (R_link3_y_x * R_link3_y_x)
+        + k_I_link3_zz_etc * dfp_link1_t25 - (t52 + (t52 + t53));
+    const fancy_real Ib_link3_yz_neg = k_I_link3_xx_etc * (s_jC * R_link3_y_x)
+        - 0.5 * (s_jC * r_link3_y);
+    const fancy_real Ib_link3_zz = k_I_link3_xx_etc * (s_jC * s_jC) - t53;
+    const fancy_real dfp_link3_t60 = Vw_link3_y * Ib_link3_xy;
+    const fancy_real dfp_link3_t61 = qd[0] * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t62 = Vw_link3_x_neg * Ib_link3_xy;
+    const fancy_real dfp_link3_t63 = qd[0] * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t64 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t65 = Vw_link3_y * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t66 = R_link3_y_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t67 = s_jC * Vv_link2_y;
+    const fancy_real dfp_link3_t68 = s_jC * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t69 = R_link3_x_x * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t70 = R_link3_x_x * Vv_link2_y;
+    const fancy_real dfp_link3_t71 = R_link3_y_x * Vv_link2_x_neg;
+    const fancy_real Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t60 + dfp_link3_t61
+        + 0.5 * (dfp_link3_t66 - dfp_link3_t67);
+    const fancy_real Hn_link3_y_neg = dfp_link3_t62 - Vw_link3_y * Ib_link3_yy + dfp_link3_t63
+        - 0.5 * (dfp_link3_t68 + dfp_link3_t69);
+    const fancy_real Hn_link3_z = dfp_link3_t64 - dfp_link3_t65 + qd[0] * Ib_link3_zz
+        + 0.5 * (dfp_link3_t70 + dfp_link3_t71);
+    const fancy_real dfp_link3_t75 = qd[0] * R_link3_y_x + s_jC * Vw_link3_y;
+    const fancy_real dfp_link3_t76 = s_jC * Vw_link3_x_neg - qd[0] * R_link3_x_x;
+    const fancy_real dfp_link3_t77 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
+    const fancy_real dfp_link3_t78 = f_ext[21] * s_jC + f_ext[22] * c_jC;
+    const fancy_real t79 = qd[0] * Ib_link3_xy;
+    const fancy_real t80 = Vw_link3_y * Ib_link3_xz_neg;
+    const fancy_real dfp_link3_t81 = t79 + t80;
+    const fancy_real t82 = Vw_link3_x_neg * Ib_link3_yz_neg;
+    const fancy_real dfp_link3_t83 = t79 - t82;
+    const fancy_real dfp_link3_t84 = t80 + t82;
+    const fancy_real dfp_link3_t85 = R_link3_x_x * Vv_link2_x_neg;
+    const fancy_real dfp_link3_t86 = R_link3_y_x * Vv_link2_y;
+    const fancy_real dfp_link3_t87 = s_jC * Vv_link3_z_neg;
+    const fancy_real dfp_link3_t88 = dfp_link3_t85 - dfp_link3_t86 - dfp_link3_t87;
+    /* -- derivatives: forward pass, link link4 */
+    const fancy_real Psidv_link4_x = c_jC * Vw_link3_y - qd[0] * R_link3_y_y_neg;
+    const fancy_real Psidv_link4_y = qd[0] * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const fancy_real Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const fancy_real Psiddv_link4_x = c_jC * Aw_link3_y - qdd[0] * R_link3_y_y_neg
+        - (Vw_link3_y * Psidv_link4_z_neg + qd[0] * Psidv_link4_y);
+    const fancy_real Psiddv_link4_y = qdd[0] * R_link3_x_y_neg + c_jC * Aw_link3_x_neg
+        + (qd[0] * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg);
+    const fancy_real Psiddv_link4_z_neg = R_link3_y_y_neg * Aw_link3_x_neg
+        + R_link3_x_y_neg * Aw_link3_y
+        + (Vw_link3_x_neg * Psidv_link4_y + Vw_link3_y * Psidv_link4_x);
+    const fancy_real Vv_link4_x_neg = Vv_link2_x_neg - qd[3] * R_link3_x_y_neg;
+    const fancy_real Vv_link4_y = Vv_link2_y + qd[3] * R_link3_y_y_neg;
+    const fancy_real Vv_link4_z_neg = Vv_link3_z_neg - qd[3] * c_jC;
+    const fancy_real Av_link4_x_neg = Av_link2_x_neg - qdd[3] * R_link3_x_y_neg
+        - qd[3] * Psidv_link4_x;
+    const fancy_real Av_link4_y_neg = Av_link2_y_neg - qdd[3] * R_link3_y_y_neg
+        - qd[3] * Psidv_link4_y;
+    const fancy_real Av_link4_z_neg = Av_link3_z_neg - qdd[3] * c_jC + qd[3] * Psidv_link4_z_neg;
+    const fancy_real t101 = r_link4_x_neg * r_link4_x_neg;
+    const fancy_real t102 = r_link4_y * r_link4_y;
+    const fancy_real t103 = r_link4_z_neg * r_link4_z_neg;
+    const fancy_real t104 = R_link3_x_y_neg * r_link4_x_neg;
+    const fancy_real t105 = 1.5 * t104;
+    const fancy_real t106 = R_link3_y_y_neg * r_link4_y;
+    const fancy_real t107 = 1.5 * t106;
+    const fancy_real t108 = c_jC * r_link4_z_neg;
+    const fancy_real t109 = 1.5 * t108;
+    const fancy_real t110 = 2.0 * (t101 + t102 + t103) - 3.0 * (t104 - t106 + t108);
+    const fancy_real Ib_link4_xx = t105 + (t105 + (t110 - 2.0 * t101));
+    const fancy_real Ib_link4_xy = 2.0 * (r_link4_x_neg * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_y);
+    const fancy_real Ib_link4_xz_neg = 2.0 * (r_link4_z_neg * r_link4_x_neg)
+        - 1.5 * (c_jC * r_link4_x_neg) - 1.5 * (R_link3_x_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_yy_neg = t107 + (t107 - (t110 - 2.0 * t102));
+    const fancy_real Ib_link4_yz = 2.0 * (r_link4_z_neg * r_link4_y) - 1.5 * (c_jC * r_link4_y)
+        + 1.5 * (R_link3_y_y_neg * r_link4_z_neg);
+    const fancy_real Ib_link4_zz = t109 + (t109 + (t110 - 2.0 * t103));
+    const fancy_real Ib_link4_h_x = 1.5 * R_link3_x_y_neg - 2.0 * r_link4_x_neg;
+    const fancy_real Ib_link4_h_y = 1.5 * R_link3_y_y_neg + 2.0 * r_link4_y;
+    const fancy_real Ib_link4_h_z = 1.5 * c_jC - 2.0 * r_link4_z_neg;
+    const fancy_real dfp_link4_t120 = Vw_link3_y * Ib_link4_xy;
+    const fancy_real dfp_link4_t121 = qd[0] * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t122 = Vw_link3_x_neg * Ib_link4_xy;
+    const fancy_real dfp_link4_t123 = qd[0] * Ib_link4_yz;
+    const fancy_real dfp_link4_t124 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t125 = Vw_link3_y * Ib_link4_yz;
+    const fancy_real dfp_link4_t126 = Vv_link4_z_neg * Ib_link4_h_y;
+    const fancy_real dfp_link4_t127 = Vv_link4_y * Ib_link4_h_z;
+    const fancy_real dfp_link4_t128 = Vv_link4_x_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t129 = Vv_link4_z_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t130 = Vv_link4_y * Ib_link4_h_x;
+    const fancy_real dfp_link4_t131 = Vv_link4_x_neg * Ib_link4_h_y;
+    const fancy_real Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t120 + dfp_link4_t121
+        + (dfp_link4_t126 + dfp_link4_t127);
+    const fancy_real Hn_link4_y_neg = dfp_link4_t122 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t123
+        + (dfp_link4_t128 - dfp_link4_t129);
+    const fancy_real Hn_link4_z = dfp_link4_t124 + dfp_link4_t125 + qd[0] * Ib_link4_zz
+        + (dfp_link4_t130 + dfp_link4_t131);
+    const fancy_real Hf_link4_x_neg = 2.0 * Vv_link4_x_neg
+        + (qd[0] * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const fancy_real Hf_link4_y = 2.0 * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd[0] * Ib_link4_h_x);
+    const fancy_real Hf_link4_z_neg = 2.0 * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const fancy_real dfp_link4_t138 = f_ext[27] * R_link3_x_x - f_ext[28] * s_jA
+        + f_ext[29] * R_link3_x_y_neg;
+    const fancy_real dfp_link4_t139 = f_ext[27] * R_link3_y_x + f_ext[28] * c_jA
+        + f_ext[29] * R_link3_y_y_neg;
+    const fancy_real dfp_link4_t140 = f_ext[27] * s_jC - f_ext[29] * c_jC;
+    const fancy_real t141 = qd[0] * Ib_link4_xy;
+    const fancy_real t142 = Vw_link3_y * Ib_link4_xz_neg;
+    const fancy_real dfp_link4_t143 = t141 + t142;
+    const fancy_real t144 = Vw_link3_x_neg * Ib_link4_yz;
+    const fancy_real dfp_link4_t145 = t141 + t144;
+    const fancy_real dfp_link4_t146 = t142 - t144;
+    const fancy_real dfp_link4_t147 = Vv_link4_x_neg * Ib_link4_h_x;
+    const fancy_real dfp_link4_t148 = Vv_link4_y * Ib_link4_h_y;
+    const fancy_real dfp_link4_t149 = Vv_link4_z_neg * Ib_link4_h_z;
+    const fancy_real dfp_link4_t150 = 2.0 * (dfp_link4_t147 - dfp_link4_t148 + dfp_link4_t149);
+    /* -- derivatives: forward pass, link link5 */
+    const fancy_real Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd[0] * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const fancy_real Psidv_link5_y = qd[0] * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const fancy_real Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const fancy_real Psiddv_link5_x = Sv_link5_z * Aw_link3_y - qdd[0] * Sv_link5_y
+        - (c_jC * Av_link4_y_neg - R_link3_y_y_neg * Av_link4_z_neg)
+        - (Vw_link3_y * Psidv_link5_z_neg + qd[0] * Psidv_link5_y
+            + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg));
+    const fancy_real Psiddv_link5_y = qdd[0] * Sv_link5_x + Sv_link5_z * Aw_link3_x_neg
+        - (R_link3_x_y_neg * Av_link4_z_neg - c_jC * Av_link4_x_neg)
+        + (qd[0] * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+            - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg));
+    const fancy_real Psiddv_link5_z_neg = Sv_link5_y * Aw_link3_x_neg + Sv_link5_x * Aw_link3_y
+        + (R_link3_y_y_neg * Av_link4_x_neg - R_link3_x_y_neg * Av_link4_y_neg)
+        + (Vw_link3_x_neg * Psidv_link5_y + Vw_link3_y * Psidv_link5_x
+            + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y));
+    const fancy_real t157 = Vw_link3_x_neg - qd[4] * R_link3_x_y_neg;
+    const fancy_real t158 = Vw_link3_y + qd[4] * R_link3_y_y_neg;
+    const fancy_real t159 = qd[0] + qd[4] * c_jC;
+    const fancy_real t160 = Vv_link4_x_neg - qd[4] * Sv_link5_x;
+    const fancy_real t161 = Vv_link4_y + qd[4] * Sv_link5_y;
+    const fancy_real t162 = Vv_link4_z_neg - qd[4] * Sv_link5_z;
+    const fancy_real t163 = Aw_link3_x_neg - qdd[4] * R_link3_x_y_neg - qd[4] * Psidv_link4_x;
+    const fancy_real t164 = Aw_link3_y + qdd[4] * R_link3_y_y_neg + qd[4] * Psidv_link4_y;
+    const fancy_real t165 = qdd[0] + qdd[4] * c_jC - qd[4] * Psidv_link4_z_neg;
+    const fancy_real t166 = Av_link4_x_neg - qdd[4] * Sv_link5_x - qd[4] * Psidv_link5_x;
+    const fancy_real t167 = Av_link4_y_neg - qdd[4] * Sv_link5_y - qd[4] * Psidv_link5_y;
+    const fancy_real t168 = Av_link4_z_neg - qdd[4] * Sv_link5_z + qd[4] * Psidv_link5_z_neg;
+    const fancy_real dfp_link5_t169 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const fancy_real dfp_link5_t170 = R_link3_y_y_neg * R_link3_y_y_neg;
+    const fancy_real dfp_link5_t171 = c_jC * c_jC;
+    const fancy_real t172 = R_link5_x_x * r_link5_x;
+    const fancy_real t173 = 0.5 * t172;
+    const fancy_real t174 = R_link5_y_x * r_link5_y;
+    const fancy_real t175 = 0.5 * t174;
+    const fancy_real t176 = R_link5_z_x_neg * r_link5_z;
+    const fancy_real t177 = 0.5 * t176;
+    const fancy_real t178 = t172 + t174 - t176;
+    const fancy_real Ib_link5_xx_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_x_x)
+        - k_I_link5_zz * dfp_link5_t169 + (t173 + (t173 - t178));
+    const fancy_real Ib_link5_xy_neg = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_y_x)
+        - k_I_link5_zz * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + 0.5 * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const fancy_real Ib_link5_xz = k_neg_I_link5_xx_I_yy * (R_link5_x_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_x_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const fancy_real Ib_link5_yy_neg = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_y_x)
+        - k_I_link5_zz * dfp_link5_t170 + (t175 + (t175 - t178));
+    const fancy_real Ib_link5_yz = k_neg_I_link5_xx_I_yy * (R_link5_y_x * R_link5_z_x_neg)
+        + k_I_link5_zz * (c_jC * R_link3_y_y_neg)
+        + 0.5 * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const fancy_real Ib_link5_zz_neg = k_neg_I_link5_xx_I_yy * (R_link5_z_x_neg * R_link5_z_x_neg)
+        - k_I_link5_zz * dfp_link5_t171 - (t177 + (t177 + t178));
+    const fancy_real t185 = t158 * Ib_link5_xy_neg;
+    const fancy_real t186 = t159 * Ib_link5_xz;
+    const fancy_real t187 = t157 * Ib_link5_xy_neg;
+    const fancy_real t188 = t159 * Ib_link5_yz;
+    const fancy_real t189 = t157 * Ib_link5_xz;
+    const fancy_real t190 = t158 * Ib_link5_yz;
+    const fancy_real t191 = R_link5_y_x * t162;
+    const fancy_real t192 = R_link5_z_x_neg * t161;
+    const fancy_real t193 = R_link5_z_x_neg * t160;
+    const fancy_real t194 = R_link5_x_x * t162;
+    const fancy_real t195 = R_link5_x_x * t161;
+    const fancy_real t196 = R_link5_y_x * t160;
+    const fancy_real Hn_link5_x = t157 * Ib_link5_xx_neg - t185 + t186 - 0.5 * (t191 - t192);
+    const fancy_real Hn_link5_y = t187 - t158 * Ib_link5_yy_neg + t188 + 0.5 * (t193 + t194);
+    const fancy_real Hn_link5_z_neg = t189 - t190 + t159 * Ib_link5_zz_neg - 0.5 * (t195 + t196);
+    const fancy_real dfp_link5_t200 = R_link5_y_x * t159 + R_link5_z_x_neg * t158;
+    const fancy_real dfp_link5_t201 = R_link5_z_x_neg * t157 - R_link5_x_x * t159;
+    const fancy_real dfp_link5_t202 = R_link5_x_x * t158 + R_link5_y_x * t157;
+    const fancy_real t203 = f_ext[33] * R_link5_x_x - f_ext[34] * R_link5_x_y_neg
+        + f_ext[35] * R_link3_x_y_neg;
+    const fancy_real t204 = f_ext[33] * R_link5_y_x - f_ext[34] * R_link5_y_y_neg
+        + f_ext[35] * R_link3_y_y_neg;
+    const fancy_real t205 = f_ext[33] * R_link5_z_x_neg - f_ext[34] * R_link5_z_y
+        - f_ext[35] * c_jC;
+    const fancy_real Fn_link5_x = t163 * Ib_link5_xx_neg - t164 * Ib_link5_xy_neg
+        + t165 * Ib_link5_xz - 0.5 * (R_link5_y_x * t168 + R_link5_z_x_neg * t167)
+        - (t158 * Hn_link5_z_neg + t159 * Hn_link5_y
+            + 0.5 * (t161 * dfp_link5_t202 + t162 * dfp_link5_t201))
+        - (f_ext[30] * R_link5_x_x - f_ext[31] * R_link5_x_y_neg + f_ext[32] * R_link3_x_y_neg
+            - (r_link5_y * t205 + r_link5_z * t204));
+    const fancy_real Fn_link5_y = t163 * Ib_link5_xy_neg - t164 * Ib_link5_yy_neg
+        + t165 * Ib_link5_yz + 0.5 * (R_link5_z_x_neg * t166 + R_link5_x_x * t168)
+        + (t159 * Hn_link5_x - t157 * Hn_link5_z_neg
+            + 0.5 * (t162 * dfp_link5_t200 - t160 * dfp_link5_t202))
+        - (f_ext[30] * R_link5_y_x - f_ext[31] * R_link5_y_y_neg + f_ext[32] * R_link3_y_y_neg
+            + (r_link5_z * t203 + r_link5_x * t205));
+    const fancy_real Fn_link5_z_neg = t163 * Ib_link5_xz - t164 * Ib_link5_yz
+        + t165 * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * t167 - R_link5_y_x * t166)
+        + (t157 * Hn_link5_y + t158 * Hn_link5_x
+            - 0.5 * (t160 * dfp_link5_t201 + t161 * dfp_link5_t200))
+        - (f_ext[30] * R_link5_z_x_neg - f_ext[31] * R_link5_z_y - f_ext[32] * c_jC
+            - (r_link5_x * t204 - r_link5_y * t203));
+    const fancy_real Ff_link5_x_neg = 0.5
+            * (R_link5_y_x * t165 + R_link5_z_x_neg * t164
+                + (t158 * dfp_link5_t202 - t159 * dfp_link5_t201))
+        + t203;
+    const fancy_real Ff_link5_y_neg = 0.5
+            * (R_link5_z_x_neg * t163 - R_link5_x_x * t165
+                + (t159 * dfp_link5_t200 + t157 * dfp_link5_t202))
+        + t204;
+    const fancy_real Ff_link5_z_neg = 0.5
+            * (R_link5_x_x * t164 + R_link5_y_x * t163
+                - (t157 * dfp_link5_t201 + t158 * dfp_link5_t200))
+        - t205;
+    const fancy_real t212 = t159 * Ib_link5_xy_neg;
+    const fancy_real t213 = t158 * Ib_link5_xz;
+    const fancy_real t214 = t212 + t213;
+    const fancy_real t215 = t157 * Ib_link5_yz;
+    const fancy_real t216 = t212 - t215;
+    const fancy_real t217 = t213 + t215;
+    const fancy_real t218 = R_link5_x_x * t160;
+    const fancy_real t219 = R_link5_y_x * t161;
+    const fancy_real t220 = R_link5_z_x_neg * t162;
+    const fancy_real t221 = t218 - t219 - t220;
+    const fancy_real B_link5_xx_neg = t221 - (t214 + t214 + 0.5 * (t218 + t218));
+    const fancy_real B_link5_xy = t190 + t159 * Ib_link5_yy_neg + (t189 - t159 * Ib_link5_xx_neg)
+        - 0.5 * (t195 - t196);
+    const fancy_real B_link5_xz_neg = t188 + t158 * Ib_link5_zz_neg
+        - (t187 + t158 * Ib_link5_xx_neg) + 0.5 * (t193 - t194);
+    const fancy_real B_link5_yy_neg = t221 + (t216 + t216 + 0.5 * (t219 + t219));
+    const fancy_real B_link5_yz = t186 - t157 * Ib_link5_zz_neg + (t185 + t157 * Ib_link5_yy_neg)
+        + 0.5 * (t191 + t192);
+    const fancy_real B_link5_zz_neg = t221 + (t217 + t217 + 0.5 * (t220 + t220));
+    /* -- derivatives: composites, link link5 */
+    const fancy_real IC_link4_h_x = Ib_link4_h_x + 0.5 * R_link5_x_x;
+    const fancy_real IC_link4_h_y = Ib_link4_h_y + 0.5 * R_link5_y_x;
+    const fancy_real IC_link4_h_z = Ib_link4_h_z - 0.5 * R_link5_z_x_neg;
+    const fancy_real HCf_link4_x_neg = Hf_link4_x_neg + 0.5 * dfp_link5_t200;
+    const fancy_real HCf_link4_y = Hf_link4_y - 0.5 * dfp_link5_t201;
+    const fancy_real HCf_link4_z_neg = Hf_link4_z_neg + 0.5 * dfp_link5_t202;
+    const fancy_real FCn_link4_x_neg = Aw_link3_x_neg * Ib_link4_xx - Aw_link3_y * Ib_link4_xy
+        + qdd[0] * Ib_link4_xz_neg + (Av_link4_z_neg * Ib_link4_h_y - Av_link4_y_neg * Ib_link4_h_z)
+        - (Vw_link3_y * Hn_link4_z + qd[0] * Hn_link4_y_neg
+            - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y))
+        + (f_ext[24] * R_link3_x_x - f_ext[25] * s_jA + f_ext[26] * R_link3_x_y_neg
+            - (r_link4_y * dfp_link4_t140 - r_link4_z_neg * dfp_link4_t139))
+        - Fn_link5_x;
+    const fancy_real FCn_link4_y_neg = Aw_link3_x_neg * Ib_link4_xy + Aw_link3_y * Ib_link4_yy_neg
+        - qdd[0] * Ib_link4_yz + (Av_link4_x_neg * Ib_link4_h_z - Av_link4_z_neg * Ib_link4_h_x)
+        + (qd[0] * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+            - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg))
+        + (f_ext[24] * R_link3_y_x + f_ext[25] * c_jA + f_ext[26] * R_link3_y_y_neg
+            - (r_link4_z_neg * dfp_link4_t138 + r_link4_x_neg * dfp_link4_t140))
+        - Fn_link5_y;
+    const fancy_real FCf_link4_x_neg = 2.0 * Av_link4_x_neg
+        + (qdd[0] * Ib_link4_h_y - Aw_link3_y * Ib_link4_h_z)
+        + (Vw_link3_y * Hf_link4_z_neg + qd[0] * Hf_link4_y) + dfp_link4_t138 + Ff_link5_x_neg;
+    const fancy_real FCf_link4_y_neg = 2.0 * Av_link4_y_neg
+        - (Aw_link3_x_neg * Ib_link4_h_z + qdd[0] * Ib_link4_h_x)
+        + (qd[0] * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg) + dfp_link4_t139
+        + Ff_link5_y_neg;
+    const fancy_real FCf_link4_z_neg = 2.0 * Av_link4_z_neg
+        + (Aw_link3_y * Ib_link4_h_x + Aw_link3_x_neg * Ib_link4_h_y)
+        + (Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg) - dfp_link4_t140
+        + Ff_link5_z_neg;
+    /* -- derivatives: composites, link link4 */
+    const fancy_real IC_link3_h_x = 0.5 * R_link3_x_x + IC_link4_h_x;
+    const fancy_real IC_link3_h_y = 0.5 * R_link3_y_x + IC_link4_h_y;
+    const fancy_real IC_link3_h_z_neg = 0.5 * s_jC - IC_link4_h_z;
+    const fancy_real IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const fancy_real IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const fancy_real IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const fancy_real BC_link3_xy_neg = dfp_link3_t65 + qd[0] * Ib_link3_yy
+        + (dfp_link3_t64 - qd[0] * Ib_link3_xx) + 0.5 * (dfp_link3_t70 - dfp_link3_t71)
+        - (dfp_link4_t125 + qd[0] * Ib_link4_yy_neg - (dfp_link4_t124 - qd[0] * Ib_link4_xx)
+            - (dfp_link4_t130 - dfp_link4_t131) + B_link5_xy);
+    const fancy_real BC_link3_xz = dfp_link3_t63 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t62 + Vw_link3_y * Ib_link3_xx) - 0.5 * (dfp_link3_t68 - dfp_link3_t69)
+        - (dfp_link4_t123 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t122 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t128 + dfp_link4_t129) + B_link5_xz_neg);
+    const fancy_real BC_link3_yz_neg = dfp_link3_t61 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t60 + Vw_link3_x_neg * Ib_link3_yy) - 0.5 * (dfp_link3_t66 + dfp_link3_t67)
+        + (dfp_link4_t121 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t120 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t126 - dfp_link4_t127) - B_link5_yz);
+    const fancy_real HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const fancy_real HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const fancy_real HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const fancy_real HCf_link3_x_neg = 0.5 * dfp_link3_t75 + HCf_link4_x_neg;
+    const fancy_real HCf_link3_y_neg = 0.5 * dfp_link3_t76 - HCf_link4_y;
+    const fancy_real HCf_link3_z_neg = 0.5 * dfp_link3_t77 + HCf_link4_z_neg;
+    const fancy_real FCn_link3_x_neg = Aw_link3_x_neg * Ib_link3_xx - Aw_link3_y * Ib_link3_xy
+        + qdd[0] * Ib_link3_xz_neg + 0.5 * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg)
+        - (Vw_link3_y * Hn_link3_z + qd[0] * Hn_link3_y_neg
+            - 0.5 * (Vv_link2_y * dfp_link3_t77 + Vv_link3_z_neg * dfp_link3_t76))
+        + (f_ext[18] * R_link3_x_x - f_ext[19] * R_link3_x_y_neg - f_ext[20] * s_jA
+            - r_link3_y * dfp_link3_t78)
+        + FCn_link4_x_neg;
+    const fancy_real FCn_link3_y_neg = Aw_link3_x_neg * Ib_link3_xy - Aw_link3_y * Ib_link3_yy
+        + qdd[0] * Ib_link3_yz_neg - 0.5 * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg)
+        + (qd[0] * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+            - 0.5 * (Vv_link3_z_neg * dfp_link3_t75 - Vv_link2_x_neg * dfp_link3_t77))
+        + (f_ext[18] * R_link3_y_x - f_ext[19] * R_link3_y_y_neg + f_ext[20] * c_jA
+            - r_link3_x_neg * dfp_link3_t78)
+        + FCn_link4_y_neg;
+    const fancy_real FCf_link3_z_neg = 0.5
+            * (R_link3_x_x * Aw_link3_y + R_link3_y_x * Aw_link3_x_neg
+                - (Vw_link3_x_neg * dfp_link3_t76 + Vw_link3_y * dfp_link3_t75))
+        - dfp_link3_t78 + FCf_link4_z_neg;
+    /* -- derivatives: composites, link link3 */
+    const fancy_real IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const fancy_real IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    dtau_dqd[0] = 2.0 * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
+        - (dfp_link3_t88 - (dfp_link3_t84 + dfp_link3_t84 - 0.5 * (dfp_link3_t87 + dfp_link3_t87))
+            + (dfp_link4_t150
+                - (dfp_link4_t146 + dfp_link4_t146 + (dfp_link4_t149 + dfp_link4_t149))
+                + B_link5_zz_neg));
+    const fancy_real FCf_link2_x_neg = 2.0 * Av_link2_x_neg + qdd[0] * Ib_link2_h_y
+        + qd[0] * Hf_link2_y + (f_ext[15] * c_jA - f_ext[17] * s_jA)
+        + (0.5
+                * (qdd[0] * R_link3_y_x + s_jC * Aw_link3_y
+                    + (Vw_link3_y * dfp_link3_t77 - qd[0] * dfp_link3_t76))
+            + (f_ext[21] * R_link3_x_x - f_ext[22] * R_link3_x_y_neg - f_ext[23] * s_jA)
+            + FCf_link4_x_neg);
+    const fancy_real FCf_link2_y_neg = 2.0 * Av_link2_y_neg + qdd[0] * Ib_link2_h_x_neg
+        + qd[0] * Hf_link2_x_neg + (f_ext[15] * s_jA + f_ext[17] * c_jA)
+        + (0.5
+                * (s_jC * Aw_link3_x_neg - qdd[0] * R_link3_x_x
+                    + (qd[0] * dfp_link3_t75 + Vw_link3_x_neg * dfp_link3_t77))
+            + (f_ext[21] * R_link3_y_x - f_ext[22] * R_link3_y_y_neg + f_ext[23] * c_jA)
+            + FCf_link4_y_neg);
+    /* -- derivatives: composites, link link2 */
+    M[0] = 2.0 * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - 3.0 * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + k_I_link1_zz_etc;
+    /* -- derivatives: joint terms, link link1 */
+    dtau_dq[0] = gravity[0] * (0.5 * (p->m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity[1] * (0.5 * (p->m1 * s_jA) + IC_link2_h_y);
+    /* -- derivatives: joint terms, link link2 */
+    const fancy_real un_link2_x = c_jA * IC_link3_h_z_neg;
+    const fancy_real un_link2_y = s_jA * IC_link3_h_z_neg;
+    const fancy_real t263 = -(c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y);
+    M[1] = t263;
+    M[5] = t263;
+    dtau_dqd[5] = -(2.0
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    dtau_dq[1] = s_jA * FCf_link2_y_neg + c_jA * FCf_link2_x_neg
+        + (Psiddv_link2_y_neg * IC_link2_h_x_neg + Psiddv_link2_x_neg * IC_link2_h_y);
+    dtau_dqd[1] = 2.0 * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
+    /* -- derivatives: joint terms, link link3 */
+    const fancy_real t264 = s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg;
+    M[2] = t264;
+    M[10] = t264;
+    const fancy_real un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const fancy_real un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const fancy_real uf_link3_z_neg = 2.0 * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
+    const fancy_real t268 = s_jA
+            * (dfp_link3_t88
+                + (dfp_link3_t81 + dfp_link3_t81 - 0.5 * (dfp_link3_t85 + dfp_link3_t85))
+                + (dfp_link4_t143 + dfp_link4_t143 - (dfp_link4_t147 + dfp_link4_t147)
+                    + dfp_link4_t150 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const fancy_real t269 = s_jA * BC_link3_xy_neg
+        - c_jA
+            * (dfp_link3_t88
+                - (dfp_link3_t83 + dfp_link3_t83 - 0.5 * (dfp_link3_t86 + dfp_link3_t86))
+                + (dfp_link4_t150
+                    - (dfp_link4_t145 + dfp_link4_t145 - (dfp_link4_t148 + dfp_link4_t148))
+                    + B_link5_yy_neg));
+    const fancy_real t270 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const fancy_real t271 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
+    dtau_dqd[10] = -(t270 + t271);
+    const fancy_real wS_link3_x = t268 - c_jA * HCn_link3_z
+        + 2.0 * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const fancy_real wS_link3_y = t269 - s_jA * HCn_link3_z
+        - 2.0 * (Sv_link3_z_neg * HCf_link3_x_neg);
+    dtau_dq[2] = s_jA * FCn_link3_y_neg + c_jA * FCn_link3_x_neg
+        + (Psiddv_link2_x_neg * IC_link3_xz_neg + Psiddv_link2_y_neg * IC_link3_yz_neg
+            + (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y)
+            - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+                + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)));
+    dtau_dqd[2] = 2.0 * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
+        - (t270 - t271);
+    /* -- derivatives: joint terms, link link4 */
+    const fancy_real un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const fancy_real un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const fancy_real t276 = R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y;
+    M[3] = t276;
+    M[15] = t276;
+    const fancy_real djt_link4_t277 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const fancy_real djt_link4_t278 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    dtau_dqd[15] = -(2.0 * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    dtau_dq[3] = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (Psiddv_link4_y * IC_link4_h_x - Psiddv_link4_x * IC_link4_h_y));
+    dtau_dqd[3] = 2.0 * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
+    /* -- derivatives: joint terms, link link5 */
+    const fancy_real un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - 0.5 * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const fancy_real un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + 0.5 * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const fancy_real un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg + 0.5 * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    M[4] = un_link5_z;
+    M[20] = un_link5_z;
+    const fancy_real djt_link5_t282 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const fancy_real djt_link5_t283 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const fancy_real djt_link5_t284 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const fancy_real djt_link5_t285 = R_link3_x_y_neg * B_link5_xx_neg
+        - R_link3_y_y_neg * B_link5_xy + c_jC * B_link5_xz_neg;
+    const fancy_real djt_link5_t286 = R_link3_x_y_neg * B_link5_xy
+        - R_link3_y_y_neg * B_link5_yy_neg + c_jC * B_link5_yz;
+    const fancy_real t287 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const fancy_real djt_link5_t288 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const fancy_real djt_link5_t289 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const fancy_real t290 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const fancy_real wS_link5_x_neg = djt_link5_t285 - djt_link5_t288
+        + (Sv_link5_z * dfp_link5_t201 - Sv_link5_y * dfp_link5_t202);
+    const fancy_real wS_link5_y = djt_link5_t286 - djt_link5_t289
+        - (Sv_link5_x * dfp_link5_t202 - Sv_link5_z * dfp_link5_t200);
+    const fancy_real wS_link5_z_neg = t287 - t290
+        + (Sv_link5_y * dfp_link5_t200 - Sv_link5_x * dfp_link5_t201);
+    dtau_dqd[20] = -wS_link5_z_neg;
+    dtau_dq[4] = R_link3_x_y_neg * Fn_link5_y - R_link3_y_y_neg * Fn_link5_x
+        - (Sv_link5_x * Ff_link5_y_neg - Sv_link5_y * Ff_link5_x_neg)
+        + (Psiddv_link4_x * Ib_link5_xz + Psiddv_link4_y * Ib_link5_yz
+            + Psiddv_link4_z_neg * Ib_link5_zz_neg
+            + 0.5 * (R_link5_x_x * Psiddv_link5_y - R_link5_y_x * Psiddv_link5_x)
+            - (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+                - Psidv_link4_z_neg * B_link5_zz_neg
+                + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)));
+    const fancy_real Xf_link5_x_neg = R_link3_y_y_neg * Ff_link5_z_neg - c_jC * Ff_link5_y_neg
+        - (0.5 * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y)
+            - (Psidv_link4_y * dfp_link5_t202 + Psidv_link4_z_neg * dfp_link5_t201));
+    const fancy_real Xf_link5_y_neg = c_jC * Ff_link5_x_neg - R_link3_x_y_neg * Ff_link5_z_neg
+        - (0.5 * (R_link5_z_x_neg * Psiddv_link4_x - R_link5_x_x * Psiddv_link4_z_neg)
+            + (Psidv_link4_z_neg * dfp_link5_t200 + Psidv_link4_x * dfp_link5_t202));
+    const fancy_real Xf_link5_z_neg = R_link3_x_y_neg * Ff_link5_y_neg
+        - R_link3_y_y_neg * Ff_link5_x_neg
+        + (0.5 * (R_link5_x_x * Psiddv_link4_y - R_link5_y_x * Psiddv_link4_x)
+            + (Psidv_link4_x * dfp_link5_t201 - Psidv_link4_y * dfp_link5_t200));
+    dtau_dqd[4] = 2.0
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t287 + t290);
+    const fancy_real Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t202 - c_jC * dfp_link5_t201);
+    const fancy_real Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t200 - R_link3_x_y_neg * dfp_link5_t202);
+    const fancy_real Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t201 - R_link3_y_y_neg * dfp_link5_t200);
+    /* -- derivatives: pair terms, link link2 */
+    dtau_dq[6] = 4.0 * (s_jA * Psiddv_link2_x_neg - c_jA * Psiddv_link2_y_neg);
+    dtau_dqd[6] = 8.0 * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
+    M[6] = 4.0 * (dfp_link1_t25 + dfp_link1_t26);
+    dtau_dq[5] = 4.0 * (gravity[1] * s_jA + gravity[0] * c_jA);
+    /* -- derivatives: pair terms, link link3 */
+    dtau_dq[12] = Psiddv_link2_x_neg * un_link3_x_neg + Psiddv_link2_y_neg * un_link3_y_neg
+        - (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+            - Psiddv_link3_z_neg * uf_link3_z_neg)
+        - (Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y);
+    dtau_dqd[12] = 2.0
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    M[12] = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg + Sv_link3_z_neg * uf_link3_z_neg;
+    dtau_dq[11] = Psiddv_link2_x_neg * un_link2_x + Psiddv_link2_y_neg * un_link2_y;
+    dtau_dqd[11] = 2.0 * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
+    const fancy_real t300 = s_jA * un_link2_x - c_jA * un_link2_y;
+    M[7] = t300;
+    M[11] = t300;
+    dtau_dq[7] = s_jA
+            * (c_jA * FCf_link3_z_neg
+                - (Psiddv_link2_y_neg * IC_link3_h_z_neg + 2.0 * Psiddv_link3_x
+                    + 2.0 * (Psidv_link2_y_neg * HCf_link3_z_neg)))
+        - c_jA
+            * (s_jA * FCf_link3_z_neg
+                + (Psiddv_link2_x_neg * IC_link3_h_z_neg - 2.0 * Psiddv_link3_y
+                    + 2.0 * (Psidv_link2_x_neg * HCf_link3_z_neg)));
+    dtau_dqd[7] = 2.0
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    dtau_dq[10] = gravity[1] * un_link2_x - gravity[0] * un_link2_y;
+    /* -- derivatives: pair terms, link link4 */
+    dtau_dq[18] = 2.0
+        * (R_link3_x_y_neg * Psiddv_link4_x + R_link3_y_y_neg * Psiddv_link4_y
+            - c_jC * Psiddv_link4_z_neg);
+    dtau_dqd[18] = 4.0
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
+    M[18] = 2.0 * (dfp_link5_t171 + (dfp_link5_t169 + dfp_link5_t170));
+    dtau_dq[17] = -(Psiddv_link2_x_neg * un_link4_x + Psiddv_link2_y_neg * un_link4_y
+        - 2.0
+            * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                - c_jC * Psiddv_link3_z_neg)
+        + 2.0 * (Psidv_link2_x_neg * djt_link4_t277 - Psidv_link2_y_neg * djt_link4_t278));
+    dtau_dqd[17] = -(2.0 * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + 4.0 * (c_jC * Psidv_link3_z_neg) + 2.0 * (s_jA * djt_link4_t277 + c_jA * djt_link4_t278));
+    const fancy_real t301 = -(s_jA * un_link4_x - c_jA * un_link4_y
+        + 2.0 * (c_jC * Sv_link3_z_neg));
+    M[13] = t301;
+    M[17] = t301;
+    dtau_dq[13] = s_jA
+            * (R_link3_y_y_neg * FCf_link4_z_neg - c_jC * FCf_link4_y_neg
+                + (Psiddv_link4_z_neg * IC_link4_h_y + Psiddv_link4_y * IC_link4_h_z))
+        - c_jA
+            * (c_jC * FCf_link4_x_neg - R_link3_x_y_neg * FCf_link4_z_neg
+                - (Psiddv_link4_x * IC_link4_h_z + Psiddv_link4_z_neg * IC_link4_h_x))
+        + 2.0 * (Sv_link3_z_neg * Psiddv_link4_z_neg);
+    dtau_dqd[13] = 2.0
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + 4.0 * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    dtau_dq[16] = -(2.0
+        * (R_link3_x_y_neg * Psiddv_link2_x_neg + R_link3_y_y_neg * Psiddv_link2_y_neg));
+    dtau_dqd[16] = -(4.0
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    const fancy_real t302 = -(2.0 * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg));
+    M[8] = t302;
+    M[16] = t302;
+    dtau_dq[8] = -(2.0 * (s_jA * Psiddv_link4_x - c_jA * Psiddv_link4_y));
+    dtau_dqd[8] = -(4.0 * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    dtau_dq[15] = -(2.0 * (gravity[1] * R_link3_x_y_neg - gravity[0] * R_link3_y_y_neg));
+    /* -- derivatives: pair terms, link link5 */
+    dtau_dq[24] = -(Psiddv_link4_x * un_link5_x_neg + Psiddv_link4_y * un_link5_y_neg
+        + Psiddv_link4_z_neg * un_link5_z
+        + 0.5
+            * (Psiddv_link5_x * djt_link5_t282 - Psiddv_link5_y * djt_link5_t283
+                - Psiddv_link5_z_neg * djt_link5_t284)
+        + (Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+            - Psidv_link4_z_neg * wS_link5_z_neg));
+    dtau_dqd[24] = -(2.0
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t282 - Psidv_link5_y * djt_link5_t283
+            - Psidv_link5_z_neg * djt_link5_t284)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    M[24] = -(R_link3_x_y_neg * un_link5_x_neg + R_link3_y_y_neg * un_link5_y_neg
+        - c_jC * un_link5_z
+        + 0.5
+            * (Sv_link5_x * djt_link5_t282 - Sv_link5_y * djt_link5_t283
+                + Sv_link5_z * djt_link5_t284));
+    dtau_dq[23] = -(0.5
+        * (Psiddv_link4_x * djt_link5_t282 - Psiddv_link4_y * djt_link5_t283
+            - Psiddv_link4_z_neg * djt_link5_t284));
+    dtau_dqd[23] = -(Psidv_link4_x * djt_link5_t282 - Psidv_link4_y * djt_link5_t283
+        - Psidv_link4_z_neg * djt_link5_t284);
+    const fancy_real t303 = -(0.5
+        * (R_link3_x_y_neg * djt_link5_t282 - R_link3_y_y_neg * djt_link5_t283
+            + c_jC * djt_link5_t284));
+    M[19] = t303;
+    M[23] = t303;
+    dtau_dq[19] = -(R_link3_x_y_neg * Xf_link5_x_neg + R_link3_y_y_neg * Xf_link5_y_neg
+        + c_jC * Xf_link5_z_neg);
+    dtau_dqd[19] = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    dtau_dq[22] = Psiddv_link2_x_neg * un_link5_x_neg + Psiddv_link2_y_neg * un_link5_y_neg
+        - 0.5
+            * (Psiddv_link3_x * djt_link5_t282 - Psiddv_link3_y * djt_link5_t283
+                - Psiddv_link3_z_neg * djt_link5_t284)
+        + (Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y);
+    dtau_dqd[22] = 2.0 * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t284 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
+    const fancy_real t304 = s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+        + 0.5 * (Sv_link3_z_neg * djt_link5_t284);
+    M[14] = t304;
+    M[22] = t304;
+    const fancy_real t305 = s_jA
+        * (R_link3_y_y_neg * Fn_link5_z_neg + c_jC * Fn_link5_y
+            + (Sv_link5_y * Ff_link5_z_neg - Sv_link5_z * Ff_link5_y_neg)
+            + (Psiddv_link4_x * Ib_link5_xx_neg + Psiddv_link4_y * Ib_link5_xy_neg
+                + Psiddv_link4_z_neg * Ib_link5_xz
+                + 0.5 * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y)
+                + (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                    - Psidv_link4_z_neg * B_link5_xz_neg
+                    - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg))));
+    const fancy_real t306 = c_jA
+        * (c_jC * Fn_link5_x + R_link3_x_y_neg * Fn_link5_z_neg
+            - (Sv_link5_z * Ff_link5_x_neg - Sv_link5_x * Ff_link5_z_neg)
+            - (Psiddv_link4_x * Ib_link5_xy_neg + Psiddv_link4_y * Ib_link5_yy_neg
+                + Psiddv_link4_z_neg * Ib_link5_yz
+                + 0.5 * (R_link5_z_x_neg * Psiddv_link5_x - R_link5_x_x * Psiddv_link5_z_neg)
+                - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                    - Psidv_link4_z_neg * B_link5_yz
+                    + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x))));
+    dtau_dq[14] = t305 + t306 + Sv_link3_z_neg * Xf_link5_z_neg;
+    const fancy_real t307 = s_jA
+        * (2.0
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
+            + (djt_link5_t285 + djt_link5_t288));
+    const fancy_real t308 = c_jA
+        * (2.0
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
+            - (djt_link5_t286 + djt_link5_t289));
+    dtau_dqd[14] = t307 - t308 + Sv_link3_z_neg * Yf_link5_z_neg;
+    dtau_dq[21] = 0.5 * (Psiddv_link2_x_neg * djt_link5_t282 - Psiddv_link2_y_neg * djt_link5_t283);
+    dtau_dqd[21] = Psidv_link2_x_neg * djt_link5_t282 - Psidv_link2_y_neg * djt_link5_t283;
+    const fancy_real t309 = 0.5 * (s_jA * djt_link5_t282 + c_jA * djt_link5_t283);
+    M[9] = t309;
+    M[21] = t309;
+    dtau_dq[9] = s_jA * Xf_link5_x_neg - c_jA * Xf_link5_y_neg;
+    dtau_dqd[9] = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
+    dtau_dq[20] = 0.5 * (gravity[1] * djt_link5_t282 + gravity[0] * djt_link5_t283);
+}
+
 /* Transform fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1
  *   negations). */
 void fancy_transform_fr_base0_fr_link1(

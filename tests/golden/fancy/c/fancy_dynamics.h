@@ -238,6 +238,55 @@ int fancy_forward_dynamics_fext(
     fancy_real qdd[5]);
 
 /**
+ * Partial derivatives of inverse dynamics.
+ * The Jacobians of inverse_dynamics at (q, qd, qdd): dtau_dq, dtau_dqd and M = dtau_dqdd from one
+ *   pass (the recursive analytical derivatives of Carpentier and Mansard, in base coordinates).
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param qd[5] joint velocities (rad/s or m/s)
+ * @param qdd[5] joint accelerations (rad/s^2 or m/s^2)
+ * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param dtau_dq[25] output: 5 x 5, d tau / d q (N m or N per rad or m): rows the joint forces, one
+ *   column per joint position, row-major
+ * @param dtau_dqd[25] output: 5 x 5, d tau / d qd (N m s or N s per rad or m): rows the joint
+ *   forces, columns qd, row-major
+ * @param M[25] output: 5 x 5, M(q) = d tau / d qdd, as joint_space_inertia's, row-major
+ *
+ * Cost: 1693 operations (945 mul, 745 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
+ */
+void fancy_inverse_dynamics_derivatives(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5],
+    const fancy_real gravity[3], const fancy_params *p, fancy_real dtau_dq[25],
+    fancy_real dtau_dqd[25], fancy_real M[25]);
+
+/**
+ * Partial derivatives of inverse dynamics with external forces.
+ * The Jacobians of inverse_dynamics with f_ext (held fixed in link coordinates) at (q, qd, qdd):
+ *   dtau_dq, dtau_dqd and M = dtau_dqdd from one pass (the recursive analytical derivatives of
+ *   Carpentier and Mansard, in base coordinates).
+ *
+ * @param q[5] joint positions (rad or m), in joint order
+ * @param qd[5] joint velocities (rad/s or m/s)
+ * @param qdd[5] joint accelerations (rad/s^2 or m/s^2)
+ * @param gravity[3] gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+ * @param f_ext[36] external spatial force on each link, [torque (N m); force (N)] in that link's
+ *   coordinates, 6 per link, base first
+ * @param p runtime parameters: m1 (default 1), ll (default 1) (see fancy_params)
+ * @param dtau_dq[25] output: 5 x 5, d tau / d q (N m or N per rad or m): rows the joint forces, one
+ *   column per joint position, row-major
+ * @param dtau_dqd[25] output: 5 x 5, d tau / d qd (N m s or N s per rad or m): rows the joint
+ *   forces, columns qd, row-major
+ * @param M[25] output: 5 x 5, M(q) = d tau / d qdd, as joint_space_inertia's, row-major
+ *
+ * Cost: 1818 operations (1006 mul, 809 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
+ */
+void fancy_inverse_dynamics_derivatives_fext(
+    const fancy_real q[5], const fancy_real qd[5], const fancy_real qdd[5],
+    const fancy_real gravity[3], const fancy_real f_ext[36], const fancy_params *p,
+    fancy_real dtau_dq[25], fancy_real dtau_dqd[25], fancy_real M[25]);
+
+/**
  * Transform fr_base0_T_fr_link1.
  * 4x4 row-major homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
  *

@@ -77,6 +77,41 @@ int main()
             "forward_dynamics_fext: qdd first entry = %g\n", out_forward_dynamics_fext_qdd(0));
     }
     {
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_dtau_dq;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_dtau_dqd;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_M;
+        Fancy::inverse_dynamics_derivatives(
+            q, qd, qdd, gravity, params, out_inverse_dynamics_derivatives_dtau_dq,
+            out_inverse_dynamics_derivatives_dtau_dqd, out_inverse_dynamics_derivatives_M);
+        std::printf(
+            "inverse_dynamics_derivatives: dtau_dq first entry = %g\n",
+            out_inverse_dynamics_derivatives_dtau_dq(0));
+        std::printf(
+            "inverse_dynamics_derivatives: dtau_dqd first entry = %g\n",
+            out_inverse_dynamics_derivatives_dtau_dqd(0));
+        std::printf(
+            "inverse_dynamics_derivatives: M first entry = %g\n",
+            out_inverse_dynamics_derivatives_M(0));
+    }
+    {
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_fext_dtau_dq;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_fext_dtau_dqd;
+        Eigen::Matrix<double, 5, 5> out_inverse_dynamics_derivatives_fext_M;
+        Fancy::inverse_dynamics_derivatives_fext(
+            q, qd, qdd, gravity, f_ext, params, out_inverse_dynamics_derivatives_fext_dtau_dq,
+            out_inverse_dynamics_derivatives_fext_dtau_dqd,
+            out_inverse_dynamics_derivatives_fext_M);
+        std::printf(
+            "inverse_dynamics_derivatives_fext: dtau_dq first entry = %g\n",
+            out_inverse_dynamics_derivatives_fext_dtau_dq(0));
+        std::printf(
+            "inverse_dynamics_derivatives_fext: dtau_dqd first entry = %g\n",
+            out_inverse_dynamics_derivatives_fext_dtau_dqd(0));
+        std::printf(
+            "inverse_dynamics_derivatives_fext: M first entry = %g\n",
+            out_inverse_dynamics_derivatives_fext_M(0));
+    }
+    {
         Eigen::Matrix<double, 4, 4> out_transform_fr_base0_fr_link1_T;
         Fancy::transform_fr_base0_fr_link1(q, params, out_transform_fr_base0_fr_link1_T);
         std::printf(

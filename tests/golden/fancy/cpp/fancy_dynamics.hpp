@@ -213,6 +213,52 @@ int forward_dynamics_fext(
     const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
     Eigen::Matrix<Scalar, 5, 1>& qdd);
 
+/// Partial derivatives of inverse dynamics.
+/// The Jacobians of inverse_dynamics at (q, qd, qdd): dtau_dq, dtau_dqd and M = dtau_dqdd from one
+///   pass (the recursive analytical derivatives of Carpentier and Mansard, in base coordinates).
+/// @param q (5) joint positions (rad or m), in joint order
+/// @param qd (5) joint velocities (rad/s or m/s)
+/// @param qdd (5) joint accelerations (rad/s^2 or m/s^2)
+/// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
+/// @param dtau_dq output (5 x 5): d tau / d q (N m or N per rad or m): rows the joint forces, one
+///   column per joint position
+/// @param dtau_dqd output (5 x 5): d tau / d qd (N m s or N s per rad or m): rows the joint forces,
+///   columns qd
+/// @param M output (5 x 5): M(q) = d tau / d qdd, as joint_space_inertia's
+/// Cost: 1693 operations (945 mul, 745 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
+template <typename Scalar>
+void inverse_dynamics_derivatives(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& dtau_dq,
+    Eigen::Matrix<Scalar, 5, 5>& dtau_dqd, Eigen::Matrix<Scalar, 5, 5>& M);
+
+/// Partial derivatives of inverse dynamics with external forces.
+/// The Jacobians of inverse_dynamics with f_ext (held fixed in link coordinates) at (q, qd, qdd):
+///   dtau_dq, dtau_dqd and M = dtau_dqdd from one pass (the recursive analytical derivatives of
+///   Carpentier and Mansard, in base coordinates).
+/// @param q (5) joint positions (rad or m), in joint order
+/// @param qd (5) joint velocities (rad/s or m/s)
+/// @param qdd (5) joint accelerations (rad/s^2 or m/s^2)
+/// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
+/// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's
+///   coordinates, 6 per link, base first
+/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
+/// @param dtau_dq output (5 x 5): d tau / d q (N m or N per rad or m): rows the joint forces, one
+///   column per joint position
+/// @param dtau_dqd output (5 x 5): d tau / d qd (N m s or N s per rad or m): rows the joint forces,
+///   columns qd
+/// @param M output (5 x 5): M(q) = d tau / d qdd, as joint_space_inertia's
+/// Cost: 1818 operations (1006 mul, 809 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
+template <typename Scalar>
+void inverse_dynamics_derivatives_fext(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 5>& dtau_dq, Eigen::Matrix<Scalar, 5, 5>& dtau_dqd,
+    Eigen::Matrix<Scalar, 5, 5>& M);
+
 /// Transform fr_base0_T_fr_link1.
 /// 4x4 homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
@@ -374,6 +420,17 @@ extern template int forward_dynamics_fext<double>(
     const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
     const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
     Eigen::Matrix<double, 5, 1>& qdd);
+extern template void inverse_dynamics_derivatives<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Params<double>& p, Eigen::Matrix<double, 5, 5>& dtau_dq,
+    Eigen::Matrix<double, 5, 5>& dtau_dqd, Eigen::Matrix<double, 5, 5>& M);
+extern template void inverse_dynamics_derivatives_fext<double>(
+    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
+    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
+    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
+    Eigen::Matrix<double, 5, 5>& dtau_dq, Eigen::Matrix<double, 5, 5>& dtau_dqd,
+    Eigen::Matrix<double, 5, 5>& M);
 extern template void transform_fr_base0_fr_link1<double>(
     const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link2<double>(
@@ -431,6 +488,17 @@ extern template int forward_dynamics_fext<float>(
     const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
     const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
     Eigen::Matrix<float, 5, 1>& qdd);
+extern template void inverse_dynamics_derivatives<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Params<float>& p, Eigen::Matrix<float, 5, 5>& dtau_dq,
+    Eigen::Matrix<float, 5, 5>& dtau_dqd, Eigen::Matrix<float, 5, 5>& M);
+extern template void inverse_dynamics_derivatives_fext<float>(
+    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
+    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
+    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
+    Eigen::Matrix<float, 5, 5>& dtau_dq, Eigen::Matrix<float, 5, 5>& dtau_dqd,
+    Eigen::Matrix<float, 5, 5>& M);
 extern template void transform_fr_base0_fr_link1<float>(
     const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link2<float>(

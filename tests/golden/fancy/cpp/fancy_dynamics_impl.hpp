@@ -1735,6 +1735,1448 @@ int forward_dynamics_fext(
     return 0;
 }
 
+// Partial derivatives of inverse dynamics: 1693 operations (945 mul, 745 add, 0 div, 3 sin+cos
+//   pairs, 0 sqrt; and 23 negations).
+template <typename Scalar>
+void inverse_dynamics_derivatives(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& dtau_dq,
+    Eigen::Matrix<Scalar, 5, 5>& dtau_dqd, Eigen::Matrix<Scalar, 5, 5>& M)
+{
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- joint sin/cos, link link1
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
+    // -- base-frame pose, link link2
+    const Scalar r_link2_x = p.ll * c_jA - q(1) * s_jA;
+    const Scalar r_link2_y = p.ll * s_jA + q(1) * c_jA;
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
+    // -- base-frame pose, link link3
+    const Scalar R_link3_x_x = c_jA * c_jC;
+    const Scalar R_link3_x_y_neg = c_jA * s_jC;
+    const Scalar R_link3_y_x = s_jA * c_jC;
+    const Scalar R_link3_y_y_neg = s_jA * s_jC;
+    const Scalar r_link3_x_neg = s_jA - r_link2_x;
+    const Scalar r_link3_y = c_jA + r_link2_y;
+    const Scalar Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
+    // -- base-frame pose, link link4
+    const Scalar r_link4_z_neg = s_jC - q(3) * c_jC;
+    const Scalar r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q(3) * R_link3_x_y_neg);
+    const Scalar r_link4_y = r_link3_y + (R_link3_y_x + q(3) * R_link3_y_y_neg);
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
+    // -- base-frame pose, link link5
+    const Scalar R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const Scalar R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const Scalar R_link5_z_x_neg = s_jC * c_jE;
+    const Scalar r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const Scalar r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const Scalar r_link5_z = c_jC - r_link4_z_neg;
+    const Scalar Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const Scalar Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const Scalar Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
+    // -- derivatives: forward pass, link link1
+    const Scalar dfp_link1_t22 = c_jA * c_jA;
+    const Scalar dfp_link1_t23 = s_jA * s_jA;
+    // -- derivatives: forward pass, link link2
+    const Scalar Psidv_link2_x_neg = qd(0) * c_jA;
+    const Scalar Psidv_link2_y_neg = qd(0) * s_jA;
+    const Scalar Psiddv_link2_x_neg = qdd(0) * c_jA - qd(0) * Psidv_link2_y_neg;
+    const Scalar Psiddv_link2_y_neg = qdd(0) * s_jA + qd(0) * Psidv_link2_x_neg;
+    const Scalar Vv_link2_x_neg = qd(1) * s_jA;
+    const Scalar Vv_link2_y = qd(1) * c_jA;
+    const Scalar Av_link2_x_neg = gravity(0) + qdd(1) * s_jA + qd(1) * Psidv_link2_x_neg;
+    const Scalar Av_link2_y_neg = gravity(1) - qdd(1) * c_jA + qd(1) * Psidv_link2_y_neg;
+    const Scalar Ib_link2_h_x_neg = Scalar(1.5) * s_jA - Scalar(2.0) * r_link2_x;
+    const Scalar Ib_link2_h_y = Scalar(1.5) * c_jA + Scalar(2.0) * r_link2_y;
+    const Scalar Hf_link2_x_neg = Scalar(2.0) * Vv_link2_x_neg + qd(0) * Ib_link2_h_y;
+    const Scalar Hf_link2_y = Scalar(2.0) * Vv_link2_y - qd(0) * Ib_link2_h_x_neg;
+    // -- derivatives: forward pass, link link3
+    const Scalar Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const Scalar Psiddv_link3_x = gravity(2) * c_jA;
+    const Scalar Psiddv_link3_y = gravity(2) * s_jA;
+    const Scalar Psiddv_link3_z_neg = c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg
+        - (Psidv_link2_y_neg * Vv_link2_x_neg + Psidv_link2_x_neg * Vv_link2_y);
+    const Scalar Vw_link3_x_neg = qd(2) * s_jA;
+    const Scalar Vw_link3_y = qd(2) * c_jA;
+    const Scalar Vv_link3_z_neg = qd(2) * Sv_link3_z_neg;
+    const Scalar Aw_link3_x_neg = qdd(2) * s_jA + qd(2) * Psidv_link2_x_neg;
+    const Scalar Aw_link3_y = qdd(2) * c_jA - qd(2) * Psidv_link2_y_neg;
+    const Scalar Av_link3_z_neg = gravity(2) + qdd(2) * Sv_link3_z_neg + qd(2) * Psidv_link3_z_neg;
+    const Scalar t46 = R_link3_x_x * r_link3_x_neg;
+    const Scalar t47 = Scalar(0.5) * t46;
+    const Scalar t48 = R_link3_y_x * r_link3_y;
+    const Scalar t49 = Scalar(0.5) * t48;
+    const Scalar t50 = t46 - t48;
+    const Scalar Ib_link3_xx = Scalar(k_I_link3_xx_etc) * (R_link3_x_x * R_link3_x_x)
+        + Scalar(k_I_link3_zz_etc) * dfp_link1_t23 + (t47 + (t47 - t50));
+    const Scalar Ib_link3_xy = Scalar(k_I_link3_xx_etc) * (R_link3_x_x * R_link3_y_x)
+        - Scalar(k_I_link3_zz_etc) * (c_jA * s_jA)
+        + Scalar(0.5) * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const Scalar Ib_link3_xz_neg = Scalar(k_I_link3_xx_etc) * (s_jC * R_link3_x_x)
+        + Scalar(0.5) * (s_jC * r_link3_x_neg);
+    const Scalar Ib_link3_yy = Scalar(k_I_link3_xx_etc) * (R_link3_y_x * R_link3_y_x)
+        + Scalar(k_I_link3_zz_etc) * dfp_link1_t22 - (t49 + (t49 + t50));
+    const Scalar Ib_link3_yz_neg = Scalar(k_I_link3_xx_etc) * (s_jC * R_link3_y_x)
+        - Scalar(0.5) * (s_jC * r_link3_y);
+    const Scalar Ib_link3_zz = Scalar(k_I_link3_xx_etc) * (s_jC * s_jC) - t50;
+    const Scalar dfp_link3_t57 = Vw_link3_y * Ib_link3_xy;
+    const Scalar dfp_link3_t58 = qd(0) * Ib_link3_xz_neg;
+    const Scalar dfp_link3_t59 = Vw_link3_x_neg * Ib_link3_xy;
+    const Scalar dfp_link3_t60 = qd(0) * Ib_link3_yz_neg;
+    const Scalar dfp_link3_t61 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const Scalar dfp_link3_t62 = Vw_link3_y * Ib_link3_yz_neg;
+    const Scalar dfp_link3_t63 = R_link3_y_x * Vv_link3_z_neg;
+    const Scalar dfp_link3_t64 = s_jC * Vv_link2_y;
+    const Scalar dfp_link3_t65 = s_jC * Vv_link2_x_neg;
+    const Scalar dfp_link3_t66 = R_link3_x_x * Vv_link3_z_neg;
+    const Scalar dfp_link3_t67 = R_link3_x_x * Vv_link2_y;
+    const Scalar dfp_link3_t68 = R_link3_y_x * Vv_link2_x_neg;
+    const Scalar Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t57 + dfp_link3_t58
+        + Scalar(0.5) * (dfp_link3_t63 - dfp_link3_t64);
+    const Scalar Hn_link3_y_neg = dfp_link3_t59 - Vw_link3_y * Ib_link3_yy + dfp_link3_t60
+        - Scalar(0.5) * (dfp_link3_t65 + dfp_link3_t66);
+    const Scalar Hn_link3_z = dfp_link3_t61 - dfp_link3_t62 + qd(0) * Ib_link3_zz
+        + Scalar(0.5) * (dfp_link3_t67 + dfp_link3_t68);
+    const Scalar dfp_link3_t72 = qd(0) * R_link3_y_x + s_jC * Vw_link3_y;
+    const Scalar dfp_link3_t73 = s_jC * Vw_link3_x_neg - qd(0) * R_link3_x_x;
+    const Scalar dfp_link3_t74 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
+    const Scalar t75 = qd(0) * Ib_link3_xy;
+    const Scalar t76 = Vw_link3_y * Ib_link3_xz_neg;
+    const Scalar dfp_link3_t77 = t75 + t76;
+    const Scalar t78 = Vw_link3_x_neg * Ib_link3_yz_neg;
+    const Scalar dfp_link3_t79 = t75 - t78;
+    const Scalar dfp_link3_t80 = t76 + t78;
+    const Scalar dfp_link3_t81 = R_link3_x_x * Vv_link2_x_neg;
+    const Scalar dfp_link3_t82 = R_link3_y_x * Vv_link2_y;
+    const Scalar dfp_link3_t83 = s_jC * Vv_link3_z_neg;
+    const Scalar dfp_link3_t84 = dfp_link3_t81 - dfp_link3_t82 - dfp_link3_t83;
+    // -- derivatives: forward pass, link link4
+    const Scalar Psidv_link4_x = c_jC * Vw_link3_y - qd(0) * R_link3_y_y_neg;
+    const Scalar Psidv_link4_y = qd(0) * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const Scalar Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const Scalar Psiddv_link4_x = c_jC * Aw_link3_y - qdd(0) * R_link3_y_y_neg
+        - (Vw_link3_y * Psidv_link4_z_neg + qd(0) * Psidv_link4_y);
+    const Scalar Psiddv_link4_y = qdd(0) * R_link3_x_y_neg + c_jC * Aw_link3_x_neg
+        + (qd(0) * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg);
+    const Scalar Psiddv_link4_z_neg = R_link3_y_y_neg * Aw_link3_x_neg
+        + R_link3_x_y_neg * Aw_link3_y
+        + (Vw_link3_x_neg * Psidv_link4_y + Vw_link3_y * Psidv_link4_x);
+    const Scalar Vv_link4_x_neg = Vv_link2_x_neg - qd(3) * R_link3_x_y_neg;
+    const Scalar Vv_link4_y = Vv_link2_y + qd(3) * R_link3_y_y_neg;
+    const Scalar Vv_link4_z_neg = Vv_link3_z_neg - qd(3) * c_jC;
+    const Scalar Av_link4_x_neg = Av_link2_x_neg - qdd(3) * R_link3_x_y_neg - qd(3) * Psidv_link4_x;
+    const Scalar Av_link4_y_neg = Av_link2_y_neg - qdd(3) * R_link3_y_y_neg - qd(3) * Psidv_link4_y;
+    const Scalar Av_link4_z_neg = Av_link3_z_neg - qdd(3) * c_jC + qd(3) * Psidv_link4_z_neg;
+    const Scalar t97 = r_link4_x_neg * r_link4_x_neg;
+    const Scalar t98 = r_link4_y * r_link4_y;
+    const Scalar t99 = r_link4_z_neg * r_link4_z_neg;
+    const Scalar t100 = R_link3_x_y_neg * r_link4_x_neg;
+    const Scalar t101 = Scalar(1.5) * t100;
+    const Scalar t102 = R_link3_y_y_neg * r_link4_y;
+    const Scalar t103 = Scalar(1.5) * t102;
+    const Scalar t104 = c_jC * r_link4_z_neg;
+    const Scalar t105 = Scalar(1.5) * t104;
+    const Scalar t106 = Scalar(2.0) * (t97 + t98 + t99) - Scalar(3.0) * (t100 - t102 + t104);
+    const Scalar Ib_link4_xx = t101 + (t101 + (t106 - Scalar(2.0) * t97));
+    const Scalar Ib_link4_xy = Scalar(2.0) * (r_link4_x_neg * r_link4_y)
+        + Scalar(1.5) * (R_link3_y_y_neg * r_link4_x_neg)
+        - Scalar(1.5) * (R_link3_x_y_neg * r_link4_y);
+    const Scalar Ib_link4_xz_neg = Scalar(2.0) * (r_link4_z_neg * r_link4_x_neg)
+        - Scalar(1.5) * (c_jC * r_link4_x_neg) - Scalar(1.5) * (R_link3_x_y_neg * r_link4_z_neg);
+    const Scalar Ib_link4_yy_neg = t103 + (t103 - (t106 - Scalar(2.0) * t98));
+    const Scalar Ib_link4_yz = Scalar(2.0) * (r_link4_z_neg * r_link4_y)
+        - Scalar(1.5) * (c_jC * r_link4_y) + Scalar(1.5) * (R_link3_y_y_neg * r_link4_z_neg);
+    const Scalar Ib_link4_zz = t105 + (t105 + (t106 - Scalar(2.0) * t99));
+    const Scalar Ib_link4_h_x = Scalar(1.5) * R_link3_x_y_neg - Scalar(2.0) * r_link4_x_neg;
+    const Scalar Ib_link4_h_y = Scalar(1.5) * R_link3_y_y_neg + Scalar(2.0) * r_link4_y;
+    const Scalar Ib_link4_h_z = Scalar(1.5) * c_jC - Scalar(2.0) * r_link4_z_neg;
+    const Scalar dfp_link4_t116 = Vw_link3_y * Ib_link4_xy;
+    const Scalar dfp_link4_t117 = qd(0) * Ib_link4_xz_neg;
+    const Scalar dfp_link4_t118 = Vw_link3_x_neg * Ib_link4_xy;
+    const Scalar dfp_link4_t119 = qd(0) * Ib_link4_yz;
+    const Scalar dfp_link4_t120 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const Scalar dfp_link4_t121 = Vw_link3_y * Ib_link4_yz;
+    const Scalar dfp_link4_t122 = Vv_link4_z_neg * Ib_link4_h_y;
+    const Scalar dfp_link4_t123 = Vv_link4_y * Ib_link4_h_z;
+    const Scalar dfp_link4_t124 = Vv_link4_x_neg * Ib_link4_h_z;
+    const Scalar dfp_link4_t125 = Vv_link4_z_neg * Ib_link4_h_x;
+    const Scalar dfp_link4_t126 = Vv_link4_y * Ib_link4_h_x;
+    const Scalar dfp_link4_t127 = Vv_link4_x_neg * Ib_link4_h_y;
+    const Scalar Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t116 + dfp_link4_t117
+        + (dfp_link4_t122 + dfp_link4_t123);
+    const Scalar Hn_link4_y_neg = dfp_link4_t118 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t119
+        + (dfp_link4_t124 - dfp_link4_t125);
+    const Scalar Hn_link4_z = dfp_link4_t120 + dfp_link4_t121 + qd(0) * Ib_link4_zz
+        + (dfp_link4_t126 + dfp_link4_t127);
+    const Scalar Hf_link4_x_neg = Scalar(2.0) * Vv_link4_x_neg
+        + (qd(0) * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const Scalar Hf_link4_y = Scalar(2.0) * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd(0) * Ib_link4_h_x);
+    const Scalar Hf_link4_z_neg = Scalar(2.0) * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const Scalar t134 = qd(0) * Ib_link4_xy;
+    const Scalar t135 = Vw_link3_y * Ib_link4_xz_neg;
+    const Scalar dfp_link4_t136 = t134 + t135;
+    const Scalar t137 = Vw_link3_x_neg * Ib_link4_yz;
+    const Scalar dfp_link4_t138 = t134 + t137;
+    const Scalar dfp_link4_t139 = t135 - t137;
+    const Scalar dfp_link4_t140 = Vv_link4_x_neg * Ib_link4_h_x;
+    const Scalar dfp_link4_t141 = Vv_link4_y * Ib_link4_h_y;
+    const Scalar dfp_link4_t142 = Vv_link4_z_neg * Ib_link4_h_z;
+    const Scalar dfp_link4_t143 = Scalar(2.0) * (dfp_link4_t140 - dfp_link4_t141 + dfp_link4_t142);
+    // -- derivatives: forward pass, link link5
+    const Scalar Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd(0) * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const Scalar Psidv_link5_y = qd(0) * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const Scalar Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const Scalar Psiddv_link5_x = Sv_link5_z * Aw_link3_y - qdd(0) * Sv_link5_y
+        - (c_jC * Av_link4_y_neg - R_link3_y_y_neg * Av_link4_z_neg)
+        - (Vw_link3_y * Psidv_link5_z_neg + qd(0) * Psidv_link5_y
+            + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg));
+    const Scalar Psiddv_link5_y = qdd(0) * Sv_link5_x + Sv_link5_z * Aw_link3_x_neg
+        - (R_link3_x_y_neg * Av_link4_z_neg - c_jC * Av_link4_x_neg)
+        + (qd(0) * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+            - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg));
+    const Scalar Psiddv_link5_z_neg = Sv_link5_y * Aw_link3_x_neg + Sv_link5_x * Aw_link3_y
+        + (R_link3_y_y_neg * Av_link4_x_neg - R_link3_x_y_neg * Av_link4_y_neg)
+        + (Vw_link3_x_neg * Psidv_link5_y + Vw_link3_y * Psidv_link5_x
+            + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y));
+    const Scalar t150 = Vw_link3_x_neg - qd(4) * R_link3_x_y_neg;
+    const Scalar t151 = Vw_link3_y + qd(4) * R_link3_y_y_neg;
+    const Scalar t152 = qd(0) + qd(4) * c_jC;
+    const Scalar t153 = Vv_link4_x_neg - qd(4) * Sv_link5_x;
+    const Scalar t154 = Vv_link4_y + qd(4) * Sv_link5_y;
+    const Scalar t155 = Vv_link4_z_neg - qd(4) * Sv_link5_z;
+    const Scalar t156 = Aw_link3_x_neg - qdd(4) * R_link3_x_y_neg - qd(4) * Psidv_link4_x;
+    const Scalar t157 = Aw_link3_y + qdd(4) * R_link3_y_y_neg + qd(4) * Psidv_link4_y;
+    const Scalar t158 = qdd(0) + qdd(4) * c_jC - qd(4) * Psidv_link4_z_neg;
+    const Scalar t159 = Av_link4_x_neg - qdd(4) * Sv_link5_x - qd(4) * Psidv_link5_x;
+    const Scalar t160 = Av_link4_y_neg - qdd(4) * Sv_link5_y - qd(4) * Psidv_link5_y;
+    const Scalar t161 = Av_link4_z_neg - qdd(4) * Sv_link5_z + qd(4) * Psidv_link5_z_neg;
+    const Scalar dfp_link5_t162 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const Scalar dfp_link5_t163 = R_link3_y_y_neg * R_link3_y_y_neg;
+    const Scalar dfp_link5_t164 = c_jC * c_jC;
+    const Scalar t165 = R_link5_x_x * r_link5_x;
+    const Scalar t166 = Scalar(0.5) * t165;
+    const Scalar t167 = R_link5_y_x * r_link5_y;
+    const Scalar t168 = Scalar(0.5) * t167;
+    const Scalar t169 = R_link5_z_x_neg * r_link5_z;
+    const Scalar t170 = Scalar(0.5) * t169;
+    const Scalar t171 = t165 + t167 - t169;
+    const Scalar Ib_link5_xx_neg = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_x_x * R_link5_x_x)
+        - Scalar(k_I_link5_zz) * dfp_link5_t162 + (t166 + (t166 - t171));
+    const Scalar Ib_link5_xy_neg = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_x_x * R_link5_y_x)
+        - Scalar(k_I_link5_zz) * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + Scalar(0.5) * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const Scalar Ib_link5_xz = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_x_x * R_link5_z_x_neg)
+        + Scalar(k_I_link5_zz) * (c_jC * R_link3_x_y_neg)
+        + Scalar(0.5) * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const Scalar Ib_link5_yy_neg = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_y_x * R_link5_y_x)
+        - Scalar(k_I_link5_zz) * dfp_link5_t163 + (t168 + (t168 - t171));
+    const Scalar Ib_link5_yz = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_y_x * R_link5_z_x_neg)
+        + Scalar(k_I_link5_zz) * (c_jC * R_link3_y_y_neg)
+        + Scalar(0.5) * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const Scalar Ib_link5_zz_neg = Scalar(k_neg_I_link5_xx_I_yy)
+            * (R_link5_z_x_neg * R_link5_z_x_neg)
+        - Scalar(k_I_link5_zz) * dfp_link5_t164 - (t170 + (t170 + t171));
+    const Scalar t178 = t151 * Ib_link5_xy_neg;
+    const Scalar t179 = t152 * Ib_link5_xz;
+    const Scalar t180 = t150 * Ib_link5_xy_neg;
+    const Scalar t181 = t152 * Ib_link5_yz;
+    const Scalar t182 = t150 * Ib_link5_xz;
+    const Scalar t183 = t151 * Ib_link5_yz;
+    const Scalar t184 = R_link5_y_x * t155;
+    const Scalar t185 = R_link5_z_x_neg * t154;
+    const Scalar t186 = R_link5_z_x_neg * t153;
+    const Scalar t187 = R_link5_x_x * t155;
+    const Scalar t188 = R_link5_x_x * t154;
+    const Scalar t189 = R_link5_y_x * t153;
+    const Scalar Hn_link5_x = t150 * Ib_link5_xx_neg - t178 + t179 - Scalar(0.5) * (t184 - t185);
+    const Scalar Hn_link5_y = t180 - t151 * Ib_link5_yy_neg + t181 + Scalar(0.5) * (t186 + t187);
+    const Scalar Hn_link5_z_neg = t182 - t183 + t152 * Ib_link5_zz_neg
+        - Scalar(0.5) * (t188 + t189);
+    const Scalar dfp_link5_t193 = R_link5_y_x * t152 + R_link5_z_x_neg * t151;
+    const Scalar dfp_link5_t194 = R_link5_z_x_neg * t150 - R_link5_x_x * t152;
+    const Scalar dfp_link5_t195 = R_link5_x_x * t151 + R_link5_y_x * t150;
+    const Scalar Fn_link5_x = t156 * Ib_link5_xx_neg - t157 * Ib_link5_xy_neg + t158 * Ib_link5_xz
+        - Scalar(0.5) * (R_link5_y_x * t161 + R_link5_z_x_neg * t160)
+        - (t151 * Hn_link5_z_neg + t152 * Hn_link5_y
+            + Scalar(0.5) * (t154 * dfp_link5_t195 + t155 * dfp_link5_t194));
+    const Scalar Fn_link5_y = t156 * Ib_link5_xy_neg - t157 * Ib_link5_yy_neg + t158 * Ib_link5_yz
+        + Scalar(0.5) * (R_link5_z_x_neg * t159 + R_link5_x_x * t161)
+        + (t152 * Hn_link5_x - t150 * Hn_link5_z_neg
+            + Scalar(0.5) * (t155 * dfp_link5_t193 - t153 * dfp_link5_t195));
+    const Scalar Fn_link5_z_neg = t156 * Ib_link5_xz - t157 * Ib_link5_yz + t158 * Ib_link5_zz_neg
+        + Scalar(0.5) * (R_link5_x_x * t160 - R_link5_y_x * t159)
+        + (t150 * Hn_link5_y + t151 * Hn_link5_x
+            - Scalar(0.5) * (t153 * dfp_link5_t194 + t154 * dfp_link5_t193));
+    const Scalar dfp_link5_t199 = R_link5_y_x * t158 + R_link5_z_x_neg * t157
+        + (t151 * dfp_link5_t195 - t152 * dfp_link5_t194);
+    const Scalar dfp_link5_t200 = R_link5_z_x_neg * t156 - R_link5_x_x * t158
+        + (t152 * dfp_link5_t193 + t150 * dfp_link5_t195);
+    const Scalar dfp_link5_t201 = R_link5_x_x * t157 + R_link5_y_x * t156
+        - (t150 * dfp_link5_t194 + t151 * dfp_link5_t193);
+    const Scalar t202 = t152 * Ib_link5_xy_neg;
+    const Scalar t203 = t151 * Ib_link5_xz;
+    const Scalar t204 = t202 + t203;
+    const Scalar t205 = t150 * Ib_link5_yz;
+    const Scalar t206 = t202 - t205;
+    const Scalar t207 = t203 + t205;
+    const Scalar t208 = R_link5_x_x * t153;
+    const Scalar t209 = R_link5_y_x * t154;
+    const Scalar t210 = R_link5_z_x_neg * t155;
+    const Scalar t211 = t208 - t209 - t210;
+    const Scalar B_link5_xx_neg = t211 - (t204 + t204 + Scalar(0.5) * (t208 + t208));
+    const Scalar B_link5_xy = t183 + t152 * Ib_link5_yy_neg + (t182 - t152 * Ib_link5_xx_neg)
+        - Scalar(0.5) * (t188 - t189);
+    const Scalar B_link5_xz_neg = t181 + t151 * Ib_link5_zz_neg - (t180 + t151 * Ib_link5_xx_neg)
+        + Scalar(0.5) * (t186 - t187);
+    const Scalar B_link5_yy_neg = t211 + (t206 + t206 + Scalar(0.5) * (t209 + t209));
+    const Scalar B_link5_yz = t179 - t150 * Ib_link5_zz_neg + (t178 + t150 * Ib_link5_yy_neg)
+        + Scalar(0.5) * (t184 + t185);
+    const Scalar B_link5_zz_neg = t211 + (t207 + t207 + Scalar(0.5) * (t210 + t210));
+    // -- derivatives: composites, link link5
+    const Scalar IC_link4_h_x = Ib_link4_h_x + Scalar(0.5) * R_link5_x_x;
+    const Scalar IC_link4_h_y = Ib_link4_h_y + Scalar(0.5) * R_link5_y_x;
+    const Scalar IC_link4_h_z = Ib_link4_h_z - Scalar(0.5) * R_link5_z_x_neg;
+    const Scalar HCf_link4_x_neg = Hf_link4_x_neg + Scalar(0.5) * dfp_link5_t193;
+    const Scalar HCf_link4_y = Hf_link4_y - Scalar(0.5) * dfp_link5_t194;
+    const Scalar HCf_link4_z_neg = Hf_link4_z_neg + Scalar(0.5) * dfp_link5_t195;
+    const Scalar FCf_link4_x_neg = Scalar(2.0) * Av_link4_x_neg
+        + (qdd(0) * Ib_link4_h_y - Aw_link3_y * Ib_link4_h_z)
+        + (Vw_link3_y * Hf_link4_z_neg + qd(0) * Hf_link4_y) + Scalar(0.5) * dfp_link5_t199;
+    const Scalar FCf_link4_y_neg = Scalar(2.0) * Av_link4_y_neg
+        - (Aw_link3_x_neg * Ib_link4_h_z + qdd(0) * Ib_link4_h_x)
+        + (qd(0) * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg) + Scalar(0.5) * dfp_link5_t200;
+    const Scalar FCf_link4_z_neg = Scalar(2.0) * Av_link4_z_neg
+        + (Aw_link3_y * Ib_link4_h_x + Aw_link3_x_neg * Ib_link4_h_y)
+        + (Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg)
+        + Scalar(0.5) * dfp_link5_t201;
+    // -- derivatives: composites, link link4
+    const Scalar IC_link3_h_x = Scalar(0.5) * R_link3_x_x + IC_link4_h_x;
+    const Scalar IC_link3_h_y = Scalar(0.5) * R_link3_y_x + IC_link4_h_y;
+    const Scalar IC_link3_h_z_neg = Scalar(0.5) * s_jC - IC_link4_h_z;
+    const Scalar IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const Scalar IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const Scalar IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const Scalar BC_link3_xy_neg = dfp_link3_t62 + qd(0) * Ib_link3_yy
+        + (dfp_link3_t61 - qd(0) * Ib_link3_xx) + Scalar(0.5) * (dfp_link3_t67 - dfp_link3_t68)
+        - (dfp_link4_t121 + qd(0) * Ib_link4_yy_neg - (dfp_link4_t120 - qd(0) * Ib_link4_xx)
+            - (dfp_link4_t126 - dfp_link4_t127) + B_link5_xy);
+    const Scalar BC_link3_xz = dfp_link3_t60 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t59 + Vw_link3_y * Ib_link3_xx) - Scalar(0.5) * (dfp_link3_t65 - dfp_link3_t66)
+        - (dfp_link4_t119 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t118 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t124 + dfp_link4_t125) + B_link5_xz_neg);
+    const Scalar BC_link3_yz_neg = dfp_link3_t58 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t57 + Vw_link3_x_neg * Ib_link3_yy)
+        - Scalar(0.5) * (dfp_link3_t63 + dfp_link3_t64)
+        + (dfp_link4_t117 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t116 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t122 - dfp_link4_t123) - B_link5_yz);
+    const Scalar HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const Scalar HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const Scalar HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const Scalar HCf_link3_x_neg = Scalar(0.5) * dfp_link3_t72 + HCf_link4_x_neg;
+    const Scalar HCf_link3_y_neg = Scalar(0.5) * dfp_link3_t73 - HCf_link4_y;
+    const Scalar HCf_link3_z_neg = Scalar(0.5) * dfp_link3_t74 + HCf_link4_z_neg;
+    const Scalar FCn_link3_x_neg = Aw_link3_x_neg * Ib_link3_xx - Aw_link3_y * Ib_link3_xy
+        + qdd(0) * Ib_link3_xz_neg
+        + Scalar(0.5) * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg)
+        - (Vw_link3_y * Hn_link3_z + qd(0) * Hn_link3_y_neg
+            - Scalar(0.5) * (Vv_link2_y * dfp_link3_t74 + Vv_link3_z_neg * dfp_link3_t73))
+        + (Aw_link3_x_neg * Ib_link4_xx - Aw_link3_y * Ib_link4_xy + qdd(0) * Ib_link4_xz_neg
+            + (Av_link4_z_neg * Ib_link4_h_y - Av_link4_y_neg * Ib_link4_h_z)
+            - (Vw_link3_y * Hn_link4_z + qd(0) * Hn_link4_y_neg
+                - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y))
+            - Fn_link5_x);
+    const Scalar FCn_link3_y_neg = Aw_link3_x_neg * Ib_link3_xy - Aw_link3_y * Ib_link3_yy
+        + qdd(0) * Ib_link3_yz_neg
+        - Scalar(0.5) * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg)
+        + (qd(0) * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+            - Scalar(0.5) * (Vv_link3_z_neg * dfp_link3_t72 - Vv_link2_x_neg * dfp_link3_t74))
+        + (Aw_link3_x_neg * Ib_link4_xy + Aw_link3_y * Ib_link4_yy_neg - qdd(0) * Ib_link4_yz
+            + (Av_link4_x_neg * Ib_link4_h_z - Av_link4_z_neg * Ib_link4_h_x)
+            + (qd(0) * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+                - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg))
+            - Fn_link5_y);
+    const Scalar FCf_link3_z_neg = Scalar(0.5)
+            * (R_link3_x_x * Aw_link3_y + R_link3_y_x * Aw_link3_x_neg
+                - (Vw_link3_x_neg * dfp_link3_t73 + Vw_link3_y * dfp_link3_t72))
+        + FCf_link4_z_neg;
+    // -- derivatives: composites, link link3
+    const Scalar IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const Scalar IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    dtau_dqd(0, 0) = Scalar(2.0) * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
+        - (dfp_link3_t84
+            - (dfp_link3_t80 + dfp_link3_t80 - Scalar(0.5) * (dfp_link3_t83 + dfp_link3_t83))
+            + (dfp_link4_t143
+                - (dfp_link4_t139 + dfp_link4_t139 + (dfp_link4_t142 + dfp_link4_t142))
+                + B_link5_zz_neg));
+    // -- derivatives: composites, link link2
+    M(0, 0) = Scalar(2.0) * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - Scalar(3.0) * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + Scalar(k_I_link1_zz_etc);
+    // -- derivatives: joint terms, link link1
+    dtau_dq(0, 0) = gravity(0) * (Scalar(0.5) * (p.m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity(1) * (Scalar(0.5) * (p.m1 * s_jA) + IC_link2_h_y);
+    // -- derivatives: joint terms, link link2
+    const Scalar t247 = s_jA
+        * (Scalar(2.0) * Av_link2_y_neg + qdd(0) * Ib_link2_h_x_neg + qd(0) * Hf_link2_x_neg
+            + (Scalar(0.5)
+                    * (s_jC * Aw_link3_x_neg - qdd(0) * R_link3_x_x
+                        + (qd(0) * dfp_link3_t72 + Vw_link3_x_neg * dfp_link3_t74))
+                + FCf_link4_y_neg));
+    const Scalar t248 = c_jA
+        * (Scalar(2.0) * Av_link2_x_neg + qdd(0) * Ib_link2_h_y + qd(0) * Hf_link2_y
+            + (Scalar(0.5)
+                    * (qdd(0) * R_link3_y_x + s_jC * Aw_link3_y
+                        + (Vw_link3_y * dfp_link3_t74 - qd(0) * dfp_link3_t73))
+                + FCf_link4_x_neg));
+    const Scalar un_link2_x = c_jA * IC_link3_h_z_neg;
+    const Scalar un_link2_y = s_jA * IC_link3_h_z_neg;
+    const Scalar t251 = -(c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y);
+    M(0, 1) = t251;
+    M(1, 0) = t251;
+    dtau_dqd(1, 0) = -(Scalar(2.0)
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    dtau_dq(0, 1) = t247 + t248
+        + (Psiddv_link2_y_neg * IC_link2_h_x_neg + Psiddv_link2_x_neg * IC_link2_h_y);
+    dtau_dqd(0, 1) = Scalar(2.0)
+        * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
+    // -- derivatives: joint terms, link link3
+    const Scalar t252 = s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg;
+    M(0, 2) = t252;
+    M(2, 0) = t252;
+    const Scalar un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const Scalar un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const Scalar uf_link3_z_neg = Scalar(2.0) * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
+    const Scalar t256 = s_jA
+            * (dfp_link3_t84
+                + (dfp_link3_t77 + dfp_link3_t77 - Scalar(0.5) * (dfp_link3_t81 + dfp_link3_t81))
+                + (dfp_link4_t136 + dfp_link4_t136 - (dfp_link4_t140 + dfp_link4_t140)
+                    + dfp_link4_t143 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const Scalar t257 = s_jA * BC_link3_xy_neg
+        - c_jA
+            * (dfp_link3_t84
+                - (dfp_link3_t79 + dfp_link3_t79 - Scalar(0.5) * (dfp_link3_t82 + dfp_link3_t82))
+                + (dfp_link4_t143
+                    - (dfp_link4_t138 + dfp_link4_t138 - (dfp_link4_t141 + dfp_link4_t141))
+                    + B_link5_yy_neg));
+    const Scalar t258 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const Scalar t259 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
+    dtau_dqd(2, 0) = -(t258 + t259);
+    const Scalar wS_link3_x = t256 - c_jA * HCn_link3_z
+        + Scalar(2.0) * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const Scalar wS_link3_y = t257 - s_jA * HCn_link3_z
+        - Scalar(2.0) * (Sv_link3_z_neg * HCf_link3_x_neg);
+    dtau_dq(0, 2) = s_jA * FCn_link3_y_neg + c_jA * FCn_link3_x_neg
+        + (Psiddv_link2_x_neg * IC_link3_xz_neg + Psiddv_link2_y_neg * IC_link3_yz_neg
+            + (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y)
+            - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+                + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)));
+    dtau_dqd(0, 2) = Scalar(2.0)
+            * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
+        - (t258 - t259);
+    // -- derivatives: joint terms, link link4
+    const Scalar un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const Scalar un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const Scalar t264 = R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y;
+    M(0, 3) = t264;
+    M(3, 0) = t264;
+    const Scalar djt_link4_t265 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const Scalar djt_link4_t266 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    dtau_dqd(3, 0) = -(Scalar(2.0)
+        * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    dtau_dq(0, 3) = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (Psiddv_link4_y * IC_link4_h_x - Psiddv_link4_x * IC_link4_h_y));
+    dtau_dqd(0, 3) = Scalar(2.0) * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
+    // -- derivatives: joint terms, link link5
+    const Scalar un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - Scalar(0.5) * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const Scalar un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + Scalar(0.5) * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const Scalar un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg
+        + Scalar(0.5) * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    M(0, 4) = un_link5_z;
+    M(4, 0) = un_link5_z;
+    const Scalar djt_link5_t270 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const Scalar djt_link5_t271 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const Scalar djt_link5_t272 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const Scalar djt_link5_t273 = R_link3_x_y_neg * B_link5_xx_neg - R_link3_y_y_neg * B_link5_xy
+        + c_jC * B_link5_xz_neg;
+    const Scalar djt_link5_t274 = R_link3_x_y_neg * B_link5_xy - R_link3_y_y_neg * B_link5_yy_neg
+        + c_jC * B_link5_yz;
+    const Scalar t275 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const Scalar djt_link5_t276 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const Scalar djt_link5_t277 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const Scalar t278 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const Scalar wS_link5_x_neg = djt_link5_t273 - djt_link5_t276
+        + (Sv_link5_z * dfp_link5_t194 - Sv_link5_y * dfp_link5_t195);
+    const Scalar wS_link5_y = djt_link5_t274 - djt_link5_t277
+        - (Sv_link5_x * dfp_link5_t195 - Sv_link5_z * dfp_link5_t193);
+    const Scalar wS_link5_z_neg = t275 - t278
+        + (Sv_link5_y * dfp_link5_t193 - Sv_link5_x * dfp_link5_t194);
+    dtau_dqd(4, 0) = -wS_link5_z_neg;
+    dtau_dq(0, 4) = R_link3_x_y_neg * Fn_link5_y - R_link3_y_y_neg * Fn_link5_x
+        - Scalar(0.5) * (Sv_link5_x * dfp_link5_t200 - Sv_link5_y * dfp_link5_t199)
+        + (Psiddv_link4_x * Ib_link5_xz + Psiddv_link4_y * Ib_link5_yz
+            + Psiddv_link4_z_neg * Ib_link5_zz_neg
+            + Scalar(0.5) * (R_link5_x_x * Psiddv_link5_y - R_link5_y_x * Psiddv_link5_x)
+            - (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+                - Psidv_link4_z_neg * B_link5_zz_neg
+                + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)));
+    const Scalar Xf_link5_x_neg = Scalar(0.5)
+            * (R_link3_y_y_neg * dfp_link5_t201 - c_jC * dfp_link5_t200)
+        - (Scalar(0.5) * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y)
+            - (Psidv_link4_y * dfp_link5_t195 + Psidv_link4_z_neg * dfp_link5_t194));
+    const Scalar Xf_link5_y_neg = Scalar(0.5)
+            * (c_jC * dfp_link5_t199 - R_link3_x_y_neg * dfp_link5_t201)
+        - (Scalar(0.5) * (R_link5_z_x_neg * Psiddv_link4_x - R_link5_x_x * Psiddv_link4_z_neg)
+            + (Psidv_link4_z_neg * dfp_link5_t193 + Psidv_link4_x * dfp_link5_t195));
+    const Scalar Xf_link5_z_neg = Scalar(0.5)
+            * (R_link3_x_y_neg * dfp_link5_t200 - R_link3_y_y_neg * dfp_link5_t199)
+        + (Scalar(0.5) * (R_link5_x_x * Psiddv_link4_y - R_link5_y_x * Psiddv_link4_x)
+            + (Psidv_link4_x * dfp_link5_t194 - Psidv_link4_y * dfp_link5_t193));
+    dtau_dqd(0, 4) = Scalar(2.0)
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t275 + t278);
+    const Scalar Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t195 - c_jC * dfp_link5_t194);
+    const Scalar Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t193 - R_link3_x_y_neg * dfp_link5_t195);
+    const Scalar Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t194 - R_link3_y_y_neg * dfp_link5_t193);
+    // -- derivatives: pair terms, link link2
+    dtau_dq(1, 1) = Scalar(4.0) * (s_jA * Psiddv_link2_x_neg - c_jA * Psiddv_link2_y_neg);
+    dtau_dqd(1, 1) = Scalar(8.0) * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
+    M(1, 1) = Scalar(4.0) * (dfp_link1_t22 + dfp_link1_t23);
+    dtau_dq(1, 0) = Scalar(4.0) * (gravity(1) * s_jA + gravity(0) * c_jA);
+    // -- derivatives: pair terms, link link3
+    dtau_dq(2, 2) = Psiddv_link2_x_neg * un_link3_x_neg + Psiddv_link2_y_neg * un_link3_y_neg
+        - (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+            - Psiddv_link3_z_neg * uf_link3_z_neg)
+        - (Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y);
+    dtau_dqd(2, 2) = Scalar(2.0)
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    M(2, 2) = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg + Sv_link3_z_neg * uf_link3_z_neg;
+    dtau_dq(2, 1) = Psiddv_link2_x_neg * un_link2_x + Psiddv_link2_y_neg * un_link2_y;
+    dtau_dqd(2, 1) = Scalar(2.0)
+        * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
+    const Scalar t288 = s_jA * un_link2_x - c_jA * un_link2_y;
+    M(1, 2) = t288;
+    M(2, 1) = t288;
+    dtau_dq(1, 2) = s_jA
+            * (c_jA * FCf_link3_z_neg
+                - (Psiddv_link2_y_neg * IC_link3_h_z_neg + Scalar(2.0) * Psiddv_link3_x
+                    + Scalar(2.0) * (Psidv_link2_y_neg * HCf_link3_z_neg)))
+        - c_jA
+            * (s_jA * FCf_link3_z_neg
+                + (Psiddv_link2_x_neg * IC_link3_h_z_neg - Scalar(2.0) * Psiddv_link3_y
+                    + Scalar(2.0) * (Psidv_link2_x_neg * HCf_link3_z_neg)));
+    dtau_dqd(1, 2) = Scalar(2.0)
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    dtau_dq(2, 0) = gravity(1) * un_link2_x - gravity(0) * un_link2_y;
+    // -- derivatives: pair terms, link link4
+    dtau_dq(3, 3) = Scalar(2.0)
+        * (R_link3_x_y_neg * Psiddv_link4_x + R_link3_y_y_neg * Psiddv_link4_y
+            - c_jC * Psiddv_link4_z_neg);
+    dtau_dqd(3, 3) = Scalar(4.0)
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
+    M(3, 3) = Scalar(2.0) * (dfp_link5_t164 + (dfp_link5_t162 + dfp_link5_t163));
+    dtau_dq(3, 2) = -(Psiddv_link2_x_neg * un_link4_x + Psiddv_link2_y_neg * un_link4_y
+        - Scalar(2.0)
+            * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                - c_jC * Psiddv_link3_z_neg)
+        + Scalar(2.0) * (Psidv_link2_x_neg * djt_link4_t265 - Psidv_link2_y_neg * djt_link4_t266));
+    dtau_dqd(3, 2) = -(Scalar(2.0)
+            * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + Scalar(4.0) * (c_jC * Psidv_link3_z_neg)
+        + Scalar(2.0) * (s_jA * djt_link4_t265 + c_jA * djt_link4_t266));
+    const Scalar t289 = -(s_jA * un_link4_x - c_jA * un_link4_y
+        + Scalar(2.0) * (c_jC * Sv_link3_z_neg));
+    M(2, 3) = t289;
+    M(3, 2) = t289;
+    dtau_dq(2, 3) = s_jA
+            * (R_link3_y_y_neg * FCf_link4_z_neg - c_jC * FCf_link4_y_neg
+                + (Psiddv_link4_z_neg * IC_link4_h_y + Psiddv_link4_y * IC_link4_h_z))
+        - c_jA
+            * (c_jC * FCf_link4_x_neg - R_link3_x_y_neg * FCf_link4_z_neg
+                - (Psiddv_link4_x * IC_link4_h_z + Psiddv_link4_z_neg * IC_link4_h_x))
+        + Scalar(2.0) * (Sv_link3_z_neg * Psiddv_link4_z_neg);
+    dtau_dqd(2, 3) = Scalar(2.0)
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + Scalar(4.0) * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    dtau_dq(3, 1) = -(Scalar(2.0)
+        * (R_link3_x_y_neg * Psiddv_link2_x_neg + R_link3_y_y_neg * Psiddv_link2_y_neg));
+    dtau_dqd(3, 1) = -(Scalar(4.0)
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    const Scalar t290 = -(Scalar(2.0) * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg));
+    M(1, 3) = t290;
+    M(3, 1) = t290;
+    dtau_dq(1, 3) = -(Scalar(2.0) * (s_jA * Psiddv_link4_x - c_jA * Psiddv_link4_y));
+    dtau_dqd(1, 3) = -(Scalar(4.0) * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    dtau_dq(3, 0) = -(Scalar(2.0) * (gravity(1) * R_link3_x_y_neg - gravity(0) * R_link3_y_y_neg));
+    // -- derivatives: pair terms, link link5
+    dtau_dq(4, 4) = -(Psiddv_link4_x * un_link5_x_neg + Psiddv_link4_y * un_link5_y_neg
+        + Psiddv_link4_z_neg * un_link5_z
+        + Scalar(0.5)
+            * (Psiddv_link5_x * djt_link5_t270 - Psiddv_link5_y * djt_link5_t271
+                - Psiddv_link5_z_neg * djt_link5_t272)
+        + (Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+            - Psidv_link4_z_neg * wS_link5_z_neg));
+    dtau_dqd(4, 4) = -(Scalar(2.0)
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t270 - Psidv_link5_y * djt_link5_t271
+            - Psidv_link5_z_neg * djt_link5_t272)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    M(4, 4) = -(R_link3_x_y_neg * un_link5_x_neg + R_link3_y_y_neg * un_link5_y_neg
+        - c_jC * un_link5_z
+        + Scalar(0.5)
+            * (Sv_link5_x * djt_link5_t270 - Sv_link5_y * djt_link5_t271
+                + Sv_link5_z * djt_link5_t272));
+    dtau_dq(4, 3) = -(Scalar(0.5)
+        * (Psiddv_link4_x * djt_link5_t270 - Psiddv_link4_y * djt_link5_t271
+            - Psiddv_link4_z_neg * djt_link5_t272));
+    dtau_dqd(4, 3) = -(Psidv_link4_x * djt_link5_t270 - Psidv_link4_y * djt_link5_t271
+        - Psidv_link4_z_neg * djt_link5_t272);
+    const Scalar t291 = -(Scalar(0.5)
+        * (R_link3_x_y_neg * djt_link5_t270 - R_link3_y_y_neg * djt_link5_t271
+            + c_jC * djt_link5_t272));
+    M(3, 4) = t291;
+    M(4, 3) = t291;
+    dtau_dq(3, 4) = -(R_link3_x_y_neg * Xf_link5_x_neg + R_link3_y_y_neg * Xf_link5_y_neg
+        + c_jC * Xf_link5_z_neg);
+    dtau_dqd(3, 4) = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    dtau_dq(4, 2) = Psiddv_link2_x_neg * un_link5_x_neg + Psiddv_link2_y_neg * un_link5_y_neg
+        - Scalar(0.5)
+            * (Psiddv_link3_x * djt_link5_t270 - Psiddv_link3_y * djt_link5_t271
+                - Psiddv_link3_z_neg * djt_link5_t272)
+        + (Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y);
+    dtau_dqd(4, 2) = Scalar(2.0)
+            * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t272 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
+    const Scalar t292 = s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+        + Scalar(0.5) * (Sv_link3_z_neg * djt_link5_t272);
+    M(2, 4) = t292;
+    M(4, 2) = t292;
+    const Scalar t293 = s_jA
+        * (R_link3_y_y_neg * Fn_link5_z_neg + c_jC * Fn_link5_y
+            + Scalar(0.5) * (Sv_link5_y * dfp_link5_t201 - Sv_link5_z * dfp_link5_t200)
+            + (Psiddv_link4_x * Ib_link5_xx_neg + Psiddv_link4_y * Ib_link5_xy_neg
+                + Psiddv_link4_z_neg * Ib_link5_xz
+                + Scalar(0.5)
+                    * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y)
+                + (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                    - Psidv_link4_z_neg * B_link5_xz_neg
+                    - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg))));
+    const Scalar t294 = c_jA
+        * (c_jC * Fn_link5_x + R_link3_x_y_neg * Fn_link5_z_neg
+            - Scalar(0.5) * (Sv_link5_z * dfp_link5_t199 - Sv_link5_x * dfp_link5_t201)
+            - (Psiddv_link4_x * Ib_link5_xy_neg + Psiddv_link4_y * Ib_link5_yy_neg
+                + Psiddv_link4_z_neg * Ib_link5_yz
+                + Scalar(0.5)
+                    * (R_link5_z_x_neg * Psiddv_link5_x - R_link5_x_x * Psiddv_link5_z_neg)
+                - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                    - Psidv_link4_z_neg * B_link5_yz
+                    + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x))));
+    dtau_dq(2, 4) = t293 + t294 + Sv_link3_z_neg * Xf_link5_z_neg;
+    const Scalar t295 = s_jA
+        * (Scalar(2.0)
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
+            + (djt_link5_t273 + djt_link5_t276));
+    const Scalar t296 = c_jA
+        * (Scalar(2.0)
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
+            - (djt_link5_t274 + djt_link5_t277));
+    dtau_dqd(2, 4) = t295 - t296 + Sv_link3_z_neg * Yf_link5_z_neg;
+    dtau_dq(4, 1) = Scalar(0.5)
+        * (Psiddv_link2_x_neg * djt_link5_t270 - Psiddv_link2_y_neg * djt_link5_t271);
+    dtau_dqd(4, 1) = Psidv_link2_x_neg * djt_link5_t270 - Psidv_link2_y_neg * djt_link5_t271;
+    const Scalar t297 = Scalar(0.5) * (s_jA * djt_link5_t270 + c_jA * djt_link5_t271);
+    M(1, 4) = t297;
+    M(4, 1) = t297;
+    dtau_dq(1, 4) = s_jA * Xf_link5_x_neg - c_jA * Xf_link5_y_neg;
+    dtau_dqd(1, 4) = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
+    dtau_dq(4, 0) = Scalar(0.5) * (gravity(1) * djt_link5_t270 + gravity(0) * djt_link5_t271);
+}
+
+// Partial derivatives of inverse dynamics with external forces: 1818 operations (1006 mul, 809 add,
+//   0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
+template <typename Scalar>
+void inverse_dynamics_derivatives_fext(
+    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
+    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
+    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
+    Eigen::Matrix<Scalar, 5, 5>& dtau_dq, Eigen::Matrix<Scalar, 5, 5>& dtau_dqd,
+    Eigen::Matrix<Scalar, 5, 5>& M)
+{
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    // -- joint sin/cos, all at once (kindsl_sincos)
+    const Scalar trig_x[3] = {q(0), q(2), q(4)};
+    Scalar trig_s[3];
+    Scalar trig_c[3];
+    kindsl_sincos(trig_x, trig_s, trig_c);
+    // -- joint sin/cos, link link1
+    const Scalar c_jA = trig_c[0];
+    const Scalar s_jA = trig_s[0];
+    // -- base-frame pose, link link2
+    const Scalar r_link2_x = p.ll * c_jA - q(1) * s_jA;
+    const Scalar r_link2_y = p.ll * s_jA + q(1) * c_jA;
+    // -- joint sin/cos, link link3
+    const Scalar c_jC = trig_c[1];
+    const Scalar s_jC = trig_s[1];
+    // -- base-frame pose, link link3
+    const Scalar R_link3_x_x = c_jA * c_jC;
+    const Scalar R_link3_x_y_neg = c_jA * s_jC;
+    const Scalar R_link3_y_x = s_jA * c_jC;
+    const Scalar R_link3_y_y_neg = s_jA * s_jC;
+    const Scalar r_link3_x_neg = s_jA - r_link2_x;
+    const Scalar r_link3_y = c_jA + r_link2_y;
+    const Scalar Sv_link3_z_neg = c_jA * r_link3_x_neg - s_jA * r_link3_y;
+    // -- base-frame pose, link link4
+    const Scalar r_link4_z_neg = s_jC - q(3) * c_jC;
+    const Scalar r_link4_x_neg = r_link3_x_neg - (R_link3_x_x + q(3) * R_link3_x_y_neg);
+    const Scalar r_link4_y = r_link3_y + (R_link3_y_x + q(3) * R_link3_y_y_neg);
+    // -- joint sin/cos, link link5
+    const Scalar c_jE = trig_c[2];
+    const Scalar s_jE = trig_s[2];
+    // -- base-frame pose, link link5
+    const Scalar R_link5_x_x = R_link3_x_x * c_jE - s_jA * s_jE;
+    const Scalar R_link5_x_y_neg = R_link3_x_x * s_jE + s_jA * c_jE;
+    const Scalar R_link5_y_x = R_link3_y_x * c_jE + c_jA * s_jE;
+    const Scalar R_link5_y_y_neg = R_link3_y_x * s_jE - c_jA * c_jE;
+    const Scalar R_link5_z_x_neg = s_jC * c_jE;
+    const Scalar R_link5_z_y = s_jC * s_jE;
+    const Scalar r_link5_x = R_link3_x_y_neg - r_link4_x_neg;
+    const Scalar r_link5_y = R_link3_y_y_neg + r_link4_y;
+    const Scalar r_link5_z = c_jC - r_link4_z_neg;
+    const Scalar Sv_link5_x = c_jC * r_link5_y - R_link3_y_y_neg * r_link5_z;
+    const Scalar Sv_link5_y = R_link3_x_y_neg * r_link5_z - c_jC * r_link5_x;
+    const Scalar Sv_link5_z = R_link3_y_y_neg * r_link5_x - R_link3_x_y_neg * r_link5_y;
+    // -- derivatives: forward pass, link link1
+    const Scalar dfp_link1_t25 = c_jA * c_jA;
+    const Scalar dfp_link1_t26 = s_jA * s_jA;
+    // -- derivatives: forward pass, link link2
+    const Scalar Psidv_link2_x_neg = qd(0) * c_jA;
+    const Scalar Psidv_link2_y_neg = qd(0) * s_jA;
+    const Scalar Psiddv_link2_x_neg = qdd(0) * c_jA - qd(0) * Psidv_link2_y_neg;
+    const Scalar Psiddv_link2_y_neg = qdd(0) * s_jA + qd(0) * Psidv_link2_x_neg;
+    const Scalar Vv_link2_x_neg = qd(1) * s_jA;
+    const Scalar Vv_link2_y = qd(1) * c_jA;
+    const Scalar Av_link2_x_neg = gravity(0) + qdd(1) * s_jA + qd(1) * Psidv_link2_x_neg;
+    const Scalar Av_link2_y_neg = gravity(1) - qdd(1) * c_jA + qd(1) * Psidv_link2_y_neg;
+    const Scalar Ib_link2_h_x_neg = Scalar(1.5) * s_jA - Scalar(2.0) * r_link2_x;
+    const Scalar Ib_link2_h_y = Scalar(1.5) * c_jA + Scalar(2.0) * r_link2_y;
+    const Scalar Hf_link2_x_neg = Scalar(2.0) * Vv_link2_x_neg + qd(0) * Ib_link2_h_y;
+    const Scalar Hf_link2_y = Scalar(2.0) * Vv_link2_y - qd(0) * Ib_link2_h_x_neg;
+    // -- derivatives: forward pass, link link3
+    const Scalar Psidv_link3_z_neg = c_jA * Vv_link2_x_neg - s_jA * Vv_link2_y;
+    const Scalar Psiddv_link3_x = gravity(2) * c_jA;
+    const Scalar Psiddv_link3_y = gravity(2) * s_jA;
+    const Scalar Psiddv_link3_z_neg = c_jA * Av_link2_x_neg + s_jA * Av_link2_y_neg
+        - (Psidv_link2_y_neg * Vv_link2_x_neg + Psidv_link2_x_neg * Vv_link2_y);
+    const Scalar Vw_link3_x_neg = qd(2) * s_jA;
+    const Scalar Vw_link3_y = qd(2) * c_jA;
+    const Scalar Vv_link3_z_neg = qd(2) * Sv_link3_z_neg;
+    const Scalar Aw_link3_x_neg = qdd(2) * s_jA + qd(2) * Psidv_link2_x_neg;
+    const Scalar Aw_link3_y = qdd(2) * c_jA - qd(2) * Psidv_link2_y_neg;
+    const Scalar Av_link3_z_neg = gravity(2) + qdd(2) * Sv_link3_z_neg + qd(2) * Psidv_link3_z_neg;
+    const Scalar t49 = R_link3_x_x * r_link3_x_neg;
+    const Scalar t50 = Scalar(0.5) * t49;
+    const Scalar t51 = R_link3_y_x * r_link3_y;
+    const Scalar t52 = Scalar(0.5) * t51;
+    const Scalar t53 = t49 - t51;
+    const Scalar Ib_link3_xx = Scalar(k_I_link3_xx_etc) * (R_link3_x_x * R_link3_x_x)
+        + Scalar(k_I_link3_zz_etc) * dfp_link1_t26 + (t50 + (t50 - t53));
+    const Scalar Ib_link3_xy = Scalar(k_I_link3_xx_etc) * (R_link3_x_x * R_link3_y_x)
+        - Scalar(k_I_link3_zz_etc) * (c_jA * s_jA)
+        + Scalar(0.5) * (R_link3_y_x * r_link3_x_neg - R_link3_x_x * r_link3_y);
+    const Scalar Ib_link3_xz_neg = Scalar(k_I_link3_xx_etc) * (s_jC * R_link3_x_x)
+        + Scalar(0.5) * (s_jC * r_link3_x_neg);
+    const Scalar Ib_link3_yy = Scalar(k_I_link3_xx_etc) * (R_link3_y_x * R_link3_y_x)
+        + Scalar(k_I_link3_zz_etc) * dfp_link1_t25 - (t52 + (t52 + t53));
+    const Scalar Ib_link3_yz_neg = Scalar(k_I_link3_xx_etc) * (s_jC * R_link3_y_x)
+        - Scalar(0.5) * (s_jC * r_link3_y);
+    const Scalar Ib_link3_zz = Scalar(k_I_link3_xx_etc) * (s_jC * s_jC) - t53;
+    const Scalar dfp_link3_t60 = Vw_link3_y * Ib_link3_xy;
+    const Scalar dfp_link3_t61 = qd(0) * Ib_link3_xz_neg;
+    const Scalar dfp_link3_t62 = Vw_link3_x_neg * Ib_link3_xy;
+    const Scalar dfp_link3_t63 = qd(0) * Ib_link3_yz_neg;
+    const Scalar dfp_link3_t64 = Vw_link3_x_neg * Ib_link3_xz_neg;
+    const Scalar dfp_link3_t65 = Vw_link3_y * Ib_link3_yz_neg;
+    const Scalar dfp_link3_t66 = R_link3_y_x * Vv_link3_z_neg;
+    const Scalar dfp_link3_t67 = s_jC * Vv_link2_y;
+    const Scalar dfp_link3_t68 = s_jC * Vv_link2_x_neg;
+    const Scalar dfp_link3_t69 = R_link3_x_x * Vv_link3_z_neg;
+    const Scalar dfp_link3_t70 = R_link3_x_x * Vv_link2_y;
+    const Scalar dfp_link3_t71 = R_link3_y_x * Vv_link2_x_neg;
+    const Scalar Hn_link3_x_neg = Vw_link3_x_neg * Ib_link3_xx - dfp_link3_t60 + dfp_link3_t61
+        + Scalar(0.5) * (dfp_link3_t66 - dfp_link3_t67);
+    const Scalar Hn_link3_y_neg = dfp_link3_t62 - Vw_link3_y * Ib_link3_yy + dfp_link3_t63
+        - Scalar(0.5) * (dfp_link3_t68 + dfp_link3_t69);
+    const Scalar Hn_link3_z = dfp_link3_t64 - dfp_link3_t65 + qd(0) * Ib_link3_zz
+        + Scalar(0.5) * (dfp_link3_t70 + dfp_link3_t71);
+    const Scalar dfp_link3_t75 = qd(0) * R_link3_y_x + s_jC * Vw_link3_y;
+    const Scalar dfp_link3_t76 = s_jC * Vw_link3_x_neg - qd(0) * R_link3_x_x;
+    const Scalar dfp_link3_t77 = R_link3_x_x * Vw_link3_y + R_link3_y_x * Vw_link3_x_neg;
+    const Scalar dfp_link3_t78 = f_ext(21) * s_jC + f_ext(22) * c_jC;
+    const Scalar t79 = qd(0) * Ib_link3_xy;
+    const Scalar t80 = Vw_link3_y * Ib_link3_xz_neg;
+    const Scalar dfp_link3_t81 = t79 + t80;
+    const Scalar t82 = Vw_link3_x_neg * Ib_link3_yz_neg;
+    const Scalar dfp_link3_t83 = t79 - t82;
+    const Scalar dfp_link3_t84 = t80 + t82;
+    const Scalar dfp_link3_t85 = R_link3_x_x * Vv_link2_x_neg;
+    const Scalar dfp_link3_t86 = R_link3_y_x * Vv_link2_y;
+    const Scalar dfp_link3_t87 = s_jC * Vv_link3_z_neg;
+    const Scalar dfp_link3_t88 = dfp_link3_t85 - dfp_link3_t86 - dfp_link3_t87;
+    // -- derivatives: forward pass, link link4
+    const Scalar Psidv_link4_x = c_jC * Vw_link3_y - qd(0) * R_link3_y_y_neg;
+    const Scalar Psidv_link4_y = qd(0) * R_link3_x_y_neg + c_jC * Vw_link3_x_neg;
+    const Scalar Psidv_link4_z_neg = R_link3_y_y_neg * Vw_link3_x_neg
+        + R_link3_x_y_neg * Vw_link3_y;
+    const Scalar Psiddv_link4_x = c_jC * Aw_link3_y - qdd(0) * R_link3_y_y_neg
+        - (Vw_link3_y * Psidv_link4_z_neg + qd(0) * Psidv_link4_y);
+    const Scalar Psiddv_link4_y = qdd(0) * R_link3_x_y_neg + c_jC * Aw_link3_x_neg
+        + (qd(0) * Psidv_link4_x - Vw_link3_x_neg * Psidv_link4_z_neg);
+    const Scalar Psiddv_link4_z_neg = R_link3_y_y_neg * Aw_link3_x_neg
+        + R_link3_x_y_neg * Aw_link3_y
+        + (Vw_link3_x_neg * Psidv_link4_y + Vw_link3_y * Psidv_link4_x);
+    const Scalar Vv_link4_x_neg = Vv_link2_x_neg - qd(3) * R_link3_x_y_neg;
+    const Scalar Vv_link4_y = Vv_link2_y + qd(3) * R_link3_y_y_neg;
+    const Scalar Vv_link4_z_neg = Vv_link3_z_neg - qd(3) * c_jC;
+    const Scalar Av_link4_x_neg = Av_link2_x_neg - qdd(3) * R_link3_x_y_neg - qd(3) * Psidv_link4_x;
+    const Scalar Av_link4_y_neg = Av_link2_y_neg - qdd(3) * R_link3_y_y_neg - qd(3) * Psidv_link4_y;
+    const Scalar Av_link4_z_neg = Av_link3_z_neg - qdd(3) * c_jC + qd(3) * Psidv_link4_z_neg;
+    const Scalar t101 = r_link4_x_neg * r_link4_x_neg;
+    const Scalar t102 = r_link4_y * r_link4_y;
+    const Scalar t103 = r_link4_z_neg * r_link4_z_neg;
+    const Scalar t104 = R_link3_x_y_neg * r_link4_x_neg;
+    const Scalar t105 = Scalar(1.5) * t104;
+    const Scalar t106 = R_link3_y_y_neg * r_link4_y;
+    const Scalar t107 = Scalar(1.5) * t106;
+    const Scalar t108 = c_jC * r_link4_z_neg;
+    const Scalar t109 = Scalar(1.5) * t108;
+    const Scalar t110 = Scalar(2.0) * (t101 + t102 + t103) - Scalar(3.0) * (t104 - t106 + t108);
+    const Scalar Ib_link4_xx = t105 + (t105 + (t110 - Scalar(2.0) * t101));
+    const Scalar Ib_link4_xy = Scalar(2.0) * (r_link4_x_neg * r_link4_y)
+        + Scalar(1.5) * (R_link3_y_y_neg * r_link4_x_neg)
+        - Scalar(1.5) * (R_link3_x_y_neg * r_link4_y);
+    const Scalar Ib_link4_xz_neg = Scalar(2.0) * (r_link4_z_neg * r_link4_x_neg)
+        - Scalar(1.5) * (c_jC * r_link4_x_neg) - Scalar(1.5) * (R_link3_x_y_neg * r_link4_z_neg);
+    const Scalar Ib_link4_yy_neg = t107 + (t107 - (t110 - Scalar(2.0) * t102));
+    const Scalar Ib_link4_yz = Scalar(2.0) * (r_link4_z_neg * r_link4_y)
+        - Scalar(1.5) * (c_jC * r_link4_y) + Scalar(1.5) * (R_link3_y_y_neg * r_link4_z_neg);
+    const Scalar Ib_link4_zz = t109 + (t109 + (t110 - Scalar(2.0) * t103));
+    const Scalar Ib_link4_h_x = Scalar(1.5) * R_link3_x_y_neg - Scalar(2.0) * r_link4_x_neg;
+    const Scalar Ib_link4_h_y = Scalar(1.5) * R_link3_y_y_neg + Scalar(2.0) * r_link4_y;
+    const Scalar Ib_link4_h_z = Scalar(1.5) * c_jC - Scalar(2.0) * r_link4_z_neg;
+    const Scalar dfp_link4_t120 = Vw_link3_y * Ib_link4_xy;
+    const Scalar dfp_link4_t121 = qd(0) * Ib_link4_xz_neg;
+    const Scalar dfp_link4_t122 = Vw_link3_x_neg * Ib_link4_xy;
+    const Scalar dfp_link4_t123 = qd(0) * Ib_link4_yz;
+    const Scalar dfp_link4_t124 = Vw_link3_x_neg * Ib_link4_xz_neg;
+    const Scalar dfp_link4_t125 = Vw_link3_y * Ib_link4_yz;
+    const Scalar dfp_link4_t126 = Vv_link4_z_neg * Ib_link4_h_y;
+    const Scalar dfp_link4_t127 = Vv_link4_y * Ib_link4_h_z;
+    const Scalar dfp_link4_t128 = Vv_link4_x_neg * Ib_link4_h_z;
+    const Scalar dfp_link4_t129 = Vv_link4_z_neg * Ib_link4_h_x;
+    const Scalar dfp_link4_t130 = Vv_link4_y * Ib_link4_h_x;
+    const Scalar dfp_link4_t131 = Vv_link4_x_neg * Ib_link4_h_y;
+    const Scalar Hn_link4_x_neg = Vw_link3_x_neg * Ib_link4_xx - dfp_link4_t120 + dfp_link4_t121
+        + (dfp_link4_t126 + dfp_link4_t127);
+    const Scalar Hn_link4_y_neg = dfp_link4_t122 + Vw_link3_y * Ib_link4_yy_neg - dfp_link4_t123
+        + (dfp_link4_t128 - dfp_link4_t129);
+    const Scalar Hn_link4_z = dfp_link4_t124 + dfp_link4_t125 + qd(0) * Ib_link4_zz
+        + (dfp_link4_t130 + dfp_link4_t131);
+    const Scalar Hf_link4_x_neg = Scalar(2.0) * Vv_link4_x_neg
+        + (qd(0) * Ib_link4_h_y - Vw_link3_y * Ib_link4_h_z);
+    const Scalar Hf_link4_y = Scalar(2.0) * Vv_link4_y
+        + (Vw_link3_x_neg * Ib_link4_h_z + qd(0) * Ib_link4_h_x);
+    const Scalar Hf_link4_z_neg = Scalar(2.0) * Vv_link4_z_neg
+        + (Vw_link3_y * Ib_link4_h_x + Vw_link3_x_neg * Ib_link4_h_y);
+    const Scalar dfp_link4_t138 = f_ext(27) * R_link3_x_x - f_ext(28) * s_jA
+        + f_ext(29) * R_link3_x_y_neg;
+    const Scalar dfp_link4_t139 = f_ext(27) * R_link3_y_x + f_ext(28) * c_jA
+        + f_ext(29) * R_link3_y_y_neg;
+    const Scalar dfp_link4_t140 = f_ext(27) * s_jC - f_ext(29) * c_jC;
+    const Scalar t141 = qd(0) * Ib_link4_xy;
+    const Scalar t142 = Vw_link3_y * Ib_link4_xz_neg;
+    const Scalar dfp_link4_t143 = t141 + t142;
+    const Scalar t144 = Vw_link3_x_neg * Ib_link4_yz;
+    const Scalar dfp_link4_t145 = t141 + t144;
+    const Scalar dfp_link4_t146 = t142 - t144;
+    const Scalar dfp_link4_t147 = Vv_link4_x_neg * Ib_link4_h_x;
+    const Scalar dfp_link4_t148 = Vv_link4_y * Ib_link4_h_y;
+    const Scalar dfp_link4_t149 = Vv_link4_z_neg * Ib_link4_h_z;
+    const Scalar dfp_link4_t150 = Scalar(2.0) * (dfp_link4_t147 - dfp_link4_t148 + dfp_link4_t149);
+    // -- derivatives: forward pass, link link5
+    const Scalar Psidv_link5_x = Sv_link5_z * Vw_link3_y - qd(0) * Sv_link5_y
+        + (c_jC * Vv_link4_y + R_link3_y_y_neg * Vv_link4_z_neg);
+    const Scalar Psidv_link5_y = qd(0) * Sv_link5_x + Sv_link5_z * Vw_link3_x_neg
+        - (R_link3_x_y_neg * Vv_link4_z_neg - c_jC * Vv_link4_x_neg);
+    const Scalar Psidv_link5_z_neg = Sv_link5_y * Vw_link3_x_neg + Sv_link5_x * Vw_link3_y
+        + (R_link3_y_y_neg * Vv_link4_x_neg + R_link3_x_y_neg * Vv_link4_y);
+    const Scalar Psiddv_link5_x = Sv_link5_z * Aw_link3_y - qdd(0) * Sv_link5_y
+        - (c_jC * Av_link4_y_neg - R_link3_y_y_neg * Av_link4_z_neg)
+        - (Vw_link3_y * Psidv_link5_z_neg + qd(0) * Psidv_link5_y
+            + (Psidv_link4_z_neg * Vv_link4_y - Psidv_link4_y * Vv_link4_z_neg));
+    const Scalar Psiddv_link5_y = qdd(0) * Sv_link5_x + Sv_link5_z * Aw_link3_x_neg
+        - (R_link3_x_y_neg * Av_link4_z_neg - c_jC * Av_link4_x_neg)
+        + (qd(0) * Psidv_link5_x - Vw_link3_x_neg * Psidv_link5_z_neg
+            - (Psidv_link4_x * Vv_link4_z_neg + Psidv_link4_z_neg * Vv_link4_x_neg));
+    const Scalar Psiddv_link5_z_neg = Sv_link5_y * Aw_link3_x_neg + Sv_link5_x * Aw_link3_y
+        + (R_link3_y_y_neg * Av_link4_x_neg - R_link3_x_y_neg * Av_link4_y_neg)
+        + (Vw_link3_x_neg * Psidv_link5_y + Vw_link3_y * Psidv_link5_x
+            + (Psidv_link4_y * Vv_link4_x_neg + Psidv_link4_x * Vv_link4_y));
+    const Scalar t157 = Vw_link3_x_neg - qd(4) * R_link3_x_y_neg;
+    const Scalar t158 = Vw_link3_y + qd(4) * R_link3_y_y_neg;
+    const Scalar t159 = qd(0) + qd(4) * c_jC;
+    const Scalar t160 = Vv_link4_x_neg - qd(4) * Sv_link5_x;
+    const Scalar t161 = Vv_link4_y + qd(4) * Sv_link5_y;
+    const Scalar t162 = Vv_link4_z_neg - qd(4) * Sv_link5_z;
+    const Scalar t163 = Aw_link3_x_neg - qdd(4) * R_link3_x_y_neg - qd(4) * Psidv_link4_x;
+    const Scalar t164 = Aw_link3_y + qdd(4) * R_link3_y_y_neg + qd(4) * Psidv_link4_y;
+    const Scalar t165 = qdd(0) + qdd(4) * c_jC - qd(4) * Psidv_link4_z_neg;
+    const Scalar t166 = Av_link4_x_neg - qdd(4) * Sv_link5_x - qd(4) * Psidv_link5_x;
+    const Scalar t167 = Av_link4_y_neg - qdd(4) * Sv_link5_y - qd(4) * Psidv_link5_y;
+    const Scalar t168 = Av_link4_z_neg - qdd(4) * Sv_link5_z + qd(4) * Psidv_link5_z_neg;
+    const Scalar dfp_link5_t169 = R_link3_x_y_neg * R_link3_x_y_neg;
+    const Scalar dfp_link5_t170 = R_link3_y_y_neg * R_link3_y_y_neg;
+    const Scalar dfp_link5_t171 = c_jC * c_jC;
+    const Scalar t172 = R_link5_x_x * r_link5_x;
+    const Scalar t173 = Scalar(0.5) * t172;
+    const Scalar t174 = R_link5_y_x * r_link5_y;
+    const Scalar t175 = Scalar(0.5) * t174;
+    const Scalar t176 = R_link5_z_x_neg * r_link5_z;
+    const Scalar t177 = Scalar(0.5) * t176;
+    const Scalar t178 = t172 + t174 - t176;
+    const Scalar Ib_link5_xx_neg = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_x_x * R_link5_x_x)
+        - Scalar(k_I_link5_zz) * dfp_link5_t169 + (t173 + (t173 - t178));
+    const Scalar Ib_link5_xy_neg = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_x_x * R_link5_y_x)
+        - Scalar(k_I_link5_zz) * (R_link3_x_y_neg * R_link3_y_y_neg)
+        + Scalar(0.5) * (R_link5_y_x * r_link5_x + R_link5_x_x * r_link5_y);
+    const Scalar Ib_link5_xz = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_x_x * R_link5_z_x_neg)
+        + Scalar(k_I_link5_zz) * (c_jC * R_link3_x_y_neg)
+        + Scalar(0.5) * (R_link5_z_x_neg * r_link5_x - R_link5_x_x * r_link5_z);
+    const Scalar Ib_link5_yy_neg = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_y_x * R_link5_y_x)
+        - Scalar(k_I_link5_zz) * dfp_link5_t170 + (t175 + (t175 - t178));
+    const Scalar Ib_link5_yz = Scalar(k_neg_I_link5_xx_I_yy) * (R_link5_y_x * R_link5_z_x_neg)
+        + Scalar(k_I_link5_zz) * (c_jC * R_link3_y_y_neg)
+        + Scalar(0.5) * (R_link5_z_x_neg * r_link5_y - R_link5_y_x * r_link5_z);
+    const Scalar Ib_link5_zz_neg = Scalar(k_neg_I_link5_xx_I_yy)
+            * (R_link5_z_x_neg * R_link5_z_x_neg)
+        - Scalar(k_I_link5_zz) * dfp_link5_t171 - (t177 + (t177 + t178));
+    const Scalar t185 = t158 * Ib_link5_xy_neg;
+    const Scalar t186 = t159 * Ib_link5_xz;
+    const Scalar t187 = t157 * Ib_link5_xy_neg;
+    const Scalar t188 = t159 * Ib_link5_yz;
+    const Scalar t189 = t157 * Ib_link5_xz;
+    const Scalar t190 = t158 * Ib_link5_yz;
+    const Scalar t191 = R_link5_y_x * t162;
+    const Scalar t192 = R_link5_z_x_neg * t161;
+    const Scalar t193 = R_link5_z_x_neg * t160;
+    const Scalar t194 = R_link5_x_x * t162;
+    const Scalar t195 = R_link5_x_x * t161;
+    const Scalar t196 = R_link5_y_x * t160;
+    const Scalar Hn_link5_x = t157 * Ib_link5_xx_neg - t185 + t186 - Scalar(0.5) * (t191 - t192);
+    const Scalar Hn_link5_y = t187 - t158 * Ib_link5_yy_neg + t188 + Scalar(0.5) * (t193 + t194);
+    const Scalar Hn_link5_z_neg = t189 - t190 + t159 * Ib_link5_zz_neg
+        - Scalar(0.5) * (t195 + t196);
+    const Scalar dfp_link5_t200 = R_link5_y_x * t159 + R_link5_z_x_neg * t158;
+    const Scalar dfp_link5_t201 = R_link5_z_x_neg * t157 - R_link5_x_x * t159;
+    const Scalar dfp_link5_t202 = R_link5_x_x * t158 + R_link5_y_x * t157;
+    const Scalar t203 = f_ext(33) * R_link5_x_x - f_ext(34) * R_link5_x_y_neg
+        + f_ext(35) * R_link3_x_y_neg;
+    const Scalar t204 = f_ext(33) * R_link5_y_x - f_ext(34) * R_link5_y_y_neg
+        + f_ext(35) * R_link3_y_y_neg;
+    const Scalar t205 = f_ext(33) * R_link5_z_x_neg - f_ext(34) * R_link5_z_y - f_ext(35) * c_jC;
+    const Scalar Fn_link5_x = t163 * Ib_link5_xx_neg - t164 * Ib_link5_xy_neg + t165 * Ib_link5_xz
+        - Scalar(0.5) * (R_link5_y_x * t168 + R_link5_z_x_neg * t167)
+        - (t158 * Hn_link5_z_neg + t159 * Hn_link5_y
+            + Scalar(0.5) * (t161 * dfp_link5_t202 + t162 * dfp_link5_t201))
+        - (f_ext(30) * R_link5_x_x - f_ext(31) * R_link5_x_y_neg + f_ext(32) * R_link3_x_y_neg
+            - (r_link5_y * t205 + r_link5_z * t204));
+    const Scalar Fn_link5_y = t163 * Ib_link5_xy_neg - t164 * Ib_link5_yy_neg + t165 * Ib_link5_yz
+        + Scalar(0.5) * (R_link5_z_x_neg * t166 + R_link5_x_x * t168)
+        + (t159 * Hn_link5_x - t157 * Hn_link5_z_neg
+            + Scalar(0.5) * (t162 * dfp_link5_t200 - t160 * dfp_link5_t202))
+        - (f_ext(30) * R_link5_y_x - f_ext(31) * R_link5_y_y_neg + f_ext(32) * R_link3_y_y_neg
+            + (r_link5_z * t203 + r_link5_x * t205));
+    const Scalar Fn_link5_z_neg = t163 * Ib_link5_xz - t164 * Ib_link5_yz + t165 * Ib_link5_zz_neg
+        + Scalar(0.5) * (R_link5_x_x * t167 - R_link5_y_x * t166)
+        + (t157 * Hn_link5_y + t158 * Hn_link5_x
+            - Scalar(0.5) * (t160 * dfp_link5_t201 + t161 * dfp_link5_t200))
+        - (f_ext(30) * R_link5_z_x_neg - f_ext(31) * R_link5_z_y - f_ext(32) * c_jC
+            - (r_link5_x * t204 - r_link5_y * t203));
+    const Scalar Ff_link5_x_neg = Scalar(0.5)
+            * (R_link5_y_x * t165 + R_link5_z_x_neg * t164
+                + (t158 * dfp_link5_t202 - t159 * dfp_link5_t201))
+        + t203;
+    const Scalar Ff_link5_y_neg = Scalar(0.5)
+            * (R_link5_z_x_neg * t163 - R_link5_x_x * t165
+                + (t159 * dfp_link5_t200 + t157 * dfp_link5_t202))
+        + t204;
+    const Scalar Ff_link5_z_neg = Scalar(0.5)
+            * (R_link5_x_x * t164 + R_link5_y_x * t163
+                - (t157 * dfp_link5_t201 + t158 * dfp_link5_t200))
+        - t205;
+    const Scalar t212 = t159 * Ib_link5_xy_neg;
+    const Scalar t213 = t158 * Ib_link5_xz;
+    const Scalar t214 = t212 + t213;
+    const Scalar t215 = t157 * Ib_link5_yz;
+    const Scalar t216 = t212 - t215;
+    const Scalar t217 = t213 + t215;
+    const Scalar t218 = R_link5_x_x * t160;
+    const Scalar t219 = R_link5_y_x * t161;
+    const Scalar t220 = R_link5_z_x_neg * t162;
+    const Scalar t221 = t218 - t219 - t220;
+    const Scalar B_link5_xx_neg = t221 - (t214 + t214 + Scalar(0.5) * (t218 + t218));
+    const Scalar B_link5_xy = t190 + t159 * Ib_link5_yy_neg + (t189 - t159 * Ib_link5_xx_neg)
+        - Scalar(0.5) * (t195 - t196);
+    const Scalar B_link5_xz_neg = t188 + t158 * Ib_link5_zz_neg - (t187 + t158 * Ib_link5_xx_neg)
+        + Scalar(0.5) * (t193 - t194);
+    const Scalar B_link5_yy_neg = t221 + (t216 + t216 + Scalar(0.5) * (t219 + t219));
+    const Scalar B_link5_yz = t186 - t157 * Ib_link5_zz_neg + (t185 + t157 * Ib_link5_yy_neg)
+        + Scalar(0.5) * (t191 + t192);
+    const Scalar B_link5_zz_neg = t221 + (t217 + t217 + Scalar(0.5) * (t220 + t220));
+    // -- derivatives: composites, link link5
+    const Scalar IC_link4_h_x = Ib_link4_h_x + Scalar(0.5) * R_link5_x_x;
+    const Scalar IC_link4_h_y = Ib_link4_h_y + Scalar(0.5) * R_link5_y_x;
+    const Scalar IC_link4_h_z = Ib_link4_h_z - Scalar(0.5) * R_link5_z_x_neg;
+    const Scalar HCf_link4_x_neg = Hf_link4_x_neg + Scalar(0.5) * dfp_link5_t200;
+    const Scalar HCf_link4_y = Hf_link4_y - Scalar(0.5) * dfp_link5_t201;
+    const Scalar HCf_link4_z_neg = Hf_link4_z_neg + Scalar(0.5) * dfp_link5_t202;
+    const Scalar FCn_link4_x_neg = Aw_link3_x_neg * Ib_link4_xx - Aw_link3_y * Ib_link4_xy
+        + qdd(0) * Ib_link4_xz_neg + (Av_link4_z_neg * Ib_link4_h_y - Av_link4_y_neg * Ib_link4_h_z)
+        - (Vw_link3_y * Hn_link4_z + qd(0) * Hn_link4_y_neg
+            - (Vv_link4_y * Hf_link4_z_neg - Vv_link4_z_neg * Hf_link4_y))
+        + (f_ext(24) * R_link3_x_x - f_ext(25) * s_jA + f_ext(26) * R_link3_x_y_neg
+            - (r_link4_y * dfp_link4_t140 - r_link4_z_neg * dfp_link4_t139))
+        - Fn_link5_x;
+    const Scalar FCn_link4_y_neg = Aw_link3_x_neg * Ib_link4_xy + Aw_link3_y * Ib_link4_yy_neg
+        - qdd(0) * Ib_link4_yz + (Av_link4_x_neg * Ib_link4_h_z - Av_link4_z_neg * Ib_link4_h_x)
+        + (qd(0) * Hn_link4_x_neg - Vw_link3_x_neg * Hn_link4_z
+            - (Vv_link4_z_neg * Hf_link4_x_neg - Vv_link4_x_neg * Hf_link4_z_neg))
+        + (f_ext(24) * R_link3_y_x + f_ext(25) * c_jA + f_ext(26) * R_link3_y_y_neg
+            - (r_link4_z_neg * dfp_link4_t138 + r_link4_x_neg * dfp_link4_t140))
+        - Fn_link5_y;
+    const Scalar FCf_link4_x_neg = Scalar(2.0) * Av_link4_x_neg
+        + (qdd(0) * Ib_link4_h_y - Aw_link3_y * Ib_link4_h_z)
+        + (Vw_link3_y * Hf_link4_z_neg + qd(0) * Hf_link4_y) + dfp_link4_t138 + Ff_link5_x_neg;
+    const Scalar FCf_link4_y_neg = Scalar(2.0) * Av_link4_y_neg
+        - (Aw_link3_x_neg * Ib_link4_h_z + qdd(0) * Ib_link4_h_x)
+        + (qd(0) * Hf_link4_x_neg + Vw_link3_x_neg * Hf_link4_z_neg) + dfp_link4_t139
+        + Ff_link5_y_neg;
+    const Scalar FCf_link4_z_neg = Scalar(2.0) * Av_link4_z_neg
+        + (Aw_link3_y * Ib_link4_h_x + Aw_link3_x_neg * Ib_link4_h_y)
+        + (Vw_link3_x_neg * Hf_link4_y - Vw_link3_y * Hf_link4_x_neg) - dfp_link4_t140
+        + Ff_link5_z_neg;
+    // -- derivatives: composites, link link4
+    const Scalar IC_link3_h_x = Scalar(0.5) * R_link3_x_x + IC_link4_h_x;
+    const Scalar IC_link3_h_y = Scalar(0.5) * R_link3_y_x + IC_link4_h_y;
+    const Scalar IC_link3_h_z_neg = Scalar(0.5) * s_jC - IC_link4_h_z;
+    const Scalar IC_link3_xy = Ib_link3_xy + (Ib_link4_xy - Ib_link5_xy_neg);
+    const Scalar IC_link3_xz_neg = Ib_link3_xz_neg + (Ib_link4_xz_neg - Ib_link5_xz);
+    const Scalar IC_link3_yz_neg = Ib_link3_yz_neg - (Ib_link4_yz + Ib_link5_yz);
+    const Scalar BC_link3_xy_neg = dfp_link3_t65 + qd(0) * Ib_link3_yy
+        + (dfp_link3_t64 - qd(0) * Ib_link3_xx) + Scalar(0.5) * (dfp_link3_t70 - dfp_link3_t71)
+        - (dfp_link4_t125 + qd(0) * Ib_link4_yy_neg - (dfp_link4_t124 - qd(0) * Ib_link4_xx)
+            - (dfp_link4_t130 - dfp_link4_t131) + B_link5_xy);
+    const Scalar BC_link3_xz = dfp_link3_t63 + Vw_link3_y * Ib_link3_zz
+        - (dfp_link3_t62 + Vw_link3_y * Ib_link3_xx) - Scalar(0.5) * (dfp_link3_t68 - dfp_link3_t69)
+        - (dfp_link4_t123 - Vw_link3_y * Ib_link4_zz + (dfp_link4_t122 + Vw_link3_y * Ib_link4_xx)
+            - (dfp_link4_t128 + dfp_link4_t129) + B_link5_xz_neg);
+    const Scalar BC_link3_yz_neg = dfp_link3_t61 - Vw_link3_x_neg * Ib_link3_zz
+        + (dfp_link3_t60 + Vw_link3_x_neg * Ib_link3_yy)
+        - Scalar(0.5) * (dfp_link3_t66 + dfp_link3_t67)
+        + (dfp_link4_t121 - Vw_link3_x_neg * Ib_link4_zz
+            + (dfp_link4_t120 - Vw_link3_x_neg * Ib_link4_yy_neg)
+            - (dfp_link4_t126 - dfp_link4_t127) - B_link5_yz);
+    const Scalar HCn_link3_x_neg = Hn_link3_x_neg + (Hn_link4_x_neg - Hn_link5_x);
+    const Scalar HCn_link3_y_neg = Hn_link3_y_neg + (Hn_link4_y_neg - Hn_link5_y);
+    const Scalar HCn_link3_z = Hn_link3_z + (Hn_link4_z - Hn_link5_z_neg);
+    const Scalar HCf_link3_x_neg = Scalar(0.5) * dfp_link3_t75 + HCf_link4_x_neg;
+    const Scalar HCf_link3_y_neg = Scalar(0.5) * dfp_link3_t76 - HCf_link4_y;
+    const Scalar HCf_link3_z_neg = Scalar(0.5) * dfp_link3_t77 + HCf_link4_z_neg;
+    const Scalar FCn_link3_x_neg = Aw_link3_x_neg * Ib_link3_xx - Aw_link3_y * Ib_link3_xy
+        + qdd(0) * Ib_link3_xz_neg
+        + Scalar(0.5) * (R_link3_y_x * Av_link3_z_neg + s_jC * Av_link2_y_neg)
+        - (Vw_link3_y * Hn_link3_z + qd(0) * Hn_link3_y_neg
+            - Scalar(0.5) * (Vv_link2_y * dfp_link3_t77 + Vv_link3_z_neg * dfp_link3_t76))
+        + (f_ext(18) * R_link3_x_x - f_ext(19) * R_link3_x_y_neg - f_ext(20) * s_jA
+            - r_link3_y * dfp_link3_t78)
+        + FCn_link4_x_neg;
+    const Scalar FCn_link3_y_neg = Aw_link3_x_neg * Ib_link3_xy - Aw_link3_y * Ib_link3_yy
+        + qdd(0) * Ib_link3_yz_neg
+        - Scalar(0.5) * (s_jC * Av_link2_x_neg + R_link3_x_x * Av_link3_z_neg)
+        + (qd(0) * Hn_link3_x_neg - Vw_link3_x_neg * Hn_link3_z
+            - Scalar(0.5) * (Vv_link3_z_neg * dfp_link3_t75 - Vv_link2_x_neg * dfp_link3_t77))
+        + (f_ext(18) * R_link3_y_x - f_ext(19) * R_link3_y_y_neg + f_ext(20) * c_jA
+            - r_link3_x_neg * dfp_link3_t78)
+        + FCn_link4_y_neg;
+    const Scalar FCf_link3_z_neg = Scalar(0.5)
+            * (R_link3_x_x * Aw_link3_y + R_link3_y_x * Aw_link3_x_neg
+                - (Vw_link3_x_neg * dfp_link3_t76 + Vw_link3_y * dfp_link3_t75))
+        - dfp_link3_t78 + FCf_link4_z_neg;
+    // -- derivatives: composites, link link3
+    const Scalar IC_link2_h_x_neg = Ib_link2_h_x_neg - IC_link3_h_x;
+    const Scalar IC_link2_h_y = Ib_link2_h_y + IC_link3_h_y;
+    dtau_dqd(0, 0) = Scalar(2.0) * (Vv_link2_x_neg * Ib_link2_h_x_neg + Vv_link2_y * Ib_link2_h_y)
+        - (dfp_link3_t88
+            - (dfp_link3_t84 + dfp_link3_t84 - Scalar(0.5) * (dfp_link3_t87 + dfp_link3_t87))
+            + (dfp_link4_t150
+                - (dfp_link4_t146 + dfp_link4_t146 + (dfp_link4_t149 + dfp_link4_t149))
+                + B_link5_zz_neg));
+    const Scalar FCf_link2_x_neg = Scalar(2.0) * Av_link2_x_neg + qdd(0) * Ib_link2_h_y
+        + qd(0) * Hf_link2_y + (f_ext(15) * c_jA - f_ext(17) * s_jA)
+        + (Scalar(0.5)
+                * (qdd(0) * R_link3_y_x + s_jC * Aw_link3_y
+                    + (Vw_link3_y * dfp_link3_t77 - qd(0) * dfp_link3_t76))
+            + (f_ext(21) * R_link3_x_x - f_ext(22) * R_link3_x_y_neg - f_ext(23) * s_jA)
+            + FCf_link4_x_neg);
+    const Scalar FCf_link2_y_neg = Scalar(2.0) * Av_link2_y_neg + qdd(0) * Ib_link2_h_x_neg
+        + qd(0) * Hf_link2_x_neg + (f_ext(15) * s_jA + f_ext(17) * c_jA)
+        + (Scalar(0.5)
+                * (s_jC * Aw_link3_x_neg - qdd(0) * R_link3_x_x
+                    + (qd(0) * dfp_link3_t75 + Vw_link3_x_neg * dfp_link3_t77))
+            + (f_ext(21) * R_link3_y_x - f_ext(22) * R_link3_y_y_neg + f_ext(23) * c_jA)
+            + FCf_link4_y_neg);
+    // -- derivatives: composites, link link2
+    M(0, 0) = Scalar(2.0) * (r_link2_x * r_link2_x + r_link2_y * r_link2_y)
+        - Scalar(3.0) * (s_jA * r_link2_x - c_jA * r_link2_y)
+        + (Ib_link3_zz + (Ib_link4_zz - Ib_link5_zz_neg)) + Scalar(k_I_link1_zz_etc);
+    // -- derivatives: joint terms, link link1
+    dtau_dq(0, 0) = gravity(0) * (Scalar(0.5) * (p.m1 * c_jA) - IC_link2_h_x_neg)
+        + gravity(1) * (Scalar(0.5) * (p.m1 * s_jA) + IC_link2_h_y);
+    // -- derivatives: joint terms, link link2
+    const Scalar un_link2_x = c_jA * IC_link3_h_z_neg;
+    const Scalar un_link2_y = s_jA * IC_link3_h_z_neg;
+    const Scalar t263 = -(c_jA * IC_link2_h_x_neg - s_jA * IC_link2_h_y);
+    M(0, 1) = t263;
+    M(1, 0) = t263;
+    dtau_dqd(1, 0) = -(Scalar(2.0)
+        * (c_jA * (Hf_link2_x_neg + HCf_link3_x_neg) - s_jA * (Hf_link2_y - HCf_link3_y_neg)));
+    dtau_dq(0, 1) = s_jA * FCf_link2_y_neg + c_jA * FCf_link2_x_neg
+        + (Psiddv_link2_y_neg * IC_link2_h_x_neg + Psiddv_link2_x_neg * IC_link2_h_y);
+    dtau_dqd(0, 1) = Scalar(2.0)
+        * (Psidv_link2_y_neg * IC_link2_h_x_neg + Psidv_link2_x_neg * IC_link2_h_y);
+    // -- derivatives: joint terms, link link3
+    const Scalar t264 = s_jA * IC_link3_xz_neg - c_jA * IC_link3_yz_neg;
+    M(0, 2) = t264;
+    M(2, 0) = t264;
+    const Scalar un_link3_x_neg = s_jA * (Ib_link3_xx + (Ib_link4_xx - Ib_link5_xx_neg))
+        - c_jA * IC_link3_xy + Sv_link3_z_neg * IC_link3_h_y;
+    const Scalar un_link3_y_neg = s_jA * IC_link3_xy
+        - c_jA * (Ib_link3_yy - (Ib_link4_yy_neg + Ib_link5_yy_neg))
+        - Sv_link3_z_neg * IC_link3_h_x;
+    const Scalar uf_link3_z_neg = Scalar(2.0) * Sv_link3_z_neg
+        + (c_jA * IC_link3_h_x + s_jA * IC_link3_h_y);
+    const Scalar t268 = s_jA
+            * (dfp_link3_t88
+                + (dfp_link3_t81 + dfp_link3_t81 - Scalar(0.5) * (dfp_link3_t85 + dfp_link3_t85))
+                + (dfp_link4_t143 + dfp_link4_t143 - (dfp_link4_t147 + dfp_link4_t147)
+                    + dfp_link4_t150 + B_link5_xx_neg))
+        - c_jA * BC_link3_xy_neg;
+    const Scalar t269 = s_jA * BC_link3_xy_neg
+        - c_jA
+            * (dfp_link3_t88
+                - (dfp_link3_t83 + dfp_link3_t83 - Scalar(0.5) * (dfp_link3_t86 + dfp_link3_t86))
+                + (dfp_link4_t150
+                    - (dfp_link4_t145 + dfp_link4_t145 - (dfp_link4_t148 + dfp_link4_t148))
+                    + B_link5_yy_neg));
+    const Scalar t270 = s_jA * BC_link3_xz + c_jA * BC_link3_yz_neg;
+    const Scalar t271 = c_jA * HCn_link3_x_neg + s_jA * HCn_link3_y_neg;
+    dtau_dqd(2, 0) = -(t270 + t271);
+    const Scalar wS_link3_x = t268 - c_jA * HCn_link3_z
+        + Scalar(2.0) * (Sv_link3_z_neg * HCf_link3_y_neg);
+    const Scalar wS_link3_y = t269 - s_jA * HCn_link3_z
+        - Scalar(2.0) * (Sv_link3_z_neg * HCf_link3_x_neg);
+    dtau_dq(0, 2) = s_jA * FCn_link3_y_neg + c_jA * FCn_link3_x_neg
+        + (Psiddv_link2_x_neg * IC_link3_xz_neg + Psiddv_link2_y_neg * IC_link3_yz_neg
+            + (Psiddv_link3_y * IC_link3_h_x - Psiddv_link3_x * IC_link3_h_y)
+            - (Psidv_link2_x_neg * BC_link3_xz - Psidv_link2_y_neg * BC_link3_yz_neg
+                + (Psidv_link2_y_neg * HCn_link3_x_neg - Psidv_link2_x_neg * HCn_link3_y_neg)));
+    dtau_dqd(0, 2) = Scalar(2.0)
+            * (Psidv_link2_x_neg * IC_link3_xz_neg + Psidv_link2_y_neg * IC_link3_yz_neg)
+        - (t270 - t271);
+    // -- derivatives: joint terms, link link4
+    const Scalar un_link4_x = c_jC * IC_link4_h_y - R_link3_y_y_neg * IC_link4_h_z;
+    const Scalar un_link4_y = R_link3_x_y_neg * IC_link4_h_z - c_jC * IC_link4_h_x;
+    const Scalar t276 = R_link3_y_y_neg * IC_link4_h_x - R_link3_x_y_neg * IC_link4_h_y;
+    M(0, 3) = t276;
+    M(3, 0) = t276;
+    const Scalar djt_link4_t277 = c_jC * HCf_link4_y + R_link3_y_y_neg * HCf_link4_z_neg;
+    const Scalar djt_link4_t278 = R_link3_x_y_neg * HCf_link4_z_neg - c_jC * HCf_link4_x_neg;
+    dtau_dqd(3, 0) = -(Scalar(2.0)
+        * (R_link3_y_y_neg * HCf_link4_x_neg + R_link3_x_y_neg * HCf_link4_y));
+    dtau_dq(0, 3) = -(R_link3_x_y_neg * FCf_link4_y_neg - R_link3_y_y_neg * FCf_link4_x_neg
+        - (Psiddv_link4_y * IC_link4_h_x - Psiddv_link4_x * IC_link4_h_y));
+    dtau_dqd(0, 3) = Scalar(2.0) * (Psidv_link4_y * IC_link4_h_x - Psidv_link4_x * IC_link4_h_y);
+    // -- derivatives: joint terms, link link5
+    const Scalar un_link5_x_neg = R_link3_x_y_neg * Ib_link5_xx_neg
+        + R_link3_y_y_neg * Ib_link5_xy_neg - c_jC * Ib_link5_xz
+        - Scalar(0.5) * (R_link5_y_x * Sv_link5_z + R_link5_z_x_neg * Sv_link5_y);
+    const Scalar un_link5_y_neg = R_link3_x_y_neg * Ib_link5_xy_neg
+        + R_link3_y_y_neg * Ib_link5_yy_neg - c_jC * Ib_link5_yz
+        + Scalar(0.5) * (R_link5_z_x_neg * Sv_link5_x + R_link5_x_x * Sv_link5_z);
+    const Scalar un_link5_z = R_link3_x_y_neg * Ib_link5_xz + R_link3_y_y_neg * Ib_link5_yz
+        - c_jC * Ib_link5_zz_neg
+        + Scalar(0.5) * (R_link5_x_x * Sv_link5_y - R_link5_y_x * Sv_link5_x);
+    M(0, 4) = un_link5_z;
+    M(4, 0) = un_link5_z;
+    const Scalar djt_link5_t282 = c_jC * R_link5_y_x + R_link3_y_y_neg * R_link5_z_x_neg;
+    const Scalar djt_link5_t283 = R_link3_x_y_neg * R_link5_z_x_neg + c_jC * R_link5_x_x;
+    const Scalar djt_link5_t284 = R_link3_y_y_neg * R_link5_x_x - R_link3_x_y_neg * R_link5_y_x;
+    const Scalar djt_link5_t285 = R_link3_x_y_neg * B_link5_xx_neg - R_link3_y_y_neg * B_link5_xy
+        + c_jC * B_link5_xz_neg;
+    const Scalar djt_link5_t286 = R_link3_x_y_neg * B_link5_xy - R_link3_y_y_neg * B_link5_yy_neg
+        + c_jC * B_link5_yz;
+    const Scalar t287 = R_link3_x_y_neg * B_link5_xz_neg - R_link3_y_y_neg * B_link5_yz
+        + c_jC * B_link5_zz_neg;
+    const Scalar djt_link5_t288 = c_jC * Hn_link5_y + R_link3_y_y_neg * Hn_link5_z_neg;
+    const Scalar djt_link5_t289 = R_link3_x_y_neg * Hn_link5_z_neg + c_jC * Hn_link5_x;
+    const Scalar t290 = R_link3_y_y_neg * Hn_link5_x - R_link3_x_y_neg * Hn_link5_y;
+    const Scalar wS_link5_x_neg = djt_link5_t285 - djt_link5_t288
+        + (Sv_link5_z * dfp_link5_t201 - Sv_link5_y * dfp_link5_t202);
+    const Scalar wS_link5_y = djt_link5_t286 - djt_link5_t289
+        - (Sv_link5_x * dfp_link5_t202 - Sv_link5_z * dfp_link5_t200);
+    const Scalar wS_link5_z_neg = t287 - t290
+        + (Sv_link5_y * dfp_link5_t200 - Sv_link5_x * dfp_link5_t201);
+    dtau_dqd(4, 0) = -wS_link5_z_neg;
+    dtau_dq(0, 4) = R_link3_x_y_neg * Fn_link5_y - R_link3_y_y_neg * Fn_link5_x
+        - (Sv_link5_x * Ff_link5_y_neg - Sv_link5_y * Ff_link5_x_neg)
+        + (Psiddv_link4_x * Ib_link5_xz + Psiddv_link4_y * Ib_link5_yz
+            + Psiddv_link4_z_neg * Ib_link5_zz_neg
+            + Scalar(0.5) * (R_link5_x_x * Psiddv_link5_y - R_link5_y_x * Psiddv_link5_x)
+            - (Psidv_link4_x * B_link5_xz_neg - Psidv_link4_y * B_link5_yz
+                - Psidv_link4_z_neg * B_link5_zz_neg
+                + (Psidv_link4_y * Hn_link5_x - Psidv_link4_x * Hn_link5_y)));
+    const Scalar Xf_link5_x_neg = R_link3_y_y_neg * Ff_link5_z_neg - c_jC * Ff_link5_y_neg
+        - (Scalar(0.5) * (R_link5_y_x * Psiddv_link4_z_neg - R_link5_z_x_neg * Psiddv_link4_y)
+            - (Psidv_link4_y * dfp_link5_t202 + Psidv_link4_z_neg * dfp_link5_t201));
+    const Scalar Xf_link5_y_neg = c_jC * Ff_link5_x_neg - R_link3_x_y_neg * Ff_link5_z_neg
+        - (Scalar(0.5) * (R_link5_z_x_neg * Psiddv_link4_x - R_link5_x_x * Psiddv_link4_z_neg)
+            + (Psidv_link4_z_neg * dfp_link5_t200 + Psidv_link4_x * dfp_link5_t202));
+    const Scalar Xf_link5_z_neg = R_link3_x_y_neg * Ff_link5_y_neg
+        - R_link3_y_y_neg * Ff_link5_x_neg
+        + (Scalar(0.5) * (R_link5_x_x * Psiddv_link4_y - R_link5_y_x * Psiddv_link4_x)
+            + (Psidv_link4_x * dfp_link5_t201 - Psidv_link4_y * dfp_link5_t200));
+    dtau_dqd(0, 4) = Scalar(2.0)
+            * (Psidv_link4_x * Ib_link5_xz + Psidv_link4_y * Ib_link5_yz
+                + Psidv_link4_z_neg * Ib_link5_zz_neg)
+        + (R_link5_x_x * Psidv_link5_y - R_link5_y_x * Psidv_link5_x) - (t287 + t290);
+    const Scalar Yf_link5_x = R_link5_y_x * Psidv_link4_z_neg - R_link5_z_x_neg * Psidv_link4_y
+        - (R_link3_y_y_neg * dfp_link5_t202 - c_jC * dfp_link5_t201);
+    const Scalar Yf_link5_y = R_link5_z_x_neg * Psidv_link4_x - R_link5_x_x * Psidv_link4_z_neg
+        - (c_jC * dfp_link5_t200 - R_link3_x_y_neg * dfp_link5_t202);
+    const Scalar Yf_link5_z_neg = R_link5_x_x * Psidv_link4_y - R_link5_y_x * Psidv_link4_x
+        + (R_link3_x_y_neg * dfp_link5_t201 - R_link3_y_y_neg * dfp_link5_t200);
+    // -- derivatives: pair terms, link link2
+    dtau_dq(1, 1) = Scalar(4.0) * (s_jA * Psiddv_link2_x_neg - c_jA * Psiddv_link2_y_neg);
+    dtau_dqd(1, 1) = Scalar(8.0) * (s_jA * Psidv_link2_x_neg - c_jA * Psidv_link2_y_neg);
+    M(1, 1) = Scalar(4.0) * (dfp_link1_t25 + dfp_link1_t26);
+    dtau_dq(1, 0) = Scalar(4.0) * (gravity(1) * s_jA + gravity(0) * c_jA);
+    // -- derivatives: pair terms, link link3
+    dtau_dq(2, 2) = Psiddv_link2_x_neg * un_link3_x_neg + Psiddv_link2_y_neg * un_link3_y_neg
+        - (Psiddv_link3_x * un_link2_x + Psiddv_link3_y * un_link2_y
+            - Psiddv_link3_z_neg * uf_link3_z_neg)
+        - (Psidv_link2_x_neg * wS_link3_x + Psidv_link2_y_neg * wS_link3_y);
+    dtau_dqd(2, 2) = Scalar(2.0)
+            * (Psidv_link2_x_neg * un_link3_x_neg + Psidv_link2_y_neg * un_link3_y_neg
+                + Psidv_link3_z_neg * uf_link3_z_neg)
+        - (s_jA * wS_link3_x - c_jA * wS_link3_y);
+    M(2, 2) = s_jA * un_link3_x_neg - c_jA * un_link3_y_neg + Sv_link3_z_neg * uf_link3_z_neg;
+    dtau_dq(2, 1) = Psiddv_link2_x_neg * un_link2_x + Psiddv_link2_y_neg * un_link2_y;
+    dtau_dqd(2, 1) = Scalar(2.0)
+        * (Psidv_link2_x_neg * un_link2_x + Psidv_link2_y_neg * un_link2_y);
+    const Scalar t300 = s_jA * un_link2_x - c_jA * un_link2_y;
+    M(1, 2) = t300;
+    M(2, 1) = t300;
+    dtau_dq(1, 2) = s_jA
+            * (c_jA * FCf_link3_z_neg
+                - (Psiddv_link2_y_neg * IC_link3_h_z_neg + Scalar(2.0) * Psiddv_link3_x
+                    + Scalar(2.0) * (Psidv_link2_y_neg * HCf_link3_z_neg)))
+        - c_jA
+            * (s_jA * FCf_link3_z_neg
+                + (Psiddv_link2_x_neg * IC_link3_h_z_neg - Scalar(2.0) * Psiddv_link3_y
+                    + Scalar(2.0) * (Psidv_link2_x_neg * HCf_link3_z_neg)));
+    dtau_dqd(1, 2) = Scalar(2.0)
+        * (s_jA * (c_jA * HCf_link3_z_neg - Psidv_link2_y_neg * IC_link3_h_z_neg)
+            - c_jA * (s_jA * HCf_link3_z_neg + Psidv_link2_x_neg * IC_link3_h_z_neg));
+    dtau_dq(2, 0) = gravity(1) * un_link2_x - gravity(0) * un_link2_y;
+    // -- derivatives: pair terms, link link4
+    dtau_dq(3, 3) = Scalar(2.0)
+        * (R_link3_x_y_neg * Psiddv_link4_x + R_link3_y_y_neg * Psiddv_link4_y
+            - c_jC * Psiddv_link4_z_neg);
+    dtau_dqd(3, 3) = Scalar(4.0)
+        * (R_link3_x_y_neg * Psidv_link4_x + R_link3_y_y_neg * Psidv_link4_y
+            - c_jC * Psidv_link4_z_neg);
+    M(3, 3) = Scalar(2.0) * (dfp_link5_t171 + (dfp_link5_t169 + dfp_link5_t170));
+    dtau_dq(3, 2) = -(Psiddv_link2_x_neg * un_link4_x + Psiddv_link2_y_neg * un_link4_y
+        - Scalar(2.0)
+            * (R_link3_x_y_neg * Psiddv_link3_x + R_link3_y_y_neg * Psiddv_link3_y
+                - c_jC * Psiddv_link3_z_neg)
+        + Scalar(2.0) * (Psidv_link2_x_neg * djt_link4_t277 - Psidv_link2_y_neg * djt_link4_t278));
+    dtau_dqd(3, 2) = -(Scalar(2.0)
+            * (Psidv_link2_x_neg * un_link4_x + Psidv_link2_y_neg * un_link4_y)
+        + Scalar(4.0) * (c_jC * Psidv_link3_z_neg)
+        + Scalar(2.0) * (s_jA * djt_link4_t277 + c_jA * djt_link4_t278));
+    const Scalar t301 = -(s_jA * un_link4_x - c_jA * un_link4_y
+        + Scalar(2.0) * (c_jC * Sv_link3_z_neg));
+    M(2, 3) = t301;
+    M(3, 2) = t301;
+    dtau_dq(2, 3) = s_jA
+            * (R_link3_y_y_neg * FCf_link4_z_neg - c_jC * FCf_link4_y_neg
+                + (Psiddv_link4_z_neg * IC_link4_h_y + Psiddv_link4_y * IC_link4_h_z))
+        - c_jA
+            * (c_jC * FCf_link4_x_neg - R_link3_x_y_neg * FCf_link4_z_neg
+                - (Psiddv_link4_x * IC_link4_h_z + Psiddv_link4_z_neg * IC_link4_h_x))
+        + Scalar(2.0) * (Sv_link3_z_neg * Psiddv_link4_z_neg);
+    dtau_dqd(2, 3) = Scalar(2.0)
+            * (s_jA * (Psidv_link4_z_neg * IC_link4_h_y + Psidv_link4_y * IC_link4_h_z)
+                + c_jA * (Psidv_link4_x * IC_link4_h_z + Psidv_link4_z_neg * IC_link4_h_x))
+        + Scalar(4.0) * (Sv_link3_z_neg * Psidv_link4_z_neg);
+    dtau_dq(3, 1) = -(Scalar(2.0)
+        * (R_link3_x_y_neg * Psiddv_link2_x_neg + R_link3_y_y_neg * Psiddv_link2_y_neg));
+    dtau_dqd(3, 1) = -(Scalar(4.0)
+        * (R_link3_x_y_neg * Psidv_link2_x_neg + R_link3_y_y_neg * Psidv_link2_y_neg));
+    const Scalar t302 = -(Scalar(2.0) * (s_jA * R_link3_x_y_neg - c_jA * R_link3_y_y_neg));
+    M(1, 3) = t302;
+    M(3, 1) = t302;
+    dtau_dq(1, 3) = -(Scalar(2.0) * (s_jA * Psiddv_link4_x - c_jA * Psiddv_link4_y));
+    dtau_dqd(1, 3) = -(Scalar(4.0) * (s_jA * Psidv_link4_x - c_jA * Psidv_link4_y));
+    dtau_dq(3, 0) = -(Scalar(2.0) * (gravity(1) * R_link3_x_y_neg - gravity(0) * R_link3_y_y_neg));
+    // -- derivatives: pair terms, link link5
+    dtau_dq(4, 4) = -(Psiddv_link4_x * un_link5_x_neg + Psiddv_link4_y * un_link5_y_neg
+        + Psiddv_link4_z_neg * un_link5_z
+        + Scalar(0.5)
+            * (Psiddv_link5_x * djt_link5_t282 - Psiddv_link5_y * djt_link5_t283
+                - Psiddv_link5_z_neg * djt_link5_t284)
+        + (Psidv_link4_x * wS_link5_x_neg - Psidv_link4_y * wS_link5_y
+            - Psidv_link4_z_neg * wS_link5_z_neg));
+    dtau_dqd(4, 4) = -(Scalar(2.0)
+            * (Psidv_link4_x * un_link5_x_neg + Psidv_link4_y * un_link5_y_neg
+                + Psidv_link4_z_neg * un_link5_z)
+        + (Psidv_link5_x * djt_link5_t282 - Psidv_link5_y * djt_link5_t283
+            - Psidv_link5_z_neg * djt_link5_t284)
+        + (R_link3_x_y_neg * wS_link5_x_neg - R_link3_y_y_neg * wS_link5_y
+            + c_jC * wS_link5_z_neg));
+    M(4, 4) = -(R_link3_x_y_neg * un_link5_x_neg + R_link3_y_y_neg * un_link5_y_neg
+        - c_jC * un_link5_z
+        + Scalar(0.5)
+            * (Sv_link5_x * djt_link5_t282 - Sv_link5_y * djt_link5_t283
+                + Sv_link5_z * djt_link5_t284));
+    dtau_dq(4, 3) = -(Scalar(0.5)
+        * (Psiddv_link4_x * djt_link5_t282 - Psiddv_link4_y * djt_link5_t283
+            - Psiddv_link4_z_neg * djt_link5_t284));
+    dtau_dqd(4, 3) = -(Psidv_link4_x * djt_link5_t282 - Psidv_link4_y * djt_link5_t283
+        - Psidv_link4_z_neg * djt_link5_t284);
+    const Scalar t303 = -(Scalar(0.5)
+        * (R_link3_x_y_neg * djt_link5_t282 - R_link3_y_y_neg * djt_link5_t283
+            + c_jC * djt_link5_t284));
+    M(3, 4) = t303;
+    M(4, 3) = t303;
+    dtau_dq(3, 4) = -(R_link3_x_y_neg * Xf_link5_x_neg + R_link3_y_y_neg * Xf_link5_y_neg
+        + c_jC * Xf_link5_z_neg);
+    dtau_dqd(3, 4) = R_link3_x_y_neg * Yf_link5_x + R_link3_y_y_neg * Yf_link5_y
+        - c_jC * Yf_link5_z_neg;
+    dtau_dq(4, 2) = Psiddv_link2_x_neg * un_link5_x_neg + Psiddv_link2_y_neg * un_link5_y_neg
+        - Scalar(0.5)
+            * (Psiddv_link3_x * djt_link5_t282 - Psiddv_link3_y * djt_link5_t283
+                - Psiddv_link3_z_neg * djt_link5_t284)
+        + (Psidv_link2_x_neg * wS_link5_x_neg - Psidv_link2_y_neg * wS_link5_y);
+    dtau_dqd(4, 2) = Scalar(2.0)
+            * (Psidv_link2_x_neg * un_link5_x_neg + Psidv_link2_y_neg * un_link5_y_neg)
+        + Psidv_link3_z_neg * djt_link5_t284 + (s_jA * wS_link5_x_neg + c_jA * wS_link5_y);
+    const Scalar t304 = s_jA * un_link5_x_neg - c_jA * un_link5_y_neg
+        + Scalar(0.5) * (Sv_link3_z_neg * djt_link5_t284);
+    M(2, 4) = t304;
+    M(4, 2) = t304;
+    const Scalar t305 = s_jA
+        * (R_link3_y_y_neg * Fn_link5_z_neg + c_jC * Fn_link5_y
+            + (Sv_link5_y * Ff_link5_z_neg - Sv_link5_z * Ff_link5_y_neg)
+            + (Psiddv_link4_x * Ib_link5_xx_neg + Psiddv_link4_y * Ib_link5_xy_neg
+                + Psiddv_link4_z_neg * Ib_link5_xz
+                + Scalar(0.5)
+                    * (R_link5_y_x * Psiddv_link5_z_neg - R_link5_z_x_neg * Psiddv_link5_y)
+                + (Psidv_link4_x * B_link5_xx_neg - Psidv_link4_y * B_link5_xy
+                    - Psidv_link4_z_neg * B_link5_xz_neg
+                    - (Psidv_link4_z_neg * Hn_link5_y - Psidv_link4_y * Hn_link5_z_neg))));
+    const Scalar t306 = c_jA
+        * (c_jC * Fn_link5_x + R_link3_x_y_neg * Fn_link5_z_neg
+            - (Sv_link5_z * Ff_link5_x_neg - Sv_link5_x * Ff_link5_z_neg)
+            - (Psiddv_link4_x * Ib_link5_xy_neg + Psiddv_link4_y * Ib_link5_yy_neg
+                + Psiddv_link4_z_neg * Ib_link5_yz
+                + Scalar(0.5)
+                    * (R_link5_z_x_neg * Psiddv_link5_x - R_link5_x_x * Psiddv_link5_z_neg)
+                - (Psidv_link4_x * B_link5_xy - Psidv_link4_y * B_link5_yy_neg
+                    - Psidv_link4_z_neg * B_link5_yz
+                    + (Psidv_link4_x * Hn_link5_z_neg - Psidv_link4_z_neg * Hn_link5_x))));
+    dtau_dq(2, 4) = t305 + t306 + Sv_link3_z_neg * Xf_link5_z_neg;
+    const Scalar t307 = s_jA
+        * (Scalar(2.0)
+                * (Psidv_link4_x * Ib_link5_xx_neg + Psidv_link4_y * Ib_link5_xy_neg
+                    + Psidv_link4_z_neg * Ib_link5_xz)
+            + (R_link5_y_x * Psidv_link5_z_neg - R_link5_z_x_neg * Psidv_link5_y)
+            + (djt_link5_t285 + djt_link5_t288));
+    const Scalar t308 = c_jA
+        * (Scalar(2.0)
+                * (Psidv_link4_x * Ib_link5_xy_neg + Psidv_link4_y * Ib_link5_yy_neg
+                    + Psidv_link4_z_neg * Ib_link5_yz)
+            + (R_link5_z_x_neg * Psidv_link5_x - R_link5_x_x * Psidv_link5_z_neg)
+            - (djt_link5_t286 + djt_link5_t289));
+    dtau_dqd(2, 4) = t307 - t308 + Sv_link3_z_neg * Yf_link5_z_neg;
+    dtau_dq(4, 1) = Scalar(0.5)
+        * (Psiddv_link2_x_neg * djt_link5_t282 - Psiddv_link2_y_neg * djt_link5_t283);
+    dtau_dqd(4, 1) = Psidv_link2_x_neg * djt_link5_t282 - Psidv_link2_y_neg * djt_link5_t283;
+    const Scalar t309 = Scalar(0.5) * (s_jA * djt_link5_t282 + c_jA * djt_link5_t283);
+    M(1, 4) = t309;
+    M(4, 1) = t309;
+    dtau_dq(1, 4) = s_jA * Xf_link5_x_neg - c_jA * Xf_link5_y_neg;
+    dtau_dqd(1, 4) = -(s_jA * Yf_link5_x - c_jA * Yf_link5_y);
+    dtau_dq(4, 0) = Scalar(0.5) * (gravity(1) * djt_link5_t282 + gravity(0) * djt_link5_t283);
+}
+
 // Transform fr_base0_T_fr_link1: 1 operations (0 mul, 0 add, 0 div, 1 sin+cos pairs, 0 sqrt; and 1
 //   negations).
 template <typename Scalar>
