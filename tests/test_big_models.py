@@ -51,14 +51,16 @@ def test_above_the_limits_the_cubic_functions_and_per_link_requests_are_left_out
     out, err = capsys.readouterr()
     names = set(json.loads(out))
     assert not names & {"inertia_factor", "inertia_inverse", "inverse_dynamics_derivatives",
-                        "inverse_dynamics_derivatives_fext"}
+                        "inverse_dynamics_derivatives_fext", "forward_dynamics_derivatives",
+                        "forward_dynamics_derivatives_fext"}
     assert {"joint_space_inertia", "forward_dynamics", "forward_kinematics"} <= names
     # the default transforms and Jacobians: the one leaf's
     assert sorted(n for n in names if n.startswith(("transform_", "jacobian_"))) == [
         "jacobian_fr_base_fr_wrist_3", "transform_fr_base_fr_wrist_3"]
     assert "note: robot ur5 has 6 joints: above 5 coordinates inertia_factor and " \
            "inertia_inverse are not generated" in err
-    assert "nor inverse_dynamics_derivatives (O(n^2) outputs)" in err
+    assert "nor inverse_dynamics_derivatives and forward_dynamics_derivatives (O(n^2) " \
+           "outputs)" in err
     assert "above 5 joints the default transforms and Jacobians are the leaf links' and " \
            "leaf frames' only" in err
 

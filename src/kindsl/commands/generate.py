@@ -95,7 +95,8 @@ def big_model_note(robot: Any, default_requests: bool) -> str:
     if dense_skipped(robot):
         left.append(f"above {DENSE_MAX_COORDS} coordinates inertia_factor and "
                     "inertia_inverse are not generated (O(n^3) code), nor "
-                    "inverse_dynamics_derivatives (O(n^2) outputs), and forward dynamics "
+                    "inverse_dynamics_derivatives and forward_dynamics_derivatives "
+                    "(O(n^2) outputs), and forward dynamics "
                     "is by the articulated-body algorithm")
     if default_requests and robot.dof > DEFAULT_REQUESTS_UP_TO:
         left.append(f"above {DEFAULT_REQUESTS_UP_TO} joints the default transforms and "
