@@ -1,6 +1,6 @@
 """The C that backends and kindsl.compile share comes from templates
-(backends/templates/), not from Python strings: the M loop, the batched loops, the
-C++ shim and the inline sine and cosine."""
+(backends/templates/), not from Python strings: the M loop, the FD derivatives' solves,
+the batched loops, the C++ shim and the inline sine and cosine."""
 
 from __future__ import annotations
 
@@ -15,18 +15,20 @@ from kindsl.ir.function import DotLoop, Output
 
 
 def test_the_python_holds_none_of_their_text() -> None:
-    for module, text in ((common, "for (int dot_c"), (compiled, "KB_STATUS"),
+    for module, text in ((common, "for (int dot_c"), (common, "for (int prod_r"),
+                         (compiled, "KB_STATUS"),
                          (compiled, "size_t i = 0;"), (lanes, "kl_sqrt(kl_vec"),
                          (runner, 'extern "C" {'), (runner, "Eigen::Map"),
                          (sincos, "kindsl_sc2 x2;"), (sincos, "int big = 0;")):
         assert text not in inspect.getsource(module), (module.__name__, text)
-    for name in ("dot_loop.c.j2", "batch.c.j2", "shim.cpp.j2", "sincos.c.j2"):
+    for name in ("dot_loop.c.j2", "product_loop.c.j2", "batch.c.j2", "shim.cpp.j2",
+                 "sincos.c.j2"):
         assert common._snippets().get_template(name) is not None
 
 
 def test_the_loop_over_two_rows() -> None:
     """Entries (a, b) of rows 0 and 2, columns as runs: row 2's 0, 1 and 3."""
-    s = Output("dot_s", 18, 1, (0.0,) * 18, "")
+    s = Output("dot_s", 3, 6, (0.0,) * 18, "")  # rows of 6: the dots' width
     f = Output("dot_f", 6, 4, (0.0,) * 24, "")
     lp = DotLoop("M", 6, ((0, 0), (0, 2), (1, 2), (3, 2)), s, f)
     lines = _dot_loop_lines(lp, "double", lambda r, c: f"M[({r}) * 10 + {c}]")

@@ -46,35 +46,50 @@ class Output:
 
 @dataclass(frozen=True)
 class DotLoop:
-    """Entries of a symmetric output that C and C++ compute in a loop instead of as
-    straight-line code (which, past the instruction caches, runs at half speed):
-    out[a][b] = out[b][a] = left[b] . right[:, a] (6-vectors: a row of one scratch
-    array, n x 6, a column of the other, 6 x n) for each (a, b) in `entries`, a and b
-    counted from `offset` in out's rows.
+    """Entries of an output that C and C++ compute in a loop instead of as straight-line
+    code (which, past the instruction caches, runs at half speed): for each (a, b) in
+    `entries`, left[b] . right[:, a] (w-vectors, w = left.cols: a row of one scratch
+    array, n x w, the first w rows of a column of the other), stored as out[a][b]
+    (`transposed`: out[b][a]) and, `symmetric`, out[b][a] too; a counted from `offset`
+    in out's rows, b from `col_offset` (default: `offset`) in its columns (the other way
+    round when transposed).
     The output keeps those entries' straight-line values, for the backends without
-    loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5),
-    so both give the same bits."""
+    loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5) (and
+    + ((6 + 7) + 8) for w = 9), so both give the same bits."""
 
     output: str
     offset: int
     entries: tuple[tuple[int, int], ...]  # (column a, row b), b an ancestor joint of a
-    left: Output  # n x 6: row b is joint b's motion axis S
-    right: Output  # 6 x n: column a is column a's force F
+    left: Output  # n x w: row b is joint b's motion axis S (M's)
+    right: Output  # >= w x n: column a is column a's force F (M's)
+    symmetric: bool = True
+    transposed: bool = False
+    col_offset: int | None = None
+    title: str = "M's entries S_b . F_a for each joint b above joint a, in a loop"
+
+    def cell(self, a: int, b: int) -> tuple[int, int]:
+        """The (row, column) of out that entry (a, b) stores (its mirror: reversed)."""
+        co = self.offset if self.col_offset is None else self.col_offset
+        return (b + self.offset, a + co) if self.transposed else (a + self.offset, b + co)
 
 
 @dataclass(frozen=True)
 class ProductLoop:
-    """Outputs that are -A @ B, A square: every backend computes them from two scratch
-    arrays of straight-line values, C and C++ in a loop over A's nonzeros (each adds a
-    multiple of a row of B to a row of the result, a run of consecutive doubles that
-    the compiler vectorises), NumPy and Octave by their matrix product. The outputs
-    hold no straight-line values (None): the product is 2 kv^2 cols operations, a
-    humanoid's 200k, past the instruction cache and any file size that reads.
-    B's columns are split among the outputs in order, each with A's rows."""
+    """Outputs that are -A^-1 B, A = L^T L given by its factor: every backend computes
+    them from scratch arrays of straight-line values (L, the inverses of its diagonal,
+    B) by two triangular solves, L^T Z = B from the last row up, then L X = Z. C and
+    C++ run them in place over B's rows, each nonzero of L below its diagonal
+    subtracting a multiple of one row from another (a run of consecutive doubles that
+    the compiler vectorises) and skipping L's zeros (the tree's); NumPy and Octave do
+    the same a row at a time, over all the columns (and states) at once. The outputs
+    hold no straight-line values (None): the solves are O(nnz(L) cols) operations, a
+    humanoid's 150k, past the instruction cache and any file size that reads.
+    B's columns are split among the outputs in order, each with L's rows."""
 
     outputs: tuple[tuple[str, int], ...]  # (name, columns) of each, in B's column order
-    left: Output  # A, row-major; its constant zeros are skipped (a fixed base's branches)
-    right: Output  # B, A's rows x the outputs' columns together, row-major
+    factor: Output  # L, lower triangular, row-major
+    inverses: Output  # 1 / L_kk of each row k
+    right: Output  # B, L's rows x the outputs' columns together, row-major
 
     def spans(self) -> list[tuple[str, int, int]]:
         """(output, its first column in B, its columns) of each output."""
@@ -85,22 +100,31 @@ class ProductLoop:
         return out
 
     def nonzeros(self) -> list[tuple[int, int]]:
-        """(row, column) of A's entries that are not the constant 0, row by row."""
-        n = self.left.cols
-        return [divmod(k, n) for k, v in enumerate(self.left.values)
-                if isinstance(v, Sym) or float(v) != 0.0]
+        """(row, column) of L's entries below the diagonal that are not the constant 0,
+        row by row."""
+        n = self.factor.cols
+        return [(r, c) for r in range(n) for c in range(r)
+                if isinstance(v := self.factor.values[r * n + c], Sym) or float(v) != 0.0]
 
     def packed(self) -> Output:
-        """A's nonzeros in the order of nonzeros(): the loop's operand."""
-        vals = self.left.values
-        return Output(self.left.name, len(self.nonzeros()), 1,
-                      tuple(vals[r * self.left.cols + c] for r, c in self.nonzeros()),
-                      self.left.doc + ", its nonzeros row by row")
+        """The values of nonzeros(), in order: the loop's operand."""
+        vals, n = self.factor.values, self.factor.cols
+        return Output(self.factor.name, len(self.nonzeros()), 1,
+                      tuple(vals[r * n + c] for r, c in self.nonzeros()),
+                      self.factor.doc + ", its nonzeros below the diagonal row by row")
+
+    def operands(self, packed: bool) -> list[Output]:
+        """The scratch arrays, flat: L (packed: its nonzeros below the diagonal, the
+        loop's form), the inverses, B."""
+        lo = self.packed() if packed else self.factor
+        return [Output(o.name, o.size, 1, o.values, o.doc)
+                for o in (lo, self.inverses, self.right)]
 
     def counts(self) -> dict[str, int]:
-        """The loop's operations: a multiply and an add per nonzero of A and column of B."""
-        k = len(self.nonzeros()) * self.right.cols
-        return {"mul": k, "add": k}
+        """The solves' operations: per nonzero of L below the diagonal and column of B, a
+        multiply and an add in each solve; per row and column, a multiply in each."""
+        k, n = len(self.nonzeros()) * self.right.cols, self.right.size
+        return {"mul": 2 * k + 2 * n, "add": 2 * k}
 
 
 @dataclass
@@ -114,7 +138,7 @@ class Function:
     outputs: list[Output]
     graph: Graph
     counts: dict[str, int] = field(default_factory=dict)
-    loop: DotLoop | None = None
+    loops: tuple[DotLoop, ...] = ()
     product: ProductLoop | None = None
     # (1-based row of M, value) of each pivot its factorisation divides by, in the order
     # computed: the function returns the row of the first that is not > 0 (0: none)
@@ -128,34 +152,37 @@ class Function:
     def roots(self) -> list[Num]:
         """Every value the function computes: its outputs' and its product's operands'."""
         outs = self.outputs if self.product is None else [
-            *self.outputs, self.product.left, self.product.right]
+            *self.outputs, *self.product.operands(packed=False)]
         return [v for o in outs for v in o.values if v is not None]
 
     def with_product(self, packed: bool) -> Function:
         """The function to schedule when its ProductLoop's outputs are left to the
-        product: its two operands computed and stored instead (packed: A's nonzeros
-        only, the loop's form), as flat arrays."""
+        solves: its operands computed and stored instead (ProductLoop.operands)."""
         pr = self.product
         if pr is None:
             return self
-        left = pr.packed() if packed else pr.left
-        flat = [Output(o.name, o.size, 1, o.values, o.doc) for o in (left, pr.right)]
-        return replace(self, outputs=[*self.outputs, *flat], product=None)
+        return replace(self, outputs=[*self.outputs, *pr.operands(packed)], product=None)
 
     def looped(self) -> Function:
-        """The function to schedule when its DotLoop runs as a loop: the loop's entries
-        left out (None), its two scratch arrays computed and stored instead."""
-        lp = self.loop
-        if lp is None:
+        """The function to schedule when its DotLoops run as loops: the loops' entries
+        left out (None), their scratch arrays (each once) computed and stored instead."""
+        if not self.loops:
             return self
-        out = self.output(lp.output)
-        vals: list[Num | None] = list(out.values)
-        for a, b in lp.entries:
-            vals[(a + lp.offset) * out.cols + b + lp.offset] = None
-            vals[(b + lp.offset) * out.cols + a + lp.offset] = None
-        outputs = [replace(o, values=tuple(vals)) if o is out else o  # type: ignore[arg-type]
-                   for o in self.outputs]
-        return replace(self, outputs=[*outputs, lp.left, lp.right], loop=None)
+        vals: dict[str, list[Num | None]] = {}
+        scratch: dict[str, Output] = {}
+        for lp in self.loops:
+            out = self.output(lp.output)
+            v = vals.setdefault(out.name, list(out.values))
+            for a, b in lp.entries:
+                r, c = lp.cell(a, b)
+                v[r * out.cols + c] = None
+                if lp.symmetric:
+                    v[c * out.cols + r] = None
+            for o in (lp.left, lp.right):
+                scratch.setdefault(o.name, o)
+        outputs = [replace(o, values=tuple(vals[o.name]))  # type: ignore[arg-type]
+                   if o.name in vals else o for o in self.outputs]
+        return replace(self, outputs=[*outputs, *scratch.values()], loops=())
 
     def with_pivots(self) -> Function:
         """The function to schedule when the code checks its pivots: an output `pivot`
