@@ -6,11 +6,13 @@ from __future__ import annotations
 import functools
 import re
 import struct
+from decimal import Decimal
 
 import pytest
 
 from codegen_helpers import PlainSyntax, load_model
 from codegen_readability import long_literals
+from kindsl.backends.c import sincos
 from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.backends.config import config_for
 from kindsl.codegen.functions import build_functions
@@ -102,11 +104,14 @@ def _source(files: dict[str, str], target: str) -> str:
 @pytest.mark.parametrize("model", ["ur5", "hyq"])
 def test_no_function_has_a_literal_nobody_can_trace(model: str, target: str) -> None:
     """Before the named constants, ur5's C functions held 499 literals of 13 to 17
-    digits (0.00021796400000000002) and hyq's 1501; now none: each is a constant."""
+    digits (0.00021796400000000002) and hyq's 1501; now none: each is a constant. Nor
+    has the sin/cos kernel (its 22: 1.5 2^52, 64/pi, pi/64's three parts, the series'
+    coefficients) nor anything else in the file."""
     text = _source(_generated(model, target), target)
     bodies = {m.group(1): m.group() for m in FUNCTION.finditer(text)}
     assert len(bodies) == len(_functions(model))
     assert {name: n for name, body in bodies.items() if (n := long_literals(body))} == {}
+    assert long_literals(text) == 0
 
 
 @pytest.mark.parametrize("target", ["c", "cpp"])
@@ -139,3 +144,20 @@ def test_ur5_constants_in_every_target() -> None:
     octave = _generated("ur5", "octave")["ur5_inverse_dynamics.m"]
     assert f"  % m_wrist_3 * c_wrist_3_y\n  {line};\n" in octave
     assert octave.count("0.00021796400000000002") == 1
+
+
+def test_the_sincos_kernel_names_its_numbers_and_says_what_they_are() -> None:
+    """Each declared once under its origin, read by name; the values are what the
+    comments say (fdlibm's e_rem_pio2.c parts, 1/n! correctly rounded)."""
+    text = sincos.scalar_helper()
+    assert "/* 64/pi, correctly rounded */\n" \
+           "static const double kindsl_64_over_pi = 20.371832715762604;\n" in text
+    assert "const double t = a * kindsl_64_over_pi + kindsl_round;" in text
+    assert [text.count(f"static const double {n.name} = ") for n in sincos.NUMBERS] == [1] * 11
+    pi = Decimal("3.14159265358979323846264338327950288419716939937510582097494459")
+    assert (sincos.ROUND.value, sincos.SIXTY_FOUR_OVER_PI.value) == (1.5 * 2.0**52, float(64 / pi))
+    fdlibm = (1.57079632673412561417e+00, 6.07710050630396597660e-11,
+              2.02226624879595063154e-21)  # pio2_1, pio2_2, pio2_2t
+    assert [n.value for n in sincos.PI64] == [x / 32 for x in fdlibm]
+    series = [n.value for n in (*sincos.SIN, *sincos.COS)]
+    assert series == [-1 / 6, 1 / 120, -1 / 5040, -1 / 2, 1 / 24, -1 / 720]

@@ -391,6 +391,19 @@ def line_comment(mark: str) -> Callable[[list[str]], list[str]]:
     return lambda lines: [f"{mark} {t}" for t in lines]
 
 
+def block_comment(lines: list[str]) -> list[str]:
+    """Lines of text as one C comment: `/* a */`, or `/* a`, ` * b`, ` * c */`."""
+    body = [t.replace("*/", "* /") for t in lines]
+    if len(body) == 1:
+        return [f"/* {body[0]} */"]
+    return [f"/* {body[0]}", *(f" * {t}" for t in body[1:-1]), f" * {body[-1]} */"]
+
+
+def c_comment(text: str) -> str:
+    """text as a C comment, its lines under CONSTANT_LINE_MAX columns at any indent."""
+    return "\n".join(block_comment(textwrap.wrap(text, CONSTANT_LINE_MAX - 8)))
+
+
 def literal(c: float) -> str:
     text = repr(float(c))
     return text if ("e" in text or "." in text) else text + ".0"
@@ -405,6 +418,7 @@ def make_env(package: str) -> jinja2.Environment:
     env.filters["literal"] = literal
     env.filters["signature"] = signature
     env.filters["reflow"] = reflow
+    env.filters["c_comment"] = c_comment
     env.globals["wrap"] = wrap
     return env
 

@@ -7,7 +7,7 @@ from typing import ClassVar
 
 from kindsl.backends.c.sincos import scalar_helper
 from kindsl.backends.cfamily import CFamilyBackend
-from kindsl.backends.common import GenerateOptions, RobotContext
+from kindsl.backends.common import GenerateOptions, RobotContext, block_comment
 from kindsl.backends.config import CFamilyConfig, ConfigError
 from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.function import Arg, Function, Output
@@ -140,10 +140,7 @@ class CBackend(CFamilyBackend):
         return f"static const {self.real(ctx)} {named.name} = {literal};"
 
     def comment(self, lines: list[str]) -> list[str]:
-        body = [t.replace("*/", "* /") for t in lines]
-        if len(body) == 1:
-            return [f"/* {body[0]} */"]
-        return [f"/* {body[0]}", *(f" * {t}" for t in body[1:-1]), f" * {body[-1]} */"]
+        return block_comment(lines)
 
 
 def make_backend(options: GenerateOptions) -> CBackend:

@@ -26,17 +26,33 @@ from decimal import Decimal, localcontext
 from functools import cache
 
 from kindsl.backends.common import render_snippet
+from kindsl.ir.constants import Named
 
-LIMIT = "5e4"  # |x| < LIMIT: |n| = |x| 64/pi < 2^20, fn * _PI64[0] exact
+LIMIT = "5e4"  # |x| < LIMIT: |n| = |x| 64/pi < 2^20, fn * PI64[0] exact
 TABLE = 128  # table entries: n mod TABLE, steps of pi/64 over the whole turn
-# round(x 64/pi) by adding 1.5 2^52: the integer ends up in the low bits of t
-_ROUND = "6755399441055744.0"
-_SIXTY_FOUR_OVER_PI = "20.371832715762604"
-# pi/64 in three parts: fdlibm's pi/2 parts (33, 33 and 53 bits) over 32, exactly
-_PI64 = ("0.049087385210441425", "1.8990939082199894e-12", "6.319582027487346e-23")
-# Taylor coefficients: sin r - r and cos r - 1 to under 1e-19 for |r| <= pi/128
-_SIN = ("-0.16666666666666666", "0.008333333333333333", "-0.0001984126984126984")
-_COS = ("-0.5", "0.041666666666666664", "-0.001388888888888889")
+# the kernel's numbers, named in its C text (before the tables), each with where it comes from
+ROUND = Named("kindsl_round", 6755399441055744.0,
+              "1.5 2^52: x + it - it is x (|x| < 2^51) rounded to an integer, which x + it "
+              "holds in its low bits")
+SIXTY_FOUR_OVER_PI = Named("kindsl_64_over_pi", 20.371832715762604,
+                           "64/pi, correctly rounded")
+PI64 = (Named("kindsl_pi64_1", 0.049087385210441425,
+              "pi/64 in three parts for the Cody-Waite reduction, their sum within 4e-39 of "
+              "it: fdlibm's pi/2 parts pio2_1, pio2_2 and pio2_2t (e_rem_pio2.c: 33, 33 "
+              "and 53 bits) over 32, exactly"),
+        Named("kindsl_pi64_2", 1.8990939082199894e-12, ""),
+        Named("kindsl_pi64_3", 6.319582027487346e-23, ""))
+SIN = (Named("kindsl_sin_3", -0.16666666666666666,
+             "the Taylor coefficients of r^3, r^5 and r^7 in sin r: -1/3!, 1/5! and -1/7!, "
+             "correctly rounded (sin r to under 1e-19 for |r| <= pi/128)"),
+       Named("kindsl_sin_5", 0.008333333333333333, ""),
+       Named("kindsl_sin_7", -0.0001984126984126984, ""))
+COS = (Named("kindsl_cos_2", -0.5,
+             "the Taylor coefficients of r^2, r^4 and r^6 in cos r: -1/2!, 1/4! and -1/6!, "
+             "correctly rounded (cos r as accurate)"),
+       Named("kindsl_cos_4", 0.041666666666666664, ""),
+       Named("kindsl_cos_6", -0.001388888888888889, ""))
+NUMBERS = (ROUND, SIXTY_FOUR_OVER_PI, *PI64, *SIN, *COS)
 
 
 @cache
@@ -65,14 +81,18 @@ def tables() -> tuple[tuple[float, ...], tuple[float, ...]]:
 def _render(part: str, lanes: int = 0) -> str:
     """One part of backends/templates/sincos.c.j2, with this module's numbers."""
     sines, cosines = tables()
-    num = {"limit": LIMIT, "round": _ROUND, "sixty_four_over_pi": _SIXTY_FOUR_OVER_PI,
-           "pi64": _PI64, "sin": _SIN, "cos": _COS, "mask": TABLE - 1}
-    return render_snippet("sincos.c.j2", part=part, lanes=lanes, num=num,
+    def names(named: tuple[Named, ...]) -> tuple[str, ...]:
+        return tuple(n.name for n in named)
+
+    num = {"limit": LIMIT, "round": ROUND.name, "sixty_four_over_pi": SIXTY_FOUR_OVER_PI.name,
+           "pi64": names(PI64), "sin": names(SIN), "cos": names(COS), "mask": TABLE - 1}
+    return render_snippet("sincos.c.j2", part=part, lanes=lanes, num=num, numbers=NUMBERS,
                           sines=sines, cosines=cosines)
 
 
 def table_text() -> str:
-    """The two tables as C++ definitions (static const), without a trailing newline."""
+    """The kernel's numbers and two tables as C++ definitions (static const), without a
+    trailing newline."""
     return _render("tables")
 
 
