@@ -13,13 +13,17 @@ from pathlib import Path
 
 import pytest
 
-from codegen_helpers import ROOT
+from codegen_helpers import ROOT, PlainSyntax
 from codegen_readability import fallback_names, long_lines, outside_reads
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.backends.config import config_for
 from kindsl.backends.layout import LIMIT, signature, wrap
-from kindsl.codegen.functions import _Builder
+from kindsl.codegen.functions import _Builder, build_functions
+from kindsl.ir import Graph
+from kindsl.ir.function import Arg, Function, Output
+from kindsl.ir.schedule import schedule
+from kindsl.model import Robot
 
 CLANG_FORMAT = shutil.which("clang-format")
 
@@ -28,9 +32,16 @@ CODE = {"c": "_dynamics.c", "cpp": "_dynamics_impl.hpp"}  # where the functions'
 
 
 @cache
+def _functions(model: str) -> tuple[Robot, list[Function]]:
+    robot = load(ROOT / MODELS[model])
+    return robot, build_functions(robot)
+
+
+@cache
 def _files(model: str, target: str) -> dict[str, str]:
-    return generate_files(load(ROOT / MODELS[model]), target,
-                          GenerateOptions(model_path=MODELS[model]))
+    robot, fns = _functions(model)
+    return generate_files(robot, target, GenerateOptions(model_path=MODELS[model]),
+                          functions=fns)
 
 
 def _code(model: str, target: str) -> str:
@@ -65,9 +76,8 @@ def test_no_generated_line_over_120_columns(model: str, target: str) -> None:
     over = {name: long_lines(text) for name, text in _files(model, target).items()
             if name.endswith((".c", ".h", ".cpp", ".hpp"))}
     assert not any(over.values()), over
-    # under 100 but for kindsl_sincos's series (z * (...)), which are under 110
-    wide = [line for line in _code(model, target).splitlines() if len(line) > LIMIT]
-    assert all(len(line) <= 110 and "z * (" in line for line in wide), wide
+    # under 100 (kindsl_sincos's series were 110 wide, their coefficients inline)
+    assert [line for line in _code(model, target).splitlines() if len(line) > LIMIT] == []
 
 
 def _function(code: str, name: str) -> str:
@@ -164,16 +174,17 @@ def _aba_code(model: str, target: str) -> str:
 
 
 @pytest.mark.parametrize("target", ["c", "cpp"])
-@pytest.mark.parametrize(("model", "most"), [("ur5", 70), ("hyq", 135)])
-def test_the_aba_names_its_per_link_quantities(model: str, target: str, most: int) -> None:
+@pytest.mark.parametrize("model", ["ur5", "hyq"])
+def test_the_aba_names_its_per_link_quantities(model: str, target: str) -> None:
     """The ABA's articulated inertias (IAww_: angular block, IAwv_: coupling, IAvv_:
     linear), bias forces pAn_/pAf_ (moment, force), U = IA S (UAn_/UAf_), D, 1/D, u and
-    accelerations carry their link's name across sections. What keeps a fallback name
-    (was ur5 188, hyq 385) are parts of a quantity with no name of its own: products of
-    velocity components in the bias force, the sin/cos products of an inertia turned to
-    its parent, partial sums of an inertia being added to its parent's."""
+    accelerations carry their link's name across sections. Parts of a quantity with no
+    name of their own (products of velocity components in the bias force, the sin/cos
+    products of an inertia turned to its parent, partial sums of an inertia being added
+    to its parent's) are named after it, `<quantity>_part`: no fallback name is left
+    (were ur5 188, hyq 385; 70 and 135 with the hints alone)."""
     code = _aba_code(model, target)
-    assert fallback_names(code) <= most
+    assert fallback_names(code) == 0
     names = {"ur5": ["IAww_wrist_2_zz", "IAwv_wrist_2_zx", "IAvv_forearm_xy", "pAn_wrist_3_x",
                      "hn_wrist_2_x", "Dinv_wrist_2", "u_wrist_2", "wd_wrist_1_z"],
              "hyq": ["IAww_LF_upperleg_zz", "IAwv_LF_upperleg_zx", "pAf_LF_upperleg_y",
@@ -188,13 +199,42 @@ def test_the_factor_and_m_are_named_by_row_and_column(model: str) -> None:
     """L's entries L_r_c, its inverse diagonal Linv_r and M's entries M_r_c (1-based, as
     the pivots' rows), which the solve and the inverse read in sections of their own."""
     code = _code(model, "c")
-    assert fallback_names(code) <= {"ur5": 80, "hyq": 237}[model]  # was 150, 649
     fd = code[code.index("forward_dynamics("):]
     fd = fd[:fd.index("\n}\n")]
     assert re.search(r"\bLinv_3\b", fd) and re.search(r"\bL_3_2\b", fd)
     assert re.search(r"\b(p_)?M_\d+_\d+\b", fd)
 
 
+@pytest.mark.parametrize("target", ["c", "cpp"])
+@pytest.mark.parametrize("model", ["ur5", "hyq"])
+def test_every_value_that_crosses_sections_is_named_after_a_quantity(model: str,
+                                                                     target: str) -> None:
+    """A hint's name, or what the value is part of (`<quantity>_part`), in every function:
+    no name of step initials and number is left (were ur5 80, hyq 237; 150 and 649
+    before the ABA's, M's and L's hints)."""
+    assert fallback_names(_code(model, target)) == 0
+
+
 def test_fallback_names_counts_distinct_names_outside_comments() -> None:
     text = "/* ci_a_t1 */\n x = ci_a_t1 + p_bf_b_t22 + ci_a_t1 + t3 + w_a_x;\n"
     assert fallback_names(text) == 2
+
+
+def test_a_crossing_value_with_no_hint_is_named_after_what_it_is_part_of() -> None:
+    """Its nearest named reader's name, `_part` (t: a term of f_b_x, which a hint names
+    though it is inlined); with no named reader, the output stored from its reader (v);
+    an output itself, that output (o[4])."""
+    g = Graph()
+    x, y = g.input("q", 0), g.input("q", 1)
+    with g.section("a", "one"):
+        t, v, w = x * y, x - y, x + y
+    with g.section("b", "two"):
+        s = t + x
+        g.hint(s, "f_b_x")
+        outs = (s * y, t * x, v * x, v * y, w, w * y)
+    fn = Function("f", "", "", [Arg("q", 2, "")], [Output("o", 6, 1, outs, "")], g)
+    code = "\n".join(f"{st.target} = {st.expr}" for sec in schedule(fn, PlainSyntax())
+                     for st in sec.statements)
+    assert "f_b_x_part = q[0] * q[1]" in code and "o_2_part = q[0] - q[1]" in code
+    assert "o_4 = q[0] + q[1]" in code
+    assert fallback_names(code) == 0  # was one_a_t1, one_a_t2, one_a_t3

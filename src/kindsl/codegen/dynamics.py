@@ -172,7 +172,9 @@ class _NewtonEuler:
                 self.w[0], vl0 = _split(st.base_v)
             if st.base_a is not None:
                 self.wd[0], self.ad[0] = _split(st.base_a)
-            self.ad[0] = vec.add(self.ad[0], vec.cross(self.w[0], vl0))  # spatial to classical
+            wxv = vec.cross(self.w[0], vl0)
+            hint_vector(self.g, f"wxv_{self.sm.link_name(0)}", wxv)
+            self.ad[0] = vec.add(self.ad[0], wxv)  # spatial to classical
             self.ad[0] = vec.sub(self.ad[0], grav)
         if st.base_v is not None or st.base_a is not None:
             self.body_force(0)
@@ -188,8 +190,10 @@ class _NewtonEuler:
             w[b], wd[b] = jd.model.rnea_rates(wp, partial(to_b, i, wd[p]), self.qd[i],
                                               self.qdd[i])
             u = _u_matrix(w[p], wd[p])
-            at_origin = vec.add(ad[p], vec.mv(u, r))  # the parent's frame
+            ur = vec.mv(u, r)  # what the parent's rotation adds at the origin
+            at_origin = vec.add(ad[p], ur)  # the parent's frame
             hint_vector(g, f"a_{name}", at_origin, f"_{self.sm.link_name(p)}")
+            hint_vector(g, f"Ur_{name}", ur)
             a = to_b(i, at_origin)
             ad[b] = jd.model.rnea_accel(a, w[b], self.qd[i], self.qdd[i])
             for nm, x in (("w", w[b]), ("wd", wd[b]), ("a", ad[b])):
@@ -200,6 +204,9 @@ class _NewtonEuler:
     def backward(self) -> list[Num]:
         sm, kin, f, nn, st = self.sm, self.kin, self.f, self.nn, self.st
         tau: list[Num] = [0.0] * sm.n
+        last: dict[int, int] = {}  # parent -> its child added last (the first in order)
+        for i in reversed(range(sm.n)):
+            last[sm.joints[i].parent] = i + 1
         for i in reversed(range(sm.n)):
             b, p = i + 1, sm.joints[i].parent
             name = sm.link_name(b)
@@ -218,6 +225,11 @@ class _NewtonEuler:
                 hint_vector(self.g, f"n_{name}", np_, f"_{parent}")
                 f[p] = vec.add(f[p], fp)
                 nn[p] = vec.add(nn[p], np_)
+                # the parent's wrench so far: its body's and its children's from the last
+                # one down to this one (the first added last: the whole)
+                more = "" if last[p] == b else f"_with_{name}"
+                hint_vector(self.g, f"f_{parent}", f[p], more)
+                hint_vector(self.g, f"n_{parent}", nn[p], more)
         return tau
 
 
@@ -245,6 +257,8 @@ def free_base_dynamics(sm: SymModel, st: State) -> tuple[list[Num], list[Num]]:
         with g.section(sm.link_name(b), "joint force"):
             aw[b] = kin.to_child(i, aw[p])
             av[b] = kin.to_child(i, vec.sub(av[p], vec.cross(kin.origin(i), aw[p])))
+            hint_vector(g, f"wd0_{sm.link_name(b)}", aw[b])  # the base's, at the link
+            hint_vector(g, f"a0_{sm.link_name(b)}", av[b])
             fn, ff = ic[b].apply(aw[b], av[b])
             tau.append(tau0[i] + jd.model.project(fn, ff))
     return a0, tau

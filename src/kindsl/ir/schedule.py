@@ -22,6 +22,7 @@ from kindsl.ir.pairs import Pair
 from kindsl.scc import strongly_connected
 
 MAX_INLINE_DEPTH = 6
+_PART_STEPS = 32  # how far part_name looks for a named reader
 _PREC = {"add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3}
 SYMBOLS = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
 
@@ -143,6 +144,7 @@ class _Scheduler:
         self.pair_text: dict[int, str] = {}  # lane-0 node -> the pair temporary's name
         self.packed_used: set[str] = set()  # pair temporaries read as pairs
         self.packed_only: set[str] = set()  # pairs of sin/cos/sqrt: read as pairs or not
+        self._users: dict[int, list[int]] | None = None  # see users
         self.stores: dict[int, list[tuple[str, int]]] = {}
         self.const_stores: list[tuple[str, int, float | Sym]] = []
         for o in fn.outputs:
@@ -191,13 +193,46 @@ class _Scheduler:
 
     def crossing_name(self, i: int, name: str, pair: bool) -> str:
         """The name of node i's temporary (pair: a two-lane one) that other sections read:
-        the graph's hint, else its step's initials, its link and its number."""
-        hint = self.g.hints.get(i, "")
+        the graph's hint, else what it is part of (part_name), else its step's initials,
+        its link and its number."""
+        hint = self.g.hints.get(i, "") or self.part_name(i)
         if hint:
             return f"p_{hint}" if pair else hint
         link, step = self.g.tag[i]
         words = [w[0] for w in re.findall(r"[A-Za-z]+", step)]
         return "_".join(x for x in ("p" if pair else "", "".join(words), link, name) if x)
+
+    def part_name(self, i: int) -> str:
+        """A name for node i after the output it is (`<output>_<index>`), else after
+        what it is part of, a term of a sum or a factor of a product that no quantity of
+        its own names: `<name>_part` after the nearest value that reads it (the fewest
+        steps away, then the first made) and has a name (label or hint), else
+        `<output>_<index>_part` after the nearest output stored from it; '' where none
+        is within _PART_STEPS."""
+        if self.stores.get(i):
+            return "{}_{}".format(*self.stores[i][0])
+        users = self.users()
+        level, seen = [i], {i}
+        for _ in range(_PART_STEPS):
+            level = sorted({u for x in level for u in users.get(x, ()) if u not in seen})
+            seen.update(level)
+            for u in level:
+                name = self.g.labels.get(u) or self.g.hints.get(u)
+                if name:
+                    return f"{name}_part"
+            stored = [st for u in level for st in self.stores.get(u, ())]
+            if stored:
+                return f"{stored[0][0]}_{stored[0][1]}_part"
+        return ""
+
+    def users(self) -> dict[int, list[int]]:
+        """Each node's readers among the function's nodes, made at the first call."""
+        if self._users is None:
+            self._users = {}
+            for u in self.order:
+                for a in self.g.args[u]:
+                    self._users.setdefault(a, []).append(u)
+        return self._users
 
     def tag_of(self, i: int) -> tuple[str, str]:
         """Node i's section: its (link, step), or its pair of links' in a paired step."""
