@@ -14,12 +14,13 @@ from pathlib import Path
 import pytest
 
 from codegen_helpers import ROOT, PlainSyntax
-from codegen_readability import fallback_names, long_lines, outside_reads
+from codegen_readability import fallback_names, long_lines, long_literals, outside_reads
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.backends.config import config_for
 from kindsl.backends.layout import LIMIT, signature, wrap
 from kindsl.codegen.functions import _Builder, build_functions
+from kindsl.compiled import batch_source
 from kindsl.ir import Graph
 from kindsl.ir.function import Arg, Function, Output
 from kindsl.ir.schedule import schedule
@@ -213,6 +214,19 @@ def test_every_value_that_crosses_sections_is_named_after_a_quantity(model: str,
     no name of step initials and number is left (were ur5 80, hyq 237; 150 and 649
     before the ABA's, M's and L's hints)."""
     assert fallback_names(_code(model, target)) == 0
+
+
+@pytest.mark.parametrize("model", ["ur5", "hyq"])
+def test_the_batch_kernels_read_like_the_c_code(model: str) -> None:
+    """kindsl.compile's LANES-wide kernels (backends/python/lanes.py) and their sin/cos:
+    named constants, crossing values named, no tN read outside its section, lines
+    under 120 columns (were, ur5 / hyq: 516 / 1524 long literals, 80 / 362 fallback
+    names, 366 / 1570 lines over 120, to 425 / 605 columns)."""
+    robot, fns = _functions(model)
+    text = batch_source(fns, robot, "robot")
+    counts = (long_literals(text), outside_reads(text), fallback_names(text),
+              long_lines(text))
+    assert counts == (0, 0, 0, 0)
 
 
 def test_fallback_names_counts_distinct_names_outside_comments() -> None:

@@ -41,9 +41,11 @@ from kindsl.backends.common import (
     render_snippet,
     write_files,
 )
+from kindsl.backends.layout import signature
 from kindsl.backends.runner import CompileError
 from kindsl.cache import cache_dir
 from kindsl.codegen.functions import Request, build_functions, with_defaults
+from kindsl.ir.constants import ConstantTable
 from kindsl.ir.function import PIVOT, Function
 from kindsl.loader import LoadOptions
 from kindsl.model import Robot
@@ -219,9 +221,9 @@ def batch_declarations(fns: Sequence[Function], robot: Robot) -> list[str]:
             args += [f"const double *{a.name}", f"size_t {a.name}_stride"]
         args += [f"double *{o.name}" for o in fn.outputs]
         if fn.pivots:  # returns the first failing state's status, its index in *failed
-            out.append(f"int kb_{fn.ident}({', '.join([*args, 'size_t *failed'])});")
+            out.append(signature(f"int kb_{fn.ident}", [*args, "size_t *failed"], ";"))
         else:
-            out.append(f"void kb_{fn.ident}({', '.join(args)});")
+            out.append(signature(f"void kb_{fn.ident}", args, ";"))
     return out
 
 
@@ -230,9 +232,10 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
     through the vector kernels (backends/python/lanes.py), the rest one by one
     (backends/templates/batch.c.j2)."""
     from kindsl.backends.c.sincos import vector_helper
-    from kindsl.backends.python.lanes import LANES, kernel
+    from kindsl.backends.python.lanes import LANES, constant_declarations, kernel
 
     out = []
+    constants = ConstantTable()  # the file's, filled as its kernels are printed
     for fn, decl in zip(fns, batch_declarations(fns, robot), strict=True):
         params, call = [], []
         for a in fn.inputs:
@@ -247,11 +250,11 @@ def batch_source(fns: Sequence[Function], robot: Robot, package: str) -> str:
         lanes = [f"{a.name} + i * {a.name}_stride, {a.name}_stride" for a in fn.inputs]
         lanes += [f"{o.name} + i * {o.size}" for o in fn.outputs]
         out.append({"name": fn.ident, "decl": decl[:-1], "rows": [r for r, _ in fn.pivots],
-                    "kernel": "\n".join(kernel(fn.with_pivots(), fn.ident)),
+                    "kernel": "\n".join(kernel(fn.with_pivots(), fn.ident, constants)),
                     "lanes": lanes, "params": params, "call": call})
     return render_snippet("batch.c.j2", package=package, prefix=sanitize(robot.name.lower()),
                           lanes=LANES, sincos=vector_helper(LANES), pivot=PIVOT,
-                          functions=out)
+                          functions=out, constants=constant_declarations(constants))
 
 
 def batch_units(fns: Sequence[Function]) -> list[list[Function]]:
