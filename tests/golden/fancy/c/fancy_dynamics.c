@@ -14,6 +14,26 @@
  * |x| >= 5e4 or NaN, and under -ffast-math (which would fold the rounding). */
 #ifndef KINDSL_TRIG_TABLES
 #define KINDSL_TRIG_TABLES
+/* 1.5 2^52: x + it - it is x (|x| < 2^51) rounded to an integer, which x + it holds in its low
+ * bits */
+static const double kindsl_round = 6755399441055744.0;
+/* 64/pi, correctly rounded */
+static const double kindsl_64_over_pi = 20.371832715762604;
+/* pi/64 in three parts for the Cody-Waite reduction, their sum within 4e-39 of it: fdlibm's
+ * pi/2 parts pio2_1, pio2_2 and pio2_2t (e_rem_pio2.c: 33, 33 and 53 bits) over 32, exactly */
+static const double kindsl_pi64_1 = 0.049087385210441425;
+static const double kindsl_pi64_2 = 1.8990939082199894e-12;
+static const double kindsl_pi64_3 = 6.319582027487346e-23;
+/* the Taylor coefficients of r^3, r^5 and r^7 in sin r: -1/3!, 1/5! and -1/7!, correctly
+ * rounded (sin r to under 1e-19 for |r| <= pi/128) */
+static const double kindsl_sin_3 = -0.16666666666666666;
+static const double kindsl_sin_5 = 0.008333333333333333;
+static const double kindsl_sin_7 = -0.0001984126984126984;
+/* the Taylor coefficients of r^2, r^4 and r^6 in cos r: -1/2!, 1/4! and -1/6!, correctly
+ * rounded (cos r as accurate) */
+static const double kindsl_cos_2 = -0.5;
+static const double kindsl_cos_4 = 0.041666666666666664;
+static const double kindsl_cos_6 = -0.001388888888888889;
 static const double kindsl_sin_table[128] = {
     0.0, 0.049067674327418015, 0.0980171403295606, 0.14673047445536175,
     0.19509032201612828, 0.2429801799032639, 0.2902846772544624, 0.33688985339222005,
@@ -96,20 +116,20 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
         {
             const kindsl_sc2 a = x2;
             /* n = round(a 64/pi): in the low bits of t, and as a double in fn */
-            const kindsl_sc2 t = a * 20.371832715762604 + 6755399441055744.0;
-            const kindsl_sc2 fn = t - 6755399441055744.0;
+            const kindsl_sc2 t = a * kindsl_64_over_pi + kindsl_round;
+            const kindsl_sc2 fn = t - kindsl_round;
             /* y = a - fn pi/64, pi/64 in three parts: exact products, so that angles near
              * a multiple of pi/64 keep their small remainder accurate */
-            const kindsl_sc2 r1 = a - fn * 0.049087385210441425;
-            const kindsl_sc2 w1 = fn * 1.8990939082199894e-12;
+            const kindsl_sc2 r1 = a - fn * kindsl_pi64_1;
+            const kindsl_sc2 w1 = fn * kindsl_pi64_2;
             const kindsl_sc2 r2 = r1 - w1;
-            const kindsl_sc2 y = r2 - (fn * 6.319582027487346e-23 - ((r1 - r2) - w1));
+            const kindsl_sc2 y = r2 - (fn * kindsl_pi64_3 - ((r1 - r2) - w1));
             /* the series start from r2, y less its last correction (under 1e-16 of it):
              * they need not wait for y, which only sin's leading term reads */
             const kindsl_sc2 z = r2 * r2;
             const kindsl_sc2 sr = y
-                + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
-            const kindsl_sc2 cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
+                + (r2 * z) * (kindsl_sin_3 + z * (kindsl_sin_5 + z * kindsl_sin_7));
+            const kindsl_sc2 cm = z * (kindsl_cos_2 + z * (kindsl_cos_4 + z * kindsl_cos_6));
             kindsl_sc2b n;
             n = (kindsl_sc2b)t & 127;
             {
@@ -127,20 +147,20 @@ static inline void kindsl_sincos(int count, const double *restrict angles,
     for (; k < count; ++k) {
         const double a = angles[k];
         /* n = round(a 64/pi): in the low bits of t, and as a double in fn */
-        const double t = a * 20.371832715762604 + 6755399441055744.0;
-        const double fn = t - 6755399441055744.0;
+        const double t = a * kindsl_64_over_pi + kindsl_round;
+        const double fn = t - kindsl_round;
         /* y = a - fn pi/64, pi/64 in three parts: exact products, so that angles near
          * a multiple of pi/64 keep their small remainder accurate */
-        const double r1 = a - fn * 0.049087385210441425;
-        const double w1 = fn * 1.8990939082199894e-12;
+        const double r1 = a - fn * kindsl_pi64_1;
+        const double w1 = fn * kindsl_pi64_2;
         const double r2 = r1 - w1;
-        const double y = r2 - (fn * 6.319582027487346e-23 - ((r1 - r2) - w1));
+        const double y = r2 - (fn * kindsl_pi64_3 - ((r1 - r2) - w1));
         /* the series start from r2, y less its last correction (under 1e-16 of it):
          * they need not wait for y, which only sin's leading term reads */
         const double z = r2 * r2;
         const double sr = y
-            + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
-        const double cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
+            + (r2 * z) * (kindsl_sin_3 + z * (kindsl_sin_5 + z * kindsl_sin_7));
+        const double cm = z * (kindsl_cos_2 + z * (kindsl_cos_4 + z * kindsl_cos_6));
         uint64_t n;
         memcpy(&n, &t, sizeof n);
         n &= 127;
@@ -389,13 +409,16 @@ void fancy_gravity_terms(
         - (1.5 * a_link3_x_neg - 0.5 * (a_link3_y * c_jE)
             - 2.0 * (a_link3_y - q[3] * a_link3_x_neg));
     /* -- backward pass, link link3 */
-    const fancy_real bp_link3_t5 = c_jC * a_link3_x_neg + s_jC * a_link3_y;
-    const fancy_real bp_link3_t6 = a_link1_y_neg + a_link1_y_neg;
-    g[1] = -(2.0 * bp_link3_t6);
+    const fancy_real f_link3_x_link2_neg_part = c_jC * a_link3_x_neg + s_jC * a_link3_y;
+    const fancy_real f_link2_z_neg_part = a_link1_y_neg + a_link1_y_neg;
+    g[1] = -(2.0 * f_link2_z_neg_part);
     /* -- backward pass, link link2 */
     g[0] = -(0.5 * (p->m1 * a_link1_y_neg)
-        - (1.5 * a_link1_x_neg + (2.0 * bp_link3_t5 - (s_jC * n_link3_x + c_jC * n_link3_y))
-            - 2.0 * (p->ll * bp_link3_t6 - q[1] * (a_link1_x_neg + bp_link3_t5))));
+        - (1.5 * a_link1_x_neg
+            + (2.0 * f_link3_x_link2_neg_part - (s_jC * n_link3_x + c_jC * n_link3_y))
+            - 2.0
+                * (p->ll * f_link2_z_neg_part
+                    - q[1] * (a_link1_x_neg + f_link3_x_link2_neg_part))));
 }
 
 /* Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos
@@ -509,60 +532,65 @@ void fancy_joint_space_inertia(
     M[9] = Ic_link4_h_x;
     M[21] = Ic_link4_h_x;
     const fancy_real Ic_link4_h_y = 0.5 * s_jE;
-    const fancy_real ci_link5_t3 = -Ic_link4_h_x;
+    const fancy_real M_4_3_part = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
     const fancy_real t4 = 2.0 * q[3];
-    const fancy_real ci_link4_t5 = q[3] * q[3];
-    const fancy_real ci_link4_t6 = 1.5 * q[3];
-    const fancy_real ci_link4_t7 = ci_link4_t5 + 1.0 + (Ic_link4_h_x + ci_link4_t6);
-    const fancy_real ci_link4_t8 = 2.0 * ci_link4_t7;
-    const fancy_real ci_link4_t9 = q[3] * c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t4 + 1.5 + 0.5 * ci_link4_t9);
-    const fancy_real ci_link4_t11 = s_jE + q[3] * s_jE;
+    const fancy_real Icp_link4_zz_neg_part = q[3] * q[3];
+    const fancy_real Ic_link3_yy_part = 1.5 * q[3];
+    const fancy_real Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + 1.0
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const fancy_real Icp_link4_zz_neg_part_3 = 2.0 * Icp_link4_zz_neg_part_2;
+    const fancy_real Ic_link3_xy_part = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t4 + 1.5 + 0.5 * Ic_link3_xy_part);
+    const fancy_real Ic_link3_yz_part = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_y = -t4 - 1.5;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
-    M[12] = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t8);
+    M[12] = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - Icp_link4_zz_neg_part_3);
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t14 = (k_I_link3_xx_etc
-                                        - (k_neg_I_link5_xx_I_yy * (c_jE * c_jE)
-                                            + (Ic_link4_h_x
-                                                + (Ic_link4_h_x - (ci_link4_t8 - 2.0)))))
+    const fancy_real Ic_link2_yy_part = (k_I_link3_xx_etc
+                                            - (k_neg_I_link5_xx_I_yy * (c_jE * c_jE)
+                                                + (Ic_link4_h_x
+                                                    + (Ic_link4_h_x
+                                                        - (Icp_link4_zz_neg_part_3 - 2.0)))))
             * s_jC
         + Ic_link3_xy * c_jC;
-    const fancy_real ci_link3_t15 = Ic_link3_xy * s_jC
-        + (k_I_link5_zz - (ci_link4_t6 + (ci_link4_t6 + 2.0 * (ci_link4_t5 - ci_link4_t7)))) * c_jC;
+    const fancy_real Ic_link2_yy_part_2 = Ic_link3_xy * s_jC
+        + (k_I_link5_zz
+              - (Ic_link3_yy_part
+                  + (Ic_link3_yy_part + 2.0 * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))))
+            * c_jC;
     const fancy_real Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
     const fancy_real Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     /* -- composite inertia, link link2 */
     const fancy_real t18 = (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
-        - 0.5 * (ci_link4_t11 * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
+        - 0.5 * (Ic_link3_yz_part * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
     M[2] = t18;
     M[10] = t18;
     const fancy_real t19 = Ic_link2_h_x + 4.0 * p->ll;
     M[1] = t19;
     M[5] = t19;
-    M[0] = s_jC * ci_link3_t14 + c_jC * ci_link3_t15 + (s_jE + 2.0)
+    M[0] = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2 + (s_jE + 2.0)
         + (4.0 * (p->ll * p->ll + q[1] * q[1])
             + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
-    const fancy_real t20 = ci_link5_t3 - 2.0;
+    const fancy_real t20 = M_4_3_part - 2.0;
     M[13] = t20;
     M[17] = t20;
-    const fancy_real jsi_link4_t21 = s_jE * c_jC;
+    const fancy_real M_5_1_part = s_jE * c_jC;
     const fancy_real t22 = -(2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC));
     M[3] = t22;
     M[15] = t22;
     /* -- joint-space inertia, link link5 */
-    const fancy_real t23 = -(0.5 * ci_link4_t11);
+    const fancy_real t23 = -(0.5 * Ic_link3_yz_part);
     M[14] = t23;
     M[22] = t23;
-    const fancy_real t24 = 0.5 * jsi_link4_t21
-        + (0.5 * (s_jC * (c_jE + ci_link4_t9)) - c_jC * (ci_link5_t3 - k_I_link5_zz))
-        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t21);
+    const fancy_real t24 = 0.5 * M_5_1_part
+        + (0.5 * (s_jC * (c_jE + Ic_link3_xy_part)) - c_jC * (M_4_3_part - k_I_link5_zz))
+        + 0.5 * (p->ll * c_jE + q[1] * M_5_1_part);
     M[4] = t24;
     M[20] = t24;
     /* -- outputs */
@@ -593,69 +621,76 @@ int fancy_inertia_factor(
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t1 = c_jE * c_jE;
+    const fancy_real Ic_link4_xx_neg_part = c_jE * c_jE;
     const fancy_real Ic_link4_h_x = 0.5 * c_jE;
     const fancy_real Ic_link4_h_y = 0.5 * s_jE;
-    const fancy_real ci_link5_t4 = -Ic_link4_h_x;
+    const fancy_real M_4_3_part = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
     const fancy_real t5 = 2.0 * q[3];
-    const fancy_real ci_link4_t6 = q[3] * q[3];
-    const fancy_real ci_link4_t7 = 1.5 * q[3];
-    const fancy_real ci_link4_t8 = ci_link4_t6 + 1.0 + (Ic_link4_h_x + ci_link4_t7);
-    const fancy_real ci_link4_t9 = 2.0 * ci_link4_t8;
-    const fancy_real ci_link4_t10 = q[3] * c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5 * ci_link4_t10);
-    const fancy_real ci_link4_t12 = s_jE + q[3] * s_jE;
+    const fancy_real Icp_link4_zz_neg_part = q[3] * q[3];
+    const fancy_real Ic_link3_yy_part = 1.5 * q[3];
+    const fancy_real Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + 1.0
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const fancy_real Icp_link4_zz_neg_part_3 = 2.0 * Icp_link4_zz_neg_part_2;
+    const fancy_real Ic_link3_xy_part = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5 * Ic_link3_xy_part);
+    const fancy_real L_5_3_neg_part = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_y = -t5 - 1.5;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t15 = (k_I_link3_xx_etc
-                                        - (k_neg_I_link5_xx_I_yy * ci_link5_t1
-                                            + (Ic_link4_h_x
-                                                + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))
+    const fancy_real Ic_link2_yy_part = (k_I_link3_xx_etc
+                                            - (k_neg_I_link5_xx_I_yy * Ic_link4_xx_neg_part
+                                                + (Ic_link4_h_x
+                                                    + (Ic_link4_h_x
+                                                        - (Icp_link4_zz_neg_part_3 - 2.0)))))
             * s_jC
         + Ic_link3_xy * c_jC;
-    const fancy_real ci_link3_t16 = Ic_link3_xy * s_jC
-        + (k_I_link5_zz - (ci_link4_t7 + (ci_link4_t7 + 2.0 * (ci_link4_t6 - ci_link4_t8)))) * c_jC;
+    const fancy_real Ic_link2_yy_part_2 = Ic_link3_xy * s_jC
+        + (k_I_link5_zz
+              - (Ic_link3_yy_part
+                  + (Ic_link3_yy_part + 2.0 * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))))
+            * c_jC;
     const fancy_real Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
     const fancy_real Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     /* -- composite inertia, link link2 */
     const fancy_real Ic_link1_yz = (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
-        - 0.5 * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
-    const fancy_real Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + 2.0)
+        - 0.5 * (L_5_3_neg_part * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
+    const fancy_real Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + 2.0)
         + (4.0 * (p->ll * p->ll + q[1] * q[1])
             + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
-    const fancy_real M_4_3 = ci_link5_t4 - 2.0;
-    const fancy_real jsi_link4_t22 = s_jE * c_jC;
+    const fancy_real M_4_3 = M_4_3_part - 2.0;
+    const fancy_real M_5_1_part = s_jE * c_jC;
     const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real M_5_1 = 0.5 * jsi_link4_t22
-        + (0.5 * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - k_I_link5_zz))
-        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t22);
+    const fancy_real M_5_1 = 0.5 * M_5_1_part
+        + (0.5 * (s_jC * (c_jE + Ic_link3_xy_part)) - c_jC * (M_4_3_part - k_I_link5_zz))
+        + 0.5 * (p->ll * c_jE + q[1] * M_5_1_part);
     /* -- L^T L factorisation */
     L[20] = k_inv_sqrt_I_link5_zz * M_5_1;
     L[21] = k_inv_sqrt_I_link5_zz_c_link1_x * c_jE;
-    L[22] = -(k_inv_sqrt_I_link5_zz_c_link1_x * ci_link4_t12);
+    L[22] = -(k_inv_sqrt_I_link5_zz_c_link1_x * L_5_3_neg_part);
     L[15] = -(k_inv_sqrt_m_link4_m_link5 * M_4_1_neg);
     L[17] = k_inv_sqrt_m_link4_m_link5 * M_4_3;
-    const fancy_real t25 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t9)
-        - k_I_link5_zz_etc_3 * (ci_link4_t12 * ci_link4_t12) - k_m_link4_etc * (M_4_3 * M_4_3);
+    const fancy_real t25 = k_I_link3_zz_etc
+        - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - k_I_link5_zz_etc_3 * (L_5_3_neg_part * L_5_3_neg_part) - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
     L[12] = t26;
     const fancy_real t27 = 1.0 / t26;
-    const fancy_real t28 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (ci_link4_t12 * M_5_1)
+    const fancy_real t28 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (L_5_3_neg_part * M_5_1)
                                + k_m_link4_etc * (M_4_3 * M_4_1_neg))
         * t27;
     L[10] = t28;
-    const fancy_real t29 = c_jE * ci_link4_t12 * t27;
+    const fancy_real t29 = c_jE * L_5_3_neg_part * t27;
     L[11] = k_I_link5_zz_etc_3 * t29;
-    const fancy_real t30 = 4.0 - k_I_link5_zz_etc_3 * ci_link5_t1
+    const fancy_real t30 = 4.0 - k_I_link5_zz_etc_3 * Ic_link4_xx_neg_part
         - k_I_link5_zz_etc_4 * (t29 * t29);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
@@ -710,67 +745,75 @@ int fancy_inertia_inverse(
     const fancy_real c_jE = trig_c[0];
     const fancy_real s_jE = trig_s[0];
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t1 = c_jE * c_jE;
+    const fancy_real Ic_link4_xx_neg_part = c_jE * c_jE;
     const fancy_real Ic_link4_h_x = 0.5 * c_jE;
     const fancy_real Ic_link4_h_y = 0.5 * s_jE;
-    const fancy_real ci_link5_t4 = -Ic_link4_h_x;
+    const fancy_real M_4_3_part = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
     const fancy_real t5 = 2.0 * q[3];
-    const fancy_real ci_link4_t6 = q[3] * q[3];
-    const fancy_real ci_link4_t7 = 1.5 * q[3];
-    const fancy_real ci_link4_t8 = ci_link4_t6 + 1.0 + (Ic_link4_h_x + ci_link4_t7);
-    const fancy_real ci_link4_t9 = 2.0 * ci_link4_t8;
-    const fancy_real ci_link4_t10 = q[3] * c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5 * ci_link4_t10);
-    const fancy_real ci_link4_t12 = s_jE + q[3] * s_jE;
+    const fancy_real Icp_link4_zz_neg_part = q[3] * q[3];
+    const fancy_real Ic_link3_yy_part = 1.5 * q[3];
+    const fancy_real Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + 1.0
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const fancy_real Icp_link4_zz_neg_part_3 = 2.0 * Icp_link4_zz_neg_part_2;
+    const fancy_real Ic_link3_xy_part = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (t5 + 1.5 + 0.5 * Ic_link3_xy_part);
+    const fancy_real Ic_link2_yz_neg_part = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_y = -t5 - 1.5;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- joint sin/cos, link link3 */
     const fancy_real c_jC = trig_c[1];
     const fancy_real s_jC = trig_s[1];
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t15 = (k_I_link3_xx_etc
-                                        - (k_neg_I_link5_xx_I_yy * ci_link5_t1
-                                            + (Ic_link4_h_x
-                                                + (Ic_link4_h_x - (ci_link4_t9 - 2.0)))))
+    const fancy_real Ic_link2_yy_part = (k_I_link3_xx_etc
+                                            - (k_neg_I_link5_xx_I_yy * Ic_link4_xx_neg_part
+                                                + (Ic_link4_h_x
+                                                    + (Ic_link4_h_x
+                                                        - (Icp_link4_zz_neg_part_3 - 2.0)))))
             * s_jC
         + Ic_link3_xy * c_jC;
-    const fancy_real ci_link3_t16 = Ic_link3_xy * s_jC
-        + (k_I_link5_zz - (ci_link4_t7 + (ci_link4_t7 + 2.0 * (ci_link4_t6 - ci_link4_t8)))) * c_jC;
+    const fancy_real Ic_link2_yy_part_2 = Ic_link3_xy * s_jC
+        + (k_I_link5_zz
+              - (Ic_link3_yy_part
+                  + (Ic_link3_yy_part + 2.0 * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))))
+            * c_jC;
     const fancy_real Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
     const fancy_real Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     /* -- composite inertia, link link2 */
     const fancy_real Ic_link1_yz = (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
-        - 0.5 * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
-    const fancy_real Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + 2.0)
+        - 0.5 * (Ic_link2_yz_neg_part * c_jC) + Ic_link2_h_y + q[1] * Ic_link2_h_y;
+    const fancy_real Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + 2.0)
         + (4.0 * (p->ll * p->ll + q[1] * q[1])
             + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link4 */
-    const fancy_real M_4_3 = ci_link5_t4 - 2.0;
-    const fancy_real jsi_link4_t22 = s_jE * c_jC;
+    const fancy_real M_4_3 = M_4_3_part - 2.0;
+    const fancy_real M_5_1_part = s_jE * c_jC;
     const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jE * s_jC) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real M_5_1 = 0.5 * jsi_link4_t22
-        + (0.5 * (s_jC * (c_jE + ci_link4_t10)) - c_jC * (ci_link5_t4 - k_I_link5_zz))
-        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t22);
+    const fancy_real M_5_1 = 0.5 * M_5_1_part
+        + (0.5 * (s_jC * (c_jE + Ic_link3_xy_part)) - c_jC * (M_4_3_part - k_I_link5_zz))
+        + 0.5 * (p->ll * c_jE + q[1] * M_5_1_part);
     /* -- L^T L factorisation */
-    const fancy_real t25 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t9)
-        - k_I_link5_zz_etc_3 * (ci_link4_t12 * ci_link4_t12) - k_m_link4_etc * (M_4_3 * M_4_3);
+    const fancy_real t25 = k_I_link3_zz_etc
+        - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - k_I_link5_zz_etc_3 * (Ic_link2_yz_neg_part * Ic_link2_yz_neg_part)
+        - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const fancy_real t26 = sqrt(t25);
     const fancy_real Linv_3 = 1.0 / t26;
-    const fancy_real L_3_1 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (ci_link4_t12 * M_5_1)
+    const fancy_real L_3_1 = (Ic_link1_yz + k_I_link5_zz_etc_2 * (Ic_link2_yz_neg_part * M_5_1)
                                  + k_m_link4_etc * (M_4_3 * M_4_1_neg))
         * Linv_3;
-    const fancy_real LTLf_t29 = c_jE * ci_link4_t12 * Linv_3;
-    const fancy_real t30 = 4.0 - k_I_link5_zz_etc_3 * ci_link5_t1
-        - k_I_link5_zz_etc_4 * (LTLf_t29 * LTLf_t29);
+    const fancy_real pivot_3_part = c_jE * Ic_link2_yz_neg_part * Linv_3;
+    const fancy_real t30 = 4.0 - k_I_link5_zz_etc_3 * Ic_link4_xx_neg_part
+        - k_I_link5_zz_etc_4 * (pivot_3_part * pivot_3_part);
     pivot[3] = t30;
     const fancy_real t31 = sqrt(t30);
     const fancy_real Linv_2 = 1.0 / t31;
     const fancy_real L_2_1 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * M_5_1)
-                                 - k_I_link5_zz_etc_3 * (L_3_1 * LTLf_t29))
+                                 - k_I_link5_zz_etc_3 * (L_3_1 * pivot_3_part))
         * Linv_2;
     const fancy_real t34 = Ic_link1_zz - k_I_link5_zz_etc * (M_5_1 * M_5_1)
         - k_m_link4_etc * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
@@ -779,17 +822,17 @@ int fancy_inertia_inverse(
     const fancy_real Linv_1 = 1.0 / t35;
     /* -- inverse from L */
     const fancy_real t37 = Linv_2 * (L_2_1 * Linv_1);
-    const fancy_real t38 = Linv_3 * (L_3_1 * Linv_1 - k_I_link5_zz_etc_3 * (LTLf_t29 * t37));
-    const fancy_real t39 = Linv_3 * (LTLf_t29 * Linv_2);
+    const fancy_real t38 = Linv_3 * (L_3_1 * Linv_1 - k_I_link5_zz_etc_3 * (pivot_3_part * t37));
+    const fancy_real t39 = Linv_3 * (pivot_3_part * Linv_2);
     const fancy_real t40 = M_4_1_neg * Linv_1 + M_4_3 * t38;
     const fancy_real t41 = M_4_3 * t39;
     const fancy_real t42 = M_4_3 * Linv_3;
     const fancy_real t43 = k_inv_sqrt_I_link5_zz * (M_5_1 * Linv_1)
         - k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * t37)
-        + k_inv_sqrt_I_link5_zz_c_link1_x * (ci_link4_t12 * t38);
+        + k_inv_sqrt_I_link5_zz_c_link1_x * (Ic_link2_yz_neg_part * t38);
     const fancy_real t44 = k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * Linv_2)
-        + k_I_link5_zz_etc_5 * (ci_link4_t12 * t39);
-    const fancy_real t45 = ci_link4_t12 * Linv_3;
+        + k_I_link5_zz_etc_5 * (Ic_link2_yz_neg_part * t39);
+    const fancy_real t45 = Ic_link2_yz_neg_part * Linv_3;
     Minv[0] = Linv_1 * Linv_1;
     const fancy_real t46 = -(Linv_1 * t37);
     Minv[1] = t46;
@@ -934,66 +977,71 @@ int fancy_forward_dynamics(
             + (s_jC * (k_I_link3_xx_etc_3 * wd_link3_x_neg - (n_link4_x + q[3] * f_link4_y_neg))
                 - c_jC * n_link3_y));
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t31 = c_jE * c_jE;
+    const fancy_real Ic_link4_xx_neg_part = c_jE * c_jE;
     const fancy_real Ic_link4_h_x = 0.5 * c_jE;
     const fancy_real Ic_link4_h_y = 0.5 * s_jE;
-    const fancy_real ci_link5_t34 = -Ic_link4_h_x;
+    const fancy_real M_4_3_part = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real ci_link4_t35 = 2.0 * q[3];
-    const fancy_real ci_link4_t36 = q[3] * q[3];
-    const fancy_real ci_link4_t37 = 1.5 * q[3];
-    const fancy_real ci_link4_t38 = ci_link4_t36 + 1.0 + (Ic_link4_h_x + ci_link4_t37);
-    const fancy_real ci_link4_t39 = 2.0 * ci_link4_t38;
-    const fancy_real ci_link4_t40 = ci_link4_t35 + 1.5;
-    const fancy_real ci_link4_t41 = q[3] * c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t40 + 0.5 * ci_link4_t41);
-    const fancy_real ci_link4_t43 = s_jE + q[3] * s_jE;
+    const fancy_real Ic_link3_h_y_part = 2.0 * q[3];
+    const fancy_real Icp_link4_zz_neg_part = q[3] * q[3];
+    const fancy_real Ic_link3_yy_part = 1.5 * q[3];
+    const fancy_real Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + 1.0
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const fancy_real Icp_link4_zz_neg_part_3 = 2.0 * Icp_link4_zz_neg_part_2;
+    const fancy_real Ic_link3_xy_part = Ic_link3_h_y_part + 1.5;
+    const fancy_real Ic_link3_xy_part_2 = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (Ic_link3_xy_part + 0.5 * Ic_link3_xy_part_2);
+    const fancy_real pivot_2_part = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t45 = s_jC
+    const fancy_real Ic_link2_yy_part = s_jC
             * (k_I_link3_xx_etc
-                - (k_neg_I_link5_xx_I_yy * ci_link5_t31
-                    + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t39 - 2.0)))))
+                - (k_neg_I_link5_xx_I_yy * Ic_link4_xx_neg_part
+                    + (Ic_link4_h_x + (Ic_link4_h_x - (Icp_link4_zz_neg_part_3 - 2.0)))))
         + c_jC * Ic_link3_xy;
-    const fancy_real ci_link3_t46 = s_jC * Ic_link3_xy
+    const fancy_real Ic_link2_yy_part_2 = s_jC * Ic_link3_xy
         + c_jC
             * (k_I_link5_zz
-                - (ci_link4_t37 + (ci_link4_t37 + 2.0 * (ci_link4_t36 - ci_link4_t38))));
-    const fancy_real Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t35 - 1.5);
+                - (Ic_link3_yy_part
+                    + (Ic_link3_yy_part
+                        + 2.0 * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))));
+    const fancy_real Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-Ic_link3_h_y_part - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real Ic_link1_zz = s_jC * ci_link3_t45 + c_jC * ci_link3_t46 + (s_jE + 2.0)
+    const fancy_real Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + 2.0)
         + (4.0 * (p->ll * p->ll + q[1] * q[1])
             + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t49 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t40;
+    const fancy_real t49 = s_jC * Ic_link3_h_x - c_jC * Ic_link3_xy_part;
     const fancy_real M_3_1 = s_jC * (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y)
-        - 0.5 * (c_jC * ci_link4_t43) + t49 + q[1] * t49;
+        - 0.5 * (c_jC * pivot_2_part) + t49 + q[1] * t49;
     /* -- joint-space inertia, link link4 */
-    const fancy_real M_4_3 = ci_link5_t34 - 2.0;
-    const fancy_real jsi_link4_t52 = c_jC * s_jE;
+    const fancy_real M_4_3 = M_4_3_part - 2.0;
+    const fancy_real M_5_1_part = c_jC * s_jE;
     const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real M_5_1 = 0.5 * jsi_link4_t52
-        + (0.5 * (s_jC * (c_jE + ci_link4_t41)) - c_jC * (ci_link5_t34 - k_I_link5_zz))
-        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t52);
+    const fancy_real M_5_1 = 0.5 * M_5_1_part
+        + (0.5 * (s_jC * (c_jE + Ic_link3_xy_part_2)) - c_jC * (M_4_3_part - k_I_link5_zz))
+        + 0.5 * (p->ll * c_jE + q[1] * M_5_1_part);
     /* -- L^T L factorisation */
-    const fancy_real t55 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t39)
-        - k_I_link5_zz_etc_3 * (ci_link4_t43 * ci_link4_t43) - k_m_link4_etc * (M_4_3 * M_4_3);
+    const fancy_real t55 = k_I_link3_zz_etc
+        - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - k_I_link5_zz_etc_3 * (pivot_2_part * pivot_2_part) - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t55;
     const fancy_real t56 = sqrt(t55);
     const fancy_real Linv_3 = 1.0 / t56;
-    const fancy_real L_3_1 = (M_3_1 + k_I_link5_zz_etc_2 * (ci_link4_t43 * M_5_1)
+    const fancy_real L_3_1 = (M_3_1 + k_I_link5_zz_etc_2 * (pivot_2_part * M_5_1)
                                  + k_m_link4_etc * (M_4_3 * M_4_1_neg))
         * Linv_3;
-    const fancy_real LTLf_t59 = c_jE * ci_link4_t43 * Linv_3;
-    const fancy_real t60 = 4.0 - k_I_link5_zz_etc_3 * ci_link5_t31
-        - k_I_link5_zz_etc_4 * (LTLf_t59 * LTLf_t59);
+    const fancy_real pivot_3_part = c_jE * pivot_2_part * Linv_3;
+    const fancy_real t60 = 4.0 - k_I_link5_zz_etc_3 * Ic_link4_xx_neg_part
+        - k_I_link5_zz_etc_4 * (pivot_3_part * pivot_3_part);
     pivot[3] = t60;
     const fancy_real t61 = sqrt(t60);
     const fancy_real Linv_2 = 1.0 / t61;
     const fancy_real L_2_1 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * M_5_1)
-                                 - k_I_link5_zz_etc_3 * (L_3_1 * LTLf_t59))
+                                 - k_I_link5_zz_etc_3 * (L_3_1 * pivot_3_part))
         * Linv_2;
     const fancy_real t64 = Ic_link1_zz - k_I_link5_zz_etc * (M_5_1 * M_5_1)
         - k_m_link4_etc * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
@@ -1001,36 +1049,37 @@ int fancy_forward_dynamics(
     const fancy_real t65 = sqrt(t64);
     const fancy_real Linv_1 = 1.0 / t65;
     /* -- outputs */
-    const fancy_real t67_2 = tau[0]
+    const fancy_real qdd_0_part = tau[0]
         + (0.5 * (p->m1 * a_link1_y_neg)
             - (n_link2_y_neg
                 - (p->ll * f_link2_z_neg - q[1] * (2.0 * a_link2_x_neg + f_link3_x_link2_neg))));
-    const fancy_real t68_2 = tau[2]
+    const fancy_real qdd_2_part = tau[2]
         + (k_I_link3_xx_etc * ww_link3_xy - 0.5 * a_link3_y
             + (1.5 * a_link4_x_neg + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
                 - (f_link4_z_neg - q[3] * f_link4_x_neg)));
-    const fancy_real t69_2 = tau[3] + f_link4_z_neg;
-    const fancy_real t70_2 = tau[4] + n_link5_z_body_neg;
+    const fancy_real qdd_3_part = tau[3] + f_link4_z_neg;
+    const fancy_real qdd_4_part = tau[4] + n_link5_z_body_neg;
     /* -- L^T L solve */
     const fancy_real t71 = Linv_3
-        * (t68_2 + k_I_link5_zz_etc_2 * (ci_link4_t43 * t70_2) - k_m_link4_etc * (M_4_3 * t69_2));
+        * (qdd_2_part + k_I_link5_zz_etc_2 * (pivot_2_part * qdd_4_part)
+            - k_m_link4_etc * (M_4_3 * qdd_3_part));
     const fancy_real t72 = Linv_2
-        * (tau[1] + f_link2_z_neg - k_I_link5_zz_etc_2 * (c_jE * t70_2)
-            - k_I_link5_zz_etc_3 * (LTLf_t59 * t71));
+        * (tau[1] + f_link2_z_neg - k_I_link5_zz_etc_2 * (c_jE * qdd_4_part)
+            - k_I_link5_zz_etc_3 * (pivot_3_part * t71));
     const fancy_real t73 = Linv_1
-        * (t67_2 - k_I_link5_zz_etc * (M_5_1 * t70_2) + k_m_link4_etc * (M_4_1_neg * t69_2)
-            - L_3_1 * t71 - L_2_1 * t72);
+        * (qdd_0_part - k_I_link5_zz_etc * (M_5_1 * qdd_4_part)
+            + k_m_link4_etc * (M_4_1_neg * qdd_3_part) - L_3_1 * t71 - L_2_1 * t72);
     const fancy_real t74 = Linv_1 * t73;
     qdd[0] = t74;
     const fancy_real t75 = Linv_2 * (t72 - L_2_1 * t74);
     qdd[1] = t75;
-    const fancy_real t76 = Linv_3 * (t71 - L_3_1 * t74 - k_I_link5_zz_etc_3 * (LTLf_t59 * t75));
+    const fancy_real t76 = Linv_3 * (t71 - L_3_1 * t74 - k_I_link5_zz_etc_3 * (pivot_3_part * t75));
     qdd[2] = t76;
-    qdd[3] = k_m_link4_etc * (t69_2 + M_4_1_neg * t74 - M_4_3 * t76);
+    qdd[3] = k_m_link4_etc * (qdd_3_part + M_4_1_neg * t74 - M_4_3 * t76);
     qdd[4] = k_inv_sqrt_I_link5_zz
-        * (k_inv_sqrt_I_link5_zz * (t70_2 - M_5_1 * t74)
+        * (k_inv_sqrt_I_link5_zz * (qdd_4_part - M_5_1 * t74)
             - k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * t75)
-            + k_inv_sqrt_I_link5_zz_c_link1_x * (ci_link4_t43 * t76));
+            + k_inv_sqrt_I_link5_zz_c_link1_x * (pivot_2_part * t76));
     /* -- outputs */
     pivot[0] = k_I_link5_zz;
     pivot[1] = 2.0;
@@ -1505,66 +1554,71 @@ int fancy_forward_dynamics_fext(
             - (p->ll * f_link2_z_neg
                 - q[1] * (f_ext[15] + 2.0 * a_link2_x_neg + f_link3_x_link2_neg)));
     /* -- composite inertia, link link5 */
-    const fancy_real ci_link5_t35 = c_jE * c_jE;
+    const fancy_real Ic_link4_xx_neg_part = c_jE * c_jE;
     const fancy_real Ic_link4_h_x = 0.5 * c_jE;
     const fancy_real Ic_link4_h_y = 0.5 * s_jE;
-    const fancy_real ci_link5_t38 = -Ic_link4_h_x;
+    const fancy_real M_4_3_part = -Ic_link4_h_x;
     /* -- composite inertia, link link4 */
-    const fancy_real ci_link4_t39 = 2.0 * q[3];
-    const fancy_real ci_link4_t40 = q[3] * q[3];
-    const fancy_real ci_link4_t41 = 1.5 * q[3];
-    const fancy_real ci_link4_t42 = ci_link4_t40 + 1.0 + (Ic_link4_h_x + ci_link4_t41);
-    const fancy_real ci_link4_t43 = 2.0 * ci_link4_t42;
-    const fancy_real ci_link4_t44 = ci_link4_t39 + 1.5;
-    const fancy_real ci_link4_t45 = q[3] * c_jE;
-    const fancy_real Ic_link3_xy = Ic_link4_h_x + (ci_link4_t44 + 0.5 * ci_link4_t45);
-    const fancy_real ci_link4_t47 = s_jE + q[3] * s_jE;
+    const fancy_real Ic_link3_h_y_part = 2.0 * q[3];
+    const fancy_real Icp_link4_zz_neg_part = q[3] * q[3];
+    const fancy_real Ic_link3_yy_part = 1.5 * q[3];
+    const fancy_real Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + 1.0
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const fancy_real Icp_link4_zz_neg_part_3 = 2.0 * Icp_link4_zz_neg_part_2;
+    const fancy_real Ic_link3_xy_part = Ic_link3_h_y_part + 1.5;
+    const fancy_real Ic_link3_xy_part_2 = q[3] * c_jE;
+    const fancy_real Ic_link3_xy = Ic_link4_h_x + (Ic_link3_xy_part + 0.5 * Ic_link3_xy_part_2);
+    const fancy_real pivot_2_part = s_jE + q[3] * s_jE;
     const fancy_real Ic_link3_h_x = Ic_link4_h_x + 2.5;
     /* -- composite inertia, link link3 */
-    const fancy_real ci_link3_t49 = s_jC
+    const fancy_real Ic_link2_yy_part = s_jC
             * (k_I_link3_xx_etc
-                - (k_neg_I_link5_xx_I_yy * ci_link5_t35
-                    + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t43 - 2.0)))))
+                - (k_neg_I_link5_xx_I_yy * Ic_link4_xx_neg_part
+                    + (Ic_link4_h_x + (Ic_link4_h_x - (Icp_link4_zz_neg_part_3 - 2.0)))))
         + c_jC * Ic_link3_xy;
-    const fancy_real ci_link3_t50 = s_jC * Ic_link3_xy
+    const fancy_real Ic_link2_yy_part_2 = s_jC * Ic_link3_xy
         + c_jC
             * (k_I_link5_zz
-                - (ci_link4_t41 + (ci_link4_t41 + 2.0 * (ci_link4_t40 - ci_link4_t42))));
-    const fancy_real Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t39 - 1.5);
+                - (Ic_link3_yy_part
+                    + (Ic_link3_yy_part
+                        + 2.0 * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))));
+    const fancy_real Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-Ic_link3_h_y_part - 1.5);
     /* -- composite inertia, link link2 */
-    const fancy_real Ic_link1_zz = s_jC * ci_link3_t49 + c_jC * ci_link3_t50 + (s_jE + 2.0)
+    const fancy_real Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + 2.0)
         + (4.0 * (p->ll * p->ll + q[1] * q[1])
             + 2.0 * (p->ll * Ic_link2_h_x + q[1] * (Ic_link4_h_y + 3.5)))
         + k_I_link1_zz_etc;
     /* -- joint-space inertia, link link3 */
-    const fancy_real t53 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t44;
+    const fancy_real t53 = s_jC * Ic_link3_h_x - c_jC * Ic_link3_xy_part;
     const fancy_real M_3_1 = s_jC * (k_neg_I_link5_xx_I_yy * (c_jE * s_jE) + Ic_link4_h_y)
-        - 0.5 * (c_jC * ci_link4_t47) + t53 + q[1] * t53;
+        - 0.5 * (c_jC * pivot_2_part) + t53 + q[1] * t53;
     /* -- joint-space inertia, link link4 */
-    const fancy_real M_4_3 = ci_link5_t38 - 2.0;
-    const fancy_real jsi_link4_t56 = c_jC * s_jE;
+    const fancy_real M_4_3 = M_4_3_part - 2.0;
+    const fancy_real M_5_1_part = c_jC * s_jE;
     const fancy_real M_4_1_neg = 2.0 * s_jC + 0.5 * (s_jC * s_jE) + 2.0 * (q[1] * s_jC);
     /* -- joint-space inertia, link link5 */
-    const fancy_real M_5_1 = 0.5 * jsi_link4_t56
-        + (0.5 * (s_jC * (c_jE + ci_link4_t45)) - c_jC * (ci_link5_t38 - k_I_link5_zz))
-        + 0.5 * (p->ll * c_jE + q[1] * jsi_link4_t56);
+    const fancy_real M_5_1 = 0.5 * M_5_1_part
+        + (0.5 * (s_jC * (c_jE + Ic_link3_xy_part_2)) - c_jC * (M_4_3_part - k_I_link5_zz))
+        + 0.5 * (p->ll * c_jE + q[1] * M_5_1_part);
     /* -- L^T L factorisation */
-    const fancy_real t59 = k_I_link3_zz_etc - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - ci_link4_t43)
-        - k_I_link5_zz_etc_3 * (ci_link4_t47 * ci_link4_t47) - k_m_link4_etc * (M_4_3 * M_4_3);
+    const fancy_real t59 = k_I_link3_zz_etc
+        - (k_neg_I_link5_xx_I_yy * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - k_I_link5_zz_etc_3 * (pivot_2_part * pivot_2_part) - k_m_link4_etc * (M_4_3 * M_4_3);
     pivot[2] = t59;
     const fancy_real t60 = sqrt(t59);
     const fancy_real Linv_3 = 1.0 / t60;
-    const fancy_real L_3_1 = (M_3_1 + k_I_link5_zz_etc_2 * (ci_link4_t47 * M_5_1)
+    const fancy_real L_3_1 = (M_3_1 + k_I_link5_zz_etc_2 * (pivot_2_part * M_5_1)
                                  + k_m_link4_etc * (M_4_3 * M_4_1_neg))
         * Linv_3;
-    const fancy_real LTLf_t63 = c_jE * ci_link4_t47 * Linv_3;
-    const fancy_real t64 = 4.0 - k_I_link5_zz_etc_3 * ci_link5_t35
-        - k_I_link5_zz_etc_4 * (LTLf_t63 * LTLf_t63);
+    const fancy_real pivot_3_part = c_jE * pivot_2_part * Linv_3;
+    const fancy_real t64 = 4.0 - k_I_link5_zz_etc_3 * Ic_link4_xx_neg_part
+        - k_I_link5_zz_etc_4 * (pivot_3_part * pivot_3_part);
     pivot[3] = t64;
     const fancy_real t65 = sqrt(t64);
     const fancy_real Linv_2 = 1.0 / t65;
     const fancy_real L_2_1 = (Ic_link2_h_x + 4.0 * p->ll - k_I_link5_zz_etc_2 * (c_jE * M_5_1)
-                                 - k_I_link5_zz_etc_3 * (L_3_1 * LTLf_t63))
+                                 - k_I_link5_zz_etc_3 * (L_3_1 * pivot_3_part))
         * Linv_2;
     const fancy_real t68 = Ic_link1_zz - k_I_link5_zz_etc * (M_5_1 * M_5_1)
         - k_m_link4_etc * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
@@ -1572,33 +1626,34 @@ int fancy_forward_dynamics_fext(
     const fancy_real t69 = sqrt(t68);
     const fancy_real Linv_1 = 1.0 / t69;
     /* -- outputs */
-    const fancy_real t71_2 = tau[2]
+    const fancy_real qdd_2_part = tau[2]
         + (f_ext[20] + (k_I_link3_xx_etc * ww_link3_xy - 0.5 * a_link3_y)
             + (f_ext[25] + 1.5 * a_link4_x_neg
                 + (f_link5_x_link4_neg + (s_jE * n_link5_x_neg + c_jE * n_link5_y_neg))
                 - (f_link4_z_neg - q[3] * f_link4_x_neg)));
-    const fancy_real t72_2 = tau[3] + f_link4_z_neg;
-    const fancy_real t73_2 = tau[4] + n_link5_z_neg;
+    const fancy_real qdd_3_part = tau[3] + f_link4_z_neg;
+    const fancy_real qdd_4_part = tau[4] + n_link5_z_neg;
     /* -- L^T L solve */
     const fancy_real t74 = Linv_3
-        * (t71_2 + k_I_link5_zz_etc_2 * (ci_link4_t47 * t73_2) - k_m_link4_etc * (M_4_3 * t72_2));
+        * (qdd_2_part + k_I_link5_zz_etc_2 * (pivot_2_part * qdd_4_part)
+            - k_m_link4_etc * (M_4_3 * qdd_3_part));
     const fancy_real t75 = Linv_2
-        * (tau[1] + f_link2_z_neg - k_I_link5_zz_etc_2 * (c_jE * t73_2)
-            - k_I_link5_zz_etc_3 * (LTLf_t63 * t74));
+        * (tau[1] + f_link2_z_neg - k_I_link5_zz_etc_2 * (c_jE * qdd_4_part)
+            - k_I_link5_zz_etc_3 * (pivot_3_part * t74));
     const fancy_real t76 = Linv_1
-        * (tau[0] + n_link1_z_neg - k_I_link5_zz_etc * (M_5_1 * t73_2)
-            + k_m_link4_etc * (M_4_1_neg * t72_2) - L_3_1 * t74 - L_2_1 * t75);
+        * (tau[0] + n_link1_z_neg - k_I_link5_zz_etc * (M_5_1 * qdd_4_part)
+            + k_m_link4_etc * (M_4_1_neg * qdd_3_part) - L_3_1 * t74 - L_2_1 * t75);
     const fancy_real t77 = Linv_1 * t76;
     qdd[0] = t77;
     const fancy_real t78 = Linv_2 * (t75 - L_2_1 * t77);
     qdd[1] = t78;
-    const fancy_real t79 = Linv_3 * (t74 - L_3_1 * t77 - k_I_link5_zz_etc_3 * (LTLf_t63 * t78));
+    const fancy_real t79 = Linv_3 * (t74 - L_3_1 * t77 - k_I_link5_zz_etc_3 * (pivot_3_part * t78));
     qdd[2] = t79;
-    qdd[3] = k_m_link4_etc * (t72_2 + M_4_1_neg * t77 - M_4_3 * t79);
+    qdd[3] = k_m_link4_etc * (qdd_3_part + M_4_1_neg * t77 - M_4_3 * t79);
     qdd[4] = k_inv_sqrt_I_link5_zz
-        * (k_inv_sqrt_I_link5_zz * (t73_2 - M_5_1 * t77)
+        * (k_inv_sqrt_I_link5_zz * (qdd_4_part - M_5_1 * t77)
             - k_inv_sqrt_I_link5_zz_c_link1_x * (c_jE * t78)
-            + k_inv_sqrt_I_link5_zz_c_link1_x * (ci_link4_t47 * t79));
+            + k_inv_sqrt_I_link5_zz_c_link1_x * (pivot_2_part * t79));
     /* -- outputs */
     pivot[0] = k_I_link5_zz;
     pivot[1] = 2.0;

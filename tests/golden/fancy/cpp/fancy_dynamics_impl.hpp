@@ -30,6 +30,26 @@ inline void kindsl_sincos(const Scalar (&x)[N], Scalar (&s)[N], Scalar (&c)[N])
 // |x| >= 5e4, NaN, or -ffast-math (which would fold the rounding trick away):
 // the library's. The body is the C backend's (kindsl/backends/c/sincos.py): the
 // same operations.
+/* 1.5 2^52: x + it - it is x (|x| < 2^51) rounded to an integer, which x + it holds in its low
+ * bits */
+static const double kindsl_round = 6755399441055744.0;
+/* 64/pi, correctly rounded */
+static const double kindsl_64_over_pi = 20.371832715762604;
+/* pi/64 in three parts for the Cody-Waite reduction, their sum within 4e-39 of it: fdlibm's
+ * pi/2 parts pio2_1, pio2_2 and pio2_2t (e_rem_pio2.c: 33, 33 and 53 bits) over 32, exactly */
+static const double kindsl_pi64_1 = 0.049087385210441425;
+static const double kindsl_pi64_2 = 1.8990939082199894e-12;
+static const double kindsl_pi64_3 = 6.319582027487346e-23;
+/* the Taylor coefficients of r^3, r^5 and r^7 in sin r: -1/3!, 1/5! and -1/7!, correctly
+ * rounded (sin r to under 1e-19 for |r| <= pi/128) */
+static const double kindsl_sin_3 = -0.16666666666666666;
+static const double kindsl_sin_5 = 0.008333333333333333;
+static const double kindsl_sin_7 = -0.0001984126984126984;
+/* the Taylor coefficients of r^2, r^4 and r^6 in cos r: -1/2!, 1/4! and -1/6!, correctly
+ * rounded (cos r as accurate) */
+static const double kindsl_cos_2 = -0.5;
+static const double kindsl_cos_4 = 0.041666666666666664;
+static const double kindsl_cos_6 = -0.001388888888888889;
 static const double kindsl_sin_table[128] = {
     0.0, 0.049067674327418015, 0.0980171403295606, 0.14673047445536175,
     0.19509032201612828, 0.2429801799032639, 0.2902846772544624, 0.33688985339222005,
@@ -123,20 +143,20 @@ inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
         {
             const kindsl_sc2 a = x2;
             /* n = round(a 64/pi): in the low bits of t, and as a double in fn */
-            const kindsl_sc2 t = a * 20.371832715762604 + 6755399441055744.0;
-            const kindsl_sc2 fn = t - 6755399441055744.0;
+            const kindsl_sc2 t = a * kindsl_64_over_pi + kindsl_round;
+            const kindsl_sc2 fn = t - kindsl_round;
             /* y = a - fn pi/64, pi/64 in three parts: exact products, so that angles near
              * a multiple of pi/64 keep their small remainder accurate */
-            const kindsl_sc2 r1 = a - fn * 0.049087385210441425;
-            const kindsl_sc2 w1 = fn * 1.8990939082199894e-12;
+            const kindsl_sc2 r1 = a - fn * kindsl_pi64_1;
+            const kindsl_sc2 w1 = fn * kindsl_pi64_2;
             const kindsl_sc2 r2 = r1 - w1;
-            const kindsl_sc2 y = r2 - (fn * 6.319582027487346e-23 - ((r1 - r2) - w1));
+            const kindsl_sc2 y = r2 - (fn * kindsl_pi64_3 - ((r1 - r2) - w1));
             /* the series start from r2, y less its last correction (under 1e-16 of it):
              * they need not wait for y, which only sin's leading term reads */
             const kindsl_sc2 z = r2 * r2;
             const kindsl_sc2 sr = y
-                + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
-            const kindsl_sc2 cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
+                + (r2 * z) * (kindsl_sin_3 + z * (kindsl_sin_5 + z * kindsl_sin_7));
+            const kindsl_sc2 cm = z * (kindsl_cos_2 + z * (kindsl_cos_4 + z * kindsl_cos_6));
             kindsl_sc2b n;
             n = (kindsl_sc2b)t & 127;
             {
@@ -154,20 +174,20 @@ inline void kindsl_sincos(const double (&x)[N], double (&s)[N], double (&c)[N])
     for (; k < N; ++k) {
         const double a = x[k];
         /* n = round(a 64/pi): in the low bits of t, and as a double in fn */
-        const double t = a * 20.371832715762604 + 6755399441055744.0;
-        const double fn = t - 6755399441055744.0;
+        const double t = a * kindsl_64_over_pi + kindsl_round;
+        const double fn = t - kindsl_round;
         /* y = a - fn pi/64, pi/64 in three parts: exact products, so that angles near
          * a multiple of pi/64 keep their small remainder accurate */
-        const double r1 = a - fn * 0.049087385210441425;
-        const double w1 = fn * 1.8990939082199894e-12;
+        const double r1 = a - fn * kindsl_pi64_1;
+        const double w1 = fn * kindsl_pi64_2;
         const double r2 = r1 - w1;
-        const double y = r2 - (fn * 6.319582027487346e-23 - ((r1 - r2) - w1));
+        const double y = r2 - (fn * kindsl_pi64_3 - ((r1 - r2) - w1));
         /* the series start from r2, y less its last correction (under 1e-16 of it):
          * they need not wait for y, which only sin's leading term reads */
         const double z = r2 * r2;
         const double sr = y
-            + (r2 * z) * (-0.16666666666666666 + z * (0.008333333333333333 + z * -0.0001984126984126984));
-        const double cm = z * (-0.5 + z * (0.041666666666666664 + z * -0.001388888888888889));
+            + (r2 * z) * (kindsl_sin_3 + z * (kindsl_sin_5 + z * kindsl_sin_7));
+        const double cm = z * (kindsl_cos_2 + z * (kindsl_cos_4 + z * kindsl_cos_6));
         std::uint64_t n;
         std::memcpy(&n, &t, sizeof n);
         n &= 127;
@@ -412,14 +432,15 @@ void gravity_terms(
         - (Scalar(1.5) * a_link3_x_neg - Scalar(0.5) * (a_link3_y * c_jE)
             - Scalar(2.0) * (a_link3_y - q(3) * a_link3_x_neg));
     // -- backward pass, link link3
-    const Scalar bp_link3_t5 = c_jC * a_link3_x_neg + s_jC * a_link3_y;
-    const Scalar bp_link3_t6 = a_link1_y_neg + a_link1_y_neg;
-    g(1) = -(Scalar(2.0) * bp_link3_t6);
+    const Scalar f_link3_x_link2_neg_part = c_jC * a_link3_x_neg + s_jC * a_link3_y;
+    const Scalar f_link2_z_neg_part = a_link1_y_neg + a_link1_y_neg;
+    g(1) = -(Scalar(2.0) * f_link2_z_neg_part);
     // -- backward pass, link link2
     g(0) = -(Scalar(0.5) * (p.m1 * a_link1_y_neg)
         - (Scalar(1.5) * a_link1_x_neg
-            + (Scalar(2.0) * bp_link3_t5 - (s_jC * n_link3_x + c_jC * n_link3_y))
-            - Scalar(2.0) * (p.ll * bp_link3_t6 - q(1) * (a_link1_x_neg + bp_link3_t5))));
+            + (Scalar(2.0) * f_link3_x_link2_neg_part - (s_jC * n_link3_x + c_jC * n_link3_y))
+            - Scalar(2.0)
+                * (p.ll * f_link2_z_neg_part - q(1) * (a_link1_x_neg + f_link3_x_link2_neg_part))));
 }
 
 // Coriolis and centrifugal terms C(q, qd) qd: 150 operations (83 mul, 65 add, 0 div, 2 sin+cos
@@ -547,65 +568,69 @@ void joint_space_inertia(
     M(1, 4) = Ic_link4_h_x;
     M(4, 1) = Ic_link4_h_x;
     const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
-    const Scalar ci_link5_t3 = -Ic_link4_h_x;
+    const Scalar M_4_3_part = -Ic_link4_h_x;
     // -- composite inertia, link link4
     const Scalar t4 = Scalar(2.0) * q(3);
-    const Scalar ci_link4_t5 = q(3) * q(3);
-    const Scalar ci_link4_t6 = Scalar(1.5) * q(3);
-    const Scalar ci_link4_t7 = ci_link4_t5 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t6);
-    const Scalar ci_link4_t8 = Scalar(2.0) * ci_link4_t7;
-    const Scalar ci_link4_t9 = q(3) * c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (t4 + Scalar(1.5) + Scalar(0.5) * ci_link4_t9);
-    const Scalar ci_link4_t11 = s_jE + q(3) * s_jE;
+    const Scalar Icp_link4_zz_neg_part = q(3) * q(3);
+    const Scalar Ic_link3_yy_part = Scalar(1.5) * q(3);
+    const Scalar Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + Scalar(1.0)
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const Scalar Icp_link4_zz_neg_part_3 = Scalar(2.0) * Icp_link4_zz_neg_part_2;
+    const Scalar Ic_link3_xy_part = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (t4 + Scalar(1.5) + Scalar(0.5) * Ic_link3_xy_part);
+    const Scalar Ic_link3_yz_part = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_y = -t4 - Scalar(1.5);
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     M(2, 2) = Scalar(k_I_link3_zz_etc)
-        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t8);
+        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - Icp_link4_zz_neg_part_3);
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar ci_link3_t14 = (Scalar(k_I_link3_xx_etc)
-                                    - (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * c_jE)
-                                        + (Ic_link4_h_x
-                                            + (Ic_link4_h_x - (ci_link4_t8 - Scalar(2.0))))))
+    const Scalar Ic_link2_yy_part = (Scalar(k_I_link3_xx_etc)
+                                        - (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * c_jE)
+                                            + (Ic_link4_h_x
+                                                + (Ic_link4_h_x
+                                                    - (Icp_link4_zz_neg_part_3 - Scalar(2.0))))))
             * s_jC
         + Ic_link3_xy * c_jC;
-    const Scalar ci_link3_t15 = Ic_link3_xy * s_jC
+    const Scalar Ic_link2_yy_part_2 = Ic_link3_xy * s_jC
         + (Scalar(k_I_link5_zz)
-              - (ci_link4_t6 + (ci_link4_t6 + Scalar(2.0) * (ci_link4_t5 - ci_link4_t7))))
+              - (Ic_link3_yy_part
+                  + (Ic_link3_yy_part
+                      + Scalar(2.0) * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))))
             * c_jC;
     const Scalar Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
     const Scalar Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     // -- composite inertia, link link2
     const Scalar t18 = (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
-        - Scalar(0.5) * (ci_link4_t11 * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
+        - Scalar(0.5) * (Ic_link3_yz_part * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
     M(0, 2) = t18;
     M(2, 0) = t18;
     const Scalar t19 = Ic_link2_h_x + Scalar(4.0) * p.ll;
     M(0, 1) = t19;
     M(1, 0) = t19;
-    M(0, 0) = s_jC * ci_link3_t14 + c_jC * ci_link3_t15 + (s_jE + Scalar(2.0))
+    M(0, 0) = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2 + (s_jE + Scalar(2.0))
         + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
             + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
-    const Scalar t20 = ci_link5_t3 - Scalar(2.0);
+    const Scalar t20 = M_4_3_part - Scalar(2.0);
     M(2, 3) = t20;
     M(3, 2) = t20;
-    const Scalar jsi_link4_t21 = s_jE * c_jC;
+    const Scalar M_5_1_part = s_jE * c_jC;
     const Scalar t22 = -(Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
         + Scalar(2.0) * (q(1) * s_jC));
     M(0, 3) = t22;
     M(3, 0) = t22;
     // -- joint-space inertia, link link5
-    const Scalar t23 = -(Scalar(0.5) * ci_link4_t11);
+    const Scalar t23 = -(Scalar(0.5) * Ic_link3_yz_part);
     M(2, 4) = t23;
     M(4, 2) = t23;
-    const Scalar t24 = Scalar(0.5) * jsi_link4_t21
-        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t9))
-            - c_jC * (ci_link5_t3 - Scalar(k_I_link5_zz)))
-        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t21);
+    const Scalar t24 = Scalar(0.5) * M_5_1_part
+        + (Scalar(0.5) * (s_jC * (c_jE + Ic_link3_xy_part))
+            - c_jC * (M_4_3_part - Scalar(k_I_link5_zz)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * M_5_1_part);
     M(0, 4) = t24;
     M(4, 0) = t24;
     // -- outputs
@@ -640,75 +665,80 @@ int inertia_factor(
     const Scalar c_jE = trig_c[0];
     const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
-    const Scalar ci_link5_t1 = c_jE * c_jE;
+    const Scalar Ic_link4_xx_neg_part = c_jE * c_jE;
     const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
     const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
-    const Scalar ci_link5_t4 = -Ic_link4_h_x;
+    const Scalar M_4_3_part = -Ic_link4_h_x;
     // -- composite inertia, link link4
     const Scalar t5 = Scalar(2.0) * q(3);
-    const Scalar ci_link4_t6 = q(3) * q(3);
-    const Scalar ci_link4_t7 = Scalar(1.5) * q(3);
-    const Scalar ci_link4_t8 = ci_link4_t6 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t7);
-    const Scalar ci_link4_t9 = Scalar(2.0) * ci_link4_t8;
-    const Scalar ci_link4_t10 = q(3) * c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5) * ci_link4_t10);
-    const Scalar ci_link4_t12 = s_jE + q(3) * s_jE;
+    const Scalar Icp_link4_zz_neg_part = q(3) * q(3);
+    const Scalar Ic_link3_yy_part = Scalar(1.5) * q(3);
+    const Scalar Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + Scalar(1.0)
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const Scalar Icp_link4_zz_neg_part_3 = Scalar(2.0) * Icp_link4_zz_neg_part_2;
+    const Scalar Ic_link3_xy_part = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5) * Ic_link3_xy_part);
+    const Scalar L_5_3_neg_part = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_y = -t5 - Scalar(1.5);
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar ci_link3_t15 = (Scalar(k_I_link3_xx_etc)
-                                    - (Scalar(k_neg_I_link5_xx_I_yy) * ci_link5_t1
-                                        + (Ic_link4_h_x
-                                            + (Ic_link4_h_x - (ci_link4_t9 - Scalar(2.0))))))
+    const Scalar Ic_link2_yy_part = (Scalar(k_I_link3_xx_etc)
+                                        - (Scalar(k_neg_I_link5_xx_I_yy) * Ic_link4_xx_neg_part
+                                            + (Ic_link4_h_x
+                                                + (Ic_link4_h_x
+                                                    - (Icp_link4_zz_neg_part_3 - Scalar(2.0))))))
             * s_jC
         + Ic_link3_xy * c_jC;
-    const Scalar ci_link3_t16 = Ic_link3_xy * s_jC
+    const Scalar Ic_link2_yy_part_2 = Ic_link3_xy * s_jC
         + (Scalar(k_I_link5_zz)
-              - (ci_link4_t7 + (ci_link4_t7 + Scalar(2.0) * (ci_link4_t6 - ci_link4_t8))))
+              - (Ic_link3_yy_part
+                  + (Ic_link3_yy_part
+                      + Scalar(2.0) * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))))
             * c_jC;
     const Scalar Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
     const Scalar Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     // -- composite inertia, link link2
     const Scalar Ic_link1_yz = (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
-        - Scalar(0.5) * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
-    const Scalar Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + Scalar(2.0))
+        - Scalar(0.5) * (L_5_3_neg_part * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
+    const Scalar Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + Scalar(2.0))
         + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
             + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
-    const Scalar M_4_3 = ci_link5_t4 - Scalar(2.0);
-    const Scalar jsi_link4_t22 = s_jE * c_jC;
+    const Scalar M_4_3 = M_4_3_part - Scalar(2.0);
+    const Scalar M_5_1_part = s_jE * c_jC;
     const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t22
-        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t10))
-            - c_jC * (ci_link5_t4 - Scalar(k_I_link5_zz)))
-        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t22);
+    const Scalar M_5_1 = Scalar(0.5) * M_5_1_part
+        + (Scalar(0.5) * (s_jC * (c_jE + Ic_link3_xy_part))
+            - c_jC * (M_4_3_part - Scalar(k_I_link5_zz)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * M_5_1_part);
     // -- L^T L factorisation
     L(4, 0) = Scalar(k_inv_sqrt_I_link5_zz) * M_5_1;
     L(4, 1) = Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * c_jE;
-    L(4, 2) = -(Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * ci_link4_t12);
+    L(4, 2) = -(Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * L_5_3_neg_part);
     L(3, 0) = -(Scalar(k_inv_sqrt_m_link4_m_link5) * M_4_1_neg);
     L(3, 2) = Scalar(k_inv_sqrt_m_link4_m_link5) * M_4_3;
     const Scalar t25 = Scalar(k_I_link3_zz_etc)
-        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t9)
-        - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t12 * ci_link4_t12)
+        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - Scalar(k_I_link5_zz_etc_3) * (L_5_3_neg_part * L_5_3_neg_part)
         - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
     L(2, 2) = t26;
     const Scalar t27 = Scalar(1.0) / t26;
-    const Scalar t28 = (Ic_link1_yz + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t12 * M_5_1)
+    const Scalar t28 = (Ic_link1_yz + Scalar(k_I_link5_zz_etc_2) * (L_5_3_neg_part * M_5_1)
                            + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
         * t27;
     L(2, 0) = t28;
-    const Scalar t29 = c_jE * ci_link4_t12 * t27;
+    const Scalar t29 = c_jE * L_5_3_neg_part * t27;
     L(2, 1) = Scalar(k_I_link5_zz_etc_3) * t29;
-    const Scalar t30 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * ci_link5_t1
+    const Scalar t30 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * Ic_link4_xx_neg_part
         - Scalar(k_I_link5_zz_etc_4) * (t29 * t29);
     pivot[3] = t30;
     const Scalar t31 = sqrt(t30);
@@ -769,74 +799,79 @@ int inertia_inverse(
     const Scalar c_jE = trig_c[0];
     const Scalar s_jE = trig_s[0];
     // -- composite inertia, link link5
-    const Scalar ci_link5_t1 = c_jE * c_jE;
+    const Scalar Ic_link4_xx_neg_part = c_jE * c_jE;
     const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
     const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
-    const Scalar ci_link5_t4 = -Ic_link4_h_x;
+    const Scalar M_4_3_part = -Ic_link4_h_x;
     // -- composite inertia, link link4
     const Scalar t5 = Scalar(2.0) * q(3);
-    const Scalar ci_link4_t6 = q(3) * q(3);
-    const Scalar ci_link4_t7 = Scalar(1.5) * q(3);
-    const Scalar ci_link4_t8 = ci_link4_t6 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t7);
-    const Scalar ci_link4_t9 = Scalar(2.0) * ci_link4_t8;
-    const Scalar ci_link4_t10 = q(3) * c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5) * ci_link4_t10);
-    const Scalar ci_link4_t12 = s_jE + q(3) * s_jE;
+    const Scalar Icp_link4_zz_neg_part = q(3) * q(3);
+    const Scalar Ic_link3_yy_part = Scalar(1.5) * q(3);
+    const Scalar Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + Scalar(1.0)
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const Scalar Icp_link4_zz_neg_part_3 = Scalar(2.0) * Icp_link4_zz_neg_part_2;
+    const Scalar Ic_link3_xy_part = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (t5 + Scalar(1.5) + Scalar(0.5) * Ic_link3_xy_part);
+    const Scalar Ic_link2_yz_neg_part = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_y = -t5 - Scalar(1.5);
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- joint sin/cos, link link3
     const Scalar c_jC = trig_c[1];
     const Scalar s_jC = trig_s[1];
     // -- composite inertia, link link3
-    const Scalar ci_link3_t15 = (Scalar(k_I_link3_xx_etc)
-                                    - (Scalar(k_neg_I_link5_xx_I_yy) * ci_link5_t1
-                                        + (Ic_link4_h_x
-                                            + (Ic_link4_h_x - (ci_link4_t9 - Scalar(2.0))))))
+    const Scalar Ic_link2_yy_part = (Scalar(k_I_link3_xx_etc)
+                                        - (Scalar(k_neg_I_link5_xx_I_yy) * Ic_link4_xx_neg_part
+                                            + (Ic_link4_h_x
+                                                + (Ic_link4_h_x
+                                                    - (Icp_link4_zz_neg_part_3 - Scalar(2.0))))))
             * s_jC
         + Ic_link3_xy * c_jC;
-    const Scalar ci_link3_t16 = Ic_link3_xy * s_jC
+    const Scalar Ic_link2_yy_part_2 = Ic_link3_xy * s_jC
         + (Scalar(k_I_link5_zz)
-              - (ci_link4_t7 + (ci_link4_t7 + Scalar(2.0) * (ci_link4_t6 - ci_link4_t8))))
+              - (Ic_link3_yy_part
+                  + (Ic_link3_yy_part
+                      + Scalar(2.0) * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))))
             * c_jC;
     const Scalar Ic_link2_h_x = Ic_link3_h_x * c_jC - Ic_link3_h_y * s_jC;
     const Scalar Ic_link2_h_y = Ic_link3_h_x * s_jC + Ic_link3_h_y * c_jC;
     // -- composite inertia, link link2
     const Scalar Ic_link1_yz = (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y) * s_jC
-        - Scalar(0.5) * (ci_link4_t12 * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
-    const Scalar Ic_link1_zz = s_jC * ci_link3_t15 + c_jC * ci_link3_t16 + (s_jE + Scalar(2.0))
+        - Scalar(0.5) * (Ic_link2_yz_neg_part * c_jC) + Ic_link2_h_y + q(1) * Ic_link2_h_y;
+    const Scalar Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + Scalar(2.0))
         + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
             + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link4
-    const Scalar M_4_3 = ci_link5_t4 - Scalar(2.0);
-    const Scalar jsi_link4_t22 = s_jE * c_jC;
+    const Scalar M_4_3 = M_4_3_part - Scalar(2.0);
+    const Scalar M_5_1_part = s_jE * c_jC;
     const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jE * s_jC)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t22
-        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t10))
-            - c_jC * (ci_link5_t4 - Scalar(k_I_link5_zz)))
-        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t22);
+    const Scalar M_5_1 = Scalar(0.5) * M_5_1_part
+        + (Scalar(0.5) * (s_jC * (c_jE + Ic_link3_xy_part))
+            - c_jC * (M_4_3_part - Scalar(k_I_link5_zz)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * M_5_1_part);
     // -- L^T L factorisation
     const Scalar t25 = Scalar(k_I_link3_zz_etc)
-        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t9)
-        - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t12 * ci_link4_t12)
+        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - Scalar(k_I_link5_zz_etc_3) * (Ic_link2_yz_neg_part * Ic_link2_yz_neg_part)
         - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t25;
     const Scalar t26 = sqrt(t25);
     const Scalar Linv_3 = Scalar(1.0) / t26;
-    const Scalar L_3_1 = (Ic_link1_yz + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t12 * M_5_1)
+    const Scalar L_3_1 = (Ic_link1_yz + Scalar(k_I_link5_zz_etc_2) * (Ic_link2_yz_neg_part * M_5_1)
                              + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
         * Linv_3;
-    const Scalar LTLf_t29 = c_jE * ci_link4_t12 * Linv_3;
-    const Scalar t30 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * ci_link5_t1
-        - Scalar(k_I_link5_zz_etc_4) * (LTLf_t29 * LTLf_t29);
+    const Scalar pivot_3_part = c_jE * Ic_link2_yz_neg_part * Linv_3;
+    const Scalar t30 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * Ic_link4_xx_neg_part
+        - Scalar(k_I_link5_zz_etc_4) * (pivot_3_part * pivot_3_part);
     pivot[3] = t30;
     const Scalar t31 = sqrt(t30);
     const Scalar Linv_2 = Scalar(1.0) / t31;
     const Scalar L_2_1 = (Ic_link2_h_x + Scalar(4.0) * p.ll
                              - Scalar(k_I_link5_zz_etc_2) * (c_jE * M_5_1)
-                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * LTLf_t29))
+                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * pivot_3_part))
         * Linv_2;
     const Scalar t34 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (M_5_1 * M_5_1)
         - Scalar(k_m_link4_etc) * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
@@ -845,17 +880,18 @@ int inertia_inverse(
     const Scalar Linv_1 = Scalar(1.0) / t35;
     // -- inverse from L
     const Scalar t37 = Linv_2 * (L_2_1 * Linv_1);
-    const Scalar t38 = Linv_3 * (L_3_1 * Linv_1 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t29 * t37));
-    const Scalar t39 = Linv_3 * (LTLf_t29 * Linv_2);
+    const Scalar t38 = Linv_3
+        * (L_3_1 * Linv_1 - Scalar(k_I_link5_zz_etc_3) * (pivot_3_part * t37));
+    const Scalar t39 = Linv_3 * (pivot_3_part * Linv_2);
     const Scalar t40 = M_4_1_neg * Linv_1 + M_4_3 * t38;
     const Scalar t41 = M_4_3 * t39;
     const Scalar t42 = M_4_3 * Linv_3;
     const Scalar t43 = Scalar(k_inv_sqrt_I_link5_zz) * (M_5_1 * Linv_1)
         - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * t37)
-        + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (ci_link4_t12 * t38);
+        + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (Ic_link2_yz_neg_part * t38);
     const Scalar t44 = Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * Linv_2)
-        + Scalar(k_I_link5_zz_etc_5) * (ci_link4_t12 * t39);
-    const Scalar t45 = ci_link4_t12 * Linv_3;
+        + Scalar(k_I_link5_zz_etc_5) * (Ic_link2_yz_neg_part * t39);
+    const Scalar t45 = Ic_link2_yz_neg_part * Linv_3;
     Minv(0, 0) = Linv_1 * Linv_1;
     const Scalar t46 = -(Linv_1 * t37);
     Minv(0, 1) = t46;
@@ -1010,71 +1046,75 @@ int forward_dynamics(
                         - (n_link4_x + q(3) * f_link4_y_neg))
                 - c_jC * n_link3_y));
     // -- composite inertia, link link5
-    const Scalar ci_link5_t31 = c_jE * c_jE;
+    const Scalar Ic_link4_xx_neg_part = c_jE * c_jE;
     const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
     const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
-    const Scalar ci_link5_t34 = -Ic_link4_h_x;
+    const Scalar M_4_3_part = -Ic_link4_h_x;
     // -- composite inertia, link link4
-    const Scalar ci_link4_t35 = Scalar(2.0) * q(3);
-    const Scalar ci_link4_t36 = q(3) * q(3);
-    const Scalar ci_link4_t37 = Scalar(1.5) * q(3);
-    const Scalar ci_link4_t38 = ci_link4_t36 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t37);
-    const Scalar ci_link4_t39 = Scalar(2.0) * ci_link4_t38;
-    const Scalar ci_link4_t40 = ci_link4_t35 + Scalar(1.5);
-    const Scalar ci_link4_t41 = q(3) * c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (ci_link4_t40 + Scalar(0.5) * ci_link4_t41);
-    const Scalar ci_link4_t43 = s_jE + q(3) * s_jE;
+    const Scalar Ic_link3_h_y_part = Scalar(2.0) * q(3);
+    const Scalar Icp_link4_zz_neg_part = q(3) * q(3);
+    const Scalar Ic_link3_yy_part = Scalar(1.5) * q(3);
+    const Scalar Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + Scalar(1.0)
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const Scalar Icp_link4_zz_neg_part_3 = Scalar(2.0) * Icp_link4_zz_neg_part_2;
+    const Scalar Ic_link3_xy_part = Ic_link3_h_y_part + Scalar(1.5);
+    const Scalar Ic_link3_xy_part_2 = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (Ic_link3_xy_part + Scalar(0.5) * Ic_link3_xy_part_2);
+    const Scalar pivot_2_part = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar ci_link3_t45 = s_jC
+    const Scalar Ic_link2_yy_part = s_jC
             * (Scalar(k_I_link3_xx_etc)
-                - (Scalar(k_neg_I_link5_xx_I_yy) * ci_link5_t31
-                    + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t39 - Scalar(2.0))))))
+                - (Scalar(k_neg_I_link5_xx_I_yy) * Ic_link4_xx_neg_part
+                    + (Ic_link4_h_x + (Ic_link4_h_x - (Icp_link4_zz_neg_part_3 - Scalar(2.0))))))
         + c_jC * Ic_link3_xy;
-    const Scalar ci_link3_t46 = s_jC * Ic_link3_xy
+    const Scalar Ic_link2_yy_part_2 = s_jC * Ic_link3_xy
         + c_jC
             * (Scalar(k_I_link5_zz)
-                - (ci_link4_t37 + (ci_link4_t37 + Scalar(2.0) * (ci_link4_t36 - ci_link4_t38))));
-    const Scalar Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t35 - Scalar(1.5));
+                - (Ic_link3_yy_part
+                    + (Ic_link3_yy_part
+                        + Scalar(2.0) * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))));
+    const Scalar Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-Ic_link3_h_y_part - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar Ic_link1_zz = s_jC * ci_link3_t45 + c_jC * ci_link3_t46 + (s_jE + Scalar(2.0))
+    const Scalar Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + Scalar(2.0))
         + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
             + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link3
-    const Scalar t49 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t40;
+    const Scalar t49 = s_jC * Ic_link3_h_x - c_jC * Ic_link3_xy_part;
     const Scalar M_3_1 = s_jC * (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y)
-        - Scalar(0.5) * (c_jC * ci_link4_t43) + t49 + q(1) * t49;
+        - Scalar(0.5) * (c_jC * pivot_2_part) + t49 + q(1) * t49;
     // -- joint-space inertia, link link4
-    const Scalar M_4_3 = ci_link5_t34 - Scalar(2.0);
-    const Scalar jsi_link4_t52 = c_jC * s_jE;
+    const Scalar M_4_3 = M_4_3_part - Scalar(2.0);
+    const Scalar M_5_1_part = c_jC * s_jE;
     const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t52
-        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t41))
-            - c_jC * (ci_link5_t34 - Scalar(k_I_link5_zz)))
-        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t52);
+    const Scalar M_5_1 = Scalar(0.5) * M_5_1_part
+        + (Scalar(0.5) * (s_jC * (c_jE + Ic_link3_xy_part_2))
+            - c_jC * (M_4_3_part - Scalar(k_I_link5_zz)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * M_5_1_part);
     // -- L^T L factorisation
     const Scalar t55 = Scalar(k_I_link3_zz_etc)
-        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t39)
-        - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t43 * ci_link4_t43)
+        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - Scalar(k_I_link5_zz_etc_3) * (pivot_2_part * pivot_2_part)
         - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t55;
     const Scalar t56 = sqrt(t55);
     const Scalar Linv_3 = Scalar(1.0) / t56;
-    const Scalar L_3_1 = (M_3_1 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t43 * M_5_1)
+    const Scalar L_3_1 = (M_3_1 + Scalar(k_I_link5_zz_etc_2) * (pivot_2_part * M_5_1)
                              + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
         * Linv_3;
-    const Scalar LTLf_t59 = c_jE * ci_link4_t43 * Linv_3;
-    const Scalar t60 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * ci_link5_t31
-        - Scalar(k_I_link5_zz_etc_4) * (LTLf_t59 * LTLf_t59);
+    const Scalar pivot_3_part = c_jE * pivot_2_part * Linv_3;
+    const Scalar t60 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * Ic_link4_xx_neg_part
+        - Scalar(k_I_link5_zz_etc_4) * (pivot_3_part * pivot_3_part);
     pivot[3] = t60;
     const Scalar t61 = sqrt(t60);
     const Scalar Linv_2 = Scalar(1.0) / t61;
     const Scalar L_2_1 = (Ic_link2_h_x + Scalar(4.0) * p.ll
                              - Scalar(k_I_link5_zz_etc_2) * (c_jE * M_5_1)
-                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * LTLf_t59))
+                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * pivot_3_part))
         * Linv_2;
     const Scalar t64 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (M_5_1 * M_5_1)
         - Scalar(k_m_link4_etc) * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
@@ -1082,39 +1122,40 @@ int forward_dynamics(
     const Scalar t65 = sqrt(t64);
     const Scalar Linv_1 = Scalar(1.0) / t65;
     // -- outputs
-    const Scalar t67_2 = tau(0)
+    const Scalar qdd_0_part = tau(0)
         + (Scalar(0.5) * (p.m1 * a_link1_y_neg)
             - (n_link2_y_neg
                 - (p.ll * f_link2_z_neg
                     - q(1) * (Scalar(2.0) * a_link2_x_neg + f_link3_x_link2_neg))));
-    const Scalar t68_2 = tau(2)
+    const Scalar qdd_2_part = tau(2)
         + (Scalar(k_I_link3_xx_etc) * ww_link3_xy - Scalar(0.5) * a_link3_y
             + (Scalar(1.5) * a_link4_x_neg
                 + (f_link5_x_link4_neg - (s_jE * n_link5_x + c_jE * n_link5_y))
                 - (f_link4_z_neg - q(3) * f_link4_x_neg)));
-    const Scalar t69_2 = tau(3) + f_link4_z_neg;
-    const Scalar t70_2 = tau(4) + n_link5_z_body_neg;
+    const Scalar qdd_3_part = tau(3) + f_link4_z_neg;
+    const Scalar qdd_4_part = tau(4) + n_link5_z_body_neg;
     // -- L^T L solve
     const Scalar t71 = Linv_3
-        * (t68_2 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t43 * t70_2)
-            - Scalar(k_m_link4_etc) * (M_4_3 * t69_2));
+        * (qdd_2_part + Scalar(k_I_link5_zz_etc_2) * (pivot_2_part * qdd_4_part)
+            - Scalar(k_m_link4_etc) * (M_4_3 * qdd_3_part));
     const Scalar t72 = Linv_2
-        * (tau(1) + f_link2_z_neg - Scalar(k_I_link5_zz_etc_2) * (c_jE * t70_2)
-            - Scalar(k_I_link5_zz_etc_3) * (LTLf_t59 * t71));
+        * (tau(1) + f_link2_z_neg - Scalar(k_I_link5_zz_etc_2) * (c_jE * qdd_4_part)
+            - Scalar(k_I_link5_zz_etc_3) * (pivot_3_part * t71));
     const Scalar t73 = Linv_1
-        * (t67_2 - Scalar(k_I_link5_zz_etc) * (M_5_1 * t70_2)
-            + Scalar(k_m_link4_etc) * (M_4_1_neg * t69_2) - L_3_1 * t71 - L_2_1 * t72);
+        * (qdd_0_part - Scalar(k_I_link5_zz_etc) * (M_5_1 * qdd_4_part)
+            + Scalar(k_m_link4_etc) * (M_4_1_neg * qdd_3_part) - L_3_1 * t71 - L_2_1 * t72);
     const Scalar t74 = Linv_1 * t73;
     qdd(0) = t74;
     const Scalar t75 = Linv_2 * (t72 - L_2_1 * t74);
     qdd(1) = t75;
-    const Scalar t76 = Linv_3 * (t71 - L_3_1 * t74 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t59 * t75));
+    const Scalar t76 = Linv_3
+        * (t71 - L_3_1 * t74 - Scalar(k_I_link5_zz_etc_3) * (pivot_3_part * t75));
     qdd(2) = t76;
-    qdd(3) = Scalar(k_m_link4_etc) * (t69_2 + M_4_1_neg * t74 - M_4_3 * t76);
+    qdd(3) = Scalar(k_m_link4_etc) * (qdd_3_part + M_4_1_neg * t74 - M_4_3 * t76);
     qdd(4) = Scalar(k_inv_sqrt_I_link5_zz)
-        * (Scalar(k_inv_sqrt_I_link5_zz) * (t70_2 - M_5_1 * t74)
+        * (Scalar(k_inv_sqrt_I_link5_zz) * (qdd_4_part - M_5_1 * t74)
             - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * t75)
-            + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (ci_link4_t43 * t76));
+            + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (pivot_2_part * t76));
     // -- outputs
     pivot[0] = Scalar(k_I_link5_zz);
     pivot[1] = Scalar(2.0);
@@ -1623,71 +1664,75 @@ int forward_dynamics_fext(
             - (p.ll * f_link2_z_neg
                 - q(1) * (f_ext(15) + Scalar(2.0) * a_link2_x_neg + f_link3_x_link2_neg)));
     // -- composite inertia, link link5
-    const Scalar ci_link5_t35 = c_jE * c_jE;
+    const Scalar Ic_link4_xx_neg_part = c_jE * c_jE;
     const Scalar Ic_link4_h_x = Scalar(0.5) * c_jE;
     const Scalar Ic_link4_h_y = Scalar(0.5) * s_jE;
-    const Scalar ci_link5_t38 = -Ic_link4_h_x;
+    const Scalar M_4_3_part = -Ic_link4_h_x;
     // -- composite inertia, link link4
-    const Scalar ci_link4_t39 = Scalar(2.0) * q(3);
-    const Scalar ci_link4_t40 = q(3) * q(3);
-    const Scalar ci_link4_t41 = Scalar(1.5) * q(3);
-    const Scalar ci_link4_t42 = ci_link4_t40 + Scalar(1.0) + (Ic_link4_h_x + ci_link4_t41);
-    const Scalar ci_link4_t43 = Scalar(2.0) * ci_link4_t42;
-    const Scalar ci_link4_t44 = ci_link4_t39 + Scalar(1.5);
-    const Scalar ci_link4_t45 = q(3) * c_jE;
-    const Scalar Ic_link3_xy = Ic_link4_h_x + (ci_link4_t44 + Scalar(0.5) * ci_link4_t45);
-    const Scalar ci_link4_t47 = s_jE + q(3) * s_jE;
+    const Scalar Ic_link3_h_y_part = Scalar(2.0) * q(3);
+    const Scalar Icp_link4_zz_neg_part = q(3) * q(3);
+    const Scalar Ic_link3_yy_part = Scalar(1.5) * q(3);
+    const Scalar Icp_link4_zz_neg_part_2 = Icp_link4_zz_neg_part + Scalar(1.0)
+        + (Ic_link4_h_x + Ic_link3_yy_part);
+    const Scalar Icp_link4_zz_neg_part_3 = Scalar(2.0) * Icp_link4_zz_neg_part_2;
+    const Scalar Ic_link3_xy_part = Ic_link3_h_y_part + Scalar(1.5);
+    const Scalar Ic_link3_xy_part_2 = q(3) * c_jE;
+    const Scalar Ic_link3_xy = Ic_link4_h_x + (Ic_link3_xy_part + Scalar(0.5) * Ic_link3_xy_part_2);
+    const Scalar pivot_2_part = s_jE + q(3) * s_jE;
     const Scalar Ic_link3_h_x = Ic_link4_h_x + Scalar(2.5);
     // -- composite inertia, link link3
-    const Scalar ci_link3_t49 = s_jC
+    const Scalar Ic_link2_yy_part = s_jC
             * (Scalar(k_I_link3_xx_etc)
-                - (Scalar(k_neg_I_link5_xx_I_yy) * ci_link5_t35
-                    + (Ic_link4_h_x + (Ic_link4_h_x - (ci_link4_t43 - Scalar(2.0))))))
+                - (Scalar(k_neg_I_link5_xx_I_yy) * Ic_link4_xx_neg_part
+                    + (Ic_link4_h_x + (Ic_link4_h_x - (Icp_link4_zz_neg_part_3 - Scalar(2.0))))))
         + c_jC * Ic_link3_xy;
-    const Scalar ci_link3_t50 = s_jC * Ic_link3_xy
+    const Scalar Ic_link2_yy_part_2 = s_jC * Ic_link3_xy
         + c_jC
             * (Scalar(k_I_link5_zz)
-                - (ci_link4_t41 + (ci_link4_t41 + Scalar(2.0) * (ci_link4_t40 - ci_link4_t42))));
-    const Scalar Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-ci_link4_t39 - Scalar(1.5));
+                - (Ic_link3_yy_part
+                    + (Ic_link3_yy_part
+                        + Scalar(2.0) * (Icp_link4_zz_neg_part - Icp_link4_zz_neg_part_2))));
+    const Scalar Ic_link2_h_x = c_jC * Ic_link3_h_x - s_jC * (-Ic_link3_h_y_part - Scalar(1.5));
     // -- composite inertia, link link2
-    const Scalar Ic_link1_zz = s_jC * ci_link3_t49 + c_jC * ci_link3_t50 + (s_jE + Scalar(2.0))
+    const Scalar Ic_link1_zz = s_jC * Ic_link2_yy_part + c_jC * Ic_link2_yy_part_2
+        + (s_jE + Scalar(2.0))
         + (Scalar(4.0) * (p.ll * p.ll + q(1) * q(1))
             + Scalar(2.0) * (p.ll * Ic_link2_h_x + q(1) * (Ic_link4_h_y + Scalar(3.5))))
         + Scalar(k_I_link1_zz_etc);
     // -- joint-space inertia, link link3
-    const Scalar t53 = s_jC * Ic_link3_h_x - c_jC * ci_link4_t44;
+    const Scalar t53 = s_jC * Ic_link3_h_x - c_jC * Ic_link3_xy_part;
     const Scalar M_3_1 = s_jC * (Scalar(k_neg_I_link5_xx_I_yy) * (c_jE * s_jE) + Ic_link4_h_y)
-        - Scalar(0.5) * (c_jC * ci_link4_t47) + t53 + q(1) * t53;
+        - Scalar(0.5) * (c_jC * pivot_2_part) + t53 + q(1) * t53;
     // -- joint-space inertia, link link4
-    const Scalar M_4_3 = ci_link5_t38 - Scalar(2.0);
-    const Scalar jsi_link4_t56 = c_jC * s_jE;
+    const Scalar M_4_3 = M_4_3_part - Scalar(2.0);
+    const Scalar M_5_1_part = c_jC * s_jE;
     const Scalar M_4_1_neg = Scalar(2.0) * s_jC + Scalar(0.5) * (s_jC * s_jE)
         + Scalar(2.0) * (q(1) * s_jC);
     // -- joint-space inertia, link link5
-    const Scalar M_5_1 = Scalar(0.5) * jsi_link4_t56
-        + (Scalar(0.5) * (s_jC * (c_jE + ci_link4_t45))
-            - c_jC * (ci_link5_t38 - Scalar(k_I_link5_zz)))
-        + Scalar(0.5) * (p.ll * c_jE + q(1) * jsi_link4_t56);
+    const Scalar M_5_1 = Scalar(0.5) * M_5_1_part
+        + (Scalar(0.5) * (s_jC * (c_jE + Ic_link3_xy_part_2))
+            - c_jC * (M_4_3_part - Scalar(k_I_link5_zz)))
+        + Scalar(0.5) * (p.ll * c_jE + q(1) * M_5_1_part);
     // -- L^T L factorisation
     const Scalar t59 = Scalar(k_I_link3_zz_etc)
-        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - ci_link4_t43)
-        - Scalar(k_I_link5_zz_etc_3) * (ci_link4_t47 * ci_link4_t47)
+        - (Scalar(k_neg_I_link5_xx_I_yy) * (s_jE * s_jE) - Icp_link4_zz_neg_part_3)
+        - Scalar(k_I_link5_zz_etc_3) * (pivot_2_part * pivot_2_part)
         - Scalar(k_m_link4_etc) * (M_4_3 * M_4_3);
     pivot[2] = t59;
     const Scalar t60 = sqrt(t59);
     const Scalar Linv_3 = Scalar(1.0) / t60;
-    const Scalar L_3_1 = (M_3_1 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t47 * M_5_1)
+    const Scalar L_3_1 = (M_3_1 + Scalar(k_I_link5_zz_etc_2) * (pivot_2_part * M_5_1)
                              + Scalar(k_m_link4_etc) * (M_4_3 * M_4_1_neg))
         * Linv_3;
-    const Scalar LTLf_t63 = c_jE * ci_link4_t47 * Linv_3;
-    const Scalar t64 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * ci_link5_t35
-        - Scalar(k_I_link5_zz_etc_4) * (LTLf_t63 * LTLf_t63);
+    const Scalar pivot_3_part = c_jE * pivot_2_part * Linv_3;
+    const Scalar t64 = Scalar(4.0) - Scalar(k_I_link5_zz_etc_3) * Ic_link4_xx_neg_part
+        - Scalar(k_I_link5_zz_etc_4) * (pivot_3_part * pivot_3_part);
     pivot[3] = t64;
     const Scalar t65 = sqrt(t64);
     const Scalar Linv_2 = Scalar(1.0) / t65;
     const Scalar L_2_1 = (Ic_link2_h_x + Scalar(4.0) * p.ll
                              - Scalar(k_I_link5_zz_etc_2) * (c_jE * M_5_1)
-                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * LTLf_t63))
+                             - Scalar(k_I_link5_zz_etc_3) * (L_3_1 * pivot_3_part))
         * Linv_2;
     const Scalar t68 = Ic_link1_zz - Scalar(k_I_link5_zz_etc) * (M_5_1 * M_5_1)
         - Scalar(k_m_link4_etc) * (M_4_1_neg * M_4_1_neg) - L_3_1 * L_3_1 - L_2_1 * L_2_1;
@@ -1695,34 +1740,35 @@ int forward_dynamics_fext(
     const Scalar t69 = sqrt(t68);
     const Scalar Linv_1 = Scalar(1.0) / t69;
     // -- outputs
-    const Scalar t71_2 = tau(2)
+    const Scalar qdd_2_part = tau(2)
         + (f_ext(20) + (Scalar(k_I_link3_xx_etc) * ww_link3_xy - Scalar(0.5) * a_link3_y)
             + (f_ext(25) + Scalar(1.5) * a_link4_x_neg
                 + (f_link5_x_link4_neg + (s_jE * n_link5_x_neg + c_jE * n_link5_y_neg))
                 - (f_link4_z_neg - q(3) * f_link4_x_neg)));
-    const Scalar t72_2 = tau(3) + f_link4_z_neg;
-    const Scalar t73_2 = tau(4) + n_link5_z_neg;
+    const Scalar qdd_3_part = tau(3) + f_link4_z_neg;
+    const Scalar qdd_4_part = tau(4) + n_link5_z_neg;
     // -- L^T L solve
     const Scalar t74 = Linv_3
-        * (t71_2 + Scalar(k_I_link5_zz_etc_2) * (ci_link4_t47 * t73_2)
-            - Scalar(k_m_link4_etc) * (M_4_3 * t72_2));
+        * (qdd_2_part + Scalar(k_I_link5_zz_etc_2) * (pivot_2_part * qdd_4_part)
+            - Scalar(k_m_link4_etc) * (M_4_3 * qdd_3_part));
     const Scalar t75 = Linv_2
-        * (tau(1) + f_link2_z_neg - Scalar(k_I_link5_zz_etc_2) * (c_jE * t73_2)
-            - Scalar(k_I_link5_zz_etc_3) * (LTLf_t63 * t74));
+        * (tau(1) + f_link2_z_neg - Scalar(k_I_link5_zz_etc_2) * (c_jE * qdd_4_part)
+            - Scalar(k_I_link5_zz_etc_3) * (pivot_3_part * t74));
     const Scalar t76 = Linv_1
-        * (tau(0) + n_link1_z_neg - Scalar(k_I_link5_zz_etc) * (M_5_1 * t73_2)
-            + Scalar(k_m_link4_etc) * (M_4_1_neg * t72_2) - L_3_1 * t74 - L_2_1 * t75);
+        * (tau(0) + n_link1_z_neg - Scalar(k_I_link5_zz_etc) * (M_5_1 * qdd_4_part)
+            + Scalar(k_m_link4_etc) * (M_4_1_neg * qdd_3_part) - L_3_1 * t74 - L_2_1 * t75);
     const Scalar t77 = Linv_1 * t76;
     qdd(0) = t77;
     const Scalar t78 = Linv_2 * (t75 - L_2_1 * t77);
     qdd(1) = t78;
-    const Scalar t79 = Linv_3 * (t74 - L_3_1 * t77 - Scalar(k_I_link5_zz_etc_3) * (LTLf_t63 * t78));
+    const Scalar t79 = Linv_3
+        * (t74 - L_3_1 * t77 - Scalar(k_I_link5_zz_etc_3) * (pivot_3_part * t78));
     qdd(2) = t79;
-    qdd(3) = Scalar(k_m_link4_etc) * (t72_2 + M_4_1_neg * t77 - M_4_3 * t79);
+    qdd(3) = Scalar(k_m_link4_etc) * (qdd_3_part + M_4_1_neg * t77 - M_4_3 * t79);
     qdd(4) = Scalar(k_inv_sqrt_I_link5_zz)
-        * (Scalar(k_inv_sqrt_I_link5_zz) * (t73_2 - M_5_1 * t77)
+        * (Scalar(k_inv_sqrt_I_link5_zz) * (qdd_4_part - M_5_1 * t77)
             - Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (c_jE * t78)
-            + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (ci_link4_t47 * t79));
+            + Scalar(k_inv_sqrt_I_link5_zz_c_link1_x) * (pivot_2_part * t79));
     // -- outputs
     pivot[0] = Scalar(k_I_link5_zz);
     pivot[1] = Scalar(2.0);
