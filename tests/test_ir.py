@@ -88,10 +88,11 @@ def test_schedule_straight_line() -> None:
     secs = schedule(out, PlainSyntax())
     lines = [(st.kind, st.target, st.expr) for sec in secs for st in sec.statements]
     assert ("trig", "s_j1", "sin(q[0])") in lines  # a temporary: sin of an angle
-    # read outside its section (the outputs): named after its step's initials and link
-    assert ("temp", "p_l1_t1", "q[1] * s_j1") in lines
-    assert ("store", "o", "p_l1_t1 + 1.0") in lines
-    assert ("store", "o", "p_l1_t1 - 2.0 * q[0]") in lines
+    # read outside its section (the outputs'), no hint: named after the output it is
+    # part of (was p_l1_t1: its step's initials, link and number)
+    assert ("temp", "o_0_part", "q[1] * s_j1") in lines
+    assert ("store", "o", "o_0_part + 1.0") in lines
+    assert ("store", "o", "o_0_part - 2.0 * q[0]") in lines
     assert secs[0].link == "l1"
 
 
