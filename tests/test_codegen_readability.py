@@ -14,7 +14,13 @@ from pathlib import Path
 import pytest
 
 from codegen_helpers import ROOT, PlainSyntax
-from codegen_readability import fallback_names, long_lines, long_literals, outside_reads
+from codegen_readability import (
+    fallback_names,
+    long_lines,
+    long_literals,
+    longest_line,
+    outside_reads,
+)
 from kindsl import load
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.backends.config import config_for
@@ -227,6 +233,7 @@ def test_the_batch_kernels_read_like_the_c_code(model: str) -> None:
     counts = (long_literals(text), outside_reads(text), fallback_names(text),
               long_lines(text))
     assert counts == (0, 0, 0, 0)
+    assert longest_line(text) <= LIMIT  # KB_STATUS's #define and calls were 119 and 102
 
 
 def test_fallback_names_counts_distinct_names_outside_comments() -> None:
