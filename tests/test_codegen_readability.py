@@ -183,12 +183,14 @@ def test_the_aba_names_its_per_link_quantities(model: str, target: str, most: in
         assert re.search(rf"\b(p_)?{name}(_neg)?\b", code), name
 
 
-def _derivatives_apart(code: str) -> tuple[str, str]:
-    """(the C code without the ID derivatives' functions, those functions)."""
+def _derivatives_apart(code: str, name: str = "_inverse_dynamics_derivatives"
+                       ) -> tuple[str, str]:
+    """(the C code without the functions `name` and `name`_fext (the ID derivatives'),
+    those functions)."""
     rest, apart = code, ""
-    while "_inverse_dynamics_derivatives" in rest:
-        k = rest.index("_inverse_dynamics_derivatives")
-        start = rest.rindex("\nvoid ", 0, k) + 1
+    while (m := re.search(rf"{name}(_fext)?\(", rest)) is not None:
+        k = m.start()
+        start = max(rest.rfind("\nvoid ", 0, k), rest.rfind("\nint ", 0, k)) + 1
         end = rest.index("\n}\n", k) + 3
         rest, apart = rest[:start] + rest[end:], apart + rest[start:end]
     return rest, apart
@@ -199,7 +201,11 @@ def test_the_factor_and_m_are_named_by_row_and_column(model: str) -> None:
     """L's entries L_r_c, its inverse diagonal Linv_r and M's entries M_r_c (1-based, as
     the pivots' rows), which the solve and the inverse read in sections of their own."""
     code, _ = _derivatives_apart(_code(model, "c"))  # those have a budget of their own
+    code, fd = _derivatives_apart(code, "_forward_dynamics_derivatives")  # and these
     assert fallback_names(code) <= {"ur5": 80, "hyq": 237}[model]  # was 150, 649
+    # the FD derivatives: as the ID ones', their passes' products and partial sums
+    assert len(re.findall(r"_forward_dynamics_derivatives(_fext)?\(", fd)) == 2
+    assert fallback_names(fd) <= {"ur5": 260, "hyq": 700}[model]  # 254, 696 today
     fd = code[code.index("forward_dynamics("):]
     fd = fd[:fd.index("\n}\n")]
     assert re.search(r"\bLinv_3\b", fd) and re.search(r"\bL_3_2\b", fd)

@@ -371,7 +371,9 @@ def product_sections(fn: Function, real: str, zero: str,
         lines.append(f"for (int prod_c = 0; prod_c < {b.size}; ++prod_c) {b.name}[prod_c] = "
                      f"{zero};")
     head: PrintedSection = {"title": "the solves' operands, filled below", "lines": lines}
-    loop = _product_lines(pr, real, lambda name, r, c: store(fn.output(name), r, c))
+    # C's element() parenthesises the row, which clang-format reads as a cast: `(x) * 6`
+    loop = _product_lines(pr, real, lambda name, r, c: store(fn.output(name), r, c)
+                          .replace(f"({r}) *", f"{r} *"))
     return [head], [{"title": product_title(pr, "in a loop"), "lines": loop}]
 
 
@@ -409,12 +411,15 @@ def _product_lines(pr: ProductLoop, real: str, store: Callable[[str, str, str], 
         tstart.append(tstart[-1] + len(by_col[r]))
     outs = [{"cols": cols, "lo": lo, "store": store(name, "prod_r", "prod_c")}
             for name, lo, cols in pr.spans()]
-    return render_snippet(
-        "product_loop.c.j2", start=start, k=[c for r in by_row for c, _ in r] or [0],
-        tstart=tstart, tk=[k for c in by_col for k, _ in c] or [0],
-        tp=[p for c in by_col for _, p in c] or [0], rows=rows, cols=pr.right.cols,
-        real=real, l=pr.factor.name, d=pr.inverses.name, b=pr.right.name,
-        outs=outs).splitlines()
+    tables = {"prod_start": start, "prod_k": [c for r in by_row for c, _ in r] or [0],
+              "prod_tstart": tstart, "prod_tk": [k for c in by_col for k, _ in c] or [0],
+              "prod_tp": [p for c in by_col for _, p in c] or [0]}
+    # one statement each, wrapped (the template's lines would be indented twice)
+    lines = [wrap(f"static const unsigned short {name}[{len(v)}] = ",
+                  "{" + ", ".join(map(str, v)) + "}") for name, v in tables.items()]
+    return lines + render_snippet(
+        "product_loop.c.j2", rows=rows, cols=pr.right.cols, real=real, l=pr.factor.name,
+        d=pr.inverses.name, b=pr.right.name, outs=outs).splitlines()
 
 
 def has_pairs(sections: list[Section]) -> bool:

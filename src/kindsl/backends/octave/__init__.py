@@ -38,7 +38,8 @@ NAME_MAX = 63  # namelengthmax of Octave and MATLAB
 _RESERVED = OCTAVE_KEYWORDS | {
     "N", "p", "ans", "i", "j", "pi", "e", "eps", "Inf", "NaN", "zeros", "size", "error",
     "nargin", "sin", "cos", "sqrt", "max", "isreal", "isnumeric", "ndims", "struct",
-    "isstruct", "isfield", "reshape", "permute", "sum", "prod_k", "prod_f", "prod_z"}
+    "isstruct", "isfield", "reshape", "permute", "sum", "prod_k", "prod_f", "prod_z",
+    "prod_s", "prod_c"}
 # Trailing arguments that may be left out: (Octave default, what the help says)
 DEFAULTS = {"gravity": ("[0; 0; -9.81]", "default [0; 0; -9.81]"),
             "params": ("", "default: the model's values")}
@@ -99,17 +100,21 @@ def _product_section(fn: Function) -> dict[str, Any]:
     assert pr is not None
     rows, cols = pr.factor.rows, pr.right.cols
     fac, d, b = pr.factor.name, pr.inverses.name, pr.right.name
+    scale = f"reshape({d}(prod_k, :), 1, 1, N)"
+    # row k of L left of its diagonal, as a column
+    column = "prod_c = permute(prod_f(prod_k, 1:prod_k - 1, :), [2, 1, 3]);"
     lines = [f"prod_f = permute(reshape({fac}, {rows}, {rows}, N), [2, 1, 3]);",
              f"prod_z = permute(reshape({b}, {cols}, {rows}, N), [2, 1, 3]);",
-             f"for prod_k = {rows}:-1:1",
-             f"  prod_z(prod_k, :, :) = prod_z(prod_k, :, :) .* reshape({d}(prod_k, :), 1, 1, N);",
-             "  prod_z(1:prod_k - 1, :, :) = prod_z(1:prod_k - 1, :, :) - permute(prod_f("
-             "prod_k, 1:prod_k - 1, :), [2, 1, 3]) .* prod_z(prod_k, :, :);",
+             f"for prod_k = {rows}:-1:1  % L^T Z = B",
+             f"  prod_s = prod_z(prod_k, :, :) .* {scale};",
+             "  prod_z(prod_k, :, :) = prod_s;",
+             f"  {column}",
+             "  prod_z(1:prod_k - 1, :, :) = prod_z(1:prod_k - 1, :, :) - prod_c .* prod_s;",
              "end",
-             f"for prod_k = 1:{rows}",
-             "  prod_z(prod_k, :, :) = prod_z(prod_k, :, :) - sum(permute(prod_f(prod_k, "
-             "1:prod_k - 1, :), [2, 1, 3]) .* prod_z(1:prod_k - 1, :, :), 1);",
-             f"  prod_z(prod_k, :, :) = prod_z(prod_k, :, :) .* reshape({d}(prod_k, :), 1, 1, N);",
+             f"for prod_k = 1:{rows}  % L X = Z",
+             f"  {column}",
+             "  prod_s = prod_z(prod_k, :, :) - sum(prod_c .* prod_z(1:prod_k - 1, :, :), 1);",
+             f"  prod_z(prod_k, :, :) = prod_s .* {scale};",
              "end"]
     for name, lo, width in pr.spans():
         part = f"-prod_z(:, {lo + 1}:{lo + width}, :)"

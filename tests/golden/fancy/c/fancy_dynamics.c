@@ -4000,15 +4000,14 @@ int fancy_forward_dynamics_derivatives(
             prod_z[13] = prod_a5 * prod_d;
             prod_z[14] = prod_a6 * prod_d;
         }
-    
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
-            dqdd_dq[(prod_r) * 5 + prod_c] = -prod_z[prod_c];
+            dqdd_dq[prod_r * 5 + prod_c] = -prod_z[prod_c];
         }
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
-            dqdd_dqd[(prod_r) * 5 + prod_c] = -prod_z[5 + prod_c];
+            dqdd_dqd[prod_r * 5 + prod_c] = -prod_z[5 + prod_c];
         }
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
-            dqdd_dtau[(prod_r) * 5 + prod_c] = -prod_z[10 + prod_c];
+            dqdd_dtau[prod_r * 5 + prod_c] = -prod_z[10 + prod_c];
         }
     }
     /* -- status: the first pivot that is not positive */
@@ -5061,15 +5060,14 @@ int fancy_forward_dynamics_derivatives_fext(
             prod_z[13] = prod_a5 * prod_d;
             prod_z[14] = prod_a6 * prod_d;
         }
-    
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
-            dqdd_dq[(prod_r) * 5 + prod_c] = -prod_z[prod_c];
+            dqdd_dq[prod_r * 5 + prod_c] = -prod_z[prod_c];
         }
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
-            dqdd_dqd[(prod_r) * 5 + prod_c] = -prod_z[5 + prod_c];
+            dqdd_dqd[prod_r * 5 + prod_c] = -prod_z[5 + prod_c];
         }
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
-            dqdd_dtau[(prod_r) * 5 + prod_c] = -prod_z[10 + prod_c];
+            dqdd_dtau[prod_r * 5 + prod_c] = -prod_z[10 + prod_c];
         }
     }
     /* -- status: the first pivot that is not positive */

@@ -4192,7 +4192,6 @@ int forward_dynamics_derivatives(
             prod_z[13] = prod_a5 * prod_d;
             prod_z[14] = prod_a6 * prod_d;
         }
-    
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
             dqdd_dq(prod_r, prod_c) = -prod_z[prod_c];
         }
@@ -5282,7 +5281,6 @@ int forward_dynamics_derivatives_fext(
             prod_z[13] = prod_a5 * prod_d;
             prod_z[14] = prod_a6 * prod_d;
         }
-    
         for (int prod_c = 0; prod_c < 5; ++prod_c) {
             dqdd_dq(prod_r, prod_c) = -prod_z[prod_c];
         }
