@@ -201,12 +201,14 @@ def test_the_aba_names_its_per_link_quantities(model: str, target: str) -> None:
         assert re.search(rf"\b(p_)?{name}(_neg)?\b", code), name
 
 
-def _derivatives_apart(code: str) -> tuple[str, str]:
-    """(the C code without the ID derivatives' functions, those functions)."""
+def _derivatives_apart(code: str, name: str = "_inverse_dynamics_derivatives"
+                       ) -> tuple[str, str]:
+    """(the C code without the functions `name` and `name`_fext (the ID derivatives'),
+    those functions)."""
     rest, apart = code, ""
-    while "_inverse_dynamics_derivatives" in rest:
-        k = rest.index("_inverse_dynamics_derivatives")
-        start = rest.rindex("\nvoid ", 0, k) + 1
+    while (m := re.search(rf"{name}(_fext)?\(", rest)) is not None:
+        k = m.start()
+        start = max(rest.rfind("\nvoid ", 0, k), rest.rfind("\nint ", 0, k)) + 1
         end = rest.index("\n}\n", k) + 3
         rest, apart = rest[:start] + rest[end:], apart + rest[start:end]
     return rest, apart
@@ -260,6 +262,15 @@ def test_the_id_derivatives_name_their_per_link_quantities(model: str) -> None:
     link = {"ur5": "forearm", "hyq": "LF_upperleg"}[model]
     for name in ("Sv", "Psidw", "Psiddv", "R", "Vw", "Ib", "Hf", "un", "wS", "IC", "BC"):
         assert re.search(rf"\b(p_)?{name}_{link}_\w+\b", code), name
+
+
+@pytest.mark.parametrize("model", ["ur5", "hyq"])
+def test_the_fd_derivatives_keep_their_fallback_names_few(model: str) -> None:
+    """As the ID derivatives', what keeps a fallback name in the FD derivatives are their
+    passes' products and partial sums (254, 696 when written)."""
+    _, fd = _derivatives_apart(_code(model, "c"), "_forward_dynamics_derivatives")
+    assert len(re.findall(r"_forward_dynamics_derivatives(_fext)?\(", fd)) == 2
+    assert fallback_names(fd) <= {"ur5": 260, "hyq": 700}[model]
 
 
 def test_fallback_names_counts_distinct_names_outside_comments() -> None:
