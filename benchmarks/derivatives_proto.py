@@ -1,9 +1,10 @@
-"""Issue 19, a rough figure only: forward-mode ID derivatives (derivatives_ops.py)
+"""Issue 19, a rough figure only: forward-mode ID derivatives (derivatives_ops.py), or
+with --analytic the generated inverse_dynamics_derivatives (codegen/derivatives.py),
 printed by the C backend, compiled with -O3 -DNDEBUG, timed by a small C loop, and
 Pinocchio's computeRNEADerivatives timed from Python (its call overhead included,
 so Pinocchio looks slower than it is: compare with the issue's C++ figures).
 
-    PYTHONPATH=src python benchmarks/derivatives_proto.py ur5 [hyq ...]
+    PYTHONPATH=src python benchmarks/derivatives_proto.py [--analytic] ur5 [hyq ...]
 
 The compiled function's outputs for one state are checked against the oracle.
 """
@@ -46,6 +47,7 @@ static int cmp(const void *a, const void *b) {
 }
 static double q[S][%(n)d], qd[S][%(n)d], qdd[S][%(n)d], bv[S][6], ba[S][6];
 static double w[6], tau[%(n)d], dq[%(rows)d * %(n)d], dv[%(rows)d * %(rows)d];
+static double m[%(rows)d * %(rows)d], dg[%(rows)d * 3];
 static double g[3] = {0.4, -0.3, -9.81}, t[R];
 int main(void) {
   double sink = 0;
@@ -92,6 +94,11 @@ def derivative_function(robot: Robot) -> Function:
     return out
 
 
+def analytic_function(robot: Robot) -> Function:
+    """The generated inverse_dynamics_derivatives (dtau_dq, dtau_dqd, M[, dtau_dgravity])."""
+    return _Builder(robot, coupling_for(robot)).id_derivatives()
+
+
 def run_c(robot: Robot, fn: Function, tmp: Path) -> tuple[str, str]:
     files = generate_files(robot, "c", GenerateOptions(), functions=[fn])
     for name, text in files.items():
@@ -100,14 +107,18 @@ def run_c(robot: Robot, fn: Function, tmp: Path) -> tuple[str, str]:
     prefix = header[:-len("_dynamics.h")]
     args = "q[s], qd[s], qdd[s], bv[s], ba[s], g, w, tau, dq, dv" if robot.floating \
         else "q[s], qd[s], qdd[s], g, tau, dq, dv"
+    if fn.name == "inverse_dynamics_derivatives":
+        args = "q[s], qd[s], qdd[s], bv[s], ba[s], g, dq, dv, m, dg" if robot.floating \
+            else "q[s], qd[s], qdd[s], g, dq, dv, m"
     rows = robot.dof + (6 if robot.floating else 0)
     (tmp / "driver.c").write_text(DRIVER % {"header": header, "n": robot.dof, "rows": rows,
-                                            "call": f"{prefix}_id_derivatives({args})"})
+                                            "call": f"{prefix}_{fn.ident}({args})"})
     t0 = time.perf_counter()
     subprocess.run(["gcc", "-O3", "-DNDEBUG", "-o", str(tmp / "driver"), str(tmp / "driver.c"),
                     str(tmp / header.replace(".h", ".c")), "-lm"], check=True)
     print(f"  compile {time.perf_counter() - t0:.1f} s; {header.replace('.h', '.c')} "
-          f"{(tmp / header.replace('.h', '.c')).stat().st_size // 1024} KiB of C")
+          f"{(tmp / header.replace('.h', '.c')).stat().st_size // 1024} KiB of C; "
+          f"{(tmp / 'driver').stat().st_size // 1024} KiB driver")
     done = subprocess.run([str(tmp / "driver")], check=True, capture_output=True, text=True)
     return done.stdout, done.stderr
 
@@ -144,9 +155,10 @@ def pinocchio_ns(robot: Robot) -> float:
 
 
 def main(specs: list[str]) -> None:
-    for spec in specs:
+    analytic = "--analytic" in specs
+    for spec in [s for s in specs if s != "--analytic"] or ["ur5", "hyq"]:
         robot = load(spec)
-        fn = derivative_function(robot)
+        fn = analytic_function(robot) if analytic else derivative_function(robot)
         print(f"{spec}: {fn.counts['total']} operations")
         with tempfile.TemporaryDirectory() as d:
             out, timing = run_c(robot, fn, Path(d))
@@ -156,4 +168,4 @@ def main(specs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:] or ["ur5", "hyq"])
+    main(sys.argv[1:])
