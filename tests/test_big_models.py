@@ -17,6 +17,7 @@ from kindsl.backends.common import generate_files, write_files
 from kindsl.cli import main
 from kindsl.codegen import functions
 from kindsl.codegen.frames import choose_frames
+from kindsl.codegen.functions import DERIVATIVE_FUNCTIONS
 from kindsl.io.kindsl_printer import to_kindsl
 from kindsl.io.urdf import load_urdf
 from kindsl.io.urdf_export import to_urdf
@@ -47,12 +48,11 @@ def small_limits(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def test_above_the_limits_the_cubic_functions_and_per_link_requests_are_left_out(
         small_limits: None, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["generate", str(UR5), "--stats", "--format", "json", "--quiet"]) == 0
+    assert main(["generate", str(UR5), "--stats", "--format", "json", "--quiet",
+                 "--derivatives"]) == 0
     out, err = capsys.readouterr()
     names = set(json.loads(out))
-    assert not names & {"inertia_factor", "inertia_inverse", "inverse_dynamics_derivatives",
-                        "inverse_dynamics_derivatives_fext", "forward_dynamics_derivatives",
-                        "forward_dynamics_derivatives_fext"}
+    assert not names & {"inertia_factor", "inertia_inverse", *DERIVATIVE_FUNCTIONS}
     assert {"joint_space_inertia", "forward_dynamics", "forward_kinematics"} <= names
     # the default transforms and Jacobians: the one leaf's
     assert sorted(n for n in names if n.startswith(("transform_", "jacobian_"))) == [

@@ -35,14 +35,21 @@ def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
     robot = load_model(key)
     reqs = requests_for(key, robot)
     opt = "-O2"  # as the issue asks and users build it
-    runner.compile_library(robot, backend, reqs, opt, STRICT)  # once per module
-    return {"key": key, "backend": backend, "robot": robot, "requests": reqs, "opt": opt}
+    c = {"key": key, "backend": backend, "robot": robot, "requests": reqs, "opt": opt}
+    _library(c)  # once per module
+    return c
+
+
+def _library(c: dict[str, Any]) -> tuple[Any, Any, dict[str, Any]]:
+    """The fixture's build, the derivative functions (opt-in) in: one for every test."""
+    return runner.compile_library(c["robot"], c["backend"], c["requests"], c["opt"], STRICT,
+                                  derivatives=True)
 
 
 def _eval(c: dict[str, Any], algo: str, st: dict[str, Any],
           params: dict[str, float] | None = None) -> dict[str, Any]:
     return runner.evaluate(c["robot"], algo, st, params, c["backend"], c["requests"],
-                           c["opt"], STRICT)
+                           c["opt"], STRICT, derivatives=True)  # the fixture's library
 
 
 ALGOS = ["id", "fd", "jsim", "gravity", "nonlinear", "fk"]
@@ -79,8 +86,7 @@ def test_transforms_and_jacobians(compiled: dict[str, Any]) -> None:
 def test_factor_and_inverse(compiled: dict[str, Any]) -> None:
     """L^T L = M and M^-1 from the compiled code (no reference command for these)."""
     robot = compiled["robot"]
-    ffi, lib, fns = runner.compile_library(robot, compiled["backend"], compiled["requests"],
-                                           compiled["opt"], STRICT)
+    ffi, lib, fns = _library(compiled)
     st = random_state(robot, 5)
     nv = robot.dof + (6 if robot.floating else 0)
     args = {"q": st["q"], "params": [p.default for p in robot.params],
@@ -116,8 +122,7 @@ def test_fd_derivatives_match_the_oracle(compiled: dict[str, Any]) -> None:
     random trees have prismatic joints); M dqdd_dtau is the identity's joint columns, and
     qdd (a floating base's acceleration too) forward_dynamics'."""
     robot = compiled["robot"]
-    ffi, lib, fns = runner.compile_library(robot, compiled["backend"], compiled["requests"],
-                                           compiled["opt"], STRICT)
+    ffi, lib, fns = _library(compiled)
     st = random_state(robot, 9, span=1.2)
     x = {k: np.asarray(v, dtype=float) for k, v in st.items()}
     x["params"] = np.array([p.default for p in robot.params])

@@ -14,7 +14,7 @@ import pytest
 from codegen_helpers import EXAMPLES, assert_close, load_model, random_state
 from kindsl.algorithms import evaluate as reference
 from kindsl.cli import main
-from kindsl.codegen.functions import build_functions
+from kindsl.codegen.functions import DERIVATIVE_FUNCTIONS, build_functions
 
 UR5 = str(EXAMPLES / "ur5/ur5.kindsl")
 HYQ = str(EXAMPLES / "hyq/test_hyq.kindsl")
@@ -165,3 +165,24 @@ def test_eval_backend_that_cannot_build(monkeypatch: pytest.MonkeyPatch, tmp_pat
     rc, _, err = _run(capsys, ["eval", UR5, "--algo", "jsim", "--backend", "cpp"])
     assert rc == 2
     assert "could not build the generated code" in err and "Traceback" not in err
+
+
+def test_derivatives_only_with_the_flag(capsys: pytest.CaptureFixture[str],
+                                        tmp_path: Path) -> None:
+    """`--derivatives` adds the four derivative functions to --stats and to the files of
+    every target; without it (the default) there are none."""
+    rc, out, _ = _run(capsys, ["generate", UR5, "--stats", "--format", "json", "--quiet",
+                               "--only-requested"])
+    assert rc == 0 and not set(DERIVATIVE_FUNCTIONS) & set(json.loads(out))
+    rc, out, _ = _run(capsys, ["generate", UR5, "--stats", "--format", "json", "--quiet",
+                               "--only-requested", "--derivatives"])
+    assert rc == 0 and set(DERIVATIVE_FUNCTIONS) <= set(json.loads(out))
+    declared = {"c": "ur5_{}(", "cpp": " {}(", "python": "def {}(", "octave": "= ur5_{}("}
+    for target, spelling in declared.items():
+        out_dir = tmp_path / target
+        rc, _, err = _run(capsys, ["generate", UR5, "--target", target, "-o", str(out_dir),
+                                   "--quiet", "--only-requested", "--derivatives"])
+        assert rc == 0, err
+        text = "".join(p.read_text() for p in out_dir.iterdir())
+        for fn in DERIVATIVE_FUNCTIONS:
+            assert spelling.format(fn) in text, (target, fn)

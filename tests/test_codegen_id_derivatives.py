@@ -20,6 +20,7 @@ from kindsl.backends import runner
 from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.codegen.functions import (
     DENSE_MAX_COORDS,
+    DERIVATIVE_FUNCTIONS,
     LOOP_MIN_ENTRIES,
     Request,
     _Builder,
@@ -118,7 +119,7 @@ def build(key: str, backend: str) -> tuple[Robot, Any, Any, dict[str, Function]]
         reqs.append(Request("jacobian", reqs[0].a, robot.frame_names()[-1]))
     else:
         reqs = requests_for(key, robot)
-    return (robot, *runner.compile_library(robot, backend, reqs, opt, STRICT))
+    return (robot, *runner.compile_library(robot, backend, reqs, opt, STRICT, derivatives=True))
 
 
 @pytest.mark.parametrize(("key", "backend"), [("ur5", "c"), ("ur5", "cpp"),
@@ -136,7 +137,8 @@ def test_generated_code_matches_the_oracle(key: str, backend: str) -> None:
 
 def test_documented_layout() -> None:
     """Each output's doc says its rows and columns; the base's come first."""
-    fns = {fn.name: fn for fn in build_functions(robot_for("prismatic-tree"), [])}
+    fns = {fn.name: fn for fn in build_functions(robot_for("prismatic-tree"), [],
+                                                 derivatives=True)}
     fn = fns["inverse_dynamics_derivatives"]
     docs: dict[str, Any] = {o.name: o.doc for o in fn.outputs}
     assert "base wrench [torque; force]" in docs["dtau_dq"]
@@ -145,12 +147,16 @@ def test_documented_layout() -> None:
     assert "skew(g)" in fn.doc
 
 
-def test_not_generated_above_the_dense_size() -> None:
-    """O(n^2) straight-line outputs: as the dense functions, up to DENSE_MAX_COORDS."""
-    small = [name for name, _ in _steps(random_tree(6, seed=1), [])]
-    big = [name for name, _ in _steps(random_tree(DENSE_MAX_COORDS + 1, seed=1), [])]
-    assert set(NAMES) <= set(small)
-    assert not set(NAMES) & set(big)
+def test_opt_in_and_not_generated_above_the_dense_size() -> None:
+    """Off by default; asked for, all four, up to DENSE_MAX_COORDS (O(n^2) straight-line
+    outputs, as the dense functions)."""
+    small, big = random_tree(6, seed=1), random_tree(DENSE_MAX_COORDS + 1, seed=1)
+    default = [name for name, _ in _steps(small, [])]
+    asked = [name for name, _ in _steps(small, [], derivatives=True)]
+    assert not set(DERIVATIVE_FUNCTIONS) & set(default)
+    assert [n for n in asked if n not in default] == list(DERIVATIVE_FUNCTIONS)
+    assert set(NAMES) < set(DERIVATIVE_FUNCTIONS)
+    assert not set(DERIVATIVE_FUNCTIONS) & {n for n, _ in _steps(big, [], derivatives=True)}
 
 
 def test_a_long_chain_has_its_pair_terms_in_loops() -> None:

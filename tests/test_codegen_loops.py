@@ -58,7 +58,8 @@ def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
     rng = np.random.default_rng(4)
     for _ in range(3):
         st = {"q": rng.uniform(-3, 3, robot.dof).tolist()}
-        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[])["M"])
+        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[],
+                                  derivatives=True)["M"])  # the library of the test below
         want = np.asarray(reference(robot, "jsim", st)["M"])
         assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
 
@@ -69,7 +70,7 @@ def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
     """inverse_dynamics_derivatives' pair terms in five loops (the library of the test
     above: no other build)."""
     robot = ROBOTS[key]
-    ffi, lib, fns = runner.compile_library(robot, backend, [])
+    ffi, lib, fns = runner.compile_library(robot, backend, [], derivatives=True)
     fn = fns["inverse_dynamics_derivatives"]
     assert len(fn.loops) == 5
     rng = np.random.default_rng(7)
@@ -88,7 +89,7 @@ def test_the_loop_gives_the_bits_of_the_straight_line_code(tmp_path: Path) -> No
     """kindsl.compile's batches run the straight-line code over vector lanes, one state
     the C function with its loops: the same bits (M's, and the derivatives')."""
     robot = ROBOTS["chain"]
-    dyn = kindsl.compile(robot, cache=tmp_path, opt="-O1")
+    dyn = kindsl.compile(robot, cache=tmp_path, opt="-O1", derivatives=True)
     q, qd, qdd = np.random.default_rng(5).uniform(-3, 3, (3, 7, robot.dof))
     batch = dyn.mass_matrix(q)
     derivatives = dyn.inverse_dynamics_derivatives(q, qd, qdd)

@@ -86,14 +86,15 @@ def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
         robot = load(rel, floating)
     reqs = default_requests(robot)
     reqs.append(Request("jacobian", reqs[0].a, robot.frame_names()[-1]))  # a joint frame
-    ffi, lib, fns = runner.compile_library(robot, backend, reqs, opt, STRICT)
+    # the derivative functions (opt-in) in, checked with every other function
+    ffi, lib, fns = runner.compile_library(robot, backend, reqs, opt, STRICT, derivatives=True)
     return {"robot": robot, "backend": backend, "requests": reqs, "opt": opt, "ffi": ffi,
             "lib": lib, "fns": fns}
 
 
 def _eval(c: dict[str, Any], algo: str, st: dict[str, Any]) -> dict[str, Any]:
     return runner.evaluate(c["robot"], algo, st, None, c["backend"], c["requests"], c["opt"],
-                           STRICT)
+                           STRICT, derivatives=True)  # the fixture's library
 
 
 # generated function -> the reference algorithm that gives its numbers

@@ -39,27 +39,28 @@ CODE = {"c": "_dynamics.c", "cpp": "_dynamics_impl.hpp"}  # where the functions'
 
 
 @cache
-def _functions(model: str) -> tuple[Robot, list[Function]]:
+def _functions(model: str, derivatives: bool = False) -> tuple[Robot, list[Function]]:
     robot = load(ROOT / MODELS[model])
-    return robot, build_functions(robot)
+    return robot, build_functions(robot, derivatives=derivatives)
 
 
 @cache
-def _files(model: str, target: str) -> dict[str, str]:
-    robot, fns = _functions(model)
+def _files(model: str, target: str, derivatives: bool = False) -> dict[str, str]:
+    robot, fns = _functions(model, derivatives)
     return generate_files(robot, target, GenerateOptions(model_path=MODELS[model]),
                           functions=fns)
 
 
-def _code(model: str, target: str) -> str:
-    files = _files(model, target)
+def _code(model: str, target: str, derivatives: bool = False) -> str:
+    """The functions' bodies; `derivatives`: with the (opt-in) derivative functions."""
+    files = _files(model, target, derivatives)
     return next(text for name, text in files.items() if name.endswith(CODE[target]))
 
 
 @pytest.mark.parametrize("target", ["c", "cpp"])
 @pytest.mark.parametrize("model", ["ur5", "hyq"])
 def test_no_anonymous_temporary_read_outside_its_section(model: str, target: str) -> None:
-    assert outside_reads(_code(model, target)) == 0
+    assert outside_reads(_code(model, target, True)) == 0  # the derivatives too
 
 
 def test_values_that_cross_sections_are_named_after_link_and_quantity() -> None:
@@ -80,11 +81,11 @@ def test_counter_sees_reads_across_sections_and_functions() -> None:
 @pytest.mark.parametrize("target", ["c", "cpp"])
 @pytest.mark.parametrize("model", ["ur5", "hyq"])
 def test_no_generated_line_over_120_columns(model: str, target: str) -> None:
-    over = {name: long_lines(text) for name, text in _files(model, target).items()
-            if name.endswith((".c", ".h", ".cpp", ".hpp"))}
+    over = {name: long_lines(text) for name, text in _files(model, target, True).items()
+            if name.endswith((".c", ".h", ".cpp", ".hpp"))}  # the derivatives too
     assert not any(over.values()), over
     # under 100 (kindsl_sincos's series were 110 wide, their coefficients inline)
-    assert [line for line in _code(model, target).splitlines() if len(line) > LIMIT] == []
+    assert [line for line in _code(model, target, True).splitlines() if len(line) > LIMIT] == []
 
 
 def _function(code: str, name: str) -> str:
@@ -121,9 +122,9 @@ def test_wrap_breaks_before_the_outermost_operators() -> None:
 @pytest.mark.parametrize("model", ["ur5", "hyq", "fancy"])
 def test_generated_files_need_no_change_by_clang_format(model: str, target: str,
                                                         tmp_path: Path) -> None:
-    """Every C and C++ file in the committed .clang-format's style."""
+    """Every C and C++ file in the committed .clang-format's style (the derivatives too)."""
     assert CLANG_FORMAT is not None, "CI needs clang-format (scripts/ensure-clang-format.sh)"
-    files = _files(model, target) if model in MODELS else generate_files(
+    files = _files(model, target, True) if model in MODELS else generate_files(
         load(ROOT / "examples/fancy/fancy.kindsl"), target, GenerateOptions())
     paths = [p for p in write_files(files, tmp_path) if p.suffix in (".c", ".h", ".cpp", ".hpp")]
     run = subprocess.run([CLANG_FORMAT, f"--style=file:{ROOT / '.clang-format'}", "--dry-run",
@@ -256,7 +257,7 @@ def test_the_id_derivatives_name_their_per_link_quantities(model: str) -> None:
     and the pair terms' vectors u, BC^T S, X, Y carry their link's name (hints in
     codegen/derivatives.py). What keeps a fallback name (was ur5 734, hyq 1206 for the
     two) are products and partial sums that several of those share."""
-    _, code = _derivatives_apart(_code(model, "c"))
+    _, code = _derivatives_apart(_code(model, "c", True))
     assert code.count("_inverse_dynamics_derivatives") == 2
     assert fallback_names(code) <= {"ur5": 240, "hyq": 320}[model]
     link = {"ur5": "forearm", "hyq": "LF_upperleg"}[model]
@@ -268,7 +269,7 @@ def test_the_id_derivatives_name_their_per_link_quantities(model: str) -> None:
 def test_the_fd_derivatives_keep_their_fallback_names_few(model: str) -> None:
     """As the ID derivatives', what keeps a fallback name in the FD derivatives are their
     passes' products and partial sums (254, 696 when written)."""
-    _, fd = _derivatives_apart(_code(model, "c"), "_forward_dynamics_derivatives")
+    _, fd = _derivatives_apart(_code(model, "c", True), "_forward_dynamics_derivatives")
     assert len(re.findall(r"_forward_dynamics_derivatives(_fext)?\(", fd)) == 2
     assert fallback_names(fd) <= {"ur5": 260, "hyq": 700}[model]
 

@@ -58,7 +58,7 @@ def generated(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathF
     key = request.param
     robot = load_model(key)
     reqs = requests_for(key, robot)
-    fns = build_functions(robot, reqs)
+    fns = build_functions(robot, reqs, derivatives=True)  # opt-in: checked with the rest
     out = tmp_path_factory.mktemp(f"octave-{key}")
     write_files(generate_files(robot, "octave", GenerateOptions(requests=tuple(reqs)),
                                functions=fns), out)

@@ -31,8 +31,9 @@ def cache(tmp_path_factory: pytest.TempPathFactory) -> Any:
 def built(request: pytest.FixtureRequest, cache: Any) -> tuple[Robot, ModuleType]:
     key, backend = request.param
     robot = load_model(key)
+    # the derivative functions (opt-in) in: checked with every other function
     mod = kindsl.compile(robot, requests=few_requests(key, robot), defaults=False, backend=backend,
-                         cache=cache, opt="-O1")
+                         derivatives=True, cache=cache, opt="-O1")
     return robot, mod
 
 

@@ -8,6 +8,7 @@ import ast
 import ctypes
 import importlib.util
 import inspect
+import re
 import subprocess
 import sys
 import threading
@@ -24,6 +25,7 @@ from generated_reference import reference
 from kindsl import compiled
 from kindsl.backends.common import GenerateOptions, generate_files
 from kindsl.cli import main
+from kindsl.codegen.functions import DERIVATIVE_FUNCTIONS
 
 ROOT = Path(__file__).resolve().parent.parent
 UR5 = EXAMPLES / "ur5" / "ur5.kindsl"
@@ -277,3 +279,33 @@ def test_batch_loops_split_into_units_give_the_same_bits(tmp_path: Path,
     for name in ("inverse_dynamics", "joint_space_inertia", "forward_kinematics"):
         args = (q, q, q) if name == "inverse_dynamics" else (q,)
         assert np.array_equal(getattr(one, name)(*args), getattr(split, name)(*args)), name
+
+
+def _stub_functions(mod: ModuleType) -> set[str]:
+    tree = ast.parse(Path(mod.__file__ or "").with_suffix(".pyi").read_text())
+    return {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+
+
+def test_the_derivatives_are_opt_in_with_a_message(ur5: ModuleType, cache: Path) -> None:
+    """Without derivatives=True (the default) neither the module nor its stub has them,
+    and asking for one says how to get it (was a bare AttributeError); with it, all four,
+    in a build of their own (the option is part of the cache key)."""
+    four = set(DERIVATIVE_FUNCTIONS)
+    assert not four & set(ur5.FUNCTIONS) and not four & _stub_functions(ur5)
+    for name in DERIVATIVE_FUNCTIONS:
+        with pytest.raises(AttributeError, match=re.escape(
+                f"no function '{name}': the derivative functions are opt-in: build with "
+                "kindsl.compile(robot, derivatives=True)")):
+            getattr(ur5, name)
+    assert not hasattr(ur5, "no_such_function")
+    with pytest.raises(AttributeError, match=r"has no attribute 'no_such_function'$"):
+        ur5.no_such_function  # noqa: B018
+    plain = kindsl.compile(UR5, defaults=False, backend="python", cache=cache)
+    both = kindsl.compile(UR5, defaults=False, backend="python", cache=cache, derivatives=True)
+    assert four <= set(both.FUNCTIONS) and four <= _stub_functions(both)
+    assert set(both.FUNCTIONS) - four == set(plain.FUNCTIONS)
+    assert Path(both.__file__).parent != Path(plain.__file__).parent
+    q = np.linspace(-1, 1, 6)
+    assert_close(both.inverse_dynamics_derivatives(q, q, q)[2], plain.mass_matrix(q), "M")
+    with pytest.raises(AttributeError, match=re.escape("derivatives=True")):
+        plain.forward_dynamics_derivatives  # noqa: B018

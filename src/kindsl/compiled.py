@@ -11,9 +11,10 @@ C, so a batch runs without it.
 Cache (kindsl.cache: $KINDSL_CACHE, else ~/.cache/kindsl): each build lives in a folder
 named by a hash of its generated sources, the compiler and its flags, the
 Python ABI and cffi's version, so changing any of them builds anew. An index
-keyed by the model itself (its repr, the requests, the flags and a fingerprint
-of kindsl's own code) maps to that folder, so a second call, in this process
-or the next, neither traces nor compiles.
+keyed by the model itself (its repr, the requests, whether the derivative
+functions are in, the flags and a fingerprint of kindsl's own code) maps to
+that folder, so a second call, in this process or the next, neither traces
+nor compiles.
 """
 
 from __future__ import annotations
@@ -64,8 +65,8 @@ BATCH_UNIT_OPS = 30000
 
 
 def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request] | None = None,
-            defaults: bool = True, opt: str = "-O2", flags: Sequence[str] = (), native: bool = True,
-            backend: str = "c",
+            defaults: bool = True, derivatives: bool = False, opt: str = "-O2",
+            flags: Sequence[str] = (), native: bool = True, backend: str = "c",
             cache: str | os.PathLike[str] | None = None, options: LoadOptions | None = None,
             verbose: bool = False) -> ModuleType:
     """The robot's generated dynamics as a module of NumPy functions.
@@ -76,6 +77,11 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
     defaults: whether to generate the default ones too: of every link frame and of
       every leaf frame (a URDF tool or foot: no link below it) relative to the base
       (kindsl.codegen.functions.default_requests); False: `requests` only.
+    derivatives: also inverse_dynamics_derivatives, forward_dynamics_derivatives and
+      their _fext forms (up to 100 coordinates, DENSE_MAX_COORDS). Off by default:
+      they are most of a big robot's code and build time (talos's
+      inverse_dynamics_derivatives alone: 1 MiB of C, 23 s of gcc -O3). Without
+      them, calling one raises an AttributeError that says how to get it.
     backend: "c" (compiled with cffi and the C compiler $CC, default gcc) or
       "python" (the pure-NumPy module, for machines without a compiler).
     native: compile for this machine's processor (-march=native, where the compiler
@@ -109,14 +115,16 @@ def compile(robot: Robot | str | os.PathLike[str], *, requests: Sequence[Request
         # for this machine's processor, like a JIT: the processor is part of the key
         flags = (*flags, "-march=native")
         toolchain += f"; {_processor()}"
-    quick = _digest([repr(robot), repr(reqs), backend, opt, *flags, toolchain, _fingerprint()])
+    quick = _digest([repr(robot), repr(reqs), f"derivatives={derivatives}", backend, opt,
+                     *flags, toolchain, _fingerprint()])
     loaded = f"{root.resolve()}/{quick}"
     if loaded in _LOADED:
         return _LOADED[loaded]
     with kcache.using(root):
         build = _indexed(root, quick)
         if build is None:
-            build = _build(robot, reqs, backend, opt, flags, cc, toolchain, root, verbose)
+            build = _build(robot, reqs, derivatives, backend, opt, flags, cc, toolchain, root,
+                           verbose)
             _index(root, quick, build)
     module = _import(build)
     _LOADED[loaded] = module
@@ -279,8 +287,9 @@ def batch_file(k: int) -> str:
     return "batch.c" if k == 0 else f"batch_{k}.c"
 
 
-def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: str,
-           flags: Sequence[str], cc: str, toolchain: str, root: Path, verbose: bool) -> Path:
+def _build(robot: Robot, reqs: tuple[Request, ...] | None, derivatives: bool, backend: str,
+           opt: str, flags: Sequence[str], cc: str, toolchain: str, root: Path,
+           verbose: bool) -> Path:
     """Trace, print and compile, showing the steps on a terminal (a floating-base robot's
     first build takes tens of seconds; later calls load it from the cache)."""
     progress = Progress()
@@ -288,8 +297,9 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
                   f"cached in {root}")
     t0 = time.perf_counter()
     try:
-        out = _build_steps(robot, reqs, backend, opt, flags, cc, toolchain, root, verbose,
-                           progress)
+        out = _build_steps(robot, GenerateOptions(requests=reqs, model_path=robot.source,
+                                                  derivatives=derivatives),
+                           backend, opt, flags, cc, toolchain, root, verbose, progress)
     except BaseException:
         progress.done()
         raise
@@ -298,13 +308,12 @@ def _build(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: st
     return out
 
 
-def _build_steps(robot: Robot, reqs: tuple[Request, ...] | None, backend: str, opt: str,
+def _build_steps(robot: Robot, options: GenerateOptions, backend: str, opt: str,
                  flags: Sequence[str], cc: str, toolchain: str, root: Path, verbose: bool,
                  progress: Progress) -> Path:
     from kindsl.backends.python import render
 
-    fns = build_functions(robot, reqs, progress)
-    options = GenerateOptions(requests=reqs, model_path=robot.source)
+    fns = build_functions(robot, options.requests, progress, options.derivatives)
     package = f"{sanitize(robot.name.lower())}_dynamics"
     stub = render(robot, fns, "stub.pyi.j2", options, code=False, compiled=backend == "c")
     if backend == "python":

@@ -23,7 +23,13 @@ import jinja2
 from kindsl._version import __version__
 from kindsl.backends.config import BackendConfig, config_class, own_config
 from kindsl.backends.layout import reflow, signature, wrap
-from kindsl.codegen.functions import Request, build_functions
+from kindsl.codegen.functions import (
+    DENSE_MAX_COORDS,
+    DERIVATIVE_FUNCTIONS,
+    Request,
+    build_functions,
+    dense_skipped,
+)
 from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.counts import TOTAL_KINDS
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output, ProductLoop
@@ -52,6 +58,8 @@ class GenerateOptions:
     model_path: str = ""  # as given on the command line, for the banner
     # the backend's own options (its Config, kindsl.backends.config); None: its defaults
     config: BackendConfig | None = None
+    # the derivative functions too (codegen.functions.DERIVATIVE_FUNCTIONS: opt-in)
+    derivatives: bool = False
 
 
 class Backend(Protocol):
@@ -131,6 +139,20 @@ class RobotContext:
         from kindsl.codegen.mimic import mimic_notes
 
         return mimic_notes(self.robot)
+
+    def missing_derivatives(self) -> tuple[list[str], list[str]]:
+        """The derivative functions (codegen.functions.DERIVATIVE_FUNCTIONS) this code
+        lacks, and how to get them in pieces of a line (the Python modules' message when
+        one is called for)."""
+        have = {fn.name for fn in self.functions}
+        missing = [name for name in DERIVATIVE_FUNCTIONS if name not in have]
+        if dense_skipped(self.robot):
+            coords = self.robot.dof + (6 if self.robot.floating else 0)
+            return missing, [f"not generated above {DENSE_MAX_COORDS} coordinates (O(n^2) ",
+                             f"outputs): {self.robot.name} has {coords}"]
+        return missing, ["the derivative functions are opt-in: build with ",
+                         "kindsl.compile(robot, derivatives=True), or generate with ",
+                         "`kindsl generate --derivatives`"]
 
     def param_names(self) -> list[str]:
         """The parameters' identifiers (their struct fields), in order."""
@@ -526,7 +548,7 @@ def generate_files(robot: Robot, backend_name: str, options: GenerateOptions = G
     """File name -> text for one robot and backend, all rendered in memory."""
     backend = get_backend(backend_name, options)
     fns = functions if functions is not None else build_functions(
-        robot, options.requests, progress)
+        robot, options.requests, progress, options.derivatives)
     ctx = RobotContext(robot, options, fns)
     fctx = []
     for fn in fns:

@@ -26,7 +26,12 @@ from kindsl.backends.common import (
 )
 from kindsl.backends.config import config_for
 from kindsl.backends.eigen import eigen_include
-from kindsl.codegen.functions import Request, build_functions, default_requests
+from kindsl.codegen.functions import (
+    DENSE_MAX_COORDS,
+    Request,
+    build_functions,
+    default_requests,
+)
 from kindsl.ir.function import Function
 from kindsl.model import Robot
 from kindsl.names import sanitize
@@ -83,20 +88,21 @@ def _shim_cdecl(fn: Function) -> str:
 
 
 def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
-                    opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True
-                    ) -> tuple[Any, Any, dict[str, Function]]:
+                    opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True,
+                    derivatives: bool = False) -> tuple[Any, Any, dict[str, Function]]:
     """(ffi, lib, functions by identifier) for a robot, compiled once per distinct generated code
-    (pairs: the C and C++ Config's, the mirrored limbs two at a time)."""
+    (pairs: the C and C++ Config's, the mirrored limbs two at a time; derivatives: the
+    derivative functions too, codegen.functions.DERIVATIVE_FUNCTIONS)."""
     import cffi
 
-    rkey = (id(robot), backend, tuple(requests), opt, tuple(flags), pairs)
+    rkey = (id(robot), backend, tuple(requests), opt, tuple(flags), pairs, derivatives)
     hit = _BY_ROBOT.get(rkey)
     if hit is not None and hit[0] is robot:
         return hit[1], hit[2], hit[3]
-    fns = build_functions(robot, requests)
+    fns = build_functions(robot, requests, derivatives=derivatives)
     by_name = {fn.ident: fn for fn in fns}
     options = GenerateOptions(requests=tuple(requests), model_path=robot.source,
-                              config=config_for(backend, pairs=pairs))
+                              config=config_for(backend, pairs=pairs), derivatives=derivatives)
     files = generate_files(robot, backend, options, functions=fns)
     pkg = f"{sanitize(robot.name.lower())}_dynamics"
     prefix = sanitize(robot.name.lower())
@@ -191,13 +197,14 @@ def call(ffi: Any, lib: Any, fn: Function, backend: str, prefix: str,
 def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] | None = None,
              backend: str = "c", requests: Sequence[Request] | None = None,
              opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True, *,
-             allow_nonphysical: bool = False) -> dict[str, Any]:
+             allow_nonphysical: bool = False, derivatives: bool = False) -> dict[str, Any]:
     """Like kindsl.algorithms.evaluate, computed by the generated `backend` code, with
     the same checks of the parameters and of the result (kindsl.algorithms.guards).
 
     requests: the transforms and Jacobians to generate (default: default_requests,
     of every link and leaf frame from the base); the pair a transform or jacobian asks
-    for is added."""
+    for is added. derivatives: build the derivative functions too (compile_library's; an
+    id-derivatives or fd-derivatives algo builds them anyway)."""
     from kindsl.algorithms.guards import FORWARD, check_fd_defined, check_finite, checked_params
     from kindsl.algorithms.state import StateError, coordinate_names, parse_state
 
@@ -209,7 +216,8 @@ def evaluate(robot: Robot, algo: str, inputs: Any, params: Mapping[str, float] |
     if st.frames is not None and Request(algo, *st.frames) not in reqs:
         reqs.append(Request(algo, st.frames[0], st.frames[1]))
     try:
-        ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags, pairs)
+        ffi, lib, fns = compile_library(robot, backend, reqs, opt, flags, pairs,
+                                        derivatives or algo in DERIVATIVES)
     except (CompileError, OSError) as e:  # no compiler, no Eigen, no cache: a message
         raise StateError(f"backend '{backend}' could not build the generated code: "
                          f"{str(e)[:2000]}") from None
@@ -261,6 +269,9 @@ def _results(robot: Robot, algo: str, st: Any, fns: Mapping[str, Function],
             {"qdd": out["qdd"]}
     elif algo in DERIVATIVES:
         name = DERIVATIVES[algo] + sx
+        if name not in fns:  # codegen.functions.DENSE_MAX_COORDS
+            raise StateError(f"robot {robot.name} is too big for {name} (generated up to "
+                             f"{DENSE_MAX_COORDS} coordinates)")
         out = run(name)
         res = {KEYS.get(o.name, o.name): out[o.name] if o.cols == 1
                else out[o.name].reshape(o.rows, o.cols) for o in fns[name].outputs}

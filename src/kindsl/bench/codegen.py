@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from kindsl.backends.common import generate_files, write_files
-from kindsl.codegen.functions import Request, build_functions
+from kindsl.codegen.functions import DERIVATIVE_FUNCTIONS, Request, build_functions
 from kindsl.ir.function import Function
 from kindsl.model import Robot
 from kindsl.names import sanitize
@@ -60,7 +60,10 @@ def generate(robot: Robot, out: Path, jac_link: str,
     rq = jacobian_request(robot, jac_link)
     names = {**GENERATED, "jac": rq.name}
     marks: list[tuple[str, float]] = []
-    fns = build_functions(robot, [rq], lambda step: marks.append((step, time.perf_counter())))
+    # the derivative functions are opt-in: traced only when a row times them
+    derivatives = any(GENERATED.get(alg) in DERIVATIVE_FUNCTIONS for alg in algorithms)
+    fns = build_functions(robot, [rq], lambda step: marks.append((step, time.perf_counter())),
+                          derivatives)
     marks.append(("", time.perf_counter()))
     trace_s = {marks[i][0]: marks[i + 1][1] - marks[i][1] for i in range(len(marks) - 1)}
     by_name = {f.name: f for f in fns}

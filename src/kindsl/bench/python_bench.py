@@ -74,10 +74,11 @@ class Case:
         self.pm = to_pinocchio(self.robot)
         self.data = self.pm.model.createData()
         self.st = random_states(self.robot, self.pm, count, seed=0)
+        # the derivative functions (opt-in) are among the timed ones
         self.mods: dict[str, ModuleType] = {
-            "kindsl": kindsl.compile(self.robot, defaults=False, cache=cache),
-            "kindsl-numpy": kindsl.compile(self.robot, defaults=False, backend="python",
-                                           cache=cache)}
+            "kindsl": kindsl.compile(self.robot, defaults=False, derivatives=True, cache=cache),
+            "kindsl-numpy": kindsl.compile(self.robot, defaults=False, derivatives=True,
+                                           backend="python", cache=cache)}
 
         self.pm.set_gravity((0.0, 0.0, -9.81))  # world; ours get it in base coordinates
 

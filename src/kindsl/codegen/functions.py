@@ -45,6 +45,13 @@ LOOP_MIN_ENTRIES = 100
 DENSE_MAX_COORDS = 100
 DENSE_FUNCTIONS = ("inertia_factor", "inertia_inverse")
 
+# Generated only when asked for (build_functions(..., derivatives=True), `kindsl generate
+# --derivatives`, kindsl.compile(robot, derivatives=True)), up to DENSE_MAX_COORDS: they
+# are most of a robot's code (talos's inverse_dynamics_derivatives alone: 1 MiB of C,
+# 23 s of gcc -O3), which a 1 kHz loop that never calls them should not pay for.
+DERIVATIVE_FUNCTIONS = ("inverse_dynamics_derivatives", "inverse_dynamics_derivatives_fext",
+                        "forward_dynamics_derivatives", "forward_dynamics_derivatives_fext")
+
 
 def dense_skipped(robot: Robot) -> bool:
     """Whether the robot is too big for the O(n^3) functions (see DENSE_MAX_COORDS)."""
@@ -579,10 +586,12 @@ def _sx(fext: bool) -> str:
 
 
 def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
-                    progress: Callable[[str], None] | None = None) -> list[Function]:
-    """Every function of the robot's generated code, traced and counted."""
+                    progress: Callable[[str], None] | None = None,
+                    derivatives: bool = False) -> list[Function]:
+    """Every function of the robot's generated code, traced and counted; `derivatives`:
+    DERIVATIVE_FUNCTIONS too (opt-in, see there)."""
     out = []
-    for name, make in _steps(robot, requests):
+    for name, make in _steps(robot, requests, derivatives):
         if progress is not None:
             progress(name)
         out.append(make())
@@ -593,11 +602,12 @@ def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
 
 
 def count_functions(robot: Robot, requests: Sequence[Request] | None = None,
-                    progress: Callable[[str], None] | None = None) -> dict[str, dict[str, int]]:
+                    progress: Callable[[str], None] | None = None,
+                    derivatives: bool = False) -> dict[str, dict[str, int]]:
     """Each function's op counts, as build_functions gives them, one graph alive at a time
     (a big model's graphs together outgrow the memory)."""
     out = {}
-    for name, make in _steps(robot, requests):
+    for name, make in _steps(robot, requests, derivatives):
         if progress is not None:
             progress(name)
         fn = make()
@@ -605,7 +615,7 @@ def count_functions(robot: Robot, requests: Sequence[Request] | None = None,
     return out
 
 
-def _steps(robot: Robot, requests: Sequence[Request] | None
+def _steps(robot: Robot, requests: Sequence[Request] | None, derivatives: bool = False
            ) -> list[tuple[str, Callable[[], Function]]]:
     """Each function's name and how to trace it, in the order of the generated code."""
     b = _Builder(robot, coupling_for(robot))
@@ -627,11 +637,10 @@ def _steps(robot: Robot, requests: Sequence[Request] | None
     if b.floating:
         steps.append(("inverse_dynamics_free_base_fext", lambda: b.id_floating_free(True)))
     steps.append(("forward_dynamics_fext", lambda: b.fd(True)))
-    if dense:  # O(n^2) outputs (and M^-1), straight-line: as the dense functions
-        steps += [("inverse_dynamics_derivatives", b.id_derivatives),
-                  ("inverse_dynamics_derivatives_fext", lambda: b.id_derivatives(True)),
-                  ("forward_dynamics_derivatives", b.fd_derivatives),
-                  ("forward_dynamics_derivatives_fext", lambda: b.fd_derivatives(True))]
+    if derivatives and dense:  # O(n^2) outputs (and M^-1): as the dense functions
+        steps += zip(DERIVATIVE_FUNCTIONS, (b.id_derivatives, lambda: b.id_derivatives(True),
+                                            b.fd_derivatives, lambda: b.fd_derivatives(True)),
+                     strict=True)
     reqs = default_requests(robot) if requests is None else list(requests)
     for rq in dict.fromkeys(reqs):
         steps.append((rq.name, lambda rq=rq: b.request(rq)))  # type: ignore[misc]

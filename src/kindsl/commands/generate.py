@@ -12,6 +12,8 @@ from kindsl.commands._options import add_model_options, load_options_from_args
 
 
 def register(subparsers: Any) -> None:
+    from kindsl.codegen.functions import DENSE_MAX_COORDS
+
     p = subparsers.add_parser(
         "generate", help="generate C or C++ dynamics code for a robot",
         description="Trace the robot's dynamics into straight-line code: inverse dynamics, "
@@ -33,6 +35,12 @@ def register(subparsers: Any) -> None:
     p.add_argument("--only-requested", action="store_true",
                    help="only the transforms and Jacobians that --dtdsl, --transform and "
                         "--jacobian ask for, not the defaults")
+    p.add_argument("--derivatives", action="store_true",
+                   help="also the partial derivatives of inverse and forward dynamics "
+                        "(inverse_dynamics_derivatives, forward_dynamics_derivatives and "
+                        f"their _fext forms; up to {DENSE_MAX_COORDS} coordinates): O(n^2) "
+                        "outputs, most of the code and of its compile time, so off by "
+                        "default")
     p.add_argument("--float", action="store_true", help="C: use float instead of double")
     p.add_argument("--no-pairs", action="store_true",
                    help="C, C++: scalar code only, no mirrored limbs computed two at a "
@@ -83,7 +91,7 @@ def _requests(args: argparse.Namespace, robot: Any) -> tuple[Any, ...] | None:
     return with_defaults(robot, out, not args.only_requested)
 
 
-def big_model_note(robot: Any, default_requests: bool) -> str:
+def big_model_note(robot: Any, default_requests: bool, derivatives: bool = False) -> str:
     """What a big model's code leaves out (kindsl.codegen.functions' size limits), or ''."""
     from kindsl.codegen.functions import (
         DEFAULT_REQUESTS_UP_TO,
@@ -93,11 +101,11 @@ def big_model_note(robot: Any, default_requests: bool) -> str:
 
     left = []
     if dense_skipped(robot):
+        nor = (", nor inverse_dynamics_derivatives and forward_dynamics_derivatives "
+               "(O(n^2) outputs)," if derivatives else "")
         left.append(f"above {DENSE_MAX_COORDS} coordinates inertia_factor and "
-                    "inertia_inverse are not generated (O(n^3) code), nor "
-                    "inverse_dynamics_derivatives and forward_dynamics_derivatives "
-                    "(O(n^2) outputs), and forward dynamics "
-                    "is by the articulated-body algorithm")
+                    f"inertia_inverse are not generated (O(n^3) code){nor} and forward "
+                    "dynamics is by the articulated-body algorithm")
     if default_requests and robot.dof > DEFAULT_REQUESTS_UP_TO:
         left.append(f"above {DEFAULT_REQUESTS_UP_TO} joints the default transforms and "
                     "Jacobians are the leaf links' and leaf frames' only (ask for others "
@@ -159,19 +167,19 @@ def run(args: argparse.Namespace) -> int:
         requests = _requests(args, robot)
     except ValueError as e:
         return _error(str(e))
-    note = big_model_note(robot, not args.only_requested)
+    note = big_model_note(robot, not args.only_requested, args.derivatives)
     if note:
         print(f"kindsl generate: note: {note}", file=sys.stderr)
     progress = Progress(not args.quiet)
     try:
         files = None
         if not args.output:  # counts only: no graph kept
-            counts = count_functions(robot, requests, progress)
+            counts = count_functions(robot, requests, progress, args.derivatives)
         else:
-            functions = build_functions(robot, requests, progress)
+            functions = build_functions(robot, requests, progress, args.derivatives)
             counts = {f.name: f.counts for f in functions}
             options = GenerateOptions(requests=requests, model_path=args.model,
-                                      config=config)
+                                      config=config, derivatives=args.derivatives)
             files = generate_files(robot, args.target, options, progress, functions)
     except ValueError as e:  # a request the generator cannot make: a message
         progress.done()

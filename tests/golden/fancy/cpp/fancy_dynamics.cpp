@@ -38,28 +38,6 @@ template int forward_dynamics_fext<double>(
     const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
     const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
     Eigen::Matrix<double, 5, 1>& qdd);
-template void inverse_dynamics_derivatives<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Params<double>& p, Eigen::Matrix<double, 5, 5>& dtau_dq,
-    Eigen::Matrix<double, 5, 5>& dtau_dqd, Eigen::Matrix<double, 5, 5>& M);
-template void inverse_dynamics_derivatives_fext<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
-    Eigen::Matrix<double, 5, 5>& dtau_dq, Eigen::Matrix<double, 5, 5>& dtau_dqd,
-    Eigen::Matrix<double, 5, 5>& M);
-template int forward_dynamics_derivatives<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd, Eigen::Matrix<double, 5, 5>& dqdd_dq,
-    Eigen::Matrix<double, 5, 5>& dqdd_dqd, Eigen::Matrix<double, 5, 5>& dqdd_dtau);
-template int forward_dynamics_derivatives_fext<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
-    Eigen::Matrix<double, 5, 1>& qdd, Eigen::Matrix<double, 5, 5>& dqdd_dq,
-    Eigen::Matrix<double, 5, 5>& dqdd_dqd, Eigen::Matrix<double, 5, 5>& dqdd_dtau);
 template void transform_fr_base0_fr_link1<double>(
     const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 template void transform_fr_base0_fr_link2<double>(
@@ -117,28 +95,6 @@ template int forward_dynamics_fext<float>(
     const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
     const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
     Eigen::Matrix<float, 5, 1>& qdd);
-template void inverse_dynamics_derivatives<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Params<float>& p, Eigen::Matrix<float, 5, 5>& dtau_dq,
-    Eigen::Matrix<float, 5, 5>& dtau_dqd, Eigen::Matrix<float, 5, 5>& M);
-template void inverse_dynamics_derivatives_fext<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
-    Eigen::Matrix<float, 5, 5>& dtau_dq, Eigen::Matrix<float, 5, 5>& dtau_dqd,
-    Eigen::Matrix<float, 5, 5>& M);
-template int forward_dynamics_derivatives<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd, Eigen::Matrix<float, 5, 5>& dqdd_dq,
-    Eigen::Matrix<float, 5, 5>& dqdd_dqd, Eigen::Matrix<float, 5, 5>& dqdd_dtau);
-template int forward_dynamics_derivatives_fext<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
-    Eigen::Matrix<float, 5, 1>& qdd, Eigen::Matrix<float, 5, 5>& dqdd_dq,
-    Eigen::Matrix<float, 5, 5>& dqdd_dqd, Eigen::Matrix<float, 5, 5>& dqdd_dtau);
 template void transform_fr_base0_fr_link1<float>(
     const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 template void transform_fr_base0_fr_link2<float>(

@@ -213,102 +213,6 @@ int forward_dynamics_fext(
     const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
     Eigen::Matrix<Scalar, 5, 1>& qdd);
 
-/// Partial derivatives of inverse dynamics.
-/// The Jacobians of inverse_dynamics at (q, qd, qdd): dtau_dq, dtau_dqd and M = dtau_dqdd from one
-///   pass (the recursive analytical derivatives of Carpentier and Mansard, in base coordinates).
-/// @param q (5) joint positions (rad or m), in joint order
-/// @param qd (5) joint velocities (rad/s or m/s)
-/// @param qdd (5) joint accelerations (rad/s^2 or m/s^2)
-/// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
-/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param dtau_dq output (5 x 5): d tau / d q (N m or N per rad or m): rows the joint forces, one
-///   column per joint position
-/// @param dtau_dqd output (5 x 5): d tau / d qd (N m s or N s per rad or m): rows the joint forces,
-///   columns qd
-/// @param M output (5 x 5): M(q) = d tau / d qdd, as joint_space_inertia's
-/// Cost: 1693 operations (945 mul, 745 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
-template <typename Scalar>
-void inverse_dynamics_derivatives(
-    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
-    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
-    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 5>& dtau_dq,
-    Eigen::Matrix<Scalar, 5, 5>& dtau_dqd, Eigen::Matrix<Scalar, 5, 5>& M);
-
-/// Partial derivatives of inverse dynamics with external forces.
-/// The Jacobians of inverse_dynamics with f_ext (held fixed in link coordinates) at (q, qd, qdd):
-///   dtau_dq, dtau_dqd and M = dtau_dqdd from one pass (the recursive analytical derivatives of
-///   Carpentier and Mansard, in base coordinates).
-/// @param q (5) joint positions (rad or m), in joint order
-/// @param qd (5) joint velocities (rad/s or m/s)
-/// @param qdd (5) joint accelerations (rad/s^2 or m/s^2)
-/// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
-/// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's
-///   coordinates, 6 per link, base first
-/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param dtau_dq output (5 x 5): d tau / d q (N m or N per rad or m): rows the joint forces, one
-///   column per joint position
-/// @param dtau_dqd output (5 x 5): d tau / d qd (N m s or N s per rad or m): rows the joint forces,
-///   columns qd
-/// @param M output (5 x 5): M(q) = d tau / d qdd, as joint_space_inertia's
-/// Cost: 1818 operations (1006 mul, 809 add, 0 div, 3 sin+cos pairs, 0 sqrt; and 23 negations).
-template <typename Scalar>
-void inverse_dynamics_derivatives_fext(
-    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
-    const Eigen::Matrix<Scalar, 5, 1>& qdd, const Eigen::Matrix<Scalar, 3, 1>& gravity,
-    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
-    Eigen::Matrix<Scalar, 5, 5>& dtau_dq, Eigen::Matrix<Scalar, 5, 5>& dtau_dqd,
-    Eigen::Matrix<Scalar, 5, 5>& M);
-
-/// Partial derivatives of forward dynamics.
-/// The Jacobians of forward_dynamics at (q, qd, tau), and qdd itself: -M^-1 times the ID
-///   derivatives at qdd = FD, by two triangular solves with the L^T L factor (GRiD's composition).
-/// @param q (5) joint positions (rad or m), in joint order
-/// @param qd (5) joint velocities (rad/s or m/s)
-/// @param tau (5) joint forces (N m or N)
-/// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
-/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
-/// @param dqdd_dq output (5 x 5): d qdd / d q: rows qdd, one column per joint position
-/// @param dqdd_dqd output (5 x 5): d qdd / d qd: rows qdd, columns qd
-/// @param dqdd_dtau output (5 x 5): d qdd / d tau = M^-1's joint-torque columns: rows qdd
-/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
-///   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
-///   non-finite q; the outputs are then not valid.
-/// Cost: 2729 operations (1555 mul, 1161 add, 5 div, 3 sin+cos pairs, 5 sqrt; and 26 negations).
-template <typename Scalar>
-int forward_dynamics_derivatives(
-    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
-    const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity,
-    const Params<Scalar>& p, Eigen::Matrix<Scalar, 5, 1>& qdd, Eigen::Matrix<Scalar, 5, 5>& dqdd_dq,
-    Eigen::Matrix<Scalar, 5, 5>& dqdd_dqd, Eigen::Matrix<Scalar, 5, 5>& dqdd_dtau);
-
-/// Partial derivatives of forward dynamics with external forces.
-/// The Jacobians of forward_dynamics with f_ext (held fixed in link coordinates) at (q, qd, tau),
-///   and qdd itself: -M^-1 times the ID derivatives at qdd = FD, by two triangular solves with the
-///   L^T L factor (GRiD's composition).
-/// @param q (5) joint positions (rad or m), in joint order
-/// @param qd (5) joint velocities (rad/s or m/s)
-/// @param tau (5) joint forces (N m or N)
-/// @param gravity (3) gravity acceleration in base coordinates (m/s^2), e.g. {0, 0, -9.81}
-/// @param f_ext (36) external spatial force on each link, [torque (N m); force (N)] in that link's
-///   coordinates, 6 per link, base first
-/// @param p runtime parameters: m1 (default 1), ll (default 1) (see Params)
-/// @param qdd output (5): joint accelerations (rad/s^2 or m/s^2)
-/// @param dqdd_dq output (5 x 5): d qdd / d q: rows qdd, one column per joint position
-/// @param dqdd_dqd output (5 x 5): d qdd / d qd: rows qdd, columns qd
-/// @param dqdd_dtau output (5 x 5): d qdd / d tau = M^-1's joint-torque columns: rows qdd
-/// @return 0 when the factorisation's every pivot is positive; otherwise the 1-based row of M (the
-///   base's 6 first when floating) of the first pivot that is not: a joint that moves no mass, or a
-///   non-finite q; the outputs are then not valid.
-/// Cost: 2876 operations (1616 mul, 1247 add, 5 div, 3 sin+cos pairs, 5 sqrt; and 29 negations).
-template <typename Scalar>
-int forward_dynamics_derivatives_fext(
-    const Eigen::Matrix<Scalar, 5, 1>& q, const Eigen::Matrix<Scalar, 5, 1>& qd,
-    const Eigen::Matrix<Scalar, 5, 1>& tau, const Eigen::Matrix<Scalar, 3, 1>& gravity,
-    const Eigen::Matrix<Scalar, 36, 1>& f_ext, const Params<Scalar>& p,
-    Eigen::Matrix<Scalar, 5, 1>& qdd, Eigen::Matrix<Scalar, 5, 5>& dqdd_dq,
-    Eigen::Matrix<Scalar, 5, 5>& dqdd_dqd, Eigen::Matrix<Scalar, 5, 5>& dqdd_dtau);
-
 /// Transform fr_base0_T_fr_link1.
 /// 4x4 homogeneous transform mapping fr_link1 coordinates to fr_base0 coordinates.
 /// @param q (5) joint positions (rad or m), in joint order
@@ -470,28 +374,6 @@ extern template int forward_dynamics_fext<double>(
     const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
     const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
     Eigen::Matrix<double, 5, 1>& qdd);
-extern template void inverse_dynamics_derivatives<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Params<double>& p, Eigen::Matrix<double, 5, 5>& dtau_dq,
-    Eigen::Matrix<double, 5, 5>& dtau_dqd, Eigen::Matrix<double, 5, 5>& M);
-extern template void inverse_dynamics_derivatives_fext<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& qdd, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
-    Eigen::Matrix<double, 5, 5>& dtau_dq, Eigen::Matrix<double, 5, 5>& dtau_dqd,
-    Eigen::Matrix<double, 5, 5>& M);
-extern template int forward_dynamics_derivatives<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Params<double>& p, Eigen::Matrix<double, 5, 1>& qdd, Eigen::Matrix<double, 5, 5>& dqdd_dq,
-    Eigen::Matrix<double, 5, 5>& dqdd_dqd, Eigen::Matrix<double, 5, 5>& dqdd_dtau);
-extern template int forward_dynamics_derivatives_fext<double>(
-    const Eigen::Matrix<double, 5, 1>& q, const Eigen::Matrix<double, 5, 1>& qd,
-    const Eigen::Matrix<double, 5, 1>& tau, const Eigen::Matrix<double, 3, 1>& gravity,
-    const Eigen::Matrix<double, 36, 1>& f_ext, const Params<double>& p,
-    Eigen::Matrix<double, 5, 1>& qdd, Eigen::Matrix<double, 5, 5>& dqdd_dq,
-    Eigen::Matrix<double, 5, 5>& dqdd_dqd, Eigen::Matrix<double, 5, 5>& dqdd_dtau);
 extern template void transform_fr_base0_fr_link1<double>(
     const Eigen::Matrix<double, 5, 1>& q, const Params<double>& p, Eigen::Matrix<double, 4, 4>& T);
 extern template void transform_fr_base0_fr_link2<double>(
@@ -549,28 +431,6 @@ extern template int forward_dynamics_fext<float>(
     const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
     const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
     Eigen::Matrix<float, 5, 1>& qdd);
-extern template void inverse_dynamics_derivatives<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Params<float>& p, Eigen::Matrix<float, 5, 5>& dtau_dq,
-    Eigen::Matrix<float, 5, 5>& dtau_dqd, Eigen::Matrix<float, 5, 5>& M);
-extern template void inverse_dynamics_derivatives_fext<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& qdd, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
-    Eigen::Matrix<float, 5, 5>& dtau_dq, Eigen::Matrix<float, 5, 5>& dtau_dqd,
-    Eigen::Matrix<float, 5, 5>& M);
-extern template int forward_dynamics_derivatives<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Params<float>& p, Eigen::Matrix<float, 5, 1>& qdd, Eigen::Matrix<float, 5, 5>& dqdd_dq,
-    Eigen::Matrix<float, 5, 5>& dqdd_dqd, Eigen::Matrix<float, 5, 5>& dqdd_dtau);
-extern template int forward_dynamics_derivatives_fext<float>(
-    const Eigen::Matrix<float, 5, 1>& q, const Eigen::Matrix<float, 5, 1>& qd,
-    const Eigen::Matrix<float, 5, 1>& tau, const Eigen::Matrix<float, 3, 1>& gravity,
-    const Eigen::Matrix<float, 36, 1>& f_ext, const Params<float>& p,
-    Eigen::Matrix<float, 5, 1>& qdd, Eigen::Matrix<float, 5, 5>& dqdd_dq,
-    Eigen::Matrix<float, 5, 5>& dqdd_dqd, Eigen::Matrix<float, 5, 5>& dqdd_dtau);
 extern template void transform_fr_base0_fr_link1<float>(
     const Eigen::Matrix<float, 5, 1>& q, const Params<float>& p, Eigen::Matrix<float, 4, 4>& T);
 extern template void transform_fr_base0_fr_link2<float>(
