@@ -40,6 +40,10 @@ def test_the_python_section_runs_as_written(monkeypatch: pytest.MonkeyPatch) -> 
     for k in (0, 999):
         np.testing.assert_allclose(scope["tau"][k], rnea(md, q[k], qd[k], qdd[k]),
                                    rtol=1e-9, atol=1e-9)
+    # the derivatives (derivatives=True): M from the same pass, FD of ID's tau gives qdd
+    assert scope["dtau_dq"].shape == scope["dqdd_dtau"].shape == (1000, 6, 6)
+    np.testing.assert_allclose(scope["Mq"][0], scope["M"], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(scope["qdd_fd"], qdd, rtol=1e-7, atol=1e-7)
     second = blocks[1].replace('"ur5_robot.urdf"', repr(str(UR5_URDF)))
     exec(compile(second, "README.md", "exec"), scope)
     dyn = scope["dyn"]

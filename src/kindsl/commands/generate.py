@@ -20,7 +20,8 @@ def register(subparsers: Any) -> None:
                     "gravity and Coriolis terms, the joint-space inertia matrix, its L^T L "
                     "factor and inverse, forward dynamics, forward kinematics, and the "
                     "transforms and Jacobians relative to the base of every link and of every "
-                    "leaf frame (a tool, a foot: no link below it), and those asked for.")
+                    "leaf frame (a tool, a foot: no link below it), and those asked for; "
+                    "with --derivatives, the derivatives of inverse and forward dynamics.")
     p.add_argument("model", help=".kindsl or .urdf file")
     p.add_argument("--target", choices=("c", "cpp", "python", "octave"), default="c",
                    help="language (default c): C99, C++17, pure-NumPy Python, Octave/MATLAB")
