@@ -34,11 +34,12 @@ GOLDEN_EIGEN = "/usr/share/eigen3/cmake"
 
 
 def _generate(model: str, target: str, scalar: str = "double",
-              eigen_hint: str | None = None) -> dict[str, str]:
+              eigen_hint: str | None = None, derivatives: bool = False) -> dict[str, str]:
     robot = load(ROOT / model)
     config = config_for("c", scalar=scalar) if target == "c" else \
         config_for("cpp", eigen_hint=eigen_hint) if target == "cpp" else None
-    return generate_files(robot, target, GenerateOptions(model_path=model, config=config))
+    return generate_files(robot, target, GenerateOptions(model_path=model, config=config,
+                                                         derivatives=derivatives))
 
 
 @pytest.mark.parametrize("target", ["c", "cpp"])
@@ -65,12 +66,13 @@ def test_golden_files(target: str, request: pytest.FixtureRequest) -> None:
 
 
 def test_same_input_same_bytes(tmp_path: Path) -> None:
-    """Twice in this process and once in a fresh one with another hash seed."""
-    a = _generate("examples/hyq/test_hyq.kindsl", "c")
-    assert a == _generate("examples/hyq/test_hyq.kindsl", "c")
+    """Twice in this process and once in a fresh one with another hash seed, the
+    (opt-in) derivative functions in."""
+    a = _generate("examples/hyq/test_hyq.kindsl", "c", derivatives=True)
+    assert a == _generate("examples/hyq/test_hyq.kindsl", "c", derivatives=True)
     out = tmp_path / "again"
     env = {**os.environ, "PYTHONHASHSEED": "12345"}
-    subprocess.run([sys.executable, "-m", "kindsl.cli", "generate",
+    subprocess.run([sys.executable, "-m", "kindsl.cli", "generate", "--derivatives",
                     "examples/hyq/test_hyq.kindsl", "--target", "c", "-o", str(out)],
                    cwd=ROOT, env=env, check=True, capture_output=True)
     for name, text in a.items():

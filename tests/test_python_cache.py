@@ -263,6 +263,8 @@ def test_generate_target_python(ur5: ModuleType, tmp_path: Path,
                                                   .read_text()).body
                if isinstance(n, ast.Import)}
     assert imports - set(sys.stdlib_module_names) == {"numpy"}
+    # the FD derivatives' solves (a ProductLoop's) only in a module that has them (opt-in)
+    assert "def _solve(" not in (tmp_path / "a" / "ur5_dynamics.py").read_text()
 
 
 def test_batch_loops_split_into_units_give_the_same_bits(tmp_path: Path,
