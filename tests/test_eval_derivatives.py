@@ -197,3 +197,16 @@ def test_generated_code_agrees_with_the_reference(path: str, backend: str,
             assert list(got) == list(want) and got["joints"] == want["joints"], algo
             for key in list(want)[1:]:
                 assert_close(np.array(got[key]), np.array(want[key]), f"{algo} {key}")
+
+
+def test_a_robot_too_big_for_the_generated_derivatives_is_told_so() -> None:
+    """Above DENSE_MAX_COORDS the derivatives are not generated: the backends say so and
+    point at the reference, instead of a KeyError (here without compiling: no functions)."""
+    from kindsl.algorithms.state import StateError, parse_state
+    from kindsl.backends.runner import _results
+
+    robot = kindsl.load(UR5)
+    st = parse_state(robot, "id-derivatives", {"q": [0] * 6, "qd": [0] * 6, "qdd": [0] * 6})
+    with pytest.raises(StateError, match=r"no inverse_dynamics_derivatives .*--backend "
+                                         r"reference"):
+        _results(robot, "id-derivatives", st, {}, lambda name: {})

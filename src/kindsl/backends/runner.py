@@ -26,7 +26,12 @@ from kindsl.backends.common import (
 )
 from kindsl.backends.config import config_for
 from kindsl.backends.eigen import eigen_include
-from kindsl.codegen.functions import Request, build_functions, default_requests
+from kindsl.codegen.functions import (
+    DENSE_MAX_COORDS,
+    Request,
+    build_functions,
+    default_requests,
+)
 from kindsl.ir.function import Function
 from kindsl.model import Robot
 from kindsl.names import sanitize
@@ -261,6 +266,10 @@ def _results(robot: Robot, algo: str, st: Any, fns: Mapping[str, Function],
             {"qdd": out["qdd"]}
     elif algo in DERIVATIVES:
         name = DERIVATIVES[algo] + sx
+        if name not in fns:  # O(n^2) straight-line outputs: generated up to a size
+            raise StateError(f"the generated code of {robot.name} has no {name} (not "
+                             f"generated above {DENSE_MAX_COORDS} coordinates); use "
+                             "--backend reference")
         out = run(name)
         res = {KEYS.get(o.name, o.name): out[o.name] if o.cols == 1
                else out[o.name].reshape(o.rows, o.cols) for o in fns[name].outputs}
