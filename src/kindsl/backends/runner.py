@@ -269,9 +269,10 @@ def _results(robot: Robot, algo: str, st: Any, fns: Mapping[str, Function],
             {"qdd": out["qdd"]}
     elif algo in DERIVATIVES:
         name = DERIVATIVES[algo] + sx
-        if name not in fns:  # codegen.functions.DENSE_MAX_COORDS
-            raise StateError(f"robot {robot.name} is too big for {name} (generated up to "
-                             f"{DENSE_MAX_COORDS} coordinates)")
+        if name not in fns:  # O(n^2) straight-line outputs: generated up to a size
+            raise StateError(f"the generated code of {robot.name} has no {name} (not "
+                             f"generated above {DENSE_MAX_COORDS} coordinates); use "
+                             "--backend reference")
         out = run(name)
         res = {KEYS.get(o.name, o.name): out[o.name] if o.cols == 1
                else out[o.name].reshape(o.rows, o.cols) for o in fns[name].outputs}
