@@ -487,14 +487,16 @@ class _Builder:
         return fn
 
 
-# the derivatives' loop operands: (array, what it holds), by LOOP_KINDS' operand
-_OPERANDS = {"dq": (("dot_pdd", "each joint's [Psi_dd; Psi_d angular]"),
-                    ("dot_uw", "each joint's [IC S; BC^T S angular], one row per component")),
-             "dqd": (("dot_pd2", "each joint's [2 Psi_d; S angular]"),
-                     ("dot_uw", "")),
-             "M": (("dot_axes", "each joint's motion axis S"), ("dot_uw", "")),
-             "dq_up": (("dot_axes", ""), ("dot_x", "each joint's X, one row per component")),
-             "dqd_up": (("dot_axes", ""), ("dot_y", "each joint's Y, one row per component"))}
+# the derivatives' loop operands, by LOOP_KINDS' kind: (ancestor's array, descendant's)
+_OPERANDS = {"dq": ("dot_pdd", "dot_uw"), "dqd": ("dot_pd2", "dot_uw"),
+             "M": ("dot_axes", "dot_uw"), "dq_up": ("dot_axes", "dot_x"),
+             "dqd_up": ("dot_axes", "dot_y")}
+_OPERAND_DOCS = {"dot_pdd": "each joint's [Psi_dd; Psi_d angular]",
+                 "dot_pd2": "each joint's [2 Psi_d; S angular]",
+                 "dot_axes": "each joint's motion axis S",
+                 "dot_uw": "each joint's [IC S; BC^T S angular], one row per component",
+                 "dot_x": "each joint's X, one row per component",
+                 "dot_y": "each joint's Y, one row per component"}
 _TITLES = {"dq": "dtau_dq's entries of joint a's row, each joint b above or at a",
            "dqd": "dtau_dqd's entries of joint a's row, each joint b above or at a",
            "M": "M's entries of joint a's row, each joint b above or at a",
@@ -512,14 +514,15 @@ def _derivative_loops(d: IdDerivatives) -> tuple[DotLoop, ...]:
     for kind, (name, row_i, left, right) in LOOP_KINDS.items():
         if not d.looped[kind]:
             continue
-        (ln, ldoc), (rn, rdoc) = _OPERANDS[kind]
+        ln, rn = _OPERANDS[kind]
         lv = [left(d.operands, j) for j in range(d.n)]
         rv = [right(d.operands, i) for i in range(d.n)]
         if ln not in arrays:
-            arrays[ln] = Output(ln, d.n, len(lv[0]), tuple(x for r in lv for x in r), ldoc)
+            arrays[ln] = Output(ln, d.n, len(lv[0]), tuple(x for r in lv for x in r),
+                                _OPERAND_DOCS[ln])
         if rn not in arrays:
             arrays[rn] = Output(rn, len(rv[0]), d.n, tuple(r[k] for k in range(len(rv[0]))
-                                                           for r in rv), rdoc)
+                                                           for r in rv), _OPERAND_DOCS[rn])
         col = 0 if name == "dtau_dq" else d.nb
         out.append(DotLoop(name, d.nb, tuple(d.looped[kind]), arrays[ln], arrays[rn],
                            symmetric=name == "M", transposed=not row_i, col_offset=col,
