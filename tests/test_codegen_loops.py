@@ -58,8 +58,7 @@ def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
     rng = np.random.default_rng(4)
     for _ in range(3):
         st = {"q": rng.uniform(-3, 3, robot.dof).tolist()}
-        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[],
-                                  derivatives=True)["M"])  # the library of the test below
+        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[])["M"])
         want = np.asarray(reference(robot, "jsim", st)["M"])
         assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
 
@@ -67,10 +66,11 @@ def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
 @pytest.mark.parametrize("backend", ["c", "cpp"])
 @pytest.mark.parametrize("key", list(ROBOTS))
 def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
-    """inverse_dynamics_derivatives' pair terms in five loops (the library of the test
-    above: no other build)."""
+    """inverse_dynamics_derivatives' pair terms in five loops (built alone: with all the
+    robot's functions and the FD derivatives, 2-3 minutes more of gcc)."""
     robot = ROBOTS[key]
-    ffi, lib, fns = runner.compile_library(robot, backend, [], derivatives=True)
+    ffi, lib, fns = runner.compile_library(robot, backend, [], derivatives=True,
+                                           only=["inverse_dynamics_derivatives"])
     fn = fns["inverse_dynamics_derivatives"]
     assert len(fn.loops) == 5
     rng = np.random.default_rng(7)
@@ -87,8 +87,11 @@ def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
 
 def test_the_loop_gives_the_bits_of_the_straight_line_code(tmp_path: Path) -> None:
     """kindsl.compile's batches run the straight-line code over vector lanes, one state
-    the C function with its loops: the same bits (M's, and the derivatives')."""
-    robot = ROBOTS["chain"]
+    the C function with its loops: the same bits (M's, and the derivatives'), on the
+    shortest chain with both in loops (16 joints: 120 pairs of M; kindsl.compile
+    builds every function, and the 20-joint chain's FD derivatives take a minute)."""
+    robot = random_tree(16, seed=3, branching=0.0, prismatic=0.3, user_frames=0)
+    assert _m_function(robot).loops
     dyn = kindsl.compile(robot, cache=tmp_path, opt="-O1", derivatives=True)
     q, qd, qdd = np.random.default_rng(5).uniform(-3, 3, (3, 7, robot.dof))
     batch = dyn.mass_matrix(q)
