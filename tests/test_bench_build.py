@@ -59,3 +59,23 @@ def test_a_derivative_layout_the_check_does_not_read_is_refused() -> None:
         check_layout("rnea_derivatives", fn("M", "dtau_dq", "dtau_dqd"), floating=False)
     with pytest.raises(ValueError, match="reads base_a, qdd"):
         check_layout("aba_derivatives", fn("qdd", "dqdd_dq", "dqdd_dqd", "dqdd_dtau"), True)
+
+
+def test_a_derivative_row_past_the_dense_limit_is_reported_not_generated(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Past DENSE_MAX_COORDS kindsl generates no derivatives (`kindsl bench chain-101
+    --functions rnea_derivatives` stopped on a KeyError): the row is skipped with the
+    reason, the others are generated. The limit is lowered so a 5-joint model shows it."""
+    from kindsl.bench.codegen import generate
+    from kindsl.bench.driver import _function_entry
+    from kindsl.bench.robots import resolve
+    from kindsl.bench.states import deepest_link
+    from kindsl.codegen import functions
+
+    monkeypatch.setattr(functions, "DENSE_MAX_COORDS", 4)
+    robot = resolve("ex-fancy").robot
+    gen = generate(robot, tmp_path, deepest_link(robot), ("rnea", "rnea_derivatives"))
+    assert list(gen.functions) == ["rnea"]
+    assert gen.missing == {"rnea_derivatives": "not generated past 4 coordinates (5)"}
+    fe = _function_entry(gen.functions.get("rnea_derivatives"), "rnea_derivatives")
+    assert fe["function"] == "inverse_dynamics_derivatives" and fe["ops"] == {}

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from kindsl.backends.common import generate_files, write_files
+from kindsl.codegen import functions
 from kindsl.codegen.functions import DERIVATIVE_FUNCTIONS, Request, build_functions
 from kindsl.ir.function import Function
 from kindsl.model import Robot
@@ -48,6 +49,9 @@ class GeneratedRobot:
     headers: dict[str, Path]  # backend -> header declaring every benchmarked function
     prefix: str  # C prefix, e.g. ur5
     namespace: str  # C++ namespace
+    # algorithm -> why kindsl generates no such function for this robot (the derivatives
+    # past DENSE_MAX_COORDS): Pinocchio's side is still timed, ours reported not built
+    missing: dict[str, str] = field(default_factory=dict)
 
 
 def jacobian_request(robot: Robot, link: str) -> Request:
@@ -68,8 +72,13 @@ def generate(robot: Robot, out: Path, jac_link: str,
     trace_s = {marks[i][0]: marks[i + 1][1] - marks[i][1] for i in range(len(marks) - 1)}
     by_name = {f.name: f for f in fns}
     chosen: dict[str, GeneratedFunction] = {}
+    missing: dict[str, str] = {}
     for alg in algorithms:
-        fn = by_name[names[alg]]
+        fn = by_name.get(names[alg])
+        if fn is None:
+            nv = robot.dof + (6 if robot.floating else 0)
+            missing[alg] = f"not generated past {functions.DENSE_MAX_COORDS} coordinates ({nv})"
+            continue
         gf = GeneratedFunction(alg, fn, trace_s.get(fn.name, 0.0))
         for backend in BACKENDS:
             t0 = time.perf_counter()
@@ -95,7 +104,8 @@ def generate(robot: Robot, out: Path, jac_link: str,
         write_files({k: v for k, v in files.items() if _is_header(k)}, d)
         headers[backend] = d / next(k for k in files if _is_header(k) and "_impl" not in k)
     prefix = sanitize(robot.name.lower())
-    return GeneratedRobot(robot, jac_link, chosen, headers, prefix, sanitize(robot.name))
+    return GeneratedRobot(robot, jac_link, chosen, headers, prefix, sanitize(robot.name),
+                          missing)
 
 
 def double_only(cpp: str) -> str:

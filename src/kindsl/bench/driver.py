@@ -19,7 +19,13 @@ from typing import Any
 
 from kindsl.bench.adapters import IMPLS, Impl, harness_env, write_adapters, write_impls_table
 from kindsl.bench.build import CompileJob, cmake_build, compile_all, compiler_version
-from kindsl.bench.codegen import ALGORITHMS, GeneratedRobot, generate
+from kindsl.bench.codegen import (
+    ALGORITHMS,
+    GENERATED,
+    GeneratedFunction,
+    GeneratedRobot,
+    generate,
+)
 from kindsl.bench.robots import HARNESS, BenchRobot, resolve
 from kindsl.bench.states import GRAVITY, deepest_link, random_states, write_data
 
@@ -110,6 +116,8 @@ def _generate_run(r: RobotRun, opts: BenchOptions, log: Callable[[str], None]) -
     t0 = time.perf_counter()
     r.gen = generate(robot, r.dir / "gen", jac_link, opts.algorithms)
     r.gen_seconds = time.perf_counter() - t0
+    for alg, why in r.gen.missing.items():
+        r.skipped.update({(impl, alg): why for impl in opts.impls})
     pm = to_pinocchio(robot)
     pm.set_gravity(tuple(float(x) for x in GRAVITY))
     if opts.pinocchio_hook is not None:
@@ -257,6 +265,15 @@ def _stats(ns: list[float]) -> dict[str, float]:
     return {"median": statistics.median(ns), "min": min(ns), "max": max(ns)}
 
 
+def _function_entry(gf: GeneratedFunction | None, alg: str) -> dict[str, Any]:
+    """A function's summary before its results are in (gf None: not generated)."""
+    return {"function": gf.function.name if gf else GENERATED[alg],
+            "ops": gf.function.counts if gf else {},
+            "generation_seconds": round(gf.seconds, 3) if gf else 0.0, "compile_seconds": {},
+            "object_bytes": {}, "pinocchio": {}, "ours": {}, "ratio": {}, "ratio_of_min": {},
+            "check": {}, "skipped": {}}
+
+
 def summarise(runs: list[RobotRun], opts: BenchOptions, impls: list[Impl]) -> dict[str, Any]:
     """The JSON summary: per robot and algorithm, ns per call (median, min, max) of
     Pinocchio and each implementation, the ratio Pinocchio / ours (only where the
@@ -274,14 +291,7 @@ def summarise(runs: list[RobotRun], opts: BenchOptions, impls: list[Impl]) -> di
             "jacobian_link": r.gen.jac_link, "generation_seconds": round(r.gen_seconds, 3),
             "error": r.error, "functions": {}}
         for alg in opts.algorithms:
-            gf = r.gen.functions[alg]
-            fe: dict[str, Any] = {
-                "function": gf.function.name, "ops": gf.function.counts,
-                "generation_seconds": round(gf.seconds, 3), "compile_seconds": {},
-                "object_bytes": {}, "pinocchio": {}, "ours": {}, "ratio": {}, "ratio_of_min": {},
-                "check": {},
-                "skipped": {},
-            }
+            fe = _function_entry(r.gen.functions.get(alg), alg)
             for impl in impls:
                 if (impl.name, alg) in r.skipped:
                     fe["skipped"][impl.name] = r.skipped[(impl.name, alg)]

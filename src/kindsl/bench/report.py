@@ -112,7 +112,7 @@ def markdown(summary: dict[str, Any]) -> str:
             out.append(
                 f"| {r['robot']} | {SHORT[a]} | {pin_s} | {ours_s} | {_ratio(fe, HEADLINE)} | "
                 + " | ".join(_ratio(fe, i) for i in others)
-                + f" | {fe['ops']['total']} | {fe['generation_seconds']:.2f} | "
+                + f" | {fe['ops'].get('total', '')} | {fe['generation_seconds']:.2f} | "
                 + (f"{comp:.1f}" if comp is not None else "") + " | "
                 + (f"{size / 1024:.1f}" if size is not None else "") + " |")
     out += ["", *code_size_lines(summary), "", *machine_lines(summary), ""]
