@@ -78,8 +78,13 @@ def check(robot: Robot, fn: Function, got: dict[str, np.ndarray],
 @pytest.mark.parametrize("key", KEYS)
 def test_traced_derivatives_match_the_oracle(key: str) -> None:
     robot = robot_for(key)
-    b = _Builder(robot, coupling_for(robot))
     assert any(j.kind.value == "prismatic" for j in robot.joints) or key in ("ur5", "hyq")
+    check_traced(robot)
+
+
+def check_traced(robot: Robot) -> None:
+    """Both functions, traced, against the oracle at two random states."""
+    b = _Builder(robot, coupling_for(robot))
     for fext in (False, True):
         fn = b.id_derivatives(fext)
         assert fn.name == NAMES[fext]

@@ -190,25 +190,34 @@ class _Pass:
                 self.pdd[b] = add(crm(ap, s), crm(vp, self.pd[b]))
                 self.v[b] = add(vp, scaled(self.qd[i], s))
                 self.a[b] = add(add(ap, scaled(self.qdd[i], s)), scaled(self.qd[i], self.pd[b]))
-            bd = self.bodies[b]
-            if b > 0:
-                bd = bd.rotated(self.rot[b]).translated(self.pos[b])
-            (w, vl), a = self.v[b], self.a[b]
-            h = bd.apply(w, vl)
-            f = add(bd.apply(*a), crf(self.v[b], h))
+            bd, h, f, sym = self._body_terms(b)
             if self.fext is not None:
                 fe = self._wrench(b)
                 f = vec.sub(f[0], fe[0]), vec.sub(f[1], fe[1])
-            wt = vec.mm(vec.skew(w), bd.tensor)
-            vc = vec.dot(vl, bd.h)
-            sym = vec.sym_m(tuple(tuple(  # type: ignore[arg-type]
-                wt[r][c] + wt[c][r] - (vl[r] * bd.h[c] + bd.h[r] * vl[c])
-                + (2.0 * vc if r == c else 0.0) for c in range(3)) for r in range(3)))
             self._hint_link(b, bd, h, f, sym)
             self.body.append(bd)
             self.sym.append(sym)
             self.mom.append(h)
             self.force.append(f)
+
+    def _body_terms(self, b: int) -> tuple[Body, Motion, Motion, M3]:
+        """Link b's body in base coordinates, its momentum h, force f (no f_ext) and BC
+        block sym_k; a point mass at the link's origin (a prismatic leaf's regrouped
+        body) in the closed forms of _point_mass."""
+        bd, v, a = self.bodies[b], self.v[b], self.a[b]
+        if b > 0 and _is_point_mass(bd):
+            return _point_mass(bd.mass, self.pos[b], v, a)
+        if b > 0:
+            bd = bd.rotated(self.rot[b]).translated(self.pos[b])
+        (w, vl) = v
+        h = bd.apply(w, vl)
+        f = add(bd.apply(*a), crf(v, h))
+        wt = vec.mm(vec.skew(w), bd.tensor)
+        vc = vec.dot(vl, bd.h)
+        sym = vec.sym_m(tuple(tuple(  # type: ignore[arg-type]
+            wt[r][c] + wt[c][r] - (vl[r] * bd.h[c] + bd.h[r] * vl[c])
+            + (2.0 * vc if r == c else 0.0) for c in range(3)) for r in range(3)))
+        return bd, h, f, sym
 
     def _hint_link(self, b: int, bd: Body, h: Motion, f: Motion, sym: M3) -> None:
         """Names of link b's values that later sections read (base coordinates)."""
@@ -287,6 +296,37 @@ class _Pass:
             hint_vector(self.g, f"wS_{link}", ops.w[-1])
             hint_motion(self.g, "X", link, ops.x[-1], "nf")
             hint_motion(self.g, "Y", link, ops.y[-1], "nf")
+
+
+def _is_point_mass(bd: Body) -> bool:
+    """No tensor and no first moment about the link's origin (constants)."""
+    return all(isinstance(x, float) and x == 0.0 for x in (*bd.h, *bd.tensor[0],
+                                                           *bd.tensor[1], *bd.tensor[2]))
+
+
+def _point_mass(m: Num, r: V3, v: Motion, a: Motion) -> tuple[Body, Motion, Motion, M3]:
+    """A point mass m at r (base coordinates) moving with v, a: its body, h, f and sym_k
+    from the point's velocity p = v_l + w x r and classical acceleration
+    a_r = a_l + wd x r + w x p: h = (r x m p, m p), f = (r x m a_r, m a_r) and, with
+    T = m (r.r 1 - r r^T) and c = m r, sym_k = 2 (m p . r) 1 - m p r^T - r (m p)^T
+    (W T + (W T)^T = -m ((w x r) r^T + r (w x r)^T) and v_l . r = p . r)."""
+    (w, vl), (wd, al) = v, a
+    pv = vec.add(vl, vec.cross(w, r))
+    mp = vec.scale(m, pv)
+    ma = vec.scale(m, vec.add(vec.add(al, vec.cross(wd, r)), vec.cross(w, pv)))
+    mr = vec.scale(m, r)
+    e = [mp[k] * r[k] for k in range(3)]
+    sq = [mr[k] * r[k] for k in range(3)]
+
+    def others(x: list[Num], k: int) -> Num:
+        return x[(k + 1) % 3] + x[(k + 2) % 3]
+
+    tensor = vec.sym_m(tuple(tuple(  # type: ignore[arg-type]
+        others(sq, k) if k == c else -(mr[k] * r[c]) for c in range(3)) for k in range(3)))
+    sym = vec.sym_m(tuple(tuple(  # type: ignore[arg-type]
+        2.0 * others(e, k) if k == c else -(mp[k] * r[c] + r[k] * mp[c])
+        for c in range(3)) for k in range(3)))
+    return Body(m, mr, tensor), (vec.cross(r, mp), mp), (vec.cross(r, ma), ma), sym
 
 
 def _motion(x: Sequence[Num]) -> Motion:
