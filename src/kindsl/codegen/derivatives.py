@@ -9,7 +9,8 @@ IC_i, F_i are the composite inertia and force of joint i's subtree and BC_i its
 "Coriolis" matrix, the sum over the subtree of D_k u = I_k (u x v_k) + u x* h_k +
 v_k x* (I_k u) (h_k = I_k v_k). Worked out, D_k = [[B_k, 0], [-2 [h_k,lin]x, 0]] with
 B_k = sym_k - [h_k,ang]x, sym_k = W T + (W T)^T - (vl c^T + c vl^T) + 2 (vl . c) 1
-(W = [w_k]x, T, c the body's tensor and first moment, vl its linear velocity): BC only
+(W = [w_k]x, T, c the body's tensor and first moment, vl its linear velocity; a point
+mass, a prismatic leaf's regrouped body, in closed form: _point_mass): BC only
 reads a motion's angular part, so BC_i^T S_i is angular only, and the composites are
 a symmetric 3x3, the momentum and the force. For j an ancestor of i or i itself:
     dtau_i/dq_j  = u_i . Psi_dd_j + w_i . Psi_d_j,    dtau_j/dq_i  = S_j . X_i (j != i)
