@@ -1,7 +1,8 @@
-"""A large M's base-frame dot products as a loop in C and C++ (DotLoop), and the pair
-terms of the ID derivatives as five: the same M and derivatives as the reference, the
-same bits as the straight-line code, and `--no-loops` to opt out; a large sparse M
-zero-filled before its code."""
+"""A large M's base-frame dot products as a loop in C and C++ (DotLoop), the pair terms
+of the ID derivatives as five, and those of the FD derivatives as four into the solves'
+right-hand sides: the same M and derivatives as the reference, the same bits as the
+straight-line code, and `--no-loops` to opt out; a large sparse M zero-filled before
+its code."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ import pytest
 
 import kindsl
 from kindsl.algorithms import evaluate as reference
-from kindsl.algorithms.derivatives import rnea_derivatives
+from kindsl.algorithms.derivatives import aba_derivatives, rnea_derivatives
 from kindsl.algorithms.prepare import prepare
 from kindsl.backends import runner
 from kindsl.backends.common import (
@@ -83,6 +84,39 @@ def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
         ref = getattr(want, o.name)
         err = np.max(np.abs(got[o.name].reshape(ref.shape) - ref))
         assert err <= 1e-9 * np.max(np.abs(ref)), o.name
+
+
+def test_looped_fd_derivatives_give_the_straight_line_bits() -> None:
+    """forward_dynamics_derivatives' pair terms in four loops that fill B, the solves'
+    right-hand sides (offset by the base's rows and columns): the bits of `--no-loops`'
+    straight-line B, in C; C and C++ against the oracle. The shortest chain with them
+    (91 pairs + 14 joints; each build 20 s)."""
+    robot = random_tree(14, seed=4, branching=0.0, prismatic=0.3, floating=True,
+                        user_frames=0)
+    name = "forward_dynamics_derivatives"
+    rng = np.random.default_rng(8)
+    x: dict[str, Any] = {}
+    got = {}
+    for backend, loops in (("c", True), ("c", False), ("cpp", True)):
+        ffi, lib, fns = runner.compile_library(robot, backend, [], derivatives=True,
+                                               only=[name], loops=loops)
+        fn = fns[name]
+        assert fn.product is not None
+        assert [lp.output for lp in fn.loops] == [fn.product.right.name] * 4
+        x = x or {a.name: rng.uniform(-1.5, 1.5, a.size) for a in fn.inputs}
+        x["gravity"] = np.array([0.4, -0.3, -9.81])
+        got[backend, loops] = runner.call(ffi, lib, fn, backend, sanitize(robot.name.lower()),
+                                          x)
+    want = aba_derivatives(prepare(robot), x["q"], x["qd"], x["tau"], x["gravity"], None,
+                           x.get("base_v"))
+    refs = {"base_a": want.qdd[:6], "qdd": want.qdd[6:], "dqdd_dq": want.dqdd_dq,
+            "dqdd_dqd": want.dqdd_dqd, "dqdd_dtau": want.dqdd_dtau}
+    for o in fn.outputs:
+        assert np.array_equal(got["c", True][o.name], got["c", False][o.name]), o.name
+        ref = np.asarray(refs[o.name])
+        for k in (("c", True), ("cpp", True)):
+            err = np.max(np.abs(got[k][o.name].reshape(ref.shape) - ref))
+            assert err <= 1e-9 * np.max(np.abs(ref)), (k, o.name)
 
 
 def test_the_loop_gives_the_bits_of_the_straight_line_code(tmp_path: Path) -> None:

@@ -318,21 +318,31 @@ def loop_sections(fn: Function, looped: Function, real: str,
     """The sections before and after the scheduled code when `looped` (loop_function's
     result) leaves fn's DotLoops to loops: the loops' operand arrays (locals, declared
     before the code that fills them, each once) and the loops, one section each (after
-    the first, in a block of its own: each has its tables); store(output, row, col)
-    spells an element of the output. Both empty when there is no loop."""
+    the first, in a block of its own: each has its tables; before the solves of a
+    ProductLoop whose B they fill); store(output, row, col) spells an element of an
+    output. Both empty when there is no loop."""
     if not fn.loops or looped.loops:  # not left to loops
         return [], []
     arrays = {o.name: o for lp in fn.loops for o in (lp.left, lp.right)}
     head: PrintedSection = {"title": "the loop's operands, filled below", "lines": [
         f"{real} {o.name}[{o.size}];" for o in arrays.values()]}
     tail: list[PrintedSection] = []
+    outputs = {o.name for o in fn.outputs}
     for k, lp in enumerate(fn.loops):
-        out = fn.output(lp.output)
-        lines = _dot_loop_lines(lp, real, functools.partial(store, out))
+        out = fn.loop_target(lp)
+        # an output, or a ProductLoop's B: a local flat array, as product_sections declares
+        spell = functools.partial(store, out) if out.name in outputs else functools.partial(
+            _flat_element, out)
+        lines = _dot_loop_lines(lp, real, spell)
         if k:
             lines = ["{", *(f"    {x}" if x else x for x in lines), "}"]
         tail.append({"title": lp.title, "lines": lines})
     return [head], tail
+
+
+def _flat_element(o: Output, row: str, col: str) -> str:
+    """An element of a local row-major array, by expressions of its row and column."""
+    return f"{o.name}[({row}) * {o.cols} + {col}]"
 
 
 def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) -> list[str]:

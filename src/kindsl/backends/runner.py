@@ -89,16 +89,16 @@ def _shim_cdecl(fn: Function) -> str:
 
 def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
                     opt: str = "-O1", flags: Sequence[str] = (), pairs: bool = True,
-                    derivatives: bool = False, only: Sequence[str] | None = None
-                    ) -> tuple[Any, Any, dict[str, Function]]:
+                    derivatives: bool = False, only: Sequence[str] | None = None,
+                    loops: bool = True) -> tuple[Any, Any, dict[str, Function]]:
     """(ffi, lib, functions by identifier) for a robot, compiled once per distinct generated code
-    (pairs: the C and C++ Config's, the mirrored limbs two at a time; derivatives: the
-    derivative functions too, codegen.functions.DERIVATIVE_FUNCTIONS; only: these
-    functions alone, by name, where a test needs one of a big robot's)."""
+    (pairs, loops: the C and C++ Config's, the mirrored limbs two at a time, the DotLoops;
+    derivatives: the derivative functions too, codegen.functions.DERIVATIVE_FUNCTIONS;
+    only: these functions alone, by name, where a test needs one of a big robot's)."""
     import cffi
 
     rkey = (id(robot), backend, tuple(requests), opt, tuple(flags), pairs, derivatives,
-            None if only is None else tuple(only))
+            None if only is None else tuple(only), loops)
     hit = _BY_ROBOT.get(rkey)
     if hit is not None and hit[0] is robot:
         return hit[1], hit[2], hit[3]
@@ -106,7 +106,8 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
            if only is None or fn.name in only]
     by_name = {fn.ident: fn for fn in fns}
     options = GenerateOptions(requests=tuple(requests), model_path=robot.source,
-                              config=config_for(backend, pairs=pairs), derivatives=derivatives)
+                              config=config_for(backend, pairs=pairs, loops=loops),
+                              derivatives=derivatives)
     files = generate_files(robot, backend, options, functions=fns)
     pkg = f"{sanitize(robot.name.lower())}_dynamics"
     prefix = sanitize(robot.name.lower())

@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from kindsl.codegen.coupling import Direct, Out, Space
-from kindsl.codegen.derivatives import id_derivatives
+from kindsl.codegen.derivatives import IdDerivatives, id_derivatives
 from kindsl.codegen.dynamics import State, inverse_dynamics, ltl_solve
 from kindsl.codegen.symbolic import SymModel
 from kindsl.ir.function import Output
@@ -39,11 +39,14 @@ class TracedFD:
     factor: list[Num]  # L with L^T L = M, kv x kv, row-major
     inverses: list[Num]  # 1 / L_kk
     rhs: list[Num]  # [dtau_dq dtau_dqd -E] at qdd = FD, kv x (2k + kv), row-major
+    ids: IdDerivatives  # step 3's pass (its `looped` pairs: DotLoops into rhs)
 
 
-def traced_fd_derivatives(sm: SymModel, st: State, c: Direct) -> TracedFD:
+def traced_fd_derivatives(sm: SymModel, st: State, c: Direct, loops: bool = False
+                          ) -> TracedFD:
     """Steps 1-3 of the module's doc: st holds q, qd, tau, gravity, a floating base's
-    base_v and f_ext (st.q, st.qd over the tree, expanded; tau over the coordinates)."""
+    base_v and f_ext (st.q, st.qd over the tree, expanded; tau over the coordinates);
+    `loops`: step 3's pair terms traced for loops (id_derivatives')."""
     assert st.qd is not None and st.tau is not None
     g, fl = sm.graph, st.base_v is not None
     zero6: list[Num] | None = [0.0] * 6 if fl else None
@@ -54,7 +57,7 @@ def traced_fd_derivatives(sm: SymModel, st: State, c: Direct) -> TracedFD:
     acc = ltl_solve(lm, c.rhs(g, h, st.tau, wrench if fl else None), g)
     base_a = acc[:6] if fl else None
     d = id_derivatives(sm, replace(st, qdd=c.expand(g, acc[len(acc) - c.k:], False),
-                                   base_a=base_a))
+                                   base_a=base_a), loops)
     n = len(st.qd)
     dq = c.reduce(g, "forward_dynamics_derivatives",
                   Out(Output("dtau_dq", nv, n, tuple(d.dtau_dq), ""), Space.COORD, Space.JOINT,
@@ -67,4 +70,4 @@ def traced_fd_derivatives(sm: SymModel, st: State, c: Direct) -> TracedFD:
                                           *dv.values[r * kv:(r + 1) * kv],
                                           *(-1.0 if r == kv - k + j else 0.0 for j in range(k)))]
     return TracedFD(acc, [x for row in lm for x in row], [1.0 / lm[r][r] for r in range(kv)],
-                    rhs)
+                    rhs, d)

@@ -423,10 +423,7 @@ class _Builder:
         fl = self.floating
         args, st = self.state(g, ["q", "qd", "qdd", *(["base_v", "base_a"] if fl else []),
                                   "gravity", *_fx(fext)])
-        # a loop over the pairs where there are many; not over a coupling's reduced outputs
-        loops = self.coupling.keeps_tree and \
-            self._ancestor_pairs() + self.n >= LOOP_MIN_ENTRIES
-        d = id_derivatives(sm, st, loops)
+        d = id_derivatives(sm, st, self._pair_loops())
         nv, n = self.nv, self.n
         rows = ("rows [base wrench [torque; force] (6); joint forces]" if fl
                 else "rows the joint forces")
@@ -456,8 +453,14 @@ class _Builder:
                                "dtau_dgravity @ skew(g))." if fl else ""),
             g, args, outs)
         if d.looped is not None:
-            fn.loops = _derivative_loops(d)
+            fn.loops = _derivative_loops(d, {"dtau_dq": ("dtau_dq", 0),
+                                             "dtau_dqd": ("dtau_dqd", nv - n), "M": ("M", nv - n)})
         return fn
+
+    def _pair_loops(self) -> bool:
+        """Whether the ID derivatives' pair terms run as loops: where there are many; not
+        over a coupling's reduced outputs."""
+        return self.coupling.keeps_tree and self._ancestor_pairs() + self.n >= LOOP_MIN_ENTRIES
 
     def fd_derivatives(self, fext: bool = False) -> Function:
         """qdd, dqdd_dq, dqdd_dqd and dqdd_dtau (kindsl.codegen.fd_derivatives); the
@@ -466,7 +469,7 @@ class _Builder:
         fl = self.floating
         args, st = self.state(g, ["q", "qd", *(["base_v"] if fl else []), "tau", "gravity",
                                   *_fx(fext)])
-        t = traced_fd_derivatives(sm, st, self.coupling)
+        t = traced_fd_derivatives(sm, st, self.coupling, self._pair_loops())
         k, kv = self.coupling.k, self.coupling.kv
         nb = kv - k
         rows = ("rows [base acceleration [angular; linear] (6); qdd]" if fl else "rows qdd")
@@ -489,7 +492,7 @@ class _Builder:
             Output("prod_linv", kv, 1, tuple(t.inverses), "1 / L's diagonal"),
             Output("prod_b", kv, 2 * k + kv, tuple(t.rhs), "[dtau_dq dtau_dqd -E] at qdd = FD "
                    "(E: the identity's joint columns), row-major"))
-        return self.function(
+        fn = self.function(
             "forward_dynamics_derivatives" + _sx(fext), "Partial derivatives of forward dynamics",
             "The Jacobians of forward_dynamics" + (" with f_ext (held fixed in link "
                                                    "coordinates)" if fext else "")
@@ -500,6 +503,10 @@ class _Builder:
                 "ddq_dq) are skew(g) in the base's linear-acceleration rows, zero elsewhere."
                 if fl else ""),
             g, args, [Out(o, REDUCED, REDUCED) for o in outs], product)
+        if t.ids.looped is not None:  # the pair terms into B's blocks (the coupling's k = n)
+            fn.loops = _derivative_loops(t.ids, {"dtau_dq": ("prod_b", 0),
+                                                 "dtau_dqd": ("prod_b", k + nb)})
+        return fn
 
     def fk(self) -> Function:
         g, sm = self.start(shifted=False)
@@ -554,16 +561,20 @@ _TITLES = {"dq": "dtau_dq's entries of joint a's row, each joint b above or at a
            "dqd_up": "dtau_dqd's entries of joint a's column, each joint b above a"}
 
 
-def _derivative_loops(d: IdDerivatives) -> tuple[DotLoop, ...]:
+def _derivative_loops(d: IdDerivatives, places: dict[str, tuple[str, int]]
+                      ) -> tuple[DotLoop, ...]:
     """The derivatives' pair terms as DotLoops (each kind with its loop-safe pairs): the
     ancestor's operands n x w, row by row; the descendant's w x n, component by
-    component (consecutive columns: the compiler vectorises the loop)."""
+    component (consecutive columns: the compiler vectorises the loop). `places`: the
+    array each ID output's entries go to and its first joint column there, by output
+    (the kinds of the others left straight-line)."""
     assert d.looped is not None
     arrays: dict[str, Output] = {}
     out = []
     for kind, (name, row_i, left, right) in LOOP_KINDS.items():
-        if not d.looped[kind]:
+        if not d.looped[kind] or name not in places:
             continue
+        target, col = places[name]
         ln, rn = _OPERANDS[kind]
         lv = [left(d.operands, j) for j in range(d.n)]
         rv = [right(d.operands, i) for i in range(d.n)]
@@ -573,10 +584,9 @@ def _derivative_loops(d: IdDerivatives) -> tuple[DotLoop, ...]:
         if rn not in arrays:
             arrays[rn] = Output(rn, len(rv[0]), d.n, tuple(r[k] for k in range(len(rv[0]))
                                                            for r in rv), _OPERAND_DOCS[rn])
-        col = 0 if name == "dtau_dq" else d.nb
-        out.append(DotLoop(name, d.nb, tuple(d.looped[kind]), arrays[ln], arrays[rn],
+        out.append(DotLoop(target, d.nb, tuple(d.looped[kind]), arrays[ln], arrays[rn],
                            symmetric=name == "M", transposed=not row_i, col_offset=col,
-                           title=_TITLES[kind]))
+                           title=_TITLES[kind] + ("" if target == name else f", in {target}")))
     return tuple(out)
 
 

@@ -50,9 +50,10 @@ class DotLoop:
     code (which, past the instruction caches, runs at half speed): for each (a, b) in
     `entries`, left[b] . right[:, a] (w-vectors, w = left.cols: a row of one scratch
     array, n x w, the first w rows of a column of the other), stored as out[a][b]
-    (`transposed`: out[b][a]) and, `symmetric`, out[b][a] too; a counted from `offset`
-    in out's rows, b from `col_offset` (default: `offset`) in its columns (the other way
-    round when transposed).
+    (`transposed`: out[b][a]) and, `symmetric`, out[b][a] too (out: an output, or the
+    function's ProductLoop's B, Function.loop_target); a counted from `offset` in out's
+    rows, b from `col_offset` (default: `offset`) in its columns (the other way round
+    when transposed).
     The output keeps those entries' straight-line values, for the backends without
     loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5) (and
     + ((6 + 7) + 8) for w = 9), so both give the same bits."""
@@ -171,7 +172,7 @@ class Function:
         vals: dict[str, list[Num | None]] = {}
         scratch: dict[str, Output] = {}
         for lp in self.loops:
-            out = self.output(lp.output)
+            out = self.loop_target(lp)
             v = vals.setdefault(out.name, list(out.values))
             for a, b in lp.entries:
                 r, c = lp.cell(a, b)
@@ -182,7 +183,18 @@ class Function:
                 scratch.setdefault(o.name, o)
         outputs = [replace(o, values=tuple(vals[o.name]))  # type: ignore[arg-type]
                    if o.name in vals else o for o in self.outputs]
-        return replace(self, outputs=[*outputs, *scratch.values()], loops=())
+        pr = self.product
+        if pr is not None and pr.right.name in vals:
+            right = tuple(vals[pr.right.name])
+            pr = replace(pr, right=replace(pr.right, values=right))  # type: ignore[arg-type]
+        return replace(self, outputs=[*outputs, *scratch.values()], loops=(), product=pr)
+
+    def loop_target(self, lp: DotLoop) -> Output:
+        """The array a DotLoop stores into: an output, or its ProductLoop's B (a scratch
+        array the solves read: the FD derivatives' pair terms)."""
+        if self.product is not None and lp.output == self.product.right.name:
+            return self.product.right
+        return self.output(lp.output)
 
     def with_pivots(self) -> Function:
         """The function to schedule when the code checks its pivots: an output `pivot`
