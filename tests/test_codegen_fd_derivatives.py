@@ -43,6 +43,29 @@ def test_the_solves_skip_the_zeros_of_l() -> None:
     assert "y[prod_r][prod_c] = -prod_z[1 + prod_c];" in text
 
 
+def test_the_solves_skip_the_right_hand_sides_zeros() -> None:
+    """Rows 1 and 2 two branches below row 0; B's column 0 nonzero in row 1 alone (an
+    identity column), column 1 in rows 0 and 2. L^T Z = B spreads each column to the rows
+    above (row 1: column 0, row 2: column 1, row 0 both), which saves 2 of its 10
+    multiply-adds: it runs over tables of runs. L X = Z fills every row: it runs dense,
+    as before (no tables)."""
+    g = Graph()
+    x = g.inputs("l", 5)
+    lo = Output("prod_l", 3, 3, (x[0], 0.0, 0.0, x[1], x[2], 0.0, x[3], 0.0, x[4]), "")
+    inv = Output("prod_d", 3, 1, tuple(g.inputs("d", 3)), "")
+    b = g.inputs("b", 3)
+    pr = ProductLoop((("x", 2),), lo, inv,
+                     Output("prod_b", 3, 2, (0.0, b[0], b[1], 0.0, 0.0, b[2]), ""))
+    assert pr.active() == ([0b11, 0b01, 0b10], [0b11] * 3)
+    assert pr.counts() == {"mul": 8 + 4 + 6, "add": 8}
+    text = "\n".join(_product_lines(pr, "double", lambda o, r, c: f"{o}[{r}][{c}]"))
+    assert "static const unsigned short prod_tustart[4] = {0, 1, 2, 3};" in text
+    assert "static const unsigned short prod_tulo[3] = {0, 0, 1};" in text
+    assert "static const unsigned short prod_tuhi[3] = {2, 1, 2};" in text
+    assert "for (int prod_u = prod_tustart[prod_r];" in text and "prod_ustart" not in text
+    assert "if (prod_c + 1 <= prod_e) {" in text and "prod_c + 4" not in text
+
+
 def test_gravity_moves_only_a_free_base_linear_acceleration() -> None:
     """What the generated docs say of Pinocchio's free-flyer orientation columns: the
     oracle's dqdd_dgravity is the identity's columns 3-5 (gravity is a base

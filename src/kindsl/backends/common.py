@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import importlib
+import itertools
 import re
 import textwrap
 from collections.abc import Callable
@@ -383,7 +384,8 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
 
 
 PRODUCT_NAMES = ("prod_start", "prod_k", "prod_tstart", "prod_tk", "prod_tp", "prod_r",
-                 "prod_c", "prod_p", "prod_x", "prod_y", "prod_z", "prod_d",
+                 "prod_c", "prod_p", "prod_x", "prod_y", "prod_z", "prod_d", "prod_u", "prod_e",
+                 *(f"prod_{t}{k}" for t in ("", "t") for k in ("ustart", "ulo", "uhi")),
                  *(f"prod_a{j}" for j in range(8)))
 
 
@@ -446,12 +448,41 @@ def _product_lines(pr: ProductLoop, real: str, store: Callable[[str, str, str], 
     tables = {"prod_start": start, "prod_k": [c for r in by_row for c, _ in r] or [0],
               "prod_tstart": tstart, "prod_tk": [k for c in by_col for k, _ in c] or [0],
               "prod_tp": [p for c in by_col for _, p in c] or [0]}
+    # a solve whose rows skip some columns (B's zeros there): over tables of runs
+    full, sparse, longest = (1 << pr.right.cols) - 1, [], 0
+    for t, masks in zip(("prod_t", "prod_"), pr.active(), strict=True):
+        if all(m == full for m in masks):
+            continue
+        sparse.append(t)
+        runs = [_runs(m) for m in masks]
+        tables[f"{t}ustart"] = [0, *itertools.accumulate(map(len, runs))]
+        tables[f"{t}ulo"] = [lo for rr in runs for lo, _ in rr] or [0]
+        tables[f"{t}uhi"] = [hi for rr in runs for _, hi in rr] or [0]
+        longest = max([longest, *(hi - lo for rr in runs for lo, hi in rr)])
+    # a run's columns 8 at a time, then its last 4, 2 and 1 (those that can occur)
+    widths = [w for w in (8, 4, 2, 1) if w <= longest]
     # one statement each, wrapped (the template's lines would be indented twice)
     lines = [wrap(f"static const unsigned short {name}[{len(v)}] = ",
                   "{" + ", ".join(map(str, v)) + "}") for name, v in tables.items()]
     return lines + render_snippet(
         "product_loop.c.j2", rows=rows, cols=pr.right.cols, real=real, l=pr.factor.name,
-        d=pr.inverses.name, b=pr.right.name, outs=outs).splitlines()
+        d=pr.inverses.name, b=pr.right.name, outs=outs, widths=widths,
+        sparse=sparse).splitlines()
+
+
+def _runs(mask: int) -> list[tuple[int, int]]:
+    """The runs [lo, hi) of consecutive set bits of a mask, lowest first."""
+    out: list[tuple[int, int]] = []
+    c = 0
+    while mask >> c:
+        if mask >> c & 1:
+            lo = c
+            while mask >> c & 1:
+                c += 1
+            out.append((lo, c))
+        else:
+            c += 1
+    return out
 
 
 def has_pairs(sections: list[Section]) -> bool:

@@ -74,6 +74,11 @@ class DotLoop:
         return (b + self.offset, a + co) if self.transposed else (a + self.offset, b + co)
 
 
+# the share of a solve's multiply-adds that skipping B's zeros must save (ur5's L^T Z = B
+# 10%, 13% slower; talos' 25%)
+SKIP_MIN = 0.15
+
+
 @dataclass(frozen=True)
 class ProductLoop:
     """Outputs that are -A^-1 B, A = L^T L given by its factor: every backend computes
@@ -105,7 +110,34 @@ class ProductLoop:
         row by row."""
         n = self.factor.cols
         return [(r, c) for r in range(n) for c in range(r)
-                if isinstance(v := self.factor.values[r * n + c], Sym) or float(v) != 0.0]
+                if _nonzero(self.factor.values[r * n + c])]
+
+    def active(self) -> tuple[list[int], list[int]]:
+        """Per row, a bit mask of the columns that each solve can make nonzero (L^T Z = B's,
+        then L X = Z's): B's nonzeros spread to the rows above in the first (z_r reads
+        the z_k of L's column r below it: a tree's ancestors), to the rows below in the
+        second (x_r reads the x_k of L's row r). The other entries stay B's zeros: the
+        solves skip them, except in a solve where that saves under SKIP_MIN of its
+        multiply-adds (there every mask is full: the runs' tables and tails cost more;
+        ur5 13% slower for 9%)."""
+        n, cols, b = self.factor.rows, self.right.cols, self.right.values
+        z = [sum(1 << c for c in range(cols) if _nonzero(b[r * cols + c])) for r in range(n)]
+        nz = self.nonzeros()
+        for r, c in reversed(nz):  # row-major: every z_r below c is final before c's
+            z[c] |= z[r]
+        x = list(z)
+        for r, c in nz:
+            x[r] |= x[c]
+        full = (1 << cols) - 1
+        out = []
+        for masks, by in ((z, 1), (x, 0)):  # by: which end of a nonzero updates its row
+            work = [1] * n
+            for e in nz:
+                work[e[by]] += 1
+            dense = cols * sum(work)
+            kept = sum(w * m.bit_count() for w, m in zip(work, masks, strict=True))
+            out.append(masks if kept <= (1 - SKIP_MIN) * dense else [full] * n)
+        return out[0], out[1]
 
     def packed(self) -> Output:
         """The values of nonzeros(), in order: the loop's operand."""
@@ -122,10 +154,18 @@ class ProductLoop:
                 for o in (lo, self.inverses, self.right)]
 
     def counts(self) -> dict[str, int]:
-        """The solves' operations: per nonzero of L below the diagonal and column of B, a
-        multiply and an add in each solve; per row and column, a multiply in each."""
-        k, n = len(self.nonzeros()) * self.right.cols, self.right.size
-        return {"mul": 2 * k + 2 * n, "add": 2 * k}
+        """The solves' operations: per nonzero (r, c) of L below the diagonal and column
+        active (active()) in the row it updates (c in L^T Z = B, r in L X = Z), a
+        multiply and an add; per row and active column, a multiply in each solve."""
+        z, x = self.active()
+        k = sum(z[c].bit_count() + x[r].bit_count() for r, c in self.nonzeros())
+        return {"mul": k + sum(m.bit_count() for m in (*z, *x)), "add": k}
+
+
+def _nonzero(v: Num | None) -> bool:
+    """Whether a traced value is not the constant 0 (None: a loop's, computed)."""
+    return v is None or isinstance(v, Sym) or float(v) != 0.0
+
 
 
 @dataclass
