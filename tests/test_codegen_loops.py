@@ -6,6 +6,7 @@ its code."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +23,7 @@ from kindsl.backends.common import (
     ZERO_FILL_MIN_OPS,
     GenerateOptions,
     generate_files,
+    printed_ops,
 )
 from kindsl.backends.runner import evaluate
 from kindsl.cli import main
@@ -117,6 +119,24 @@ def test_looped_fd_derivatives_give_the_straight_line_bits() -> None:
         for k in (("c", True), ("cpp", True)):
             err = np.max(np.abs(got[k][o.name].reshape(ref.shape) - ref))
             assert err <= 1e-9 * np.max(np.abs(ref)), (k, o.name)
+
+
+def test_the_benchmarks_limit_counts_the_printed_operations() -> None:
+    """What the bench's compile limit counts (printed_ops): the straight-line code, not
+    the loops' operations (the solves', the pair terms'), their scratch arrays' stores
+    counted instead; a function without loops: all of its operations."""
+    robot = random_tree(14, seed=4, branching=0.0, prismatic=0.3, floating=True,
+                        user_frames=0)
+    fns = {f.name: f for f in build_functions(robot, [], derivatives=True)}
+    rnea = fns["inverse_dynamics"]
+    assert not rnea.loops and rnea.product is None
+    assert printed_ops(rnea) == rnea.counts["total"]
+    fd = fns["forward_dynamics_derivatives"]
+    assert fd.product is not None and len(fd.loops) == 4
+    solves = sum(fd.product.counts().values())
+    straight = fd.counts["total"] - solves  # the loops' entries' values among them
+    assert 0 < printed_ops(fd) < straight
+    assert printed_ops(replace(fd, loops=())) == straight
 
 
 def test_the_loop_gives_the_bits_of_the_straight_line_code(tmp_path: Path) -> None:

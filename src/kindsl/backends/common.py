@@ -32,7 +32,7 @@ from kindsl.codegen.functions import (
     dense_skipped,
 )
 from kindsl.ir.constants import ConstantTable, Named
-from kindsl.ir.counts import TOTAL_KINDS
+from kindsl.ir.counts import TOTAL_KINDS, op_counts
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output, ProductLoop
 from kindsl.ir.schedule import Section, Statement, zero_entries
 from kindsl.model import Joint, Param, Robot
@@ -311,6 +311,13 @@ def loop_function(fn: Function, loops: bool) -> Function:
     operands (the loop's form: L's nonzeros)."""
     looped = fn.looped() if fn.loops and loops else fn
     return looped.with_pivots().with_product(packed=True)
+
+
+def printed_ops(fn: Function) -> int:
+    """The operations C and C++ print straight-line (their compile time grows with them):
+    fn's less its DotLoops' entries and its ProductLoop's solves, which run as loops, its
+    loops' scratch arrays counted instead."""
+    return op_counts(fn.graph, loop_function(fn, True).roots())["total"]
 
 
 def loop_sections(fn: Function, looped: Function, real: str,

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from kindsl.backends.common import printed_ops
 from kindsl.bench.adapters import IMPLS, Impl, harness_env, write_adapters, write_impls_table
 from kindsl.bench.build import CompileJob, cmake_build, compile_all, compiler_version
 from kindsl.bench.codegen import ALGORITHMS, GeneratedRobot, generate
@@ -48,7 +49,9 @@ class BenchOptions:
     # (forward dynamics of a 50-joint chain, 103k operations: 91 s and 1.7 GB at
     # -O3; 175k, chain-100's inertia matrix, over 300 s on a loaded machine):
     # functions over max_ops are not built at all, and over extras_max_ops
-    # only the headline implementation (C++, no -march=native) is.
+    # only the headline implementation (C++, no -march=native) is. Both count
+    # the operations printed straight-line (common.printed_ops: a loop's are
+    # not; talos' FD derivatives 33k of 165k).
     max_ops: int = 120_000
     extras_max_ops: int = 15_000
     tolerance: float = TOLERANCE
@@ -131,12 +134,14 @@ def _compile_functions(runs: list[RobotRun], impls: list[Impl], opts: BenchOptio
         assert r.gen is not None
         for k, impl in enumerate(impls):
             for alg, gf in r.gen.functions.items():
-                ops = gf.function.counts["total"]
+                # the code gcc compiles: the loops' operations are not in it
+                ops = printed_ops(gf.function)
                 if ops > opts.max_ops:
-                    r.skipped[(impl.name, alg)] = f"{ops} ops > {opts.max_ops} (compile time)"
+                    r.skipped[(impl.name, alg)] = \
+                        f"{ops} ops printed > {opts.max_ops} (compile time)"
                     continue
                 if k > 0 and ops > opts.extras_max_ops:
-                    r.skipped[(impl.name, alg)] = f"{ops} ops > {opts.extras_max_ops}"
+                    r.skipped[(impl.name, alg)] = f"{ops} ops printed > {opts.extras_max_ops}"
                     continue
                 job = CompileJob(gf.sources[impl.backend], r.dir / "obj" / impl.name / f"{alg}.o",
                                  impl.backend, impl.native, weight=ops)
