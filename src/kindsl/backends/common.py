@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import importlib
+import itertools
 import re
 import textwrap
 from collections.abc import Callable
@@ -31,7 +32,7 @@ from kindsl.codegen.functions import (
     dense_skipped,
 )
 from kindsl.ir.constants import ConstantTable, Named
-from kindsl.ir.counts import TOTAL_KINDS
+from kindsl.ir.counts import TOTAL_KINDS, op_counts
 from kindsl.ir.function import FULL_NAMES, PIVOT, DotLoop, Function, Output, ProductLoop
 from kindsl.ir.schedule import Section, Statement, zero_entries
 from kindsl.model import Joint, Param, Robot
@@ -312,27 +313,44 @@ def loop_function(fn: Function, loops: bool) -> Function:
     return looped.with_pivots().with_product(packed=True)
 
 
+def printed_ops(fn: Function) -> int:
+    """The operations C and C++ print straight-line (their compile time grows with them):
+    fn's less its DotLoops' entries and its ProductLoop's solves, which run as loops, its
+    loops' scratch arrays counted instead."""
+    return op_counts(fn.graph, loop_function(fn, True).roots())["total"]
+
+
 def loop_sections(fn: Function, looped: Function, real: str,
                   store: Callable[[Output, str, str], str]
                   ) -> tuple[list[PrintedSection], list[PrintedSection]]:
     """The sections before and after the scheduled code when `looped` (loop_function's
     result) leaves fn's DotLoops to loops: the loops' operand arrays (locals, declared
     before the code that fills them, each once) and the loops, one section each (after
-    the first, in a block of its own: each has its tables); store(output, row, col)
-    spells an element of the output. Both empty when there is no loop."""
+    the first, in a block of its own: each has its tables; before the solves of a
+    ProductLoop whose B they fill); store(output, row, col) spells an element of an
+    output. Both empty when there is no loop."""
     if not fn.loops or looped.loops:  # not left to loops
         return [], []
     arrays = {o.name: o for lp in fn.loops for o in (lp.left, lp.right)}
     head: PrintedSection = {"title": "the loop's operands, filled below", "lines": [
         f"{real} {o.name}[{o.size}];" for o in arrays.values()]}
     tail: list[PrintedSection] = []
+    outputs = {o.name for o in fn.outputs}
     for k, lp in enumerate(fn.loops):
-        out = fn.output(lp.output)
-        lines = _dot_loop_lines(lp, real, functools.partial(store, out))
+        out = fn.loop_target(lp)
+        # an output, or a ProductLoop's B: a local flat array, as product_sections declares
+        spell = functools.partial(store, out) if out.name in outputs else functools.partial(
+            _flat_element, out)
+        lines = _dot_loop_lines(lp, real, spell)
         if k:
             lines = ["{", *(f"    {x}" if x else x for x in lines), "}"]
         tail.append({"title": lp.title, "lines": lines})
     return [head], tail
+
+
+def _flat_element(o: Output, row: str, col: str) -> str:
+    """An element of a local row-major array, by expressions of its row and column."""
+    return f"{o.name}[({row}) * {o.cols} + {col}]"
 
 
 def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) -> list[str]:
@@ -373,7 +391,8 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
 
 
 PRODUCT_NAMES = ("prod_start", "prod_k", "prod_tstart", "prod_tk", "prod_tp", "prod_r",
-                 "prod_c", "prod_p", "prod_x", "prod_y", "prod_z", "prod_d",
+                 "prod_c", "prod_p", "prod_x", "prod_y", "prod_z", "prod_d", "prod_u", "prod_e",
+                 *(f"prod_{t}{k}" for t in ("", "t") for k in ("ustart", "ulo", "uhi")),
                  *(f"prod_a{j}" for j in range(8)))
 
 
@@ -436,12 +455,41 @@ def _product_lines(pr: ProductLoop, real: str, store: Callable[[str, str, str], 
     tables = {"prod_start": start, "prod_k": [c for r in by_row for c, _ in r] or [0],
               "prod_tstart": tstart, "prod_tk": [k for c in by_col for k, _ in c] or [0],
               "prod_tp": [p for c in by_col for _, p in c] or [0]}
+    # a solve whose rows skip some columns (B's zeros there): over tables of runs
+    full, sparse, longest = (1 << pr.right.cols) - 1, [], 0
+    for t, masks in zip(("prod_t", "prod_"), pr.active(), strict=True):
+        if all(m == full for m in masks):
+            continue
+        sparse.append(t)
+        runs = [_runs(m) for m in masks]
+        tables[f"{t}ustart"] = [0, *itertools.accumulate(map(len, runs))]
+        tables[f"{t}ulo"] = [lo for rr in runs for lo, _ in rr] or [0]
+        tables[f"{t}uhi"] = [hi for rr in runs for _, hi in rr] or [0]
+        longest = max([longest, *(hi - lo for rr in runs for lo, hi in rr)])
+    # a run's columns 8 at a time, then its last 4, 2 and 1 (those that can occur)
+    widths = [w for w in (8, 4, 2, 1) if w <= longest]
     # one statement each, wrapped (the template's lines would be indented twice)
     lines = [wrap(f"static const unsigned short {name}[{len(v)}] = ",
                   "{" + ", ".join(map(str, v)) + "}") for name, v in tables.items()]
     return lines + render_snippet(
         "product_loop.c.j2", rows=rows, cols=pr.right.cols, real=real, l=pr.factor.name,
-        d=pr.inverses.name, b=pr.right.name, outs=outs).splitlines()
+        d=pr.inverses.name, b=pr.right.name, outs=outs, widths=widths,
+        sparse=sparse).splitlines()
+
+
+def _runs(mask: int) -> list[tuple[int, int]]:
+    """The runs [lo, hi) of consecutive set bits of a mask, lowest first."""
+    out: list[tuple[int, int]] = []
+    c = 0
+    while mask >> c:
+        if mask >> c & 1:
+            lo = c
+            while mask >> c & 1:
+                c += 1
+            out.append((lo, c))
+        else:
+            c += 1
+    return out
 
 
 def has_pairs(sections: list[Section]) -> bool:

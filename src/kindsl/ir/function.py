@@ -50,9 +50,10 @@ class DotLoop:
     code (which, past the instruction caches, runs at half speed): for each (a, b) in
     `entries`, left[b] . right[:, a] (w-vectors, w = left.cols: a row of one scratch
     array, n x w, the first w rows of a column of the other), stored as out[a][b]
-    (`transposed`: out[b][a]) and, `symmetric`, out[b][a] too; a counted from `offset`
-    in out's rows, b from `col_offset` (default: `offset`) in its columns (the other way
-    round when transposed).
+    (`transposed`: out[b][a]) and, `symmetric`, out[b][a] too (out: an output, or the
+    function's ProductLoop's B, Function.loop_target); a counted from `offset` in out's
+    rows, b from `col_offset` (default: `offset`) in its columns (the other way round
+    when transposed).
     The output keeps those entries' straight-line values, for the backends without
     loops; the loop sums in the straight-line order, ((0 + 1) + 2) + ((3 + 4) + 5) (and
     + ((6 + 7) + 8) for w = 9), so both give the same bits."""
@@ -71,6 +72,11 @@ class DotLoop:
         """The (row, column) of out that entry (a, b) stores (its mirror: reversed)."""
         co = self.offset if self.col_offset is None else self.col_offset
         return (b + self.offset, a + co) if self.transposed else (a + self.offset, b + co)
+
+
+# the share of a solve's multiply-adds that skipping B's zeros must save (ur5's L^T Z = B
+# 10%, 13% slower; talos' 25%)
+SKIP_MIN = 0.15
 
 
 @dataclass(frozen=True)
@@ -104,7 +110,34 @@ class ProductLoop:
         row by row."""
         n = self.factor.cols
         return [(r, c) for r in range(n) for c in range(r)
-                if isinstance(v := self.factor.values[r * n + c], Sym) or float(v) != 0.0]
+                if _nonzero(self.factor.values[r * n + c])]
+
+    def active(self) -> tuple[list[int], list[int]]:
+        """Per row, a bit mask of the columns that each solve can make nonzero (L^T Z = B's,
+        then L X = Z's): B's nonzeros spread to the rows above in the first (z_r reads
+        the z_k of L's column r below it: a tree's ancestors), to the rows below in the
+        second (x_r reads the x_k of L's row r). The other entries stay B's zeros: the
+        solves skip them, except in a solve where that saves under SKIP_MIN of its
+        multiply-adds (there every mask is full: the runs' tables and tails cost more;
+        ur5 13% slower for 9%)."""
+        n, cols, b = self.factor.rows, self.right.cols, self.right.values
+        z = [sum(1 << c for c in range(cols) if _nonzero(b[r * cols + c])) for r in range(n)]
+        nz = self.nonzeros()
+        for r, c in reversed(nz):  # row-major: every z_r below c is final before c's
+            z[c] |= z[r]
+        x = list(z)
+        for r, c in nz:
+            x[r] |= x[c]
+        full = (1 << cols) - 1
+        out = []
+        for masks, by in ((z, 1), (x, 0)):  # by: which end of a nonzero updates its row
+            work = [1] * n
+            for e in nz:
+                work[e[by]] += 1
+            dense = cols * sum(work)
+            kept = sum(w * m.bit_count() for w, m in zip(work, masks, strict=True))
+            out.append(masks if kept <= (1 - SKIP_MIN) * dense else [full] * n)
+        return out[0], out[1]
 
     def packed(self) -> Output:
         """The values of nonzeros(), in order: the loop's operand."""
@@ -121,10 +154,18 @@ class ProductLoop:
                 for o in (lo, self.inverses, self.right)]
 
     def counts(self) -> dict[str, int]:
-        """The solves' operations: per nonzero of L below the diagonal and column of B, a
-        multiply and an add in each solve; per row and column, a multiply in each."""
-        k, n = len(self.nonzeros()) * self.right.cols, self.right.size
-        return {"mul": 2 * k + 2 * n, "add": 2 * k}
+        """The solves' operations: per nonzero (r, c) of L below the diagonal and column
+        active (active()) in the row it updates (c in L^T Z = B, r in L X = Z), a
+        multiply and an add; per row and active column, a multiply in each solve."""
+        z, x = self.active()
+        k = sum(z[c].bit_count() + x[r].bit_count() for r, c in self.nonzeros())
+        return {"mul": k + sum(m.bit_count() for m in (*z, *x)), "add": k}
+
+
+def _nonzero(v: Num | None) -> bool:
+    """Whether a traced value is not the constant 0 (None: a loop's, computed)."""
+    return v is None or isinstance(v, Sym) or float(v) != 0.0
+
 
 
 @dataclass
@@ -171,7 +212,7 @@ class Function:
         vals: dict[str, list[Num | None]] = {}
         scratch: dict[str, Output] = {}
         for lp in self.loops:
-            out = self.output(lp.output)
+            out = self.loop_target(lp)
             v = vals.setdefault(out.name, list(out.values))
             for a, b in lp.entries:
                 r, c = lp.cell(a, b)
@@ -182,7 +223,18 @@ class Function:
                 scratch.setdefault(o.name, o)
         outputs = [replace(o, values=tuple(vals[o.name]))  # type: ignore[arg-type]
                    if o.name in vals else o for o in self.outputs]
-        return replace(self, outputs=[*outputs, *scratch.values()], loops=())
+        pr = self.product
+        if pr is not None and pr.right.name in vals:
+            right = tuple(vals[pr.right.name])
+            pr = replace(pr, right=replace(pr.right, values=right))  # type: ignore[arg-type]
+        return replace(self, outputs=[*outputs, *scratch.values()], loops=(), product=pr)
+
+    def loop_target(self, lp: DotLoop) -> Output:
+        """The array a DotLoop stores into: an output, or its ProductLoop's B (a scratch
+        array the solves read: the FD derivatives' pair terms)."""
+        if self.product is not None and lp.output == self.product.right.name:
+            return self.product.right
+        return self.output(lp.output)
 
     def with_pivots(self) -> Function:
         """The function to schedule when the code checks its pivots: an output `pivot`
