@@ -42,6 +42,11 @@ MODELS = {
     "hya-urdf": "hya/HyA.urdf",
     "irb4600-urdf": "irb4600/testirb4600.urdf",
 }
+# The shared fixtures' robots that build the (opt-in) derivative functions too: a fixed
+# arm and a floating tree with prismatic joints (mimic joints: test_codegen_mimic's trees;
+# hyq's: traced and through eval's C, test_codegen_id_derivatives, test_eval_derivatives).
+# Each costs a build several times bigger; the other robots add no code path.
+DERIVATIVE_KEYS = ("ur5", "tree-floating")
 DTDSL = {"hyq": "hyq/test_hyq.dtdsl", "hya": "hya/ct_HyA.dtdsl",
          "irb4600": "irb4600/testirb4600.dtdsl"}
 

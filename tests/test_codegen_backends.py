@@ -4,12 +4,20 @@ example model, random trees (fixed and floating)."""
 
 from __future__ import annotations
 
+from functools import cache
 from typing import Any
 
 import numpy as np
 import pytest
 
-from codegen_helpers import STRICT, assert_close, load_model, random_state, requests_for
+from codegen_helpers import (
+    DERIVATIVE_KEYS,
+    STRICT,
+    assert_close,
+    load_model,
+    random_state,
+    requests_for,
+)
 from generated_reference import fd_derivatives_reference
 from kindsl.algorithms import evaluate as reference
 from kindsl.backends import runner
@@ -28,28 +36,35 @@ def _cache(tmp_path_factory: pytest.TempPathFactory) -> None:
     os.environ["KINDSL_CACHE"] = str(tmp_path_factory.mktemp("kindsl-cache"))
 
 
-@pytest.fixture(scope="module", params=[(k, b) for k in KEYS for b in BACKENDS],
-                ids=lambda p: f"{p[0]}-{p[1]}")
-def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
-    key, backend = request.param
+@cache
+def built(key: str, backend: str) -> dict[str, Any]:
+    """One robot's build (ffi, lib, fns: runner.compile_library's), shared by the fixture,
+    test_fd_derivatives_match_the_oracle and test_codegen_id_derivatives."""
     robot = load_model(key)
     reqs = requests_for(key, robot)
     opt = "-O2"  # as the issue asks and users build it
     c = {"key": key, "backend": backend, "robot": robot, "requests": reqs, "opt": opt}
-    _library(c)  # once per module
+    c["ffi"], c["lib"], c["fns"] = _library(c)  # once per module
     return c
 
 
+@pytest.fixture(scope="module", params=[(k, b) for k in KEYS for b in BACKENDS],
+                ids=lambda p: f"{p[0]}-{p[1]}")
+def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
+    return built(*request.param)
+
+
 def _library(c: dict[str, Any]) -> tuple[Any, Any, dict[str, Any]]:
-    """The fixture's build, the derivative functions (opt-in) in: one for every test."""
+    """The fixture's build: one for every test, the derivative functions (opt-in) in for
+    DERIVATIVE_KEYS (test_codegen_id_derivatives builds the same)."""
     return runner.compile_library(c["robot"], c["backend"], c["requests"], c["opt"], STRICT,
-                                  derivatives=True)
+                                  derivatives=c["key"] in DERIVATIVE_KEYS)
 
 
 def _eval(c: dict[str, Any], algo: str, st: dict[str, Any],
           params: dict[str, float] | None = None) -> dict[str, Any]:
     return runner.evaluate(c["robot"], algo, st, params, c["backend"], c["requests"],
-                           c["opt"], STRICT, derivatives=True)  # the fixture's library
+                           c["opt"], STRICT, derivatives=c["key"] in DERIVATIVE_KEYS)
 
 
 ALGOS = ["id", "fd", "jsim", "gravity", "nonlinear", "fk"]
@@ -108,19 +123,22 @@ def test_runtime_parameters_change_results() -> None:
     robot = load_model("fancy")
     st = random_state(robot, 11)
     for backend in BACKENDS:
-        c = {"robot": robot, "backend": backend, "requests": requests_for("fancy", robot),
-             "opt": "-O2"}
+        c = {"key": "fancy", "robot": robot, "backend": backend,
+             "requests": requests_for("fancy", robot), "opt": "-O2"}
         params = {"m1": 1.25, "ll": 0.7}  # a physical link1 (2.5 is not: Iy < m (x^2 + z^2))
         got = _eval(c, "id", st, params)
         assert_close(got, reference(robot, "id", st, params), f"{backend} id with params")
         assert not np.allclose(got["tau"], reference(robot, "id", st)["tau"])
 
 
-def test_fd_derivatives_match_the_oracle(compiled: dict[str, Any]) -> None:
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("key", DERIVATIVE_KEYS)
+def test_fd_derivatives_match_the_oracle(key: str, backend: str) -> None:
     """forward_dynamics_derivatives[_fext] (GRiD's composition, its solves a loop): the
     dual-number oracle's outputs to 1e-9 relative to each matrix's largest entry (the
-    random trees have prismatic joints); M dqdd_dtau is the identity's joint columns, and
+    random tree has prismatic joints); M dqdd_dtau is the identity's joint columns, and
     qdd (a floating base's acceleration too) forward_dynamics'."""
+    compiled = built(key, backend)
     robot = compiled["robot"]
     ffi, lib, fns = _library(compiled)
     st = random_state(robot, 9, span=1.2)

@@ -4,8 +4,8 @@ largest entry: traced (ur5, the floating hyq, a floating tree with prismatic joi
 fixed and a floating mimic-coupled tree, over its independent coordinates) and as
 generated C and C++ (-Wall -Wextra -pedantic -Werror); its M is joint_space_inertia's.
 The NumPy module, kindsl.compile and Octave check it with every function
-(test_python_api, test_octave), the coupled talos and panda in test_codegen_mimic, the
-loops of a long chain in test_codegen_loops."""
+(test_python_api, test_octave), the mimic trees in test_codegen_mimic, the loops of a
+long chain in test_codegen_loops."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from codegen_helpers import STRICT, load_model, requests_for
+from codegen_helpers import DERIVATIVE_KEYS, load_model
 from generated_reference import id_derivatives_reference, random_inputs
 from kindsl.backends import runner
 from kindsl.backends.common import GenerateOptions, generate_files
@@ -22,17 +22,16 @@ from kindsl.codegen.functions import (
     DENSE_MAX_COORDS,
     DERIVATIVE_FUNCTIONS,
     LOOP_MIN_ENTRIES,
-    Request,
     _Builder,
     _steps,
     build_functions,
     coupling_for,
-    default_requests,
 )
 from kindsl.ir.function import Function, full_name
 from kindsl.model import Robot
 from kindsl.model.random_tree import random_tree
 from kindsl.names import sanitize
+from test_codegen_backends import BACKENDS, built
 from test_codegen_mimic import mimic_tree
 from test_derivatives_pinocchio import assert_close
 
@@ -104,30 +103,13 @@ def test_m_is_joint_space_inertia(key: str) -> None:
     assert_close(np.array(got), np.array(want), "M", 1e-12)
 
 
-# The builds of test_codegen_backends (ur5, tree-floating: -O2) and test_codegen_mimic
-# (the mimic tree: -O1, one Jacobian more), the same generated code: in one pytest
-# process the library is compiled once (runner's cache of loaded libraries).
-BUILDS = {"ur5": ("-O2", "requests_for"), "tree-floating": ("-O2", "requests_for"),
-          "mimic-floating": ("-O1", "mimic")}
-
-
-def build(key: str, backend: str) -> tuple[Robot, Any, Any, dict[str, Function]]:
-    robot = mimic_tree(True) if key == "mimic-floating" else load_model(key)
-    opt, how = BUILDS[key]
-    if how == "mimic":
-        reqs = default_requests(robot)
-        reqs.append(Request("jacobian", reqs[0].a, robot.frame_names()[-1]))
-    else:
-        reqs = requests_for(key, robot)
-    return (robot, *runner.compile_library(robot, backend, reqs, opt, STRICT, derivatives=True))
-
-
-@pytest.mark.parametrize(("key", "backend"), [("ur5", "c"), ("ur5", "cpp"),
-                                              ("tree-floating", "c"), ("tree-floating", "cpp"),
-                                              ("mimic-floating", "c")])
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("key", DERIVATIVE_KEYS)
 def test_generated_code_matches_the_oracle(key: str, backend: str) -> None:
-    """Fixed and floating, prismatic joints (tree-floating), mimic-coupled."""
-    robot, ffi, lib, fns = build(key, backend)
+    """Fixed and floating, prismatic joints (tree-floating): test_codegen_backends' builds
+    (in one pytest process compiled once); mimic-coupled: test_codegen_mimic's trees."""
+    c = built(key, backend)
+    robot, ffi, lib, fns = c["robot"], c["ffi"], c["lib"], c["fns"]
     for name in NAMES:
         fn = fns[name]
         x = inputs(robot, fn, 4)

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import kindsl
+from codegen_helpers import DERIVATIVE_KEYS, STRICT, load_model
 from kindsl.algorithms import evaluate
 from kindsl.algorithms.derivatives import (
     aba_derivatives,
@@ -23,6 +24,7 @@ from kindsl.algorithms.guards import NonFiniteResult
 from kindsl.algorithms.prepare import prepare
 from kindsl.model.coupling import coupling
 from kindsl.pinocchio_bridge import PinocchioReference, to_pinocchio
+from test_codegen_backends import built
 from test_codegen_mimic import mimic_tree
 from test_derivatives_pinocchio import assert_close, with_base_columns
 from test_eval_cli import HYQ, UR5, run
@@ -169,18 +171,22 @@ def test_a_coordinate_that_overflows_into_sin_is_a_clean_error() -> None:
             evaluate(robot, algo, st)
 
 
-@pytest.mark.parametrize(("path", "backend"), [(UR5, "cpp"), (HYQ, "c")],
-                         ids=["ur5-cpp", "hyq-c"])
-def test_generated_code_agrees_with_the_reference(path: str, backend: str,
-                                                   tmp_path: Path,
+@pytest.mark.parametrize(("key", "backend"), [("ur5", "cpp"), ("hyq", "c")])
+def test_generated_code_agrees_with_the_reference(key: str, backend: str, tmp_path: Path,
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
     """inverse_dynamics_derivatives[_fext] and forward_dynamics_derivatives[_fext] through
     eval's backends: the reference's keys, shapes and numbers (to 1e-9). One backend per
-    robot (a library each, 7-30 s to compile on 2 loaded cores: hyq's C++ is the 30)."""
+    robot (7-30 s each to compile on 2 loaded cores): ur5's C++ is test_codegen_backends'
+    build (in one pytest process compiled once), hyq's C the suite's one build of a real
+    floating robot's derivatives, with the fewest other functions."""
     from kindsl.backends.runner import evaluate as backend_evaluate
 
-    monkeypatch.setenv("KINDSL_CACHE", str(tmp_path / "cache"))
-    robot = kindsl.load(path)
+    monkeypatch.setenv("KINDSL_CACHE", str(tmp_path / "cache"))  # run alone: a build here
+    if key in DERIVATIVE_KEYS:
+        c = built(key, backend)
+        robot, build = c["robot"], (c["requests"], c["opt"], STRICT)
+    else:
+        robot, build = load_model(key), ([], "-O1", ())
     rng = np.random.default_rng(22)
     n = robot.dof
     q, qd, qdd, tau = rng.uniform(-1, 1, size=(4, n))
@@ -193,7 +199,7 @@ def test_generated_code_agrees_with_the_reference(path: str, backend: str,
     for state in (st, with_force):
         for algo in ("id-derivatives", "fd-derivatives"):
             want = evaluate(robot, algo, state)
-            got = backend_evaluate(robot, algo, state, backend=backend, requests=[])
+            got = backend_evaluate(robot, algo, state, None, backend, *build)
             assert list(got) == list(want) and got["joints"] == want["joints"], algo
             for key in list(want)[1:]:
                 assert_close(np.array(got[key]), np.array(want[key]), f"{algo} {key}")

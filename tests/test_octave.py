@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from codegen_helpers import EXAMPLES, assert_close, load_model, requests_for
+from codegen_helpers import DERIVATIVE_KEYS, EXAMPLES, assert_close, load_model, requests_for
 from generated_reference import random_inputs, reference
 from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.backends.octave import function_name
@@ -58,7 +58,8 @@ def generated(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathF
     key = request.param
     robot = load_model(key)
     reqs = requests_for(key, robot)
-    fns = build_functions(robot, reqs, derivatives=True)  # opt-in: checked with the rest
+    # the derivative functions (opt-in) for DERIVATIVE_KEYS: checked with the rest
+    fns = build_functions(robot, reqs, derivatives=key in DERIVATIVE_KEYS)
     out = tmp_path_factory.mktemp(f"octave-{key}")
     write_files(generate_files(robot, "octave", GenerateOptions(requests=tuple(reqs)),
                                functions=fns), out)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import kindsl
-from codegen_helpers import assert_close, load_model, requests_for
+from codegen_helpers import DERIVATIVE_KEYS, assert_close, load_model, requests_for
 from generated_reference import random_inputs, reference
 from kindsl.algorithms.state import KEYS as JSON_KEYS
 from kindsl.model import Robot
@@ -31,9 +31,9 @@ def cache(tmp_path_factory: pytest.TempPathFactory) -> Any:
 def built(request: pytest.FixtureRequest, cache: Any) -> tuple[Robot, ModuleType]:
     key, backend = request.param
     robot = load_model(key)
-    # the derivative functions (opt-in) in: checked with every other function
+    # the derivative functions (opt-in) in for DERIVATIVE_KEYS: checked with every other one
     mod = kindsl.compile(robot, requests=few_requests(key, robot), defaults=False, backend=backend,
-                         derivatives=True, cache=cache, opt="-O1")
+                         derivatives=key in DERIVATIVE_KEYS, cache=cache, opt="-O1")
     return robot, mod
 
 
