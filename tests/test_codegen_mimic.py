@@ -1,7 +1,8 @@
 """Coupled mimic joints (--mimic) in the generated code: every generated function of
 panda (fixed and floating) and talos, compiled as C and C++ with -Wall -Wextra
 -pedantic -Werror, agrees with the reference evaluate() to 1e-9 relative on
-random states of the independent coordinates. The reference itself is checked
+random states of the independent coordinates; on random mimic trees (fixed, floating)
+the derivative functions too. The reference itself is checked
 against Pinocchio's mimic model (panda, baxter) and by the chain rule (talos) in
 test_urdf_mimic.py."""
 
@@ -86,15 +87,19 @@ def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
         robot = load(rel, floating)
     reqs = default_requests(robot)
     reqs.append(Request("jacobian", reqs[0].a, robot.frame_names()[-1]))  # a joint frame
-    # the derivative functions (opt-in) in, checked with every other function
-    ffi, lib, fns = runner.compile_library(robot, backend, reqs, opt, STRICT, derivatives=True)
+    # the derivative functions (opt-in) in for the trees, checked with every other function:
+    # the coupling's chain rule is the same code for every robot, and talos's derivatives
+    # at -O0 cost 30-40 s of gcc a build (panda's one mimic finger: the trees' any joint)
+    derivatives = key.startswith("tree")
+    ffi, lib, fns = runner.compile_library(robot, backend, reqs, opt, STRICT,
+                                           derivatives=derivatives)
     return {"robot": robot, "backend": backend, "requests": reqs, "opt": opt, "ffi": ffi,
-            "lib": lib, "fns": fns}
+            "lib": lib, "fns": fns, "derivatives": derivatives}
 
 
 def _eval(c: dict[str, Any], algo: str, st: dict[str, Any]) -> dict[str, Any]:
     return runner.evaluate(c["robot"], algo, st, None, c["backend"], c["requests"], c["opt"],
-                           STRICT, derivatives=True)  # the fixture's library
+                           STRICT, derivatives=c["derivatives"])  # the fixture's library
 
 
 # generated function -> the reference algorithm that gives its numbers
@@ -134,6 +139,7 @@ def test_every_function_matches_reference(compiled: dict[str, Any]) -> None:
                 pytest.fail(f"no check for generated function {name}")
             checked.add(name)
     assert checked == set(fns)
+    assert (set(DERIVATIVES) <= set(fns)) == compiled["derivatives"]
 
 
 # derivative function -> the oracle's outputs over the independent coordinates
