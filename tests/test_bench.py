@@ -16,11 +16,15 @@ from kindsl.bench.driver import BenchOptions, quietest, run_bench
 from kindsl.cli import main
 
 MODEL = "ex-fancy"  # 5 joints r/p/r/p/r, runtime parameters: the adapters' hardest case
-# What the tests time: all but aba_derivatives, whose Pinocchio side (pin_aba_derivatives.cpp)
-# takes 131 s of CPU to compile (aba's 64, rnea's 45; 2026-12-18), a minute more of the
-# suite; its mapping is checked where the benchmark runs it, and kindsl's FD derivatives
-# against Pinocchio's by tests/test_derivatives_pinocchio.py and test_eval_derivatives.py.
-TESTED = tuple(a for a in ALGORITHMS if a != "aba_derivatives")
+# What the tests time: all but the derivatives, whose Pinocchio sides take 131 s
+# (pin_aba_derivatives.cpp) and 45-62 s (pin_rnea_derivatives.cpp) of CPU to compile
+# (aba's 64; 2026-12-18), one to two minutes more of the suite. Their mapping onto ours
+# (bench_main.cpp, compiled here with the rest) is checked where the benchmark runs them,
+# its layout by test_bench_build.py; kindsl's derivatives against Pinocchio's: the oracle
+# on every benchmark robot, fixed and floating, the base's orientation columns mapped
+# (test_derivatives_pinocchio.py), eval's (test_eval_derivatives.py), and the generated
+# code on this file's floating 4-link tree (test_python_bench.py, the joint columns).
+TESTED = tuple(a for a in ALGORITHMS if not a.endswith("_derivatives"))
 
 
 @pytest.fixture(scope="module")
@@ -75,7 +79,7 @@ def test_wrong_model_gets_no_speed(work: Path) -> None:
     opts = _opts(work, out_dir=work / "wrong", pinocchio_hook=heavier)
     bad = run_bench([MODEL], opts, log=lambda _m: None)
     fns = bad["robots"][0]["functions"]
-    for alg in ("rnea", "crba", "aba", "rnea_derivatives"):
+    for alg in ("rnea", "crba", "aba"):
         for impl in ("cpp", "c"):
             assert not fns[alg]["check"][impl]["ok"]
             assert fns[alg]["check"][impl]["max_rel_err"] > 1e-6
@@ -135,26 +139,3 @@ def test_cli_unknown_function_is_refused(capsys: pytest.CaptureFixture[str]) -> 
     assert main(["bench", MODEL, "--functions", "rnea,mass"]) == 2
     err = capsys.readouterr().err
     assert "--functions 'rnea,mass'" in err and "rnea, crba, aba, fk, jac" in err
-
-
-def test_floating_base_derivatives_equal_pinocchio(
-        work: Path, summary: dict[str, Any], tmp_path: Path) -> None:
-    """The floating base's mapping of the ID derivatives (Pinocchio's base-rotation columns
-    against ours' dtau_dgravity @ skew(g)) on a small random tree, after the full run
-    (Pinocchio's side built: the program relinks); a table of derivatives alone has no
-    empty table of ns per operation."""
-    from kindsl.io.kindsl_printer import to_kindsl
-    from kindsl.model.random_tree import random_tree
-
-    model = tmp_path / "floater.kindsl"
-    model.write_text(to_kindsl(random_tree(4, seed=3, floating=True, prismatic=0.3,
-                                           user_frames=0, name="floater")))
-    algs = ("rnea_derivatives",)
-    res = run_bench([str(model)], _opts(work, out_dir=work / "floating", algorithms=algs),
-                    log=lambda _m: None)
-    (robot,) = res["robots"]
-    assert robot["floating"] and not robot["error"] and list(robot["functions"]) == list(algs)
-    for alg, fe in robot["functions"].items():
-        for impl in ("cpp", "c"):
-            assert fe["check"][impl]["ok"], (alg, impl, fe["check"][impl])
-    assert "| object code |" not in report.markdown(res)
