@@ -63,11 +63,12 @@ def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
         assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
 
 
-@pytest.mark.parametrize("backend", ["c", "cpp"])
-@pytest.mark.parametrize("key", list(ROBOTS))
+@pytest.mark.parametrize(("key", "backend"), [("floating tree", "c"), ("chain", "cpp")])
 def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
     """inverse_dynamics_derivatives' pair terms in five loops (built alone: with all the
-    robot's functions and the FD derivatives, 2-3 minutes more of gcc)."""
+    robot's functions and the FD derivatives, 2-3 minutes more of gcc): each target once,
+    the branched floating tree in C (C++ prints the same loops, its stores spelled apart),
+    the chain in C++; the bits of C's loops and straight-line code on a chain below."""
     robot = ROBOTS[key]
     ffi, lib, fns = runner.compile_library(robot, backend, [], derivatives=True,
                                            only=["inverse_dynamics_derivatives"])
