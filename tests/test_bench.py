@@ -4,7 +4,9 @@ the table, the JSON and the plot. No timing thresholds."""
 
 from __future__ import annotations
 
+import copy
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -96,7 +98,8 @@ def test_table_json_and_plot(summary: dict[str, Any], tmp_path: Path) -> None:
     header = next(line for line in lines if line.startswith("| robot | DoF |"))
     assert header.count("|") == 2 + len(TESTED) + 1
     row = next(line for line in lines if line.startswith(f"| {MODEL} | 5 |"))
-    assert row.count("x |") == len(TESTED)  # a ratio in every cell
+    # a ratio in every cell, starred where the passes disagree (a loaded machine)
+    assert len(re.findall(r"\| [0-9.]+x\*? (?=\|)", row)) == len(TESTED)
     assert sum(line.startswith(f"| {MODEL} | ") for line in lines) == 1 + len(TESTED)
     assert "-O3 -DNDEBUG" in table and "Pinocchio" in table
 
@@ -111,6 +114,18 @@ def test_table_json_and_plot(summary: dict[str, Any], tmp_path: Path) -> None:
     png = tmp_path / "p.png"
     report.plot(summary, png)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_ratio_the_load_moved_is_starred(summary: dict[str, Any]) -> None:
+    noisy = copy.deepcopy(summary)
+    fe = noisy["robots"][0]["functions"]["rnea"]
+    pin = fe["pinocchio"]["generic_run"]
+    pin["min"] = pin["median"]
+    fe["ours"]["cpp"]["min"] = fe["ours"]["cpp"]["median"] / 2  # min and median ratios part
+    row = next(line for line in report.markdown(noisy).splitlines()
+               if line.startswith(f"| {MODEL} | 5 |"))
+    assert f"{fe['ratio']['cpp']:.1f}x*" in row
+    assert "\\* the ratio of the fastest passes" in report.markdown(noisy)
 
 
 def test_cli_unknown_robot_is_a_located_error(capsys: pytest.CaptureFixture[str]) -> None:
