@@ -79,3 +79,23 @@ def test_a_derivative_row_past_the_dense_limit_is_reported_not_generated(
     assert gen.missing == {"rnea_derivatives": "not generated past 4 coordinates (5)"}
     fe = _function_entry(gen.functions.get("rnea_derivatives"), "rnea_derivatives")
     assert fe["function"] == "inverse_dynamics_derivatives" and fe["ops"] == {}
+
+
+def test_each_function_s_printed_ops_are_counted_once(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The compile step counts a function's printed operations (a walk of its whole
+    graph) once, not once per implementation as it did (three times each)."""
+    from kindsl.bench import driver
+    from kindsl.bench.adapters import IMPLS
+
+    counted: list[str] = []
+    monkeypatch.setattr(driver, "printed_ops", lambda fn: counted.append(fn) or 10)
+    monkeypatch.setattr(driver, "compile_all", lambda jobs, n, timeout: None)
+    sources = {"c": tmp_path / "f.c", "cpp": tmp_path / "f.cpp"}
+    gen: Any = SimpleNamespace(functions={
+        alg: SimpleNamespace(function=alg, sources=sources) for alg in ("rnea", "crba")})
+    run = driver.RobotRun(bench=Any, dir=tmp_path, gen=gen)
+    driver._compile_functions([run], list(IMPLS), driver.BenchOptions(), lambda msg: None)
+    assert sorted(counted) == ["crba", "rnea"]
+    assert len(run.jobs) == 2 * len(IMPLS) and not run.skipped
+

@@ -140,10 +140,12 @@ def _compile_functions(runs: list[RobotRun], impls: list[Impl], opts: BenchOptio
     rest: list[tuple[RobotRun, str, str, CompileJob]] = []  # run, impl, algorithm, job
     for r in runs:
         assert r.gen is not None
+        # the code gcc compiles: the loops' operations are not in it (once a function,
+        # not once an implementation: a big function's count walks its whole graph)
+        printed = {alg: printed_ops(gf.function) for alg, gf in r.gen.functions.items()}
         for k, impl in enumerate(impls):
             for alg, gf in r.gen.functions.items():
-                # the code gcc compiles: the loops' operations are not in it
-                ops = printed_ops(gf.function)
+                ops = printed[alg]
                 if ops > opts.max_ops:
                     r.skipped[(impl.name, alg)] = \
                         f"{ops} ops printed > {opts.max_ops} (compile time)"
