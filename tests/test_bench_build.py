@@ -99,3 +99,33 @@ def test_each_function_s_printed_ops_are_counted_once(
     assert sorted(counted) == ["crba", "rnea"]
     assert len(run.jobs) == 2 * len(IMPLS) and not run.skipped
 
+
+
+def test_the_bench_traces_only_the_functions_it_times(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """`kindsl bench` traced every function of the library, the f_ext derivatives too,
+    that no row times (chain-100: 27 s of its codegen); now just the benchmarked ones,
+    each as the whole library's (same identifier and operations)."""
+    from kindsl.bench import codegen
+    from kindsl.bench.robots import resolve
+    from kindsl.bench.states import deepest_link
+    from kindsl.codegen.functions import build_functions
+
+    traced: list[str] = []
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        fns = build_functions(*args, **kwargs)
+        traced.extend(fn.name for fn in fns)
+        return fns
+
+    monkeypatch.setattr(codegen, "build_functions", spy)
+    robot = resolve("ex-fancy").robot
+    link = deepest_link(robot)
+    gen = codegen.generate(robot, tmp_path, link)
+    names = [*codegen.GENERATED.values(), codegen.jacobian_request(robot, link).name]
+    assert sorted(traced) == sorted(names)
+    whole = {fn.name: fn for fn in build_functions(
+        robot, [codegen.jacobian_request(robot, link)], derivatives=True)}
+    for gf in gen.functions.values():
+        fn = whole[gf.function.name]
+        assert (gf.function.ident, gf.function.counts) == (fn.ident, fn.counts)

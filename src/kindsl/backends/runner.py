@@ -102,8 +102,7 @@ def compile_library(robot: Robot, backend: str, requests: Sequence[Request],
     hit = _BY_ROBOT.get(rkey)
     if hit is not None and hit[0] is robot:
         return hit[1], hit[2], hit[3]
-    fns = [fn for fn in build_functions(robot, requests, derivatives=derivatives)
-           if only is None or fn.name in only]
+    fns = build_functions(robot, requests, derivatives=derivatives, only=only)
     by_name = {fn.ident: fn for fn in fns}
     options = GenerateOptions(requests=tuple(requests), model_path=robot.source,
                               config=config_for(backend, pairs=pairs, loops=loops),

@@ -64,10 +64,11 @@ def generate(robot: Robot, out: Path, jac_link: str,
     rq = jacobian_request(robot, jac_link)
     names = {**GENERATED, "jac": rq.name}
     marks: list[tuple[str, float]] = []
-    # the derivative functions are opt-in: traced only when a row times them
+    # only the timed functions are traced (the f_ext forms were: chain-100's derivatives,
+    # 27 s); the derivative functions are opt-in, built only when a row times them
     derivatives = any(GENERATED.get(alg) in DERIVATIVE_FUNCTIONS for alg in algorithms)
     fns = build_functions(robot, [rq], lambda step: marks.append((step, time.perf_counter())),
-                          derivatives)
+                          derivatives, only={names[alg] for alg in algorithms})
     marks.append(("", time.perf_counter()))
     trace_s = {marks[i][0]: marks[i + 1][1] - marks[i][1] for i in range(len(marks) - 1)}
     by_name = {f.name: f for f in fns}

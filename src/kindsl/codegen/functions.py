@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -600,17 +600,24 @@ def _sx(fext: bool) -> str:
 
 def build_functions(robot: Robot, requests: Sequence[Request] | None = None,
                     progress: Callable[[str], None] | None = None,
-                    derivatives: bool = False) -> list[Function]:
+                    derivatives: bool = False,
+                    only: Collection[str] | None = None) -> list[Function]:
     """Every function of the robot's generated code, traced and counted; `derivatives`:
-    DERIVATIVE_FUNCTIONS too (opt-in, see there)."""
+    DERIVATIVE_FUNCTIONS too (opt-in, see there); `only`: just those of these names, the
+    others not traced (the bench's, a test's), each as in the whole library."""
+    steps = _steps(robot, requests, derivatives)
+    # frames `a_b`:`c` and `a`:`b_c` both make transform_a_b_c: identifiers made unique,
+    # over every function's name, so that a function's does not depend on `only`
+    idents = unique_identifiers([name for name, _ in steps])
     out = []
-    for name, make in _steps(robot, requests, derivatives):
+    for (name, make), ident in zip(steps, idents, strict=True):
+        if only is not None and name not in only:
+            continue
         if progress is not None:
             progress(name)
-        out.append(make())
-    # frames `a_b`:`c` and `a`:`b_c` both make transform_a_b_c: identifiers made unique
-    for fn, ident in zip(out, unique_identifiers([fn.name for fn in out]), strict=True):
+        fn = make()
         fn.ident = ident
+        out.append(fn)
     return out
 
 
