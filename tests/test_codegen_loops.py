@@ -22,6 +22,7 @@ from kindsl.backends.common import (
     ZERO_FILL_MIN,
     ZERO_FILL_MIN_OPS,
     GenerateOptions,
+    _runs,
     generate_files,
     printed_ops,
 )
@@ -194,3 +195,11 @@ def test_a_large_sparse_m_is_zero_filled_first() -> None:
         want = np.asarray(reference(robot, "jsim", st)["M"])
         assert np.count_nonzero(want == 0.0) >= ZERO_FILL_MIN
         assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
+
+
+def test_one_helper_cuts_columns_into_runs() -> None:
+    """A DotLoop row's columns and a solve's columns (its mask's set bits) are cut into
+    runs [lo, hi) by one helper, common._runs (the solve's was a second, over a mask)."""
+    assert _runs([0, 1, 2, 5, 7, 8]) == [(0, 3), (5, 6), (7, 9)]
+    assert _runs(c for c in range(8) if 0b10110 >> c & 1) == [(1, 3), (4, 5)]
+    assert _runs([]) == []

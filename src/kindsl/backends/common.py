@@ -14,7 +14,7 @@ import importlib
 import itertools
 import re
 import textwrap
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol, TypedDict
@@ -368,12 +368,9 @@ def _dot_loop_lines(lp: DotLoop, real: str, store: Callable[[str, str], str]) ->
     for b in sorted(by_row):
         rows.append(b)
         runs.append(len(lo))
-        for a in sorted(by_row[b]):
-            if len(lo) > runs[-1] and hi[-1] == a:
-                hi[-1] = a + 1
-            else:
-                lo.append(a)
-                hi.append(a + 1)
+        for start, end in _runs(sorted(by_row[b])):
+            lo.append(start)
+            hi.append(end)
     runs.append(len(lo))
     co = lp.offset if lp.col_offset is None else lp.col_offset
     a_at = f"dot_a + {lp.offset}" if lp.offset else "dot_a"
@@ -461,7 +458,7 @@ def _product_lines(pr: ProductLoop, real: str, store: Callable[[str, str, str], 
         if all(m == full for m in masks):
             continue
         sparse.append(t)
-        runs = [_runs(m) for m in masks]
+        runs = [_runs(c for c in range(m.bit_length()) if m >> c & 1) for m in masks]
         tables[f"{t}ustart"] = [0, *itertools.accumulate(map(len, runs))]
         tables[f"{t}ulo"] = [lo for rr in runs for lo, _ in rr] or [0]
         tables[f"{t}uhi"] = [hi for rr in runs for _, hi in rr] or [0]
@@ -477,18 +474,15 @@ def _product_lines(pr: ProductLoop, real: str, store: Callable[[str, str, str], 
         sparse=sparse).splitlines()
 
 
-def _runs(mask: int) -> list[tuple[int, int]]:
-    """The runs [lo, hi) of consecutive set bits of a mask, lowest first."""
+def _runs(xs: Iterable[int]) -> list[tuple[int, int]]:
+    """The runs [lo, hi) of consecutive integers in increasing xs, lowest first: a
+    DotLoop row's columns, a solve's columns (a mask's set bits)."""
     out: list[tuple[int, int]] = []
-    c = 0
-    while mask >> c:
-        if mask >> c & 1:
-            lo = c
-            while mask >> c & 1:
-                c += 1
-            out.append((lo, c))
+    for x in xs:
+        if out and out[-1][1] == x:
+            out[-1] = (out[-1][0], x + 1)
         else:
-            c += 1
+            out.append((x, x + 1))
     return out
 
 
