@@ -79,3 +79,11 @@ def test_one_declaration_type_in_the_builder() -> None:
     with their own fields added; they repeated those five."""
     from kindsl.dsl import builder
     assert [c.__mro__[1] for c in (builder._LinkDecl, builder._JointDecl)] == [builder._Decl] * 2
+
+
+def test_one_spelling_of_a_row_major_element() -> None:
+    """An element of a row-major array, `a[(r) * cols + c]`, is spelled by
+    backends/common.flat_element alone (the C backend's element() had a copy)."""
+    homes = [str(p.relative_to(SRC)) for p in sorted(SRC.rglob("*.py"))
+             if "* {o.cols} + {col}]" in p.read_text()]
+    assert homes == ["backends/common.py"]

@@ -338,9 +338,10 @@ def loop_sections(fn: Function, looped: Function, real: str,
     outputs = {o.name for o in fn.outputs}
     for k, lp in enumerate(fn.loops):
         out = fn.loop_target(lp)
-        # an output, or a ProductLoop's B: a local flat array, as product_sections declares
+        # an output, in the target's spelling (C++: Eigen's M(r, c)), or a ProductLoop's B:
+        # a local flat array in both, as product_sections declares it here
         spell = functools.partial(store, out) if out.name in outputs else functools.partial(
-            _flat_element, out)
+            flat_element, out)
         lines = _dot_loop_lines(lp, real, spell)
         if k:
             lines = ["{", *(f"    {x}" if x else x for x in lines), "}"]
@@ -348,8 +349,9 @@ def loop_sections(fn: Function, looped: Function, real: str,
     return [head], tail
 
 
-def _flat_element(o: Output, row: str, col: str) -> str:
-    """An element of a local row-major array, by expressions of its row and column."""
+def flat_element(o: Output, row: str, col: str) -> str:
+    """An element of a row-major array (a local one; C's outputs), by expressions of its
+    row and column."""
     return f"{o.name}[({row}) * {o.cols} + {col}]"
 
 

@@ -7,7 +7,7 @@ from typing import ClassVar
 
 from kindsl.backends.c.sincos import scalar_helper
 from kindsl.backends.cfamily import CFamilyBackend
-from kindsl.backends.common import GenerateOptions, RobotContext, block_comment
+from kindsl.backends.common import GenerateOptions, RobotContext, block_comment, flat_element
 from kindsl.backends.config import CFamilyConfig, ConfigError
 from kindsl.ir.constants import ConstantTable, Named
 from kindsl.ir.function import Arg, Function, Output
@@ -117,7 +117,7 @@ class CBackend(CFamilyBackend):
             f"{o.name}[zero_k] = {syn.literal(0.0)};"
 
     def element(self, o: Output, row: str, col: str) -> str:
-        return f"{o.name}[({row}) * {o.cols} + {col}]"
+        return flat_element(o, row, col)  # C's matrices are row-major arrays
 
     def positive(self, x: str, syn: PairSyntax) -> str:
         return f"({x} > {syn.literal(0.0)})"
