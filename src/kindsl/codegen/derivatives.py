@@ -210,15 +210,7 @@ class _Pass:
             return _point_mass(bd.mass, self.pos[b], v, a)
         if b > 0:
             bd = bd.rotated(self.rot[b]).translated(self.pos[b])
-        (w, vl) = v
-        h = bd.apply(w, vl)
-        f = add(bd.apply(*a), crf(v, h))
-        wt = vec.mm(vec.skew(w), bd.tensor)
-        vc = vec.dot(vl, bd.h)
-        sym = vec.sym_m(tuple(tuple(  # type: ignore[arg-type]
-            wt[r][c] + wt[c][r] - (vl[r] * bd.h[c] + bd.h[r] * vl[c])
-            + (2.0 * vc if r == c else 0.0) for c in range(3)) for r in range(3)))
-        return bd, h, f, sym
+        return _moving_body(bd, v, a)
 
     def _hint_link(self, b: int, bd: Body, h: Motion, f: Motion, sym: M3) -> None:
         """Names of link b's values that later sections read (base coordinates)."""
@@ -299,6 +291,20 @@ class _Pass:
             hint_motion(self.g, "Y", link, ops.y[-1], "nf")
 
 
+def _moving_body(bd: Body, v: Motion, a: Motion) -> tuple[Body, Motion, Motion, M3]:
+    """A body (base coordinates) moving with v, a: itself, its momentum h = I v, force
+    f = I a + v x* h and BC block sym_k (the module's doc)."""
+    (w, vl) = v
+    h = bd.apply(w, vl)
+    f = add(bd.apply(*a), crf(v, h))
+    wt = vec.mm(vec.skew(w), bd.tensor)
+    vc = vec.dot(vl, bd.h)
+    sym = vec.sym_m(tuple(tuple(  # type: ignore[arg-type]
+        wt[r][c] + wt[c][r] - (vl[r] * bd.h[c] + bd.h[r] * vl[c])
+        + (2.0 * vc if r == c else 0.0) for c in range(3)) for r in range(3)))
+    return bd, h, f, sym
+
+
 def _is_point_mass(bd: Body) -> bool:
     """No tensor and no first moment about the link's origin (constants)."""
     return all(isinstance(x, float) and x == 0.0 for x in (*bd.h, *bd.tensor[0],
@@ -310,7 +316,12 @@ def _point_mass(m: Num, r: V3, v: Motion, a: Motion) -> tuple[Body, Motion, Moti
     from the point's velocity p = v_l + w x r and classical acceleration
     a_r = a_l + wd x r + w x p: h = (r x m p, m p), f = (r x m a_r, m a_r) and, with
     T = m (r.r 1 - r r^T) and c = m r, sym_k = 2 (m p . r) 1 - m p r^T - r (m p)^T
-    (W T + (W T)^T = -m ((w x r) r^T + r (w x r)^T) and v_l . r = p . r)."""
+    (W T + (W T)^T = -m ((w x r) r^T + r (w x r)^T) and v_l . r = p . r).
+
+    A specialisation of _moving_body (the general path: the point's zero inertia moved
+    to r and applied), for fewer operations: panda's finger 117 instead of 215, its
+    inverse dynamics derivatives 6199 instead of 6395; test_codegen_id_derivatives_ops
+    checks that the two give the same values."""
     (w, vl), (wd, al) = v, a
     pv = vec.add(vl, vec.cross(w, r))
     mp = vec.scale(m, pv)
