@@ -2,7 +2,11 @@
 of the ID derivatives as five, and those of the FD derivatives as four into the solves'
 right-hand sides: the same M and derivatives as the reference, the same bits as the
 straight-line code, and `--no-loops` to opt out; a large sparse M zero-filled before
-its code."""
+its code.
+
+Every build here is of the functions a test calls alone (`only`), at -O0: the same bits as
+-O1's (-std=c99 and -std=c++17 contract no FMA, at any level) for a tenth of the gcc time;
+the loops at -O2 with -Werror: test_codegen_backends' builds."""
 
 from __future__ import annotations
 
@@ -25,7 +29,6 @@ from kindsl.backends.common import (
     generate_files,
     printed_ops,
 )
-from kindsl.backends.runner import evaluate
 from kindsl.cli import main
 from kindsl.codegen.functions import LOOP_MIN_ENTRIES, build_functions
 from kindsl.io.urdf_export import to_urdf
@@ -45,25 +48,36 @@ def _m_function(robot: Robot) -> Any:
     return next(f for f in build_functions(robot, []) if f.name == "joint_space_inertia")
 
 
+def _source(robot: Robot, fn: Any, backend: str, suffix: str) -> str:
+    """The generated file ending in `suffix`, of M (fn) alone: the file that holds its code."""
+    files = generate_files(robot, backend, GenerateOptions(requests=()), functions=[fn])
+    return next(text for name, text in files.items() if name.endswith(suffix))
+
+
+def _assert_m_is_the_reference(robot: Robot, backend: str, rng: np.random.Generator,
+                               states: int) -> None:
+    """M, built alone at -O0, equal to the reference to 1e-9 relative on random q."""
+    name = "joint_space_inertia"
+    ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", only=[name])
+    for _ in range(states):
+        q = rng.uniform(-3, 3, robot.dof)
+        got = runner.call(ffi, lib, fns[name], backend, sanitize(robot.name.lower()), {"q": q})
+        want = np.asarray(reference(robot, "jsim", {"q": q.tolist()})["M"])
+        assert np.max(np.abs(got["M"].reshape(want.shape) - want)) \
+            <= 1e-9 * np.max(np.abs(want))
+
+
 @pytest.mark.parametrize("key", list(ROBOTS))
 def test_the_loop_is_used(key: str) -> None:
     fn = _m_function(ROBOTS[key])
     assert len(fn.loops) == 1 and len(fn.loops[0].entries) >= LOOP_MIN_ENTRIES
-    files = generate_files(ROBOTS[key], "c", GenerateOptions(requests=()))
-    source = next(text for name, text in files.items() if name.endswith("_dynamics.c"))
-    assert "for (int dot_a = dot_lo[dot_r]" in source
+    assert "for (int dot_a = dot_lo[dot_r]" in _source(ROBOTS[key], fn, "c", "_dynamics.c")
 
 
 @pytest.mark.parametrize("backend", ["c", "cpp"])
 @pytest.mark.parametrize("key", list(ROBOTS))
 def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
-    robot = ROBOTS[key]
-    rng = np.random.default_rng(4)
-    for _ in range(3):
-        st = {"q": rng.uniform(-3, 3, robot.dof).tolist()}
-        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[])["M"])
-        want = np.asarray(reference(robot, "jsim", st)["M"])
-        assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
+    _assert_m_is_the_reference(ROBOTS[key], backend, np.random.default_rng(4), 3)
 
 
 @pytest.mark.parametrize(("key", "backend"), [("floating tree", "c"), ("chain", "cpp")])
@@ -73,7 +87,7 @@ def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
     the branched floating tree in C (C++ prints the same loops, its stores spelled apart),
     the chain in C++; the bits of C's loops and straight-line code on a chain below."""
     robot = ROBOTS[key]
-    ffi, lib, fns = runner.compile_library(robot, backend, [], derivatives=True,
+    ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", derivatives=True,
                                            only=["inverse_dynamics_derivatives"])
     fn = fns["inverse_dynamics_derivatives"]
     assert len(fn.loops) == 5
@@ -101,7 +115,7 @@ def test_looped_fd_derivatives_give_the_straight_line_bits() -> None:
     x: dict[str, Any] = {}
     got = {}
     for backend, loops in (("c", True), ("c", False), ("cpp", True)):
-        ffi, lib, fns = runner.compile_library(robot, backend, [], derivatives=True,
+        ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", derivatives=True,
                                                only=[name], loops=loops)
         fn = fns[name]
         assert fn.product is not None
@@ -147,7 +161,7 @@ def test_the_loop_gives_the_bits_of_the_straight_line_code(tmp_path: Path) -> No
     builds every function, and the 20-joint chain's FD derivatives take a minute)."""
     robot = random_tree(16, seed=3, branching=0.0, prismatic=0.3, user_frames=0)
     assert _m_function(robot).loops
-    dyn = kindsl.compile(robot, cache=tmp_path, opt="-O1", derivatives=True)
+    dyn = kindsl.compile(robot, cache=tmp_path, opt="-O0", derivatives=True)
     q, qd, qdd = np.random.default_rng(5).uniform(-3, 3, (3, 7, robot.dof))
     batch = dyn.mass_matrix(q)
     derivatives = dyn.inverse_dynamics_derivatives(q, qd, qdd)
@@ -179,18 +193,11 @@ def test_a_large_sparse_m_is_zero_filled_first() -> None:
     fn = _m_function(robot)
     assert fn.counts["total"] >= ZERO_FILL_MIN_OPS
     assert zero_entries(fn, "M") >= ZERO_FILL_MIN
-    impl = next(text for name, text in
-                generate_files(robot, "cpp", GenerateOptions(requests=())).items()
-                if name.endswith("_impl.hpp"))
-    assert "M.setZero();" in impl
-    source = next(text for name, text in
-                  generate_files(robot, "c", GenerateOptions(requests=())).items()
-                  if name.endswith("_dynamics.c"))
-    assert f"zero_k < {robot.dof * robot.dof}; ++zero_k) M[zero_k] = 0.0;" in source
+    assert "M.setZero();" in _source(robot, fn, "cpp", "_impl.hpp")
+    assert f"zero_k < {robot.dof * robot.dof}; ++zero_k) M[zero_k] = 0.0;" \
+        in _source(robot, fn, "c", "_dynamics.c")
+    want = np.asarray(reference(robot, "jsim", {"q": [0.3] * robot.dof})["M"])
+    assert np.count_nonzero(want == 0.0) >= ZERO_FILL_MIN
     rng = np.random.default_rng(6)
     for backend in ("c", "cpp"):
-        st = {"q": rng.uniform(-3, 3, robot.dof).tolist()}
-        got = np.asarray(evaluate(robot, "jsim", st, backend=backend, requests=[])["M"])
-        want = np.asarray(reference(robot, "jsim", st)["M"])
-        assert np.count_nonzero(want == 0.0) >= ZERO_FILL_MIN
-        assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want))
+        _assert_m_is_the_reference(robot, backend, rng, 1)
