@@ -4,6 +4,8 @@ and that pairs which would need each other first are split."""
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,7 @@ from kindsl.backends import runner
 from kindsl.backends.common import generate_files
 from kindsl.codegen import frames as frames_mod
 from kindsl.codegen.frames import LinkFrames, reframed_for_dynamics
-from kindsl.codegen.functions import _Builder, build_functions
+from kindsl.codegen.functions import Request, _Builder, build_functions
 from kindsl.codegen.inertia import Body
 from kindsl.codegen.symbolic import sym_model
 from kindsl.ir.function import Function, Output
@@ -20,8 +22,17 @@ from kindsl.ir.graph import Graph
 from kindsl.ir.pairs import Pair, pair_nodes
 from kindsl.ir.schedule import schedule
 from kindsl.loader import LoadOptions, load
+from kindsl.model import Robot
 from kindsl.model.mirror import link_pairs
 from urdf_helpers import erd
+
+
+@cache
+def _model(key: str) -> tuple[Robot, tuple[Request, ...]]:
+    """One robot object a key: runner.compile_library's builds are by robot, so hyq's four
+    algorithms share its five."""
+    robot = load_model(key)
+    return robot, tuple(requests_for(key, robot))
 
 
 def test_legs_and_arms_pair_with_their_mirrors() -> None:
@@ -74,15 +85,16 @@ def test_branches_of_other_shapes_pair_while_their_joints_agree() -> None:
                          + [("tree-floating", "id"), ("tree-fixed", "fd")])
 def test_pairs_give_the_bits_of_scalar_code(key: str, algo: str) -> None:
     """IEEE operations lane by lane are the scalar ones: equal, not merely close, in C and
-    C++, with vectors and with the portable fallback (KINDSL_NO_VECTORS)."""
-    robot = load_model(key)
-    reqs = requests_for(key, robot)
+    C++, with vectors and with the portable fallback (KINDSL_NO_VECTORS). At -O0: 13x less
+    gcc than -O2 and the same bits (x86-64 gcc contracts no FMA without -march; checked
+    2026-12-18); the paired code at -O2: test_codegen_backends' builds."""
+    robot, reqs = _model(key)
     for seed in range(2):
         st = random_state(robot, seed)
-        scalar = runner.evaluate(robot, algo, st, None, "c", reqs, "-O2", STRICT, pairs=False)
+        scalar = runner.evaluate(robot, algo, st, None, "c", reqs, "-O0", STRICT, pairs=False)
         for backend in ("c", "cpp"):
             for flags in (STRICT, (*STRICT, "-DKINDSL_NO_VECTORS")):
-                got = runner.evaluate(robot, algo, st, None, backend, reqs, "-O2", flags)
+                got = runner.evaluate(robot, algo, st, None, backend, reqs, "-O0", flags)
                 assert got.keys() == scalar.keys()
                 for k in scalar:
                     assert np.array_equal(np.asarray(got[k]), np.asarray(scalar[k])), \
