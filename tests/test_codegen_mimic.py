@@ -30,7 +30,9 @@ from urdf_helpers import erd
 
 PANDA = "panda_description/urdf/panda.urdf"
 TALOS = "talos_data/robots/talos_full_v2.urdf"  # 44 joints, 12 of them mimic (grippers)
-# key: (URDF, floating base, gcc -O level; talos' straight-line code builds 5x faster at -O0)
+# key: (URDF, floating base, gcc -O level; talos' straight-line code builds 5x faster at -O0;
+# the values' bits are -O1's at -O0: -std=c99 contracts no FMA; panda's -O1 keeps the
+# coupled code's optimised build with -Werror)
 MODELS = {"panda": (PANDA, False, "-O1"), "panda-floating": (PANDA, True, "-O1"),
           "talos": (TALOS, False, "-O0"), "talos-floating": (TALOS, True, "-O0")}
 CASES = [(k, b) for k in MODELS for b in ("c", "cpp") if k != "talos-floating" or b == "c"]
@@ -81,7 +83,7 @@ def _cache(tmp_path_factory: pytest.TempPathFactory) -> None:
 def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
     key, backend = request.param
     if key.startswith("tree"):
-        robot, opt = mimic_tree(key == "tree-floating"), "-O1"
+        robot, opt = mimic_tree(key == "tree-floating"), "-O0"  # with derivatives: 8x less gcc
     else:
         rel, floating, opt = MODELS[key]
         robot = load(rel, floating)
