@@ -31,9 +31,10 @@ def cache(tmp_path_factory: pytest.TempPathFactory) -> Any:
 def built(request: pytest.FixtureRequest, cache: Any) -> tuple[Robot, ModuleType]:
     key, backend = request.param
     robot = load_model(key)
-    # the derivative functions (opt-in) in for DERIVATIVE_KEYS: checked with every other one
+    # the derivative functions (opt-in) in for DERIVATIVE_KEYS: checked with every other one;
+    # -O0: values only are compared, and tree-floating's build takes a tenth of -O1's gcc
     mod = kindsl.compile(robot, requests=few_requests(key, robot), defaults=False, backend=backend,
-                         derivatives=key in DERIVATIVE_KEYS, cache=cache, opt="-O1")
+                         derivatives=key in DERIVATIVE_KEYS, cache=cache, opt="-O0")
     return robot, mod
 
 
