@@ -186,7 +186,7 @@ def test_generated_code_agrees_with_the_reference(key: str, backend: str, tmp_pa
         c = built(key, backend)
         robot, build = c["robot"], (c["requests"], c["opt"], STRICT)
     else:
-        robot, build = load_model(key), ([], "-O1", ())
+        robot, build = load_model(key), ([], "-O0", ())  # values only: -O1's bits, less gcc
     rng = np.random.default_rng(22)
     n = robot.dof
     q, qd, qdd, tau = rng.uniform(-1, 1, size=(4, n))
