@@ -83,7 +83,7 @@ def test_looped_m_equals_the_reference(key: str, backend: str) -> None:
 @pytest.mark.parametrize(("key", "backend"), [("floating tree", "c"), ("chain", "cpp")])
 def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
     """inverse_dynamics_derivatives' pair terms in five loops (built alone: with all the
-    robot's functions and the FD derivatives, 2-3 minutes more of gcc): each target once,
+    robot's functions and the FD derivatives, minutes more of gcc at -O1): each target once,
     the branched floating tree in C (C++ prints the same loops, its stores spelled apart),
     the chain in C++; the bits of C's loops and straight-line code on a chain below."""
     robot = ROBOTS[key]
@@ -107,7 +107,7 @@ def test_looped_fd_derivatives_give_the_straight_line_bits() -> None:
     """forward_dynamics_derivatives' pair terms in four loops that fill B, the solves'
     right-hand sides (offset by the base's rows and columns): the bits of `--no-loops`'
     straight-line B, in C; C and C++ against the oracle. The shortest chain with them
-    (91 pairs + 14 joints; each build 20 s)."""
+    (91 pairs + 14 joints; each build 20 s at -O1, 4 s at -O0)."""
     robot = random_tree(14, seed=4, branching=0.0, prismatic=0.3, floating=True,
                         user_frames=0)
     name = "forward_dynamics_derivatives"
