@@ -5,8 +5,8 @@ straight-line code, and `--no-loops` to opt out; a large sparse M zero-filled be
 its code.
 
 Every build here is of the functions a test calls alone (`only`), at -O0: the same bits as
--O1's (-std=c99 and -std=c++17 contract no FMA, at any level) for a tenth of the gcc time;
-the loops at -O2 with -Werror: test_codegen_backends' builds."""
+-O1's (-std=c99 and -std=c++17 contract no FMA, at any level; checked 2026-12-18) for a
+tenth of the gcc time; runner.compile_library's with -Wall -Wextra -pedantic -Werror."""
 
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import kindsl
+from codegen_helpers import STRICT
 from kindsl.algorithms import evaluate as reference
 from kindsl.algorithms.derivatives import aba_derivatives, rnea_derivatives
 from kindsl.algorithms.prepare import prepare
@@ -58,7 +59,8 @@ def _assert_m_is_the_reference(robot: Robot, backend: str, rng: np.random.Genera
                                states: int) -> None:
     """M, built alone at -O0, equal to the reference to 1e-9 relative on random q."""
     name = "joint_space_inertia"
-    ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", only=[name])
+    ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", flags=STRICT,
+                                           only=[name])
     for _ in range(states):
         q = rng.uniform(-3, 3, robot.dof)
         got = runner.call(ffi, lib, fns[name], backend, sanitize(robot.name.lower()), {"q": q})
@@ -87,7 +89,8 @@ def test_looped_derivatives_equal_the_oracle(key: str, backend: str) -> None:
     the branched floating tree in C (C++ prints the same loops, its stores spelled apart),
     the chain in C++; the bits of C's loops and straight-line code on a chain below."""
     robot = ROBOTS[key]
-    ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", derivatives=True,
+    ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", flags=STRICT,
+                                           derivatives=True,
                                            only=["inverse_dynamics_derivatives"])
     fn = fns["inverse_dynamics_derivatives"]
     assert len(fn.loops) == 5
@@ -115,8 +118,8 @@ def test_looped_fd_derivatives_give_the_straight_line_bits() -> None:
     x: dict[str, Any] = {}
     got = {}
     for backend, loops in (("c", True), ("c", False), ("cpp", True)):
-        ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", derivatives=True,
-                                               only=[name], loops=loops)
+        ffi, lib, fns = runner.compile_library(robot, backend, [], opt="-O0", flags=STRICT,
+                                               derivatives=True, only=[name], loops=loops)
         fn = fns[name]
         assert fn.product is not None
         assert [lp.output for lp in fn.loops] == [fn.product.right.name] * 4
