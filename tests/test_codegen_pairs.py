@@ -4,14 +4,17 @@ and that pairs which would need each other first are split."""
 
 from __future__ import annotations
 
+import subprocess
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from codegen_helpers import STRICT, PlainSyntax, load_model, random_state, requests_for
 from kindsl.backends import runner
-from kindsl.backends.common import generate_files
+from kindsl.backends.common import generate_files, write_files
+from kindsl.backends.eigen import eigen_include
 from kindsl.codegen import frames as frames_mod
 from kindsl.codegen.frames import LinkFrames, reframed_for_dynamics
 from kindsl.codegen.functions import Request, _Builder, build_functions
@@ -66,6 +69,22 @@ def test_most_of_hyq_inverse_dynamics_is_paired() -> None:
     assert impl.count("const KPair ") > 300
     c = generate_files(robot, "c", functions=[fn])
     assert next(t for n, t in c.items() if n.endswith(".c")).count("const kindsl_pair ") > 300
+
+
+@pytest.mark.parametrize("backend", ["c", "cpp"])
+def test_the_portable_pairs_build_strictly_at_O2(backend: str, tmp_path: Path) -> None:
+    """The fallback of the paired code (KINDSL_NO_VECTORS), -O2 with -Werror: the bits tests
+    above build at -O0, and test_codegen_backends' -O2 builds take the vectors."""
+    robot = load_model("hyq")
+    fn = next(f for f in build_functions(robot, []) if f.name == "inverse_dynamics")
+    files = generate_files(robot, backend, functions=[fn])
+    write_files(files, tmp_path)
+    src = next(n for n in files if n.endswith(".c" if backend == "c" else ".cpp")
+               and not n.startswith(("example", "selftest")))
+    compiler = ["gcc", "-std=c99"] if backend == "c" else \
+        ["g++", "-std=c++17", f"-I{eigen_include()}"]
+    subprocess.run([*compiler, "-O2", *STRICT, "-DKINDSL_NO_VECTORS", "-c", src, "-o", "x.o"],
+                   cwd=tmp_path, check=True, capture_output=True)
 
 
 def test_branches_of_other_shapes_pair_while_their_joints_agree() -> None:
