@@ -9,6 +9,7 @@ test_urdf_mimic.py."""
 from __future__ import annotations
 
 import os
+import subprocess
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,7 @@ from generated_reference import fd_derivatives_reference, id_derivatives_referen
 from kindsl.algorithms import evaluate as reference
 from kindsl.algorithms.state import coordinate_names
 from kindsl.backends import runner
-from kindsl.backends.common import GenerateOptions, generate_files
+from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.io.urdf import load_urdf
 from kindsl.loader import LoadOptions
@@ -196,6 +197,20 @@ def test_coupling_changes_results() -> None:
     assert m.shape == (8, 8) and m_full.shape == (9, 9)
     assert not np.allclose(m, m_full[np.ix_(idx, idx)])
     assert_close(m, reference(coupled, "jsim", st)["M"], "M")
+
+
+def test_coupled_derivatives_build_strictly_when_optimised(tmp_path: Path) -> None:
+    """The fixture builds the trees' derivatives at -O0 (values only); -O1's flow warnings
+    under -Werror on the coupled chain rule: the fixed tree's two derivative functions."""
+    robot = mimic_tree(False)
+    fns = [f for f in build_functions(robot, [], derivatives=True) if f.name in DERIVATIVES]
+    assert len(fns) == 2
+    files = generate_files(robot, "c", GenerateOptions(requests=(), derivatives=True),
+                           functions=fns)
+    write_files(files, tmp_path)
+    src = next(n for n in files if n.endswith("_dynamics.c"))
+    subprocess.run(["gcc", "-std=c99", "-O1", *STRICT, "-c", src, "-o", "x.o"], cwd=tmp_path,
+                   check=True, capture_output=True)
 
 
 def test_generated_files_document_the_coupling() -> None:
