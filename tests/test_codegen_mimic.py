@@ -9,6 +9,7 @@ test_urdf_mimic.py."""
 from __future__ import annotations
 
 import os
+import subprocess
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,7 @@ from generated_reference import fd_derivatives_reference, id_derivatives_referen
 from kindsl.algorithms import evaluate as reference
 from kindsl.algorithms.state import coordinate_names
 from kindsl.backends import runner
-from kindsl.backends.common import GenerateOptions, generate_files
+from kindsl.backends.common import GenerateOptions, generate_files, write_files
 from kindsl.codegen.functions import Request, build_functions, default_requests
 from kindsl.io.urdf import load_urdf
 from kindsl.loader import LoadOptions
@@ -30,7 +31,9 @@ from urdf_helpers import erd
 
 PANDA = "panda_description/urdf/panda.urdf"
 TALOS = "talos_data/robots/talos_full_v2.urdf"  # 44 joints, 12 of them mimic (grippers)
-# key: (URDF, floating base, gcc -O level; talos' straight-line code builds 5x faster at -O0)
+# key: (URDF, floating base, gcc -O level; talos' straight-line code builds 5x faster at -O0;
+# the values' bits are -O1's at -O0: -std=c99 contracts no FMA; panda's -O1 keeps the
+# coupled code's optimised build with -Werror)
 MODELS = {"panda": (PANDA, False, "-O1"), "panda-floating": (PANDA, True, "-O1"),
           "talos": (TALOS, False, "-O0"), "talos-floating": (TALOS, True, "-O0")}
 CASES = [(k, b) for k in MODELS for b in ("c", "cpp") if k != "talos-floating" or b == "c"]
@@ -81,7 +84,7 @@ def _cache(tmp_path_factory: pytest.TempPathFactory) -> None:
 def compiled(request: pytest.FixtureRequest) -> dict[str, Any]:
     key, backend = request.param
     if key.startswith("tree"):
-        robot, opt = mimic_tree(key == "tree-floating"), "-O1"
+        robot, opt = mimic_tree(key == "tree-floating"), "-O0"  # with derivatives: 8x less gcc
     else:
         rel, floating, opt = MODELS[key]
         robot = load(rel, floating)
@@ -194,6 +197,20 @@ def test_coupling_changes_results() -> None:
     assert m.shape == (8, 8) and m_full.shape == (9, 9)
     assert not np.allclose(m, m_full[np.ix_(idx, idx)])
     assert_close(m, reference(coupled, "jsim", st)["M"], "M")
+
+
+def test_coupled_derivatives_build_strictly_when_optimised(tmp_path: Path) -> None:
+    """The fixture builds the trees' derivatives at -O0 (values only); -O1's flow warnings
+    under -Werror on the coupled chain rule: the fixed tree's two derivative functions."""
+    robot = mimic_tree(False)
+    fns = [f for f in build_functions(robot, [], derivatives=True) if f.name in DERIVATIVES]
+    assert len(fns) == 2
+    files = generate_files(robot, "c", GenerateOptions(requests=(), derivatives=True),
+                           functions=fns)
+    write_files(files, tmp_path)
+    src = next(n for n in files if n.endswith("_dynamics.c"))
+    subprocess.run(["gcc", "-std=c99", "-O1", *STRICT, "-c", src, "-o", "x.o"], cwd=tmp_path,
+                   check=True, capture_output=True)
 
 
 def test_generated_files_document_the_coupling() -> None:

@@ -4,15 +4,20 @@ and that pairs which would need each other first are split."""
 
 from __future__ import annotations
 
+import subprocess
+from functools import cache
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from codegen_helpers import STRICT, PlainSyntax, load_model, random_state, requests_for
 from kindsl.backends import runner
-from kindsl.backends.common import generate_files
+from kindsl.backends.common import generate_files, write_files
+from kindsl.backends.eigen import eigen_include
 from kindsl.codegen import frames as frames_mod
 from kindsl.codegen.frames import LinkFrames, reframed_for_dynamics
-from kindsl.codegen.functions import _Builder, build_functions
+from kindsl.codegen.functions import Request, _Builder, build_functions
 from kindsl.codegen.inertia import Body
 from kindsl.codegen.symbolic import sym_model
 from kindsl.ir.function import Function, Output
@@ -20,8 +25,17 @@ from kindsl.ir.graph import Graph
 from kindsl.ir.pairs import Pair, pair_nodes
 from kindsl.ir.schedule import schedule
 from kindsl.loader import LoadOptions, load
+from kindsl.model import Robot
 from kindsl.model.mirror import link_pairs
 from urdf_helpers import erd
+
+
+@cache
+def _model(key: str) -> tuple[Robot, tuple[Request, ...]]:
+    """One robot object a key: runner.compile_library's builds are by robot, so hyq's four
+    algorithms share its five."""
+    robot = load_model(key)
+    return robot, tuple(requests_for(key, robot))
 
 
 def test_legs_and_arms_pair_with_their_mirrors() -> None:
@@ -57,6 +71,22 @@ def test_most_of_hyq_inverse_dynamics_is_paired() -> None:
     assert next(t for n, t in c.items() if n.endswith(".c")).count("const kindsl_pair ") > 300
 
 
+@pytest.mark.parametrize("backend", ["c", "cpp"])
+def test_the_portable_pairs_build_strictly_at_O2(backend: str, tmp_path: Path) -> None:
+    """The fallback of the paired code (KINDSL_NO_VECTORS), -O2 with -Werror: the bits tests
+    above build at -O0, and test_codegen_backends' -O2 builds take the vectors."""
+    robot = load_model("hyq")
+    fn = next(f for f in build_functions(robot, []) if f.name == "inverse_dynamics")
+    files = generate_files(robot, backend, functions=[fn])
+    write_files(files, tmp_path)
+    src = next(n for n in files if n.endswith(".c" if backend == "c" else ".cpp")
+               and not n.startswith(("example", "selftest")))
+    compiler = ["gcc", "-std=c99"] if backend == "c" else \
+        ["g++", "-std=c++17", f"-I{eigen_include()}"]
+    subprocess.run([*compiler, "-O2", *STRICT, "-DKINDSL_NO_VECTORS", "-c", src, "-o", "x.o"],
+                   cwd=tmp_path, check=True, capture_output=True)
+
+
 def test_branches_of_other_shapes_pair_while_their_joints_agree() -> None:
     """A random tree's sibling branches differ in shape; their first links still pair."""
     for key in ("tree-fixed", "tree-floating"):
@@ -74,15 +104,16 @@ def test_branches_of_other_shapes_pair_while_their_joints_agree() -> None:
                          + [("tree-floating", "id"), ("tree-fixed", "fd")])
 def test_pairs_give_the_bits_of_scalar_code(key: str, algo: str) -> None:
     """IEEE operations lane by lane are the scalar ones: equal, not merely close, in C and
-    C++, with vectors and with the portable fallback (KINDSL_NO_VECTORS)."""
-    robot = load_model(key)
-    reqs = requests_for(key, robot)
+    C++, with vectors and with the portable fallback (KINDSL_NO_VECTORS). At -O0: 13x less
+    gcc than -O2 and the same bits (x86-64 gcc contracts no FMA without -march; checked
+    2026-12-18); the paired code at -O2: test_codegen_backends' builds."""
+    robot, reqs = _model(key)
     for seed in range(2):
         st = random_state(robot, seed)
-        scalar = runner.evaluate(robot, algo, st, None, "c", reqs, "-O2", STRICT, pairs=False)
+        scalar = runner.evaluate(robot, algo, st, None, "c", reqs, "-O0", STRICT, pairs=False)
         for backend in ("c", "cpp"):
             for flags in (STRICT, (*STRICT, "-DKINDSL_NO_VECTORS")):
-                got = runner.evaluate(robot, algo, st, None, backend, reqs, "-O2", flags)
+                got = runner.evaluate(robot, algo, st, None, backend, reqs, "-O0", flags)
                 assert got.keys() == scalar.keys()
                 for k in scalar:
                     assert np.array_equal(np.asarray(got[k]), np.asarray(scalar[k])), \
