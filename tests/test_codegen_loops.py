@@ -146,7 +146,8 @@ def test_the_benchmarks_limit_counts_the_printed_operations() -> None:
     counted instead; a function without loops: all of its operations."""
     robot = random_tree(14, seed=4, branching=0.0, prismatic=0.3, floating=True,
                         user_frames=0)
-    fns = {f.name: f for f in build_functions(robot, [], derivatives=True)}
+    fns = {f.name: f for f in build_functions(
+        robot, [], derivatives=True, only={"inverse_dynamics", "forward_dynamics_derivatives"})}
     rnea = fns["inverse_dynamics"]
     assert not rnea.loops and rnea.product is None
     assert printed_ops(rnea) == rnea.counts["total"]
