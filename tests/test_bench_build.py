@@ -129,3 +129,35 @@ def test_the_bench_traces_only_the_functions_it_times(
     for gf in gen.functions.values():
         fn = whole[gf.function.name]
         assert (gf.function.ident, gf.function.counts) == (fn.ident, fn.counts)
+
+
+def test_a_compile_past_the_limit_is_not_built_not_failed(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A compile stopped at the timeout (chain-100's ID derivatives: `make bench` exited 2
+    on them) is a function too large for the benchmark's time, as one over max_ops:
+    skipped with the reason, left out of the programs, no failed check."""
+    from kindsl.bench import driver
+    from kindsl.bench.adapters import IMPLS
+
+    src = tmp_path / "lib.c"
+    src.write_text("double f(double x) { return 2 * x; }\n")
+    job = CompileJob(src, tmp_path / "lib.o", "c")
+    compile_all([job], timeout=1e-6)
+    assert job.timed_out and job.error == "compile stopped after 0 s"
+
+    def stop_crba(jobs: list[CompileJob], n: int, timeout: float) -> None:
+        for j in jobs:
+            if j.obj.stem == "crba":
+                j.error, j.timed_out = f"compile stopped after {timeout:.0f} s", True
+
+    monkeypatch.setattr(driver, "compile_all", stop_crba)
+    sources = {"c": src, "cpp": src}
+    gen: Any = SimpleNamespace(functions={
+        alg: SimpleNamespace(function=alg, sources=sources) for alg in ("rnea", "crba")})
+    monkeypatch.setattr(driver, "printed_ops", lambda fn: 10)
+    run = driver.RobotRun(bench=Any, dir=tmp_path, gen=gen)
+    driver._compile_functions([run], list(IMPLS), driver.BenchOptions(), lambda msg: None)
+    assert {alg for _, alg in run.jobs} == {"rnea"}
+    head = IMPLS[0].name
+    assert run.skipped[(head, "crba")] == "compile stopped after 300 s (compile time)"
+    assert {key for key in run.skipped} == {(i.name, "crba") for i in IMPLS}

@@ -40,6 +40,7 @@ class CompileJob:
     seconds: float = 0.0
     size: int = 0  # bytes of code (text) in the object
     error: str = ""
+    timed_out: bool = False  # stopped at compile_all's timeout (error says so)
     defines: tuple[str, ...] = ()  # -D NAME=VALUE
     flags: tuple[str, ...] = ()  # more compiler options, after FLAGS
 
@@ -107,6 +108,7 @@ def compile_all(jobs: Sequence[CompileJob], workers: int = 2, timeout: float = 6
             os.killpg(proc.pid, signal.SIGKILL)
             proc.communicate()
             job.error = f"compile stopped after {timeout:.0f} s"
+            job.timed_out = True
             return
         job.seconds = time.perf_counter() - t0
         if proc.returncode != 0:

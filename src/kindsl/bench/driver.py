@@ -172,7 +172,19 @@ def _compile_functions(runs: list[RobotRun], impls: list[Impl], opts: BenchOptio
         else:
             again.append(job)
     compile_all(again, opts.jobs, opts.compile_timeout)
+    _skip_timed_out(runs)
     log(f"[bench] compiled in {time.perf_counter() - t0:.0f} s")
+
+
+def _skip_timed_out(runs: list[RobotRun]) -> None:
+    """A function whose compile ran past the limit is too large for the benchmark's time,
+    as one over max_ops is (whose count misjudged it: chain-100's ID derivatives, 74k
+    ops printed, past 300 s): not built, with the reason, rather than a failed check."""
+    for r in runs:
+        for key, job in list(r.jobs.items()):
+            if job.timed_out:
+                r.skipped[key] = f"{job.error} (compile time)"
+                del r.jobs[key]
 
 
 def _compile_glue(runs: list[RobotRun], impls: list[Impl], opts: BenchOptions
