@@ -34,7 +34,7 @@ test: $(STAMP)
 golden: $(STAMP)
 	$(BIN)/python -m pytest tests/test_codegen_output.py -k golden --update
 
-# The full benchmark against Pinocchio (about 10-15 minutes on 2 cores).
+# The full benchmark against Pinocchio (about 47 minutes on 2 cores from an empty build).
 bench: $(STAMP)
 	$(BIN)/kindsl bench --json bench-out/results.json --plot benchmarks/bench.png \
 		--results benchmarks/RESULTS.md
